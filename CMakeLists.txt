@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(slp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SLP_WERROR "Treat compiler warnings as errors" OFF)
+option(SLP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SLP_BUILD_TESTS "Build the unit and script tests" ON)
+option(SLP_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" OFF)
+
+# Every dependency comes from Debian's packages (tools/bootstrap installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(pegtl 3.2 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(LibEdit REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(SLP_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SLP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(grammar)
+add_subdirectory(runtime)
+add_subdirectory(interpreter)
+
+if(SLP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SLP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,3 @@
+#include "interpreter/cli.hpp"
+
+int main(int argc, char** argv) { return slp::run_cli(argc, argv); }

@@ -1,0 +1,31 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One Catch2 executable per library; the test files mirror the library's headers.
+set(slp_test_libraries_grammar slp_grammar taocpp::pegtl)  # the grammar test runs PEGTL's analyze()
+set(slp_test_libraries_runtime slp_runtime)
+set(slp_test_libraries_interpreter slp_interp)
+foreach(folder grammar runtime interpreter)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(test_sources)
+    add_executable(test_${folder} ${test_sources})
+    target_link_libraries(test_${folder} PRIVATE ${slp_test_libraries_${folder}} Catch2::Catch2WithMain)
+    target_compile_definitions(test_${folder} PRIVATE
+      SLP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLP_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/definitions")
+    catch_discover_tests(test_${folder} TEST_PREFIX "${folder}/" PROPERTIES TIMEOUT 600)
+  endif()
+endforeach()
+
+# Script tests: every .slp under tests/scripts and programs/, with inline expectations.
+add_executable(script_runner script_runner.cpp)
+file(GLOB_RECURSE slp_scripts CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*.slp ${PROJECT_SOURCE_DIR}/programs/*.slp)
+foreach(script ${slp_scripts})
+  file(RELATIVE_PATH name ${PROJECT_SOURCE_DIR} ${script})
+  add_test(NAME script/${name} COMMAND script_runner $<TARGET_FILE:slp> ${script})
+  set_tests_properties(script/${name} PROPERTIES TIMEOUT 600)
+endforeach()
+
+# The layering of STYLE.md: grammar and runtime never include each other, PEGTL stays in grammar.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
