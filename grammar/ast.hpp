@@ -1,0 +1,336 @@
+#pragma once
+// The syntax tree of a `.slp` program (language.md). Plain movable values: parse() builds them, the
+// interpreter checks and evaluates them. Every node carries the SourceRange it was read from.
+// Whether a name is a sensor, a state or an actuator is not decided here but by the checker.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "grammar/source.hpp"
+
+namespace slp {
+
+// A name as written and its lower-case key (language.md, *Case*: names are case-insensitive).
+struct Name {
+  std::string spelling;  // as written, for messages
+  std::string key;       // lower case, for lookup
+  SourceRange range;
+};
+
+struct Expression;
+
+// A number as written: `30`, `.2`, `1e-3`; a sign written right before it is folded in (`-5.0`).
+struct NumberLiteral {
+  double value = 0.0;
+};
+
+// A LET or FOR variable, or the built-in `cycle`.
+struct VariableExpression {
+  Name name;
+};
+
+enum class UnaryOperator { negate, plus, logical_not };
+
+struct UnaryExpression {
+  UnaryOperator op = UnaryOperator::negate;
+  std::unique_ptr<Expression> operand;
+};
+
+enum class BinaryOperator {
+  add,
+  subtract,
+  multiply,
+  divide,
+  equal,
+  not_equal,
+  less,
+  less_equal,
+  greater,
+  greater_equal,
+  logical_and,
+  logical_or,
+};
+
+struct BinaryExpression {
+  BinaryOperator op = BinaryOperator::add;
+  std::unique_ptr<Expression> left;
+  std::unique_ptr<Expression> right;
+  SourceRange operator_range;  // the operator token, for messages such as division by zero
+};
+
+// The built-in functions of language.md, *Expressions*.
+enum class Function { abs, sqrt, min, max, floor, round };
+
+// `min(a, b)`; the parser only checks that the name is one of the functions, the checker checks the
+// number of arguments.
+struct CallExpression {
+  Function function = Function::abs;
+  Name name;
+  std::vector<Expression> arguments;
+};
+
+// `attribute OF name`: a sensor variable or, with attribute one of x y z o a t, a component of a
+// state's estimate. Which of the two is decided by the checker from what `object` is defined as.
+struct OfExpression {
+  Name attribute;
+  Name object;
+};
+
+// `(e1, ..., en)`. In an expression n >= 2 (`(e)` is grouping); where the grammar wants a vector
+// (`BY`, `AS`, `WITH MEAN`) every parenthesised list is a vector, n >= 1. The checker reports n != 6.
+struct VectorExpression {
+  std::vector<Expression> components;
+};
+
+struct Expression {
+  SourceRange range;
+  std::variant<NumberLiteral, VariableExpression, UnaryExpression, BinaryExpression, CallExpression,
+               OfExpression, VectorExpression>
+      node;
+};
+
+// `"text"` with its escapes resolved.
+struct StringLiteral {
+  std::string value;
+  SourceRange range;
+};
+
+// --- Statements (language.md, *Statements*) --------------------------------------------------------
+
+struct Statement;
+using Block = std::vector<Statement>;
+
+enum class UseKind { task, states, positions };
+
+// `USE TASK "path"`, `USE STATES "path"`, `USE POSITIONS "path"`.
+struct UseStatement {
+  UseKind kind = UseKind::task;
+  StringLiteral path;
+};
+
+// `TEACH state AS vector`: coordinates are (x, y, z, o, a, t), mm and degrees, ZYZ Euler.
+struct TeachStatement {
+  Name state;
+  Expression coordinates;
+};
+
+// `DEFINE state AS POSITION OF actuator`.
+struct DefineStatement {
+  Name state;
+  Name actuator;
+};
+
+// `value IN attribute OF sensor`, one of the conditions after ACHIEVING.
+struct Condition {
+  Expression value;
+  Name attribute;
+  Name sensor;
+  SourceRange range;
+};
+
+// Every MOVE form:
+//   MOVE act TO state [INDEXED BY index] [ACHIEVING conds]
+//   MOVE act ACHIEVING conds
+//   MOVE act STRAIGHT TO state [IN n STEPS] [ACHIEVING conds]
+//   MOVE act BY vector
+struct MoveStatement {
+  Name actuator;
+  std::optional<Name> target;       // the state after TO
+  bool straight = false;            // STRAIGHT TO
+  std::optional<Expression> steps;  // IN n STEPS
+  std::optional<Name> indexed_by;   // INDEXED BY index
+  std::optional<Expression> by;     // BY vector (a VectorExpression), mm and degrees, world frame
+  std::vector<Condition> conditions;
+};
+
+// `END INDEXING state`.
+struct EndIndexingStatement {
+  Name state;
+};
+
+// `FEED-FORWARD ERROR BETWEEN attribute OF sensor AND setpoint TO state`.
+struct FeedForwardStatement {
+  Name attribute;
+  Name sensor;
+  Expression setpoint;
+  Name state;
+};
+
+// `SHIFT state BY vector`.
+struct ShiftStatement {
+  Name state;
+  Expression by;
+};
+
+// `INDEX state BY index`.
+struct IndexStatement {
+  Name state;
+  Name index;
+};
+
+// `SET SPEED OF act TO value`, percent of the actuator's maximum.
+struct SetSpeedStatement {
+  Name actuator;
+  Expression value;
+};
+
+// `SET ACCELERATION OF act TO value`, percent of the actuator's maximum.
+struct SetAccelerationStatement {
+  Name actuator;
+  Expression value;
+};
+
+struct InitializeStatement {
+  Name actuator;
+};
+
+struct HaltStatement {
+  Name actuator;
+};
+
+struct EmergencyStopStatement {
+  Name actuator;
+};
+
+// `LET variable = value`.
+struct LetStatement {
+  Name variable;
+  Expression value;
+};
+
+using PrintItem = std::variant<StringLiteral, Expression>;
+
+// `PRINT item {, item}`.
+struct PrintStatement {
+  std::vector<PrintItem> items;
+};
+
+// `IF test THEN` or `ELSE IF test THEN`, and the statements up to the next ELSE or END IF.
+struct IfBranch {
+  Expression test;
+  Block body;
+  SourceRange range;  // from IF (or ELSE) to THEN
+};
+
+struct IfStatement {
+  std::vector<IfBranch> branches;  // at least one
+  std::optional<Block> else_body;
+};
+
+// `REPEAT count TIMES ... END REPEAT`.
+struct RepeatStatement {
+  Expression count;
+  Block body;
+};
+
+// `FOR variable FROM from TO to [STEP step] ... END FOR`, inclusive bounds.
+struct ForStatement {
+  Name variable;
+  Expression from;
+  Expression to;
+  std::optional<Expression> step;
+  Block body;
+};
+
+// `WHILE test ... END WHILE`.
+struct WhileStatement {
+  Expression test;
+  Block body;
+};
+
+// `TASK name ... END TASK`.
+struct TaskStatement {
+  Name name;
+  Block body;
+};
+
+// `PERFORM name`.
+struct PerformStatement {
+  Name task;
+};
+
+// `ABORT "message"`.
+struct AbortStatement {
+  StringLiteral message;
+};
+
+// `WAIT seconds SECONDS`.
+struct WaitStatement {
+  Expression seconds;
+};
+
+// --- Simulation statements (language.md, *Simulation statements*; simulation.md) -------------------
+
+// `SIMULATE MEASUREMENT NOISE OF sensor AS vector`: variance, sensor frame.
+struct SimulateMeasurementNoiseStatement {
+  Name sensor;
+  Expression variance;
+};
+
+// `SIMULATE SYSTEM NOISE AT state AS vector [WITH MEAN vector]`: variance and drift per cycle.
+struct SimulateSystemNoiseStatement {
+  Name state;
+  Expression variance;
+  std::optional<Expression> mean;
+};
+
+// `SIMULATE ACTUATOR NOISE OF act AS vector`: repeatability variance.
+struct SimulateActuatorNoiseStatement {
+  Name actuator;
+  Expression variance;
+};
+
+// `SIMULATE OFFSET OF state AS vector`: true location minus taught location.
+struct SimulateOffsetStatement {
+  Name state;
+  Expression offset;
+};
+
+// `SIMULATE FAILURE OF sensor`.
+struct SimulateFailureStatement {
+  Name sensor;
+};
+
+// `SIMULATE RECOVERY OF sensor`.
+struct SimulateRecoveryStatement {
+  Name sensor;
+};
+
+struct Statement {
+  SourceRange range;
+  std::variant<UseStatement, TeachStatement, DefineStatement, MoveStatement, EndIndexingStatement,
+               FeedForwardStatement, ShiftStatement, IndexStatement, SetSpeedStatement,
+               SetAccelerationStatement, InitializeStatement, HaltStatement, EmergencyStopStatement,
+               LetStatement, PrintStatement, IfStatement, RepeatStatement, ForStatement, WhileStatement,
+               TaskStatement, PerformStatement, AbortStatement, WaitStatement,
+               SimulateMeasurementNoiseStatement, SimulateSystemNoiseStatement,
+               SimulateActuatorNoiseStatement, SimulateOffsetStatement, SimulateFailureStatement,
+               SimulateRecoveryStatement>
+      node;
+};
+
+struct Program {
+  Block statements;
+};
+
+// --- Helpers ------------------------------------------------------------------------------------
+
+// `abs`, `sqrt`, ... for messages.
+std::string_view function_name(Function function);
+// The function whose lower-case name is `key`, if any.
+std::optional<Function> function_from_key(std::string_view key);
+// `+`, `<=`, `AND`, ... as written in a program.
+std::string_view operator_spelling(BinaryOperator op);
+
+// A compact, canonical text of a node (keys, not spellings; numbers in shortest form), e.g.
+// `(+ a (* 2 (of x start)))`, `(move puma :to start :achieving (30 angle force))`. For tests, the
+// REPL's debugging output and messages that quote an expression.
+std::string dump(const Expression& expression);
+std::string dump(const Statement& statement);
+std::string dump(const Block& block);
+
+}  // namespace slp

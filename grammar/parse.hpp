@@ -1,0 +1,45 @@
+#pragma once
+// The front end of the language: `.slp` text to a Program and every syntax error in it
+// (language.md). No state survives a call, so a REPL may call parse() again and again.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grammar/ast.hpp"
+#include "grammar/diagnostic.hpp"
+#include "grammar/source.hpp"
+
+namespace slp {
+
+// How deep parentheses, unary operators and NOT (expressions), and IF/REPEAT/FOR/WHILE/TASK
+// (blocks) may nest. Deeper input gets one error instead of exhausting the stack.
+inline constexpr int max_expression_depth = 200;
+inline constexpr int max_block_depth = 100;
+
+struct ParseResult {
+  Program program;                      // every statement that parsed; a bad line is left out
+  std::vector<Diagnostic> diagnostics;  // in source order
+};
+
+// Parses a whole program. After a syntax error the parser resumes at the next statement, so
+// `diagnostics` lists every error of the file.
+ParseResult parse(const SourceFile& source);
+// The same for text that is not kept in a SourceMap (tests, one-off checks).
+ParseResult parse(std::string_view text, std::string filename);
+
+struct ExpressionResult {
+  std::optional<Expression> expression;  // empty when there is an error
+  std::vector<Diagnostic> diagnostics;
+};
+
+// Parses a lone arithmetic expression that fills the whole source, e.g. a sensor's size function
+// `error / 10` (files.md). Positions are relative to `source`.
+ExpressionResult parse_expression(const SourceFile& source);
+
+// Whether `key` (lower case) is a keyword of the language, which a LET or FOR variable or a task
+// may not be named (language.md, *Lexical rules*). The function names count as keywords.
+bool is_keyword(std::string_view key);
+
+}  // namespace slp
