@@ -3,6 +3,7 @@
 // (dx, dy, dz, δx, δy, δz) for corrections. Units: mm and degrees.
 
 #include <array>
+#include <numbers>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -10,6 +11,10 @@
 namespace slp {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+// Angles are written in degrees everywhere (spec README); Eigen works in radians.
+inline constexpr double radians_per_degree = std::numbers::pi / 180.0;
+inline constexpr double degrees_per_radian = 180.0 / std::numbers::pi;
 
 inline constexpr std::array<std::string_view, 6> component_names = {"x", "y", "z", "o", "a", "t"};
 

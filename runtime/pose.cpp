@@ -1,0 +1,47 @@
+#include "runtime/pose.hpp"
+
+#include <cmath>
+
+namespace slp {
+
+Eigen::Matrix3d zyz_rotation(double o, double a, double t) {
+  using Eigen::AngleAxisd;
+  using Eigen::Vector3d;
+  return (AngleAxisd(o * radians_per_degree, Vector3d::UnitZ()) *
+          AngleAxisd(a * radians_per_degree, Vector3d::UnitY()) *
+          AngleAxisd(t * radians_per_degree, Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
+Eigen::Matrix3d Pose::rotation() const { return zyz_rotation(xyzoat_[3], xyzoat_[4], xyzoat_[5]); }
+
+Eigen::Isometry3d Pose::transform() const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = rotation();
+  X.translation() = translation();
+  return X;
+}
+
+Pose Pose::from_transform(const Eigen::Isometry3d& X) {
+  // model.md §1: columns n, s, c of the rotation (c is the approach column).
+  const Eigen::Matrix3d R = X.linear();
+  const Eigen::Vector3d n = R.col(0);
+  const Eigen::Vector3d s = R.col(1);
+  const Eigen::Vector3d c = R.col(2);
+  double o = 0.0;
+  double a = 0.0;
+  if (std::hypot(c.x(), c.y()) < singular_sin_a) {
+    // Approach along ±z: o = 0, a is 0 or 180, and the whole turn goes into t.
+    a = c.z() > 0.0 ? 0.0 : 180.0;
+  } else {
+    o = std::atan2(c.y(), c.x());
+    a = std::atan2(std::cos(o) * c.x() + std::sin(o) * c.y(), c.z()) * degrees_per_radian;
+  }
+  const double so = std::sin(o);
+  const double co = std::cos(o);
+  const double t = std::atan2(-so * n.x() + co * n.y(), -so * s.x() + co * s.y());
+  const Eigen::Vector3d p = X.translation();
+  return Pose(p.x(), p.y(), p.z(), o * degrees_per_radian, a, t * degrees_per_radian);
+}
+
+}  // namespace slp
