@@ -1,0 +1,63 @@
+#pragma once
+// Items looked up by name, ignoring case (language.md: names are case-insensitive), kept in the
+// order of definition with their names spelled as first defined.
+
+#include <cstddef>
+#include <deque>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+#include <fmt/format.h>
+
+#include "runtime/definition_error.hpp"
+
+namespace slp {
+
+// The lookup key of a name: ASCII lower case.
+std::string name_key(std::string_view name);
+
+// T has `const std::string& name() const`. References to items stay valid as items are added.
+template <class T>
+class NamedTable {
+ public:
+  explicit NamedTable(DefinitionKind kind) : kind_(kind) {}
+
+  // Throws DefinitionError when the name (ignoring case) is already defined.
+  T& add(T item) {
+    std::string key = name_key(item.name());
+    if (const auto found = index_.find(key); found != index_.end()) {
+      const std::string& first = items_[found->second].name();
+      throw DefinitionError(
+          kind_, item.name(),
+          fmt::format("{} `{}` is defined twice (first as `{}`)", to_string(kind_), item.name(), first));
+    }
+    index_.emplace(std::move(key), items_.size());
+    items_.push_back(std::move(item));
+    return items_.back();
+  }
+
+  // nullptr when no item has that name.
+  T* find(std::string_view name) {
+    const auto found = index_.find(name_key(name));
+    return found == index_.end() ? nullptr : &items_[found->second];
+  }
+  const T* find(std::string_view name) const {
+    const auto found = index_.find(name_key(name));
+    return found == index_.end() ? nullptr : &items_[found->second];
+  }
+
+  std::size_t size() const { return items_.size(); }
+  bool empty() const { return items_.empty(); }
+  auto begin() { return items_.begin(); }
+  auto end() { return items_.end(); }
+  auto begin() const { return items_.begin(); }
+  auto end() const { return items_.end(); }
+
+ private:
+  DefinitionKind kind_;
+  std::deque<T> items_;
+  std::unordered_map<std::string, std::size_t> index_;
+};
+
+}  // namespace slp

@@ -1,0 +1,92 @@
+#pragma once
+// A sensor of the cell and its attributes (concepts.md, files.md "Sensor file").
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "runtime/vector6.hpp"
+
+namespace slp {
+
+// Turns an attribute error (sensor units) into a move size (mm or degrees), keeping its sign.
+using SizeFunction = std::function<double(double)>;
+
+// The correction `(p), (q)` of an attribute, sensor frame (files.md): q = 0: move along the unit
+// vector p; p = 0: turn about the unit axis q through the sensor origin; both non-zero: turn about
+// the axis q through the point p (mm); both zero: the attribute gives no correction.
+struct AttributeCorrection {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // unit direction, or a point in mm
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();  // unit rotation axis
+};
+
+// A permitted reading range, sensor units, bounds included.
+struct ReadingRange {
+  double low = 0.0;
+  double high = 0.0;
+};
+
+struct Attribute {
+  std::string name;
+  AttributeCorrection correction;
+  SizeFunction size;                  // empty: the sensor's size function
+  std::optional<ReadingRange> range;  // none: any reading is permitted
+  double met_band = 0.0;              // sensor units: |error| <= met_band counts as achieved (model.md §5)
+};
+
+enum class SensorMounting {
+  static_sensor,   // fixed in the world: related by a `world SENSOR` block
+  dynamic_sensor,  // rides on an actuator: related by `ACTUATOR SENSOR` blocks
+};
+
+std::string_view to_string(SensorMounting mounting);  // "static" or "dynamic"
+
+// A validated sensor definition. The constructor and the setters throw DefinitionError naming
+// the sensor (or attribute) and the offending value.
+class Sensor {
+ public:
+  // `attribute_count` is the count the definition declares; it must equal the number of names
+  // and of corrections. `noise` is the measurement-noise variance in the sensor frame (mm², deg²).
+  Sensor(std::string name, SensorMounting mounting, int address, int activation, std::size_t attribute_count,
+         const std::vector<std::string>& attribute_names, const std::vector<AttributeCorrection>& corrections,
+         const Vector6& noise);
+
+  // The `size ...` extension lines: for every attribute, or for one (which overrides the former).
+  void set_size_function(SizeFunction size);
+  void set_size_function(std::string_view attribute, SizeFunction size);
+  // The `range ...` and `met ...` extension lines.
+  void set_range(std::string_view attribute, double low, double high);
+  void set_met_band(std::string_view attribute, double band);
+
+  const std::string& name() const { return name_; }
+  SensorMounting mounting() const { return mounting_; }
+  bool is_static() const { return mounting_ == SensorMounting::static_sensor; }
+  int address() const { return address_; }
+  int activation() const { return activation_; }
+  const std::vector<Attribute>& attributes() const { return attributes_; }
+  const Attribute& attribute(std::size_t index) const { return attributes_.at(index); }
+  // The index of an attribute by name (ignoring case), if it exists.
+  std::optional<std::size_t> attribute_index(std::string_view attribute) const;
+  const Vector6& noise() const { return noise_; }
+
+  // model.md §2.2: m = size(e), the attribute's function, else the sensor's, else the identity.
+  double size(std::size_t attribute, double error) const;
+
+ private:
+  Attribute& find_attribute(std::string_view attribute);
+
+  std::string name_;
+  SensorMounting mounting_;
+  int address_;
+  int activation_;
+  std::vector<Attribute> attributes_;
+  Vector6 noise_;
+  SizeFunction size_;
+};
+
+}  // namespace slp

@@ -1,0 +1,58 @@
+#include "runtime/state.hpp"
+
+#include <fmt/format.h>
+
+#include "runtime/definition_error.hpp"
+
+namespace slp {
+namespace {
+
+void check_non_negative(const std::string& state, const Vector6& v, const char* what, const char* rule) {
+  for (std::size_t i = 0; i < 6; ++i) {
+    if (!(v[i] >= 0.0)) {
+      throw DefinitionError(DefinitionKind::state, state,
+                            fmt::format("state `{}`: {} of component {} is {}; {}", state, what,
+                                        component_names[i], v[i], rule));
+    }
+  }
+}
+
+}  // namespace
+
+State::State(std::string name, const Correction& departure, const Vector6& system_noise,
+             const Vector6& tolerance)
+    : name_(std::move(name)), departure_(departure), system_noise_(system_noise), tolerance_(tolerance) {
+  if (!departure.vector().allFinite()) {
+    throw DefinitionError(
+        DefinitionKind::state, name_,
+        fmt::format("state `{}`: the departure vector has a component that is not a number", name_));
+  }
+  check_non_negative(name_, system_noise, "system noise", "a variance cannot be negative");
+  check_non_negative(name_, tolerance, "tolerance", "a tolerance cannot be negative");
+}
+
+void State::teach(const Pose& X_taught) {
+  taught_ = X_taught;
+  estimate_ = X_taught;
+}
+
+Pose& State::working_copy() {
+  if (!working_copy_) working_copy_ = estimate_;
+  return *working_copy_;
+}
+
+void State::advance_working_copy(const Correction& index) { working_copy() = working_copy() + index; }
+
+Correction as_offset(const Pose& X_offset) { return Correction(X_offset.vector()); }
+
+State& StateTable::teach(std::string_view name, const Pose& X_taught) {
+  State* state = states_.find(name);
+  if (state == nullptr) {
+    throw DefinitionError(DefinitionKind::position, std::string(name),
+                          fmt::format("position of `{}`: no state `{}` is defined", name, name));
+  }
+  state->teach(X_taught);
+  return *state;
+}
+
+}  // namespace slp

@@ -1,0 +1,87 @@
+#pragma once
+// States: the key locations of the cell (concepts.md, files.md "State parameter file" and
+// "Taught positions"), with their current estimates and indexing working copies (model.md §12).
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "runtime/correction.hpp"
+#include "runtime/named_table.hpp"
+#include "runtime/pose.hpp"
+#include "runtime/vector6.hpp"
+
+namespace slp {
+
+// A validated state definition with its taught value and current estimate (both the origin of
+// the actuator's frame until taught). The constructor throws DefinitionError naming the state.
+class State {
+ public:
+  // departure: a correction (mm, degrees); system_noise: variances (mm², deg²); tolerance: the
+  // largest acceptable error per component (mm, degrees).
+  State(std::string name, const Correction& departure, const Vector6& system_noise, const Vector6& tolerance);
+
+  const std::string& name() const { return name_; }
+  const Correction& departure() const { return departure_; }
+  const Vector6& system_noise() const { return system_noise_; }
+  const Vector6& tolerance() const { return tolerance_; }
+
+  // TEACH, DEFINE ... AS POSITION OF, a positions file: the taught value, which also becomes the
+  // estimate.
+  void teach(const Pose& X_taught);
+  const Pose& taught() const { return taught_; }
+
+  // The best current estimate (changed by feed-forward, SHIFT, INDEX and long-term feedback).
+  const Pose& estimate() const { return estimate_; }
+  void set_estimate(const Pose& X) { estimate_ = X; }
+
+  // NAME.INT = estimate + departure (the approach starts and the leave ends there).
+  Pose intermediate() const { return estimate_ + departure_; }
+
+  // model.md §12. The working copy of an indexed move, made from the estimate on first use.
+  Pose& working_copy();
+  bool is_indexing() const { return working_copy_.has_value(); }
+  // After the move and its servo: X ← X + index (the offset state's coordinates as a correction).
+  void advance_working_copy(const Correction& index);
+  // END INDEXING: the next indexed move starts from the estimate again.
+  void end_indexing() { working_copy_.reset(); }
+  // What feed-forward and long-term feedback act on: the working copy while indexing, else the
+  // estimate.
+  Pose& current() { return working_copy_ ? *working_copy_ : estimate_; }
+  const Pose& current() const { return working_copy_ ? *working_copy_ : estimate_; }
+
+ private:
+  std::string name_;
+  Correction departure_;
+  Vector6 system_noise_;
+  Vector6 tolerance_;
+  Pose taught_;
+  Pose estimate_;
+  std::optional<Pose> working_copy_;
+};
+
+// An offset state's coordinates taken as a correction (model.md §12, `INDEX state BY index`).
+Correction as_offset(const Pose& X_offset);
+
+// The states of the cell, by name ignoring case.
+class StateTable {
+ public:
+  // Throws DefinitionError on a duplicate name.
+  State& add(State state) { return states_.add(std::move(state)); }
+  // A taught position (positions file, TEACH): throws DefinitionError (kind position) when no
+  // state of that name is defined.
+  State& teach(std::string_view name, const Pose& X_taught);
+
+  State* find(std::string_view name) { return states_.find(name); }
+  const State* find(std::string_view name) const { return states_.find(name); }
+  std::size_t size() const { return states_.size(); }
+  auto begin() { return states_.begin(); }
+  auto end() { return states_.end(); }
+  auto begin() const { return states_.begin(); }
+  auto end() const { return states_.end(); }
+
+ private:
+  NamedTable<State> states_{DefinitionKind::state};
+};
+
+}  // namespace slp
