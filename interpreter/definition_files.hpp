@@ -1,0 +1,49 @@
+#pragma once
+// Finding and reading the definition files a program runs against: its USE statements and the
+// command line's --task/--states/--positions (which win), parsed into records.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "grammar/ast.hpp"
+#include "grammar/definition_records.hpp"
+#include "grammar/diagnostic.hpp"
+#include "grammar/source.hpp"
+
+namespace slp {
+
+struct DefinitionPaths {
+  std::optional<std::string> task;       // installed task file
+  std::optional<std::string> states;     // state parameter file
+  std::optional<std::string> positions;  // taught positions
+};
+
+struct DefinitionRecords {
+  std::optional<InstalledTaskRecord> task;
+  std::optional<StateFileRecord> states;
+  std::optional<PositionsFileRecord> positions;
+  std::vector<std::string> files;  // the files read, in order, for reports
+
+  bool any() const { return task || states || positions; }
+};
+
+struct DefinitionLoad {
+  DefinitionRecords records;
+  std::vector<Diagnostic> diagnostics;
+  bool unreadable_command_line_file = false;  // cli.md: exit status 2
+};
+
+// The USE statements of `program`, wherever they stand (language.md: evaluated before anything
+// else). A second USE of the same kind is an error.
+std::vector<const UseStatement*> use_statements(const Program& program, std::vector<Diagnostic>& diagnostics);
+
+// Reads and parses every definition file. A USE file that cannot be read or does not parse is
+// reported at the USE statement, with a note per error at the file's own position; a command-line
+// file's errors are reported in the file itself. Relative USE paths resolve against
+// `program_folder`. Every file read is added to `sources` so diagnostics can quote it.
+DefinitionLoad load_definition_files(const Program& program, const std::filesystem::path& program_folder,
+                                     const DefinitionPaths& command_line, SourceMap& sources);
+
+}  // namespace slp

@@ -1,0 +1,19 @@
+#pragma once
+// Printing diagnostics for people (file:line:col, the line, a caret) or editors (a JSON array).
+
+#include <iosfwd>
+#include <vector>
+
+#include "grammar/diagnostic.hpp"
+#include "grammar/source.hpp"
+
+namespace slp {
+
+void print_diagnostics(const std::vector<Diagnostic>& diagnostics, const SourceMap& sources,
+                       std::ostream& out);
+
+// cli.md: `[{"file", "line", "column", "severity", "message", "notes": [...]}]`, 1-based; a note
+// is an object of the same shape without `notes`.
+std::string diagnostics_json(const std::vector<Diagnostic>& diagnostics);
+
+}  // namespace slp

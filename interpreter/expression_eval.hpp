@@ -1,0 +1,40 @@
+#pragma once
+// Evaluating expressions and tests (language.md, *Expressions*).
+
+#include <optional>
+
+#include "grammar/ast.hpp"
+#include "runtime/vector6.hpp"
+
+namespace slp {
+
+// What an expression can reach outside itself: variables and the cell.
+class ExpressionContext {
+ public:
+  virtual ~ExpressionContext() = default;
+  // The value of a LET/FOR variable or `cycle`; throws EvaluationError when it has none yet.
+  virtual double variable(const Name& name) = 0;
+  // `attribute OF sensor` (a fresh reading) or `component OF state` (the current estimate).
+  virtual double of(const OfExpression& of, const SourceRange& range) = 0;
+};
+
+// The number an arithmetic expression yields. Throws EvaluationError for a test or a vector where
+// a number is wanted, a division by zero, the square root of a negative number, or a result that
+// is not finite.
+double evaluate_number(const Expression& expression, ExpressionContext& context);
+
+// The truth of a test (comparisons joined by AND, OR, NOT). Throws EvaluationError for a number
+// where a test is wanted.
+bool evaluate_test(const Expression& expression, ExpressionContext& context);
+
+// Whether the expression is a test (a comparison, AND, OR or NOT at its top).
+bool is_test(const Expression& expression);
+
+// The six numbers of a vector expression; throws EvaluationError unless it has six components.
+Vector6 evaluate_vector(const Expression& expression, ExpressionContext& context);
+
+// The value of an expression that needs no variable and no reading (`2 * 15`), if it is one and
+// evaluates without error.
+std::optional<double> constant_number(const Expression& expression);
+
+}  // namespace slp

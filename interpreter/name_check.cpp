@@ -1,0 +1,474 @@
+#include "interpreter/name_check.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <unordered_map>
+
+#include "interpreter/expression_eval.hpp"
+#include "interpreter/suggest.hpp"
+#include "runtime/named_table.hpp"
+#include "runtime/vector6.hpp"
+
+namespace slp {
+
+namespace {
+
+// `; did you mean `x`?` or nothing.
+std::string suggestion(std::string_view name, const std::vector<std::string>& candidates) {
+  const auto nearest = nearest_name(name, candidates);
+  return nearest ? fmt::format("; did you mean `{}`?", *nearest) : std::string();
+}
+
+template <class Table>
+std::vector<std::string> names_of(const Table& table) {
+  std::vector<std::string> names;
+  for (const auto& item : table) names.push_back(item.name());
+  return names;
+}
+
+class Checker {
+ public:
+  Checker(const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics)
+      : task_(cell.task ? &*cell.task : nullptr),
+        states_(cell.states ? &*cell.states : nullptr),
+        diagnostics_(diagnostics) {}
+
+  void run(const Program& program) {
+    collect(program.statements);
+    block(program.statements);
+  }
+
+ private:
+  // --- What the program itself defines -----------------------------------------------------------
+
+  void collect(const Block& statements) {
+    for (const Statement& s : statements) {
+      if (const auto* let = std::get_if<LetStatement>(&s.node)) variables_.insert(let->variable.key);
+      if (const auto* loop = std::get_if<ForStatement>(&s.node)) variables_.insert(loop->variable.key);
+      if (const auto* task = std::get_if<TaskStatement>(&s.node)) {
+        const auto [it, inserted] = tasks_.emplace(task->name.key, &task->name);
+        if (!inserted) {
+          Diagnostic d =
+              make_error(task->name.range, fmt::format("task `{}` is defined twice", task->name.spelling));
+          d.notes.push_back(make_note(it->second->range, "the first definition is here"));
+          diagnostics_.push_back(std::move(d));
+        }
+      }
+      for_each_body(s, [this](const Block& b) { collect(b); });
+    }
+  }
+
+  template <class F>
+  static void for_each_body(const Statement& s, F&& f) {
+    std::visit(
+        [&f](const auto& node) {
+          using Node = std::decay_t<decltype(node)>;
+          if constexpr (std::is_same_v<Node, IfStatement>) {
+            for (const IfBranch& b : node.branches) f(b.body);
+            if (node.else_body) f(*node.else_body);
+          } else if constexpr (requires { node.body; }) {
+            f(node.body);
+          }
+        },
+        s.node);
+  }
+
+  // --- Names of the cell ---------------------------------------------------------------------------
+
+  void error(const SourceRange& range, std::string message) {
+    diagnostics_.push_back(make_error(range, std::move(message)));
+  }
+
+  // What else a name is, for "`camera` is a sensor, not an actuator".
+  std::string other_kind(const Name& name) const {
+    if (task_ && task_->find_sensor(name.key)) return "a sensor";
+    if (task_ && task_->find_actuator(name.key)) return "an actuator";
+    if (states_ && states_->find(name.key)) return "a state";
+    return {};
+  }
+
+  const Actuator* actuator(const Name& name) {
+    if (!task_) return nullptr;
+    if (const Actuator* a = task_->find_actuator(name.key)) return a;
+    const std::string other = other_kind(name);
+    if (!other.empty()) {
+      error(name.range, fmt::format("`{}` is {}, not an actuator", name.spelling, other));
+    } else {
+      error(name.range, fmt::format("unknown actuator `{}`{}", name.spelling,
+                                    suggestion(name.spelling, names_of(task_->actuators()))));
+    }
+    return nullptr;
+  }
+
+  const Sensor* sensor(const Name& name) {
+    if (!task_) return nullptr;
+    if (const Sensor* s = task_->find_sensor(name.key)) return s;
+    const std::string other = other_kind(name);
+    if (!other.empty()) {
+      error(name.range, fmt::format("`{}` is {}, not a sensor", name.spelling, other));
+    } else {
+      error(name.range, fmt::format("unknown sensor `{}`{}", name.spelling,
+                                    suggestion(name.spelling, names_of(task_->sensors()))));
+    }
+    return nullptr;
+  }
+
+  // A state, or its intermediate point `NAME.INT` when `intermediate_allowed`.
+  const State* state(const Name& name, bool intermediate_allowed = false) {
+    if (!states_) return nullptr;
+    if (const State* s = states_->find(name.key)) return s;
+    constexpr std::string_view suffix = ".int";
+    if (intermediate_allowed && name.key.size() > suffix.size() && name.key.ends_with(suffix)) {
+      if (const State* s = states_->find(name.key.substr(0, name.key.size() - suffix.size()))) return s;
+    }
+    const std::string other = other_kind(name);
+    if (!other.empty()) {
+      error(name.range, fmt::format("`{}` is {}, not a state", name.spelling, other));
+    } else {
+      error(name.range, fmt::format("unknown state `{}`{}", name.spelling,
+                                    suggestion(name.spelling, names_of(*states_))));
+    }
+    return nullptr;
+  }
+
+  void attribute(const Sensor& s, const Name& name) {
+    if (s.attribute_index(name.key)) return;
+    std::vector<std::string> own;
+    for (const Attribute& a : s.attributes()) own.push_back(a.name);
+    for (const Sensor& other : task_->sensors()) {
+      if (&other != &s && other.attribute_index(name.key)) {
+        error(name.range, fmt::format("`{}` is an attribute of `{}`, not of `{}` (whose attributes are {})",
+                                      name.spelling, other.name(), s.name(), fmt::join(own, ", ")));
+        return;
+      }
+    }
+    error(name.range, fmt::format("sensor `{}` has no attribute `{}`{}", s.name(), name.spelling,
+                                  suggestion(name.spelling, own)));
+  }
+
+  // A sensor servoing an actuator needs their relationship (files.md, *Installed task file*).
+  void servo_pair(const Actuator& a, const Sensor& s, const Name& sensor_name) {
+    if (task_->can_servo(a.name(), s.name())) return;
+    if (s.is_static()) {
+      error(sensor_name.range,
+            fmt::format("static sensor `{}` has no `world {}` relationship, so it cannot servo `{}`",
+                        s.name(), s.name(), a.name()));
+    } else {
+      error(sensor_name.range,
+            fmt::format(
+                "sensor `{}` cannot servo actuator `{}`: the installed task has no `{} {}` relationship "
+                "(the pair is not applicable)",
+                s.name(), a.name(), a.name(), s.name()));
+    }
+  }
+
+  // --- Expressions ---------------------------------------------------------------------------------
+
+  enum class Want { number, test, vector };
+
+  void variable(const Name& name) {
+    if (name.key == "cycle" || variables_.count(name.key)) return;
+    std::string message =
+        fmt::format("variable `{}` is never assigned (no `LET` or `FOR` gives it a value)", name.spelling);
+    Diagnostic d = make_error(name.range, "");
+    // `a-b` is one name; if a and b are variables the user meant a subtraction.
+    const auto dash = name.key.find('-');
+    if (dash != std::string::npos) {
+      const std::string left = name.key.substr(0, dash), right = name.key.substr(dash + 1);
+      if ((variables_.count(left) || left == "cycle") && (variables_.count(right) || right == "cycle")) {
+        d.notes.push_back(make_note(
+            name.range,
+            fmt::format("`{}` is one name; to subtract, write `{} - {}` with "
+                        "spaces around `-`",
+                        name.spelling, name.spelling.substr(0, dash), name.spelling.substr(dash + 1))));
+      }
+    }
+    std::vector<std::string> candidates(variables_.begin(), variables_.end());
+    candidates.push_back("cycle");
+    message += suggestion(name.spelling, candidates);
+    d.message = std::move(message);
+    diagnostics_.push_back(std::move(d));
+  }
+
+  void of(const OfExpression& of) {
+    const Sensor* s = task_ ? task_->find_sensor(of.object.key) : nullptr;
+    const State* st = states_ ? states_->find(of.object.key) : nullptr;
+    const bool component = component_index(of.attribute.key) >= 0;
+    if (s && st) {
+      error(of.object.range, fmt::format("`{}` is both a sensor and a state, so `{} OF {}` is ambiguous",
+                                         of.object.spelling, of.attribute.spelling, of.object.spelling));
+    } else if (s) {
+      attribute(*s, of.attribute);
+    } else if (st) {
+      if (!component) {
+        error(of.attribute.range,
+              fmt::format("a state has the components x, y, z, o, a and t, not `{}`", of.attribute.spelling));
+      }
+    } else if (component && states_) {
+      state(of.object);  // reports the unknown state
+    } else if (task_) {
+      sensor(of.object);  // reports the unknown sensor
+    } else if (states_) {
+      state(of.object);
+    }
+  }
+
+  void expression(const Expression& e, Want want) {
+    const bool test = is_test(e);
+    const bool vector = std::holds_alternative<VectorExpression>(e.node);
+    if (want == Want::test && !test) {
+      error(e.range, "expected a test (a comparison such as `x > 0`, joined by `AND`, `OR`, `NOT`)");
+    } else if (want == Want::number && test) {
+      error(e.range, "a test is not a number; a number is wanted here");
+    } else if (want == Want::number && vector) {
+      error(e.range, "a vector is not a number; a number is wanted here");
+    } else if (want == Want::vector && !vector) {
+      error(e.range, "expected a vector of six numbers `(x, y, z, o, a, t)`");
+    }
+    sub_expression(e, want);
+  }
+
+  void sub_expression(const Expression& e, Want want) {
+    std::visit(
+        [&](const auto& node) {
+          using Node = std::decay_t<decltype(node)>;
+          if constexpr (std::is_same_v<Node, VariableExpression>) {
+            variable(node.name);
+          } else if constexpr (std::is_same_v<Node, UnaryExpression>) {
+            sub_expression(*node.operand, node.op == UnaryOperator::logical_not ? Want::test : Want::number);
+          } else if constexpr (std::is_same_v<Node, BinaryExpression>) {
+            const bool logical =
+                node.op == BinaryOperator::logical_and || node.op == BinaryOperator::logical_or;
+            const Want operands = logical ? Want::test : Want::number;
+            expression(*node.left, operands);
+            expression(*node.right, operands);
+            if (node.op == BinaryOperator::divide) {
+              if (const auto divisor = constant_number(*node.right); divisor && *divisor == 0.0) {
+                error(node.operator_range, "division by zero");
+              }
+            }
+          } else if constexpr (std::is_same_v<Node, CallExpression>) {
+            const bool variadic = node.function == Function::min || node.function == Function::max;
+            if (variadic ? node.arguments.size() < 2 : node.arguments.size() != 1) {
+              error(node.name.range,
+                    fmt::format("`{}` takes {} argument{}, not {}", node.name.spelling,
+                                variadic ? "at least 2" : "1", variadic ? "s" : "", node.arguments.size()));
+            }
+            for (const Expression& a : node.arguments) expression(a, Want::number);
+          } else if constexpr (std::is_same_v<Node, OfExpression>) {
+            of(node);
+          } else if constexpr (std::is_same_v<Node, VectorExpression>) {
+            if (want == Want::vector && node.components.size() != 6) {
+              error(e.range, fmt::format("a vector has six components (x, y, z, o, a, t); this one has {}",
+                                         node.components.size()));
+            }
+            for (const Expression& c : node.components) expression(c, Want::number);
+          }
+        },
+        e.node);
+  }
+
+  // A constant count must be a non-negative whole number (language.md, *Errors*).
+  void whole_count(const Expression& e, std::string_view what, bool positive) {
+    expression(e, Want::number);
+    const auto value = constant_number(e);
+    if (!value) return;
+    if (*value != std::floor(*value) || *value < (positive ? 1 : 0)) {
+      error(e.range, fmt::format("{} must be a {} whole number, not {}", what,
+                                 positive ? "positive" : "non-negative", *value));
+    }
+  }
+
+  void percent(const Expression& e, std::string_view what) {
+    expression(e, Want::number);
+    const auto value = constant_number(e);
+    if (value && (*value < 0 || *value > 100)) {
+      error(e.range, fmt::format("{} is a percentage from 0 to 100, not {}", what, *value));
+    }
+  }
+
+  // --- Statements ----------------------------------------------------------------------------------
+
+  void block(const Block& statements) {
+    for (const Statement& s : statements) statement(s);
+  }
+
+  void conditions(const Actuator* a, const std::vector<Condition>& conditions) {
+    std::unordered_map<std::string, const Condition*> seen;
+    for (const Condition& c : conditions) {
+      expression(c.value, Want::number);
+      const Sensor* s = sensor(c.sensor);
+      if (s) {
+        attribute(*s, c.attribute);
+        if (a) servo_pair(*a, *s, c.sensor);
+      }
+      const std::string key = c.attribute.key + " of " + c.sensor.key;
+      const auto [it, inserted] = seen.emplace(key, &c);
+      if (!inserted) {
+        Diagnostic d = make_error(c.range, fmt::format("`{} OF {}` is a condition twice in one `ACHIEVING`",
+                                                       c.attribute.spelling, c.sensor.spelling));
+        d.notes.push_back(make_note(it->second->range, "the first condition on it is here"));
+        diagnostics_.push_back(std::move(d));
+      }
+    }
+  }
+
+  void statement(const Statement& s) {
+    std::visit([&](const auto& node) { check(node); }, s.node);
+  }
+
+  void check(const UseStatement&) {}
+  void check(const TeachStatement& n) {
+    state(n.state);
+    expression(n.coordinates, Want::vector);
+  }
+  void check(const DefineStatement& n) {
+    state(n.state);
+    actuator(n.actuator);
+  }
+  void check(const MoveStatement& n) {
+    const Actuator* a = actuator(n.actuator);
+    if (n.target) state(*n.target, true);
+    if (n.indexed_by) state(*n.indexed_by);
+    if (n.steps) whole_count(*n.steps, "the number of steps", true);
+    if (n.by) expression(*n.by, Want::vector);
+    conditions(a, n.conditions);
+  }
+  void check(const EndIndexingStatement& n) { state(n.state); }
+  void check(const FeedForwardStatement& n) {
+    if (const Sensor* s = sensor(n.sensor)) {
+      attribute(*s, n.attribute);
+      if (!s->is_static() && !rides_on_an_actuator(*s)) {
+        error(n.sensor.range,
+              fmt::format("dynamic sensor `{}` rides on no actuator (no relationship block names "
+                          "it), so its reading cannot be placed in the world",
+                          s->name()));
+      }
+    }
+    expression(n.setpoint, Want::number);
+    state(n.state);
+  }
+  void check(const ShiftStatement& n) {
+    state(n.state);
+    expression(n.by, Want::vector);
+  }
+  void check(const IndexStatement& n) {
+    state(n.state);
+    state(n.index);
+  }
+  void check(const SetSpeedStatement& n) {
+    actuator(n.actuator);
+    percent(n.value, "a speed");
+  }
+  void check(const SetAccelerationStatement& n) {
+    actuator(n.actuator);
+    percent(n.value, "an acceleration");
+  }
+  void check(const InitializeStatement& n) { actuator(n.actuator); }
+  void check(const HaltStatement& n) { actuator(n.actuator); }
+  void check(const EmergencyStopStatement& n) { actuator(n.actuator); }
+  void check(const LetStatement& n) { expression(n.value, Want::number); }
+  void check(const PrintStatement& n) {
+    for (const PrintItem& item : n.items) {
+      if (const auto* e = std::get_if<Expression>(&item)) expression(*e, Want::number);
+    }
+  }
+  void check(const IfStatement& n) {
+    for (const IfBranch& b : n.branches) {
+      expression(b.test, Want::test);
+      block(b.body);
+    }
+    if (n.else_body) block(*n.else_body);
+  }
+  void check(const RepeatStatement& n) {
+    whole_count(n.count, "a loop count", false);
+    block(n.body);
+  }
+  void check(const ForStatement& n) {
+    expression(n.from, Want::number);
+    expression(n.to, Want::number);
+    if (n.step) {
+      expression(*n.step, Want::number);
+      if (const auto step = constant_number(*n.step); step && *step == 0.0) {
+        error(n.step->range, "`STEP 0` never reaches the end of the loop");
+      }
+    }
+    block(n.body);
+  }
+  void check(const WhileStatement& n) {
+    expression(n.test, Want::test);
+    block(n.body);
+  }
+  void check(const TaskStatement& n) { block(n.body); }
+  void check(const PerformStatement& n) {
+    if (tasks_.count(n.task.key)) return;
+    std::vector<std::string> names;
+    for (const auto& [key, name] : tasks_) names.push_back(name->spelling);
+    error(n.task.range,
+          fmt::format("unknown task `{}`{}", n.task.spelling, suggestion(n.task.spelling, names)));
+  }
+  void check(const AbortStatement&) {}
+  void check(const WaitStatement& n) {
+    expression(n.seconds, Want::number);
+    if (const auto seconds = constant_number(n.seconds); seconds && *seconds < 0) {
+      error(n.seconds.range, fmt::format("cannot wait a negative time ({} seconds)", *seconds));
+    }
+  }
+  void check(const SimulateMeasurementNoiseStatement& n) {
+    sensor(n.sensor);
+    variance(n.variance);
+  }
+  void check(const SimulateSystemNoiseStatement& n) {
+    state(n.state);
+    variance(n.variance);
+    if (n.mean) expression(*n.mean, Want::vector);
+  }
+  void check(const SimulateActuatorNoiseStatement& n) {
+    actuator(n.actuator);
+    variance(n.variance);
+  }
+  void check(const SimulateOffsetStatement& n) {
+    state(n.state);
+    expression(n.offset, Want::vector);
+  }
+  void check(const SimulateFailureStatement& n) { sensor(n.sensor); }
+  void check(const SimulateRecoveryStatement& n) { sensor(n.sensor); }
+
+  // A variance vector: six numbers, none of them (when constant) negative.
+  void variance(const Expression& e) {
+    expression(e, Want::vector);
+    const auto* v = std::get_if<VectorExpression>(&e.node);
+    if (!v) return;
+    for (std::size_t i = 0; i < v->components.size() && i < 6; ++i) {
+      const auto value = constant_number(v->components[i]);
+      if (value && *value < 0) {
+        error(v->components[i].range,
+              fmt::format("a variance cannot be negative: component {} is {}", component_names[i], *value));
+      }
+    }
+  }
+
+  bool rides_on_an_actuator(const Sensor& s) const {
+    for (const Actuator& a : task_->actuators()) {
+      if (task_->can_servo(a.name(), s.name())) return true;
+    }
+    return false;
+  }
+
+  const InstalledTask* task_;
+  const StateTable* states_;
+  std::vector<Diagnostic>& diagnostics_;
+  std::set<std::string> variables_;
+  std::unordered_map<std::string, const Name*> tasks_;
+};
+
+}  // namespace
+
+void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics) {
+  Checker(cell, diagnostics).run(program);
+}
+
+}  // namespace slp
