@@ -32,8 +32,9 @@ int edit_distance(std::string_view a, std::string_view b) {
 }
 
 std::optional<std::string> nearest_name(std::string_view name, const std::vector<std::string>& candidates) {
-  const int limit = std::max(1, static_cast<int>(name.size()) / 3);
+  const int limit = static_cast<int>(name.size()) / 3;  // one edit in three letters; none for `x` or `ab`
   std::optional<std::string> best;
+  if (limit == 0) return best;
   int best_distance = limit + 1;
   for (const std::string& candidate : candidates) {
     const int d = edit_distance(name, candidate);

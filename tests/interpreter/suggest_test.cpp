@@ -20,6 +20,8 @@ TEST_CASE("the nearest defined name is suggested only when it is close", "[sugge
   CHECK(nearest_name("tabel", actuators) == "table");
   CHECK_FALSE(nearest_name("gripper", actuators).has_value());
   CHECK_FALSE(nearest_name("x", {}).has_value());
+  CHECK_FALSE(nearest_name("y", {"x"}).has_value());
+  CHECK(nearest_name("pum", actuators) == "puma");
 }
 
 }  // namespace slp
