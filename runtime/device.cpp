@@ -1,0 +1,254 @@
+#include "runtime/device.hpp"
+
+#include <fmt/format.h>
+
+namespace slp {
+namespace {
+
+std::string pose_text(const Pose& X) {
+  const Vector6& v = X.vector();
+  return fmt::format("({}, {}, {}, {}, {}, {})", v[0], v[1], v[2], v[3], v[4], v[5]);
+}
+
+std::string correction_text(const Correction& c) {
+  const Vector6 v = c.vector();
+  return fmt::format("({}, {}, {}, {}, {}, {})", v[0], v[1], v[2], v[3], v[4], v[5]);
+}
+
+// " (sensor failure)" for a code this interface knows, else nothing.
+std::string code_words(int code) {
+  const std::string_view words = describe_device_code(code);
+  return words == "unknown code" ? std::string() : fmt::format(" ({})", words);
+}
+
+std::string command_text(ActuatorCommand command) {
+  return fmt::format("{} ({})", static_cast<int>(command), to_string(command));
+}
+
+}  // namespace
+
+std::string_view describe_device_code(int code) {
+  switch (code) {
+    case device_success:
+      return "success";
+    case device_code::no_such_device:
+      return "no such device";
+    case device_code::sensor_failure:
+      return "sensor failure";
+    case device_code::unknown_command:
+      return "unknown command";
+    case device_code::bad_argument:
+      return "bad argument";
+    case device_code::unknown_state:
+      return "unknown state";
+    case device_code::stopped:
+      return "stopped by an emergency stop";
+    case device_code::zero_speed:
+      return "speed is zero";
+    default:
+      return "unknown code";
+  }
+}
+
+std::string_view to_string(ActuatorCommand command) {
+  switch (command) {
+    case ActuatorCommand::set_speed:
+      return "set speed";
+    case ActuatorCommand::set_acceleration:
+      return "set acceleration";
+    case ActuatorCommand::move_to_state:
+      return "move to a state";
+    case ActuatorCommand::define_state:
+      return "define the current position as a state";
+    case ActuatorCommand::move_by:
+      return "move relative by a correction";
+    case ActuatorCommand::shift_state:
+      return "shift a state by a correction";
+    case ActuatorCommand::report_pose:
+      return "report the current pose";
+    case ActuatorCommand::report_state:
+      return "report a state's coordinates";
+    case ActuatorCommand::move_to_state_joint:
+      return "move to a state, joint-interpolated";
+    case ActuatorCommand::move_to_state_line:
+      return "move to a state in a straight line";
+    case ActuatorCommand::initialise:
+      return "initialise";
+    case ActuatorCommand::halt:
+      return "halt";
+    case ActuatorCommand::emergency_stop:
+      return "emergency stop";
+  }
+  return "unknown command";
+}
+
+ActuatorRequest ActuatorRequest::set_speed(int address, double percent) {
+  ActuatorRequest r;
+  r.address = address;
+  r.command = ActuatorCommand::set_speed;
+  r.value = percent;
+  return r;
+}
+
+ActuatorRequest ActuatorRequest::set_acceleration(int address, double percent) {
+  ActuatorRequest r = set_speed(address, percent);
+  r.command = ActuatorCommand::set_acceleration;
+  return r;
+}
+
+ActuatorRequest ActuatorRequest::move_to(int address, std::string_view state, const Pose& coordinates,
+                                         ActuatorCommand how) {
+  ActuatorRequest r;
+  r.address = address;
+  r.command = how;
+  r.pose = coordinates;
+  r.state = state;
+  return r;
+}
+
+ActuatorRequest ActuatorRequest::define_state(int address, std::string_view state) {
+  ActuatorRequest r;
+  r.address = address;
+  r.command = ActuatorCommand::define_state;
+  r.state = state;
+  return r;
+}
+
+ActuatorRequest ActuatorRequest::move_by(int address, const Correction& correction) {
+  ActuatorRequest r;
+  r.address = address;
+  r.command = ActuatorCommand::move_by;
+  r.correction = correction;
+  return r;
+}
+
+ActuatorRequest ActuatorRequest::shift_state(int address, std::string_view state,
+                                             const Correction& correction) {
+  ActuatorRequest r = move_by(address, correction);
+  r.command = ActuatorCommand::shift_state;
+  r.state = state;
+  return r;
+}
+
+ActuatorRequest ActuatorRequest::report_pose(int address) {
+  return simple(address, ActuatorCommand::report_pose);
+}
+
+ActuatorRequest ActuatorRequest::report_state(int address, std::string_view state) {
+  ActuatorRequest r = simple(address, ActuatorCommand::report_state);
+  r.state = state;
+  return r;
+}
+
+ActuatorRequest ActuatorRequest::simple(int address, ActuatorCommand command) {
+  ActuatorRequest r;
+  r.address = address;
+  r.command = command;
+  return r;
+}
+
+std::string describe(std::string_view actuator, const ActuatorRequest& request) {
+  std::string text =
+      fmt::format("{} (address {}): {}", actuator, request.address, command_text(request.command));
+  switch (request.command) {
+    case ActuatorCommand::set_speed:
+    case ActuatorCommand::set_acceleration:
+      text += fmt::format(" {}", request.value);
+      break;
+    case ActuatorCommand::move_to_state:
+    case ActuatorCommand::move_to_state_joint:
+    case ActuatorCommand::move_to_state_line:
+      if (!request.state.empty()) text += fmt::format(" {}", request.state);
+      text += fmt::format(" {}", pose_text(request.pose));
+      break;
+    case ActuatorCommand::define_state:
+    case ActuatorCommand::report_state:
+      text += fmt::format(" {}", request.state);
+      break;
+    case ActuatorCommand::move_by:
+      text += fmt::format(" {}", correction_text(request.correction));
+      break;
+    case ActuatorCommand::shift_state:
+      text += fmt::format(" {} {}", request.state, correction_text(request.correction));
+      break;
+    default:
+      break;
+  }
+  return text;
+}
+
+std::string describe(std::string_view sensor, const SensorRequest& request) {
+  return fmt::format("{} (address {}, activation {}): reading", sensor, request.address, request.activation);
+}
+
+std::string DeviceFault::message() const {
+  const std::string who =
+      is_sensor ? fmt::format("sensor `{}` (address {}, activation {})", device, address, activation)
+                : fmt::format("actuator `{}` (address {})", device, address);
+  switch (kind) {
+    case Kind::terminator:
+      return fmt::format("{} answered terminator {}{} instead of {}", who, code, code_words(code),
+                         device_success);
+    case Kind::attribute_count:
+      return fmt::format("{} sent {} attribute value{} but its definition has {}: the slave is out of step",
+                         who, received, received == 1 ? "" : "s", expected);
+    case Kind::range:
+      return fmt::format("{}: attribute `{}` read {}, outside its permitted range {} to {}", who, attribute,
+                         reading, low, high);
+    case Kind::actuator_code:
+      return fmt::format("{} answered code {}{} to command {} instead of {}", who, code, code_words(code),
+                         command, device_success);
+  }
+  return who;
+}
+
+DeviceError::DeviceError(DeviceFault fault) : std::runtime_error(fault.message()), fault_(std::move(fault)) {}
+
+void throw_sensor_reply_fault(const SensorReply& reply, const SensorIdentity& sensor,
+                              std::size_t expected_count) {
+  DeviceFault fault;
+  fault.is_sensor = true;
+  fault.device = std::string(sensor.name);
+  fault.address = sensor.address;
+  fault.activation = sensor.activation;
+  fault.command = "reading";
+  if (reply.terminator != device_success) {
+    fault.kind = DeviceFault::Kind::terminator;
+    fault.code = reply.terminator;
+  } else {
+    fault.kind = DeviceFault::Kind::attribute_count;
+    fault.expected = expected_count;
+    fault.received = reply.count;
+  }
+  throw DeviceError(std::move(fault));
+}
+
+void throw_range_fault(const SensorIdentity& sensor, std::string_view attribute, double reading, double low,
+                       double high) {
+  DeviceFault fault;
+  fault.kind = DeviceFault::Kind::range;
+  fault.is_sensor = true;
+  fault.device = std::string(sensor.name);
+  fault.address = sensor.address;
+  fault.activation = sensor.activation;
+  fault.command = "reading";
+  fault.attribute = std::string(attribute);
+  fault.reading = reading;
+  fault.low = low;
+  fault.high = high;
+  throw DeviceError(std::move(fault));
+}
+
+void throw_actuator_fault(const ActuatorReply& reply, const ActuatorIdentity& actuator,
+                          ActuatorCommand command) {
+  DeviceFault fault;
+  fault.kind = DeviceFault::Kind::actuator_code;
+  fault.is_sensor = false;
+  fault.device = std::string(actuator.name);
+  fault.address = actuator.address;
+  fault.command = command_text(command);
+  fault.code = reply.code;
+  throw DeviceError(std::move(fault));
+}
+
+}  // namespace slp

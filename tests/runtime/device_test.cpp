@@ -1,0 +1,113 @@
+#include "runtime/device.hpp"
+
+#include <catch2/catch.hpp>
+
+namespace slp {
+namespace {
+
+const SensorIdentity camera{"camera", 83, 10};
+const ActuatorIdentity puma{"puma", 80};
+
+SensorReply reply_with(std::size_t count, int terminator) {
+  SensorReply reply;
+  reply.count = count;
+  reply.terminator = terminator;
+  return reply;
+}
+
+std::string message_of_sensor_check(const SensorReply& reply, std::size_t expected) {
+  try {
+    check_sensor_reply(reply, camera, expected);
+  } catch (const DeviceError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("a valid sensor reply passes the synchronisation check", "[device]") {
+  CHECK_NOTHROW(check_sensor_reply(reply_with(2, device_success), camera, 2));
+}
+
+TEST_CASE("a terminator other than 99 names the sensor, its address and the code", "[device]") {
+  CHECK(message_of_sensor_check(reply_with(0, 7), 2) ==
+        "sensor `camera` (address 83, activation 10) answered terminator 7 (speed is zero) instead of 99");
+  CHECK(message_of_sensor_check(reply_with(0, 42), 2) ==
+        "sensor `camera` (address 83, activation 10) answered terminator 42 instead of 99");
+  try {
+    check_sensor_reply(reply_with(0, device_code::sensor_failure), camera, 2);
+    FAIL("no error");
+  } catch (const DeviceError& error) {
+    CHECK(error.fault().kind == DeviceFault::Kind::terminator);
+    CHECK(error.fault().code == device_code::sensor_failure);
+    CHECK(error.fault().device == "camera");
+    CHECK(error.fault().command == "reading");
+  }
+}
+
+TEST_CASE("a wrong attribute count is a synchronisation error with both counts", "[device]") {
+  CHECK(message_of_sensor_check(reply_with(3, device_success), 2) ==
+        "sensor `camera` (address 83, activation 10) sent 3 attribute values but its definition has 2: the "
+        "slave is out of step");
+  CHECK(message_of_sensor_check(reply_with(1, device_success), 2) ==
+        "sensor `camera` (address 83, activation 10) sent 1 attribute value but its definition has 2: the "
+        "slave is out of step");
+}
+
+TEST_CASE("the range check includes its bounds and names the attribute", "[device]") {
+  CHECK_NOTHROW(check_reading_range(camera, "btow", 1, 1, 255));
+  CHECK_NOTHROW(check_reading_range(camera, "btow", 255, 1, 255));
+  CHECK_THROWS_WITH(check_reading_range(camera, "btow", 0, 1, 255),
+                    "sensor `camera` (address 83, activation 10): attribute `btow` read 0, outside its "
+                    "permitted range 1 to 255");
+  CHECK_THROWS_AS(check_reading_range(camera, "btow", 256, 1, 255), DeviceError);
+}
+
+TEST_CASE("an actuator code other than 99 names the actuator and the command", "[device]") {
+  ActuatorReply reply;
+  CHECK_NOTHROW(check_actuator_reply(reply, puma, ActuatorCommand::move_by));
+  reply.code = device_code::stopped;
+  CHECK_THROWS_WITH(
+      check_actuator_reply(reply, puma, ActuatorCommand::move_to_state),
+      "actuator `puma` (address 80) answered code 6 (stopped by an emergency stop) to command 3 "
+      "(move to a state) instead of 99");
+}
+
+TEST_CASE("requests are built with their command codes and described in words", "[device]") {
+  const ActuatorRequest speed = ActuatorRequest::set_speed(80, 25);
+  CHECK(static_cast<int>(speed.command) == 1);
+  CHECK(speed.value == 25);
+  CHECK(describe("puma", speed) == "puma (address 80): 1 (set speed) 25");
+
+  const ActuatorRequest move = ActuatorRequest::move_to(80, "START", Pose(450, 0, 150, 0, 0, 0));
+  CHECK(static_cast<int>(move.command) == 3);
+  CHECK(describe("puma", move) == "puma (address 80): 3 (move to a state) START (450, 0, 150, 0, 0, 0)");
+
+  const ActuatorRequest line =
+      ActuatorRequest::move_to(80, "", Pose(1, 2, 3, 0, 0, 0), ActuatorCommand::move_to_state_line);
+  CHECK(describe("puma", line) ==
+        "puma (address 80): 10 (move to a state in a straight line) (1, 2, 3, 0, 0, 0)");
+
+  const ActuatorRequest by = ActuatorRequest::move_by(80, Correction(Vector6{0.5, 0, 0, 0, 0, -1}));
+  CHECK(static_cast<int>(by.command) == 5);
+  CHECK(describe("puma", by) == "puma (address 80): 5 (move relative by a correction) (0.5, 0, 0, 0, 0, -1)");
+
+  CHECK(static_cast<int>(ActuatorRequest::shift_state(80, "END", Correction()).command) == 6);
+  CHECK(static_cast<int>(ActuatorRequest::report_pose(80).command) == 7);
+  CHECK(describe("puma", ActuatorRequest::report_state(80, "END")) ==
+        "puma (address 80): 8 (report a state's coordinates) END");
+  CHECK(describe("puma", ActuatorRequest::simple(80, ActuatorCommand::emergency_stop)) ==
+        "puma (address 80): 13 (emergency stop)");
+  CHECK(describe("camera", SensorRequest{83, 10}) == "camera (address 83, activation 10): reading");
+}
+
+TEST_CASE("every command code has words", "[device]") {
+  for (int code = 1; code <= 13; ++code) {
+    CHECK(to_string(static_cast<ActuatorCommand>(code)) != "unknown command");
+  }
+  CHECK(describe_device_code(99) == "success");
+  CHECK(describe_device_code(1234) == "unknown code");
+}
+
+}  // namespace slp
