@@ -25,9 +25,12 @@ bool has_errors(const std::vector<Diagnostic>& diagnostics) {
 
 std::string_view severity_name(Severity severity) {
   switch (severity) {
-    case Severity::error: return "error";
-    case Severity::warning: return "warning";
-    case Severity::note: return "note";
+    case Severity::error:
+      return "error";
+    case Severity::warning:
+      return "warning";
+    case Severity::note:
+      return "note";
   }
   return "error";
 }
@@ -47,7 +50,8 @@ void render_one(const Diagnostic& d, const SourceMap& sources, std::string& out)
   for (std::size_t i = 0; i + 1 < column; ++i) caret += i < line.size() && line[i] == '\t' ? '\t' : ' ';
   caret += '^';
   if (d.range.end.line == d.range.begin.line && d.range.end.column > d.range.begin.column + 1) {
-    const auto end = std::min(static_cast<std::size_t>(d.range.end.column - 1), std::max(line.size(), column));
+    const auto end =
+        std::min(static_cast<std::size_t>(d.range.end.column - 1), std::max(line.size(), column));
     caret.append(end > column ? end - column : 0, '~');
   }
   out += caret;

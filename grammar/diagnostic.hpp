@@ -13,8 +13,8 @@ enum class Severity { error, warning, note };
 struct Diagnostic {
   Severity severity = Severity::error;
   SourceRange range;
-  std::string message;             // in words; never a grammar-rule or C++ type name
-  std::vector<Diagnostic> notes;   // follow-ups, printed as `note:` after the diagnostic
+  std::string message;            // in words; never a grammar-rule or C++ type name
+  std::vector<Diagnostic> notes;  // follow-ups, printed as `note:` after the diagnostic
 };
 
 Diagnostic make_error(SourceRange range, std::string message);

@@ -18,7 +18,9 @@ struct SourceRange {
   SourcePosition begin;
   SourcePosition end;  // one past the last character
 
-  std::string_view file_name() const { return file ? std::string_view(*file) : std::string_view("<unknown>"); }
+  std::string_view file_name() const {
+    return file ? std::string_view(*file) : std::string_view("<unknown>");
+  }
 };
 
 // A file's name and text, with the line starts indexed so a diagnostic can quote a line.
