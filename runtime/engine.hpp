@@ -1,0 +1,258 @@
+#pragma once
+// The servo engine: sensor-level motion made real (model.md §4–7, §9.5, §10–13). One Engine per run
+// (no globals). It holds what the run learns — every (state, sensor) pair's Kalman filter, the
+// sensor, actuator and state noises, the long-term feedback of every state — and talks to the cell
+// only through Devices (device.hpp); on the simulated cell it also tells the simulator, through
+// SimulationControl, what a real cell would learn from physics.
+//
+// Every statement-level operation that fails halts every actuator first (command 12, or 13 when
+// the failure happened during a motion statement: move_to, servo, move_by, move_straight), then
+// throws: DeviceError (device.hpp) for a slave's fault, ServoError for a servo that cannot do what
+// it was asked, LearnedModelError (learned_model.hpp) for a model file that cannot be written or
+// read. All derive from std::runtime_error with a message in words naming what failed.
+//
+// Names are resolved by the caller: the operations take references to the definitions (those of
+// the InstalledTask and StateTable given to the constructor) and attribute indices. A feedback
+// iteration allocates nothing and looks nothing up by name.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "runtime/actuator.hpp"
+#include "runtime/correction.hpp"
+#include "runtime/device.hpp"
+#include "runtime/installed_task.hpp"
+#include "runtime/kalman_pair.hpp"
+#include "runtime/learned_model.hpp"
+#include "runtime/long_term_feedback.hpp"
+#include "runtime/pose.hpp"
+#include "runtime/sensor.hpp"
+#include "runtime/simulation_control.hpp"
+#include "runtime/state.hpp"
+#include "runtime/vector6.hpp"
+
+namespace slp {
+
+// One condition of an ACHIEVING clause: `set_point IN attribute OF sensor`.
+struct Condition {
+  const Sensor* sensor = nullptr;  // a sensor of the engine's InstalledTask
+  std::size_t attribute = 0;       // index into sensor->attributes()
+  double set_point = 0.0;          // sensor units
+};
+
+struct EngineOptions {
+  // simulation.md "Modes of weighting". `thesis` weighting does not by itself choose the thesis
+  // long-term feedback: the caller sets `feedback` (cli.md `--weighting thesis` implies it).
+  Weighting weighting = Weighting::adaptive;
+  FeedbackMode feedback = FeedbackMode::default_mode;  // model.md §10
+  int iteration_limit = 100;                           // moves per servo (model.md §5), >= 0
+  double alarm_factor = 5.0;                           // model.md §11: alarm above factor × initial
+  // model.md §13: when set, the learned model is written here at the end of every program cycle
+  // (write a new file, fsync, rename over the old).
+  std::optional<std::filesystem::path> learned_model;
+  // Start from the model at `learned_model` (cli.md `--resume`): read in the constructor, which
+  // throws LearnedModelError when it cannot be read or belongs to another task or state set.
+  bool resume = false;
+};
+
+// A servo that cannot do what it was asked (model.md §5, §6), or an operation the definitions do
+// not allow. The message names the pair, the component and the conditions.
+class ServoError : public std::runtime_error {
+ public:
+  enum class Kind {
+    not_converged,           // more moves than the iteration limit (model.md §5)
+    conflicting_conditions,  // non-orthogonal conditions whose tolerance boxes do not meet (§6)
+    not_applicable,          // the sensor has no relationship with the actuator
+    invalid_request,         // a condition without a sensor, a straight move in 0 steps, ...
+  };
+  ServoError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+  Kind kind() const { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+// What one servo cycle of one pair did: one row of `--trace` (cli.md).
+struct ServoRecord {
+  int program_cycle = 0;         // begin_program_cycle()'s n (the trace's `cycle`)
+  int pair_cycle = 0;            // 1 for the pair's first cycle
+  const State* state = nullptr;  // null for an (actuator, sensor) pair (model.md §5)
+  const Actuator* actuator = nullptr;
+  const Sensor* sensor = nullptr;
+  int iterations = 0;            // moves made in the feedback phase (W of model.md §9)
+  double servo_time_s = 0.0;     // simulated seconds on the simulated cell, else wall clock
+  double speed_in = 100.0;       // s(X) of the approach before the servo (percent, §3)
+  double speed_out = 100.0;      // s(X) after the cycle: the next departure's speed
+  Vector6 gain;                  // K of the cycle
+  Vector6 covariance;            // P⁺ after the cycle
+  Vector6 measurement_noise;     // v after the cycle
+  Vector6 system_noise;          // u after the cycle
+  Vector6 mean_system_error;     // r̂ after the cycle
+  std::optional<Vector6> error;  // simulation only: true pose − true location (correction)
+};
+
+// Per-pair aggregates for `--summary json` and the human report (cli.md).
+struct PairStatistics {
+  int cycles = 0;
+  long long iterations_total = 0;
+  int iterations_max = 0;
+  double servo_time_total_s = 0.0;
+  double servo_time_max_s = 0.0;
+  int error_samples = 0;                        // cycles with a true error (simulation)
+  Vector6 error_sum_squares = Vector6::Zero();  // Σ error², per component
+  Vector6 error_max_abs = Vector6::Zero();      // max |error|, per component
+
+  double iterations_mean() const { return cycles ? double(iterations_total) / cycles : 0.0; }
+  double servo_time_mean_s() const { return cycles ? servo_time_total_s / cycles : 0.0; }
+  Vector6 error_rms() const;  // zero without samples
+};
+
+// A (state, sensor) pair, or an (actuator, sensor) pair before the actuator reached a state.
+struct ServoPair {
+  const State* state = nullptr;        // null: an (actuator, sensor) pair
+  const Actuator* actuator = nullptr;  // that actuator; for a state pair, the last one to servo
+  const Sensor* sensor = nullptr;
+  KalmanPair filter;  // K, P, u, v, r̂, Y, Y'
+  PairStatistics statistics;
+};
+
+// model.md §11: an estimated noise above alarm_factor × its initial value.
+struct Alarm {
+  enum class Kind { sensor, actuator, state };
+  int program_cycle = 0;
+  Kind kind = Kind::sensor;
+  std::string name;    // as defined
+  int component = 0;   // 0..5: x y z o a t
+  double value = 0.0;  // the estimate that crossed (mm², deg²)
+  double initial = 0.0;
+  double factor = 5.0;
+  // "estimated noise of sensor `camera` in x is 0.62, more than 5 times its initial 0.1"
+  std::string message() const;
+};
+
+// Told of every servo record and alarm as it happens (`--trace`, warnings).
+class EngineObserver {
+ public:
+  virtual ~EngineObserver() = default;
+  virtual void servo_cycle(const ServoRecord& /*record*/) {}
+  virtual void alarm(const Alarm& /*alarm*/) {}
+};
+
+class Engine {
+ public:
+  // `simulation` is null on real devices. The definitions, the devices and the observer must
+  // outlive the engine. Throws LearnedModelError when options.resume cannot be honoured.
+  Engine(const InstalledTask& task, StateTable& states, Devices& devices, SimulationControl* simulation,
+         EngineOptions options = {});
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  void set_observer(EngineObserver* observer);  // null: none
+
+  // ---- Sensor-level motion (language.md)
+
+  // MOVE act TO state [INDEXED BY index] [ACHIEVING conds]: the transfer of model.md §4 (leave
+  // along the current state's departure at s(X₁) when the actuator stands at a state, gross motion
+  // to X₂.INT at the preset speed, approach to X₂ at s(X₂); the first move of a run starts at the
+  // gross phase; command 1 before a phase whose speed differs from the last one sent), then with
+  // conditions the servo of §5/§6 as one cycle of every (state, sensor) pair involved, then
+  // long-term feedback (§10). With `index_state`, X₂ is the state's working copy, advanced by the
+  // index state after the move and its servo (§12).
+  void move_to(const Actuator& actuator, State& state, std::span<const Condition> conditions = {},
+               const State* index_state = nullptr);
+  // MOVE act ACHIEVING conds: no transfer; the pair is (state last reached, sensor), or
+  // (actuator, sensor) before the actuator has reached any state.
+  void servo(const Actuator& actuator, std::span<const Condition> conditions);
+  // MOVE act BY vector: one relative move (command 5), world frame.
+  void move_by(const Actuator& actuator, const Correction& correction);
+  // MOVE act STRAIGHT TO state [IN n STEPS ACHIEVING conds]: straight-line motion (command 10) in
+  // `steps` equal segments from the current pose to the state's estimate; with conditions a servo
+  // at every node including the end, each one cycle of the (state, sensor) pairs; a correction
+  // found at a node carries on to the following nodes. Long-term feedback after the last node.
+  void move_straight(const Actuator& actuator, State& state, int steps = 1,
+                     std::span<const Condition> conditions = {});
+  // FEED-FORWARD ERROR BETWEEN attribute OF sensor AND set_point TO state (model.md §7): one
+  // reading, X ← X + K ⊙ c on the state's current value (the working copy while indexing), one
+  // cycle of the (state, sensor) pair with the single move K ⊙ c. Nothing moves. For a dynamic
+  // sensor (and for the simulator's context) `actuator` is the one carrying or facing the sensor;
+  // null: the only actuator related to the sensor (ServoError when there is none or several).
+  void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
+                    const Actuator* actuator = nullptr);
+  // `attribute OF sensor`: one reading, checked (count, terminator, range); returns the value. The
+  // simulator centres it on the attribute's last set-point.
+  double read(const Sensor& sensor, std::size_t attribute);
+
+  // ---- Low-level motion and state arithmetic
+
+  void set_speed(const Actuator& actuator, double percent);         // command 1 now; the preset speed
+  void set_acceleration(const Actuator& actuator, double percent);  // command 2
+  void initialise(const Actuator& actuator);                        // command 11
+  void halt(const Actuator& actuator);                              // command 12
+  void emergency_stop(const Actuator& actuator);                    // command 13
+  // Every actuator of the task, command 13 (emergency) or 12; never throws (a fault is already
+  // being reported when this is called). Used by ABORT and on every error.
+  void halt_all(bool emergency) noexcept;
+  // DEFINE state AS POSITION OF actuator: command 4; the reply's pose is taught to the state.
+  void define_state(State& state, const Actuator& actuator);
+  // TEACH state AS pose: taught value and estimate; the simulator's truth is anchored to it.
+  void teach(State& state, const Pose& X_taught);
+  // SHIFT state BY correction: the estimate moves by it.
+  void shift(State& state, const Correction& correction);
+  // INDEX state BY index_state: the estimate moves by the index state's estimate as a correction.
+  void index(State& state, const State& index_state);
+  // END INDEXING state: the working copy is discarded.
+  void end_indexing(State& state);
+
+  // ---- Program cycles (cli.md --cycles)
+
+  void begin_program_cycle(int n);  // n = 1, 2, ...: the `cycle` of records and alarms
+  // Writes the learned model when options.learned_model is set (LearnedModelError on failure).
+  void end_program_cycle();
+  int program_cycle() const { return program_cycle_; }
+
+  // ---- The learned model (model.md §13, learned_model.hpp)
+
+  LearnedModel learned_model() const;
+  // Replaces what the engine has learned; throws LearnedModelError when the model's fingerprints
+  // are not those of this engine's task and states, or it names unknown items.
+  void restore(const LearnedModel& model);
+  void write_learned_model(const std::filesystem::path& path) const;
+  void load_learned_model(const std::filesystem::path& path);
+
+  // ---- Observability (cli.md trace, summary and report)
+
+  // Every pair, in order of first use. References stay valid as pairs are added.
+  std::vector<const ServoPair*> pairs() const;
+  const ServoPair* find_pair(const State& state, const Sensor& sensor) const;
+  const ServoPair* find_pair(const Actuator& actuator, const Sensor& sensor) const;
+  const std::vector<Alarm>& alarms() const;
+  // The current estimates of the noises (mm², deg²): a sensor's in its own frame, an actuator's and
+  // a state's in the world frame (model.md §9.5).
+  const Vector6& sensor_noise(const Sensor& sensor) const;
+  const Vector6& actuator_noise(const Actuator& actuator) const;
+  const Vector6& state_noise(const State& state) const;
+  const LongTermFeedback& feedback(const State& state) const;
+  // Where the engine believes the actuator is (none before its pose is known).
+  std::optional<Pose> pose(const Actuator& actuator) const;
+  // The state the actuator last reached (null before any).
+  const State* last_state(const Actuator& actuator) const;
+  // Simulated seconds since the start (none on real devices).
+  std::optional<double> simulated_time_s() const;
+  const EngineOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int program_cycle_ = 1;
+};
+
+}  // namespace slp

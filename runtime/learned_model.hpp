@@ -1,0 +1,83 @@
+#pragma once
+// The learned model (model.md §13, files.md "Learned-model file"): everything a run has learned, as
+// a human-readable, versioned text file written so that a crash at any moment leaves either the
+// previous or the new model, never a torn one. The format is described in docs/model.md, "The
+// servo engine".
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "runtime/installed_task.hpp"
+#include "runtime/kalman_pair.hpp"
+#include "runtime/long_term_feedback.hpp"
+#include "runtime/pose.hpp"
+#include "runtime/state.hpp"
+#include "runtime/vector6.hpp"
+
+namespace slp {
+
+// The number on the file's first line; a file with another number is rejected.
+inline constexpr int learned_model_format = 1;
+
+// A model file that cannot be written, read or used; the message names the file and the reason.
+class LearnedModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct LearnedModel {
+  struct StateEntry {
+    std::string name;
+    Pose estimate;
+    Vector6 noise = Vector6::Zero();  // the state's system-noise estimate (model.md §9.5)
+    LongTermFeedbackState feedback;
+  };
+  struct PairEntry {
+    std::string state;     // empty for an (actuator, sensor) pair
+    std::string actuator;  // the pair's actuator (for a state pair: the last one that servoed)
+    std::string sensor;
+    KalmanPairState filter;
+    int cycles = 0;
+  };
+  struct NoiseEntry {
+    std::string name;
+    Vector6 noise = Vector6::Zero();
+  };
+
+  std::uint64_t task_fingerprint = 0;    // fingerprint(InstalledTask)
+  std::uint64_t states_fingerprint = 0;  // fingerprint(StateTable)
+  int program_cycles = 0;                // program cycles completed when written
+  std::vector<StateEntry> states;
+  std::vector<PairEntry> pairs;
+  std::vector<NoiseEntry> sensors;    // sensor frame
+  std::vector<NoiseEntry> actuators;  // world frame
+};
+
+// FNV-1a (64 bits) of a canonical text of the definitions: for a task every sensor (name,
+// mounting, address, activation, attributes with corrections, ranges and met-bands, noise), every
+// actuator and every relationship; for a state set every state's name, departure, system noise
+// and tolerance (not the taught values: the model holds the estimates). Size functions are code
+// and are not part of it.
+std::uint64_t fingerprint(const InstalledTask& task);
+std::uint64_t fingerprint(const StateTable& states);
+
+// The text of a model and back. parse throws LearnedModelError naming `source` and the line.
+std::string format_learned_model(const LearnedModel& model);
+LearnedModel parse_learned_model(std::string_view text, std::string_view source);
+
+// Write to `path.tmp-PID`, fsync it, rename it over `path`, fsync the folder. Throws
+// LearnedModelError (the previous file is then untouched).
+void write_learned_model_file(const std::filesystem::path& path, const LearnedModel& model);
+// Read and parse; throws LearnedModelError when the file cannot be read or does not parse.
+LearnedModel read_learned_model_file(const std::filesystem::path& path);
+
+// Throws LearnedModelError ("... was learned with another installed task ...") when the model's
+// fingerprints differ from the given ones.
+void check_learned_model_fits(const LearnedModel& model, std::uint64_t task_fingerprint,
+                              std::uint64_t states_fingerprint, std::string_view source);
+
+}  // namespace slp
