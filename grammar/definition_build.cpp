@@ -1,0 +1,413 @@
+#include "grammar/definition_build.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <map>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace slp {
+
+namespace {
+
+constexpr long long max_address = 255;  // files.md: a bus address is 0-255
+
+std::string plural(long long count, std::string_view noun) {
+  return fmt::format("{} {}{}", count, noun, count == 1 ? "" : "s");
+}
+
+std::string spellings(const std::vector<DefinitionName>& names) {
+  std::string out;
+  for (const DefinitionName& n : names) out += (out.empty() ? "" : ", ") + n.spelling;
+  return out.empty() ? "none" : out;
+}
+
+int to_int(long long value) { return static_cast<int>(std::min<long long>(value, INT_MAX)); }
+
+// Remembers the first range of each key, so that a second use can point back at it.
+class FirstSeen {
+ public:
+  // The range of the first use of `key`, or nullptr when this is the first (now remembered).
+  const SourceRange* check(const std::string& key, const SourceRange& range) {
+    const auto [it, inserted] = first_.emplace(key, range);
+    return inserted ? nullptr : &it->second;
+  }
+
+ private:
+  std::map<std::string, SourceRange> first_;
+};
+
+void report_again(std::vector<Diagnostic>& diagnostics, const SourceRange& range, std::string message,
+                  const SourceRange& first, std::string note) {
+  Diagnostic error = make_error(range, std::move(message));
+  error.notes.push_back(make_note(first, std::move(note)));
+  diagnostics.push_back(std::move(error));
+}
+
+template <std::size_t N>
+std::array<double, N> components(const RawVector& raw, const std::string& what,
+                                 std::vector<Diagnostic>& diagnostics) {
+  std::array<double, N> values{};
+  if (raw.values.size() != N) {
+    diagnostics.push_back(make_error(
+        raw.range, fmt::format("{} needs {} components, this one has {}", what, N, raw.values.size())));
+  }
+  std::copy_n(raw.values.begin(), std::min(N, raw.values.size()), values.begin());
+  return values;
+}
+
+Vector6Record vector6(const RawVector& raw, const std::string& what, std::vector<Diagnostic>& diagnostics) {
+  return {components<6>(raw, what, diagnostics), raw.range};
+}
+
+Vector3Record vector3(const RawVector& raw, const std::string& what, std::vector<Diagnostic>& diagnostics) {
+  return {components<3>(raw, what, diagnostics), raw.range};
+}
+
+void check_address(const RawWhole& address, std::string_view device, std::vector<Diagnostic>& diagnostics) {
+  if (address.value > max_address) {
+    diagnostics.push_back(make_error(
+        address.range,
+        fmt::format("the bus address of {} is {}, outside 0 to {}", device, address.text, max_address)));
+  }
+}
+
+const DefinitionName* find(const std::vector<DefinitionName>& names, const std::string& key) {
+  const auto it =
+      std::find_if(names.begin(), names.end(), [&](const DefinitionName& n) { return n.key == key; });
+  return it == names.end() ? nullptr : &*it;
+}
+
+void check_extension_lines(const RawSensor& raw, SensorRecord& sensor, std::vector<Diagnostic>& diagnostics) {
+  const std::string& sensor_name = raw.name.spelling;
+  const auto known = [&](const DefinitionName& attribute) {
+    if (find(raw.attribute_names, attribute.key)) return true;
+    diagnostics.push_back(make_error(
+        attribute.range, fmt::format("sensor `{}` has no attribute `{}` (its attributes: {})", sensor_name,
+                                     attribute.spelling, spellings(raw.attribute_names))));
+    return false;
+  };
+
+  FirstSeen sizes;
+  for (const SizeFunctionRecord& size : raw.size_functions) {
+    if (size.attribute && !known(*size.attribute)) continue;
+    const std::string key = size.attribute ? size.attribute->key : std::string();
+    if (const SourceRange* first = sizes.check(key, size.range)) {
+      report_again(diagnostics, size.range,
+                   size.attribute
+                       ? fmt::format("sensor `{}` has a second size function for attribute `{}`", sensor_name,
+                                     size.attribute->spelling)
+                       : fmt::format("sensor `{}` has a second sensor-wide size function", sensor_name),
+                   *first, "the first is here");
+    }
+    sensor.size_functions.push_back(size);
+  }
+
+  FirstSeen ranges;
+  for (const RangeRecord& range : raw.ranges) {
+    if (!known(range.attribute)) continue;
+    if (const SourceRange* first = ranges.check(range.attribute.key, range.range)) {
+      report_again(diagnostics, range.range,
+                   fmt::format("sensor `{}` has a second range for attribute `{}`", sensor_name,
+                               range.attribute.spelling),
+                   *first, "the first is here");
+    }
+    if (range.low > range.high) {
+      diagnostics.push_back(make_error(
+          range.range,
+          fmt::format("the range of attribute `{}` of sensor `{}` is empty: its low end {} is above its "
+                      "high end {}",
+                      range.attribute.spelling, sensor_name, range.low, range.high)));
+    }
+    sensor.ranges.push_back(range);
+  }
+
+  FirstSeen bands;
+  for (const MetRecord& met : raw.met_bands) {
+    if (!known(met.attribute)) continue;
+    if (const SourceRange* first = bands.check(met.attribute.key, met.range)) {
+      report_again(diagnostics, met.range,
+                   fmt::format("sensor `{}` has a second `met` band for attribute `{}`", sensor_name,
+                               met.attribute.spelling),
+                   *first, "the first is here");
+    }
+    if (met.band < 0) {
+      diagnostics.push_back(
+          make_error(met.range, fmt::format("the `met` band of attribute `{}` of sensor `{}` must "
+                                            "not be negative, found {}",
+                                            met.attribute.spelling, sensor_name, met.band)));
+    }
+    sensor.met_bands.push_back(met);
+  }
+}
+
+}  // namespace
+
+SensorRecord build_sensor(const RawSensor& raw, bool in_installed_task,
+                          std::vector<Diagnostic>& diagnostics) {
+  SensorRecord sensor;
+  sensor.name = raw.name;
+  sensor.range = raw.range;
+  const std::string& name = raw.name.spelling;
+
+  if (in_installed_task && raw.kind_word) {
+    sensor.kind_range = raw.kind_word->range;
+    if (raw.kind_word->key == "static") {
+      sensor.kind = SensorKind::static_sensor;
+    } else if (raw.kind_word->key == "dynamic") {
+      sensor.kind = SensorKind::dynamic_sensor;
+    } else {
+      diagnostics.push_back(make_error(
+          raw.kind_word->range, fmt::format("expected `static` or `dynamic` for sensor `{}`, found `{}`",
+                                            name, raw.kind_word->spelling)));
+    }
+  }
+
+  check_address(raw.address, fmt::format("sensor `{}`", name), diagnostics);
+  sensor.address = to_int(raw.address.value);
+  sensor.address_range = raw.address.range;
+  if (raw.activation.value > INT_MAX) {
+    diagnostics.push_back(make_error(raw.activation.range,
+                                     fmt::format("the activation number of sensor `{}` is too large", name)));
+  }
+  sensor.activation = to_int(raw.activation.value);
+  sensor.attribute_count = to_int(raw.attribute_count.value);
+
+  // files.md: the attribute count must equal the number of names and of corrections.
+  const long long count = raw.attribute_count.value;
+  const std::vector<DefinitionName>& names = raw.attribute_names;
+  if (static_cast<long long>(names.size()) != count) {
+    diagnostics.push_back(make_error(
+        raw.attribute_count.range,
+        fmt::format("sensor `{}` declares {} but names {}", name, plural(count, "attribute"), names.size())));
+  }
+  FirstSeen attribute_names;
+  for (const DefinitionName& attribute : names) {
+    if (const SourceRange* first = attribute_names.check(attribute.key, attribute.range)) {
+      report_again(diagnostics, attribute.range,
+                   fmt::format("sensor `{}` names attribute `{}` twice", name, attribute.spelling), *first,
+                   "the first is here");
+    }
+  }
+
+  // The corrections are pairs of 3-vectors and the noise a 6-vector after them. An even number
+  // of vectors ending in a 3-vector is read as corrections with the noise left out.
+  const std::vector<RawVector>& vectors = raw.vectors;
+  const bool noise_missing = !vectors.empty() && vectors.size() % 2 == 0 && vectors.back().values.size() == 3;
+  const std::size_t correction_vectors =
+      noise_missing || vectors.empty() ? vectors.size() : vectors.size() - 1;
+  if (noise_missing) {
+    SourceRange after = vectors.back().range;
+    after.begin = after.end;
+    diagnostics.push_back(make_error(
+        after,
+        fmt::format("expected the measurement noise of sensor `{}` (6 numbers in parentheses) after its "
+                    "corrections",
+                    name)));
+  } else if (!vectors.empty()) {
+    sensor.noise =
+        vector6(vectors.back(), fmt::format("the measurement noise of sensor `{}`", name), diagnostics);
+  }
+  const auto correction = [&](std::size_t i) {
+    return i < names.size() ? fmt::format("the correction of attribute `{}`", names[i].spelling)
+                            : fmt::format("correction {} of sensor `{}`", i + 1, name);
+  };
+  const std::size_t pairs = correction_vectors / 2;
+  const bool lone = correction_vectors % 2 == 1;
+  if (lone) {
+    diagnostics.push_back(make_error(vectors[correction_vectors - 1].range,
+                                     fmt::format("{} has a translation but no rotation axis: a correction is "
+                                                 "`(translation), (rotation axis)`",
+                                                 correction(pairs))));
+  }
+  const std::size_t given = pairs + (lone ? 1 : 0);
+  if (static_cast<long long>(given) != count) {
+    diagnostics.push_back(
+        make_error(raw.attribute_count.range,
+                   fmt::format("sensor `{}` declares {} but gives {}", name, plural(count, "attribute"),
+                               plural(static_cast<long long>(given), "correction"))));
+  }
+  for (std::size_t i = 0; i < pairs; ++i) {
+    const RawVector& p = vectors[2 * i];
+    const RawVector& q = vectors[2 * i + 1];
+    AttributeRecord attribute;
+    attribute.translation = vector3(p, "the translation of " + correction(i), diagnostics);
+    attribute.rotation_axis = vector3(q, "the rotation axis of " + correction(i), diagnostics);
+    attribute.range = p.range;
+    attribute.range.end = q.range.end;
+    if (i < names.size()) {
+      attribute.name = names[i];
+      sensor.attributes.push_back(std::move(attribute));
+    }
+  }
+
+  check_extension_lines(raw, sensor, diagnostics);
+  return sensor;
+}
+
+ActuatorRecord build_actuator(const RawActuator& raw, std::vector<Diagnostic>& diagnostics) {
+  check_address(raw.address, fmt::format("actuator `{}`", raw.name.spelling), diagnostics);
+  return {raw.name,       to_int(raw.address.value), raw.address.range,
+          raw.resolution, raw.repeatability,         raw.range};
+}
+
+InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<Diagnostic>& diagnostics) {
+  InstalledTaskRecord task;
+
+  FirstSeen devices;  // sensors and actuators share one name space in a program's statements
+  std::vector<DefinitionName> sensor_names;
+  for (const RawSensor& r : raw.sensors) {
+    if (!r.complete) continue;
+    if (const SourceRange* first = devices.check(r.name.key, r.name.range)) {
+      report_again(diagnostics, r.name.range, fmt::format("sensor `{}` is described twice", r.name.spelling),
+                   *first, "the first description is here");
+    }
+    task.sensors.push_back(build_sensor(r, true, diagnostics));
+    sensor_names.push_back(r.name);
+  }
+  if (raw.sensor_count && !raw.sensors_skipped &&
+      raw.sensor_count->value != static_cast<long long>(raw.sensors.size())) {
+    diagnostics.push_back(make_error(
+        raw.sensor_count->range, fmt::format("the installed task declares {} but describes {}",
+                                             plural(raw.sensor_count->value, "sensor"), raw.sensors.size())));
+  }
+
+  std::vector<DefinitionName> actuator_names;
+  for (const RawActuator& r : raw.actuators) {
+    if (!r.complete) continue;
+    if (r.name.key == "world") {
+      diagnostics.push_back(make_error(
+          r.name.range,
+          "an actuator may not be called `world`: relationship headers use it for the world frame"));
+    }
+    if (const SourceRange* first = devices.check(r.name.key, r.name.range)) {
+      const bool is_sensor = find(sensor_names, r.name.key) != nullptr;
+      report_again(diagnostics, r.name.range,
+                   is_sensor ? fmt::format("actuator `{}` has the name of a sensor", r.name.spelling)
+                             : fmt::format("actuator `{}` is described twice", r.name.spelling),
+                   *first, is_sensor ? "the sensor is described here" : "the first description is here");
+    }
+    task.actuators.push_back(build_actuator(r, diagnostics));
+    actuator_names.push_back(r.name);
+  }
+  if (raw.actuator_count && !raw.actuators_skipped &&
+      raw.actuator_count->value != static_cast<long long>(raw.actuators.size())) {
+    diagnostics.push_back(
+        make_error(raw.actuator_count->range,
+                   fmt::format("the installed task declares {} but describes {}",
+                               plural(raw.actuator_count->value, "actuator"), raw.actuators.size())));
+  }
+
+  const auto sensor_kind = [&](const std::string& key) {
+    for (const SensorRecord& s : task.sensors) {
+      if (s.name.key == key) return s.kind;
+    }
+    return SensorKind::unspecified;
+  };
+  FirstSeen blocks;
+  for (const RawRelationship& r : raw.relationships) {
+    if (!r.complete) continue;
+    RelationshipRecord relationship;
+    relationship.first = r.first;
+    relationship.second = r.second;
+    relationship.to_world = r.first.key == "world";
+    for (std::size_t i = 0; i < 16 && i < r.numbers.size(); ++i)
+      relationship.matrix[i / 4][i % 4] = r.numbers[i];
+    relationship.header_range = r.header_range;
+    relationship.matrix_range = r.matrix_range;
+    const std::string header = r.first.spelling + " " + r.second.spelling;
+
+    if (!relationship.to_world && !raw.actuators_skipped && !find(actuator_names, r.first.key)) {
+      diagnostics.push_back(make_error(
+          r.first.range, fmt::format("unknown actuator `{}` in relationship header `{}` (the actuators: "
+                                     "{})",
+                                     r.first.spelling, header, spellings(actuator_names))));
+    }
+    if (!raw.sensors_skipped && !find(sensor_names, r.second.key)) {
+      diagnostics.push_back(make_error(
+          r.second.range, fmt::format("unknown sensor `{}` in relationship header `{}` (the sensors: {})",
+                                      r.second.spelling, header, spellings(sensor_names))));
+    }
+    // files.md: `ACTUATOR SENSOR` for a dynamic sensor, `world SENSOR` for a static one.
+    const SensorKind kind = sensor_kind(r.second.key);
+    if (relationship.to_world && kind == SensorKind::dynamic_sensor) {
+      diagnostics.push_back(make_error(
+          r.header_range,
+          fmt::format("sensor `{0}` is dynamic: it relates to an actuator (`ACTUATOR {0}`), not to "
+                      "`world`",
+                      r.second.spelling)));
+    } else if (!relationship.to_world && kind == SensorKind::static_sensor) {
+      diagnostics.push_back(
+          make_error(r.header_range,
+                     fmt::format("sensor `{0}` is static: it relates to the world (`world {0}`), not to an "
+                                 "actuator",
+                                 r.second.spelling)));
+    }
+    if (const SourceRange* first = blocks.check(r.first.key + " " + r.second.key, r.header_range)) {
+      report_again(diagnostics, r.header_range, fmt::format("a second relationship block for `{}`", header),
+                   *first, "the first is here");
+    }
+    task.relationships.push_back(std::move(relationship));
+  }
+
+  // A static sensor without its `world` block could never be used.
+  if (!raw.relationships_skipped) {
+    for (const SensorRecord& s : task.sensors) {
+      if (s.kind != SensorKind::static_sensor) continue;
+      const bool related =
+          std::any_of(task.relationships.begin(), task.relationships.end(),
+                      [&](const auto& r) { return r.to_world && r.second.key == s.name.key; });
+      if (!related) {
+        diagnostics.push_back(make_error(
+            s.name.range,
+            fmt::format("static sensor `{0}` has no `world {0}` relationship block", s.name.spelling)));
+      }
+    }
+  }
+  return task;
+}
+
+StateFileRecord build_state_file(const RawDefinitions& raw, std::vector<Diagnostic>& diagnostics) {
+  StateFileRecord file;
+  FirstSeen names;
+  for (const RawState& r : raw.states) {
+    if (!r.complete) continue;
+    const std::string& name = r.name.spelling;
+    if (const SourceRange* first = names.check(r.name.key, r.name.range)) {
+      report_again(diagnostics, r.name.range, fmt::format("state `{}` is defined twice", name), *first,
+                   "the first definition is here");
+    }
+    StateRecord state;
+    state.name = r.name;
+    state.departure =
+        vector6(r.departure, fmt::format("the departure vector of state `{}`", name), diagnostics);
+    state.system_noise =
+        vector6(r.system_noise, fmt::format("the system noise vector of state `{}`", name), diagnostics);
+    state.tolerance =
+        vector6(r.tolerance, fmt::format("the tolerance vector of state `{}`", name), diagnostics);
+    state.range = r.range;
+    file.states.push_back(std::move(state));
+  }
+  return file;
+}
+
+PositionsFileRecord build_positions_file(const RawDefinitions& raw, std::vector<Diagnostic>& diagnostics) {
+  PositionsFileRecord file;
+  FirstSeen names;
+  for (const RawPosition& r : raw.positions) {
+    if (!r.complete) continue;
+    if (const SourceRange* first = names.check(r.name.key, r.name.range)) {
+      report_again(diagnostics, r.name.range, fmt::format("`{}` is given coordinates twice", r.name.spelling),
+                   *first, "the first is here");
+    }
+    PositionRecord position;
+    position.name = r.name;
+    position.pose = vector6(r.pose, fmt::format("the pose of `{}`", r.name.spelling), diagnostics);
+    position.range = r.range;
+    file.positions.push_back(std::move(position));
+  }
+  return file;
+}
+
+}  // namespace slp

@@ -1,0 +1,56 @@
+#include "grammar/definition_collector.hpp"
+
+#include <fmt/format.h>
+
+namespace slp {
+
+namespace {
+
+bool is_word_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+         c == '-' || c == '+';
+}
+
+struct Found {
+  std::string description;  // "`text`", "the end of the line" or "the end of the file"
+  std::size_t length = 0;   // bytes the diagnostic's range covers
+};
+
+// What stands at `offset`, for "expected ..., found ...": a whole word or number, else one
+// character (a whole UTF-8 sequence).
+Found found_at(std::string_view text, std::size_t offset) {
+  if (offset >= text.size()) return {"the end of the file", 0};
+  if (text[offset] == '\n' || text.substr(offset, 2) == "\r\n") return {"the end of the line", 0};
+  constexpr std::size_t longest = 40;
+  std::size_t end = offset + 1;
+  if (is_word_char(text[offset])) {
+    while (end < text.size() && end - offset < longest && is_word_char(text[end])) ++end;
+  } else {
+    while (end < text.size() && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) ++end;
+  }
+  return {fmt::format("`{}`", text.substr(offset, end - offset)), end - offset};
+}
+
+}  // namespace
+
+DefinitionName Collector::make_name(std::string_view spelling, const char* begin) const {
+  std::string key(spelling);
+  for (char& ch : key) {
+    if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
+  }
+  return {std::string(spelling), std::move(key), range(begin, begin + spelling.size())};
+}
+
+void Collector::syntax_error(const char* at, std::string message) {
+  const std::size_t where = offset(at);
+  if (gave_up && where >= file.text().size()) return;
+  const Found found = found_at(file.text(), where);
+  if (message.starts_with("expected")) message += ", found " + found.description;
+  diagnostics.push_back(make_error(file.range(where, where + found.length), std::move(message)));
+}
+
+void Collector::number_too_large(std::string_view text, const SourceRange& where) {
+  diagnostics.push_back(make_error(where, fmt::format("the number `{}` is too large", text)));
+}
+
+}  // namespace slp

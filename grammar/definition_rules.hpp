@@ -1,0 +1,149 @@
+#pragma once
+// The grammar of the definition files (files.md), bottom-up, one rule per line. Included only from
+// grammar/*.cpp and the tests. The messages for failed `must<>` points are in
+// definition_messages.hpp; the actions that collect the items are in definition_actions.hpp.
+//
+// Choices where files.md is silent (docs/definitions.md):
+// - `#` starts a comment to the end of the line wherever whitespace may stand.
+// - Between items any whitespace and at most one comma; inside a vector likewise.
+// - Extension lines (`size`, `range`, `met`) are line-based: one per line, the keyword followed on
+//   the same line by its content; a size function runs to the end of the line or a `#`.
+// - Counts, addresses and activation numbers are whole numbers without a sign.
+
+#include <tao/pegtl.hpp>
+
+namespace slp::definition_grammar {
+
+using namespace tao::pegtl;  // NOLINT: the grammar reads as PEG only with PEGTL's rule names
+
+// clang-format off
+
+// --- lexical ---
+struct comment : seq< one< '#' >, star< not_one< '\n' > > > {};
+struct ws : star< sor< space, comment > > {};
+struct gap : plus< sor< space, comment > > {};
+struct blanks : star< blank > {};
+struct sep : seq< ws, opt< one< ',' >, ws > > {};
+struct word_char : sor< alnum, one< '_', '.', '-', '+' > > {};
+struct name_char : sor< alnum, one< '_' > > {};
+// language.md: a letter, then letters, digits, `_ - .`, not ending in `-` or `.`.
+struct name : seq< alpha, star< sor< name_char, seq< plus< one< '-', '.' > >, name_char > > >, not_at< one< '-', '.' > > > {};
+struct digits : plus< digit > {};
+struct exponent : seq< one< 'e', 'E' >, opt< one< '+', '-' > >, digits > {};
+// `30`, `-5.0`, `.2`, `1e-3`, `+4` (language.md, numbers).
+struct number : seq< opt< one< '+', '-' > >, sor< seq< digits, opt< one< '.' >, star< digit > > >, seq< one< '.' >, digits > >, opt< exponent >, not_at< word_char > > {};
+struct whole : seq< digits, not_at< word_char > > {};
+template< char... Cs > struct word : seq< istring< Cs... >, not_at< word_char > > {};
+struct kw_size : word< 's', 'i', 'z', 'e' > {};
+struct kw_range : word< 'r', 'a', 'n', 'g', 'e' > {};
+struct kw_met : word< 'm', 'e', 't' > {};
+struct kw_to : word< 't', 'o' > {};
+// The rest of a line, its line break included; always consumes something when not at the end.
+struct line_rest : sor< eol, seq< any, until< eolf > > > {};
+
+// --- vectors: `( n, n, ... )`; the number of components is checked by the record builder ---
+struct vector_open : one< '(' > {};
+struct vector_close : one< ')' > {};
+struct component : seq< number > {};
+struct first_component : seq< component > {};
+struct component_after_comma : seq< component > {};
+struct component_after_space : seq< component > {};
+struct vector_end : seq< vector_close > {};
+struct more_components : sor< seq< ws, one< ',' >, ws, must< component_after_comma > >, seq< gap, not_at< vector_close >, must< component_after_space > > > {};
+struct vector : seq< vector_open, ws, sor< vector_close, seq< must< first_component >, star< more_components >, ws, must< vector_end > > > > {};
+
+// --- sensor extension lines (files.md: size, range, met) ---
+struct extension_start : seq< sor< kw_size, kw_range, kw_met >, plus< blank >, not_at< sor< eolf, one< '#' > > > > {};
+struct attribute_colon : one< ':' > {};
+struct extension_attribute : seq< name > {};
+struct size_attribute : seq< extension_attribute, blanks, attribute_colon > {};
+struct size_expression : plus< not_one< '#', '\r', '\n' > > {};
+struct size_line : seq< kw_size, blanks, opt< at< name, blanks, attribute_colon >, size_attribute >, blanks, must< size_expression > > {};
+struct range_attribute : seq< extension_attribute > {};
+struct range_low : seq< number > {};
+struct range_to : seq< kw_to > {};
+struct range_high : seq< number > {};
+struct range_line : seq< kw_range, blanks, must< range_attribute >, blanks, must< attribute_colon >, blanks, must< range_low >, blanks, must< range_to >, blanks, must< range_high > > {};
+struct met_attribute : seq< extension_attribute > {};
+struct met_band : seq< number > {};
+struct met_line : seq< kw_met, blanks, must< met_attribute >, blanks, must< attribute_colon >, blanks, must< met_band > > {};
+struct extension_end : seq< blanks, opt< comment >, at< eolf > > {};
+struct extension_line : seq< sor< size_line, range_line, met_line >, must< extension_end > > {};
+struct skip_extension_line : plus< not_one< '\n' > > {};
+struct extension_item : sor< try_catch< extension_line >, skip_extension_line > {};
+struct extension_lines : star< ws, at< extension_start >, extension_item > {};
+
+// --- sensor description: the `.sen` content, and an itask sensor with its kind word ---
+struct sensor_name : seq< name > {};
+struct sensor_kind : seq< name > {};
+struct sensor_address : seq< whole > {};
+struct sensor_activation : seq< whole > {};
+struct attribute_count : seq< whole > {};
+struct attribute_name : seq< name > {};
+struct attribute_names : star< attribute_name, sep > {};
+struct sensor_vector : seq< vector > {};
+struct first_sensor_vector : seq< sensor_vector > {};
+struct sensor_vectors : seq< must< first_sensor_vector >, star< sep, sensor_vector > > {};
+struct sensor_numbers : seq< must< sensor_address >, sep, must< sensor_activation >, sep, must< attribute_count >, sep > {};
+struct sensor_body : seq< must< sensor_name >, sep, sensor_numbers, attribute_names, sensor_vectors > {};
+struct itask_sensor : seq< must< sensor_name >, sep, must< sensor_kind >, sep, sensor_numbers, attribute_names, sensor_vectors, extension_lines > {};
+
+// --- actuator description ---
+struct actuator_name : seq< name > {};
+struct actuator_address : seq< whole > {};
+struct resolution_translational : seq< number > {};
+struct resolution_rotational : seq< number > {};
+struct repeatability_translational : seq< number > {};
+struct repeatability_rotational : seq< number > {};
+struct resolution : seq< must< resolution_translational >, sep, must< resolution_rotational > > {};
+struct repeatability : seq< must< repeatability_translational >, sep, must< repeatability_rotational > > {};
+struct actuator_body : seq< must< actuator_name >, sep, must< actuator_address >, sep, resolution, sep, repeatability > {};
+
+// --- relationship block: `ACTUATOR SENSOR` or `world SENSOR`, then 16 numbers ---
+struct relationship_first : seq< name > {};
+struct relationship_sensor : seq< name > {};
+struct matrix_entry : seq< number > {};
+struct matrix_end : not_at< number > {};
+struct relationship : seq< must< relationship_first >, sep, must< relationship_sensor >, rep< 16, sep, must< matrix_entry > >, sep, must< matrix_end > > {};
+
+// --- recovery: where parsing resumes after a syntax error ---
+// The next line that starts with a name: a state, a position, an actuator or a relationship header.
+struct skip_to_named_line : seq< line_rest, star< not_at< blanks, alpha >, not_at< eof >, line_rest > > {};
+// A sensor's name, kind word and first number, or the lone actuator count.
+struct sensor_resumes : seq< ws, sor< seq< name, sep, name, sep, digit >, seq< digits, blanks, opt< comment >, eolf > > > {};
+struct skip_sensor : seq< line_rest, star< not_at< sensor_resumes >, not_at< eof >, line_rest > > {};
+struct skip_actuator : seq< skip_to_named_line > {};
+struct skip_relationship : seq< skip_to_named_line > {};
+struct skip_to_extensions : star< not_at< blanks, extension_start >, not_at< eof >, line_rest > {};
+
+// --- files ---
+struct sensor_file_end : eof {};
+struct sensor_file : seq< ws, sor< try_catch< sensor_body >, skip_to_extensions >, extension_lines, ws, must< sensor_file_end > > {};
+
+struct actuator_file_end : eof {};
+struct actuator_file : seq< ws, actuator_body, ws, must< actuator_file_end > > {};
+
+struct sensor_count : seq< whole > {};
+struct actuator_count : seq< whole > {};
+struct actuator_starts : seq< name, sep, digit > {};
+struct itask_sensors : star< sep, at< alpha >, sor< try_catch< itask_sensor >, skip_sensor > > {};
+struct itask_actuators : star< sep, at< actuator_starts >, sor< try_catch< actuator_body >, skip_actuator > > {};
+struct itask_relationships : star< sep, at< alpha >, sor< try_catch< relationship >, skip_relationship > > {};
+struct itask_end : eof {};
+struct installed_task_file : seq< ws, must< sensor_count >, itask_sensors, sep, must< actuator_count >, itask_actuators, itask_relationships, ws, must< itask_end > > {};
+
+struct state_name : seq< name > {};
+struct departure : seq< vector > {};
+struct system_noise : seq< vector > {};
+struct tolerance : seq< vector > {};
+struct state_block : seq< must< state_name >, sep, must< departure >, sep, must< system_noise >, sep, must< tolerance > > {};
+struct state_file : seq< star< sep, not_at< eof >, sor< try_catch< state_block >, skip_to_named_line > >, sep, eof > {};
+
+struct position_name : seq< name > {};
+struct pose : seq< vector > {};
+struct position_line : seq< must< position_name >, sep, must< pose > > {};
+struct positions_file : seq< star< sep, not_at< eof >, sor< try_catch< position_line >, skip_to_named_line > >, sep, eof > {};
+
+// clang-format on
+
+}  // namespace slp::definition_grammar
