@@ -213,7 +213,6 @@ struct PrintStatement {
 struct IfBranch {
   Expression test;
   Block body;
-  SourceRange range;  // from IF (or ELSE) to THEN
 };
 
 struct IfStatement {

@@ -1,0 +1,141 @@
+#include "grammar/program_builder.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "grammar/program_messages.hpp"
+
+namespace slp {
+
+namespace {
+
+template <typename T>
+void truncate(std::vector<T>& items, std::size_t size) {
+  if (items.size() > size) items.erase(items.begin() + static_cast<std::ptrdiff_t>(size), items.end());
+}
+
+}  // namespace
+
+ProgramBuilder::ProgramBuilder(const SourceFile& source, bool keywords_are_not_variables)
+    : source_(source), text_(source.text()), keywords_are_not_variables_(keywords_are_not_variables) {
+  open_blocks.emplace_back();
+}
+
+std::size_t ProgramBuilder::trim_back(std::size_t offset) const {
+  while (offset > 0 && (text_[offset - 1] == ' ' || text_[offset - 1] == '\t')) --offset;
+  return offset;
+}
+
+SourcePosition ProgramBuilder::position(std::size_t offset) {
+  offset = std::min(offset, text_.size());
+  if (offset < line_start_) return source_.position(offset);  // behind the cursor: rare
+  if (offset > scanned_) {
+    const char* p = text_.data() + scanned_;
+    const char* const end = text_.data() + offset;
+    while (const void* found = std::memchr(p, '\n', static_cast<std::size_t>(end - p))) {
+      p = static_cast<const char*>(found) + 1;
+      ++line_;
+      line_start_ = static_cast<std::size_t>(p - text_.data());
+    }
+    scanned_ = offset;
+  }
+  return {line_, static_cast<int>(offset - line_start_) + 1};
+}
+
+SourceRange ProgramBuilder::range(std::size_t begin, std::size_t end) {
+  SourceRange r{source_.name(), position(begin), {}};
+  r.end = position(end);
+  return r;
+}
+
+Name ProgramBuilder::make_name(std::size_t begin, std::size_t end) {
+  Name name{std::string(text_.substr(begin, end - begin)), {}, range(begin, end)};
+  name.key = name.spelling;
+  for (char& c : name.key) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return name;
+}
+
+void ProgramBuilder::report(std::size_t begin, std::size_t end, std::string message) {
+  diagnostics_.push_back(make_error(range(begin, end), std::move(message)));
+}
+
+void ProgramBuilder::report_at(SourceRange range, std::string message) {
+  diagnostics_.push_back(make_error(std::move(range), std::move(message)));
+}
+
+void ProgramBuilder::report_expected(std::string_view message, std::string_view keyword, std::size_t offset) {
+  const program_messages::TokenSpan span = program_messages::token_at(text_, offset);
+  report(span.begin, span.end, program_messages::fill(message, keyword, text_, offset));
+}
+
+void ProgramBuilder::report_not_a_statement(std::size_t offset) {
+  report_expected(program_messages::expected<program_rules::statement>, {}, offset);
+  const program_messages::TokenSpan span = program_messages::token_at(text_, offset);
+  const std::string_view word = text_.substr(span.begin, span.end - span.begin);
+  if (word.empty() || !(std::isalpha(static_cast<unsigned char>(word.front())))) return;
+  const program_messages::TokenSpan next = program_messages::token_at(text_, span.end);
+  if (next.end == next.begin + 1 && text_[next.begin] == '=') {
+    diagnostics_.back().notes.push_back(
+        make_note(diagnostics_.back().range, fmt::format("write `LET {} = ...` to assign a variable", word)));
+    return;
+  }
+  const std::string_view nearest = program_messages::nearest_statement_keyword(word);
+  if (!nearest.empty()) {
+    diagnostics_.back().notes.push_back(
+        make_note(diagnostics_.back().range, fmt::format("did you mean `{}`?", nearest)));
+  }
+}
+
+void ProgramBuilder::open_frame(std::size_t begin) {
+  frames_.push_back(Frame{begin, expressions.size(), names.size(), conditions.size(), strings.size(),
+                          print_items.size(), marks.size(), done_blocks.size(), open_blocks.size(),
+                          open_blocks.back().size(), 0});
+}
+
+void ProgramBuilder::restore_frame() {
+  const Frame f = frames_.back();
+  frames_.pop_back();
+  truncate(expressions, f.expressions);
+  truncate(names, f.names);
+  truncate(conditions, f.conditions);
+  truncate(strings, f.strings);
+  truncate(print_items, f.print_items);
+  truncate(marks, f.marks);
+  truncate(done_blocks, f.done_blocks);
+  truncate(open_blocks, f.open_blocks);
+  truncate(open_blocks.back(), f.block_statements);
+}
+
+Expression ProgramBuilder::pop_expression() {
+  Expression e = std::move(expressions.back());
+  expressions.pop_back();
+  return e;
+}
+
+Name ProgramBuilder::pop_name() {
+  Name n = std::move(names.back());
+  names.pop_back();
+  return n;
+}
+
+StringLiteral ProgramBuilder::pop_string() {
+  StringLiteral s = std::move(strings.back());
+  strings.pop_back();
+  return s;
+}
+
+std::vector<Diagnostic> ProgramBuilder::take_diagnostics() {
+  // Most errors are found in source order; a few (a TASK inside a block) only at the block's end.
+  std::stable_sort(diagnostics_.begin(), diagnostics_.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return a.range.begin.line != b.range.begin.line ? a.range.begin.line < b.range.begin.line
+                                                    : a.range.begin.column < b.range.begin.column;
+  });
+  return std::move(diagnostics_);
+}
+
+}  // namespace slp

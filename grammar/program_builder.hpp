@@ -1,0 +1,104 @@
+#pragma once
+// The state of one parse of a program: the pieces of the statement being read, the blocks being
+// filled and the diagnostics. The actions of parse.cpp push pieces and assemble nodes from them;
+// nothing survives the parse (a REPL parses again and again). No PEGTL here.
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "grammar/ast.hpp"
+#include "grammar/diagnostic.hpp"
+#include "grammar/source.hpp"
+
+namespace slp {
+
+class ProgramBuilder {
+ public:
+  // What a statement has seen so far, for the parts whose presence the pieces do not tell.
+  enum Flag : unsigned {
+    straight = 1u << 0,       // MOVE ... STRAIGHT TO
+    indexed = 1u << 1,        // MOVE ... INDEXED BY
+    steps = 1u << 2,          // MOVE ... IN n STEPS
+    moved_by = 1u << 3,       // MOVE ... BY vector
+    use_states = 1u << 4,     // USE STATES
+    use_positions = 1u << 5,  // USE POSITIONS
+    broken = 1u << 6,         // a block header had a syntax error: leave the statement out
+  };
+
+  // The sizes of the piece stacks when a statement began, so that a statement with a syntax error
+  // can be taken back and the next one starts clean.
+  struct Frame {
+    std::size_t begin = 0;  // byte offset of the statement's first character
+    std::size_t expressions = 0, names = 0, conditions = 0, strings = 0, print_items = 0, marks = 0;
+    std::size_t done_blocks = 0, open_blocks = 0, block_statements = 0;
+    unsigned flags = 0;
+  };
+
+  // `keywords_are_not_variables`: false for lone expressions such as size functions, whose
+  // variable (`error`) is a keyword of programs.
+  ProgramBuilder(const SourceFile& source, bool keywords_are_not_variables);
+
+  std::string_view text() const { return text_; }
+  std::size_t offset(const char* p) const { return static_cast<std::size_t>(p - text_.data()); }
+  // `offset` moved back over the blanks before it: where the last token ended.
+  std::size_t trim_back(std::size_t offset) const;
+  SourceRange range(std::size_t begin, std::size_t end);
+  // Positions are asked for mostly in increasing order: lines are counted on from the last one.
+  SourcePosition position(std::size_t offset);
+  Name make_name(std::size_t begin, std::size_t end);
+  bool keywords_are_not_variables() const { return keywords_are_not_variables_; }
+
+  void report(std::size_t begin, std::size_t end, std::string message);
+  void report_at(SourceRange range, std::string message);
+  // A failed `must<>`: fills the message's placeholders and points at the token at `offset`.
+  void report_expected(std::string_view message, std::string_view keyword, std::size_t offset);
+  // A missing statement: also suggests the nearest statement keyword.
+  void report_not_a_statement(std::size_t offset);
+
+  void open_frame(std::size_t begin);
+  void close_frame() { frames_.pop_back(); }
+  // Takes back everything the innermost statement has pushed, then forgets its frame.
+  void restore_frame();
+  Frame& frame() { return frames_.back(); }
+  bool inside_block() const { return open_blocks.size() > 1; }
+
+  Expression pop_expression();
+  Name pop_name();
+  StringLiteral pop_string();
+  // The statement that began at frame().begin and ended at `statement_end`, appended to the block
+  // being filled.
+  template <typename Node>
+  void finish(Node&& node) {
+    open_blocks.back().push_back(Statement{range(frame().begin, statement_end), std::forward<Node>(node)});
+  }
+  Block take_program() { return std::move(open_blocks.front()); }
+  std::vector<Diagnostic> take_diagnostics();
+
+  // The pieces, pushed and popped by the actions.
+  std::vector<Expression> expressions;
+  std::vector<Name> names;
+  std::vector<Condition> conditions;
+  std::vector<StringLiteral> strings;
+  std::vector<PrintItem> print_items;
+  std::vector<std::size_t> marks;  // expressions.size() at each open `(`
+  std::vector<Block> open_blocks;  // [0] is the program, then the bodies being read
+  std::vector<Block> done_blocks;  // bodies read, waiting for their statement
+  std::size_t statement_end = 0;   // byte offset where the last statement's text ended
+  int expression_depth = 0;
+  int block_depth = 0;
+
+ private:
+  const SourceFile& source_;
+  std::string_view text_;
+  bool keywords_are_not_variables_;
+  std::vector<Frame> frames_;
+  std::vector<Diagnostic> diagnostics_;
+  std::size_t scanned_ = 0;     // offsets before this have had their line breaks counted
+  std::size_t line_start_ = 0;  // where the line containing `scanned_` starts
+  int line_ = 1;
+};
+
+}  // namespace slp

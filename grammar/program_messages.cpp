@@ -1,0 +1,172 @@
+#include "grammar/program_messages.hpp"
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+namespace slp::program_messages {
+
+namespace {
+
+bool is_blank(char c) { return c == ' ' || c == '\t'; }
+bool is_name_char(char c) { return program_rules::detail::is_name_char(c); }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+
+char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+
+// Where a comment starts on the line [line_begin, line_end), or line_end; `#` inside a string is text.
+std::size_t comment_start(std::string_view text, std::size_t line_begin, std::size_t line_end) {
+  bool in_string = false;
+  for (std::size_t i = line_begin; i < line_end; ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '#') {
+      return i;
+    }
+  }
+  return line_end;
+}
+
+void replace_all(std::string& text, std::string_view placeholder, std::string_view value) {
+  for (std::size_t at = text.find(placeholder); at != std::string::npos;
+       at = text.find(placeholder, at + value.size())) {
+    text.replace(at, placeholder.size(), value);
+  }
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] =
+          std::min({row[j] + 1, row[j - 1] + 1, diagonal + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+TokenSpan token_at(std::string_view text, std::size_t offset) {
+  std::size_t p = std::min(offset, text.size());
+  while (p < text.size() && is_blank(text[p])) ++p;
+  const std::size_t begin = p;
+  if (p == text.size()) return {begin, begin};
+  const char c = text[p];
+  if (c == '\n' || c == '\r' || c == '#') return {begin, begin};
+  if (is_alpha(c)) {
+    ++p;
+    while (p < text.size() && (is_name_char(text[p]) || ((text[p] == '-' || text[p] == '.') &&
+                                                         p + 1 < text.size() && is_name_char(text[p + 1])))) {
+      ++p;
+    }
+  } else if (is_digit(c) || (c == '.' && p + 1 < text.size() && is_digit(text[p + 1]))) {
+    while (p < text.size() && (is_digit(text[p]) || text[p] == '.')) ++p;
+    if (p < text.size() && (text[p] == 'e' || text[p] == 'E')) {
+      std::size_t q = p + 1;
+      if (q < text.size() && (text[q] == '+' || text[q] == '-')) ++q;
+      if (q < text.size() && is_digit(text[q])) {
+        p = q;
+        while (p < text.size() && is_digit(text[p])) ++p;
+      }
+    }
+  } else if (c == '"') {
+    ++p;
+    while (p < text.size() && text[p] != '"' && text[p] != '\n') p += text[p] == '\\' ? 2 : 1;
+    p = std::min(p + 1, text.size());
+  } else if ((c == '<' || c == '>') && p + 1 < text.size() &&
+             (text[p + 1] == '=' || (c == '<' && text[p + 1] == '>'))) {
+    p += 2;
+  } else {
+    ++p;  // one character, or one UTF-8 sequence
+    while (p < text.size() && (static_cast<unsigned char>(text[p]) & 0xC0) == 0x80) ++p;
+  }
+  return {begin, p};
+}
+
+std::string describe_found(std::string_view text, std::size_t offset) {
+  const TokenSpan span = token_at(text, offset);
+  if (span.begin == span.end)
+    return span.begin == text.size() ? "the end of the file" : "the end of the line";
+  if (text[span.begin] == '"') return "a string";
+  std::string quoted = "`";
+  quoted.append(text.substr(span.begin, span.end - span.begin));
+  quoted += '`';
+  return quoted;
+}
+
+std::string_view previous_token(std::string_view text, std::size_t offset) {
+  std::size_t p = std::min(offset, text.size());
+  while (true) {
+    while (p > 0 && (is_blank(text[p - 1]) || text[p - 1] == '\n' || text[p - 1] == '\r')) --p;
+    if (p == 0) return {};
+    const std::size_t line_begin =
+        text.rfind('\n', p - 1) == std::string_view::npos ? 0 : text.rfind('\n', p - 1) + 1;
+    const std::size_t comment = comment_start(text, line_begin, p);
+    if (comment == p) break;
+    p = comment;
+  }
+  const std::size_t end = p;
+  const char c = text[p - 1];
+  std::size_t begin = p - 1;
+  if (is_name_char(c)) {
+    while (begin > 0 && (is_name_char(text[begin - 1]) || text[begin - 1] == '-' || text[begin - 1] == '.'))
+      --begin;
+    while (begin < end && (text[begin] == '-')) ++begin;
+  } else if (c == '"' && begin > 0) {
+    --begin;
+    while (begin > 0 && text[begin] != '\n' && !(text[begin] == '"' && text[begin - 1] != '\\')) --begin;
+  } else if ((c == '=' || c == '>') && begin > 0 &&
+             (text[begin - 1] == '<' || (c == '=' && text[begin - 1] == '>'))) {
+    --begin;
+  }
+  return text.substr(begin, end - begin);
+}
+
+std::string fill(std::string_view message, std::string_view keyword, std::string_view text,
+                 std::size_t offset) {
+  std::string out;
+  if (message.empty()) {
+    out = "expected `";
+    out.append(keyword);
+    out += "` after `{prev}`, found {found}";
+  } else {
+    out = message;
+  }
+  const std::string_view prev = previous_token(text, offset);
+  replace_all(out, "{prev}", prev.empty() ? std::string_view("the start") : prev);
+  replace_all(out, "{found}", describe_found(text, offset));
+  return out;
+}
+
+std::string_view nearest_statement_keyword(std::string_view word) {
+  static constexpr std::array<std::string_view, 23> statement_keywords = {
+      "MOVE",       "LET",     "PRINT",     "IF",    "FOR",      "REPEAT", "WHILE", "FEED-FORWARD",
+      "WAIT",       "PERFORM", "TASK",      "TEACH", "DEFINE",   "SHIFT",  "INDEX", "SET",
+      "INITIALIZE", "HALT",    "EMERGENCY", "ABORT", "SIMULATE", "USE",    "END"};
+  std::string_view best;
+  std::size_t best_distance = word.size() <= 4 ? 2 : 3;  // at most 1 edit for short words, 2 otherwise
+  for (const std::string_view keyword : statement_keywords) {
+    const std::size_t distance = edit_distance(word, keyword);
+    if (distance < best_distance) {
+      best = keyword;
+      best_distance = distance;
+    }
+  }
+  return best;
+}
+
+}  // namespace slp::program_messages

@@ -1,0 +1,568 @@
+#pragma once
+// The PEGTL grammar of `.slp` programs (language.md). Included only by grammar/*.cpp and the
+// grammar test. One rule per line, bottom-up. The rules inside `must<>` have their messages in
+// program_messages.hpp; the actions that build the AST are in parse.cpp; the rules that exist only
+// so a message has something to attach to are marked "for the message".
+//
+// Layout: every token rule eats the blanks after it, never a line break; a line break is eaten
+// only by `end_of_line` and by `continuation` (after `,`, `(` and `AND`, language.md).
+
+#include <string_view>
+
+#include <tao/pegtl.hpp>
+#include <tao/pegtl/contrib/analyze_traits.hpp>
+
+namespace slp::program_rules {
+
+using namespace tao::pegtl;
+
+// Thrown after a syntax error has been recorded; the statement around it is skipped.
+struct syntax_error {};
+
+// --- Layout -------------------------------------------------------------------------------------
+
+struct blank : one<' ', '\t'> {};
+struct blanks : star<blank> {};
+struct comment : seq<one<'#'>, star<not_one<'\n'>>> {};
+struct end_of_line : seq<blanks, opt<comment>, sor<eol, eof>> {};
+struct blank_line : seq<blanks, opt<comment>, eol> {};
+struct end_of_file : seq<blanks, opt<comment>, eof> {};
+struct continuation : star<sor<blank, comment, eol>> {};
+
+// --- Names and keywords -------------------------------------------------------------------------
+
+// language.md, *Names*: a letter, then letters, digits, `_`, `-` and `.`, not ending in `-` or `.`.
+struct name_char : ranges<'a', 'z', 'A', 'Z', '0', '9', '_'> {};
+struct name_joiner : seq<plus<one<'-', '.'>>, name_char> {};
+struct name_continues : sor<name_char, name_joiner> {};
+struct name_token : seq<alpha, star<name_continues>> {};
+struct name : seq<name_token, blanks> {};
+
+// A keyword is a whole word in any case; `spelling` is how messages write it.
+template <typename Word>
+struct keyword;
+template <char... Cs>
+struct keyword<ascii::istring<Cs...>> : seq<ascii::istring<Cs...>, not_at<name_continues>, blanks> {
+  static constexpr char upper[] = {static_cast<char>(Cs >= 'a' && Cs <= 'z' ? Cs - 'a' + 'A' : Cs)..., '\0'};
+  static constexpr std::string_view spelling{upper, sizeof...(Cs)};
+};
+
+struct kw_abort : keyword<TAO_PEGTL_ISTRING("abort")> {};
+struct kw_acceleration : keyword<TAO_PEGTL_ISTRING("acceleration")> {};
+struct kw_achieving : keyword<TAO_PEGTL_ISTRING("achieving")> {};
+struct kw_actuator : keyword<TAO_PEGTL_ISTRING("actuator")> {};
+struct kw_and : keyword<TAO_PEGTL_ISTRING("and")> {};
+struct kw_as : keyword<TAO_PEGTL_ISTRING("as")> {};
+struct kw_at : keyword<TAO_PEGTL_ISTRING("at")> {};
+struct kw_between : keyword<TAO_PEGTL_ISTRING("between")> {};
+struct kw_by : keyword<TAO_PEGTL_ISTRING("by")> {};
+struct kw_define : keyword<TAO_PEGTL_ISTRING("define")> {};
+struct kw_else : keyword<TAO_PEGTL_ISTRING("else")> {};
+struct kw_emergency : keyword<TAO_PEGTL_ISTRING("emergency")> {};
+struct kw_end : keyword<TAO_PEGTL_ISTRING("end")> {};
+struct kw_error : keyword<TAO_PEGTL_ISTRING("error")> {};
+struct kw_failure : keyword<TAO_PEGTL_ISTRING("failure")> {};
+struct kw_feed_forward : keyword<TAO_PEGTL_ISTRING("feed-forward")> {};
+struct kw_for : keyword<TAO_PEGTL_ISTRING("for")> {};
+struct kw_from : keyword<TAO_PEGTL_ISTRING("from")> {};
+struct kw_halt : keyword<TAO_PEGTL_ISTRING("halt")> {};
+struct kw_if : keyword<TAO_PEGTL_ISTRING("if")> {};
+struct kw_in : keyword<TAO_PEGTL_ISTRING("in")> {};
+struct kw_index : keyword<TAO_PEGTL_ISTRING("index")> {};
+struct kw_indexed : keyword<TAO_PEGTL_ISTRING("indexed")> {};
+struct kw_indexing : keyword<TAO_PEGTL_ISTRING("indexing")> {};
+struct kw_initialize : keyword<TAO_PEGTL_ISTRING("initialize")> {};
+struct kw_let : keyword<TAO_PEGTL_ISTRING("let")> {};
+struct kw_mean : keyword<TAO_PEGTL_ISTRING("mean")> {};
+struct kw_measurement : keyword<TAO_PEGTL_ISTRING("measurement")> {};
+struct kw_move : keyword<TAO_PEGTL_ISTRING("move")> {};
+struct kw_noise : keyword<TAO_PEGTL_ISTRING("noise")> {};
+struct kw_not : keyword<TAO_PEGTL_ISTRING("not")> {};
+struct kw_of : keyword<TAO_PEGTL_ISTRING("of")> {};
+struct kw_offset : keyword<TAO_PEGTL_ISTRING("offset")> {};
+struct kw_or : keyword<TAO_PEGTL_ISTRING("or")> {};
+struct kw_perform : keyword<TAO_PEGTL_ISTRING("perform")> {};
+struct kw_position : keyword<TAO_PEGTL_ISTRING("position")> {};
+struct kw_positions : keyword<TAO_PEGTL_ISTRING("positions")> {};
+struct kw_print : keyword<TAO_PEGTL_ISTRING("print")> {};
+struct kw_recovery : keyword<TAO_PEGTL_ISTRING("recovery")> {};
+struct kw_repeat : keyword<TAO_PEGTL_ISTRING("repeat")> {};
+struct kw_seconds : keyword<TAO_PEGTL_ISTRING("seconds")> {};
+struct kw_set : keyword<TAO_PEGTL_ISTRING("set")> {};
+struct kw_shift : keyword<TAO_PEGTL_ISTRING("shift")> {};
+struct kw_simulate : keyword<TAO_PEGTL_ISTRING("simulate")> {};
+struct kw_speed : keyword<TAO_PEGTL_ISTRING("speed")> {};
+struct kw_states : keyword<TAO_PEGTL_ISTRING("states")> {};
+struct kw_step : keyword<TAO_PEGTL_ISTRING("step")> {};
+struct kw_steps : keyword<TAO_PEGTL_ISTRING("steps")> {};
+struct kw_stop : keyword<TAO_PEGTL_ISTRING("stop")> {};
+struct kw_straight : keyword<TAO_PEGTL_ISTRING("straight")> {};
+struct kw_system : keyword<TAO_PEGTL_ISTRING("system")> {};
+struct kw_task : keyword<TAO_PEGTL_ISTRING("task")> {};
+struct kw_teach : keyword<TAO_PEGTL_ISTRING("teach")> {};
+struct kw_then : keyword<TAO_PEGTL_ISTRING("then")> {};
+struct kw_times : keyword<TAO_PEGTL_ISTRING("times")> {};
+struct kw_to : keyword<TAO_PEGTL_ISTRING("to")> {};
+struct kw_use : keyword<TAO_PEGTL_ISTRING("use")> {};
+struct kw_wait : keyword<TAO_PEGTL_ISTRING("wait")> {};
+struct kw_while : keyword<TAO_PEGTL_ISTRING("while")> {};
+struct kw_with : keyword<TAO_PEGTL_ISTRING("with")> {};
+
+// Every keyword, for is_keyword() (parse.hpp).
+using all_keywords =
+    type_list<kw_abort, kw_acceleration, kw_achieving, kw_actuator, kw_and, kw_as, kw_at, kw_between, kw_by,
+              kw_define, kw_else, kw_emergency, kw_end, kw_error, kw_failure, kw_feed_forward, kw_for,
+              kw_from, kw_halt, kw_if, kw_in, kw_index, kw_indexed, kw_indexing, kw_initialize, kw_let,
+              kw_mean, kw_measurement, kw_move, kw_noise, kw_not, kw_of, kw_offset, kw_or, kw_perform,
+              kw_position, kw_positions, kw_print, kw_recovery, kw_repeat, kw_seconds, kw_set, kw_shift,
+              kw_simulate, kw_speed, kw_states, kw_step, kw_steps, kw_stop, kw_straight, kw_system, kw_task,
+              kw_teach, kw_then, kw_times, kw_to, kw_use, kw_wait, kw_while, kw_with>;
+
+// A name in a position where any word will do: devices, states, sensors and attributes may be
+// called like keywords (`MOVE puma TO end`; language.md, *Keywords are not reserved*).
+struct actuator_name : seq<name> {};
+struct state_name : seq<name> {};
+struct sensor_name : seq<name> {};
+struct attribute_name : seq<name> {};
+struct object_name : seq<name> {};  // after OF in an expression: a sensor or a state
+struct index_name : seq<name> {};   // the offset state of INDEXED BY and INDEX ... BY
+
+// Names that may not be keywords; the check is an action (parse.cpp) so that it can say so.
+struct variable_is_not_keyword : success {};
+struct task_is_not_keyword : success {};
+struct variable_name : seq<name, variable_is_not_keyword> {};
+struct task_name : seq<name, task_is_not_keyword> {};
+
+// --- Literals -----------------------------------------------------------------------------------
+
+// language.md, *Numbers*: `30`, `.2`, `1e-3`; the sign of `-5.0` and `+4` is a unary operator.
+struct digits : plus<digit> {};
+struct exponent : seq<one<'e', 'E'>, opt<one<'+', '-'>>, digits> {};
+struct number : seq<sor<seq<digits, opt<one<'.'>, star<digit>>>, seq<one<'.'>, digits>>, opt<exponent>> {};
+struct number_token : seq<number, blanks> {};
+
+// language.md, *Strings*: one line, `\"` and `\\` the only escapes.
+struct string_escaped : one<'"', '\\'> {};
+struct string_escape : seq<one<'\\'>, must<string_escaped>> {};
+struct string_plain : not_one<'"', '\\', '\n', '\r'> {};
+struct string_close : one<'"'> {};
+struct string_literal : seq<one<'"'>, star<sor<string_plain, string_escape>>, must<string_close>> {};
+struct string_token : seq<string_literal, blanks> {};
+
+// --- Expressions (language.md, *Expressions*) ---------------------------------------------------
+
+struct test;
+struct arith;
+struct unary;
+struct not_test;
+
+struct open_paren : seq<one<'('>, continuation> {};
+struct comma : seq<one<','>, continuation> {};
+struct close_paren : seq<one<')'>, blanks> {};
+
+// `(e)` groups, `(e1, ..., en)` is a vector.
+struct group_first : seq<test> {};
+struct group_next : seq<test> {};
+struct group_close : seq<close_paren> {};  // for the message
+struct parenthesised : seq<open_paren, must<group_first>, star<comma, must<group_next>>, must<group_close>> {
+};
+
+struct call_first : seq<test> {};
+struct call_next : seq<test> {};
+struct call_close : seq<close_paren> {};  // for the message
+struct call_suffix : seq<open_paren, must<call_first>, star<comma, must<call_next>>, must<call_close>> {};
+struct of_suffix : seq<kw_of, must<object_name>> {};
+struct variable_suffix : success {};  // its action rejects keywords
+struct name_primary : seq<name, sor<of_suffix, call_suffix, variable_suffix>> {};
+struct primary : sor<number_token, parenthesised, name_primary> {};
+
+struct negated_operand : seq<unary> {};
+struct negation : seq<one<'-'>, blanks, must<negated_operand>> {};
+struct affirmed_operand : seq<unary> {};
+struct affirmation : seq<one<'+'>, blanks, must<affirmed_operand>> {};
+struct unary : sor<negation, affirmation, primary> {};
+
+struct multiply_operand : seq<unary> {};
+struct divide_operand : seq<unary> {};
+struct multiply_tail : seq<one<'*'>, blanks, must<multiply_operand>> {};
+struct divide_tail : seq<one<'/'>, blanks, must<divide_operand>> {};
+struct term : seq<unary, star<sor<multiply_tail, divide_tail>>> {};
+
+struct add_operand : seq<term> {};
+struct subtract_operand : seq<term> {};
+struct add_tail : seq<one<'+'>, blanks, must<add_operand>> {};
+struct subtract_tail : seq<one<'-'>, blanks, must<subtract_operand>> {};
+struct arith : seq<term, star<sor<add_tail, subtract_tail>>> {};
+
+struct equal_operand : seq<arith> {};
+struct not_equal_operand : seq<arith> {};
+struct less_operand : seq<arith> {};
+struct less_equal_operand : seq<arith> {};
+struct greater_operand : seq<arith> {};
+struct greater_equal_operand : seq<arith> {};
+struct less_equal_tail : seq<string<'<', '='>, blanks, must<less_equal_operand>> {};
+struct not_equal_tail : seq<string<'<', '>'>, blanks, must<not_equal_operand>> {};
+struct less_tail : seq<one<'<'>, blanks, must<less_operand>> {};
+struct greater_equal_tail : seq<string<'>', '='>, blanks, must<greater_equal_operand>> {};
+struct greater_tail : seq<one<'>'>, blanks, must<greater_operand>> {};
+struct equal_tail : seq<one<'='>, blanks, must<equal_operand>> {};
+struct comparison_tail
+    : sor<less_equal_tail, not_equal_tail, less_tail, greater_equal_tail, greater_tail, equal_tail> {};
+struct comparison : seq<arith, opt<comparison_tail>> {};
+
+struct not_operand : seq<not_test> {};
+struct negated_test : seq<kw_not, must<not_operand>> {};
+struct not_test : sor<negated_test, comparison> {};
+struct and_operand : seq<not_test> {};
+struct and_tail : seq<kw_and, continuation, must<and_operand>> {};
+struct and_test : seq<not_test, star<and_tail>> {};
+struct or_operand : seq<and_test> {};
+struct or_tail : seq<kw_or, must<or_operand>> {};
+struct test : seq<and_test, star<or_tail>> {};
+
+// A number-valued expression where the grammar wants one (LET, conditions, counts, set-points).
+struct expression : seq<arith> {};
+
+// Where the grammar wants a vector, every parenthesised list is one (language.md, *Vectors*).
+struct vector_first : seq<arith> {};
+struct vector_next : seq<arith> {};
+struct vector_close : seq<close_paren> {};  // for the message
+struct vector_literal
+    : seq<open_paren, must<vector_first>, star<comma, must<vector_next>>, must<vector_close>> {};
+struct vector : seq<vector_literal> {};
+
+// --- Statement ends and block closers -----------------------------------------------------------
+
+struct end_if : seq<kw_end, kw_if> {
+  static constexpr std::string_view opener = "IF";
+};
+struct end_repeat : seq<kw_end, kw_repeat> {
+  static constexpr std::string_view opener = "REPEAT";
+};
+struct end_for : seq<kw_end, kw_for> {
+  static constexpr std::string_view opener = "FOR";
+};
+struct end_while : seq<kw_end, kw_while> {
+  static constexpr std::string_view opener = "WHILE";
+};
+struct end_task : seq<kw_end, kw_task> {
+  static constexpr std::string_view opener = "TASK";
+};
+struct closer : sor<end_if, end_repeat, end_for, end_while, end_task, kw_else> {};
+
+// A statement ends at the end of its line or right before a closer on the same line, which
+// allows `IF cycle = 25 THEN SIMULATE ... END IF` (language.md, *Simulation statements*).
+struct statement_end : seq<blanks, sor<end_of_line, at<closer>>> {};
+struct end_of_statement : seq<statement_end> {};  // for the message
+
+// --- Definitions in force -----------------------------------------------------------------------
+
+struct use_task_kind : seq<kw_task> {};
+struct use_states_kind : seq<kw_states> {};
+struct use_positions_kind : seq<kw_positions> {};
+struct use_kind : sor<use_task_kind, use_states_kind, use_positions_kind> {};
+struct use_path : seq<string_token> {};
+struct use_statement : seq<kw_use, must<use_kind>, must<use_path>, must<end_of_statement>> {};
+
+struct teach_statement : seq<kw_teach, must<state_name>, must<kw_as>, must<vector>, must<end_of_statement>> {
+};
+
+struct define_statement : seq<kw_define, must<state_name>, must<kw_as>, must<kw_position>, must<kw_of>,
+                              must<actuator_name>, must<end_of_statement>> {};
+
+// --- Sensor-level motion ------------------------------------------------------------------------
+
+// `cond` is `expr IN attribute OF sensor`; `conds` is `cond { AND cond }` (language.md).
+struct condition_value : seq<expression> {};
+struct condition_in : seq<kw_in> {};  // for the message
+struct condition
+    : seq<condition_value, must<condition_in>, must<attribute_name>, must<kw_of>, must<sensor_name>> {};
+struct first_condition : seq<condition> {};
+struct next_condition : seq<condition> {};
+struct achieving
+    : seq<kw_achieving, must<first_condition>, star<kw_and, continuation, must<next_condition>>> {};
+
+struct end_after_conditions : seq<statement_end> {};  // for the message
+struct end_after_target : seq<statement_end> {};      // for the message
+struct end_after_index : seq<statement_end> {};       // for the message
+struct end_after_straight : seq<statement_end> {};    // for the message
+struct end_after_steps : seq<statement_end> {};       // for the message
+struct end_after_by : seq<statement_end> {};          // for the message
+
+struct achieving_part : seq<achieving, must<end_after_conditions>> {};
+struct indexed_by : seq<kw_by> {};  // for the message
+struct indexed : seq<kw_indexed, must<indexed_by>, must<index_name>> {};
+struct move_to : seq<kw_to, must<state_name>,
+                     sor<seq<indexed, sor<achieving_part, must<end_after_index>>>, achieving_part,
+                         must<end_after_target>>> {};
+struct straight_to : seq<kw_to> {};       // for the message
+struct steps_keyword : seq<kw_steps> {};  // for the message
+struct steps : seq<kw_in, must<expression>, must<steps_keyword>> {};
+struct move_straight : seq<kw_straight, must<straight_to>, must<state_name>,
+                           sor<seq<steps, sor<achieving_part, must<end_after_steps>>>, achieving_part,
+                               must<end_after_straight>>> {};
+struct move_by : seq<kw_by, must<vector>, must<end_after_by>> {};
+struct move_form : sor<move_to, achieving_part, move_by, move_straight> {};
+struct move_statement : seq<kw_move, must<actuator_name>, must<move_form>> {};
+
+struct end_indexing_statement : seq<kw_indexing, must<state_name>, must<end_of_statement>> {};
+
+struct feed_forward_and : seq<kw_and, continuation> {};  // for the message
+struct feed_forward_to : seq<kw_to> {};                  // for the message
+struct feed_forward_statement : seq<kw_feed_forward, must<kw_error>, must<kw_between>, must<attribute_name>,
+                                    must<kw_of>, must<sensor_name>, must<feed_forward_and>, must<expression>,
+                                    must<feed_forward_to>, must<state_name>, must<end_of_statement>> {};
+
+// --- Low-level motion and state arithmetic ------------------------------------------------------
+
+struct shift_statement : seq<kw_shift, must<state_name>, must<kw_by>, must<vector>, must<end_of_statement>> {
+};
+struct index_statement
+    : seq<kw_index, must<state_name>, must<kw_by>, must<index_name>, must<end_of_statement>> {};
+struct speed_to : seq<kw_to> {};  // for the message
+struct set_speed : seq<kw_speed, must<kw_of>, must<actuator_name>, must<speed_to>, must<expression>,
+                       must<end_of_statement>> {};
+struct set_acceleration : seq<kw_acceleration, must<kw_of>, must<actuator_name>, must<speed_to>,
+                              must<expression>, must<end_of_statement>> {};
+struct set_what : sor<set_speed, set_acceleration> {};
+struct set_statement : seq<kw_set, must<set_what>> {};
+struct initialize_statement : seq<kw_initialize, must<actuator_name>, must<end_of_statement>> {};
+struct halt_statement : seq<kw_halt, must<actuator_name>, must<end_of_statement>> {};
+struct emergency_statement : seq<kw_emergency, must<kw_stop>, must<actuator_name>, must<end_of_statement>> {};
+
+// --- Values and output --------------------------------------------------------------------------
+
+struct let_equals : seq<one<'='>, blanks> {};  // for the message
+struct let_statement
+    : seq<kw_let, must<variable_name>, must<let_equals>, must<expression>, must<end_of_statement>> {};
+
+struct print_string : seq<string_token> {};
+struct print_expression : seq<expression> {};
+struct print_item : sor<print_string, print_expression> {};
+struct print_statement
+    : seq<kw_print, must<print_item>, star<comma, must<print_item>>, must<end_of_statement>> {};
+
+struct perform_statement : seq<kw_perform, must<task_name>, must<end_of_statement>> {};
+struct abort_message : seq<string_token> {};
+struct abort_statement : seq<kw_abort, must<abort_message>, must<end_of_statement>> {};
+struct wait_seconds : seq<kw_seconds> {};  // for the message
+struct wait_statement : seq<kw_wait, must<expression>, must<wait_seconds>, must<end_of_statement>> {};
+
+// --- Simulation statements ----------------------------------------------------------------------
+
+struct end_after_vector : seq<statement_end> {};        // for the message
+struct end_after_system_noise : seq<statement_end> {};  // for the message
+struct simulate_measurement : seq<kw_measurement, must<kw_noise>, must<kw_of>, must<sensor_name>, must<kw_as>,
+                                  must<vector>, must<end_after_vector>> {};
+struct simulate_mean : seq<kw_with, must<kw_mean>, must<vector>> {};
+struct simulate_system : seq<kw_system, must<kw_noise>, must<kw_at>, must<state_name>, must<kw_as>,
+                             must<vector>, opt<simulate_mean>, must<end_after_system_noise>> {};
+struct simulate_actuator : seq<kw_actuator, must<kw_noise>, must<kw_of>, must<actuator_name>, must<kw_as>,
+                               must<vector>, must<end_after_vector>> {};
+struct simulate_offset
+    : seq<kw_offset, must<kw_of>, must<state_name>, must<kw_as>, must<vector>, must<end_after_vector>> {};
+struct simulate_failure : seq<kw_failure, must<kw_of>, must<sensor_name>, must<end_of_statement>> {};
+struct simulate_recovery : seq<kw_recovery, must<kw_of>, must<sensor_name>, must<end_of_statement>> {};
+struct simulate_what : sor<simulate_measurement, simulate_system, simulate_actuator, simulate_offset,
+                           simulate_failure, simulate_recovery> {};
+struct simulate_statement : seq<kw_simulate, must<simulate_what>> {};
+
+// --- Blocks -------------------------------------------------------------------------------------
+
+struct statement;
+
+// Skips the rest of a statement that has a syntax error: to the end of its line and of the lines
+// it continues on (after a trailing `,`, `(` or AND). In a block it stops before a closer on the
+// same line, so `IF c THEN PRINT ) END IF` still closes its IF. Fails rather than match nothing.
+template <bool InBlock>
+struct skip_statement {
+  using rule_t = skip_statement;
+  using subs_t = empty_list;
+  template <typename ParseInput>
+  static bool match(ParseInput& in);
+};
+
+// Skips the rest of a block header that has a syntax error (to the end of the line, or to a closer
+// on it); may match nothing. Its action marks the statement as broken so it is left out.
+struct skip_header {
+  using rule_t = skip_header;
+  using subs_t = empty_list;
+  template <typename ParseInput>
+  static bool match(ParseInput& in);
+};
+
+// A block header that recovers from its own syntax errors, so that the block's statements and
+// its END are still read in place (an error in `IF x > THEN` is one error, not three).
+template <typename Head>
+struct header : sor<try_catch_type<syntax_error, Head>, skip_header> {};
+struct after_header : opt<end_of_line> {};
+
+// `sor< try_catch< must<statement> >, skip >`: the recover pattern of PEGTL's examples.
+struct block_statement : sor<try_catch_type<syntax_error, must<statement>>, skip_statement<true>> {};
+struct top_statement : sor<try_catch_type<syntax_error, must<statement>>, skip_statement<false>> {};
+
+struct body_item : sor<blank_line, seq<blanks, not_at<closer>, not_at<opt<comment>, eof>, block_statement>> {
+};
+struct body : star<body_item> {};  // counted against max_block_depth by the control
+
+// A block's closer, or an error (that throws nothing) when it is missing: `IF` at 3:1 has no `END IF`.
+template <typename Closer>
+struct missing : success {};
+template <typename Closer>
+struct block_end : seq<blanks, sor<Closer, missing<Closer>>> {};
+
+struct then_keyword : seq<kw_then> {};  // for the message
+struct if_head : seq<must<test>, must<then_keyword>> {};
+struct if_branch : seq<header<if_head>, after_header, body> {};
+struct else_if_branch : seq<blanks, kw_else, kw_if, if_branch> {};
+struct else_branch : seq<blanks, kw_else, after_header, body> {};
+struct if_statement : seq<kw_if, if_branch, star<else_if_branch>, opt<else_branch>, block_end<end_if>,
+                          must<end_of_statement>> {};
+
+struct times_keyword : seq<kw_times> {};  // for the message
+struct repeat_head : seq<must<expression>, must<times_keyword>> {};
+struct repeat_statement
+    : seq<kw_repeat, header<repeat_head>, after_header, body, block_end<end_repeat>, must<end_of_statement>> {
+};
+
+struct for_step : seq<kw_step, must<expression>> {};
+struct for_to : seq<kw_to> {};  // for the message
+struct for_head : seq<must<variable_name>, must<kw_from>, must<expression>, must<for_to>, must<expression>,
+                      opt<for_step>> {};
+struct for_statement
+    : seq<kw_for, header<for_head>, after_header, body, block_end<end_for>, must<end_of_statement>> {};
+
+struct while_head : seq<must<test>> {};
+struct while_statement
+    : seq<kw_while, header<while_head>, after_header, body, block_end<end_while>, must<end_of_statement>> {};
+
+struct task_head : seq<must<task_name>> {};
+struct task_statement
+    : seq<kw_task, header<task_head>, after_header, body, block_end<end_task>, must<end_of_statement>> {};
+
+// A closer with no block to close, at the top level; its action reports it.
+template <typename Keyword>
+struct stray_end : seq<Keyword> {};
+struct end_what : sor<end_indexing_statement, stray_end<kw_if>, stray_end<kw_repeat>, stray_end<kw_for>,
+                      stray_end<kw_while>, stray_end<kw_task>> {};
+struct end_statement : seq<kw_end, must<end_what>> {};
+struct stray_else : seq<kw_else> {};
+
+struct statement
+    : sor<move_statement, let_statement, print_statement, if_statement, for_statement, repeat_statement,
+          while_statement, feed_forward_statement, wait_statement, perform_statement, task_statement,
+          teach_statement, define_statement, shift_statement, index_statement, set_statement,
+          initialize_statement, halt_statement, emergency_statement, abort_statement, simulate_statement,
+          use_statement, end_statement, stray_else> {};
+
+struct program_item : sor<blank_line, seq<blanks, not_at<opt<comment>, eof>, top_statement>> {};
+struct program : seq<star<program_item>, end_of_file> {};
+
+// A lone expression filling its whole source, such as a size function `error / 10` (files.md).
+struct expression_end : seq<end_of_file> {};  // for the message
+struct lone_expression : seq<blanks, must<expression>, must<expression_end>> {};
+
+// --- The skipping rules -------------------------------------------------------------------------
+
+namespace detail {
+
+inline bool is_name_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+inline bool word_is(const char* p, const char* end, std::string_view lower) {
+  if (static_cast<std::size_t>(end - p) < lower.size()) return false;
+  for (std::size_t i = 0; i < lower.size(); ++i) {
+    const char c = p[i];
+    if ((c >= 'A' && c <= 'Z' ? static_cast<char>(c + 32) : c) != lower[i]) return false;
+  }
+  const char* after = p + lower.size();
+  return after == end || !(is_name_char(*after) || *after == '-' || *after == '.');
+}
+
+// Whether a block closer (`END IF`, ..., `ELSE`) starts at `p`.
+inline bool closer_at(const char* p, const char* end) {
+  if (word_is(p, end, "else")) return true;
+  if (!word_is(p, end, "end")) return false;
+  p += 3;
+  while (p != end && (*p == ' ' || *p == '\t')) ++p;
+  for (const std::string_view word : {"if", "repeat", "for", "while", "task"}) {
+    if (word_is(p, end, word)) return true;
+  }
+  return false;
+}
+
+// The end of the statement that starts at `p`: past its line break and the lines it continues on,
+// or (in a block) at a closer that follows a blank on the same line.
+inline const char* skip_end(const char* p, const char* end, bool in_block) {
+  char last = 0;                    // the last character outside blanks and comments on this line
+  const char* last_word = nullptr;  // where the last word of this line starts
+  while (p != end) {
+    const char c = *p;
+    if (c == '\n') {
+      const bool continued = last == ',' || last == '(' || (last_word && word_is(last_word, end, "and"));
+      ++p;
+      if (!continued) return p;
+      last = 0;
+      last_word = nullptr;
+      continue;
+    }
+    if (c == '#') {
+      while (p != end && *p != '\n') ++p;
+      continue;
+    }
+    if (c == '"') {  // a string: a `#` or a closer inside it is text
+      ++p;
+      while (p != end && *p != '"' && *p != '\n') p += (*p == '\\' && p + 1 != end && p[1] != '\n') ? 2 : 1;
+      if (p != end && *p == '"') ++p;
+      last = '"';
+      last_word = nullptr;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') {
+      ++p;
+      if (in_block && p != end && closer_at(p, end)) return p;
+      continue;
+    }
+    if (is_name_char(c)) {
+      last_word = p;
+      while (p != end &&
+             (is_name_char(*p) || ((*p == '-' || *p == '.') && p + 1 != end && is_name_char(p[1]))))
+        ++p;
+      last = 'a';
+      continue;
+    }
+    last = c;
+    last_word = nullptr;
+    ++p;
+  }
+  return p;
+}
+
+}  // namespace detail
+
+template <bool InBlock>
+template <typename ParseInput>
+bool skip_statement<InBlock>::match(ParseInput& in) {
+  const char* const end = detail::skip_end(in.current(), in.end(), InBlock);
+  if (end == in.current()) return false;
+  in.bump(static_cast<std::size_t>(end - in.current()));
+  return true;
+}
+
+template <typename ParseInput>
+bool skip_header::match(ParseInput& in) {
+  in.bump(static_cast<std::size_t>(detail::skip_end(in.current(), in.end(), true) - in.current()));
+  return true;
+}
+
+}  // namespace slp::program_rules
+
+namespace tao::pegtl {
+
+template <typename Name, bool InBlock>
+struct analyze_traits<Name, slp::program_rules::skip_statement<InBlock>> : analyze_any_traits<> {};
+template <typename Name>
+struct analyze_traits<Name, slp::program_rules::skip_header> : analyze_opt_traits<> {};
+
+}  // namespace tao::pegtl
