@@ -9,8 +9,11 @@
 
 #include "interpreter/expression_eval.hpp"
 #include "interpreter/suggest.hpp"
+#include "runtime/kalman_pair.hpp"
 #include "runtime/named_table.hpp"
+#include "runtime/noise.hpp"
 #include "runtime/vector6.hpp"
+#include "runtime/world_correction.hpp"
 
 namespace slp {
 
@@ -296,14 +299,20 @@ class Checker {
     for (const Statement& s : statements) statement(s);
   }
 
-  void conditions(const Actuator* a, const std::vector<Condition>& conditions) {
+  void conditions(const Actuator* a, const State* target, const std::vector<Condition>& conditions) {
     std::unordered_map<std::string, const Condition*> seen;
     for (const Condition& c : conditions) {
       expression(c.value, Want::number);
       const Sensor* s = sensor(c.sensor);
       if (s) {
         attribute(*s, c.attribute);
-        if (a) servo_pair(*a, *s, c.sensor);
+        if (a && task_->can_servo(a->name(), s->name())) {
+          if (const auto index = s->attribute_index(c.attribute.key); index && target) {
+            pair_gain(*a, *target, *s, *index, c.sensor.range);
+          }
+        } else if (a) {
+          servo_pair(*a, *s, c.sensor);
+        }
       }
       const std::string key = c.attribute.key + " of " + c.sensor.key;
       const auto [it, inserted] = seen.emplace(key, &c);
@@ -331,17 +340,17 @@ class Checker {
   }
   void check(const MoveStatement& n) {
     const Actuator* a = actuator(n.actuator);
-    if (n.target) state(*n.target, true);
+    const State* target = n.target ? state(*n.target, true) : nullptr;
     if (n.indexed_by) state(*n.indexed_by);
     if (n.steps) whole_count(*n.steps, "the number of steps", true);
     if (n.by) expression(*n.by, Want::vector);
-    conditions(a, n.conditions);
+    conditions(a, target, n.conditions);
   }
   void check(const EndIndexingStatement& n) { state(n.state); }
   void check(const FeedForwardStatement& n) {
     if (const Sensor* s = sensor(n.sensor)) {
       attribute(*s, n.attribute);
-      if (!s->is_static() && !rides_on_an_actuator(*s)) {
+      if (!s->is_static() && !carrier(*s)) {
         error(n.sensor.range,
               fmt::format("dynamic sensor `{}` rides on no actuator (no relationship block names "
                           "it), so its reading cannot be placed in the world",
@@ -451,18 +460,49 @@ class Checker {
     }
   }
 
-  bool rides_on_an_actuator(const Sensor& s) const {
+  // The actuator a sensor is placed in the world through: the first it can servo.
+  const Actuator* carrier(const Sensor& s) const {
     for (const Actuator& a : task_->actuators()) {
-      if (task_->can_servo(a.name(), s.name())) return true;
+      if (task_->can_servo(a.name(), s.name())) return &a;
     }
-    return false;
+    return nullptr;
   }
+
+  // model.md §8, the check: a new (state, sensor) pair whose first gain is below 0.01 in a component
+  // the sensor measures would ignore the sensor there. The frames are taken at the state's taught
+  // pose, where the servo will read. Once per pair and component.
+  void pair_gain(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
+                 const SourceRange& where) {
+    const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
+    if (!X_world_sensor) return;
+    const std::size_t attributes[] = {attribute};
+    const Vector6 H = measurement_matrix(s, attributes, *X_world_sensor, st.taught().translation());
+    const Vector6 v = initial_measurement_noise(X_world_sensor->rotation(), s.noise(),
+                                                s.is_static() ? Vector6::Zero() : a.initial_noise());
+    for (const int i : ignored_components(st.system_noise(), v, H)) {
+      const std::string key = fmt::format("{}/{}/{}", name_key(st.name()), name_key(s.name()), i);
+      if (!warned_pairs_.insert(key).second) continue;
+      const Vector6 K = initial_gain(st.system_noise(), v, H);
+      diagnostics_.push_back(make_warning(
+          where,
+          fmt::format("the pair ({}, {}) starts with gain {:.3g} in component {} ({}), so the servo would "
+                      "ignore the sensor there: the state's system noise in {} is {:.3g}; give it a "
+                      "non-zero system noise",
+                      st.name(), s.name(), K[i], component_names[static_cast<std::size_t>(i)],
+                      correction_component_words[static_cast<std::size_t>(i)],
+                      component_names[static_cast<std::size_t>(i)], st.system_noise()[i])));
+    }
+  }
+
+  static constexpr std::string_view correction_component_words[] = {
+      "along x", "along y", "along z", "the turn about x", "the turn about y", "the turn about z"};
 
   const InstalledTask* task_;
   const StateTable* states_;
   std::vector<Diagnostic>& diagnostics_;
   std::set<std::string> variables_;
   std::unordered_map<std::string, const Name*> tasks_;
+  std::set<std::string> warned_pairs_;
 };
 
 }  // namespace

@@ -1,0 +1,117 @@
+#include "interpreter/config_command.hpp"
+
+#include <fmt/format.h>
+
+#include <ostream>
+
+#include "interpreter/cell_builder.hpp"
+#include "interpreter/diagnostic_output.hpp"
+#include "runtime/speed.hpp"
+
+namespace slp {
+
+namespace {
+
+// A value read from a file: the shortest form that reads back.
+std::string given(double v) { return fmt::format("{}", v == 0.0 ? 0.0 : v); }
+// A derived value (sensitivity, noise): three significant digits.
+std::string derived(double v) { return fmt::format("{:.3g}", v == 0.0 ? 0.0 : v); }
+
+template <class Format>
+std::string six(const Vector6& v, Format format) {
+  std::string s = "(";
+  for (int i = 0; i < 6; ++i) s += (i ? ", " : "") + format(v[i]);
+  return s + ")";
+}
+
+std::string three(const Eigen::Vector3d& v) {
+  return fmt::format("({}, {}, {})", given(v.x()), given(v.y()), given(v.z()));
+}
+
+void print_sensors(const InstalledTask& task, std::ostream& out) {
+  out << "Sensors\n";
+  for (const Sensor& s : task.sensors()) {
+    std::vector<std::string> names;
+    for (const Attribute& a : s.attributes()) names.push_back(a.name);
+    out << fmt::format("  {}: {}, address {}, activation {}\n", s.name(), to_string(s.mounting()),
+                       s.address(), s.activation());
+    out << fmt::format("    attributes     {}\n", fmt::join(names, ", "));
+    out << fmt::format("    noise          {}   (variance, sensor frame)\n", six(s.noise(), given));
+    for (const Attribute& a : s.attributes()) {
+      std::string line =
+          fmt::format("    {:<14} correction {}, {}", a.name, three(a.correction.p), three(a.correction.q));
+      if (a.range) line += fmt::format("; range {} to {}", given(a.range->low), given(a.range->high));
+      if (a.met_band > 0) line += fmt::format("; met within {}", given(a.met_band));
+      out << line << '\n';
+    }
+  }
+}
+
+void print_actuators(const InstalledTask& task, std::ostream& out) {
+  out << "Actuators\n";
+  for (const Actuator& a : task.actuators()) {
+    out << fmt::format("  {}: address {}\n", a.name(), a.address());
+    out << fmt::format("    resolution     {}\n", six(a.resolution().six(), given));
+    out << fmt::format("    repeatability  {}\n", six(a.repeatability().six(), given));
+    out << fmt::format("    noise          {}   (derived: repeatability²/3 + resolution²/12)\n",
+                       six(a.initial_noise(), derived));
+  }
+}
+
+void print_relationships(const InstalledTask& task, std::ostream& out) {
+  out << "Relationships\n";
+  for (const auto& [key, r] : task.relationships()) {
+    out << fmt::format("  {} {}: {}\n", r.actuator.empty() ? "world" : r.actuator, r.sensor,
+                       r.actuator.empty() ? "static, sensor to world" : "dynamic, sensor to actuator");
+    const Eigen::Matrix4d M = r.X_frame_sensor.matrix();
+    for (int i = 0; i < 4; ++i) {
+      out << fmt::format("    {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f}\n", M(i, 0) + 0.0, M(i, 1) + 0.0,
+                         M(i, 2) + 0.0, M(i, 3) + 0.0);
+    }
+  }
+  for (const Sensor& s : task.sensors()) {
+    if (s.is_static()) continue;
+    for (const Actuator& a : task.actuators()) {
+      if (!task.can_servo(a.name(), s.name()))
+        out << fmt::format("  {} {}: not applicable\n", a.name(), s.name());
+    }
+  }
+}
+
+void print_states(const StateTable& states, std::ostream& out) {
+  out << "States\n";
+  for (const State& s : states) {
+    out << fmt::format("  {}\n", s.name());
+    out << fmt::format("    departure      {}\n", six(s.departure().vector(), given));
+    out << fmt::format("    system noise   {}\n", six(s.system_noise(), given));
+    out << fmt::format("    tolerance      {}\n", six(s.tolerance(), given));
+    out << fmt::format("    sensitivity    {}\n", six(sensitivity(s.tolerance()), derived));
+    out << fmt::format("    position       {}\n", six(s.taught().vector(), given));
+  }
+}
+
+}  // namespace
+
+int run_config(const DefinitionPaths& paths, std::ostream& out, std::ostream& err) {
+  if (!paths.task && !paths.states && !paths.positions) {
+    err << "slp config: give the definitions with --task, --states and/or --positions\n";
+    return 2;
+  }
+  SourceMap sources;
+  DefinitionLoad load = load_definition_files(Program{}, {}, paths, sources);
+  CellDefinitions cell;
+  if (!has_errors(load.diagnostics)) cell = build_cell(load.records, sources, load.diagnostics);
+  print_diagnostics(load.diagnostics, sources, err);
+  if (load.unreadable_command_line_file) return 2;
+  if (has_errors(load.diagnostics)) return 1;
+  for (const std::string& file : load.records.files) out << "Definitions from " << file << '\n';
+  if (cell.task) {
+    print_sensors(*cell.task, out);
+    print_actuators(*cell.task, out);
+    print_relationships(*cell.task, out);
+  }
+  if (cell.states) print_states(*cell.states, out);
+  return 0;
+}
+
+}  // namespace slp
