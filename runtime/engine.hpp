@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "runtime/actuator.hpp"
+#include "runtime/alarm.hpp"
 #include "runtime/correction.hpp"
 #include "runtime/device.hpp"
 #include "runtime/installed_task.hpp"
@@ -41,8 +42,9 @@
 
 namespace slp {
 
-// One condition of an ACHIEVING clause: `set_point IN attribute OF sensor`.
-struct Condition {
+// One condition of an ACHIEVING clause: `set_point IN attribute OF sensor`. (Named ServoCondition,
+// not Condition: grammar/ast.hpp has the syntax node `Condition` in the same namespace.)
+struct ServoCondition {
   const Sensor* sensor = nullptr;  // a sensor of the engine's InstalledTask
   std::size_t attribute = 0;       // index into sensor->attributes()
   double set_point = 0.0;          // sensor units
@@ -124,20 +126,6 @@ struct ServoPair {
   PairStatistics statistics;
 };
 
-// model.md §11: an estimated noise above alarm_factor × its initial value.
-struct Alarm {
-  enum class Kind { sensor, actuator, state };
-  int program_cycle = 0;
-  Kind kind = Kind::sensor;
-  std::string name;    // as defined
-  int component = 0;   // 0..5: x y z o a t
-  double value = 0.0;  // the estimate that crossed (mm², deg²)
-  double initial = 0.0;
-  double factor = 5.0;
-  // "estimated noise of sensor `camera` in x is 0.62, more than 5 times its initial 0.1"
-  std::string message() const;
-};
-
 // Told of every servo record and alarm as it happens (`--trace`, warnings).
 class EngineObserver {
  public:
@@ -167,11 +155,11 @@ class Engine {
   // conditions the servo of §5/§6 as one cycle of every (state, sensor) pair involved, then
   // long-term feedback (§10). With `index_state`, X₂ is the state's working copy, advanced by the
   // index state after the move and its servo (§12).
-  void move_to(const Actuator& actuator, State& state, std::span<const Condition> conditions = {},
+  void move_to(const Actuator& actuator, State& state, std::span<const ServoCondition> conditions = {},
                const State* index_state = nullptr);
   // MOVE act ACHIEVING conds: no transfer; the pair is (state last reached, sensor), or
   // (actuator, sensor) before the actuator has reached any state.
-  void servo(const Actuator& actuator, std::span<const Condition> conditions);
+  void servo(const Actuator& actuator, std::span<const ServoCondition> conditions);
   // MOVE act BY vector: one relative move (command 5), world frame.
   void move_by(const Actuator& actuator, const Correction& correction);
   // MOVE act STRAIGHT TO state [IN n STEPS ACHIEVING conds]: straight-line motion (command 10) in
@@ -179,7 +167,7 @@ class Engine {
   // at every node including the end, each one cycle of the (state, sensor) pairs; a correction
   // found at a node carries on to the following nodes. Long-term feedback after the last node.
   void move_straight(const Actuator& actuator, State& state, int steps = 1,
-                     std::span<const Condition> conditions = {});
+                     std::span<const ServoCondition> conditions = {});
   // FEED-FORWARD ERROR BETWEEN attribute OF sensor AND set_point TO state (model.md §7): one
   // reading, X ← X + K ⊙ c on the state's current value (the working copy while indexing), one
   // cycle of the (state, sensor) pair with the single move K ⊙ c. Nothing moves. For a dynamic
