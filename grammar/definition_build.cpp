@@ -255,8 +255,13 @@ ActuatorRecord build_actuator(const RawActuator& raw, std::vector<Diagnostic>& d
 InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<Diagnostic>& diagnostics) {
   InstalledTaskRecord task;
 
-  FirstSeen devices;  // sensors and actuators share one name space in a program's statements
+  // Names for lookups include devices a syntax error cut short: their names were read.
   std::vector<DefinitionName> sensor_names;
+  std::vector<DefinitionName> actuator_names;
+  for (const RawSensor& r : raw.sensors) sensor_names.push_back(r.name);
+  for (const RawActuator& r : raw.actuators) actuator_names.push_back(r.name);
+
+  FirstSeen devices;  // sensors and actuators share one name space in a program's statements
   for (const RawSensor& r : raw.sensors) {
     if (!r.complete) continue;
     if (const SourceRange* first = devices.check(r.name.key, r.name.range)) {
@@ -264,7 +269,6 @@ InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<
                    *first, "the first description is here");
     }
     task.sensors.push_back(build_sensor(r, true, diagnostics));
-    sensor_names.push_back(r.name);
   }
   if (raw.sensor_count && !raw.sensors_skipped &&
       raw.sensor_count->value != static_cast<long long>(raw.sensors.size())) {
@@ -273,7 +277,6 @@ InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<
                                              plural(raw.sensor_count->value, "sensor"), raw.sensors.size())));
   }
 
-  std::vector<DefinitionName> actuator_names;
   for (const RawActuator& r : raw.actuators) {
     if (!r.complete) continue;
     if (r.name.key == "world") {
@@ -289,7 +292,6 @@ InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<
                    *first, is_sensor ? "the sensor is described here" : "the first description is here");
     }
     task.actuators.push_back(build_actuator(r, diagnostics));
-    actuator_names.push_back(r.name);
   }
   if (raw.actuator_count && !raw.actuators_skipped &&
       raw.actuator_count->value != static_cast<long long>(raw.actuators.size())) {
@@ -318,13 +320,13 @@ InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<
     relationship.matrix_range = r.matrix_range;
     const std::string header = r.first.spelling + " " + r.second.spelling;
 
-    if (!relationship.to_world && !raw.actuators_skipped && !find(actuator_names, r.first.key)) {
+    if (!relationship.to_world && !find(actuator_names, r.first.key)) {
       diagnostics.push_back(make_error(
           r.first.range, fmt::format("unknown actuator `{}` in relationship header `{}` (the actuators: "
                                      "{})",
                                      r.first.spelling, header, spellings(actuator_names))));
     }
-    if (!raw.sensors_skipped && !find(sensor_names, r.second.key)) {
+    if (!find(sensor_names, r.second.key)) {
       diagnostics.push_back(make_error(
           r.second.range, fmt::format("unknown sensor `{}` in relationship header `{}` (the sensors: {})",
                                       r.second.spelling, header, spellings(sensor_names))));

@@ -31,6 +31,17 @@ Found found_at(std::string_view text, std::size_t offset) {
   return {fmt::format("`{}`", text.substr(offset, end - offset)), end - offset};
 }
 
+// Something missing at the end of the file is shown right after the last item, not on an empty
+// line below it.
+std::size_t after_last_item(std::string_view text) {
+  std::size_t end = text.size();
+  while (end > 0 &&
+         (text[end - 1] == ' ' || text[end - 1] == '\t' || text[end - 1] == '\r' || text[end - 1] == '\n')) {
+    --end;
+  }
+  return end;
+}
+
 }  // namespace
 
 DefinitionName Collector::make_name(std::string_view spelling, const char* begin) const {
@@ -42,9 +53,11 @@ DefinitionName Collector::make_name(std::string_view spelling, const char* begin
 }
 
 void Collector::syntax_error(const char* at, std::string message) {
-  const std::size_t where = offset(at);
-  if (gave_up && where >= file.text().size()) return;
-  const Found found = found_at(file.text(), where);
+  const std::string_view text = file.text();
+  std::size_t where = offset(at);
+  if (gave_up && where >= text.size()) return;
+  const Found found = found_at(text, where);
+  if (where >= text.size()) where = after_last_item(text);
   if (message.starts_with("expected")) message += ", found " + found.description;
   diagnostics.push_back(make_error(file.range(where, where + found.length), std::move(message)));
 }

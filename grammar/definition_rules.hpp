@@ -67,8 +67,8 @@ struct range_line : seq< kw_range, blanks, must< range_attribute >, blanks, must
 struct met_attribute : seq< extension_attribute > {};
 struct met_band : seq< number > {};
 struct met_line : seq< kw_met, blanks, must< met_attribute >, blanks, must< attribute_colon >, blanks, must< met_band > > {};
-struct extension_end : seq< blanks, opt< comment >, at< eolf > > {};
-struct extension_line : seq< sor< size_line, range_line, met_line >, must< extension_end > > {};
+struct extension_end : seq< opt< comment >, at< eolf > > {};
+struct extension_line : seq< sor< size_line, range_line, met_line >, blanks, must< extension_end > > {};
 struct skip_extension_line : plus< not_one< '\n' > > {};
 struct extension_item : sor< try_catch< extension_line >, skip_extension_line > {};
 struct extension_lines : star< ws, at< extension_start >, extension_item > {};
@@ -125,7 +125,7 @@ struct actuator_file : seq< ws, actuator_body, ws, must< actuator_file_end > > {
 
 struct sensor_count : seq< whole > {};
 struct actuator_count : seq< whole > {};
-struct actuator_starts : seq< name, sep, digit > {};
+struct actuator_starts : seq< name, blanks, opt< one< ',' >, blanks >, digit > {};  // name and address on one line
 struct itask_sensors : star< sep, at< alpha >, sor< try_catch< itask_sensor >, skip_sensor > > {};
 struct itask_actuators : star< sep, at< actuator_starts >, sor< try_catch< actuator_body >, skip_actuator > > {};
 struct itask_relationships : star< sep, at< alpha >, sor< try_catch< relationship >, skip_relationship > > {};
