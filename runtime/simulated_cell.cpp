@@ -1,0 +1,394 @@
+#include "runtime/simulated_cell.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "runtime/definition_error.hpp"
+#include "runtime/named_table.hpp"
+
+namespace slp {
+namespace {
+
+bool finite(const Vector6& v) { return v.allFinite(); }
+
+double turn_degrees(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * degrees_per_radian; }
+
+}  // namespace
+
+SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states, std::uint64_t seed,
+                             const ClockCosts& costs)
+    : random_(seed), clock_(costs) {
+  actuator_by_address_.fill(-1);
+  for (const Actuator& actuator : task.actuators()) {
+    const int index = static_cast<int>(actuators_.size());
+    actuators_.emplace_back(actuator);
+    actuator_index_.emplace(name_key(actuator.name()), index);
+    // Two actuators on one address: the first answers, as on a bus.
+    if (actuator_by_address_[actuator.address()] < 0) actuator_by_address_[actuator.address()] = index;
+  }
+  for (const Sensor& definition : task.sensors()) {
+    if (definition.attributes().size() > max_sensor_attributes) {
+      throw DefinitionError(
+          DefinitionKind::sensor, definition.name(),
+          fmt::format("sensor `{}` has {} attributes; a reply carries at most {}", definition.name(),
+                      definition.attributes().size(), max_sensor_attributes));
+    }
+    SimSensor sensor;
+    sensor.name = definition.name();
+    sensor.address = definition.address();
+    sensor.activation = definition.activation();
+    sensor.is_static = definition.is_static();
+    sensor.definition = std::make_shared<const Sensor>(definition);
+    for (std::size_t i = 0; i < definition.attributes().size(); ++i) {
+      // The effective size function of model.md §2.2, through the shared copy of the definition.
+      SizeFunction size = [owner = sensor.definition, i](double error) { return owner->size(i, error); };
+      sensor.attributes.emplace_back(definition.attribute(i), size);
+      sensor.any_turns = sensor.any_turns || sensor.attributes.back().turns();
+    }
+    if (sensor.is_static) {
+      sensor.X_world_sensor = task.X_world_sensor(definition.name());
+    } else {
+      for (const SimulatedActuator& actuator : actuators_) {
+        sensor.X_actuator_sensor.push_back(task.X_actuator_sensor(actuator.name(), definition.name()));
+      }
+    }
+    sensor.noise = definition.noise();
+    sensor.noise_sd = sensor.noise.cwiseSqrt();
+    sensor_index_.emplace(name_key(sensor.name), static_cast<int>(sensors_.size()));
+    sensors_.push_back(std::move(sensor));
+  }
+  for (const State& definition : states) {
+    SimState state;
+    state.name = definition.name();
+    state.taught = definition.taught();
+    state.variance = definition.system_noise();
+    update_truth(state);
+    state_index_.emplace(name_key(state.name), static_cast<int>(states_.size()));
+    states_.push_back(std::move(state));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Truth
+
+void SimulatedCell::update_truth(SimState& state) {
+  // Every contribution is a correction; they are summed component by component and applied once
+  // to the taught value (exact for translations, to first order for turns).
+  const Vector6 total = state.offset + state.drift + state.relocation + state.working + state.deviation;
+  state.X_true = (state.taught + Correction(total)).transform();
+}
+
+Vector6 SimulatedCell::true_offset(const SimState& index_state) const {
+  return as_offset(index_state.taught).vector() + index_state.offset;
+}
+
+Correction SimulatedCell::sensor_error(const SimSensor& sensor) const {
+  if (context_actuator_ < 0 || context_state_ < 0) return Correction();
+  const Eigen::Isometry3d& X_world_actuator =
+      actuators_[static_cast<std::size_t>(context_actuator_)].X_true();
+  const Eigen::Isometry3d& X_world_location = states_[static_cast<std::size_t>(context_state_)].X_true;
+  // The error motion E (world frame) takes the actuator onto the location: E · X_actuator =
+  // X_location. In the sensor's frame it is X_sensor_world · E · X_world_sensor (the inverse of
+  // model.md §2.4), with the sensor where it really is: on the true pose for a dynamic sensor.
+  Eigen::Isometry3d E_sensor;
+  if (sensor.is_static) {
+    if (!sensor.X_world_sensor) return Correction();
+    const Eigen::Isometry3d& X_world_sensor = *sensor.X_world_sensor;
+    E_sensor = X_world_sensor.inverse(Eigen::Isometry) * X_world_location *
+               X_world_actuator.inverse(Eigen::Isometry) * X_world_sensor;
+  } else {
+    const auto& X_actuator_sensor = sensor.X_actuator_sensor[static_cast<std::size_t>(context_actuator_)];
+    if (!X_actuator_sensor) return Correction();
+    // X_sensor_world · X_location · X_actuator⁻¹ · X_world_sensor with X_world_sensor =
+    // X_world_actuator · X_actuator_sensor: the location seen from the tool, in the sensor frame.
+    E_sensor = X_actuator_sensor->inverse(Eigen::Isometry) * X_world_actuator.inverse(Eigen::Isometry) *
+               X_world_location * *X_actuator_sensor;
+  }
+  // Referred to the sensor's origin, the correction model.md §2.3 writes the attribute's moves in.
+  Correction error;
+  error.translation = E_sensor.translation();
+  if (sensor.any_turns) error.rotation = rotation_vector_of(E_sensor.linear());
+  return error;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Devices
+
+SensorReply SimulatedCell::read(const SensorRequest& request) {
+  SensorReply reply;
+  SimSensor* sensor = nullptr;
+  for (SimSensor& candidate : sensors_) {
+    if (candidate.address == request.address && candidate.activation == request.activation) {
+      sensor = &candidate;
+      break;
+    }
+  }
+  if (sensor == nullptr) {
+    reply.terminator = device_code::no_such_device;
+    return reply;
+  }
+  clock_.advance_reading();
+  if (sensor->failed) {
+    reply.terminator = device_code::sensor_failure;
+    return reply;
+  }
+  Correction seen = sensor_error(*sensor);
+  // Measurement noise: one draw per sensor-frame component with a non-zero variance, in a fixed
+  // order, added to the error the sensor sees; each attribute then sees its projection, so the
+  // variance of an attribute is Σ axisᵢ² σᵢ² over the components it looks along.
+  for (int i = 0; i < 3; ++i) {
+    if (sensor->noise_sd[i] > 0.0) seen.translation[i] += sensor->noise_sd[i] * random_.normal();
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (sensor->noise_sd[3 + i] > 0.0) seen.rotation[i] += sensor->noise_sd[3 + i] * random_.normal();
+  }
+  reply.count = sensor->attributes.size();
+  for (std::size_t i = 0; i < reply.count; ++i) {
+    const SimulatedAttribute& attribute = sensor->attributes[i];
+    reply.values[i] = attribute.reading(attribute.move_size(seen), sensor->set_points[i]);
+  }
+  return reply;
+}
+
+ActuatorReply SimulatedCell::move_to(SimulatedActuator& actuator, const ActuatorRequest& request) {
+  if (actuator.stopped) return {device_code::stopped, {}};
+  if (!finite(request.pose.vector())) return {device_code::bad_argument, {}};
+  if (actuator.speed_percent <= 0.0) return {device_code::zero_speed, {}};
+  const Eigen::Isometry3d X_from = actuator.X_commanded();
+  actuator.move_to(request.pose, random_);
+  const Eigen::Isometry3d& X_to = actuator.X_commanded();
+  clock_.advance_motion((X_to.translation() - X_from.translation()).norm(),
+                        turn_degrees(X_to.linear() * X_from.linear().transpose()), actuator.speed_percent);
+  if (!request.state.empty()) actuator.store_state(request.state, request.pose);
+  return {};
+}
+
+ActuatorReply SimulatedCell::command(const ActuatorRequest& request) {
+  if (request.address < 0 || request.address > 255 || actuator_by_address_[request.address] < 0) {
+    return {device_code::no_such_device, {}};
+  }
+  SimulatedActuator& actuator = actuators_[static_cast<std::size_t>(actuator_by_address_[request.address])];
+  switch (request.command) {
+    case ActuatorCommand::set_speed:
+    case ActuatorCommand::set_acceleration: {
+      if (!(request.value >= 0.0 && request.value <= 100.0)) return {device_code::bad_argument, {}};
+      (request.command == ActuatorCommand::set_speed ? actuator.speed_percent
+                                                     : actuator.acceleration_percent) = request.value;
+      return {};
+    }
+    case ActuatorCommand::move_to_state:
+    case ActuatorCommand::move_to_state_joint:
+    case ActuatorCommand::move_to_state_line:
+      return move_to(actuator, request);
+    case ActuatorCommand::define_state: {
+      if (request.state.empty()) return {device_code::bad_argument, {}};
+      // The teach-pendant "here": the controller stores where it believes it stands, and the
+      // state's truth is anchored there (its offset and noises still apply).
+      const Pose here = actuator.commanded_pose();
+      actuator.store_state(request.state, here);
+      teach(request.state, here);
+      return {device_success, here};
+    }
+    case ActuatorCommand::move_by: {
+      if (actuator.stopped) return {device_code::stopped, {}};
+      if (!finite(request.correction.vector())) return {device_code::bad_argument, {}};
+      actuator.move_by(request.correction, random_);
+      clock_.advance_move();
+      return {};
+    }
+    case ActuatorCommand::shift_state: {
+      const Pose* stored = actuator.stored_state(request.state);
+      if (stored == nullptr) return {device_code::unknown_state, {}};
+      if (!finite(request.correction.vector())) return {device_code::bad_argument, {}};
+      actuator.store_state(request.state, *stored + request.correction);
+      return {};
+    }
+    case ActuatorCommand::report_pose:
+      return {device_success, actuator.commanded_pose()};
+    case ActuatorCommand::report_state: {
+      const Pose* stored = actuator.stored_state(request.state);
+      if (stored == nullptr) return {device_code::unknown_state, {}};
+      return {device_success, *stored};
+    }
+    case ActuatorCommand::initialise:
+      actuator.stopped = false;
+      return {};
+    case ActuatorCommand::halt:
+      return {};
+    case ActuatorCommand::emergency_stop:
+      actuator.stopped = true;
+      return {};
+  }
+  return {device_code::unknown_command, {}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// SimulationControl: what the engine tells the simulator
+
+void SimulatedCell::working_at(std::string_view actuator, std::string_view state) {
+  context_actuator_ = index_of(actuator_index_, actuator, "actuator");
+  context_state_ = state.empty() ? -1 : index_of(state_index_, state, "state");
+}
+
+void SimulatedCell::set_point(std::string_view sensor, std::string_view attribute, double value) {
+  SimSensor& s = sensor_named(sensor);
+  const auto index = s.definition->attribute_index(attribute);
+  if (!index) {
+    throw std::invalid_argument(
+        fmt::format("simulated cell: sensor `{}` has no attribute `{}`", s.name, attribute));
+  }
+  s.set_points[*index] = value;
+}
+
+void SimulatedCell::new_cycle(std::string_view state) {
+  SimState& s = state_named(state);
+  // The location steps by the mean between cycles (model.md §8's state model), so the first
+  // cycle sees no drift; the deviation is drawn afresh every cycle and does not accumulate.
+  if (s.cycles > 0) s.drift += s.mean;
+  for (int i = 0; i < 6; ++i) s.deviation[i] = random_.normal(0.0, s.variance[i]);
+  ++s.cycles;
+  update_truth(s);
+}
+
+void SimulatedCell::teach(std::string_view state, const Pose& X_taught) {
+  if (const auto found = state_index_.find(name_key(state)); found != state_index_.end()) {
+    SimState& s = states_[static_cast<std::size_t>(found->second)];
+    s.taught = X_taught;
+    update_truth(s);
+    return;
+  }
+  SimState s;
+  s.name = std::string(state);
+  s.taught = X_taught;
+  update_truth(s);
+  state_index_.emplace(name_key(state), static_cast<int>(states_.size()));
+  states_.push_back(std::move(s));
+}
+
+void SimulatedCell::index(std::string_view state, std::string_view index_state) {
+  const Vector6 step = true_offset(state_named(index_state));
+  SimState& s = state_named(state);
+  s.relocation += step;
+  update_truth(s);
+}
+
+void SimulatedCell::advance_working_copy(std::string_view state, std::string_view index_state) {
+  const Vector6 step = true_offset(state_named(index_state));
+  SimState& s = state_named(state);
+  s.working += step;
+  update_truth(s);
+}
+
+void SimulatedCell::end_indexing(std::string_view state) {
+  SimState& s = state_named(state);
+  s.working.setZero();
+  update_truth(s);
+}
+
+// ---------------------------------------------------------------------------------------------
+// SimulationControl: the simulation statements
+
+namespace {
+
+void check_variance(const Vector6& variance, const char* what, std::string_view name) {
+  if (!((variance.array() >= 0.0).all() && variance.allFinite())) {
+    throw std::invalid_argument(
+        fmt::format("simulated cell: the {} of `{}` must be finite and not negative", what, name));
+  }
+}
+
+}  // namespace
+
+void SimulatedCell::simulate_measurement_noise(std::string_view sensor, const Vector6& variance) {
+  check_variance(variance, "measurement noise", sensor);
+  SimSensor& s = sensor_named(sensor);
+  s.noise = variance;
+  s.noise_sd = variance.cwiseSqrt();
+}
+
+void SimulatedCell::simulate_system_noise(std::string_view state, const Vector6& variance,
+                                          const Vector6& mean) {
+  check_variance(variance, "system noise", state);
+  if (!mean.allFinite())
+    throw std::invalid_argument(fmt::format("simulated cell: the drift of `{}` must be finite", state));
+  SimState& s = state_named(state);
+  s.variance = variance;
+  s.mean = mean;
+}
+
+void SimulatedCell::simulate_actuator_noise(std::string_view actuator, const Vector6& variance) {
+  check_variance(variance, "actuator noise", actuator);
+  actuator_named(actuator).set_noise(variance);
+}
+
+void SimulatedCell::simulate_offset(std::string_view state, const Vector6& offset) {
+  if (!offset.allFinite())
+    throw std::invalid_argument(fmt::format("simulated cell: the offset of `{}` must be finite", state));
+  SimState& s = state_named(state);
+  s.offset = offset;
+  update_truth(s);
+}
+
+void SimulatedCell::simulate_failure(std::string_view sensor, bool failed) {
+  sensor_named(sensor).failed = failed;
+}
+
+// ---------------------------------------------------------------------------------------------
+// SimulationControl: the truth
+
+Pose SimulatedCell::true_location(std::string_view state) const {
+  return Pose::from_transform(state_named(state).X_true);
+}
+
+Pose SimulatedCell::true_pose(std::string_view actuator) const {
+  return Pose::from_transform(actuator_named(actuator).X_true());
+}
+
+Vector6 SimulatedCell::true_error(std::string_view actuator, std::string_view state) const {
+  const Eigen::Isometry3d& X_actuator = actuator_named(actuator).X_true();
+  const Eigen::Isometry3d& X_location = state_named(state).X_true;
+  // difference() of correction.hpp: X_location + error = X_actuator.
+  return Correction(X_actuator.translation() - X_location.translation(),
+                    rotation_vector_of(X_actuator.linear() * X_location.linear().transpose()))
+      .vector();
+}
+
+TrueNoise SimulatedCell::true_noise(std::string_view state, std::string_view sensor,
+                                    std::string_view actuator) const {
+  const SimState& s = state_named(state);
+  return TrueNoise{s.variance, s.mean, sensor_named(sensor).noise, actuator_named(actuator).noise()};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Names
+
+int SimulatedCell::index_of(const std::unordered_map<std::string, int>& table, std::string_view name,
+                            const char* kind) const {
+  const auto found = table.find(name_key(name));
+  if (found == table.end())
+    throw std::invalid_argument(fmt::format("simulated cell: no {} `{}`", kind, name));
+  return found->second;
+}
+
+SimulatedCell::SimSensor& SimulatedCell::sensor_named(std::string_view name) {
+  return sensors_[static_cast<std::size_t>(index_of(sensor_index_, name, "sensor"))];
+}
+const SimulatedCell::SimSensor& SimulatedCell::sensor_named(std::string_view name) const {
+  return sensors_[static_cast<std::size_t>(index_of(sensor_index_, name, "sensor"))];
+}
+SimulatedActuator& SimulatedCell::actuator_named(std::string_view name) {
+  return actuators_[static_cast<std::size_t>(index_of(actuator_index_, name, "actuator"))];
+}
+const SimulatedActuator& SimulatedCell::actuator_named(std::string_view name) const {
+  return actuators_[static_cast<std::size_t>(index_of(actuator_index_, name, "actuator"))];
+}
+SimulatedCell::SimState& SimulatedCell::state_named(std::string_view name) {
+  return states_[static_cast<std::size_t>(index_of(state_index_, name, "state"))];
+}
+const SimulatedCell::SimState& SimulatedCell::state_named(std::string_view name) const {
+  return states_[static_cast<std::size_t>(index_of(state_index_, name, "state"))];
+}
+
+}  // namespace slp
