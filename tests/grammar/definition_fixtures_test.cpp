@@ -235,4 +235,62 @@ TEST_CASE("the areacam cell loads, with a static sensor related to the world", "
   CHECK(states.states[1].tolerance.values == Six{0.1, 0.1, 0.1, 0.01, 0.01, 0.01});
 }
 
+TEST_CASE("the project's installed tasks add size functions and ranges to the fixtures",
+          "[definitions][fixtures]") {
+  const SourceFile layup_file = fixture("layup/layup.itask");
+  const InstalledTaskRecord layup = loaded(parse_installed_task(layup_file));
+  const SourceFile original_file = fixture("layup/itask");
+  const InstalledTaskRecord original = loaded(parse_installed_task(original_file));
+  REQUIRE(layup.sensors.size() == original.sensors.size());
+  CHECK(layup.sensors[0].noise.values == original.sensors[0].noise.values);
+  CHECK(layup.relationships.size() == original.relationships.size());
+  const SensorRecord& camera = sensor(layup, "camera");
+  REQUIRE(camera.size_functions.size() == 1);
+  CHECK_FALSE(camera.size_functions[0].attribute);
+  CHECK(camera.size_functions[0].expression_text == "error / 10");
+  REQUIRE(camera.ranges.size() == 2);
+  CHECK(camera.ranges[0].attribute.key == "btow");
+  CHECK(camera.ranges[0].low == 1);
+  CHECK(camera.ranges[1].attribute.key == "wtob");
+  CHECK(camera.ranges[1].high == 255);
+  const SensorRecord& force = sensor(layup, "force");
+  REQUIRE(force.size_functions.size() == 1);
+  CHECK(force.size_functions[0].expression_text == "error * 0.5");
+  REQUIRE(force.ranges.size() == 1);
+  CHECK(force.ranges[0].high == 60);
+
+  const SourceFile pegs_file = fixture("pegs/pegs.itask");
+  const InstalledTaskRecord pegs = loaded(parse_installed_task(pegs_file));
+  const SensorRecord& tactile = sensor(pegs, "tactile");
+  REQUIRE(tactile.size_functions.size() == 2);
+  CHECK(tactile.size_functions[1].attribute->key == "angle");
+  CHECK(tactile.size_functions[1].expression_text == "error * 0.5");
+  CHECK(sensor(pegs, "ircc").ranges.size() == 3);
+  CHECK(sensor(pegs, "ircc").ranges[2].low == -128);
+
+  const SourceFile areacam_file = fixture("areacam/areacam.itask");
+  const InstalledTaskRecord areacam = loaded(parse_installed_task(areacam_file));
+  CHECK(sensor(areacam, "areacam").kind == SensorKind::static_sensor);
+  CHECK(sensor(areacam, "areacam").size_functions[0].expression_text == "error / 2");
+  CHECK(sensor(areacam, "force").ranges[0].high == 60);
+}
+
+TEST_CASE("the project's pegs states give OPEN a real system noise and tolerance in x",
+          "[definitions][fixtures]") {
+  const SourceFile original_file = fixture("pegs/states");
+  const StateFileRecord original = loaded(parse_state_file(original_file));
+  const SourceFile own_file = fixture("pegs/pegs.states");
+  const StateFileRecord own = loaded(parse_state_file(own_file));
+  REQUIRE(own.states.size() == original.states.size());
+  for (std::size_t i = 0; i + 1 < own.states.size(); ++i) {
+    CHECK(own.states[i].name.spelling == original.states[i].name.spelling);
+    CHECK(own.states[i].system_noise.values == original.states[i].system_noise.values);
+    CHECK(own.states[i].tolerance.values == original.states[i].tolerance.values);
+  }
+  const StateRecord& open = own.states.back();
+  CHECK(open.name.spelling == "OPEN");
+  CHECK(open.system_noise.values[0] > 0);
+  CHECK(open.tolerance.values[0] > 0);
+}
+
 }  // namespace slp
