@@ -137,13 +137,16 @@ struct Condition {
 //   MOVE act ACHIEVING conds
 //   MOVE act STRAIGHT TO state [IN n STEPS] [ACHIEVING conds]
 //   MOVE act BY vector
+//
+// The optional expressions of statements are held by pointer (null when absent): an Expression is
+// large, and a statement holding several inline would make every statement as large.
 struct MoveStatement {
   Name actuator;
-  std::optional<Name> target;       // the state after TO
-  bool straight = false;            // STRAIGHT TO
-  std::optional<Expression> steps;  // IN n STEPS
-  std::optional<Name> indexed_by;   // INDEXED BY index
-  std::optional<Expression> by;     // BY vector (a VectorExpression), mm and degrees, world frame
+  std::optional<Name> target;         // the state after TO
+  bool straight = false;              // STRAIGHT TO
+  std::unique_ptr<Expression> steps;  // IN n STEPS, or null
+  std::optional<Name> indexed_by;     // INDEXED BY index
+  std::unique_ptr<Expression> by;     // BY vector (a VectorExpression), mm and degrees, world frame; or null
   std::vector<Condition> conditions;
 };
 
@@ -231,7 +234,7 @@ struct ForStatement {
   Name variable;
   Expression from;
   Expression to;
-  std::optional<Expression> step;
+  std::unique_ptr<Expression> step;  // or null: step 1
   Block body;
 };
 
@@ -274,7 +277,7 @@ struct SimulateMeasurementNoiseStatement {
 struct SimulateSystemNoiseStatement {
   Name state;
   Expression variance;
-  std::optional<Expression> mean;
+  std::unique_ptr<Expression> mean;  // WITH MEAN, or null
 };
 
 // `SIMULATE ACTUATOR NOISE OF act AS vector`: repeatability variance.

@@ -175,7 +175,7 @@ template <>
 struct action<r::variable_suffix> {
   // A keyword is not a variable (language.md), so `IF THEN` reads as a missing test.
   static bool apply0(ProgramBuilder& b) {
-    if (b.keywords_are_not_variables() && is_keyword(b.names.back().key)) {
+    if (is_keyword(b.names.back().key)) {
       b.names.pop_back();
       return false;
     }
@@ -243,7 +243,7 @@ template <typename Rule>
 struct keyword_name_check {
   static void apply0(ProgramBuilder& b) {
     const Name& name = b.names.back();
-    if (!b.keywords_are_not_variables() || !is_keyword(name.key)) return;
+    if (!is_keyword(name.key)) return;
     b.report_at(name.range, fmt::format("`{}` is a keyword and cannot name {}", name.spelling, Rule::what));
     throw r::syntax_error{};
   }
@@ -358,8 +358,8 @@ struct build_move {
     move.straight = p.has(ProgramBuilder::straight);
     if (p.name_count() >= 2) move.target = p.name();
     if (p.has(ProgramBuilder::indexed)) move.indexed_by = p.name();
-    if (p.has(ProgramBuilder::steps)) move.steps = p.expression();
-    if (p.has(ProgramBuilder::moved_by)) move.by = p.expression();
+    if (p.has(ProgramBuilder::steps)) move.steps = std::make_unique<Expression>(p.expression());
+    if (p.has(ProgramBuilder::moved_by)) move.by = std::make_unique<Expression>(p.expression());
     move.conditions = take_since(p.b.conditions, p.frame.conditions);
     return move;
   }
@@ -434,8 +434,8 @@ struct build_name_and_vector {
 
 struct build_system_noise {
   static SimulateSystemNoiseStatement build(Pieces& p) {
-    SimulateSystemNoiseStatement s{p.name(), p.expression(), std::nullopt};
-    if (p.expression_count() == 2) s.mean = p.expression();
+    SimulateSystemNoiseStatement s{p.name(), p.expression(), nullptr};
+    if (p.expression_count() == 2) s.mean = std::make_unique<Expression>(p.expression());
     return s;
   }
 };
@@ -514,7 +514,7 @@ struct build_for {
     s.variable = p.name();
     s.from = p.expression();
     s.to = p.expression();
-    if (p.expression_count() == 3) s.step = p.expression();
+    if (p.expression_count() == 3) s.step = std::make_unique<Expression>(p.expression());
     s.body = std::move(bodies.front());
     return s;
   }
@@ -627,10 +627,9 @@ struct control : pegtl::normal<Rule> {
       }
       ++b.block_depth;
       const depth_guard guard{b.block_depth};
-      b.open_blocks.emplace_back();
+      b.open_body();
       const bool matched = pegtl::normal<Rule>::template match<A, M, Action, Control>(in, b);
-      b.done_blocks.push_back(std::move(b.open_blocks.back()));
-      b.open_blocks.pop_back();
+      b.close_body();
       return matched;
     } else if constexpr (!program_messages::expected<Rule>.empty() || requires { Rule::spelling; }) {
       // `must<>` does not rewind a rule that failed half-way (`THEN` read as a name in `IF x > THEN`);
@@ -676,13 +675,13 @@ struct control<r::statement> : pegtl::normal<r::statement> {
 
 using input = pegtl::memory_input<pegtl::tracking_mode::lazy, pegtl::eol::lf_crlf>;
 
-// language.md, *Lexical rules*: the keywords, sorted for a binary search.
+// language.md, *Lexical rules*: the reserved keywords and the functions, sorted for a binary search.
 constexpr auto sorted_keywords = []<typename... Keywords>(pegtl::type_list<Keywords...>) {
   std::array<std::string_view, sizeof...(Keywords) + 6> words{
       Keywords::spelling..., "ABS", "SQRT", "MIN", "MAX", "FLOOR", "ROUND"};
   std::sort(words.begin(), words.end());
   return words;
-}(r::all_keywords{});
+}(r::reserved_keywords{});
 
 }  // namespace
 
@@ -698,7 +697,7 @@ bool is_keyword(std::string_view key) {
 }
 
 ParseResult parse(const SourceFile& source) {
-  ProgramBuilder builder(source, true);
+  ProgramBuilder builder(source);
   input in(source.text().data(), source.text().size(), *source.name());
   try {
     if (!pegtl::parse<r::program, action, control>(in, builder)) {
@@ -716,7 +715,7 @@ ParseResult parse(std::string_view text, std::string filename) {
 }
 
 ExpressionResult parse_expression(const SourceFile& source) {
-  ProgramBuilder builder(source, false);
+  ProgramBuilder builder(source);
   input in(source.text().data(), source.text().size(), *source.name());
   ExpressionResult result;
   try {

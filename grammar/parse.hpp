@@ -38,8 +38,10 @@ struct ExpressionResult {
 // `error / 10` (files.md). Positions are relative to `source`.
 ExpressionResult parse_expression(const SourceFile& source);
 
-// Whether `key` (lower case) is a keyword of the language, which a LET or FOR variable or a task
-// may not be named (language.md, *Lexical rules*). The function names count as keywords.
+// Whether `key` (lower case) is a reserved keyword, which a LET or FOR variable or a task may not be
+// named (language.md, *Lexical rules*): the words that start a statement or stand next to an
+// expression (`MOVE`, `END`, `TO`, `AND`, `THEN`, ...) and the function names. Words that only follow
+// another keyword (`SPEED`, `OFFSET`, `ERROR`, `NOISE`, ...) are free.
 bool is_keyword(std::string_view key);
 
 }  // namespace slp

@@ -19,10 +19,7 @@ void truncate(std::vector<T>& items, std::size_t size) {
 
 }  // namespace
 
-ProgramBuilder::ProgramBuilder(const SourceFile& source, bool keywords_are_not_variables)
-    : source_(source), text_(source.text()), keywords_are_not_variables_(keywords_are_not_variables) {
-  open_blocks.emplace_back();
-}
+ProgramBuilder::ProgramBuilder(const SourceFile& source) : source_(source), text_(source.text()) {}
 
 std::size_t ProgramBuilder::trim_back(std::size_t offset) const {
   while (offset > 0 && (text_[offset - 1] == ' ' || text_[offset - 1] == '\t')) --offset;
@@ -93,8 +90,8 @@ void ProgramBuilder::report_not_a_statement(std::size_t offset) {
 
 void ProgramBuilder::open_frame(std::size_t begin) {
   frames_.push_back(Frame{begin, expressions.size(), names.size(), conditions.size(), strings.size(),
-                          print_items.size(), marks.size(), done_blocks.size(), open_blocks.size(),
-                          open_blocks.back().size(), 0});
+                          print_items.size(), marks.size(), statements.size(), body_marks.size(),
+                          done_blocks.size(), 0});
 }
 
 void ProgramBuilder::restore_frame() {
@@ -106,10 +103,29 @@ void ProgramBuilder::restore_frame() {
   truncate(strings, f.strings);
   truncate(print_items, f.print_items);
   truncate(marks, f.marks);
+  truncate(statements, f.statements);
+  truncate(body_marks, f.body_marks);
   truncate(done_blocks, f.done_blocks);
-  truncate(open_blocks, f.open_blocks);
-  truncate(open_blocks.back(), f.block_statements);
 }
+
+namespace {
+
+Block take_statements(std::vector<Statement>& statements, std::size_t mark) {
+  Block block;
+  block.reserve(statements.size() - mark);
+  for (std::size_t i = mark; i < statements.size(); ++i) block.push_back(std::move(statements[i]));
+  truncate(statements, mark);
+  return block;
+}
+
+}  // namespace
+
+void ProgramBuilder::close_body() {
+  done_blocks.push_back(take_statements(statements, body_marks.back()));
+  body_marks.pop_back();
+}
+
+Block ProgramBuilder::take_program() { return take_statements(statements, 0); }
 
 Expression ProgramBuilder::pop_expression() {
   Expression e = std::move(expressions.back());

@@ -33,13 +33,11 @@ class ProgramBuilder {
   struct Frame {
     std::size_t begin = 0;  // byte offset of the statement's first character
     std::size_t expressions = 0, names = 0, conditions = 0, strings = 0, print_items = 0, marks = 0;
-    std::size_t done_blocks = 0, open_blocks = 0, block_statements = 0;
+    std::size_t statements = 0, body_marks = 0, done_blocks = 0;
     unsigned flags = 0;
   };
 
-  // `keywords_are_not_variables`: false for lone expressions such as size functions, whose
-  // variable (`error`) is a keyword of programs.
-  ProgramBuilder(const SourceFile& source, bool keywords_are_not_variables);
+  explicit ProgramBuilder(const SourceFile& source);
 
   std::string_view text() const { return text_; }
   std::size_t offset(const char* p) const { return static_cast<std::size_t>(p - text_.data()); }
@@ -49,7 +47,6 @@ class ProgramBuilder {
   // Positions are asked for mostly in increasing order: lines are counted on from the last one.
   SourcePosition position(std::size_t offset);
   Name make_name(std::size_t begin, std::size_t end);
-  bool keywords_are_not_variables() const { return keywords_are_not_variables_; }
 
   void report(std::size_t begin, std::size_t end, std::string message);
   void report_at(SourceRange range, std::string message);
@@ -63,7 +60,7 @@ class ProgramBuilder {
   // Takes back everything the innermost statement has pushed, then forgets its frame.
   void restore_frame();
   Frame& frame() { return frames_.back(); }
-  bool inside_block() const { return open_blocks.size() > 1; }
+  bool inside_block() const { return !body_marks.empty(); }
 
   Expression pop_expression();
   Name pop_name();
@@ -72,9 +69,13 @@ class ProgramBuilder {
   // being filled.
   template <typename Node>
   void finish(Node&& node) {
-    open_blocks.back().push_back(Statement{range(frame().begin, statement_end), std::forward<Node>(node)});
+    statements.push_back(Statement{range(frame().begin, statement_end), std::forward<Node>(node)});
   }
-  Block take_program() { return std::move(open_blocks.front()); }
+  // A body begins: the statements from here on are its own.
+  void open_body() { body_marks.push_back(statements.size()); }
+  // A body ends: its statements, in a block of their own, wait in done_blocks for their statement.
+  void close_body();
+  Block take_program();
   std::vector<Diagnostic> take_diagnostics();
 
   // The pieces, pushed and popped by the actions.
@@ -84,16 +85,18 @@ class ProgramBuilder {
   std::vector<StringLiteral> strings;
   std::vector<PrintItem> print_items;
   std::vector<std::size_t> marks;  // expressions.size() at each open `(`
-  std::vector<Block> open_blocks;  // [0] is the program, then the bodies being read
-  std::vector<Block> done_blocks;  // bodies read, waiting for their statement
-  std::size_t statement_end = 0;   // byte offset where the last statement's text ended
+  // The statements of the program and of the bodies being read, one stack so that a block is
+  // allocated once, at its exact size, when it ends.
+  std::vector<Statement> statements;
+  std::vector<std::size_t> body_marks;  // statements.size() where each open body began
+  std::vector<Block> done_blocks;       // bodies read, waiting for their statement
+  std::size_t statement_end = 0;        // byte offset where the last statement's text ended
   int expression_depth = 0;
   int block_depth = 0;
 
  private:
   const SourceFile& source_;
   std::string_view text_;
-  bool keywords_are_not_variables_;
   std::vector<Frame> frames_;
   std::vector<Diagnostic> diagnostics_;
   std::size_t scanned_ = 0;     // offsets before this have had their line breaks counted

@@ -108,15 +108,16 @@ struct kw_wait : keyword<TAO_PEGTL_ISTRING("wait")> {};
 struct kw_while : keyword<TAO_PEGTL_ISTRING("while")> {};
 struct kw_with : keyword<TAO_PEGTL_ISTRING("with")> {};
 
-// Every keyword, for is_keyword() (parse.hpp).
-using all_keywords =
-    type_list<kw_abort, kw_acceleration, kw_achieving, kw_actuator, kw_and, kw_as, kw_at, kw_between, kw_by,
-              kw_define, kw_else, kw_emergency, kw_end, kw_error, kw_failure, kw_feed_forward, kw_for,
-              kw_from, kw_halt, kw_if, kw_in, kw_index, kw_indexed, kw_indexing, kw_initialize, kw_let,
-              kw_mean, kw_measurement, kw_move, kw_noise, kw_not, kw_of, kw_offset, kw_or, kw_perform,
-              kw_position, kw_positions, kw_print, kw_recovery, kw_repeat, kw_seconds, kw_set, kw_shift,
-              kw_simulate, kw_speed, kw_states, kw_step, kw_steps, kw_stop, kw_straight, kw_system, kw_task,
-              kw_teach, kw_then, kw_times, kw_to, kw_use, kw_wait, kw_while, kw_with>;
+// The keywords a LET or FOR variable or a task may not be named (is_keyword(), parse.hpp): those
+// that start a statement and those that stand next to an expression, where a variable of the same
+// name would make the sentence ambiguous or its error unreadable. The others (`SPEED`, `OFFSET`,
+// `ERROR`, ...) only ever follow another keyword and stay free for variables.
+using reserved_keywords =
+    type_list<kw_abort, kw_achieving, kw_and, kw_as, kw_between, kw_by, kw_define, kw_else, kw_emergency,
+              kw_end, kw_feed_forward, kw_for, kw_from, kw_halt, kw_if, kw_in, kw_index, kw_indexed,
+              kw_initialize, kw_let, kw_move, kw_not, kw_of, kw_or, kw_perform, kw_print, kw_repeat,
+              kw_seconds, kw_set, kw_shift, kw_simulate, kw_step, kw_steps, kw_straight, kw_task, kw_teach,
+              kw_then, kw_times, kw_to, kw_use, kw_wait, kw_while, kw_with>;
 
 // A name in a position where any word will do: devices, states, sensors and attributes may be
 // called like keywords (`MOVE puma TO end`; language.md, *Keywords are not reserved*).
