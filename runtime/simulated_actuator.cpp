@@ -14,6 +14,24 @@ bool same_name(std::string_view a, std::string_view b) {
   return true;
 }
 
+// The rotation of a rotation vector in degrees (as rotation_of), by Rodrigues' formula with the
+// series of sin θ / θ and (1 − cos θ) / θ² below 0.01 rad, where they are exact to double
+// precision (the next terms are below 1e-20): repeatability errors are turns of thousandths of a
+// degree, and this saves the trigonometry on every move.
+Eigen::Matrix3d small_turn(const Eigen::Vector3d& rotation_vector_deg) {
+  const Eigen::Vector3d w = rotation_vector_deg * radians_per_degree;
+  const double theta2 = w.squaredNorm();
+  if (theta2 >= 1e-4) return rotation_of(rotation_vector_deg);
+  const double sin_over = 1.0 - theta2 / 6.0 * (1.0 - theta2 / 20.0 * (1.0 - theta2 / 42.0));
+  const double one_minus_cos_over =
+      0.5 * (1.0 - theta2 / 12.0 * (1.0 - theta2 / 30.0 * (1.0 - theta2 / 56.0)));
+  Eigen::Matrix3d W;
+  W << 0, -w.z(), w.y(),  //
+      w.z(), 0, -w.x(),   //
+      -w.y(), w.x(), 0;
+  return Eigen::Matrix3d::Identity() + sin_over * W + one_minus_cos_over * (W * W);
+}
+
 }  // namespace
 
 Pose quantised(const Pose& X, const Vector6& resolution) {
@@ -39,6 +57,16 @@ void SimulatedActuator::set_noise(const Vector6& variance) {
 void SimulatedActuator::move_to(const Pose& target, Random& random) { land(target.transform(), random); }
 
 void SimulatedActuator::move_by(const Correction& d, Random& random) {
+  if (d.rotation == Eigen::Vector3d::Zero() && angles_known_) {
+    // A pure translation keeps the (already rounded) angles: round the position only.
+    for (int i = 0; i < 3; ++i) {
+      const double x = commanded_[i] + d.translation[i];
+      commanded_[i] = resolution_[i] > 0.0 ? std::round(x / resolution_[i]) * resolution_[i] : x;
+    }
+    X_commanded_.translation() = commanded_.head<3>();
+    add_repeatability_error(random);
+    return;
+  }
   // X + d (model.md §1): translate the origin, pre-multiply the rotation.
   Eigen::Isometry3d X_target = X_commanded_;
   X_target.translation() += d.translation;
@@ -48,7 +76,18 @@ void SimulatedActuator::move_by(const Correction& d, Random& random) {
 }
 
 void SimulatedActuator::land(const Eigen::Isometry3d& X_target, Random& random) {
-  X_commanded_ = exact_ ? X_target : quantised(Pose::from_transform(X_target), resolution_).transform();
+  if (exact_) {
+    X_commanded_ = X_target;
+    angles_known_ = false;
+  } else {
+    commanded_ = quantised(Pose::from_transform(X_target), resolution_).vector();
+    X_commanded_ = Pose(commanded_).transform();
+    angles_known_ = true;
+  }
+  add_repeatability_error(random);
+}
+
+void SimulatedActuator::add_repeatability_error(Random& random) {
   X_true_ = X_commanded_;
   if (noiseless_) return;
   // The repeatability error, drawn per component in a fixed order (only where it is not 0).
@@ -58,7 +97,7 @@ void SimulatedActuator::land(const Eigen::Isometry3d& X_target, Random& random) 
   }
   X_true_.translation() += error.head<3>();
   if (error.tail<3>() != Eigen::Vector3d::Zero()) {
-    X_true_.linear() = rotation_of(error.tail<3>()) * X_commanded_.linear();
+    X_true_.linear() = small_turn(error.tail<3>()) * X_commanded_.linear();
   }
 }
 

@@ -35,7 +35,9 @@ class SimulatedActuator {
 
   // Where the controller believes it stands: the last commanded pose rounded to the resolution.
   const Eigen::Isometry3d& X_commanded() const { return X_commanded_; }
-  Pose commanded_pose() const { return Pose::from_transform(X_commanded_); }
+  Pose commanded_pose() const {
+    return angles_known_ ? Pose(commanded_) : Pose::from_transform(X_commanded_);
+  }
   // Where it really stands: the commanded pose plus this move's repeatability error.
   const Eigen::Isometry3d& X_true() const { return X_true_; }
 
@@ -60,6 +62,7 @@ class SimulatedActuator {
 
  private:
   void land(const Eigen::Isometry3d& X_target, Random& random);
+  void add_repeatability_error(Random& random);
 
   std::string name_;
   int address_;
@@ -69,6 +72,10 @@ class SimulatedActuator {
   Vector6 noise_sd_;
   bool noiseless_ = true;
   Eigen::Isometry3d X_commanded_ = Eigen::Isometry3d::Identity();
+  // The commanded pose as rounded (x y z o a t), when known: a move that does not turn keeps the
+  // angles, so it needs no conversion between matrix and Euler angles (the servo's hot path).
+  Vector6 commanded_ = Vector6::Zero();
+  bool angles_known_ = true;
   Eigen::Isometry3d X_true_ = Eigen::Isometry3d::Identity();
   std::vector<std::pair<std::string, Pose>> stored_states_;
 };
