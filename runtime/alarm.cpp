@@ -1,0 +1,25 @@
+#include "runtime/alarm.hpp"
+
+#include <fmt/format.h>
+
+namespace slp {
+
+std::string_view to_string(Alarm::Kind kind) {
+  switch (kind) {
+    case Alarm::Kind::sensor:
+      return "sensor";
+    case Alarm::Kind::actuator:
+      return "actuator";
+    case Alarm::Kind::state:
+      return "state";
+  }
+  return "sensor";
+}
+
+std::string Alarm::message() const {
+  return fmt::format(
+      "estimated noise of {} `{}` in {} is {:.6g}, more than {:g} times its initial value {:.6g}",
+      to_string(kind), name, component_names[static_cast<std::size_t>(component)], value, factor, initial);
+}
+
+}  // namespace slp

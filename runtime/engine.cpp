@@ -1,0 +1,521 @@
+#include "runtime/engine.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "runtime/engine_impl.hpp"
+#include "runtime/noise.hpp"
+#include "runtime/world_correction.hpp"
+
+namespace slp {
+namespace {
+
+std::uint64_t pair_key(int state, int actuator, int sensor) {
+  // A state pair ignores the actuator (model.md §8: one filter per (state, sensor)); an actuator
+  // pair is keyed by the actuator with the top bit set.
+  const std::uint64_t owner = state >= 0 ? static_cast<std::uint64_t>(state)
+                                         : (std::uint64_t{1} << 31) | static_cast<std::uint64_t>(actuator);
+  return (owner << 32) | static_cast<std::uint32_t>(sensor);
+}
+
+}  // namespace
+
+Vector6 PairStatistics::error_rms() const {
+  if (error_samples == 0) return Vector6::Zero();
+  return (error_sum_squares / error_samples).cwiseSqrt();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Impl: construction and lookups
+
+Engine::Impl::Impl(const InstalledTask& task_, StateTable& states_, Devices& devices_,
+                   SimulationControl* simulation_, EngineOptions options_)
+    : task(task_), states(states_), devices(devices_), simulation(simulation_), options(std::move(options_)) {
+  if (options.iteration_limit < 0) options.iteration_limit = 0;
+  task_fingerprint = fingerprint(task);
+  states_fingerprint = fingerprint(states);
+  for (const Actuator& actuator : task.actuators()) {
+    ActuatorSlot slot;
+    slot.definition = &actuator;
+    slot.identity = ActuatorIdentity{actuator.name(), actuator.address()};
+    slot.resolution = actuator.resolution().six();
+    slot.noise = actuator.initial_noise();  // model.md §8
+    slot.watch = NoiseWatch(slot.noise);
+    actuator_index.emplace(&actuator, static_cast<int>(actuators.size()));
+    actuators.push_back(slot);
+  }
+  for (const Sensor& sensor : task.sensors()) {
+    SensorSlot slot;
+    slot.definition = &sensor;
+    slot.identity = SensorIdentity{sensor.name(), sensor.address(), sensor.activation()};
+    slot.request = SensorRequest{sensor.address(), sensor.activation()};
+    slot.is_static = sensor.is_static();
+    slot.noise = sensor.noise();
+    slot.watch = NoiseWatch(slot.noise);
+    if (slot.is_static) {
+      slot.X_world_sensor = task.X_world_sensor(sensor.name());
+    } else {
+      for (const ActuatorSlot& actuator : actuators) {
+        slot.X_actuator_sensor.push_back(task.X_actuator_sensor(actuator.definition->name(), sensor.name()));
+      }
+    }
+    sensor_index.emplace(&sensor, static_cast<int>(sensors.size()));
+    sensors.push_back(std::move(slot));
+  }
+  for (State& state : states) state_slot(state);
+}
+
+int Engine::Impl::sensor_slot(const Sensor& sensor) const {
+  const auto found = sensor_index.find(&sensor);
+  if (found == sensor_index.end()) {
+    throw ServoError(ServoError::Kind::invalid_request,
+                     fmt::format("sensor `{}` is not a sensor of the installed task", sensor.name()));
+  }
+  return found->second;
+}
+
+int Engine::Impl::actuator_slot(const Actuator& actuator) const {
+  const auto found = actuator_index.find(&actuator);
+  if (found == actuator_index.end()) {
+    throw ServoError(ServoError::Kind::invalid_request,
+                     fmt::format("actuator `{}` is not an actuator of the installed task", actuator.name()));
+  }
+  return found->second;
+}
+
+int Engine::Impl::state_slot(const State& state) {
+  if (const auto found = state_index.find(&state); found != state_index.end()) return found->second;
+  // A state added to the table after the engine was made gets its slot on first use.
+  State* mutable_state = states.find(state.name());
+  if (mutable_state != &state) {
+    throw ServoError(ServoError::Kind::invalid_request,
+                     fmt::format("state `{}` is not a state of the engine's state table", state.name()));
+  }
+  StateSlot slot;
+  slot.state = mutable_state;
+  slot.noise = state.system_noise();
+  slot.watch = NoiseWatch(slot.noise);
+  slot.feedback = LongTermFeedback(options.feedback);
+  const int index = static_cast<int>(state_slots.size());
+  state_slots.push_back(std::move(slot));
+  state_index.emplace(&state, index);
+  return index;
+}
+
+int Engine::Impl::find_pair(int state, int actuator, int sensor) const {
+  const auto found = pair_index.find(pair_key(state, actuator, sensor));
+  return found == pair_index.end() ? -1 : found->second;
+}
+
+int Engine::Impl::make_pair(int state, int actuator, int sensor, const Eigen::Isometry3d& X_ws) {
+  if (const int existing = find_pair(state, actuator, sensor); existing >= 0) return existing;
+  const SensorSlot& s = sensors[static_cast<std::size_t>(sensor)];
+  const ActuatorSlot& a = actuators[static_cast<std::size_t>(actuator)];
+  // model.md §8: u from the state (its current estimate), or the actuator's noise for an
+  // (actuator, sensor) pair (§5); v = the sensor noise in the world frame plus, for a dynamic
+  // sensor, the actuator noise. Both use the current estimates (§9.5: they seed later pairs).
+  const Vector6 u = state >= 0 ? state_slots[static_cast<std::size_t>(state)].noise : a.noise;
+  const Vector6 v =
+      initial_measurement_noise(X_ws.linear(), s.noise, s.is_static ? Vector6::Zero() : a.noise);
+  const State* owner = state >= 0 ? state_slots[static_cast<std::size_t>(state)].state : nullptr;
+  pairs.push_back(ServoPair{owner, a.definition, s.definition, KalmanPair(u, v, options.weighting), {}});
+  PairWork w;
+  w.sensor = sensor;
+  w.state = state;
+  w.actuator = state >= 0 ? -1 : actuator;
+  w.moves.reserve(static_cast<std::size_t>(std::min(options.iteration_limit, 1024)) + 1);
+  work.push_back(std::move(w));
+  const int index = static_cast<int>(pairs.size()) - 1;
+  pair_index.emplace(pair_key(state, actuator, sensor), index);
+  return index;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Impl: devices
+
+ActuatorReply Engine::Impl::command(ActuatorSlot& actuator, const ActuatorRequest& request) {
+  const ActuatorReply reply = devices.command(request);
+  check_actuator_reply(reply, actuator.identity, request.command);
+  return reply;
+}
+
+void Engine::Impl::send_speed(ActuatorSlot& actuator, double percent) {
+  // model.md §4: command 1 before a phase only when its speed differs from the last one sent.
+  if (actuator.sent_speed && *actuator.sent_speed == percent) return;
+  command(actuator, ActuatorRequest::set_speed(actuator.identity.address, percent));
+  actuator.sent_speed = percent;
+}
+
+void Engine::Impl::ensure_pose(ActuatorSlot& actuator) {
+  if (actuator.pose_known) return;
+  const ActuatorReply reply = command(actuator, ActuatorRequest::report_pose(actuator.identity.address));
+  actuator.X_world_actuator = reply.pose.transform();
+  actuator.pose_known = true;
+}
+
+const SensorReply& Engine::Impl::read_checked(const SensorSlot& sensor, SensorReply& reply) {
+  reply = devices.read(sensor.request);
+  // model.md §11, synchronisation: terminator and attribute count.
+  check_sensor_reply(reply, sensor.identity, sensor.definition->attributes().size());
+  return reply;
+}
+
+void Engine::Impl::simple_command(const Actuator& definition, ActuatorCommand what) {
+  guarded(false, [&] {
+    ActuatorSlot& slot = actuators[static_cast<std::size_t>(actuator_slot(definition))];
+    command(slot, ActuatorRequest::simple(slot.identity.address, what));
+    if (what == ActuatorCommand::initialise) {
+      // Calibration may move the arm and reset the controller: where it stands is asked anew.
+      slot.pose_known = false;
+      slot.at_state = false;
+      slot.sent_speed.reset();
+    }
+  });
+}
+
+void Engine::Impl::halt_all(bool emergency) noexcept {
+  // model.md §11: every actuator is stopped before the fault is reported. A slave that fails to
+  // acknowledge the stop cannot be helped here; the original fault is the one reported.
+  for (ActuatorSlot& actuator : actuators) {
+    try {
+      devices.command(ActuatorRequest::simple(
+          actuator.identity.address, emergency ? ActuatorCommand::emergency_stop : ActuatorCommand::halt));
+    } catch (...) {
+    }
+    actuator.sent_speed.reset();  // a restarted controller may not keep it
+  }
+}
+
+Eigen::Isometry3d Engine::Impl::X_world_sensor(const SensorSlot& sensor, const ActuatorSlot& actuator) const {
+  if (sensor.is_static) return *sensor.X_world_sensor;
+  const auto index = static_cast<std::size_t>(&actuator - actuators.data());
+  return actuator.X_world_actuator * *sensor.X_actuator_sensor[index];
+}
+
+double Engine::Impl::now_s() const {
+  if (simulation) return simulation->time_s();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+}
+
+void Engine::Impl::raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value,
+                               double initial) {
+  Alarm alarm{program_cycle, kind, name, component, value, initial, options.alarm_factor};
+  alarms.push_back(alarm);
+  if (observer) observer->alarm(alarms.back());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Impl: the learned model
+
+LearnedModel Engine::Impl::learned_model() const {
+  LearnedModel model;
+  model.task_fingerprint = task_fingerprint;
+  model.states_fingerprint = states_fingerprint;
+  model.program_cycles = program_cycle;
+  for (const StateSlot& slot : state_slots) {
+    model.states.push_back({slot.state->name(), slot.state->estimate(), slot.noise, slot.feedback.learned()});
+  }
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const ServoPair& pair = pairs[i];
+    model.pairs.push_back({pair.state ? pair.state->name() : std::string(), pair.actuator->name(),
+                           pair.sensor->name(), pair.filter.learned(), work[i].cycles});
+  }
+  for (const auto& slot : sensors) model.sensors.push_back({slot.definition->name(), slot.noise});
+  for (const auto& slot : actuators) model.actuators.push_back({slot.definition->name(), slot.noise});
+  return model;
+}
+
+void Engine::Impl::restore(const LearnedModel& model, std::string_view source) {
+  check_learned_model_fits(model, task_fingerprint, states_fingerprint, source);
+  const auto unknown = [&](std::string_view kind, std::string_view name) {
+    return LearnedModelError(
+        fmt::format("{}: the learned model names {} `{}`, which is not defined", source, kind, name));
+  };
+  for (const auto& entry : model.states) {
+    State* state = states.find(entry.name);
+    if (!state) throw unknown("state", entry.name);
+    StateSlot& slot = state_slots[static_cast<std::size_t>(state_slot(*state))];
+    state->set_estimate(entry.estimate);
+    slot.noise = entry.noise;
+    slot.feedback = LongTermFeedback(options.feedback, entry.feedback);
+  }
+  for (const auto& entry : model.sensors) {
+    const Sensor* sensor = task.find_sensor(entry.name);
+    if (!sensor) throw unknown("sensor", entry.name);
+    sensors[static_cast<std::size_t>(sensor_slot(*sensor))].noise = entry.noise;
+  }
+  for (const auto& entry : model.actuators) {
+    const Actuator* actuator = task.find_actuator(entry.name);
+    if (!actuator) throw unknown("actuator", entry.name);
+    actuators[static_cast<std::size_t>(actuator_slot(*actuator))].noise = entry.noise;
+  }
+  for (const auto& entry : model.pairs) {
+    const Sensor* sensor = task.find_sensor(entry.sensor);
+    if (!sensor) throw unknown("sensor", entry.sensor);
+    const Actuator* actuator = task.find_actuator(entry.actuator);
+    if (!actuator) throw unknown("actuator", entry.actuator);
+    int state = -1;
+    if (!entry.state.empty()) {
+      State* s = states.find(entry.state);
+      if (!s) throw unknown("state", entry.state);
+      state = state_slot(*s);
+    }
+    const int sensor_i = sensor_slot(*sensor);
+    const int actuator_i = actuator_slot(*actuator);
+    int pair = find_pair(state, actuator_i, sensor_i);
+    if (pair < 0) {
+      pair = make_pair(state, actuator_i, sensor_i, Eigen::Isometry3d::Identity());
+    }
+    pairs[static_cast<std::size_t>(pair)].filter = KalmanPair(entry.filter, options.weighting);
+    pairs[static_cast<std::size_t>(pair)].actuator = actuator;
+    work[static_cast<std::size_t>(pair)].cycles = entry.cycles;
+    if (state >= 0) state_slots[static_cast<std::size_t>(state)].last_pair = pair;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Engine
+
+Engine::Engine(const InstalledTask& task, StateTable& states, Devices& devices, SimulationControl* simulation,
+               EngineOptions options)
+    : impl_(std::make_unique<Impl>(task, states, devices, simulation, std::move(options))) {
+  if (impl_->options.resume && impl_->options.learned_model)
+    load_learned_model(*impl_->options.learned_model);
+}
+
+Engine::~Engine() = default;
+
+void Engine::set_observer(EngineObserver* observer) { impl_->observer = observer; }
+
+void Engine::move_to(const Actuator& actuator, State& state, std::span<const ServoCondition> conditions,
+                     const State* index_state) {
+  impl_->guarded(true, [&] {
+    Impl& impl = *impl_;
+    const int a = impl.actuator_slot(actuator);
+    const int s = impl.state_slot(state);
+    auto& slot = impl.actuators[static_cast<std::size_t>(a)];
+    auto& state_slot = impl.state_slots[static_cast<std::size_t>(s)];
+    if (impl.simulation) impl.simulation->working_at(actuator.name(), state.name());
+    // model.md §12: an indexed move goes to the working copy (made from the estimate on first use).
+    const Pose X_start = index_state ? state.working_copy() : state.estimate();
+    const double speed_in = impl.transfer(slot, state_slot, X_start);
+    if (impl.simulation) impl.simulation->new_cycle(state.name());
+    if (!conditions.empty()) {
+      const Correction found = impl.run_servo(a, s, conditions, speed_in);
+      impl.long_term_feedback(state_slot, X_start, found);
+    }
+    if (index_state) {
+      // §12: after the move and its servo the working copy steps on by the index state.
+      state.advance_working_copy(as_offset(index_state->estimate()));
+      if (impl.simulation) impl.simulation->advance_working_copy(state.name(), index_state->name());
+    }
+  });
+}
+
+void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> conditions) {
+  impl_->guarded(true, [&] {
+    Impl& impl = *impl_;
+    const int a = impl.actuator_slot(actuator);
+    auto& slot = impl.actuators[static_cast<std::size_t>(a)];
+    State* state = slot.last_state;
+    if (impl.simulation) {
+      impl.simulation->working_at(actuator.name(),
+                                  state ? std::string_view(state->name()) : std::string_view());
+    }
+    if (conditions.empty()) return;
+    impl.ensure_pose(slot);
+    if (!state) {
+      impl.run_servo(a, -1, conditions, 100.0);  // model.md §5: the (actuator, sensor) pair
+      return;
+    }
+    const int s = impl.state_slot(*state);
+    auto& state_slot = impl.state_slots[static_cast<std::size_t>(s)];
+    const Pose X_start = state->current();
+    const double speed_in = impl.fine_speed(state_slot, state->departure());
+    const Correction found = impl.run_servo(a, s, conditions, speed_in);
+    impl.long_term_feedback(state_slot, X_start, found);
+  });
+}
+
+void Engine::move_by(const Actuator& actuator, const Correction& correction) {
+  impl_->guarded(true, [&] {
+    Impl& impl = *impl_;
+    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    impl.command(slot, ActuatorRequest::move_by(slot.identity.address, correction));
+    if (slot.pose_known)
+      slot.X_world_actuator =
+          motion_at(correction, slot.X_world_actuator.translation()) * slot.X_world_actuator;
+    slot.at_state = false;  // no longer at the state: the next transfer has no leave phase
+  });
+}
+
+void Engine::move_straight(const Actuator& actuator, State& state, int steps,
+                           std::span<const ServoCondition> conditions) {
+  impl_->guarded(true, [&] {
+    Impl& impl = *impl_;
+    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    impl.move_straight(slot, impl.state_slots[static_cast<std::size_t>(impl.state_slot(state))], steps,
+                       conditions);
+  });
+}
+
+void Engine::feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
+                          const Actuator* actuator) {
+  impl_->guarded(false, [&] { impl_->feed_forward(sensor, attribute, set_point, state, actuator); });
+}
+
+double Engine::read(const Sensor& sensor, std::size_t attribute) {
+  return impl_->guarded(false, [&] {
+    Impl& impl = *impl_;
+    const auto& slot = impl.sensors[static_cast<std::size_t>(impl.sensor_slot(sensor))];
+    if (attribute >= sensor.attributes().size()) {
+      throw ServoError(ServoError::Kind::invalid_request,
+                       fmt::format("sensor `{}` has no attribute number {}", sensor.name(), attribute + 1));
+    }
+    SensorReply reply;
+    impl.read_checked(slot, reply);
+    const double value = reply.values[attribute];
+    const Attribute& a = sensor.attribute(attribute);
+    if (a.range) check_reading_range(slot.identity, a.name, value, a.range->low, a.range->high);
+    return value;
+  });
+}
+
+void Engine::set_speed(const Actuator& actuator, double percent) {
+  impl_->guarded(false, [&] {
+    Impl& impl = *impl_;
+    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    slot.preset_speed = percent;
+    slot.sent_speed.reset();  // a SET SPEED statement is always sent
+    impl.send_speed(slot, percent);
+  });
+}
+
+void Engine::set_acceleration(const Actuator& actuator, double percent) {
+  impl_->guarded(false, [&] {
+    Impl& impl = *impl_;
+    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    impl.command(slot, ActuatorRequest::set_acceleration(slot.identity.address, percent));
+  });
+}
+
+void Engine::initialise(const Actuator& actuator) {
+  impl_->simple_command(actuator, ActuatorCommand::initialise);
+}
+void Engine::halt(const Actuator& actuator) { impl_->simple_command(actuator, ActuatorCommand::halt); }
+void Engine::emergency_stop(const Actuator& actuator) {
+  impl_->simple_command(actuator, ActuatorCommand::emergency_stop);
+}
+
+void Engine::halt_all(bool emergency) noexcept { impl_->halt_all(emergency); }
+
+void Engine::define_state(State& state, const Actuator& actuator) {
+  impl_->guarded(false, [&] {
+    Impl& impl = *impl_;
+    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    const ActuatorReply reply =
+        impl.command(slot, ActuatorRequest::define_state(slot.identity.address, state.name()));
+    slot.X_world_actuator = reply.pose.transform();
+    slot.pose_known = true;
+    state.teach(reply.pose);
+    if (impl.simulation) impl.simulation->teach(state.name(), reply.pose);
+  });
+}
+
+void Engine::teach(State& state, const Pose& X_taught) {
+  state.teach(X_taught);
+  if (impl_->simulation) impl_->simulation->teach(state.name(), X_taught);
+}
+
+void Engine::shift(State& state, const Correction& correction) {
+  state.set_estimate(state.estimate() + correction);
+}
+
+void Engine::index(State& state, const State& index_state) {
+  state.set_estimate(state.estimate() + as_offset(index_state.estimate()));
+  if (impl_->simulation) impl_->simulation->index(state.name(), index_state.name());
+}
+
+void Engine::end_indexing(State& state) {
+  state.end_indexing();
+  if (impl_->simulation) impl_->simulation->end_indexing(state.name());
+}
+
+void Engine::begin_program_cycle(int n) {
+  program_cycle_ = n;
+  impl_->program_cycle = n;
+}
+
+void Engine::end_program_cycle() {
+  if (!impl_->options.learned_model) return;
+  impl_->guarded(false, [&] { write_learned_model(*impl_->options.learned_model); });
+}
+
+LearnedModel Engine::learned_model() const { return impl_->learned_model(); }
+
+void Engine::restore(const LearnedModel& model) { impl_->restore(model, "the learned model"); }
+
+void Engine::write_learned_model(const std::filesystem::path& path) const {
+  write_learned_model_file(path, impl_->learned_model());
+}
+
+void Engine::load_learned_model(const std::filesystem::path& path) {
+  impl_->restore(read_learned_model_file(path), path.string());
+}
+
+std::vector<const ServoPair*> Engine::pairs() const {
+  std::vector<const ServoPair*> all;
+  for (const ServoPair& pair : impl_->pairs) all.push_back(&pair);
+  return all;
+}
+
+const ServoPair* Engine::find_pair(const State& state, const Sensor& sensor) const {
+  const auto s = impl_->state_index.find(&state);
+  if (s == impl_->state_index.end()) return nullptr;
+  const int pair = impl_->find_pair(s->second, -1, impl_->sensor_slot(sensor));
+  return pair < 0 ? nullptr : &impl_->pairs[static_cast<std::size_t>(pair)];
+}
+
+const ServoPair* Engine::find_pair(const Actuator& actuator, const Sensor& sensor) const {
+  const int pair = impl_->find_pair(-1, impl_->actuator_slot(actuator), impl_->sensor_slot(sensor));
+  return pair < 0 ? nullptr : &impl_->pairs[static_cast<std::size_t>(pair)];
+}
+
+const std::vector<Alarm>& Engine::alarms() const { return impl_->alarms; }
+
+const Vector6& Engine::sensor_noise(const Sensor& sensor) const {
+  return impl_->sensors[static_cast<std::size_t>(impl_->sensor_slot(sensor))].noise;
+}
+
+const Vector6& Engine::actuator_noise(const Actuator& actuator) const {
+  return impl_->actuators[static_cast<std::size_t>(impl_->actuator_slot(actuator))].noise;
+}
+
+const Vector6& Engine::state_noise(const State& state) const {
+  return impl_->state_slots[static_cast<std::size_t>(impl_->state_slot(state))].noise;
+}
+
+const LongTermFeedback& Engine::feedback(const State& state) const {
+  return impl_->state_slots[static_cast<std::size_t>(impl_->state_slot(state))].feedback;
+}
+
+std::optional<Pose> Engine::pose(const Actuator& actuator) const {
+  const auto& slot = impl_->actuators[static_cast<std::size_t>(impl_->actuator_slot(actuator))];
+  if (!slot.pose_known) return std::nullopt;
+  return Pose::from_transform(slot.X_world_actuator);
+}
+
+const State* Engine::last_state(const Actuator& actuator) const {
+  return impl_->actuators[static_cast<std::size_t>(impl_->actuator_slot(actuator))].last_state;
+}
+
+std::optional<double> Engine::simulated_time_s() const {
+  if (!impl_->simulation) return std::nullopt;
+  return impl_->simulation->time_s();
+}
+
+const EngineOptions& Engine::options() const { return impl_->options; }
+
+}  // namespace slp

@@ -1,0 +1,174 @@
+#pragma once
+// The engine's inside, shared by engine.cpp (statements, bookkeeping, learned model), transfer.cpp
+// (model.md §4 and straight-line motion) and servo.cpp (§5, §6, §7, §9.5, §10). Not part of the API.
+
+#include <chrono>
+#include <cstddef>
+#include <deque>
+#include <optional>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "runtime/alarm.hpp"
+#include "runtime/engine.hpp"
+#include "runtime/long_term_feedback.hpp"
+
+namespace slp {
+
+struct Engine::Impl {
+  struct SensorSlot {
+    const Sensor* definition = nullptr;
+    SensorIdentity identity;  // views into the definition
+    SensorRequest request;
+    bool is_static = false;
+    std::optional<Eigen::Isometry3d> X_world_sensor;                  // static
+    std::vector<std::optional<Eigen::Isometry3d>> X_actuator_sensor;  // dynamic, by actuator slot
+    Vector6 noise = Vector6::Zero();                                  // estimate, sensor frame
+    NoiseWatch watch;
+  };
+
+  struct ActuatorSlot {
+    const Actuator* definition = nullptr;
+    ActuatorIdentity identity;
+    Vector6 resolution = Vector6::Zero();
+    Vector6 noise = Vector6::Zero();  // estimate, world frame (model.md §8, §9.5)
+    NoiseWatch watch;
+    Eigen::Isometry3d X_world_actuator = Eigen::Isometry3d::Identity();  // where it was sent
+    bool pose_known = false;
+    State* last_state = nullptr;  // the state it last reached (model.md §5)
+    bool at_state = false;        // it stands at last_state (a leave phase starts there, §4)
+    double preset_speed = 100.0;  // SET SPEED: the gross-motion speed
+    std::optional<double> sent_speed;
+  };
+
+  struct StateSlot {
+    State* state = nullptr;
+    Vector6 noise = Vector6::Zero();  // the state's system-noise estimate (§9.5), seeds new pairs' u
+    NoiseWatch watch;
+    LongTermFeedback feedback;
+    int last_pair = -1;  // its most recently used pair: the confidence of §3
+  };
+
+  // What a pair needs beyond ServoPair (which is public).
+  struct PairWork {
+    int sensor = -1;
+    int state = -1;              // state slot, or -1 for an (actuator, sensor) pair
+    int actuator = -1;           // the actuator of an (actuator, sensor) pair
+    int cycles = 0;              // all cycles, including those of resumed runs
+    std::vector<Vector6> moves;  // D₁ … D_W of the current cycle (capacity kept)
+  };
+
+  // One condition of the servo being run.
+  struct ActiveCondition {
+    const ServoCondition* condition = nullptr;
+    int sensor = -1;
+    int active_pair = -1;  // index into active_pairs
+    const Attribute* attribute = nullptr;
+    bool translating = false;              // q = 0: the world correction is R_world_sensor · (m p)
+    Vector6 unit = Vector6::Zero();        // unit world correction at the start (§6)
+    Vector6 touched = Vector6::Zero();     // the components it constrains
+    Vector6 correction = Vector6::Zero();  // c of this iteration
+    Vector6 move = Vector6::Zero();        // K ⊙ c
+    bool met = false;
+  };
+
+  struct ActivePair {
+    int pair = -1;
+    int sensor = -1;
+    const Eigen::Isometry3d* X_actuator_sensor = nullptr;  // null: static sensor
+    Eigen::Isometry3d X_world_sensor = Eigen::Isometry3d::Identity();
+    SensorReply reply;
+    Vector6 H = Vector6::Zero();
+    Vector6 gain = Vector6::Zero();
+  };
+
+  Impl(const InstalledTask& task, StateTable& states, Devices& devices, SimulationControl* simulation,
+       EngineOptions options);
+
+  // ---- Lookups (never on the feedback hot path)
+  int sensor_slot(const Sensor& sensor) const;
+  int actuator_slot(const Actuator& actuator) const;
+  int state_slot(const State& state);
+  int find_pair(int state, int actuator, int sensor) const;
+  int make_pair(int state, int actuator, int sensor, const Eigen::Isometry3d& X_world_sensor);
+
+  // ---- Devices
+  ActuatorReply command(ActuatorSlot& actuator, const ActuatorRequest& request);
+  void send_speed(ActuatorSlot& actuator, double percent);  // command 1 when it changes
+  void ensure_pose(ActuatorSlot& actuator);                 // command 7 when unknown
+  const SensorReply& read_checked(const SensorSlot& sensor, SensorReply& reply);
+  void halt_all(bool emergency) noexcept;
+  void simple_command(const Actuator& actuator, ActuatorCommand command);  // 11, 12, 13
+
+  // Runs `body`; on any exception halts every actuator first (model.md §11: command 13 when the
+  // failure happened during motion, else 12), then lets the exception go on to the caller.
+  template <class Body>
+  auto guarded(bool during_motion, Body&& body) {
+    try {
+      return body();
+    } catch (...) {
+      halt_all(during_motion);
+      throw;
+    }
+  }
+
+  // ---- Motion (transfer.cpp)
+  double fine_speed(const StateSlot& state, const Correction& departure) const;  // s(X), §3
+  // §4: the three phases to X₂; returns s(X₂), the approach speed.
+  double transfer(ActuatorSlot& actuator, StateSlot& state, const Pose& X2);
+  void move_straight(ActuatorSlot& actuator, StateSlot& state, int steps,
+                     std::span<const ServoCondition> conditions);
+
+  // ---- Servo (servo.cpp)
+  // The servo of §5/§6 at the actuator's current pose: one cycle of every pair involved. `state`
+  // is -1 for (actuator, sensor) pairs. Returns the correction from the start to the end pose.
+  Correction run_servo(int actuator, int state, std::span<const ServoCondition> conditions, double speed_in);
+  // §10 after a servo at a state.
+  void long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found);
+  void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
+                    const Actuator* actuator);
+  // §9.5 and §11 after a pair's cycle.
+  void split_noise(int pair, const CycleEstimate& estimate, const Eigen::Isometry3d& X_world_sensor);
+  void raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value, double initial);
+  // Statistics, the record and the observer after a pair's cycle.
+  void record_cycle(int pair, int actuator, int iterations, double servo_time_s, double speed_in);
+  Eigen::Isometry3d X_world_sensor(const SensorSlot& sensor, const ActuatorSlot& actuator) const;
+  double now_s() const;
+
+  // ---- Learned model (engine.cpp)
+  LearnedModel learned_model() const;
+  void restore(const LearnedModel& model, std::string_view source);
+
+  const InstalledTask& task;
+  StateTable& states;
+  Devices& devices;
+  SimulationControl* simulation;
+  EngineOptions options;
+  EngineObserver* observer = nullptr;
+  int program_cycle = 1;
+  std::uint64_t task_fingerprint = 0;
+  std::uint64_t states_fingerprint = 0;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+
+  std::vector<SensorSlot> sensors;
+  std::vector<ActuatorSlot> actuators;
+  std::deque<StateSlot> state_slots;
+  std::deque<ServoPair> pairs;
+  std::deque<PairWork> work;
+  std::vector<Alarm> alarms;
+  std::unordered_map<const Sensor*, int> sensor_index;
+  std::unordered_map<const Actuator*, int> actuator_index;
+  std::unordered_map<const State*, int> state_index;
+  std::unordered_map<std::uint64_t, int> pair_index;  // pair_key(state, actuator, sensor)
+
+  // Buffers of the servo being run, kept between servos so that a servo allocates nothing.
+  std::vector<ActiveCondition> active_conditions;
+  std::vector<ActivePair> active_pairs;
+  std::vector<Vector6> scratch_unit, scratch_moves, scratch_touched;
+};
+
+}  // namespace slp

@@ -1,0 +1,391 @@
+#include "runtime/learned_model.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+namespace slp {
+namespace {
+
+// ---- Fingerprints
+
+// FNV-1a, 64 bits: small, fixed by definition, the same on every build.
+class Fnv1a {
+ public:
+  void add(std::string_view text) {
+    for (const unsigned char c : text) {
+      hash_ ^= c;
+      hash_ *= 0x100000001b3ULL;
+    }
+    hash_ ^= 0xff;  // a separator no text byte of a name can fake
+    hash_ *= 0x100000001b3ULL;
+  }
+  void add(double value) { add(std::string_view(fmt::format("{}", value))); }
+  void add(const Vector6& v) {
+    for (int i = 0; i < 6; ++i) add(v[i]);
+  }
+  void add(const Eigen::Vector3d& v) {
+    for (int i = 0; i < 3; ++i) add(v[i]);
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+template <class T>
+std::vector<const T*> sorted_by_key(const NamedTable<T>& table) {
+  std::vector<const T*> items;
+  for (const T& item : table) items.push_back(&item);
+  std::sort(items.begin(), items.end(),
+            [](const T* a, const T* b) { return name_key(a->name()) < name_key(b->name()); });
+  return items;
+}
+
+// ---- Text
+
+std::string numbers(const Vector6& v) {
+  return fmt::format("{} {} {} {} {} {}", v[0], v[1], v[2], v[3], v[4], v[5]);
+}
+
+class LineParser {
+ public:
+  LineParser(std::string_view source, int line, std::string_view text) : source_(source), line_(line) {
+    std::size_t i = 0;
+    while (i < text.size()) {
+      while (i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r')) ++i;
+      const std::size_t start = i;
+      while (i < text.size() && text[i] != ' ' && text[i] != '\t' && text[i] != '\r') ++i;
+      if (i > start) tokens_.push_back(text.substr(start, i - start));
+    }
+  }
+
+  bool empty() const { return tokens_.empty(); }
+  bool done() const { return next_ == tokens_.size(); }
+
+  std::string_view word(std::string_view what) {
+    if (done()) fail(fmt::format("expected {} at the end of the line", what));
+    return tokens_[next_++];
+  }
+  void keyword(std::string_view expected) {
+    const std::string_view got = word(fmt::format("`{}`", expected));
+    if (got != expected) fail(fmt::format("expected `{}`, found `{}`", expected, got));
+  }
+  double number(std::string_view what) {
+    const std::string_view text = word(what);
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc() || end != text.data() + text.size()) {
+      fail(fmt::format("expected {} (a number), found `{}`", what, text));
+    }
+    return value;
+  }
+  int integer(std::string_view what) {
+    const std::string_view text = word(what);
+    int value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc() || end != text.data() + text.size()) {
+      fail(fmt::format("expected {} (a whole number), found `{}`", what, text));
+    }
+    return value;
+  }
+  std::uint64_t hex(std::string_view what) {
+    const std::string_view text = word(what);
+    std::uint64_t value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value, 16);
+    if (error != std::errc() || end != text.data() + text.size()) {
+      fail(fmt::format("expected {} (16 hexadecimal digits), found `{}`", what, text));
+    }
+    return value;
+  }
+  Vector6 six(std::string_view what) {
+    Vector6 v;
+    for (int i = 0; i < 6; ++i) v[i] = number(what);
+    return v;
+  }
+  void end() {
+    if (!done()) fail(fmt::format("unexpected `{}` at the end of the line", tokens_[next_]));
+  }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw LearnedModelError(fmt::format("{}:{}: learned model: {}", source_, line_, message));
+  }
+
+ private:
+  std::string_view source_;
+  int line_;
+  std::vector<std::string_view> tokens_;
+  std::size_t next_ = 0;
+};
+
+std::string system_error_text() { return std::strerror(errno); }
+
+}  // namespace
+
+std::uint64_t fingerprint(const InstalledTask& task) {
+  Fnv1a hash;
+  hash.add("installed task");
+  for (const Sensor* sensor : sorted_by_key(task.sensors())) {
+    hash.add("sensor");
+    hash.add(name_key(sensor->name()));
+    hash.add(to_string(sensor->mounting()));
+    hash.add(static_cast<double>(sensor->address()));
+    hash.add(static_cast<double>(sensor->activation()));
+    for (const Attribute& attribute : sensor->attributes()) {
+      hash.add(name_key(attribute.name));
+      hash.add(attribute.correction.p);
+      hash.add(attribute.correction.q);
+      if (attribute.range) {
+        hash.add(attribute.range->low);
+        hash.add(attribute.range->high);
+      } else {
+        hash.add("no range");
+      }
+      hash.add(attribute.met_band);
+    }
+    hash.add(sensor->noise());
+  }
+  for (const Actuator* actuator : sorted_by_key(task.actuators())) {
+    hash.add("actuator");
+    hash.add(name_key(actuator->name()));
+    hash.add(static_cast<double>(actuator->address()));
+    hash.add(actuator->resolution().six());
+    hash.add(actuator->repeatability().six());
+  }
+  for (const auto& [key, relationship] : task.relationships()) {
+    hash.add("relationship");
+    hash.add(key.first);
+    hash.add(key.second);
+    const Eigen::Matrix4d M = relationship.X_frame_sensor.matrix();
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) hash.add(M(r, c));
+    }
+  }
+  return hash.value();
+}
+
+std::uint64_t fingerprint(const StateTable& states) {
+  std::vector<const State*> sorted;
+  for (const State& state : states) sorted.push_back(&state);
+  std::sort(sorted.begin(), sorted.end(),
+            [](const State* a, const State* b) { return name_key(a->name()) < name_key(b->name()); });
+  Fnv1a hash;
+  hash.add("state set");
+  for (const State* state : sorted) {
+    hash.add(name_key(state->name()));
+    hash.add(state->departure().vector());
+    hash.add(state->system_noise());
+    hash.add(state->tolerance());
+  }
+  return hash.value();
+}
+
+std::string format_learned_model(const LearnedModel& model) {
+  std::string text = fmt::format("SLP learned model, format {}\n", learned_model_format);
+  text += "# Written by slp after every program cycle (docs/model.md, \"The servo engine\").\n";
+  text += "# Vectors are x y z o a t; noises and covariances in mm² and deg², the rest in mm and degrees.\n";
+  text += fmt::format("task {:016x}\n", model.task_fingerprint);
+  text += fmt::format("states {:016x}\n", model.states_fingerprint);
+  text += fmt::format("program-cycles {}\n", model.program_cycles);
+  for (const auto& state : model.states) {
+    text += fmt::format("state {} estimate {} noise {} feedback-cycles {} trend {}\n", state.name,
+                        numbers(state.estimate.vector()), numbers(state.noise), state.feedback.cycles,
+                        numbers(state.feedback.trend));
+  }
+  for (const auto& pair : model.pairs) {
+    const KalmanPairState& f = pair.filter;
+    text +=
+        fmt::format("pair {} {} {} cycles {} P {} u {} v {} r {} Y {} Y' {}\n",
+                    pair.state.empty() ? std::string("-") : pair.state, pair.actuator, pair.sensor,
+                    pair.cycles, numbers(f.covariance), numbers(f.system_noise), numbers(f.measurement_noise),
+                    numbers(f.mean_system_error), f.sample_weight, f.mean_weight);
+  }
+  for (const auto& sensor : model.sensors) {
+    text += fmt::format("sensor {} noise {}\n", sensor.name, numbers(sensor.noise));
+  }
+  for (const auto& actuator : model.actuators) {
+    text += fmt::format("actuator {} noise {}\n", actuator.name, numbers(actuator.noise));
+  }
+  text += "end\n";
+  return text;
+}
+
+LearnedModel parse_learned_model(std::string_view text, std::string_view source) {
+  LearnedModel model;
+  bool have_header = false, have_task = false, have_states = false, have_end = false;
+  int line_number = 0;
+  std::size_t position = 0;
+  while (position < text.size()) {
+    std::size_t newline = text.find('\n', position);
+    if (newline == std::string_view::npos) newline = text.size();
+    const std::string_view line = text.substr(position, newline - position);
+    position = newline + 1;
+    ++line_number;
+
+    if (!have_header) {
+      const std::string expected = fmt::format("SLP learned model, format {}", learned_model_format);
+      std::string_view trimmed = line;
+      while (!trimmed.empty() && (trimmed.back() == '\r' || trimmed.back() == ' ')) trimmed.remove_suffix(1);
+      if (trimmed != expected) {
+        if (trimmed.starts_with("SLP learned model, format ")) {
+          throw LearnedModelError(
+              fmt::format("{}:1: learned model: format `{}` is not format {}, which this "
+                          "slp reads",
+                          source, trimmed.substr(26), learned_model_format));
+        }
+        throw LearnedModelError(
+            fmt::format("{}:1: not a learned-model file (the first line must be `{}`)", source, expected));
+      }
+      have_header = true;
+      continue;
+    }
+    if (!line.empty() && line.front() == '#') continue;
+    LineParser p(source, line_number, line);
+    if (p.empty()) continue;
+    if (have_end) p.fail("text after `end`");
+    const std::string_view keyword = p.word("a keyword");
+    if (keyword == "task") {
+      model.task_fingerprint = p.hex("the installed task's fingerprint");
+      have_task = true;
+    } else if (keyword == "states") {
+      model.states_fingerprint = p.hex("the state set's fingerprint");
+      have_states = true;
+    } else if (keyword == "program-cycles") {
+      model.program_cycles = p.integer("the number of program cycles");
+    } else if (keyword == "state") {
+      LearnedModel::StateEntry state;
+      state.name = std::string(p.word("a state name"));
+      p.keyword("estimate");
+      state.estimate = Pose(p.six("the estimate"));
+      p.keyword("noise");
+      state.noise = p.six("the state's noise");
+      p.keyword("feedback-cycles");
+      state.feedback.cycles = p.integer("the feedback cycles");
+      p.keyword("trend");
+      state.feedback.trend = p.six("the feedback trend");
+      model.states.push_back(std::move(state));
+    } else if (keyword == "pair") {
+      LearnedModel::PairEntry pair;
+      const std::string_view state = p.word("a state name or `-`");
+      if (state != "-") pair.state = std::string(state);
+      pair.actuator = std::string(p.word("an actuator name"));
+      pair.sensor = std::string(p.word("a sensor name"));
+      p.keyword("cycles");
+      pair.cycles = p.integer("the pair's cycles");
+      p.keyword("P");
+      pair.filter.covariance = p.six("P");
+      p.keyword("u");
+      pair.filter.system_noise = p.six("u");
+      p.keyword("v");
+      pair.filter.measurement_noise = p.six("v");
+      p.keyword("r");
+      pair.filter.mean_system_error = p.six("r");
+      p.keyword("Y");
+      pair.filter.sample_weight = p.number("Y");
+      p.keyword("Y'");
+      pair.filter.mean_weight = p.number("Y'");
+      model.pairs.push_back(std::move(pair));
+    } else if (keyword == "sensor" || keyword == "actuator") {
+      LearnedModel::NoiseEntry entry;
+      entry.name = std::string(p.word("a name"));
+      p.keyword("noise");
+      entry.noise = p.six("the noise");
+      (keyword == "sensor" ? model.sensors : model.actuators).push_back(std::move(entry));
+    } else if (keyword == "end") {
+      have_end = true;
+    } else {
+      p.fail(
+          fmt::format("unknown line `{}` (expected task, states, program-cycles, state, pair, sensor, "
+                      "actuator or end)",
+                      keyword));
+    }
+    p.end();
+  }
+  if (!have_header) throw LearnedModelError(fmt::format("{}: learned model: the file is empty", source));
+  if (!have_task || !have_states) {
+    throw LearnedModelError(
+        fmt::format("{}: learned model: the `task` and `states` fingerprints are missing", source));
+  }
+  if (!have_end) {
+    throw LearnedModelError(fmt::format("{}: learned model: the file is incomplete (no `end` line)", source));
+  }
+  return model;
+}
+
+void write_learned_model_file(const std::filesystem::path& path, const LearnedModel& model) {
+  const std::string text = format_learned_model(model);
+  std::filesystem::path temporary = path;
+  temporary += fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  const auto fail = [&](std::string_view what) {
+    const std::string reason = system_error_text();
+    ::unlink(temporary.c_str());
+    throw LearnedModelError(
+        fmt::format("cannot write the learned model `{}`: {} failed: {}", path.string(), what, reason));
+  };
+
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(fmt::format("creating `{}`", temporary.string()));
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ::close(fd);
+      fail("writing");
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  // The data must be on disk before the rename makes it the model, or a crash could leave a
+  // renamed but empty file.
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail("fsync");
+  }
+  if (::close(fd) != 0) fail("closing");
+  if (::rename(temporary.c_str(), path.c_str()) != 0) fail("renaming");
+  // And the rename itself must reach the disk (the folder's entry).
+  std::filesystem::path folder = path.parent_path();
+  if (folder.empty()) folder = ".";
+  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+}
+
+LearnedModel read_learned_model_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw LearnedModelError(
+        fmt::format("cannot read the learned model `{}`: {}", path.string(), system_error_text()));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw LearnedModelError(fmt::format("cannot read the learned model `{}`", path.string()));
+  return parse_learned_model(text.str(), path.string());
+}
+
+void check_learned_model_fits(const LearnedModel& model, std::uint64_t task_fingerprint,
+                              std::uint64_t states_fingerprint, std::string_view source) {
+  if (model.task_fingerprint != task_fingerprint) {
+    throw LearnedModelError(fmt::format(
+        "{}: the learned model was learned with another installed task (fingerprint {:016x}, this task's is "
+        "{:016x}); use the task it was learned with, or start without --resume",
+        source, model.task_fingerprint, task_fingerprint));
+  }
+  if (model.states_fingerprint != states_fingerprint) {
+    throw LearnedModelError(fmt::format(
+        "{}: the learned model was learned with another state set (fingerprint {:016x}, these states' is "
+        "{:016x}); use the state file it was learned with, or start without --resume",
+        source, model.states_fingerprint, states_fingerprint));
+  }
+}
+
+}  // namespace slp

@@ -1,0 +1,472 @@
+// The servo loop (model.md §5), several conditions (§6), feed-forward (§7), the noise split (§9.5)
+// with its alarms (§11), and long-term feedback (§10) after a servo at a state.
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "runtime/conditions.hpp"
+#include "runtime/engine_impl.hpp"
+#include "runtime/noise.hpp"
+#include "runtime/speed.hpp"
+#include "runtime/world_correction.hpp"
+
+namespace slp {
+namespace {
+
+std::string describe(const ServoCondition& condition) {
+  return fmt::format("{:g} IN {} OF {}", condition.set_point,
+                     condition.sensor->attribute(condition.attribute).name, condition.sensor->name());
+}
+
+std::string describe_all(std::span<const ServoCondition> conditions) {
+  std::string text;
+  for (std::size_t n = 0; n < conditions.size(); ++n) {
+    if (n > 0) text += " AND ";
+    text += describe(conditions[n]);
+  }
+  return text;
+}
+
+std::string pair_name(const State* state, const Actuator& actuator) {
+  return state ? fmt::format("state `{}`", state->name()) : fmt::format("actuator `{}`", actuator.name());
+}
+
+std::string format_vector(const Vector6& v) {
+  return fmt::format("({:.4g}, {:.4g}, {:.4g}, {:.4g}, {:.4g}, {:.4g})", v[0], v[1], v[2], v[3], v[4], v[5]);
+}
+
+// c of model.md §2 for the current reading. A translating attribute (q = 0) moves by
+// R_world_sensor · (m p) wherever the point is; the general case goes through the change of frame.
+Vector6 world_correction_of(const Attribute& attribute, bool translating, double size,
+                            const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world_point) {
+  Vector6 c;
+  if (translating) {
+    c.head<3>() = X_world_sensor.linear() * (size * attribute.correction.p);
+    c.tail<3>().setZero();
+    return c;
+  }
+  const Correction w = world_correction(attribute.correction, size, X_world_sensor, p_world_point);
+  c << w.translation, w.rotation;
+  return c;
+}
+
+bool all_below(const Vector6& move, const Vector6& limit, const Vector6& measured) {
+  for (int i = 0; i < 6; ++i) {
+    if (measured[i] != 0.0 && !(std::abs(move[i]) < limit[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition> conditions,
+                                   double speed_in) {
+  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
+  const State* state = s >= 0 ? state_slots[static_cast<std::size_t>(s)].state : nullptr;
+  ensure_pose(actuator);
+
+  // ---- Set up: the conditions, their sensors' pairs, one Kalman cycle of each pair (§8).
+  active_conditions.clear();
+  active_pairs.clear();
+  for (const ServoCondition& condition : conditions) {
+    if (!condition.sensor) {
+      throw ServoError(ServoError::Kind::invalid_request, "a servo condition names no sensor");
+    }
+    const int k = sensor_slot(*condition.sensor);
+    const SensorSlot& sensor = sensors[static_cast<std::size_t>(k)];
+    if (condition.attribute >= condition.sensor->attributes().size()) {
+      throw ServoError(ServoError::Kind::invalid_request,
+                       fmt::format("sensor `{}` has no attribute number {}", condition.sensor->name(),
+                                   condition.attribute + 1));
+    }
+    const bool applicable = sensor.is_static
+                                ? sensor.X_world_sensor.has_value()
+                                : sensor.X_actuator_sensor[static_cast<std::size_t>(a)].has_value();
+    if (!applicable) {
+      throw ServoError(
+          ServoError::Kind::not_applicable,
+          fmt::format("sensor `{}` cannot servo actuator `{}`: the installed task relates them by no "
+                      "block (condition {})",
+                      condition.sensor->name(), actuator.identity.name, describe(condition)));
+    }
+    int active = -1;
+    for (std::size_t p = 0; p < active_pairs.size(); ++p) {
+      if (active_pairs[p].sensor == k) active = static_cast<int>(p);
+    }
+    if (active < 0) {
+      ActivePair pair;
+      pair.sensor = k;
+      pair.X_actuator_sensor =
+          sensor.is_static ? nullptr : &*sensor.X_actuator_sensor[static_cast<std::size_t>(a)];
+      pair.X_world_sensor = X_world_sensor(sensor, actuator);
+      pair.pair = make_pair(s, a, k, pair.X_world_sensor);
+      active = static_cast<int>(active_pairs.size());
+      active_pairs.push_back(pair);
+    }
+    ActiveCondition c;
+    c.condition = &condition;
+    c.sensor = k;
+    c.active_pair = active;
+    c.attribute = &condition.sensor->attribute(condition.attribute);
+    c.translating = c.attribute->correction.q.isZero(0.0);
+    c.unit = world_correction_of(*c.attribute, c.translating, 1.0,
+                                 active_pairs[static_cast<std::size_t>(active)].X_world_sensor,
+                                 actuator.X_world_actuator.translation());
+    c.touched = touched_components(c.unit);
+    active_conditions.push_back(c);
+    if (simulation) simulation->set_point(condition.sensor->name(), c.attribute->name, condition.set_point);
+  }
+
+  Vector6 measured = Vector6::Zero();
+  for (ActivePair& active : active_pairs) {
+    ServoPair& pair = pairs[static_cast<std::size_t>(active.pair)];
+    pair.actuator = actuator.definition;
+    const SensorSlot& sensor = sensors[static_cast<std::size_t>(active.sensor)];
+    // H: every attribute this servo uses of the sensor (model.md §2).
+    for (const ActiveCondition& c : active_conditions) {
+      if (c.active_pair == &active - active_pairs.data()) active.H = active.H.cwiseMax(c.touched);
+    }
+    if (options.weighting == Weighting::oracle) {
+      // The true u and v, shaped as the estimates are (model.md §8): v in the world frame plus, for
+      // a dynamic sensor, the actuator noise. Without a simulator there is no truth to use: the
+      // pair's own values stand in.
+      Vector6 u = pair.filter.system_noise();
+      Vector6 v = pair.filter.measurement_noise();
+      // An (actuator, sensor) pair has no state; the truth of the sensor and actuator does not
+      // depend on which state is asked for, so any state will do.
+      const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
+      if (simulation && any_state) {
+        const TrueNoise truth =
+            simulation->true_noise(any_state->name(), sensor.definition->name(), actuator.identity.name);
+        u = state ? truth.system_variance : truth.actuator;
+        v = initial_measurement_noise(active.X_world_sensor.linear(), truth.measurement,
+                                      sensor.is_static ? Vector6::Zero() : truth.actuator);
+      }
+      active.gain = pair.filter.begin_cycle(active.H, u, v);
+    } else {
+      active.gain = pair.filter.begin_cycle(active.H);
+    }
+    work[static_cast<std::size_t>(active.pair)].moves.clear();
+    measured = measured.cwiseMax(active.H);
+  }
+
+  bool orthogonal = true;
+  if (active_conditions.size() > 1) {
+    scratch_unit.clear();
+    for (const ActiveCondition& c : active_conditions) scratch_unit.push_back(c.unit);
+    orthogonal = pairwise_orthogonal(scratch_unit);
+  }
+  const Vector6 tolerance = state ? state->tolerance() : Vector6::Zero();
+  const Vector6& resolution = actuator.resolution;
+  const double started_s = now_s();
+  const Eigen::Isometry3d X_begin = actuator.X_world_actuator;
+
+  // ---- The loop of model.md §5.
+  int moves = 0;
+  for (;;) {
+    for (ActivePair& active : active_pairs) {
+      read_checked(sensors[static_cast<std::size_t>(active.sensor)], active.reply);
+      if (active.X_actuator_sensor)
+        active.X_world_sensor = actuator.X_world_actuator * *active.X_actuator_sensor;
+    }
+    bool all_met = true;
+    for (ActiveCondition& c : active_conditions) {
+      const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
+      const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
+      const double reading = active.reply.values[c.condition->attribute];
+      // §11, range: a reading at the edge of the field of view must not be chased.
+      if (c.attribute->range) {
+        check_reading_range(sensor.identity, c.attribute->name, reading, c.attribute->range->low,
+                            c.attribute->range->high);
+      }
+      const double error = c.condition->set_point - reading;  // §2.1
+      c.met = std::abs(error) <= c.attribute->met_band;       // §5: the met-band (0: exactly)
+      all_met = all_met && c.met;
+      const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
+      c.correction = world_correction_of(*c.attribute, c.translating, size, active.X_world_sensor,
+                                         actuator.X_world_actuator.translation());
+      c.move = active.gain.cwiseProduct(c.correction);  // D = K ⊙ c
+    }
+    if (all_met) break;  // condition achieved
+
+    Vector6 D = Vector6::Zero();
+    if (orthogonal) {
+      // §6, independent conditions: one motion by the sum of the weighted corrections of those not
+      // yet met, within tolerance or below resolution (for one condition this is §5 exactly).
+      bool all_done = true;
+      for (const ActiveCondition& c : active_conditions) {
+        if (c.met || all_below(c.move, tolerance, c.touched) || all_below(c.move, resolution, c.touched))
+          continue;
+        all_done = false;
+        D += c.move;
+      }
+      if (all_done) break;
+    } else {
+      // §6, dependent conditions: to the centre of the intersection of their tolerance boxes.
+      scratch_moves.clear();
+      scratch_touched.clear();
+      for (const ActiveCondition& c : active_conditions) {
+        scratch_moves.push_back(c.move);
+        scratch_touched.push_back(c.touched);
+      }
+      const BoxIntersection box = intersect_tolerance_boxes(scratch_moves, scratch_touched, tolerance);
+      if (!box.meets) {
+        const int i = box.component;
+        throw ServoError(
+            ServoError::Kind::conflicting_conditions,
+            fmt::format("the conditions {} and {} cannot be met together within tolerance at {}: in {} they "
+                        "ask for places {:.4g} apart, more than twice the tolerance {:g}",
+                        describe(*active_conditions[box.lowest].condition),
+                        describe(*active_conditions[box.highest].condition),
+                        pair_name(state, *actuator.definition), component_names[static_cast<std::size_t>(i)],
+                        box.spread, tolerance[i]));
+      }
+      D = box.centre;
+      if (all_below(D, tolerance, measured) || all_below(D, resolution, measured)) break;
+    }
+
+    if (++moves > options.iteration_limit) {
+      std::string outside;
+      for (int i = 0; i < 6; ++i) {
+        if (measured[i] != 0.0 && !(std::abs(D[i]) < tolerance[i])) {
+          outside +=
+              fmt::format("{}{}", outside.empty() ? "" : ", ", component_names[static_cast<std::size_t>(i)]);
+        }
+      }
+      throw ServoError(
+          ServoError::Kind::not_converged,
+          fmt::format("servo did not converge: `{}` at {} on {} still needed a move of {} (outside "
+                      "tolerance in {}) after {} iterations (the iteration limit)",
+                      actuator.identity.name, pair_name(state, *actuator.definition),
+                      describe_all(conditions), format_vector(D), outside, options.iteration_limit));
+    }
+    command(actuator, ActuatorRequest::move_by(actuator.identity.address, Correction(D)));
+    actuator.X_world_actuator =
+        motion_at(Correction(D), actuator.X_world_actuator.translation()) * actuator.X_world_actuator;
+    for (const ActivePair& active : active_pairs) {
+      work[static_cast<std::size_t>(active.pair)].moves.push_back(active.H.cwiseProduct(D));  // record D_j
+    }
+  }
+
+  // ---- The end of the cycle: §8 P⁺, §9 the noises, §9.5 the split, §11 the alarms, the record.
+  const double servo_time_s = now_s() - started_s;
+  for (const ActivePair& active : active_pairs) {
+    PairWork& w = work[static_cast<std::size_t>(active.pair)];
+    const CycleEstimate estimate = pairs[static_cast<std::size_t>(active.pair)].filter.end_cycle(w.moves);
+    split_noise(active.pair, estimate, active.X_world_sensor);
+    if (s >= 0) state_slots[static_cast<std::size_t>(s)].last_pair = active.pair;
+    record_cycle(active.pair, a, moves, servo_time_s, speed_in);
+  }
+  const Eigen::Isometry3d& X_end = actuator.X_world_actuator;
+  return Correction(X_end.translation() - X_begin.translation(),
+                    rotation_vector_of(X_end.linear() * X_begin.linear().transpose()));
+}
+
+void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen::Isometry3d& X_ws) {
+  const PairWork& w = work[static_cast<std::size_t>(p)];
+  const ServoPair& pair = pairs[static_cast<std::size_t>(p)];
+  SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
+  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(actuator_slot(*pair.actuator))];
+  StateSlot* state = w.state >= 0 ? &state_slots[static_cast<std::size_t>(w.state)] : nullptr;
+  if (estimate.estimated.isZero(0.0)) return;  // nothing was re-estimated (no moves, unity, oracle)
+
+  const Vector6& v_hat = pair.filter.measurement_noise();
+  const Vector6& u_hat = pair.filter.system_noise();
+  const Eigen::Matrix3d& R_ws = X_ws.linear();
+  const Vector6 f_world = noise_to_frame(R_ws, sensor.noise);
+  Vector6 f_after;
+  if (sensor.is_static) {
+    // model.md §9.5, static sensor: the actuator's noise is part of the system noise.
+    const Vector6 u_state = state ? state->noise : Vector6::Zero();
+    const StaticNoise after =
+        split_static(v_hat, u_hat, {f_world, actuator.noise, u_state}, estimate.estimated);
+    f_after = after.sensor;
+    actuator.noise = after.actuator;
+    if (state) state->noise = after.state;
+  } else {
+    const SensorActuatorNoise after = split_dynamic(v_hat, {f_world, actuator.noise}, estimate.estimated);
+    f_after = after.sensor;
+    actuator.noise = after.actuator;
+    // The system noise of a state measured by a dynamic sensor is the pair's û.
+    if (state) {
+      for (int i = 0; i < 6; ++i) {
+        if (estimate.estimated[i] != 0.0) state->noise[i] = u_hat[i];
+      }
+    }
+  }
+  sensor.noise = noise_to_frame(R_ws.transpose(), f_after);
+
+  // model.md §11: once per crossing of alarm_factor × the initial value.
+  const double factor = options.alarm_factor;
+  sensor.watch.check(sensor.noise, factor, [&](int i) {
+    raise_alarm(Alarm::Kind::sensor, sensor.definition->name(), i, sensor.noise[i],
+                sensor.watch.initial()[i]);
+  });
+  actuator.watch.check(actuator.noise, factor, [&](int i) {
+    raise_alarm(Alarm::Kind::actuator, actuator.definition->name(), i, actuator.noise[i],
+                actuator.watch.initial()[i]);
+  });
+  if (state) {
+    state->watch.check(state->noise, factor, [&](int i) {
+      raise_alarm(Alarm::Kind::state, state->state->name(), i, state->noise[i], state->watch.initial()[i]);
+    });
+  }
+}
+
+void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_s, double speed_in) {
+  ServoPair& pair = pairs[static_cast<std::size_t>(p)];
+  PairWork& w = work[static_cast<std::size_t>(p)];
+  w.cycles += 1;
+  ServoRecord record;
+  record.program_cycle = program_cycle;
+  record.pair_cycle = w.cycles;
+  record.state = pair.state;
+  record.actuator = actuators[static_cast<std::size_t>(a)].definition;
+  record.sensor = pair.sensor;
+  record.iterations = iterations;
+  record.servo_time_s = servo_time_s;
+  record.speed_in = speed_in;
+  record.speed_out = w.state >= 0
+                         ? fine_speed(state_slots[static_cast<std::size_t>(w.state)], pair.state->departure())
+                         : 100.0;
+  record.gain = pair.filter.gain();
+  record.covariance = pair.filter.covariance();
+  record.measurement_noise = pair.filter.measurement_noise();
+  record.system_noise = pair.filter.system_noise();
+  record.mean_system_error = pair.filter.mean_system_error();
+  if (simulation && pair.state)
+    record.error = simulation->true_error(record.actuator->name(), pair.state->name());
+
+  PairStatistics& stats = pair.statistics;
+  stats.cycles += 1;
+  stats.iterations_total += iterations;
+  stats.iterations_max = std::max(stats.iterations_max, iterations);
+  stats.servo_time_total_s += servo_time_s;
+  stats.servo_time_max_s = std::max(stats.servo_time_max_s, servo_time_s);
+  if (record.error) {
+    stats.error_samples += 1;
+    stats.error_sum_squares += record.error->cwiseProduct(*record.error);
+    stats.error_max_abs = stats.error_max_abs.cwiseMax(record.error->cwiseAbs());
+  }
+  if (observer) observer->servo_cycle(record);
+}
+
+void Engine::Impl::long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found) {
+  // model.md §10: what the servo found (X_start plus its moves) goes into the state's current value
+  // (the working copy while indexing, §12). r̂ for the thesis rule: each pair's in the components it
+  // measures.
+  Vector6 r_hat = Vector6::Zero();
+  Vector6 covered = Vector6::Zero();
+  for (const ActivePair& active : active_pairs) {
+    const ServoPair& pair = pairs[static_cast<std::size_t>(active.pair)];
+    if (pair.state != state.state) continue;
+    for (int i = 0; i < 6; ++i) {
+      if (active.H[i] != 0.0 && covered[i] == 0.0) {
+        r_hat[i] = pair.filter.mean_system_error()[i];
+        covered[i] = 1.0;
+      }
+    }
+  }
+  const Pose X_found = X_start + found;
+  state.state->current() = state.feedback.next_estimate(X_start, X_found, r_hat);
+}
+
+void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t attribute, double set_point,
+                                State& state_definition, const Actuator* actuator_definition) {
+  const int k = sensor_slot(sensor_definition);
+  SensorSlot& sensor = sensors[static_cast<std::size_t>(k)];
+  if (attribute >= sensor_definition.attributes().size()) {
+    throw ServoError(ServoError::Kind::invalid_request, fmt::format("sensor `{}` has no attribute number {}",
+                                                                    sensor_definition.name(), attribute + 1));
+  }
+  // The actuator carrying (dynamic) or facing (static) the sensor.
+  int a = -1;
+  if (actuator_definition) {
+    a = actuator_slot(*actuator_definition);
+  } else {
+    int candidates = 0;
+    for (std::size_t i = 0; i < actuators.size(); ++i) {
+      const bool related = sensor.is_static ? true : sensor.X_actuator_sensor[i].has_value();
+      if (related) a = static_cast<int>(i), ++candidates;
+    }
+    if (candidates != 1) {
+      throw ServoError(ServoError::Kind::invalid_request,
+                       fmt::format("feed-forward from sensor `{}`: {} actuators could carry it; name one",
+                                   sensor_definition.name(), candidates == 0 ? "no" : "several"));
+    }
+  }
+  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
+  const bool applicable = sensor.is_static
+                              ? sensor.X_world_sensor.has_value()
+                              : sensor.X_actuator_sensor[static_cast<std::size_t>(a)].has_value();
+  if (!applicable) {
+    throw ServoError(
+        ServoError::Kind::not_applicable,
+        fmt::format("sensor `{}` cannot feed forward with actuator `{}`: the installed task relates "
+                    "them by no block",
+                    sensor_definition.name(), actuator.identity.name));
+  }
+  if (!sensor.is_static) ensure_pose(actuator);
+  const int s = state_slot(state_definition);
+  StateSlot& state = state_slots[static_cast<std::size_t>(s)];
+  const Attribute& attr = sensor_definition.attribute(attribute);
+
+  if (simulation) {
+    simulation->working_at(actuator.identity.name, state_definition.name());
+    simulation->set_point(sensor_definition.name(), attr.name, set_point);
+  }
+  const Eigen::Isometry3d X_ws = X_world_sensor(sensor, actuator);
+  const int p = make_pair(s, a, k, X_ws);
+  ServoPair& pair = pairs[static_cast<std::size_t>(p)];
+  pair.actuator = actuator.definition;
+  const std::size_t used[] = {attribute};
+  // The correction is applied to the state, so it is referred to the state's origin.
+  Pose& X_state = state_definition.current();
+  const Eigen::Vector3d p_point = X_state.translation();
+  const Vector6 H = measurement_matrix(sensor_definition, used, X_ws, p_point);
+  Vector6 K;
+  if (options.weighting == Weighting::oracle) {
+    Vector6 u = pair.filter.system_noise();
+    Vector6 v = pair.filter.measurement_noise();
+    if (simulation) {
+      const TrueNoise truth =
+          simulation->true_noise(state_definition.name(), sensor_definition.name(), actuator.identity.name);
+      u = truth.system_variance;
+      v = initial_measurement_noise(X_ws.linear(), truth.measurement,
+                                    sensor.is_static ? Vector6::Zero() : truth.actuator);
+    }
+    K = pair.filter.begin_cycle(H, u, v);
+  } else {
+    K = pair.filter.begin_cycle(H);
+  }
+  const double started_s = now_s();
+  SensorReply reply;
+  read_checked(sensor, reply);
+  const double reading = reply.values[attribute];
+  if (attr.range) check_reading_range(sensor.identity, attr.name, reading, attr.range->low, attr.range->high);
+  const double error = set_point - reading;
+  PairWork& w = work[static_cast<std::size_t>(p)];
+  w.moves.clear();
+  if (!(std::abs(error) <= attr.met_band)) {
+    const double size = sensor_definition.size(attribute, error);
+    const Correction c = world_correction(attr.correction, size, X_ws, p_point);
+    const Vector6 D = K.cwiseProduct(c.vector());  // model.md §7: X ← X + K ⊙ c
+    X_state = X_state + Correction(D);
+    w.moves.push_back(D);
+  }
+  const CycleEstimate estimate = pair.filter.end_cycle(w.moves);
+  split_noise(p, estimate, X_ws);
+  state.last_pair = p;
+  record_cycle(p, a, static_cast<int>(w.moves.size()), now_s() - started_s,
+               fine_speed(state, state_definition.departure()));
+
+  // Readings from here on are again of the state the actuator last reached.
+  if (simulation) {
+    simulation->working_at(actuator.identity.name, actuator.last_state
+                                                       ? std::string_view(actuator.last_state->name())
+                                                       : std::string_view());
+  }
+}
+
+}  // namespace slp

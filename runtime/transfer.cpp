@@ -1,0 +1,131 @@
+// Transfers between states (model.md §4) and straight-line motion in equal segments with a servo
+// at every node (language.md, MOVE ... STRAIGHT TO ... IN n STEPS ACHIEVING).
+
+#include <fmt/format.h>
+#include <Eigen/Geometry>
+
+#include "runtime/engine_impl.hpp"
+#include "runtime/speed.hpp"
+
+namespace slp {
+namespace {
+
+bool is_zero(const Correction& c) { return c.translation.isZero(0.0) && c.rotation.isZero(0.0); }
+
+// The pose a fraction `f` of the way from X_from to X_to along the straight line: translation
+// interpolated linearly, rotation along the shortest turn (slerp).
+Eigen::Isometry3d interpolate(const Eigen::Isometry3d& X_from, const Eigen::Isometry3d& X_to, double f) {
+  const Eigen::Quaterniond q_from(X_from.linear());
+  const Eigen::Quaterniond q_to(X_to.linear());
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = q_from.slerp(f, q_to).toRotationMatrix();
+  X.translation() = X_from.translation() + f * (X_to.translation() - X_from.translation());
+  return X;
+}
+
+}  // namespace
+
+double Engine::Impl::fine_speed(const StateSlot& state, const Correction& departure) const {
+  // model.md §3: confidence from the P of the state's most recently used pair (1 if never servoed).
+  const Vector6 P = state.last_pair >= 0
+                        ? pairs[static_cast<std::size_t>(state.last_pair)].filter.covariance()
+                        : Vector6::Zero();
+  return fine_motion_speed(normalised_velocity(sensitivity(state.state->tolerance()), confidence(P)),
+                           departure);
+}
+
+double Engine::Impl::transfer(ActuatorSlot& actuator, StateSlot& state, const Pose& X2) {
+  const int address = actuator.identity.address;
+  const Correction& d2 = state.state->departure();
+
+  // 1. Leave along the departure of the state the actuator stands at, at s(X₁). The leave starts
+  //    where the actuator actually is (its servo may have moved it off the estimate), so that it
+  //    is a pure motion along d₁.
+  if (actuator.at_state && actuator.last_state && actuator.pose_known) {
+    const State& X1 = *actuator.last_state;
+    if (!is_zero(X1.departure())) {
+      StateSlot& from = state_slots[static_cast<std::size_t>(state_slot(X1))];
+      send_speed(actuator, fine_speed(from, X1.departure()));
+      const Pose leave = Pose::from_transform(actuator.X_world_actuator) + X1.departure();
+      command(actuator, ActuatorRequest::move_to(address, {}, leave, ActuatorCommand::move_to_state_line));
+      actuator.X_world_actuator = leave.transform();
+    }
+  }
+  // The actuator is between states from here until the approach ends.
+  actuator.at_state = false;
+
+  // 2. Gross motion to X₂.INT at the preset speed (straight to X₂ when it has no departure).
+  const bool fine_phase = !is_zero(d2);
+  send_speed(actuator, actuator.preset_speed);
+  if (fine_phase) {
+    const Pose intermediate = X2 + d2;
+    command(actuator, ActuatorRequest::move_to(address, {}, intermediate, ActuatorCommand::move_to_state));
+  } else {
+    command(actuator,
+            ActuatorRequest::move_to(address, state.state->name(), X2, ActuatorCommand::move_to_state));
+  }
+
+  // 3. Approach X₂ along its departure vector at s(X₂).
+  const double approach_speed = fine_speed(state, d2);
+  if (fine_phase) {
+    send_speed(actuator, approach_speed);
+    command(actuator,
+            ActuatorRequest::move_to(address, state.state->name(), X2, ActuatorCommand::move_to_state_line));
+  }
+  actuator.X_world_actuator = X2.transform();
+  actuator.pose_known = true;
+  actuator.last_state = state.state;
+  actuator.at_state = true;
+  return approach_speed;
+}
+
+void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int steps,
+                                 std::span<const ServoCondition> conditions) {
+  if (steps < 1) {
+    throw ServoError(
+        ServoError::Kind::invalid_request,
+        fmt::format("a straight move to `{}` needs at least 1 step, not {}", state.state->name(), steps));
+  }
+  const int a = static_cast<int>(&actuator - actuators.data());
+  const int s = state_slot(*state.state);
+  State& target = *state.state;
+  if (simulation) simulation->working_at(actuator.identity.name, target.name());
+  ensure_pose(actuator);
+  const Pose X_start = target.current();
+  const Eigen::Isometry3d X_from = actuator.X_world_actuator;
+  const Eigen::Isometry3d X_to = X_start.transform();
+  // The state's part is presented once for the whole line (its fresh deviation holds at every node).
+  if (simulation) simulation->new_cycle(target.name());
+  actuator.at_state = false;
+  send_speed(actuator, actuator.preset_speed);
+
+  // A correction found at a node carries on: each node is reached by the nominal step from where
+  // the previous node's servo left the actuator.
+  Eigen::Isometry3d X_nominal_previous = X_from;
+  for (int node = 1; node <= steps; ++node) {
+    const Eigen::Isometry3d X_nominal =
+        node == steps ? X_to : interpolate(X_from, X_to, double(node) / steps);
+    const Eigen::Isometry3d step = X_nominal * X_nominal_previous.inverse();  // world-frame motion
+    const Eigen::Isometry3d X_node = step * actuator.X_world_actuator;
+    X_nominal_previous = X_nominal;
+    const Pose node_pose = Pose::from_transform(X_node);
+    command(actuator,
+            ActuatorRequest::move_to(actuator.identity.address,
+                                     node == steps ? std::string_view(target.name()) : std::string_view(),
+                                     node_pose, ActuatorCommand::move_to_state_line));
+    actuator.X_world_actuator = X_node;
+    if (!conditions.empty()) run_servo(a, s, conditions, actuator.preset_speed);
+  }
+  actuator.last_state = &target;
+  actuator.at_state = true;
+  if (!conditions.empty()) {
+    // §10 after the last node: the state was found where the servos left the actuator, relative to
+    // where the line was aimed.
+    const Eigen::Isometry3d& X_end = actuator.X_world_actuator;
+    const Correction found(X_end.translation() - X_to.translation(),
+                           rotation_vector_of(X_end.linear() * X_to.linear().transpose()));
+    long_term_feedback(state, X_start, found);
+  }
+}
+
+}  // namespace slp
