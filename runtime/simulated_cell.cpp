@@ -47,11 +47,15 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
       sensor.attributes.emplace_back(definition.attribute(i), size);
       sensor.any_turns = sensor.any_turns || sensor.attributes.back().turns();
     }
+    const auto frames = [](const std::optional<Eigen::Isometry3d>& X) -> std::optional<Frames> {
+      if (!X) return std::nullopt;
+      return Frames{*X, X->inverse(Eigen::Isometry)};
+    };
     if (sensor.is_static) {
-      sensor.X_world_sensor = task.X_world_sensor(definition.name());
+      sensor.world = frames(task.X_world_sensor(definition.name()));
     } else {
       for (const SimulatedActuator& actuator : actuators_) {
-        sensor.X_actuator_sensor.push_back(task.X_actuator_sensor(actuator.name(), definition.name()));
+        sensor.on_actuator.push_back(frames(task.X_actuator_sensor(actuator.name(), definition.name())));
       }
     }
     sensor.noise = definition.noise();
@@ -94,17 +98,16 @@ Correction SimulatedCell::sensor_error(const SimSensor& sensor) const {
   // model.md §2.4), with the sensor where it really is: on the true pose for a dynamic sensor.
   Eigen::Isometry3d E_sensor;
   if (sensor.is_static) {
-    if (!sensor.X_world_sensor) return Correction();
-    const Eigen::Isometry3d& X_world_sensor = *sensor.X_world_sensor;
-    E_sensor = X_world_sensor.inverse(Eigen::Isometry) * X_world_location *
-               X_world_actuator.inverse(Eigen::Isometry) * X_world_sensor;
+    if (!sensor.world) return Correction();
+    E_sensor = sensor.world->X_sensor_frame * X_world_location * X_world_actuator.inverse(Eigen::Isometry) *
+               sensor.world->X_frame_sensor;
   } else {
-    const auto& X_actuator_sensor = sensor.X_actuator_sensor[static_cast<std::size_t>(context_actuator_)];
-    if (!X_actuator_sensor) return Correction();
+    const auto& frames = sensor.on_actuator[static_cast<std::size_t>(context_actuator_)];
+    if (!frames) return Correction();
     // X_sensor_world · X_location · X_actuator⁻¹ · X_world_sensor with X_world_sensor =
     // X_world_actuator · X_actuator_sensor: the location seen from the tool, in the sensor frame.
-    E_sensor = X_actuator_sensor->inverse(Eigen::Isometry) * X_world_actuator.inverse(Eigen::Isometry) *
-               X_world_location * *X_actuator_sensor;
+    E_sensor = frames->X_sensor_frame * (X_world_actuator.inverse(Eigen::Isometry) * X_world_location) *
+               frames->X_frame_sensor;
   }
   // Referred to the sensor's origin, the correction model.md §2.3 writes the attribute's moves in.
   Correction error;

@@ -67,6 +67,12 @@ class SimulatedCell final : public Devices, public SimulationControl {
   const SimulatedClock& clock() const { return clock_; }
 
  private:
+  // A relationship block and its inverse, X_frame_sensor and X_sensor_frame.
+  struct Frames {
+    Eigen::Isometry3d X_frame_sensor;
+    Eigen::Isometry3d X_sensor_frame;
+  };
+
   struct SimSensor {
     std::string name;
     int address = 0;
@@ -75,9 +81,10 @@ class SimulatedCell final : public Devices, public SimulationControl {
     std::shared_ptr<const Sensor> definition;  // owns the size functions the attributes call
     std::vector<SimulatedAttribute> attributes;
     std::array<double, max_sensor_attributes> set_points{};
-    // Static: X_world_sensor. Dynamic: X_actuator_sensor per actuator index (none: not applicable).
-    std::optional<Eigen::Isometry3d> X_world_sensor;
-    std::vector<std::optional<Eigen::Isometry3d>> X_actuator_sensor;
+    // Static: the world block. Dynamic: the block with each actuator, by actuator index (none:
+    // not applicable).
+    std::optional<Frames> world;
+    std::vector<std::optional<Frames>> on_actuator;
     bool any_turns = false;  // some attribute needs the turn of the error (a rotation vector)
     Vector6 noise = Vector6::Zero();
     Vector6 noise_sd = Vector6::Zero();

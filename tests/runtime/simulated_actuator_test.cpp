@@ -79,6 +79,25 @@ TEST_CASE("repeatability errors have the simulated variance and do not add up", 
   CHECK(actuator.X_commanded().isApprox(target.transform(), 1e-12));
 }
 
+TEST_CASE("the repeatability error is the generator's next normals, scaled", "[simulated_actuator]") {
+  // Draw order x y z then the three turns, only where the variance is not 0; the turn is exact
+  // for small angles (the series path) and for large ones.
+  for (const double turn_variance : {1e-4, 400.0}) {
+    SimulatedActuator actuator(exact);
+    actuator.set_noise(Vector6{0.04, 0, 0.09, turn_variance, 0, 4 * turn_variance});
+    Random random(77), replay(77);
+    const Pose target(10, 20, 30, 40, 50, 60);
+    actuator.move_to(target, random);
+    const double dx = 0.2 * replay.normal(), dz = 0.3 * replay.normal();
+    const double turn_x = std::sqrt(turn_variance) * replay.normal();
+    const double turn_z = 2 * std::sqrt(turn_variance) * replay.normal();
+    const Eigen::Vector3d turn(turn_x, 0, turn_z);
+    const Eigen::Isometry3d& X_true = actuator.X_true();
+    CHECK((X_true.translation() - target.translation() - Eigen::Vector3d(dx, 0, dz)).norm() < 1e-12);
+    CHECK((X_true.linear() - rotation_of(turn) * target.rotation()).cwiseAbs().maxCoeff() < 1e-15);
+  }
+}
+
 TEST_CASE("the default repeatability noise is the actuator's initial noise", "[simulated_actuator]") {
   const SimulatedActuator actuator(puma);
   CHECK(max_difference(actuator.noise(), puma.initial_noise()) == 0.0);
