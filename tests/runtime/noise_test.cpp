@@ -33,7 +33,7 @@ TEST_CASE("splitting with a zero denominator leaves the component unchanged", "[
   CHECK(after.actuator == Vector6::Zero());
 }
 
-TEST_CASE("a static sensor takes v-hat; the actuator shares the system noise with the state", "[noise]") {
+TEST_CASE("a static sensor takes v-hat and the actuator shares the system noise with the state", "[noise]") {
   const StaticNoise before{Vector6::Constant(0.1), Vector6::Constant(1.0), Vector6::Constant(3.0)};
   const StaticNoise after = split_static(Vector6::Constant(0.2), Vector6::Constant(8.0), before, x_only);
   CHECK(after.sensor[0] == 0.2);
