@@ -65,8 +65,8 @@ struct BinaryExpression {
 // The built-in functions of language.md, *Expressions*.
 enum class Function { abs, sqrt, min, max, floor, round };
 
-// `min(a, b)`; the parser only checks that the name is one of the functions, the checker checks the
-// number of arguments.
+// `min(a, b)`: the parser has checked that the name is one of the functions and the number of
+// arguments (one; two or more for min and max).
 struct CallExpression {
   Function function = Function::abs;
   Name name;

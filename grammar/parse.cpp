@@ -584,11 +584,14 @@ struct action<r::stray_else> {
 
 // --- Control: messages, statement frames, nesting limits ------------------------------------------
 
+// The rules entered right after `(`, `,` in parentheses, unary `-` `+` and NOT: each is one level of
+// nesting (counting the operators themselves would count every attempt to read one).
 template <typename Rule>
 inline constexpr bool nests_expressions =
-    std::is_same_v<Rule, r::parenthesised> || std::is_same_v<Rule, r::call_suffix> ||
-    std::is_same_v<Rule, r::negation> || std::is_same_v<Rule, r::affirmation> ||
-    std::is_same_v<Rule, r::negated_test>;
+    std::is_same_v<Rule, r::group_first> || std::is_same_v<Rule, r::group_next> ||
+    std::is_same_v<Rule, r::call_first> || std::is_same_v<Rule, r::call_next> ||
+    std::is_same_v<Rule, r::negated_operand> || std::is_same_v<Rule, r::affirmed_operand> ||
+    std::is_same_v<Rule, r::not_operand>;
 
 struct depth_guard {
   int& depth;
@@ -600,8 +603,10 @@ struct control : pegtl::normal<Rule> {
   template <typename ParseInput>
   [[noreturn]] static void raise(const ParseInput& in, ProgramBuilder& b) {
     std::string_view keyword;
-    if constexpr (requires { Rule::spelling; }) keyword = Rule::spelling;
-    b.report_expected(program_messages::message_for<Rule>(), keyword, b.offset(in.current()));
+    std::string_view word;
+    if constexpr (requires { Rule::spelling; }) keyword = word = Rule::spelling;
+    if constexpr (requires { Rule::word; }) word = Rule::word;
+    b.report_expected(program_messages::message_for<Rule>(), keyword, b.offset(in.current()), word);
     throw r::syntax_error{};
   }
 
@@ -611,14 +616,16 @@ struct control : pegtl::normal<Rule> {
     if constexpr (nests_expressions<Rule>) {
       // Counted, not left to the stack: 100,000 nested parentheses are one error (parse.hpp).
       if (b.expression_depth >= max_expression_depth) {
-        const program_messages::TokenSpan at = program_messages::token_at(b.text(), b.offset(in.current()));
-        b.report(at.begin, at.end,
+        // Points at the `(`, `-` or NOT that opened the level too many.
+        const std::string_view opener = program_messages::previous_token(b.text(), b.offset(in.current()));
+        const std::size_t at = b.offset(opener.data());
+        b.report(at, at + opener.size(),
                  fmt::format("expressions nested deeper than {} levels", max_expression_depth));
         throw r::syntax_error{};
       }
       ++b.expression_depth;
       const depth_guard guard{b.expression_depth};
-      return pegtl::normal<Rule>::template match<A, M, Action, Control>(in, b);
+      return match_rewinding<A, M, Action, Control>(in, b);
     } else if constexpr (std::is_same_v<Rule, r::body>) {
       if (b.block_depth >= max_block_depth) {
         const program_messages::TokenSpan at = program_messages::token_at(b.text(), b.frame().begin);
@@ -631,7 +638,16 @@ struct control : pegtl::normal<Rule> {
       const bool matched = pegtl::normal<Rule>::template match<A, M, Action, Control>(in, b);
       b.close_body();
       return matched;
-    } else if constexpr (!program_messages::expected<Rule>.empty() || requires { Rule::spelling; }) {
+    } else {
+      return match_rewinding<A, M, Action, Control>(in, b);
+    }
+  }
+
+ private:
+  template <pegtl::apply_mode A, pegtl::rewind_mode M, template <typename...> class Action,
+            template <typename...> class Control, typename ParseInput>
+  [[nodiscard]] static bool match_rewinding(ParseInput& in, ProgramBuilder& b) {
+    if constexpr (!program_messages::expected<Rule>.empty() || requires { Rule::spelling; }) {
       // `must<>` does not rewind a rule that failed half-way (`THEN` read as a name in `IF x > THEN`);
       // rewinding here makes the error point at the start of what was expected.
       auto marker = in.template mark<pegtl::rewind_mode::required>();

@@ -65,7 +65,17 @@ void ProgramBuilder::report_at(SourceRange range, std::string message) {
   diagnostics_.push_back(make_error(std::move(range), std::move(message)));
 }
 
-void ProgramBuilder::report_expected(std::string_view message, std::string_view keyword, std::size_t offset) {
+void ProgramBuilder::report_expected(std::string_view message, std::string_view keyword, std::size_t offset,
+                                     std::string_view word) {
+  const std::string_view previous = program_messages::previous_token(text_, offset);
+  if (!word.empty() && previous.size() == word.size() &&
+      std::equal(previous.begin(), previous.end(), word.begin(),
+                 [](char a, char b) { return std::toupper(static_cast<unsigned char>(a)) == b; })) {
+    // `TEACH AS (...)`: the name was left out and the keyword after it was read as the name.
+    const auto begin = static_cast<std::size_t>(previous.data() - text_.data());
+    report(begin, begin + previous.size(), fmt::format("expected a name before `{}`", word));
+    return;
+  }
   const program_messages::TokenSpan span = program_messages::token_at(text_, offset);
   report(span.begin, span.end, program_messages::fill(message, keyword, text_, offset));
 }

@@ -51,7 +51,10 @@ class ProgramBuilder {
   void report(std::size_t begin, std::size_t end, std::string message);
   void report_at(SourceRange range, std::string message);
   // A failed `must<>`: fills the message's placeholders and points at the token at `offset`.
-  void report_expected(std::string_view message, std::string_view keyword, std::size_t offset);
+  // `word` is the keyword that was expected, if any: when the token before is that very word, a
+  // name was left out and the keyword read as the name, and the message says so.
+  void report_expected(std::string_view message, std::string_view keyword, std::size_t offset,
+                       std::string_view word = {});
   // A missing statement: also suggests the nearest statement keyword.
   void report_not_a_statement(std::size_t offset);
 

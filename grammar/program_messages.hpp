@@ -61,6 +61,7 @@ template <> inline constexpr std::string_view expected<r::sensor_name> = "expect
 template <> inline constexpr std::string_view expected<r::attribute_name> = "expected an attribute's name after `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::index_name> = "expected the offset state's name after `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::variable_name> = "expected a variable's name after `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::for_variable> = "expected a variable's name after `FOR`, found {found}";
 template <> inline constexpr std::string_view expected<r::task_name> = "expected a task's name after `{prev}`, found {found}";
 
 // Statements

@@ -320,7 +320,9 @@ struct shift_statement : seq<kw_shift, must<state_name>, must<kw_by>, must<vecto
 };
 struct index_statement
     : seq<kw_index, must<state_name>, must<kw_by>, must<index_name>, must<end_of_statement>> {};
-struct speed_to : seq<kw_to> {};  // for the message
+struct speed_to : seq<kw_to> {  // for the message
+  static constexpr std::string_view word = "TO";
+};
 struct set_speed : seq<kw_speed, must<kw_of>, must<actuator_name>, must<speed_to>, must<expression>,
                        must<end_of_statement>> {};
 struct set_acceleration : seq<kw_acceleration, must<kw_of>, must<actuator_name>, must<speed_to>,
@@ -427,8 +429,9 @@ struct repeat_statement
 };
 
 struct for_step : seq<kw_step, must<expression>> {};
-struct for_to : seq<kw_to> {};  // for the message
-struct for_head : seq<must<variable_name>, must<kw_from>, must<expression>, must<for_to>, must<expression>,
+struct for_to : seq<kw_to> {};                                 // for the message
+struct for_variable : seq<not_at<kw_from>, variable_name> {};  // `FOR FROM 1 ...` lacks the variable
+struct for_head : seq<must<for_variable>, must<kw_from>, must<expression>, must<for_to>, must<expression>,
                       opt<for_step>> {};
 struct for_statement
     : seq<kw_for, header<for_head>, after_header, body, block_end<end_for>, must<end_of_statement>> {};
