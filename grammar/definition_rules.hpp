@@ -72,6 +72,8 @@ struct extension_line : seq< sor< size_line, range_line, met_line >, blanks, mus
 struct skip_extension_line : plus< not_one< '\n' > > {};
 struct extension_item : sor< try_catch< extension_line >, skip_extension_line > {};
 struct extension_lines : star< ws, at< extension_start >, extension_item > {};
+// In a sensor file nothing but an extension line can follow the noise: a keyword alone is one cut short.
+struct sensor_file_extensions : star< ws, at< sor< kw_size, kw_range, kw_met > >, extension_item > {};
 
 // --- sensor description: the `.sen` content, and an itask sensor with its kind word ---
 struct sensor_name : seq< name > {};
@@ -118,7 +120,7 @@ struct skip_to_extensions : star< not_at< blanks, extension_start >, not_at< eof
 
 // --- files ---
 struct sensor_file_end : eof {};
-struct sensor_file : seq< ws, sor< try_catch< sensor_body >, skip_to_extensions >, extension_lines, ws, must< sensor_file_end > > {};
+struct sensor_file : seq< ws, sor< try_catch< sensor_body >, skip_to_extensions >, sensor_file_extensions, ws, must< sensor_file_end > > {};
 
 struct actuator_file_end : eof {};
 struct actuator_file : seq< ws, actuator_body, ws, must< actuator_file_end > > {};

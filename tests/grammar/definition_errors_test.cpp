@@ -133,6 +133,8 @@ std::vector<Case> rejection_cases() {
        "5:14: expected a size function (an expression in `error`), found `#`\n"},
       {"two sensor-wide size functions", Format::sensor, camera_sen + "size error / 10\nsize error / 5\n",
        "6:1: sensor `camera` has a second sensor-wide size function\n  note 5:1: the first is here\n"},
+      {"a range keyword alone on its line", Format::sensor, camera_sen + "range\n",
+       "5:6: expected the name of an attribute of sensor `camera`, found the end of the line\n"},
       {"an unknown extension keyword", Format::sensor, camera_sen + "speed btow: 3\n",
        "5:1: expected an extension line (`size`, `range` or `met`) or the end of the file, found `speed`\n"},
 
