@@ -18,8 +18,8 @@
 namespace slp::test {
 
 // An arm carrying a line camera with one attribute `edge` that sees x (10 px per mm, range 1..255)
-// and a second sensor `probe` whose two attributes see x and the direction (0.6, 0.8, 0): not
-// orthogonal to the camera. `resolution` is the arm's translational resolution.
+// and a second sensor `probe` (no size function: mm) whose attributes see x (`px`, parallel to the
+// camera's) and y (`py`, orthogonal to it). `resolution` is the arm's translational resolution.
 struct LineCellOptions {
   double resolution = 0.2;     // mm
   double repeatability = 0.1;  // mm
@@ -37,9 +37,9 @@ inline InstalledTask line_task(const LineCellOptions& o = {}) {
   camera.set_size_function([](double error) { return error / 10; });
   if (o.camera_range) camera.set_range("edge", 1, 255);
   task.add_sensor(std::move(camera));
-  Sensor probe("probe", SensorMounting::dynamic_sensor, 11, 1, 2, {"px", "pd"},
+  Sensor probe("probe", SensorMounting::dynamic_sensor, 11, 1, 2, {"px", "py"},
                {{Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero()},
-                {Eigen::Vector3d(0.6, 0.8, 0), Eigen::Vector3d::Zero()}},
+                {Eigen::Vector3d(0, 1, 0), Eigen::Vector3d::Zero()}},
                Vector6{0.1, 0.1, 0, 0, 0, 0});
   task.add_sensor(std::move(probe));
   task.add_actuator(Actuator("arm", 20, {o.resolution, 0.01}, {o.repeatability, 0.005}));

@@ -1,0 +1,235 @@
+// Every fault path of the engine (model.md §5, §11): the actuators are halted first (command 13
+// when the fault came during motion, 12 otherwise), the error is typed and says what failed, and
+// the learned model on disk is the one of the last completed cycle.
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+
+#include "runtime/engine.hpp"
+#include "tests/runtime/engine_test_support.hpp"
+
+namespace slp {
+namespace {
+
+using test::FakeDevices;
+
+std::string file_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The lay-out of every fault test: the line cell on the fake devices, the camera's edge at
+// x = 100.5 (P is taught at 100), one good cycle written to a learned-model file.
+struct FaultCell {
+  InstalledTask task = test::line_task();
+  StateTable states = test::line_states();
+  FakeDevices devices;
+  std::filesystem::path model_path;
+  std::optional<Engine> engine;
+  std::string model_after_cycle_1;
+
+  explicit FaultCell(int iteration_limit = 100) {
+    model_path = std::filesystem::temp_directory_path() /
+                 ("slp_engine_faults_" + std::to_string(::getpid()) + ".model");
+    FakeDevices::Attribute edge;
+    edge.target = Eigen::Vector3d(100.5, 0, 50);
+    devices.attributes.push_back(edge);
+    EngineOptions options;
+    options.learned_model = model_path;
+    options.iteration_limit = iteration_limit;
+    engine.emplace(task, states, devices, nullptr, options);
+    engine->begin_program_cycle(1);
+    run_cycle();
+    engine->end_program_cycle();
+    model_after_cycle_1 = file_text(model_path);
+    engine->begin_program_cycle(2);
+  }
+  ~FaultCell() { std::filesystem::remove(model_path); }
+
+  const Actuator& arm() const { return *task.find_actuator("arm"); }
+  const Sensor& cam() const { return *task.find_sensor("cam"); }
+  State& P() { return *states.find("P"); }
+  void run_cycle() {
+    const ServoCondition condition{&cam(), 0, 128};
+    engine->move_to(arm(), P(), std::span(&condition, 1));
+  }
+
+  // Both actuators were sent `stop` after the fault, and nothing after that.
+  void check_halted(ActuatorCommand stop) const {
+    const auto last = devices.last_commands(2);
+    REQUIRE(last.size() == 2);
+    CHECK(last[0] == stop);
+    CHECK(last[1] == stop);
+    CHECK(devices.commands[devices.commands.size() - 2].address == 20);
+    CHECK(devices.commands[devices.commands.size() - 1].address == 21);
+  }
+  // The model file is still the one written after cycle 1, and it loads.
+  void check_model_intact() {
+    CHECK(file_text(model_path) == model_after_cycle_1);
+    InstalledTask task2 = test::line_task();
+    StateTable states2 = test::line_states();
+    FakeDevices devices2;
+    Engine resumed(task2, states2, devices2, nullptr);
+    CHECK_NOTHROW(resumed.load_learned_model(model_path));
+    CHECK(format_learned_model(resumed.learned_model()) == model_after_cycle_1);
+  }
+};
+
+DeviceFault fault_of_servo(FaultCell& cell) {
+  try {
+    cell.run_cycle();
+  } catch (const DeviceError& error) {
+    return error.fault();
+  }
+  FAIL("the servo did not fail");
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("a sensor that does not answer halts the actuators and names the sensor", "[engine][fault]") {
+  FaultCell cell;
+  cell.devices.fault = [](SensorReply& reply, int) { reply.terminator = device_code::no_such_device; };
+  try {
+    cell.run_cycle();
+    FAIL("no error");
+  } catch (const DeviceError& error) {
+    CHECK(error.fault().kind == DeviceFault::Kind::terminator);
+    CHECK(std::string(error.what()) ==
+          "sensor `cam` (address 10, activation 1) answered terminator 1 (no such device) instead of 99");
+  }
+  cell.check_halted(ActuatorCommand::emergency_stop);
+  cell.check_model_intact();
+}
+
+TEST_CASE("a reply with the wrong attribute count halts the actuators", "[engine][fault]") {
+  FaultCell cell;
+  cell.devices.fault = [](SensorReply& reply, int) { reply.count = 2; };
+  const DeviceFault fault = fault_of_servo(cell);
+  CHECK(fault.kind == DeviceFault::Kind::attribute_count);
+  CHECK(fault.device == "cam");
+  CHECK(fault.expected == 1);
+  CHECK(fault.received == 2);
+  cell.check_halted(ActuatorCommand::emergency_stop);
+  cell.check_model_intact();
+}
+
+TEST_CASE("a bad terminator halts the actuators and gives the code", "[engine][fault]") {
+  FaultCell cell;
+  cell.devices.fault = [](SensorReply& reply, int) { reply.terminator = 42; };
+  const DeviceFault fault = fault_of_servo(cell);
+  CHECK(fault.kind == DeviceFault::Kind::terminator);
+  CHECK(fault.code == 42);
+  cell.check_halted(ActuatorCommand::emergency_stop);
+  cell.check_model_intact();
+}
+
+TEST_CASE("a reading outside the attribute's range is not chased", "[engine][fault]") {
+  FaultCell cell;
+  cell.devices.fault = [](SensorReply& reply, int) { reply.values[0] = 0; };  // no edge in view
+  const int moves_before = cell.devices.count(ActuatorCommand::move_by);
+  const DeviceFault fault = fault_of_servo(cell);
+  CHECK(fault.kind == DeviceFault::Kind::range);
+  CHECK(fault.attribute == "edge");
+  CHECK(fault.reading == 0);
+  CHECK(cell.devices.count(ActuatorCommand::move_by) == moves_before);  // nothing moved on it
+  cell.check_halted(ActuatorCommand::emergency_stop);
+  cell.check_model_intact();
+}
+
+TEST_CASE("a servo that does not converge stops at the iteration limit with a servo error",
+          "[engine][fault]") {
+  FaultCell cell(10);
+  // The part runs away as fast as the arm follows: the error never shrinks.
+  cell.devices.fault = [](SensorReply& reply, int) { reply.values[0] = 128 - 50; };
+  const int moves_before = cell.devices.count(ActuatorCommand::move_by);
+  try {
+    cell.run_cycle();
+    FAIL("no error");
+  } catch (const ServoError& error) {
+    CHECK(error.kind() == ServoError::Kind::not_converged);
+    CHECK_THAT(error.what(),
+               Catch::StartsWith("servo did not converge: `arm` at state `P` on 128 IN edge OF cam"));
+    CHECK_THAT(error.what(),
+               Catch::Contains("outside tolerance in x) after 10 iterations (the iteration limit)"));
+  }
+  CHECK(cell.devices.count(ActuatorCommand::move_by) - moves_before == 10);
+  cell.check_halted(ActuatorCommand::emergency_stop);
+  cell.check_model_intact();
+}
+
+TEST_CASE("a sensor that fails in the middle of a servo halts the actuators", "[engine][fault]") {
+  FaultCell cell;
+  cell.devices.attributes[0].target.x() = 104;
+  const int reads_before = cell.devices.reads;
+  const int moves_before = cell.devices.count(ActuatorCommand::move_by);
+  cell.devices.fault = [reads_before](SensorReply& reply, int read) {
+    if (read == reads_before + 2) reply.terminator = device_code::sensor_failure;
+  };
+  const DeviceFault fault = fault_of_servo(cell);
+  CHECK(fault.kind == DeviceFault::Kind::terminator);
+  CHECK(fault.code == device_code::sensor_failure);
+  CHECK(cell.devices.count(ActuatorCommand::move_by) - moves_before == 1);  // it was moving
+  cell.check_halted(ActuatorCommand::emergency_stop);
+  cell.check_model_intact();
+}
+
+TEST_CASE("an actuator that refuses a move halts every actuator", "[engine][fault]") {
+  FaultCell cell;
+  cell.devices.actuator_fault = [](const ActuatorRequest& request) {
+    return request.command == ActuatorCommand::move_to_state ? device_code::stopped : device_success;
+  };
+  const ServoCondition condition{&cell.cam(), 0, 128};
+  try {
+    cell.engine->move_to(cell.arm(), *cell.states.find("Q"), std::span(&condition, 1));
+    FAIL("no error");
+  } catch (const DeviceError& error) {
+    CHECK(error.fault().kind == DeviceFault::Kind::actuator_code);
+    CHECK(error.fault().device == "arm");
+    CHECK(error.fault().code == device_code::stopped);
+  }
+  cell.check_halted(ActuatorCommand::emergency_stop);
+  cell.check_model_intact();
+}
+
+TEST_CASE("a failed reading outside motion halts the actuators with a controlled stop", "[engine][fault]") {
+  FaultCell cell;
+  cell.devices.fault = [](SensorReply& reply, int) { reply.terminator = device_code::sensor_failure; };
+  CHECK_THROWS_AS(cell.engine->read(cell.cam(), 0), DeviceError);
+  cell.check_halted(ActuatorCommand::halt);
+  CHECK_THROWS_AS(cell.engine->feed_forward(cell.cam(), 0, 128, cell.P(), &cell.arm()), DeviceError);
+  cell.check_halted(ActuatorCommand::halt);
+  cell.check_model_intact();
+}
+
+TEST_CASE("a sensor variable reads one attribute with the range check", "[engine]") {
+  FaultCell cell;
+  CHECK(cell.engine->read(cell.cam(), 0) == std::round(128 - 10 * (100.5 - cell.devices.pose.x())));
+  cell.devices.fault = [](SensorReply& reply, int) { reply.values[0] = 300; };
+  CHECK_THROWS_AS(cell.engine->read(cell.cam(), 0), DeviceError);
+}
+
+TEST_CASE("a sensor with no relationship to the actuator cannot servo it", "[engine][fault]") {
+  FaultCell cell;
+  const ServoCondition condition{&cell.cam(), 0, 128};
+  try {
+    cell.engine->servo(*cell.task.find_actuator("table"), std::span(&condition, 1));
+    FAIL("no error");
+  } catch (const ServoError& error) {
+    CHECK(error.kind() == ServoError::Kind::not_applicable);
+    CHECK(std::string(error.what()) ==
+          "sensor `cam` cannot servo actuator `table`: the installed task relates them by no block "
+          "(condition 128 "
+          "IN edge OF cam)");
+  }
+  cell.check_halted(ActuatorCommand::emergency_stop);
+}
+
+}  // namespace slp
