@@ -20,12 +20,6 @@ Vector6 vector6(const Vector6Record& r) {
   return v;
 }
 
-// The byte offset of a position in `file`.
-std::size_t offset_of(const SourceFile& file, SourcePosition p) {
-  const std::string_view line = file.line(p.line);
-  return static_cast<std::size_t>(line.data() - file.text().data()) + static_cast<std::size_t>(p.column - 1);
-}
-
 // The size function's variable `error`; any other name is an error found when compiling.
 class SizeContext final : public ExpressionContext {
  public:
@@ -49,8 +43,7 @@ Diagnostic definition_error(const Record& record, const DefinitionError& e) {
   return make_error(record.name.range, e.what());
 }
 
-void build_sensor(const SensorRecord& r, InstalledTask& task, const SourceMap& sources,
-                  std::vector<Diagnostic>& diagnostics) {
+void build_sensor(const SensorRecord& r, InstalledTask& task, std::vector<Diagnostic>& diagnostics) {
   std::vector<std::string> names;
   std::vector<AttributeCorrection> corrections;
   for (const AttributeRecord& a : r.attributes) {
@@ -64,7 +57,7 @@ void build_sensor(const SensorRecord& r, InstalledTask& task, const SourceMap& s
     Sensor sensor(r.name.spelling, mounting, r.address, r.activation,
                   static_cast<std::size_t>(r.attribute_count), names, corrections, vector6(r.noise));
     for (const SizeFunctionRecord& s : r.size_functions) {
-      SizeFunction size = compile_size_function(s, sources, diagnostics);
+      SizeFunction size = compile_size_function(s, diagnostics);
       if (!size) continue;
       if (s.attribute) {
         sensor.set_size_function(s.attribute->spelling, std::move(size));
@@ -92,10 +85,9 @@ void build_sensor(const SensorRecord& r, InstalledTask& task, const SourceMap& s
   }
 }
 
-InstalledTask build_task(const InstalledTaskRecord& record, const SourceMap& sources,
-                         std::vector<Diagnostic>& diagnostics) {
+InstalledTask build_task(const InstalledTaskRecord& record, std::vector<Diagnostic>& diagnostics) {
   InstalledTask task;
-  for (const SensorRecord& r : record.sensors) build_sensor(r, task, sources, diagnostics);
+  for (const SensorRecord& r : record.sensors) build_sensor(r, task, diagnostics);
   for (const ActuatorRecord& r : record.actuators) {
     try {
       task.add_actuator(Actuator(r.name.spelling, r.address,
@@ -143,22 +135,26 @@ StateTable build_states(const StateFileRecord& record, std::vector<Diagnostic>& 
 
 }  // namespace
 
-SizeFunction compile_size_function(const SizeFunctionRecord& record, const SourceMap& sources,
-                                   std::vector<Diagnostic>& diagnostics) {
-  const SourceFile* file =
-      record.expression_range.file ? sources.find(*record.expression_range.file) : nullptr;
-  if (!file) return {};
-  // Blank everything but the expression, keeping line breaks, so that positions stay the file's own.
-  const std::size_t begin = offset_of(*file, record.expression_range.begin);
-  const std::size_t end = offset_of(*file, record.expression_range.end);
-  std::string text = file->text();
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if ((i < begin || i >= end) && text[i] != '\n') text[i] = ' ';
-  }
-  const SourceFile blanked(*file->name(), std::move(text));
-  ExpressionResult parsed = parse_expression(blanked);
+SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector<Diagnostic>& diagnostics) {
+  // The expression is parsed on its own; its diagnostics are moved to where it stands in the file
+  // (it is one line, so only the first line's columns shift).
+  const SourcePosition at = record.expression_range.begin;
+  const auto place = [&at](SourceRange range) {
+    for (SourcePosition* p : {&range.begin, &range.end}) {
+      if (p->line == 1) p->column += at.column - 1;
+      p->line += at.line - 1;
+    }
+    return range;
+  };
+  const auto report = [&](Diagnostic d) {
+    d.range = place(d.range);
+    for (Diagnostic& note : d.notes) note.range = place(note.range);
+    diagnostics.push_back(std::move(d));
+  };
+  const SourceFile text(std::string(record.expression_range.file_name()), record.expression_text);
+  ExpressionResult parsed = parse_expression(text);
   if (!parsed.expression) {
-    for (Diagnostic& d : parsed.diagnostics) diagnostics.push_back(std::move(d));
+    for (Diagnostic& d : parsed.diagnostics) report(std::move(d));
     return {};
   }
   auto expression = std::make_shared<const Expression>(std::move(*parsed.expression));
@@ -167,7 +163,7 @@ SizeFunction compile_size_function(const SizeFunctionRecord& record, const Sourc
     SizeContext probe(1.0);
     evaluate_number(*expression, probe);
   } catch (const EvaluationError& e) {
-    diagnostics.push_back(make_error(e.range(), e.what()));
+    report(make_error(e.range(), e.what()));
     return {};
   }
   return [expression](double error) {
@@ -176,10 +172,9 @@ SizeFunction compile_size_function(const SizeFunctionRecord& record, const Sourc
   };
 }
 
-CellDefinitions build_cell(const DefinitionRecords& records, const SourceMap& sources,
-                           std::vector<Diagnostic>& diagnostics) {
+CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnostic>& diagnostics) {
   CellDefinitions cell;
-  if (records.task) cell.task = build_task(*records.task, sources, diagnostics);
+  if (records.task) cell.task = build_task(*records.task, diagnostics);
   if (records.states) cell.states = build_states(*records.states, diagnostics);
   if (records.positions) {
     if (!cell.states) cell.states.emplace();

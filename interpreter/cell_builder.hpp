@@ -19,14 +19,10 @@ struct CellDefinitions {
   std::optional<StateTable> states;   // none without a state file
 };
 
-// `sources` must hold the definition files' texts (size functions are parsed in place, so their
-// errors point into the file).
-CellDefinitions build_cell(const DefinitionRecords& records, const SourceMap& sources,
-                           std::vector<Diagnostic>& diagnostics);
+CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnostic>& diagnostics);
 
-// Compiles a size function's text (an expression in `error`, files.md) found at `range` of a file
-// held by `sources`. Reports errors there and returns an empty function.
-SizeFunction compile_size_function(const SizeFunctionRecord& record, const SourceMap& sources,
-                                   std::vector<Diagnostic>& diagnostics);
+// Compiles a size function's text (an expression in `error`, files.md). Reports errors at the
+// expression's place in its file and returns an empty function.
+SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector<Diagnostic>& diagnostics);
 
 }  // namespace slp

@@ -2,16 +2,85 @@
 
 #include <CLI/CLI.hpp>
 
+#include <iostream>
+
+#include "interpreter/check_command.hpp"
+#include "interpreter/config_command.hpp"
+#include "interpreter/interpreter.hpp"
 #include "interpreter/version.hpp"
 
 namespace slp {
 
+namespace {
+
+void add_definition_options(CLI::App& command, DefinitionPaths& paths) {
+  command.add_option("--task", paths.task, "Installed task file (overrides USE TASK)");
+  command.add_option("--states", paths.states, "State parameter file (overrides USE STATES)");
+  command.add_option("--positions", paths.positions, "Taught positions file (overrides USE POSITIONS)");
+}
+
+// The options of `slp run` (cli.md) that are not plain values.
+struct RunArguments {
+  std::string file;
+  std::string weighting = "adaptive";
+  std::string feedback;
+  std::string summary;
+};
+
+void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments) {
+  run.add_option("file", arguments.file, "The program to run")->required();
+  add_definition_options(run, options.definitions);
+  run.add_option("--cycles", options.cycles, "Execute the whole program N times (default 1)")
+      ->check(CLI::PositiveNumber);
+  run.add_option("--seed", options.seed, "Simulation seed (default 1)");
+  run.add_option("--weighting", arguments.weighting, "adaptive (default), thesis, unity or oracle")
+      ->check(CLI::IsMember({"adaptive", "thesis", "unity", "oracle"}));
+  run.add_option("--feedback", arguments.feedback,
+                 "Long-term feedback: default, thesis or off (default: thesis with --weighting thesis, else "
+                 "default)")
+      ->check(CLI::IsMember({"default", "thesis", "off"}));
+  run.add_option("--iteration-limit", options.iteration_limit,
+                 "Moves per servo, and rounds per WHILE (default 100)")
+      ->check(CLI::NonNegativeNumber);
+  run.add_option("--trace", options.trace, "Write one CSV row per servo cycle to FILE.csv");
+  run.add_option("--summary", arguments.summary, "Print the run summary as one JSON object (`json`)")
+      ->check(CLI::IsMember({"json"}));
+  run.add_option("--learned", options.learned, "Write the learned model to FILE at the end of every cycle");
+  run.add_flag("--resume", options.resume, "Start from the learned model of --learned");
+  run.add_flag("--dry-run", options.dry_run,
+               "Walk the program on a perfect simulated cell, printing each command");
+  run.add_flag("--step", options.step, "Wait for Enter before each motion command");
+  run.add_flag("--verbose", options.verbose, "Print every command and reply as it happens");
+}
+
+}  // namespace
+
 int run_cli(int argc, char** argv) {
-  CLI::App app{"SLP: sensor-level robot programming. A program says where an actuator goes and\n"
-               "which sensor readings must hold when it arrives; the runtime infers the motion."};
+  CLI::App app{
+      "SLP: sensor-level robot programming. A program says where an actuator goes and\n"
+      "which sensor readings must hold when it arrives; the runtime infers the motion."};
   app.name("slp");
   app.set_version_flag("--version", std::string("slp ") + version);
   app.require_subcommand(0, 1);
+
+  CheckOptions check;
+  std::string check_format = "text";
+  CLI::App* check_command =
+      app.add_subcommand("check", "Parse programs and check them against their definitions; nothing moves");
+  check_command->add_option("files", check.files, "Programs to check (`-` reads standard input)")->required();
+  add_definition_options(*check_command, check.definitions);
+  check_command->add_option("--format", check_format, "Diagnostics as text (default) or a JSON array")
+      ->check(CLI::IsMember({"text", "json"}));
+  check_command->add_flag("--verbose", check.verbose, "Print a one-line summary per file");
+
+  RunOptions run;
+  RunArguments run_arguments;
+  CLI::App* run_command = app.add_subcommand("run", "Run a program on the simulated cell");
+  add_run_options(*run_command, run, run_arguments);
+
+  DefinitionPaths config;
+  CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
+  add_definition_options(*config_command, config);
 
   try {
     app.parse(argc, argv);
@@ -20,10 +89,23 @@ int run_cli(int argc, char** argv) {
     const int status = app.exit(e);
     return status == 0 ? 0 : 2;
   }
-  if (argc == 1) {
-    std::cout << app.help();
-    return 0;
+  if (check_command->parsed()) {
+    check.format = check_format == "json" ? DiagnosticFormat::json : DiagnosticFormat::text;
+    return run_check(check, std::cout, std::cerr);
   }
+  if (run_command->parsed()) {
+    run.weighting = *parse_weighting(run_arguments.weighting);
+    if (!run_arguments.feedback.empty()) run.feedback = parse_feedback_mode(run_arguments.feedback);
+    run.summary_json = run_arguments.summary == "json";
+    if (run.resume && !run.learned) {
+      std::cerr << "slp run: --resume needs --learned FILE (the model to start from)\n";
+      return 2;
+    }
+    Interpreter interpreter(run, std::cout, std::cerr, std::cin);
+    return interpreter.run_file(run_arguments.file);
+  }
+  if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
+  std::cout << app.help();
   return 0;
 }
 

@@ -100,7 +100,7 @@ int run_config(const DefinitionPaths& paths, std::ostream& out, std::ostream& er
   SourceMap sources;
   DefinitionLoad load = load_definition_files(Program{}, {}, paths, sources);
   CellDefinitions cell;
-  if (!has_errors(load.diagnostics)) cell = build_cell(load.records, sources, load.diagnostics);
+  if (!has_errors(load.diagnostics)) cell = build_cell(load.records, load.diagnostics);
   print_diagnostics(load.diagnostics, sources, err);
   if (load.unreadable_command_line_file) return 2;
   if (has_errors(load.diagnostics)) return 1;

@@ -34,10 +34,12 @@ std::vector<std::string> names_of(const Table& table) {
 
 class Checker {
  public:
-  Checker(const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics)
+  Checker(const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics, const CheckContext& context)
       : task_(cell.task ? &*cell.task : nullptr),
         states_(cell.states ? &*cell.states : nullptr),
-        diagnostics_(diagnostics) {}
+        diagnostics_(diagnostics),
+        variables_(context.variables.begin(), context.variables.end()),
+        known_tasks_(context.tasks.begin(), context.tasks.end()) {}
 
   void run(const Program& program) {
     collect(program.statements);
@@ -119,14 +121,9 @@ class Checker {
     return nullptr;
   }
 
-  // A state, or its intermediate point `NAME.INT` when `intermediate_allowed`.
-  const State* state(const Name& name, bool intermediate_allowed = false) {
+  const State* state(const Name& name) {
     if (!states_) return nullptr;
     if (const State* s = states_->find(name.key)) return s;
-    constexpr std::string_view suffix = ".int";
-    if (intermediate_allowed && name.key.size() > suffix.size() && name.key.ends_with(suffix)) {
-      if (const State* s = states_->find(name.key.substr(0, name.key.size() - suffix.size()))) return s;
-    }
     const std::string other = other_kind(name);
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a state", name.spelling, other));
@@ -340,7 +337,7 @@ class Checker {
   }
   void check(const MoveStatement& n) {
     const Actuator* a = actuator(n.actuator);
-    const State* target = n.target ? state(*n.target, true) : nullptr;
+    const State* target = n.target ? state(*n.target) : nullptr;
     if (n.indexed_by) state(*n.indexed_by);
     if (n.steps) whole_count(*n.steps, "the number of steps", true);
     if (n.by) expression(*n.by, Want::vector);
@@ -413,7 +410,7 @@ class Checker {
   }
   void check(const TaskStatement& n) { block(n.body); }
   void check(const PerformStatement& n) {
-    if (tasks_.count(n.task.key)) return;
+    if (tasks_.count(n.task.key) || known_tasks_.count(n.task.key)) return;
     std::vector<std::string> names;
     for (const auto& [key, name] : tasks_) names.push_back(name->spelling);
     error(n.task.range,
@@ -502,13 +499,15 @@ class Checker {
   std::vector<Diagnostic>& diagnostics_;
   std::set<std::string> variables_;
   std::unordered_map<std::string, const Name*> tasks_;
+  std::set<std::string> known_tasks_;
   std::set<std::string> warned_pairs_;
 };
 
 }  // namespace
 
-void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics) {
-  Checker(cell, diagnostics).run(program);
+void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics,
+                 const CheckContext& context) {
+  Checker(cell, diagnostics, context).run(program);
 }
 
 }  // namespace slp

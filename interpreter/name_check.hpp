@@ -4,6 +4,7 @@
 // suggestions; variables assigned somewhere; tasks defined once; vectors of six; constant speeds
 // and loop counts in range; numbers where numbers are wanted and tests where tests are.
 
+#include <string>
 #include <vector>
 
 #include "grammar/ast.hpp"
@@ -15,6 +16,13 @@ namespace slp {
 // Appends the errors and warnings of `program` to `diagnostics`. Names of the cell are checked
 // only against the parts of `cell` that are present (no task file: actuators and sensors are not
 // checked; no state file: states are not).
-void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics);
+// What an earlier part of a session has defined (the REPL): lower-case keys.
+struct CheckContext {
+  std::vector<std::string> variables;
+  std::vector<std::string> tasks;
+};
+
+void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics,
+                 const CheckContext& context = {});
 
 }  // namespace slp

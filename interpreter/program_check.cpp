@@ -40,7 +40,7 @@ CheckedProgram check_program_file(const SourceFile& source, const std::filesyste
   checked.records = std::move(load.records);
   for (Diagnostic& d : load.diagnostics) checked.diagnostics.push_back(std::move(d));
   if (checked.records.any()) {
-    checked.cell = build_cell(checked.records, sources, checked.diagnostics);
+    checked.cell = build_cell(checked.records, checked.diagnostics);
     checked.definitions_checked = true;
   }
   check_names(checked.program, checked.cell, checked.diagnostics);

@@ -1,0 +1,38 @@
+#pragma once
+// Devices seen through the run's options (cli.md): `--verbose` prints every command and reply as
+// it happens, `--step` waits for Enter before each motion command, `--dry-run` prints each command
+// that would be sent. Wraps the real devices or the simulated cell alike.
+
+#include <iosfwd>
+#include <string>
+#include <unordered_map>
+
+#include "runtime/device.hpp"
+#include "runtime/installed_task.hpp"
+
+namespace slp {
+
+struct TapOptions {
+  bool verbose = false;  // commands and replies
+  bool step = false;     // wait for Enter before each motion command
+  bool dry_run = false;  // commands only (the replies come from the simulated cell)
+};
+
+class DeviceTap final : public Devices {
+ public:
+  DeviceTap(Devices& inner, const InstalledTask& task, TapOptions options, std::ostream& out,
+            std::istream& in);
+
+  SensorReply read(const SensorRequest& request) override;
+  ActuatorReply command(const ActuatorRequest& request) override;
+
+ private:
+  Devices& inner_;
+  TapOptions options_;
+  std::ostream& out_;
+  std::istream& in_;
+  std::unordered_map<int, std::string> actuator_names_;      // by address
+  std::unordered_map<long long, std::string> sensor_names_;  // by address * 1000 + activation
+};
+
+}  // namespace slp

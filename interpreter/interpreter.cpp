@@ -1,0 +1,474 @@
+#include "interpreter/interpreter.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <istream>
+#include <ostream>
+
+#include "grammar/parse.hpp"
+#include "interpreter/device_tap.hpp"
+#include "interpreter/diagnostic_output.hpp"
+#include "interpreter/evaluation_error.hpp"
+#include "interpreter/expression_eval.hpp"
+#include "interpreter/file_io.hpp"
+#include "interpreter/json.hpp"
+#include "interpreter/name_check.hpp"
+#include "interpreter/program_check.hpp"
+#include "interpreter/run_report.hpp"
+#include "runtime/learned_model.hpp"
+#include "runtime/simulated_cell.hpp"
+
+namespace slp {
+
+namespace {
+
+// How deep PERFORM may nest (a task that performs itself would otherwise exhaust the stack).
+constexpr int max_perform_depth = 100;
+
+// The statement's `FOR` count, exact for the usual whole steps: from, from + step, ... up to `to`.
+long long for_count(double from, double to, double step) {
+  const double n = std::floor((to - from) / step + 1e-9);
+  return n < 0 ? 0 : static_cast<long long>(n) + 1;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Executing statements
+
+class Interpreter::Evaluator final : public ExpressionContext {
+ public:
+  Evaluator(Interpreter& interpreter, int cycle) : in_(interpreter), cycle_(cycle) {}
+
+  void block(const Block& statements) {
+    for (const Statement& s : statements) statement(s);
+  }
+
+  double variable(const Name& name) override {
+    if (name.key == "cycle") return cycle_;
+    const auto found = in_.variables_.find(name.key);
+    if (found == in_.variables_.end()) {
+      throw EvaluationError(name.range, fmt::format("variable `{}` has no value yet", name.spelling));
+    }
+    return found->second;
+  }
+
+  double of(const OfExpression& of, const SourceRange& range) override {
+    if (const Sensor* s = task().find_sensor(of.object.key)) {
+      return engine().read(*s, attribute_of(*s, of.attribute));
+    }
+    const State& st = state(of.object);
+    const int i = component_index(of.attribute.key);
+    if (i < 0) {
+      throw EvaluationError(range, fmt::format("a state has the components x, y, z, o, a and t, not `{}`",
+                                               of.attribute.spelling));
+    }
+    return st.current().vector()[i];
+  }
+
+ private:
+  const InstalledTask& task() const { return in_.cell_.task ? *in_.cell_.task : in_.empty_task_; }
+  StateTable& states() { return in_.cell_.states ? *in_.cell_.states : in_.empty_states_; }
+  Engine& engine() { return *in_.engine_; }
+
+  // The checker has resolved every name before anything runs; these lookups fail only in a REPL
+  // line that slipped past it, and then say so.
+  const Actuator& actuator(const Name& name) {
+    if (const Actuator* a = task().find_actuator(name.key)) return *a;
+    throw EvaluationError(name.range, fmt::format("unknown actuator `{}`", name.spelling));
+  }
+  const Sensor& sensor(const Name& name) {
+    if (const Sensor* s = task().find_sensor(name.key)) return *s;
+    throw EvaluationError(name.range, fmt::format("unknown sensor `{}`", name.spelling));
+  }
+  State& state(const Name& name) {
+    if (State* s = states().find(name.key)) return *s;
+    throw EvaluationError(name.range, fmt::format("unknown state `{}`", name.spelling));
+  }
+  std::size_t attribute_of(const Sensor& s, const Name& name) {
+    if (const auto i = s.attribute_index(name.key)) return *i;
+    throw EvaluationError(name.range,
+                          fmt::format("sensor `{}` has no attribute `{}`", s.name(), name.spelling));
+  }
+
+  Vector6 vector(const Expression& e) { return evaluate_vector(e, *this); }
+  double number(const Expression& e) { return evaluate_number(e, *this); }
+
+  double percent(const Expression& e, std::string_view what) {
+    const double value = number(e);
+    if (value < 0 || value > 100) {
+      throw EvaluationError(e.range, fmt::format("{} is a percentage from 0 to 100, not {}", what, value));
+    }
+    return value;
+  }
+
+  long long whole(const Expression& e, std::string_view what, long long minimum) {
+    const double value = number(e);
+    if (value != std::floor(value) || value < static_cast<double>(minimum)) {
+      throw EvaluationError(e.range, fmt::format("{} must be a {} whole number, not {}", what,
+                                                 minimum > 0 ? "positive" : "non-negative", value));
+    }
+    return static_cast<long long>(value);
+  }
+
+  std::vector<ServoCondition> conditions(const std::vector<Condition>& conditions) {
+    std::vector<ServoCondition> result;
+    result.reserve(conditions.size());
+    for (const Condition& c : conditions) {
+      const Sensor& s = sensor(c.sensor);
+      result.push_back({&s, attribute_of(s, c.attribute), number(c.value)});
+    }
+    return result;
+  }
+
+  void statement(const Statement& s) {
+    current_ = &s.range;
+    std::visit([&](const auto& node) { run(node, s); }, s.node);
+  }
+
+  void run(const UseStatement&, const Statement&) {}  // read before anything runs
+  void run(const TeachStatement& n, const Statement&) {
+    engine().teach(state(n.state), Pose(vector(n.coordinates)));
+  }
+  void run(const DefineStatement& n, const Statement&) {
+    engine().define_state(state(n.state), actuator(n.actuator));
+  }
+  void run(const MoveStatement& n, const Statement&) {
+    const Actuator& a = actuator(n.actuator);
+    if (n.by) {
+      engine().move_by(a, Correction(vector(*n.by)));
+      return;
+    }
+    const std::vector<ServoCondition> conds = conditions(n.conditions);
+    if (!n.target) {
+      engine().servo(a, conds);
+    } else if (n.straight) {
+      const int steps = n.steps ? static_cast<int>(whole(*n.steps, "the number of steps", 1)) : 1;
+      engine().move_straight(a, state(*n.target), steps, conds);
+    } else {
+      engine().move_to(a, state(*n.target), conds, n.indexed_by ? &state(*n.indexed_by) : nullptr);
+    }
+  }
+  void run(const EndIndexingStatement& n, const Statement&) { engine().end_indexing(state(n.state)); }
+  void run(const FeedForwardStatement& n, const Statement&) {
+    const Sensor& s = sensor(n.sensor);
+    const std::size_t attribute = attribute_of(s, n.attribute);
+    engine().feed_forward(s, attribute, number(n.setpoint), state(n.state));
+  }
+  void run(const ShiftStatement& n, const Statement&) {
+    engine().shift(state(n.state), Correction(vector(n.by)));
+  }
+  void run(const IndexStatement& n, const Statement&) { engine().index(state(n.state), state(n.index)); }
+  void run(const SetSpeedStatement& n, const Statement&) {
+    engine().set_speed(actuator(n.actuator), percent(n.value, "a speed"));
+  }
+  void run(const SetAccelerationStatement& n, const Statement&) {
+    engine().set_acceleration(actuator(n.actuator), percent(n.value, "an acceleration"));
+  }
+  void run(const InitializeStatement& n, const Statement&) { engine().initialise(actuator(n.actuator)); }
+  void run(const HaltStatement& n, const Statement&) { engine().halt(actuator(n.actuator)); }
+  void run(const EmergencyStopStatement& n, const Statement&) {
+    engine().emergency_stop(actuator(n.actuator));
+  }
+  void run(const LetStatement& n, const Statement&) { in_.variables_[n.variable.key] = number(n.value); }
+  void run(const PrintStatement& n, const Statement&) {
+    std::string line;
+    for (const PrintItem& item : n.items) {
+      if (const auto* text = std::get_if<StringLiteral>(&item)) {
+        line += text->value;
+      } else {
+        line += json_number(number(std::get<Expression>(item)));
+      }
+    }
+    in_.out_ << line << '\n';
+  }
+  void run(const IfStatement& n, const Statement&) {
+    for (const IfBranch& b : n.branches) {
+      if (evaluate_test(b.test, *this)) {
+        block(b.body);
+        return;
+      }
+    }
+    if (n.else_body) block(*n.else_body);
+  }
+  void run(const RepeatStatement& n, const Statement&) {
+    const long long count = whole(n.count, "a loop count", 0);
+    for (long long i = 0; i < count; ++i) block(n.body);
+  }
+  void run(const ForStatement& n, const Statement&) {
+    const double from = number(n.from);
+    const double to = number(n.to);
+    const double step = n.step ? number(*n.step) : 1.0;
+    if (step == 0.0) throw EvaluationError(n.step->range, "`STEP 0` never reaches the end of the loop");
+    const long long count = for_count(from, to, step);
+    for (long long i = 0; i < count; ++i) {
+      in_.variables_[n.variable.key] = from + static_cast<double>(i) * step;
+      block(n.body);
+    }
+  }
+  void run(const WhileStatement& n, const Statement& s) {
+    // language.md: guarded by the run's iteration limit.
+    long long rounds = 0;
+    while (evaluate_test(n.test, *this)) {
+      if (++rounds > in_.options_.iteration_limit) {
+        throw EvaluationError(s.range,
+                              fmt::format("`WHILE` went round more than {} times (the iteration limit, "
+                                          "--iteration-limit)",
+                                          in_.options_.iteration_limit));
+      }
+      block(n.body);
+    }
+  }
+  void run(const TaskStatement&, const Statement&) {}  // defined before anything runs
+  void run(const PerformStatement& n, const Statement& s) {
+    const auto found = in_.tasks_.find(n.task.key);
+    if (found == in_.tasks_.end())
+      throw EvaluationError(n.task.range, fmt::format("unknown task `{}`", n.task.spelling));
+    if (perform_depth_ >= max_perform_depth) {
+      throw EvaluationError(s.range,
+                            fmt::format("`PERFORM {}` nested more than {} deep (does the task perform "
+                                        "itself?)",
+                                        n.task.spelling, max_perform_depth));
+    }
+    ++perform_depth_;
+    block(found->second->body);
+    --perform_depth_;
+  }
+  void run(const AbortStatement& n, const Statement& s) {
+    throw EvaluationError(s.range, fmt::format("ABORT: {}", n.message.value));
+  }
+  void run(const WaitStatement& n, const Statement&) {
+    const double seconds = number(n.seconds);
+    if (seconds < 0) throw EvaluationError(n.seconds.range, fmt::format("cannot wait {} seconds", seconds));
+    if (SimulationControl* sim = simulation()) sim->wait(seconds);
+  }
+  void run(const SimulateMeasurementNoiseStatement& n, const Statement&) {
+    const Vector6 v = vector(n.variance);
+    if (SimulationControl* sim = simulation()) sim->simulate_measurement_noise(sensor(n.sensor).name(), v);
+  }
+  void run(const SimulateSystemNoiseStatement& n, const Statement&) {
+    const Vector6 v = vector(n.variance);
+    const Vector6 mean = n.mean ? vector(*n.mean) : Vector6::Zero();
+    if (SimulationControl* sim = simulation()) sim->simulate_system_noise(state(n.state).name(), v, mean);
+  }
+  void run(const SimulateActuatorNoiseStatement& n, const Statement&) {
+    const Vector6 v = vector(n.variance);
+    if (SimulationControl* sim = simulation()) sim->simulate_actuator_noise(actuator(n.actuator).name(), v);
+  }
+  void run(const SimulateOffsetStatement& n, const Statement&) {
+    const Vector6 v = vector(n.offset);
+    if (SimulationControl* sim = simulation()) sim->simulate_offset(state(n.state).name(), v);
+  }
+  void run(const SimulateFailureStatement& n, const Statement&) {
+    if (SimulationControl* sim = simulation()) sim->simulate_failure(sensor(n.sensor).name(), true);
+  }
+  void run(const SimulateRecoveryStatement& n, const Statement&) {
+    if (SimulationControl* sim = simulation()) sim->simulate_failure(sensor(n.sensor).name(), false);
+  }
+
+  // The simulation statements set up the truth of the simulated cell; a dry run walks a perfect one.
+  SimulationControl* simulation() { return in_.options_.dry_run ? nullptr : in_.simulation_.get(); }
+
+ public:
+  const SourceRange* current() const { return current_; }
+
+ private:
+  Interpreter& in_;
+  int cycle_;
+  int perform_depth_ = 0;
+  const SourceRange* current_ = nullptr;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The interpreter
+
+Interpreter::Interpreter(RunOptions options, std::ostream& out, std::ostream& err, std::istream& in)
+    : options_(std::move(options)), out_(out), err_(err), in_(in), definition_paths_(options_.definitions) {}
+
+Interpreter::~Interpreter() = default;
+
+void Interpreter::start_cell() {
+  engine_.reset();
+  tap_.reset();
+  simulation_.reset();
+  const InstalledTask& task = cell_.task ? *cell_.task : empty_task_;
+  StateTable& states = cell_.states ? *cell_.states : empty_states_;
+  simulation_ = std::make_unique<SimulatedCell>(task, states, options_.seed);
+  tap_ = std::make_unique<DeviceTap>(
+      *simulation_, task, TapOptions{options_.verbose, options_.step, options_.dry_run}, out_, in_);
+  EngineOptions engine_options;
+  engine_options.weighting = options_.weighting;
+  engine_options.feedback = options_.effective_feedback();
+  engine_options.iteration_limit = options_.iteration_limit;
+  if (options_.learned) engine_options.learned_model = *options_.learned;
+  engine_options.resume = options_.resume;
+  engine_ = std::make_unique<Engine>(task, states, *tap_, simulation_.get(), engine_options);
+  if (!trace_writer_) {
+    if (options_.trace) {
+      trace_file_ = std::make_unique<std::ofstream>(*options_.trace);
+      if (!*trace_file_)
+        throw std::runtime_error(fmt::format("cannot write the trace file `{}`", *options_.trace));
+      *trace_file_ << TraceWriter::header() << '\n';
+    }
+    trace_writer_ = std::make_unique<TraceWriter>(trace_file_.get(), options_.seed, err_);
+  }
+  engine_->set_observer(trace_writer_.get());
+}
+
+void Interpreter::report_runtime_error(const SourceRange& where, const std::string& message) {
+  if (engine_) engine_->halt_all(false);
+  print_diagnostics({make_error(where, message)}, sources_, err_);
+}
+
+bool Interpreter::execute_block(const Block& block, int cycle) {
+  Evaluator evaluator(*this, cycle);
+  const auto where = [&evaluator]() { return evaluator.current() ? *evaluator.current() : SourceRange{}; };
+  try {
+    evaluator.block(block);
+    return true;
+  } catch (const EvaluationError& e) {
+    // An error of the program itself: the range is the expression's; halt, then report.
+    report_runtime_error(e.range(), e.what());
+  } catch (const std::exception& e) {
+    // A fault of the cell (DeviceError, ServoError, LearnedModelError): the engine has halted every
+    // actuator already; point at the statement being executed.
+    report_runtime_error(where(), e.what());
+  }
+  return false;
+}
+
+int Interpreter::run_file(const std::string& path) {
+  const auto started = std::chrono::steady_clock::now();
+  const FileText file = read_file_text(path);
+  if (!file.text) {
+    err_ << fmt::format("slp run: cannot read `{}`: {}\n", path, file.error);
+    return 2;
+  }
+  const SourceFile& source = sources_.add(path, *file.text);
+  CheckedProgram checked =
+      check_program_file(source, std::filesystem::path(path).parent_path(), definition_paths_, sources_);
+  print_diagnostics(checked.diagnostics, sources_, err_);
+  if (checked.unreadable_definition_file) return 2;
+  if (has_errors(checked.diagnostics)) return 1;
+  cell_ = std::move(checked.cell);
+  auto program = std::make_unique<Program>(std::move(checked.program));
+  for (const Statement& s : program->statements) {
+    if (const auto* t = std::get_if<TaskStatement>(&s.node)) tasks_[t->name.key] = t;
+  }
+  try {
+    start_cell();
+  } catch (const std::exception& e) {
+    err_ << fmt::format("slp run: {}\n", e.what());
+    return 1;
+  }
+  bool ok = true;
+  int cycles_run = 0;
+  for (int cycle = 1; cycle <= options_.cycles && ok; ++cycle) {
+    engine_->begin_program_cycle(cycle);
+    ok = execute_block(program->statements, cycle);
+    if (ok) {
+      try {
+        engine_->end_program_cycle();
+      } catch (const std::exception& e) {
+        engine_->halt_all(false);
+        err_ << fmt::format("slp run: {}\n", e.what());
+        ok = false;
+      }
+    }
+    ++cycles_run;
+  }
+  kept_programs_.push_back(std::move(program));
+  if (trace_file_) trace_file_->flush();
+
+  RunDescription run;
+  run.program = path;
+  run.cycles = cycles_run;
+  run.first_seed = run.last_seed = options_.seed;
+  run.weighting = std::string(to_string(options_.weighting));
+  run.feedback = std::string(to_string(options_.effective_feedback()));
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (options_.summary_json) {
+    out_ << summary_json(run, *engine_) << '\n';
+  } else if (options_.report && ok) {
+    out_ << human_report(run, *engine_);
+  }
+  return ok ? 0 : 1;
+}
+
+bool Interpreter::execute(const std::string& text, const std::string& name) {
+  const SourceFile& source = sources_.add(name, text);
+  ParseResult parsed = parse(source);
+  std::vector<Diagnostic> diagnostics = std::move(parsed.diagnostics);
+  auto program = std::make_unique<Program>(std::move(parsed.program));
+
+  // USE in a session replaces that kind of definition file and starts a new cell.
+  bool uses = false;
+  for (const UseStatement* use : use_statements(*program, diagnostics)) {
+    std::optional<std::string>& slot = use->kind == UseKind::task     ? definition_paths_.task
+                                       : use->kind == UseKind::states ? definition_paths_.states
+                                                                      : definition_paths_.positions;
+    slot = use->path.value;
+    uses = true;
+  }
+  if (uses ||
+      (!engine_ && (definition_paths_.task || definition_paths_.states || definition_paths_.positions))) {
+    engine_.reset();  // before the definitions it refers to are replaced
+    tap_.reset();
+    simulation_.reset();
+    DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);
+    for (Diagnostic& d : load.diagnostics) diagnostics.push_back(std::move(d));
+    if (!has_errors(diagnostics)) cell_ = build_cell(load.records, diagnostics);
+  }
+  CheckContext context;
+  for (const auto& [key, value] : variables_) context.variables.push_back(key);
+  for (const auto& [key, task] : tasks_) context.tasks.push_back(key);
+  check_names(*program, cell_, diagnostics, context);
+  print_diagnostics(diagnostics, sources_, err_);
+  if (has_errors(diagnostics)) return false;
+  if (!engine_) {
+    try {
+      start_cell();
+      engine_->begin_program_cycle(1);
+    } catch (const std::exception& e) {
+      err_ << fmt::format("slp repl: {}\n", e.what());
+      return false;
+    }
+  }
+  for (const Statement& s : program->statements) {
+    if (const auto* t = std::get_if<TaskStatement>(&s.node)) tasks_[t->name.key] = t;
+  }
+  const bool ok = execute_block(program->statements, 1);
+  kept_programs_.push_back(std::move(program));
+  return ok;
+}
+
+void Interpreter::reset() {
+  variables_.clear();
+  tasks_.clear();
+  kept_programs_.clear();
+  engine_.reset();
+  tap_.reset();
+  simulation_.reset();
+  DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);
+  std::vector<Diagnostic> diagnostics = std::move(load.diagnostics);
+  cell_ = {};
+  if (!has_errors(diagnostics)) cell_ = build_cell(load.records, diagnostics);
+  print_diagnostics(diagnostics, sources_, err_);
+}
+
+std::vector<std::string> Interpreter::variable_names() const {
+  std::vector<std::string> names;
+  for (const auto& [key, value] : variables_) names.push_back(key);
+  return names;
+}
+
+std::vector<std::string> Interpreter::task_names() const {
+  std::vector<std::string> names;
+  for (const auto& [key, task] : tasks_) names.push_back(task->name.spelling);
+  return names;
+}
+
+}  // namespace slp

@@ -1,0 +1,103 @@
+#pragma once
+// The interpreter: one object that holds a run's cell (definitions, simulated cell, engine) and
+// executes statements against it. `slp run` executes a whole program for N cycles; `slp repl`
+// executes one chunk at a time and keeps the cell between them. No globals.
+
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <unordered_map>
+
+#include "grammar/ast.hpp"
+#include "grammar/source.hpp"
+#include "interpreter/cell_builder.hpp"
+#include "interpreter/definition_files.hpp"
+#include "runtime/engine.hpp"
+#include "runtime/kalman_pair.hpp"
+#include "runtime/long_term_feedback.hpp"
+
+namespace slp {
+
+class SimulatedCell;
+class DeviceTap;
+class TraceWriter;
+
+struct RunOptions {
+  DefinitionPaths definitions;  // --task, --states, --positions (override USE)
+  int cycles = 1;               // --cycles
+  std::uint64_t seed = 1;       // --seed
+  Weighting weighting = Weighting::adaptive;
+  std::optional<FeedbackMode> feedback;  // none: `thesis` with --weighting thesis, else `default`
+  int iteration_limit = 100;             // per servo, and per WHILE loop
+  std::optional<std::string> trace;      // --trace FILE.csv
+  bool summary_json = false;             // --summary json
+  std::optional<std::string> learned;    // --learned FILE
+  bool resume = false;                   // --resume
+  bool dry_run = false;
+  bool step = false;
+  bool verbose = false;
+  bool report = true;  // the human report at the end of `run`
+
+  FeedbackMode effective_feedback() const {
+    return feedback.value_or(weighting == Weighting::thesis ? FeedbackMode::thesis
+                                                            : FeedbackMode::default_mode);
+  }
+};
+
+class Interpreter {
+ public:
+  Interpreter(RunOptions options, std::ostream& out, std::ostream& err, std::istream& in);
+  ~Interpreter();
+  Interpreter(const Interpreter&) = delete;
+  Interpreter& operator=(const Interpreter&) = delete;
+
+  // `slp run FILE`: check, then execute the program options.cycles times. Returns the exit status
+  // (0; 1 errors or a runtime error, reported; 2 the file cannot be read).
+  int run_file(const std::string& path);
+
+  // The REPL: parse `text` as the next chunk of a session named `name`, check it against the cell
+  // as it is, and execute it. USE statements replace the definitions (and start a new cell).
+  // Returns false when something was reported as an error.
+  bool execute(const std::string& text, const std::string& name);
+  // `:reset`: forget variables, tasks and what the cell has learned; keep the definition files.
+  void reset();
+
+  // What the REPL's `:` commands and completion show.
+  const CellDefinitions& cell() const { return cell_; }
+  const Engine* engine() const { return engine_.get(); }
+  std::vector<std::string> variable_names() const;
+  std::vector<std::string> task_names() const;
+  const SourceMap& sources() const { return sources_; }
+
+ private:
+  class Evaluator;
+
+  // Builds the simulated cell, the device tap and the engine for the current definitions.
+  void start_cell();
+  // Executes `block`; returns false after reporting a runtime error (the actuators are halted).
+  bool execute_block(const Block& block, int cycle);
+  void report_runtime_error(const SourceRange& where, const std::string& message);
+
+  RunOptions options_;
+  std::ostream& out_;
+  std::ostream& err_;
+  std::istream& in_;
+  SourceMap sources_;
+  DefinitionPaths definition_paths_;  // what the REPL's USE statements have set
+  CellDefinitions cell_;
+  InstalledTask empty_task_;  // when no task file is in force
+  StateTable empty_states_;   // when no state file is in force
+  std::unique_ptr<SimulatedCell> simulation_;
+  std::unique_ptr<DeviceTap> tap_;
+  std::unique_ptr<TraceWriter> trace_writer_;
+  std::unique_ptr<std::ofstream> trace_file_;
+  std::unique_ptr<Engine> engine_;
+  std::unordered_map<std::string, double> variables_;
+  std::unordered_map<std::string, const TaskStatement*> tasks_;
+  std::vector<std::unique_ptr<Program>> kept_programs_;  // REPL chunks whose tasks stay callable
+};
+
+}  // namespace slp

@@ -1,0 +1,167 @@
+#include "interpreter/run_report.hpp"
+
+#include <fmt/format.h>
+
+#include <ostream>
+
+#include "interpreter/json.hpp"
+#include "runtime/vector6.hpp"
+
+namespace slp {
+
+namespace {
+
+std::string pair_state_name(const ServoPair& pair) {
+  return pair.state ? pair.state->name() : (pair.actuator ? pair.actuator->name() : std::string());
+}
+
+void six(JsonWriter& w, const Vector6& v) {
+  w.begin_array();
+  for (int i = 0; i < 6; ++i) w.value(v[i]);
+  w.end_array();
+}
+
+// Components the pair's sensor measures (H = 1), or all six before any cycle.
+std::vector<int> measured(const ServoPair& pair) {
+  std::vector<int> components;
+  for (int i = 0; i < 6; ++i) {
+    if (pair.filter.measurement_matrix()[i] != 0.0) components.push_back(i);
+  }
+  return components;
+}
+
+}  // namespace
+
+TraceWriter::TraceWriter(std::ostream* trace, std::uint64_t seed, std::ostream& warnings)
+    : trace_(trace), seed_(seed), warnings_(warnings) {}
+
+std::string TraceWriter::header() {
+  std::string h = "seed,cycle,state,sensor,iterations,servo_time_s,speed_in,speed_out";
+  for (const std::string_view c : component_names) {
+    h += fmt::format(",K_{0},P_{0},v_{0},u_{0},r_{0},error_{0}", c);
+  }
+  return h;
+}
+
+void TraceWriter::servo_cycle(const ServoRecord& r) {
+  if (!trace_) return;
+  const std::string state = r.state ? r.state->name() : (r.actuator ? r.actuator->name() : "");
+  std::string row = fmt::format("{},{},{},{},{},{},{},{}", seed_, r.program_cycle, state,
+                                r.sensor ? r.sensor->name() : "", r.iterations, json_number(r.servo_time_s),
+                                json_number(r.speed_in), json_number(r.speed_out));
+  for (int i = 0; i < 6; ++i) {
+    row += fmt::format(",{},{},{},{},{},{}", json_number(r.gain[i]), json_number(r.covariance[i]),
+                       json_number(r.measurement_noise[i]), json_number(r.system_noise[i]),
+                       json_number(r.mean_system_error[i]), r.error ? json_number((*r.error)[i]) : "");
+  }
+  *trace_ << row << '\n';
+}
+
+void TraceWriter::alarm(const Alarm& alarm) {
+  warnings_ << fmt::format("slp run: warning: cycle {}: {}\n", alarm.program_cycle, alarm.message());
+}
+
+std::string summary_json(const RunDescription& run, const Engine& engine) {
+  JsonWriter w;
+  w.begin_object();
+  w.key("program").value(run.program);
+  w.key("cycles").value(run.cycles);
+  w.key("seeds")
+      .begin_array()
+      .value(static_cast<double>(run.first_seed))
+      .value(static_cast<double>(run.last_seed));
+  w.end_array();
+  w.key("weighting").value(run.weighting);
+  w.key("feedback").value(run.feedback);
+  w.key("pairs").begin_array();
+  for (const ServoPair* pair : engine.pairs()) {
+    const PairStatistics& s = pair->statistics;
+    w.begin_object();
+    w.key("state").value(pair_state_name(*pair));
+    w.key("sensor").value(pair->sensor ? pair->sensor->name() : "");
+    w.key("cycles").value(s.cycles);
+    w.key("iterations")
+        .begin_object()
+        .key("mean")
+        .value(s.iterations_mean())
+        .key("max")
+        .value(s.iterations_max);
+    w.end_object();
+    w.key("servo_time_s")
+        .begin_object()
+        .key("mean")
+        .value(s.servo_time_mean_s())
+        .key("max")
+        .value(s.servo_time_max_s);
+    w.end_object();
+    w.key("K");
+    six(w, pair->filter.gain());
+    w.key("P");
+    six(w, pair->filter.covariance());
+    w.key("v");
+    six(w, pair->filter.measurement_noise());
+    w.key("u");
+    six(w, pair->filter.system_noise());
+    w.key("final_error");
+    if (run.simulated && s.error_samples > 0) {
+      w.begin_object().key("rms");
+      six(w, s.error_rms());
+      w.key("max_abs");
+      six(w, s.error_max_abs);
+      w.end_object();
+    } else {
+      w.null();
+    }
+    w.end_object();
+  }
+  w.end_array();
+  w.key("alarms").begin_array();
+  for (const Alarm& a : engine.alarms()) {
+    w.begin_object();
+    w.key("cycle").value(a.program_cycle);
+    w.key("kind").value(to_string(a.kind));
+    w.key("name").value(a.name);
+    w.key("component").value(component_names[static_cast<std::size_t>(a.component)]);
+    w.key("value").value(a.value);
+    w.key("initial").value(a.initial);
+    w.key("message").value(a.message());
+    w.end_object();
+  }
+  w.end_array();
+  w.key("simulated_time_s");
+  if (const auto t = engine.simulated_time_s()) {
+    w.value(*t);
+  } else {
+    w.null();
+  }
+  w.key("wall_time_s").value(run.wall_time_s);
+  w.end_object();
+  return w.text();
+}
+
+std::string human_report(const RunDescription& run, const Engine& engine) {
+  std::string out = fmt::format("{}: {} cycle{}, weighting {}, feedback {}", run.program, run.cycles,
+                                run.cycles == 1 ? "" : "s", run.weighting, run.feedback);
+  if (const auto t = engine.simulated_time_s()) out += fmt::format(", simulated time {:.1f} s", *t);
+  out += '\n';
+  for (const ServoPair* pair : engine.pairs()) {
+    const PairStatistics& s = pair->statistics;
+    out +=
+        fmt::format("  ({}, {}): {} cycle{}, iterations {:.2f} mean / {} max, servo time {:.2f} s mean\n",
+                    pair_state_name(*pair), pair->sensor ? pair->sensor->name() : "", s.cycles,
+                    s.cycles == 1 ? "" : "s", s.iterations_mean(), s.iterations_max, s.servo_time_mean_s());
+    for (const int i : measured(*pair)) {
+      std::string line =
+          fmt::format("    {}: K {:.3g}, P {:.3g}", component_names[static_cast<std::size_t>(i)],
+                      pair->filter.gain()[i], pair->filter.covariance()[i]);
+      if (run.simulated && s.error_samples > 0) {
+        line += fmt::format(", final error {:.3g} RMS / {:.3g} max", s.error_rms()[i], s.error_max_abs[i]);
+      }
+      out += line + '\n';
+    }
+  }
+  if (!engine.alarms().empty()) out += fmt::format("  {} noise alarm(s)\n", engine.alarms().size());
+  return out;
+}
+
+}  // namespace slp
