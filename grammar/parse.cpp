@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <type_traits>
 
@@ -557,6 +558,7 @@ struct action<r::missing<Closer>> {
   static void apply(const ActionInput& in, ProgramBuilder& b) {
     const SourceRange opener = b.range(b.frame().begin, b.frame().begin);
     const program_messages::TokenSpan found = program_messages::token_at(b.text(), b.offset(in.begin()));
+    if (found.begin == b.text().size()) b.block_open_at_end = true;
     b.report(found.begin, found.end,
              fmt::format("`{}` at {}:{} has no `END {}`", Closer::opener, opener.begin.line,
                          opener.begin.column, Closer::opener));
@@ -699,6 +701,12 @@ constexpr auto sorted_keywords = []<typename... Keywords>(pegtl::type_list<Keywo
   return words;
 }(r::reserved_keywords{});
 
+std::string lower_case(std::string_view text) {
+  std::string lower(text);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower;
+}
+
 }  // namespace
 
 bool is_keyword(std::string_view key) {
@@ -722,7 +730,17 @@ ParseResult parse(const SourceFile& source) {
   } catch (const nesting_too_deep&) {
     // Reported where it was found; the rest of the file is not parsed.
   }
-  return {Program{builder.take_program()}, builder.take_diagnostics()};
+  ParseResult result{Program{builder.take_program()}, builder.take_diagnostics(), false};
+  const std::string_view text = source.text();
+  const std::string_view last = program_messages::previous_token(text, text.size());
+  const bool continued = last == "," || last == "(" || lower_case(last) == "and";
+  const SourcePosition end = source.position(text.size());
+  result.unfinished =
+      !result.diagnostics.empty() && (builder.block_open_at_end || continued) &&
+      std::all_of(result.diagnostics.begin(), result.diagnostics.end(), [&](const Diagnostic& d) {
+        return d.range.begin.line == end.line && d.range.begin.column == end.column;
+      });
+  return result;
 }
 
 ParseResult parse(std::string_view text, std::string filename) {

@@ -21,6 +21,9 @@ inline constexpr int max_block_depth = 100;
 struct ParseResult {
   Program program;                      // every statement that parsed; a bad line is left out
   std::vector<Diagnostic> diagnostics;  // in source order
+  // The only errors are that the text ended inside a block (`IF x THEN` with no `END IF` yet) or
+  // after a trailing `,`, `(` or AND: a REPL should read another line and parse again.
+  bool unfinished = false;
 };
 
 // Parses a whole program. After a syntax error the parser resumes at the next statement, so

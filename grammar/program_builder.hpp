@@ -72,7 +72,7 @@ class ProgramBuilder {
   // being filled.
   template <typename Node>
   void finish(Node&& node) {
-    statements.push_back(Statement{range(frame().begin, statement_end), std::forward<Node>(node)});
+    statements.emplace_back(range(frame().begin, statement_end), std::forward<Node>(node));
   }
   // A body begins: the statements from here on are its own.
   void open_body() { body_marks.push_back(statements.size()); }
@@ -96,6 +96,7 @@ class ProgramBuilder {
   std::size_t statement_end = 0;        // byte offset where the last statement's text ended
   int expression_depth = 0;
   int block_depth = 0;
+  bool block_open_at_end = false;  // a block was still open when the text ended
 
  private:
   const SourceFile& source_;

@@ -421,3 +421,20 @@ TEST_CASE("deeply nested blocks of every kind are one error", "[parse][errors][n
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE("text that ends inside a block or a continued line is unfinished, for a REPL", "[parse][repl]") {
+  CHECK(parse("IF x THEN", "repl").unfinished);
+  CHECK(parse("IF x THEN\n  HALT puma\n", "repl").unfinished);
+  CHECK(parse("FOR i FROM 1 TO 3\n  REPEAT 2 TIMES\n", "repl").unfinished);
+  CHECK(parse("TEACH start AS (1, 2,", "repl").unfinished);
+  CHECK(parse("TEACH start AS (", "repl").unfinished);
+  CHECK(parse("MOVE puma ACHIEVING 1 IN a OF b AND", "repl").unfinished);
+  CHECK_FALSE(parse("HALT puma", "repl").unfinished);  // complete
+  CHECK_FALSE(parse("MOVE puma", "repl").unfinished);  // an error, not a continuation
+  CHECK_FALSE(parse("IF x > THEN", "repl").unfinished);  // an error before the end
+  CHECK_FALSE(parse("END IF", "repl").unfinished);
+}
+
+}  // namespace slp
