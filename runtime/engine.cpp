@@ -213,7 +213,7 @@ LearnedModel Engine::Impl::learned_model() const {
   LearnedModel model;
   model.task_fingerprint = task_fingerprint;
   model.states_fingerprint = states_fingerprint;
-  model.program_cycles = program_cycle;
+  model.program_cycles = program_cycles_completed;
   for (const StateSlot& slot : state_slots) {
     model.states.push_back({slot.state->name(), slot.state->estimate(), slot.noise, slot.feedback.learned()});
   }
@@ -229,6 +229,7 @@ LearnedModel Engine::Impl::learned_model() const {
 
 void Engine::Impl::restore(const LearnedModel& model, std::string_view source) {
   check_learned_model_fits(model, task_fingerprint, states_fingerprint, source);
+  program_cycles_completed = model.program_cycles;
   const auto unknown = [&](std::string_view kind, std::string_view name) {
     return LearnedModelError(
         fmt::format("{}: the learned model names {} `{}`, which is not defined", source, kind, name));
@@ -449,6 +450,7 @@ void Engine::begin_program_cycle(int n) {
 }
 
 void Engine::end_program_cycle() {
+  impl_->program_cycles_completed += 1;
   if (!impl_->options.learned_model) return;
   impl_->guarded(false, [&] { write_learned_model(*impl_->options.learned_model); });
 }
@@ -517,5 +519,7 @@ std::optional<double> Engine::simulated_time_s() const {
 }
 
 const EngineOptions& Engine::options() const { return impl_->options; }
+
+int Engine::program_cycles_completed() const { return impl_->program_cycles_completed; }
 
 }  // namespace slp

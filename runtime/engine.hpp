@@ -206,6 +206,8 @@ class Engine {
   // Writes the learned model when options.learned_model is set (LearnedModelError on failure).
   void end_program_cycle();
   int program_cycle() const { return program_cycle_; }
+  // Program cycles ended so far, counting those of the runs a resumed learned model comes from.
+  int program_cycles_completed() const;
 
   // ---- The learned model (model.md §13, learned_model.hpp)
 

@@ -150,6 +150,7 @@ struct Engine::Impl {
   EngineOptions options;
   EngineObserver* observer = nullptr;
   int program_cycle = 1;
+  int program_cycles_completed = 0;  // over every run the learned model has seen
   std::uint64_t task_fingerprint = 0;
   std::uint64_t states_fingerprint = 0;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();

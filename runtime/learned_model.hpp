@@ -50,7 +50,7 @@ struct LearnedModel {
 
   std::uint64_t task_fingerprint = 0;    // fingerprint(InstalledTask)
   std::uint64_t states_fingerprint = 0;  // fingerprint(StateTable)
-  int program_cycles = 0;                // program cycles completed when written
+  int program_cycles = 0;  // program cycles completed when written, over every run resumed from it
   std::vector<StateEntry> states;
   std::vector<PairEntry> pairs;
   std::vector<NoiseEntry> sensors;    // sensor frame

@@ -1,0 +1,254 @@
+// The learned-model file (model.md §13, files.md): text and back bit for bit, versioned, rejected
+// when it belongs to other definitions, and never torn, even when the writer is killed.
+
+#include "runtime/learned_model.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <catch2/catch.hpp>
+
+#include "tests/runtime/engine_test_support.hpp"
+
+namespace slp {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temporary_path(const std::string& name) {
+  return fs::temp_directory_path() / ("slp_" + name + "_" + std::to_string(::getpid()));
+}
+
+LearnedModel sample_model() {
+  LearnedModel model;
+  model.task_fingerprint = 0x0123456789abcdefULL;
+  model.states_fingerprint = 0xfedcba9876543210ULL;
+  model.program_cycles = 17;
+  LearnedModel::StateEntry state;
+  state.name = "START";
+  state.estimate = Pose(450.1, -0.1, 150, 0, 1e-300, -179.99999999999997);
+  state.noise = Vector6{1, 0.1, 1.0 / 3.0, 0, 0, 2.5e-7};
+  state.feedback.cycles = 17;
+  state.feedback.trend = Vector6{0.1, 0, 0, 0, 0, -0.0};
+  model.states.push_back(state);
+  LearnedModel::PairEntry pair;
+  pair.state = "START";
+  pair.actuator = "puma";
+  pair.sensor = "camera";
+  pair.cycles = 17;
+  pair.filter = {
+      Vector6::Constant(0.0916), Vector6::Ones(), Vector6::Constant(0.1), Vector6::Constant(-0.02), 9.7, 9.2};
+  model.pairs.push_back(pair);
+  pair.state.clear();  // an (actuator, sensor) pair
+  model.pairs.push_back(pair);
+  model.sensors.push_back({"camera", Vector6{0.1, 0, 0, 0, 0, 0}});
+  model.actuators.push_back({"puma", Vector6::Constant(1.0 / 150)});
+  return model;
+}
+
+void check_same(const Vector6& a, const Vector6& b) {
+  CHECK(std::memcmp(a.data(), b.data(), sizeof(double) * 6) == 0);
+}
+
+std::string error_of_parse(const std::string& text) {
+  try {
+    parse_learned_model(text, "model.slpm");
+  } catch (const LearnedModelError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("a learned model reads back exactly as it was written", "[learned-model]") {
+  const LearnedModel model = sample_model();
+  const std::string text = format_learned_model(model);
+  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 1\n"));
+  CHECK_THAT(text, Catch::Contains("\ntask 0123456789abcdef\nstates fedcba9876543210\n"));
+  CHECK_THAT(text, Catch::Contains("\npair - puma camera cycles 17 P "));
+  CHECK_THAT(text, Catch::EndsWith("\nend\n"));
+  const LearnedModel back = parse_learned_model(text, "model.slpm");
+  CHECK(back.task_fingerprint == model.task_fingerprint);
+  CHECK(back.states_fingerprint == model.states_fingerprint);
+  CHECK(back.program_cycles == 17);
+  REQUIRE(back.states.size() == 1);
+  check_same(back.states[0].estimate.vector(), model.states[0].estimate.vector());
+  check_same(back.states[0].noise, model.states[0].noise);
+  check_same(back.states[0].feedback.trend, model.states[0].feedback.trend);
+  REQUIRE(back.pairs.size() == 2);
+  CHECK(back.pairs[1].state.empty());
+  check_same(back.pairs[0].filter.covariance, model.pairs[0].filter.covariance);
+  check_same(back.pairs[0].filter.mean_system_error, model.pairs[0].filter.mean_system_error);
+  CHECK(back.pairs[0].filter.sample_weight == 9.7);
+  CHECK(back.pairs[0].filter.mean_weight == 9.2);
+  check_same(back.actuators[0].noise, model.actuators[0].noise);
+  CHECK(format_learned_model(back) == text);
+}
+
+TEST_CASE("a file that is not a learned model, or of another format, is rejected with its reason",
+          "[learned-model]") {
+  CHECK(error_of_parse("") == "model.slpm: learned model: the file is empty");
+  CHECK(error_of_parse("hello\n") ==
+        "model.slpm:1: not a learned-model file (the first line must be `SLP learned model, format 1`)");
+  CHECK(error_of_parse("SLP learned model, format 2\n") ==
+        "model.slpm:1: learned model: format `2` is not format 1, which this slp reads");
+  const std::string text = format_learned_model(sample_model());
+  // Cut anywhere before its end, a model is incomplete, never silently shorter.
+  CHECK(error_of_parse(text.substr(0, text.size() - 4)) ==
+        "model.slpm: learned model: the file is incomplete (no `end` line)");
+  std::string bad = text;
+  bad.replace(bad.find("cycles 17 P 0.0916"), 18, "cycles 17 P zero");
+  CHECK_THAT(error_of_parse(bad),
+             Catch::Matches("model\\.slpm:\\d+: learned model: expected P \\(a number\\), found `zero`"));
+  CHECK_THAT(error_of_parse(text + "state\n"), Catch::Contains("text after `end`"));
+}
+
+TEST_CASE("fingerprints tell installed tasks and state sets apart", "[learned-model]") {
+  CHECK(fingerprint(test::line_task()) == fingerprint(test::line_task()));
+  test::LineCellOptions other;
+  other.resolution = 0.1;
+  CHECK(fingerprint(test::line_task(other)) != fingerprint(test::line_task()));
+  other = {};
+  other.camera_range = false;
+  CHECK(fingerprint(test::line_task(other)) != fingerprint(test::line_task()));
+  other = {};
+  other.tolerance[0] = 0.2;
+  CHECK(fingerprint(test::line_states(other)) != fingerprint(test::line_states()));
+  CHECK(fingerprint(test::line_task(other)) == fingerprint(test::line_task()));
+  // Taught values are not part of it: the model carries the estimates.
+  StateTable retaught = test::line_states();
+  retaught.teach("P", Pose(1, 2, 3, 0, 0, 0));
+  CHECK(fingerprint(retaught) == fingerprint(test::line_states()));
+}
+
+TEST_CASE("a run resumes from its learned model; another task's or state set's model is refused",
+          "[learned-model]") {
+  const fs::path path = temporary_path("resume.model");
+  std::string written;
+  {
+    EngineOptions options;
+    options.learned_model = path;
+    test::SimulatedRun run({}, options, 3);
+    for (int n = 1; n <= 5; ++n) run.cycle(n);
+    written = format_learned_model(run.engine.learned_model());
+    CHECK(format_learned_model(read_learned_model_file(path)) == written);
+  }
+  {
+    EngineOptions options;
+    options.learned_model = path;
+    options.resume = true;
+    test::SimulatedRun resumed({}, options, 3);
+    CHECK(format_learned_model(resumed.engine.learned_model()) == written);
+    const ServoPair* pair = resumed.engine.find_pair(resumed.P(), resumed.cam());
+    REQUIRE(pair != nullptr);
+    CHECK(pair->filter.mean_weight() > 1);
+  }
+  EngineOptions options;
+  options.learned_model = path;
+  options.resume = true;
+  test::LineCellOptions other_task;
+  other_task.repeatability = 0.05;
+  try {
+    test::SimulatedRun other(other_task, options, 3);
+    FAIL("resumed a model of another installed task");
+  } catch (const LearnedModelError& error) {
+    CHECK_THAT(error.what(), Catch::StartsWith(path.string() + ": the learned model was learned with another "
+                                                               "installed task (fingerprint "));
+  }
+  test::LineCellOptions other_states;
+  other_states.departure = Vector6{0, 0, 30, 0, 0, 0};
+  try {
+    test::SimulatedRun other(other_states, options, 3);
+    FAIL("resumed a model of another state set");
+  } catch (const LearnedModelError& error) {
+    CHECK_THAT(error.what(), Catch::Contains("was learned with another state set"));
+  }
+  fs::remove(path);
+}
+
+TEST_CASE("writing replaces the file whole, leaves no temporary file, and fails without harm",
+          "[learned-model]") {
+  const fs::path folder = temporary_path("write");
+  fs::create_directories(folder);
+  const fs::path path = folder / "cell.model";
+  write_learned_model_file(path, sample_model());
+  LearnedModel changed = sample_model();
+  changed.program_cycles = 18;
+  write_learned_model_file(path, changed);
+  CHECK(read_learned_model_file(path).program_cycles == 18);
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(folder)) ++files;
+  CHECK(files == 1);
+  CHECK_THROWS_WITH(write_learned_model_file(folder / "missing" / "cell.model", changed),
+                    Catch::StartsWith("cannot write the learned model `" +
+                                      (folder / "missing" / "cell.model").string() + "`: creating"));
+  CHECK_THROWS_WITH(
+      read_learned_model_file(folder / "none.model"),
+      Catch::StartsWith("cannot read the learned model `" + (folder / "none.model").string() + "`"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("a run killed at random moments always leaves a learned model that loads",
+          "[learned-model][kill]") {
+  const fs::path folder = temporary_path("kill");
+  fs::create_directories(folder);
+  const fs::path path = folder / "cell.model";
+  // The run's first model, so that there is always one to find.
+  {
+    EngineOptions options;
+    options.learned_model = path;
+    test::SimulatedRun run({}, options, 11);
+    run.cycle(1);
+  }
+  std::mt19937_64 delays(20240613);  // the moments are random, but the same each time
+  constexpr int kills = 60;
+  int last_cycles = 0;
+  for (int k = 0; k < kills; ++k) {
+    const pid_t child = ::fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      // A long simulated run resuming from the model and writing it after every cycle, until it
+      // is killed. Nothing here returns to Catch.
+      try {
+        const int done = read_learned_model_file(path).program_cycles;
+        EngineOptions options;
+        options.learned_model = path;
+        options.resume = true;
+        test::SimulatedRun run({}, options, 11 + static_cast<std::uint64_t>(k));
+        run.cell.simulate_system_noise("P", Vector6{1, 0, 0, 0, 0, 0}, Vector6{0.01, 0, 0, 0, 0, 0});
+        for (int n = done + 1;; ++n) run.cycle(n);
+      } catch (...) {
+        ::_exit(3);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(delays() % 20000));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    INFO("kill " << k);
+    REQUIRE(WIFSIGNALED(status));  // killed, not failed (exit 3)
+    // Whatever it was doing, the file is a whole model of this cell, and the run goes on from it.
+    const LearnedModel model = read_learned_model_file(path);
+    CHECK(model.program_cycles >= last_cycles);
+    last_cycles = model.program_cycles;
+    InstalledTask task = test::line_task();
+    StateTable states = test::line_states();
+    test::FakeDevices devices;
+    Engine engine(task, states, devices, nullptr);
+    CHECK_NOTHROW(engine.restore(model));
+  }
+  CHECK(last_cycles > 1);
+  fs::remove_all(folder);
+}
+
+}  // namespace slp
