@@ -345,7 +345,8 @@ class Checker {
   }
   void check(const EndIndexingStatement& n) { state(n.state); }
   void check(const FeedForwardStatement& n) {
-    if (const Sensor* s = sensor(n.sensor)) {
+    const Sensor* s = sensor(n.sensor);
+    if (s) {
       attribute(*s, n.attribute);
       if (!s->is_static() && !carrier(*s)) {
         error(n.sensor.range,
@@ -355,7 +356,9 @@ class Checker {
       }
     }
     expression(n.setpoint, Want::number);
-    state(n.state);
+    const State* st = state(n.state);
+    const auto index = s ? s->attribute_index(n.attribute.key) : std::nullopt;
+    if (s && st && index && carrier(*s)) pair_gain(*carrier(*s), *st, *s, *index, n.sensor.range);
   }
   void check(const ShiftStatement& n) {
     state(n.state);
