@@ -1,2 +1,7 @@
 # Benchmarks: built with -DSLP_BUILD_BENCH=ON, run by bench/*.sh; never part of the tests.
 add_executable(generate_program generate_program.cpp)
+
+# The servo engine's work per feedback iteration (bench/engine_bench.cpp).
+find_package(benchmark REQUIRED)
+add_executable(engine_bench engine_bench.cpp)
+target_link_libraries(engine_bench PRIVATE slp_runtime benchmark::benchmark)
