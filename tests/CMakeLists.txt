@@ -29,3 +29,7 @@ endforeach()
 # The layering of STYLE.md: grammar and runtime never include each other, PEGTL stays in grammar.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+
+# Test names CTest discovery can carry.
+add_test(NAME test_names COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)

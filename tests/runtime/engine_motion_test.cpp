@@ -332,7 +332,7 @@ TEST_CASE("a straight move runs in equal segments, servoing at every node", "[en
   CHECK(cell.engine.last_state(cell.arm()) == &Q);
 }
 
-TEST_CASE("DEFINE records the actuator's pose; SHIFT and INDEX move the estimate", "[engine]") {
+TEST_CASE("DEFINE records the actuator's pose, and SHIFT and INDEX move the estimate", "[engine]") {
   MotionCell cell;
   State& Q = cell.state("Q");
   cell.engine.move_to(cell.arm(), cell.state("P"));

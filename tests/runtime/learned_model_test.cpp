@@ -131,7 +131,7 @@ TEST_CASE("fingerprints tell installed tasks and state sets apart", "[learned-mo
   CHECK(fingerprint(retaught) == fingerprint(test::line_states()));
 }
 
-TEST_CASE("a run resumes from its learned model; another task's or state set's model is refused",
+TEST_CASE("a run resumes from its learned model, and another task's or state set's model is refused",
           "[learned-model]") {
   const fs::path path = temporary_path("resume.model");
   std::string written;

@@ -41,7 +41,7 @@ TEST_CASE("the same seed gives the same sequence, another seed another", "[rando
   CHECK_FALSE(all_equal_other);
 }
 
-TEST_CASE("uniform variates lie in [0, 1) with mean one half", "[random]") {
+TEST_CASE("uniform variates lie from 0 up to 1 with mean one half", "[random]") {
   Random random(3);
   double sum = 0.0, low = 1.0, high = 0.0;
   const int n = 100000;

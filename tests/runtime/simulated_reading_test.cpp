@@ -86,7 +86,7 @@ TEST_CASE("an attribute sees its own component of the sensor-frame error", "[sim
   CHECK(blind.move_size(error) == 0.0);
 }
 
-TEST_CASE("zero error reads as the set-point; a positive move reads below it", "[simulated_reading]") {
+TEST_CASE("zero error reads as the set-point and a positive move reads below it", "[simulated_reading]") {
   const SimulatedAttribute btow(attribute_along(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero()),
                                 [](double e) { return e / 10; });
   CHECK(btow.reading(0.0, 128.0) == 128.0);
