@@ -7,6 +7,7 @@
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
 #include "interpreter/interpreter.hpp"
+#include "interpreter/repl.hpp"
 #include "interpreter/version.hpp"
 
 namespace slp {
@@ -78,6 +79,11 @@ int run_cli(int argc, char** argv) {
   CLI::App* run_command = app.add_subcommand("run", "Run a program on the simulated cell");
   add_run_options(*run_command, run, run_arguments);
 
+  DefinitionPaths repl;
+  CLI::App* repl_command = app.add_subcommand(
+      "repl", "An interactive session on the simulated cell (reads a pipe to its end without prompts)");
+  add_definition_options(*repl_command, repl);
+
   DefinitionPaths config;
   CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
   add_definition_options(*config_command, config);
@@ -104,6 +110,7 @@ int run_cli(int argc, char** argv) {
     Interpreter interpreter(run, std::cout, std::cerr, std::cin);
     return interpreter.run_file(run_arguments.file);
   }
+  if (repl_command->parsed()) return run_repl(repl);
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
   std::cout << app.help();
   return 0;

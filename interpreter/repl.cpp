@@ -1,0 +1,354 @@
+#include "interpreter/repl.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <iostream>
+
+#include "interpreter/file_io.hpp"
+#include "interpreter/repl_commands.hpp"
+#include "interpreter/repl_input.hpp"
+#include "interpreter/repl_line_editor.hpp"
+#include "interpreter/suggest.hpp"
+#include "interpreter/version.hpp"
+
+namespace slp {
+
+namespace {
+
+constexpr const char* prompt = "slp> ";
+constexpr const char* continuation_prompt = "...> ";
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+// The first word of `s` and the rest, trimmed.
+std::pair<std::string_view, std::string_view> split_word(std::string_view s) {
+  s = trim(s);
+  std::size_t end = 0;
+  while (end < s.size() && s[end] != ' ' && s[end] != '\t') ++end;
+  return {s.substr(0, end), trim(s.substr(end))};
+}
+
+// Six components for people: six significant digits, no `-0`.
+std::string six(const Vector6& v) {
+  std::string s = "(";
+  for (int i = 0; i < 6; ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v[i] == 0.0 ? 0.0 : v[i]);
+  return s + ")";
+}
+
+RunOptions session_options(const DefinitionPaths& definitions) {
+  RunOptions options;
+  options.definitions = definitions;
+  options.report = false;
+  return options;
+}
+
+bool is_command(std::string_view line) {
+  const std::string_view t = trim(line);
+  return !t.empty() && t.front() == ':';
+}
+
+}  // namespace
+
+ReplSession::ReplSession(const DefinitionPaths& definitions, std::string input_name, std::ostream& out,
+                         std::ostream& err, std::istream& in)
+    : definitions_(definitions),
+      input_name_(std::move(input_name)),
+      out_(out),
+      err_(err),
+      interpreter_(session_options(definitions), out, err, in) {}
+
+int ReplSession::start() {
+  // cli.md: a definition file that cannot be read is exit status 2, one with errors 1.
+  for (const std::optional<std::string>* path :
+       {&definitions_.task, &definitions_.states, &definitions_.positions}) {
+    if (!*path) continue;
+    const FileText file = read_file_text(**path);
+    if (!file.text) {
+      err_ << fmt::format("slp repl: cannot read `{}`: {}\n", **path, file.error);
+      return 2;
+    }
+  }
+  // An empty chunk reads the definitions and starts the cell, so that completion and the `:`
+  // commands know the names before the first statement.
+  return interpreter_.execute("", "<definitions>") ? 0 : 1;
+}
+
+void ReplSession::take_line(std::string_view line) {
+  ++line_number_;
+  if (is_command(line)) {
+    status_ = run_command(trim(line)) ? 0 : 1;
+    return;
+  }
+  if (pending_.empty()) pending_first_line_ = line_number_;
+  pending_.append(line);
+  pending_ += '\n';
+  ++pending_lines_;
+  const ChunkScan scan = scan_chunk(pending_);
+  if (scan.empty && scan.complete()) {  // blank and comment lines: nothing to run
+    pending_.clear();
+    pending_lines_ = 0;
+    return;
+  }
+  if (scan.complete()) run_chunk();
+}
+
+void ReplSession::end_of_input() {
+  if (pending_.empty()) return;
+  pending_.pop_back();  // the missing END is reported after the last line, not on an empty one
+  run_chunk();
+}
+
+int ReplSession::drop_unfinished() {
+  const int lines = pending_lines_;
+  pending_.clear();
+  pending_lines_ = 0;
+  return lines;
+}
+
+void ReplSession::run_chunk() {
+  const std::string text = std::move(pending_);
+  pending_.clear();
+  pending_lines_ = 0;
+  const std::string name = fmt::format("<{}:{}>", input_name_, pending_first_line_);
+  bool ok = false;
+  try {
+    ok = interpreter_.execute(text, name);
+  } catch (const std::exception& e) {  // the session goes on whatever happened
+    err_ << fmt::format("{}: error: {}\n", name, e.what());
+  }
+  status_ = ok ? 0 : 1;
+}
+
+bool ReplSession::run_command(std::string_view line) {
+  const auto [word, arguments] = split_word(line);
+  const CommandMatch match = find_command(word);
+  if (!match.command) {
+    if (match.candidates.size() > 1) {
+      err_ << fmt::format("error: `{}` could be {}\n", word, fmt::join(match.candidates, ", "));
+      return false;
+    }
+    std::vector<std::string> names;
+    for (const ReplCommand& c : repl_commands()) names.emplace_back(c.name);
+    const auto nearest = nearest_name(word, names);
+    err_ << fmt::format("error: unknown command `{}`{}; `:help` lists the commands\n", word,
+                        nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : "");
+    return false;
+  }
+  const ReplCommand& command = *match.command;
+  const auto [first, second_and_more] = split_word(arguments);
+  const auto [second, more] = split_word(second_and_more);
+  const auto no_arguments = [&, &arguments = arguments]() {
+    if (arguments.empty()) return true;
+    err_ << fmt::format("error: `{}` takes no arguments\n", command.name);
+    return false;
+  };
+  switch (command.kind) {
+    case ReplCommandKind::help:
+      return no_arguments() && show_help();
+    case ReplCommandKind::load:
+      if (arguments.empty()) {
+        err_ << "error: `:load` needs a file: `:load FILE`\n";
+        return false;
+      }
+      return load(arguments);
+    case ReplCommandKind::states:
+      return no_arguments() && show_states();
+    case ReplCommandKind::sensors:
+      return no_arguments() && show_sensors();
+    case ReplCommandKind::actuators:
+      return no_arguments() && show_actuators();
+    case ReplCommandKind::pair:
+      if (first.empty() || second.empty() || !more.empty()) {
+        err_ << "error: `:pair` needs a state and a sensor: `:pair STATE SENSOR`\n";
+        return false;
+      }
+      return show_pair(first, second);
+    case ReplCommandKind::reset:
+      return no_arguments() && reset();
+    case ReplCommandKind::quit:
+      if (!no_arguments()) return false;
+      quit_ = true;
+      return status_ == 0;  // `:quit` keeps the status of what came before it
+  }
+  return false;
+}
+
+bool ReplSession::show_help() {
+  out_ << "Statements run as soon as they are complete; IF, REPEAT, FOR, WHILE and TASK collect\n"
+          "lines up to their END. Commands:\n";
+  for (const ReplCommand& c : repl_commands()) {
+    const std::string usage =
+        c.arguments.empty() ? std::string(c.name) : fmt::format("{} {}", c.name, c.arguments);
+    out_ << fmt::format("  {:<20}{}\n", usage, c.help);
+  }
+  return true;
+}
+
+bool ReplSession::load(std::string_view file) {
+  std::string path(file);
+  if (path.size() >= 2 && path.front() == '"' && path.back() == '"') path = path.substr(1, path.size() - 2);
+  const FileText text = read_file_text(path);
+  if (!text.text) {
+    err_ << fmt::format("error: cannot read `{}`: {}\n", path, text.error);
+    return false;
+  }
+  try {
+    return interpreter_.execute(*text.text, path);
+  } catch (const std::exception& e) {
+    err_ << fmt::format("{}: error: {}\n", path, e.what());
+    return false;
+  }
+}
+
+bool ReplSession::show_states() {
+  const CellDefinitions& cell = interpreter_.cell();
+  if (!cell.states || cell.states->size() == 0) {
+    out_ << "No states are defined (give --states, or USE STATES \"file\").\n";
+    return true;
+  }
+  out_ << "States: current estimate (x, y, z mm; o, a, t degrees)\n";
+  std::size_t width = 0;
+  for (const State& s : *cell.states) width = std::max(width, s.name().size());
+  for (const State& s : *cell.states) {
+    std::string line = fmt::format("  {:<{}}  {}", s.name(), width, six(s.estimate().vector()));
+    if (s.is_indexing()) line += fmt::format("; indexing, working copy {}", six(s.current().vector()));
+    out_ << line << '\n';
+  }
+  return true;
+}
+
+bool ReplSession::show_sensors() {
+  const CellDefinitions& cell = interpreter_.cell();
+  if (!cell.task || cell.task->sensors().empty()) {
+    out_ << "No sensors are defined (give --task, or USE TASK \"file\").\n";
+    return true;
+  }
+  out_ << "Sensors: mounting, attributes\n";
+  std::size_t width = 0;
+  for (const Sensor& s : cell.task->sensors()) width = std::max(width, s.name().size());
+  for (const Sensor& s : cell.task->sensors()) {
+    std::vector<std::string> attributes;
+    for (const Attribute& a : s.attributes()) attributes.push_back(a.name);
+    out_ << fmt::format("  {:<{}}  {:<7}  {}\n", s.name(), width, to_string(s.mounting()),
+                        fmt::join(attributes, ", "));
+  }
+  return true;
+}
+
+bool ReplSession::show_actuators() {
+  const CellDefinitions& cell = interpreter_.cell();
+  if (!cell.task || cell.task->actuators().empty()) {
+    out_ << "No actuators are defined (give --task, or USE TASK \"file\").\n";
+    return true;
+  }
+  out_ << "Actuators: where the cell believes they are\n";
+  const Engine* engine = interpreter_.engine();
+  std::size_t width = 0;
+  for (const Actuator& a : cell.task->actuators()) width = std::max(width, a.name().size());
+  for (const Actuator& a : cell.task->actuators()) {
+    const std::optional<Pose> pose = engine ? engine->pose(a) : std::nullopt;
+    const State* last = engine ? engine->last_state(a) : nullptr;
+    std::string line =
+        fmt::format("  {:<{}}  {}", a.name(), width, pose ? six(pose->vector()) : "not known yet");
+    if (last) line += fmt::format(", at {}", last->name());
+    out_ << line << '\n';
+  }
+  return true;
+}
+
+bool ReplSession::show_pair(std::string_view state_name, std::string_view sensor_name) {
+  const CellDefinitions& cell = interpreter_.cell();
+  const SessionNames names = session_names(interpreter_);
+  const auto unknown = [&](std::string_view what, std::string_view name,
+                           const std::vector<std::string>& known) {
+    const auto nearest = nearest_name(name, known);
+    err_ << fmt::format("error: unknown {} `{}`{}\n", what, name,
+                        nearest ? fmt::format("; did you mean `{}`?", *nearest) : "");
+    return false;
+  };
+  const State* state = cell.states ? cell.states->find(state_name) : nullptr;
+  if (!state) return unknown("state", state_name, names.states);
+  const Sensor* sensor = cell.task ? cell.task->find_sensor(sensor_name) : nullptr;
+  if (!sensor) return unknown("sensor", sensor_name, names.sensors);
+  const Engine* engine = interpreter_.engine();
+  const ServoPair* pair = engine ? engine->find_pair(*state, *sensor) : nullptr;
+  if (!pair) {
+    out_ << fmt::format("No servo or feed-forward has used state `{}` with sensor `{}` yet.\n", state->name(),
+                        sensor->name());
+    return true;
+  }
+  const KalmanPair& f = pair->filter;
+  out_ << fmt::format("Pair {} {}: {} cycle{} (x, y, z mm; o, a, t degrees)\n", state->name(), sensor->name(),
+                      pair->statistics.cycles, pair->statistics.cycles == 1 ? "" : "s");
+  out_ << fmt::format("  K   {}   gain\n", six(f.gain()));
+  out_ << fmt::format("  P   {}   covariance\n", six(f.covariance()));
+  out_ << fmt::format("  u   {}   system noise\n", six(f.system_noise()));
+  out_ << fmt::format("  v   {}   measurement noise\n", six(f.measurement_noise()));
+  out_ << fmt::format("  r\u0302   {}   mean system error\n", six(f.mean_system_error()));
+  return true;
+}
+
+bool ReplSession::reset() {
+  drop_unfinished();
+  interpreter_.reset();
+  out_ << "Session reset: variables, tasks and what the cell learned are forgotten; the definitions stay.\n";
+  return true;
+}
+
+int read_to_end(ReplSession& session, std::istream& in) {
+  std::string line;
+  while (!session.quit_requested() && std::getline(in, line)) session.take_line(line);
+  if (!session.quit_requested()) session.end_of_input();
+  return session.status();
+}
+
+namespace {
+
+int read_terminal(ReplSession& session) {
+  LineEditor editor(
+      history_file(std::getenv("SLP_HISTORY"), std::getenv("XDG_STATE_HOME"), std::getenv("HOME")),
+      [&session](std::string_view before, std::string_view word) {
+        return complete_line(before, word, session.names());
+      });
+  std::cout << fmt::format("SLP {} on the simulated cell. :help lists the commands; :quit or Ctrl-D ends.\n",
+                           version);
+  while (!session.quit_requested()) {
+    std::cout.flush();
+    std::cerr.flush();
+    const std::optional<std::string> line =
+        editor.read_line(session.collecting() ? continuation_prompt : prompt);
+    if (!line) {
+      if (!session.collecting()) {
+        std::cout << '\n';  // the shell's prompt starts on a line of its own
+        break;
+      }
+      // Ctrl-D in a block: the way out of it without running it.
+      const int dropped = session.drop_unfinished();
+      std::cout << fmt::format("\n(dropped the unfinished block of {} line{})\n", dropped,
+                               dropped == 1 ? "" : "s");
+      continue;
+    }
+    if (!trim(*line).empty()) {
+      if (const auto warning = editor.remember(*line)) std::cerr << *warning << '\n';
+    }
+    session.take_line(*line);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_repl(const DefinitionPaths& definitions) {
+  const bool terminal = isatty(0) == 1;
+  ReplSession session(definitions, terminal ? "repl" : "stdin", std::cout, std::cerr, std::cin);
+  if (const int status = session.start(); status != 0) return status;
+  return terminal ? read_terminal(session) : read_to_end(session, std::cin);
+}
+
+}  // namespace slp

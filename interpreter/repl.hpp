@@ -1,0 +1,78 @@
+#pragma once
+// `slp repl` (cli.md): a session on the simulated cell that runs each statement as soon as it is
+// complete and keeps the cell, the variables and the tasks between them. ReplSession is the
+// session without a terminal (lines in, results out), so that it is tested like any function;
+// run_repl puts it behind libedit's prompt on a terminal or reads a pipe. docs/repl.md is the
+// user's description.
+
+#include <iosfwd>
+#include <string>
+#include <string_view>
+
+#include "interpreter/definition_files.hpp"
+#include "interpreter/interpreter.hpp"
+#include "interpreter/repl_completion.hpp"
+
+namespace slp {
+
+class ReplSession {
+ public:
+  // `input_name` names the chunks in diagnostics: the chunk that begins on line 7 of the input is
+  // `<stdin:7>` for input_name "stdin", and its positions count from its own first line.
+  ReplSession(const DefinitionPaths& definitions, std::string input_name, std::ostream& out,
+              std::ostream& err, std::istream& in);
+
+  // Reads the definition files and starts the cell. Returns 0, or the exit status after reporting
+  // why the session cannot start (cli.md: 2 a file cannot be read, 1 it has errors).
+  int start();
+
+  // The next line of input, without its line break. A line beginning with `:` is a command and
+  // runs at once, even while a block is being collected (which it leaves alone, except `:reset`).
+  // Other lines collect until they form a complete chunk (repl_input.hpp), which then runs.
+  void take_line(std::string_view line);
+  // Whether the lines of an unfinished chunk are waiting (the continuation prompt).
+  bool collecting() const { return !pending_.empty(); }
+  // The end of a pipe: an unfinished chunk runs as it is, so its missing END is reported.
+  void end_of_input();
+  // Forgets the unfinished chunk (Ctrl-D at the continuation prompt); returns its line count.
+  int drop_unfinished();
+
+  bool quit_requested() const { return quit_; }
+  // 0 when the last chunk or command succeeded, 1 when it reported an error (docs/repl.md).
+  int status() const { return status_; }
+  SessionNames names() const { return session_names(interpreter_); }
+
+ private:
+  void run_chunk();
+  // Each returns whether it succeeded.
+  bool run_command(std::string_view line);
+  bool show_help();
+  bool load(std::string_view file);
+  bool show_states();
+  bool show_sensors();
+  bool show_actuators();
+  bool show_pair(std::string_view state, std::string_view sensor);
+  bool reset();
+
+  DefinitionPaths definitions_;
+  std::string input_name_;
+  std::ostream& out_;
+  std::ostream& err_;
+  Interpreter interpreter_;
+  std::string pending_;  // the lines of the unfinished chunk, each with its line break
+  int pending_lines_ = 0;
+  int pending_first_line_ = 0;
+  int line_number_ = 0;  // of the last line taken, 1-based
+  int status_ = 0;
+  bool quit_ = false;
+};
+
+// Feeds `in` to the session line by line, without prompts, until its end or `:quit`; returns the
+// session's status (the piped form of `slp repl`).
+int read_to_end(ReplSession& session, std::istream& in);
+
+// Runs `slp repl`: on a terminal with libedit's prompts, history and completion; on other input
+// without prompts to its end. Returns the exit status (docs/repl.md).
+int run_repl(const DefinitionPaths& definitions);
+
+}  // namespace slp

@@ -1,0 +1,54 @@
+#include "interpreter/repl_commands.hpp"
+
+#include <array>
+
+namespace slp {
+
+namespace {
+
+constexpr std::array<ReplCommand, 8> commands = {{
+    {ReplCommandKind::help, ":help", "", "this list"},
+    {ReplCommandKind::load, ":load", "FILE", "run a program file in this session"},
+    {ReplCommandKind::states, ":states", "", "the states and their current estimates"},
+    {ReplCommandKind::sensors, ":sensors", "", "the sensors and their attributes"},
+    {ReplCommandKind::actuators, ":actuators", "", "the actuators and where they are"},
+    {ReplCommandKind::pair, ":pair", "STATE SENSOR",
+     "the Kalman pair of a state and a sensor: K, P, u, v, r\u0302"},
+    {ReplCommandKind::reset, ":reset", "",
+     "forget variables, tasks and what the cell learned; keep the definitions"},
+    {ReplCommandKind::quit, ":quit", "", "end the session (also Ctrl-D)"},
+}};
+
+bool equal_ignoring_case(char a, char b) {
+  const auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
+  return lower(a) == lower(b);
+}
+
+bool begins_with(std::string_view name, std::string_view word) {
+  if (word.size() > name.size()) return false;
+  for (std::size_t i = 0; i < word.size(); ++i) {
+    if (!equal_ignoring_case(name[i], word[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::span<const ReplCommand> repl_commands() { return commands; }
+
+CommandMatch find_command(std::string_view word) {
+  CommandMatch match;
+  for (const ReplCommand& c : commands) {
+    if (!begins_with(c.name, word)) continue;
+    if (c.name.size() == word.size()) return {&c, {c.name}};
+    match.candidates.push_back(c.name);
+  }
+  if (match.candidates.size() == 1 && word.size() > 1) {
+    for (const ReplCommand& c : commands) {
+      if (c.name == match.candidates.front()) match.command = &c;
+    }
+  }
+  return match;
+}
+
+}  // namespace slp

@@ -1,0 +1,105 @@
+#include "interpreter/repl_line_editor.hpp"
+
+#include <editline/readline.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <system_error>
+
+namespace slp {
+
+namespace {
+
+// The editor whose session is running: libedit's completion callbacks are plain C functions
+// with no user pointer, so this is how they find it. Set by LineEditor's constructor, cleared by
+// its destructor.
+LineEditor* active_editor = nullptr;
+
+// libedit asks for the matches one at a time (state 0 first) and frees each string it is given.
+char* next_match(const char* /*text*/, int state) {
+  LineEditor* editor = active_editor;
+  if (!editor) return nullptr;
+  if (state == 0) editor->next_match() = 0;
+  std::size_t& next = editor->next_match();
+  if (next >= editor->matches().size()) return nullptr;
+  return strdup(editor->matches()[next++].c_str());
+}
+
+char** attempt_completion(const char* text, int start, int /*end*/) {
+  LineEditor* editor = active_editor;
+  if (!editor) return nullptr;
+  const std::size_t typed = rl_line_buffer ? std::strlen(rl_line_buffer) : 0;
+  const std::string_view before(rl_line_buffer ? rl_line_buffer : "",
+                                std::min(typed, static_cast<std::size_t>(std::max(start, 0))));
+  LineCompletion completion = editor->complete(before, text);
+  if (completion.file_names) {
+    rl_attempted_completion_over = 0;  // libedit's own file name completion
+    return nullptr;
+  }
+  rl_attempted_completion_over = 1;
+  if (completion.candidates.empty()) return nullptr;
+  editor->matches() = std::move(completion.candidates);
+  return rl_completion_matches(text, next_match);
+}
+
+// Names contain `-` and `.` (language.md), so those do not break a word; `:` starts a command.
+constexpr const char* word_breaks = " \t\n\"\\'`@$><=;|&{(,)+*/";
+
+}  // namespace
+
+std::optional<std::filesystem::path> history_file(const char* slp_history, const char* xdg_state_home,
+                                                  const char* home) {
+  if (slp_history) {
+    if (*slp_history == '\0') return std::nullopt;
+    return std::filesystem::path(slp_history);
+  }
+  // The XDG base directory specification: a relative XDG_STATE_HOME is to be ignored.
+  if (xdg_state_home && *xdg_state_home && std::filesystem::path(xdg_state_home).is_absolute()) {
+    return std::filesystem::path(xdg_state_home) / "slp" / "history";
+  }
+  if (home && *home) return std::filesystem::path(home) / ".slp_history";
+  return std::nullopt;
+}
+
+LineEditor::LineEditor(std::optional<std::filesystem::path> history, Completer completer)
+    : history_(std::move(history)), completer_(std::move(completer)) {
+  rl_readline_name = "slp";  // `slp:` lines of ~/.editrc apply
+  rl_initialize();
+  using_history();
+  stifle_history(history_size);
+  if (history_) {
+    std::error_code ignored;
+    if (history_->has_parent_path()) std::filesystem::create_directories(history_->parent_path(), ignored);
+    read_history(history_->c_str());  // a missing file is an empty history
+  }
+  rl_basic_word_break_characters = word_breaks;
+  rl_attempted_completion_function = attempt_completion;
+  active_editor = this;
+}
+
+LineEditor::~LineEditor() {
+  rl_attempted_completion_function = nullptr;
+  active_editor = nullptr;
+}
+
+std::optional<std::string> LineEditor::read_line(const std::string& prompt) {
+  char* line = readline(prompt.c_str());
+  if (!line) return std::nullopt;
+  std::string text(line);
+  std::free(line);
+  return text;
+}
+
+std::optional<std::string> LineEditor::remember(const std::string& line) {
+  add_history(line.c_str());
+  if (!history_ || write_history(history_->c_str()) == 0 || warned_) return std::nullopt;
+  warned_ = true;
+  return "warning: cannot write the history file `" + history_->string() +
+         "`; history is kept for this session only";
+}
+
+LineCompletion LineEditor::complete(std::string_view before, std::string_view word) const {
+  return completer_(before, word);
+}
+
+}  // namespace slp

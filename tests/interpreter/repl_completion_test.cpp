@@ -1,0 +1,132 @@
+#include "interpreter/repl_completion.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "grammar/parse.hpp"
+#include "interpreter/repl_commands.hpp"
+
+namespace slp {
+
+namespace {
+
+using Words = std::vector<std::string>;
+
+// The names of the lay-up cell (definitions/layup), as its files spell them.
+SessionNames layup_names() {
+  SessionNames names;
+  names.actuators = {"puma", "table"};
+  names.sensors = {"camera", "force"};
+  names.attributes = {"btow", "wtob", "angle"};
+  names.states = {"STACK", "SAFE", "START", "END"};
+  names.variables = {"count", "cycle"};
+  names.tasks = {"pick"};
+  return names;
+}
+
+}  // namespace
+
+TEST_CASE("names complete from any prefix, ignoring case, in their own spelling", "[repl_completion]") {
+  const Words names = layup_names().all();
+  CHECK(completion_candidates("pu", names) == Words{"puma"});
+  CHECK(completion_candidates("PU", names) == Words{"puma"});
+  CHECK(completion_candidates("ca", names) == Words{"camera"});
+  CHECK(completion_candidates("sta", names) == Words{"STACK", "START", "states"});
+  CHECK(completion_candidates("STA", names) == Words{"STACK", "START", "STATES"});
+  CHECK(completion_candidates("Sa", names) == Words{"SAFE"});
+  CHECK(completion_candidates("wt", names) == Words{"wtob"});
+  CHECK(completion_candidates("cou", names) == Words{"count"});
+  CHECK(completion_candidates("pic", names) == Words{"pick"});
+  CHECK(completion_candidates("zz", names).empty());
+}
+
+TEST_CASE("keywords complete in the case they are typed in", "[repl_completion]") {
+  const Words none;
+  CHECK(completion_candidates("MO", none) == Words{"MOVE"});
+  CHECK(completion_candidates("Mo", none) == Words{"MOVE"});
+  CHECK(completion_candidates("mo", none) == Words{"move"});
+  CHECK(completion_candidates("feed", none) == Words{"feed-forward"});
+  CHECK(completion_candidates("ACH", none) == Words{"ACHIEVING"});
+  CHECK(completion_candidates("INDEX", none) == Words{"INDEX", "INDEXED", "INDEXING"});
+  CHECK(completion_candidates("sq", none) == Words{"sqrt"});  // the functions too
+}
+
+TEST_CASE("candidates are sorted ignoring case and each word comes once", "[repl_completion]") {
+  const Words names = layup_names().all();
+  // Keywords and names together, in one order; the state END wins over the keyword it spells.
+  CHECK(completion_candidates("E", names) == Words{"ELSE", "EMERGENCY", "END", "ERROR"});
+  CHECK(completion_candidates("en", names) == Words{"END"});
+  CHECK(completion_candidates("ST", names) ==
+        Words{"STACK", "START", "STATES", "STEP", "STEPS", "STOP", "STRAIGHT"});
+  CHECK(completion_candidates("ta", names) == Words{"table", "task"});
+  CHECK(completion_candidates("ta", {"Table", "table"}) == Words{"Table", "task"});
+  const Words all = completion_candidates("", names);
+  CHECK(all.size() == language_keywords().size() + names.size() - 1);  // END once
+  CHECK(std::is_sorted(all.begin(), all.end(), [](const std::string& a, const std::string& b) {
+    std::string la = a, lb = b;
+    for (char& c : la) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (char& c : lb) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return la < lb;
+  }));
+}
+
+TEST_CASE("the keyword list holds every reserved keyword of the grammar", "[repl_completion]") {
+  // Not every keyword is reserved (`SPEED`, `NOISE` ... are free for variables), but the reserved
+  // ones and the functions must all be offered.
+  int reserved = 0;
+  for (const std::string_view keyword : language_keywords()) {
+    std::string key(keyword);
+    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (is_keyword(key)) ++reserved;
+  }
+  for (const char* word : {"move", "achieving", "feed-forward", "end", "task", "abs", "round", "with"}) {
+    INFO(word);
+    CHECK(is_keyword(word));
+  }
+  CHECK(reserved == 49);  // grammar/program_rules.hpp reserved_keywords (43) and the 6 functions
+}
+
+TEST_CASE("a line completes statements, commands, files and pairs", "[repl_completion]") {
+  const SessionNames names = layup_names();
+  CHECK(complete_line("MOVE ", "pu", names).candidates == Words{"puma"});
+  CHECK(complete_line("", "MO", names).candidates == Words{"MOVE"});
+  CHECK(complete_line("MOVE puma TO ", "s", names).candidates ==
+        Words{"SAFE", "seconds", "set", "shift", "simulate", "speed", "sqrt", "STACK", "START", "states",
+              "step", "steps", "stop", "straight", "system"});
+  // `:` commands at the start of a line.
+  CHECK(complete_line("", ":", names).candidates.size() == repl_commands().size());
+  CHECK(complete_line("", ":s", names).candidates == Words{":states", ":sensors"});
+  CHECK(complete_line("  ", ":Q", names).candidates == Words{":quit"});
+  // `:pair STATE SENSOR`: states, then sensors, then nothing.
+  CHECK(complete_line(":pair ", "st", names).candidates == Words{"STACK", "START"});
+  CHECK(complete_line(":pa ", "", names).candidates == Words{"END", "SAFE", "STACK", "START"});
+  CHECK(complete_line(":pair START ", "f", names).candidates == Words{"force"});
+  CHECK(complete_line(":pair START force ", "", names).candidates.empty());
+  // `:load FILE` and strings complete file names (libedit's own completion).
+  CHECK(complete_line(":load ", "../de", names).file_names);
+  CHECK_FALSE(complete_line(":load a.slp ", "", names).file_names);
+  CHECK(complete_line("USE TASK \"", "../defs", names).file_names);
+  CHECK(complete_line("PRINT \"a \\\" b", "c", names).file_names);
+  CHECK_FALSE(complete_line("PRINT \"a\", ", "pu", names).file_names);
+  CHECK(complete_line("PRINT \"a\", ", "pu", names).candidates == Words{"puma"});
+  // Nothing in a comment, or after an unknown command.
+  CHECK(complete_line("PRINT 1 # ", "pu", names).candidates.empty());
+  CHECK(complete_line(":frobnicate ", "pu", names).candidates.empty());
+  CHECK_FALSE(complete_line(":states ", "", names).file_names);
+}
+
+TEST_CASE("a command is named by its name or a unique prefix, in any case", "[repl_commands]") {
+  CHECK(find_command(":quit").command->kind == ReplCommandKind::quit);
+  CHECK(find_command(":q").command->kind == ReplCommandKind::quit);
+  CHECK(find_command(":LOAD").command->kind == ReplCommandKind::load);
+  CHECK(find_command(":st").command->kind == ReplCommandKind::states);
+  CHECK(find_command(":pair").command->kind == ReplCommandKind::pair);
+  const CommandMatch ambiguous = find_command(":s");
+  CHECK(ambiguous.command == nullptr);
+  CHECK(ambiguous.candidates == std::vector<std::string_view>{":states", ":sensors"});
+  CHECK(find_command(":").command == nullptr);
+  CHECK(find_command(":quitting").command == nullptr);
+  CHECK(find_command(":x").candidates.empty());
+  CHECK(find_command("quit").command == nullptr);  // the colon is part of the name
+}
+
+}  // namespace slp

@@ -1,0 +1,266 @@
+#include "interpreter/repl.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "interpreter/repl_line_editor.hpp"
+
+namespace slp {
+
+namespace {
+
+DefinitionPaths layup() {
+  const std::string folder = std::string(SLP_FIXTURES_DIR) + "/layup/";
+  return {folder + "layup.itask", folder + "layup.states", folder + "layup.pos"};
+}
+
+// A session on the lay-up cell, with what it printed.
+struct Session {
+  std::ostringstream out;
+  std::ostringstream err;
+  std::istringstream in;
+  ReplSession session{layup(), "stdin", out, err, in};
+
+  Session() { REQUIRE(session.start() == 0); }
+
+  void lines(std::initializer_list<std::string_view> lines) {
+    for (const std::string_view line : lines) session.take_line(line);
+  }
+  // What was printed since the last call.
+  std::string take_out() { return take(out); }
+  std::string take_err() { return take(err); }
+
+ private:
+  static std::string take(std::ostringstream& s) {
+    std::string text = s.str();
+    s.str("");
+    return text;
+  }
+};
+
+bool contains(const std::string& text, std::string_view part) { return text.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST_CASE("a statement runs as soon as its line is complete", "[repl]") {
+  Session s;
+  s.lines({"PRINT \"ply \", 1 + 2"});
+  CHECK(s.take_out() == "ply 3\n");
+  CHECK(s.session.status() == 0);
+  s.lines({"LET x = 4", "PRINT x * 2"});
+  CHECK(s.take_out() == "8\n");
+  CHECK(s.take_err().empty());
+}
+
+TEST_CASE("a block collects its lines up to its END", "[repl]") {
+  Session s;
+  s.lines({"REPEAT 2 TIMES"});
+  CHECK(s.session.collecting());
+  s.lines({"  PRINT \"again\"", ""});
+  CHECK(s.session.collecting());
+  CHECK(s.take_out().empty());
+  s.lines({"END REPEAT"});
+  CHECK_FALSE(s.session.collecting());
+  CHECK(s.take_out() == "again\nagain\n");
+  s.lines({"IF 1 < 2 THEN PRINT \"one line\" END IF"});
+  CHECK(s.take_out() == "one line\n");
+}
+
+TEST_CASE("blank and comment lines run nothing", "[repl]") {
+  Session s;
+  s.lines({"", "   ", "# a comment"});
+  CHECK_FALSE(s.session.collecting());
+  CHECK(s.take_out().empty());
+  CHECK(s.take_err().empty());
+}
+
+TEST_CASE("an error is reported and the session goes on", "[repl]") {
+  Session s;
+  s.lines({"PRINT 1", "MOVE pumaa TO start"});
+  CHECK(s.take_out() == "1\n");
+  const std::string err = s.take_err();
+  INFO(err);
+  // The chunk that began on line 2 of the input, its line 1, column 6.
+  CHECK(contains(err, "<stdin:2>:1:6: error: unknown actuator `pumaa`"));
+  CHECK(contains(err, "MOVE pumaa TO start\n     ^~~~~\n"));
+  CHECK(s.session.status() == 1);
+  s.lines({"MOVE puma TO start", "PRINT 2"});
+  CHECK(s.take_out() == "2\n");
+  CHECK(s.session.status() == 0);
+}
+
+TEST_CASE("a task defined in one chunk is performed in another", "[repl]") {
+  Session s;
+  s.lines({"TASK greet", "  PRINT \"hello\"", "END TASK", "PERFORM greet", "PERFORM greet"});
+  CHECK(s.take_out() == "hello\nhello\n");
+  CHECK(s.take_err().empty());
+}
+
+TEST_CASE("the commands show the cell and its pairs", "[repl]") {
+  Session s;
+  s.lines({":states"});
+  CHECK(s.take_out() ==
+        "States: current estimate (x, y, z mm; o, a, t degrees)\n"
+        "  STACK  (500, -300, 100, 0, 0, 0)\n"
+        "  SAFE   (400, 0, 400, 0, 0, 0)\n"
+        "  START  (450, 0, 150, 0, 0, 0)\n"
+        "  END    (950, 0, 150, 0, 0, 0)\n");
+  s.lines({":sensors"});
+  CHECK(s.take_out() ==
+        "Sensors: mounting, attributes\n"
+        "  camera  dynamic  btow, wtob\n"
+        "  force   dynamic  angle\n");
+  s.lines({":actuators"});
+  CHECK(contains(s.take_out(), "  puma   not known yet\n"));
+  s.lines({":pair start force"});
+  CHECK(s.take_out() == "No servo or feed-forward has used state `START` with sensor `force` yet.\n");
+  s.lines({"MOVE puma TO start ACHIEVING 30 IN angle OF force", ":pair start force"});
+  const std::string pair = s.take_out();
+  INFO(pair);
+  CHECK(contains(pair, "Pair START force: 1 cycle (x, y, z mm; o, a, t degrees)\n"));
+  CHECK(contains(pair, "\n  K   ("));
+  CHECK(contains(pair, "\n  P   ("));
+  CHECK(contains(pair, ")   gain\n  P   ("));
+  CHECK(contains(pair, ")   system noise\n  v   ("));
+  CHECK(contains(pair, ")   measurement noise\n  r\u0302   (0, 0, 0, 0, 0, 0)   mean system error\n"));
+  CHECK(contains(pair, "\n  v   ("));
+  CHECK(contains(pair, "\n  r\u0302   ("));
+  s.lines({":actuators"});
+  CHECK(contains(s.take_out(), "  puma   (450, 0, 150, 0, 0, 0), at START\n"));
+  CHECK(s.take_err().empty());
+}
+
+TEST_CASE("a command with a mistake says what would be right", "[repl]") {
+  Session s;
+  s.lines({":frobnicate"});
+  CHECK(s.take_err() == "error: unknown command `:frobnicate`; `:help` lists the commands\n");
+  CHECK(s.session.status() == 1);
+  s.lines({":stats"});
+  CHECK(s.take_err() ==
+        "error: unknown command `:stats` (did you mean `:states`?); `:help` lists the commands\n");
+  s.lines({":s"});
+  CHECK(s.take_err() == "error: `:s` could be :states, :sensors\n");
+  s.lines({":pair start"});
+  CHECK(s.take_err() == "error: `:pair` needs a state and a sensor: `:pair STATE SENSOR`\n");
+  s.lines({":pair strat force"});
+  CHECK(s.take_err() == "error: unknown state `strat`; did you mean `START`?\n");
+  s.lines({":pair start forse"});
+  CHECK(s.take_err() == "error: unknown sensor `forse`; did you mean `force`?\n");
+  s.lines({":states now"});
+  CHECK(s.take_err() == "error: `:states` takes no arguments\n");
+  s.lines({":load"});
+  CHECK(s.take_err() == "error: `:load` needs a file: `:load FILE`\n");
+  s.lines({":load /no/such/file.slp"});
+  CHECK(contains(s.take_err(), "error: cannot read `/no/such/file.slp`: "));
+  CHECK(s.session.status() == 1);
+  s.lines({":help"});
+  CHECK(contains(s.take_out(),
+                 "  :pair STATE SENSOR  the Kalman pair of a state and a sensor: K, P, u, v, r\u0302\n"));
+  CHECK(s.session.status() == 0);
+}
+
+TEST_CASE("a command in the middle of a block leaves the block alone", "[repl]") {
+  Session s;
+  s.lines({"REPEAT 2 TIMES", ":sensors"});
+  CHECK(contains(s.take_out(), "Sensors"));
+  CHECK(s.session.collecting());
+  s.lines({"PRINT 5", "END REPEAT"});
+  CHECK(s.take_out() == "5\n5\n");
+}
+
+TEST_CASE(":load runs a file in the session and :reset forgets it", "[repl]") {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "slp_repl_test_load.slp";
+  {
+    std::ofstream f(file);
+    f << "LET loaded = 7\nTASK twice\n  PRINT loaded * 2\nEND TASK\n";
+  }
+  Session s;
+  s.lines({":load " + file.string()});
+  std::filesystem::remove(file);
+  CHECK(s.take_err().empty());
+  s.lines({"PERFORM twice", "PRINT loaded"});
+  CHECK(s.take_out() == "14\n7\n");
+  CHECK(s.session.names().tasks == std::vector<std::string>{"twice"});
+  s.lines({"REPEAT 3 TIMES", ":reset"});
+  CHECK_FALSE(s.session.collecting());  // the unfinished block went with the rest
+  CHECK(contains(s.take_out(), "Session reset"));
+  s.lines({"PRINT loaded"});
+  CHECK(contains(s.take_err(), "loaded"));
+  CHECK(s.session.status() == 1);
+  s.lines({":states"});
+  CHECK(contains(s.take_out(), "START"));  // the definitions stay
+}
+
+TEST_CASE("piped input runs to its end and exits with the last chunk's status", "[repl]") {
+  std::ostringstream out;
+  std::ostringstream err;
+  std::istringstream unused;
+  SECTION("the last chunk succeeded") {
+    ReplSession session(layup(), "stdin", out, err, unused);
+    REQUIRE(session.start() == 0);
+    std::istringstream in("PRINT nothing\nPRINT 1\n");
+    CHECK(read_to_end(session, in) == 0);
+    CHECK(out.str() == "1\n");
+    CHECK(contains(err.str(), "<stdin:1>:1:7: error:"));
+  }
+  SECTION("the last chunk failed") {
+    ReplSession session(layup(), "stdin", out, err, unused);
+    REQUIRE(session.start() == 0);
+    std::istringstream in("PRINT 1\nMOVE puma TO nowhere\n");
+    CHECK(read_to_end(session, in) == 1);
+  }
+  SECTION("a block left open at the end runs, and its missing END is reported") {
+    ReplSession session(layup(), "stdin", out, err, unused);
+    REQUIRE(session.start() == 0);
+    std::istringstream in("PRINT 1\nREPEAT 2 TIMES\n  PRINT 2\n");
+    CHECK(read_to_end(session, in) == 1);
+    CHECK(out.str() == "1\n");
+    CHECK(contains(err.str(), "<stdin:2>:"));
+    CHECK(contains(err.str(), "END REPEAT"));
+  }
+  SECTION(":quit stops reading and keeps the status") {
+    ReplSession session(layup(), "stdin", out, err, unused);
+    REQUIRE(session.start() == 0);
+    std::istringstream in("PRINT 1\n:quit\nPRINT 2\n");
+    CHECK(read_to_end(session, in) == 0);
+    CHECK(out.str() == "1\n");
+  }
+}
+
+TEST_CASE("a session does not start on definitions it cannot read", "[repl]") {
+  std::ostringstream out;
+  std::ostringstream err;
+  std::istringstream in;
+  ReplSession session({"/no/such.itask", std::nullopt, std::nullopt}, "stdin", out, err, in);
+  CHECK(session.start() == 2);
+  CHECK(contains(err.str(), "slp repl: cannot read `/no/such.itask`: "));
+}
+
+TEST_CASE("the session's names are what completion offers", "[repl]") {
+  Session s;
+  s.lines({"LET count = 1", "TASK Pick", "END TASK"});
+  const SessionNames names = s.session.names();
+  CHECK(names.actuators == std::vector<std::string>{"puma", "table"});
+  CHECK(names.sensors == std::vector<std::string>{"camera", "force"});
+  CHECK(names.attributes == std::vector<std::string>{"btow", "wtob", "angle"});
+  CHECK(names.states == std::vector<std::string>{"STACK", "SAFE", "START", "END"});
+  CHECK(names.variables == std::vector<std::string>{"count", "cycle"});
+  CHECK(names.tasks == std::vector<std::string>{"Pick"});
+  CHECK(complete_line("MOVE ", "pu", names).candidates == std::vector<std::string>{"puma"});
+}
+
+TEST_CASE("the history file is $SLP_HISTORY, else under XDG_STATE_HOME, else in HOME", "[repl]") {
+  using std::filesystem::path;
+  CHECK(history_file("/tmp/h", "/state", "/home/u") == path("/tmp/h"));
+  CHECK(history_file("", "/state", "/home/u") == std::nullopt);  // set and empty: no file
+  CHECK(history_file(nullptr, "/state", "/home/u") == path("/state/slp/history"));
+  CHECK(history_file(nullptr, "relative", "/home/u") == path("/home/u/.slp_history"));
+  CHECK(history_file(nullptr, "", "/home/u") == path("/home/u/.slp_history"));
+  CHECK(history_file(nullptr, nullptr, "/home/u") == path("/home/u/.slp_history"));
+  CHECK(history_file(nullptr, nullptr, nullptr) == std::nullopt);
+}
+
+}  // namespace slp
