@@ -28,6 +28,10 @@ namespace {
 // How deep PERFORM may nest (a task that performs itself would otherwise exhaust the stack).
 constexpr int max_perform_depth = 100;
 
+// language.md, PRINT: the shortest form that reads back exactly (`42`, `0.5`, `-1e-06`), positional
+// for the magnitudes people write (`100000`, not `1e+05`); minus zero prints as `0`.
+std::string print_number(double value) { return fmt::format("{}", value == 0.0 ? 0.0 : value); }
+
 // The statement's `FOR` count, exact for the usual whole steps: from, from + step, ... up to `to`.
 long long for_count(double from, double to, double step) {
   const double n = std::floor((to - from) / step + 1e-9);
@@ -180,7 +184,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
       if (const auto* text = std::get_if<StringLiteral>(&item)) {
         line += text->value;
       } else {
-        line += json_number(number(std::get<Expression>(item)));
+        line += print_number(number(std::get<Expression>(item)));
       }
     }
     in_.out_ << line << '\n';

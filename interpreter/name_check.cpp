@@ -379,7 +379,16 @@ class Checker {
   void check(const InitializeStatement& n) { actuator(n.actuator); }
   void check(const HaltStatement& n) { actuator(n.actuator); }
   void check(const EmergencyStopStatement& n) { actuator(n.actuator); }
-  void check(const LetStatement& n) { expression(n.value, Want::number); }
+  void check(const LetStatement& n) {
+    builtin_not_assigned(n.variable);
+    expression(n.value, Want::number);
+  }
+  void builtin_not_assigned(const Name& variable) {
+    if (variable.key == "cycle") {
+      error(variable.range,
+            "`cycle` is the built-in cycle number and cannot be assigned; choose another name");
+    }
+  }
   void check(const PrintStatement& n) {
     for (const PrintItem& item : n.items) {
       if (const auto* e = std::get_if<Expression>(&item)) expression(*e, Want::number);
@@ -397,6 +406,7 @@ class Checker {
     block(n.body);
   }
   void check(const ForStatement& n) {
+    builtin_not_assigned(n.variable);
     expression(n.from, Want::number);
     expression(n.to, Want::number);
     if (n.step) {
