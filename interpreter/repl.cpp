@@ -113,8 +113,7 @@ int ReplSession::drop_unfinished() {
 
 void ReplSession::run_chunk() {
   const std::string text = std::move(pending_);
-  pending_.clear();
-  pending_lines_ = 0;
+  drop_unfinished();
   const std::string name = fmt::format("<{}:{}>", input_name_, pending_first_line_);
   bool ok = false;
   try {

@@ -151,6 +151,19 @@ std::vector<std::string> completion_candidates(std::string_view prefix,
   return out;
 }
 
+std::string common_completion(std::string_view typed, const std::vector<std::string>& candidates) {
+  if (candidates.empty()) return std::string(typed);
+  const std::string& first = candidates.front();
+  std::size_t shared = first.size();
+  for (const std::string& c : candidates) {
+    std::size_t i = 0;
+    while (i < shared && i < c.size() && lower(c[i]) == lower(first[i])) ++i;
+    shared = i;
+  }
+  if (shared <= typed.size()) return std::string(typed);
+  return first.substr(0, shared);
+}
+
 LineCompletion complete_line(std::string_view before, std::string_view word, const SessionNames& names) {
   LineCompletion result;
   const std::string_view line = trim_left(before);

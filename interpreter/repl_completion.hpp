@@ -35,6 +35,12 @@ const std::vector<std::string_view>& language_keywords();
 std::vector<std::string> completion_candidates(std::string_view prefix,
                                                const std::vector<std::string>& names);
 
+// What replaces the typed word when `candidates` (from the functions here) are offered for it: the
+// longest beginning they share, ignoring case, spelled as the first candidate spells it; the typed
+// word itself when they share no more than it. (libedit's own choice is case-sensitive, so `st`
+// with `STACK` and `states` would get nothing.)
+std::string common_completion(std::string_view typed, const std::vector<std::string>& candidates);
+
 struct LineCompletion {
   std::vector<std::string> candidates;
   bool file_names = false;  // complete a file name instead (`:load`, inside a string)

@@ -38,8 +38,14 @@ char** attempt_completion(const char* text, int start, int /*end*/) {
   }
   rl_attempted_completion_over = 1;
   if (completion.candidates.empty()) return nullptr;
+  const std::string common = common_completion(text, completion.candidates);
   editor->matches() = std::move(completion.candidates);
-  return rl_completion_matches(text, next_match);
+  char** matches = rl_completion_matches(text, next_match);
+  if (matches && matches[0]) {  // libedit frees every entry with free()
+    std::free(matches[0]);
+    matches[0] = strdup(common.c_str());
+  }
+  return matches;
 }
 
 // Names contain `-` and `.` (language.md), so those do not break a word; `:` starts a command.

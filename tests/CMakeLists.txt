@@ -33,3 +33,8 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DI
 # Test names CTest discovery can carry.
 add_test(NAME test_names COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
+
+# `slp repl` in a pseudo-terminal, driven by tmux (tests/repl); skipped only where tmux is missing.
+add_test(NAME repl/terminal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl/terminal_test.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR}/definitions/layup)
+set_tests_properties(repl/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -85,6 +85,17 @@ TEST_CASE("the keyword list holds every reserved keyword of the grammar", "[repl
   CHECK(reserved == 49);  // grammar/program_rules.hpp reserved_keywords (43) and the 6 functions
 }
 
+TEST_CASE("the word typed becomes what all candidates share, ignoring case", "[repl_completion]") {
+  CHECK(common_completion("pu", {"puma"}) == "puma");
+  CHECK(common_completion("en", {"END"}) == "END");
+  CHECK(common_completion("s", {"STACK", "START", "states"}) == "STA");
+  CHECK(common_completion("st", {"STACK", "START", "states"}) == "STA");
+  CHECK(common_completion("sta", {"STACK", "START", "states"}) == "sta");  // nothing more to add
+  CHECK(common_completion("ind", {"INDEX", "INDEXED", "INDEXING"}) == "INDEX");
+  CHECK(common_completion("x", {}) == "x");
+  CHECK(common_completion(":s", {":states", ":sensors"}) == ":s");
+}
+
 TEST_CASE("a line completes statements, commands, files and pairs", "[repl_completion]") {
   const SessionNames names = layup_names();
   CHECK(complete_line("MOVE ", "pu", names).candidates == Words{"puma"});

@@ -1,5 +1,6 @@
 #include "interpreter/repl.hpp"
 
+#include <unistd.h>
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -172,7 +173,9 @@ TEST_CASE("a command in the middle of a block leaves the block alone", "[repl]")
 }
 
 TEST_CASE(":load runs a file in the session and :reset forgets it", "[repl]") {
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / "slp_repl_test_load.slp";
+  // Named by the process, so that two builds testing at once do not share it.
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("slp_repl_test_load_" + std::to_string(getpid()) + ".slp");
   {
     std::ofstream f(file);
     f << "LET loaded = 7\nTASK twice\n  PRINT loaded * 2\nEND TASK\n";

@@ -1,0 +1,148 @@
+#!/bin/sh
+# `slp repl` in a real pseudo-terminal: drives it in a private tmux server and reads the screen.
+# Checks the prompts, tab completion of names, keywords and commands, a block with the
+# continuation prompt, an error that does not end the session, Ctrl-D in a block, and the history
+# file across two sessions. Each wait polls the screen a bounded number of times, not a fixed sleep.
+#
+# Usage: terminal_test.sh SLP_EXECUTABLE DEFINITIONS_DIR (the lay-up cell's folder)
+# Exit status: 0 passed, 1 failed, 77 skipped (no tmux: CTest SKIP_RETURN_CODE).
+
+set -u
+slp=$1
+definitions=$2
+
+if ! command -v tmux >/dev/null 2>&1; then
+  echo "tmux is not installed (tools/bootstrap installs it): skipped"
+  exit 77
+fi
+
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/slp-repl-tty-XXXXXX")
+socket="$scratch/tmux.socket"
+history="$scratch/history"
+tmux_() { tmux -S "$socket" "$@"; }
+cleanup() {
+  tmux_ kill-server >/dev/null 2>&1
+  rm -rf "$scratch"
+}
+trap cleanup EXIT
+
+screen() { tmux_ capture-pane -p -t repl 2>/dev/null; }
+
+fail() {
+  echo "FAILED: $1"
+  echo "--- the screen:"
+  screen
+  echo "---"
+  exit 1
+}
+
+# Waits until the screen shows the fixed string $1 (in at least $2 lines, default 1).
+wait_for() {
+  want=${2:-1}
+  tries=0
+  while [ "$tries" -lt 300 ]; do  # 30 s at most: the machine may be busy
+    count=$(screen | grep -cF -- "$1")
+    [ "$count" -ge "$want" ] && return 0
+    tries=$((tries + 1))
+    sleep 0.1
+  done
+  fail "the screen never showed '$1' ($want times)"
+}
+
+# Waits until the session has ended and left its exit status in $scratch/status.
+wait_for_exit() {
+  tries=0
+  while [ "$tries" -lt 300 ]; do
+    [ -s "$scratch/status" ] && return 0
+    tries=$((tries + 1))
+    sleep 0.1
+  done
+  fail "slp repl did not end"
+}
+
+# Starts a session in a 120x40 terminal, with its own HOME and history file.
+start_session() {
+  rm -f "$scratch/status"
+  tmux_ -f /dev/null new-session -d -x 120 -y 40 -s repl \
+    "cd '$scratch' && env HOME='$scratch' SLP_HISTORY='$history' TERM=screen '$slp' repl \
+       --task '$definitions/layup.itask' --states '$definitions/layup.states' \
+       --positions '$definitions/layup.pos'; echo \$? > '$scratch/status'; sleep 600" ||
+    fail "tmux could not start a session"
+  wait_for "slp>"
+}
+
+# --- The first session ------------------------------------------------------------------------
+
+start_session
+wait_for ":help lists the commands"
+
+# An actuator name, then a state name, completed with Tab.
+tmux_ send-keys -t repl "MOVE pu" Tab
+wait_for "slp> MOVE puma"
+tmux_ send-keys -t repl "TO sa" Tab
+wait_for "slp> MOVE puma TO SAFE"
+tmux_ send-keys -t repl Enter
+wait_for "slp>" 2
+
+# A keyword in the case it is typed in; C-u clears the line again.
+tmux_ send-keys -t repl "fee" Tab
+wait_for "slp> feed-forward"
+tmux_ send-keys -t repl C-u
+
+# A block: the continuation prompt until its END, then it runs.
+tmux_ send-keys -t repl 'REPEAT 2 TIMES' Enter
+wait_for "...>"
+tmux_ send-keys -t repl 'PRINT "round ", 1 + 1' Enter
+wait_for "...>" 2
+tmux_ send-keys -t repl 'END REPEAT' Enter
+wait_for "round 2" 2
+wait_for "slp>" 3
+
+# Nothing so far was an error; then one is reported and the session goes on.
+screen | grep -q "error:" && fail "an error before the one the test makes"
+tmux_ send-keys -t repl 'MOVE pumaa TO start' Enter
+wait_for "error: unknown actuator \`pumaa\`; did you mean \`puma\`?"
+tmux_ send-keys -t repl 'PRINT "still ", "here"' Enter
+wait_for "still here"
+
+# A command and its arguments completed: `:pa` to `:pair`, a state, a sensor.
+tmux_ send-keys -t repl ":pa" Tab
+wait_for "slp> :pair"
+tmux_ send-keys -t repl "star" Tab
+wait_for "slp> :pair START"
+tmux_ send-keys -t repl "fo" Tab
+wait_for "slp> :pair START force"
+tmux_ send-keys -t repl Enter
+wait_for "No servo or feed-forward has used state \`START\` with sensor \`force\` yet."
+
+# Ctrl-D in a block drops it and brings the first prompt back.
+tmux_ send-keys -t repl 'IF 1 < 2 THEN' Enter
+wait_for "...>" 3
+tmux_ send-keys -t repl C-d
+wait_for "(dropped the unfinished block of 1 line)"
+tmux_ send-keys -t repl 'PRINT "after the ", "drop"' Enter
+wait_for "after the drop"
+
+tmux_ send-keys -t repl ':quit' Enter
+wait_for_exit
+[ "$(cat "$scratch/status")" = 0 ] || fail "slp repl exited with status $(cat "$scratch/status"), not 0"
+tmux_ kill-server >/dev/null 2>&1
+
+[ -s "$history" ] || fail "no history file was written at $history"
+grep -q "END" "$history" || fail "the history file does not hold the session's lines"
+
+# --- A second session remembers the first one's lines -------------------------------------------
+
+start_session
+tmux_ send-keys -t repl Up
+wait_for "slp> :quit"
+tmux_ send-keys -t repl Up
+wait_for 'slp> PRINT "after the ", "drop"'
+tmux_ send-keys -t repl Enter
+wait_for "after the drop"
+tmux_ send-keys -t repl C-d  # Ctrl-D on an empty line ends the session
+wait_for_exit
+[ "$(cat "$scratch/status")" = 0 ] || fail "slp repl exited with status $(cat "$scratch/status") after Ctrl-D"
+
+echo "slp repl in a terminal: passed"
+exit 0
