@@ -1,0 +1,273 @@
+// The machine-readable outputs of `slp run` and `slp check` (cli.md), validated by parsing them,
+// and the learned model carried between runs.
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "interpreter/check_command.hpp"
+#include "interpreter/config_command.hpp"
+#include "interpreter/interpreter.hpp"
+#include "interpreter/run_report.hpp"
+#include "json_reader.hpp"
+
+namespace slp {
+
+namespace {
+
+const std::string definitions = std::string(SLP_SOURCE_DIR) + "/definitions/layup/";
+
+// A scratch folder of the test's own, removed afterwards.
+struct Scratch {
+  std::filesystem::path folder;
+  explicit Scratch(const std::string& name)
+      : folder(std::filesystem::temp_directory_path() / ("slp-test-" + name)) {
+    std::filesystem::remove_all(folder);
+    std::filesystem::create_directories(folder);
+  }
+  ~Scratch() { std::filesystem::remove_all(folder); }
+  std::string write(const std::string& file, const std::string& text) const {
+    std::ofstream(folder / file) << text;
+    return (folder / file).string();
+  }
+};
+
+const char* noisy_force_program = "USE TASK \"" SLP_SOURCE_DIR
+                                  "/definitions/layup/layup.itask\"\n"
+                                  "USE STATES \"" SLP_SOURCE_DIR
+                                  "/definitions/layup/layup.states\"\n"
+                                  "USE POSITIONS \"" SLP_SOURCE_DIR
+                                  "/definitions/layup/layup.pos\"\n"
+                                  "IF cycle = 1 THEN\n"
+                                  "  SIMULATE MEASUREMENT NOISE OF force AS (0, 0, 0, 2, 0, 0)\n"
+                                  "END IF\n"
+                                  "MOVE puma TO start ACHIEVING 30 IN angle OF force\n"
+                                  "MOVE puma TO end ACHIEVING 30 IN angle OF force\n";
+
+struct RunResult {
+  int status = 0;
+  std::string out, err;
+};
+
+RunResult run(const std::string& file, RunOptions options) {
+  std::ostringstream out, err;
+  std::istringstream in;
+  Interpreter interpreter(std::move(options), out, err, in);
+  RunResult result;
+  result.status = interpreter.run_file(file);
+  result.out = out.str();
+  result.err = err.str();
+  return result;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+TEST_CASE("the run summary is one JSON object with the fields of cli.md", "[run][summary]") {
+  const Scratch scratch("summary");
+  const std::string program = scratch.write("noisy.slp", noisy_force_program);
+  RunOptions options;
+  options.cycles = 5;
+  options.seed = 7;
+  options.summary_json = true;
+  const RunResult result = run(program, options);
+  REQUIRE(result.status == 0);
+  const test::JsonValue summary = test::parse_json(result.out);
+  CHECK(summary["program"].string() == program);
+  CHECK(summary["cycles"].number() == 5);
+  CHECK(summary["seeds"][0].number() == 7);
+  CHECK(summary["seeds"][1].number() == 7);
+  CHECK(summary["weighting"].string() == "adaptive");
+  CHECK(summary["feedback"].string() == "default");
+  const test::JsonArray& pairs = summary["pairs"].array();
+  REQUIRE(pairs.size() == 2);
+  CHECK(pairs[0]["state"].string() == "START");
+  CHECK(pairs[0]["sensor"].string() == "force");
+  CHECK(pairs[1]["state"].string() == "END");
+  for (const test::JsonValue& pair : pairs) {
+    CHECK(pair["cycles"].number() == 5);
+    CHECK(pair["iterations"]["max"].number() >= pair["iterations"]["mean"].number());
+    for (const char* field : {"K", "P", "v", "u"}) CHECK(pair[field].array().size() == 6);
+    CHECK(pair["final_error"]["rms"].array().size() == 6);
+    CHECK(pair["final_error"]["max_abs"][3].number() >= pair["final_error"]["rms"][3].number() * 0.999);
+    // The force sensor measures the turn about x: its gain there is a real weight, in (0, 1].
+    CHECK(pair["K"][3].number() > 0.0);
+    CHECK(pair["K"][3].number() <= 1.0);
+  }
+  CHECK(summary["simulated_time_s"].number() > 0);
+  CHECK(summary["wall_time_s"].number() >= 0);
+  for (const test::JsonValue& alarm : summary["alarms"].array()) CHECK(!alarm["message"].string().empty());
+}
+
+TEST_CASE("the same seed gives the same summary, another seed another", "[run][summary]") {
+  const Scratch scratch("seeds");
+  const std::string program = scratch.write("noisy.slp", noisy_force_program);
+  RunOptions options;
+  options.cycles = 4;
+  options.summary_json = true;
+  const auto pairs_of = [&](std::uint64_t seed) {
+    RunOptions o = options;
+    o.seed = seed;
+    const RunResult r = run(program, o);
+    const test::JsonValue summary = test::parse_json(r.out);
+    std::string text;
+    for (const test::JsonValue& pair : summary["pairs"].array()) {
+      for (const char* field : {"K", "P", "v", "u"}) {
+        for (const test::JsonValue& x : pair[field].array()) text += std::to_string(x.number()) + " ";
+      }
+    }
+    return text;
+  };
+  CHECK(pairs_of(3) == pairs_of(3));
+  CHECK(pairs_of(3) != pairs_of(4));
+}
+
+TEST_CASE("the trace has the columns of cli.md and a row per servo cycle", "[run][trace]") {
+  const Scratch scratch("trace");
+  const std::string program = scratch.write("noisy.slp", noisy_force_program);
+  RunOptions options;
+  options.cycles = 3;
+  options.seed = 11;
+  options.trace = (scratch.folder / "trace.csv").string();
+  REQUIRE(run(program, options).status == 0);
+  std::ifstream in(*options.trace);
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto rows = lines_of(text.str());
+  REQUIRE(rows.size() == 1 + 3 * 2);  // header, two pairs a cycle
+  CHECK(rows[0].rfind(
+            "seed,cycle,state,sensor,iterations,servo_time_s,speed_in,speed_out,K_x,P_x,v_x,u_x,r_x,error_x,"
+            "K_y",
+            0) == 0);
+  CHECK(rows[0].find("error_t") != std::string::npos);
+  CHECK(rows[1].rfind("11,1,START,force,", 0) == 0);
+  CHECK(rows[2].rfind("11,1,END,force,", 0) == 0);
+  CHECK(rows[6].rfind("11,3,END,force,", 0) == 0);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    // 8 leading columns and 6 per component.
+    CHECK(std::count(rows[i].begin(), rows[i].end(), ',') == 8 + 6 * 6 - 1);
+  }
+}
+
+TEST_CASE("check --format json is a JSON array of diagnostics with 1-based positions", "[check][json]") {
+  const Scratch scratch("check-json");
+  const std::string program = scratch.write("bad.slp", "USE TASK \"" SLP_SOURCE_DIR
+                                                       "/definitions/layup/itask\"\n"
+                                                       "MOVE pumo BY (1, 2, 3, 0, 0, 0)\n"
+                                                       "PRINT \"quote \\\" inside\", nothing\n");
+  CheckOptions options;
+  options.files = {program};
+  options.format = DiagnosticFormat::json;
+  std::ostringstream out, err;
+  CHECK(run_check(options, out, err) == 1);
+  CHECK(err.str().empty());
+  const test::JsonValue diagnostics = test::parse_json(out.str());
+  REQUIRE(diagnostics.array().size() == 2);
+  CHECK(diagnostics[0]["file"].string() == program);
+  CHECK(diagnostics[0]["line"].number() == 2);
+  CHECK(diagnostics[0]["column"].number() == 6);
+  CHECK(diagnostics[0]["severity"].string() == "error");
+  CHECK(diagnostics[0]["message"].string() == "unknown actuator `pumo`; did you mean `puma`?");
+  CHECK(diagnostics[0]["notes"].array().empty());
+  CHECK(diagnostics[1]["line"].number() == 3);
+  CHECK(diagnostics[1]["column"].number() == 26);
+}
+
+TEST_CASE("a malformed USE file is reported at the USE statement with the file's own position", "[check]") {
+  const Scratch scratch("bad-use");
+  scratch.write("broken.pos", "START (1, 2, 3)\n");
+  const std::string program = scratch.write("p.slp", "USE POSITIONS \"broken.pos\"\n");
+  CheckOptions options;
+  options.files = {program};
+  options.format = DiagnosticFormat::json;
+  std::ostringstream out, err;
+  CHECK(run_check(options, out, err) == 1);
+  const test::JsonValue diagnostics = test::parse_json(out.str());
+  REQUIRE(diagnostics.array().size() == 1);
+  CHECK(diagnostics[0]["line"].number() == 1);
+  CHECK(diagnostics[0]["column"].number() == 15);
+  CHECK(diagnostics[0]["message"].string() == "the taught positions file `broken.pos` has errors");
+  const test::JsonArray& notes = diagnostics[0]["notes"].array();
+  REQUIRE(notes.size() == 1);
+  CHECK(notes[0]["file"].string() == (scratch.folder / "broken.pos").string());
+  CHECK(notes[0]["line"].number() == 1);
+  CHECK(notes[0]["severity"].string() == "note");
+}
+
+TEST_CASE("the learned model carries what a run learned into the next one", "[run][learned]") {
+  const Scratch scratch("learned");
+  const std::string program = scratch.write("noisy.slp", noisy_force_program);
+  RunOptions options;
+  options.cycles = 3;
+  options.summary_json = true;
+  options.learned = (scratch.folder / "model.learned").string();
+  const RunResult fresh = run(program, options);
+  REQUIRE(fresh.status == 0);
+  {
+    std::ifstream in(*options.learned);
+    std::string first;
+    std::getline(in, first);
+    CHECK(first.find('1') != std::string::npos);  // the format number (learned_model.hpp)
+  }
+  options.resume = true;
+  const RunResult resumed = run(program, options);
+  REQUIRE(resumed.status == 0);
+  // Same program, same seed: only the model it started from differs, and so does what it ends with.
+  const double fresh_P = test::parse_json(fresh.out)["pairs"][0]["P"][3].number();
+  const double resumed_P = test::parse_json(resumed.out)["pairs"][0]["P"][3].number();
+  CHECK(resumed_P != fresh_P);
+  CHECK(resumed_P < fresh_P);  // three more cycles of learning
+
+  // A model from another state set is refused with a message naming it.
+  const std::string other = scratch.write("other.slp", "USE TASK \"" SLP_SOURCE_DIR
+                                                       "/definitions/layup/layup.itask\"\n"
+                                                       "USE STATES \"" SLP_SOURCE_DIR
+                                                       "/definitions/layup/taskrt\"\n"
+                                                       "MOVE puma TO safe\n");
+  const RunResult refused = run(other, options);
+  CHECK(refused.status == 1);
+  CHECK(refused.err.find("model.learned") != std::string::npos);
+}
+
+TEST_CASE("config prints the lay-up cell's values of reference-values.md", "[config]") {
+  DefinitionPaths paths;
+  paths.task = definitions + "itask";
+  paths.states = definitions + "taskrt";
+  std::ostringstream out, err;
+  REQUIRE(run_config(paths, out, err) == 0);
+  const std::string text = out.str();
+  const auto has = [&text](const std::string& s) { return text.find(s) != std::string::npos; };
+  CHECK(
+      has("  camera: dynamic, address 83, activation 10\n    attributes     btow, wtob\n"
+          "    noise          (0.1, 0, 0, 0, 0, 0)"));
+  CHECK(
+      has("  force: dynamic, address 83, activation 20\n    attributes     angle\n"
+          "    noise          (0, 0, 0, 1, 0, 0)"));
+  CHECK(
+      has("  puma: address 80\n    resolution     (0.2, 0.2, 0.2, 0.01, 0.01, 0.01)\n"
+          "    repeatability  (0.1, 0.1, 0.1, 0.005, 0.005, 0.005)\n"
+          "    noise          (0.00667, 0.00667, 0.00667, 1.67e-05, 1.67e-05, 1.67e-05)"));
+  CHECK(
+      has("  START\n    departure      (0, 0, 20, 0, 0, 0)\n    system noise   (1, 1, 1, 0, 0, 0)\n"
+          "    tolerance      (0.1, 1, 1, 1, 1, 1)\n    sensitivity    (0.909, 0.5, 0.5, 0.5, 0.5, 0.5)"));
+  CHECK(has("  END\n    departure      (-5, 0, 10, 0, 0, 0)"));
+  CHECK(has("  table force: not applicable"));
+}
+
+TEST_CASE("config without definitions is bad usage", "[config]") {
+  std::ostringstream out, err;
+  CHECK(run_config({}, out, err) == 2);
+  CHECK(err.str() == "slp config: give the definitions with --task, --states and/or --positions\n");
+}
+
+}  // namespace slp
