@@ -84,7 +84,7 @@ void ProgramBuilder::report_not_a_statement(std::size_t offset) {
   report_expected(program_messages::expected<program_rules::statement>, {}, offset);
   const program_messages::TokenSpan span = program_messages::token_at(text_, offset);
   const std::string_view word = text_.substr(span.begin, span.end - span.begin);
-  if (word.empty() || !(std::isalpha(static_cast<unsigned char>(word.front())))) return;
+  if (word.empty() || word.size() > 40 || !(std::isalpha(static_cast<unsigned char>(word.front())))) return;
   const program_messages::TokenSpan next = program_messages::token_at(text_, span.end);
   if (next.end == next.begin + 1 && text_[next.begin] == '=') {
     diagnostics_.back().notes.push_back(

@@ -395,6 +395,19 @@ TEST_CASE("nesting up to the limits parses", "[parse][nesting]") {
   CHECK(result.program.statements.size() == 1);
 }
 
+TEST_CASE("the deepest expression in the deepest block parses", "[parse][nesting]") {
+  // The most stack the limits allow: every block level and every expression level at once.
+  std::string deep;
+  for (int i = 0; i < max_block_depth; ++i) deep += "WHILE x\n";
+  deep += "LET x = ";
+  for (int i = 0; i < max_expression_depth / 2; ++i) deep += "-(";
+  deep.append("1").append(max_expression_depth / 2, ')').append("\n");
+  for (int i = 0; i < max_block_depth; ++i) deep += "END WHILE\n";
+  const ParseResult result = parse(deep, "deepest.slp");
+  CHECK(listing(result).empty());
+  CHECK(result.program.statements.size() == 1);
+}
+
 TEST_CASE("10,000 nested IF blocks are one error", "[parse][errors][nesting]") {
   std::string deep = "HALT table\n";
   for (int i = 0; i < 10000; ++i) deep += "IF x THEN\n";
@@ -431,8 +444,8 @@ TEST_CASE("text that ends inside a block or a continued line is unfinished, for 
   CHECK(parse("TEACH start AS (1, 2,", "repl").unfinished);
   CHECK(parse("TEACH start AS (", "repl").unfinished);
   CHECK(parse("MOVE puma ACHIEVING 1 IN a OF b AND", "repl").unfinished);
-  CHECK_FALSE(parse("HALT puma", "repl").unfinished);  // complete
-  CHECK_FALSE(parse("MOVE puma", "repl").unfinished);  // an error, not a continuation
+  CHECK_FALSE(parse("HALT puma", "repl").unfinished);    // complete
+  CHECK_FALSE(parse("MOVE puma", "repl").unfinished);    // an error, not a continuation
   CHECK_FALSE(parse("IF x > THEN", "repl").unfinished);  // an error before the end
   CHECK_FALSE(parse("END IF", "repl").unfinished);
 }
