@@ -212,34 +212,46 @@ TEST_CASE("a run killed at random moments always leaves a learned model that loa
   }
   std::mt19937_64 delays(20240613);  // the moments are random, but the same each time
   constexpr int kills = 60;
-  int last_cycles = 0;
+  int last_cycles = 1;
   for (int k = 0; k < kills; ++k) {
+    // The child tells through a pipe when it has finished its first cycle (so it is in the middle
+    // of its run, not starting up), and is killed at a random moment after that.
+    int ready[2];
+    REQUIRE(::pipe(ready) == 0);
     const pid_t child = ::fork();
     REQUIRE(child >= 0);
     if (child == 0) {
       // A long simulated run resuming from the model and writing it after every cycle, until it
       // is killed. Nothing here returns to Catch.
+      ::close(ready[0]);
       try {
         const int done = read_learned_model_file(path).program_cycles;
         EngineOptions options;
         options.learned_model = path;
         options.resume = true;
         test::SimulatedRun run({}, options, 11 + static_cast<std::uint64_t>(k));
-        run.cell.simulate_system_noise("P", Vector6{1, 0, 0, 0, 0, 0}, Vector6{0.01, 0, 0, 0, 0, 0});
-        for (int n = done + 1;; ++n) run.cycle(n);
+        run.cell.simulate_system_noise("P", Vector6{1, 0, 0, 0, 0, 0}, Vector6::Zero());
+        run.cycle(done + 1);
+        if (::write(ready[1], "r", 1) != 1) ::_exit(4);
+        for (int n = done + 2;; ++n) run.cycle(n);
       } catch (...) {
         ::_exit(3);
       }
     }
+    ::close(ready[1]);
+    char byte = 0;
+    const bool started = ::read(ready[0], &byte, 1) == 1;
+    ::close(ready[0]);
     std::this_thread::sleep_for(std::chrono::microseconds(delays() % 20000));
     ::kill(child, SIGKILL);
     int status = 0;
     ::waitpid(child, &status, 0);
     INFO("kill " << k);
+    REQUIRE(started);
     REQUIRE(WIFSIGNALED(status));  // killed, not failed (exit 3)
     // Whatever it was doing, the file is a whole model of this cell, and the run goes on from it.
     const LearnedModel model = read_learned_model_file(path);
-    CHECK(model.program_cycles >= last_cycles);
+    CHECK(model.program_cycles > last_cycles);  // it ran at least one cycle of its own
     last_cycles = model.program_cycles;
     InstalledTask task = test::line_task();
     StateTable states = test::line_states();
@@ -247,7 +259,7 @@ TEST_CASE("a run killed at random moments always leaves a learned model that loa
     Engine engine(task, states, devices, nullptr);
     CHECK_NOTHROW(engine.restore(model));
   }
-  CHECK(last_cycles > 1);
+  CHECK(last_cycles >= 1 + kills);
   fs::remove_all(folder);
 }
 
