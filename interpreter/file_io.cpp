@@ -18,9 +18,18 @@ FileText read_file_text(const std::string& path) {
   }
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) return {std::nullopt, "is a folder, not a file"};
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return {std::nullopt, std::strerror(errno)};
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // One read of the whole file (a 1 MB program is read in one go, not a character at a time).
+  const std::streamoff size = in.tellg();
+  std::string text;
+  if (size > 0) {
+    text.resize(static_cast<std::size_t>(size));
+    in.seekg(0);
+    in.read(text.data(), size);
+  } else {
+    text.assign(std::istreambuf_iterator<char>(in.seekg(0)), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) return {std::nullopt, std::strerror(errno)};
   return {std::move(text), {}};
 }
