@@ -29,8 +29,8 @@ bool is_motion(ActuatorCommand command) {
 }  // namespace
 
 DeviceTap::DeviceTap(Devices& inner, const InstalledTask& task, TapOptions options, std::ostream& out,
-                     std::istream& in)
-    : inner_(inner), options_(options), out_(out), in_(in) {
+                     std::ostream& prompt, std::istream& in)
+    : inner_(inner), options_(options), out_(out), prompt_(prompt), in_(in) {
   for (const Actuator& a : task.actuators()) actuator_names_.emplace(a.address(), a.name());
   for (const Sensor& s : task.sensors())
     sensor_names_.emplace(sensor_key(s.address(), s.activation()), s.name());
@@ -55,7 +55,7 @@ ActuatorReply DeviceTap::command(const ActuatorRequest& request) {
   const auto name = actuator_names_.find(request.address);
   const std::string text = describe(name == actuator_names_.end() ? "?" : name->second, request);
   if (options_.step && is_motion(request.command)) {
-    out_ << "step: " << text << " [Enter] " << std::flush;
+    prompt_ << "step: " << text << " [Enter] " << std::flush;
     std::string line;
     std::getline(in_, line);
   }

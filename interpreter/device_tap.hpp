@@ -20,8 +20,9 @@ struct TapOptions {
 
 class DeviceTap final : public Devices {
  public:
+  // Commands and replies go to `out`; the `--step` prompt to `prompt` (standard error), answered on `in`.
   DeviceTap(Devices& inner, const InstalledTask& task, TapOptions options, std::ostream& out,
-            std::istream& in);
+            std::ostream& prompt, std::istream& in);
 
   SensorReply read(const SensorRequest& request) override;
   ActuatorReply command(const ActuatorRequest& request) override;
@@ -30,6 +31,7 @@ class DeviceTap final : public Devices {
   Devices& inner_;
   TapOptions options_;
   std::ostream& out_;
+  std::ostream& prompt_;
   std::istream& in_;
   std::unordered_map<int, std::string> actuator_names_;      // by address
   std::unordered_map<long long, std::string> sensor_names_;  // by address * 1000 + activation

@@ -302,7 +302,7 @@ void Interpreter::start_cell() {
   StateTable& states = cell_.states ? *cell_.states : empty_states_;
   simulation_ = std::make_unique<SimulatedCell>(task, states, options_.seed);
   tap_ = std::make_unique<DeviceTap>(
-      *simulation_, task, TapOptions{options_.verbose, options_.step, options_.dry_run}, out_, in_);
+      *simulation_, task, TapOptions{options_.verbose, options_.step, options_.dry_run}, out_, err_, in_);
   EngineOptions engine_options;
   engine_options.weighting = options_.weighting;
   engine_options.feedback = options_.effective_feedback();
