@@ -115,6 +115,7 @@ const std::vector<Accepted> accepted = {
     {"IF a AND\n   b THEN\nEND IF", "(if (and a b) ())"},
     {"FEED-FORWARD ERROR BETWEEN btow OF camera AND\n 128 TO start", "(feed-forward btow camera 128 start)"},
     {"HALT puma\r\nHALT table\r\n", "(halt puma)\n(halt table)"},
+    {"PRINT \"50 # not a comment\" # a comment", "(print \"50 # not a comment\")"},
     {"\tHALT puma", "(halt puma)"},
     {"HALT puma", "(halt puma)"},
     {"", ""},
