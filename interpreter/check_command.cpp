@@ -12,7 +12,12 @@
 namespace slp {
 
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err) {
-  SourceMap sources;
+  CheckResults results;
+  return run_check(options, out, err, results);
+}
+
+int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err, CheckResults& results) {
+  SourceMap& sources = results.sources;
   std::vector<Diagnostic> all;
   bool unreadable = false;
   bool errors = false;
@@ -42,6 +47,7 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
                          checked.definitions_checked ? "" : " (no definitions: syntax only)");
     }
     for (Diagnostic& d : checked.diagnostics) all.push_back(std::move(d));
+    results.programs.push_back(std::move(checked));
   }
   if (options.format == DiagnosticFormat::json) out << diagnostics_json(all) << '\n';
   if (unreadable) return 2;

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <iostream>
 
 #include "interpreter/check_command.hpp"
@@ -97,7 +98,13 @@ int run_cli(int argc, char** argv) {
   }
   if (check_command->parsed()) {
     check.format = check_format == "json" ? DiagnosticFormat::json : DiagnosticFormat::text;
-    return run_check(check, std::cout, std::cerr);
+    // A compiler's trick: the trees of a large program are left to the operating system to
+    // reclaim; freeing them node by node costs more than parsing (docs/performance.md).
+    auto* results = new CheckResults;
+    const int status = run_check(check, std::cout, std::cerr, *results);
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(status);
   }
   if (run_command->parsed()) {
     run.weighting = *parse_weighting(run_arguments.weighting);
