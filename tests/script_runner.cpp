@@ -78,9 +78,7 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
   return s;
 }
 
-bool is_error_diagnostic(const std::string& line) {
-  return line.find(": error: ") != std::string::npos;
-}
+bool is_error_diagnostic(const std::string& line) { return line.find(": error: ") != std::string::npos; }
 
 void print_lines(const char* title, const std::vector<std::string>& lines) {
   std::cerr << title << " (" << lines.size() << " lines):\n";
@@ -113,8 +111,8 @@ int main(int argc, char** argv) {
   args = replace_all(args, "{dir}", script.parent_path().string());
   args = replace_all(args, "{scratch}", scratch.string());
   const std::string command = "cd '" + script.parent_path().string() + "' && '" + slp.string() + "' " + args +
-                              " < '" + (scratch / "stdin").string() + "' > '" + (scratch / "stdout").string() +
-                              "' 2> '" + (scratch / "stderr").string() + "'";
+                              " < '" + (scratch / "stdin").string() + "' > '" +
+                              (scratch / "stdout").string() + "' 2> '" + (scratch / "stderr").string() + "'";
   const int raw = std::system(command.c_str());
   const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
   const auto out = read_lines(scratch / "stdout");

@@ -452,7 +452,8 @@ TEST_CASE("system-noise deviations are fresh every cycle and do not accumulate",
   CHECK(sum_squares[2] / n == Approx(2.0).epsilon(0.04));
 }
 
-TEST_CASE("teaching re-anchors the truth, and defining a state takes the controller's pose", "[simulated_cell]") {
+TEST_CASE("teaching re-anchors the truth, and defining a state takes the controller's pose",
+          "[simulated_cell]") {
   const InstalledTask task = test::layup_task();
   const StateTable states = test::layup_states();
   SimulatedCell cell(task, states);
