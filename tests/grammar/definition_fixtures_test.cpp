@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "grammar/definition_parse.hpp"
+#include "test_support.hpp"
 
 namespace slp {
 namespace {
@@ -20,22 +21,7 @@ SourceFile fixture(const std::string& relative) {
   return SourceFile(relative, text.str());
 }
 
-std::string messages(const std::vector<Diagnostic>& diagnostics) {
-  std::string out;
-  for (const Diagnostic& d : diagnostics) {
-    out += std::to_string(d.range.begin.line) + ":" + std::to_string(d.range.begin.column) + ": " +
-           d.message + "\n";
-  }
-  return out;
-}
-
-template <class Record>
-Record loaded(DefinitionResult<Record> result) {
-  INFO(messages(result.diagnostics));
-  REQUIRE(result.diagnostics.empty());
-  REQUIRE(result.record);
-  return std::move(*result.record);
-}
+using test::loaded;
 
 using Six = std::array<double, 6>;
 using Three = std::array<double, 3>;

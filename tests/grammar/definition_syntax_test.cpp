@@ -8,25 +8,15 @@
 
 #include "grammar/definition_parse.hpp"
 #include "grammar/definition_rules.hpp"
+#include "test_support.hpp"
 
 namespace slp {
 namespace {
 
-std::string report(const std::vector<Diagnostic>& diagnostics) {
-  std::string out;
-  for (const Diagnostic& d : diagnostics) {
-    out += std::to_string(d.range.begin.line) + ":" + std::to_string(d.range.begin.column) + ": " +
-           d.message + "\n";
-  }
-  return out;
-}
-
+const auto report = [](const std::vector<Diagnostic>& diagnostics) { return test::listing(diagnostics); };
 template <class Record>
 Record accepted(DefinitionResult<Record> result) {
-  INFO(report(result.diagnostics));
-  REQUIRE(result.diagnostics.empty());
-  REQUIRE(result.record);
-  return std::move(*result.record);
+  return test::loaded(std::move(result));
 }
 
 using Six = std::array<double, 6>;

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "grammar/parse.hpp"
+#include "test_support.hpp"
 
 namespace slp {
 
@@ -175,14 +176,7 @@ std::string recased(std::string text, Case c) {
   return text;
 }
 
-std::string diagnostics_text(const ParseResult& result) {
-  std::string text;
-  for (const Diagnostic& d : result.diagnostics) {
-    text += std::to_string(d.range.begin.line) + ":" + std::to_string(d.range.begin.column) + ": " +
-            d.message + "\n";
-  }
-  return text;
-}
+std::string diagnostics_text(const ParseResult& result) { return test::listing(result.diagnostics); }
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "grammar/parse.hpp"
+#include "test_support.hpp"
 
 namespace slp {
 
@@ -176,14 +177,7 @@ const std::vector<Rejected> rejected = {
 };
 // clang-format on
 
-std::string listing(const ParseResult& result) {
-  std::string text;
-  for (const Diagnostic& d : result.diagnostics) {
-    text += std::to_string(d.range.begin.line) + ":" + std::to_string(d.range.begin.column) + ": " +
-            d.message + "\n";
-  }
-  return text;
-}
+std::string listing(const ParseResult& result) { return test::listing(result.diagnostics); }
 
 }  // namespace
 
