@@ -9,6 +9,7 @@
 #include "interpreter/config_command.hpp"
 #include "interpreter/interpreter.hpp"
 #include "interpreter/repl.hpp"
+#include "interpreter/seed_study.hpp"
 #include "interpreter/version.hpp"
 
 namespace slp {
@@ -27,6 +28,7 @@ struct RunArguments {
   std::string weighting = "adaptive";
   std::string feedback;
   std::string summary;
+  std::string seeds;
 };
 
 void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments) {
@@ -34,7 +36,9 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
   add_definition_options(run, options.definitions);
   run.add_option("--cycles", options.cycles, "Execute the whole program N times (default 1)")
       ->check(CLI::PositiveNumber);
-  run.add_option("--seed", options.seed, "Simulation seed (default 1)");
+  CLI::Option* seed = run.add_option("--seed", options.seed, "Simulation seed (default 1)");
+  run.add_option("--seeds", arguments.seeds, "Run once per seed A..B (`A-B`) and summarise over them")
+      ->excludes(seed);
   run.add_option("--weighting", arguments.weighting, "adaptive (default), thesis, unity or oracle")
       ->check(CLI::IsMember({"adaptive", "thesis", "unity", "oracle"}));
   run.add_option("--feedback", arguments.feedback,
@@ -113,6 +117,20 @@ int run_cli(int argc, char** argv) {
     if (run.resume && !run.learned) {
       std::cerr << "slp run: --resume needs --learned FILE (the model to start from)\n";
       return 2;
+    }
+    if (!run_arguments.seeds.empty()) {
+      const auto seeds = parse_seed_range(run_arguments.seeds);
+      if (!seeds) {
+        std::cerr << "slp run: --seeds takes A-B with A <= B (e.g. 1-200), not `" << run_arguments.seeds
+                  << "`\n";
+        return 2;
+      }
+      if (run.learned) {
+        std::cerr
+            << "slp run: --seeds cannot be combined with --learned (every seed would write the model)\n";
+        return 2;
+      }
+      return run_seed_study(run_arguments.file, run, *seeds, std::cout, std::cerr);
     }
     Interpreter interpreter(run, std::cout, std::cerr, std::cin);
     return interpreter.run_file(run_arguments.file);

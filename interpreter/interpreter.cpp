@@ -311,13 +311,15 @@ void Interpreter::start_cell() {
   engine_options.resume = options_.resume;
   engine_ = std::make_unique<Engine>(task, states, *tap_, simulation_.get(), engine_options);
   if (!trace_writer_) {
-    if (options_.trace) {
+    if (external_trace_) {
+      trace_writer_ = std::make_unique<TraceWriter>(external_trace_, options_.seed, err_);
+    } else if (options_.trace) {
       trace_file_ = std::make_unique<std::ofstream>(*options_.trace);
       if (!*trace_file_)
         throw std::runtime_error(fmt::format("cannot write the trace file `{}`", *options_.trace));
       *trace_file_ << TraceWriter::header() << '\n';
     }
-    trace_writer_ = std::make_unique<TraceWriter>(trace_file_.get(), options_.seed, err_);
+    if (!trace_writer_) trace_writer_ = std::make_unique<TraceWriter>(trace_file_.get(), options_.seed, err_);
   }
   engine_->set_observer(trace_writer_.get());
 }

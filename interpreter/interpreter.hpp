@@ -62,6 +62,10 @@ class Interpreter {
   // as it is, and execute it. USE statements replace the definitions (and start a new cell).
   // Returns false when something was reported as an error.
   bool execute(const std::string& text, const std::string& name);
+  // Trace rows go to `trace` (already headed) instead of options.trace: `--seeds` runs one
+  // interpreter per seed into one file. Call before run_file.
+  void use_trace(std::ostream* trace) { external_trace_ = trace; }
+
   // `:reset`: forget variables, tasks and what the cell has learned; keep the definition files.
   void reset();
 
@@ -94,6 +98,7 @@ class Interpreter {
   std::unique_ptr<DeviceTap> tap_;
   std::unique_ptr<TraceWriter> trace_writer_;
   std::unique_ptr<std::ofstream> trace_file_;
+  std::ostream* external_trace_ = nullptr;
   std::unique_ptr<Engine> engine_;
   std::unordered_map<std::string, double> variables_;
   std::unordered_map<std::string, const TaskStatement*> tasks_;

@@ -13,6 +13,7 @@
 #include "interpreter/config_command.hpp"
 #include "interpreter/interpreter.hpp"
 #include "interpreter/run_report.hpp"
+#include "interpreter/seed_study.hpp"
 #include "json_reader.hpp"
 
 namespace slp {
@@ -268,6 +269,59 @@ TEST_CASE("config without definitions is bad usage", "[config]") {
   std::ostringstream out, err;
   CHECK(run_config({}, out, err) == 2);
   CHECK(err.str() == "slp config: give the definitions with --task, --states and/or --positions\n");
+}
+
+}  // namespace slp
+
+namespace slp {
+
+TEST_CASE("--seeds runs once per seed and summarises over them, reproducibly", "[run][seeds]") {
+  const Scratch scratch("seed-study");
+  const std::string program = scratch.write("noisy.slp", noisy_force_program);
+  RunOptions options;
+  options.cycles = 3;
+  options.summary_json = true;
+  options.trace = (scratch.folder / "trace.csv").string();
+  const auto study = [&](SeedRange seeds) {
+    std::ostringstream out, err;
+    REQUIRE(run_seed_study(program, options, seeds, out, err) == 0);
+    return out.str();
+  };
+  const std::string text = study({4, 6});
+  const test::JsonValue summary = test::parse_json(text);
+  CHECK(summary["seeds"][0].number() == 4);
+  CHECK(summary["seeds"][1].number() == 6);
+  REQUIRE(summary["pairs"].array().size() == 2);
+  const test::JsonValue& start = summary["pairs"][0];
+  CHECK(start["state"].string() == "START");
+  CHECK(start["cycles"].number() == 9);  // 3 cycles × 3 seeds
+  CHECK(start["final_error"]["rms_spread_over_seeds"].array().size() == 6);
+  CHECK(start["final_error"]["rms_spread_over_seeds"][3].number() > 0);  // the seeds differ
+
+  // The trace: a header, then every seed's rows tagged with it.
+  std::ifstream in(*options.trace);
+  std::stringstream trace;
+  trace << in.rdbuf();
+  const auto rows = lines_of(trace.str());
+  REQUIRE(rows.size() == 1 + 3 * 3 * 2);
+  CHECK(rows[1].rfind("4,1,START,force,", 0) == 0);
+  CHECK(rows[7].rfind("5,1,START,force,", 0) == 0);
+  CHECK(rows[18].rfind("6,3,END,force,", 0) == 0);
+
+  // Same seeds, same numbers (the wall time aside).
+  const auto without_wall_time = [](const std::string& s) { return s.substr(0, s.find("\"wall_time_s\"")); };
+  CHECK(without_wall_time(study({4, 6})) == without_wall_time(text));
+  CHECK(without_wall_time(study({5, 7})) != without_wall_time(text));
+}
+
+TEST_CASE("a seed range is A-B with A <= B, or one seed", "[run][seeds]") {
+  CHECK(parse_seed_range("1-200")->first == 1);
+  CHECK(parse_seed_range("1-200")->last == 200);
+  CHECK(parse_seed_range("7")->last == 7);
+  CHECK_FALSE(parse_seed_range("5-1"));
+  CHECK_FALSE(parse_seed_range("a-b"));
+  CHECK_FALSE(parse_seed_range("1-"));
+  CHECK_FALSE(parse_seed_range(""));
 }
 
 }  // namespace slp

@@ -1,0 +1,235 @@
+#include "interpreter/seed_study.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <istream>
+#include <ostream>
+#include <sstream>
+#include <vector>
+
+#include "interpreter/json.hpp"
+#include "interpreter/run_report.hpp"
+
+namespace slp {
+
+namespace {
+
+std::optional<std::uint64_t> parse_seed(std::string_view text) {
+  std::uint64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || text.empty()) return std::nullopt;
+  return value;
+}
+
+// One pair's figures, summed over the seeds in the order the pairs were first used.
+struct PairAggregate {
+  std::string state;
+  std::string sensor;
+  int cycles = 0;
+  long long iterations_total = 0;
+  int iterations_max = 0;
+  double servo_time_total_s = 0.0;
+  double servo_time_max_s = 0.0;
+  int error_samples = 0;
+  Vector6 error_sum_squares = Vector6::Zero();
+  Vector6 error_max_abs = Vector6::Zero();
+  std::vector<Vector6> seed_rms;  // each seed's final-error RMS
+  int seeds = 0;
+  Vector6 K = Vector6::Zero(), P = Vector6::Zero(), v = Vector6::Zero(), u = Vector6::Zero();  // sums
+  Vector6 H = Vector6::Zero();  // the components the sensor measures
+
+  void add(const ServoPair& pair) {
+    const PairStatistics& s = pair.statistics;
+    cycles += s.cycles;
+    iterations_total += s.iterations_total;
+    iterations_max = std::max(iterations_max, s.iterations_max);
+    servo_time_total_s += s.servo_time_total_s;
+    servo_time_max_s = std::max(servo_time_max_s, s.servo_time_max_s);
+    error_samples += s.error_samples;
+    error_sum_squares += s.error_sum_squares;
+    error_max_abs = error_max_abs.cwiseMax(s.error_max_abs);
+    if (s.error_samples > 0) seed_rms.push_back(s.error_rms());
+    ++seeds;
+    K += pair.filter.gain();
+    P += pair.filter.covariance();
+    v += pair.filter.measurement_noise();
+    u += pair.filter.system_noise();
+    H = H.cwiseMax(pair.filter.measurement_matrix());
+  }
+
+  Vector6 rms() const {
+    return error_samples ? Vector6((error_sum_squares / error_samples).cwiseSqrt()) : Vector6::Zero();
+  }
+  Vector6 spread() const {
+    if (seed_rms.size() < 2) return Vector6::Zero();
+    Vector6 mean = Vector6::Zero();
+    for (const Vector6& r : seed_rms) mean += r;
+    mean /= static_cast<double>(seed_rms.size());
+    Vector6 sum = Vector6::Zero();
+    for (const Vector6& r : seed_rms) sum += (r - mean).cwiseAbs2();
+    return (sum / static_cast<double>(seed_rms.size() - 1)).cwiseSqrt();
+  }
+};
+
+void six(JsonWriter& w, const Vector6& v) {
+  w.begin_array();
+  for (int i = 0; i < 6; ++i) w.value(v[i]);
+  w.end_array();
+}
+
+}  // namespace
+
+std::optional<SeedRange> parse_seed_range(std::string_view text) {
+  const auto dash = text.find('-');
+  const auto first = parse_seed(text.substr(0, dash));
+  const auto last = dash == std::string_view::npos ? first : parse_seed(text.substr(dash + 1));
+  if (!first || !last || *first > *last) return std::nullopt;
+  return SeedRange{*first, *last};
+}
+
+int run_seed_study(const std::string& path, const RunOptions& options, SeedRange seeds, std::ostream& out,
+                   std::ostream& err) {
+  const auto started = std::chrono::steady_clock::now();
+  std::unique_ptr<std::ofstream> trace;
+  if (options.trace) {
+    trace = std::make_unique<std::ofstream>(*options.trace);
+    if (!*trace) {
+      err << fmt::format("slp run: cannot write the trace file `{}`\n", *options.trace);
+      return 2;
+    }
+    *trace << TraceWriter::header() << '\n';
+  }
+  std::vector<PairAggregate> pairs;
+  double simulated_time_s = 0.0;
+  int cycles = 0;
+  std::vector<std::string> alarms;
+  for (std::uint64_t seed = seeds.first; seed <= seeds.last; ++seed) {
+    RunOptions run = options;
+    run.seed = seed;
+    run.summary_json = false;
+    run.report = false;
+    std::ostringstream seed_out;  // the program's own PRINTs are the first seed's only
+    std::istringstream no_input;
+    Interpreter interpreter(run, seed == seeds.first ? out : seed_out, err, no_input);
+    interpreter.use_trace(trace.get());
+    const int status = interpreter.run_file(path);
+    if (status != 0) {
+      err << fmt::format("slp run: the study stopped at seed {}\n", seed);
+      return status;
+    }
+    const Engine& engine = *interpreter.engine();
+    for (const ServoPair* pair : engine.pairs()) {
+      const std::string state = pair->state      ? pair->state->name()
+                                : pair->actuator ? pair->actuator->name()
+                                                 : "";
+      const std::string sensor = pair->sensor ? pair->sensor->name() : "";
+      auto found = std::find_if(pairs.begin(), pairs.end(), [&](const PairAggregate& a) {
+        return a.state == state && a.sensor == sensor;
+      });
+      if (found == pairs.end()) {
+        pairs.push_back({});
+        found = pairs.end() - 1;
+        found->state = state;
+        found->sensor = sensor;
+      }
+      found->add(*pair);
+    }
+    for (const Alarm& a : engine.alarms()) alarms.push_back(fmt::format("seed {}: {}", seed, a.message()));
+    simulated_time_s += engine.simulated_time_s().value_or(0.0);
+    cycles = options.cycles;
+    if (seed == seeds.last) break;  // the last seed may be the largest value
+  }
+  const double wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const std::string weighting(to_string(options.weighting));
+  const std::string feedback(to_string(options.effective_feedback()));
+  if (options.summary_json) {
+    JsonWriter w;
+    w.begin_object();
+    w.key("program").value(path);
+    w.key("cycles").value(cycles);
+    w.key("seeds")
+        .begin_array()
+        .value(static_cast<double>(seeds.first))
+        .value(static_cast<double>(seeds.last));
+    w.end_array();
+    w.key("weighting").value(weighting);
+    w.key("feedback").value(feedback);
+    w.key("pairs").begin_array();
+    for (const PairAggregate& p : pairs) {
+      const double n = p.seeds ? p.seeds : 1;
+      w.begin_object();
+      w.key("state").value(p.state);
+      w.key("sensor").value(p.sensor);
+      w.key("cycles").value(p.cycles);
+      w.key("iterations").begin_object();
+      w.key("mean")
+          .value(p.cycles ? double(p.iterations_total) / p.cycles : 0.0)
+          .key("max")
+          .value(p.iterations_max);
+      w.end_object();
+      w.key("servo_time_s").begin_object();
+      w.key("mean")
+          .value(p.cycles ? p.servo_time_total_s / p.cycles : 0.0)
+          .key("max")
+          .value(p.servo_time_max_s);
+      w.end_object();
+      w.key("K");
+      six(w, p.K / n);
+      w.key("P");
+      six(w, p.P / n);
+      w.key("v");
+      six(w, p.v / n);
+      w.key("u");
+      six(w, p.u / n);
+      w.key("final_error");
+      if (p.error_samples) {
+        w.begin_object().key("rms");
+        six(w, p.rms());
+        w.key("max_abs");
+        six(w, p.error_max_abs);
+        w.key("rms_spread_over_seeds");
+        six(w, p.spread());
+        w.end_object();
+      } else {
+        w.null();
+      }
+      w.end_object();
+    }
+    w.end_array();
+    w.key("alarms").begin_array();
+    for (const std::string& a : alarms) w.value(a);
+    w.end_array();
+    w.key("simulated_time_s").value(simulated_time_s);
+    w.key("wall_time_s").value(wall_time_s);
+    w.end_object();
+    out << w.text() << '\n';
+    return 0;
+  }
+  out << fmt::format("{}: seeds {}-{}, {} cycle{} each, weighting {}, feedback {}\n", path, seeds.first,
+                     seeds.last, cycles, cycles == 1 ? "" : "s", weighting, feedback);
+  for (const PairAggregate& p : pairs) {
+    out << fmt::format("  ({}, {}): {} cycles, iterations {:.2f} mean / {} max, servo time {:.2f} s mean\n",
+                       p.state, p.sensor, p.cycles, p.cycles ? double(p.iterations_total) / p.cycles : 0.0,
+                       p.iterations_max, p.cycles ? p.servo_time_total_s / p.cycles : 0.0);
+    const double n = p.seeds ? p.seeds : 1;
+    for (int i = 0; i < 6; ++i) {
+      if (p.H[i] == 0.0) continue;
+      std::string line = fmt::format("    {}: K {:.3g}, P {:.3g} (means over seeds)",
+                                     component_names[static_cast<std::size_t>(i)], p.K[i] / n, p.P[i] / n);
+      if (p.error_samples) {
+        line += fmt::format(", final error {:.3g} RMS / {:.3g} max, spread over seeds {:.3g}", p.rms()[i],
+                            p.error_max_abs[i], p.spread()[i]);
+      }
+      out << line << '\n';
+    }
+  }
+  if (!alarms.empty()) out << fmt::format("  {} noise alarm(s)\n", alarms.size());
+  return 0;
+}
+
+}  // namespace slp

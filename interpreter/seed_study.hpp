@@ -1,0 +1,32 @@
+#pragma once
+// `slp run --seeds A-B` (cli.md): the same program once per seed, in one process, with the summary
+// aggregated over the seeds and the trace rows tagged with their seed.
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "interpreter/interpreter.hpp"
+
+namespace slp {
+
+struct SeedRange {
+  std::uint64_t first = 1;
+  std::uint64_t last = 1;
+};
+
+// "A-B" with A <= B, or a single seed "A"; none when malformed.
+std::optional<SeedRange> parse_seed_range(std::string_view text);
+
+// Runs `path` once per seed of `seeds` (options.seed is ignored). Per pair the summary gives the
+// iterations (mean and max over every cycle of every seed), the servo time, the final-error RMS
+// and max per component over all cycles and seeds, the spread over seeds (the standard deviation
+// of each seed's final-error RMS), and the mean over seeds of the final K, P, v, u. Returns the
+// exit status; the first seed whose run fails ends the study.
+int run_seed_study(const std::string& path, const RunOptions& options, SeedRange seeds, std::ostream& out,
+                   std::ostream& err);
+
+}  // namespace slp
