@@ -1,14 +1,15 @@
 # Fails when a Catch2 test name has a character that catch_discover_tests cannot carry (`;` splits
-# the list CTest gets, `[` starts a tag), so the tests after it would silently never run.
+# the list CTest gets, `[` starts a tag, a leading `-` reads as an option), so the tests after it
+# would silently never run, or fail for no reason of their own.
 file(GLOB_RECURSE files ${SOURCE_DIR}/tests/*.cpp)
 set(failures "")
 foreach(f ${files})
-  file(STRINGS ${f} hits REGEX "TEST_CASE\\(\"[^\"]*[;[]")
+  file(STRINGS ${f} hits REGEX "TEST_CASE\\(\"([^\"]*[;[]|-)")
   if(hits)
     list(APPEND failures "${f}: ${hits}")
   endif()
 endforeach()
 if(failures)
   string(REPLACE ";" "\n" text "${failures}")
-  message(FATAL_ERROR "test names with `;` or `[`:\n${text}")
+  message(FATAL_ERROR "test names with `;` or `[` or a leading `-`:\n${text}")
 endif()

@@ -275,7 +275,7 @@ TEST_CASE("config without definitions is bad usage", "[config]") {
 
 namespace slp {
 
-TEST_CASE("--seeds runs once per seed and summarises over them, reproducibly", "[run][seeds]") {
+TEST_CASE("a seed study runs once per seed and summarises over them, reproducibly", "[run][seeds]") {
   const Scratch scratch("seed-study");
   const std::string program = scratch.write("noisy.slp", noisy_force_program);
   RunOptions options;
