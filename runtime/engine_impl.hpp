@@ -29,6 +29,12 @@ struct Engine::Impl {
     std::vector<std::optional<Eigen::Isometry3d>> X_actuator_sensor;  // dynamic, by actuator slot
     Vector6 noise = Vector6::Zero();                                  // estimate, sensor frame
     NoiseWatch watch;
+
+    // Whether the installed task relates the sensor to the actuator in `slot` (files.md): its world
+    // block for a static sensor, an `ACTUATOR SENSOR` block for a dynamic one.
+    bool relates(std::size_t slot) const {
+      return is_static ? X_world_sensor.has_value() : X_actuator_sensor[slot].has_value();
+    }
   };
 
   struct ActuatorSlot {

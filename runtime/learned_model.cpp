@@ -79,24 +79,19 @@ class LineParser {
     const std::string_view got = word(fmt::format("`{}`", expected));
     if (got != expected) fail(fmt::format("expected `{}`, found `{}`", expected, got));
   }
-  double number(std::string_view what) {
+  // The next word as a T, the whole word; `kind` names T in the message ("a number").
+  template <class T>
+  T parsed(std::string_view what, std::string_view kind) {
     const std::string_view text = word(what);
-    double value = 0.0;
+    T value{};
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (error != std::errc() || end != text.data() + text.size()) {
-      fail(fmt::format("expected {} (a number), found `{}`", what, text));
+      fail(fmt::format("expected {} ({}), found `{}`", what, kind, text));
     }
     return value;
   }
-  int integer(std::string_view what) {
-    const std::string_view text = word(what);
-    int value = 0;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (error != std::errc() || end != text.data() + text.size()) {
-      fail(fmt::format("expected {} (a whole number), found `{}`", what, text));
-    }
-    return value;
-  }
+  double number(std::string_view what) { return parsed<double>(what, "a number"); }
+  int integer(std::string_view what) { return parsed<int>(what, "a whole number"); }
   std::uint64_t hex(std::string_view what) {
     const std::string_view text = word(what);
     std::uint64_t value = 0;

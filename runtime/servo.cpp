@@ -80,10 +80,7 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
                        fmt::format("sensor `{}` has no attribute number {}", condition.sensor->name(),
                                    condition.attribute + 1));
     }
-    const bool applicable = sensor.is_static
-                                ? sensor.X_world_sensor.has_value()
-                                : sensor.X_actuator_sensor[static_cast<std::size_t>(a)].has_value();
-    if (!applicable) {
+    if (!sensor.relates(static_cast<std::size_t>(a))) {
       throw ServoError(
           ServoError::Kind::not_applicable,
           fmt::format("sensor `{}` cannot servo actuator `{}`: the installed task relates them by no "
@@ -397,10 +394,7 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
     }
   }
   ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
-  const bool applicable = sensor.is_static
-                              ? sensor.X_world_sensor.has_value()
-                              : sensor.X_actuator_sensor[static_cast<std::size_t>(a)].has_value();
-  if (!applicable) {
+  if (!sensor.relates(static_cast<std::size_t>(a))) {
     throw ServoError(
         ServoError::Kind::not_applicable,
         fmt::format("sensor `{}` cannot feed forward with actuator `{}`: the installed task relates "
