@@ -166,9 +166,15 @@ SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector
     report(make_error(e.range(), e.what()));
     return {};
   }
-  return [expression](double error) {
+  // A failure mid-servo (`10 / error` at zero error) is reported at the size function in its file.
+  return [expression, range = record.expression_range, text = record.expression_text](double error) {
     SizeContext context(error);
-    return evaluate_number(*expression, context);
+    try {
+      return evaluate_number(*expression, context);
+    } catch (const EvaluationError& e) {
+      throw EvaluationError(
+          range, fmt::format("the size function `{}` fails for the error {}: {}", text, error, e.what()));
+    }
   };
 }
 

@@ -336,8 +336,17 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
     evaluator.block(block);
     return true;
   } catch (const EvaluationError& e) {
-    // An error of the program itself: the range is the expression's; halt, then report.
-    report_runtime_error(e.range(), e.what());
+    // An error of the program itself: the range is the expression's; halt, then report. One that
+    // points into a definition file (a size function) also names the statement being executed.
+    const SourceRange statement = where();
+    if (statement.file && e.range().file && *statement.file != *e.range().file) {
+      if (engine_) engine_->halt_all(false);
+      Diagnostic d = make_error(e.range(), e.what());
+      d.notes.push_back(make_note(statement, "while executing this statement"));
+      print_diagnostics({d}, sources_, err_);
+    } else {
+      report_runtime_error(e.range(), e.what());
+    }
   } catch (const std::exception& e) {
     // A fault of the cell (DeviceError, ServoError, LearnedModelError): the engine has halted every
     // actuator already; point at the statement being executed.
@@ -366,6 +375,10 @@ int Interpreter::run_file(const std::string& path) {
   }
   try {
     start_cell();
+  } catch (const EvaluationError& e) {
+    // A size function the simulated cell cannot invert: reported where it is defined.
+    print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
+    return 1;
   } catch (const std::exception& e) {
     err_ << fmt::format("slp run: {}\n", e.what());
     return 1;
@@ -438,6 +451,9 @@ bool Interpreter::execute(const std::string& text, const std::string& name) {
     try {
       start_cell();
       engine_->begin_program_cycle(1);
+    } catch (const EvaluationError& e) {
+      print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
+      return false;
     } catch (const std::exception& e) {
       err_ << fmt::format("slp repl: {}\n", e.what());
       return false;
