@@ -22,6 +22,7 @@ find_package(pegtl 3.2 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(LibEdit REQUIRED)
+find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SLP_WERROR)

@@ -2,8 +2,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <thread>
 
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
@@ -27,6 +29,7 @@ struct RunArguments {
   std::string file;
   std::string weighting = "adaptive";
   std::string feedback;
+  std::string estimator;
   std::string summary;
   std::string seeds;
 };
@@ -39,12 +42,20 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
   CLI::Option* seed = run.add_option("--seed", options.seed, "Simulation seed (default 1)");
   run.add_option("--seeds", arguments.seeds, "Run once per seed A..B (`A-B`) and summarise over them")
       ->excludes(seed);
+  options.jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  run.add_option("--jobs", options.jobs, "With --seeds: seeds run at once (default: the number of cores)")
+      ->check(CLI::Range(1, 256));
+  run.add_flag("--keep-going", options.keep_going,
+               "With --seeds: a seed whose run fails is counted in the summary, and the study goes on");
   run.add_option("--weighting", arguments.weighting, "adaptive (default), thesis, unity or oracle")
       ->check(CLI::IsMember({"adaptive", "thesis", "unity", "oracle"}));
   run.add_option("--feedback", arguments.feedback,
                  "Long-term feedback: default, thesis or off (default: thesis with --weighting thesis, else "
                  "default)")
       ->check(CLI::IsMember({"default", "thesis", "off"}));
+  run.add_option("--estimator", arguments.estimator,
+                 "How adaptive weighting re-estimates the noises: published (default, model.md §9) or history")
+      ->check(CLI::IsMember({"history", "published"}));
   run.add_option("--iteration-limit", options.iteration_limit,
                  "Moves per servo, and rounds per WHILE (default 100)")
       ->check(CLI::NonNegativeNumber);
@@ -113,6 +124,14 @@ int run_cli(int argc, char** argv) {
   if (run_command->parsed()) {
     run.weighting = *parse_weighting(run_arguments.weighting);
     if (!run_arguments.feedback.empty()) run.feedback = parse_feedback_mode(run_arguments.feedback);
+    if (!run_arguments.estimator.empty()) {
+      if (run.weighting != Weighting::adaptive) {
+        std::cerr << "slp run: --estimator applies to --weighting adaptive only (thesis is the published "
+                     "estimator; unity and oracle estimate nothing)\n";
+        return 2;
+      }
+      run.estimator = *parse_estimator(run_arguments.estimator);
+    }
     run.summary_json = run_arguments.summary == "json";
     if (run.resume && !run.learned) {
       std::cerr << "slp run: --resume needs --learned FILE (the model to start from)\n";

@@ -289,6 +289,14 @@ class Interpreter::Evaluator final : public ExpressionContext {
 // ---------------------------------------------------------------------------------------------
 // The interpreter
 
+std::string RunOptions::describe_weighting() const {
+  std::string text(to_string(weighting));
+  if (weighting == Weighting::adaptive && estimator != Estimator::published) {
+    text += fmt::format(" ({} estimator)", to_string(estimator));
+  }
+  return text;
+}
+
 Interpreter::Interpreter(RunOptions options, std::ostream& out, std::ostream& err, std::istream& in)
     : options_(std::move(options)), out_(out), err_(err), in_(in), definition_paths_(options_.definitions) {}
 
@@ -306,6 +314,7 @@ void Interpreter::start_cell() {
   EngineOptions engine_options;
   engine_options.weighting = options_.weighting;
   engine_options.feedback = options_.effective_feedback();
+  engine_options.estimator = options_.effective_estimator();
   engine_options.iteration_limit = options_.iteration_limit;
   if (options_.learned) engine_options.learned_model = *options_.learned;
   engine_options.resume = options_.resume;
@@ -398,6 +407,7 @@ int Interpreter::run_file(const std::string& path) {
       }
     }
     ++cycles_run;
+    if (ok) cycles_completed_ = cycles_run;
   }
   kept_programs_.push_back(std::move(program));
   if (trace_file_) trace_file_->flush();
@@ -407,6 +417,8 @@ int Interpreter::run_file(const std::string& path) {
   run.cycles = cycles_run;
   run.first_seed = run.last_seed = options_.seed;
   run.weighting = std::string(to_string(options_.weighting));
+  run.weighting_description = options_.describe_weighting();
+  run.estimator = std::string(to_string(options_.effective_estimator()));
   run.feedback = std::string(to_string(options_.effective_feedback()));
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (options_.summary_json) {

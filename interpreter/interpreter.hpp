@@ -31,6 +31,7 @@ struct RunOptions {
   std::uint64_t seed = 1;       // --seed
   Weighting weighting = Weighting::adaptive;
   std::optional<FeedbackMode> feedback;  // none: `thesis` with --weighting thesis, else `default`
+  Estimator estimator = Estimator::published;  // --estimator (adaptive weighting only)
   int iteration_limit = 100;             // per servo, and per WHILE loop
   std::optional<std::string> trace;      // --trace FILE.csv
   bool summary_json = false;             // --summary json
@@ -40,7 +41,15 @@ struct RunOptions {
   bool step = false;
   bool verbose = false;
   bool report = true;  // the human report at the end of `run`
+  int jobs = 1;        // --jobs: seeds run at the same time by `--seeds`
+  bool keep_going = false;  // --keep-going: a failing seed of `--seeds` is counted, not the end
 
+  // The estimator the engine uses: `thesis` weighting is the published equations.
+  Estimator effective_estimator() const {
+    return weighting == Weighting::thesis ? Estimator::published : estimator;
+  }
+  // "adaptive", or "adaptive (published estimator)" when not the default one: for reports.
+  std::string describe_weighting() const;
   FeedbackMode effective_feedback() const {
     return feedback.value_or(weighting == Weighting::thesis ? FeedbackMode::thesis
                                                             : FeedbackMode::default_mode);
@@ -72,6 +81,8 @@ class Interpreter {
   // What the REPL's `:` commands and completion show.
   const CellDefinitions& cell() const { return cell_; }
   const Engine* engine() const { return engine_.get(); }
+  // Program cycles `run_file` completed (the cycle it failed in is this plus one).
+  int cycles_completed() const { return cycles_completed_; }
   std::vector<std::string> variable_names() const;
   std::vector<std::string> task_names() const;
   const SourceMap& sources() const { return sources_; }
@@ -99,6 +110,7 @@ class Interpreter {
   std::unique_ptr<TraceWriter> trace_writer_;
   std::unique_ptr<std::ofstream> trace_file_;
   std::ostream* external_trace_ = nullptr;
+  int cycles_completed_ = 0;
   std::unique_ptr<Engine> engine_;
   std::unordered_map<std::string, double> variables_;
   std::unordered_map<std::string, const TaskStatement*> tasks_;

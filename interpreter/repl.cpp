@@ -1,8 +1,10 @@
 #include "interpreter/repl.hpp"
 
 #include <fmt/format.h>
+
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 
@@ -34,10 +36,11 @@ std::pair<std::string_view, std::string_view> split_word(std::string_view s) {
   return {s.substr(0, end), trim(s.substr(end))};
 }
 
-// Six components for people: six significant digits, no `-0`.
+// Six components for people: six significant digits, no `-0`, and the rounding residue of pose
+// arithmetic (below 1e-12 mm or degrees, such as -8.7e-19 left in t by turning about o) shown as 0.
 std::string six(const Vector6& v) {
   std::string s = "(";
-  for (int i = 0; i < 6; ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v[i] == 0.0 ? 0.0 : v[i]);
+  for (int i = 0; i < 6; ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", std::abs(v[i]) < 1e-12 ? 0.0 : v[i]);
   return s + ")";
 }
 

@@ -73,6 +73,7 @@ std::string summary_json(const RunDescription& run, const Engine& engine) {
   w.end_array();
   w.key("weighting").value(run.weighting);
   w.key("feedback").value(run.feedback);
+  w.key("estimator").value(run.estimator);
   w.key("pairs").begin_array();
   for (const ServoPair* pair : engine.pairs()) {
     const PairStatistics& s = pair->statistics;
@@ -141,7 +142,7 @@ std::string summary_json(const RunDescription& run, const Engine& engine) {
 
 std::string human_report(const RunDescription& run, const Engine& engine) {
   std::string out = fmt::format("{}: {} cycle{}, weighting {}, feedback {}", run.program, run.cycles,
-                                run.cycles == 1 ? "" : "s", run.weighting, run.feedback);
+                                run.cycles == 1 ? "" : "s", run.weighting_description, run.feedback);
   if (const auto t = engine.simulated_time_s()) out += fmt::format(", simulated time {:.1f} s", *t);
   out += '\n';
   for (const ServoPair* pair : engine.pairs()) {

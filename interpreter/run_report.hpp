@@ -36,7 +36,9 @@ struct RunDescription {
   std::uint64_t first_seed = 1;
   std::uint64_t last_seed = 1;
   std::string weighting;
+  std::string weighting_description;  // for people: the mode, and the estimator if not its default
   std::string feedback;
+  std::string estimator;
   double wall_time_s = 0.0;
   bool simulated = true;
 };

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <istream>
 #include <ostream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "interpreter/json.hpp"
@@ -23,6 +26,59 @@ std::optional<std::uint64_t> parse_seed(std::string_view text) {
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size() || text.empty()) return std::nullopt;
   return value;
+}
+
+// What one seed's run left of a pair: the engine dies with its interpreter, so names are copied.
+struct SeedPair {
+  std::string state;
+  std::string sensor;
+  PairStatistics statistics;
+  KalmanPair filter;
+};
+
+// One seed's run, kept until the seeds before it are reported (so the output is in seed order
+// whatever order the workers finish in).
+struct SeedRun {
+  int status = -1;  // -1: not run (a lower seed failed first)
+  int failed_cycle = 0;  // the program cycle a failed run stopped in
+  std::string out;  // the program's PRINTs
+  std::string err;  // warnings and errors
+  std::string trace;
+  std::vector<SeedPair> pairs;
+  std::vector<std::string> alarms;
+  double simulated_time_s = 0.0;
+};
+
+SeedRun run_one_seed(const std::string& path, const RunOptions& options, std::uint64_t seed, bool tracing) {
+  RunOptions run = options;
+  run.seed = seed;
+  run.summary_json = false;
+  run.report = false;
+  std::ostringstream out, err, trace;
+  std::istringstream no_input;
+  SeedRun result;
+  {
+    Interpreter interpreter(run, out, err, no_input);
+    if (tracing) interpreter.use_trace(&trace);
+    result.status = interpreter.run_file(path);
+    result.failed_cycle = result.status == 0 ? 0 : interpreter.cycles_completed() + 1;
+    // A failed run's pairs count with --keep-going: the cycles before the failure are real data.
+    if ((result.status == 0 || options.keep_going) && interpreter.engine()) {
+      const Engine& engine = *interpreter.engine();
+      for (const ServoPair* pair : engine.pairs()) {
+        result.pairs.push_back({pair->state      ? pair->state->name()
+                                : pair->actuator ? pair->actuator->name()
+                                                 : "",
+                                pair->sensor ? pair->sensor->name() : "", pair->statistics, pair->filter});
+      }
+      for (const Alarm& a : engine.alarms()) result.alarms.push_back(fmt::format("seed {}: {}", seed, a.message()));
+      result.simulated_time_s = engine.simulated_time_s().value_or(0.0);
+    }
+  }
+  result.out = std::move(out).str();
+  result.err = std::move(err).str();
+  result.trace = std::move(trace).str();
+  return result;
 }
 
 // One pair's figures, summed over the seeds in the order the pairs were first used.
@@ -42,7 +98,7 @@ struct PairAggregate {
   Vector6 K = Vector6::Zero(), P = Vector6::Zero(), v = Vector6::Zero(), u = Vector6::Zero();  // sums
   Vector6 H = Vector6::Zero();  // the components the sensor measures
 
-  void add(const ServoPair& pair) {
+  void add(const SeedPair& pair) {
     const PairStatistics& s = pair.statistics;
     cycles += s.cycles;
     iterations_total += s.iterations_total;
@@ -103,45 +159,74 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     }
     *trace << TraceWriter::header() << '\n';
   }
+  // The seeds are independent runs: `jobs` workers take the next seed until none is left or one
+  // fails; the results are then reported in seed order, so the output does not depend on `jobs`.
+  const std::uint64_t count = seeds.last - seeds.first + 1;
+  std::vector<SeedRun> runs(static_cast<std::size_t>(count));
+  std::atomic<std::uint64_t> next{0};
+  std::atomic<std::uint64_t> first_failure{count};
+  auto worker = [&] {
+    for (;;) {
+      const std::uint64_t i = next.fetch_add(1);
+      if (i >= count || i > first_failure.load()) return;
+      runs[static_cast<std::size_t>(i)] = run_one_seed(path, options, seeds.first + i, trace != nullptr);
+      if (runs[static_cast<std::size_t>(i)].status != 0 && !options.keep_going) {
+        std::uint64_t seen = first_failure.load();
+        while (i < seen && !first_failure.compare_exchange_weak(seen, i)) {
+        }
+      }
+    }
+  };
+  const std::uint64_t jobs = std::clamp<std::uint64_t>(options.jobs, 1, count);
+  if (jobs == 1) {
+    worker();
+  } else {
+    std::vector<std::jthread> workers;
+    for (std::uint64_t j = 0; j < jobs; ++j) workers.emplace_back(worker);
+  }
+
   std::vector<PairAggregate> pairs;
   double simulated_time_s = 0.0;
-  int cycles = 0;
+  const int cycles = options.cycles;
   std::vector<std::string> alarms;
-  for (std::uint64_t seed = seeds.first; seed <= seeds.last; ++seed) {
-    RunOptions run = options;
-    run.seed = seed;
-    run.summary_json = false;
-    run.report = false;
-    std::ostringstream seed_out;  // the program's own PRINTs are the first seed's only
-    std::istringstream no_input;
-    Interpreter interpreter(run, seed == seeds.first ? out : seed_out, err, no_input);
-    interpreter.use_trace(trace.get());
-    const int status = interpreter.run_file(path);
-    if (status != 0) {
-      err << fmt::format("slp run: the study stopped at seed {}\n", seed);
-      return status;
+  struct Failure {
+    std::uint64_t seed;
+    int cycle;
+    std::string error;  // the first line of the report
+  };
+  std::vector<Failure> failures;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    SeedRun& run = runs[static_cast<std::size_t>(i)];
+    // The program's own PRINTs and warnings are the first seed's only; an error is the first
+    // failing seed's (with --keep-going the others are counted in the summary).
+    if (i == 0) out << run.out;
+    if (i == 0 || (run.status != 0 && failures.empty())) err << run.err;
+    if (run.status != 0) {
+      if (!options.keep_going) {
+        err << fmt::format("slp run: the study stopped at seed {}\n", seeds.first + i);
+        return run.status;
+      }
+      const auto first_error = run.err.find(": error: ");
+      const auto line_start = first_error == std::string::npos ? 0 : run.err.rfind('\n', first_error) + 1;
+      const auto line_end = run.err.find('\n', first_error == std::string::npos ? 0 : first_error);
+      failures.push_back({seeds.first + i, run.failed_cycle, run.err.substr(line_start, line_end - line_start)});
     }
-    const Engine& engine = *interpreter.engine();
-    for (const ServoPair* pair : engine.pairs()) {
-      const std::string state = pair->state      ? pair->state->name()
-                                : pair->actuator ? pair->actuator->name()
-                                                 : "";
-      const std::string sensor = pair->sensor ? pair->sensor->name() : "";
+    if (trace) *trace << run.trace;
+    for (const SeedPair& pair : run.pairs) {
       auto found = std::find_if(pairs.begin(), pairs.end(), [&](const PairAggregate& a) {
-        return a.state == state && a.sensor == sensor;
+        return a.state == pair.state && a.sensor == pair.sensor;
       });
       if (found == pairs.end()) {
         pairs.push_back({});
         found = pairs.end() - 1;
-        found->state = state;
-        found->sensor = sensor;
+        found->state = pair.state;
+        found->sensor = pair.sensor;
       }
-      found->add(*pair);
+      found->add(pair);
     }
-    for (const Alarm& a : engine.alarms()) alarms.push_back(fmt::format("seed {}: {}", seed, a.message()));
-    simulated_time_s += engine.simulated_time_s().value_or(0.0);
-    cycles = options.cycles;
-    if (seed == seeds.last) break;  // the last seed may be the largest value
+    alarms.insert(alarms.end(), run.alarms.begin(), run.alarms.end());
+    simulated_time_s += run.simulated_time_s;
+    run = SeedRun();  // free the trace text early
   }
   const double wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -159,6 +244,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     w.end_array();
     w.key("weighting").value(weighting);
     w.key("feedback").value(feedback);
+    w.key("estimator").value(to_string(options.effective_estimator()));
     w.key("pairs").begin_array();
     for (const PairAggregate& p : pairs) {
       const double n = p.seeds ? p.seeds : 1;
@@ -201,6 +287,15 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
       w.end_object();
     }
     w.end_array();
+    w.key("failures").begin_array();
+    for (const Failure& f : failures) {
+      w.begin_object();
+      w.key("seed").value(static_cast<double>(f.seed));
+      w.key("cycle").value(f.cycle);
+      w.key("error").value(f.error);
+      w.end_object();
+    }
+    w.end_array();
     w.key("alarms").begin_array();
     for (const std::string& a : alarms) w.value(a);
     w.end_array();
@@ -208,10 +303,10 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     w.key("wall_time_s").value(wall_time_s);
     w.end_object();
     out << w.text() << '\n';
-    return 0;
+    return failures.empty() ? 0 : 1;
   }
   out << fmt::format("{}: seeds {}-{}, {} cycle{} each, weighting {}, feedback {}\n", path, seeds.first,
-                     seeds.last, cycles, cycles == 1 ? "" : "s", weighting, feedback);
+                     seeds.last, cycles, cycles == 1 ? "" : "s", options.describe_weighting(), feedback);
   for (const PairAggregate& p : pairs) {
     out << fmt::format("  ({}, {}): {} cycles, iterations {:.2f} mean / {} max, servo time {:.2f} s mean\n",
                        p.state, p.sensor, p.cycles, p.cycles ? double(p.iterations_total) / p.cycles : 0.0,
@@ -229,7 +324,12 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     }
   }
   if (!alarms.empty()) out << fmt::format("  {} noise alarm(s)\n", alarms.size());
-  return 0;
+  if (!failures.empty()) {
+    int first = failures.front().cycle, last = first;
+    for (const Failure& f : failures) first = std::min(first, f.cycle), last = std::max(last, f.cycle);
+    out << fmt::format("  {} of {} seeds failed, in cycles {} to {}\n", failures.size(), count, first, last);
+  }
+  return failures.empty() ? 0 : 1;
 }
 
 }  // namespace slp

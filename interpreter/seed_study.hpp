@@ -24,8 +24,10 @@ std::optional<SeedRange> parse_seed_range(std::string_view text);
 // Runs `path` once per seed of `seeds` (options.seed is ignored). Per pair the summary gives the
 // iterations (mean and max over every cycle of every seed), the servo time, the final-error RMS
 // and max per component over all cycles and seeds, the spread over seeds (the standard deviation
-// of each seed's final-error RMS), and the mean over seeds of the final K, P, v, u. Returns the
-// exit status; the first seed whose run fails ends the study.
+// of each seed's final-error RMS), and the mean over seeds of the final K, P, v, u. Seeds run on
+// options.jobs threads at once, each on an interpreter and a simulated cell of its own; the output is
+// the same for any number of jobs. Returns the exit status; the lowest seed whose run fails ends the
+// study (its errors are reported; only the first seed's PRINTs and warnings are shown).
 int run_seed_study(const std::string& path, const RunOptions& options, SeedRange seeds, std::ostream& out,
                    std::ostream& err);
 

@@ -120,7 +120,7 @@ int Engine::Impl::make_pair(int state, int actuator, int sensor, const Eigen::Is
   const Vector6 v =
       initial_measurement_noise(X_ws.linear(), s.noise, s.is_static ? Vector6::Zero() : a.noise);
   const State* owner = state >= 0 ? state_slots[static_cast<std::size_t>(state)].state : nullptr;
-  pairs.push_back(ServoPair{owner, a.definition, s.definition, KalmanPair(u, v, options.weighting), {}});
+  pairs.push_back(ServoPair{owner, a.definition, s.definition, KalmanPair(u, v, options.weighting, estimator()), {}});
   PairWork w;
   w.sensor = sensor;
   w.state = state;
@@ -269,7 +269,7 @@ void Engine::Impl::restore(const LearnedModel& model, std::string_view source) {
     if (pair < 0) {
       pair = make_pair(state, actuator_i, sensor_i, Eigen::Isometry3d::Identity());
     }
-    pairs[static_cast<std::size_t>(pair)].filter = KalmanPair(entry.filter, options.weighting);
+    pairs[static_cast<std::size_t>(pair)].filter = KalmanPair(entry.filter, options.weighting, estimator());
     pairs[static_cast<std::size_t>(pair)].actuator = actuator;
     work[static_cast<std::size_t>(pair)].cycles = entry.cycles;
     if (state >= 0) state_slots[static_cast<std::size_t>(state)].last_pair = pair;

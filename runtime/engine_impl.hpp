@@ -65,7 +65,8 @@ struct Engine::Impl {
     int state = -1;              // state slot, or -1 for an (actuator, sensor) pair
     int actuator = -1;           // the actuator of an (actuator, sensor) pair
     int cycles = 0;              // all cycles, including those of resumed runs
-    std::vector<Vector6> moves;  // D₁ … D_W of the current cycle (capacity kept)
+    std::vector<Vector6> moves;     // D₁ … D_W of the current cycle (capacity kept)
+    std::vector<Vector6> readings;  // y₁ … y_N: each reading's correction plus the moves before it
   };
 
   // One condition of the servo being run.
@@ -90,6 +91,7 @@ struct Engine::Impl {
     SensorReply reply;
     Vector6 H = Vector6::Zero();
     Vector6 gain = Vector6::Zero();
+    Vector6 moved = Vector6::Zero();  // H ⊙ (D₁ + … + Dⱼ): the moves of this cycle so far
   };
 
   Impl(const InstalledTask& task, StateTable& states, Devices& devices, SimulationControl* simulation,
@@ -101,6 +103,9 @@ struct Engine::Impl {
   int state_slot(const State& state);
   int find_pair(int state, int actuator, int sensor) const;
   int make_pair(int state, int actuator, int sensor, const Eigen::Isometry3d& X_world_sensor);
+  Estimator estimator() const {
+    return options.weighting == Weighting::thesis ? Estimator::published : options.estimator;
+  }
 
   // ---- Devices
   ActuatorReply command(ActuatorSlot& actuator, const ActuatorRequest& request);
@@ -131,10 +136,12 @@ struct Engine::Impl {
 
   // ---- Servo (servo.cpp)
   // The servo of §5/§6 at the actuator's current pose: one cycle of every pair involved. `state`
-  // is -1 for (actuator, sensor) pairs. Returns the correction from the start to the end pose.
+  // is -1 for (actuator, sensor) pairs. Returns what it found: in the measured components, the mean
+  // of the readings referred to the start pose (the error found there), zero elsewhere.
   Correction run_servo(int actuator, int state, std::span<const ServoCondition> conditions, double speed_in);
   // §10 after a servo at a state.
   void long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found);
+  void record_readings();  // y of this iteration for every active pair (PairWork::readings)
   void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
                     const Actuator* actuator);
   // §9.5 and §11 after a pair's cycle.

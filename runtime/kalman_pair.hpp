@@ -2,6 +2,7 @@
 // The Kalman weighting of one (state, sensor) pair (model.md §8) and the estimation of its noises
 // after each cycle (model.md §9.1–9.4). Per component, six-vectors, allocation-free.
 
+#include <array>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -27,6 +28,35 @@ enum class Weighting {
 std::string_view to_string(Weighting weighting);
 std::optional<Weighting> parse_weighting(std::string_view text);  // "adaptive", "thesis", ...
 
+// How u and v are re-estimated after a cycle (adaptive and thesis weighting; docs/model.md).
+enum class Estimator {
+  history,    // every reading of the cycle, referred to its start; covariance matching for u
+  published,  // model.md §9 as published: M̂ = D₁, residuals of the moves
+};
+
+std::string_view to_string(Estimator estimator);
+std::optional<Estimator> parse_estimator(std::string_view text);  // "history", "published"
+
+// The history estimator's statistics, per component, with the forgetting of §9 (docs/model.md,
+// "The history estimator"). Cycles are grouped by the number N of readings they took; the last
+// group holds N >= history_groups.
+inline constexpr int history_groups = 8;
+struct HistoryStatistics {
+  HistoryStatistics() {
+    for (int g = 0; g < history_groups; ++g) cycles[g].setZero(), squares[g].setZero();
+  }
+  std::array<Vector6, history_groups> cycles;             // weighted number of cycles in each group
+  std::array<Vector6, history_groups> squares;            // their weighted Σ (ȳ − r̂)²
+  Vector6 inverse_readings = Vector6::Zero();             // weighted Σ 1/N of the last group's cycles
+  Vector6 within = Vector6::Zero();                       // weighted Σ over cycles of Σⱼ (yⱼ − ȳ)²
+  Vector6 readings = Vector6::Zero();                     // weighted Σ N
+  Vector6 start_variance = Vector6::Zero();               // X̂: the variance of a cycle's start error
+
+  // The prior as one cycle of one reading and one degree of freedom (like Y₀ = Y'₀ = 1): a start
+  // error of variance P⁻ = 2u and readings of variance v.
+  static HistoryStatistics prior(const Vector6& system_noise, const Vector6& measurement_noise);
+};
+
 // Everything a pair has learned (model.md §13: what persists).
 struct KalmanPairState {
   Vector6 covariance;         // P⁺ (mm², deg²)
@@ -35,12 +65,14 @@ struct KalmanPairState {
   Vector6 mean_system_error;  // r̂ (mm, degrees)
   double sample_weight = 1;   // Y: the prior counts as one sample
   double mean_weight = 1;     // Y'
+  HistoryStatistics history;  // the history estimator's (kept, unused, by the others)
 };
 
 // What the estimation of one cycle found (model.md §9).
 struct CycleEstimate {
   int moves = 0;                     // W
-  Vector6 system_error;              // M̂ = D₁ (zero when W = 0)
+  int readings = 0;                  // N: readings referred to the cycle's start (history)
+  Vector6 system_error;              // M̂: D₁ (published; zero when W = 0), or x̂ (history)
   Vector6 measurement_noise_sample;  // v_s, where computed (else zero)
   Vector6 estimated;                 // 1 where v and u were re-estimated from the moves, else 0
 };
@@ -50,9 +82,9 @@ class KalmanPair {
   // model.md §8, a new pair: P⁺ = u. `measurement_noise` is v: the sensor noise in the world frame
   // plus, for a dynamic sensor, the actuator noise (noise.hpp, initial_measurement_noise).
   KalmanPair(const Vector6& system_noise, const Vector6& measurement_noise,
-             Weighting weighting = Weighting::adaptive);
+             Weighting weighting = Weighting::adaptive, Estimator estimator = Estimator::published);
   // A pair resumed from a learned model.
-  KalmanPair(const KalmanPairState& learned, Weighting weighting);
+  KalmanPair(const KalmanPairState& learned, Weighting weighting, Estimator estimator = Estimator::published);
 
   // model.md §8 at the start of a cycle: P⁻ = P⁺ + u; K = P⁻H / (HP⁻H + v), 0 where H = 0, 1 where
   // P⁻ > 0 and v = 0 (and 0 where P⁻ = v = 0: nothing is uncertain). `H` is the measurement
@@ -64,10 +96,18 @@ class KalmanPair {
   const Vector6& begin_cycle(const Vector6& H, const Vector6& true_system_noise,
                              const Vector6& true_measurement_noise);
 
-  // The end of the cycle: §8 P⁺ = (1 − KH) P⁻, then §9 from the moves D₁ … D_W of the feedback
-  // phase (empty: no moves). Re-estimates u and v in adaptive and thesis modes; r̂ and Y' are kept
-  // in every mode (long-term feedback uses r̂).
-  CycleEstimate end_cycle(std::span<const Vector6> moves);
+  // The end of the cycle: §8 P⁺ = (1 − KH) P⁻, then the noises from the moves D₁ … D_W of the
+  // feedback phase (empty: no moves) and the readings y₁ … y_N of the cycle, each the world
+  // correction it asked for plus the moves made before it: N estimates of the error at the start
+  // of the cycle. Re-estimates u and v in adaptive and thesis modes; r̂ and Y' are kept in every
+  // mode (long-term feedback uses r̂).
+  //  - published (model.md §9): M̂ = D₁, v from the residuals of the moves; the readings are unused.
+  //  - history: M̂ = ȳ, the mean of the yⱼ. The readings of a cycle share one start error x of
+  //    variance X and each adds noise of variance v; v and X are the maximum-likelihood estimates
+  //    of that model over the weighted history (EM on HistoryStatistics), which stays valid
+  //    although the servo's stopping depends on the readings; then u = max(0, X − P⁺), so that the
+  //    next cycle's P⁻ is X. Without readings, yⱼ = Dⱼ/K + D₁ + … + Dⱼ₋₁ is recovered from the moves.
+  CycleEstimate end_cycle(std::span<const Vector6> moves, std::span<const Vector6> readings = {});
 
   // Between the two calls, K and H of the cycle; after end_cycle, those of the last cycle.
   const Vector6& gain() const { return gain_; }
@@ -81,13 +121,18 @@ class KalmanPair {
   double mean_weight() const { return state_.mean_weight; }                      // Y'
   const KalmanPairState& learned() const { return state_; }
   Weighting weighting() const { return weighting_; }
+  Estimator estimator() const { return estimator_; }
   bool in_cycle() const { return in_cycle_; }
 
  private:
   void compute_gain(const Vector6& H);
+  void estimate_published(std::span<const Vector6> moves, CycleEstimate& estimate);
+  void estimate_history(std::span<const Vector6> moves, std::span<const Vector6> readings,
+                        const Vector6& prior_posterior, CycleEstimate& estimate);
 
   KalmanPairState state_;
   Weighting weighting_;
+  Estimator estimator_;
   Vector6 prior_covariance_;
   Vector6 gain_ = Vector6::Ones();  // a state reached without sensing keeps K = 1
   Vector6 H_ = Vector6::Zero();

@@ -56,6 +56,22 @@ std::string numbers(const Vector6& v) {
   return fmt::format("{} {} {} {} {} {}", v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
+// HistoryStatistics in the order the reader expects: cycles, squares, 1/N, within, readings, X.
+std::string history_numbers(const HistoryStatistics& h) {
+  std::string text;
+  auto add = [&](const Vector6& v) {
+    if (!text.empty()) text += ' ';
+    text += numbers(v);
+  };
+  for (const Vector6& c : h.cycles) add(c);
+  for (const Vector6& q : h.squares) add(q);
+  add(h.inverse_readings);
+  add(h.within);
+  add(h.readings);
+  add(h.start_variance);
+  return text;
+}
+
 class LineParser {
  public:
   LineParser(std::string_view source, int line, std::string_view text) : source_(source), line_(line) {
@@ -197,10 +213,11 @@ std::string format_learned_model(const LearnedModel& model) {
   for (const auto& pair : model.pairs) {
     const KalmanPairState& f = pair.filter;
     text +=
-        fmt::format("pair {} {} {} cycles {} P {} u {} v {} r {} Y {} Y' {}\n",
+        fmt::format("pair {} {} {} cycles {} P {} u {} v {} r {} Y {} Y' {} history {}\n",
                     pair.state.empty() ? std::string("-") : pair.state, pair.actuator, pair.sensor,
                     pair.cycles, numbers(f.covariance), numbers(f.system_noise), numbers(f.measurement_noise),
-                    numbers(f.mean_system_error), f.sample_weight, f.mean_weight);
+                    numbers(f.mean_system_error), f.sample_weight, f.mean_weight,
+                    history_numbers(f.history));
   }
   for (const auto& sensor : model.sensors) {
     text += fmt::format("sensor {} noise {}\n", sensor.name, numbers(sensor.noise));
@@ -286,6 +303,14 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       pair.filter.sample_weight = p.number("Y");
       p.keyword("Y'");
       pair.filter.mean_weight = p.number("Y'");
+      p.keyword("history");
+      HistoryStatistics& h = pair.filter.history;
+      for (Vector6& c : h.cycles) c = p.six("the history's cycles");
+      for (Vector6& q : h.squares) q = p.six("the history's squares");
+      h.inverse_readings = p.six("the history's 1/N");
+      h.within = p.six("the history's within-cycle squares");
+      h.readings = p.six("the history's readings");
+      h.start_variance = p.six("the history's X");
       model.pairs.push_back(std::move(pair));
     } else if (keyword == "sensor" || keyword == "actuator") {
       LearnedModel::NoiseEntry entry;

@@ -21,7 +21,7 @@
 namespace slp {
 
 // The number on the file's first line; a file with another number is rejected.
-inline constexpr int learned_model_format = 1;
+inline constexpr int learned_model_format = 2;
 
 // A model file that cannot be written, read or used; the message names the file and the reason.
 class LearnedModelError : public std::runtime_error {

@@ -145,6 +145,8 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
       active.gain = pair.filter.begin_cycle(active.H);
     }
     work[static_cast<std::size_t>(active.pair)].moves.clear();
+    work[static_cast<std::size_t>(active.pair)].readings.clear();
+    active.moved.setZero();
     measured = measured.cwiseMax(active.H);
   }
 
@@ -157,7 +159,6 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
   const Vector6 tolerance = state ? state->tolerance() : Vector6::Zero();
   const Vector6& resolution = actuator.resolution;
   const double started_s = now_s();
-  const Eigen::Isometry3d X_begin = actuator.X_world_actuator;
 
   // ---- The loop of model.md §5.
   int moves = 0;
@@ -185,6 +186,7 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
                                          actuator.X_world_actuator.translation());
       c.move = active.gain.cwiseProduct(c.correction);  // D = K ⊙ c
     }
+    record_readings();
     if (all_met) break;  // condition achieved
 
     Vector6 D = Vector6::Zero();
@@ -241,23 +243,55 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
     command(actuator, ActuatorRequest::move_by(actuator.identity.address, Correction(D)));
     actuator.X_world_actuator =
         motion_at(Correction(D), actuator.X_world_actuator.translation()) * actuator.X_world_actuator;
-    for (const ActivePair& active : active_pairs) {
-      work[static_cast<std::size_t>(active.pair)].moves.push_back(active.H.cwiseProduct(D));  // record D_j
+    for (ActivePair& active : active_pairs) {
+      const Vector6 move = active.H.cwiseProduct(D);
+      work[static_cast<std::size_t>(active.pair)].moves.push_back(move);  // record D_j
+      active.moved += move;
     }
   }
 
   // ---- The end of the cycle: §8 P⁺, §9 the noises, §9.5 the split, §11 the alarms, the record.
   const double servo_time_s = now_s() - started_s;
+  // What the servo found, for the long-term feedback: in each component a sensor measured, the mean
+  // of the readings referred to the start (x̂), not the moves: with K < 1 the moves are a fraction of
+  // the error, and none at all once K ⊙ c falls within tolerance. The servo moves in no other
+  // component (K is 0 there), so nothing was found there.
+  Vector6 found = Vector6::Zero();
+  Vector6 covered = Vector6::Zero();
   for (const ActivePair& active : active_pairs) {
     PairWork& w = work[static_cast<std::size_t>(active.pair)];
-    const CycleEstimate estimate = pairs[static_cast<std::size_t>(active.pair)].filter.end_cycle(w.moves);
+    Vector6 start_error = Vector6::Zero();
+    for (const Vector6& y : w.readings) start_error += y;
+    if (!w.readings.empty()) start_error /= static_cast<double>(w.readings.size());
+    for (int i = 0; i < 6; ++i) {
+      if (active.H[i] != 0.0 && covered[i] == 0.0 && !w.readings.empty()) {
+        found[i] = start_error[i];
+        covered[i] = 1.0;
+      }
+    }
+    const CycleEstimate estimate =
+        pairs[static_cast<std::size_t>(active.pair)].filter.end_cycle(w.moves, w.readings);
     split_noise(active.pair, estimate, active.X_world_sensor);
     if (s >= 0) state_slots[static_cast<std::size_t>(s)].last_pair = active.pair;
     record_cycle(active.pair, a, moves, servo_time_s, speed_in);
   }
-  const Eigen::Isometry3d& X_end = actuator.X_world_actuator;
-  return Correction(X_end.translation() - X_begin.translation(),
-                    rotation_vector_of(X_end.linear() * X_begin.linear().transpose()));
+  return Correction(found);
+}
+
+void Engine::Impl::record_readings() {
+  // y = the correction each pair's conditions ask for now (their mean where several constrain a
+  // component) plus the moves made so far: an estimate of the error at the start of the cycle.
+  for (ActivePair& active : active_pairs) {
+    Vector6 sum = Vector6::Zero();
+    Vector6 count = Vector6::Zero();
+    for (const ActiveCondition& c : active_conditions) {
+      if (c.active_pair != &active - active_pairs.data()) continue;
+      sum += c.touched.cwiseProduct(c.correction);
+      count += c.touched;
+    }
+    const Vector6 y = active.H.cwiseProduct(sum.cwiseQuotient(count.cwiseMax(Vector6::Ones())) + active.moved);
+    work[static_cast<std::size_t>(active.pair)].readings.push_back(y);
+  }
 }
 
 void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen::Isometry3d& X_ws) {
@@ -442,14 +476,18 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
   const double error = set_point - reading;
   PairWork& w = work[static_cast<std::size_t>(p)];
   w.moves.clear();
+  w.readings.clear();
   if (!(std::abs(error) <= attr.met_band)) {
     const double size = sensor_definition.size(attribute, error);
     const Correction c = world_correction(attr.correction, size, X_ws, p_point);
     const Vector6 D = K.cwiseProduct(c.vector());  // model.md §7: X ← X + K ⊙ c
     X_state = X_state + Correction(D);
     w.moves.push_back(D);
+    w.readings.push_back(H.cwiseProduct(c.vector()));
+  } else {
+    w.readings.push_back(Vector6::Zero());  // met: the reading found no error
   }
-  const CycleEstimate estimate = pair.filter.end_cycle(w.moves);
+  const CycleEstimate estimate = pair.filter.end_cycle(w.moves, w.readings);
   split_noise(p, estimate, X_ws);
   state.last_pair = p;
   record_cycle(p, a, static_cast<int>(w.moves.size()), now_s() - started_s,

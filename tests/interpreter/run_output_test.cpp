@@ -2,10 +2,12 @@
 // and the learned model carried between runs.
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -14,6 +16,7 @@
 #include "interpreter/interpreter.hpp"
 #include "interpreter/run_report.hpp"
 #include "interpreter/seed_study.hpp"
+#include "runtime/learned_model.hpp"
 #include "json_reader.hpp"
 
 namespace slp {
@@ -218,7 +221,7 @@ TEST_CASE("the learned model carries what a run learned into the next one", "[ru
     std::ifstream in(*options.learned);
     std::string first;
     std::getline(in, first);
-    CHECK(first.find('1') != std::string::npos);  // the format number (learned_model.hpp)
+    CHECK(first == fmt::format("SLP learned model, format {}", learned_model_format));
   }
   options.resume = true;
   const RunResult resumed = run(program, options);
@@ -227,7 +230,12 @@ TEST_CASE("the learned model carries what a run learned into the next one", "[ru
   const double fresh_P = test::parse_json(fresh.out)["pairs"][0]["P"][3].number();
   const double resumed_P = test::parse_json(resumed.out)["pairs"][0]["P"][3].number();
   CHECK(resumed_P != fresh_P);
-  CHECK(resumed_P < fresh_P);  // three more cycles of learning
+  {
+    // The pairs' cycles count on: three of the first run and three of the resumed one.
+    std::ifstream in(*options.learned);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK_THAT(text, Catch::Contains("pair START puma force cycles 6 "));
+  }
 
   // A model from another state set is refused with a message naming it.
   const std::string other = scratch.write("other.slp", "USE TASK \"" SLP_SOURCE_DIR

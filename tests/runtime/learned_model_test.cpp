@@ -45,8 +45,14 @@ LearnedModel sample_model() {
   pair.actuator = "puma";
   pair.sensor = "camera";
   pair.cycles = 17;
-  pair.filter = {
-      Vector6::Constant(0.0916), Vector6::Ones(), Vector6::Constant(0.1), Vector6::Constant(-0.02), 9.7, 9.2};
+  pair.filter = {Vector6::Constant(0.0916),
+                 Vector6::Ones(),
+                 Vector6::Constant(0.1),
+                 Vector6::Constant(-0.02),
+                 9.7,
+                 9.2,
+                 HistoryStatistics::prior(Vector6::Ones(), Vector6::Constant(0.1))};
+  pair.filter.history.cycles[3] = Vector6::Constant(2.5);  // every field is written and read back
   model.pairs.push_back(pair);
   pair.state.clear();  // an (actuator, sensor) pair
   model.pairs.push_back(pair);
@@ -73,7 +79,7 @@ std::string error_of_parse(const std::string& text) {
 TEST_CASE("a learned model reads back exactly as it was written", "[learned-model]") {
   const LearnedModel model = sample_model();
   const std::string text = format_learned_model(model);
-  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 1\n"));
+  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 2\n"));
   CHECK_THAT(text, Catch::Contains("\ntask 0123456789abcdef\nstates fedcba9876543210\n"));
   CHECK_THAT(text, Catch::Contains("\npair - puma camera cycles 17 P "));
   CHECK_THAT(text, Catch::EndsWith("\nend\n"));
@@ -91,6 +97,16 @@ TEST_CASE("a learned model reads back exactly as it was written", "[learned-mode
   check_same(back.pairs[0].filter.mean_system_error, model.pairs[0].filter.mean_system_error);
   CHECK(back.pairs[0].filter.sample_weight == 9.7);
   CHECK(back.pairs[0].filter.mean_weight == 9.2);
+  const HistoryStatistics& h = back.pairs[0].filter.history;
+  const HistoryStatistics& h0 = model.pairs[0].filter.history;
+  for (int g = 0; g < history_groups; ++g) {
+    check_same(h.cycles[g], h0.cycles[g]);
+    check_same(h.squares[g], h0.squares[g]);
+  }
+  check_same(h.inverse_readings, h0.inverse_readings);
+  check_same(h.within, h0.within);
+  check_same(h.readings, h0.readings);
+  check_same(h.start_variance, h0.start_variance);
   check_same(back.actuators[0].noise, model.actuators[0].noise);
   CHECK(format_learned_model(back) == text);
 }
@@ -99,9 +115,9 @@ TEST_CASE("a file that is not a learned model, or of another format, is rejected
           "[learned-model]") {
   CHECK(error_of_parse("") == "model.slpm: learned model: the file is empty");
   CHECK(error_of_parse("hello\n") ==
-        "model.slpm:1: not a learned-model file (the first line must be `SLP learned model, format 1`)");
-  CHECK(error_of_parse("SLP learned model, format 2\n") ==
-        "model.slpm:1: learned model: format `2` is not format 1, which this slp reads");
+        "model.slpm:1: not a learned-model file (the first line must be `SLP learned model, format 2`)");
+  CHECK(error_of_parse("SLP learned model, format 1\n") ==
+        "model.slpm:1: learned model: format `1` is not format 2, which this slp reads");
   const std::string text = format_learned_model(sample_model());
   // Cut anywhere before its end, a model is incomplete, never silently shorter.
   CHECK(error_of_parse(text.substr(0, text.size() - 4)) ==
