@@ -92,7 +92,6 @@ const Vector6& KalmanPair::begin_cycle(const Vector6& H, const Vector6& true_sys
 CycleEstimate KalmanPair::end_cycle(std::span<const Vector6> moves, std::span<const Vector6> readings) {
   if (!in_cycle_) throw std::logic_error("KalmanPair::end_cycle without begin_cycle");
   in_cycle_ = false;
-  const Vector6 prior_posterior = prior_covariance_ - state_.system_noise;  // P⁺ of the last cycle
   // §8: P⁺ = (1 − KH) P⁻.
   state_.covariance = (Vector6::Ones() - gain_.cwiseProduct(H_)).cwiseProduct(prior_covariance_);
 
@@ -102,7 +101,7 @@ CycleEstimate KalmanPair::end_cycle(std::span<const Vector6> moves, std::span<co
   estimate.measurement_noise_sample.setZero();
   estimate.estimated.setZero();
   if (estimator_ == Estimator::history) {
-    estimate_history(moves, readings, prior_posterior, estimate);
+    estimate_history(moves, readings, estimate);
   } else {
     estimate_published(moves, estimate);
   }
@@ -217,7 +216,7 @@ void history_em(const HistoryStatistics& h, int i, double& X, double& v) {
 }  // namespace
 
 void KalmanPair::estimate_history(std::span<const Vector6> moves, std::span<const Vector6> readings,
-                                  const Vector6& /*prior_posterior*/, CycleEstimate& estimate) {
+                                  CycleEstimate& estimate) {
   const Vector6& K = gain_;
   const bool estimate_noise = weighting_ == Weighting::adaptive || weighting_ == Weighting::thesis;
   const double lambda = forgetting_factor;
@@ -274,8 +273,9 @@ void KalmanPair::estimate_history(std::span<const Vector6> moves, std::span<cons
     double X = h.start_variance[i];
     history_em(h, i, X, v[i]);
     h.start_variance[i] = X;
-    // The next cycle's P⁻ = P⁺ + u should be X.
-    u[i] = std::max(0.0, X - state_.covariance[i]);
+    // §8's model: the location varies from cycle to cycle by u, which is what X measures (the scatter
+    // of the start errors about r̂); P⁻ = P⁺ + u adds the filter's own uncertainty.
+    u[i] = X;
     estimate.estimated[i] = 1.0;
   }
   state_.mean_weight = Yp;

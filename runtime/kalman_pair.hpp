@@ -105,8 +105,7 @@ class KalmanPair {
   //  - history: M̂ = ȳ, the mean of the yⱼ. The readings of a cycle share one start error x of
   //    variance X and each adds noise of variance v; v and X are the maximum-likelihood estimates
   //    of that model over the weighted history (EM on HistoryStatistics), which stays valid
-  //    although the servo's stopping depends on the readings; then u = max(0, X − P⁺), so that the
-  //    next cycle's P⁻ is X. Without readings, yⱼ = Dⱼ/K + D₁ + … + Dⱼ₋₁ is recovered from the moves.
+  //    although the servo's stopping depends on the readings; then u = X. Without readings, yⱼ = Dⱼ/K + D₁ + … + Dⱼ₋₁ is recovered from the moves.
   CycleEstimate end_cycle(std::span<const Vector6> moves, std::span<const Vector6> readings = {});
 
   // Between the two calls, K and H of the cycle; after end_cycle, those of the last cycle.
@@ -128,7 +127,7 @@ class KalmanPair {
   void compute_gain(const Vector6& H);
   void estimate_published(std::span<const Vector6> moves, CycleEstimate& estimate);
   void estimate_history(std::span<const Vector6> moves, std::span<const Vector6> readings,
-                        const Vector6& prior_posterior, CycleEstimate& estimate);
+                        CycleEstimate& estimate);
 
   KalmanPairState state_;
   Weighting weighting_;

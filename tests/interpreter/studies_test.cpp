@@ -1,0 +1,195 @@
+// The behaviours reference-values.md asks of the studies ("Behaviour the studies must show"), on a
+// few seeds of programs/studies; tools/studies shows them on 200 in docs/results.md.
+
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "interpreter/interpreter.hpp"
+#include "interpreter/seed_study.hpp"
+
+namespace slp {
+namespace {
+
+constexpr std::uint64_t seeds = 12;
+
+// One trace row (cli.md, "Trace columns").
+struct Row {
+  int cycle = 0;
+  std::string state;
+  int iterations = 0;
+  std::array<double, 6> K{}, v{}, error{};
+};
+
+std::vector<Row> read_trace(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // the header
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    REQUIRE(cells.size() == 8 + 36);
+    Row row;
+    row.cycle = std::stoi(cells[1]);
+    row.state = cells[2];
+    row.iterations = std::stoi(cells[4]);
+    for (std::size_t c = 0; c < 6; ++c) {
+      row.K[c] = std::stod(cells[8 + 6 * c]);
+      row.v[c] = std::stod(cells[8 + 6 * c + 2]);
+      row.error[c] = std::stod(cells[8 + 6 * c + 5]);
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+struct Mode {
+  Weighting weighting = Weighting::adaptive;
+  Estimator estimator = Estimator::published;
+  bool exact = false;  // study 3's K = 1: tolerance and resolution zero
+};
+
+// programs/studies/NAME.slp over `seeds` seeds in `mode`, as tools/studies runs it.
+std::vector<Row> run_study(const std::string& name, int cycles, Mode mode) {
+  const std::filesystem::path trace =
+      std::filesystem::temp_directory_path() / ("slp-study-" + name + "-" + std::to_string(::getpid()) + ".csv");
+  RunOptions options;
+  options.cycles = cycles;
+  options.weighting = mode.weighting;
+  options.estimator = mode.estimator;
+  options.iteration_limit = 1000;
+  options.keep_going = true;
+  options.jobs = 2;
+  options.trace = trace.string();
+  if (mode.exact) {
+    options.definitions.task = SLP_SOURCE_DIR "/definitions/layup/layup_exact.itask";
+    options.definitions.states = SLP_SOURCE_DIR "/definitions/layup/layup_exact.states";
+  }
+  std::ostringstream out, err;
+  const int status =
+      run_seed_study(SLP_SOURCE_DIR "/programs/studies/" + name + ".slp", options, {1, seeds}, out, err);
+  INFO(err.str());
+  REQUIRE(status == 0);
+  std::vector<Row> rows = read_trace(trace);
+  std::filesystem::remove(trace);
+  return rows;
+}
+
+template <class Value>
+double mean_at(const std::vector<Row>& rows, const std::string& state, int cycle, Value value) {
+  double sum = 0;
+  int n = 0;
+  for (const Row& r : rows) {
+    if (r.state == state && r.cycle == cycle) sum += value(r), ++n;
+  }
+  REQUIRE(n > 0);
+  return sum / n;
+}
+
+double rms_error(const std::vector<Row>& rows, const std::string& state, int component, int first, int last) {
+  double sum = 0;
+  int n = 0;
+  for (const Row& r : rows) {
+    if (r.state == state && r.cycle >= first && r.cycle <= last) sum += r.error[component] * r.error[component], ++n;
+  }
+  REQUIRE(n > 0);
+  return std::sqrt(sum / n);
+}
+
+int max_iterations(const std::vector<Row>& rows, const std::string& state, int first, int last) {
+  int most = 0;
+  for (const Row& r : rows) {
+    if (r.state == state && r.cycle >= first && r.cycle <= last) most = std::max(most, r.iterations);
+  }
+  return most;
+}
+
+constexpr int x = 0, o = 3;
+const Mode unity{Weighting::unity};
+const Mode adaptive{Weighting::adaptive};
+const Mode history{Weighting::adaptive, Estimator::history};
+
+}  // namespace
+
+TEST_CASE("a noise-free pair: zero or one iteration per cycle, and K tends to 1", "[studies]") {
+  // Study 2 before the noise starts: the camera is exact, the mould varies by 0.25 mm².
+  for (const Mode& mode : {adaptive, history}) {
+    const std::vector<Row> rows = run_study("changing_noise", 25, mode);
+    CHECK(max_iterations(rows, "START", 1, 25) <= 1);
+    const double K1 = mean_at(rows, "START", 1, [](const Row& r) { return r.K[x]; });
+    const double K25 = mean_at(rows, "START", 25, [](const Row& r) { return r.K[x]; });
+    CHECK(K25 > 0.98);
+    CHECK(K25 >= K1);
+  }
+}
+
+TEST_CASE("measurement noise without system noise: v climbs, K falls but not to 0, the error beats K = 1",
+          "[studies]") {
+  const std::vector<Row> with_unity = run_study("constant_noise", 50, unity);
+  for (const Mode& mode : {adaptive, history}) {
+    const std::vector<Row> rows = run_study("constant_noise", 50, mode);
+    const auto v = [](const Row& r) { return r.v[x]; };
+    const auto K = [](const Row& r) { return r.K[x]; };
+    // The camera's defined noise is 0.1 mm², the true one 2.
+    CHECK(mean_at(rows, "START", 1, v) < 1.8);
+    CHECK(mean_at(rows, "START", 50, v) > 1.2);
+    CHECK(mean_at(rows, "START", 50, v) < 3.0);
+    CHECK(mean_at(rows, "START", 50, K) < 0.5);
+    for (const Row& r : rows) CHECK(r.K[x] > 0.0);
+    CHECK(rms_error(rows, "START", x, 1, 50) < 0.9 * rms_error(with_unity, "START", x, 1, 50));
+  }
+}
+
+TEST_CASE("noise that starts at cycle 26: K rises before, falls after, the error stays below K = 1",
+          "[studies]") {
+  const std::vector<Row> with_unity = run_study("changing_noise", 50, unity);
+  for (const Mode& mode : {adaptive, history}) {
+    const std::vector<Row> rows = run_study("changing_noise", 50, mode);
+    const auto K = [](const Row& r) { return r.K[x]; };
+    CHECK(mean_at(rows, "START", 25, K) > mean_at(rows, "START", 1, K));
+    CHECK(mean_at(rows, "START", 50, K) < 0.6);
+    CHECK(rms_error(rows, "START", x, 26, 50) < 0.9 * rms_error(with_unity, "START", x, 26, 50));
+  }
+}
+
+TEST_CASE("a noisy wrist force sensor: fewer iterations at worst and a smaller spread than K = 1",
+          "[studies]") {
+  Mode exact_unity = unity;
+  exact_unity.exact = true;  // as the published experiment: only the condition itself stops K = 1
+  const std::vector<Row> with_unity = run_study("noisy_force", 100, exact_unity);
+  for (const Mode& mode : {adaptive, history}) {
+    const std::vector<Row> rows = run_study("noisy_force", 100, mode);
+    for (const std::string state : {"START", "END"}) {
+      CHECK(max_iterations(rows, state, 1, 100) < max_iterations(with_unity, state, 1, 100) / 2);
+      CHECK(rms_error(rows, state, o, 1, 100) < 0.9 * rms_error(with_unity, state, o, 1, 100));
+    }
+  }
+}
+
+TEST_CASE("a study gives the same numbers on the same seeds, however many jobs run it", "[studies]") {
+  const auto summary = [](int jobs) {
+    RunOptions options;
+    options.cycles = 20;
+    options.jobs = jobs;
+    options.summary_json = true;
+    std::ostringstream out, err;
+    REQUIRE(run_seed_study(SLP_SOURCE_DIR "/programs/studies/constant_noise.slp", options, {1, 6}, out, err) == 0);
+    std::string text = out.str();
+    return text.substr(0, text.find("\"wall_time_s\""));  // the one figure that is not the study's
+  };
+  const std::string one = summary(1);
+  CHECK(one == summary(2));
+  CHECK(one == summary(3));
+}
+
+}  // namespace slp
