@@ -52,6 +52,8 @@ SensorReply DeviceTap::read(const SensorRequest& request) {
 }
 
 ActuatorReply DeviceTap::command(const ActuatorRequest& request) {
+  // Nothing to show: straight through (describing every command cost a third of a study's time).
+  if (!options_.step && !options_.verbose && !options_.dry_run) return inner_.command(request);
   const auto name = actuator_names_.find(request.address);
   const std::string text = describe(name == actuator_names_.end() ? "?" : name->second, request);
   if (options_.step && is_motion(request.command)) {
