@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstring>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -28,18 +28,10 @@ std::size_t ProgramBuilder::trim_back(std::size_t offset) const {
 
 SourcePosition ProgramBuilder::position(std::size_t offset) {
   offset = std::min(offset, text_.size());
-  if (offset < line_start_) return source_.position(offset);  // behind the cursor: rare
-  if (offset > scanned_) {
-    const char* p = text_.data() + scanned_;
-    const char* const end = text_.data() + offset;
-    while (const void* found = std::memchr(p, '\n', static_cast<std::size_t>(end - p))) {
-      p = static_cast<const char*>(found) + 1;
-      ++line_;
-      line_start_ = static_cast<std::size_t>(p - text_.data());
-    }
-    scanned_ = offset;
-  }
-  return {line_, static_cast<int>(offset - line_start_) + 1};
+  const std::vector<std::size_t>& starts = source_.line_starts();
+  if (offset < starts[line_index_]) return source_.position(offset);  // behind the cursor: rare
+  while (line_index_ + 1 < starts.size() && starts[line_index_ + 1] <= offset) ++line_index_;
+  return {static_cast<int>(line_index_) + 1, static_cast<int>(offset - starts[line_index_]) + 1};
 }
 
 SourceRange ProgramBuilder::range(std::size_t begin, std::size_t end) {
@@ -121,6 +113,7 @@ void ProgramBuilder::restore_frame() {
 namespace {
 
 Block take_statements(std::vector<Statement>& statements, std::size_t mark) {
+  if (mark == 0) return std::exchange(statements, {});  // the whole stack: no statement moves
   Block block;
   block.reserve(statements.size() - mark);
   for (std::size_t i = mark; i < statements.size(); ++i) block.push_back(std::move(statements[i]));

@@ -103,9 +103,7 @@ class ProgramBuilder {
   std::string_view text_;
   std::vector<Frame> frames_;
   std::vector<Diagnostic> diagnostics_;
-  std::size_t scanned_ = 0;     // offsets before this have had their line breaks counted
-  std::size_t line_start_ = 0;  // where the line containing `scanned_` starts
-  int line_ = 1;
+  std::size_t line_index_ = 0;  // the line of the last position asked for, 0-based
 };
 
 }  // namespace slp

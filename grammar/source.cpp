@@ -1,14 +1,44 @@
 #include "grammar/source.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <functional>
+#include <mutex>
+#include <unordered_set>
 
 namespace slp {
 
-SourceFile::SourceFile(std::string name, std::string text)
-    : name_(std::make_shared<const std::string>(std::move(name))), text_(std::move(text)) {
+namespace {
+
+struct NameHash {
+  using is_transparent = void;
+  std::size_t operator()(std::string_view name) const { return std::hash<std::string_view>{}(name); }
+};
+
+// The names a process has read; elements of an unordered_set keep their address. Shared by the
+// threads of a seed study, hence the lock; a run reads a handful of files, so it is never contended.
+const std::string* intern(std::string_view name) {
+  static std::mutex mutex;
+  static auto* const names = new std::unordered_set<std::string, NameHash, std::equal_to<>>();  // never freed
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto found = names->find(name);
+  if (found == names->end()) found = names->emplace(name).first;
+  return &*found;
+}
+
+}  // namespace
+
+FileName::FileName(std::string_view name) : name_(intern(name)) {}
+
+FileName::FileName(const std::shared_ptr<const std::string>& name) : name_(name ? intern(*name) : nullptr) {}
+
+SourceFile::SourceFile(std::string name, std::string text) : name_(name), text_(std::move(text)) {
   line_starts_.push_back(0);
-  for (std::size_t i = 0; i < text_.size(); ++i) {
-    if (text_[i] == '\n') line_starts_.push_back(i + 1);
+  const char* const begin = text_.data();
+  const char* const end = begin + text_.size();
+  for (const char* p = begin; const void* found = std::memchr(p, '\n', static_cast<std::size_t>(end - p));) {
+    p = static_cast<const char*>(found) + 1;
+    line_starts_.push_back(static_cast<std::size_t>(p - begin));
   }
 }
 

@@ -13,8 +13,25 @@ struct SourcePosition {
   int column = 1;  // 1-based, in bytes
 };
 
+// A file's name, interned: one copy of each name for the whole process, never freed, so that the
+// ranges of a large program (hundreds of thousands) copy a pointer, not a reference count.
+class FileName {
+ public:
+  FileName() = default;  // no file
+  explicit FileName(std::string_view name);
+  // For a name held by a shared pointer; a null pointer is no file.
+  FileName(const std::shared_ptr<const std::string>& name);  // implicit, as the pointer was
+
+  explicit operator bool() const { return name_ != nullptr; }
+  const std::string& operator*() const { return *name_; }
+  const std::string* operator->() const { return name_; }
+
+ private:
+  const std::string* name_ = nullptr;
+};
+
 struct SourceRange {
-  std::shared_ptr<const std::string> file;  // the file's name as given by the user
+  FileName file;  // the file's name as given by the user
   SourcePosition begin;
   SourcePosition end;  // one past the last character
 
@@ -28,9 +45,11 @@ class SourceFile {
  public:
   SourceFile(std::string name, std::string text);
 
-  const std::shared_ptr<const std::string>& name() const { return name_; }
+  FileName name() const { return name_; }
   const std::string& text() const { return text_; }
   int line_count() const { return static_cast<int>(line_starts_.size()); }
+  // Where each line begins: 0, then one past each line break.
+  const std::vector<std::size_t>& line_starts() const { return line_starts_; }
   // The text of line `line` (1-based) without its line break; empty when out of range.
   std::string_view line(int line) const;
   // The position of byte `offset` of the text.
@@ -38,7 +57,7 @@ class SourceFile {
   SourceRange range(std::size_t begin_offset, std::size_t end_offset) const;
 
  private:
-  std::shared_ptr<const std::string> name_;
+  FileName name_;
   std::string text_;
   std::vector<std::size_t> line_starts_;
 };

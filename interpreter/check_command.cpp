@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <ostream>
+#include <utility>
 
 #include "grammar/parse.hpp"
 #include "interpreter/diagnostic_output.hpp"
@@ -22,14 +23,14 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err,
   bool unreadable = false;
   bool errors = false;
   for (const std::string& name : options.files) {
-    const FileText file = read_file_text(name);
+    FileText file = read_file_text(name);
     if (!file.text) {
       err << fmt::format("slp check: cannot read `{}`: {}\n", name, file.error);
       unreadable = true;
       continue;
     }
     const std::string display_name = name == "-" ? "<stdin>" : name;
-    const SourceFile& source = sources.add(display_name, *file.text);
+    const SourceFile& source = sources.add(display_name, std::move(*file.text));
     const std::filesystem::path folder =
         name == "-" ? std::filesystem::current_path() : std::filesystem::path(name).parent_path();
     CheckedProgram checked = check_program_file(source, folder, options.definitions, sources);

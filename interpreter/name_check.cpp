@@ -2,10 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <unordered_map>
+#include <utility>
 
 #include "interpreter/expression_eval.hpp"
 #include "interpreter/suggest.hpp"
@@ -297,29 +301,38 @@ class Checker {
   }
 
   void conditions(const Actuator* a, const State* target, const std::vector<Condition>& conditions) {
-    std::unordered_map<std::string, const Condition*> seen;
-    for (const Condition& c : conditions) {
-      expression(c.value, Want::number);
-      const Sensor* s = sensor(c.sensor);
+    for (auto c = conditions.begin(); c != conditions.end(); ++c) {
+      expression(c->value, Want::number);
+      const Sensor* s = sensor(c->sensor);
       if (s) {
-        attribute(*s, c.attribute);
-        if (a && task_->can_servo(a->name(), s->name())) {
-          if (const auto index = s->attribute_index(c.attribute.key); index && target) {
-            pair_gain(*a, *target, *s, *index, c.sensor.range);
+        attribute(*s, c->attribute);
+        if (a && can_servo(*a, *s)) {
+          if (const auto index = s->attribute_index(c->attribute.key); index && target) {
+            pair_gain(*a, *target, *s, *index, c->sensor.range);
           }
         } else if (a) {
-          servo_pair(*a, *s, c.sensor);
+          servo_pair(*a, *s, c->sensor);
         }
       }
-      const std::string key = c.attribute.key + " of " + c.sensor.key;
-      const auto [it, inserted] = seen.emplace(key, &c);
-      if (!inserted) {
-        Diagnostic d = make_error(c.range, fmt::format("`{} OF {}` is a condition twice in one `ACHIEVING`",
-                                                       c.attribute.spelling, c.sensor.spelling));
-        d.notes.push_back(make_note(it->second->range, "the first condition on it is here"));
+      // An `ACHIEVING` has a few conditions: a scan of those before finds the first on the same
+      // attribute of the same sensor.
+      const auto first = std::find_if(conditions.begin(), c, [&c](const Condition& before) {
+        return before.attribute.key == c->attribute.key && before.sensor.key == c->sensor.key;
+      });
+      if (first != c) {
+        Diagnostic d = make_error(c->range, fmt::format("`{} OF {}` is a condition twice in one `ACHIEVING`",
+                                                        c->attribute.spelling, c->sensor.spelling));
+        d.notes.push_back(make_note(first->range, "the first condition on it is here"));
         diagnostics_.push_back(std::move(d));
       }
     }
+  }
+
+  // InstalledTask::can_servo, asked once per pair: the cell does not change during a check.
+  bool can_servo(const Actuator& a, const Sensor& s) {
+    const auto [it, inserted] = can_servo_.try_emplace({&a, &s}, false);
+    if (inserted) it->second = task_->can_servo(a.name(), s.name());
+    return it->second;
   }
 
   void statement(const Statement& s) {
@@ -471,9 +484,9 @@ class Checker {
   }
 
   // The actuator a sensor is placed in the world through: the first it can servo.
-  const Actuator* carrier(const Sensor& s) const {
+  const Actuator* carrier(const Sensor& s) {
     for (const Actuator& a : task_->actuators()) {
-      if (task_->can_servo(a.name(), s.name())) return &a;
+      if (can_servo(a, s)) return &a;
     }
     return nullptr;
   }
@@ -483,6 +496,8 @@ class Checker {
   // pose, where the servo will read. Once per pair and component.
   void pair_gain(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
                  const SourceRange& where) {
+    // The gains depend on the four alone: a pair checked before has given all its warnings.
+    if (!gain_checked_.emplace(&a, &st, &s, attribute).second) return;
     const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
     if (!X_world_sensor) return;
     const std::size_t attributes[] = {attribute};
@@ -514,6 +529,8 @@ class Checker {
   std::unordered_map<std::string, const Name*> tasks_;
   std::set<std::string> known_tasks_;
   std::set<std::string> warned_pairs_;
+  std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
+  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
 };
 
 }  // namespace

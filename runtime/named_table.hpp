@@ -2,11 +2,14 @@
 // Items looked up by name, ignoring case (language.md: names are case-insensitive), kept in the
 // order of definition with their names spelled as first defined.
 
+#include <algorithm>
 #include <cstddef>
 #include <deque>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -38,12 +41,12 @@ class NamedTable {
   }
 
   // nullptr when no item has that name.
-  T* find(std::string_view name) {
-    const auto found = index_.find(name_key(name));
-    return found == index_.end() ? nullptr : &items_[found->second];
-  }
+  T* find(std::string_view name) { return const_cast<T*>(std::as_const(*this).find(name)); }
   const T* find(std::string_view name) const {
-    const auto found = index_.find(name_key(name));
+    // Most names looked up are keys already (a program's names are lowered once, when parsed):
+    // those are looked up as they are, without a lower-case copy.
+    const bool lower = std::none_of(name.begin(), name.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
+    const auto found = lower ? index_.find(name) : index_.find(name_key(name));
     return found == index_.end() ? nullptr : &items_[found->second];
   }
 
@@ -57,7 +60,12 @@ class NamedTable {
  private:
   DefinitionKind kind_;
   std::deque<T> items_;
-  std::unordered_map<std::string, std::size_t> index_;
+  // Transparent, so that a std::string_view is looked up without making a std::string of it.
+  struct KeyHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view key) const { return std::hash<std::string_view>{}(key); }
+  };
+  std::unordered_map<std::string, std::size_t, KeyHash, std::equal_to<>> index_;
 };
 
 }  // namespace slp
