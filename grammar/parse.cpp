@@ -41,13 +41,6 @@ SourceRange span(const SourceRange& first, const SourceRange& last) {
   return {first.file, first.begin, last.end};
 }
 
-Expression make_binary(BinaryOperator op, Expression left, Expression right, SourceRange operator_range) {
-  SourceRange range = span(left.range, right.range);
-  return Expression{std::move(range), BinaryExpression{op, std::make_unique<Expression>(std::move(left)),
-                                                       std::make_unique<Expression>(std::move(right)),
-                                                       std::move(operator_range)}};
-}
-
 template <typename T>
 std::vector<T> take_since(std::vector<T>& stack, std::size_t mark) {
   std::vector<T> items(std::make_move_iterator(stack.begin() + static_cast<std::ptrdiff_t>(mark)),
@@ -65,7 +58,7 @@ template <>
 struct action<r::name_token> {
   template <typename ActionInput>
   static void apply(const ActionInput& in, ProgramBuilder& b) {
-    b.names.push_back(b.make_name(b.offset(in.begin()), b.offset(in.end())));
+    b.push_name(b.offset(in.begin()), b.offset(in.end()));
   }
 };
 
@@ -80,7 +73,8 @@ struct action<r::number> {
                fmt::format("the number `{}` is out of range", in.string_view()));
       throw r::syntax_error{};
     }
-    b.expressions.push_back(Expression{b.range(begin_of(in, b), b.offset(in.end())), NumberLiteral{value}});
+    Expression& number = b.push_expression(b.range(begin_of(in, b), b.offset(in.end())));
+    number.node.emplace<NumberLiteral>(value);
   }
 };
 
@@ -116,7 +110,7 @@ struct action<r::parenthesised> {
       return;
     }
     VectorExpression vector{take_since(b.expressions, mark)};
-    b.expressions.push_back(Expression{std::move(range), std::move(vector)});
+    b.push_expression(range).node = std::move(vector);
   }
 };
 
@@ -127,7 +121,7 @@ struct action<r::vector_literal> {
     const std::size_t mark = b.marks.back();
     b.marks.pop_back();
     VectorExpression vector{take_since(b.expressions, mark)};
-    b.expressions.push_back(Expression{b.range(begin_of(in, b), end_of(in, b)), std::move(vector)});
+    b.push_expression(b.range(begin_of(in, b), end_of(in, b))).node = std::move(vector);
   }
 };
 
@@ -138,7 +132,7 @@ struct action<r::call_suffix> {
     const std::size_t mark = b.marks.back();
     b.marks.pop_back();
     std::vector<Expression> arguments = take_since(b.expressions, mark);
-    Name name = b.pop_name();
+    Name& name = b.names.back();
     const std::optional<Function> function = function_from_key(name.key);
     if (!function) {
       b.report_at(
@@ -155,20 +149,24 @@ struct action<r::call_suffix> {
                               takes_several ? "two or more arguments" : "one argument", arguments.size()));
       throw r::syntax_error{};
     }
-    SourceRange range{name.range.file, name.range.begin, b.position(end_of(in, b))};
-    b.expressions.push_back(
-        Expression{std::move(range), CallExpression{*function, std::move(name), std::move(arguments)}});
+    Expression& e = b.push_expression({name.range.file, name.range.begin, b.position(end_of(in, b))});
+    auto& call = e.node.emplace<CallExpression>();
+    call.function = *function;
+    call.name = std::move(name);
+    call.arguments = std::move(arguments);
+    b.names.pop_back();
   }
 };
 
 template <>
 struct action<r::of_suffix> {
   static void apply0(ProgramBuilder& b) {
-    Name object = b.pop_name();
-    Name attribute = b.pop_name();
-    SourceRange range = span(attribute.range, object.range);
-    b.expressions.push_back(
-        Expression{std::move(range), OfExpression{std::move(attribute), std::move(object)}});
+    Name& attribute = b.names[b.names.size() - 2];
+    Name& object = b.names.back();
+    auto& of = b.push_expression(span(attribute.range, object.range)).node.emplace<OfExpression>();
+    of.attribute = std::move(attribute);
+    of.object = std::move(object);
+    b.names.resize(b.names.size() - 2);
   }
 };
 
@@ -180,9 +178,9 @@ struct action<r::variable_suffix> {
       b.names.pop_back();
       return false;
     }
-    Name name = b.pop_name();
-    SourceRange range = name.range;
-    b.expressions.push_back(Expression{std::move(range), VariableExpression{std::move(name)}});
+    Name& name = b.names.back();
+    b.push_expression(name.range).node.emplace<VariableExpression>().name = std::move(name);
+    b.names.pop_back();
     return true;
   }
 };
@@ -191,18 +189,19 @@ template <UnaryOperator Op>
 struct unary_action {
   template <typename ActionInput>
   static void apply(const ActionInput& in, ProgramBuilder& b) {
-    Expression operand = b.pop_expression();
-    SourceRange range{operand.range.file, b.position(begin_of(in, b)), operand.range.end};
+    // The operand's place on the stack takes the result.
+    Expression& operand = b.expressions.back();
+    const SourceRange range{operand.range.file, b.position(begin_of(in, b)), operand.range.end};
     if (auto* literal = std::get_if<NumberLiteral>(&operand.node);
         literal && Op != UnaryOperator::logical_not) {
       // `-5.0` and `+4` are numbers (language.md, *Numbers*).
       if (Op == UnaryOperator::negate) literal->value = -literal->value;
-      operand.range = std::move(range);
-      b.expressions.push_back(std::move(operand));
+      operand.range = range;
       return;
     }
-    b.expressions.push_back(
-        Expression{std::move(range), UnaryExpression{Op, std::make_unique<Expression>(std::move(operand))}});
+    UnaryExpression unary{Op, std::make_unique<Expression>(std::move(operand))};
+    operand.range = range;
+    operand.node = std::move(unary);
   }
 };
 
@@ -217,11 +216,16 @@ template <BinaryOperator Op, std::size_t OperatorLength>
 struct binary_action {
   template <typename ActionInput>
   static void apply(const ActionInput& in, ProgramBuilder& b) {
-    Expression right = b.pop_expression();
-    Expression left = b.pop_expression();
+    // The operands go from the stack straight to the heap; the left one's place takes the result.
+    Expression& left = b.expressions[b.expressions.size() - 2];
+    Expression& right = b.expressions.back();
     const std::size_t at = begin_of(in, b);
-    b.expressions.push_back(
-        make_binary(Op, std::move(left), std::move(right), b.range(at, at + OperatorLength)));
+    const SourceRange range = span(left.range, right.range);
+    BinaryExpression binary{Op, std::make_unique<Expression>(std::move(left)),
+                            std::make_unique<Expression>(std::move(right)), b.range(at, at + OperatorLength)};
+    b.expressions.pop_back();
+    b.expressions.back().range = range;
+    b.expressions.back().node = std::move(binary);
   }
 };
 
@@ -265,12 +269,16 @@ struct action<r::task_is_not_keyword> : keyword_name_check<task_check> {};
 template <>
 struct action<r::condition> {
   static void apply0(ProgramBuilder& b) {
-    Name sensor = b.pop_name();
-    Name attribute = b.pop_name();
-    Expression value = b.pop_expression();
-    SourceRange range = span(value.range, sensor.range);
-    b.conditions.push_back(
-        Condition{std::move(value), std::move(attribute), std::move(sensor), std::move(range)});
+    Name& attribute = b.names[b.names.size() - 2];
+    Name& sensor = b.names.back();
+    Expression& value = b.expressions.back();
+    Condition& c = b.conditions.emplace_back();
+    c.range = span(value.range, sensor.range);
+    c.value = std::move(value);
+    c.attribute = std::move(attribute);
+    c.sensor = std::move(sensor);
+    b.names.resize(b.names.size() - 2);
+    b.expressions.pop_back();
   }
 };
 
@@ -297,7 +305,7 @@ template <> struct action<r::use_positions_kind> : flag_action<ProgramBuilder::u
 template <> struct action<r::skip_header> : flag_action<ProgramBuilder::broken> {};
 // clang-format on
 
-// The names, expressions, ... a statement has pushed, in order.
+// The names, expressions, ... a statement has pushed, in order; each is moved once, into its node.
 struct Pieces {
   ProgramBuilder& b;
   ProgramBuilder::Frame frame;
@@ -306,8 +314,9 @@ struct Pieces {
 
   explicit Pieces(ProgramBuilder& builder)
       : b(builder), frame(builder.frame()), next_name(frame.names), next_expression(frame.expressions) {}
-  Name name() { return std::move(b.names[next_name++]); }
-  Expression expression() { return std::move(b.expressions[next_expression++]); }
+  Name&& name() { return std::move(b.names[next_name++]); }
+  Expression&& expression() { return std::move(b.expressions[next_expression++]); }
+  std::unique_ptr<Expression> boxed_expression() { return std::make_unique<Expression>(expression()); }
   std::size_t expression_count() const { return b.expressions.size() - frame.expressions; }
   std::size_t name_count() const { return b.names.size() - frame.names; }
   bool has(unsigned flag) const { return (frame.flags & flag) != 0; }
@@ -319,125 +328,139 @@ struct Pieces {
   }
 };
 
+// Build::build(pieces, node) fills the statement's node, made in place by ProgramBuilder::finish.
 template <typename Build>
 struct statement_action {
   static void apply0(ProgramBuilder& b) {
     Pieces pieces(b);
-    auto node = Build::build(pieces);
+    Build::build(pieces, b.finish<typename Build::Node>());
     pieces.done();
-    b.finish(std::move(node));
   }
 };
 
 struct build_use {
-  static UseStatement build(Pieces& p) {
-    const UseKind kind = p.has(ProgramBuilder::use_states)      ? UseKind::states
-                         : p.has(ProgramBuilder::use_positions) ? UseKind::positions
-                                                                : UseKind::task;
-    return {kind, p.b.pop_string()};
+  using Node = UseStatement;
+  static void build(Pieces& p, Node& s) {
+    s.kind = p.has(ProgramBuilder::use_states)      ? UseKind::states
+             : p.has(ProgramBuilder::use_positions) ? UseKind::positions
+                                                    : UseKind::task;
+    s.path = p.b.pop_string();
   }
 };
 
 struct build_teach {
-  static TeachStatement build(Pieces& p) {
-    Name state = p.name();
-    return {std::move(state), p.expression()};
+  using Node = TeachStatement;
+  static void build(Pieces& p, Node& s) {
+    s.state = p.name();
+    s.coordinates = p.expression();
   }
 };
 
 struct build_define {
-  static DefineStatement build(Pieces& p) {
-    Name state = p.name();
-    return {std::move(state), p.name()};
+  using Node = DefineStatement;
+  static void build(Pieces& p, Node& s) {
+    s.state = p.name();
+    s.actuator = p.name();
   }
 };
 
 struct build_move {
-  static MoveStatement build(Pieces& p) {
-    MoveStatement move;
+  using Node = MoveStatement;
+  static void build(Pieces& p, Node& move) {
     move.actuator = p.name();
     move.straight = p.has(ProgramBuilder::straight);
     if (p.name_count() >= 2) move.target = p.name();
     if (p.has(ProgramBuilder::indexed)) move.indexed_by = p.name();
-    if (p.has(ProgramBuilder::steps)) move.steps = std::make_unique<Expression>(p.expression());
-    if (p.has(ProgramBuilder::moved_by)) move.by = std::make_unique<Expression>(p.expression());
+    if (p.has(ProgramBuilder::steps)) move.steps = p.boxed_expression();
+    if (p.has(ProgramBuilder::moved_by)) move.by = p.boxed_expression();
     move.conditions = take_since(p.b.conditions, p.frame.conditions);
-    return move;
   }
 };
 
 struct build_end_indexing {
-  static EndIndexingStatement build(Pieces& p) { return {p.name()}; }
+  using Node = EndIndexingStatement;
+  static void build(Pieces& p, Node& s) { s.state = p.name(); }
 };
 
 struct build_feed_forward {
-  static FeedForwardStatement build(Pieces& p) {
-    Name attribute = p.name();
-    Name sensor = p.name();
-    Name state = p.name();
-    return {std::move(attribute), std::move(sensor), p.expression(), std::move(state)};
+  using Node = FeedForwardStatement;
+  static void build(Pieces& p, Node& s) {
+    s.attribute = p.name();
+    s.sensor = p.name();
+    s.state = p.name();
+    s.setpoint = p.expression();
   }
 };
 
 struct build_shift {
-  static ShiftStatement build(Pieces& p) {
-    Name state = p.name();
-    return {std::move(state), p.expression()};
+  using Node = ShiftStatement;
+  static void build(Pieces& p, Node& s) {
+    s.state = p.name();
+    s.by = p.expression();
   }
 };
 
 struct build_index {
-  static IndexStatement build(Pieces& p) {
-    Name state = p.name();
-    return {std::move(state), p.name()};
+  using Node = IndexStatement;
+  static void build(Pieces& p, Node& s) {
+    s.state = p.name();
+    s.index = p.name();
   }
 };
 
-template <typename Node>
+template <typename Kind>
 struct build_actuator_and_value {
-  static Node build(Pieces& p) {
-    Name actuator = p.name();
-    return {std::move(actuator), p.expression()};
+  using Node = Kind;
+  static void build(Pieces& p, Node& s) {
+    s.actuator = p.name();
+    s.value = p.expression();
   }
 };
 
-template <typename Node>
+template <typename Kind, Name Kind::*name>
 struct build_one_name {
-  static Node build(Pieces& p) { return {p.name()}; }
+  using Node = Kind;
+  static void build(Pieces& p, Node& s) { s.*name = p.name(); }
 };
 
 struct build_let {
-  static LetStatement build(Pieces& p) {
-    Name variable = p.name();
-    return {std::move(variable), p.expression()};
+  using Node = LetStatement;
+  static void build(Pieces& p, Node& s) {
+    s.variable = p.name();
+    s.value = p.expression();
   }
 };
 
 struct build_print {
-  static PrintStatement build(Pieces& p) { return {take_since(p.b.print_items, p.frame.print_items)}; }
+  using Node = PrintStatement;
+  static void build(Pieces& p, Node& s) { s.items = take_since(p.b.print_items, p.frame.print_items); }
 };
 
 struct build_abort {
-  static AbortStatement build(Pieces& p) { return {p.b.pop_string()}; }
+  using Node = AbortStatement;
+  static void build(Pieces& p, Node& s) { s.message = p.b.pop_string(); }
 };
 
 struct build_wait {
-  static WaitStatement build(Pieces& p) { return {p.expression()}; }
+  using Node = WaitStatement;
+  static void build(Pieces& p, Node& s) { s.seconds = p.expression(); }
 };
 
-template <typename Node>
+template <typename Kind, Name Kind::*name, Expression Kind::*vector>
 struct build_name_and_vector {
-  static Node build(Pieces& p) {
-    Name name = p.name();
-    return {std::move(name), p.expression()};
+  using Node = Kind;
+  static void build(Pieces& p, Node& s) {
+    s.*name = p.name();
+    s.*vector = p.expression();
   }
 };
 
 struct build_system_noise {
-  static SimulateSystemNoiseStatement build(Pieces& p) {
-    SimulateSystemNoiseStatement s{p.name(), p.expression(), nullptr};
-    if (p.expression_count() == 2) s.mean = std::make_unique<Expression>(p.expression());
-    return s;
+  using Node = SimulateSystemNoiseStatement;
+  static void build(Pieces& p, Node& s) {
+    s.state = p.name();
+    s.variance = p.expression();
+    if (p.expression_count() == 2) s.mean = p.boxed_expression();
   }
 };
 
@@ -452,20 +475,20 @@ template <> struct action<r::shift_statement> : statement_action<build_shift> {}
 template <> struct action<r::index_statement> : statement_action<build_index> {};
 template <> struct action<r::set_speed> : statement_action<build_actuator_and_value<SetSpeedStatement>> {};
 template <> struct action<r::set_acceleration> : statement_action<build_actuator_and_value<SetAccelerationStatement>> {};
-template <> struct action<r::initialize_statement> : statement_action<build_one_name<InitializeStatement>> {};
-template <> struct action<r::halt_statement> : statement_action<build_one_name<HaltStatement>> {};
-template <> struct action<r::emergency_statement> : statement_action<build_one_name<EmergencyStopStatement>> {};
+template <> struct action<r::initialize_statement> : statement_action<build_one_name<InitializeStatement, &InitializeStatement::actuator>> {};
+template <> struct action<r::halt_statement> : statement_action<build_one_name<HaltStatement, &HaltStatement::actuator>> {};
+template <> struct action<r::emergency_statement> : statement_action<build_one_name<EmergencyStopStatement, &EmergencyStopStatement::actuator>> {};
 template <> struct action<r::let_statement> : statement_action<build_let> {};
 template <> struct action<r::print_statement> : statement_action<build_print> {};
-template <> struct action<r::perform_statement> : statement_action<build_one_name<PerformStatement>> {};
+template <> struct action<r::perform_statement> : statement_action<build_one_name<PerformStatement, &PerformStatement::task>> {};
 template <> struct action<r::abort_statement> : statement_action<build_abort> {};
 template <> struct action<r::wait_statement> : statement_action<build_wait> {};
-template <> struct action<r::simulate_measurement> : statement_action<build_name_and_vector<SimulateMeasurementNoiseStatement>> {};
+template <> struct action<r::simulate_measurement> : statement_action<build_name_and_vector<SimulateMeasurementNoiseStatement, &SimulateMeasurementNoiseStatement::sensor, &SimulateMeasurementNoiseStatement::variance>> {};
 template <> struct action<r::simulate_system> : statement_action<build_system_noise> {};
-template <> struct action<r::simulate_actuator> : statement_action<build_name_and_vector<SimulateActuatorNoiseStatement>> {};
-template <> struct action<r::simulate_offset> : statement_action<build_name_and_vector<SimulateOffsetStatement>> {};
-template <> struct action<r::simulate_failure> : statement_action<build_one_name<SimulateFailureStatement>> {};
-template <> struct action<r::simulate_recovery> : statement_action<build_one_name<SimulateRecoveryStatement>> {};
+template <> struct action<r::simulate_actuator> : statement_action<build_name_and_vector<SimulateActuatorNoiseStatement, &SimulateActuatorNoiseStatement::actuator, &SimulateActuatorNoiseStatement::variance>> {};
+template <> struct action<r::simulate_offset> : statement_action<build_name_and_vector<SimulateOffsetStatement, &SimulateOffsetStatement::state, &SimulateOffsetStatement::offset>> {};
+template <> struct action<r::simulate_failure> : statement_action<build_one_name<SimulateFailureStatement, &SimulateFailureStatement::sensor>> {};
+template <> struct action<r::simulate_recovery> : statement_action<build_one_name<SimulateRecoveryStatement, &SimulateRecoveryStatement::sensor>> {};
 // clang-format on
 
 template <>
@@ -475,7 +498,10 @@ struct action<r::print_string> {
 
 template <>
 struct action<r::print_expression> {
-  static void apply0(ProgramBuilder& b) { b.print_items.emplace_back(b.pop_expression()); }
+  static void apply0(ProgramBuilder& b) {
+    b.print_items.emplace_back(std::in_place_type<Expression>, std::move(b.expressions.back()));
+    b.expressions.pop_back();
+  }
 };
 
 // Block statements: the header's pieces, then one finished body per branch.
@@ -486,50 +512,57 @@ struct block_statement_action {
       return;  // the header's error is reported; the control drops the rest
     Pieces pieces(b);
     std::vector<Block> bodies = take_since(b.done_blocks, pieces.frame.done_blocks);
-    auto node = Build::build(pieces, bodies);
+    Build::build(pieces, bodies, b.finish<typename Build::Node>());
     pieces.done();
-    b.finish(std::move(node));
   }
 };
 
 struct build_if {
-  static IfStatement build(Pieces& p, std::vector<Block>& bodies) {
-    IfStatement s;
+  using Node = IfStatement;
+  static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
     const std::size_t tests = p.expression_count();
-    for (std::size_t i = 0; i < tests; ++i)
-      s.branches.push_back(IfBranch{p.expression(), std::move(bodies[i])});
+    s.branches.reserve(tests);
+    for (std::size_t i = 0; i < tests; ++i) {
+      IfBranch& branch = s.branches.emplace_back();
+      branch.test = p.expression();
+      branch.body = std::move(bodies[i]);
+    }
     if (bodies.size() > tests) s.else_body = std::move(bodies.back());
-    return s;
   }
 };
 
 struct build_repeat {
-  static RepeatStatement build(Pieces& p, std::vector<Block>& bodies) {
-    return {p.expression(), std::move(bodies.front())};
+  using Node = RepeatStatement;
+  static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
+    s.count = p.expression();
+    s.body = std::move(bodies.front());
   }
 };
 
 struct build_for {
-  static ForStatement build(Pieces& p, std::vector<Block>& bodies) {
-    ForStatement s;
+  using Node = ForStatement;
+  static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
     s.variable = p.name();
     s.from = p.expression();
     s.to = p.expression();
-    if (p.expression_count() == 3) s.step = std::make_unique<Expression>(p.expression());
+    if (p.expression_count() == 3) s.step = p.boxed_expression();
     s.body = std::move(bodies.front());
-    return s;
   }
 };
 
 struct build_while {
-  static WhileStatement build(Pieces& p, std::vector<Block>& bodies) {
-    return {p.expression(), std::move(bodies.front())};
+  using Node = WhileStatement;
+  static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
+    s.test = p.expression();
+    s.body = std::move(bodies.front());
   }
 };
 
 struct build_task {
-  static TaskStatement build(Pieces& p, std::vector<Block>& bodies) {
-    return {p.name(), std::move(bodies.front())};
+  using Node = TaskStatement;
+  static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
+    s.name = p.name();
+    s.body = std::move(bodies.front());
   }
 };
 

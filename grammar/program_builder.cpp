@@ -40,13 +40,21 @@ SourceRange ProgramBuilder::range(std::size_t begin, std::size_t end) {
   return r;
 }
 
-Name ProgramBuilder::make_name(std::size_t begin, std::size_t end) {
-  Name name{std::string(text_.substr(begin, end - begin)), {}, range(begin, end)};
-  name.key = name.spelling;
-  for (char& c : name.key) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return name;
+void ProgramBuilder::push_name(std::size_t begin, std::size_t end) {
+  // Built in place on the stack: a Name is moved only into the node that keeps it.
+  Name& name = names.emplace_back();
+  const std::string_view spelling = text_.substr(begin, end - begin);
+  name.spelling.assign(spelling);
+  name.key.resize(spelling.size());
+  std::transform(spelling.begin(), spelling.end(), name.key.begin(),
+                 [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; });
+  name.range = range(begin, end);
+}
+
+Expression& ProgramBuilder::push_expression(SourceRange range) {
+  Expression& e = expressions.emplace_back();
+  e.range = range;
+  return e;
 }
 
 void ProgramBuilder::report(std::size_t begin, std::size_t end, std::string message) {

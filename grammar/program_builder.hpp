@@ -46,7 +46,10 @@ class ProgramBuilder {
   SourceRange range(std::size_t begin, std::size_t end);
   // Positions are asked for mostly in increasing order: lines are counted on from the last one.
   SourcePosition position(std::size_t offset);
-  Name make_name(std::size_t begin, std::size_t end);
+  // Pushes the name spelled by text_[begin, end) onto `names`.
+  void push_name(std::size_t begin, std::size_t end);
+  // Pushes an expression of `range` onto `expressions`, its node still to be set.
+  Expression& push_expression(SourceRange range);
 
   void report(std::size_t begin, std::size_t end, std::string message);
   void report_at(SourceRange range, std::string message);
@@ -69,10 +72,13 @@ class ProgramBuilder {
   Name pop_name();
   StringLiteral pop_string();
   // The statement that began at frame().begin and ended at `statement_end`, appended to the block
-  // being filled.
+  // being filled; returns its node to fill.
+  // The node is built in place, so that its names and expressions are moved once, from the stacks.
   template <typename Node>
-  void finish(Node&& node) {
-    statements.emplace_back(range(frame().begin, statement_end), std::forward<Node>(node));
+  Node& finish() {
+    Statement& s = statements.emplace_back();
+    s.range = range(frame().begin, statement_end);
+    return s.node.template emplace<Node>();
   }
   // A body begins: the statements from here on are its own.
   void open_body() { body_marks.push_back(statements.size()); }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
@@ -45,44 +46,66 @@ class Checker {
         variables_(context.variables.begin(), context.variables.end()),
         known_tasks_(context.tasks.begin(), context.tasks.end()) {}
 
+  // One walk over the program. A name may be used before the statement that defines it (a LET
+  // further down, a TASK at the end), so a use not yet defined leaves a place in the diagnostics,
+  // filled or dropped once the walk has seen every definition: the diagnostics come out in the
+  // order of a walk that had collected the definitions first.
   void run(const Program& program) {
-    collect(program.statements);
+    const std::size_t first = diagnostics_.size();
     block(program.statements);
+    resolve_pending(first);
   }
 
  private:
   // --- What the program itself defines -----------------------------------------------------------
 
-  void collect(const Block& statements) {
-    for (const Statement& s : statements) {
-      if (const auto* let = std::get_if<LetStatement>(&s.node)) variables_.insert(let->variable.key);
-      if (const auto* loop = std::get_if<ForStatement>(&s.node)) variables_.insert(loop->variable.key);
-      if (const auto* task = std::get_if<TaskStatement>(&s.node)) {
-        const auto [it, inserted] = tasks_.emplace(task->name.key, &task->name);
-        if (!inserted) {
-          Diagnostic d =
-              make_error(task->name.range, fmt::format("task `{}` is defined twice", task->name.spelling));
-          d.notes.push_back(make_note(it->second->range, "the first definition is here"));
-          diagnostics_.push_back(std::move(d));
-        }
+  void define(const Statement& s) {
+    if (const auto* let = std::get_if<LetStatement>(&s.node)) variables_.insert(let->variable.key);
+    if (const auto* loop = std::get_if<ForStatement>(&s.node)) variables_.insert(loop->variable.key);
+    if (const auto* task = std::get_if<TaskStatement>(&s.node)) {
+      const auto [it, inserted] = tasks_.emplace(task->name.key, &task->name);
+      if (!inserted) {
+        Diagnostic d =
+            make_error(task->name.range, fmt::format("task `{}` is defined twice", task->name.spelling));
+        d.notes.push_back(make_note(it->second->range, "the first definition is here"));
+        twice_defined_tasks_.push_back(std::move(d));
       }
-      for_each_body(s, [this](const Block& b) { collect(b); });
     }
   }
 
-  template <class F>
-  static void for_each_body(const Statement& s, F&& f) {
-    std::visit(
-        [&f](const auto& node) {
-          using Node = std::decay_t<decltype(node)>;
-          if constexpr (std::is_same_v<Node, IfStatement>) {
-            for (const IfBranch& b : node.branches) f(b.body);
-            if (node.else_body) f(*node.else_body);
-          } else if constexpr (requires { node.body; }) {
-            f(node.body);
-          }
-        },
-        s.node);
+  // A use of a variable or task not defined (yet) where the walk met it.
+  struct Pending {
+    std::size_t at;  // its place in diagnostics_
+    const Name* name;
+    bool task;  // PERFORM, else a variable
+  };
+
+  void leave_place(const Name& name, bool task) {
+    pending_.push_back(Pending{diagnostics_.size(), &name, task});
+    diagnostics_.emplace_back();
+  }
+
+  void resolve_pending(std::size_t first) {
+    std::vector<bool> drop(diagnostics_.size() - first, false);
+    for (const Pending& p : pending_) {
+      std::optional<Diagnostic> d = p.task ? unknown_task(*p.name) : unassigned_variable(*p.name);
+      if (d) {
+        diagnostics_[p.at] = std::move(*d);
+      } else {
+        drop[p.at - first] = true;
+      }
+    }
+    std::size_t kept = first;
+    for (std::size_t i = first; i < diagnostics_.size(); ++i) {
+      if (drop[i - first]) continue;
+      if (kept != i) diagnostics_[kept] = std::move(diagnostics_[i]);
+      ++kept;
+    }
+    diagnostics_.resize(kept);
+    // The tasks defined twice come first, as found by a walk that collected the definitions first.
+    diagnostics_.insert(diagnostics_.begin() + static_cast<std::ptrdiff_t>(first),
+                        std::make_move_iterator(twice_defined_tasks_.begin()),
+                        std::make_move_iterator(twice_defined_tasks_.end()));
   }
 
   // --- Names of the cell ---------------------------------------------------------------------------
@@ -173,8 +196,15 @@ class Checker {
 
   enum class Want { number, test, vector };
 
+  bool assigned(const std::string& key) const { return key == "cycle" || variables_.count(key) != 0; }
+
   void variable(const Name& name) {
-    if (name.key == "cycle" || variables_.count(name.key)) return;
+    if (!assigned(name.key)) leave_place(name, false);
+  }
+
+  // Once every LET and FOR is known.
+  std::optional<Diagnostic> unassigned_variable(const Name& name) const {
+    if (assigned(name.key)) return std::nullopt;
     std::string message =
         fmt::format("variable `{}` is never assigned (no `LET` or `FOR` gives it a value)", name.spelling);
     Diagnostic d = make_error(name.range, "");
@@ -194,7 +224,7 @@ class Checker {
     candidates.push_back("cycle");
     message += suggestion(name.spelling, candidates);
     d.message = std::move(message);
-    diagnostics_.push_back(std::move(d));
+    return d;
   }
 
   void of(const OfExpression& of) {
@@ -336,6 +366,7 @@ class Checker {
   }
 
   void statement(const Statement& s) {
+    define(s);
     std::visit([&](const auto& node) { check(node); }, s.node);
   }
 
@@ -435,12 +466,17 @@ class Checker {
     block(n.body);
   }
   void check(const TaskStatement& n) { block(n.body); }
+  bool known_task(const std::string& key) const { return tasks_.count(key) || known_tasks_.count(key); }
   void check(const PerformStatement& n) {
-    if (tasks_.count(n.task.key) || known_tasks_.count(n.task.key)) return;
+    if (!known_task(n.task.key)) leave_place(n.task, true);
+  }
+  // Once every TASK is known.
+  std::optional<Diagnostic> unknown_task(const Name& task) const {
+    if (known_task(task.key)) return std::nullopt;
     std::vector<std::string> names;
     for (const auto& [key, name] : tasks_) names.push_back(name->spelling);
-    error(n.task.range,
-          fmt::format("unknown task `{}`{}", n.task.spelling, suggestion(n.task.spelling, names)));
+    return make_error(task.range,
+                      fmt::format("unknown task `{}`{}", task.spelling, suggestion(task.spelling, names)));
   }
   void check(const AbortStatement&) {}
   void check(const WaitStatement& n) {
@@ -529,6 +565,8 @@ class Checker {
   std::unordered_map<std::string, const Name*> tasks_;
   std::set<std::string> known_tasks_;
   std::set<std::string> warned_pairs_;
+  std::vector<Pending> pending_;
+  std::vector<Diagnostic> twice_defined_tasks_;
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
   std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
 };
