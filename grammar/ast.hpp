@@ -93,6 +93,24 @@ struct Expression {
       node;
 };
 
+// An expression a statement holds out of line, because the statement holds several (FOR's bounds,
+// FEED-FORWARD's setpoint with its three names): held inline they would make every Statement, the
+// element of every block, as large as the largest. Reads as the expression it holds.
+class OutOfLine {
+ public:
+  OutOfLine() : expression_(std::make_unique<Expression>()) {}
+  OutOfLine& operator=(Expression&& expression) {
+    *expression_ = std::move(expression);
+    return *this;
+  }
+  operator const Expression&() const { return *expression_; }  // implicit: a field that reads as its value
+  const Expression& operator*() const { return *expression_; }
+  const Expression* operator->() const { return expression_.get(); }
+
+ private:
+  std::unique_ptr<Expression> expression_;  // never null but when moved from
+};
+
 // `"text"` with its escapes resolved.
 struct StringLiteral {
   std::string value;
@@ -159,7 +177,7 @@ struct EndIndexingStatement {
 struct FeedForwardStatement {
   Name attribute;
   Name sensor;
-  Expression setpoint;
+  OutOfLine setpoint;
   Name state;
 };
 
@@ -232,8 +250,8 @@ struct RepeatStatement {
 // `FOR variable FROM from TO to [STEP step] ... END FOR`, inclusive bounds.
 struct ForStatement {
   Name variable;
-  Expression from;
-  Expression to;
+  OutOfLine from;
+  OutOfLine to;
   std::unique_ptr<Expression> step;  // or null: step 1
   Block body;
 };

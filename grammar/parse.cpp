@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cstdint>
 #include <type_traits>
 
 #include <fmt/format.h>
@@ -41,6 +42,31 @@ SourceRange span(const SourceRange& first, const SourceRange& last) {
   return {first.file, first.begin, last.end};
 }
 
+// Most numbers in programs are short decimals (`128`, `-43.25`, `.5`): with at most 15 digits and
+// no exponent, the digits as an integer m < 2^53 and 10^k are exact doubles, so m / 10^k, rounded
+// once, is the correctly rounded value from_chars gives (Clinger's fast path). Others: false.
+bool simple_number(std::string_view text, double& value) {
+  static constexpr double powers_of_ten[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                             1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  if (text.size() > 16) return false;  // 15 digits and a point
+  std::uint64_t digits = 0;
+  int decimals = 0;
+  bool point = false;
+  for (const char c : text) {
+    if (c >= '0' && c <= '9') {
+      digits = digits * 10 + static_cast<std::uint64_t>(c - '0');
+      decimals += point ? 1 : 0;
+    } else if (c == '.' && !point) {
+      point = true;
+    } else {
+      return false;  // an exponent
+    }
+  }
+  if (text.size() - (point ? 1 : 0) > 15) return false;
+  value = static_cast<double>(digits) / powers_of_ten[decimals];
+  return true;
+}
+
 template <typename T>
 std::vector<T> take_since(std::vector<T>& stack, std::size_t mark) {
   std::vector<T> items(std::make_move_iterator(stack.begin() + static_cast<std::ptrdiff_t>(mark)),
@@ -67,6 +93,11 @@ struct action<r::number> {
   template <typename ActionInput>
   static void apply(const ActionInput& in, ProgramBuilder& b) {
     double value = 0.0;
+    if (simple_number(in.string_view(), value)) {
+      Expression& number = b.push_expression(b.range(begin_of(in, b), b.offset(in.end())));
+      number.node.emplace<NumberLiteral>(value);
+      return;
+    }
     const auto [end, error] = std::from_chars(in.begin(), in.end(), value);
     if (error != std::errc() || end != in.end()) {
       b.report(begin_of(in, b), b.offset(in.end()),

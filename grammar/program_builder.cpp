@@ -26,12 +26,14 @@ std::size_t ProgramBuilder::trim_back(std::size_t offset) const {
   return offset;
 }
 
-SourcePosition ProgramBuilder::position(std::size_t offset) {
+SourcePosition ProgramBuilder::position_beyond(std::size_t offset) {
   offset = std::min(offset, text_.size());
   const std::vector<std::size_t>& starts = source_.line_starts();
   if (offset < starts[line_index_]) return source_.position(offset);  // behind the cursor: rare
   while (line_index_ + 1 < starts.size() && starts[line_index_ + 1] <= offset) ++line_index_;
-  return {static_cast<int>(line_index_) + 1, static_cast<int>(offset - starts[line_index_]) + 1};
+  line_begin_ = starts[line_index_];
+  line_end_ = line_index_ + 1 < starts.size() ? starts[line_index_ + 1] : text_.size();
+  return {static_cast<int>(line_index_) + 1, static_cast<int>(offset - line_begin_) + 1};
 }
 
 SourceRange ProgramBuilder::range(std::size_t begin, std::size_t end) {
@@ -44,10 +46,11 @@ void ProgramBuilder::push_name(std::size_t begin, std::size_t end) {
   // Built in place on the stack: a Name is moved only into the node that keeps it.
   Name& name = names.emplace_back();
   const std::string_view spelling = text_.substr(begin, end - begin);
-  name.spelling.assign(spelling);
-  name.key.resize(spelling.size());
-  std::transform(spelling.begin(), spelling.end(), name.key.begin(),
-                 [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; });
+  name.spelling.append(spelling);  // both empty: append is the short way to fill them
+  name.key.append(spelling);
+  for (char& c : name.key) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
   name.range = range(begin, end);
 }
 

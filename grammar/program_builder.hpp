@@ -44,8 +44,14 @@ class ProgramBuilder {
   // `offset` moved back over the blanks before it: where the last token ended.
   std::size_t trim_back(std::size_t offset) const;
   SourceRange range(std::size_t begin, std::size_t end);
-  // Positions are asked for mostly in increasing order: lines are counted on from the last one.
-  SourcePosition position(std::size_t offset);
+  // Positions are asked for mostly in increasing order, most on the line of the one before: lines
+  // are counted on from the last one.
+  SourcePosition position(std::size_t offset) {
+    if (offset >= line_begin_ && offset < line_end_) {
+      return {static_cast<int>(line_index_) + 1, static_cast<int>(offset - line_begin_) + 1};
+    }
+    return position_beyond(offset);
+  }
   // Pushes the name spelled by text_[begin, end) onto `names`.
   void push_name(std::size_t begin, std::size_t end);
   // Pushes an expression of `range` onto `expressions`, its node still to be set.
@@ -109,7 +115,11 @@ class ProgramBuilder {
   std::string_view text_;
   std::vector<Frame> frames_;
   std::vector<Diagnostic> diagnostics_;
+  SourcePosition position_beyond(std::size_t offset);
+
   std::size_t line_index_ = 0;  // the line of the last position asked for, 0-based
+  std::size_t line_begin_ = 0;  // where that line begins
+  std::size_t line_end_ = 0;    // where the next begins (the end of the text on the last line)
 };
 
 }  // namespace slp

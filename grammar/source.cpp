@@ -32,7 +32,17 @@ FileName::FileName(std::string_view name) : name_(intern(name)) {}
 
 FileName::FileName(const std::shared_ptr<const std::string>& name) : name_(name ? intern(*name) : nullptr) {}
 
-SourceFile::SourceFile(std::string name, std::string text) : name_(name), text_(std::move(text)) {
+SourceFile::SourceFile(std::string name, std::string text)
+    : name_(name), owned_text_(std::move(text)), text_(owned_text_) {
+  index_lines();
+}
+
+SourceFile::SourceFile(std::string name, std::string_view text, std::shared_ptr<const void> keeper)
+    : name_(name), keeper_(std::move(keeper)), text_(text) {
+  index_lines();
+}
+
+void SourceFile::index_lines() {
   line_starts_.push_back(0);
   const char* const begin = text_.data();
   const char* const end = begin + text_.size();
@@ -47,7 +57,7 @@ std::string_view SourceFile::line(int line) const {
   const std::size_t begin = line_starts_[static_cast<std::size_t>(line - 1)];
   std::size_t end = line < line_count() ? line_starts_[static_cast<std::size_t>(line)] - 1 : text_.size();
   if (end > begin && text_[end - 1] == '\r') --end;
-  return std::string_view(text_).substr(begin, end - begin);
+  return text_.substr(begin, end - begin);
 }
 
 SourcePosition SourceFile::position(std::size_t offset) const {
@@ -63,6 +73,12 @@ SourceRange SourceFile::range(std::size_t begin_offset, std::size_t end_offset) 
 
 const SourceFile& SourceMap::add(std::string name, std::string text) {
   files_.push_back(std::make_unique<SourceFile>(std::move(name), std::move(text)));
+  return *files_.back();
+}
+
+const SourceFile& SourceMap::add(std::string name, std::string_view text,
+                                 std::shared_ptr<const void> keeper) {
+  files_.push_back(std::make_unique<SourceFile>(std::move(name), text, std::move(keeper)));
   return *files_.back();
 }
 

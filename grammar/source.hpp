@@ -44,9 +44,13 @@ struct SourceRange {
 class SourceFile {
  public:
   SourceFile(std::string name, std::string text);
+  // Text held elsewhere (a file mapped into memory), kept by `keeper` as long as the SourceFile.
+  SourceFile(std::string name, std::string_view text, std::shared_ptr<const void> keeper);
+  SourceFile(const SourceFile&) = delete;  // text() may view the file's own string
+  SourceFile& operator=(const SourceFile&) = delete;
 
   FileName name() const { return name_; }
-  const std::string& text() const { return text_; }
+  std::string_view text() const { return text_; }
   int line_count() const { return static_cast<int>(line_starts_.size()); }
   // Where each line begins: 0, then one past each line break.
   const std::vector<std::size_t>& line_starts() const { return line_starts_; }
@@ -57,8 +61,12 @@ class SourceFile {
   SourceRange range(std::size_t begin_offset, std::size_t end_offset) const;
 
  private:
+  void index_lines();
+
   FileName name_;
-  std::string text_;
+  std::string owned_text_;
+  std::shared_ptr<const void> keeper_;
+  std::string_view text_;  // owned_text_, or text kept by keeper_
   std::vector<std::size_t> line_starts_;
 };
 
@@ -66,6 +74,7 @@ class SourceFile {
 class SourceMap {
  public:
   const SourceFile& add(std::string name, std::string text);
+  const SourceFile& add(std::string name, std::string_view text, std::shared_ptr<const void> keeper);
   const SourceFile* find(std::string_view name) const;
 
  private:

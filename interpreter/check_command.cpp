@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <ostream>
 #include <utility>
 
@@ -23,17 +24,22 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err,
   bool unreadable = false;
   bool errors = false;
   for (const std::string& name : options.files) {
-    FileText file = read_file_text(name);
-    if (!file.text) {
-      err << fmt::format("slp check: cannot read `{}`: {}\n", name, file.error);
-      unreadable = true;
-      continue;
-    }
     const std::string display_name = name == "-" ? "<stdin>" : name;
-    const SourceFile& source = sources.add(display_name, std::move(*file.text));
+    const SourceFile* source = nullptr;
+    if (std::optional<MappedText> mapped = map_file_text(name)) {
+      source = &sources.add(display_name, mapped->text, std::move(mapped->keeper));
+    } else {
+      FileText file = read_file_text(name);
+      if (!file.text) {
+        err << fmt::format("slp check: cannot read `{}`: {}\n", name, file.error);
+        unreadable = true;
+        continue;
+      }
+      source = &sources.add(display_name, std::move(*file.text));
+    }
     const std::filesystem::path folder =
         name == "-" ? std::filesystem::current_path() : std::filesystem::path(name).parent_path();
-    CheckedProgram checked = check_program_file(source, folder, options.definitions, sources);
+    CheckedProgram checked = check_program_file(*source, folder, options.definitions, sources);
     unreadable = unreadable || checked.unreadable_definition_file;
     const bool file_errors = has_errors(checked.diagnostics);
     errors = errors || file_errors;

@@ -1,5 +1,10 @@
 #include "interpreter/file_io.hpp"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -32,6 +37,23 @@ FileText read_file_text(const std::string& path) {
   }
   if (in.bad()) return {std::nullopt, std::strerror(errno)};
   return {std::move(text), {}};
+}
+
+std::optional<MappedText> map_file_text(const std::string& path) {
+  constexpr off_t smallest = off_t(64) << 10;  // below this a read is as cheap
+  if (path == "-") return std::nullopt;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct stat st {};
+  void* mapped = MAP_FAILED;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= smallest) {
+    mapped = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+  }
+  ::close(fd);  // the mapping keeps the file
+  if (mapped == MAP_FAILED) return std::nullopt;
+  const auto size = static_cast<std::size_t>(st.st_size);
+  std::shared_ptr<const void> keeper(mapped, [size](const void* p) { ::munmap(const_cast<void*>(p), size); });
+  return MappedText{std::string_view(static_cast<const char*>(mapped), size), std::move(keeper)};
 }
 
 }  // namespace slp

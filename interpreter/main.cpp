@@ -24,6 +24,13 @@ void prepare_heap() {
   const std::uintptr_t end = (begin + reserve) & ~(huge_page - 1);
   if (end > aligned) madvise(reinterpret_cast<void*>(aligned), end - aligned, MADV_HUGEPAGE);
   std::free(block);
+  // Below `aligned` the heap has small pages: the program's text and the first megabyte of its
+  // tree would be faulted in 4 KiB at a time there. A never-touched filler keeps the allocations
+  // from here on above it (its pages stay unmapped, so it costs no memory).
+  constexpr std::size_t chunk_header = 2 * sizeof(std::size_t);
+  if (aligned - begin > 2 * chunk_header) {
+    [[maybe_unused]] volatile void* filler = std::malloc(aligned - begin - chunk_header);
+  }
 }
 
 }  // namespace

@@ -162,11 +162,11 @@ class Checker {
   }
 
   void attribute(const Sensor& s, const Name& name) {
-    if (s.attribute_index(name.key)) return;
+    if (attribute_index(s, name.key)) return;
     std::vector<std::string> own;
     for (const Attribute& a : s.attributes()) own.push_back(a.name);
     for (const Sensor& other : task_->sensors()) {
-      if (&other != &s && other.attribute_index(name.key)) {
+      if (&other != &s && attribute_index(other, name.key)) {
         error(name.range, fmt::format("`{}` is an attribute of `{}`, not of `{}` (whose attributes are {})",
                                       name.spelling, other.name(), s.name(), fmt::join(own, ", ")));
         return;
@@ -337,7 +337,7 @@ class Checker {
       if (s) {
         attribute(*s, c->attribute);
         if (a && can_servo(*a, *s)) {
-          if (const auto index = s->attribute_index(c->attribute.key); index && target) {
+          if (const auto index = attribute_index(*s, c->attribute.key); index && target) {
             pair_gain(*a, *target, *s, *index, c->sensor.range);
           }
         } else if (a) {
@@ -356,6 +356,13 @@ class Checker {
         diagnostics_.push_back(std::move(d));
       }
     }
+  }
+
+  // Sensor::attribute_index, asked once per sensor and attribute (it lowers every attribute's name).
+  std::optional<std::size_t> attribute_index(const Sensor& s, const std::string& key) {
+    auto& of_sensor = attribute_indices_[&s];
+    if (const auto found = of_sensor.find(key); found != of_sensor.end()) return found->second;
+    return of_sensor.emplace(key, s.attribute_index(key)).first->second;
   }
 
   // InstalledTask::can_servo, asked once per pair: the cell does not change during a check.
@@ -401,7 +408,7 @@ class Checker {
     }
     expression(n.setpoint, Want::number);
     const State* st = state(n.state);
-    const auto index = s ? s->attribute_index(n.attribute.key) : std::nullopt;
+    const auto index = s ? attribute_index(*s, n.attribute.key) : std::nullopt;
     if (s && st && index && carrier(*s)) pair_gain(*carrier(*s), *st, *s, *index, n.sensor.range);
   }
   void check(const ShiftStatement& n) {
@@ -568,6 +575,7 @@ class Checker {
   std::vector<Pending> pending_;
   std::vector<Diagnostic> twice_defined_tasks_;
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
+  std::map<const Sensor*, std::map<std::string, std::optional<std::size_t>, std::less<>>> attribute_indices_;
   std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
 };
 
