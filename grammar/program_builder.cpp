@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstring>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -26,20 +26,14 @@ std::size_t ProgramBuilder::trim_back(std::size_t offset) const {
   return offset;
 }
 
-SourcePosition ProgramBuilder::position(std::size_t offset) {
+SourcePosition ProgramBuilder::position_beyond(std::size_t offset) {
   offset = std::min(offset, text_.size());
-  if (offset < line_start_) return source_.position(offset);  // behind the cursor: rare
-  if (offset > scanned_) {
-    const char* p = text_.data() + scanned_;
-    const char* const end = text_.data() + offset;
-    while (const void* found = std::memchr(p, '\n', static_cast<std::size_t>(end - p))) {
-      p = static_cast<const char*>(found) + 1;
-      ++line_;
-      line_start_ = static_cast<std::size_t>(p - text_.data());
-    }
-    scanned_ = offset;
-  }
-  return {line_, static_cast<int>(offset - line_start_) + 1};
+  const std::vector<std::size_t>& starts = source_.line_starts();
+  if (offset < starts[line_index_]) return source_.position(offset);  // behind the cursor: rare
+  while (line_index_ + 1 < starts.size() && starts[line_index_ + 1] <= offset) ++line_index_;
+  line_begin_ = starts[line_index_];
+  line_end_ = line_index_ + 1 < starts.size() ? starts[line_index_ + 1] : text_.size();
+  return {static_cast<int>(line_index_) + 1, static_cast<int>(offset - line_begin_) + 1};
 }
 
 SourceRange ProgramBuilder::range(std::size_t begin, std::size_t end) {
@@ -48,13 +42,22 @@ SourceRange ProgramBuilder::range(std::size_t begin, std::size_t end) {
   return r;
 }
 
-Name ProgramBuilder::make_name(std::size_t begin, std::size_t end) {
-  Name name{std::string(text_.substr(begin, end - begin)), {}, range(begin, end)};
-  name.key = name.spelling;
+void ProgramBuilder::push_name(std::size_t begin, std::size_t end) {
+  // Built in place on the stack: a Name is moved only into the node that keeps it.
+  Name& name = names.emplace_back();
+  const std::string_view spelling = text_.substr(begin, end - begin);
+  name.spelling.append(spelling);  // both empty: append is the short way to fill them
+  name.key.append(spelling);
   for (char& c : name.key) {
     if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
   }
-  return name;
+  name.range = range(begin, end);
+}
+
+Expression& ProgramBuilder::push_expression(SourceRange range) {
+  Expression& e = expressions.emplace_back();
+  e.range = range;
+  return e;
 }
 
 void ProgramBuilder::report(std::size_t begin, std::size_t end, std::string message) {
@@ -121,6 +124,7 @@ void ProgramBuilder::restore_frame() {
 namespace {
 
 Block take_statements(std::vector<Statement>& statements, std::size_t mark) {
+  if (mark == 0) return std::exchange(statements, {});  // the whole stack: no statement moves
   Block block;
   block.reserve(statements.size() - mark);
   for (std::size_t i = mark; i < statements.size(); ++i) block.push_back(std::move(statements[i]));

@@ -44,9 +44,18 @@ class ProgramBuilder {
   // `offset` moved back over the blanks before it: where the last token ended.
   std::size_t trim_back(std::size_t offset) const;
   SourceRange range(std::size_t begin, std::size_t end);
-  // Positions are asked for mostly in increasing order: lines are counted on from the last one.
-  SourcePosition position(std::size_t offset);
-  Name make_name(std::size_t begin, std::size_t end);
+  // Positions are asked for mostly in increasing order, most on the line of the one before: lines
+  // are counted on from the last one.
+  SourcePosition position(std::size_t offset) {
+    if (offset >= line_begin_ && offset < line_end_) {
+      return {static_cast<int>(line_index_) + 1, static_cast<int>(offset - line_begin_) + 1};
+    }
+    return position_beyond(offset);
+  }
+  // Pushes the name spelled by text_[begin, end) onto `names`.
+  void push_name(std::size_t begin, std::size_t end);
+  // Pushes an expression of `range` onto `expressions`, its node still to be set.
+  Expression& push_expression(SourceRange range);
 
   void report(std::size_t begin, std::size_t end, std::string message);
   void report_at(SourceRange range, std::string message);
@@ -69,10 +78,13 @@ class ProgramBuilder {
   Name pop_name();
   StringLiteral pop_string();
   // The statement that began at frame().begin and ended at `statement_end`, appended to the block
-  // being filled.
+  // being filled; returns its node to fill.
+  // The node is built in place, so that its names and expressions are moved once, from the stacks.
   template <typename Node>
-  void finish(Node&& node) {
-    statements.emplace_back(range(frame().begin, statement_end), std::forward<Node>(node));
+  Node& finish() {
+    Statement& s = statements.emplace_back();
+    s.range = range(frame().begin, statement_end);
+    return s.node.template emplace<Node>();
   }
   // A body begins: the statements from here on are its own.
   void open_body() { body_marks.push_back(statements.size()); }
@@ -103,9 +115,11 @@ class ProgramBuilder {
   std::string_view text_;
   std::vector<Frame> frames_;
   std::vector<Diagnostic> diagnostics_;
-  std::size_t scanned_ = 0;     // offsets before this have had their line breaks counted
-  std::size_t line_start_ = 0;  // where the line containing `scanned_` starts
-  int line_ = 1;
+  SourcePosition position_beyond(std::size_t offset);
+
+  std::size_t line_index_ = 0;  // the line of the last position asked for, 0-based
+  std::size_t line_begin_ = 0;  // where that line begins
+  std::size_t line_end_ = 0;    // where the next begins (the end of the text on the last line)
 };
 
 }  // namespace slp

@@ -2,10 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 #include <unordered_map>
+#include <utility>
 
 #include "interpreter/expression_eval.hpp"
 #include "interpreter/suggest.hpp"
@@ -41,44 +46,66 @@ class Checker {
         variables_(context.variables.begin(), context.variables.end()),
         known_tasks_(context.tasks.begin(), context.tasks.end()) {}
 
+  // One walk over the program. A name may be used before the statement that defines it (a LET
+  // further down, a TASK at the end), so a use not yet defined leaves a place in the diagnostics,
+  // filled or dropped once the walk has seen every definition: the diagnostics come out in the
+  // order of a walk that had collected the definitions first.
   void run(const Program& program) {
-    collect(program.statements);
+    const std::size_t first = diagnostics_.size();
     block(program.statements);
+    resolve_pending(first);
   }
 
  private:
   // --- What the program itself defines -----------------------------------------------------------
 
-  void collect(const Block& statements) {
-    for (const Statement& s : statements) {
-      if (const auto* let = std::get_if<LetStatement>(&s.node)) variables_.insert(let->variable.key);
-      if (const auto* loop = std::get_if<ForStatement>(&s.node)) variables_.insert(loop->variable.key);
-      if (const auto* task = std::get_if<TaskStatement>(&s.node)) {
-        const auto [it, inserted] = tasks_.emplace(task->name.key, &task->name);
-        if (!inserted) {
-          Diagnostic d =
-              make_error(task->name.range, fmt::format("task `{}` is defined twice", task->name.spelling));
-          d.notes.push_back(make_note(it->second->range, "the first definition is here"));
-          diagnostics_.push_back(std::move(d));
-        }
+  void define(const Statement& s) {
+    if (const auto* let = std::get_if<LetStatement>(&s.node)) variables_.insert(let->variable.key);
+    if (const auto* loop = std::get_if<ForStatement>(&s.node)) variables_.insert(loop->variable.key);
+    if (const auto* task = std::get_if<TaskStatement>(&s.node)) {
+      const auto [it, inserted] = tasks_.emplace(task->name.key, &task->name);
+      if (!inserted) {
+        Diagnostic d =
+            make_error(task->name.range, fmt::format("task `{}` is defined twice", task->name.spelling));
+        d.notes.push_back(make_note(it->second->range, "the first definition is here"));
+        twice_defined_tasks_.push_back(std::move(d));
       }
-      for_each_body(s, [this](const Block& b) { collect(b); });
     }
   }
 
-  template <class F>
-  static void for_each_body(const Statement& s, F&& f) {
-    std::visit(
-        [&f](const auto& node) {
-          using Node = std::decay_t<decltype(node)>;
-          if constexpr (std::is_same_v<Node, IfStatement>) {
-            for (const IfBranch& b : node.branches) f(b.body);
-            if (node.else_body) f(*node.else_body);
-          } else if constexpr (requires { node.body; }) {
-            f(node.body);
-          }
-        },
-        s.node);
+  // A use of a variable or task not defined (yet) where the walk met it.
+  struct Pending {
+    std::size_t at;  // its place in diagnostics_
+    const Name* name;
+    bool task;  // PERFORM, else a variable
+  };
+
+  void leave_place(const Name& name, bool task) {
+    pending_.push_back(Pending{diagnostics_.size(), &name, task});
+    diagnostics_.emplace_back();
+  }
+
+  void resolve_pending(std::size_t first) {
+    std::vector<bool> drop(diagnostics_.size() - first, false);
+    for (const Pending& p : pending_) {
+      std::optional<Diagnostic> d = p.task ? unknown_task(*p.name) : unassigned_variable(*p.name);
+      if (d) {
+        diagnostics_[p.at] = std::move(*d);
+      } else {
+        drop[p.at - first] = true;
+      }
+    }
+    std::size_t kept = first;
+    for (std::size_t i = first; i < diagnostics_.size(); ++i) {
+      if (drop[i - first]) continue;
+      if (kept != i) diagnostics_[kept] = std::move(diagnostics_[i]);
+      ++kept;
+    }
+    diagnostics_.resize(kept);
+    // The tasks defined twice come first, as found by a walk that collected the definitions first.
+    diagnostics_.insert(diagnostics_.begin() + static_cast<std::ptrdiff_t>(first),
+                        std::make_move_iterator(twice_defined_tasks_.begin()),
+                        std::make_move_iterator(twice_defined_tasks_.end()));
   }
 
   // --- Names of the cell ---------------------------------------------------------------------------
@@ -135,11 +162,11 @@ class Checker {
   }
 
   void attribute(const Sensor& s, const Name& name) {
-    if (s.attribute_index(name.key)) return;
+    if (attribute_index(s, name.key)) return;
     std::vector<std::string> own;
     for (const Attribute& a : s.attributes()) own.push_back(a.name);
     for (const Sensor& other : task_->sensors()) {
-      if (&other != &s && other.attribute_index(name.key)) {
+      if (&other != &s && attribute_index(other, name.key)) {
         error(name.range, fmt::format("`{}` is an attribute of `{}`, not of `{}` (whose attributes are {})",
                                       name.spelling, other.name(), s.name(), fmt::join(own, ", ")));
         return;
@@ -169,8 +196,15 @@ class Checker {
 
   enum class Want { number, test, vector };
 
+  bool assigned(const std::string& key) const { return key == "cycle" || variables_.count(key) != 0; }
+
   void variable(const Name& name) {
-    if (name.key == "cycle" || variables_.count(name.key)) return;
+    if (!assigned(name.key)) leave_place(name, false);
+  }
+
+  // Once every LET and FOR is known.
+  std::optional<Diagnostic> unassigned_variable(const Name& name) const {
+    if (assigned(name.key)) return std::nullopt;
     std::string message =
         fmt::format("variable `{}` is never assigned (no `LET` or `FOR` gives it a value)", name.spelling);
     Diagnostic d = make_error(name.range, "");
@@ -190,7 +224,7 @@ class Checker {
     candidates.push_back("cycle");
     message += suggestion(name.spelling, candidates);
     d.message = std::move(message);
-    diagnostics_.push_back(std::move(d));
+    return d;
   }
 
   void of(const OfExpression& of) {
@@ -297,32 +331,49 @@ class Checker {
   }
 
   void conditions(const Actuator* a, const State* target, const std::vector<Condition>& conditions) {
-    std::unordered_map<std::string, const Condition*> seen;
-    for (const Condition& c : conditions) {
-      expression(c.value, Want::number);
-      const Sensor* s = sensor(c.sensor);
+    for (auto c = conditions.begin(); c != conditions.end(); ++c) {
+      expression(c->value, Want::number);
+      const Sensor* s = sensor(c->sensor);
       if (s) {
-        attribute(*s, c.attribute);
-        if (a && task_->can_servo(a->name(), s->name())) {
-          if (const auto index = s->attribute_index(c.attribute.key); index && target) {
-            pair_gain(*a, *target, *s, *index, c.sensor.range);
+        attribute(*s, c->attribute);
+        if (a && can_servo(*a, *s)) {
+          if (const auto index = attribute_index(*s, c->attribute.key); index && target) {
+            pair_gain(*a, *target, *s, *index, c->sensor.range);
           }
         } else if (a) {
-          servo_pair(*a, *s, c.sensor);
+          servo_pair(*a, *s, c->sensor);
         }
       }
-      const std::string key = c.attribute.key + " of " + c.sensor.key;
-      const auto [it, inserted] = seen.emplace(key, &c);
-      if (!inserted) {
-        Diagnostic d = make_error(c.range, fmt::format("`{} OF {}` is a condition twice in one `ACHIEVING`",
-                                                       c.attribute.spelling, c.sensor.spelling));
-        d.notes.push_back(make_note(it->second->range, "the first condition on it is here"));
+      // An `ACHIEVING` has a few conditions: a scan of those before finds the first on the same
+      // attribute of the same sensor.
+      const auto first = std::find_if(conditions.begin(), c, [&c](const Condition& before) {
+        return before.attribute.key == c->attribute.key && before.sensor.key == c->sensor.key;
+      });
+      if (first != c) {
+        Diagnostic d = make_error(c->range, fmt::format("`{} OF {}` is a condition twice in one `ACHIEVING`",
+                                                        c->attribute.spelling, c->sensor.spelling));
+        d.notes.push_back(make_note(first->range, "the first condition on it is here"));
         diagnostics_.push_back(std::move(d));
       }
     }
   }
 
+  // Sensor::attribute_index, asked once per sensor and attribute (it lowers every attribute's name).
+  std::optional<std::size_t> attribute_index(const Sensor& s, const std::string& key) {
+    auto& of_sensor = attribute_indices_[&s];
+    if (const auto found = of_sensor.find(key); found != of_sensor.end()) return found->second;
+    return of_sensor.emplace(key, s.attribute_index(key)).first->second;
+  }
+
+  // InstalledTask::can_servo, asked once per pair: the cell does not change during a check.
+  bool can_servo(const Actuator& a, const Sensor& s) {
+    const auto [it, inserted] = can_servo_.try_emplace({&a, &s}, false);
+    if (inserted) it->second = task_->can_servo(a.name(), s.name());
+    return it->second;
+  }
+
   void statement(const Statement& s) {
+    define(s);
     std::visit([&](const auto& node) { check(node); }, s.node);
   }
 
@@ -357,7 +408,7 @@ class Checker {
     }
     expression(n.setpoint, Want::number);
     const State* st = state(n.state);
-    const auto index = s ? s->attribute_index(n.attribute.key) : std::nullopt;
+    const auto index = s ? attribute_index(*s, n.attribute.key) : std::nullopt;
     if (s && st && index && carrier(*s)) pair_gain(*carrier(*s), *st, *s, *index, n.sensor.range);
   }
   void check(const ShiftStatement& n) {
@@ -422,12 +473,17 @@ class Checker {
     block(n.body);
   }
   void check(const TaskStatement& n) { block(n.body); }
+  bool known_task(const std::string& key) const { return tasks_.count(key) || known_tasks_.count(key); }
   void check(const PerformStatement& n) {
-    if (tasks_.count(n.task.key) || known_tasks_.count(n.task.key)) return;
+    if (!known_task(n.task.key)) leave_place(n.task, true);
+  }
+  // Once every TASK is known.
+  std::optional<Diagnostic> unknown_task(const Name& task) const {
+    if (known_task(task.key)) return std::nullopt;
     std::vector<std::string> names;
     for (const auto& [key, name] : tasks_) names.push_back(name->spelling);
-    error(n.task.range,
-          fmt::format("unknown task `{}`{}", n.task.spelling, suggestion(n.task.spelling, names)));
+    return make_error(task.range,
+                      fmt::format("unknown task `{}`{}", task.spelling, suggestion(task.spelling, names)));
   }
   void check(const AbortStatement&) {}
   void check(const WaitStatement& n) {
@@ -471,9 +527,9 @@ class Checker {
   }
 
   // The actuator a sensor is placed in the world through: the first it can servo.
-  const Actuator* carrier(const Sensor& s) const {
+  const Actuator* carrier(const Sensor& s) {
     for (const Actuator& a : task_->actuators()) {
-      if (task_->can_servo(a.name(), s.name())) return &a;
+      if (can_servo(a, s)) return &a;
     }
     return nullptr;
   }
@@ -483,6 +539,8 @@ class Checker {
   // pose, where the servo will read. Once per pair and component.
   void pair_gain(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
                  const SourceRange& where) {
+    // The gains depend on the four alone: a pair checked before has given all its warnings.
+    if (!gain_checked_.emplace(&a, &st, &s, attribute).second) return;
     const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
     if (!X_world_sensor) return;
     const std::size_t attributes[] = {attribute};
@@ -514,6 +572,11 @@ class Checker {
   std::unordered_map<std::string, const Name*> tasks_;
   std::set<std::string> known_tasks_;
   std::set<std::string> warned_pairs_;
+  std::vector<Pending> pending_;
+  std::vector<Diagnostic> twice_defined_tasks_;
+  std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
+  std::map<const Sensor*, std::map<std::string, std::optional<std::size_t>, std::less<>>> attribute_indices_;
+  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
 };
 
 }  // namespace
