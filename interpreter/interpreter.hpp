@@ -30,18 +30,18 @@ struct RunOptions {
   int cycles = 1;               // --cycles
   std::uint64_t seed = 1;       // --seed
   Weighting weighting = Weighting::adaptive;
-  std::optional<FeedbackMode> feedback;  // none: `thesis` with --weighting thesis, else `default`
+  std::optional<FeedbackMode> feedback;        // none: `thesis` with --weighting thesis, else `default`
   Estimator estimator = Estimator::published;  // --estimator (adaptive weighting only)
-  int iteration_limit = 100;             // per servo, and per WHILE loop
-  std::optional<std::string> trace;      // --trace FILE.csv
-  bool summary_json = false;             // --summary json
-  std::optional<std::string> learned;    // --learned FILE
-  bool resume = false;                   // --resume
+  int iteration_limit = 100;                   // per servo, and per WHILE loop
+  std::optional<std::string> trace;            // --trace FILE.csv
+  bool summary_json = false;                   // --summary json
+  std::optional<std::string> learned;          // --learned FILE
+  bool resume = false;                         // --resume
   bool dry_run = false;
   bool step = false;
   bool verbose = false;
-  bool report = true;  // the human report at the end of `run`
-  int jobs = 1;        // --jobs: seeds run at the same time by `--seeds`
+  bool report = true;       // the human report at the end of `run`
+  int jobs = 1;             // --jobs: seeds run at the same time by `--seeds`
   bool keep_going = false;  // --keep-going: a failing seed of `--seeds` is counted, not the end
 
   // The estimator the engine uses: `thesis` weighting is the published equations.

@@ -40,7 +40,8 @@ std::pair<std::string_view, std::string_view> split_word(std::string_view s) {
 // arithmetic (below 1e-12 mm or degrees, such as -8.7e-19 left in t by turning about o) shown as 0.
 std::string six(const Vector6& v) {
   std::string s = "(";
-  for (int i = 0; i < 6; ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", std::abs(v[i]) < 1e-12 ? 0.0 : v[i]);
+  for (int i = 0; i < 6; ++i)
+    s += fmt::format("{}{:.6g}", i ? ", " : "", std::abs(v[i]) < 1e-12 ? 0.0 : v[i]);
   return s + ")";
 }
 

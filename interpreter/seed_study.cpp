@@ -39,10 +39,10 @@ struct SeedPair {
 // One seed's run, kept until the seeds before it are reported (so the output is in seed order
 // whatever order the workers finish in).
 struct SeedRun {
-  int status = -1;  // -1: not run (a lower seed failed first)
+  int status = -1;       // -1: not run (a lower seed failed first)
   int failed_cycle = 0;  // the program cycle a failed run stopped in
-  std::string out;  // the program's PRINTs
-  std::string err;  // warnings and errors
+  std::string out;       // the program's PRINTs
+  std::string err;       // warnings and errors
   std::string trace;
   std::vector<SeedPair> pairs;
   std::vector<std::string> alarms;
@@ -71,7 +71,8 @@ SeedRun run_one_seed(const std::string& path, const RunOptions& options, std::ui
                                                  : "",
                                 pair->sensor ? pair->sensor->name() : "", pair->statistics, pair->filter});
       }
-      for (const Alarm& a : engine.alarms()) result.alarms.push_back(fmt::format("seed {}: {}", seed, a.message()));
+      for (const Alarm& a : engine.alarms())
+        result.alarms.push_back(fmt::format("seed {}: {}", seed, a.message()));
       result.simulated_time_s = engine.simulated_time_s().value_or(0.0);
     }
   }
@@ -209,7 +210,8 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
       const auto first_error = run.err.find(": error: ");
       const auto line_start = first_error == std::string::npos ? 0 : run.err.rfind('\n', first_error) + 1;
       const auto line_end = run.err.find('\n', first_error == std::string::npos ? 0 : first_error);
-      failures.push_back({seeds.first + i, run.failed_cycle, run.err.substr(line_start, line_end - line_start)});
+      failures.push_back(
+          {seeds.first + i, run.failed_cycle, run.err.substr(line_start, line_end - line_start)});
     }
     if (trace) *trace << run.trace;
     for (const SeedPair& pair : run.pairs) {

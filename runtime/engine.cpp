@@ -120,7 +120,8 @@ int Engine::Impl::make_pair(int state, int actuator, int sensor, const Eigen::Is
   const Vector6 v =
       initial_measurement_noise(X_ws.linear(), s.noise, s.is_static ? Vector6::Zero() : a.noise);
   const State* owner = state >= 0 ? state_slots[static_cast<std::size_t>(state)].state : nullptr;
-  pairs.push_back(ServoPair{owner, a.definition, s.definition, KalmanPair(u, v, options.weighting, estimator()), {}});
+  pairs.push_back(
+      ServoPair{owner, a.definition, s.definition, KalmanPair(u, v, options.weighting, estimator()), {}});
   PairWork w;
   w.sensor = sensor;
   w.state = state;

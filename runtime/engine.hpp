@@ -58,8 +58,8 @@ struct EngineOptions {
   // How adaptive weighting re-estimates u and v (kalman_pair.hpp); `thesis` weighting is the
   // published equations and always uses Estimator::published.
   Estimator estimator = Estimator::published;
-  int iteration_limit = 100;                           // moves per servo (model.md §5), >= 0
-  double alarm_factor = 5.0;                           // model.md §11: alarm above factor × initial
+  int iteration_limit = 100;  // moves per servo (model.md §5), >= 0
+  double alarm_factor = 5.0;  // model.md §11: alarm above factor × initial
   // model.md §13: when set, the learned model is written here at the end of every program cycle
   // (write a new file, fsync, rename over the old).
   std::optional<std::filesystem::path> learned_model;

@@ -62,9 +62,9 @@ struct Engine::Impl {
   // What a pair needs beyond ServoPair (which is public).
   struct PairWork {
     int sensor = -1;
-    int state = -1;              // state slot, or -1 for an (actuator, sensor) pair
-    int actuator = -1;           // the actuator of an (actuator, sensor) pair
-    int cycles = 0;              // all cycles, including those of resumed runs
+    int state = -1;                 // state slot, or -1 for an (actuator, sensor) pair
+    int actuator = -1;              // the actuator of an (actuator, sensor) pair
+    int cycles = 0;                 // all cycles, including those of resumed runs
     std::vector<Vector6> moves;     // D₁ … D_W of the current cycle (capacity kept)
     std::vector<Vector6> readings;  // y₁ … y_N: each reading's correction plus the moves before it
   };

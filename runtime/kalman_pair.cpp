@@ -51,7 +51,12 @@ std::optional<Estimator> parse_estimator(std::string_view text) {
 
 KalmanPair::KalmanPair(const Vector6& system_noise, const Vector6& measurement_noise, Weighting weighting,
                        Estimator estimator)
-    : state_{system_noise,    system_noise, measurement_noise, Vector6::Zero(), 1.0, 1.0,
+    : state_{system_noise,
+             system_noise,
+             measurement_noise,
+             Vector6::Zero(),
+             1.0,
+             1.0,
              HistoryStatistics::prior(system_noise, measurement_noise)},
       weighting_(weighting),
       estimator_(estimator),
@@ -168,7 +173,7 @@ HistoryStatistics HistoryStatistics::prior(const Vector6& system_noise, const Ve
   HistoryStatistics h;
   h.cycles[0].setOnes();
   h.squares[0] = 2.0 * system_noise + measurement_noise;  // one reading: variance X + v
-  h.within = measurement_noise;  // one degree of freedom of variance v
+  h.within = measurement_noise;                           // one degree of freedom of variance v
   h.readings = 2.0 * Vector6::Ones();
   h.start_variance = 2.0 * system_noise;
   return h;
@@ -197,7 +202,7 @@ void history_em(const HistoryStatistics& h, int i, double& X, double& v) {
       const double inverse_n = g + 1 < history_groups ? 1.0 / (g + 1) : h.inverse_readings[i] / c;
       const double noise_of_mean = v * inverse_n;  // v / N
       const double total = X + noise_of_mean;
-      const double shrink = X / total;               // E[x | ȳ] = shrink (ȳ − r̂)
+      const double shrink = X / total;                     // E[x | ȳ] = shrink (ȳ − r̂)
       const double posterior = X * noise_of_mean / total;  // Var[x | ȳ]
       X_sum += shrink * shrink * h.squares[g][i] + c * posterior;
       // E[Σⱼ (yⱼ − x)²] = within + N ((ȳ − E[x])² + Var[x]), with N = 1/inverse_n.

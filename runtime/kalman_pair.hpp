@@ -45,12 +45,12 @@ struct HistoryStatistics {
   HistoryStatistics() {
     for (int g = 0; g < history_groups; ++g) cycles[g].setZero(), squares[g].setZero();
   }
-  std::array<Vector6, history_groups> cycles;             // weighted number of cycles in each group
-  std::array<Vector6, history_groups> squares;            // their weighted Σ (ȳ − r̂)²
-  Vector6 inverse_readings = Vector6::Zero();             // weighted Σ 1/N of the last group's cycles
-  Vector6 within = Vector6::Zero();                       // weighted Σ over cycles of Σⱼ (yⱼ − ȳ)²
-  Vector6 readings = Vector6::Zero();                     // weighted Σ N
-  Vector6 start_variance = Vector6::Zero();               // X̂: the variance of a cycle's start error
+  std::array<Vector6, history_groups> cycles;   // weighted number of cycles in each group
+  std::array<Vector6, history_groups> squares;  // their weighted Σ (ȳ − r̂)²
+  Vector6 inverse_readings = Vector6::Zero();   // weighted Σ 1/N of the last group's cycles
+  Vector6 within = Vector6::Zero();             // weighted Σ over cycles of Σⱼ (yⱼ − ȳ)²
+  Vector6 readings = Vector6::Zero();           // weighted Σ N
+  Vector6 start_variance = Vector6::Zero();     // X̂: the variance of a cycle's start error
 
   // The prior as one cycle of one reading and one degree of freedom (like Y₀ = Y'₀ = 1): a start
   // error of variance P⁻ = 2u and readings of variance v.
@@ -105,7 +105,8 @@ class KalmanPair {
   //  - history: M̂ = ȳ, the mean of the yⱼ. The readings of a cycle share one start error x of
   //    variance X and each adds noise of variance v; v and X are the maximum-likelihood estimates
   //    of that model over the weighted history (EM on HistoryStatistics), which stays valid
-  //    although the servo's stopping depends on the readings; then u = X. Without readings, yⱼ = Dⱼ/K + D₁ + … + Dⱼ₋₁ is recovered from the moves.
+  //    although the servo's stopping depends on the readings; then u = X. Without readings, yⱼ = Dⱼ/K + D₁ +
+  //    … + Dⱼ₋₁ is recovered from the moves.
   CycleEstimate end_cycle(std::span<const Vector6> moves, std::span<const Vector6> readings = {});
 
   // Between the two calls, K and H of the cycle; after end_cycle, those of the last cycle.

@@ -216,8 +216,7 @@ std::string format_learned_model(const LearnedModel& model) {
         fmt::format("pair {} {} {} cycles {} P {} u {} v {} r {} Y {} Y' {} history {}\n",
                     pair.state.empty() ? std::string("-") : pair.state, pair.actuator, pair.sensor,
                     pair.cycles, numbers(f.covariance), numbers(f.system_noise), numbers(f.measurement_noise),
-                    numbers(f.mean_system_error), f.sample_weight, f.mean_weight,
-                    history_numbers(f.history));
+                    numbers(f.mean_system_error), f.sample_weight, f.mean_weight, history_numbers(f.history));
   }
   for (const auto& sensor : model.sensors) {
     text += fmt::format("sensor {} noise {}\n", sensor.name, numbers(sensor.noise));

@@ -289,7 +289,8 @@ void Engine::Impl::record_readings() {
       sum += c.touched.cwiseProduct(c.correction);
       count += c.touched;
     }
-    const Vector6 y = active.H.cwiseProduct(sum.cwiseQuotient(count.cwiseMax(Vector6::Ones())) + active.moved);
+    const Vector6 y =
+        active.H.cwiseProduct(sum.cwiseQuotient(count.cwiseMax(Vector6::Ones())) + active.moved);
     work[static_cast<std::size_t>(active.pair)].readings.push_back(y);
   }
 }

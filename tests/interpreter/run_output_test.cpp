@@ -1,8 +1,8 @@
 // The machine-readable outputs of `slp run` and `slp check` (cli.md), validated by parsing them,
 // and the learned model carried between runs.
 
-#include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <catch2/catch.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -16,8 +16,8 @@
 #include "interpreter/interpreter.hpp"
 #include "interpreter/run_report.hpp"
 #include "interpreter/seed_study.hpp"
-#include "runtime/learned_model.hpp"
 #include "json_reader.hpp"
+#include "runtime/learned_model.hpp"
 
 namespace slp {
 

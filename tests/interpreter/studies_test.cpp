@@ -1,8 +1,8 @@
 // The behaviours reference-values.md asks of the studies ("Behaviour the studies must show"), on a
 // few seeds of programs/studies; tools/studies shows them on 200 in docs/results.md.
 
-#include <catch2/catch.hpp>
 #include <unistd.h>
+#include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <array>
@@ -61,8 +61,8 @@ struct Mode {
 
 // programs/studies/NAME.slp over `seeds` seeds in `mode`, as tools/studies runs it.
 std::vector<Row> run_study(const std::string& name, int cycles, Mode mode) {
-  const std::filesystem::path trace =
-      std::filesystem::temp_directory_path() / ("slp-study-" + name + "-" + std::to_string(::getpid()) + ".csv");
+  const std::filesystem::path trace = std::filesystem::temp_directory_path() /
+                                      ("slp-study-" + name + "-" + std::to_string(::getpid()) + ".csv");
   RunOptions options;
   options.cycles = cycles;
   options.weighting = mode.weighting;
@@ -100,7 +100,8 @@ double rms_error(const std::vector<Row>& rows, const std::string& state, int com
   double sum = 0;
   int n = 0;
   for (const Row& r : rows) {
-    if (r.state == state && r.cycle >= first && r.cycle <= last) sum += r.error[component] * r.error[component], ++n;
+    if (r.state == state && r.cycle >= first && r.cycle <= last)
+      sum += r.error[component] * r.error[component], ++n;
   }
   REQUIRE(n > 0);
   return std::sqrt(sum / n);
@@ -185,7 +186,8 @@ TEST_CASE("a study gives the same numbers on the same seeds, however many jobs r
     options.jobs = jobs;
     options.summary_json = true;
     std::ostringstream out, err;
-    REQUIRE(run_seed_study(SLP_SOURCE_DIR "/programs/studies/constant_noise.slp", options, {1, 6}, out, err) == 0);
+    REQUIRE(run_seed_study(SLP_SOURCE_DIR "/programs/studies/constant_noise.slp", options, {1, 6}, out,
+                           err) == 0);
     std::string text = out.str();
     return text.substr(0, text.find("\"wall_time_s\""));  // the one figure that is not the study's
   };
