@@ -452,12 +452,44 @@ struct end_what : sor<end_indexing_statement, stray_end<kw_if>, stray_end<kw_rep
 struct end_statement : seq<kw_end, must<end_what>> {};
 struct stray_else : seq<kw_else> {};
 
+namespace detail {
+template <typename List>
+struct first_rule;
+template <typename First, typename... Rest>
+struct first_rule<type_list<First, Rest...>> {
+  using type = First;
+};
+template <typename Statement>
+inline constexpr char first_letter = first_rule<typename Statement::subs_t>::type::spelling.front();
+}  // namespace detail
+
+// `sor<Statements...>`, trying only the statements whose keyword begins with the next character:
+// the same outcome, since every statement begins with its keyword and a keyword that does not
+// match reads nothing and reports nothing, without trying two dozen keywords per statement.
+template <typename... Statements>
+struct sor_by_first_letter {
+  using rule_t = sor_by_first_letter;
+  using subs_t = type_list<Statements...>;
+
+  template <apply_mode A, rewind_mode M, template <typename...> class Action,
+            template <typename...> class Control, typename ParseInput, typename... States>
+  [[nodiscard]] static bool match(ParseInput& in, States&&... st) {
+    if (in.empty()) return false;
+    const char c = in.peek_char();
+    const char letter = c >= 'a' && c <= 'z' ? static_cast<char>(c - 'a' + 'A') : c;
+    return ((letter == detail::first_letter<Statements> &&
+             Control<Statements>::template match<A, rewind_mode::required, Action, Control>(in, st...)) ||
+            ...);
+  }
+};
+
 struct statement
-    : sor<move_statement, let_statement, print_statement, if_statement, for_statement, repeat_statement,
-          while_statement, feed_forward_statement, wait_statement, perform_statement, task_statement,
-          teach_statement, define_statement, shift_statement, index_statement, set_statement,
-          initialize_statement, halt_statement, emergency_statement, abort_statement, simulate_statement,
-          use_statement, end_statement, stray_else> {};
+    : sor_by_first_letter<move_statement, let_statement, print_statement, if_statement, for_statement,
+                          repeat_statement, while_statement, feed_forward_statement, wait_statement,
+                          perform_statement, task_statement, teach_statement, define_statement,
+                          shift_statement, index_statement, set_statement, initialize_statement,
+                          halt_statement, emergency_statement, abort_statement, simulate_statement,
+                          use_statement, end_statement, stray_else> {};
 
 struct program_item : sor<blank_line, seq<blanks, not_at<opt<comment>, eof>, top_statement>> {};
 struct program : seq<star<program_item>, end_of_file> {};
@@ -568,5 +600,8 @@ template <typename Name, bool InBlock>
 struct analyze_traits<Name, slp::program_rules::skip_statement<InBlock>> : analyze_any_traits<> {};
 template <typename Name>
 struct analyze_traits<Name, slp::program_rules::skip_header> : analyze_opt_traits<> {};
+template <typename Name, typename... Statements>
+struct analyze_traits<Name, slp::program_rules::sor_by_first_letter<Statements...>>
+    : analyze_any_traits<Statements...> {};
 
 }  // namespace tao::pegtl

@@ -37,6 +37,15 @@ std::vector<std::string> names_of(const Table& table) {
   return names;
 }
 
+// The walk reads a tree of some 25 MB once, mostly from memory rather than cache: asking for the
+// next pieces ahead (the statement after next, a vector's components, an operator's right operand)
+// hides part of the wait.
+template <class T>
+void prefetch(const T* first, std::size_t count = 1) {
+  const char* const bytes = reinterpret_cast<const char*>(first);
+  for (std::size_t at = 0; at < count * sizeof(T); at += 64) __builtin_prefetch(bytes + at);
+}
+
 class Checker {
  public:
   Checker(const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics, const CheckContext& context)
@@ -277,6 +286,7 @@ class Checker {
             const bool logical =
                 node.op == BinaryOperator::logical_and || node.op == BinaryOperator::logical_or;
             const Want operands = logical ? Want::test : Want::number;
+            prefetch(node.right.get());
             expression(*node.left, operands);
             expression(*node.right, operands);
             if (node.op == BinaryOperator::divide) {
@@ -299,6 +309,7 @@ class Checker {
               error(e.range, fmt::format("a vector has six components (x, y, z, o, a, t); this one has {}",
                                          node.components.size()));
             }
+            prefetch(node.components.data(), node.components.size());
             for (const Expression& c : node.components) expression(c, Want::number);
           }
         },
@@ -327,10 +338,14 @@ class Checker {
   // --- Statements ----------------------------------------------------------------------------------
 
   void block(const Block& statements) {
-    for (const Statement& s : statements) statement(s);
+    for (std::size_t i = 0; i < statements.size(); ++i) {
+      if (i + 2 < statements.size()) prefetch(&statements[i + 2]);
+      statement(statements[i]);
+    }
   }
 
   void conditions(const Actuator* a, const State* target, const std::vector<Condition>& conditions) {
+    prefetch(conditions.data(), conditions.size());
     for (auto c = conditions.begin(); c != conditions.end(); ++c) {
       expression(c->value, Want::number);
       const Sensor* s = sensor(c->sensor);
