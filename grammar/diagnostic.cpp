@@ -41,7 +41,7 @@ void render_one(const Diagnostic& d, const SourceMap& sources, std::string& out)
   out += fmt::format("{}:{}:{}: {}: {}\n", d.range.file_name(), d.range.begin.line, d.range.begin.column,
                      severity_name(d.severity), d.message);
   const SourceFile* file = d.range.file ? sources.find(*d.range.file) : nullptr;
-  if (!file || d.range.begin.line > file->line_count()) return;
+  if (!file || (d.range.begin.line >= 1 && !file->has_line(d.range.begin.line))) return;  // past the end
   const std::string_view line = file->line(d.range.begin.line);
   out += fmt::format("{}\n", line);
   // Keep tabs in the padding so the caret lines up under tab-indented source.

@@ -798,7 +798,7 @@ ParseResult parse(const SourceFile& source) {
   const std::string_view text = source.text();
   const std::string_view last = program_messages::previous_token(text, text.size());
   const bool continued = last == "," || last == "(" || lower_case(last) == "and";
-  const SourcePosition end = source.position(text.size());
+  const SourcePosition end = builder.position(text.size());
   result.unfinished =
       !result.diagnostics.empty() && (builder.block_open_at_end || continued) &&
       std::all_of(result.diagnostics.begin(), result.diagnostics.end(), [&](const Diagnostic& d) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <utility>
 
 #include <fmt/format.h>
@@ -26,14 +27,25 @@ std::size_t ProgramBuilder::trim_back(std::size_t offset) const {
   return offset;
 }
 
-SourcePosition ProgramBuilder::position_beyond(std::size_t offset) {
+SourcePosition ProgramBuilder::position_elsewhere(std::size_t offset) {
   offset = std::min(offset, text_.size());
-  const std::vector<std::size_t>& starts = source_.line_starts();
-  if (offset < starts[line_index_]) return source_.position(offset);  // behind the cursor: rare
-  while (line_index_ + 1 < starts.size() && starts[line_index_ + 1] <= offset) ++line_index_;
-  line_begin_ = starts[line_index_];
-  line_end_ = line_index_ + 1 < starts.size() ? starts[line_index_ + 1] : text_.size();
-  return {static_cast<int>(line_index_) + 1, static_cast<int>(offset - line_begin_) + 1};
+  if (offset > scanned_) {  // ahead: count the line breaks up to it
+    const char* p = text_.data() + scanned_;
+    const char* const end = text_.data() + offset;
+    while (const void* found = std::memchr(p, '\n', static_cast<std::size_t>(end - p))) {
+      p = static_cast<const char*>(found) + 1;
+      line_starts_.push_back(static_cast<std::size_t>(p - text_.data()));
+    }
+    // On to the end of this line: the positions asked for next are mostly on it.
+    const void* line_end = std::memchr(end, '\n', text_.size() - offset);
+    scanned_ =
+        line_end ? static_cast<std::size_t>(static_cast<const char*>(line_end) - text_.data()) : text_.size();
+    return {static_cast<int>(line_starts_.size()), static_cast<int>(offset - line_starts_.back()) + 1};
+  }
+  // Behind the last line (where a block statement began): look its line up.
+  const auto after = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
+  const auto line_index = static_cast<std::size_t>(after - line_starts_.begin()) - 1;
+  return {static_cast<int>(line_index) + 1, static_cast<int>(offset - line_starts_[line_index]) + 1};
 }
 
 SourceRange ProgramBuilder::range(std::size_t begin, std::size_t end) {

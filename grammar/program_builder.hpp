@@ -47,10 +47,10 @@ class ProgramBuilder {
   // Positions are asked for mostly in increasing order, most on the line of the one before: lines
   // are counted on from the last one.
   SourcePosition position(std::size_t offset) {
-    if (offset >= line_begin_ && offset < line_end_) {
-      return {static_cast<int>(line_index_) + 1, static_cast<int>(offset - line_begin_) + 1};
+    if (offset >= line_starts_.back() && offset <= scanned_) {
+      return {static_cast<int>(line_starts_.size()), static_cast<int>(offset - line_starts_.back()) + 1};
     }
-    return position_beyond(offset);
+    return position_elsewhere(offset);
   }
   // Pushes the name spelled by text_[begin, end) onto `names`.
   void push_name(std::size_t begin, std::size_t end);
@@ -115,11 +115,11 @@ class ProgramBuilder {
   std::string_view text_;
   std::vector<Frame> frames_;
   std::vector<Diagnostic> diagnostics_;
-  SourcePosition position_beyond(std::size_t offset);
+  SourcePosition position_elsewhere(std::size_t offset);
 
-  std::size_t line_index_ = 0;  // the line of the last position asked for, 0-based
-  std::size_t line_begin_ = 0;  // where that line begins
-  std::size_t line_end_ = 0;    // where the next begins (the end of the text on the last line)
+  // The parser's own line index, extended as it reads: the text is scanned while it is at hand.
+  std::vector<std::size_t> line_starts_{0};  // where each line begins, up to `scanned_`
+  std::size_t scanned_ = 0;  // the line breaks before this are in line_starts_; no break in between
 };
 
 }  // namespace slp

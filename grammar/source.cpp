@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <unordered_set>
 
@@ -33,35 +34,39 @@ FileName::FileName(std::string_view name) : name_(intern(name)) {}
 FileName::FileName(const std::shared_ptr<const std::string>& name) : name_(name ? intern(*name) : nullptr) {}
 
 SourceFile::SourceFile(std::string name, std::string text)
-    : name_(name), owned_text_(std::move(text)), text_(owned_text_) {
-  index_lines();
-}
+    : name_(name), owned_text_(std::move(text)), text_(owned_text_) {}
 
 SourceFile::SourceFile(std::string name, std::string_view text, std::shared_ptr<const void> keeper)
-    : name_(name), keeper_(std::move(keeper)), text_(text) {
-  index_lines();
+    : name_(name), keeper_(std::move(keeper)), text_(text) {}
+
+int SourceFile::index_lines(int lines, std::size_t offset) const {
+  const std::lock_guard<std::mutex> lock(index_mutex_);
+  const char* const begin = text_.data();
+  offset = std::min(offset, text_.size());
+  while (indexed_ < text_.size() && (static_cast<int>(line_starts_.size()) < lines || indexed_ < offset)) {
+    const void* found = std::memchr(begin + indexed_, '\n', text_.size() - indexed_);
+    indexed_ = found ? static_cast<std::size_t>(static_cast<const char*>(found) - begin) + 1 : text_.size();
+    if (found) line_starts_.push_back(indexed_);
+  }
+  return static_cast<int>(line_starts_.size());
 }
 
-void SourceFile::index_lines() {
-  line_starts_.push_back(0);
-  const char* const begin = text_.data();
-  const char* const end = begin + text_.size();
-  for (const char* p = begin; const void* found = std::memchr(p, '\n', static_cast<std::size_t>(end - p));) {
-    p = static_cast<const char*>(found) + 1;
-    line_starts_.push_back(static_cast<std::size_t>(p - begin));
-  }
-}
+int SourceFile::line_count() const { return index_lines(std::numeric_limits<int>::max()); }
 
 std::string_view SourceFile::line(int line) const {
-  if (line < 1 || line > line_count()) return {};
+  if (!has_line(line)) return {};
+  const std::lock_guard<std::mutex> lock(index_mutex_);
+  const auto known = static_cast<int>(line_starts_.size());
   const std::size_t begin = line_starts_[static_cast<std::size_t>(line - 1)];
-  std::size_t end = line < line_count() ? line_starts_[static_cast<std::size_t>(line)] - 1 : text_.size();
+  std::size_t end = line < known ? line_starts_[static_cast<std::size_t>(line)] - 1 : text_.size();
   if (end > begin && text_[end - 1] == '\r') --end;
   return text_.substr(begin, end - begin);
 }
 
 SourcePosition SourceFile::position(std::size_t offset) const {
   offset = std::min(offset, text_.size());
+  index_lines(0, offset);
+  const std::lock_guard<std::mutex> lock(index_mutex_);
   const auto after = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
   const auto line_index = static_cast<std::size_t>(after - line_starts_.begin()) - 1;
   return {static_cast<int>(line_index) + 1, static_cast<int>(offset - line_starts_[line_index]) + 1};

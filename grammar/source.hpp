@@ -2,6 +2,7 @@
 // Source text and positions in it. Every AST node and definition record carries a SourceRange.
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,7 +41,8 @@ struct SourceRange {
   }
 };
 
-// A file's name and text, with the line starts indexed so a diagnostic can quote a line.
+// A file's name and text. Its lines are indexed as far as they are asked for (a diagnostic quoting
+// line 8 of a 1 MB file scans eight lines): the parser counts lines on its own as it reads.
 class SourceFile {
  public:
   SourceFile(std::string name, std::string text);
@@ -51,9 +53,8 @@ class SourceFile {
 
   FileName name() const { return name_; }
   std::string_view text() const { return text_; }
-  int line_count() const { return static_cast<int>(line_starts_.size()); }
-  // Where each line begins: 0, then one past each line break.
-  const std::vector<std::size_t>& line_starts() const { return line_starts_; }
+  int line_count() const;
+  bool has_line(int line) const { return line >= 1 && index_lines(line + 1) >= line; }
   // The text of line `line` (1-based) without its line break; empty when out of range.
   std::string_view line(int line) const;
   // The position of byte `offset` of the text.
@@ -61,13 +62,17 @@ class SourceFile {
   SourceRange range(std::size_t begin_offset, std::size_t end_offset) const;
 
  private:
-  void index_lines();
+  // Indexes lines until `lines` are known or the text ends, and the line breaks before `offset`;
+  // returns how many lines are known.
+  int index_lines(int lines, std::size_t offset = 0) const;
 
   FileName name_;
   std::string owned_text_;
   std::shared_ptr<const void> keeper_;
-  std::string_view text_;  // owned_text_, or text kept by keeper_
-  std::vector<std::size_t> line_starts_;
+  std::string_view text_;                            // owned_text_, or text kept by keeper_
+  mutable std::mutex index_mutex_;                   // a seed study's threads share the files
+  mutable std::vector<std::size_t> line_starts_{0};  // where each known line begins
+  mutable std::size_t indexed_ = 0;                  // text before this is indexed
 };
 
 // The files a run has read, so that diagnostics pointing into any of them can quote their lines.
