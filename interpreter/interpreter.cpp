@@ -90,7 +90,16 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
   State& state(const Name& name) {
     if (State* s = states().find(name.key)) return *s;
-    throw EvaluationError(name.range, fmt::format("unknown state `{}`", name.spelling));
+    throw EvaluationError(name.range,
+                          fmt::format("unknown state `{}`: it is not in the state file and nothing has "
+                                      "taught it yet",
+                                      name.spelling));
+  }
+  // TEACH and DEFINE: a state the state file lacks is created by the first one that runs, with
+  // no departure, no system noise and no tolerance (docs/language.md), named as spelled there.
+  State& state_to_teach(const Name& name) {
+    if (State* s = states().find(name.key)) return *s;
+    return states().add(State(name.spelling, Correction(), Vector6::Zero(), Vector6::Zero()));
   }
   std::size_t attribute_of(const Sensor& s, const Name& name) {
     if (const auto i = s.attribute_index(name.key)) return *i;
@@ -135,10 +144,11 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
   void run(const UseStatement&, const Statement&) {}  // read before anything runs
   void run(const TeachStatement& n, const Statement&) {
-    engine().teach(state(n.state), Pose(vector(n.coordinates)));
+    const Pose X(vector(n.coordinates));
+    engine().teach(state_to_teach(n.state), X);
   }
   void run(const DefineStatement& n, const Statement&) {
-    engine().define_state(state(n.state), actuator(n.actuator));
+    engine().define_state(state_to_teach(n.state), actuator(n.actuator));
   }
   void run(const MoveStatement& n, const Statement&) {
     const Actuator& a = actuator(n.actuator);

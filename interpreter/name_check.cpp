@@ -160,12 +160,13 @@ class Checker {
   const State* state(const Name& name) {
     if (!states_) return nullptr;
     if (const State* s = states_->find(name.key)) return s;
+    if (taught_.count(name.key)) return nullptr;  // the program teaches it (language.md, TEACH)
     const std::string other = other_kind(name);
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a state", name.spelling, other));
     } else {
       error(name.range, fmt::format("unknown state `{}`{}", name.spelling,
-                                    suggestion(name.spelling, names_of(*states_))));
+                                    suggestion(name.spelling, state_names())));
     }
     return nullptr;
   }
@@ -394,12 +395,27 @@ class Checker {
 
   void check(const UseStatement&) {}
   void check(const TeachStatement& n) {
-    state(n.state);
+    teach(n.state);
     expression(n.coordinates, Want::vector);
   }
   void check(const DefineStatement& n) {
-    state(n.state);
+    teach(n.state);
     actuator(n.actuator);
+  }
+  // TEACH and DEFINE define a state the state file lacks (language.md: "define or overwrite"):
+  // the program may name it from there on.
+  void teach(const Name& name) {
+    if (!states_ || states_->find(name.key) || taught_.count(name.key)) return;
+    if (!other_kind(name).empty()) {
+      state(name);  // `TEACH puma AS …`: says what `puma` is
+      return;
+    }
+    taught_.emplace(name.key, name.spelling);
+  }
+  std::vector<std::string> state_names() const {
+    std::vector<std::string> names = names_of(*states_);
+    for (const auto& [key, spelling] : taught_) names.push_back(spelling);
+    return names;
   }
   void check(const MoveStatement& n) {
     const Actuator* a = actuator(n.actuator);
@@ -408,6 +424,15 @@ class Checker {
     if (n.steps) whole_count(*n.steps, "the number of steps", true);
     if (n.by) expression(*n.by, Want::vector);
     conditions(a, target, n.conditions);
+    if (n.target && !target && taught_.count(n.target->key) && !n.conditions.empty() &&
+        warned_taught_.insert(n.target->key).second) {
+      diagnostics_.push_back(make_warning(
+          n.target->range,
+          fmt::format("state `{}` is taught by the program and is not in the state file, so it has no "
+                      "system noise and no tolerance: a servo there starts with gain 0 and would ignore "
+                      "the sensor; give it an entry in the state file",
+                      n.target->spelling)));
+    }
   }
   void check(const EndIndexingStatement& n) { state(n.state); }
   void check(const FeedForwardStatement& n) {
@@ -587,6 +612,8 @@ class Checker {
   std::unordered_map<std::string, const Name*> tasks_;
   std::set<std::string> known_tasks_;
   std::set<std::string> warned_pairs_;
+  std::map<std::string, std::string> taught_;  // states the program's TEACH or DEFINE creates: key, name
+  std::set<std::string> warned_taught_;  // of those, the ones warned about
   std::vector<Pending> pending_;
   std::vector<Diagnostic> twice_defined_tasks_;
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;

@@ -237,7 +237,10 @@ void Engine::Impl::restore(const LearnedModel& model, std::string_view source) {
   };
   for (const auto& entry : model.states) {
     State* state = states.find(entry.name);
-    if (!state) throw unknown("state", entry.name);
+    // A state the model names and the state file lacks was taught by the program (TEACH, DEFINE;
+    // the fingerprint covers only the file's states): it is made again as the program made it, so
+    // that what was learned about it applies; the program's TEACH will set where it is.
+    if (!state) state = &states.add(State(entry.name, Correction(), Vector6::Zero(), Vector6::Zero()));
     StateSlot& slot = state_slots[static_cast<std::size_t>(state_slot(*state))];
     state->set_estimate(entry.estimate);
     slot.noise = entry.noise;

@@ -333,3 +333,34 @@ TEST_CASE("a seed range is A-B with A <= B, or one seed", "[run][seeds]") {
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE("a run resumes a learned model that names a state the program taught", "[run][learned]") {
+  // The state file lacks `above`: the model written by the first run names it, and the resumed run
+  // must make it again rather than refuse the model (bug: "names state `above`, which is not
+  // defined").
+  const Scratch scratch("learned-taught");
+  const std::string program = scratch.write(
+      "taught.slp", "USE TASK \"" SLP_SOURCE_DIR "/definitions/layup/layup.itask\"\n"
+                    "USE STATES \"" SLP_SOURCE_DIR "/definitions/layup/layup.states\"\n"
+                    "USE POSITIONS \"" SLP_SOURCE_DIR "/definitions/layup/layup.pos\"\n"
+                    "TEACH above AS (450, 0, 300, 0, 0, 0)\n"
+                    "MOVE puma TO above\n"
+                    "MOVE puma TO start ACHIEVING 128 IN btow OF camera\n");
+  RunOptions options;
+  options.cycles = 2;
+  options.learned = (scratch.folder / "model.learned").string();
+  const RunResult fresh = run(program, options);
+  REQUIRE(fresh.status == 0);
+  options.resume = true;
+  const RunResult resumed = run(program, options);
+  INFO(resumed.err);
+  CHECK(resumed.status == 0);
+  std::ifstream in(*options.learned);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("\nstate above estimate 450 0 300 0 0 0 "));
+  CHECK_THAT(text, Catch::Contains("\npair START puma camera cycles 4 "));
+}
+
+}  // namespace slp
