@@ -165,8 +165,8 @@ class Checker {
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a state", name.spelling, other));
     } else {
-      error(name.range, fmt::format("unknown state `{}`{}", name.spelling,
-                                    suggestion(name.spelling, state_names())));
+      error(name.range,
+            fmt::format("unknown state `{}`{}", name.spelling, suggestion(name.spelling, state_names())));
     }
     return nullptr;
   }
@@ -613,7 +613,7 @@ class Checker {
   std::set<std::string> known_tasks_;
   std::set<std::string> warned_pairs_;
   std::map<std::string, std::string> taught_;  // states the program's TEACH or DEFINE creates: key, name
-  std::set<std::string> warned_taught_;  // of those, the ones warned about
+  std::set<std::string> warned_taught_;        // of those, the ones warned about
   std::vector<Pending> pending_;
   std::vector<Diagnostic> twice_defined_tasks_;
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;

@@ -341,13 +341,16 @@ TEST_CASE("a run resumes a learned model that names a state the program taught",
   // must make it again rather than refuse the model (bug: "names state `above`, which is not
   // defined").
   const Scratch scratch("learned-taught");
-  const std::string program = scratch.write(
-      "taught.slp", "USE TASK \"" SLP_SOURCE_DIR "/definitions/layup/layup.itask\"\n"
-                    "USE STATES \"" SLP_SOURCE_DIR "/definitions/layup/layup.states\"\n"
-                    "USE POSITIONS \"" SLP_SOURCE_DIR "/definitions/layup/layup.pos\"\n"
-                    "TEACH above AS (450, 0, 300, 0, 0, 0)\n"
-                    "MOVE puma TO above\n"
-                    "MOVE puma TO start ACHIEVING 128 IN btow OF camera\n");
+  const std::string program =
+      scratch.write("taught.slp", "USE TASK \"" SLP_SOURCE_DIR
+                                  "/definitions/layup/layup.itask\"\n"
+                                  "USE STATES \"" SLP_SOURCE_DIR
+                                  "/definitions/layup/layup.states\"\n"
+                                  "USE POSITIONS \"" SLP_SOURCE_DIR
+                                  "/definitions/layup/layup.pos\"\n"
+                                  "TEACH above AS (450, 0, 300, 0, 0, 0)\n"
+                                  "MOVE puma TO above\n"
+                                  "MOVE puma TO start ACHIEVING 128 IN btow OF camera\n");
   RunOptions options;
   options.cycles = 2;
   options.learned = (scratch.folder / "model.learned").string();
