@@ -7,8 +7,11 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <fstream>
 #include <istream>
+#include <map>
+#include <mutex>
 #include <ostream>
 #include <sstream>
 #include <thread>
@@ -151,6 +154,11 @@ std::optional<SeedRange> parse_seed_range(std::string_view text) {
 int run_seed_study(const std::string& path, const RunOptions& options, SeedRange seeds, std::ostream& out,
                    std::ostream& err) {
   const auto started = std::chrono::steady_clock::now();
+  if (seeds.last - seeds.first >= max_study_seeds) {
+    err << fmt::format("slp run: --seeds {}-{} is more than {} seeds\n", seeds.first, seeds.last,
+                       max_study_seeds);
+    return 2;
+  }
   std::unique_ptr<std::ofstream> trace;
   if (options.trace) {
     trace = std::make_unique<std::ofstream>(*options.trace);
@@ -161,30 +169,41 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     *trace << TraceWriter::header() << '\n';
   }
   // The seeds are independent runs: `jobs` workers take the next seed until none is left or one
-  // fails; the results are then reported in seed order, so the output does not depend on `jobs`.
+  // fails, and this thread reports each seed's run as soon as those before it are reported, so
+  // the output does not depend on `jobs` and at most about `jobs` runs wait in memory.
   const std::uint64_t count = seeds.last - seeds.first + 1;
-  std::vector<SeedRun> runs(static_cast<std::size_t>(count));
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::map<std::uint64_t, SeedRun> finished;  // done, not yet reported
   std::atomic<std::uint64_t> next{0};
   std::atomic<std::uint64_t> first_failure{count};
   auto worker = [&] {
     for (;;) {
       const std::uint64_t i = next.fetch_add(1);
       if (i >= count || i > first_failure.load()) return;
-      runs[static_cast<std::size_t>(i)] = run_one_seed(path, options, seeds.first + i, trace != nullptr);
-      if (runs[static_cast<std::size_t>(i)].status != 0 && !options.keep_going) {
+      SeedRun run = run_one_seed(path, options, seeds.first + i, trace != nullptr);
+      if (run.status != 0 && !options.keep_going) {
         std::uint64_t seen = first_failure.load();
         while (i < seen && !first_failure.compare_exchange_weak(seen, i)) {
         }
       }
+      {
+        const std::lock_guard lock(mutex);
+        finished.emplace(i, std::move(run));
+      }
+      ready.notify_all();
     }
   };
+  std::vector<std::jthread> workers;  // joined before `finished` and the rest go
   const std::uint64_t jobs = std::clamp<std::uint64_t>(options.jobs, 1, count);
-  if (jobs == 1) {
-    worker();
-  } else {
-    std::vector<std::jthread> workers;
-    for (std::uint64_t j = 0; j < jobs; ++j) workers.emplace_back(worker);
-  }
+  for (std::uint64_t j = 0; j < jobs; ++j) workers.emplace_back(worker);
+  const auto take = [&](std::uint64_t i) {
+    std::unique_lock lock(mutex);
+    ready.wait(lock, [&] { return finished.count(i) > 0; });
+    SeedRun run = std::move(finished.at(i));
+    finished.erase(i);
+    return run;
+  };
 
   std::vector<PairAggregate> pairs;
   double simulated_time_s = 0.0;
@@ -197,7 +216,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
   };
   std::vector<Failure> failures;
   for (std::uint64_t i = 0; i < count; ++i) {
-    SeedRun& run = runs[static_cast<std::size_t>(i)];
+    const SeedRun run = take(i);
     // The program's own PRINTs and warnings are the first seed's only; an error is the first
     // failing seed's (with --keep-going the others are counted in the summary).
     if (i == 0) out << run.out;
@@ -228,7 +247,6 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     }
     alarms.insert(alarms.end(), run.alarms.begin(), run.alarms.end());
     simulated_time_s += run.simulated_time_s;
-    run = SeedRun();  // free the trace text early
   }
   const double wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

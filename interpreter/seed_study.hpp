@@ -18,6 +18,10 @@ struct SeedRange {
   std::uint64_t last = 1;
 };
 
+// The most seeds one study runs (a million runs of a program is days of work already; beyond it a
+// range such as 0-18446744073709551615 would not even be countable).
+inline constexpr std::uint64_t max_study_seeds = 1'000'000;
+
 // "A-B" with A <= B, or a single seed "A"; none when malformed.
 std::optional<SeedRange> parse_seed_range(std::string_view text);
 
