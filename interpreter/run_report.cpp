@@ -15,12 +15,6 @@ std::string pair_state_name(const ServoPair& pair) {
   return pair.state ? pair.state->name() : (pair.actuator ? pair.actuator->name() : std::string());
 }
 
-void six(JsonWriter& w, const Vector6& v) {
-  w.begin_array();
-  for (int i = 0; i < 6; ++i) w.value(v[i]);
-  w.end_array();
-}
-
 // Components the pair's sensor measures (H = 1), or all six before any cycle.
 std::vector<int> measured(const ServoPair& pair) {
   std::vector<int> components;
@@ -61,6 +55,64 @@ void TraceWriter::alarm(const Alarm& alarm) {
   warnings_ << fmt::format("slp run: warning: cycle {}: {}\n", alarm.program_cycle, alarm.message());
 }
 
+void write_six(JsonWriter& w, const Vector6& v) {
+  w.begin_array();
+  for (int i = 0; i < 6; ++i) w.value(v[i]);
+  w.end_array();
+}
+
+void write_pair(JsonWriter& w, const PairSummary& p) {
+  w.begin_object();
+  w.key("state").value(p.state);
+  w.key("sensor").value(p.sensor);
+  w.key("cycles").value(p.cycles);
+  w.key("iterations").begin_object().key("mean").value(p.iterations_mean).key("max").value(p.iterations_max);
+  w.end_object();
+  w.key("servo_time_s")
+      .begin_object()
+      .key("mean")
+      .value(p.servo_time_mean_s)
+      .key("max")
+      .value(p.servo_time_max_s);
+  w.end_object();
+  w.key("K");
+  write_six(w, p.K);
+  w.key("P");
+  write_six(w, p.P);
+  w.key("v");
+  write_six(w, p.v);
+  w.key("u");
+  write_six(w, p.u);
+  w.key("final_error");
+  if (p.has_error) {
+    w.begin_object().key("rms");
+    write_six(w, p.error_rms);
+    w.key("max_abs");
+    write_six(w, p.error_max_abs);
+    if (p.rms_spread_over_seeds) {
+      w.key("rms_spread_over_seeds");
+      write_six(w, *p.rms_spread_over_seeds);
+    }
+    w.end_object();
+  } else {
+    w.null();
+  }
+  w.end_object();
+}
+
+void write_alarm(JsonWriter& w, const Alarm& a, std::optional<std::uint64_t> seed) {
+  w.begin_object();
+  if (seed) w.key("seed").value(static_cast<double>(*seed));
+  w.key("cycle").value(a.program_cycle);
+  w.key("kind").value(to_string(a.kind));
+  w.key("name").value(a.name);
+  w.key("component").value(component_names[static_cast<std::size_t>(a.component)]);
+  w.key("value").value(a.value);
+  w.key("initial").value(a.initial);
+  w.key("message").value(a.message());
+  w.end_object();
+}
+
 std::string summary_json(const RunDescription& run, const Engine& engine) {
   JsonWriter w;
   w.begin_object();
@@ -77,57 +129,26 @@ std::string summary_json(const RunDescription& run, const Engine& engine) {
   w.key("pairs").begin_array();
   for (const ServoPair* pair : engine.pairs()) {
     const PairStatistics& s = pair->statistics;
-    w.begin_object();
-    w.key("state").value(pair_state_name(*pair));
-    w.key("sensor").value(pair->sensor ? pair->sensor->name() : "");
-    w.key("cycles").value(s.cycles);
-    w.key("iterations")
-        .begin_object()
-        .key("mean")
-        .value(s.iterations_mean())
-        .key("max")
-        .value(s.iterations_max);
-    w.end_object();
-    w.key("servo_time_s")
-        .begin_object()
-        .key("mean")
-        .value(s.servo_time_mean_s())
-        .key("max")
-        .value(s.servo_time_max_s);
-    w.end_object();
-    w.key("K");
-    six(w, pair->filter.gain());
-    w.key("P");
-    six(w, pair->filter.covariance());
-    w.key("v");
-    six(w, pair->filter.measurement_noise());
-    w.key("u");
-    six(w, pair->filter.system_noise());
-    w.key("final_error");
-    if (run.simulated && s.error_samples > 0) {
-      w.begin_object().key("rms");
-      six(w, s.error_rms());
-      w.key("max_abs");
-      six(w, s.error_max_abs);
-      w.end_object();
-    } else {
-      w.null();
-    }
-    w.end_object();
+    PairSummary p;
+    p.state = pair_state_name(*pair);
+    p.sensor = pair->sensor ? pair->sensor->name() : "";
+    p.cycles = s.cycles;
+    p.iterations_mean = s.iterations_mean();
+    p.iterations_max = s.iterations_max;
+    p.servo_time_mean_s = s.servo_time_mean_s();
+    p.servo_time_max_s = s.servo_time_max_s;
+    p.K = pair->filter.gain();
+    p.P = pair->filter.covariance();
+    p.v = pair->filter.measurement_noise();
+    p.u = pair->filter.system_noise();
+    p.has_error = run.simulated && s.error_samples > 0;
+    p.error_rms = s.error_rms();
+    p.error_max_abs = s.error_max_abs;
+    write_pair(w, p);
   }
   w.end_array();
   w.key("alarms").begin_array();
-  for (const Alarm& a : engine.alarms()) {
-    w.begin_object();
-    w.key("cycle").value(a.program_cycle);
-    w.key("kind").value(to_string(a.kind));
-    w.key("name").value(a.name);
-    w.key("component").value(component_names[static_cast<std::size_t>(a.component)]);
-    w.key("value").value(a.value);
-    w.key("initial").value(a.initial);
-    w.key("message").value(a.message());
-    w.end_object();
-  }
+  for (const Alarm& a : engine.alarms()) write_alarm(w, a);
   w.end_array();
   w.key("simulated_time_s");
   if (const auto t = engine.simulated_time_s()) {

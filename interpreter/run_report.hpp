@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "interpreter/json.hpp"
 #include "runtime/engine.hpp"
 
 namespace slp {
@@ -42,6 +43,27 @@ struct RunDescription {
   double wall_time_s = 0.0;
   bool simulated = true;
 };
+
+// One entry of the summary's `pairs` (cli.md): from one run, or over the seeds of a study.
+struct PairSummary {
+  std::string state;
+  std::string sensor;
+  int cycles = 0;
+  double iterations_mean = 0.0;
+  int iterations_max = 0;
+  double servo_time_mean_s = 0.0;
+  double servo_time_max_s = 0.0;
+  Vector6 K = Vector6::Zero(), P = Vector6::Zero(), v = Vector6::Zero(), u = Vector6::Zero();
+  bool has_error = false;  // the simulator's truth was sampled: `final_error`, else null
+  Vector6 error_rms = Vector6::Zero();
+  Vector6 error_max_abs = Vector6::Zero();
+  std::optional<Vector6> rms_spread_over_seeds;  // a study's only
+};
+void write_pair(JsonWriter& w, const PairSummary& pair);
+// One entry of the summary's `alarms`; a study's carries its seed.
+void write_alarm(JsonWriter& w, const Alarm& alarm, std::optional<std::uint64_t> seed = std::nullopt);
+// Six numbers as a JSON array.
+void write_six(JsonWriter& w, const Vector6& v);
 
 // cli.md, *Summary (JSON)*.
 std::string summary_json(const RunDescription& run, const Engine& engine);

@@ -48,7 +48,7 @@ struct SeedRun {
   std::string err;       // warnings and errors
   std::string trace;
   std::vector<SeedPair> pairs;
-  std::vector<std::string> alarms;
+  std::vector<Alarm> alarms;
   double simulated_time_s = 0.0;
 };
 
@@ -74,8 +74,7 @@ SeedRun run_one_seed(const std::string& path, const RunOptions& options, std::ui
                                                  : "",
                                 pair->sensor ? pair->sensor->name() : "", pair->statistics, pair->filter});
       }
-      for (const Alarm& a : engine.alarms())
-        result.alarms.push_back(fmt::format("seed {}: {}", seed, a.message()));
+      result.alarms = engine.alarms();
       result.simulated_time_s = engine.simulated_time_s().value_or(0.0);
     }
   }
@@ -133,13 +132,29 @@ struct PairAggregate {
     for (const Vector6& r : seed_rms) sum += (r - mean).cwiseAbs2();
     return (sum / static_cast<double>(seed_rms.size() - 1)).cwiseSqrt();
   }
-};
 
-void six(JsonWriter& w, const Vector6& v) {
-  w.begin_array();
-  for (int i = 0; i < 6; ++i) w.value(v[i]);
-  w.end_array();
-}
+  // The means over the seeds, for the summary.
+  PairSummary summary() const {
+    const double n = seeds ? seeds : 1;
+    PairSummary p;
+    p.state = state;
+    p.sensor = sensor;
+    p.cycles = cycles;
+    p.iterations_mean = cycles ? double(iterations_total) / cycles : 0.0;
+    p.iterations_max = iterations_max;
+    p.servo_time_mean_s = cycles ? servo_time_total_s / cycles : 0.0;
+    p.servo_time_max_s = servo_time_max_s;
+    p.K = K / n;
+    p.P = P / n;
+    p.v = v / n;
+    p.u = u / n;
+    p.has_error = error_samples > 0;
+    p.error_rms = rms();
+    p.error_max_abs = error_max_abs;
+    p.rms_spread_over_seeds = spread();
+    return p;
+  }
+};
 
 }  // namespace
 
@@ -208,7 +223,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
   std::vector<PairAggregate> pairs;
   double simulated_time_s = 0.0;
   const int cycles = options.cycles;
-  std::vector<std::string> alarms;
+  std::vector<std::pair<std::uint64_t, Alarm>> alarms;  // with their seeds
   struct Failure {
     std::uint64_t seed;
     int cycle;
@@ -245,7 +260,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
       }
       found->add(pair);
     }
-    alarms.insert(alarms.end(), run.alarms.begin(), run.alarms.end());
+    for (const Alarm& a : run.alarms) alarms.emplace_back(seeds.first + i, a);
     simulated_time_s += run.simulated_time_s;
   }
   const double wall_time_s =
@@ -266,46 +281,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     w.key("feedback").value(feedback);
     w.key("estimator").value(to_string(options.effective_estimator()));
     w.key("pairs").begin_array();
-    for (const PairAggregate& p : pairs) {
-      const double n = p.seeds ? p.seeds : 1;
-      w.begin_object();
-      w.key("state").value(p.state);
-      w.key("sensor").value(p.sensor);
-      w.key("cycles").value(p.cycles);
-      w.key("iterations").begin_object();
-      w.key("mean")
-          .value(p.cycles ? double(p.iterations_total) / p.cycles : 0.0)
-          .key("max")
-          .value(p.iterations_max);
-      w.end_object();
-      w.key("servo_time_s").begin_object();
-      w.key("mean")
-          .value(p.cycles ? p.servo_time_total_s / p.cycles : 0.0)
-          .key("max")
-          .value(p.servo_time_max_s);
-      w.end_object();
-      w.key("K");
-      six(w, p.K / n);
-      w.key("P");
-      six(w, p.P / n);
-      w.key("v");
-      six(w, p.v / n);
-      w.key("u");
-      six(w, p.u / n);
-      w.key("final_error");
-      if (p.error_samples) {
-        w.begin_object().key("rms");
-        six(w, p.rms());
-        w.key("max_abs");
-        six(w, p.error_max_abs);
-        w.key("rms_spread_over_seeds");
-        six(w, p.spread());
-        w.end_object();
-      } else {
-        w.null();
-      }
-      w.end_object();
-    }
+    for (const PairAggregate& p : pairs) write_pair(w, p.summary());
     w.end_array();
     w.key("failures").begin_array();
     for (const Failure& f : failures) {
@@ -317,7 +293,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     }
     w.end_array();
     w.key("alarms").begin_array();
-    for (const std::string& a : alarms) w.value(a);
+    for (const auto& [seed, alarm] : alarms) write_alarm(w, alarm, seed);
     w.end_array();
     w.key("simulated_time_s").value(simulated_time_s);
     w.key("wall_time_s").value(wall_time_s);

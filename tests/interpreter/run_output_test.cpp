@@ -305,6 +305,14 @@ TEST_CASE("a seed study runs once per seed and summarises over them, reproducibl
   CHECK(start["cycles"].number() == 9);  // 3 cycles × 3 seeds
   CHECK(start["final_error"]["rms_spread_over_seeds"].array().size() == 6);
   CHECK(start["final_error"]["rms_spread_over_seeds"][3].number() > 0);  // the seeds differ
+  // Alarms are objects as in a single run's summary, with their seed (they were bare strings).
+  REQUIRE_FALSE(summary["alarms"].array().empty());
+  for (const test::JsonValue& alarm : summary["alarms"].array()) {
+    CHECK(alarm["seed"].number() >= 4);
+    CHECK(alarm["seed"].number() <= 6);
+    CHECK(!alarm["name"].string().empty());
+    CHECK(!alarm["message"].string().empty());
+  }
 
   // The trace: a header, then every seed's rows tagged with it.
   std::ifstream in(*options.trace);
