@@ -117,6 +117,19 @@ class LineParser {
     }
     return value;
   }
+  // A field of a learned-model line: its keyword, then its value.
+  Vector6 six_after(std::string_view key, std::string_view what) {
+    keyword(key);
+    return six(what);
+  }
+  double number_after(std::string_view key, std::string_view what) {
+    keyword(key);
+    return number(what);
+  }
+  int integer_after(std::string_view key, std::string_view what) {
+    keyword(key);
+    return integer(what);
+  }
   Vector6 six(std::string_view what) {
     Vector6 v;
     for (int i = 0; i < 6; ++i) v[i] = number(what);
@@ -273,14 +286,10 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
     } else if (keyword == "state") {
       LearnedModel::StateEntry state;
       state.name = std::string(p.word("a state name"));
-      p.keyword("estimate");
-      state.estimate = Pose(p.six("the estimate"));
-      p.keyword("noise");
-      state.noise = p.six("the state's noise");
-      p.keyword("feedback-cycles");
-      state.feedback.cycles = p.integer("the feedback cycles");
-      p.keyword("trend");
-      state.feedback.trend = p.six("the feedback trend");
+      state.estimate = Pose(p.six_after("estimate", "the estimate"));
+      state.noise = p.six_after("noise", "the state's noise");
+      state.feedback.cycles = p.integer_after("feedback-cycles", "the feedback cycles");
+      state.feedback.trend = p.six_after("trend", "the feedback trend");
       model.states.push_back(std::move(state));
     } else if (keyword == "pair") {
       LearnedModel::PairEntry pair;
@@ -288,20 +297,13 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       if (state != "-") pair.state = std::string(state);
       pair.actuator = std::string(p.word("an actuator name"));
       pair.sensor = std::string(p.word("a sensor name"));
-      p.keyword("cycles");
-      pair.cycles = p.integer("the pair's cycles");
-      p.keyword("P");
-      pair.filter.covariance = p.six("P");
-      p.keyword("u");
-      pair.filter.system_noise = p.six("u");
-      p.keyword("v");
-      pair.filter.measurement_noise = p.six("v");
-      p.keyword("r");
-      pair.filter.mean_system_error = p.six("r");
-      p.keyword("Y");
-      pair.filter.sample_weight = p.number("Y");
-      p.keyword("Y'");
-      pair.filter.mean_weight = p.number("Y'");
+      pair.cycles = p.integer_after("cycles", "the pair's cycles");
+      pair.filter.covariance = p.six_after("P", "P");
+      pair.filter.system_noise = p.six_after("u", "u");
+      pair.filter.measurement_noise = p.six_after("v", "v");
+      pair.filter.mean_system_error = p.six_after("r", "r");
+      pair.filter.sample_weight = p.number_after("Y", "Y");
+      pair.filter.mean_weight = p.number_after("Y'", "Y'");
       p.keyword("history");
       HistoryStatistics& h = pair.filter.history;
       for (Vector6& c : h.cycles) c = p.six("the history's cycles");
@@ -314,8 +316,7 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
     } else if (keyword == "sensor" || keyword == "actuator") {
       LearnedModel::NoiseEntry entry;
       entry.name = std::string(p.word("a name"));
-      p.keyword("noise");
-      entry.noise = p.six("the noise");
+      entry.noise = p.six_after("noise", "the noise");
       (keyword == "sensor" ? model.sensors : model.actuators).push_back(std::move(entry));
     } else if (keyword == "end") {
       have_end = true;
