@@ -248,7 +248,6 @@ void KalmanPair::estimate_history(std::span<const Vector6> moves, std::span<cons
       sum_squares[static_cast<std::size_t>(i)] += delta * (value - mean[static_cast<std::size_t>(i)]);
     }
   }
-  estimate.readings = N;
 
   Vector6& v = state_.measurement_noise;
   Vector6& u = state_.system_noise;

@@ -71,7 +71,6 @@ struct KalmanPairState {
 // What the estimation of one cycle found (model.md §9).
 struct CycleEstimate {
   int moves = 0;                     // W
-  int readings = 0;                  // N: readings referred to the cycle's start (history)
   Vector6 system_error;              // M̂: D₁ (published; zero when W = 0), or x̂ (history)
   Vector6 measurement_noise_sample;  // v_s, where computed (else zero)
   Vector6 estimated;                 // 1 where v and u were re-estimated from the moves, else 0
