@@ -144,6 +144,10 @@ struct Engine::Impl {
   void record_readings();  // y of this iteration for every active pair (PairWork::readings)
   void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
                     const Actuator* actuator);
+  // §8 at the start of a pair's cycle: its gain, in oracle weighting from the simulator's truth.
+  const Vector6& begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
+                                  const ActuatorSlot& actuator, const Eigen::Isometry3d& X_world_sensor,
+                                  const Vector6& H);
   // §9.5 and §11 after a pair's cycle.
   void split_noise(int pair, const CycleEstimate& estimate, const Eigen::Isometry3d& X_world_sensor);
   void raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value, double initial);

@@ -124,26 +124,7 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
     for (const ActiveCondition& c : active_conditions) {
       if (c.active_pair == &active - active_pairs.data()) active.H = active.H.cwiseMax(c.touched);
     }
-    if (options.weighting == Weighting::oracle) {
-      // The true u and v, shaped as the estimates are (model.md §8): v in the world frame plus, for
-      // a dynamic sensor, the actuator noise. Without a simulator there is no truth to use: the
-      // pair's own values stand in.
-      Vector6 u = pair.filter.system_noise();
-      Vector6 v = pair.filter.measurement_noise();
-      // An (actuator, sensor) pair has no state; the truth of the sensor and actuator does not
-      // depend on which state is asked for, so any state will do.
-      const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
-      if (simulation && any_state) {
-        const TrueNoise truth =
-            simulation->true_noise(any_state->name(), sensor.definition->name(), actuator.identity.name);
-        u = state ? truth.system_variance : truth.actuator;
-        v = initial_measurement_noise(active.X_world_sensor.linear(), truth.measurement,
-                                      sensor.is_static ? Vector6::Zero() : truth.actuator);
-      }
-      active.gain = pair.filter.begin_cycle(active.H, u, v);
-    } else {
-      active.gain = pair.filter.begin_cycle(active.H);
-    }
+    active.gain = begin_pair_cycle(pair, state, sensor, actuator, active.X_world_sensor, active.H);
     work[static_cast<std::size_t>(active.pair)].moves.clear();
     work[static_cast<std::size_t>(active.pair)].readings.clear();
     active.moved.setZero();
@@ -293,6 +274,28 @@ void Engine::Impl::record_readings() {
         active.H.cwiseProduct(sum.cwiseQuotient(count.cwiseMax(Vector6::Ones())) + active.moved);
     work[static_cast<std::size_t>(active.pair)].readings.push_back(y);
   }
+}
+
+const Vector6& Engine::Impl::begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
+                                              const ActuatorSlot& actuator, const Eigen::Isometry3d& X_ws,
+                                              const Vector6& H) {
+  if (options.weighting != Weighting::oracle) return pair.filter.begin_cycle(H);
+  // The true u and v, shaped as the estimates are (model.md §8): v in the world frame plus, for a
+  // dynamic sensor, the actuator noise. Without a simulator there is no truth to use: the pair's
+  // own values stand in.
+  Vector6 u = pair.filter.system_noise();
+  Vector6 v = pair.filter.measurement_noise();
+  // An (actuator, sensor) pair has no state; the truth of the sensor and actuator does not depend
+  // on which state is asked for, so any state will do.
+  const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
+  if (simulation && any_state) {
+    const TrueNoise truth =
+        simulation->true_noise(any_state->name(), sensor.definition->name(), actuator.identity.name);
+    u = state ? truth.system_variance : truth.actuator;
+    v = initial_measurement_noise(X_ws.linear(), truth.measurement,
+                                  sensor.is_static ? Vector6::Zero() : truth.actuator);
+  }
+  return pair.filter.begin_cycle(H, u, v);
 }
 
 void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen::Isometry3d& X_ws) {
@@ -454,21 +457,7 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
   Pose& X_state = state_definition.current();
   const Eigen::Vector3d p_point = X_state.translation();
   const Vector6 H = measurement_matrix(sensor_definition, used, X_ws, p_point);
-  Vector6 K;
-  if (options.weighting == Weighting::oracle) {
-    Vector6 u = pair.filter.system_noise();
-    Vector6 v = pair.filter.measurement_noise();
-    if (simulation) {
-      const TrueNoise truth =
-          simulation->true_noise(state_definition.name(), sensor_definition.name(), actuator.identity.name);
-      u = truth.system_variance;
-      v = initial_measurement_noise(X_ws.linear(), truth.measurement,
-                                    sensor.is_static ? Vector6::Zero() : truth.actuator);
-    }
-    K = pair.filter.begin_cycle(H, u, v);
-  } else {
-    K = pair.filter.begin_cycle(H);
-  }
+  const Vector6 K = begin_pair_cycle(pair, &state_definition, sensor, actuator, X_ws, H);
   const double started_s = now_s();
   SensorReply reply;
   read_checked(sensor, reply);
