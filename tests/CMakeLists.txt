@@ -38,3 +38,17 @@ add_test(NAME test_names COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_
 add_test(NAME repl/terminal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl/terminal_test.sh
   $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR}/definitions/layup)
 set_tests_properties(repl/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# Hostile input (tests/hostile/*.cases): each table's cases under CPU and memory limits.
+add_executable(hostile_runner hostile_runner.cpp)
+set(hostile_flags)
+if(SLP_SANITIZE)
+  set(hostile_flags --sanitized)
+endif()
+file(GLOB hostile_tables CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hostile/*.cases)
+foreach(table ${hostile_tables})
+  get_filename_component(name ${table} NAME_WE)
+  add_test(NAME hostile/${name} COMMAND hostile_runner --slp $<TARGET_FILE:slp>
+    --source ${PROJECT_SOURCE_DIR} ${hostile_flags} ${table})
+  set_tests_properties(hostile/${name} PROPERTIES TIMEOUT 1500)
+endforeach()
