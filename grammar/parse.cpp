@@ -95,7 +95,7 @@ struct action<r::number> {
     double value = 0.0;
     if (simple_number(in.string_view(), value)) {
       Expression& number = b.push_expression(b.range(begin_of(in, b), b.offset(in.end())));
-      number.node.emplace<NumberLiteral>(value);
+      number.node.emplace<NumberLiteral>(NumberLiteral{value});
       return;
     }
     const auto [end, error] = std::from_chars(in.begin(), in.end(), value);
@@ -105,7 +105,7 @@ struct action<r::number> {
       throw r::syntax_error{};
     }
     Expression& number = b.push_expression(b.range(begin_of(in, b), b.offset(in.end())));
-    number.node.emplace<NumberLiteral>(value);
+    number.node.emplace<NumberLiteral>(NumberLiteral{value});
   }
 };
 
