@@ -48,6 +48,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   Evaluator(Interpreter& interpreter, int cycle) : in_(interpreter), cycle_(cycle) {}
 
   void block(const Block& statements) {
+    spend(1);  // a loop round or a branch, an empty one too
     for (const Statement& s : statements) statement(s);
   }
 
@@ -110,6 +111,19 @@ class Interpreter::Evaluator final : public ExpressionContext {
   Vector6 vector(const Expression& e) { return evaluate_vector(e, *this); }
   double number(const Expression& e) { return evaluate_number(e, *this); }
 
+  // RunOptions::work_limit.
+  void spend(std::uint64_t units) {
+    const std::uint64_t limit = in_.options_.work_limit;
+    if (limit == 0) return;
+    work_ += units;
+    if (work_ > limit) {
+      throw EvaluationError(current_ ? *current_ : SourceRange{},
+                            fmt::format("more than {} statements, loop rounds and steps executed "
+                                        "(the work limit)",
+                                        limit));
+    }
+  }
+
   double percent(const Expression& e, std::string_view what) {
     const double value = number(e);
     if (value < 0 || value > 100) {
@@ -139,6 +153,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
   void statement(const Statement& s) {
     current_ = &s.range;
+    spend(1);
     std::visit([&](const auto& node) { run(node, s); }, s.node);
   }
 
@@ -161,6 +176,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
       engine().servo(a, conds);
     } else if (n.straight) {
       const int steps = n.steps ? static_cast<int>(whole(*n.steps, "the number of steps", 1)) : 1;
+      spend(static_cast<std::uint64_t>(steps));
       engine().move_straight(a, state(*n.target), steps, conds);
     } else {
       engine().move_to(a, state(*n.target), conds, n.indexed_by ? &state(*n.indexed_by) : nullptr);
@@ -294,6 +310,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   int cycle_;
   int perform_depth_ = 0;
   const SourceRange* current_ = nullptr;
+  std::uint64_t work_ = 0;  // RunOptions::work_limit
 };
 
 // ---------------------------------------------------------------------------------------------

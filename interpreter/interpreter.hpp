@@ -44,6 +44,11 @@ struct RunOptions {
   int jobs = 1;             // --jobs: seeds run at the same time by `--seeds`
   bool keep_going = false;  // --keep-going: a failing seed of `--seeds` is counted, not the end
 
+  // Statements, loop rounds and straight-line steps one execution (a cycle, a REPL chunk) may
+  // take; 0 is no limit. Not a command-line option: it keeps each input of the REPL's fuzz
+  // target (fuzz/) short, whatever loop the input writes.
+  std::uint64_t work_limit = 0;
+
   // The estimator the engine uses: `thesis` weighting is the published equations.
   Estimator effective_estimator() const {
     return weighting == Weighting::thesis ? Estimator::published : estimator;

@@ -45,9 +45,10 @@ std::string six(const Vector6& v) {
   return s + ")";
 }
 
-RunOptions session_options(const DefinitionPaths& definitions) {
+RunOptions session_options(const DefinitionPaths& definitions, std::uint64_t work_limit) {
   RunOptions options;
   options.definitions = definitions;
+  options.work_limit = work_limit;
   options.report = false;
   return options;
 }
@@ -60,12 +61,12 @@ bool is_command(std::string_view line) {
 }  // namespace
 
 ReplSession::ReplSession(const DefinitionPaths& definitions, std::string input_name, std::ostream& out,
-                         std::ostream& err, std::istream& in)
+                         std::ostream& err, std::istream& in, std::uint64_t work_limit)
     : definitions_(definitions),
       input_name_(std::move(input_name)),
       out_(out),
       err_(err),
-      interpreter_(session_options(definitions), out, err, in) {}
+      interpreter_(session_options(definitions, work_limit), out, err, in) {}
 
 int ReplSession::start() {
   // cli.md: a definition file that cannot be read is exit status 2, one with errors 1.

@@ -5,6 +5,7 @@
 // run_repl puts it behind libedit's prompt on a terminal or reads a pipe. docs/repl.md is the
 // user's description.
 
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -19,8 +20,9 @@ class ReplSession {
  public:
   // `input_name` names the chunks in diagnostics: the chunk that begins on line 7 of the input is
   // `<stdin:7>` for input_name "stdin", and its positions count from its own first line.
+  // `work_limit` bounds each chunk (RunOptions::work_limit; the fuzz target sets it).
   ReplSession(const DefinitionPaths& definitions, std::string input_name, std::ostream& out,
-              std::ostream& err, std::istream& in);
+              std::ostream& err, std::istream& in, std::uint64_t work_limit = 0);
 
   // Reads the definition files and starts the cell. Returns 0, or the exit status after reporting
   // why the session cannot start (cli.md: 2 a file cannot be read, 1 it has errors).

@@ -266,4 +266,26 @@ TEST_CASE("the history file is $SLP_HISTORY, else under XDG_STATE_HOME, else in 
   CHECK(history_file(nullptr, nullptr, nullptr) == std::nullopt);
 }
 
+TEST_CASE("a work limit ends a chunk that would run too long, and the session goes on", "[repl]") {
+  // RunOptions::work_limit, which the REPL's fuzz target sets: each loop round, statement and
+  // straight-line step counts one.
+  std::ostringstream out;
+  std::ostringstream err;
+  std::istringstream in;
+  ReplSession session(layup(), "stdin", out, err, in, 1000);
+  REQUIRE(session.start() == 0);
+  session.take_line("REPEAT 100000000 TIMES");
+  session.take_line("END REPEAT");
+  CHECK(contains(err.str(),
+                 "<stdin:1>:1:1: error: more than 1000 statements, loop rounds and steps executed (the "
+                 "work limit)"));
+  CHECK(session.status() == 1);
+  err.str("");
+  session.take_line("MOVE puma STRAIGHT TO start IN 100000000 STEPS");
+  CHECK(contains(err.str(), "<stdin:3>:1:1: error: more than 1000 statements"));
+  session.take_line("REPEAT 3 TIMES PRINT \"again\" END REPEAT");
+  CHECK(out.str() == "again\nagain\nagain\n");
+  CHECK(session.status() == 0);
+}
+
 }  // namespace slp

@@ -1,0 +1,97 @@
+#pragma once
+// The default weighting (`adaptive`) and `oracle`: one Kalman filter per sensing channel — one
+// attribute of one sensor at one state — that both weights the servo's moves and keeps the state's
+// estimate between cycles (estimation.md; docs/model.md, "The state filter").
+//
+// A channel works on the scalar the sensor measures: the move size m of model.md §2.2 (mm or
+// degrees along the attribute's unit world correction g). The servo moves by K·m·g, one gain for
+// the whole six-vector, so a turn about a pivot off the arm's origin stays that turn.
+//
+// The model: in cycle k the part lies at m_k + w_k along the channel (w_k of variance U, fresh
+// each cycle), the level drifts, m_{k+1} = m_k + b_k, and each reading adds noise of variance v.
+//  - begin_cycle: the prior of this cycle's start error is 0 with variance P_m + U (the state's
+//    estimate is the filter's prediction of the level);
+//  - read: each reading, referred to the cycle's start, updates that estimate (a scalar Kalman
+//    update), so the gain falls reading by reading; the move asked for is the gain times the
+//    reading's correction, which takes the arm to the posterior mean;
+//  - end_cycle: the cycle's mean reading updates the level-and-drift estimate (a two-state Kalman
+//    filter, the innovation's variance P_m + U + v/N), the state's estimate moves to the next
+//    cycle's prediction, and the noises U and v are re-estimated by maximum likelihood
+//    (noise_likelihood.hpp).
+// A channel a cycle does not read is left as it is: its uncertainty stays bounded.
+// Allocation-free after construction.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "runtime/noise_likelihood.hpp"
+
+namespace slp {
+
+// The level's variance before any cycle: diffuse (nothing is known of where the part is beyond the
+// taught value), so that the first cycle's finding is taken whole, a constant offset is absorbed
+// at once, and the level is then the mean of the findings (docs/model.md, "The state filter").
+inline constexpr double diffuse_level_variance = 1e6;
+
+struct StateFilterSettings {
+  bool learn_level = true;     // the default feedback; false: `--feedback off` (the estimate stays)
+  bool estimate_noise = true;  // adaptive; false: oracle (the truth is given at each cycle)
+  double drift_prior = 0.01;   // the drift's initial variance, as a share of U (per cycle²)
+};
+
+// What one channel holds between cycles.
+struct ChannelState {
+  bool started = false;
+  ChannelNoise noise;                                    // U and v in use
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // of (level, drift), for the next cycle
+  double drift = 0.0;                                    // b̂ per cycle
+  double origin = 0.0;  // how far the filter has moved the estimate along the channel in all
+  int cycles = 0;       // cycles ended
+};
+
+class StateFilter {
+ public:
+  StateFilter(int channels, StateFilterSettings settings);
+
+  // The first use of a channel: its noises (the definitions' values, turned into the channel) and
+  // the level's initial variance (P_m before any cycle).
+  void start_channel(int channel, const ChannelNoise& prior, double initial_level_variance);
+  bool started(int channel) const { return channels_[index(channel)].state.started; }
+
+  // The start of a cycle: the prior of the start error is 0 with variance P_m + U. `truth` replaces U and v
+  // (oracle). Returns the gain the first reading will get.
+  double begin_cycle(int channel, const ChannelNoise* truth = nullptr);
+  // A reading asking for the move size `correction` after the cycle's moves so far along the
+  // channel, `moved` (so y = correction + moved is the start error it saw). Returns the gain of
+  // this reading: the move that takes the arm to the posterior mean is gain · correction.
+  double read(int channel, double correction, double moved);
+  // The gain the next reading would get (after the readings so far).
+  double next_gain(int channel) const;
+  // The end of the cycle. Returns how far the state's estimate moves along the channel for the
+  // next cycle (0 when the level is not learned or nothing was read).
+  double end_cycle(int channel);
+
+  const ChannelState& state(int channel) const { return channels_[index(channel)].state; }
+  double first_gain(int channel) const { return channels_[index(channel)].first_gain; }
+  double start_variance(int channel) const;  // P_m + U of the next cycle
+  int channels() const { return static_cast<int>(channels_.size()); }
+
+ private:
+  struct Channel {
+    ChannelState state;
+    NoiseLikelihood likelihood{ChannelNoise{}};
+    // The cycle being run.
+    int readings = 0;
+    double posterior_mean = 0.0;       // δ̂ of the start error
+    double posterior_variance = 0.0;   // its variance
+    double mean = 0.0, squares = 0.0;  // Welford's running mean and squares of the y
+    double first_gain = 1.0;
+  };
+  std::size_t index(int channel) const { return static_cast<std::size_t>(channel); }
+
+  StateFilterSettings settings_;
+  std::vector<Channel> channels_;
+};
+
+}  // namespace slp

@@ -1,0 +1,155 @@
+#include "runtime/state_filter.hpp"
+
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "runtime/random.hpp"
+
+namespace slp {
+namespace {
+
+// One servo cycle on a channel, as the engine runs it (model.md §5 with the filter's gains): the
+// part lies `start_error` from the estimate; each reading sees what is left of it plus noise of
+// variance v; the arm moves by gain · correction until that move is within `tolerance`; then one
+// confirming reading at the stopped pose. Returns the estimate's move for the next cycle.
+double servo_cycle(StateFilter& filter, int channel, double start_error, double v, Random& random,
+                   double tolerance, const ChannelNoise* truth = nullptr, int limit = 100) {
+  filter.begin_cycle(channel, truth);
+  double moved = 0.0;
+  for (int j = 0; j < limit; ++j) {
+    const double correction = start_error - moved + random.normal(0.0, v);
+    const double K = filter.read(channel, correction, moved);
+    const double move = K * correction;
+    if (std::abs(move) < tolerance) break;
+    moved += move;
+  }
+  filter.read(channel, start_error - moved + random.normal(0.0, v), moved);  // the confirming reading
+  return filter.end_cycle(channel);
+}
+
+}  // namespace
+
+TEST_CASE("a constant level: the level's variance falls as 1/n, the estimate converges", "[state_filter]") {
+  // No part scatter, reading noise 1, one reading a cycle, P₀ = 1, no drift: P after n cycles is
+  // 1 / (1 + n), the variance of the mean of n readings with the prior as one.
+  StateFilterSettings settings;
+  settings.estimate_noise = false;
+  settings.drift_prior = 0.0;
+  StateFilter filter(1, settings);
+  filter.start_channel(0, {0.0, 1.0}, 1.0);
+  Random random(7);
+  double estimate = 0.0;
+  const double level = 2.5;
+  for (int n = 1; n <= 400; ++n) {
+    filter.begin_cycle(0);
+    filter.read(0, level - estimate + random.normal(0.0, 1.0), 0.0);
+    estimate += filter.end_cycle(0);
+    CHECK(filter.state(0).covariance(0, 0) == Approx(1.0 / (1.0 + n)).epsilon(1e-9));
+  }
+  CHECK(std::abs(estimate - level) < 3.0 / std::sqrt(400.0));
+}
+
+TEST_CASE("within a cycle each reading is news: the gain falls reading by reading", "[state_filter]") {
+  StateFilterSettings settings;
+  settings.estimate_noise = false;
+  StateFilter filter(1, settings);
+  filter.start_channel(0, {1.0, 1.0}, 1.0);  // prior P_m + U = 2, v = 1
+  CHECK(filter.begin_cycle(0) == Approx(2.0 / 3.0));
+  CHECK(filter.read(0, 3.0, 0.0) == Approx(2.0 / 3.0));                   // S: 2 → 2/3
+  CHECK(filter.next_gain(0) == Approx((2.0 / 3.0) / (2.0 / 3.0 + 1.0)));  // 0.4
+  CHECK(filter.read(0, 1.0, 2.0) == Approx(0.4));
+  CHECK(filter.next_gain(0) == Approx(0.4 / 1.4));  // S: 2/3 → 0.4
+}
+
+TEST_CASE("a drift is followed: the error at the cycle start goes to zero", "[state_filter]") {
+  StateFilterSettings settings;
+  settings.estimate_noise = false;
+  StateFilter filter(1, settings);
+  filter.start_channel(0, {1.0, 0.01}, diffuse_level_variance);
+  Random random(3);
+  double estimate = 0.0;
+  double worst_late = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double level = 5.0 + 0.1 * k;
+    estimate += servo_cycle(filter, 0, level - estimate, 0.0, random, 0.0, nullptr, 3);
+    if (k >= 100) worst_late = std::max(worst_late, std::abs(level + 0.1 - estimate));
+  }
+  CHECK(filter.state(0).drift == Approx(0.1).margin(1e-3));
+  CHECK(worst_late < 0.01);
+}
+
+TEST_CASE("a constant offset, noise-free: absorbed within 3 cycles, monotonically", "[state_filter]") {
+  for (const double offset : {1.0, -3.7, 10.0}) {
+    StateFilter filter(1, StateFilterSettings{});
+    filter.start_channel(0, {1.0, 0.1}, diffuse_level_variance);  // the lay-up START in x
+    Random random(1);
+    double estimate = 0.0;
+    double last = std::abs(offset);
+    for (int k = 1; k <= 10; ++k) {
+      estimate += servo_cycle(filter, 0, offset - estimate, 0.0, random, 0.1);
+      const double error = std::abs(offset - estimate);
+      INFO("offset " << offset << " cycle " << k << " error at the next start " << error);
+      CHECK(error <= last + 1e-6);
+      if (k >= 3) CHECK(error < 0.1);
+      last = error;
+    }
+  }
+}
+
+TEST_CASE("a channel no cycle reads keeps its uncertainty", "[state_filter]") {
+  StateFilter filter(2, StateFilterSettings{});
+  filter.start_channel(0, {1.0, 0.1}, 1.0);
+  filter.start_channel(1, {0.5, 0.1}, 0.5);
+  Random random(5);
+  for (int k = 0; k < 50; ++k) {
+    servo_cycle(filter, 0, random.normal(0.0, 1.0), 0.1, random, 0.1);
+    filter.begin_cycle(1);  // in the servo, never read
+    CHECK(filter.end_cycle(1) == 0.0);
+  }
+  CHECK(filter.start_variance(1) == Approx(0.5 + 0.5));
+  CHECK(filter.state(0).cycles == 50);
+}
+
+TEST_CASE("a noise-free sensor drives its gain to 1", "[state_filter]") {
+  StateFilter filter(1, StateFilterSettings{});
+  filter.start_channel(0, {0.25, 0.1}, 0.25);  // the definition says v = 0.1; the truth is 0
+  Random random(11);
+  double estimate = 0.0;
+  for (int k = 0; k < 100; ++k)
+    estimate += servo_cycle(filter, 0, random.normal(0.0, 0.25) - estimate, 0.0, random, 0.1);
+  CHECK(filter.begin_cycle(0) > 0.99);
+}
+
+TEST_CASE("noise estimates: v within 15 % everywhere on the grid, U where the readings can tell",
+          "[state_filter]") {
+  // estimation.md: U ∈ {0.01, 0.1, 1} × v ∈ {0.01, 0.1, 1, 10}, 1000 cycles of the servo above
+  // (tolerance 0.1), the truth unknown to the filter (it starts from U = v = 1). Two readings a
+  // cycle or more; with fewer than about (v/N)/U ≤ 1 the scatter of the means is mostly reading
+  // noise, and the Cramér–Rao bound of U from 1000 cycles, √(2/1000)·(U + v/N), is then more
+  // than 15 % of U: no estimator can meet it there. Those cells are asserted within 3 standard
+  // errors of that bound (docs/model.md, "Estimating the noises").
+  for (const double U : {0.01, 0.1, 1.0}) {
+    for (const double v : {0.01, 0.1, 1.0, 10.0}) {
+      StateFilter filter(1, StateFilterSettings{});
+      filter.start_channel(0, {1.0, 1.0}, diffuse_level_variance);
+      Random random(static_cast<std::uint64_t>(1000 * U + 10 * v) + 17);
+      double estimate = 0.0;
+      const double level = 1.5;
+      for (int k = 0; k < 1000; ++k)
+        estimate += servo_cycle(filter, 0, level + random.normal(0.0, U) - estimate, v, random, 0.1);
+      const ChannelNoise& found = filter.state(0).noise;
+      INFO("U " << U << " v " << v << ": estimated U " << found.part_scatter << ", v " << found.reading);
+      WARN("grid U " << U << " v " << v << ": U " << found.part_scatter << " v " << found.reading);
+      CHECK(found.reading == Approx(v).epsilon(0.15));
+      const double bound = std::sqrt(2.0 / 1000.0) * (U + v / 2.0);
+      if (bound < 0.075 * U) {
+        CHECK(found.part_scatter == Approx(U).epsilon(0.15));
+      } else {
+        CHECK(std::abs(found.part_scatter - U) < 3.0 * bound);
+      }
+    }
+  }
+}
+
+}  // namespace slp
