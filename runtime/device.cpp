@@ -1,5 +1,7 @@
 #include "runtime/device.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 namespace slp {
@@ -198,6 +200,8 @@ std::string DeviceFault::message() const {
     case Kind::actuator_code:
       return fmt::format("{} answered code {}{} to command {} instead of {}", who, code, code_words(code),
                          command, device_success);
+    case Kind::not_finite:
+      return fmt::format("{}: command {} was not sent: {} is not finite", who, command, request);
   }
   return who;
 }
@@ -236,6 +240,46 @@ void throw_range_fault(const SensorIdentity& sensor, std::string_view attribute,
   fault.reading = reading;
   fault.low = low;
   fault.high = high;
+  throw DeviceError(std::move(fault));
+}
+
+bool is_finite(const ActuatorRequest& request) {
+  switch (request.command) {
+    case ActuatorCommand::set_speed:
+    case ActuatorCommand::set_acceleration:
+      return std::isfinite(request.value);
+    case ActuatorCommand::move_to_state:
+    case ActuatorCommand::move_to_state_joint:
+    case ActuatorCommand::move_to_state_line:
+      return request.pose.vector().allFinite();
+    case ActuatorCommand::move_by:
+    case ActuatorCommand::shift_state:
+      return request.correction.vector().allFinite();
+    default:
+      return true;
+  }
+}
+
+void throw_not_finite_request(const ActuatorRequest& request, const ActuatorIdentity& actuator) {
+  DeviceFault fault;
+  fault.kind = DeviceFault::Kind::not_finite;
+  fault.is_sensor = false;
+  fault.device = std::string(actuator.name);
+  fault.address = actuator.address;
+  fault.command = command_text(request.command);
+  switch (request.command) {
+    case ActuatorCommand::set_speed:
+    case ActuatorCommand::set_acceleration:
+      fault.request = fmt::format("its value {}", request.value);
+      break;
+    case ActuatorCommand::move_by:
+    case ActuatorCommand::shift_state:
+      fault.request = fmt::format("its correction {}", correction_text(request.correction));
+      break;
+    default:
+      fault.request = fmt::format("its pose {}", pose_text(request.pose));
+      break;
+  }
   throw DeviceError(std::move(fault));
 }
 

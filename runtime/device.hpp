@@ -154,6 +154,7 @@ struct DeviceFault {
     attribute_count,  // a sensor reply carried `received` values, the definition has `expected`
     range,            // an attribute read `reading`, outside [low, high]
     actuator_code,    // an actuator answered `command` with `code` instead of 99
+    not_finite,       // a request to an actuator with a value that is not finite: never sent
   };
 
   Kind kind = Kind::terminator;
@@ -166,6 +167,7 @@ struct DeviceFault {
   std::size_t expected = 0, received = 0;  // attribute_count
   std::string attribute;                   // range
   double reading = 0.0, low = 0.0, high = 0.0;
+  std::string request;  // not_finite: what is not finite, "its value nan", "its pose (inf, 0, ...)"
 
   // The message in words, e.g. "sensor `camera` (address 83, activation 10) answered terminator 2
   // (sensor failure) instead of 99"; a code this interface does not know is given as the number.
@@ -204,6 +206,21 @@ inline void check_sensor_reply(const SensorReply& reply, const SensorIdentity& s
 inline void check_reading_range(const SensorIdentity& sensor, std::string_view attribute, double reading,
                                 double low, double high) {
   if (!(reading >= low && reading <= high)) throw_range_fault(sensor, attribute, reading, low, high);
+}
+
+[[noreturn]] void throw_not_finite_request(const ActuatorRequest& request, const ActuatorIdentity& actuator);
+
+// Whether every number the request carries for its command (the value of 1 and 2, the pose of 3,
+// 9 and 10, the correction of 5 and 6) is finite.
+bool is_finite(const ActuatorRequest& request);
+
+// The one way the engine sends an actuator command, and the last line of defence before the bus:
+// a request carrying a number that is not finite (nan, inf) is never sent; it throws DeviceError
+// (kind not_finite) instead. Otherwise `devices.command(request)`, whose reply is returned as is.
+inline ActuatorReply send_command(Devices& devices, const ActuatorRequest& request,
+                                  const ActuatorIdentity& actuator) {
+  if (!is_finite(request)) throw_not_finite_request(request, actuator);
+  return devices.command(request);
 }
 
 // An actuator's acknowledgement must be 99. Throws DeviceError otherwise.

@@ -20,7 +20,20 @@ std::uint64_t pair_key(int state, int actuator, int sensor) {
   return (owner << 32) | static_cast<std::uint32_t>(sensor);
 }
 
+std::string six_text(const Vector6& v) {
+  return fmt::format("({}, {}, {}, {}, {}, {})", v[0], v[1], v[2], v[3], v[4], v[5]);
+}
+
 }  // namespace
+
+const Pose& finite_estimate(const State& state, const Pose& X, std::string_view cause) {
+  if (!X.vector().allFinite()) {
+    throw ServoError(ServoError::Kind::not_finite,
+                     fmt::format("state `{}`: {} makes its estimate {}, which is not finite", state.name(),
+                                 cause, six_text(X.vector())));
+  }
+  return X;
+}
 
 Vector6 PairStatistics::error_rms() const {
   if (error_samples == 0) return Vector6::Zero();
@@ -137,7 +150,7 @@ int Engine::Impl::make_pair(int state, int actuator, int sensor, const Eigen::Is
 // Impl: devices
 
 ActuatorReply Engine::Impl::command(ActuatorSlot& actuator, const ActuatorRequest& request) {
-  const ActuatorReply reply = devices.command(request);
+  const ActuatorReply reply = send_command(devices, request, actuator.identity);
   check_actuator_reply(reply, actuator.identity, request.command);
   return reply;
 }
@@ -242,7 +255,7 @@ void Engine::Impl::restore(const LearnedModel& model, std::string_view source) {
     // that what was learned about it applies; the program's TEACH will set where it is.
     if (!state) state = &states.add(State(entry.name, Correction(), Vector6::Zero(), Vector6::Zero()));
     StateSlot& slot = state_slots[static_cast<std::size_t>(state_slot(*state))];
-    state->set_estimate(entry.estimate);
+    state->restore_estimate(entry.estimate);
     slot.noise = entry.noise;
     slot.feedback = LongTermFeedback(options.feedback, entry.feedback);
   }
@@ -313,7 +326,10 @@ void Engine::move_to(const Actuator& actuator, State& state, std::span<const Ser
     }
     if (index_state) {
       // §12: after the move and its servo the working copy steps on by the index state.
-      state.advance_working_copy(as_offset(index_state->estimate()));
+      const Correction step = as_offset(index_state->estimate());
+      finite_estimate(state, state.working_copy() + step,
+                      fmt::format("the step of the working copy by `{}`", index_state->name()));
+      state.advance_working_copy(step);
       if (impl.simulation) impl.simulation->advance_working_copy(state.name(), index_state->name());
     }
   });
@@ -435,11 +451,13 @@ void Engine::teach(State& state, const Pose& X_taught) {
 }
 
 void Engine::shift(State& state, const Correction& correction) {
-  state.set_estimate(state.estimate() + correction);
+  state.set_estimate(finite_estimate(state, state.estimate() + correction,
+                                     fmt::format("the shift by {}", six_text(correction.vector()))));
 }
 
 void Engine::index(State& state, const State& index_state) {
-  state.set_estimate(state.estimate() + as_offset(index_state.estimate()));
+  state.set_estimate(finite_estimate(state, state.estimate() + as_offset(index_state.estimate()),
+                                     fmt::format("indexing by `{}`", index_state.name())));
   if (impl_->simulation) impl_->simulation->index(state.name(), index_state.name());
 }
 
@@ -524,6 +542,6 @@ std::optional<double> Engine::simulated_time_s() const {
 
 const EngineOptions& Engine::options() const { return impl_->options; }
 
-int Engine::program_cycles_completed() const { return impl_->program_cycles_completed; }
+std::int64_t Engine::program_cycles_completed() const { return impl_->program_cycles_completed; }
 
 }  // namespace slp

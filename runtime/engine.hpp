@@ -77,6 +77,7 @@ class ServoError : public std::runtime_error {
     conflicting_conditions,  // non-orthogonal conditions whose tolerance boxes do not meet (§6)
     not_applicable,          // the sensor has no relationship with the actuator
     invalid_request,         // a condition without a sensor, a straight move in 0 steps, ...
+    not_finite,              // a state's estimate would become a pose that is not finite
   };
   ServoError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
   Kind kind() const { return kind_; }
@@ -210,7 +211,7 @@ class Engine {
   void end_program_cycle();
   int program_cycle() const { return program_cycle_; }
   // Program cycles ended so far, counting those of the runs a resumed learned model comes from.
-  int program_cycles_completed() const;
+  std::int64_t program_cycles_completed() const;
 
   // ---- The learned model (model.md §13, learned_model.hpp)
 

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -18,6 +19,11 @@
 #include "runtime/long_term_feedback.hpp"
 
 namespace slp {
+
+// `X` when it is finite; otherwise throws ServoError (not_finite): "state `START`: <cause> makes its
+// estimate (inf, 0, 150, 0, 0, 0), which is not finite". Every change of a state's estimate or
+// working copy goes through it, so that no later motion is computed from a pose that is not finite.
+const Pose& finite_estimate(const State& state, const Pose& X, std::string_view cause);
 
 struct Engine::Impl {
   struct SensorSlot {
@@ -167,7 +173,7 @@ struct Engine::Impl {
   EngineOptions options;
   EngineObserver* observer = nullptr;
   int program_cycle = 1;
-  int program_cycles_completed = 0;  // over every run the learned model has seen
+  std::int64_t program_cycles_completed = 0;  // over every run the learned model has seen
   std::uint64_t task_fingerprint = 0;
   std::uint64_t states_fingerprint = 0;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -72,6 +73,11 @@ std::string history_numbers(const HistoryStatistics& h) {
   return text;
 }
 
+// A word as a message quotes it: cut after 40 bytes (a damaged file may hold one of megabytes).
+std::string shown(std::string_view word) {
+  return word.size() <= 40 ? std::string(word) : fmt::format("{}...", word.substr(0, 40));
+}
+
 class LineParser {
  public:
   LineParser(std::string_view source, int line, std::string_view text) : source_(source), line_(line) {
@@ -95,19 +101,48 @@ class LineParser {
     const std::string_view got = word(fmt::format("`{}`", expected));
     if (got != expected) fail(fmt::format("expected `{}`, found `{}`", expected, got));
   }
-  // The next word as a T, the whole word; `kind` names T in the message ("a number").
+  // A number of the model: finite and within ±learned_model_limit (docs/model.md), and not negative
+  // for a variance, a weight or a count of readings (`signed_value` false).
+  double number(std::string_view what, bool signed_value = true, int component = -1) {
+    const std::string_view text = word(what);
+    const auto named = [&] {
+      return component < 0
+                 ? std::string(what)
+                 : fmt::format("{} in {}", what, component_names[static_cast<std::size_t>(component)]);
+    };
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    const bool whole_word = end == text.data() + text.size();
+    if (whole_word && error == std::errc::result_out_of_range) {
+      fail(fmt::format("{} is `{}`, out of the range of a number", named(), shown(text)));
+    }
+    if (error != std::errc() || !whole_word)
+      fail(fmt::format("expected {} (a number), found `{}`", what, shown(text)));
+    if (!std::isfinite(value)) fail(fmt::format("{} is `{}`, not a finite number", named(), shown(text)));
+    if (std::abs(value) > learned_model_limit) {
+      fail(fmt::format("{} is `{}`, beyond the limit of {:g} in magnitude", named(), shown(text),
+                       learned_model_limit));
+    }
+    if (!signed_value && value < 0)
+      fail(fmt::format("{} is `{}`; it cannot be negative", named(), shown(text)));
+    return value;
+  }
+  // A count: a whole number from 0 to `maximum`.
   template <class T>
-  T parsed(std::string_view what, std::string_view kind) {
+  T count(std::string_view what, T maximum) {
     const std::string_view text = word(what);
     T value{};
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (error != std::errc() || end != text.data() + text.size()) {
-      fail(fmt::format("expected {} ({}), found `{}`", what, kind, text));
+    if (end != text.data() + text.size() ||
+        (error != std::errc() && error != std::errc::result_out_of_range)) {
+      fail(fmt::format("expected {} (a whole number), found `{}`", what, shown(text)));
+    }
+    if (error == std::errc::result_out_of_range || value < 0 || value > maximum) {
+      fail(fmt::format("{} is `{}`, not a whole number from 0 to {}", what, shown(text), maximum));
     }
     return value;
   }
-  double number(std::string_view what) { return parsed<double>(what, "a number"); }
-  int integer(std::string_view what) { return parsed<int>(what, "a whole number"); }
+  int integer(std::string_view what) { return count<int>(what, learned_model_max_cycles); }
   std::uint64_t hex(std::string_view what) {
     const std::string_view text = word(what);
     std::uint64_t value = 0;
@@ -118,21 +153,21 @@ class LineParser {
     return value;
   }
   // A field of a learned-model line: its keyword, then its value.
-  Vector6 six_after(std::string_view key, std::string_view what) {
+  Vector6 six_after(std::string_view key, std::string_view what, bool signed_value = true) {
     keyword(key);
-    return six(what);
+    return six(what, signed_value);
   }
-  double number_after(std::string_view key, std::string_view what) {
+  double number_after(std::string_view key, std::string_view what, bool signed_value = true) {
     keyword(key);
-    return number(what);
+    return number(what, signed_value);
   }
   int integer_after(std::string_view key, std::string_view what) {
     keyword(key);
     return integer(what);
   }
-  Vector6 six(std::string_view what) {
+  Vector6 six(std::string_view what, bool signed_value = true) {
     Vector6 v;
-    for (int i = 0; i < 6; ++i) v[i] = number(what);
+    for (int i = 0; i < 6; ++i) v[i] = number(what, signed_value, i);
     return v;
   }
   void end() {
@@ -282,12 +317,13 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       model.states_fingerprint = p.hex("the state set's fingerprint");
       have_states = true;
     } else if (keyword == "program-cycles") {
-      model.program_cycles = p.integer("the number of program cycles");
+      model.program_cycles =
+          p.count<std::int64_t>("the number of program cycles", learned_model_max_program_cycles);
     } else if (keyword == "state") {
       LearnedModel::StateEntry state;
       state.name = std::string(p.word("a state name"));
       state.estimate = Pose(p.six_after("estimate", "the estimate"));
-      state.noise = p.six_after("noise", "the state's noise");
+      state.noise = p.six_after("noise", "the state's noise", false);
       state.feedback.cycles = p.integer_after("feedback-cycles", "the feedback cycles");
       state.feedback.trend = p.six_after("trend", "the feedback trend");
       model.states.push_back(std::move(state));
@@ -298,25 +334,25 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       pair.actuator = std::string(p.word("an actuator name"));
       pair.sensor = std::string(p.word("a sensor name"));
       pair.cycles = p.integer_after("cycles", "the pair's cycles");
-      pair.filter.covariance = p.six_after("P", "P");
-      pair.filter.system_noise = p.six_after("u", "u");
-      pair.filter.measurement_noise = p.six_after("v", "v");
+      pair.filter.covariance = p.six_after("P", "P", false);
+      pair.filter.system_noise = p.six_after("u", "u", false);
+      pair.filter.measurement_noise = p.six_after("v", "v", false);
       pair.filter.mean_system_error = p.six_after("r", "r");
-      pair.filter.sample_weight = p.number_after("Y", "Y");
-      pair.filter.mean_weight = p.number_after("Y'", "Y'");
+      pair.filter.sample_weight = p.number_after("Y", "Y", false);
+      pair.filter.mean_weight = p.number_after("Y'", "Y'", false);
       p.keyword("history");
       HistoryStatistics& h = pair.filter.history;
-      for (Vector6& c : h.cycles) c = p.six("the history's cycles");
-      for (Vector6& q : h.squares) q = p.six("the history's squares");
-      h.inverse_readings = p.six("the history's 1/N");
-      h.within = p.six("the history's within-cycle squares");
-      h.readings = p.six("the history's readings");
-      h.start_variance = p.six("the history's X");
+      for (Vector6& c : h.cycles) c = p.six("the history's cycles", false);
+      for (Vector6& q : h.squares) q = p.six("the history's squares", false);
+      h.inverse_readings = p.six("the history's 1/N", false);
+      h.within = p.six("the history's within-cycle squares", false);
+      h.readings = p.six("the history's readings", false);
+      h.start_variance = p.six("the history's X", false);
       model.pairs.push_back(std::move(pair));
     } else if (keyword == "sensor" || keyword == "actuator") {
       LearnedModel::NoiseEntry entry;
       entry.name = std::string(p.word("a name"));
-      entry.noise = p.six_after("noise", "the noise");
+      entry.noise = p.six_after("noise", "the noise", false);
       (keyword == "sensor" ? model.sensors : model.actuators).push_back(std::move(entry));
     } else if (keyword == "end") {
       have_end = true;

@@ -23,6 +23,14 @@ namespace slp {
 // The number on the file's first line; a file with another number is rejected.
 inline constexpr int learned_model_format = 2;
 
+// What the reader accepts (docs/model.md, "The learned-model file"): every number finite and at
+// most learned_model_limit in magnitude (far beyond any cell, and small enough that nothing derived
+// from it overflows), the pairs' and states' cycle counts at most learned_model_max_cycles, the
+// program cycles at most learned_model_max_program_cycles (a 64-bit count that cannot wrap).
+inline constexpr double learned_model_limit = 1e15;
+inline constexpr int learned_model_max_cycles = 1'000'000'000;
+inline constexpr std::int64_t learned_model_max_program_cycles = 1'000'000'000'000'000'000;
+
 // A model file that cannot be written, read or used; the message names the file and the reason.
 class LearnedModelError : public std::runtime_error {
  public:
@@ -50,7 +58,7 @@ struct LearnedModel {
 
   std::uint64_t task_fingerprint = 0;    // fingerprint(InstalledTask)
   std::uint64_t states_fingerprint = 0;  // fingerprint(StateTable)
-  int program_cycles = 0;  // program cycles completed when written, over every run resumed from it
+  std::int64_t program_cycles = 0;  // program cycles completed when written, over every run resumed from it
   std::vector<StateEntry> states;
   std::vector<PairEntry> pairs;
   std::vector<NoiseEntry> sensors;    // sensor frame

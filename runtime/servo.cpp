@@ -404,7 +404,8 @@ void Engine::Impl::long_term_feedback(StateSlot& state, const Pose& X_start, con
     }
   }
   const Pose X_found = X_start + found;
-  state.state->current() = state.feedback.next_estimate(X_start, X_found, r_hat);
+  state.state->current() = finite_estimate(
+      *state.state, state.feedback.next_estimate(X_start, X_found, r_hat), "long-term feedback");
 }
 
 void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t attribute, double set_point,
@@ -471,7 +472,7 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
     const double size = sensor_definition.size(attribute, error);
     const Correction c = world_correction(attr.correction, size, X_ws, p_point);
     const Vector6 D = K.cwiseProduct(c.vector());  // model.md §7: X ← X + K ⊙ c
-    X_state = X_state + Correction(D);
+    X_state = finite_estimate(state_definition, X_state + Correction(D), "the feed-forward correction");
     w.moves.push_back(D);
     w.readings.push_back(H.cwiseProduct(c.vector()));
   } else {

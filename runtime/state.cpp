@@ -34,6 +34,7 @@ State::State(std::string name, const Correction& departure, const Vector6& syste
 void State::teach(const Pose& X_taught) {
   taught_ = X_taught;
   estimate_ = X_taught;
+  has_position_ = true;
 }
 
 Pose& State::working_copy() {

@@ -30,10 +30,18 @@ class State {
   // estimate.
   void teach(const Pose& X_taught);
   const Pose& taught() const { return taught_; }
+  // Whether the state has a position of its own: taught, or an estimate restored from a learned
+  // model. One that has none is at the origin, where nothing should be sent (language.md, MOVE).
+  bool has_position() const { return has_position_; }
 
   // The best current estimate (changed by feed-forward, SHIFT, INDEX and long-term feedback).
   const Pose& estimate() const { return estimate_; }
   void set_estimate(const Pose& X) { estimate_ = X; }
+  // The estimate a learned model holds (cli.md --resume): the state has a position from then on.
+  void restore_estimate(const Pose& X) {
+    estimate_ = X;
+    has_position_ = true;
+  }
 
   // NAME.INT = estimate + departure (the approach starts and the leave ends there).
   Pose intermediate() const { return estimate_ + departure_; }
@@ -57,6 +65,7 @@ class State {
   Vector6 tolerance_;
   Pose taught_;
   Pose estimate_;
+  bool has_position_ = false;
   std::optional<Pose> working_copy_;
 };
 

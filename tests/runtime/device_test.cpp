@@ -1,5 +1,7 @@
 #include "runtime/device.hpp"
 
+#include <limits>
+
 #include <catch2/catch.hpp>
 
 namespace slp {
@@ -108,6 +110,71 @@ TEST_CASE("every command code has words", "[device]") {
   }
   CHECK(describe_device_code(99) == "success");
   CHECK(describe_device_code(1234) == "unknown code");
+}
+
+}  // namespace slp
+
+namespace slp {
+namespace {
+
+// Counts what reaches it: the guard must stop a request before it does.
+class CountingDevices final : public Devices {
+ public:
+  int commands = 0;
+  SensorReply read(const SensorRequest&) override { return {}; }
+  ActuatorReply command(const ActuatorRequest&) override {
+    ++commands;
+    return {};
+  }
+};
+
+std::string message_of_send(CountingDevices& devices, const ActuatorRequest& request) {
+  try {
+    send_command(devices, request, puma);
+  } catch (const DeviceError& error) {
+    CHECK(error.fault().kind == DeviceFault::Kind::not_finite);
+    return error.what();
+  }
+  return "sent";
+}
+
+}  // namespace
+
+TEST_CASE("a command carrying a number that is not finite is refused and never sent", "[device]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  CountingDevices devices;
+  CHECK(message_of_send(devices, ActuatorRequest::set_speed(80, nan)) ==
+        "actuator `puma` (address 80): command 1 (set speed) was not sent: its value nan is not finite");
+  CHECK(message_of_send(devices, ActuatorRequest::set_acceleration(80, -inf)) ==
+        "actuator `puma` (address 80): command 2 (set acceleration) was not sent: its value -inf is not "
+        "finite");
+  CHECK(message_of_send(devices, ActuatorRequest::move_to(80, "START", Pose(450, 0, inf, 0, 0, 0))) ==
+        "actuator `puma` (address 80): command 3 (move to a state) was not sent: its pose (450, 0, inf, 0, "
+        "0, 0) "
+        "is not finite");
+  CHECK(
+      message_of_send(devices, ActuatorRequest::move_to(80, {}, Pose(nan, 0, 0, 0, 0, 0),
+                                                        ActuatorCommand::move_to_state_line)) ==
+      "actuator `puma` (address 80): command 10 (move to a state in a straight line) was not sent: its pose "
+      "(nan, 0, 0, 0, 0, 0) is not finite");
+  Correction bad;
+  bad.translation = Eigen::Vector3d(0, nan, 0);
+  CHECK(
+      message_of_send(devices, ActuatorRequest::move_by(80, bad)) ==
+      "actuator `puma` (address 80): command 5 (move relative by a correction) was not sent: its correction "
+      "(0, nan, 0, 0, 0, 0) is not finite");
+  CHECK(
+      message_of_send(devices, ActuatorRequest::shift_state(80, "START", bad)) ==
+      "actuator `puma` (address 80): command 6 (shift a state by a correction) was not sent: its correction "
+      "(0, nan, 0, 0, 0, 0) is not finite");
+  CHECK(devices.commands == 0);
+  // Finite requests, and those that carry no number (a stop), go through.
+  CHECK(message_of_send(devices, ActuatorRequest::set_speed(80, 50)) == "sent");
+  CHECK(message_of_send(devices, ActuatorRequest::move_to(80, "START", Pose(450, 0, 150, 0, 0, 0))) ==
+        "sent");
+  CHECK(message_of_send(devices, ActuatorRequest::simple(80, ActuatorCommand::halt)) == "sent");
+  CHECK(devices.commands == 3);
 }
 
 }  // namespace slp

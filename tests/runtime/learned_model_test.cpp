@@ -129,6 +129,68 @@ TEST_CASE("a file that is not a learned model, or of another format, is rejected
   CHECK_THAT(error_of_parse(text + "state\n"), Catch::Contains("text after `end`"));
 }
 
+TEST_CASE("program cycles are counted in 64 bits: a model past 2^31 cycles reads back", "[learned-model]") {
+  LearnedModel model = sample_model();
+  model.program_cycles = 3'000'000'000LL;
+  const std::string text = format_learned_model(model);
+  CHECK_THAT(text, Catch::Contains("\nprogram-cycles 3000000000\n"));
+  CHECK(parse_learned_model(text, "model.slpm").program_cycles == 3'000'000'000LL);
+  model.program_cycles = learned_model_max_program_cycles;
+  CHECK(parse_learned_model(format_learned_model(model), "model.slpm").program_cycles ==
+        learned_model_max_program_cycles);
+}
+
+TEST_CASE("a learned model with a count out of range is rejected at its line", "[learned-model]") {
+  const std::string text = format_learned_model(sample_model());
+  const auto with = [&text](const std::string& from, const std::string& to) {
+    std::string changed = text;
+    REQUIRE(changed.find(from) != std::string::npos);
+    changed.replace(changed.find(from), from.size(), to);
+    return error_of_parse(changed);
+  };
+  CHECK(with("program-cycles 17", "program-cycles -1") ==
+        "model.slpm:6: learned model: the number of program cycles is `-1`, not a whole number from 0 to "
+        "1000000000000000000");
+  CHECK(with("program-cycles 17", "program-cycles 99999999999999999999") ==
+        "model.slpm:6: learned model: the number of program cycles is `99999999999999999999`, not a whole "
+        "number from 0 to 1000000000000000000");
+  CHECK(with("program-cycles 17", "program-cycles 1e3") ==
+        "model.slpm:6: learned model: expected the number of program cycles (a whole number), found `1e3`");
+  CHECK(with("pair START puma camera cycles 17", "pair START puma camera cycles 2147483648") ==
+        "model.slpm:8: learned model: the pair's cycles is `2147483648`, not a whole number from 0 to "
+        "1000000000");
+  CHECK(with("feedback-cycles 17", "feedback-cycles -3") ==
+        "model.slpm:7: learned model: the feedback cycles is `-3`, not a whole number from 0 to 1000000000");
+}
+
+TEST_CASE("a learned model with a value that is not finite or out of range is rejected at its line",
+          "[learned-model]") {
+  const std::string text = format_learned_model(sample_model());
+  const auto with = [&text](const std::string& from, const std::string& to) {
+    std::string changed = text;
+    REQUIRE(changed.find(from) != std::string::npos);
+    changed.replace(changed.find(from), from.size(), to);
+    return error_of_parse(changed);
+  };
+  CHECK(with("estimate 450.1", "estimate nan") ==
+        "model.slpm:7: learned model: the estimate in x is `nan`, not a finite number");
+  CHECK(with("estimate 450.1", "estimate -inf") ==
+        "model.slpm:7: learned model: the estimate in x is `-inf`, not a finite number");
+  CHECK(with("estimate 450.1", "estimate 1e400") ==
+        "model.slpm:7: learned model: the estimate in x is `1e400`, out of the range of a number");
+  CHECK(with("estimate 450.1", "estimate 1e308") ==
+        "model.slpm:7: learned model: the estimate in x is `1e308`, beyond the limit of 1e+15 in magnitude");
+  CHECK(with("cycles 17 P 0.0916", "cycles 17 P -0.0916") ==
+        "model.slpm:8: learned model: P in x is `-0.0916`; it cannot be negative");
+  CHECK(with("Y 9.7", "Y NAN") == "model.slpm:8: learned model: Y is `NAN`, not a finite number");
+  CHECK(with("sensor camera noise 0.1", "sensor camera noise infinity") ==
+        "model.slpm:10: learned model: the noise in x is `infinity`, not a finite number");
+  // A word of any length is quoted cut.
+  CHECK(with("estimate 450.1", "estimate 1" + std::string(400, '0')) ==
+        "model.slpm:7: learned model: the estimate in x is `" + std::string("1") + std::string(39, '0') +
+            "...`, out of the range of a number");
+}
+
 TEST_CASE("fingerprints tell installed tasks and state sets apart", "[learned-model]") {
   CHECK(fingerprint(test::line_task()) == fingerprint(test::line_task()));
   test::LineCellOptions other;
