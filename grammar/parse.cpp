@@ -321,6 +321,15 @@ struct action<r::statement_end> {
   }
 };
 
+// The block ends with its closer; what follows on the line is the reported error.
+template <>
+struct action<r::skip_after_closer> {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    b.statement_end = b.trim_back(b.offset(in.begin()));
+  }
+};
+
 template <ProgramBuilder::Flag F>
 struct flag_action {
   static void apply0(ProgramBuilder& b) { b.frame().flags |= F; }
@@ -622,7 +631,12 @@ struct action<r::missing<Closer>> {
   static void apply(const ActionInput& in, ProgramBuilder& b) {
     const SourceRange opener = b.range(b.frame().begin, b.frame().begin);
     const program_messages::TokenSpan found = program_messages::token_at(b.text(), b.offset(in.begin()));
-    if (found.begin == b.text().size()) b.block_open_at_end = true;
+    if (found.begin == b.text().size()) {
+      // The text ended inside this block and every block around it: the innermost is reported,
+      // the others counted in a note (parse()), not reported at the same place once each.
+      if (b.blocks_open_at_end++ > 0) return;
+      b.block_open_at_end_report = b.diagnostic_count();
+    }
     b.report(found.begin, found.end,
              fmt::format("`{}` at {}:{} has no `END {}`", Closer::opener, opener.begin.line,
                          opener.begin.column, Closer::opener));
@@ -794,13 +808,19 @@ ParseResult parse(const SourceFile& source) {
   } catch (const nesting_too_deep&) {
     // Reported where it was found; the rest of the file is not parsed.
   }
+  if (builder.blocks_open_at_end > 1) {
+    const int around = builder.blocks_open_at_end - 1;
+    builder.add_note(builder.block_open_at_end_report,
+                     around == 1 ? std::string("the block around it has no `END` either")
+                                 : fmt::format("the {} blocks around it have no `END` either", around));
+  }
   ParseResult result{Program{builder.take_program()}, builder.take_diagnostics(), false};
   const std::string_view text = source.text();
   const std::string_view last = program_messages::previous_token(text, text.size());
   const bool continued = last == "," || last == "(" || lower_case(last) == "and";
   const SourcePosition end = builder.position(text.size());
   result.unfinished =
-      !result.diagnostics.empty() && (builder.block_open_at_end || continued) &&
+      !result.diagnostics.empty() && (builder.blocks_open_at_end > 0 || continued) &&
       std::all_of(result.diagnostics.begin(), result.diagnostics.end(), [&](const Diagnostic& d) {
         return d.range.begin.line == end.line && d.range.begin.column == end.column;
       });

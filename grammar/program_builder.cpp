@@ -113,6 +113,11 @@ void ProgramBuilder::report_not_a_statement(std::size_t offset) {
   }
 }
 
+void ProgramBuilder::add_note(std::size_t diagnostic, std::string message) {
+  Diagnostic& d = diagnostics_.at(diagnostic);
+  d.notes.push_back(make_note(d.range, std::move(message)));
+}
+
 void ProgramBuilder::open_frame(std::size_t begin) {
   frames_.push_back(Frame{begin, expressions.size(), names.size(), conditions.size(), strings.size(),
                           print_items.size(), marks.size(), statements.size(), body_marks.size(),

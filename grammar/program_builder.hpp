@@ -66,6 +66,10 @@ class ProgramBuilder {
                        std::string_view word = {});
   // A missing statement: also suggests the nearest statement keyword.
   void report_not_a_statement(std::size_t offset);
+  std::size_t diagnostic_count() const { return diagnostics_.size(); }
+  // Adds a note, at the diagnostic's own place, to the diagnostic numbered `diagnostic` (in the
+  // order of reporting).
+  void add_note(std::size_t diagnostic, std::string message);
 
   void open_frame(std::size_t begin);
   void close_frame() { frames_.pop_back(); }
@@ -108,7 +112,8 @@ class ProgramBuilder {
   std::size_t statement_end = 0;        // byte offset where the last statement's text ended
   int expression_depth = 0;
   int block_depth = 0;
-  bool block_open_at_end = false;  // a block was still open when the text ended
+  int blocks_open_at_end = 0;                // blocks still open when the text ended
+  std::size_t block_open_at_end_report = 0;  // the diagnostic that reports the innermost
 
  private:
   const SourceFile& source_;

@@ -414,19 +414,34 @@ struct missing : success {};
 template <typename Closer>
 struct block_end : seq<blanks, sor<Closer, missing<Closer>>> {};
 
+// Skips what follows a block's closer on its line when it is not the end of the statement (to the
+// end of the line or to a closer on it); its action marks where the block ends.
+struct skip_after_closer {
+  using rule_t = skip_after_closer;
+  using subs_t = empty_list;
+  template <typename ParseInput>
+  static bool match(ParseInput& in);
+};
+
+// The end of a block statement recovers in place, as its header does: an error thrown out of the
+// block would be recovered from at the block's first line, and its body read again from the
+// second, once for each enclosing block (2^depth errors). The block is kept; only `END FOR x`'s
+// `x` is wrong.
+struct block_statement_end : sor<try_catch_type<syntax_error, must<end_of_statement>>, skip_after_closer> {};
+
 struct then_keyword : seq<kw_then> {};  // for the message
 struct if_head : seq<must<test>, must<then_keyword>> {};
 struct if_branch : seq<header<if_head>, after_header, body> {};
 struct else_if_branch : seq<blanks, kw_else, kw_if, if_branch> {};
 struct else_branch : seq<blanks, kw_else, after_header, body> {};
-struct if_statement : seq<kw_if, if_branch, star<else_if_branch>, opt<else_branch>, block_end<end_if>,
-                          must<end_of_statement>> {};
+struct if_statement
+    : seq<kw_if, if_branch, star<else_if_branch>, opt<else_branch>, block_end<end_if>, block_statement_end> {
+};
 
 struct times_keyword : seq<kw_times> {};  // for the message
 struct repeat_head : seq<must<expression>, must<times_keyword>> {};
 struct repeat_statement
-    : seq<kw_repeat, header<repeat_head>, after_header, body, block_end<end_repeat>, must<end_of_statement>> {
-};
+    : seq<kw_repeat, header<repeat_head>, after_header, body, block_end<end_repeat>, block_statement_end> {};
 
 struct for_step : seq<kw_step, must<expression>> {};
 struct for_to : seq<kw_to> {};                                 // for the message
@@ -434,15 +449,15 @@ struct for_variable : seq<not_at<kw_from>, variable_name> {};  // `FOR FROM 1 ..
 struct for_head : seq<must<for_variable>, must<kw_from>, must<expression>, must<for_to>, must<expression>,
                       opt<for_step>> {};
 struct for_statement
-    : seq<kw_for, header<for_head>, after_header, body, block_end<end_for>, must<end_of_statement>> {};
+    : seq<kw_for, header<for_head>, after_header, body, block_end<end_for>, block_statement_end> {};
 
 struct while_head : seq<must<test>> {};
 struct while_statement
-    : seq<kw_while, header<while_head>, after_header, body, block_end<end_while>, must<end_of_statement>> {};
+    : seq<kw_while, header<while_head>, after_header, body, block_end<end_while>, block_statement_end> {};
 
 struct task_head : seq<must<task_name>> {};
 struct task_statement
-    : seq<kw_task, header<task_head>, after_header, body, block_end<end_task>, must<end_of_statement>> {};
+    : seq<kw_task, header<task_head>, after_header, body, block_end<end_task>, block_statement_end> {};
 
 // A closer with no block to close, at the top level; its action reports it.
 template <typename Keyword>
@@ -528,15 +543,16 @@ inline bool closer_at(const char* p, const char* end) {
   return false;
 }
 
-// The end of the statement that starts at `p`: past its line break and the lines it continues on,
-// or (in a block) at a closer that follows a blank on the same line.
-inline const char* skip_end(const char* p, const char* end, bool in_block) {
+// The end of the statement that starts at `p`: past its line break and the lines it continues on
+// (unless `one_line`), or (in a block) at a closer that follows a blank on the same line.
+inline const char* skip_end(const char* p, const char* end, bool in_block, bool one_line = false) {
   char last = 0;                    // the last character outside blanks and comments on this line
   const char* last_word = nullptr;  // where the last word of this line starts
   while (p != end) {
     const char c = *p;
     if (c == '\n') {
-      const bool continued = last == ',' || last == '(' || (last_word && word_is(last_word, end, "and"));
+      const bool continued =
+          !one_line && (last == ',' || last == '(' || (last_word && word_is(last_word, end, "and")));
       ++p;
       if (!continued) return p;
       last = 0;
@@ -592,6 +608,13 @@ bool skip_header::match(ParseInput& in) {
   return true;
 }
 
+template <typename ParseInput>
+bool skip_after_closer::match(ParseInput& in) {
+  // Nothing follows a closer, so a trailing `,` continues no statement: `END FOR,` is one line.
+  in.bump(static_cast<std::size_t>(detail::skip_end(in.current(), in.end(), true, true) - in.current()));
+  return true;
+}
+
 }  // namespace slp::program_rules
 
 namespace tao::pegtl {
@@ -600,6 +623,8 @@ template <typename Name, bool InBlock>
 struct analyze_traits<Name, slp::program_rules::skip_statement<InBlock>> : analyze_any_traits<> {};
 template <typename Name>
 struct analyze_traits<Name, slp::program_rules::skip_header> : analyze_opt_traits<> {};
+template <typename Name>
+struct analyze_traits<Name, slp::program_rules::skip_after_closer> : analyze_opt_traits<> {};
 template <typename Name, typename... Statements>
 struct analyze_traits<Name, slp::program_rules::sor_by_first_letter<Statements...>>
     : analyze_any_traits<Statements...> {};

@@ -2,6 +2,7 @@
 // line:column, and how many errors the file has. Then files with several errors, which are all
 // reported in source order, and nesting too deep for the stack.
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -334,6 +335,109 @@ TEST_CASE("unterminated and mismatched blocks name the block and where it starts
         "8:1: `REPEAT` at 6:1 has no `END REPEAT`\n");
   // The IF kept its FOR, and the REPEAT its body.
   CHECK(dump(result.program.statements) == "(if a ((for j 1 2 ((print j)))))\n(repeat 2 ((halt puma)))");
+}
+
+namespace {
+
+struct BlockKind {
+  const char* opener;  // one or more lines, without the last line break
+  const char* closer;
+  const char* dumped;  // the block as dump() writes it, `{}` where its body goes
+};
+
+// clang-format off
+const BlockKind block_kinds[] = {
+    {"FOR i FROM 1 TO 2", "END FOR", "(for i 1 2 ({}))"},
+    {"IF x > 0 THEN", "END IF", "(if (> x 0) ({}))"},
+    {"IF x > 0 THEN\nELSE", "END IF", "(if (> x 0) () :else ({}))"},
+    {"WHILE x > 0", "END WHILE", "(while (> x 0) ({}))"},
+    {"REPEAT 2 TIMES", "END REPEAT", "(repeat 2 ({}))"},
+};
+// clang-format on
+
+// `depth` blocks of `kind` one inside the other, with `junk` after the innermost closer.
+std::string nested_blocks(const BlockKind& kind, int depth, const std::string& junk) {
+  std::string text;
+  for (int i = 0; i < depth; ++i) text.append(kind.opener).append("\n");
+  text.append(kind.closer).append(junk).append("\n");
+  for (int i = 1; i < depth; ++i) text.append(kind.closer).append("\n");
+  return text + "HALT puma\n";
+}
+
+std::string nested_dump(const BlockKind& kind, int depth) {
+  std::string body;
+  for (int i = 0; i < depth; ++i) {
+    const std::string pattern = kind.dumped;
+    const std::size_t at = pattern.find("{}");
+    body = pattern.substr(0, at) + body + pattern.substr(at + 2);
+  }
+  return body;
+}
+
+}  // namespace
+
+TEST_CASE("junk after the innermost END of nested blocks is one error, at any depth",
+          "[parse][errors][nesting]") {
+  // Each parse path used to report it again: 2^depth errors, and a stray END after them.
+  for (const BlockKind& kind : block_kinds) {
+    for (const int depth : {1, 2, 30}) {
+      for (const std::string junk : {" x", ",", " (1,"}) {
+        const std::string text = nested_blocks(kind, depth, junk);
+        INFO(text);
+        const ParseResult result = parse(text, "junk.slp");
+        const std::string opener = kind.opener;
+        const int line = depth * static_cast<int>(1 + std::count(opener.begin(), opener.end(), '\n')) + 1;
+        const std::string closer = kind.closer;
+        const std::string found = junk == " x" ? "`x`" : "`,`";
+        REQUIRE(listing(result) == std::to_string(line) + ":" +
+                                       std::to_string(closer.size() + (junk == "," ? 1 : 2)) +
+                                       ": expected the end of the statement after `" + closer.substr(4) +
+                                       "`, found " + (junk == " (1," ? "`(`" : found) + "\n");
+        // The blocks are kept, so nothing they assign goes missing for the checks.
+        CHECK(dump(result.program.statements) == nested_dump(kind, depth) + "\n(halt puma)");
+      }
+    }
+  }
+}
+
+TEST_CASE("junk after END TASK and after a block's END in a task is one error each", "[parse][errors]") {
+  const ParseResult result = parse(
+      "TASK pick\n"
+      "  IF x > 0 THEN\n"
+      "    PRINT x\n"
+      "  END IF y\n"
+      "END TASK z\n"
+      "PERFORM pick\n",
+      "task.slp");
+  CHECK(listing(result) ==
+        "4:10: expected the end of the statement after `IF`, found `y`\n"
+        "5:10: expected the end of the statement after `TASK`, found `z`\n");
+  CHECK(dump(result.program.statements) == "(task pick ((if (> x 0) ((print x)))))\n(perform pick)");
+}
+
+TEST_CASE("junk after an END stops before another closer on its line", "[parse][errors]") {
+  const ParseResult result = parse("IF a THEN\n  IF b THEN\n  END IF x END IF\nHALT puma\n", "line.slp");
+  CHECK(listing(result) == "3:10: expected the end of the statement after `IF`, found `x`\n");
+  CHECK(dump(result.program.statements) == "(if a ((if b ())))\n(halt puma)");
+}
+
+TEST_CASE("text that ends inside nested blocks is one error, at the innermost", "[parse][errors]") {
+  std::string text;
+  for (int i = 0; i < 26; ++i) text += "FOR i FROM 1 TO 2\n";
+  text += "END FOR,\n";
+  const ParseResult result = parse(text, "open.slp");
+  CHECK(listing(result) ==
+        "27:8: expected the end of the statement after `FOR`, found `,`\n"
+        "28:1: `FOR` at 25:1 has no `END FOR`\n");
+  REQUIRE(result.diagnostics.size() == 2);
+  REQUIRE(result.diagnostics[1].notes.size() == 1);
+  CHECK(result.diagnostics[1].notes[0].message == "the 24 blocks around it have no `END` either");
+  const ParseResult two = parse("IF a THEN\n  WHILE b\n", "two.slp");
+  CHECK(listing(two) == "3:1: `WHILE` at 2:3 has no `END WHILE`\n");
+  REQUIRE(two.diagnostics.size() == 1);
+  REQUIRE(two.diagnostics[0].notes.size() == 1);
+  CHECK(two.diagnostics[0].notes[0].message == "the block around it has no `END` either");
+  CHECK(two.unfinished);
 }
 
 TEST_CASE("100,000 nested parentheses are one error and the next line still parses",
