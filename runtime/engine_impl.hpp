@@ -17,6 +17,7 @@
 #include "runtime/alarm.hpp"
 #include "runtime/engine.hpp"
 #include "runtime/long_term_feedback.hpp"
+#include "runtime/state_filter.hpp"
 
 namespace slp {
 
@@ -73,6 +74,9 @@ struct Engine::Impl {
     int cycles = 0;                 // all cycles, including those of resumed runs
     std::vector<Vector6> moves;     // D₁ … D_W of the current cycle (capacity kept)
     std::vector<Vector6> readings;  // y₁ … y_N: each reading's correction plus the moves before it
+    // The default weighting's filter (state_filter.hpp): one channel per attribute of the sensor,
+    // made at the pair's first servo. Empty for the published weighting (thesis, history).
+    std::optional<StateFilter> channels;
   };
 
   // One condition of the servo being run.
@@ -87,6 +91,10 @@ struct Engine::Impl {
     Vector6 correction = Vector6::Zero();  // c of this iteration
     Vector6 move = Vector6::Zero();        // K ⊙ c
     bool met = false;
+    // With the state filter: this condition's channel (its attribute), the gain of the last reading
+    // and how far the cycle's moves have gone along `unit` (in the attribute's move units).
+    double gain = 1.0;
+    double moved_along = 0.0;
   };
 
   struct ActivePair {
@@ -111,6 +119,12 @@ struct Engine::Impl {
   int make_pair(int state, int actuator, int sensor, const Eigen::Isometry3d& X_world_sensor);
   Estimator estimator() const {
     return options.weighting == Weighting::thesis ? Estimator::published : options.estimator;
+  }
+  // Whether servos are weighted by the state filter (estimation.md): `--estimator filter` with
+  // `adaptive` or `oracle` weighting and the default or no long-term feedback.
+  bool uses_state_filter() const {
+    const bool weighting = options.weighting == Weighting::oracle || options.weighting == Weighting::adaptive;
+    return weighting && options.estimator == Estimator::filter && options.feedback != FeedbackMode::thesis;
   }
 
   // ---- Devices
@@ -147,6 +161,14 @@ struct Engine::Impl {
   Correction run_servo(int actuator, int state, std::span<const ServoCondition> conditions, double speed_in);
   // §10 after a servo at a state.
   void long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found);
+  // The state filter's side of a servo (servo.cpp): a channel's noises from the definitions or, in
+  // oracle weighting, the simulator's truth; the start of every condition's channel; the reading
+  // at the stopped pose; the end of the cycle, which returns the estimate's move.
+  ChannelNoise channel_noise(const ActiveCondition& c, const ActivePair& active, const ActuatorSlot& actuator,
+                             const State* state, bool truth);
+  void begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator, const State* state);
+  void confirming_reading();
+  Vector6 end_filter_cycle(const ActivePair& active);
   void record_readings();  // y of this iteration for every active pair (PairWork::readings)
   void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
                     const Actuator* actuator);

@@ -39,11 +39,19 @@ std::optional<Weighting> parse_weighting(std::string_view text) {
 }
 
 std::string_view to_string(Estimator estimator) {
-  return estimator == Estimator::published ? "published" : "history";
+  switch (estimator) {
+    case Estimator::history:
+      return "history";
+    case Estimator::published:
+      return "published";
+    case Estimator::filter:
+      return "filter";
+  }
+  return "published";
 }
 
 std::optional<Estimator> parse_estimator(std::string_view text) {
-  for (const Estimator e : {Estimator::history, Estimator::published}) {
+  for (const Estimator e : {Estimator::history, Estimator::published, Estimator::filter}) {
     if (to_string(e) == text) return e;
   }
   return std::nullopt;

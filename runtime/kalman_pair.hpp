@@ -32,6 +32,7 @@ std::optional<Weighting> parse_weighting(std::string_view text);  // "adaptive",
 enum class Estimator {
   history,    // every reading of the cycle, referred to its start; covariance matching for u
   published,  // model.md §9 as published: M̂ = D₁, residuals of the moves
+  filter,     // the state filter (state_filter.hpp): not this pair's; adaptive and oracle only
 };
 
 std::string_view to_string(Estimator estimator);
@@ -107,6 +108,13 @@ class KalmanPair {
   //    although the servo's stopping depends on the readings; then u = X. Without readings, yⱼ = Dⱼ/K + D₁ +
   //    … + Dⱼ₋₁ is recovered from the moves.
   CycleEstimate end_cycle(std::span<const Vector6> moves, std::span<const Vector6> readings = {});
+
+  // A pair whose servo is weighted by the state filter (state_filter.hpp) holds the world view of
+  // its channels here instead, for the records, the summary, the speed of §3 and the learned model.
+  void show(const Vector6& H, const Vector6& K, const Vector6& P, const Vector6& u, const Vector6& v) {
+    H_ = H, gain_ = K, state_.covariance = P, prior_covariance_ = P;
+    state_.system_noise = u, state_.measurement_noise = v;
+  }
 
   // Between the two calls, K and H of the cycle; after end_cycle, those of the last cycle.
   const Vector6& gain() const { return gain_; }

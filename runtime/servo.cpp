@@ -124,7 +124,11 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
     for (const ActiveCondition& c : active_conditions) {
       if (c.active_pair == &active - active_pairs.data()) active.H = active.H.cwiseMax(c.touched);
     }
-    active.gain = begin_pair_cycle(pair, state, sensor, actuator, active.X_world_sensor, active.H);
+    if (uses_state_filter()) {
+      begin_filter_cycle(active, actuator, state);
+    } else {
+      active.gain = begin_pair_cycle(pair, state, sensor, actuator, active.X_world_sensor, active.H);
+    }
     work[static_cast<std::size_t>(active.pair)].moves.clear();
     work[static_cast<std::size_t>(active.pair)].readings.clear();
     active.moved.setZero();
@@ -165,9 +169,15 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
       const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
       c.correction = world_correction_of(*c.attribute, c.translating, size, active.X_world_sensor,
                                          actuator.X_world_actuator.translation());
-      c.move = active.gain.cwiseProduct(c.correction);  // D = K ⊙ c
+      if (PairWork& w = work[static_cast<std::size_t>(active.pair)]; w.channels) {
+        // The state filter: this reading is news; one gain for the whole correction (rigid).
+        c.gain = w.channels->read(static_cast<int>(c.condition->attribute), size, c.moved_along);
+        c.move = c.gain * c.correction;
+      } else {
+        c.move = active.gain.cwiseProduct(c.correction);  // D = K ⊙ c
+      }
     }
-    record_readings();
+    if (!uses_state_filter()) record_readings();
     if (all_met) break;  // condition achieved
 
     Vector6 D = Vector6::Zero();
@@ -229,7 +239,12 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
       work[static_cast<std::size_t>(active.pair)].moves.push_back(move);  // record D_j
       active.moved += move;
     }
+    for (ActiveCondition& c : active_conditions) {
+      const double unit_squared = c.unit.squaredNorm();
+      if (unit_squared > 0.0) c.moved_along += c.unit.dot(D) / unit_squared;
+    }
   }
+  if (uses_state_filter()) confirming_reading();
 
   // ---- The end of the cycle: §8 P⁺, §9 the noises, §9.5 the split, §11 the alarms, the record.
   const double servo_time_s = now_s() - started_s;
@@ -239,6 +254,16 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
   // component (K is 0 there), so nothing was found there.
   Vector6 found = Vector6::Zero();
   Vector6 covered = Vector6::Zero();
+  if (uses_state_filter()) {
+    // The state filter: the estimate's move is the filter's (its level and drift), and the noises
+    // are its own; the published split of §9.5 does not apply.
+    for (const ActivePair& active : active_pairs) {
+      found += end_filter_cycle(active);
+      if (s >= 0) state_slots[static_cast<std::size_t>(s)].last_pair = active.pair;
+      record_cycle(active.pair, a, moves, servo_time_s, speed_in);
+    }
+    return Correction(found);
+  }
   for (const ActivePair& active : active_pairs) {
     PairWork& w = work[static_cast<std::size_t>(active.pair)];
     Vector6 start_error = Vector6::Zero();
@@ -403,9 +428,131 @@ void Engine::Impl::long_term_feedback(StateSlot& state, const Pose& X_start, con
       }
     }
   }
+  if (uses_state_filter()) {
+    // The state filter has already worked out the next cycle's prediction (end_filter_cycle).
+    state.state->current() = finite_estimate(*state.state, X_start + found, "the state filter");
+    return;
+  }
   const Pose X_found = X_start + found;
   state.state->current() = finite_estimate(
       *state.state, state.feedback.next_estimate(X_start, X_found, r_hat), "long-term feedback");
+}
+
+ChannelNoise Engine::Impl::channel_noise(const ActiveCondition& c, const ActivePair& active,
+                                         const ActuatorSlot& actuator, const State* state, bool truth) {
+  // What the channel measures of a world correction: the turn about the attribute's axis (a
+  // turning attribute) or the translation along its direction (a translating one), so that
+  // h · unit = 1 (docs/model.md, "The state filter").
+  Vector6 h = Vector6::Zero();
+  if (c.translating) {
+    h.head<3>() = c.unit.head<3>();
+  } else {
+    h.tail<3>() = c.unit.tail<3>();
+  }
+  const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
+  Vector6 part = state ? state_slots[static_cast<std::size_t>(state_slot(*state))].noise : actuator.noise;
+  Vector6 sensor_noise = sensor.noise;
+  Vector6 actuator_noise = actuator.noise;
+  if (truth && simulation) {
+    const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
+    if (any_state) {
+      const TrueNoise t =
+          simulation->true_noise(any_state->name(), sensor.definition->name(), actuator.identity.name);
+      part = state ? t.system_variance : t.actuator;
+      sensor_noise = t.measurement;
+      actuator_noise = t.actuator;
+    }
+  }
+  // The sensor's noise along the attribute, in its own frame (as the simulator adds it), the
+  // actuator's along h for a dynamic sensor (§8), and the rounding of a ranged reading to whole
+  // units (a uniform error of one unit's move).
+  const Eigen::Vector3d axis = c.translating ? c.attribute->correction.p : c.attribute->correction.q;
+  const Eigen::Vector3d sensor_half = c.translating ? sensor_noise.head<3>() : sensor_noise.tail<3>();
+  double reading = axis.cwiseProduct(axis).dot(sensor_half);
+  if (!sensor.is_static) reading += h.cwiseProduct(h).dot(actuator_noise);
+  if (c.attribute->range) {
+    const double unit_move = sensor.definition->size(c.condition->attribute, 1.0) -
+                             sensor.definition->size(c.condition->attribute, 0.0);
+    reading += unit_move * unit_move / 12.0;
+  }
+  (void)active;
+  return ChannelNoise{h.cwiseProduct(h).dot(part), reading};
+}
+
+void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator,
+                                      const State* state) {
+  PairWork& w = work[static_cast<std::size_t>(active.pair)];
+  const SensorSlot& sensor = sensors[static_cast<std::size_t>(active.sensor)];
+  if (!w.channels) {
+    StateFilterSettings settings;
+    settings.learn_level = options.feedback == FeedbackMode::default_mode && state != nullptr;
+    settings.estimate_noise = options.weighting != Weighting::oracle;
+    w.channels.emplace(static_cast<int>(sensor.definition->attributes().size()), settings);
+  }
+  const bool oracle = options.weighting == Weighting::oracle;
+  const bool learn_level = options.feedback == FeedbackMode::default_mode && state != nullptr;
+  for (ActiveCondition& c : active_conditions) {
+    if (c.active_pair != &active - active_pairs.data()) continue;
+    const int channel = static_cast<int>(c.condition->attribute);
+    if (!w.channels->started(channel)) {
+      // A diffuse level: the first finding is taken whole. Without long-term feedback the taught
+      // value is all there is, and the part's scatter alone is uncertain.
+      w.channels->start_channel(channel, channel_noise(c, active, actuator, state, oracle),
+                                learn_level ? diffuse_level_variance : 0.0);
+    }
+    ChannelNoise truth;
+    if (oracle) truth = channel_noise(c, active, actuator, state, true);
+    c.gain = w.channels->begin_cycle(channel, oracle ? &truth : nullptr);
+    c.moved_along = 0.0;
+  }
+}
+
+void Engine::Impl::confirming_reading() {
+  // One more reading at the stopped pose (estimation.md point 5): it costs one reading and no move,
+  // and with it every cycle has two readings, which tell the part's scatter from the reading noise.
+  for (ActivePair& active : active_pairs) {
+    read_checked(sensors[static_cast<std::size_t>(active.sensor)], active.reply);
+  }
+  for (ActiveCondition& c : active_conditions) {
+    const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
+    const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
+    const double reading = active.reply.values[c.condition->attribute];
+    if (c.attribute->range) {
+      check_reading_range(sensor.identity, c.attribute->name, reading, c.attribute->range->low,
+                          c.attribute->range->high);
+    }
+    const double size = sensor.definition->size(c.condition->attribute, c.condition->set_point - reading);
+    PairWork& w = work[static_cast<std::size_t>(active.pair)];
+    c.gain = w.channels->read(static_cast<int>(c.condition->attribute), size, c.moved_along);
+  }
+}
+
+Vector6 Engine::Impl::end_filter_cycle(const ActivePair& active) {
+  PairWork& w = work[static_cast<std::size_t>(active.pair)];
+  // Each channel's move of the estimate along its unit correction, and the world view of the
+  // channels for the records: K and the noises where the correction moves, P (the level's
+  // variance) there too; nothing is claimed in the components no channel moves (confidence 1).
+  Vector6 moved = Vector6::Zero();
+  Vector6 H = Vector6::Zero(), K = Vector6::Zero(), P = Vector6::Zero(), u = Vector6::Zero(),
+          v = Vector6::Zero();
+  for (const ActiveCondition& c : active_conditions) {
+    if (c.active_pair != &active - active_pairs.data()) continue;
+    const int channel = static_cast<int>(c.condition->attribute);
+    const double first_gain = w.channels->first_gain(channel);
+    moved += w.channels->end_cycle(channel) * c.unit;
+    const ChannelState& channel_state = w.channels->state(channel);
+    const Vector6 unit_squared = c.unit.cwiseProduct(c.unit);
+    for (int i = 0; i < 6; ++i) {
+      if (c.touched[i] == 0.0) continue;
+      H[i] = 1.0;
+      K[i] = first_gain;
+      P[i] = unit_squared[i] * channel_state.covariance(0, 0);
+      u[i] = unit_squared[i] * channel_state.noise.part_scatter;
+      v[i] = unit_squared[i] * channel_state.noise.reading;
+    }
+  }
+  pairs[static_cast<std::size_t>(active.pair)].filter.show(H, K, P, u, v);
+  return moved;
 }
 
 void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t attribute, double set_point,
