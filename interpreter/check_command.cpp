@@ -25,18 +25,14 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err,
   bool errors = false;
   for (const std::string& name : options.files) {
     const std::string display_name = name == "-" ? "<stdin>" : name;
-    const SourceFile* source = nullptr;
-    if (std::optional<MappedText> mapped = map_file_text(name)) {
-      source = &sources.add(display_name, mapped->text, std::move(mapped->keeper));
-    } else {
-      FileText file = read_file_text(name);
-      if (!file.text) {
-        err << fmt::format("slp check: cannot read `{}`: {}\n", name, file.error);
-        unreadable = true;
-        continue;
-      }
-      source = &sources.add(display_name, std::move(*file.text));
+    // Read, not mapped: a mapped file that is truncated meanwhile ends the process with SIGBUS.
+    FileText file = read_file_text(name);
+    if (!file.text) {
+      err << fmt::format("{}: error: cannot read: {}\n", display_name, file.error);
+      unreadable = true;
+      continue;
     }
+    const SourceFile* source = &sources.add(display_name, std::move(*file.text));
     const std::filesystem::path folder =
         name == "-" ? std::filesystem::current_path() : std::filesystem::path(name).parent_path();
     CheckedProgram checked = check_program_file(*source, folder, options.definitions, sources);

@@ -1,17 +1,23 @@
 #include "runtime/learned_model.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
+
+#include "runtime/file_system.hpp"
 
 namespace slp {
 namespace {
@@ -375,19 +381,76 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
   return model;
 }
 
+namespace {
+
+// `TARGET.tmp-PID`: the temporary a writer renames over TARGET (and a killed one leaves behind).
+std::filesystem::path temporary_for(const std::filesystem::path& target, long pid) {
+  std::filesystem::path temporary = target;
+  temporary += fmt::format(".tmp-{}", pid);
+  return temporary;
+}
+
+// The PID of `name` if it is exactly `model_name.tmp-DIGITS`.
+std::optional<long> temporary_pid(std::string_view name, std::string_view model_name) {
+  const std::string prefix = fmt::format("{}.tmp-", model_name);
+  if (name.size() <= prefix.size() || name.substr(0, prefix.size()) != prefix) return std::nullopt;
+  const std::string_view digits = name.substr(prefix.size());
+  if (digits.size() > 9 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  long pid = 0;
+  std::from_chars(digits.data(), digits.data() + digits.size(), pid);
+  return pid > 0 ? std::optional<long>(pid) : std::nullopt;
+}
+
+// What writing `target` needs, checked without changing anything: the folder exists, and the
+// target is a regular file or none yet.
+void check_model_target(const std::filesystem::path& target) {
+  struct stat st {};
+  if (::stat(target.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode)) {
+      throw LearnedModelError(fmt::format(
+          "`{}` is {}, not a regular file (a learned model is written by renaming a new file over it)",
+          target.string(), describe_file_type(std::filesystem::status(target))));
+    }
+    return;
+  }
+  if (errno != ENOENT) {
+    throw LearnedModelError(fmt::format("cannot look at `{}`: {}", target.string(), system_error_text()));
+  }
+  const std::filesystem::path folder = target.parent_path();
+  if (::stat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    throw LearnedModelError(fmt::format("the folder `{}` does not exist", folder.string()));
+  }
+}
+
+}  // namespace
+
 void write_learned_model_file(const std::filesystem::path& path, const LearnedModel& model) {
   const std::string text = format_learned_model(model);
-  std::filesystem::path temporary = path;
-  temporary += fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  const std::filesystem::path target = resolve_symlinks(path);
+  const std::filesystem::path temporary = temporary_for(target, static_cast<long>(::getpid()));
   const auto fail = [&](std::string_view what) {
     const std::string reason = system_error_text();
     ::unlink(temporary.c_str());
     throw LearnedModelError(
         fmt::format("cannot write the learned model `{}`: {} failed: {}", path.string(), what, reason));
   };
+  try {
+    check_model_target(target);
+  } catch (const LearnedModelError& e) {
+    throw LearnedModelError(fmt::format("cannot write the learned model `{}`: {}", path.string(), e.what()));
+  }
+  // The replaced file's mode is kept (a new one gets 0666 less the umask, as any new file).
+  struct stat old {};
+  const bool replacing = ::stat(target.c_str(), &old) == 0;
 
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd < 0) fail(fmt::format("creating `{}`", temporary.string()));
+  if (replacing && ::fchmod(fd, old.st_mode & 07777) != 0) {
+    ::close(fd);
+    fail("keeping the file's mode");
+  }
   std::size_t written = 0;
   while (written < text.size()) {
     const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
@@ -405,27 +468,81 @@ void write_learned_model_file(const std::filesystem::path& path, const LearnedMo
     fail("fsync");
   }
   if (::close(fd) != 0) fail("closing");
-  if (::rename(temporary.c_str(), path.c_str()) != 0) fail("renaming");
-  // And the rename itself must reach the disk (the folder's entry).
-  std::filesystem::path folder = path.parent_path();
-  if (folder.empty()) folder = ".";
-  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (::rename(temporary.c_str(), target.c_str()) != 0) fail("renaming");
+  // And the rename itself must reach the disk (the folder's entry). A folder that cannot be
+  // synced at all (EINVAL) has nothing to sync.
+  const int dir = ::open(target.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {
-    ::fsync(dir);
+    const bool synced = ::fsync(dir) == 0 || errno == EINVAL;
+    const std::string reason = synced ? std::string() : system_error_text();
     ::close(dir);
+    if (!synced) {
+      throw LearnedModelError(fmt::format(
+          "cannot write the learned model `{}`: fsync of its folder failed: {}", path.string(), reason));
+    }
   }
 }
 
-LearnedModel read_learned_model_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+LearnedModelLock::LearnedModelLock(const std::filesystem::path& path) : target_(resolve_symlinks(path)) {
+  check_model_target(target_);
+  const std::filesystem::path folder = target_.parent_path();
+  if (::access(folder.c_str(), W_OK | X_OK) != 0) {
     throw LearnedModelError(
-        fmt::format("cannot read the learned model `{}`: {}", path.string(), system_error_text()));
+        fmt::format("cannot write new files in the folder `{}`: {}", folder.string(), system_error_text()));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw LearnedModelError(fmt::format("cannot read the learned model `{}`", path.string()));
-  return parse_learned_model(text.str(), path.string());
+  std::filesystem::path lock = target_;
+  lock += ".lock";
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY, 0666);
+  if (fd_ < 0 && errno == EACCES) fd_ = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY);
+  if (fd_ < 0) {
+    throw LearnedModelError(fmt::format("cannot open the lock `{}`: {}", lock.string(), system_error_text()));
+  }
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    throw LearnedModelError(fmt::format("the lock `{}` is not a regular file", lock.string()));
+  }
+  while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    if (errno == EINTR) continue;
+    const bool held = errno == EWOULDBLOCK;
+    const std::string reason = system_error_text();
+    ::close(fd_);
+    if (held) {
+      throw LearnedModelError(fmt::format(
+          "another run is writing this learned model (it holds the lock `{}`); wait for it to end, or "
+          "write another model",
+          lock.string()));
+    }
+    throw LearnedModelError(fmt::format("cannot lock `{}`: {}", lock.string(), reason));
+  }
+  // Under the lock no other writer is between creating a temporary and renaming it: one whose
+  // process is gone, or that is older than any write takes (its PID reused since), is left over.
+  const auto now = std::filesystem::file_time_type::clock::now();
+  const std::string model_name = target_.filename().string();
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::optional<long> pid = temporary_pid(entry.path().filename().string(), model_name);
+    if (!pid || *pid == static_cast<long>(::getpid())) continue;
+    std::error_code entry_ec;
+    if (!entry.is_regular_file(entry_ec) || entry.is_symlink(entry_ec)) continue;
+    const bool gone = ::kill(static_cast<pid_t>(*pid), 0) != 0 && errno == ESRCH;
+    const auto modified = entry.last_write_time(entry_ec);
+    const bool old = !entry_ec && now - modified > std::chrono::minutes(10);
+    if ((gone || old) && ::unlink(entry.path().c_str()) == 0) ++removed_;
+  }
+}
+
+LearnedModelLock::~LearnedModelLock() {
+  if (fd_ >= 0) ::close(fd_);  // and with it the lock
+}
+
+LearnedModel read_learned_model_file(const std::filesystem::path& path) {
+  // A regular file of bounded size only: a device or a pipe is refused, not read or waited for.
+  const FileText file = read_input_file(path);
+  if (!file.text) {
+    throw LearnedModelError(fmt::format("cannot read the learned model `{}`: {}", path.string(), file.error));
+  }
+  return parse_learned_model(*file.text, path.string());
 }
 
 void check_learned_model_fits(const LearnedModel& model, std::uint64_t task_fingerprint,

@@ -77,9 +77,36 @@ std::uint64_t fingerprint(const StateTable& states);
 std::string format_learned_model(const LearnedModel& model);
 LearnedModel parse_learned_model(std::string_view text, std::string_view source);
 
-// Write to `path.tmp-PID`, fsync it, rename it over `path`, fsync the folder. Throws
-// LearnedModelError (the previous file is then untouched).
+// Write to `TARGET.tmp-PID` beside the file `path` ends at (through symlinks: the link stays a link),
+// with the mode of the file it replaces, fsync it, rename it over the target, fsync the folder.
+// Throws LearnedModelError (the previous file is then untouched), also when the target exists and
+// is not a regular file (a device is never renamed over). Callable outside a signal handler only.
 void write_learned_model_file(const std::filesystem::path& path, const LearnedModel& model);
+
+// A run's hold on the model file it writes, from before its first motion to its end (docs/commands.md,
+// `--learned`): two runs writing one model would each replace the other's learning. Taking it checks
+// what writing will need (the target, through symlinks, is a regular file or none yet; its folder
+// exists and takes new files), locks `TARGET.lock` (flock; the file stays, empty, beside the model)
+// without waiting, and then removes the temporaries of writers that were killed: `TARGET.tmp-PID`
+// files whose process is gone, or older than ten minutes (a write takes milliseconds; under the
+// lock nobody else is writing one).
+class LearnedModelLock {
+ public:
+  // Throws LearnedModelError with the reason (not naming `path`) when another process holds the
+  // lock or the checks fail; nothing has been changed then.
+  explicit LearnedModelLock(const std::filesystem::path& path);
+  ~LearnedModelLock();
+  LearnedModelLock(const LearnedModelLock&) = delete;
+  LearnedModelLock& operator=(const LearnedModelLock&) = delete;
+
+  const std::filesystem::path& target() const { return target_; }  // absolute, symlinks followed
+  int removed_temporaries() const { return removed_; }
+
+ private:
+  std::filesystem::path target_;
+  int fd_ = -1;
+  int removed_ = 0;
+};
 // Read and parse; throws LearnedModelError when the file cannot be read or does not parse.
 LearnedModel read_learned_model_file(const std::filesystem::path& path);
 

@@ -4,6 +4,7 @@
 #include "runtime/learned_model.hpp"
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -268,11 +269,99 @@ TEST_CASE("writing replaces the file whole, leaves no temporary file, and fails 
   for ([[maybe_unused]] const auto& entry : fs::directory_iterator(folder)) ++files;
   CHECK(files == 1);
   CHECK_THROWS_WITH(write_learned_model_file(folder / "missing" / "cell.model", changed),
-                    Catch::StartsWith("cannot write the learned model `" +
-                                      (folder / "missing" / "cell.model").string() + "`: creating"));
+                    "cannot write the learned model `" + (folder / "missing" / "cell.model").string() +
+                        "`: the folder `" + (fs::canonical(folder) / "missing").string() +
+                        "` does not exist");
   CHECK_THROWS_WITH(
       read_learned_model_file(folder / "none.model"),
       Catch::StartsWith("cannot read the learned model `" + (folder / "none.model").string() + "`"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("the model is written through a symlink, which stays one, with the replaced file's mode",
+          "[learned-model]") {
+  const fs::path folder = temporary_path("symlink");
+  fs::remove_all(folder);
+  fs::create_directories(folder / "models");
+  const fs::path target = folder / "models" / "cell.model";
+  write_learned_model_file(target, sample_model());
+  fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);  // 0640
+  fs::create_symlink("models/cell.model", folder / "cell.model");
+  LearnedModel changed = sample_model();
+  changed.program_cycles = 7;
+  write_learned_model_file(folder / "cell.model", changed);
+  CHECK(fs::is_symlink(fs::symlink_status(folder / "cell.model")));
+  CHECK(read_learned_model_file(target).program_cycles == 7);
+  CHECK((fs::status(target).permissions() & fs::perms::all) ==
+        (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read));
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(folder / "models")) ++files;
+  CHECK(files == 1);  // no temporary left beside the target
+  fs::remove_all(folder);
+}
+
+TEST_CASE("a model path that is not a regular file is refused, not renamed over", "[learned-model]") {
+  const fs::path folder = temporary_path("special");
+  fs::remove_all(folder);
+  fs::create_directories(folder / "a-folder");
+  REQUIRE(::mkfifo((folder / "fifo").c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(write_learned_model_file(folder / "fifo", sample_model()),
+                    Catch::EndsWith("is a pipe (FIFO), not a regular file (a learned model is written by "
+                                    "renaming a new file over it)"));
+  CHECK(fs::is_fifo(folder / "fifo"));
+  CHECK_THROWS_WITH(LearnedModelLock(folder / "a-folder"),
+                    Catch::Contains("is a folder, not a regular file"));
+  CHECK_THROWS_WITH(LearnedModelLock("/dev/null"), Catch::Contains("is a character device"));
+  CHECK_THROWS_WITH(LearnedModelLock(folder / "none" / "cell.model"), Catch::Contains("does not exist"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("a second writer of one model is refused while the first holds it", "[learned-model]") {
+  const fs::path folder = temporary_path("lock");
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  const fs::path path = folder / "cell.model";
+  {
+    const LearnedModelLock first(path);
+    CHECK(first.target() == fs::canonical(folder) / "cell.model");
+    CHECK_THROWS_WITH(LearnedModelLock(path),
+                      Catch::StartsWith("another run is writing this learned model (it holds the lock `" +
+                                        (fs::canonical(folder) / "cell.model.lock").string() + "`)"));
+    fs::create_symlink("cell.model", folder / "link.model");  // the same model by another name
+    CHECK_THROWS_WITH(LearnedModelLock(folder / "link.model"), Catch::StartsWith("another run is writing"));
+  }
+  CHECK_NOTHROW(LearnedModelLock(path));  // released with the first
+  CHECK_FALSE(fs::exists(path));          // and nothing written by taking it
+  fs::remove_all(folder);
+}
+
+TEST_CASE("taking the lock removes the temporaries of killed writers, and only those", "[learned-model]") {
+  const fs::path folder = temporary_path("stale");
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  const auto touch = [&](const std::string& name) { std::ofstream(folder / name) << "partial"; };
+  // A process that has ended: its PID names no process now.
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) ::_exit(0);
+  REQUIRE(::waitpid(child, nullptr, 0) == child);
+  const std::string dead = std::to_string(child);
+  const std::string alive = std::to_string(::getppid());
+  touch("cell.model.tmp-" + dead);   // removed: its writer is gone
+  touch("cell.model.tmp-" + alive);  // kept: its writer may be writing it now
+  touch("cell.model.tmp-1");         // its PID is alive, but it is too old for a write in progress
+  fs::last_write_time(folder / "cell.model.tmp-1", fs::file_time_type::clock::now() - std::chrono::hours(1));
+  touch("cell.model.tmp-" + dead + "x");  // not the pattern
+  touch("other.model.tmp-" + dead);       // another model's
+  touch("cell.model.tmp-");
+  const LearnedModelLock lock(folder / "cell.model");
+  CHECK(lock.removed_temporaries() == 2);
+  CHECK_FALSE(fs::exists(folder / ("cell.model.tmp-" + dead)));
+  CHECK_FALSE(fs::exists(folder / "cell.model.tmp-1"));
+  CHECK(fs::exists(folder / ("cell.model.tmp-" + alive)));
+  CHECK(fs::exists(folder / ("cell.model.tmp-" + dead + "x")));
+  CHECK(fs::exists(folder / ("other.model.tmp-" + dead)));
+  CHECK(fs::exists(folder / "cell.model.tmp-"));
   fs::remove_all(folder);
 }
 
