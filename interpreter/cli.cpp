@@ -1,5 +1,6 @@
 #include "interpreter/cli.hpp"
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
+#include "interpreter/file_io.hpp"
 #include "interpreter/interpreter.hpp"
 #include "interpreter/repl.hpp"
 #include "interpreter/seed_study.hpp"
@@ -71,9 +73,23 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
   run.add_flag("--verbose", options.verbose, "Print every command and reply as it happens");
 }
 
+int run_subcommand(int argc, char** argv, StandardOutput& standard_output);
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
+  // Every write to standard output is checked (a full disk, /dev/full): a failed one is an error
+  // with its reason, and the status is not 0 (docs/commands.md).
+  StandardOutput standard_output(std::cout);
+  const int status = run_subcommand(argc, argv, standard_output);
+  const std::string command = argc > 1 && argv[1][0] != '-' ? fmt::format("slp {}", argv[1]) : "slp";
+  if (!standard_output.finish(std::cerr, command)) return status == 0 ? 2 : status;
+  return status;
+}
+
+namespace {
+
+int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   CLI::App app{
       "SLP: sensor-level robot programming. A program says where an actuator goes and\n"
       "which sensor readings must hold when it arrives; the runtime infers the motion."};
@@ -118,9 +134,9 @@ int run_cli(int argc, char** argv) {
     // reclaim; freeing them node by node costs more than parsing (docs/performance.md).
     auto* results = new CheckResults;
     const int status = run_check(check, std::cout, std::cerr, *results);
-    std::cout.flush();
+    const bool written = standard_output.finish(std::cerr, "slp check");
     std::cerr.flush();
-    std::_Exit(status);
+    std::_Exit(written || status != 0 ? status : 2);
   }
   if (run_command->parsed()) {
     run.weighting = *parse_weighting(run_arguments.weighting);
@@ -160,5 +176,7 @@ int run_cli(int argc, char** argv) {
   std::cout << app.help();
   return 0;
 }
+
+}  // namespace
 
 }  // namespace slp

@@ -1,10 +1,12 @@
 #include "interpreter/interpreter.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <istream>
 #include <ostream>
 
@@ -349,13 +351,16 @@ void Interpreter::start_cell() {
   if (!trace_writer_) {
     if (external_trace_) {
       trace_writer_ = std::make_unique<TraceWriter>(external_trace_, options_.seed, err_);
-    } else if (options_.trace) {
-      trace_file_ = std::make_unique<std::ofstream>(*options_.trace);
-      if (!*trace_file_)
-        throw std::runtime_error(fmt::format("cannot write the trace file `{}`", *options_.trace));
-      *trace_file_ << TraceWriter::header() << '\n';
+    } else if (options_.trace && !trace_file_) {
+      trace_file_ = std::make_unique<OutputFile>();
+      if (const std::string error = trace_file_->open(*options_.trace); !error.empty())
+        throw std::runtime_error(fmt::format("cannot write the trace file `{}`: {}", *options_.trace, error));
+      trace_file_->stream() << TraceWriter::header() << '\n';
     }
-    if (!trace_writer_) trace_writer_ = std::make_unique<TraceWriter>(trace_file_.get(), options_.seed, err_);
+    if (!trace_writer_) {
+      trace_writer_ =
+          std::make_unique<TraceWriter>(trace_file_ ? &trace_file_->stream() : nullptr, options_.seed, err_);
+    }
   }
   engine_->set_observer(trace_writer_.get());
 }
@@ -395,7 +400,7 @@ int Interpreter::run_file(const std::string& path) {
   const auto started = std::chrono::steady_clock::now();
   const FileText file = read_file_text(path);
   if (!file.text) {
-    err_ << fmt::format("slp run: cannot read `{}`: {}\n", path, file.error);
+    err_ << fmt::format("{}: error: cannot read: {}\n", path, file.error);
     return 2;
   }
   const SourceFile& source = sources_.add(path, *file.text);
@@ -404,6 +409,7 @@ int Interpreter::run_file(const std::string& path) {
   print_diagnostics(checked.diagnostics, sources_, err_);
   if (checked.unreadable_definition_file) return 2;
   if (has_errors(checked.diagnostics)) return 1;
+  if (const int status = prepare_outputs(path, checked); status != 0) return status;
   cell_ = std::move(checked.cell);
   auto program = std::make_unique<Program>(std::move(checked.program));
   for (const Statement& s : program->statements) {
@@ -437,7 +443,7 @@ int Interpreter::run_file(const std::string& path) {
     if (ok) cycles_completed_ = cycles_run;
   }
   kept_programs_.push_back(std::move(program));
-  if (trace_file_) trace_file_->flush();
+  const int output_status = finish_outputs();
 
   RunDescription run;
   run.program = path;
@@ -453,7 +459,56 @@ int Interpreter::run_file(const std::string& path) {
   } else if (options_.report && ok) {
     out_ << human_report(run, *engine_);
   }
-  return ok ? 0 : 1;
+  return !ok ? 1 : output_status;
+}
+
+std::optional<std::string> run_output_clash(const std::string& program,
+                                            const std::vector<std::string>& definition_files,
+                                            const RunOptions& options) {
+  std::vector<RunFile> inputs{{"the program", program}};
+  for (const std::string& file : definition_files) inputs.push_back({"a definition file", file});
+  if (options.learned && options.resume) inputs.push_back({"the learned model", *options.learned});
+  std::vector<RunFile> outputs;
+  if (options.learned) outputs.push_back({"--learned", *options.learned});
+  if (options.trace) outputs.push_back({"--trace", *options.trace});
+  // Standard output redirected to a file (`> p.slp` has emptied it already; `>> p.slp` has not).
+  struct stat out {};
+  if (::fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode)) {
+    outputs.push_back({"the standard output", "/dev/stdout"});
+  }
+  return output_clash(inputs, outputs, {{"--learned", "the learned model"}});
+}
+
+int Interpreter::prepare_outputs(const std::string& program, const CheckedProgram& checked) {
+  if (const auto clash = run_output_clash(program, checked.records.files, options_)) {
+    err_ << *clash << '\n';
+    return 2;
+  }
+  if (options_.learned) {
+    try {
+      learned_lock_ = std::make_unique<LearnedModelLock>(*options_.learned);
+    } catch (const LearnedModelError& e) {
+      err_ << fmt::format("{}: error: --learned: {}\n", *options_.learned, e.what());
+      return 2;
+    }
+  }
+  if (options_.trace && !external_trace_) {
+    trace_file_ = std::make_unique<OutputFile>();
+    if (const std::string error = trace_file_->open(*options_.trace); !error.empty()) {
+      err_ << fmt::format("{}: error: --trace: cannot write: {}\n", *options_.trace, error);
+      return 2;
+    }
+    trace_file_->stream() << TraceWriter::header() << '\n';
+  }
+  return 0;
+}
+
+int Interpreter::finish_outputs() {
+  if (!trace_file_) return 0;
+  const std::string error = trace_file_->close();
+  if (error.empty()) return 0;
+  err_ << fmt::format("{}: error: --trace: cannot write: {}\n", *options_.trace, error);
+  return 2;
 }
 
 bool Interpreter::execute(const std::string& text, const std::string& name) {

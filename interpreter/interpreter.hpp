@@ -24,6 +24,9 @@ namespace slp {
 class SimulatedCell;
 class DeviceTap;
 class TraceWriter;
+class OutputFile;
+class LearnedModelLock;
+struct CheckedProgram;
 
 struct RunOptions {
   DefinitionPaths definitions;  // --task, --states, --positions (override USE)
@@ -60,6 +63,14 @@ struct RunOptions {
                                                             : FeedbackMode::default_mode);
   }
 };
+
+// The first output of a run (--learned, --trace, a standard output redirected to a file) that is
+// one of its inputs (the program, `definition_files`, the model of --resume, which --learned may
+// rewrite) or another output, as a message `file: error: ...`; none when each output is a file of
+// its own (docs/commands.md, *Files*).
+std::optional<std::string> run_output_clash(const std::string& program,
+                                            const std::vector<std::string>& definition_files,
+                                            const RunOptions& options);
 
 class Interpreter {
  public:
@@ -100,6 +111,13 @@ class Interpreter {
   // Executes `block`; returns false after reporting a runtime error (the actuators are halted).
   bool execute_block(const Block& block, int cycle);
   void report_runtime_error(const SourceRange& where, const std::string& message);
+  // Between statements: when options_.stop asks, halts every actuator and throws StopError.
+  void check_stop();
+  // Before anything moves: refuses an output that is an input or another output, takes the
+  // model's lock, opens the trace. 0, or the exit status after reporting why not (2).
+  int prepare_outputs(const std::string& program, const CheckedProgram& checked);
+  // After the run: closes the trace; 0, or 2 after reporting a failed write.
+  int finish_outputs();
 
   RunOptions options_;
   std::ostream& out_;
@@ -113,7 +131,8 @@ class Interpreter {
   std::unique_ptr<SimulatedCell> simulation_;
   std::unique_ptr<DeviceTap> tap_;
   std::unique_ptr<TraceWriter> trace_writer_;
-  std::unique_ptr<std::ofstream> trace_file_;
+  std::unique_ptr<OutputFile> trace_file_;          // --trace, open from before the first motion
+  std::unique_ptr<LearnedModelLock> learned_lock_;  // --learned, held for the run
   std::ostream* external_trace_ = nullptr;
   int cycles_completed_ = 0;
   std::unique_ptr<Engine> engine_;

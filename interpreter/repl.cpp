@@ -75,7 +75,7 @@ int ReplSession::start() {
     if (!*path) continue;
     const FileText file = read_file_text(**path);
     if (!file.text) {
-      err_ << fmt::format("slp repl: cannot read `{}`: {}\n", **path, file.error);
+      err_ << fmt::format("{}: error: cannot read: {}\n", **path, file.error);
       return 2;
     }
   }
@@ -199,7 +199,7 @@ bool ReplSession::load(std::string_view file) {
   if (path.size() >= 2 && path.front() == '"' && path.back() == '"') path = path.substr(1, path.size() - 2);
   const FileText text = read_file_text(path);
   if (!text.text) {
-    err_ << fmt::format("error: cannot read `{}`: {}\n", path, text.error);
+    err_ << fmt::format("{}: error: cannot read: {}\n", path, text.error);
     return false;
   }
   try {
@@ -307,7 +307,18 @@ bool ReplSession::reset() {
 
 int read_to_end(ReplSession& session, std::istream& in) {
   std::string line;
-  while (!session.quit_requested() && std::getline(in, line)) session.take_line(line);
+  int number = 0;
+  // A line is bounded like a file (`slp repl < /dev/zero` would otherwise grow one without end).
+  while (!session.quit_requested() && read_line(in, line, max_input_bytes)) {
+    ++number;
+    if (line.size() > max_input_bytes) {
+      std::cerr << fmt::format(
+          "<stdin>:{}: error: the line is longer than the limit of {} MiB; the session ends\n", number,
+          max_input_bytes >> 20);
+      return 2;
+    }
+    session.take_line(line);
+  }
   if (!session.quit_requested()) session.end_of_input();
   return session.status();
 }

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <fstream>
 #include <istream>
 #include <map>
 #include <mutex>
@@ -17,7 +16,10 @@
 #include <thread>
 #include <vector>
 
+#include "interpreter/file_io.hpp"
+#include "interpreter/interpreter.hpp"
 #include "interpreter/json.hpp"
+#include "interpreter/program_check.hpp"
 #include "interpreter/run_report.hpp"
 
 namespace slp {
@@ -174,15 +176,37 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
                        max_study_seeds);
     return 2;
   }
-  std::unique_ptr<std::ofstream> trace;
+  OutputFile trace_file;
+  std::ostream* trace = nullptr;
   if (options.trace) {
-    trace = std::make_unique<std::ofstream>(*options.trace);
-    if (!*trace) {
-      err << fmt::format("slp run: cannot write the trace file `{}`\n", *options.trace);
+    // Checked before the trace is emptied: it must not be the program or a definition file.
+    std::vector<std::string> definition_files;
+    if (const FileText file = read_file_text(path); file.text) {
+      SourceMap sources;
+      const SourceFile& source = sources.add(path, *file.text);
+      definition_files =
+          check_program_file(source, std::filesystem::path(path).parent_path(), options.definitions, sources)
+              .records.files;
+    }
+    if (const auto clash = run_output_clash(path, definition_files, options)) {
+      err << *clash << '\n';
       return 2;
     }
+    if (const std::string error = trace_file.open(*options.trace); !error.empty()) {
+      err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+      return 2;
+    }
+    trace = &trace_file.stream();
     *trace << TraceWriter::header() << '\n';
   }
+  // After the report: a trace that could not be written makes the study's status 2.
+  const auto finish_trace = [&](int status) {
+    if (!trace) return status;
+    const std::string error = trace_file.close();
+    if (error.empty()) return status;
+    err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+    return status == 0 ? 2 : status;
+  };
   // The seeds are independent runs: `jobs` workers take the next seed until none is left or one
   // fails, and this thread reports each seed's run as soon as those before it are reported, so
   // the output does not depend on `jobs` and at most about `jobs` runs wait in memory.
@@ -239,7 +263,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     if (run.status != 0) {
       if (!options.keep_going) {
         err << fmt::format("slp run: the study stopped at seed {}\n", seeds.first + i);
-        return run.status;
+        return finish_trace(run.status);
       }
       const auto first_error = run.err.find(": error: ");
       const auto line_start = first_error == std::string::npos ? 0 : run.err.rfind('\n', first_error) + 1;
@@ -299,7 +323,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     w.key("wall_time_s").value(wall_time_s);
     w.end_object();
     out << w.text() << '\n';
-    return failures.empty() ? 0 : 1;
+    return finish_trace(failures.empty() ? 0 : 1);
   }
   out << fmt::format("{}: seeds {}-{}, {} cycle{} each, weighting {}, feedback {}\n", path, seeds.first,
                      seeds.last, cycles, cycles == 1 ? "" : "s", options.describe_weighting(), feedback);
@@ -325,7 +349,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     for (const Failure& f : failures) first = std::min(first, f.cycle), last = std::max(last, f.cycle);
     out << fmt::format("  {} of {} seeds failed, in cycles {} to {}\n", failures.size(), count, first, last);
   }
-  return failures.empty() ? 0 : 1;
+  return finish_trace(failures.empty() ? 0 : 1);
 }
 
 }  // namespace slp

@@ -155,7 +155,7 @@ TEST_CASE("a command with a mistake says what would be right", "[repl]") {
   s.lines({":load"});
   CHECK(s.take_err() == "error: `:load` needs a file: `:load FILE`\n");
   s.lines({":load /no/such/file.slp"});
-  CHECK(contains(s.take_err(), "error: cannot read `/no/such/file.slp`: "));
+  CHECK(contains(s.take_err(), "/no/such/file.slp: error: cannot read: "));
   CHECK(s.session.status() == 1);
   s.lines({":help"});
   CHECK(contains(s.take_out(),
@@ -239,7 +239,7 @@ TEST_CASE("a session does not start on definitions it cannot read", "[repl]") {
   std::istringstream in;
   ReplSession session({"/no/such.itask", std::nullopt, std::nullopt}, "stdin", out, err, in);
   CHECK(session.start() == 2);
-  CHECK(contains(err.str(), "slp repl: cannot read `/no/such.itask`: "));
+  CHECK(contains(err.str(), "/no/such.itask: error: cannot read: "));
 }
 
 TEST_CASE("the session's names are what completion offers", "[repl]") {
