@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
+#include <span>
+#include <string_view>
 
 #include "grammar/parse.hpp"
 #include "interpreter/evaluation_error.hpp"
@@ -18,6 +21,36 @@ Vector6 vector6(const Vector6Record& r) {
   Vector6 v;
   for (int i = 0; i < 6; ++i) v[i] = r.values[static_cast<std::size_t>(i)];
   return v;
+}
+
+// docs/definitions.md, *Numbers*: reports each number of `values` beyond definition_value_limit, at
+// `where`, as "<owner>: <what> in <component> is 1e+308, beyond the limit of 1e9 in magnitude".
+// `components` names them (x, y, z, ...); empty for a single number.
+void check_limit(std::span<const double> values, std::span<const std::string_view> components,
+                 const SourceRange& where, std::string_view owner, std::string_view what,
+                 std::vector<Diagnostic>& diagnostics) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (std::abs(values[i]) <= definition_value_limit) continue;
+    const std::string which = i < components.size() ? fmt::format(" in {}", components[i]) : std::string();
+    diagnostics.push_back(
+        make_error(where, fmt::format("{}: {}{} is {}, beyond the limit of 1e{} in magnitude", owner, what,
+                                      which, values[i], std::lround(std::log10(definition_value_limit)))));
+  }
+}
+
+void check_limit(const Vector6Record& r, std::string_view owner, std::string_view what,
+                 std::vector<Diagnostic>& diagnostics) {
+  check_limit(r.values, component_names, r.range, owner, what, diagnostics);
+}
+
+void check_limit(const Vector3Record& r, std::string_view owner, std::string_view what,
+                 std::vector<Diagnostic>& diagnostics) {
+  check_limit(r.values, component_names, r.range, owner, what, diagnostics);
+}
+
+void check_limit(double value, const SourceRange& where, std::string_view owner, std::string_view what,
+                 std::vector<Diagnostic>& diagnostics) {
+  check_limit(std::span<const double>(&value, 1), {}, where, owner, what, diagnostics);
 }
 
 // The size function's variable `error`; any other name is an error found when compiling.
@@ -46,9 +79,23 @@ Diagnostic definition_error(const Record& record, const DefinitionError& e) {
 void build_sensor(const SensorRecord& r, InstalledTask& task, std::vector<Diagnostic>& diagnostics) {
   std::vector<std::string> names;
   std::vector<AttributeCorrection> corrections;
+  const std::string owner = fmt::format("sensor `{}`", r.name.spelling);
   for (const AttributeRecord& a : r.attributes) {
     names.push_back(a.name.spelling);
     corrections.push_back({vector3(a.translation), vector3(a.rotation_axis)});
+    const std::string what = fmt::format("the correction of attribute `{}`", a.name.spelling);
+    check_limit(a.translation, owner, what, diagnostics);
+    check_limit(a.rotation_axis, owner, what + "'s rotation axis", diagnostics);
+  }
+  check_limit(r.noise, owner, "the noise variance", diagnostics);
+  for (const RangeRecord& range : r.ranges) {
+    const std::string what = fmt::format("the range of `{}`", range.attribute.spelling);
+    check_limit(range.low, range.range, owner, what, diagnostics);
+    check_limit(range.high, range.range, owner, what, diagnostics);
+  }
+  for (const MetRecord& met : r.met_bands) {
+    check_limit(met.band, met.range, owner, fmt::format("the met band of `{}`", met.attribute.spelling),
+                diagnostics);
   }
   // files.md: a `.sen` file does not say; the installed task always does.
   const SensorMounting mounting =
@@ -89,6 +136,13 @@ InstalledTask build_task(const InstalledTaskRecord& record, std::vector<Diagnost
   InstalledTask task;
   for (const SensorRecord& r : record.sensors) build_sensor(r, task, diagnostics);
   for (const ActuatorRecord& r : record.actuators) {
+    const std::string owner = fmt::format("actuator `{}`", r.name.spelling);
+    for (const auto& [accuracy, what] :
+         {std::pair{&r.resolution, "the resolution"}, std::pair{&r.repeatability, "the repeatability"}}) {
+      const double values[] = {accuracy->translational, accuracy->rotational};
+      constexpr std::string_view parts[] = {"translation", "rotation"};
+      check_limit(values, parts, accuracy->range, owner, what, diagnostics);
+    }
     try {
       task.add_actuator(Actuator(r.name.spelling, r.address,
                                  {r.resolution.translational, r.resolution.rotational},
@@ -102,6 +156,13 @@ InstalledTask build_task(const InstalledTaskRecord& record, std::vector<Diagnost
     for (int i = 0; i < 4; ++i) {
       for (int j = 0; j < 4; ++j)
         M(i, j) = r.matrix[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+    }
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        check_limit(M(i, j), r.matrix_range,
+                    fmt::format("relationship `{} {}`", r.first.spelling, r.second.spelling),
+                    fmt::format("row {}, column {} of the matrix", i + 1, j + 1), diagnostics);
+      }
     }
     try {
       task.add_relationship(r.first.spelling, r.second.spelling, M);
@@ -123,6 +184,10 @@ InstalledTask build_task(const InstalledTaskRecord& record, std::vector<Diagnost
 StateTable build_states(const StateFileRecord& record, std::vector<Diagnostic>& diagnostics) {
   StateTable states;
   for (const StateRecord& r : record.states) {
+    const std::string owner = fmt::format("state `{}`", r.name.spelling);
+    check_limit(r.departure, owner, "the departure", diagnostics);
+    check_limit(r.system_noise, owner, "the system noise", diagnostics);
+    check_limit(r.tolerance, owner, "the tolerance", diagnostics);
     try {
       states.add(State(r.name.spelling, Correction(vector6(r.departure)), vector6(r.system_noise),
                        vector6(r.tolerance)));
@@ -178,13 +243,20 @@ SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector
   };
 }
 
+std::string missing_position_reason(const CellDefinitions& cell) {
+  if (!cell.positions_file) return "no positions file is in force (USE POSITIONS or --positions)";
+  return fmt::format("the positions file `{}` gives none", *cell.positions_file);
+}
+
 CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnostic>& diagnostics) {
   CellDefinitions cell;
   if (records.task) cell.task = build_task(*records.task, diagnostics);
   if (records.states) cell.states = build_states(*records.states, diagnostics);
+  cell.positions_file = records.positions_file;
   if (records.positions) {
     if (!cell.states) cell.states.emplace();
     for (const PositionRecord& p : records.positions->positions) {
+      check_limit(p.pose, fmt::format("position of `{}`", p.name.spelling), "the pose", diagnostics);
       try {
         cell.states->teach(p.name.spelling, Pose(vector6(p.pose)));
       } catch (const DefinitionError& e) {

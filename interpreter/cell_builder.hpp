@@ -4,6 +4,7 @@
 // runtime's validation finds is reported at the record it came from.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "grammar/diagnostic.hpp"
@@ -14,12 +15,23 @@
 
 namespace slp {
 
+// docs/definitions.md, *Numbers*: every number of a definition other than a count, an address or an
+// activation is at most this in magnitude (mm, degrees, variances, sensor units): far beyond any
+// cell, and small enough that nothing the engine derives from the definitions (a speed, a frame, a
+// gain) overflows. A larger one is an error at the number's vector or line.
+inline constexpr double definition_value_limit = 1e9;
+
 struct CellDefinitions {
-  std::optional<InstalledTask> task;  // none without a task file
-  std::optional<StateTable> states;   // none without a state file
+  std::optional<InstalledTask> task;          // none without a task file
+  std::optional<StateTable> states;           // none without a state file
+  std::optional<std::string> positions_file;  // the taught positions' file, as named; none without one
 };
 
 CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnostic>& diagnostics);
+
+// Why a state of `cell` has no taught position: "the positions file `layup.pos` gives none", or "no
+// positions file is in force (USE POSITIONS or --positions)".
+std::string missing_position_reason(const CellDefinitions& cell);
 
 // Compiles a size function's text (an expression in `error`, files.md). Reports errors at the
 // expression's place in its file and returns an empty function.

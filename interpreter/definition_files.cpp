@@ -89,6 +89,7 @@ std::vector<Diagnostic> parse_into(UseKind kind, const SourceFile& source, Defin
     case UseKind::positions: {
       auto result = parse_positions_file(source);
       records.positions = std::move(result.record);
+      records.positions_file = *source.name();
       return std::move(result.diagnostics);
     }
   }

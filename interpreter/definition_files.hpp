@@ -24,7 +24,8 @@ struct DefinitionRecords {
   std::optional<InstalledTaskRecord> task;
   std::optional<StateFileRecord> states;
   std::optional<PositionsFileRecord> positions;
-  std::vector<std::string> files;  // the files read, in order, for reports
+  std::vector<std::string> files;             // the files read, in order, for reports
+  std::optional<std::string> positions_file;  // the taught positions' file, as named
 
   bool any() const { return task || states || positions; }
 };

@@ -161,6 +161,22 @@ Vector6 evaluate_vector(const Expression& expression, ExpressionContext& context
   return result;
 }
 
+double for_rounds(double from, double to, double step) {
+  // The 1e-9 makes `FOR i FROM 0 TO 0.3 STEP 0.1` run 4 times (0.3 / 0.1 is 2.9999999999999996).
+  // A quotient that overflows is +inf (too many rounds) or -inf (none).
+  const double n = std::floor((to - from) / step + 1e-9);
+  return n < 0 ? 0.0 : n + 1;
+}
+
+std::string rounds_text(double rounds) {
+  if (std::isinf(rounds)) return "infinitely many";
+  return rounds < 1e15 ? fmt::format("{}", rounds) : fmt::format("{:.6g}", rounds);
+}
+
+SourceRange span_of(const Expression& first, const Expression& last) {
+  return {first.range.file, first.range.begin, last.range.end};
+}
+
 std::optional<double> constant_number(const Expression& expression) {
   ConstantContext context;
   try {

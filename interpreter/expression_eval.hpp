@@ -2,6 +2,7 @@
 // Evaluating expressions and tests (language.md, *Expressions*).
 
 #include <optional>
+#include <string>
 
 #include "grammar/ast.hpp"
 #include "runtime/vector6.hpp"
@@ -32,6 +33,21 @@ bool is_test(const Expression& expression);
 
 // The six numbers of a vector expression; throws EvaluationError unless it has six components.
 Vector6 evaluate_vector(const Expression& expression, ExpressionContext& context);
+
+// The largest counts (language.md, *REPEAT*, *FOR*, *MOVE ... STRAIGHT*): a `REPEAT` count and the
+// rounds of a `FOR`, and the steps of a straight move.
+inline constexpr double max_loop_count = 1'000'000'000;
+inline constexpr double max_straight_steps = 1'000'000;
+
+// language.md, *FOR*: the number of rounds, max(0, floor((to − from) / step + 1e-9) + 1), as a
+// double: beyond max_loop_count (or infinite) when the loop would go round too often to count.
+double for_rounds(double from, double to, double step);
+// A number of rounds for a message: exact below 1e15, else to six digits (`1e+300`, not
+// `9.999999999999999e+299`); `infinitely many`.
+std::string rounds_text(double rounds);
+
+// The range from the start of `first` to the end of `last` (a FOR's bounds and step).
+SourceRange span_of(const Expression& first, const Expression& last);
 
 // The value of an expression that needs no variable and no reading (`2 * 15`), if it is one and
 // evaluates without error.

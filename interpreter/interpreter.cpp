@@ -34,12 +34,6 @@ constexpr int max_perform_depth = 100;
 // for the magnitudes people write (`100000`, not `1e+05`); minus zero prints as `0`.
 std::string print_number(double value) { return fmt::format("{}", value == 0.0 ? 0.0 : value); }
 
-// The statement's `FOR` count, exact for the usual whole steps: from, from + step, ... up to `to`.
-long long for_count(double from, double to, double step) {
-  const double n = std::floor((to - from) / step + 1e-9);
-  return n < 0 ? 0 : static_cast<long long>(n) + 1;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -98,6 +92,14 @@ class Interpreter::Evaluator final : public ExpressionContext {
                                       "taught it yet",
                                       name.spelling));
   }
+  // The target of a motion must have a position (language.md, MOVE): a state the positions file
+  // does not give, never taught by the program before, would be moved to the origin.
+  State& positioned(State& target, const Statement& motion) {
+    if (target.has_position()) return target;
+    throw EvaluationError(motion.range, fmt::format("state `{}` has no taught position: {}, and nothing has "
+                                                    "taught it (TEACH or DEFINE) before this motion",
+                                                    target.name(), missing_position_reason(in_.cell_)));
+  }
   // TEACH and DEFINE: a state the state file lacks is created by the first one that runs, with
   // no departure, no system noise and no tolerance (docs/language.md), named as spelled there.
   State& state_to_teach(const Name& name) {
@@ -134,11 +136,15 @@ class Interpreter::Evaluator final : public ExpressionContext {
     return value;
   }
 
-  long long whole(const Expression& e, std::string_view what, long long minimum) {
+  // A count: a whole number from `minimum` (0 or 1) to `maximum` (language.md's limits).
+  long long whole(const Expression& e, std::string_view what, int minimum, double maximum) {
     const double value = number(e);
-    if (value != std::floor(value) || value < static_cast<double>(minimum)) {
+    if (value != std::floor(value) || value < minimum) {
       throw EvaluationError(e.range, fmt::format("{} must be a {} whole number, not {}", what,
                                                  minimum > 0 ? "positive" : "non-negative", value));
+    }
+    if (value > maximum) {
+      throw EvaluationError(e.range, fmt::format("{} must be at most {}, not {}", what, maximum, value));
     }
     return static_cast<long long>(value);
   }
@@ -167,7 +173,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void run(const DefineStatement& n, const Statement&) {
     engine().define_state(state_to_teach(n.state), actuator(n.actuator));
   }
-  void run(const MoveStatement& n, const Statement&) {
+  void run(const MoveStatement& n, const Statement& s) {
     const Actuator& a = actuator(n.actuator);
     if (n.by) {
       engine().move_by(a, Correction(vector(*n.by)));
@@ -177,11 +183,13 @@ class Interpreter::Evaluator final : public ExpressionContext {
     if (!n.target) {
       engine().servo(a, conds);
     } else if (n.straight) {
-      const int steps = n.steps ? static_cast<int>(whole(*n.steps, "the number of steps", 1)) : 1;
+      const int steps =
+          n.steps ? static_cast<int>(whole(*n.steps, "the number of steps", 1, max_straight_steps)) : 1;
       spend(static_cast<std::uint64_t>(steps));
-      engine().move_straight(a, state(*n.target), steps, conds);
+      engine().move_straight(a, positioned(state(*n.target), s), steps, conds);
     } else {
-      engine().move_to(a, state(*n.target), conds, n.indexed_by ? &state(*n.indexed_by) : nullptr);
+      engine().move_to(a, positioned(state(*n.target), s), conds,
+                       n.indexed_by ? &state(*n.indexed_by) : nullptr);
     }
   }
   void run(const EndIndexingStatement& n, const Statement&) { engine().end_indexing(state(n.state)); }
@@ -227,7 +235,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
     if (n.else_body) block(*n.else_body);
   }
   void run(const RepeatStatement& n, const Statement&) {
-    const long long count = whole(n.count, "a loop count", 0);
+    const long long count = whole(n.count, "a loop count", 0, max_loop_count);
     for (long long i = 0; i < count; ++i) block(n.body);
   }
   void run(const ForStatement& n, const Statement&) {
@@ -235,7 +243,15 @@ class Interpreter::Evaluator final : public ExpressionContext {
     const double to = number(n.to);
     const double step = n.step ? number(*n.step) : 1.0;
     if (step == 0.0) throw EvaluationError(n.step->range, "`STEP 0` never reaches the end of the loop");
-    const long long count = for_count(from, to, step);
+    const double rounds = for_rounds(from, to, step);
+    if (!(rounds <= max_loop_count)) {
+      throw EvaluationError(
+          span_of(n.from, n.step ? *n.step : *n.to),
+          fmt::format("a `FOR` loop goes round at most {} times; this one would go round {} "
+                      "times (from {} to {} in steps of {})",
+                      max_loop_count, rounds_text(rounds), from, to, step));
+    }
+    const auto count = static_cast<long long>(rounds);
     for (long long i = 0; i < count; ++i) {
       in_.variables_[n.variable.key] = from + static_cast<double>(i) * step;
       block(n.body);
@@ -538,6 +554,7 @@ bool Interpreter::execute(const std::string& text, const std::string& name) {
   CheckContext context;
   for (const auto& [key, value] : variables_) context.variables.push_back(key);
   for (const auto& [key, task] : tasks_) context.tasks.push_back(key);
+  context.sources = &sources_;
   check_names(*program, cell_, diagnostics, context);
   print_diagnostics(diagnostics, sources_, err_);
   if (has_errors(diagnostics)) return false;

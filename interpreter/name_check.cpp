@@ -53,7 +53,8 @@ class Checker {
         states_(cell.states ? &*cell.states : nullptr),
         diagnostics_(diagnostics),
         variables_(context.variables.begin(), context.variables.end()),
-        known_tasks_(context.tasks.begin(), context.tasks.end()) {}
+        known_tasks_(context.tasks.begin(), context.tasks.end()),
+        sources_(context.sources) {}
 
   // One walk over the program. A name may be used before the statement that defines it (a LET
   // further down, a TASK at the end), so a use not yet defined leaves a place in the diagnostics,
@@ -317,15 +318,35 @@ class Checker {
         e.node);
   }
 
-  // A constant count must be a non-negative whole number (language.md, *Errors*).
-  void whole_count(const Expression& e, std::string_view what, bool positive) {
+  // A constant count must be a whole number from 0 (1 when `positive`) to `maximum` (language.md,
+  // *Errors*).
+  void whole_count(const Expression& e, std::string_view what, bool positive, double maximum) {
     expression(e, Want::number);
     const auto value = constant_number(e);
     if (!value) return;
     if (*value != std::floor(*value) || *value < (positive ? 1 : 0)) {
       error(e.range, fmt::format("{} must be a {} whole number, not {}", what,
-                                 positive ? "positive" : "non-negative", *value));
+                                 positive ? "positive" : "non-negative", as_written(e, *value)));
+    } else if (*value > maximum) {
+      error(e.range, fmt::format("{} must be at most {}, not {}", what, maximum, as_written(e, *value)));
     }
+  }
+
+  // A number literal as it stands in the source (`1e19`, cut after 40 characters); any other
+  // constant as computed.
+  std::string as_written(const Expression& e, double value) const {
+    const bool literal = std::holds_alternative<NumberLiteral>(e.node);
+    const SourceFile* file = literal && sources_ && e.range.file ? sources_->find(*e.range.file) : nullptr;
+    if (file && e.range.begin.line == e.range.end.line && e.range.end.column > e.range.begin.column) {
+      const std::string_view line = file->line(e.range.begin.line);
+      const auto begin = static_cast<std::size_t>(e.range.begin.column - 1);
+      const auto length = static_cast<std::size_t>(e.range.end.column - e.range.begin.column);
+      if (begin + length <= line.size()) {
+        const std::string_view text = line.substr(begin, length);
+        return text.size() <= 40 ? std::string(text) : fmt::format("{}...", text.substr(0, 40));
+      }
+    }
+    return fmt::format("{}", value);
   }
 
   void percent(const Expression& e, std::string_view what) {
@@ -421,7 +442,7 @@ class Checker {
     const Actuator* a = actuator(n.actuator);
     const State* target = n.target ? state(*n.target) : nullptr;
     if (n.indexed_by) state(*n.indexed_by);
-    if (n.steps) whole_count(*n.steps, "the number of steps", true);
+    if (n.steps) whole_count(*n.steps, "the number of steps", true, max_straight_steps);
     if (n.by) expression(*n.by, Want::vector);
     conditions(a, target, n.conditions);
     if (n.target && !target && taught_.count(n.target->key) && !n.conditions.empty() &&
@@ -493,7 +514,7 @@ class Checker {
     if (n.else_body) block(*n.else_body);
   }
   void check(const RepeatStatement& n) {
-    whole_count(n.count, "a loop count", false);
+    whole_count(n.count, "a loop count", false, max_loop_count);
     block(n.body);
   }
   void check(const ForStatement& n) {
@@ -504,6 +525,18 @@ class Checker {
       expression(*n.step, Want::number);
       if (const auto step = constant_number(*n.step); step && *step == 0.0) {
         error(n.step->range, "`STEP 0` never reaches the end of the loop");
+      }
+    }
+    // A constant loop that would go round more than the limit.
+    const auto from = constant_number(n.from), to = constant_number(n.to);
+    const auto step = n.step ? constant_number(*n.step) : std::optional<double>(1.0);
+    if (from && to && step && *step != 0.0) {
+      if (const double rounds = for_rounds(*from, *to, *step); !(rounds <= max_loop_count)) {
+        error(span_of(n.from, n.step ? *n.step : *n.to),
+              fmt::format("a `FOR` loop goes round at most {} times; this one would go round {} times (from "
+                          "{} to {} in steps of {})",
+                          max_loop_count, rounds_text(rounds), as_written(n.from, *from),
+                          as_written(n.to, *to), n.step ? as_written(*n.step, *step) : std::string("1")));
       }
     }
     block(n.body);
@@ -611,6 +644,7 @@ class Checker {
   std::set<std::string> variables_;
   std::unordered_map<std::string, const Name*> tasks_;
   std::set<std::string> known_tasks_;
+  const SourceMap* sources_;
   std::set<std::string> warned_pairs_;
   std::map<std::string, std::string> taught_;  // states the program's TEACH or DEFINE creates: key, name
   std::set<std::string> warned_taught_;        // of those, the ones warned about

@@ -9,6 +9,7 @@
 
 #include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
+#include "grammar/source.hpp"
 #include "interpreter/cell_builder.hpp"
 
 namespace slp {
@@ -20,6 +21,7 @@ namespace slp {
 struct CheckContext {
   std::vector<std::string> variables;
   std::vector<std::string> tasks;
+  const SourceMap* sources = nullptr;  // the program's text, for a constant quoted as written
 };
 
 void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics,

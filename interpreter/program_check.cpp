@@ -1,6 +1,12 @@
 #include "interpreter/program_check.hpp"
 
 #include <algorithm>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "grammar/parse.hpp"
 #include "interpreter/cell_builder.hpp"
@@ -27,6 +33,57 @@ std::size_t count_statements(const Block& block) {
   return n;
 }
 
+namespace {
+
+// What the warning on untaught states needs from a program: the states it moves to, each with the
+// motion statement, and the states it teaches (TEACH, DEFINE) anywhere.
+struct Motions {
+  std::vector<std::pair<const Name*, const SourceRange*>> targets;  // in source order
+  std::set<std::string> taught;                                     // keys
+};
+
+void collect_motions(const Block& block, Motions& motions) {
+  for (const Statement& s : block) {
+    std::visit(
+        [&](const auto& node) {
+          using Node = std::decay_t<decltype(node)>;
+          if constexpr (std::is_same_v<Node, MoveStatement>) {
+            if (node.target) motions.targets.emplace_back(&*node.target, &s.range);
+          } else if constexpr (std::is_same_v<Node, TeachStatement> ||
+                               std::is_same_v<Node, DefineStatement>) {
+            motions.taught.insert(node.state.key);
+          } else if constexpr (std::is_same_v<Node, IfStatement>) {
+            for (const IfBranch& b : node.branches) collect_motions(b.body, motions);
+            if (node.else_body) collect_motions(*node.else_body, motions);
+          } else if constexpr (requires { node.body; }) {
+            collect_motions(node.body, motions);
+          }
+        },
+        s.node);
+  }
+}
+
+// language.md, MOVE: a state moved to that has no taught position and that the program never
+// teaches would stop the run at its first motion; warned about once, at that motion.
+void warn_untaught_states(const Program& program, const CellDefinitions& cell,
+                          std::vector<Diagnostic>& diagnostics) {
+  if (!cell.states) return;
+  Motions motions;
+  collect_motions(program.statements, motions);
+  std::set<std::string> warned;
+  for (const auto& [target, motion] : motions.targets) {
+    const State* state = cell.states->find(target->key);
+    if (!state || state->has_position() || motions.taught.count(target->key)) continue;
+    if (!warned.insert(target->key).second) continue;
+    diagnostics.push_back(make_warning(
+        *motion, fmt::format("state `{}` has no taught position: {}, and the program never teaches it (TEACH "
+                             "or DEFINE), so this motion would stop the run",
+                             state->name(), missing_position_reason(cell))));
+  }
+}
+
+}  // namespace
+
 CheckedProgram check_program_file(const SourceFile& source, const std::filesystem::path& folder,
                                   const DefinitionPaths& command_line, SourceMap& sources) {
   CheckedProgram checked;
@@ -43,7 +100,10 @@ CheckedProgram check_program_file(const SourceFile& source, const std::filesyste
     checked.cell = build_cell(checked.records, checked.diagnostics);
     checked.definitions_checked = true;
   }
-  check_names(checked.program, checked.cell, checked.diagnostics);
+  CheckContext context;
+  context.sources = &sources;
+  check_names(checked.program, checked.cell, checked.diagnostics, context);
+  warn_untaught_states(checked.program, checked.cell, checked.diagnostics);
   // The program's own diagnostics in source order; those in other files (command-line definition
   // files) first, as they were found.
   const std::string& program_name = *source.name();

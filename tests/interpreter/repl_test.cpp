@@ -281,7 +281,7 @@ TEST_CASE("a work limit ends a chunk that would run too long, and the session go
                  "work limit)"));
   CHECK(session.status() == 1);
   err.str("");
-  session.take_line("MOVE puma STRAIGHT TO start IN 100000000 STEPS");
+  session.take_line("MOVE puma STRAIGHT TO start IN 1000000 STEPS");  // the most a line may have
   CHECK(contains(err.str(), "<stdin:3>:1:1: error: more than 1000 statements"));
   session.take_line("REPEAT 3 TIMES PRINT \"again\" END REPEAT");
   CHECK(out.str() == "again\nagain\nagain\n");

@@ -1,0 +1,146 @@
+// Running programs (interpreter.hpp): counts beyond their limits, estimates that would not be
+// finite and states without a taught position stop the run where the program caused them, after
+// every actuator is halted, and nothing that is not finite reaches a device.
+
+#include "interpreter/interpreter.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace slp {
+namespace {
+
+const std::string layup = std::string(SLP_SOURCE_DIR) + "/definitions/layup/";
+
+// A scratch folder of the test's own, removed afterwards.
+struct Scratch {
+  std::filesystem::path folder;
+  explicit Scratch(const std::string& name)
+      : folder(std::filesystem::temp_directory_path() / ("slp-interpreter-test-" + name)) {
+    std::filesystem::remove_all(folder);
+    std::filesystem::create_directories(folder);
+  }
+  ~Scratch() { std::filesystem::remove_all(folder); }
+  std::string write(const std::string& file, const std::string& text) const {
+    std::ofstream(folder / file) << text;
+    return (folder / file).string();
+  }
+};
+
+struct RunResult {
+  int status = 0;
+  std::string out, err;
+};
+
+// Runs `program` (after the lay-up cell's USE lines, unless `positions` names another file) with
+// --verbose, so that every command sent is in `out`.
+RunResult run(const Scratch& scratch, const std::string& program, const std::string& positions = "") {
+  const std::string text = "USE TASK \"" + layup + "layup.itask\"\nUSE STATES \"" + layup +
+                           "layup.states\"\nUSE POSITIONS \"" +
+                           (positions.empty() ? layup + "layup.pos" : positions) + "\"\n" + program;
+  const std::string file = scratch.write("p.slp", text);
+  RunOptions options;
+  options.verbose = true;
+  options.report = false;
+  std::ostringstream out, err;
+  std::istringstream in;
+  Interpreter interpreter(options, out, err, in);
+  RunResult result;
+  result.status = interpreter.run_file(file);
+  result.out = out.str();
+  result.err = err.str();
+  return result;
+}
+
+}  // namespace
+
+TEST_CASE("a computed count beyond its limit stops the run at the expression, with the value computed",
+          "[interpreter][counts]") {
+  const Scratch scratch("counts");
+  RunResult r = run(scratch, "LET n = 1e19\nREPEAT n TIMES\n  PRINT \"never\"\nEND REPEAT\n");
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("p.slp:5:8: error: a loop count must be at most 1000000000, not 1e+19"));
+  CHECK(r.out.find("never") == std::string::npos);
+
+  r = run(scratch, "LET top = 1e300\nFOR i FROM 0 TO top\n  PRINT \"never\"\nEND FOR\n");
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err,
+             Catch::Contains("p.slp:5:12: error: a `FOR` loop goes round at most 1000000000 times; this "
+                             "one would go round 1e+300 times (from 0 to 1e+300 in steps of 1)"));
+  r = run(scratch, "LET tiny = 1e-300\nFOR i FROM 0 TO 1 STEP tiny\nEND FOR\n");
+  CHECK_THAT(r.err,
+             Catch::Contains("p.slp:5:12: error: a `FOR` loop goes round at most 1000000000 times; this "
+                             "one would go round 1e+300 times (from 0 to 1 in steps of 1e-300)"));
+  // Bounds whose difference overflows: too many rounds one way, none the other.
+  r = run(scratch, "LET big = 1e308\nFOR i FROM -big TO big\nEND FOR\n");
+  CHECK_THAT(r.err,
+             Catch::Contains("this one would go round infinitely many times (from -1e+308 to 1e+308 in steps of 1)"));
+  r = run(scratch, "LET big = 1e308\nFOR i FROM big TO -big\n  PRINT \"never\"\nEND FOR\nPRINT \"done\"\n");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("done"));
+  CHECK(r.out.find("never") == std::string::npos);
+  // The largest REPEAT count is accepted (the body is empty: nothing to wait for but the count).
+  r = run(scratch, "LET n = 3\nREPEAT n TIMES\n  PRINT \"round\"\nEND REPEAT\n");
+  CHECK(r.status == 0);
+
+  for (const char* steps : {"4294967297", "2147483648", "1000001"}) {
+    r = run(scratch, std::string("LET n = ") + steps + "\nMOVE puma STRAIGHT TO end IN n STEPS\n");
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Catch::Contains(std::string("p.slp:5:30: error: the number of steps must be at most "
+                                                  "1000000, not ") +
+                                      steps));
+    CHECK(r.out.find("move to a state in a straight line") == std::string::npos);
+  }
+}
+
+TEST_CASE("a SHIFT that would make an estimate not finite stops the run there, and nothing infinite is sent",
+          "[interpreter][finite]") {
+  const Scratch scratch("shift");
+  const RunResult r = run(scratch,
+                          "MOVE puma TO start\n"
+                          "SHIFT start BY (1e308, 0, 0, 0, 0, 0)\n"
+                          "SHIFT start BY (1e308, 0, 0, 0, 0, 0)\n"
+                          "MOVE puma TO safe\n"
+                          "MOVE puma TO start\n");
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err,
+             Catch::Contains("p.slp:6:1: error: state `START`: the shift by (1e+308, 0, 0, 0, 0, 0) makes "
+                             "its estimate (inf, 0, 150, 0, 0, 0), which is not finite"));
+  CHECK(r.out.find("inf") == std::string::npos);
+  CHECK(r.out.find("nan") == std::string::npos);
+  CHECK_THAT(r.out, Catch::Contains("12 (halt)"));
+  CHECK(r.out.find("SAFE") == std::string::npos);  // no later statement ran
+}
+
+TEST_CASE("a state without a taught position stops the run at its first motion, unless taught before it",
+          "[interpreter][positions]") {
+  const Scratch scratch("positions");
+  const std::string positions = scratch.write("no_end.pos",
+                                              "STACK ( 500.0 , -300.0 , 100.0 , 0.0 , 0.0 , 0.0 )\n"
+                                              "SAFE  ( 400.0 , 0.0 , 400.0 , 0.0 , 0.0 , 0.0 )\n"
+                                              "START ( 450.0 , 0.0 , 150.0 , 0.0 , 0.0 , 0.0 )\n");
+  RunResult r = run(scratch, "MOVE puma TO start\nMOVE puma TO end\n", positions);
+  CHECK(r.status == 1);
+  // (The file's name is the path given, which a message may cut.)
+  CHECK_THAT(r.err,
+             Catch::Contains("p.slp:5:1: error: state `END` has no taught position: the positions file `"));
+  CHECK_THAT(r.err,
+             Catch::Contains("` gives none, and nothing has taught it (TEACH or DEFINE) before this motion"));
+  CHECK_THAT(r.err, Catch::Contains("p.slp:5:1: warning: state `END` has no taught position"));
+  CHECK_THAT(r.out, Catch::Contains("START"));
+  CHECK(r.out.find("END") == std::string::npos);  // nothing was sent towards it
+  CHECK_THAT(r.out, Catch::Contains("12 (halt)"));
+
+  r = run(scratch, "MOVE puma STRAIGHT TO end IN 2 STEPS\n", positions);
+  CHECK_THAT(r.err, Catch::Contains("p.slp:4:1: error: state `END` has no taught position"));
+
+  r = run(scratch, "TEACH end AS (950, 0, 150, 0, 0, 0)\nMOVE puma TO end\nPRINT \"there\"\n", positions);
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("there"));
+}
+
+}  // namespace slp
