@@ -359,6 +359,18 @@ std::string_view operator_spelling(BinaryOperator op) {
   return "?";
 }
 
+int depth(const Expression& e) {
+  return std::visit(
+      [](const auto& node) {
+        if constexpr (requires { node.depth; }) {
+          return node.depth;
+        } else {
+          return 0;
+        }
+      },
+      e.node);
+}
+
 std::string dump(const Expression& expression) {
   std::string out;
   dump_to(expression, out);

@@ -38,6 +38,7 @@ enum class UnaryOperator { negate, plus, logical_not };
 struct UnaryExpression {
   UnaryOperator op = UnaryOperator::negate;
   std::unique_ptr<Expression> operand;
+  int depth = 1;  // see depth() below
 };
 
 enum class BinaryOperator {
@@ -60,6 +61,7 @@ struct BinaryExpression {
   std::unique_ptr<Expression> left;
   std::unique_ptr<Expression> right;
   SourceRange operator_range;  // the operator token, for messages such as division by zero
+  int depth = 1;               // see depth() below
 };
 
 // The built-in functions of language.md, *Expressions*.
@@ -71,6 +73,7 @@ struct CallExpression {
   Function function = Function::abs;
   Name name;
   std::vector<Expression> arguments;
+  int depth = 1;  // see depth() below
 };
 
 // `attribute OF name`: a sensor variable or, with attribute one of x y z o a t, a component of a
@@ -84,6 +87,7 @@ struct OfExpression {
 // (`BY`, `AS`, `WITH MEAN`) every parenthesised list is a vector, n >= 1. The checker reports n != 6.
 struct VectorExpression {
   std::vector<Expression> components;
+  int depth = 1;  // see depth() below
 };
 
 struct Expression {
@@ -92,6 +96,12 @@ struct Expression {
                OfExpression, VectorExpression>
       node;
 };
+
+// How deep the tree of `e` is: 0 for a number, a variable and `a OF b`; for an operator, a call or
+// a vector one more than its deepest operand, as the parser stores it in the node's `depth`
+// (`1 + 2 + 3` is 2 deep, `-(1 + 2)` 2). The parser keeps it within max_operator_depth (parse.hpp),
+// so that every walk over an expression (checks, evaluation, destruction, printing) may recurse.
+int depth(const Expression& e);
 
 // An expression a statement holds out of line, because the statement holds several (FOR's bounds,
 // FEED-FORWARD's setpoint with its three names): held inline they would make every Statement, the

@@ -67,6 +67,25 @@ bool simple_number(std::string_view text, double& value) {
   return true;
 }
 
+// The depth of a new operator, call or vector node whose deepest operand is `deepest` deep (ast.hpp),
+// kept within max_operator_depth: deeper is an error at where(), the operator.
+template <typename Where>
+int node_depth(ProgramBuilder& b, int deepest, const Where& where) {
+  if (deepest >= max_operator_depth) {
+    b.report_at(where(), fmt::format("the expression is more than {} operators deep; compute a part of it "
+                                     "first with `LET`",
+                                     max_operator_depth));
+    throw r::syntax_error{};
+  }
+  return deepest + 1;
+}
+
+int deepest(const std::vector<Expression>& operands) {
+  int d = 0;
+  for (const Expression& e : operands) d = std::max(d, depth(e));
+  return d;
+}
+
 template <typename T>
 std::vector<T> take_since(std::vector<T>& stack, std::size_t mark) {
   std::vector<T> items(std::make_move_iterator(stack.begin() + static_cast<std::ptrdiff_t>(mark)),
@@ -140,7 +159,9 @@ struct action<r::parenthesised> {
       b.expressions.back().range = std::move(range);  // `(e)` groups; the range keeps the parentheses
       return;
     }
+    const std::size_t at = begin_of(in, b);
     VectorExpression vector{take_since(b.expressions, mark)};
+    vector.depth = node_depth(b, deepest(vector.components), [&] { return b.range(at, at + 1); });
     b.push_expression(range).node = std::move(vector);
   }
 };
@@ -151,8 +172,10 @@ struct action<r::vector_literal> {
   static void apply(const ActionInput& in, ProgramBuilder& b) {
     const std::size_t mark = b.marks.back();
     b.marks.pop_back();
+    const std::size_t at = begin_of(in, b);
     VectorExpression vector{take_since(b.expressions, mark)};
-    b.push_expression(b.range(begin_of(in, b), end_of(in, b))).node = std::move(vector);
+    vector.depth = node_depth(b, deepest(vector.components), [&] { return b.range(at, at + 1); });
+    b.push_expression(b.range(at, end_of(in, b))).node = std::move(vector);
   }
 };
 
@@ -180,8 +203,10 @@ struct action<r::call_suffix> {
                               takes_several ? "two or more arguments" : "one argument", arguments.size()));
       throw r::syntax_error{};
     }
+    const int call_depth = node_depth(b, deepest(arguments), [&] { return name.range; });
     Expression& e = b.push_expression({name.range.file, name.range.begin, b.position(end_of(in, b))});
     auto& call = e.node.emplace<CallExpression>();
+    call.depth = call_depth;
     call.function = *function;
     call.name = std::move(name);
     call.arguments = std::move(arguments);
@@ -230,7 +255,11 @@ struct unary_action {
       operand.range = range;
       return;
     }
+    const std::size_t at = begin_of(in, b);
+    const std::size_t length = Op == UnaryOperator::logical_not ? 3 : 1;
+    const int unary_depth = node_depth(b, depth(operand), [&] { return b.range(at, at + length); });
     UnaryExpression unary{Op, std::make_unique<Expression>(std::move(operand))};
+    unary.depth = unary_depth;
     operand.range = range;
     operand.node = std::move(unary);
   }
@@ -252,8 +281,11 @@ struct binary_action {
     Expression& right = b.expressions.back();
     const std::size_t at = begin_of(in, b);
     const SourceRange range = span(left.range, right.range);
+    const int binary_depth =
+        node_depth(b, std::max(depth(left), depth(right)), [&] { return b.range(at, at + OperatorLength); });
     BinaryExpression binary{Op, std::make_unique<Expression>(std::move(left)),
                             std::make_unique<Expression>(std::move(right)), b.range(at, at + OperatorLength)};
+    binary.depth = binary_depth;
     b.expressions.pop_back();
     b.expressions.back().range = range;
     b.expressions.back().node = std::move(binary);

@@ -17,6 +17,10 @@ namespace slp {
 // (blocks) may nest. Deeper input gets one error instead of exhausting the stack.
 inline constexpr int max_expression_depth = 200;
 inline constexpr int max_block_depth = 100;
+// How many operators deep an expression's tree may be (depth(), ast.hpp): `1 + 1 + ... + 1` with
+// 50,000 terms is read without nesting but is a tree 49,999 deep, which every later walk would
+// recurse into. Deeper input gets one error, at the operator that goes too deep.
+inline constexpr int max_operator_depth = 1000;
 
 struct ParseResult {
   Program program;                      // every statement that parsed; a bad line is left out

@@ -479,6 +479,104 @@ TEST_CASE("parentheses nested on continued lines are counted and skipped as one 
   CHECK(dump(result.program.statements) == "(halt puma)");
 }
 
+namespace {
+
+bool is_logical(const std::string& op) { return op == "AND" || op == "OR"; }
+
+// `LET x = 1 op 1 op ... op 1` with `operators` operators (`IF 1 op 1 ... THEN` for AND and OR):
+// read flat, a tree `operators` deep.
+std::string chain(const std::string& op, int operators) {
+  std::string text = is_logical(op) ? "IF 1" : "LET x = 1";
+  for (int i = 0; i < operators; ++i) text.append(" ").append(op).append(" 1");
+  return text + (is_logical(op) ? " THEN\nEND IF\n" : "\n");
+}
+
+// The column of the chain's operator number `n` (from 1).
+std::size_t chain_column(const std::string& op, int n) {
+  return (is_logical(op) ? 4 : 9) + static_cast<std::size_t>(n - 1) * (op.size() + 3) + 2;
+}
+
+const Expression& chain_expression(const Statement& s) {
+  if (const auto* let = std::get_if<LetStatement>(&s.node)) return let->value;
+  return std::get<IfStatement>(s.node).branches.at(0).test;
+}
+
+const std::string deep_message =
+    "the expression is more than 1000 operators deep; compute a part of it first with `LET`";
+
+}  // namespace
+
+TEST_CASE("an operator chain as deep as the limit parses, and is that deep", "[parse][nesting]") {
+  for (const char* op : {"+", "-", "*", "/", "AND", "OR"}) {
+    INFO(op);
+    const ParseResult result = parse(chain(op, max_operator_depth), "chain.slp");
+    REQUIRE(listing(result).empty());
+    CHECK(depth(chain_expression(result.program.statements.at(0))) == max_operator_depth);
+  }
+}
+
+TEST_CASE("one operator past the limit is one error, at that operator", "[parse][errors][nesting]") {
+  for (const std::string op : {"+", "*", "AND", "OR"}) {
+    INFO(op);
+    const std::size_t column = chain_column(op, max_operator_depth + 1);
+    const ParseResult result = parse(chain(op, max_operator_depth + 1) + "HALT puma\n", "chain.slp");
+    CHECK(listing(result) == "1:" + std::to_string(column) + ": " + deep_message + "\n");
+    REQUIRE(result.diagnostics.size() == 1);
+    CHECK(result.diagnostics[0].range.end.column == static_cast<int>(column + op.size()));
+    CHECK(dump(result.program.statements) == "(halt puma)");
+  }
+}
+
+TEST_CASE("50,000-term chains of +, * and AND are one error each and the next line parses",
+          "[parse][errors][nesting]") {
+  std::string test = "IF x > 0";
+  for (int i = 0; i < 49999; ++i) test += " AND x > 1";
+  const ParseResult result =
+      parse(chain("+", 49999) + chain("*", 49999) + test + " THEN\nEND IF\nHALT puma\n", "chains.slp");
+  // The comparisons are 1 deep, so the 1000th AND is the one too deep.
+  CHECK(listing(result) == "1:4011: " + deep_message + "\n2:4011: " + deep_message +
+                               "\n3:" + std::to_string(8 + 999 * 10 + 2) + ": " + deep_message + "\n");
+  CHECK(dump(result.program.statements) == "(halt puma)");
+}
+
+TEST_CASE("unary operators, calls and vectors count into an expression's depth", "[parse][nesting]") {
+  const auto let_depth = [](const std::string& expression) {
+    const ParseResult result = parse("LET x = " + expression, "depth.slp");
+    INFO(listing(result));
+    REQUIRE(result.diagnostics.empty());
+    return depth(std::get<LetStatement>(result.program.statements.at(0).node).value);
+  };
+  CHECK(let_depth("1") == 0);
+  CHECK(let_depth("-1") == 0);  // a signed number is a number
+  CHECK(let_depth("-x") == 1);
+  CHECK(let_depth("(1 + 2) * 3") == 2);
+  CHECK(let_depth("1 + 2 * 3") == 2);
+  CHECK(let_depth("-(1 + 2)") == 2);
+  CHECK(let_depth("abs(1 + 2)") == 2);
+  CHECK(let_depth("min(1, 2 + 3 + 4)") == 3);
+  CHECK(let_depth("a OF b") == 0);
+  // Nesting as written and depth together: 99 times `-(x + `, then 802 `+`: 2 * 99 + 802 = 1000.
+  std::string mixed;
+  for (int i = 0; i < 99; ++i) mixed += "-(x + ";
+  mixed.append("x").append(99, ')');
+  for (int i = 0; i < max_operator_depth - 198; ++i) mixed += " + x";
+  CHECK(let_depth(mixed) == max_operator_depth);
+  const ParseResult tests = parse("IF NOT x > 1 THEN\nEND IF", "depth.slp");
+  REQUIRE(tests.diagnostics.empty());
+  CHECK(depth(chain_expression(tests.program.statements.at(0))) == 2);
+  const ParseResult over = parse("LET x = " + mixed + " + x", "depth.slp");
+  CHECK(listing(over) == "1:" + std::to_string(9 + mixed.size() + 1) + ": " + deep_message + "\n");
+}
+
+TEST_CASE("a size function deeper than the limit is one error", "[parse][errors][nesting]") {
+  std::string text = "error";
+  for (int i = 0; i < 50000; ++i) text += " * 2";
+  const SourceFile size_function("camera.sensor:4", text);
+  const ExpressionResult result = parse_expression(size_function);
+  CHECK_FALSE(result.expression.has_value());
+  CHECK(test::listing(result.diagnostics) == "1:4007: " + deep_message + "\n");
+}
+
 TEST_CASE("nesting up to the limits parses", "[parse][nesting]") {
   const int parens = max_expression_depth;
   std::string expression = "LET x = ";
