@@ -83,11 +83,10 @@ struct action<number> {
     (void)end;
     c.last_number_range = c.range(in.begin(), in.end());
     if (error == std::errc::result_out_of_range) {
-      // Too small rounds to zero; too large is an error, but not one that stops the parse.
-      const bool underflow =
-          text.find("e-") != std::string_view::npos || text.find("E-") != std::string_view::npos;
+      // Too large or too small for a double (`1e999`, `1e-400`), as in programs: an error, but
+      // not one that stops the parse.
       value = 0;
-      if (!underflow) c.number_too_large(in.string_view(), c.last_number_range);
+      c.number_out_of_range(in.string_view(), c.last_number_range);
     }
     c.last_number = value;
   }

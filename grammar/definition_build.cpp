@@ -13,8 +13,9 @@ namespace {
 
 constexpr long long max_address = 255;  // files.md: a bus address is 0-255
 
-std::string plural(long long count, std::string_view noun) {
-  return fmt::format("{} {}{}", count, noun, count == 1 ? "" : "s");
+// `3 sensors`, the count as written (a count too large for a long long is not shown as its largest).
+std::string plural(const RawWhole& count, std::string_view noun) {
+  return fmt::format("{} {}{}", count.text, noun, count.value == 1 ? "" : "s");
 }
 
 std::string spellings(const std::vector<DefinitionName>& names) {
@@ -168,8 +169,9 @@ SensorRecord build_sensor(const RawSensor& raw, bool in_installed_task,
   sensor.address = to_int(raw.address.value);
   sensor.address_range = raw.address.range;
   if (raw.activation.value > INT_MAX) {
-    diagnostics.push_back(make_error(raw.activation.range,
-                                     fmt::format("the activation number of sensor `{}` is too large", name)));
+    diagnostics.push_back(make_error(
+        raw.activation.range, fmt::format("the activation number of sensor `{}` is {}, above the largest, {}",
+                                          name, raw.activation.text, INT_MAX)));
   }
   sensor.activation = to_int(raw.activation.value);
   sensor.attribute_count = to_int(raw.attribute_count.value);
@@ -178,9 +180,9 @@ SensorRecord build_sensor(const RawSensor& raw, bool in_installed_task,
   const long long count = raw.attribute_count.value;
   const std::vector<DefinitionName>& names = raw.attribute_names;
   if (static_cast<long long>(names.size()) != count) {
-    diagnostics.push_back(make_error(
-        raw.attribute_count.range,
-        fmt::format("sensor `{}` declares {} but names {}", name, plural(count, "attribute"), names.size())));
+    diagnostics.push_back(make_error(raw.attribute_count.range,
+                                     fmt::format("sensor `{}` declares {} but names {}", name,
+                                                 plural(raw.attribute_count, "attribute"), names.size())));
   }
   FirstSeen attribute_names;
   for (const DefinitionName& attribute : names) {
@@ -223,10 +225,10 @@ SensorRecord build_sensor(const RawSensor& raw, bool in_installed_task,
   }
   const std::size_t given = pairs + (lone ? 1 : 0);
   if (static_cast<long long>(given) != count) {
-    diagnostics.push_back(
-        make_error(raw.attribute_count.range,
-                   fmt::format("sensor `{}` declares {} but gives {}", name, plural(count, "attribute"),
-                               plural(static_cast<long long>(given), "correction"))));
+    diagnostics.push_back(make_error(
+        raw.attribute_count.range,
+        fmt::format("sensor `{}` declares {} but gives {}", name, plural(raw.attribute_count, "attribute"),
+                    plural({std::to_string(given), static_cast<long long>(given), {}}, "correction"))));
   }
   for (std::size_t i = 0; i < pairs; ++i) {
     const RawVector& p = vectors[2 * i];
@@ -272,9 +274,9 @@ InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<
   }
   if (raw.sensor_count && !raw.sensors_skipped &&
       raw.sensor_count->value != static_cast<long long>(raw.sensors.size())) {
-    diagnostics.push_back(make_error(
-        raw.sensor_count->range, fmt::format("the installed task declares {} but describes {}",
-                                             plural(raw.sensor_count->value, "sensor"), raw.sensors.size())));
+    diagnostics.push_back(make_error(raw.sensor_count->range,
+                                     fmt::format("the installed task declares {} but describes {}",
+                                                 plural(*raw.sensor_count, "sensor"), raw.sensors.size())));
   }
 
   for (const RawActuator& r : raw.actuators) {
@@ -298,7 +300,7 @@ InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<
     diagnostics.push_back(
         make_error(raw.actuator_count->range,
                    fmt::format("the installed task declares {} but describes {}",
-                               plural(raw.actuator_count->value, "actuator"), raw.actuators.size())));
+                               plural(*raw.actuator_count, "actuator"), raw.actuators.size())));
   }
 
   const auto sensor_kind = [&](const std::string& key) {

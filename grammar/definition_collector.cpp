@@ -62,8 +62,8 @@ void Collector::syntax_error(const char* at, std::string message) {
   diagnostics.push_back(make_error(file.range(where, where + found.length), std::move(message)));
 }
 
-void Collector::number_too_large(std::string_view text, const SourceRange& where) {
-  diagnostics.push_back(make_error(where, fmt::format("the number `{}` is too large", text)));
+void Collector::number_out_of_range(std::string_view text, const SourceRange& where) {
+  diagnostics.push_back(make_error(where, fmt::format("the number `{}` is out of range", text)));
 }
 
 }  // namespace slp

@@ -120,7 +120,7 @@ struct Collector {
   // Records a syntax error at `at`; a message starting with "expected" gets what was found there.
   void syntax_error(const char* at, std::string message);
   // Records that a number does not fit a double; the parse goes on.
-  void number_too_large(std::string_view text, const SourceRange& where);
+  void number_out_of_range(std::string_view text, const SourceRange& where);
 };
 
 }  // namespace slp

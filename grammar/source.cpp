@@ -27,17 +27,54 @@ const std::string* intern(std::string_view name) {
   return &*found;
 }
 
+std::string_view without_byte_order_mark(std::string_view text) {
+  constexpr std::string_view byte_order_mark = "\xEF\xBB\xBF";
+  if (text.starts_with(byte_order_mark)) text.remove_prefix(byte_order_mark.size());
+  return text;
+}
+
 }  // namespace
 
 FileName::FileName(std::string_view name) : name_(intern(name)) {}
 
 FileName::FileName(const std::shared_ptr<const std::string>& name) : name_(name ? intern(*name) : nullptr) {}
 
+Utf8Character utf8_character_at(std::string_view text, std::size_t at) {
+  // The well-formed sequences of the Unicode Standard, table 3-7.
+  if (at >= text.size()) return {};
+  const auto byte = [&](std::size_t i) -> unsigned {
+    return at + i < text.size() ? static_cast<unsigned char>(text[at + i]) : 0u;
+  };
+  const unsigned first = byte(0);
+  if (first < 0x80) return {first, 1};
+  const auto continuation = [&](std::size_t i, unsigned low = 0x80, unsigned high = 0xBF) {
+    return byte(i) >= low && byte(i) <= high;
+  };
+  if (first >= 0xC2 && first <= 0xDF && continuation(1)) {
+    return {static_cast<char32_t>(((first & 0x1F) << 6) | (byte(1) & 0x3F)), 2};
+  }
+  if (first >= 0xE0 && first <= 0xEF) {
+    const unsigned low = first == 0xE0 ? 0xA0 : 0x80, high = first == 0xED ? 0x9F : 0xBF;
+    if (continuation(1, low, high) && continuation(2)) {
+      return {static_cast<char32_t>(((first & 0x0F) << 12) | ((byte(1) & 0x3F) << 6) | (byte(2) & 0x3F)), 3};
+    }
+  }
+  if (first >= 0xF0 && first <= 0xF4) {
+    const unsigned low = first == 0xF0 ? 0x90 : 0x80, high = first == 0xF4 ? 0x8F : 0xBF;
+    if (continuation(1, low, high) && continuation(2) && continuation(3)) {
+      return {static_cast<char32_t>(((first & 0x07) << 18) | ((byte(1) & 0x3F) << 12) |
+                                    ((byte(2) & 0x3F) << 6) | (byte(3) & 0x3F)),
+              4};
+    }
+  }
+  return {};
+}
+
 SourceFile::SourceFile(std::string name, std::string text)
-    : name_(name), owned_text_(std::move(text)), text_(owned_text_) {}
+    : name_(name), owned_text_(std::move(text)), text_(without_byte_order_mark(owned_text_)) {}
 
 SourceFile::SourceFile(std::string name, std::string_view text, std::shared_ptr<const void> keeper)
-    : name_(name), keeper_(std::move(keeper)), text_(text) {}
+    : name_(name), keeper_(std::move(keeper)), text_(without_byte_order_mark(text)) {}
 
 int SourceFile::index_lines(int lines, std::size_t offset) const {
   const std::lock_guard<std::mutex> lock(index_mutex_);

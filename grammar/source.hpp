@@ -41,8 +41,10 @@ struct SourceRange {
   }
 };
 
-// A file's name and text. Its lines are indexed as far as they are asked for (a diagnostic quoting
-// line 8 of a 1 MB file scans eight lines): the parser counts lines on its own as it reads.
+// A file's name and text. A UTF-8 byte-order mark at the start (what some Windows editors write)
+// is no part of the text: the parsers, the positions and the quoted lines begin after it. Its lines are
+// indexed as far as they are asked for (a diagnostic quoting line 8 of a 1 MB file scans eight lines): the
+// parser counts lines on its own as it reads.
 class SourceFile {
  public:
   SourceFile(std::string name, std::string text);
@@ -74,6 +76,15 @@ class SourceFile {
   mutable std::vector<std::size_t> line_starts_{0};  // where each known line begins
   mutable std::size_t indexed_ = 0;                  // text before this is indexed
 };
+
+// One UTF-8 character of a text: its code point and its length in bytes; a length of 0 when the
+// bytes at that place are no well-formed UTF-8 sequence (a stray continuation byte, a sequence cut
+// short, an overlong form, a surrogate, a code point past U+10FFFF).
+struct Utf8Character {
+  char32_t code_point = 0;
+  std::size_t length = 0;
+};
+Utf8Character utf8_character_at(std::string_view text, std::size_t at);
 
 // The files a run has read, so that diagnostics pointing into any of them can quote their lines.
 class SourceMap {

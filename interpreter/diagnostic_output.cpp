@@ -18,7 +18,7 @@ void write_fields(JsonWriter& w, const Diagnostic& d) {
   w.key("line").value(d.range.begin.line);
   w.key("column").value(d.range.begin.column);
   w.key("severity").value(severity_name(d.severity));
-  w.key("message").value(d.message);
+  w.key("message").value(message_text(d.message));
 }
 
 }  // namespace

@@ -5,11 +5,26 @@
 
 #include <fmt/format.h>
 
+#include "grammar/source.hpp"
+
 namespace slp {
 
 std::string json_string(std::string_view s) {
   std::string out = "\"";
-  for (const char c : s) {
+  for (std::size_t at = 0; at < s.size(); ++at) {
+    const char c = s[at];
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      // JSON text is UTF-8: a byte of no well-formed sequence is written as the text `\xHH`,
+      // as diagnostics show it.
+      const Utf8Character character = utf8_character_at(s, at);
+      if (character.length == 0) {
+        out += fmt::format("\\\\x{:02x}", static_cast<unsigned char>(c));
+      } else {
+        out.append(s.substr(at, character.length));
+        at += character.length - 1;
+      }
+      continue;
+    }
     switch (c) {
       case '"':
         out += "\\\"";

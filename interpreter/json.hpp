@@ -7,7 +7,8 @@
 
 namespace slp {
 
-// `s` as a JSON string literal, quotes included.
+// `s` as a JSON string literal, quotes included; always valid UTF-8: a byte of `s` that is no part
+// of a well-formed UTF-8 sequence becomes the four characters `\xHH`.
 std::string json_string(std::string_view s);
 
 // A number as JSON: the shortest form that reads back exactly; `null` for NaN and infinities.

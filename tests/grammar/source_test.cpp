@@ -23,6 +23,28 @@ TEST_CASE("a line ending in CRLF is quoted without the carriage return", "[sourc
   CHECK(file.line(1) == "HALT puma");
 }
 
+TEST_CASE("a UTF-8 byte-order mark at the start is no part of the text", "[source]") {
+  const SourceFile file("bom.slp", "\xEF\xBB\xBFPRINT 1\nPRINT 2\n");
+  CHECK(file.text() == "PRINT 1\nPRINT 2\n");
+  CHECK(file.line(1) == "PRINT 1");
+  const SourceFile middle("mid.slp", "PRINT 1\n\xEF\xBB\xBF");
+  CHECK(middle.text().size() == 11);  // only at the start
+}
+
+TEST_CASE("UTF-8 characters are decoded; malformed bytes have no length", "[source]") {
+  CHECK(utf8_character_at("a", 0).code_point == U'a');
+  CHECK(utf8_character_at("\xC3\xA9", 0).length == 2);
+  CHECK(utf8_character_at("\xC3\xA9", 0).code_point == 0xE9);
+  CHECK(utf8_character_at("\xF0\x9F\x99\x82", 0).code_point == 0x1F642);
+  CHECK(utf8_character_at("\xff", 0).length == 0);
+  CHECK(utf8_character_at("\xC3", 0).length == 0);              // cut short
+  CHECK(utf8_character_at("\xE0\x80\x80", 0).length == 0);      // overlong
+  CHECK(utf8_character_at("\xED\xA0\x80", 0).length == 0);      // a surrogate
+  CHECK(utf8_character_at("\xF4\x90\x80\x80", 0).length == 0);  // past U+10FFFF
+  CHECK(utf8_character_at("\x80", 0).length == 0);              // a stray continuation
+  CHECK(utf8_character_at("a", 1).length == 0);                 // past the end
+}
+
 TEST_CASE("a diagnostic renders as file:line:col, the line and a caret", "[diagnostic]") {
   SourceMap sources;
   const SourceFile& file = sources.add("prog.slp", "MOVE puma\nMOVE pumo TO start\n");

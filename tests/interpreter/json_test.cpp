@@ -12,6 +12,14 @@ TEST_CASE("strings are escaped for JSON", "[json]") {
   CHECK(json_string(std::string("\x01", 1)) == "\"\\u0001\"");
 }
 
+TEST_CASE("a JSON string is valid UTF-8 whatever the bytes", "[json]") {
+  CHECK(json_string("caf\xC3\xA9") == "\"caf\xC3\xA9\"");
+  CHECK(json_string("a\xff"
+                    "b") == "\"a\\\\xffb\"");              // the text \xff
+  CHECK(json_string("\xE2\x82") == "\"\\\\xe2\\\\x82\"");  // a sequence cut short
+  CHECK(json_string(std::string("\0", 1)) == "\"\\u0000\"");
+}
+
 TEST_CASE("numbers are written in the shortest exact form", "[json]") {
   CHECK(json_number(42) == "42");
   CHECK(json_number(0.5) == "0.5");

@@ -2,6 +2,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <random>
+#include <string>
+
 namespace slp {
 
 TEST_CASE("edit distance counts insertions, deletions, substitutions and swaps", "[suggest]") {
@@ -22,6 +25,52 @@ TEST_CASE("the nearest defined name is suggested only when it is close", "[sugge
   CHECK_FALSE(nearest_name("x", {}).has_value());
   CHECK_FALSE(nearest_name("y", {"x"}).has_value());
   CHECK(nearest_name("pum", actuators) == "puma");
+}
+
+TEST_CASE("a name longer than the longest suggested gets no suggestion, however near", "[suggest]") {
+  const std::string name(longest_suggested_name + 1, 'a');
+  std::string misspelt = name;
+  misspelt.back() = 'b';
+  CHECK_FALSE(nearest_name(misspelt, {name}).has_value());
+  const std::string longest(longest_suggested_name, 'a');
+  std::string near = longest;
+  near.back() = 'b';
+  CHECK(nearest_name(near, {longest}) == longest);
+}
+
+TEST_CASE("two names of 100,000 letters are compared in bounded work", "[suggest]") {
+  // Was a full 100,000 x 100,000 table (64 s in `slp check`); now no comparison at all.
+  const std::string defined(100'000, 'a');
+  std::string used = defined;
+  used.back() = 'b';
+  CHECK_FALSE(nearest_name(used, {defined}).has_value());
+  CHECK_FALSE(nearest_name("pumo", {defined, used}).has_value());
+}
+
+TEST_CASE("the bounded search suggests what a full comparison with every candidate would", "[suggest]") {
+  std::mt19937 random(13);  // seeded: the same names every run
+  const auto random_name = [&](std::size_t length) {
+    std::string name;
+    for (std::size_t i = 0; i < length; ++i) name += static_cast<char>('a' + random() % 4);
+    return name;
+  };
+  for (int round = 0; round < 300; ++round) {
+    std::vector<std::string> candidates;
+    for (int i = 0; i < 8; ++i) candidates.push_back(random_name(1 + random() % 12));
+    const std::string name = random_name(3 + random() % 10);
+    const int limit = static_cast<int>(name.size()) / 3;
+    std::optional<std::string> expected;
+    int best = limit + 1;
+    for (const std::string& c : candidates) {
+      const int d = edit_distance(name, c);
+      if (d < best) {
+        best = d;
+        expected = c;
+      }
+    }
+    INFO(name);
+    CHECK(nearest_name(name, candidates) == expected);
+  }
 }
 
 }  // namespace slp
