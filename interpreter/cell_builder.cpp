@@ -253,7 +253,8 @@ CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnos
   if (records.task) cell.task = build_task(*records.task, diagnostics);
   if (records.states) cell.states = build_states(*records.states, diagnostics);
   cell.positions_file = records.positions_file;
-  if (records.positions) {
+  cell.positions_unusable = records.positions_unusable;
+  if (records.positions && !records.states_unusable) {  // else the states are not known
     if (!cell.states) cell.states.emplace();
     for (const PositionRecord& p : records.positions->positions) {
       check_limit(p.pose, fmt::format("position of `{}`", p.name.spelling), "the pose", diagnostics);
@@ -261,6 +262,7 @@ CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnos
         cell.states->teach(p.name.spelling, Pose(vector6(p.pose)));
       } catch (const DefinitionError& e) {
         diagnostics.push_back(make_error(p.name.range, e.what()));
+        cell.positions_without_state.insert(name_key(p.name.spelling));
       }
     }
   }

@@ -4,6 +4,7 @@
 // runtime's validation finds is reported at the record it came from.
 
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ struct CellDefinitions {
   std::optional<InstalledTask> task;          // none without a task file
   std::optional<StateTable> states;           // none without a state file
   std::optional<std::string> positions_file;  // the taught positions' file, as named; none without one
+  // Reported at the file already, so not again at each use (one mistake, one error): a positions
+  // file in force that has errors (no position is known), and the keys of the states a position
+  // names that the state file does not define.
+  bool positions_unusable = false;
+  std::set<std::string> positions_without_state;
 };
 
 CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnostic>& diagnostics);

@@ -111,8 +111,12 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
   DefinitionLoad load;
   const std::array<const std::optional<std::string>*, 3> given = {&command_line.task, &command_line.states,
                                                                   &command_line.positions};
+  bool states_in_force = command_line.states.has_value();
+  bool positions_in_force = command_line.positions.has_value();
   // The command line wins over USE (language.md, *Definitions in force*).
   for (const UseStatement* use : use_statements(program, load.diagnostics)) {
+    states_in_force = states_in_force || use->kind == UseKind::states;
+    positions_in_force = positions_in_force || use->kind == UseKind::positions;
     if (*given[static_cast<std::size_t>(use->kind)]) continue;
     std::filesystem::path path = use->path.value;
     if (path.is_relative()) path = program_folder / path;
@@ -151,6 +155,8 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
     const SourceFile& source = sources.add(path, *file.text);
     for (Diagnostic& e : parse_into(kind, source, load.records)) load.diagnostics.push_back(std::move(e));
   }
+  load.records.states_unusable = states_in_force && !load.records.states;
+  load.records.positions_unusable = positions_in_force && !load.records.positions;
   return load;
 }
 

@@ -26,6 +26,11 @@ struct DefinitionRecords {
   std::optional<PositionsFileRecord> positions;
   std::vector<std::string> files;             // the files read, in order, for reports
   std::optional<std::string> positions_file;  // the taught positions' file, as named
+  // A state file is in force but could not be read or has errors (reported at the file): its
+  // states are not known, so neither the positions nor the program's uses of states are checked
+  // against them (one mistake, one error).
+  bool states_unusable = false;
+  bool positions_unusable = false;  // the same for a positions file: no state's position is known
 
   bool any() const { return task || states || positions; }
 };

@@ -54,7 +54,11 @@ class Checker {
         diagnostics_(diagnostics),
         variables_(context.variables.begin(), context.variables.end()),
         known_tasks_(context.tasks.begin(), context.tasks.end()),
-        sources_(context.sources) {}
+        sources_(context.sources) {
+    for (const std::string& key : cell.positions_without_state) {
+      unknown_uses_.emplace("state/" + key, UnknownUses{static_cast<std::size_t>(-1), 0, {}});
+    }
+  }
 
   // One walk over the program. A name may be used before the statement that defines it (a LET
   // further down, a TASK at the end), so a use not yet defined leaves a place in the diagnostics,
@@ -63,6 +67,7 @@ class Checker {
   void run(const Program& program) {
     const std::size_t first = diagnostics_.size();
     block(program.statements);
+    note_unknown_uses();
     resolve_pending(first);
   }
 
@@ -124,6 +129,31 @@ class Checker {
     diagnostics_.push_back(make_error(range, std::move(message)));
   }
 
+  // An unknown actuator, sensor or state is reported at its first use only, and a note there
+  // counts the others (one mistake, one error); a state a position names that the state file
+  // lacks was reported at the position. True for the use to report.
+  struct UnknownUses {
+    std::size_t at;      // its error in diagnostics_; none for a position's state
+    std::size_t more;    // uses after the first
+    SourceRange second;  // the second use
+  };
+  bool first_unknown_use(const Name& name, std::string_view kind) {
+    const auto [it, first] = unknown_uses_.try_emplace(fmt::format("{}/{}", kind, name.key),
+                                                       UnknownUses{diagnostics_.size(), 0, {}});
+    if (!first && it->second.more++ == 0) it->second.second = name.range;
+    return first;
+  }
+  void note_unknown_uses() {
+    for (const auto& [key, uses] : unknown_uses_) {
+      if (uses.more == 0 || uses.at >= diagnostics_.size()) continue;
+      const std::string others =
+          uses.more == 1 ? ""
+                         : fmt::format(" and at {} more place{}", uses.more - 1, uses.more == 2 ? "" : "s");
+      diagnostics_[uses.at].notes.push_back(
+          make_note(uses.second, fmt::format("used again here{}, not reported again", others)));
+    }
+  }
+
   // What else a name is, for "`camera` is a sensor, not an actuator".
   std::string other_kind(const Name& name) const {
     if (task_ && task_->find_sensor(name.key)) return "a sensor";
@@ -139,8 +169,10 @@ class Checker {
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not an actuator", name.spelling, other));
     } else {
-      error(name.range, fmt::format("unknown actuator `{}`{}", name.spelling,
-                                    suggestion(name.spelling, names_of(task_->actuators()))));
+      if (first_unknown_use(name, "actuator")) {
+        error(name.range, fmt::format("unknown actuator `{}`{}", name.spelling,
+                                      suggestion(name.spelling, names_of(task_->actuators()))));
+      }
     }
     return nullptr;
   }
@@ -152,8 +184,10 @@ class Checker {
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a sensor", name.spelling, other));
     } else {
-      error(name.range, fmt::format("unknown sensor `{}`{}", name.spelling,
-                                    suggestion(name.spelling, names_of(task_->sensors()))));
+      if (first_unknown_use(name, "sensor")) {
+        error(name.range, fmt::format("unknown sensor `{}`{}", name.spelling,
+                                      suggestion(name.spelling, names_of(task_->sensors()))));
+      }
     }
     return nullptr;
   }
@@ -165,7 +199,7 @@ class Checker {
     const std::string other = other_kind(name);
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a state", name.spelling, other));
-    } else {
+    } else if (first_unknown_use(name, "state")) {
       error(name.range,
             fmt::format("unknown state `{}`{}", name.spelling, suggestion(name.spelling, state_names())));
     }
@@ -649,6 +683,7 @@ class Checker {
   std::map<std::string, std::string> taught_;  // states the program's TEACH or DEFINE creates: key, name
   std::set<std::string> warned_taught_;        // of those, the ones warned about
   std::vector<Pending> pending_;
+  std::map<std::string, UnknownUses> unknown_uses_;  // "state/start" and so on
   std::vector<Diagnostic> twice_defined_tasks_;
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
   std::map<const Sensor*, std::map<std::string, std::optional<std::size_t>, std::less<>>> attribute_indices_;

@@ -67,7 +67,7 @@ void collect_motions(const Block& block, Motions& motions) {
 // teaches would stop the run at its first motion; warned about once, at that motion.
 void warn_untaught_states(const Program& program, const CellDefinitions& cell,
                           std::vector<Diagnostic>& diagnostics) {
-  if (!cell.states) return;
+  if (!cell.states || cell.positions_unusable) return;  // a positions file with errors: reported there
   Motions motions;
   collect_motions(program.statements, motions);
   std::set<std::string> warned;
