@@ -6,7 +6,7 @@
 
 namespace slp {
 
-TEST_CASE("printable text shows control bytes, format characters and broken UTF-8 as \\xHH", "[diagnostic]") {
+TEST_CASE("printable text escapes control bytes, format characters and broken UTF-8", "[diagnostic]") {
   CHECK(printable("MOVE puma") == "MOVE puma");
   CHECK(printable(std::string("a\0b", 3)) == "a\\x00b");
   CHECK(printable("a\xff"

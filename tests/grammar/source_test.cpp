@@ -31,7 +31,7 @@ TEST_CASE("a UTF-8 byte-order mark at the start is no part of the text", "[sourc
   CHECK(middle.text().size() == 11);  // only at the start
 }
 
-TEST_CASE("UTF-8 characters are decoded; malformed bytes have no length", "[source]") {
+TEST_CASE("UTF-8 characters are decoded, and malformed bytes have no length", "[source]") {
   CHECK(utf8_character_at("a", 0).code_point == U'a');
   CHECK(utf8_character_at("\xC3\xA9", 0).length == 2);
   CHECK(utf8_character_at("\xC3\xA9", 0).code_point == 0xE9);
