@@ -25,8 +25,9 @@ namespace slp {
 namespace {
 
 // `; did you mean `x`?` or nothing.
-std::string suggestion(std::string_view name, const std::vector<std::string>& candidates) {
-  const auto nearest = nearest_name(name, candidates);
+std::string suggestion(std::string_view name, const std::vector<std::string>& candidates,
+                       SuggestionBudget& budget) {
+  const auto nearest = nearest_name(name, candidates, budget);
   return nearest ? fmt::format("; did you mean `{}`?", *nearest) : std::string();
 }
 
@@ -171,7 +172,7 @@ class Checker {
     } else {
       if (first_unknown_use(name, "actuator")) {
         error(name.range, fmt::format("unknown actuator `{}`{}", name.spelling,
-                                      suggestion(name.spelling, names_of(task_->actuators()))));
+                                      suggestion(name.spelling, names_of(task_->actuators()), budget_)));
       }
     }
     return nullptr;
@@ -186,7 +187,7 @@ class Checker {
     } else {
       if (first_unknown_use(name, "sensor")) {
         error(name.range, fmt::format("unknown sensor `{}`{}", name.spelling,
-                                      suggestion(name.spelling, names_of(task_->sensors()))));
+                                      suggestion(name.spelling, names_of(task_->sensors()), budget_)));
       }
     }
     return nullptr;
@@ -200,8 +201,8 @@ class Checker {
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a state", name.spelling, other));
     } else if (first_unknown_use(name, "state")) {
-      error(name.range,
-            fmt::format("unknown state `{}`{}", name.spelling, suggestion(name.spelling, state_names())));
+      error(name.range, fmt::format("unknown state `{}`{}", name.spelling,
+                                    suggestion(name.spelling, state_names(), budget_)));
     }
     return nullptr;
   }
@@ -218,7 +219,7 @@ class Checker {
       }
     }
     error(name.range, fmt::format("sensor `{}` has no attribute `{}`{}", s.name(), name.spelling,
-                                  suggestion(name.spelling, own)));
+                                  suggestion(name.spelling, own, budget_)));
   }
 
   // A sensor servoing an actuator needs their relationship (files.md, *Installed task file*).
@@ -265,9 +266,11 @@ class Checker {
                         name.spelling, name.spelling.substr(0, dash), name.spelling.substr(dash + 1))));
       }
     }
-    std::vector<std::string> candidates(variables_.begin(), variables_.end());
-    candidates.push_back("cycle");
-    message += suggestion(name.spelling, candidates);
+    if (budget_.letter_pairs > 0) {  // else not even the candidates are gathered
+      std::vector<std::string> candidates(variables_.begin(), variables_.end());
+      candidates.push_back("cycle");
+      message += suggestion(name.spelling, candidates, budget_);
+    }
     d.message = std::move(message);
     return d;
   }
@@ -589,8 +592,8 @@ class Checker {
     if (known_task(task.key)) return std::nullopt;
     std::vector<std::string> names;
     for (const auto& [key, name] : tasks_) names.push_back(name->spelling);
-    return make_error(task.range,
-                      fmt::format("unknown task `{}`{}", task.spelling, suggestion(task.spelling, names)));
+    return make_error(task.range, fmt::format("unknown task `{}`{}", task.spelling,
+                                              suggestion(task.spelling, names, budget_)));
   }
   void check(const AbortStatement&) {}
   void check(const WaitStatement& n) {
@@ -684,6 +687,7 @@ class Checker {
   std::set<std::string> warned_taught_;        // of those, the ones warned about
   std::vector<Pending> pending_;
   std::map<std::string, UnknownUses> unknown_uses_;  // "state/start" and so on
+  mutable SuggestionBudget budget_;                  // for every did-you-mean of the walk
   std::vector<Diagnostic> twice_defined_tasks_;
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
   std::map<const Sensor*, std::map<std::string, std::optional<std::size_t>, std::less<>>> attribute_indices_;

@@ -49,6 +49,12 @@ int edit_distance(std::string_view a, std::string_view b) {
 }
 
 std::optional<std::string> nearest_name(std::string_view name, const std::vector<std::string>& candidates) {
+  SuggestionBudget unbounded{UINT64_MAX};
+  return nearest_name(name, candidates, unbounded);
+}
+
+std::optional<std::string> nearest_name(std::string_view name, const std::vector<std::string>& candidates,
+                                        SuggestionBudget& budget) {
   std::optional<std::string> best;
   if (name.size() > longest_suggested_name) return best;
   const int limit = static_cast<int>(name.size()) / 3;  // one edit in three letters; none for `x` or `ab`
@@ -58,7 +64,15 @@ std::optional<std::string> nearest_name(std::string_view name, const std::vector
     // Only a candidate nearer than the best so far matters; one whose length differs by more
     // than that cannot be (each letter of difference is an edit).
     const int bound = best_distance - 1;
-    if (static_cast<int>(length_difference(name, candidate)) > bound) continue;
+    const bool near_in_length = static_cast<int>(length_difference(name, candidate)) <= bound;
+    const std::uint64_t cost =
+        near_in_length ? std::max<std::uint64_t>(name.size() * candidate.size(), 1) : 1;
+    if (cost > budget.letter_pairs) {
+      budget.letter_pairs = 0;
+      return std::nullopt;
+    }
+    budget.letter_pairs -= cost;
+    if (!near_in_length) continue;
     const int d = distance_within(name, candidate, bound);
     if (d <= bound) {
       best_distance = d;

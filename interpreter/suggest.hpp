@@ -1,6 +1,7 @@
 #pragma once
 // "Did you mean ...?": the defined name nearest to a misspelt one.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,5 +20,15 @@ inline constexpr std::size_t longest_suggested_name = 64;
 // (at most a third of the name's length in edits, so names under three letters get none, nor names
 // over `longest_suggested_name`). Ties go to the first candidate.
 std::optional<std::string> nearest_name(std::string_view name, const std::vector<std::string>& candidates);
+
+// The work a run of checks may spend on suggestions, in letter pairs compared (a name's length
+// times a candidate's; 1 for a candidate the length rules out): a program of 20,000 misspelt
+// names, each searched among 20,000 others, would take minutes. Once it is spent, no more
+// suggestions; the nearest names are never searched halfway.
+struct SuggestionBudget {
+  std::uint64_t letter_pairs = 100'000'000;
+};
+std::optional<std::string> nearest_name(std::string_view name, const std::vector<std::string>& candidates,
+                                        SuggestionBudget& budget);
 
 }  // namespace slp

@@ -47,6 +47,19 @@ TEST_CASE("two names of 100,000 letters are compared in bounded work", "[suggest
   CHECK_FALSE(nearest_name("pumo", {defined, used}).has_value());
 }
 
+TEST_CASE("suggestions stop when their budget is spent, never halfway through a search", "[suggest]") {
+  const std::vector<std::string> actuators = {"puma", "table"};
+  // Exactly one search of `pumo`: `puma` (4 x 4 letters, distance 1), then `table`, too long for
+  // a distance under 1 (1).
+  SuggestionBudget budget{4 * 4 + 1};
+  CHECK(nearest_name("pumo", actuators, budget) == "puma");
+  CHECK(budget.letter_pairs == 0);
+  CHECK_FALSE(nearest_name("pumo", actuators, budget).has_value());
+  SuggestionBudget short_budget{4 * 4};  // `puma` fits, `table` does not: no half answer
+  CHECK_FALSE(nearest_name("tabel", {"puma", "table"}, short_budget).has_value());
+  CHECK(short_budget.letter_pairs == 0);
+}
+
 TEST_CASE("the bounded search suggests what a full comparison with every candidate would", "[suggest]") {
   std::mt19937 random(13);  // seeded: the same names every run
   const auto random_name = [&](std::size_t length) {
