@@ -14,6 +14,7 @@
 #include "interpreter/interpreter.hpp"
 #include "interpreter/repl.hpp"
 #include "interpreter/seed_study.hpp"
+#include "interpreter/signal_stop.hpp"
 #include "interpreter/version.hpp"
 
 namespace slp {
@@ -154,6 +155,9 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
       std::cerr << "slp run: --resume needs --learned FILE (the model to start from)\n";
       return 2;
     }
+    // From here a signal stops the run in order (docs/commands.md, *Signals*).
+    const SignalStop signals;
+    run.stop = &signals;
     if (!run_arguments.seeds.empty()) {
       const auto seeds = parse_seed_range(run_arguments.seeds);
       if (!seeds) {
@@ -164,6 +168,11 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
       if (run.learned) {
         std::cerr
             << "slp run: --seeds cannot be combined with --learned (every seed would write the model)\n";
+        return 2;
+      }
+      if (run.step) {
+        std::cerr << "slp run: --seeds cannot be combined with --step (the seeds run at once, with no one to "
+                     "confirm their motions)\n";
         return 2;
       }
       return run_seed_study(run_arguments.file, run, *seeds, std::cout, std::cerr);

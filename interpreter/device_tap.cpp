@@ -2,9 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
+#include <iostream>
 #include <istream>
 #include <ostream>
 #include <string>
+
+#include "interpreter/signal_stop.hpp"
 
 namespace slp {
 
@@ -51,16 +56,40 @@ SensorReply DeviceTap::read(const SensorRequest& request) {
   return reply;
 }
 
+void DeviceTap::confirm(const std::string& text) {
+  prompt_ << "step: " << text << " [Enter: send, q: stop] " << std::flush;
+  std::string line;
+  LineRead read = LineRead::end;
+  if (&in_ == &std::cin) {
+    // Not through std::cin's buffer: stdio's cannot be waited on together with a signal.
+    read = read_line_until_stop(STDIN_FILENO, line);
+  } else if (std::getline(in_, line)) {
+    read = LineRead::line;
+  }
+  if (read == LineRead::stopped && options_.stop) {
+    prompt_ << '\n';
+    throw StopError(options_.stop->reason(), options_.stop->requested(), options_.stop->emergency());
+  }
+  if (read != LineRead::line) {
+    prompt_ << '\n';
+    throw StopError("stopped at the --step prompt: standard input ended before the motion was confirmed", 0,
+                    false);
+  }
+  const auto first = line.find_first_not_of(" \t\r");
+  const auto last = line.find_last_not_of(" \t\r");
+  const std::string answer = first == std::string::npos ? "" : line.substr(first, last - first + 1);
+  if (answer == "q" || answer == "Q") {
+    if (&in_ != &std::cin || isatty(STDIN_FILENO) != 1) prompt_ << '\n';  // a terminal echoed one
+    throw StopError("stopped at the --step prompt (`q`)", 0, false);
+  }
+}
+
 ActuatorReply DeviceTap::command(const ActuatorRequest& request) {
   // Nothing to show: straight through (describing every command cost a third of a study's time).
   if (!options_.step && !options_.verbose && !options_.dry_run) return inner_.command(request);
   const auto name = actuator_names_.find(request.address);
   const std::string text = describe(name == actuator_names_.end() ? "?" : name->second, request);
-  if (options_.step && is_motion(request.command)) {
-    prompt_ << "step: " << text << " [Enter] " << std::flush;
-    std::string line;
-    std::getline(in_, line);
-  }
+  if (options_.step && is_motion(request.command)) confirm(text);
   const ActuatorReply reply = inner_.command(request);
   if (options_.verbose) {
     out_ << fmt::format("{} -> {}\n", text, reply.code);

@@ -161,6 +161,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
   void statement(const Statement& s) {
     current_ = &s.range;
+    in_.check_stop();
     spend(1);
     std::visit([&](const auto& node) { run(node, s); }, s.node);
   }
@@ -355,7 +356,8 @@ void Interpreter::start_cell() {
   StateTable& states = cell_.states ? *cell_.states : empty_states_;
   simulation_ = std::make_unique<SimulatedCell>(task, states, options_.seed);
   tap_ = std::make_unique<DeviceTap>(
-      *simulation_, task, TapOptions{options_.verbose, options_.step, options_.dry_run}, out_, err_, in_);
+      *simulation_, task, TapOptions{options_.verbose, options_.step, options_.dry_run, options_.stop}, out_,
+      err_, in_);
   EngineOptions engine_options;
   engine_options.weighting = options_.weighting;
   engine_options.feedback = options_.effective_feedback();
@@ -363,6 +365,7 @@ void Interpreter::start_cell() {
   engine_options.iteration_limit = options_.iteration_limit;
   if (options_.learned) engine_options.learned_model = *options_.learned;
   engine_options.resume = options_.resume;
+  engine_options.stop = options_.stop;
   engine_ = std::make_unique<Engine>(task, states, *tap_, simulation_.get(), engine_options);
   if (!trace_writer_) {
     if (external_trace_) {
@@ -381,6 +384,13 @@ void Interpreter::start_cell() {
   engine_->set_observer(trace_writer_.get());
 }
 
+void Interpreter::check_stop() {
+  const StopRequest* stop = options_.stop;
+  if (!stop || stop->requested() == 0) return;
+  if (engine_) engine_->halt_all(stop->emergency());
+  throw StopError(stop->reason(), stop->requested(), stop->emergency());
+}
+
 void Interpreter::report_runtime_error(const SourceRange& where, const std::string& message) {
   if (engine_) engine_->halt_all(false);
   print_diagnostics({make_error(where, message)}, sources_, err_);
@@ -392,6 +402,12 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
   try {
     evaluator.block(block);
     return true;
+  } catch (const StopError& e) {
+    // A signal, or `q` at the --step prompt: every actuator is halted already (by the engine, or
+    // by check_stop between statements). Reported at the statement it stopped.
+    stop_status_ = e.request() != 0 ? 128 + e.request() : 1;
+    stop_emergency_ = e.emergency();
+    print_diagnostics({make_error(where(), e.what())}, sources_, err_);
   } catch (const EvaluationError& e) {
     // An error of the program itself: the range is the expression's; halt, then report. One that
     // points into a definition file (a size function) also names the statement being executed.
@@ -463,18 +479,21 @@ int Interpreter::run_file(const std::string& path) {
 
   RunDescription run;
   run.program = path;
-  run.cycles = cycles_run;
+  run.cycles = stop_status_ ? cycles_completed_ : cycles_run;  // stopped: the cycles completed
   run.first_seed = run.last_seed = options_.seed;
   run.weighting = std::string(to_string(options_.weighting));
   run.weighting_description = options_.describe_weighting();
   run.estimator = std::string(to_string(options_.effective_estimator()));
   run.feedback = std::string(to_string(options_.effective_feedback()));
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (options_.summary_json) {
+  // A stop prints the report so far; an emergency stop prints nothing more (docs/commands.md).
+  const bool reported = !stop_emergency_;
+  if (reported && options_.summary_json) {
     out_ << summary_json(run, *engine_) << '\n';
-  } else if (options_.report && ok) {
+  } else if (reported && options_.report && (ok || stop_status_ != 0)) {
     out_ << human_report(run, *engine_);
   }
+  if (stop_status_ != 0) return stop_status_;
   return !ok ? 1 : output_status;
 }
 
@@ -528,6 +547,8 @@ int Interpreter::finish_outputs() {
 }
 
 bool Interpreter::execute(const std::string& text, const std::string& name) {
+  stop_status_ = 0;
+  stop_emergency_ = false;
   const SourceFile& source = sources_.add(name, text);
   ParseResult parsed = parse(source);
   std::vector<Diagnostic> diagnostics = std::move(parsed.diagnostics);

@@ -46,6 +46,9 @@ struct RunOptions {
   bool report = true;       // the human report at the end of `run`
   int jobs = 1;             // --jobs: seeds run at the same time by `--seeds`
   bool keep_going = false;  // --keep-going: a failing seed of `--seeds` is counted, not the end
+  // Signals (cli.cpp, the REPL; signal_stop.hpp): asked at every statement and, through the
+  // engine, at every device command. Null: nothing stops a run from outside.
+  const StopRequest* stop = nullptr;
 
   // Statements, loop rounds and straight-line steps one execution (a cycle, a REPL chunk) may
   // take; 0 is no limit. Not a command-line option: it keeps each input of the REPL's fuzz
@@ -90,6 +93,11 @@ class Interpreter {
   // Trace rows go to `trace` (already headed) instead of options.trace: `--seeds` runs one
   // interpreter per seed into one file. Call before run_file.
   void use_trace(std::ostream* trace) { external_trace_ = trace; }
+  // What stops the statements from outside from here on (RunOptions::stop): the REPL's signals.
+  void use_stop(const StopRequest* stop) { options_.stop = stop; }
+  // After run_file or execute: the exit status of a run that a stop ended (128 + the signal; 1 a
+  // stop at the `--step` prompt), 0 when none did.
+  int stop_status() const { return stop_status_; }
 
   // `:reset`: forget variables, tasks and what the cell has learned; keep the definition files.
   void reset();
@@ -135,6 +143,8 @@ class Interpreter {
   std::unique_ptr<LearnedModelLock> learned_lock_;  // --learned, held for the run
   std::ostream* external_trace_ = nullptr;
   int cycles_completed_ = 0;
+  int stop_status_ = 0;          // see stop_status()
+  bool stop_emergency_ = false;  // the stop was an emergency: no report
   std::unique_ptr<Engine> engine_;
   std::unordered_map<std::string, double> variables_;
   std::unordered_map<std::string, const TaskStatement*> tasks_;

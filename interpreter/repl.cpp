@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "interpreter/repl_commands.hpp"
 #include "interpreter/repl_input.hpp"
 #include "interpreter/repl_line_editor.hpp"
+#include "interpreter/signal_stop.hpp"
 #include "interpreter/suggest.hpp"
 #include "interpreter/version.hpp"
 
@@ -127,6 +129,33 @@ void ReplSession::run_chunk() {
     err_ << fmt::format("{}: error: {}\n", name, e.what());
   }
   status_ = ok ? 0 : 1;
+  settle_stop();
+}
+
+void ReplSession::use_stop(SignalStop* stop) {
+  stop_ = stop;
+  interpreter_.use_stop(stop);
+}
+
+void ReplSession::settle_stop() {
+  if (!stop_ || stop_->requested() == 0) return;
+  if (stop_->requested() == SIGINT) {
+    stop_->clear();  // Ctrl-C stopped the statement (reported); the session goes on
+    return;
+  }
+  ends_for_signal(false);
+}
+
+bool ReplSession::ends_for_signal(bool terminal) {
+  if (!stop_ || stop_->requested() == 0) return false;
+  if (terminal && stop_->requested() == SIGINT) {
+    stop_->clear();
+    return false;
+  }
+  signal_status_ = stop_->exit_status();
+  status_ = signal_status_;
+  quit_ = true;
+  return true;
 }
 
 bool ReplSession::run_command(std::string_view line) {
@@ -202,12 +231,14 @@ bool ReplSession::load(std::string_view file) {
     err_ << fmt::format("{}: error: cannot read: {}\n", path, text.error);
     return false;
   }
+  bool ok = false;
   try {
-    return interpreter_.execute(*text.text, path);
+    ok = interpreter_.execute(*text.text, path);
   } catch (const std::exception& e) {
     err_ << fmt::format("{}: error: {}\n", path, e.what());
-    return false;
   }
+  settle_stop();
+  return ok;
 }
 
 bool ReplSession::show_states() {
@@ -319,13 +350,15 @@ int read_to_end(ReplSession& session, std::istream& in) {
     }
     session.take_line(line);
   }
+  // A signal while waiting for a line ends a piped session at once (docs/repl.md).
+  if (session.ends_for_signal(false)) return session.signal_status();
   if (!session.quit_requested()) session.end_of_input();
   return session.status();
 }
 
 namespace {
 
-int read_terminal(ReplSession& session) {
+int read_terminal(ReplSession& session, const SignalStop& stop) {
   LineEditor editor(
       history_file(std::getenv("SLP_HISTORY"), std::getenv("XDG_STATE_HOME"), std::getenv("HOME")),
       [&session](std::string_view before, std::string_view word) {
@@ -338,6 +371,14 @@ int read_terminal(ReplSession& session) {
     std::cerr.flush();
     const std::optional<std::string> line =
         editor.read_line(session.collecting() ? continuation_prompt : prompt);
+    if (!line && stop.requested() != 0) {
+      // Ctrl-C at the prompt clears the line (and an unfinished block), as shells do; SIGTERM and
+      // SIGHUP end the session. (libedit echoes nothing of it.)
+      std::cout << (stop.requested() == SIGINT ? "^C\n" : "\n");
+      if (session.ends_for_signal(true)) return session.signal_status();
+      session.drop_unfinished();
+      continue;
+    }
     if (!line) {
       if (!session.collecting()) {
         std::cout << '\n';  // the shell's prompt starts on a line of its own
@@ -354,7 +395,7 @@ int read_terminal(ReplSession& session) {
     }
     session.take_line(*line);
   }
-  return 0;
+  return session.signal_status();
 }
 
 }  // namespace
@@ -363,7 +404,11 @@ int run_repl(const DefinitionPaths& definitions) {
   const bool terminal = isatty(0) == 1;
   ReplSession session(definitions, terminal ? "repl" : "stdin", std::cout, std::cerr, std::cin);
   if (const int status = session.start(); status != 0) return status;
-  return terminal ? read_terminal(session) : read_to_end(session, std::cin);
+  // From here a signal stops the running statement in order (docs/repl.md). libedit's own
+  // handlers, while it reads a line, restore the terminal and pass the signal on to these.
+  SignalStop stop;
+  session.use_stop(&stop);
+  return terminal ? read_terminal(session, stop) : read_to_end(session, std::cin);
 }
 
 }  // namespace slp

@@ -16,6 +16,8 @@
 
 namespace slp {
 
+class SignalStop;
+
 class ReplSession {
  public:
   // `input_name` names the chunks in diagnostics: the chunk that begins on line 7 of the input is
@@ -39,13 +41,25 @@ class ReplSession {
   // Forgets the unfinished chunk (Ctrl-D at the continuation prompt); returns its line count.
   int drop_unfinished();
 
+  // Signals stop the statements (signal_stop.hpp, docs/repl.md): SIGINT (Ctrl-C) stops the one
+  // running, and the session goes on; SIGTERM and SIGHUP stop it and end the session.
+  void use_stop(SignalStop* stop);
+  // Whether a stop signal that came while no statement ran (a read was interrupted) ends the
+  // session: on a terminal SIGINT does not (it is forgotten; the line is cleared), every other
+  // case does (signal_status()).
+  bool ends_for_signal(bool terminal);
+
   bool quit_requested() const { return quit_; }
+  // 128 + the signal that ended the session (143 SIGTERM, 129 SIGHUP), 0 when none did.
+  int signal_status() const { return signal_status_; }
   // 0 when the last chunk or command succeeded, 1 when it reported an error (docs/repl.md).
   int status() const { return status_; }
   SessionNames names() const { return session_names(interpreter_); }
 
  private:
   void run_chunk();
+  // After statements ran: what a stop signal that came meanwhile means for the session.
+  void settle_stop();
   // Each returns whether it succeeded.
   bool run_command(std::string_view line);
   bool show_help();
@@ -67,6 +81,8 @@ class ReplSession {
   int line_number_ = 0;  // of the last line taken, 1-based
   int status_ = 0;
   bool quit_ = false;
+  SignalStop* stop_ = nullptr;
+  int signal_status_ = 0;
 };
 
 // Feeds `in` to the session line by line, without prompts, until its end or `:quit`; returns the

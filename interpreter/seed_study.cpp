@@ -46,6 +46,7 @@ struct SeedPair {
 struct SeedRun {
   int status = -1;       // -1: not run (a lower seed failed first)
   int failed_cycle = 0;  // the program cycle a failed run stopped in
+  int stop_status = 0;   // a signal stopped it (or it never started): 128 + the signal
   std::string out;       // the program's PRINTs
   std::string err;       // warnings and errors
   std::string trace;
@@ -62,11 +63,16 @@ SeedRun run_one_seed(const std::string& path, const RunOptions& options, std::ui
   std::ostringstream out, err, trace;
   std::istringstream no_input;
   SeedRun result;
+  if (options.stop && options.stop->requested() != 0) {  // the study is being stopped
+    result.status = result.stop_status = 128 + options.stop->requested();
+    return result;
+  }
   {
     Interpreter interpreter(run, out, err, no_input);
     if (tracing) interpreter.use_trace(&trace);
     result.status = interpreter.run_file(path);
     result.failed_cycle = result.status == 0 ? 0 : interpreter.cycles_completed() + 1;
+    result.stop_status = interpreter.stop_status();
     // A failed run's pairs count with --keep-going: the cycles before the failure are real data.
     if ((result.status == 0 || options.keep_going) && interpreter.engine()) {
       const Engine& engine = *interpreter.engine();
@@ -221,7 +227,8 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
       const std::uint64_t i = next.fetch_add(1);
       if (i >= count || i > first_failure.load()) return;
       SeedRun run = run_one_seed(path, options, seeds.first + i, trace != nullptr);
-      if (run.status != 0 && !options.keep_going) {
+      // A signal ends the study even with --keep-going: no seed after this one starts.
+      if (run.stop_status != 0 || (run.status != 0 && !options.keep_going)) {
         std::uint64_t seen = first_failure.load();
         while (i < seen && !first_failure.compare_exchange_weak(seen, i)) {
         }
@@ -254,12 +261,22 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     std::string error;  // the first line of the report
   };
   std::vector<Failure> failures;
+  std::uint64_t reported = count;  // the seeds in the report: those before a seed a signal stopped
+  int stop_status = 0;
   for (std::uint64_t i = 0; i < count; ++i) {
     const SeedRun run = take(i);
     // The program's own PRINTs and warnings are the first seed's only; an error is the first
     // failing seed's (with --keep-going the others are counted in the summary).
     if (i == 0) out << run.out;
     if (i == 0 || (run.status != 0 && failures.empty())) err << run.err;
+    if (run.stop_status != 0) {
+      err << fmt::format(
+          "slp run: the study stopped at seed {} ({}); the report covers the {} seed{} before it\n",
+          seeds.first + i, options.stop ? options.stop->reason() : "interrupted", i, i == 1 ? "" : "s");
+      reported = i;
+      stop_status = run.stop_status;
+      break;
+    }
     if (run.status != 0) {
       if (!options.keep_going) {
         err << fmt::format("slp run: the study stopped at seed {}\n", seeds.first + i);
@@ -287,6 +304,11 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     for (const Alarm& a : run.alarms) alarms.emplace_back(seeds.first + i, a);
     simulated_time_s += run.simulated_time_s;
   }
+  // docs/commands.md, *Signals*: the report so far, none after an emergency stop.
+  if (stop_status != 0 && (reported == 0 || (options.stop && options.stop->emergency()))) {
+    return finish_trace(stop_status);
+  }
+  const std::uint64_t last_reported = seeds.first + reported - 1;
   const double wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const std::string weighting(to_string(options.weighting));
@@ -299,7 +321,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     w.key("seeds")
         .begin_array()
         .value(static_cast<double>(seeds.first))
-        .value(static_cast<double>(seeds.last));
+        .value(static_cast<double>(last_reported));
     w.end_array();
     w.key("weighting").value(weighting);
     w.key("feedback").value(feedback);
@@ -323,10 +345,10 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     w.key("wall_time_s").value(wall_time_s);
     w.end_object();
     out << w.text() << '\n';
-    return finish_trace(failures.empty() ? 0 : 1);
+    return finish_trace(stop_status != 0 ? stop_status : failures.empty() ? 0 : 1);
   }
   out << fmt::format("{}: seeds {}-{}, {} cycle{} each, weighting {}, feedback {}\n", path, seeds.first,
-                     seeds.last, cycles, cycles == 1 ? "" : "s", options.describe_weighting(), feedback);
+                     last_reported, cycles, cycles == 1 ? "" : "s", options.describe_weighting(), feedback);
   for (const PairAggregate& p : pairs) {
     out << fmt::format("  ({}, {}): {} cycles, iterations {:.2f} mean / {} max, servo time {:.2f} s mean\n",
                        p.state, p.sensor, p.cycles, p.cycles ? double(p.iterations_total) / p.cycles : 0.0,
@@ -347,9 +369,10 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
   if (!failures.empty()) {
     int first = failures.front().cycle, last = first;
     for (const Failure& f : failures) first = std::min(first, f.cycle), last = std::max(last, f.cycle);
-    out << fmt::format("  {} of {} seeds failed, in cycles {} to {}\n", failures.size(), count, first, last);
+    out << fmt::format("  {} of {} seeds failed, in cycles {} to {}\n", failures.size(), reported, first,
+                       last);
   }
-  return finish_trace(failures.empty() ? 0 : 1);
+  return finish_trace(stop_status != 0 ? stop_status : failures.empty() ? 0 : 1);
 }
 
 }  // namespace slp

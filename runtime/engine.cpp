@@ -150,6 +150,7 @@ int Engine::Impl::make_pair(int state, int actuator, int sensor, const Eigen::Is
 // Impl: devices
 
 ActuatorReply Engine::Impl::command(ActuatorSlot& actuator, const ActuatorRequest& request) {
+  check_stop();
   const ActuatorReply reply = send_command(devices, request, actuator.identity);
   check_actuator_reply(reply, actuator.identity, request.command);
   return reply;
@@ -170,6 +171,7 @@ void Engine::Impl::ensure_pose(ActuatorSlot& actuator) {
 }
 
 const SensorReply& Engine::Impl::read_checked(const SensorSlot& sensor, SensorReply& reply) {
+  check_stop();
   reply = devices.read(sensor.request);
   // model.md §11, synchronisation: terminator and attribute count.
   check_sensor_reply(reply, sensor.identity, sensor.definition->attributes().size());
@@ -187,6 +189,10 @@ void Engine::Impl::simple_command(const Actuator& definition, ActuatorCommand wh
       slot.sent_speed.reset();
     }
   });
+}
+
+void Engine::Impl::throw_stop() const {
+  throw StopError(options.stop->reason(), options.stop->requested(), options.stop->emergency());
 }
 
 void Engine::Impl::halt_all(bool emergency) noexcept {

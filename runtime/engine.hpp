@@ -9,7 +9,9 @@
 // the failure happened during a motion statement: move_to, servo, move_by, move_straight), then
 // throws: DeviceError (device.hpp) for a slave's fault, ServoError for a servo that cannot do what
 // it was asked, LearnedModelError (learned_model.hpp) for a model file that cannot be written or
-// read. All derive from std::runtime_error with a message in words naming what failed.
+// read. A stop asked for from outside (EngineOptions::stop) unwinds the same way as
+// StopError (stop_request.hpp), with command 12 (13 only for an emergency stop). All derive from
+// std::runtime_error with a message in words naming what failed.
 //
 // Names are resolved by the caller: the operations take references to the definitions (those of
 // the InstalledTask and StateTable given to the constructor) and attribute indices. A feedback
@@ -38,6 +40,7 @@
 #include "runtime/sensor.hpp"
 #include "runtime/simulation_control.hpp"
 #include "runtime/state.hpp"
+#include "runtime/stop_request.hpp"
 #include "runtime/vector6.hpp"
 
 namespace slp {
@@ -66,6 +69,10 @@ struct EngineOptions {
   // Start from the model at `learned_model` (cli.md `--resume`): read in the constructor, which
   // throws LearnedModelError when it cannot be read or belongs to another task or state set.
   bool resume = false;
+  // Asked before every device command and reading and at every servo iteration (stop_request.hpp):
+  // when it says stop, every actuator is halted (command 12; 13 for an emergency) and StopError is
+  // thrown. Null: nothing stops a run from outside. Must outlive the engine.
+  const StopRequest* stop = nullptr;
 };
 
 // A servo that cannot do what it was asked (model.md §5, §6), or an operation the definitions do

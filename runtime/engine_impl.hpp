@@ -137,15 +137,25 @@ struct Engine::Impl {
 
   // Runs `body`; on any exception halts every actuator first (model.md §11: command 13 when the
   // failure happened during motion, else 12), then lets the exception go on to the caller.
+  // A stop asked for from outside halts with command 12 (an orderly stop: nothing failed), or 13
+  // when it is an emergency.
   template <class Body>
   auto guarded(bool during_motion, Body&& body) {
     try {
       return body();
+    } catch (const StopError& stop) {
+      halt_all(stop.emergency());
+      throw;
     } catch (...) {
       halt_all(during_motion);
       throw;
     }
   }
+  // Throws StopError when options.stop asks for a stop (before every device command and reading).
+  void check_stop() const {
+    if (options.stop && options.stop->requested() != 0) throw_stop();
+  }
+  [[noreturn]] void throw_stop() const;
 
   // ---- Motion (transfer.cpp)
   double fine_speed(const StateSlot& state, const Correction& departure) const;  // s(X), §3

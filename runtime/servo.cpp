@@ -148,6 +148,7 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
   // ---- The loop of model.md §5.
   int moves = 0;
   for (;;) {
+    check_stop();  // every iteration (its readings and its move check again)
     for (ActivePair& active : active_pairs) {
       read_checked(sensors[static_cast<std::size_t>(active.sensor)], active.reply);
       if (active.X_actuator_sensor)

@@ -35,7 +35,7 @@ struct FaultCell {
   std::optional<Engine> engine;
   std::string model_after_cycle_1;
 
-  explicit FaultCell(int iteration_limit = 100) {
+  explicit FaultCell(int iteration_limit = 100, const StopRequest* stop = nullptr) {
     model_path = std::filesystem::temp_directory_path() /
                  ("slp_engine_faults_" + std::to_string(::getpid()) + ".model");
     FakeDevices::Attribute edge;
@@ -44,6 +44,7 @@ struct FaultCell {
     EngineOptions options;
     options.learned_model = model_path;
     options.iteration_limit = iteration_limit;
+    options.stop = stop;
     engine.emplace(task, states, devices, nullptr, options);
     engine->begin_program_cycle(1);
     run_cycle();
@@ -81,6 +82,32 @@ struct FaultCell {
     CHECK(format_learned_model(resumed.learned_model()) == model_after_cycle_1);
   }
 };
+
+// A stop from outside that comes once `after` questions have been answered "go on" (after < 0:
+// never), as a signal does in the middle of whatever the engine is doing.
+class StopAfter final : public StopRequest {
+ public:
+  int after = -1;
+  int signals = 1;  // two or more: an emergency
+  mutable int asked = 0;
+
+  int requested() const noexcept override { return after >= 0 && ++asked > after ? 15 : 0; }
+  bool emergency() const noexcept override { return signals >= 2; }
+  std::string reason() const override { return "interrupted by SIGTERM"; }
+};
+
+// The servo of the second cycle with the part 3.5 mm away, stopped after `after` questions.
+StopError stop_in_servo(FaultCell& cell, StopAfter& stop, int after) {
+  cell.devices.attributes[0].target.x() = 104;
+  stop.after = after;
+  try {
+    cell.run_cycle();
+  } catch (const StopError& error) {
+    return error;
+  }
+  FAIL("the servo was not stopped");
+  return StopError("", 0, false);
+}
 
 DeviceFault fault_of_servo(FaultCell& cell) {
   try {
@@ -230,6 +257,44 @@ TEST_CASE("a sensor with no relationship to the actuator cannot servo it", "[eng
           "IN edge OF cam)");
   }
   cell.check_halted(ActuatorCommand::emergency_stop);
+}
+
+TEST_CASE("a stop asked for in the middle of a servo halts every actuator with command 12",
+          "[engine][fault][stop]") {
+  StopAfter stop;
+  FaultCell cell(100, &stop);
+  const int moves_before = cell.devices.count(ActuatorCommand::move_by);
+  // The transfer's five commands, then the servo: a check, a reading, its move (questions 6 to 8);
+  // the stop comes at the second iteration's check.
+  const StopError error = stop_in_servo(cell, stop, 8);
+  CHECK(std::string(error.what()) == "interrupted by SIGTERM");
+  CHECK(error.request() == 15);
+  CHECK_FALSE(error.emergency());
+  CHECK(cell.devices.count(ActuatorCommand::move_by) - moves_before == 1);
+  cell.check_halted(ActuatorCommand::halt);
+  cell.check_model_intact();
+}
+
+TEST_CASE("a stop is asked for before every command, reading and servo iteration", "[engine][fault][stop]") {
+  StopAfter stop;
+  FaultCell cell(100, &stop);
+  // Asked nothing: the stop comes at the first question, and nothing but the halts is sent.
+  const std::size_t commands_before = cell.devices.commands.size();
+  const int reads_before = cell.devices.reads;
+  stop_in_servo(cell, stop, 0);
+  CHECK(cell.devices.commands.size() == commands_before + 2);  // the two halts
+  CHECK(cell.devices.reads == reads_before);
+  cell.check_halted(ActuatorCommand::halt);
+}
+
+TEST_CASE("a second signal makes the stop an emergency: command 13", "[engine][fault][stop]") {
+  StopAfter stop;
+  stop.signals = 2;
+  FaultCell cell(100, &stop);
+  const StopError error = stop_in_servo(cell, stop, 8);
+  CHECK(error.emergency());
+  cell.check_halted(ActuatorCommand::emergency_stop);
+  cell.check_model_intact();
 }
 
 }  // namespace slp
