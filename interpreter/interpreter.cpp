@@ -29,6 +29,10 @@ namespace {
 
 // How deep PERFORM may nest (a task that performs itself would otherwise exhaust the stack).
 constexpr int max_perform_depth = 100;
+// How many blocks may be running one inside the other, across PERFORMs: each is a frame of stack
+// (about 0.1 KiB, 0.6 KiB under AddressSanitizer), and 100 PERFORMs through the 100 blocks the
+// parser allows would take 7 MiB of the usual 8 MiB under AddressSanitizer (language.md, tasks).
+constexpr int max_running_blocks = 1000;
 
 // language.md, PRINT: the shortest form that reads back exactly (`42`, `0.5`, `-1e-06`), positional
 // for the magnitudes people write (`100000`, not `1e+05`); minus zero prints as `0`.
@@ -45,7 +49,9 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
   void block(const Block& statements) {
     spend(1);  // a loop round or a branch, an empty one too
+    ++running_blocks_;
     for (const Statement& s : statements) statement(s);
+    --running_blocks_;
   }
 
   double variable(const Name& name) override {
@@ -282,6 +288,12 @@ class Interpreter::Evaluator final : public ExpressionContext {
                                         "itself?)",
                                         n.task.spelling, max_perform_depth));
     }
+    if (running_blocks_ >= max_running_blocks) {
+      throw EvaluationError(s.range,
+                            fmt::format("`PERFORM {}` runs inside more than {} blocks, counting those "
+                                        "of the tasks that perform it (does the task perform itself?)",
+                                        n.task.spelling, max_running_blocks));
+    }
     ++perform_depth_;
     block(found->second->body);
     --perform_depth_;
@@ -328,6 +340,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   Interpreter& in_;
   int cycle_;
   int perform_depth_ = 0;
+  int running_blocks_ = 0;  // block() calls under way; an error leaves it, as the evaluator ends
   const SourceRange* current_ = nullptr;
   std::uint64_t work_ = 0;  // RunOptions::work_limit
 };
