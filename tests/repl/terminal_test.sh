@@ -1,8 +1,9 @@
 #!/bin/sh
 # `slp repl` in a real pseudo-terminal: drives it in a private tmux server and reads the screen.
 # Checks the prompts, tab completion of names, keywords and commands, a block with the
-# continuation prompt, an error that does not end the session, Ctrl-D in a block, and the history
-# file across two sessions. Each wait polls the screen a bounded number of times, not a fixed sleep.
+# continuation prompt, an error that does not end the session, Ctrl-D in a block, Ctrl-C in a
+# running statement and at the prompt, and the history file across two sessions. Each wait polls
+# the screen a bounded number of times, not a fixed sleep.
 #
 # Usage: terminal_test.sh SLP_EXECUTABLE DEFINITIONS_DIR (the lay-up cell's folder)
 # Exit status: 0 passed, 1 failed, 77 skipped (no tmux: CTest SKIP_RETURN_CODE).
@@ -123,6 +124,32 @@ wait_for "(dropped the unfinished block of 1 line)"
 tmux_ send-keys -t repl 'PRINT "after the ", "drop"' Enter
 wait_for "after the drop"
 
+# Ctrl-C while a statement runs (a loop of 10^9 rounds) stops it with "interrupted", and the
+# session goes on with its variables.
+tmux_ send-keys -t repl 'LET n = 0' Enter
+tmux_ send-keys -t repl 'REPEAT 1000000000 TIMES' Enter
+tmux_ send-keys -t repl 'LET n = n + 1' Enter
+tmux_ send-keys -t repl 'IF n = 1 THEN' Enter
+tmux_ send-keys -t repl 'PRINT "count", "ing"' Enter
+tmux_ send-keys -t repl 'END IF' Enter
+tmux_ send-keys -t repl 'END REPEAT' Enter
+wait_for "counting"
+tmux_ send-keys -t repl C-c
+wait_for "error: interrupted by SIGINT"
+tmux_ send-keys -t repl 'IF n > 0 THEN' Enter
+tmux_ send-keys -t repl 'PRINT "n kept", " its value"' Enter
+tmux_ send-keys -t repl 'END IF' Enter
+wait_for "n kept its value"
+
+# Ctrl-C at the prompt clears the line, as shells do: the line never runs, and slp goes on.
+tmux_ send-keys -t repl 'PRINT "not ", "run"'
+wait_for 'slp> PRINT "not ", "run"'
+tmux_ send-keys -t repl C-c
+wait_for '"run"^C'
+tmux_ send-keys -t repl 'PRINT "after the ", "clear"' Enter
+wait_for "after the clear"
+screen | grep -q "not run" && fail "the line cleared by Ctrl-C ran"
+
 tmux_ send-keys -t repl ':quit' Enter
 wait_for_exit
 [ "$(cat "$scratch/status")" = 0 ] || fail "slp repl exited with status $(cat "$scratch/status"), not 0"
@@ -137,9 +164,9 @@ start_session
 tmux_ send-keys -t repl Up
 wait_for "slp> :quit"
 tmux_ send-keys -t repl Up
-wait_for 'slp> PRINT "after the ", "drop"'
+wait_for 'slp> PRINT "after the ", "clear"'
 tmux_ send-keys -t repl Enter
-wait_for "after the drop"
+wait_for "after the clear"
 tmux_ send-keys -t repl C-d  # Ctrl-D on an empty line ends the session
 wait_for_exit
 [ "$(cat "$scratch/status")" = 0 ] || fail "slp repl exited with status $(cat "$scratch/status") after Ctrl-D"
