@@ -57,8 +57,8 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
                  "default)")
       ->check(CLI::IsMember({"default", "thesis", "off"}));
   run.add_option("--estimator", arguments.estimator,
-                 "How adaptive weighting re-estimates the noises: published (default, model.md §9) or "
-                 "history, or filter (the state filter: docs/model.md)")
+                 "How adaptive weighting weights and re-estimates the noises: filter (default, the state "
+                 "filter: docs/model.md), published (model.md §9) or history")
       ->check(CLI::IsMember({"history", "published", "filter"}));
   run.add_option("--iteration-limit", options.iteration_limit,
                  "Moves per servo, and rounds per WHILE (default 100)")

@@ -350,7 +350,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
 std::string RunOptions::describe_weighting() const {
   std::string text(to_string(weighting));
-  if (weighting == Weighting::adaptive && estimator != Estimator::published) {
+  if (weighting == Weighting::adaptive && estimator != Estimator::filter) {
     text += fmt::format(" ({} estimator)", to_string(estimator));
   }
   return text;

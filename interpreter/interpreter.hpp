@@ -33,13 +33,13 @@ struct RunOptions {
   int cycles = 1;               // --cycles
   std::uint64_t seed = 1;       // --seed
   Weighting weighting = Weighting::adaptive;
-  std::optional<FeedbackMode> feedback;        // none: `thesis` with --weighting thesis, else `default`
-  Estimator estimator = Estimator::published;  // --estimator (adaptive weighting only)
-  int iteration_limit = 100;                   // per servo, and per WHILE loop
-  std::optional<std::string> trace;            // --trace FILE.csv
-  bool summary_json = false;                   // --summary json
-  std::optional<std::string> learned;          // --learned FILE
-  bool resume = false;                         // --resume
+  std::optional<FeedbackMode> feedback;     // none: `thesis` with --weighting thesis, else `default`
+  Estimator estimator = Estimator::filter;  // --estimator (adaptive weighting only)
+  int iteration_limit = 100;                // per servo, and per WHILE loop
+  std::optional<std::string> trace;         // --trace FILE.csv
+  bool summary_json = false;                // --summary json
+  std::optional<std::string> learned;       // --learned FILE
+  bool resume = false;                      // --resume
   bool dry_run = false;
   bool step = false;
   bool verbose = false;
@@ -59,7 +59,7 @@ struct RunOptions {
   Estimator effective_estimator() const {
     return weighting == Weighting::thesis ? Estimator::published : estimator;
   }
-  // "adaptive", or "adaptive (published estimator)" when not the default one: for reports.
+  // "adaptive", or "adaptive (published estimator)" when not the default (filter): for reports.
   std::string describe_weighting() const;
   FeedbackMode effective_feedback() const {
     return feedback.value_or(weighting == Weighting::thesis ? FeedbackMode::thesis

@@ -58,9 +58,10 @@ struct EngineOptions {
   // long-term feedback: the caller sets `feedback` (cli.md `--weighting thesis` implies it).
   Weighting weighting = Weighting::adaptive;
   FeedbackMode feedback = FeedbackMode::default_mode;  // model.md §10
-  // How adaptive weighting re-estimates u and v (kalman_pair.hpp); `thesis` weighting is the
+  // How adaptive and oracle weighting weight and estimate: the state filter (state_filter.hpp, the
+  // default) or the published equations' estimators (kalman_pair.hpp); `thesis` weighting is the
   // published equations and always uses Estimator::published.
-  Estimator estimator = Estimator::published;
+  Estimator estimator = Estimator::filter;
   int iteration_limit = 100;  // moves per servo (model.md §5), >= 0
   double alarm_factor = 5.0;  // model.md §11: alarm above factor × initial
   // model.md §13: when set, the learned model is written here at the end of every program cycle

@@ -120,8 +120,8 @@ struct Engine::Impl {
   Estimator estimator() const {
     return options.weighting == Weighting::thesis ? Estimator::published : options.estimator;
   }
-  // Whether servos are weighted by the state filter (estimation.md): `--estimator filter` with
-  // `adaptive` or `oracle` weighting and the default or no long-term feedback.
+  // Whether servos are weighted by the state filter (estimation.md): `adaptive` or `oracle`
+  // weighting with the filter estimator (the default) and the default or no long-term feedback.
   bool uses_state_filter() const {
     const bool weighting = options.weighting == Weighting::oracle || options.weighting == Weighting::adaptive;
     return weighting && options.estimator == Estimator::filter && options.feedback != FeedbackMode::thesis;

@@ -497,9 +497,12 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
     const int channel = static_cast<int>(c.condition->attribute);
     if (!w.channels->started(channel)) {
       // A diffuse level: the first finding is taken whole. Without long-term feedback the taught
-      // value is all there is, and the part's scatter alone is uncertain.
-      w.channels->start_channel(channel, channel_noise(c, active, actuator, state, oracle),
-                                learn_level ? diffuse_level_variance : 0.0);
+      // value is all there is, and the part's scatter alone is uncertain. Before any state (an
+      // actuator's pair) the arm's pose is as uncertain as its own noise, once more (as §5's pair
+      // starts with P⁺ = u): the first gain is 2u / (2u + v), not u / (u + v).
+      const ChannelNoise prior = channel_noise(c, active, actuator, state, oracle);
+      const double level_variance = learn_level ? diffuse_level_variance : state ? 0.0 : prior.part_scatter;
+      w.channels->start_channel(channel, prior, level_variance);
     }
     ChannelNoise truth;
     if (oracle) truth = channel_noise(c, active, actuator, state, true);

@@ -21,7 +21,10 @@ void StateFilter::start_channel(int channel, const ChannelNoise& prior, double i
   c.state = ChannelState{};
   c.state.started = true;
   c.state.noise = prior;
-  c.state.covariance << initial_level_variance, 0.0, 0.0, settings_.drift_prior * prior.part_scatter;
+  // The drift's prior scales with U; a part that does not scatter (U = 0, as the oracle is told of
+  // a mistaught pallet pitch) may still drift, and then the reading noise sets the scale.
+  const double drift_scale = prior.part_scatter > 0.0 ? prior.part_scatter : prior.reading;
+  c.state.covariance << initial_level_variance, 0.0, 0.0, settings_.drift_prior * drift_scale;
   c.likelihood = NoiseLikelihood(prior);
 }
 

@@ -37,7 +37,7 @@ inline constexpr double diffuse_level_variance = 1e6;
 struct StateFilterSettings {
   bool learn_level = true;     // the default feedback; false: `--feedback off` (the estimate stays)
   bool estimate_noise = true;  // adaptive; false: oracle (the truth is given at each cycle)
-  double drift_prior = 0.01;   // the drift's initial variance, as a share of U (per cycle²)
+  double drift_prior = 0.01;   // the drift's initial variance, as a share of U (of v if U is 0)
 };
 
 // What one channel holds between cycles.

@@ -290,6 +290,9 @@ TEST_CASE("a seed study runs once per seed and summarises over them, reproducibl
   options.cycles = 3;
   options.summary_json = true;
   options.trace = (scratch.folder / "trace.csv").string();
+  // The published estimator, which raises the noise alarms this test looks at (the state filter,
+  // the default, does not feed §11's alarms yet: docs/model.md, "The state filter").
+  options.estimator = Estimator::published;
   const auto study = [&](SeedRange seeds) {
     std::ostringstream out, err;
     REQUIRE(run_seed_study(program, options, seeds, out, err) == 0);

@@ -55,7 +55,7 @@ std::vector<Row> read_trace(const std::filesystem::path& path) {
 
 struct Mode {
   Weighting weighting = Weighting::adaptive;
-  Estimator estimator = Estimator::published;
+  Estimator estimator = Estimator::filter;
   bool exact = false;  // study 3's K = 1: tolerance and resolution zero
 };
 
@@ -115,9 +115,10 @@ int max_iterations(const std::vector<Row>& rows, const std::string& state, int f
   return most;
 }
 
-constexpr int x = 0, o = 3;
+constexpr int x = 0, y = 1, z = 2, o = 3;
 const Mode unity{Weighting::unity};
-const Mode adaptive{Weighting::adaptive};
+const Mode adaptive{Weighting::adaptive};  // the state filter
+const Mode oracle{Weighting::oracle};      // the same filter, given the simulator's truth
 const Mode history{Weighting::adaptive, Estimator::history};
 
 }  // namespace
@@ -129,10 +130,12 @@ TEST_CASE("a noise-free pair: zero or one iteration per cycle, and K tends to 1"
     // The history estimator's gain sits a little lower (0.99): over 200 seeds one of its 5000
     // quiet cycles took a second move (docs/results.md); the default never does.
     CHECK(max_iterations(rows, "START", 1, 25) <= (mode.estimator == Estimator::history ? 2 : 1));
-    const double K1 = mean_at(rows, "START", 1, [](const Row& r) { return r.K[x]; });
+    // From cycle 2: the state filter's first cycle takes the finding whole (K = 1: its level's
+    // prior is diffuse), so the gain rises towards 1 from the second cycle on (0.97 to 0.996).
+    const double K2 = mean_at(rows, "START", 2, [](const Row& r) { return r.K[x]; });
     const double K25 = mean_at(rows, "START", 25, [](const Row& r) { return r.K[x]; });
     CHECK(K25 > 0.98);
-    CHECK(K25 >= K1);
+    CHECK(K25 >= K2);
   }
 }
 
@@ -159,7 +162,7 @@ TEST_CASE("noise that starts at cycle 26: K rises before, falls after, the error
   for (const Mode& mode : {adaptive, history}) {
     const std::vector<Row> rows = run_study("changing_noise", 50, mode);
     const auto K = [](const Row& r) { return r.K[x]; };
-    CHECK(mean_at(rows, "START", 25, K) > mean_at(rows, "START", 1, K));
+    CHECK(mean_at(rows, "START", 25, K) > mean_at(rows, "START", 2, K));  // from 2: see above
     CHECK(mean_at(rows, "START", 50, K) < 0.6);
     CHECK(rms_error(rows, "START", x, 26, 50) < 0.9 * rms_error(with_unity, "START", x, 26, 50));
   }
@@ -175,6 +178,28 @@ TEST_CASE("a noisy wrist force sensor: fewer iterations at worst and a smaller s
     for (const std::string state : {"START", "END"}) {
       CHECK(max_iterations(rows, state, 1, 100) < max_iterations(with_unity, state, 1, 100) / 2);
       CHECK(rms_error(rows, state, o, 1, 100) < 0.9 * rms_error(with_unity, state, o, 1, 100));
+    }
+  }
+}
+
+TEST_CASE("the force sensor's turn about its pivot: y and z no worse than K = 1, oracle a bound",
+          "[studies]") {
+  // estimation.md: a gain per world component broke the turn about the pivot (y 3.9 mm RMS with
+  // the published adaptive weighting against 0.29 with K = 1); the state filter weights the
+  // scalar the sensor measures. K = 1 at the same tolerance and resolution as the filter.
+  // Measured on these 12 seeds: adaptive / K = 1 from 0.20 (z) to 0.50 (o); oracle / adaptive
+  // from 0.92 to 1.03 (z, where both are about 0.08 mm).
+  const std::vector<Row> with_unity = run_study("noisy_force", 100, unity);
+  const std::vector<Row> with_adaptive = run_study("noisy_force", 100, adaptive);
+  const std::vector<Row> with_oracle = run_study("noisy_force", 100, oracle);
+  for (const std::string state : {"START", "END"}) {
+    for (const int component : {y, z, o}) {
+      INFO(state << " component " << component);
+      const double unity_error = rms_error(with_unity, state, component, 1, 100);
+      const double adaptive_error = rms_error(with_adaptive, state, component, 1, 100);
+      const double oracle_error = rms_error(with_oracle, state, component, 1, 100);
+      CHECK(adaptive_error <= unity_error);
+      CHECK(oracle_error <= 1.05 * adaptive_error);
     }
   }
 }

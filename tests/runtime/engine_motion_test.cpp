@@ -133,7 +133,11 @@ TEST_CASE("a move after MOVE BY has no leave phase", "[engine][transfer]") {
 TEST_CASE("the approach slows down as the state's confidence falls", "[engine][transfer]") {
   test::LineCellOptions noisy_z;
   noisy_z.system_noise = Vector6{1, 1, 1, 0, 0, 0};
-  MotionCell cell({}, noisy_z);
+  // The published equations: P of a component no sensor sees grows by u every cycle. The state
+  // filter (the default) keeps it bounded (estimation.md point 4): the next test.
+  EngineOptions options;
+  options.estimator = Estimator::published;
+  MotionCell cell(options, noisy_z);
   cell.see_edge_at(100.5);
   const ServoCondition edge{&cell.cam(), 0, 128};
   cell.engine.move_to(cell.arm(), cell.state("P"), std::span(&edge, 1));
@@ -144,6 +148,19 @@ TEST_CASE("the approach slows down as the state's confidence falls", "[engine][t
   CHECK(first.speed_out < 50);
   cell.engine.move_to(cell.arm(), cell.state("Q"));
   CHECK(cell.devices.commands[cell.devices.commands.size() - 6].value == Approx(first.speed_out));
+}
+
+TEST_CASE("with the state filter the approach keeps its speed when no sensor sees a component",
+          "[engine][transfer]") {
+  test::LineCellOptions noisy_z;
+  noisy_z.system_noise = Vector6{1, 1, 1, 0, 0, 0};
+  MotionCell cell({}, noisy_z);
+  cell.see_edge_at(100.5);
+  const ServoCondition edge{&cell.cam(), 0, 128};
+  for (int n = 0; n < 3; ++n) cell.engine.move_to(cell.arm(), cell.state("P"), std::span(&edge, 1));
+  const ServoRecord& last = cell.recorder.records.back();
+  CHECK(last.covariance[2] == 0.0);  // the pair claims nothing about z
+  CHECK(last.speed_out == 50);
 }
 
 TEST_CASE("orthogonal conditions are met together in one motion per iteration", "[engine][conditions]") {
@@ -225,11 +242,12 @@ TEST_CASE("a servo before any state belongs to the (actuator, sensor) pair", "[e
   CHECK(pair->state == nullptr);
   CHECK(cell.engine.find_pair(cell.state("P"), cell.cam()) == nullptr);
   // Its system noise started at the actuator's noise u = 0.1²/3 + 0.2²/12 (model.md §5), so the
-  // first gain is 2u / (2u + v) with v = the camera's 0.1 plus u: the pair barely trusts the
-  // camera yet, and stops once K c is below the arm's resolution.
+  // first gain is 2u / (2u + v) with v = the camera's 0.1 plus u plus the rounding to its whole
+  // pixels (0.1² / 12, the state filter's): the pair barely trusts the camera yet, and stops once
+  // K c is below the arm's resolution.
   const double u = 0.01 / 3 + 0.04 / 12;
   CHECK(cell.recorder.records.back().state == nullptr);
-  CHECK(cell.recorder.records.back().gain[0] == Approx(2 * u / (2 * u + 0.1 + u)));
+  CHECK(cell.recorder.records.back().gain[0] == Approx(2 * u / (2 * u + 0.1 + u + 0.01 / 12)));
   const double x = cell.engine.pose(cell.arm())->vector()[0];
   CHECK(x > 0.3);
   CHECK(x < 3);

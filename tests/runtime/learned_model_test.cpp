@@ -216,6 +216,7 @@ TEST_CASE("a run resumes from its learned model, and another task's or state set
   std::string written;
   {
     EngineOptions options;
+    options.estimator = Estimator::published;  // the state filter's channels are not in the model yet
     options.learned_model = path;
     test::SimulatedRun run({}, options, 3);
     for (int n = 1; n <= 5; ++n) run.cycle(n);
@@ -224,6 +225,7 @@ TEST_CASE("a run resumes from its learned model, and another task's or state set
   }
   {
     EngineOptions options;
+    options.estimator = Estimator::published;
     options.learned_model = path;
     options.resume = true;
     test::SimulatedRun resumed({}, options, 3);

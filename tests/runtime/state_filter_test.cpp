@@ -79,6 +79,27 @@ TEST_CASE("a drift is followed: the error at the cycle start goes to zero", "[st
   CHECK(worst_late < 0.01);
 }
 
+TEST_CASE("a drift without part scatter is followed (the oracle of the pallet-drift study)",
+          "[state_filter]") {
+  // U = 0 and a drift of 0.1 a cycle: the drift's prior must not be 0 (it was U / 100, and the
+  // oracle lost the part: the error grew by 0.1 a cycle out of the camera's field).
+  StateFilterSettings settings;
+  settings.estimate_noise = false;
+  StateFilter filter(1, settings);
+  const ChannelNoise truth{0.0, 0.01};
+  filter.start_channel(0, truth, diffuse_level_variance);
+  Random random(5);
+  double estimate = 0.0;
+  double worst_late = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double level = 0.1 * k;
+    estimate += servo_cycle(filter, 0, level - estimate, 0.1, random, 0.0, &truth, 3);
+    if (k >= 100) worst_late = std::max(worst_late, std::abs(level + 0.1 - estimate));
+  }
+  CHECK(filter.state(0).drift == Approx(0.1).margin(1e-2));
+  CHECK(worst_late < 0.1);
+}
+
 TEST_CASE("a constant offset, noise-free: absorbed within 3 cycles, monotonically", "[state_filter]") {
   for (const double offset : {1.0, -3.7, 10.0}) {
     StateFilter filter(1, StateFilterSettings{});
