@@ -1,6 +1,7 @@
 // The servo loop (model.md §5), several conditions (§6), feed-forward (§7), the noise split (§9.5)
 // with its alarms (§11), and long-term feedback (§10) after a servo at a state.
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -502,7 +503,22 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
       // starts with P⁺ = u): the first gain is 2u / (2u + v), not u / (u + v).
       const ChannelNoise prior = channel_noise(c, active, actuator, state, oracle);
       const double level_variance = learn_level ? diffuse_level_variance : state ? 0.0 : prior.part_scatter;
-      w.channels->start_channel(channel, prior, level_variance);
+      // The oracle knows the part's true drift (a mistaught pallet pitch): its square is the
+      // drift's prior variance, whatever U is (U / 100 would be 0 without part scatter).
+      double drift_variance = -1.0;
+      if (oracle && simulation && state) {
+        const TrueNoise t =
+            simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name);
+        Vector6 along = Vector6::Zero();
+        if (c.translating) {
+          along.head<3>() = c.unit.head<3>();
+        } else {
+          along.tail<3>() = c.unit.tail<3>();
+        }
+        const double drift = along.dot(t.system_mean);
+        drift_variance = std::max(drift * drift, StateFilterSettings{}.drift_prior * prior.part_scatter);
+      }
+      w.channels->start_channel(channel, prior, level_variance, drift_variance);
     }
     ChannelNoise truth;
     if (oracle) truth = channel_noise(c, active, actuator, state, true);

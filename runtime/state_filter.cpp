@@ -16,15 +16,14 @@ double scalar_gain(double S, double v) {
 StateFilter::StateFilter(int channels, StateFilterSettings settings)
     : settings_(settings), channels_(static_cast<std::size_t>(std::max(channels, 0))) {}
 
-void StateFilter::start_channel(int channel, const ChannelNoise& prior, double initial_level_variance) {
+void StateFilter::start_channel(int channel, const ChannelNoise& prior, double initial_level_variance,
+                                double drift_variance) {
   Channel& c = channels_[index(channel)];
   c.state = ChannelState{};
   c.state.started = true;
   c.state.noise = prior;
-  // The drift's prior scales with U; a part that does not scatter (U = 0, as the oracle is told of
-  // a mistaught pallet pitch) may still drift, and then the reading noise sets the scale.
-  const double drift_scale = prior.part_scatter > 0.0 ? prior.part_scatter : prior.reading;
-  c.state.covariance << initial_level_variance, 0.0, 0.0, settings_.drift_prior * drift_scale;
+  const double drift = drift_variance >= 0.0 ? drift_variance : settings_.drift_prior * prior.part_scatter;
+  c.state.covariance << initial_level_variance, 0.0, 0.0, drift;
   c.likelihood = NoiseLikelihood(prior);
 }
 

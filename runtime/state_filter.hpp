@@ -37,7 +37,7 @@ inline constexpr double diffuse_level_variance = 1e6;
 struct StateFilterSettings {
   bool learn_level = true;     // the default feedback; false: `--feedback off` (the estimate stays)
   bool estimate_noise = true;  // adaptive; false: oracle (the truth is given at each cycle)
-  double drift_prior = 0.01;   // the drift's initial variance, as a share of U (of v if U is 0)
+  double drift_prior = 0.01;   // the drift's initial variance, as a share of U (per cycle²)
 };
 
 // What one channel holds between cycles.
@@ -56,7 +56,10 @@ class StateFilter {
 
   // The first use of a channel: its noises (the definitions' values, turned into the channel) and
   // the level's initial variance (P_m before any cycle).
-  void start_channel(int channel, const ChannelNoise& prior, double initial_level_variance);
+  // `drift_variance`, the drift's prior variance: below 0, StateFilterSettings::drift_prior · U;
+  // the oracle passes the square of the simulator's true drift along the channel.
+  void start_channel(int channel, const ChannelNoise& prior, double initial_level_variance,
+                     double drift_variance = -1.0);
   bool started(int channel) const { return channels_[index(channel)].state.started; }
 
   // The start of a cycle: the prior of the start error is 0 with variance P_m + U. `truth` replaces U and v

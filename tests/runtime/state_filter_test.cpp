@@ -81,13 +81,13 @@ TEST_CASE("a drift is followed: the error at the cycle start goes to zero", "[st
 
 TEST_CASE("a drift without part scatter is followed (the oracle of the pallet-drift study)",
           "[state_filter]") {
-  // U = 0 and a drift of 0.1 a cycle: the drift's prior must not be 0 (it was U / 100, and the
-  // oracle lost the part: the error grew by 0.1 a cycle out of the camera's field).
+  // U = 0 and a drift of 0.1 a cycle: with the drift's prior U / 100 = 0 the oracle lost the part
+  // (the error grew by 0.1 a cycle out of the camera's field); it is told the true drift, 0.1².
   StateFilterSettings settings;
   settings.estimate_noise = false;
   StateFilter filter(1, settings);
   const ChannelNoise truth{0.0, 0.01};
-  filter.start_channel(0, truth, diffuse_level_variance);
+  filter.start_channel(0, truth, diffuse_level_variance, 0.1 * 0.1);
   Random random(5);
   double estimate = 0.0;
   double worst_late = 0.0;
