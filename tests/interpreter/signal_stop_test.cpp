@@ -195,7 +195,7 @@ TEST_CASE("a stop at the step prompt, by end of input or `q`, sends nothing more
   }
 }
 
-TEST_CASE("in the REPL a SIGINT stops the chunk and the session goes on; a SIGTERM ends it, 143",
+TEST_CASE("in the REPL a SIGINT stops the chunk and the session goes on, and a SIGTERM ends it, 143",
           "[signals][repl]") {
   std::ostringstream out, err;
   std::istringstream in;
