@@ -83,7 +83,8 @@ void render_line(std::string_view line, std::size_t caret, std::size_t end, std:
   const std::size_t caret_in_line = std::min(caret, line.size());
   std::size_t first = 0;
   std::size_t width = 0;
-  for (std::size_t at = 0; at < line.size() && width <= widest_shown_line; at += shown_in_line(line, at).length) {
+  for (std::size_t at = 0; at < line.size() && width <= widest_shown_line;
+       at += shown_in_line(line, at).length) {
     width += columns(shown_in_line(line, at));
   }
   if (width > widest_shown_line) {

@@ -78,7 +78,8 @@ TEST_CASE("a computed count beyond its limit stops the run at the expression, wi
   // Bounds whose difference overflows: too many rounds one way, none the other.
   r = run(scratch, "LET big = 1e308\nFOR i FROM -big TO big\nEND FOR\n");
   CHECK_THAT(r.err,
-             Catch::Contains("this one would go round infinitely many times (from -1e+308 to 1e+308 in steps of 1)"));
+             Catch::Contains(
+                 "this one would go round infinitely many times (from -1e+308 to 1e+308 in steps of 1)"));
   r = run(scratch, "LET big = 1e308\nFOR i FROM big TO -big\n  PRINT \"never\"\nEND FOR\nPRINT \"done\"\n");
   CHECK(r.status == 0);
   CHECK_THAT(r.out, Catch::Contains("done"));
