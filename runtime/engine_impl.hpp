@@ -178,6 +178,8 @@ struct Engine::Impl {
                              const State* state, bool truth);
   void begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator, const State* state);
   void confirming_reading();
+  // The condition's attribute in its pair's latest reply; §11: refused at the edge of the range.
+  double condition_reading(const ActiveCondition& c) const;
   Vector6 end_filter_cycle(const ActivePair& active);
   void record_readings();  // y of this iteration for every active pair (PairWork::readings)
   void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,

@@ -159,12 +159,7 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
     for (ActiveCondition& c : active_conditions) {
       const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
       const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
-      const double reading = active.reply.values[c.condition->attribute];
-      // §11, range: a reading at the edge of the field of view must not be chased.
-      if (c.attribute->range) {
-        check_reading_range(sensor.identity, c.attribute->name, reading, c.attribute->range->low,
-                            c.attribute->range->high);
-      }
+      const double reading = condition_reading(c);
       const double error = c.condition->set_point - reading;  // §2.1
       c.met = std::abs(error) <= c.attribute->met_band;       // §5: the met-band (0: exactly)
       all_met = all_met && c.met;
@@ -527,6 +522,18 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
   }
 }
 
+double Engine::Impl::condition_reading(const ActiveCondition& c) const {
+  const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
+  const double reading = active.reply.values[c.condition->attribute];
+  // §11, range: a reading at the edge of the field of view must not be chased.
+  if (c.attribute->range) {
+    const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
+    check_reading_range(sensor.identity, c.attribute->name, reading, c.attribute->range->low,
+                        c.attribute->range->high);
+  }
+  return reading;
+}
+
 void Engine::Impl::confirming_reading() {
   // One more reading at the stopped pose (estimation.md point 5): it costs one reading and no move,
   // and with it every cycle has two readings, which tell the part's scatter from the reading noise.
@@ -536,11 +543,7 @@ void Engine::Impl::confirming_reading() {
   for (ActiveCondition& c : active_conditions) {
     const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
     const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
-    const double reading = active.reply.values[c.condition->attribute];
-    if (c.attribute->range) {
-      check_reading_range(sensor.identity, c.attribute->name, reading, c.attribute->range->low,
-                          c.attribute->range->high);
-    }
+    const double reading = condition_reading(c);
     const double size = sensor.definition->size(c.condition->attribute, c.condition->set_point - reading);
     PairWork& w = work[static_cast<std::size_t>(active.pair)];
     c.gain = w.channels->read(static_cast<int>(c.condition->attribute), size, c.moved_along);
