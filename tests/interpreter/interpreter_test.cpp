@@ -3,6 +3,7 @@
 // every actuator is halted, and nothing that is not finite reaches a device.
 
 #include "interpreter/interpreter.hpp"
+#include "scratch.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -15,21 +16,6 @@ namespace slp {
 namespace {
 
 const std::string layup = std::string(SLP_SOURCE_DIR) + "/definitions/layup/";
-
-// A scratch folder of the test's own, removed afterwards.
-struct Scratch {
-  std::filesystem::path folder;
-  explicit Scratch(const std::string& name)
-      : folder(std::filesystem::temp_directory_path() / ("slp-interpreter-test-" + name)) {
-    std::filesystem::remove_all(folder);
-    std::filesystem::create_directories(folder);
-  }
-  ~Scratch() { std::filesystem::remove_all(folder); }
-  std::string write(const std::string& file, const std::string& text) const {
-    std::ofstream(folder / file) << text;
-    return (folder / file).string();
-  }
-};
 
 struct RunResult {
   int status = 0;

@@ -18,27 +18,13 @@
 #include "interpreter/seed_study.hpp"
 #include "json_reader.hpp"
 #include "runtime/learned_model.hpp"
+#include "scratch.hpp"
 
 namespace slp {
 
 namespace {
 
 const std::string definitions = std::string(SLP_SOURCE_DIR) + "/definitions/layup/";
-
-// A scratch folder of the test's own, removed afterwards.
-struct Scratch {
-  std::filesystem::path folder;
-  explicit Scratch(const std::string& name)
-      : folder(std::filesystem::temp_directory_path() / ("slp-test-" + name)) {
-    std::filesystem::remove_all(folder);
-    std::filesystem::create_directories(folder);
-  }
-  ~Scratch() { std::filesystem::remove_all(folder); }
-  std::string write(const std::string& file, const std::string& text) const {
-    std::ofstream(folder / file) << text;
-    return (folder / file).string();
-  }
-};
 
 const char* noisy_force_program = "USE TASK \"" SLP_SOURCE_DIR
                                   "/definitions/layup/layup.itask\"\n"

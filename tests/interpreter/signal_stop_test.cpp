@@ -17,6 +17,7 @@
 #include "interpreter/repl.hpp"
 #include "interpreter/signal_stop.hpp"
 #include "runtime/learned_model.hpp"
+#include "scratch.hpp"
 
 namespace slp {
 
@@ -35,16 +36,6 @@ class StopAfter final : public StopRequest {
   }
   bool emergency() const noexcept override { return false; }
   std::string reason() const override { return "interrupted by SIGTERM"; }
-};
-
-struct Scratch {
-  std::filesystem::path folder;
-  explicit Scratch(const std::string& name)
-      : folder(std::filesystem::temp_directory_path() / fmt::format("slp-test-{}-{}", name, ::getpid())) {
-    std::filesystem::remove_all(folder);
-    std::filesystem::create_directories(folder);
-  }
-  ~Scratch() { std::filesystem::remove_all(folder); }
 };
 
 const std::string two_moves = "USE TASK \"" SLP_SOURCE_DIR
