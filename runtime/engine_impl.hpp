@@ -181,6 +181,8 @@ struct Engine::Impl {
   // The condition's attribute in its pair's latest reply; §11: refused at the edge of the range.
   double condition_reading(const ActiveCondition& c) const;
   Vector6 end_filter_cycle(const ActivePair& active);
+  // The channel's estimated noises into the sensor's and the state's noise estimates (§11 alarms).
+  void keep_channel_noise(const ActiveCondition& c, const ChannelNoise& estimate);
   void record_readings();  // y of this iteration for every active pair (PairWork::readings)
   void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
                     const Actuator* actuator);

@@ -25,10 +25,11 @@ struct ChannelNoise {
 
 // What a cycle's readings say, as sufficient statistics.
 struct CycleSummary {
-  int readings = 0;       // N_k ≥ 1
-  double location = 0.0;  // the mean reading referred to the fixed origin (mm, deg)
-  double within = 0.0;    // Σⱼ (yⱼ − ȳ)², the squares about the cycle's mean
-  double cycle = 0.0;     // k, the cycle's number (for the drift)
+  int readings = 0;             // N_k ≥ 1
+  double location = 0.0;        // the mean reading referred to the fixed origin (mm, deg)
+  double within = 0.0;          // Σⱼ (yⱼ − ȳ)², the squares about the cycle's mean
+  double cycle = 0.0;           // k, the cycle's number (for the drift)
+  double reading_noise = -1.0;  // v in force in this cycle when it is known (oracle); else < 0
 };
 
 class NoiseLikelihood {
@@ -37,15 +38,41 @@ class NoiseLikelihood {
   // cycles are held.
   explicit NoiseLikelihood(const ChannelNoise& prior, int window = 1024, double prior_cycles = 1.0);
 
-  // Adds a cycle (the oldest is dropped once `window` cycles are held). Allocation-free.
-  void add(const CycleSummary& cycle);
+  // Adds a cycle (the oldest is dropped once `window` cycles are held). Allocation-free. Unless
+  // `detect` is false, then tests whether the reading noise has risen (a sensor turned noisy): when
+  // the squares within the last 1 to 8 cycles are too large for the current v (a likelihood-ratio
+  // statistic d·(r − 1 − ln r) above 25, d their degrees of freedom, r their variance over v), v is
+  // estimated from then on from those cycles only (the earlier ones keep their own v), so that the
+  // gain falls within a cycle or two instead of as the window's mean catches up.
+  void add(const CycleSummary& cycle, bool detect = true);
   // Runs `iterations` EM steps from the current estimates and returns them.
   const ChannelNoise& update(int iterations = 30);
 
+  // The level of the next cycle from the held cycles, by generalised least squares on the line
+  // m + b·k with each cycle's mean weighted by 1 / (U + v/N) (the noises given), and the priors: the
+  // level N(0, level_prior) (diffuse: 1e6), the drift N(0, drift_prior)
+  // (0: no drift). With q = 0 this is the Kalman filter's posterior of (level, drift), computed in
+  // one pass so that a new estimate of U and v re-weights every cycle consistently. The level prior
+  // is on the level at cycle 1 (the channel's first), about 0 (where the taught value puts it).
+  struct Prediction {
+    double level = 0.0;     // at cycle `next`
+    double variance = 0.0;  // of that level (P_m)
+    double drift = 0.0;     // b̂
+    double drift_variance = 0.0;
+    double covariance = 0.0;  // of the level and the drift
+  };
+  Prediction predict(double next, const ChannelNoise& noise, double level_prior, double drift_prior) const;
+  // The drift's prior variance by maximum likelihood (type II) from the held cycles: the diffuse
+  // fit's b̂ is N(0, σ_b² + Var b̂) under the prior, so σ_b² = max(b̂² − Var b̂, 0). Zero below three
+  // cycles.
+  double drift_prior_variance(const ChannelNoise& noise, double level_prior) const;
+
   const ChannelNoise& estimate() const { return estimate_; }
   int cycles() const { return held_; }
-  double level() const { return level_; }  // m of the fitted line, at the window's mean cycle
-  double drift() const { return drift_; }  // b, per cycle
+  double level() const { return level_; }              // m of the fitted line, at the window's mean cycle
+  double drift() const { return drift_; }              // b, per cycle
+  double change_cycle() const { return change_; }      // the cycle the current v holds from (0: all)
+  double earlier_reading() const { return earlier_; }  // v before that cycle
 
  private:
   const CycleSummary& held(int i) const;  // 0 = the oldest held
@@ -58,6 +85,12 @@ class NoiseLikelihood {
   int held_ = 0;
   double level_ = 0.0;
   double drift_ = 0.0;
+  double change_ = 0.0;  // cycles before this one have the reading noise earlier_
+  double earlier_ = 0.0;
+  // The reading noise of a held cycle: its own when known, else that of its side of the change.
+  double reading_noise(const CycleSummary& c, double current) const {
+    return c.reading_noise >= 0.0 ? c.reading_noise : c.cycle < change_ ? earlier_ : current;
+  }
 };
 
 }  // namespace slp

@@ -59,6 +59,18 @@ bool all_below(const Vector6& move, const Vector6& limit, const Vector6& measure
   return true;
 }
 
+// Rescales the components of `values` that `weights` selects so that weights · values = target
+// (evenly when they are all zero): a channel's variance put back into a six-vector of variances.
+void rescale_along(Vector6& values, const Vector6& weights, double target) {
+  const double now = weights.dot(values);
+  const double total = weights.sum();
+  if (!(total > 0.0)) return;
+  for (int i = 0; i < 6; ++i) {
+    if (weights[i] == 0.0) continue;
+    values[i] = now > 0.0 ? values[i] * target / now : target / total;
+  }
+}
+
 }  // namespace
 
 Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition> conditions,
@@ -499,8 +511,8 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
       const ChannelNoise prior = channel_noise(c, active, actuator, state, oracle);
       const double level_variance = learn_level ? diffuse_level_variance : state ? 0.0 : prior.part_scatter;
       // The oracle knows the part's true drift (a mistaught pallet pitch): its square is the
-      // drift's prior variance, whatever U is (U / 100 would be 0 without part scatter).
-      double drift_variance = -1.0;
+      // drift's prior variance (0 when the part does not drift); the others estimate it.
+      std::optional<double> drift_variance;
       if (oracle && simulation && state) {
         const TrueNoise t =
             simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name);
@@ -511,7 +523,7 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
           along.tail<3>() = c.unit.tail<3>();
         }
         const double drift = along.dot(t.system_mean);
-        drift_variance = std::max(drift * drift, StateFilterSettings{}.drift_prior * prior.part_scatter);
+        drift_variance = drift * drift;
       }
       w.channels->start_channel(channel, prior, level_variance, drift_variance);
     }
@@ -550,6 +562,45 @@ void Engine::Impl::confirming_reading() {
   }
 }
 
+void Engine::Impl::keep_channel_noise(const ActiveCondition& c, const ChannelNoise& estimate) {
+  // The channel's v less what the actuator and the rounding add is the sensor's noise along the
+  // attribute (in the sensor's frame); its U is the state's along the correction (world frame).
+  // Kept in the sensor's and the state's estimates, the alarms of §11 watch them, the learned
+  // model keeps them, and a new pair of the sensor or the state starts from them.
+  const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
+  const PairWork& w = work[static_cast<std::size_t>(active.pair)];
+  SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
+  const ActuatorSlot& actuator = actuators[static_cast<std::size_t>(
+      actuator_slot(*pairs[static_cast<std::size_t>(active.pair)].actuator))];
+  StateSlot* state = w.state >= 0 ? &state_slots[static_cast<std::size_t>(w.state)] : nullptr;
+  const ChannelNoise now = channel_noise(c, active, actuator, state ? state->state : nullptr, false);
+  const Eigen::Vector3d& axis = c.translating ? c.attribute->correction.p : c.attribute->correction.q;
+  Vector6 axis_squared = Vector6::Zero();
+  if (c.translating) {
+    axis_squared.head<3>() = axis.cwiseProduct(axis);
+  } else {
+    axis_squared.tail<3>() = axis.cwiseProduct(axis);
+  }
+  const double others = now.reading - axis_squared.dot(sensor.noise);
+  rescale_along(sensor.noise, axis_squared, std::max(estimate.reading - others, 0.0));
+  const double factor = options.alarm_factor;
+  sensor.watch.check(sensor.noise, factor, [&](int i) {
+    raise_alarm(Alarm::Kind::sensor, sensor.definition->name(), i, sensor.noise[i],
+                sensor.watch.initial()[i]);
+  });
+  if (!state) return;
+  Vector6 h_squared = Vector6::Zero();
+  if (c.translating) {
+    h_squared.head<3>() = c.unit.head<3>().cwiseProduct(c.unit.head<3>());
+  } else {
+    h_squared.tail<3>() = c.unit.tail<3>().cwiseProduct(c.unit.tail<3>());
+  }
+  rescale_along(state->noise, h_squared, estimate.part_scatter);
+  state->watch.check(state->noise, factor, [&](int i) {
+    raise_alarm(Alarm::Kind::state, state->state->name(), i, state->noise[i], state->watch.initial()[i]);
+  });
+}
+
 Vector6 Engine::Impl::end_filter_cycle(const ActivePair& active) {
   PairWork& w = work[static_cast<std::size_t>(active.pair)];
   // Each channel's move of the estimate along its unit correction, and the world view of the
@@ -564,6 +615,7 @@ Vector6 Engine::Impl::end_filter_cycle(const ActivePair& active) {
     const double first_gain = w.channels->first_gain(channel);
     moved += w.channels->end_cycle(channel) * c.unit;
     const ChannelState& channel_state = w.channels->state(channel);
+    if (options.weighting != Weighting::oracle) keep_channel_noise(c, channel_state.noise);
     const Vector6 unit_squared = c.unit.cwiseProduct(c.unit);
     for (int i = 0; i < 6; ++i) {
       if (c.touched[i] == 0.0) continue;

@@ -17,13 +17,14 @@ StateFilter::StateFilter(int channels, StateFilterSettings settings)
     : settings_(settings), channels_(static_cast<std::size_t>(std::max(channels, 0))) {}
 
 void StateFilter::start_channel(int channel, const ChannelNoise& prior, double initial_level_variance,
-                                double drift_variance) {
+                                std::optional<double> drift_variance) {
   Channel& c = channels_[index(channel)];
   c.state = ChannelState{};
   c.state.started = true;
   c.state.noise = prior;
-  const double drift = drift_variance >= 0.0 ? drift_variance : settings_.drift_prior * prior.part_scatter;
-  c.state.covariance << initial_level_variance, 0.0, 0.0, drift;
+  c.state.level_prior = initial_level_variance;
+  c.state.drift_prior = drift_variance;
+  c.state.covariance << initial_level_variance, 0.0, 0.0, drift_variance.value_or(0.0);
   c.likelihood = NoiseLikelihood(prior);
 }
 
@@ -65,31 +66,23 @@ double StateFilter::end_cycle(int channel) {
   Channel& c = channels_[index(channel)];
   if (c.readings == 0) return 0.0;  // nothing was read: nothing changes, P stays bounded
   ChannelState& s = c.state;
-  const double U = s.noise.part_scatter;
-  const double v = s.noise.reading;
   s.cycles += 1;
-  // The cycle for the noise estimates, in the fixed coordinates of the channel.
-  c.likelihood.add({c.readings, s.origin + c.mean, c.squares, static_cast<double>(s.cycles)});
-
-  double moved = 0.0;
-  if (settings_.learn_level) {
-    // The level and drift from the cycle's mean reading: innovation ȳ (the estimate is the
-    // prediction), innovation variance P_m + U + v/N.
-    const double innovation_variance = s.covariance(0, 0) + U + v / c.readings;
-    if (innovation_variance > 0.0) {
-      const Eigen::Vector2d gain = s.covariance.col(0) / innovation_variance;
-      const Eigen::Vector2d step = gain * c.mean;
-      s.covariance -= gain * s.covariance.row(0);
-      s.drift += step[1];
-      moved = step[0] + s.drift;  // to the next cycle's prediction m⁺ + b⁺
-    }
-    // Predict: the level moves by the drift.
-    Eigen::Matrix2d F;
-    F << 1.0, 1.0, 0.0, 1.0;
-    s.covariance = F * s.covariance * F.transpose();
-  }
-  s.origin += moved;
+  // The cycle, in the fixed coordinates of the channel, for the noises and the level.
+  // The oracle's v is the truth of this cycle; the estimates look for a rise of v instead.
+  const double known = settings_.estimate_noise ? -1.0 : s.noise.reading;
+  c.likelihood.add({c.readings, s.origin + c.mean, c.squares, static_cast<double>(s.cycles), known},
+                   settings_.estimate_noise);
   if (settings_.estimate_noise) s.noise = c.likelihood.update();
+  if (!settings_.learn_level) return 0.0;  // the estimate stays (the taught value)
+
+  const double drift_prior =
+      s.drift_prior ? *s.drift_prior : c.likelihood.drift_prior_variance(s.noise, s.level_prior);
+  const NoiseLikelihood::Prediction next =
+      c.likelihood.predict(static_cast<double>(s.cycles + 1), s.noise, s.level_prior, drift_prior);
+  s.covariance << next.variance, next.covariance, next.covariance, next.drift_variance;
+  s.drift = next.drift;
+  const double moved = next.level - s.origin;  // to the next cycle's prediction m⁺ + b⁺
+  s.origin = next.level;
   return moved;
 }
 

@@ -14,13 +14,15 @@
 //  - read: each reading, referred to the cycle's start, updates that estimate (a scalar Kalman
 //    update), so the gain falls reading by reading; the move asked for is the gain times the
 //    reading's correction, which takes the arm to the posterior mean;
-//  - end_cycle: the cycle's mean reading updates the level-and-drift estimate (a two-state Kalman
-//    filter, the innovation's variance P_m + U + v/N), the state's estimate moves to the next
-//    cycle's prediction, and the noises U and v are re-estimated by maximum likelihood
-//    (noise_likelihood.hpp).
+//  - end_cycle: the noises U and v are re-estimated by maximum likelihood (noise_likelihood.hpp),
+//    then the level and drift from every held cycle's mean reading, each weighted by
+//    1 / (U + v/N) (the posterior of the two-state Kalman filter with q = 0, recomputed so that new
+//    noise estimates re-weight the whole history), with the drift's prior variance itself
+//    estimated by maximum likelihood; the state's estimate moves to the next cycle's prediction.
 // A channel a cycle does not read is left as it is: its uncertainty stays bounded.
 // Allocation-free after construction.
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,7 +39,6 @@ inline constexpr double diffuse_level_variance = 1e6;
 struct StateFilterSettings {
   bool learn_level = true;     // the default feedback; false: `--feedback off` (the estimate stays)
   bool estimate_noise = true;  // adaptive; false: oracle (the truth is given at each cycle)
-  double drift_prior = 0.01;   // the drift's initial variance, as a share of U (per cycle²)
 };
 
 // What one channel holds between cycles.
@@ -45,6 +46,8 @@ struct ChannelState {
   bool started = false;
   ChannelNoise noise;                                    // U and v in use
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // of (level, drift), for the next cycle
+  double level_prior = 0.0;                              // the level's variance before any cycle
+  std::optional<double> drift_prior;                     // the drift's prior variance; none: estimated
   double drift = 0.0;                                    // b̂ per cycle
   double origin = 0.0;  // how far the filter has moved the estimate along the channel in all
   int cycles = 0;       // cycles ended
@@ -56,10 +59,11 @@ class StateFilter {
 
   // The first use of a channel: its noises (the definitions' values, turned into the channel) and
   // the level's initial variance (P_m before any cycle).
-  // `drift_variance`, the drift's prior variance: below 0, StateFilterSettings::drift_prior · U;
-  // the oracle passes the square of the simulator's true drift along the channel.
+  // `drift_variance`, the drift's prior variance: none, estimated from the cycles by maximum
+  // likelihood (NoiseLikelihood::drift_prior_variance); the oracle passes the square of the
+  // simulator's true drift along the channel; 0 is a level that does not drift.
   void start_channel(int channel, const ChannelNoise& prior, double initial_level_variance,
-                     double drift_variance = -1.0);
+                     std::optional<double> drift_variance = std::nullopt);
   bool started(int channel) const { return channels_[index(channel)].state.started; }
 
   // The start of a cycle: the prior of the start error is 0 with variance P_m + U. `truth` replaces U and v
@@ -77,6 +81,7 @@ class StateFilter {
 
   const ChannelState& state(int channel) const { return channels_[index(channel)].state; }
   double first_gain(int channel) const { return channels_[index(channel)].first_gain; }
+  const NoiseLikelihood& likelihood(int channel) const { return channels_[index(channel)].likelihood; }
   double start_variance(int channel) const;  // P_m + U of the next cycle
   int channels() const { return static_cast<int>(channels_.size()); }
 

@@ -1,6 +1,8 @@
 #include "runtime/state_filter.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include <catch2/catch.hpp>
 
@@ -35,9 +37,8 @@ TEST_CASE("a constant level: the level's variance falls as 1/n, the estimate con
   // 1 / (1 + n), the variance of the mean of n readings with the prior as one.
   StateFilterSettings settings;
   settings.estimate_noise = false;
-  settings.drift_prior = 0.0;
   StateFilter filter(1, settings);
-  filter.start_channel(0, {0.0, 1.0}, 1.0);
+  filter.start_channel(0, {0.0, 1.0}, 1.0, 0.0);
   Random random(7);
   double estimate = 0.0;
   const double level = 2.5;
@@ -171,6 +172,85 @@ TEST_CASE("noise estimates: v within 15 % everywhere on the grid, U where the re
       }
     }
   }
+}
+
+}  // namespace slp
+
+namespace slp {
+
+TEST_CASE("no drift is taken up from pure noise, a drift of three standard deviations is", "[state_filter]") {
+  // The drift's prior variance by maximum likelihood with a 3-sigma test (noise_likelihood.cpp):
+  // on 100 seeds of 50 noisy cycles of a fixed level, at most a few take up a drift, where the
+  // untested estimate max(b̂² − Var b̂, 0) is positive about a third of the time.
+  int drifting = 0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    NoiseLikelihood likelihood({0.0, 2.0});
+    Random random(seed);
+    for (int k = 1; k <= 50; ++k) {
+      const double a = random.normal(0.0, 2.0), b = random.normal(0.0, 2.0);
+      const double mean = (a + b) / 2.0;
+      likelihood.add({2, 3.0 + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
+    }
+    if (likelihood.drift_prior_variance({0.0, 2.0}, diffuse_level_variance) > 0.0) ++drifting;
+  }
+  CHECK(drifting <= 3);
+  // 0.1 a cycle under the same noise: found, and the prior variance is about 0.1².
+  NoiseLikelihood likelihood({0.0, 2.0});
+  Random random(1);
+  for (int k = 1; k <= 50; ++k) {
+    const double a = random.normal(0.0, 2.0), b = random.normal(0.0, 2.0);
+    const double mean = (a + b) / 2.0;
+    likelihood.add({2, 0.1 * k + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
+  }
+  CHECK(std::sqrt(likelihood.drift_prior_variance({0.0, 2.0}, diffuse_level_variance)) ==
+        Approx(0.1).margin(0.03));
+}
+
+TEST_CASE("the level is the weighted least-squares line: without a drift the mean of the findings",
+          "[state_filter]") {
+  NoiseLikelihood likelihood({0.5, 1.0});
+  const double locations[] = {1.0, 2.0, 4.0, 5.0};
+  for (int k = 0; k < 4; ++k) likelihood.add({2, locations[k], 0.5, double(k + 1)});
+  // Equal weights 1 / (U + v/N) = 1: the mean 3, variance (U + v/2) / 4 with a diffuse level.
+  const NoiseLikelihood::Prediction flat = likelihood.predict(5.0, {0.5, 1.0}, diffuse_level_variance, 0.0);
+  CHECK(flat.level == Approx(3.0).epsilon(1e-5));
+  CHECK(flat.variance == Approx(1.0 / 4.0).epsilon(1e-5));
+  // A diffuse drift: the least-squares line 1.4 k − 0.5, extrapolated to cycle 5: 6.5.
+  const NoiseLikelihood::Prediction line =
+      likelihood.predict(5.0, {0.5, 1.0}, diffuse_level_variance, std::numeric_limits<double>::infinity());
+  CHECK(line.drift == Approx(1.4).epsilon(1e-5));
+  CHECK(line.level == Approx(6.5).epsilon(1e-5));
+  // Var of the extrapolation: σ² (1/n + (5 − 2.5)² / Σ(k − 2.5)²) = 1/4 + 6.25 / 5.
+  CHECK(line.variance == Approx(0.25 + 6.25 / 5.0).epsilon(1e-5));
+}
+
+TEST_CASE("a sensor that turns noisy: v follows within two cycles, the gain falls", "[state_filter]") {
+  // U = 0.25, v = 0.01 for 40 cycles, then v = 2 (the changing-noise study). Without the test of a
+  // rise, the window's mean would take some twenty cycles to reach v = 1.
+  StateFilter filter(1, StateFilterSettings{});
+  filter.start_channel(0, {0.25, 0.01}, diffuse_level_variance);
+  Random random(21);
+  double estimate = 0.0;
+  for (int k = 0; k < 40; ++k)
+    estimate += servo_cycle(filter, 0, random.normal(0.0, 0.25) - estimate, 0.01, random, 0.1);
+  const double gain_before = filter.begin_cycle(0);
+  CHECK(filter.state(0).noise.reading < 0.05);
+  for (int k = 0; k < 2; ++k)
+    estimate += servo_cycle(filter, 0, random.normal(0.0, 0.25) - estimate, 2.0, random, 0.1);
+  INFO("v after two noisy cycles " << filter.state(0).noise.reading);
+  CHECK(filter.state(0).noise.reading > 1.0);
+  CHECK(filter.begin_cycle(0) < 0.5 * gain_before);
+}
+
+TEST_CASE("constant noise raises no false change of v in 1000 cycles", "[state_filter]") {
+  StateFilter filter(1, StateFilterSettings{});
+  filter.start_channel(0, {1.0, 1.0}, diffuse_level_variance);
+  Random random(4);
+  double estimate = 0.0;
+  for (int k = 0; k < 1000; ++k)
+    estimate += servo_cycle(filter, 0, random.normal(0.0, 0.1) - estimate, 1.0, random, 0.1);
+  CHECK(filter.state(0).noise.reading == Approx(1.0).epsilon(0.15));
+  CHECK(filter.likelihood(0).change_cycle() <= 3.0);  // none after the prior's cycles
 }
 
 }  // namespace slp
