@@ -77,6 +77,7 @@ struct Engine::Impl {
     // The default weighting's filter (state_filter.hpp): one channel per attribute of the sensor,
     // made at the pair's first servo. Empty for the published weighting (thesis, history).
     std::optional<StateFilter> channels;
+    std::vector<double> moved_along;  // per channel: the cycle's moves so far, kept between a line's nodes
   };
 
   // One condition of the servo being run.
@@ -168,7 +169,11 @@ struct Engine::Impl {
   // The servo of §5/§6 at the actuator's current pose: one cycle of every pair involved. `state`
   // is -1 for (actuator, sensor) pairs. Returns what it found: in the measured components, the mean
   // of the readings referred to the start pose (the error found there), zero elsewhere.
-  Correction run_servo(int actuator, int state, std::span<const ServoCondition> conditions, double speed_in);
+  // A straight line's nodes are one cycle of the state filter (the part is presented once for the
+  // whole line): the first node begins it, the last ends it; the published weighting runs a cycle
+  // at every node as before. `begins` and `ends` are both true for a servo at a state.
+  Correction run_servo(int actuator, int state, std::span<const ServoCondition> conditions, double speed_in,
+                       bool begins = true, bool ends = true);
   // §10 after a servo at a state.
   void long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found);
   // The state filter's side of a servo (servo.cpp): a channel's noises from the definitions or, in
@@ -176,7 +181,9 @@ struct Engine::Impl {
   // at the stopped pose; the end of the cycle, which returns the estimate's move.
   ChannelNoise channel_noise(const ActiveCondition& c, const ActivePair& active, const ActuatorSlot& actuator,
                              const State* state, bool truth);
-  void begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator, const State* state);
+  void begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator, const State* state,
+                          bool begins);
+  void keep_filter_cycle(const ActivePair& active);  // a line's node: the moves so far, for the next
   void confirming_reading();
   // The condition's attribute in its pair's latest reply; §11: refused at the edge of the range.
   double condition_reading(const ActiveCondition& c) const;
@@ -209,6 +216,9 @@ struct Engine::Impl {
   EngineOptions options;
   EngineObserver* observer = nullptr;
   int program_cycle = 1;
+  // At a straight line's intermediate node: where the node lies relative to the line's end, so that
+  // the record's error is against the node (the true end moved by it), not against the end.
+  std::optional<Correction> node_from_end;
   std::int64_t program_cycles_completed = 0;  // over every run the learned model has seen
   std::uint64_t task_fingerprint = 0;
   std::uint64_t states_fingerprint = 0;

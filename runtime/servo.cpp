@@ -73,8 +73,8 @@ void rescale_along(Vector6& values, const Vector6& weights, double target) {
 
 }  // namespace
 
-Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition> conditions,
-                                   double speed_in) {
+Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition> conditions, double speed_in,
+                                   bool begins, bool ends) {
   ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
   const State* state = s >= 0 ? state_slots[static_cast<std::size_t>(s)].state : nullptr;
   ensure_pose(actuator);
@@ -138,7 +138,7 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
       if (c.active_pair == &active - active_pairs.data()) active.H = active.H.cwiseMax(c.touched);
     }
     if (uses_state_filter()) {
-      begin_filter_cycle(active, actuator, state);
+      begin_filter_cycle(active, actuator, state, begins);
     } else {
       active.gain = begin_pair_cycle(pair, state, sensor, actuator, active.X_world_sensor, active.H);
     }
@@ -253,7 +253,7 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
       if (unit_squared > 0.0) c.moved_along += c.unit.dot(D) / unit_squared;
     }
   }
-  if (uses_state_filter()) confirming_reading();
+  if (uses_state_filter() && ends) confirming_reading();
 
   // ---- The end of the cycle: §8 P⁺, §9 the noises, §9.5 the split, §11 the alarms, the record.
   const double servo_time_s = now_s() - started_s;
@@ -267,7 +267,11 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
     // The state filter: the estimate's move is the filter's (its level and drift), and the noises
     // are its own; the published split of §9.5 does not apply.
     for (const ActivePair& active : active_pairs) {
-      found += end_filter_cycle(active);
+      if (ends) {
+        found += end_filter_cycle(active);
+      } else {
+        keep_filter_cycle(active);  // a line's node: the cycle goes on at the next
+      }
       if (s >= 0) state_slots[static_cast<std::size_t>(s)].last_pair = active.pair;
       record_cycle(active.pair, a, moves, servo_time_s, speed_in);
     }
@@ -404,8 +408,11 @@ void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_
   record.measurement_noise = pair.filter.measurement_noise();
   record.system_noise = pair.filter.system_noise();
   record.mean_system_error = pair.filter.mean_system_error();
-  if (simulation && pair.state)
+  if (simulation && pair.state) {
     record.error = simulation->true_error(record.actuator->name(), pair.state->name());
+    // At a line's node: against the node, the true end moved by the node's offset from the end.
+    if (node_from_end) *record.error -= node_from_end->vector();
+  }
 
   PairStatistics& stats = pair.statistics;
   stats.cycles += 1;
@@ -489,7 +496,7 @@ ChannelNoise Engine::Impl::channel_noise(const ActiveCondition& c, const ActiveP
 }
 
 void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator,
-                                      const State* state) {
+                                      const State* state, bool begins) {
   PairWork& w = work[static_cast<std::size_t>(active.pair)];
   const SensorSlot& sensor = sensors[static_cast<std::size_t>(active.sensor)];
   if (!w.channels) {
@@ -497,6 +504,34 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
     settings.learn_level = options.feedback == FeedbackMode::default_mode && state != nullptr;
     settings.estimate_noise = options.weighting != Weighting::oracle;
     w.channels.emplace(static_cast<int>(sensor.definition->attributes().size()), settings);
+    w.moved_along.assign(sensor.definition->attributes().size(), 0.0);
+  }
+  if (!begins) {
+    // A line's later node: the cycle the first node began goes on, with the moves made so far.
+    for (ActiveCondition& c : active_conditions) {
+      if (c.active_pair != &active - active_pairs.data()) continue;
+      const int channel = static_cast<int>(c.condition->attribute);
+      if (!w.channels->started(channel)) {
+        throw ServoError(ServoError::Kind::invalid_request,
+                         "a straight line's node servos on an attribute its first node did not");
+      }
+      c.moved_along = w.moved_along[static_cast<std::size_t>(channel)];
+      // The step to this node moved the arm with its repeatability (the oracle: the true one).
+      Vector6 actuator_noise = actuator.noise;
+      if (options.weighting == Weighting::oracle && simulation && state) {
+        actuator_noise =
+            simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name).actuator;
+      }
+      Vector6 h_squared = Vector6::Zero();
+      if (c.translating) {
+        h_squared.head<3>() = c.unit.head<3>().cwiseProduct(c.unit.head<3>());
+      } else {
+        h_squared.tail<3>() = c.unit.tail<3>().cwiseProduct(c.unit.tail<3>());
+      }
+      w.channels->widen(channel, h_squared.dot(actuator_noise));
+      c.gain = w.channels->next_gain(channel);
+    }
+    return;
   }
   const bool oracle = options.weighting == Weighting::oracle;
   const bool learn_level = options.feedback == FeedbackMode::default_mode && state != nullptr;
@@ -559,6 +594,14 @@ void Engine::Impl::confirming_reading() {
     const double size = sensor.definition->size(c.condition->attribute, c.condition->set_point - reading);
     PairWork& w = work[static_cast<std::size_t>(active.pair)];
     c.gain = w.channels->read(static_cast<int>(c.condition->attribute), size, c.moved_along);
+  }
+}
+
+void Engine::Impl::keep_filter_cycle(const ActivePair& active) {
+  PairWork& w = work[static_cast<std::size_t>(active.pair)];
+  for (const ActiveCondition& c : active_conditions) {
+    if (c.active_pair != &active - active_pairs.data()) continue;
+    w.moved_along[c.condition->attribute] = c.moved_along;
   }
 }
 

@@ -44,6 +44,10 @@ double StateFilter::begin_cycle(int channel, const ChannelNoise* truth) {
   return c.first_gain;
 }
 
+void StateFilter::widen(int channel, double variance) {
+  channels_[index(channel)].posterior_variance += std::max(variance, 0.0);
+}
+
 double StateFilter::next_gain(int channel) const {
   const Channel& c = channels_[index(channel)];
   return scalar_gain(c.posterior_variance, c.state.noise.reading);

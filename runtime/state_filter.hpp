@@ -73,6 +73,9 @@ class StateFilter {
   // channel, `moved` (so y = correction + moved is the start error it saw). Returns the gain of
   // this reading: the move that takes the arm to the posterior mean is gain · correction.
   double read(int channel, double correction, double moved);
+  // Within a cycle, a motion the servo did not choose (a straight line's step to its next node)
+  // adds the actuator's noise along the channel: the estimate's variance grows by `variance`.
+  void widen(int channel, double variance);
   // The gain the next reading would get (after the readings so far).
   double next_gain(int channel) const;
   // The end of the cycle. Returns how far the state's estimate moves along the channel for the

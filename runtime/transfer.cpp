@@ -102,6 +102,7 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
   // A correction found at a node carries on: each node is reached by the nominal step from where
   // the previous node's servo left the actuator.
   Eigen::Isometry3d X_nominal_previous = X_from;
+  Correction found_by_filter;
   for (int node = 1; node <= steps; ++node) {
     const Eigen::Isometry3d X_nominal =
         node == steps ? X_to : interpolate(X_from, X_to, double(node) / steps);
@@ -114,11 +115,21 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
                                      node == steps ? std::string_view(target.name()) : std::string_view(),
                                      node_pose, ActuatorCommand::move_to_state_line));
     actuator.X_world_actuator = X_node;
-    if (!conditions.empty()) run_servo(a, s, conditions, actuator.preset_speed);
+    if (!conditions.empty()) {
+      if (node < steps) node_from_end = difference(Pose::from_transform(X_nominal), X_start);
+      struct Reset {
+        std::optional<Correction>& offset;
+        ~Reset() { offset.reset(); }
+      } reset{node_from_end};
+      found_by_filter = run_servo(a, s, conditions, actuator.preset_speed, node == 1, node == steps);
+    }
   }
   actuator.last_state = &target;
   actuator.at_state = true;
-  if (!conditions.empty()) {
+  if (!conditions.empty() && uses_state_filter()) {
+    // The state filter: the line was one cycle; its level and drift give the next estimate.
+    long_term_feedback(state, X_start, found_by_filter);
+  } else if (!conditions.empty()) {
     // §10 after the last node: the state was found where the servos left the actuator, relative to
     // where the line was aimed.
     const Eigen::Isometry3d& X_end = actuator.X_world_actuator;
