@@ -363,4 +363,24 @@ TEST_CASE("DEFINE records the actuator's pose, and SHIFT and INDEX move the esti
   CHECK(Q.estimate() == Pose(101, 27, 53, 0, 0, 0));
 }
 
+TEST_CASE("a straight line's node errors are against the node, not the line's end", "[engine][straight]") {
+  // From P (y 0) to Q taught at y 200 in 4 steps, servoing on the edge (x) at every node on the
+  // simulated cell: each node's error in y is its own, a few tenths of a millimetre, where against
+  // Q the first node would be 150 mm off. (The line runs across the edge: the simulated camera
+  // reads against the line's end, which in x is where every node is.)
+  test::SimulatedRun run;
+  run.engine.teach(run.Q(), Pose(100, 200, 50, 0, 0, 0));
+  run.engine.begin_program_cycle(1);
+  run.engine.move_to(run.arm(), run.P());
+  const ServoCondition edge = run.edge();
+  run.engine.move_straight(run.arm(), run.Q(), 4, std::span(&edge, 1));
+  run.engine.end_program_cycle();
+  REQUIRE(run.recorder.records.size() == 4);
+  for (const ServoRecord& record : run.recorder.records) {
+    REQUIRE(record.error);
+    INFO("node error " << record.error->transpose());
+    CHECK(std::abs((*record.error)[1]) < 5.0);
+  }
+}
+
 }  // namespace slp
