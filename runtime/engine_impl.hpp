@@ -183,7 +183,15 @@ struct Engine::Impl {
                              const State* state, bool truth);
   void begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator, const State* state,
                           bool begins);
-  void keep_filter_cycle(const ActivePair& active);  // a line's node: the moves so far, for the next
+  void show_filter_cycle(const ActivePair& active);  // the channels as K, P, u, v for the records
+  // §7 with the state filter, and as published (pair p of actuator slot a and state slot s).
+  void feed_forward_filtered(int p, int a, int s, std::size_t attribute, double set_point,
+                             const Eigen::Isometry3d& X_world_sensor);
+  void feed_forward_published(int p, int a, int s, std::size_t attribute, double set_point,
+                              const Eigen::Isometry3d& X_world_sensor);
+  void keep_filter_cycle(const ActivePair& active);
+  void record_feed_forward(int p, int a, int moves, double servo_time_s,
+                           StateSlot& state);  // a line's node: the moves so far, for the next
   void confirming_reading();
   // The condition's attribute in its pair's latest reply; §11: refused at the edge of the range.
   double condition_reading(const ActiveCondition& c) const;
@@ -216,9 +224,11 @@ struct Engine::Impl {
   EngineOptions options;
   EngineObserver* observer = nullptr;
   int program_cycle = 1;
-  // At a straight line's intermediate node: where the node lies relative to the line's end, so that
-  // the record's error is against the node (the true end moved by it), not against the end.
-  std::optional<Correction> node_from_end;
+  // Where the pose a record's error is measured against lies from the actuator's (taken off the
+  // simulator's true error): at a straight line's intermediate node the node from the line's end
+  // (the error is against the node, not the end); after a feed-forward the actuator from the
+  // state's corrected estimate (the error is the estimate's, the actuator did not move).
+  std::optional<Correction> error_reference;
   std::int64_t program_cycles_completed = 0;  // over every run the learned model has seen
   std::uint64_t task_fingerprint = 0;
   std::uint64_t states_fingerprint = 0;

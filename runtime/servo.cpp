@@ -410,8 +410,7 @@ void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_
   record.mean_system_error = pair.filter.mean_system_error();
   if (simulation && pair.state) {
     record.error = simulation->true_error(record.actuator->name(), pair.state->name());
-    // At a line's node: against the node, the true end moved by the node's offset from the end.
-    if (node_from_end) *record.error -= node_from_end->vector();
+    if (error_reference) *record.error -= error_reference->vector();
   }
 
   PairStatistics& stats = pair.statistics;
@@ -645,32 +644,41 @@ void Engine::Impl::keep_channel_noise(const ActiveCondition& c, const ChannelNoi
 }
 
 Vector6 Engine::Impl::end_filter_cycle(const ActivePair& active) {
+  // Each channel's move of the estimate along its unit correction.
   PairWork& w = work[static_cast<std::size_t>(active.pair)];
-  // Each channel's move of the estimate along its unit correction, and the world view of the
-  // channels for the records: K and the noises where the correction moves, P (the level's
-  // variance) there too; nothing is claimed in the components no channel moves (confidence 1).
   Vector6 moved = Vector6::Zero();
+  for (const ActiveCondition& c : active_conditions) {
+    if (c.active_pair != &active - active_pairs.data()) continue;
+    const int channel = static_cast<int>(c.condition->attribute);
+    moved += w.channels->end_cycle(channel) * c.unit;
+    if (options.weighting != Weighting::oracle) keep_channel_noise(c, w.channels->state(channel).noise);
+  }
+  show_filter_cycle(active);
+  return moved;
+}
+
+void Engine::Impl::show_filter_cycle(const ActivePair& active) {
+  // The world view of the channels for the records: K and the noises where the correction moves,
+  // P (the level's variance) there too; nothing is claimed in the components no channel moves
+  // (confidence 1).
+  const PairWork& w = work[static_cast<std::size_t>(active.pair)];
   Vector6 H = Vector6::Zero(), K = Vector6::Zero(), P = Vector6::Zero(), u = Vector6::Zero(),
           v = Vector6::Zero();
   for (const ActiveCondition& c : active_conditions) {
     if (c.active_pair != &active - active_pairs.data()) continue;
     const int channel = static_cast<int>(c.condition->attribute);
-    const double first_gain = w.channels->first_gain(channel);
-    moved += w.channels->end_cycle(channel) * c.unit;
     const ChannelState& channel_state = w.channels->state(channel);
-    if (options.weighting != Weighting::oracle) keep_channel_noise(c, channel_state.noise);
     const Vector6 unit_squared = c.unit.cwiseProduct(c.unit);
     for (int i = 0; i < 6; ++i) {
       if (c.touched[i] == 0.0) continue;
       H[i] = 1.0;
-      K[i] = first_gain;
+      K[i] = w.channels->first_gain(channel);
       P[i] = unit_squared[i] * channel_state.covariance(0, 0);
       u[i] = unit_squared[i] * channel_state.noise.part_scatter;
       v[i] = unit_squared[i] * channel_state.noise.reading;
     }
   }
   pairs[static_cast<std::size_t>(active.pair)].filter.show(H, K, P, u, v);
-  return moved;
 }
 
 void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t attribute, double set_point,
@@ -707,7 +715,6 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
   }
   if (!sensor.is_static) ensure_pose(actuator);
   const int s = state_slot(state_definition);
-  StateSlot& state = state_slots[static_cast<std::size_t>(s)];
   const Attribute& attr = sensor_definition.attribute(attribute);
 
   if (simulation) {
@@ -718,6 +725,93 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
   const int p = make_pair(s, a, k, X_ws);
   ServoPair& pair = pairs[static_cast<std::size_t>(p)];
   pair.actuator = actuator.definition;
+  if (uses_state_filter()) {
+    feed_forward_filtered(p, a, s, attribute, set_point, X_ws);
+  } else {
+    feed_forward_published(p, a, s, attribute, set_point, X_ws);
+  }
+  // Readings from here on are again of the state the actuator last reached.
+  if (simulation) {
+    simulation->working_at(actuator.identity.name, actuator.last_state
+                                                       ? std::string_view(actuator.last_state->name())
+                                                       : std::string_view());
+  }
+}
+
+void Engine::Impl::feed_forward_filtered(int p, int a, int s, std::size_t attribute, double set_point,
+                                         const Eigen::Isometry3d& X_world_sensor) {
+  // The state filter (docs/model.md, "Feed-forward"): one cycle of the attribute's channel with two
+  // readings at the actuator's pose (the second is the confirming reading: no move between them),
+  // and the state moved to the cycle's posterior mean. The channel's origin is the level it
+  // predicted for this cycle; the state's estimate stands `offset` from it along the channel (the
+  // last feed-forward's finding of that part), so a reading y asks for y + offset from the level.
+  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
+  StateSlot& state = state_slots[static_cast<std::size_t>(s)];
+  State& state_definition = *state.state;
+  PairWork& w = work[static_cast<std::size_t>(p)];
+  const SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
+  ServoCondition condition{sensor.definition, attribute, set_point};
+  active_conditions.clear();
+  active_pairs.clear();
+  ActivePair active;
+  active.pair = p;
+  active.sensor = w.sensor;
+  active.X_world_sensor = X_world_sensor;
+  active_pairs.push_back(active);
+  ActiveCondition c;
+  c.condition = &condition;
+  c.sensor = w.sensor;
+  c.active_pair = 0;
+  c.attribute = &sensor.definition->attribute(attribute);
+  c.translating = c.attribute->correction.q.isZero(0.0);
+  // The correction is applied to the state, so it is referred to the state's origin.
+  Pose& X_state = state_definition.current();
+  c.unit = world_correction_of(*c.attribute, c.translating, 1.0, X_world_sensor, X_state.translation());
+  c.touched = touched_components(c.unit);
+  active_conditions.push_back(c);
+  ActivePair& in_use = active_pairs.front();
+  in_use.H = c.touched;
+  begin_filter_cycle(in_use, actuator, state.state, true);
+  ActiveCondition& condition_in_use = active_conditions.front();
+  const int channel = static_cast<int>(attribute);
+  const double offset = w.moved_along[attribute];
+  const double started_s = now_s();
+  double size = 0.0;
+  for (int reading = 0; reading < 2; ++reading) {
+    check_stop();
+    read_checked(sensor, in_use.reply);
+    const double value = condition_reading(condition_in_use);
+    const double error = set_point - value;
+    size = std::abs(error) <= c.attribute->met_band ? 0.0 : sensor.definition->size(attribute, error);
+    w.channels->read(channel, size, offset);
+  }
+  // The posterior mean of this cycle's location, from the level: the state goes there.
+  const double posterior = w.channels->posterior_mean(channel);
+  const double step = posterior - offset;
+  if (step != 0.0) {
+    X_state =
+        finite_estimate(state_definition, X_state + Correction(step * c.unit), "the feed-forward correction");
+  }
+  condition_in_use.moved_along = offset;
+  const double level_moved = w.channels->end_cycle(channel);
+  if (options.weighting != Weighting::oracle)
+    keep_channel_noise(condition_in_use, w.channels->state(channel).noise);
+  show_filter_cycle(in_use);
+  w.moved_along[attribute] = posterior - level_moved;  // where the estimate stands from the next prediction
+  state.last_pair = p;
+  record_feed_forward(p, a, step != 0.0 ? 1 : 0, now_s() - started_s, state);
+}
+
+void Engine::Impl::feed_forward_published(int p, int a, int s, std::size_t attribute, double set_point,
+                                          const Eigen::Isometry3d& X_ws) {
+  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
+  StateSlot& state = state_slots[static_cast<std::size_t>(s)];
+  State& state_definition = *state.state;
+  ServoPair& pair = pairs[static_cast<std::size_t>(p)];
+  PairWork& w = work[static_cast<std::size_t>(p)];
+  const SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
+  const Sensor& sensor_definition = *sensor.definition;
+  const Attribute& attr = sensor_definition.attribute(attribute);
   const std::size_t used[] = {attribute};
   // The correction is applied to the state, so it is referred to the state's origin.
   Pose& X_state = state_definition.current();
@@ -730,7 +824,6 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
   const double reading = reply.values[attribute];
   if (attr.range) check_reading_range(sensor.identity, attr.name, reading, attr.range->low, attr.range->high);
   const double error = set_point - reading;
-  PairWork& w = work[static_cast<std::size_t>(p)];
   w.moves.clear();
   w.readings.clear();
   if (!(std::abs(error) <= attr.met_band)) {
@@ -746,15 +839,18 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
   const CycleEstimate estimate = pair.filter.end_cycle(w.moves, w.readings);
   split_noise(p, estimate, X_ws);
   state.last_pair = p;
-  record_cycle(p, a, static_cast<int>(w.moves.size()), now_s() - started_s,
-               fine_speed(state, state_definition.departure()));
+  record_feed_forward(p, a, static_cast<int>(w.moves.size()), now_s() - started_s, state);
+}
 
-  // Readings from here on are again of the state the actuator last reached.
-  if (simulation) {
-    simulation->working_at(actuator.identity.name, actuator.last_state
-                                                       ? std::string_view(actuator.last_state->name())
-                                                       : std::string_view());
-  }
+void Engine::Impl::record_feed_forward(int p, int a, int moves, double servo_time_s, StateSlot& state) {
+  // The record's error is the corrected estimate's (the actuator did not move).
+  const ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
+  error_reference = difference(Pose::from_transform(actuator.X_world_actuator), state.state->current());
+  struct Reset {
+    std::optional<Correction>& reference;
+    ~Reset() { reference.reset(); }
+  } reset{error_reference};
+  record_cycle(p, a, moves, servo_time_s, fine_speed(state, state.state->departure()));
 }
 
 }  // namespace slp

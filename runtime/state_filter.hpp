@@ -84,6 +84,7 @@ class StateFilter {
 
   const ChannelState& state(int channel) const { return channels_[index(channel)].state; }
   double first_gain(int channel) const { return channels_[index(channel)].first_gain; }
+  double posterior_mean(int channel) const { return channels_[index(channel)].posterior_mean; }  // δ̂
   const NoiseLikelihood& likelihood(int channel) const { return channels_[index(channel)].likelihood; }
   double start_variance(int channel) const;  // P_m + U of the next cycle
   int channels() const { return static_cast<int>(channels_.size()); }

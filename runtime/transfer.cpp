@@ -116,11 +116,11 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
                                      node_pose, ActuatorCommand::move_to_state_line));
     actuator.X_world_actuator = X_node;
     if (!conditions.empty()) {
-      if (node < steps) node_from_end = difference(Pose::from_transform(X_nominal), X_start);
+      if (node < steps) error_reference = difference(Pose::from_transform(X_nominal), X_start);
       struct Reset {
         std::optional<Correction>& offset;
         ~Reset() { offset.reset(); }
-      } reset{node_from_end};
+      } reset{error_reference};
       found_by_filter = run_servo(a, s, conditions, actuator.preset_speed, node == 1, node == steps);
     }
   }

@@ -265,8 +265,39 @@ TEST_CASE("a servo without a target state belongs to the state last reached", "[
   CHECK(cell.state("P").estimate().vector()[0] == Approx(100.5).margin(0.11));
 }
 
-TEST_CASE("feed-forward corrects the state's estimate by K c without moving", "[engine][feed-forward]") {
+TEST_CASE("feed-forward with the state filter: two readings, the state to the posterior, no move",
+          "[engine][feed-forward]") {
   MotionCell cell;
+  cell.see_edge_at(300.5);
+  cell.engine.move_to(cell.arm(), cell.state("Q"));
+  const std::size_t commands = cell.devices.commands.size();
+  const int reads = cell.devices.reads;
+  cell.engine.feed_forward(cell.cam(), 0, 128, cell.state("Q"));
+  CHECK(cell.devices.commands.size() == commands);  // nothing moved
+  CHECK(cell.devices.reads == reads + 2);           // the reading and the confirming one
+  // A new channel's level is diffuse: the finding is taken whole.
+  CHECK(cell.state("Q").estimate().vector()[0] == Approx(300.5).margin(1e-4));
+  // The next part in the same place: the reading finds nothing, the estimate stays.
+  cell.engine.move_to(cell.arm(), cell.state("Q"));
+  cell.engine.feed_forward(cell.cam(), 0, 128, cell.state("Q"));
+  CHECK(cell.state("Q").estimate().vector()[0] == Approx(300.5).margin(1e-4));
+  // A part 0.3 mm further: the posterior of this cycle (between the level, 300.5, and the reading).
+  cell.see_edge_at(300.8);
+  cell.engine.move_to(cell.arm(), cell.state("Q"));
+  cell.engine.feed_forward(cell.cam(), 0, 128, cell.state("Q"));
+  const double x = cell.state("Q").estimate().vector()[0];
+  CHECK(x > 300.5);
+  CHECK(x <= 300.8 + 1e-9);
+  const ServoPair* pair = cell.engine.find_pair(cell.state("Q"), cell.cam());
+  REQUIRE(pair != nullptr);
+  CHECK(pair->statistics.cycles == 3);
+}
+
+TEST_CASE("feed-forward as published corrects the state's estimate by K c without moving",
+          "[engine][feed-forward]") {
+  EngineOptions options;
+  options.estimator = Estimator::published;
+  MotionCell cell(options);
   cell.see_edge_at(300.5);
   cell.engine.move_to(cell.arm(), cell.state("Q"));
   const std::size_t commands = cell.devices.commands.size();
