@@ -7,6 +7,7 @@
 
 #include "runtime/engine_impl.hpp"
 #include "runtime/noise.hpp"
+#include "runtime/servo.hpp"
 #include "runtime/world_correction.hpp"
 
 namespace slp {
@@ -45,7 +46,12 @@ Vector6 PairStatistics::error_rms() const {
 
 Engine::Impl::Impl(const InstalledTask& task_, StateTable& states_, Devices& devices_,
                    SimulationControl* simulation_, EngineOptions options_)
-    : task(task_), states(states_), devices(devices_), simulation(simulation_), options(std::move(options_)) {
+    : task(task_),
+      states(states_),
+      devices(devices_),
+      simulation(simulation_),
+      options(std::move(options_)),
+      servo(std::make_unique<Servo>(*this)) {
   if (options.iteration_limit < 0) options.iteration_limit = 0;
   task_fingerprint = fingerprint(task);
   states_fingerprint = fingerprint(states);
@@ -327,7 +333,7 @@ void Engine::move_to(const Actuator& actuator, State& state, std::span<const Ser
     const double speed_in = impl.transfer(slot, state_slot, X_start);
     if (impl.simulation) impl.simulation->new_cycle(state.name());
     if (!conditions.empty()) {
-      const Correction found = impl.run_servo(a, s, conditions, speed_in);
+      const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in);
       impl.long_term_feedback(state_slot, X_start, found);
     }
     if (index_state) {
@@ -354,14 +360,14 @@ void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> con
     if (conditions.empty()) return;
     impl.ensure_pose(slot);
     if (!state) {
-      impl.run_servo(a, -1, conditions, 100.0);  // model.md §5: the (actuator, sensor) pair
+      impl.servo->run(slot, nullptr, conditions, 100.0);  // model.md §5: the (actuator, sensor) pair
       return;
     }
     const int s = impl.state_slot(*state);
     auto& state_slot = impl.state_slots[static_cast<std::size_t>(s)];
     const Pose X_start = state->current();
     const double speed_in = impl.fine_speed(state_slot, state->departure());
-    const Correction found = impl.run_servo(a, s, conditions, speed_in);
+    const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in);
     impl.long_term_feedback(state_slot, X_start, found);
   });
 }
@@ -390,7 +396,7 @@ void Engine::move_straight(const Actuator& actuator, State& state, int steps,
 
 void Engine::feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
                           const Actuator* actuator) {
-  impl_->guarded(false, [&] { impl_->feed_forward(sensor, attribute, set_point, state, actuator); });
+  impl_->guarded(false, [&] { impl_->servo->feed_forward(sensor, attribute, set_point, state, actuator); });
 }
 
 double Engine::read(const Sensor& sensor, std::size_t attribute) {

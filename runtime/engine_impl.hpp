@@ -1,10 +1,12 @@
 #pragma once
 // The engine's inside, shared by engine.cpp (statements, bookkeeping, learned model), transfer.cpp
-// (model.md §4 and straight-line motion) and servo.cpp (§5, §6, §7, §9.5, §10). Not part of the API.
+// (model.md §4 and straight-line motion), engine_pairs.cpp (the pairs' §8–§11 bookkeeping) and the
+// servo (servo.hpp: §5, §6, §7 and the state filter's side). Not part of the API.
 
 #include <chrono>
 #include <cstddef>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -80,34 +82,7 @@ struct Engine::Impl {
     std::vector<double> moved_along;  // per channel: the cycle's moves so far, kept between a line's nodes
   };
 
-  // One condition of the servo being run.
-  struct ActiveCondition {
-    const ServoCondition* condition = nullptr;
-    int sensor = -1;
-    int active_pair = -1;  // index into active_pairs
-    const Attribute* attribute = nullptr;
-    bool translating = false;              // q = 0: the world correction is R_world_sensor · (m p)
-    Vector6 unit = Vector6::Zero();        // unit world correction at the start (§6)
-    Vector6 touched = Vector6::Zero();     // the components it constrains
-    Vector6 correction = Vector6::Zero();  // c of this iteration
-    Vector6 move = Vector6::Zero();        // K ⊙ c
-    bool met = false;
-    // With the state filter: this condition's channel (its attribute), the gain of the last reading
-    // and how far the cycle's moves have gone along `unit` (in the attribute's move units).
-    double gain = 1.0;
-    double moved_along = 0.0;
-  };
-
-  struct ActivePair {
-    int pair = -1;
-    int sensor = -1;
-    const Eigen::Isometry3d* X_actuator_sensor = nullptr;  // null: static sensor
-    Eigen::Isometry3d X_world_sensor = Eigen::Isometry3d::Identity();
-    SensorReply reply;
-    Vector6 H = Vector6::Zero();
-    Vector6 gain = Vector6::Zero();
-    Vector6 moved = Vector6::Zero();  // H ⊙ (D₁ + … + Dⱼ): the moves of this cycle so far
-  };
+  class Servo;  // servo.hpp: the servo and feed-forward
 
   Impl(const InstalledTask& task, StateTable& states, Devices& devices, SimulationControl* simulation,
        EngineOptions options);
@@ -165,42 +140,12 @@ struct Engine::Impl {
   void move_straight(ActuatorSlot& actuator, StateSlot& state, int steps,
                      std::span<const ServoCondition> conditions);
 
-  // ---- Servo (servo.cpp)
-  // The servo of §5/§6 at the actuator's current pose: one cycle of every pair involved. `state`
-  // is -1 for (actuator, sensor) pairs. Returns what it found: in the measured components, the mean
-  // of the readings referred to the start pose (the error found there), zero elsewhere.
-  // A straight line's nodes are one cycle of the state filter (the part is presented once for the
-  // whole line): the first node begins it, the last ends it; the published weighting runs a cycle
-  // at every node as before. `begins` and `ends` are both true for a servo at a state.
-  Correction run_servo(int actuator, int state, std::span<const ServoCondition> conditions, double speed_in,
-                       bool begins = true, bool ends = true);
-  // §10 after a servo at a state.
+  // ---- The pairs (engine_pairs.cpp), shared by the servo and feed-forward
+  // §10 after a servo at a state: what it found into the state's estimate (the state filter's level
+  // and drift, or the published rules).
   void long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found);
-  // The state filter's side of a servo (servo.cpp): a channel's noises from the definitions or, in
-  // oracle weighting, the simulator's truth; the start of every condition's channel; the reading
-  // at the stopped pose; the end of the cycle, which returns the estimate's move.
-  ChannelNoise channel_noise(const ActiveCondition& c, const ActivePair& active, const ActuatorSlot& actuator,
-                             const State* state, bool truth);
-  void begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator, const State* state,
-                          bool begins);
-  void show_filter_cycle(const ActivePair& active);  // the channels as K, P, u, v for the records
-  // §7 with the state filter, and as published (pair p of actuator slot a and state slot s).
-  void feed_forward_filtered(int p, int a, int s, std::size_t attribute, double set_point,
-                             const Eigen::Isometry3d& X_world_sensor);
-  void feed_forward_published(int p, int a, int s, std::size_t attribute, double set_point,
-                              const Eigen::Isometry3d& X_world_sensor);
-  void keep_filter_cycle(const ActivePair& active);
-  void record_feed_forward(int p, int a, int moves, double servo_time_s,
-                           StateSlot& state);  // a line's node: the moves so far, for the next
-  void confirming_reading();
-  // The condition's attribute in its pair's latest reply; §11: refused at the edge of the range.
-  double condition_reading(const ActiveCondition& c) const;
-  Vector6 end_filter_cycle(const ActivePair& active);
-  // The channel's estimated noises into the sensor's and the state's noise estimates (§11 alarms).
-  void keep_channel_noise(const ActiveCondition& c, const ChannelNoise& estimate);
-  void record_readings();  // y of this iteration for every active pair (PairWork::readings)
-  void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
-                    const Actuator* actuator);
+  // The record of a feed-forward: its error is the corrected estimate's (the actuator did not move).
+  void record_feed_forward(int pair, int actuator, int moves, double servo_time_s, StateSlot& state);
   // §8 at the start of a pair's cycle: its gain, in oracle weighting from the simulator's truth.
   const Vector6& begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
                                   const ActuatorSlot& actuator, const Eigen::Isometry3d& X_world_sensor,
@@ -245,10 +190,7 @@ struct Engine::Impl {
   std::unordered_map<const State*, int> state_index;
   std::unordered_map<std::uint64_t, int> pair_index;  // pair_key(state, actuator, sensor)
 
-  // Buffers of the servo being run, kept between servos so that a servo allocates nothing.
-  std::vector<ActiveCondition> active_conditions;
-  std::vector<ActivePair> active_pairs;
-  std::vector<Vector6> scratch_unit, scratch_moves, scratch_touched;
+  std::unique_ptr<Servo> servo;  // made by the constructor (engine.cpp)
 };
 
 }  // namespace slp

@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "runtime/conditions.hpp"
-#include "runtime/engine_impl.hpp"
 #include "runtime/noise.hpp"
+#include "runtime/servo.hpp"
 #include "runtime/speed.hpp"
 #include "runtime/world_correction.hpp"
 
@@ -73,128 +73,145 @@ void rescale_along(Vector6& values, const Vector6& weights, double target) {
 
 }  // namespace
 
-Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition> conditions, double speed_in,
-                                   bool begins, bool ends) {
-  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
-  const State* state = s >= 0 ? state_slots[static_cast<std::size_t>(s)].state : nullptr;
-  ensure_pose(actuator);
+Correction Engine::Impl::Servo::run(ActuatorSlot& actuator, StateSlot* state,
+                                    std::span<const ServoCondition> conditions, double speed_in, Span span) {
+  engine_.ensure_pose(actuator);
+  set_up(actuator, state, conditions, span);
+  const double started_s = engine_.now_s();
+  const int moves = iterate(actuator, state, conditions);
+  // The state filter's confirming reading at the stopped pose (estimation.md point 5): part of
+  // the servo's time.
+  if (engine_.uses_state_filter() && span.ends) confirming_reading();
+  return finish(actuator, state, moves, engine_.now_s() - started_s, speed_in, span);
+}
 
-  // ---- Set up: the conditions, their sensors' pairs, one Kalman cycle of each pair (§8).
-  active_conditions.clear();
-  active_pairs.clear();
+void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
+                                 std::span<const ServoCondition> conditions, Span span) {
+  // The conditions, their sensors and the sensors' pairs; then the start of each pair's cycle.
+  const auto actuator_index = static_cast<std::size_t>(engine_.actuator_slot(*actuator.definition));
+  const int state_index = state ? engine_.state_slot(*state->state) : -1;
+  conditions_.clear();
+  sensors_in_use_.clear();
   for (const ServoCondition& condition : conditions) {
     if (!condition.sensor) {
       throw ServoError(ServoError::Kind::invalid_request, "a servo condition names no sensor");
     }
-    const int k = sensor_slot(*condition.sensor);
-    const SensorSlot& sensor = sensors[static_cast<std::size_t>(k)];
+    const int sensor_index = engine_.sensor_slot(*condition.sensor);
+    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(sensor_index)];
     if (condition.attribute >= condition.sensor->attributes().size()) {
       throw ServoError(ServoError::Kind::invalid_request,
                        fmt::format("sensor `{}` has no attribute number {}", condition.sensor->name(),
                                    condition.attribute + 1));
     }
-    if (!sensor.relates(static_cast<std::size_t>(a))) {
+    if (!sensor.relates(actuator_index)) {
       throw ServoError(
           ServoError::Kind::not_applicable,
           fmt::format("sensor `{}` cannot servo actuator `{}`: the installed task relates them by no "
                       "block (condition {})",
                       condition.sensor->name(), actuator.identity.name, describe(condition)));
     }
-    int active = -1;
-    for (std::size_t p = 0; p < active_pairs.size(); ++p) {
-      if (active_pairs[p].sensor == k) active = static_cast<int>(p);
+    int in_use = -1;
+    for (std::size_t n = 0; n < sensors_in_use_.size(); ++n) {
+      if (sensors_in_use_[n].sensor_slot == sensor_index) in_use = static_cast<int>(n);
     }
-    if (active < 0) {
-      ActivePair pair;
-      pair.sensor = k;
-      pair.X_actuator_sensor =
-          sensor.is_static ? nullptr : &*sensor.X_actuator_sensor[static_cast<std::size_t>(a)];
-      pair.X_world_sensor = X_world_sensor(sensor, actuator);
-      pair.pair = make_pair(s, a, k, pair.X_world_sensor);
-      active = static_cast<int>(active_pairs.size());
-      active_pairs.push_back(pair);
+    if (in_use < 0) {
+      SensorInUse reading;
+      reading.sensor_slot = sensor_index;
+      reading.X_actuator_sensor = sensor.is_static ? nullptr : &*sensor.X_actuator_sensor[actuator_index];
+      reading.X_world_sensor = engine_.X_world_sensor(sensor, actuator);
+      reading.pair = engine_.make_pair(state_index, static_cast<int>(actuator_index), sensor_index,
+                                       reading.X_world_sensor);
+      in_use = static_cast<int>(sensors_in_use_.size());
+      sensors_in_use_.push_back(reading);
     }
-    ActiveCondition c;
+    Condition c;
     c.condition = &condition;
-    c.sensor = k;
-    c.active_pair = active;
+    c.sensor_slot = sensor_index;
+    c.in_use = in_use;
     c.attribute = &condition.sensor->attribute(condition.attribute);
     c.translating = c.attribute->correction.q.isZero(0.0);
     c.unit = world_correction_of(*c.attribute, c.translating, 1.0,
-                                 active_pairs[static_cast<std::size_t>(active)].X_world_sensor,
+                                 sensors_in_use_[static_cast<std::size_t>(in_use)].X_world_sensor,
                                  actuator.X_world_actuator.translation());
     c.touched = touched_components(c.unit);
-    active_conditions.push_back(c);
-    if (simulation) simulation->set_point(condition.sensor->name(), c.attribute->name, condition.set_point);
+    conditions_.push_back(c);
+    if (engine_.simulation)
+      engine_.simulation->set_point(condition.sensor->name(), c.attribute->name, condition.set_point);
   }
 
-  Vector6 measured = Vector6::Zero();
-  for (ActivePair& active : active_pairs) {
-    ServoPair& pair = pairs[static_cast<std::size_t>(active.pair)];
+  const State* state_definition = state ? state->state : nullptr;
+  measured_.setZero();
+  for (SensorInUse& in_use : sensors_in_use_) {
+    ServoPair& pair = engine_.pairs[static_cast<std::size_t>(in_use.pair)];
     pair.actuator = actuator.definition;
-    const SensorSlot& sensor = sensors[static_cast<std::size_t>(active.sensor)];
+    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)];
     // H: every attribute this servo uses of the sensor (model.md §2).
-    for (const ActiveCondition& c : active_conditions) {
-      if (c.active_pair == &active - active_pairs.data()) active.H = active.H.cwiseMax(c.touched);
+    for (const Condition& c : conditions_) {
+      if (c.in_use == index_of(in_use)) in_use.H = in_use.H.cwiseMax(c.touched);
     }
-    if (uses_state_filter()) {
-      begin_filter_cycle(active, actuator, state, begins);
+    if (engine_.uses_state_filter()) {
+      begin_filter_cycle(in_use, actuator, state_definition, span.begins);
     } else {
-      active.gain = begin_pair_cycle(pair, state, sensor, actuator, active.X_world_sensor, active.H);
+      in_use.gain =
+          engine_.begin_pair_cycle(pair, state_definition, sensor, actuator, in_use.X_world_sensor, in_use.H);
     }
-    work[static_cast<std::size_t>(active.pair)].moves.clear();
-    work[static_cast<std::size_t>(active.pair)].readings.clear();
-    active.moved.setZero();
-    measured = measured.cwiseMax(active.H);
+    PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+    w.moves.clear();
+    w.readings.clear();
+    in_use.moved.setZero();
+    measured_ = measured_.cwiseMax(in_use.H);
   }
 
-  bool orthogonal = true;
-  if (active_conditions.size() > 1) {
-    scratch_unit.clear();
-    for (const ActiveCondition& c : active_conditions) scratch_unit.push_back(c.unit);
-    orthogonal = pairwise_orthogonal(scratch_unit);
+  orthogonal_ = true;
+  if (conditions_.size() > 1) {
+    scratch_unit_.clear();
+    for (const Condition& c : conditions_) scratch_unit_.push_back(c.unit);
+    orthogonal_ = pairwise_orthogonal(scratch_unit_);
   }
-  const Vector6 tolerance = state ? state->tolerance() : Vector6::Zero();
+}
+
+int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
+                                 std::span<const ServoCondition> conditions) {
+  // The loop of model.md §5: read, correct, weight, move; returns the number of moves.
+  const Vector6 tolerance = state ? state->state->tolerance() : Vector6::Zero();
   const Vector6& resolution = actuator.resolution;
-  const double started_s = now_s();
-
-  // ---- The loop of model.md §5.
+  const State* state_definition = state ? state->state : nullptr;
   int moves = 0;
   for (;;) {
-    check_stop();  // every iteration (its readings and its move check again)
-    for (ActivePair& active : active_pairs) {
-      read_checked(sensors[static_cast<std::size_t>(active.sensor)], active.reply);
-      if (active.X_actuator_sensor)
-        active.X_world_sensor = actuator.X_world_actuator * *active.X_actuator_sensor;
+    engine_.check_stop();  // every iteration (its readings and its move check again)
+    for (SensorInUse& in_use : sensors_in_use_) {
+      engine_.read_checked(engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)], in_use.reply);
+      if (in_use.X_actuator_sensor)
+        in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
     }
     bool all_met = true;
-    for (ActiveCondition& c : active_conditions) {
-      const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
-      const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
+    for (Condition& c : conditions_) {
+      const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+      const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
       const double reading = condition_reading(c);
       const double error = c.condition->set_point - reading;  // §2.1
       c.met = std::abs(error) <= c.attribute->met_band;       // §5: the met-band (0: exactly)
       all_met = all_met && c.met;
       const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
-      c.correction = world_correction_of(*c.attribute, c.translating, size, active.X_world_sensor,
+      c.correction = world_correction_of(*c.attribute, c.translating, size, in_use.X_world_sensor,
                                          actuator.X_world_actuator.translation());
-      if (PairWork& w = work[static_cast<std::size_t>(active.pair)]; w.channels) {
+      if (PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)]; w.channels) {
         // The state filter: this reading is news; one gain for the whole correction (rigid).
-        c.gain = w.channels->read(static_cast<int>(c.condition->attribute), size, c.moved_along);
+        c.gain = w.channels->read(c.channel(), size, c.moved_along);
         c.move = c.gain * c.correction;
       } else {
-        c.move = active.gain.cwiseProduct(c.correction);  // D = K ⊙ c
+        c.move = in_use.gain.cwiseProduct(c.correction);  // D = K ⊙ c
       }
     }
-    if (!uses_state_filter()) record_readings();
+    if (!engine_.uses_state_filter()) record_readings();
     if (all_met) break;  // condition achieved
 
     Vector6 D = Vector6::Zero();
-    if (orthogonal) {
+    if (orthogonal_) {
       // §6, independent conditions: one motion by the sum of the weighted corrections of those not
       // yet met, within tolerance or below resolution (for one condition this is §5 exactly).
       bool all_done = true;
-      for (const ActiveCondition& c : active_conditions) {
+      for (const Condition& c : conditions_) {
         if (c.met || all_below(c.move, tolerance, c.touched) || all_below(c.move, resolution, c.touched))
           continue;
         all_done = false;
@@ -203,32 +220,32 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
       if (all_done) break;
     } else {
       // §6, dependent conditions: to the centre of the intersection of their tolerance boxes.
-      scratch_moves.clear();
-      scratch_touched.clear();
-      for (const ActiveCondition& c : active_conditions) {
-        scratch_moves.push_back(c.move);
-        scratch_touched.push_back(c.touched);
+      scratch_moves_.clear();
+      scratch_touched_.clear();
+      for (const Condition& c : conditions_) {
+        scratch_moves_.push_back(c.move);
+        scratch_touched_.push_back(c.touched);
       }
-      const BoxIntersection box = intersect_tolerance_boxes(scratch_moves, scratch_touched, tolerance);
+      const BoxIntersection box = intersect_tolerance_boxes(scratch_moves_, scratch_touched_, tolerance);
       if (!box.meets) {
         const int i = box.component;
         throw ServoError(
             ServoError::Kind::conflicting_conditions,
             fmt::format("the conditions {} and {} cannot be met together within tolerance at {}: in {} they "
                         "ask for places {:.4g} apart, more than twice the tolerance {:g}",
-                        describe(*active_conditions[box.lowest].condition),
-                        describe(*active_conditions[box.highest].condition),
-                        pair_name(state, *actuator.definition), component_names[static_cast<std::size_t>(i)],
-                        box.spread, tolerance[i]));
+                        describe(*conditions_[box.lowest].condition),
+                        describe(*conditions_[box.highest].condition),
+                        pair_name(state_definition, *actuator.definition),
+                        component_names[static_cast<std::size_t>(i)], box.spread, tolerance[i]));
       }
       D = box.centre;
-      if (all_below(D, tolerance, measured) || all_below(D, resolution, measured)) break;
+      if (all_below(D, tolerance, measured_) || all_below(D, resolution, measured_)) break;
     }
 
-    if (++moves > options.iteration_limit) {
+    if (++moves > engine_.options.iteration_limit) {
       std::string outside;
       for (int i = 0; i < 6; ++i) {
-        if (measured[i] != 0.0 && !(std::abs(D[i]) < tolerance[i])) {
+        if (measured_[i] != 0.0 && !(std::abs(D[i]) < tolerance[i])) {
           outside +=
               fmt::format("{}{}", outside.empty() ? "" : ", ", component_names[static_cast<std::size_t>(i)]);
         }
@@ -237,224 +254,105 @@ Correction Engine::Impl::run_servo(int a, int s, std::span<const ServoCondition>
           ServoError::Kind::not_converged,
           fmt::format("servo did not converge: `{}` at {} on {} still needed a move of {} (outside "
                       "tolerance in {}) after {} iterations (the iteration limit)",
-                      actuator.identity.name, pair_name(state, *actuator.definition),
-                      describe_all(conditions), format_vector(D), outside, options.iteration_limit));
+                      actuator.identity.name, pair_name(state_definition, *actuator.definition),
+                      describe_all(conditions), format_vector(D), outside, engine_.options.iteration_limit));
     }
-    command(actuator, ActuatorRequest::move_by(actuator.identity.address, Correction(D)));
+    engine_.command(actuator, ActuatorRequest::move_by(actuator.identity.address, Correction(D)));
     actuator.X_world_actuator =
         motion_at(Correction(D), actuator.X_world_actuator.translation()) * actuator.X_world_actuator;
-    for (ActivePair& active : active_pairs) {
-      const Vector6 move = active.H.cwiseProduct(D);
-      work[static_cast<std::size_t>(active.pair)].moves.push_back(move);  // record D_j
-      active.moved += move;
+    for (SensorInUse& in_use : sensors_in_use_) {
+      const Vector6 move = in_use.H.cwiseProduct(D);
+      engine_.work[static_cast<std::size_t>(in_use.pair)].moves.push_back(move);  // record D_j
+      in_use.moved += move;
     }
-    for (ActiveCondition& c : active_conditions) {
+    for (Condition& c : conditions_) {
       const double unit_squared = c.unit.squaredNorm();
       if (unit_squared > 0.0) c.moved_along += c.unit.dot(D) / unit_squared;
     }
   }
-  if (uses_state_filter() && ends) confirming_reading();
+  return moves;
+}
 
-  // ---- The end of the cycle: §8 P⁺, §9 the noises, §9.5 the split, §11 the alarms, the record.
-  const double servo_time_s = now_s() - started_s;
+Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state, int moves,
+                                       double servo_time_s, double speed_in, Span span) {
+  // The end of the cycle: the filter's level, drift and noises, or as published §8 P⁺, §9 the
+  // noises, §9.5 the split, §11 the alarms; then the records.
+  const int actuator_index = engine_.actuator_slot(*actuator.definition);
+  Vector6 found = Vector6::Zero();
+  if (engine_.uses_state_filter()) {
+    // The estimate's move is the filter's (its level and drift), and the noises are its own; the
+    // published split of §9.5 does not apply.
+    for (const SensorInUse& in_use : sensors_in_use_) {
+      if (span.ends) {
+        found += end_filter_cycle(in_use);
+      } else {
+        keep_filter_cycle(in_use);  // a line's node: the cycle goes on at the next
+      }
+      if (state) state->last_pair = in_use.pair;
+      engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in);
+    }
+    return Correction(found);
+  }
   // What the servo found, for the long-term feedback: in each component a sensor measured, the mean
   // of the readings referred to the start (x̂), not the moves: with K < 1 the moves are a fraction of
   // the error, and none at all once K ⊙ c falls within tolerance. The servo moves in no other
   // component (K is 0 there), so nothing was found there.
-  Vector6 found = Vector6::Zero();
   Vector6 covered = Vector6::Zero();
-  if (uses_state_filter()) {
-    // The state filter: the estimate's move is the filter's (its level and drift), and the noises
-    // are its own; the published split of §9.5 does not apply.
-    for (const ActivePair& active : active_pairs) {
-      if (ends) {
-        found += end_filter_cycle(active);
-      } else {
-        keep_filter_cycle(active);  // a line's node: the cycle goes on at the next
-      }
-      if (s >= 0) state_slots[static_cast<std::size_t>(s)].last_pair = active.pair;
-      record_cycle(active.pair, a, moves, servo_time_s, speed_in);
-    }
-    return Correction(found);
-  }
-  for (const ActivePair& active : active_pairs) {
-    PairWork& w = work[static_cast<std::size_t>(active.pair)];
+  for (const SensorInUse& in_use : sensors_in_use_) {
+    PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
     Vector6 start_error = Vector6::Zero();
     for (const Vector6& y : w.readings) start_error += y;
     if (!w.readings.empty()) start_error /= static_cast<double>(w.readings.size());
     for (int i = 0; i < 6; ++i) {
-      if (active.H[i] != 0.0 && covered[i] == 0.0 && !w.readings.empty()) {
+      if (in_use.H[i] != 0.0 && covered[i] == 0.0 && !w.readings.empty()) {
         found[i] = start_error[i];
         covered[i] = 1.0;
       }
     }
     const CycleEstimate estimate =
-        pairs[static_cast<std::size_t>(active.pair)].filter.end_cycle(w.moves, w.readings);
-    split_noise(active.pair, estimate, active.X_world_sensor);
-    if (s >= 0) state_slots[static_cast<std::size_t>(s)].last_pair = active.pair;
-    record_cycle(active.pair, a, moves, servo_time_s, speed_in);
+        engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.end_cycle(w.moves, w.readings);
+    engine_.split_noise(in_use.pair, estimate, in_use.X_world_sensor);
+    if (state) state->last_pair = in_use.pair;
+    engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in);
   }
   return Correction(found);
 }
 
-void Engine::Impl::record_readings() {
-  // y = the correction each pair's conditions ask for now (their mean where several constrain a
-  // component) plus the moves made so far: an estimate of the error at the start of the cycle.
-  for (ActivePair& active : active_pairs) {
-    Vector6 sum = Vector6::Zero();
-    Vector6 count = Vector6::Zero();
-    for (const ActiveCondition& c : active_conditions) {
-      if (c.active_pair != &active - active_pairs.data()) continue;
-      sum += c.touched.cwiseProduct(c.correction);
-      count += c.touched;
-    }
-    const Vector6 y =
-        active.H.cwiseProduct(sum.cwiseQuotient(count.cwiseMax(Vector6::Ones())) + active.moved);
-    work[static_cast<std::size_t>(active.pair)].readings.push_back(y);
-  }
-}
-
-const Vector6& Engine::Impl::begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
-                                              const ActuatorSlot& actuator, const Eigen::Isometry3d& X_ws,
-                                              const Vector6& H) {
-  if (options.weighting != Weighting::oracle) return pair.filter.begin_cycle(H);
-  // The true u and v, shaped as the estimates are (model.md §8): v in the world frame plus, for a
-  // dynamic sensor, the actuator noise. Without a simulator there is no truth to use: the pair's
-  // own values stand in.
-  Vector6 u = pair.filter.system_noise();
-  Vector6 v = pair.filter.measurement_noise();
-  // An (actuator, sensor) pair has no state; the truth of the sensor and actuator does not depend
-  // on which state is asked for, so any state will do.
-  const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
-  if (simulation && any_state) {
-    const TrueNoise truth =
-        simulation->true_noise(any_state->name(), sensor.definition->name(), actuator.identity.name);
-    u = state ? truth.system_variance : truth.actuator;
-    v = initial_measurement_noise(X_ws.linear(), truth.measurement,
-                                  sensor.is_static ? Vector6::Zero() : truth.actuator);
-  }
-  return pair.filter.begin_cycle(H, u, v);
-}
-
-void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen::Isometry3d& X_ws) {
-  const PairWork& w = work[static_cast<std::size_t>(p)];
-  const ServoPair& pair = pairs[static_cast<std::size_t>(p)];
-  SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
-  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(actuator_slot(*pair.actuator))];
-  StateSlot* state = w.state >= 0 ? &state_slots[static_cast<std::size_t>(w.state)] : nullptr;
-  if (estimate.estimated.isZero(0.0)) return;  // nothing was re-estimated (no moves, unity, oracle)
-
-  const Vector6& v_hat = pair.filter.measurement_noise();
-  const Vector6& u_hat = pair.filter.system_noise();
-  const Eigen::Matrix3d& R_ws = X_ws.linear();
-  const Vector6 f_world = noise_to_frame(R_ws, sensor.noise);
-  Vector6 f_after;
-  if (sensor.is_static) {
-    // model.md §9.5, static sensor: the actuator's noise is part of the system noise.
-    const Vector6 u_state = state ? state->noise : Vector6::Zero();
-    const StaticNoise after =
-        split_static(v_hat, u_hat, {f_world, actuator.noise, u_state}, estimate.estimated);
-    f_after = after.sensor;
-    actuator.noise = after.actuator;
-    if (state) state->noise = after.state;
-  } else {
-    const SensorActuatorNoise after = split_dynamic(v_hat, {f_world, actuator.noise}, estimate.estimated);
-    f_after = after.sensor;
-    actuator.noise = after.actuator;
-    // The system noise of a state measured by a dynamic sensor is the pair's û.
-    if (state) {
-      for (int i = 0; i < 6; ++i) {
-        if (estimate.estimated[i] != 0.0) state->noise[i] = u_hat[i];
-      }
-    }
-  }
-  sensor.noise = noise_to_frame(R_ws.transpose(), f_after);
-
-  // model.md §11: once per crossing of alarm_factor × the initial value.
-  const double factor = options.alarm_factor;
-  sensor.watch.check(sensor.noise, factor, [&](int i) {
-    raise_alarm(Alarm::Kind::sensor, sensor.definition->name(), i, sensor.noise[i],
-                sensor.watch.initial()[i]);
-  });
-  actuator.watch.check(actuator.noise, factor, [&](int i) {
-    raise_alarm(Alarm::Kind::actuator, actuator.definition->name(), i, actuator.noise[i],
-                actuator.watch.initial()[i]);
-  });
-  if (state) {
-    state->watch.check(state->noise, factor, [&](int i) {
-      raise_alarm(Alarm::Kind::state, state->state->name(), i, state->noise[i], state->watch.initial()[i]);
-    });
-  }
-}
-
-void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_s, double speed_in) {
-  ServoPair& pair = pairs[static_cast<std::size_t>(p)];
-  PairWork& w = work[static_cast<std::size_t>(p)];
-  w.cycles += 1;
-  ServoRecord record;
-  record.program_cycle = program_cycle;
-  record.pair_cycle = w.cycles;
-  record.state = pair.state;
-  record.actuator = actuators[static_cast<std::size_t>(a)].definition;
-  record.sensor = pair.sensor;
-  record.iterations = iterations;
-  record.servo_time_s = servo_time_s;
-  record.speed_in = speed_in;
-  record.speed_out = w.state >= 0
-                         ? fine_speed(state_slots[static_cast<std::size_t>(w.state)], pair.state->departure())
-                         : 100.0;
-  record.gain = pair.filter.gain();
-  record.covariance = pair.filter.covariance();
-  record.measurement_noise = pair.filter.measurement_noise();
-  record.system_noise = pair.filter.system_noise();
-  record.mean_system_error = pair.filter.mean_system_error();
-  if (simulation && pair.state) {
-    record.error = simulation->true_error(record.actuator->name(), pair.state->name());
-    if (error_reference) *record.error -= error_reference->vector();
-  }
-
-  PairStatistics& stats = pair.statistics;
-  stats.cycles += 1;
-  stats.iterations_total += iterations;
-  stats.iterations_max = std::max(stats.iterations_max, iterations);
-  stats.servo_time_total_s += servo_time_s;
-  stats.servo_time_max_s = std::max(stats.servo_time_max_s, servo_time_s);
-  if (record.error) {
-    stats.error_samples += 1;
-    stats.error_sum_squares += record.error->cwiseProduct(*record.error);
-    stats.error_max_abs = stats.error_max_abs.cwiseMax(record.error->cwiseAbs());
-  }
-  if (observer) observer->servo_cycle(record);
-}
-
-void Engine::Impl::long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found) {
-  // model.md §10: what the servo found (X_start plus its moves) goes into the state's current value
-  // (the working copy while indexing, §12). r̂ for the thesis rule: each pair's in the components it
-  // measures.
+Vector6 Engine::Impl::Servo::mean_system_error(const State& state) const {
   Vector6 r_hat = Vector6::Zero();
   Vector6 covered = Vector6::Zero();
-  for (const ActivePair& active : active_pairs) {
-    const ServoPair& pair = pairs[static_cast<std::size_t>(active.pair)];
-    if (pair.state != state.state) continue;
+  for (const SensorInUse& in_use : sensors_in_use_) {
+    const ServoPair& pair = engine_.pairs[static_cast<std::size_t>(in_use.pair)];
+    if (pair.state != &state) continue;
     for (int i = 0; i < 6; ++i) {
-      if (active.H[i] != 0.0 && covered[i] == 0.0) {
+      if (in_use.H[i] != 0.0 && covered[i] == 0.0) {
         r_hat[i] = pair.filter.mean_system_error()[i];
         covered[i] = 1.0;
       }
     }
   }
-  if (uses_state_filter()) {
-    // The state filter has already worked out the next cycle's prediction (end_filter_cycle).
-    state.state->current() = finite_estimate(*state.state, X_start + found, "the state filter");
-    return;
-  }
-  const Pose X_found = X_start + found;
-  state.state->current() = finite_estimate(
-      *state.state, state.feedback.next_estimate(X_start, X_found, r_hat), "long-term feedback");
+  return r_hat;
 }
 
-ChannelNoise Engine::Impl::channel_noise(const ActiveCondition& c, const ActivePair& active,
-                                         const ActuatorSlot& actuator, const State* state, bool truth) {
+void Engine::Impl::Servo::record_readings() {
+  // y = the correction each pair's conditions ask for now (their mean where several constrain a
+  // component) plus the moves made so far: an estimate of the error at the start of the cycle.
+  for (SensorInUse& in_use : sensors_in_use_) {
+    Vector6 sum = Vector6::Zero();
+    Vector6 count = Vector6::Zero();
+    for (const Condition& c : conditions_) {
+      if (c.in_use != index_of(in_use)) continue;
+      sum += c.touched.cwiseProduct(c.correction);
+      count += c.touched;
+    }
+    const Vector6 y =
+        in_use.H.cwiseProduct(sum.cwiseQuotient(count.cwiseMax(Vector6::Ones())) + in_use.moved);
+    engine_.work[static_cast<std::size_t>(in_use.pair)].readings.push_back(y);
+  }
+}
+
+ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const ActuatorSlot& actuator,
+                                                const State* state, bool truth) {
   // What the channel measures of a world correction: the turn about the attribute's axis (a
   // turning attribute) or the translation along its direction (a translating one), so that
   // h · unit = 1 (docs/model.md, "The state filter").
@@ -464,15 +362,16 @@ ChannelNoise Engine::Impl::channel_noise(const ActiveCondition& c, const ActiveP
   } else {
     h.tail<3>() = c.unit.tail<3>();
   }
-  const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
-  Vector6 part = state ? state_slots[static_cast<std::size_t>(state_slot(*state))].noise : actuator.noise;
+  const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
+  Vector6 part = state ? engine_.state_slots[static_cast<std::size_t>(engine_.state_slot(*state))].noise
+                       : actuator.noise;
   Vector6 sensor_noise = sensor.noise;
   Vector6 actuator_noise = actuator.noise;
-  if (truth && simulation) {
-    const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
+  if (truth && engine_.simulation) {
+    const State* any_state = state ? state : (engine_.states.size() > 0 ? &*engine_.states.begin() : nullptr);
     if (any_state) {
-      const TrueNoise t =
-          simulation->true_noise(any_state->name(), sensor.definition->name(), actuator.identity.name);
+      const TrueNoise t = engine_.simulation->true_noise(any_state->name(), sensor.definition->name(),
+                                                         actuator.identity.name);
       part = state ? t.system_variance : t.actuator;
       sensor_noise = t.measurement;
       actuator_noise = t.actuator;
@@ -490,26 +389,25 @@ ChannelNoise Engine::Impl::channel_noise(const ActiveCondition& c, const ActiveP
                              sensor.definition->size(c.condition->attribute, 0.0);
     reading += unit_move * unit_move / 12.0;
   }
-  (void)active;
   return ChannelNoise{h.cwiseProduct(h).dot(part), reading};
 }
 
-void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSlot& actuator,
-                                      const State* state, bool begins) {
-  PairWork& w = work[static_cast<std::size_t>(active.pair)];
-  const SensorSlot& sensor = sensors[static_cast<std::size_t>(active.sensor)];
+void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const ActuatorSlot& actuator,
+                                             const State* state, bool begins) {
+  PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+  const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)];
   if (!w.channels) {
     StateFilterSettings settings;
-    settings.learn_level = options.feedback == FeedbackMode::default_mode && state != nullptr;
-    settings.estimate_noise = options.weighting != Weighting::oracle;
+    settings.learn_level = engine_.options.feedback == FeedbackMode::default_mode && state != nullptr;
+    settings.estimate_noise = engine_.options.weighting != Weighting::oracle;
     w.channels.emplace(static_cast<int>(sensor.definition->attributes().size()), settings);
     w.moved_along.assign(sensor.definition->attributes().size(), 0.0);
   }
   if (!begins) {
     // A line's later node: the cycle the first node began goes on, with the moves made so far.
-    for (ActiveCondition& c : active_conditions) {
-      if (c.active_pair != &active - active_pairs.data()) continue;
-      const int channel = static_cast<int>(c.condition->attribute);
+    for (Condition& c : conditions_) {
+      if (c.in_use != index_of(in_use)) continue;
+      const int channel = c.channel();
       if (!w.channels->started(channel)) {
         throw ServoError(ServoError::Kind::invalid_request,
                          "a straight line's node servos on an attribute its first node did not");
@@ -517,9 +415,10 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
       c.moved_along = w.moved_along[static_cast<std::size_t>(channel)];
       // The step to this node moved the arm with its repeatability (the oracle: the true one).
       Vector6 actuator_noise = actuator.noise;
-      if (options.weighting == Weighting::oracle && simulation && state) {
+      if (engine_.options.weighting == Weighting::oracle && engine_.simulation && state) {
         actuator_noise =
-            simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name).actuator;
+            engine_.simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name)
+                .actuator;
       }
       Vector6 h_squared = Vector6::Zero();
       if (c.translating) {
@@ -532,24 +431,24 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
     }
     return;
   }
-  const bool oracle = options.weighting == Weighting::oracle;
-  const bool learn_level = options.feedback == FeedbackMode::default_mode && state != nullptr;
-  for (ActiveCondition& c : active_conditions) {
-    if (c.active_pair != &active - active_pairs.data()) continue;
-    const int channel = static_cast<int>(c.condition->attribute);
+  const bool oracle = engine_.options.weighting == Weighting::oracle;
+  const bool learn_level = engine_.options.feedback == FeedbackMode::default_mode && state != nullptr;
+  for (Condition& c : conditions_) {
+    if (c.in_use != index_of(in_use)) continue;
+    const int channel = c.channel();
     if (!w.channels->started(channel)) {
       // A diffuse level: the first finding is taken whole. Without long-term feedback the taught
       // value is all there is, and the part's scatter alone is uncertain. Before any state (an
       // actuator's pair) the arm's pose is as uncertain as its own noise, once more (as §5's pair
       // starts with P⁺ = u): the first gain is 2u / (2u + v), not u / (u + v).
-      const ChannelNoise prior = channel_noise(c, active, actuator, state, oracle);
+      const ChannelNoise prior = channel_noise(c, actuator, state, oracle);
       const double level_variance = learn_level ? diffuse_level_variance : state ? 0.0 : prior.part_scatter;
       // The oracle knows the part's true drift (a mistaught pallet pitch): its square is the
       // drift's prior variance (0 when the part does not drift); the others estimate it.
       std::optional<double> drift_variance;
-      if (oracle && simulation && state) {
+      if (oracle && engine_.simulation && state) {
         const TrueNoise t =
-            simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name);
+            engine_.simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name);
         Vector6 along = Vector6::Zero();
         if (c.translating) {
           along.head<3>() = c.unit.head<3>();
@@ -562,60 +461,60 @@ void Engine::Impl::begin_filter_cycle(const ActivePair& active, const ActuatorSl
       w.channels->start_channel(channel, prior, level_variance, drift_variance);
     }
     ChannelNoise truth;
-    if (oracle) truth = channel_noise(c, active, actuator, state, true);
+    if (oracle) truth = channel_noise(c, actuator, state, true);
     c.gain = w.channels->begin_cycle(channel, oracle ? &truth : nullptr);
     c.moved_along = 0.0;
   }
 }
 
-double Engine::Impl::condition_reading(const ActiveCondition& c) const {
-  const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
-  const double reading = active.reply.values[c.condition->attribute];
+double Engine::Impl::Servo::condition_reading(const Condition& c) const {
+  const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+  const double reading = in_use.reply.values[c.condition->attribute];
   // §11, range: a reading at the edge of the field of view must not be chased.
   if (c.attribute->range) {
-    const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
+    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
     check_reading_range(sensor.identity, c.attribute->name, reading, c.attribute->range->low,
                         c.attribute->range->high);
   }
   return reading;
 }
 
-void Engine::Impl::confirming_reading() {
+void Engine::Impl::Servo::confirming_reading() {
   // One more reading at the stopped pose (estimation.md point 5): it costs one reading and no move,
   // and with it every cycle has two readings, which tell the part's scatter from the reading noise.
-  for (ActivePair& active : active_pairs) {
-    read_checked(sensors[static_cast<std::size_t>(active.sensor)], active.reply);
+  for (SensorInUse& in_use : sensors_in_use_) {
+    engine_.read_checked(engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)], in_use.reply);
   }
-  for (ActiveCondition& c : active_conditions) {
-    const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
-    const SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
+  for (Condition& c : conditions_) {
+    const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
     const double reading = condition_reading(c);
     const double size = sensor.definition->size(c.condition->attribute, c.condition->set_point - reading);
-    PairWork& w = work[static_cast<std::size_t>(active.pair)];
-    c.gain = w.channels->read(static_cast<int>(c.condition->attribute), size, c.moved_along);
+    PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+    c.gain = w.channels->read(c.channel(), size, c.moved_along);
   }
 }
 
-void Engine::Impl::keep_filter_cycle(const ActivePair& active) {
-  PairWork& w = work[static_cast<std::size_t>(active.pair)];
-  for (const ActiveCondition& c : active_conditions) {
-    if (c.active_pair != &active - active_pairs.data()) continue;
+void Engine::Impl::Servo::keep_filter_cycle(const SensorInUse& in_use) {
+  PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+  for (const Condition& c : conditions_) {
+    if (c.in_use != index_of(in_use)) continue;
     w.moved_along[c.condition->attribute] = c.moved_along;
   }
 }
 
-void Engine::Impl::keep_channel_noise(const ActiveCondition& c, const ChannelNoise& estimate) {
+void Engine::Impl::Servo::keep_channel_noise(const Condition& c, const ChannelNoise& estimate) {
   // The channel's v less what the actuator and the rounding add is the sensor's noise along the
   // attribute (in the sensor's frame); its U is the state's along the correction (world frame).
   // Kept in the sensor's and the state's estimates, the alarms of §11 watch them, the learned
   // model keeps them, and a new pair of the sensor or the state starts from them.
-  const ActivePair& active = active_pairs[static_cast<std::size_t>(c.active_pair)];
-  const PairWork& w = work[static_cast<std::size_t>(active.pair)];
-  SensorSlot& sensor = sensors[static_cast<std::size_t>(c.sensor)];
-  const ActuatorSlot& actuator = actuators[static_cast<std::size_t>(
-      actuator_slot(*pairs[static_cast<std::size_t>(active.pair)].actuator))];
-  StateSlot* state = w.state >= 0 ? &state_slots[static_cast<std::size_t>(w.state)] : nullptr;
-  const ChannelNoise now = channel_noise(c, active, actuator, state ? state->state : nullptr, false);
+  const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+  const PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+  SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
+  const ActuatorSlot& actuator = engine_.actuators[static_cast<std::size_t>(
+      engine_.actuator_slot(*engine_.pairs[static_cast<std::size_t>(in_use.pair)].actuator))];
+  StateSlot* state = w.state >= 0 ? &engine_.state_slots[static_cast<std::size_t>(w.state)] : nullptr;
+  const ChannelNoise now = channel_noise(c, actuator, state ? state->state : nullptr, false);
   const Eigen::Vector3d& axis = c.translating ? c.attribute->correction.p : c.attribute->correction.q;
   Vector6 axis_squared = Vector6::Zero();
   if (c.translating) {
@@ -625,10 +524,10 @@ void Engine::Impl::keep_channel_noise(const ActiveCondition& c, const ChannelNoi
   }
   const double others = now.reading - axis_squared.dot(sensor.noise);
   rescale_along(sensor.noise, axis_squared, std::max(estimate.reading - others, 0.0));
-  const double factor = options.alarm_factor;
+  const double factor = engine_.options.alarm_factor;
   sensor.watch.check(sensor.noise, factor, [&](int i) {
-    raise_alarm(Alarm::Kind::sensor, sensor.definition->name(), i, sensor.noise[i],
-                sensor.watch.initial()[i]);
+    engine_.raise_alarm(Alarm::Kind::sensor, sensor.definition->name(), i, sensor.noise[i],
+                        sensor.watch.initial()[i]);
   });
   if (!state) return;
   Vector6 h_squared = Vector6::Zero();
@@ -639,34 +538,36 @@ void Engine::Impl::keep_channel_noise(const ActiveCondition& c, const ChannelNoi
   }
   rescale_along(state->noise, h_squared, estimate.part_scatter);
   state->watch.check(state->noise, factor, [&](int i) {
-    raise_alarm(Alarm::Kind::state, state->state->name(), i, state->noise[i], state->watch.initial()[i]);
+    engine_.raise_alarm(Alarm::Kind::state, state->state->name(), i, state->noise[i],
+                        state->watch.initial()[i]);
   });
 }
 
-Vector6 Engine::Impl::end_filter_cycle(const ActivePair& active) {
+Vector6 Engine::Impl::Servo::end_filter_cycle(const SensorInUse& in_use) {
   // Each channel's move of the estimate along its unit correction.
-  PairWork& w = work[static_cast<std::size_t>(active.pair)];
+  PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
   Vector6 moved = Vector6::Zero();
-  for (const ActiveCondition& c : active_conditions) {
-    if (c.active_pair != &active - active_pairs.data()) continue;
-    const int channel = static_cast<int>(c.condition->attribute);
+  for (const Condition& c : conditions_) {
+    if (c.in_use != index_of(in_use)) continue;
+    const int channel = c.channel();
     moved += w.channels->end_cycle(channel) * c.unit;
-    if (options.weighting != Weighting::oracle) keep_channel_noise(c, w.channels->state(channel).noise);
+    if (engine_.options.weighting != Weighting::oracle)
+      keep_channel_noise(c, w.channels->state(channel).noise);
   }
-  show_filter_cycle(active);
+  show_filter_cycle(in_use);
   return moved;
 }
 
-void Engine::Impl::show_filter_cycle(const ActivePair& active) {
+void Engine::Impl::Servo::show_filter_cycle(const SensorInUse& in_use) {
   // The world view of the channels for the records: K and the noises where the correction moves,
   // P (the level's variance) there too; nothing is claimed in the components no channel moves
   // (confidence 1).
-  const PairWork& w = work[static_cast<std::size_t>(active.pair)];
+  const PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
   Vector6 H = Vector6::Zero(), K = Vector6::Zero(), P = Vector6::Zero(), u = Vector6::Zero(),
           v = Vector6::Zero();
-  for (const ActiveCondition& c : active_conditions) {
-    if (c.active_pair != &active - active_pairs.data()) continue;
-    const int channel = static_cast<int>(c.condition->attribute);
+  for (const Condition& c : conditions_) {
+    if (c.in_use != index_of(in_use)) continue;
+    const int channel = c.channel();
     const ChannelState& channel_state = w.channels->state(channel);
     const Vector6 unit_squared = c.unit.cwiseProduct(c.unit);
     for (int i = 0; i < 6; ++i) {
@@ -678,26 +579,27 @@ void Engine::Impl::show_filter_cycle(const ActivePair& active) {
       v[i] = unit_squared[i] * channel_state.noise.reading;
     }
   }
-  pairs[static_cast<std::size_t>(active.pair)].filter.show(H, K, P, u, v);
+  engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.show(H, K, P, u, v);
 }
 
-void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t attribute, double set_point,
-                                State& state_definition, const Actuator* actuator_definition) {
-  const int k = sensor_slot(sensor_definition);
-  SensorSlot& sensor = sensors[static_cast<std::size_t>(k)];
+void Engine::Impl::Servo::feed_forward(const Sensor& sensor_definition, std::size_t attribute,
+                                       double set_point, State& state_definition,
+                                       const Actuator* actuator_definition) {
+  const int sensor_index = engine_.sensor_slot(sensor_definition);
+  SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(sensor_index)];
   if (attribute >= sensor_definition.attributes().size()) {
     throw ServoError(ServoError::Kind::invalid_request, fmt::format("sensor `{}` has no attribute number {}",
                                                                     sensor_definition.name(), attribute + 1));
   }
   // The actuator carrying (dynamic) or facing (static) the sensor.
-  int a = -1;
+  int actuator_index = -1;
   if (actuator_definition) {
-    a = actuator_slot(*actuator_definition);
+    actuator_index = engine_.actuator_slot(*actuator_definition);
   } else {
     int candidates = 0;
-    for (std::size_t i = 0; i < actuators.size(); ++i) {
+    for (std::size_t i = 0; i < engine_.actuators.size(); ++i) {
       const bool related = sensor.is_static ? true : sensor.X_actuator_sensor[i].has_value();
-      if (related) a = static_cast<int>(i), ++candidates;
+      if (related) actuator_index = static_cast<int>(i), ++candidates;
     }
     if (candidates != 1) {
       throw ServoError(ServoError::Kind::invalid_request,
@@ -705,81 +607,80 @@ void Engine::Impl::feed_forward(const Sensor& sensor_definition, std::size_t att
                                    sensor_definition.name(), candidates == 0 ? "no" : "several"));
     }
   }
-  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
-  if (!sensor.relates(static_cast<std::size_t>(a))) {
+  ActuatorSlot& actuator = engine_.actuators[static_cast<std::size_t>(actuator_index)];
+  if (!sensor.relates(static_cast<std::size_t>(actuator_index))) {
     throw ServoError(
         ServoError::Kind::not_applicable,
         fmt::format("sensor `{}` cannot feed forward with actuator `{}`: the installed task relates "
                     "them by no block",
                     sensor_definition.name(), actuator.identity.name));
   }
-  if (!sensor.is_static) ensure_pose(actuator);
-  const int s = state_slot(state_definition);
+  if (!sensor.is_static) engine_.ensure_pose(actuator);
+  const int state_index = engine_.state_slot(state_definition);
+  StateSlot& state = engine_.state_slots[static_cast<std::size_t>(state_index)];
   const Attribute& attr = sensor_definition.attribute(attribute);
 
-  if (simulation) {
-    simulation->working_at(actuator.identity.name, state_definition.name());
-    simulation->set_point(sensor_definition.name(), attr.name, set_point);
+  if (engine_.simulation) {
+    engine_.simulation->working_at(actuator.identity.name, state_definition.name());
+    engine_.simulation->set_point(sensor_definition.name(), attr.name, set_point);
   }
-  const Eigen::Isometry3d X_ws = X_world_sensor(sensor, actuator);
-  const int p = make_pair(s, a, k, X_ws);
-  ServoPair& pair = pairs[static_cast<std::size_t>(p)];
-  pair.actuator = actuator.definition;
-  if (uses_state_filter()) {
-    feed_forward_filtered(p, a, s, attribute, set_point, X_ws);
+  const Eigen::Isometry3d X_world_sensor = engine_.X_world_sensor(sensor, actuator);
+  const int pair = engine_.make_pair(state_index, actuator_index, sensor_index, X_world_sensor);
+  engine_.pairs[static_cast<std::size_t>(pair)].actuator = actuator.definition;
+  if (engine_.uses_state_filter()) {
+    feed_forward_filtered(pair, actuator, state, attribute, set_point, X_world_sensor);
   } else {
-    feed_forward_published(p, a, s, attribute, set_point, X_ws);
+    feed_forward_published(pair, actuator, state, attribute, set_point, X_world_sensor);
   }
   // Readings from here on are again of the state the actuator last reached.
-  if (simulation) {
-    simulation->working_at(actuator.identity.name, actuator.last_state
-                                                       ? std::string_view(actuator.last_state->name())
-                                                       : std::string_view());
+  if (engine_.simulation) {
+    engine_.simulation->working_at(actuator.identity.name, actuator.last_state
+                                                               ? std::string_view(actuator.last_state->name())
+                                                               : std::string_view());
   }
 }
 
-void Engine::Impl::feed_forward_filtered(int p, int a, int s, std::size_t attribute, double set_point,
-                                         const Eigen::Isometry3d& X_world_sensor) {
+void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, StateSlot& state,
+                                                std::size_t attribute, double set_point,
+                                                const Eigen::Isometry3d& X_world_sensor) {
   // The state filter (docs/model.md, "Feed-forward"): one cycle of the attribute's channel with two
   // readings at the actuator's pose (the second is the confirming reading: no move between them),
   // and the state moved to the cycle's posterior mean. The channel's origin is the level it
   // predicted for this cycle; the state's estimate stands `offset` from it along the channel (the
   // last feed-forward's finding of that part), so a reading y asks for y + offset from the level.
-  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
-  StateSlot& state = state_slots[static_cast<std::size_t>(s)];
   State& state_definition = *state.state;
-  PairWork& w = work[static_cast<std::size_t>(p)];
-  const SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
+  PairWork& w = engine_.work[static_cast<std::size_t>(p)];
+  const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(w.sensor)];
   ServoCondition condition{sensor.definition, attribute, set_point};
-  active_conditions.clear();
-  active_pairs.clear();
-  ActivePair active;
-  active.pair = p;
-  active.sensor = w.sensor;
-  active.X_world_sensor = X_world_sensor;
-  active_pairs.push_back(active);
-  ActiveCondition c;
+  conditions_.clear();
+  sensors_in_use_.clear();
+  SensorInUse reading_sensor;
+  reading_sensor.pair = p;
+  reading_sensor.sensor_slot = w.sensor;
+  reading_sensor.X_world_sensor = X_world_sensor;
+  sensors_in_use_.push_back(reading_sensor);
+  Condition c;
   c.condition = &condition;
-  c.sensor = w.sensor;
-  c.active_pair = 0;
+  c.sensor_slot = w.sensor;
+  c.in_use = 0;
   c.attribute = &sensor.definition->attribute(attribute);
   c.translating = c.attribute->correction.q.isZero(0.0);
   // The correction is applied to the state, so it is referred to the state's origin.
   Pose& X_state = state_definition.current();
   c.unit = world_correction_of(*c.attribute, c.translating, 1.0, X_world_sensor, X_state.translation());
   c.touched = touched_components(c.unit);
-  active_conditions.push_back(c);
-  ActivePair& in_use = active_pairs.front();
+  conditions_.push_back(c);
+  SensorInUse& in_use = sensors_in_use_.front();
   in_use.H = c.touched;
   begin_filter_cycle(in_use, actuator, state.state, true);
-  ActiveCondition& condition_in_use = active_conditions.front();
-  const int channel = static_cast<int>(attribute);
+  Condition& condition_in_use = conditions_.front();
+  const int channel = condition_in_use.channel();
   const double offset = w.moved_along[attribute];
-  const double started_s = now_s();
+  const double started_s = engine_.now_s();
   double size = 0.0;
   for (int reading = 0; reading < 2; ++reading) {
-    check_stop();
-    read_checked(sensor, in_use.reply);
+    engine_.check_stop();
+    engine_.read_checked(sensor, in_use.reply);
     const double value = condition_reading(condition_in_use);
     const double error = set_point - value;
     size = std::abs(error) <= c.attribute->met_band ? 0.0 : sensor.definition->size(attribute, error);
@@ -794,33 +695,33 @@ void Engine::Impl::feed_forward_filtered(int p, int a, int s, std::size_t attrib
   }
   condition_in_use.moved_along = offset;
   const double level_moved = w.channels->end_cycle(channel);
-  if (options.weighting != Weighting::oracle)
+  if (engine_.options.weighting != Weighting::oracle)
     keep_channel_noise(condition_in_use, w.channels->state(channel).noise);
   show_filter_cycle(in_use);
   w.moved_along[attribute] = posterior - level_moved;  // where the estimate stands from the next prediction
   state.last_pair = p;
-  record_feed_forward(p, a, step != 0.0 ? 1 : 0, now_s() - started_s, state);
+  engine_.record_feed_forward(p, engine_.actuator_slot(*actuator.definition), step != 0.0 ? 1 : 0,
+                              engine_.now_s() - started_s, state);
 }
 
-void Engine::Impl::feed_forward_published(int p, int a, int s, std::size_t attribute, double set_point,
-                                          const Eigen::Isometry3d& X_ws) {
-  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
-  StateSlot& state = state_slots[static_cast<std::size_t>(s)];
+void Engine::Impl::Servo::feed_forward_published(int p, ActuatorSlot& actuator, StateSlot& state,
+                                                 std::size_t attribute, double set_point,
+                                                 const Eigen::Isometry3d& X_world_sensor) {
   State& state_definition = *state.state;
-  ServoPair& pair = pairs[static_cast<std::size_t>(p)];
-  PairWork& w = work[static_cast<std::size_t>(p)];
-  const SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
+  ServoPair& pair = engine_.pairs[static_cast<std::size_t>(p)];
+  PairWork& w = engine_.work[static_cast<std::size_t>(p)];
+  const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(w.sensor)];
   const Sensor& sensor_definition = *sensor.definition;
   const Attribute& attr = sensor_definition.attribute(attribute);
   const std::size_t used[] = {attribute};
   // The correction is applied to the state, so it is referred to the state's origin.
   Pose& X_state = state_definition.current();
   const Eigen::Vector3d p_point = X_state.translation();
-  const Vector6 H = measurement_matrix(sensor_definition, used, X_ws, p_point);
-  const Vector6 K = begin_pair_cycle(pair, &state_definition, sensor, actuator, X_ws, H);
-  const double started_s = now_s();
+  const Vector6 H = measurement_matrix(sensor_definition, used, X_world_sensor, p_point);
+  const Vector6 K = engine_.begin_pair_cycle(pair, &state_definition, sensor, actuator, X_world_sensor, H);
+  const double started_s = engine_.now_s();
   SensorReply reply;
-  read_checked(sensor, reply);
+  engine_.read_checked(sensor, reply);
   const double reading = reply.values[attribute];
   if (attr.range) check_reading_range(sensor.identity, attr.name, reading, attr.range->low, attr.range->high);
   const double error = set_point - reading;
@@ -828,7 +729,7 @@ void Engine::Impl::feed_forward_published(int p, int a, int s, std::size_t attri
   w.readings.clear();
   if (!(std::abs(error) <= attr.met_band)) {
     const double size = sensor_definition.size(attribute, error);
-    const Correction c = world_correction(attr.correction, size, X_ws, p_point);
+    const Correction c = world_correction(attr.correction, size, X_world_sensor, p_point);
     const Vector6 D = K.cwiseProduct(c.vector());  // model.md §7: X ← X + K ⊙ c
     X_state = finite_estimate(state_definition, X_state + Correction(D), "the feed-forward correction");
     w.moves.push_back(D);
@@ -837,20 +738,10 @@ void Engine::Impl::feed_forward_published(int p, int a, int s, std::size_t attri
     w.readings.push_back(Vector6::Zero());  // met: the reading found no error
   }
   const CycleEstimate estimate = pair.filter.end_cycle(w.moves, w.readings);
-  split_noise(p, estimate, X_ws);
+  engine_.split_noise(p, estimate, X_world_sensor);
   state.last_pair = p;
-  record_feed_forward(p, a, static_cast<int>(w.moves.size()), now_s() - started_s, state);
-}
-
-void Engine::Impl::record_feed_forward(int p, int a, int moves, double servo_time_s, StateSlot& state) {
-  // The record's error is the corrected estimate's (the actuator did not move).
-  const ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
-  error_reference = difference(Pose::from_transform(actuator.X_world_actuator), state.state->current());
-  struct Reset {
-    std::optional<Correction>& reference;
-    ~Reset() { reference.reset(); }
-  } reset{error_reference};
-  record_cycle(p, a, moves, servo_time_s, fine_speed(state, state.state->departure()));
+  engine_.record_feed_forward(p, engine_.actuator_slot(*actuator.definition),
+                              static_cast<int>(w.moves.size()), engine_.now_s() - started_s, state);
 }
 
 }  // namespace slp

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "runtime/engine_impl.hpp"
+#include "runtime/servo.hpp"
 #include "runtime/speed.hpp"
 
 namespace slp {
@@ -86,8 +87,6 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
         ServoError::Kind::invalid_request,
         fmt::format("a straight move to `{}` needs at least 1 step, not {}", state.state->name(), steps));
   }
-  const int a = static_cast<int>(&actuator - actuators.data());
-  const int s = state_slot(*state.state);
   State& target = *state.state;
   if (simulation) simulation->working_at(actuator.identity.name, target.name());
   ensure_pose(actuator);
@@ -121,7 +120,8 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
         std::optional<Correction>& offset;
         ~Reset() { offset.reset(); }
       } reset{error_reference};
-      found_by_filter = run_servo(a, s, conditions, actuator.preset_speed, node == 1, node == steps);
+      found_by_filter =
+          servo->run(actuator, &state, conditions, actuator.preset_speed, {node == 1, node == steps});
     }
   }
   actuator.last_state = &target;

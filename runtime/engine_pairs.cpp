@@ -1,0 +1,154 @@
+// The pairs' bookkeeping the servo and feed-forward share with the engine: §8's gain at the start of
+// a published cycle, the noise split of §9.5 with its alarms (§11), the record of every cycle, and
+// the long-term feedback of §10 after a servo at a state.
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "runtime/engine_impl.hpp"
+#include "runtime/noise.hpp"
+#include "runtime/servo.hpp"
+
+namespace slp {
+
+const Vector6& Engine::Impl::begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
+                                              const ActuatorSlot& actuator, const Eigen::Isometry3d& X_ws,
+                                              const Vector6& H) {
+  if (options.weighting != Weighting::oracle) return pair.filter.begin_cycle(H);
+  // The true u and v, shaped as the estimates are (model.md §8): v in the world frame plus, for a
+  // dynamic sensor, the actuator noise. Without a simulator there is no truth to use: the pair's
+  // own values stand in.
+  Vector6 u = pair.filter.system_noise();
+  Vector6 v = pair.filter.measurement_noise();
+  // An (actuator, sensor) pair has no state; the truth of the sensor and actuator does not depend
+  // on which state is asked for, so any state will do.
+  const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
+  if (simulation && any_state) {
+    const TrueNoise truth =
+        simulation->true_noise(any_state->name(), sensor.definition->name(), actuator.identity.name);
+    u = state ? truth.system_variance : truth.actuator;
+    v = initial_measurement_noise(X_ws.linear(), truth.measurement,
+                                  sensor.is_static ? Vector6::Zero() : truth.actuator);
+  }
+  return pair.filter.begin_cycle(H, u, v);
+}
+
+void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen::Isometry3d& X_ws) {
+  const PairWork& w = work[static_cast<std::size_t>(p)];
+  const ServoPair& pair = pairs[static_cast<std::size_t>(p)];
+  SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
+  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(actuator_slot(*pair.actuator))];
+  StateSlot* state = w.state >= 0 ? &state_slots[static_cast<std::size_t>(w.state)] : nullptr;
+  if (estimate.estimated.isZero(0.0)) return;  // nothing was re-estimated (no moves, unity, oracle)
+
+  const Vector6& v_hat = pair.filter.measurement_noise();
+  const Vector6& u_hat = pair.filter.system_noise();
+  const Eigen::Matrix3d& R_ws = X_ws.linear();
+  const Vector6 f_world = noise_to_frame(R_ws, sensor.noise);
+  Vector6 f_after;
+  if (sensor.is_static) {
+    // model.md §9.5, static sensor: the actuator's noise is part of the system noise.
+    const Vector6 u_state = state ? state->noise : Vector6::Zero();
+    const StaticNoise after =
+        split_static(v_hat, u_hat, {f_world, actuator.noise, u_state}, estimate.estimated);
+    f_after = after.sensor;
+    actuator.noise = after.actuator;
+    if (state) state->noise = after.state;
+  } else {
+    const SensorActuatorNoise after = split_dynamic(v_hat, {f_world, actuator.noise}, estimate.estimated);
+    f_after = after.sensor;
+    actuator.noise = after.actuator;
+    // The system noise of a state measured by a dynamic sensor is the pair's û.
+    if (state) {
+      for (int i = 0; i < 6; ++i) {
+        if (estimate.estimated[i] != 0.0) state->noise[i] = u_hat[i];
+      }
+    }
+  }
+  sensor.noise = noise_to_frame(R_ws.transpose(), f_after);
+
+  // model.md §11: once per crossing of alarm_factor × the initial value.
+  const double factor = options.alarm_factor;
+  sensor.watch.check(sensor.noise, factor, [&](int i) {
+    raise_alarm(Alarm::Kind::sensor, sensor.definition->name(), i, sensor.noise[i],
+                sensor.watch.initial()[i]);
+  });
+  actuator.watch.check(actuator.noise, factor, [&](int i) {
+    raise_alarm(Alarm::Kind::actuator, actuator.definition->name(), i, actuator.noise[i],
+                actuator.watch.initial()[i]);
+  });
+  if (state) {
+    state->watch.check(state->noise, factor, [&](int i) {
+      raise_alarm(Alarm::Kind::state, state->state->name(), i, state->noise[i], state->watch.initial()[i]);
+    });
+  }
+}
+
+void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_s, double speed_in) {
+  ServoPair& pair = pairs[static_cast<std::size_t>(p)];
+  PairWork& w = work[static_cast<std::size_t>(p)];
+  w.cycles += 1;
+  ServoRecord record;
+  record.program_cycle = program_cycle;
+  record.pair_cycle = w.cycles;
+  record.state = pair.state;
+  record.actuator = actuators[static_cast<std::size_t>(a)].definition;
+  record.sensor = pair.sensor;
+  record.iterations = iterations;
+  record.servo_time_s = servo_time_s;
+  record.speed_in = speed_in;
+  record.speed_out = w.state >= 0
+                         ? fine_speed(state_slots[static_cast<std::size_t>(w.state)], pair.state->departure())
+                         : 100.0;
+  record.gain = pair.filter.gain();
+  record.covariance = pair.filter.covariance();
+  record.measurement_noise = pair.filter.measurement_noise();
+  record.system_noise = pair.filter.system_noise();
+  record.mean_system_error = pair.filter.mean_system_error();
+  if (simulation && pair.state) {
+    record.error = simulation->true_error(record.actuator->name(), pair.state->name());
+    if (error_reference) *record.error -= error_reference->vector();
+  }
+
+  PairStatistics& stats = pair.statistics;
+  stats.cycles += 1;
+  stats.iterations_total += iterations;
+  stats.iterations_max = std::max(stats.iterations_max, iterations);
+  stats.servo_time_total_s += servo_time_s;
+  stats.servo_time_max_s = std::max(stats.servo_time_max_s, servo_time_s);
+  if (record.error) {
+    stats.error_samples += 1;
+    stats.error_sum_squares += record.error->cwiseProduct(*record.error);
+    stats.error_max_abs = stats.error_max_abs.cwiseMax(record.error->cwiseAbs());
+  }
+  if (observer) observer->servo_cycle(record);
+}
+
+void Engine::Impl::long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found) {
+  // model.md §10: what the servo found (X_start plus its moves) goes into the state's current value
+  // (the working copy while indexing, §12). r̂ for the thesis rule: each pair's in the components it
+  // measures.
+  const Vector6 r_hat = servo->mean_system_error(*state.state);
+  if (uses_state_filter()) {
+    // The state filter has already worked out the next cycle's prediction (end_filter_cycle).
+    state.state->current() = finite_estimate(*state.state, X_start + found, "the state filter");
+    return;
+  }
+  const Pose X_found = X_start + found;
+  state.state->current() = finite_estimate(
+      *state.state, state.feedback.next_estimate(X_start, X_found, r_hat), "long-term feedback");
+}
+
+void Engine::Impl::record_feed_forward(int p, int a, int moves, double servo_time_s, StateSlot& state) {
+  // The record's error is the corrected estimate's (the actuator did not move).
+  const ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
+  error_reference = difference(Pose::from_transform(actuator.X_world_actuator), state.state->current());
+  struct Reset {
+    std::optional<Correction>& reference;
+    ~Reset() { reference.reset(); }
+  } reset{error_reference};
+  record_cycle(p, a, moves, servo_time_s, fine_speed(state, state.state->departure()));
+}
+
+}  // namespace slp

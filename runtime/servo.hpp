@@ -1,0 +1,121 @@
+#pragma once
+// The servo (model.md §5, §6) and feed-forward (§7): what runs when a statement says which sensor
+// readings must hold at an actuator's pose. Internal to the engine (engine_impl.hpp owns one).
+//
+// A servo is one cycle of every (state, sensor) pair its conditions name, in three parts:
+//  - set_up:  each condition's sensor and attribute, the pair of (state, sensor), the world
+//             correction a unit of the attribute asks for at the start pose (§2, §6), and the start
+//             of each pair's cycle: the state filter's channels (state_filter.hpp; the default and
+//             oracle), or §8's gain (the published weighting);
+//  - iterate: read every sensor, turn each condition's error into its world correction, weight it
+//             (the channel's gain for the whole six-vector, or K ⊙ c as published) and move by the
+//             sum, until every condition is met or the move falls within tolerance or resolution;
+//  - finish:  after the filter's confirming reading at the stopped pose, the end of each pair's
+//             cycle (the filter's level, drift and noises, or §8–§9.5), the records.
+// A straight line's nodes are one cycle of the filter (Span): the first node begins it, the last
+// ends it. Allocation-free once the first servos have sized its buffers.
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "runtime/engine_impl.hpp"
+
+namespace slp {
+
+class Engine::Impl::Servo {
+ public:
+  explicit Servo(Impl& engine) : engine_(engine) {}
+
+  // Which part of a filter cycle a servo is: the whole of it at a state, or a line's node.
+  struct Span {
+    bool begins;
+    bool ends;
+  };
+  // The servo at the actuator's current pose. `state` is null for an (actuator, sensor) pair.
+  // Returns what it found for the state's estimate: the filter's move of the level, or (published)
+  // the mean of the readings referred to the start pose in the measured components.
+  Correction run(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
+                 double speed_in, Span span = {true, true});
+  // §7: one reading of `attribute` corrects the state's estimate; nothing moves.
+  void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
+                    const Actuator* actuator);
+  // After run(), for the published long-term feedback (§10): r̂ of the state's pairs in the servo,
+  // each in the components it measures.
+  Vector6 mean_system_error(const State& state) const;
+
+ private:
+  // One condition of the servo being run.
+  struct Condition {
+    const ServoCondition* condition = nullptr;
+    int sensor_slot = -1;
+    int in_use = -1;  // its sensor's entry in sensors_in_use_
+    const Attribute* attribute = nullptr;
+    bool translating = false;              // q = 0: the world correction is R_world_sensor · (m p)
+    Vector6 unit = Vector6::Zero();        // the world correction of one unit of move at the start (§6)
+    Vector6 touched = Vector6::Zero();     // the components it constrains
+    Vector6 correction = Vector6::Zero();  // c of this iteration
+    Vector6 move = Vector6::Zero();        // the weighted correction
+    bool met = false;
+    // The state filter: the gain of the last reading and how far the cycle's moves have gone along
+    // `unit`, in the attribute's move units.
+    double gain = 1.0;
+    double moved_along = 0.0;
+    int channel() const { return static_cast<int>(condition->attribute); }
+  };
+
+  // A sensor the servo reads, with its pair.
+  struct SensorInUse {
+    int pair = -1;
+    int sensor_slot = -1;
+    const Eigen::Isometry3d* X_actuator_sensor = nullptr;  // null: a static sensor
+    Eigen::Isometry3d X_world_sensor = Eigen::Isometry3d::Identity();
+    SensorReply reply;
+    Vector6 H = Vector6::Zero();      // the components its conditions measure (§2)
+    Vector6 gain = Vector6::Zero();   // §8's K (published weighting)
+    Vector6 moved = Vector6::Zero();  // H ⊙ (D₁ + … + Dⱼ): the moves of this cycle so far
+  };
+
+  // ---- The three parts of run().
+  void set_up(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
+              Span span);
+  int iterate(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions);
+  Correction finish(ActuatorSlot& actuator, StateSlot* state, int moves, double servo_time_s, double speed_in,
+                    Span span);
+
+  // ---- The state filter's side.
+  // A channel's noises: from the estimates (the definitions' values, then what was learned) or, in
+  // oracle weighting, the simulator's truth.
+  ChannelNoise channel_noise(const Condition& c, const ActuatorSlot& actuator, const State* state,
+                             bool truth);
+  void begin_filter_cycle(const SensorInUse& in_use, const ActuatorSlot& actuator, const State* state,
+                          bool begins);
+  void confirming_reading();
+  Vector6 end_filter_cycle(const SensorInUse& in_use);
+  void keep_filter_cycle(const SensorInUse& in_use);  // a line's node: the moves so far, for the next
+  void show_filter_cycle(const SensorInUse& in_use);  // the channels as K, P, u, v for the records
+  void keep_channel_noise(const Condition& c, const ChannelNoise& estimate);  // into the estimates (§11)
+
+  // ---- Readings.
+  // The condition's attribute in its sensor's latest reply; §11: refused at the edge of the range.
+  double condition_reading(const Condition& c) const;
+  void record_readings();  // published: y of this iteration for every pair (PairWork::readings)
+  int index_of(const SensorInUse& in_use) const { return static_cast<int>(&in_use - sensors_in_use_.data()); }
+
+  // ---- Feed-forward, with the state filter and as published.
+  void feed_forward_filtered(int pair, ActuatorSlot& actuator, StateSlot& state, std::size_t attribute,
+                             double set_point, const Eigen::Isometry3d& X_world_sensor);
+  void feed_forward_published(int pair, ActuatorSlot& actuator, StateSlot& state, std::size_t attribute,
+                              double set_point, const Eigen::Isometry3d& X_world_sensor);
+
+  Impl& engine_;
+  // Buffers of the servo being run, kept between servos so that a servo allocates nothing.
+  std::vector<Condition> conditions_;
+  std::vector<SensorInUse> sensors_in_use_;
+  std::vector<Vector6> scratch_unit_, scratch_moves_, scratch_touched_;
+  Vector6 measured_ = Vector6::Zero();  // the components any sensor of the servo measures
+  bool orthogonal_ = true;              // its conditions' corrections are independent (§6)
+};
+
+}  // namespace slp
