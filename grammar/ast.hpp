@@ -345,6 +345,11 @@ struct Statement {
 
 struct Program {
   Block statements;
+  // When the parser reported a syntax error: the variables (lower-case keys) of every LET and FOR
+  // it read, those of the statements it had to leave out of `statements` among them. The checks
+  // count them as assigned, so that a LET with a mistake is not reported again at every use of its
+  // variable (language.md, *Errors*).
+  std::vector<std::string> unparsed_assignments;
 };
 
 // --- Helpers ------------------------------------------------------------------------------------

@@ -132,11 +132,17 @@ void render_line(std::string_view line, std::size_t caret, std::size_t end, std:
   out += '\n';
 }
 
+const SourceFile* file_of(const SourceRange& range, const SourceMap& sources) {
+  const SourceFile* file = range.file ? sources.find(*range.file) : nullptr;
+  if (!file || (range.begin.line >= 1 && !file->has_line(range.begin.line))) return nullptr;  // past the end
+  return file;
+}
+
 void render_one(const Diagnostic& d, const SourceMap& sources, std::string& out) {
   out += fmt::format("{}:{}:{}: {}: {}\n", printable(d.range.file_name()), d.range.begin.line,
-                     d.range.begin.column, severity_name(d.severity), message_text(d.message));
-  const SourceFile* file = d.range.file ? sources.find(*d.range.file) : nullptr;
-  if (!file || (d.range.begin.line >= 1 && !file->has_line(d.range.begin.line))) return;  // past the end
+                     character_column(d.range, sources), severity_name(d.severity), message_text(d.message));
+  const SourceFile* file = file_of(d.range, sources);
+  if (!file) return;
   const std::string_view line = file->line(d.range.begin.line);
   const auto caret = static_cast<std::size_t>(std::max(d.range.begin.column, 1) - 1);
   const bool long_range =
@@ -146,6 +152,22 @@ void render_one(const Diagnostic& d, const SourceMap& sources, std::string& out)
 }
 
 }  // namespace
+
+int character_column(std::string_view line, int byte_column) {
+  const std::size_t bytes = std::min(static_cast<std::size_t>(std::max(byte_column, 1) - 1), line.size());
+  int column = 1;
+  for (std::size_t at = 0; at < bytes; ++column) {
+    const Utf8Character c = utf8_character_at(line, at);
+    at += c.length == 0 ? 1 : c.length;
+  }
+  return column + std::max(byte_column - 1 - static_cast<int>(line.size()), 0);
+}
+
+int character_column(const SourceRange& range, const SourceMap& sources) {
+  const SourceFile* file = file_of(range, sources);
+  if (!file) return range.begin.column;
+  return character_column(file->line(range.begin.line), range.begin.column);
+}
 
 std::string printable(std::string_view text) {
   std::string out;

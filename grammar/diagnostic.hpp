@@ -30,6 +30,14 @@ bool has_errors(const std::vector<Diagnostic>& diagnostics);
 // `...` marking each cut end; bytes are escaped as in printable() (a tab is kept).
 std::string render(const Diagnostic& diagnostic, const SourceMap& sources);
 
+// The column a message prints for the byte column `byte_column` of `line` (SourcePosition counts
+// bytes): characters, so that `LET länge` reports the `=` at column 11, not 12. A UTF-8 sequence
+// counts one, as does each byte of none; past the end of the line each byte counts one.
+int character_column(std::string_view line, int byte_column);
+// The same for the beginning of `range`, its line looked up in `sources` (the byte column when the
+// file is not there).
+int character_column(const SourceRange& range, const SourceMap& sources);
+
 // Text from a source as a message shows it (commands.md, *Diagnostics*): each byte of a control
 // character (tab and line break included), DEL, a C1 control, an invisible or direction-changing
 // format character (U+200B-U+200F, U+2028-U+202E, U+2060-U+2069, U+FEFF), and each byte that

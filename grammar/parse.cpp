@@ -329,6 +329,21 @@ struct action<r::variable_is_not_keyword> : keyword_name_check<variable_check> {
 template <>
 struct action<r::task_is_not_keyword> : keyword_name_check<task_check> {};
 
+// A LET or FOR variable, remembered whether or not its statement parses (ast.hpp, Program); not
+// when the name runs on into a character outside ASCII (`LET länge`: the name is not `l`).
+struct remember_assignment {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    const std::size_t after = b.offset(in.end());
+    if (after < b.text().size() && static_cast<unsigned char>(b.text()[after]) >= 0x80) return;
+    b.assigned_names.push_back(b.names.back().key);
+  }
+};
+template <>
+struct action<r::let_variable> : remember_assignment {};
+template <>
+struct action<r::for_variable> : remember_assignment {};
+
 template <>
 struct action<r::condition> {
   static void apply0(ProgramBuilder& b) {
@@ -580,8 +595,14 @@ struct action<r::print_expression> {
 template <typename Build>
 struct block_statement_action {
   static void apply0(ProgramBuilder& b) {
-    if (b.frame().flags & ProgramBuilder::broken)
-      return;  // the header's error is reported; the control drops the rest
+    if (b.frame().flags & ProgramBuilder::broken) {
+      // The header's error is reported and the control drops the statement; its bodies' statements
+      // stay, in its place, so that the checks still see them (a name misspelt in the body).
+      for (Block& body : take_since(b.done_blocks, b.frame().done_blocks)) {
+        for (Statement& s : body) b.orphans.push_back(std::move(s));
+      }
+      return;
+    }
     Pieces pieces(b);
     std::vector<Block> bodies = take_since(b.done_blocks, pieces.frame.done_blocks);
     Build::build(pieces, bodies, b.finish<typename Build::Node>());
@@ -671,7 +692,55 @@ struct action<r::missing<Closer>> {
     }
     b.report(found.begin, found.end,
              fmt::format("`{}` at {}:{} has no `END {}`", Closer::opener, opener.begin.line,
-                         opener.begin.column, Closer::opener));
+                         character_column(b.text().substr(b.frame().begin -
+                                                          static_cast<std::size_t>(opener.begin.column - 1)),
+                                          opener.begin.column),
+                         Closer::opener));
+  }
+};
+
+template <typename Closer>
+struct action<r::joined_end<Closer>> {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    b.report(begin_of(in, b), end_of(in, b),
+             fmt::format("`{}` is written `END {}`, two words",
+                         in.string_view().substr(0, end_of(in, b) - begin_of(in, b)), Closer::opener));
+  }
+};
+
+template <typename Opener>
+struct stray_do_action {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    b.report(begin_of(in, b), end_of(in, b),
+             fmt::format("`{}` takes no `DO`: its body begins on the next line", Opener::spelling));
+  }
+};
+template <>
+struct action<r::while_do> : stray_do_action<r::kw_while> {};
+template <>
+struct action<r::for_do> : stray_do_action<r::kw_for> {};
+
+// `1 < x < 3`: the two comparisons are on the stack as `(1 < x) < 3`.
+template <>
+struct action<r::chained_comparison> {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    const auto& outer = std::get<BinaryExpression>(b.expressions.back().node);
+    const auto& inner = std::get<BinaryExpression>(outer.left->node);
+    const auto text = [&b](std::size_t begin, std::size_t end) {
+      return b.text().substr(begin, end - begin);
+    };
+    const std::string_view first =
+        text(b.offset_at(inner.left->range.begin), b.offset_at(inner.right->range.end));
+    const std::string_view middle =
+        text(b.offset_at(inner.right->range.begin), b.offset_at(inner.right->range.end));
+    const std::string_view second = text(begin_of(in, b), end_of(in, b));
+    const std::size_t at = begin_of(in, b);
+    b.report(at, at + (second.size() > 1 && (second[1] == '=' || second[1] == '>') ? 2 : 1),
+             fmt::format("comparisons do not chain; write `{} AND {} {}`", first, middle, second));
+    throw r::syntax_error{};
   }
 };
 
@@ -782,6 +851,8 @@ struct control<r::statement> : pegtl::normal<r::statement> {
   static void success(const ParseInput& /*in*/, ProgramBuilder& b) {
     if (b.frame().flags & ProgramBuilder::broken) {
       b.restore_frame();
+      for (Statement& s : b.orphans) b.statements.push_back(std::move(s));
+      b.orphans.clear();
     } else {
       b.close_frame();
     }
@@ -846,7 +917,13 @@ ParseResult parse(const SourceFile& source) {
                      around == 1 ? std::string("the block around it has no `END` either")
                                  : fmt::format("the {} blocks around it have no `END` either", around));
   }
-  ParseResult result{Program{builder.take_program()}, builder.take_diagnostics(), false};
+  ParseResult result{Program{builder.take_program(), {}}, builder.take_diagnostics(), false};
+  if (!result.diagnostics.empty()) {
+    std::sort(builder.assigned_names.begin(), builder.assigned_names.end());
+    builder.assigned_names.erase(std::unique(builder.assigned_names.begin(), builder.assigned_names.end()),
+                                 builder.assigned_names.end());
+    result.program.unparsed_assignments = std::move(builder.assigned_names);
+  }
   const std::string_view text = source.text();
   const std::string_view last = program_messages::previous_token(text, text.size());
   const bool continued = last == "," || last == "(" || lower_case(last) == "and";

@@ -92,7 +92,20 @@ void ProgramBuilder::report_expected(std::string_view message, std::string_view 
     return;
   }
   const program_messages::TokenSpan span = program_messages::token_at(text_, offset);
+  if (span.end > span.begin && static_cast<unsigned char>(text_[span.begin]) >= 0x80 &&
+      report_not_ascii(span.begin)) {
+    return;
+  }
   report(span.begin, span.end, program_messages::fill(message, keyword, text_, offset));
+}
+
+bool ProgramBuilder::report_not_ascii(std::size_t at) {
+  // language.md, *Names*: outside strings and comments a program is ASCII. The parser stops at the
+  // first other character; say what it is rather than what the rule expected in its place.
+  const program_messages::NotAscii found = program_messages::describe_not_ascii(text_, at);
+  if (found.message.empty()) return false;
+  report(found.begin, found.end, found.message);
+  return true;
 }
 
 void ProgramBuilder::report_not_a_statement(std::size_t offset) {

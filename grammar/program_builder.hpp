@@ -52,6 +52,10 @@ class ProgramBuilder {
     }
     return position_elsewhere(offset);
   }
+  // The byte offset of a position already handed out by position() (its line has been read).
+  std::size_t offset_at(SourcePosition p) const {
+    return line_starts_[static_cast<std::size_t>(p.line - 1)] + static_cast<std::size_t>(p.column - 1);
+  }
   // Pushes the name spelled by text_[begin, end) onto `names`.
   void push_name(std::size_t begin, std::size_t end);
   // Pushes an expression of `range` onto `expressions`, its node still to be set.
@@ -64,6 +68,9 @@ class ProgramBuilder {
   // name was left out and the keyword read as the name, and the message says so.
   void report_expected(std::string_view message, std::string_view keyword, std::size_t offset,
                        std::string_view word = {});
+  // A character outside ASCII at byte `at`, where the grammar stops: one error that says so (a
+  // letter in a name, a dash for `-`, a typographic quote); false when it is none of those.
+  bool report_not_ascii(std::size_t at);
   // A missing statement: also suggests the nearest statement keyword.
   void report_not_a_statement(std::size_t offset);
   std::size_t diagnostic_count() const { return diagnostics_.size(); }
@@ -107,9 +114,11 @@ class ProgramBuilder {
   // The statements of the program and of the bodies being read, one stack so that a block is
   // allocated once, at its exact size, when it ends.
   std::vector<Statement> statements;
-  std::vector<std::size_t> body_marks;  // statements.size() where each open body began
-  std::vector<Block> done_blocks;       // bodies read, waiting for their statement
-  std::size_t statement_end = 0;        // byte offset where the last statement's text ended
+  std::vector<std::size_t> body_marks;      // statements.size() where each open body began
+  std::vector<Block> done_blocks;           // bodies read, waiting for their statement
+  std::size_t statement_end = 0;            // byte offset where the last statement's text ended
+  std::vector<std::string> assigned_names;  // every LET and FOR variable read, parsed or not
+  std::vector<Statement> orphans;  // the body of a block whose header failed, on the way to its place
   int expression_depth = 0;
   int block_depth = 0;
   int blocks_open_at_end = 0;                // blocks still open when the text ended

@@ -4,6 +4,10 @@
 #include <array>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "grammar/source.hpp"
+
 namespace slp::program_messages {
 
 namespace {
@@ -152,13 +156,144 @@ std::string fill(std::string_view message, std::string_view keyword, std::string
   return out;
 }
 
+namespace {
+
+// The characters typed for an ASCII one, by word processors and keyboard layouts.
+struct LookAlike {
+  char32_t code_point;
+  std::string_view what;   // "an en dash"
+  std::string_view ascii;  // "-"
+};
+constexpr std::array<LookAlike, 19> look_alikes = {{
+    {0x2010, "a hyphen", "-"},
+    {0x2011, "a non-breaking hyphen", "-"},
+    {0x2012, "a figure dash", "-"},
+    {0x2013, "an en dash", "-"},
+    {0x2014, "an em dash", "-"},
+    {0x2015, "a horizontal bar", "-"},
+    {0x2212, "the Unicode minus sign", "-"},
+    {0xFE63, "a small hyphen-minus", "-"},
+    {0xFF0D, "a full-width hyphen-minus", "-"},
+    {0x201C, "a typographic quote", "\""},
+    {0x201D, "a typographic quote", "\""},
+    {0x201E, "a typographic quote", "\""},
+    {0x00AB, "a guillemet", "\""},
+    {0x00BB, "a guillemet", "\""},
+    {0x00D7, "the multiplication sign", "*"},
+    {0x00F7, "the division sign", "/"},
+    {0x2264, "the sign less-than or equal", "<="},
+    {0x2265, "the sign greater-than or equal", ">="},
+    {0x2260, "the sign not equal", "<>"},
+}};
+
+const LookAlike* look_alike(char32_t c) {
+  for (const LookAlike& l : look_alikes) {
+    if (l.code_point == c) return &l;
+  }
+  return nullptr;
+}
+
+// Shown escaped by messages (diagnostic.cpp): left to the parser's own message.
+bool shown_escaped(char32_t c) {
+  return c <= 0x9F || (c >= 0x200B && c <= 0x200F) || (c >= 0x2028 && c <= 0x202E) ||
+         (c >= 0x2060 && c <= 0x2069) || c == 0xFEFF;
+}
+
+// A character that may be meant as a letter of a name: not punctuation, a symbol or a space of
+// the Latin-1 supplement or of the General Punctuation to Miscellaneous Symbols blocks.
+bool letter_like(char32_t c) {
+  if (c >= 0xA0 && c <= 0xBF) return false;
+  if (c >= 0x2000 && c <= 0x2BFF) return false;
+  if (c >= 0x3000 && c <= 0x303F) return false;
+  return !look_alike(c) && !shown_escaped(c);
+}
+
+// The character at `at` when it is a letter-like one outside ASCII, else none.
+Utf8Character non_ascii_letter(std::string_view text, std::size_t at) {
+  const Utf8Character c = utf8_character_at(text, at);
+  if (c.length == 0 || c.code_point < 0x80 || !letter_like(c.code_point)) return {};
+  return c;
+}
+
+}  // namespace
+
+NotAscii describe_not_ascii(std::string_view text, std::size_t at) {
+  NotAscii out;
+  const Utf8Character c = utf8_character_at(text, at);
+  if (c.length == 0 || c.code_point < 0x80 || shown_escaped(c.code_point)) return out;
+  const std::string_view written = text.substr(at, c.length);
+  out.begin = at;
+  out.end = at + c.length;
+  if (const LookAlike* l = look_alike(c.code_point)) {
+    out.message = fmt::format("`{}` is {}, not `{}`; write `{}`", written, l->what, l->ascii, l->ascii);
+    return out;
+  }
+  if (c.code_point == 0xA0 || c.code_point == 0x202F || (c.code_point >= 0x2000 && c.code_point <= 0x200A)) {
+    out.message = "a no-break or other Unicode space stands here; write an ordinary space";
+    return out;
+  }
+  if (!letter_like(c.code_point)) {
+    out.message = fmt::format(
+        "`{}` is not allowed here: outside strings and comments a program is written in "
+        "ASCII",
+        written);
+    return out;
+  }
+  // A letter: the word it stands in is a name (or meant as one).
+  std::size_t begin = at;
+  while (begin > 0) {
+    if (is_name_char(text[begin - 1])) {
+      --begin;
+      continue;
+    }
+    std::size_t back = begin - 1;  // the first byte of the character before, if it is a letter
+    while (back > 0 && begin - back < 4 && (static_cast<unsigned char>(text[back]) & 0xC0) == 0x80) --back;
+    const Utf8Character before = non_ascii_letter(text, back);
+    if (before.length == 0 || back + before.length != begin) break;
+    begin = back;
+  }
+  std::size_t end = at;
+  while (end < text.size()) {
+    if (is_name_char(text[end]) ||
+        ((text[end] == '-' || text[end] == '.') && end + 1 < text.size() && is_name_char(text[end + 1]))) {
+      ++end;
+      continue;
+    }
+    const Utf8Character next = non_ascii_letter(text, end);
+    if (next.length == 0) break;
+    end += next.length;
+  }
+  const std::string_view word = text.substr(begin, end - begin);
+  out.end = end;
+  out.message =
+      word == written
+          ? fmt::format("names are ASCII letters, digits, underscores, `-` and `.`; `{}` is not allowed",
+                        written)
+          : fmt::format(
+                "names are ASCII letters, digits, underscores, `-` and `.`; `{}` in `{}` is not allowed",
+                written, word);
+  return out;
+}
+
 std::string_view nearest_statement_keyword(std::string_view word) {
   static constexpr std::array<std::string_view, 23> statement_keywords = {
       "MOVE",       "LET",     "PRINT",     "IF",    "FOR",      "REPEAT", "WHILE", "FEED-FORWARD",
       "WAIT",       "PERFORM", "TASK",      "TEACH", "DEFINE",   "SHIFT",  "INDEX", "SET",
       "INITIALIZE", "HALT",    "EMERGENCY", "ABORT", "SIMULATE", "USE",    "END"};
+  // Closers as other languages write them, without the space: `ENDIF` is `END IF`, not `END`.
+  static constexpr std::array<std::string_view, 7> two_words = {
+      "END IF", "END REPEAT", "END FOR", "END WHILE", "END TASK", "END INDEXING", "ELSE IF"};
   std::string_view best;
   std::size_t best_distance = word.size() <= 4 ? 2 : 3;  // at most 1 edit for short words, 2 otherwise
+  for (const std::string_view keyword : two_words) {
+    std::string joined(keyword);
+    joined.erase(joined.find(' '), 1);
+    const std::size_t distance = edit_distance(word, joined);
+    if (distance < best_distance) {
+      best = keyword;
+      best_distance = distance;
+    }
+  }
   for (const std::string_view keyword : statement_keywords) {
     const std::size_t distance = edit_distance(word, keyword);
     if (distance < best_distance) {

@@ -61,6 +61,7 @@ template <> inline constexpr std::string_view expected<r::sensor_name> = "expect
 template <> inline constexpr std::string_view expected<r::attribute_name> = "expected an attribute's name after `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::index_name> = "expected the offset state's name after `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::variable_name> = "expected a variable's name after `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::let_variable> = "expected a variable's name after `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::for_variable> = "expected a variable's name after `FOR`, found {found}";
 template <> inline constexpr std::string_view expected<r::task_name> = "expected a task's name after `{prev}`, found {found}";
 
@@ -128,6 +129,19 @@ TokenSpan token_at(std::string_view text, std::size_t offset);
 std::string describe_found(std::string_view text, std::size_t offset);
 // The token before `offset` as written, across blanks, line breaks and comments; empty at the start.
 std::string_view previous_token(std::string_view text, std::size_t offset);
+
+// What the parser says when it stops at a character outside ASCII, at byte `at` (language.md,
+// *Names*): a letter in or as a name ("names are ASCII letters, ..."), a dash, a typographic quote,
+// `×`, `≤`, a no-break space and the like for their ASCII spelling, any other character as not
+// allowed outside strings and comments. The range is the whole word for a name, else the
+// character. An empty message for a byte of no UTF-8 sequence and for a character messages show
+// escaped (those keep the parser's own message, which quotes them as `\xHH`).
+struct NotAscii {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+  std::string message;
+};
+NotAscii describe_not_ascii(std::string_view text, std::size_t at);
 
 // The statement keyword nearest to `word` (e.g. `MOVE` for `MOVEE`), or empty when none is close.
 std::string_view nearest_statement_keyword(std::string_view word);

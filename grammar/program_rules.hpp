@@ -209,7 +209,9 @@ struct greater_tail : seq<one<'>'>, blanks, must<greater_operand>> {};
 struct equal_tail : seq<one<'='>, blanks, must<equal_operand>> {};
 struct comparison_tail
     : sor<less_equal_tail, not_equal_tail, less_tail, greater_equal_tail, greater_tail, equal_tail> {};
-struct comparison : seq<arith, opt<comparison_tail>> {};
+// `1 < x < 3`: comparisons do not chain (language.md); its action says how to write it.
+struct chained_comparison : seq<comparison_tail> {};
+struct comparison : seq<arith, opt<comparison_tail, opt<chained_comparison>>> {};
 
 struct not_operand : seq<not_test> {};
 struct negated_test : seq<kw_not, must<not_operand>> {};
@@ -234,22 +236,36 @@ struct vector : seq<vector_literal> {};
 
 // --- Statement ends and block closers -----------------------------------------------------------
 
+// `ENDIF` and the like, as other languages spell them: read as the closer, with an error that
+// says how SLP spells it (so the block still ends there and nothing else is reported).
+struct kw_endif : keyword<TAO_PEGTL_ISTRING("endif")> {};
+struct kw_endrepeat : keyword<TAO_PEGTL_ISTRING("endrepeat")> {};
+struct kw_endfor : keyword<TAO_PEGTL_ISTRING("endfor")> {};
+struct kw_endwhile : keyword<TAO_PEGTL_ISTRING("endwhile")> {};
+struct kw_endtask : keyword<TAO_PEGTL_ISTRING("endtask")> {};
+
 struct end_if : seq<kw_end, kw_if> {
   static constexpr std::string_view opener = "IF";
+  using joined = kw_endif;
 };
 struct end_repeat : seq<kw_end, kw_repeat> {
   static constexpr std::string_view opener = "REPEAT";
+  using joined = kw_endrepeat;
 };
 struct end_for : seq<kw_end, kw_for> {
   static constexpr std::string_view opener = "FOR";
+  using joined = kw_endfor;
 };
 struct end_while : seq<kw_end, kw_while> {
   static constexpr std::string_view opener = "WHILE";
+  using joined = kw_endwhile;
 };
 struct end_task : seq<kw_end, kw_task> {
   static constexpr std::string_view opener = "TASK";
+  using joined = kw_endtask;
 };
-struct closer : sor<end_if, end_repeat, end_for, end_while, end_task, kw_else> {};
+struct joined_closer : sor<kw_endif, kw_endrepeat, kw_endfor, kw_endwhile, kw_endtask> {};
+struct closer : sor<end_if, end_repeat, end_for, end_while, end_task, kw_else, joined_closer> {};
 
 // A statement ends at the end of its line or right before a closer on the same line, which
 // allows `IF cycle = 25 THEN SIMULATE ... END IF` (language.md, *Simulation statements*).
@@ -336,8 +352,9 @@ struct emergency_statement : seq<kw_emergency, must<kw_stop>, must<actuator_name
 // --- Values and output --------------------------------------------------------------------------
 
 struct let_equals : seq<one<'='>, blanks> {};  // for the message
+struct let_variable : seq<variable_name> {};   // its action remembers the variable (ast.hpp, Program)
 struct let_statement
-    : seq<kw_let, must<variable_name>, must<let_equals>, must<expression>, must<end_of_statement>> {};
+    : seq<kw_let, must<let_variable>, must<let_equals>, must<expression>, must<end_of_statement>> {};
 
 struct print_string : seq<string_token> {};
 struct print_expression : seq<expression> {};
@@ -411,8 +428,11 @@ struct body : star<body_item> {};  // counted against max_block_depth by the con
 // A block's closer, or an error (that throws nothing) when it is missing: `IF` at 3:1 has no `END IF`.
 template <typename Closer>
 struct missing : success {};
+// `ENDIF` for `END IF`: reported by its action, then read as the closer.
 template <typename Closer>
-struct block_end : seq<blanks, sor<Closer, missing<Closer>>> {};
+struct joined_end : seq<typename Closer::joined> {};
+template <typename Closer>
+struct block_end : seq<blanks, sor<Closer, joined_end<Closer>, missing<Closer>>> {};
 
 // Skips what follows a block's closer on its line when it is not the end of the statement (to the
 // end of the line or to a closer on it); its action marks where the block ends.
@@ -428,6 +448,11 @@ struct skip_after_closer {
 // second, once for each enclosing block (2^depth errors). The block is kept; only `END FOR x`'s
 // `x` is wrong.
 struct block_statement_end : sor<try_catch_type<syntax_error, must<end_of_statement>>, skip_after_closer> {};
+
+// `WHILE n < 3 DO`, `FOR i FROM 1 TO 3 DO`: its action says that SLP has no `DO`; the block is read
+// on as if it were not there.
+struct kw_do : keyword<TAO_PEGTL_ISTRING("do")> {};
+struct stray_do : seq<kw_do, at<sor<end_of_line, closer>>> {};
 
 struct then_keyword : seq<kw_then> {};  // for the message
 struct if_head : seq<must<test>, must<then_keyword>> {};
@@ -446,12 +471,14 @@ struct repeat_statement
 struct for_step : seq<kw_step, must<expression>> {};
 struct for_to : seq<kw_to> {};                                 // for the message
 struct for_variable : seq<not_at<kw_from>, variable_name> {};  // `FOR FROM 1 ...` lacks the variable
+struct for_do : seq<stray_do> {};
 struct for_head : seq<must<for_variable>, must<kw_from>, must<expression>, must<for_to>, must<expression>,
-                      opt<for_step>> {};
+                      opt<for_step>, opt<for_do>> {};
 struct for_statement
     : seq<kw_for, header<for_head>, after_header, body, block_end<end_for>, block_statement_end> {};
 
-struct while_head : seq<must<test>> {};
+struct while_do : seq<stray_do> {};
+struct while_head : seq<must<test>, opt<while_do>> {};
 struct while_statement
     : seq<kw_while, header<while_head>, after_header, body, block_end<end_while>, block_statement_end> {};
 
@@ -534,6 +561,9 @@ inline bool word_is(const char* p, const char* end, std::string_view lower) {
 // Whether a block closer (`END IF`, ..., `ELSE`) starts at `p`.
 inline bool closer_at(const char* p, const char* end) {
   if (word_is(p, end, "else")) return true;
+  for (const std::string_view word : {"endif", "endrepeat", "endfor", "endwhile", "endtask"}) {
+    if (word_is(p, end, word)) return true;
+  }
   if (!word_is(p, end, "end")) return false;
   p += 3;
   while (p != end && (*p == ' ' || *p == '\t')) ++p;

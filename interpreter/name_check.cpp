@@ -67,6 +67,7 @@ class Checker {
   // order of a walk that had collected the definitions first.
   void run(const Program& program) {
     const std::size_t first = diagnostics_.size();
+    variables_.insert(program.unparsed_assignments.begin(), program.unparsed_assignments.end());
     block(program.statements);
     note_unknown_uses();
     resolve_pending(first);

@@ -160,6 +160,12 @@ ChunkScan scan_chunk(std::string_view text) {
       expect = Expect::statement;
       continue;
     }
+    if (w == "endif" || w == "endrepeat" || w == "endfor" || w == "endwhile" || w == "endtask") {
+      // `ENDIF`: an error (it is `END IF`), but the parser ends the block there (program_rules.hpp).
+      scan.open_blocks = std::max(0, scan.open_blocks - 1);
+      expect = Expect::statement;
+      continue;
+    }
     if (w == "else") {
       expect = Expect::after_else;
       continue;

@@ -52,6 +52,21 @@ TEST_CASE("a quoted line shows bytes escaped with the caret under the escape", "
         "          ^~~~\n");
 }
 
+TEST_CASE("columns count characters, so the caret and the column agree after UTF-8 letters", "[diagnostic]") {
+  CHECK(character_column("LET x = 5", 9) == 9);
+  CHECK(character_column("L\xC3\xA4nge = 5", 8) == 7);  // `=` after the two-byte `ä`
+  CHECK(character_column("\xE2\x80\x93 x", 5) == 3);    // after a three-byte en dash
+  CHECK(character_column("a\xff b", 4) == 4);           // a byte of no sequence counts one
+  CHECK(character_column("ab", 5) == 5);                // past the end: a byte a column
+  SourceMap sources;
+  const SourceFile& file = sources.add("utf8.slp", "PRINT \"\xC3\xA4\xC3\xB6\xC3\xBC\", 1 / 0\n");
+  // `/` is byte 18 (column 19 in bytes), the 16th character.
+  CHECK(render(make_error(file.range(18, 19), "division by zero"), sources) ==
+        "utf8.slp:1:16: error: division by zero\n"
+        "PRINT \"\xC3\xA4\xC3\xB6\xC3\xBC\", 1 / 0\n"
+        "               ^\n");
+}
+
 TEST_CASE("a long line is cut around the caret", "[diagnostic]") {
   SourceMap sources;
   const std::string head(1'000, 'a');

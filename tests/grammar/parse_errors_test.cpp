@@ -175,6 +175,25 @@ const std::vector<Rejected> rejected = {
     {"@HALT puma", 1, 1, "expected a statement, found `@`", 1},
     {"move puma too start", 1, 11, "expected `TO`, `ACHIEVING`, `BY` or `STRAIGHT` after the actuator name `puma`, found `too`", 1},
     {"HALT puma # fine\nHALT", 2, 5, "expected an actuator's name after `HALT`, found the end of the file", 1},
+    // Characters outside ASCII (language.md, *Names*): one error that says what the character is.
+    {"LET l\xC3\xA4nge = 5", 1, 6, "names are ASCII letters, digits, underscores, `-` and `.`; `\xC3\xA4` in `l\xC3\xA4nge` is not allowed", 1},
+    {"PRINT gr\xC3\xB6\xC3\x9F" "e", 1, 9, "names are ASCII letters, digits, underscores, `-` and `.`; `\xC3\xB6` in `gr\xC3\xB6\xC3\x9F" "e` is not allowed", 1},
+    {"\xC3\xA4rger = 1", 1, 1, "names are ASCII letters, digits, underscores, `-` and `.`; `\xC3\xA4` in `\xC3\xA4rger` is not allowed", 1},
+    {"MOVE p\xC3\xBCma TO start", 1, 7, "names are ASCII letters, digits, underscores, `-` and `.`; `\xC3\xBC` in `p\xC3\xBCma` is not allowed", 1},
+    {"LET x = 5 \xE2\x80\x93 3", 1, 11, "`\xE2\x80\x93` is an en dash, not `-`; write `-`", 1},
+    {"LET x = \xE2\x80\x94" "3", 1, 9, "`\xE2\x80\x94` is an em dash, not `-`; write `-`", 1},
+    {"LET x = \xE2\x88\x92" "3", 1, 9, "`\xE2\x88\x92` is the Unicode minus sign, not `-`; write `-`", 1},
+    {"PRINT \xE2\x80\x9Chi\xE2\x80\x9D", 1, 7, "`\xE2\x80\x9C` is a typographic quote, not `\"`; write `\"`", 1},
+    {"PRINT 2 \xC3\x97 3", 1, 9, "`\xC3\x97` is the multiplication sign, not `*`; write `*`", 1},
+    // Other languages' habits.
+    {"IF 1 < y < 3 THEN\nEND IF", 1, 10, "comparisons do not chain; write `1 < y AND y < 3`", 1},
+    {"WHILE a + 1 >= b <> c\nEND WHILE", 1, 18, "comparisons do not chain; write `a + 1 >= b AND b <> c`", 1},
+    {"WHILE x < 3 DO\nEND WHILE", 1, 13, "`WHILE` takes no `DO`: its body begins on the next line", 1},
+    {"FOR i FROM 1 TO 3 do\nEND FOR", 1, 19, "`FOR` takes no `DO`: its body begins on the next line", 1},
+    {"IF x > 1 THEN\n  HALT puma\nENDIF", 3, 1, "`ENDIF` is written `END IF`, two words", 1},
+    {"REPEAT 2 TIMES\n  HALT puma\nendrepeat", 3, 1, "`endrepeat` is written `END REPEAT`, two words", 1},
+    {"IF x > 1 THEN HALT puma EndIf", 1, 25, "`EndIf` is written `END IF`, two words", 1},
+    {"ENDIF", 1, 1, "expected a statement, found `ENDIF`", 1},
 };
 // clang-format on
 
@@ -296,6 +315,37 @@ TEST_CASE("an error in a block header is one error and the block is still read",
         "4:6: expected a test such as `x > 0` after `WHILE`, found the end of the line\n"
         "6:12: expected an expression after `=`, found `THEN`\n");
   CHECK(dump(result.program.statements) == "(halt table)");
+  // The broken blocks are left out; the statements of their bodies stay in their place, so that
+  // the checks still see them (`PRINT 1` above is skipped with the rest of its header's line).
+  const ParseResult kept =
+      parse("REPEAT 2 TIMES\n  IF x > THEN\n    HALT puma\n  END IF\nEND REPEAT\n", "kept.slp");
+  CHECK(listing(kept) == "2:10: expected an expression after `>`, found `THEN`\n");
+  CHECK(dump(kept.program.statements) == "(repeat 2 ((halt puma)))");
+}
+
+TEST_CASE("a block written with ENDIF or DO is read as the block, with one error", "[parse][errors]") {
+  const ParseResult result =
+      parse("IF x > 1 THEN\n  HALT puma\nENDIF\nWHILE x < 3 DO\n  HALT table\nEND WHILE\n", "habits.slp");
+  CHECK(listing(result) ==
+        "3:1: `ENDIF` is written `END IF`, two words\n"
+        "4:13: `WHILE` takes no `DO`: its body begins on the next line\n");
+  CHECK(dump(result.program.statements) == "(if (> x 1) ((halt puma)))\n(while (< x 3) ((halt table)))");
+}
+
+TEST_CASE("a stray ENDIF is told the two words", "[parse][errors]") {
+  const ParseResult result = parse("ENDIF\n", "stray.slp");
+  REQUIRE(result.diagnostics.size() == 1);
+  REQUIRE(result.diagnostics[0].notes.size() == 1);
+  CHECK(result.diagnostics[0].notes[0].message == "did you mean `END IF`?");
+}
+
+TEST_CASE("the variables of LETs and FORs that do not parse are remembered", "[parse][errors]") {
+  const ParseResult result =
+      parse("LET x = 1 +\nFOR i FROM 1 TO\nEND FOR\nLET l\xC3\xA4nge = 2\nLET y = 3\n", "let.slp");
+  CHECK(result.diagnostics.size() == 3);
+  // `l` is not remembered: the name runs on into `ä`.
+  CHECK(result.program.unparsed_assignments == std::vector<std::string>{"i", "x", "y"});
+  CHECK(parse("LET y = 3\n", "fine.slp").program.unparsed_assignments.empty());
 }
 
 TEST_CASE("an error on a one-line block leaves its END in place", "[parse][errors]") {
