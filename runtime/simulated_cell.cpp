@@ -45,6 +45,7 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
       // The effective size function of model.md §2.2, through the shared copy of the definition.
       SizeFunction size = [owner = sensor.definition, i](double error) { return owner->size(i, error); };
       sensor.attributes.emplace_back(definition.attribute(i), size);
+      sensor.set_points[i] = sensor.attributes.back().nominal_reading();
       sensor.any_turns = sensor.any_turns || sensor.attributes.back().turns();
     }
     const auto frames = [](const std::optional<Eigen::Isometry3d>& X) -> std::optional<Frames> {

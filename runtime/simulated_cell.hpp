@@ -80,6 +80,7 @@ class SimulatedCell final : public Devices, public SimulationControl {
     bool is_static = false;
     std::shared_ptr<const Sensor> definition;  // owns the size functions the attributes call
     std::vector<SimulatedAttribute> attributes;
+    // Each attribute's last set-point; before any, its nominal reading (SimulatedAttribute).
     std::array<double, max_sensor_attributes> set_points{};
     // Static: the world block. Dynamic: the block with each actuator, by actuator index (none:
     // not applicable).

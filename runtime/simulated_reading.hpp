@@ -61,6 +61,12 @@ class SimulatedAttribute {
   // range it reads `low − 1` (simulation.md).
   double reading(double move, double set_point) const;
 
+  // What the attribute reads at zero error before any condition has set a set-point: the middle
+  // of its range when it has one (a camera of 1 to 255 reads 128, a force of 0 to 60 reads 30),
+  // else 0. So reading an attribute no condition has used is meaningful, and its noise does not
+  // push it out of its range (simulation.md, "Readings").
+  double nominal_reading() const { return range_ ? (range_->low + range_->high) / 2.0 : 0.0; }
+
   const std::optional<ReadingRange>& range() const { return range_; }
   const SizeInverse& inverse() const { return inverse_; }
 

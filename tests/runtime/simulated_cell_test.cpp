@@ -142,7 +142,52 @@ TEST_CASE("zero error reads as the set-point", "[simulated_cell]") {
   CHECK(force.values[0] == 30.0);
 }
 
-TEST_CASE("readings without a set-point are centred on 0, without a state on zero error",
+TEST_CASE("a ranged attribute without a set-point reads the middle of its range at the true location",
+          "[simulated_cell]") {
+  // `MOVE puma TO start` then `PRINT angle OF force`: no condition has used the force sensor, and
+  // a reading centred on 0 fell outside its range 0 to 60 on the first negative noise draw.
+  const InstalledTask task = test::layup_task();
+  const StateTable states = test::layup_states();
+  {
+    SimulatedCell cell(task, states);
+    make_noiseless(cell, task, states);
+    move_to(cell, "START", Pose(450, 0, 150, 0, 0, 0));
+    cell.working_at("puma", "START");
+    const SensorReply camera = cell.read(camera_request);
+    REQUIRE(camera.count == 2);
+    CHECK(camera.values[0] == 128.0);  // range 1 to 255
+    CHECK(camera.values[1] == 128.0);
+    CHECK(cell.read(force_request).values[0] == 30.0);  // range 0 to 60
+    // Off the true location the reading moves from the nominal one as from a set-point.
+    cell.simulate_offset("START", Vector6{1, 0, 0, 0, 0, 0});
+    CHECK(cell.read(camera_request).values[0] == 118.0);
+    // Once a condition has used the attribute, its set-point is the centre.
+    cell.simulate_offset("START", Vector6::Zero());
+    cell.set_point("force", "angle", 20);
+    CHECK(cell.read(force_request).values[0] == 20.0);
+    CHECK(cell.read(camera_request).values[0] == 128.0);
+  }
+  // With the defined noises (force 1 deg², so 2 counts; the state's scatter, the puma's
+  // repeatability) every seed reads within range, around 30.
+  double sum = 0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SimulatedCell cell(task, states, seed);
+    cell.new_cycle("START");
+    move_to(cell, "START", Pose(450, 0, 150, 0, 0, 0));
+    cell.working_at("puma", "START");
+    for (int i = 0; i < 10; ++i) {
+      const double angle = cell.read(force_request).values[0];
+      INFO("seed " << seed << " reading " << i);
+      CHECK(angle >= 0.0);
+      CHECK(angle <= 60.0);
+      sum += angle, ++n;
+    }
+  }
+  CHECK(std::abs(sum / n - 30.0) < 2.0);
+}
+
+TEST_CASE("an attribute without a range or a set-point is centred on 0, without a state on zero error",
           "[simulated_cell]") {
   const InstalledTask task = exact_layup_task();
   const StateTable states = test::layup_states();
