@@ -4,9 +4,18 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <climits>
+#include <cstdint>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string_view>
 #include <thread>
+#include <vector>
 
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
@@ -15,6 +24,7 @@
 #include "interpreter/repl.hpp"
 #include "interpreter/seed_study.hpp"
 #include "interpreter/signal_stop.hpp"
+#include "interpreter/suggest.hpp"
 #include "interpreter/version.hpp"
 
 namespace slp {
@@ -27,51 +37,148 @@ void add_definition_options(CLI::App& command, DefinitionPaths& paths) {
   command.add_option("--positions", paths.positions, "Taught positions file (overrides USE POSITIONS)");
 }
 
-// The options of `slp run` (cli.md) that are not plain values.
+// The options of `slp run` as written: every value is read as text and checked here, so that a
+// wrong one is told in slp's words (`--cycles takes a whole number of at least 1, not `0``), not
+// CLI11's.
 struct RunArguments {
   std::string file;
+  std::string cycles;
+  std::string seed;
+  std::string seeds;
+  std::string jobs;
   std::string weighting = "adaptive";
   std::string feedback;
   std::string estimator;
+  std::string iteration_limit;
   std::string summary;
-  std::string seeds;
+  CLI::Option* jobs_option = nullptr;
+  CLI::Option* keep_going_option = nullptr;
 };
 
 void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments) {
-  run.add_option("file", arguments.file, "The program to run")->required();
+  run.add_option("file", arguments.file, "The program to run (`-` reads standard input)")->required();
   add_definition_options(run, options.definitions);
-  run.add_option("--cycles", options.cycles, "Execute the whole program N times (default 1)")
-      ->check(CLI::PositiveNumber);
-  CLI::Option* seed = run.add_option("--seed", options.seed, "Simulation seed (default 1)");
-  run.add_option("--seeds", arguments.seeds, "Run once per seed A..B (`A-B`) and summarise over them")
-      ->excludes(seed);
-  options.jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  run.add_option("--jobs", options.jobs, "With --seeds: seeds run at once (default: the number of cores)")
-      ->check(CLI::Range(1, 256));
-  run.add_flag("--keep-going", options.keep_going,
-               "With --seeds: a seed whose run fails is counted in the summary, and the study goes on");
-  run.add_option("--weighting", arguments.weighting, "adaptive (default), thesis, unity or oracle")
-      ->check(CLI::IsMember({"adaptive", "thesis", "unity", "oracle"}));
+  run.add_option("--cycles", arguments.cycles, "Execute the whole program N times (default 1)");
+  run.add_option("--seed", arguments.seed, "Simulation seed, 0 to 18446744073709551615 (default 1)");
+  run.add_option("--seeds", arguments.seeds, "Run once per seed A..B (`A-B`) and summarise over them");
+  arguments.jobs_option = run.add_option(
+      "--jobs", arguments.jobs, "With --seeds: seeds run at once, 1 to 256 (default: the number of cores)");
+  arguments.keep_going_option =
+      run.add_flag("--keep-going", options.keep_going,
+                   "With --seeds: a seed whose run fails is counted in the summary, and the study goes on");
+  run.add_option("--weighting", arguments.weighting, "adaptive (default), thesis, unity or oracle");
   run.add_option("--feedback", arguments.feedback,
                  "Long-term feedback: default, thesis or off (default: thesis with --weighting thesis, else "
-                 "default)")
-      ->check(CLI::IsMember({"default", "thesis", "off"}));
+                 "default)");
   run.add_option("--estimator", arguments.estimator,
                  "How adaptive weighting weights and re-estimates the noises: filter (default, the state "
-                 "filter: docs/model.md), published (model.md §9) or history")
-      ->check(CLI::IsMember({"history", "published", "filter"}));
-  run.add_option("--iteration-limit", options.iteration_limit,
-                 "Moves per servo, and rounds per WHILE (default 100)")
-      ->check(CLI::NonNegativeNumber);
+                 "filter: docs/model.md), published (model.md §9) or history");
+  run.add_option("--iteration-limit", arguments.iteration_limit,
+                 "Moves per servo, and rounds per WHILE (default 100)");
   run.add_option("--trace", options.trace, "Write one CSV row per servo cycle to FILE.csv");
-  run.add_option("--summary", arguments.summary, "Print the run summary as one JSON object (`json`)")
-      ->check(CLI::IsMember({"json"}));
+  run.add_option(
+      "--summary", arguments.summary,
+      "Print the run summary as one JSON object (`json`); the program's PRINTs go to standard error");
   run.add_option("--learned", options.learned, "Write the learned model to FILE at the end of every cycle");
   run.add_flag("--resume", options.resume, "Start from the learned model of --learned");
-  run.add_flag("--dry-run", options.dry_run,
-               "Walk the program on a perfect simulated cell, printing each command");
+  run.add_flag(
+      "--dry-run", options.dry_run,
+      "Walk the program on the simulated cell without its SIMULATE statements, printing each command");
   run.add_flag("--step", options.step, "Wait for Enter before each motion command");
   run.add_flag("--verbose", options.verbose, "Print every command and reply as it happens");
+}
+
+// A usage error of `command` (`slp run`): told on standard error; the exit status is 2.
+int usage_error(std::string_view command, const std::string& message) {
+  std::cerr << fmt::format("{}: error: {}\n", command, message);
+  return 2;
+}
+
+// A whole number from `minimum` to `maximum` written as `text`, or none.
+template <class Number>
+std::optional<Number> whole_number(const std::string& text, Number minimum, Number maximum) {
+  Number value{};
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error != std::errc() || stop != end || value < minimum || value > maximum) {
+    return std::nullopt;
+  }
+  return value;
+}
+
+// The value of a numeric option, or the usage error that says what it takes.
+template <class Number>
+bool read_number(const std::string& text, std::string_view option, Number minimum, Number maximum,
+                 Number& value, std::string& error) {
+  if (text.empty()) return true;  // not given: the default
+  if (const auto number = whole_number<Number>(text, minimum, maximum)) {
+    value = *number;
+    return true;
+  }
+  error =
+      maximum == std::numeric_limits<Number>::max() && minimum > 0
+          ? fmt::format("{} takes a whole number of at least {}, not `{}`", option, minimum, text)
+          : fmt::format("{} takes a whole number from {} to {}, not `{}`", option, minimum, maximum, text);
+  return false;
+}
+
+// One of `choices`, or the usage error that lists them.
+bool read_choice(const std::string& text, std::string_view option, const std::vector<std::string>& choices,
+                 std::string& error) {
+  if (std::find(choices.begin(), choices.end(), text) != choices.end()) return true;
+  std::string list;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i];
+  }
+  error = fmt::format("{} takes {}, not `{}`", option, list, text);
+  return false;
+}
+
+// CLI11's message for a command line it refused, in slp's words (docs/commands.md): the usage
+// error, with what the command's `--help` would have said.
+std::string usage_message(const CLI::ParseError& e, const CLI::App& command) {
+  const std::string what = e.what();
+  const std::string help = fmt::format("`{} --help` lists the options",
+                                       command.get_parent() ? "slp " + command.get_name() : "slp");
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    // "The following argument(s) was/were not expected: c b a", in reverse order.
+    const auto colon = what.find(": ");
+    std::vector<std::string> extras;
+    std::istringstream words(colon == std::string::npos ? what : what.substr(colon + 2));
+    for (std::string word; words >> word;) extras.insert(extras.begin(), word);
+    const auto option = std::find_if(extras.begin(), extras.end(),
+                                     [](const std::string& w) { return w.size() > 1 && w[0] == '-'; });
+    if (option != extras.end()) {
+      const std::string given = option->substr(0, option->find('='));
+      std::vector<std::string> names;
+      for (const CLI::Option* o : command.get_options()) {
+        for (const std::string& name : o->get_lnames()) names.push_back("--" + name);
+      }
+      const auto nearest = nearest_name(given, names);
+      return fmt::format("unknown option `{}`{}; {}", given,
+                         nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : "", help);
+    }
+    std::string list;
+    for (const std::string& word : extras) list += (list.empty() ? "" : " ") + word;
+    return fmt::format("unexpected argument{} `{}`; {}", extras.size() == 1 ? "" : "s", list, help);
+  }
+  if (dynamic_cast<const CLI::RequiredError*>(&e)) {
+    if (what.rfind("files ", 0) == 0)
+      return "no program to check: `slp check FILE...` (`-` reads standard input)";
+    if (what.rfind("file ", 0) == 0) return "no program to run: `slp run FILE` (`-` reads standard input)";
+  }
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
+    // "--cycles: 1 required TEXT missing"
+    const std::string option = what.substr(0, what.find(':'));
+    return fmt::format("{} needs a value; {}", option, help);
+  }
+  if (dynamic_cast<const CLI::ConversionError*>(&e) &&
+      what.find("too many inputs for a flag") != std::string::npos) {
+    return fmt::format("{} takes no value; {}", what.substr(0, what.find(':')), help);
+  }
+  std::string message = what;
+  if (!message.empty()) message[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(message[0])));
+  return fmt::format("{}; {}", message, help);
 }
 
 int run_subcommand(int argc, char** argv, StandardOutput& standard_output);
@@ -104,8 +211,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
       app.add_subcommand("check", "Parse programs and check them against their definitions; nothing moves");
   check_command->add_option("files", check.files, "Programs to check (`-` reads standard input)")->required();
   add_definition_options(*check_command, check.definitions);
-  check_command->add_option("--format", check_format, "Diagnostics as text (default) or a JSON array")
-      ->check(CLI::IsMember({"text", "json"}));
+  check_command->add_option("--format", check_format, "Diagnostics as text (default) or a JSON array");
   check_command->add_flag("--verbose", check.verbose, "Print a one-line summary per file");
 
   RunOptions run;
@@ -113,23 +219,57 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   CLI::App* run_command = app.add_subcommand("run", "Run a program on the simulated cell");
   add_run_options(*run_command, run, run_arguments);
 
-  DefinitionPaths repl;
+  RunOptions repl;
+  std::string repl_weighting = "adaptive";
   CLI::App* repl_command = app.add_subcommand(
       "repl", "An interactive session on the simulated cell (reads a pipe to its end without prompts)");
-  add_definition_options(*repl_command, repl);
+  add_definition_options(*repl_command, repl.definitions);
+  // The options of `slp run` that make sense in a session (docs/repl.md).
+  repl_command->add_option("--seed", repl.seed, "Simulation seed (default 1)");
+  repl_command
+      ->add_option("--iteration-limit", repl.iteration_limit,
+                   "Moves per servo, and rounds per WHILE (default 100)")
+      ->check(CLI::NonNegativeNumber);
+  repl_command->add_option("--weighting", repl_weighting, "adaptive (default), thesis, unity or oracle")
+      ->check(CLI::IsMember({"adaptive", "thesis", "unity", "oracle"}));
+  repl_command->add_flag("--verbose", repl.verbose, "Print every command and reply as it happens");
 
   DefinitionPaths config;
   CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
   add_definition_options(*config_command, config);
 
+  // `slp chek --help` would print slp's own help and succeed: a first word that is no command
+  // and no option is a usage error of its own.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::vector<std::string> commands;
+    for (const CLI::App* command : {check_command, run_command, repl_command, config_command}) {
+      commands.push_back(command->get_name());
+    }
+    if (std::find(commands.begin(), commands.end(), word) == commands.end()) {
+      const auto nearest = nearest_name(word, commands);
+      return usage_error("slp",
+                         fmt::format("unknown command `{}`{}; the commands are check, run, repl and "
+                                     "config (`slp --help`)",
+                                     word, nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : ""));
+    }
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version: printed on standard output, status 0
   } catch (const CLI::ParseError& e) {
-    // CLI11 exits 0 for --help/--version and 105+ for usage errors; spec/cli.md wants 2.
-    const int status = app.exit(e);
-    return status == 0 ? 0 : 2;
+    // CLI11's own words and status (105+) would be foreign: slp's message, status 2 (commands.md).
+    const CLI::App* command = &app;
+    for (const CLI::App* sub : {check_command, run_command, repl_command, config_command}) {
+      if (argc > 1 && sub->get_name() == argv[1]) command = sub;
+    }
+    return usage_error(command == &app ? "slp" : "slp " + command->get_name(), usage_message(e, *command));
   }
   if (check_command->parsed()) {
+    std::string error;
+    if (!read_choice(check_format, "--format", {"text", "json"}, error))
+      return usage_error("slp check", error);
     check.format = check_format == "json" ? DiagnosticFormat::json : DiagnosticFormat::text;
     // A compiler's trick: the trees of a large program are left to the operating system to
     // reclaim; freeing them node by node costs more than parsing (docs/performance.md).
@@ -140,47 +280,78 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     std::_Exit(written || status != 0 ? status : 2);
   }
   if (run_command->parsed()) {
-    run.weighting = *parse_weighting(run_arguments.weighting);
-    if (!run_arguments.feedback.empty()) run.feedback = parse_feedback_mode(run_arguments.feedback);
-    if (!run_arguments.estimator.empty()) {
-      if (run.weighting != Weighting::adaptive) {
-        std::cerr << "slp run: --estimator applies to --weighting adaptive only (thesis is the published "
-                     "estimator; unity and oracle estimate nothing)\n";
-        return 2;
-      }
-      run.estimator = *parse_estimator(run_arguments.estimator);
+    const std::string_view command = "slp run";
+    RunArguments& a = run_arguments;
+    std::string error;
+    int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+    if (!read_number<int>(a.cycles, "--cycles", 1, INT_MAX, run.cycles, error) ||
+        !read_number<std::uint64_t>(a.seed, "--seed", 0, UINT64_MAX, run.seed, error) ||
+        !read_number<int>(a.jobs, "--jobs", 1, 256, jobs, error) ||
+        !read_number<int>(a.iteration_limit, "--iteration-limit", 1, INT_MAX, run.iteration_limit, error) ||
+        !read_choice(a.weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
+        (!a.feedback.empty() &&
+         !read_choice(a.feedback, "--feedback", {"default", "thesis", "off"}, error)) ||
+        (!a.estimator.empty() &&
+         !read_choice(a.estimator, "--estimator", {"filter", "published", "history"}, error)) ||
+        (!a.summary.empty() && !read_choice(a.summary, "--summary", {"json"}, error))) {
+      return usage_error(command, error);
     }
-    run.summary_json = run_arguments.summary == "json";
-    if (run.resume && !run.learned) {
-      std::cerr << "slp run: --resume needs --learned FILE (the model to start from)\n";
-      return 2;
+    run.jobs = jobs;
+    run.weighting = *parse_weighting(a.weighting);
+    if (!a.feedback.empty()) run.feedback = parse_feedback_mode(a.feedback);
+    if (!a.estimator.empty()) {
+      if (run.weighting != Weighting::adaptive) {
+        return usage_error(command,
+                           "--estimator applies to --weighting adaptive only (thesis is the published "
+                           "estimator; unity and oracle estimate nothing)");
+      }
+      run.estimator = *parse_estimator(a.estimator);
+    }
+    run.summary_json = a.summary == "json";
+    if (run.resume && !run.learned)
+      return usage_error(command, "--resume needs --learned FILE (the model to start from)");
+    if (a.seeds.empty()) {
+      if (a.jobs_option->count() > 0) {
+        return usage_error(command,
+                           "--jobs applies to --seeds only (a single run is one seed on one thread)");
+      }
+      if (a.keep_going_option->count() > 0) {
+        return usage_error(
+            command,
+            "--keep-going applies to --seeds only (a single run that fails has nothing to go on with)");
+      }
     }
     // From here a signal stops the run in order (docs/commands.md, *Signals*).
     const SignalStop signals;
     run.stop = &signals;
-    if (!run_arguments.seeds.empty()) {
-      const auto seeds = parse_seed_range(run_arguments.seeds);
+    if (!a.seeds.empty()) {
+      const auto seeds = parse_seed_range(a.seeds);
       if (!seeds) {
-        std::cerr << "slp run: --seeds takes A-B with A <= B (e.g. 1-200), not `" << run_arguments.seeds
-                  << "`\n";
-        return 2;
+        return usage_error(command,
+                           fmt::format("--seeds takes A-B with A <= B (e.g. 1-200), not `{}`", a.seeds));
+      }
+      if (!a.seed.empty()) {
+        return usage_error(command,
+                           "--seeds cannot be combined with --seed (each run of the study has its own)");
       }
       if (run.learned) {
-        std::cerr
-            << "slp run: --seeds cannot be combined with --learned (every seed would write the model)\n";
-        return 2;
+        return usage_error(command,
+                           "--seeds cannot be combined with --learned (every seed would write the model)");
       }
       if (run.step) {
-        std::cerr << "slp run: --seeds cannot be combined with --step (the seeds run at once, with no one to "
-                     "confirm their motions)\n";
-        return 2;
+        return usage_error(command,
+                           "--seeds cannot be combined with --step (the seeds run at once, with no one to "
+                           "confirm their motions)");
       }
-      return run_seed_study(run_arguments.file, run, *seeds, std::cout, std::cerr);
+      return run_seed_study(a.file, run, *seeds, std::cout, std::cerr);
     }
     Interpreter interpreter(run, std::cout, std::cerr, std::cin);
-    return interpreter.run_file(run_arguments.file);
+    return interpreter.run_file(a.file);
   }
-  if (repl_command->parsed()) return run_repl(repl);
+  if (repl_command->parsed()) {
+    repl.weighting = *parse_weighting(repl_weighting);
+    return run_repl(repl);
+  }
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
   std::cout << app.help();
   return 0;

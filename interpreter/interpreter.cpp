@@ -36,7 +36,10 @@ constexpr int max_running_blocks = 1000;
 
 // language.md, PRINT: the shortest form that reads back exactly (`42`, `0.5`, `-1e-06`), positional
 // for the magnitudes people write (`100000`, not `1e+05`); minus zero prints as `0`.
-std::string print_number(double value) { return fmt::format("{}", value == 0.0 ? 0.0 : value); }
+std::string print_number(double value, int digits) {
+  if (value == 0.0) value = 0.0;  // no `-0`
+  return digits > 0 ? fmt::format("{:.{}g}", value, digits) : fmt::format("{}", value);
+}
 
 }  // namespace
 
@@ -65,7 +68,15 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
   double of(const OfExpression& of, const SourceRange& range) override {
     if (const Sensor* s = task().find_sensor(of.object.key)) {
-      return engine().read(*s, attribute_of(*s, of.attribute));
+      const std::size_t attribute = attribute_of(*s, of.attribute);
+      try {
+        return engine().read(*s, attribute);
+      } catch (const StopError&) {
+        throw;  // a signal: reported at the statement it stopped
+      } catch (const std::exception&) {
+        failed_reading_ = range;  // a fault of the sensor: reported at the reading, not the statement
+        throw;
+      }
     }
     const State& st = state(of.object);
     const int i = component_index(of.attribute.key);
@@ -170,6 +181,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
     in_.check_stop();
     spend(1);
     std::visit([&](const auto& node) { run(node, s); }, s.node);
+    if (in_.after_statement_) in_.after_statement_(s);
   }
 
   void run(const UseStatement&, const Statement&) {}  // read before anything runs
@@ -227,10 +239,10 @@ class Interpreter::Evaluator final : public ExpressionContext {
       if (const auto* text = std::get_if<StringLiteral>(&item)) {
         line += text->value;
       } else {
-        line += print_number(number(std::get<Expression>(item)));
+        line += print_number(number(std::get<Expression>(item)), in_.options_.print_digits);
       }
     }
-    in_.out_ << line << '\n';
+    in_.program_out() << line << '\n';
   }
   void run(const IfStatement& n, const Statement&) {
     for (const IfBranch& b : n.branches) {
@@ -335,6 +347,8 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
  public:
   const SourceRange* current() const { return current_; }
+  // The `attribute OF sensor` whose reading failed, if one did.
+  const std::optional<SourceRange>& failed_reading() const { return failed_reading_; }
 
  private:
   Interpreter& in_;
@@ -342,6 +356,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   int perform_depth_ = 0;
   int running_blocks_ = 0;  // block() calls under way; an error leaves it, as the evaluator ends
   const SourceRange* current_ = nullptr;
+  std::optional<SourceRange> failed_reading_;
   std::uint64_t work_ = 0;  // RunOptions::work_limit
 };
 
@@ -369,8 +384,8 @@ void Interpreter::start_cell() {
   StateTable& states = cell_.states ? *cell_.states : empty_states_;
   simulation_ = std::make_unique<SimulatedCell>(task, states, options_.seed);
   tap_ = std::make_unique<DeviceTap>(
-      *simulation_, task, TapOptions{options_.verbose, options_.step, options_.dry_run, options_.stop}, out_,
-      err_, in_);
+      *simulation_, task, TapOptions{options_.verbose, options_.step, options_.dry_run, options_.stop},
+      program_out(), err_, in_);
   EngineOptions engine_options;
   engine_options.weighting = options_.weighting;
   engine_options.feedback = options_.effective_feedback();
@@ -435,25 +450,32 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
     }
   } catch (const std::exception& e) {
     // A fault of the cell (DeviceError, ServoError, LearnedModelError): the engine has halted every
-    // actuator already; point at the statement being executed.
-    report_runtime_error(where(), e.what());
+    // actuator already; point at the reading that failed in an expression (`PRINT angle OF force`),
+    // else at the statement being executed.
+    report_runtime_error(evaluator.failed_reading() ? *evaluator.failed_reading() : where(), e.what());
   }
   return false;
 }
 
 int Interpreter::run_file(const std::string& path) {
   const auto started = std::chrono::steady_clock::now();
+  // `slp run -` reads standard input, named `<stdin>` in messages as `slp check -` names it.
+  const std::string name = path == "-" ? "<stdin>" : path;
   const FileText file = read_file_text(path);
   if (!file.text) {
-    err_ << fmt::format("{}: error: cannot read: {}\n", path, file.error);
+    err_ << fmt::format("{}: error: cannot read: {}\n", name, file.error);
     return 2;
   }
-  const SourceFile& source = sources_.add(path, *file.text);
-  CheckedProgram checked =
-      check_program_file(source, std::filesystem::path(path).parent_path(), definition_paths_, sources_);
+  const SourceFile& source = sources_.add(name, *file.text);
+  const std::filesystem::path folder =
+      path == "-" ? std::filesystem::current_path() : std::filesystem::path(path).parent_path();
+  CheckedProgram checked = check_program_file(source, folder, definition_paths_, sources_);
   print_diagnostics(checked.diagnostics, sources_, err_);
   if (checked.unreadable_definition_file) return 2;
   if (has_errors(checked.diagnostics)) return 1;
+  if (checked.statement_count == 0) {
+    err_ << fmt::format("{}: warning: the program has no statements: nothing runs\n", name);
+  }
   if (const int status = prepare_outputs(path, checked); status != 0) return status;
   cell_ = std::move(checked.cell);
   auto program = std::make_unique<Program>(std::move(checked.program));
@@ -486,24 +508,34 @@ int Interpreter::run_file(const std::string& path) {
     }
     ++cycles_run;
     if (ok) cycles_completed_ = cycles_run;
+    if (!ok && stop_status_ == 0) {
+      // A runtime error: where in the run it happened, so that it can be run again up to there.
+      const std::string covered = cycles_completed_ == 0
+                                      ? "no cycle was completed before it"
+                                      : fmt::format("the report covers the {} cycle{} before it",
+                                                    cycles_completed_, cycles_completed_ == 1 ? "" : "s");
+      err_ << fmt::format("{}: the run stopped in cycle {} of {} (seed {}); {}\n", name, cycle,
+                          options_.cycles, options_.seed, covered);
+    }
   }
   kept_programs_.push_back(std::move(program));
   const int output_status = finish_outputs();
 
   RunDescription run;
-  run.program = path;
-  run.cycles = stop_status_ ? cycles_completed_ : cycles_run;  // stopped: the cycles completed
+  run.program = name;
+  run.cycles = ok ? cycles_run : cycles_completed_;  // stopped: the cycles completed
   run.first_seed = run.last_seed = options_.seed;
   run.weighting = std::string(to_string(options_.weighting));
   run.weighting_description = options_.describe_weighting();
   run.estimator = std::string(to_string(options_.effective_estimator()));
   run.feedback = std::string(to_string(options_.effective_feedback()));
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  // A stop prints the report so far; an emergency stop prints nothing more (docs/commands.md).
+  // A stop or a runtime error prints the report so far; an emergency stop prints nothing more
+  // (docs/commands.md).
   const bool reported = !stop_emergency_;
   if (reported && options_.summary_json) {
     out_ << summary_json(run, *engine_) << '\n';
-  } else if (reported && options_.report && (ok || stop_status_ != 0)) {
+  } else if (reported && options_.report) {
     out_ << human_report(run, *engine_);
   }
   if (stop_status_ != 0) return stop_status_;
@@ -540,6 +572,15 @@ int Interpreter::prepare_outputs(const std::string& program, const CheckedProgra
       return 2;
     }
   }
+  if (options_.learned && options_.resume) {
+    // The model to start from is read before anything moves (once the lock has refused what is no
+    // regular file): one that cannot be read is a file like the program, exit status 2.
+    if (const FileText model = read_file_text(*options_.learned); !model.text) {
+      err_ << fmt::format("{}: error: --resume: cannot read the learned model: {}\n", *options_.learned,
+                          model.error);
+      return 2;
+    }
+  }
   if (options_.trace && !external_trace_) {
     trace_file_ = std::make_unique<OutputFile>();
     if (const std::string error = trace_file_->open(*options_.trace); !error.empty()) {
@@ -559,7 +600,8 @@ int Interpreter::finish_outputs() {
   return 2;
 }
 
-bool Interpreter::execute(const std::string& text, const std::string& name) {
+bool Interpreter::execute(const std::string& text, const std::string& name,
+                          const std::filesystem::path& folder, std::optional<int> cycle) {
   stop_status_ = 0;
   stop_emergency_ = false;
   const SourceFile& source = sources_.add(name, text);
@@ -573,7 +615,9 @@ bool Interpreter::execute(const std::string& text, const std::string& name) {
     std::optional<std::string>& slot = use->kind == UseKind::task     ? definition_paths_.task
                                        : use->kind == UseKind::states ? definition_paths_.states
                                                                       : definition_paths_.positions;
-    slot = use->path.value;
+    const std::filesystem::path path(use->path.value);
+    slot =
+        folder.empty() || path.is_absolute() ? use->path.value : (folder / path).lexically_normal().string();
     uses = true;
   }
   if (uses ||
@@ -581,6 +625,7 @@ bool Interpreter::execute(const std::string& text, const std::string& name) {
     engine_.reset();  // before the definitions it refers to are replaced
     tap_.reset();
     simulation_.reset();
+    cycles_completed_ = 0;  // a new cell
     DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);
     for (Diagnostic& d : load.diagnostics) diagnostics.push_back(std::move(d));
     if (!has_errors(diagnostics)) cell_ = build_cell(load.records, diagnostics);
@@ -595,7 +640,7 @@ bool Interpreter::execute(const std::string& text, const std::string& name) {
   if (!engine_) {
     try {
       start_cell();
-      engine_->begin_program_cycle(1);
+      engine_->begin_program_cycle(cycles_completed_ + 1);
     } catch (const EvaluationError& e) {
       print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
       return false;
@@ -607,12 +652,26 @@ bool Interpreter::execute(const std::string& text, const std::string& name) {
   for (const Statement& s : program->statements) {
     if (const auto* t = std::get_if<TaskStatement>(&s.node)) tasks_[t->name.key] = t;
   }
-  const bool ok = execute_block(program->statements, 1);
+  const int this_cycle = cycle ? *cycle : cycles_completed_ + 1;
+  if (cycle) engine_->begin_program_cycle(this_cycle);
+  bool ok = execute_block(program->statements, this_cycle);
+  if (ok && cycle) {
+    try {
+      engine_->end_program_cycle();
+      cycles_completed_ = this_cycle;
+      engine_->begin_program_cycle(this_cycle + 1);  // the cycle the next chunk runs in
+    } catch (const std::exception& e) {
+      engine_->halt_all(false);
+      err_ << fmt::format("slp repl: {}\n", e.what());
+      ok = false;
+    }
+  }
   kept_programs_.push_back(std::move(program));
   return ok;
 }
 
 void Interpreter::reset() {
+  cycles_completed_ = 0;
   variables_.clear();
   tasks_.clear();
   kept_programs_.clear();

@@ -4,6 +4,8 @@
 // executes one chunk at a time and keeps the cell between them. No globals.
 
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <optional>
@@ -43,7 +45,10 @@ struct RunOptions {
   bool dry_run = false;
   bool step = false;
   bool verbose = false;
-  bool report = true;       // the human report at the end of `run`
+  bool report = true;  // the human report at the end of `run`
+  // PRINT's numbers: 0 the shortest form that reads back exactly (`slp run`, language.md), else
+  // this many significant digits (the REPL's 6, docs/repl.md).
+  int print_digits = 0;
   int jobs = 1;             // --jobs: seeds run at the same time by `--seeds`
   bool keep_going = false;  // --keep-going: a failing seed of `--seeds` is counted, not the end
   // Signals (cli.cpp, the REPL; signal_stop.hpp): asked at every statement and, through the
@@ -88,8 +93,17 @@ class Interpreter {
 
   // The REPL: parse `text` as the next chunk of a session named `name`, check it against the cell
   // as it is, and execute it. USE statements replace the definitions (and start a new cell).
-  // Returns false when something was reported as an error.
-  bool execute(const std::string& text, const std::string& name);
+  // Returns false when something was reported as an error. A relative `USE` path is relative to
+  // `folder` (`:load`: the file's own folder; empty: the working folder). `cycle`, when given, runs
+  // the chunk as that program cycle (`:run N`): `cycle` is its value, and the engine's program
+  // cycle begins before it and ends after it (long-term feedback); otherwise the chunk runs in the
+  // cycle the session is in (`cycle` is the cycles completed plus one).
+  bool execute(const std::string& text, const std::string& name, const std::filesystem::path& folder = {},
+               std::optional<int> cycle = std::nullopt);
+  // Called after each statement that ran to its end without an error (the REPL's `:verbose on`).
+  void after_each_statement(std::function<void(const Statement&)> observer) {
+    after_statement_ = std::move(observer);
+  }
   // Trace rows go to `trace` (already headed) instead of options.trace: `--seeds` runs one
   // interpreter per seed into one file. Call before run_file.
   void use_trace(std::ostream* trace) { external_trace_ = trace; }
@@ -116,6 +130,9 @@ class Interpreter {
 
   // Builds the simulated cell, the device tap and the engine for the current definitions.
   void start_cell();
+  // Where the program's PRINTs and the device tap's lines go: standard output, or standard error
+  // with --summary json, which leaves standard output one JSON document (docs/commands.md).
+  std::ostream& program_out() { return options_.summary_json ? err_ : out_; }
   // Executes `block`; returns false after reporting a runtime error (the actuators are halted).
   bool execute_block(const Block& block, int cycle);
   void report_runtime_error(const SourceRange& where, const std::string& message);
@@ -149,6 +166,7 @@ class Interpreter {
   std::unordered_map<std::string, double> variables_;
   std::unordered_map<std::string, const TaskStatement*> tasks_;
   std::vector<std::unique_ptr<Program>> kept_programs_;  // REPL chunks whose tasks stay callable
+  std::function<void(const Statement&)> after_statement_;
 };
 
 }  // namespace slp

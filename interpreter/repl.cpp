@@ -5,14 +5,17 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "interpreter/file_io.hpp"
 #include "interpreter/repl_commands.hpp"
 #include "interpreter/repl_input.hpp"
 #include "interpreter/repl_line_editor.hpp"
+#include "interpreter/run_report.hpp"
 #include "interpreter/signal_stop.hpp"
 #include "interpreter/suggest.hpp"
 #include "interpreter/version.hpp"
@@ -51,9 +54,27 @@ RunOptions session_options(const DefinitionPaths& definitions, std::uint64_t wor
   RunOptions options;
   options.definitions = definitions;
   options.work_limit = work_limit;
-  options.report = false;
   return options;
 }
+
+// What a session takes of `slp repl`'s options, and its own: no report at the end, numbers printed
+// to six significant digits (docs/repl.md).
+RunOptions session_options(const RunOptions& given) {
+  RunOptions options;
+  options.definitions = given.definitions;
+  options.seed = given.seed;
+  options.iteration_limit = given.iteration_limit;
+  options.weighting = given.weighting;
+  options.verbose = given.verbose;
+  options.work_limit = given.work_limit;
+  options.report = false;
+  options.print_digits = 6;
+  return options;
+}
+
+// `:run N`: the most program cycles one command runs; each keeps its text and tree for the tasks it
+// defines, so a bound keeps the session's memory in proportion.
+constexpr int max_run_cycles = 1000;
 
 bool is_command(std::string_view line) {
   const std::string_view t = trim(line);
@@ -64,11 +85,16 @@ bool is_command(std::string_view line) {
 
 ReplSession::ReplSession(const DefinitionPaths& definitions, std::string input_name, std::ostream& out,
                          std::ostream& err, std::istream& in, std::uint64_t work_limit)
-    : definitions_(definitions),
+    : ReplSession(session_options(definitions, work_limit), std::move(input_name), out, err, in) {}
+
+ReplSession::ReplSession(const RunOptions& options, std::string input_name, std::ostream& out,
+                         std::ostream& err, std::istream& in)
+    : options_(session_options(options)),
+      definitions_(options.definitions),
       input_name_(std::move(input_name)),
       out_(out),
       err_(err),
-      interpreter_(session_options(definitions, work_limit), out, err, in) {}
+      interpreter_(options_, out, err, in) {}
 
 int ReplSession::start() {
   // cli.md: a definition file that cannot be read is exit status 2, one with errors 1.
@@ -202,6 +228,12 @@ bool ReplSession::run_command(std::string_view line) {
         return false;
       }
       return show_pair(first, second);
+    case ReplCommandKind::run:
+      return run_loaded(arguments);
+    case ReplCommandKind::report:
+      return no_arguments() && show_report();
+    case ReplCommandKind::verbose:
+      return set_verbose(arguments);
     case ReplCommandKind::reset:
       return no_arguments() && reset();
     case ReplCommandKind::quit:
@@ -231,14 +263,95 @@ bool ReplSession::load(std::string_view file) {
     err_ << fmt::format("{}: error: cannot read: {}\n", path, text.error);
     return false;
   }
+  loaded_path_ = path;
+  loaded_text_ = *text.text;
   bool ok = false;
   try {
-    ok = interpreter_.execute(*text.text, path);
+    // The program's own USE paths are relative to its folder, as in `slp run` (docs/repl.md).
+    ok = interpreter_.execute(*text.text, path, std::filesystem::path(path).parent_path());
   } catch (const std::exception& e) {
     err_ << fmt::format("{}: error: {}\n", path, e.what());
   }
   settle_stop();
   return ok;
+}
+
+bool ReplSession::run_loaded(std::string_view count) {
+  int cycles = 0;
+  const auto [end, error] = std::from_chars(count.data(), count.data() + count.size(), cycles);
+  if (count.empty() || error != std::errc() || end != count.data() + count.size() || cycles < 1 ||
+      cycles > max_run_cycles) {
+    err_ << fmt::format("error: `:run` needs a number of cycles from 1 to {}: `:run N`, not `{}`\n",
+                        max_run_cycles, count);
+    return false;
+  }
+  if (!loaded_path_) {
+    err_ << "error: `:run` runs the program `:load` ran last, and no program has been loaded\n";
+    return false;
+  }
+  const std::filesystem::path folder = std::filesystem::path(*loaded_path_).parent_path();
+  for (int i = 0; i < cycles; ++i) {
+    bool ok = false;
+    try {
+      ok = interpreter_.execute(loaded_text_, *loaded_path_, folder, interpreter_.cycles_completed() + 1);
+    } catch (const std::exception& e) {
+      err_ << fmt::format("{}: error: {}\n", *loaded_path_, e.what());
+    }
+    settle_stop();
+    if (!ok) return false;  // reported; the cycles before it stay completed
+  }
+  out_ << fmt::format("Ran {} cycle{} of {}; {} cycle{} completed in this session.\n", cycles,
+                      cycles == 1 ? "" : "s", *loaded_path_, interpreter_.cycles_completed(),
+                      interpreter_.cycles_completed() == 1 ? "" : "s");
+  return true;
+}
+
+bool ReplSession::show_report() {
+  const Engine* engine = interpreter_.engine();
+  if (!engine) {
+    out_ << "Nothing has run on the cell yet.\n";
+    return true;
+  }
+  RunDescription run;
+  run.program = loaded_path_ ? *loaded_path_ : std::string("the session");
+  run.cycles = interpreter_.cycles_completed();
+  run.first_seed = run.last_seed = options_.seed;
+  run.weighting = std::string(to_string(options_.weighting));
+  run.weighting_description = options_.describe_weighting();
+  run.estimator = std::string(to_string(options_.effective_estimator()));
+  run.feedback = std::string(to_string(options_.effective_feedback()));
+  out_ << human_report(run, *engine);
+  return true;
+}
+
+bool ReplSession::set_verbose(std::string_view on_or_off) {
+  if (on_or_off == "on") {
+    interpreter_.after_each_statement([this](const Statement& s) { say_motion_done(s); });
+  } else if (on_or_off == "off") {
+    interpreter_.after_each_statement(nullptr);
+  } else {
+    err_ << fmt::format("error: `:verbose` takes `on` or `off`, not `{}`\n", on_or_off);
+    return false;
+  }
+  out_ << fmt::format("Motions that succeed {} say so.\n", on_or_off == "on" ? "now" : "no longer");
+  return true;
+}
+
+void ReplSession::say_motion_done(const Statement& statement) {
+  const auto* move = std::get_if<MoveStatement>(&statement.node);
+  const Engine* engine = interpreter_.engine();
+  const CellDefinitions& cell = interpreter_.cell();
+  if (!move || !engine || !cell.task) return;
+  const Actuator* actuator = cell.task->find_actuator(move->actuator.key);
+  if (!actuator) return;
+  const std::optional<Pose> pose = engine->pose(*actuator);
+  const State* at = engine->last_state(*actuator);
+  std::string where = pose ? six(pose->vector()) : std::string("where it is not known");
+  if (at && !move->by) where = fmt::format("at {} {}", at->name(), where);
+  const std::size_t conditions = move->conditions.size();
+  out_ << fmt::format(
+      "ok: {} is {}{}\n", actuator->name(), where,
+      conditions == 0 ? "" : fmt::format(", {} condition{} met", conditions, conditions == 1 ? "" : "s"));
 }
 
 bool ReplSession::show_states() {
@@ -359,11 +472,22 @@ int read_to_end(ReplSession& session, std::istream& in) {
 namespace {
 
 int read_terminal(ReplSession& session, const SignalStop& stop) {
-  LineEditor editor(
-      history_file(std::getenv("SLP_HISTORY"), std::getenv("XDG_STATE_HOME"), std::getenv("HOME")),
-      [&session](std::string_view before, std::string_view word) {
-        return complete_line(before, word, session.names());
-      });
+  const char* const slp_history = std::getenv("SLP_HISTORY");
+  const char* const xdg_state_home = std::getenv("XDG_STATE_HOME");
+  std::optional<std::filesystem::path> history =
+      history_file(slp_history, xdg_state_home, std::getenv("HOME"));
+  // Only the XDG default's folder is made; one that $SLP_HISTORY names must exist (docs/repl.md).
+  if (history) {
+    const bool xdg = !slp_history && xdg_state_home && std::filesystem::path(xdg_state_home).is_absolute();
+    if (const auto warning = prepare_history_folder(*history, xdg)) {
+      std::cerr << *warning << '\n';
+      history.reset();
+    }
+  }
+  LineEditor editor(std::move(history),
+                    [&session](std::string_view before, std::string_view word, std::string_view after) {
+                      return complete_line(before, word, session.names(), after);
+                    });
   std::cout << fmt::format("SLP {} on the simulated cell. :help lists the commands; :quit or Ctrl-D ends.\n",
                            version);
   while (!session.quit_requested()) {
@@ -400,9 +524,9 @@ int read_terminal(ReplSession& session, const SignalStop& stop) {
 
 }  // namespace
 
-int run_repl(const DefinitionPaths& definitions) {
+int run_repl(const RunOptions& options) {
   const bool terminal = isatty(0) == 1;
-  ReplSession session(definitions, terminal ? "repl" : "stdin", std::cout, std::cerr, std::cin);
+  ReplSession session(options, terminal ? "repl" : "stdin", std::cout, std::cerr, std::cin);
   if (const int status = session.start(); status != 0) return status;
   // From here a signal stops the running statement in order (docs/repl.md). libedit's own
   // handlers, while it reads a line, restore the terminal and pass the signal on to these.

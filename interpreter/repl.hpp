@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -25,6 +26,10 @@ class ReplSession {
   // `work_limit` bounds each chunk (RunOptions::work_limit; the fuzz target sets it).
   ReplSession(const DefinitionPaths& definitions, std::string input_name, std::ostream& out,
               std::ostream& err, std::istream& in, std::uint64_t work_limit = 0);
+  // With `slp repl`'s options (docs/repl.md): the definition files, --seed, --iteration-limit,
+  // --weighting and --verbose of `options`; the rest are the session's own.
+  ReplSession(const RunOptions& options, std::string input_name, std::ostream& out, std::ostream& err,
+              std::istream& in);
 
   // Reads the definition files and starts the cell. Returns 0, or the exit status after reporting
   // why the session cannot start (cli.md: 2 a file cannot be read, 1 it has errors).
@@ -64,12 +69,18 @@ class ReplSession {
   bool run_command(std::string_view line);
   bool show_help();
   bool load(std::string_view file);
+  bool run_loaded(std::string_view count);
+  bool show_report();
+  bool set_verbose(std::string_view on_or_off);
+  // `:verbose on`: after a motion statement that succeeded, where its actuator now is.
+  void say_motion_done(const Statement& statement);
   bool show_states();
   bool show_sensors();
   bool show_actuators();
   bool show_pair(std::string_view state, std::string_view sensor);
   bool reset();
 
+  RunOptions options_;
   DefinitionPaths definitions_;
   std::string input_name_;
   std::ostream& out_;
@@ -82,6 +93,9 @@ class ReplSession {
   int status_ = 0;
   bool quit_ = false;
   SignalStop* stop_ = nullptr;
+  // The file `:load` ran last, for `:run N`: its path as typed, and its text as it was read then.
+  std::optional<std::string> loaded_path_;
+  std::string loaded_text_;
   int signal_status_ = 0;
 };
 
@@ -91,6 +105,6 @@ int read_to_end(ReplSession& session, std::istream& in);
 
 // Runs `slp repl`: on a terminal with libedit's prompts, history and completion; on other input
 // without prompts to its end. Returns the exit status (docs/repl.md).
-int run_repl(const DefinitionPaths& definitions);
+int run_repl(const RunOptions& options);
 
 }  // namespace slp

@@ -6,9 +6,14 @@ namespace slp {
 
 namespace {
 
-constexpr std::array<ReplCommand, 8> commands = {{
+constexpr std::array<ReplCommand, 11> commands = {{
     {ReplCommandKind::help, ":help", "", "this list"},
     {ReplCommandKind::load, ":load", "FILE", "run a program file in this session"},
+    {ReplCommandKind::run, ":run", "N",
+     "run the program loaded last N program cycles more; `cycle` counts on"},
+    {ReplCommandKind::report, ":report", "", "the run report so far: each pair's cycles, gain, error"},
+    {ReplCommandKind::verbose, ":verbose", "on|off",
+     "say where the actuator is after each motion that succeeds"},
     {ReplCommandKind::states, ":states", "", "the states and their current estimates"},
     {ReplCommandKind::sensors, ":sensors", "", "the sensors and their attributes"},
     {ReplCommandKind::actuators, ":actuators", "", "the actuators and where they are"},

@@ -8,7 +8,19 @@
 
 namespace slp {
 
-enum class ReplCommandKind { help, load, states, sensors, actuators, pair, reset, quit };
+enum class ReplCommandKind {
+  help,
+  load,
+  run,
+  report,
+  verbose,
+  states,
+  sensors,
+  actuators,
+  pair,
+  reset,
+  quit
+};
 
 struct ReplCommand {
   ReplCommandKind kind;

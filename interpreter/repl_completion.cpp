@@ -1,6 +1,8 @@
 #include "interpreter/repl_completion.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <optional>
 #include <set>
 
 #include "interpreter/interpreter.hpp"
@@ -99,7 +101,9 @@ SessionNames session_names(const Interpreter& interpreter) {
     std::set<std::string> seen;
     for (const Sensor& s : cell.task->sensors()) {
       names.sensors.push_back(s.name());
+      names.sensor_attributes.emplace_back();
       for (const Attribute& a : s.attributes()) {
+        names.sensor_attributes.back().push_back(a.name);
         if (seen.insert(lower_case(a.name)).second) names.attributes.push_back(a.name);
       }
     }
@@ -164,7 +168,149 @@ std::string common_completion(std::string_view typed, const std::vector<std::str
   return first.substr(0, shared);
 }
 
-LineCompletion complete_line(std::string_view before, std::string_view word, const SessionNames& names) {
+namespace {
+
+bool is_word_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+         c == '.';
+}
+
+// The words of a statement's text in lower case, in order; other characters separate them, and a
+// word `(` or `,` ... is kept as itself so that `TO (` is not `TO`.
+std::vector<std::string> statement_words(std::string_view text) {
+  std::vector<std::string> words;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (is_word_char(c)) {
+      std::string w;
+      while (i < text.size() && is_word_char(text[i])) w += lower(text[i++]);
+      words.push_back(std::move(w));
+    } else if (c == ' ' || c == '\t') {
+      ++i;
+    } else if (c == '"') {  // a string is one word
+      ++i;
+      while (i < text.size() && text[i] != '"') i += text[i] == '\\' ? 2 : 1;
+      ++i;
+      words.emplace_back("\"");
+    } else {
+      words.emplace_back(1, c);
+      ++i;
+    }
+  }
+  return words;
+}
+
+bool contains(const std::vector<std::string>& words, std::string_view w) {
+  return std::find(words.begin(), words.end(), w) != words.end();
+}
+
+const std::vector<std::string>& statement_keywords() {
+  static const std::vector<std::string> words = {
+      "ABORT", "DEFINE", "ELSE",       "EMERGENCY", "END",   "FEED-FORWARD", "FOR",   "HALT",
+      "IF",    "INDEX",  "INITIALIZE", "LET",       "MOVE",  "PERFORM",      "PRINT", "REPEAT",
+      "SET",   "SHIFT",  "SIMULATE",   "TASK",      "TEACH", "USE",          "WAIT",  "WHILE"};
+  return words;
+}
+
+// Keywords in the case of the typed prefix, as completion_candidates() spells them.
+std::vector<std::string> keywords_as_typed(std::string_view prefix,
+                                           const std::vector<std::string>& keywords) {
+  const bool lower_keywords = std::any_of(prefix.begin(), prefix.end(), is_lower) &&
+                              std::none_of(prefix.begin(), prefix.end(), is_upper);
+  std::vector<std::string> out = matching(prefix, keywords);
+  if (lower_keywords) {
+    for (std::string& w : out) w = lower_case(w);
+  }
+  return out;
+}
+
+bool is_component(std::string_view w) {
+  return w == "x" || w == "y" || w == "z" || w == "o" || w == "a" || w == "t";
+}
+
+// The names that the words of the statement so far want next, if they say; none: no rule applies.
+std::optional<std::vector<std::string>> wanted_names(const std::vector<std::string>& words,
+                                                     std::string_view word, std::string_view after,
+                                                     const SessionNames& names) {
+  // Before `OF sensor`: that sensor's attributes (and the components, before `OF state`).
+  const std::vector<std::string> ahead = statement_words(after);
+  if (ahead.size() >= 2 && ahead[0] == "of") {
+    for (std::size_t i = 0; i < names.sensors.size() && i < names.sensor_attributes.size(); ++i) {
+      if (lower_case(names.sensors[i]) == ahead[1]) return matching(word, names.sensor_attributes[i]);
+    }
+    for (const std::string& state : names.states) {
+      if (lower_case(state) == ahead[1]) return matching(word, {"x", "y", "z", "o", "a", "t"});
+    }
+  }
+  if (words.empty()) return std::nullopt;
+  const std::string& first = words.front();
+  const std::string& previous = words.back();
+  const std::string before_previous = words.size() >= 2 ? words[words.size() - 2] : std::string();
+  if (previous == "move" || previous == "halt" || previous == "initialize" || previous == "stop") {
+    return matching(word, names.actuators);
+  }
+  if (previous == "perform") return matching(word, names.tasks);
+  if (previous == "teach" || previous == "shift" || previous == "index" || previous == "indexing" ||
+      previous == "at" || (previous == "define" && words.size() == 1)) {
+    return matching(word, names.states);
+  }
+  if (previous == "by" && (before_previous == "indexed" || first == "index"))
+    return matching(word, names.states);
+  if (previous == "to" && first != "set" && first != "for" && !contains(words, "for")) {
+    return matching(word, names.states);
+  }
+  if (previous == "between") return matching(word, names.attributes);
+  if (previous == "in" && contains(words, "achieving")) return matching(word, names.attributes);
+  if (previous == "of") {
+    if (before_previous == "speed" || before_previous == "acceleration" || before_previous == "position" ||
+        (before_previous == "noise" && contains(words, "actuator"))) {
+      return matching(word, names.actuators);
+    }
+    if (before_previous == "offset") return matching(word, names.states);
+    if (before_previous == "noise" || before_previous == "failure" || before_previous == "recovery") {
+      return matching(word, names.sensors);
+    }
+    if (is_component(before_previous)) {
+      // `x OF`: a state, or a sensor with an attribute of that name.
+      std::vector<std::string> out = names.states;
+      out.insert(out.end(), names.sensors.begin(), names.sensors.end());
+      return matching(word, out);
+    }
+    std::vector<std::string> sensors;  // the sensors with that attribute, if any has it
+    for (std::size_t i = 0; i < names.sensors.size() && i < names.sensor_attributes.size(); ++i) {
+      for (const std::string& a : names.sensor_attributes[i]) {
+        if (lower_case(a) == before_previous) sensors.push_back(names.sensors[i]);
+      }
+    }
+    return matching(word, sensors.empty() ? names.sensors : sensors);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<std::string> file_candidates(std::string_view typed) {
+  const std::size_t slash = typed.rfind('/');
+  const std::string folder_part =
+      slash == std::string_view::npos ? std::string() : std::string(typed.substr(0, slash + 1));
+  const std::string_view prefix = slash == std::string_view::npos ? typed : typed.substr(slash + 1);
+  const std::filesystem::path folder =
+      folder_part.empty() ? std::filesystem::path(".") : std::filesystem::path(folder_part);
+  std::vector<std::string> out;
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (!name.starts_with(prefix) || (name.starts_with('.') && !prefix.starts_with('.'))) continue;
+    std::error_code ignored;
+    out.push_back(folder_part + name + (it->is_directory(ignored) ? "/" : ""));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+LineCompletion complete_line(std::string_view before, std::string_view word, const SessionNames& names,
+                             std::string_view after) {
   LineCompletion result;
   const std::string_view line = trim_left(before);
   if (line.empty() && !word.empty() && word.front() == ':') {
@@ -188,11 +334,29 @@ LineCompletion complete_line(std::string_view before, std::string_view word, con
   switch (place_at_end(before)) {
     case Place::string:
       result.file_names = true;
+      result.in_string = true;
       return result;
     case Place::comment:
       return result;
     case Place::code:
       break;
+  }
+  // The statement the word stands in: after the last `THEN`, `ELSE` or `TIMES` on the line, since a
+  // one-line block holds statements (`IF x THEN MOVE pu`).
+  std::vector<std::string> words = statement_words(before);
+  for (std::size_t i = words.size(); i-- > 0;) {
+    if (words[i] == "then" || words[i] == "else" || words[i] == "times") {
+      words.erase(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      break;
+    }
+  }
+  if (const auto wanted = wanted_names(words, word, after, names)) {
+    result.candidates = *wanted;
+    return result;
+  }
+  if (words.empty()) {
+    result.candidates = keywords_as_typed(word, statement_keywords());
+    return result;
   }
   result.candidates = completion_candidates(word, names.all());
   return result;

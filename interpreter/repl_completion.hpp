@@ -18,6 +18,8 @@ struct SessionNames {
   std::vector<std::string> states;
   std::vector<std::string> variables;  // with the built-in `cycle`
   std::vector<std::string> tasks;
+  // Each sensor's attributes, in the order of `sensors`.
+  std::vector<std::vector<std::string>> sensor_attributes;
 
   // All of them, in the order above.
   std::vector<std::string> all() const;
@@ -43,12 +45,24 @@ std::string common_completion(std::string_view typed, const std::vector<std::str
 
 struct LineCompletion {
   std::vector<std::string> candidates;
-  bool file_names = false;  // complete a file name instead (`:load`, inside a string)
+  bool file_names = false;  // complete a file name instead (`:load`, inside a string): file_candidates()
+  bool in_string = false;   // the file name stands in a string: a file completes with the closing `"`
 };
 
-// What completes `word` when `before` is the text of the line in front of it: a `:` command at the
-// start of a line, a file for `:load` and inside a string (`USE TASK "...`), a state then a sensor
-// for `:pair`, else keywords and every name of the session.
-LineCompletion complete_line(std::string_view before, std::string_view word, const SessionNames& names);
+// What completes `word` when `before` is the text of the line in front of it and `after` the text
+// behind it: a `:` command at the start of a line, a file for `:load` and inside a string (`USE
+// TASK "...`), a state then a sensor for `:pair`. In a statement, what the words before it want
+// (docs/repl.md): the statement keywords at its start; actuators after `MOVE`, `HALT`,
+// `INITIALIZE`, `STOP` and `SPEED OF`; states after `TO` (not in `SET` or `FOR`), `TEACH`, `SHIFT`,
+// `INDEX`, `AT`, `BY` of an index; the sensors (and states for a component `x` ... `t`) after `OF`,
+// never a keyword; attributes after `BETWEEN`, after `IN` in `ACHIEVING`, and before `OF sensor`
+// (that sensor's); tasks after `PERFORM`; else keywords and every name of the session.
+LineCompletion complete_line(std::string_view before, std::string_view word, const SessionNames& names,
+                             std::string_view after = {});
+
+// The files and folders whose path begins with `typed` (`programs/la`), as `typed`'s folder part
+// followed by each entry's name; a folder ends in `/`, so that completion goes on into it. Entries
+// beginning with `.` only when the typed name does. Sorted.
+std::vector<std::string> file_candidates(std::string_view typed);
 
 }  // namespace slp

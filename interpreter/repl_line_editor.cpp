@@ -25,18 +25,34 @@ char* next_match(const char* /*text*/, int state) {
   return strdup(editor->matches()[next++].c_str());
 }
 
-char** attempt_completion(const char* text, int start, int /*end*/) {
+char** attempt_completion(const char* text, int start, int end) {
   LineEditor* editor = active_editor;
   if (!editor) return nullptr;
-  const std::size_t typed = rl_line_buffer ? std::strlen(rl_line_buffer) : 0;
-  const std::string_view before(rl_line_buffer ? rl_line_buffer : "",
-                                std::min(typed, static_cast<std::size_t>(std::max(start, 0))));
-  LineCompletion completion = editor->complete(before, text);
-  if (completion.file_names) {
-    rl_attempted_completion_over = 0;  // libedit's own file name completion
-    return nullptr;
-  }
+  const std::string_view line(rl_line_buffer ? rl_line_buffer : "");
+  const std::string_view before =
+      line.substr(0, std::min(line.size(), static_cast<std::size_t>(std::max(start, 0))));
+  const std::string_view after =
+      line.substr(std::min(line.size(), static_cast<std::size_t>(std::max(end, 0))));
+  LineCompletion completion = editor->complete(before, text, after);
   rl_attempted_completion_over = 1;
+  rl_completion_append_character = ' ';
+  if (completion.file_names) {
+    // Our own file names, not libedit's: a folder completes with `/` and no blank, so that Tab goes
+    // on into it (docs/repl.md); a file in a string closes the string.
+    // `/` breaks words (for `a/b`), so the path's folders stand before `text`: complete the whole
+    // path, and offer what replaces `text`.
+    std::size_t path_begin = before.size();
+    while (path_begin > 0 && before[path_begin - 1] != ' ' && before[path_begin - 1] != '\t' &&
+           before[path_begin - 1] != '"')
+      --path_begin;
+    const std::string folders(before.substr(path_begin));
+    completion.candidates = file_candidates(folders + text);
+    for (std::string& candidate : completion.candidates) candidate.erase(0, folders.size());
+    if (completion.candidates.size() == 1) {
+      const bool folder = completion.candidates.front().ends_with('/');
+      rl_completion_append_character = folder ? '\0' : completion.in_string ? '"' : ' ';
+    }
+  }
   if (completion.candidates.empty()) return nullptr;
   const std::string common = common_completion(text, completion.candidates);
   editor->matches() = std::move(completion.candidates);
@@ -67,17 +83,23 @@ std::optional<std::filesystem::path> history_file(const char* slp_history, const
   return std::nullopt;
 }
 
+std::optional<std::string> prepare_history_folder(const std::filesystem::path& file, bool create_folder) {
+  if (!file.has_parent_path()) return std::nullopt;  // the working folder
+  const std::filesystem::path folder = file.parent_path();
+  std::error_code error;
+  if (create_folder) std::filesystem::create_directories(folder, error);
+  if (std::filesystem::is_directory(folder, error)) return std::nullopt;
+  return "warning: the folder of the history file `" + file.string() + "` does not exist" +
+         (create_folder ? " and cannot be made" : "") + "; history is kept for this session only";
+}
+
 LineEditor::LineEditor(std::optional<std::filesystem::path> history, Completer completer)
     : history_(std::move(history)), completer_(std::move(completer)) {
   rl_readline_name = "slp";  // `slp:` lines of ~/.editrc apply
   rl_initialize();
   using_history();
   stifle_history(history_size);
-  if (history_) {
-    std::error_code ignored;
-    if (history_->has_parent_path()) std::filesystem::create_directories(history_->parent_path(), ignored);
-    read_history(history_->c_str());  // a missing file is an empty history
-  }
+  if (history_) read_history(history_->c_str());  // a missing file is an empty history
   rl_basic_word_break_characters = word_breaks;
   rl_attempted_completion_function = attempt_completion;
   active_editor = this;
@@ -104,8 +126,9 @@ std::optional<std::string> LineEditor::remember(const std::string& line) {
          "`; history is kept for this session only";
 }
 
-LineCompletion LineEditor::complete(std::string_view before, std::string_view word) const {
-  return completer_(before, word);
+LineCompletion LineEditor::complete(std::string_view before, std::string_view word,
+                                    std::string_view after) const {
+  return completer_(before, word, after);
 }
 
 }  // namespace slp

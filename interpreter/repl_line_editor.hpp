@@ -20,13 +20,20 @@ namespace slp {
 std::optional<std::filesystem::path> history_file(const char* slp_history, const char* xdg_state_home,
                                                   const char* home);
 
+// Makes the history file's folder ready: `create_folder` (the XDG default, docs/repl.md) creates
+// it; otherwise ($SLP_HISTORY, $HOME) the folder must exist already, as slp never makes folders a
+// user named. Returns the warning to show when the folder is missing or cannot be made: the
+// history is then kept for the session only, and no file is written.
+std::optional<std::string> prepare_history_folder(const std::filesystem::path& file, bool create_folder);
+
 // The lines that history keeps: at most this many, the oldest dropped first.
 inline constexpr int history_size = 1000;
 
 class LineEditor {
  public:
   // What completes `word` given the line in front of it (repl_completion.hpp, complete_line).
-  using Completer = std::function<LineCompletion(std::string_view before, std::string_view word)>;
+  using Completer =
+      std::function<LineCompletion(std::string_view before, std::string_view word, std::string_view after)>;
 
   // Reads the history file, if any, and installs the completion. One editor at a time: libedit's
   // completion callback is a plain C function, and finds this editor through a static pointer
@@ -43,7 +50,7 @@ class LineEditor {
   std::optional<std::string> remember(const std::string& line);
 
   // For libedit's callbacks (repl_line_editor.cpp).
-  LineCompletion complete(std::string_view before, std::string_view word) const;
+  LineCompletion complete(std::string_view before, std::string_view word, std::string_view after) const;
   std::vector<std::string>& matches() { return matches_; }
   std::size_t& next_match() { return next_match_; }
 

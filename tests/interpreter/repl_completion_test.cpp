@@ -2,6 +2,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+
 #include "grammar/parse.hpp"
 #include "interpreter/repl_commands.hpp"
 
@@ -20,6 +23,7 @@ SessionNames layup_names() {
   names.states = {"STACK", "SAFE", "START", "END"};
   names.variables = {"count", "cycle"};
   names.tasks = {"pick"};
+  names.sensor_attributes = {{"btow", "wtob"}, {"angle"}};
   return names;
 }
 
@@ -100,9 +104,7 @@ TEST_CASE("a line completes statements, commands, files and pairs", "[repl_compl
   const SessionNames names = layup_names();
   CHECK(complete_line("MOVE ", "pu", names).candidates == Words{"puma"});
   CHECK(complete_line("", "MO", names).candidates == Words{"MOVE"});
-  CHECK(complete_line("MOVE puma TO ", "s", names).candidates ==
-        Words{"SAFE", "seconds", "set", "shift", "simulate", "speed", "sqrt", "STACK", "START", "states",
-              "step", "steps", "stop", "straight", "system"});
+  CHECK(complete_line("MOVE puma TO ", "s", names).candidates == Words{"SAFE", "STACK", "START"});
   // `:` commands at the start of a line.
   CHECK(complete_line("", ":", names).candidates.size() == repl_commands().size());
   CHECK(complete_line("", ":s", names).candidates == Words{":states", ":sensors"});
@@ -125,12 +127,69 @@ TEST_CASE("a line completes statements, commands, files and pairs", "[repl_compl
   CHECK_FALSE(complete_line(":states ", "", names).file_names);
 }
 
+TEST_CASE("completion offers what the words before it want", "[repl_completion]") {
+  const SessionNames names = layup_names();
+  const auto offered = [&](std::string_view before, std::string_view word, std::string_view after = {}) {
+    return complete_line(before, word, names, after).candidates;
+  };
+  // A statement starts with a statement keyword, in the case typed.
+  CHECK(offered("", "s") == Words{"set", "shift", "simulate"});
+  CHECK(offered("IF x > 1 THEN ", "PR") == Words{"PRINT"});
+  // After TO a state, but in SET and FOR a number.
+  CHECK(offered("MOVE puma TO ", "") == Words{"END", "SAFE", "STACK", "START"});
+  CHECK(offered("MOVE puma STRAIGHT TO ", "e") == Words{"END"});
+  CHECK(offered("FEED-FORWARD ERROR BETWEEN btow OF camera AND 128 TO ", "st") == Words{"STACK", "START"});
+  CHECK(offered("SET SPEED OF puma TO ", "co") == Words{"count"});
+  CHECK(offered("FOR i FROM 1 TO ", "co") == Words{"count"});
+  // After OF a sensor, never the keyword FOR; the sensors with the attribute before it.
+  CHECK(offered("MOVE puma TO start ACHIEVING 30 IN angle OF ", "f") == Words{"force"});
+  CHECK(offered("PRINT btow OF ", "") == Words{"camera"});
+  CHECK(offered("PRINT x OF ", "s") == Words{"SAFE", "STACK", "START"});
+  CHECK(offered("SET SPEED OF ", "") == Words{"puma", "table"});
+  CHECK(offered("SIMULATE MEASUREMENT NOISE OF ", "") == Words{"camera", "force"});
+  CHECK(offered("SIMULATE ACTUATOR NOISE OF ", "") == Words{"puma", "table"});
+  CHECK(offered("SIMULATE OFFSET OF ", "sa") == Words{"SAFE"});
+  // Before OF a sensor, its attributes; after IN of a condition and after BETWEEN, attributes.
+  CHECK(offered("MOVE puma TO start ACHIEVING 30 IN ", "", " OF camera") == Words{"btow", "wtob"});
+  CHECK(offered("PRINT ", "", " OF start") == Words{"a", "o", "t", "x", "y", "z"});
+  CHECK(offered("MOVE puma TO start ACHIEVING 30 IN ", "") == Words{"angle", "btow", "wtob"});
+  CHECK(offered("FEED-FORWARD ERROR BETWEEN ", "w") == Words{"wtob"});
+  // Actuators, states and tasks after the words that want them.
+  CHECK(offered("HALT ", "") == Words{"puma", "table"});
+  CHECK(offered("EMERGENCY STOP ", "t") == Words{"table"});
+  CHECK(offered("TEACH ", "s") == Words{"SAFE", "STACK", "START"});
+  CHECK(offered("END INDEXING ", "e") == Words{"END"});
+  CHECK(offered("PERFORM ", "") == Words{"pick"});
+  // A straight move's IN is a number of steps, not an attribute.
+  CHECK(offered("MOVE puma STRAIGHT TO end IN ", "co") == Words{"count"});
+}
+
+TEST_CASE("file names complete into folders, which end in a slash", "[repl_completion]") {
+  const std::filesystem::path scratch = std::filesystem::temp_directory_path() / "slp-file-candidates-test";
+  std::filesystem::remove_all(scratch);
+  std::filesystem::create_directories(scratch / "programs" / "studies");
+  std::ofstream(scratch / "programs" / "layup.slp") << "PRINT 1\n";
+  std::ofstream(scratch / "programs" / ".hidden") << "";
+  const std::string root = scratch.string() + "/";
+  CHECK(file_candidates(root + "pro") == Words{root + "programs/"});
+  CHECK(file_candidates(root + "programs/") ==
+        Words{root + "programs/layup.slp", root + "programs/studies/"});
+  CHECK(file_candidates(root + "programs/s") == Words{root + "programs/studies/"});
+  CHECK(file_candidates(root + "programs/.h") == Words{root + "programs/.hidden"});
+  CHECK(file_candidates(root + "nowhere/x").empty());
+  std::filesystem::remove_all(scratch);
+}
+
 TEST_CASE("a command is named by its name or a unique prefix, in any case", "[repl_commands]") {
   CHECK(find_command(":quit").command->kind == ReplCommandKind::quit);
   CHECK(find_command(":q").command->kind == ReplCommandKind::quit);
   CHECK(find_command(":LOAD").command->kind == ReplCommandKind::load);
   CHECK(find_command(":st").command->kind == ReplCommandKind::states);
   CHECK(find_command(":pair").command->kind == ReplCommandKind::pair);
+  CHECK(find_command(":ru").command->kind == ReplCommandKind::run);
+  CHECK(find_command(":rep").command->kind == ReplCommandKind::report);
+  CHECK(find_command(":v").command->kind == ReplCommandKind::verbose);
+  CHECK(find_command(":r").candidates == std::vector<std::string_view>{":run", ":report", ":reset"});
   const CommandMatch ambiguous = find_command(":s");
   CHECK(ambiguous.command == nullptr);
   CHECK(ambiguous.candidates == std::vector<std::string_view>{":states", ":sensors"});

@@ -237,7 +237,7 @@ TEST_CASE("a session does not start on definitions it cannot read", "[repl]") {
   std::ostringstream out;
   std::ostringstream err;
   std::istringstream in;
-  ReplSession session({"/no/such.itask", std::nullopt, std::nullopt}, "stdin", out, err, in);
+  ReplSession session(DefinitionPaths{"/no/such.itask", std::nullopt, std::nullopt}, "stdin", out, err, in);
   CHECK(session.start() == 2);
   CHECK(contains(err.str(), "/no/such.itask: error: cannot read: "));
 }
@@ -286,6 +286,144 @@ TEST_CASE("a work limit ends a chunk that would run too long, and the session go
   session.take_line("REPEAT 3 TIMES PRINT \"again\" END REPEAT");
   CHECK(out.str() == "again\nagain\nagain\n");
   CHECK(session.status() == 0);
+}
+
+}  // namespace slp
+
+namespace slp {
+
+namespace {
+
+// A program in a folder of its own whose USE paths are relative to that folder, as those of
+// programs/ are to programs/.
+std::filesystem::path program_with_relative_uses(const std::string& name) {
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("slp-repl-" + name) / "programs";
+  std::filesystem::remove_all(folder.parent_path());
+  std::filesystem::create_directories(folder.parent_path() / "cell");
+  for (const char* file : {"layup.itask", "layup.states", "layup.pos"}) {
+    std::filesystem::copy_file(std::string(SLP_FIXTURES_DIR) + "/layup/" + file,
+                               folder.parent_path() / "cell" / file);
+  }
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "cycles.slp") << "USE TASK \"../cell/layup.itask\"\n"
+                                          "USE STATES \"../cell/layup.states\"\n"
+                                          "USE POSITIONS \"../cell/layup.pos\"\n"
+                                          "MOVE puma TO start ACHIEVING 30 IN angle OF force\n"
+                                          "PRINT \"cycle \", cycle\n";
+  return folder / "cycles.slp";
+}
+
+}  // namespace
+
+TEST_CASE(":load reads a program's USE files from the program's folder", "[repl]") {
+  const std::filesystem::path file = program_with_relative_uses("load");
+  std::ostringstream out, err;
+  std::istringstream in;
+  ReplSession session(DefinitionPaths{}, "stdin", out, err, in);
+  REQUIRE(session.start() == 0);
+  session.take_line(":load " + file.string());
+  CHECK(err.str().empty());
+  CHECK(out.str() == "cycle 1\n");
+  CHECK(session.status() == 0);
+  std::filesystem::remove_all(file.parent_path().parent_path());
+}
+
+TEST_CASE(":run N runs the loaded program N cycles on, and :report shows the report so far", "[repl]") {
+  const std::filesystem::path file = program_with_relative_uses("run");
+  std::ostringstream out, err;
+  std::istringstream in;
+  ReplSession session(DefinitionPaths{}, "stdin", out, err, in);
+  REQUIRE(session.start() == 0);
+  session.take_line(":run 2");
+  CHECK(err.str() == "error: `:run` runs the program `:load` ran last, and no program has been loaded\n");
+  err.str("");
+  session.take_line(":load " + file.string());
+  out.str("");
+  session.take_line(":run 3");
+  CHECK(err.str().empty());
+  CHECK(out.str() == "cycle 1\ncycle 2\ncycle 3\nRan 3 cycles of " + file.string() +
+                         "; 3 cycles completed in this session.\n");
+  out.str("");
+  session.take_line(":run 1");
+  CHECK(out.str() == "cycle 4\nRan 1 cycle of " + file.string() + "; 4 cycles completed in this session.\n");
+  out.str("");
+  session.take_line("PRINT cycle");  // a statement typed runs in the cycle after the last completed
+  CHECK(out.str() == "5\n");
+  out.str("");
+  session.take_line(":report");
+  CHECK(contains(out.str(), "4 cycles"));
+  CHECK(contains(out.str(), "START"));
+  for (const char* wrong : {":run", ":run 0", ":run 1001", ":run two", ":run 2x"}) {
+    err.str("");
+    session.take_line(wrong);
+    CHECK(contains(err.str(), "error: `:run` needs a number of cycles from 1 to 1000: `:run N`"));
+    CHECK(session.status() == 1);
+  }
+  std::filesystem::remove_all(file.parent_path().parent_path());
+}
+
+TEST_CASE(":verbose on says where a motion that succeeded left its actuator", "[repl]") {
+  Session s;
+  s.lines({":verbose on"});
+  CHECK(s.take_out() == "Motions that succeed now say so.\n");
+  s.lines({"MOVE puma TO safe", "PRINT 1"});
+  CHECK(s.take_out() == "ok: puma is at SAFE (400, 0, 400, 0, 0, 0)\n1\n");
+  s.lines({"MOVE puma TO start ACHIEVING 30 IN angle OF force"});
+  CHECK(contains(s.take_out(), ", 1 condition met\n"));
+  s.lines({":verbose off", "MOVE puma TO safe"});
+  CHECK(s.take_out() == "Motions that succeed no longer say so.\n");
+  s.lines({":verbose loud"});
+  CHECK(s.take_err() == "error: `:verbose` takes `on` or `off`, not `loud`\n");
+}
+
+TEST_CASE("PRINT in a session shows six significant digits", "[repl]") {
+  Session s;
+  s.lines({"PRINT 1 / 3, \" \", 0.1 + 0.2, \" \", 449.4958860759494, \" \", 1000000, \" \", -0"});
+  CHECK(s.take_out() == "0.333333 0.3 449.496 1e+06 0\n");
+}
+
+TEST_CASE("the session takes the run options it is given: --seed, --iteration-limit", "[repl]") {
+  const auto first_reading = [](std::uint64_t seed) {
+    RunOptions options;
+    options.definitions = layup();
+    options.seed = seed;
+    std::ostringstream out, err;
+    std::istringstream in;
+    ReplSession session(options, "stdin", out, err, in);
+    REQUIRE(session.start() == 0);
+    session.take_line("MOVE puma TO start");
+    session.take_line("PRINT angle OF force");
+    return out.str();
+  };
+  CHECK(first_reading(1) == first_reading(1));
+  CHECK(first_reading(1) != first_reading(2));
+  RunOptions options;
+  options.definitions = layup();
+  options.iteration_limit = 0;
+  std::ostringstream out, err;
+  std::istringstream in;
+  ReplSession session(options, "stdin", out, err, in);
+  REQUIRE(session.start() == 0);
+  session.take_line("SIMULATE OFFSET OF start AS (3, 0, 0, 0, 0, 0)");
+  session.take_line("MOVE puma TO start ACHIEVING 128 IN btow OF camera");
+  CHECK(contains(err.str(), "(the iteration limit)"));
+}
+
+TEST_CASE("a history folder that $SLP_HISTORY names is never made", "[repl]") {
+  const std::filesystem::path scratch = std::filesystem::temp_directory_path() / "slp-history-folder-test";
+  std::filesystem::remove_all(scratch);
+  std::filesystem::create_directories(scratch);
+  const auto warning = prepare_history_folder(scratch / "missing" / "history", false);
+  REQUIRE(warning);
+  CHECK(*warning == "warning: the folder of the history file `" + (scratch / "missing" / "history").string() +
+                        "` does not exist; history is kept for this session only");
+  CHECK_FALSE(std::filesystem::exists(scratch / "missing"));
+  CHECK_FALSE(prepare_history_folder(scratch / "history", false));
+  // The XDG default's folder is made.
+  CHECK_FALSE(prepare_history_folder(scratch / "state" / "slp" / "history", true));
+  CHECK(std::filesystem::is_directory(scratch / "state" / "slp"));
+  std::filesystem::remove_all(scratch);
 }
 
 }  // namespace slp
