@@ -102,7 +102,7 @@ int run_config(const DefinitionPaths& paths, std::ostream& out, std::ostream& er
   CellDefinitions cell;
   if (!has_errors(load.diagnostics)) cell = build_cell(load.records, load.diagnostics);
   print_diagnostics(load.diagnostics, sources, err);
-  if (load.unreadable_command_line_file) return 2;
+  if (load.unreadable_file) return 2;
   if (has_errors(load.diagnostics)) return 1;
   for (const std::string& file : load.records.files) out << "Definitions from " << file << '\n';
   if (cell.task) {

@@ -125,6 +125,7 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
       load.diagnostics.push_back(
           make_error(use->path.range, fmt::format("cannot read the {} `{}`: {}", file_description(use->kind),
                                                   use->path.value, file.error)));
+      load.unreadable_file = true;
       continue;
     }
     load.records.files.push_back(path.string());
@@ -148,7 +149,7 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
       load.diagnostics.push_back(
           make_error(SourceRange{std::make_shared<const std::string>(path), {}, {}},
                      fmt::format("cannot read the {}: {}", file_description(kind), file.error)));
-      load.unreadable_command_line_file = true;
+      load.unreadable_file = true;
       continue;
     }
     load.records.files.push_back(path);

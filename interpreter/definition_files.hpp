@@ -38,7 +38,7 @@ struct DefinitionRecords {
 struct DefinitionLoad {
   DefinitionRecords records;
   std::vector<Diagnostic> diagnostics;
-  bool unreadable_command_line_file = false;  // cli.md: exit status 2
+  bool unreadable_file = false;  // a USE or command-line file could not be read: exit status 2
 };
 
 // The USE statements of `program`, wherever they stand (language.md: evaluated before anything

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "interpreter/signal_stop.hpp"
+#include "runtime/pose.hpp"
 
 namespace slp {
 
@@ -47,7 +48,7 @@ SensorReply DeviceTap::read(const SensorRequest& request) {
     const auto name = sensor_names_.find(sensor_key(request.address, request.activation));
     std::string values;
     for (std::size_t i = 0; i < reply.count && i < reply.values.size(); ++i) {
-      values += fmt::format("{}{}", i ? ", " : "", reply.values[i]);
+      values += fmt::format("{}{}", i ? ", " : "", readable_number(reply.values[i]));
     }
     out_ << fmt::format("{} -> [{}] terminator {}\n",
                         describe(name == sensor_names_.end() ? "?" : name->second, request), values,

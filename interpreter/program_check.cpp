@@ -93,7 +93,7 @@ CheckedProgram check_program_file(const SourceFile& source, const std::filesyste
   checked.statement_count = count_statements(checked.program.statements);
 
   DefinitionLoad load = load_definition_files(checked.program, folder, command_line, sources);
-  checked.unreadable_definition_file = load.unreadable_command_line_file;
+  checked.unreadable_definition_file = load.unreadable_file;
   checked.records = std::move(load.records);
   for (Diagnostic& d : load.diagnostics) checked.diagnostics.push_back(std::move(d));
   if (checked.records.any()) {

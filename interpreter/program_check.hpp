@@ -19,7 +19,7 @@ struct CheckedProgram {
   DefinitionRecords records;
   CellDefinitions cell;                     // built from the records
   std::vector<Diagnostic> diagnostics;      // syntax, definition files, names; in source order per file
-  bool unreadable_definition_file = false;  // a command-line file could not be read (exit status 2)
+  bool unreadable_definition_file = false;  // a definition file could not be read (exit status 2)
   bool definitions_checked = false;         // names were resolved against definitions
   std::size_t statement_count = 0;          // every statement, nested ones included
 };

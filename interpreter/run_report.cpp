@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <ostream>
 
 #include "interpreter/json.hpp"
@@ -52,7 +53,44 @@ void TraceWriter::servo_cycle(const ServoRecord& r) {
 }
 
 void TraceWriter::alarm(const Alarm& alarm) {
-  warnings_ << fmt::format("slp run: warning: cycle {}: {}\n", alarm.program_cycle, alarm.message());
+  // An estimate that hovers about the alarm's level crosses it again and again (27,935 times in
+  // one run): the first crossing is told, the report counts them all.
+  if (!warned_.insert(alarm_subject(alarm)).second) return;
+  warnings_ << fmt::format("slp run: warning: cycle {}: {} (told once; the report counts every crossing)\n",
+                           alarm.program_cycle, alarm.message());
+}
+
+std::string alarm_subject(const Alarm& alarm) {
+  return fmt::format("{} `{}` in {}", to_string(alarm.kind), alarm.name,
+                     component_names[static_cast<std::size_t>(alarm.component)]);
+}
+
+std::string alarm_report(const std::vector<std::pair<std::uint64_t, Alarm>>& alarms, bool with_seeds) {
+  if (alarms.empty()) return {};
+  struct Count {
+    std::string subject;
+    std::size_t times = 0;
+    std::uint64_t first_seed = 0;
+    int first_cycle = 0;
+  };
+  std::vector<Count> counts;  // in the order first raised
+  for (const auto& [seed, alarm] : alarms) {
+    const std::string subject = alarm_subject(alarm);
+    auto found =
+        std::find_if(counts.begin(), counts.end(), [&](const Count& c) { return c.subject == subject; });
+    if (found == counts.end()) {
+      counts.push_back({subject, 0, seed, alarm.program_cycle});
+      found = counts.end() - 1;
+    }
+    ++found->times;
+  }
+  std::string out = fmt::format("  {} noise alarm{}:\n", alarms.size(), alarms.size() == 1 ? "" : "s");
+  for (const Count& c : counts) {
+    out +=
+        fmt::format("    {}: {} time{}, first in cycle {}{}\n", c.subject, c.times, c.times == 1 ? "" : "s",
+                    c.first_cycle, with_seeds ? fmt::format(" of seed {}", c.first_seed) : "");
+  }
+  return out;
 }
 
 void write_six(JsonWriter& w, const Vector6& v) {
@@ -182,7 +220,9 @@ std::string human_report(const RunDescription& run, const Engine& engine) {
       out += line + '\n';
     }
   }
-  if (!engine.alarms().empty()) out += fmt::format("  {} noise alarm(s)\n", engine.alarms().size());
+  std::vector<std::pair<std::uint64_t, Alarm>> alarms;
+  for (const Alarm& a : engine.alarms()) alarms.emplace_back(run.first_seed, a);
+  out += alarm_report(alarms, false);
   return out;
 }
 

@@ -6,7 +6,9 @@
 #include <fstream>
 #include <iosfwd>
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "interpreter/json.hpp"
@@ -14,7 +16,8 @@
 
 namespace slp {
 
-// Writes `--trace FILE.csv` as servo cycles happen and prints alarms as warnings.
+// Writes `--trace FILE.csv` as servo cycles happen and prints alarms as warnings: the first alarm
+// of each item and component (a sensor's noise in o, say) only; the report counts the rest.
 class TraceWriter final : public EngineObserver {
  public:
   // `trace` may be null (no trace file); alarms go to `warnings`.
@@ -29,7 +32,15 @@ class TraceWriter final : public EngineObserver {
   std::ostream* trace_;
   std::uint64_t seed_;
   std::ostream& warnings_;
+  std::set<std::string> warned_;  // alarm_subject() of every alarm printed
 };
+
+// "sensor `force` in o": what an alarm is about, the same for every crossing of the same noise.
+std::string alarm_subject(const Alarm& alarm);
+
+// The report's lines on `alarms` (noise alarms, model.md §11): one per item and component, with how
+// many times it was raised and in which cycle first; nothing when there are none.
+std::string alarm_report(const std::vector<std::pair<std::uint64_t, Alarm>>& alarms, bool with_seeds);
 
 struct RunDescription {
   std::string program;

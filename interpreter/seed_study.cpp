@@ -365,7 +365,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
       out << line << '\n';
     }
   }
-  if (!alarms.empty()) out << fmt::format("  {} noise alarm(s)\n", alarms.size());
+  out << alarm_report(alarms, true);
   if (!failures.empty()) {
     int first = failures.front().cycle, last = first;
     for (const Failure& f : failures) first = std::min(first, f.cycle), last = std::max(last, f.cycle);

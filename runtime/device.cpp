@@ -7,15 +7,10 @@
 namespace slp {
 namespace {
 
-std::string pose_text(const Pose& X) {
-  const Vector6& v = X.vector();
-  return fmt::format("({}, {}, {}, {}, {}, {})", v[0], v[1], v[2], v[3], v[4], v[5]);
-}
+// For people (--verbose, --step, messages): six significant digits, the rotation also as roll-pitch-yaw.
+std::string pose_text(const Pose& X) { return readable_pose(X); }
 
-std::string correction_text(const Correction& c) {
-  const Vector6 v = c.vector();
-  return fmt::format("({}, {}, {}, {}, {}, {})", v[0], v[1], v[2], v[3], v[4], v[5]);
-}
+std::string correction_text(const Correction& c) { return readable_vector(c.vector()); }
 
 // " (sensor failure)" for a code this interface knows, else nothing.
 std::string code_words(int code) {
@@ -155,7 +150,7 @@ std::string describe(std::string_view actuator, const ActuatorRequest& request) 
   switch (request.command) {
     case ActuatorCommand::set_speed:
     case ActuatorCommand::set_acceleration:
-      text += fmt::format(" {}", request.value);
+      text += fmt::format(" {}", readable_number(request.value));
       break;
     case ActuatorCommand::move_to_state:
     case ActuatorCommand::move_to_state_joint:

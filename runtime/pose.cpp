@@ -1,5 +1,7 @@
 #include "runtime/pose.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace slp {
@@ -42,6 +44,44 @@ Pose Pose::from_transform(const Eigen::Isometry3d& X) {
   const double t = std::atan2(-so * n.x() + co * n.y(), -so * s.x() + co * s.y());
   const Eigen::Vector3d p = X.translation();
   return Pose(p.x(), p.y(), p.z(), o * degrees_per_radian, a, t * degrees_per_radian);
+}
+
+Eigen::Vector3d roll_pitch_yaw(const Pose& X) {
+  const Eigen::Matrix3d R = X.rotation();
+  const double cos_pitch = std::hypot(R(0, 0), R(1, 0));
+  const double pitch = std::atan2(-R(2, 0), cos_pitch);
+  double roll = 0.0;
+  double yaw = 0.0;
+  if (cos_pitch < Pose::singular_sin_a) {
+    yaw = std::atan2(-R(0, 1), R(1, 1));  // gimbal lock: roll 0, the turn about z in yaw
+  } else {
+    roll = std::atan2(R(2, 1), R(2, 2));
+    yaw = std::atan2(R(1, 0), R(0, 0));
+  }
+  const auto half_open = [](double degrees) { return degrees == -180.0 ? 180.0 : degrees; };
+  return {half_open(roll * degrees_per_radian), pitch * degrees_per_radian,
+          half_open(yaw * degrees_per_radian)};
+}
+
+std::string readable_number(double value) {
+  if (std::abs(value) < 1e-9) value = 0.0;  // also -0
+  return fmt::format("{:.6g}", value);
+}
+
+std::string readable_vector(const Vector6& v) {
+  return fmt::format("({}, {}, {}, {}, {}, {})", readable_number(v[0]), readable_number(v[1]),
+                     readable_number(v[2]), readable_number(v[3]), readable_number(v[4]),
+                     readable_number(v[5]));
+}
+
+std::string readable_pose(const Pose& X) {
+  const Vector6& v = X.vector();
+  std::string text = readable_vector(v);
+  if (readable_number(v[3]) == "0" && readable_number(v[4]) == "0" && readable_number(v[5]) == "0")
+    return text;
+  const Eigen::Vector3d rpy = roll_pitch_yaw(X);
+  return text + fmt::format(" rpy ({}, {}, {})", readable_number(rpy[0]), readable_number(rpy[1]),
+                            readable_number(rpy[2]));
 }
 
 }  // namespace slp
