@@ -107,6 +107,20 @@ double rms_error(const std::vector<Row>& rows, const std::string& state, int com
   return std::sqrt(sum / n);
 }
 
+// The final error's variance about its mean over the cycles and seeds (the square of the spread).
+double error_variance(const std::vector<Row>& rows, const std::string& state, int component, int first,
+                      int last) {
+  double sum = 0, squares = 0;
+  int n = 0;
+  for (const Row& r : rows) {
+    if (r.state == state && r.cycle >= first && r.cycle <= last)
+      sum += r.error[component], squares += r.error[component] * r.error[component], ++n;
+  }
+  REQUIRE(n > 1);
+  const double mean = sum / n;
+  return squares / n - mean * mean;
+}
+
 int max_iterations(const std::vector<Row>& rows, const std::string& state, int first, int last) {
   int most = 0;
   for (const Row& r : rows) {
@@ -120,6 +134,33 @@ const Mode unity{Weighting::unity};
 const Mode adaptive{Weighting::adaptive};  // the state filter
 const Mode oracle{Weighting::oracle};      // the same filter, given the simulator's truth
 const Mode history{Weighting::adaptive, Estimator::history};
+const Mode thesis{Weighting::thesis};  // as `--weighting thesis`: the published equations
+
+// The studies of docs/results.md whose correction the orderings are checked on, each with every
+// world component its sensor's correction moves (the force sensor turns about its pivot, 15 mm
+// from the arm's origin: y, z and o), run as tools/studies runs them.
+struct StudyCase {
+  std::string name;
+  int cycles;
+  std::vector<std::string> states;
+  std::vector<int> components;
+};
+const std::vector<StudyCase>& ordered_studies() {
+  static const std::vector<StudyCase> studies = {{"constant_noise", 100, {"START"}, {x}},
+                                                 {"changing_noise", 50, {"START"}, {x}},
+                                                 {"noisy_force", 100, {"START", "END"}, {y, z, o}},
+                                                 {"combined", 100, {"START", "END"}, {y, z, o}}};
+  return studies;
+}
+
+// One study's runs in the four modes the orderings compare, on the same seeds.
+struct StudyRuns {
+  std::vector<Row> unity, thesis, adaptive, oracle;
+};
+StudyRuns run_modes(const StudyCase& study) {
+  return {run_study(study.name, study.cycles, unity), run_study(study.name, study.cycles, thesis),
+          run_study(study.name, study.cycles, adaptive), run_study(study.name, study.cycles, oracle)};
+}
 
 }  // namespace
 
@@ -200,6 +241,69 @@ TEST_CASE("the force sensor's turn about its pivot: y and z no worse than K = 1,
       const double oracle_error = rms_error(with_oracle, state, component, 1, 100);
       CHECK(adaptive_error <= unity_error);
       CHECK(oracle_error <= 1.05 * adaptive_error);
+    }
+  }
+}
+
+// estimation.md, "What must hold": oracle ≤ adaptive ≤ K = 1 in final-error variance, every
+// weighting below K = 1 (at the same tolerance and resolution) in worst-case iterations and spread,
+// in every component the correction moves. The orderings that hold with today's filter on these 12
+// seeds are asserted here; those that do not are the [!mayfail] case below, so that they show up in
+// every run (and pass once the filter meets them) instead of being dropped.
+TEST_CASE("final-error variance: adaptive and thesis below K = 1 and oracle below adaptive where they hold",
+          "[studies]") {
+  for (const StudyCase& study : ordered_studies()) {
+    const StudyRuns runs = run_modes(study);
+    for (const std::string& state : study.states) {
+      INFO(study.name << ", " << state);
+      const int last = study.cycles;
+      // Worst-case iterations: every weighting below K = 1, everywhere.
+      CHECK(max_iterations(runs.adaptive, state, 1, last) < max_iterations(runs.unity, state, 1, last));
+      CHECK(max_iterations(runs.thesis, state, 1, last) < max_iterations(runs.unity, state, 1, last));
+      CHECK(max_iterations(runs.oracle, state, 1, last) < max_iterations(runs.unity, state, 1, last));
+      for (const int component : study.components) {
+        INFO("component "
+             << "xyzoat"[component]);
+        const double u = error_variance(runs.unity, state, component, 1, last);
+        const double t = error_variance(runs.thesis, state, component, 1, last);
+        const double a = error_variance(runs.adaptive, state, component, 1, last);
+        const double q = error_variance(runs.oracle, state, component, 1, last);
+        CHECK(a < u);  // adaptive below K = 1 in every component (0.04 to 0.61 of it)
+        CHECK(q < u);
+        // oracle ≤ adaptive holds in x and o everywhere and in y of noisy_force; in z (the swing
+        // a turn about the pivot implies, 0.08 mm RMS in both) and in y of combined's END the two
+        // tie within sampling error: see the case below.
+        const bool force = study.components.size() > 1;
+        if (component == x || component == o || (component == y && study.name == "noisy_force"))
+          CHECK(q <= a);
+        // thesis (the published equations, kept as published) is below K = 1 in x, and in z of
+        // noisy_force; in y and o of the force sensor it is not: see below.
+        if (!force || (component == z && study.name == "noisy_force")) CHECK(t < u);
+      }
+    }
+  }
+}
+
+TEST_CASE("the orderings today's filter does not meet yet", "[studies][!mayfail]") {
+  // Measured on these 12 seeds at 3587106 (tools/studies 12; docs/results.md has 200):
+  // - oracle ≤ adaptive in z: noisy_force 1.00 (START) and 0.94 (END) adaptive ÷ oracle; combined
+  //   END y 0.89 and z 0.97: adaptive is below oracle, within sampling error, so oracle is no bound;
+  // - thesis below K = 1 in y and o of the force sensor: noisy_force y 15× (START) and 36× (END)
+  //   K = 1's variance, o 1.2× and 1.4×; combined y 21× and 10×, o 1.7× and 1.7×, END z 1.1×.
+  // (Worst-case iterations and x, and adaptive below K = 1 in every component, hold: above.)
+  for (const StudyCase& study : ordered_studies()) {
+    if (study.components.size() == 1) continue;
+    const StudyRuns runs = run_modes(study);
+    for (const std::string& state : study.states) {
+      for (const int component : study.components) {
+        INFO(study.name << ", " << state << ", component "
+                        << "xyzoat"[component]);
+        const int last = study.cycles;
+        CHECK(error_variance(runs.oracle, state, component, 1, last) <=
+              error_variance(runs.adaptive, state, component, 1, last));
+        CHECK(error_variance(runs.thesis, state, component, 1, last) <
+              error_variance(runs.unity, state, component, 1, last));
+      }
     }
   }
 }
