@@ -609,15 +609,18 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
   std::vector<Diagnostic> diagnostics = std::move(parsed.diagnostics);
   auto program = std::make_unique<Program>(std::move(parsed.program));
 
-  // USE in a session replaces that kind of definition file and starts a new cell.
+  // USE in a session replaces that kind of definition file and starts a new cell; a USE of the
+  // file in force already changes nothing, so that `:run N` keeps what the cell learned.
   bool uses = false;
   for (const UseStatement* use : use_statements(*program, diagnostics)) {
     std::optional<std::string>& slot = use->kind == UseKind::task     ? definition_paths_.task
                                        : use->kind == UseKind::states ? definition_paths_.states
                                                                       : definition_paths_.positions;
     const std::filesystem::path path(use->path.value);
-    slot =
+    std::string file =
         folder.empty() || path.is_absolute() ? use->path.value : (folder / path).lexically_normal().string();
+    if (slot == file) continue;
+    slot = std::move(file);
     uses = true;
   }
   if (uses ||

@@ -267,8 +267,10 @@ bool ReplSession::load(std::string_view file) {
   loaded_text_ = *text.text;
   bool ok = false;
   try {
-    // The program's own USE paths are relative to its folder, as in `slp run` (docs/repl.md).
-    ok = interpreter_.execute(*text.text, path, std::filesystem::path(path).parent_path());
+    // The program's own USE paths are relative to its folder, as in `slp run`, and it runs as the
+    // session's next program cycle (docs/repl.md).
+    ok = interpreter_.execute(*text.text, path, std::filesystem::path(path).parent_path(),
+                              interpreter_.cycles_completed() + 1);
   } catch (const std::exception& e) {
     err_ << fmt::format("{}: error: {}\n", path, e.what());
   }

@@ -338,21 +338,24 @@ TEST_CASE(":run N runs the loaded program N cycles on, and :report shows the rep
   session.take_line(":run 2");
   CHECK(err.str() == "error: `:run` runs the program `:load` ran last, and no program has been loaded\n");
   err.str("");
-  session.take_line(":load " + file.string());
+  session.take_line(":load " + file.string());  // cycle 1
+  CHECK(out.str() == "cycle 1\n");
   out.str("");
   session.take_line(":run 3");
   CHECK(err.str().empty());
-  CHECK(out.str() == "cycle 1\ncycle 2\ncycle 3\nRan 3 cycles of " + file.string() +
-                         "; 3 cycles completed in this session.\n");
+  CHECK(out.str() == "cycle 2\ncycle 3\ncycle 4\nRan 3 cycles of " + file.string() +
+                         "; 4 cycles completed in this session.\n");
   out.str("");
   session.take_line(":run 1");
-  CHECK(out.str() == "cycle 4\nRan 1 cycle of " + file.string() + "; 4 cycles completed in this session.\n");
+  CHECK(out.str() == "cycle 5\nRan 1 cycle of " + file.string() + "; 5 cycles completed in this session.\n");
   out.str("");
   session.take_line("PRINT cycle");  // a statement typed runs in the cycle after the last completed
-  CHECK(out.str() == "5\n");
+  CHECK(out.str() == "6\n");
   out.str("");
   session.take_line(":report");
-  CHECK(contains(out.str(), "4 cycles"));
+  // The cell kept what it learned: the USE of the files in force restarted nothing.
+  CHECK(contains(out.str(), ": 5 cycles, weighting adaptive"));
+  CHECK(contains(out.str(), "(START, force): 5 cycles"));
   CHECK(contains(out.str(), "START"));
   for (const char* wrong : {":run", ":run 0", ":run 1001", ":run two", ":run 2x"}) {
     err.str("");
