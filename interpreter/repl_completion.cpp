@@ -324,7 +324,9 @@ LineCompletion complete_line(std::string_view before, std::string_view word, con
     const CommandMatch match = find_command(words.front());
     if (!match.command) return result;
     if (match.command->kind == ReplCommandKind::load) {
-      result.file_names = words.size() == 1;
+      // The file is the first argument; its folders stand in `before` (`/` breaks words).
+      const bool in_argument = !before.empty() && before.back() != ' ' && before.back() != '\t';
+      result.file_names = words.size() == 1 || (words.size() == 2 && in_argument);
     } else if (match.command->kind == ReplCommandKind::pair) {
       if (words.size() == 1) result.candidates = matching(word, names.states);
       if (words.size() == 2) result.candidates = matching(word, names.sensors);

@@ -116,6 +116,8 @@ TEST_CASE("a line completes statements, commands, files and pairs", "[repl_compl
   CHECK(complete_line(":pair START force ", "", names).candidates.empty());
   // `:load FILE` and strings complete file names (libedit's own completion).
   CHECK(complete_line(":load ", "../de", names).file_names);
+  CHECK(complete_line(":load programs/", "la", names).file_names);  // `/` breaks words
+  CHECK_FALSE(complete_line(":load programs/a.slp ", "", names).file_names);
   CHECK_FALSE(complete_line(":load a.slp ", "", names).file_names);
   CHECK(complete_line("USE TASK \"", "../defs", names).file_names);
   CHECK(complete_line("PRINT \"a \\\" b", "c", names).file_names);

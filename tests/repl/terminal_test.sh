@@ -2,7 +2,8 @@
 # `slp repl` in a real pseudo-terminal: drives it in a private tmux server and reads the screen.
 # Checks the prompts, tab completion of names, keywords and commands, a block with the
 # continuation prompt, an error that does not end the session, Ctrl-D in a block, Ctrl-C in a
-# running statement and at the prompt, and the history file across two sessions. Each wait polls
+# running statement and at the prompt, completion by context and into subfolders, the history file
+# across two sessions, and a history folder that does not exist. Each wait polls
 # the screen a bounded number of times, not a fixed sleep.
 #
 # Usage: terminal_test.sh SLP_EXECUTABLE DEFINITIONS_DIR (the lay-up cell's folder)
@@ -116,6 +117,27 @@ wait_for "slp> :pair START force"
 tmux_ send-keys -t repl Enter
 wait_for "No servo or feed-forward has used state \`START\` with sensor \`force\` yet."
 
+# Completion follows the words before it: after OF a sensor (not the keyword FOR), after TO a state.
+tmux_ send-keys -t repl "PRINT angle OF fo" Tab
+wait_for "slp> PRINT angle OF force"
+tmux_ send-keys -t repl C-u
+tmux_ send-keys -t repl "MOVE puma TO st" Tab Tab
+wait_for "START"
+screen | grep -q "STATES" && fail "a keyword was offered after TO"
+tmux_ send-keys -t repl C-u
+
+# `:load` completes into subfolders: the folder with its `/`, then a file in it.
+mkdir -p "$scratch/programs/more"
+printf 'PRINT "loaded from ", "a subfolder"\n' > "$scratch/programs/more/sub.slp"
+tmux_ send-keys -t repl ":load prog" Tab
+wait_for "slp> :load programs/"
+tmux_ send-keys -t repl "mo" Tab
+wait_for "slp> :load programs/more/"
+tmux_ send-keys -t repl "s" Tab
+wait_for "slp> :load programs/more/sub.slp"
+tmux_ send-keys -t repl Enter
+wait_for "loaded from a subfolder"
+
 # Ctrl-D in a block drops it and brings the first prompt back.
 tmux_ send-keys -t repl 'IF 1 < 2 THEN' Enter
 wait_for "...>" 3
@@ -170,6 +192,26 @@ wait_for "after the clear"
 tmux_ send-keys -t repl C-d  # Ctrl-D on an empty line ends the session
 wait_for_exit
 [ "$(cat "$scratch/status")" = 0 ] || fail "slp repl exited with status $(cat "$scratch/status") after Ctrl-D"
+
+# --- $SLP_HISTORY in a folder that does not exist: a warning, and no folder is made ------------
+
+tmux_ kill-server >/dev/null 2>&1
+tries=0  # the server ends asynchronously: wait until the old session is gone
+while tmux_ has-session -t repl 2>/dev/null && [ "$tries" -lt 100 ]; do
+  tries=$((tries + 1))
+  sleep 0.1
+done
+rm -f "$scratch/status"
+tmux_ -f /dev/null new-session -d -x 120 -y 40 -s repl \
+  "cd '$scratch' && env HOME='$scratch' SLP_HISTORY='$scratch/no/such/history' TERM=screen '$slp' repl; \
+     echo \$? > '$scratch/status'; sleep 600" || fail "tmux could not start a session"
+wait_for "the folder of the history file"
+wait_for "does not exist; history is kept for t"
+tmux_ send-keys -t repl 'PRINT "without ", "history"' Enter
+wait_for "without history"
+tmux_ send-keys -t repl C-d
+wait_for_exit
+[ -e "$scratch/no" ] && fail "slp made the folder of \$SLP_HISTORY"
 
 echo "slp repl in a terminal: passed"
 exit 0
