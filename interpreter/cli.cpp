@@ -221,17 +221,15 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
 
   RunOptions repl;
   std::string repl_weighting = "adaptive";
+  std::string repl_seed, repl_iteration_limit;  // read as text and checked as `slp run` checks them
   CLI::App* repl_command = app.add_subcommand(
       "repl", "An interactive session on the simulated cell (reads a pipe to its end without prompts)");
   add_definition_options(*repl_command, repl.definitions);
   // The options of `slp run` that make sense in a session (docs/repl.md).
-  repl_command->add_option("--seed", repl.seed, "Simulation seed (default 1)");
-  repl_command
-      ->add_option("--iteration-limit", repl.iteration_limit,
-                   "Moves per servo, and rounds per WHILE (default 100)")
-      ->check(CLI::NonNegativeNumber);
-  repl_command->add_option("--weighting", repl_weighting, "adaptive (default), thesis, unity or oracle")
-      ->check(CLI::IsMember({"adaptive", "thesis", "unity", "oracle"}));
+  repl_command->add_option("--seed", repl_seed, "Simulation seed, 0 to 18446744073709551615 (default 1)");
+  repl_command->add_option("--iteration-limit", repl_iteration_limit,
+                           "Moves per servo, and rounds per WHILE (default 100)");
+  repl_command->add_option("--weighting", repl_weighting, "adaptive (default), thesis, unity or oracle");
   repl_command->add_flag("--verbose", repl.verbose, "Print every command and reply as it happens");
 
   DefinitionPaths config;
@@ -349,6 +347,13 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     return interpreter.run_file(a.file);
   }
   if (repl_command->parsed()) {
+    std::string error;
+    if (!read_number<std::uint64_t>(repl_seed, "--seed", 0, UINT64_MAX, repl.seed, error) ||
+        !read_number<int>(repl_iteration_limit, "--iteration-limit", 1, INT_MAX, repl.iteration_limit,
+                          error) ||
+        !read_choice(repl_weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error)) {
+      return usage_error("slp repl", error);
+    }
     repl.weighting = *parse_weighting(repl_weighting);
     return run_repl(repl);
   }

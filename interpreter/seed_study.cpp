@@ -267,7 +267,8 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     const SeedRun run = take(i);
     // The program's own PRINTs and warnings are the first seed's only; an error is the first
     // failing seed's (with --keep-going the others are counted in the summary).
-    if (i == 0) out << run.out;
+    // With --summary json standard output is the summary alone (docs/commands.md).
+    if (i == 0) (options.summary_json ? err : out) << run.out;
     if (i == 0 || (run.status != 0 && failures.empty())) err << run.err;
     if (run.stop_status != 0) {
       err << fmt::format(

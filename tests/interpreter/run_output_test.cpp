@@ -364,3 +364,143 @@ TEST_CASE("a run resumes a learned model that names a state the program taught",
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE("with --summary json standard output is the JSON document alone; PRINT goes to standard error",
+          "[run][summary]") {
+  const Scratch scratch("summary-print");
+  const std::string program =
+      scratch.write("print.slp", std::string(noisy_force_program) + "PRINT \"ply \", cycle, \" laid\"\n");
+  RunOptions options;
+  options.cycles = 2;
+  options.summary_json = true;
+  options.verbose = true;  // the device tap's lines, too
+  const RunResult result = run(program, options);
+  REQUIRE(result.status == 0);
+  const test::JsonValue summary = test::parse_json(result.out);  // throws on anything but one document
+  CHECK(summary["cycles"].number() == 2);
+  CHECK(result.out.find("ply") == std::string::npos);
+  CHECK(result.err.find("\nply 1 laid\n") != std::string::npos);
+  CHECK(result.err.find("\nply 2 laid\n") != std::string::npos);
+  CHECK(result.err.find("puma (address 80): 1 (set speed) 100 -> 99\n") != std::string::npos);
+}
+
+TEST_CASE("a runtime error says its cycle and seed, and the report of the cycles before it follows",
+          "[run][errors]") {
+  const Scratch scratch("runtime-error-cycle");
+  const std::string program =
+      scratch.write("torn.slp", std::string(noisy_force_program) +
+                                    "IF cycle = 3 THEN\n  ABORT \"the ply is torn\"\nEND IF\n");
+  RunOptions options;
+  options.cycles = 5;
+  options.seed = 7;
+  const RunResult result = run(program, options);
+  CHECK(result.status == 1);
+  CHECK(result.err.find(program + ":10:3: error: ABORT: the ply is torn") != std::string::npos);
+  CHECK(result.err.find(program +
+                        ": the run stopped in cycle 3 of 5 (seed 7); the report covers the 2 cycles "
+                        "before it\n") != std::string::npos);
+  CHECK(result.out.rfind(program + ": 2 cycles, weighting adaptive", 0) == 0);
+  CHECK(result.out.find("(START, force): ") != std::string::npos);
+
+  // The summary, too, covers what ran: the cycles completed.
+  options.summary_json = true;
+  const RunResult summary = run(program, options);
+  CHECK(summary.status == 1);
+  CHECK(test::parse_json(summary.out)["cycles"].number() == 2);
+}
+
+TEST_CASE("a program without statements runs, does nothing and says so", "[run]") {
+  const Scratch scratch("empty-program");
+  const std::string program = scratch.write("empty.slp", "# only a comment\n\n");
+  const RunResult result = run(program, RunOptions{});
+  CHECK(result.status == 0);
+  CHECK(result.err == program + ": warning: the program has no statements: nothing runs\n");
+}
+
+TEST_CASE("--resume of a learned model that does not exist is refused before anything moves, status 2",
+          "[run][learned]") {
+  const Scratch scratch("resume-missing");
+  const std::string program = scratch.write("noisy.slp", noisy_force_program);
+  RunOptions options;
+  options.learned = (scratch.folder / "none.model").string();
+  options.resume = true;
+  options.verbose = true;
+  const RunResult result = run(program, options);
+  CHECK(result.status == 2);
+  CHECK(result.err ==
+        *options.learned + ": error: --resume: cannot read the learned model: No such file or directory\n");
+  CHECK(result.out.empty());  // no command was sent
+}
+
+TEST_CASE("a USE file that cannot be read is an unreadable file: status 2, for check and run",
+          "[check][run]") {
+  const Scratch scratch("missing-use");
+  const std::string program = scratch.write("p.slp", "USE TASK \"no/such.itask\"\nPRINT 1\n");
+  CheckOptions check;
+  check.files = {program};
+  std::ostringstream out, err;
+  CHECK(run_check(check, out, err) == 2);
+  CHECK(err.str().find("error: cannot read the installed task file `no/such.itask`") != std::string::npos);
+  CHECK(run(program, RunOptions{}).status == 2);
+}
+
+TEST_CASE("check --format json reports a file it cannot read in the array, not as no problems",
+          "[check][json]") {
+  CheckOptions options;
+  options.files = {"/no/such/program.slp"};
+  options.format = DiagnosticFormat::json;
+  std::ostringstream out, err;
+  CHECK(run_check(options, out, err) == 2);
+  CHECK(err.str().empty());
+  const test::JsonValue diagnostics = test::parse_json(out.str());
+  REQUIRE(diagnostics.array().size() == 1);
+  CHECK(diagnostics[0]["file"].string() == "/no/such/program.slp");
+  CHECK(diagnostics[0]["line"].number() == 1);
+  CHECK(diagnostics[0]["severity"].string() == "error");
+  CHECK(diagnostics[0]["message"].string() == "cannot read: No such file or directory");
+}
+
+TEST_CASE("check warns when a program names the cell but loads no definitions to check it against",
+          "[check]") {
+  const Scratch scratch("no-definitions");
+  const auto check = [](const std::string& file) {
+    CheckOptions options;
+    options.files = {file};
+    std::ostringstream out, err;
+    const int status = run_check(options, out, err);
+    return std::pair(status, err.str());
+  };
+  const auto [status, err] =
+      check(scratch.write("typo.slp", "LET n = 2\nMOVE puma TO strat\nMOVE puma TO end\n"));
+  CHECK(status == 0);  // a warning
+  CHECK(
+      err.find("typo.slp:2:6: warning: `puma` and the program's other actuators, sensors and states are not "
+               "checked: it loads no definition files") != std::string::npos);
+  CHECK(err.find("warning", err.find("warning") + 1) == std::string::npos);  // once
+  // In an expression too (a reading in a PRINT).
+  CHECK(
+      check(scratch.write("of.slp", "PRINT angle OF force\n")).second.find("of.slp:1:16: warning: `force`") !=
+      std::string::npos);
+  // No cell named: nothing to say; definitions loaded: the names are checked, no warning.
+  CHECK(check(scratch.write("plain.slp", "LET n = 2\nPRINT n\n")).second.empty());
+  const auto checked = check(scratch.write(
+      "use.slp", "USE TASK \"" SLP_SOURCE_DIR "/definitions/layup/layup.itask\"\nMOVE puma BY (1, 0, 0, "
+                 "0, 0, 0)\n"));
+  CHECK(checked.first == 0);
+  CHECK(checked.second.empty());
+}
+
+TEST_CASE("programs/typo.slp, README's example, gives the two errors README shows", "[check]") {
+  CheckOptions options;
+  options.files = {std::string(SLP_SOURCE_DIR) + "/programs/typo.slp"};
+  std::ostringstream out, err;
+  CHECK(run_check(options, out, err) == 1);
+  CHECK(err.str().find("typo.slp:6:14: error: unknown state `strat`; did you mean `START`?") !=
+        std::string::npos);
+  CHECK(err.str().find("typo.slp:6:45: error: unknown sensor `camra`; did you mean `camera`?") !=
+        std::string::npos);
+}
+
+}  // namespace slp

@@ -95,6 +95,15 @@ TEST_CASE("requests are built with their command codes and described in words", 
   CHECK(static_cast<int>(by.command) == 5);
   CHECK(describe("puma", by) == "puma (address 80): 5 (move relative by a correction) (0.5, 0, 0, 0, 0, -1)");
 
+  // For people: six significant digits, no residue, a turning pose with its roll-pitch-yaw.
+  CHECK(describe("puma", ActuatorRequest::set_speed(80, 100.0 / 6)) ==
+        "puma (address 80): 1 (set speed) 16.6667");
+  CHECK(describe("puma", ActuatorRequest::move_to(80, "", Pose(449.4958860759494, 0, 170, -90, 1, 90))) ==
+        "puma (address 80): 3 (move to a state) (449.496, 0, 170, -90, 1, 90) rpy (1, 0, 0)");
+  CHECK(describe("puma",
+                 ActuatorRequest::move_by(80, Correction(Vector6{1.4999998387501785, 0, 0, 0, 0, 0}))) ==
+        "puma (address 80): 5 (move relative by a correction) (1.5, 0, 0, 0, 0, 0)");
+
   CHECK(static_cast<int>(ActuatorRequest::shift_state(80, "END", Correction()).command) == 6);
   CHECK(static_cast<int>(ActuatorRequest::report_pose(80).command) == 7);
   CHECK(describe("puma", ActuatorRequest::report_state(80, "END")) ==
