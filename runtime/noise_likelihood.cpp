@@ -17,6 +17,9 @@ constexpr int prior_held_cycles =
 // and the extrapolated line then costs the constant-noise study 70 % more final-error variance
 // than the oracle after cycle 10 (docs/model.md, "The state filter").
 constexpr double drift_test = 9.0;
+// The same test for the level's offset from the taught value: without it a level learned from pure
+// noise is worse than keeping the taught value (`--feedback off`) in every cycle.
+constexpr double offset_test = 9.0;
 // A rise of the reading noise (add): the likelihood-ratio statistic's threshold (χ²₁ above 25 has
 // probability 6e-7; eight windows a cycle, one false change in about 200,000 cycles) and how many
 // of the latest cycles are tested.
@@ -72,6 +75,16 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
   double t_mean = 0.0;
   for (int i = 0; i < held_; ++i) t_mean += held(i).cycle;
   t_mean /= held_;
+  // Start from the line the cycles give (weighted least squares, the drift diffuse from three
+  // cycles): along the ridge where the level and the cycles' deviations trade off the likelihood
+  // is flat, and EM started from a level far from the data (the taught value, before a constant
+  // offset is found) stays there, taking the offset for part scatter.
+  {
+    const Prediction line = predict(t_mean, {U, v}, 1.0 / variance_floor,
+                                    held_ >= 3 ? std::numeric_limits<double>::infinity() : 0.0);
+    level_ = line.level;
+    drift_ = line.drift;
+  }
   for (int iteration = 0; iteration < iterations; ++iteration) {
     // E-step: the posterior of each cycle's deviation w_k given its mean reading, then the line
     // (m, b) by least squares on the readings less that deviation, weighted by N_k (the M-step for
@@ -190,6 +203,19 @@ double NoiseLikelihood::drift_prior_variance(const ChannelNoise& noise, double l
   const double squared = diffuse.drift * diffuse.drift;
   if (squared <= drift_test * diffuse.drift_variance) return 0.0;
   return std::max(squared - diffuse.drift_variance, 0.0);
+}
+
+double NoiseLikelihood::level_prior_variance(const ChannelNoise& noise, double drift_prior) const {
+  if (held_ < 1) return 0.0;
+  const double next = held(held_ - 1).cycle + 1.0;
+  const Prediction fit = predict(next, noise, 1.0 / variance_floor, drift_prior);
+  // The level at cycle 1, where the taught value stands.
+  const double tau = 1.0 - next;
+  const double level = fit.level + fit.drift * tau;
+  const double variance = fit.variance + 2.0 * tau * fit.covariance + tau * tau * fit.drift_variance;
+  const double squared = level * level;
+  if (squared <= offset_test * variance) return 0.0;
+  return std::max(squared - variance, 0.0);
 }
 
 }  // namespace slp

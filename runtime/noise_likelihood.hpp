@@ -66,6 +66,10 @@ class NoiseLikelihood {
   // fit's b̂ is N(0, σ_b² + Var b̂) under the prior, so σ_b² = max(b̂² − Var b̂, 0). Zero below three
   // cycles.
   double drift_prior_variance(const ChannelNoise& noise, double level_prior) const;
+  // The level's prior variance about the taught value (its offset's scale) the same way, from the
+  // fit with a diffuse level and the given drift prior: (m̂₁² − Var m̂₁) when m̂₁, the level at
+  // cycle 1, is more than three of its standard deviations from 0, else 0 (the taught value holds).
+  double level_prior_variance(const ChannelNoise& noise, double drift_prior) const;
 
   const ChannelNoise& estimate() const { return estimate_; }
   int cycles() const { return held_; }

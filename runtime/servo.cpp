@@ -437,14 +437,16 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
     if (c.in_use != index_of(in_use)) continue;
     const int channel = c.channel();
     if (!w.channels->started(channel)) {
-      // A diffuse level: the first finding is taken whole. Without long-term feedback the taught
-      // value is all there is, and the part's scatter alone is uncertain. Before any state (an
-      // actuator's pair) the arm's pose is as uncertain as its own noise, once more (as §5's pair
-      // starts with P⁺ = u): the first gain is 2u / (2u + v), not u / (u + v).
+      // The level's prior about the taught value: estimated from the cycles (0, the taught value,
+      // until an offset is significant). Without long-term feedback the taught value is all there
+      // is. Before any state (an actuator's pair) the arm's pose is as uncertain as its own noise,
+      // once more (as §5's pair starts with P⁺ = u): the first gain is 2u / (2u + v).
       const ChannelNoise prior = channel_noise(c, actuator, state, oracle);
-      const double level_variance = learn_level ? diffuse_level_variance : state ? 0.0 : prior.part_scatter;
-      // The oracle knows the part's true drift (a mistaught pallet pitch): its square is the
-      // drift's prior variance (0 when the part does not drift); the others estimate it.
+      std::optional<double> level_variance;
+      if (!learn_level) level_variance = state ? 0.0 : prior.part_scatter;
+      // The oracle knows the part's true offset and drift (a mistaught location, a mistaught
+      // pallet pitch): their squares along the channel are the level's and the drift's prior
+      // variances (0 when there is none); the others estimate them.
       std::optional<double> drift_variance;
       if (oracle && engine_.simulation && state) {
         const TrueNoise t =
@@ -457,6 +459,10 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
         }
         const double drift = along.dot(t.system_mean);
         drift_variance = drift * drift;
+        if (learn_level) {
+          const double offset = along.dot(t.offset);
+          level_variance = offset * offset;
+        }
       }
       w.channels->start_channel(channel, prior, level_variance, drift_variance);
     }

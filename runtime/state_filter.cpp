@@ -16,7 +16,8 @@ double scalar_gain(double S, double v) {
 StateFilter::StateFilter(int channels, StateFilterSettings settings)
     : settings_(settings), channels_(static_cast<std::size_t>(std::max(channels, 0))) {}
 
-void StateFilter::start_channel(int channel, const ChannelNoise& prior, double initial_level_variance,
+void StateFilter::start_channel(int channel, const ChannelNoise& prior,
+                                std::optional<double> initial_level_variance,
                                 std::optional<double> drift_variance) {
   Channel& c = channels_[index(channel)];
   c.state = ChannelState{};
@@ -24,7 +25,7 @@ void StateFilter::start_channel(int channel, const ChannelNoise& prior, double i
   c.state.noise = prior;
   c.state.level_prior = initial_level_variance;
   c.state.drift_prior = drift_variance;
-  c.state.covariance << initial_level_variance, 0.0, 0.0, drift_variance.value_or(0.0);
+  c.state.covariance << initial_level_variance.value_or(0.0), 0.0, 0.0, drift_variance.value_or(0.0);
   c.likelihood = NoiseLikelihood(prior);
 }
 
@@ -79,10 +80,13 @@ double StateFilter::end_cycle(int channel) {
   if (settings_.estimate_noise) s.noise = c.likelihood.update();
   if (!settings_.learn_level) return 0.0;  // the estimate stays (the taught value)
 
+// The drift's and then the level's prior, each estimated unless given (the oracle's truth).
   const double drift_prior =
-      s.drift_prior ? *s.drift_prior : c.likelihood.drift_prior_variance(s.noise, s.level_prior);
+      s.drift_prior ? *s.drift_prior
+                    : c.likelihood.drift_prior_variance(s.noise, s.level_prior.value_or(diffuse_level_variance));
+  const double level_prior = s.level_prior ? *s.level_prior : c.likelihood.level_prior_variance(s.noise, drift_prior);
   const NoiseLikelihood::Prediction next =
-      c.likelihood.predict(static_cast<double>(s.cycles + 1), s.noise, s.level_prior, drift_prior);
+      c.likelihood.predict(static_cast<double>(s.cycles + 1), s.noise, level_prior, drift_prior);
   s.covariance << next.variance, next.covariance, next.covariance, next.drift_variance;
   s.drift = next.drift;
   const double moved = next.level - s.origin;  // to the next cycle's prediction m⁺ + b⁺

@@ -31,9 +31,8 @@
 
 namespace slp {
 
-// The level's variance before any cycle: diffuse (nothing is known of where the part is beyond the
-// taught value), so that the first cycle's finding is taken whole, a constant offset is absorbed
-// at once, and the level is then the mean of the findings (docs/model.md, "The state filter").
+// A level's variance that says nothing is known of where the part is beyond the taught value: the
+// first cycle's finding is taken whole, and the level is then the mean of the findings.
 inline constexpr double diffuse_level_variance = 1e6;
 
 struct StateFilterSettings {
@@ -46,7 +45,7 @@ struct ChannelState {
   bool started = false;
   ChannelNoise noise;                                    // U and v in use
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // of (level, drift), for the next cycle
-  double level_prior = 0.0;                              // the level's variance before any cycle
+  std::optional<double> level_prior;  // the level's variance about the taught value; none: estimated
   std::optional<double> drift_prior;                     // the drift's prior variance; none: estimated
   double drift = 0.0;                                    // b̂ per cycle
   double origin = 0.0;  // how far the filter has moved the estimate along the channel in all
@@ -62,7 +61,10 @@ class StateFilter {
   // `drift_variance`, the drift's prior variance: none, estimated from the cycles by maximum
   // likelihood (NoiseLikelihood::drift_prior_variance); the oracle passes the square of the
   // simulator's true drift along the channel; 0 is a level that does not drift.
-  void start_channel(int channel, const ChannelNoise& prior, double initial_level_variance,
+  // `initial_level_variance`, the level's prior variance about the taught value: none, estimated
+  // from the cycles by maximum likelihood (0, the taught value, until an offset is significant:
+  // NoiseLikelihood::level_prior_variance); the oracle passes the square of the true offset.
+  void start_channel(int channel, const ChannelNoise& prior, std::optional<double> initial_level_variance,
                      std::optional<double> drift_variance = std::nullopt);
   bool started(int channel) const { return channels_[index(channel)].state.started; }
 

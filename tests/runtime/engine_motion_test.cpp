@@ -256,12 +256,16 @@ TEST_CASE("a servo before any state belongs to the (actuator, sensor) pair", "[e
 TEST_CASE("a servo without a target state belongs to the state last reached", "[engine]") {
   MotionCell cell;
   cell.see_edge_at(100.5);
-  cell.engine.move_to(cell.arm(), cell.state("P"));
   const ServoCondition edge{&cell.cam(), 0, 128};
-  cell.engine.servo(cell.arm(), std::span(&edge, 1));
+  // One finding of 0.5 mm is within P's part scatter (u = 1 mm²): the taught value stands until
+  // the findings show an offset (docs/model.md, "The state filter"); four exact ones do.
+  for (int n = 0; n < 4; ++n) {
+    cell.engine.move_to(cell.arm(), cell.state("P"));
+    cell.engine.servo(cell.arm(), std::span(&edge, 1));
+  }
   REQUIRE(cell.engine.find_pair(cell.state("P"), cell.cam()) != nullptr);
   CHECK(cell.engine.last_state(cell.arm()) == &cell.state("P"));
-  // Long-term feedback moved P's estimate towards where the servo found it.
+  // Long-term feedback moved P's estimate to where the servo found it.
   CHECK(cell.state("P").estimate().vector()[0] == Approx(100.5).margin(0.11));
 }
 
@@ -275,22 +279,27 @@ TEST_CASE("feed-forward with the state filter: two readings, the state to the po
   cell.engine.feed_forward(cell.cam(), 0, 128, cell.state("Q"));
   CHECK(cell.devices.commands.size() == commands);  // nothing moved
   CHECK(cell.devices.reads == reads + 2);           // the reading and the confirming one
-  // A new channel's level is diffuse: the finding is taken whole.
-  CHECK(cell.state("Q").estimate().vector()[0] == Approx(300.5).margin(1e-4));
-  // The next part in the same place: the reading finds nothing, the estimate stays.
-  cell.engine.move_to(cell.arm(), cell.state("Q"));
-  cell.engine.feed_forward(cell.cam(), 0, 128, cell.state("Q"));
-  CHECK(cell.state("Q").estimate().vector()[0] == Approx(300.5).margin(1e-4));
+  // This part: the posterior between the taught value (with Q's part scatter) and the two readings.
+  const double first = cell.state("Q").estimate().vector()[0];
+  CHECK(first > 300.4);
+  CHECK(first < 300.5);
+  // More parts in the same place: the offset is found (the taught value gives way) and kept.
+  for (int n = 0; n < 4; ++n) {
+    cell.engine.move_to(cell.arm(), cell.state("Q"));
+    cell.engine.feed_forward(cell.cam(), 0, 128, cell.state("Q"));
+  }
+  // (To within half a pixel, 0.05 mm: the camera reads whole pixels of 0.1 mm.)
+  CHECK(cell.state("Q").estimate().vector()[0] == Approx(300.5).margin(0.05));
   // A part 0.3 mm further: the posterior of this cycle (between the level, 300.5, and the reading).
   cell.see_edge_at(300.8);
   cell.engine.move_to(cell.arm(), cell.state("Q"));
   cell.engine.feed_forward(cell.cam(), 0, 128, cell.state("Q"));
   const double x = cell.state("Q").estimate().vector()[0];
   CHECK(x > 300.5);
-  CHECK(x <= 300.8 + 1e-9);
+  CHECK(x <= 300.8 + 0.05);
   const ServoPair* pair = cell.engine.find_pair(cell.state("Q"), cell.cam());
   REQUIRE(pair != nullptr);
-  CHECK(pair->statistics.cycles == 3);
+  CHECK(pair->statistics.cycles == 6);
 }
 
 TEST_CASE("feed-forward as published corrects the state's estimate by K c without moving",
@@ -332,12 +341,14 @@ TEST_CASE("an indexed move goes to the working copy and steps it on after the mo
 
 TEST_CASE("feedback at an indexed state acts on the working copy", "[engine][indexing]") {
   MotionCell cell;
-  cell.see_edge_at(100.5);
+  // An offset of 4 mm, well outside P's part scatter (u = 1 mm²): taken up at the first finding.
+  cell.see_edge_at(104);
   State& P = cell.state("P");
   const ServoCondition edge{&cell.cam(), 0, 128};
   cell.engine.move_to(cell.arm(), P, std::span(&edge, 1), &cell.state("PITCH"));
   CHECK(P.estimate().vector()[0] == 100);  // untouched
-  CHECK(P.current().vector()[0] == Approx(100.5).margin(0.11));
+  CHECK(P.current().vector()[0] > 103.5);
+  CHECK(P.current().vector()[0] <= 104.0 + 1e-9);
   CHECK(P.current().vector()[1] == 25);  // and stepped on
 }
 

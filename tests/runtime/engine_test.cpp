@@ -26,8 +26,11 @@ LineCellOptions tolerant_cell() {
 }  // namespace
 
 TEST_CASE("a noise-free pair needs zero or one iteration per cycle and its gain tends to 1", "[engine]") {
+  // The sensor and the arm noise-free, the part scattering (0.25 mm²) about an offset of 2 mm: the
+  // gain rises to 1. (With no scatter either there is nothing to weigh: U and v both vanish.)
   SimulatedRun run;
   run.make_noiseless();
+  run.cell.simulate_system_noise("P", Vector6{0.25, 0, 0, 0, 0, 0}, Vector6::Zero());
   run.cell.simulate_offset("P", Vector6{2, 0, 0, 0, 0, 0});
   for (int n = 1; n <= 100; ++n) run.cycle(n);
   REQUIRE(run.recorder.records.size() == 100);
