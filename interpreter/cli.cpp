@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string_view>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "interpreter/check_command.hpp"
@@ -116,7 +117,7 @@ bool read_number(const std::string& text, std::string_view option, Number minimu
     return true;
   }
   error =
-      maximum == std::numeric_limits<Number>::max() && minimum > 0
+      std::is_same_v<Number, int> && maximum == std::numeric_limits<Number>::max()
           ? fmt::format("{} takes a whole number of at least {}, not `{}`", option, minimum, text)
           : fmt::format("{} takes a whole number from {} to {}, not `{}`", option, minimum, maximum, text);
   return false;
@@ -285,7 +286,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     if (!read_number<int>(a.cycles, "--cycles", 1, INT_MAX, run.cycles, error) ||
         !read_number<std::uint64_t>(a.seed, "--seed", 0, UINT64_MAX, run.seed, error) ||
         !read_number<int>(a.jobs, "--jobs", 1, 256, jobs, error) ||
-        !read_number<int>(a.iteration_limit, "--iteration-limit", 1, INT_MAX, run.iteration_limit, error) ||
+        !read_number<int>(a.iteration_limit, "--iteration-limit", 0, INT_MAX, run.iteration_limit, error) ||
         !read_choice(a.weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
         (!a.feedback.empty() &&
          !read_choice(a.feedback, "--feedback", {"default", "thesis", "off"}, error)) ||
@@ -349,7 +350,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (repl_command->parsed()) {
     std::string error;
     if (!read_number<std::uint64_t>(repl_seed, "--seed", 0, UINT64_MAX, repl.seed, error) ||
-        !read_number<int>(repl_iteration_limit, "--iteration-limit", 1, INT_MAX, repl.iteration_limit,
+        !read_number<int>(repl_iteration_limit, "--iteration-limit", 0, INT_MAX, repl.iteration_limit,
                           error) ||
         !read_choice(repl_weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error)) {
       return usage_error("slp repl", error);

@@ -367,7 +367,7 @@ TEST_CASE("a run resumes a learned model that names a state the program taught",
 
 namespace slp {
 
-TEST_CASE("with --summary json standard output is the JSON document alone; PRINT goes to standard error",
+TEST_CASE("with --summary json standard output is the JSON document alone, PRINT goes to standard error",
           "[run][summary]") {
   const Scratch scratch("summary-print");
   const std::string program =
@@ -419,7 +419,7 @@ TEST_CASE("a program without statements runs, does nothing and says so", "[run]"
   CHECK(result.err == program + ": warning: the program has no statements: nothing runs\n");
 }
 
-TEST_CASE("--resume of a learned model that does not exist is refused before anything moves, status 2",
+TEST_CASE("a --resume of a learned model that does not exist is refused before anything moves, status 2",
           "[run][learned]") {
   const Scratch scratch("resume-missing");
   const std::string program = scratch.write("noisy.slp", noisy_force_program);

@@ -30,8 +30,9 @@ std::size_t count_of(const std::string& text, const std::string& part) {
 
 }  // namespace
 
-TEST_CASE("an alarm is printed the first time a noise crosses its level; the report counts every crossing",
-          "[run][alarms]") {
+TEST_CASE(
+    "an alarm is printed the first time a noise crosses its level, and the report counts every crossing",
+    "[run][alarms]") {
   std::ostringstream warnings;
   TraceWriter writer(nullptr, 1, warnings);
   std::vector<std::pair<std::uint64_t, Alarm>> alarms;
