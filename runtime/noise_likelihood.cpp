@@ -32,12 +32,62 @@ NoiseLikelihood::NoiseLikelihood(const ChannelNoise& prior, int window, double p
     : prior_(prior),
       estimate_(prior),
       prior_cycles_(prior_cycles),
-      ring_(static_cast<std::size_t>(std::max(window, 1))) {}
+      ring_(static_cast<std::size_t>(std::max(window, 1))) {
+  units_.reserve(std::max(ring_.size(), static_cast<std::size_t>(group_slots)));  // gather() never allocates
+  groups_.resize(group_slots);
+}
+
+NoiseLikelihood::Group* NoiseLikelihood::group_of(int side, int readings) {
+  const std::size_t slots = groups_.size();
+  std::size_t i = static_cast<std::size_t>(readings * 2 + side) % slots;
+  for (std::size_t probe = 0; probe < slots; ++probe, i = (i + 1) % slots) {
+    Group& g = groups_[i];
+    if (g.side == side && g.readings == readings) return &g;
+    if (g.side < 0) {
+      g.side = side, g.readings = readings;
+      return &g;
+    }
+  }
+  return nullptr;  // every slot taken by another group
+}
+
+void NoiseLikelihood::account(const CycleSummary& c, double sign) {
+  gathered_ = false;
+  Group* g =
+      c.readings >= 1 && c.reading_noise < 0.0 ? group_of(c.cycle < change_ ? 0 : 1, c.readings) : nullptr;
+  if (!g) {
+    ungrouped_ += sign > 0.0 ? 1 : -1;
+    return;
+  }
+  Moments& m = g->m;
+  const double t = c.cycle - t_origin_;
+  const double y = c.location - y_origin_;
+  m.n += sign, m.t += sign * t, m.tt += sign * t * t;
+  m.y += sign * y, m.ty += sign * t * y, m.yy += sign * y * y, m.within += sign * c.within;
+}
+
+void NoiseLikelihood::rebuild_moments() {
+  for (Group& g : groups_) g = Group{};
+  ungrouped_ = 0;
+  since_rebuild_ = 0;
+  gathered_ = false;
+  if (held_ == 0) return;
+  t_origin_ = held(0).cycle;
+  y_origin_ = held(0).location;
+  for (int i = 0; i < held_; ++i) account(held(i), 1.0);
+}
 
 void NoiseLikelihood::add(const CycleSummary& cycle, bool detect) {
+  const int size = static_cast<int>(ring_.size());
+  if (held_ == size) account(ring_[static_cast<std::size_t>(next_)], -1.0);  // the oldest goes
   ring_[static_cast<std::size_t>(next_)] = cycle;
-  next_ = (next_ + 1) % static_cast<int>(ring_.size());
-  held_ = std::min(held_ + 1, static_cast<int>(ring_.size()));
+  next_ = (next_ + 1) % size;
+  held_ = std::min(held_ + 1, size);
+  if (held_ == 1 || ++since_rebuild_ >= size) {
+    rebuild_moments();
+  } else {
+    account(cycle, 1.0);
+  }
   if (!detect || held_ <= prior_held_cycles) return;  // while the prior counts, v is not yet the data's
   // The reading noise below which a rise does not matter to the gain: a thousandth of U.
   const double current = std::max({estimate_.reading, 1e-3 * estimate_.part_scatter, 1e-9});
@@ -57,6 +107,7 @@ void NoiseLikelihood::add(const CycleSummary& cycle, bool detect) {
     earlier_ = estimate_.reading;
     change_ = from;
     estimate_.reading = found;
+    rebuild_moments();  // the cycles change sides
   }
 }
 
@@ -66,47 +117,73 @@ const CycleSummary& NoiseLikelihood::held(int i) const {
   return ring_[static_cast<std::size_t>((oldest + i) % size)];
 }
 
+void NoiseLikelihood::gather() const {
+  // The groups' moments; or, while some held cycle does not fit a group, each cycle as a group of
+  // one (the same formulas, the same numbers to rounding). Once per change of the held cycles.
+  if (gathered_) return;
+  gathered_ = true;
+  units_.clear();
+  if (grouped()) {
+    for (const Group& g : groups_) {
+      if (g.side >= 0 && g.m.n > 0.0) units_.push_back({g.side, g.readings, -1.0, g.m});
+    }
+    return;
+  }
+  for (int i = 0; i < held_; ++i) {
+    const CycleSummary& c = held(i);
+    const double t = c.cycle - t_origin_;
+    const double y = c.location - y_origin_;
+    units_.push_back({c.cycle < change_ ? 0 : 1, c.readings, c.reading_noise,
+                      Moments{1.0, t, t * t, y, t * y, y * y, c.within}});
+  }
+}
+
 const ChannelNoise& NoiseLikelihood::update(int iterations) {
   if (held_ == 0) return estimate_;
+  gather();
   double U = std::max(estimate_.part_scatter, variance_floor);
   double v = std::max(estimate_.reading, variance_floor);
   double v_earlier = std::max(earlier_, variance_floor);
-  // The cycle numbers centred, so that the line's two parameters are nearly uncorrelated.
-  double t_mean = 0.0;
-  for (int i = 0; i < held_; ++i) t_mean += held(i).cycle;
-  t_mean /= held_;
+  // The cycle numbers centred (τ = t − t̄), so that the line's two parameters are nearly
+  // uncorrelated; times and locations from the moments' origin.
+  double cycles = 0.0, t_sum = 0.0;
+  for (const Unit& u : units_) cycles += u.m.n, t_sum += u.m.t;
+  const double t_bar = t_sum / cycles;
   // Start from the line the cycles give (weighted least squares, the drift diffuse from three
   // cycles): along the ridge where the level and the cycles' deviations trade off the likelihood
   // is flat, and EM started from a level far from the data (the taught value, before a constant
   // offset is found) stays there, taking the offset for part scatter.
-  {
-    const Prediction line = predict(t_mean, {U, v}, 1.0 / variance_floor,
-                                    held_ >= 3 ? std::numeric_limits<double>::infinity() : 0.0);
-    level_ = line.level;
-    drift_ = line.drift;
-  }
+  const Prediction line = predict(t_bar + t_origin_, {U, v}, 1.0 / variance_floor,
+                                  held_ >= 3 ? std::numeric_limits<double>::infinity() : 0.0);
+  double level = line.level - y_origin_;  // at t̄, from the origin
+  double drift = line.drift;
   for (int iteration = 0; iteration < iterations; ++iteration) {
-    // E-step: the posterior of each cycle's deviation w_k given its mean reading, then the line
-    // (m, b) by least squares on the readings less that deviation, weighted by N_k (the M-step for
-    // the fixed effect); then U and v from the expected complete-data squares.
+    // E-step: the posterior of each cycle's deviation w_k given its mean reading (its mean
+    // c·r_k, c = U N / (v + N U), r_k the reading's residual from the line), then the line (m, b)
+    // by least squares on the readings less that deviation, weighted by N_k (the M-step for the
+    // fixed effect); then U and v from the expected complete-data squares. Sums over a group's
+    // cycles come from its moments.
     double Sw = 0.0, St = 0.0, Sz = 0.0, Stt = 0.0, Stz = 0.0;
-    for (int i = 0; i < held_; ++i) {
-      const CycleSummary& c = held(i);
-      const double N = c.readings;
-      const double t = c.cycle - t_mean;
-      const double r = c.location - level_ - drift_ * (c.cycle - t_mean);
-      const double vk = c.cycle < change_ ? v_earlier : v;
-      const double w_mean = U * N * r / (vk + N * U);
-      const double z = c.location - w_mean;
-      Sw += N, St += N * t, Sz += N * z, Stt += N * t * t, Stz += N * t * z;
+    for (const Unit& u : units_) {
+      const Moments& m = u.m;
+      const double N = u.readings;
+      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? v_earlier : v;
+      const double c = U * N / (vk + N * U);
+      const double tau = m.t - m.n * t_bar;
+      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
+      const double tau_y = m.ty - t_bar * m.y;
+      const double r = m.y - level * m.n - drift * tau;
+      const double tau_r = tau_y - level * tau - drift * tau_tau;
+      Sw += N * m.n, St += N * tau, Sz += N * (m.y - c * r), Stt += N * tau_tau,
+          Stz += N * (tau_y - c * tau_r);
     }
     const double spread = Stt - St * St / Sw;
     if (held_ >= 3 && spread > 1e-9 * Sw) {
-      drift_ = (Stz - St * Sz / Sw) / spread;
+      drift = (Stz - St * Sz / Sw) / spread;
     } else {
-      drift_ = 0.0;
+      drift = 0.0;
     }
-    level_ = (Sz - drift_ * St) / Sw;
+    level = (Sz - drift * St) / Sw;
 
     // The prior steadies the first cycles only: along the ridge U + v/N = const the likelihood is
     // flat where U is small, and a prior kept for ever would pull the estimates along it.
@@ -115,21 +192,25 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
     double v_sum = prior * prior_.reading;
     double readings = prior;
     double v_earlier_sum = 0.0, earlier_readings = 0.0;
-    for (int i = 0; i < held_; ++i) {
-      const CycleSummary& c = held(i);
-      const double N = c.readings;
-      const double r = c.location - level_ - drift_ * (c.cycle - t_mean);
-      const bool earlier = c.cycle < change_;
-      const double vk = earlier ? v_earlier : v;
+    for (const Unit& u : units_) {
+      const Moments& m = u.m;
+      const double N = u.readings;
+      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? v_earlier : v;
+      const double c = U * N / (vk + N * U);
       const double w_variance = U * vk / (vk + N * U);
-      const double w_mean = U * N * r / (vk + N * U);
-      U_sum += w_mean * w_mean + w_variance;
-      const double rest = r - w_mean;
-      const double squares = c.within + N * (rest * rest + w_variance);
-      if (earlier) {
-        v_earlier_sum += squares, earlier_readings += N;
+      const double tau = m.t - m.n * t_bar;
+      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
+      const double tau_y = m.ty - t_bar * m.y;
+      // Σ r², r = y − m − b τ, from the moments.
+      const double rr = std::max(m.yy - 2.0 * level * m.y - 2.0 * drift * tau_y + level * level * m.n +
+                                     2.0 * level * drift * tau + drift * drift * tau_tau,
+                                 0.0);
+      U_sum += c * c * rr + m.n * w_variance;
+      const double squares = m.within + N * ((1.0 - c) * (1.0 - c) * rr + m.n * w_variance);
+      if (u.side == 0) {
+        v_earlier_sum += squares, earlier_readings += N * m.n;
       } else {
-        v_sum += squares, readings += N;
+        v_sum += squares, readings += N * m.n;
       }
     }
     const double U_next = std::max(U_sum / (held_ + prior), variance_floor);
@@ -143,56 +224,60 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
     v_earlier = v_earlier_next;
     if (settled) break;
   }
+  level_ = level + y_origin_;
+  drift_ = drift;
   estimate_ = {U, v};
   earlier_ = v_earlier;
   return estimate_;
 }
 
-namespace {
-
-struct Sums {
-  double S0 = 0.0, S1 = 0.0, S2 = 0.0, Y0 = 0.0, Y1 = 0.0;
-};
-
-}  // namespace
-
 NoiseLikelihood::Prediction NoiseLikelihood::predict(double next, const ChannelNoise& noise,
                                                      double level_prior, double drift_prior) const {
-  // Times τ = k − next, so that the level at τ = 0 is the prediction.
+  // Times τ = k − next (= t' − d from the moments' origin), so that the level at τ = 0 is the
+  // prediction.
+  gather();
   const double U = std::max(noise.part_scatter, 0.0);
-  const double v = std::max(noise.reading, 0.0);
-  Sums sums;
-  for (int i = 0; i < held_; ++i) {
-    const CycleSummary& c = held(i);
-    const double w = 1.0 / std::max(U + reading_noise(c, v) / c.readings, variance_floor);
-    const double tau = c.cycle - next;
-    sums.S0 += w, sums.S1 += w * tau, sums.S2 += w * tau * tau;
-    sums.Y0 += w * c.location, sums.Y1 += w * tau * c.location;
+  const double d = next - t_origin_;
+  double S0 = 0.0, S1 = 0.0, S2 = 0.0, Y0 = 0.0, Y1 = 0.0;
+  for (const Unit& u : units_) {
+    const Moments& m = u.m;
+    const double v = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? earlier_ : std::max(noise.reading, 0.0);
+    const double w = 1.0 / std::max(U + v / u.readings, variance_floor);
+    const double tau = m.t - d * m.n;
+    const double tau_tau = m.tt - 2.0 * d * m.t + d * d * m.n;
+    const double y = m.y + y_origin_ * m.n;
+    const double tau_y = (m.ty - d * m.y) + y_origin_ * tau;
+    S0 += w * m.n, S1 += w * tau, S2 += w * tau_tau, Y0 += w * y, Y1 += w * tau_y;
   }
+  return solve(S0, S1, S2, Y0, Y1, next, level_prior, drift_prior);
+}
+
+NoiseLikelihood::Prediction NoiseLikelihood::solve(double S0, double S1, double S2, double Y0, double Y1,
+                                                   double next, double level_prior,
+                                                   double drift_prior) const {
   const double level_information = level_prior > 0.0 ? 1.0 / level_prior : 1.0 / variance_floor;
   const double tau_prior = 1.0 - next;  // the level prior is at cycle 1
   Prediction p;
-  if (!(drift_prior > 0.0)) {
+  const auto constant_level = [&] {
     // No drift: the level is a constant; its information is the prior's plus the cycles'.
-    const double information = sums.S0 + level_information;
-    p.level = sums.Y0 / information;
+    const double information = S0 + level_information;
+    p.level = Y0 / information;
     p.variance = 1.0 / information;
     return p;
-  }
-  const double A00 = sums.S0 + level_information;
-  const double A01 = sums.S1 + level_information * tau_prior;
-  const double A11 = sums.S2 + level_information * tau_prior * tau_prior +
-                     (std::isinf(drift_prior) ? 0.0 : 1.0 / drift_prior);
+  };
+  if (!(drift_prior > 0.0)) return constant_level();
+  const double A00 = S0 + level_information;
+  const double A01 = S1 + level_information * tau_prior;
+  const double A11 =
+      S2 + level_information * tau_prior * tau_prior + (std::isinf(drift_prior) ? 0.0 : 1.0 / drift_prior);
   const double det = A00 * A11 - A01 * A01;
-  if (!(det > 0.0)) {
-    // Too few cycles to tell a drift (diffuse drift, one cycle): the constant level.
-    return predict(next, noise, level_prior, 0.0);
-  }
+  // Too few cycles to tell a drift (diffuse drift, one cycle): the constant level.
+  if (!(det > 0.0)) return constant_level();
   p.variance = A11 / det;
   p.drift_variance = A00 / det;
   p.covariance = -A01 / det;
-  p.level = p.variance * sums.Y0 + p.covariance * sums.Y1;
-  p.drift = p.covariance * sums.Y0 + p.drift_variance * sums.Y1;
+  p.level = p.variance * Y0 + p.covariance * Y1;
+  p.drift = p.covariance * Y0 + p.drift_variance * Y1;
   return p;
 }
 

@@ -72,6 +72,11 @@ class NoiseLikelihood {
   // cycle 1, is more than three of its standard deviations from 0, else 0 (the taught value holds).
   double level_prior_variance(const ChannelNoise& noise, double drift_prior) const;
 
+  // The EM and the fit run on the held cycles' moments grouped by their number of readings (and
+  // side of the change), so that their cost does not grow with the window; `false` runs them on
+  // the cycles one by one instead (the same numbers, to rounding: for the tests).
+  void use_moments(bool on) { use_moments_ = on, gathered_ = false; }
+
   const ChannelNoise& estimate() const { return estimate_; }
   int cycles() const { return held_; }
   double level() const { return level_; }              // m of the fitted line, at the window's mean cycle
@@ -92,6 +97,44 @@ class NoiseLikelihood {
   double drift_ = 0.0;
   double change_ = 0.0;  // cycles before this one have the reading noise earlier_
   double earlier_ = 0.0;
+  // The held cycles' moments by (side of the change, N ≤ grouped_readings), in times and
+  // locations from an origin (the oldest held cycle when they were last rebuilt). Rebuilt from the
+  // ring when a change of v moves the sides, and each time the ring turns over (so that adding and
+  // taking away does not accumulate rounding); not used while a held cycle has more readings or a
+  // known v (ungrouped_ > 0): the loops over the ring serve then.
+  struct Moments {
+    double n = 0.0, t = 0.0, tt = 0.0, y = 0.0, ty = 0.0, yy = 0.0, within = 0.0;
+  };
+  // A group: one side of the change and one number of readings. At most group_slots distinct ones
+  // are held as moments (open addressing on (side, N)); more, and the cycles are summed one by one.
+  struct Group {
+    int side = -1;  // -1: a free slot
+    int readings = 0;
+    Moments m;
+  };
+  static constexpr int group_slots = 128;
+  Group* group_of(int side, int readings);
+  void account(const CycleSummary& c, double sign);
+  void rebuild_moments();
+  bool grouped() const { return use_moments_ && ungrouped_ == 0 && held_ > 0; }
+  // What update and predict sum over: the groups, or every held cycle as a group of one.
+  struct Unit {
+    int side = 1;  // 0: before the change of v
+    int readings = 1;
+    double v_known = -1.0;
+    Moments m;
+  };
+  void gather() const;
+  Prediction solve(double S0, double S1, double S2, double Y0, double Y1, double next, double level_prior,
+                   double drift_prior) const;
+  mutable std::vector<Unit> units_;  // reserved once: gather() allocates nothing
+  std::vector<Group> groups_;        // group_slots, allocated once
+  mutable bool gathered_ = false;    // units_ holds the current cycles
+  double t_origin_ = 0.0, y_origin_ = 0.0;
+  int ungrouped_ = 0;
+  int since_rebuild_ = 0;
+  bool use_moments_ = true;
+
   // The reading noise of a held cycle: its own when known, else that of its side of the change.
   double reading_noise(const CycleSummary& c, double current) const {
     return c.reading_noise >= 0.0 ? c.reading_noise : c.cycle < change_ ? earlier_ : current;

@@ -254,3 +254,38 @@ TEST_CASE("constant noise raises no false change of v in 1000 cycles", "[state_f
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE("the likelihood on grouped moments gives the numbers of the cycle-by-cycle sums",
+          "[state_filter]") {
+  // 3000 cycles (the 1024-cycle window turns over, the moments are rebuilt), 1 to 6 readings a
+  // cycle, a drift, a rise of v at cycle 1500 (the sides change): both ways agree to rounding at
+  // every cycle, in the estimates and in the fit.
+  NoiseLikelihood grouped({1.0, 1.0}), one_by_one({1.0, 1.0});
+  one_by_one.use_moments(false);
+  Random random(99);
+  for (int k = 1; k <= 3000; ++k) {
+    const int N = 1 + k % 6;
+    const double v = k < 1500 ? 0.1 : 2.0;
+    const double location = 5.0 + 0.01 * k + random.normal(0.0, 0.2);
+    double sum = 0.0, squares = 0.0, readings[6];
+    for (int j = 0; j < N; ++j) sum += readings[j] = location + random.normal(0.0, v);
+    const double mean = sum / N;
+    for (int j = 0; j < N; ++j) squares += (readings[j] - mean) * (readings[j] - mean);
+    const CycleSummary cycle{N, mean, squares, double(k)};
+    grouped.add(cycle);
+    one_by_one.add(cycle);
+    const ChannelNoise a = grouped.update(), b = one_by_one.update();
+    REQUIRE(a.part_scatter == Approx(b.part_scatter).epsilon(1e-6));
+    REQUIRE(a.reading == Approx(b.reading).epsilon(1e-6));
+    const auto p = grouped.predict(k + 1.0, a, diffuse_level_variance, 0.01);
+    const auto q = one_by_one.predict(k + 1.0, a, diffuse_level_variance, 0.01);
+    REQUIRE(p.level == Approx(q.level).epsilon(1e-9));
+    REQUIRE(p.variance == Approx(q.variance).epsilon(1e-6));
+  }
+  CHECK(grouped.change_cycle() > 1400.0);  // the rise was found
+  CHECK(grouped.estimate().reading == Approx(2.0).epsilon(0.15));
+}
+
+}  // namespace slp
