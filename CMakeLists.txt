@@ -24,6 +24,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(LibEdit REQUIRED)
 find_package(Threads REQUIRED)
+find_package(CycloneDDS 0.10 REQUIRED)  # bus/ only: the device bus
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SLP_WERROR)
@@ -46,6 +47,7 @@ endif()
 
 add_subdirectory(grammar)
 add_subdirectory(runtime)
+add_subdirectory(bus)
 add_subdirectory(interpreter)
 
 if(SLP_BUILD_TESTS)

@@ -24,6 +24,7 @@
 #include "interpreter/repl.hpp"
 #include "interpreter/seed_study.hpp"
 #include "interpreter/signal_stop.hpp"
+#include "interpreter/slave_command.hpp"
 #include "interpreter/suggest.hpp"
 #include "interpreter/version.hpp"
 
@@ -35,6 +36,18 @@ void add_definition_options(CLI::App& command, DefinitionPaths& paths) {
   command.add_option("--task", paths.task, "Installed task file (overrides USE TASK)");
   command.add_option("--states", paths.states, "State parameter file (overrides USE STATES)");
   command.add_option("--positions", paths.positions, "Taught positions file (overrides USE POSITIONS)");
+}
+
+// The bus options of `slp run --devices dds` and `slp slave` (docs/devices.md); the domain and the
+// time limit are read as text and checked by read_bus_options.
+void add_bus_options(CLI::App& command, BusOptions& bus, std::string& domain, std::string& time_limit) {
+  command.add_option("--domain", domain, "With the bus: the DDS domain, 0 to 232 (default 0)");
+  command.add_option("--partition", bus.partition, "With the bus: the cell's DDS partition (default `cell`)");
+  command.add_option("--time-limit", time_limit,
+                     "With the bus: seconds a reading or command may take to be answered (default 2; a "
+                     "motion 5 times as long)");
+  command.add_flag("--network", [&bus](std::int64_t) { bus.loopback = false; },
+                   "With the bus: Cyclone DDS's own configuration ($CYCLONEDDS_URI) instead of loopback only");
 }
 
 // The options of `slp run` as written: every value is read as text and checked here, so that a
@@ -51,6 +64,10 @@ struct RunArguments {
   std::string estimator;
   std::string iteration_limit;
   std::string summary;
+  std::string devices = "simulated";
+  BusOptions bus;
+  std::string domain;
+  std::string time_limit;
   CLI::Option* jobs_option = nullptr;
   CLI::Option* keep_going_option = nullptr;
 };
@@ -86,6 +103,9 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
       "Walk the program on the simulated cell without its SIMULATE statements, printing each command");
   run.add_flag("--step", options.step, "Wait for Enter before each motion command");
   run.add_flag("--verbose", options.verbose, "Print every command and reply as it happens");
+  run.add_option("--devices", arguments.devices,
+                 "simulated (default: the cell in this process) or dds (the slaves on the bus, `slp slave`)");
+  add_bus_options(run, arguments.bus, arguments.domain, arguments.time_limit);
 }
 
 // A usage error of `command` (`slp run`): told on standard error; the exit status is 2.
@@ -132,6 +152,25 @@ bool read_choice(const std::string& text, std::string_view option, const std::ve
   }
   error = fmt::format("{} takes {}, not `{}`", option, list, text);
   return false;
+}
+
+// The bus options as written (add_bus_options) into `bus`, or the usage error that says what they take.
+bool read_bus_options(const std::string& domain, const std::string& time_limit, BusOptions& bus,
+                      std::string& error) {
+  if (!read_number<std::uint32_t>(domain, "--domain", 0, 232, bus.domain, error)) return false;
+  if (time_limit.empty()) return true;
+  double seconds = 0.0;
+  const char* end = time_limit.data() + time_limit.size();
+  const auto [stop, failed] = std::from_chars(time_limit.data(), end, seconds);
+  if (failed != std::errc() || stop != end || !(seconds > 0.0 && seconds <= 3600.0)) {
+    error = fmt::format("--time-limit takes seconds above 0 and at most 3600, not `{}`", time_limit);
+    return false;
+  }
+  bus.limits.reading_s = seconds;
+  bus.limits.command_s = seconds;
+  bus.limits.motion_s = 5 * seconds;
+  bus.limits.lost_s = std::min(bus.limits.lost_s, seconds);
+  return true;
 }
 
 // CLI11's message for a command line it refused, in slp's words (docs/commands.md): the usage
@@ -232,6 +271,13 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   repl_command->add_option("--weighting", repl_weighting, "adaptive (default), thesis, unity or oracle");
   repl_command->add_flag("--verbose", repl.verbose, "Print every command and reply as it happens");
 
+  SlaveOptions slave;
+  std::string slave_domain, slave_time_limit;
+  CLI::App* slave_command =
+      app.add_subcommand("slave", "Serve the simulated cell of the definitions over the bus (DDS) until stopped");
+  add_definition_options(*slave_command, slave.definitions);
+  add_bus_options(*slave_command, slave.bus, slave_domain, slave_time_limit);
+
   DefinitionPaths config;
   CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
   add_definition_options(*config_command, config);
@@ -241,7 +287,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (argc > 1 && argv[1][0] != '-') {
     const std::string word = argv[1];
     std::vector<std::string> commands;
-    for (const CLI::App* command : {check_command, run_command, repl_command, config_command}) {
+    for (const CLI::App* command : {check_command, run_command, repl_command, config_command, slave_command}) {
       commands.push_back(command->get_name());
     }
     if (std::find(commands.begin(), commands.end(), word) == commands.end()) {
@@ -259,7 +305,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   } catch (const CLI::ParseError& e) {
     // CLI11's own words and status (105+) would be foreign: slp's message, status 2 (commands.md).
     const CLI::App* command = &app;
-    for (const CLI::App* sub : {check_command, run_command, repl_command, config_command}) {
+    for (const CLI::App* sub : {check_command, run_command, repl_command, config_command, slave_command}) {
       if (argc > 1 && sub->get_name() == argv[1]) command = sub;
     }
     return usage_error(command == &app ? "slp" : "slp " + command->get_name(), usage_message(e, *command));
@@ -291,8 +337,17 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
          !read_choice(a.feedback, "--feedback", {"default", "thesis", "off"}, error)) ||
         (!a.estimator.empty() &&
          !read_choice(a.estimator, "--estimator", {"filter", "published", "history"}, error)) ||
-        (!a.summary.empty() && !read_choice(a.summary, "--summary", {"json"}, error))) {
+        (!a.summary.empty() && !read_choice(a.summary, "--summary", {"json"}, error)) ||
+        !read_choice(a.devices, "--devices", {"simulated", "dds"}, error) ||
+        !read_bus_options(a.domain, a.time_limit, a.bus, error)) {
       return usage_error(command, error);
+    }
+    if (a.devices == "dds") {
+      if (!a.seeds.empty()) {
+        return usage_error(command,
+                           "--seeds cannot be combined with --devices dds (the seeds would share one slave)");
+      }
+      run.bus = a.bus;
     }
     run.jobs = jobs;
     run.weighting = *parse_weighting(a.weighting);
@@ -358,6 +413,11 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     return run_repl(repl);
   }
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
+  if (slave_command->parsed()) {
+    std::string error;
+    if (!read_bus_options(slave_domain, slave_time_limit, slave.bus, error)) return usage_error("slp slave", error);
+    return run_slave(slave, std::cerr);
+  }
   std::cout << app.help();
   return 0;
 }

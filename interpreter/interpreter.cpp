@@ -20,6 +20,7 @@
 #include "interpreter/name_check.hpp"
 #include "interpreter/program_check.hpp"
 #include "interpreter/run_report.hpp"
+#include "bus/dds_cell.hpp"
 #include "runtime/learned_model.hpp"
 #include "runtime/simulated_cell.hpp"
 
@@ -343,7 +344,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
 
   // The simulation statements set up the truth of the simulated cell; a dry run walks a perfect one.
-  SimulationControl* simulation() { return in_.options_.dry_run ? nullptr : in_.simulation_.get(); }
+  SimulationControl* simulation() { return in_.options_.dry_run ? nullptr : in_.control_; }
 
  public:
   const SourceRange* current() const { return current_; }
@@ -380,11 +381,23 @@ void Interpreter::start_cell() {
   engine_.reset();
   tap_.reset();
   simulation_.reset();
+  bus_cell_.reset();
+  devices_ = nullptr;
+  control_ = nullptr;
   const InstalledTask& task = cell_.task ? *cell_.task : empty_task_;
   StateTable& states = cell_.states ? *cell_.states : empty_states_;
-  simulation_ = std::make_unique<SimulatedCell>(task, states, options_.seed);
+  if (options_.bus) {
+    bus_cell_ = std::make_unique<DdsCell>(*options_.bus);
+    bus_cell_->start(options_.seed);
+    devices_ = bus_cell_.get();
+    control_ = bus_cell_.get();
+  } else {
+    simulation_ = std::make_unique<SimulatedCell>(task, states, options_.seed);
+    devices_ = simulation_.get();
+    control_ = simulation_.get();
+  }
   tap_ = std::make_unique<DeviceTap>(
-      *simulation_, task, TapOptions{options_.verbose, options_.step, options_.dry_run, options_.stop},
+      *devices_, task, TapOptions{options_.verbose, options_.step, options_.dry_run, options_.stop},
       program_out(), err_, in_);
   EngineOptions engine_options;
   engine_options.weighting = options_.weighting;
@@ -394,7 +407,7 @@ void Interpreter::start_cell() {
   if (options_.learned) engine_options.learned_model = *options_.learned;
   engine_options.resume = options_.resume;
   engine_options.stop = options_.stop;
-  engine_ = std::make_unique<Engine>(task, states, *tap_, simulation_.get(), engine_options);
+  engine_ = std::make_unique<Engine>(task, states, *tap_, control_, engine_options);
   if (!trace_writer_) {
     if (external_trace_) {
       trace_writer_ = std::make_unique<TraceWriter>(external_trace_, options_.seed, err_);
@@ -628,6 +641,9 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
     engine_.reset();  // before the definitions it refers to are replaced
     tap_.reset();
     simulation_.reset();
+    bus_cell_.reset();
+    devices_ = nullptr;
+    control_ = nullptr;
     cycles_completed_ = 0;  // a new cell
     DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);
     for (Diagnostic& d : load.diagnostics) diagnostics.push_back(std::move(d));
@@ -681,6 +697,9 @@ void Interpreter::reset() {
   engine_.reset();
   tap_.reset();
   simulation_.reset();
+  bus_cell_.reset();
+  devices_ = nullptr;
+  control_ = nullptr;
   DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);
   std::vector<Diagnostic> diagnostics = std::move(load.diagnostics);
   cell_ = {};

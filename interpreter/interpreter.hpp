@@ -16,6 +16,7 @@
 #include "grammar/ast.hpp"
 #include "grammar/source.hpp"
 #include "interpreter/cell_builder.hpp"
+#include "bus/bus_options.hpp"
 #include "interpreter/definition_files.hpp"
 #include "runtime/engine.hpp"
 #include "runtime/kalman_pair.hpp"
@@ -24,6 +25,9 @@
 namespace slp {
 
 class SimulatedCell;
+class DdsCell;
+class Devices;
+class SimulationControl;
 class DeviceTap;
 class TraceWriter;
 class OutputFile;
@@ -49,6 +53,9 @@ struct RunOptions {
   // PRINT's numbers: 0 the shortest form that reads back exactly (`slp run`, language.md), else
   // this many significant digits (the REPL's 6, docs/repl.md).
   int print_digits = 0;
+  // --devices dds: the cell's slaves on the bus (docs/devices.md); none: the in-process
+  // simulated cell.
+  std::optional<BusOptions> bus;
   int jobs = 1;             // --jobs: seeds run at the same time by `--seeds`
   bool keep_going = false;  // --keep-going: a failing seed of `--seeds` is counted, not the end
   // Signals (cli.cpp, the REPL; signal_stop.hpp): asked at every statement and, through the
@@ -153,7 +160,10 @@ class Interpreter {
   CellDefinitions cell_;
   InstalledTask empty_task_;  // when no task file is in force
   StateTable empty_states_;   // when no state file is in force
-  std::unique_ptr<SimulatedCell> simulation_;
+  std::unique_ptr<SimulatedCell> simulation_;  // the in-process cell, or
+  std::unique_ptr<DdsCell> bus_cell_;          // the cell on the bus (--devices dds)
+  Devices* devices_ = nullptr;                 // whichever of the two is in use
+  SimulationControl* control_ = nullptr;
   std::unique_ptr<DeviceTap> tap_;
   std::unique_ptr<TraceWriter> trace_writer_;
   std::unique_ptr<OutputFile> trace_file_;          // --trace, open from before the first motion

@@ -42,6 +42,8 @@ std::string_view describe_device_code(int code) {
       return "stopped by an emergency stop";
     case device_code::zero_speed:
       return "speed is zero";
+    case device_code::no_reply:
+      return "no reply within the time limit";
     default:
       return "unknown code";
   }
@@ -197,6 +199,9 @@ std::string DeviceFault::message() const {
                          command, device_success);
     case Kind::not_finite:
       return fmt::format("{}: command {} was not sent: {} is not finite", who, command, request);
+    case Kind::no_reply:
+      return fmt::format("{} did not answer {} within its time limit: its slave is lost or too slow", who,
+                         is_sensor ? "a reading" : "command " + command);
   }
   return who;
 }
@@ -211,7 +216,9 @@ void throw_sensor_reply_fault(const SensorReply& reply, const SensorIdentity& se
   fault.address = sensor.address;
   fault.activation = sensor.activation;
   fault.command = "reading";
-  if (reply.terminator != device_success) {
+  if (reply.terminator == device_code::no_reply) {
+    fault.kind = DeviceFault::Kind::no_reply;
+  } else if (reply.terminator != device_success) {
     fault.kind = DeviceFault::Kind::terminator;
     fault.code = reply.terminator;
   } else {
@@ -281,7 +288,7 @@ void throw_not_finite_request(const ActuatorRequest& request, const ActuatorIden
 void throw_actuator_fault(const ActuatorReply& reply, const ActuatorIdentity& actuator,
                           ActuatorCommand command) {
   DeviceFault fault;
-  fault.kind = DeviceFault::Kind::actuator_code;
+  fault.kind = reply.code == device_code::no_reply ? DeviceFault::Kind::no_reply : DeviceFault::Kind::actuator_code;
   fault.is_sensor = false;
   fault.device = std::string(actuator.name);
   fault.address = actuator.address;

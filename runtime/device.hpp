@@ -31,6 +31,9 @@ inline constexpr int bad_argument = 4;   // a speed or acceleration outside 0–
 inline constexpr int unknown_state = 5;  // command 6 or 8 for a state the controller does not hold
 inline constexpr int stopped = 6;        // a motion after an emergency stop, before initialise (11)
 inline constexpr int zero_speed = 7;     // a motion to a state with the speed set to 0
+// No slave sends this: a bus driver (bus/dds_cell.hpp) answers it for a request that got no reply
+// within its command's time limit (docs/devices.md, "Faults").
+inline constexpr int no_reply = -1;
 }  // namespace device_code
 
 // Words for a reply code: "success", "sensor failure", ..., "unknown code".
@@ -155,6 +158,7 @@ struct DeviceFault {
     range,            // an attribute read `reading`, outside [low, high]
     actuator_code,    // an actuator answered `command` with `code` instead of 99
     not_finite,       // a request to an actuator with a value that is not finite: never sent
+    no_reply,         // the bus carried no reply to `command` within its time limit
   };
 
   Kind kind = Kind::terminator;

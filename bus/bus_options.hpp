@@ -1,0 +1,33 @@
+#pragma once
+// Where a cell is on the bus and how long its slaves may take to answer (docs/devices.md).
+// The bus library is the only one that links DDS; its headers name nothing of it.
+
+#include <cstdint>
+#include <string>
+
+namespace slp {
+
+// Time limits per command class (devices.md, "Faults"): how long a request waits for its reply
+// before it is a device fault. Seconds of wall-clock time.
+struct TimeLimits {
+  double reading_s = 2.0;  // a sensor reading
+  double command_s = 2.0;  // an actuator command that does not move, and the simulator's side channel
+  double motion_s = 10.0;  // commands 3, 5, 9 and 10
+  // After a request got no reply, the slave is taken as lost: requests wait this long until one is
+  // answered again, so that halting every actuator after the fault does not take a full limit each.
+  double lost_s = 0.2;
+};
+
+struct BusOptions {
+  std::uint32_t domain = 0;        // a plant is a DDS domain (0–232)
+  std::string partition = "cell";  // a cell is a DDS partition
+  // true: Cyclone DDS bound to 127.0.0.1 with multicast off (loopback_configuration()), nothing
+  // leaves the machine. false: Cyclone's own configuration, from $CYCLONEDDS_URI or its defaults.
+  bool loopback = true;
+  TimeLimits limits;
+};
+
+// The Cyclone DDS configuration of a loopback-only bus (devices.md, "What must hold").
+std::string loopback_configuration();
+
+}  // namespace slp

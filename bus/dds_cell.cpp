@@ -1,0 +1,327 @@
+#include "bus/dds_cell.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "bus/dds_entities.hpp"
+#include "bus/reply_matcher.hpp"
+#include "bus/simulation_operation.hpp"
+#include "bus/wire_names.hpp"
+#include "slp_msgs.h"
+
+namespace slp {
+
+using namespace bus_detail;
+using SensorRequestSample = slp_msgs_msg_dds__SensorRequest_;
+using SensorReplySample = slp_msgs_msg_dds__SensorReply_;
+using CommandSample = slp_msgs_msg_dds__ActuatorCommand_;
+using AckSample = slp_msgs_msg_dds__ActuatorAck_;
+using SimulationRequestSample = slp_msgs_msg_dds__SimulationRequest_;
+using SimulationReplySample = slp_msgs_msg_dds__SimulationReply_;
+
+namespace {
+
+// A first sequence number no earlier client on the bus is likely to have used.
+std::uint32_t random_start() {
+  std::random_device device;
+  return static_cast<std::uint32_t>(device());
+}
+
+bool is_motion(ActuatorCommand command) {
+  switch (command) {
+    case ActuatorCommand::move_to_state:
+    case ActuatorCommand::move_by:
+    case ActuatorCommand::move_to_state_joint:
+    case ActuatorCommand::move_to_state_line:
+      return true;
+    default:
+      return false;
+  }
+}
+
+void copy_name(char* to, std::size_t capacity, std::string_view name) {
+  const std::size_t n = std::min(name.size(), capacity - 1);
+  std::memcpy(to, name.data(), n);
+  to[n] = '\0';
+}
+
+void copy_six(double* to, const Vector6& v) {
+  for (int i = 0; i < 6; ++i) to[i] = v[i];
+}
+
+Vector6 six_from(const double* from) {
+  Vector6 v;
+  for (int i = 0; i < 6; ++i) v[i] = from[i];
+  return v;
+}
+
+const char* operation_name(SimulationOperation operation) {
+  switch (operation) {
+    case SimulationOperation::start:
+      return "start";
+    case SimulationOperation::working_at:
+      return "working at";
+    case SimulationOperation::set_point:
+      return "set point";
+    case SimulationOperation::new_cycle:
+      return "new cycle";
+    case SimulationOperation::teach:
+      return "teach";
+    case SimulationOperation::index:
+      return "index";
+    case SimulationOperation::advance_working_copy:
+      return "advance the working copy";
+    case SimulationOperation::end_indexing:
+      return "end indexing";
+    case SimulationOperation::simulate_measurement_noise:
+      return "SIMULATE MEASUREMENT NOISE";
+    case SimulationOperation::simulate_system_noise:
+      return "SIMULATE SYSTEM NOISE";
+    case SimulationOperation::simulate_actuator_noise:
+      return "SIMULATE ACTUATOR NOISE";
+    case SimulationOperation::simulate_offset:
+      return "SIMULATE OFFSET";
+    case SimulationOperation::simulate_failure:
+      return "SIMULATE FAILURE";
+    case SimulationOperation::true_location:
+      return "true location";
+    case SimulationOperation::true_pose:
+      return "true pose";
+    case SimulationOperation::true_error:
+      return "true error";
+    case SimulationOperation::true_noise:
+      return "true noise";
+    case SimulationOperation::time:
+      return "time";
+    case SimulationOperation::wait:
+      return "WAIT";
+  }
+  return "call";
+}
+
+}  // namespace
+
+struct DdsCell::Impl {
+  explicit Impl(const BusOptions& options)
+      : participant(options),
+        sensors(participant, &slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic,
+                &slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic),
+        actuators(participant, &slp_msgs_msg_dds__ActuatorCommand__desc, wire::actuator_command_topic,
+                  &slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic),
+        simulation(participant, &slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic,
+                   &slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic),
+        matcher(random_start()),
+        client(random_start()) {}
+
+  const TimeLimits& limits() const { return participant.options().limits; }
+  // A lost slave (the last request went unanswered) gets the short limit until it answers again.
+  double limit(double normal) const { return lost ? std::min(normal, limits().lost_s) : normal; }
+
+  // One round trip on `channel`: false when no slave is connected or no matching reply came by
+  // the limit (the slave is then taken as lost).
+  template <class Request, class Reply>
+  bool round_trip(Channel<Request, Reply>& channel, Request& request, int address, double limit_s,
+                  Reply& reply) {
+    const auto deadline = deadline_after(limit(limit_s));
+    const std::uint32_t seq = matcher.send(address);
+    request.seq = seq;
+    if (!channel.connected(deadline) || !channel.write(request) ||
+        !channel.await(deadline, reply, [&](const Reply& r) { return matcher.accept(r.address, r.seq); })) {
+      matcher.give_up();
+      channel.disconnect();
+      lost = true;
+      return false;
+    }
+    lost = false;
+    return true;
+  }
+
+  // One call of the side channel; throws when the slave refuses it or does not answer.
+  SimulationReplySample call(SimulationOperation operation, std::string_view a = {}, std::string_view b = {},
+                             std::string_view c = {}, const double* values = nullptr, int count = 0) {
+    SimulationRequestSample request{};
+    request.client = client;
+    request.operation = static_cast<int>(operation);
+    const std::string_view names[3] = {a, b, c};
+    for (const std::string_view name : {a, b, c}) {
+      if (name.size() > wire::max_state_name) {
+        throw std::invalid_argument(fmt::format("the name `{}` is longer than the bus carries ({} characters)",
+                                                name, wire::max_state_name));
+      }
+    }
+    for (int i = 0; i < 3; ++i) copy_name(request.names[i], sizeof request.names[i], names[i]);
+    for (int i = 0; i < count; ++i) request.values[i] = values[i];
+    SimulationReplySample reply{};
+    const auto deadline = deadline_after(limits().command_s);
+    const std::uint32_t seq = ++simulation_seq;
+    request.seq = seq;
+    const bool answered =
+        simulation.connected(deadline) && simulation.write(request) &&
+        simulation.await(deadline, reply, [&](const SimulationReplySample& r) {
+          if (r.client == client && r.seq == seq) return true;
+          ++dropped_simulation;
+          return false;
+        });
+    if (!answered) {
+      simulation.disconnect();
+      throw std::runtime_error(fmt::format(
+          "the simulated cell did not answer `{}` within {} s: is `slp slave` running on domain {}, "
+          "partition `{}`?",
+          operation_name(operation), limits().command_s, participant.options().domain,
+          participant.options().partition));
+    }
+    if (reply.status != 0) throw std::invalid_argument(reply.error);
+    return reply;
+  }
+
+  Participant participant;
+  Channel<SensorRequestSample, SensorReplySample> sensors;
+  Channel<CommandSample, AckSample> actuators;
+  Channel<SimulationRequestSample, SimulationReplySample> simulation;
+  ReplyMatcher matcher;
+  std::uint32_t client;
+  std::uint32_t simulation_seq = 0;
+  std::uint64_t dropped_simulation = 0;
+  bool lost = false;
+};
+
+DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+
+DdsCell::~DdsCell() = default;
+
+SensorReply DdsCell::read(const SensorRequest& request) {
+  SensorRequestSample sample{};
+  sample.address = request.address;
+  sample.activation = request.activation;
+  SensorReplySample answer{};
+  SensorReply reply;
+  if (!impl_->round_trip(impl_->sensors, sample, request.address, impl_->limits().reading_s, answer)) {
+    reply.terminator = device_code::no_reply;
+    return reply;
+  }
+  reply.count = answer.count;
+  const std::size_t n = std::min<std::size_t>(answer.count, max_sensor_attributes);
+  for (std::size_t i = 0; i < n; ++i) reply.values[i] = answer.values[i];
+  reply.terminator = answer.terminator;
+  return reply;
+}
+
+ActuatorReply DdsCell::command(const ActuatorRequest& request) {
+  ActuatorReply reply;
+  if (request.state.size() > wire::max_state_name) {
+    reply.code = device_code::bad_argument;  // cannot be carried: never sent
+    return reply;
+  }
+  CommandSample sample{};
+  sample.address = request.address;
+  sample.code = static_cast<int>(request.command);
+  sample.value = request.value;
+  copy_six(sample.pose, request.pose.vector());
+  copy_six(sample.correction, request.correction.vector());
+  copy_name(sample.state, sizeof sample.state, request.state);
+  AckSample answer{};
+  const TimeLimits& limits = impl_->limits();
+  if (!impl_->round_trip(impl_->actuators, sample, request.address,
+                         is_motion(request.command) ? limits.motion_s : limits.command_s, answer)) {
+    reply.code = device_code::no_reply;
+    return reply;
+  }
+  reply.code = answer.code;
+  reply.pose = Pose(six_from(answer.pose));
+  return reply;
+}
+
+void DdsCell::start(std::uint64_t seed) {
+  impl_->call(SimulationOperation::start, std::to_string(seed));
+}
+
+void DdsCell::working_at(std::string_view actuator, std::string_view state) {
+  impl_->call(SimulationOperation::working_at, actuator, state);
+}
+
+void DdsCell::set_point(std::string_view sensor, std::string_view attribute, double value) {
+  impl_->call(SimulationOperation::set_point, sensor, attribute, {}, &value, 1);
+}
+
+void DdsCell::new_cycle(std::string_view state) { impl_->call(SimulationOperation::new_cycle, state); }
+
+void DdsCell::teach(std::string_view state, const Pose& X_taught) {
+  double values[6];
+  copy_six(values, X_taught.vector());
+  impl_->call(SimulationOperation::teach, state, {}, {}, values, 6);
+}
+
+void DdsCell::index(std::string_view state, std::string_view index_state) {
+  impl_->call(SimulationOperation::index, state, index_state);
+}
+
+void DdsCell::advance_working_copy(std::string_view state, std::string_view index_state) {
+  impl_->call(SimulationOperation::advance_working_copy, state, index_state);
+}
+
+void DdsCell::end_indexing(std::string_view state) { impl_->call(SimulationOperation::end_indexing, state); }
+
+void DdsCell::simulate_measurement_noise(std::string_view sensor, const Vector6& variance) {
+  double values[6];
+  copy_six(values, variance);
+  impl_->call(SimulationOperation::simulate_measurement_noise, sensor, {}, {}, values, 6);
+}
+
+void DdsCell::simulate_system_noise(std::string_view state, const Vector6& variance, const Vector6& mean) {
+  double values[12];
+  copy_six(values, variance);
+  copy_six(values + 6, mean);
+  impl_->call(SimulationOperation::simulate_system_noise, state, {}, {}, values, 12);
+}
+
+void DdsCell::simulate_actuator_noise(std::string_view actuator, const Vector6& variance) {
+  double values[6];
+  copy_six(values, variance);
+  impl_->call(SimulationOperation::simulate_actuator_noise, actuator, {}, {}, values, 6);
+}
+
+void DdsCell::simulate_offset(std::string_view state, const Vector6& offset) {
+  double values[6];
+  copy_six(values, offset);
+  impl_->call(SimulationOperation::simulate_offset, state, {}, {}, values, 6);
+}
+
+void DdsCell::simulate_failure(std::string_view sensor, bool failed) {
+  const double value = failed ? 1.0 : 0.0;
+  impl_->call(SimulationOperation::simulate_failure, sensor, {}, {}, &value, 1);
+}
+
+Pose DdsCell::true_location(std::string_view state) const {
+  return Pose(six_from(impl_->call(SimulationOperation::true_location, state).values));
+}
+
+Pose DdsCell::true_pose(std::string_view actuator) const {
+  return Pose(six_from(impl_->call(SimulationOperation::true_pose, actuator).values));
+}
+
+Vector6 DdsCell::true_error(std::string_view actuator, std::string_view state) const {
+  return six_from(impl_->call(SimulationOperation::true_error, actuator, state).values);
+}
+
+TrueNoise DdsCell::true_noise(std::string_view state, std::string_view sensor, std::string_view actuator) const {
+  const SimulationReplySample reply = impl_->call(SimulationOperation::true_noise, state, sensor, actuator);
+  TrueNoise noise;
+  noise.system_variance = six_from(reply.values);
+  noise.system_mean = six_from(reply.values + 6);
+  noise.measurement = six_from(reply.values + 12);
+  noise.actuator = six_from(reply.values + 18);
+  return noise;
+}
+
+double DdsCell::time_s() const { return impl_->call(SimulationOperation::time).values[0]; }
+
+void DdsCell::wait(double seconds) { impl_->call(SimulationOperation::wait, {}, {}, {}, &seconds, 1); }
+
+std::uint64_t DdsCell::dropped_replies() const { return impl_->matcher.dropped() + impl_->dropped_simulation; }
+
+}  // namespace slp

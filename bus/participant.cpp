@@ -1,0 +1,118 @@
+// The participant and topics of dds_entities.hpp.
+#include <fmt/format.h>
+
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "bus/dds_entities.hpp"
+
+namespace slp::bus_detail {
+namespace {
+
+// Cyclone makes a domain once per process: the participants of one id share it, and the last
+// one to go deletes it (deleting a domain deletes every participant in it).
+struct DomainUse {
+  dds_entity_t handle = 0;
+  int participants = 0;
+};
+std::mutex domains_mutex;
+std::map<std::uint32_t, DomainUse> domains;
+
+}  // namespace
+
+dds_entity_t checked(dds_entity_t result, const char* what, const BusOptions& options) {
+  if (result < 0) {
+    throw std::runtime_error(fmt::format("cannot {} on the bus (domain {}, partition `{}`): {}", what,
+                                         options.domain, options.partition, dds_strretcode(result)));
+  }
+  return result;
+}
+
+Participant::Participant(const BusOptions& options) : options_(options) {
+  if (options_.loopback) {
+    const std::lock_guard lock(domains_mutex);
+    DomainUse& use = domains[options_.domain];
+    if (use.participants == 0) {
+      use.handle = checked(dds_create_domain(options_.domain, loopback_configuration().c_str()),
+                           "make the loopback domain", options_);
+    }
+    ++use.participants;
+    owns_domain_ = true;
+  }
+  try {
+    participant_ = Entity(checked(dds_create_participant(options_.domain, nullptr, nullptr),
+                                  "join the domain", options_));
+    dds_qos_t* qos = dds_create_qos();
+    const char* partition = options_.partition.c_str();
+    dds_qset_partition(qos, 1, &partition);
+    publisher_ = Entity(dds_create_publisher(participant_.get(), qos, nullptr));
+    subscriber_ = Entity(dds_create_subscriber(participant_.get(), qos, nullptr));
+    dds_delete_qos(qos);
+    checked(publisher_.get(), "make a publisher", options_);
+    checked(subscriber_.get(), "make a subscriber", options_);
+  } catch (...) {
+    release_domain();
+    throw;
+  }
+}
+
+Participant::~Participant() {
+  subscriber_.reset();
+  publisher_.reset();
+  participant_.reset();
+  release_domain();
+}
+
+void Participant::release_domain() {
+  if (owns_domain_) {
+    owns_domain_ = false;
+    const std::lock_guard lock(domains_mutex);
+    DomainUse& use = domains[options_.domain];
+    if (--use.participants == 0) {
+      dds_delete(use.handle);
+      domains.erase(options_.domain);
+    }
+  }
+}
+
+namespace {
+
+// devices.md, "On the wire": reliable, keep-last per device key, automatic liveliness with a
+// lease. Transient-local: a reply written before the slave has discovered the client's reader
+// still reaches it (the client drops what it did not ask for by `seq`).
+dds_qos_t* protocol_qos() {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 16);
+  dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));
+  return qos;
+}
+
+}  // namespace
+
+dds_entity_t Participant::topic(const dds_topic_descriptor_t* type, std::string_view name) {
+  dds_qos_t* qos = protocol_qos();
+  const std::string topic_name(name);
+  const dds_entity_t topic = dds_create_topic(participant_.get(), type, topic_name.c_str(), qos, nullptr);
+  dds_delete_qos(qos);
+  return checked(topic, "make a topic", options_);
+}
+
+dds_entity_t Participant::writer(dds_entity_t topic) {
+  dds_qos_t* qos = protocol_qos();
+  const dds_entity_t writer = dds_create_writer(publisher_.get(), topic, qos, nullptr);
+  dds_delete_qos(qos);
+  return checked(writer, "make a writer", options_);
+}
+
+dds_entity_t Participant::reader(dds_entity_t topic) {
+  dds_qos_t* qos = protocol_qos();
+  const dds_entity_t reader = dds_create_reader(subscriber_.get(), topic, qos, nullptr);
+  dds_delete_qos(qos);
+  return checked(reader, "make a reader", options_);
+}
+
+}  // namespace slp::bus_detail

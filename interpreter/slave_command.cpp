@@ -1,0 +1,44 @@
+#include "interpreter/slave_command.hpp"
+
+#include <fmt/format.h>
+
+#include <ostream>
+
+#include "bus/slave.hpp"
+#include "interpreter/cell_builder.hpp"
+#include "interpreter/diagnostic_output.hpp"
+#include "interpreter/signal_stop.hpp"
+
+namespace slp {
+
+int run_slave(const SlaveOptions& options, std::ostream& err) {
+  const DefinitionPaths& paths = options.definitions;
+  if (!paths.task) {
+    err << "slp slave: give the cell's definitions with --task (and --states, --positions)\n";
+    return 2;
+  }
+  SourceMap sources;
+  DefinitionLoad load = load_definition_files(Program{}, {}, paths, sources);
+  CellDefinitions cell;
+  if (!has_errors(load.diagnostics)) cell = build_cell(load.records, load.diagnostics);
+  print_diagnostics(load.diagnostics, sources, err);
+  if (load.unreadable_file) return 2;
+  if (has_errors(load.diagnostics)) return 1;
+  const InstalledTask task = *cell.task;
+  const StateTable states = cell.states ? *cell.states : StateTable{};
+  const SignalStop signals;
+  try {
+    Slave slave(options.bus, [&](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task, states, seed); });
+    err << fmt::format("slp slave: serving the simulated cell of {} on domain {}, partition `{}`{}\n",
+                       *paths.task, options.bus.domain, options.bus.partition,
+                       options.bus.loopback ? " (loopback)" : "");
+    err.flush();
+    slave.serve([&] { return signals.requested() != 0; });
+  } catch (const std::exception& e) {
+    err << fmt::format("slp slave: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace slp
