@@ -1,6 +1,5 @@
 # The device bus (docs/devices.md): the slave protocol over DDS. The only library that links
 # Cyclone DDS; its headers name nothing of it, so the runtime and the interpreter see plain C++.
-enable_language(C)
 idlc_generate(TARGET slp_msgs FILES slp_msgs.idl WARNINGS no-implicit-extensibility)
 
 file(GLOB slp_bus_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

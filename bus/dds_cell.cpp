@@ -150,31 +150,33 @@ struct DdsCell::Impl {
     const std::string_view names[3] = {a, b, c};
     for (const std::string_view name : {a, b, c}) {
       if (name.size() > wire::max_state_name) {
-        throw std::invalid_argument(fmt::format("the name `{}` is longer than the bus carries ({} characters)",
-                                                name, wire::max_state_name));
+        throw std::invalid_argument(fmt::format(
+            "the name `{}` is longer than the bus carries ({} characters)", name, wire::max_state_name));
       }
     }
     for (int i = 0; i < 3; ++i) copy_name(request.names[i], sizeof request.names[i], names[i]);
     for (int i = 0; i < count; ++i) request.values[i] = values[i];
     SimulationReplySample reply{};
-    const auto deadline = deadline_after(limits().command_s);
+    const auto deadline =
+        deadline_after(simulation_lost ? std::min(limits().command_s, limits().lost_s) : limits().command_s);
     const std::uint32_t seq = ++simulation_seq;
     request.seq = seq;
-    const bool answered =
-        simulation.connected(deadline) && simulation.write(request) &&
-        simulation.await(deadline, reply, [&](const SimulationReplySample& r) {
-          if (r.client == client && r.seq == seq) return true;
-          ++dropped_simulation;
-          return false;
-        });
+    const bool answered = simulation.connected(deadline) && simulation.write(request) &&
+                          simulation.await(deadline, reply, [&](const SimulationReplySample& r) {
+                            if (r.client == client && r.seq == seq) return true;
+                            ++dropped_simulation;
+                            return false;
+                          });
     if (!answered) {
       simulation.disconnect();
+      simulation_lost = true;
       throw std::runtime_error(fmt::format(
           "the simulated cell did not answer `{}` within {} s: is `slp slave` running on domain {}, "
           "partition `{}`?",
           operation_name(operation), limits().command_s, participant.options().domain,
           participant.options().partition));
     }
+    simulation_lost = false;
     if (reply.status != 0) throw std::invalid_argument(reply.error);
     return reply;
   }
@@ -188,6 +190,8 @@ struct DdsCell::Impl {
   std::uint32_t simulation_seq = 0;
   std::uint64_t dropped_simulation = 0;
   bool lost = false;
+  bool simulation_lost = false;  // the side channel's last call went unanswered
+  double last_time_s = 0.0;      // the simulated time the slave last told
 };
 
 DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(options)) {}
@@ -236,9 +240,7 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   return reply;
 }
 
-void DdsCell::start(std::uint64_t seed) {
-  impl_->call(SimulationOperation::start, std::to_string(seed));
-}
+void DdsCell::start(std::uint64_t seed) { impl_->call(SimulationOperation::start, std::to_string(seed)); }
 
 void DdsCell::working_at(std::string_view actuator, std::string_view state) {
   impl_->call(SimulationOperation::working_at, actuator, state);
@@ -308,7 +310,8 @@ Vector6 DdsCell::true_error(std::string_view actuator, std::string_view state) c
   return six_from(impl_->call(SimulationOperation::true_error, actuator, state).values);
 }
 
-TrueNoise DdsCell::true_noise(std::string_view state, std::string_view sensor, std::string_view actuator) const {
+TrueNoise DdsCell::true_noise(std::string_view state, std::string_view sensor,
+                              std::string_view actuator) const {
   const SimulationReplySample reply = impl_->call(SimulationOperation::true_noise, state, sensor, actuator);
   TrueNoise noise;
   noise.system_variance = six_from(reply.values);
@@ -318,10 +321,19 @@ TrueNoise DdsCell::true_noise(std::string_view state, std::string_view sensor, s
   return noise;
 }
 
-double DdsCell::time_s() const { return impl_->call(SimulationOperation::time).values[0]; }
+double DdsCell::time_s() const {
+  // Asked for reports after a fault too: a slave that is gone leaves the time it last told.
+  try {
+    impl_->last_time_s = impl_->call(SimulationOperation::time).values[0];
+  } catch (const std::exception&) {
+  }
+  return impl_->last_time_s;
+}
 
 void DdsCell::wait(double seconds) { impl_->call(SimulationOperation::wait, {}, {}, {}, &seconds, 1); }
 
-std::uint64_t DdsCell::dropped_replies() const { return impl_->matcher.dropped() + impl_->dropped_simulation; }
+std::uint64_t DdsCell::dropped_replies() const {
+  return impl_->matcher.dropped() + impl_->dropped_simulation;
+}
 
 }  // namespace slp

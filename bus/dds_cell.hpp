@@ -49,6 +49,7 @@ class DdsCell final : public Devices, public SimulationControl {
   Vector6 true_error(std::string_view actuator, std::string_view state) const override;
   TrueNoise true_noise(std::string_view state, std::string_view sensor,
                        std::string_view actuator) const override;
+  // Never throws: when the slave does not answer, the time it last told.
   double time_s() const override;
   void wait(double seconds) override;
 

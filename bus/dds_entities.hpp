@@ -82,8 +82,9 @@ inline Clock::time_point deadline_after(double seconds) {
 template <class Request, class Reply>
 class Channel {
  public:
-  Channel(Participant& participant, const dds_topic_descriptor_t* request_type, std::string_view request_topic,
-          const dds_topic_descriptor_t* reply_type, std::string_view reply_topic)
+  Channel(Participant& participant, const dds_topic_descriptor_t* request_type,
+          std::string_view request_topic, const dds_topic_descriptor_t* reply_type,
+          std::string_view reply_topic)
       : options_(participant.options()) {
     writer_ = participant.writer(participant.topic(request_type, request_topic));
     reader_ = participant.reader(participant.topic(reply_type, reply_topic));

@@ -42,8 +42,8 @@ Participant::Participant(const BusOptions& options) : options_(options) {
     owns_domain_ = true;
   }
   try {
-    participant_ = Entity(checked(dds_create_participant(options_.domain, nullptr, nullptr),
-                                  "join the domain", options_));
+    participant_ = Entity(
+        checked(dds_create_participant(options_.domain, nullptr, nullptr), "join the domain", options_));
     dds_qos_t* qos = dds_create_qos();
     const char* partition = options_.partition.c_str();
     dds_qset_partition(qos, 1, &partition);

@@ -14,17 +14,17 @@ enum class SimulationOperation : int {
   index = 6,
   advance_working_copy = 7,
   end_indexing = 8,
-  simulate_measurement_noise = 9,   // values[0..5]
-  simulate_system_noise = 10,       // values[0..5] variance, values[6..11] mean
-  simulate_actuator_noise = 11,     // values[0..5]
-  simulate_offset = 12,             // values[0..5]
-  simulate_failure = 13,            // values[0]: 1 failed, 0 recovered
-  true_location = 14,               // reply values[0..5]
-  true_pose = 15,                   // reply values[0..5]
-  true_error = 16,                  // reply values[0..5]
-  true_noise = 17,                  // reply values[0..23]: system variance, mean, measurement, actuator
-  time = 18,                        // reply values[0]: simulated seconds
-  wait = 19,                        // values[0]: seconds
+  simulate_measurement_noise = 9,  // values[0..5]
+  simulate_system_noise = 10,      // values[0..5] variance, values[6..11] mean
+  simulate_actuator_noise = 11,    // values[0..5]
+  simulate_offset = 12,            // values[0..5]
+  simulate_failure = 13,           // values[0]: 1 failed, 0 recovered
+  true_location = 14,              // reply values[0..5]
+  true_pose = 15,                  // reply values[0..5]
+  true_error = 16,                 // reply values[0..5]
+  true_noise = 17,                 // reply values[0..23]: system variance, mean, measurement, actuator
+  time = 18,                       // reply values[0]: simulated seconds
+  wait = 19,                       // values[0]: seconds
 };
 
 }  // namespace slp

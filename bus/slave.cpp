@@ -49,17 +49,18 @@ constexpr int batch = 8;
 struct Slave::Impl {
   Impl(const BusOptions& options, CellFactory make) : participant(options), factory(std::move(make)) {
     cell = factory(Random::default_seed);
-    sensor_requests = participant.reader(participant.topic(&slp_msgs_msg_dds__SensorRequest__desc,
-                                                           wire::sensor_request_topic));
-    sensor_replies = participant.writer(participant.topic(&slp_msgs_msg_dds__SensorReply__desc,
-                                                          wire::sensor_reply_topic));
-    commands = participant.reader(participant.topic(&slp_msgs_msg_dds__ActuatorCommand__desc,
-                                                    wire::actuator_command_topic));
-    acks = participant.writer(participant.topic(&slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic));
-    simulation_requests = participant.reader(participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc,
-                                                               wire::simulation_request_topic));
-    simulation_replies = participant.writer(participant.topic(&slp_msgs_msg_dds__SimulationReply__desc,
-                                                              wire::simulation_reply_topic));
+    sensor_requests = participant.reader(
+        participant.topic(&slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic));
+    sensor_replies =
+        participant.writer(participant.topic(&slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic));
+    commands = participant.reader(
+        participant.topic(&slp_msgs_msg_dds__ActuatorCommand__desc, wire::actuator_command_topic));
+    acks =
+        participant.writer(participant.topic(&slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic));
+    simulation_requests = participant.reader(
+        participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic));
+    simulation_replies = participant.writer(
+        participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
     waitset = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options));
     for (const dds_entity_t reader : {sensor_requests, commands, simulation_requests}) {
       const dds_entity_t condition =

@@ -46,8 +46,9 @@ void add_bus_options(CLI::App& command, BusOptions& bus, std::string& domain, st
   command.add_option("--time-limit", time_limit,
                      "With the bus: seconds a reading or command may take to be answered (default 2; a "
                      "motion 5 times as long)");
-  command.add_flag("--network", [&bus](std::int64_t) { bus.loopback = false; },
-                   "With the bus: Cyclone DDS's own configuration ($CYCLONEDDS_URI) instead of loopback only");
+  command.add_flag(
+      "--network", [&bus](std::int64_t) { bus.loopback = false; },
+      "With the bus: Cyclone DDS's own configuration ($CYCLONEDDS_URI) instead of loopback only");
 }
 
 // The options of `slp run` as written: every value is read as text and checked here, so that a
@@ -273,10 +274,13 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
 
   SlaveOptions slave;
   std::string slave_domain, slave_time_limit;
-  CLI::App* slave_command =
-      app.add_subcommand("slave", "Serve the simulated cell of the definitions over the bus (DDS) until stopped");
+  CLI::App* slave_command = app.add_subcommand(
+      "slave", "Serve the simulated cell of the definitions over the bus (DDS) until stopped");
   add_definition_options(*slave_command, slave.definitions);
   add_bus_options(*slave_command, slave.bus, slave_domain, slave_time_limit);
+  std::string slave_exit_after;
+  slave_command->add_option("--exit-after", slave_exit_after,
+                            "For tests: end abruptly, as if killed, after answering N requests");
 
   DefinitionPaths config;
   CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
@@ -287,7 +291,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (argc > 1 && argv[1][0] != '-') {
     const std::string word = argv[1];
     std::vector<std::string> commands;
-    for (const CLI::App* command : {check_command, run_command, repl_command, config_command, slave_command}) {
+    for (const CLI::App* command :
+         {check_command, run_command, repl_command, config_command, slave_command}) {
       commands.push_back(command->get_name());
     }
     if (std::find(commands.begin(), commands.end(), word) == commands.end()) {
@@ -415,7 +420,11 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
   if (slave_command->parsed()) {
     std::string error;
-    if (!read_bus_options(slave_domain, slave_time_limit, slave.bus, error)) return usage_error("slp slave", error);
+    if (!read_bus_options(slave_domain, slave_time_limit, slave.bus, error) ||
+        !read_number<std::uint64_t>(slave_exit_after, "--exit-after", 1, UINT64_MAX, slave.exit_after,
+                                    error)) {
+      return usage_error("slp slave", error);
+    }
     return run_slave(slave, std::cerr);
   }
   std::cout << app.help();

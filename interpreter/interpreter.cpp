@@ -10,6 +10,7 @@
 #include <istream>
 #include <ostream>
 
+#include "bus/dds_cell.hpp"
 #include "grammar/parse.hpp"
 #include "interpreter/device_tap.hpp"
 #include "interpreter/diagnostic_output.hpp"
@@ -20,7 +21,6 @@
 #include "interpreter/name_check.hpp"
 #include "interpreter/program_check.hpp"
 #include "interpreter/run_report.hpp"
-#include "bus/dds_cell.hpp"
 #include "runtime/learned_model.hpp"
 #include "runtime/simulated_cell.hpp"
 

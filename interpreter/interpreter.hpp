@@ -13,10 +13,10 @@
 #include <string>
 #include <unordered_map>
 
+#include "bus/bus_options.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/source.hpp"
 #include "interpreter/cell_builder.hpp"
-#include "bus/bus_options.hpp"
 #include "interpreter/definition_files.hpp"
 #include "runtime/engine.hpp"
 #include "runtime/kalman_pair.hpp"
@@ -158,8 +158,8 @@ class Interpreter {
   SourceMap sources_;
   DefinitionPaths definition_paths_;  // what the REPL's USE statements have set
   CellDefinitions cell_;
-  InstalledTask empty_task_;  // when no task file is in force
-  StateTable empty_states_;   // when no state file is in force
+  InstalledTask empty_task_;                   // when no task file is in force
+  StateTable empty_states_;                    // when no state file is in force
   std::unique_ptr<SimulatedCell> simulation_;  // the in-process cell, or
   std::unique_ptr<DdsCell> bus_cell_;          // the cell on the bus (--devices dds)
   Devices* devices_ = nullptr;                 // whichever of the two is in use

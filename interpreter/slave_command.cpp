@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <ostream>
 
 #include "bus/slave.hpp"
@@ -28,12 +29,22 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
   const StateTable states = cell.states ? *cell.states : StateTable{};
   const SignalStop signals;
   try {
-    Slave slave(options.bus, [&](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task, states, seed); });
+    Slave slave(options.bus,
+                [&](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task, states, seed); });
     err << fmt::format("slp slave: serving the simulated cell of {} on domain {}, partition `{}`{}\n",
                        *paths.task, options.bus.domain, options.bus.partition,
                        options.bus.loopback ? " (loopback)" : "");
     err.flush();
-    slave.serve([&] { return signals.requested() != 0; });
+    const auto killed = [&] {
+      return options.exit_after > 0 && slave.requests_answered() >= options.exit_after;
+    };
+    slave.serve([&] { return signals.requested() != 0 || killed(); });
+    if (killed()) {
+      err << fmt::format("slp slave: ending abruptly after {} requests (--exit-after)\n",
+                         slave.requests_answered());
+      err.flush();
+      std::_Exit(137);
+    }
   } catch (const std::exception& e) {
     err << fmt::format("slp slave: {}\n", e.what());
     return 1;

@@ -288,7 +288,8 @@ void throw_not_finite_request(const ActuatorRequest& request, const ActuatorIden
 void throw_actuator_fault(const ActuatorReply& reply, const ActuatorIdentity& actuator,
                           ActuatorCommand command) {
   DeviceFault fault;
-  fault.kind = reply.code == device_code::no_reply ? DeviceFault::Kind::no_reply : DeviceFault::Kind::actuator_code;
+  fault.kind =
+      reply.code == device_code::no_reply ? DeviceFault::Kind::no_reply : DeviceFault::Kind::actuator_code;
   fault.is_sensor = false;
   fault.device = std::string(actuator.name);
   fault.address = actuator.address;

@@ -5,7 +5,8 @@ include(Catch)
 set(slp_test_libraries_grammar slp_grammar taocpp::pegtl)  # the grammar test runs PEGTL's analyze()
 set(slp_test_libraries_runtime slp_runtime)
 set(slp_test_libraries_interpreter slp_interp)
-foreach(folder grammar runtime interpreter)
+set(slp_test_libraries_bus slp_bus slp_msgs CycloneDDS::ddsc)  # wire_names_test reads the generated types
+foreach(folder grammar runtime interpreter bus)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(test_sources)
     add_executable(test_${folder} ${test_sources})
@@ -38,6 +39,16 @@ add_test(NAME test_names COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_
 add_test(NAME repl/terminal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl/terminal_test.sh
   $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR}/definitions/layup)
 set_tests_properties(repl/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The cell across processes (tests/bus/cross_process_test.sh): each test starts its own `slp slave`
+# on loopback and a DDS domain of its own (so they run in parallel), and ends it.
+set(bus_domain 180)
+foreach(mode same-output slave-killed no-slave)
+  add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
+    $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain})
+  set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)
+  math(EXPR bus_domain "${bus_domain} + 1")
+endforeach()
 
 # Hostile input (tests/hostile/*.cases): each table's cases under CPU and memory limits.
 add_executable(hostile_runner hostile_runner.cpp)

@@ -186,4 +186,23 @@ TEST_CASE("a command carrying a number that is not finite is refused and never s
   CHECK(devices.commands == 3);
 }
 
+TEST_CASE("no reply within the time limit is a device fault of its own, for sensors and actuators",
+          "[device]") {
+  try {
+    check_sensor_reply(reply_with(0, device_code::no_reply), camera, 2);
+    FAIL("no error");
+  } catch (const DeviceError& error) {
+    CHECK(error.fault().kind == DeviceFault::Kind::no_reply);
+    CHECK(std::string(error.what()) ==
+          "sensor `camera` (address 83, activation 10) did not answer a reading within its time limit: its "
+          "slave is lost or too slow");
+  }
+  ActuatorReply reply;
+  reply.code = device_code::no_reply;
+  CHECK_THROWS_WITH(check_actuator_reply(reply, puma, ActuatorCommand::move_by),
+                    "actuator `puma` (address 80) did not answer command 5 (move relative by a correction) "
+                    "within its time limit: its slave is lost or too slow");
+  CHECK(describe_device_code(device_code::no_reply) == "no reply within the time limit");
+}
+
 }  // namespace slp

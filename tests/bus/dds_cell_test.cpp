@@ -1,0 +1,123 @@
+#include "bus/dds_cell.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include <catch2/catch.hpp>
+
+#include "bus/slave.hpp"
+#include "runtime/simulated_cell.hpp"
+#include "tests/runtime/layup_cell.hpp"
+
+using namespace slp;
+
+namespace {
+
+// Every test case its own domain (the cases run in parallel as processes), loopback only.
+BusOptions bus_on(std::uint32_t domain) {
+  BusOptions options;
+  options.domain = domain;
+  options.limits.reading_s = 5.0;  // generous: a limit that turns a hang into a failure
+  options.limits.command_s = 5.0;
+  options.limits.motion_s = 5.0;
+  return options;
+}
+
+// A slave serving the lay-up cell on a thread of its own while the test talks to it.
+class SlaveThread {
+ public:
+  explicit SlaveThread(const BusOptions& options)
+      : task_(test::layup_task()),
+        states_(test::layup_states()),
+        slave_(options,
+               [this](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task_, states_, seed); }),
+        thread_([this] { slave_.serve([this] { return stop_.load(); }); }) {}
+  ~SlaveThread() {
+    stop_ = true;
+    thread_.join();
+  }
+
+ private:
+  InstalledTask task_;
+  StateTable states_;
+  Slave slave_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace
+
+TEST_CASE("a reading and a command across the bus answer as the simulated cell does", "[bus]") {
+  const BusOptions options = bus_on(171);
+  SlaveThread slave(options);
+  DdsCell bus(options);
+  bus.start(5);
+  const InstalledTask task = test::layup_task();
+  const StateTable states = test::layup_states();
+  SimulatedCell local(task, states, 5);
+
+  const ActuatorRequest speed = ActuatorRequest::set_speed(80, 50);
+  CHECK(bus.command(speed).code == local.command(speed).code);
+  const ActuatorRequest pose = ActuatorRequest::report_pose(80);
+  CHECK(bus.command(pose).pose == local.command(pose).pose);
+  const SensorRequest camera{83, 10};
+  const SensorReply remote = bus.read(camera);
+  const SensorReply here = local.read(camera);
+  CHECK(remote.terminator == device_success);
+  CHECK(remote.count == here.count);
+  CHECK(remote.values == here.values);
+  const ActuatorRequest unknown = ActuatorRequest::report_state(80, "nowhere");
+  CHECK(bus.command(unknown).code == device_code::unknown_state);
+  CHECK(bus.time_s() == local.time_s());
+}
+
+TEST_CASE("a name the slave's simulated cell does not know is refused in its words", "[bus]") {
+  const BusOptions options = bus_on(172);
+  SlaveThread slave(options);
+  DdsCell bus(options);
+  bus.start(1);
+  const InstalledTask task = test::layup_task();
+  const StateTable states = test::layup_states();
+  SimulatedCell local(task, states, 1);
+  std::string expected;
+  try {
+    local.new_cycle("nowhere");
+  } catch (const std::invalid_argument& e) {
+    expected = e.what();
+  }
+  REQUIRE_FALSE(expected.empty());
+  CHECK_THROWS_WITH(bus.new_cycle("nowhere"), expected);
+  CHECK_THROWS_WITH(bus.new_cycle(std::string(65, 'a')),
+                    Catch::Contains("is longer than the bus carries (64 characters)"));
+}
+
+TEST_CASE("with no slave on the bus every request is answered no-reply within its limit", "[bus]") {
+  BusOptions options = bus_on(173);
+  options.limits.reading_s = 0.3;
+  options.limits.command_s = 0.3;
+  options.limits.motion_s = 0.3;
+  DdsCell bus(options);
+  const auto started = std::chrono::steady_clock::now();
+  CHECK(bus.read(SensorRequest{83, 10}).terminator == device_code::no_reply);
+  CHECK(bus.command(ActuatorRequest::simple(80, ActuatorCommand::halt)).code == device_code::no_reply);
+  CHECK_THROWS_WITH(bus.start(1),
+                    "the simulated cell did not answer `start` within 0.3 s: is `slp slave` "
+                    "running on domain 173, partition `cell`?");
+  // Bounded: three limits at most, with room for a slow machine.
+  CHECK(std::chrono::steady_clock::now() - started < std::chrono::seconds(20));
+}
+
+TEST_CASE("two cells on different partitions do not answer each other", "[bus]") {
+  BusOptions cell_a = bus_on(174);
+  cell_a.partition = "cell_a";
+  BusOptions cell_b = cell_a;
+  cell_b.partition = "cell_b";
+  cell_b.limits.reading_s = 0.3;
+  cell_b.limits.command_s = 0.3;
+  SlaveThread slave(cell_a);
+  DdsCell a(cell_a);
+  DdsCell b(cell_b);
+  CHECK(a.read(SensorRequest{83, 10}).terminator == device_success);
+  CHECK(b.read(SensorRequest{83, 10}).terminator == device_code::no_reply);
+}
