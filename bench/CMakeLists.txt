@@ -5,3 +5,7 @@ add_executable(generate_program generate_program.cpp)
 find_package(benchmark REQUIRED)
 add_executable(engine_bench engine_bench.cpp)
 target_link_libraries(engine_bench PRIVATE slp_runtime benchmark::benchmark)
+
+# A servo iteration's round trip across processes over the bus (bench/bus_round_trip.cpp).
+add_executable(bus_round_trip bus_round_trip.cpp)
+target_link_libraries(bus_round_trip PRIVATE slp_bus)
