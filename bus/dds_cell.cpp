@@ -46,7 +46,7 @@ bool is_motion(ActuatorCommand command) {
 
 void copy_name(char* to, std::size_t capacity, std::string_view name) {
   const std::size_t n = std::min(name.size(), capacity - 1);
-  std::memcpy(to, name.data(), n);
+  if (n > 0) std::memcpy(to, name.data(), n);  // an empty view may have no data at all
   to[n] = '\0';
 }
 
