@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(slp VERSION 0.1.0 LANGUAGES CXX)
+project(slp VERSION 0.1.0 LANGUAGES CXX C)  # C: the bus types idlc generates
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +24,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(LibEdit REQUIRED)
 find_package(Threads REQUIRED)
+find_package(CycloneDDS 0.10 REQUIRED)  # bus/ only: the device bus
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SLP_WERROR)
@@ -46,6 +47,7 @@ endif()
 
 add_subdirectory(grammar)
 add_subdirectory(runtime)
+add_subdirectory(bus)
 add_subdirectory(interpreter)
 
 if(SLP_BUILD_TESTS)
