@@ -318,6 +318,7 @@ TrueNoise DdsCell::true_noise(std::string_view state, std::string_view sensor,
   noise.system_mean = six_from(reply.values + 6);
   noise.measurement = six_from(reply.values + 12);
   noise.actuator = six_from(reply.values + 18);
+  noise.offset = six_from(reply.values + 24);
   return noise;
 }
 

@@ -175,6 +175,7 @@ struct Slave::Impl {
         copy_six(out.values + 6, noise.system_mean);
         copy_six(out.values + 12, noise.measurement);
         copy_six(out.values + 18, noise.actuator);
+        copy_six(out.values + 24, noise.offset);
         return;
       }
       case SimulationOperation::time:
