@@ -73,7 +73,7 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
                  "default)");
   run.add_option("--estimator", arguments.estimator,
                  "How adaptive weighting weights and re-estimates the noises: filter (default, the state "
-                 "filter: docs/model.md), published (model.md §9) or history");
+                 "filter: docs/model.md) or published (model.md §9)");
   run.add_option("--iteration-limit", arguments.iteration_limit,
                  "Moves per servo, and rounds per WHILE (default 100)");
   run.add_option("--trace", options.trace, "Write one CSV row per servo cycle to FILE.csv");
@@ -290,8 +290,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
         !read_choice(a.weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
         (!a.feedback.empty() &&
          !read_choice(a.feedback, "--feedback", {"default", "thesis", "off"}, error)) ||
-        (!a.estimator.empty() &&
-         !read_choice(a.estimator, "--estimator", {"filter", "published", "history"}, error)) ||
+        (!a.estimator.empty() && !read_choice(a.estimator, "--estimator", {"filter", "published"}, error)) ||
         (!a.summary.empty() && !read_choice(a.summary, "--summary", {"json"}, error))) {
       return usage_error(command, error);
     }

@@ -76,8 +76,10 @@ struct Engine::Impl {
     int cycles = 0;                 // all cycles, including those of resumed runs
     std::vector<Vector6> moves;     // D₁ … D_W of the current cycle (capacity kept)
     std::vector<Vector6> readings;  // y₁ … y_N: each reading's correction plus the moves before it
+                                    // (their mean is the published servo's finding, for feedback)
     // The default weighting's filter (state_filter.hpp): one channel per attribute of the sensor,
-    // made at the pair's first servo. Empty for the published weighting (thesis, history).
+    // made at the pair's first servo. Empty for the published equations
+    // (thesis, `--estimator published`).
     std::optional<StateFilter> channels;
     std::vector<double> moved_along;  // per channel: the cycle's moves so far, kept between a line's nodes
   };

@@ -2,7 +2,6 @@
 // The Kalman weighting of one (state, sensor) pair (model.md §8) and the estimation of its noises
 // after each cycle (model.md §9.1–9.4). Per component, six-vectors, allocation-free.
 
-#include <array>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -30,33 +29,12 @@ std::optional<Weighting> parse_weighting(std::string_view text);  // "adaptive",
 
 // How u and v are re-estimated after a cycle (adaptive and thesis weighting; docs/model.md).
 enum class Estimator {
-  history,    // every reading of the cycle, referred to its start; covariance matching for u
   published,  // model.md §9 as published: M̂ = D₁, residuals of the moves
   filter,     // the state filter (state_filter.hpp): not this pair's; adaptive and oracle only
 };
 
 std::string_view to_string(Estimator estimator);
-std::optional<Estimator> parse_estimator(std::string_view text);  // "history", "published"
-
-// The history estimator's statistics, per component, with the forgetting of §9 (docs/model.md,
-// "The history estimator"). Cycles are grouped by the number N of readings they took; the last
-// group holds N >= history_groups.
-inline constexpr int history_groups = 8;
-struct HistoryStatistics {
-  HistoryStatistics() {
-    for (int g = 0; g < history_groups; ++g) cycles[g].setZero(), squares[g].setZero();
-  }
-  std::array<Vector6, history_groups> cycles;   // weighted number of cycles in each group
-  std::array<Vector6, history_groups> squares;  // their weighted Σ (ȳ − r̂)²
-  Vector6 inverse_readings = Vector6::Zero();   // weighted Σ 1/N of the last group's cycles
-  Vector6 within = Vector6::Zero();             // weighted Σ over cycles of Σⱼ (yⱼ − ȳ)²
-  Vector6 readings = Vector6::Zero();           // weighted Σ N
-  Vector6 start_variance = Vector6::Zero();     // X̂: the variance of a cycle's start error
-
-  // The prior as one cycle of one reading and one degree of freedom (like Y₀ = Y'₀ = 1): a start
-  // error of variance P⁻ = 2u and readings of variance v.
-  static HistoryStatistics prior(const Vector6& system_noise, const Vector6& measurement_noise);
-};
+std::optional<Estimator> parse_estimator(std::string_view text);  // "published", "filter"
 
 // Everything a pair has learned (model.md §13: what persists).
 struct KalmanPairState {
@@ -66,13 +44,12 @@ struct KalmanPairState {
   Vector6 mean_system_error;  // r̂ (mm, degrees)
   double sample_weight = 1;   // Y: the prior counts as one sample
   double mean_weight = 1;     // Y'
-  HistoryStatistics history;  // the history estimator's (kept, unused, by the others)
 };
 
 // What the estimation of one cycle found (model.md §9).
 struct CycleEstimate {
   int moves = 0;                     // W
-  Vector6 system_error;              // M̂: D₁ (published; zero when W = 0), or x̂ (history)
+  Vector6 system_error;              // M̂: D₁ (zero when W = 0)
   Vector6 measurement_noise_sample;  // v_s, where computed (else zero)
   Vector6 estimated;                 // 1 where v and u were re-estimated from the moves, else 0
 };
@@ -97,17 +74,10 @@ class KalmanPair {
                              const Vector6& true_measurement_noise);
 
   // The end of the cycle: §8 P⁺ = (1 − KH) P⁻, then the noises from the moves D₁ … D_W of the
-  // feedback phase (empty: no moves) and the readings y₁ … y_N of the cycle, each the world
-  // correction it asked for plus the moves made before it: N estimates of the error at the start
-  // of the cycle. Re-estimates u and v in adaptive and thesis modes; r̂ and Y' are kept in every
+  // feedback phase (empty: no moves), as model.md §9 publishes them: M̂ = D₁, v from the residuals
+  // of the moves. Re-estimates u and v in adaptive and thesis modes; r̂ and Y' are kept in every
   // mode (long-term feedback uses r̂).
-  //  - published (model.md §9): M̂ = D₁, v from the residuals of the moves; the readings are unused.
-  //  - history: M̂ = ȳ, the mean of the yⱼ. The readings of a cycle share one start error x of
-  //    variance X and each adds noise of variance v; v and X are the maximum-likelihood estimates
-  //    of that model over the weighted history (EM on HistoryStatistics), which stays valid
-  //    although the servo's stopping depends on the readings; then u = X. Without readings, yⱼ = Dⱼ/K + D₁ +
-  //    … + Dⱼ₋₁ is recovered from the moves.
-  CycleEstimate end_cycle(std::span<const Vector6> moves, std::span<const Vector6> readings = {});
+  CycleEstimate end_cycle(std::span<const Vector6> moves);
 
   // A pair whose servo is weighted by the state filter (state_filter.hpp) holds the world view of
   // its channels here instead, for the records, the summary, the speed of §3 and the learned model.
@@ -134,8 +104,6 @@ class KalmanPair {
  private:
   void compute_gain(const Vector6& H);
   void estimate_published(std::span<const Vector6> moves, CycleEstimate& estimate);
-  void estimate_history(std::span<const Vector6> moves, std::span<const Vector6> readings,
-                        CycleEstimate& estimate);
 
   KalmanPairState state_;
   Weighting weighting_;

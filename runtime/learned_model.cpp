@@ -63,21 +63,9 @@ std::string numbers(const Vector6& v) {
   return fmt::format("{} {} {} {} {} {}", v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
-// HistoryStatistics in the order the reader expects: cycles, squares, 1/N, within, readings, X.
-std::string history_numbers(const HistoryStatistics& h) {
-  std::string text;
-  auto add = [&](const Vector6& v) {
-    if (!text.empty()) text += ' ';
-    text += numbers(v);
-  };
-  for (const Vector6& c : h.cycles) add(c);
-  for (const Vector6& q : h.squares) add(q);
-  add(h.inverse_readings);
-  add(h.within);
-  add(h.readings);
-  add(h.start_variance);
-  return text;
-}
+// A format-2 pair line ends in `history` and the removed history estimator's statistics: 20
+// six-vectors (cycles and squares of 8 groups, 1/N, within-cycle squares, readings, X).
+constexpr int format_2_history_vectors = 20;
 
 // A word as a message quotes it: cut after 40 bytes (a damaged file may hold one of megabytes).
 std::string shown(std::string_view word) {
@@ -267,10 +255,10 @@ std::string format_learned_model(const LearnedModel& model) {
   for (const auto& pair : model.pairs) {
     const KalmanPairState& f = pair.filter;
     text +=
-        fmt::format("pair {} {} {} cycles {} P {} u {} v {} r {} Y {} Y' {} history {}\n",
+        fmt::format("pair {} {} {} cycles {} P {} u {} v {} r {} Y {} Y' {}\n",
                     pair.state.empty() ? std::string("-") : pair.state, pair.actuator, pair.sensor,
                     pair.cycles, numbers(f.covariance), numbers(f.system_noise), numbers(f.measurement_noise),
-                    numbers(f.mean_system_error), f.sample_weight, f.mean_weight, history_numbers(f.history));
+                    numbers(f.mean_system_error), f.sample_weight, f.mean_weight);
   }
   for (const auto& sensor : model.sensors) {
     text += fmt::format("sensor {} noise {}\n", sensor.name, numbers(sensor.noise));
@@ -285,6 +273,7 @@ std::string format_learned_model(const LearnedModel& model) {
 LearnedModel parse_learned_model(std::string_view text, std::string_view source) {
   LearnedModel model;
   bool have_header = false, have_task = false, have_states = false, have_end = false;
+  int format = learned_model_format;
   int line_number = 0;
   std::size_t position = 0;
   while (position < text.size()) {
@@ -298,12 +287,14 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       const std::string expected = fmt::format("SLP learned model, format {}", learned_model_format);
       std::string_view trimmed = line;
       while (!trimmed.empty() && (trimmed.back() == '\r' || trimmed.back() == ' ')) trimmed.remove_suffix(1);
-      if (trimmed != expected) {
+      if (trimmed == fmt::format("SLP learned model, format {}", learned_model_previous_format)) {
+        format = learned_model_previous_format;
+      } else if (trimmed != expected) {
         if (trimmed.starts_with("SLP learned model, format ")) {
           throw LearnedModelError(
-              fmt::format("{}:1: learned model: format `{}` is not format {}, which this "
+              fmt::format("{}:1: learned model: format `{}` is not format {} or {}, which this "
                           "slp reads",
-                          source, trimmed.substr(26), learned_model_format));
+                          source, trimmed.substr(26), learned_model_format, learned_model_previous_format));
         }
         throw LearnedModelError(
             fmt::format("{}:1: not a learned-model file (the first line must be `{}`)", source, expected));
@@ -346,14 +337,10 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       pair.filter.mean_system_error = p.six_after("r", "r");
       pair.filter.sample_weight = p.number_after("Y", "Y", false);
       pair.filter.mean_weight = p.number_after("Y'", "Y'", false);
-      p.keyword("history");
-      HistoryStatistics& h = pair.filter.history;
-      for (Vector6& c : h.cycles) c = p.six("the history's cycles", false);
-      for (Vector6& q : h.squares) q = p.six("the history's squares", false);
-      h.inverse_readings = p.six("the history's 1/N", false);
-      h.within = p.six("the history's within-cycle squares", false);
-      h.readings = p.six("the history's readings", false);
-      h.start_variance = p.six("the history's X", false);
+      if (format == learned_model_previous_format) {
+        p.keyword("history");
+        for (int i = 0; i < format_2_history_vectors; ++i) p.six("the history's numbers", false);
+      }
       model.pairs.push_back(std::move(pair));
     } else if (keyword == "sensor" || keyword == "actuator") {
       LearnedModel::NoiseEntry entry;

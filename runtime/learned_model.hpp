@@ -20,8 +20,11 @@
 
 namespace slp {
 
-// The number on the file's first line; a file with another number is rejected.
-inline constexpr int learned_model_format = 2;
+// The number on the file's first line, as written. Format 2 files are still read: their pair lines
+// end in the statistics of the history estimator (removed), which are checked and discarded. A
+// file with another number is rejected.
+inline constexpr int learned_model_format = 3;
+inline constexpr int learned_model_previous_format = 2;
 
 // What the reader accepts (docs/model.md, "The learned-model file"): every number finite and at
 // most learned_model_limit in magnitude (far beyond any cell, and small enough that nothing derived

@@ -310,7 +310,7 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
       }
     }
     const CycleEstimate estimate =
-        engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.end_cycle(w.moves, w.readings);
+        engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.end_cycle(w.moves);
     engine_.split_noise(in_use.pair, estimate, in_use.X_world_sensor);
     if (state) state->last_pair = in_use.pair;
     engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in);
@@ -732,18 +732,14 @@ void Engine::Impl::Servo::feed_forward_published(int p, ActuatorSlot& actuator, 
   if (attr.range) check_reading_range(sensor.identity, attr.name, reading, attr.range->low, attr.range->high);
   const double error = set_point - reading;
   w.moves.clear();
-  w.readings.clear();
   if (!(std::abs(error) <= attr.met_band)) {
     const double size = sensor_definition.size(attribute, error);
     const Correction c = world_correction(attr.correction, size, X_world_sensor, p_point);
     const Vector6 D = K.cwiseProduct(c.vector());  // model.md §7: X ← X + K ⊙ c
     X_state = finite_estimate(state_definition, X_state + Correction(D), "the feed-forward correction");
     w.moves.push_back(D);
-    w.readings.push_back(H.cwiseProduct(c.vector()));
-  } else {
-    w.readings.push_back(Vector6::Zero());  // met: the reading found no error
   }
-  const CycleEstimate estimate = pair.filter.end_cycle(w.moves, w.readings);
+  const CycleEstimate estimate = pair.filter.end_cycle(w.moves);
   engine_.split_noise(p, estimate, X_world_sensor);
   state.last_pair = p;
   engine_.record_feed_forward(p, engine_.actuator_slot(*actuator.definition),

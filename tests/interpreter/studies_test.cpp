@@ -133,8 +133,7 @@ constexpr int x = 0, y = 1, z = 2, o = 3;
 const Mode unity{Weighting::unity};
 const Mode adaptive{Weighting::adaptive};  // the state filter
 const Mode oracle{Weighting::oracle};      // the same filter, given the simulator's truth
-const Mode history{Weighting::adaptive, Estimator::history};
-const Mode thesis{Weighting::thesis};  // as `--weighting thesis`: the published equations
+const Mode thesis{Weighting::thesis};      // as `--weighting thesis`: the published equations
 
 // The studies of docs/results.md whose correction the orderings are checked on, each with every
 // world component its sensor's correction moves (the force sensor turns about its pivot, 15 mm
@@ -166,47 +165,39 @@ StudyRuns run_modes(const StudyCase& study) {
 
 TEST_CASE("a noise-free pair: zero or one iteration per cycle, and K tends to 1", "[studies]") {
   // Study 2 before the noise starts: the camera is exact, the mould varies by 0.25 mm².
-  for (const Mode& mode : {adaptive, history}) {
-    const std::vector<Row> rows = run_study("changing_noise", 25, mode);
-    // The history estimator's gain sits a little lower (0.99): over 200 seeds one of its 5000
-    // quiet cycles took a second move (docs/results.md); the default never does.
-    CHECK(max_iterations(rows, "START", 1, 25) <= (mode.estimator == Estimator::history ? 2 : 1));
-    // From cycle 2: the state filter's first cycle takes the finding whole (K = 1: its level's
-    // prior is diffuse), so the gain rises towards 1 from the second cycle on (0.97 to 0.996).
-    const double K2 = mean_at(rows, "START", 2, [](const Row& r) { return r.K[x]; });
-    const double K25 = mean_at(rows, "START", 25, [](const Row& r) { return r.K[x]; });
-    CHECK(K25 > 0.98);
-    CHECK(K25 >= K2);
-  }
+  const std::vector<Row> rows = run_study("changing_noise", 25, adaptive);
+  CHECK(max_iterations(rows, "START", 1, 25) <= 1);
+  // From cycle 2: the state filter's first cycle takes the finding whole (K = 1: its level's
+  // prior is diffuse), so the gain rises towards 1 from the second cycle on (0.97 to 0.996).
+  const double K2 = mean_at(rows, "START", 2, [](const Row& r) { return r.K[x]; });
+  const double K25 = mean_at(rows, "START", 25, [](const Row& r) { return r.K[x]; });
+  CHECK(K25 > 0.98);
+  CHECK(K25 >= K2);
 }
 
 TEST_CASE("measurement noise without system noise: v climbs, K falls but not to 0, the error beats K = 1",
           "[studies]") {
   const std::vector<Row> with_unity = run_study("constant_noise", 50, unity);
-  for (const Mode& mode : {adaptive, history}) {
-    const std::vector<Row> rows = run_study("constant_noise", 50, mode);
-    const auto v = [](const Row& r) { return r.v[x]; };
-    const auto K = [](const Row& r) { return r.K[x]; };
-    // The camera's defined noise is 0.1 mm², the true one 2.
-    CHECK(mean_at(rows, "START", 1, v) < 1.8);
-    CHECK(mean_at(rows, "START", 50, v) > 1.2);
-    CHECK(mean_at(rows, "START", 50, v) < 3.0);
-    CHECK(mean_at(rows, "START", 50, K) < 0.5);
-    for (const Row& r : rows) CHECK(r.K[x] > 0.0);
-    CHECK(rms_error(rows, "START", x, 1, 50) < 0.9 * rms_error(with_unity, "START", x, 1, 50));
-  }
+  const std::vector<Row> rows = run_study("constant_noise", 50, adaptive);
+  const auto v = [](const Row& r) { return r.v[x]; };
+  const auto K = [](const Row& r) { return r.K[x]; };
+  // The camera's defined noise is 0.1 mm², the true one 2.
+  CHECK(mean_at(rows, "START", 1, v) < 1.8);
+  CHECK(mean_at(rows, "START", 50, v) > 1.2);
+  CHECK(mean_at(rows, "START", 50, v) < 3.0);
+  CHECK(mean_at(rows, "START", 50, K) < 0.5);
+  for (const Row& r : rows) CHECK(r.K[x] > 0.0);
+  CHECK(rms_error(rows, "START", x, 1, 50) < 0.9 * rms_error(with_unity, "START", x, 1, 50));
 }
 
 TEST_CASE("noise that starts at cycle 26: K rises before, falls after, the error stays below K = 1",
           "[studies]") {
   const std::vector<Row> with_unity = run_study("changing_noise", 50, unity);
-  for (const Mode& mode : {adaptive, history}) {
-    const std::vector<Row> rows = run_study("changing_noise", 50, mode);
-    const auto K = [](const Row& r) { return r.K[x]; };
-    CHECK(mean_at(rows, "START", 25, K) > mean_at(rows, "START", 2, K));  // from 2: see above
-    CHECK(mean_at(rows, "START", 50, K) < 0.6);
-    CHECK(rms_error(rows, "START", x, 26, 50) < 0.9 * rms_error(with_unity, "START", x, 26, 50));
-  }
+  const std::vector<Row> rows = run_study("changing_noise", 50, adaptive);
+  const auto K = [](const Row& r) { return r.K[x]; };
+  CHECK(mean_at(rows, "START", 25, K) > mean_at(rows, "START", 2, K));  // from 2: see above
+  CHECK(mean_at(rows, "START", 50, K) < 0.6);
+  CHECK(rms_error(rows, "START", x, 26, 50) < 0.9 * rms_error(with_unity, "START", x, 26, 50));
 }
 
 TEST_CASE("a noisy wrist force sensor: fewer iterations at worst and a smaller spread than K = 1",
@@ -214,12 +205,10 @@ TEST_CASE("a noisy wrist force sensor: fewer iterations at worst and a smaller s
   Mode exact_unity = unity;
   exact_unity.exact = true;  // as the published experiment: only the condition itself stops K = 1
   const std::vector<Row> with_unity = run_study("noisy_force", 100, exact_unity);
-  for (const Mode& mode : {adaptive, history}) {
-    const std::vector<Row> rows = run_study("noisy_force", 100, mode);
-    for (const std::string state : {"START", "END"}) {
-      CHECK(max_iterations(rows, state, 1, 100) < max_iterations(with_unity, state, 1, 100) / 2);
-      CHECK(rms_error(rows, state, o, 1, 100) < 0.9 * rms_error(with_unity, state, o, 1, 100));
-    }
+  const std::vector<Row> rows = run_study("noisy_force", 100, adaptive);
+  for (const std::string state : {"START", "END"}) {
+    CHECK(max_iterations(rows, state, 1, 100) < max_iterations(with_unity, state, 1, 100) / 2);
+    CHECK(rms_error(rows, state, o, 1, 100) < 0.9 * rms_error(with_unity, state, o, 1, 100));
   }
 }
 

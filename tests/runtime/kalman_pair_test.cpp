@@ -8,7 +8,6 @@
 
 #include "layup_cell.hpp"
 #include "runtime/noise.hpp"
-#include "runtime/random.hpp"
 #include "runtime/world_correction.hpp"
 
 namespace slp {
@@ -181,6 +180,15 @@ TEST_CASE("weighting modes read and print by name", "[kalman_pair]") {
   CHECK(to_string(Weighting::unity) == "unity");
 }
 
+TEST_CASE("estimators read and print by name: published and filter, no longer history", "[kalman_pair]") {
+  CHECK(parse_estimator("published") == Estimator::published);
+  CHECK(parse_estimator("filter") == Estimator::filter);
+  CHECK(to_string(Estimator::published) == "published");
+  CHECK(to_string(Estimator::filter) == "filter");
+  CHECK_FALSE(
+      parse_estimator("history").has_value());  // removed (docs/model.md, "The history estimator (removed)")
+}
+
 TEST_CASE("check: the force sensor at the lay-up START and END would be ignored in o", "[kalman_pair]") {
   const InstalledTask task = test::layup_task();
   const StateTable states = test::layup_states();
@@ -211,64 +219,6 @@ TEST_CASE("check: the force sensor at the lay-up START and END would be ignored 
   const Vector6 H = measurement_matrix(camera, edges, X_world_camera, X_world_puma.translation());
   const Vector6 v = initial_measurement_noise(X_world_camera.linear(), camera.noise(), puma.initial_noise());
   CHECK(ignored_components(start.system_noise(), v, H).empty());
-}
-
-}  // namespace slp
-
-namespace slp {
-
-TEST_CASE(
-    "the history estimator finds the start-error scatter and the reading noise behind a servo "
-    "that stops on what it reads",
-    "[kalman_pair]") {
-  // One component, a servo of model.md §5 with a gain of 0.5: each cycle starts with an error of
-  // variance X = 1.1, each reading adds noise of variance v = 2, and the servo stops once K c is
-  // within the tolerance 0.5. Which readings a cycle gets depends on their values, which biases
-  // the plain within-cycle variance; the likelihood the estimator maximises is not biased by it.
-  // The gain is held rather than the pair's own: with its own gain the loop closes, and once the
-  // gain is small the servo stops after one reading, which shows X + v but not how it splits
-  // (measured: u 0.12, v 3.1 after 3000 cycles; docs/model.md, "The history estimator").
-  constexpr double X = 1.1, v = 2.0, tolerance = 0.5;
-  Random random(7);
-  KalmanPair pair(Vector6::Constant(1.0), Vector6::Constant(0.1), Weighting::adaptive, Estimator::history);
-  const Vector6 H{1, 0, 0, 0, 0, 0};
-  double u_sum = 0, v_sum = 0, within = 0, degrees = 0;
-  int averaged = 0;
-  std::vector<Vector6> moves, readings;
-  for (int cycle = 1; cycle <= 3000; ++cycle) {
-    pair.begin_cycle(H);
-    const double K = 0.5;  // the servo's gain, held (see the comment above)
-    const double x = std::sqrt(X) * random.normal();
-    moves.clear();
-    readings.clear();
-    double moved = 0;
-    std::vector<double> y;
-    for (int j = 0; j < 200; ++j) {
-      const double c = x - moved + std::sqrt(v) * random.normal();
-      readings.push_back(Vector6{c + moved, 0, 0, 0, 0, 0});
-      y.push_back(c + moved);
-      if (std::abs(K * c) < tolerance) break;
-      moves.push_back(Vector6{K * c, 0, 0, 0, 0, 0});
-      moved += K * c;
-    }
-    pair.end_cycle(moves, readings);
-    if (cycle <= 500) continue;  // the prior forgotten
-    u_sum += pair.system_noise()[0];
-    v_sum += pair.measurement_noise()[0];
-    ++averaged;
-    double mean = 0;
-    for (const double value : y) mean += value / static_cast<double>(y.size());
-    for (const double value : y) within += (value - mean) * (value - mean);
-    degrees += static_cast<double>(y.size()) - 1;
-  }
-  const double u_mean = u_sum / averaged, v_mean = v_sum / averaged;
-  WARN("history estimator: mean u " << u_mean << " (X = 1.1), mean v " << v_mean << " (2); the plain "
-                                    << "within-cycle variance " << within / degrees);
-  CHECK(u_mean == Approx(X).epsilon(0.15));
-  CHECK(v_mean == Approx(v).epsilon(0.15));
-  // The selection the estimator is built to see through: the plain variance is off, and further.
-  CHECK(within / degrees > 1.05 * v);
-  CHECK(std::abs(v_mean - v) < std::abs(within / degrees - v));
 }
 
 }  // namespace slp

@@ -46,14 +46,8 @@ LearnedModel sample_model() {
   pair.actuator = "puma";
   pair.sensor = "camera";
   pair.cycles = 17;
-  pair.filter = {Vector6::Constant(0.0916),
-                 Vector6::Ones(),
-                 Vector6::Constant(0.1),
-                 Vector6::Constant(-0.02),
-                 9.7,
-                 9.2,
-                 HistoryStatistics::prior(Vector6::Ones(), Vector6::Constant(0.1))};
-  pair.filter.history.cycles[3] = Vector6::Constant(2.5);  // every field is written and read back
+  pair.filter = {
+      Vector6::Constant(0.0916), Vector6::Ones(), Vector6::Constant(0.1), Vector6::Constant(-0.02), 9.7, 9.2};
   model.pairs.push_back(pair);
   pair.state.clear();  // an (actuator, sensor) pair
   model.pairs.push_back(pair);
@@ -80,9 +74,11 @@ std::string error_of_parse(const std::string& text) {
 TEST_CASE("a learned model reads back exactly as it was written", "[learned-model]") {
   const LearnedModel model = sample_model();
   const std::string text = format_learned_model(model);
-  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 2\n"));
+  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 3\n"));
   CHECK_THAT(text, Catch::Contains("\ntask 0123456789abcdef\nstates fedcba9876543210\n"));
   CHECK_THAT(text, Catch::Contains("\npair - puma camera cycles 17 P "));
+  CHECK_THAT(text, Catch::Contains(" Y 9.7 Y' 9.2\n"));  // the pair line ends there: no history
+  CHECK_THAT(text, !Catch::Contains("history"));
   CHECK_THAT(text, Catch::EndsWith("\nend\n"));
   const LearnedModel back = parse_learned_model(text, "model.slpm");
   CHECK(back.task_fingerprint == model.task_fingerprint);
@@ -98,16 +94,8 @@ TEST_CASE("a learned model reads back exactly as it was written", "[learned-mode
   check_same(back.pairs[0].filter.mean_system_error, model.pairs[0].filter.mean_system_error);
   CHECK(back.pairs[0].filter.sample_weight == 9.7);
   CHECK(back.pairs[0].filter.mean_weight == 9.2);
-  const HistoryStatistics& h = back.pairs[0].filter.history;
-  const HistoryStatistics& h0 = model.pairs[0].filter.history;
-  for (int g = 0; g < history_groups; ++g) {
-    check_same(h.cycles[g], h0.cycles[g]);
-    check_same(h.squares[g], h0.squares[g]);
-  }
-  check_same(h.inverse_readings, h0.inverse_readings);
-  check_same(h.within, h0.within);
-  check_same(h.readings, h0.readings);
-  check_same(h.start_variance, h0.start_variance);
+  check_same(back.pairs[0].filter.system_noise, model.pairs[0].filter.system_noise);
+  check_same(back.pairs[0].filter.measurement_noise, model.pairs[0].filter.measurement_noise);
   check_same(back.actuators[0].noise, model.actuators[0].noise);
   CHECK(format_learned_model(back) == text);
 }
@@ -116,9 +104,11 @@ TEST_CASE("a file that is not a learned model, or of another format, is rejected
           "[learned-model]") {
   CHECK(error_of_parse("") == "model.slpm: learned model: the file is empty");
   CHECK(error_of_parse("hello\n") ==
-        "model.slpm:1: not a learned-model file (the first line must be `SLP learned model, format 2`)");
+        "model.slpm:1: not a learned-model file (the first line must be `SLP learned model, format 3`)");
   CHECK(error_of_parse("SLP learned model, format 1\n") ==
-        "model.slpm:1: learned model: format `1` is not format 2, which this slp reads");
+        "model.slpm:1: learned model: format `1` is not format 3 or 2, which this slp reads");
+  CHECK(error_of_parse("SLP learned model, format 4\n") ==
+        "model.slpm:1: learned model: format `4` is not format 3 or 2, which this slp reads");
   const std::string text = format_learned_model(sample_model());
   // Cut anywhere before its end, a model is incomplete, never silently shorter.
   CHECK(error_of_parse(text.substr(0, text.size() - 4)) ==
@@ -128,6 +118,82 @@ TEST_CASE("a file that is not a learned model, or of another format, is rejected
   CHECK_THAT(error_of_parse(bad),
              Catch::Matches("model\\.slpm:\\d+: learned model: expected P \\(a number\\), found `zero`"));
   CHECK_THAT(error_of_parse(text + "state\n"), Catch::Contains("text after `end`"));
+}
+
+namespace {
+
+// A pair line of format 2 (before the history estimator was removed): the same numbers, then
+// `history` and its 20 six-vectors.
+std::string format_2_history() {
+  std::string numbers;
+  for (int vector = 0; vector < 20; ++vector) numbers += vector == 0 ? " 1 1 1 1 1 1" : " 0.5 0 2.5 0 0 0";
+  return " history" + numbers;
+}
+
+std::string format_2_text() {
+  return "SLP learned model, format 2\n"
+         "# Written by slp after every program cycle (docs/model.md, \"The servo engine\").\n"
+         "task 0123456789abcdef\n"
+         "states fedcba9876543210\n"
+         "program-cycles 17\n"
+         "state START estimate 450.1 -0.1 150 0 0 -180 noise 1 0.1 0 0 0 0 feedback-cycles 17 trend 0.1 0 0 "
+         "0 0 "
+         "0\n"
+         "pair START puma camera cycles 17 P 0.0916 0 0 0 0 0 u 1 0 0 0 0 0 v 0.1 0 0 0 0 0 r -0.02 0 0 0 0 "
+         "0 "
+         "Y 9.7 Y' 9.2" +
+         format_2_history() +
+         "\n"
+         "sensor camera noise 0.1 0 0 0 0 0\n"
+         "actuator puma noise 0.01 0.01 0.01 0.01 0.01 0.01\n"
+         "end\n";
+}
+
+}  // namespace
+
+TEST_CASE("a format-2 model, with the removed history estimator's numbers, is still read",
+          "[learned-model]") {
+  const LearnedModel model = parse_learned_model(format_2_text(), "model.slpm");
+  CHECK(model.task_fingerprint == 0x0123456789abcdefULL);
+  CHECK(model.program_cycles == 17);
+  REQUIRE(model.pairs.size() == 1);
+  const KalmanPairState& f = model.pairs[0].filter;
+  CHECK(model.pairs[0].cycles == 17);
+  CHECK(f.covariance[0] == 0.0916);
+  CHECK(f.system_noise[0] == 1.0);
+  CHECK(f.measurement_noise[0] == 0.1);
+  CHECK(f.mean_system_error[0] == -0.02);
+  CHECK(f.sample_weight == 9.7);
+  CHECK(f.mean_weight == 9.2);
+  REQUIRE(model.sensors.size() == 1);
+  CHECK(model.sensors[0].noise[0] == 0.1);
+  // Written again, it is format 3 and its history is gone.
+  const std::string text = format_learned_model(model);
+  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 3\n"));
+  CHECK_THAT(text, !Catch::Contains("history"));
+  CHECK(format_learned_model(parse_learned_model(text, "model.slpm")) == text);
+}
+
+TEST_CASE("the history numbers are format 2's only: checked there, refused in format 3", "[learned-model]") {
+  const std::string text = format_2_text();
+  // Format 2 without them, or with one short, is incomplete.
+  std::string without = text;
+  without.erase(without.find(format_2_history()), format_2_history().size());
+  CHECK(error_of_parse(without) == "model.slpm:7: learned model: expected `history` at the end of the line");
+  std::string short_one = text;
+  short_one.replace(short_one.find(" 0.5 0 2.5 0 0 0\n"), 17, "\n");
+  CHECK(error_of_parse(short_one) ==
+        "model.slpm:7: learned model: expected the history's numbers at the end of the line");
+  // They are checked as they were: not negative, finite.
+  std::string negative = text;
+  negative.replace(negative.find(" 0.5 0 2.5"), 10, " -0.5 0 2.5");
+  CHECK(error_of_parse(negative) ==
+        "model.slpm:7: learned model: the history's numbers in x is `-0.5`; it cannot be negative");
+  // In format 3 they are text the pair line does not have.
+  std::string format_3 = text;
+  format_3.replace(0, std::string("SLP learned model, format 2").size(), "SLP learned model, format 3");
+  CHECK(error_of_parse(format_3) ==
+        "model.slpm:7: learned model: unexpected `history` at the end of the line");
 }
 
 TEST_CASE("program cycles are counted in 64 bits: a model past 2^31 cycles reads back", "[learned-model]") {
