@@ -31,6 +31,10 @@ endforeach()
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 
+# The docs stand alone (issue 16): links and `.md` names only of files in the repository.
+add_test(NAME docs_stand_alone COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake)
+
 # Test names CTest discovery can carry.
 add_test(NAME test_names COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)

@@ -1,0 +1,40 @@
+# Fails when the docs (README.md, docs/*.md) lean on what a clone does not have: a link to a file
+# that is not in the repository, a `.md` file named in the text that is in neither docs/ nor the
+# root, or a pointer outside it (`../shared/`, the brief's `spec/` folder). Issue 16: the docs
+# stand alone.
+set(failures "")
+file(GLOB docs ${SOURCE_DIR}/docs/*.md)
+list(APPEND docs ${SOURCE_DIR}/README.md)
+foreach(doc ${docs})
+  get_filename_component(folder ${doc} DIRECTORY)
+  file(READ ${doc} text)
+  # Links `[words](target)`: a relative target must be a file of the repository.
+  string(REGEX MATCHALL "\\]\\([^)]+\\)" links "${text}")
+  string(REPLACE "](" "(" links "${links}")  # a `]` in a list item keeps CMake from splitting it
+  foreach(link ${links})
+    string(REGEX REPLACE "^\\(([^)#]*).*$" "\\1" target "${link}")
+    if(target STREQUAL "" OR target MATCHES "^[a-z]+:")
+      continue()
+    endif()
+    get_filename_component(resolved ${folder}/${target} ABSOLUTE)
+    string(FIND "${resolved}/" "${SOURCE_DIR}/" inside)
+    if(NOT inside EQUAL 0 OR NOT EXISTS ${resolved})
+      list(APPEND failures "${doc}: a link to `${target}`, which the repository does not have")
+    endif()
+  endforeach()
+  # Markdown files named in the text: docs/NAME.md, NAME.md in docs/ or the root.
+  string(REGEX MATCHALL "[A-Za-z0-9_./-]+\\.md" named "${text}")
+  foreach(name ${named})
+    get_filename_component(base ${name} NAME)
+    if(NOT EXISTS ${SOURCE_DIR}/docs/${base} AND NOT EXISTS ${SOURCE_DIR}/${base})
+      list(APPEND failures "${doc}: names `${name}`, which the repository does not have")
+    endif()
+  endforeach()
+  if(text MATCHES "\\.\\./shared|shared/spec|spec/[a-z]+\\.md")
+    list(APPEND failures "${doc}: points outside the repository (`../shared`, `spec/`)")
+  endif()
+endforeach()
+if(failures)
+  string(REPLACE ";" "\n" text "${failures}")
+  message(FATAL_ERROR "the docs do not stand alone:\n${text}")
+endif()
