@@ -29,7 +29,7 @@ const LayupCell& layup_cell() {
 void print_everything(const std::vector<Diagnostic>& diagnostics, const SourceMap& sources) {
   NullStream out;
   print_diagnostics(diagnostics, sources, out);
-  out << diagnostics_json(diagnostics);
+  out << diagnostics_json(diagnostics, sources);
 }
 
 }  // namespace slp::fuzz

@@ -172,7 +172,7 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err,
     for (Diagnostic& d : checked.diagnostics) all.push_back(std::move(d));
     results.programs.push_back(std::move(checked));
   }
-  if (options.format == DiagnosticFormat::json) out << diagnostics_json(all) << '\n';
+  if (options.format == DiagnosticFormat::json) out << diagnostics_json(all, sources) << '\n';
   if (unreadable) return 2;
   return errors ? 1 : 0;
 }

@@ -208,6 +208,12 @@ std::string usage_message(const CLI::ParseError& e, const CLI::App& command) {
       return "no program to check: `slp check FILE...` (`-` reads standard input)";
     if (what.rfind("file ", 0) == 0) return "no program to run: `slp run FILE` (`-` reads standard input)";
   }
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) &&
+      what.find("disallowed flag override") != std::string::npos) {
+    // "--verbose was given a disallowed flag override": `--verbose=3` (docs/commands.md).
+    return fmt::format("{} takes no value (a flag is on when it is given); {}", what.substr(0, what.find(' ')),
+                       help);
+  }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
     // "--cycles: 1 required TEXT missing"
     const std::string option = what.substr(0, what.find(':'));
@@ -245,6 +251,9 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   app.name("slp");
   app.set_version_flag("--version", std::string("slp ") + version);
   app.require_subcommand(0, 1);
+  // A flag takes no value: `--verbose=3` or `--step=no` is a usage error, not read as a truth value
+  // (the subcommands copy this default when they are added).
+  app.option_defaults()->disable_flag_override();
 
   CheckOptions check;
   std::string check_format = "text";
@@ -366,6 +375,11 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
       run.estimator = *parse_estimator(a.estimator);
     }
     run.summary_json = a.summary == "json";
+    if (run.step && a.file == "-") {
+      return usage_error(command,
+                         "--step cannot be combined with `-`: standard input is the program, so it cannot "
+                         "also answer the --step prompt (give the program as a file)");
+    }
     if (run.resume && !run.learned)
       return usage_error(command, "--resume needs --learned FILE (the model to start from)");
     if (a.seeds.empty()) {

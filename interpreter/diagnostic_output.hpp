@@ -12,8 +12,9 @@ namespace slp {
 void print_diagnostics(const std::vector<Diagnostic>& diagnostics, const SourceMap& sources,
                        std::ostream& out);
 
-// cli.md: `[{"file", "line", "column", "severity", "message", "notes": [...]}]`, 1-based; a note
-// is an object of the same shape without `notes`.
-std::string diagnostics_json(const std::vector<Diagnostic>& diagnostics);
+// docs/commands.md: `[{"file", "line", "column", "severity", "message", "notes": [...]}]`, 1-based,
+// the column in characters of the line in `sources` as in the text; a note is an object of the
+// same shape without `notes`.
+std::string diagnostics_json(const std::vector<Diagnostic>& diagnostics, const SourceMap& sources);
 
 }  // namespace slp

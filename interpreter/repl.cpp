@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <string_view>
 
 #include "interpreter/file_io.hpp"
 #include "interpreter/repl_commands.hpp"
@@ -19,6 +20,7 @@
 #include "interpreter/signal_stop.hpp"
 #include "interpreter/suggest.hpp"
 #include "interpreter/version.hpp"
+#include "runtime/pose.hpp"
 
 namespace slp {
 
@@ -49,6 +51,13 @@ std::string six(const Vector6& v) {
     s += fmt::format("{}{:.6g}", i ? ", " : "", std::abs(v[i]) < 1e-12 ? 0.0 : v[i]);
   return s + ")";
 }
+
+// The line under the heading of `:states` and `:actuators` that says what their poses are
+// (docs/repl.md, *Poses*): a pose as a program writes it and, when it turns, its rotation as
+// roll-pitch-yaw beside it (readable_pose).
+constexpr std::string_view pose_legend =
+    "  (x, y, z mm; o, a, t degrees: turn o about z, then a about the new y, then t about the new z;\n"
+    "   rpy: the same turn as roll, pitch, yaw degrees about the fixed x, then y, then z axis)\n";
 
 RunOptions session_options(const DefinitionPaths& definitions, std::uint64_t work_limit) {
   RunOptions options;
@@ -348,7 +357,7 @@ void ReplSession::say_motion_done(const Statement& statement) {
   if (!actuator) return;
   const std::optional<Pose> pose = engine->pose(*actuator);
   const State* at = engine->last_state(*actuator);
-  std::string where = pose ? six(pose->vector()) : std::string("where it is not known");
+  std::string where = pose ? readable_pose(*pose) : std::string("where it is not known");
   if (at && !move->by) where = fmt::format("at {} {}", at->name(), where);
   const std::size_t conditions = move->conditions.size();
   out_ << fmt::format(
@@ -362,12 +371,12 @@ bool ReplSession::show_states() {
     out_ << "No states are defined (give --states, or USE STATES \"file\").\n";
     return true;
   }
-  out_ << "States: current estimate (x, y, z mm; o, a, t degrees)\n";
+  out_ << "States: current estimate\n" << pose_legend;
   std::size_t width = 0;
   for (const State& s : *cell.states) width = std::max(width, s.name().size());
   for (const State& s : *cell.states) {
-    std::string line = fmt::format("  {:<{}}  {}", s.name(), width, six(s.estimate().vector()));
-    if (s.is_indexing()) line += fmt::format("; indexing, working copy {}", six(s.current().vector()));
+    std::string line = fmt::format("  {:<{}}  {}", s.name(), width, readable_pose(s.estimate()));
+    if (s.is_indexing()) line += fmt::format("; indexing, working copy {}", readable_pose(s.current()));
     out_ << line << '\n';
   }
   return true;
@@ -397,7 +406,7 @@ bool ReplSession::show_actuators() {
     out_ << "No actuators are defined (give --task, or USE TASK \"file\").\n";
     return true;
   }
-  out_ << "Actuators: where the cell believes they are\n";
+  out_ << "Actuators: where the cell believes they are\n" << pose_legend;
   const Engine* engine = interpreter_.engine();
   std::size_t width = 0;
   for (const Actuator& a : cell.task->actuators()) width = std::max(width, a.name().size());
@@ -405,7 +414,7 @@ bool ReplSession::show_actuators() {
     const std::optional<Pose> pose = engine ? engine->pose(a) : std::nullopt;
     const State* last = engine ? engine->last_state(a) : nullptr;
     std::string line =
-        fmt::format("  {:<{}}  {}", a.name(), width, pose ? six(pose->vector()) : "not known yet");
+        fmt::format("  {:<{}}  {}", a.name(), width, pose ? readable_pose(*pose) : "not known yet");
     if (last) line += fmt::format(", at {}", last->name());
     out_ << line << '\n';
   }

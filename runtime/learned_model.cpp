@@ -477,30 +477,43 @@ LearnedModelLock::LearnedModelLock(const std::filesystem::path& path) : target_(
     throw LearnedModelError(
         fmt::format("cannot write new files in the folder `{}`: {}", folder.string(), system_error_text()));
   }
-  std::filesystem::path lock = target_;
-  lock += ".lock";
-  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY, 0666);
-  if (fd_ < 0 && errno == EACCES) fd_ = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY);
-  if (fd_ < 0) {
-    throw LearnedModelError(fmt::format("cannot open the lock `{}`: {}", lock.string(), system_error_text()));
-  }
-  struct stat st {};
-  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd_);
-    throw LearnedModelError(fmt::format("the lock `{}` is not a regular file", lock.string()));
-  }
-  while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    if (errno == EINTR) continue;
-    const bool held = errno == EWOULDBLOCK;
-    const std::string reason = system_error_text();
-    ::close(fd_);
-    if (held) {
-      throw LearnedModelError(fmt::format(
-          "another run is writing this learned model (it holds the lock `{}`); wait for it to end, or "
-          "write another model",
-          lock.string()));
+  lock_ = target_;
+  lock_ += ".lock";
+  // A run that writes no model removes the lock as it ends (the destructor), so the lock taken
+  // must still be the file of that name: one unlinked between this open and the flock is no lock,
+  // and is opened again.
+  for (int attempt = 0;; ++attempt) {
+    fd_ = ::open(lock_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY, 0666);
+    if (fd_ < 0 && errno == EACCES) fd_ = ::open(lock_.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY);
+    if (fd_ < 0) {
+      throw LearnedModelError(
+          fmt::format("cannot open the lock `{}`: {}", lock_.string(), system_error_text()));
     }
-    throw LearnedModelError(fmt::format("cannot lock `{}`: {}", lock.string(), reason));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw LearnedModelError(fmt::format("the lock `{}` is not a regular file", lock_.string()));
+    }
+    while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (errno == EINTR) continue;
+      const bool held = errno == EWOULDBLOCK;
+      const std::string reason = system_error_text();
+      ::close(fd_);
+      if (held) {
+        throw LearnedModelError(fmt::format(
+            "another run is writing this learned model (it holds the lock `{}`); wait for it to end, or "
+            "write another model",
+            lock_.string()));
+      }
+      throw LearnedModelError(fmt::format("cannot lock `{}`: {}", lock_.string(), reason));
+    }
+    struct stat named {};
+    if (::lstat(lock_.c_str(), &named) == 0 && named.st_dev == st.st_dev && named.st_ino == st.st_ino) break;
+    ::close(fd_);
+    if (attempt == 100) {
+      throw LearnedModelError(
+          fmt::format("the lock `{}` keeps being removed by another run; try again", lock_.string()));
+    }
   }
   // Under the lock no other writer is between creating a temporary and renaming it: one whose
   // process is gone, or that is older than any write takes (its PID reused since), is left over.
@@ -520,7 +533,13 @@ LearnedModelLock::LearnedModelLock(const std::filesystem::path& path) : target_(
 }
 
 LearnedModelLock::~LearnedModelLock() {
-  if (fd_ >= 0) ::close(fd_);  // and with it the lock
+  if (fd_ < 0) return;
+  // No model, no lock: a run refused before its first cycle (or that ended before writing one)
+  // leaves nothing beside the model's name. Under the lock, so that no other run is between its
+  // open and its check that it locked the named file.
+  struct stat model {};
+  if (::lstat(target_.c_str(), &model) != 0 && errno == ENOENT) ::unlink(lock_.c_str());
+  ::close(fd_);  // and with it the lock
 }
 
 LearnedModel read_learned_model_file(const std::filesystem::path& path) {

@@ -92,7 +92,8 @@ void write_learned_model_file(const std::filesystem::path& path, const LearnedMo
 // exists and takes new files), locks `TARGET.lock` (flock; the file stays, empty, beside the model)
 // without waiting, and then removes the temporaries of writers that were killed: `TARGET.tmp-PID`
 // files whose process is gone, or older than ten minutes (a write takes milliseconds; under the
-// lock nobody else is writing one).
+// lock nobody else is writing one). Released with no model at the target (a run refused before
+// its first cycle, or stopped before it wrote one), it removes `TARGET.lock` too.
 class LearnedModelLock {
  public:
   // Throws LearnedModelError with the reason (not naming `path`) when another process holds the
@@ -107,6 +108,7 @@ class LearnedModelLock {
 
  private:
   std::filesystem::path target_;
+  std::filesystem::path lock_;  // TARGET.lock
   int fd_ = -1;
   int removed_ = 0;
 };

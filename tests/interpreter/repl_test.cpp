@@ -104,7 +104,9 @@ TEST_CASE("the commands show the cell and its pairs", "[repl]") {
   Session s;
   s.lines({":states"});
   CHECK(s.take_out() ==
-        "States: current estimate (x, y, z mm; o, a, t degrees)\n"
+        "States: current estimate\n"
+        "  (x, y, z mm; o, a, t degrees: turn o about z, then a about the new y, then t about the new z;\n"
+        "   rpy: the same turn as roll, pitch, yaw degrees about the fixed x, then y, then z axis)\n"
         "  STACK  (500, -300, 100, 0, 0, 0)\n"
         "  SAFE   (400, 0, 400, 0, 0, 0)\n"
         "  START  (450, 0, 150, 0, 0, 0)\n"
@@ -364,6 +366,25 @@ TEST_CASE(":run N runs the loaded program N cycles on, and :report shows the rep
     CHECK(session.status() == 1);
   }
   std::filesystem::remove_all(file.parent_path().parent_path());
+}
+
+TEST_CASE("the poses the commands print are readable, with roll-pitch-yaw when they turn", "[repl]") {
+  Session s;
+  // A turn of 1 degree about x: Z-Y-Z angles (-90, 1, 90), roll-pitch-yaw (1, 0, 0).
+  s.lines({"TEACH tilted AS (450, 0, 170, -90, 1, 90)", ":states"});
+  const std::string states = s.take_out();
+  INFO(states);
+  CHECK(contains(states, "\n  TILTED  (450, 0, 170, -90, 1, 90) rpy (1, 0, 0)\n"));
+  CHECK(contains(states, "\n  SAFE    (400, 0, 400, 0, 0, 0)\n"));  // no rpy: it does not turn
+  // A zero SHIFT's rounding residue (89.99999999999999) is shown as 90.
+  s.lines({"SHIFT safe BY (0, 0, 0, 90, 0, 0)", ":verbose on", "MOVE puma TO safe"});
+  CHECK(s.take_out() == "Motions that succeed now say so.\nok: puma is at SAFE (400, 0, 400, 0, 0, 90) rpy (0, 0, 90)\n");
+  s.lines({":actuators"});
+  const std::string actuators = s.take_out();
+  INFO(actuators);
+  CHECK(contains(actuators, "Actuators: where the cell believes they are\n  (x, y, z mm; o, a, t degrees"));
+  CHECK(contains(actuators, "  puma   (400, 0, 400, 0, 0, 90) rpy (0, 0, 90), at SAFE\n"));
+  CHECK(!contains(actuators, "89.9999"));
 }
 
 TEST_CASE(":verbose on says where a motion that succeeded left its actuator", "[repl]") {
