@@ -210,9 +210,10 @@ std::string usage_message(const CLI::ParseError& e, const CLI::App& command) {
   }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) &&
       what.find("disallowed flag override") != std::string::npos) {
-    // "--verbose was given a disallowed flag override": `--verbose=3` (docs/commands.md).
-    return fmt::format("{} takes no value (a flag is on when it is given); {}", what.substr(0, what.find(' ')),
-                       help);
+    // "verbose was given a disallowed flag override": `--verbose=3` (docs/commands.md).
+    const std::string flag = what.substr(0, what.find(' '));
+    return fmt::format("{}{} takes no value (a flag is on when it is given); {}", flag.size() > 1 ? "--" : "-",
+                       flag, help);
   }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
     // "--cycles: 1 required TEXT missing"

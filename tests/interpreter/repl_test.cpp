@@ -374,16 +374,21 @@ TEST_CASE("the poses the commands print are readable, with roll-pitch-yaw when t
   s.lines({"TEACH tilted AS (450, 0, 170, -90, 1, 90)", ":states"});
   const std::string states = s.take_out();
   INFO(states);
-  CHECK(contains(states, "\n  TILTED  (450, 0, 170, -90, 1, 90) rpy (1, 0, 0)\n"));
+  CHECK(contains(states, "\n  tilted  (450, 0, 170, -90, 1, 90) rpy (1, 0, 0)\n"));
   CHECK(contains(states, "\n  SAFE    (400, 0, 400, 0, 0, 0)\n"));  // no rpy: it does not turn
-  // A zero SHIFT's rounding residue (89.99999999999999) is shown as 90.
+  // A turn about z alone: where a is 0 the whole of it is in t.
+  s.lines({"SHIFT stack BY (0, 0, 0, 0, 0, 90)", ":states"});
+  CHECK(contains(s.take_out(), "\n  STACK   (500, -300, 100, 0, 0, 90) rpy (0, 0, 90)\n"));
+  // A SHIFT's angles are a correction's, 90 degrees about x here; the residue of the arithmetic
+  // (89.99999999999999) is shown as 90.
   s.lines({"SHIFT safe BY (0, 0, 0, 90, 0, 0)", ":verbose on", "MOVE puma TO safe"});
-  CHECK(s.take_out() == "Motions that succeed now say so.\nok: puma is at SAFE (400, 0, 400, 0, 0, 90) rpy (0, 0, 90)\n");
+  CHECK(s.take_out() ==
+        "Motions that succeed now say so.\nok: puma is at SAFE (400, 0, 400, -90, 90, 90) rpy (90, 0, 0)\n");
   s.lines({":actuators"});
   const std::string actuators = s.take_out();
   INFO(actuators);
   CHECK(contains(actuators, "Actuators: where the cell believes they are\n  (x, y, z mm; o, a, t degrees"));
-  CHECK(contains(actuators, "  puma   (400, 0, 400, 0, 0, 90) rpy (0, 0, 90), at SAFE\n"));
+  CHECK(contains(actuators, "  puma   (400, 0, 400, -90, 90, 90) rpy (90, 0, 0), at SAFE\n"));
   CHECK(!contains(actuators, "89.9999"));
 }
 
