@@ -212,8 +212,8 @@ std::string usage_message(const CLI::ParseError& e, const CLI::App& command) {
       what.find("disallowed flag override") != std::string::npos) {
     // "verbose was given a disallowed flag override": `--verbose=3` (docs/commands.md).
     const std::string flag = what.substr(0, what.find(' '));
-    return fmt::format("{}{} takes no value (a flag is on when it is given); {}", flag.size() > 1 ? "--" : "-",
-                       flag, help);
+    return fmt::format("{}{} takes no value (a flag is on when it is given); {}",
+                       flag.size() > 1 ? "--" : "-", flag, help);
   }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
     // "--cycles: 1 required TEXT missing"

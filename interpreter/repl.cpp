@@ -443,8 +443,9 @@ bool ReplSession::show_pair(std::string_view state_name, std::string_view sensor
     return true;
   }
   const KalmanPair& f = pair->filter;
-  out_ << fmt::format("Pair {} {}: {} cycle{} (x, y, z mm; o, a, t degrees)\n", state->name(), sensor->name(),
-                      pair->statistics.cycles, pair->statistics.cycles == 1 ? "" : "s");
+  // A pair's vectors are per component of a correction: o, a, t about x, y, z (not Z-Y-Z).
+  out_ << fmt::format("Pair {} {}: {} cycle{} (x, y, z mm; o, a, t degrees about x, y, z)\n", state->name(),
+                      sensor->name(), pair->statistics.cycles, pair->statistics.cycles == 1 ? "" : "s");
   out_ << fmt::format("  K   {}   gain\n", six(f.gain()));
   out_ << fmt::format("  P   {}   covariance\n", six(f.covariance()));
   out_ << fmt::format("  u   {}   system noise\n", six(f.system_noise()));

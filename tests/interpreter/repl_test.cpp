@@ -123,7 +123,7 @@ TEST_CASE("the commands show the cell and its pairs", "[repl]") {
   s.lines({"MOVE puma TO start ACHIEVING 30 IN angle OF force", ":pair start force"});
   const std::string pair = s.take_out();
   INFO(pair);
-  CHECK(contains(pair, "Pair START force: 1 cycle (x, y, z mm; o, a, t degrees)\n"));
+  CHECK(contains(pair, "Pair START force: 1 cycle (x, y, z mm; o, a, t degrees about x, y, z)\n"));
   CHECK(contains(pair, "\n  K   ("));
   CHECK(contains(pair, "\n  P   ("));
   CHECK(contains(pair, ")   gain\n  P   ("));
