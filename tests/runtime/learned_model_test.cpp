@@ -403,6 +403,38 @@ TEST_CASE("a second writer of one model is refused while the first holds it", "[
   fs::remove_all(folder);
 }
 
+TEST_CASE("a lock released with no model removes its file, one released beside a model keeps it",
+          "[learned-model]") {
+  const fs::path folder = temporary_path("lock_file");
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  const fs::path path = folder / "cell.model";
+  const fs::path lock_file = folder / "cell.model.lock";
+  {
+    const LearnedModelLock refused_run(path);  // a run that stops before it writes a model
+    CHECK(fs::exists(lock_file));
+  }
+  CHECK_FALSE(fs::exists(lock_file));  // no model, no lock
+  CHECK_FALSE(fs::exists(path));
+  {
+    const LearnedModelLock run(path);
+    write_learned_model_file(path, sample_model());
+  }
+  CHECK(fs::exists(path));
+  CHECK(fs::exists(lock_file));  // beside the model it guards
+  // A lock file another run left, with no model: taken, and removed with the lock.
+  fs::remove(path);
+  { const LearnedModelLock run(path); }
+  CHECK_FALSE(fs::exists(lock_file));
+  // Through a symlink the lock is beside the target, and the link's model counts.
+  fs::create_directories(folder / "real");
+  fs::create_symlink("real/cell.model", folder / "link.model");
+  { const LearnedModelLock run(folder / "link.model"); }
+  CHECK_FALSE(fs::exists(folder / "real" / "cell.model.lock"));
+  CHECK_FALSE(fs::exists(folder / "link.model.lock"));
+  fs::remove_all(folder);
+}
+
 TEST_CASE("taking the lock removes the temporaries of killed writers, and only those", "[learned-model]") {
   const fs::path folder = temporary_path("stale");
   fs::remove_all(folder);
