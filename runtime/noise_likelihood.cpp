@@ -11,15 +11,24 @@ constexpr double variance_floor = 1e-12;  // keeps a noise-free channel's varian
 constexpr int prior_held_cycles =
     3;  // the prior counts until this many cycles are held (10: +17 % start-up variance in study 1)
 
-// A drift is taken up only when the fitted one is more than three of its standard deviations from
-// 0 (b̂² / Var b̂ > 9: the likelihood-ratio test of "no drift" at the 0.3 % level). Without the
-// test the one-sample estimate max(b̂² − Var b̂, 0) is positive a third of the time under no drift,
-// and the extrapolated line then costs the constant-noise study 70 % more final-error variance
-// than the oracle after cycle 10 (docs/model.md, "The state filter").
-constexpr double drift_test = 9.0;
-// The same test for the level's offset from the taught value: without it a level learned from pure
-// noise is worse than keeping the taught value (`--feedback off`) in every cycle.
-constexpr double offset_test = 9.0;
+// A drift is taken up only when the fitted one is well away from 0, and the level's offset from the
+// taught value likewise: b̂² / Var b̂ (or m̂² / Var m̂) above a threshold. The test is asked again
+// after every cycle, and a fixed threshold asked a hundred times finds a drift or an offset in pure
+// noise far more often than once in a hundred runs (at 3σ each time the constant-noise study's
+// default feedback was 1.28 times as bad as `--feedback off`). The threshold is therefore a
+// time-uniform boundary, the normal-mixture one of Robbins (1970): with a mixing variance of the
+// order of the data's, the boundary on z² grows as 2·ln(1/α) + ln(Var₁ / Var_n), and the variance of
+// a fitted level falls as 1/n, that of a fitted drift as 1/n³. So z² > 9 + ln n for the level and
+// z² > 9 + 3·ln n for the drift (9: the 0.3 % level of a single test, kept for the first cycle).
+// Without any test the one-sample estimate max(b̂² − Var b̂, 0) is positive a third of the time
+// under no drift (docs/model.md, "The state filter").
+constexpr double single_test = 9.0;
+constexpr double level_test_growth = 1.0;
+constexpr double drift_test_growth = 3.0;
+
+double sequential_threshold(double growth, int held) {
+  return single_test + growth * std::log(static_cast<double>(std::max(held, 1)));
+}
 // A rise of the reading noise (add): the likelihood-ratio statistic's threshold (χ²₁ above 25 has
 // probability 6e-7; eight windows a cycle, one false change in about 200,000 cycles) and how many
 // of the latest cycles are tested.
@@ -286,7 +295,7 @@ double NoiseLikelihood::drift_prior_variance(const ChannelNoise& noise, double l
   const Prediction diffuse =
       predict(held(held_ - 1).cycle + 1.0, noise, level_prior, std::numeric_limits<double>::infinity());
   const double squared = diffuse.drift * diffuse.drift;
-  if (squared <= drift_test * diffuse.drift_variance) return 0.0;
+  if (squared <= sequential_threshold(drift_test_growth, held_) * diffuse.drift_variance) return 0.0;
   return std::max(squared - diffuse.drift_variance, 0.0);
 }
 
@@ -299,7 +308,7 @@ double NoiseLikelihood::level_prior_variance(const ChannelNoise& noise, double d
   const double level = fit.level + fit.drift * tau;
   const double variance = fit.variance + 2.0 * tau * fit.covariance + tau * tau * fit.drift_variance;
   const double squared = level * level;
-  if (squared <= offset_test * variance) return 0.0;
+  if (squared <= sequential_threshold(level_test_growth, held_) * variance) return 0.0;
   return std::max(squared - variance, 0.0);
 }
 
