@@ -246,7 +246,11 @@ LearnedModel Engine::Impl::learned_model() const {
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const ServoPair& pair = pairs[i];
     model.pairs.push_back({pair.state ? pair.state->name() : std::string(), pair.actuator->name(),
-                           pair.sensor->name(), pair.filter.learned(), work[i].cycles});
+                           pair.sensor->name(), pair.filter.learned(), work[i].cycles, std::nullopt});
+    if (const auto& channels = work[i].channels; channels) {
+      model.pairs.back().channels =
+          LearnedModel::PairEntry::Channels{channels->settings(), channels->snapshot()};
+    }
   }
   for (const auto& slot : sensors) model.sensors.push_back({slot.definition->name(), slot.noise});
   for (const auto& slot : actuators) model.actuators.push_back({slot.definition->name(), slot.noise});
@@ -300,8 +304,28 @@ void Engine::Impl::restore(const LearnedModel& model, std::string_view source) {
     }
     pairs[static_cast<std::size_t>(pair)].filter = KalmanPair(entry.filter, options.weighting, estimator());
     pairs[static_cast<std::size_t>(pair)].actuator = actuator;
-    work[static_cast<std::size_t>(pair)].cycles = entry.cycles;
+    PairWork& w = work[static_cast<std::size_t>(pair)];
+    w.cycles = entry.cycles;
     if (state >= 0) state_slots[static_cast<std::size_t>(state)].last_pair = pair;
+    // The state filter's channels go on where they were, when this run filters as that one did
+    // (otherwise they start afresh from the saved noises, as with a format-3 model).
+    const StateFilterSettings settings = filter_settings(state >= 0);
+    if (entry.channels && uses_state_filter() &&
+        entry.channels->settings.learn_level == settings.learn_level &&
+        entry.channels->settings.estimate_noise == settings.estimate_noise) {
+      const std::size_t attributes = sensor->attributes().size();
+      w.channels.emplace(static_cast<int>(attributes), settings);
+      w.moved_along.assign(attributes, 0.0);
+      for (const ChannelSnapshot& channel : entry.channels->channels) {
+        try {
+          w.channels->restore(channel);
+        } catch (const std::invalid_argument& e) {
+          throw LearnedModelError(
+              fmt::format("{}: the learned model's channel {} of ({}, {}) is damaged: {}", source,
+                          channel.channel, entry.state.empty() ? "-" : entry.state, entry.sensor, e.what()));
+        }
+      }
+    }
   }
 }
 

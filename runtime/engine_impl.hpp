@@ -104,6 +104,13 @@ struct Engine::Impl {
     const bool weighting = options.weighting == Weighting::oracle || options.weighting == Weighting::adaptive;
     return weighting && options.estimator == Estimator::filter && options.feedback != FeedbackMode::thesis;
   }
+  // The state filter's settings for a pair at a state (`at_state`) or of an actuator.
+  StateFilterSettings filter_settings(bool at_state) const {
+    StateFilterSettings settings;
+    settings.learn_level = options.feedback == FeedbackMode::default_mode && at_state;
+    settings.estimate_noise = options.weighting != Weighting::oracle;
+    return settings;
+  }
 
   // ---- Devices
   ActuatorReply command(ActuatorSlot& actuator, const ActuatorRequest& request);

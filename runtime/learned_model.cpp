@@ -240,6 +240,44 @@ std::uint64_t fingerprint(const StateTable& states) {
   return hash.value();
 }
 
+namespace {
+
+std::string optional_number(const std::optional<double>& value) {
+  return value ? fmt::format("{}", *value) : std::string("estimated");
+}
+
+void format_channels(const LearnedModel::PairEntry::Channels& channels, std::string& text) {
+  text += fmt::format("channels {} {}\n", channels.settings.estimate_noise ? "adaptive" : "oracle",
+                      channels.settings.learn_level ? "level" : "fixed");
+  for (const ChannelSnapshot& c : channels.channels) {
+    const ChannelState& s = c.state;
+    text += fmt::format(
+        "channel {} cycles {} noise {} {} covariance {} {} {} {} level-prior {} drift-prior {} drift {} "
+        "origin {}\n",
+        c.channel, s.cycles, s.noise.part_scatter, s.noise.reading, s.covariance(0, 0), s.covariance(0, 1),
+        s.covariance(1, 0), s.covariance(1, 1), optional_number(s.level_prior),
+        optional_number(s.drift_prior), s.drift, s.origin);
+    const NoiseLikelihood::Snapshot& l = c.likelihood;
+    text += fmt::format(
+        "likelihood {} prior {} {} prior-cycles {} window {} estimate {} {} level {} drift {} change {} "
+        "earlier {} origin {} {} ungrouped {} since-rebuild {}\n",
+        c.channel, l.prior.part_scatter, l.prior.reading, l.prior_cycles, l.window, l.estimate.part_scatter,
+        l.estimate.reading, l.level, l.drift, l.change, l.earlier, l.t_origin, l.y_origin, l.ungrouped,
+        l.since_rebuild);
+    for (const auto& g : l.groups) {
+      text +=
+          fmt::format("group {} slot {} side {} readings {} moments {} {} {} {} {} {} {}\n", c.channel,
+                      g.slot, g.side, g.readings, g.m.n, g.m.t, g.m.tt, g.m.y, g.m.ty, g.m.yy, g.m.within);
+    }
+    for (const CycleSummary& h : l.cycles) {
+      text += fmt::format("held {} {} {} {} {} {}\n", c.channel, h.cycle, h.readings, h.location, h.within,
+                          h.reading_noise);
+    }
+  }
+}
+
+}  // namespace
+
 std::string format_learned_model(const LearnedModel& model) {
   std::string text = fmt::format("SLP learned model, format {}\n", learned_model_format);
   text += "# Written by slp after every program cycle (docs/model.md, \"The servo engine\").\n";
@@ -259,6 +297,7 @@ std::string format_learned_model(const LearnedModel& model) {
                     pair.state.empty() ? std::string("-") : pair.state, pair.actuator, pair.sensor,
                     pair.cycles, numbers(f.covariance), numbers(f.system_noise), numbers(f.measurement_noise),
                     numbers(f.mean_system_error), f.sample_weight, f.mean_weight);
+    if (pair.channels) format_channels(*pair.channels, text);
   }
   for (const auto& sensor : model.sensors) {
     text += fmt::format("sensor {} noise {}\n", sensor.name, numbers(sensor.noise));
@@ -269,6 +308,124 @@ std::string format_learned_model(const LearnedModel& model) {
   text += "end\n";
   return text;
 }
+
+namespace {
+
+std::optional<double> optional_number(LineParser& p, std::string_view key, std::string_view what) {
+  p.keyword(key);
+  // Peek: `estimated`, or a variance.
+  LineParser copy = p;
+  if (copy.word(what) == "estimated") {
+    p = copy;
+    return std::nullopt;
+  }
+  return p.number(what, false);
+}
+
+// The state filter's lines after a pair line (docs/model.md, "The learned-model file"): `channels`,
+// then for each channel its `channel` and `likelihood` lines, its `group` lines and its `held`
+// cycles, oldest first. Each names its channel, which must be the last `channel` line's.
+void parse_channel_line(std::string_view keyword, LineParser& p, LearnedModel& model) {
+  if (model.pairs.empty()) p.fail(fmt::format("a `{}` line before any `pair` line", keyword));
+  LearnedModel::PairEntry& pair = model.pairs.back();
+  if (keyword == "channels") {
+    if (pair.channels) p.fail("a second `channels` line for one pair");
+    LearnedModel::PairEntry::Channels channels;
+    const std::string_view weighting = p.word("`adaptive` or `oracle`");
+    if (weighting != "adaptive" && weighting != "oracle") {
+      p.fail(fmt::format("expected `adaptive` or `oracle`, found `{}`", shown(weighting)));
+    }
+    const std::string_view level = p.word("`level` or `fixed`");
+    if (level != "level" && level != "fixed") {
+      p.fail(fmt::format("expected `level` or `fixed`, found `{}`", shown(level)));
+    }
+    channels.settings.estimate_noise = weighting == "adaptive";
+    channels.settings.learn_level = level == "level";
+    pair.channels = std::move(channels);
+    return;
+  }
+  if (!pair.channels) p.fail(fmt::format("a `{}` line before the pair's `channels` line", keyword));
+  auto& channels = pair.channels->channels;
+  const int number = p.count<int>("the channel", 1 << 20);
+  if (keyword == "channel") {
+    for (const ChannelSnapshot& c : channels) {
+      if (c.channel == number) p.fail(fmt::format("channel {} twice for one pair", number));
+    }
+    ChannelSnapshot c;
+    c.channel = number;
+    ChannelState& s = c.state;
+    s.started = true;
+    s.cycles = p.integer_after("cycles", "the channel's cycles");
+    p.keyword("noise");
+    s.noise.part_scatter = p.number("the part scatter", false);
+    s.noise.reading = p.number("the reading noise", false);
+    p.keyword("covariance");
+    s.covariance(0, 0) = p.number("the level's variance", false);
+    s.covariance(0, 1) = p.number("a covariance");
+    s.covariance(1, 0) = p.number("a covariance");
+    s.covariance(1, 1) = p.number("the drift's variance", false);
+    s.level_prior = optional_number(p, "level-prior", "the level's prior variance");
+    s.drift_prior = optional_number(p, "drift-prior", "the drift's prior variance");
+    s.drift = p.number_after("drift", "the drift");
+    s.origin = p.number_after("origin", "the origin");
+    channels.push_back(std::move(c));
+    return;
+  }
+  if (channels.empty() || channels.back().channel != number) {
+    p.fail(
+        fmt::format("a `{}` line for channel {}, which is not the last `channel` line's", keyword, number));
+  }
+  NoiseLikelihood::Snapshot& l = channels.back().likelihood;
+  if (keyword == "likelihood") {
+    p.keyword("prior");
+    l.prior.part_scatter = p.number("the prior part scatter", false);
+    l.prior.reading = p.number("the prior reading noise", false);
+    l.prior_cycles = p.number_after("prior-cycles", "the prior's cycles", false);
+    p.keyword("window");
+    l.window = p.count<int>("the window", NoiseLikelihood::max_window);
+    if (l.window < 1) p.fail("the window is 0 cycles; it must hold at least one");
+    p.keyword("estimate");
+    l.estimate.part_scatter = p.number("the estimated part scatter", false);
+    l.estimate.reading = p.number("the estimated reading noise", false);
+    l.level = p.number_after("level", "the level");
+    l.drift = p.number_after("drift", "the drift");
+    l.change = p.number_after("change", "the change's cycle", false);
+    l.earlier = p.number_after("earlier", "the earlier reading noise", false);
+    p.keyword("origin");
+    l.t_origin = p.number("the origin's cycle");
+    l.y_origin = p.number("the origin's location");
+    l.ungrouped = p.integer_after("ungrouped", "the ungrouped cycles");
+    l.since_rebuild = p.integer_after("since-rebuild", "the cycles since the rebuild");
+  } else if (keyword == "group") {
+    NoiseLikelihood::Snapshot::GroupMoments g;
+    p.keyword("slot");
+    g.slot = p.count<int>("the slot", NoiseLikelihood::group_slots - 1);
+    p.keyword("side");
+    g.side = p.count<int>("the side", 1);
+    p.keyword("readings");
+    g.readings = p.integer("the readings");
+    p.keyword("moments");
+    g.m.n = p.number("the group's cycles", false);
+    g.m.t = p.number("a moment");
+    g.m.tt = p.number("a moment", false);
+    g.m.y = p.number("a moment");
+    g.m.ty = p.number("a moment");
+    g.m.yy = p.number("a moment", false);
+    g.m.within = p.number("a moment", false);
+    l.groups.push_back(g);
+  } else {  // held
+    if (static_cast<int>(l.cycles.size()) >= l.window) p.fail("more held cycles than the window");
+    CycleSummary c;
+    c.cycle = p.number("the cycle", false);
+    c.readings = p.integer("the readings");
+    c.location = p.number("the location");
+    c.within = p.number("the squares within", false);
+    c.reading_noise = p.number("the cycle's reading noise");
+    l.cycles.push_back(c);
+  }
+}
+
+}  // namespace
 
 LearnedModel parse_learned_model(std::string_view text, std::string_view source) {
   LearnedModel model;
@@ -287,13 +444,14 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       const std::string expected = fmt::format("SLP learned model, format {}", learned_model_format);
       std::string_view trimmed = line;
       while (!trimmed.empty() && (trimmed.back() == '\r' || trimmed.back() == ' ')) trimmed.remove_suffix(1);
-      if (trimmed == fmt::format("SLP learned model, format {}", learned_model_previous_format)) {
+      if (trimmed == "SLP learned model, format 3") {
+        format = 3;
+      } else if (trimmed == fmt::format("SLP learned model, format {}", learned_model_previous_format)) {
         format = learned_model_previous_format;
       } else if (trimmed != expected) {
         if (trimmed.starts_with("SLP learned model, format ")) {
           throw LearnedModelError(
-              fmt::format("{}:1: learned model: format `{}` is not format {} or {}, which this "
-                          "slp reads",
+              fmt::format("{}:1: learned model: format `{}` is not format {}, 3 or {}, which this slp reads",
                           source, trimmed.substr(26), learned_model_format, learned_model_previous_format));
         }
         throw LearnedModelError(
@@ -342,6 +500,9 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
         for (int i = 0; i < format_2_history_vectors; ++i) p.six("the history's numbers", false);
       }
       model.pairs.push_back(std::move(pair));
+    } else if (format >= 4 && (keyword == "channels" || keyword == "channel" || keyword == "likelihood" ||
+                               keyword == "group" || keyword == "held")) {
+      parse_channel_line(keyword, p, model);
     } else if (keyword == "sensor" || keyword == "actuator") {
       LearnedModel::NoiseEntry entry;
       entry.name = std::string(p.word("a name"));
@@ -351,8 +512,8 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       have_end = true;
     } else {
       p.fail(
-          fmt::format("unknown line `{}` (expected task, states, program-cycles, state, pair, sensor, "
-                      "actuator or end)",
+          fmt::format("unknown line `{}` (expected task, states, program-cycles, state, pair, channels, "
+                      "channel, likelihood, group, held, sensor, actuator or end)",
                       keyword));
     }
     p.end();

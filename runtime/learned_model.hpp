@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -16,15 +17,17 @@
 #include "runtime/long_term_feedback.hpp"
 #include "runtime/pose.hpp"
 #include "runtime/state.hpp"
+#include "runtime/state_filter.hpp"
 #include "runtime/vector6.hpp"
 
 namespace slp {
 
-// The number on the file's first line, as written. Format 2 files are still read: their pair lines
-// end in the statistics of the history estimator (removed), which are checked and discarded. A
-// file with another number is rejected.
-inline constexpr int learned_model_format = 3;
-inline constexpr int learned_model_previous_format = 2;
+// The number on the file's first line, as written. Format 3 and 2 files are still read: they hold no
+// state-filter channels (a resumed run starts its channels afresh from the saved noises), and
+// format 2's pair lines end in the statistics of the history estimator (removed), which are
+// checked and discarded. A file with another number is rejected.
+inline constexpr int learned_model_format = 4;
+inline constexpr int learned_model_previous_format = 2;  // and 3, the same without the channels
 
 // What the reader accepts (docs/model.md, "The learned-model file"): every number finite and at
 // most learned_model_limit in magnitude (far beyond any cell, and small enough that nothing derived
@@ -53,6 +56,13 @@ struct LearnedModel {
     std::string sensor;
     KalmanPairState filter;
     int cycles = 0;
+    // The state filter's channels (the default weighting and oracle), with the settings they were
+    // learned under: a run with other settings starts its channels afresh.
+    struct Channels {
+      StateFilterSettings settings;
+      std::vector<ChannelSnapshot> channels;
+    };
+    std::optional<Channels> channels;
   };
   struct NoiseEntry {
     std::string name;

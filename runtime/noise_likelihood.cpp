@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace slp {
 namespace {
@@ -118,6 +120,60 @@ void NoiseLikelihood::add(const CycleSummary& cycle, bool detect) {
     estimate_.reading = found;
     rebuild_moments();  // the cycles change sides
   }
+}
+
+NoiseLikelihood::Snapshot NoiseLikelihood::snapshot() const {
+  Snapshot s;
+  s.prior = prior_, s.estimate = estimate_, s.prior_cycles = prior_cycles_;
+  s.window = static_cast<int>(ring_.size());
+  for (int i = 0; i < held_; ++i) s.cycles.push_back(held(i));
+  s.level = level_, s.drift = drift_, s.change = change_, s.earlier = earlier_;
+  s.t_origin = t_origin_, s.y_origin = y_origin_;
+  s.ungrouped = ungrouped_, s.since_rebuild = since_rebuild_;
+  for (std::size_t slot = 0; slot < groups_.size(); ++slot) {
+    const Group& g = groups_[slot];
+    if (g.side >= 0) s.groups.push_back({static_cast<int>(slot), g.side, g.readings, g.m});
+  }
+  return s;
+}
+
+NoiseLikelihood NoiseLikelihood::restore(const Snapshot& s) {
+  const auto fail = [](const std::string& why) { throw std::invalid_argument(why); };
+  if (s.window < 1 || s.window > max_window) {
+    fail("a window of " + std::to_string(s.window) + " cycles, not 1 to " + std::to_string(max_window));
+  }
+  if (s.cycles.size() > static_cast<std::size_t>(s.window)) {
+    fail(std::to_string(s.cycles.size()) + " cycles held, more than the window of " +
+         std::to_string(s.window));
+  }
+  const int held = static_cast<int>(s.cycles.size());
+  for (const CycleSummary& c : s.cycles) {
+    if (c.readings < 1) fail("a held cycle with no readings");
+  }
+  if (s.ungrouped < 0 || s.ungrouped > held) fail("more ungrouped cycles than are held");
+  if (s.since_rebuild < 0 || s.since_rebuild >= s.window)
+    fail("a count since the moments' rebuild beyond the window");
+  NoiseLikelihood likelihood(s.prior, s.window, s.prior_cycles);
+  likelihood.estimate_ = s.estimate;
+  for (int i = 0; i < held; ++i)
+    likelihood.ring_[static_cast<std::size_t>(i)] = s.cycles[static_cast<std::size_t>(i)];
+  likelihood.held_ = held;
+  likelihood.next_ = held % s.window;
+  likelihood.level_ = s.level, likelihood.drift_ = s.drift;
+  likelihood.change_ = s.change, likelihood.earlier_ = s.earlier;
+  likelihood.t_origin_ = s.t_origin, likelihood.y_origin_ = s.y_origin;
+  likelihood.ungrouped_ = s.ungrouped, likelihood.since_rebuild_ = s.since_rebuild;
+  for (const Snapshot::GroupMoments& g : s.groups) {
+    if (g.slot < 0 || g.slot >= group_slots)
+      fail("a group in slot " + std::to_string(g.slot) + ", not 0 to 127");
+    if (g.side != 0 && g.side != 1) fail("a group on side " + std::to_string(g.side) + ", not 0 or 1");
+    if (g.readings < 1) fail("a group of cycles with no readings");
+    Group& slot = likelihood.groups_[static_cast<std::size_t>(g.slot)];
+    if (slot.side >= 0) fail("two groups in slot " + std::to_string(g.slot));
+    slot.side = g.side, slot.readings = g.readings, slot.m = g.m;
+  }
+  likelihood.gathered_ = false;
+  return likelihood;
 }
 
 const CycleSummary& NoiseLikelihood::held(int i) const {

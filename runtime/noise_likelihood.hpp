@@ -77,6 +77,35 @@ class NoiseLikelihood {
   // the cycles one by one instead (the same numbers, to rounding: for the tests).
   void use_moments(bool on) { use_moments_ = on, gathered_ = false; }
 
+  // The sums of a group of held cycles (times and locations from the origin of the moments).
+  struct Moments {
+    double n = 0.0, t = 0.0, tt = 0.0, y = 0.0, ty = 0.0, yy = 0.0, within = 0.0;
+  };
+  // Everything the estimates depend on, for the learned model: restore(snapshot()) goes on
+  // exactly, bit for bit, as the original would (the groups' moments are kept as summed, not
+  // summed again, since a sum in another order rounds differently).
+  struct Snapshot {
+    ChannelNoise prior;
+    ChannelNoise estimate;
+    double prior_cycles = 1.0;
+    int window = 1024;
+    std::vector<CycleSummary> cycles;  // the held cycles, oldest first
+    double level = 0.0, drift = 0.0, change = 0.0, earlier = 0.0;
+    double t_origin = 0.0, y_origin = 0.0;
+    int ungrouped = 0, since_rebuild = 0;
+    struct GroupMoments {
+      int slot = 0, side = 0, readings = 0;
+      Moments m;
+    };
+    std::vector<GroupMoments> groups;  // the groups in use, by slot
+  };
+  Snapshot snapshot() const;
+  // Throws std::invalid_argument, saying what, when the snapshot cannot be a channel's (more cycles
+  // than the window, a slot out of range, a group twice ...); the numbers are the reader's to check.
+  static NoiseLikelihood restore(const Snapshot& snapshot);
+  static constexpr int max_window = 1 << 16;
+  static constexpr int group_slots = 128;
+
   const ChannelNoise& estimate() const { return estimate_; }
   int cycles() const { return held_; }
   double level() const { return level_; }              // m of the fitted line, at the window's mean cycle
@@ -102,9 +131,6 @@ class NoiseLikelihood {
   // ring when a change of v moves the sides, and each time the ring turns over (so that adding and
   // taking away does not accumulate rounding); not used while a held cycle has more readings or a
   // known v (ungrouped_ > 0): the loops over the ring serve then.
-  struct Moments {
-    double n = 0.0, t = 0.0, tt = 0.0, y = 0.0, ty = 0.0, yy = 0.0, within = 0.0;
-  };
   // A group: one side of the change and one number of readings. At most group_slots distinct ones
   // are held as moments (open addressing on (side, N)); more, and the cycles are summed one by one.
   struct Group {
@@ -112,7 +138,6 @@ class NoiseLikelihood {
     int readings = 0;
     Moments m;
   };
-  static constexpr int group_slots = 128;
   Group* group_of(int side, int readings);
   void account(const CycleSummary& c, double sign);
   void rebuild_moments();

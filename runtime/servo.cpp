@@ -397,10 +397,8 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
   PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
   const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)];
   if (!w.channels) {
-    StateFilterSettings settings;
-    settings.learn_level = engine_.options.feedback == FeedbackMode::default_mode && state != nullptr;
-    settings.estimate_noise = engine_.options.weighting != Weighting::oracle;
-    w.channels.emplace(static_cast<int>(sensor.definition->attributes().size()), settings);
+    w.channels.emplace(static_cast<int>(sensor.definition->attributes().size()),
+                       engine_.filter_settings(state != nullptr));
     w.moved_along.assign(sensor.definition->attributes().size(), 0.0);
   }
   if (!begins) {

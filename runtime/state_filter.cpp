@@ -1,6 +1,8 @@
 #include "runtime/state_filter.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace slp {
 namespace {
@@ -27,6 +29,26 @@ void StateFilter::start_channel(int channel, const ChannelNoise& prior,
   c.state.drift_prior = drift_variance;
   c.state.covariance << initial_level_variance.value_or(0.0), 0.0, 0.0, drift_variance.value_or(0.0);
   c.likelihood = NoiseLikelihood(prior);
+}
+
+std::vector<ChannelSnapshot> StateFilter::snapshot() const {
+  std::vector<ChannelSnapshot> snapshots;
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    const Channel& c = channels_[i];
+    if (c.state.started) snapshots.push_back({static_cast<int>(i), c.state, c.likelihood.snapshot()});
+  }
+  return snapshots;
+}
+
+void StateFilter::restore(const ChannelSnapshot& snapshot) {
+  if (snapshot.channel < 0 || snapshot.channel >= channels()) {
+    throw std::invalid_argument("a channel " + std::to_string(snapshot.channel) + " of a sensor with " +
+                                std::to_string(channels()) + " attributes");
+  }
+  Channel& c = channels_[index(snapshot.channel)];
+  c.likelihood = NoiseLikelihood::restore(snapshot.likelihood);
+  c.state = snapshot.state;
+  c.state.started = true;
 }
 
 double StateFilter::start_variance(int channel) const {
@@ -80,11 +102,12 @@ double StateFilter::end_cycle(int channel) {
   if (settings_.estimate_noise) s.noise = c.likelihood.update();
   if (!settings_.learn_level) return 0.0;  // the estimate stays (the taught value)
 
-// The drift's and then the level's prior, each estimated unless given (the oracle's truth).
-  const double drift_prior =
-      s.drift_prior ? *s.drift_prior
-                    : c.likelihood.drift_prior_variance(s.noise, s.level_prior.value_or(diffuse_level_variance));
-  const double level_prior = s.level_prior ? *s.level_prior : c.likelihood.level_prior_variance(s.noise, drift_prior);
+  // The drift's and then the level's prior, each estimated unless given (the oracle's truth).
+  const double drift_prior = s.drift_prior ? *s.drift_prior
+                                           : c.likelihood.drift_prior_variance(
+                                                 s.noise, s.level_prior.value_or(diffuse_level_variance));
+  const double level_prior =
+      s.level_prior ? *s.level_prior : c.likelihood.level_prior_variance(s.noise, drift_prior);
   const NoiseLikelihood::Prediction next =
       c.likelihood.predict(static_cast<double>(s.cycles + 1), s.noise, level_prior, drift_prior);
   s.covariance << next.variance, next.covariance, next.covariance, next.drift_variance;

@@ -46,10 +46,18 @@ struct ChannelState {
   ChannelNoise noise;                                    // U and v in use
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // of (level, drift), for the next cycle
   std::optional<double> level_prior;  // the level's variance about the taught value; none: estimated
-  std::optional<double> drift_prior;                     // the drift's prior variance; none: estimated
-  double drift = 0.0;                                    // b̂ per cycle
-  double origin = 0.0;  // how far the filter has moved the estimate along the channel in all
-  int cycles = 0;       // cycles ended
+  std::optional<double> drift_prior;  // the drift's prior variance; none: estimated
+  double drift = 0.0;                 // b̂ per cycle
+  double origin = 0.0;                // how far the filter has moved the estimate along the channel in all
+  int cycles = 0;                     // cycles ended
+};
+
+// A started channel as the learned model keeps it: a resumed run goes on from it exactly as the
+// run that wrote it would have.
+struct ChannelSnapshot {
+  int channel = 0;  // the sensor's attribute
+  ChannelState state;
+  NoiseLikelihood::Snapshot likelihood;
 };
 
 class StateFilter {
@@ -83,6 +91,12 @@ class StateFilter {
   // The end of the cycle. Returns how far the state's estimate moves along the channel for the
   // next cycle (0 when the level is not learned or nothing was read).
   double end_cycle(int channel);
+
+  // The started channels, for the learned model, and back. restore throws std::invalid_argument
+  // when the snapshot cannot be one of this filter's channels (NoiseLikelihood::restore).
+  std::vector<ChannelSnapshot> snapshot() const;
+  void restore(const ChannelSnapshot& snapshot);
+  const StateFilterSettings& settings() const { return settings_; }
 
   const ChannelState& state(int channel) const { return channels_[index(channel)].state; }
   double first_gain(int channel) const { return channels_[index(channel)].first_gain; }

@@ -48,8 +48,26 @@ LearnedModel sample_model() {
   pair.cycles = 17;
   pair.filter = {
       Vector6::Constant(0.0916), Vector6::Ones(), Vector6::Constant(0.1), Vector6::Constant(-0.02), 9.7, 9.2};
+  // The state filter's channel of the pair's attribute 0: two cycles held, in one group.
+  ChannelSnapshot channel;
+  channel.channel = 0;
+  channel.state.started = true;
+  channel.state.noise = {0.25, 1.0 / 3.0};
+  channel.state.covariance << 0.0125, -1e-3, -1e-3, 2.5e-5;
+  channel.state.level_prior = 4.0;
+  channel.state.drift = -0.001;
+  channel.state.origin = 0.7;
+  channel.state.cycles = 2;
+  NoiseLikelihood::Snapshot& l = channel.likelihood;
+  l.prior = {1.0, 0.1};
+  l.estimate = channel.state.noise;
+  l.cycles = {{2, 0.75, 0.045, 1.0, -1.0}, {3, 0.5617, 0.125, 2.0, -1.0}};
+  l.level = 0.65, l.drift = -0.19, l.t_origin = 1.0, l.y_origin = 0.75, l.since_rebuild = 1;
+  l.groups = {{4, 0, 2, {1, 0, 0, 0, 0, 0, 0.045}}, {7, 1, 3, {1, 1, 1, -0.1883, -0.1883, 0.0355, 0.125}}};
+  pair.channels = LearnedModel::PairEntry::Channels{StateFilterSettings{}, {channel}};
   model.pairs.push_back(pair);
-  pair.state.clear();  // an (actuator, sensor) pair
+  pair.state.clear();  // an (actuator, sensor) pair, without channels
+  pair.channels.reset();
   model.pairs.push_back(pair);
   model.sensors.push_back({"camera", Vector6{0.1, 0, 0, 0, 0, 0}});
   model.actuators.push_back({"puma", Vector6::Constant(1.0 / 150)});
@@ -74,7 +92,7 @@ std::string error_of_parse(const std::string& text) {
 TEST_CASE("a learned model reads back exactly as it was written", "[learned-model]") {
   const LearnedModel model = sample_model();
   const std::string text = format_learned_model(model);
-  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 3\n"));
+  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 4\n"));
   CHECK_THAT(text, Catch::Contains("\ntask 0123456789abcdef\nstates fedcba9876543210\n"));
   CHECK_THAT(text, Catch::Contains("\npair - puma camera cycles 17 P "));
   CHECK_THAT(text, Catch::Contains(" Y 9.7 Y' 9.2\n"));  // the pair line ends there: no history
@@ -97,18 +115,68 @@ TEST_CASE("a learned model reads back exactly as it was written", "[learned-mode
   check_same(back.pairs[0].filter.system_noise, model.pairs[0].filter.system_noise);
   check_same(back.pairs[0].filter.measurement_noise, model.pairs[0].filter.measurement_noise);
   check_same(back.actuators[0].noise, model.actuators[0].noise);
+  REQUIRE(back.pairs[0].channels);
+  CHECK_FALSE(back.pairs[1].channels);
+  CHECK_THAT(text, Catch::Contains("\nchannels adaptive level\nchannel 0 cycles 2 noise 0.25 "));
+  CHECK_THAT(text, Catch::Contains(" level-prior 4 drift-prior estimated drift -0.001 origin 0.7\n"));
+  CHECK_THAT(text, Catch::Contains(
+                       "\ngroup 0 slot 7 side 1 readings 3 moments 1 1 1 -0.1883 -0.1883 0.0355 0.125\n"));
+  CHECK_THAT(text, Catch::Contains("\nheld 0 2 3 0.5617 0.125 -1\n"));
+  const ChannelSnapshot& channel = back.pairs[0].channels->channels.at(0);
+  CHECK(channel.state.level_prior == 4.0);
+  CHECK_FALSE(channel.state.drift_prior);
+  CHECK(channel.likelihood.cycles.size() == 2);
   CHECK(format_learned_model(back) == text);
+}
+
+TEST_CASE("a format-3 model, without channels, is still read", "[learned-model]") {
+  LearnedModel model = sample_model();
+  model.pairs[0].channels.reset();
+  std::string text = format_learned_model(model);
+  text.replace(0, std::string("SLP learned model, format 4").size(), "SLP learned model, format 3");
+  const LearnedModel back = parse_learned_model(text, "model.slpm");
+  CHECK_FALSE(back.pairs[0].channels);
+  // Channel lines are format 4's only.
+  const std::string with_channels = format_learned_model(sample_model());
+  std::string format_3 = with_channels;
+  format_3.replace(0, std::string("SLP learned model, format 4").size(), "SLP learned model, format 3");
+  CHECK_THAT(error_of_parse(format_3), Catch::Contains("learned model: unknown line `channels`"));
+}
+
+TEST_CASE("a damaged channel line is rejected at its line", "[learned-model]") {
+  const std::string text = format_learned_model(sample_model());
+  const auto with = [&text](const std::string& from, const std::string& to) {
+    std::string changed = text;
+    REQUIRE(changed.find(from) != std::string::npos);
+    changed.replace(changed.find(from), from.size(), to);
+    return error_of_parse(changed);
+  };
+  CHECK(with("channels adaptive level", "channels kalman level") ==
+        "model.slpm:9: learned model: expected `adaptive` or `oracle`, found `kalman`");
+  CHECK(with("channel 0 cycles 2 noise 0.25", "channel 0 cycles 2 noise -0.25") ==
+        "model.slpm:10: learned model: the part scatter is `-0.25`; it cannot be negative");
+  CHECK(with("level-prior 4", "level-prior nan") ==
+        "model.slpm:10: learned model: the level's prior variance is `nan`, not a finite number");
+  CHECK(with("group 0 slot 7", "group 0 slot 128") ==
+        "model.slpm:13: learned model: the slot is `128`, not a whole number from 0 to 127");
+  CHECK(with("held 0 2 3", "held 1 2 3") ==
+        "model.slpm:15: learned model: a `held` line for channel 1, which is not the last `channel` line's");
+  CHECK(with("held 0 2 3 0.5617 0.125", "held 0 2 3 0.5617 -0.125") ==
+        "model.slpm:15: learned model: the squares within is `-0.125`; it cannot be negative");
+  CHECK(with("window 1024", "window 1") == "model.slpm:15: learned model: more held cycles than the window");
+  CHECK(with("channels adaptive level\n", "") ==
+        "model.slpm:9: learned model: a `channel` line before the pair's `channels` line");
 }
 
 TEST_CASE("a file that is not a learned model, or of another format, is rejected with its reason",
           "[learned-model]") {
   CHECK(error_of_parse("") == "model.slpm: learned model: the file is empty");
   CHECK(error_of_parse("hello\n") ==
-        "model.slpm:1: not a learned-model file (the first line must be `SLP learned model, format 3`)");
+        "model.slpm:1: not a learned-model file (the first line must be `SLP learned model, format 4`)");
   CHECK(error_of_parse("SLP learned model, format 1\n") ==
-        "model.slpm:1: learned model: format `1` is not format 3 or 2, which this slp reads");
-  CHECK(error_of_parse("SLP learned model, format 4\n") ==
-        "model.slpm:1: learned model: format `4` is not format 3 or 2, which this slp reads");
+        "model.slpm:1: learned model: format `1` is not format 4, 3 or 2, which this slp reads");
+  CHECK(error_of_parse("SLP learned model, format 5\n") ==
+        "model.slpm:1: learned model: format `5` is not format 4, 3 or 2, which this slp reads");
   const std::string text = format_learned_model(sample_model());
   // Cut anywhere before its end, a model is incomplete, never silently shorter.
   CHECK(error_of_parse(text.substr(0, text.size() - 4)) ==
@@ -167,9 +235,9 @@ TEST_CASE("a format-2 model, with the removed history estimator's numbers, is st
   CHECK(f.mean_weight == 9.2);
   REQUIRE(model.sensors.size() == 1);
   CHECK(model.sensors[0].noise[0] == 0.1);
-  // Written again, it is format 3 and its history is gone.
+  // Written again, it is format 4 and its history is gone.
   const std::string text = format_learned_model(model);
-  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 3\n"));
+  CHECK_THAT(text, Catch::StartsWith("SLP learned model, format 4\n"));
   CHECK_THAT(text, !Catch::Contains("history"));
   CHECK(format_learned_model(parse_learned_model(text, "model.slpm")) == text);
 }
@@ -251,7 +319,7 @@ TEST_CASE("a learned model with a value that is not finite or out of range is re
         "model.slpm:8: learned model: P in x is `-0.0916`; it cannot be negative");
   CHECK(with("Y 9.7", "Y NAN") == "model.slpm:8: learned model: Y is `NAN`, not a finite number");
   CHECK(with("sensor camera noise 0.1", "sensor camera noise infinity") ==
-        "model.slpm:10: learned model: the noise in x is `infinity`, not a finite number");
+        "model.slpm:17: learned model: the noise in x is `infinity`, not a finite number");
   // A word of any length is quoted cut.
   CHECK(with("estimate 450.1", "estimate 1" + std::string(400, '0')) ==
         "model.slpm:7: learned model: the estimate in x is `" + std::string("1") + std::string(39, '0') +
@@ -282,7 +350,7 @@ TEST_CASE("a run resumes from its learned model, and another task's or state set
   std::string written;
   {
     EngineOptions options;
-    options.estimator = Estimator::published;  // the state filter's channels are not in the model yet
+    options.estimator = Estimator::published;  // the published filter's numbers (the channels: below)
     options.learned_model = path;
     test::SimulatedRun run({}, options, 3);
     for (int n = 1; n <= 5; ++n) run.cycle(n);
@@ -319,6 +387,43 @@ TEST_CASE("a run resumes from its learned model, and another task's or state set
     FAIL("resumed a model of another state set");
   } catch (const LearnedModelError& error) {
     CHECK_THAT(error.what(), Catch::Contains("was learned with another state set"));
+  }
+  fs::remove(path);
+}
+
+TEST_CASE("a resumed run goes on with the state filter's channels, another filtering starts them afresh",
+          "[learned-model]") {
+  const fs::path path = temporary_path("channels.model");
+  std::string written;
+  {
+    EngineOptions options;
+    options.learned_model = path;
+    test::SimulatedRun run({}, options, 3);
+    for (int n = 1; n <= 5; ++n) run.cycle(n);
+    written = format_learned_model(run.engine.learned_model());
+    CHECK_THAT(written, Catch::Contains("\nchannels adaptive level\nchannel 0 cycles 5 "));
+    CHECK_THAT(written, Catch::Contains("\nheld 0 5 "));
+  }
+  {
+    EngineOptions options;
+    options.learned_model = path;
+    options.resume = true;
+    test::SimulatedRun resumed({}, options, 3);
+    CHECK(format_learned_model(resumed.engine.learned_model()) == written);
+  }
+  for (const bool oracle : {false, true}) {
+    EngineOptions options;
+    options.learned_model = path;
+    options.resume = true;
+    if (oracle) {
+      options.weighting = Weighting::oracle;
+    } else {
+      options.feedback = FeedbackMode::off;
+    }
+    test::SimulatedRun other({}, options, 3);
+    const std::string text = format_learned_model(other.engine.learned_model());
+    CHECK_THAT(text, !Catch::Contains("\nchannels "));
+    CHECK_THAT(text, Catch::Contains("\npair P arm cam cycles 5 "));
   }
   fs::remove(path);
 }

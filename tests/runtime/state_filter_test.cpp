@@ -3,6 +3,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -286,6 +290,87 @@ TEST_CASE("the likelihood on grouped moments gives the numbers of the cycle-by-c
   }
   CHECK(grouped.change_cycle() > 1400.0);  // the rise was found
   CHECK(grouped.estimate().reading == Approx(2.0).epsilon(0.15));
+}
+
+}  // namespace slp
+
+namespace slp {
+
+TEST_CASE("a channel restored from its snapshot goes on bit for bit", "[state_filter]") {
+  // The learned model keeps each channel's snapshot; a resumed run must go on exactly as the run
+  // that wrote it. Snapshots before the window turns over, after a rise of v (the sides of the
+  // change), and after the turn-over (the moments rebuilt), each followed for 40 cycles in step
+  // with the original: every gain, move and estimate the same double.
+  StateFilter filter(2, StateFilterSettings{});
+  filter.start_channel(1, {1.0, 0.5}, std::nullopt, std::nullopt);
+  Random random(31);
+  double estimate = 0.0;
+  int k = 0;
+  const auto cycle = [&k](StateFilter& f, double& e, Random& r) {
+    const double v = k < 600 ? 0.2 : 1.5;
+    const double move = servo_cycle(f, 1, r.normal(0.0, 0.3) + 0.001 * k - e, v, r, 0.05);
+    e += move;
+    return move;
+  };
+  for (const int checkpoint : {300, 700, 1100}) {
+    while (k < checkpoint) cycle(filter, estimate, random), ++k;
+    const std::vector<ChannelSnapshot> snapshots = filter.snapshot();
+    REQUIRE(snapshots.size() == 1);
+    CHECK(snapshots[0].channel == 1);
+    StateFilter restored(2, StateFilterSettings{});
+    restored.restore(snapshots[0]);
+    CHECK_FALSE(restored.started(0));
+    Random random_copy = random;
+    double estimate_copy = estimate;
+    const int resume_at = k;
+    for (int j = 0; j < 40; ++j, ++k) {
+      const double a = cycle(filter, estimate, random);
+      const double b = cycle(restored, estimate_copy, random_copy);
+      REQUIRE(a == b);
+      REQUIRE(filter.first_gain(1) == restored.first_gain(1));
+      REQUIRE(filter.state(1).noise.part_scatter == restored.state(1).noise.part_scatter);
+      REQUIRE(filter.state(1).noise.reading == restored.state(1).noise.reading);
+      REQUIRE(filter.start_variance(1) == restored.start_variance(1));
+    }
+    INFO("resumed at cycle " << resume_at);
+    CHECK(filter.likelihood(1).cycles() == restored.likelihood(1).cycles());
+  }
+  CHECK(filter.likelihood(1).change_cycle() > 590.0);  // the rise of v was found
+  CHECK(filter.likelihood(1).cycles() == 1024);        // the window turned over
+}
+
+TEST_CASE("a snapshot that cannot be a channel's is refused with its reason", "[state_filter]") {
+  StateFilter filter(1, StateFilterSettings{});
+  filter.start_channel(0, {1.0, 0.5}, std::nullopt, std::nullopt);
+  Random random(5);
+  for (int k = 0; k < 5; ++k) servo_cycle(filter, 0, random.normal(0.0, 0.3), 0.2, random, 0.05);
+  const ChannelSnapshot good = filter.snapshot().at(0);
+  const auto refusal = [](const ChannelSnapshot& snapshot, int channels = 1) {
+    StateFilter f(channels, StateFilterSettings{});
+    try {
+      f.restore(snapshot);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK(refusal(good) == "accepted");
+  CHECK(refusal(good, 0) == "a channel 0 of a sensor with 0 attributes");
+  ChannelSnapshot bad = good;
+  bad.likelihood.window = 3;
+  CHECK(refusal(bad) == "5 cycles held, more than the window of 3");
+  bad = good;
+  bad.likelihood.cycles[2].readings = 0;
+  CHECK(refusal(bad) == "a held cycle with no readings");
+  bad = good;
+  bad.likelihood.groups.push_back(bad.likelihood.groups.at(0));
+  CHECK_THAT(refusal(bad), Catch::StartsWith("two groups in slot "));
+  bad = good;
+  bad.likelihood.groups.at(0).slot = 128;
+  CHECK(refusal(bad) == "a group in slot 128, not 0 to 127");
+  bad = good;
+  bad.likelihood.ungrouped = 6;
+  CHECK(refusal(bad) == "more ungrouped cycles than are held");
 }
 
 }  // namespace slp
