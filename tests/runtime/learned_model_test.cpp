@@ -3,6 +3,7 @@
 
 #include "runtime/learned_model.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -15,6 +16,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -537,6 +539,47 @@ TEST_CASE("a lock released with no model removes its file, one released beside a
   { const LearnedModelLock run(folder / "link.model"); }
   CHECK_FALSE(fs::exists(folder / "real" / "cell.model.lock"));
   CHECK_FALSE(fs::exists(folder / "link.model.lock"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("runs taking and releasing one model's lock at once never hold it together", "[learned-model]") {
+  // Each release with no model removes the lock file, so a run may have opened the file another
+  // removes: the lock must still be held by one run at a time (a marker file made exclusively
+  // under it would otherwise exist twice).
+  const fs::path folder = temporary_path("lock_race");
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  const fs::path path = folder / "cell.model";
+  const fs::path marker = folder / "held";
+  std::vector<pid_t> children;
+  for (int c = 0; c < 4; ++c) {
+    const pid_t child = ::fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      int held = 0;
+      for (int attempt = 0; attempt < 300; ++attempt) {
+        try {
+          const LearnedModelLock lock(path);
+          const int fd = ::open(marker.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
+          if (fd < 0) ::_exit(1);  // another run holds the lock as well
+          ::close(fd);
+          ::unlink(marker.c_str());
+          ++held;
+        } catch (const LearnedModelError&) {
+          // another run holds it: try again
+        }
+      }
+      ::_exit(held > 0 ? 0 : 2);
+    }
+    children.push_back(child);
+  }
+  for (const pid_t child : children) {
+    int status = 0;
+    REQUIRE(::waitpid(child, &status, 0) == child);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) != 1);
+  }
+  CHECK_FALSE(fs::exists(folder / "cell.model.lock"));
   fs::remove_all(folder);
 }
 
