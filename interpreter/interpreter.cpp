@@ -470,11 +470,11 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
   return false;
 }
 
-int Interpreter::run_file(const std::string& path) {
+int Interpreter::run_file(const std::string& path, const FileText* read) {
   const auto started = std::chrono::steady_clock::now();
   // `slp run -` reads standard input, named `<stdin>` in messages as `slp check -` names it.
   const std::string name = path == "-" ? "<stdin>" : path;
-  const FileText file = read_file_text(path);
+  const FileText file = read ? *read : read_file_text(path);
   if (!file.text) {
     err_ << fmt::format("{}: error: cannot read: {}\n", name, file.error);
     return 2;

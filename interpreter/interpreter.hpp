@@ -19,6 +19,7 @@
 #include "interpreter/cell_builder.hpp"
 #include "interpreter/definition_files.hpp"
 #include "runtime/engine.hpp"
+#include "runtime/file_system.hpp"
 #include "runtime/kalman_pair.hpp"
 #include "runtime/long_term_feedback.hpp"
 
@@ -95,8 +96,9 @@ class Interpreter {
   Interpreter& operator=(const Interpreter&) = delete;
 
   // `slp run FILE`: check, then execute the program options.cycles times. Returns the exit status
-  // (0; 1 errors or a runtime error, reported; 2 the file cannot be read).
-  int run_file(const std::string& path);
+  // (0; 1 errors or a runtime error, reported; 2 the file cannot be read). `read`: the file as
+  // read already (standard input, which a seed study reads once for all its seeds), else null.
+  int run_file(const std::string& path, const FileText* read = nullptr);
 
   // The REPL: parse `text` as the next chunk of a session named `name`, check it against the cell
   // as it is, and execute it. USE statements replace the definitions (and start a new cell).

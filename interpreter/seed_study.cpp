@@ -11,6 +11,7 @@
 #include <istream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <thread>
@@ -55,7 +56,8 @@ struct SeedRun {
   double simulated_time_s = 0.0;
 };
 
-SeedRun run_one_seed(const std::string& path, const RunOptions& options, std::uint64_t seed, bool tracing) {
+SeedRun run_one_seed(const std::string& path, const FileText* read, const RunOptions& options,
+                     std::uint64_t seed, bool tracing) {
   RunOptions run = options;
   run.seed = seed;
   run.summary_json = false;
@@ -70,7 +72,7 @@ SeedRun run_one_seed(const std::string& path, const RunOptions& options, std::ui
   {
     Interpreter interpreter(run, out, err, no_input);
     if (tracing) interpreter.use_trace(&trace);
-    result.status = interpreter.run_file(path);
+    result.status = interpreter.run_file(path, read);
     result.failed_cycle = result.status == 0 ? 0 : interpreter.cycles_completed() + 1;
     result.stop_status = interpreter.stop_status();
     // A failed run's pairs count with --keep-going: the cycles before the failure are real data.
@@ -182,12 +184,17 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
                        max_study_seeds);
     return 2;
   }
+  // Standard input is read once, here, and every seed runs what it held (each seed reading it
+  // would leave the seeds after the first an empty program).
+  std::optional<FileText> standard_input;
+  if (path == "-") standard_input = read_file_text(path);
+  const FileText* read = standard_input ? &*standard_input : nullptr;
   OutputFile trace_file;
   std::ostream* trace = nullptr;
   if (options.trace) {
     // Checked before the trace is emptied: it must not be the program or a definition file.
     std::vector<std::string> definition_files;
-    if (const FileText file = read_file_text(path); file.text) {
+    if (const FileText file = read ? *read : read_file_text(path); file.text) {
       SourceMap sources;
       const SourceFile& source = sources.add(path, *file.text);
       definition_files =
@@ -226,7 +233,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     for (;;) {
       const std::uint64_t i = next.fetch_add(1);
       if (i >= count || i > first_failure.load()) return;
-      SeedRun run = run_one_seed(path, options, seeds.first + i, trace != nullptr);
+      SeedRun run = run_one_seed(path, read, options, seeds.first + i, trace != nullptr);
       // A signal ends the study even with --keep-going: no seed after this one starts.
       if (run.stop_status != 0 || (run.status != 0 && !options.keep_going)) {
         std::uint64_t seen = first_failure.load();
@@ -317,7 +324,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
   if (options.summary_json) {
     JsonWriter w;
     w.begin_object();
-    w.key("program").value(path);
+    w.key("program").value(path == "-" ? "<stdin>" : path);
     w.key("cycles").value(cycles);
     w.key("seeds")
         .begin_array()
@@ -348,8 +355,9 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     out << w.text() << '\n';
     return finish_trace(stop_status != 0 ? stop_status : failures.empty() ? 0 : 1);
   }
-  out << fmt::format("{}: seeds {}-{}, {} cycle{} each, weighting {}, feedback {}\n", path, seeds.first,
-                     last_reported, cycles, cycles == 1 ? "" : "s", options.describe_weighting(), feedback);
+  out << fmt::format("{}: seeds {}-{}, {} cycle{} each, weighting {}, feedback {}\n",
+                     path == "-" ? "<stdin>" : path, seeds.first, last_reported, cycles,
+                     cycles == 1 ? "" : "s", options.describe_weighting(), feedback);
   for (const PairAggregate& p : pairs) {
     out << fmt::format("  ({}, {}): {} cycles, iterations {:.2f} mean / {} max, servo time {:.2f} s mean\n",
                        p.state, p.sensor, p.cycles, p.cycles ? double(p.iterations_total) / p.cycles : 0.0,
