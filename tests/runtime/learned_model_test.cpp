@@ -87,6 +87,13 @@ std::string error_of_parse(const std::string& text) {
   return "no error";
 }
 
+// The error of parsing `text` with its first `from` replaced by `to`.
+std::string error_of_parse_with(std::string text, const std::string& from, const std::string& to) {
+  REQUIRE(text.find(from) != std::string::npos);
+  text.replace(text.find(from), from.size(), to);
+  return error_of_parse(text);
+}
+
 }  // namespace
 
 TEST_CASE("a learned model reads back exactly as it was written", "[learned-model]") {
@@ -146,10 +153,7 @@ TEST_CASE("a format-3 model, without channels, is still read", "[learned-model]"
 TEST_CASE("a damaged channel line is rejected at its line", "[learned-model]") {
   const std::string text = format_learned_model(sample_model());
   const auto with = [&text](const std::string& from, const std::string& to) {
-    std::string changed = text;
-    REQUIRE(changed.find(from) != std::string::npos);
-    changed.replace(changed.find(from), from.size(), to);
-    return error_of_parse(changed);
+    return error_of_parse_with(text, from, to);
   };
   CHECK(with("channels adaptive level", "channels kalman level") ==
         "model.slpm:9: learned model: expected `adaptive` or `oracle`, found `kalman`");
@@ -278,10 +282,7 @@ TEST_CASE("program cycles are counted in 64 bits: a model past 2^31 cycles reads
 TEST_CASE("a learned model with a count out of range is rejected at its line", "[learned-model]") {
   const std::string text = format_learned_model(sample_model());
   const auto with = [&text](const std::string& from, const std::string& to) {
-    std::string changed = text;
-    REQUIRE(changed.find(from) != std::string::npos);
-    changed.replace(changed.find(from), from.size(), to);
-    return error_of_parse(changed);
+    return error_of_parse_with(text, from, to);
   };
   CHECK(with("program-cycles 17", "program-cycles -1") ==
         "model.slpm:6: learned model: the number of program cycles is `-1`, not a whole number from 0 to "
@@ -302,10 +303,7 @@ TEST_CASE("a learned model with a value that is not finite or out of range is re
           "[learned-model]") {
   const std::string text = format_learned_model(sample_model());
   const auto with = [&text](const std::string& from, const std::string& to) {
-    std::string changed = text;
-    REQUIRE(changed.find(from) != std::string::npos);
-    changed.replace(changed.find(from), from.size(), to);
-    return error_of_parse(changed);
+    return error_of_parse_with(text, from, to);
   };
   CHECK(with("estimate 450.1", "estimate nan") ==
         "model.slpm:7: learned model: the estimate in x is `nan`, not a finite number");
