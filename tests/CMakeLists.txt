@@ -49,6 +49,10 @@ foreach(mode same-output slave-killed no-slave)
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)
   math(EXPR bus_domain "${bus_domain} + 1")
 endforeach()
+# Every program of programs/ and programs/studies/ across processes, against in process.
+add_test(NAME bus/every-program COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/every_program_test.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} 179)
+set_tests_properties(bus/every-program PROPERTIES TIMEOUT 900)
 
 # Hostile input (tests/hostile/*.cases): each table's cases under CPU and memory limits.
 add_executable(hostile_runner hostile_runner.cpp)
