@@ -18,8 +18,11 @@
 #include <type_traits>
 #include <vector>
 
+#include <unistd.h>
+
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
+#include "interpreter/define_command.hpp"
 #include "interpreter/file_io.hpp"
 #include "interpreter/interpreter.hpp"
 #include "interpreter/repl.hpp"
@@ -283,6 +286,9 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   slave_command->add_option("--exit-after", slave_exit_after,
                             "For tests: end abruptly, as if killed, after answering N requests");
 
+  DefineArguments define;
+  CLI::App* define_command = add_define_command(app, define);
+
   DefinitionPaths config;
   CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
   add_definition_options(*config_command, config);
@@ -293,7 +299,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     const std::string word = argv[1];
     std::vector<std::string> commands;
     for (const CLI::App* command :
-         {check_command, run_command, repl_command, config_command, slave_command}) {
+         {check_command, run_command, repl_command, config_command, slave_command, define_command}) {
       commands.push_back(command->get_name());
     }
     if (std::find(commands.begin(), commands.end(), word) == commands.end()) {
@@ -311,7 +317,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   } catch (const CLI::ParseError& e) {
     // CLI11's own words and status (105+) would be foreign: slp's message, status 2 (commands.md).
     const CLI::App* command = &app;
-    for (const CLI::App* sub : {check_command, run_command, repl_command, config_command, slave_command}) {
+    for (const CLI::App* sub :
+         {check_command, run_command, repl_command, config_command, slave_command, define_command}) {
       if (argc > 1 && sub->get_name() == argv[1]) command = sub;
     }
     return usage_error(command == &app ? "slp" : "slp " + command->get_name(), usage_message(e, *command));
@@ -403,6 +410,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
       }
       return run_seed_study(a.file, run, *seeds, std::cout, std::cerr);
     }
+    // docs/commands.md, `slp define`: a person is offered to define the states the program lacks.
+    if (isatty(0) == 1 && a.file != "-") offer_missing_states_on_terminal(a.file, run.definitions);
     Interpreter interpreter(run, std::cout, std::cerr, std::cin);
     return interpreter.run_file(a.file);
   }
@@ -418,6 +427,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     return run_repl(repl);
   }
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
+  if (define_command->parsed()) return run_define_command(define);
   if (slave_command->parsed()) {
     std::string error;
     if (!read_bus_options(slave_domain, slave_time_limit, slave.bus, error) ||

@@ -73,6 +73,13 @@ void collect_uses(const Block& block, std::array<const UseStatement*, 3>& seen,
   }
 }
 
+// Whether `path` is a state file that does not exist and is to be read as an empty one.
+bool missing_states_file(const std::filesystem::path& path, const DefinitionPaths& command_line) {
+  std::error_code error;
+  return command_line.missing_states_empty &&
+         std::filesystem::symlink_status(path, error).type() == std::filesystem::file_type::not_found;
+}
+
 // Parses `source` as a file of `kind` into `records`; returns its diagnostics.
 std::vector<Diagnostic> parse_into(UseKind kind, const SourceFile& source, DefinitionRecords& records) {
   switch (kind) {
@@ -120,6 +127,10 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
     if (*given[static_cast<std::size_t>(use->kind)]) continue;
     std::filesystem::path path = use->path.value;
     if (path.is_relative()) path = program_folder / path;
+    if (use->kind == UseKind::states && missing_states_file(path, command_line)) {
+      load.records.states.emplace();
+      continue;
+    }
     const FileText file = read_file_text(path.string());
     if (!file.text) {
       load.diagnostics.push_back(
@@ -143,8 +154,12 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
   for (std::size_t slot = 0; slot < given.size(); ++slot) {
     if (!*given[slot]) continue;
     const std::string& path = **given[slot];
-    const FileText file = read_file_text(path);
     const auto kind = static_cast<UseKind>(slot);
+    if (kind == UseKind::states && missing_states_file(path, command_line)) {
+      load.records.states.emplace();
+      continue;
+    }
+    const FileText file = read_file_text(path);
     if (!file.text) {
       load.diagnostics.push_back(
           make_error(SourceRange{std::make_shared<const std::string>(path), {}, {}},

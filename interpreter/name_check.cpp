@@ -55,7 +55,8 @@ class Checker {
         diagnostics_(diagnostics),
         variables_(context.variables.begin(), context.variables.end()),
         known_tasks_(context.tasks.begin(), context.tasks.end()),
-        sources_(context.sources) {
+        sources_(context.sources),
+        unknown_states_(context.unknown_states) {
     for (const std::string& key : cell.positions_without_state) {
       unknown_uses_.emplace("state/" + key, UnknownUses{static_cast<std::size_t>(-1), 0, {}});
     }
@@ -201,7 +202,10 @@ class Checker {
     const std::string other = other_kind(name);
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a state", name.spelling, other));
-    } else if (first_unknown_use(name, "state")) {
+      return nullptr;
+    }
+    if (unknown_states_) unknown_states_->push_back(&name);
+    if (first_unknown_use(name, "state")) {
       error(name.range, fmt::format("unknown state `{}`{}", name.spelling,
                                     suggestion(name.spelling, state_names(), budget_)));
     }
@@ -683,6 +687,7 @@ class Checker {
   std::unordered_map<std::string, const Name*> tasks_;
   std::set<std::string> known_tasks_;
   const SourceMap* sources_;
+  std::vector<const Name*>* unknown_states_;
   std::set<std::string> warned_pairs_;
   std::map<std::string, std::string> taught_;  // states the program's TEACH or DEFINE creates: key, name
   std::set<std::string> warned_taught_;        // of those, the ones warned about

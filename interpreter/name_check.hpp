@@ -22,6 +22,9 @@ struct CheckContext {
   std::vector<std::string> variables;
   std::vector<std::string> tasks;
   const SourceMap* sources = nullptr;  // the program's text, for a constant quoted as written
+  // When set: every use of a state the state file lacks (and the program does not teach), in the
+  // order of the walk, repeats included (`slp define states`).
+  std::vector<const Name*>* unknown_states = nullptr;
 };
 
 void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics,

@@ -140,4 +140,63 @@ bool same_file(const fs::path& a, const fs::path& b) {
   return resolve_symlinks(a) == resolve_symlinks(b);
 }
 
+void write_file_atomically(const fs::path& path, std::string_view text) {
+  const fs::path target = resolve_symlinks(path);
+  fs::path temporary = target;
+  temporary += fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  const auto fail = [&](std::string_view what) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temporary.c_str());
+    throw AtomicWriteError(fmt::format("{} failed: {}", what, reason));
+  };
+  // The replaced file's mode is kept (a new one gets 0666 less the umask, as any new file).
+  struct stat old {};
+  const bool replacing = ::stat(target.c_str(), &old) == 0;
+  if (replacing && !S_ISREG(old.st_mode)) {
+    throw AtomicWriteError(
+        fmt::format("`{}` is {}, not a regular file (it is written by renaming a new file "
+                    "over it)",
+                    target.string(), describe_file_type(fs::file_status(file_type_of(old.st_mode)))));
+  }
+  if (!replacing) {
+    struct stat folder {};
+    if (::stat(target.parent_path().c_str(), &folder) != 0 || !S_ISDIR(folder.st_mode)) {
+      throw AtomicWriteError(fmt::format("the folder `{}` does not exist", target.parent_path().string()));
+    }
+  }
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
+  if (fd < 0) fail(fmt::format("creating `{}`", temporary.string()));
+  if (replacing && ::fchmod(fd, old.st_mode & 07777) != 0) {
+    ::close(fd);
+    fail("keeping the file's mode");
+  }
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ::close(fd);
+      fail("writing");
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  // The data must be on disk before the rename makes it the file, or a crash could leave a
+  // renamed but empty file.
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail("fsync");
+  }
+  if (::close(fd) != 0) fail("closing");
+  if (::rename(temporary.c_str(), target.c_str()) != 0) fail("renaming");
+  // And the rename itself must reach the disk (the folder's entry). A folder that cannot be
+  // synced at all (EINVAL) has nothing to sync.
+  const int dir = ::open(target.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    const bool synced = ::fsync(dir) == 0 || errno == EINVAL;
+    const std::string reason = synced ? std::string() : std::strerror(errno);
+    ::close(dir);
+    if (!synced) throw AtomicWriteError(fmt::format("fsync of its folder failed: {}", reason));
+  }
+}
+
 }  // namespace slp

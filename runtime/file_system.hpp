@@ -6,7 +6,9 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace slp {
 
@@ -43,5 +45,20 @@ std::filesystem::path resolve_symlinks(const std::filesystem::path& path);
 // Whether `a` and `b` name one file: the same device and inode when both exist (through
 // symlinks and any spelling), else the same resolved path.
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
+// Why write_file_atomically() failed: "renaming failed: Permission denied", "`/a/b` is a folder, not a
+// regular file"; the caller names the file and what it is.
+class AtomicWriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Replaces the file `path` ends at (through symlinks: the link stays a link) with `text` so that a
+// reader sees the old file or the new one, never a part: writes `TARGET.tmp-PID` beside it, with the
+// mode of the file it replaces (a new one: 0666 less the umask), fsyncs it, renames it over the
+// target and fsyncs the folder. Throws AtomicWriteError, the previous file untouched, also when the
+// target exists and is not a regular file (a device is never renamed over) or its folder is missing.
+// The learned model (learned_model.hpp) and `slp define`'s files are written so.
+void write_file_atomically(const std::filesystem::path& path, std::string_view text);
 
 }  // namespace slp

@@ -370,14 +370,8 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
 
 namespace {
 
-// `TARGET.tmp-PID`: the temporary a writer renames over TARGET (and a killed one leaves behind).
-std::filesystem::path temporary_for(const std::filesystem::path& target, long pid) {
-  std::filesystem::path temporary = target;
-  temporary += fmt::format(".tmp-{}", pid);
-  return temporary;
-}
-
-// The PID of `name` if it is exactly `model_name.tmp-DIGITS`.
+// `TARGET.tmp-PID` is the temporary a writer renames over TARGET (write_file_atomically), and a
+// killed one leaves behind. The PID of `name` if it is exactly `model_name.tmp-DIGITS`.
 std::optional<long> temporary_pid(std::string_view name, std::string_view model_name) {
   const std::string prefix = fmt::format("{}.tmp-", model_name);
   if (name.size() <= prefix.size() || name.substr(0, prefix.size()) != prefix) return std::nullopt;
@@ -415,58 +409,11 @@ void check_model_target(const std::filesystem::path& target) {
 
 void write_learned_model_file(const std::filesystem::path& path, const LearnedModel& model) {
   const std::string text = format_learned_model(model);
-  const std::filesystem::path target = resolve_symlinks(path);
-  const std::filesystem::path temporary = temporary_for(target, static_cast<long>(::getpid()));
-  const auto fail = [&](std::string_view what) {
-    const std::string reason = system_error_text();
-    ::unlink(temporary.c_str());
-    throw LearnedModelError(
-        fmt::format("cannot write the learned model `{}`: {} failed: {}", path.string(), what, reason));
-  };
   try {
-    check_model_target(target);
-  } catch (const LearnedModelError& e) {
+    check_model_target(resolve_symlinks(path));
+    write_file_atomically(path, text);
+  } catch (const std::runtime_error& e) {  // LearnedModelError, AtomicWriteError
     throw LearnedModelError(fmt::format("cannot write the learned model `{}`: {}", path.string(), e.what()));
-  }
-  // The replaced file's mode is kept (a new one gets 0666 less the umask, as any new file).
-  struct stat old {};
-  const bool replacing = ::stat(target.c_str(), &old) == 0;
-
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
-  if (fd < 0) fail(fmt::format("creating `{}`", temporary.string()));
-  if (replacing && ::fchmod(fd, old.st_mode & 07777) != 0) {
-    ::close(fd);
-    fail("keeping the file's mode");
-  }
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      fail("writing");
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  // The data must be on disk before the rename makes it the model, or a crash could leave a
-  // renamed but empty file.
-  if (::fsync(fd) != 0) {
-    ::close(fd);
-    fail("fsync");
-  }
-  if (::close(fd) != 0) fail("closing");
-  if (::rename(temporary.c_str(), target.c_str()) != 0) fail("renaming");
-  // And the rename itself must reach the disk (the folder's entry). A folder that cannot be
-  // synced at all (EINVAL) has nothing to sync.
-  const int dir = ::open(target.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir >= 0) {
-    const bool synced = ::fsync(dir) == 0 || errno == EINVAL;
-    const std::string reason = synced ? std::string() : system_error_text();
-    ::close(dir);
-    if (!synced) {
-      throw LearnedModelError(fmt::format(
-          "cannot write the learned model `{}`: fsync of its folder failed: {}", path.string(), reason));
-    }
   }
 }
 

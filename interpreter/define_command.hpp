@@ -1,0 +1,93 @@
+#pragma once
+// `slp define actuator|sensor|task|states PROGRAM` (docs/commands.md): the dialogues that write the
+// definition files of docs/definitions.md. Every answer is checked as it is given by the parsers
+// and the checks the files themselves go through (the answers so far, with valid stand-ins for the
+// rest, are read as the file would be), nothing is written before the definition is complete and
+// valid, and the file is written atomically (write_file_atomically). The same dialogues serve the
+// REPL's `:define` and the offer of `slp run` to define the states a program lacks.
+
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "interpreter/define_dialogue.hpp"
+#include "interpreter/definition_files.hpp"
+
+namespace slp {
+
+enum class DefineKind { actuator, sensor, task, states };
+
+struct DefineOptions {
+  DefineKind kind = DefineKind::actuator;
+  std::string program;                 // states: the program whose states are defined
+  std::optional<std::string> output;   // the file to write; default `NAME.act`, `NAME.sen`, `itask`
+  std::optional<std::string> answers;  // a file of answers, one per line (`-`: standard input)
+  bool replace = false;                // an existing file may be written over
+  DefinitionPaths definitions;         // states: --task, --states, --positions (override USE)
+};
+
+// The definitions, each asked on `dialogue` and written; returns the file written. Throw
+// DialogueEnded when the dialogue ends first (nothing is written), and DefineError when the file
+// cannot be written or a file it reads is wrong.
+std::string define_actuator(Dialogue& dialogue, const DefineOptions& options);
+std::string define_sensor(Dialogue& dialogue, const DefineOptions& options);
+std::string define_task(Dialogue& dialogue, const DefineOptions& options);
+
+// What `define_states` found and did.
+struct StatesDefined {
+  std::optional<std::string> file;  // the state file written; none when no state was missing
+  std::vector<std::string> states;  // the states added, as the program spells them
+};
+StatesDefined define_states(Dialogue& dialogue, const DefineOptions& options, std::ostream& err);
+
+class DefineError : public std::runtime_error {
+ public:
+  DefineError(const std::string& message, int status) : std::runtime_error(message), status_(status) {}
+  int status() const { return status_; }  // 1: a file has errors; 2: a file cannot be read or written
+
+ private:
+  int status_;
+};
+
+// `slp define`: chooses the answers (--answers, a pipe, or the terminal with line editing), runs
+// the dialogue, and checks what was written (`slp check` of the program for `states`). Returns
+// the exit status: 0 written, 1 the dialogue or the check failed, 2 a usage error or a file that
+// cannot be read or written.
+int run_define(const DefineOptions& options, std::istream& in, std::ostream& out, std::ostream& err);
+
+// `slp run FILE` on a terminal: when the program names states its state file lacks, offers to
+// define them there and then (docs/commands.md). Returns whether the state file was written; says
+// nothing and returns false when the program does not parse, names no missing state, or the offer
+// is declined.
+bool offer_missing_states(const std::string& program, const DefinitionPaths& definitions,
+                          AnswerSource& answers, std::ostream& out, std::ostream& err);
+
+// A person at a terminal (standard input is one): offer_missing_states with libedit's line editing,
+// on standard output. For `slp run` before it checks the program.
+bool offer_missing_states_on_terminal(const std::string& program, const DefinitionPaths& definitions);
+
+}  // namespace slp
+
+namespace CLI {
+class App;
+}
+
+namespace slp {
+
+// `slp define`'s command line as written, checked by run_define_command.
+struct DefineArguments {
+  std::string kind;
+  std::string program;
+  std::optional<std::string> output;
+  std::optional<std::string> answers;
+  bool replace = false;
+  DefinitionPaths definitions;
+};
+
+// Adds `define` to `app` (cli.cpp), and runs it once parsed: the exit status.
+CLI::App* add_define_command(CLI::App& app, DefineArguments& arguments);
+int run_define_command(const DefineArguments& arguments);
+
+}  // namespace slp

@@ -1,0 +1,147 @@
+#include "interpreter/define_dialogue.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <limits>
+#include <vector>
+
+#include "grammar/diagnostic.hpp"
+#include "grammar/source.hpp"
+#include "interpreter/file_io.hpp"
+
+namespace slp {
+
+namespace {
+
+std::string prompt_for(const Question& question) {
+  if (!question.default_answer) return fmt::format("{}: ", question.text);
+  const std::string& shown =
+      question.default_label.empty() ? *question.default_answer : question.default_label;
+  return fmt::format("{} [{}]: ", question.text, shown);
+}
+
+std::string lower(std::string_view text) {
+  std::string result(text);
+  for (char& c : result) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return result;
+}
+
+}  // namespace
+
+std::string_view trim_answer(std::string_view answer) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (!answer.empty() && blank(answer.front())) answer.remove_prefix(1);
+  while (!answer.empty() && blank(answer.back())) answer.remove_suffix(1);
+  return answer;
+}
+
+StreamAnswers::StreamAnswers(std::istream& in, std::ostream& out, std::string name, bool interactive)
+    : in_(in), out_(out), name_(std::move(name)), interactive_(interactive) {}
+
+std::optional<std::string> StreamAnswers::read(const std::string& prompt) {
+  out_ << prompt << std::flush;
+  std::string line;
+  if (!read_line(in_, line, longest_answer)) {
+    if (!interactive_) out_ << '\n';  // the transcript's last line ends
+    return std::nullopt;
+  }
+  ++line_;
+  if (line.size() > longest_answer) {
+    // The rest of the line is no answer of its own.
+    in_.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    in_.clear(in_.rdstate() & ~std::ios::failbit);
+  }
+  // The quoted line of an error is the answer as read, cut at the limit.
+  last_ = line.substr(0, std::min(line.size(), longest_answer));
+  text_ += last_;
+  text_ += '\n';
+  // A person's terminal echoes the answer; a script's transcript shows it after its question.
+  if (!interactive_) out_ << printable(last_) << '\n';
+  return line;
+}
+
+std::string StreamAnswers::describe_error(const std::string& reason) const {
+  if (interactive_) return fmt::format("error: {}", reason);
+  SourceMap sources;
+  const SourceFile& file = sources.add(name_, text_);
+  const int columns = static_cast<int>(last_.size());
+  Diagnostic d = make_error(file.range(0, 0), reason);
+  d.range.begin = {line_, 1};
+  d.range.end = {line_, std::max(columns, 1) + 1};
+  std::string text = render(d, sources);
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  return text;
+}
+
+std::string StreamAnswers::describe_end(const std::string& question) const {
+  return fmt::format(
+      "{}:{}: error: the answers end before the definition is complete: no answer to \"{}\"; "
+      "nothing was written",
+      name_, line_ + 1, question);
+}
+
+std::string FunctionAnswers::describe_error(const std::string& reason) const {
+  return fmt::format("error: {}", reason);
+}
+
+std::string FunctionAnswers::describe_end(const std::string&) const {
+  return "the dialogue ended before the definition was complete; nothing was written";
+}
+
+std::string Dialogue::ask(const Question& question, const AnswerCheck& check) {
+  for (;;) {
+    const std::optional<std::string> line = answers_.read(prompt_for(question));
+    if (!line) throw DialogueEnded(answers_.describe_end(question.text));
+    std::optional<std::string> reason;
+    std::string answer(trim_answer(*line));
+    if (line->size() > longest_answer) {
+      reason = fmt::format("the answer is longer than the limit of {} bytes", longest_answer);
+    } else {
+      if (answer.empty() && question.default_answer) answer = *question.default_answer;
+      if (answer.empty() && !question.default_answer) {
+        reason = "an answer is needed (there is no default)";
+      } else {
+        reason = check(answer);
+      }
+    }
+    if (!reason) return answer;
+    if (!answers_.interactive()) throw DialogueEnded(answers_.describe_error(*reason));
+    out_ << answers_.describe_error(*reason) << '\n';
+  }
+}
+
+bool Dialogue::confirm(const Question& question) {
+  const std::string answer = lower(ask(question, [](const std::string& a) -> std::optional<std::string> {
+    const std::string word = lower(a);
+    if (word == "y" || word == "yes" || word == "n" || word == "no") return std::nullopt;
+    return fmt::format("answer `y` (yes) or `n` (no), not `{}`", a);
+  }));
+  return answer == "y" || answer == "yes";
+}
+
+std::string Dialogue::choose(const Question& question, const std::vector<std::string>& choices) {
+  std::string list;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    list += fmt::format("{}`{}`", i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ", choices[i]);
+  }
+  const std::string answer = ask(question, [&](const std::string& a) -> std::optional<std::string> {
+    const std::string word = lower(a);
+    for (const std::string& choice : choices) {
+      if (lower(choice) == word) return std::nullopt;
+    }
+    return fmt::format("answer {}, not `{}`", list, a);
+  });
+  for (const std::string& choice : choices) {
+    if (lower(choice) == lower(answer)) return choice;
+  }
+  return answer;
+}
+
+void Dialogue::reject(const std::string& reason) {
+  if (!answers_.interactive()) throw DialogueEnded(answers_.describe_error(reason));
+  out_ << answers_.describe_error(reason) << '\n';
+}
+
+}  // namespace slp
