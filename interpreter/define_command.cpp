@@ -89,6 +89,19 @@ std::optional<std::string> one_item(const std::string& answer, std::string_view 
   return fmt::format("expected {}, found `{}`", what, answer);
 }
 
+// A name answer must be a name as a whole: the parsers would read `länge` as the name `l` and
+// something after it.
+std::optional<std::string> name_error(const std::string& answer, std::string_view what) {
+  if (auto e = one_item(answer, fmt::format("{}", what))) return e;
+  const SourceFile file(draft_name, fmt::format("{} (0, 0, 0, 0, 0, 0)\n", answer));
+  const DefinitionResult<PositionsFileRecord> result = parse_positions_file(file);
+  if (result.record && result.record->positions.size() == 1 &&
+      result.record->positions[0].name.spelling == answer) {
+    return std::nullopt;
+  }
+  return fmt::format("expected {}, found `{}`", what, answer);
+}
+
 // The numbers of a vector answer: `1 0 0`, `1, 0, 0` or `(1, 0, 0)`; separated as in the files (blanks
 // and at most one comma). The numbers themselves are checked where they are placed.
 struct VectorAnswer {
@@ -340,6 +353,7 @@ std::string define_actuator(Dialogue& dialogue, const DefineOptions& options) {
   };
   draft.name = dialogue.ask({"the actuator's name", {}, {}},
                             [&](const std::string& answer) -> std::optional<std::string> {
+                              if (auto e = name_error(answer, "the name of an actuator")) return e;
                               if (auto e = field(&ActuatorDraft::name, "a single name")(answer)) return e;
                               return taken_file(options, target_of(options, answer, "act"));
                             });
@@ -389,6 +403,7 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
 
   draft.name = dialogue.ask({"the sensor's name", {}, {}},
                             [&](const std::string& answer) -> std::optional<std::string> {
+                              if (auto e = name_error(answer, "the name of a sensor")) return e;
                               if (auto e = item(&SensorDraft::name, "a single name")(answer)) return e;
                               return taken_file(options, target_of(options, answer, "sen"));
                             });
@@ -425,7 +440,7 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
     draft.attributes[i].name =
         dialogue.ask({fmt::format("the name of attribute {} of `{}`", i + 1, n), {}, {}},
                      [&, i](const std::string& answer) -> std::optional<std::string> {
-                       if (auto e = one_item(answer, "a single name")) return e;
+                       if (auto e = name_error(answer, "the name of an attribute")) return e;
                        SensorDraft trial = draft;
                        // The stand-ins after this one must not clash with it.
                        trial.attributes[i].name = answer;
@@ -666,6 +681,7 @@ std::optional<std::string> ask_relationship(Dialogue& dialogue, const TaskDraft&
     const std::string block = block_text(header, m);
     TaskDraft trial = draft;
     trial.blocks.push_back(block);
+    if (first == "world") trial.world_blocks.insert(name_key(sensor));
     const auto error = installed_task_error(trial.text(true));
     if (!error) return block;
     dialogue.reject(fmt::format("{}; the relationship is asked again", *error));
@@ -773,6 +789,8 @@ MissingStates missing_states(const std::string& program, const DefinitionPaths& 
   paths.missing_states_empty = true;
   DefinitionLoad load = load_definition_files(parsed.program, folder, paths, sources);
   std::vector<Diagnostic> diagnostics = std::move(load.diagnostics);
+  // The taught positions name the states the file is about to get: not an error here.
+  load.records.positions.reset();
   const CellDefinitions cell = build_cell(load.records, diagnostics);
   if (has_errors(diagnostics)) {
     print_diagnostics(diagnostics, sources, err);
@@ -878,7 +896,7 @@ StatesDefined define_states(Dialogue& dialogue, const DefineOptions& options, st
     dialogue.say(fmt::format("every state `{}` names is in `{}`", options.program, missing.file->string()));
     return {};
   }
-  dialogue.say(fmt::format("`{}` lacks {} state{} `{}` names: {}", missing.file->string(),
+  dialogue.say(fmt::format("`{}` lacks {} state{} that `{}` names: {}", missing.file->string(),
                            missing.states.size(), missing.states.size() == 1 ? "" : "s", options.program,
                            fmt::join(missing.states, ", ")));
   return ask_states(dialogue, missing, err);

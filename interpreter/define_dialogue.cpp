@@ -58,12 +58,12 @@ std::optional<std::string> StreamAnswers::read(const std::string& prompt) {
   text_ += last_;
   text_ += '\n';
   // A person's terminal echoes the answer; a script's transcript shows it after its question.
-  if (!interactive_) out_ << printable(last_) << '\n';
+  if (!interactive_) out_ << printable(trim_answer(last_)) << '\n';
   return line;
 }
 
 std::string StreamAnswers::describe_error(const std::string& reason) const {
-  if (interactive_) return fmt::format("error: {}", reason);
+  if (interactive_) return fmt::format("error: {}", message_text(reason));
   SourceMap sources;
   const SourceFile& file = sources.add(name_, text_);
   const int columns = static_cast<int>(last_.size());
@@ -83,7 +83,7 @@ std::string StreamAnswers::describe_end(const std::string& question) const {
 }
 
 std::string FunctionAnswers::describe_error(const std::string& reason) const {
-  return fmt::format("error: {}", reason);
+  return fmt::format("error: {}", message_text(reason));
 }
 
 std::string FunctionAnswers::describe_end(const std::string&) const {
