@@ -1015,6 +1015,70 @@ std::unique_ptr<LineEditor> terminal_editor() {
 
 }  // namespace
 
+bool define_in_session(std::string_view arguments, const DefinitionPaths& definitions, AnswerSource& answers,
+                       std::ostream& out, std::ostream& err) {
+  std::istringstream words{std::string(arguments)};
+  std::vector<std::string> given;
+  for (std::string word; words >> word;) given.push_back(word);
+  const std::string usage = "`:define` takes actuator [FILE], sensor [FILE], task [FILE] or states PROGRAM";
+  if (given.empty() || given.size() > 2) {
+    err << "error: " << usage << '\n';
+    return false;
+  }
+  DefineOptions options;
+  options.definitions = definitions;
+  const std::string& kind = given[0];
+  if (kind == "actuator") {
+    options.kind = DefineKind::actuator;
+  } else if (kind == "sensor") {
+    options.kind = DefineKind::sensor;
+  } else if (kind == "task") {
+    options.kind = DefineKind::task;
+  } else if (kind == "states" && given.size() == 2) {
+    options.kind = DefineKind::states;
+    options.program = given[1];
+  } else {
+    err << "error: " << usage << '\n';
+    return false;
+  }
+  if (options.kind != DefineKind::states && given.size() == 2) {
+    options.output = given[1];
+    std::error_code error;
+    if (fs::symlink_status(given[1], error).type() != fs::file_type::not_found) {
+      err << fmt::format("error: `{}` exists already\n", given[1]);
+      return false;
+    }
+  }
+  Dialogue dialogue(answers, out);
+  try {
+    switch (options.kind) {
+      case DefineKind::actuator:
+        dialogue.say(fmt::format("wrote `{}`", define_actuator(dialogue, options)));
+        return true;
+      case DefineKind::sensor:
+        dialogue.say(fmt::format("wrote `{}`", define_sensor(dialogue, options)));
+        return true;
+      case DefineKind::task:
+        dialogue.say(fmt::format("wrote `{}`", define_task(dialogue, options)));
+        return true;
+      case DefineKind::states: {
+        const StatesDefined defined = define_states(dialogue, options, err);
+        if (!defined.file) return true;
+        dialogue.say(
+            fmt::format("wrote `{}`; the session's states are those it started with (a new `slp repl` "
+                        "reads the file)",
+                        *defined.file));
+        return true;
+      }
+    }
+  } catch (const DialogueEnded& e) {
+    err << e.what() << '\n';
+  } catch (const DefineError& e) {
+    err << "error: " << e.what() << '\n';
+  }
+  return false;
+}
+
 bool offer_missing_states_on_terminal(const std::string& program, const DefinitionPaths& definitions) {
   const std::unique_ptr<LineEditor> editor = terminal_editor();
   FunctionAnswers answers([&editor](const std::string& prompt) {

@@ -64,6 +64,12 @@ int run_define(const DefineOptions& options, std::istream& in, std::ostream& out
 bool offer_missing_states(const std::string& program, const DefinitionPaths& definitions,
                           AnswerSource& answers, std::ostream& out, std::ostream& err);
 
+// The REPL's `:define KIND [FILE]` and `:define states PROGRAM` (docs/repl.md): the dialogue on
+// `answers`, against the session's definition files; an existing file is never written over.
+// Returns whether a file was written; says why not on `err`.
+bool define_in_session(std::string_view arguments, const DefinitionPaths& definitions, AnswerSource& answers,
+                       std::ostream& out, std::ostream& err);
+
 // A person at a terminal (standard input is one): offer_missing_states with libedit's line editing,
 // on standard output. For `slp run` before it checks the program.
 bool offer_missing_states_on_terminal(const std::string& program, const DefinitionPaths& definitions);

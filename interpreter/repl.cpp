@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "interpreter/define_command.hpp"
+#include "interpreter/define_dialogue.hpp"
 #include "interpreter/file_io.hpp"
 #include "interpreter/repl_commands.hpp"
 #include "interpreter/repl_input.hpp"
@@ -94,7 +96,8 @@ ReplSession::ReplSession(const RunOptions& options, std::string input_name, std:
       input_name_(std::move(input_name)),
       out_(out),
       err_(err),
-      interpreter_(options_, out, err, in) {}
+      interpreter_(options_, out, err, in),
+      in_(in) {}
 
 int ReplSession::start() {
   // cli.md: a definition file that cannot be read is exit status 2, one with errors 1.
@@ -236,6 +239,8 @@ bool ReplSession::run_command(std::string_view line) {
       return set_verbose(arguments);
     case ReplCommandKind::reset:
       return no_arguments() && reset();
+    case ReplCommandKind::define:
+      return define(arguments);
     case ReplCommandKind::quit:
       if (!no_arguments()) return false;
       quit_ = true;
@@ -451,6 +456,18 @@ bool ReplSession::reset() {
   return true;
 }
 
+bool ReplSession::define(std::string_view arguments) {
+  if (answer_reader_) {
+    FunctionAnswers answers(answer_reader_);
+    return define_in_session(arguments, definitions_, answers, out_, err_);
+  }
+  // A pipe: the answers are the lines after the command, counted as the session's lines.
+  StreamAnswers answers(in_, out_, fmt::format("<{}:{}>", input_name_, line_number_ + 1), false);
+  const bool defined = define_in_session(arguments, definitions_, answers, out_, err_);
+  line_number_ += answers.line();
+  return defined;
+}
+
 int read_to_end(ReplSession& session, std::istream& in) {
   std::string line;
   int number = 0;
@@ -490,6 +507,10 @@ int read_terminal(ReplSession& session, const SignalStop& stop) {
                     [&session](std::string_view before, std::string_view word, std::string_view after) {
                       return complete_line(before, word, session.names(), after);
                     });
+  session.use_answer_reader([&editor](const std::string& prompt) {  // `:define`'s questions
+    std::cout.flush();
+    return editor.read_line(prompt);
+  });
   std::cout << fmt::format("SLP {} on the simulated cell. :help lists the commands; :quit or Ctrl-D ends.\n",
                            version);
   while (!session.quit_requested()) {

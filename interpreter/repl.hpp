@@ -6,6 +6,7 @@
 // user's description.
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -54,6 +55,12 @@ class ReplSession {
   // case does (signal_status()).
   bool ends_for_signal(bool terminal);
 
+  // Where `:define` reads its answers on a terminal (the session's line editor); without one, from the
+  // session's input, the lines after the command.
+  void use_answer_reader(std::function<std::optional<std::string>(const std::string& prompt)> reader) {
+    answer_reader_ = std::move(reader);
+  }
+
   bool quit_requested() const { return quit_; }
   // 128 + the signal that ended the session (143 SIGTERM, 129 SIGHUP), 0 when none did.
   int signal_status() const { return signal_status_; }
@@ -79,6 +86,7 @@ class ReplSession {
   bool show_actuators();
   bool show_pair(std::string_view state, std::string_view sensor);
   bool reset();
+  bool define(std::string_view arguments);
 
   RunOptions options_;
   DefinitionPaths definitions_;
@@ -97,6 +105,8 @@ class ReplSession {
   std::optional<std::string> loaded_path_;
   std::string loaded_text_;
   int signal_status_ = 0;
+  std::istream& in_;
+  std::function<std::optional<std::string>(const std::string& prompt)> answer_reader_;
 };
 
 // Feeds `in` to the session line by line, without prompts, until its end or `:quit`; returns the

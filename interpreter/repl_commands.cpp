@@ -6,7 +6,7 @@ namespace slp {
 
 namespace {
 
-constexpr std::array<ReplCommand, 11> commands = {{
+constexpr std::array<ReplCommand, 12> commands = {{
     {ReplCommandKind::help, ":help", "", "this list"},
     {ReplCommandKind::load, ":load", "FILE", "run a program file in this session"},
     {ReplCommandKind::run, ":run", "N",
@@ -21,6 +21,8 @@ constexpr std::array<ReplCommand, 11> commands = {{
      "the Kalman pair of a state and a sensor: K, P, u, v, r\u0302"},
     {ReplCommandKind::reset, ":reset", "",
      "forget variables, tasks and what the cell learned; keep the definitions"},
+    {ReplCommandKind::define, ":define", "KIND [FILE]",
+     "write a definition file by answering questions: actuator, sensor, task, states PROGRAM"},
     {ReplCommandKind::quit, ":quit", "", "end the session (also Ctrl-D)"},
 }};
 

@@ -19,6 +19,7 @@ enum class ReplCommandKind {
   actuators,
   pair,
   reset,
+  define,
   quit
 };
 

@@ -430,3 +430,39 @@ TEST_CASE("a history folder that $SLP_HISTORY names is never made", "[repl]") {
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE(":define asks its questions from the lines that follow and writes the file", "[repl][define]") {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("slp-repl-define-" + std::to_string(::getpid()) + ".act");
+  std::filesystem::remove(file);
+  std::ostringstream out;
+  std::ostringstream err;
+  std::istringstream in("gripper\n300\n");
+  ReplSession session(layup(), "stdin", out, err, in);
+  REQUIRE(session.start() == 0);
+  // A script's wrong answer ends the dialogue: nothing is written, the session goes on.
+  session.take_line(":define actuator " + file.string());
+  CHECK(session.status() == 1);
+  CHECK(contains(err.str(), "error: the bus address of actuator `gripper` is 300, outside 0 to 255"));
+  CHECK_FALSE(std::filesystem::exists(file));
+  in.clear();
+  in.str("gripper\n85\n.5\n0\n.1\n0\n");
+  session.take_line(":define actuator " + file.string());
+  CHECK(session.status() == 0);
+  CHECK(contains(out.str(), "wrote `" + file.string() + "`"));
+  std::ifstream written(file);
+  std::stringstream text;
+  text << written.rdbuf();
+  CHECK(text.str() == "gripper, 85\n.5, 0\n.1, 0\n");
+  // An existing file is not written over, and a wrong kind is told.
+  session.take_line(":define actuator " + file.string());
+  CHECK(contains(err.str(), "error: `" + file.string() + "` exists already"));
+  session.take_line(":define robot");
+  CHECK(contains(err.str(),
+                 "error: `:define` takes actuator [FILE], sensor [FILE], task [FILE] or states PROGRAM"));
+  std::filesystem::remove(file);
+}
+
+}  // namespace slp
