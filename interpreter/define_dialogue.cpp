@@ -41,10 +41,17 @@ StreamAnswers::StreamAnswers(std::istream& in, std::ostream& out, std::string na
     : in_(in), out_(out), name_(std::move(name)), interactive_(interactive) {}
 
 std::optional<std::string> StreamAnswers::read(const std::string& prompt) {
-  out_ << prompt << std::flush;
+  // A person sees the prompt before answering; a script's transcript shows each question with its
+  // answer after it on one line, and no blank at the end of a line an Enter answered.
+  std::string_view shown = prompt;
+  if (interactive_) {
+    out_ << prompt << std::flush;
+  } else {
+    while (!shown.empty() && shown.back() == ' ') shown.remove_suffix(1);
+  }
   std::string line;
   if (!read_line(in_, line, longest_answer)) {
-    if (!interactive_) out_ << '\n';  // the transcript's last line ends
+    if (!interactive_) out_ << shown << '\n';
     return std::nullopt;
   }
   ++line_;
@@ -57,8 +64,10 @@ std::optional<std::string> StreamAnswers::read(const std::string& prompt) {
   last_ = line.substr(0, std::min(line.size(), longest_answer));
   text_ += last_;
   text_ += '\n';
-  // A person's terminal echoes the answer; a script's transcript shows it after its question.
-  if (!interactive_) out_ << printable(trim_answer(last_)) << '\n';
+  if (!interactive_) {
+    const std::string_view answer = trim_answer(last_);
+    out_ << shown << (answer.empty() ? "" : " ") << printable(answer) << '\n';
+  }
   return line;
 }
 

@@ -40,6 +40,15 @@ add_test(NAME repl/terminal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl/terminal
   $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR}/definitions/layup)
 set_tests_properties(repl/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# `slp define` (tests/define): answers piped in, the files written compared byte for byte with
+# tests/define/expected and the transcript with docs/definitions.md; and in a pseudo-terminal (tmux).
+add_test(NAME define/pipe COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/define/pipe_test.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(define/pipe PROPERTIES TIMEOUT 300)
+add_test(NAME define/terminal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/define/terminal_test.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR}/definitions/layup)
+set_tests_properties(define/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The cell across processes (tests/bus/cross_process_test.sh): each test starts its own `slp slave`
 # on loopback and a DDS domain of its own (so they run in parallel), and ends it.
 set(bus_domain 180)

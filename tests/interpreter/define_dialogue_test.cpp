@@ -40,7 +40,7 @@ TEST_CASE("Enter takes the default, which is shown in brackets", "[define]") {
   CHECK(dialogue.ask({"the number of attributes", "1", {}}, byte) == "1");
   CHECK(dialogue.ask({"the size function", "", "none"}, [](const std::string&) { return std::nullopt; }) ==
         "");
-  CHECK(out.str() == "the number of attributes [1]: \nthe size function [none]: \n");
+  CHECK(out.str() == "the number of attributes [1]:\nthe size function [none]:\n");
 }
 
 TEST_CASE("an empty answer without a default is asked again", "[define]") {

@@ -1,0 +1,116 @@
+#!/bin/sh
+# `slp define` and `slp run`'s offer in a real pseudo-terminal, driven by tmux (as the REPL's
+# test): a wrong answer is told and asked again, the file is written after the right one; a
+# program naming a state its state file lacks is offered the dialogue, and runs once it is
+# defined. Each wait polls the screen a bounded number of times.
+#
+# Usage: terminal_test.sh SLP_EXECUTABLE DEFINITIONS_DIR (the lay-up cell's folder)
+# Exit status: 0 passed, 1 failed, 77 skipped (no tmux).
+
+set -u
+slp=$1
+definitions=$2
+
+if ! command -v tmux >/dev/null 2>&1; then
+  echo "tmux is not installed (tools/bootstrap installs it): skipped"
+  exit 77
+fi
+
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/slp-define-tty-XXXXXX")
+socket="$scratch/tmux.socket"
+tmux_() { tmux -S "$socket" "$@"; }
+cleanup() {
+  tmux_ kill-server >/dev/null 2>&1
+  rm -rf "$scratch"
+}
+trap cleanup EXIT
+
+screen() { tmux_ capture-pane -p -t define 2>/dev/null; }
+
+fail() {
+  echo "FAILED: $1"
+  echo "--- the screen:"
+  screen
+  echo "---"
+  exit 1
+}
+
+wait_for() {
+  tries=0
+  while [ "$tries" -lt 300 ]; do  # 30 s at most: the machine may be busy
+    screen | grep -qF -- "$1" && return 0
+    tries=$((tries + 1))
+    sleep 0.1
+  done
+  fail "the screen never showed '$1'"
+}
+
+wait_for_exit() {
+  tries=0
+  while [ "$tries" -lt 300 ]; do
+    [ -s "$scratch/status" ] && return 0
+    tries=$((tries + 1))
+    sleep 0.1
+  done
+  fail "the command did not end"
+}
+
+# Runs $1 (a shell command) in a fresh 140x40 terminal in the scratch folder.
+start() {
+  rm -f "$scratch/status"
+  tmux_ kill-server >/dev/null 2>&1
+  tmux_ -f /dev/null new-session -d -x 140 -y 40 -s define \
+    "cd '$scratch' && env HOME='$scratch' TERM=screen $1; echo \$? > '$scratch/status'; sleep 600" ||
+    fail "tmux could not start a session"
+}
+
+answer() {
+  [ -n "$1" ] && tmux_ send-keys -t define -l -- "$1"
+  tmux_ send-keys -t define Enter
+}
+
+# --- slp define actuator: a wrong address is asked again -----------------------------------------
+
+start "'$slp' define actuator"
+wait_for "the actuator's name:"
+answer puma
+wait_for "the bus address of \`puma\` (0-255):"
+answer 300
+wait_for "error: the bus address of actuator \`puma\` is 300, outside 0 to 255"
+[ "$(screen | grep -cF 'the bus address of `puma` (0-255):')" -ge 2 ] || fail "the address was not asked again"
+answer 80
+wait_for "the translational resolution of \`puma\` (mm):"
+answer .2
+answer .01
+answer .1
+wait_for "the rotational repeatability of \`puma\` (degrees):"
+answer .005
+wait_for "wrote \`puma.act\`"
+wait_for_exit
+[ "$(cat "$scratch/status")" = 0 ] || fail "slp define ended with status $(cat "$scratch/status")"
+[ "$(cat "$scratch/puma.act")" = "$(printf 'puma, 80\n.2, .01\n.1, .005')" ] || fail "puma.act is $(cat "$scratch/puma.act")"
+
+# --- slp run offers to define a state its state file lacks ----------------------------------------
+
+cat > "$scratch/offer.slp" <<PROGRAM
+USE TASK "$definitions/layup.itask"
+USE STATES "cell.states"
+TEACH above AS (450, 0, 150, 0, 0, 0)
+MOVE puma TO over
+PRINT "arrived"
+PROGRAM
+printf 'above (0, 0, 0, 0, 0, 0)\n(0, 0, 0, 0, 0, 0)\n(1, 1, 1, 1, 1, 1)\n' > "$scratch/cell.states"
+start "'$slp' run offer.slp"
+wait_for "lacks state over that \`offer.slp\` names; define it now? [y]:"
+answer ""
+wait_for "the departure of \`over\`"
+answer ""
+answer "-1 0 0 0 0 0"
+wait_for "error: state \`over\`: system noise of component x is -1"
+answer "0 0 0 0 0 0"
+wait_for "the tolerance of \`over\`"
+answer "1 1 1 1 1 1"
+wait_for "wrote \`cell.states\`"
+wait_for_exit
+grep -q '^over (0, 0, 0, 0, 0, 0)$' "$scratch/cell.states" || fail "cell.states lacks over: $(cat "$scratch/cell.states")"
+echo "passed"
