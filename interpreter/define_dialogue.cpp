@@ -55,8 +55,9 @@ std::optional<std::string> StreamAnswers::read(const std::string& prompt) {
     return std::nullopt;
   }
   ++line_;
-  if (line.size() > longest_answer) {
-    // The rest of the line is no answer of its own.
+  if (line.size() > longest_answer && interactive_) {
+    // The rest of a person's line is no answer of its own (a script's ends the dialogue: its rest is
+    // never read, which could be endless, /dev/zero).
     in_.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
     in_.clear(in_.rdstate() & ~std::ios::failbit);
   }
@@ -105,8 +106,13 @@ std::string Dialogue::ask(const Question& question, const AnswerCheck& check) {
     if (!line) throw DialogueEnded(answers_.describe_end(question.text));
     std::optional<std::string> reason;
     std::string answer(trim_answer(*line));
+    const bool control = std::any_of(answer.begin(), answer.end(), [](char c) {
+      return (static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f;
+    });
     if (line->size() > longest_answer) {
       reason = fmt::format("the answer is longer than the limit of {} bytes", longest_answer);
+    } else if (control) {
+      reason = fmt::format("an answer holds no control characters, found `{}`", answer);
     } else {
       if (answer.empty() && question.default_answer) answer = *question.default_answer;
       if (answer.empty() && !question.default_answer) {

@@ -91,8 +91,11 @@ TEST_CASE("a script's non-ASCII and control characters are quoted escaped", "[de
   std::ostringstream out;
   StreamAnswers answers(in, out, "answers.txt", false);
   Dialogue dialogue(answers, out);
-  CHECK_THROWS_WITH(dialogue.ask({"the bus address", {}, {}}, byte),
-                    Catch::StartsWith("answers.txt:1:1: error: `l\xC3\xA4nge\\x01` is no whole number"));
+  CHECK_THROWS_WITH(
+      dialogue.ask({"the bus address", {}, {}}, byte),
+      "answers.txt:1:1: error: an answer holds no control characters, found `l\xC3\xA4nge\\x01`\n"
+      "l\xC3\xA4nge\\x01\n"
+      "^~~~~~~~~");
   CHECK(out.str() == "the bus address: l\xC3\xA4nge\\x01\n");
 }
 
