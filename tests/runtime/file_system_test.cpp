@@ -144,4 +144,35 @@ TEST_CASE("one file is recognised through symlinks, hard links and any spelling"
 }
 
 }  // namespace
+TEST_CASE("a file is replaced atomically, keeping its mode and its symlink", "[file-system]") {
+  const Folder folder("atomic");
+  const fs::path file = folder.path / "puma.act";
+  write_file_atomically(file, "puma, 80\n");
+  CHECK(read_input_file(file).text == "puma, 80\n");
+  ::chmod(file.c_str(), 0640);
+  const fs::path link = folder.path / "link.act";
+  fs::create_symlink(file, link);
+  write_file_atomically(link, "puma, 81\n");
+  CHECK(fs::is_symlink(link));
+  CHECK(read_input_file(file).text == "puma, 81\n");
+  struct stat st {};
+  REQUIRE(::stat(file.c_str(), &st) == 0);
+  CHECK((st.st_mode & 07777) == 0640);
+  int entries = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(folder.path)) ++entries;
+  CHECK(entries == 2);  // no temporary left
+}
+
+TEST_CASE("a folder, a device or a missing folder is not written", "[file-system]") {
+  const Folder folder("atomic-refused");
+  CHECK_THROWS_WITH(write_file_atomically(folder.path, "x"),
+                    "`" + fs::canonical(folder.path).string() +
+                        "` is a folder, not a regular file (it is written by renaming a new file over it)");
+  CHECK_THROWS_WITH(
+      write_file_atomically("/dev/null", "x"),
+      "`/dev/null` is a character device, not a regular file (it is written by renaming a new file over it)");
+  CHECK_THROWS_WITH(write_file_atomically(folder.path / "none" / "f", "x"),
+                    "the folder `" + (fs::canonical(folder.path) / "none").string() + "` does not exist");
+}
+
 }  // namespace slp
