@@ -59,9 +59,13 @@ wait_for_exit() {
 start() {
   rm -f "$scratch/status"
   tmux_ kill-server >/dev/null 2>&1
-  tmux_ -f /dev/null new-session -d -x 140 -y 40 -s define \
-    "cd '$scratch' && env HOME='$scratch' TERM=screen $1; echo \$? > '$scratch/status'; sleep 600" ||
-    fail "tmux could not start a session"
+  # A server that is still going away can refuse the new session: a few tries.
+  for try in 1 2 3 4 5; do
+    tmux_ -f /dev/null new-session -d -x 140 -y 40 -s define \
+      "cd '$scratch' && env HOME='$scratch' TERM=screen $1; echo \$? > '$scratch/status'; sleep 600" && return 0
+    sleep 0.5
+  done
+  fail "tmux could not start a session"
 }
 
 answer() {
@@ -113,4 +117,23 @@ answer "1 1 1 1 1 1"
 wait_for "wrote \`cell.states\`"
 wait_for_exit
 grep -q '^over (0, 0, 0, 0, 0, 0)$' "$scratch/cell.states" || fail "cell.states lacks over: $(cat "$scratch/cell.states")"
+# --- The REPL's :define, on the session's line editor ----------------------------------------------
+
+start "env SLP_HISTORY= '$slp' repl --task '$definitions/layup.itask' --states '$definitions/layup.states'"
+wait_for "slp>"
+answer ":define actuator gripper.act"
+wait_for "the actuator's name:"
+answer gripper
+answer 85
+answer "-.5"
+wait_for "error: actuator \`gripper\`: translational resolution is -0.5 mm; resolutions cannot be negative"
+answer .5
+answer 0
+answer .1
+answer 0
+wait_for "wrote \`gripper.act\`"
+answer ":quit"
+wait_for_exit
+[ "$(cat "$scratch/gripper.act")" = "$(printf 'gripper, 85\n.5, 0\n.1, 0')" ] ||
+  fail "gripper.act is $(cat "$scratch/gripper.act")"
 echo "passed"
