@@ -768,8 +768,8 @@ struct MissingStates {
 
 // The states `program` names that its state file lacks, found by the checks of `slp check`. Throws
 // DefineError after printing the errors of the program or of its definition files.
-MissingStates missing_states(const std::string& program, const DefinitionPaths& definitions,
-                             std::ostream& err) {
+MissingStates missing_states(const std::string& program, const DefinitionPaths& given, std::ostream& err,
+                             bool program_use_wins = false) {
   const std::string name = program == "-" ? "<stdin>" : program;
   const FileText text = read_file_text(program);
   if (!text.text) throw DefineError(fmt::format("cannot read the program `{}`: {}", program, text.error), 2);
@@ -782,6 +782,16 @@ MissingStates missing_states(const std::string& program, const DefinitionPaths& 
         fmt::format("the program `{}` has errors; its states are defined once it parses", program), 1);
   }
   const fs::path folder = program == "-" ? fs::current_path() : fs::path(program).parent_path();
+  // In a REPL session a program's USE replaces the session's file of that kind (docs/repl.md).
+  DefinitionPaths definitions = given;
+  if (program_use_wins) {
+    std::vector<Diagnostic> ignored;
+    for (const UseStatement* use : use_statements(parsed.program, ignored)) {
+      if (use->kind == UseKind::task) definitions.task.reset();
+      if (use->kind == UseKind::states) definitions.states.reset();
+      if (use->kind == UseKind::positions) definitions.positions.reset();
+    }
+  }
   MissingStates missing;
   missing.file = state_file_of(parsed.program, folder, definitions);
   if (!missing.file) return missing;
@@ -903,11 +913,12 @@ StatesDefined define_states(Dialogue& dialogue, const DefineOptions& options, st
 }
 
 bool offer_missing_states(const std::string& program, const DefinitionPaths& definitions,
-                          AnswerSource& answers, std::ostream& out, std::ostream& err) {
+                          AnswerSource& answers, std::ostream& out, std::ostream& err,
+                          bool program_use_wins) {
   std::ostringstream quiet;  // the program's errors are the run's to report
   MissingStates missing;
   try {
-    missing = missing_states(program, definitions, quiet);
+    missing = missing_states(program, definitions, quiet, program_use_wins);
   } catch (const DefineError&) {
     return false;
   }

@@ -61,8 +61,11 @@ int run_define(const DefineOptions& options, std::istream& in, std::ostream& out
 // define them there and then (docs/commands.md). Returns whether the state file was written; says
 // nothing and returns false when the program does not parse, names no missing state, or the offer
 // is declined.
+// `program_use_wins`: the program's USE statements override `definitions` (the REPL's `:load`), not
+// the other way round (`slp run`).
 bool offer_missing_states(const std::string& program, const DefinitionPaths& definitions,
-                          AnswerSource& answers, std::ostream& out, std::ostream& err);
+                          AnswerSource& answers, std::ostream& out, std::ostream& err,
+                          bool program_use_wins = false);
 
 // The REPL's `:define KIND [FILE]` and `:define states PROGRAM` (docs/repl.md): the dialogue on
 // `answers`, against the session's definition files; an existing file is never written over.

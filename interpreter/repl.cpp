@@ -268,6 +268,17 @@ bool ReplSession::load(std::string_view file) {
     err_ << fmt::format("{}: error: cannot read: {}\n", path, text.error);
     return false;
   }
+  // docs/repl.md: on a terminal, states the program names that its state file lacks are offered to
+  // be defined; the session then reads its definition files again, as `:reset` does.
+  if (answer_reader_) {
+    FunctionAnswers answers(answer_reader_);
+    if (offer_missing_states(path, definitions_, answers, out_, err_, true)) {
+      interpreter_.reset();
+      out_
+          << "The definition files are read again: variables, tasks and what the cell learned are forgotten, "
+             "as by `:reset`.\n";
+    }
+  }
   loaded_path_ = path;
   loaded_text_ = *text.text;
   bool ok = false;

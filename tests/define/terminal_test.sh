@@ -99,11 +99,13 @@ wait_for_exit
 cat > "$scratch/offer.slp" <<PROGRAM
 USE TASK "$definitions/layup.itask"
 USE STATES "cell.states"
-TEACH above AS (450, 0, 150, 0, 0, 0)
+USE POSITIONS "cell.pos"
 MOVE puma TO over
 PRINT "arrived"
 PROGRAM
 printf 'above (0, 0, 0, 0, 0, 0)\n(0, 0, 0, 0, 0, 0)\n(1, 1, 1, 1, 1, 1)\n' > "$scratch/cell.states"
+printf 'over (450, 0, 150, 0, 0, 0)\n' > "$scratch/cell.pos"
+printf 'further (450, 0, 160, 0, 0, 0)\n' > "$scratch/further.pos"
 start "'$slp' run offer.slp"
 wait_for "lacks state over that \`offer.slp\` names; define it now? [y]:"
 answer ""
@@ -115,11 +117,13 @@ answer "0 0 0 0 0 0"
 wait_for "the tolerance of \`over\`"
 answer "1 1 1 1 1 1"
 wait_for "wrote \`cell.states\`"
+wait_for "arrived"  # the run read the state file as written
 wait_for_exit
 grep -q '^over (0, 0, 0, 0, 0, 0)$' "$scratch/cell.states" || fail "cell.states lacks over: $(cat "$scratch/cell.states")"
 # --- The REPL's :define, on the session's line editor ----------------------------------------------
 
-start "env SLP_HISTORY= '$slp' repl --task '$definitions/layup.itask' --states '$definitions/layup.states'"
+cp "$definitions/layup.states" "$scratch/session.states"  # the shipped file is never written
+start "env SLP_HISTORY= '$slp' repl --task '$definitions/layup.itask' --states session.states"
 wait_for "slp>"
 answer ":define actuator gripper.act"
 wait_for "the actuator's name:"
@@ -132,8 +136,25 @@ answer 0
 answer .1
 answer 0
 wait_for "wrote \`gripper.act\`"
+# `:load` of a program that names a state its state file lacks: offered, defined, then run.
+cat > "$scratch/offer2.slp" <<PROGRAM
+USE TASK "$definitions/layup.itask"
+USE STATES "cell.states"
+USE POSITIONS "further.pos"
+MOVE puma TO further
+PRINT "loaded"
+PROGRAM
+answer ":load offer2.slp"
+wait_for "lacks state further that \`offer2.slp\` names; define it now? [y]:"
+answer y
+answer ""
+answer "0 0 0 0 0 0"
+answer "1 1 1 1 1 1"
+wait_for "The definition files are read again"
+wait_for "loaded"
 answer ":quit"
 wait_for_exit
+grep -q '^further (0, 0, 0, 0, 0, 0)$' "$scratch/cell.states" || fail "cell.states lacks further: $(cat "$scratch/cell.states")"
 [ "$(cat "$scratch/gripper.act")" = "$(printf 'gripper, 85\n.5, 0\n.1, 0')" ] ||
   fail "gripper.act is $(cat "$scratch/gripper.act")"
 echo "passed"
