@@ -693,6 +693,7 @@ std::optional<std::string> ask_relationship(Dialogue& dialogue, const TaskDraft&
 std::string define_task(Dialogue& dialogue, const DefineOptions& options) {
   TaskDraft draft;
   const fs::path path = options.output ? fs::path(*options.output) : fs::path("itask");
+  if (auto taken = taken_file(options, path)) throw DefineError(*taken, 2);  // before any question
   for (std::size_t i = 0;; ++i) {
     DeviceFile device;
     const std::string answer = dialogue.ask({fmt::format("sensor file {}", i + 1), "", "no more sensors"},
