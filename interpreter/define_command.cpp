@@ -297,6 +297,14 @@ std::string stand_in_name(const SensorDraft& draft, std::size_t index) {
   }
 }
 
+// The attributes from `first` on get stand-in names again, none clashing with an answer.
+void renew_stand_ins(SensorDraft& draft, std::size_t first) {
+  for (std::size_t j = first; j < draft.attributes.size(); ++j) {
+    draft.attributes[j].name.clear();
+    draft.attributes[j].name = stand_in_name(draft, j);
+  }
+}
+
 // --- Relationships --------------------------------------------------------------------------------------
 
 using Matrix = std::array<std::array<std::string, 4>, 4>;
@@ -435,8 +443,6 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
   for (std::size_t i = 0; i < attributes; ++i)
     draft.attributes.push_back(AttributeDraft{stand_in_name(draft, i), "(0, 0, 0)", "(0, 0, 0)", "", "", ""});
   for (std::size_t i = 0; i < attributes; ++i) {
-    draft.attributes[i].name = "";
-    draft.attributes[i].name = stand_in_name(draft, i);  // not clashing with the answers so far
     draft.attributes[i].name =
         dialogue.ask({fmt::format("the name of attribute {} of `{}`", i + 1, n), {}, {}},
                      [&, i](const std::string& answer) -> std::optional<std::string> {
@@ -444,16 +450,10 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
                        SensorDraft trial = draft;
                        // The stand-ins after this one must not clash with it.
                        trial.attributes[i].name = answer;
-                       for (std::size_t j = i + 1; j < attributes; ++j) {
-                         trial.attributes[j].name = "";
-                         trial.attributes[j].name = stand_in_name(trial, j);
-                       }
+                       renew_stand_ins(trial, i + 1);
                        return trial.error();
                      });
-    for (std::size_t j = i + 1; j < attributes; ++j) {
-      draft.attributes[j].name = "";
-      draft.attributes[j].name = stand_in_name(draft, j);
-    }
+    renew_stand_ins(draft, i + 1);
   }
   for (std::size_t i = 0; i < attributes; ++i) {
     const std::string a = draft.attributes[i].name;
@@ -840,8 +840,7 @@ std::string states_text(const std::string& existing, const std::vector<StateDraf
   return text;
 }
 
-StatesDefined ask_states(Dialogue& dialogue, const MissingStates& missing, std::ostream& err) {
-  (void)err;
+StatesDefined ask_states(Dialogue& dialogue, const MissingStates& missing) {
   StatesDefined result;
   const fs::path& path = *missing.file;
   std::string existing;
@@ -910,7 +909,7 @@ StatesDefined define_states(Dialogue& dialogue, const DefineOptions& options, st
   dialogue.say(fmt::format("`{}` lacks {} state{} that `{}` names: {}", missing.file->string(),
                            missing.states.size(), missing.states.size() == 1 ? "" : "s", options.program,
                            fmt::join(missing.states, ", ")));
-  return ask_states(dialogue, missing, err);
+  return ask_states(dialogue, missing);
 }
 
 bool offer_missing_states(const std::string& program, const DefinitionPaths& definitions,
@@ -934,7 +933,7 @@ bool offer_missing_states(const std::string& program, const DefinitionPaths& def
              {}})) {
       return false;
     }
-    const StatesDefined defined = ask_states(dialogue, missing, err);
+    const StatesDefined defined = ask_states(dialogue, missing);
     dialogue.say(fmt::format("wrote `{}`", *defined.file));
     return true;
   } catch (const DialogueEnded& e) {

@@ -533,3 +533,30 @@ TEST_CASE("a file that exists is not written over without --replace", "[define]"
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE("a rotation about a shifted origin and no correction are written as their pairs", "[define]") {
+  const Scratch scratch("define-corrections");
+  const std::string f = scratch.folder.string() + "/";
+  const Outcome outcome =
+      run_dialogue(DefineKind::sensor,
+                   "wrist\n12\n3\n3\ntilt\nreach\nheat\ns\n0 0 1\n10 0 -2.5\nt\n(0, 1, 0)\nn\n"
+                   "1e-3 0 0 0.5 0 0\ny\nerror * 2\n\n-90 to 90\n0.5\n\n\n\n\n\n\n",
+                   to(f + "wrist.sen"));
+  REQUIRE(outcome.error == "");
+  CHECK(read(f + "wrist.sen") ==
+        "wrist, 12, 3, 3\n"
+        "tilt, reach, heat\n"
+        "(10, 0, -2.5), (0, 0, 1)\n"
+        "(0, 1, 0), (0, 0, 0)\n"
+        "(0, 0, 0), (0, 0, 0)\n"
+        "(1e-3, 0, 0, 0.5, 0, 0)\n"
+        "size error * 2\n"
+        "range tilt: -90 to 90\n"
+        "met tilt: 0.5\n");
+  // `s` asks for the axis, then for a point on it.
+  CHECK(outcome.transcript.find("a point on the axis of `tilt`'s rotation") != std::string::npos);
+}
+
+}  // namespace slp
