@@ -210,7 +210,8 @@ std::string usage_message(const CLI::ParseError& e, const CLI::App& command) {
     if (what.rfind("files ", 0) == 0)
       return "no program to check: `slp check FILE...` (`-` reads standard input)";
     if (what.rfind("file ", 0) == 0) return "no program to run: `slp run FILE` (`-` reads standard input)";
-    if (what.rfind("kind ", 0) == 0) return "nothing to define: `slp define actuator|sensor|task|states PROGRAM`";
+    if (what.rfind("kind ", 0) == 0)
+      return "nothing to define: `slp define actuator|sensor|task|states PROGRAM`";
   }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
     // "--cycles: 1 required TEXT missing"
