@@ -51,6 +51,12 @@ done
   fail "slp check of layup.slp failed: $(cat check.out)"
 [ -s check.out ] && fail "slp check of layup.slp said something: $(cat check.out)"
 
+# The installed task holds the values of the shipped layup.itask: `slp config` prints both alike.
+"$slp" config --task itask | sed 1d > config.defined || fail "slp config --task itask failed"
+"$slp" config --task "$source_dir/definitions/layup/layup.itask" | sed 1d > config.shipped
+cmp -s config.defined config.shipped || fail "itask is not layup.itask value for value:
+$(diff config.defined config.shipped)"
+
 # The transcript in docs/definitions.md, between its markers, is this one.
 sed -n '/^<!-- transcript begins -->$/,/^<!-- transcript ends -->$/p' "$source_dir/docs/definitions.md" |
   sed '1,2d;$d' | sed '$d' > documented
