@@ -317,8 +317,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     if (std::find(commands.begin(), commands.end(), word) == commands.end()) {
       const auto nearest = nearest_name(word, commands);
       return usage_error("slp",
-                         fmt::format("unknown command `{}`{}; the commands are check, run, repl and "
-                                     "config (`slp --help`)",
+                         fmt::format("unknown command `{}`{}; the commands are check, run, repl, config, "
+                                     "define and slave (`slp --help`)",
                                      word, nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : ""));
     }
   }
