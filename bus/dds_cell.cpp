@@ -10,7 +10,6 @@
 
 #include "bus/dds_entities.hpp"
 #include "bus/reply_matcher.hpp"
-#include "bus/simulation_operation.hpp"
 #include "bus/wire_names.hpp"
 #include "slp_msgs.h"
 
@@ -60,50 +59,6 @@ Vector6 six_from(const double* from) {
   return v;
 }
 
-const char* operation_name(SimulationOperation operation) {
-  switch (operation) {
-    case SimulationOperation::start:
-      return "start";
-    case SimulationOperation::working_at:
-      return "working at";
-    case SimulationOperation::set_point:
-      return "set point";
-    case SimulationOperation::new_cycle:
-      return "new cycle";
-    case SimulationOperation::teach:
-      return "teach";
-    case SimulationOperation::index:
-      return "index";
-    case SimulationOperation::advance_working_copy:
-      return "advance the working copy";
-    case SimulationOperation::end_indexing:
-      return "end indexing";
-    case SimulationOperation::simulate_measurement_noise:
-      return "SIMULATE MEASUREMENT NOISE";
-    case SimulationOperation::simulate_system_noise:
-      return "SIMULATE SYSTEM NOISE";
-    case SimulationOperation::simulate_actuator_noise:
-      return "SIMULATE ACTUATOR NOISE";
-    case SimulationOperation::simulate_offset:
-      return "SIMULATE OFFSET";
-    case SimulationOperation::simulate_failure:
-      return "SIMULATE FAILURE";
-    case SimulationOperation::true_location:
-      return "true location";
-    case SimulationOperation::true_pose:
-      return "true pose";
-    case SimulationOperation::true_error:
-      return "true error";
-    case SimulationOperation::true_noise:
-      return "true noise";
-    case SimulationOperation::time:
-      return "time";
-    case SimulationOperation::wait:
-      return "WAIT";
-  }
-  return "call";
-}
-
 }  // namespace
 
 struct DdsCell::Impl {
@@ -142,20 +97,19 @@ struct DdsCell::Impl {
   }
 
   // One call of the side channel; throws when the slave refuses it or does not answer.
-  SimulationReplySample call(SimulationOperation operation, std::string_view a = {}, std::string_view b = {},
-                             std::string_view c = {}, const double* values = nullptr, int count = 0) {
+  SimulationReplySample call(const SimulationCall& call) {
     SimulationRequestSample request{};
     request.client = client;
-    request.operation = static_cast<int>(operation);
-    const std::string_view names[3] = {a, b, c};
-    for (const std::string_view name : {a, b, c}) {
+    request.operation = static_cast<int>(call.operation);
+    for (const std::string_view name : call.names) {
       if (name.size() > wire::max_state_name) {
         throw std::invalid_argument(fmt::format(
             "the name `{}` is longer than the bus carries ({} characters)", name, wire::max_state_name));
       }
     }
-    for (int i = 0; i < 3; ++i) copy_name(request.names[i], sizeof request.names[i], names[i]);
-    for (int i = 0; i < count; ++i) request.values[i] = values[i];
+    for (std::size_t i = 0; i < simulation_call_names; ++i)
+      copy_name(request.names[i], sizeof request.names[i], call.names[i]);
+    for (std::size_t i = 0; i < simulation_call_values; ++i) request.values[i] = call.values[i];
     SimulationReplySample reply{};
     const auto deadline =
         deadline_after(simulation_lost ? std::min(limits().command_s, limits().lost_s) : limits().command_s);
@@ -173,7 +127,7 @@ struct DdsCell::Impl {
       throw std::runtime_error(fmt::format(
           "the simulated cell did not answer `{}` within {} s: is `slp slave` running on domain {}, "
           "partition `{}`?",
-          operation_name(operation), limits().command_s, participant.options().domain,
+          to_string(call.operation), limits().command_s, participant.options().domain,
           participant.options().partition));
     }
     simulation_lost = false;
@@ -240,98 +194,29 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   return reply;
 }
 
-void DdsCell::start(std::uint64_t seed) { impl_->call(SimulationOperation::start, std::to_string(seed)); }
-
-void DdsCell::working_at(std::string_view actuator, std::string_view state) {
-  impl_->call(SimulationOperation::working_at, actuator, state);
-}
-
-void DdsCell::set_point(std::string_view sensor, std::string_view attribute, double value) {
-  impl_->call(SimulationOperation::set_point, sensor, attribute, {}, &value, 1);
-}
-
-void DdsCell::new_cycle(std::string_view state) { impl_->call(SimulationOperation::new_cycle, state); }
-
-void DdsCell::teach(std::string_view state, const Pose& X_taught) {
-  double values[6];
-  copy_six(values, X_taught.vector());
-  impl_->call(SimulationOperation::teach, state, {}, {}, values, 6);
-}
-
-void DdsCell::index(std::string_view state, std::string_view index_state) {
-  impl_->call(SimulationOperation::index, state, index_state);
-}
-
-void DdsCell::advance_working_copy(std::string_view state, std::string_view index_state) {
-  impl_->call(SimulationOperation::advance_working_copy, state, index_state);
-}
-
-void DdsCell::end_indexing(std::string_view state) { impl_->call(SimulationOperation::end_indexing, state); }
-
-void DdsCell::simulate_measurement_noise(std::string_view sensor, const Vector6& variance) {
-  double values[6];
-  copy_six(values, variance);
-  impl_->call(SimulationOperation::simulate_measurement_noise, sensor, {}, {}, values, 6);
-}
-
-void DdsCell::simulate_system_noise(std::string_view state, const Vector6& variance, const Vector6& mean) {
-  double values[12];
-  copy_six(values, variance);
-  copy_six(values + 6, mean);
-  impl_->call(SimulationOperation::simulate_system_noise, state, {}, {}, values, 12);
-}
-
-void DdsCell::simulate_actuator_noise(std::string_view actuator, const Vector6& variance) {
-  double values[6];
-  copy_six(values, variance);
-  impl_->call(SimulationOperation::simulate_actuator_noise, actuator, {}, {}, values, 6);
-}
-
-void DdsCell::simulate_offset(std::string_view state, const Vector6& offset) {
-  double values[6];
-  copy_six(values, offset);
-  impl_->call(SimulationOperation::simulate_offset, state, {}, {}, values, 6);
-}
-
-void DdsCell::simulate_failure(std::string_view sensor, bool failed) {
-  const double value = failed ? 1.0 : 0.0;
-  impl_->call(SimulationOperation::simulate_failure, sensor, {}, {}, &value, 1);
-}
-
-Pose DdsCell::true_location(std::string_view state) const {
-  return Pose(six_from(impl_->call(SimulationOperation::true_location, state).values));
-}
-
-Pose DdsCell::true_pose(std::string_view actuator) const {
-  return Pose(six_from(impl_->call(SimulationOperation::true_pose, actuator).values));
-}
-
-Vector6 DdsCell::true_error(std::string_view actuator, std::string_view state) const {
-  return six_from(impl_->call(SimulationOperation::true_error, actuator, state).values);
-}
-
-TrueNoise DdsCell::true_noise(std::string_view state, std::string_view sensor,
-                              std::string_view actuator) const {
-  const SimulationReplySample reply = impl_->call(SimulationOperation::true_noise, state, sensor, actuator);
-  TrueNoise noise;
-  noise.system_variance = six_from(reply.values);
-  noise.system_mean = six_from(reply.values + 6);
-  noise.measurement = six_from(reply.values + 12);
-  noise.actuator = six_from(reply.values + 18);
-  noise.offset = six_from(reply.values + 24);
-  return noise;
-}
-
-double DdsCell::time_s() const {
-  // Asked for reports after a fault too: a slave that is gone leaves the time it last told.
-  try {
-    impl_->last_time_s = impl_->call(SimulationOperation::time).values[0];
-  } catch (const std::exception&) {
+SimulationAnswer DdsCell::call(const SimulationCall& call) {
+  SimulationAnswer answer;
+  if (call.operation == SimulationOperation::time) {
+    // Asked for reports after a fault too: a slave that is gone leaves the time it last told.
+    try {
+      impl_->last_time_s = impl_->call(call).values[0];
+    } catch (const std::exception&) {
+    }
+    answer.values[0] = impl_->last_time_s;
+    return answer;
   }
-  return impl_->last_time_s;
+  const SimulationReplySample reply = impl_->call(call);
+  for (std::size_t i = 0; i < simulation_answer_values; ++i) answer.values[i] = reply.values[i];
+  return answer;
 }
 
-void DdsCell::wait(double seconds) { impl_->call(SimulationOperation::wait, {}, {}, {}, &seconds, 1); }
+void DdsCell::start(std::uint64_t seed) {
+  const std::string text = std::to_string(seed);
+  SimulationCall call;
+  call.operation = SimulationOperation::start;
+  call.names[0] = text;
+  impl_->call(call);
+}
 
 std::uint64_t DdsCell::dropped_replies() const {
   return impl_->matcher.dropped() + impl_->dropped_simulation;

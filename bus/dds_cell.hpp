@@ -26,32 +26,14 @@ class DdsCell final : public Devices, public SimulationControl {
   SensorReply read(const SensorRequest& request) override;
   ActuatorReply command(const ActuatorRequest& request) override;
 
-  // ---- SimulationControl (simulation_control.hpp), to the slave's simulated cell. A call the
-  // slave refuses (a name it does not know) throws std::invalid_argument with its words; a call
-  // with no reply in time throws std::runtime_error naming the call, the limit and the bus.
-  //
+  // ---- SimulationControl (simulation_control.hpp): the call travels to the slave, whose cell
+  // carries it out. A call the slave refuses (a name it does not know) throws std::invalid_argument
+  // with its words; a call with no reply in time throws std::runtime_error naming the call, the
+  // limit and the bus, except `time`, which then answers the time the slave last told (asked for
+  // reports after a fault too).
+  SimulationAnswer call(const SimulationCall& call) override;
   // The slave builds its simulated cell afresh with this seed (call before anything else).
   void start(std::uint64_t seed);
-  void working_at(std::string_view actuator, std::string_view state) override;
-  void set_point(std::string_view sensor, std::string_view attribute, double value) override;
-  void new_cycle(std::string_view state) override;
-  void teach(std::string_view state, const Pose& X_taught) override;
-  void index(std::string_view state, std::string_view index_state) override;
-  void advance_working_copy(std::string_view state, std::string_view index_state) override;
-  void end_indexing(std::string_view state) override;
-  void simulate_measurement_noise(std::string_view sensor, const Vector6& variance) override;
-  void simulate_system_noise(std::string_view state, const Vector6& variance, const Vector6& mean) override;
-  void simulate_actuator_noise(std::string_view actuator, const Vector6& variance) override;
-  void simulate_offset(std::string_view state, const Vector6& offset) override;
-  void simulate_failure(std::string_view sensor, bool failed) override;
-  Pose true_location(std::string_view state) const override;
-  Pose true_pose(std::string_view actuator) const override;
-  Vector6 true_error(std::string_view actuator, std::string_view state) const override;
-  TrueNoise true_noise(std::string_view state, std::string_view sensor,
-                       std::string_view actuator) const override;
-  // Never throws: when the slave does not answer, the time it last told.
-  double time_s() const override;
-  void wait(double seconds) override;
 
   // Replies dropped so far: late, duplicate, or not this client's (devices.md, `seq` matching).
   std::uint64_t dropped_replies() const;

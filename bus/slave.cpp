@@ -9,7 +9,6 @@
 #include <string_view>
 
 #include "bus/dds_entities.hpp"
-#include "bus/simulation_operation.hpp"
 #include "bus/wire_names.hpp"
 #include "runtime/random.hpp"
 #include "slp_msgs.h"
@@ -124,67 +123,25 @@ struct Slave::Impl {
     return answered;
   }
 
-  // One call of the side channel, carried out on the cell; what it returns in `out`.
+  // One call of the side channel, carried out on the cell by the same `call` as in process
+  // (SimulatedCell::call); what it returns in `out`. `start` is the slave's own: a fresh cell.
   void carry_out(const SimulationRequestSample& request, SimulationReplySample& out) {
-    const std::string_view a = name_of(request.names[0], sizeof request.names[0]);
-    const std::string_view b = name_of(request.names[1], sizeof request.names[1]);
-    const std::string_view c = name_of(request.names[2], sizeof request.names[2]);
-    const double* v = request.values;
-    switch (static_cast<SimulationOperation>(request.operation)) {
-      case SimulationOperation::start: {
-        std::uint64_t seed = 0;
-        const auto [end, error] = std::from_chars(a.data(), a.data() + a.size(), seed);
-        if (error != std::errc() || end != a.data() + a.size())
-          throw std::invalid_argument(fmt::format("the seed `{}` is no whole number", a));
-        cell = factory(seed);  // the old cell stays when the new one cannot be built
-        return;
-      }
-      case SimulationOperation::working_at:
-        return cell->working_at(a, b);
-      case SimulationOperation::set_point:
-        return cell->set_point(a, b, v[0]);
-      case SimulationOperation::new_cycle:
-        return cell->new_cycle(a);
-      case SimulationOperation::teach:
-        return cell->teach(a, Pose(six_from(v)));
-      case SimulationOperation::index:
-        return cell->index(a, b);
-      case SimulationOperation::advance_working_copy:
-        return cell->advance_working_copy(a, b);
-      case SimulationOperation::end_indexing:
-        return cell->end_indexing(a);
-      case SimulationOperation::simulate_measurement_noise:
-        return cell->simulate_measurement_noise(a, six_from(v));
-      case SimulationOperation::simulate_system_noise:
-        return cell->simulate_system_noise(a, six_from(v), six_from(v + 6));
-      case SimulationOperation::simulate_actuator_noise:
-        return cell->simulate_actuator_noise(a, six_from(v));
-      case SimulationOperation::simulate_offset:
-        return cell->simulate_offset(a, six_from(v));
-      case SimulationOperation::simulate_failure:
-        return cell->simulate_failure(a, v[0] != 0.0);
-      case SimulationOperation::true_location:
-        return copy_six(out.values, cell->true_location(a).vector());
-      case SimulationOperation::true_pose:
-        return copy_six(out.values, cell->true_pose(a).vector());
-      case SimulationOperation::true_error:
-        return copy_six(out.values, cell->true_error(a, b));
-      case SimulationOperation::true_noise: {
-        const TrueNoise noise = cell->true_noise(a, b, c);
-        copy_six(out.values, noise.system_variance);
-        copy_six(out.values + 6, noise.system_mean);
-        copy_six(out.values + 12, noise.measurement);
-        copy_six(out.values + 18, noise.actuator);
-        copy_six(out.values + 24, noise.offset);
-        return;
-      }
-      case SimulationOperation::time:
-        out.values[0] = cell->time_s();
-        return;
-      case SimulationOperation::wait:
-        return cell->wait(v[0]);
+    SimulationCall call;
+    call.operation = static_cast<SimulationOperation>(request.operation);
+    for (std::size_t i = 0; i < simulation_call_names; ++i)
+      call.names[i] = name_of(request.names[i], sizeof request.names[i]);
+    for (std::size_t i = 0; i < simulation_call_values; ++i) call.values[i] = request.values[i];
+    if (call.operation == SimulationOperation::start) {
+      const std::string_view a = call.names[0];
+      std::uint64_t seed = 0;
+      const auto [end, error] = std::from_chars(a.data(), a.data() + a.size(), seed);
+      if (error != std::errc() || end != a.data() + a.size())
+        throw std::invalid_argument(fmt::format("the seed `{}` is no whole number", a));
+      cell = factory(seed);  // the old cell stays when the new one cannot be built
+      return;
     }
-    throw std::invalid_argument(fmt::format("operation {} is not one of the simulator's", request.operation));
+    const SimulationAnswer answer = cell->call(call);
+    for (std::size_t i = 0; i < simulation_answer_values; ++i) out.values[i] = answer.values[i];
   }
 
   int answer_simulation() {

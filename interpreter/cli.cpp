@@ -18,8 +18,10 @@
 #include <type_traits>
 #include <vector>
 
+#include "interpreter/bus_arguments.hpp"
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
+#include "interpreter/devices_command.hpp"
 #include "interpreter/file_io.hpp"
 #include "interpreter/interpreter.hpp"
 #include "interpreter/repl.hpp"
@@ -39,19 +41,6 @@ void add_definition_options(CLI::App& command, DefinitionPaths& paths) {
   command.add_option("--positions", paths.positions, "Taught positions file (overrides USE POSITIONS)");
 }
 
-// The bus options of `slp run --devices dds` and `slp slave` (docs/devices.md); the domain and the
-// time limit are read as text and checked by read_bus_options.
-void add_bus_options(CLI::App& command, BusOptions& bus, std::string& domain, std::string& time_limit) {
-  command.add_option("--domain", domain, "With the bus: the DDS domain, 0 to 232 (default 0)");
-  command.add_option("--partition", bus.partition, "With the bus: the cell's DDS partition (default `cell`)");
-  command.add_option("--time-limit", time_limit,
-                     "With the bus: seconds a reading or command may take to be answered (default 2; a "
-                     "motion 5 times as long)");
-  command.add_flag(
-      "--network", [&bus](std::int64_t) { bus.loopback = false; },
-      "With the bus: Cyclone DDS's own configuration ($CYCLONEDDS_URI) instead of loopback only");
-}
-
 // The options of `slp run` as written: every value is read as text and checked here, so that a
 // wrong one is told in slp's words (`--cycles takes a whole number of at least 1, not `0``), not
 // CLI11's.
@@ -67,9 +56,7 @@ struct RunArguments {
   std::string iteration_limit;
   std::string summary;
   std::string devices = "simulated";
-  BusOptions bus;
-  std::string domain;
-  std::string time_limit;
+  BusArguments bus;
   CLI::Option* jobs_option = nullptr;
   CLI::Option* keep_going_option = nullptr;
 };
@@ -107,7 +94,7 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
   run.add_flag("--verbose", options.verbose, "Print every command and reply as it happens");
   run.add_option("--devices", arguments.devices,
                  "simulated (default: the cell in this process) or dds (the slaves on the bus, `slp slave`)");
-  add_bus_options(run, arguments.bus, arguments.domain, arguments.time_limit);
+  add_bus_options(run, arguments.bus);
 }
 
 // A usage error of `command` (`slp run`): told on standard error; the exit status is 2.
@@ -154,25 +141,6 @@ bool read_choice(const std::string& text, std::string_view option, const std::ve
   }
   error = fmt::format("{} takes {}, not `{}`", option, list, text);
   return false;
-}
-
-// The bus options as written (add_bus_options) into `bus`, or the usage error that says what they take.
-bool read_bus_options(const std::string& domain, const std::string& time_limit, BusOptions& bus,
-                      std::string& error) {
-  if (!read_number<std::uint32_t>(domain, "--domain", 0, 232, bus.domain, error)) return false;
-  if (time_limit.empty()) return true;
-  double seconds = 0.0;
-  const char* end = time_limit.data() + time_limit.size();
-  const auto [stop, failed] = std::from_chars(time_limit.data(), end, seconds);
-  if (failed != std::errc() || stop != end || !(seconds > 0.0 && seconds <= 3600.0)) {
-    error = fmt::format("--time-limit takes seconds above 0 and at most 3600, not `{}`", time_limit);
-    return false;
-  }
-  bus.limits.reading_s = seconds;
-  bus.limits.command_s = seconds;
-  bus.limits.motion_s = 5 * seconds;
-  bus.limits.lost_s = std::min(bus.limits.lost_s, seconds);
-  return true;
 }
 
 // CLI11's message for a command line it refused, in slp's words (docs/commands.md): the usage
@@ -272,16 +240,26 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
                            "Moves per servo, and rounds per WHILE (default 100)");
   repl_command->add_option("--weighting", repl_weighting, "adaptive (default), thesis, unity or oracle");
   repl_command->add_flag("--verbose", repl.verbose, "Print every command and reply as it happens");
+  std::string repl_devices = "simulated";
+  BusArguments repl_bus;
+  repl_command->add_option("--devices", repl_devices,
+                           "simulated (default: the cell in this process) or dds (the slaves on the bus)");
+  add_bus_options(*repl_command, repl_bus);
 
   SlaveOptions slave;
-  std::string slave_domain, slave_time_limit;
+  BusArguments slave_bus;
   CLI::App* slave_command = app.add_subcommand(
       "slave", "Serve the simulated cell of the definitions over the bus (DDS) until stopped");
   add_definition_options(*slave_command, slave.definitions);
-  add_bus_options(*slave_command, slave.bus, slave_domain, slave_time_limit);
+  add_bus_options(*slave_command, slave_bus);
   std::string slave_exit_after;
   slave_command->add_option("--exit-after", slave_exit_after,
                             "For tests: end abruptly, as if killed, after answering N requests");
+
+  BusArguments devices_bus;
+  CLI::App* devices_command = app.add_subcommand(
+      "devices", "List what answers on the bus (DDS): actuators, sensors, simulated cells");
+  add_bus_options(*devices_command, devices_bus);
 
   DefinitionPaths config;
   CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
@@ -293,7 +271,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     const std::string word = argv[1];
     std::vector<std::string> commands;
     for (const CLI::App* command :
-         {check_command, run_command, repl_command, config_command, slave_command}) {
+         {check_command, run_command, repl_command, config_command, slave_command, devices_command}) {
       commands.push_back(command->get_name());
     }
     if (std::find(commands.begin(), commands.end(), word) == commands.end()) {
@@ -311,7 +289,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   } catch (const CLI::ParseError& e) {
     // CLI11's own words and status (105+) would be foreign: slp's message, status 2 (commands.md).
     const CLI::App* command = &app;
-    for (const CLI::App* sub : {check_command, run_command, repl_command, config_command, slave_command}) {
+    for (const CLI::App* sub :
+         {check_command, run_command, repl_command, config_command, slave_command, devices_command}) {
       if (argc > 1 && sub->get_name() == argv[1]) command = sub;
     }
     return usage_error(command == &app ? "slp" : "slp " + command->get_name(), usage_message(e, *command));
@@ -343,16 +322,20 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
          !read_choice(a.feedback, "--feedback", {"default", "thesis", "off"}, error)) ||
         (!a.estimator.empty() && !read_choice(a.estimator, "--estimator", {"filter", "published"}, error)) ||
         (!a.summary.empty() && !read_choice(a.summary, "--summary", {"json"}, error)) ||
-        !read_choice(a.devices, "--devices", {"simulated", "dds"}, error) ||
-        !read_bus_options(a.domain, a.time_limit, a.bus, error)) {
+        !read_choice(a.devices, "--devices", {"simulated", "dds"}, error)) {
       return usage_error(command, error);
+    }
+    BusOptions bus;
+    if (const BusArgumentsRead read = read_bus_arguments(a.bus, bus, error, std::cerr);
+        read != BusArgumentsRead::ok) {
+      return read == BusArgumentsRead::usage_error ? usage_error(command, error) : bus_arguments_status(read);
     }
     if (a.devices == "dds") {
       if (!a.seeds.empty()) {
         return usage_error(command,
                            "--seeds cannot be combined with --devices dds (the seeds would share one slave)");
       }
-      run.bus = a.bus;
+      run.bus = bus;
     }
     run.jobs = jobs;
     run.weighting = *parse_weighting(a.weighting);
@@ -411,21 +394,41 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     if (!read_number<std::uint64_t>(repl_seed, "--seed", 0, UINT64_MAX, repl.seed, error) ||
         !read_number<int>(repl_iteration_limit, "--iteration-limit", 0, INT_MAX, repl.iteration_limit,
                           error) ||
-        !read_choice(repl_weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error)) {
+        !read_choice(repl_weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
+        !read_choice(repl_devices, "--devices", {"simulated", "dds"}, error)) {
       return usage_error("slp repl", error);
     }
+    BusOptions bus;
+    if (const BusArgumentsRead read = read_bus_arguments(repl_bus, bus, error, std::cerr);
+        read != BusArgumentsRead::ok) {
+      return read == BusArgumentsRead::usage_error ? usage_error("slp repl", error)
+                                                   : bus_arguments_status(read);
+    }
+    if (repl_devices == "dds") repl.bus = bus;
     repl.weighting = *parse_weighting(repl_weighting);
     return run_repl(repl);
   }
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
   if (slave_command->parsed()) {
     std::string error;
-    if (!read_bus_options(slave_domain, slave_time_limit, slave.bus, error) ||
-        !read_number<std::uint64_t>(slave_exit_after, "--exit-after", 1, UINT64_MAX, slave.exit_after,
-                                    error)) {
+    if (!read_number<std::uint64_t>(slave_exit_after, "--exit-after", 1, UINT64_MAX, slave.exit_after, error))
       return usage_error("slp slave", error);
+    if (const BusArgumentsRead read = read_bus_arguments(slave_bus, slave.bus, error, std::cerr);
+        read != BusArgumentsRead::ok) {
+      return read == BusArgumentsRead::usage_error ? usage_error("slp slave", error)
+                                                   : bus_arguments_status(read);
     }
     return run_slave(slave, std::cerr);
+  }
+  if (devices_command->parsed()) {
+    std::string error;
+    BusOptions bus;
+    if (const BusArgumentsRead read = read_bus_arguments(devices_bus, bus, error, std::cerr);
+        read != BusArgumentsRead::ok) {
+      return read == BusArgumentsRead::usage_error ? usage_error("slp devices", error)
+                                                   : bus_arguments_status(read);
+    }
+    return run_devices(bus, std::cout, std::cerr);
   }
   std::cout << app.help();
   return 0;

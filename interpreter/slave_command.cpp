@@ -4,7 +4,10 @@
 
 #include <cstdlib>
 #include <ostream>
+#include <string>
+#include <vector>
 
+#include "bus/device_list.hpp"
 #include "bus/slave.hpp"
 #include "interpreter/cell_builder.hpp"
 #include "interpreter/diagnostic_output.hpp"
@@ -31,6 +34,16 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
   try {
     Slave slave(options.bus,
                 [&](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task, states, seed); });
+    // What it serves, for `slp devices` (docs/devices.md, "What answers on the bus").
+    std::vector<DeviceEntry> devices;
+    const std::string me = this_slave();
+    devices.push_back({DeviceEntry::Kind::simulated_cell, -1, -1, *paths.task, me});
+    for (const Actuator& a : task.actuators())
+      devices.push_back({DeviceEntry::Kind::actuator, a.address(), -1, a.name(), me});
+    for (const Sensor& sensor : task.sensors())
+      devices.push_back(
+          {DeviceEntry::Kind::sensor, sensor.address(), sensor.activation(), sensor.name(), me});
+    const DeviceAnnouncer announcer(options.bus, devices);
     err << fmt::format("slp slave: serving the simulated cell of {} on domain {}, partition `{}`{}\n",
                        *paths.task, options.bus.domain, options.bus.partition,
                        options.bus.loopback ? " (loopback)" : "");

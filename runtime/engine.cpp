@@ -221,7 +221,7 @@ Eigen::Isometry3d Engine::Impl::X_world_sensor(const SensorSlot& sensor, const A
 }
 
 double Engine::Impl::now_s() const {
-  if (simulation) return simulation->time_s();
+  if (const auto answer = ask(SimulationCall::time())) return answer->values[0];
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
@@ -327,11 +327,10 @@ void Engine::move_to(const Actuator& actuator, State& state, std::span<const Ser
     const int s = impl.state_slot(state);
     auto& slot = impl.actuators[static_cast<std::size_t>(a)];
     auto& state_slot = impl.state_slots[static_cast<std::size_t>(s)];
-    if (impl.simulation) impl.simulation->working_at(actuator.name(), state.name());
     // model.md §12: an indexed move goes to the working copy (made from the estimate on first use).
     const Pose X_start = index_state ? state.working_copy() : state.estimate();
     const double speed_in = impl.transfer(slot, state_slot, X_start);
-    if (impl.simulation) impl.simulation->new_cycle(state.name());
+    impl.tell(SimulationCall::arrived(actuator.name(), state.name()));
     if (!conditions.empty()) {
       const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in);
       impl.long_term_feedback(state_slot, X_start, found);
@@ -342,7 +341,7 @@ void Engine::move_to(const Actuator& actuator, State& state, std::span<const Ser
       finite_estimate(state, state.working_copy() + step,
                       fmt::format("the step of the working copy by `{}`", index_state->name()));
       state.advance_working_copy(step);
-      if (impl.simulation) impl.simulation->advance_working_copy(state.name(), index_state->name());
+      impl.tell(SimulationCall::advance_working_copy(state.name(), index_state->name()));
     }
   });
 }
@@ -353,10 +352,7 @@ void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> con
     const int a = impl.actuator_slot(actuator);
     auto& slot = impl.actuators[static_cast<std::size_t>(a)];
     State* state = slot.last_state;
-    if (impl.simulation) {
-      impl.simulation->working_at(actuator.name(),
-                                  state ? std::string_view(state->name()) : std::string_view());
-    }
+    impl.tell(SimulationCall::working_at(actuator.name(), state ? std::string_view(state->name()) : ""));
     if (conditions.empty()) return;
     impl.ensure_pose(slot);
     if (!state) {
@@ -452,14 +448,13 @@ void Engine::define_state(State& state, const Actuator& actuator) {
         impl.command(slot, ActuatorRequest::define_state(slot.identity.address, state.name()));
     slot.X_world_actuator = reply.pose.transform();
     slot.pose_known = true;
-    state.teach(reply.pose);
-    if (impl.simulation) impl.simulation->teach(state.name(), reply.pose);
+    state.teach(reply.pose);  // the simulated cell anchors its truth on command 4 itself
   });
 }
 
 void Engine::teach(State& state, const Pose& X_taught) {
   state.teach(X_taught);
-  if (impl_->simulation) impl_->simulation->teach(state.name(), X_taught);
+  impl_->tell(SimulationCall::teach(state.name(), X_taught));
 }
 
 void Engine::shift(State& state, const Correction& correction) {
@@ -470,12 +465,12 @@ void Engine::shift(State& state, const Correction& correction) {
 void Engine::index(State& state, const State& index_state) {
   state.set_estimate(finite_estimate(state, state.estimate() + as_offset(index_state.estimate()),
                                      fmt::format("indexing by `{}`", index_state.name())));
-  if (impl_->simulation) impl_->simulation->index(state.name(), index_state.name());
+  impl_->tell(SimulationCall::index(state.name(), index_state.name()));
 }
 
 void Engine::end_indexing(State& state) {
   state.end_indexing();
-  if (impl_->simulation) impl_->simulation->end_indexing(state.name());
+  impl_->tell(SimulationCall::end_indexing(state.name()));
 }
 
 void Engine::begin_program_cycle(int n) {
@@ -548,8 +543,8 @@ const State* Engine::last_state(const Actuator& actuator) const {
 }
 
 std::optional<double> Engine::simulated_time_s() const {
-  if (!impl_->simulation) return std::nullopt;
-  return impl_->simulation->time_s();
+  if (const auto answer = impl_->ask(SimulationCall::time())) return answer->values[0];
+  return std::nullopt;
 }
 
 const EngineOptions& Engine::options() const { return impl_->options; }

@@ -160,6 +160,22 @@ struct Engine::Impl {
   Eigen::Isometry3d X_world_sensor(const SensorSlot& sensor, const ActuatorSlot& actuator) const;
   double now_s() const;
 
+  // ---- The simulator's side channel (simulation_control.hpp): the engine's only ways to it.
+  // Nothing on real devices (`simulation` null). A state name every move to a state carries
+  // tells the cell the rest (device.hpp, and DEFINE STATE's command 4 anchors the truth itself).
+  void tell(const SimulationCall& call) const {
+    if (simulation) simulation->call(call);
+  }
+  // The truth's answer; none on real devices.
+  std::optional<SimulationAnswer> ask(const SimulationCall& call) const {
+    if (!simulation) return std::nullopt;
+    return simulation->call(call);
+  }
+  // The true noises of a use of `sensor` with `actuator` at `state`, or (no state: an (actuator,
+  // sensor) pair, whose truth does not depend on the state asked for) at any state of the table.
+  std::optional<TrueNoise> true_noise(const State* state, const Sensor& sensor,
+                                      const ActuatorSlot& actuator) const;
+
   // ---- Learned model (engine.cpp)
   LearnedModel learned_model() const;
   void restore(const LearnedModel& model, std::string_view source);

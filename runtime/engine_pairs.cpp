@@ -12,6 +12,16 @@
 
 namespace slp {
 
+std::optional<TrueNoise> Engine::Impl::true_noise(const State* state, const Sensor& sensor,
+                                                  const ActuatorSlot& actuator) const {
+  const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
+  if (!any_state) return std::nullopt;
+  const auto answer =
+      ask(SimulationCall::true_noise(any_state->name(), sensor.name(), actuator.identity.name));
+  if (!answer) return std::nullopt;
+  return answer->true_noise();
+}
+
 const Vector6& Engine::Impl::begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
                                               const ActuatorSlot& actuator, const Eigen::Isometry3d& X_ws,
                                               const Vector6& H) {
@@ -21,15 +31,10 @@ const Vector6& Engine::Impl::begin_pair_cycle(ServoPair& pair, const State* stat
   // own values stand in.
   Vector6 u = pair.filter.system_noise();
   Vector6 v = pair.filter.measurement_noise();
-  // An (actuator, sensor) pair has no state; the truth of the sensor and actuator does not depend
-  // on which state is asked for, so any state will do.
-  const State* any_state = state ? state : (states.size() > 0 ? &*states.begin() : nullptr);
-  if (simulation && any_state) {
-    const TrueNoise truth =
-        simulation->true_noise(any_state->name(), sensor.definition->name(), actuator.identity.name);
-    u = state ? truth.system_variance : truth.actuator;
-    v = initial_measurement_noise(X_ws.linear(), truth.measurement,
-                                  sensor.is_static ? Vector6::Zero() : truth.actuator);
+  if (const auto truth = true_noise(state, *sensor.definition, actuator)) {
+    u = state ? truth->system_variance : truth->actuator;
+    v = initial_measurement_noise(X_ws.linear(), truth->measurement,
+                                  sensor.is_static ? Vector6::Zero() : truth->actuator);
   }
   return pair.filter.begin_cycle(H, u, v);
 }
@@ -106,8 +111,10 @@ void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_
   record.measurement_noise = pair.filter.measurement_noise();
   record.system_noise = pair.filter.system_noise();
   record.mean_system_error = pair.filter.mean_system_error();
-  if (simulation && pair.state) {
-    record.error = simulation->true_error(record.actuator->name(), pair.state->name());
+  if (const auto truth = pair.state
+                             ? ask(SimulationCall::true_error(record.actuator->name(), pair.state->name()))
+                             : std::nullopt) {
+    record.error = truth->six();
     if (error_reference) *record.error -= error_reference->vector();
   }
 

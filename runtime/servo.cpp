@@ -135,8 +135,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
                                  actuator.X_world_actuator.translation());
     c.touched = touched_components(c.unit);
     conditions_.push_back(c);
-    if (engine_.simulation)
-      engine_.simulation->set_point(condition.sensor->name(), c.attribute->name, condition.set_point);
+    engine_.tell(SimulationCall::set_point(condition.sensor->name(), c.attribute->name, condition.set_point));
   }
 
   const State* state_definition = state ? state->state : nullptr;
@@ -367,15 +366,10 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
                        : actuator.noise;
   Vector6 sensor_noise = sensor.noise;
   Vector6 actuator_noise = actuator.noise;
-  if (truth && engine_.simulation) {
-    const State* any_state = state ? state : (engine_.states.size() > 0 ? &*engine_.states.begin() : nullptr);
-    if (any_state) {
-      const TrueNoise t = engine_.simulation->true_noise(any_state->name(), sensor.definition->name(),
-                                                         actuator.identity.name);
-      part = state ? t.system_variance : t.actuator;
-      sensor_noise = t.measurement;
-      actuator_noise = t.actuator;
-    }
+  if (const auto t = truth ? engine_.true_noise(state, *sensor.definition, actuator) : std::nullopt) {
+    part = state ? t->system_variance : t->actuator;
+    sensor_noise = t->measurement;
+    actuator_noise = t->actuator;
   }
   // The sensor's noise along the attribute, in its own frame (as the simulator adds it), the
   // actuator's along h for a dynamic sensor (§8), and the rounding of a ranged reading to whole
@@ -415,10 +409,9 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
       c.moved_along = w.moved_along[static_cast<std::size_t>(channel)];
       // The step to this node moved the arm with its repeatability (the oracle: the true one).
       Vector6 actuator_noise = actuator.noise;
-      if (engine_.options.weighting == Weighting::oracle && engine_.simulation && state) {
-        actuator_noise =
-            engine_.simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name)
-                .actuator;
+      if (engine_.options.weighting == Weighting::oracle && state) {
+        if (const auto t = engine_.true_noise(state, *sensor.definition, actuator))
+          actuator_noise = t->actuator;
       }
       Vector6 h_squared = Vector6::Zero();
       if (c.translating) {
@@ -448,9 +441,10 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
       // pallet pitch): their squares along the channel are the level's and the drift's prior
       // variances (0 when there is none); the others estimate them.
       std::optional<double> drift_variance;
-      if (oracle && engine_.simulation && state) {
-        const TrueNoise t =
-            engine_.simulation->true_noise(state->name(), sensor.definition->name(), actuator.identity.name);
+      const auto known =
+          oracle && state ? engine_.true_noise(state, *sensor.definition, actuator) : std::nullopt;
+      if (known) {
+        const TrueNoise& t = *known;
         Vector6 along = Vector6::Zero();
         if (c.translating) {
           along.head<3>() = c.unit.head<3>();
@@ -626,10 +620,8 @@ void Engine::Impl::Servo::feed_forward(const Sensor& sensor_definition, std::siz
   StateSlot& state = engine_.state_slots[static_cast<std::size_t>(state_index)];
   const Attribute& attr = sensor_definition.attribute(attribute);
 
-  if (engine_.simulation) {
-    engine_.simulation->working_at(actuator.identity.name, state_definition.name());
-    engine_.simulation->set_point(sensor_definition.name(), attr.name, set_point);
-  }
+  engine_.tell(SimulationCall::working_at(actuator.identity.name, state_definition.name()));
+  engine_.tell(SimulationCall::set_point(sensor_definition.name(), attr.name, set_point));
   const Eigen::Isometry3d X_world_sensor = engine_.X_world_sensor(sensor, actuator);
   const int pair = engine_.make_pair(state_index, actuator_index, sensor_index, X_world_sensor);
   engine_.pairs[static_cast<std::size_t>(pair)].actuator = actuator.definition;
@@ -639,11 +631,8 @@ void Engine::Impl::Servo::feed_forward(const Sensor& sensor_definition, std::siz
     feed_forward_published(pair, actuator, state, attribute, set_point, X_world_sensor);
   }
   // Readings from here on are again of the state the actuator last reached.
-  if (engine_.simulation) {
-    engine_.simulation->working_at(actuator.identity.name, actuator.last_state
-                                                               ? std::string_view(actuator.last_state->name())
-                                                               : std::string_view());
-  }
+  engine_.tell(SimulationCall::working_at(
+      actuator.identity.name, actuator.last_state ? std::string_view(actuator.last_state->name()) : ""));
 }
 
 void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, StateSlot& state,

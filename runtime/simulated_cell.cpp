@@ -256,6 +256,11 @@ void SimulatedCell::new_cycle(std::string_view state) {
   update_truth(s);
 }
 
+void SimulatedCell::arrived(std::string_view actuator, std::string_view state) {
+  working_at(actuator, state);
+  new_cycle(state);
+}
+
 void SimulatedCell::teach(std::string_view state, const Pose& X_taught) {
   if (const auto found = state_index_.find(name_key(state)); found != state_index_.end()) {
     SimState& s = states_[static_cast<std::size_t>(found->second)];
@@ -362,7 +367,8 @@ Vector6 SimulatedCell::true_error(std::string_view actuator, std::string_view st
 TrueNoise SimulatedCell::true_noise(std::string_view state, std::string_view sensor,
                                     std::string_view actuator) const {
   const SimState& s = state_named(state);
-  return TrueNoise{s.variance, s.mean, sensor_named(sensor).noise, actuator_named(actuator).noise(), s.offset};
+  return TrueNoise{s.variance, s.mean, sensor_named(sensor).noise, actuator_named(actuator).noise(),
+                   s.offset};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -393,6 +399,97 @@ SimulatedCell::SimState& SimulatedCell::state_named(std::string_view name) {
 }
 const SimulatedCell::SimState& SimulatedCell::state_named(std::string_view name) const {
   return states_[static_cast<std::size_t>(index_of(state_index_, name, "state"))];
+}
+
+// ---------------------------------------------------------------------------------------------
+// SimulationControl: the one way in
+
+namespace {
+
+void put_six(SimulationAnswer& answer, std::size_t first, const Vector6& v) {
+  for (std::size_t i = 0; i < 6; ++i) answer.values[first + i] = v[static_cast<Eigen::Index>(i)];
+}
+
+Vector6 six_of(const SimulationCall& call, std::size_t first) {
+  Vector6 v;
+  for (std::size_t i = 0; i < 6; ++i) v[static_cast<Eigen::Index>(i)] = call.values[first + i];
+  return v;
+}
+
+}  // namespace
+
+SimulationAnswer SimulatedCell::call(const SimulationCall& call) {
+  const std::string_view a = call.names[0], b = call.names[1], c = call.names[2];
+  SimulationAnswer answer;
+  switch (call.operation) {
+    case SimulationOperation::working_at:
+      working_at(a, b);
+      return answer;
+    case SimulationOperation::set_point:
+      set_point(a, b, call.values[0]);
+      return answer;
+    case SimulationOperation::new_cycle:
+      new_cycle(a);
+      return answer;
+    case SimulationOperation::arrived:
+      arrived(a, b);
+      return answer;
+    case SimulationOperation::teach:
+      teach(a, Pose(six_of(call, 0)));
+      return answer;
+    case SimulationOperation::index:
+      index(a, b);
+      return answer;
+    case SimulationOperation::advance_working_copy:
+      advance_working_copy(a, b);
+      return answer;
+    case SimulationOperation::end_indexing:
+      end_indexing(a);
+      return answer;
+    case SimulationOperation::simulate_measurement_noise:
+      simulate_measurement_noise(a, six_of(call, 0));
+      return answer;
+    case SimulationOperation::simulate_system_noise:
+      simulate_system_noise(a, six_of(call, 0), six_of(call, 6));
+      return answer;
+    case SimulationOperation::simulate_actuator_noise:
+      simulate_actuator_noise(a, six_of(call, 0));
+      return answer;
+    case SimulationOperation::simulate_offset:
+      simulate_offset(a, six_of(call, 0));
+      return answer;
+    case SimulationOperation::simulate_failure:
+      simulate_failure(a, call.values[0] != 0.0);
+      return answer;
+    case SimulationOperation::true_location:
+      put_six(answer, 0, true_location(a).vector());
+      return answer;
+    case SimulationOperation::true_pose:
+      put_six(answer, 0, true_pose(a).vector());
+      return answer;
+    case SimulationOperation::true_error:
+      put_six(answer, 0, true_error(a, b));
+      return answer;
+    case SimulationOperation::true_noise: {
+      const TrueNoise noise = true_noise(a, b, c);
+      put_six(answer, 0, noise.system_variance);
+      put_six(answer, 6, noise.system_mean);
+      put_six(answer, 12, noise.measurement);
+      put_six(answer, 18, noise.actuator);
+      put_six(answer, 24, noise.offset);
+      return answer;
+    }
+    case SimulationOperation::time:
+      answer.values[0] = time_s();
+      return answer;
+    case SimulationOperation::wait:
+      wait(call.values[0]);
+      return answer;
+    case SimulationOperation::start:
+      break;
+  }
+  throw std::invalid_argument(fmt::format("simulated cell: operation {} ({}) is not one it carries out",
+                                          static_cast<int>(call.operation), to_string(call.operation)));
 }
 
 }  // namespace slp

@@ -40,29 +40,33 @@ class SimulatedCell final : public Devices, public SimulationControl {
   SensorReply read(const SensorRequest& request) override;
   ActuatorReply command(const ActuatorRequest& request) override;
 
-  // ---- SimulationControl (simulation_control.hpp)
-  void working_at(std::string_view actuator, std::string_view state) override;
-  void set_point(std::string_view sensor, std::string_view attribute, double value) override;
-  void new_cycle(std::string_view state) override;
-  void teach(std::string_view state, const Pose& X_taught) override;
-  void index(std::string_view state, std::string_view index_state) override;
-  void advance_working_copy(std::string_view state, std::string_view index_state) override;
-  void end_indexing(std::string_view state) override;
+  // ---- SimulationControl (simulation_control.hpp): the one way in, also a slave's (bus/slave.hpp).
+  // Carries a call out with the methods below. `start` is a slave's own and is refused here.
+  SimulationAnswer call(const SimulationCall& call) override;
 
-  void simulate_measurement_noise(std::string_view sensor, const Vector6& variance) override;
-  void simulate_system_noise(std::string_view state, const Vector6& variance, const Vector6& mean) override;
-  void simulate_actuator_noise(std::string_view actuator, const Vector6& variance) override;
-  void simulate_offset(std::string_view state, const Vector6& offset) override;
-  void simulate_failure(std::string_view sensor, bool failed) override;
+  // The calls by their types (SimulationCall says what each does).
+  void working_at(std::string_view actuator, std::string_view state);
+  void set_point(std::string_view sensor, std::string_view attribute, double value);
+  void new_cycle(std::string_view state);
+  void arrived(std::string_view actuator, std::string_view state);
+  void teach(std::string_view state, const Pose& X_taught);
+  void index(std::string_view state, std::string_view index_state);
+  void advance_working_copy(std::string_view state, std::string_view index_state);
+  void end_indexing(std::string_view state);
 
-  Pose true_location(std::string_view state) const override;
-  Pose true_pose(std::string_view actuator) const override;
-  Vector6 true_error(std::string_view actuator, std::string_view state) const override;
-  TrueNoise true_noise(std::string_view state, std::string_view sensor,
-                       std::string_view actuator) const override;
+  void simulate_measurement_noise(std::string_view sensor, const Vector6& variance);
+  void simulate_system_noise(std::string_view state, const Vector6& variance, const Vector6& mean);
+  void simulate_actuator_noise(std::string_view actuator, const Vector6& variance);
+  void simulate_offset(std::string_view state, const Vector6& offset);
+  void simulate_failure(std::string_view sensor, bool failed);
 
-  double time_s() const override { return clock_.now_s(); }
-  void wait(double seconds) override { clock_.advance(seconds); }
+  Pose true_location(std::string_view state) const;
+  Pose true_pose(std::string_view actuator) const;
+  Vector6 true_error(std::string_view actuator, std::string_view state) const;
+  TrueNoise true_noise(std::string_view state, std::string_view sensor, std::string_view actuator) const;
+
+  double time_s() const { return clock_.now_s(); }
+  void wait(double seconds) { clock_.advance(seconds); }
 
   const SimulatedClock& clock() const { return clock_; }
 

@@ -88,13 +88,12 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
         fmt::format("a straight move to `{}` needs at least 1 step, not {}", state.state->name(), steps));
   }
   State& target = *state.state;
-  if (simulation) simulation->working_at(actuator.identity.name, target.name());
   ensure_pose(actuator);
   const Pose X_start = target.current();
   const Eigen::Isometry3d X_from = actuator.X_world_actuator;
   const Eigen::Isometry3d X_to = X_start.transform();
   // The state's part is presented once for the whole line (its fresh deviation holds at every node).
-  if (simulation) simulation->new_cycle(target.name());
+  tell(SimulationCall::arrived(actuator.identity.name, target.name()));
   actuator.at_state = false;
   send_speed(actuator, actuator.preset_speed);
 

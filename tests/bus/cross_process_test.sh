@@ -36,10 +36,10 @@ case $mode in
     done
     ;;
   slave-killed)
-    # The slave ends abruptly in the middle of the first lay-up (its 58th answer is the one before a
+    # The slave ends abruptly in the middle of the first lay-up (its 53rd answer is the one before a
     # force reading: the request pattern is deterministic for the seed): a positioned device fault naming
     # the sensor and what went wrong, status 1, well within the limits (no hang).
-    start_slave --exit-after 58
+    start_slave --exit-after 53
     "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 0.5 >"$work/out" 2>&1
     status=$?
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"

@@ -1,0 +1,101 @@
+#include "bus/device_list.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <climits>
+#include <cstring>
+#include <map>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "bus/dds_entities.hpp"
+#include "bus/wire_names.hpp"
+#include "slp_devices.h"
+
+namespace slp {
+
+using namespace bus_detail;
+using AnnouncementSample = slp_msgs_msg_dds__DeviceAnnouncement_;
+
+namespace {
+
+void copy_text(char* to, std::size_t capacity, std::string_view text) {
+  const std::size_t n = std::min(text.size(), capacity - 1);
+  if (n > 0) std::memcpy(to, text.data(), n);
+  to[n] = '\0';
+}
+
+std::string text_of(const char* from, std::size_t capacity) {
+  return std::string(from, strnlen(from, capacity));
+}
+
+}  // namespace
+
+struct DeviceAnnouncer::Impl {
+  explicit Impl(const BusOptions& options) : participant(options) {}
+  Participant participant;
+};
+
+DeviceAnnouncer::DeviceAnnouncer(const BusOptions& options, const std::vector<DeviceEntry>& devices)
+    : impl_(std::make_unique<Impl>(options)) {
+  Participant& p = impl_->participant;
+  const dds_entity_t writer =
+      p.writer(p.topic(&slp_msgs_msg_dds__DeviceAnnouncement__desc, wire::devices_topic));
+  for (const DeviceEntry& device : devices) {
+    AnnouncementSample sample{};
+    sample.kind = static_cast<int>(device.kind);
+    sample.address = device.address;
+    sample.activation = device.activation;
+    copy_text(sample.name, sizeof sample.name, device.name);
+    copy_text(sample.slave, sizeof sample.slave, device.slave);
+    checked(dds_write(writer, &sample), "announce a device", options);
+  }
+}
+
+DeviceAnnouncer::~DeviceAnnouncer() = default;
+
+std::string this_slave() {
+  char host[HOST_NAME_MAX + 1] = {};
+  if (gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "?");
+  return fmt::format("{} pid {}", host, static_cast<long>(getpid()));
+}
+
+std::vector<DeviceEntry> announced_devices(const BusOptions& options, double seconds) {
+  Participant p(options);
+  const dds_entity_t reader =
+      p.reader(p.topic(&slp_msgs_msg_dds__DeviceAnnouncement__desc, wire::devices_topic));
+  std::map<std::tuple<int, int, int, std::string>, DeviceEntry> heard;
+  const auto deadline = deadline_after(seconds);
+  constexpr int batch = 16;
+  AnnouncementSample buffer[batch]{};
+  // Announcements arrive as slaves are discovered, which gives no sign of being complete: listen
+  // for the whole time.
+  while (Clock::now() < deadline) dds_sleepfor(DDS_MSECS(20));
+  // Every instance, as it stands at the end: alive ones only.
+  for (;;) {
+    void* samples[batch];
+    dds_sample_info_t infos[batch];
+    for (int i = 0; i < batch; ++i) samples[i] = &buffer[i];
+    const dds_return_t n = dds_take(reader, samples, infos, batch, batch);
+    if (n <= 0) break;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+      const AnnouncementSample& s = buffer[i];
+      if (s.kind < 1 || s.kind > 3) continue;  // not one this version knows
+      DeviceEntry entry;
+      entry.kind = static_cast<DeviceEntry::Kind>(s.kind);
+      entry.address = s.address;
+      entry.activation = s.activation;
+      entry.name = text_of(s.name, sizeof s.name);
+      entry.slave = text_of(s.slave, sizeof s.slave);
+      heard[{s.kind == 3 ? 0 : 1, s.address, s.activation, entry.slave}] = std::move(entry);
+    }
+  }
+  std::vector<DeviceEntry> devices;
+  for (auto& [key, entry] : heard) devices.push_back(std::move(entry));
+  return devices;
+}
+
+}  // namespace slp

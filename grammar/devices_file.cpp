@@ -1,0 +1,227 @@
+#include "grammar/devices_file.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <string_view>
+#include <vector>
+
+namespace slp {
+
+namespace {
+
+// A word of a line and where it is in the text.
+struct Word {
+  std::string_view text;
+  std::size_t offset = 0;
+};
+
+bool same_word(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::toupper(static_cast<unsigned char>(x)) == std::toupper(static_cast<unsigned char>(y));
+         });
+}
+
+// The words of the line from `begin` to `end` (its line break not included), up to a `#`.
+std::vector<Word> words_of(std::string_view text, std::size_t begin, std::size_t end) {
+  std::vector<Word> words;
+  std::size_t at = begin;
+  while (at < end) {
+    while (at < end && (text[at] == ' ' || text[at] == '\t' || text[at] == '\r')) ++at;
+    if (at >= end || text[at] == '#') break;
+    const std::size_t start = at;
+    while (at < end && text[at] != ' ' && text[at] != '\t' && text[at] != '\r' && text[at] != '#') ++at;
+    words.push_back({text.substr(start, at - start), start});
+  }
+  return words;
+}
+
+class Parser {
+ public:
+  explicit Parser(const SourceFile& source) : source_(source) {}
+
+  DefinitionResult<DevicesFileRecord> run() {
+    const std::string_view text = source_.text();
+    std::size_t begin = 0;
+    while (begin < text.size()) {
+      std::size_t end = text.find('\n', begin);
+      if (end == std::string_view::npos) end = text.size();
+      line(words_of(text, begin, end), end);
+      begin = end + 1;
+    }
+    DefinitionResult<DevicesFileRecord> result;
+    result.diagnostics = std::move(diagnostics_);
+    if (!has_errors(result.diagnostics)) result.record = std::move(record_);
+    return result;
+  }
+
+ private:
+  SourceRange range(const Word& word) const {
+    return source_.range(word.offset, word.offset + word.text.size());
+  }
+  void error(SourceRange where, std::string message) {
+    diagnostics_.push_back(make_error(where, std::move(message)));
+  }
+  // The value after `setting` (words[at]), or an error at the line's end when there is none.
+  const Word* value(const std::vector<Word>& words, std::size_t at, std::string_view setting,
+                    std::string_view takes, std::size_t line_end) {
+    if (at < words.size()) return &words[at];
+    error(source_.range(line_end, line_end), fmt::format("{} needs {}", setting, takes));
+    return nullptr;
+  }
+  // Words after a complete setting are an error.
+  bool ends(const std::vector<Word>& words, std::size_t at, std::string_view setting) {
+    if (at >= words.size()) return true;
+    error(range(words[at]), fmt::format("`{}` after {}: one setting a line", words[at].text, setting));
+    return false;
+  }
+  // A setting given twice: the second is the error, the first a note.
+  template <class T>
+  bool first_time(std::optional<T>& field, std::optional<SourceRange>& first, const Word& keyword,
+                  std::string_view setting) {
+    if (!field) {
+      first = range(keyword);
+      return true;
+    }
+    Diagnostic d = make_error(range(keyword), fmt::format("{} is set twice", setting));
+    d.notes.push_back(make_note(*first, "first set here"));
+    diagnostics_.push_back(std::move(d));
+    return false;
+  }
+
+  void line(const std::vector<Word>& words, std::size_t line_end) {
+    if (words.empty()) return;
+    const Word& keyword = words[0];
+    if (same_word(keyword.text, "DOMAIN")) return domain(words, line_end);
+    if (same_word(keyword.text, "PARTITION")) return partition(words, line_end);
+    if (same_word(keyword.text, "NETWORK")) return network(words, line_end);
+    if (same_word(keyword.text, "TIME")) return time_limit(words, line_end);
+    std::string hint;
+    for (const std::string_view known : {"DOMAIN", "PARTITION", "NETWORK", "TIME"}) {
+      // A likely misspelling: same first letter and length within two.
+      if (!keyword.text.empty() && std::toupper(static_cast<unsigned char>(keyword.text[0])) == known[0] &&
+          keyword.text.size() + 2 >= known.size() && keyword.text.size() <= known.size() + 2 &&
+          keyword.text.size() <= 12) {
+        hint = fmt::format(" (did you mean `{}`?)", known == "TIME" ? "TIME LIMIT" : known);
+        break;
+      }
+    }
+    error(range(keyword), fmt::format("unknown setting `{}`{}; a devices file sets DOMAIN, PARTITION, "
+                                      "NETWORK and TIME LIMIT",
+                                      keyword.text, hint));
+  }
+
+  void domain(const std::vector<Word>& words, std::size_t line_end) {
+    const Word* v = value(words, 1, "DOMAIN", "a whole number from 0 to 232", line_end);
+    if (!v) return;
+    std::uint32_t n = 0;
+    const char* end = v->text.data() + v->text.size();
+    const auto [stop, failed] = std::from_chars(v->text.data(), end, n);
+    if (failed != std::errc() || stop != end || n > max_domain) {
+      error(range(*v),
+            fmt::format("DOMAIN takes a whole number from 0 to {}, not `{}`", max_domain, v->text));
+      return;
+    }
+    if (!ends(words, 2, "DOMAIN")) return;
+    if (first_time(record_.domain, domain_at_, words[0], "DOMAIN")) record_.domain = n;
+  }
+
+  void partition(const std::vector<Word>& words, std::size_t line_end) {
+    const Word* v = value(words, 1, "PARTITION", "a name", line_end);
+    if (!v) return;
+    const bool fits =
+        !v->text.empty() && v->text.size() <= max_partition_length &&
+        std::all_of(v->text.begin(), v->text.end(), [](char c) {
+          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+        });
+    if (!fits) {
+      error(range(*v), fmt::format("PARTITION takes a name of at most {} letters, digits, `_`, `-` and `.`, "
+                                   "not `{}`",
+                                   max_partition_length, v->text));
+      return;
+    }
+    if (!ends(words, 2, "PARTITION")) return;
+    if (first_time(record_.partition, partition_at_, words[0], "PARTITION"))
+      record_.partition = std::string(v->text);
+  }
+
+  void network(const std::vector<Word>& words, std::size_t line_end) {
+    const Word* v = value(words, 1, "NETWORK", "LOOPBACK or CONFIGURED", line_end);
+    if (!v) return;
+    bool loopback = true;
+    if (same_word(v->text, "LOOPBACK")) {
+      loopback = true;
+    } else if (same_word(v->text, "CONFIGURED")) {
+      loopback = false;
+    } else {
+      error(range(*v), fmt::format("NETWORK takes LOOPBACK (127.0.0.1 only) or CONFIGURED (Cyclone DDS's own "
+                                   "configuration), not `{}`",
+                                   v->text));
+      return;
+    }
+    if (!ends(words, 2, "NETWORK")) return;
+    if (first_time(record_.loopback, network_at_, words[0], "NETWORK")) record_.loopback = loopback;
+  }
+
+  void time_limit(const std::vector<Word>& words, std::size_t line_end) {
+    if (words.size() < 2 || !same_word(words[1].text, "LIMIT")) {
+      if (words.size() < 2) {
+        error(source_.range(line_end, line_end),
+              "TIME needs LIMIT and a command class: TIME LIMIT READING 2");
+      } else {
+        error(range(words[1]), fmt::format("TIME LIMIT, not TIME `{}`", words[1].text));
+      }
+      return;
+    }
+    const Word* kind = value(words, 2, "TIME LIMIT", "a command class: READING, COMMAND or MOTION", line_end);
+    if (!kind) return;
+    std::optional<double>* field = nullptr;
+    std::optional<SourceRange>* first = nullptr;
+    std::string setting;
+    if (same_word(kind->text, "READING")) {
+      field = &record_.reading_s, first = &reading_at_, setting = "TIME LIMIT READING";
+    } else if (same_word(kind->text, "COMMAND")) {
+      field = &record_.command_s, first = &command_at_, setting = "TIME LIMIT COMMAND";
+    } else if (same_word(kind->text, "MOTION")) {
+      field = &record_.motion_s, first = &motion_at_, setting = "TIME LIMIT MOTION";
+    } else {
+      error(range(*kind), fmt::format("TIME LIMIT is for READING, COMMAND or MOTION, not `{}`", kind->text));
+      return;
+    }
+    const Word* v = value(words, 3, setting, "seconds", line_end);
+    if (!v) return;
+    double seconds = 0.0;
+    const char* end = v->text.data() + v->text.size();
+    const auto [stop, failed] = std::from_chars(v->text.data(), end, seconds);
+    if (failed != std::errc() || stop != end || !(seconds > 0.0 && seconds <= max_time_limit_s)) {
+      error(range(*v), fmt::format("{} takes seconds above 0 and at most {}, not `{}`", setting,
+                                   max_time_limit_s, v->text));
+      return;
+    }
+    std::size_t next = 4;
+    if (next < words.size() &&
+        (same_word(words[next].text, "SECONDS") || same_word(words[next].text, "SECOND")))
+      ++next;
+    if (!ends(words, next, setting)) return;
+    Word keyword = words[0];
+    keyword.text = std::string_view(
+        words[0].text.data(),
+        static_cast<std::size_t>(kind->text.data() + kind->text.size() - words[0].text.data()));
+    if (first_time(*field, *first, keyword, setting)) *field = seconds;
+  }
+
+  const SourceFile& source_;
+  DevicesFileRecord record_;
+  std::vector<Diagnostic> diagnostics_;
+  std::optional<SourceRange> domain_at_, partition_at_, network_at_, reading_at_, command_at_, motion_at_;
+};
+
+}  // namespace
+
+DefinitionResult<DevicesFileRecord> parse_devices_file(const SourceFile& source) {
+  return Parser(source).run();
+}
+
+}  // namespace slp

@@ -1,0 +1,107 @@
+#include "interpreter/bus_arguments.hpp"
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <ostream>
+
+#include "grammar/devices_file.hpp"
+#include "interpreter/diagnostic_output.hpp"
+#include "interpreter/file_io.hpp"
+
+namespace slp {
+
+namespace {
+
+// The shortest limit bounds how long a lost slave is waited for (TimeLimits::lost_s).
+void bound_lost(TimeLimits& limits) {
+  limits.lost_s = std::min({TimeLimits{}.lost_s, limits.reading_s, limits.command_s, limits.motion_s});
+}
+
+}  // namespace
+
+void add_bus_options(CLI::App& command, BusArguments& arguments) {
+  command.add_option("--devices-file", arguments.devices_file,
+                     "With the bus: a devices file (domain, partition, network, time limits per command "
+                     "class); the options below override it");
+  command.add_option("--domain", arguments.domain, "With the bus: the DDS domain, 0 to 232 (default 0)");
+  command.add_option("--partition", arguments.partition,
+                     "With the bus: the cell's DDS partition (default `cell`)");
+  command.add_option("--time-limit", arguments.time_limit,
+                     "With the bus: seconds a reading or command may take to be answered (default 2; a "
+                     "motion 5 times as long)");
+  command.add_flag(
+      "--network", arguments.network,
+      "With the bus: Cyclone DDS's own configuration ($CYCLONEDDS_URI) instead of loopback only");
+}
+
+BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& bus, std::string& error,
+                                    std::ostream& err) {
+  if (!arguments.devices_file.empty()) {
+    const FileText file = read_file_text(arguments.devices_file);
+    SourceMap sources;
+    if (!file.text) {
+      print_diagnostics({make_error(SourceRange{FileName(arguments.devices_file), {}, {}},
+                                    fmt::format("cannot read the devices file: {}", file.error))},
+                        sources, err);
+      return BusArgumentsRead::unreadable;
+    }
+    const SourceFile& source = sources.add(arguments.devices_file, *file.text);
+    const DefinitionResult<DevicesFileRecord> parsed = parse_devices_file(source);
+    print_diagnostics(parsed.diagnostics, sources, err);
+    if (!parsed.record) return BusArgumentsRead::file_errors;
+    const DevicesFileRecord& r = *parsed.record;
+    if (r.domain) bus.domain = *r.domain;
+    if (r.partition) bus.partition = *r.partition;
+    if (r.loopback) bus.loopback = *r.loopback;
+    if (r.reading_s) bus.limits.reading_s = *r.reading_s;
+    if (r.command_s) bus.limits.command_s = *r.command_s;
+    if (r.motion_s) bus.limits.motion_s = *r.motion_s;
+    bound_lost(bus.limits);
+  }
+  if (!arguments.domain.empty()) {
+    std::uint32_t domain = 0;
+    const char* end = arguments.domain.data() + arguments.domain.size();
+    const auto [stop, failed] = std::from_chars(arguments.domain.data(), end, domain);
+    if (failed != std::errc() || stop != end || domain > max_domain) {
+      error =
+          fmt::format("--domain takes a whole number from 0 to {}, not `{}`", max_domain, arguments.domain);
+      return BusArgumentsRead::usage_error;
+    }
+    bus.domain = domain;
+  }
+  if (!arguments.partition.empty()) bus.partition = arguments.partition;
+  if (arguments.network) bus.loopback = false;
+  if (!arguments.time_limit.empty()) {
+    double seconds = 0.0;
+    const char* end = arguments.time_limit.data() + arguments.time_limit.size();
+    const auto [stop, failed] = std::from_chars(arguments.time_limit.data(), end, seconds);
+    if (failed != std::errc() || stop != end || !(seconds > 0.0 && seconds <= max_time_limit_s)) {
+      error =
+          fmt::format("--time-limit takes seconds above 0 and at most 3600, not `{}`", arguments.time_limit);
+      return BusArgumentsRead::usage_error;
+    }
+    bus.limits.reading_s = seconds;
+    bus.limits.command_s = seconds;
+    bus.limits.motion_s = 5 * seconds;
+    bound_lost(bus.limits);
+  }
+  return BusArgumentsRead::ok;
+}
+
+int bus_arguments_status(BusArgumentsRead read) {
+  switch (read) {
+    case BusArgumentsRead::ok:
+      return 0;
+    case BusArgumentsRead::file_errors:
+      return 1;
+    case BusArgumentsRead::usage_error:
+    case BusArgumentsRead::unreadable:
+      return 2;
+  }
+  return 2;
+}
+
+}  // namespace slp

@@ -1,0 +1,45 @@
+#pragma once
+// The bus options of `slp run --devices dds`, `slp repl --devices dds`, `slp devices` and `slp
+// slave` (docs/devices.md): a devices file (grammar/devices_file.hpp) and the options that override
+// it, read as text and checked here so that a wrong one is told in slp's words.
+
+#include <iosfwd>
+#include <string>
+
+#include "bus/bus_options.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace slp {
+
+struct BusArguments {
+  std::string domain;
+  std::string partition;
+  std::string time_limit;
+  std::string devices_file;
+  bool network = false;
+};
+
+// Adds --devices-file, --domain, --partition, --time-limit and --network to `command`.
+void add_bus_options(CLI::App& command, BusArguments& arguments);
+
+// What reading the options gave.
+enum class BusArgumentsRead {
+  ok,
+  usage_error,  // `error` says which option takes what
+  file_errors,  // the devices file has errors, printed on `err` (status 1)
+  unreadable,   // the devices file cannot be read, printed on `err` (status 2)
+};
+
+// The bus as the devices file and then the options (which win) say, into `bus` (whose values are
+// the defaults before). `--time-limit S` sets every class: a reading and a non-motion command S, a
+// motion 5 S.
+BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& bus, std::string& error,
+                                    std::ostream& err);
+
+// The status a command returns for what read_bus_arguments gave (ok: 0).
+int bus_arguments_status(BusArgumentsRead read);
+
+}  // namespace slp

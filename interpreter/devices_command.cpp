@@ -1,0 +1,97 @@
+#include "interpreter/devices_command.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <exception>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "bus/dds_cell.hpp"
+#include "bus/device_list.hpp"
+
+namespace slp {
+
+namespace {
+
+std::string kind_name(DeviceEntry::Kind kind) {
+  switch (kind) {
+    case DeviceEntry::Kind::sensor:
+      return "sensor";
+    case DeviceEntry::Kind::actuator:
+      return "actuator";
+    case DeviceEntry::Kind::simulated_cell:
+      return "simulated cell";
+  }
+  return "device";
+}
+
+std::string address_of(const DeviceEntry& device) {
+  if (device.kind == DeviceEntry::Kind::simulated_cell) return "-";
+  if (device.kind == DeviceEntry::Kind::sensor)
+    return fmt::format("{}/{}", device.address, device.activation);
+  return std::to_string(device.address);
+}
+
+// Asks the device once, in a way that changes nothing a run could see: an actuator reports its
+// pose (7), a simulated cell waits 0 s. A sensor is not read (a reading is a measurement, and on a
+// simulated cell it draws from the run's random numbers).
+std::string ask(DdsCell& bus, const DeviceEntry& device) {
+  switch (device.kind) {
+    case DeviceEntry::Kind::actuator: {
+      const ActuatorReply reply = bus.command(ActuatorRequest::report_pose(device.address));
+      if (reply.code == device_code::no_reply) return "no reply";
+      if (reply.code != device_success)
+        return fmt::format("answers {} ({})", reply.code, describe_device_code(reply.code));
+      return "answers";
+    }
+    case DeviceEntry::Kind::simulated_cell:
+      try {
+        bus.call(SimulationCall::wait(0.0));
+        return "answers";
+      } catch (const std::exception&) {
+        return "no reply";
+      }
+    case DeviceEntry::Kind::sensor:
+      break;
+  }
+  return "announced";
+}
+
+}  // namespace
+
+int run_devices(const BusOptions& bus, std::ostream& out, std::ostream& err) {
+  const double listen_s = bus.limits.command_s;
+  std::vector<DeviceEntry> devices;
+  try {
+    devices = announced_devices(bus, listen_s);
+  } catch (const std::exception& e) {
+    err << fmt::format("slp devices: {}\n", e.what());
+    return 1;
+  }
+  const std::string where = fmt::format("domain {}, partition `{}`{}", bus.domain, bus.partition,
+                                        bus.loopback ? " (loopback)" : "");
+  if (devices.empty()) {
+    err << fmt::format("slp devices: nothing answers on {} within {} s\n", where, listen_s);
+    return 1;
+  }
+  out << fmt::format("devices on {}, heard within {} s:\n", where, listen_s);
+  std::size_t name_width = 4;
+  for (const DeviceEntry& device : devices) name_width = std::max(name_width, device.name.size());
+  out << fmt::format("{:<15} {:<8} {:<{}} {:<10} {}\n", "kind", "address", "name", name_width, "reply",
+                     "served by");
+  try {
+    DdsCell cell(bus);
+    for (const DeviceEntry& device : devices) {
+      out << fmt::format("{:<15} {:<8} {:<{}} {:<10} {}\n", kind_name(device.kind), address_of(device),
+                         device.name, name_width, ask(cell, device), device.slave);
+    }
+  } catch (const std::exception& e) {
+    err << fmt::format("slp devices: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace slp
