@@ -38,6 +38,25 @@ std::vector<Word> words_of(std::string_view text, std::size_t begin, std::size_t
   return words;
 }
 
+// The edit distance, ignoring case, of a word and a keyword; words longer than any keyword by more
+// than two count as far (so a hostile megabyte word costs nothing).
+std::size_t distance(std::string_view word, std::string_view keyword) {
+  if (word.size() > keyword.size() + 2) return keyword.size() + 3;
+  std::vector<std::size_t> row(keyword.size() + 1);
+  for (std::size_t j = 0; j <= keyword.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= word.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= keyword.size(); ++j) {
+      const std::size_t above = row[j];
+      const bool same = std::toupper(static_cast<unsigned char>(word[i - 1])) == keyword[j - 1];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[keyword.size()];
+}
+
 class Parser {
  public:
   explicit Parser(const SourceFile& source) : source_(source) {}
@@ -99,13 +118,11 @@ class Parser {
     if (same_word(keyword.text, "NETWORK")) return network(words, line_end);
     if (same_word(keyword.text, "TIME")) return time_limit(words, line_end);
     std::string hint;
+    std::size_t best = keyword.text.size() <= 4 ? 2 : 3;  // at most 1 edit for short words, 2 otherwise
     for (const std::string_view known : {"DOMAIN", "PARTITION", "NETWORK", "TIME"}) {
-      // A likely misspelling: same first letter and length within two.
-      if (!keyword.text.empty() && std::toupper(static_cast<unsigned char>(keyword.text[0])) == known[0] &&
-          keyword.text.size() + 2 >= known.size() && keyword.text.size() <= known.size() + 2 &&
-          keyword.text.size() <= 12) {
+      if (const std::size_t d = distance(keyword.text, known); d < best) {
+        best = d;
         hint = fmt::format(" (did you mean `{}`?)", known == "TIME" ? "TIME LIMIT" : known);
-        break;
       }
     }
     error(range(keyword), fmt::format("unknown setting `{}`{}; a devices file sets DOMAIN, PARTITION, "

@@ -66,6 +66,7 @@ RunOptions session_options(const RunOptions& given) {
   options.iteration_limit = given.iteration_limit;
   options.weighting = given.weighting;
   options.verbose = given.verbose;
+  options.bus = given.bus;  // --devices dds (docs/devices.md)
   options.work_limit = given.work_limit;
   options.report = false;
   options.print_digits = 6;
@@ -473,7 +474,7 @@ int read_to_end(ReplSession& session, std::istream& in) {
 
 namespace {
 
-int read_terminal(ReplSession& session, const SignalStop& stop) {
+int read_terminal(ReplSession& session, const SignalStop& stop, const std::string& cell) {
   const char* const slp_history = std::getenv("SLP_HISTORY");
   const char* const xdg_state_home = std::getenv("XDG_STATE_HOME");
   std::optional<std::filesystem::path> history =
@@ -490,8 +491,7 @@ int read_terminal(ReplSession& session, const SignalStop& stop) {
                     [&session](std::string_view before, std::string_view word, std::string_view after) {
                       return complete_line(before, word, session.names(), after);
                     });
-  std::cout << fmt::format("SLP {} on the simulated cell. :help lists the commands; :quit or Ctrl-D ends.\n",
-                           version);
+  std::cout << fmt::format("SLP {} on {}. :help lists the commands; :quit or Ctrl-D ends.\n", version, cell);
   while (!session.quit_requested()) {
     std::cout.flush();
     std::cerr.flush();
@@ -534,7 +534,10 @@ int run_repl(const RunOptions& options) {
   // handlers, while it reads a line, restore the terminal and pass the signal on to these.
   SignalStop stop;
   session.use_stop(&stop);
-  return terminal ? read_terminal(session, stop) : read_to_end(session, std::cin);
+  const std::string cell = options.bus ? fmt::format("the bus (domain {}, partition `{}`)",
+                                                     options.bus->domain, options.bus->partition)
+                                       : "the simulated cell";
+  return terminal ? read_terminal(session, stop, cell) : read_to_end(session, std::cin);
 }
 
 }  // namespace slp

@@ -5,7 +5,7 @@ include(Catch)
 set(slp_test_libraries_grammar slp_grammar taocpp::pegtl)  # the grammar test runs PEGTL's analyze()
 set(slp_test_libraries_runtime slp_runtime)
 set(slp_test_libraries_interpreter slp_interp)
-set(slp_test_libraries_bus slp_bus slp_msgs CycloneDDS::ddsc)  # wire_names_test reads the generated types
+set(slp_test_libraries_bus slp_bus slp_msgs slp_devices CycloneDDS::ddsc)  # the wire tests read the generated types
 foreach(folder grammar runtime interpreter bus)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(test_sources)
@@ -47,6 +47,16 @@ foreach(mode same-output slave-killed no-slave)
   add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain})
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)
+  math(EXPR bus_domain "${bus_domain} + 1")
+endforeach()
+
+# What answers on the bus, the devices file, the REPL across processes (tests/bus/devices_test.sh):
+# domains 150-159, each test its own, its own slaves started and ended.
+set(bus_domain 150)
+foreach(mode listing nothing devices-file partitions repl)
+  add_test(NAME bus/devices-${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/devices_test.sh ${mode}
+    $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain})
+  set_tests_properties(bus/devices-${mode} PROPERTIES TIMEOUT 300)
   math(EXPR bus_domain "${bus_domain} + 1")
 endforeach()
 
