@@ -93,7 +93,7 @@ END
       "$slp" devices --domain "$domain" --partition "cell-$cell" --time-limit 1 >"$work/$cell.out" 2>&1 \
         || fail "cell $cell: $(cat "$work/$cell.out")"
       [ "$(grep -c "^simulated cell " "$work/$cell.out")" -eq 1 ] || fail "cell $cell: $(cat "$work/$cell.out")"
-      [ "$(grep -c "^actuator +80 " "$work/$cell.out")" -eq 1 ] || fail "cell $cell: $(cat "$work/$cell.out")"
+      [ "$(grep -cE "^actuator +80 " "$work/$cell.out")" -eq 1 ] || fail "cell $cell: $(cat "$work/$cell.out")"
     done
     pid_a=$(sed -n 's/^simulated cell .* pid \([0-9]*\)$/\1/p' "$work/a.out")
     pid_b=$(sed -n 's/^simulated cell .* pid \([0-9]*\)$/\1/p' "$work/b.out")
