@@ -6,3 +6,12 @@ file(GLOB slp_bus_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(slp_bus STATIC ${slp_bus_sources})
 target_include_directories(slp_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slp_bus PUBLIC slp_runtime PRIVATE slp_msgs CycloneDDS::ddsc fmt::fmt)
+
+# DDS Security's plug-ins (docs/devices.md, "A secured cell"): Debian ships them in a folder of
+# their own beside libddsc, which Cyclone is given by full path.
+find_path(slp_dds_security_dir libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} PATH_SUFFIXES libddsc0debian NO_DEFAULT_PATH)
+if(NOT slp_dds_security_dir)
+  set(slp_dds_security_dir /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian)
+endif()
+target_compile_definitions(slp_bus PRIVATE SLP_DDS_SECURITY_DIR="${slp_dds_security_dir}")

@@ -16,6 +16,8 @@ struct TimeLimits {
   // After a request got no reply, the slave is taken as lost: requests wait this long until one is
   // answered again, so that halting every actuator after the fault does not take a full limit each.
   double lost_s = 0.2;
+  // A streamed sensor's latest sample older than this is refused (devices.md, "Streamed sensors").
+  double max_age_s = 0.1;
 };
 
 struct BusOptions {
@@ -24,6 +26,12 @@ struct BusOptions {
   // true: Cyclone DDS bound to 127.0.0.1 with multicast off (loopback_configuration()), nothing
   // leaves the machine. false: Cyclone's own configuration, from $CYCLONEDDS_URI or its defaults.
   bool loopback = true;
+  // The lease of automatic liveliness every writer offers: a slave that shows no sign of life for
+  // this long is lost (a fault at once, without waiting for a time limit). Shorter than the limits.
+  double lease_s = 1.0;
+  // DDS Security: a folder made by tools/make-secure-cell for this participant (its identity
+  // certificate and key, the CA, signed governance and permissions). Empty: no security.
+  std::string security;
   TimeLimits limits;
 };
 

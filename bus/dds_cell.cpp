@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -21,6 +23,7 @@ using SensorRequestSample = slp_msgs_msg_dds__SensorRequest_;
 using SensorReplySample = slp_msgs_msg_dds__SensorReply_;
 using CommandSample = slp_msgs_msg_dds__ActuatorCommand_;
 using AckSample = slp_msgs_msg_dds__ActuatorAck_;
+using StreamSample = slp_msgs_msg_dds__SensorSample_;
 using SimulationRequestSample = slp_msgs_msg_dds__SimulationRequest_;
 using SimulationReplySample = slp_msgs_msg_dds__SimulationReply_;
 
@@ -58,6 +61,42 @@ Vector6 six_from(const double* from) {
   Vector6 v;
   for (int i = 0; i < 6; ++i) v[i] = from[i];
   return v;
+}
+
+// A code a slave may send: 1–255 (a byte, as on a serial bus). Anything else is a malformed sample.
+bool code_on_the_wire(int code) { return code >= 1 && code <= 255; }
+
+bool all_finite(const double* values, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(values[i])) return false;
+  }
+  return true;
+}
+
+// A reading's reply (or a streamed sample) checked as the bus carries it: 99 when well-formed,
+// else the bus fault (device_code::too_many_values, ...). Whether the count matches the sensor's
+// definition is the engine's check, as in process.
+template <class Sample>
+int reading_fault(const Sample& sample) {
+  if (!code_on_the_wire(sample.terminator)) return device_code::code_out_of_range;
+  if (sample.count > max_sensor_attributes) return device_code::too_many_values;
+  if (sample.terminator == device_success && !all_finite(sample.values, sample.count))
+    return device_code::value_not_finite;
+  return device_success;
+}
+
+template <class Sample>
+SensorReply reply_from(const Sample& sample) {
+  SensorReply reply;
+  const int fault = reading_fault(sample);
+  if (fault != device_success) {
+    reply.terminator = fault;
+    return reply;
+  }
+  reply.count = sample.count;
+  for (std::size_t i = 0; i < reply.count; ++i) reply.values[i] = sample.values[i];
+  reply.terminator = sample.terminator;
+  return reply;
 }
 
 const char* operation_name(SimulationOperation operation) {
@@ -116,29 +155,83 @@ struct DdsCell::Impl {
         simulation(participant, &slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic,
                    &slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic),
         matcher(random_start()),
-        client(random_start()) {}
+        client(random_start()) {
+    stream_reader = participant.reader(
+        participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
+  }
 
   const TimeLimits& limits() const { return participant.options().limits; }
   // A lost slave (the last request went unanswered) gets the short limit until it answers again.
   double limit(double normal) const { return lost ? std::min(normal, limits().lost_s) : normal; }
 
-  // One round trip on `channel`: false when no slave is connected or no matching reply came by
-  // the limit (the slave is then taken as lost).
+  // One round trip on `channel`: device_success, or the bus fault that ended it. A slave whose
+  // writers lost liveliness (its lease ran out while the engine was busy elsewhere, or during the
+  // wait) is a fault at once; no slave connected or no matching reply by the limit is no_reply,
+  // or wrong_seq when only replies with a number never sent came. After a fault the slave is taken
+  // as lost until it answers again.
   template <class Request, class Reply>
-  bool round_trip(Channel<Request, Reply>& channel, Request& request, int address, double limit_s,
-                  Reply& reply) {
+  int round_trip(Channel<Request, Reply>& channel, Request& request, int address, double limit_s,
+                 Reply& reply) {
+    if (channel.ever_connected() && !channel.alive()) return fail(channel, device_code::slave_lost);
     const auto deadline = deadline_after(limit(limit_s));
     const std::uint32_t seq = matcher.send(address);
+    const std::uint64_t out_of_step = matcher.out_of_step();
     request.seq = seq;
-    if (!channel.connected(deadline) || !channel.write(request) ||
-        !channel.await(deadline, reply, [&](const Reply& r) { return matcher.accept(r.address, r.seq); })) {
-      matcher.give_up();
-      channel.disconnect();
-      lost = true;
-      return false;
+    if (!channel.connected(deadline) || !channel.write(request)) {
+      return fail(channel, channel.ever_connected() && !channel.alive() ? device_code::slave_lost
+                                                                        : device_code::no_reply);
     }
-    lost = false;
-    return true;
+    switch (channel.await(deadline, reply, [&](const Reply& r) { return matcher.accept(r.address, r.seq); })) {
+      case Outcome::answered:
+        lost = false;
+        return device_success;
+      case Outcome::lost:
+        return fail(channel, device_code::slave_lost);
+      case Outcome::timed_out:
+        break;
+    }
+    return fail(channel, matcher.out_of_step() > out_of_step ? device_code::wrong_seq : device_code::no_reply);
+  }
+
+  template <class Channel>
+  int fail(Channel& channel, int code) {
+    matcher.give_up();
+    channel.disconnect();
+    lost = true;
+    return code;
+  }
+
+  // The latest streamed sample of the sensor at `address` and `activation`, if its slave streams
+  // it: every sample that arrived is taken into `streams`, the newest per sensor kept.
+  struct Streamed {
+    int address = -1;
+    int activation = 0;
+    StreamSample sample{};
+  };
+  const Streamed* latest_stream(int address, int activation) {
+    for (;;) {
+      void* samples[stream_batch];
+      dds_sample_info_t infos[stream_batch];
+      for (int i = 0; i < stream_batch; ++i) samples[i] = &stream_buffer[i];
+      const dds_return_t n = dds_take(stream_reader, samples, infos, stream_batch, stream_batch);
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data) keep(stream_buffer[i]);
+      }
+      if (n < stream_batch) break;
+    }
+    for (std::size_t i = 0; i < stream_count; ++i) {
+      if (streams[i].address == address && streams[i].activation == activation) return &streams[i];
+    }
+    return nullptr;
+  }
+  void keep(const StreamSample& sample) {
+    for (std::size_t i = 0; i < stream_count; ++i) {
+      if (streams[i].address == sample.address && streams[i].activation == sample.activation) {
+        if (sample.stamp >= streams[i].sample.stamp) streams[i].sample = sample;
+        return;
+      }
+    }
+    if (stream_count < streams.size()) streams[stream_count++] = Streamed{sample.address, sample.activation, sample};
   }
 
   // One call of the side channel; throws when the slave refuses it or does not answer.
@@ -161,13 +254,25 @@ struct DdsCell::Impl {
         deadline_after(simulation_lost ? std::min(limits().command_s, limits().lost_s) : limits().command_s);
     const std::uint32_t seq = ++simulation_seq;
     request.seq = seq;
-    const bool answered = simulation.connected(deadline) && simulation.write(request) &&
-                          simulation.await(deadline, reply, [&](const SimulationReplySample& r) {
-                            if (r.client == client && r.seq == seq) return true;
-                            ++dropped_simulation;
-                            return false;
-                          });
-    if (!answered) {
+    const bool gone = simulation.ever_connected() && !simulation.alive();
+    const Outcome outcome =
+        gone ? Outcome::lost
+        : !simulation.connected(deadline) || !simulation.write(request)
+            ? Outcome::timed_out
+            : simulation.await(deadline, reply, [&](const SimulationReplySample& r) {
+                if (r.client == client && r.seq == seq) return true;
+                ++dropped_simulation;
+                return false;
+              });
+    if (outcome == Outcome::lost) {
+      simulation.disconnect();
+      simulation_lost = true;
+      throw std::runtime_error(fmt::format(
+          "the simulated cell lost liveliness before answering `{}`: its slave on domain {}, partition `{}` "
+          "showed no sign of life within its lease",
+          operation_name(operation), participant.options().domain, participant.options().partition));
+    }
+    if (outcome != Outcome::answered) {
       simulation.disconnect();
       simulation_lost = true;
       throw std::runtime_error(fmt::format(
@@ -185,6 +290,11 @@ struct DdsCell::Impl {
   Channel<SensorRequestSample, SensorReplySample> sensors;
   Channel<CommandSample, AckSample> actuators;
   Channel<SimulationRequestSample, SimulationReplySample> simulation;
+  dds_entity_t stream_reader = 0;
+  static constexpr int stream_batch = 8;
+  StreamSample stream_buffer[stream_batch]{};
+  std::array<Streamed, 32> streams{};  // the streamed sensors seen so far, at most 32
+  std::size_t stream_count = 0;
   ReplyMatcher matcher;
   std::uint32_t client;
   std::uint32_t simulation_seq = 0;
@@ -199,20 +309,28 @@ DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(optio
 DdsCell::~DdsCell() = default;
 
 SensorReply DdsCell::read(const SensorRequest& request) {
+  // A streamed sensor: its latest sample, when young enough (devices.md, "Streamed sensors").
+  if (const Impl::Streamed* streamed = impl_->latest_stream(request.address, request.activation)) {
+    const double age_s = static_cast<double>(dds_time() - streamed->sample.stamp) * 1e-9;
+    if (!(age_s <= impl_->limits().max_age_s)) {
+      SensorReply reply;
+      reply.terminator = device_code::stale_sample;
+      return reply;
+    }
+    return reply_from(streamed->sample);
+  }
   SensorRequestSample sample{};
   sample.address = request.address;
   sample.activation = request.activation;
   SensorReplySample answer{};
-  SensorReply reply;
-  if (!impl_->round_trip(impl_->sensors, sample, request.address, impl_->limits().reading_s, answer)) {
-    reply.terminator = device_code::no_reply;
+  if (const int fault =
+          impl_->round_trip(impl_->sensors, sample, request.address, impl_->limits().reading_s, answer);
+      fault != device_success) {
+    SensorReply reply;
+    reply.terminator = fault;
     return reply;
   }
-  reply.count = answer.count;
-  const std::size_t n = std::min<std::size_t>(answer.count, max_sensor_attributes);
-  for (std::size_t i = 0; i < n; ++i) reply.values[i] = answer.values[i];
-  reply.terminator = answer.terminator;
-  return reply;
+  return reply_from(answer);
 }
 
 ActuatorReply DdsCell::command(const ActuatorRequest& request) {
@@ -230,13 +348,20 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   copy_name(sample.state, sizeof sample.state, request.state);
   AckSample answer{};
   const TimeLimits& limits = impl_->limits();
-  if (!impl_->round_trip(impl_->actuators, sample, request.address,
-                         is_motion(request.command) ? limits.motion_s : limits.command_s, answer)) {
-    reply.code = device_code::no_reply;
+  if (const int fault = impl_->round_trip(impl_->actuators, sample, request.address,
+                                          is_motion(request.command) ? limits.motion_s : limits.command_s, answer);
+      fault != device_success) {
+    reply.code = fault;
     return reply;
   }
-  reply.code = answer.code;
-  reply.pose = Pose(six_from(answer.pose));
+  if (!code_on_the_wire(answer.code)) {
+    reply.code = device_code::code_out_of_range;
+  } else if (!all_finite(answer.pose, 6)) {
+    reply.code = device_code::value_not_finite;
+  } else {
+    reply.code = answer.code;
+    reply.pose = Pose(six_from(answer.pose));
+  }
   return reply;
 }
 

@@ -44,6 +44,10 @@ class Entity {
 // for a negative return code, else returns it.
 dds_entity_t checked(dds_entity_t result, const char* what, const BusOptions& options);
 
+// The Cyclone DDS configuration of the participant's domain: the loopback configuration or
+// $CYCLONEDDS_URI, with DDS Security's section when `options.security` names a folder.
+std::string domain_configuration(const BusOptions& options);
+
 // A participant of `options.domain` (its domain made with the loopback configuration when asked),
 // with one publisher and one subscriber in `options.partition`.
 class Participant {
@@ -57,8 +61,10 @@ class Participant {
   dds_entity_t participant() const { return participant_.get(); }
   // A topic of the slave protocol: reliable, keep-last per key, automatic liveliness.
   dds_entity_t topic(const dds_topic_descriptor_t* type, std::string_view name);
-  dds_entity_t writer(dds_entity_t topic);
-  dds_entity_t reader(dds_entity_t topic);
+  // A writer offers automatic liveliness with the lease of `options.lease_s`; a reader accepts
+  // any lease. A stream's writer and reader are best-effort and keep the last sample per key.
+  dds_entity_t writer(dds_entity_t topic, bool stream = false);
+  dds_entity_t reader(dds_entity_t topic, bool stream = false);
 
  private:
   void release_domain();
@@ -76,9 +82,12 @@ inline Clock::time_point deadline_after(double seconds) {
   return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
+// How a round trip ended.
+enum class Outcome { answered, timed_out, lost };
+
 // The client's end of one request-reply pair: writes a request, then takes replies until one
-// matches (`accept`) or the deadline passes. Replies are taken into a buffer of its own, so that
-// a round trip allocates nothing.
+// matches (`accept`) or the deadline passes, or the slave's writer of replies loses liveliness.
+// Replies are taken into a buffer of its own, so that a round trip allocates nothing.
 template <class Request, class Reply>
 class Channel {
  public:
@@ -91,10 +100,13 @@ class Channel {
     condition_ = checked(dds_create_readcondition(reader_, DDS_ANY_STATE), "make a read condition", options_);
     waitset_ = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options_));
     checked(dds_waitset_attach(waitset_.get(), condition_, 0), "attach a read condition", options_);
+    // A change of the repliers' liveliness (a lease that ran out, a writer gone) wakes a wait.
+    checked(dds_set_status_mask(reader_, DDS_LIVELINESS_CHANGED_STATUS), "ask for liveliness", options_);
+    checked(dds_waitset_attach(waitset_.get(), reader_, 1), "attach the liveliness status", options_);
   }
 
-  // Whether a slave's reader and writer on this pair have been discovered, waiting until
-  // `deadline` for them.
+  // Whether a slave's reader and writer on this pair have been discovered and its writer is
+  // alive, waiting until `deadline` for them.
   bool connected(Clock::time_point deadline) {
     if (connected_) return true;
     for (;;) {
@@ -102,8 +114,9 @@ class Channel {
       dds_subscription_matched_status_t subscribed{};
       dds_get_publication_matched_status(writer_, &published);
       dds_get_subscription_matched_status(reader_, &subscribed);
-      if (published.current_count > 0 && subscribed.current_count > 0) {
+      if (published.current_count > 0 && subscribed.current_count > 0 && alive()) {
         connected_ = true;
+        ever_connected_ = true;
         return true;
       }
       if (Clock::now() >= deadline) return false;
@@ -112,12 +125,21 @@ class Channel {
   }
   // After a reply failed to come: discovery is checked again before the next request.
   void disconnect() { connected_ = false; }
+  // Whether a slave ever answered on this pair, and whether one of its writers of replies is alive
+  // now (false once the lease of the last ran out: a slave killed, frozen or cut off).
+  bool ever_connected() const { return ever_connected_; }
+  bool alive() const {
+    dds_liveliness_changed_status_t status{};
+    dds_get_liveliness_changed_status(reader_, &status);
+    return status.alive_count > 0;
+  }
 
   bool write(const Request& request) { return dds_write(writer_, &request) >= 0; }
 
-  // Takes replies until `accept(reply)` is true (the reply is then in `reply`) or `deadline`.
+  // Takes replies until `accept(reply)` is true (the reply is then in `reply`: answered), the
+  // deadline passes (timed_out), or no writer of replies is alive any more (lost).
   template <class Accept>
-  bool await(Clock::time_point deadline, Reply& reply, Accept accept) {
+  Outcome await(Clock::time_point deadline, Reply& reply, Accept accept) {
     for (;;) {
       void* samples[batch];
       dds_sample_info_t infos[batch];
@@ -126,12 +148,13 @@ class Channel {
       for (dds_return_t i = 0; i < n; ++i) {
         if (infos[i].valid_data && accept(buffer_[i])) {
           reply = buffer_[i];
-          return true;
+          return Outcome::answered;
         }
       }
       if (n > 0) continue;
+      if (!alive()) return Outcome::lost;
       const auto left = deadline - Clock::now();
-      if (left <= Clock::duration::zero()) return false;
+      if (left <= Clock::duration::zero()) return Outcome::timed_out;
       dds_waitset_wait(waitset_.get(), nullptr, 0,
                        std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
     }
@@ -146,6 +169,7 @@ class Channel {
   Entity waitset_;
   Reply buffer_[batch]{};
   bool connected_ = false;
+  bool ever_connected_ = false;
 };
 
 }  // namespace slp::bus_detail

@@ -1,6 +1,7 @@
 // The participant and topics of dds_entities.hpp.
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -22,6 +23,40 @@ std::map<std::uint32_t, DomainUse> domains;
 
 }  // namespace
 
+std::string security_configuration(const std::string& folder) {
+  // docs/devices.md, "A secured cell": the three plug-ins Debian ships beside libddsc, and this
+  // participant's files as tools/make-secure-cell lays them out.
+  const std::string plugins = SLP_DDS_SECURITY_DIR;
+  const auto file = [&](const char* name) { return fmt::format("file:{}/{}", folder, name); };
+  return fmt::format(
+      "<Security><Authentication>"
+      "<Library path=\"{0}/libdds_security_auth.so\" initFunction=\"init_authentication\" "
+      "finalizeFunction=\"finalize_authentication\"/>"
+      "<IdentityCertificate>{1}</IdentityCertificate><IdentityCA>{2}</IdentityCA>"
+      "<PrivateKey>{3}</PrivateKey></Authentication>"
+      "<AccessControl><Library path=\"{0}/libdds_security_ac.so\" initFunction=\"init_access_control\" "
+      "finalizeFunction=\"finalize_access_control\"/>"
+      "<PermissionsCA>{2}</PermissionsCA><Governance>{4}</Governance><Permissions>{5}</Permissions>"
+      "</AccessControl>"
+      "<Cryptographic><Library path=\"{0}/libdds_security_crypto.so\" initFunction=\"init_crypto\" "
+      "finalizeFunction=\"finalize_crypto\"/></Cryptographic></Security>",
+      plugins, file("cert.pem"), file("ca.pem"), file("key.pem"), file("governance.p7s"),
+      file("permissions.p7s"));
+}
+
+std::string domain_configuration(const BusOptions& options) {
+  const std::string security = options.security.empty() ? std::string() : security_configuration(options.security);
+  if (options.loopback) {
+    std::string xml = loopback_configuration();
+    xml.insert(xml.rfind("</Domain>"), security);
+    return xml;
+  }
+  // On the network: Cyclone's own configuration, then the security section.
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  const std::string own = uri != nullptr && *uri != '\0' ? std::string(uri) + "," : std::string();
+  return own + "<CycloneDDS><Domain Id=\"any\">" + security + "</Domain></CycloneDDS>";
+}
+
 dds_entity_t checked(dds_entity_t result, const char* what, const BusOptions& options) {
   if (result < 0) {
     throw std::runtime_error(fmt::format("cannot {} on the bus (domain {}, partition `{}`): {}", what,
@@ -31,12 +66,13 @@ dds_entity_t checked(dds_entity_t result, const char* what, const BusOptions& op
 }
 
 Participant::Participant(const BusOptions& options) : options_(options) {
-  if (options_.loopback) {
+  if (options_.loopback || !options_.security.empty()) {
     const std::lock_guard lock(domains_mutex);
     DomainUse& use = domains[options_.domain];
     if (use.participants == 0) {
-      use.handle = checked(dds_create_domain(options_.domain, loopback_configuration().c_str()),
-                           "make the loopback domain", options_);
+      use.handle = checked(dds_create_domain(options_.domain, domain_configuration(options_).c_str()),
+                           options_.security.empty() ? "make the loopback domain" : "make the secured domain",
+                           options_);
     }
     ++use.participants;
     owns_domain_ = true;
@@ -82,34 +118,51 @@ namespace {
 // devices.md, "On the wire": reliable, keep-last per device key, automatic liveliness with a
 // lease. Transient-local: a reply written before the slave has discovered the client's reader
 // still reaches it (the client drops what it did not ask for by `seq`).
-dds_qos_t* protocol_qos() {
+// The lease: a writer offers it, a reader accepts any (a writer's lease must not be longer than
+// the one its reader asks for, so the readers ask for none).
+dds_qos_t* protocol_qos(dds_duration_t lease) {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 16);
   dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
-  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, lease);
   return qos;
+}
+
+// A streamed sensor's samples (devices.md, "Streamed sensors"): only the latest one counts, so
+// best-effort, the last per key, and nothing kept for a reader that comes later.
+dds_qos_t* stream_qos(dds_duration_t lease) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, lease);
+  return qos;
+}
+
+dds_duration_t lease_of(const BusOptions& options) {
+  return static_cast<dds_duration_t>(options.lease_s * 1e9);
 }
 
 }  // namespace
 
 dds_entity_t Participant::topic(const dds_topic_descriptor_t* type, std::string_view name) {
-  dds_qos_t* qos = protocol_qos();
+  dds_qos_t* qos = protocol_qos(DDS_INFINITY);
   const std::string topic_name(name);
   const dds_entity_t topic = dds_create_topic(participant_.get(), type, topic_name.c_str(), qos, nullptr);
   dds_delete_qos(qos);
   return checked(topic, "make a topic", options_);
 }
 
-dds_entity_t Participant::writer(dds_entity_t topic) {
-  dds_qos_t* qos = protocol_qos();
+dds_entity_t Participant::writer(dds_entity_t topic, bool stream) {
+  dds_qos_t* qos = stream ? stream_qos(lease_of(options_)) : protocol_qos(lease_of(options_));
   const dds_entity_t writer = dds_create_writer(publisher_.get(), topic, qos, nullptr);
   dds_delete_qos(qos);
   return checked(writer, "make a writer", options_);
 }
 
-dds_entity_t Participant::reader(dds_entity_t topic) {
-  dds_qos_t* qos = protocol_qos();
+dds_entity_t Participant::reader(dds_entity_t topic, bool stream) {
+  dds_qos_t* qos = stream ? stream_qos(DDS_INFINITY) : protocol_qos(DDS_INFINITY);
   const dds_entity_t reader = dds_create_reader(subscriber_.get(), topic, qos, nullptr);
   dds_delete_qos(qos);
   return checked(reader, "make a reader", options_);

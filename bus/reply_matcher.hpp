@@ -11,7 +11,7 @@ class ReplyMatcher {
  public:
   // Sequence numbers start at `first` (a client starts at a random one, so that replies kept for
   // an earlier client on the bus never match its own).
-  explicit ReplyMatcher(std::uint32_t first = 1) : next_(first) {}
+  explicit ReplyMatcher(std::uint32_t first = 1) : first_(first), next_(first) {}
 
   // A new request to `address`: the sequence number it carries. The one before is forgotten.
   std::uint32_t send(int address) {
@@ -27,6 +27,9 @@ class ReplyMatcher {
       return true;
     }
     ++dropped_;
+    // For the outstanding address, a number never sent (not a late reply to an earlier request):
+    // the slave is out of step.
+    if (outstanding_ && address == address_ && !sent(seq)) ++out_of_step_;
     return false;
   }
   // The request was given up (no reply in time): its reply, should it come, is dropped.
@@ -34,13 +37,19 @@ class ReplyMatcher {
 
   bool outstanding() const { return outstanding_; }
   std::uint64_t dropped() const { return dropped_; }
+  // Replies dropped that carried the outstanding address and a sequence number never sent.
+  std::uint64_t out_of_step() const { return out_of_step_; }
+  // Whether `seq` is one this matcher has sent (modulo 2^32).
+  bool sent(std::uint32_t seq) const { return seq - first_ < next_ - first_; }
 
  private:
+  std::uint32_t first_;
   std::uint32_t next_;
   std::uint32_t seq_ = 0;
   int address_ = -1;
   bool outstanding_ = false;
   std::uint64_t dropped_ = 0;
+  std::uint64_t out_of_step_ = 0;
 };
 
 }  // namespace slp

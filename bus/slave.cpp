@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <exception>
+#include <limits>
+#include <ostream>
 #include <string>
 #include <string_view>
 
@@ -21,6 +24,7 @@ using SensorRequestSample = slp_msgs_msg_dds__SensorRequest_;
 using SensorReplySample = slp_msgs_msg_dds__SensorReply_;
 using CommandSample = slp_msgs_msg_dds__ActuatorCommand_;
 using AckSample = slp_msgs_msg_dds__ActuatorAck_;
+using StreamSample = slp_msgs_msg_dds__SensorSample_;
 using SimulationRequestSample = slp_msgs_msg_dds__SimulationRequest_;
 using SimulationReplySample = slp_msgs_msg_dds__SimulationReply_;
 
@@ -47,7 +51,18 @@ constexpr int batch = 8;
 }  // namespace
 
 struct Slave::Impl {
-  Impl(const BusOptions& options, CellFactory make) : participant(options), factory(std::move(make)) {
+  Impl(const BusOptions& options, CellFactory make, SlaveBehaviour how)
+      : participant(options), factory(std::move(make)), behaviour(std::move(how)) {
+    fault_done.assign(behaviour.faults.size(), false);
+    const auto now = Clock::now();
+    for (const StreamedSensor& stream : behaviour.streams) {
+      streams.push_back(Stream{stream, now, std::chrono::duration_cast<Clock::duration>(
+                                                std::chrono::duration<double>(1.0 / stream.rate_hz))});
+    }
+    if (!streams.empty()) {
+      stream_writer = participant.writer(
+          participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
+    }
     cell = factory(Random::default_seed);
     sensor_requests = participant.reader(
         participant.topic(&slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic));
@@ -86,8 +101,21 @@ struct Slave::Impl {
       out.count = static_cast<std::uint32_t>(reply.count);
       for (std::size_t k = 0; k < max_sensor_attributes; ++k) out.values[k] = reply.values[k];
       out.terminator = reply.terminator;
+      const InjectedFault* fault = due_fault(true);
+      if (fault != nullptr) {
+        if (fault->kind == InjectedFault::Kind::delay) {
+          delayed_readings.push_back({deadline_after(fault->seconds), out});
+          ++answered;
+          ++total;
+          continue;
+        }
+        spoil(*fault, out.terminator, out.seq);
+        if (fault->kind == InjectedFault::Kind::wrong_count) out.count = static_cast<std::uint32_t>(fault->number);
+        if (fault->kind == InjectedFault::Kind::not_finite) out.values[0] = std::numeric_limits<double>::quiet_NaN();
+      }
       dds_write(sensor_replies, &out);
       ++answered;
+      ++total;
     }
     return answered;
   }
@@ -117,9 +145,27 @@ struct Slave::Impl {
         const ActuatorReply reply = cell->command(request);
         out.code = reply.code;
         copy_six(out.pose, reply.pose.vector());
+        if (behaviour.log != nullptr && (request.command == ActuatorCommand::halt ||
+                                         request.command == ActuatorCommand::emergency_stop)) {
+          *behaviour.log << fmt::format("slp slave: actuator at address {}: {} {}\n", command.address,
+                                        command.code, to_string(request.command))
+                         << std::flush;
+        }
+      }
+      const InjectedFault* fault = due_fault(false);
+      if (fault != nullptr) {
+        if (fault->kind == InjectedFault::Kind::delay) {
+          delayed_acks.push_back({deadline_after(fault->seconds), out});
+          ++answered;
+          ++total;
+          continue;
+        }
+        spoil(*fault, out.code, out.seq);
+        if (fault->kind == InjectedFault::Kind::not_finite) out.pose[0] = std::numeric_limits<double>::quiet_NaN();
       }
       dds_write(acks, &out);
       ++answered;
+      ++total;
     }
     return answered;
   }
@@ -209,22 +255,101 @@ struct Slave::Impl {
       }
       dds_write(simulation_replies, &out);
       ++answered;
+      ++total;
     }
     return answered;
+  }
+
+  // The fault to make on this reply (a reading's when `reading`), if one is due; marked done.
+  const InjectedFault* due_fault(bool reading) {
+    for (std::size_t i = 0; i < behaviour.faults.size(); ++i) {
+      const InjectedFault& fault = behaviour.faults[i];
+      if (fault_done[i] || total < fault.after) continue;
+      if (!reading && fault.kind == InjectedFault::Kind::wrong_count) continue;
+      fault_done[i] = true;
+      return &fault;
+    }
+    return nullptr;
+  }
+  static void spoil(const InjectedFault& fault, std::int32_t& code, std::uint32_t& seq) {
+    if (fault.kind == InjectedFault::Kind::error_code) code = fault.number;
+    if (fault.kind == InjectedFault::Kind::bad_code) code = 1000;
+    if (fault.kind == InjectedFault::Kind::wrong_seq) seq += 0x40000000u;
+  }
+
+  // Writes the delayed replies and the stream samples that are due; the time of the next one.
+  Clock::time_point write_due(Clock::time_point next) {
+    const auto now = Clock::now();
+    const auto flush = [&](auto& delayed, dds_entity_t writer) {
+      for (std::size_t i = 0; i < delayed.size();) {
+        if (delayed[i].due <= now) {
+          dds_write(writer, &delayed[i].sample);
+          delayed.erase(delayed.begin() + static_cast<std::ptrdiff_t>(i));
+        } else {
+          next = std::min(next, delayed[i].due);
+          ++i;
+        }
+      }
+    };
+    flush(delayed_readings, sensor_replies);
+    flush(delayed_acks, acks);
+    for (Stream& stream : streams) {
+      if (stream.next <= now) {
+        publish(stream.sensor);
+        stream.next += stream.period;
+        if (stream.next <= now) stream.next = now + stream.period;  // fell behind: no burst
+      }
+      next = std::min(next, stream.next);
+    }
+    return next;
+  }
+
+  void publish(const StreamedSensor& sensor) {
+    const SensorReply reply = cell->read(SensorRequest{sensor.address, sensor.activation});
+    StreamSample out{};
+    out.address = sensor.address;
+    out.activation = sensor.activation;
+    out.stamp = dds_time() - static_cast<dds_time_t>(sensor.lag_s * 1e9);
+    out.count = static_cast<std::uint32_t>(reply.count);
+    for (std::size_t k = 0; k < max_sensor_attributes; ++k) out.values[k] = reply.values[k];
+    out.terminator = reply.terminator;
+    dds_write(stream_writer, &out);
+    ++streamed;
   }
 
   int serve_once(double seconds) {
     int answered = answer_sensors() + answer_commands() + answer_simulation();
+    const auto next = write_due(deadline_after(seconds));
     if (answered == 0) {
-      dds_waitset_wait(waitset.get(), nullptr, 0, static_cast<dds_duration_t>(seconds * 1e9));
+      const auto left = std::max(Clock::duration::zero(), next - Clock::now());
+      dds_waitset_wait(waitset.get(), nullptr, 0,
+                       std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
       answered = answer_sensors() + answer_commands() + answer_simulation();
+      write_due(Clock::now());
     }
-    total += static_cast<std::uint64_t>(answered);
     return answered;
   }
 
+  template <class Sample>
+  struct Delayed {
+    Clock::time_point due;
+    Sample sample;
+  };
+  struct Stream {
+    StreamedSensor sensor;
+    Clock::time_point next;
+    Clock::duration period;
+  };
+
   Participant participant;
   CellFactory factory;
+  SlaveBehaviour behaviour;
+  std::vector<bool> fault_done;
+  std::vector<Delayed<SensorReplySample>> delayed_readings;
+  std::vector<Delayed<AckSample>> delayed_acks;
+  std::vector<Stream> streams;
+  dds_entity_t stream_writer = 0;
+  std::uint64_t streamed = 0;
   std::unique_ptr<SimulatedCell> cell;
   dds_entity_t sensor_requests = 0, sensor_replies = 0, commands = 0, acks = 0;
   dds_entity_t simulation_requests = 0, simulation_replies = 0;
@@ -235,8 +360,8 @@ struct Slave::Impl {
   std::uint64_t total = 0;
 };
 
-Slave::Slave(const BusOptions& options, CellFactory factory)
-    : impl_(std::make_unique<Impl>(options, std::move(factory))) {}
+Slave::Slave(const BusOptions& options, CellFactory factory, SlaveBehaviour behaviour)
+    : impl_(std::make_unique<Impl>(options, std::move(factory), std::move(behaviour))) {}
 
 Slave::~Slave() = default;
 
@@ -247,5 +372,7 @@ void Slave::serve(const std::function<bool()>& stop) {
 int Slave::serve_once(double seconds) { return impl_->serve_once(seconds); }
 
 std::uint64_t Slave::requests_answered() const { return impl_->total; }
+
+std::uint64_t Slave::samples_streamed() const { return impl_->streamed; }
 
 }  // namespace slp

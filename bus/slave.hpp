@@ -5,12 +5,47 @@
 
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <memory>
+#include <vector>
 
 #include "bus/bus_options.hpp"
 #include "runtime/simulated_cell.hpp"
 
 namespace slp {
+
+// A fault the slave makes on purpose, for tests (docs/devices.md, "Faults"): once, on the first
+// reply of the protocol (a reading, or a command for the actuator kinds) after `after` requests
+// of any kind have been answered.
+struct InjectedFault {
+  enum class Kind {
+    delay,        // the reply is written `seconds` late (meanwhile the slave answers the rest)
+    error_code,   // the reply carries `number` as its terminator or code
+    wrong_count,  // a reading's reply carries `number` as its attribute count (readings only)
+    not_finite,   // a reading's first value, or an acknowledgement's pose, is nan
+    bad_code,     // the terminator or code is 1000, outside 1–255
+    wrong_seq,    // the reply carries a sequence number the client never sent
+  };
+  Kind kind = Kind::delay;
+  std::uint64_t after = 0;
+  double seconds = 0.0;
+  int number = 0;
+};
+
+// A sensor the slave streams (devices.md, "Streamed sensors"): a sample every 1/rate_hz seconds,
+// stamped `lag_s` seconds in the past (a test's stand-in for a late stream; 0 otherwise).
+struct StreamedSensor {
+  int address = 0;
+  int activation = 0;
+  double rate_hz = 1000.0;
+  double lag_s = 0.0;
+};
+
+struct SlaveBehaviour {
+  std::vector<InjectedFault> faults;
+  std::vector<StreamedSensor> streams;
+  std::ostream* log = nullptr;  // where each halt and emergency stop received is told, if anywhere
+};
 
 class Slave {
  public:
@@ -18,7 +53,7 @@ class Slave {
   using CellFactory = std::function<std::unique_ptr<SimulatedCell>(std::uint64_t seed)>;
 
   // Joins the bus (throws std::runtime_error when DDS refuses) with a cell of the default seed.
-  Slave(const BusOptions& options, CellFactory factory);
+  Slave(const BusOptions& options, CellFactory factory, SlaveBehaviour behaviour = {});
   ~Slave();
   Slave(const Slave&) = delete;
   Slave& operator=(const Slave&) = delete;
@@ -29,6 +64,7 @@ class Slave {
   int serve_once(double seconds);
 
   std::uint64_t requests_answered() const;
+  std::uint64_t samples_streamed() const;
 
  private:
   struct Impl;

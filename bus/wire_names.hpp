@@ -8,6 +8,7 @@ namespace slp::wire {
 
 inline constexpr std::string_view sensor_request_topic = "rt/slp/sensor_request";
 inline constexpr std::string_view sensor_reply_topic = "rt/slp/sensor_reply";
+inline constexpr std::string_view sensor_stream_topic = "rt/slp/sensor_stream";
 inline constexpr std::string_view actuator_command_topic = "rt/slp/actuator_command";
 inline constexpr std::string_view actuator_ack_topic = "rt/slp/actuator_ack";
 inline constexpr std::string_view simulation_request_topic = "rt/slp/simulation_request";
@@ -15,6 +16,7 @@ inline constexpr std::string_view simulation_reply_topic = "rt/slp/simulation_re
 
 inline constexpr std::string_view sensor_request_type = "slp_msgs::msg::dds_::SensorRequest_";
 inline constexpr std::string_view sensor_reply_type = "slp_msgs::msg::dds_::SensorReply_";
+inline constexpr std::string_view sensor_sample_type = "slp_msgs::msg::dds_::SensorSample_";
 inline constexpr std::string_view actuator_command_type = "slp_msgs::msg::dds_::ActuatorCommand_";
 inline constexpr std::string_view actuator_ack_type = "slp_msgs::msg::dds_::ActuatorAck_";
 inline constexpr std::string_view simulation_request_type = "slp_msgs::msg::dds_::SimulationRequest_";

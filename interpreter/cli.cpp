@@ -41,7 +41,8 @@ void add_definition_options(CLI::App& command, DefinitionPaths& paths) {
 
 // The bus options of `slp run --devices dds` and `slp slave` (docs/devices.md); the domain and the
 // time limit are read as text and checked by read_bus_options.
-void add_bus_options(CLI::App& command, BusOptions& bus, std::string& domain, std::string& time_limit) {
+void add_bus_options(CLI::App& command, BusOptions& bus, std::string& domain, std::string& time_limit,
+                     std::string& max_age) {
   command.add_option("--domain", domain, "With the bus: the DDS domain, 0 to 232 (default 0)");
   command.add_option("--partition", bus.partition, "With the bus: the cell's DDS partition (default `cell`)");
   command.add_option("--time-limit", time_limit,
@@ -50,6 +51,10 @@ void add_bus_options(CLI::App& command, BusOptions& bus, std::string& domain, st
   command.add_flag(
       "--network", [&bus](std::int64_t) { bus.loopback = false; },
       "With the bus: Cyclone DDS's own configuration ($CYCLONEDDS_URI) instead of loopback only");
+  command.add_option("--security", bus.security,
+                     "With the bus: DDS Security with this participant's folder from tools/make-secure-cell");
+  command.add_option("--max-age", max_age,
+                     "With the bus: seconds a streamed sensor's latest sample may be old (default 0.1)");
 }
 
 // The options of `slp run` as written: every value is read as text and checked here, so that a
@@ -70,6 +75,7 @@ struct RunArguments {
   BusOptions bus;
   std::string domain;
   std::string time_limit;
+  std::string max_age;
   CLI::Option* jobs_option = nullptr;
   CLI::Option* keep_going_option = nullptr;
 };
@@ -107,7 +113,7 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
   run.add_flag("--verbose", options.verbose, "Print every command and reply as it happens");
   run.add_option("--devices", arguments.devices,
                  "simulated (default: the cell in this process) or dds (the slaves on the bus, `slp slave`)");
-  add_bus_options(run, arguments.bus, arguments.domain, arguments.time_limit);
+  add_bus_options(run, arguments.bus, arguments.domain, arguments.time_limit, arguments.max_age);
 }
 
 // A usage error of `command` (`slp run`): told on standard error; the exit status is 2.
@@ -157,9 +163,19 @@ bool read_choice(const std::string& text, std::string_view option, const std::ve
 }
 
 // The bus options as written (add_bus_options) into `bus`, or the usage error that says what they take.
-bool read_bus_options(const std::string& domain, const std::string& time_limit, BusOptions& bus,
-                      std::string& error) {
+bool read_bus_options(const std::string& domain, const std::string& time_limit, const std::string& max_age,
+                      BusOptions& bus, std::string& error) {
   if (!read_number<std::uint32_t>(domain, "--domain", 0, 232, bus.domain, error)) return false;
+  if (!max_age.empty()) {
+    double seconds = 0.0;
+    const char* end = max_age.data() + max_age.size();
+    const auto [stop, failed] = std::from_chars(max_age.data(), end, seconds);
+    if (failed != std::errc() || stop != end || !(seconds > 0.0 && seconds <= 3600.0)) {
+      error = fmt::format("--max-age takes seconds above 0 and at most 3600, not `{}`", max_age);
+      return false;
+    }
+    bus.limits.max_age_s = seconds;
+  }
   if (time_limit.empty()) return true;
   double seconds = 0.0;
   const char* end = time_limit.data() + time_limit.size();
@@ -274,14 +290,13 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   repl_command->add_flag("--verbose", repl.verbose, "Print every command and reply as it happens");
 
   SlaveOptions slave;
-  std::string slave_domain, slave_time_limit;
+  std::string slave_domain, slave_time_limit, slave_max_age;
   CLI::App* slave_command = app.add_subcommand(
       "slave", "Serve the simulated cell of the definitions over the bus (DDS) until stopped");
   add_definition_options(*slave_command, slave.definitions);
-  add_bus_options(*slave_command, slave.bus, slave_domain, slave_time_limit);
-  std::string slave_exit_after;
-  slave_command->add_option("--exit-after", slave_exit_after,
-                            "For tests: end abruptly, as if killed, after answering N requests");
+  add_bus_options(*slave_command, slave.bus, slave_domain, slave_time_limit, slave_max_age);
+  SlaveArguments slave_arguments;
+  add_slave_options(*slave_command, slave_arguments);
 
   DefinitionPaths config;
   CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
@@ -344,7 +359,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
         (!a.estimator.empty() && !read_choice(a.estimator, "--estimator", {"filter", "published"}, error)) ||
         (!a.summary.empty() && !read_choice(a.summary, "--summary", {"json"}, error)) ||
         !read_choice(a.devices, "--devices", {"simulated", "dds"}, error) ||
-        !read_bus_options(a.domain, a.time_limit, a.bus, error)) {
+        !read_bus_options(a.domain, a.time_limit, a.max_age, a.bus, error)) {
       return usage_error(command, error);
     }
     if (a.devices == "dds") {
@@ -420,9 +435,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
   if (slave_command->parsed()) {
     std::string error;
-    if (!read_bus_options(slave_domain, slave_time_limit, slave.bus, error) ||
-        !read_number<std::uint64_t>(slave_exit_after, "--exit-after", 1, UINT64_MAX, slave.exit_after,
-                                    error)) {
+    if (!read_bus_options(slave_domain, slave_time_limit, slave_max_age, slave.bus, error) ||
+        !read_slave_arguments(slave_arguments, slave, error)) {
       return usage_error("slp slave", error);
     }
     return run_slave(slave, std::cerr);

@@ -22,6 +22,34 @@ std::string command_text(ActuatorCommand command) {
   return fmt::format("{} ({})", static_cast<int>(command), to_string(command));
 }
 
+// The words of a bus driver's fault (device_code::slave_lost, ...) about `what` ("a reading",
+// "command 3 (move to a state)") of `who`.
+std::string bus_message(const std::string& who, const std::string& what, int code) {
+  switch (code) {
+    case device_code::slave_lost:
+      return fmt::format("{} did not answer {}: its slave lost liveliness (no sign of life within its lease)",
+                         who, what);
+    case device_code::too_many_values:
+      return fmt::format("{} answered {} with a malformed sample: an attribute count above {}", who, what,
+                         max_sensor_attributes);
+    case device_code::code_out_of_range:
+      return fmt::format("{} answered {} with a malformed sample: a {} outside 1 to 255", who, what,
+                         what == "a reading" ? "terminator" : "code");
+    case device_code::value_not_finite:
+      return fmt::format("{} answered {} with a malformed sample: a {} that is not finite", who, what,
+                         what == "a reading" ? "value" : "pose");
+    case device_code::wrong_seq:
+      return fmt::format("{} answered {} only with a sequence number it was never sent: its slave is out of step",
+                         who, what);
+    case device_code::stale_sample:
+      return fmt::format("{}: {} found its latest streamed sample older than its maximum age: the stream is "
+                         "late or stopped",
+                         who, what);
+    default:
+      return fmt::format("{} did not answer {}: bus fault {}", who, what, code);
+  }
+}
+
 }  // namespace
 
 std::string_view describe_device_code(int code) {
@@ -44,6 +72,18 @@ std::string_view describe_device_code(int code) {
       return "speed is zero";
     case device_code::no_reply:
       return "no reply within the time limit";
+    case device_code::slave_lost:
+      return "slave lost liveliness";
+    case device_code::too_many_values:
+      return "malformed sample: more than 16 values";
+    case device_code::code_out_of_range:
+      return "malformed sample: code outside 1 to 255";
+    case device_code::value_not_finite:
+      return "malformed sample: a value that is not finite";
+    case device_code::wrong_seq:
+      return "replies with a wrong sequence number";
+    case device_code::stale_sample:
+      return "streamed sample older than its maximum age";
     default:
       return "unknown code";
   }
@@ -202,6 +242,8 @@ std::string DeviceFault::message() const {
     case Kind::no_reply:
       return fmt::format("{} did not answer {} within its time limit: its slave is lost or too slow", who,
                          is_sensor ? "a reading" : "command " + command);
+    case Kind::bus:
+      return bus_message(who, is_sensor ? "a reading" : "command " + command, code);
   }
   return who;
 }
@@ -218,6 +260,9 @@ void throw_sensor_reply_fault(const SensorReply& reply, const SensorIdentity& se
   fault.command = "reading";
   if (reply.terminator == device_code::no_reply) {
     fault.kind = DeviceFault::Kind::no_reply;
+  } else if (device_code::is_bus_fault(reply.terminator)) {
+    fault.kind = DeviceFault::Kind::bus;
+    fault.code = reply.terminator;
   } else if (reply.terminator != device_success) {
     fault.kind = DeviceFault::Kind::terminator;
     fault.code = reply.terminator;
@@ -288,8 +333,9 @@ void throw_not_finite_request(const ActuatorRequest& request, const ActuatorIden
 void throw_actuator_fault(const ActuatorReply& reply, const ActuatorIdentity& actuator,
                           ActuatorCommand command) {
   DeviceFault fault;
-  fault.kind =
-      reply.code == device_code::no_reply ? DeviceFault::Kind::no_reply : DeviceFault::Kind::actuator_code;
+  fault.kind = reply.code == device_code::no_reply       ? DeviceFault::Kind::no_reply
+               : device_code::is_bus_fault(reply.code) ? DeviceFault::Kind::bus
+                                                       : DeviceFault::Kind::actuator_code;
   fault.is_sensor = false;
   fault.device = std::string(actuator.name);
   fault.address = actuator.address;

@@ -31,9 +31,17 @@ inline constexpr int bad_argument = 4;   // a speed or acceleration outside 0–
 inline constexpr int unknown_state = 5;  // command 6 or 8 for a state the controller does not hold
 inline constexpr int stopped = 6;        // a motion after an emergency stop, before initialise (11)
 inline constexpr int zero_speed = 7;     // a motion to a state with the speed set to 0
-// No slave sends this: a bus driver (bus/dds_cell.hpp) answers it for a request that got no reply
-// within its command's time limit (docs/devices.md, "Faults").
-inline constexpr int no_reply = -1;
+// No slave sends these: a bus driver (bus/dds_cell.hpp) answers them for what went wrong on the bus
+// (docs/devices.md, "Faults"). Codes on the wire are 1–255; a negative code is always the driver's.
+inline constexpr int no_reply = -1;           // no reply within the command's time limit
+inline constexpr int slave_lost = -2;         // the slave lost liveliness (no sign of life within its lease)
+inline constexpr int too_many_values = -3;    // a malformed sample: an attribute count above 16
+inline constexpr int code_out_of_range = -4;  // a malformed sample: a terminator or code outside 1–255
+inline constexpr int value_not_finite = -5;   // a malformed sample: a value or pose that is not finite
+inline constexpr int wrong_seq = -6;          // only replies carrying a sequence number never sent came back
+inline constexpr int stale_sample = -7;       // a streamed sensor's latest sample is older than its maximum age
+// Whether `code` is one of the bus driver's (negative), not a slave's.
+inline constexpr bool is_bus_fault(int code) { return code < 0; }
 }  // namespace device_code
 
 // Words for a reply code: "success", "sensor failure", ..., "unknown code".
@@ -159,6 +167,7 @@ struct DeviceFault {
     actuator_code,    // an actuator answered `command` with `code` instead of 99
     not_finite,       // a request to an actuator with a value that is not finite: never sent
     no_reply,         // the bus carried no reply to `command` within its time limit
+    bus,              // the bus driver's `code` (device_code::slave_lost, ...): lost, malformed, stale
   };
 
   Kind kind = Kind::terminator;

@@ -41,11 +41,16 @@ add_test(NAME repl/terminal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl/terminal
 set_tests_properties(repl/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The cell across processes (tests/bus/cross_process_test.sh): each test starts its own `slp slave`
-# on loopback and a DDS domain of its own (so they run in parallel), and ends it.
+# on loopback and a DDS domain of its own (so they run in parallel), and ends it. bus_intruder is
+# the participant that tries to command a secured cell.
+add_executable(bus_intruder bus/intruder/bus_intruder.cpp)
+target_link_libraries(bus_intruder PRIVATE slp_bus)
 set(bus_domain 180)
-foreach(mode same-output slave-killed no-slave)
+foreach(mode same-output slave-killed no-slave slave-late error-code wrong-count malformed-nan
+        malformed-code malformed-seq liveliness-lost restart-resume two-partitions stream stream-stale
+        secured)
   add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
-    $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain})
+    $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain} $<TARGET_FILE:bus_intruder>)
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)
   math(EXPR bus_domain "${bus_domain} + 1")
 endforeach()

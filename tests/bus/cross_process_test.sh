@@ -1,30 +1,83 @@
 #!/bin/sh
-# The cell across processes (docs/devices.md): starts its own `slp slave` on loopback and a domain
-# of its own, runs `slp run --devices dds` against it, and ends the slave.
-#   cross_process_test.sh same-output|slave-killed|no-slave SLP SOURCE_DIR DOMAIN
+# The cell across processes (docs/devices.md): starts its own `slp slave` processes on loopback and
+# a domain of its own, runs `slp run --devices dds` against them, and ends them.
+#   cross_process_test.sh MODE SLP SOURCE_DIR DOMAIN [BUS_INTRUDER]
+# The fault modes make their fault at the force reading of the second cycle (the request pattern
+# is deterministic for the seed: the slave has answered $cycle2_force requests by then), so that
+# the learned model is the one written at the end of cycle 1: the same file as an in-process run
+# of one cycle writes.
 set -u
-mode=$1 slp=$2 source=$3 domain=$4
+mode=$1 slp=$2 source=$3 domain=$4 intruder=${5:-}
 cells=$source/definitions/layup
 work=$(mktemp -d)
-slave_pid=
+pids=
 cleanup() {
-  [ -n "$slave_pid" ] && kill "$slave_pid" 2>/dev/null && wait "$slave_pid" 2>/dev/null
+  for pid in $pids; do
+    kill -CONT "$pid" 2>/dev/null
+    kill "$pid" 2>/dev/null && wait "$pid" 2>/dev/null
+  done
   rm -rf "$work"
 }
 trap cleanup EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+fail() {
+  echo "FAIL: $*"
+  for f in "$work"/*.err; do [ -f "$f" ] && { echo "--- $f"; cat "$f"; }; done
+  exit 1
+}
 
+# start_slave NAME [OPTION...]: a slave in the background, its stderr in $work/NAME.err, its pid
+# in $slave_pid.
 start_slave() {
+  name=$1
+  shift
   "$slp" slave --task "$cells/layup.itask" --states "$cells/layup.states" --positions "$cells/layup.pos" \
-    --domain "$domain" "$@" 2>"$work/slave.err" &
+    --domain "$domain" "$@" 2>"$work/$name.err" &
   slave_pid=$!
+  pids="$pids $slave_pid"
+}
+# stop_slave PID: ends it with SIGTERM and waits (its summary line is then in its .err).
+stop_slave() {
+  kill "$1" 2>/dev/null
+  wait "$1" 2>/dev/null
+}
+
+# The force reading in cycle 1 and in cycle 2 (the slave's answers before it).
+cycle1_force=58
+cycle2_force=125
+force="sensor \`force\` (address 83, activation 20)"
+
+# The reference: the learned model an in-process run writes after one cycle.
+reference_model() {
+  "$slp" run layup.slp --cycles 1 --learned "$work/ref.model" >/dev/null 2>&1 || fail "in-process reference run"
+}
+
+# fault_run EXPECTED SLAVE_OPTION...: a slave making the fault, a run of three cycles against it:
+# status 1, the positioned error EXPECTED (a whole line), the stop line, the learned model intact,
+# and every actuator halted by the slave when it was still reachable.
+fault_run() {
+  expected=$1
+  shift
+  reference_model
+  start_slave slave "$@"
+  "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 0.5 \
+    --learned "$work/m.model" >"$work/out" 2>&1
+  status=$?
+  [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
+  grep -qxF "$expected" "$work/out" || fail "not the expected error: $(cat "$work/out")"
+  grep -q "the run stopped in cycle 2 of 3" "$work/out" || fail "no stop line: $(cat "$work/out")"
+  cmp -s "$work/ref.model" "$work/m.model" || fail "the learned model is not the one of cycle 1"
+}
+
+halted_all() {
+  grep -q "^slp slave: actuator at address 80: 12 halt$" "$work/slave.err" || fail "puma not halted"
+  grep -q "^slp slave: actuator at address 82: 12 halt$" "$work/slave.err" || fail "table not halted"
 }
 
 cd "$source/programs" || fail "no programs folder"
 case $mode in
   same-output)
     # The same program and seed: the same output, report and trace in process and across processes.
-    start_slave
+    start_slave slave
     for seed in 1 2 7; do
       "$slp" run layup.slp --cycles 3 --seed "$seed" --trace "$work/in.csv" >"$work/in.out" 2>&1 \
         || fail "in process, seed $seed: $(cat "$work/in.out")"
@@ -36,19 +89,19 @@ case $mode in
     done
     ;;
   slave-killed)
-    # The slave ends abruptly in the middle of the first lay-up (its 58th answer is the one before a
-    # force reading: the request pattern is deterministic for the seed): a positioned device fault naming
-    # the sensor and what went wrong, status 1, well within the limits (no hang).
-    start_slave --exit-after 58
+    # The slave ends abruptly in the middle of the first lay-up, just before a force reading: a
+    # positioned device fault naming the sensor and what went wrong, status 1, well within the
+    # limits (no hang).
+    start_slave slave --exit-after $cycle1_force
     "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 0.5 >"$work/out" 2>&1
     status=$?
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
-    grep -q "^layup.slp:25:1: error: sensor \`force\` (address 83, activation 20) did not answer a reading within its time limit: its slave is lost or too slow$" "$work/out" \
+    grep -qxF "layup.slp:25:1: error: $force did not answer a reading within its time limit: its slave is lost or too slow" "$work/out" \
       || fail "no device fault: $(cat "$work/out")"
     grep -q "the run stopped in cycle 1 of 3" "$work/out" || fail "no stop line: $(cat "$work/out")"
     wait "$slave_pid"
     slave_status=$?
-    slave_pid=
+    pids=
     [ $slave_status -eq 137 ] || fail "slave status $slave_status"
     ;;
   no-slave)
@@ -58,6 +111,138 @@ case $mode in
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
     expected="slp run: the simulated cell did not answer \`start\` within 0.5 s: is \`slp slave\` running on domain $domain, partition \`cell\`?"
     [ "$(cat "$work/out")" = "$expected" ] || fail "message: $(cat "$work/out")"
+    ;;
+  slave-late)
+    # The reading answered 2 s late: no reply within the 0.5 s limit; the late reply is dropped; the
+    # slave, still reachable, halts both actuators.
+    fault_run "layup.slp:25:1: error: $force did not answer a reading within its time limit: its slave is lost or too slow" \
+      --delay-after $cycle2_force 2
+    halted_all
+    ;;
+  error-code)
+    # The slave answers the reading with terminator 2: the message of a failed sensor in process.
+    fault_run "layup.slp:25:1: error: $force answered terminator 2 (sensor failure) instead of 99" \
+      --reply-error-code $cycle2_force 2
+    halted_all
+    ;;
+  wrong-count)
+    fault_run "layup.slp:25:1: error: $force sent 3 attribute values but its definition has 1: the slave is out of step" \
+      --wrong-count $cycle2_force 3
+    halted_all
+    ;;
+  malformed-nan)
+    fault_run "layup.slp:25:1: error: $force answered a reading with a malformed sample: a value that is not finite" \
+      --malformed $cycle2_force nan
+    halted_all
+    ;;
+  malformed-code)
+    fault_run "layup.slp:25:1: error: $force answered a reading with a malformed sample: a terminator outside 1 to 255" \
+      --malformed $cycle2_force code
+    halted_all
+    ;;
+  malformed-seq)
+    fault_run "layup.slp:25:1: error: $force answered a reading only with a sequence number it was never sent: its slave is out of step" \
+      --malformed $cycle2_force seq
+    halted_all
+    ;;
+  liveliness-lost)
+    # The slave stops itself (SIGSTOP, a hung controller) before the reading, with a lease of 0.3 s;
+    # the run's limits are long (--time-limit 30): the lost lease, not a limit, ends the wait. No
+    # actuator is reachable to halt.
+    reference_model
+    start_slave slave --freeze-after $cycle2_force --lease 0.3
+    "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 30 \
+      --learned "$work/m.model" >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
+    grep -qxF "layup.slp:25:1: error: $force did not answer a reading: its slave lost liveliness (no sign of life within its lease)" "$work/out" \
+      || fail "not the expected error: $(cat "$work/out")"
+    cmp -s "$work/ref.model" "$work/m.model" || fail "the learned model is not the one of cycle 1"
+    ;;
+  restart-resume)
+    # Killed in cycle 2, restarted, `--resume`: the run goes on from the model of cycle 1, as the
+    # same resumed run does in process.
+    reference_model
+    start_slave slave --exit-after $cycle2_force
+    "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 0.5 \
+      --learned "$work/m.model" >"$work/out" 2>&1
+    [ $? -eq 1 ] || fail "the killed run did not fail: $(cat "$work/out")"
+    cmp -s "$work/ref.model" "$work/m.model" || fail "the learned model is not the one of cycle 1"
+    wait "$slave_pid"
+    pids=
+    start_slave restarted
+    cp "$work/m.model" "$work/in.model"
+    "$slp" run layup.slp --cycles 2 --resume --learned "$work/in.model" >"$work/in.out" 2>&1 \
+      || fail "resumed in process: $(cat "$work/in.out")"
+    "$slp" run layup.slp --cycles 2 --resume --learned "$work/m.model" --devices dds --domain "$domain" \
+      >"$work/bus.out" 2>&1 || fail "resumed across processes: $(cat "$work/bus.out")"
+    cmp -s "$work/in.out" "$work/bus.out" || { diff "$work/in.out" "$work/bus.out"; fail "resumed output differs"; }
+    cmp -s "$work/in.model" "$work/m.model" || fail "resumed learned models differ"
+    ;;
+  two-partitions)
+    # Two cells on one domain at the same time, partitions a and b. Cell b's slave streams its force
+    # sensor with samples far too old: its run fails on them; cell a's run, at the same time, gives
+    # the in-process output, so it saw none of cell b's samples.
+    start_slave a --partition a
+    start_slave b --partition b --stream force 500 --stream-lag 100
+    "$slp" run layup.slp --cycles 3 --seed 3 >"$work/in.out" 2>&1 || fail "in process"
+    "$slp" run layup.slp --cycles 3 --seed 3 --devices dds --domain "$domain" --partition a >"$work/a.out" 2>&1 &
+    run_a=$!
+    "$slp" run layup.slp --cycles 3 --seed 3 --devices dds --domain "$domain" --partition b >"$work/b.out" 2>&1
+    status_b=$?
+    wait $run_a
+    status_a=$?
+    [ $status_a -eq 0 ] || fail "cell a: status $status_a: $(cat "$work/a.out")"
+    cmp -s "$work/in.out" "$work/a.out" || { diff "$work/in.out" "$work/a.out"; fail "cell a's output differs"; }
+    [ $status_b -eq 1 ] || fail "cell b: status $status_b: $(cat "$work/b.out")"
+    grep -q "$force: a reading found its latest streamed sample older than its maximum age" "$work/b.out" \
+      || fail "cell b: $(cat "$work/b.out")"
+    ;;
+  stream)
+    # The force sensor streamed at 500 Hz: the run reads the latest samples and completes.
+    start_slave slave --stream force 500
+    "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --max-age 5 >"$work/out" 2>&1 \
+      || fail "streamed run: $(cat "$work/out")"
+    grep -q "^ply 3 laid$" "$work/out" || fail "streamed run: $(cat "$work/out")"
+    stop_slave "$slave_pid"
+    grep -q "^slp slave: answered [0-9]* requests, streamed [1-9][0-9]* samples$" "$work/slave.err" \
+      || fail "no samples streamed"
+    ;;
+  stream-stale)
+    # The stream's samples stamped 10 s late: the first force reading refuses them.
+    start_slave slave --stream force 500 --stream-lag 10
+    "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --learned "$work/m.model" >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
+    grep -qxF "layup.slp:25:1: error: $force: a reading found its latest streamed sample older than its maximum age: the stream is late or stopped" "$work/out" \
+      || fail "not the expected error: $(cat "$work/out")"
+    halted_all
+    ;;
+  secured)
+    # A secured cell: the slave and the run with certificates of the cell's authority give the
+    # in-process output. A participant without a certificate, and one with a certificate of another
+    # authority, cannot command an actuator or read a sensor (their requests are refused: no
+    # reply), and a slave without a certificate on the same partition, streaming samples far too
+    # old, feeds the secured run nothing.
+    "$source/tools/make-secure-cell" "$work/cell" slave run control >/dev/null || fail "make-secure-cell"
+    "$source/tools/make-secure-cell" "$work/rogue" intruder >/dev/null || fail "make-secure-cell (rogue)"
+    start_slave slave --security "$work/cell/slave"
+    secured_slave=$slave_pid
+    start_slave rogue --stream force 500 --stream-lag 100
+    rogue=$slave_pid
+    "$slp" run layup.slp --cycles 2 --seed 4 >"$work/in.out" 2>&1 || fail "in process"
+    "$slp" run layup.slp --cycles 2 --seed 4 --devices dds --domain "$domain" --security "$work/cell/run" \
+      >"$work/bus.out" 2>&1 || fail "secured run: $(cat "$work/bus.out")"
+    cmp -s "$work/in.out" "$work/bus.out" || { diff "$work/in.out" "$work/bus.out"; fail "secured output differs"; }
+    stop_slave "$rogue"
+    grep -q "^slp slave: answered 0 requests" "$work/rogue.err" || fail "the rogue slave was asked"
+    "$intruder" "$domain" cell >"$work/none.out" 2>&1
+    [ $? -eq 3 ] || fail "without a certificate: $(cat "$work/none.out")"
+    "$intruder" "$domain" cell "$work/rogue/intruder" >"$work/rogue.out" 2>&1
+    [ $? -eq 3 ] || fail "with another authority's certificate: $(cat "$work/rogue.out")"
+    "$intruder" "$domain" cell "$work/cell/control" >"$work/control.out" 2>&1
+    [ $? -eq 0 ] || fail "with the cell's certificate: $(cat "$work/control.out")"
+    [ "$(grep -c ": 13 emergency stop$" "$work/slave.err")" -eq 1 ] || fail "not exactly one emergency stop"
     ;;
   *)
     fail "unknown mode $mode"

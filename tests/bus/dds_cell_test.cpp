@@ -27,11 +27,12 @@ BusOptions bus_on(std::uint32_t domain) {
 // A slave serving the lay-up cell on a thread of its own while the test talks to it.
 class SlaveThread {
  public:
-  explicit SlaveThread(const BusOptions& options)
+  explicit SlaveThread(const BusOptions& options, SlaveBehaviour behaviour = {})
       : task_(test::layup_task()),
         states_(test::layup_states()),
-        slave_(options,
-               [this](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task_, states_, seed); }),
+        slave_(
+            options, [this](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task_, states_, seed); },
+            std::move(behaviour)),
         thread_([this] { slave_.serve([this] { return stop_.load(); }); }) {}
   ~SlaveThread() {
     stop_ = true;
@@ -120,4 +121,64 @@ TEST_CASE("two cells on different partitions do not answer each other", "[bus]")
   DdsCell b(cell_b);
   CHECK(a.read(SensorRequest{83, 10}).terminator == device_success);
   CHECK(b.read(SensorRequest{83, 10}).terminator == device_code::no_reply);
+}
+
+TEST_CASE("a slave gone between two requests is noticed by its lost liveliness, not a time limit", "[bus]") {
+  BusOptions options = bus_on(175);
+  options.lease_s = 0.2;
+  options.limits.reading_s = 30.0;  // far longer than the lease: only liveliness can end the wait
+  options.limits.command_s = 30.0;
+  auto slave = std::make_unique<SlaveThread>(options);
+  DdsCell bus(options);
+  CHECK(bus.read(SensorRequest{83, 10}).terminator == device_success);
+  slave.reset();  // its writers go while the client is between requests
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto started = std::chrono::steady_clock::now();
+  CHECK(bus.read(SensorRequest{83, 10}).terminator == device_code::slave_lost);
+  CHECK(bus.command(ActuatorRequest::simple(80, ActuatorCommand::halt)).code == device_code::slave_lost);
+  CHECK(std::chrono::steady_clock::now() - started < std::chrono::seconds(20));
+}
+
+TEST_CASE("malformed replies are bus faults of their own", "[bus]") {
+  BusOptions options = bus_on(176);
+  options.limits.reading_s = 0.5;
+  options.limits.command_s = 0.5;
+  SlaveBehaviour behaviour;
+  using Kind = InjectedFault::Kind;
+  // One fault a request, in this order: each applies to the first reply after `after` answers.
+  for (const Kind kind : {Kind::not_finite, Kind::bad_code, Kind::wrong_seq, Kind::not_finite, Kind::bad_code}) {
+    InjectedFault fault;
+    fault.kind = kind;
+    fault.after = behaviour.faults.size();
+    behaviour.faults.push_back(fault);
+  }
+  SlaveThread slave(options, behaviour);
+  DdsCell bus(options);
+  CHECK(bus.read(SensorRequest{83, 10}).terminator == device_code::value_not_finite);
+  CHECK(bus.read(SensorRequest{83, 10}).terminator == device_code::code_out_of_range);
+  CHECK(bus.read(SensorRequest{83, 10}).terminator == device_code::wrong_seq);
+  CHECK(bus.command(ActuatorRequest::report_pose(80)).code == device_code::value_not_finite);
+  CHECK(bus.command(ActuatorRequest::report_pose(80)).code == device_code::code_out_of_range);
+  CHECK(bus.read(SensorRequest{83, 10}).terminator == device_success);  // the slave is back in step
+  CHECK(bus.dropped_replies() >= 1);
+}
+
+TEST_CASE("a streamed sensor is read from its latest sample, refused when older than its maximum age",
+          "[bus]") {
+  BusOptions options = bus_on(177);
+  options.limits.max_age_s = 5.0;
+  SlaveBehaviour fresh;
+  fresh.streams.push_back(StreamedSensor{83, 20, 200.0, 0.0});
+  SlaveBehaviour late;
+  late.streams.push_back(StreamedSensor{83, 20, 200.0, 60.0});
+  for (const bool stale : {false, true}) {
+    options.domain = stale ? 178 : 177;
+    SlaveThread slave(options, stale ? late : fresh);
+    DdsCell bus(options);
+    bus.start(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // samples have come by now
+    const SensorReply reply = bus.read(SensorRequest{83, 20});
+    CHECK(reply.terminator == (stale ? device_code::stale_sample : device_success));
+    if (!stale) CHECK(reply.count == 1);
+  }
 }

@@ -33,3 +33,19 @@ TEST_CASE("sequence numbers wrap around without a gap", "[bus]") {
   CHECK(matcher.send(1) == 0xFFFFFFFFu);
   CHECK(matcher.send(1) == 0u);
 }
+
+TEST_CASE("a reply with a sequence number never sent is out of step, a late one is not", "[bus]") {
+  ReplyMatcher matcher(0xFFFFFFF0u);
+  const std::uint32_t first = matcher.send(83);
+  matcher.give_up();
+  const std::uint32_t second = matcher.send(83);
+  CHECK_FALSE(matcher.accept(83, first));  // late
+  CHECK(matcher.out_of_step() == 0);
+  CHECK_FALSE(matcher.accept(83, second + 1000));  // never sent
+  CHECK_FALSE(matcher.accept(80, second + 1000));  // another address: only dropped
+  CHECK(matcher.out_of_step() == 1);
+  CHECK(matcher.dropped() == 3);
+  CHECK(matcher.accept(83, second));
+  CHECK(matcher.sent(first));
+  CHECK_FALSE(matcher.sent(second + 1));
+}

@@ -205,4 +205,40 @@ TEST_CASE("no reply within the time limit is a device fault of its own, for sens
   CHECK(describe_device_code(device_code::no_reply) == "no reply within the time limit");
 }
 
+TEST_CASE("the bus driver's faults name the device, the command and the cause", "[device]") {
+  const auto sensor_message = [](int code) {
+    try {
+      check_sensor_reply(reply_with(0, code), camera, 2);
+    } catch (const DeviceError& error) {
+      CHECK(error.fault().kind == DeviceFault::Kind::bus);
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  const std::string who = "sensor `camera` (address 83, activation 10)";
+  CHECK(sensor_message(device_code::slave_lost) ==
+        who + " did not answer a reading: its slave lost liveliness (no sign of life within its lease)");
+  CHECK(sensor_message(device_code::too_many_values) ==
+        who + " answered a reading with a malformed sample: an attribute count above 16");
+  CHECK(sensor_message(device_code::code_out_of_range) ==
+        who + " answered a reading with a malformed sample: a terminator outside 1 to 255");
+  CHECK(sensor_message(device_code::value_not_finite) ==
+        who + " answered a reading with a malformed sample: a value that is not finite");
+  CHECK(sensor_message(device_code::wrong_seq) ==
+        who + " answered a reading only with a sequence number it was never sent: its slave is out of step");
+  CHECK(sensor_message(device_code::stale_sample) ==
+        who + ": a reading found its latest streamed sample older than its maximum age: the stream is late or "
+              "stopped");
+  ActuatorReply reply;
+  reply.code = device_code::value_not_finite;
+  CHECK_THROWS_WITH(check_actuator_reply(reply, puma, ActuatorCommand::report_pose),
+                    "actuator `puma` (address 80) answered command 7 (report the current pose) with a malformed "
+                    "sample: a pose that is not finite");
+  reply.code = device_code::slave_lost;
+  CHECK_THROWS_WITH(check_actuator_reply(reply, puma, ActuatorCommand::halt),
+                    "actuator `puma` (address 80) did not answer command 12 (halt): its slave lost liveliness (no "
+                    "sign of life within its lease)");
+  CHECK(describe_device_code(device_code::stale_sample) == "streamed sample older than its maximum age");
+}
+
 }  // namespace slp
