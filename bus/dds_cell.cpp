@@ -178,19 +178,22 @@ struct DdsCell::Impl {
     const std::uint64_t out_of_step = matcher.out_of_step();
     request.seq = seq;
     if (!channel.connected(deadline) || !channel.write(request)) {
-      return fail(channel, channel.ever_connected() && !channel.alive() ? device_code::slave_lost
-                                                                        : device_code::no_reply);
+      return fail(channel, gone || (channel.ever_connected() && !channel.alive()) ? device_code::slave_lost
+                                                                                  : device_code::no_reply);
     }
-    switch (channel.await(deadline, reply, [&](const Reply& r) { return matcher.accept(r.address, r.seq); })) {
+    switch (
+        channel.await(deadline, reply, [&](const Reply& r) { return matcher.accept(r.address, r.seq); })) {
       case Outcome::answered:
         lost = false;
+        gone = false;
         return device_success;
       case Outcome::lost:
         return fail(channel, device_code::slave_lost);
       case Outcome::timed_out:
         break;
     }
-    return fail(channel, matcher.out_of_step() > out_of_step ? device_code::wrong_seq : device_code::no_reply);
+    return fail(channel,
+                matcher.out_of_step() > out_of_step ? device_code::wrong_seq : device_code::no_reply);
   }
 
   template <class Channel>
@@ -198,6 +201,7 @@ struct DdsCell::Impl {
     matcher.give_up();
     channel.disconnect();
     lost = true;
+    if (code == device_code::slave_lost) gone = true;
     return code;
   }
 
@@ -231,7 +235,8 @@ struct DdsCell::Impl {
         return;
       }
     }
-    if (stream_count < streams.size()) streams[stream_count++] = Streamed{sample.address, sample.activation, sample};
+    if (stream_count < streams.size())
+      streams[stream_count++] = Streamed{sample.address, sample.activation, sample};
   }
 
   // One call of the side channel; throws when the slave refuses it or does not answer.
@@ -255,15 +260,14 @@ struct DdsCell::Impl {
     const std::uint32_t seq = ++simulation_seq;
     request.seq = seq;
     const bool gone = simulation.ever_connected() && !simulation.alive();
-    const Outcome outcome =
-        gone ? Outcome::lost
-        : !simulation.connected(deadline) || !simulation.write(request)
-            ? Outcome::timed_out
-            : simulation.await(deadline, reply, [&](const SimulationReplySample& r) {
-                if (r.client == client && r.seq == seq) return true;
-                ++dropped_simulation;
-                return false;
-              });
+    const Outcome outcome = gone ? Outcome::lost
+                            : !simulation.connected(deadline) || !simulation.write(request)
+                                ? Outcome::timed_out
+                                : simulation.await(deadline, reply, [&](const SimulationReplySample& r) {
+                                    if (r.client == client && r.seq == seq) return true;
+                                    ++dropped_simulation;
+                                    return false;
+                                  });
     if (outcome == Outcome::lost) {
       simulation.disconnect();
       simulation_lost = true;
@@ -300,6 +304,8 @@ struct DdsCell::Impl {
   std::uint32_t simulation_seq = 0;
   std::uint64_t dropped_simulation = 0;
   bool lost = false;
+  // The slave lost liveliness on some pair: a pair not yet connected says so too, after the short limit.
+  bool gone = false;
   bool simulation_lost = false;  // the side channel's last call went unanswered
   double last_time_s = 0.0;      // the simulated time the slave last told
 };
@@ -348,8 +354,9 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   copy_name(sample.state, sizeof sample.state, request.state);
   AckSample answer{};
   const TimeLimits& limits = impl_->limits();
-  if (const int fault = impl_->round_trip(impl_->actuators, sample, request.address,
-                                          is_motion(request.command) ? limits.motion_s : limits.command_s, answer);
+  if (const int fault =
+          impl_->round_trip(impl_->actuators, sample, request.address,
+                            is_motion(request.command) ? limits.motion_s : limits.command_s, answer);
       fault != device_success) {
     reply.code = fault;
     return reply;

@@ -45,7 +45,8 @@ std::string security_configuration(const std::string& folder) {
 }
 
 std::string domain_configuration(const BusOptions& options) {
-  const std::string security = options.security.empty() ? std::string() : security_configuration(options.security);
+  const std::string security =
+      options.security.empty() ? std::string() : security_configuration(options.security);
   if (options.loopback) {
     std::string xml = loopback_configuration();
     xml.insert(xml.rfind("</Domain>"), security);

@@ -22,9 +22,9 @@ enum class SimulationOperation : int {
   true_location = 14,              // reply values[0..5]
   true_pose = 15,                  // reply values[0..5]
   true_error = 16,                 // reply values[0..5]
-  true_noise = 17,                 // reply values[0..29]: system variance, mean, measurement, actuator, offset
-  time = 18,                       // reply values[0]: simulated seconds
-  wait = 19,                       // values[0]: seconds
+  true_noise = 17,  // reply values[0..29]: system variance, mean, measurement, actuator, offset
+  time = 18,        // reply values[0]: simulated seconds
+  wait = 19,        // values[0]: seconds
 };
 
 }  // namespace slp

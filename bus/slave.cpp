@@ -56,8 +56,9 @@ struct Slave::Impl {
     fault_done.assign(behaviour.faults.size(), false);
     const auto now = Clock::now();
     for (const StreamedSensor& stream : behaviour.streams) {
-      streams.push_back(Stream{stream, now, std::chrono::duration_cast<Clock::duration>(
-                                                std::chrono::duration<double>(1.0 / stream.rate_hz))});
+      streams.push_back(Stream{
+          stream, now,
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / stream.rate_hz))});
     }
     if (!streams.empty()) {
       stream_writer = participant.writer(
@@ -110,8 +111,10 @@ struct Slave::Impl {
           continue;
         }
         spoil(*fault, out.terminator, out.seq);
-        if (fault->kind == InjectedFault::Kind::wrong_count) out.count = static_cast<std::uint32_t>(fault->number);
-        if (fault->kind == InjectedFault::Kind::not_finite) out.values[0] = std::numeric_limits<double>::quiet_NaN();
+        if (fault->kind == InjectedFault::Kind::wrong_count)
+          out.count = static_cast<std::uint32_t>(fault->number);
+        if (fault->kind == InjectedFault::Kind::not_finite)
+          out.values[0] = std::numeric_limits<double>::quiet_NaN();
       }
       dds_write(sensor_replies, &out);
       ++answered;
@@ -161,7 +164,8 @@ struct Slave::Impl {
           continue;
         }
         spoil(*fault, out.code, out.seq);
-        if (fault->kind == InjectedFault::Kind::not_finite) out.pose[0] = std::numeric_limits<double>::quiet_NaN();
+        if (fault->kind == InjectedFault::Kind::not_finite)
+          out.pose[0] = std::numeric_limits<double>::quiet_NaN();
       }
       dds_write(acks, &out);
       ++answered;

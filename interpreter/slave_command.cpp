@@ -1,7 +1,7 @@
 #include "interpreter/slave_command.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <charconv>
 #include <csignal>
@@ -30,7 +30,8 @@ std::optional<double> seconds(const std::string& text, double low, double high) 
   double value = 0.0;
   const char* end = text.data() + text.size();
   const auto [stop, failed] = std::from_chars(text.data(), end, value);
-  if (text.empty() || failed != std::errc() || stop != end || !(value >= low && value <= high)) return std::nullopt;
+  if (text.empty() || failed != std::errc() || stop != end || !(value >= low && value <= high))
+    return std::nullopt;
   return value;
 }
 
@@ -94,16 +95,21 @@ void add_slave_options(CLI::App& command, SlaveArguments& a) {
                      "For tests: end abruptly, as if killed, after answering N requests");
   command.add_option("--freeze-after", a.freeze_after,
                      "For tests: stop (SIGSTOP), as if hung, after answering N requests");
-  command.add_option("--delay-after", a.delay_after, "For tests: N S: the first reply after N requests S seconds late")
+  command
+      .add_option("--delay-after", a.delay_after,
+                  "For tests: N S: the first reply after N requests S seconds late")
       ->expected(2);
-  command.add_option("--reply-error-code", a.reply_error_code,
-                     "For tests: N CODE: the first reply after N requests carries CODE")
+  command
+      .add_option("--reply-error-code", a.reply_error_code,
+                  "For tests: N CODE: the first reply after N requests carries CODE")
       ->expected(2);
-  command.add_option("--wrong-count", a.wrong_count,
-                     "For tests: N COUNT: the first reading after N requests carries COUNT values")
+  command
+      .add_option("--wrong-count", a.wrong_count,
+                  "For tests: N COUNT: the first reading after N requests carries COUNT values")
       ->expected(2);
-  command.add_option("--malformed", a.malformed,
-                     "For tests: N nan|code|seq: the first reply after N requests malformed so")
+  command
+      .add_option("--malformed", a.malformed,
+                  "For tests: N nan|code|seq: the first reply after N requests malformed so")
       ->expected(2);
   command.add_option("--stream-lag", a.stream_lag, "For tests: stamp streamed samples S seconds late");
 }
@@ -149,8 +155,8 @@ bool read_slave_arguments(const SlaveArguments& a, SlaveOptions& options, std::s
                     error) &&
          read_fault(a.reply_error_code, "--reply-error-code", "a code from 0 to 255", Kind::error_code,
                     options.faults, error) &&
-         read_fault(a.wrong_count, "--wrong-count", "a count from 0 to 255", Kind::wrong_count, options.faults,
-                    error) &&
+         read_fault(a.wrong_count, "--wrong-count", "a count from 0 to 255", Kind::wrong_count,
+                    options.faults, error) &&
          read_fault(a.malformed, "--malformed", "nan, code or seq", Kind::not_finite, options.faults, error);
 }
 
@@ -178,7 +184,8 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
       err << fmt::format("slp slave: --stream: the installed task has no sensor `{}`\n", name);
       return 2;
     }
-    behaviour.streams.push_back(StreamedSensor{sensor->address(), sensor->activation(), hz, options.stream_lag_s});
+    behaviour.streams.push_back(
+        StreamedSensor{sensor->address(), sensor->activation(), hz, options.stream_lag_s});
   }
   const SignalStop signals;
   try {

@@ -39,12 +39,14 @@ std::string bus_message(const std::string& who, const std::string& what, int cod
       return fmt::format("{} answered {} with a malformed sample: a {} that is not finite", who, what,
                          what == "a reading" ? "value" : "pose");
     case device_code::wrong_seq:
-      return fmt::format("{} answered {} only with a sequence number it was never sent: its slave is out of step",
-                         who, what);
+      return fmt::format(
+          "{} answered {} only with a sequence number it was never sent: its slave is out of step", who,
+          what);
     case device_code::stale_sample:
-      return fmt::format("{}: {} found its latest streamed sample older than its maximum age: the stream is "
-                         "late or stopped",
-                         who, what);
+      return fmt::format(
+          "{}: {} found its latest streamed sample older than its maximum age: the stream is "
+          "late or stopped",
+          who, what);
     default:
       return fmt::format("{} did not answer {}: bus fault {}", who, what, code);
   }
@@ -333,7 +335,7 @@ void throw_not_finite_request(const ActuatorRequest& request, const ActuatorIden
 void throw_actuator_fault(const ActuatorReply& reply, const ActuatorIdentity& actuator,
                           ActuatorCommand command) {
   DeviceFault fault;
-  fault.kind = reply.code == device_code::no_reply       ? DeviceFault::Kind::no_reply
+  fault.kind = reply.code == device_code::no_reply     ? DeviceFault::Kind::no_reply
                : device_code::is_bus_fault(reply.code) ? DeviceFault::Kind::bus
                                                        : DeviceFault::Kind::actuator_code;
   fault.is_sensor = false;

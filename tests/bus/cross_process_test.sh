@@ -43,7 +43,7 @@ stop_slave() {
 
 # The force reading in cycle 1 and in cycle 2 (the slave's answers before it).
 cycle1_force=58
-cycle2_force=125
+cycle2_force=164
 force="sensor \`force\` (address 83, activation 20)"
 
 # The reference: the learned model an in-process run writes after one cycle.
@@ -214,7 +214,7 @@ case $mode in
     "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --learned "$work/m.model" >"$work/out" 2>&1
     status=$?
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
-    grep -qxF "layup.slp:25:1: error: $force: a reading found its latest streamed sample older than its maximum age: the stream is late or stopped" "$work/out" \
+    grep -qxF "layup.slp:24:1: error: $force: a reading found its latest streamed sample older than its maximum age: the stream is late or stopped" "$work/out" \
       || fail "not the expected error: $(cat "$work/out")"
     halted_all
     ;;

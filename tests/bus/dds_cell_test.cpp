@@ -31,7 +31,8 @@ class SlaveThread {
       : task_(test::layup_task()),
         states_(test::layup_states()),
         slave_(
-            options, [this](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task_, states_, seed); },
+            options,
+            [this](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task_, states_, seed); },
             std::move(behaviour)),
         thread_([this] { slave_.serve([this] { return stop_.load(); }); }) {}
   ~SlaveThread() {
@@ -146,7 +147,8 @@ TEST_CASE("malformed replies are bus faults of their own", "[bus]") {
   SlaveBehaviour behaviour;
   using Kind = InjectedFault::Kind;
   // One fault a request, in this order: each applies to the first reply after `after` answers.
-  for (const Kind kind : {Kind::not_finite, Kind::bad_code, Kind::wrong_seq, Kind::not_finite, Kind::bad_code}) {
+  for (const Kind kind :
+       {Kind::not_finite, Kind::bad_code, Kind::wrong_seq, Kind::not_finite, Kind::bad_code}) {
     InjectedFault fault;
     fault.kind = kind;
     fault.after = behaviour.faults.size();

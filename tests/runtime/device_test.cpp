@@ -227,17 +227,20 @@ TEST_CASE("the bus driver's faults name the device, the command and the cause", 
   CHECK(sensor_message(device_code::wrong_seq) ==
         who + " answered a reading only with a sequence number it was never sent: its slave is out of step");
   CHECK(sensor_message(device_code::stale_sample) ==
-        who + ": a reading found its latest streamed sample older than its maximum age: the stream is late or "
-              "stopped");
+        who +
+            ": a reading found its latest streamed sample older than its maximum age: the stream is late or "
+            "stopped");
   ActuatorReply reply;
   reply.code = device_code::value_not_finite;
-  CHECK_THROWS_WITH(check_actuator_reply(reply, puma, ActuatorCommand::report_pose),
-                    "actuator `puma` (address 80) answered command 7 (report the current pose) with a malformed "
-                    "sample: a pose that is not finite");
+  CHECK_THROWS_WITH(
+      check_actuator_reply(reply, puma, ActuatorCommand::report_pose),
+      "actuator `puma` (address 80) answered command 7 (report the current pose) with a malformed "
+      "sample: a pose that is not finite");
   reply.code = device_code::slave_lost;
-  CHECK_THROWS_WITH(check_actuator_reply(reply, puma, ActuatorCommand::halt),
-                    "actuator `puma` (address 80) did not answer command 12 (halt): its slave lost liveliness (no "
-                    "sign of life within its lease)");
+  CHECK_THROWS_WITH(
+      check_actuator_reply(reply, puma, ActuatorCommand::halt),
+      "actuator `puma` (address 80) did not answer command 12 (halt): its slave lost liveliness (no "
+      "sign of life within its lease)");
   CHECK(describe_device_code(device_code::stale_sample) == "streamed sample older than its maximum age");
 }
 

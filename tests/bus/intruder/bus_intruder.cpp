@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   options.limits.command_s = 3.0;
   try {
     slp::DdsCell cell(options);
-    const int code = cell.command(slp::ActuatorRequest::simple(80, slp::ActuatorCommand::emergency_stop)).code;
+    const int code =
+        cell.command(slp::ActuatorRequest::simple(80, slp::ActuatorCommand::emergency_stop)).code;
     const int terminator = cell.read(slp::SensorRequest{83, 20}).terminator;
     std::printf("emergency stop: %d (%s)\nreading: %d (%s)\n", code,
                 std::string(slp::describe_device_code(code)).c_str(), terminator,
