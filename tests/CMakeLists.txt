@@ -45,7 +45,10 @@ set_tests_properties(repl/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # the participant that tries to command a secured cell.
 add_executable(bus_intruder bus/intruder/bus_intruder.cpp)
 target_link_libraries(bus_intruder PRIVATE slp_bus)
-set(bus_domain 180)
+# The first of the DDS domains the bus tests use, one each: another checkout running its bus tests at
+# the same time on this machine needs another (-DSLP_BUS_TEST_DOMAIN=100, say).
+set(SLP_BUS_TEST_DOMAIN 180 CACHE STRING "The first DDS domain id of the bus tests (0 to 210)")
+set(bus_domain ${SLP_BUS_TEST_DOMAIN})
 foreach(mode same-output slave-killed no-slave slave-late error-code wrong-count malformed-nan
         malformed-code malformed-seq liveliness-lost restart-resume two-partitions stream stream-stale
         secured)

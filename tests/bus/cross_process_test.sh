@@ -44,6 +44,7 @@ stop_slave() {
 # The force reading in cycle 1 and in cycle 2 (the slave's answers before it).
 cycle1_force=58
 cycle2_force=164
+cycle2_set_speed=126
 force="sensor \`force\` (address 83, activation 20)"
 
 # The reference: the learned model an in-process run writes after one cycle.
@@ -123,6 +124,11 @@ case $mode in
     # The slave answers the reading with terminator 2: the message of a failed sensor in process.
     fault_run "layup.slp:25:1: error: $force answered terminator 2 (sensor failure) instead of 99" \
       --reply-error-code $cycle2_force 2
+    halted_all
+    stop_slave "$slave_pid"
+    # And an actuator's: the set speed before the second cycle's move to START answered code 7.
+    fault_run "layup.slp:22:1: error: actuator \`puma\` (address 80) answered code 7 (speed is zero) to command 1 (set speed) instead of 99" \
+      --reply-error-code $cycle2_set_speed 7
     halted_all
     ;;
   wrong-count)
