@@ -317,7 +317,9 @@ DdsCell::~DdsCell() = default;
 SensorReply DdsCell::read(const SensorRequest& request) {
   // A streamed sensor: its latest sample, when young enough (devices.md, "Streamed sensors").
   if (const Impl::Streamed* streamed = impl_->latest_stream(request.address, request.activation)) {
-    const double age_s = static_cast<double>(dds_time() - streamed->sample.stamp) * 1e-9;
+    // In doubles: a stamp from a slave is any 64-bit number, and a difference of two may overflow.
+    const double age_s =
+        (static_cast<double>(dds_time()) - static_cast<double>(streamed->sample.stamp)) * 1e-9;
     if (!(age_s <= impl_->limits().max_age_s)) {
       SensorReply reply;
       reply.terminator = device_code::stale_sample;
