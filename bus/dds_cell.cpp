@@ -213,7 +213,8 @@ struct DdsCell::Impl {
     StreamSample sample{};
   };
   const Streamed* latest_stream(int address, int activation) {
-    for (;;) {
+    // Bounded: a slave streaming faster than this takes cannot keep a reading here.
+    for (int round = 0; round < 16; ++round) {
       void* samples[stream_batch];
       dds_sample_info_t infos[stream_batch];
       for (int i = 0; i < stream_batch; ++i) samples[i] = &stream_buffer[i];

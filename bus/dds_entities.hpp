@@ -151,10 +151,12 @@ class Channel {
           return Outcome::answered;
         }
       }
-      if (n > 0) continue;
-      if (!alive()) return Outcome::lost;
+      if (n <= 0 && !alive()) return Outcome::lost;
+      // The deadline holds even while replies keep coming that match nothing (a slave flooding
+      // the topic cannot make a round trip hang).
       const auto left = deadline - Clock::now();
       if (left <= Clock::duration::zero()) return Outcome::timed_out;
+      if (n > 0) continue;
       dds_waitset_wait(waitset_.get(), nullptr, 0,
                        std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
     }
