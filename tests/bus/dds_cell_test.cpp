@@ -6,8 +6,11 @@
 
 #include <catch2/catch.hpp>
 
+#include "bus/dds_entities.hpp"
 #include "bus/slave.hpp"
+#include "bus/wire_names.hpp"
 #include "runtime/simulated_cell.hpp"
+#include "slp_msgs.h"
 #include "tests/runtime/layup_cell.hpp"
 
 using namespace slp;
@@ -183,4 +186,34 @@ TEST_CASE("a streamed sensor is read from its latest sample, refused when older 
     CHECK(reply.terminator == (stale ? device_code::stale_sample : device_success));
     if (!stale) CHECK(reply.count == 1);
   }
+}
+
+TEST_CASE("a slave flooding replies that match nothing cannot make a reading hang", "[bus]") {
+  BusOptions options = bus_on(209);
+  options.limits.reading_s = 0.5;
+  std::atomic<bool> stop{false};
+  // The flooder: a reader of the requests (so that the client sees a slave) that never answers
+  // one, and a writer of replies for another address (84), as fast as it can.
+  std::thread flooder([&] {
+    bus_detail::Participant participant(options);
+    participant.reader(participant.topic(&slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic));
+    const dds_entity_t writer =
+        participant.writer(participant.topic(&slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic));
+    slp_msgs_msg_dds__SensorReply_ reply{};
+    reply.address = 84;
+    reply.terminator = device_success;
+    for (std::uint32_t seq = 0; !stop.load(); ++seq) {
+      reply.seq = seq * 7919u;
+      dds_write(writer, &reply);
+    }
+  });
+  DdsCell bus(options);
+  const auto started = std::chrono::steady_clock::now();
+  const int terminator = bus.read(SensorRequest{83, 10}).terminator;
+  const auto took = std::chrono::steady_clock::now() - started;
+  stop = true;
+  flooder.join();
+  CHECK(terminator == device_code::no_reply);
+  CHECK(bus.dropped_replies() > 0);
+  CHECK(took < std::chrono::seconds(20));
 }
