@@ -35,7 +35,22 @@ void add_bus_options(CLI::App& command, BusArguments& arguments) {
   command.add_flag(
       "--network", arguments.network,
       "With the bus: Cyclone DDS's own configuration ($CYCLONEDDS_URI) instead of loopback only");
+  command.add_option("--security", arguments.security,
+                     "With the bus: DDS Security with this participant's folder from tools/make-secure-cell");
+  command.add_option("--max-age", arguments.max_age,
+                     "With the bus: seconds a streamed sensor's latest sample may be old (default 0.1)");
 }
+
+namespace {
+
+// Seconds above 0 and at most the limit, or false.
+bool read_seconds(const std::string& text, double& seconds) {
+  const char* end = text.data() + text.size();
+  const auto [stop, failed] = std::from_chars(text.data(), end, seconds);
+  return failed == std::errc() && stop == end && seconds > 0.0 && seconds <= max_time_limit_s;
+}
+
+}  // namespace
 
 BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& bus, std::string& error,
                                     std::ostream& err) {
@@ -74,11 +89,18 @@ BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& b
   }
   if (!arguments.partition.empty()) bus.partition = arguments.partition;
   if (arguments.network) bus.loopback = false;
+  if (!arguments.security.empty()) bus.security = arguments.security;
+  if (!arguments.max_age.empty()) {
+    double seconds = 0.0;
+    if (!read_seconds(arguments.max_age, seconds)) {
+      error = fmt::format("--max-age takes seconds above 0 and at most 3600, not `{}`", arguments.max_age);
+      return BusArgumentsRead::usage_error;
+    }
+    bus.limits.max_age_s = seconds;
+  }
   if (!arguments.time_limit.empty()) {
     double seconds = 0.0;
-    const char* end = arguments.time_limit.data() + arguments.time_limit.size();
-    const auto [stop, failed] = std::from_chars(arguments.time_limit.data(), end, seconds);
-    if (failed != std::errc() || stop != end || !(seconds > 0.0 && seconds <= max_time_limit_s)) {
+    if (!read_seconds(arguments.time_limit, seconds)) {
       error =
           fmt::format("--time-limit takes seconds above 0 and at most 3600, not `{}`", arguments.time_limit);
       return BusArgumentsRead::usage_error;

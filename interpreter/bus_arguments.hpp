@@ -19,10 +19,13 @@ struct BusArguments {
   std::string partition;
   std::string time_limit;
   std::string devices_file;
+  std::string security;  // a participant's folder from tools/make-secure-cell (DDS Security)
+  std::string max_age;   // seconds a streamed sensor's latest sample may be old
   bool network = false;
 };
 
-// Adds --devices-file, --domain, --partition, --time-limit and --network to `command`.
+// Adds --devices-file, --domain, --partition, --time-limit, --network, --security and --max-age to
+// `command`.
 void add_bus_options(CLI::App& command, BusArguments& arguments);
 
 // What reading the options gave.

@@ -267,9 +267,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
       "slave", "Serve the simulated cell of the definitions over the bus (DDS) until stopped");
   add_definition_options(*slave_command, slave.definitions);
   add_bus_options(*slave_command, slave_bus);
-  std::string slave_exit_after;
-  slave_command->add_option("--exit-after", slave_exit_after,
-                            "For tests: end abruptly, as if killed, after answering N requests");
+  SlaveArguments slave_arguments;
+  add_slave_options(*slave_command, slave_arguments);
 
   DefineArguments define;
   CLI::App* define_command = add_define_command(app, define);
@@ -436,7 +435,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (define_command->parsed()) return run_define_command(define);
   if (slave_command->parsed()) {
     std::string error;
-    if (!read_number<std::uint64_t>(slave_exit_after, "--exit-after", 1, UINT64_MAX, slave.exit_after, error))
+    if (!read_slave_arguments(slave_arguments, slave, error))
       return usage_error("slp slave", error);
     if (const BusArgumentsRead read = read_bus_arguments(slave_bus, slave.bus, error, std::cerr);
         read != BusArgumentsRead::ok) {
