@@ -229,7 +229,7 @@ struct DdsCell::Impl {
       throw std::runtime_error(fmt::format(
           "the simulated cell lost liveliness before answering `{}`: its slave on domain {}, partition `{}` "
           "showed no sign of life within its lease",
-          to_string(operation), participant.options().domain, participant.options().partition));
+          to_string(call.operation), participant.options().domain, participant.options().partition));
     }
     if (outcome != Outcome::answered) {
       simulation.disconnect();

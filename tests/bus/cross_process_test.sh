@@ -41,10 +41,12 @@ stop_slave() {
   wait "$1" 2>/dev/null
 }
 
-# The force reading in cycle 1 and in cycle 2 (the slave's answers before it).
-cycle1_force=58
-cycle2_force=164
-cycle2_set_speed=126
+# The force reading in cycle 1 and in cycle 2 (the slave's answers before it; found by trying the
+# counts around them, since the request pattern is deterministic for the seed: any change to it
+# moves them).
+cycle1_force=54
+cycle2_force=148
+cycle2_set_speed=119
 force="sensor \`force\` (address 83, activation 20)"
 
 # The reference: the learned model an in-process run writes after one cycle.
