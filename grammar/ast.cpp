@@ -28,6 +28,22 @@ overloaded(Ts...) -> overloaded<Ts...>;
 void dump_to(const Expression& expression, std::string& out);
 void dump_to(const Statement& statement, std::string& out);
 
+constexpr std::array<std::pair<FaultKind, std::string_view>, 7> fault_kinds = {{
+    {FaultKind::servo, "SERVO"},
+    {FaultKind::reading, "READING"},
+    {FaultKind::conflict, "CONFLICT"},
+    {FaultKind::device, "DEVICE"},
+    {FaultKind::guard, "GUARD"},
+    {FaultKind::safety, "SAFETY"},
+    {FaultKind::any, "ANY"},
+}};
+
+std::string_view fault_kind_key(FaultKind kind) {
+  static constexpr std::array<std::string_view, 7> keys = {"servo",  "reading", "conflict", "device",
+                                                           "guard",  "safety",  "any"};
+  return keys[static_cast<std::size_t>(kind)];
+}
+
 void dump_quoted(std::string_view text, std::string& out) {
   out += '"';
   for (const char c : text) {
@@ -155,6 +171,10 @@ void dump_to(const Statement& statement, std::string& out) {
               w.word(":by");
               w.expression(*s.by);
             }
+            if (s.until) {
+              w.word(":until");
+              w.expression(*s.until);
+            }
             if (!s.conditions.empty()) {
               w.word(":achieving");
               for (const Condition& c : s.conditions) {
@@ -220,6 +240,20 @@ void dump_to(const Statement& statement, std::string& out) {
               if (const auto* text = std::get_if<StringLiteral>(&item)) {
                 out += ' ';
                 dump_quoted(text->value, out);
+              } else if (const auto* fault = std::get_if<FaultPrintItem>(&item)) {
+                w.word(fault->item == FaultItem::message ? "fault-message" : "fault-kind");
+              } else if (const auto* number = std::get_if<FormattedNumber>(&item)) {
+                w.word("(format");
+                w.expression(*number->value);
+                if (number->decimals) {
+                  w.word(":decimals");
+                  w.expression(*number->decimals);
+                }
+                if (number->width) {
+                  w.word(":width");
+                  w.expression(*number->width);
+                }
+                out += ')';
               } else {
                 w.expression(std::get<Expression>(item));
               }
@@ -308,6 +342,31 @@ void dump_to(const Statement& statement, std::string& out) {
             w.open("simulate-recovery");
             w.name(s.sensor);
           },
+          [&](const SimulateContactStatement& s) {
+            w.open("simulate-contact");
+            w.name(s.attribute);
+            w.name(s.sensor);
+            w.name(s.state);
+          },
+          [&](const TryStatement& s) {
+            w.open("try");
+            w.block(s.body);
+            for (const FaultHandler& h : s.handlers) {
+              w.word(":on");
+              for (const FaultKind kind : h.kinds) w.word(fault_kind_key(kind));
+              w.block(h.body);
+            }
+          },
+          [&](const RetryStatement& s) {
+            w.open("retry");
+            w.expression(s.limit);
+          },
+          [&](const RaiseStatement&) { w.open("raise"); },
+          [&](const SafetyStatement& s) {
+            w.open("safety");
+            w.expression(s.test);
+            w.block(s.body);
+          },
       },
       statement.node);
   w.close();
@@ -390,6 +449,13 @@ std::string dump(const Block& block) {
     dump_to(block[i], out);
   }
   return out;
+}
+
+std::string_view fault_kind_spelling(FaultKind kind) {
+  for (const auto& [k, spelling] : fault_kinds) {
+    if (k == kind) return spelling;
+  }
+  return {};
 }
 
 }  // namespace slp

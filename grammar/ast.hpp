@@ -164,7 +164,9 @@ struct Condition {
 //   MOVE act TO state [INDEXED BY index] [ACHIEVING conds]
 //   MOVE act ACHIEVING conds
 //   MOVE act STRAIGHT TO state [IN n STEPS] [ACHIEVING conds]
-//   MOVE act BY vector
+//   MOVE act BY vector [UNTIL test]
+// and UNTIL test in place of ACHIEVING after TO state [INDEXED BY index] and STRAIGHT TO state
+// [IN n STEPS] (a guarded motion, language.md).
 //
 // The optional expressions of statements are held by pointer (null when absent): an Expression is
 // large, and a statement holding several inline would make every statement as large.
@@ -176,6 +178,7 @@ struct MoveStatement {
   std::optional<Name> indexed_by;     // INDEXED BY index
   std::unique_ptr<Expression> by;     // BY vector (a VectorExpression), mm and degrees, world frame; or null
   std::vector<Condition> conditions;
+  std::unique_ptr<Expression> until;  // UNTIL test (a guarded motion), or null
 };
 
 // `END INDEXING state`.
@@ -233,7 +236,22 @@ struct LetStatement {
   Expression value;
 };
 
-using PrintItem = std::variant<StringLiteral, Expression>;
+// `FAULT MESSAGE` and `FAULT KIND` in a PRINT inside an `ON` handler: the fault being handled.
+enum class FaultItem { message, kind };
+struct FaultPrintItem {
+  FaultItem item = FaultItem::message;
+  SourceRange range;
+};
+
+// `expr WITH n DECIMALS [WIDTH w]` or `expr WIDTH w` in a PRINT: a number with that many digits
+// after the point, right-aligned in at least w characters (language.md, *PRINT*).
+struct FormattedNumber {
+  OutOfLine value;
+  std::unique_ptr<Expression> decimals;  // or null: the shortest form
+  std::unique_ptr<Expression> width;     // or null: no padding
+};
+
+using PrintItem = std::variant<StringLiteral, Expression, FaultPrintItem, FormattedNumber>;
 
 // `PRINT item {, item}`.
 struct PrintStatement {
@@ -283,6 +301,37 @@ struct PerformStatement {
   Name task;
 };
 
+// The kinds of runtime fault a `TRY` catches (language.md, *TRY*); `any` is every one of them.
+enum class FaultKind { servo, reading, conflict, device, guard, safety, any };
+
+// `ON kind {, kind}` and the statements up to the next ON or END TRY.
+struct FaultHandler {
+  std::vector<FaultKind> kinds;
+  std::vector<SourceRange> kind_ranges;  // where each kind is written, for messages
+  Block body;
+  SourceRange range;  // the `ON ...` line
+};
+
+// `TRY ... ON kind ... END TRY`.
+struct TryStatement {
+  Block body;
+  std::vector<FaultHandler> handlers;  // at least one
+};
+
+// `RETRY AT MOST n TIMES`, in a handler: run the TRY's body again, at most n times in all.
+struct RetryStatement {
+  Expression limit;
+};
+
+// `RAISE`, in a handler: the fault goes on to the TRY around, or stops the run.
+struct RaiseStatement {};
+
+// `SAFETY WHEN test ... END SAFETY`: every motion in the body halts when the test holds.
+struct SafetyStatement {
+  Expression test;
+  Block body;
+};
+
 // `ABORT "message"`.
 struct AbortStatement {
   StringLiteral message;
@@ -330,6 +379,14 @@ struct SimulateRecoveryStatement {
   Name sensor;
 };
 
+// `SIMULATE CONTACT OF attribute OF sensor AT state`: the attribute reads how far the sensor has
+// pressed past the state's true location (simulation.md, *Contacts*).
+struct SimulateContactStatement {
+  Name attribute;
+  Name sensor;
+  Name state;
+};
+
 struct Statement {
   SourceRange range;
   std::variant<UseStatement, TeachStatement, DefineStatement, MoveStatement, EndIndexingStatement,
@@ -339,7 +396,8 @@ struct Statement {
                TaskStatement, PerformStatement, AbortStatement, WaitStatement,
                SimulateMeasurementNoiseStatement, SimulateSystemNoiseStatement,
                SimulateActuatorNoiseStatement, SimulateOffsetStatement, SimulateFailureStatement,
-               SimulateRecoveryStatement>
+               SimulateRecoveryStatement, TryStatement, RetryStatement, RaiseStatement, SafetyStatement,
+               SimulateContactStatement>
       node;
 };
 
@@ -360,6 +418,8 @@ std::string_view function_name(Function function);
 std::optional<Function> function_from_key(std::string_view key);
 // `+`, `<=`, `AND`, ... as written in a program.
 std::string_view operator_spelling(BinaryOperator op);
+// `SERVO`, `READING`, ... as written in a program.
+std::string_view fault_kind_spelling(FaultKind kind);
 
 // A compact, canonical text of a node (keys, not spellings; numbers in shortest form), e.g.
 // `(+ a (* 2 (of x start)))`, `(move puma :to start :achieving (30 angle force))`. For tests, the

@@ -387,6 +387,7 @@ template <> struct action<r::indexed> : flag_action<ProgramBuilder::indexed> {};
 template <> struct action<r::steps> : flag_action<ProgramBuilder::steps> {};
 template <> struct action<r::move_straight> : flag_action<ProgramBuilder::straight> {};
 template <> struct action<r::move_by> : flag_action<ProgramBuilder::moved_by> {};
+template <> struct action<r::until_part> : flag_action<ProgramBuilder::until> {};
 template <> struct action<r::use_states_kind> : flag_action<ProgramBuilder::use_states> {};
 template <> struct action<r::use_positions_kind> : flag_action<ProgramBuilder::use_positions> {};
 template <> struct action<r::skip_header> : flag_action<ProgramBuilder::broken> {};
@@ -460,6 +461,7 @@ struct build_move {
     if (p.has(ProgramBuilder::indexed)) move.indexed_by = p.name();
     if (p.has(ProgramBuilder::steps)) move.steps = p.boxed_expression();
     if (p.has(ProgramBuilder::moved_by)) move.by = p.boxed_expression();
+    if (p.has(ProgramBuilder::until)) move.until = p.boxed_expression();
     move.conditions = take_since(p.b.conditions, p.frame.conditions);
   }
 };
@@ -542,6 +544,25 @@ struct build_name_and_vector {
   }
 };
 
+struct build_retry {
+  using Node = RetryStatement;
+  static void build(Pieces& p, Node& s) { s.limit = p.expression(); }
+};
+
+struct build_raise {
+  using Node = RaiseStatement;
+  static void build(Pieces&, Node&) {}
+};
+
+struct build_contact {
+  using Node = SimulateContactStatement;
+  static void build(Pieces& p, Node& s) {
+    s.attribute = p.name();
+    s.sensor = p.name();
+    s.state = p.name();
+  }
+};
+
 struct build_system_noise {
   using Node = SimulateSystemNoiseStatement;
   static void build(Pieces& p, Node& s) {
@@ -575,6 +596,9 @@ template <> struct action<r::simulate_system> : statement_action<build_system_no
 template <> struct action<r::simulate_actuator> : statement_action<build_name_and_vector<SimulateActuatorNoiseStatement, &SimulateActuatorNoiseStatement::actuator, &SimulateActuatorNoiseStatement::variance>> {};
 template <> struct action<r::simulate_offset> : statement_action<build_name_and_vector<SimulateOffsetStatement, &SimulateOffsetStatement::state, &SimulateOffsetStatement::offset>> {};
 template <> struct action<r::simulate_failure> : statement_action<build_one_name<SimulateFailureStatement, &SimulateFailureStatement::sensor>> {};
+template <> struct action<r::retry_statement> : statement_action<build_retry> {};
+template <> struct action<r::raise_statement> : statement_action<build_raise> {};
+template <> struct action<r::simulate_contact> : statement_action<build_contact> {};
 template <> struct action<r::simulate_recovery> : statement_action<build_one_name<SimulateRecoveryStatement, &SimulateRecoveryStatement::sensor>> {};
 // clang-format on
 
@@ -583,11 +607,73 @@ struct action<r::print_string> {
   static void apply0(ProgramBuilder& b) { b.print_items.emplace_back(b.pop_string()); }
 };
 
+template <FaultItem Item>
+struct fault_item_action {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    b.print_items.emplace_back(FaultPrintItem{Item, b.range(begin_of(in, b), end_of(in, b))});
+  }
+};
+template <>
+struct action<r::fault_message_item> : fault_item_action<FaultItem::message> {};
+template <>
+struct action<r::fault_kind_item> : fault_item_action<FaultItem::kind> {};
+
+template <FaultKind Kind>
+struct fault_kind_action {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    b.fault_kinds.emplace_back(Kind, b.range(begin_of(in, b), end_of(in, b)));
+  }
+};
+// clang-format off
+template <> struct action<r::fault_servo> : fault_kind_action<FaultKind::servo> {};
+template <> struct action<r::fault_reading> : fault_kind_action<FaultKind::reading> {};
+template <> struct action<r::fault_conflict> : fault_kind_action<FaultKind::conflict> {};
+template <> struct action<r::fault_device> : fault_kind_action<FaultKind::device> {};
+template <> struct action<r::fault_guard> : fault_kind_action<FaultKind::guard> {};
+template <> struct action<r::fault_safety> : fault_kind_action<FaultKind::safety> {};
+template <> struct action<r::fault_any> : fault_kind_action<FaultKind::any> {};
+// clang-format on
+
+// An ON line: its kinds wait, with the others of the TRY, for the handlers' bodies.
+template <>
+struct action<r::on_head> {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    FaultHandler& handler = b.handlers.emplace_back();
+    handler.range = b.range(begin_of(in, b), end_of(in, b));
+    for (auto& [kind, range] : take_since(b.fault_kinds, b.frame().fault_kinds)) {
+      handler.kinds.push_back(kind);
+      handler.kind_ranges.push_back(std::move(range));
+    }
+  }
+};
+
+template <>
+struct action<r::print_decimals> {
+  static void apply0(ProgramBuilder& b) { b.frame().flags |= ProgramBuilder::decimals; }
+};
+template <>
+struct action<r::print_width> {
+  static void apply0(ProgramBuilder& b) { b.frame().flags |= ProgramBuilder::width; }
+};
+
 template <>
 struct action<r::print_expression> {
   static void apply0(ProgramBuilder& b) {
-    b.print_items.emplace_back(std::in_place_type<Expression>, std::move(b.expressions.back()));
-    b.expressions.pop_back();
+    const unsigned format = b.frame().flags & (ProgramBuilder::decimals | ProgramBuilder::width);
+    if (format == 0) {
+      b.print_items.emplace_back(std::in_place_type<Expression>, std::move(b.expressions.back()));
+      b.expressions.pop_back();
+      return;
+    }
+    b.frame().flags &= ~format;  // for the next item
+    FormattedNumber number;
+    if (format & ProgramBuilder::width) number.width = std::make_unique<Expression>(b.pop_expression());
+    if (format & ProgramBuilder::decimals) number.decimals = std::make_unique<Expression>(b.pop_expression());
+    number.value = b.pop_expression();
+    b.print_items.emplace_back(std::move(number));
   }
 };
 
@@ -659,7 +745,28 @@ struct build_task {
   }
 };
 
+struct build_try {
+  using Node = TryStatement;
+  static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
+    s.body = std::move(bodies.front());
+    s.handlers = take_since(p.b.handlers, p.frame.handlers);
+    for (std::size_t i = 0; i < s.handlers.size() && i + 1 < bodies.size(); ++i) {
+      s.handlers[i].body = std::move(bodies[i + 1]);
+    }
+  }
+};
+
+struct build_safety {
+  using Node = SafetyStatement;
+  static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
+    s.test = p.expression();
+    s.body = std::move(bodies.front());
+  }
+};
+
 // clang-format off
+template <> struct action<r::try_statement> : block_statement_action<build_try> {};
+template <> struct action<r::safety_statement> : block_statement_action<build_safety> {};
 template <> struct action<r::if_statement> : block_statement_action<build_if> {};
 template <> struct action<r::repeat_statement> : block_statement_action<build_repeat> {};
 template <> struct action<r::for_statement> : block_statement_action<build_for> {};
@@ -759,6 +866,15 @@ struct action<r::stray_else> {
   template <typename ActionInput>
   static void apply(const ActionInput& in, ProgramBuilder& b) {
     b.report(begin_of(in, b), end_of(in, b), "`ELSE` without a matching `IF`");
+    throw r::syntax_error{};
+  }
+};
+
+template <>
+struct action<r::stray_on> {
+  template <typename ActionInput>
+  static void apply(const ActionInput& in, ProgramBuilder& b) {
+    b.report(begin_of(in, b), end_of(in, b), "`ON` without a matching `TRY`");
     throw r::syntax_error{};
   }
 };

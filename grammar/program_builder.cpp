@@ -133,8 +133,8 @@ void ProgramBuilder::add_note(std::size_t diagnostic, std::string message) {
 
 void ProgramBuilder::open_frame(std::size_t begin) {
   frames_.push_back(Frame{begin, expressions.size(), names.size(), conditions.size(), strings.size(),
-                          print_items.size(), marks.size(), statements.size(), body_marks.size(),
-                          done_blocks.size(), 0});
+                          print_items.size(), marks.size(), fault_kinds.size(), handlers.size(),
+                          statements.size(), body_marks.size(), done_blocks.size(), 0});
 }
 
 void ProgramBuilder::restore_frame() {
@@ -146,6 +146,8 @@ void ProgramBuilder::restore_frame() {
   truncate(strings, f.strings);
   truncate(print_items, f.print_items);
   truncate(marks, f.marks);
+  truncate(fault_kinds, f.fault_kinds);
+  truncate(handlers, f.handlers);
   truncate(statements, f.statements);
   truncate(body_marks, f.body_marks);
   truncate(done_blocks, f.done_blocks);

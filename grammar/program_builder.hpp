@@ -26,6 +26,9 @@ class ProgramBuilder {
     use_states = 1u << 4,     // USE STATES
     use_positions = 1u << 5,  // USE POSITIONS
     broken = 1u << 6,         // a block header had a syntax error: leave the statement out
+    until = 1u << 7,          // MOVE ... UNTIL test
+    decimals = 1u << 8,       // PRINT ... WITH n DECIMALS, for the item being read
+    width = 1u << 9,          // PRINT ... WIDTH w, for the item being read
   };
 
   // The sizes of the piece stacks when a statement began, so that a statement with a syntax error
@@ -33,6 +36,7 @@ class ProgramBuilder {
   struct Frame {
     std::size_t begin = 0;  // byte offset of the statement's first character
     std::size_t expressions = 0, names = 0, conditions = 0, strings = 0, print_items = 0, marks = 0;
+    std::size_t fault_kinds = 0, handlers = 0;
     std::size_t statements = 0, body_marks = 0, done_blocks = 0;
     unsigned flags = 0;
   };
@@ -110,6 +114,8 @@ class ProgramBuilder {
   std::vector<Condition> conditions;
   std::vector<StringLiteral> strings;
   std::vector<PrintItem> print_items;
+  std::vector<std::pair<FaultKind, SourceRange>> fault_kinds;  // of the ON line being read
+  std::vector<FaultHandler> handlers;                          // ON lines read, their bodies to come
   std::vector<std::size_t> marks;  // expressions.size() at each open `(`
   // The statements of the program and of the bodies being read, one stack so that a block is
   // allocated once, at its exact size, when it ends.

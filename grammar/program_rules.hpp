@@ -107,6 +107,27 @@ struct kw_use : keyword<TAO_PEGTL_ISTRING("use")> {};
 struct kw_wait : keyword<TAO_PEGTL_ISTRING("wait")> {};
 struct kw_while : keyword<TAO_PEGTL_ISTRING("while")> {};
 struct kw_with : keyword<TAO_PEGTL_ISTRING("with")> {};
+struct kw_until : keyword<TAO_PEGTL_ISTRING("until")> {};
+struct kw_try : keyword<TAO_PEGTL_ISTRING("try")> {};
+struct kw_on : keyword<TAO_PEGTL_ISTRING("on")> {};
+struct kw_retry : keyword<TAO_PEGTL_ISTRING("retry")> {};
+struct kw_most : keyword<TAO_PEGTL_ISTRING("most")> {};
+struct kw_raise : keyword<TAO_PEGTL_ISTRING("raise")> {};
+struct kw_safety : keyword<TAO_PEGTL_ISTRING("safety")> {};
+struct kw_when : keyword<TAO_PEGTL_ISTRING("when")> {};
+struct kw_fault : keyword<TAO_PEGTL_ISTRING("fault")> {};
+struct kw_message : keyword<TAO_PEGTL_ISTRING("message")> {};
+struct kw_kind : keyword<TAO_PEGTL_ISTRING("kind")> {};
+struct kw_contact : keyword<TAO_PEGTL_ISTRING("contact")> {};
+struct kw_decimals : keyword<TAO_PEGTL_ISTRING("decimals")> {};
+struct kw_width : keyword<TAO_PEGTL_ISTRING("width")> {};
+// The fault kinds of `ON` (language.md, *TRY*).
+struct kw_servo : keyword<TAO_PEGTL_ISTRING("servo")> {};
+struct kw_reading : keyword<TAO_PEGTL_ISTRING("reading")> {};
+struct kw_conflict : keyword<TAO_PEGTL_ISTRING("conflict")> {};
+struct kw_device : keyword<TAO_PEGTL_ISTRING("device")> {};
+struct kw_guard : keyword<TAO_PEGTL_ISTRING("guard")> {};
+struct kw_any : keyword<TAO_PEGTL_ISTRING("any")> {};
 
 // The keywords a LET or FOR variable or a task may not be named (is_keyword(), parse.hpp): those
 // that start a statement and those that stand next to an expression, where a variable of the same
@@ -117,7 +138,8 @@ using reserved_keywords =
               kw_end, kw_feed_forward, kw_for, kw_from, kw_halt, kw_if, kw_in, kw_index, kw_indexed,
               kw_initialize, kw_let, kw_move, kw_not, kw_of, kw_or, kw_perform, kw_print, kw_repeat,
               kw_seconds, kw_set, kw_shift, kw_simulate, kw_step, kw_steps, kw_straight, kw_task, kw_teach,
-              kw_then, kw_times, kw_to, kw_use, kw_wait, kw_while, kw_with>;
+              kw_then, kw_times, kw_to, kw_use, kw_wait, kw_while, kw_with, kw_until, kw_try, kw_retry,
+              kw_raise, kw_safety, kw_when>;
 
 // A name in a position where any word will do: devices, states, sensors and attributes may be
 // called like keywords (`MOVE puma TO end`; language.md, *Keywords are not reserved*).
@@ -243,6 +265,8 @@ struct kw_endrepeat : keyword<TAO_PEGTL_ISTRING("endrepeat")> {};
 struct kw_endfor : keyword<TAO_PEGTL_ISTRING("endfor")> {};
 struct kw_endwhile : keyword<TAO_PEGTL_ISTRING("endwhile")> {};
 struct kw_endtask : keyword<TAO_PEGTL_ISTRING("endtask")> {};
+struct kw_endtry : keyword<TAO_PEGTL_ISTRING("endtry")> {};
+struct kw_endsafety : keyword<TAO_PEGTL_ISTRING("endsafety")> {};
 
 struct end_if : seq<kw_end, kw_if> {
   static constexpr std::string_view opener = "IF";
@@ -264,8 +288,17 @@ struct end_task : seq<kw_end, kw_task> {
   static constexpr std::string_view opener = "TASK";
   using joined = kw_endtask;
 };
-struct joined_closer : sor<kw_endif, kw_endrepeat, kw_endfor, kw_endwhile, kw_endtask> {};
-struct closer : sor<end_if, end_repeat, end_for, end_while, end_task, kw_else, joined_closer> {};
+struct end_try : seq<kw_end, kw_try> {
+  static constexpr std::string_view opener = "TRY";
+  using joined = kw_endtry;
+};
+struct end_safety : seq<kw_end, kw_safety> {
+  static constexpr std::string_view opener = "SAFETY";
+  using joined = kw_endsafety;
+};
+struct joined_closer : sor<kw_endif, kw_endrepeat, kw_endfor, kw_endwhile, kw_endtask, kw_endtry, kw_endsafety> {};
+struct closer
+    : sor<end_if, end_repeat, end_for, end_while, end_task, end_try, end_safety, kw_else, kw_on, joined_closer> {};
 
 // A statement ends at the end of its line or right before a closer on the same line, which
 // allows `IF cycle = 25 THEN SIMULATE ... END IF` (language.md, *Simulation statements*).
@@ -307,18 +340,22 @@ struct end_after_steps : seq<statement_end> {};       // for the message
 struct end_after_by : seq<statement_end> {};          // for the message
 
 struct achieving_part : seq<achieving, must<end_after_conditions>> {};
+// A guarded motion: `UNTIL test` (language.md, *Guarded motion*).
+struct until_test : seq<test> {};
+struct end_after_until : seq<statement_end> {};  // for the message
+struct until_part : seq<kw_until, must<until_test>, must<end_after_until>> {};
 struct indexed_by : seq<kw_by> {};  // for the message
 struct indexed : seq<kw_indexed, must<indexed_by>, must<index_name>> {};
 struct move_to : seq<kw_to, must<state_name>,
-                     sor<seq<indexed, sor<achieving_part, must<end_after_index>>>, achieving_part,
-                         must<end_after_target>>> {};
+                     sor<seq<indexed, sor<achieving_part, until_part, must<end_after_index>>>, achieving_part,
+                         until_part, must<end_after_target>>> {};
 struct straight_to : seq<kw_to> {};       // for the message
 struct steps_keyword : seq<kw_steps> {};  // for the message
 struct steps : seq<kw_in, must<expression>, must<steps_keyword>> {};
 struct move_straight : seq<kw_straight, must<straight_to>, must<state_name>,
-                           sor<seq<steps, sor<achieving_part, must<end_after_steps>>>, achieving_part,
-                               must<end_after_straight>>> {};
-struct move_by : seq<kw_by, must<vector>, must<end_after_by>> {};
+                           sor<seq<steps, sor<achieving_part, until_part, must<end_after_steps>>>,
+                               achieving_part, until_part, must<end_after_straight>>> {};
+struct move_by : seq<kw_by, must<vector>, sor<until_part, must<end_after_by>>> {};
 struct move_form : sor<move_to, achieving_part, move_by, move_straight> {};
 struct move_statement : seq<kw_move, must<actuator_name>, must<move_form>> {};
 
@@ -357,12 +394,25 @@ struct let_statement
     : seq<kw_let, must<let_variable>, must<let_equals>, must<expression>, must<end_of_statement>> {};
 
 struct print_string : seq<string_token> {};
-struct print_expression : seq<expression> {};
-struct print_item : sor<print_string, print_expression> {};
+struct print_decimals_count : seq<expression> {};  // for the message
+struct print_decimals_word : seq<kw_decimals> {};    // for the message
+struct print_width_count : seq<expression> {};     // for the message
+struct print_decimals : seq<kw_with, must<print_decimals_count>, must<print_decimals_word>> {};
+struct print_width : seq<kw_width, must<print_width_count>> {};
+struct print_format : sor<seq<print_decimals, opt<print_width>>, print_width> {};
+struct print_expression : seq<expression, opt<print_format>> {};
+struct fault_message_item : seq<kw_fault, kw_message> {};  // in an ON handler (language.md, *TRY*)
+struct fault_kind_item : seq<kw_fault, kw_kind> {};
+struct print_item : sor<print_string, fault_message_item, fault_kind_item, print_expression> {};
 struct print_statement
     : seq<kw_print, must<print_item>, star<comma, must<print_item>>, must<end_of_statement>> {};
 
 struct perform_statement : seq<kw_perform, must<task_name>, must<end_of_statement>> {};
+struct retry_count : seq<expression> {};     // for the message
+struct times_keyword : seq<kw_times> {};  // for the message
+struct retry_statement : seq<kw_retry, must<kw_at>, must<kw_most>, must<retry_count>, must<times_keyword>,
+                             must<end_of_statement>> {};
+struct raise_statement : seq<kw_raise, must<end_of_statement>> {};
 struct abort_message : seq<string_token> {};
 struct abort_statement : seq<kw_abort, must<abort_message>, must<end_of_statement>> {};
 struct wait_seconds : seq<kw_seconds> {};  // for the message
@@ -383,8 +433,10 @@ struct simulate_offset
     : seq<kw_offset, must<kw_of>, must<state_name>, must<kw_as>, must<vector>, must<end_after_vector>> {};
 struct simulate_failure : seq<kw_failure, must<kw_of>, must<sensor_name>, must<end_of_statement>> {};
 struct simulate_recovery : seq<kw_recovery, must<kw_of>, must<sensor_name>, must<end_of_statement>> {};
+struct simulate_contact : seq<kw_contact, must<kw_of>, must<attribute_name>, must<kw_of>, must<sensor_name>,
+                              must<kw_at>, must<state_name>, must<end_of_statement>> {};
 struct simulate_what : sor<simulate_measurement, simulate_system, simulate_actuator, simulate_offset,
-                           simulate_failure, simulate_recovery> {};
+                           simulate_failure, simulate_recovery, simulate_contact> {};
 struct simulate_statement : seq<kw_simulate, must<simulate_what>> {};
 
 // --- Blocks -------------------------------------------------------------------------------------
@@ -463,7 +515,6 @@ struct if_statement
     : seq<kw_if, if_branch, star<else_if_branch>, opt<else_branch>, block_end<end_if>, block_statement_end> {
 };
 
-struct times_keyword : seq<kw_times> {};  // for the message
 struct repeat_head : seq<must<expression>, must<times_keyword>> {};
 struct repeat_statement
     : seq<kw_repeat, header<repeat_head>, after_header, body, block_end<end_repeat>, block_statement_end> {};
@@ -486,13 +537,39 @@ struct task_head : seq<must<task_name>> {};
 struct task_statement
     : seq<kw_task, header<task_head>, after_header, body, block_end<end_task>, block_statement_end> {};
 
+// `TRY ... ON kind {, kind} ... END TRY` (language.md, *TRY*).
+struct try_line_end : seq<at<statement_end>> {};  // for the message
+struct try_head : seq<must<try_line_end>> {};
+struct fault_servo : seq<kw_servo> {};
+struct fault_reading : seq<kw_reading> {};
+struct fault_conflict : seq<kw_conflict> {};
+struct fault_device : seq<kw_device> {};
+struct fault_guard : seq<kw_guard> {};
+struct fault_safety : seq<kw_safety> {};
+struct fault_any : seq<kw_any> {};
+struct fault_kind
+    : sor<fault_servo, fault_reading, fault_conflict, fault_device, fault_guard, fault_safety, fault_any> {};
+struct fault_kind_first : seq<fault_kind> {};  // for the message
+struct fault_kind_next : seq<fault_kind> {};   // for the message
+struct on_line_end : seq<at<statement_end>> {};  // for the message
+struct on_head : seq<must<fault_kind_first>, star<comma, must<fault_kind_next>>, must<on_line_end>> {};
+struct on_branch : seq<blanks, kw_on, header<on_head>, after_header, body> {};
+struct try_statement : seq<kw_try, header<try_head>, after_header, body, star<on_branch>, block_end<end_try>,
+                           block_statement_end> {};
+
+// `SAFETY WHEN test ... END SAFETY` (language.md, *SAFETY*).
+struct safety_head : seq<must<kw_when>, must<test>> {};
+struct safety_statement
+    : seq<kw_safety, header<safety_head>, after_header, body, block_end<end_safety>, block_statement_end> {};
+
 // A closer with no block to close, at the top level; its action reports it.
 template <typename Keyword>
 struct stray_end : seq<Keyword> {};
 struct end_what : sor<end_indexing_statement, stray_end<kw_if>, stray_end<kw_repeat>, stray_end<kw_for>,
-                      stray_end<kw_while>, stray_end<kw_task>> {};
+                      stray_end<kw_while>, stray_end<kw_task>, stray_end<kw_try>, stray_end<kw_safety>> {};
 struct end_statement : seq<kw_end, must<end_what>> {};
 struct stray_else : seq<kw_else> {};
+struct stray_on : seq<kw_on> {};
 
 namespace detail {
 template <typename List>
@@ -531,7 +608,8 @@ struct statement
                           perform_statement, task_statement, teach_statement, define_statement,
                           shift_statement, index_statement, set_statement, initialize_statement,
                           halt_statement, emergency_statement, abort_statement, simulate_statement,
-                          use_statement, end_statement, stray_else> {};
+                          use_statement, end_statement, stray_else, try_statement, safety_statement,
+                          retry_statement, raise_statement, stray_on> {};
 
 struct program_item : sor<blank_line, seq<blanks, not_at<opt<comment>, eof>, top_statement>> {};
 struct program : seq<star<program_item>, end_of_file> {};
@@ -560,14 +638,14 @@ inline bool word_is(const char* p, const char* end, std::string_view lower) {
 
 // Whether a block closer (`END IF`, ..., `ELSE`) starts at `p`.
 inline bool closer_at(const char* p, const char* end) {
-  if (word_is(p, end, "else")) return true;
-  for (const std::string_view word : {"endif", "endrepeat", "endfor", "endwhile", "endtask"}) {
+  if (word_is(p, end, "else") || word_is(p, end, "on")) return true;
+  for (const std::string_view word : {"endif", "endrepeat", "endfor", "endwhile", "endtask", "endtry", "endsafety"}) {
     if (word_is(p, end, word)) return true;
   }
   if (!word_is(p, end, "end")) return false;
   p += 3;
   while (p != end && (*p == ' ' || *p == '\t')) ++p;
-  for (const std::string_view word : {"if", "repeat", "for", "while", "task"}) {
+  for (const std::string_view word : {"if", "repeat", "for", "while", "task", "try", "safety"}) {
     if (word_is(p, end, word)) return true;
   }
   return false;

@@ -93,6 +93,15 @@ const Name* first_cell_name(const Block& block) {
             return first_cell_name(node.body);
           } else if constexpr (std::is_same_v<Node, TaskStatement>) {
             return first_cell_name(node.body);
+          } else if constexpr (std::is_same_v<Node, SafetyStatement>) {
+            const Name* name = of_object(node.test);
+            return name ? name : first_cell_name(node.body);
+          } else if constexpr (std::is_same_v<Node, TryStatement>) {
+            if (const Name* name = first_cell_name(node.body)) return name;
+            for (const FaultHandler& h : node.handlers) {
+              if (const Name* name = first_cell_name(h.body)) return name;
+            }
+            return nullptr;
           } else if constexpr (std::is_same_v<Node, WaitStatement>) {
             return of_object(node.seconds);
           } else {

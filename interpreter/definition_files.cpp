@@ -69,6 +69,11 @@ void collect_uses(const Block& block, std::array<const UseStatement*, 3>& seen,
       collect_body(*s, seen, uses, diagnostics);
     } else if (const auto* s = std::get_if<TaskStatement>(&statement.node)) {
       collect_body(*s, seen, uses, diagnostics);
+    } else if (const auto* s = std::get_if<SafetyStatement>(&statement.node)) {
+      collect_body(*s, seen, uses, diagnostics);
+    } else if (const auto* s = std::get_if<TryStatement>(&statement.node)) {
+      collect_body(*s, seen, uses, diagnostics);
+      for (const FaultHandler& h : s->handlers) collect_uses(h.body, seen, uses, diagnostics);
     }
   }
 }

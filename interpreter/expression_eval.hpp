@@ -38,6 +38,9 @@ Vector6 evaluate_vector(const Expression& expression, ExpressionContext& context
 // rounds of a `FOR`, and the steps of a straight move.
 inline constexpr double max_loop_count = 1'000'000'000;
 inline constexpr double max_straight_steps = 1'000'000;
+// PRINT's `WITH n DECIMALS` and `WIDTH w` (language.md, *PRINT*).
+inline constexpr double max_print_decimals = 17;
+inline constexpr double max_print_width = 100;
 
 // language.md, *FOR*: the number of rounds, max(0, floor((to − from) / step + 1e-9) + 1), as a
 // double: beyond max_loop_count (or infinite) when the loop would go round too often to count.

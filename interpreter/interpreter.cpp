@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <istream>
 #include <ostream>
@@ -34,6 +35,57 @@ constexpr int max_perform_depth = 100;
 // (about 0.1 KiB, 0.6 KiB under AddressSanitizer), and 100 PERFORMs through the 100 blocks the
 // parser allows would take 7 MiB of the usual 8 MiB under AddressSanitizer (language.md, tasks).
 constexpr int max_running_blocks = 1000;
+
+// What RETRY throws to the TRY whose handler runs it (not an exception of the program: a TRY lets
+// it pass its own body on to the handler around).
+struct RetrySignal {
+  long long limit = 0;
+};
+
+// The kind of a fault a TRY can catch (language.md, *TRY*): the faults of the cell, not the
+// program's own errors, ABORT or a stop.
+std::optional<FaultKind> catchable_kind(const std::exception_ptr& fault) {
+  try {
+    std::rethrow_exception(fault);
+  } catch (const StopError&) {
+    return std::nullopt;
+  } catch (const ServoError& e) {
+    switch (e.kind()) {
+      case ServoError::Kind::not_converged:
+        return FaultKind::servo;
+      case ServoError::Kind::conflicting_conditions:
+        return FaultKind::conflict;
+      case ServoError::Kind::guard_not_met:
+        return FaultKind::guard;
+      case ServoError::Kind::safety_level:
+        return FaultKind::safety;
+      default:
+        return std::nullopt;
+    }
+  } catch (const DeviceError& e) {
+    return e.fault().kind == DeviceFault::Kind::range ? FaultKind::reading : FaultKind::device;
+  } catch (...) {
+    return std::nullopt;
+  }
+}
+
+// A fault being handled by an ON handler.
+struct Handling {
+  std::exception_ptr fault;
+  FaultKind kind = FaultKind::any;
+  std::string message;
+  SourceRange site;  // where it happened
+};
+
+std::string message_of(const std::exception_ptr& fault) {
+  try {
+    std::rethrow_exception(fault);
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return {};
+  }
+}
 
 // language.md, PRINT: the shortest form that reads back exactly (`42`, `0.5`, `-1e-06`), positional
 // for the magnitudes people write (`100000`, not `1e+05`); minus zero prints as `0`.
@@ -79,8 +131,26 @@ class Interpreter::Evaluator final : public ExpressionContext {
         throw;
       }
     }
-    const State& st = state(of.object);
     const int i = component_index(of.attribute.key);
+    if (!states().find(of.object.key)) {
+      if (const Actuator* a = task().find_actuator(of.object.key)) {
+        // `x OF act`: where the actuator is (language.md, *Guarded motion*).
+        if (i < 0) {
+          throw EvaluationError(range, fmt::format("an actuator's pose has the components x, y, z, o, a and t, "
+                                                   "not `{}`",
+                                                   of.attribute.spelling));
+        }
+        try {
+          return engine().current_pose(*a).vector()[i];
+        } catch (const StopError&) {
+          throw;
+        } catch (const std::exception&) {
+          failed_reading_ = range;
+          throw;
+        }
+      }
+    }
+    const State& st = state(of.object);
     if (i < 0) {
       throw EvaluationError(range, fmt::format("a state has the components x, y, z, o, a and t, not `{}`",
                                                of.attribute.spelling));
@@ -193,23 +263,61 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void run(const DefineStatement& n, const Statement&) {
     engine().define_state(state_to_teach(n.state), actuator(n.actuator));
   }
+  // The source text of an expression, for messages (`zerror OF ircc > 5`).
+  std::string source_text(const Expression& e) const {
+    const SourceFile* file = e.range.file ? in_.sources_.find(*e.range.file) : nullptr;
+    if (file && e.range.begin.line == e.range.end.line && e.range.end.column > e.range.begin.column) {
+      const std::string_view line = file->line(e.range.begin.line);
+      const auto begin = static_cast<std::size_t>(e.range.begin.column - 1);
+      const auto length = static_cast<std::size_t>(e.range.end.column - e.range.begin.column);
+      if (begin + length <= line.size()) return std::string(line.substr(begin, length));
+    }
+    return dump(e);
+  }
+
+  // The guard of a motion: its UNTIL test and the SAFETY WHEN tests around it (language.md), none
+  // when it has neither.
+  std::optional<MotionGuard> guard_for(const MoveStatement& n, int increments) {
+    if (!n.until && safeties_.empty()) return std::nullopt;
+    MotionGuard guard;
+    if (n.until) guard.until = source_text(*n.until);
+    guard.increments = increments;
+    guard.stop = [this, until = n.until.get()] {
+      spend(1);  // an increment
+      for (const SafetyStatement* safety : safeties_) {
+        if (evaluate_test(safety->test, *this)) {
+          throw ServoError(ServoError::Kind::safety_level,
+                           fmt::format("safety level: `{}` held during the motion, which was halted there",
+                                       source_text(safety->test)));
+        }
+      }
+      return until != nullptr && evaluate_test(*until, *this);
+    };
+    return guard;
+  }
+
   void run(const MoveStatement& n, const Statement& s) {
     const Actuator& a = actuator(n.actuator);
     if (n.by) {
-      engine().move_by(a, Correction(vector(*n.by)));
+      const Correction by(vector(*n.by));
+      const std::optional<MotionGuard> guard = guard_for(n, 0);
+      engine().move_by(a, by, guard ? &*guard : nullptr);
       return;
     }
     const std::vector<ServoCondition> conds = conditions(n.conditions);
     if (!n.target) {
-      engine().servo(a, conds);
+      const std::optional<MotionGuard> guard = guard_for(n, 0);
+      engine().servo(a, conds, guard ? &*guard : nullptr);
     } else if (n.straight) {
       const int steps =
           n.steps ? static_cast<int>(whole(*n.steps, "the number of steps", 1, max_straight_steps)) : 1;
       spend(static_cast<std::uint64_t>(steps));
-      engine().move_straight(a, positioned(state(*n.target), s), steps, conds);
+      const std::optional<MotionGuard> guard = guard_for(n, n.steps ? steps : 0);
+      engine().move_straight(a, positioned(state(*n.target), s), steps, conds, guard ? &*guard : nullptr);
     } else {
-      engine().move_to(a, positioned(state(*n.target), s), conds,
-                       n.indexed_by ? &state(*n.indexed_by) : nullptr);
+      const std::optional<MotionGuard> guard = guard_for(n, 0);
+      engine().move_to(a, positioned(state(*n.target), s), conds, n.indexed_by ? &state(*n.indexed_by) : nullptr,
+                       guard ? &*guard : nullptr);
     }
   }
   void run(const EndIndexingStatement& n, const Statement&) { engine().end_indexing(state(n.state)); }
@@ -239,6 +347,24 @@ class Interpreter::Evaluator final : public ExpressionContext {
     for (const PrintItem& item : n.items) {
       if (const auto* text = std::get_if<StringLiteral>(&item)) {
         line += text->value;
+      } else if (const auto* formatted = std::get_if<FormattedNumber>(&item)) {
+        double value = number(formatted->value);
+        const long long width =
+            formatted->width ? whole(*formatted->width, "a width", 0, max_print_width) : 0;
+        std::string text;
+        if (formatted->decimals) {
+          const long long decimals = whole(*formatted->decimals, "the number of decimals", 0, max_print_decimals);
+          text = fmt::format("{:.{}f}", value, decimals);
+          if (text.find_first_not_of("-0.") == std::string::npos && text.front() == '-') text.erase(0, 1);
+        } else {
+          text = print_number(value, in_.options_.print_digits);
+        }
+        if (static_cast<long long>(text.size()) < width) text.insert(0, static_cast<std::size_t>(width) - text.size(), ' ');
+        line += text;
+      } else if (const auto* fault = std::get_if<FaultPrintItem>(&item)) {
+        if (handling_.empty()) throw EvaluationError(fault->range, "no fault is being handled here");
+        line += fault->item == FaultItem::message ? handling_.back().message
+                                                  : std::string(fault_kind_spelling(handling_.back().kind));
       } else {
         line += print_number(number(std::get<Expression>(item)), in_.options_.print_digits);
       }
@@ -336,6 +462,96 @@ class Interpreter::Evaluator final : public ExpressionContext {
     const Vector6 v = vector(n.offset);
     if (SimulationControl* sim = simulation()) sim->simulate_offset(state(n.state).name(), v);
   }
+  void run(const SimulateContactStatement& n, const Statement&) {
+    const Sensor& s = sensor(n.sensor);
+    const std::size_t attribute = attribute_of(s, n.attribute);
+    State& st = state(n.state);
+    if (SimulationControl* sim = simulation()) sim->simulate_contact(s.name(), s.attribute(attribute).name, st.name());
+  }
+
+  // --- Error recovery (language.md, *TRY*) and safety levels (*SAFETY*)
+
+  const FaultHandler* handler_for(const TryStatement& n, FaultKind kind) const {
+    for (const FaultHandler& h : n.handlers) {
+      for (const FaultKind k : h.kinds) {
+        if (k == kind || k == FaultKind::any) return &h;
+      }
+    }
+    return nullptr;
+  }
+
+  void run(const TryStatement& n, const Statement&) {
+    long long retries = 0;
+    for (;;) {
+      const int perform_depth = perform_depth_;
+      const int running_blocks = running_blocks_;
+      std::exception_ptr fault;
+      try {
+        block(n.body);
+        return;
+      } catch (const StopError&) {
+        throw;
+      } catch (const EvaluationError&) {
+        throw;  // the program's own error, not a fault of the cell
+      } catch (const RetrySignal&) {
+        throw;  // the RETRY of a handler around
+      } catch (...) {
+        fault = std::current_exception();
+      }
+      const std::optional<FaultKind> kind = catchable_kind(fault);
+      const FaultHandler* handler = kind ? handler_for(n, *kind) : nullptr;
+      if (!handler) std::rethrow_exception(fault);
+      // The engine has halted every actuator before the fault left it (engine.hpp).
+      perform_depth_ = perform_depth;
+      running_blocks_ = running_blocks;
+      const SourceRange site = fault_site_     ? *fault_site_
+                               : failed_reading_ ? *failed_reading_
+                               : current_        ? *current_
+                                                 : SourceRange{};
+      fault_site_.reset();
+      failed_reading_.reset();
+      handling_.push_back(Handling{fault, *kind, message_of(fault), site});
+      struct Pop {
+        std::vector<Handling>& handling;
+        ~Pop() { handling.pop_back(); }
+      } pop{handling_};
+      try {
+        block(handler->body);
+      } catch (const RetrySignal& retry) {
+        perform_depth_ = perform_depth;
+        running_blocks_ = running_blocks;
+        if (retries < retry.limit) {
+          ++retries;
+          continue;
+        }
+        raise_again(handling_.back());  // retried as often as allowed: the fault goes on
+      }
+      return;
+    }
+  }
+  [[noreturn]] void raise_again(const Handling& h) {
+    engine().halt_all(false);  // a handler may have moved: halted again before the fault goes on
+    fault_site_ = h.site;
+    std::rethrow_exception(h.fault);
+  }
+  void run(const RetryStatement& n, const Statement& s) {
+    const long long limit = whole(n.limit, "a number of retries", 0, max_loop_count);
+    if (handling_.empty()) throw EvaluationError(s.range, "`RETRY` runs only in an `ON` handler");
+    throw RetrySignal{limit};
+  }
+  void run(const RaiseStatement&, const Statement& s) {
+    if (handling_.empty()) throw EvaluationError(s.range, "`RAISE` runs only in an `ON` handler");
+    raise_again(handling_.back());
+  }
+  void run(const SafetyStatement& n, const Statement&) {
+    safeties_.push_back(&n);
+    struct Pop {
+      std::vector<const SafetyStatement*>& safeties;
+      ~Pop() { safeties.pop_back(); }
+    } pop{safeties_};
+    block(n.body);
+  }
+
   void run(const SimulateFailureStatement& n, const Statement&) {
     if (SimulationControl* sim = simulation()) sim->simulate_failure(sensor(n.sensor).name(), true);
   }
@@ -350,14 +566,20 @@ class Interpreter::Evaluator final : public ExpressionContext {
   const SourceRange* current() const { return current_; }
   // The `attribute OF sensor` whose reading failed, if one did.
   const std::optional<SourceRange>& failed_reading() const { return failed_reading_; }
+  // Where a fault that RAISE (or a RETRY past its limit) sent on happened, if one did.
+  const std::optional<SourceRange>& fault_site() const { return fault_site_; }
 
  private:
+
   Interpreter& in_;
   int cycle_;
   int perform_depth_ = 0;
   int running_blocks_ = 0;  // block() calls under way; an error leaves it, as the evaluator ends
   const SourceRange* current_ = nullptr;
   std::optional<SourceRange> failed_reading_;
+  std::optional<SourceRange> fault_site_;
+  std::vector<Handling> handling_;                 // the faults being handled, innermost last
+  std::vector<const SafetyStatement*> safeties_;  // the SAFETY blocks running, innermost last
   std::uint64_t work_ = 0;  // RunOptions::work_limit
 };
 
@@ -465,7 +687,10 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
     // A fault of the cell (DeviceError, ServoError, LearnedModelError): the engine has halted every
     // actuator already; point at the reading that failed in an expression (`PRINT angle OF force`),
     // else at the statement being executed.
-    report_runtime_error(evaluator.failed_reading() ? *evaluator.failed_reading() : where(), e.what());
+    report_runtime_error(evaluator.fault_site()       ? *evaluator.fault_site()
+                         : evaluator.failed_reading() ? *evaluator.failed_reading()
+                                                      : where(),
+                         e.what());
   }
   return false;
 }

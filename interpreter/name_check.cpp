@@ -279,8 +279,16 @@ class Checker {
   void of(const OfExpression& of) {
     const Sensor* s = task_ ? task_->find_sensor(of.object.key) : nullptr;
     const State* st = states_ ? states_->find(of.object.key) : nullptr;
+    const Actuator* a = task_ && !s && !st && !taught_.count(of.object.key) ? task_->find_actuator(of.object.key)
+                                                                            : nullptr;
     const bool component = component_index(of.attribute.key) >= 0;
-    if (s && st) {
+    if (a) {
+      // `x OF act`: where the actuator is (language.md, *Guarded motion*).
+      if (!component) {
+        error(of.attribute.range, fmt::format("an actuator's pose has the components x, y, z, o, a and t, not `{}`",
+                                              of.attribute.spelling));
+      }
+    } else if (s && st) {
       error(of.object.range, fmt::format("`{}` is both a sensor and a state, so `{} OF {}` is ambiguous",
                                          of.object.spelling, of.attribute.spelling, of.object.spelling));
     } else if (s) {
@@ -449,7 +457,10 @@ class Checker {
 
   void statement(const Statement& s) {
     define(s);
+    const Statement* outer = current_;
+    current_ = &s;
     std::visit([&](const auto& node) { check(node); }, s.node);
+    current_ = outer;
   }
 
   void check(const UseStatement&) {}
@@ -482,6 +493,7 @@ class Checker {
     if (n.indexed_by) state(*n.indexed_by);
     if (n.steps) whole_count(*n.steps, "the number of steps", true, max_straight_steps);
     if (n.by) expression(*n.by, Want::vector);
+    if (n.until) expression(*n.until, Want::test);
     conditions(a, target, n.conditions);
     if (n.target && !target && taught_.count(n.target->key) && !n.conditions.empty() &&
         warned_taught_.insert(n.target->key).second) {
@@ -542,6 +554,15 @@ class Checker {
   void check(const PrintStatement& n) {
     for (const PrintItem& item : n.items) {
       if (const auto* e = std::get_if<Expression>(&item)) expression(*e, Want::number);
+      if (const auto* number = std::get_if<FormattedNumber>(&item)) {
+        expression(number->value, Want::number);
+        if (number->decimals) whole_count(*number->decimals, "the number of decimals", false, max_print_decimals);
+        if (number->width) whole_count(*number->width, "a width", false, max_print_width);
+      }
+      if (const auto* fault = std::get_if<FaultPrintItem>(&item); fault && handlers_ == 0) {
+        error(fault->range, fmt::format("`FAULT {}` stands only in an `ON` handler, which has a fault to print",
+                                        fault->item == FaultItem::message ? "MESSAGE" : "KIND"));
+      }
     }
   }
   void check(const IfStatement& n) {
@@ -621,6 +642,55 @@ class Checker {
     expression(n.offset, Want::vector);
   }
   void check(const SimulateFailureStatement& n) { sensor(n.sensor); }
+  void check(const SimulateContactStatement& n) {
+    if (const Sensor* s = sensor(n.sensor)) attribute(*s, n.attribute);
+    state(n.state);
+  }
+
+  // language.md, *TRY*: each kind handled once, nothing after `ON ANY`; RETRY, RAISE and the
+  // fault's message only in a handler (in its text, not in a task it performs).
+  void check(const TryStatement& n) {
+    block(n.body);
+    if (n.handlers.empty()) {
+      error(current_->range, "a `TRY` needs an `ON` handler: `ON kind` before its `END TRY`");
+    }
+    std::map<FaultKind, const SourceRange*> handled;
+    std::set<FaultKind> reported;
+    const SourceRange* any = nullptr;
+    bool after_any_reported = false;
+    for (const FaultHandler& h : n.handlers) {
+      if (any && !after_any_reported) {  // the first handler after it: the others follow from it
+        after_any_reported = true;
+        Diagnostic d = make_error(h.range, "this handler never runs: `ON ANY` before it handles every fault");
+        d.notes.push_back(make_note(*any, "`ON ANY` is here"));
+        diagnostics_.push_back(std::move(d));
+      }
+      for (std::size_t i = 0; i < h.kinds.size(); ++i) {
+        const auto [it, first] = handled.emplace(h.kinds[i], &h.kind_ranges[i]);
+        if (!first && reported.insert(h.kinds[i]).second) {  // once per kind, however often
+          Diagnostic d = make_error(h.kind_ranges[i], fmt::format("`{}` is handled twice in one `TRY`",
+                                                                  fault_kind_spelling(h.kinds[i])));
+          d.notes.push_back(make_note(*it->second, "the first handler of it is here"));
+          diagnostics_.push_back(std::move(d));
+        }
+        if (h.kinds[i] == FaultKind::any && !any) any = &h.kind_ranges[i];
+      }
+      ++handlers_;
+      block(h.body);
+      --handlers_;
+    }
+  }
+  void check(const RetryStatement& n) {
+    whole_count(n.limit, "a number of retries", false, max_loop_count);
+    if (handlers_ == 0) error(current_->range, "`RETRY` stands only in an `ON` handler of a `TRY`");
+  }
+  void check(const RaiseStatement&) {
+    if (handlers_ == 0) error(current_->range, "`RAISE` stands only in an `ON` handler of a `TRY`");
+  }
+  void check(const SafetyStatement& n) {
+    expression(n.test, Want::test);
+    block(n.body);
+  }
   void check(const SimulateRecoveryStatement& n) { sensor(n.sensor); }
 
   // A variance vector: six numbers, none of them (when constant) negative.
@@ -678,6 +748,8 @@ class Checker {
 
   const InstalledTask* task_;
   const StateTable* states_;
+  const Statement* current_ = nullptr;  // the statement being checked
+  int handlers_ = 0;                    // ON handlers around it, in the text
   std::vector<Diagnostic>& diagnostics_;
   std::set<std::string> variables_;
   std::unordered_map<std::string, const Name*> tasks_;

@@ -131,7 +131,9 @@ const std::vector<std::string_view>& language_keywords() {
       "SHIFT",    "SIMULATE",     "SPEED",     "STATES",     "STEP",      "STEPS",   "STOP",
       "STRAIGHT", "SYSTEM",       "TASK",      "TEACH",      "THEN",      "TIMES",   "TO",
       "USE",      "WAIT",         "WHILE",     "WITH",       "ABS",       "SQRT",    "MIN",
-      "MAX",      "FLOOR",        "ROUND"};
+      "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",      "RETRY",
+      "MOST",     "RAISE",        "SAFETY",    "WHEN",       "FAULT",     "MESSAGE", "KIND",
+      "CONTACT",  "DECIMALS",     "WIDTH",     "SERVO",        "READING",   "CONFLICT",   "DEVICE",    "GUARD",   "ANY"};
   return keywords;
 }
 
@@ -209,7 +211,8 @@ const std::vector<std::string>& statement_keywords() {
   static const std::vector<std::string> words = {
       "ABORT", "DEFINE", "ELSE",       "EMERGENCY", "END",   "FEED-FORWARD", "FOR",   "HALT",
       "IF",    "INDEX",  "INITIALIZE", "LET",       "MOVE",  "PERFORM",      "PRINT", "REPEAT",
-      "SET",   "SHIFT",  "SIMULATE",   "TASK",      "TEACH", "USE",          "WAIT",  "WHILE"};
+      "SET",   "SHIFT",  "SIMULATE",   "TASK",      "TEACH", "USE",          "WAIT",  "WHILE",
+      "TRY",   "ON",     "RETRY",      "RAISE",     "SAFETY"};
   return words;
 }
 
@@ -247,6 +250,11 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
   const std::string& first = words.front();
   const std::string& previous = words.back();
   const std::string before_previous = words.size() >= 2 ? words[words.size() - 2] : std::string();
+  if (first == "on") {  // the fault kinds of a handler (language.md, *TRY*)
+    return keywords_as_typed(word, {"SERVO", "READING", "CONFLICT", "DEVICE", "GUARD", "SAFETY", "ANY"});
+  }
+  if (previous == "of" && before_previous == "contact") return matching(word, names.attributes);
+  if (first == "retry" && previous == "at") return keywords_as_typed(word, {"MOST"});
   if (previous == "move" || previous == "halt" || previous == "initialize" || previous == "stop") {
     return matching(word, names.actuators);
   }
@@ -272,9 +280,10 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
       return matching(word, names.sensors);
     }
     if (is_component(before_previous)) {
-      // `x OF`: a state, or a sensor with an attribute of that name.
+      // `x OF`: a state, an actuator (its pose), or a sensor with an attribute of that name.
       std::vector<std::string> out = names.states;
       out.insert(out.end(), names.sensors.begin(), names.sensors.end());
+      out.insert(out.end(), names.actuators.begin(), names.actuators.end());
       return matching(word, out);
     }
     std::vector<std::string> sensors;  // the sensors with that attribute, if any has it

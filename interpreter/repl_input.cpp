@@ -23,16 +23,17 @@ bool is_name_char(char c) { return is_letter(c) || is_digit(c) || c == '_'; }
 char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 
 bool is_block_word(std::string_view w) {
-  return w == "if" || w == "repeat" || w == "for" || w == "while" || w == "task";
+  return w == "if" || w == "repeat" || w == "for" || w == "while" || w == "task" || w == "try" || w == "safety";
 }
 
 // The words that begin a statement (grammar/program_rules.hpp, `statement`); every one is
 // reserved, so inside a FOR or WHILE head it can only be the first statement of the body.
 bool is_statement_keyword(std::string_view w) {
-  static constexpr std::array<std::string_view, 24> words = {
+  static constexpr std::array<std::string_view, 29> words = {
       "abort", "define",     "emergency", "end",   "feed-forward", "for",   "halt",   "if",
       "index", "initialize", "let",       "move",  "perform",      "print", "repeat", "set",
-      "shift", "simulate",   "task",      "teach", "use",          "wait",  "while",  "else"};
+      "shift", "simulate",   "task",      "teach", "use",          "wait",  "while",  "else",
+      "try",   "on",         "retry",     "raise", "safety"};
   return std::find(words.begin(), words.end(), w) != words.end();
 }
 
@@ -160,7 +161,8 @@ ChunkScan scan_chunk(std::string_view text) {
       expect = Expect::statement;
       continue;
     }
-    if (w == "endif" || w == "endrepeat" || w == "endfor" || w == "endwhile" || w == "endtask") {
+    if (w == "endif" || w == "endrepeat" || w == "endfor" || w == "endwhile" || w == "endtask" ||
+        w == "endtry" || w == "endsafety") {
       // `ENDIF`: an error (it is `END IF`), but the parser ends the block there (program_rules.hpp).
       scan.open_blocks = std::max(0, scan.open_blocks - 1);
       expect = Expect::statement;
@@ -168,6 +170,10 @@ ChunkScan scan_chunk(std::string_view text) {
     }
     if (w == "else") {
       expect = Expect::after_else;
+      continue;
+    }
+    if (w == "on" && expect == Expect::statement) {  // a TRY's handler: its kinds, then its body
+      expect = Expect::rest;
       continue;
     }
     switch (expect) {
@@ -185,6 +191,9 @@ ChunkScan scan_chunk(std::string_view text) {
         } else if (w == "task") {
           ++scan.open_blocks;
           expect = Expect::task_name;
+        } else if (w == "try" || w == "safety") {
+          ++scan.open_blocks;
+          expect = Expect::rest;  // TRY's body and SAFETY WHEN test's begin on the next line
         } else {
           expect = Expect::rest;  // USE TASK "f", END INDEXING s, MOVE ..., LET ...
         }

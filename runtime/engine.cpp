@@ -319,10 +319,11 @@ Engine::~Engine() = default;
 
 void Engine::set_observer(EngineObserver* observer) { impl_->observer = observer; }
 
-void Engine::move_to(const Actuator& actuator, State& state, std::span<const ServoCondition> conditions,
-                     const State* index_state) {
-  impl_->guarded(true, [&] {
+GuardOutcome Engine::move_to(const Actuator& actuator, State& state, std::span<const ServoCondition> conditions,
+                             const State* index_state, const MotionGuard* guard) {
+  return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
+    GuardOutcome outcome;
     const int a = impl.actuator_slot(actuator);
     const int s = impl.state_slot(state);
     auto& slot = impl.actuators[static_cast<std::size_t>(a)];
@@ -330,11 +331,20 @@ void Engine::move_to(const Actuator& actuator, State& state, std::span<const Ser
     if (impl.simulation) impl.simulation->working_at(actuator.name(), state.name());
     // model.md §12: an indexed move goes to the working copy (made from the estimate on first use).
     const Pose X_start = index_state ? state.working_copy() : state.estimate();
-    const double speed_in = impl.transfer(slot, state_slot, X_start);
+    double speed_in = 0.0;
+    if (guard) {
+      const std::optional<double> speed = impl.guarded_transfer(slot, state_slot, X_start, *guard, outcome);
+      if (!speed) return outcome;  // stopped on the way: not at the state
+      if (!guard->until.empty()) impl.guard_not_met(slot, *guard, outcome);
+      speed_in = *speed;
+    } else {
+      speed_in = impl.transfer(slot, state_slot, X_start);
+    }
     if (impl.simulation) impl.simulation->new_cycle(state.name());
     if (!conditions.empty()) {
       const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in);
       impl.long_term_feedback(state_slot, X_start, found);
+      if (guard) guard->stop();  // a safety level, once after the servo
     }
     if (index_state) {
       // §12: after the move and its servo the working copy steps on by the index state.
@@ -344,11 +354,14 @@ void Engine::move_to(const Actuator& actuator, State& state, std::span<const Ser
       state.advance_working_copy(step);
       if (impl.simulation) impl.simulation->advance_working_copy(state.name(), index_state->name());
     }
+    return outcome;
   });
 }
 
-void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> conditions) {
+void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> conditions,
+                   const MotionGuard* guard) {
   impl_->guarded(true, [&] {
+    if (guard) guard->stop();  // a safety level, once before the servo
     Impl& impl = *impl_;
     const int a = impl.actuator_slot(actuator);
     auto& slot = impl.actuators[static_cast<std::size_t>(a)];
@@ -369,28 +382,84 @@ void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> con
     const double speed_in = impl.fine_speed(state_slot, state->departure());
     const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in);
     impl.long_term_feedback(state_slot, X_start, found);
+    if (guard) guard->stop();  // and once after it
   });
 }
 
-void Engine::move_by(const Actuator& actuator, const Correction& correction) {
-  impl_->guarded(true, [&] {
+GuardOutcome Engine::move_by(const Actuator& actuator, const Correction& correction, const MotionGuard* guard) {
+  return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
+    GuardOutcome outcome;
     auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
-    impl.command(slot, ActuatorRequest::move_by(slot.identity.address, correction));
-    if (slot.pose_known)
-      slot.X_world_actuator =
-          motion_at(correction, slot.X_world_actuator.translation()) * slot.X_world_actuator;
-    slot.at_state = false;  // no longer at the state: the next transfer has no leave phase
+    const auto move = [&](const Correction& c) {
+      impl.command(slot, ActuatorRequest::move_by(slot.identity.address, c));
+      if (slot.pose_known)
+        slot.X_world_actuator = motion_at(c, slot.X_world_actuator.translation()) * slot.X_world_actuator;
+      slot.at_state = false;  // no longer at the state: the next transfer has no leave phase
+    };
+    if (!guard) {
+      move(correction);
+      return outcome;
+    }
+    // Equal relative moves, each referred to where the actuator is then: their sum is the motion.
+    if (guard->stop()) {
+      outcome.met = true;
+      return outcome;
+    }
+    const int n = impl.increments_for(correction, *guard);
+    const Correction increment(correction.translation / n, correction.rotation / n);
+    for (int i = 1; i <= n; ++i) {
+      move(increment);
+      outcome.increments = i;
+      if (guard->stop()) {
+        outcome.met = true;
+        return outcome;
+      }
+    }
+    if (!guard->until.empty()) impl.guard_not_met(slot, *guard, outcome);
+    return outcome;
   });
 }
 
-void Engine::move_straight(const Actuator& actuator, State& state, int steps,
-                           std::span<const ServoCondition> conditions) {
-  impl_->guarded(true, [&] {
+GuardOutcome Engine::move_straight(const Actuator& actuator, State& state, int steps,
+                                   std::span<const ServoCondition> conditions, const MotionGuard* guard) {
+  return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
     auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
-    impl.move_straight(slot, impl.state_slots[static_cast<std::size_t>(impl.state_slot(state))], steps,
-                       conditions);
+    auto& state_slot = impl.state_slots[static_cast<std::size_t>(impl.state_slot(state))];
+    GuardOutcome outcome;
+    if (guard && conditions.empty()) {
+      // A guarded line: the nodes are its increments; it reaches the state only at its end.
+      if (impl.simulation) impl.simulation->working_at(actuator.name(), state.name());
+      impl.ensure_pose(slot);
+      if (guard->stop()) {
+        outcome.met = true;
+        return outcome;
+      }
+      slot.at_state = false;
+      impl.send_speed(slot, slot.preset_speed);
+      const Pose X_to = state.current();
+      const int n = guard->increments > 0
+                        ? guard->increments
+                        : impl.increments_for(difference(X_to, Pose::from_transform(slot.X_world_actuator)),
+                                              *guard);
+      if (impl.guarded_line(slot, X_to, state.name(), *guard, n, outcome)) return outcome;
+      if (!guard->until.empty()) impl.guard_not_met(slot, *guard, outcome);
+      slot.last_state = &state;
+      slot.at_state = true;
+      return outcome;
+    }
+    impl.move_straight(slot, state_slot, steps, conditions, guard);
+    return outcome;
+  });
+}
+
+Pose Engine::current_pose(const Actuator& actuator) {
+  return impl_->guarded(false, [&] {
+    Impl& impl = *impl_;
+    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    impl.ensure_pose(slot);
+    return Pose::from_transform(slot.X_world_actuator);
   });
 }
 

@@ -74,6 +74,29 @@ struct EngineOptions {
   // when it says stop, every actuator is halted (command 12; 13 for an emergency) and StopError is
   // thrown. Null: nothing stops a run from outside. Must outlive the engine.
   const StopRequest* stop = nullptr;
+  // The longest increment of a guarded motion (language.md, *Guarded motion*) when the statement
+  // does not give its steps: the guard is read at least every this many mm and degrees.
+  double guard_step_mm = 1.0;
+  double guard_step_deg = 1.0;
+};
+
+// The guard of a motion (language.md, *Guarded motion* and *SAFETY*). `stop()` is asked before
+// the motion starts and after each of its increments: true stops the motion there (its UNTIL test
+// holds); to halt it on a safety level, `stop()` throws ServoError (safety_level). `until` is the
+// UNTIL test as written, for the fault of a motion that ends without it holding (guard_not_met);
+// empty when the guard holds only safety levels, and the motion then goes on to its end.
+// `increments`: how many equal increments the motion is cut into (IN n STEPS); 0: as many as
+// EngineOptions' guard step asks for.
+struct MotionGuard {
+  std::function<bool()> stop;
+  std::string until;
+  int increments = 0;
+};
+
+// What a guarded motion did: whether its guard stopped it, and after how many increments.
+struct GuardOutcome {
+  bool met = false;
+  int increments = 0;
 };
 
 // A servo that cannot do what it was asked (model.md §5, §6), or an operation the definitions do
@@ -86,9 +109,14 @@ class ServoError : public std::runtime_error {
     not_applicable,          // the sensor has no relationship with the actuator
     invalid_request,         // a condition without a sensor, a straight move in 0 steps, ...
     not_finite,              // a state's estimate would become a pose that is not finite
+    guard_not_met,           // a guarded motion ended without its UNTIL test holding
+    safety_level,            // a SAFETY WHEN test held during a motion: halted there
   };
   ServoError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
   Kind kind() const { return kind_; }
+  // The faults that halt the actuators with command 12, even during a motion: nothing failed,
+  // the motion was stopped where the program said (language.md, *Guarded motion*).
+  bool controlled() const { return kind_ == Kind::guard_not_met || kind_ == Kind::safety_level; }
 
  private:
   Kind kind_;
@@ -167,19 +195,32 @@ class Engine {
   // conditions the servo of §5/§6 as one cycle of every (state, sensor) pair involved, then
   // long-term feedback (§10). With `index_state`, X₂ is the state's working copy, advanced by the
   // index state after the move and its servo (§12).
-  void move_to(const Actuator& actuator, State& state, std::span<const ServoCondition> conditions = {},
-               const State* index_state = nullptr);
+  //
+  // With a `guard`, every phase of the transfer is a straight line (command 10) cut into
+  // increments, the guard asked after each; stopped by it, the actuator stands where it stopped
+  // (not at the state: no servo, no new cycle of the state); ended without its UNTIL test
+  // holding, ServoError (guard_not_met). A guard of safety levels alone also watches the servo:
+  // asked once before it and once after.
+  GuardOutcome move_to(const Actuator& actuator, State& state, std::span<const ServoCondition> conditions = {},
+                       const State* index_state = nullptr, const MotionGuard* guard = nullptr);
   // MOVE act ACHIEVING conds: no transfer; the pair is (state last reached, sensor), or
-  // (actuator, sensor) before the actuator has reached any state.
-  void servo(const Actuator& actuator, std::span<const ServoCondition> conditions);
-  // MOVE act BY vector: one relative move (command 5), world frame.
-  void move_by(const Actuator& actuator, const Correction& correction);
+  // (actuator, sensor) before the actuator has reached any state. A guard (safety levels) is
+  // asked before the servo and after it.
+  void servo(const Actuator& actuator, std::span<const ServoCondition> conditions,
+             const MotionGuard* guard = nullptr);
+  // MOVE act BY vector: one relative move (command 5), world frame; with a guard, equal relative
+  // moves of at most the guard step, the guard asked after each.
+  GuardOutcome move_by(const Actuator& actuator, const Correction& correction,
+                       const MotionGuard* guard = nullptr);
   // MOVE act STRAIGHT TO state [IN n STEPS ACHIEVING conds]: straight-line motion (command 10) in
   // `steps` equal segments from the current pose to the state's estimate; with conditions a servo
   // at every node including the end, each one cycle of the (state, sensor) pairs; a correction
   // found at a node carries on to the following nodes. Long-term feedback after the last node.
-  void move_straight(const Actuator& actuator, State& state, int steps = 1,
-                     std::span<const ServoCondition> conditions = {});
+  // With a guard the nodes are its increments (guard->increments, IN n STEPS), or without steps
+  // given increments of at most the guard step; stopped early, the actuator is not at the state.
+  GuardOutcome move_straight(const Actuator& actuator, State& state, int steps = 1,
+                             std::span<const ServoCondition> conditions = {},
+                             const MotionGuard* guard = nullptr);
   // FEED-FORWARD ERROR BETWEEN attribute OF sensor AND set_point TO state (model.md §7): one
   // reading, X ← X + K ⊙ c on the state's current value (the working copy while indexing), one
   // cycle of the (state, sensor) pair with the single move K ⊙ c. Nothing moves. For a dynamic
@@ -245,6 +286,8 @@ class Engine {
   const LongTermFeedback& feedback(const State& state) const;
   // Where the engine believes the actuator is (none before its pose is known).
   std::optional<Pose> pose(const Actuator& actuator) const;
+  // `x OF act`: where the actuator is, asked with command 7 when the engine does not know yet.
+  Pose current_pose(const Actuator& actuator);
   // The state the actuator last reached (null before any).
   const State* last_state(const Actuator& actuator) const;
   // Simulated seconds since the start (none on real devices).

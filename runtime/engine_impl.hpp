@@ -117,18 +117,30 @@ struct Engine::Impl {
   // failure happened during motion, else 12), then lets the exception go on to the caller.
   // A stop asked for from outside halts with command 12 (an orderly stop: nothing failed), or 13
   // when it is an emergency.
+  // Nested (a guard's reading during a guarded motion), only the outermost halts. A fault the
+  // program stopped a motion for (ServoError::controlled) halts with command 12.
   template <class Body>
   auto guarded(bool during_motion, Body&& body) {
+    if (guarded_depth > 0) return body();
+    struct Depth {
+      int& depth;
+      explicit Depth(int& d) : depth(d) { ++depth; }
+      ~Depth() { --depth; }
+    } depth{guarded_depth};
     try {
       return body();
     } catch (const StopError& stop) {
       halt_all(stop.emergency());
+      throw;
+    } catch (const ServoError& fault) {
+      halt_all(during_motion && !fault.controlled());
       throw;
     } catch (...) {
       halt_all(during_motion);
       throw;
     }
   }
+  int guarded_depth = 0;
   // Throws StopError when options.stop asks for a stop (before every device command and reading).
   void check_stop() const {
     if (options.stop && options.stop->requested() != 0) throw_stop();
@@ -140,7 +152,20 @@ struct Engine::Impl {
   // §4: the three phases to X₂; returns s(X₂), the approach speed.
   double transfer(ActuatorSlot& actuator, StateSlot& state, const Pose& X2);
   void move_straight(ActuatorSlot& actuator, StateSlot& state, int steps,
-                     std::span<const ServoCondition> conditions);
+                     std::span<const ServoCondition> conditions, const MotionGuard* guard = nullptr);
+  // Guarded motion (transfer.cpp): the number of increments for a motion, then a straight line
+  // (command 10) to X_to in that many, the guard asked after each; true when it stopped the line.
+  // The last increment carries `name` (a state's name, or empty).
+  int increments_for(const Correction& motion, const MotionGuard& guard) const;
+  bool guarded_line(ActuatorSlot& actuator, const Pose& X_to, std::string_view name, const MotionGuard& guard,
+                    int increments, GuardOutcome& outcome);
+  // The transfer of §4 with every phase a guarded line; returns s(X₂), or none when the guard
+  // stopped it (the actuator then stands where it stopped, at no state).
+  std::optional<double> guarded_transfer(ActuatorSlot& actuator, StateSlot& state, const Pose& X2,
+                                         const MotionGuard& guard, GuardOutcome& outcome);
+  // The fault of a guarded motion that ended without its UNTIL test holding.
+  [[noreturn]] void guard_not_met(const ActuatorSlot& actuator, const MotionGuard& guard,
+                                  const GuardOutcome& outcome) const;
 
   // ---- The pairs (engine_pairs.cpp), shared by the servo and feed-forward
   // §10 after a servo at a state: what it found into the state's estimate (the state filter's level

@@ -1,5 +1,6 @@
 #include "runtime/simulated_cell.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -61,6 +62,7 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
     }
     sensor.noise = definition.noise();
     sensor.noise_sd = sensor.noise.cwiseSqrt();
+    sensor.contact_state.fill(-1);
     sensor_index_.emplace(name_key(sensor.name), static_cast<int>(sensors_.size()));
     sensors_.push_back(std::move(sensor));
   }
@@ -90,10 +92,23 @@ Vector6 SimulatedCell::true_offset(const SimState& index_state) const {
 }
 
 Correction SimulatedCell::sensor_error(const SimSensor& sensor) const {
-  if (context_actuator_ < 0 || context_state_ < 0) return Correction();
-  const Eigen::Isometry3d& X_world_actuator =
-      actuators_[static_cast<std::size_t>(context_actuator_)].X_true();
-  const Eigen::Isometry3d& X_world_location = states_[static_cast<std::size_t>(context_state_)].X_true;
+  return sensor_error(sensor, context_actuator_, context_state_);
+}
+
+int SimulatedCell::contact_actuator(const SimSensor& sensor) const {
+  if (sensor.is_static) return context_actuator_;
+  if (context_actuator_ >= 0 && sensor.on_actuator[static_cast<std::size_t>(context_actuator_)])
+    return context_actuator_;
+  for (std::size_t i = 0; i < sensor.on_actuator.size(); ++i) {
+    if (sensor.on_actuator[i]) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Correction SimulatedCell::sensor_error(const SimSensor& sensor, int actuator, int state) const {
+  if (actuator < 0 || state < 0) return Correction();
+  const Eigen::Isometry3d& X_world_actuator = actuators_[static_cast<std::size_t>(actuator)].X_true();
+  const Eigen::Isometry3d& X_world_location = states_[static_cast<std::size_t>(state)].X_true;
   // The error motion E (world frame) takes the actuator onto the location: E · X_actuator =
   // X_location. In the sensor's frame it is X_sensor_world · E · X_world_sensor (the inverse of
   // model.md §2.4), with the sensor where it really is: on the true pose for a dynamic sensor.
@@ -103,7 +118,7 @@ Correction SimulatedCell::sensor_error(const SimSensor& sensor) const {
     E_sensor = sensor.world->X_sensor_frame * X_world_location * X_world_actuator.inverse(Eigen::Isometry) *
                sensor.world->X_frame_sensor;
   } else {
-    const auto& frames = sensor.on_actuator[static_cast<std::size_t>(context_actuator_)];
+    const auto& frames = sensor.on_actuator[static_cast<std::size_t>(actuator)];
     if (!frames) return Correction();
     // X_sensor_world · X_location · X_actuator⁻¹ · X_world_sensor with X_world_sensor =
     // X_world_actuator · X_actuator_sensor: the location seen from the tool, in the sensor frame.
@@ -142,15 +157,28 @@ SensorReply SimulatedCell::read(const SensorRequest& request) {
   // Measurement noise: one draw per sensor-frame component with a non-zero variance, in a fixed
   // order, added to the error the sensor sees; each attribute then sees its projection, so the
   // variance of an attribute is Σ axisᵢ² σᵢ² over the components it looks along.
+  Correction noise;
   for (int i = 0; i < 3; ++i) {
-    if (sensor->noise_sd[i] > 0.0) seen.translation[i] += sensor->noise_sd[i] * random_.normal();
+    if (sensor->noise_sd[i] > 0.0) noise.translation[i] = sensor->noise_sd[i] * random_.normal();
   }
   for (int i = 0; i < 3; ++i) {
-    if (sensor->noise_sd[3 + i] > 0.0) seen.rotation[i] += sensor->noise_sd[3 + i] * random_.normal();
+    if (sensor->noise_sd[3 + i] > 0.0) noise.rotation[i] = sensor->noise_sd[3 + i] * random_.normal();
   }
+  seen.translation += noise.translation;
+  seen.rotation += noise.rotation;
   reply.count = sensor->attributes.size();
   for (std::size_t i = 0; i < reply.count; ++i) {
     const SimulatedAttribute& attribute = sensor->attributes[i];
+    if (sensor->any_contact && sensor->contact_state[i] >= 0) {
+      // A contact: the surface through the state's true location pushes the sensor back along the
+      // attribute's axis by how far the sensor has passed it; free of it, the attribute reads 0.
+      Correction pressed = sensor_error(*sensor, contact_actuator(*sensor), sensor->contact_state[i]);
+      pressed.translation += noise.translation;
+      pressed.rotation += noise.rotation;
+      const double depth = std::max(0.0, attribute.move_size(pressed));
+      reply.values[i] = attribute.reading(-depth, 0.0);
+      continue;
+    }
     reply.values[i] = attribute.reading(attribute.move_size(seen), sensor->set_points[i]);
   }
   return reply;
@@ -337,6 +365,18 @@ void SimulatedCell::simulate_offset(std::string_view state, const Vector6& offse
 
 void SimulatedCell::simulate_failure(std::string_view sensor, bool failed) {
   sensor_named(sensor).failed = failed;
+}
+
+void SimulatedCell::simulate_contact(std::string_view sensor, std::string_view attribute,
+                                     std::string_view state) {
+  SimSensor& s = sensor_named(sensor);
+  const auto index = s.definition->attribute_index(attribute);
+  if (!index) {
+    throw std::invalid_argument(
+        fmt::format("simulated cell: sensor `{}` has no attribute `{}`", s.name, attribute));
+  }
+  s.contact_state[*index] = index_of(state_index_, state, "state");
+  s.any_contact = true;
 }
 
 // ---------------------------------------------------------------------------------------------

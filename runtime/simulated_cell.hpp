@@ -54,6 +54,7 @@ class SimulatedCell final : public Devices, public SimulationControl {
   void simulate_actuator_noise(std::string_view actuator, const Vector6& variance) override;
   void simulate_offset(std::string_view state, const Vector6& offset) override;
   void simulate_failure(std::string_view sensor, bool failed) override;
+  void simulate_contact(std::string_view sensor, std::string_view attribute, std::string_view state) override;
 
   Pose true_location(std::string_view state) const override;
   Pose true_pose(std::string_view actuator) const override;
@@ -90,6 +91,10 @@ class SimulatedCell final : public Devices, public SimulationControl {
     Vector6 noise = Vector6::Zero();
     Vector6 noise_sd = Vector6::Zero();
     bool failed = false;
+    // SIMULATE CONTACT: per attribute, the state whose true location the contact surface passes
+    // through (-1: none, the attribute reads the error as usual).
+    std::array<int, max_sensor_attributes> contact_state{};
+    bool any_contact = false;
   };
 
   struct SimState {
@@ -110,6 +115,11 @@ class SimulatedCell final : public Devices, public SimulationControl {
   static void update_truth(SimState& state);
   // The sensor-frame error correction for a reading (zero without a context or relationship).
   Correction sensor_error(const SimSensor& sensor) const;
+  // The same between an actuator's true pose and a state's true location (by index).
+  Correction sensor_error(const SimSensor& sensor, int actuator, int state) const;
+  // The actuator a contact presses the sensor with: the context's when it carries the sensor, else
+  // the first that does (for a static sensor, the context's); -1: none.
+  int contact_actuator(const SimSensor& sensor) const;
   // The true value of an offset state taken as a correction (model.md §12).
   Vector6 true_offset(const SimState& index_state) const;
 

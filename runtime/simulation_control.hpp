@@ -9,6 +9,7 @@
 // throws std::invalid_argument naming it. None of these calls is on the feedback hot path.
 
 #include <optional>
+#include <stdexcept>
 #include <string_view>
 
 #include "runtime/pose.hpp"
@@ -68,6 +69,15 @@ class SimulationControl {
   virtual void simulate_offset(std::string_view state, const Vector6& offset) = 0;
   // FAILURE (true) / RECOVERY (false): the sensor's slave answers with an error code.
   virtual void simulate_failure(std::string_view sensor, bool failed) = 0;
+  // `SIMULATE CONTACT OF attribute OF sensor AT state`: from now on the attribute reads a contact
+  // with a rigid surface through the state's true location (simulation.md, *Contacts*). A cell
+  // that cannot simulate one (the cell on the bus) throws std::invalid_argument saying so.
+  virtual void simulate_contact(std::string_view sensor, std::string_view attribute, std::string_view state) {
+    (void)sensor;
+    (void)attribute;
+    (void)state;
+    throw std::invalid_argument("this cell does not simulate contacts (SIMULATE CONTACT)");
+  }
 
   // ---- The truth (never used by the model except for `oracle` weighting and reports)
 

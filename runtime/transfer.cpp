@@ -1,6 +1,9 @@
 // Transfers between states (model.md §4) and straight-line motion in equal segments with a servo
 // at every node (language.md, MOVE ... STRAIGHT TO ... IN n STEPS ACHIEVING).
 
+#include <algorithm>
+#include <cmath>
+
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 
@@ -80,8 +83,87 @@ double Engine::Impl::transfer(ActuatorSlot& actuator, StateSlot& state, const Po
   return approach_speed;
 }
 
+int Engine::Impl::increments_for(const Correction& motion, const MotionGuard& guard) const {
+  if (guard.increments > 0) return guard.increments;
+  const double by_length = motion.translation.norm() / options.guard_step_mm;
+  const double by_turn = motion.rotation.norm() / options.guard_step_deg;
+  const double n = std::ceil(std::max({by_length, by_turn, 1.0}) - 1e-9);
+  // A motion of a kilometre is a million increments: a bound, not a case (language.md).
+  return static_cast<int>(std::min(n, 1e6));
+}
+
+bool Engine::Impl::guarded_line(ActuatorSlot& actuator, const Pose& X_to, std::string_view name,
+                                const MotionGuard& guard, int increments, GuardOutcome& outcome) {
+  const Eigen::Isometry3d X_from = actuator.X_world_actuator;
+  for (int i = 1; i <= increments; ++i) {
+    const Pose node = i == increments ? X_to
+                                      : Pose::from_transform(interpolate(X_from, X_to.transform(),
+                                                                         double(i) / increments));
+    command(actuator,
+            ActuatorRequest::move_to(actuator.identity.address, i == increments ? name : std::string_view(),
+                                     node, ActuatorCommand::move_to_state_line));
+    actuator.X_world_actuator = node.transform();
+    ++outcome.increments;
+    if (guard.stop()) {
+      outcome.met = true;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::optional<double> Engine::Impl::guarded_transfer(ActuatorSlot& actuator, StateSlot& state,
+                                                     const Pose& X2, const MotionGuard& guard,
+                                                     GuardOutcome& outcome) {
+  ensure_pose(actuator);
+  if (guard.stop()) {
+    outcome.met = true;
+    return std::nullopt;
+  }
+  const auto line = [&](const Pose& X_to, std::string_view name) {
+    const Correction motion = difference(X_to, Pose::from_transform(actuator.X_world_actuator));
+    return guarded_line(actuator, X_to, name, guard, increments_for(motion, guard), outcome);
+  };
+  const Correction& d2 = state.state->departure();
+  // 1. Leave, as transfer() does.
+  if (actuator.at_state && actuator.last_state) {
+    const State& X1 = *actuator.last_state;
+    if (!is_zero(X1.departure())) {
+      StateSlot& from = state_slots[static_cast<std::size_t>(state_slot(X1))];
+      send_speed(actuator, fine_speed(from, X1.departure()));
+      actuator.at_state = false;
+      if (line(Pose::from_transform(actuator.X_world_actuator) + X1.departure(), {})) return std::nullopt;
+    }
+  }
+  actuator.at_state = false;
+  // 2. The gross motion, as a straight line: a guard can only be read along a known path.
+  const bool fine_phase = !is_zero(d2);
+  send_speed(actuator, actuator.preset_speed);
+  if (line(fine_phase ? X2 + d2 : X2, fine_phase ? std::string_view() : state.state->name())) return std::nullopt;
+  // 3. The approach.
+  const double approach_speed = fine_speed(state, d2);
+  if (fine_phase) {
+    send_speed(actuator, approach_speed);
+    if (line(X2, state.state->name())) return std::nullopt;
+  }
+  actuator.X_world_actuator = X2.transform();
+  actuator.last_state = state.state;
+  actuator.at_state = true;
+  return approach_speed;
+}
+
+void Engine::Impl::guard_not_met(const ActuatorSlot& actuator, const MotionGuard& guard,
+                                 const GuardOutcome& outcome) const {
+  const Vector6 at = Pose::from_transform(actuator.X_world_actuator).vector();
+  throw ServoError(ServoError::Kind::guard_not_met,
+                   fmt::format("guarded motion of `{}` ended without `{}` holding ({} increment{}); it stopped "
+                               "at ({:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g})",
+                               actuator.identity.name, guard.until, outcome.increments,
+                               outcome.increments == 1 ? "" : "s", at[0], at[1], at[2], at[3], at[4], at[5]));
+}
+
 void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int steps,
-                                 std::span<const ServoCondition> conditions) {
+                                 std::span<const ServoCondition> conditions, const MotionGuard* guard) {
   if (steps < 1) {
     throw ServoError(
         ServoError::Kind::invalid_request,
@@ -114,6 +196,7 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
                                      node == steps ? std::string_view(target.name()) : std::string_view(),
                                      node_pose, ActuatorCommand::move_to_state_line));
     actuator.X_world_actuator = X_node;
+    if (guard) guard->stop();  // safety levels, at every node
     if (!conditions.empty()) {
       if (node < steps) error_reference = difference(Pose::from_transform(X_nominal), X_start);
       struct Reset {

@@ -298,3 +298,73 @@ TEST_CASE("a second signal makes the stop an emergency: command 13", "[engine][f
 }
 
 }  // namespace slp
+
+namespace slp {
+namespace {
+
+// Guarded motion (engine.hpp, MotionGuard): the guard is asked before the motion and after each
+// increment; the engine stops where it says, and halts with command 12 for the program's faults.
+TEST_CASE("a guarded relative move stops at the increment where its guard holds", "[engine][guard]") {
+  FaultCell cell;
+  const std::size_t before = cell.devices.commands.size();
+  int asked = 0;
+  MotionGuard guard;
+  guard.until = "edge OF cam > 200";
+  guard.stop = [&] { return ++asked == 4; };  // before the motion, then after three increments
+  const GuardOutcome outcome = cell.engine->move_by(cell.arm(), Correction(Vector6{0, 0, -10, 0, 0, 0}), &guard);
+  CHECK(outcome.met);
+  CHECK(outcome.increments == 3);
+  CHECK(cell.devices.commands.size() - before == 3);  // three commands 5 of 1 mm
+  CHECK(cell.devices.commands.back().correction.translation.z() == Approx(-1.0));
+}
+
+TEST_CASE("a guarded move that ends without its test holding is a GUARD fault after a controlled halt",
+          "[engine][guard][fault]") {
+  FaultCell cell;
+  MotionGuard guard;
+  guard.until = "edge OF cam > 200";
+  guard.stop = [&] { return cell.engine->read(cell.cam(), 0) > 200; };  // a reading inside the motion
+  try {
+    cell.engine->move_by(cell.arm(), Correction(Vector6{0, 0, -2.5, 0, 0, 0}), &guard);
+    FAIL("no error");
+  } catch (const ServoError& error) {
+    CHECK(error.kind() == ServoError::Kind::guard_not_met);
+    CHECK(std::string(error.what()).find("ended without `edge OF cam > 200` holding (3 increments)") !=
+          std::string::npos);
+  }
+  cell.check_halted(ActuatorCommand::halt);  // 12, not 13; once, not again for the nested reading
+  CHECK(cell.devices.count(ActuatorCommand::move_by) >= 3);
+}
+
+TEST_CASE("a safety level thrown by the guard halts the motion with command 12", "[engine][guard][fault]") {
+  FaultCell cell;
+  MotionGuard guard;  // no UNTIL: the motion would go on to its end
+  int asked = 0;
+  guard.stop = [&] {
+    if (++asked == 3) throw ServoError(ServoError::Kind::safety_level, "safety level");
+    return false;
+  };
+  const std::size_t before = cell.devices.commands.size();
+  CHECK_THROWS_AS(cell.engine->move_straight(cell.arm(), *cell.states.find("Q"), 1, {}, &guard), ServoError);
+  cell.check_halted(ActuatorCommand::halt);
+  // Command 7 is not needed (the pose is known); speed, then two increments before the third ask.
+  CHECK(cell.devices.commands.size() - before >= 2);
+}
+
+TEST_CASE("a guard of safety levels alone lets the motion reach its state", "[engine][guard]") {
+  FaultCell cell;
+  MotionGuard guard;
+  int asked = 0;
+  guard.stop = [&] {
+    ++asked;
+    return false;
+  };
+  const GuardOutcome outcome = cell.engine->move_to(cell.arm(), *cell.states.find("Q"), {}, nullptr, &guard);
+  CHECK_FALSE(outcome.met);
+  CHECK(asked == outcome.increments + 1);
+  CHECK(cell.engine->last_state(cell.arm()) == cell.states.find("Q"));
+  CHECK(cell.engine->current_pose(cell.arm()).vector().isApprox(cell.states.find("Q")->estimate().vector()));
+}
+
+}  // namespace
+}  // namespace slp
