@@ -295,11 +295,16 @@ void dump_to(const Statement& statement, std::string& out) {
           [&](const TaskStatement& s) {
             w.open("task");
             w.name(s.name);
+            if (!s.parameters.empty()) {
+              w.word(":parameters");
+              for (const Name& p : s.parameters) w.name(p);
+            }
             w.block(s.body);
           },
           [&](const PerformStatement& s) {
             w.open("perform");
             w.name(s.task);
+            for (const Expression& a : s.arguments) w.expression(a);
           },
           [&](const AbortStatement& s) {
             w.open("abort");

@@ -293,12 +293,14 @@ struct WhileStatement {
 // `TASK name ... END TASK`.
 struct TaskStatement {
   Name name;
+  std::vector<Name> parameters;  // `TASK place(row, col)`: local to each PERFORM of it
   Block body;
 };
 
 // `PERFORM name`.
 struct PerformStatement {
   Name task;
+  std::vector<Expression> arguments;  // `PERFORM place(1, 2)`: one per parameter
 };
 
 // The kinds of runtime fault a `TRY` catches (language.md, *TRY*); `any` is every one of them.

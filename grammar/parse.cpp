@@ -544,6 +544,16 @@ struct build_name_and_vector {
   }
 };
 
+struct build_perform {
+  using Node = PerformStatement;
+  static void build(Pieces& p, Node& s) {
+    s.task = p.name();
+    const std::size_t count = p.expression_count();
+    s.arguments.reserve(count);
+    for (std::size_t i = 0; i < count; ++i) s.arguments.push_back(p.expression());
+  }
+};
+
 struct build_retry {
   using Node = RetryStatement;
   static void build(Pieces& p, Node& s) { s.limit = p.expression(); }
@@ -588,7 +598,7 @@ template <> struct action<r::halt_statement> : statement_action<build_one_name<H
 template <> struct action<r::emergency_statement> : statement_action<build_one_name<EmergencyStopStatement, &EmergencyStopStatement::actuator>> {};
 template <> struct action<r::let_statement> : statement_action<build_let> {};
 template <> struct action<r::print_statement> : statement_action<build_print> {};
-template <> struct action<r::perform_statement> : statement_action<build_one_name<PerformStatement, &PerformStatement::task>> {};
+template <> struct action<r::perform_statement> : statement_action<build_perform> {};
 template <> struct action<r::abort_statement> : statement_action<build_abort> {};
 template <> struct action<r::wait_statement> : statement_action<build_wait> {};
 template <> struct action<r::simulate_measurement> : statement_action<build_name_and_vector<SimulateMeasurementNoiseStatement, &SimulateMeasurementNoiseStatement::sensor, &SimulateMeasurementNoiseStatement::variance>> {};
@@ -741,6 +751,9 @@ struct build_task {
   using Node = TaskStatement;
   static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
     s.name = p.name();
+    const std::size_t count = p.name_count() - 1;
+    s.parameters.reserve(count);
+    for (std::size_t i = 0; i < count; ++i) s.parameters.push_back(p.name());
     s.body = std::move(bodies.front());
   }
 };

@@ -407,7 +407,14 @@ struct print_item : sor<print_string, fault_message_item, fault_kind_item, print
 struct print_statement
     : seq<kw_print, must<print_item>, star<comma, must<print_item>>, must<end_of_statement>> {};
 
-struct perform_statement : seq<kw_perform, must<task_name>, must<end_of_statement>> {};
+// `PERFORM place(1, 2)` and `TASK place(row, col)` (language.md, *TASK*).
+struct list_open : seq<one<'('>, continuation> {};
+struct argument_first : seq<expression> {};
+struct argument_next : seq<expression> {};
+struct arguments_close : seq<close_paren> {};  // for the message
+struct perform_arguments
+    : seq<list_open, must<argument_first>, star<comma, must<argument_next>>, must<arguments_close>> {};
+struct perform_statement : seq<kw_perform, must<task_name>, opt<perform_arguments>, must<end_of_statement>> {};
 struct retry_count : seq<expression> {};     // for the message
 struct times_keyword : seq<kw_times> {};  // for the message
 struct retry_statement : seq<kw_retry, must<kw_at>, must<kw_most>, must<retry_count>, must<times_keyword>,
@@ -533,7 +540,12 @@ struct while_head : seq<must<test>, opt<while_do>> {};
 struct while_statement
     : seq<kw_while, header<while_head>, after_header, body, block_end<end_while>, block_statement_end> {};
 
-struct task_head : seq<must<task_name>> {};
+struct parameter_first : seq<variable_name> {};
+struct parameter_next : seq<variable_name> {};
+struct parameters_close : seq<close_paren> {};  // for the message
+struct task_parameters
+    : seq<list_open, must<parameter_first>, star<comma, must<parameter_next>>, must<parameters_close>> {};
+struct task_head : seq<must<task_name>, opt<task_parameters>> {};
 struct task_statement
     : seq<kw_task, header<task_head>, after_header, body, block_end<end_task>, block_statement_end> {};
 

@@ -433,8 +433,44 @@ class Interpreter::Evaluator final : public ExpressionContext {
                                         "of the tasks that perform it (does the task perform itself?)",
                                         n.task.spelling, max_running_blocks));
     }
+    // language.md, *TASK*: the parameters are the task's own variables while it runs; what the
+    // names held before comes back after (a recursion's caller keeps its values).
+    const TaskStatement& task = *found->second;
+    if (n.arguments.size() != task.parameters.size()) {
+      throw EvaluationError(n.task.range, fmt::format("task `{}` takes {} argument{}, not {}", task.name.spelling,
+                                                      task.parameters.size(),
+                                                      task.parameters.size() == 1 ? "" : "s", n.arguments.size()));
+    }
+    std::vector<double> values;
+    values.reserve(n.arguments.size());
+    for (const Expression& a : n.arguments) values.push_back(number(a));
+    struct Saved {
+      std::string key;
+      std::optional<double> value;
+    };
+    std::vector<Saved> saved;
+    saved.reserve(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const std::string& key = task.parameters[i].key;
+      const auto old = in_.variables_.find(key);
+      saved.push_back({key, old == in_.variables_.end() ? std::nullopt : std::optional<double>(old->second)});
+      in_.variables_[key] = values[i];
+    }
+    struct Restore {
+      std::unordered_map<std::string, double>& variables;
+      std::vector<Saved>& saved;
+      ~Restore() {
+        for (auto s = saved.rbegin(); s != saved.rend(); ++s) {
+          if (s->value) {
+            variables[s->key] = *s->value;
+          } else {
+            variables.erase(s->key);
+          }
+        }
+      }
+    } restore{in_.variables_, saved};
     ++perform_depth_;
-    block(found->second->body);
+    block(task.body);
     --perform_depth_;
   }
   void run(const AbortStatement& n, const Statement& s) {

@@ -71,6 +71,7 @@ class Checker {
     block(program.statements);
     note_unknown_uses();
     resolve_pending(first);
+    check_arguments();
   }
 
  private:
@@ -80,6 +81,8 @@ class Checker {
     if (const auto* let = std::get_if<LetStatement>(&s.node)) variables_.insert(let->variable.key);
     if (const auto* loop = std::get_if<ForStatement>(&s.node)) variables_.insert(loop->variable.key);
     if (const auto* task = std::get_if<TaskStatement>(&s.node)) {
+      for (const Name& p : task->parameters) variables_.insert(p.key);  // each PERFORM gives them values
+      task_nodes_.emplace(task->name.key, task);
       const auto [it, inserted] = tasks_.emplace(task->name.key, &task->name);
       if (!inserted) {
         Diagnostic d =
@@ -604,10 +607,44 @@ class Checker {
     expression(n.test, Want::test);
     block(n.body);
   }
-  void check(const TaskStatement& n) { block(n.body); }
+  void check(const TaskStatement& n) {
+    for (auto p = n.parameters.begin(); p != n.parameters.end(); ++p) {
+      builtin_not_assigned(*p);
+      const auto first = std::find_if(n.parameters.begin(), p, [&](const Name& q) { return q.key == p->key; });
+      if (first != p) {
+        Diagnostic d = make_error(p->range, fmt::format("task `{}` has two parameters named `{}`",
+                                                        n.name.spelling, p->spelling));
+        d.notes.push_back(make_note(first->range, "the first is here"));
+        diagnostics_.push_back(std::move(d));
+      }
+    }
+    block(n.body);
+  }
   bool known_task(const std::string& key) const { return tasks_.count(key) || known_tasks_.count(key); }
   void check(const PerformStatement& n) {
+    for (const Expression& a : n.arguments) expression(a, Want::number);
     if (!known_task(n.task.key)) leave_place(n.task, true);
+    performs_.push_back(&n);
+  }
+  // Once every TASK is known: each PERFORM gives its task as many arguments as it has parameters.
+  void check_arguments() {
+    for (const PerformStatement* perform : performs_) {
+      const auto found = task_nodes_.find(perform->task.key);
+      if (found == task_nodes_.end()) continue;
+      const TaskStatement& task = *found->second;
+      if (perform->arguments.size() == task.parameters.size()) continue;
+      std::vector<std::string> names;
+      for (const Name& p : task.parameters) names.push_back(p.spelling);
+      Diagnostic d = make_error(
+          perform->task.range,
+          task.parameters.empty()
+              ? fmt::format("task `{}` takes no arguments, not {}", task.name.spelling, perform->arguments.size())
+              : fmt::format("task `{}` takes {} argument{} ({}), not {}", task.name.spelling,
+                            task.parameters.size(), task.parameters.size() == 1 ? "" : "s",
+                            fmt::join(names, ", "), perform->arguments.size()));
+      d.notes.push_back(make_note(task.name.range, "the task is defined here"));
+      diagnostics_.push_back(std::move(d));
+    }
   }
   // Once every TASK is known.
   std::optional<Diagnostic> unknown_task(const Name& task) const {
@@ -749,6 +786,8 @@ class Checker {
   const InstalledTask* task_;
   const StateTable* states_;
   const Statement* current_ = nullptr;  // the statement being checked
+  std::unordered_map<std::string, const TaskStatement*> task_nodes_;  // the first of each name
+  std::vector<const PerformStatement*> performs_;
   int handlers_ = 0;                    // ON handlers around it, in the text
   std::vector<Diagnostic>& diagnostics_;
   std::set<std::string> variables_;

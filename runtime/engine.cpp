@@ -402,6 +402,8 @@ GuardOutcome Engine::move_by(const Actuator& actuator, const Correction& correct
       return outcome;
     }
     // Equal relative moves, each referred to where the actuator is then: their sum is the motion.
+    // Where it stops is reported, so it is known from the start (command 7 when it is not yet).
+    impl.ensure_pose(slot);
     if (guard->stop()) {
       outcome.met = true;
       return outcome;

@@ -63,3 +63,7 @@ foreach(table ${hostile_tables})
     --source ${PROJECT_SOURCE_DIR} ${hostile_flags} ${table})
   set_tests_properties(hostile/${name} PROPERTIES TIMEOUT 1500)
 endforeach()
+
+# docs/language.md's examples for the peg-transfer cell check clean (tests/docs_examples.sh).
+add_test(NAME docs/language_examples COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR})

@@ -86,7 +86,11 @@ TEST_CASE("the keyword list holds every reserved keyword of the grammar", "[repl
     INFO(word);
     CHECK(is_keyword(word));
   }
-  CHECK(reserved == 49);  // grammar/program_rules.hpp reserved_keywords (43) and the 6 functions
+  for (const char* word : {"until", "try", "retry", "raise", "safety", "when"}) {
+    INFO(word);
+    CHECK(is_keyword(word));
+  }
+  CHECK(reserved == 55);  // grammar/program_rules.hpp reserved_keywords (49) and the 6 functions
 }
 
 TEST_CASE("the word typed becomes what all candidates share, ignoring case", "[repl_completion]") {
@@ -135,7 +139,17 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
     return complete_line(before, word, names, after).candidates;
   };
   // A statement starts with a statement keyword, in the case typed.
-  CHECK(offered("", "s") == Words{"set", "shift", "simulate"});
+  CHECK(offered("", "s") == Words{"safety", "set", "shift", "simulate"});
+  CHECK(offered("", "R") == Words{"RAISE", "REPEAT", "RETRY"});
+  // Guarded motion and error recovery (issue 14): the fault kinds after ON, MOST after RETRY AT,
+  // an actuator's pose after a component, the attributes of SIMULATE CONTACT.
+  CHECK(offered("ON ", "") == Words{"ANY", "CONFLICT", "DEVICE", "GUARD", "READING", "SAFETY", "SERVO"});
+  CHECK(offered("ON GUARD, ", "s") == Words{"safety", "servo"});
+  CHECK(offered("RETRY AT ", "") == Words{"MOST"});
+  CHECK(offered("PRINT z OF ", "p") == Words{"puma"});
+  CHECK(offered("SIMULATE CONTACT OF ", "a") == Words{"angle"});
+  CHECK(offered("MOVE puma BY (0, 0, 1, 0, 0, 0) ", "UN") == Words{"UNTIL"});
+  CHECK(offered("PRINT x ", "DEC") == Words{"DECIMALS"});
   CHECK(offered("IF x > 1 THEN ", "PR") == Words{"PRINT"});
   // After TO a state, but in SET and FOR a number.
   CHECK(offered("MOVE puma TO ", "") == Words{"END", "SAFE", "STACK", "START"});

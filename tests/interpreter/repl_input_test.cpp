@@ -67,6 +67,13 @@ TEST_CASE("a block on one line is complete", "[repl_input]") {
   CHECK(complete("TASK pick MOVE puma TO stack END TASK\n"));
   // A statement keyword ends a FOR or WHILE head, so a block may start the body on the head's line.
   CHECK(open_blocks("FOR i FROM 1 TO 3 IF i = 2 THEN PRINT i END IF\n") == 1);
+  // TRY and SAFETY open blocks; ON is a handler of the open TRY, not a block (issue 14).
+  CHECK(open_blocks("TRY\n  MOVE puma BY (0, 0, 1, 0, 0, 0) UNTIL a > 1\n") == 1);
+  CHECK(open_blocks("TRY\n  HALT puma\nON GUARD, SERVO\n  RETRY AT MOST 2 TIMES\n") == 1);
+  CHECK(open_blocks("TRY\nON ANY\nEND TRY\n") == 0);
+  CHECK(open_blocks("SAFETY WHEN a > 1\n  TRY\n  ON ANY\n  ENDTRY\n") == 1);
+  CHECK(open_blocks("SAFETY WHEN a > 1\nEND SAFETY\n") == 0);
+  CHECK(open_blocks("MOVE puma TO on\n") == 0);
   CHECK(open_blocks("WHILE x < 3 REPEAT 2 TIMES\n") == 2);
   CHECK(open_blocks("REPEAT 2 TIMES REPEAT 3 TIMES\n") == 2);
 }

@@ -247,6 +247,26 @@ TEST_CASE("a ranged attribute reads whole units, and low - 1 once the part leave
       "range 1 to 255");
 }
 
+TEST_CASE("a contact reads how far the sensor has pressed past the surface, 0 before it", "[simulated_cell]") {
+  const InstalledTask task = test::layup_task();
+  const StateTable states = test::layup_states();
+  SimulatedCell cell(task, states);
+  make_noiseless(cell, task, states);
+  cell.working_at("puma", "SAFE");  // the contact does not depend on the statement's state
+  cell.simulate_contact("camera", "BTOW", "START");
+  move_to(cell, "", Pose(451, 0, 150, 0, 0, 0));  // short of START along the attribute's axis
+  CHECK(cell.read(camera_request).values[0] == 0.0);
+  move_to(cell, "", Pose(449, 0, 150, 0, 0, 0));  // 1 mm past it: 10 units of 0.1 mm
+  CHECK(cell.read(camera_request).values[0] == 10.0);
+  move_to(cell, "", Pose(447.5, 0, 150, 0, 0, 0));
+  CHECK(cell.read(camera_request).values[0] == 25.0);
+  // The surface moves with the state's truth.
+  cell.simulate_offset("START", Vector6{-2.5, 0, 0, 0, 0, 0});
+  CHECK(cell.read(camera_request).values[0] == 0.0);
+  CHECK_THROWS_AS(cell.simulate_contact("camera", "nothing", "START"), std::invalid_argument);
+  CHECK_THROWS_AS(cell.simulate_contact("camera", "btow", "NOWHERE"), std::invalid_argument);
+}
+
 TEST_CASE("a failed sensor answers with an error terminator until it recovers", "[simulated_cell]") {
   SimulatedCell cell(test::layup_task(), test::layup_states());
   cell.simulate_failure("camera", true);
