@@ -39,8 +39,8 @@ constexpr std::array<std::pair<FaultKind, std::string_view>, 7> fault_kinds = {{
 }};
 
 std::string_view fault_kind_key(FaultKind kind) {
-  static constexpr std::array<std::string_view, 7> keys = {"servo",  "reading", "conflict", "device",
-                                                           "guard",  "safety",  "any"};
+  static constexpr std::array<std::string_view, 7> keys = {"servo", "reading", "conflict", "device",
+                                                           "guard", "safety",  "any"};
   return keys[static_cast<std::size_t>(kind)];
 }
 

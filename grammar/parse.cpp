@@ -763,6 +763,11 @@ struct build_try {
   static void build(Pieces& p, std::vector<Block>& bodies, Node& s) {
     s.body = std::move(bodies.front());
     s.handlers = take_since(p.b.handlers, p.frame.handlers);
+    // Without END TRY the missing closer is the one mistake reported; with it, no handler is one.
+    if (s.handlers.empty() && !p.has(ProgramBuilder::unclosed)) {
+      p.b.report(p.frame.begin, p.frame.begin + 3,
+                 "a `TRY` needs an `ON` handler: `ON kind` before its `END TRY`");
+    }
     for (std::size_t i = 0; i < s.handlers.size() && i + 1 < bodies.size(); ++i) {
       s.handlers[i].body = std::move(bodies[i + 1]);
     }
@@ -802,6 +807,7 @@ template <typename Closer>
 struct action<r::missing<Closer>> {
   template <typename ActionInput>
   static void apply(const ActionInput& in, ProgramBuilder& b) {
+    b.frame().flags |= ProgramBuilder::unclosed;
     const SourceRange opener = b.range(b.frame().begin, b.frame().begin);
     const program_messages::TokenSpan found = program_messages::token_at(b.text(), b.offset(in.begin()));
     if (found.begin == b.text().size()) {

@@ -29,6 +29,7 @@ class ProgramBuilder {
     until = 1u << 7,          // MOVE ... UNTIL test
     decimals = 1u << 8,       // PRINT ... WITH n DECIMALS, for the item being read
     width = 1u << 9,          // PRINT ... WIDTH w, for the item being read
+    unclosed = 1u << 10,      // the block's closer is missing (already reported)
   };
 
   // The sizes of the piece stacks when a statement began, so that a statement with a syntax error
@@ -116,7 +117,7 @@ class ProgramBuilder {
   std::vector<PrintItem> print_items;
   std::vector<std::pair<FaultKind, SourceRange>> fault_kinds;  // of the ON line being read
   std::vector<FaultHandler> handlers;                          // ON lines read, their bodies to come
-  std::vector<std::size_t> marks;  // expressions.size() at each open `(`
+  std::vector<std::size_t> marks;                              // expressions.size() at each open `(`
   // The statements of the program and of the bodies being read, one stack so that a block is
   // allocated once, at its exact size, when it ends.
   std::vector<Statement> statements;

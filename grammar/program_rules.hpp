@@ -296,9 +296,10 @@ struct end_safety : seq<kw_end, kw_safety> {
   static constexpr std::string_view opener = "SAFETY";
   using joined = kw_endsafety;
 };
-struct joined_closer : sor<kw_endif, kw_endrepeat, kw_endfor, kw_endwhile, kw_endtask, kw_endtry, kw_endsafety> {};
-struct closer
-    : sor<end_if, end_repeat, end_for, end_while, end_task, end_try, end_safety, kw_else, kw_on, joined_closer> {};
+struct joined_closer
+    : sor<kw_endif, kw_endrepeat, kw_endfor, kw_endwhile, kw_endtask, kw_endtry, kw_endsafety> {};
+struct closer : sor<end_if, end_repeat, end_for, end_while, end_task, end_try, end_safety, kw_else, kw_on,
+                    joined_closer> {};
 
 // A statement ends at the end of its line or right before a closer on the same line, which
 // allows `IF cycle = 25 THEN SIMULATE ... END IF` (language.md, *Simulation statements*).
@@ -395,7 +396,7 @@ struct let_statement
 
 struct print_string : seq<string_token> {};
 struct print_decimals_count : seq<expression> {};  // for the message
-struct print_decimals_word : seq<kw_decimals> {};    // for the message
+struct print_decimals_word : seq<kw_decimals> {};  // for the message
 struct print_width_count : seq<expression> {};     // for the message
 struct print_decimals : seq<kw_with, must<print_decimals_count>, must<print_decimals_word>> {};
 struct print_width : seq<kw_width, must<print_width_count>> {};
@@ -414,8 +415,9 @@ struct argument_next : seq<expression> {};
 struct arguments_close : seq<close_paren> {};  // for the message
 struct perform_arguments
     : seq<list_open, must<argument_first>, star<comma, must<argument_next>>, must<arguments_close>> {};
-struct perform_statement : seq<kw_perform, must<task_name>, opt<perform_arguments>, must<end_of_statement>> {};
-struct retry_count : seq<expression> {};     // for the message
+struct perform_statement : seq<kw_perform, must<task_name>, opt<perform_arguments>, must<end_of_statement>> {
+};
+struct retry_count : seq<expression> {};  // for the message
 struct times_keyword : seq<kw_times> {};  // for the message
 struct retry_statement : seq<kw_retry, must<kw_at>, must<kw_most>, must<retry_count>, must<times_keyword>,
                              must<end_of_statement>> {};
@@ -561,8 +563,8 @@ struct fault_safety : seq<kw_safety> {};
 struct fault_any : seq<kw_any> {};
 struct fault_kind
     : sor<fault_servo, fault_reading, fault_conflict, fault_device, fault_guard, fault_safety, fault_any> {};
-struct fault_kind_first : seq<fault_kind> {};  // for the message
-struct fault_kind_next : seq<fault_kind> {};   // for the message
+struct fault_kind_first : seq<fault_kind> {};    // for the message
+struct fault_kind_next : seq<fault_kind> {};     // for the message
 struct on_line_end : seq<at<statement_end>> {};  // for the message
 struct on_head : seq<must<fault_kind_first>, star<comma, must<fault_kind_next>>, must<on_line_end>> {};
 struct on_branch : seq<blanks, kw_on, header<on_head>, after_header, body> {};
@@ -651,7 +653,8 @@ inline bool word_is(const char* p, const char* end, std::string_view lower) {
 // Whether a block closer (`END IF`, ..., `ELSE`) starts at `p`.
 inline bool closer_at(const char* p, const char* end) {
   if (word_is(p, end, "else") || word_is(p, end, "on")) return true;
-  for (const std::string_view word : {"endif", "endrepeat", "endfor", "endwhile", "endtask", "endtry", "endsafety"}) {
+  for (const std::string_view word :
+       {"endif", "endrepeat", "endfor", "endwhile", "endtask", "endtry", "endsafety"}) {
     if (word_is(p, end, word)) return true;
   }
   if (!word_is(p, end, "end")) return false;

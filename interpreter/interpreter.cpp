@@ -6,8 +6,8 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <exception>
 #include <cmath>
+#include <exception>
 #include <istream>
 #include <ostream>
 
@@ -136,9 +136,10 @@ class Interpreter::Evaluator final : public ExpressionContext {
       if (const Actuator* a = task().find_actuator(of.object.key)) {
         // `x OF act`: where the actuator is (language.md, *Guarded motion*).
         if (i < 0) {
-          throw EvaluationError(range, fmt::format("an actuator's pose has the components x, y, z, o, a and t, "
-                                                   "not `{}`",
-                                                   of.attribute.spelling));
+          throw EvaluationError(range,
+                                fmt::format("an actuator's pose has the components x, y, z, o, a and t, "
+                                            "not `{}`",
+                                            of.attribute.spelling));
         }
         try {
           return engine().current_pose(*a).vector()[i];
@@ -316,8 +317,8 @@ class Interpreter::Evaluator final : public ExpressionContext {
       engine().move_straight(a, positioned(state(*n.target), s), steps, conds, guard ? &*guard : nullptr);
     } else {
       const std::optional<MotionGuard> guard = guard_for(n, 0);
-      engine().move_to(a, positioned(state(*n.target), s), conds, n.indexed_by ? &state(*n.indexed_by) : nullptr,
-                       guard ? &*guard : nullptr);
+      engine().move_to(a, positioned(state(*n.target), s), conds,
+                       n.indexed_by ? &state(*n.indexed_by) : nullptr, guard ? &*guard : nullptr);
     }
   }
   void run(const EndIndexingStatement& n, const Statement&) { engine().end_indexing(state(n.state)); }
@@ -353,13 +354,15 @@ class Interpreter::Evaluator final : public ExpressionContext {
             formatted->width ? whole(*formatted->width, "a width", 0, max_print_width) : 0;
         std::string text;
         if (formatted->decimals) {
-          const long long decimals = whole(*formatted->decimals, "the number of decimals", 0, max_print_decimals);
+          const long long decimals =
+              whole(*formatted->decimals, "the number of decimals", 0, max_print_decimals);
           text = fmt::format("{:.{}f}", value, decimals);
           if (text.find_first_not_of("-0.") == std::string::npos && text.front() == '-') text.erase(0, 1);
         } else {
           text = print_number(value, in_.options_.print_digits);
         }
-        if (static_cast<long long>(text.size()) < width) text.insert(0, static_cast<std::size_t>(width) - text.size(), ' ');
+        if (static_cast<long long>(text.size()) < width)
+          text.insert(0, static_cast<std::size_t>(width) - text.size(), ' ');
         line += text;
       } else if (const auto* fault = std::get_if<FaultPrintItem>(&item)) {
         if (handling_.empty()) throw EvaluationError(fault->range, "no fault is being handled here");
@@ -437,9 +440,10 @@ class Interpreter::Evaluator final : public ExpressionContext {
     // names held before comes back after (a recursion's caller keeps its values).
     const TaskStatement& task = *found->second;
     if (n.arguments.size() != task.parameters.size()) {
-      throw EvaluationError(n.task.range, fmt::format("task `{}` takes {} argument{}, not {}", task.name.spelling,
-                                                      task.parameters.size(),
-                                                      task.parameters.size() == 1 ? "" : "s", n.arguments.size()));
+      throw EvaluationError(
+          n.task.range,
+          fmt::format("task `{}` takes {} argument{}, not {}", task.name.spelling, task.parameters.size(),
+                      task.parameters.size() == 1 ? "" : "s", n.arguments.size()));
     }
     std::vector<double> values;
     values.reserve(n.arguments.size());
@@ -502,7 +506,8 @@ class Interpreter::Evaluator final : public ExpressionContext {
     const Sensor& s = sensor(n.sensor);
     const std::size_t attribute = attribute_of(s, n.attribute);
     State& st = state(n.state);
-    if (SimulationControl* sim = simulation()) sim->simulate_contact(s.name(), s.attribute(attribute).name, st.name());
+    if (SimulationControl* sim = simulation())
+      sim->simulate_contact(s.name(), s.attribute(attribute).name, st.name());
   }
 
   // --- Error recovery (language.md, *TRY*) and safety levels (*SAFETY*)
@@ -540,7 +545,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
       // The engine has halted every actuator before the fault left it (engine.hpp).
       perform_depth_ = perform_depth;
       running_blocks_ = running_blocks;
-      const SourceRange site = fault_site_     ? *fault_site_
+      const SourceRange site = fault_site_       ? *fault_site_
                                : failed_reading_ ? *failed_reading_
                                : current_        ? *current_
                                                  : SourceRange{};
@@ -606,7 +611,6 @@ class Interpreter::Evaluator final : public ExpressionContext {
   const std::optional<SourceRange>& fault_site() const { return fault_site_; }
 
  private:
-
   Interpreter& in_;
   int cycle_;
   int perform_depth_ = 0;
@@ -614,9 +618,9 @@ class Interpreter::Evaluator final : public ExpressionContext {
   const SourceRange* current_ = nullptr;
   std::optional<SourceRange> failed_reading_;
   std::optional<SourceRange> fault_site_;
-  std::vector<Handling> handling_;                 // the faults being handled, innermost last
+  std::vector<Handling> handling_;                // the faults being handled, innermost last
   std::vector<const SafetyStatement*> safeties_;  // the SAFETY blocks running, innermost last
-  std::uint64_t work_ = 0;  // RunOptions::work_limit
+  std::uint64_t work_ = 0;                        // RunOptions::work_limit
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -282,14 +282,15 @@ class Checker {
   void of(const OfExpression& of) {
     const Sensor* s = task_ ? task_->find_sensor(of.object.key) : nullptr;
     const State* st = states_ ? states_->find(of.object.key) : nullptr;
-    const Actuator* a = task_ && !s && !st && !taught_.count(of.object.key) ? task_->find_actuator(of.object.key)
-                                                                            : nullptr;
+    const Actuator* a =
+        task_ && !s && !st && !taught_.count(of.object.key) ? task_->find_actuator(of.object.key) : nullptr;
     const bool component = component_index(of.attribute.key) >= 0;
     if (a) {
       // `x OF act`: where the actuator is (language.md, *Guarded motion*).
       if (!component) {
-        error(of.attribute.range, fmt::format("an actuator's pose has the components x, y, z, o, a and t, not `{}`",
-                                              of.attribute.spelling));
+        error(of.attribute.range,
+              fmt::format("an actuator's pose has the components x, y, z, o, a and t, not `{}`",
+                          of.attribute.spelling));
       }
     } else if (s && st) {
       error(of.object.range, fmt::format("`{}` is both a sensor and a state, so `{} OF {}` is ambiguous",
@@ -559,12 +560,14 @@ class Checker {
       if (const auto* e = std::get_if<Expression>(&item)) expression(*e, Want::number);
       if (const auto* number = std::get_if<FormattedNumber>(&item)) {
         expression(number->value, Want::number);
-        if (number->decimals) whole_count(*number->decimals, "the number of decimals", false, max_print_decimals);
+        if (number->decimals)
+          whole_count(*number->decimals, "the number of decimals", false, max_print_decimals);
         if (number->width) whole_count(*number->width, "a width", false, max_print_width);
       }
       if (const auto* fault = std::get_if<FaultPrintItem>(&item); fault && handlers_ == 0) {
-        error(fault->range, fmt::format("`FAULT {}` stands only in an `ON` handler, which has a fault to print",
-                                        fault->item == FaultItem::message ? "MESSAGE" : "KIND"));
+        error(fault->range,
+              fmt::format("`FAULT {}` stands only in an `ON` handler, which has a fault to print",
+                          fault->item == FaultItem::message ? "MESSAGE" : "KIND"));
       }
     }
   }
@@ -610,10 +613,11 @@ class Checker {
   void check(const TaskStatement& n) {
     for (auto p = n.parameters.begin(); p != n.parameters.end(); ++p) {
       builtin_not_assigned(*p);
-      const auto first = std::find_if(n.parameters.begin(), p, [&](const Name& q) { return q.key == p->key; });
+      const auto first =
+          std::find_if(n.parameters.begin(), p, [&](const Name& q) { return q.key == p->key; });
       if (first != p) {
-        Diagnostic d = make_error(p->range, fmt::format("task `{}` has two parameters named `{}`",
-                                                        n.name.spelling, p->spelling));
+        Diagnostic d = make_error(
+            p->range, fmt::format("task `{}` has two parameters named `{}`", n.name.spelling, p->spelling));
         d.notes.push_back(make_note(first->range, "the first is here"));
         diagnostics_.push_back(std::move(d));
       }
@@ -635,13 +639,14 @@ class Checker {
       if (perform->arguments.size() == task.parameters.size()) continue;
       std::vector<std::string> names;
       for (const Name& p : task.parameters) names.push_back(p.spelling);
-      Diagnostic d = make_error(
-          perform->task.range,
-          task.parameters.empty()
-              ? fmt::format("task `{}` takes no arguments, not {}", task.name.spelling, perform->arguments.size())
-              : fmt::format("task `{}` takes {} argument{} ({}), not {}", task.name.spelling,
-                            task.parameters.size(), task.parameters.size() == 1 ? "" : "s",
-                            fmt::join(names, ", "), perform->arguments.size()));
+      Diagnostic d =
+          make_error(perform->task.range,
+                     task.parameters.empty()
+                         ? fmt::format("task `{}` takes no arguments, not {}", task.name.spelling,
+                                       perform->arguments.size())
+                         : fmt::format("task `{}` takes {} argument{} ({}), not {}", task.name.spelling,
+                                       task.parameters.size(), task.parameters.size() == 1 ? "" : "s",
+                                       fmt::join(names, ", "), perform->arguments.size()));
       d.notes.push_back(make_note(task.name.range, "the task is defined here"));
       diagnostics_.push_back(std::move(d));
     }
@@ -688,9 +693,6 @@ class Checker {
   // fault's message only in a handler (in its text, not in a task it performs).
   void check(const TryStatement& n) {
     block(n.body);
-    if (n.handlers.empty()) {
-      error(current_->range, "a `TRY` needs an `ON` handler: `ON kind` before its `END TRY`");
-    }
     std::map<FaultKind, const SourceRange*> handled;
     std::set<FaultKind> reported;
     const SourceRange* any = nullptr;
@@ -785,10 +787,10 @@ class Checker {
 
   const InstalledTask* task_;
   const StateTable* states_;
-  const Statement* current_ = nullptr;  // the statement being checked
+  const Statement* current_ = nullptr;                                // the statement being checked
   std::unordered_map<std::string, const TaskStatement*> task_nodes_;  // the first of each name
   std::vector<const PerformStatement*> performs_;
-  int handlers_ = 0;                    // ON handlers around it, in the text
+  int handlers_ = 0;  // ON handlers around it, in the text
   std::vector<Diagnostic>& diagnostics_;
   std::set<std::string> variables_;
   std::unordered_map<std::string, const Name*> tasks_;

@@ -23,7 +23,8 @@ bool is_name_char(char c) { return is_letter(c) || is_digit(c) || c == '_'; }
 char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 
 bool is_block_word(std::string_view w) {
-  return w == "if" || w == "repeat" || w == "for" || w == "while" || w == "task" || w == "try" || w == "safety";
+  return w == "if" || w == "repeat" || w == "for" || w == "while" || w == "task" || w == "try" ||
+         w == "safety";
 }
 
 // The words that begin a statement (grammar/program_rules.hpp, `statement`); every one is

@@ -319,8 +319,9 @@ Engine::~Engine() = default;
 
 void Engine::set_observer(EngineObserver* observer) { impl_->observer = observer; }
 
-GuardOutcome Engine::move_to(const Actuator& actuator, State& state, std::span<const ServoCondition> conditions,
-                             const State* index_state, const MotionGuard* guard) {
+GuardOutcome Engine::move_to(const Actuator& actuator, State& state,
+                             std::span<const ServoCondition> conditions, const State* index_state,
+                             const MotionGuard* guard) {
   return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
     GuardOutcome outcome;
@@ -386,7 +387,8 @@ void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> con
   });
 }
 
-GuardOutcome Engine::move_by(const Actuator& actuator, const Correction& correction, const MotionGuard* guard) {
+GuardOutcome Engine::move_by(const Actuator& actuator, const Correction& correction,
+                             const MotionGuard* guard) {
   return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
     GuardOutcome outcome;
@@ -441,10 +443,10 @@ GuardOutcome Engine::move_straight(const Actuator& actuator, State& state, int s
       slot.at_state = false;
       impl.send_speed(slot, slot.preset_speed);
       const Pose X_to = state.current();
-      const int n = guard->increments > 0
-                        ? guard->increments
-                        : impl.increments_for(difference(X_to, Pose::from_transform(slot.X_world_actuator)),
-                                              *guard);
+      const int n =
+          guard->increments > 0
+              ? guard->increments
+              : impl.increments_for(difference(X_to, Pose::from_transform(slot.X_world_actuator)), *guard);
       if (impl.guarded_line(slot, X_to, state.name(), *guard, n, outcome)) return outcome;
       if (!guard->until.empty()) impl.guard_not_met(slot, *guard, outcome);
       slot.last_state = &state;

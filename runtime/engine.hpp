@@ -201,8 +201,9 @@ class Engine {
   // (not at the state: no servo, no new cycle of the state); ended without its UNTIL test
   // holding, ServoError (guard_not_met). A guard of safety levels alone also watches the servo:
   // asked once before it and once after.
-  GuardOutcome move_to(const Actuator& actuator, State& state, std::span<const ServoCondition> conditions = {},
-                       const State* index_state = nullptr, const MotionGuard* guard = nullptr);
+  GuardOutcome move_to(const Actuator& actuator, State& state,
+                       std::span<const ServoCondition> conditions = {}, const State* index_state = nullptr,
+                       const MotionGuard* guard = nullptr);
   // MOVE act ACHIEVING conds: no transfer; the pair is (state last reached, sensor), or
   // (actuator, sensor) before the actuator has reached any state. A guard (safety levels) is
   // asked before the servo and after it.

@@ -402,7 +402,8 @@ Vector6 SimulatedCell::true_error(std::string_view actuator, std::string_view st
 TrueNoise SimulatedCell::true_noise(std::string_view state, std::string_view sensor,
                                     std::string_view actuator) const {
   const SimState& s = state_named(state);
-  return TrueNoise{s.variance, s.mean, sensor_named(sensor).noise, actuator_named(actuator).noise(), s.offset};
+  return TrueNoise{s.variance, s.mean, sensor_named(sensor).noise, actuator_named(actuator).noise(),
+                   s.offset};
 }
 
 // ---------------------------------------------------------------------------------------------

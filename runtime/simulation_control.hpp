@@ -25,7 +25,7 @@ struct TrueNoise {
   Vector6 system_mean = Vector6::Zero();      // the state's drift per cycle
   Vector6 measurement = Vector6::Zero();      // the sensor's measurement noise variance, sensor frame
   Vector6 actuator = Vector6::Zero();         // the actuator's repeatability noise variance
-  Vector6 offset = Vector6::Zero();           // the state's true location less its taught one (SIMULATE OFFSET)
+  Vector6 offset = Vector6::Zero();  // the state's true location less its taught one (SIMULATE OFFSET)
 };
 
 class SimulationControl {

@@ -96,9 +96,9 @@ bool Engine::Impl::guarded_line(ActuatorSlot& actuator, const Pose& X_to, std::s
                                 const MotionGuard& guard, int increments, GuardOutcome& outcome) {
   const Eigen::Isometry3d X_from = actuator.X_world_actuator;
   for (int i = 1; i <= increments; ++i) {
-    const Pose node = i == increments ? X_to
-                                      : Pose::from_transform(interpolate(X_from, X_to.transform(),
-                                                                         double(i) / increments));
+    const Pose node =
+        i == increments ? X_to
+                        : Pose::from_transform(interpolate(X_from, X_to.transform(), double(i) / increments));
     command(actuator,
             ActuatorRequest::move_to(actuator.identity.address, i == increments ? name : std::string_view(),
                                      node, ActuatorCommand::move_to_state_line));
@@ -112,9 +112,8 @@ bool Engine::Impl::guarded_line(ActuatorSlot& actuator, const Pose& X_to, std::s
   return false;
 }
 
-std::optional<double> Engine::Impl::guarded_transfer(ActuatorSlot& actuator, StateSlot& state,
-                                                     const Pose& X2, const MotionGuard& guard,
-                                                     GuardOutcome& outcome) {
+std::optional<double> Engine::Impl::guarded_transfer(ActuatorSlot& actuator, StateSlot& state, const Pose& X2,
+                                                     const MotionGuard& guard, GuardOutcome& outcome) {
   ensure_pose(actuator);
   if (guard.stop()) {
     outcome.met = true;
@@ -139,7 +138,8 @@ std::optional<double> Engine::Impl::guarded_transfer(ActuatorSlot& actuator, Sta
   // 2. The gross motion, as a straight line: a guard can only be read along a known path.
   const bool fine_phase = !is_zero(d2);
   send_speed(actuator, actuator.preset_speed);
-  if (line(fine_phase ? X2 + d2 : X2, fine_phase ? std::string_view() : state.state->name())) return std::nullopt;
+  if (line(fine_phase ? X2 + d2 : X2, fine_phase ? std::string_view() : state.state->name()))
+    return std::nullopt;
   // 3. The approach.
   const double approach_speed = fine_speed(state, d2);
   if (fine_phase) {
@@ -155,11 +155,12 @@ std::optional<double> Engine::Impl::guarded_transfer(ActuatorSlot& actuator, Sta
 void Engine::Impl::guard_not_met(const ActuatorSlot& actuator, const MotionGuard& guard,
                                  const GuardOutcome& outcome) const {
   const Vector6 at = Pose::from_transform(actuator.X_world_actuator).vector();
-  throw ServoError(ServoError::Kind::guard_not_met,
-                   fmt::format("guarded motion of `{}` ended without `{}` holding ({} increment{}); it stopped "
-                               "at ({:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g})",
-                               actuator.identity.name, guard.until, outcome.increments,
-                               outcome.increments == 1 ? "" : "s", at[0], at[1], at[2], at[3], at[4], at[5]));
+  throw ServoError(
+      ServoError::Kind::guard_not_met,
+      fmt::format("guarded motion of `{}` ended without `{}` holding ({} increment{}); it stopped "
+                  "at ({:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g})",
+                  actuator.identity.name, guard.until, outcome.increments, outcome.increments == 1 ? "" : "s",
+                  at[0], at[1], at[2], at[3], at[4], at[5]));
 }
 
 void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int steps,

@@ -59,7 +59,7 @@ TEST_CASE("a move dumps every part that is present", "[ast]") {
 TEST_CASE("statement nodes are movable values", "[ast]") {
   IfStatement if_statement;
   if_statement.branches.push_back(IfBranch{variable("ok"), {}});
-  if_statement.branches.front().body.push_back(Statement{{}, PerformStatement{name("pick")}});
+  if_statement.branches.front().body.push_back(Statement{{}, PerformStatement{name("pick"), {}}});
   Statement original{{}, std::move(if_statement)};
   const Statement moved = std::move(original);
   CHECK(dump(moved) == "(if ok ((perform pick)))");

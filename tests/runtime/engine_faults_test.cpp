@@ -311,7 +311,8 @@ TEST_CASE("a guarded relative move stops at the increment where its guard holds"
   MotionGuard guard;
   guard.until = "edge OF cam > 200";
   guard.stop = [&] { return ++asked == 4; };  // before the motion, then after three increments
-  const GuardOutcome outcome = cell.engine->move_by(cell.arm(), Correction(Vector6{0, 0, -10, 0, 0, 0}), &guard);
+  const GuardOutcome outcome =
+      cell.engine->move_by(cell.arm(), Correction(Vector6{0, 0, -10, 0, 0, 0}), &guard);
   CHECK(outcome.met);
   CHECK(outcome.increments == 3);
   CHECK(cell.devices.commands.size() - before == 3);  // three commands 5 of 1 mm

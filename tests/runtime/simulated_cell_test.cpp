@@ -247,7 +247,8 @@ TEST_CASE("a ranged attribute reads whole units, and low - 1 once the part leave
       "range 1 to 255");
 }
 
-TEST_CASE("a contact reads how far the sensor has pressed past the surface, 0 before it", "[simulated_cell]") {
+TEST_CASE("a contact reads how far the sensor has pressed past the surface, 0 before it",
+          "[simulated_cell]") {
   const InstalledTask task = test::layup_task();
   const StateTable states = test::layup_states();
   SimulatedCell cell(task, states);
