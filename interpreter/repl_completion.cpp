@@ -122,19 +122,18 @@ SessionNames session_names(const Interpreter& interpreter) {
 const std::vector<std::string_view>& language_keywords() {
   // The keywords of grammar/program_rules.hpp (`kw_...`) and the functions of language.md.
   static const std::vector<std::string_view> keywords = {
-      "ABORT",    "ACCELERATION", "ACHIEVING", "ACTUATOR",   "AND",       "AS",       "AT",
-      "BETWEEN",  "BY",           "DEFINE",    "ELSE",       "EMERGENCY", "END",      "ERROR",
-      "FAILURE",  "FEED-FORWARD", "FOR",       "FROM",       "HALT",      "IF",       "IN",
-      "INDEX",    "INDEXED",      "INDEXING",  "INITIALIZE", "LET",       "MEAN",     "MEASUREMENT",
-      "MOVE",     "NOISE",        "NOT",       "OF",         "OFFSET",    "OR",       "PERFORM",
-      "POSITION", "POSITIONS",    "PRINT",     "RECOVERY",   "REPEAT",    "SECONDS",  "SET",
-      "SHIFT",    "SIMULATE",     "SPEED",     "STATES",     "STEP",      "STEPS",    "STOP",
-      "STRAIGHT", "SYSTEM",       "TASK",      "TEACH",      "THEN",      "TIMES",    "TO",
-      "USE",      "WAIT",         "WHILE",     "WITH",       "ABS",       "SQRT",     "MIN",
-      "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",       "RETRY",
-      "MOST",     "RAISE",        "SAFETY",    "WHEN",       "FAULT",     "MESSAGE",  "KIND",
-      "CONTACT",  "DECIMALS",     "WIDTH",     "SERVO",      "READING",   "CONFLICT", "DEVICE",
-      "GUARD",    "ANY"};
+      "ABORT",    "ACCELERATION", "ACHIEVING", "ACTUATOR",   "AND",       "AS",      "AT",
+      "BETWEEN",  "BY",           "DEFINE",    "ELSE",       "EMERGENCY", "END",     "ERROR",
+      "FAILURE",  "FEED-FORWARD", "FOR",       "FROM",       "HALT",      "IF",      "IN",
+      "INDEX",    "INDEXED",      "INDEXING",  "INITIALIZE", "LET",       "MEAN",    "MEASUREMENT",
+      "MOVE",     "NOISE",        "NOT",       "OF",         "OFFSET",    "OR",      "PERFORM",
+      "POSITION", "POSITIONS",    "PRINT",     "RECOVERY",   "REPEAT",    "SECONDS", "SET",
+      "SHIFT",    "SIMULATE",     "SPEED",     "STATES",     "STEP",      "STEPS",   "STOP",
+      "STRAIGHT", "SYSTEM",       "TASK",      "TEACH",      "THEN",      "TIMES",   "TO",
+      "USE",      "WAIT",         "WHILE",     "WITH",       "ABS",       "SQRT",    "MIN",
+      "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",      "RETRY",
+      "RAISE",    "SAFETY",       "WHEN",      "FAULT",      "MESSAGE",   "KIND",    "DECIMALS",
+      "WIDTH"};
   return keywords;
 }
 
@@ -256,6 +255,10 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
   }
   if (previous == "of" && before_previous == "contact") return matching(word, names.attributes);
   if (first == "retry" && previous == "at") return keywords_as_typed(word, {"MOST"});
+  if (previous == "simulate") {
+    return keywords_as_typed(
+        word, {"MEASUREMENT", "SYSTEM", "ACTUATOR", "OFFSET", "FAILURE", "RECOVERY", "CONTACT"});
+  }
   if (previous == "move" || previous == "halt" || previous == "initialize" || previous == "stop") {
     return matching(word, names.actuators);
   }

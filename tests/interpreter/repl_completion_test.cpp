@@ -36,7 +36,7 @@ TEST_CASE("names complete from any prefix, ignoring case, in their own spelling"
   CHECK(completion_candidates("ca", names) == Words{"camera"});
   CHECK(completion_candidates("sta", names) == Words{"STACK", "START", "states"});
   CHECK(completion_candidates("STA", names) == Words{"STACK", "START", "STATES"});
-  CHECK(completion_candidates("Sa", names) == Words{"SAFE"});
+  CHECK(completion_candidates("Sa", names) == Words{"SAFE", "SAFETY"});
   CHECK(completion_candidates("wt", names) == Words{"wtob"});
   CHECK(completion_candidates("cou", names) == Words{"count"});
   CHECK(completion_candidates("pic", names) == Words{"pick"});
@@ -148,6 +148,9 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
   CHECK(offered("RETRY AT ", "") == Words{"MOST"});
   CHECK(offered("PRINT z OF ", "p") == Words{"puma"});
   CHECK(offered("SIMULATE CONTACT OF ", "a") == Words{"angle"});
+  CHECK(offered("SIMULATE ", "co") == Words{"contact"});
+  CHECK(offered("SIMULATE ", "") ==
+        Words{"ACTUATOR", "CONTACT", "FAILURE", "MEASUREMENT", "OFFSET", "RECOVERY", "SYSTEM"});
   CHECK(offered("MOVE puma BY (0, 0, 1, 0, 0, 0) ", "UN") == Words{"UNTIL"});
   CHECK(offered("PRINT x ", "DEC") == Words{"DECIMALS"});
   CHECK(offered("IF x > 1 THEN ", "PR") == Words{"PRINT"});

@@ -259,10 +259,10 @@ TEST_CASE("a contact reads how far the sensor has pressed past the surface, 0 be
   CHECK(cell.read(camera_request).values[0] == 0.0);
   move_to(cell, "", Pose(449, 0, 150, 0, 0, 0));  // 1 mm past it: 10 units of 0.1 mm
   CHECK(cell.read(camera_request).values[0] == 10.0);
-  move_to(cell, "", Pose(447.5, 0, 150, 0, 0, 0));
-  CHECK(cell.read(camera_request).values[0] == 25.0);
+  move_to(cell, "", Pose(447, 0, 150, 0, 0, 0));  // on the puma's 0.2 mm grid
+  CHECK(cell.read(camera_request).values[0] == 30.0);
   // The surface moves with the state's truth.
-  cell.simulate_offset("START", Vector6{-2.5, 0, 0, 0, 0, 0});
+  cell.simulate_offset("START", Vector6{-3.5, 0, 0, 0, 0, 0});
   CHECK(cell.read(camera_request).values[0] == 0.0);
   CHECK_THROWS_AS(cell.simulate_contact("camera", "nothing", "START"), std::invalid_argument);
   CHECK_THROWS_AS(cell.simulate_contact("camera", "btow", "NOWHERE"), std::invalid_argument);
