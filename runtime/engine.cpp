@@ -436,6 +436,9 @@ GuardOutcome Engine::move_straight(const Actuator& actuator, State& state, int s
       // A guarded line: the nodes are its increments; it reaches the state only at its end.
       if (impl.simulation) impl.simulation->working_at(actuator.name(), state.name());
       impl.ensure_pose(slot);
+      // A line watched by safety levels alone presents the state's part as the unguarded one does;
+      // one with an UNTIL test ends where the test holds, not necessarily at the state.
+      if (impl.simulation && guard->until.empty()) impl.simulation->new_cycle(state.name());
       if (guard->stop()) {
         outcome.met = true;
         return outcome;
