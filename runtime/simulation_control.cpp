@@ -60,6 +60,8 @@ std::string_view to_string(SimulationOperation operation) {
       return "WAIT";
     case SimulationOperation::arrived:
       return "arrived";
+    case SimulationOperation::simulate_contact:
+      return "SIMULATE CONTACT";
   }
   return "call";
 }
@@ -130,6 +132,11 @@ SimulationCall SimulationCall::simulate_failure(std::string_view sensor, bool fa
   SimulationCall call = named(SimulationOperation::simulate_failure, sensor);
   call.values[0] = failed ? 1.0 : 0.0;
   return call;
+}
+
+SimulationCall SimulationCall::simulate_contact(std::string_view sensor, std::string_view attribute,
+                                                std::string_view state) {
+  return named(SimulationOperation::simulate_contact, sensor, attribute, state);
 }
 
 SimulationCall SimulationCall::wait(double seconds) {

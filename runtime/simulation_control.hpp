@@ -52,10 +52,11 @@ enum class SimulationOperation : int {
   true_location = 14,              // answer values[0..5]
   true_pose = 15,                  // answer values[0..5]
   true_error = 16,                 // answer values[0..5]
-  true_noise = 17,  // answer values[0..29]: system variance, mean, measurement, actuator, offset
-  time = 18,        // answer values[0]: simulated seconds
-  wait = 19,        // values[0]: seconds
-  arrived = 20,     // working_at(names[0], names[1]), then new_cycle(names[1])
+  true_noise = 17,        // answer values[0..29]: system variance, mean, measurement, actuator, offset
+  time = 18,              // answer values[0]: simulated seconds
+  wait = 19,              // values[0]: seconds
+  arrived = 20,           // working_at(names[0], names[1]), then new_cycle(names[1])
+  simulate_contact = 21,  // names: sensor, attribute, state
 };
 
 // "working at", "SIMULATE OFFSET", ...: an operation in words, for messages.
@@ -112,6 +113,10 @@ struct SimulationCall {
   static SimulationCall simulate_offset(std::string_view state, const Vector6& offset);
   // FAILURE (true) / RECOVERY (false): the sensor's slave answers with an error code.
   static SimulationCall simulate_failure(std::string_view sensor, bool failed);
+  // `SIMULATE CONTACT OF attribute OF sensor AT state`: from now on the attribute reads a contact
+  // with a rigid surface through the state's true location (simulation.md, *Contacts*).
+  static SimulationCall simulate_contact(std::string_view sensor, std::string_view attribute,
+                                         std::string_view state);
   // `WAIT n SECONDS`.
   static SimulationCall wait(double seconds);
 
@@ -178,6 +183,9 @@ class SimulationControl {
   }
   void simulate_failure(std::string_view sensor, bool failed) {
     call(SimulationCall::simulate_failure(sensor, failed));
+  }
+  void simulate_contact(std::string_view sensor, std::string_view attribute, std::string_view state) {
+    call(SimulationCall::simulate_contact(sensor, attribute, state));
   }
   void wait(double seconds) { call(SimulationCall::wait(seconds)); }
   Pose true_location(std::string_view state) { return call(SimulationCall::true_location(state)).pose(); }
