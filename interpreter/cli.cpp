@@ -435,8 +435,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (define_command->parsed()) return run_define_command(define);
   if (slave_command->parsed()) {
     std::string error;
-    if (!read_slave_arguments(slave_arguments, slave, error))
-      return usage_error("slp slave", error);
+    if (!read_slave_arguments(slave_arguments, slave, error)) return usage_error("slp slave", error);
     if (const BusArgumentsRead read = read_bus_arguments(slave_bus, slave.bus, error, std::cerr);
         read != BusArgumentsRead::ok) {
       return read == BusArgumentsRead::usage_error ? usage_error("slp slave", error)
