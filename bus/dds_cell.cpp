@@ -12,19 +12,13 @@
 
 #include "bus/dds_entities.hpp"
 #include "bus/reply_matcher.hpp"
+#include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
 #include "slp_msgs.h"
 
 namespace slp {
 
 using namespace bus_detail;
-using SensorRequestSample = slp_msgs_msg_dds__SensorRequest_;
-using SensorReplySample = slp_msgs_msg_dds__SensorReply_;
-using CommandSample = slp_msgs_msg_dds__ActuatorCommand_;
-using AckSample = slp_msgs_msg_dds__ActuatorAck_;
-using StreamSample = slp_msgs_msg_dds__SensorSample_;
-using SimulationRequestSample = slp_msgs_msg_dds__SimulationRequest_;
-using SimulationReplySample = slp_msgs_msg_dds__SimulationReply_;
 
 namespace {
 

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "bus/dds_entities.hpp"
+#include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
 #include "runtime/random.hpp"
 #include "slp_msgs.h"
@@ -19,13 +20,6 @@
 namespace slp {
 
 using namespace bus_detail;
-using SensorRequestSample = slp_msgs_msg_dds__SensorRequest_;
-using SensorReplySample = slp_msgs_msg_dds__SensorReply_;
-using CommandSample = slp_msgs_msg_dds__ActuatorCommand_;
-using AckSample = slp_msgs_msg_dds__ActuatorAck_;
-using StreamSample = slp_msgs_msg_dds__SensorSample_;
-using SimulationRequestSample = slp_msgs_msg_dds__SimulationRequest_;
-using SimulationReplySample = slp_msgs_msg_dds__SimulationReply_;
 
 namespace {
 

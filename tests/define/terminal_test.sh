@@ -11,49 +11,8 @@ set -u
 slp=$1
 definitions=$2
 
-if ! command -v tmux >/dev/null 2>&1; then
-  echo "tmux is not installed (tools/bootstrap installs it): skipped"
-  exit 77
-fi
-
-scratch=$(mktemp -d "${TMPDIR:-/tmp}/slp-define-tty-XXXXXX")
-socket="$scratch/tmux.socket"
-tmux_() { tmux -S "$socket" "$@"; }
-cleanup() {
-  tmux_ kill-server >/dev/null 2>&1
-  rm -rf "$scratch"
-}
-trap cleanup EXIT
-
-screen() { tmux_ capture-pane -p -t define 2>/dev/null; }
-
-fail() {
-  echo "FAILED: $1"
-  echo "--- the screen:"
-  screen
-  echo "---"
-  exit 1
-}
-
-wait_for() {
-  tries=0
-  while [ "$tries" -lt 300 ]; do  # 30 s at most: the machine may be busy
-    screen | grep -qF -- "$1" && return 0
-    tries=$((tries + 1))
-    sleep 0.1
-  done
-  fail "the screen never showed '$1'"
-}
-
-wait_for_exit() {
-  tries=0
-  while [ "$tries" -lt 300 ]; do
-    [ -s "$scratch/status" ] && return 0
-    tries=$((tries + 1))
-    sleep 0.1
-  done
-  fail "the command did not end"
-}
+session=define what="the command"
+. "$(dirname "$0")/../tmux_support.sh"
 
 # Runs $1 (a shell command) in a fresh 140x40 terminal in the scratch folder.
 start() {

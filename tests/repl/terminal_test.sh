@@ -13,54 +13,9 @@ set -u
 slp=$1
 definitions=$2
 
-if ! command -v tmux >/dev/null 2>&1; then
-  echo "tmux is not installed (tools/bootstrap installs it): skipped"
-  exit 77
-fi
-
-scratch=$(mktemp -d "${TMPDIR:-/tmp}/slp-repl-tty-XXXXXX")
-socket="$scratch/tmux.socket"
+session=repl what="slp repl"
+. "$(dirname "$0")/../tmux_support.sh"
 history="$scratch/history"
-tmux_() { tmux -S "$socket" "$@"; }
-cleanup() {
-  tmux_ kill-server >/dev/null 2>&1
-  rm -rf "$scratch"
-}
-trap cleanup EXIT
-
-screen() { tmux_ capture-pane -p -t repl 2>/dev/null; }
-
-fail() {
-  echo "FAILED: $1"
-  echo "--- the screen:"
-  screen
-  echo "---"
-  exit 1
-}
-
-# Waits until the screen shows the fixed string $1 (in at least $2 lines, default 1).
-wait_for() {
-  want=${2:-1}
-  tries=0
-  while [ "$tries" -lt 300 ]; do  # 30 s at most: the machine may be busy
-    count=$(screen | grep -cF -- "$1")
-    [ "$count" -ge "$want" ] && return 0
-    tries=$((tries + 1))
-    sleep 0.1
-  done
-  fail "the screen never showed '$1' ($want times)"
-}
-
-# Waits until the session has ended and left its exit status in $scratch/status.
-wait_for_exit() {
-  tries=0
-  while [ "$tries" -lt 300 ]; do
-    [ -s "$scratch/status" ] && return 0
-    tries=$((tries + 1))
-    sleep 0.1
-  done
-  fail "slp repl did not end"
-}
 
 # Starts a session in a 120x40 terminal, with its own HOME and history file.
 start_session() {
