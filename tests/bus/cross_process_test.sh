@@ -241,7 +241,11 @@ case $mode in
     "$slp" run layup.slp --cycles 2 --seed 4 >"$work/in.out" 2>&1 || fail "in process"
     "$slp" run layup.slp --cycles 2 --seed 4 --devices dds --domain "$domain" --security "$work/cell/run" \
       >"$work/bus.out" 2>&1 || fail "secured run: $(cat "$work/bus.out")"
-    cmp -s "$work/in.out" "$work/bus.out" || { diff "$work/in.out" "$work/bus.out"; fail "secured output differs"; }
+    # Cyclone's security plug-ins may log on standard error that a participant was refused (a line
+    # `SECONDS [DOMAIN] dq.builtin: Remote secure participant ... not allowed`, when the rogue's
+    # discovery meets the secured run): that line is Cyclone's, not the run's output.
+    grep -v '^[0-9][0-9]*\.[0-9]* \[[0-9]*\] ' "$work/bus.out" >"$work/bus.filtered"
+    cmp -s "$work/in.out" "$work/bus.filtered" || { diff "$work/in.out" "$work/bus.filtered"; fail "secured output differs"; }
     stop_slave "$rogue"
     grep -q "^slp slave: answered 0 requests" "$work/rogue.err" || fail "the rogue slave was asked"
     "$intruder" "$domain" cell >"$work/none.out" 2>&1
