@@ -15,7 +15,7 @@ option(SLP_WERROR "Treat compiler warnings as errors" OFF)
 option(SLP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLP_BUILD_TESTS "Build the unit and script tests" ON)
 option(SLP_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" OFF)
-option(SLP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only: CXX=clang++-14)" OFF)
+option(SLP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only: CC=clang-14 CXX=clang++-14)" OFF)
 
 # Every dependency comes from Debian's packages (tools/bootstrap installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -35,8 +35,10 @@ if(SLP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SLP_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "SLP_FUZZ=ON needs clang with libFuzzer (CXX=clang++-14, tools/bootstrap installs it)")
+  # Both compilers: the bus's IDL types are generated C (bus/CMakeLists.txt).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR
+      "SLP_FUZZ=ON needs clang with libFuzzer (CC=clang-14 CXX=clang++-14, tools/bootstrap installs it)")
   endif()
   # Every library is instrumented for coverage and checked; each target in fuzz/ adds libFuzzer's
   # main (-fsanitize=fuzzer). An error of either sanitizer is a crash the fuzzer reports.
