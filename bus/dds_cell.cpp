@@ -28,18 +28,6 @@ std::uint32_t random_start() {
   return static_cast<std::uint32_t>(device());
 }
 
-bool is_motion(ActuatorCommand command) {
-  switch (command) {
-    case ActuatorCommand::move_to_state:
-    case ActuatorCommand::move_by:
-    case ActuatorCommand::move_to_state_joint:
-    case ActuatorCommand::move_to_state_line:
-      return true;
-    default:
-      return false;
-  }
-}
-
 void copy_name(char* to, std::size_t capacity, std::string_view name) {
   const std::size_t n = std::min(name.size(), capacity - 1);
   if (n > 0) std::memcpy(to, name.data(), n);  // an empty view may have no data at all

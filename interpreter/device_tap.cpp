@@ -20,18 +20,6 @@ long long sensor_key(int address, int activation) {
   return static_cast<long long>(address) * 1000 + activation;
 }
 
-bool is_motion(ActuatorCommand command) {
-  switch (command) {
-    case ActuatorCommand::move_to_state:
-    case ActuatorCommand::move_by:
-    case ActuatorCommand::move_to_state_joint:
-    case ActuatorCommand::move_to_state_line:
-      return true;
-    default:
-      return false;
-  }
-}
-
 }  // namespace
 
 DeviceTap::DeviceTap(Devices& inner, const InstalledTask& task, TapOptions options, std::ostream& out,

@@ -91,6 +91,18 @@ std::string_view describe_device_code(int code) {
   }
 }
 
+bool is_motion(ActuatorCommand command) {
+  switch (command) {
+    case ActuatorCommand::move_to_state:
+    case ActuatorCommand::move_by:
+    case ActuatorCommand::move_to_state_joint:
+    case ActuatorCommand::move_to_state_line:
+      return true;
+    default:
+      return false;
+  }
+}
+
 std::string_view to_string(ActuatorCommand command) {
   switch (command) {
     case ActuatorCommand::set_speed:

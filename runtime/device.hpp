@@ -90,6 +90,9 @@ enum class ActuatorCommand : int {
 
 // "set speed", "move to a state", ...: the words a message uses for a command.
 std::string_view to_string(ActuatorCommand command);
+// Whether the command moves the arm (3, 5, 9, 10): such a command has the motion time limit, and
+// `--step` asks before it.
+bool is_motion(ActuatorCommand command);
 
 // One command to an actuator's slave. Only the fields a command uses are read.
 //
