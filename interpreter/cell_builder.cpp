@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "grammar/parse.hpp"
+#include "interpreter/diagnostic_output.hpp"
 #include "interpreter/evaluation_error.hpp"
 #include "interpreter/expression_eval.hpp"
 
@@ -267,6 +268,15 @@ CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnos
     }
   }
   return cell;
+}
+
+int load_command_line_cell(const DefinitionPaths& paths, SourceMap& sources, DefinitionLoad& load,
+                           CellDefinitions& cell, std::ostream& err) {
+  load = load_definition_files(Program{}, {}, paths, sources);
+  if (!has_errors(load.diagnostics)) cell = build_cell(load.records, load.diagnostics);
+  print_diagnostics(load.diagnostics, sources, err);
+  if (load.unreadable_file) return 2;
+  return has_errors(load.diagnostics) ? 1 : 0;
 }
 
 }  // namespace slp

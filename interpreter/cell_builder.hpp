@@ -3,6 +3,7 @@
 // compiled size functions, actuators, relationships, states and taught positions. Every error the
 // runtime's validation finds is reported at the record it came from.
 
+#include <iosfwd>
 #include <optional>
 #include <set>
 #include <string>
@@ -34,6 +35,12 @@ struct CellDefinitions {
 };
 
 CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnostic>& diagnostics);
+
+// The definition files of the command line alone (no program: `slp config`, `slp slave`), read
+// into `load` and, without errors, built into `cell`; the diagnostics printed on `err`. Returns 0,
+// 1 (errors) or 2 (a file could not be read).
+int load_command_line_cell(const DefinitionPaths& paths, SourceMap& sources, DefinitionLoad& load,
+                           CellDefinitions& cell, std::ostream& err);
 
 // Why a state of `cell` has no taught position: "the positions file `layup.pos` gives none", or "no
 // positions file is in force (USE POSITIONS or --positions)".

@@ -98,12 +98,9 @@ int run_config(const DefinitionPaths& paths, std::ostream& out, std::ostream& er
     return 2;
   }
   SourceMap sources;
-  DefinitionLoad load = load_definition_files(Program{}, {}, paths, sources);
+  DefinitionLoad load;
   CellDefinitions cell;
-  if (!has_errors(load.diagnostics)) cell = build_cell(load.records, load.diagnostics);
-  print_diagnostics(load.diagnostics, sources, err);
-  if (load.unreadable_file) return 2;
-  if (has_errors(load.diagnostics)) return 1;
+  if (const int status = load_command_line_cell(paths, sources, load, cell, err); status != 0) return status;
   for (const std::string& file : load.records.files) out << "Definitions from " << file << '\n';
   if (cell.task) {
     print_sensors(*cell.task, out);

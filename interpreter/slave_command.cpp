@@ -171,12 +171,9 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
     return 2;
   }
   SourceMap sources;
-  DefinitionLoad load = load_definition_files(Program{}, {}, paths, sources);
+  DefinitionLoad load;
   CellDefinitions cell;
-  if (!has_errors(load.diagnostics)) cell = build_cell(load.records, load.diagnostics);
-  print_diagnostics(load.diagnostics, sources, err);
-  if (load.unreadable_file) return 2;
-  if (has_errors(load.diagnostics)) return 1;
+  if (const int status = load_command_line_cell(paths, sources, load, cell, err); status != 0) return status;
   const InstalledTask task = *cell.task;
   const StateTable states = cell.states ? *cell.states : StateTable{};
   SlaveBehaviour behaviour;
