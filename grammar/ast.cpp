@@ -192,9 +192,11 @@ void dump_to(const Statement& statement, std::string& out) {
           },
           [&](const FeedForwardStatement& s) {
             w.open("feed-forward");
-            w.name(s.attribute);
-            w.name(s.sensor);
-            w.expression(s.setpoint);
+            for (const FeedForwardComponent& c : s.components) {
+              w.name(c.attribute);
+              w.name(c.sensor);
+              w.expression(c.setpoint);
+            }
             w.name(s.state);
           },
           [&](const ShiftStatement& s) {

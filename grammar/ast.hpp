@@ -104,7 +104,7 @@ struct Expression {
 int depth(const Expression& e);
 
 // An expression a statement holds out of line, because the statement holds several (FOR's bounds,
-// FEED-FORWARD's setpoint with its three names): held inline they would make every Statement, the
+// PRINT's formatted numbers): held inline they would make every Statement, the
 // element of every block, as large as the largest. Reads as the expression it holds.
 class OutOfLine {
  public:
@@ -186,11 +186,18 @@ struct EndIndexingStatement {
   Name state;
 };
 
-// `FEED-FORWARD ERROR BETWEEN attribute OF sensor AND setpoint TO state`.
-struct FeedForwardStatement {
+// One `attribute OF sensor AND setpoint` of a FEED-FORWARD.
+struct FeedForwardComponent {
   Name attribute;
   Name sensor;
-  OutOfLine setpoint;
+  Expression setpoint;
+  SourceRange range;  // from the attribute to the end of the set-point, for messages
+};
+
+// `FEED-FORWARD ERROR BETWEEN attribute OF sensor AND setpoint {, attribute OF sensor AND setpoint}
+// TO state`: the attributes (of one sensor, the checks say) are one reading and one cycle.
+struct FeedForwardStatement {
+  std::vector<FeedForwardComponent> components;  // at least one
   Name state;
 };
 

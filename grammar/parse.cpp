@@ -474,10 +474,17 @@ struct build_end_indexing {
 struct build_feed_forward {
   using Node = FeedForwardStatement;
   static void build(Pieces& p, Node& s) {
-    s.attribute = p.name();
-    s.sensor = p.name();
+    // The names come in order (attribute, sensor for each component, then the state), and so do
+    // the set-points.
+    const std::size_t count = p.expression_count();
+    s.components.resize(count);
+    for (FeedForwardComponent& c : s.components) {
+      c.attribute = p.name();
+      c.sensor = p.name();
+      c.setpoint = p.expression();
+      c.range = span(c.attribute.range, c.setpoint.range);
+    }
     s.state = p.name();
-    s.setpoint = p.expression();
   }
 };
 

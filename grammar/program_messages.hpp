@@ -100,7 +100,8 @@ template <> inline constexpr std::string_view expected<r::indexed_by> = "expecte
 template <> inline constexpr std::string_view expected<r::straight_to> = "expected `TO` after `STRAIGHT`, found {found}";
 template <> inline constexpr std::string_view expected<r::steps_keyword> = "expected `STEPS` after the number of steps `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::feed_forward_and> = "expected `AND` and the set-point after the sensor `{prev}`, found {found}";
-template <> inline constexpr std::string_view expected<r::feed_forward_to> = "expected `TO` and a state after the set-point `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::feed_forward_to> = "expected `,` and another attribute, or `TO` and a state, after the set-point `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::feed_forward_next> = "expected another attribute of the sensor after `,` (`yerror OF ircc AND 0`), found {found}";
 template <> inline constexpr std::string_view expected<r::set_what> = "expected `SPEED` or `ACCELERATION` after `SET`, found {found}";
 template <> inline constexpr std::string_view expected<r::speed_to> = "expected `TO` and a percentage after the actuator name `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::let_equals> = "expected `=` after the variable `{prev}`, found {found}";

@@ -362,11 +362,17 @@ struct move_statement : seq<kw_move, must<actuator_name>, must<move_form>> {};
 
 struct end_indexing_statement : seq<kw_indexing, must<state_name>, must<end_of_statement>> {};
 
+// `attribute OF sensor AND expr {, attribute OF sensor AND expr}`: several attributes of one
+// sensor, one reading (language.md, *FEED-FORWARD*).
 struct feed_forward_and : seq<kw_and, continuation> {};  // for the message
 struct feed_forward_to : seq<kw_to> {};                  // for the message
-struct feed_forward_statement : seq<kw_feed_forward, must<kw_error>, must<kw_between>, must<attribute_name>,
-                                    must<kw_of>, must<sensor_name>, must<feed_forward_and>, must<expression>,
-                                    must<feed_forward_to>, must<state_name>, must<end_of_statement>> {};
+struct feed_forward_next : seq<attribute_name> {};       // for the message
+struct feed_forward_component
+    : seq<must<kw_of>, must<sensor_name>, must<feed_forward_and>, must<expression>> {};
+struct feed_forward_statement
+    : seq<kw_feed_forward, must<kw_error>, must<kw_between>, must<attribute_name>, feed_forward_component,
+          star<comma, must<feed_forward_next>, feed_forward_component>, must<feed_forward_to>,
+          must<state_name>, must<end_of_statement>> {};
 
 // --- Low-level motion and state arithmetic ------------------------------------------------------
 

@@ -57,7 +57,7 @@ const Name* first_cell_name(const Block& block) {
           if constexpr (requires { node.actuator; }) {
             return &node.actuator;  // MOVE, SET, INITIALIZE, HALT, EMERGENCY STOP, DEFINE's is second
           } else if constexpr (std::is_same_v<Node, FeedForwardStatement>) {
-            return &node.sensor;
+            return &node.components.front().sensor;
           } else if constexpr (requires { node.state; }) {
             return &node.state;  // TEACH, END INDEXING, SHIFT, INDEX, SIMULATE ... AT/OF state
           } else if constexpr (requires { node.sensor; }) {

@@ -21,6 +21,7 @@
 #include "interpreter/json.hpp"
 #include "interpreter/name_check.hpp"
 #include "interpreter/program_check.hpp"
+#include "interpreter/reading_scope.hpp"
 #include "interpreter/run_report.hpp"
 #include "runtime/learned_model.hpp"
 #include "runtime/simulated_cell.hpp"
@@ -101,7 +102,10 @@ std::string print_number(double value, int digits) {
 
 class Interpreter::Evaluator final : public ExpressionContext {
  public:
-  Evaluator(Interpreter& interpreter, int cycle) : in_(interpreter), cycle_(cycle) {}
+  Evaluator(Interpreter& interpreter, int cycle)
+      : in_(interpreter),
+        cycle_(cycle),
+        readings_(interpreter.cell_.task ? interpreter.cell_.task->sensors().size() : 0) {}
 
   void block(const Block& statements) {
     spend(1);  // a loop round or a branch, an empty one too
@@ -123,7 +127,10 @@ class Interpreter::Evaluator final : public ExpressionContext {
     if (const Sensor* s = task().find_sensor(of.object.key)) {
       const std::size_t attribute = attribute_of(*s, of.attribute);
       try {
-        return engine().read(*s, attribute);
+        // language.md, *Expressions*: one reading of the sensor for the whole statement.
+        const SensorReply& reply =
+            readings_.reading(*s, [&](SensorReply& fresh) { engine().read(*s, fresh); });
+        return engine().attribute_value(*s, reply, attribute);
       } catch (const StopError&) {
         throw;  // a signal: reported at the statement it stopped
       } catch (const std::exception&) {
@@ -250,6 +257,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
   void statement(const Statement& s) {
     current_ = &s.range;
+    readings_.clear();  // a statement's own readings (language.md, *Expressions*)
     in_.check_stop();
     spend(1);
     std::visit([&](const auto& node) { run(node, s); }, s.node);
@@ -284,7 +292,8 @@ class Interpreter::Evaluator final : public ExpressionContext {
     if (n.until) guard.until = source_text(*n.until);
     guard.increments = increments;
     guard.stop = [this, until = n.until.get()] {
-      spend(1);  // an increment
+      spend(1);           // an increment
+      readings_.clear();  // each check reads anew: one reading for its UNTIL and SAFETY tests
       for (const SafetyStatement* safety : safeties_) {
         if (evaluate_test(safety->test, *this)) {
           throw ServoError(ServoError::Kind::safety_level,
@@ -323,9 +332,13 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
   void run(const EndIndexingStatement& n, const Statement&) { engine().end_indexing(state(n.state)); }
   void run(const FeedForwardStatement& n, const Statement&) {
-    const Sensor& s = sensor(n.sensor);
-    const std::size_t attribute = attribute_of(s, n.attribute);
-    engine().feed_forward(s, attribute, number(n.setpoint), state(n.state));
+    // The checks have made every component's sensor the first one's, each attribute once.
+    feed_forward_.clear();
+    for (const FeedForwardComponent& c : n.components) {
+      const Sensor& s = sensor(c.sensor);
+      feed_forward_.push_back({&s, attribute_of(s, c.attribute), number(c.setpoint)});
+    }
+    engine().feed_forward(feed_forward_, state(n.state));
   }
   void run(const ShiftStatement& n, const Statement&) {
     engine().shift(state(n.state), Correction(vector(n.by)));
@@ -409,7 +422,9 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void run(const WhileStatement& n, const Statement& s) {
     // language.md: guarded by the run's iteration limit.
     long long rounds = 0;
-    while (evaluate_test(n.test, *this)) {
+    for (;;) {
+      readings_.clear();  // each evaluation of the test reads anew
+      if (!evaluate_test(n.test, *this)) break;
       if (++rounds > in_.options_.iteration_limit) {
         throw EvaluationError(s.range,
                               fmt::format("`WHILE` went round more than {} times (the iteration limit, "
@@ -621,6 +636,8 @@ class Interpreter::Evaluator final : public ExpressionContext {
   std::vector<Handling> handling_;                // the faults being handled, innermost last
   std::vector<const SafetyStatement*> safeties_;  // the SAFETY blocks running, innermost last
   std::uint64_t work_ = 0;                        // RunOptions::work_limit
+  ReadingScope readings_;                         // the readings of the statement (or check) running
+  std::vector<ServoCondition> feed_forward_;      // a FEED-FORWARD's components (capacity kept)
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -515,20 +515,79 @@ class Checker {
   }
   void check(const EndIndexingStatement& n) { state(n.state); }
   void check(const FeedForwardStatement& n) {
-    const Sensor* s = sensor(n.sensor);
-    if (s) {
-      attribute(*s, n.attribute);
-      if (!s->is_static() && !carrier(*s)) {
-        error(n.sensor.range,
-              fmt::format("dynamic sensor `{}` rides on no actuator (no relationship block names "
-                          "it), so its reading cannot be placed in the world",
-                          s->name()));
+    // language.md, *FEED-FORWARD*: the attributes are of one sensor (one reading, one cycle of
+    // one pair), each once.
+    const FeedForwardComponent& first = n.components.front();
+    const Sensor* s = sensor(first.sensor);
+    for (auto c = n.components.begin(); c != n.components.end(); ++c) {
+      if (c == n.components.begin() || c->sensor.key == first.sensor.key) {
+        if (s) attribute(*s, c->attribute);
+      } else if (s && task_->find_sensor(c->sensor.key)) {
+        Diagnostic d = make_error(
+            c->sensor.range,
+            fmt::format("a `FEED-FORWARD` reads one sensor: `{}` is not `{}`, the sensor of its first "
+                        "attribute; write one `FEED-FORWARD` for each sensor",
+                        c->sensor.spelling, first.sensor.spelling));
+        d.notes.push_back(make_note(first.sensor.range, "the first attribute's sensor is here"));
+        diagnostics_.push_back(std::move(d));
+      } else if (const Sensor* other = sensor(c->sensor)) {
+        attribute(*other, c->attribute);  // the first sensor is unknown: this one may be meant
+      }
+      if (c == n.components.begin() && s && !s->is_static() && !carrier(*s)) {
+        error(first.sensor.range, fmt::format("dynamic sensor `{}` rides on no actuator (no relationship "
+                                              "block names it), so its reading cannot be placed in the world",
+                                              s->name()));
+      }
+      expression(c->setpoint, Want::number);
+      const auto twice = std::find_if(n.components.begin(), c, [&c](const FeedForwardComponent& before) {
+        return before.attribute.key == c->attribute.key && before.sensor.key == c->sensor.key;
+      });
+      if (twice != c) {
+        Diagnostic d = make_error(c->range, fmt::format("`{} OF {}` is twice in one `FEED-FORWARD`",
+                                                        c->attribute.spelling, c->sensor.spelling));
+        d.notes.push_back(make_note(twice->range, "the first time is here"));
+        diagnostics_.push_back(std::move(d));
       }
     }
-    expression(n.setpoint, Want::number);
+    if (s) independent_attributes(*s, n.components);
     const State* st = state(n.state);
-    const auto index = s ? attribute_index(*s, n.attribute.key) : std::nullopt;
-    if (s && st && index && carrier(*s)) pair_gain(*carrier(*s), *st, *s, *index, n.sensor.range);
+    if (!s || !st || !carrier(*s)) return;
+    for (const FeedForwardComponent& c : n.components) {
+      if (c.sensor.key != first.sensor.key) continue;
+      if (const auto index = attribute_index(*s, c.attribute.key))
+        pair_gain(*carrier(*s), *st, *s, *index, c.sensor.range);
+    }
+  }
+  // Two translating attributes (no turn) of one FEED-FORWARD correct along their directions `p`
+  // wherever the sensor is: when those are not orthogonal the cycle cannot tell the two errors
+  // apart (language.md, *FEED-FORWARD*). Turning attributes depend on the pose: the runtime checks.
+  void independent_attributes(const Sensor& s, const std::vector<FeedForwardComponent>& components) {
+    const auto translating = [&](const FeedForwardComponent& c) -> const Attribute* {
+      if (c.sensor.key != components.front().sensor.key) return nullptr;
+      const auto index = attribute_index(s, c.attribute.key);
+      if (!index) return nullptr;
+      const Attribute& a = s.attribute(*index);
+      return a.correction.q.isZero(0.0) && !a.correction.p.isZero(0.0) ? &a : nullptr;
+    };
+    for (auto c = components.begin(); c != components.end(); ++c) {
+      const Attribute* later = translating(*c);
+      if (!later) continue;
+      for (auto before = components.begin(); before != c; ++before) {
+        const Attribute* earlier = translating(*before);
+        if (!earlier || earlier == later) continue;
+        const Eigen::Vector3d& p = earlier->correction.p;
+        const Eigen::Vector3d& q = later->correction.p;
+        if (std::abs(p.dot(q)) <= 1e-9 * p.norm() * q.norm()) continue;
+        Diagnostic d = make_error(
+            c->range, fmt::format("`{}` and `{}` of sensor `{}` correct along directions that are not "
+                                  "independent, so one cycle cannot tell their errors apart; feed them "
+                                  "forward in two statements",
+                                  earlier->name, later->name, s.name()));
+        d.notes.push_back(make_note(before->range, "the other attribute is here"));
+        diagnostics_.push_back(std::move(d));
+        break;
+      }
+    }
   }
   void check(const ShiftStatement& n) {
     state(n.state);

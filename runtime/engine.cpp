@@ -176,6 +176,13 @@ void Engine::Impl::ensure_pose(ActuatorSlot& actuator) {
   actuator.pose_known = true;
 }
 
+void Engine::Impl::check_attribute(const Sensor& sensor, std::size_t attribute) const {
+  if (attribute >= sensor.attributes().size()) {
+    throw ServoError(ServoError::Kind::invalid_request,
+                     fmt::format("sensor `{}` has no attribute number {}", sensor.name(), attribute + 1));
+  }
+}
+
 const SensorReply& Engine::Impl::read_checked(const SensorSlot& sensor, SensorReply& reply) {
   check_stop();
   reply = devices.read(sensor.request);
@@ -495,19 +502,36 @@ Pose Engine::current_pose(const Actuator& actuator) {
 
 void Engine::feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
                           const Actuator* actuator) {
-  impl_->guarded(false, [&] { impl_->servo->feed_forward(sensor, attribute, set_point, state, actuator); });
+  const ServoCondition component{&sensor, attribute, set_point};
+  feed_forward(std::span<const ServoCondition>(&component, 1), state, actuator);
+}
+
+void Engine::feed_forward(std::span<const ServoCondition> components, State& state,
+                          const Actuator* actuator) {
+  impl_->guarded(false, [&] { impl_->servo->feed_forward(components, state, actuator); });
 }
 
 double Engine::read(const Sensor& sensor, std::size_t attribute) {
   return impl_->guarded(false, [&] {
+    impl_->check_attribute(sensor, attribute);  // before anything is asked of the sensor
+    SensorReply reply;
+    read(sensor, reply);
+    return attribute_value(sensor, reply, attribute);
+  });
+}
+
+void Engine::read(const Sensor& sensor, SensorReply& reply) {
+  impl_->guarded(false, [&] {
+    Impl& impl = *impl_;
+    impl.read_checked(impl.sensors[static_cast<std::size_t>(impl.sensor_slot(sensor))], reply);
+  });
+}
+
+double Engine::attribute_value(const Sensor& sensor, const SensorReply& reply, std::size_t attribute) {
+  return impl_->guarded(false, [&] {
     Impl& impl = *impl_;
     const auto& slot = impl.sensors[static_cast<std::size_t>(impl.sensor_slot(sensor))];
-    if (attribute >= sensor.attributes().size()) {
-      throw ServoError(ServoError::Kind::invalid_request,
-                       fmt::format("sensor `{}` has no attribute number {}", sensor.name(), attribute + 1));
-    }
-    SensorReply reply;
-    impl.read_checked(slot, reply);
+    impl.check_attribute(sensor, attribute);
     const double value = reply.values[attribute];
     const Attribute& a = sensor.attribute(attribute);
     if (a.range) check_reading_range(slot.identity, a.name, value, a.range->low, a.range->high);

@@ -229,9 +229,23 @@ class Engine {
   // null: the only actuator related to the sensor (ServoError when there is none or several).
   void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
                     const Actuator* actuator = nullptr);
+  // FEED-FORWARD ERROR BETWEEN a OF sensor AND s₁, b OF sensor AND s₂, ... TO state: as above with
+  // every attribute (`components`, each a set-point of one attribute, all of one sensor, no
+  // attribute twice) taken from the same readings, one cycle of the pair that corrects the state
+  // by the sum of the attributes' corrections. ServoError (invalid_request) for no components, two
+  // sensors or an attribute twice; (conflicting_conditions) when two attributes' corrections are
+  // not independent (not pairwise orthogonal, model.md §6): the cycle could not tell them apart.
+  void feed_forward(std::span<const ServoCondition> components, State& state,
+                    const Actuator* actuator = nullptr);
   // `attribute OF sensor`: one reading, checked (count, terminator, range); returns the value. The
   // simulator centres it on the attribute's last set-point.
   double read(const Sensor& sensor, std::size_t attribute);
+  // One reading of every attribute of `sensor` into `reply`, checked (count, terminator): what
+  // the language's reading scope keeps for a statement (language.md, *Expressions*).
+  void read(const Sensor& sensor, SensorReply& reply);
+  // The value of `attribute` in a reply read() took, checked against the attribute's range (a
+  // DeviceError, after halting every actuator, when outside it).
+  double attribute_value(const Sensor& sensor, const SensorReply& reply, std::size_t attribute);
 
   // ---- Low-level motion and state arithmetic
 

@@ -117,6 +117,8 @@ struct Engine::Impl {
   void send_speed(ActuatorSlot& actuator, double percent);  // command 1 when it changes
   void ensure_pose(ActuatorSlot& actuator);                 // command 7 when unknown
   const SensorReply& read_checked(const SensorSlot& sensor, SensorReply& reply);
+  // ServoError (invalid_request) unless `attribute` is an index into the sensor's attributes.
+  void check_attribute(const Sensor& sensor, std::size_t attribute) const;
   void halt_all(bool emergency) noexcept;
   void simple_command(const Actuator& actuator, ActuatorCommand command);  // 11, 12, 13
 

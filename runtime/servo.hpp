@@ -38,9 +38,9 @@ class Engine::Impl::Servo {
   // the mean of the readings referred to the start pose in the measured components.
   Correction run(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
                  double speed_in, Span span = {true, true});
-  // §7: one reading of `attribute` corrects the state's estimate; nothing moves.
-  void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
-                    const Actuator* actuator);
+  // §7: one reading of the components' attributes (all of one sensor) corrects the state's
+  // estimate, one cycle of the pair; nothing moves.
+  void feed_forward(std::span<const ServoCondition> components, State& state, const Actuator* actuator);
   // After run(), for the published long-term feedback (§10): r̂ of the state's pairs in the servo,
   // each in the components it measures.
   Vector6 mean_system_error(const State& state) const;
@@ -104,10 +104,17 @@ class Engine::Impl::Servo {
   int index_of(const SensorInUse& in_use) const { return static_cast<int>(&in_use - sensors_in_use_.data()); }
 
   // ---- Feed-forward, with the state filter and as published.
-  void feed_forward_filtered(int pair, ActuatorSlot& actuator, StateSlot& state, std::size_t attribute,
-                             double set_point, const Eigen::Isometry3d& X_world_sensor);
-  void feed_forward_published(int pair, ActuatorSlot& actuator, StateSlot& state, std::size_t attribute,
-                              double set_point, const Eigen::Isometry3d& X_world_sensor);
+  // The components must be valid (feed_forward checks them: one sensor, each attribute once).
+  void feed_forward_filtered(int pair, ActuatorSlot& actuator, StateSlot& state,
+                             std::span<const ServoCondition> components,
+                             const Eigen::Isometry3d& X_world_sensor);
+  void feed_forward_published(int pair, ActuatorSlot& actuator, StateSlot& state,
+                              std::span<const ServoCondition> components,
+                              const Eigen::Isometry3d& X_world_sensor);
+  // ServoError unless the components are a feed-forward's: at least one, one sensor, each
+  // attribute once, their corrections at the state pairwise orthogonal.
+  void check_feed_forward(std::span<const ServoCondition> components, const Eigen::Isometry3d& X_world_sensor,
+                          const State& state);
 
   Impl& engine_;
   // Buffers of the servo being run, kept between servos so that a servo allocates nothing.

@@ -27,6 +27,10 @@ const std::vector<Accepted> accepted = {
     {"MOVE puma ACHIEVING 30 IN angle OF force", "(move puma :achieving (in 30 angle force))"},
     {"FEED-FORWARD ERROR BETWEEN btow OF camera AND 128 TO start", "(feed-forward btow camera 128 start)"},
     {"FEED-FORWARD ERROR BETWEEN xerror OF ircc AND 0.0 TO hole", "(feed-forward xerror ircc 0 hole)"},
+    {"FEED-FORWARD ERROR BETWEEN xerror OF ircc AND 0, yerror OF ircc AND 2 * 3 TO hole",
+     "(feed-forward xerror ircc 0 yerror ircc (* 2 3) hole)"},
+    {"FEED-FORWARD ERROR BETWEEN xerror OF ircc AND min(1, 2),\n  yerror OF ircc AND x OF hole TO hole",
+     "(feed-forward xerror ircc (min 1 2) yerror ircc (of x hole) hole)"},
     // Definitions in force
     {"USE TASK \"cells/layup.task\"", "(use task \"cells/layup.task\")"},
     {"USE STATES \"layup.states\"", "(use states \"layup.states\")"},

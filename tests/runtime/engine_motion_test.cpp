@@ -3,6 +3,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <span>
+#include <string>
+
 #include "runtime/engine.hpp"
 #include "tests/runtime/engine_test_support.hpp"
 
@@ -423,6 +427,141 @@ TEST_CASE("a straight line's node errors are against the node, not the line's en
     INFO("node error " << record.error->transpose());
     CHECK(std::abs((*record.error)[1]) < 5.0);
   }
+}
+
+}  // namespace slp
+
+namespace slp {
+namespace {
+
+// The probe's two attributes in one feed-forward at Q (300, 0, 50), the part at (300.5, 0.3).
+// Q with a part scatter in y too, so that the probe's py has a gain there.
+test::LineCellOptions scatter_in_x_and_y() {
+  test::LineCellOptions options;
+  options.system_noise = Vector6{1, 1, 0, 0, 0, 0};
+  return options;
+}
+
+std::array<ServoCondition, 2> probe_components(const MotionCell& cell) {
+  return {ServoCondition{&cell.probe(), 0, 0}, ServoCondition{&cell.probe(), 1, 0}};
+}
+
+}  // namespace
+
+TEST_CASE("a feed-forward of several attributes is one reading and one cycle correcting every component",
+          "[engine][feed-forward]") {
+  MotionCell cell({}, scatter_in_x_and_y());
+  cell.see_probe_at(300.5, 0.3);
+  cell.engine.move_to(cell.arm(), cell.state("Q"));
+  const std::size_t commands = cell.devices.commands.size();
+  const int reads = cell.devices.reads;
+  const std::array<ServoCondition, 2> components = probe_components(cell);
+  cell.engine.feed_forward(components, cell.state("Q"));
+  CHECK(cell.devices.commands.size() == commands);  // nothing moved
+  CHECK(cell.devices.reads == reads + 2);  // as for one attribute: the reading and the confirming one
+  const Vector6 joint = cell.state("Q").estimate().vector();
+  CHECK(joint[0] > 300.0);
+  CHECK(joint[0] < 300.5);
+  CHECK(joint[1] > 0.0);
+  CHECK(joint[1] < 0.3);
+  const ServoPair* pair = cell.engine.find_pair(cell.state("Q"), cell.probe());
+  REQUIRE(pair != nullptr);
+  CHECK(pair->statistics.cycles == 1);
+  CHECK(pair->filter.measurement_matrix()[0] == 1.0);  // the report shows x and y
+  CHECK(pair->filter.measurement_matrix()[1] == 1.0);
+  REQUIRE(cell.recorder.records.size() == 1);
+  CHECK(cell.recorder.records.back().iterations == 1);  // one correction of the state
+
+  // Each channel finds what it alone would have: the same x as a feed-forward of px alone.
+  MotionCell alone({}, scatter_in_x_and_y());
+  alone.see_probe_at(300.5, 0.3);
+  alone.engine.move_to(alone.arm(), alone.state("Q"));
+  alone.engine.feed_forward(alone.probe(), 0, 0, alone.state("Q"));
+  CHECK(alone.state("Q").estimate().vector()[0] == Approx(joint[0]));
+  CHECK(alone.state("Q").estimate().vector()[1] == 0.0);
+}
+
+TEST_CASE("two feed-forwards of one pair are two cycles, the second of its attribute alone",
+          "[engine][feed-forward]") {
+  MotionCell cell({}, scatter_in_x_and_y());
+  cell.see_probe_at(300.5, 0.3);
+  cell.engine.move_to(cell.arm(), cell.state("Q"));
+  const int reads = cell.devices.reads;
+  cell.engine.feed_forward(cell.probe(), 0, 0, cell.state("Q"));
+  cell.engine.feed_forward(cell.probe(), 1, 0, cell.state("Q"));
+  CHECK(cell.devices.reads == reads + 4);
+  const ServoPair* pair = cell.engine.find_pair(cell.state("Q"), cell.probe());
+  REQUIRE(pair != nullptr);
+  CHECK(pair->statistics.cycles == 2);
+  CHECK(pair->filter.measurement_matrix()[0] == 0.0);  // only the last cycle's component
+  CHECK(pair->filter.measurement_matrix()[1] == 1.0);
+}
+
+TEST_CASE("a feed-forward of several attributes as published: one reading, X += K (c1 + c2)",
+          "[engine][feed-forward]") {
+  EngineOptions options;
+  options.estimator = Estimator::published;
+  MotionCell cell(options, scatter_in_x_and_y());
+  cell.see_probe_at(300.5, 0.3);
+  cell.engine.move_to(cell.arm(), cell.state("Q"));
+  const int reads = cell.devices.reads;
+  const std::array<ServoCondition, 2> components = probe_components(cell);
+  cell.engine.feed_forward(components, cell.state("Q"));
+  CHECK(cell.devices.reads == reads + 1);
+  const ServoPair* pair = cell.engine.find_pair(cell.state("Q"), cell.probe());
+  REQUIRE(pair != nullptr);
+  CHECK(pair->statistics.cycles == 1);
+  const Vector6 K = pair->filter.gain();
+  CHECK(K[0] > 0.0);
+  CHECK(K[1] > 0.0);
+  CHECK(cell.state("Q").estimate().vector()[0] == Approx(300 + K[0] * 0.5));
+  CHECK(cell.state("Q").estimate().vector()[1] == Approx(K[1] * 0.3));
+}
+
+TEST_CASE("a feed-forward refuses two sensors, an attribute twice and dependent attributes before reading",
+          "[engine][feed-forward]") {
+  // A third sensor whose two attributes both see x (`b` along x and y): not independent.
+  InstalledTask task = test::line_task();
+  Sensor slant("slant", SensorMounting::dynamic_sensor, 12, 1, 2, {"a", "b"},
+               {{Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero()},
+                {Eigen::Vector3d(1, 1, 0).normalized(), Eigen::Vector3d::Zero()}},
+               Vector6{0.1, 0.1, 0, 0, 0, 0});
+  task.add_sensor(std::move(slant));
+  task.add_relationship("arm", "slant", Eigen::Matrix4d::Identity());
+  StateTable states = test::line_states();
+  FakeDevices devices;
+  Engine engine(task, states, devices, nullptr);
+  const Sensor& probe = *task.find_sensor("probe");
+  const Sensor& cam = *task.find_sensor("cam");
+  const Sensor& dependent = *task.find_sensor("slant");
+  State& Q = *states.find("Q");
+  engine.move_to(*task.find_actuator("arm"), Q);
+  const int reads = devices.reads;
+  const auto refused = [&](std::span<const ServoCondition> components, ServoError::Kind kind,
+                           const std::string& message) {
+    try {
+      engine.feed_forward(components, Q);
+      FAIL("no error");
+    } catch (const ServoError& error) {
+      CHECK(error.kind() == kind);
+      CHECK(std::string(error.what()) == message);
+    }
+  };
+  const ServoCondition two_sensors[] = {{&probe, 0, 0}, {&cam, 0, 128}};
+  refused(two_sensors, ServoError::Kind::invalid_request,
+          "a feed-forward reads one sensor, not `probe` and `cam`");
+  const ServoCondition twice[] = {{&probe, 1, 0}, {&probe, 1, 2}};
+  refused(twice, ServoError::Kind::invalid_request,
+          "attribute `py` of sensor `probe` is twice in one feed-forward");
+  const ServoCondition along_one_line[] = {{&dependent, 0, 0}, {&dependent, 1, 0}};
+  refused(along_one_line, ServoError::Kind::conflicting_conditions,
+          "feed-forward to state `Q`: the attributes `a` and `b` of sensor `slant` correct the state along "
+          "directions that are not independent, so one cycle cannot tell their errors apart; feed them "
+          "forward in two statements");
+  refused({}, ServoError::Kind::invalid_request, "a feed-forward names no attribute");
+  CHECK(devices.reads == reads);  // nothing was read
+  CHECK(engine.find_pair(Q, dependent) == nullptr);
+  CHECK(Q.estimate().vector()[0] == 300.0);
 }
 
 }  // namespace slp
