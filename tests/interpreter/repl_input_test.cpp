@@ -135,6 +135,8 @@ TEST_CASE("a trailing comma, open parenthesis or AND continues the statement", "
   CHECK(complete("MOVE robot TO newpoint ACHIEVING 50 IN x-cofg OF camera AND\n 50 IN y-cofg OF camera\n"));
   CHECK_FALSE(complete("PRINT 1,\n\n# still going\n"));  // blank and comment lines keep it open
   CHECK(complete("PRINT 1,\n\n 2\n"));
+  CHECK_FALSE(complete("FEED-FORWARD ERROR BETWEEN xerror OF ircc AND 0,\n"));  // another attribute follows
+  CHECK(complete("FEED-FORWARD ERROR BETWEEN xerror OF ircc AND 0,\n  yerror OF ircc AND 0 TO hole\n"));
   CHECK(complete("PRINT 1, \"(\"\n"));  // a `(` in a string is text
   CHECK(complete("PRINT x OF and\n"));  // `and` after OF names a sensor or state
   CHECK(complete("PRINT 1 # ends with ,\n"));
