@@ -243,6 +243,31 @@ TEST_CASE("a sensor variable reads one attribute with the range check", "[engine
   CHECK_THROWS_AS(cell.engine->read(cell.cam(), 0), DeviceError);
 }
 
+TEST_CASE("one reading, then each attribute checked against its own range: a fault halts the actuators",
+          "[engine][fault]") {
+  // The reading scope's two steps (language.md, *Expressions*): read() asks the slave once,
+  // attribute_value() checks one attribute of that reply.
+  FaultCell cell;
+  const int reads = cell.devices.reads;
+  SensorReply reply;
+  cell.engine->read(cell.cam(), reply);
+  CHECK(cell.devices.reads == reads + 1);
+  const double edge = cell.engine->attribute_value(cell.cam(), reply, 0);
+  CHECK(edge == reply.values[0]);
+  CHECK(cell.engine->attribute_value(cell.cam(), reply, 0) == edge);
+  CHECK(cell.devices.reads == reads + 1);  // no more requests
+  reply.values[0] = 300;                   // outside 1..255
+  const std::size_t commands = cell.devices.commands.size();
+  CHECK_THROWS_AS(cell.engine->attribute_value(cell.cam(), reply, 0), DeviceError);
+  CHECK(cell.devices.commands.size() == commands + 2);  // both actuators halted
+  cell.check_halted(ActuatorCommand::halt);
+  CHECK_THROWS_AS(cell.engine->attribute_value(cell.cam(), reply, 5), ServoError);  // no such attribute
+  cell.devices.fault = [](SensorReply& failed, int) { failed.terminator = device_code::sensor_failure; };
+  CHECK_THROWS_AS(cell.engine->read(cell.cam(), reply), DeviceError);
+  cell.check_halted(ActuatorCommand::halt);
+  cell.check_model_intact();
+}
+
 TEST_CASE("a sensor with no relationship to the actuator cannot servo it", "[engine][fault]") {
   FaultCell cell;
   const ServoCondition condition{&cell.cam(), 0, 128};
