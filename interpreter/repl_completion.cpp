@@ -203,6 +203,13 @@ std::vector<std::string> statement_words(std::string_view text) {
   return words;
 }
 
+// How many of the words' parentheses are open at their end.
+int open_parentheses(const std::vector<std::string>& words) {
+  int open = 0;
+  for (const std::string& w : words) open += w == "(" ? 1 : w == ")" ? -1 : 0;
+  return open;
+}
+
 bool contains(const std::vector<std::string>& words, std::string_view w) {
   return std::find(words.begin(), words.end(), w) != words.end();
 }
@@ -273,6 +280,16 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
     return matching(word, names.states);
   }
   if (previous == "between") return matching(word, names.attributes);
+  if (previous == "," && first == "feed-forward" && open_parentheses(words) == 0) {
+    // Another attribute of the FEED-FORWARD's sensor (language.md, *FEED-FORWARD*): `FEED-FORWARD
+    // ERROR BETWEEN attribute OF sensor ...` names the sensor fifth.
+    for (std::size_t i = 0; words.size() > 5 && words[4] == "of" && i < names.sensors.size() &&
+                            i < names.sensor_attributes.size();
+         ++i) {
+      if (lower_case(names.sensors[i]) == words[5]) return matching(word, names.sensor_attributes[i]);
+    }
+    return matching(word, names.attributes);
+  }
   if (previous == "in" && contains(words, "achieving")) return matching(word, names.attributes);
   if (previous == "of") {
     if (before_previous == "speed" || before_previous == "acceleration" || before_previous == "position" ||

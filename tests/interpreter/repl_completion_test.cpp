@@ -173,6 +173,11 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
   CHECK(offered("PRINT ", "", " OF start") == Words{"a", "o", "t", "x", "y", "z"});
   CHECK(offered("MOVE puma TO start ACHIEVING 30 IN ", "") == Words{"angle", "btow", "wtob"});
   CHECK(offered("FEED-FORWARD ERROR BETWEEN ", "w") == Words{"wtob"});
+  // After the comma of a FEED-FORWARD, the first sensor's attributes (not inside a call's list).
+  CHECK(offered("FEED-FORWARD ERROR BETWEEN btow OF camera AND 128, ", "") == Words{"btow", "wtob"});
+  CHECK(offered("FEED-FORWARD ERROR BETWEEN btow OF nothing AND 128, ", "") ==
+        Words{"angle", "btow", "wtob"});
+  CHECK(offered("FEED-FORWARD ERROR BETWEEN btow OF camera AND min(1, ", "w") != Words{"wtob"});
   // Actuators, states and tasks after the words that want them.
   CHECK(offered("HALT ", "") == Words{"puma", "table"});
   CHECK(offered("EMERGENCY STOP ", "t") == Words{"table"});
