@@ -28,19 +28,20 @@ overloaded(Ts...) -> overloaded<Ts...>;
 void dump_to(const Expression& expression, std::string& out);
 void dump_to(const Statement& statement, std::string& out);
 
-constexpr std::array<std::pair<FaultKind, std::string_view>, 7> fault_kinds = {{
+constexpr std::array<std::pair<FaultKind, std::string_view>, 8> fault_kinds = {{
     {FaultKind::servo, "SERVO"},
     {FaultKind::reading, "READING"},
     {FaultKind::conflict, "CONFLICT"},
     {FaultKind::device, "DEVICE"},
     {FaultKind::guard, "GUARD"},
     {FaultKind::safety, "SAFETY"},
+    {FaultKind::search, "SEARCH"},
     {FaultKind::any, "ANY"},
 }};
 
 std::string_view fault_kind_key(FaultKind kind) {
-  static constexpr std::array<std::string_view, 7> keys = {"servo", "reading", "conflict", "device",
-                                                           "guard", "safety",  "any"};
+  static constexpr std::array<std::string_view, 8> keys = {"servo", "reading", "conflict", "device",
+                                                           "guard", "safety",  "search",   "any"};
   return keys[static_cast<std::size_t>(kind)];
 }
 
@@ -371,6 +372,24 @@ void dump_to(const Statement& statement, std::string& out) {
             w.open("safety");
             w.expression(s.test);
             w.block(s.body);
+          },
+          [&](const SearchStatement& s) {
+            w.open("search");
+            w.name(s.actuator);
+            w.word(":around");
+            w.name(s.state);
+            w.word(s.pattern == SearchPatternName::raster ? ":raster" : ":spiral");
+            w.expression(s.bound);
+            w.expression(s.step);
+            w.word(":for");
+            for (const SearchedAttribute& a : s.attributes) {
+              w.name(a.attribute);
+              w.name(a.sensor);
+            }
+            if (s.until) {
+              w.word(":until");
+              w.expression(*s.until);
+            }
           },
       },
       statement.node);

@@ -304,7 +304,7 @@ struct PerformStatement {
 };
 
 // The kinds of runtime fault a `TRY` catches (language.md, *TRY*); `any` is every one of them.
-enum class FaultKind { servo, reading, conflict, device, guard, safety, any };
+enum class FaultKind { servo, reading, conflict, device, guard, safety, search, any };
 
 // `ON kind {, kind}` and the statements up to the next ON or END TRY.
 struct FaultHandler {
@@ -389,6 +389,27 @@ struct SimulateContactStatement {
   Name state;
 };
 
+// `SEARCH act AROUND state IN SPIRAL|RASTER WITHIN bound [MM] STEP step [MM] FOR attribute OF sensor
+// {, attribute OF sensor} [UNTIL test]`: look for a lost part (language.md, *SEARCH*).
+enum class SearchPatternName { spiral, raster };
+
+// `attribute OF sensor` after FOR: it must read within its permitted range where the part is.
+struct SearchedAttribute {
+  Name attribute;
+  Name sensor;
+  SourceRange range;
+};
+
+struct SearchStatement {
+  Name actuator;
+  Name state;
+  SearchPatternName pattern = SearchPatternName::spiral;
+  OutOfLine bound;                            // WITHIN, mm: the half-width of the square searched
+  OutOfLine step;                             // STEP, mm: between neighbouring points
+  std::vector<SearchedAttribute> attributes;  // at least one
+  std::unique_ptr<Expression> until;          // UNTIL test, or null
+};
+
 struct Statement {
   SourceRange range;
   std::variant<UseStatement, TeachStatement, DefineStatement, MoveStatement, EndIndexingStatement,
@@ -399,7 +420,7 @@ struct Statement {
                SimulateMeasurementNoiseStatement, SimulateSystemNoiseStatement,
                SimulateActuatorNoiseStatement, SimulateOffsetStatement, SimulateFailureStatement,
                SimulateRecoveryStatement, TryStatement, RetryStatement, RaiseStatement, SafetyStatement,
-               SimulateContactStatement>
+               SimulateContactStatement, SearchStatement>
       node;
 };
 

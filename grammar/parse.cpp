@@ -391,6 +391,7 @@ template <> struct action<r::until_part> : flag_action<ProgramBuilder::until> {}
 template <> struct action<r::use_states_kind> : flag_action<ProgramBuilder::use_states> {};
 template <> struct action<r::use_positions_kind> : flag_action<ProgramBuilder::use_positions> {};
 template <> struct action<r::skip_header> : flag_action<ProgramBuilder::broken> {};
+template <> struct action<r::search_raster> : flag_action<ProgramBuilder::raster> {};
 // clang-format on
 
 // The names, expressions, ... a statement has pushed, in order; each is moved once, into its node.
@@ -573,6 +574,24 @@ struct build_contact {
   }
 };
 
+struct build_search {
+  using Node = SearchStatement;
+  static void build(Pieces& p, Node& s) {
+    s.actuator = p.name();
+    s.state = p.name();
+    s.pattern = p.has(ProgramBuilder::raster) ? SearchPatternName::raster : SearchPatternName::spiral;
+    s.bound = p.expression();
+    s.step = p.expression();
+    while (p.next_name + 1 < p.b.names.size()) {
+      SearchedAttribute& a = s.attributes.emplace_back();
+      a.attribute = p.name();
+      a.sensor = p.name();
+      a.range = span(a.attribute.range, a.sensor.range);
+    }
+    if (p.has(ProgramBuilder::until)) s.until = p.boxed_expression();
+  }
+};
+
 struct build_system_noise {
   using Node = SimulateSystemNoiseStatement;
   static void build(Pieces& p, Node& s) {
@@ -609,6 +628,7 @@ template <> struct action<r::simulate_failure> : statement_action<build_one_name
 template <> struct action<r::retry_statement> : statement_action<build_retry> {};
 template <> struct action<r::raise_statement> : statement_action<build_raise> {};
 template <> struct action<r::simulate_contact> : statement_action<build_contact> {};
+template <> struct action<r::search_statement> : statement_action<build_search> {};
 template <> struct action<r::simulate_recovery> : statement_action<build_one_name<SimulateRecoveryStatement, &SimulateRecoveryStatement::sensor>> {};
 // clang-format on
 
@@ -643,6 +663,7 @@ template <> struct action<r::fault_conflict> : fault_kind_action<FaultKind::conf
 template <> struct action<r::fault_device> : fault_kind_action<FaultKind::device> {};
 template <> struct action<r::fault_guard> : fault_kind_action<FaultKind::guard> {};
 template <> struct action<r::fault_safety> : fault_kind_action<FaultKind::safety> {};
+template <> struct action<r::fault_search> : fault_kind_action<FaultKind::search> {};
 template <> struct action<r::fault_any> : fault_kind_action<FaultKind::any> {};
 // clang-format on
 

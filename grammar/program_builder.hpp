@@ -30,6 +30,7 @@ class ProgramBuilder {
     decimals = 1u << 8,       // PRINT ... WITH n DECIMALS, for the item being read
     width = 1u << 9,          // PRINT ... WIDTH w, for the item being read
     unclosed = 1u << 10,      // the block's closer is missing (already reported)
+    raster = 1u << 11,        // SEARCH ... IN RASTER
   };
 
   // The sizes of the piece stacks when a statement began, so that a statement with a syntax error

@@ -276,10 +276,10 @@ NotAscii describe_not_ascii(std::string_view text, std::size_t at) {
 }
 
 std::string_view nearest_statement_keyword(std::string_view word) {
-  static constexpr std::array<std::string_view, 23> statement_keywords = {
+  static constexpr std::array<std::string_view, 24> statement_keywords = {
       "MOVE",       "LET",     "PRINT",     "IF",    "FOR",      "REPEAT", "WHILE", "FEED-FORWARD",
       "WAIT",       "PERFORM", "TASK",      "TEACH", "DEFINE",   "SHIFT",  "INDEX", "SET",
-      "INITIALIZE", "HALT",    "EMERGENCY", "ABORT", "SIMULATE", "USE",    "END"};
+      "INITIALIZE", "HALT",    "EMERGENCY", "ABORT", "SIMULATE", "USE",    "END",   "SEARCH"};
   // Closers as other languages write them, without the space: `ENDIF` is `END IF`, not `END`.
   static constexpr std::array<std::string_view, 7> two_words = {
       "END IF", "END REPEAT", "END FOR", "END WHILE", "END TASK", "END INDEXING", "ELSE IF"};

@@ -83,7 +83,7 @@ template <> inline constexpr std::string_view expected<r::end_after_by> = "expec
 template <> inline constexpr std::string_view expected<r::until_test> = "expected a test such as `zerror OF ircc > 5` after `UNTIL`, found {found}";
 template <> inline constexpr std::string_view expected<r::end_after_until> = "expected the end of the statement after the test, found {found}";
 template <> inline constexpr std::string_view expected<r::try_line_end> = "expected the end of the line after `TRY`: its body begins on the next line, found {found}";
-template <> inline constexpr std::string_view expected<r::fault_kind_first> = "expected a fault kind (`SERVO`, `READING`, `CONFLICT`, `DEVICE`, `GUARD`, `SAFETY` or `ANY`) after `ON`, found {found}";
+template <> inline constexpr std::string_view expected<r::fault_kind_first> = "expected a fault kind (`SERVO`, `READING`, `CONFLICT`, `DEVICE`, `GUARD`, `SAFETY`, `SEARCH` or `ANY`) after `ON`, found {found}";
 template <> inline constexpr std::string_view expected<r::fault_kind_next> = "expected another fault kind after `,`, found {found}";
 template <> inline constexpr std::string_view expected<r::on_line_end> = "expected `,` and another fault kind, or the end of the line, after `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::print_decimals_count> = "expected the number of decimals after `WITH`, found {found}";
@@ -114,6 +114,17 @@ template <> inline constexpr std::string_view expected<r::then_keyword> = "expec
 template <> inline constexpr std::string_view expected<r::times_keyword> = "expected `TIMES` after the count `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::for_to> = "expected `TO` after the first value `{prev}`, found {found}";
 template <> inline constexpr std::string_view expected<r::end_what> = "expected `INDEXING`, `IF`, `REPEAT`, `FOR`, `WHILE`, `TASK`, `TRY` or `SAFETY` after `END`, found {found}";
+template <> inline constexpr std::string_view expected<r::search_around> = "expected `AROUND` and a state after the actuator name `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::search_in> = "expected `IN SPIRAL` or `IN RASTER` after the state `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::search_pattern> = "expected a search pattern, `SPIRAL` or `RASTER`, after `IN`, found {found}";
+template <> inline constexpr std::string_view expected<r::search_within> = "expected `WITHIN` and the search's bound in mm after `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::search_bound> = "expected the search's bound in mm after `WITHIN`, found {found}";
+template <> inline constexpr std::string_view expected<r::search_step_word> = "expected `STEP` and the distance between the search's points after `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::search_step> = "expected the distance between the search's points in mm after `STEP`, found {found}";
+template <> inline constexpr std::string_view expected<r::search_for> = "expected `FOR` and the attributes that must read in range after `{prev}`, found {found}";
+template <> inline constexpr std::string_view expected<r::searched_first> = "expected an attribute such as `xerror OF ircc` after `FOR`, found {found}";
+template <> inline constexpr std::string_view expected<r::searched_next> = "expected another attribute such as `yerror OF ircc` after `,`, found {found}";
+template <> inline constexpr std::string_view expected<r::end_after_search> = "expected `,` and another attribute, `UNTIL` or the end of the statement after `{prev}`, found {found}";
 // clang-format on
 
 // The message for a failed `must<Rule>`, with `{prev}` and `{found}` still to be filled in.

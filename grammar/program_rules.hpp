@@ -120,6 +120,12 @@ struct kw_message : keyword<TAO_PEGTL_ISTRING("message")> {};
 struct kw_kind : keyword<TAO_PEGTL_ISTRING("kind")> {};
 struct kw_contact : keyword<TAO_PEGTL_ISTRING("contact")> {};
 struct kw_decimals : keyword<TAO_PEGTL_ISTRING("decimals")> {};
+struct kw_search : keyword<TAO_PEGTL_ISTRING("search")> {};
+struct kw_around : keyword<TAO_PEGTL_ISTRING("around")> {};
+struct kw_spiral : keyword<TAO_PEGTL_ISTRING("spiral")> {};
+struct kw_raster : keyword<TAO_PEGTL_ISTRING("raster")> {};
+struct kw_within : keyword<TAO_PEGTL_ISTRING("within")> {};
+struct kw_mm : keyword<TAO_PEGTL_ISTRING("mm")> {};
 struct kw_width : keyword<TAO_PEGTL_ISTRING("width")> {};
 // The fault kinds of `ON` (language.md, *TRY*).
 struct kw_servo : keyword<TAO_PEGTL_ISTRING("servo")> {};
@@ -139,7 +145,7 @@ using reserved_keywords =
               kw_initialize, kw_let, kw_move, kw_not, kw_of, kw_or, kw_perform, kw_print, kw_repeat,
               kw_seconds, kw_set, kw_shift, kw_simulate, kw_step, kw_steps, kw_straight, kw_task, kw_teach,
               kw_then, kw_times, kw_to, kw_use, kw_wait, kw_while, kw_with, kw_until, kw_try, kw_retry,
-              kw_raise, kw_safety, kw_when>;
+              kw_raise, kw_safety, kw_when, kw_search, kw_within>;
 
 // A name in a position where any word will do: devices, states, sensors and attributes may be
 // called like keywords (`MOVE puma TO end`; language.md, *Keywords are not reserved*).
@@ -360,6 +366,28 @@ struct move_by : seq<kw_by, must<vector>, sor<until_part, must<end_after_by>>> {
 struct move_form : sor<move_to, achieving_part, move_by, move_straight> {};
 struct move_statement : seq<kw_move, must<actuator_name>, must<move_form>> {};
 
+// `SEARCH act AROUND state IN SPIRAL|RASTER WITHIN r [MM] STEP s [MM] FOR attribute OF sensor
+// {, attribute OF sensor} [UNTIL test]` (language.md, *SEARCH*).
+struct search_around : seq<kw_around> {};  // for the message
+struct search_in : seq<kw_in> {};          // for the message
+struct search_spiral : seq<kw_spiral> {};
+struct search_raster : seq<kw_raster> {};
+struct search_pattern : sor<search_spiral, search_raster> {};
+struct search_within : seq<kw_within> {};   // for the message
+struct search_bound : seq<expression> {};   // for the message
+struct search_step_word : seq<kw_step> {};  // for the message
+struct search_step : seq<expression> {};    // for the message
+struct search_for : seq<kw_for> {};         // for the message
+struct searched_attribute : seq<attribute_name, must<kw_of>, must<sensor_name>> {};
+struct searched_first : seq<searched_attribute> {};  // for the message
+struct searched_next : seq<searched_attribute> {};   // for the message
+struct end_after_search : seq<statement_end> {};     // for the message
+struct search_statement
+    : seq<kw_search, must<actuator_name>, must<search_around>, must<state_name>, must<search_in>,
+          must<search_pattern>, must<search_within>, must<search_bound>, opt<kw_mm>, must<search_step_word>,
+          must<search_step>, opt<kw_mm>, must<search_for>, must<searched_first>,
+          star<comma, must<searched_next>>, sor<until_part, must<end_after_search>>> {};
+
 struct end_indexing_statement : seq<kw_indexing, must<state_name>, must<end_of_statement>> {};
 
 struct feed_forward_and : seq<kw_and, continuation> {};  // for the message
@@ -560,9 +588,10 @@ struct fault_conflict : seq<kw_conflict> {};
 struct fault_device : seq<kw_device> {};
 struct fault_guard : seq<kw_guard> {};
 struct fault_safety : seq<kw_safety> {};
+struct fault_search : seq<kw_search> {};
 struct fault_any : seq<kw_any> {};
-struct fault_kind
-    : sor<fault_servo, fault_reading, fault_conflict, fault_device, fault_guard, fault_safety, fault_any> {};
+struct fault_kind : sor<fault_servo, fault_reading, fault_conflict, fault_device, fault_guard, fault_safety,
+                        fault_search, fault_any> {};
 struct fault_kind_first : seq<fault_kind> {};    // for the message
 struct fault_kind_next : seq<fault_kind> {};     // for the message
 struct on_line_end : seq<at<statement_end>> {};  // for the message
@@ -623,7 +652,7 @@ struct statement
                           shift_statement, index_statement, set_statement, initialize_statement,
                           halt_statement, emergency_statement, abort_statement, simulate_statement,
                           use_statement, end_statement, stray_else, try_statement, safety_statement,
-                          retry_statement, raise_statement, stray_on> {};
+                          retry_statement, raise_statement, stray_on, search_statement> {};
 
 struct program_item : sor<blank_line, seq<blanks, not_at<opt<comment>, eof>, top_statement>> {};
 struct program : seq<star<program_item>, end_of_file> {};

@@ -59,6 +59,8 @@ std::optional<FaultKind> catchable_kind(const std::exception_ptr& fault) {
         return FaultKind::guard;
       case ServoError::Kind::safety_level:
         return FaultKind::safety;
+      case ServoError::Kind::search_not_found:
+        return FaultKind::search;
       default:
         return std::nullopt;
     }
@@ -295,6 +297,45 @@ class Interpreter::Evaluator final : public ExpressionContext {
       return until != nullptr && evaluate_test(*until, *this);
     };
     return guard;
+  }
+
+  // SEARCH (language.md, *SEARCH*): the bounds and the attributes, the safety levels around it
+  // after every move, the UNTIL test at a point where the attributes read in range.
+  void run(const SearchStatement& n, const Statement& s) {
+    const Actuator& a = actuator(n.actuator);
+    State& around = positioned(state(n.state), s);
+    const double bound = number(n.bound);
+    const double step = number(n.step);
+    if (const auto problem = search_bounds_problem(bound, step)) {
+      throw EvaluationError(bound > 0.0 && std::isfinite(bound) ? n.step->range : n.bound->range, *problem);
+    }
+    spend(static_cast<std::uint64_t>(search_point_count(bound, step)));
+    std::vector<SearchReading> searched;
+    std::vector<std::string> looked_for;
+    for (const SearchedAttribute& written : n.attributes) {
+      const Sensor& sensor_searched = sensor(written.sensor);
+      searched.push_back({&sensor_searched, attribute_of(sensor_searched, written.attribute)});
+      looked_for.push_back(fmt::format("`{} OF {}`", written.attribute.spelling, written.sensor.spelling));
+    }
+    SearchRequest request;
+    request.pattern = n.pattern == SearchPatternName::raster ? SearchPattern::raster : SearchPattern::spiral;
+    request.radius_mm = bound;
+    request.step_mm = step;
+    request.attributes = searched;
+    request.looked_for = fmt::format("{} in range", fmt::join(looked_for, " and "));
+    if (n.until) {
+      request.looked_for += fmt::format(" with `{}` holding", source_text(*n.until));
+      request.until = [this, until = n.until.get()] { return evaluate_test(*until, *this); };
+    }
+    const std::optional<MotionGuard> safety = safety_guard();
+    request.safety = safety ? &*safety : nullptr;
+    engine().search(a, around, request);
+  }
+  // The SAFETY WHEN levels around a statement as a guard with no UNTIL test, or none.
+  std::optional<MotionGuard> safety_guard() {
+    if (safeties_.empty()) return std::nullopt;
+    MoveStatement no_until;
+    return guard_for(no_until, 0);
   }
 
   void run(const MoveStatement& n, const Statement& s) {

@@ -17,6 +17,7 @@
 #include "runtime/kalman_pair.hpp"
 #include "runtime/named_table.hpp"
 #include "runtime/noise.hpp"
+#include "runtime/search_pattern.hpp"
 #include "runtime/vector6.hpp"
 #include "runtime/world_correction.hpp"
 
@@ -735,6 +736,57 @@ class Checker {
     block(n.body);
   }
   void check(const SimulateRecoveryStatement& n) { sensor(n.sensor); }
+  void check(const SearchStatement& n) { search(n); }
+
+  // language.md, *SEARCH*: the names; constant bounds that search_bounds_problem accepts; each
+  // attribute once, with a permitted range, of a sensor that sees the actuator's motion.
+  void search(const SearchStatement& n) {
+    const Actuator* a = actuator(n.actuator);
+    state(n.state);
+    expression(n.bound, Want::number);
+    expression(n.step, Want::number);
+    const auto bound = constant_number(n.bound);
+    const auto step = constant_number(n.step);
+    if (bound && !(*bound > 0.0 && std::isfinite(*bound))) {
+      error(n.bound->range, *search_bounds_problem(*bound, 1.0));
+    } else if (step && !(*step > 0.0 && std::isfinite(*step))) {
+      error(n.step->range, *search_bounds_problem(1.0, *step));
+    } else if (bound && step) {
+      if (const auto problem = search_bounds_problem(*bound, *step)) error(n.step->range, *problem);
+    }
+    for (auto it = n.attributes.begin(); it != n.attributes.end(); ++it) {
+      const Sensor* s = sensor(it->sensor);
+      if (!s) continue;
+      const auto index = attribute_index(*s, it->attribute.key);
+      if (!index) {
+        attribute(*s, it->attribute);
+        continue;
+      }
+      if (!s->attribute(*index).range) {
+        error(it->attribute.range,
+              fmt::format("attribute `{}` of `{}` has no permitted range, so no reading of it says the part "
+                          "is lost or found; a search needs attributes with a range (a `range` line of the "
+                          "sensor's definition, definitions.md)",
+                          s->attribute(*index).name, s->name()));
+      } else if (a && !can_servo(*a, *s)) {
+        error(it->sensor.range,
+              fmt::format("sensor `{}` does not see where `{}` is (the installed task has no `{}` "
+                          "relationship), so searching with it cannot find anything",
+                          s->name(), a->name(),
+                          s->is_static() ? "world " + s->name() : a->name() + " " + s->name()));
+      }
+      const auto first = std::find_if(n.attributes.begin(), it, [&it](const SearchedAttribute& before) {
+        return before.attribute.key == it->attribute.key && before.sensor.key == it->sensor.key;
+      });
+      if (first != it) {
+        Diagnostic d = make_error(it->range, fmt::format("`{} OF {}` is searched for twice in one `SEARCH`",
+                                                         it->attribute.spelling, it->sensor.spelling));
+        d.notes.push_back(make_note(first->range, "it is first here"));
+        diagnostics_.push_back(std::move(d));
+      }
+    }
+    if (n.until) expression(*n.until, Want::test);
+  }
 
   // A variance vector: six numbers, none of them (when constant) negative.
   void variance(const Expression& e) {

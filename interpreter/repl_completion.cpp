@@ -133,7 +133,7 @@ const std::vector<std::string_view>& language_keywords() {
       "USE",      "WAIT",         "WHILE",     "WITH",       "ABS",       "SQRT",    "MIN",
       "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",      "RETRY",
       "RAISE",    "SAFETY",       "WHEN",      "FAULT",      "MESSAGE",   "KIND",    "DECIMALS",
-      "WIDTH"};
+      "WIDTH",    "SEARCH",       "AROUND",    "SPIRAL",     "RASTER",    "WITHIN",  "MM"};
   return keywords;
 }
 
@@ -209,10 +209,10 @@ bool contains(const std::vector<std::string>& words, std::string_view w) {
 
 const std::vector<std::string>& statement_keywords() {
   static const std::vector<std::string> words = {
-      "ABORT", "DEFINE", "ELSE",       "EMERGENCY", "END",   "FEED-FORWARD", "FOR",   "HALT",
-      "IF",    "INDEX",  "INITIALIZE", "LET",       "MOVE",  "PERFORM",      "PRINT", "REPEAT",
-      "SET",   "SHIFT",  "SIMULATE",   "TASK",      "TEACH", "USE",          "WAIT",  "WHILE",
-      "TRY",   "ON",     "RETRY",      "RAISE",     "SAFETY"};
+      "ABORT", "DEFINE", "ELSE",       "EMERGENCY", "END",    "FEED-FORWARD", "FOR",   "HALT",
+      "IF",    "INDEX",  "INITIALIZE", "LET",       "MOVE",   "PERFORM",      "PRINT", "REPEAT",
+      "SET",   "SHIFT",  "SIMULATE",   "TASK",      "TEACH",  "USE",          "WAIT",  "WHILE",
+      "TRY",   "ON",     "RETRY",      "RAISE",     "SAFETY", "SEARCH"};
   return words;
 }
 
@@ -251,7 +251,14 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
   const std::string& previous = words.back();
   const std::string before_previous = words.size() >= 2 ? words[words.size() - 2] : std::string();
   if (first == "on") {  // the fault kinds of a handler (language.md, *TRY*)
-    return keywords_as_typed(word, {"SERVO", "READING", "CONFLICT", "DEVICE", "GUARD", "SAFETY", "ANY"});
+    return keywords_as_typed(word,
+                             {"SERVO", "READING", "CONFLICT", "DEVICE", "GUARD", "SAFETY", "SEARCH", "ANY"});
+  }
+  if (first == "search") {  // language.md, *SEARCH*
+    if (previous == "search") return matching(word, names.actuators);
+    if (previous == "around") return matching(word, names.states);
+    if (previous == "in") return keywords_as_typed(word, {"SPIRAL", "RASTER"});
+    if (previous == "for" || previous == ",") return matching(word, names.attributes);
   }
   if (previous == "of" && before_previous == "contact") return matching(word, names.attributes);
   if (first == "retry" && previous == "at") return keywords_as_typed(word, {"MOST"});

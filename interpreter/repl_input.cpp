@@ -30,11 +30,11 @@ bool is_block_word(std::string_view w) {
 // The words that begin a statement (grammar/program_rules.hpp, `statement`); every one is
 // reserved, so inside a FOR or WHILE head it can only be the first statement of the body.
 bool is_statement_keyword(std::string_view w) {
-  static constexpr std::array<std::string_view, 29> words = {
+  static constexpr std::array<std::string_view, 30> words = {
       "abort", "define",     "emergency", "end",   "feed-forward", "for",   "halt",   "if",
       "index", "initialize", "let",       "move",  "perform",      "print", "repeat", "set",
       "shift", "simulate",   "task",      "teach", "use",          "wait",  "while",  "else",
-      "try",   "on",         "retry",     "raise", "safety"};
+      "try",   "on",         "retry",     "raise", "safety",       "search"};
   return std::find(words.begin(), words.end(), w) != words.end();
 }
 

@@ -37,6 +37,7 @@
 #include "runtime/learned_model.hpp"
 #include "runtime/long_term_feedback.hpp"
 #include "runtime/pose.hpp"
+#include "runtime/search_pattern.hpp"
 #include "runtime/sensor.hpp"
 #include "runtime/simulation_control.hpp"
 #include "runtime/state.hpp"
@@ -99,6 +100,35 @@ struct GuardOutcome {
   int increments = 0;
 };
 
+// A search for a lost part (language.md, *SEARCH*): the attributes that must read within their
+// permitted range where the part is, and the pattern of points to look at around the state.
+// (Named SearchReading: grammar/ast.hpp has the syntax node `SearchedAttribute`.)
+struct SearchReading {
+  const Sensor* sensor = nullptr;  // a sensor of the engine's InstalledTask
+  std::size_t attribute = 0;       // index into sensor->attributes()
+};
+
+struct SearchRequest {
+  SearchPattern pattern = SearchPattern::spiral;
+  double radius_mm = 0.0;  // the half-width of the square searched (WITHIN)
+  double step_mm = 0.0;    // between neighbouring points (STEP)
+  std::span<const SearchReading> attributes;
+  // The UNTIL test, asked at a point where every attribute reads in range; empty: none. A reading
+  // out of range while it is evaluated means the part is not at that point either.
+  std::function<bool()> until;
+  // What was looked for, for the fault's message: "`xerror OF ircc` in range".
+  std::string looked_for;
+  // Safety levels around the statement (MotionGuard::stop), asked after every move; or null.
+  const MotionGuard* safety = nullptr;
+};
+
+// Where a search found the part: after how many points (the state itself is the first), and the
+// offset of that point from the state's estimate as it was, by which the estimate has moved.
+struct SearchOutcome {
+  int points = 0;
+  Correction offset;
+};
+
 // A servo that cannot do what it was asked (model.md §5, §6), or an operation the definitions do
 // not allow. The message names the pair, the component and the conditions.
 class ServoError : public std::runtime_error {
@@ -111,12 +141,15 @@ class ServoError : public std::runtime_error {
     not_finite,              // a state's estimate would become a pose that is not finite
     guard_not_met,           // a guarded motion ended without its UNTIL test holding
     safety_level,            // a SAFETY WHEN test held during a motion: halted there
+    search_not_found,        // a SEARCH visited every point of its pattern without finding the part
   };
   ServoError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
   Kind kind() const { return kind_; }
   // The faults that halt the actuators with command 12, even during a motion: nothing failed,
   // the motion was stopped where the program said (language.md, *Guarded motion*).
-  bool controlled() const { return kind_ == Kind::guard_not_met || kind_ == Kind::safety_level; }
+  bool controlled() const {
+    return kind_ == Kind::guard_not_met || kind_ == Kind::safety_level || kind_ == Kind::search_not_found;
+  }
 
  private:
   Kind kind_;
@@ -222,6 +255,17 @@ class Engine {
   GuardOutcome move_straight(const Actuator& actuator, State& state, int steps = 1,
                              std::span<const ServoCondition> conditions = {},
                              const MotionGuard* guard = nullptr);
+  // SEARCH act AROUND state IN pattern WITHIN r STEP s FOR attributes [UNTIL test] (search.cpp,
+  // language.md *SEARCH*): the transfer to the state's estimate as MOVE TO does (guarded by the
+  // safety levels when there are some), then the pattern's points in the plane x–y of the world
+  // through the estimate, each a straight line (command 10) from the last at the speed of the
+  // approach; at the state and after every move one reading of each sensor named, until every
+  // attribute reads within its range (and the UNTIL test holds). There the actuator stays, and the
+  // state's estimate moves by the point's offset (as SHIFT would), the actuator standing at it: the
+  // next MOVE TO the state servos from where the part is. Not found at any point: ServoError
+  // (search_not_found), the actuators halted with command 12. Bounds that search_bounds_problem
+  // refuses: ServoError (invalid_request).
+  SearchOutcome search(const Actuator& actuator, State& state, const SearchRequest& request);
   // FEED-FORWARD ERROR BETWEEN attribute OF sensor AND set_point TO state (model.md §7): one
   // reading, X ← X + K ⊙ c on the state's current value (the working copy while indexing), one
   // cycle of the (state, sensor) pair with the single move K ⊙ c. Nothing moves. For a dynamic

@@ -170,7 +170,7 @@ const std::vector<Rejected> rejected = {
     {"MOVE puma TO hole UNTIL a > 1 ACHIEVING 1 IN b OF c", 1, 31, "expected the end of the statement after the test, found `ACHIEVING`", 1},
     {"MOVE puma ACHIEVING 1 IN b OF c UNTIL a > 1", 1, 33, "expected `AND` and another condition, or the end of the statement, after the sensor `c`, found `UNTIL`", 1},
     {"TRY now\nON ANY\nEND TRY", 1, 5, "expected the end of the line after `TRY`: its body begins on the next line, found `now`", 1},
-    {"TRY\nON\nEND TRY", 2, 3, "expected a fault kind (`SERVO`, `READING`, `CONFLICT`, `DEVICE`, `GUARD`, `SAFETY` or `ANY`) after `ON`, found the end of the line", 1},
+    {"TRY\nON\nEND TRY", 2, 3, "expected a fault kind (`SERVO`, `READING`, `CONFLICT`, `DEVICE`, `GUARD`, `SAFETY`, `SEARCH` or `ANY`) after `ON`, found the end of the line", 1},
     {"TRY\nON GUARD, 5\nEND TRY", 2, 11, "expected another fault kind after `,`, found `5`", 1},
     {"TRY\nON GUARD SERVO\nEND TRY", 2, 10, "expected `,` and another fault kind, or the end of the line, after `GUARD`, found `SERVO`", 1},
     {"TRY\nON ANY\n  RETRY 2 TIMES\nEND TRY", 3, 9, "expected `AT` after `RETRY`, found `2`", 1},

@@ -90,7 +90,11 @@ TEST_CASE("the keyword list holds every reserved keyword of the grammar", "[repl
     INFO(word);
     CHECK(is_keyword(word));
   }
-  CHECK(reserved == 55);  // grammar/program_rules.hpp reserved_keywords (49) and the 6 functions
+  for (const char* word : {"search", "within"}) {
+    INFO(word);
+    CHECK(is_keyword(word));
+  }
+  CHECK(reserved == 57);  // grammar/program_rules.hpp reserved_keywords (51) and the 6 functions
 }
 
 TEST_CASE("the word typed becomes what all candidates share, ignoring case", "[repl_completion]") {
@@ -139,12 +143,23 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
     return complete_line(before, word, names, after).candidates;
   };
   // A statement starts with a statement keyword, in the case typed.
-  CHECK(offered("", "s") == Words{"safety", "set", "shift", "simulate"});
+  CHECK(offered("", "s") == Words{"safety", "search", "set", "shift", "simulate"});
   CHECK(offered("", "R") == Words{"RAISE", "REPEAT", "RETRY"});
   // Guarded motion and error recovery (issue 14): the fault kinds after ON, MOST after RETRY AT,
   // an actuator's pose after a component, the attributes of SIMULATE CONTACT.
-  CHECK(offered("ON ", "") == Words{"ANY", "CONFLICT", "DEVICE", "GUARD", "READING", "SAFETY", "SERVO"});
-  CHECK(offered("ON GUARD, ", "s") == Words{"safety", "servo"});
+  CHECK(offered("ON ", "") ==
+        Words{"ANY", "CONFLICT", "DEVICE", "GUARD", "READING", "SAFETY", "SEARCH", "SERVO"});
+  CHECK(offered("ON GUARD, ", "s") == Words{"safety", "search", "servo"});
+  // SEARCH (language.md): the actuator, AROUND's state, the patterns, FOR's attributes, the words.
+  CHECK(offered("SEARCH ", "") == Words{"puma", "table"});
+  CHECK(offered("SEARCH puma AROUND ", "st") == Words{"STACK", "START"});
+  CHECK(offered("SEARCH puma AROUND start IN ", "") == Words{"RASTER", "SPIRAL"});
+  CHECK(offered("search puma around start in ", "s") == Words{"spiral"});
+  CHECK(offered("SEARCH puma AROUND start IN SPIRAL WITHIN 10 STEP 2 FOR ", "") ==
+        Words{"angle", "btow", "wtob"});
+  CHECK(offered("SEARCH puma AROUND start IN SPIRAL WITHIN 10 STEP 2 FOR btow OF camera, ", "w") ==
+        Words{"wtob"});
+  CHECK(offered("SEARCH puma AROUND start IN SPIRAL ", "WI") == Words{"WIDTH", "WITH", "WITHIN"});
   CHECK(offered("RETRY AT ", "") == Words{"MOST"});
   CHECK(offered("PRINT z OF ", "p") == Words{"puma"});
   CHECK(offered("SIMULATE CONTACT OF ", "a") == Words{"angle"});

@@ -247,6 +247,26 @@ TEST_CASE("a ranged attribute reads whole units, and low - 1 once the part leave
       "range 1 to 255");
 }
 
+TEST_CASE("a part lost beyond the range reads in range again once the actuator is near it",
+          "[simulated_cell]") {
+  // language.md, *SEARCH*: what makes a search find the part is the reading of the truth.
+  const InstalledTask task = test::layup_task();
+  const StateTable states = test::layup_states();
+  SimulatedCell cell(task, states);
+  make_noiseless(cell, task, states);
+  cell.working_at("puma", "START");
+  cell.set_point("camera", "btow", 128);
+  cell.simulate_offset("START", Vector6{20, 0, 0, 0, 0, 0});  // 200 units off: beyond 1 to 255
+  move_to(cell, "START", Pose(450, 0, 150, 0, 0, 0));
+  CHECK(cell.read(camera_request).values[0] == 0.0);  // lost
+  move_to(cell, "", Pose(460, 0, 150, 0, 0, 0));      // half way there: 100 units off
+  CHECK(cell.read(camera_request).values[0] == 28.0);
+  move_to(cell, "", Pose(470, 5, 150, 0, 0, 0));  // at the part (y is not what btow sees)
+  CHECK(cell.read(camera_request).values[0] == 128.0);
+  move_to(cell, "", Pose(440, 0, 150, 0, 0, 0));  // the other way: further off
+  CHECK(cell.read(camera_request).values[0] == 0.0);
+}
+
 TEST_CASE("a contact reads how far the sensor has pressed past the surface, 0 before it",
           "[simulated_cell]") {
   const InstalledTask task = test::layup_task();

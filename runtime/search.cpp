@@ -1,0 +1,101 @@
+// SEARCH: looking for a lost part by a pattern of points around a state (language.md, *SEARCH*;
+// the points: search_pattern.hpp). Every point is an ordinary motion and every look an ordinary
+// reading, so a search works on any cell the engine drives, the simulated one or the bus.
+
+#include <algorithm>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "runtime/engine_impl.hpp"
+
+namespace slp {
+
+SearchOutcome Engine::search(const Actuator& actuator, State& state, const SearchRequest& request) {
+  return impl_->guarded(true, [&] {
+    Impl& impl = *impl_;
+    if (const auto problem = search_bounds_problem(request.radius_mm, request.step_mm)) {
+      throw ServoError(ServoError::Kind::invalid_request, *problem);
+    }
+    const std::vector<Eigen::Vector2d> points =
+        search_points(request.pattern, request.radius_mm, request.step_mm);
+    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    auto& state_slot = impl.state_slots[static_cast<std::size_t>(impl.state_slot(state))];
+    // The sensors to read at each point, each once (its attributes come from one reply).
+    std::vector<const Impl::SensorSlot*> sensors;
+    for (const SearchReading& a : request.attributes) {
+      const Impl::SensorSlot* s = &impl.sensors[static_cast<std::size_t>(impl.sensor_slot(*a.sensor))];
+      if (std::find(sensors.begin(), sensors.end(), s) == sensors.end()) sensors.push_back(s);
+    }
+
+    // The transfer to the state, as MOVE TO does; watched by the safety levels when there are some.
+    const Pose X_state = state.estimate();
+    if (request.safety) {
+      impl.tell(SimulationCall::working_at(actuator.name(), state.name()));
+      GuardOutcome transfer;
+      impl.guarded_transfer(slot, state_slot, X_state, *request.safety, transfer);
+      impl.tell(SimulationCall::new_cycle(state.name()));
+    } else {
+      impl.transfer(slot, state_slot, X_state);
+      impl.tell(SimulationCall::arrived(actuator.name(), state.name()));
+    }
+
+    // Whether the part is where the actuator stands: every attribute in range, then the UNTIL test.
+    SensorReply reply;
+    const auto found_here = [&] {
+      for (const Impl::SensorSlot* s : sensors) {
+        impl.read_checked(*s, reply);
+        for (const SearchReading& a : request.attributes) {
+          if (a.sensor != s->definition) continue;
+          const Attribute& attribute = a.sensor->attribute(a.attribute);
+          const double value = reply.values[a.attribute];
+          if (attribute.range && !(value >= attribute.range->low && value <= attribute.range->high))
+            return false;
+        }
+      }
+      if (!request.until) return true;
+      try {
+        return request.until();
+      } catch (const DeviceError& e) {
+        if (e.fault().kind == DeviceFault::Kind::range) return false;  // lost there too
+        throw;
+      }
+    };
+
+    int visited = 0;
+    // Looks at the point the actuator stands at; found, the state is there (SHIFT by its offset).
+    const auto look = [&](const Correction& offset) {
+      if (request.safety) request.safety->stop();
+      ++visited;
+      if (!found_here()) return false;
+      state.set_estimate(finite_estimate(state, X_state + offset,
+                                         fmt::format("the search's find at ({:.6g}, {:.6g}) mm from it",
+                                                     offset.translation.x(), offset.translation.y())));
+      slot.last_state = &state;
+      slot.at_state = true;
+      return true;
+    };
+    // The state itself is the first point of every search (the spiral's first, the raster's middle).
+    if (look(Correction())) return SearchOutcome{visited, Correction()};
+    for (const Eigen::Vector2d& point : points) {
+      if (point.isZero(0.0)) continue;  // read on arrival
+      const Correction offset(Eigen::Vector3d(point.x(), point.y(), 0.0), Eigen::Vector3d::Zero());
+      const Pose X_point = X_state + offset;
+      impl.command(slot, ActuatorRequest::move_to(slot.identity.address, {}, X_point,
+                                                  ActuatorCommand::move_to_state_line));
+      slot.X_world_actuator = X_point.transform();
+      slot.at_state = false;
+      if (look(offset)) return SearchOutcome{visited, offset};
+    }
+    const Vector6 at = Pose::from_transform(slot.X_world_actuator).vector();
+    throw ServoError(
+        ServoError::Kind::search_not_found,
+        fmt::format("search of `{}` around `{}` in a {} within {:.6g} mm in steps of {:.6g} mm did "
+                    "not find {} at any of its {} points; it stopped at ({:.6g}, {:.6g}, {:.6g}, "
+                    "{:.6g}, {:.6g}, {:.6g})",
+                    actuator.name(), state.name(), search_pattern_name(request.pattern), request.radius_mm,
+                    request.step_mm, request.looked_for, visited, at[0], at[1], at[2], at[3], at[4], at[5]));
+  });
+}
+
+}  // namespace slp
