@@ -325,7 +325,16 @@ class Interpreter::Evaluator final : public ExpressionContext {
     request.looked_for = fmt::format("{} in range", fmt::join(looked_for, " and "));
     if (n.until) {
       request.looked_for += fmt::format(" with `{}` holding", source_text(*n.until));
-      request.until = [this, until = n.until.get()] { return evaluate_test(*until, *this); };
+      request.until = [this, until = n.until.get()] {
+        try {
+          return evaluate_test(*until, *this);
+        } catch (const DeviceError& e) {
+          // Out of range: the part is not here either (the search goes on), so the fault is not
+          // this reading's to report.
+          if (e.fault().kind == DeviceFault::Kind::range) failed_reading_.reset();
+          throw;
+        }
+      };
     }
     const std::optional<MotionGuard> safety = safety_guard();
     request.safety = safety ? &*safety : nullptr;
