@@ -117,6 +117,19 @@ InstalledTask overhead_camera_task(double resolution_mm, double resolution_deg) 
   return task;
 }
 
+// The noise-free lay-up cell working at START, the camera's `btow` set to 128 (the truth
+// still at the taught START until a test offsets it).
+struct CameraAtStart {
+  InstalledTask task = test::layup_task();
+  StateTable states = test::layup_states();
+  SimulatedCell cell{task, states};
+  CameraAtStart() {
+    make_noiseless(cell, task, states);
+    cell.working_at("puma", "START");
+    cell.set_point("camera", "btow", 128);
+  }
+};
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -228,12 +241,8 @@ TEST_CASE("the sign of a reading makes the servo move towards the true location"
 
 TEST_CASE("a ranged attribute reads whole units, and low - 1 once the part leaves the view",
           "[simulated_cell]") {
-  const InstalledTask task = test::layup_task();
-  const StateTable states = test::layup_states();
-  SimulatedCell cell(task, states);
-  make_noiseless(cell, task, states);
-  cell.working_at("puma", "START");
-  cell.set_point("camera", "btow", 128);
+  CameraAtStart at_start;
+  SimulatedCell& cell = at_start.cell;
   cell.simulate_offset("START", Vector6{0.26, 0, 0, 0, 0, 0});  // 2.6 units
   move_to(cell, "START", Pose(450, 0, 150, 0, 0, 0));
   CHECK(cell.read(camera_request).values[0] == 125.0);  // 125.4
@@ -250,12 +259,8 @@ TEST_CASE("a ranged attribute reads whole units, and low - 1 once the part leave
 TEST_CASE("a part lost beyond the range reads in range again once the actuator is near it",
           "[simulated_cell]") {
   // language.md, *SEARCH*: what makes a search find the part is the reading of the truth.
-  const InstalledTask task = test::layup_task();
-  const StateTable states = test::layup_states();
-  SimulatedCell cell(task, states);
-  make_noiseless(cell, task, states);
-  cell.working_at("puma", "START");
-  cell.set_point("camera", "btow", 128);
+  CameraAtStart at_start;
+  SimulatedCell& cell = at_start.cell;
   cell.simulate_offset("START", Vector6{20, 0, 0, 0, 0, 0});  // 200 units off: beyond 1 to 255
   move_to(cell, "START", Pose(450, 0, 150, 0, 0, 0));
   CHECK(cell.read(camera_request).values[0] == 0.0);  // lost
