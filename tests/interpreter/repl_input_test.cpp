@@ -74,6 +74,10 @@ TEST_CASE("a block on one line is complete", "[repl_input]") {
   CHECK(open_blocks("SAFETY WHEN a > 1\n  TRY\n  ON ANY\n  ENDTRY\n") == 1);
   CHECK(open_blocks("SAFETY WHEN a > 1\nEND SAFETY\n") == 0);
   CHECK(open_blocks("MOVE puma TO on\n") == 0);
+  // SEARCH's FOR is no loop: the statement is complete at the end of its line; SEARCH starts a
+  // FOR's body on the head's line like any statement keyword.
+  CHECK(complete("SEARCH puma AROUND hole IN SPIRAL WITHIN 10 STEP 2 FOR xerror OF ircc\n"));
+  CHECK(open_blocks("FOR i FROM 1 TO 3 SEARCH puma AROUND hole IN RASTER WITHIN i STEP 1 FOR a OF s\n") == 1);
   CHECK(open_blocks("WHILE x < 3 REPEAT 2 TIMES\n") == 2);
   CHECK(open_blocks("REPEAT 2 TIMES REPEAT 3 TIMES\n") == 2);
 }
