@@ -369,9 +369,9 @@ GuardOutcome Engine::move_to(const Actuator& actuator, State& state,
       impl.tell(SimulationCall::arrived(actuator.name(), state.name()));
     }
     if (!conditions.empty()) {
-      const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in);
+      // Safety levels after every correction move (the transfer's last increment was the last look).
+      const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in, {true, true}, guard);
       impl.long_term_feedback(state_slot, X_start, found);
-      if (guard) guard->stop();  // a safety level, once after the servo
     }
     if (index_state) {
       // §12: after the move and its servo the working copy steps on by the index state.
@@ -397,16 +397,16 @@ void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> con
     if (conditions.empty()) return;
     impl.ensure_pose(slot);
     if (!state) {
-      impl.servo->run(slot, nullptr, conditions, 100.0);  // model.md §5: the (actuator, sensor) pair
+      // model.md §5: the (actuator, sensor) pair
+      impl.servo->run(slot, nullptr, conditions, 100.0, {true, true}, guard);
       return;
     }
     const int s = impl.state_slot(*state);
     auto& state_slot = impl.state_slots[static_cast<std::size_t>(s)];
     const Pose X_start = state->current();
     const double speed_in = impl.fine_speed(state_slot, state->departure());
-    const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in);
-    impl.long_term_feedback(state_slot, X_start, found);
-    if (guard) guard->stop();  // and once after it
+    const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in, {true, true}, guard);
+    impl.long_term_feedback(state_slot, X_start, found);  // and after every correction move
   });
 }
 

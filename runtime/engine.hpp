@@ -82,8 +82,9 @@ struct EngineOptions {
 };
 
 // The guard of a motion (language.md, *Guarded motion* and *SAFETY*). `stop()` is asked before
-// the motion starts and after each of its increments: true stops the motion there (its UNTIL test
-// holds); to halt it on a safety level, `stop()` throws ServoError (safety_level). `until` is the
+// the motion starts and after each of its increments (and of a servo's, every correction move):
+// true stops the motion there (its UNTIL test holds); to halt it on a safety level, `stop()`
+// throws ServoError (safety_level). A servo's guard holds safety levels alone. `until` is the
 // UNTIL test as written, for the fault of a motion that ends without it holding (guard_not_met);
 // empty when the guard holds only safety levels, and the motion then goes on to its end.
 // `increments`: how many equal increments the motion is cut into (IN n STEPS); 0: as many as
@@ -233,13 +234,14 @@ class Engine {
   // increments, the guard asked after each; stopped by it, the actuator stands where it stopped
   // (not at the state: no servo, no new cycle of the state); ended without its UNTIL test
   // holding, ServoError (guard_not_met). A guard of safety levels alone also watches the servo:
-  // asked once before it and once after.
+  // asked after every one of its correction moves (the transfer's last increment is the look
+  // before its first).
   GuardOutcome move_to(const Actuator& actuator, State& state,
                        std::span<const ServoCondition> conditions = {}, const State* index_state = nullptr,
                        const MotionGuard* guard = nullptr);
   // MOVE act ACHIEVING conds: no transfer; the pair is (state last reached, sensor), or
   // (actuator, sensor) before the actuator has reached any state. A guard (safety levels) is
-  // asked before the servo and after it.
+  // asked before the servo's first move and after every one of its correction moves.
   void servo(const Actuator& actuator, std::span<const ServoCondition> conditions,
              const MotionGuard* guard = nullptr);
   // MOVE act BY vector: one relative move (command 5), world frame; with a guard, equal relative
@@ -252,6 +254,8 @@ class Engine {
   // found at a node carries on to the following nodes. Long-term feedback after the last node.
   // With a guard the nodes are its increments (guard->increments, IN n STEPS), or without steps
   // given increments of at most the guard step; stopped early, the actuator is not at the state.
+  // With conditions and a guard (safety levels), the guard is asked at every node and after every
+  // correction move of the node's servo.
   GuardOutcome move_straight(const Actuator& actuator, State& state, int steps = 1,
                              std::span<const ServoCondition> conditions = {},
                              const MotionGuard* guard = nullptr);

@@ -74,11 +74,12 @@ void rescale_along(Vector6& values, const Vector6& weights, double target) {
 }  // namespace
 
 Correction Engine::Impl::Servo::run(ActuatorSlot& actuator, StateSlot* state,
-                                    std::span<const ServoCondition> conditions, double speed_in, Span span) {
+                                    std::span<const ServoCondition> conditions, double speed_in, Span span,
+                                    const MotionGuard* watch) {
   engine_.ensure_pose(actuator);
   set_up(actuator, state, conditions, span);
   const double started_s = engine_.now_s();
-  const int moves = iterate(actuator, state, conditions);
+  const int moves = iterate(actuator, state, conditions, watch);
   // The state filter's confirming reading at the stopped pose (estimation.md point 5): part of
   // the servo's time.
   if (engine_.uses_state_filter() && span.ends) confirming_reading();
@@ -170,7 +171,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
 }
 
 int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
-                                 std::span<const ServoCondition> conditions) {
+                                 std::span<const ServoCondition> conditions, const MotionGuard* watch) {
   // The loop of model.md §5: read, correct, weight, move; returns the number of moves.
   const Vector6 tolerance = state ? state->state->tolerance() : Vector6::Zero();
   const Vector6& resolution = actuator.resolution;
@@ -268,6 +269,7 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
       const double unit_squared = c.unit.squaredNorm();
       if (unit_squared > 0.0) c.moved_along += c.unit.dot(D) / unit_squared;
     }
+    if (watch) watch->stop();  // the safety levels, after every correction move (language.md *SAFETY*)
   }
   return moves;
 }

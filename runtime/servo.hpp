@@ -35,9 +35,11 @@ class Engine::Impl::Servo {
   };
   // The servo at the actuator's current pose. `state` is null for an (actuator, sensor) pair.
   // Returns what it found for the state's estimate: the filter's move of the level, or (published)
-  // the mean of the readings referred to the start pose in the measured components.
+  // the mean of the readings referred to the start pose in the measured components. `watch`: the
+  // safety levels around the statement (MotionGuard::stop, which throws to halt the servo), asked
+  // after every correction move; its answer is not used (a servo has no UNTIL test). Null: none.
   Correction run(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
-                 double speed_in, Span span = {true, true});
+                 double speed_in, Span span = {true, true}, const MotionGuard* watch = nullptr);
   // §7: one reading of `attribute` corrects the state's estimate; nothing moves.
   void feed_forward(const Sensor& sensor, std::size_t attribute, double set_point, State& state,
                     const Actuator* actuator);
@@ -80,7 +82,8 @@ class Engine::Impl::Servo {
   // ---- The three parts of run().
   void set_up(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
               Span span);
-  int iterate(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions);
+  int iterate(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
+              const MotionGuard* watch);
   Correction finish(ActuatorSlot& actuator, StateSlot* state, int moves, double servo_time_s, double speed_in,
                     Span span);
 

@@ -196,7 +196,7 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
                                      node == steps ? std::string_view(target.name()) : std::string_view(),
                                      node_pose, ActuatorCommand::move_to_state_line));
     actuator.X_world_actuator = X_node;
-    if (guard) guard->stop();  // safety levels, at every node
+    if (guard) guard->stop();  // safety levels, at every node and after its servo's every move
     if (!conditions.empty()) {
       if (node < steps) error_reference = difference(Pose::from_transform(X_nominal), X_start);
       struct Reset {
@@ -204,7 +204,7 @@ void Engine::Impl::move_straight(ActuatorSlot& actuator, StateSlot& state, int s
         ~Reset() { offset.reset(); }
       } reset{error_reference};
       found_by_filter =
-          servo->run(actuator, &state, conditions, actuator.preset_speed, {node == 1, node == steps});
+          servo->run(actuator, &state, conditions, actuator.preset_speed, {node == 1, node == steps}, guard);
     }
   }
   actuator.last_state = &target;
