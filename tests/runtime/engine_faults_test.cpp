@@ -367,5 +367,69 @@ TEST_CASE("a guard of safety levels alone lets the motion reach its state", "[en
   CHECK(cell.engine->current_pose(cell.arm()).vector().isApprox(cell.states.find("Q")->estimate().vector()));
 }
 
+// A servo's guard (safety levels) is asked after every correction move, not only before and after
+// the servo (language.md, *SAFETY*): a level passed mid-servo halts it there.
+TEST_CASE("a servo's guard is asked before its first move and right after every correction move",
+          "[engine][guard][safety]") {
+  FaultCell cell;
+  cell.devices.attributes[0].target.x() = 104;  // 3.5 mm further than P's estimate
+  cell.devices.attributes[0].units_per_mm = 5;   // reads half the error: each move goes half-way
+  const int moves_before = cell.devices.count(ActuatorCommand::move_by);
+  std::vector<int> moves_when_asked;
+  bool last_was_move = true;
+  MotionGuard guard;
+  guard.stop = [&] {
+    const int moves = cell.devices.count(ActuatorCommand::move_by) - moves_before;
+    if (moves > 0)
+      last_was_move = last_was_move && cell.devices.commands.back().command == ActuatorCommand::move_by;
+    moves_when_asked.push_back(moves);
+    return false;
+  };
+  const ServoCondition condition{&cell.cam(), 0, 128};
+  cell.engine->servo(cell.arm(), std::span(&condition, 1), &guard);
+  const int moves = cell.devices.count(ActuatorCommand::move_by) - moves_before;
+  REQUIRE(moves >= 2);
+  // Once before (no move yet), then once after each move, with that move the last command sent.
+  REQUIRE(moves_when_asked.size() == static_cast<std::size_t>(moves) + 1);
+  for (std::size_t i = 0; i < moves_when_asked.size(); ++i) CHECK(moves_when_asked[i] == static_cast<int>(i));
+  CHECK(last_was_move);
+}
+
+TEST_CASE("a safety level passed mid-servo halts it after that move with command 12",
+          "[engine][guard][safety][fault]") {
+  FaultCell cell;
+  cell.devices.attributes[0].target.x() = 104;
+  const int moves_before = cell.devices.count(ActuatorCommand::move_by);
+  MotionGuard guard;
+  guard.stop = [&] {
+    // The level: the arm has passed x = 101 (the fake arm starts at P, x = 100).
+    if (cell.devices.pose.x() > 101) {
+      throw ServoError(ServoError::Kind::safety_level, "safety level: `x OF arm > 101` held");
+    }
+    return false;
+  };
+  const ServoCondition condition{&cell.cam(), 0, 128};
+  try {
+    cell.engine->move_to(cell.arm(), cell.P(), std::span(&condition, 1), nullptr, &guard);
+    FAIL("no error");
+  } catch (const ServoError& error) {
+    CHECK(error.kind() == ServoError::Kind::safety_level);
+  }
+  cell.check_halted(ActuatorCommand::halt);  // 12: the program stopped it, nothing failed
+  // Halted after the first correction (most of the 4 mm): the servo would have gone on to 104.
+  CHECK(cell.devices.count(ActuatorCommand::move_by) - moves_before == 1);
+  CHECK(cell.devices.pose.x() > 101);
+  CHECK(cell.devices.pose.x() < 104 - 0.1);
+  cell.check_model_intact();  // no cycle was completed
+}
+
+TEST_CASE("the same servo without a guard is not asked and goes on to the part", "[engine][guard][safety]") {
+  FaultCell cell;
+  cell.devices.attributes[0].target.x() = 104;
+  const ServoCondition condition{&cell.cam(), 0, 128};
+  cell.engine->move_to(cell.arm(), cell.P(), std::span(&condition, 1));
+  CHECK(cell.devices.pose.x() == Approx(104).margin(0.5));
+}
+
 }  // namespace
 }  // namespace slp
