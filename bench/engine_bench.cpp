@@ -96,8 +96,10 @@ class IterationCounter final : public EngineObserver {
   void servo_cycle(const ServoRecord& record) override { iterations += record.iterations; }
 };
 
+// `guarded`: every servo watched by a safety level on the camera's reading that is never passed
+// (language.md, *SAFETY*): one more reading after every correction move, and no allocation.
 void run(benchmark::State& state, Devices& devices, SimulationControl* simulation, const InstalledTask& task,
-         StateTable& states) {
+         StateTable& states, bool guarded = false) {
   EngineOptions options;
   options.iteration_limit = 1'000'000;
   Engine engine(task, states, devices, simulation, options);
@@ -105,12 +107,19 @@ void run(benchmark::State& state, Devices& devices, SimulationControl* simulatio
   engine.set_observer(&counter);
   const Actuator& arm = *task.find_actuator("arm");
   const ServoCondition edge{task.find_sensor("cam"), 0, 128};
+  MotionGuard level;
+  const Sensor& camera = *task.find_sensor("cam");
+  level.stop = [&engine, &camera] {
+    if (engine.read(camera, 0) > 1000) throw ServoError(ServoError::Kind::safety_level, "never");
+    return false;
+  };
+  const MotionGuard* guard = guarded ? &level : nullptr;
   engine.move_to(arm, *states.find("P"));
-  for (int warm = 0; warm < 20; ++warm) engine.servo(arm, std::span(&edge, 1));  // pairs, buffers
+  for (int warm = 0; warm < 20; ++warm) engine.servo(arm, std::span(&edge, 1), guard);  // pairs, buffers
 
   counter.iterations = 0;
   const long long allocations_before = heap_allocations.load();
-  for (auto _ : state) engine.servo(arm, std::span(&edge, 1));
+  for (auto _ : state) engine.servo(arm, std::span(&edge, 1), guard);
   const long long allocations = heap_allocations.load() - allocations_before;
 
   state.SetItemsProcessed(counter.iterations);
@@ -141,6 +150,14 @@ void BM_iteration_engine_only(benchmark::State& state) {
   run(state, cell, nullptr, task, states);
 }
 BENCHMARK(BM_iteration_engine_only);
+
+void BM_iteration_engine_only_guarded(benchmark::State& state) {
+  const InstalledTask task = bench_task();
+  StateTable states = bench_states();
+  MinimalCell cell;
+  run(state, cell, nullptr, task, states, true);
+}
+BENCHMARK(BM_iteration_engine_only_guarded);
 
 }  // namespace
 }  // namespace slp
