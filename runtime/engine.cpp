@@ -388,12 +388,14 @@ GuardOutcome Engine::move_to(const Actuator& actuator, State& state,
 void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> conditions,
                    const MotionGuard* guard) {
   impl_->guarded(true, [&] {
-    if (guard) guard->stop();  // a safety level, once before the servo
     Impl& impl = *impl_;
     const int a = impl.actuator_slot(actuator);
     auto& slot = impl.actuators[static_cast<std::size_t>(a)];
     State* state = slot.last_state;
     impl.tell(SimulationCall::working_at(actuator.name(), state ? std::string_view(state->name()) : ""));
+    // The safety levels, once before the servo: read where the servo works (the simulator told
+    // first, as for a guarded transfer), not where the last statement left the simulated cell.
+    if (guard) guard->stop();
     if (conditions.empty()) return;
     impl.ensure_pose(slot);
     if (!state) {
