@@ -373,7 +373,7 @@ TEST_CASE("a servo's guard is asked before its first move and right after every 
           "[engine][guard][safety]") {
   FaultCell cell;
   cell.devices.attributes[0].target.x() = 104;  // 3.5 mm further than P's estimate
-  cell.devices.attributes[0].units_per_mm = 5;   // reads half the error: each move goes half-way
+  cell.devices.attributes[0].units_per_mm = 5;  // reads half the error: each move goes half-way
   const int moves_before = cell.devices.count(ActuatorCommand::move_by);
   std::vector<int> moves_when_asked;
   bool last_was_move = true;
@@ -421,6 +421,35 @@ TEST_CASE("a safety level passed mid-servo halts it after that move with command
   CHECK(cell.devices.pose.x() > 101);
   CHECK(cell.devices.pose.x() < 104 - 0.1);
   cell.check_model_intact();  // no cycle was completed
+}
+
+TEST_CASE("a straight line's guard is asked at every node and right after every move of its servos",
+          "[engine][guard][safety]") {
+  FaultCell cell;
+  cell.devices.attributes[0].target.x() = 104;
+  cell.devices.attributes[0].units_per_mm = 5;  // each move goes half-way: several at each node
+  const std::size_t commands_before = cell.devices.commands.size();
+  std::vector<std::size_t> commands_when_asked;
+  MotionGuard guard;
+  guard.stop = [&] {
+    commands_when_asked.push_back(cell.devices.commands.size());
+    return false;
+  };
+  const ServoCondition condition{&cell.cam(), 0, 128};
+  cell.engine->move_straight(cell.arm(), cell.P(), 2, std::span(&condition, 1), &guard);
+  // Every node (command 10) and every correction (command 5) is followed at once by an ask, and
+  // nothing else is: the asks are exactly the motion commands, each right after it was sent.
+  std::vector<std::size_t> motion_commands;
+  int nodes = 0;
+  for (std::size_t i = commands_before; i < cell.devices.commands.size(); ++i) {
+    const ActuatorCommand command = cell.devices.commands[i].command;
+    if (command == ActuatorCommand::move_by || command == ActuatorCommand::move_to_state_line)
+      motion_commands.push_back(i + 1);
+    nodes += command == ActuatorCommand::move_to_state_line ? 1 : 0;
+  }
+  CHECK(nodes == 2);
+  CHECK(motion_commands.size() >= 2 + 3);  // the nodes and several corrections
+  CHECK(commands_when_asked == motion_commands);
 }
 
 TEST_CASE("the same servo without a guard is not asked and goes on to the part", "[engine][guard][safety]") {
