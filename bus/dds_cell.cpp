@@ -291,6 +291,7 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   copy_six(sample.pose, request.pose.vector());
   copy_six(sample.correction, request.correction.vector());
   copy_name(sample.state, sizeof sample.state, request.state);
+  sample.channel = request.channel;
   AckSample answer{};
   const TimeLimits& limits = impl_->limits();
   if (const int fault =
@@ -307,6 +308,7 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   } else {
     reply.code = answer.code;
     reply.pose = Pose(six_from(answer.pose));
+    reply.level = answer.level;
   }
   return reply;
 }

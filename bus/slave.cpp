@@ -128,7 +128,7 @@ struct Slave::Impl {
       AckSample out{};
       out.address = command.address;
       out.seq = command.seq;
-      if (command.code < 1 || command.code > 13) {
+      if (command.code < 1 || command.code > static_cast<int>(ActuatorCommand::read_level)) {
         out.code = device_code::unknown_command;
       } else {
         ActuatorRequest request;
@@ -138,9 +138,11 @@ struct Slave::Impl {
         request.pose = Pose(six_from(command.pose));
         request.correction = Correction(six_from(command.correction));
         request.state = name_of(command.state, sizeof command.state);
+        request.channel = command.channel;
         const ActuatorReply reply = cell->command(request);
         out.code = reply.code;
         copy_six(out.pose, reply.pose.vector());
+        out.level = reply.level;
         if (behaviour.log != nullptr && (request.command == ActuatorCommand::halt ||
                                          request.command == ActuatorCommand::emergency_stop)) {
           *behaviour.log << fmt::format("slp slave: actuator at address {}: {} {}\n", command.address,

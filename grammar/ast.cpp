@@ -28,19 +28,20 @@ overloaded(Ts...) -> overloaded<Ts...>;
 void dump_to(const Expression& expression, std::string& out);
 void dump_to(const Statement& statement, std::string& out);
 
-constexpr std::array<std::pair<FaultKind, std::string_view>, 7> fault_kinds = {{
+constexpr std::array<std::pair<FaultKind, std::string_view>, 8> fault_kinds = {{
     {FaultKind::servo, "SERVO"},
     {FaultKind::reading, "READING"},
     {FaultKind::conflict, "CONFLICT"},
     {FaultKind::device, "DEVICE"},
     {FaultKind::guard, "GUARD"},
     {FaultKind::safety, "SAFETY"},
+    {FaultKind::timeout, "TIMEOUT"},
     {FaultKind::any, "ANY"},
 }};
 
 std::string_view fault_kind_key(FaultKind kind) {
-  static constexpr std::array<std::string_view, 7> keys = {"servo", "reading", "conflict", "device",
-                                                           "guard", "safety",  "any"};
+  static constexpr std::array<std::string_view, 8> keys = {"servo", "reading", "conflict", "device",
+                                                           "guard", "safety",  "timeout",  "any"};
   return keys[static_cast<std::size_t>(kind)];
 }
 
@@ -352,6 +353,29 @@ void dump_to(const Statement& statement, std::string& out) {
             w.name(s.attribute);
             w.name(s.sensor);
             w.name(s.state);
+          },
+          [&](const SetOutputStatement& s) {
+            w.open("set-output");
+            w.name(s.channel);
+            w.name(s.device);
+            w.word(s.on ? "on" : "off");
+          },
+          [&](const WaitForInputStatement& s) {
+            w.open("wait-for");
+            w.name(s.channel);
+            w.name(s.device);
+            w.word(s.on ? "on" : "off");
+            w.expression(s.limit);
+          },
+          [&](const SimulateInputStatement& s) {
+            w.open("simulate-input");
+            w.name(s.channel);
+            w.name(s.device);
+            w.word(s.on ? "on" : "off");
+            if (s.after) {
+              w.word(":after");
+              w.expression(*s.after);
+            }
           },
           [&](const TryStatement& s) {
             w.open("try");

@@ -304,7 +304,7 @@ struct PerformStatement {
 };
 
 // The kinds of runtime fault a `TRY` catches (language.md, *TRY*); `any` is every one of them.
-enum class FaultKind { servo, reading, conflict, device, guard, safety, any };
+enum class FaultKind { servo, reading, conflict, device, guard, safety, timeout, any };
 
 // `ON kind {, kind}` and the statements up to the next ON or END TRY.
 struct FaultHandler {
@@ -389,6 +389,32 @@ struct SimulateContactStatement {
   Name state;
 };
 
+// --- Digital I/O (language.md, *Digital I/O*) -------------------------------------------------------
+
+// `SET channel OF device TO ON|OFF`: an output's level.
+struct SetOutputStatement {
+  Name channel;
+  Name device;
+  bool on = true;
+};
+
+// `WAIT FOR channel OF device [IS ON|OFF] WITHIN limit SECONDS`: until the channel reads the level
+// (ON when not given), a TIMEOUT fault after `limit` seconds.
+struct WaitForInputStatement {
+  Name channel;
+  Name device;
+  bool on = true;
+  Expression limit;
+};
+
+// `SIMULATE INPUT channel OF device AS ON|OFF [AFTER t SECONDS]`: what the simulated input reads.
+struct SimulateInputStatement {
+  Name channel;
+  Name device;
+  bool on = true;
+  std::unique_ptr<Expression> after;  // or null: at once
+};
+
 struct Statement {
   SourceRange range;
   std::variant<UseStatement, TeachStatement, DefineStatement, MoveStatement, EndIndexingStatement,
@@ -399,7 +425,7 @@ struct Statement {
                SimulateMeasurementNoiseStatement, SimulateSystemNoiseStatement,
                SimulateActuatorNoiseStatement, SimulateOffsetStatement, SimulateFailureStatement,
                SimulateRecoveryStatement, TryStatement, RetryStatement, RaiseStatement, SafetyStatement,
-               SimulateContactStatement>
+               SimulateContactStatement, SetOutputStatement, WaitForInputStatement, SimulateInputStatement>
       node;
 };
 

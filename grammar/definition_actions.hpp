@@ -348,6 +348,58 @@ struct action<relationship> {
   static void apply0(Collector& c) { c.raw.relationships.back().complete = true; }
 };
 
+// --- digital I/O lines ---
+template <>
+struct action<io_direction> {
+  template <class ActionInput>
+  static void apply(const ActionInput& in, Collector& c) {
+    c.raw.io.emplace_back();
+    c.raw.io.back().output = (in.string_view()[0] | 0x20) == 'o';
+    c.subject = c.raw.io.back().output ? "the output" : "the input";
+  }
+};
+
+template <>
+struct action<io_channel_name> {
+  static void apply0(Collector& c) {
+    RawIo& io = c.raw.io.back();
+    io.channel = c.last_name;
+    c.subject = fmt::format("{} `{}`", io.output ? "output" : "input", io.channel.spelling);
+  }
+};
+
+template <>
+struct action<io_device_name> {
+  static void apply0(Collector& c) {
+    RawIo& io = c.raw.io.back();
+    io.device = c.last_name;
+    c.subject = fmt::format("{} `{}` of `{}`", io.output ? "output" : "input", io.channel.spelling,
+                            io.device.spelling);
+  }
+};
+
+template <>
+struct action<io_address> {
+  static void apply0(Collector& c) { c.raw.io.back().address = c.last_whole; }
+};
+
+template <>
+struct action<io_bit> {
+  static void apply0(Collector& c) { c.raw.io.back().bit = c.last_whole; }
+};
+
+template <>
+struct action<io_line> {
+  template <class ActionInput>
+  static void apply(const ActionInput& in, Collector& c) {
+    RawIo& io = c.raw.io.back();
+    io.complete = true;
+    std::string_view text = in.string_view();
+    while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
+    io.range = c.range(in.begin(), in.begin() + text.size());
+  }
+};
+
 // --- states and positions ---
 template <>
 struct action<state_name> {

@@ -143,6 +143,54 @@ void check_extension_lines(const RawSensor& raw, SensorRecord& sensor, std::vect
   }
 }
 
+// docs/definitions.md, "Digital I/O": each channel once on its device, each bit once on its slave,
+// the device no sensor, an actuator's channel not named like a component of its pose.
+void build_io_channels(const RawDefinitions& raw, const std::vector<DefinitionName>& sensor_names,
+                       const std::vector<DefinitionName>& actuator_names, InstalledTaskRecord& task,
+                       std::vector<Diagnostic>& diagnostics) {
+  constexpr long long max_bit = 255;
+  FirstSeen channels;
+  FirstSeen bits;
+  for (const RawIo& r : raw.io) {
+    if (!r.complete) continue;
+    const std::string what =
+        fmt::format("{} `{}` of `{}`", r.output ? "output" : "input", r.channel.spelling, r.device.spelling);
+    if (const DefinitionName* sensor = find(sensor_names, r.device.key)) {
+      report_again(diagnostics, r.device.range,
+                   fmt::format("`{}` is a sensor: the device of {} is an I/O device or an actuator",
+                               r.device.spelling, what),
+                   sensor->range, "the sensor is described here");
+    }
+    if (find(actuator_names, r.device.key) && r.channel.key.size() == 1 &&
+        std::string_view("xyzoat").find(r.channel.key[0]) != std::string_view::npos) {
+      diagnostics.push_back(make_error(
+          r.channel.range, fmt::format("a channel of actuator `{0}` may not be called `{1}`: `{1} OF {0}` is a "
+                                       "component of its pose",
+                                       r.device.spelling, r.channel.spelling)));
+    }
+    if (const SourceRange* first = channels.check(r.device.key + " " + r.channel.key, r.channel.range)) {
+      report_again(diagnostics, r.channel.range,
+                   fmt::format("`{}` has a second channel named `{}`", r.device.spelling, r.channel.spelling),
+                   *first, "the first is here");
+    }
+    check_address(r.address, what, diagnostics);
+    if (r.bit.value > max_bit) {
+      diagnostics.push_back(make_error(
+          r.bit.range, fmt::format("the bit of {} is {}, outside 0 to {}", what, r.bit.text, max_bit)));
+    } else if (r.address.value <= max_address) {
+      if (const SourceRange* first =
+              bits.check(fmt::format("{} {}", r.address.value, r.bit.value), r.bit.range)) {
+        report_again(diagnostics, r.bit.range,
+                     fmt::format("bit {} at address {} is used twice: {} shares it", r.bit.text, r.address.text,
+                                 what),
+                     *first, "the first channel on it is here");
+      }
+    }
+    task.io_channels.push_back(IoRecord{r.output, r.channel, r.device, to_int(r.address.value), r.address.range,
+                                        to_int(r.bit.value), r.bit.range, r.range});
+  }
+}
+
 }  // namespace
 
 SensorRecord build_sensor(const RawSensor& raw, bool in_installed_task,
@@ -354,6 +402,8 @@ InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<
     }
     task.relationships.push_back(std::move(relationship));
   }
+
+  build_io_channels(raw, sensor_names, actuator_names, task, diagnostics);
 
   // A static sensor without its `world` block could never be used.
   if (!raw.relationships_skipped) {

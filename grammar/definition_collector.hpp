@@ -58,6 +58,16 @@ struct RawRelationship {
   bool complete = false;
 };
 
+struct RawIo {
+  bool output = false;
+  DefinitionName channel;
+  DefinitionName device;
+  RawWhole address;
+  RawWhole bit;
+  SourceRange range;
+  bool complete = false;
+};
+
 struct RawState {
   DefinitionName name;
   RawVector departure;
@@ -80,6 +90,7 @@ struct RawDefinitions {
   std::vector<RawSensor> sensors;
   std::vector<RawActuator> actuators;
   std::vector<RawRelationship> relationships;
+  std::vector<RawIo> io;
   std::vector<RawState> states;
   std::vector<RawPosition> positions;
   // A syntax error made parsing skip part of a section, so its counts are not to be trusted.

@@ -107,10 +107,23 @@ struct RelationshipRecord {
   SourceRange matrix_range;                       // first to last number
 };
 
+// `output CHANNEL of DEVICE at ADDRESS bit BIT` or `input ...` (docs/definitions.md, "Digital I/O").
+struct IoRecord {
+  bool output = false;
+  DefinitionName channel;
+  DefinitionName device;
+  int address = 0;  // bus address, 0-255
+  SourceRange address_range;
+  int bit = 0;  // 0-255
+  SourceRange bit_range;
+  SourceRange range;  // the whole line
+};
+
 struct InstalledTaskRecord {
   std::vector<SensorRecord> sensors;
   std::vector<ActuatorRecord> actuators;
   std::vector<RelationshipRecord> relationships;
+  std::vector<IoRecord> io_channels;
 };
 
 struct StateRecord {

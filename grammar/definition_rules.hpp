@@ -108,6 +108,25 @@ struct matrix_entry : seq< number > {};
 struct matrix_end : not_at< number > {};
 struct relationship : seq< must< relationship_first >, sep, must< relationship_sensor >, rep< 16, sep, must< matrix_entry > >, sep, must< matrix_end > > {};
 
+// --- digital I/O lines (docs/definitions.md, "Digital I/O"): `output valve of gripper at 86 bit 0` ---
+struct kw_output : word< 'o', 'u', 't', 'p', 'u', 't' > {};
+struct kw_input : word< 'i', 'n', 'p', 'u', 't' > {};
+struct kw_of : word< 'o', 'f' > {};
+struct kw_at : word< 'a', 't' > {};
+struct kw_bit : word< 'b', 'i', 't' > {};
+struct io_direction : sor< kw_output, kw_input > {};
+struct io_channel_name : seq< name > {};
+struct io_of : seq< kw_of > {};
+struct io_device_name : seq< name > {};
+struct io_at : seq< kw_at > {};
+struct io_address : seq< whole > {};
+struct io_bit_word : seq< kw_bit > {};
+struct io_bit : seq< whole > {};
+// `output NAME` and a word on the same line: a relationship header is two names and numbers.
+struct io_start : seq< io_direction, plus< blank >, name, plus< blank >, alpha > {};
+struct io_line : seq< io_direction, blanks, must< io_channel_name >, blanks, must< io_of >, blanks, must< io_device_name >, blanks, must< io_at >, blanks, must< io_address >, blanks, must< io_bit_word >, blanks, must< io_bit >, blanks, must< extension_end > > {};
+struct io_item : sor< try_catch< io_line >, skip_extension_line > {};
+
 // --- recovery: where parsing resumes after a syntax error ---
 // The next line that starts with a name: a state, a position, an actuator or a relationship header.
 struct skip_to_named_line : seq< line_rest, star< not_at< blanks, alpha >, not_at< eof >, line_rest > > {};
@@ -130,8 +149,8 @@ struct actuator_count : seq< whole > {};
 struct actuator_starts : seq< name, blanks, opt< one< ',' >, blanks >, digit > {};  // name and address on one line
 struct itask_sensors : star< sep, at< alpha >, sor< try_catch< itask_sensor >, skip_sensor > > {};
 struct itask_actuators : star< sep, at< actuator_starts >, sor< try_catch< actuator_body >, skip_actuator > > {};
-struct itask_relationships : star< sep, at< alpha >, sor< try_catch< relationship >, skip_relationship > > {};
-struct itask_end : eof {};
+struct itask_relationships : star< sep, at< alpha >, sor< seq< at< io_start >, io_item >, try_catch< relationship >, skip_relationship > > {};
+struct itask_end : eof {};  // after the relationship blocks and I/O lines
 struct installed_task_file : seq< ws, must< sensor_count >, itask_sensors, sep, must< actuator_count >, itask_actuators, itask_relationships, ws, must< itask_end > > {};
 
 struct state_name : seq< name > {};

@@ -573,6 +573,36 @@ struct build_contact {
   }
 };
 
+// Digital I/O (language.md, *Digital I/O*): the channel and device names, then the level.
+struct build_set_output {
+  using Node = SetOutputStatement;
+  static void build(Pieces& p, Node& s) {
+    s.channel = p.name();
+    s.device = p.name();
+    s.on = !p.has(ProgramBuilder::level_off);
+  }
+};
+
+struct build_wait_for_input {
+  using Node = WaitForInputStatement;
+  static void build(Pieces& p, Node& s) {
+    s.channel = p.name();
+    s.device = p.name();
+    s.on = !p.has(ProgramBuilder::level_off);
+    s.limit = p.expression();
+  }
+};
+
+struct build_simulate_input {
+  using Node = SimulateInputStatement;
+  static void build(Pieces& p, Node& s) {
+    s.channel = p.name();
+    s.device = p.name();
+    s.on = !p.has(ProgramBuilder::level_off);
+    if (p.has(ProgramBuilder::after)) s.after = p.boxed_expression();
+  }
+};
+
 struct build_system_noise {
   using Node = SimulateSystemNoiseStatement;
   static void build(Pieces& p, Node& s) {
@@ -600,7 +630,12 @@ template <> struct action<r::let_statement> : statement_action<build_let> {};
 template <> struct action<r::print_statement> : statement_action<build_print> {};
 template <> struct action<r::perform_statement> : statement_action<build_perform> {};
 template <> struct action<r::abort_statement> : statement_action<build_abort> {};
-template <> struct action<r::wait_statement> : statement_action<build_wait> {};
+template <> struct action<r::wait_time> : statement_action<build_wait> {};
+template <> struct action<r::set_output> : statement_action<build_set_output> {};
+template <> struct action<r::wait_for_input> : statement_action<build_wait_for_input> {};
+template <> struct action<r::simulate_input> : statement_action<build_simulate_input> {};
+template <> struct action<r::level_off> : flag_action<ProgramBuilder::level_off> {};
+template <> struct action<r::simulate_after> : flag_action<ProgramBuilder::after> {};
 template <> struct action<r::simulate_measurement> : statement_action<build_name_and_vector<SimulateMeasurementNoiseStatement, &SimulateMeasurementNoiseStatement::sensor, &SimulateMeasurementNoiseStatement::variance>> {};
 template <> struct action<r::simulate_system> : statement_action<build_system_noise> {};
 template <> struct action<r::simulate_actuator> : statement_action<build_name_and_vector<SimulateActuatorNoiseStatement, &SimulateActuatorNoiseStatement::actuator, &SimulateActuatorNoiseStatement::variance>> {};
@@ -643,6 +678,7 @@ template <> struct action<r::fault_conflict> : fault_kind_action<FaultKind::conf
 template <> struct action<r::fault_device> : fault_kind_action<FaultKind::device> {};
 template <> struct action<r::fault_guard> : fault_kind_action<FaultKind::guard> {};
 template <> struct action<r::fault_safety> : fault_kind_action<FaultKind::safety> {};
+template <> struct action<r::fault_timeout> : fault_kind_action<FaultKind::timeout> {};
 template <> struct action<r::fault_any> : fault_kind_action<FaultKind::any> {};
 // clang-format on
 

@@ -30,6 +30,8 @@ class ProgramBuilder {
     decimals = 1u << 8,       // PRINT ... WITH n DECIMALS, for the item being read
     width = 1u << 9,          // PRINT ... WIDTH w, for the item being read
     unclosed = 1u << 10,      // the block's closer is missing (already reported)
+    level_off = 1u << 20,     // SET ... TO OFF, WAIT FOR ... IS OFF, SIMULATE INPUT ... AS OFF
+    after = 1u << 21,         // SIMULATE INPUT ... AFTER t SECONDS
   };
 
   // The sizes of the piece stacks when a statement began, so that a statement with a syntax error

@@ -127,7 +127,14 @@ struct kw_reading : keyword<TAO_PEGTL_ISTRING("reading")> {};
 struct kw_conflict : keyword<TAO_PEGTL_ISTRING("conflict")> {};
 struct kw_device : keyword<TAO_PEGTL_ISTRING("device")> {};
 struct kw_guard : keyword<TAO_PEGTL_ISTRING("guard")> {};
+struct kw_timeout : keyword<TAO_PEGTL_ISTRING("timeout")> {};
 struct kw_any : keyword<TAO_PEGTL_ISTRING("any")> {};
+// Digital I/O (language.md, *Digital I/O*).
+struct kw_off : keyword<TAO_PEGTL_ISTRING("off")> {};
+struct kw_is : keyword<TAO_PEGTL_ISTRING("is")> {};
+struct kw_within : keyword<TAO_PEGTL_ISTRING("within")> {};
+struct kw_after : keyword<TAO_PEGTL_ISTRING("after")> {};
+struct kw_input : keyword<TAO_PEGTL_ISTRING("input")> {};
 
 // The keywords a LET or FOR variable or a task may not be named (is_keyword(), parse.hpp): those
 // that start a statement and those that stand next to an expression, where a variable of the same
@@ -148,6 +155,8 @@ struct state_name : seq<name> {};
 struct sensor_name : seq<name> {};
 struct attribute_name : seq<name> {};
 struct object_name : seq<name> {};  // after OF in an expression: a sensor or a state
+struct channel_name : seq<name> {};    // a digital input or output: `valve` OF gripper
+struct io_device_name : seq<name> {};  // after OF: the device of a channel
 struct index_name : seq<name> {};   // the offset state of INDEXED BY and INDEX ... BY
 
 // Names that may not be keywords; the check is an action (parse.cpp) so that it can say so.
@@ -381,7 +390,14 @@ struct set_speed : seq<kw_speed, must<kw_of>, must<actuator_name>, must<speed_to
                        must<end_of_statement>> {};
 struct set_acceleration : seq<kw_acceleration, must<kw_of>, must<actuator_name>, must<speed_to>,
                               must<expression>, must<end_of_statement>> {};
-struct set_what : sor<set_speed, set_acceleration> {};
+// `SET valve OF gripper TO ON` (language.md, *Digital I/O*).
+struct level_on : seq<kw_on> {};
+struct level_off : seq<kw_off> {};
+struct io_level : sor<level_on, level_off> {};
+struct output_to : seq<kw_to> {};  // for the message
+struct set_output : seq<channel_name, kw_of, must<io_device_name>, must<output_to>, must<io_level>,
+                        must<end_of_statement>> {};
+struct set_what : sor<set_speed, set_acceleration, set_output> {};
 struct set_statement : seq<kw_set, must<set_what>> {};
 struct initialize_statement : seq<kw_initialize, must<actuator_name>, must<end_of_statement>> {};
 struct halt_statement : seq<kw_halt, must<actuator_name>, must<end_of_statement>> {};
@@ -425,7 +441,13 @@ struct raise_statement : seq<kw_raise, must<end_of_statement>> {};
 struct abort_message : seq<string_token> {};
 struct abort_statement : seq<kw_abort, must<abort_message>, must<end_of_statement>> {};
 struct wait_seconds : seq<kw_seconds> {};  // for the message
-struct wait_statement : seq<kw_wait, must<expression>, must<wait_seconds>, must<end_of_statement>> {};
+// `WAIT FOR present OF partswitch [IS ON|OFF] WITHIN 2 SECONDS` (language.md, *Digital I/O*).
+struct wait_level : seq<kw_is, must<io_level>> {};
+struct wait_within : seq<kw_within> {};  // for the message
+struct wait_for_input : seq<kw_for, must<channel_name>, must<kw_of>, must<io_device_name>, opt<wait_level>,
+                            must<wait_within>, must<expression>, must<wait_seconds>, must<end_of_statement>> {};
+struct wait_time : seq<must<expression>, must<wait_seconds>, must<end_of_statement>> {};
+struct wait_statement : seq<kw_wait, sor<wait_for_input, wait_time>> {};
 
 // --- Simulation statements ----------------------------------------------------------------------
 
@@ -444,8 +466,11 @@ struct simulate_failure : seq<kw_failure, must<kw_of>, must<sensor_name>, must<e
 struct simulate_recovery : seq<kw_recovery, must<kw_of>, must<sensor_name>, must<end_of_statement>> {};
 struct simulate_contact : seq<kw_contact, must<kw_of>, must<attribute_name>, must<kw_of>, must<sensor_name>,
                               must<kw_at>, must<state_name>, must<end_of_statement>> {};
+struct simulate_after : seq<kw_after, must<expression>, must<wait_seconds>> {};
+struct simulate_input : seq<kw_input, must<channel_name>, must<kw_of>, must<io_device_name>, must<kw_as>,
+                            must<io_level>, opt<simulate_after>, must<end_of_statement>> {};
 struct simulate_what : sor<simulate_measurement, simulate_system, simulate_actuator, simulate_offset,
-                           simulate_failure, simulate_recovery, simulate_contact> {};
+                           simulate_failure, simulate_recovery, simulate_contact, simulate_input> {};
 struct simulate_statement : seq<kw_simulate, must<simulate_what>> {};
 
 // --- Blocks -------------------------------------------------------------------------------------
@@ -560,9 +585,10 @@ struct fault_conflict : seq<kw_conflict> {};
 struct fault_device : seq<kw_device> {};
 struct fault_guard : seq<kw_guard> {};
 struct fault_safety : seq<kw_safety> {};
+struct fault_timeout : seq<kw_timeout> {};
 struct fault_any : seq<kw_any> {};
-struct fault_kind
-    : sor<fault_servo, fault_reading, fault_conflict, fault_device, fault_guard, fault_safety, fault_any> {};
+struct fault_kind : sor<fault_servo, fault_reading, fault_conflict, fault_device, fault_guard, fault_safety,
+                        fault_timeout, fault_any> {};
 struct fault_kind_first : seq<fault_kind> {};    // for the message
 struct fault_kind_next : seq<fault_kind> {};     // for the message
 struct on_line_end : seq<at<statement_end>> {};  // for the message

@@ -171,6 +171,14 @@ InstalledTask build_task(const InstalledTaskRecord& record, std::vector<Diagnost
       diagnostics.push_back(make_error(r.header_range, e.what()));
     }
   }
+  for (const IoRecord& r : record.io_channels) {
+    try {
+      task.add_io_channel(IoChannel{r.channel.spelling, r.device.spelling,
+                                    r.output ? IoDirection::output : IoDirection::input, r.address, r.bit});
+    } catch (const DefinitionError& e) {
+      diagnostics.push_back(make_error(r.range, e.what()));
+    }
+  }
   try {
     task.check_complete();
   } catch (const DefinitionError& e) {

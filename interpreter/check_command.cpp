@@ -62,6 +62,8 @@ const Name* first_cell_name(const Block& block) {
             return &node.state;  // TEACH, END INDEXING, SHIFT, INDEX, SIMULATE ... AT/OF state
           } else if constexpr (requires { node.sensor; }) {
             return &node.sensor;  // SIMULATE MEASUREMENT NOISE, FAILURE, RECOVERY
+          } else if constexpr (requires { node.device; }) {
+            return &node.device;  // SET ... OF device, WAIT FOR, SIMULATE INPUT
           } else if constexpr (std::is_same_v<Node, LetStatement>) {
             return of_object(node.value);
           } else if constexpr (std::is_same_v<Node, PrintStatement>) {

@@ -78,6 +78,16 @@ void print_relationships(const InstalledTask& task, std::ostream& out) {
   }
 }
 
+// Only when the installed task has I/O lines (docs/definitions.md, *Digital I/O*).
+void print_io(const InstalledTask& task, std::ostream& out) {
+  if (task.io_channels().empty()) return;
+  out << "Digital I/O\n";
+  for (const IoChannel& c : task.io_channels().all()) {
+    out << fmt::format("  {} {} of {}: address {}, bit {}\n", c.is_output() ? "output" : "input", c.name, c.device,
+                       c.address, c.bit);
+  }
+}
+
 void print_states(const StateTable& states, std::ostream& out) {
   out << "States\n";
   for (const State& s : states) {
@@ -106,6 +116,7 @@ int run_config(const DefinitionPaths& paths, std::ostream& out, std::ostream& er
     print_sensors(*cell.task, out);
     print_actuators(*cell.task, out);
     print_relationships(*cell.task, out);
+    print_io(*cell.task, out);
   }
   if (cell.states) print_states(*cell.states, out);
   return 0;

@@ -26,6 +26,7 @@ DeviceTap::DeviceTap(Devices& inner, const InstalledTask& task, TapOptions optio
                      std::ostream& prompt, std::istream& in)
     : inner_(inner), options_(options), out_(out), prompt_(prompt), in_(in) {
   for (const Actuator& a : task.actuators()) actuator_names_.emplace(a.address(), a.name());
+  for (const IoChannel& c : task.io_channels().all()) actuator_names_.emplace(c.address, c.device);
   for (const Sensor& s : task.sensors())
     sensor_names_.emplace(sensor_key(s.address(), s.activation()), s.name());
 }
@@ -81,7 +82,11 @@ ActuatorReply DeviceTap::command(const ActuatorRequest& request) {
   if (options_.step && is_motion(request.command)) confirm(text);
   const ActuatorReply reply = inner_.command(request);
   if (options_.verbose) {
-    out_ << fmt::format("{} -> {}\n", text, reply.code);
+    if (request.command == ActuatorCommand::read_level && reply.code == device_success) {
+      out_ << fmt::format("{} -> {} level {}\n", text, reply.code, reply.level);
+    } else {
+      out_ << fmt::format("{} -> {}\n", text, reply.code);
+    }
   } else if (options_.dry_run) {
     out_ << text << '\n';
   }

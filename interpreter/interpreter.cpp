@@ -22,6 +22,7 @@
 #include "interpreter/name_check.hpp"
 #include "interpreter/program_check.hpp"
 #include "interpreter/run_report.hpp"
+#include "runtime/digital_io.hpp"
 #include "runtime/learned_model.hpp"
 #include "runtime/simulated_cell.hpp"
 
@@ -64,6 +65,8 @@ std::optional<FaultKind> catchable_kind(const std::exception_ptr& fault) {
     }
   } catch (const DeviceError& e) {
     return e.fault().kind == DeviceFault::Kind::range ? FaultKind::reading : FaultKind::device;
+  } catch (const IoTimeoutError&) {
+    return FaultKind::timeout;
   } catch (...) {
     return std::nullopt;
   }
@@ -112,6 +115,8 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
   double variable(const Name& name) override {
     if (name.key == "cycle") return cycle_;
+    if (name.key == "on") return 1.0;  // the levels of an input or output (language.md, *Digital I/O*)
+    if (name.key == "off") return 0.0;
     const auto found = in_.variables_.find(name.key);
     if (found == in_.variables_.end()) {
       throw EvaluationError(name.range, fmt::format("variable `{}` has no value yet", name.spelling));
@@ -120,6 +125,14 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
 
   double of(const OfExpression& of, const SourceRange& range) override {
+    if (const IoChannel* channel = task().io_channels().find(of.object.key, of.attribute.key)) {
+      try {
+        return io_level(*channel) ? 1.0 : 0.0;
+      } catch (const DeviceError&) {
+        failed_reading_ = range;  // reported at the read, as a sensor's
+        throw;
+      }
+    }
     if (const Sensor* s = task().find_sensor(of.object.key)) {
       const std::size_t attribute = attribute_of(*s, of.attribute);
       try {
@@ -510,6 +523,59 @@ class Interpreter::Evaluator final : public ExpressionContext {
       sim->simulate_contact(s.name(), s.attribute(attribute).name, st.name());
   }
 
+  // --- Digital I/O (language.md, *Digital I/O*)
+
+  const IoChannel& io_channel(const Name& channel, const Name& device) {
+    if (const IoChannel* c = task().io_channels().find(device.key, channel.key)) return *c;
+    throw EvaluationError(channel.range,
+                          fmt::format("`{}` has no input or output `{}`", device.spelling, channel.spelling));
+  }
+  // A fault of an I/O device's slave halts every actuator before it goes on, as the engine's do.
+  template <class Call>
+  auto io_call(Call&& call) {
+    try {
+      return call(*in_.tap_);
+    } catch (const DeviceError&) {
+      engine().halt_all(false);
+      throw;
+    }
+  }
+  bool io_level(const IoChannel& channel) {
+    return io_call([&](Devices& devices) { return read_level(devices, channel); });
+  }
+  void run(const SetOutputStatement& n, const Statement&) {
+    const IoChannel& channel = io_channel(n.channel, n.device);
+    io_call([&](Devices& devices) { set_output(devices, channel, n.on); });
+  }
+  void run(const WaitForInputStatement& n, const Statement&) {
+    const IoChannel& channel = io_channel(n.channel, n.device);
+    const double limit = number(n.limit);
+    if (limit < 0) throw EvaluationError(n.limit.range, fmt::format("the time limit cannot be negative ({} seconds)", limit));
+    // The input is read at once and then every io_poll_seconds of simulated time, the last time at
+    // the limit. A dry run walks a perfect cell: the input is there when it is waited for.
+    SimulationControl* sim = simulation();
+    double waited = 0.0;
+    for (;;) {
+      if (io_level(channel) == n.on || !sim) return;
+      if (waited >= limit) break;
+      const double step = std::min(io_poll_seconds, limit - waited);
+      sim->wait(step);
+      waited = limit - waited - step < 1e-9 ? limit : waited + step;
+      spend(1);
+      in_.check_stop();
+    }
+    engine().halt_all(false);
+    throw IoTimeoutError(fmt::format("`WAIT FOR` timed out: {} did not read {} within {} second{}",
+                                     channel.description(),
+                                     level_word(n.on), limit, limit == 1.0 ? "" : "s"));
+  }
+  void run(const SimulateInputStatement& n, const Statement&) {
+    const IoChannel& channel = io_channel(n.channel, n.device);
+    const double after = n.after ? number(*n.after) : 0.0;
+    if (after < 0) throw EvaluationError(n.after->range, fmt::format("the delay cannot be negative ({} seconds)", after));
+    if (SimulationControl* sim = simulation()) sim->simulate_input(channel.device, channel.name, n.on, after);
+  }
+
   // --- Error recovery (language.md, *TRY*) and safety levels (*SAFETY*)
 
   const FaultHandler* handler_for(const TryStatement& n, FaultKind kind) const {
@@ -594,10 +660,15 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
 
   void run(const SimulateFailureStatement& n, const Statement&) {
-    if (SimulationControl* sim = simulation()) sim->simulate_failure(sensor(n.sensor).name(), true);
+    if (SimulationControl* sim = simulation()) sim->simulate_failure(failing_device(n.sensor), true);
   }
   void run(const SimulateRecoveryStatement& n, const Statement&) {
-    if (SimulationControl* sim = simulation()) sim->simulate_failure(sensor(n.sensor).name(), false);
+    if (SimulationControl* sim = simulation()) sim->simulate_failure(failing_device(n.sensor), false);
+  }
+  // A sensor, or an I/O device whose slave fails as a whole (language.md, *Digital I/O*).
+  std::string failing_device(const Name& name) {
+    if (!task().find_sensor(name.key) && task().io_channels().has_device(name.key)) return name.spelling;
+    return sensor(name).name();
   }
 
   // The simulation statements set up the truth of the simulated cell; a dry run walks a perfect one.

@@ -165,6 +165,7 @@ class Checker {
     if (task_ && task_->find_sensor(name.key)) return "a sensor";
     if (task_ && task_->find_actuator(name.key)) return "an actuator";
     if (states_ && states_->find(name.key)) return "a state";
+    if (task_ && task_->io_channels().has_device(name.key)) return "an I/O device";
     return {};
   }
 
@@ -246,11 +247,91 @@ class Checker {
     }
   }
 
+  // --- Digital I/O (language.md, *Digital I/O*) ----------------------------------------------------
+
+  // `channel OF device` in an expression, when `device` has channels: true when it is one of them
+  // (or was reported as a wrong one); false to read it as a sensor's, a state's or an actuator's.
+  bool io_of(const OfExpression& of) {
+    if (!task_ || !task_->io_channels().has_device(of.object.key)) return false;
+    if (task_->io_channels().find(of.object.key, of.attribute.key)) return true;
+    // An actuator with tool I/O: `x OF gripper` is still where the arm is.
+    if (task_->find_actuator(of.object.key) && component_index(of.attribute.key) >= 0) return false;
+    unknown_channel(of.attribute, of.object);
+    return true;
+  }
+
+  void unknown_channel(const Name& channel, const Name& device) {
+    std::vector<std::string> own;
+    for (const IoChannel* c : task_->io_channels().of_device(device.key)) own.push_back(c->name);
+    error(channel.range, fmt::format("`{}` has no input or output `{}`{}", device.spelling, channel.spelling,
+                                     suggestion(channel.spelling, own, budget_)));
+  }
+
+  // The channel of SET (an output), WAIT FOR and SIMULATE INPUT (an input); `statement` names the
+  // statement for messages.
+  const IoChannel* io_channel(const Name& channel, const Name& device, IoDirection direction,
+                              std::string_view statement) {
+    if (!task_) return nullptr;
+    const IoChannels& channels = task_->io_channels();
+    if (!channels.has_device(device.key)) {
+      const std::string other = other_kind(device);
+      if (!other.empty()) {
+        error(device.range, fmt::format("`{}` is {} with no inputs or outputs (no I/O line of the installed "
+                                        "task names it)",
+                                        device.spelling, other));
+      } else if (first_unknown_use(device, "I/O device")) {
+        error(device.range, fmt::format("unknown I/O device `{}`{}", device.spelling,
+                                        suggestion(device.spelling, channels.devices(), budget_)));
+      }
+      return nullptr;
+    }
+    const IoChannel* found = channels.find(device.key, channel.key);
+    if (!found) {
+      unknown_channel(channel, device);
+      return nullptr;
+    }
+    if (found->direction != direction) {
+      const bool want_output = direction == IoDirection::output;
+      error(channel.range,
+            fmt::format("`{} OF {}` is an {}: `{}` {}", channel.spelling, device.spelling,
+                        want_output ? "input" : "output", statement,
+                        want_output ? "sets outputs only"
+                                    : fmt::format("takes inputs only (an output's level reads as `{} OF {} = ON`)",
+                                                  channel.spelling, device.spelling)));
+    }
+    return found;
+  }
+
+  // A time of WAIT FOR's WITHIN or SIMULATE INPUT's AFTER: a number, not negative when constant.
+  void seconds(const Expression& e, std::string_view what) {
+    expression(e, Want::number);
+    if (const auto value = constant_number(e); value && *value < 0) {
+      error(e.range, fmt::format("{} cannot be negative ({} seconds)", what, as_written(e, *value)));
+    }
+  }
+
+  void check(const SetOutputStatement& n) { io_channel(n.channel, n.device, IoDirection::output, "SET"); }
+  void check(const WaitForInputStatement& n) {
+    io_channel(n.channel, n.device, IoDirection::input, "WAIT FOR");
+    seconds(n.limit, "the time limit");
+  }
+  void check(const SimulateInputStatement& n) {
+    io_channel(n.channel, n.device, IoDirection::input, "SIMULATE INPUT");
+    if (n.after) seconds(*n.after, "the delay");
+  }
+  // SIMULATE FAILURE and RECOVERY take a sensor or an I/O device (its slave fails as a whole).
+  void failing_device(const Name& name) {
+    if (task_ && !task_->find_sensor(name.key) && task_->io_channels().has_device(name.key)) return;
+    sensor(name);
+  }
+
   // --- Expressions ---------------------------------------------------------------------------------
 
   enum class Want { number, test, vector };
 
-  bool assigned(const std::string& key) const { return key == "cycle" || variables_.count(key) != 0; }
+  // `cycle`, and the levels `ON` and `OFF` (1 and 0, language.md, *Digital I/O*).
+  static bool builtin(const std::string& key) { return key == "cycle" || key == "on" || key == "off"; }
+  bool assigned(const std::string& key) const { return builtin(key) || variables_.count(key) != 0; }
 
   void variable(const Name& name) {
     if (!assigned(name.key)) leave_place(name, false);
@@ -284,6 +365,7 @@ class Checker {
   }
 
   void of(const OfExpression& of) {
+    if (io_of(of)) return;
     const Sensor* s = task_ ? task_->find_sensor(of.object.key) : nullptr;
     const State* st = states_ ? states_->find(of.object.key) : nullptr;
     const Actuator* a =
@@ -318,7 +400,12 @@ class Checker {
   void expression(const Expression& e, Want want) {
     const bool test = is_test(e);
     const bool vector = std::holds_alternative<VectorExpression>(e.node);
-    if (want == Want::test && !test) {
+    const auto* read = std::get_if<OfExpression>(&e.node);
+    if (want == Want::test && !test && read && task_ && task_->io_channels().find(read->object.key, read->attribute.key)) {
+      error(e.range, fmt::format("expected a test: `{0} OF {1}` reads 1 (ON) or 0 (OFF), so compare it: `{0} OF {1} = "
+                                 "ON`",
+                                 read->attribute.spelling, read->object.spelling));
+    } else if (want == Want::test && !test) {
       error(e.range, "expected a test (a comparison such as `x > 0`, joined by `AND`, `OR`, `NOT`)");
     } else if (want == Want::number && test) {
       error(e.range, "a test is not a number; a number is wanted here");
@@ -557,6 +644,10 @@ class Checker {
     if (variable.key == "cycle") {
       error(variable.range,
             "`cycle` is the built-in cycle number and cannot be assigned; choose another name");
+    } else if (variable.key == "on" || variable.key == "off") {
+      error(variable.range, fmt::format("`{}` is the built-in level {} of an input or output and cannot be "
+                                        "assigned; choose another name",
+                                        variable.spelling, variable.key == "on" ? "1" : "0"));
     }
   }
   void check(const PrintStatement& n) {
@@ -687,7 +778,7 @@ class Checker {
     state(n.state);
     expression(n.offset, Want::vector);
   }
-  void check(const SimulateFailureStatement& n) { sensor(n.sensor); }
+  void check(const SimulateFailureStatement& n) { failing_device(n.sensor); }
   void check(const SimulateContactStatement& n) {
     if (const Sensor* s = sensor(n.sensor)) attribute(*s, n.attribute);
     state(n.state);
@@ -734,7 +825,7 @@ class Checker {
     expression(n.test, Want::test);
     block(n.body);
   }
-  void check(const SimulateRecoveryStatement& n) { sensor(n.sensor); }
+  void check(const SimulateRecoveryStatement& n) { failing_device(n.sensor); }
 
   // A variance vector: six numbers, none of them (when constant) negative.
   void variance(const Expression& e) {

@@ -87,8 +87,11 @@ Place place_at_end(std::string_view before) {
 
 std::vector<std::string> SessionNames::all() const {
   std::vector<std::string> out;
-  for (const auto* list : {&actuators, &sensors, &attributes, &states, &variables, &tasks}) {
+  for (const auto* list : {&actuators, &sensors, &attributes, &states, &variables, &tasks, &io_devices}) {
     out.insert(out.end(), list->begin(), list->end());
+  }
+  for (const auto* lists : {&device_inputs, &device_outputs}) {
+    for (const std::vector<std::string>& list : *lists) out.insert(out.end(), list.begin(), list.end());
   }
   return out;
 }
@@ -105,6 +108,17 @@ SessionNames session_names(const Interpreter& interpreter) {
       for (const Attribute& a : s.attributes()) {
         names.sensor_attributes.back().push_back(a.name);
         if (seen.insert(lower_case(a.name)).second) names.attributes.push_back(a.name);
+      }
+    }
+  }
+  if (cell.task) {
+    const IoChannels& channels = cell.task->io_channels();
+    for (const std::string& device : channels.devices()) {
+      names.io_devices.push_back(device);
+      names.device_inputs.emplace_back();
+      names.device_outputs.emplace_back();
+      for (const IoChannel* c : channels.of_device(device)) {
+        (c->is_output() ? names.device_outputs : names.device_inputs).back().push_back(c->name);
       }
     }
   }
@@ -133,7 +147,7 @@ const std::vector<std::string_view>& language_keywords() {
       "USE",      "WAIT",         "WHILE",     "WITH",       "ABS",       "SQRT",    "MIN",
       "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",      "RETRY",
       "RAISE",    "SAFETY",       "WHEN",      "FAULT",      "MESSAGE",   "KIND",    "DECIMALS",
-      "WIDTH"};
+      "WIDTH",    "OFF",          "IS",        "WITHIN",     "AFTER",     "INPUT",   "TIMEOUT"};
   return keywords;
 }
 
@@ -228,6 +242,69 @@ std::vector<std::string> keywords_as_typed(std::string_view prefix,
   return out;
 }
 
+// The inputs (or outputs) of every I/O device; of one device when `device` (lower case) is given.
+std::vector<std::string> channels(const SessionNames& names, bool outputs, std::string_view device = {}) {
+  std::vector<std::string> out;
+  const auto& lists = outputs ? names.device_outputs : names.device_inputs;
+  for (std::size_t i = 0; i < names.io_devices.size() && i < lists.size(); ++i) {
+    if (!device.empty() && lower_case(names.io_devices[i]) != device) continue;
+    out.insert(out.end(), lists[i].begin(), lists[i].end());
+  }
+  return out;
+}
+
+// The I/O devices that have a channel `channel` (lower case).
+std::vector<std::string> devices_with(const SessionNames& names, std::string_view channel) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < names.io_devices.size(); ++i) {
+    for (const auto* lists : {&names.device_inputs, &names.device_outputs}) {
+      if (i >= lists->size()) continue;
+      for (const std::string& c : (*lists)[i]) {
+        if (lower_case(c) == channel) out.push_back(names.io_devices[i]);
+      }
+    }
+  }
+  return out;
+}
+
+// Digital I/O (language.md, *Digital I/O*): what `SET`, `WAIT FOR`, `SIMULATE INPUT` and a
+// channel's `OF` want next; none: no rule of theirs applies.
+std::optional<std::vector<std::string>> wanted_io(const std::vector<std::string>& words, std::string_view word,
+                                                  const std::vector<std::string>& ahead,
+                                                  const SessionNames& names) {
+  if (ahead.size() >= 2 && ahead[0] == "of") {  // before `OF device`: its channels
+    std::vector<std::string> own = channels(names, false, ahead[1]);
+    const std::vector<std::string> outputs = channels(names, true, ahead[1]);
+    own.insert(own.end(), outputs.begin(), outputs.end());
+    if (!own.empty()) return matching(word, own);
+  }
+  if (words.empty()) return std::nullopt;
+  const std::string& first = words.front();
+  const std::string& previous = words.back();
+  const std::string before_previous = words.size() >= 2 ? words[words.size() - 2] : std::string();
+  if (first == "set" && words.size() == 1) {
+    std::vector<std::string> out = keywords_as_typed(word, {"SPEED", "ACCELERATION"});
+    const std::vector<std::string> outputs = matching(word, channels(names, true));
+    out.insert(out.end(), outputs.begin(), outputs.end());
+    return out;
+  }
+  if (first == "wait" && previous == "for" && words.size() == 2) return matching(word, channels(names, false));
+  if (first == "simulate" && previous == "input") return matching(word, channels(names, false));
+  if ((first == "set" && previous == "to" && contains(words, "of") && words[1] != "speed" &&
+       words[1] != "acceleration") ||
+      (first == "wait" && previous == "is") || (first == "simulate" && contains(words, "input") && previous == "as")) {
+    return keywords_as_typed(word, {"ON", "OFF"});
+  }
+  if (first == "wait" && contains(words, "for") && words.size() == 5) {
+    return keywords_as_typed(word, {"IS", "WITHIN"});
+  }
+  if (previous == "of") {
+    const std::vector<std::string> devices = devices_with(names, before_previous);
+    if (!devices.empty()) return matching(word, devices);
+  }
+  return std::nullopt;
+}
+
 bool is_component(std::string_view w) {
   return w == "x" || w == "y" || w == "z" || w == "o" || w == "a" || w == "t";
 }
@@ -238,6 +315,7 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
                                                      const SessionNames& names) {
   // Before `OF sensor`: that sensor's attributes (and the components, before `OF state`).
   const std::vector<std::string> ahead = statement_words(after);
+  if (auto io = wanted_io(words, word, ahead, names)) return io;
   if (ahead.size() >= 2 && ahead[0] == "of") {
     for (std::size_t i = 0; i < names.sensors.size() && i < names.sensor_attributes.size(); ++i) {
       if (lower_case(names.sensors[i]) == ahead[1]) return matching(word, names.sensor_attributes[i]);
@@ -251,13 +329,14 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
   const std::string& previous = words.back();
   const std::string before_previous = words.size() >= 2 ? words[words.size() - 2] : std::string();
   if (first == "on") {  // the fault kinds of a handler (language.md, *TRY*)
-    return keywords_as_typed(word, {"SERVO", "READING", "CONFLICT", "DEVICE", "GUARD", "SAFETY", "ANY"});
+    return keywords_as_typed(word,
+                             {"SERVO", "READING", "CONFLICT", "DEVICE", "GUARD", "SAFETY", "TIMEOUT", "ANY"});
   }
   if (previous == "of" && before_previous == "contact") return matching(word, names.attributes);
   if (first == "retry" && previous == "at") return keywords_as_typed(word, {"MOST"});
   if (previous == "simulate") {
     return keywords_as_typed(
-        word, {"MEASUREMENT", "SYSTEM", "ACTUATOR", "OFFSET", "FAILURE", "RECOVERY", "CONTACT"});
+        word, {"MEASUREMENT", "SYSTEM", "ACTUATOR", "OFFSET", "FAILURE", "RECOVERY", "CONTACT", "INPUT"});
   }
   if (previous == "move" || previous == "halt" || previous == "initialize" || previous == "stop") {
     return matching(word, names.actuators);
@@ -280,8 +359,11 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
       return matching(word, names.actuators);
     }
     if (before_previous == "offset") return matching(word, names.states);
-    if (before_previous == "noise" || before_previous == "failure" || before_previous == "recovery") {
-      return matching(word, names.sensors);
+    if (before_previous == "noise") return matching(word, names.sensors);
+    if (before_previous == "failure" || before_previous == "recovery") {
+      std::vector<std::string> out = names.sensors;  // or an I/O device, failing as a whole
+      out.insert(out.end(), names.io_devices.begin(), names.io_devices.end());
+      return matching(word, out);
     }
     if (is_component(before_previous)) {
       // `x OF`: a state, an actuator (its pose), or a sensor with an attribute of that name.

@@ -20,6 +20,11 @@ struct SessionNames {
   std::vector<std::string> tasks;
   // Each sensor's attributes, in the order of `sensors`.
   std::vector<std::vector<std::string>> sensor_attributes;
+  // Digital I/O (language.md, *Digital I/O*): the devices, and each device's inputs and outputs in
+  // the order of `io_devices`.
+  std::vector<std::string> io_devices;
+  std::vector<std::vector<std::string>> device_inputs;
+  std::vector<std::vector<std::string>> device_outputs;
 
   // All of them, in the order above.
   std::vector<std::string> all() const;

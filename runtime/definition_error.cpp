@@ -18,6 +18,8 @@ std::string_view to_string(DefinitionKind kind) {
       return "position";
     case DefinitionKind::task:
       return "installed task";
+    case DefinitionKind::io_channel:
+      return "I/O channel";
   }
   return "definition";
 }

@@ -8,7 +8,7 @@
 
 namespace slp {
 
-enum class DefinitionKind { sensor, attribute, actuator, relationship, state, position, task };
+enum class DefinitionKind { sensor, attribute, actuator, relationship, state, position, task, io_channel };
 
 // "sensor", "attribute", ...: the word a message uses for the kind.
 std::string_view to_string(DefinitionKind kind);

@@ -131,6 +131,10 @@ std::string_view to_string(ActuatorCommand command) {
       return "halt";
     case ActuatorCommand::emergency_stop:
       return "emergency stop";
+    case ActuatorCommand::set_output:
+      return "set an output";
+    case ActuatorCommand::read_level:
+      return "report a channel's level";
   }
   return "unknown command";
 }
@@ -200,6 +204,19 @@ ActuatorRequest ActuatorRequest::simple(int address, ActuatorCommand command) {
   return r;
 }
 
+ActuatorRequest ActuatorRequest::set_output(int address, int channel, bool on) {
+  ActuatorRequest r = simple(address, ActuatorCommand::set_output);
+  r.channel = channel;
+  r.value = on ? 1.0 : 0.0;
+  return r;
+}
+
+ActuatorRequest ActuatorRequest::read_level(int address, int channel) {
+  ActuatorRequest r = simple(address, ActuatorCommand::read_level);
+  r.channel = channel;
+  return r;
+}
+
 std::string describe(std::string_view actuator, const ActuatorRequest& request) {
   std::string text =
       fmt::format("{} (address {}): {}", actuator, request.address, command_text(request.command));
@@ -224,6 +241,12 @@ std::string describe(std::string_view actuator, const ActuatorRequest& request) 
     case ActuatorCommand::shift_state:
       text += fmt::format(" {} {}", request.state, correction_text(request.correction));
       break;
+    case ActuatorCommand::set_output:
+      text += fmt::format(" bit {} {}", request.channel, request.value != 0.0 ? "ON" : "OFF");
+      break;
+    case ActuatorCommand::read_level:
+      text += fmt::format(" bit {}", request.channel);
+      break;
     default:
       break;
   }
@@ -237,7 +260,7 @@ std::string describe(std::string_view sensor, const SensorRequest& request) {
 std::string DeviceFault::message() const {
   const std::string who =
       is_sensor ? fmt::format("sensor `{}` (address {}, activation {})", device, address, activation)
-                : fmt::format("actuator `{}` (address {})", device, address);
+                : fmt::format("{} `{}` (address {})", is_io ? "I/O device" : "actuator", device, address);
   switch (kind) {
     case Kind::terminator:
       return fmt::format("{} answered terminator {}{} instead of {}", who, code, code_words(code),
@@ -316,6 +339,8 @@ bool is_finite(const ActuatorRequest& request) {
     case ActuatorCommand::move_by:
     case ActuatorCommand::shift_state:
       return request.correction.vector().allFinite();
+    case ActuatorCommand::set_output:
+      return std::isfinite(request.value);
     default:
       return true;
   }
@@ -351,6 +376,7 @@ void throw_actuator_fault(const ActuatorReply& reply, const ActuatorIdentity& ac
                : device_code::is_bus_fault(reply.code) ? DeviceFault::Kind::bus
                                                        : DeviceFault::Kind::actuator_code;
   fault.is_sensor = false;
+  fault.is_io = actuator.is_io;
   fault.device = std::string(actuator.name);
   fault.address = actuator.address;
   fault.command = command_text(command);

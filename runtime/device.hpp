@@ -86,6 +86,10 @@ enum class ActuatorCommand : int {
   initialise = 11,
   halt = 12,            // controlled stop
   emergency_stop = 13,  // immediate stop; motions are refused until `initialise`
+  // The digital I/O commands (docs/devices.md, "Digital I/O"): to the slave of an I/O device, or
+  // of an actuator for the I/O on its tool, at the address the installed task gives the channel.
+  set_output = 14,  // channel: the bit; value: the level, 1 on or 0 off
+  read_level = 15,  // channel: the bit; replies its level (an input's, or an output's as last set)
 };
 
 // "set speed", "move to a state", ...: the words a message uses for a command.
@@ -109,6 +113,7 @@ struct ActuatorRequest {
   Pose pose;               // 3, 9, 10: where to go (actuator frame)
   Correction correction;   // 5, 6: mm and degrees, world frame
   std::string_view state;  // 3, 4, 6, 8, 9, 10
+  int channel = 0;         // 14, 15: the bit of the I/O device, 0–255
 
   static ActuatorRequest set_speed(int address, double percent);
   static ActuatorRequest set_acceleration(int address, double percent);
@@ -120,12 +125,15 @@ struct ActuatorRequest {
   static ActuatorRequest report_pose(int address);
   static ActuatorRequest report_state(int address, std::string_view state);
   static ActuatorRequest simple(int address, ActuatorCommand command);  // 11, 12, 13
+  static ActuatorRequest set_output(int address, int channel, bool on);
+  static ActuatorRequest read_level(int address, int channel);
 };
 
-// The acknowledgement: 99 or an error code; for 4, 7 and 8 the pose.
+// The acknowledgement: 99 or an error code; for 4, 7 and 8 the pose; for 15 the level.
 struct ActuatorReply {
   int code = device_success;
   Pose pose;
+  int level = 0;  // 15: 1 on, 0 off
 };
 
 // "puma (address 80): 3 move to a state START (450, 0, 150, 0, 0, 0)": a request in words, for
@@ -159,6 +167,7 @@ struct SensorIdentity {
 struct ActuatorIdentity {
   std::string_view name;
   int address = 0;
+  bool is_io = false;  // an I/O device (commands 14 and 15): messages call it so
 };
 
 // A fault a slave showed, with everything its message needs.
@@ -175,7 +184,8 @@ struct DeviceFault {
 
   Kind kind = Kind::terminator;
   bool is_sensor = true;
-  std::string device;  // the sensor's or actuator's name
+  bool is_io = false;  // an I/O device's slave (commands 14 and 15), not an actuator's
+  std::string device;  // the sensor's, actuator's or I/O device's name
   int address = 0;
   int activation = 0;   // sensors only
   std::string command;  // "reading", or the actuator command as "3 (move to a state)"

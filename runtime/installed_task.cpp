@@ -76,6 +76,26 @@ void InstalledTask::add_relationship(std::string_view first, std::string_view se
                                                       sensor->name(), checked_rigid_transform(header, M)});
 }
 
+const IoChannel& InstalledTask::add_io_channel(IoChannel channel) {
+  if (const Sensor* sensor = sensors_.find(channel.device)) {
+    throw DefinitionError(DefinitionKind::io_channel, channel.name,
+                          fmt::format("the {} belongs to `{}`, which is a sensor: a channel's device is "
+                                      "an I/O device or an actuator",
+                                      channel.description(), sensor->name()));
+  }
+  if (const Actuator* actuator = actuators_.find(channel.device)) {
+    const std::string key = name_key(channel.name);
+    if (key.size() == 1 && std::string_view("xyzoat").find(key[0]) != std::string_view::npos) {
+      throw DefinitionError(DefinitionKind::io_channel, channel.name,
+                            fmt::format("a channel of actuator `{}` may not be called `{}`: `{} OF {}` is "
+                                        "a component of its pose",
+                                        actuator->name(), channel.name, channel.name, actuator->name()));
+    }
+    channel.device = actuator->name();  // spelled as the actuator is
+  }
+  return io_channels_.add(std::move(channel));
+}
+
 void InstalledTask::check_counts(std::size_t declared_sensors, std::size_t declared_actuators) const {
   if (declared_sensors != sensors_.size()) {
     throw DefinitionError(DefinitionKind::task, "sensors",

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "runtime/actuator.hpp"
+#include "runtime/digital_io.hpp"
 #include "runtime/named_table.hpp"
 #include "runtime/pose.hpp"
 #include "runtime/sensor.hpp"
@@ -44,6 +45,12 @@ class InstalledTask {
   // to an actuator, a dynamic sensor related to world, a block given twice, or a bad matrix.
   void add_relationship(std::string_view first, std::string_view sensor, const Eigen::Matrix4d& M);
 
+  // A digital input or output (docs/definitions.md, "Digital I/O"). Throws DefinitionError when its
+  // device is a sensor's name, when a channel of an actuator is named like a pose component (x, y,
+  // z, o, a, t: `x OF puma` is where the arm is), or as IoChannels::add.
+  const IoChannel& add_io_channel(IoChannel channel);
+  const IoChannels& io_channels() const { return io_channels_; }
+
   // The counts the file declares must match what it lists.
   void check_counts(std::size_t declared_sensors, std::size_t declared_actuators) const;
   // Every static sensor has its `world` block.
@@ -75,6 +82,7 @@ class InstalledTask {
  private:
   NamedTable<Sensor> sensors_{DefinitionKind::sensor};
   NamedTable<Actuator> actuators_{DefinitionKind::actuator};
+  IoChannels io_channels_;
   // Keyed by (actuator key or "" for world, sensor key).
   std::map<std::pair<std::string, std::string>, Relationship> relationships_;
 };

@@ -29,6 +29,7 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
     // Two actuators on one address: the first answers, as on a bus.
     if (actuator_by_address_[actuator.address()] < 0) actuator_by_address_[actuator.address()] = index;
   }
+  for (const IoChannel& channel : task.io_channels().all()) io_.push_back(SimIo{channel});
   for (const Sensor& definition : task.sensors()) {
     if (definition.attributes().size() > max_sensor_attributes) {
       throw DefinitionError(
@@ -197,7 +198,65 @@ ActuatorReply SimulatedCell::move_to(SimulatedActuator& actuator, const Actuator
   return {};
 }
 
+ActuatorReply SimulatedCell::io_command(const ActuatorRequest& request) {
+  const auto channel = std::find_if(io_.begin(), io_.end(), [&](const SimIo& io) {
+    return io.definition.address == request.address && io.definition.bit == request.channel;
+  });
+  const bool any_at_address = std::any_of(io_.begin(), io_.end(), [&](const SimIo& io) {
+    return io.definition.address == request.address;
+  });
+  if (!any_at_address) return {device_code::no_such_device, {}};
+  if (channel == io_.end()) return {device_code::bad_argument, {}};
+  const std::string device_key = name_key(channel->definition.device);
+  if (std::find(failed_io_devices_.begin(), failed_io_devices_.end(), device_key) != failed_io_devices_.end()) {
+    return {device_code::sensor_failure, {}};
+  }
+  if (channel->pending && clock_.now_s() >= channel->pending_at_s) {
+    channel->level = channel->pending_level;
+    channel->pending = false;
+  }
+  if (request.command == ActuatorCommand::set_output) {
+    if (!channel->definition.is_output() || (request.value != 0.0 && request.value != 1.0)) {
+      return {device_code::bad_argument, {}};
+    }
+    channel->level = request.value == 1.0;
+    return {};
+  }
+  ActuatorReply reply;
+  reply.level = channel->level ? 1 : 0;
+  return reply;
+}
+
+SimulatedCell::SimIo& SimulatedCell::io_named(std::string_view device, std::string_view channel) {
+  const std::string device_key = name_key(device), channel_key = name_key(channel);
+  for (SimIo& io : io_) {
+    if (name_key(io.definition.device) == device_key && name_key(io.definition.name) == channel_key) return io;
+  }
+  throw std::invalid_argument(
+      fmt::format("simulated cell: no channel `{}` of I/O device `{}` is defined", channel, device));
+}
+
+void SimulatedCell::simulate_input(std::string_view device, std::string_view channel, bool on,
+                                   double after_s) {
+  SimIo& io = io_named(device, channel);
+  if (io.definition.is_output()) {
+    throw std::invalid_argument(fmt::format("simulated cell: `{}` is an output, not an input",
+                                            io.definition.description()));
+  }
+  if (after_s > 0.0) {
+    io.pending = true;
+    io.pending_level = on;
+    io.pending_at_s = clock_.now_s() + after_s;
+  } else {
+    io.pending = false;
+    io.level = on;
+  }
+}
+
 ActuatorReply SimulatedCell::command(const ActuatorRequest& request) {
+  if (request.command == ActuatorCommand::set_output || request.command == ActuatorCommand::read_level) {
+    return io_command(request);
+  }
   if (request.address < 0 || request.address > 255 || actuator_by_address_[request.address] < 0) {
     return {device_code::no_such_device, {}};
   }
@@ -252,6 +311,9 @@ ActuatorReply SimulatedCell::command(const ActuatorRequest& request) {
     case ActuatorCommand::emergency_stop:
       actuator.stopped = true;
       return {};
+    case ActuatorCommand::set_output:
+    case ActuatorCommand::read_level:
+      break;  // answered above, by the channels
   }
   return {device_code::unknown_command, {}};
 }
@@ -369,6 +431,15 @@ void SimulatedCell::simulate_offset(std::string_view state, const Vector6& offse
 }
 
 void SimulatedCell::simulate_failure(std::string_view sensor, bool failed) {
+  const std::string key = name_key(sensor);
+  const bool io_device = std::any_of(io_.begin(), io_.end(),
+                                     [&](const SimIo& io) { return name_key(io.definition.device) == key; });
+  if (io_device && !sensor_index_.contains(key)) {
+    // An I/O device's slave fails as a whole: every channel answers code 2.
+    std::erase(failed_io_devices_, key);
+    if (failed) failed_io_devices_.push_back(key);
+    return;
+  }
   sensor_named(sensor).failed = failed;
 }
 
@@ -503,6 +574,9 @@ SimulationAnswer SimulatedCell::call(const SimulationCall& call) {
       return answer;
     case SimulationOperation::simulate_contact:
       simulate_contact(a, b, c);
+      return answer;
+    case SimulationOperation::simulate_input:
+      simulate_input(a, b, call.values[0] != 0.0, call.values[1]);
       return answer;
     case SimulationOperation::true_location:
       put_six(answer, 0, true_location(a).vector());

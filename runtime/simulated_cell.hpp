@@ -60,6 +60,8 @@ class SimulatedCell final : public Devices, public SimulationControl {
   void simulate_offset(std::string_view state, const Vector6& offset);
   void simulate_failure(std::string_view sensor, bool failed);
   void simulate_contact(std::string_view sensor, std::string_view attribute, std::string_view state);
+  // The input reads `on` from `after_s` simulated seconds on (a later call replaces one not yet due).
+  void simulate_input(std::string_view device, std::string_view channel, bool on, double after_s);
 
   Pose true_location(std::string_view state) const;
   Pose true_pose(std::string_view actuator) const;
@@ -137,6 +139,21 @@ class SimulatedCell final : public Devices, public SimulationControl {
                const char* kind) const;
 
   ActuatorReply move_to(SimulatedActuator& actuator, const ActuatorRequest& request);
+
+  // A digital channel (docs/simulation.md, *Digital inputs*): an output remembers what was set,
+  // an input reads what SIMULATE INPUT said, from the time it said.
+  struct SimIo {
+    IoChannel definition;
+    bool level = false;
+    bool pending = false;  // a SIMULATE INPUT ... AFTER not yet due
+    bool pending_level = false;
+    double pending_at_s = 0.0;
+  };
+  // Commands 14 and 15.
+  ActuatorReply io_command(const ActuatorRequest& request);
+  SimIo& io_named(std::string_view device, std::string_view channel);
+  std::vector<SimIo> io_;
+  std::vector<std::string> failed_io_devices_;  // name keys: SIMULATE FAILURE OF an I/O device
 
   Random random_;
   SimulatedClock clock_;

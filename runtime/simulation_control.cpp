@@ -62,6 +62,8 @@ std::string_view to_string(SimulationOperation operation) {
       return "arrived";
     case SimulationOperation::simulate_contact:
       return "SIMULATE CONTACT";
+    case SimulationOperation::simulate_input:
+      return "SIMULATE INPUT";
   }
   return "call";
 }
@@ -137,6 +139,14 @@ SimulationCall SimulationCall::simulate_failure(std::string_view sensor, bool fa
 SimulationCall SimulationCall::simulate_contact(std::string_view sensor, std::string_view attribute,
                                                 std::string_view state) {
   return named(SimulationOperation::simulate_contact, sensor, attribute, state);
+}
+
+SimulationCall SimulationCall::simulate_input(std::string_view device, std::string_view channel, bool on,
+                                              double after_s) {
+  SimulationCall call = named(SimulationOperation::simulate_input, device, channel);
+  call.values[0] = on ? 1.0 : 0.0;
+  call.values[1] = after_s;
+  return call;
 }
 
 SimulationCall SimulationCall::wait(double seconds) {

@@ -57,6 +57,9 @@ enum class SimulationOperation : int {
   wait = 19,              // values[0]: seconds
   arrived = 20,           // working_at(names[0], names[1]), then new_cycle(names[1])
   simulate_contact = 21,  // names: sensor, attribute, state
+  // names: I/O device, channel; values[0]: the level (1 on, 0 off), values[1]: after how many
+  // simulated seconds the input takes it (0: at once)
+  simulate_input = 24,
 };
 
 // "working at", "SIMULATE OFFSET", ...: an operation in words, for messages.
@@ -117,6 +120,10 @@ struct SimulationCall {
   // with a rigid surface through the state's true location (simulation.md, *Contacts*).
   static SimulationCall simulate_contact(std::string_view sensor, std::string_view attribute,
                                          std::string_view state);
+  // `SIMULATE INPUT channel OF device AS ON|OFF [AFTER t SECONDS]`: the input reads `on` from
+  // `after_s` simulated seconds from now (docs/simulation.md, *Digital inputs*).
+  static SimulationCall simulate_input(std::string_view device, std::string_view channel, bool on,
+                                       double after_s);
   // `WAIT n SECONDS`.
   static SimulationCall wait(double seconds);
 
@@ -186,6 +193,9 @@ class SimulationControl {
   }
   void simulate_contact(std::string_view sensor, std::string_view attribute, std::string_view state) {
     call(SimulationCall::simulate_contact(sensor, attribute, state));
+  }
+  void simulate_input(std::string_view device, std::string_view channel, bool on, double after_s) {
+    call(SimulationCall::simulate_input(device, channel, on, after_s));
   }
   void wait(double seconds) { call(SimulationCall::wait(seconds)); }
   Pose true_location(std::string_view state) { return call(SimulationCall::true_location(state)).pose(); }

@@ -143,14 +143,15 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
   CHECK(offered("", "R") == Words{"RAISE", "REPEAT", "RETRY"});
   // Guarded motion and error recovery (issue 14): the fault kinds after ON, MOST after RETRY AT,
   // an actuator's pose after a component, the attributes of SIMULATE CONTACT.
-  CHECK(offered("ON ", "") == Words{"ANY", "CONFLICT", "DEVICE", "GUARD", "READING", "SAFETY", "SERVO"});
+  CHECK(offered("ON ", "") ==
+        Words{"ANY", "CONFLICT", "DEVICE", "GUARD", "READING", "SAFETY", "SERVO", "TIMEOUT"});
   CHECK(offered("ON GUARD, ", "s") == Words{"safety", "servo"});
   CHECK(offered("RETRY AT ", "") == Words{"MOST"});
   CHECK(offered("PRINT z OF ", "p") == Words{"puma"});
   CHECK(offered("SIMULATE CONTACT OF ", "a") == Words{"angle"});
   CHECK(offered("SIMULATE ", "co") == Words{"contact"});
   CHECK(offered("SIMULATE ", "") ==
-        Words{"ACTUATOR", "CONTACT", "FAILURE", "MEASUREMENT", "OFFSET", "RECOVERY", "SYSTEM"});
+        Words{"ACTUATOR", "CONTACT", "FAILURE", "INPUT", "MEASUREMENT", "OFFSET", "RECOVERY", "SYSTEM"});
   CHECK(offered("MOVE puma BY (0, 0, 1, 0, 0, 0) ", "UN") == Words{"UNTIL"});
   CHECK(offered("PRINT x ", "DEC") == Words{"DECIMALS"});
   CHECK(offered("IF x > 1 THEN ", "PR") == Words{"PRINT"});
@@ -181,6 +182,39 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
   CHECK(offered("PERFORM ", "") == Words{"pick"});
   // A straight move's IN is a number of steps, not an attribute.
   CHECK(offered("MOVE puma STRAIGHT TO end IN ", "co") == Words{"count"});
+}
+
+TEST_CASE("completion offers the digital I/O of the cell where the statements want it", "[repl_completion]") {
+  SessionNames names = layup_names();
+  names.io_devices = {"table", "partswitch"};
+  names.device_inputs = {{}, {"present", "closed"}};
+  names.device_outputs = {{"valve"}, {}};
+  const auto offered = [&](std::string_view before, std::string_view word, std::string_view after = {}) {
+    return complete_line(before, word, names, after).candidates;
+  };
+  // SET: SPEED, ACCELERATION or an output; TO ON or OFF after an output.
+  CHECK(offered("SET ", "") == Words{"ACCELERATION", "SPEED", "valve"});
+  CHECK(offered("SET ", "v") == Words{"valve"});
+  CHECK(offered("SET valve OF ", "") == Words{"table"});
+  CHECK(offered("SET valve OF table TO ", "") == Words{"OFF", "ON"});
+  CHECK(offered("SET valve OF table TO ", "o") == Words{"off", "on"});
+  // WAIT FOR an input, IS or WITHIN after it, a level after IS.
+  CHECK(offered("WAIT FOR ", "") == Words{"closed", "present"});
+  CHECK(offered("WAIT FOR present OF ", "") == Words{"partswitch"});
+  CHECK(offered("WAIT FOR present OF partswitch ", "") == Words{"IS", "WITHIN"});
+  CHECK(offered("WAIT FOR present OF partswitch IS ", "") == Words{"OFF", "ON"});
+  // SIMULATE INPUT an input, AS a level; FAILURE of a sensor or an I/O device.
+  CHECK(offered("SIMULATE ", "in") == Words{"input"});
+  CHECK(offered("SIMULATE INPUT ", "p") == Words{"present"});
+  CHECK(offered("SIMULATE INPUT present OF partswitch AS ", "") == Words{"OFF", "ON"});
+  CHECK(offered("SIMULATE FAILURE OF ", "") == Words{"camera", "force", "partswitch", "table"});
+  // Before OF a device, its channels; after a channel's OF, its devices; a TIMEOUT handler.
+  CHECK(offered("PRINT ", "", " OF partswitch") == Words{"closed", "present"});
+  CHECK(offered("IF closed OF ", "") == Words{"partswitch"});
+  CHECK(offered("ON ", "T") == Words{"TIMEOUT"});
+  // The names are candidates anywhere else.
+  CHECK(completion_candidates("pres", names.all()) == Words{"present"});
+  CHECK(completion_candidates("part", names.all()) == Words{"partswitch"});
 }
 
 TEST_CASE("file names complete into folders, which end in a slash", "[repl_completion]") {
