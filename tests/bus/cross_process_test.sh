@@ -78,6 +78,39 @@ halted_all() {
 
 cd "$source/programs" || fail "no programs folder"
 case $mode in
+  digital-io)
+    # Digital I/O across processes (docs/devices.md, "Digital I/O"): commands 14 and 15 and the
+    # side channel's SIMULATE INPUT give the in-process output, faults and halts included; a slave
+    # whose cell has no I/O lines answers code 1 (no such device), which the run reports at the SET.
+    pegs=$source/definitions/pegs
+    scripts=$source/tests/scripts/run
+    "$slp" slave --task "$pegs/pegs.itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
+      --domain "$domain" 2>"$work/slave.err" &
+    slave_pid=$!
+    pids="$pids $slave_pid"
+    cd "$scripts" || fail "no folder $scripts"
+    for script in digital_io.slp digital_io_halts.slp digital_io_timeout.slp; do
+      "$slp" run "$script" --verbose >"$work/in.out" 2>&1
+      in_status=$?
+      "$slp" run "$script" --verbose --devices dds --domain "$domain" >"$work/bus.out" 2>&1
+      bus_status=$?
+      [ $in_status -eq $bus_status ] || fail "$script: status $in_status in process, $bus_status across"
+      cmp -s "$work/in.out" "$work/bus.out" || { diff "$work/in.out" "$work/bus.out"; fail "$script: output differs"; }
+      grep -q "15 (report a channel's level)" "$work/bus.out" || fail "$script: no command 15 shown"
+    done
+    stop_slave "$slave_pid"
+    # The fixture's installed task has no I/O lines: nothing answers commands 14 and 15.
+    "$slp" slave --task "$pegs/itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
+      --domain "$domain" 2>"$work/plain.err" &
+    slave_pid=$!
+    pids="$pids $slave_pid"
+    printf 'USE TASK "%s"\nUSE STATES "%s"\nUSE POSITIONS "%s"\nSET valve OF gripper TO ON\nPRINT "not reached"\n' \
+      "$pegs/pegs.itask" "$pegs/pegs.states" "$pegs/pegs.pos" >"$work/set.slp"
+    "$slp" run "$work/set.slp" --devices dds --domain "$domain" >"$work/out" 2>&1 && fail "the SET ran: $(cat "$work/out")"
+    grep -q "set.slp:4:1: error: I/O device \`gripper\` (address 85) answered code 1 (no such device) to command 14 (set an output) instead of 99" \
+      "$work/out" || fail "no device fault at the SET: $(cat "$work/out")"
+    grep -q "not reached" "$work/out" && fail "the run went on after the fault"
+    ;;
   same-output)
     # The same program and seed: the same output, report and trace in process and across processes.
     start_slave slave

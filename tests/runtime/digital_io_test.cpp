@@ -131,7 +131,7 @@ class OddSlave final : public Devices {
   ActuatorRequest last;
 };
 
-TEST_CASE("A level other than 0 or 1 is a bad argument of the slave; the request carries the bit") {
+TEST_CASE("A level other than 0 or 1 is a bad argument of the slave, and the request carries the bit") {
   OddSlave slave;
   const IoChannel present = channel("present", "partswitch", IoDirection::input, 86, 3);
   CHECK_THROWS_WITH(read_level(slave, present),
