@@ -395,7 +395,8 @@ struct action<io_line> {
     RawIo& io = c.raw.io.back();
     io.complete = true;
     std::string_view text = in.string_view();
-    while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
+    while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r'))
+      text.remove_suffix(1);
     io.range = c.range(in.begin(), in.begin() + text.size());
   }
 };

@@ -163,10 +163,11 @@ void build_io_channels(const RawDefinitions& raw, const std::vector<DefinitionNa
     }
     if (find(actuator_names, r.device.key) && r.channel.key.size() == 1 &&
         std::string_view("xyzoat").find(r.channel.key[0]) != std::string_view::npos) {
-      diagnostics.push_back(make_error(
-          r.channel.range, fmt::format("a channel of actuator `{0}` may not be called `{1}`: `{1} OF {0}` is a "
-                                       "component of its pose",
-                                       r.device.spelling, r.channel.spelling)));
+      diagnostics.push_back(
+          make_error(r.channel.range,
+                     fmt::format("a channel of actuator `{0}` may not be called `{1}`: `{1} OF {0}` is a "
+                                 "component of its pose",
+                                 r.device.spelling, r.channel.spelling)));
     }
     if (const SourceRange* first = channels.check(r.device.key + " " + r.channel.key, r.channel.range)) {
       report_again(diagnostics, r.channel.range,
@@ -180,14 +181,14 @@ void build_io_channels(const RawDefinitions& raw, const std::vector<DefinitionNa
     } else if (r.address.value <= max_address) {
       if (const SourceRange* first =
               bits.check(fmt::format("{} {}", r.address.value, r.bit.value), r.bit.range)) {
-        report_again(diagnostics, r.bit.range,
-                     fmt::format("bit {} at address {} is used twice: {} shares it", r.bit.text, r.address.text,
-                                 what),
-                     *first, "the first channel on it is here");
+        report_again(
+            diagnostics, r.bit.range,
+            fmt::format("bit {} at address {} is used twice: {} shares it", r.bit.text, r.address.text, what),
+            *first, "the first channel on it is here");
       }
     }
-    task.io_channels.push_back(IoRecord{r.output, r.channel, r.device, to_int(r.address.value), r.address.range,
-                                        to_int(r.bit.value), r.bit.range, r.range});
+    task.io_channels.push_back(IoRecord{r.output, r.channel, r.device, to_int(r.address.value),
+                                        r.address.range, to_int(r.bit.value), r.bit.range, r.range});
   }
 }
 

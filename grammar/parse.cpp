@@ -573,33 +573,19 @@ struct build_contact {
   }
 };
 
-// Digital I/O (language.md, *Digital I/O*): the channel and device names, then the level.
-struct build_set_output {
-  using Node = SetOutputStatement;
+// Digital I/O (language.md, *Digital I/O*): the channel and device names, the level, then the
+// statement's time (WAIT FOR's limit, SIMULATE INPUT's delay), if it has one.
+template <typename Kind>
+struct build_channel {
+  using Node = Kind;
   static void build(Pieces& p, Node& s) {
     s.channel = p.name();
     s.device = p.name();
     s.on = !p.has(ProgramBuilder::level_off);
-  }
-};
-
-struct build_wait_for_input {
-  using Node = WaitForInputStatement;
-  static void build(Pieces& p, Node& s) {
-    s.channel = p.name();
-    s.device = p.name();
-    s.on = !p.has(ProgramBuilder::level_off);
-    s.limit = p.expression();
-  }
-};
-
-struct build_simulate_input {
-  using Node = SimulateInputStatement;
-  static void build(Pieces& p, Node& s) {
-    s.channel = p.name();
-    s.device = p.name();
-    s.on = !p.has(ProgramBuilder::level_off);
-    if (p.has(ProgramBuilder::after)) s.after = p.boxed_expression();
+    if constexpr (std::is_same_v<Kind, WaitForInputStatement>) s.limit = p.expression();
+    if constexpr (std::is_same_v<Kind, SimulateInputStatement>) {
+      if (p.has(ProgramBuilder::after)) s.after = p.boxed_expression();
+    }
   }
 };
 
@@ -631,9 +617,9 @@ template <> struct action<r::print_statement> : statement_action<build_print> {}
 template <> struct action<r::perform_statement> : statement_action<build_perform> {};
 template <> struct action<r::abort_statement> : statement_action<build_abort> {};
 template <> struct action<r::wait_time> : statement_action<build_wait> {};
-template <> struct action<r::set_output> : statement_action<build_set_output> {};
-template <> struct action<r::wait_for_input> : statement_action<build_wait_for_input> {};
-template <> struct action<r::simulate_input> : statement_action<build_simulate_input> {};
+template <> struct action<r::set_output> : statement_action<build_channel<SetOutputStatement>> {};
+template <> struct action<r::wait_for_input> : statement_action<build_channel<WaitForInputStatement>> {};
+template <> struct action<r::simulate_input> : statement_action<build_channel<SimulateInputStatement>> {};
 template <> struct action<r::level_off> : flag_action<ProgramBuilder::level_off> {};
 template <> struct action<r::simulate_after> : flag_action<ProgramBuilder::after> {};
 template <> struct action<r::simulate_measurement> : statement_action<build_name_and_vector<SimulateMeasurementNoiseStatement, &SimulateMeasurementNoiseStatement::sensor, &SimulateMeasurementNoiseStatement::variance>> {};

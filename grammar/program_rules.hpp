@@ -155,9 +155,11 @@ struct state_name : seq<name> {};
 struct sensor_name : seq<name> {};
 struct attribute_name : seq<name> {};
 struct object_name : seq<name> {};  // after OF in an expression: a sensor or a state
-struct channel_name : seq<name> {};    // a digital input or output: `valve` OF gripper
-struct io_device_name : seq<name> {};  // after OF: the device of a channel
 struct index_name : seq<name> {};   // the offset state of INDEXED BY and INDEX ... BY
+
+// Digital I/O: a channel (`valve` OF gripper) and, after OF, its device.
+struct channel_name : seq<name> {};
+struct io_device_name : seq<name> {};
 
 // Names that may not be keywords; the check is an action (parse.cpp) so that it can say so.
 struct variable_is_not_keyword : success {};
@@ -445,7 +447,8 @@ struct wait_seconds : seq<kw_seconds> {};  // for the message
 struct wait_level : seq<kw_is, must<io_level>> {};
 struct wait_within : seq<kw_within> {};  // for the message
 struct wait_for_input : seq<kw_for, must<channel_name>, must<kw_of>, must<io_device_name>, opt<wait_level>,
-                            must<wait_within>, must<expression>, must<wait_seconds>, must<end_of_statement>> {};
+                            must<wait_within>, must<expression>, must<wait_seconds>, must<end_of_statement>> {
+};
 struct wait_time : seq<must<expression>, must<wait_seconds>, must<end_of_statement>> {};
 struct wait_statement : seq<kw_wait, sor<wait_for_input, wait_time>> {};
 

@@ -83,8 +83,8 @@ void print_io(const InstalledTask& task, std::ostream& out) {
   if (task.io_channels().empty()) return;
   out << "Digital I/O\n";
   for (const IoChannel& c : task.io_channels().all()) {
-    out << fmt::format("  {} {} of {}: address {}, bit {}\n", c.is_output() ? "output" : "input", c.name, c.device,
-                       c.address, c.bit);
+    out << fmt::format("  {} {} of {}: address {}, bit {}\n", c.is_output() ? "output" : "input", c.name,
+                       c.device, c.address, c.bit);
   }
 }
 

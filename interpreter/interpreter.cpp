@@ -550,7 +550,9 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void run(const WaitForInputStatement& n, const Statement&) {
     const IoChannel& channel = io_channel(n.channel, n.device);
     const double limit = number(n.limit);
-    if (limit < 0) throw EvaluationError(n.limit.range, fmt::format("the time limit cannot be negative ({} seconds)", limit));
+    if (limit < 0)
+      throw EvaluationError(n.limit.range,
+                            fmt::format("the time limit cannot be negative ({} seconds)", limit));
     // The input is read at once and then every io_poll_seconds of simulated time, the last time at
     // the limit. A dry run walks a perfect cell: the input is there when it is waited for.
     SimulationControl* sim = simulation();
@@ -566,13 +568,14 @@ class Interpreter::Evaluator final : public ExpressionContext {
     }
     engine().halt_all(false);
     throw IoTimeoutError(fmt::format("`WAIT FOR` timed out: {} did not read {} within {} second{}",
-                                     channel.description(),
-                                     level_word(n.on), limit, limit == 1.0 ? "" : "s"));
+                                     channel.description(), level_word(n.on), limit,
+                                     limit == 1.0 ? "" : "s"));
   }
   void run(const SimulateInputStatement& n, const Statement&) {
     const IoChannel& channel = io_channel(n.channel, n.device);
     const double after = n.after ? number(*n.after) : 0.0;
-    if (after < 0) throw EvaluationError(n.after->range, fmt::format("the delay cannot be negative ({} seconds)", after));
+    if (after < 0)
+      throw EvaluationError(n.after->range, fmt::format("the delay cannot be negative ({} seconds)", after));
     if (SimulationControl* sim = simulation()) sim->simulate_input(channel.device, channel.name, n.on, after);
   }
 

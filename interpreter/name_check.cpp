@@ -295,9 +295,10 @@ class Checker {
       error(channel.range,
             fmt::format("`{} OF {}` is an {}: `{}` {}", channel.spelling, device.spelling,
                         want_output ? "input" : "output", statement,
-                        want_output ? "sets outputs only"
-                                    : fmt::format("takes inputs only (an output's level reads as `{} OF {} = ON`)",
-                                                  channel.spelling, device.spelling)));
+                        want_output
+                            ? "sets outputs only"
+                            : fmt::format("takes inputs only (an output's level reads as `{} OF {} = ON`)",
+                                          channel.spelling, device.spelling)));
     }
     return found;
   }
@@ -401,10 +402,12 @@ class Checker {
     const bool test = is_test(e);
     const bool vector = std::holds_alternative<VectorExpression>(e.node);
     const auto* read = std::get_if<OfExpression>(&e.node);
-    if (want == Want::test && !test && read && task_ && task_->io_channels().find(read->object.key, read->attribute.key)) {
-      error(e.range, fmt::format("expected a test: `{0} OF {1}` reads 1 (ON) or 0 (OFF), so compare it: `{0} OF {1} = "
-                                 "ON`",
-                                 read->attribute.spelling, read->object.spelling));
+    if (want == Want::test && !test && read && task_ &&
+        task_->io_channels().find(read->object.key, read->attribute.key)) {
+      error(e.range,
+            fmt::format("expected a test: `{0} OF {1}` reads 1 (ON) or 0 (OFF), so compare it: `{0} OF {1} = "
+                        "ON`",
+                        read->attribute.spelling, read->object.spelling));
     } else if (want == Want::test && !test) {
       error(e.range, "expected a test (a comparison such as `x > 0`, joined by `AND`, `OR`, `NOT`)");
     } else if (want == Want::number && test) {

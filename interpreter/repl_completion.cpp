@@ -269,7 +269,8 @@ std::vector<std::string> devices_with(const SessionNames& names, std::string_vie
 
 // Digital I/O (language.md, *Digital I/O*): what `SET`, `WAIT FOR`, `SIMULATE INPUT` and a
 // channel's `OF` want next; none: no rule of theirs applies.
-std::optional<std::vector<std::string>> wanted_io(const std::vector<std::string>& words, std::string_view word,
+std::optional<std::vector<std::string>> wanted_io(const std::vector<std::string>& words,
+                                                  std::string_view word,
                                                   const std::vector<std::string>& ahead,
                                                   const SessionNames& names) {
   if (ahead.size() >= 2 && ahead[0] == "of") {  // before `OF device`: its channels
@@ -288,11 +289,13 @@ std::optional<std::vector<std::string>> wanted_io(const std::vector<std::string>
     out.insert(out.end(), outputs.begin(), outputs.end());
     return out;
   }
-  if (first == "wait" && previous == "for" && words.size() == 2) return matching(word, channels(names, false));
+  if (first == "wait" && previous == "for" && words.size() == 2)
+    return matching(word, channels(names, false));
   if (first == "simulate" && previous == "input") return matching(word, channels(names, false));
   if ((first == "set" && previous == "to" && contains(words, "of") && words[1] != "speed" &&
        words[1] != "acceleration") ||
-      (first == "wait" && previous == "is") || (first == "simulate" && contains(words, "input") && previous == "as")) {
+      (first == "wait" && previous == "is") ||
+      (first == "simulate" && contains(words, "input") && previous == "as")) {
     return keywords_as_typed(word, {"ON", "OFF"});
   }
   if (first == "wait" && contains(words, "for") && words.size() == 5) {

@@ -79,7 +79,8 @@ void set_output(Devices& devices, const IoChannel& channel, bool on) {
 bool read_level(Devices& devices, const IoChannel& channel) {
   ActuatorReply reply =
       send_command(devices, ActuatorRequest::read_level(channel.address, channel.bit), identity(channel));
-  if (reply.code == device_success && reply.level != 0 && reply.level != 1) reply.code = device_code::bad_argument;
+  if (reply.code == device_success && reply.level != 0 && reply.level != 1)
+    reply.code = device_code::bad_argument;
   check_actuator_reply(reply, identity(channel), ActuatorCommand::read_level);
   return reply.level == 1;
 }

@@ -202,13 +202,13 @@ ActuatorReply SimulatedCell::io_command(const ActuatorRequest& request) {
   const auto channel = std::find_if(io_.begin(), io_.end(), [&](const SimIo& io) {
     return io.definition.address == request.address && io.definition.bit == request.channel;
   });
-  const bool any_at_address = std::any_of(io_.begin(), io_.end(), [&](const SimIo& io) {
-    return io.definition.address == request.address;
-  });
+  const bool any_at_address = std::any_of(
+      io_.begin(), io_.end(), [&](const SimIo& io) { return io.definition.address == request.address; });
   if (!any_at_address) return {device_code::no_such_device, {}};
   if (channel == io_.end()) return {device_code::bad_argument, {}};
   const std::string device_key = name_key(channel->definition.device);
-  if (std::find(failed_io_devices_.begin(), failed_io_devices_.end(), device_key) != failed_io_devices_.end()) {
+  if (std::find(failed_io_devices_.begin(), failed_io_devices_.end(), device_key) !=
+      failed_io_devices_.end()) {
     return {device_code::sensor_failure, {}};
   }
   if (channel->pending && clock_.now_s() >= channel->pending_at_s) {
@@ -230,7 +230,8 @@ ActuatorReply SimulatedCell::io_command(const ActuatorRequest& request) {
 SimulatedCell::SimIo& SimulatedCell::io_named(std::string_view device, std::string_view channel) {
   const std::string device_key = name_key(device), channel_key = name_key(channel);
   for (SimIo& io : io_) {
-    if (name_key(io.definition.device) == device_key && name_key(io.definition.name) == channel_key) return io;
+    if (name_key(io.definition.device) == device_key && name_key(io.definition.name) == channel_key)
+      return io;
   }
   throw std::invalid_argument(
       fmt::format("simulated cell: no channel `{}` of I/O device `{}` is defined", channel, device));
@@ -240,8 +241,8 @@ void SimulatedCell::simulate_input(std::string_view device, std::string_view cha
                                    double after_s) {
   SimIo& io = io_named(device, channel);
   if (io.definition.is_output()) {
-    throw std::invalid_argument(fmt::format("simulated cell: `{}` is an output, not an input",
-                                            io.definition.description()));
+    throw std::invalid_argument(
+        fmt::format("simulated cell: `{}` is an output, not an input", io.definition.description()));
   }
   if (after_s > 0.0) {
     io.pending = true;

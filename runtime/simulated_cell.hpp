@@ -140,7 +140,7 @@ class SimulatedCell final : public Devices, public SimulationControl {
 
   ActuatorReply move_to(SimulatedActuator& actuator, const ActuatorRequest& request);
 
-  // A digital channel (docs/simulation.md, *Digital inputs*): an output remembers what was set,
+  // A digital channel (docs/simulation.md, *Digital inputs and outputs*): an output remembers what was set,
   // an input reads what SIMULATE INPUT said, from the time it said.
   struct SimIo {
     IoChannel definition;

@@ -121,7 +121,7 @@ struct SimulationCall {
   static SimulationCall simulate_contact(std::string_view sensor, std::string_view attribute,
                                          std::string_view state);
   // `SIMULATE INPUT channel OF device AS ON|OFF [AFTER t SECONDS]`: the input reads `on` from
-  // `after_s` simulated seconds from now (docs/simulation.md, *Digital inputs*).
+  // `after_s` simulated seconds from now (docs/simulation.md, *Digital inputs and outputs*).
   static SimulationCall simulate_input(std::string_view device, std::string_view channel, bool on,
                                        double after_s);
   // `WAIT n SECONDS`.

@@ -6,24 +6,17 @@
 #include <catch2/catch.hpp>
 
 #include "grammar/definition_parse.hpp"
+#include "test_support.hpp"
 
 namespace slp {
 namespace {
 
 enum class Format { sensor, actuator, installed_task, states, positions };
 
-// `line:col: message` per diagnostic, then `  note line:col: message` per note.
+// Every diagnostic with its notes (test_support.hpp), and whether a record came out all the same.
 template <class Record>
 std::string report(const DefinitionResult<Record>& result) {
-  std::string out;
-  for (const Diagnostic& d : result.diagnostics) {
-    out += std::to_string(d.range.begin.line) + ":" + std::to_string(d.range.begin.column) + ": " +
-           d.message + "\n";
-    for (const Diagnostic& n : d.notes) {
-      out += "  note " + std::to_string(n.range.begin.line) + ":" + std::to_string(n.range.begin.column) +
-             ": " + n.message + "\n";
-    }
-  }
+  std::string out = test::listing_with_notes(result.diagnostics);
   if (result.record) out += "(a record despite the errors)\n";
   return out;
 }
@@ -219,10 +212,8 @@ std::vector<Case> rejection_cases() {
        "1\n" + camera + "range btw: 1 to 2\n1\n" + puma,
        "8:7: sensor `camera` has no attribute `btw` (its attributes: btow)\n"},
       {"trailing garbage after the relationships", Format::installed_task, task_head + "(1 0 0 0)\n",
-       "12:1: expected a relationship block (`ACTUATOR SENSOR` or `world SENSOR`, then 16 numbers) or the "
-       "end "
-       "of the "
-       "file, found `(`\n"},
+       "12:1: expected a relationship block (`ACTUATOR SENSOR` or `world SENSOR`, then 16 numbers), an I/O "
+       "line or the end of the file, found `(`\n"},
 
       // state files
       {"a departure without parentheses", Format::states, "START 0 0 20 0 0 0\n" + unit + "\n" + unit + "\n",

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "grammar/definition_parse.hpp"
+#include "test_support.hpp"
 
 namespace slp {
 namespace {
@@ -15,18 +16,8 @@ const std::string cell_head =
     "gripper 85\n0.5 0\n0.1 0\n"
     "puma ircc 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n";
 
-// `line:col: message` per diagnostic, then `  note line:col: message` per note.
 std::string report(const DefinitionResult<InstalledTaskRecord>& result) {
-  std::string out;
-  for (const Diagnostic& d : result.diagnostics) {
-    out += std::to_string(d.range.begin.line) + ":" + std::to_string(d.range.begin.column) + ": " + d.message +
-           "\n";
-    for (const Diagnostic& n : d.notes) {
-      out += "  note " + std::to_string(n.range.begin.line) + ":" + std::to_string(n.range.begin.column) +
-             ": " + n.message + "\n";
-    }
-  }
-  return out;
+  return test::listing_with_notes(result.diagnostics);
 }
 
 DefinitionResult<InstalledTaskRecord> parse(const std::string& text) {
@@ -57,7 +48,8 @@ TEST_CASE("I/O lines give channels with their device, address and bit, in any ca
 
 TEST_CASE("I/O lines may stand between relationship blocks") {
   const auto result = parse(
-      "1\nircc\ndynamic\n90 20 1\nzerror\n(0,0,1), (0,0,0)\n(0,0,0.1,0,0,0)\n1\npuma 80\n0.2 0.01\n0.1 0.005\n"
+      "1\nircc\ndynamic\n90 20 1\nzerror\n(0,0,1), (0,0,0)\n(0,0,0.1,0,0,0)\n1\npuma 80\n0.2 0.01\n0.1 "
+      "0.005\n"
       "input present of partswitch at 86 bit 0\n"
       "puma ircc 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n");
   REQUIRE(report(result).empty());
@@ -73,17 +65,17 @@ TEST_CASE("An installed task without I/O lines has no channels") {
 
 TEST_CASE("Syntax errors of I/O lines are positioned and the parser goes on at the next line") {
   const auto result = parse(cell_head +
-                            "output valve gripper at 85 bit 0\n"   // 16: no `of`
-                            "input present of partswitch 86 bit 0\n"  // 17: no `at`
-                            "input present of partswitch at x bit 0\n"  // 18: no address
-                            "output valve of gripper at 85 0\n"  // 19: no `bit`
-                            "output valve of gripper at 85 bit -1\n"  // 20: a sign
+                            "output valve gripper at 85 bit 0\n"             // 16: no `of`
+                            "input present of partswitch 86 bit 0\n"         // 17: no `at`
+                            "input present of partswitch at x bit 0\n"       // 18: no address
+                            "output valve of gripper at 85 0\n"              // 19: no `bit`
+                            "output valve of gripper at 85 bit -1\n"         // 20: a sign
                             "output valve of gripper at 85 bit 0 extra\n");  // 21
   CHECK(report(result) ==
         "16:14: expected `of` and the device after output `valve`, found `gripper`\n"
         "17:29: expected `at` and the bus address of input `present` of `partswitch`, found `86`\n"
         "18:32: expected the bus address of input `present` of `partswitch` (a whole number), found `x`\n"
-        "19:30: expected `bit` and the bit of output `valve` of `gripper` on its slave, found `0`\n"
+        "19:31: expected `bit` and the bit of output `valve` of `gripper` on its slave, found `0`\n"
         "20:35: expected the bit of output `valve` of `gripper` on its slave (a whole number), found `-1`\n"
         "21:37: expected the end of the line, found `extra`\n");
   CHECK_FALSE(result.record);
@@ -91,13 +83,13 @@ TEST_CASE("Syntax errors of I/O lines are positioned and the parser goes on at t
 
 TEST_CASE("I/O lines: a sensor as device, twice a channel, twice a bit, out of range, a pose name") {
   const auto result = parse(cell_head +
-                            "input contact of ircc at 86 bit 0\n"     // 16
-                            "output valve of gripper at 85 bit 0\n"   // 17
-                            "output VALVE of gripper at 85 bit 1\n"   // 18
-                            "input present of partswitch at 85 bit 0\n"  // 19
-                            "input present2 of partswitch at 256 bit 0\n"  // 20
+                            "input contact of ircc at 86 bit 0\n"           // 16
+                            "output valve of gripper at 85 bit 0\n"         // 17
+                            "output VALVE of gripper at 85 bit 1\n"         // 18
+                            "input present of partswitch at 85 bit 0\n"     // 19
+                            "input present2 of partswitch at 256 bit 0\n"   // 20
                             "input present3 of partswitch at 86 bit 300\n"  // 21
-                            "output x of puma at 80 bit 0\n");  // 22
+                            "output x of puma at 80 bit 0\n");              // 22
   CHECK(report(result) ==
         "16:18: `ircc` is a sensor: the device of input `contact` of `ircc` is an I/O device or an actuator\n"
         "  note 2:1: the sensor is described here\n"
@@ -112,7 +104,8 @@ TEST_CASE("I/O lines: a sensor as device, twice a channel, twice a bit, out of r
 
 TEST_CASE("A relationship block whose actuator is called `output` is still a block") {
   const auto result = parse(
-      "1\nircc\ndynamic\n90 20 1\nzerror\n(0,0,1), (0,0,0)\n(0,0,0.1,0,0,0)\n1\noutput 80\n0.2 0.01\n0.1 0.005\n"
+      "1\nircc\ndynamic\n90 20 1\nzerror\n(0,0,1), (0,0,0)\n(0,0,0.1,0,0,0)\n1\noutput 80\n0.2 0.01\n0.1 "
+      "0.005\n"
       "output ircc\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
   REQUIRE(report(result).empty());
   CHECK(result.record->relationships.size() == 1);

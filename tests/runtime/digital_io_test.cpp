@@ -46,8 +46,9 @@ TEST_CASE("add_io_channel refuses a sensor as device, a pose name on an actuator
   CHECK_THROWS_WITH(task.add_io_channel(channel("hit", "camera", IoDirection::input, 90, 0)),
                     "the input `hit` of `camera` belongs to `camera`, which is a sensor: a channel's device "
                     "is an I/O device or an actuator");
-  CHECK_THROWS_WITH(task.add_io_channel(channel("Z", "puma", IoDirection::output, 80, 0)),
-                    "a channel of actuator `puma` may not be called `Z`: `Z OF puma` is a component of its pose");
+  CHECK_THROWS_WITH(
+      task.add_io_channel(channel("Z", "puma", IoDirection::output, 80, 0)),
+      "a channel of actuator `puma` may not be called `Z`: `Z OF puma` is a component of its pose");
   CHECK_THROWS_WITH(task.add_io_channel(channel("Present", "partswitch", IoDirection::input, 86, 7)),
                     "channel `Present` of `partswitch` is defined twice (first as the input `present` of "
                     "`partswitch`)");
@@ -84,9 +85,11 @@ TEST_CASE("The simulated cell's codes for commands 14 and 15") {
   const InstalledTask task = cell_with_io();
   SimulatedCell cell(task, test::layup_states());
   CHECK(cell.command(ActuatorRequest::read_level(87, 0)).code == device_code::no_such_device);
-  CHECK(cell.command(ActuatorRequest::read_level(80, 0)).code == device_code::no_such_device);  // puma: no I/O
+  CHECK(cell.command(ActuatorRequest::read_level(80, 0)).code ==
+        device_code::no_such_device);  // puma: no I/O
   CHECK(cell.command(ActuatorRequest::read_level(86, 5)).code == device_code::bad_argument);
-  CHECK(cell.command(ActuatorRequest::set_output(86, 0, true)).code == device_code::bad_argument);  // an input
+  CHECK(cell.command(ActuatorRequest::set_output(86, 0, true)).code ==
+        device_code::bad_argument);  // an input
   ActuatorRequest half = ActuatorRequest::set_output(82, 0, true);
   half.value = 0.5;
   CHECK(cell.command(half).code == device_code::bad_argument);
@@ -134,9 +137,10 @@ class OddSlave final : public Devices {
 TEST_CASE("A level other than 0 or 1 is a bad argument of the slave, and the request carries the bit") {
   OddSlave slave;
   const IoChannel present = channel("present", "partswitch", IoDirection::input, 86, 3);
-  CHECK_THROWS_WITH(read_level(slave, present),
-                    "I/O device `partswitch` (address 86) answered code 4 (bad argument) to command 15 (report "
-                    "a channel's level) instead of 99");
+  CHECK_THROWS_WITH(
+      read_level(slave, present),
+      "I/O device `partswitch` (address 86) answered code 4 (bad argument) to command 15 (report "
+      "a channel's level) instead of 99");
   CHECK(slave.last.address == 86);
   CHECK(slave.last.channel == 3);
   CHECK(slave.last.command == ActuatorCommand::read_level);
