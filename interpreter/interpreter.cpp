@@ -550,9 +550,11 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void run(const WaitForInputStatement& n, const Statement&) {
     const IoChannel& channel = io_channel(n.channel, n.device);
     const double limit = number(n.limit);
-    if (limit < 0)
+    if (limit < 0 || limit > io_wait_limit_seconds) {
       throw EvaluationError(n.limit.range,
-                            fmt::format("the time limit cannot be negative ({} seconds)", limit));
+                            fmt::format("the time limit of `WAIT FOR` is 0 to {} seconds, not {}",
+                                        io_wait_limit_seconds, limit));
+    }
     // The input is read at once and then every io_poll_seconds of simulated time, the last time at
     // the limit. A dry run walks a perfect cell: the input is there when it is waited for.
     SimulationControl* sim = simulation();

@@ -303,22 +303,27 @@ class Checker {
     return found;
   }
 
-  // A time of WAIT FOR's WITHIN or SIMULATE INPUT's AFTER: a number, not negative when constant.
-  void seconds(const Expression& e, std::string_view what) {
+  // SIMULATE INPUT's AFTER: a number, not negative when constant.
+  void delay(const Expression& e) {
     expression(e, Want::number);
     if (const auto value = constant_number(e); value && *value < 0) {
-      error(e.range, fmt::format("{} cannot be negative ({} seconds)", what, as_written(e, *value)));
+      error(e.range, fmt::format("the delay cannot be negative ({} seconds)", as_written(e, *value)));
     }
   }
 
   void check(const SetOutputStatement& n) { io_channel(n.channel, n.device, IoDirection::output, "SET"); }
   void check(const WaitForInputStatement& n) {
     io_channel(n.channel, n.device, IoDirection::input, "WAIT FOR");
-    seconds(n.limit, "the time limit");
+    expression(n.limit, Want::number);
+    if (const auto value = constant_number(n.limit);
+        value && (*value < 0 || *value > io_wait_limit_seconds)) {
+      error(n.limit.range, fmt::format("the time limit of `WAIT FOR` is 0 to {} seconds, not {}",
+                                       io_wait_limit_seconds, as_written(n.limit, *value)));
+    }
   }
   void check(const SimulateInputStatement& n) {
     io_channel(n.channel, n.device, IoDirection::input, "SIMULATE INPUT");
-    if (n.after) seconds(*n.after, "the delay");
+    if (n.after) delay(*n.after);
   }
   // SIMULATE FAILURE and RECOVERY take a sensor or an I/O device (its slave fails as a whole).
   void failing_device(const Name& name) {

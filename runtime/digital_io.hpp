@@ -58,6 +58,8 @@ class IoTimeoutError : public std::runtime_error {
 
 // The simulated seconds between two readings of an input while `WAIT FOR` waits (docs/language.md).
 inline constexpr double io_poll_seconds = 0.1;
+// The longest time limit of a `WAIT FOR`, an hour: 36000 reads at the most.
+inline constexpr double io_wait_limit_seconds = 3600;
 
 // Command 14 to the channel's slave, an output's new level. Throws DeviceError (an I/O device
 // fault) when the reply is not 99.
