@@ -235,6 +235,8 @@ bool ReplSession::run_command(std::string_view line) {
       return no_arguments() && show_sensors();
     case ReplCommandKind::actuators:
       return no_arguments() && show_actuators();
+    case ReplCommandKind::io:
+      return no_arguments() && show_io();
     case ReplCommandKind::pair:
       if (first.empty() || second.empty() || !more.empty()) {
         err_ << "error: `:pair` needs a state and a sensor: `:pair STATE SENSOR`\n";
@@ -434,6 +436,26 @@ bool ReplSession::show_actuators() {
         fmt::format("  {:<{}}  {}", a.name(), width, pose ? readable_pose(*pose) : "not known yet");
     if (last) line += fmt::format(", at {}", last->name());
     out_ << line << '\n';
+  }
+  return true;
+}
+
+// The I/O lines of the installed task (docs/definitions.md, *Digital I/O*); nothing is read: a
+// level is read by a statement (`PRINT present OF partswitch`).
+bool ReplSession::show_io() {
+  const CellDefinitions& cell = interpreter_.cell();
+  if (!cell.task || cell.task->io_channels().empty()) {
+    out_ << "No inputs or outputs are defined (the installed task's I/O lines give them).\n";
+    return true;
+  }
+  out_ << "Inputs and outputs: channel OF device, wired to\n";
+  std::size_t width = 0;
+  for (const IoChannel& c : cell.task->io_channels().all()) {
+    width = std::max(width, c.name.size() + c.device.size() + 4);
+  }
+  for (const IoChannel& c : cell.task->io_channels().all()) {
+    out_ << fmt::format("  {:<6}  {:<{}}  address {}, bit {}\n", c.is_output() ? "output" : "input",
+                        c.name + " OF " + c.device, width, c.address, c.bit);
   }
   return true;
 }

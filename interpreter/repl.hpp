@@ -84,6 +84,7 @@ class ReplSession {
   bool show_states();
   bool show_sensors();
   bool show_actuators();
+  bool show_io();
   bool show_pair(std::string_view state, std::string_view sensor);
   bool reset();
   bool define(std::string_view arguments);

@@ -6,7 +6,7 @@ namespace slp {
 
 namespace {
 
-constexpr std::array<ReplCommand, 12> commands = {{
+constexpr std::array<ReplCommand, 13> commands = {{
     {ReplCommandKind::help, ":help", "", "this list"},
     {ReplCommandKind::load, ":load", "FILE", "run a program file in this session"},
     {ReplCommandKind::run, ":run", "N",
@@ -17,6 +17,7 @@ constexpr std::array<ReplCommand, 12> commands = {{
     {ReplCommandKind::states, ":states", "", "the states and their current estimates"},
     {ReplCommandKind::sensors, ":sensors", "", "the sensors and their attributes"},
     {ReplCommandKind::actuators, ":actuators", "", "the actuators and where they are"},
+    {ReplCommandKind::io, ":io", "", "the digital inputs and outputs and where they are wired"},
     {ReplCommandKind::pair, ":pair", "STATE SENSOR",
      "the Kalman pair of a state and a sensor: K, P, u, v, r\u0302"},
     {ReplCommandKind::reset, ":reset", "",

@@ -17,6 +17,7 @@ enum class ReplCommandKind {
   states,
   sensors,
   actuators,
+  io,
   pair,
   reset,
   define,
