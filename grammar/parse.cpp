@@ -599,6 +599,22 @@ struct build_search {
   }
 };
 
+// Digital I/O (language.md, *Digital I/O*): the channel and device names, the level, then the
+// statement's time (WAIT FOR's limit, SIMULATE INPUT's delay), if it has one.
+template <typename Kind>
+struct build_channel {
+  using Node = Kind;
+  static void build(Pieces& p, Node& s) {
+    s.channel = p.name();
+    s.device = p.name();
+    s.on = !p.has(ProgramBuilder::level_off);
+    if constexpr (std::is_same_v<Kind, WaitForInputStatement>) s.limit = p.expression();
+    if constexpr (std::is_same_v<Kind, SimulateInputStatement>) {
+      if (p.has(ProgramBuilder::after)) s.after = p.boxed_expression();
+    }
+  }
+};
+
 struct build_system_noise {
   using Node = SimulateSystemNoiseStatement;
   static void build(Pieces& p, Node& s) {
@@ -626,7 +642,12 @@ template <> struct action<r::let_statement> : statement_action<build_let> {};
 template <> struct action<r::print_statement> : statement_action<build_print> {};
 template <> struct action<r::perform_statement> : statement_action<build_perform> {};
 template <> struct action<r::abort_statement> : statement_action<build_abort> {};
-template <> struct action<r::wait_statement> : statement_action<build_wait> {};
+template <> struct action<r::wait_time> : statement_action<build_wait> {};
+template <> struct action<r::set_output> : statement_action<build_channel<SetOutputStatement>> {};
+template <> struct action<r::wait_for_input> : statement_action<build_channel<WaitForInputStatement>> {};
+template <> struct action<r::simulate_input> : statement_action<build_channel<SimulateInputStatement>> {};
+template <> struct action<r::level_off> : flag_action<ProgramBuilder::level_off> {};
+template <> struct action<r::simulate_after> : flag_action<ProgramBuilder::after> {};
 template <> struct action<r::simulate_measurement> : statement_action<build_name_and_vector<SimulateMeasurementNoiseStatement, &SimulateMeasurementNoiseStatement::sensor, &SimulateMeasurementNoiseStatement::variance>> {};
 template <> struct action<r::simulate_system> : statement_action<build_system_noise> {};
 template <> struct action<r::simulate_actuator> : statement_action<build_name_and_vector<SimulateActuatorNoiseStatement, &SimulateActuatorNoiseStatement::actuator, &SimulateActuatorNoiseStatement::variance>> {};
@@ -671,6 +692,7 @@ template <> struct action<r::fault_device> : fault_kind_action<FaultKind::device
 template <> struct action<r::fault_guard> : fault_kind_action<FaultKind::guard> {};
 template <> struct action<r::fault_safety> : fault_kind_action<FaultKind::safety> {};
 template <> struct action<r::fault_search> : fault_kind_action<FaultKind::search> {};
+template <> struct action<r::fault_timeout> : fault_kind_action<FaultKind::timeout> {};
 template <> struct action<r::fault_any> : fault_kind_action<FaultKind::any> {};
 // clang-format on
 
