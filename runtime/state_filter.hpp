@@ -15,12 +15,10 @@
 //    update), so the gain falls reading by reading; the move asked for is the gain times the
 //    reading's correction, which takes the arm to the posterior mean;
 //  - end_cycle: the noises U and v are re-estimated by maximum likelihood (noise_likelihood.hpp),
-//    then the level and drift from every held cycle's mean reading by the local linear trend's
-//    Kalman filter (level + drift, the drift wandering by q), averaged over a grid of the drift's
-//    hyperparameters by their likelihoods (NoiseLikelihood::predict_trend), rerun from the cycles
-//    so that new noise estimates re-weight the whole history; the level's offset from the taught
-//    value is tested (a time-uniform boundary); the state's estimate moves to the next cycle's
-//    prediction.
+//    then the level and drift from every held cycle's mean reading, each weighted by
+//    1 / (U + v/N) (the posterior of the two-state Kalman filter with q = 0, recomputed so that new
+//    noise estimates re-weight the whole history), with the drift's prior variance itself
+//    estimated by maximum likelihood; the state's estimate moves to the next cycle's prediction.
 // A channel a cycle does not read is left as it is: its uncertainty stays bounded.
 // Allocation-free after construction.
 
