@@ -1,7 +1,6 @@
 #include "runtime/noise_likelihood.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -367,112 +366,6 @@ double NoiseLikelihood::level_prior_variance(const ChannelNoise& noise, double d
   const double squared = level * level;
   if (squared <= sequential_threshold(level_test_growth, held_) * variance) return 0.0;
   return std::max(squared - variance, 0.0);
-}
-
-}  // namespace slp
-
-namespace slp {
-namespace {
-
-// The local linear trend's grid (NoiseLikelihood::predict_trend): the drift's prior variance at
-// cycle 1 and its wander per cycle, each in ratios to the readings' noise, and the prior weight of
-// the model with no drift at all.
-constexpr std::array<double, NoiseLikelihood::trend_drift_ratios> drift_ratios{0.0,  1e-4, 1e-3,
-                                                                               1e-2, 1e-1, 1.0};
-constexpr std::array<double, NoiseLikelihood::trend_wander_ratios> wander_ratios{0.0, 1e-6, 1e-5, 1e-4, 1e-3};
-
-// One Kalman filter of the local linear trend: the state (level, drift) and its covariance.
-struct TrendFilter {
-  double level = 0.0, drift = 0.0;
-  double P00 = 0.0, P01 = 0.0, P11 = 0.0;
-  double log_likelihood = 0.0;
-
-  // `steps` cycles on without a reading: m ← m + b, b ← b + η (closed form of the steps).
-  void advance(double steps, double q) {
-    if (steps <= 0.0) return;
-    const double d = steps;
-    level += d * drift;
-    P00 += 2.0 * d * P01 + d * d * P11 + q * ((d - 2.0) * (d - 1.0) * d / 3.0 + d * (d - 1.0) / 2.0);
-    P01 += d * P11 + q * d * (d - 1.0) / 2.0;
-    P11 += d * q;
-  }
-  // A cycle's mean reading y of variance r.
-  void observe(double y, double r) {
-    const double S = P00 + r;
-    const double innovation = y - level;
-    log_likelihood -= 0.5 * (std::log(S) + innovation * innovation / S);
-    const double K0 = P00 / S, K1 = P01 / S;
-    level += K0 * innovation;
-    drift += K1 * innovation;
-    P11 -= K1 * P01;
-    P00 -= K0 * P00;
-    P01 -= K0 * P01;
-  }
-};
-
-}  // namespace
-
-NoiseLikelihood::Prediction NoiseLikelihood::predict_trend(double next, const ChannelNoise& noise,
-                                                           double level_prior) const {
-  constexpr int models = trend_drift_ratios * trend_wander_ratios;
-  std::array<TrendFilter, models> filters{};
-  std::array<double, models> wander{};
-  const double U = std::max(noise.part_scatter, 0.0);
-  const auto cycle_noise = [&](const CycleSummary& c) {
-    return std::max(U + reading_noise(c, std::max(noise.reading, 0.0)) / c.readings, variance_floor);
-  };
-  double scale = 0.0;
-  for (int i = 0; i < held_; ++i) scale += cycle_noise(held(i));
-  scale = held_ > 0 ? scale / held_ : std::max(U + noise.reading, variance_floor);
-  for (int b = 0; b < trend_drift_ratios; ++b) {
-    for (int w = 0; w < trend_wander_ratios; ++w) {
-      TrendFilter& f = filters[static_cast<std::size_t>(b * trend_wander_ratios + w)];
-      f.P00 = std::max(level_prior, 0.0);
-      f.P11 = drift_ratios[static_cast<std::size_t>(b)] * scale;
-      wander[static_cast<std::size_t>(b * trend_wander_ratios + w)] =
-          wander_ratios[static_cast<std::size_t>(w)] * scale;
-    }
-  }
-  for (int m = 0; m < models; ++m) {
-    TrendFilter& f = filters[static_cast<std::size_t>(m)];
-    const double q = wander[static_cast<std::size_t>(m)];
-    double at = 1.0;  // the level prior is at cycle 1
-    for (int i = 0; i < held_; ++i) {
-      const CycleSummary& c = held(i);
-      f.advance(c.cycle - at, q);
-      at = c.cycle;
-      f.observe(c.location, cycle_noise(c));
-    }
-    f.advance(next - at, q);
-  }
-  // The average over the models, each weighted by its prior times its likelihood.
-  const double alpha = std::exp(-4.5);
-  double best = -std::numeric_limits<double>::infinity();
-  std::array<double, models> weight{};
-  for (int m = 0; m < models; ++m) {
-    const double prior = m == 0 ? 1.0 - alpha : alpha / (models - 1);
-    weight[static_cast<std::size_t>(m)] =
-        std::log(prior) + filters[static_cast<std::size_t>(m)].log_likelihood;
-    best = std::max(best, weight[static_cast<std::size_t>(m)]);
-  }
-  double total = 0.0;
-  for (double& w : weight) total += (w = std::exp(w - best));
-  Prediction p;
-  for (int m = 0; m < models; ++m) {
-    const TrendFilter& f = filters[static_cast<std::size_t>(m)];
-    const double w = weight[static_cast<std::size_t>(m)] / total;
-    p.level += w * f.level;
-    p.drift += w * f.drift;
-  }
-  for (int m = 0; m < models; ++m) {
-    const TrendFilter& f = filters[static_cast<std::size_t>(m)];
-    const double w = weight[static_cast<std::size_t>(m)] / total;
-    const double dl = f.level - p.level, db = f.drift - p.drift;
-    p.variance += w * (f.P00 + dl * dl);
-    p.covariance += w * (f.P01 + dl * db);
-    p.drift_variance += w * (f.P11 + db * db);
-  }
-  return p;
 }
 
 }  // namespace slp

@@ -63,23 +63,6 @@ class NoiseLikelihood {
     double covariance = 0.0;  // of the level and the drift
   };
   Prediction predict(double next, const ChannelNoise& noise, double level_prior, double drift_prior) const;
-  // The level of the next cycle under the local linear trend (Harvey 1989, §2.3.2; Durbin and
-  // Koopman 2012, §3.2.1): the level m_{k+1} = m_k + b_k, the drift b_{k+1} = b_k + η_k with η of
-  // variance q, each cycle's mean reading m_k plus noise of variance U + v/N_k; the level at cycle
-  // 1 N(0, level_prior), the drift there N(0, σ_b²). The drift's two hyperparameters are not
-  // known: a Kalman filter runs over the held cycles for each of a grid of (σ_b², q) in ratios to
-  // the readings' noise (Harvey's signal-to-noise ratios), and the prediction is their average
-  // weighted by each model's likelihood times its prior (Bayesian model averaging over the
-  // hyperparameters; the multiple-model filter of Magill 1965): the model with no drift
-  // (σ_b² = q = 0) has the prior 1 − α, the others share α = e^−4.5, the level of the
-  // single test of the time-uniform boundaries below (2 ln(1/α) = 9). So a drift is followed
-  // as soon as the likelihood prefers it, in proportion to how much, without a test's delay,
-  // and under pure noise the no-drift model keeps nearly all the weight. Allocation-free.
-  Prediction predict_trend(double next, const ChannelNoise& noise, double level_prior) const;
-  // The grid: σ_b² / r and q / r, r the held cycles' mean noise U + v/N.
-  static constexpr int trend_drift_ratios = 6;
-  static constexpr int trend_wander_ratios = 5;
-
   // The drift's prior variance by maximum likelihood (type II) from the held cycles: the diffuse
   // fit's b̂ is N(0, σ_b² + Var b̂) under the prior, so σ_b² = max(b̂² − Var b̂, 0). Zero below three
   // cycles.

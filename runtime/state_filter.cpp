@@ -108,11 +108,8 @@ double StateFilter::end_cycle(int channel) {
                                                  s.noise, s.level_prior.value_or(diffuse_level_variance));
   const double level_prior =
       s.level_prior ? *s.level_prior : c.likelihood.level_prior_variance(s.noise, drift_prior);
-  const double next_cycle = static_cast<double>(s.cycles + 1);
   const NoiseLikelihood::Prediction next =
-      settings_.local_linear_trend && !s.drift_prior
-          ? c.likelihood.predict_trend(next_cycle, s.noise, level_prior)
-          : c.likelihood.predict(next_cycle, s.noise, level_prior, drift_prior);
+      c.likelihood.predict(static_cast<double>(s.cycles + 1), s.noise, level_prior, drift_prior);
   s.covariance << next.variance, next.covariance, next.covariance, next.drift_variance;
   s.drift = next.drift;
   const double moved = next.level - s.origin;  // to the next cycle's prediction m⁺ + b⁺

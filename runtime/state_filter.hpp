@@ -38,10 +38,6 @@ inline constexpr double diffuse_level_variance = 1e6;
 struct StateFilterSettings {
   bool learn_level = true;     // the default feedback; false: `--feedback off` (the estimate stays)
   bool estimate_noise = true;  // adaptive; false: oracle (the truth is given at each cycle)
-  // The level's prediction when the drift is not given: the local linear trend averaged over its
-  // hyperparameters (NoiseLikelihood::predict_trend); false: the straight line with the tested
-  // drift prior (NoiseLikelihood::drift_prior_variance), the filter before the trend.
-  bool local_linear_trend = true;
 };
 
 // What one channel holds between cycles.

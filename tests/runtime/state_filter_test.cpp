@@ -210,54 +210,6 @@ TEST_CASE("no drift is taken up from pure noise, a drift of three standard devia
         Approx(0.1).margin(0.03));
 }
 
-TEST_CASE("the local linear trend: pure noise keeps the level, a drift is followed before its test",
-          "[state_filter]") {
-  // 100 seeds of 50 noisy cycles of a fixed level (two readings of variance 2 a cycle): the trend's
-  // prediction stays with the constant level's (the no-drift model keeps nearly all the weight).
-  double squared_difference = 0.0;
-  int predictions = 0;
-  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
-    NoiseLikelihood likelihood({0.0, 2.0});
-    Random random(seed);
-    for (int k = 1; k <= 50; ++k) {
-      const double a = random.normal(0.0, 2.0), b = random.normal(0.0, 2.0);
-      const double mean = (a + b) / 2.0;
-      likelihood.add({2, 3.0 + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
-      const double trend = likelihood.predict_trend(k + 1.0, {0.0, 2.0}, diffuse_level_variance).level;
-      const double flat = likelihood.predict(k + 1.0, {0.0, 2.0}, diffuse_level_variance, 0.0).level;
-      squared_difference += (trend - flat) * (trend - flat) * k;  // in units of the level's variance 1/k
-      ++predictions;
-    }
-  }
-  CHECK(squared_difference / predictions < 0.05);
-  // 0.1 a cycle under the same noise: after 25 cycles the drift's test (9 + 3 ln 25 = 18.7 against
-  // z² ≈ 13) has not yet found it; the trend follows it already.
-  NoiseLikelihood likelihood({0.0, 2.0});
-  Random random(1);
-  for (int k = 1; k <= 25; ++k) {
-    const double a = random.normal(0.0, 2.0), b = random.normal(0.0, 2.0);
-    const double mean = (a + b) / 2.0;
-    likelihood.add({2, 0.1 * k + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
-  }
-  CHECK(likelihood.drift_prior_variance({0.0, 2.0}, diffuse_level_variance) == 0.0);
-  const NoiseLikelihood::Prediction next = likelihood.predict_trend(26.0, {0.0, 2.0}, diffuse_level_variance);
-  CHECK(next.drift == Approx(0.1).margin(0.04));
-  CHECK(next.level == Approx(2.6).margin(0.5));
-}
-
-TEST_CASE("the local linear trend's filter with the drift given is the straight line's fit",
-          "[state_filter]") {
-  // With one model (no wander) the Kalman filter of the trend is the least-squares line with the
-  // same priors; here: the grid's no-drift model against predict with no drift.
-  NoiseLikelihood likelihood({0.5, 1.0});
-  const double locations[] = {1.0, 1.2, 0.9, 1.1};
-  for (int k = 0; k < 4; ++k) likelihood.add({2, locations[k], 0.5, double(k + 1)});
-  const NoiseLikelihood::Prediction flat = likelihood.predict(5.0, {0.5, 1.0}, 0.3, 0.0);
-  const NoiseLikelihood::Prediction trend = likelihood.predict_trend(5.0, {0.5, 1.0}, 0.3);
-  CHECK(trend.level == Approx(flat.level).epsilon(0.02));
-  CHECK(trend.variance == Approx(flat.variance).epsilon(0.05));
-}
-
 TEST_CASE("the level is the weighted least-squares line: without a drift the mean of the findings",
           "[state_filter]") {
   NoiseLikelihood likelihood({0.5, 1.0});
