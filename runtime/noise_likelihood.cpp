@@ -31,6 +31,18 @@ constexpr double drift_test_growth = 3.0;
 double sequential_threshold(double growth, int held) {
   return single_test + growth * std::log(static_cast<double>(std::max(held, 1)));
 }
+// The tests' statistic b̂² / Var b̂ (or m̂² / Var m̂) has Var from the estimated noises, not the true
+// ones: it is Student's t² with the noises' degrees of freedom d, not χ²₁, and early, with few
+// cycles (and the definitions' noises still in the estimates), a t² far out in its tail is taken
+// for an offset in pure noise. So the statistic is first turned into the z² with the same tail
+// probability, by the normal approximation of Student's t of Wallace (1959, "Bounds on normal
+// approximations to Student's and the chi-square distributions"): z = (8d + 1) / (8d + 3) ·
+// √(d ln(1 + t²/d)).
+double normal_equivalent(double t_squared, double freedom) {
+  const double d = std::max(freedom, 1.0);
+  const double factor = (8.0 * d + 1.0) / (8.0 * d + 3.0);
+  return factor * factor * d * std::log1p(t_squared / d);
+}
 // A rise of the reading noise (add): the likelihood-ratio statistic's threshold (χ²₁ above 25 has
 // probability 6e-7; eight windows a cycle, one false change in about 200,000 cycles) and how many
 // of the latest cycles are tested.
@@ -351,7 +363,9 @@ double NoiseLikelihood::drift_prior_variance(const ChannelNoise& noise, double l
   const Prediction diffuse =
       predict(held(held_ - 1).cycle + 1.0, noise, level_prior, std::numeric_limits<double>::infinity());
   const double squared = diffuse.drift * diffuse.drift;
-  if (squared <= sequential_threshold(drift_test_growth, held_) * diffuse.drift_variance) return 0.0;
+  const double t_squared = diffuse.drift_variance > 0.0 ? squared / diffuse.drift_variance : 0.0;
+  if (normal_equivalent(t_squared, noise_freedom(noise, 2)) <= sequential_threshold(drift_test_growth, held_))
+    return 0.0;
   return std::max(squared - diffuse.drift_variance, 0.0);
 }
 
@@ -364,8 +378,31 @@ double NoiseLikelihood::level_prior_variance(const ChannelNoise& noise, double d
   const double level = fit.level + fit.drift * tau;
   const double variance = fit.variance + 2.0 * tau * fit.covariance + tau * tau * fit.drift_variance;
   const double squared = level * level;
-  if (squared <= sequential_threshold(level_test_growth, held_) * variance) return 0.0;
+  const double t_squared = variance > 0.0 ? squared / variance : 0.0;
+  if (normal_equivalent(t_squared, noise_freedom(noise, drift_prior > 0.0 ? 2 : 1)) <=
+      sequential_threshold(level_test_growth, held_))
+    return 0.0;
   return std::max(squared - variance, 0.0);
+}
+
+}  // namespace slp
+
+namespace slp {
+
+double NoiseLikelihood::noise_freedom(const ChannelNoise& noise, int fitted) const {
+  // Satterthwaite's degrees of freedom of the cycle means' variance U + v/N̄ in the balanced
+  // one-way model: estimated from the cycles' means about the line (n − fitted) where U dominates,
+  // from every reading's squares too (Σ(N_k − 1) more) where v/N̄ does (where Û is 0 the estimate
+  // pools them); in between in proportion to v/N̄'s share.
+  gather();
+  double cycles = 0.0, readings = 0.0;
+  for (const Unit& u : units_) cycles += u.m.n, readings += u.m.n * u.readings;
+  if (cycles <= 0.0) return 1.0;
+  const double per_cycle = readings / cycles;
+  const double U = std::max(noise.part_scatter, 0.0);
+  const double v = std::max(noise.reading, 0.0) / per_cycle;
+  const double share = U + v > 0.0 ? v / (U + v) : 1.0;
+  return std::max(cycles - fitted, 0.0) + share * (readings - cycles);
 }
 
 }  // namespace slp

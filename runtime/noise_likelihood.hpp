@@ -72,6 +72,11 @@ class NoiseLikelihood {
   // cycle 1, is more than three of its standard deviations from 0, else 0 (the taught value holds).
   double level_prior_variance(const ChannelNoise& noise, double drift_prior) const;
 
+  // The degrees of freedom of the noises' estimate of a cycle mean's variance U + v/N, with
+  // `fitted` parameters of the line (1: a level, 2: a level and a drift): for the tests of
+  // drift_prior_variance and level_prior_variance, whose statistic is Student's t² with them.
+  double noise_freedom(const ChannelNoise& noise, int fitted) const;
+
   // The EM and the fit run on the held cycles' moments grouped by their number of readings (and
   // side of the change), so that their cost does not grow with the window; `false` runs them on
   // the cycles one by one instead (the same numbers, to rounding: for the tests).

@@ -210,6 +210,43 @@ TEST_CASE("no drift is taken up from pure noise, a drift of three standard devia
         Approx(0.1).margin(0.03));
 }
 
+TEST_CASE("the tests' statistic is Student's t: no offset is taken from the first cycles' low noise estimate",
+          "[state_filter]") {
+  // Pure noise of variance 2 a reading, two readings a cycle, with the definitions' v = 1 (half the
+  // truth) as the prior: in the first cycles the estimated v is low, and z² computed with it as if
+  // it were the truth crosses the level's boundary 9 + ln n within the first ten cycles in 39 of
+  // these 200 seeds (the constant-noise study's seeds 59 and 179 were such: an offset taken at
+  // cycle 2 to 5 and given back later). With the statistic turned into the z² of the same tail
+  // probability under Student's t with the noises' degrees of freedom, in 3.
+  int offsets = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    NoiseLikelihood likelihood({0.0, 1.0});
+    Random random(seed);
+    bool found = false;
+    for (int k = 1; k <= 10 && !found; ++k) {
+      const double a = random.normal(0.0, 2.0), b = random.normal(0.0, 2.0);
+      const double mean = (a + b) / 2.0;
+      likelihood.add({2, mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
+      const ChannelNoise& noise = likelihood.update();
+      found = likelihood.level_prior_variance(noise, 0.0) > 0.0;
+    }
+    if (found) ++offsets;
+  }
+  CHECK(offsets <= 5);
+}
+
+TEST_CASE("the noises' degrees of freedom: every reading where v dominates, the cycles where U does",
+          "[state_filter]") {
+  NoiseLikelihood likelihood({0.0, 1.0});
+  for (int k = 1; k <= 10; ++k) likelihood.add({3, 0.1 * (k % 3), 0.5, double(k)});
+  // 10 cycles of 3 readings: the cycle means about a level (9) and the squares within (20).
+  CHECK(likelihood.noise_freedom({0.0, 1.0}, 1) == Approx(29.0));
+  CHECK(likelihood.noise_freedom({1e9, 1.0}, 1) == Approx(9.0).margin(1e-6));
+  CHECK(likelihood.noise_freedom({1e9, 1.0}, 2) == Approx(8.0).margin(1e-6));
+  // U = v/N: half of the squares within count.
+  CHECK(likelihood.noise_freedom({1.0 / 3.0, 1.0}, 1) == Approx(19.0));
+}
+
 TEST_CASE("the level is the weighted least-squares line: without a drift the mean of the findings",
           "[state_filter]") {
   NoiseLikelihood likelihood({0.5, 1.0});
