@@ -341,15 +341,16 @@ TEST_CASE("an indexed move goes to the working copy and steps it on after the mo
 
 TEST_CASE("feedback at an indexed state acts on the working copy", "[engine][indexing]") {
   MotionCell cell;
-  // An offset of 4 mm, well outside P's part scatter (u = 1 mm²): taken up at the first finding.
+  // An offset of 4 mm against P's part scatter u = 1 mm²: taken up within three findings (while
+  // the definitions' noises count as a cycle of evidence, two findings of 4 mm may still be the
+  // part's scatter: docs/model.md, "The tests' statistic is Student's t").
   cell.see_edge_at(104);
   State& P = cell.state("P");
   const ServoCondition edge{&cell.cam(), 0, 128};
-  cell.engine.move_to(cell.arm(), P, std::span(&edge, 1), &cell.state("PITCH"));
-  CHECK(P.estimate().vector()[0] == 100);  // untouched
-  CHECK(P.current().vector()[0] > 103.5);
-  CHECK(P.current().vector()[0] <= 104.0 + 1e-9);
-  CHECK(P.current().vector()[1] == 25);  // and stepped on
+  for (int n = 0; n < 3; ++n) cell.engine.move_to(cell.arm(), P, std::span(&edge, 1), &cell.state("PITCH"));
+  CHECK(P.estimate().vector()[0] == 100);                        // untouched
+  CHECK(P.current().vector()[0] == Approx(104.0).margin(0.05));  // the mean of three rounded findings
+  CHECK(P.current().vector()[1] == 75);                          // and stepped on each time
 }
 
 TEST_CASE("a straight move runs in equal segments, servoing at every node", "[engine][straight]") {
