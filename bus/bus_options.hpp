@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace slp {
 
@@ -18,6 +19,18 @@ struct TimeLimits {
   double lost_s = 0.2;
   // A streamed sensor's latest sample older than this is refused (devices.md, "Streamed sensors").
   double max_age_s = 0.1;
+  // A motion's limit grows with its distance (devices.md, "Time limits"): motion_s + distance /
+  // (speed_floor × the actuator's set speed / 100), the distance the larger of the translation in
+  // mm and the rotation in degrees. 0: no floor, every motion's limit is motion_s.
+  double speed_floor = 0.0;
+  // A streamed sensor's own maximum age (a devices file's `MAXIMUM AGE OF sensor S`), by its name
+  // and where it was set ("file:line:col"); found in the installed task when a run starts.
+  struct SensorAge {
+    std::string sensor;
+    double seconds = 0.0;
+    std::string where;
+  };
+  std::vector<SensorAge> sensor_max_ages;
 };
 
 struct BusOptions {

@@ -80,6 +80,17 @@ SensorReply reply_from(const Sample& sample) {
   return reply;
 }
 
+// How far a motion goes, for its time limit: the larger of its translation (mm) and its largest
+// rotation (degrees, the short way round).
+double distance_of(const Vector6& d) {
+  double rotation = 0.0;
+  for (int i = 3; i < 6; ++i) {
+    const double turn = std::remainder(d[i], 360.0);
+    rotation = std::max(rotation, std::abs(turn));
+  }
+  return std::max(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), rotation);
+}
+
 }  // namespace
 
 struct DdsCell::Impl {
@@ -227,6 +238,69 @@ struct DdsCell::Impl {
     return reply;
   }
 
+  // What a motion's time limit needs of an actuator (devices.md, "Time limits"): its last set
+  // speed, and where it was last told to be (or reported being).
+  struct Motion {
+    bool pose_known = false;
+    Vector6 pose = Vector6::Zero();
+    double speed_percent = 100.0;
+  };
+  Motion& motion_of(int address) { return motions[static_cast<std::size_t>(std::clamp(address, 0, 255))]; }
+
+  double motion_limit(const ActuatorRequest& request) {
+    const double floor = limits().speed_floor;
+    if (!(floor > 0.0)) return limits().motion_s;
+    const Motion& motion = motion_of(request.address);
+    double distance = 0.0;
+    if (request.command == ActuatorCommand::move_by) {
+      distance = distance_of(request.correction.vector());
+    } else if (motion.pose_known) {
+      distance = distance_of(request.pose.vector() - motion.pose);
+    }
+    if (!(motion.speed_percent > 0.0) || !std::isfinite(distance)) return limits().motion_s;
+    return std::min(limits().motion_s + distance / (floor * motion.speed_percent / 100.0), 86400.0);
+  }
+
+  // What an acknowledged command tells of the actuator's speed and pose.
+  void acknowledged(const ActuatorRequest& request, const ActuatorReply& reply) {
+    Motion& motion = motion_of(request.address);
+    switch (request.command) {
+      case ActuatorCommand::set_speed:
+        motion.speed_percent = request.value;
+        break;
+      case ActuatorCommand::report_pose:
+      case ActuatorCommand::define_state:
+        motion.pose = reply.pose.vector();
+        motion.pose_known = true;
+        break;
+      case ActuatorCommand::move_to_state:
+      case ActuatorCommand::move_to_state_joint:
+      case ActuatorCommand::move_to_state_line:
+        motion.pose = request.pose.vector();
+        motion.pose_known = true;
+        break;
+      default:  // a relative move's distance is its correction's: the pose held is not moved
+        break;
+    }
+  }
+
+  // A streamed sensor's maximum age: its own (set_max_age), or the limits'.
+  double max_age(int address, int activation) const {
+    for (std::size_t i = 0; i < age_count; ++i) {
+      if (ages[i].address == address && ages[i].activation == activation) return ages[i].seconds;
+    }
+    return limits().max_age_s;
+  }
+  struct Age {
+    int address = -1;
+    int activation = 0;
+    double seconds = 0.0;
+  };
+
+  std::array<Motion, 256> motions{};
+  std::array<Age, 32> ages{};
+  std::size_t age_count = 0;
+
   Participant participant;
   Channel<SensorRequestSample, SensorReplySample> sensors;
   Channel<CommandSample, AckSample> actuators;
@@ -257,7 +331,7 @@ SensorReply DdsCell::read(const SensorRequest& request) {
     // In doubles: a stamp from a slave is any 64-bit number, and a difference of two may overflow.
     const double age_s =
         (static_cast<double>(dds_time()) - static_cast<double>(streamed->sample.stamp)) * 1e-9;
-    if (!(age_s <= impl_->limits().max_age_s)) {
+    if (!(age_s <= impl_->max_age(request.address, request.activation))) {
       SensorReply reply;
       reply.terminator = device_code::stale_sample;
       return reply;
@@ -293,9 +367,9 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   copy_name(sample.state, sizeof sample.state, request.state);
   AckSample answer{};
   const TimeLimits& limits = impl_->limits();
-  if (const int fault =
-          impl_->round_trip(impl_->actuators, sample, request.address,
-                            is_motion(request.command) ? limits.motion_s : limits.command_s, answer);
+  if (const int fault = impl_->round_trip(
+          impl_->actuators, sample, request.address,
+          is_motion(request.command) ? impl_->motion_limit(request) : limits.command_s, answer);
       fault != device_success) {
     reply.code = fault;
     return reply;
@@ -307,8 +381,20 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   } else {
     reply.code = answer.code;
     reply.pose = Pose(six_from(answer.pose));
+    if (reply.code == device_success) impl_->acknowledged(request, reply);
   }
   return reply;
+}
+
+void DdsCell::set_max_age(int address, int activation, double seconds) {
+  for (std::size_t i = 0; i < impl_->age_count; ++i) {
+    if (impl_->ages[i].address == address && impl_->ages[i].activation == activation) {
+      impl_->ages[i].seconds = seconds;
+      return;
+    }
+  }
+  if (impl_->age_count < impl_->ages.size())
+    impl_->ages[impl_->age_count++] = Impl::Age{address, activation, seconds};
 }
 
 SimulationAnswer DdsCell::call(const SimulationCall& call) {

@@ -35,6 +35,9 @@ class DdsCell final : public Devices, public SimulationControl {
   // The slave builds its simulated cell afresh with this seed (call before anything else).
   void start(std::uint64_t seed);
 
+  // A streamed sensor's own maximum age, instead of the limits' max_age_s (at most 32 sensors).
+  void set_max_age(int address, int activation, double seconds);
+
   // Replies dropped so far: late, duplicate, or not this client's (devices.md, `seq` matching).
   std::uint64_t dropped_replies() const;
 

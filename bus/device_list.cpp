@@ -62,7 +62,27 @@ std::string this_slave() {
   return fmt::format("{} pid {}", host, static_cast<long>(getpid()));
 }
 
+namespace {
+
+DeviceEntry entry_of(const AnnouncementSample& s) {
+  DeviceEntry entry;
+  entry.kind = static_cast<DeviceEntry::Kind>(s.kind);
+  entry.address = s.address;
+  entry.activation = s.activation;
+  entry.name = text_of(s.name, sizeof s.name);
+  entry.slave = text_of(s.slave, sizeof s.slave);
+  return entry;
+}
+
+}  // namespace
+
 std::vector<DeviceEntry> announced_devices(const BusOptions& options, double seconds) {
+  return announced_devices(options, seconds, [](const std::vector<DeviceEntry>&) { return false; });
+}
+
+std::vector<DeviceEntry> announced_devices(
+    const BusOptions& options, double seconds,
+    const std::function<bool(const std::vector<DeviceEntry>&)>& enough) {
   Participant p(options);
   const dds_entity_t reader =
       p.reader(p.topic(&slp_msgs_msg_dds__DeviceAnnouncement__desc, wire::devices_topic));
@@ -71,8 +91,24 @@ std::vector<DeviceEntry> announced_devices(const BusOptions& options, double sec
   constexpr int batch = 16;
   AnnouncementSample buffer[batch]{};
   // Announcements arrive as slaves are discovered, which gives no sign of being complete: listen
-  // for the whole time.
-  while (Clock::now() < deadline) dds_sleepfor(DDS_MSECS(20));
+  // for the whole time, or until the devices heard so far (read, not taken) are enough.
+  std::vector<DeviceEntry> so_far;
+  while (Clock::now() < deadline) {
+    dds_sleepfor(DDS_MSECS(20));
+    for (;;) {
+      void* samples[batch];
+      dds_sample_info_t infos[batch];
+      for (int i = 0; i < batch; ++i) samples[i] = &buffer[i];
+      const dds_return_t n = dds_read_mask(reader, samples, infos, batch, batch, DDS_NOT_READ_SAMPLE_STATE);
+      if (n <= 0) break;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE && buffer[i].kind >= 1 &&
+            buffer[i].kind <= 3)
+          so_far.push_back(entry_of(buffer[i]));
+      }
+    }
+    if (enough(so_far)) break;
+  }
   // Every instance, as it stands at the end: alive ones only.
   for (;;) {
     void* samples[batch];
@@ -84,12 +120,7 @@ std::vector<DeviceEntry> announced_devices(const BusOptions& options, double sec
       if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
       const AnnouncementSample& s = buffer[i];
       if (s.kind < 1 || s.kind > 3) continue;  // not one this version knows
-      DeviceEntry entry;
-      entry.kind = static_cast<DeviceEntry::Kind>(s.kind);
-      entry.address = s.address;
-      entry.activation = s.activation;
-      entry.name = text_of(s.name, sizeof s.name);
-      entry.slave = text_of(s.slave, sizeof s.slave);
+      DeviceEntry entry = entry_of(s);
       heard[{s.kind == 3 ? 0 : 1, s.address, s.activation, entry.slave}] = std::move(entry);
     }
   }

@@ -3,6 +3,7 @@
 // devices on `rt/slp/devices` while it lives; `slp devices` listens for the announcements of a
 // domain and partition. Plain C++ like the rest of the bus library's headers.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,5 +43,10 @@ std::string this_slave();
 // whole time: discovery gives no sign that everyone has been heard), by kind, address and
 // activation. Throws std::runtime_error when DDS refuses.
 std::vector<DeviceEntry> announced_devices(const BusOptions& options, double seconds);
+// The same, listening only until `enough` is true of the devices heard so far (asked every 20 ms),
+// at most `seconds`.
+std::vector<DeviceEntry> announced_devices(
+    const BusOptions& options, double seconds,
+    const std::function<bool(const std::vector<DeviceEntry>&)>& enough);
 
 }  // namespace slp

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -47,6 +50,7 @@ struct Slave::Impl {
   Impl(const BusOptions& options, CellFactory make, SlaveBehaviour how)
       : participant(options), factory(std::move(make)), behaviour(std::move(how)) {
     fault_done.assign(behaviour.faults.size(), false);
+    fault_seen.assign(behaviour.faults.size(), 0);
     const auto now = Clock::now();
     for (const StreamedSensor& stream : behaviour.streams) {
       streams.push_back(Stream{
@@ -66,12 +70,15 @@ struct Slave::Impl {
         participant.topic(&slp_msgs_msg_dds__ActuatorCommand__desc, wire::actuator_command_topic));
     acks =
         participant.writer(participant.topic(&slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic));
-    simulation_requests = participant.reader(
-        participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic));
-    simulation_replies = participant.writer(
-        participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
+    if (behaviour.simulation) {
+      simulation_requests = participant.reader(
+          participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic));
+      simulation_replies = participant.writer(
+          participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
+    }
     waitset = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options));
     for (const dds_entity_t reader : {sensor_requests, commands, simulation_requests}) {
+      if (reader == 0) continue;
       const dds_entity_t condition =
           checked(dds_create_readcondition(reader, DDS_ANY_STATE), "make a read condition", options);
       checked(dds_waitset_attach(waitset.get(), condition, 0), "attach a read condition", options);
@@ -87,6 +94,7 @@ struct Slave::Impl {
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const SensorRequestSample& request = sensor_buffer[i];
+      const InjectedFault* fault = due_fault(true, request.address, request.activation, 0);
       const SensorReply reply = cell->read(SensorRequest{request.address, request.activation});
       SensorReplySample out{};
       out.address = request.address;
@@ -95,7 +103,6 @@ struct Slave::Impl {
       out.count = static_cast<std::uint32_t>(reply.count);
       for (std::size_t k = 0; k < max_sensor_attributes; ++k) out.values[k] = reply.values[k];
       out.terminator = reply.terminator;
-      const InjectedFault* fault = due_fault(true);
       if (fault != nullptr) {
         if (fault->kind == InjectedFault::Kind::delay) {
           delayed_readings.push_back({deadline_after(fault->seconds), out});
@@ -125,6 +132,7 @@ struct Slave::Impl {
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const CommandSample& command = command_buffer[i];
+      const InjectedFault* fault = due_fault(false, command.address, 0, command.code);
       AckSample out{};
       out.address = command.address;
       out.seq = command.seq;
@@ -148,7 +156,6 @@ struct Slave::Impl {
                          << std::flush;
         }
       }
-      const InjectedFault* fault = due_fault(false);
       if (fault != nullptr) {
         if (fault->kind == InjectedFault::Kind::delay) {
           delayed_acks.push_back({deadline_after(fault->seconds), out});
@@ -182,13 +189,18 @@ struct Slave::Impl {
       if (error != std::errc() || end != a.data() + a.size())
         throw std::invalid_argument(fmt::format("the seed `{}` is no whole number", a));
       cell = factory(seed);  // the old cell stays when the new one cannot be built
+      // A new run: the faults' moments are counted afresh.
+      std::fill(fault_seen.begin(), fault_seen.end(), 0);
+      cycle = 0;
       return;
     }
+    if (call.operation == SimulationOperation::program_cycle) cycle = static_cast<int>(call.values[0]);
     const SimulationAnswer answer = cell->call(call);
     for (std::size_t i = 0; i < simulation_answer_values; ++i) out.values[i] = answer.values[i];
   }
 
   int answer_simulation() {
+    if (simulation_requests == 0) return 0;
     void* samples[batch];
     dds_sample_info_t infos[batch];
     for (int i = 0; i < batch; ++i) samples[i] = &simulation_buffer[i];
@@ -215,16 +227,34 @@ struct Slave::Impl {
     return answered;
   }
 
-  // The fault to make on this reply (a reading's when `reading`), if one is due; marked done.
-  const InjectedFault* due_fault(bool reading) {
+  // The fault to make on the reply to this request (a reading of the sensor at `address` and
+  // `activation`, or command `code` to the actuator at `address`), if its moment has come; marked
+  // done. A fault that ends or stops the process does so here, before the request is answered.
+  const InjectedFault* due_fault(bool reading, int address, int activation, int code) {
+    const InjectedFault* due = nullptr;
     for (std::size_t i = 0; i < behaviour.faults.size(); ++i) {
       const InjectedFault& fault = behaviour.faults[i];
-      if (fault_done[i] || total < fault.after) continue;
-      if (!reading && fault.kind == InjectedFault::Kind::wrong_count) continue;
+      const FaultMoment& moment = fault.moment;
+      if (fault_done[i] || moment.sensor != reading || moment.address != address) continue;
+      if (reading ? moment.activation != activation : moment.command != 0 && moment.command != code) continue;
+      if (moment.cycle != 0 && moment.cycle != cycle) continue;
+      if (++fault_seen[i] != moment.nth || due != nullptr) continue;
       fault_done[i] = true;
-      return &fault;
+      due = &fault;
     }
-    return nullptr;
+    if (due != nullptr && due->kind == InjectedFault::Kind::exit) {
+      tell(fmt::format("slp slave: ending abruptly at {} (--exit-at)\n", due->what));
+      std::_Exit(137);
+    }
+    if (due != nullptr && due->kind == InjectedFault::Kind::freeze) {
+      tell(fmt::format("slp slave: stopping itself at {} (--freeze-at)\n", due->what));
+      std::raise(SIGSTOP);
+      return nullptr;  // continued: the request is answered as usual
+    }
+    return due;
+  }
+  void tell(const std::string& line) const {
+    if (behaviour.log != nullptr) *behaviour.log << line << std::flush;
   }
   static void spoil(const InjectedFault& fault, std::int32_t& code, std::uint32_t& seq) {
     if (fault.kind == InjectedFault::Kind::error_code) code = fault.number;
@@ -300,6 +330,8 @@ struct Slave::Impl {
   CellFactory factory;
   SlaveBehaviour behaviour;
   std::vector<bool> fault_done;
+  std::vector<std::uint64_t> fault_seen;  // requests of each fault's moment seen so far this run
+  int cycle = 0;                          // the run's program cycle, as its engine told (0: not yet)
   std::vector<Delayed<SensorReplySample>> delayed_readings;
   std::vector<Delayed<AckSample>> delayed_acks;
   std::vector<Stream> streams;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bus/bus_options.hpp"
@@ -14,9 +15,20 @@
 
 namespace slp {
 
-// A fault the slave makes on purpose, for tests (docs/devices.md, "Faults"): once, on the first
-// reply of the protocol (a reading, or a command for the actuator kinds) after `after` requests
-// of any kind have been answered.
+// When a fault is made (docs/devices.md, "Faults on purpose"): at the `nth` request to one device
+// of a run (counted from its `start`), of one program cycle when `cycle` is not 0 (the run's cycle
+// numbers, told by the engine at each cycle's start), so that a test says "the 3rd reading of
+// force in cycle 2" and not how many requests of any kind came before.
+struct FaultMoment {
+  bool sensor = true;  // a reading of the sensor at (address, activation); else a command to the actuator
+  int address = 0;
+  int activation = 0;  // sensors only
+  int command = 0;     // actuators: only commands with this code count (1–13); 0: every command
+  std::uint64_t nth = 1;
+  int cycle = 0;  // 0: counted over the whole run
+};
+
+// A fault the slave makes on purpose, for tests: once, on the request of its moment.
 struct InjectedFault {
   enum class Kind {
     delay,        // the reply is written `seconds` late (meanwhile the slave answers the rest)
@@ -25,9 +37,12 @@ struct InjectedFault {
     not_finite,   // a reading's first value, or an acknowledgement's pose, is nan
     bad_code,     // the terminator or code is 1000, outside 1–255
     wrong_seq,    // the reply carries a sequence number the client never sent
+    exit,         // the process ends at once without answering, as a killed slave does (status 137)
+    freeze,       // the process stops itself (SIGSTOP) before answering, as a hung controller does
   };
   Kind kind = Kind::delay;
-  std::uint64_t after = 0;
+  FaultMoment moment;
+  std::string what;  // the moment in words, for the slave's log: "the 3rd reading of `force` in cycle 2"
   double seconds = 0.0;
   int number = 0;
 };
@@ -45,6 +60,9 @@ struct SlaveBehaviour {
   std::vector<InjectedFault> faults;
   std::vector<StreamedSensor> streams;
   std::ostream* log = nullptr;  // where each halt and emergency stop received is told, if anywhere
+  // False: the device topics only, no simulator's side channel, as a real cell's slaves (for tests
+  // of a run against a real cell: `slp slave --no-simulation`).
+  bool simulation = true;
 };
 
 class Slave {

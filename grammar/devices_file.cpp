@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -117,17 +118,116 @@ class Parser {
     if (same_word(keyword.text, "PARTITION")) return partition(words, line_end);
     if (same_word(keyword.text, "NETWORK")) return network(words, line_end);
     if (same_word(keyword.text, "TIME")) return time_limit(words, line_end);
+    if (same_word(keyword.text, "SPEED")) return speed_floor(words, line_end);
+    if (same_word(keyword.text, "MAXIMUM")) return maximum_age(words, line_end);
     std::string hint;
     std::size_t best = keyword.text.size() <= 4 ? 2 : 3;  // at most 1 edit for short words, 2 otherwise
-    for (const std::string_view known : {"DOMAIN", "PARTITION", "NETWORK", "TIME"}) {
+    for (const std::string_view known : {"DOMAIN", "PARTITION", "NETWORK", "TIME", "SPEED", "MAXIMUM"}) {
       if (const std::size_t d = distance(keyword.text, known); d < best) {
         best = d;
-        hint = fmt::format(" (did you mean `{}`?)", known == "TIME" ? "TIME LIMIT" : known);
+        hint = fmt::format(" (did you mean `{}`?)", known == "TIME"      ? std::string_view("TIME LIMIT")
+                                                    : known == "SPEED"   ? std::string_view("SPEED FLOOR")
+                                                    : known == "MAXIMUM" ? std::string_view("MAXIMUM AGE")
+                                                                         : known);
       }
     }
     error(range(keyword), fmt::format("unknown setting `{}`{}; a devices file sets DOMAIN, PARTITION, "
-                                      "NETWORK and TIME LIMIT",
+                                      "NETWORK, TIME LIMIT, SPEED FLOOR and MAXIMUM AGE",
                                       keyword.text, hint));
+  }
+
+  // A number above 0 and at most `high` at words[at], or an error there (nullopt).
+  std::optional<double> positive(const Word& v, std::string_view setting, double high,
+                                 std::string_view unit) {
+    double value = 0.0;
+    const char* end = v.text.data() + v.text.size();
+    const auto [stop, failed] = std::from_chars(v.text.data(), end, value);
+    if (failed != std::errc() || stop != end || !(value > 0.0 && value <= high)) {
+      error(range(v),
+            fmt::format("{} takes {} above 0 and at most {}, not `{}`", setting, unit, high, v.text));
+      return std::nullopt;
+    }
+    return value;
+  }
+  // The keyword words[0..last] as one range, for "set twice".
+  static Word keyword_through(const std::vector<Word>& words, std::size_t last) {
+    Word keyword = words[0];
+    keyword.text = std::string_view(
+        words[0].text.data(),
+        static_cast<std::size_t>(words[last].text.data() + words[last].text.size() - words[0].text.data()));
+    return keyword;
+  }
+
+  // SPEED FLOOR v [MM PER SECOND]
+  void speed_floor(const std::vector<Word>& words, std::size_t line_end) {
+    if (words.size() < 2 || !same_word(words[1].text, "FLOOR")) {
+      if (words.size() < 2) {
+        error(source_.range(line_end, line_end), "SPEED needs FLOOR and mm per second: SPEED FLOOR 25");
+      } else {
+        error(range(words[1]), fmt::format("SPEED FLOOR, not SPEED `{}`", words[1].text));
+      }
+      return;
+    }
+    const Word* v = value(words, 2, "SPEED FLOOR", "mm per second", line_end);
+    if (!v) return;
+    const std::optional<double> floor = positive(*v, "SPEED FLOOR", max_speed_floor, "mm per second");
+    if (!floor) return;
+    std::size_t next = 3;
+    if (next + 2 < words.size() && same_word(words[next].text, "MM") &&
+        same_word(words[next + 1].text, "PER") && same_word(words[next + 2].text, "SECOND")) {
+      next += 3;
+    } else if (next < words.size() && same_word(words[next].text, "MM/S")) {
+      ++next;
+    }
+    if (!ends(words, next, "SPEED FLOOR")) return;
+    if (first_time(record_.speed_floor, speed_floor_at_, keyword_through(words, 1), "SPEED FLOOR"))
+      record_.speed_floor = *floor;
+  }
+
+  // MAXIMUM AGE [OF sensor] s [SECONDS]
+  void maximum_age(const std::vector<Word>& words, std::size_t line_end) {
+    if (words.size() < 2 || !same_word(words[1].text, "AGE")) {
+      if (words.size() < 2) {
+        error(source_.range(line_end, line_end),
+              "MAXIMUM needs AGE and seconds: MAXIMUM AGE 0.1, or MAXIMUM AGE OF force 0.02");
+      } else {
+        error(range(words[1]), fmt::format("MAXIMUM AGE, not MAXIMUM `{}`", words[1].text));
+      }
+      return;
+    }
+    std::size_t at = 2;
+    const Word* sensor = nullptr;
+    if (at < words.size() && same_word(words[at].text, "OF")) {
+      sensor = value(words, at + 1, "MAXIMUM AGE OF", "a sensor's name and seconds", line_end);
+      if (!sensor) return;
+      at += 2;
+    }
+    const std::string setting =
+        sensor ? fmt::format("MAXIMUM AGE OF {}", sensor->text) : std::string("MAXIMUM AGE");
+    const Word* v = value(words, at, setting, "seconds", line_end);
+    if (!v) return;
+    const std::optional<double> seconds = positive(*v, setting, max_time_limit_s, "seconds");
+    if (!seconds) return;
+    std::size_t next = at + 1;
+    if (next < words.size() &&
+        (same_word(words[next].text, "SECONDS") || same_word(words[next].text, "SECOND")))
+      ++next;
+    if (!ends(words, next, setting)) return;
+    if (!sensor) {
+      if (first_time(record_.max_age_s, max_age_at_, keyword_through(words, 1), "MAXIMUM AGE"))
+        record_.max_age_s = *seconds;
+      return;
+    }
+    for (const DevicesFileRecord::SensorAge& earlier : record_.sensor_max_ages) {
+      if (earlier.sensor == sensor->text) {
+        Diagnostic d =
+            make_error(range(*sensor), fmt::format("the maximum age of `{}` is set twice", sensor->text));
+        d.notes.push_back(make_note(earlier.where, "first set here"));
+        diagnostics_.push_back(std::move(d));
+        return;
+      }
+    }
+    record_.sensor_max_ages.push_back({std::string(sensor->text), *seconds, range(*sensor)});
   }
 
   void domain(const std::vector<Word>& words, std::size_t line_end) {
@@ -232,7 +332,8 @@ class Parser {
   const SourceFile& source_;
   DevicesFileRecord record_;
   std::vector<Diagnostic> diagnostics_;
-  std::optional<SourceRange> domain_at_, partition_at_, network_at_, reading_at_, command_at_, motion_at_;
+  std::optional<SourceRange> domain_at_, partition_at_, network_at_, reading_at_, command_at_, motion_at_,
+      speed_floor_at_, max_age_at_;
 };
 
 }  // namespace

@@ -9,6 +9,9 @@
 //   TIME LIMIT READING 0.5 SECONDS
 //   TIME LIMIT COMMAND 1
 //   TIME LIMIT MOTION 20
+//   SPEED FLOOR 25 MM PER SECOND          # a motion's limit grows with its distance
+//   MAXIMUM AGE 0.1 SECONDS               # of every streamed sensor's latest sample
+//   MAXIMUM AGE OF force 0.02 SECONDS     # of one sensor's (any number of lines, a sensor once)
 //
 // Keywords ignore case; `#` starts a comment; every setting is optional and may be given once.
 // Errors are positioned diagnostics like the definition files' (definition_parse.hpp), all of a
@@ -17,6 +20,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "grammar/definition_parse.hpp"
 #include "grammar/source.hpp"
@@ -30,11 +34,20 @@ struct DevicesFileRecord {
   std::optional<double> reading_s;       // seconds above 0, at most 3600
   std::optional<double> command_s;
   std::optional<double> motion_s;
+  std::optional<double> speed_floor;  // SPEED FLOOR: mm (or degrees) per second at set speed 100, above 0
+  std::optional<double> max_age_s;    // MAXIMUM AGE: seconds above 0, at most 3600
+  struct SensorAge {
+    std::string sensor;  // as written: the installed task is not known here
+    double seconds = 0.0;
+    SourceRange where;  // the sensor's name
+  };
+  std::vector<SensorAge> sensor_max_ages;  // MAXIMUM AGE OF sensor, in the file's order
 };
 
 inline constexpr std::uint32_t max_domain = 232;
 inline constexpr double max_time_limit_s = 3600.0;
 inline constexpr std::size_t max_partition_length = 64;
+inline constexpr double max_speed_floor = 100000.0;  // mm per second
 
 DefinitionResult<DevicesFileRecord> parse_devices_file(const SourceFile& source);
 

@@ -5,11 +5,17 @@
 
 #include <algorithm>
 #include <charconv>
+#include <optional>
 #include <ostream>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
 
+#include "bus/cell_check.hpp"
 #include "grammar/devices_file.hpp"
 #include "interpreter/diagnostic_output.hpp"
 #include "interpreter/file_io.hpp"
+#include "interpreter/suggest.hpp"
 
 namespace slp {
 
@@ -74,6 +80,13 @@ BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& b
     if (r.reading_s) bus.limits.reading_s = *r.reading_s;
     if (r.command_s) bus.limits.command_s = *r.command_s;
     if (r.motion_s) bus.limits.motion_s = *r.motion_s;
+    if (r.speed_floor) bus.limits.speed_floor = *r.speed_floor;
+    if (r.max_age_s) bus.limits.max_age_s = *r.max_age_s;
+    for (const DevicesFileRecord::SensorAge& age : r.sensor_max_ages) {
+      bus.limits.sensor_max_ages.push_back(
+          {age.sensor, age.seconds,
+           fmt::format("{}:{}:{}", age.where.file_name(), age.where.begin.line, age.where.begin.column)});
+    }
     bound_lost(bus.limits);
   }
   if (!arguments.domain.empty()) {
@@ -124,6 +137,37 @@ int bus_arguments_status(BusArgumentsRead read) {
       return 2;
   }
   return 2;
+}
+
+bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& task, std::uint64_t seed) {
+  for (const TimeLimits::SensorAge& age : bus.limits.sensor_max_ages) {
+    const Sensor* sensor = task.find_sensor(age.sensor);
+    if (sensor == nullptr) {
+      std::vector<std::string> names;
+      for (const Sensor& s : task.sensors()) names.push_back(s.name());
+      const std::optional<std::string> near = nearest_name(age.sensor, names);
+      throw std::runtime_error(
+          fmt::format("{}: error: MAXIMUM AGE OF `{}`: the installed task has no sensor `{}`{}", age.where,
+                      age.sensor, age.sensor, near ? fmt::format(" (did you mean `{}`?)", *near) : ""));
+    }
+    cell.set_max_age(sensor->address(), sensor->activation(), age.seconds);
+  }
+  const CellCheck check = check_cell(cell, bus, task);
+  const std::string where = fmt::format("domain {}, partition `{}`", bus.domain, bus.partition);
+  if (check.nothing_answers) {
+    throw std::runtime_error(
+        fmt::format("nothing answers on {} within {} s: is `slp slave` (or the cell's own "
+                    "slaves) running there?",
+                    where, bus.limits.command_s));
+  }
+  if (!check.missing.empty()) {
+    throw std::runtime_error(
+        fmt::format("not every device of the installed task answers on {} within {} s, so "
+                    "nothing has moved: {}",
+                    where, bus.limits.command_s, check.missing));
+  }
+  if (check.simulated) cell.start(seed);
+  return check.simulated;
 }
 
 }  // namespace slp

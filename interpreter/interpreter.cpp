@@ -10,9 +10,11 @@
 #include <exception>
 #include <istream>
 #include <ostream>
+#include <thread>
 
 #include "bus/dds_cell.hpp"
 #include "grammar/parse.hpp"
+#include "interpreter/bus_arguments.hpp"
 #include "interpreter/device_tap.hpp"
 #include "interpreter/diagnostic_output.hpp"
 #include "interpreter/evaluation_error.hpp"
@@ -483,30 +485,46 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void run(const WaitStatement& n, const Statement&) {
     const double seconds = number(n.seconds);
     if (seconds < 0) throw EvaluationError(n.seconds.range, fmt::format("cannot wait {} seconds", seconds));
-    if (SimulationControl* sim = simulation()) sim->wait(seconds);
+    if (SimulationControl* sim = simulation()) {
+      sim->wait(seconds);
+    } else if (in_.real_bus_cell() && !in_.options_.dry_run) {
+      // A real cell waits in real time, a stop request heard every 50 ms.
+      using Clock = std::chrono::steady_clock;
+      const Clock::time_point until =
+          Clock::now() +
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(seconds, 1e9)));
+      for (Clock::time_point now = Clock::now(); now < until; now = Clock::now()) {
+        in_.check_stop();
+        std::this_thread::sleep_for(std::min<Clock::duration>(until - now, std::chrono::milliseconds(50)));
+      }
+    }
   }
-  void run(const SimulateMeasurementNoiseStatement& n, const Statement&) {
+  void run(const SimulateMeasurementNoiseStatement& n, const Statement& s) {
     const Vector6 v = vector(n.variance);
-    if (SimulationControl* sim = simulation()) sim->simulate_measurement_noise(sensor(n.sensor).name(), v);
+    if (SimulationControl* sim = simulation(s, "SIMULATE MEASUREMENT NOISE"))
+      sim->simulate_measurement_noise(sensor(n.sensor).name(), v);
   }
-  void run(const SimulateSystemNoiseStatement& n, const Statement&) {
+  void run(const SimulateSystemNoiseStatement& n, const Statement& s) {
     const Vector6 v = vector(n.variance);
     const Vector6 mean = n.mean ? vector(*n.mean) : Vector6::Zero();
-    if (SimulationControl* sim = simulation()) sim->simulate_system_noise(state(n.state).name(), v, mean);
+    if (SimulationControl* sim = simulation(s, "SIMULATE SYSTEM NOISE"))
+      sim->simulate_system_noise(state(n.state).name(), v, mean);
   }
-  void run(const SimulateActuatorNoiseStatement& n, const Statement&) {
+  void run(const SimulateActuatorNoiseStatement& n, const Statement& s) {
     const Vector6 v = vector(n.variance);
-    if (SimulationControl* sim = simulation()) sim->simulate_actuator_noise(actuator(n.actuator).name(), v);
+    if (SimulationControl* sim = simulation(s, "SIMULATE ACTUATOR NOISE"))
+      sim->simulate_actuator_noise(actuator(n.actuator).name(), v);
   }
-  void run(const SimulateOffsetStatement& n, const Statement&) {
+  void run(const SimulateOffsetStatement& n, const Statement& s) {
     const Vector6 v = vector(n.offset);
-    if (SimulationControl* sim = simulation()) sim->simulate_offset(state(n.state).name(), v);
+    if (SimulationControl* sim = simulation(s, "SIMULATE OFFSET"))
+      sim->simulate_offset(state(n.state).name(), v);
   }
-  void run(const SimulateContactStatement& n, const Statement&) {
+  void run(const SimulateContactStatement& n, const Statement& statement) {
     const Sensor& s = sensor(n.sensor);
     const std::size_t attribute = attribute_of(s, n.attribute);
     State& st = state(n.state);
-    if (SimulationControl* sim = simulation())
+    if (SimulationControl* sim = simulation(statement, "SIMULATE CONTACT"))
       sim->simulate_contact(s.name(), s.attribute(attribute).name, st.name());
   }
 
@@ -593,15 +611,28 @@ class Interpreter::Evaluator final : public ExpressionContext {
     block(n.body);
   }
 
-  void run(const SimulateFailureStatement& n, const Statement&) {
-    if (SimulationControl* sim = simulation()) sim->simulate_failure(sensor(n.sensor).name(), true);
+  void run(const SimulateFailureStatement& n, const Statement& s) {
+    if (SimulationControl* sim = simulation(s, "SIMULATE FAILURE"))
+      sim->simulate_failure(sensor(n.sensor).name(), true);
   }
-  void run(const SimulateRecoveryStatement& n, const Statement&) {
-    if (SimulationControl* sim = simulation()) sim->simulate_failure(sensor(n.sensor).name(), false);
+  void run(const SimulateRecoveryStatement& n, const Statement& s) {
+    if (SimulationControl* sim = simulation(s, "SIMULATE RECOVERY"))
+      sim->simulate_failure(sensor(n.sensor).name(), false);
   }
 
   // The simulation statements set up the truth of the simulated cell; a dry run walks a perfect one.
   SimulationControl* simulation() { return in_.options_.dry_run ? nullptr : in_.control_; }
+  // The same for a SIMULATE statement: on a real cell on the bus, a runtime error at the statement.
+  SimulationControl* simulation(const Statement& statement, std::string_view what) {
+    if (!in_.options_.dry_run && in_.real_bus_cell()) {
+      throw EvaluationError(
+          statement.range,
+          fmt::format("{} needs a simulated cell, and the cell on the bus (domain {}, partition "
+                      "`{}`) is a real one: its slaves announce no simulated cell",
+                      what, in_.options_.bus->domain, in_.options_.bus->partition));
+    }
+    return simulation();
+  }
 
  public:
   const SourceRange* current() const { return current_; }
@@ -650,9 +681,9 @@ void Interpreter::start_cell() {
   StateTable& states = cell_.states ? *cell_.states : empty_states_;
   if (options_.bus) {
     bus_cell_ = std::make_unique<DdsCell>(*options_.bus);
-    bus_cell_->start(options_.seed);
+    const bool simulated = start_bus_cell(*bus_cell_, *options_.bus, task, options_.seed);
     devices_ = bus_cell_.get();
-    control_ = bus_cell_.get();
+    control_ = simulated ? bus_cell_.get() : nullptr;  // a real cell has no side channel
   } else {
     simulation_ = std::make_unique<SimulatedCell>(task, states, options_.seed);
     devices_ = simulation_.get();

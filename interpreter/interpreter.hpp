@@ -166,6 +166,8 @@ class Interpreter {
   std::unique_ptr<DdsCell> bus_cell_;          // the cell on the bus (--devices dds)
   Devices* devices_ = nullptr;                 // whichever of the two is in use
   SimulationControl* control_ = nullptr;
+  // A real cell on the bus: its slaves serve the device topics only, no simulator's side channel.
+  bool real_bus_cell() const { return bus_cell_ != nullptr && control_ == nullptr; }
   std::unique_ptr<DeviceTap> tap_;
   std::unique_ptr<TraceWriter> trace_writer_;
   std::unique_ptr<OutputFile> trace_file_;          // --trace, open from before the first motion

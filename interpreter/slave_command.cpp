@@ -4,13 +4,10 @@
 #include <CLI/CLI.hpp>
 
 #include <charconv>
-#include <csignal>
-#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <ostream>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "bus/device_list.hpp"
@@ -39,51 +36,133 @@ std::optional<double> seconds(const std::string& text, double low, double high) 
   return value;
 }
 
-// `--option N X`: the count of requests after which the fault is made, and its argument.
+// A moment as written, `DEVICE[/CODE]:N[@CYCLE]`: the device's name (into `name`), the command
+// code, the nth and the cycle into `moment`; false when it has not that form.
+bool read_moment(const std::string& text, std::string& name, FaultMoment& moment) {
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  std::string device = text.substr(0, colon);
+  std::string count = text.substr(colon + 1);
+  if (const std::size_t at = count.find('@'); at != std::string::npos) {
+    const auto cycle = whole(count.substr(at + 1));
+    if (!cycle || *cycle == 0 || *cycle > 1000000) return false;
+    moment.cycle = static_cast<int>(*cycle);
+    count.resize(at);
+  }
+  const auto nth = whole(count);
+  if (!nth || *nth == 0) return false;
+  moment.nth = *nth;
+  if (const std::size_t slash = device.find('/'); slash != std::string::npos) {
+    const auto code = whole(device.substr(slash + 1));
+    if (!code || *code < 1 || *code > 13) return false;
+    moment.command = static_cast<int>(*code);
+    device.resize(slash);
+  }
+  if (device.empty()) return false;
+  name = device;
+  return true;
+}
+
+std::string ordinal(std::uint64_t n) {
+  const std::uint64_t tens = n % 100;
+  const char* suffix = tens >= 11 && tens <= 13 ? "th"
+                       : n % 10 == 1            ? "st"
+                       : n % 10 == 2            ? "nd"
+                       : n % 10 == 3            ? "rd"
+                                                : "th";
+  return fmt::format("{}{}", n, suffix);
+}
+
+constexpr const char* moment_form =
+    "a moment DEVICE[/CODE]:N[@CYCLE] (force:3@2: the 3rd reading of `force` in cycle 2)";
+
+// `--option MOMENT X` (or `--option MOMENT` when `takes` is empty): the fault at that moment.
 bool read_fault(const std::vector<std::string>& words, const char* option, const char* takes,
-                InjectedFault::Kind kind, std::vector<InjectedFault>& faults, std::string& error) {
-  if (words.empty()) return true;
-  const auto after = whole(words[0]);
-  if (words.size() != 2 || !after) {
-    error = fmt::format("{} takes a number of requests and {}", option, takes);
-    return false;
-  }
-  InjectedFault fault;
-  fault.kind = kind;
-  fault.after = *after;
-  const std::string& value = words[1];
-  switch (kind) {
-    case InjectedFault::Kind::delay:
-      if (const auto s = seconds(value, 0.0, 3600.0)) {
-        fault.seconds = *s;
-        break;
-      }
-      error = fmt::format("{} takes {}, not `{}`", option, takes, value);
+                InjectedFault::Kind kind, std::vector<SlaveOptions::Fault>& faults, std::string& error) {
+  const std::size_t arity = *takes == '\0' ? 1 : 2;
+  for (std::size_t at = 0; at < words.size(); at += arity) {
+    SlaveOptions::Fault read;
+    InjectedFault& fault = read.fault;
+    std::string name;
+    if (at + arity > words.size() || !read_moment(words[at], name, fault.moment)) {
+      error = arity == 1 ? fmt::format("{} takes {}, not `{}`", option, moment_form, words[at])
+                         : fmt::format("{} takes {} and {}, not `{}`", option, moment_form, takes, words[at]);
       return false;
-    case InjectedFault::Kind::error_code:
-    case InjectedFault::Kind::wrong_count: {
-      const auto n = whole(value);
-      if (!n || *n > 255) {
-        error = fmt::format("{} takes {}, not `{}`", option, takes, value);
-        return false;
-      }
-      fault.number = static_cast<int>(*n);
-      break;
     }
-    default:
-      if (value == "nan") {
-        fault.kind = InjectedFault::Kind::not_finite;
-      } else if (value == "code") {
-        fault.kind = InjectedFault::Kind::bad_code;
-      } else if (value == "seq") {
-        fault.kind = InjectedFault::Kind::wrong_seq;
-      } else {
-        error = fmt::format("{} takes {}, not `{}`", option, takes, value);
+    read.moment = words[at];
+    fault.kind = kind;
+    if (arity == 2) {
+      const std::string& value = words[at + 1];
+      switch (kind) {
+        case InjectedFault::Kind::delay:
+          if (const auto s = seconds(value, 0.0, 3600.0)) {
+            fault.seconds = *s;
+            break;
+          }
+          error = fmt::format("{} takes {}, not `{}`", option, takes, value);
+          return false;
+        case InjectedFault::Kind::error_code:
+        case InjectedFault::Kind::wrong_count: {
+          const auto n = whole(value);
+          if (!n || *n > 255) {
+            error = fmt::format("{} takes {}, not `{}`", option, takes, value);
+            return false;
+          }
+          fault.number = static_cast<int>(*n);
+          break;
+        }
+        default:
+          if (value == "nan") {
+            fault.kind = InjectedFault::Kind::not_finite;
+          } else if (value == "code") {
+            fault.kind = InjectedFault::Kind::bad_code;
+          } else if (value == "seq") {
+            fault.kind = InjectedFault::Kind::wrong_seq;
+          } else {
+            error = fmt::format("{} takes {}, not `{}`", option, takes, value);
+            return false;
+          }
+          break;
+      }
+    }
+    faults.push_back(std::move(read));
+  }
+  return true;
+}
+
+// The faults' moments with their devices found in `task`, into `faults`; false with the error on
+// `err` when a moment names no device of the task (or a reading of an actuator).
+bool resolve_faults(const std::vector<SlaveOptions::Fault>& written, const InstalledTask& task,
+                    std::vector<InjectedFault>& faults, std::ostream& err) {
+  for (const SlaveOptions::Fault& read : written) {
+    InjectedFault fault = read.fault;
+    FaultMoment& moment = fault.moment;
+    const std::string name = read.moment.substr(0, read.moment.find_first_of("/:"));
+    const std::string cycle = moment.cycle != 0 ? fmt::format(" in cycle {}", moment.cycle) : "";
+    if (const Sensor* sensor = task.find_sensor(name); sensor != nullptr && moment.command == 0) {
+      moment.sensor = true;
+      moment.address = sensor->address();
+      moment.activation = sensor->activation();
+      fault.what = fmt::format("the {} reading of `{}`{}", ordinal(moment.nth), name, cycle);
+    } else if (const Actuator* actuator = task.find_actuator(name)) {
+      if (fault.kind == InjectedFault::Kind::wrong_count) {
+        err << fmt::format("slp slave: --wrong-count {}: `{}` is an actuator; a count is a reading's\n",
+                           read.moment, name);
         return false;
       }
-      break;
+      moment.sensor = false;
+      moment.address = actuator->address();
+      fault.what = moment.command != 0
+                       ? fmt::format("the {} command {} ({}) to `{}`{}", ordinal(moment.nth), moment.command,
+                                     to_string(static_cast<ActuatorCommand>(moment.command)), name, cycle)
+                       : fmt::format("the {} command to `{}`{}", ordinal(moment.nth), name, cycle);
+    } else {
+      err << fmt::format("slp slave: the fault's moment `{}`: the installed task has no {} `{}`\n",
+                         read.moment, moment.command != 0 ? "actuator" : "sensor or actuator", name);
+      return false;
+    }
+    faults.push_back(std::move(fault));
   }
-  faults.push_back(fault);
   return true;
 }
 
@@ -95,41 +174,32 @@ void add_slave_options(CLI::App& command, SlaveArguments& a) {
   command.add_option("--stream", a.stream, "SENSOR HZ: publish SENSOR's readings HZ times a second")
       ->expected(2)
       ->take_all();
-  command.add_option("--exit-after", a.exit_after,
-                     "For tests: end abruptly, as if killed, after answering N requests");
-  command.add_option("--freeze-after", a.freeze_after,
-                     "For tests: stop (SIGSTOP), as if hung, after answering N requests");
-  command
-      .add_option("--delay-after", a.delay_after,
-                  "For tests: N S: the first reply after N requests S seconds late")
+  command.add_option(
+      "--exit-at", a.exit_at,
+      "For tests: MOMENT: end abruptly, as if killed, at that request (DEVICE[/CODE]:N[@CYCLE])");
+  command.add_option("--freeze-at", a.freeze_at,
+                     "For tests: MOMENT: stop (SIGSTOP), as if hung, at that request");
+  command.add_option("--delay-at", a.delay_at, "For tests: MOMENT S: the reply at MOMENT S seconds late")
       ->expected(2);
   command
       .add_option("--reply-error-code", a.reply_error_code,
-                  "For tests: N CODE: the first reply after N requests carries CODE")
+                  "For tests: MOMENT CODE: the reply at MOMENT carries CODE")
       ->expected(2);
   command
       .add_option("--wrong-count", a.wrong_count,
-                  "For tests: N COUNT: the first reading after N requests carries COUNT values")
+                  "For tests: MOMENT COUNT: the reading at MOMENT carries COUNT values")
       ->expected(2);
   command
       .add_option("--malformed", a.malformed,
-                  "For tests: N nan|code|seq: the first reply after N requests malformed so")
+                  "For tests: MOMENT nan|code|seq: the reply at MOMENT malformed so")
       ->expected(2);
+  command.add_flag(
+      "--no-simulation", a.no_simulation,
+      "For tests: serve the devices only, no simulator's side channel, as a real cell's slaves do");
   command.add_option("--stream-lag", a.stream_lag, "For tests: stamp streamed samples S seconds late");
 }
 
 bool read_slave_arguments(const SlaveArguments& a, SlaveOptions& options, std::string& error) {
-  for (const auto& [text, option, value] :
-       {std::tuple{&a.exit_after, "--exit-after", &options.exit_after},
-        std::tuple{&a.freeze_after, "--freeze-after", &options.freeze_after}}) {
-    if (text->empty()) continue;
-    const auto n = whole(*text);
-    if (!n || *n == 0) {
-      error = fmt::format("{} takes a whole number of at least 1, not `{}`", option, *text);
-      return false;
-    }
-    *value = *n;
-  }
   if (!a.lease.empty()) {
     const auto s = seconds(a.lease, 0.01, 3600.0);
     if (!s) {
@@ -154,9 +224,11 @@ bool read_slave_arguments(const SlaveArguments& a, SlaveOptions& options, std::s
     }
     options.streams.emplace_back(a.stream[i], *hz);
   }
+  options.no_simulation = a.no_simulation;
   using Kind = InjectedFault::Kind;
-  return read_fault(a.delay_after, "--delay-after", "seconds from 0 to 3600", Kind::delay, options.faults,
-                    error) &&
+  return read_fault(a.exit_at, "--exit-at", "", Kind::exit, options.faults, error) &&
+         read_fault(a.freeze_at, "--freeze-at", "", Kind::freeze, options.faults, error) &&
+         read_fault(a.delay_at, "--delay-at", "seconds from 0 to 3600", Kind::delay, options.faults, error) &&
          read_fault(a.reply_error_code, "--reply-error-code", "a code from 0 to 255", Kind::error_code,
                     options.faults, error) &&
          read_fault(a.wrong_count, "--wrong-count", "a count from 0 to 255", Kind::wrong_count,
@@ -177,8 +249,9 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
   const InstalledTask task = *cell.task;
   const StateTable states = cell.states ? *cell.states : StateTable{};
   SlaveBehaviour behaviour;
-  behaviour.faults = options.faults;
+  if (!resolve_faults(options.faults, task, behaviour.faults, err)) return 2;
   behaviour.log = &err;
+  behaviour.simulation = !options.no_simulation;
   for (const auto& [name, hz] : options.streams) {
     const Sensor* sensor = task.find_sensor(name);
     if (sensor == nullptr) {
@@ -196,36 +269,19 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
     // What it serves, for `slp devices` (docs/devices.md, "What answers on the bus").
     std::vector<DeviceEntry> devices;
     const std::string me = this_slave();
-    devices.push_back({DeviceEntry::Kind::simulated_cell, -1, -1, *paths.task, me});
+    if (behaviour.simulation) devices.push_back({DeviceEntry::Kind::simulated_cell, -1, -1, *paths.task, me});
     for (const Actuator& a : task.actuators())
       devices.push_back({DeviceEntry::Kind::actuator, a.address(), -1, a.name(), me});
     for (const Sensor& sensor : task.sensors())
       devices.push_back(
           {DeviceEntry::Kind::sensor, sensor.address(), sensor.activation(), sensor.name(), me});
     const DeviceAnnouncer announcer(options.bus, devices);
-    err << fmt::format("slp slave: serving the simulated cell of {} on domain {}, partition `{}`{}{}\n",
-                       *paths.task, options.bus.domain, options.bus.partition,
-                       options.bus.loopback ? " (loopback)" : "",
+    err << fmt::format("slp slave: serving the {} of {} on domain {}, partition `{}`{}{}\n",
+                       behaviour.simulation ? "simulated cell" : "devices (no simulation)", *paths.task,
+                       options.bus.domain, options.bus.partition, options.bus.loopback ? " (loopback)" : "",
                        options.bus.security.empty() ? "" : " (secured)");
     err.flush();
-    const auto reached = [&](std::uint64_t n) { return n > 0 && slave.requests_answered() >= n; };
-    bool frozen = false;
-    slave.serve([&] {
-      if (!frozen && reached(options.freeze_after)) {
-        frozen = true;
-        err << fmt::format("slp slave: stopping itself after {} requests (--freeze-after)\n",
-                           slave.requests_answered());
-        err.flush();
-        std::raise(SIGSTOP);
-      }
-      return signals.requested() != 0 || reached(options.exit_after);
-    });
-    if (reached(options.exit_after)) {
-      err << fmt::format("slp slave: ending abruptly after {} requests (--exit-after)\n",
-                         slave.requests_answered());
-      err.flush();
-      std::_Exit(137);
-    }
+    slave.serve([&] { return signals.requested() != 0; });
     err << fmt::format("slp slave: answered {} requests", slave.requests_answered());
     if (!behaviour.streams.empty()) err << fmt::format(", streamed {} samples", slave.samples_streamed());
     err << '\n';

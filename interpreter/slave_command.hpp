@@ -21,26 +21,28 @@ namespace slp {
 struct SlaveOptions {
   DefinitionPaths definitions;  // --task, --states, --positions
   BusOptions bus;               // --domain, --partition, --network, --lease, --security
-  // --exit-after N (for tests): after answering N requests the process ends at once, as a killed
-  // slave does, without leaving the bus in order. 0: serve until a signal.
-  std::uint64_t exit_after = 0;
-  // --freeze-after N (for tests): after answering N requests the process stops itself (SIGSTOP),
-  // as a hung controller does: it shows no sign of life until continued (SIGCONT).
-  std::uint64_t freeze_after = 0;
-  // --delay-after, --reply-error-code, --wrong-count, --malformed (for tests): faults made on
-  // purpose (bus/slave.hpp, InjectedFault).
-  std::vector<InjectedFault> faults;
+  // --exit-at, --freeze-at, --delay-at, --reply-error-code, --wrong-count, --malformed (for tests):
+  // faults made on purpose (bus/slave.hpp, InjectedFault), each at a moment as written
+  // (`DEVICE[/CODE]:N[@CYCLE]`, checked for its form; its device is found in the task by run_slave).
+  struct Fault {
+    std::string moment;
+    InjectedFault fault;  // its moment's nth, command and cycle read, its device not yet
+  };
+  std::vector<Fault> faults;
   // --stream SENSOR HZ: sensors streamed by name; --stream-lag S stamps their samples S seconds
   // late (for tests).
   std::vector<std::pair<std::string, double>> streams;
   double stream_lag_s = 0.0;
+  // --no-simulation (for tests): the device topics only, as a real cell's slaves serve.
+  bool no_simulation = false;
 };
 
 // The options of `slp slave` beyond the definitions and the bus, as written (checked by
 // read_slave_arguments).
 struct SlaveArguments {
-  std::string exit_after, freeze_after, lease, stream_lag;
-  std::vector<std::string> delay_after, reply_error_code, wrong_count, malformed, stream;
+  std::string lease, stream_lag;
+  bool no_simulation = false;
+  std::vector<std::string> exit_at, freeze_at, delay_at, reply_error_code, wrong_count, malformed, stream;
 };
 
 void add_slave_options(CLI::App& command, SlaveArguments& arguments);

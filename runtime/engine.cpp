@@ -579,6 +579,7 @@ void Engine::end_indexing(State& state) {
 void Engine::begin_program_cycle(int n) {
   program_cycle_ = n;
   impl_->program_cycle = n;
+  impl_->tell(SimulationCall::program_cycle(n));
 }
 
 void Engine::end_program_cycle() {

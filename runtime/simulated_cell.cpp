@@ -528,6 +528,8 @@ SimulationAnswer SimulatedCell::call(const SimulationCall& call) {
     case SimulationOperation::wait:
       wait(call.values[0]);
       return answer;
+    case SimulationOperation::program_cycle:
+      return answer;  // nothing changes: the truth does not know program cycles
     case SimulationOperation::start:
       break;
   }

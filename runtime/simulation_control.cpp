@@ -62,6 +62,8 @@ std::string_view to_string(SimulationOperation operation) {
       return "arrived";
     case SimulationOperation::simulate_contact:
       return "SIMULATE CONTACT";
+    case SimulationOperation::program_cycle:
+      return "program cycle";
   }
   return "call";
 }
@@ -143,6 +145,13 @@ SimulationCall SimulationCall::wait(double seconds) {
   SimulationCall call;
   call.operation = SimulationOperation::wait;
   call.values[0] = seconds;
+  return call;
+}
+
+SimulationCall SimulationCall::program_cycle(int n) {
+  SimulationCall call;
+  call.operation = SimulationOperation::program_cycle;
+  call.values[0] = n;
   return call;
 }
 

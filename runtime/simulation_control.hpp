@@ -57,6 +57,7 @@ enum class SimulationOperation : int {
   wait = 19,              // values[0]: seconds
   arrived = 20,           // working_at(names[0], names[1]), then new_cycle(names[1])
   simulate_contact = 21,  // names: sensor, attribute, state
+  program_cycle = 22,     // values[0]: the program cycle that begins (a slave counts its test faults by it)
 };
 
 // "working at", "SIMULATE OFFSET", ...: an operation in words, for messages.
@@ -119,6 +120,9 @@ struct SimulationCall {
                                          std::string_view state);
   // `WAIT n SECONDS`.
   static SimulationCall wait(double seconds);
+  // Program cycle `n` (1, 2, ...) begins. The simulated cell has nothing to do; `slp slave` counts
+  // the moments of its test faults by it (docs/devices.md, "Faults on purpose").
+  static SimulationCall program_cycle(int n);
 
   // ---- The truth (never used by the model except for `oracle` weighting and reports)
 

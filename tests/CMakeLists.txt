@@ -57,14 +57,14 @@ set_tests_properties(define/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # on loopback and a DDS domain of its own (so they run in parallel), and ends it. bus_intruder is
 # the participant that tries to command a secured cell.
 add_executable(bus_intruder bus/intruder/bus_intruder.cpp)
-target_link_libraries(bus_intruder PRIVATE slp_bus)
+target_link_libraries(bus_intruder PRIVATE slp_bus slp_msgs CycloneDDS::ddsc)
 # The first of the DDS domains the bus tests use, one each: another checkout running its bus tests at
 # the same time on this machine needs another (-DSLP_BUS_TEST_DOMAIN=100, say).
 set(SLP_BUS_TEST_DOMAIN 180 CACHE STRING "The first DDS domain id of the bus tests (0 to 210)")
 set(bus_domain ${SLP_BUS_TEST_DOMAIN})
 foreach(mode same-output slave-killed no-slave slave-late error-code wrong-count malformed-nan
         malformed-code malformed-seq liveliness-lost restart-resume two-partitions stream stream-stale
-        secured)
+        secured missing-device real-cell motion-limit sensor-max-age)
   add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain} $<TARGET_FILE:bus_intruder>)
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)

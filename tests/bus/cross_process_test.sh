@@ -2,10 +2,10 @@
 # The cell across processes (docs/devices.md): starts its own `slp slave` processes on loopback and
 # a domain of its own, runs `slp run --devices dds` against them, and ends them.
 #   cross_process_test.sh MODE SLP SOURCE_DIR DOMAIN [BUS_INTRUDER]
-# The fault modes make their fault at the force reading of the second cycle (the request pattern
-# is deterministic for the seed: the slave has answered $cycle2_force requests by then), so that
-# the learned model is the one written at the end of cycle 1: the same file as an in-process run
-# of one cycle writes.
+# The fault modes make their fault at a force reading of the second cycle (a moment of the slave's
+# faults: the Nth reading of a sensor in a program cycle, counted per device), so that the learned
+# model is the one written at the end of cycle 1: the same file as an in-process run of one cycle
+# writes.
 set -u
 mode=$1 slp=$2 source=$3 domain=$4 intruder=${5:-}
 cells=$source/definitions/layup
@@ -41,12 +41,13 @@ stop_slave() {
   wait "$1" 2>/dev/null
 }
 
-# The force reading in cycle 1 and in cycle 2 (the slave's answers before it; found by trying the
-# counts around them, since the request pattern is deterministic for the seed: any change to it
-# moves them).
-cycle1_force=54
-cycle2_force=148
-cycle2_set_speed=119
+# The moments of the faults (docs/devices.md, "Faults on purpose"): the 4th force reading of a cycle
+# is in the straight line under force control (line 25: the press at START, line 24, reads force
+# twice, the line once a step); the 2nd set speed of puma in cycle 2 is the one before its move to
+# START (line 22).
+cycle1_force=force:4@1
+cycle2_force=force:4@2
+cycle2_set_speed=puma/1:2@2
 force="sensor \`force\` (address 83, activation 20)"
 
 # The reference: the learned model an in-process run writes after one cycle.
@@ -95,7 +96,7 @@ case $mode in
     # The slave ends abruptly in the middle of the first lay-up, just before a force reading: a
     # positioned device fault naming the sensor and what went wrong, status 1, well within the
     # limits (no hang).
-    start_slave slave --exit-after $cycle1_force
+    start_slave slave --exit-at $cycle1_force
     "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 0.5 >"$work/out" 2>&1
     status=$?
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
@@ -112,14 +113,14 @@ case $mode in
     "$slp" run layup.slp --devices dds --domain "$domain" --time-limit 0.5 >"$work/out" 2>&1
     status=$?
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
-    expected="slp run: the simulated cell did not answer \`start\` within 0.5 s: is \`slp slave\` running on domain $domain, partition \`cell\`?"
+    expected="slp run: nothing answers on domain $domain, partition \`cell\` within 0.5 s: is \`slp slave\` (or the cell's own slaves) running there?"
     [ "$(cat "$work/out")" = "$expected" ] || fail "message: $(cat "$work/out")"
     ;;
   slave-late)
     # The reading answered 2 s late: no reply within the 0.5 s limit; the late reply is dropped; the
     # slave, still reachable, halts both actuators.
     fault_run "layup.slp:25:1: error: $force did not answer a reading within its time limit: its slave is lost or too slow" \
-      --delay-after $cycle2_force 2
+      --delay-at $cycle2_force 2
     halted_all
     ;;
   error-code)
@@ -158,7 +159,7 @@ case $mode in
     # the run's limits are long (--time-limit 30): the lost lease, not a limit, ends the wait. No
     # actuator is reachable to halt.
     reference_model
-    start_slave slave --freeze-after $cycle2_force --lease 0.3
+    start_slave slave --freeze-at $cycle2_force --lease 0.3
     "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 30 \
       --learned "$work/m.model" >"$work/out" 2>&1
     status=$?
@@ -171,7 +172,7 @@ case $mode in
     # Killed in cycle 2, restarted, `--resume`: the run goes on from the model of cycle 1, as the
     # same resumed run does in process.
     reference_model
-    start_slave slave --exit-after $cycle2_force
+    start_slave slave --exit-at $cycle2_force
     "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 0.5 \
       --learned "$work/m.model" >"$work/out" 2>&1
     [ $? -eq 1 ] || fail "the killed run did not fail: $(cat "$work/out")"
@@ -228,11 +229,11 @@ case $mode in
     ;;
   secured)
     # A secured cell: the slave and the run with certificates of the cell's authority give the
-    # in-process output. A participant without a certificate, and one with a certificate of another
+    # in-process output; a monitor may read a sensor but not command an actuator. A participant without a certificate, and one with a certificate of another
     # authority, cannot command an actuator or read a sensor (their requests are refused: no
     # reply), and a slave without a certificate on the same partition, streaming samples far too
     # old, feeds the secured run nothing.
-    "$source/tools/make-secure-cell" "$work/cell" slave run control >/dev/null || fail "make-secure-cell"
+    "$source/tools/make-secure-cell" "$work/cell" slave run control watcher:monitor >/dev/null || fail "make-secure-cell"
     "$source/tools/make-secure-cell" "$work/rogue" intruder >/dev/null || fail "make-secure-cell (rogue)"
     start_slave slave --security "$work/cell/slave"
     secured_slave=$slave_pid
@@ -254,7 +255,101 @@ case $mode in
     [ $? -eq 3 ] || fail "with another authority's certificate: $(cat "$work/rogue.out")"
     "$intruder" "$domain" cell "$work/cell/control" >"$work/control.out" 2>&1
     [ $? -eq 0 ] || fail "with the cell's certificate: $(cat "$work/control.out")"
+    # A monitor of the cell (role `monitor`): its reading is answered; its permissions refuse it a
+    # writer of commands, so its emergency stop is never sent.
+    "$intruder" "$domain" cell "$work/cell/watcher" >"$work/watcher.out" 2>&1
+    [ $? -eq 4 ] || fail "the monitor: $(cat "$work/watcher.out")"
+    grep -q "^reading: 99$" "$work/watcher.out" || fail "the monitor: $(cat "$work/watcher.out")"
+    grep -q "^emergency stop: refused: " "$work/watcher.out" || fail "the monitor: $(cat "$work/watcher.out")"
     [ "$(grep -c ": 13 emergency stop$" "$work/slave.err")" -eq 1 ] || fail "not exactly one emergency stop"
+    ;;
+  missing-device)
+    # The slave serves a cell whose table answers at another address and whose force sensor has
+    # another activation: before the first motion the run names both, status 1, nothing sent to
+    # an actuator but its pose question (--verbose shows no command: the output is the one line).
+    sed -e 's/^table 82$/table 90/' -e 's/^83 20 1$/83 21 1/' "$cells/layup.itask" >"$work/lacking.itask"
+    grep -q "^table 90$" "$work/lacking.itask" && grep -q "^83 21 1$" "$work/lacking.itask" || fail "no lacking cell"
+    "$slp" slave --task "$work/lacking.itask" --states "$cells/layup.states" --positions "$cells/layup.pos" \
+      --domain "$domain" 2>"$work/slave.err" &
+    slave_pid=$!
+    pids="$pids $slave_pid"
+    "$slp" run layup.slp --devices dds --domain "$domain" --time-limit 0.5 --verbose >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
+    expected="slp run: not every device of the installed task answers on domain $domain, partition \`cell\` within 0.5 s, so nothing has moved: actuator \`table\` (address 82) answers 1 (no such device); $force is not announced"
+    [ "$(cat "$work/out")" = "$expected" ] || fail "message: $(cat "$work/out")"
+    ;;
+  real-cell)
+    # A slave serving the devices only (no simulator's side channel, as a real cell's slaves): a
+    # program without SIMULATE statements runs (WAIT waits in real time); one with a SIMULATE
+    # statement stops there with a runtime error, every actuator halted first.
+    start_slave slave --no-simulation
+    {
+      echo "USE TASK \"$cells/layup.itask\""
+      echo "USE STATES \"$cells/layup.states\""
+      echo "USE POSITIONS \"$cells/layup.pos\""
+      echo "MOVE puma TO stack"
+      echo "MOVE puma TO start"
+      echo "WAIT 0.05 SECONDS"
+      echo "MOVE table BY (0, 0, 0, 15, 0, 0)"
+      echo "PRINT \"moved in cycle \", cycle"
+    } >"$work/moves.slp"
+    "$slp" run "$work/moves.slp" --cycles 2 --devices dds --domain "$domain" >"$work/out" 2>&1 \
+      || fail "on the real cell: $(cat "$work/out")"
+    grep -qx "moved in cycle 2" "$work/out" || fail "output: $(cat "$work/out")"
+    { sed -n 1,5p "$work/moves.slp"; echo "SIMULATE OFFSET OF start AS (1.2, 0, 0, 0, 0, 0)"; echo 'PRINT "went on"'; } \
+      >"$work/simulate.slp"
+    "$slp" run "$work/simulate.slp" --devices dds --domain "$domain" >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
+    grep -qF "simulate.slp:6:1: error: SIMULATE OFFSET needs a simulated cell, and the cell on the bus (domain $domain, partition \`cell\`) is a real one: its slaves announce no simulated cell" "$work/out" \
+      || fail "message: $(cat "$work/out")"
+    ! grep -q "went on" "$work/out" || fail "went on: $(cat "$work/out")"
+    halted_all
+    ;;
+  motion-limit)
+    # The first move of puma to a state answered 1 s late. With a motion limit of 0.3 s and no
+    # speed floor it is a late reply; with a floor of 100 mm/s the move's distance gives it seconds
+    # more, and the run is the in-process one; a move answered far too late (stuck) still fails.
+    printf 'TIME LIMIT MOTION 0.3\nSPEED FLOOR 100 MM PER SECOND\n' >"$work/floor.devices"
+    printf 'TIME LIMIT MOTION 0.3\n' >"$work/fixed.devices"
+    "$slp" run layup.slp --cycles 1 --seed 5 >"$work/in.out" 2>&1 || fail "in process"
+    start_slave slave --delay-at puma/3:1 1
+    "$slp" run layup.slp --cycles 1 --seed 5 --devices dds --domain "$domain" --devices-file "$work/floor.devices" \
+      >"$work/bus.out" 2>&1 || fail "with a speed floor: $(cat "$work/bus.out")"
+    cmp -s "$work/in.out" "$work/bus.out" || { diff "$work/in.out" "$work/bus.out"; fail "output differs"; }
+    stop_slave "$slave_pid"
+    late="layup.slp:21:1: error: actuator \`puma\` (address 80) did not answer command 3 (move to a state) within its time limit: its slave is lost or too slow"
+    start_slave slave --delay-at puma/3:1 1
+    "$slp" run layup.slp --cycles 1 --devices dds --domain "$domain" --devices-file "$work/fixed.devices" >"$work/out" 2>&1
+    [ $? -eq 1 ] || fail "without a floor: $(cat "$work/out")"
+    grep -qxF "$late" "$work/out" || fail "without a floor: $(cat "$work/out")"
+    stop_slave "$slave_pid"
+    start_slave slave --delay-at puma/3:1 600
+    "$slp" run layup.slp --cycles 1 --devices dds --domain "$domain" --devices-file "$work/floor.devices" >"$work/out" 2>&1
+    [ $? -eq 1 ] || fail "stuck: $(cat "$work/out")"
+    grep -qxF "$late" "$work/out" || fail "stuck: $(cat "$work/out")"
+    ;;
+  sensor-max-age)
+    # The force sensor streamed with samples 10 s old. The devices file's maximum age of the force
+    # sensor wins over the one of every sensor: 60 s lets the run complete; 1 s stops it at the
+    # first force reading; a name the task has not is told where it is written.
+    start_slave slave --stream force 500 --stream-lag 10
+    printf 'MAXIMUM AGE 0.5\nMAXIMUM AGE OF force 60 SECONDS\n' >"$work/old.devices"
+    printf 'MAXIMUM AGE 600\nMAXIMUM AGE OF force 1\n' >"$work/young.devices"
+    printf '# a typo\nMAXIMUM AGE OF forse 60\n' >"$work/typo.devices"
+    "$slp" run layup.slp --cycles 2 --devices dds --domain "$domain" --devices-file "$work/old.devices" \
+      >"$work/out" 2>&1 || fail "an age of 60 s: $(cat "$work/out")"
+    grep -q "^ply 2 laid$" "$work/out" || fail "an age of 60 s: $(cat "$work/out")"
+    "$slp" run layup.slp --cycles 2 --devices dds --domain "$domain" --devices-file "$work/young.devices" \
+      >"$work/out" 2>&1
+    [ $? -eq 1 ] || fail "an age of 1 s: $(cat "$work/out")"
+    grep -qxF "layup.slp:24:1: error: $force: a reading found its latest streamed sample older than its maximum age: the stream is late or stopped" "$work/out" \
+      || fail "an age of 1 s: $(cat "$work/out")"
+    "$slp" run layup.slp --devices dds --domain "$domain" --devices-file "$work/typo.devices" >"$work/out" 2>&1
+    [ $? -eq 1 ] || fail "a typo: $(cat "$work/out")"
+    [ "$(cat "$work/out")" = "slp run: $work/typo.devices:2:16: error: MAXIMUM AGE OF \`forse\`: the installed task has no sensor \`forse\` (did you mean \`force\`?)" ] \
+      || fail "a typo: $(cat "$work/out")"
     ;;
   *)
     fail "unknown mode $mode"

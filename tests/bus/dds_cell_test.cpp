@@ -149,14 +149,24 @@ TEST_CASE("malformed replies are bus faults of their own", "[bus]") {
   options.limits.command_s = 0.5;
   SlaveBehaviour behaviour;
   using Kind = InjectedFault::Kind;
-  // One fault a request, in this order: each applies to the first reply after `after` answers.
-  for (const Kind kind :
-       {Kind::not_finite, Kind::bad_code, Kind::wrong_seq, Kind::not_finite, Kind::bad_code}) {
+  // One fault a request: the 1st, 2nd and 3rd reading of the camera's sensor (83/10), the 1st and
+  // 2nd command to puma (80); the 2nd reading of the force sensor (83/20) counts only its own.
+  const auto at = [&](Kind kind, bool sensor, int address, int activation, std::uint64_t nth) {
     InjectedFault fault;
     fault.kind = kind;
-    fault.after = behaviour.faults.size();
+    fault.moment.sensor = sensor;
+    fault.moment.address = address;
+    fault.moment.activation = activation;
+    fault.moment.nth = nth;
     behaviour.faults.push_back(fault);
-  }
+  };
+  at(Kind::not_finite, true, 83, 10, 1);
+  at(Kind::bad_code, true, 83, 10, 2);
+  at(Kind::wrong_seq, true, 83, 10, 3);
+  at(Kind::not_finite, false, 80, 0, 1);
+  at(Kind::bad_code, false, 80, 0, 2);
+  at(Kind::error_code, true, 83, 20, 2);
+  behaviour.faults.back().number = 2;
   SlaveThread slave(options, behaviour);
   DdsCell bus(options);
   CHECK(bus.read(SensorRequest{83, 10}).terminator == device_code::value_not_finite);
@@ -165,6 +175,8 @@ TEST_CASE("malformed replies are bus faults of their own", "[bus]") {
   CHECK(bus.command(ActuatorRequest::report_pose(80)).code == device_code::value_not_finite);
   CHECK(bus.command(ActuatorRequest::report_pose(80)).code == device_code::code_out_of_range);
   CHECK(bus.read(SensorRequest{83, 10}).terminator == device_success);  // the slave is back in step
+  CHECK(bus.read(SensorRequest{83, 20}).terminator == device_success);
+  CHECK(bus.read(SensorRequest{83, 20}).terminator == device_code::sensor_failure);
   CHECK(bus.dropped_replies() >= 1);
 }
 

@@ -117,7 +117,7 @@ END
     "$slp" repl --devices dds --domain "$domain" --time-limit 0.5 <layup.slp >"$work/out" 2>&1
     status=$?
     [ $status -ne 0 ] || fail "status 0 without a slave: $(cat "$work/out")"
-    expect_line "$work/out" "the simulated cell did not answer \`start\` within 0.5 s: is \`slp slave\` running on domain $domain, partition \`cell\`\?"
+    expect_line "$work/out" "nothing answers on domain $domain, partition \`cell\` within 0.5 s: is \`slp slave\` \(or the cell's own slaves\) running there\?"
     ;;
   *)
     fail "unknown mode $mode"

@@ -83,7 +83,7 @@ TEST_CASE("every error of a devices file is told at once, at its word", "[device
   CHECK(
       report(result) ==
       "1:1-7: unknown setting `DOMIAN` (did you mean `DOMAIN`?); a devices file sets DOMAIN, PARTITION, "
-      "NETWORK and TIME LIMIT\n"
+      "NETWORK, TIME LIMIT, SPEED FLOOR and MAXIMUM AGE\n"
       "2:8-11: DOMAIN takes a whole number from 0 to 232, not `233`\n"
       "3:11-14: PARTITION takes a name of at most 64 letters, digits, `_`, `-` and `.`, not `a*b`\n"
       "4:9-13: NETWORK takes LOOPBACK (127.0.0.1 only) or CONFIGURED (Cyclone DDS's own configuration), not "
@@ -95,7 +95,8 @@ TEST_CASE("every error of a devices file is told at once, at its word", "[device
       "  note 8:1: first set here\n"
       "10:10-10: PARTITION needs a name\n"
       "11:21-28: `MINUTES` after TIME LIMIT MOTION: one setting a line\n"
-      "12:1-6: unknown setting `NOISE`; a devices file sets DOMAIN, PARTITION, NETWORK and TIME LIMIT\n"
+      "12:1-6: unknown setting `NOISE`; a devices file sets DOMAIN, PARTITION, NETWORK, TIME LIMIT, SPEED "
+      "FLOOR and MAXIMUM AGE\n"
       "13:11-11: TIME LIMIT needs a command class: READING, COMMAND or MOTION\n");
 }
 
@@ -109,6 +110,57 @@ TEST_CASE("a partition is at most 64 characters of letters, digits, `_`, `-` and
   CHECK_FALSE(parse("PARTITION " + std::string(65, 'p') + "\n").record);
   CHECK_FALSE(parse("PARTITION cell?\n").record);  // a DDS wildcard
   CHECK_FALSE(parse("PARTITION c\xC3\xA9ll\n").record);
+}
+
+TEST_CASE("a devices file sets a speed floor, a maximum age, and a maximum age per sensor", "[devices]") {
+  const auto result = parse(
+      "SPEED FLOOR 25 MM PER SECOND\n"
+      "maximum age 0.2 seconds\n"
+      "MAXIMUM AGE OF force 0.02\n"
+      "MAXIMUM AGE OF camera 1 SECOND   # the camera streams slowly\n");
+  REQUIRE(report(result).empty());
+  REQUIRE(result.record);
+  const DevicesFileRecord& r = *result.record;
+  CHECK(r.speed_floor == 25.0);
+  CHECK(r.max_age_s == 0.2);
+  REQUIRE(r.sensor_max_ages.size() == 2);
+  CHECK(r.sensor_max_ages[0].sensor == "force");
+  CHECK(r.sensor_max_ages[0].seconds == 0.02);
+  CHECK(r.sensor_max_ages[0].where.begin.line == 3);
+  CHECK(r.sensor_max_ages[0].where.begin.column == 16);
+  CHECK(r.sensor_max_ages[1].sensor == "camera");
+  CHECK(r.sensor_max_ages[1].seconds == 1.0);
+  CHECK(parse("SPEED FLOOR 0.5\n").record->speed_floor == 0.5);
+  CHECK(parse("SPEED FLOOR 10 mm/s\n").record->speed_floor == 10.0);
+}
+
+TEST_CASE("a bad speed floor or maximum age is an error at its word, all at once", "[devices]") {
+  const auto result = parse(
+      "SPEED FLOOR 0\n"
+      "SPEED 25\n"
+      "SPEED FLOOR 25 MM PER HOUR\n"
+      "MAXIMUM AGE -1\n"
+      "MAXIMUM AGE OF force\n"
+      "MAXIMUM AGE OF force 0.1\n"
+      "MAXIMUM AGE OF force 0.2\n"
+      "MAXIMUM SIZE 2\n"
+      "MAXIMUM AGE 0.1\n"
+      "MAXIMUM AGE 0.2\n"
+      "SPED FLOOR 3\n");
+  CHECK_FALSE(result.record);
+  CHECK(report(result) ==
+        "1:13-14: SPEED FLOOR takes mm per second above 0 and at most 100000, not `0`\n"
+        "2:7-9: SPEED FLOOR, not SPEED `25`\n"
+        "3:16-18: `MM` after SPEED FLOOR: one setting a line\n"
+        "4:13-15: MAXIMUM AGE takes seconds above 0 and at most 3600, not `-1`\n"
+        "5:21-21: MAXIMUM AGE OF force needs seconds\n"
+        "7:16-21: the maximum age of `force` is set twice\n"
+        "  note 6:16: first set here\n"
+        "8:9-13: MAXIMUM AGE, not MAXIMUM `SIZE`\n"
+        "10:1-12: MAXIMUM AGE is set twice\n"
+        "  note 9:1: first set here\n"
+        "11:1-5: unknown setting `SPED` (did you mean `SPEED FLOOR`?); a devices file sets DOMAIN, PARTITION, "
+        "NETWORK, TIME LIMIT, SPEED FLOOR and MAXIMUM AGE\n");
 }
 
 }  // namespace

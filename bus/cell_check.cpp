@@ -1,0 +1,68 @@
+#include "bus/cell_check.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "bus/device_list.hpp"
+
+namespace slp {
+
+namespace {
+
+bool announced(const std::vector<DeviceEntry>& heard, DeviceEntry::Kind kind, int address, int activation) {
+  return std::any_of(heard.begin(), heard.end(), [&](const DeviceEntry& d) {
+    return d.kind == kind && d.address == address &&
+           (kind != DeviceEntry::Kind::sensor || d.activation == activation);
+  });
+}
+
+}  // namespace
+
+CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTask& task) {
+  const auto everything_heard = [&](const std::vector<DeviceEntry>& heard) {
+    if (heard.empty()) return false;  // a task of no devices still needs its cell: a slave heard
+    for (const Sensor& s : task.sensors()) {
+      if (!announced(heard, DeviceEntry::Kind::sensor, s.address(), s.activation())) return false;
+    }
+    for (const Actuator& a : task.actuators()) {
+      if (!announced(heard, DeviceEntry::Kind::actuator, a.address(), -1)) return false;
+    }
+    // `slp slave` announces its simulated cell before its devices, with one writer: a simulated
+    // cell's announcement has come when its devices' have.
+    return true;
+  };
+  const std::vector<DeviceEntry> heard =
+      announced_devices(options, options.limits.command_s, everything_heard);
+  CellCheck check;
+  check.simulated = std::any_of(heard.begin(), heard.end(), [](const DeviceEntry& d) {
+    return d.kind == DeviceEntry::Kind::simulated_cell;
+  });
+  std::vector<std::string> missing;
+  bool any_reply = !heard.empty();
+  for (const Actuator& a : task.actuators()) {
+    const ActuatorReply reply = cell.command(ActuatorRequest::report_pose(a.address()));
+    if (reply.code == device_success) {
+      any_reply = true;
+      continue;
+    }
+    if (!device_code::is_bus_fault(reply.code)) {
+      any_reply = true;
+      missing.push_back(fmt::format("actuator `{}` (address {}) answers {} ({})", a.name(), a.address(),
+                                    reply.code, describe_device_code(reply.code)));
+    } else {
+      missing.push_back(fmt::format("actuator `{}` (address {}) does not answer", a.name(), a.address()));
+    }
+  }
+  for (const Sensor& s : task.sensors()) {
+    if (!announced(heard, DeviceEntry::Kind::sensor, s.address(), s.activation()))
+      missing.push_back(fmt::format("sensor `{}` (address {}, activation {}) is not announced", s.name(),
+                                    s.address(), s.activation()));
+  }
+  check.nothing_answers = !any_reply;
+  for (std::size_t i = 0; i < missing.size(); ++i) check.missing += (i == 0 ? "" : "; ") + missing[i];
+  return check;
+}
+
+}  // namespace slp

@@ -1,0 +1,30 @@
+#pragma once
+// Before the first motion (docs/devices.md, "Before the first motion"): does every device of the
+// installed task answer on the bus, and is the cell a simulated one (`slp slave`) or a real one?
+
+#include <string>
+
+#include "bus/bus_options.hpp"
+#include "bus/dds_cell.hpp"
+#include "runtime/installed_task.hpp"
+
+namespace slp {
+
+struct CellCheck {
+  // The slaves announced a simulated cell: the simulator's side channel is there (SIMULATE, the
+  // truth). False for a real cell, whose slaves serve the device topics only.
+  bool simulated = false;
+  // Empty when every device answered; else what is missing, in words: "actuator `table` (address
+  // 82) answers 1 (no such device); sensor `force` (address 83, activation 20) is not announced".
+  std::string missing;
+  bool nothing_answers = false;  // no announcement and no actuator's reply at all
+};
+
+// Listens for the announcements of `rt/slp/devices` until every sensor and actuator of `task` is
+// heard, at most the command time limit; then asks each actuator for its pose (command 7, which
+// moves nothing). A sensor answers when its slave announces it (a reading would be a measurement,
+// and on a simulated cell would draw from the run's random numbers). Throws std::runtime_error
+// when DDS refuses.
+CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTask& task);
+
+}  // namespace slp
