@@ -408,6 +408,15 @@ SimulationAnswer DdsCell::call(const SimulationCall& call) {
     answer.values[0] = impl_->last_time_s;
     return answer;
   }
+  if (call.operation == SimulationOperation::program_cycle) {
+    // Told for the slave's counting only: a slave gone shows at the next device request instead,
+    // as a device fault at its statement.
+    try {
+      impl_->call(call);
+    } catch (const std::exception&) {
+    }
+    return answer;
+  }
   const SimulationReplySample reply = impl_->call(call);
   for (std::size_t i = 0; i < simulation_answer_values; ++i) answer.values[i] = reply.values[i];
   return answer;

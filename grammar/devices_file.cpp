@@ -111,6 +111,19 @@ class Parser {
     return false;
   }
 
+  // The second word of a two-word keyword (TIME LIMIT, SPEED FLOOR, MAXIMUM AGE), or an error:
+  // `needs` at the line's end when there is none, else at the word that is not it.
+  bool second_word(const std::vector<Word>& words, std::string_view first, std::string_view second,
+                   std::string_view needs, std::size_t line_end) {
+    if (words.size() >= 2 && same_word(words[1].text, second)) return true;
+    if (words.size() < 2) {
+      error(source_.range(line_end, line_end), std::string(needs));
+    } else {
+      error(range(words[1]), fmt::format("{} {}, not {} `{}`", first, second, first, words[1].text));
+    }
+    return false;
+  }
+
   void line(const std::vector<Word>& words, std::size_t line_end) {
     if (words.empty()) return;
     const Word& keyword = words[0];
@@ -160,14 +173,9 @@ class Parser {
 
   // SPEED FLOOR v [MM PER SECOND]
   void speed_floor(const std::vector<Word>& words, std::size_t line_end) {
-    if (words.size() < 2 || !same_word(words[1].text, "FLOOR")) {
-      if (words.size() < 2) {
-        error(source_.range(line_end, line_end), "SPEED needs FLOOR and mm per second: SPEED FLOOR 25");
-      } else {
-        error(range(words[1]), fmt::format("SPEED FLOOR, not SPEED `{}`", words[1].text));
-      }
+    if (!second_word(words, "SPEED", "FLOOR", "SPEED needs FLOOR and mm per second: SPEED FLOOR 25",
+                     line_end))
       return;
-    }
     const Word* v = value(words, 2, "SPEED FLOOR", "mm per second", line_end);
     if (!v) return;
     const std::optional<double> floor = positive(*v, "SPEED FLOOR", max_speed_floor, "mm per second");
@@ -186,15 +194,10 @@ class Parser {
 
   // MAXIMUM AGE [OF sensor] s [SECONDS]
   void maximum_age(const std::vector<Word>& words, std::size_t line_end) {
-    if (words.size() < 2 || !same_word(words[1].text, "AGE")) {
-      if (words.size() < 2) {
-        error(source_.range(line_end, line_end),
-              "MAXIMUM needs AGE and seconds: MAXIMUM AGE 0.1, or MAXIMUM AGE OF force 0.02");
-      } else {
-        error(range(words[1]), fmt::format("MAXIMUM AGE, not MAXIMUM `{}`", words[1].text));
-      }
+    if (!second_word(words, "MAXIMUM", "AGE",
+                     "MAXIMUM needs AGE and seconds: MAXIMUM AGE 0.1, or MAXIMUM AGE OF force 0.02",
+                     line_end))
       return;
-    }
     std::size_t at = 2;
     const Word* sensor = nullptr;
     if (at < words.size() && same_word(words[at].text, "OF")) {
@@ -283,15 +286,9 @@ class Parser {
   }
 
   void time_limit(const std::vector<Word>& words, std::size_t line_end) {
-    if (words.size() < 2 || !same_word(words[1].text, "LIMIT")) {
-      if (words.size() < 2) {
-        error(source_.range(line_end, line_end),
-              "TIME needs LIMIT and a command class: TIME LIMIT READING 2");
-      } else {
-        error(range(words[1]), fmt::format("TIME LIMIT, not TIME `{}`", words[1].text));
-      }
+    if (!second_word(words, "TIME", "LIMIT", "TIME needs LIMIT and a command class: TIME LIMIT READING 2",
+                     line_end))
       return;
-    }
     const Word* kind = value(words, 2, "TIME LIMIT", "a command class: READING, COMMAND or MOTION", line_end);
     if (!kind) return;
     std::optional<double>* field = nullptr;

@@ -197,6 +197,9 @@ TEST_CASE("a streamed sensor is read from its latest sample, refused when older 
     const SensorReply reply = bus.read(SensorRequest{83, 20});
     CHECK(reply.terminator == (stale ? device_code::stale_sample : device_success));
     if (!stale) CHECK(reply.count == 1);
+    // The sensor's own maximum age wins over the limits' (a devices file's MAXIMUM AGE OF).
+    bus.set_max_age(83, 20, stale ? 120.0 : 1e-9);
+    CHECK(bus.read(SensorRequest{83, 20}).terminator == (stale ? device_success : device_code::stale_sample));
   }
 }
 
