@@ -20,7 +20,8 @@ bool announced(const std::vector<DeviceEntry>& heard, DeviceEntry::Kind kind, in
 
 }  // namespace
 
-CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTask& task) {
+CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTask& task,
+                     std::uint64_t seed) {
   const auto everything_heard = [&](const std::vector<DeviceEntry>& heard) {
     if (heard.empty()) return false;  // a task of no devices still needs its cell: a slave heard
     for (const Sensor& s : task.sensors()) {
@@ -39,6 +40,7 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
   check.simulated = std::any_of(heard.begin(), heard.end(), [](const DeviceEntry& d) {
     return d.kind == DeviceEntry::Kind::simulated_cell;
   });
+  if (check.simulated) cell.start(seed);
   std::vector<std::string> missing;
   bool any_reply = !heard.empty();
   for (const Actuator& a : task.actuators()) {

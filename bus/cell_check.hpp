@@ -2,6 +2,7 @@
 // Before the first motion (docs/devices.md, "Before the first motion"): does every device of the
 // installed task answer on the bus, and is the cell a simulated one (`slp slave`) or a real one?
 
+#include <cstdint>
 #include <string>
 
 #include "bus/bus_options.hpp"
@@ -21,10 +22,12 @@ struct CellCheck {
 };
 
 // Listens for the announcements of `rt/slp/devices` until every sensor and actuator of `task` is
-// heard, at most the command time limit; then asks each actuator for its pose (command 7, which
-// moves nothing). A sensor answers when its slave announces it (a reading would be a measurement,
-// and on a simulated cell would draw from the run's random numbers). Throws std::runtime_error
-// when DDS refuses.
-CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTask& task);
+// heard, at most the command time limit; starts a simulated cell, when one is announced, with
+// `seed` (DdsCell::start); then asks each actuator for its pose (command 7, which moves nothing),
+// so that the pose a motion's limit measures from is the started cell's. A sensor answers when
+// its slave announces it (a reading would be a measurement, and on a simulated cell would draw
+// from the run's random numbers). Throws std::runtime_error when DDS refuses or a simulated cell
+// announced does not answer its start.
+CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTask& task, std::uint64_t seed);
 
 }  // namespace slp

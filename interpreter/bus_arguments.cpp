@@ -152,7 +152,7 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
     }
     cell.set_max_age(sensor->address(), sensor->activation(), age.seconds);
   }
-  const CellCheck check = check_cell(cell, bus, task);
+  const CellCheck check = check_cell(cell, bus, task, seed);
   const std::string where = fmt::format("domain {}, partition `{}`", bus.domain, bus.partition);
   if (check.nothing_answers) {
     throw std::runtime_error(
@@ -166,7 +166,6 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
                     "nothing has moved: {}",
                     where, bus.limits.command_s, check.missing));
   }
-  if (check.simulated) cell.start(seed);
   return check.simulated;
 }
 

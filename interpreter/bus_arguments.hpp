@@ -50,7 +50,7 @@ int bus_arguments_status(BusArgumentsRead read);
 
 // Before the first motion of a run on the bus (docs/devices.md, "Before the first motion"): every
 // device of `task` answers (bus/cell_check.hpp), each streamed sensor's own maximum age names a
-// sensor of the task; then a simulated cell is started with `seed`. True for a simulated cell,
+// sensor of the task; a simulated cell is started with `seed`. True for a simulated cell,
 // false for a real one (no side channel). Throws std::runtime_error with the message otherwise.
 bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& task, std::uint64_t seed);
 
