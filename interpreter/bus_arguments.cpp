@@ -29,9 +29,10 @@ void bound_lost(TimeLimits& limits) {
 }  // namespace
 
 void add_bus_options(CLI::App& command, BusArguments& arguments) {
-  command.add_option("--devices-file", arguments.devices_file,
-                     "With the bus: a devices file (domain, partition, network, time limits per command "
-                     "class); the options below override it");
+  command.add_option(
+      "--devices-file", arguments.devices_file,
+      "With the bus: a devices file (domain, partition, network, time limits per command class, "
+      "speed floor, maximum ages); the options below override it");
   command.add_option("--domain", arguments.domain, "With the bus: the DDS domain, 0 to 232 (default 0)");
   command.add_option("--partition", arguments.partition,
                      "With the bus: the cell's DDS partition (default `cell`)");
