@@ -57,7 +57,7 @@ enum class SimulationOperation : int {
   wait = 19,              // values[0]: seconds
   arrived = 20,           // working_at(names[0], names[1]), then new_cycle(names[1])
   simulate_contact = 21,  // names: sensor, attribute, state
-  program_cycle = 22,     // values[0]: the program cycle that begins (a slave counts its test faults by it)
+  program_cycle = 30,     // values[0]: the program cycle that begins (a slave counts its test faults by it)
 };
 
 // "working at", "SIMULATE OFFSET", ...: an operation in words, for messages.
