@@ -64,6 +64,8 @@ std::string_view to_string(SimulationOperation operation) {
       return "SIMULATE CONTACT";
     case SimulationOperation::simulate_input:
       return "SIMULATE INPUT";
+    case SimulationOperation::program_cycle:
+      return "program cycle";
   }
   return "call";
 }
@@ -153,6 +155,13 @@ SimulationCall SimulationCall::wait(double seconds) {
   SimulationCall call;
   call.operation = SimulationOperation::wait;
   call.values[0] = seconds;
+  return call;
+}
+
+SimulationCall SimulationCall::program_cycle(int n) {
+  SimulationCall call;
+  call.operation = SimulationOperation::program_cycle;
+  call.values[0] = n;
   return call;
 }
 

@@ -60,6 +60,7 @@ enum class SimulationOperation : int {
   // names: I/O device, channel; values[0]: the level (1 on, 0 off), values[1]: after how many
   // simulated seconds the input takes it (0: at once)
   simulate_input = 24,
+  program_cycle = 30,     // values[0]: the program cycle that begins (a slave counts its test faults by it)
 };
 
 // "working at", "SIMULATE OFFSET", ...: an operation in words, for messages.
@@ -126,6 +127,9 @@ struct SimulationCall {
                                        double after_s);
   // `WAIT n SECONDS`.
   static SimulationCall wait(double seconds);
+  // Program cycle `n` (1, 2, ...) begins. The simulated cell has nothing to do; `slp slave` counts
+  // the moments of its test faults by it (docs/devices.md, "Faults on purpose").
+  static SimulationCall program_cycle(int n);
 
   // ---- The truth (never used by the model except for `oracle` weighting and reports)
 
