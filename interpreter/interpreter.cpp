@@ -350,6 +350,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
     if (n.until) {
       request.looked_for += fmt::format(" with `{}` holding", source_text(*n.until));
       request.until = [this, until = n.until.get()] {
+        readings_.clear();  // each point reads anew (language.md, *Expressions*: one reading per check)
         try {
           return evaluate_test(*until, *this);
         } catch (const DeviceError& e) {
@@ -664,7 +665,8 @@ class Interpreter::Evaluator final : public ExpressionContext {
     const double after = n.after ? number(*n.after) : 0.0;
     if (after < 0)
       throw EvaluationError(n.after->range, fmt::format("the delay cannot be negative ({} seconds)", after));
-    if (SimulationControl* sim = simulation(s, "SIMULATE INPUT")) sim->simulate_input(channel.device, channel.name, n.on, after);
+    if (SimulationControl* sim = simulation(s, "SIMULATE INPUT"))
+      sim->simulate_input(channel.device, channel.name, n.on, after);
   }
 
   // --- Error recovery (language.md, *TRY*) and safety levels (*SAFETY*)
@@ -751,10 +753,12 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
 
   void run(const SimulateFailureStatement& n, const Statement& s) {
-    if (SimulationControl* sim = simulation(s, "SIMULATE FAILURE")) sim->simulate_failure(failing_device(n.sensor), true);
+    if (SimulationControl* sim = simulation(s, "SIMULATE FAILURE"))
+      sim->simulate_failure(failing_device(n.sensor), true);
   }
   void run(const SimulateRecoveryStatement& n, const Statement& s) {
-    if (SimulationControl* sim = simulation(s, "SIMULATE RECOVERY")) sim->simulate_failure(failing_device(n.sensor), false);
+    if (SimulationControl* sim = simulation(s, "SIMULATE RECOVERY"))
+      sim->simulate_failure(failing_device(n.sensor), false);
   }
   // A sensor, or an I/O device whose slave fails as a whole (language.md, *Digital I/O*).
   std::string failing_device(const Name& name) {
