@@ -41,9 +41,8 @@ constexpr std::array<std::pair<FaultKind, std::string_view>, 9> fault_kinds = {{
 }};
 
 std::string_view fault_kind_key(FaultKind kind) {
-  static constexpr std::array<std::string_view, 9> keys = {"servo", "reading", "conflict", "device",
-                                                           "guard", "safety",  "search",   "timeout",
-                                                           "any"};
+  static constexpr std::array<std::string_view, 9> keys = {"servo",  "reading", "conflict", "device", "guard",
+                                                           "safety", "search",  "timeout",  "any"};
   return keys[static_cast<std::size_t>(kind)];
 }
 

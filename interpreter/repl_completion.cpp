@@ -340,8 +340,8 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
   const std::string& previous = words.back();
   const std::string before_previous = words.size() >= 2 ? words[words.size() - 2] : std::string();
   if (first == "on") {  // the fault kinds of a handler (language.md, *TRY*)
-    return keywords_as_typed(word,
-                             {"SERVO", "READING", "CONFLICT", "DEVICE", "GUARD", "SAFETY", "SEARCH", "TIMEOUT", "ANY"});
+    return keywords_as_typed(
+        word, {"SERVO", "READING", "CONFLICT", "DEVICE", "GUARD", "SAFETY", "SEARCH", "TIMEOUT", "ANY"});
   }
   if (first == "search") {  // language.md, *SEARCH*
     if (previous == "search") return matching(word, names.actuators);

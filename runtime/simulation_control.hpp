@@ -60,7 +60,7 @@ enum class SimulationOperation : int {
   // names: I/O device, channel; values[0]: the level (1 on, 0 off), values[1]: after how many
   // simulated seconds the input takes it (0: at once)
   simulate_input = 24,
-  program_cycle = 30,     // values[0]: the program cycle that begins (a slave counts its test faults by it)
+  program_cycle = 30,  // values[0]: the program cycle that begins (a slave counts its test faults by it)
 };
 
 // "working at", "SIMULATE OFFSET", ...: an operation in words, for messages.

@@ -148,19 +148,20 @@ TEST_CASE("a bad speed floor or maximum age is an error at its word, all at once
       "MAXIMUM AGE 0.2\n"
       "SPED FLOOR 3\n");
   CHECK_FALSE(result.record);
-  CHECK(report(result) ==
-        "1:13-14: SPEED FLOOR takes mm per second above 0 and at most 100000, not `0`\n"
-        "2:7-9: SPEED FLOOR, not SPEED `25`\n"
-        "3:16-18: `MM` after SPEED FLOOR: one setting a line\n"
-        "4:13-15: MAXIMUM AGE takes seconds above 0 and at most 3600, not `-1`\n"
-        "5:21-21: MAXIMUM AGE OF force needs seconds\n"
-        "7:16-21: the maximum age of `force` is set twice\n"
-        "  note 6:16: first set here\n"
-        "8:9-13: MAXIMUM AGE, not MAXIMUM `SIZE`\n"
-        "10:1-12: MAXIMUM AGE is set twice\n"
-        "  note 9:1: first set here\n"
-        "11:1-5: unknown setting `SPED` (did you mean `SPEED FLOOR`?); a devices file sets DOMAIN, PARTITION, "
-        "NETWORK, TIME LIMIT, SPEED FLOOR and MAXIMUM AGE\n");
+  CHECK(
+      report(result) ==
+      "1:13-14: SPEED FLOOR takes mm per second above 0 and at most 100000, not `0`\n"
+      "2:7-9: SPEED FLOOR, not SPEED `25`\n"
+      "3:16-18: `MM` after SPEED FLOOR: one setting a line\n"
+      "4:13-15: MAXIMUM AGE takes seconds above 0 and at most 3600, not `-1`\n"
+      "5:21-21: MAXIMUM AGE OF force needs seconds\n"
+      "7:16-21: the maximum age of `force` is set twice\n"
+      "  note 6:16: first set here\n"
+      "8:9-13: MAXIMUM AGE, not MAXIMUM `SIZE`\n"
+      "10:1-12: MAXIMUM AGE is set twice\n"
+      "  note 9:1: first set here\n"
+      "11:1-5: unknown setting `SPED` (did you mean `SPEED FLOOR`?); a devices file sets DOMAIN, PARTITION, "
+      "NETWORK, TIME LIMIT, SPEED FLOOR and MAXIMUM AGE\n");
 }
 
 }  // namespace
