@@ -486,7 +486,7 @@ bool ReplSession::show_pair(std::string_view state_name, std::string_view sensor
   out_ << fmt::format("Pair {} {}: {} cycle{} (x, y, z mm; o, a, t degrees about x, y, z)\n", state->name(),
                       sensor->name(), pair->statistics.cycles, pair->statistics.cycles == 1 ? "" : "s");
   out_ << fmt::format("  K   {}   gain\n", six(f.gain()));
-  out_ << fmt::format("  P   {}   covariance\n", six(f.covariance()));
+  out_ << fmt::format("  P   {}   covariance\n", six(f.reported_covariance()));
   out_ << fmt::format("  u   {}   system noise\n", six(f.system_noise()));
   out_ << fmt::format("  v   {}   measurement noise\n", six(f.measurement_noise()));
   out_ << fmt::format("  r\u0302   {}   mean system error\n", six(f.mean_system_error()));

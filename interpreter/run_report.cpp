@@ -176,7 +176,7 @@ std::string summary_json(const RunDescription& run, const Engine& engine) {
     p.servo_time_mean_s = s.servo_time_mean_s();
     p.servo_time_max_s = s.servo_time_max_s;
     p.K = pair->filter.gain();
-    p.P = pair->filter.covariance();
+    p.P = pair->filter.reported_covariance();
     p.v = pair->filter.measurement_noise();
     p.u = pair->filter.system_noise();
     p.has_error = run.simulated && s.error_samples > 0;
@@ -213,7 +213,7 @@ std::string human_report(const RunDescription& run, const Engine& engine) {
     for (const int i : measured(*pair)) {
       std::string line =
           fmt::format("    {}: K {:.3g}, P {:.3g}", component_names[static_cast<std::size_t>(i)],
-                      pair->filter.gain()[i], pair->filter.covariance()[i]);
+                      pair->filter.gain()[i], pair->filter.reported_covariance()[i]);
       if (run.simulated && s.error_samples > 0) {
         line += fmt::format(", final error {:.3g} RMS / {:.3g} max", s.error_rms()[i], s.error_max_abs[i]);
       }

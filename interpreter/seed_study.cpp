@@ -124,7 +124,7 @@ struct PairAggregate {
     if (s.error_samples > 0) seed_rms.push_back(s.error_rms());
     ++seeds;
     K += pair.filter.gain();
-    P += pair.filter.covariance();
+    P += pair.filter.reported_covariance();
     v += pair.filter.measurement_noise();
     u += pair.filter.system_noise();
     H = H.cwiseMax(pair.filter.measurement_matrix());

@@ -107,7 +107,7 @@ void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_
                          ? fine_speed(state_slots[static_cast<std::size_t>(w.state)], pair.state->departure())
                          : 100.0;
   record.gain = pair.filter.gain();
-  record.covariance = pair.filter.covariance();
+  record.covariance = pair.filter.reported_covariance();
   record.measurement_noise = pair.filter.measurement_noise();
   record.system_noise = pair.filter.system_noise();
   record.mean_system_error = pair.filter.mean_system_error();

@@ -81,16 +81,22 @@ class KalmanPair {
 
   // A pair whose servo is weighted by the state filter (state_filter.hpp) holds the world view of
   // its channels here instead, for the records, the summary, the speed of §3 and the learned model.
-  void show(const Vector6& H, const Vector6& K, const Vector6& P, const Vector6& u, const Vector6& v) {
+  // `P` is what the speed and the learned model use, `reported_P` what the records and the report
+  // show (StateFilter::reported_level_variance).
+  void show(const Vector6& H, const Vector6& K, const Vector6& P, const Vector6& u, const Vector6& v,
+            const Vector6& reported_P) {
     H_ = H, gain_ = K, state_.covariance = P, prior_covariance_ = P;
     state_.system_noise = u, state_.measurement_noise = v;
+    reported_covariance_ = reported_P, shown_ = true;
   }
 
   // Between the two calls, K and H of the cycle; after end_cycle, those of the last cycle.
   const Vector6& gain() const { return gain_; }
   const Vector6& measurement_matrix() const { return H_; }
-  const Vector6& covariance() const { return state_.covariance; }                // P⁺
-  const Vector6& prior_covariance() const { return prior_covariance_; }          // P⁻ of the cycle
+  const Vector6& covariance() const { return state_.covariance; }        // P⁺
+  const Vector6& prior_covariance() const { return prior_covariance_; }  // P⁻ of the cycle
+  // The P of the records, the report and the summary: P⁺, or the state filter's shown one.
+  const Vector6& reported_covariance() const { return shown_ ? reported_covariance_ : state_.covariance; }
   const Vector6& system_noise() const { return state_.system_noise; }            // u
   const Vector6& measurement_noise() const { return state_.measurement_noise; }  // v
   const Vector6& mean_system_error() const { return state_.mean_system_error; }  // r̂
@@ -112,6 +118,8 @@ class KalmanPair {
   Vector6 gain_ = Vector6::Ones();  // a state reached without sensing keeps K = 1
   Vector6 H_ = Vector6::Zero();
   bool in_cycle_ = false;
+  Vector6 reported_covariance_ = Vector6::Zero();
+  bool shown_ = false;  // by the state filter (show)
 };
 
 // The gain of the first cycle of a new pair (P⁻ = 2u) in every measured component.

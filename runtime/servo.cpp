@@ -562,10 +562,11 @@ Vector6 Engine::Impl::Servo::end_filter_cycle(const SensorInUse& in_use) {
 void Engine::Impl::Servo::show_filter_cycle(const SensorInUse& in_use) {
   // The world view of the channels for the records: K and the noises where the correction moves,
   // P (the level's variance) there too; nothing is claimed in the components no channel moves
-  // (confidence 1).
+  // (confidence 1). The speed uses P_m; the records show the variance the cycles leave on the level
+  // (StateFilter::reported_level_variance).
   const PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
   Vector6 H = Vector6::Zero(), K = Vector6::Zero(), P = Vector6::Zero(), u = Vector6::Zero(),
-          v = Vector6::Zero();
+          v = Vector6::Zero(), reported_P = Vector6::Zero();
   for (const Condition& c : conditions_) {
     if (c.in_use != index_of(in_use)) continue;
     const int channel = c.channel();
@@ -576,11 +577,12 @@ void Engine::Impl::Servo::show_filter_cycle(const SensorInUse& in_use) {
       H[i] = 1.0;
       K[i] = w.channels->first_gain(channel);
       P[i] = unit_squared[i] * channel_state.covariance(0, 0);
+      reported_P[i] = unit_squared[i] * w.channels->reported_level_variance(channel);
       u[i] = unit_squared[i] * channel_state.noise.part_scatter;
       v[i] = unit_squared[i] * channel_state.noise.reading;
     }
   }
-  engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.show(H, K, P, u, v);
+  engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.show(H, K, P, u, v, reported_P);
 }
 
 void Engine::Impl::Servo::check_feed_forward(std::span<const ServoCondition> components,

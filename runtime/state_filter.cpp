@@ -29,6 +29,7 @@ void StateFilter::start_channel(int channel, const ChannelNoise& prior,
   c.state.drift_prior = drift_variance;
   c.state.covariance << initial_level_variance.value_or(0.0), 0.0, 0.0, drift_variance.value_or(0.0);
   c.likelihood = NoiseLikelihood(prior);
+  c.reported_variance = c.state.covariance(0, 0);
 }
 
 std::vector<ChannelSnapshot> StateFilter::snapshot() const {
@@ -49,6 +50,7 @@ void StateFilter::restore(const ChannelSnapshot& snapshot) {
   c.likelihood = NoiseLikelihood::restore(snapshot.likelihood);
   c.state = snapshot.state;
   c.state.started = true;
+  c.reported_variance = c.state.covariance(0, 0);
 }
 
 double StateFilter::start_variance(int channel) const {
@@ -111,6 +113,14 @@ double StateFilter::end_cycle(int channel) {
   const NoiseLikelihood::Prediction next =
       c.likelihood.predict(static_cast<double>(s.cycles + 1), s.noise, level_prior, drift_prior);
   s.covariance << next.variance, next.covariance, next.covariance, next.drift_variance;
+  // For the records only: where the estimated prior pins the level to the taught value, what the
+  // cycles alone say of it.
+  c.reported_variance =
+      !s.level_prior && !(level_prior > 0.0)
+          ? c.likelihood
+                .predict(static_cast<double>(s.cycles + 1), s.noise, diffuse_level_variance, drift_prior)
+                .variance
+          : next.variance;
   s.drift = next.drift;
   const double moved = next.level - s.origin;  // to the next cycle's prediction m⁺ + b⁺
   s.origin = next.level;

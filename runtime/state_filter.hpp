@@ -103,6 +103,13 @@ class StateFilter {
   double posterior_mean(int channel) const { return channels_[index(channel)].posterior_mean; }  // δ̂
   const NoiseLikelihood& likelihood(int channel) const { return channels_[index(channel)].likelihood; }
   double start_variance(int channel) const;  // P_m + U of the next cycle
+  // The variance of the state's estimate along the channel as the held cycles determine it, for the
+  // records (docs/model.md, "Bounded confidence"): P_m, except where the level's prior is estimated
+  // and the test kept the taught value (σ_m² = 0, so P_m ≈ 0: the prior, not the cycles, pins the
+  // level); there the variance of the level from the fit with a diffuse level, the offset from the
+  // taught value the cycles cannot rule out; without learning (`--feedback off`) the initial P_m. It weights
+  // nothing: the gains, the moves and the speed use P_m.
+  double reported_level_variance(int channel) const { return channels_[index(channel)].reported_variance; }
   int channels() const { return static_cast<int>(channels_.size()); }
 
  private:
@@ -115,6 +122,7 @@ class StateFilter {
     double posterior_variance = 0.0;   // its variance
     double mean = 0.0, squares = 0.0;  // Welford's running mean and squares of the y
     double first_gain = 1.0;
+    double reported_variance = 0.0;  // reported_level_variance, from the last end_cycle
   };
   std::size_t index(int channel) const { return static_cast<std::size_t>(channel); }
 

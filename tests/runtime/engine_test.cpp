@@ -328,7 +328,9 @@ TEST_CASE("the records carry what the trace and summary need", "[engine]") {
   REQUIRE(pair != nullptr);
   CHECK(pair->statistics.cycles == 5);
   CHECK(pair->statistics.error_samples == 5);
-  CHECK(pair->filter.covariance() == r.covariance);
+  // The records show the variance the cycles leave on the level; the speed uses the filter's P_m.
+  CHECK(pair->filter.reported_covariance() == r.covariance);
+  CHECK(r.speed_out == Approx(100 * 0.5 / (1 + pair->filter.covariance()[2])));
   CHECK(run.engine.pairs().size() == 1);
   CHECK(run.engine.simulated_time_s().value() > 0);
 }

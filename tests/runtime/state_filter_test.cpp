@@ -137,6 +137,36 @@ TEST_CASE("a channel no cycle reads keeps its uncertainty", "[state_filter]") {
   CHECK(filter.state(0).cycles == 50);
 }
 
+TEST_CASE("the reported level variance is what the cycles leave, not the pinned prior's", "[state_filter]") {
+  // The default weighting's channel: the level's prior estimated (none given), no offset in the
+  // parts (U = 1, v = 0.1). The test keeps the taught value, so P_m, which weights the gains and the
+  // speed, is the pinned prior's (1e-12); the records' variance is the diffuse fit's, which falls as
+  // (U + v/N) / n with the n cycles held, and never below P_m.
+  StateFilter filter(1, StateFilterSettings{});
+  filter.start_channel(0, {1.0, 0.1}, std::nullopt);
+  Random random(11);
+  double after_one = 0.0;
+  for (int k = 1; k <= 20; ++k) {
+    servo_cycle(filter, 0, random.normal(0.0, 1.0), 0.1, random, 0.1);
+    const double pinned = filter.state(0).covariance(0, 0);
+    const double reported = filter.reported_level_variance(0);
+    CHECK(reported >= pinned);
+    if (pinned < 1e-9) CHECK(reported > 1e-3);
+    if (k == 1) after_one = reported;
+  }
+  CHECK(after_one > 0.3);  // one cycle says the level only to about U + v/N
+  CHECK(filter.reported_level_variance(0) < after_one / 5.0);
+  CHECK(filter.reported_level_variance(0) > 0.01);
+}
+
+TEST_CASE("the reported level variance is P_m where the level's prior is given (oracle)", "[state_filter]") {
+  StateFilter filter(1, StateFilterSettings{});
+  filter.start_channel(0, {1.0, 0.1}, 0.0, 0.0);  // the oracle: no offset, no drift
+  Random random(12);
+  for (int k = 0; k < 3; ++k) servo_cycle(filter, 0, random.normal(0.0, 1.0), 0.1, random, 0.1);
+  CHECK(filter.reported_level_variance(0) == filter.state(0).covariance(0, 0));
+}
+
 TEST_CASE("a noise-free sensor drives its gain to 1", "[state_filter]") {
   StateFilter filter(1, StateFilterSettings{});
   filter.start_channel(0, {0.25, 0.1}, 0.25);  // the definition says v = 0.1; the truth is 0
