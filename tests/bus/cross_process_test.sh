@@ -339,6 +339,29 @@ case $mode in
       || fail "message: $(cat "$work/out")"
     ! grep -q "went on" "$work/out" || fail "went on: $(cat "$work/out")"
     halted_all
+    stop_slave "$slave_pid"
+    # Digital I/O on a real cell (the pegs cell's slave, no simulation): the SET is acknowledged,
+    # and WAIT FOR polls the input at once and every 0.1 s up to the limit (four reads for 0.3 s,
+    # which pass in real time there: counted here, not timed), and, the input reading OFF (no
+    # simulator sets it), times out with every actuator halted.
+    pegs=$source/definitions/pegs
+    "$slp" slave --task "$pegs/pegs.itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
+      --domain "$domain" --no-simulation 2>"$work/pegs.err" &
+    slave_pid=$!
+    pids="$pids $slave_pid"
+    printf 'USE TASK "%s"\nUSE STATES "%s"\nUSE POSITIONS "%s"\nSET valve OF gripper TO ON\nWAIT FOR present OF partswitch WITHIN 0.3 SECONDS\nPRINT "not reached"\n' \
+      "$pegs/pegs.itask" "$pegs/pegs.states" "$pegs/pegs.pos" >"$work/wait.slp"
+    "$slp" run "$work/wait.slp" --verbose --devices dds --domain "$domain" >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "WAIT FOR: status $status, not 1: $(cat "$work/out")"
+    grep -qx "gripper (address 85): 14 (set an output) bit 0 ON -> 99" "$work/out" \
+      || fail "the SET was not acknowledged: $(cat "$work/out")"
+    reads=$(grep -cx "partswitch (address 86): 15 (report a channel's level) bit 0 -> 99 level 0" "$work/out")
+    [ "$reads" -eq 4 ] || fail "$reads reads of the input, not 4: $(cat "$work/out")"
+    grep -qF "wait.slp:5:1: error: \`WAIT FOR\` timed out: input \`present\` of \`partswitch\` did not read ON within 0.3 seconds" \
+      "$work/out" || fail "no TIMEOUT: $(cat "$work/out")"
+    ! grep -q "not reached" "$work/out" || fail "went on after the TIMEOUT: $(cat "$work/out")"
+    grep -q "^slp slave: actuator at address 80: 12 halt$" "$work/pegs.err" || fail "puma not halted: $(cat "$work/pegs.err")"
     ;;
   motion-limit)
     # The first move of puma to a state answered 1 s late. With a motion limit of 0.3 s and no
