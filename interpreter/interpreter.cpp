@@ -349,8 +349,11 @@ class Interpreter::Evaluator final : public ExpressionContext {
     request.looked_for = fmt::format("{} in range", fmt::join(looked_for, " and "));
     if (n.until) {
       request.looked_for += fmt::format(" with `{}` holding", source_text(*n.until));
-      request.until = [this, until = n.until.get()] {
-        readings_.clear();  // each point reads anew (language.md, *Expressions*: one reading per check)
+      request.until = [this, until = n.until.get()](std::span<const SearchPointReading> point) {
+        // Each point reads anew (language.md, *Expressions*: one reading per check), and the FOR
+        // attributes' sensors were read there already: the test uses those replies.
+        readings_.clear();
+        for (const SearchPointReading& r : point) readings_.seed(*r.sensor, *r.reply);
         try {
           return evaluate_test(*until, *this);
         } catch (const DeviceError& e) {

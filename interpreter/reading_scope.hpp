@@ -37,6 +37,17 @@ class ReadingScope {
     return entry.reply;
   }
 
+  // Makes `reply` the reading of `sensor` in this scope, unless it already has one: a reading made
+  // for the statement outside the evaluator (a SEARCH's point) serves its expressions too.
+  void seed(const Sensor& sensor, const SensorReply& reply) {
+    for (const Entry& entry : entries_) {
+      if (entry.sensor == &sensor) return;
+    }
+    Entry& entry = entries_.emplace_back();
+    entry.sensor = &sensor;
+    entry.reply = reply;
+  }
+
   // A new scope: the next use of every sensor reads it again.
   void clear() { entries_.clear(); }
   // How many sensors have been read in this scope.

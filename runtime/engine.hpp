@@ -109,14 +109,22 @@ struct SearchReading {
   std::size_t attribute = 0;       // index into sensor->attributes()
 };
 
+// A sensor's reply at a search's point, as the UNTIL test is given it.
+struct SearchPointReading {
+  const Sensor* sensor = nullptr;
+  const SensorReply* reply = nullptr;
+};
+
 struct SearchRequest {
   SearchPattern pattern = SearchPattern::spiral;
   double radius_mm = 0.0;  // the half-width of the square searched (WITHIN)
   double step_mm = 0.0;    // between neighbouring points (STEP)
   std::span<const SearchReading> attributes;
   // The UNTIL test, asked at a point where every attribute reads in range; empty: none. A reading
-  // out of range while it is evaluated means the part is not at that point either.
-  std::function<bool()> until;
+  // out of range while it is evaluated means the part is not at that point either. It is given the
+  // point's readings, one reply per sensor of the attributes, so that it reads those sensors no
+  // more (one request per sensor per point: language.md, *SEARCH*).
+  std::function<bool(std::span<const SearchPointReading>)> until;
   // What was looked for, for the fault's message: "`xerror OF ircc` in range".
   std::string looked_for;
   // Safety levels around the statement (MotionGuard::stop), asked after every move; or null.

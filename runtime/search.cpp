@@ -40,10 +40,16 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       impl.tell(SimulationCall::arrived(actuator.name(), state.name()));
     }
 
-    // Whether the part is where the actuator stands: every attribute in range, then the UNTIL test.
-    SensorReply reply;
+    // Whether the part is where the actuator stands: every attribute in range, then the UNTIL test
+    // on the same replies.
+    std::vector<SensorReply> replies(sensors.size());
+    std::vector<SearchPointReading> point_readings(sensors.size());
+    for (std::size_t i = 0; i < sensors.size(); ++i)
+      point_readings[i] = {sensors[i]->definition, &replies[i]};
     const auto found_here = [&] {
-      for (const Impl::SensorSlot* s : sensors) {
+      for (std::size_t i = 0; i < sensors.size(); ++i) {
+        const Impl::SensorSlot* s = sensors[i];
+        SensorReply& reply = replies[i];
         impl.read_checked(*s, reply);
         for (const SearchReading& a : request.attributes) {
           if (a.sensor != s->definition) continue;
@@ -55,7 +61,7 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       }
       if (!request.until) return true;
       try {
-        return request.until();
+        return request.until(point_readings);
       } catch (const DeviceError& e) {
         if (e.fault().kind == DeviceFault::Kind::range) return false;  // lost there too
         throw;

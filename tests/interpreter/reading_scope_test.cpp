@@ -184,6 +184,40 @@ TEST_CASE("within one statement every attribute of a sensor comes from one reque
   }
 }
 
+TEST_CASE("a SEARCH reads each sensor once per point, its UNTIL test on the point's reading",
+          "[reading_scope][run]") {
+  struct Case {
+    const char* program;
+    int requests;
+  };
+  const Case cases[] = {
+      // Found at the first point (the state itself, where the compliance reads in range).
+      {"SEARCH puma AROUND hole IN SPIRAL WITHIN 1 STEP 1 FOR xerror OF ircc\n", 1},
+      {"SEARCH puma AROUND hole IN SPIRAL WITHIN 1 STEP 1 FOR xerror OF ircc UNTIL abs(yerror OF ircc) < "
+       "900\n",
+       1},
+      {"SEARCH puma AROUND hole IN SPIRAL WITHIN 1 STEP 1 FOR xerror OF ircc, yerror OF ircc UNTIL xerror OF "
+       "ircc + zerror OF ircc < 900\n",
+       1},
+      // Not found at any of the 9 points: one request at each, the UNTIL test asked at each.
+      {"SIMULATE OFFSET OF hole AS (60, 0, 0, 0, 0, 0)\nTRY\n  SEARCH puma AROUND hole IN SPIRAL WITHIN 1 "
+       "STEP 1 FOR "
+       "xerror OF ircc\nON SEARCH\nEND TRY\n",
+       9},
+      {"TRY\n  SEARCH puma AROUND hole IN SPIRAL WITHIN 1 STEP 1 FOR xerror OF ircc UNTIL zerror OF ircc > "
+       "900\nON SEARCH\n  PRINT FAULT KIND\nEND TRY\n",
+       9},
+  };
+  for (const Case& c : cases) {
+    INFO(c.program);
+    const Counted counted = count_requests(c.program);
+    INFO(counted.out);
+    INFO(counted.err);
+    CHECK(counted.status == 0);
+    CHECK(counted.ircc_requests == c.requests);
+  }
+}
+
 TEST_CASE("attributes of one statement are of one reading: the same attribute twice is the same number",
           "[reading_scope][run]") {
   // Measurement noise on: two readings would differ; one reading gives 0 exactly, every time.

@@ -1,6 +1,8 @@
 // Engine::search (engine.hpp, search.cpp; language.md *SEARCH*) on the simulated line cell: the
 // camera `cam` on `arm` reads its edge 10 px per mm along x, within 1 to 255 (12.7 mm either way
 // of the part), so a part more than that off the state's estimate is lost there.
+#include <span>
+
 #include <catch2/catch.hpp>
 
 #include "engine_test_support.hpp"
@@ -61,8 +63,12 @@ TEST_CASE("the UNTIL test must hold too, and a reading out of range in it means 
   SimulatedRun& run = search.run;
   SearchRequest& request = search.request;
   int asked = 0;
-  request.until = [&] {
+  request.until = [&](std::span<const SearchPointReading> point) {
     ++asked;
+    // The point's reading of the FOR attribute's sensor is handed over, one reply per sensor.
+    CHECK(point.size() == 1);
+    CHECK(point[0].sensor == &run.cam());
+    CHECK(point[0].reply != nullptr);
     return run.engine.read(run.cam(), 0) > 100;  // within 2.7 mm: x = 110 only
   };
   const SearchOutcome found = search.search();
