@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -138,14 +139,28 @@ Counted count_requests(const std::string& program) {
   return counted;
 }
 
+struct RequestCase {
+  const char* program;
+  int requests;  // to ircc after the marker
+  int status = 0;
+};
+
+// Runs each case's program and checks its status and its count of requests to `ircc`.
+void check_request_counts(std::span<const RequestCase> cases) {
+  for (const RequestCase& c : cases) {
+    INFO(c.program);
+    const Counted counted = count_requests(c.program);
+    INFO(counted.out);
+    INFO(counted.err);
+    CHECK(counted.status == c.status);
+    CHECK(counted.ircc_requests == c.requests);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("within one statement every attribute of a sensor comes from one request", "[reading_scope][run]") {
-  struct Case {
-    const char* program;
-    int requests;
-  };
-  const Case cases[] = {
+  const RequestCase cases[] = {
       {"PRINT xerror OF ircc, yerror OF ircc, zerror OF ircc\n", 1},
       {"LET d = xerror OF ircc - xerror OF ircc\nPRINT d\n", 1},
       {"PRINT xerror OF ircc\nPRINT yerror OF ircc\n", 2},  // two statements, two readings
@@ -155,7 +170,8 @@ TEST_CASE("within one statement every attribute of a sensor comes from one reque
       {"IF xerror OF ircc < 900 THEN\n  PRINT yerror OF ircc\nEND IF\n", 2},  // the branch reads anew
       {"LET n = 0\nWHILE n < 3 AND xerror OF ircc + yerror OF ircc < 900\n  LET n = n + 1\nEND WHILE\n",
        3},  // each evaluation that reads: three that hold (the fourth is decided by `n < 3`)
-      {"LET n = 0\nWHILE n < 3 AND xerror OF ircc < 900\nEND WHILE\n", 101},  // an empty body too
+      // An empty body too: round past the iteration limit (status 1), 101 tests, each read.
+      {"LET n = 0\nWHILE n < 3 AND xerror OF ircc < 900\nEND WHILE\n", 101, 1},
       // A guarded motion of 3 increments: checked before the first and after each, the UNTIL
       // test and the SAFETY WHEN test around it on one reading per check.
       // (Not met at the end: a fault, handled.)
@@ -170,27 +186,12 @@ TEST_CASE("within one statement every attribute of a sensor comes from one reque
        "ircc TO hole\n",
        3},
   };
-  for (const Case& c : cases) {
-    INFO(c.program);
-    const Counted counted = count_requests(c.program);
-    INFO(counted.err);
-    if (std::string(c.program).find("END WHILE\n") != std::string::npos &&
-        std::string(c.program).find("LET n = n + 1") == std::string::npos) {
-      CHECK(counted.status == 1);  // went round past the iteration limit: 101 tests, each read
-    } else {
-      CHECK(counted.status == 0);
-    }
-    CHECK(counted.ircc_requests == c.requests);
-  }
+  check_request_counts(cases);
 }
 
 TEST_CASE("a SEARCH reads each sensor once per point, its UNTIL test on the point's reading",
           "[reading_scope][run]") {
-  struct Case {
-    const char* program;
-    int requests;
-  };
-  const Case cases[] = {
+  const RequestCase cases[] = {
       // Found at the first point (the state itself, where the compliance reads in range).
       {"SEARCH puma AROUND hole IN SPIRAL WITHIN 1 STEP 1 FOR xerror OF ircc\n", 1},
       {"SEARCH puma AROUND hole IN SPIRAL WITHIN 1 STEP 1 FOR xerror OF ircc UNTIL abs(yerror OF ircc) < "
@@ -208,14 +209,7 @@ TEST_CASE("a SEARCH reads each sensor once per point, its UNTIL test on the poin
        "900\nON SEARCH\n  PRINT FAULT KIND\nEND TRY\n",
        9},
   };
-  for (const Case& c : cases) {
-    INFO(c.program);
-    const Counted counted = count_requests(c.program);
-    INFO(counted.out);
-    INFO(counted.err);
-    CHECK(counted.status == 0);
-    CHECK(counted.ircc_requests == c.requests);
-  }
+  check_request_counts(cases);
 }
 
 TEST_CASE("attributes of one statement are of one reading: the same attribute twice is the same number",
