@@ -50,6 +50,7 @@ endif()
 add_subdirectory(grammar)
 add_subdirectory(runtime)
 add_subdirectory(bus)
+add_subdirectory(language)
 add_subdirectory(interpreter)
 
 if(SLP_BUILD_TESTS)

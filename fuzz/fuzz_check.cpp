@@ -8,9 +8,9 @@
 
 #include "fuzz/fuzz_support.hpp"
 #include "grammar/parse.hpp"
-#include "interpreter/definition_files.hpp"
-#include "interpreter/name_check.hpp"
-#include "interpreter/program_check.hpp"
+#include "language/definition_files.hpp"
+#include "language/name_check.hpp"
+#include "language/program_check.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   slp::fuzz::layup_cell();

@@ -11,7 +11,7 @@
 
 #include "fuzz/fuzz_support.hpp"
 #include "grammar/definition_parse.hpp"
-#include "interpreter/cell_builder.hpp"
+#include "language/cell_builder.hpp"
 #include "runtime/simulated_cell.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "grammar/ast.hpp"
-#include "interpreter/diagnostic_output.hpp"
+#include "language/diagnostic_output.hpp"
 
 namespace slp::fuzz {
 

@@ -11,8 +11,8 @@
 
 #include "grammar/diagnostic.hpp"
 #include "grammar/source.hpp"
-#include "interpreter/cell_builder.hpp"
-#include "interpreter/definition_files.hpp"
+#include "language/cell_builder.hpp"
+#include "language/definition_files.hpp"
 
 namespace slp::fuzz {
 

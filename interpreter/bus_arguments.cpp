@@ -11,11 +11,10 @@
 #include <string_view>
 #include <vector>
 
-#include "bus/cell_check.hpp"
 #include "grammar/devices_file.hpp"
-#include "interpreter/diagnostic_output.hpp"
-#include "interpreter/file_io.hpp"
-#include "interpreter/suggest.hpp"
+#include "language/diagnostic_output.hpp"
+#include "language/file_io.hpp"
+#include "language/suggest.hpp"
 
 namespace slp {
 
@@ -138,36 +137,6 @@ int bus_arguments_status(BusArgumentsRead read) {
       return 2;
   }
   return 2;
-}
-
-bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& task, std::uint64_t seed) {
-  for (const TimeLimits::SensorAge& age : bus.limits.sensor_max_ages) {
-    const Sensor* sensor = task.find_sensor(age.sensor);
-    if (sensor == nullptr) {
-      std::vector<std::string> names;
-      for (const Sensor& s : task.sensors()) names.push_back(s.name());
-      const std::optional<std::string> near = nearest_name(age.sensor, names);
-      throw std::runtime_error(
-          fmt::format("{}: error: MAXIMUM AGE OF `{}`: the installed task has no sensor `{}`{}", age.where,
-                      age.sensor, age.sensor, near ? fmt::format(" (did you mean `{}`?)", *near) : ""));
-    }
-    cell.set_max_age(sensor->address(), sensor->activation(), age.seconds);
-  }
-  const CellCheck check = check_cell(cell, bus, task, seed);
-  const std::string where = fmt::format("domain {}, partition `{}`", bus.domain, bus.partition);
-  if (check.nothing_answers) {
-    throw std::runtime_error(
-        fmt::format("nothing answers on {} within {} s: is `slp slave` (or the cell's own "
-                    "slaves) running there?",
-                    where, bus.limits.command_s));
-  }
-  if (!check.missing.empty()) {
-    throw std::runtime_error(
-        fmt::format("not every device of the installed task answers on {} within {} s, so "
-                    "nothing has moved: {}",
-                    where, bus.limits.command_s, check.missing));
-  }
-  return check.simulated;
 }
 
 }  // namespace slp

@@ -8,8 +8,6 @@
 #include <string>
 
 #include "bus/bus_options.hpp"
-#include "bus/dds_cell.hpp"
-#include "runtime/installed_task.hpp"
 
 namespace CLI {
 class App;
@@ -47,11 +45,5 @@ BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& b
 
 // The status a command returns for what read_bus_arguments gave (ok: 0).
 int bus_arguments_status(BusArgumentsRead read);
-
-// Before the first motion of a run on the bus (docs/devices.md, "Before the first motion"): every
-// device of `task` answers (bus/cell_check.hpp), each streamed sensor's own maximum age names a
-// sensor of the task; a simulated cell is started with `seed`. True for a simulated cell,
-// false for a real one (no side channel). Throws std::runtime_error with the message otherwise.
-bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& task, std::uint64_t seed);
 
 }  // namespace slp

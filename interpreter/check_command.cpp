@@ -8,9 +8,9 @@
 #include <utility>
 
 #include "grammar/parse.hpp"
-#include "interpreter/diagnostic_output.hpp"
-#include "interpreter/file_io.hpp"
-#include "interpreter/program_check.hpp"
+#include "language/diagnostic_output.hpp"
+#include "language/file_io.hpp"
+#include "language/program_check.hpp"
 
 namespace slp {
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "grammar/source.hpp"
-#include "interpreter/definition_files.hpp"
-#include "interpreter/program_check.hpp"
+#include "language/definition_files.hpp"
+#include "language/program_check.hpp"
 
 namespace slp {
 

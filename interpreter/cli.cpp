@@ -25,14 +25,14 @@
 #include "interpreter/config_command.hpp"
 #include "interpreter/define_command.hpp"
 #include "interpreter/devices_command.hpp"
-#include "interpreter/file_io.hpp"
-#include "interpreter/interpreter.hpp"
 #include "interpreter/repl.hpp"
 #include "interpreter/seed_study.hpp"
-#include "interpreter/signal_stop.hpp"
 #include "interpreter/slave_command.hpp"
-#include "interpreter/suggest.hpp"
 #include "interpreter/version.hpp"
+#include "language/file_io.hpp"
+#include "language/interpreter.hpp"
+#include "language/signal_stop.hpp"
+#include "language/suggest.hpp"
 
 namespace slp {
 

@@ -4,8 +4,8 @@
 
 #include <ostream>
 
-#include "interpreter/cell_builder.hpp"
-#include "interpreter/diagnostic_output.hpp"
+#include "language/cell_builder.hpp"
+#include "language/diagnostic_output.hpp"
 #include "runtime/speed.hpp"
 
 namespace slp {

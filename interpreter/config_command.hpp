@@ -3,7 +3,7 @@
 
 #include <iosfwd>
 
-#include "interpreter/definition_files.hpp"
+#include "language/definition_files.hpp"
 
 namespace slp {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "interpreter/define_dialogue.hpp"
-#include "interpreter/definition_files.hpp"
+#include "language/definition_files.hpp"
 
 namespace slp {
 

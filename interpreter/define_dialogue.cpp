@@ -9,7 +9,7 @@
 
 #include "grammar/diagnostic.hpp"
 #include "grammar/source.hpp"
-#include "interpreter/file_io.hpp"
+#include "language/file_io.hpp"
 
 namespace slp {
 

@@ -14,14 +14,14 @@
 
 #include "interpreter/define_command.hpp"
 #include "interpreter/define_dialogue.hpp"
-#include "interpreter/file_io.hpp"
 #include "interpreter/repl_commands.hpp"
 #include "interpreter/repl_input.hpp"
 #include "interpreter/repl_line_editor.hpp"
-#include "interpreter/run_report.hpp"
-#include "interpreter/signal_stop.hpp"
-#include "interpreter/suggest.hpp"
 #include "interpreter/version.hpp"
+#include "language/file_io.hpp"
+#include "language/run_report.hpp"
+#include "language/signal_stop.hpp"
+#include "language/suggest.hpp"
 #include "runtime/pose.hpp"
 
 namespace slp {

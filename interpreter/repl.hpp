@@ -12,9 +12,9 @@
 #include <string>
 #include <string_view>
 
-#include "interpreter/definition_files.hpp"
-#include "interpreter/interpreter.hpp"
 #include "interpreter/repl_completion.hpp"
+#include "language/definition_files.hpp"
+#include "language/interpreter.hpp"
 
 namespace slp {
 

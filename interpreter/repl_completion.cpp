@@ -5,8 +5,8 @@
 #include <optional>
 #include <set>
 
-#include "interpreter/interpreter.hpp"
 #include "interpreter/repl_commands.hpp"
+#include "language/interpreter.hpp"
 
 namespace slp {
 

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <utility>
 
-#include "interpreter/interpreter.hpp"
+#include "language/interpreter.hpp"
 
 namespace slp {
 

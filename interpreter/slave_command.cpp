@@ -12,9 +12,9 @@
 
 #include "bus/device_list.hpp"
 #include "bus/slave.hpp"
-#include "interpreter/cell_builder.hpp"
-#include "interpreter/diagnostic_output.hpp"
-#include "interpreter/signal_stop.hpp"
+#include "language/cell_builder.hpp"
+#include "language/diagnostic_output.hpp"
+#include "language/signal_stop.hpp"
 
 namespace slp {
 namespace {

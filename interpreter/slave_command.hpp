@@ -10,7 +10,7 @@
 
 #include "bus/bus_options.hpp"
 #include "bus/slave.hpp"
-#include "interpreter/definition_files.hpp"
+#include "language/definition_files.hpp"
 
 namespace CLI {
 class App;

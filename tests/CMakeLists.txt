@@ -4,9 +4,10 @@ include(Catch)
 # One Catch2 executable per library; the test files mirror the library's headers.
 set(slp_test_libraries_grammar slp_grammar taocpp::pegtl)  # the grammar test runs PEGTL's analyze()
 set(slp_test_libraries_runtime slp_runtime)
+set(slp_test_libraries_language slp_language)
 set(slp_test_libraries_interpreter slp_interp)
 set(slp_test_libraries_bus slp_bus slp_msgs slp_devices CycloneDDS::ddsc)  # the wire tests read the generated types
-foreach(folder grammar runtime interpreter bus)
+foreach(folder grammar runtime language interpreter bus)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(test_sources)
     add_executable(test_${folder} ${test_sources})
@@ -27,8 +28,24 @@ foreach(script ${slp_scripts})
   set_tests_properties(script/${name} PROPERTIES TIMEOUT 600)
 endforeach()
 
-# The layering of STYLE.md: grammar and runtime never include each other, PEGTL stays in grammar.
+# The layering of STYLE.md: grammar and runtime never include each other, PEGTL stays in grammar,
+# the language (language/) has no front end: no interpreter/, CLI11 or line editing, included or linked.
+# What slp_language links, and what those targets link in turn.
+get_target_property(slp_language_links slp_language LINK_LIBRARIES)
+foreach(library ${slp_language_links})
+  if(TARGET ${library})
+    get_target_property(imported ${library} IMPORTED)
+    if(NOT imported)
+      get_target_property(links ${library} LINK_LIBRARIES)
+      if(links)
+        list(APPEND slp_language_links ${links})
+      endif()
+    endif()
+  endif()
+endforeach()
+string(REPLACE ";" "," slp_language_links "${slp_language_links}")
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  "-DLANGUAGE_LINKS=${slp_language_links}"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 
 # The docs stand alone (issue 16): links and `.md` names only of files in the repository.

@@ -8,11 +8,11 @@
 #include <sstream>
 #include <string>
 
+#include "../language/scratch.hpp"
 #include "grammar/definition_parse.hpp"
 #include "interpreter/check_command.hpp"
-#include "interpreter/file_io.hpp"
+#include "language/file_io.hpp"
 #include "runtime/named_table.hpp"
-#include "scratch.hpp"
 
 namespace slp {
 

@@ -1,5 +1,6 @@
 #include "interpreter/repl.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 #include <catch2/catch.hpp>
 
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "interpreter/repl_line_editor.hpp"
+#include "language/signal_stop.hpp"
 
 namespace slp {
 
@@ -489,6 +491,29 @@ TEST_CASE(":define asks its questions from the lines that follow and writes the 
   CHECK(contains(err.str(),
                  "error: `:define` takes actuator [FILE], sensor [FILE], task [FILE] or states PROGRAM"));
   std::filesystem::remove(file);
+}
+
+TEST_CASE("in the REPL a SIGINT stops the chunk and the session goes on, and a SIGTERM ends it, 143",
+          "[signals][repl]") {
+  std::ostringstream out, err;
+  std::istringstream in;
+  ReplSession session(DefinitionPaths{}, "stdin", out, err, in);
+  REQUIRE(session.start() == 0);
+  SignalStop stop;
+  session.use_stop(&stop);
+  ::raise(SIGINT);
+  session.take_line("PRINT \"not printed\"");
+  CHECK_THAT(err.str(), Catch::Contains("<stdin:1>:1:1: error: interrupted by SIGINT"));
+  CHECK(session.status() == 1);
+  CHECK_FALSE(session.quit_requested());
+  CHECK(stop.requested() == 0);  // forgotten: the next chunk runs
+  session.take_line("PRINT \"goes on\"");
+  CHECK(out.str() == "goes on\n");
+  ::raise(SIGTERM);
+  session.take_line("PRINT 1");
+  CHECK(session.quit_requested());
+  CHECK(session.signal_status() == 143);
+  CHECK(out.str() == "goes on\n");
 }
 
 }  // namespace slp

@@ -11,14 +11,14 @@
 #include <sstream>
 #include <string>
 
+#include "../language/json_reader.hpp"
+#include "../language/scratch.hpp"
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
-#include "interpreter/interpreter.hpp"
-#include "interpreter/run_report.hpp"
 #include "interpreter/seed_study.hpp"
-#include "json_reader.hpp"
+#include "language/interpreter.hpp"
+#include "language/run_report.hpp"
 #include "runtime/learned_model.hpp"
-#include "scratch.hpp"
 
 namespace slp {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "interpreter/interpreter.hpp"
 #include "interpreter/seed_study.hpp"
+#include "language/interpreter.hpp"
 
 namespace slp {
 namespace {

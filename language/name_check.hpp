@@ -10,7 +10,7 @@
 #include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
 #include "grammar/source.hpp"
-#include "interpreter/cell_builder.hpp"
+#include "language/cell_builder.hpp"
 
 namespace slp {
 

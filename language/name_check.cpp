@@ -1,4 +1,4 @@
-#include "interpreter/name_check.hpp"
+#include "language/name_check.hpp"
 
 #include <fmt/format.h>
 
@@ -12,8 +12,8 @@
 #include <unordered_map>
 #include <utility>
 
-#include "interpreter/expression_eval.hpp"
-#include "interpreter/suggest.hpp"
+#include "language/expression_eval.hpp"
+#include "language/suggest.hpp"
 #include "runtime/kalman_pair.hpp"
 #include "runtime/named_table.hpp"
 #include "runtime/noise.hpp"

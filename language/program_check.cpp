@@ -1,4 +1,4 @@
-#include "interpreter/program_check.hpp"
+#include "language/program_check.hpp"
 
 #include <algorithm>
 #include <set>
@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 
 #include "grammar/parse.hpp"
-#include "interpreter/cell_builder.hpp"
-#include "interpreter/name_check.hpp"
+#include "language/cell_builder.hpp"
+#include "language/name_check.hpp"
 
 namespace slp {
 

@@ -1,4 +1,4 @@
-#include "interpreter/json.hpp"
+#include "language/json.hpp"
 
 #include <catch2/catch.hpp>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "interpreter/device_tap.hpp"
+#include "language/device_tap.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 #include <ostream>
 #include <string>
 
-#include "interpreter/signal_stop.hpp"
+#include "language/signal_stop.hpp"
 #include "runtime/pose.hpp"
 
 namespace slp {

@@ -11,7 +11,7 @@
 
 #include "grammar/diagnostic.hpp"
 #include "grammar/source.hpp"
-#include "interpreter/definition_files.hpp"
+#include "language/definition_files.hpp"
 #include "runtime/installed_task.hpp"
 #include "runtime/state.hpp"
 

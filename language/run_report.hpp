@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "interpreter/json.hpp"
+#include "language/json.hpp"
 #include "runtime/engine.hpp"
 
 namespace slp {

@@ -1,11 +1,11 @@
-#include "interpreter/expression_eval.hpp"
+#include "language/expression_eval.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "interpreter/evaluation_error.hpp"
+#include "language/evaluation_error.hpp"
 
 namespace slp {
 

@@ -1,4 +1,4 @@
-#include "interpreter/signal_stop.hpp"
+#include "language/signal_stop.hpp"
 
 #include <fmt/format.h>
 

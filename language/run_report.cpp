@@ -1,11 +1,11 @@
-#include "interpreter/run_report.hpp"
+#include "language/run_report.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <ostream>
 
-#include "interpreter/json.hpp"
+#include "language/json.hpp"
 #include "runtime/vector6.hpp"
 
 namespace slp {

@@ -1,10 +1,10 @@
-#include "interpreter/definition_files.hpp"
+#include "language/definition_files.hpp"
 
 #include <fmt/format.h>
 #include <array>
 
 #include "grammar/definition_parse.hpp"
-#include "interpreter/file_io.hpp"
+#include "language/file_io.hpp"
 
 namespace slp {
 

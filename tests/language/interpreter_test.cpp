@@ -2,7 +2,7 @@
 // finite and states without a taught position stop the run where the program caused them, after
 // every actuator is halted, and nothing that is not finite reaches a device.
 
-#include "interpreter/interpreter.hpp"
+#include "language/interpreter.hpp"
 #include "scratch.hpp"
 
 #include <catch2/catch.hpp>

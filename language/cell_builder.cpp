@@ -1,4 +1,4 @@
-#include "interpreter/cell_builder.hpp"
+#include "language/cell_builder.hpp"
 
 #include <fmt/format.h>
 
@@ -8,9 +8,9 @@
 #include <string_view>
 
 #include "grammar/parse.hpp"
-#include "interpreter/diagnostic_output.hpp"
-#include "interpreter/evaluation_error.hpp"
-#include "interpreter/expression_eval.hpp"
+#include "language/diagnostic_output.hpp"
+#include "language/evaluation_error.hpp"
+#include "language/expression_eval.hpp"
 
 namespace slp {
 

@@ -1,9 +1,9 @@
-// The reading scope of a statement (interpreter/reading_scope.hpp, language.md *Expressions*): one
+// The reading scope of a statement (language/reading_scope.hpp, language.md *Expressions*): one
 // reading per sensor until the scope is cleared, nothing kept of a reading that failed, and no
 // allocation once made; in a run, the requests each kind of statement sends (counted in the lines
 // --verbose prints for every request).
 
-#include "interpreter/reading_scope.hpp"
+#include "language/reading_scope.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "interpreter/interpreter.hpp"
+#include "language/interpreter.hpp"
 #include "scratch.hpp"
 
 namespace slp {

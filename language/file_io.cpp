@@ -1,4 +1,4 @@
-#include "interpreter/file_io.hpp"
+#include "language/file_io.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -1,7 +1,7 @@
-// The files a command names (interpreter/file_io.hpp): bounded lines, outputs that would destroy
+// The files a command names (language/file_io.hpp): bounded lines, outputs that would destroy
 // an input, the trace written in place with its failures remembered.
 
-#include "interpreter/file_io.hpp"
+#include "language/file_io.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>

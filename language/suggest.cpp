@@ -1,4 +1,4 @@
-#include "interpreter/suggest.hpp"
+#include "language/suggest.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -13,9 +13,8 @@
 #include <sstream>
 #include <string>
 
-#include "interpreter/interpreter.hpp"
-#include "interpreter/repl.hpp"
-#include "interpreter/signal_stop.hpp"
+#include "language/interpreter.hpp"
+#include "language/signal_stop.hpp"
 #include "runtime/learned_model.hpp"
 #include "scratch.hpp"
 
@@ -184,29 +183,6 @@ TEST_CASE("a stop at the step prompt, by end of input or `q`, sends nothing more
                Catch::Contains(answers == "\n" ? "error: stopped at the --step prompt: standard input ended"
                                                : "error: stopped at the --step prompt (`q`)"));
   }
-}
-
-TEST_CASE("in the REPL a SIGINT stops the chunk and the session goes on, and a SIGTERM ends it, 143",
-          "[signals][repl]") {
-  std::ostringstream out, err;
-  std::istringstream in;
-  ReplSession session(DefinitionPaths{}, "stdin", out, err, in);
-  REQUIRE(session.start() == 0);
-  SignalStop stop;
-  session.use_stop(&stop);
-  ::raise(SIGINT);
-  session.take_line("PRINT \"not printed\"");
-  CHECK_THAT(err.str(), Catch::Contains("<stdin:1>:1:1: error: interrupted by SIGINT"));
-  CHECK(session.status() == 1);
-  CHECK_FALSE(session.quit_requested());
-  CHECK(stop.requested() == 0);  // forgotten: the next chunk runs
-  session.take_line("PRINT \"goes on\"");
-  CHECK(out.str() == "goes on\n");
-  ::raise(SIGTERM);
-  session.take_line("PRINT 1");
-  CHECK(session.quit_requested());
-  CHECK(session.signal_status() == 143);
-  CHECK(out.str() == "goes on\n");
 }
 
 }  // namespace slp

@@ -1,8 +1,8 @@
-#include "interpreter/diagnostic_output.hpp"
+#include "language/diagnostic_output.hpp"
 
 #include <ostream>
 
-#include "interpreter/json.hpp"
+#include "language/json.hpp"
 
 namespace slp {
 

@@ -1,0 +1,7 @@
+# The language: the checks and the evaluator, for every front end (the command line, the REPL, a
+# future editor service). Links no CLI11 and no line editing (tests/check_layering.cmake).
+file(GLOB slp_language_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(slp_language STATIC ${slp_language_sources})
+target_include_directories(slp_language PUBLIC ${PROJECT_SOURCE_DIR})
+# slp_bus: the evaluator starts a run's cell on the bus (bus_cell_start.hpp).
+target_link_libraries(slp_language PUBLIC slp_grammar slp_runtime slp_bus fmt::fmt Threads::Threads)
