@@ -3,6 +3,7 @@
 // interpreter checks and evaluates them. Every node carries the SourceRange it was read from.
 // Whether a name is a sensor, a state or an actuator is not decided here but by the checker.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,10 +16,25 @@
 namespace slp {
 
 // A name as written and its lower-case key (language.md, *Case*: names are case-insensitive).
+// What the checks resolved a name to (language/name_check.hpp): the index of an actuator or a
+// sensor in the installed task's tables, or of an attribute among its sensor's, in the task whose
+// `table` stamp it carries (runtime InstalledTask::stamp()). Plain integers, so that the grammar
+// knows nothing of the runtime. `none`: not resolved (no task file, or not a name of the cell);
+// the evaluator then looks the name up, and says so when it is unknown.
+struct Binding {
+  enum class Kind : std::uint8_t { none, actuator, sensor, attribute };
+  Kind kind = Kind::none;
+  std::uint32_t index = 0;
+  std::uint64_t table = 0;
+};
+
 struct Name {
   std::string spelling;  // as written, for messages
   std::string key;       // lower case, for lookup
   SourceRange range;
+  // Written by the checks, which read the tree as it stands (so `mutable`): what they found the
+  // name to be, for the evaluator to use without looking it up again.
+  mutable Binding binding;
 };
 
 struct Expression;

@@ -133,6 +133,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
 
   double of(const OfExpression& of, const SourceRange& range) override {
+    if (const Sensor* s = bound_sensor(of.object)) return read_attribute(*s, of.attribute, range);
     if (const IoChannel* channel = task().io_channels().find(of.object.key, of.attribute.key)) {
       try {
         return io_level(*channel) ? 1.0 : 0.0;
@@ -141,20 +142,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
         throw;
       }
     }
-    if (const Sensor* s = task().find_sensor(of.object.key)) {
-      const std::size_t attribute = attribute_of(*s, of.attribute);
-      try {
-        // language.md, *Expressions*: one reading of the sensor for the whole statement.
-        const SensorReply& reply =
-            readings_.reading(*s, [&](SensorReply& fresh) { engine().read(*s, fresh); });
-        return engine().attribute_value(*s, reply, attribute);
-      } catch (const StopError&) {
-        throw;  // a signal: reported at the statement it stopped
-      } catch (const std::exception&) {
-        failed_reading_ = range;  // a fault of the sensor: reported at the reading, not the statement
-        throw;
-      }
-    }
+    if (const Sensor* s = task().find_sensor(of.object.key)) return read_attribute(*s, of.attribute, range);
     const int i = component_index(of.attribute.key);
     if (!states().find(of.object.key)) {
       if (const Actuator* a = task().find_actuator(of.object.key)) {
@@ -188,13 +176,40 @@ class Interpreter::Evaluator final : public ExpressionContext {
   StateTable& states() { return in_.cell_.states ? *in_.cell_.states : in_.empty_states_; }
   Engine& engine() { return *in_.engine_; }
 
-  // The checker has resolved every name before anything runs; these lookups fail only in a REPL
-  // line that slipped past it, and then say so.
+  // `attribute OF s`: the statement's reading of the sensor (language.md, *Expressions*).
+  double read_attribute(const Sensor& s, const Name& attribute_name, const SourceRange& range) {
+    const std::size_t attribute = attribute_of(s, attribute_name);
+    try {
+      // language.md, *Expressions*: one reading of the sensor for the whole statement.
+      const SensorReply& reply = readings_.reading(s, [&](SensorReply& fresh) { engine().read(s, fresh); });
+      return engine().attribute_value(s, reply, attribute);
+    } catch (const StopError&) {
+      throw;  // a signal: reported at the statement it stopped
+    } catch (const std::exception&) {
+      failed_reading_ = range;  // a fault of the sensor: reported at the reading, not the statement
+      throw;
+    }
+  }
+
+  // A name the checks resolved in the task that runs (grammar/ast.hpp Binding): by its index, not
+  // looked up; null when it is not bound so (no task file when it was checked, or a REPL task
+  // checked against the cell before a later USE).
+  bool bound(const Name& name, Binding::Kind kind) const {
+    return name.binding.kind == kind && name.binding.table == task().stamp();
+  }
+  const Sensor* bound_sensor(const Name& name) const {
+    return bound(name, Binding::Kind::sensor) ? &task().sensors().at(name.binding.index) : nullptr;
+  }
+
+  // A checked program's names are bound; a name the checks could not bind (no task file, or a REPL
+  // task checked against an earlier cell) is looked up, and fails only if it slipped past them.
   const Actuator& actuator(const Name& name) {
+    if (bound(name, Binding::Kind::actuator)) return task().actuators().at(name.binding.index);
     if (const Actuator* a = task().find_actuator(name.key)) return *a;
     throw EvaluationError(name.range, fmt::format("unknown actuator `{}`", name.spelling));
   }
   const Sensor& sensor(const Name& name) {
+    if (const Sensor* s = bound_sensor(name)) return *s;
     if (const Sensor* s = task().find_sensor(name.key)) return *s;
     throw EvaluationError(name.range, fmt::format("unknown sensor `{}`", name.spelling));
   }
@@ -219,7 +234,11 @@ class Interpreter::Evaluator final : public ExpressionContext {
     if (State* s = states().find(name.key)) return *s;
     return states().add(State(name.spelling, Correction(), Vector6::Zero(), Vector6::Zero()));
   }
+  // `name` is bound when the sensor's name beside it is (the checks bind both, in one task).
   std::size_t attribute_of(const Sensor& s, const Name& name) {
+    if (bound(name, Binding::Kind::attribute) && name.binding.index < s.attributes().size()) {
+      return name.binding.index;
+    }
     if (const auto i = s.attribute_index(name.key)) return *i;
     throw EvaluationError(name.range,
                           fmt::format("sensor `{}` has no attribute `{}`", s.name(), name.spelling));
@@ -762,6 +781,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
   // A sensor, or an I/O device whose slave fails as a whole (language.md, *Digital I/O*).
   std::string failing_device(const Name& name) {
+    if (const Sensor* s = bound_sensor(name)) return s->name();
     if (!task().find_sensor(name.key) && task().io_channels().has_device(name.key)) return name.spelling;
     return sensor(name).name();
   }

@@ -172,7 +172,10 @@ class Checker {
 
   const Actuator* actuator(const Name& name) {
     if (!task_) return nullptr;
-    if (const Actuator* a = task_->find_actuator(name.key)) return a;
+    if (const auto index = task_->actuators().index_of(name.key)) {
+      bind(name, Binding::Kind::actuator, *index);
+      return &task_->actuators().at(*index);
+    }
     const std::string other = other_kind(name);
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not an actuator", name.spelling, other));
@@ -187,7 +190,10 @@ class Checker {
 
   const Sensor* sensor(const Name& name) {
     if (!task_) return nullptr;
-    if (const Sensor* s = task_->find_sensor(name.key)) return s;
+    if (const auto index = task_->sensors().index_of(name.key)) {
+      bind(name, Binding::Kind::sensor, *index);
+      return &task_->sensors().at(*index);
+    }
     const std::string other = other_kind(name);
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a sensor", name.spelling, other));
@@ -217,8 +223,16 @@ class Checker {
     return nullptr;
   }
 
+  // What the evaluator uses instead of looking the name up again (grammar/ast.hpp Binding).
+  void bind(const Name& name, Binding::Kind kind, std::size_t index) const {
+    name.binding = Binding{kind, static_cast<std::uint32_t>(index), task_->stamp()};
+  }
+
   void attribute(const Sensor& s, const Name& name) {
-    if (attribute_index(s, name.key)) return;
+    if (const auto index = attribute_index(s, name.key)) {
+      bind(name, Binding::Kind::attribute, *index);
+      return;
+    }
     std::vector<std::string> own;
     for (const Attribute& a : s.attributes()) own.push_back(a.name);
     for (const Sensor& other : task_->sensors()) {
@@ -389,6 +403,7 @@ class Checker {
       error(of.object.range, fmt::format("`{}` is both a sensor and a state, so `{} OF {}` is ambiguous",
                                          of.object.spelling, of.attribute.spelling, of.object.spelling));
     } else if (s) {
+      sensor(of.object);  // found: binds it
       attribute(*s, of.attribute);
     } else if (st) {
       if (!component) {

@@ -3,9 +3,17 @@
 #include <fmt/format.h>
 #include <Eigen/SVD>
 
+#include <atomic>
+
 #include "runtime/definition_error.hpp"
 
 namespace slp {
+
+InstalledTask::InstalledTask() {
+  static std::atomic<std::uint64_t> tasks_built{0};
+  stamp_ = ++tasks_built;
+}
+
 namespace {
 
 // files.md: the rotation part must be orthonormal to 1e-3.

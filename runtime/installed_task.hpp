@@ -3,6 +3,7 @@
 // "Installed task file").
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -35,6 +36,12 @@ Eigen::Isometry3d checked_rigid_transform(const std::string& header, const Eigen
 
 class InstalledTask {
  public:
+  InstalledTask();
+
+  // Different for every task built (a copy keeps it: the same tables): the checks' bindings of
+  // names (grammar/ast.hpp Binding) hold the stamp of the task they were resolved in.
+  std::uint64_t stamp() const { return stamp_; }
+
   // Throw DefinitionError on a duplicate name (ignoring case).
   Sensor& add_sensor(Sensor sensor);
   Actuator& add_actuator(Actuator actuator);
@@ -80,6 +87,7 @@ class InstalledTask {
                                                    const Eigen::Isometry3d& X_world_actuator) const;
 
  private:
+  std::uint64_t stamp_;
   NamedTable<Sensor> sensors_{DefinitionKind::sensor};
   NamedTable<Actuator> actuators_{DefinitionKind::actuator};
   IoChannels io_channels_;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <deque>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -43,12 +44,26 @@ class NamedTable {
   // nullptr when no item has that name.
   T* find(std::string_view name) { return const_cast<T*>(std::as_const(*this).find(name)); }
   const T* find(std::string_view name) const {
+    ++lookups_;
     // Most names looked up are keys already (a program's names are lowered once, when parsed):
     // those are looked up as they are, without a lower-case copy.
     const bool lower = std::none_of(name.begin(), name.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
     const auto found = lower ? index_.find(name) : index_.find(name_key(name));
     return found == index_.end() ? nullptr : &items_[found->second];
   }
+
+  // The position of the item with that name (in the order of definition), none when no item has it.
+  std::optional<std::size_t> index_of(std::string_view name) const {
+    const T* item = find(name);
+    if (item == nullptr) return std::nullopt;
+    return index_.find(name_key(item->name()))->second;
+  }
+  // The item at a position index_of gave; `index` < size().
+  const T& at(std::size_t index) const { return items_[index]; }
+
+  // How many times find() (or index_of) has looked a name up: the evaluator's test that a checked
+  // program is run without looking its names up (tests/language/interpreter_test.cpp).
+  std::size_t lookups() const { return lookups_; }
 
   std::size_t size() const { return items_.size(); }
   bool empty() const { return items_.empty(); }
@@ -66,6 +81,7 @@ class NamedTable {
     std::size_t operator()(std::string_view key) const { return std::hash<std::string_view>{}(key); }
   };
   std::unordered_map<std::string, std::size_t, KeyHash, std::equal_to<>> index_;
+  mutable std::size_t lookups_ = 0;
 };
 
 }  // namespace slp

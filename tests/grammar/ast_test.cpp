@@ -6,7 +6,7 @@ namespace slp {
 
 namespace {
 
-Name name(std::string key) { return Name{key, key, {}}; }
+Name name(std::string key) { return Name{key, key, {}, {}}; }
 
 Expression number(double value) { return Expression{{}, NumberLiteral{value}}; }
 

@@ -516,4 +516,19 @@ TEST_CASE("in the REPL a SIGINT stops the chunk and the session goes on, and a S
   CHECK(out.str() == "goes on\n");
 }
 
+TEST_CASE("a task checked against one cell and performed after a USE TASK of another uses that one's names",
+          "[repl][names]") {
+  // The checks bound `camera` and `btow` to the lay-up task's first sensor and attribute; the
+  // area-camera task's first sensor is `areacam` (first attribute `xcofg`). Bound by index alone,
+  // the task would read that one: the binding holds the stamp of the task it was made in.
+  Session s;
+  s.lines({"TASK show", "  PRINT btow OF camera", "END TASK", "PERFORM show"});
+  CHECK_FALSE(s.take_out().empty());
+  CHECK(s.take_err().empty());
+  s.lines({"USE TASK \"" SLP_FIXTURES_DIR "/areacam/areacam.itask\"", "PERFORM show"});
+  CHECK(s.take_out().empty());
+  // Looked up in the area-camera task: no sensor `camera` there, so `OF` takes it for a state.
+  CHECK(contains(s.take_err(), "2:17: error: unknown state `camera`"));
+}
+
 }  // namespace slp

@@ -24,11 +24,18 @@ struct RunResult {
 
 // Runs `program` (after the lay-up cell's USE lines, unless `positions` names another file) with
 // --verbose, so that every command sent is in `out`.
-RunResult run(const Scratch& scratch, const std::string& program, const std::string& positions = "") {
+// `program` after the lay-up cell's USE lines (`positions` for its positions file if given), as
+// the file p.slp of `scratch`.
+std::string layup_program(const Scratch& scratch, const std::string& program,
+                          const std::string& positions = "") {
   const std::string text = "USE TASK \"" + layup + "layup.itask\"\nUSE STATES \"" + layup +
                            "layup.states\"\nUSE POSITIONS \"" +
                            (positions.empty() ? layup + "layup.pos" : positions) + "\"\n" + program;
-  const std::string file = scratch.write("p.slp", text);
+  return scratch.write("p.slp", text);
+}
+
+RunResult run(const Scratch& scratch, const std::string& program, const std::string& positions = "") {
+  const std::string file = layup_program(scratch, program, positions);
   RunOptions options;
   options.verbose = true;
   options.report = false;
@@ -128,6 +135,56 @@ TEST_CASE("a state without a taught position stops the run at its first motion, 
   r = run(scratch, "TEACH end AS (950, 0, 150, 0, 0, 0)\nMOVE puma TO end\nPRINT \"there\"\n", positions);
   CHECK(r.status == 0);
   CHECK_THAT(r.out, Catch::Contains("there"));
+}
+
+}  // namespace slp
+
+namespace slp {
+namespace {
+
+// How many times the installed task's tables of sensors and actuators were searched by name.
+std::size_t name_lookups(const Interpreter& interpreter) {
+  const InstalledTask& task = *interpreter.cell().task;
+  return task.sensors().lookups() + task.actuators().lookups();
+}
+
+// Runs `program` on the lay-up cell for `cycles` program cycles; the searches by name it made.
+std::size_t lookups_running(const Scratch& scratch, const std::string& program, int cycles) {
+  const std::string file = layup_program(scratch, program);
+  RunOptions options;
+  options.report = false;
+  options.cycles = cycles;
+  std::ostringstream out, err;
+  std::istringstream in;
+  Interpreter interpreter(options, out, err, in);
+  REQUIRE(interpreter.run_file(file) == 0);
+  INFO(err.str());
+  return name_lookups(interpreter);
+}
+
+}  // namespace
+
+TEST_CASE("a checked program runs without looking a sensor or an actuator up by name",
+          "[interpreter][names]") {
+  const Scratch scratch("bound_names");
+  // Servoed motion (a servo cycle per increment reads the sensor), a sensor's attribute read in an
+  // expression, the statements that name an actuator.
+  const std::string program =
+      "SET SPEED OF puma TO 50\n"
+      "SET ACCELERATION OF puma TO 50\n"
+      "REPEAT 3 TIMES\n"
+      "  MOVE puma TO start ACHIEVING 128 IN btow OF camera\n"
+      "  PRINT btow OF camera\n"
+      "  MOVE puma TO end\n"
+      "END REPEAT\n"
+      "HALT puma\n";
+  // The checks look every name up once; running the program more cycles, and every statement more
+  // times, looks nothing up again.
+  const std::size_t once = lookups_running(scratch, program, 1);
+  CHECK(once > 0);  // the checks did look the names up (the counter counts)
+  CHECK(lookups_running(scratch, program, 4) == once);
+  CHECK(lookups_running(scratch, "REPEAT 20 TIMES\n" + program + "END REPEAT\n", 1) ==
+        lookups_running(scratch, "REPEAT 2 TIMES\n" + program + "END REPEAT\n", 1));
 }
 
 }  // namespace slp

@@ -129,4 +129,18 @@ TEST_CASE("duplicate sensor and actuator names are rejected ignoring case", "[in
                     "sensor `force` is defined twice (first as `force`)");
 }
 
+TEST_CASE("each task built has its own stamp and a copy the original one, and names have an index",
+          "[installed_task]") {
+  const InstalledTask first = areacam_task();
+  const InstalledTask second = areacam_task();
+  CHECK(first.stamp() != second.stamp());  // a binding of one is not taken for the other's
+  const InstalledTask copy = first;
+  CHECK(copy.stamp() == first.stamp());  // the same tables
+  const std::size_t before = first.sensors().lookups();
+  REQUIRE(first.sensors().index_of("FORCE") == std::optional<std::size_t>(1));
+  CHECK(first.sensors().at(1).name() == "force");
+  CHECK_FALSE(first.actuators().index_of("table").has_value());
+  CHECK(first.sensors().lookups() == before + 1);  // every search by name counts
+}
+
 }  // namespace slp
