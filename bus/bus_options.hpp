@@ -14,6 +14,11 @@ struct TimeLimits {
   double reading_s = 2.0;  // a sensor reading
   double command_s = 2.0;  // an actuator command that does not move, and the simulator's side channel
   double motion_s = 10.0;  // commands 3, 5, 9 and 10
+  // The first contact with the cell when a run starts (devices.md, "Before the first motion"): how
+  // long the announcements and each pair's first discovery may take. Discovery on a loaded machine
+  // or a plant network takes longer than a command of a cell that answers, so it has a limit of its
+  // own; a cell that answers is found within milliseconds and the wait ends then.
+  double start_s = 10.0;
   // After a request got no reply, the slave is taken as lost: requests wait this long until one is
   // answered again, so that halting every actuator after the fault does not take a full limit each.
   double lost_s = 0.2;

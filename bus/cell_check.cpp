@@ -34,23 +34,24 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
     // cell's announcement has come when its devices' have.
     return true;
   };
-  const std::vector<DeviceEntry> heard =
-      announced_devices(options, options.limits.command_s, everything_heard);
+  const std::vector<DeviceEntry> heard = announced_devices(options, options.limits.start_s, everything_heard);
   CellCheck check;
+  // Nothing announced within the start limit: no slave of this protocol is there (one that does not
+  // announce its devices cannot run a program, devices.md), and asking each actuator would only
+  // wait the start limit again.
+  if (heard.empty()) {
+    check.nothing_answers = true;
+    return check;
+  }
   check.simulated = std::any_of(heard.begin(), heard.end(), [](const DeviceEntry& d) {
     return d.kind == DeviceEntry::Kind::simulated_cell;
   });
   if (check.simulated) cell.start(seed);
   std::vector<std::string> missing;
-  bool any_reply = !heard.empty();
   for (const Actuator& a : task.actuators()) {
     const ActuatorReply reply = cell.command(ActuatorRequest::report_pose(a.address()));
-    if (reply.code == device_success) {
-      any_reply = true;
-      continue;
-    }
+    if (reply.code == device_success) continue;
     if (!device_code::is_bus_fault(reply.code)) {
-      any_reply = true;
       missing.push_back(fmt::format("actuator `{}` (address {}) answers {} ({})", a.name(), a.address(),
                                     reply.code, describe_device_code(reply.code)));
     } else {
@@ -62,7 +63,6 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
       missing.push_back(fmt::format("sensor `{}` (address {}, activation {}) is not announced", s.name(),
                                     s.address(), s.activation()));
   }
-  check.nothing_answers = !any_reply;
   for (std::size_t i = 0; i < missing.size(); ++i) check.missing += (i == 0 ? "" : "; ") + missing[i];
   return check;
 }

@@ -18,15 +18,15 @@ struct CellCheck {
   // Empty when every device answered; else what is missing, in words: "actuator `table` (address
   // 82) answers 1 (no such device); sensor `force` (address 83, activation 20) is not announced".
   std::string missing;
-  bool nothing_answers = false;  // no announcement and no actuator's reply at all
+  bool nothing_answers = false;  // nothing announced within the start limit
 };
 
 // Listens for the announcements of `rt/slp/devices` until every sensor and actuator of `task` is
-// heard, at most the command time limit; starts a simulated cell, when one is announced, with
-// `seed` (DdsCell::start); then asks each actuator for its pose (command 7, which moves nothing),
-// so that the pose a motion's limit measures from is the started cell's. A sensor answers when
-// its slave announces it (a reading would be a measurement, and on a simulated cell would draw
-// from the run's random numbers). Throws std::runtime_error when DDS refuses or a simulated cell
+// heard, at most the start limit (TimeLimits::start_s); nothing heard is `nothing_answers`; starts a
+// simulated cell, when one is announced, with `seed` (DdsCell::start); then asks each actuator for its pose
+// (command 7, which moves nothing), so that the pose a motion's limit measures from is the started cell's. A
+// sensor answers when its slave announces it (a reading would be a measurement, and on a simulated cell would
+// draw from the run's random numbers). Throws std::runtime_error when DDS refuses or a simulated cell
 // announced does not answer its start.
 CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTask& task, std::uint64_t seed);
 

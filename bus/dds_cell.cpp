@@ -109,8 +109,13 @@ struct DdsCell::Impl {
   }
 
   const TimeLimits& limits() const { return participant.options().limits; }
-  // A lost slave (the last request went unanswered) gets the short limit until it answers again.
-  double limit(double normal) const { return lost ? std::min(normal, limits().lost_s) : normal; }
+  // A lost slave (the last request went unanswered) gets the short limit until it answers again;
+  // a pair's first contact (no reply taken on it yet) at least the start limit, for discovery.
+  template <class Channel>
+  double limit(const Channel& channel, double normal) const {
+    if (lost) return std::min(normal, limits().lost_s);
+    return channel.ever_answered() ? normal : std::max(normal, limits().start_s);
+  }
 
   // One round trip on `channel`: device_success, or the bus fault that ended it. A slave whose
   // writers lost liveliness (its lease ran out while the engine was busy elsewhere, or during the
@@ -121,7 +126,7 @@ struct DdsCell::Impl {
   int round_trip(Channel<Request, Reply>& channel, Request& request, int address, double limit_s,
                  Reply& reply) {
     if (channel.ever_connected() && !channel.alive()) return fail(channel, device_code::slave_lost);
-    const auto deadline = deadline_after(limit(limit_s));
+    const auto deadline = deadline_after(limit(channel, limit_s));
     const std::uint32_t seq = matcher.send(address);
     const std::uint64_t out_of_step = matcher.out_of_step();
     request.seq = seq;
@@ -203,8 +208,10 @@ struct DdsCell::Impl {
       copy_name(request.names[i], sizeof request.names[i], call.names[i]);
     for (std::size_t i = 0; i < simulation_call_values; ++i) request.values[i] = call.values[i];
     SimulationReplySample reply{};
-    const auto deadline =
-        deadline_after(simulation_lost ? std::min(limits().command_s, limits().lost_s) : limits().command_s);
+    const double limit_s = simulation_lost              ? std::min(limits().command_s, limits().lost_s)
+                           : simulation.ever_answered() ? limits().command_s
+                                                        : std::max(limits().command_s, limits().start_s);
+    const auto deadline = deadline_after(limit_s);
     const std::uint32_t seq = ++simulation_seq;
     request.seq = seq;
     const bool gone = simulation.ever_connected() && !simulation.alive();
@@ -230,8 +237,7 @@ struct DdsCell::Impl {
       throw std::runtime_error(fmt::format(
           "the simulated cell did not answer `{}` within {} s: is `slp slave` running on domain {}, "
           "partition `{}`?",
-          to_string(call.operation), limits().command_s, participant.options().domain,
-          participant.options().partition));
+          to_string(call.operation), limit_s, participant.options().domain, participant.options().partition));
     }
     simulation_lost = false;
     if (reply.status != 0) throw std::invalid_argument(reply.error);

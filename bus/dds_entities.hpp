@@ -128,6 +128,9 @@ class Channel {
   // Whether a slave ever answered on this pair, and whether one of its writers of replies is alive
   // now (false once the lease of the last ran out: a slave killed, frozen or cut off).
   bool ever_connected() const { return ever_connected_; }
+  // Whether a reply was ever taken on this pair: until then a round trip is the pair's first
+  // contact, whose discovery (both ways) may take the start limit (TimeLimits::start_s).
+  bool ever_answered() const { return ever_answered_; }
   bool alive() const {
     dds_liveliness_changed_status_t status{};
     dds_get_liveliness_changed_status(reader_, &status);
@@ -148,6 +151,7 @@ class Channel {
       for (dds_return_t i = 0; i < n; ++i) {
         if (infos[i].valid_data && accept(buffer_[i])) {
           reply = buffer_[i];
+          ever_answered_ = true;
           return Outcome::answered;
         }
       }
@@ -172,6 +176,7 @@ class Channel {
   Reply buffer_[batch]{};
   bool connected_ = false;
   bool ever_connected_ = false;
+  bool ever_answered_ = false;
 };
 
 }  // namespace slp::bus_detail

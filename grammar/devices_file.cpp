@@ -286,10 +286,11 @@ class Parser {
   }
 
   void time_limit(const std::vector<Word>& words, std::size_t line_end) {
-    if (!second_word(words, "TIME", "LIMIT", "TIME needs LIMIT and a command class: TIME LIMIT READING 2",
-                     line_end))
+    if (!second_word(words, "TIME", "LIMIT",
+                     "TIME needs LIMIT and a command class (or START): TIME LIMIT READING 2", line_end))
       return;
-    const Word* kind = value(words, 2, "TIME LIMIT", "a command class: READING, COMMAND or MOTION", line_end);
+    const Word* kind =
+        value(words, 2, "TIME LIMIT", "a command class: READING, COMMAND or MOTION (or START)", line_end);
     if (!kind) return;
     std::optional<double>* field = nullptr;
     std::optional<SourceRange>* first = nullptr;
@@ -300,8 +301,11 @@ class Parser {
       field = &record_.command_s, first = &command_at_, setting = "TIME LIMIT COMMAND";
     } else if (same_word(kind->text, "MOTION")) {
       field = &record_.motion_s, first = &motion_at_, setting = "TIME LIMIT MOTION";
+    } else if (same_word(kind->text, "START")) {
+      field = &record_.start_s, first = &start_at_, setting = "TIME LIMIT START";
     } else {
-      error(range(*kind), fmt::format("TIME LIMIT is for READING, COMMAND or MOTION, not `{}`", kind->text));
+      error(range(*kind),
+            fmt::format("TIME LIMIT is for READING, COMMAND, MOTION or START, not `{}`", kind->text));
       return;
     }
     const Word* v = value(words, 3, setting, "seconds", line_end);
@@ -330,7 +334,7 @@ class Parser {
   DevicesFileRecord record_;
   std::vector<Diagnostic> diagnostics_;
   std::optional<SourceRange> domain_at_, partition_at_, network_at_, reading_at_, command_at_, motion_at_,
-      speed_floor_at_, max_age_at_;
+      start_at_, speed_floor_at_, max_age_at_;
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 //   TIME LIMIT READING 0.5 SECONDS
 //   TIME LIMIT COMMAND 1
 //   TIME LIMIT MOTION 20
+//   TIME LIMIT START 30
 //   SPEED FLOOR 25 MM PER SECOND          # a motion's limit grows with its distance
 //   MAXIMUM AGE 0.1 SECONDS               # of every streamed sensor's latest sample
 //   MAXIMUM AGE OF force 0.02 SECONDS     # of one sensor's (any number of lines, a sensor once)
@@ -34,6 +35,7 @@ struct DevicesFileRecord {
   std::optional<double> reading_s;       // seconds above 0, at most 3600
   std::optional<double> command_s;
   std::optional<double> motion_s;
+  std::optional<double> start_s;      // TIME LIMIT START: the first contact when a run starts
   std::optional<double> speed_floor;  // SPEED FLOOR: mm (or degrees) per second at set speed 100, above 0
   std::optional<double> max_age_s;    // MAXIMUM AGE: seconds above 0, at most 3600
   struct SensorAge {

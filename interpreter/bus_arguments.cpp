@@ -80,6 +80,7 @@ BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& b
     if (r.reading_s) bus.limits.reading_s = *r.reading_s;
     if (r.command_s) bus.limits.command_s = *r.command_s;
     if (r.motion_s) bus.limits.motion_s = *r.motion_s;
+    if (r.start_s) bus.limits.start_s = *r.start_s;
     if (r.speed_floor) bus.limits.speed_floor = *r.speed_floor;
     if (r.max_age_s) bus.limits.max_age_s = *r.max_age_s;
     for (const DevicesFileRecord::SensorAge& age : r.sensor_max_ages) {

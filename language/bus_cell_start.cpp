@@ -31,13 +31,13 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
     throw std::runtime_error(
         fmt::format("nothing answers on {} within {} s: is `slp slave` (or the cell's own "
                     "slaves) running there?",
-                    where, bus.limits.command_s));
+                    where, bus.limits.start_s));
   }
   if (!check.missing.empty()) {
     throw std::runtime_error(
         fmt::format("not every device of the installed task answers on {} within {} s, so "
                     "nothing has moved: {}",
-                    where, bus.limits.command_s, check.missing));
+                    where, bus.limits.start_s, check.missing));
   }
   return check.simulated;
 }

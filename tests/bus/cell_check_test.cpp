@@ -3,6 +3,8 @@
 #include "bus/cell_check.hpp"
 
 #include <atomic>
+#include <chrono>
+#include <memory>
 #include <thread>
 
 #include <catch2/catch.hpp>
@@ -20,8 +22,9 @@ BusOptions bus_on(std::uint32_t domain) {
   BusOptions options;
   options.domain = domain;
   options.limits.reading_s = 5.0;
-  options.limits.command_s = 5.0;  // the announcements are listened for this long at most
+  options.limits.command_s = 5.0;
   options.limits.motion_s = 5.0;
+  options.limits.start_s = 5.0;  // the announcements are listened for this long at most
   return options;
 }
 
@@ -91,14 +94,33 @@ TEST_CASE("a real cell lacking a sensor's announcement is told, and not taken fo
 TEST_CASE("with nothing on the bus the check says so within its limits", "[bus]") {
   BusOptions options = bus_on(204);
   options.limits.command_s = 0.3;
+  options.limits.start_s = 0.3;
   options.limits.lost_s = 0.2;
   DdsCell cell(options);
+  const auto started = std::chrono::steady_clock::now();
   const CellCheck check = check_cell(cell, options, test::layup_task(), 3);
   CHECK_FALSE(check.simulated);
   CHECK(check.nothing_answers);
-  CHECK(
-      check.missing ==
-      "actuator `puma` (address 80) does not answer; actuator `table` (address 82) does not answer; sensor "
-      "`camera` (address 83, activation 10) is not announced; sensor `force` (address 83, activation 20) is "
-      "not announced");
+  // Nothing announced: no actuator is asked (each would wait its pair's first contact again).
+  CHECK(check.missing.empty());
+  CHECK(std::chrono::steady_clock::now() - started < std::chrono::seconds(20));
+}
+
+TEST_CASE("a pair's first contact waits the start limit, not the command limit", "[bus]") {
+  // A slave that appears 1 s after the run asked: a command limit of 0.3 s alone would have given
+  // up (the CI failure this limit answers); the start limit of 10 s waits for its discovery.
+  BusOptions options = bus_on(210);
+  options.limits.reading_s = 0.3;
+  options.limits.command_s = 0.3;
+  options.limits.start_s = 10.0;
+  DdsCell cell(options);
+  std::unique_ptr<AnnouncedSlave> slave;
+  std::thread late([&] {
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    slave = std::make_unique<AnnouncedSlave>(options, true, layup_devices(true, true));
+  });
+  const ActuatorReply reply = cell.command(ActuatorRequest::report_pose(80));
+  late.join();
+  CHECK(reply.code == device_success);
+  // Once a pair has connected, a request that goes unanswered waits the command limit only.
 }

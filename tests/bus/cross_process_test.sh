@@ -142,8 +142,10 @@ case $mode in
     [ $slave_status -eq 137 ] || fail "slave status $slave_status"
     ;;
   no-slave)
-    # Nothing answers on the domain: a clear error within the time limit, status 1.
-    "$slp" run layup.slp --devices dds --domain "$domain" --time-limit 0.5 >"$work/out" 2>&1
+    # Nothing answers on the domain: a clear error within the start limit (the devices file's TIME
+    # LIMIT START; --time-limit sets the command classes only), status 1.
+    printf 'TIME LIMIT START 0.5\n' >"$work/start.devices"
+    "$slp" run layup.slp --devices dds --domain "$domain" --devices-file "$work/start.devices" >"$work/out" 2>&1
     status=$?
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
     expected="slp run: nothing answers on domain $domain, partition \`cell\` within 0.5 s: is \`slp slave\` (or the cell's own slaves) running there?"
@@ -306,10 +308,13 @@ case $mode in
       --domain "$domain" 2>"$work/slave.err" &
     slave_pid=$!
     pids="$pids $slave_pid"
-    "$slp" run layup.slp --devices dds --domain "$domain" --time-limit 0.5 --verbose >"$work/out" 2>&1
+    # The force sensor is never announced: the check waits the whole start limit (5 s here).
+    printf 'TIME LIMIT START 5\n' >"$work/start.devices"
+    "$slp" run layup.slp --devices dds --domain "$domain" --time-limit 0.5 --devices-file "$work/start.devices" \
+      --verbose >"$work/out" 2>&1
     status=$?
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
-    expected="slp run: not every device of the installed task answers on domain $domain, partition \`cell\` within 0.5 s, so nothing has moved: actuator \`table\` (address 82) answers 1 (no such device); $force is not announced"
+    expected="slp run: not every device of the installed task answers on domain $domain, partition \`cell\` within 5 s, so nothing has moved: actuator \`table\` (address 82) answers 1 (no such device); $force is not announced"
     [ "$(cat "$work/out")" = "$expected" ] || fail "message: $(cat "$work/out")"
     ;;
   real-cell)

@@ -102,6 +102,7 @@ TEST_CASE("with no slave on the bus every request is answered no-reply within it
   options.limits.reading_s = 0.3;
   options.limits.command_s = 0.3;
   options.limits.motion_s = 0.3;
+  options.limits.start_s = 0.3;  // each pair's first contact waits at least this long
   DdsCell bus(options);
   const auto started = std::chrono::steady_clock::now();
   CHECK(bus.read(SensorRequest{83, 10}).terminator == device_code::no_reply);
@@ -120,6 +121,7 @@ TEST_CASE("two cells on different partitions do not answer each other", "[bus]")
   cell_b.partition = "cell_b";
   cell_b.limits.reading_s = 0.3;
   cell_b.limits.command_s = 0.3;
+  cell_b.limits.start_s = 0.3;
   SlaveThread slave(cell_a);
   DdsCell a(cell_a);
   DdsCell b(cell_b);
@@ -206,6 +208,7 @@ TEST_CASE("a streamed sensor is read from its latest sample, refused when older 
 TEST_CASE("a slave flooding replies that match nothing cannot make a reading hang", "[bus]") {
   BusOptions options = bus_on(209);
   options.limits.reading_s = 0.5;
+  options.limits.start_s = 0.5;  // the flooder answers nothing: the first reading is a first contact
   std::atomic<bool> stop{false};
   // The flooder: a reader of the requests (so that the client sees a slave) that never answers
   // one, and a writer of replies for another address (84), as fast as it can.

@@ -114,7 +114,8 @@ END
     for pid in $slave_pids; do kill "$pid" && wait "$pid"; done
     slave_pids=
     # With the slave gone, the session says so in the run's words.
-    "$slp" repl --devices dds --domain "$domain" --time-limit 0.5 <layup.slp >"$work/out" 2>&1
+    printf 'TIME LIMIT START 0.5\n' >"$work/start.devices"
+    "$slp" repl --devices dds --domain "$domain" --devices-file "$work/start.devices" <layup.slp >"$work/out" 2>&1
     status=$?
     [ $status -ne 0 ] || fail "status 0 without a slave: $(cat "$work/out")"
     expect_line "$work/out" "nothing answers on domain $domain, partition \`cell\` within 0.5 s: is \`slp slave\` \(or the cell's own slaves\) running there\?"

@@ -35,7 +35,7 @@ for program in "$source"/programs/*.slp "$source"/programs/studies/*.slp; do
     "$slp" run "$name" --cycles 3 --seed "$seed" --trace "$work/bus.csv" --devices dds --domain "$domain" \
       >"$work/bus.out" 2>&1
     bus_status=$?
-    [ $in_status -eq $bus_status ] || fail "$name, seed $seed: status $in_status in process, $bus_status across: $(cat "$work/bus.out")"
+    [ $in_status -eq $bus_status ] || fail "$name, seed $seed: status $in_status in process, $bus_status across: $(cat "$work/bus.out"); the slave said: $(cat "$work/slave.err")"
     cmp -s "$work/in.out" "$work/bus.out" || { diff "$work/in.out" "$work/bus.out"; fail "$name, seed $seed: output differs"; }
     cmp -s "$work/in.csv" "$work/bus.csv" || fail "$name, seed $seed: trace differs"
   done

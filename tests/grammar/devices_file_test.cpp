@@ -37,7 +37,8 @@ TEST_CASE("a devices file sets the domain, partition, network and the time limit
       "Network Configured\n"
       "TIME LIMIT READING 0.5 SECONDS\n"
       "time limit command 1\r\n"
-      "TIME LIMIT MOTION 20 second\n");
+      "TIME LIMIT MOTION 20 second\n"
+      "TIME LIMIT START 30\n");
   REQUIRE(report(result).empty());
   REQUIRE(result.record);
   const DevicesFileRecord& r = *result.record;
@@ -47,6 +48,7 @@ TEST_CASE("a devices file sets the domain, partition, network and the time limit
   CHECK(r.reading_s == 0.5);
   CHECK(r.command_s == 1.0);
   CHECK(r.motion_s == 20.0);
+  CHECK(r.start_s == 30.0);
 }
 
 TEST_CASE("an empty devices file, or one of comments, sets nothing", "[devices]") {
@@ -89,7 +91,7 @@ TEST_CASE("every error of a devices file is told at once, at its word", "[device
       "4:9-13: NETWORK takes LOOPBACK (127.0.0.1 only) or CONFIGURED (Cyclone DDS's own configuration), not "
       "`wifi`\n"
       "5:20-21: TIME LIMIT READING takes seconds above 0 and at most 3600, not `0`\n"
-      "6:12-17: TIME LIMIT is for READING, COMMAND or MOTION, not `SLEEP`\n"
+      "6:12-17: TIME LIMIT is for READING, COMMAND, MOTION or START, not `SLEEP`\n"
       "7:6-7: TIME LIMIT, not TIME `2`\n"
       "9:1-7: DOMAIN is set twice\n"
       "  note 8:1: first set here\n"
@@ -97,7 +99,7 @@ TEST_CASE("every error of a devices file is told at once, at its word", "[device
       "11:21-28: `MINUTES` after TIME LIMIT MOTION: one setting a line\n"
       "12:1-6: unknown setting `NOISE`; a devices file sets DOMAIN, PARTITION, NETWORK, TIME LIMIT, SPEED "
       "FLOOR and MAXIMUM AGE\n"
-      "13:11-11: TIME LIMIT needs a command class: READING, COMMAND or MOTION\n");
+      "13:11-11: TIME LIMIT needs a command class: READING, COMMAND or MOTION (or START)\n");
 }
 
 TEST_CASE("a time limit given twice names the whole setting, and the first is noted", "[devices]") {
