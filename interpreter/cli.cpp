@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "interpreter/bus_arguments.hpp"
+#include "interpreter/bus_cell.hpp"
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
 #include "interpreter/define_command.hpp"
@@ -351,7 +352,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
         return usage_error(command,
                            "--seeds cannot be combined with --devices dds (the seeds would share one slave)");
       }
-      run.bus = bus;
+      run.remote = bus_remote_cell(bus);
     }
     run.jobs = jobs;
     run.weighting = *parse_weighting(a.weighting);
@@ -427,7 +428,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
       return read == BusArgumentsRead::usage_error ? usage_error("slp repl", error)
                                                    : bus_arguments_status(read);
     }
-    if (repl_devices == "dds") repl.bus = bus;
+    if (repl_devices == "dds") repl.remote = bus_remote_cell(bus);
     repl.weighting = *parse_weighting(repl_weighting);
     return run_repl(repl);
   }

@@ -77,7 +77,7 @@ RunOptions session_options(const RunOptions& given) {
   options.iteration_limit = given.iteration_limit;
   options.weighting = given.weighting;
   options.verbose = given.verbose;
-  options.bus = given.bus;  // --devices dds (docs/devices.md)
+  options.remote = given.remote;  // --devices dds (docs/devices.md)
   options.work_limit = given.work_limit;
   options.report = false;
   options.print_digits = 6;
@@ -598,9 +598,8 @@ int run_repl(const RunOptions& options) {
   // handlers, while it reads a line, restore the terminal and pass the signal on to these.
   SignalStop stop;
   session.use_stop(&stop);
-  const std::string cell = options.bus ? fmt::format("the bus (domain {}, partition `{}`)",
-                                                     options.bus->domain, options.bus->partition)
-                                       : "the simulated cell";
+  const std::string cell =
+      options.remote ? fmt::format("the bus ({})", options.remote->where) : "the simulated cell";
   return terminal ? read_terminal(session, stop, cell) : read_to_end(session, std::cin);
 }
 

@@ -3,5 +3,6 @@
 file(GLOB slp_language_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(slp_language STATIC ${slp_language_sources})
 target_include_directories(slp_language PUBLIC ${PROJECT_SOURCE_DIR})
-# slp_bus: the evaluator starts a run's cell on the bus (bus_cell_start.hpp).
-target_link_libraries(slp_language PUBLIC slp_grammar slp_runtime slp_bus fmt::fmt Threads::Threads)
+# No slp_bus: a cell on the bus reaches the evaluator as a RemoteCell (remote_cell.hpp) from the
+# front end (interpreter/bus_cell.hpp).
+target_link_libraries(slp_language PUBLIC slp_grammar slp_runtime fmt::fmt Threads::Threads)

@@ -12,9 +12,7 @@
 #include <ostream>
 #include <thread>
 
-#include "bus/dds_cell.hpp"
 #include "grammar/parse.hpp"
-#include "language/bus_cell_start.hpp"
 #include "language/device_tap.hpp"
 #include "language/diagnostic_output.hpp"
 #include "language/evaluation_error.hpp"
@@ -796,9 +794,9 @@ class Interpreter::Evaluator final : public ExpressionContext {
     if (!in_.options_.dry_run && in_.real_bus_cell()) {
       throw EvaluationError(
           statement.range,
-          fmt::format("{} needs a simulated cell, and the cell on the bus (domain {}, partition "
-                      "`{}`) is a real one: its slaves announce no simulated cell",
-                      what, in_.options_.bus->domain, in_.options_.bus->partition));
+          fmt::format("{} needs a simulated cell, and the cell on the bus ({}) is a real one: its slaves "
+                      "announce no simulated cell",
+                      what, in_.options_.remote->where));
     }
     return simulation();
   }
@@ -845,16 +843,15 @@ void Interpreter::start_cell() {
   engine_.reset();
   tap_.reset();
   simulation_.reset();
-  bus_cell_.reset();
+  remote_cell_.reset();
   devices_ = nullptr;
   control_ = nullptr;
   const InstalledTask& task = cell_.task ? *cell_.task : empty_task_;
   StateTable& states = cell_.states ? *cell_.states : empty_states_;
-  if (options_.bus) {
-    bus_cell_ = std::make_unique<DdsCell>(*options_.bus);
-    const bool simulated = start_bus_cell(*bus_cell_, *options_.bus, task, options_.seed);
-    devices_ = bus_cell_.get();
-    control_ = simulated ? bus_cell_.get() : nullptr;  // a real cell has no side channel
+  if (options_.remote) {
+    remote_cell_ = options_.remote->connect(task, options_.seed);
+    devices_ = &remote_cell_->devices();
+    control_ = remote_cell_->simulation();  // a real cell has no side channel
   } else {
     simulation_ = std::make_unique<SimulatedCell>(task, states, options_.seed);
     devices_ = simulation_.get();
@@ -1108,7 +1105,7 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
     engine_.reset();  // before the definitions it refers to are replaced
     tap_.reset();
     simulation_.reset();
-    bus_cell_.reset();
+    remote_cell_.reset();
     devices_ = nullptr;
     control_ = nullptr;
     cycles_completed_ = 0;  // a new cell
@@ -1164,7 +1161,7 @@ void Interpreter::reset() {
   engine_.reset();
   tap_.reset();
   simulation_.reset();
-  bus_cell_.reset();
+  remote_cell_.reset();
   devices_ = nullptr;
   control_ = nullptr;
   DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);

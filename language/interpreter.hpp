@@ -13,11 +13,11 @@
 #include <string>
 #include <unordered_map>
 
-#include "bus/bus_options.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/source.hpp"
 #include "language/cell_builder.hpp"
 #include "language/definition_files.hpp"
+#include "language/remote_cell.hpp"
 #include "runtime/engine.hpp"
 #include "runtime/file_system.hpp"
 #include "runtime/kalman_pair.hpp"
@@ -26,7 +26,6 @@
 namespace slp {
 
 class SimulatedCell;
-class DdsCell;
 class Devices;
 class SimulationControl;
 class DeviceTap;
@@ -54,9 +53,9 @@ struct RunOptions {
   // PRINT's numbers: 0 the shortest form that reads back exactly (`slp run`, language.md), else
   // this many significant digits (the REPL's 6, docs/repl.md).
   int print_digits = 0;
-  // --devices dds: the cell's slaves on the bus (docs/devices.md); none: the in-process
-  // simulated cell.
-  std::optional<BusOptions> bus;
+  // --devices dds: the cell's slaves on the bus (docs/devices.md; the front end's
+  // interpreter/bus_cell.hpp); none: the in-process simulated cell.
+  std::optional<RemoteCell> remote;
   int jobs = 1;             // --jobs: seeds run at the same time by `--seeds`
   bool keep_going = false;  // --keep-going: a failing seed of `--seeds` is counted, not the end
   // Signals (cli.cpp, the REPL; signal_stop.hpp): asked at every statement and, through the
@@ -160,14 +159,14 @@ class Interpreter {
   SourceMap sources_;
   DefinitionPaths definition_paths_;  // what the REPL's USE statements have set
   CellDefinitions cell_;
-  InstalledTask empty_task_;                   // when no task file is in force
-  StateTable empty_states_;                    // when no state file is in force
-  std::unique_ptr<SimulatedCell> simulation_;  // the in-process cell, or
-  std::unique_ptr<DdsCell> bus_cell_;          // the cell on the bus (--devices dds)
-  Devices* devices_ = nullptr;                 // whichever of the two is in use
+  InstalledTask empty_task_;                     // when no task file is in force
+  StateTable empty_states_;                      // when no state file is in force
+  std::unique_ptr<SimulatedCell> simulation_;    // the in-process cell, or
+  std::unique_ptr<CellConnection> remote_cell_;  // the cell outside the process (--devices dds)
+  Devices* devices_ = nullptr;                   // whichever of the two is in use
   SimulationControl* control_ = nullptr;
   // A real cell on the bus: its slaves serve the device topics only, no simulator's side channel.
-  bool real_bus_cell() const { return bus_cell_ != nullptr && control_ == nullptr; }
+  bool real_bus_cell() const { return remote_cell_ != nullptr && control_ == nullptr; }
   std::unique_ptr<DeviceTap> tap_;
   std::unique_ptr<TraceWriter> trace_writer_;
   std::unique_ptr<OutputFile> trace_file_;          // --trace, open from before the first motion

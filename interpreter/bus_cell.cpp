@@ -1,7 +1,8 @@
-#include "language/bus_cell_start.hpp"
+#include "interpreter/bus_cell.hpp"
 
 #include <fmt/format.h>
 
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -40,6 +41,32 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
                     where, bus.limits.start_s, check.missing));
   }
   return check.simulated;
+}
+
+namespace {
+
+class BusConnection final : public CellConnection {
+ public:
+  BusConnection(const BusOptions& bus, const InstalledTask& task, std::uint64_t seed) : cell_(bus) {
+    simulated_ = start_bus_cell(cell_, bus, task, seed);
+  }
+  Devices& devices() override { return cell_; }
+  SimulationControl* simulation() override { return simulated_ ? &cell_ : nullptr; }
+
+ private:
+  DdsCell cell_;
+  bool simulated_ = false;
+};
+
+}  // namespace
+
+RemoteCell bus_remote_cell(const BusOptions& bus) {
+  RemoteCell remote;
+  remote.where = fmt::format("domain {}, partition `{}`", bus.domain, bus.partition);
+  remote.connect = [bus](const InstalledTask& task, std::uint64_t seed) -> std::unique_ptr<CellConnection> {
+    return std::make_unique<BusConnection>(bus, task, seed);
+  };
+  return remote;
 }
 
 }  // namespace slp

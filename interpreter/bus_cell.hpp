@@ -1,11 +1,12 @@
 #pragma once
-// Starting a run's cell on the bus (docs/devices.md, "Before the first motion"): the evaluator's
-// part of `--devices dds`; reading the options is the front end's (interpreter/bus_arguments.hpp).
+// `--devices dds` (docs/devices.md): the cell on the bus as the interpreter's remote cell
+// (language/remote_cell.hpp). Reading the options is bus_arguments.hpp's.
 
 #include <cstdint>
 
 #include "bus/bus_options.hpp"
 #include "bus/dds_cell.hpp"
+#include "language/remote_cell.hpp"
 #include "runtime/installed_task.hpp"
 
 namespace slp {
@@ -15,5 +16,8 @@ namespace slp {
 // sensor of the task; a simulated cell is started with `seed`. True for a simulated cell,
 // false for a real one (no side channel). Throws std::runtime_error with the message otherwise.
 bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& task, std::uint64_t seed);
+
+// The cell on the bus `bus` names, reached by a DdsCell and started by start_bus_cell.
+RemoteCell bus_remote_cell(const BusOptions& bus);
 
 }  // namespace slp
