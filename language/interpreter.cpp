@@ -180,7 +180,9 @@ class Interpreter::Evaluator final : public ExpressionContext {
     try {
       // language.md, *Expressions*: one reading of the sensor for the whole statement.
       const SensorReply& reply = readings_.reading(s, [&](SensorReply& fresh) { engine().read(s, fresh); });
-      return engine().attribute_value(s, reply, attribute);
+      // A safety level compares the value as reported, in range or not (language.md, *SAFETY WHEN*).
+      return safety_test_ ? engine().reported_value(s, reply, attribute)
+                          : engine().attribute_value(s, reply, attribute);
     } catch (const StopError&) {
       throw;  // a signal: reported at the statement it stopped
     } catch (const std::exception&) {
@@ -329,7 +331,16 @@ class Interpreter::Evaluator final : public ExpressionContext {
       spend(1);           // an increment
       readings_.clear();  // each check reads anew: one reading for its UNTIL and SAFETY tests
       for (const SafetyStatement* safety : safeties_) {
-        if (evaluate_test(safety->test, *this)) {
+        safety_test_ = true;
+        bool held = false;
+        try {
+          held = evaluate_test(safety->test, *this);
+        } catch (...) {
+          safety_test_ = false;
+          throw;
+        }
+        safety_test_ = false;
+        if (held) {
           throw ServoError(ServoError::Kind::safety_level,
                            fmt::format("safety level: `{}` held during the motion, which was halted there",
                                        source_text(safety->test)));
@@ -820,6 +831,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   std::vector<const SafetyStatement*> safeties_;  // the SAFETY blocks running, innermost last
   std::uint64_t work_ = 0;                        // RunOptions::work_limit
   ReadingScope readings_;                         // the readings of the statement (or check) running
+  bool safety_test_ = false;                      // a SAFETY WHEN test is being evaluated
   std::vector<ServoCondition> feed_forward_;      // a FEED-FORWARD's components (capacity kept)
 };
 

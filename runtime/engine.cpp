@@ -541,6 +541,13 @@ double Engine::attribute_value(const Sensor& sensor, const SensorReply& reply, s
   });
 }
 
+double Engine::reported_value(const Sensor& sensor, const SensorReply& reply, std::size_t attribute) {
+  return impl_->guarded(false, [&] {
+    impl_->check_attribute(sensor, attribute);
+    return reply.values[attribute];
+  });
+}
+
 void Engine::set_speed(const Actuator& actuator, double percent) {
   impl_->guarded(false, [&] {
     Impl& impl = *impl_;

@@ -302,6 +302,9 @@ class Engine {
   // The value of `attribute` in a reply read() took, checked against the attribute's range (a
   // DeviceError, after halting every actuator, when outside it).
   double attribute_value(const Sensor& sensor, const SensorReply& reply, std::size_t attribute);
+  // The same value as the sensor reported it, inside its range or not (a safety level compares
+  // that: language.md, *SAFETY WHEN*); the attribute must be one the reply carries.
+  double reported_value(const Sensor& sensor, const SensorReply& reply, std::size_t attribute);
 
   // ---- Low-level motion and state arithmetic
 
