@@ -275,8 +275,20 @@ case $mode in
     start_slave rogue --stream force 500 --stream-lag 100
     rogue=$slave_pid
     "$slp" run layup.slp --cycles 2 --seed 4 >"$work/in.out" 2>&1 || fail "in process"
-    "$slp" run layup.slp --cycles 2 --seed 4 --devices dds --domain "$domain" --security "$work/cell/run" \
-      >"$work/bus.out" 2>&1 || fail "secured run: $(cat "$work/bus.out")"
+    secured_run() {
+      "$slp" run layup.slp --cycles 2 --seed 4 --devices dds --domain "$domain" --security "$work/cell/run" \
+        >"$work/bus.out" 2>&1
+    }
+    # Cyclone DDS 0.10.2's security handshake can time out on a loaded machine (seen once in CI, the
+    # run's first contact with the secured slave never completing within the 10 s start limit):
+    # the run then ends before its first motion, nothing moved, and a second run is safe. Only
+    # that one message is retried, once (docs/devices.md, "A secured cell").
+    if ! secured_run; then
+      grep -q "^slp run: the simulated cell did not answer \`start\` within 10 s" "$work/bus.out" \
+        || fail "secured run: $(cat "$work/bus.out")"
+      echo "note: the secured run's first contact timed out; once more: $(cat "$work/bus.out")"
+      secured_run || fail "secured run, twice: $(cat "$work/bus.out")"
+    fi
     # Cyclone's security plug-ins may log on standard error that a participant was refused (a line
     # `SECONDS [DOMAIN] dq.builtin: Remote secure participant ... not allowed`, when the rogue's
     # discovery meets the secured run): that line is Cyclone's, not the run's output.
