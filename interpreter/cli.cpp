@@ -27,6 +27,7 @@
 #include "interpreter/define_command.hpp"
 #include "interpreter/devices_command.hpp"
 #include "interpreter/repl.hpp"
+#include "interpreter/run_report.hpp"
 #include "interpreter/seed_study.hpp"
 #include "interpreter/slave_command.hpp"
 #include "interpreter/version.hpp"
@@ -240,6 +241,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   check_command->add_flag("--verbose", check.verbose, "Print a one-line summary per file");
 
   RunOptions run;
+  run.reporter = print_run_report;
   RunArguments run_arguments;
   CLI::App* run_command = app.add_subcommand("run", "Run a program on the simulated cell");
   add_run_options(*run_command, run, run_arguments);

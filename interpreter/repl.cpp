@@ -19,7 +19,7 @@
 #include "interpreter/repl_line_editor.hpp"
 #include "interpreter/version.hpp"
 #include "language/file_io.hpp"
-#include "language/run_report.hpp"
+#include "interpreter/run_report.hpp"
 #include "language/signal_stop.hpp"
 #include "language/suggest.hpp"
 #include "runtime/pose.hpp"

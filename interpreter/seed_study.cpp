@@ -21,7 +21,7 @@
 #include "language/interpreter.hpp"
 #include "language/json.hpp"
 #include "language/program_check.hpp"
-#include "language/run_report.hpp"
+#include "interpreter/run_report.hpp"
 
 namespace slp {
 

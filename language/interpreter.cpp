@@ -22,7 +22,7 @@
 #include "language/name_check.hpp"
 #include "language/program_check.hpp"
 #include "language/reading_scope.hpp"
-#include "language/run_report.hpp"
+#include "language/run_trace.hpp"
 #include "runtime/digital_io.hpp"
 #include "runtime/learned_model.hpp"
 #include "runtime/simulated_cell.hpp"
@@ -1022,10 +1022,8 @@ int Interpreter::run_file(const std::string& path, const FileText* read) {
   // A stop or a runtime error prints the report so far; an emergency stop prints nothing more
   // (docs/commands.md).
   const bool reported = !stop_emergency_;
-  if (reported && options_.summary_json) {
-    out_ << summary_json(run, *engine_) << '\n';
-  } else if (reported && options_.report) {
-    out_ << human_report(run, *engine_);
+  if (reported && options_.reporter && (options_.summary_json || options_.report)) {
+    options_.reporter(out_, run, *engine_, options_.summary_json);
   }
   if (stop_status_ != 0) return stop_status_;
   return !ok ? 1 : output_status;

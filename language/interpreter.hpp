@@ -18,6 +18,7 @@
 #include "language/cell_builder.hpp"
 #include "language/definition_files.hpp"
 #include "language/remote_cell.hpp"
+#include "language/run_trace.hpp"
 #include "runtime/engine.hpp"
 #include "runtime/file_system.hpp"
 #include "runtime/kalman_pair.hpp"
@@ -49,7 +50,10 @@ struct RunOptions {
   bool dry_run = false;
   bool step = false;
   bool verbose = false;
-  bool report = true;  // the human report at the end of `run`
+  bool report = true;  // the human report at the end of `run` (with a reporter)
+  // Prints that report (or, with summary_json, the summary): the front end's
+  // (interpreter/run_report.hpp). None: no report.
+  RunReporter reporter;
   // PRINT's numbers: 0 the shortest form that reads back exactly (`slp run`, language.md), else
   // this many significant digits (the REPL's 6, docs/repl.md).
   int print_digits = 0;

@@ -15,9 +15,9 @@
 #include "../language/scratch.hpp"
 #include "interpreter/check_command.hpp"
 #include "interpreter/config_command.hpp"
+#include "interpreter/run_report.hpp"
 #include "interpreter/seed_study.hpp"
 #include "language/interpreter.hpp"
-#include "language/run_report.hpp"
 #include "runtime/learned_model.hpp"
 
 namespace slp {
@@ -44,6 +44,7 @@ struct RunResult {
 };
 
 RunResult run(const std::string& file, RunOptions options) {
+  options.reporter = print_run_report;  // as `slp run` prints it (cli.cpp)
   std::ostringstream out, err;
   std::istringstream in;
   Interpreter interpreter(std::move(options), out, err, in);

@@ -148,6 +148,10 @@ TEST_CASE("a run stopped in its second cycle is halted, keeps the first cycle's 
   options.verbose = true;
   options.learned = model;
   options.stop = &stop;
+  // The report is the front end's (interpreter/run_report.hpp): a reporter of the cycles it is given.
+  options.reporter = [](std::ostream& out, const RunDescription& run, const Engine&, bool) {
+    out << run.program << ": " << run.cycles << " cycle" << (run.cycles == 1 ? "" : "s") << ", ";
+  };
   const Run stopped = run(program, options);
   CHECK(stopped.status == 128 + SIGTERM);
   CHECK_THAT(stopped.err, Catch::Contains("two.slp:4:1: error: interrupted by SIGTERM"));

@@ -1,6 +1,6 @@
 // What a run tells its user (run_report.hpp): the alarms as warnings and in the report.
 
-#include "language/run_report.hpp"
+#include "interpreter/run_report.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
-// What a run tells its user (cli.md): the trace (one CSV row per servo cycle), the summary as JSON,
-// and the short human report at the end.
+// What a run tells its user at its end (cli.md): the summary as JSON and the short human report;
+// the trace and the warnings as it goes are the language's (language/run_trace.hpp).
 
 #include <cstdint>
 #include <fstream>
@@ -12,48 +12,14 @@
 #include <vector>
 
 #include "language/json.hpp"
+#include "language/run_trace.hpp"
 #include "runtime/engine.hpp"
 
 namespace slp {
 
-// Writes `--trace FILE.csv` as servo cycles happen and prints alarms as warnings: the first alarm
-// of each item and component (a sensor's noise in o, say) only; the report counts the rest.
-class TraceWriter final : public EngineObserver {
- public:
-  // `trace` may be null (no trace file); alarms go to `warnings`.
-  TraceWriter(std::ostream* trace, std::uint64_t seed, std::ostream& warnings);
-
-  void servo_cycle(const ServoRecord& record) override;
-  void alarm(const Alarm& alarm) override;
-
-  static std::string header();
-
- private:
-  std::ostream* trace_;
-  std::uint64_t seed_;
-  std::ostream& warnings_;
-  std::set<std::string> warned_;  // alarm_subject() of every alarm printed
-};
-
-// "sensor `force` in o": what an alarm is about, the same for every crossing of the same noise.
-std::string alarm_subject(const Alarm& alarm);
-
 // The report's lines on `alarms` (noise alarms, model.md §11): one per item and component, with how
 // many times it was raised and in which cycle first; nothing when there are none.
 std::string alarm_report(const std::vector<std::pair<std::uint64_t, Alarm>>& alarms, bool with_seeds);
-
-struct RunDescription {
-  std::string program;
-  int cycles = 0;
-  std::uint64_t first_seed = 1;
-  std::uint64_t last_seed = 1;
-  std::string weighting;
-  std::string weighting_description;  // for people: the mode, and the estimator if not its default
-  std::string feedback;
-  std::string estimator;
-  double wall_time_s = 0.0;
-  bool simulated = true;
-};
 
 // One entry of the summary's `pairs` (cli.md): from one run, or over the seeds of a study.
 struct PairSummary {
@@ -82,5 +48,8 @@ std::string summary_json(const RunDescription& run, const Engine& engine);
 // The human report: per pair the cycles, iterations (mean / max), servo time, final gain and
 // covariance in the measured components and, in simulation, the final positional error.
 std::string human_report(const RunDescription& run, const Engine& engine);
+
+// The interpreter's RunReporter for `slp run`: summary_json or human_report.
+void print_run_report(std::ostream& out, const RunDescription& run, const Engine& engine, bool json);
 
 }  // namespace slp
