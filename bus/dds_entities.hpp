@@ -6,6 +6,9 @@
 #include <dds/dds.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
 #include <string>
 
 #include "bus/bus_options.hpp"
@@ -88,6 +91,9 @@ enum class Outcome { answered, timed_out, lost };
 // The client's end of one request-reply pair: writes a request, then takes replies until one
 // matches (`accept`) or the deadline passes, or the slave's writer of replies loses liveliness.
 // Replies are taken into a buffer of its own, so that a round trip allocates nothing.
+// A reply, or a change of the repliers' liveliness, wakes the waiting thread from DDS's receive
+// thread by a listener, which releases the lock before it wakes the waiter (a DDS wait set wakes it
+// holding its lock, so the waiter blocks once more at once: a second thread switch per reply).
 template <class Request, class Reply>
 class Channel {
  public:
@@ -97,13 +103,19 @@ class Channel {
       : options_(participant.options()) {
     writer_ = participant.writer(participant.topic(request_type, request_topic));
     reader_ = participant.reader(participant.topic(reply_type, reply_topic));
-    condition_ = checked(dds_create_readcondition(reader_, DDS_ANY_STATE), "make a read condition", options_);
-    waitset_ = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options_));
-    checked(dds_waitset_attach(waitset_.get(), condition_, 0), "attach a read condition", options_);
-    // A change of the repliers' liveliness (a lease that ran out, a writer gone) wakes a wait.
-    checked(dds_set_status_mask(reader_, DDS_LIVELINESS_CHANGED_STATUS), "ask for liveliness", options_);
-    checked(dds_waitset_attach(waitset_.get(), reader_, 1), "attach the liveliness status", options_);
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_data_available(listener, [](dds_entity_t, void* self) { static_cast<Channel*>(self)->wake(); });
+    // A lease that ran out, a writer gone: the wait ends, and `alive` says why.
+    dds_lset_liveliness_changed(listener, [](dds_entity_t, const dds_liveliness_changed_status_t,
+                                             void* self) { static_cast<Channel*>(self)->wake(); });
+    const dds_return_t set = dds_set_listener(reader_, listener);
+    dds_delete_listener(listener);
+    checked(set, "listen for replies", options_);
   }
+  // Waits for a wake under way, and lets no other start, before the rest of the channel goes.
+  ~Channel() { dds_set_listener(reader_, nullptr); }
+  Channel(const Channel&) = delete;
+  Channel& operator=(const Channel&) = delete;
 
   // Whether a slave's reader and writer on this pair have been discovered and its writer is
   // alive, waiting until `deadline` for them.
@@ -144,6 +156,8 @@ class Channel {
   template <class Accept>
   Outcome await(Clock::time_point deadline, Reply& reply, Accept accept) {
     for (;;) {
+      // Counted before the take: a reply that comes after it ends the wait below at once.
+      const std::uint64_t seen = wakes();
       void* samples[batch];
       dds_sample_info_t infos[batch];
       for (int i = 0; i < batch; ++i) samples[i] = &buffer_[i];
@@ -158,21 +172,33 @@ class Channel {
       if (n <= 0 && !alive()) return Outcome::lost;
       // The deadline holds even while replies keep coming that match nothing (a slave flooding
       // the topic cannot make a round trip hang).
-      const auto left = deadline - Clock::now();
-      if (left <= Clock::duration::zero()) return Outcome::timed_out;
+      if (Clock::now() >= deadline) return Outcome::timed_out;
       if (n > 0) continue;
-      dds_waitset_wait(waitset_.get(), nullptr, 0,
-                       std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+      std::unique_lock lock(wake_mutex_);
+      woken_.wait_until(lock, deadline, [&] { return wakes_ != seen; });
     }
   }
 
  private:
   static constexpr int batch = 8;
+  void wake() {
+    {
+      const std::lock_guard lock(wake_mutex_);
+      ++wakes_;
+    }
+    woken_.notify_one();
+  }
+  std::uint64_t wakes() {
+    const std::lock_guard lock(wake_mutex_);
+    return wakes_;
+  }
+
   const BusOptions& options_;
   dds_entity_t writer_ = 0;
   dds_entity_t reader_ = 0;
-  dds_entity_t condition_ = 0;
-  Entity waitset_;
+  std::mutex wake_mutex_;
+  std::condition_variable woken_;
+  std::uint64_t wakes_ = 0;  // replies and liveliness changes so far
   Reply buffer_[batch]{};
   bool connected_ = false;
   bool ever_connected_ = false;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <csignal>
@@ -10,9 +11,11 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "bus/dds_entities.hpp"
 #include "bus/samples.hpp"
@@ -77,12 +80,46 @@ struct Slave::Impl {
           participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
     }
     waitset = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options));
+    wake = checked(dds_create_guardcondition(participant.participant()), "make a guard condition", options);
+    checked(dds_waitset_attach(waitset.get(), wake, 0), "attach a guard condition", options);
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_data_available(listener, &Impl::arrived);
     for (const dds_entity_t reader : {sensor_requests, commands, simulation_requests}) {
       if (reader == 0) continue;
-      const dds_entity_t condition =
-          checked(dds_create_readcondition(reader, DDS_ANY_STATE), "make a read condition", options);
-      checked(dds_waitset_attach(waitset.get(), condition, 0), "attach a read condition", options);
+      const dds_return_t set = dds_set_listener(reader, listener);
+      if (set < 0) dds_delete_listener(listener);
+      checked(set, "listen for requests", options);
     }
+    dds_delete_listener(listener);
+  }
+  ~Impl() {
+    // No answer may start while the rest of the slave goes: this waits for one under way.
+    for (const dds_entity_t reader : {sensor_requests, commands, simulation_requests}) {
+      if (reader != 0) dds_set_listener(reader, nullptr);
+    }
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  // Requests are answered on DDS's receive thread as they arrive (a listener), not handed over to
+  // the serving thread: waking another thread costs more than the answer (docs/devices.md,
+  // "Benchmark"). Only while `serve` runs; what came before is answered when it begins.
+  static void arrived(dds_entity_t reader, void* arg) { static_cast<Impl*>(arg)->answer_arrived(reader); }
+  void answer_arrived(dds_entity_t reader) {
+    if (!serving.load()) return;
+    const std::lock_guard lock(mutex);
+    if (failure) return;
+    const std::size_t delayed = delayed_readings.size() + delayed_acks.size();
+    try {
+      if (reader == sensor_requests) answer_sensors();
+      if (reader == commands) answer_commands();
+      if (reader == simulation_requests) answer_simulation();
+    } catch (...) {
+      failure = std::current_exception();  // thrown by `serve`, on its own thread
+    }
+    // A reply to write later, or a failure: the serving thread's wait is cut short.
+    if (failure || delayed_readings.size() + delayed_acks.size() != delayed)
+      dds_set_guardcondition(wake, true);
   }
 
   int answer_sensors() {
@@ -304,17 +341,28 @@ struct Slave::Impl {
     ++streamed;
   }
 
-  int serve_once(double seconds) {
-    int answered = answer_sensors() + answer_commands() + answer_simulation();
-    const auto next = write_due(deadline_after(seconds));
-    if (answered == 0) {
-      const auto left = std::max(Clock::duration::zero(), next - Clock::now());
-      dds_waitset_wait(waitset.get(), nullptr, 0,
-                       std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
-      answered = answer_sensors() + answer_commands() + answer_simulation();
-      write_due(Clock::now());
+  // Answers what the listener left (requests that came before serving began), writes what is due,
+  // and waits for the next thing due, at most `seconds`.
+  void serve_once(double seconds) {
+    Clock::time_point next;
+    {
+      const std::lock_guard lock(mutex);
+      rethrow_failure();
+      answer_sensors();
+      answer_commands();
+      answer_simulation();
+      next = write_due(deadline_after(seconds));
     }
-    return answered;
+    const auto left = std::max(Clock::duration::zero(), next - Clock::now());
+    dds_waitset_wait(waitset.get(), nullptr, 0,
+                     std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+    dds_set_guardcondition(wake, false);
+    const std::lock_guard lock(mutex);
+    rethrow_failure();
+    write_due(Clock::now());
+  }
+  void rethrow_failure() {
+    if (failure) std::rethrow_exception(std::exchange(failure, nullptr));
   }
 
   template <class Sample>
@@ -338,15 +386,19 @@ struct Slave::Impl {
   std::vector<Delayed<AckSample>> delayed_acks;
   std::vector<Stream> streams;
   dds_entity_t stream_writer = 0;
-  std::uint64_t streamed = 0;
+  std::atomic<std::uint64_t> streamed{0};
   std::unique_ptr<SimulatedCell> cell;
   dds_entity_t sensor_requests = 0, sensor_replies = 0, commands = 0, acks = 0;
   dds_entity_t simulation_requests = 0, simulation_replies = 0;
   Entity waitset;
+  dds_entity_t wake = 0;  // set by the listener: a delayed reply to write, or a failure
+  std::mutex mutex;       // the cell, the faults and the delayed replies: the listener's and serve's
+  std::atomic<bool> serving{false};
+  std::exception_ptr failure;  // what the listener's answer threw
   SensorRequestSample sensor_buffer[batch]{};
   CommandSample command_buffer[batch]{};
   SimulationRequestSample simulation_buffer[batch]{};
-  std::uint64_t total = 0;
+  std::atomic<std::uint64_t> total{0};
 };
 
 Slave::Slave(const BusOptions& options, CellFactory factory, SlaveBehaviour behaviour)
@@ -355,10 +407,13 @@ Slave::Slave(const BusOptions& options, CellFactory factory, SlaveBehaviour beha
 Slave::~Slave() = default;
 
 void Slave::serve(const std::function<bool()>& stop) {
+  struct Serving {
+    std::atomic<bool>& flag;
+    explicit Serving(std::atomic<bool>& f) : flag(f) { flag = true; }
+    ~Serving() { flag = false; }
+  } serving(impl_->serving);
   while (!stop()) impl_->serve_once(0.05);
 }
-
-int Slave::serve_once(double seconds) { return impl_->serve_once(seconds); }
 
 std::uint64_t Slave::requests_answered() const { return impl_->total; }
 

@@ -76,10 +76,9 @@ class Slave {
   Slave(const Slave&) = delete;
   Slave& operator=(const Slave&) = delete;
 
-  // Answers requests until `stop()` is true (asked every 50 ms at the latest).
+  // Answers requests until `stop()` is true (asked every 50 ms at the latest); rethrows what
+  // answering one threw. Requests are answered on a DDS thread as they arrive while this runs.
   void serve(const std::function<bool()>& stop);
-  // Answers what has arrived, waiting at most `seconds` for something; the number answered.
-  int serve_once(double seconds);
 
   std::uint64_t requests_answered() const;
   std::uint64_t samples_streamed() const;
