@@ -235,3 +235,27 @@ TEST_CASE("a slave flooding replies that match nothing cannot make a reading han
   CHECK(bus.dropped_replies() > 0);
   CHECK(took < std::chrono::seconds(20));
 }
+
+TEST_CASE("a slave answers only while it serves", "[bus]") {
+  BusOptions options = bus_on(206);
+  options.limits.reading_s = 0.3;
+  options.limits.start_s = 0.3;
+  const InstalledTask task = test::layup_task();
+  const StateTable states = test::layup_states();
+  Slave slave(options,
+              [&](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task, states, seed); });
+  {
+    DdsCell before(options);
+    CHECK(before.read(SensorRequest{83, 10}).terminator == device_code::no_reply);
+  }
+  std::atomic<bool> stop{false};
+  std::thread serving([&] { slave.serve([&] { return stop.load(); }); });
+  BusOptions generous = options;
+  generous.limits.start_s = 10.0;  // room for discovery: a limit that turns a hang into a failure
+  DdsCell during(generous);
+  const int terminator = during.read(SensorRequest{83, 10}).terminator;
+  stop = true;
+  serving.join();
+  CHECK(terminator == device_success);
+  CHECK(slave.requests_answered() >= 1);
+}
