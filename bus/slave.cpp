@@ -84,31 +84,33 @@ struct Slave::Impl {
     checked(dds_waitset_attach(waitset.get(), wake, 0), "attach a guard condition", options);
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &Impl::arrived);
-    for (const dds_entity_t reader : {sensor_requests, commands, simulation_requests}) {
-      if (reader == 0) continue;
-      const dds_return_t set = dds_set_listener(reader, listener);
-      if (set < 0) dds_delete_listener(listener);
-      checked(set, "listen for requests", options);
+    try {
+      for (const dds_entity_t reader : {sensor_requests, commands, simulation_requests}) {
+        if (reader != 0) checked(dds_set_listener(reader, listener), "listen for requests", options);
+      }
+    } catch (...) {
+      dds_delete_listener(listener);
+      stop_listening();
+      throw;
     }
     dds_delete_listener(listener);
   }
-  ~Impl() {
-    // No answer may start while the rest of the slave goes: this waits for one under way.
+  ~Impl() { stop_listening(); }
+
+  // No answer may start while the rest of the slave goes: this waits for one under way.
+  void stop_listening() {
     for (const dds_entity_t reader : {sensor_requests, commands, simulation_requests}) {
       if (reader != 0) dds_set_listener(reader, nullptr);
     }
   }
-  Impl(const Impl&) = delete;
-  Impl& operator=(const Impl&) = delete;
 
   // Requests are answered on DDS's receive thread as they arrive (a listener), not handed over to
   // the serving thread: waking another thread costs more than the answer (docs/devices.md,
   // "Benchmark"). Only while `serve` runs; what came before is answered when it begins.
   static void arrived(dds_entity_t reader, void* arg) { static_cast<Impl*>(arg)->answer_arrived(reader); }
   void answer_arrived(dds_entity_t reader) {
-    if (!serving.load()) return;
     const std::lock_guard lock(mutex);
-    if (failure) return;
+    if (!serving || failure) return;
     const std::size_t delayed = delayed_readings.size() + delayed_acks.size();
     try {
       if (reader == sensor_requests) answer_sensors();
@@ -122,12 +124,11 @@ struct Slave::Impl {
       dds_set_guardcondition(wake, true);
   }
 
-  int answer_sensors() {
+  void answer_sensors() {
     void* samples[batch];
     dds_sample_info_t infos[batch];
     for (int i = 0; i < batch; ++i) samples[i] = &sensor_buffer[i];
     const dds_return_t n = dds_take(sensor_requests, samples, infos, batch, batch);
-    int answered = 0;
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const SensorRequestSample& request = sensor_buffer[i];
@@ -143,7 +144,6 @@ struct Slave::Impl {
       if (fault != nullptr) {
         if (fault->kind == InjectedFault::Kind::delay) {
           delayed_readings.push_back({deadline_after(fault->seconds), out});
-          ++answered;
           ++total;
           continue;
         }
@@ -154,18 +154,15 @@ struct Slave::Impl {
           out.values[0] = std::numeric_limits<double>::quiet_NaN();
       }
       dds_write(sensor_replies, &out);
-      ++answered;
       ++total;
     }
-    return answered;
   }
 
-  int answer_commands() {
+  void answer_commands() {
     void* samples[batch];
     dds_sample_info_t infos[batch];
     for (int i = 0; i < batch; ++i) samples[i] = &command_buffer[i];
     const dds_return_t n = dds_take(commands, samples, infos, batch, batch);
-    int answered = 0;
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const CommandSample& command = command_buffer[i];
@@ -198,7 +195,6 @@ struct Slave::Impl {
       if (fault != nullptr) {
         if (fault->kind == InjectedFault::Kind::delay) {
           delayed_acks.push_back({deadline_after(fault->seconds), out});
-          ++answered;
           ++total;
           continue;
         }
@@ -207,10 +203,8 @@ struct Slave::Impl {
           out.pose[0] = std::numeric_limits<double>::quiet_NaN();
       }
       dds_write(acks, &out);
-      ++answered;
       ++total;
     }
-    return answered;
   }
 
   // One call of the side channel, carried out on the cell by the same `call` as in process
@@ -238,13 +232,12 @@ struct Slave::Impl {
     for (std::size_t i = 0; i < simulation_answer_values; ++i) out.values[i] = answer.values[i];
   }
 
-  int answer_simulation() {
-    if (simulation_requests == 0) return 0;
+  void answer_simulation() {
+    if (simulation_requests == 0) return;
     void* samples[batch];
     dds_sample_info_t infos[batch];
     for (int i = 0; i < batch; ++i) samples[i] = &simulation_buffer[i];
     const dds_return_t n = dds_take(simulation_requests, samples, infos, batch, batch);
-    int answered = 0;
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const SimulationRequestSample& request = simulation_buffer[i];
@@ -260,10 +253,8 @@ struct Slave::Impl {
         std::memcpy(out.error, what.data(), n_chars);
       }
       dds_write(simulation_replies, &out);
-      ++answered;
       ++total;
     }
-    return answered;
   }
 
   // The fault to make on the reply to this request (a reading of the sensor at `address` and
@@ -391,9 +382,9 @@ struct Slave::Impl {
   dds_entity_t sensor_requests = 0, sensor_replies = 0, commands = 0, acks = 0;
   dds_entity_t simulation_requests = 0, simulation_replies = 0;
   Entity waitset;
-  dds_entity_t wake = 0;  // set by the listener: a delayed reply to write, or a failure
-  std::mutex mutex;       // the cell, the faults and the delayed replies: the listener's and serve's
-  std::atomic<bool> serving{false};
+  dds_entity_t wake = 0;       // set by the listener: a delayed reply to write, or a failure
+  std::mutex mutex;            // the cell, the faults and the delayed replies: the listener's and serve's
+  bool serving = false;        // under `mutex`: whether `serve` runs
   std::exception_ptr failure;  // what the listener's answer threw
   SensorRequestSample sensor_buffer[batch]{};
   CommandSample command_buffer[batch]{};
@@ -407,11 +398,16 @@ Slave::Slave(const BusOptions& options, CellFactory factory, SlaveBehaviour beha
 Slave::~Slave() = default;
 
 void Slave::serve(const std::function<bool()>& stop) {
+  // Set and cleared under the listener's lock: once `serve` has returned, no answer is under way.
   struct Serving {
-    std::atomic<bool>& flag;
-    explicit Serving(std::atomic<bool>& f) : flag(f) { flag = true; }
-    ~Serving() { flag = false; }
-  } serving(impl_->serving);
+    Impl& impl;
+    explicit Serving(Impl& slave) : impl(slave) { set(true); }
+    ~Serving() { set(false); }
+    void set(bool on) {
+      const std::lock_guard lock(impl.mutex);
+      impl.serving = on;
+    }
+  } serving(*impl_);
   while (!stop()) impl_->serve_once(0.05);
 }
 
