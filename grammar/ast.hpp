@@ -15,19 +15,37 @@
 
 namespace slp {
 
-// A name as written and its lower-case key (language.md, *Case*: names are case-insensitive).
-// What the checks resolved a name to (language/name_check.hpp): the index of an actuator or a
-// sensor in the installed task's tables, or of an attribute among its sensor's, in the task whose
-// `table` stamp it carries (runtime InstalledTask::stamp()). Plain integers, so that the grammar
-// knows nothing of the runtime. `none`: not resolved (no task file, or not a name of the cell);
-// the evaluator then looks the name up, and says so when it is unknown.
+// What the checks resolved a name to (language/name_check.hpp), plain integers so that the grammar
+// knows nothing of the runtime:
+// - actuator, sensor: its index in the installed task's tables; attribute: its index among its
+//   sensor's; io_channel: the channel's index among the task's I/O lines. `table` is the stamp of
+//   the task (runtime InstalledTask::stamp()).
+// - state: its slot in the state table whose stamp `table` is (runtime StateTable::slot_of; a
+//   state the program teaches has a slot before it exists).
+// - component: x, y, z, o, a, t (0 to 5) of `x OF state` or `x OF actuator`.
+// - variable: its slot among the variables of the run or session; builtin: `cycle` (0), `ON` (1),
+//   `OFF` (2); task: its slot among the tasks. `table` 0.
+// `none`: not resolved (no task or state file, or not a name of the cell); the evaluator then looks
+// the name up, and says so when it is unknown.
 struct Binding {
-  enum class Kind : std::uint8_t { none, actuator, sensor, attribute };
+  enum class Kind : std::uint8_t {
+    none,
+    actuator,
+    sensor,
+    attribute,
+    io_channel,
+    state,
+    component,
+    variable,
+    builtin,
+    task
+  };
   Kind kind = Kind::none;
   std::uint32_t index = 0;
   std::uint64_t table = 0;
 };
 
+// A name as written and its lower-case key (language.md, *Case*: names are case-insensitive).
 struct Name {
   std::string spelling;  // as written, for messages
   std::string key;       // lower case, for lookup

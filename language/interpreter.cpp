@@ -122,59 +122,88 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
 
   double variable(const Name& name) override {
-    if (name.key == "cycle") return cycle_;
-    if (name.key == "on") return 1.0;  // the levels of an input or output (language.md, *Digital I/O*)
-    if (name.key == "off") return 0.0;
-    const auto found = in_.variables_.find(name.key);
-    if (found == in_.variables_.end()) {
-      throw EvaluationError(name.range, fmt::format("variable `{}` has no value yet", name.spelling));
+    const Binding& binding = name.binding;
+    if (binding.kind == Binding::Kind::builtin) {
+      // `cycle`, and the levels of an input or output (language.md, *Digital I/O*)
+      return binding.index == 0 ? static_cast<double>(cycle_) : binding.index == 1 ? 1.0 : 0.0;
     }
-    return found->second;
+    if (in_.variable_assigned_[binding.index]) return in_.variable_values_[binding.index];
+    throw EvaluationError(name.range, fmt::format("variable `{}` has no value yet", name.spelling));
   }
 
   double of(const OfExpression& of, const SourceRange& range) override {
-    if (const Sensor* s = bound_sensor(of.object)) return read_attribute(*s, of.attribute, range);
+    switch (of.object.binding.kind) {
+      case Binding::Kind::sensor:
+        if (const Sensor* s = bound_sensor(of.object)) return read_attribute(*s, of.attribute, range);
+        break;
+      case Binding::Kind::state:
+        if (bound_state(of.object)) return state_component(state(of.object), of.attribute, range);
+        break;
+      case Binding::Kind::actuator:
+        if (bound(of.object, Binding::Kind::actuator)) {
+          return actuator_component(actuator(of.object), of.attribute, range);
+        }
+        break;
+      default:
+        if (bound(of.attribute, Binding::Kind::io_channel))
+          return channel_level(io_channel(of.attribute), range);
+        break;
+    }
+    // Not bound (no task or state file when checked, or a REPL task checked against an earlier
+    // cell): looked up by name.
     if (const IoChannel* channel = task().io_channels().find(of.object.key, of.attribute.key)) {
-      try {
-        return io_level(*channel) ? 1.0 : 0.0;
-      } catch (const DeviceError&) {
-        failed_reading_ = range;  // reported at the read, as a sensor's
-        throw;
-      }
+      return channel_level(*channel, range);
     }
     if (const Sensor* s = task().find_sensor(of.object.key)) return read_attribute(*s, of.attribute, range);
-    const int i = component_index(of.attribute.key);
     if (!states().find(of.object.key)) {
-      if (const Actuator* a = task().find_actuator(of.object.key)) {
-        // `x OF act`: where the actuator is (language.md, *Guarded motion*).
-        if (i < 0) {
-          throw EvaluationError(range,
-                                fmt::format("an actuator's pose has the components x, y, z, o, a and t, "
-                                            "not `{}`",
-                                            of.attribute.spelling));
-        }
-        try {
-          return engine().current_pose(*a).vector()[i];
-        } catch (const StopError&) {
-          throw;
-        } catch (const std::exception&) {
-          failed_reading_ = range;
-          throw;
-        }
-      }
+      if (const Actuator* a = task().find_actuator(of.object.key))
+        return actuator_component(*a, of.attribute, range);
     }
-    const State& st = state(of.object);
-    if (i < 0) {
-      throw EvaluationError(range, fmt::format("a state has the components x, y, z, o, a and t, not `{}`",
-                                               of.attribute.spelling));
-    }
-    return st.current().vector()[i];
+    return state_component(state(of.object), of.attribute, range);
   }
 
  private:
   const InstalledTask& task() const { return in_.cell_.task ? *in_.cell_.task : in_.empty_task_; }
   StateTable& states() { return in_.cell_.states ? *in_.cell_.states : in_.empty_states_; }
   Engine& engine() { return *in_.engine_; }
+
+  // `component OF act`: where the actuator is (language.md, *Guarded motion*).
+  double actuator_component(const Actuator& a, const Name& component, const SourceRange& range) {
+    const int i = component_of(component);
+    if (i < 0) {
+      throw EvaluationError(range, fmt::format("an actuator's pose has the components x, y, z, o, a and t, "
+                                               "not `{}`",
+                                               component.spelling));
+    }
+    try {
+      return engine().current_pose(a).vector()[i];
+    } catch (const StopError&) {
+      throw;
+    } catch (const std::exception&) {
+      failed_reading_ = range;
+      throw;
+    }
+  }
+  double state_component(const State& st, const Name& component, const SourceRange& range) {
+    const int i = component_of(component);
+    if (i < 0) {
+      throw EvaluationError(
+          range, fmt::format("a state has the components x, y, z, o, a and t, not `{}`", component.spelling));
+    }
+    return st.current().vector()[i];
+  }
+  static int component_of(const Name& component) {
+    if (component.binding.kind == Binding::Kind::component) return static_cast<int>(component.binding.index);
+    return component_index(component.key);
+  }
+  double channel_level(const IoChannel& channel, const SourceRange& range) {
+    try {
+      return io_level(channel) ? 1.0 : 0.0;
+    } catch (const DeviceError&) {
+      failed_reading_ = range;  // reported at the read, as a sensor's
+      throw;
+    }
+  }
 
   // `attribute OF s`: the statement's reading of the sensor (language.md, *Expressions*).
   double read_attribute(const Sensor& s, const Name& attribute_name, const SourceRange& range) {
@@ -213,8 +242,19 @@ class Interpreter::Evaluator final : public ExpressionContext {
     if (const Sensor* s = task().find_sensor(name.key)) return *s;
     throw EvaluationError(name.range, fmt::format("unknown sensor `{}`", name.spelling));
   }
+  // Whether the checks bound the name to a slot of the state table in force (grammar/ast.hpp
+  // Binding); not when the table is not the one checked against (a REPL line before a USE).
+  bool bound_state(const Name& name) {
+    return name.binding.kind == Binding::Kind::state && name.binding.table == states().stamp() &&
+           name.binding.index < states().slot_count();
+  }
   State& state(const Name& name) {
-    if (State* s = states().find(name.key)) return *s;
+    if (bound_state(name)) {
+      // Empty: a state the program teaches, not taught yet when this runs.
+      if (State* s = states().at_slot(name.binding.index)) return *s;
+    } else if (State* s = states().find(name.key)) {
+      return *s;
+    }
     throw EvaluationError(name.range,
                           fmt::format("unknown state `{}`: it is not in the state file and nothing has "
                                       "taught it yet",
@@ -231,7 +271,12 @@ class Interpreter::Evaluator final : public ExpressionContext {
   // TEACH and DEFINE: a state the state file lacks is created by the first one that runs, with
   // no departure, no system noise and no tolerance (docs/language.md), named as spelled there.
   State& state_to_teach(const Name& name) {
-    if (State* s = states().find(name.key)) return *s;
+    if (bound_state(name)) {
+      if (State* s = states().at_slot(name.binding.index)) return *s;
+    } else if (State* s = states().find(name.key)) {
+      return *s;
+    }
+    // Takes the slot reserved for it (StateTable::add).
     return states().add(State(name.spelling, Correction(), Vector6::Zero(), Vector6::Zero()));
   }
   // `name` is bound when the sensor's name beside it is (the checks bind both, in one task).
@@ -443,7 +488,11 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void run(const EmergencyStopStatement& n, const Statement&) {
     engine().emergency_stop(actuator(n.actuator));
   }
-  void run(const LetStatement& n, const Statement&) { in_.variables_[n.variable.key] = number(n.value); }
+  void assign(const Name& variable, double value) {
+    in_.variable_values_[variable.binding.index] = value;
+    in_.variable_assigned_[variable.binding.index] = 1;
+  }
+  void run(const LetStatement& n, const Statement&) { assign(n.variable, number(n.value)); }
   void run(const PrintStatement& n, const Statement&) {
     std::string line;
     for (const PrintItem& item : n.items) {
@@ -503,7 +552,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
     }
     const auto count = static_cast<long long>(rounds);
     for (long long i = 0; i < count; ++i) {
-      in_.variables_[n.variable.key] = from + static_cast<double>(i) * step;
+      assign(n.variable, from + static_cast<double>(i) * step);
       block(n.body);
     }
   }
@@ -524,9 +573,8 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
   void run(const TaskStatement&, const Statement&) {}  // defined before anything runs
   void run(const PerformStatement& n, const Statement& s) {
-    const auto found = in_.tasks_.find(n.task.key);
-    if (found == in_.tasks_.end())
-      throw EvaluationError(n.task.range, fmt::format("unknown task `{}`", n.task.spelling));
+    const TaskStatement* const performed = in_.task_nodes_[n.task.binding.index];
+    if (!performed) throw EvaluationError(n.task.range, fmt::format("unknown task `{}`", n.task.spelling));
     if (perform_depth_ >= max_perform_depth) {
       throw EvaluationError(s.range,
                             fmt::format("`PERFORM {}` nested more than {} deep (does the task perform "
@@ -541,7 +589,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
     }
     // language.md, *TASK*: the parameters are the task's own variables while it runs; what the
     // names held before comes back after (a recursion's caller keeps its values).
-    const TaskStatement& task = *found->second;
+    const TaskStatement& task = *performed;
     if (n.arguments.size() != task.parameters.size()) {
       throw EvaluationError(
           n.task.range,
@@ -551,31 +599,29 @@ class Interpreter::Evaluator final : public ExpressionContext {
     std::vector<double> values;
     values.reserve(n.arguments.size());
     for (const Expression& a : n.arguments) values.push_back(number(a));
+    // The frame of this PERFORM: what the parameters' slots held before (language.md, *TASK*).
     struct Saved {
-      std::string key;
-      std::optional<double> value;
+      std::uint32_t slot;
+      double value;
+      char assigned;
     };
     std::vector<Saved> saved;
     saved.reserve(values.size());
     for (std::size_t i = 0; i < values.size(); ++i) {
-      const std::string& key = task.parameters[i].key;
-      const auto old = in_.variables_.find(key);
-      saved.push_back({key, old == in_.variables_.end() ? std::nullopt : std::optional<double>(old->second)});
-      in_.variables_[key] = values[i];
+      const std::uint32_t slot = task.parameters[i].binding.index;
+      saved.push_back({slot, in_.variable_values_[slot], in_.variable_assigned_[slot]});
+      assign(task.parameters[i], values[i]);
     }
     struct Restore {
-      std::unordered_map<std::string, double>& variables;
+      Interpreter& in;
       std::vector<Saved>& saved;
       ~Restore() {
         for (auto s = saved.rbegin(); s != saved.rend(); ++s) {
-          if (s->value) {
-            variables[s->key] = *s->value;
-          } else {
-            variables.erase(s->key);
-          }
+          in.variable_values_[s->slot] = s->value;
+          in.variable_assigned_[s->slot] = s->assigned;
         }
       }
-    } restore{in_.variables_, saved};
+    } restore{in_, saved};
     ++perform_depth_;
     block(task.body);
     --perform_depth_;
@@ -635,7 +681,12 @@ class Interpreter::Evaluator final : public ExpressionContext {
 
   // --- Digital I/O (language.md, *Digital I/O*)
 
+  // A channel the checks bound (grammar/ast.hpp Binding), else looked up by name.
+  const IoChannel& io_channel(const Name& channel) {
+    return task().io_channels().all()[channel.binding.index];
+  }
   const IoChannel& io_channel(const Name& channel, const Name& device) {
+    if (bound(channel, Binding::Kind::io_channel)) return io_channel(channel);
     if (const IoChannel* c = task().io_channels().find(device.key, channel.key)) return *c;
     throw EvaluationError(channel.range,
                           fmt::format("`{}` has no input or output `{}`", device.spelling, channel.spelling));
@@ -958,10 +1009,11 @@ int Interpreter::run_file(const std::string& path, const FileText* read) {
   }
   if (const int status = prepare_outputs(path, checked); status != 0) return status;
   cell_ = std::move(checked.cell);
+  variable_slots_ = std::move(checked.variable_slots);
+  task_slots_ = std::move(checked.task_slots);
+  size_slots();
   auto program = std::make_unique<Program>(std::move(checked.program));
-  for (const Statement& s : program->statements) {
-    if (const auto* t = std::get_if<TaskStatement>(&s.node)) tasks_[t->name.key] = t;
-  }
+  define_tasks(*program);
   try {
     start_cell();
   } catch (const EvaluationError& e) {
@@ -1117,12 +1169,25 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
     if (!has_errors(diagnostics)) cell_ = build_cell(load.records, diagnostics);
   }
   CheckContext context;
-  for (const auto& [key, value] : variables_) context.variables.push_back(key);
-  for (const auto& [key, task] : tasks_) context.tasks.push_back(key);
+  for (std::size_t slot = 0; slot < variable_assigned_.size(); ++slot) {
+    if (variable_assigned_[slot]) context.variables.push_back(variable_slots_.keys()[slot]);
+  }
+  for (std::size_t slot = 0; slot < task_nodes_.size(); ++slot) {
+    if (task_nodes_[slot]) context.tasks.push_back(task_slots_.keys()[slot]);
+  }
   context.sources = &sources_;
+  context.variable_slots = &variable_slots_;
+  context.task_slots = &task_slots_;
+  std::vector<std::string> reserved_states;
+  context.reserved_states = &reserved_states;
   check_names(*program, cell_, diagnostics, context);
+  size_slots();  // the names the line adds have slots, with no value
   print_diagnostics(diagnostics, sources_, err_);
   if (has_errors(diagnostics)) return false;
+  // The slots the checks bound the states the line teaches to (CheckContext::reserved_states).
+  if (cell_.states) {
+    for (const std::string& state_name : reserved_states) cell_.states->reserve(state_name);
+  }
   if (!engine_) {
     try {
       start_cell();
@@ -1135,9 +1200,7 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
       return false;
     }
   }
-  for (const Statement& s : program->statements) {
-    if (const auto* t = std::get_if<TaskStatement>(&s.node)) tasks_[t->name.key] = t;
-  }
+  define_tasks(*program);
   const int this_cycle = cycle ? *cycle : cycles_completed_ + 1;
   if (cycle) engine_->begin_program_cycle(this_cycle);
   bool ok = execute_block(program->statements, this_cycle);
@@ -1158,8 +1221,11 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
 
 void Interpreter::reset() {
   cycles_completed_ = 0;
-  variables_.clear();
-  tasks_.clear();
+  variable_slots_.clear();
+  variable_values_.clear();
+  variable_assigned_.clear();
+  task_slots_.clear();
+  task_nodes_.clear();
   kept_programs_.clear();
   engine_.reset();
   tap_.reset();
@@ -1176,14 +1242,37 @@ void Interpreter::reset() {
 
 std::vector<std::string> Interpreter::variable_names() const {
   std::vector<std::string> names;
-  for (const auto& [key, value] : variables_) names.push_back(key);
+  for (std::size_t slot = 0; slot < variable_assigned_.size(); ++slot) {
+    if (variable_assigned_[slot]) names.push_back(variable_slots_.keys()[slot]);
+  }
   return names;
 }
 
 std::vector<std::string> Interpreter::task_names() const {
   std::vector<std::string> names;
-  for (const auto& [key, task] : tasks_) names.push_back(task->name.spelling);
+  for (const TaskStatement* task : task_nodes_) {
+    if (task) names.push_back(task->name.spelling);
+  }
   return names;
+}
+
+std::size_t Interpreter::name_lookups() const {
+  const InstalledTask& task = cell_.task ? *cell_.task : empty_task_;
+  const StateTable& states = cell_.states ? *cell_.states : empty_states_;
+  return task.actuators().lookups() + task.sensors().lookups() + task.io_channels().lookups() +
+         states.lookups() + variable_slots_.lookups() + task_slots_.lookups();
+}
+
+void Interpreter::size_slots() {
+  variable_values_.resize(variable_slots_.size(), 0.0);
+  variable_assigned_.resize(variable_slots_.size(), 0);
+  task_nodes_.resize(task_slots_.size(), nullptr);
+}
+
+void Interpreter::define_tasks(const Program& program) {
+  for (const Statement& s : program.statements) {
+    if (const auto* t = std::get_if<TaskStatement>(&s.node)) task_nodes_[t->name.binding.index] = t;
+  }
 }
 
 }  // namespace slp

@@ -18,6 +18,7 @@
 #include "grammar/source.hpp"
 #include "language/cell_builder.hpp"
 #include "language/definition_files.hpp"
+#include "language/name_check.hpp"
 #include "runtime/engine.hpp"
 #include "runtime/file_system.hpp"
 #include "runtime/kalman_pair.hpp"
@@ -133,6 +134,10 @@ class Interpreter {
   std::vector<std::string> variable_names() const;
   std::vector<std::string> task_names() const;
   const SourceMap& sources() const { return sources_; }
+  // How many times a name has been searched for, the checks' searches included: in the cell's
+  // tables of actuators, sensors, I/O channels and states, and among the variables and tasks. A
+  // checked program's run adds none (tests/language/interpreter_test.cpp).
+  std::size_t name_lookups() const;
 
  private:
   class Evaluator;
@@ -177,8 +182,18 @@ class Interpreter {
   int stop_status_ = 0;          // see stop_status()
   bool stop_emergency_ = false;  // the stop was an emergency: no report
   std::unique_ptr<Engine> engine_;
-  std::unordered_map<std::string, double> variables_;
-  std::unordered_map<std::string, const TaskStatement*> tasks_;
+  // The variables by the slots the checks bound them to (language.md, *TASK*: one slot per name,
+  // a task's parameters saved and restored around each PERFORM), each with or without a value.
+  NameSlots variable_slots_;
+  std::vector<double> variable_values_;
+  std::vector<char> variable_assigned_;
+  // The tasks by slot, null for a slot whose task is not defined (yet).
+  NameSlots task_slots_;
+  std::vector<const TaskStatement*> task_nodes_;
+  // Sizes the vectors above to their slots (after a check has added some).
+  void size_slots();
+  // Takes the tasks `program` defines (the checks have bound their names to slots).
+  void define_tasks(const Program& program);
   std::vector<std::unique_ptr<Program>> kept_programs_;  // REPL chunks whose tasks stay callable
   std::function<void(const Statement&)> after_statement_;
 };

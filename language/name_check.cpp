@@ -57,7 +57,10 @@ class Checker {
         variables_(context.variables.begin(), context.variables.end()),
         known_tasks_(context.tasks.begin(), context.tasks.end()),
         sources_(context.sources),
-        unknown_states_(context.unknown_states) {
+        unknown_states_(context.unknown_states),
+        variable_slots_(context.variable_slots ? context.variable_slots : &own_variable_slots_),
+        task_slots_(context.task_slots ? context.task_slots : &own_task_slots_),
+        reserved_states_(context.reserved_states) {
     for (const std::string& key : cell.positions_without_state) {
       unknown_uses_.emplace("state/" + key, UnknownUses{static_cast<std::size_t>(-1), 0, {}});
     }
@@ -74,16 +77,27 @@ class Checker {
     note_unknown_uses();
     resolve_pending(first);
     check_arguments();
+    if (reserved_states_) *reserved_states_ = std::move(new_reserved_);
   }
 
  private:
   // --- What the program itself defines -----------------------------------------------------------
 
   void define(const Statement& s) {
-    if (const auto* let = std::get_if<LetStatement>(&s.node)) variables_.insert(let->variable.key);
-    if (const auto* loop = std::get_if<ForStatement>(&s.node)) variables_.insert(loop->variable.key);
+    if (const auto* let = std::get_if<LetStatement>(&s.node)) {
+      variables_.insert(let->variable.key);
+      bind_variable(let->variable);
+    }
+    if (const auto* loop = std::get_if<ForStatement>(&s.node)) {
+      variables_.insert(loop->variable.key);
+      bind_variable(loop->variable);
+    }
     if (const auto* task = std::get_if<TaskStatement>(&s.node)) {
-      for (const Name& p : task->parameters) variables_.insert(p.key);  // each PERFORM gives them values
+      for (const Name& p : task->parameters) {
+        variables_.insert(p.key);  // each PERFORM gives them values
+        bind_variable(p);
+      }
+      task->name.binding = Binding{Binding::Kind::task, task_slots_->slot(task->name.key), 0};
       task_nodes_.emplace(task->name.key, task);
       const auto [it, inserted] = tasks_.emplace(task->name.key, &task->name);
       if (!inserted) {
@@ -208,8 +222,16 @@ class Checker {
 
   const State* state(const Name& name) {
     if (!states_) return nullptr;
-    if (const State* s = states_->find(name.key)) return s;
-    if (taught_.count(name.key)) return nullptr;  // the program teaches it (language.md, TEACH)
+    if (const auto slot = states_->slot_of(name.key)) {
+      if (const State* s = states_->at_slot(*slot)) {
+        bind_state(name, *slot);
+        return s;
+      }
+    }
+    if (const auto taught = taught_.find(name.key); taught != taught_.end()) {
+      bind_state(name, taught->second.slot);
+      return nullptr;  // the program teaches it (language.md, TEACH)
+    }
     const std::string other = other_kind(name);
     if (!other.empty()) {
       error(name.range, fmt::format("`{}` is {}, not a state", name.spelling, other));
@@ -226,6 +248,25 @@ class Checker {
   // What the evaluator uses instead of looking the name up again (grammar/ast.hpp Binding).
   void bind(const Name& name, Binding::Kind kind, std::size_t index) const {
     name.binding = Binding{kind, static_cast<std::uint32_t>(index), task_->stamp()};
+  }
+  void bind_state(const Name& name, std::size_t slot) const {
+    name.binding = Binding{Binding::Kind::state, static_cast<std::uint32_t>(slot), states_->stamp()};
+  }
+  // `x`, ..., `t` of a state's or an actuator's pose.
+  static void bind_component(const Name& name) {
+    if (const int i = component_index(name.key); i >= 0)
+      name.binding = Binding{Binding::Kind::component, static_cast<std::uint32_t>(i), 0};
+  }
+  void bind_variable(const Name& name) const {
+    if (name.key == "cycle") {
+      name.binding = Binding{Binding::Kind::builtin, 0, 0};
+    } else if (name.key == "on") {
+      name.binding = Binding{Binding::Kind::builtin, 1, 0};
+    } else if (name.key == "off") {
+      name.binding = Binding{Binding::Kind::builtin, 2, 0};
+    } else {
+      name.binding = Binding{Binding::Kind::variable, variable_slots_->slot(name.key), 0};
+    }
   }
 
   void attribute(const Sensor& s, const Name& name) {
@@ -268,7 +309,10 @@ class Checker {
   // (or was reported as a wrong one); false to read it as a sensor's, a state's or an actuator's.
   bool io_of(const OfExpression& of) {
     if (!task_ || !task_->io_channels().has_device(of.object.key)) return false;
-    if (task_->io_channels().find(of.object.key, of.attribute.key)) return true;
+    if (const auto index = task_->io_channels().index_of(of.object.key, of.attribute.key)) {
+      bind(of.attribute, Binding::Kind::io_channel, *index);
+      return true;
+    }
     // An actuator with tool I/O: `x OF gripper` is still where the arm is.
     if (task_->find_actuator(of.object.key) && component_index(of.attribute.key) >= 0) return false;
     unknown_channel(of.attribute, of.object);
@@ -300,11 +344,13 @@ class Checker {
       }
       return nullptr;
     }
-    const IoChannel* found = channels.find(device.key, channel.key);
-    if (!found) {
+    const auto index = channels.index_of(device.key, channel.key);
+    if (!index) {
       unknown_channel(channel, device);
       return nullptr;
     }
+    bind(channel, Binding::Kind::io_channel, *index);
+    const IoChannel* found = &channels.all()[*index];
     if (found->direction != direction) {
       const bool want_output = direction == IoDirection::output;
       error(channel.range,
@@ -355,6 +401,7 @@ class Checker {
   bool assigned(const std::string& key) const { return builtin(key) || variables_.count(key) != 0; }
 
   void variable(const Name& name) {
+    bind_variable(name);
     if (!assigned(name.key)) leave_place(name, false);
   }
 
@@ -394,6 +441,8 @@ class Checker {
     const bool component = component_index(of.attribute.key) >= 0;
     if (a) {
       // `x OF act`: where the actuator is (language.md, *Guarded motion*).
+      actuator(of.object);  // found: binds it
+      bind_component(of.attribute);
       if (!component) {
         error(of.attribute.range,
               fmt::format("an actuator's pose has the components x, y, z, o, a and t, not `{}`",
@@ -406,12 +455,15 @@ class Checker {
       sensor(of.object);  // found: binds it
       attribute(*s, of.attribute);
     } else if (st) {
+      state(of.object);  // found: binds it
+      bind_component(of.attribute);
       if (!component) {
         error(of.attribute.range,
               fmt::format("a state has the components x, y, z, o, a and t, not `{}`", of.attribute.spelling));
       }
     } else if (component && states_) {
-      state(of.object);  // reports the unknown state
+      state(of.object);  // reports the unknown state, or binds one the program teaches
+      bind_component(of.attribute);
     } else if (task_) {
       sensor(of.object);  // reports the unknown sensor
     } else if (states_) {
@@ -593,17 +645,32 @@ class Checker {
   }
   // TEACH and DEFINE define a state the state file lacks (language.md: "define or overwrite"):
   // the program may name it from there on.
+  // Its slot is reserved before the run (CheckContext::reserved_states), so that its uses are
+  // bound to it like those of the file's states.
   void teach(const Name& name) {
-    if (!states_ || states_->find(name.key) || taught_.count(name.key)) return;
+    if (!states_) return;
+    const std::optional<std::size_t> slot = states_->slot_of(name.key);
+    if ((slot && states_->at_slot(*slot)) || taught_.count(name.key)) {
+      state(name);  // binds it
+      return;
+    }
     if (!other_kind(name).empty()) {
       state(name);  // `TEACH puma AS …`: says what `puma` is
       return;
     }
-    taught_.emplace(name.key, name.spelling);
+    // A slot an earlier check reserved for the name (a REPL line), else the next one.
+    std::size_t taught_slot = states_->slot_count() + new_reserved_.size();
+    if (slot) {
+      taught_slot = *slot;
+    } else {
+      new_reserved_.push_back(name.spelling);
+    }
+    taught_.emplace(name.key, Taught{name.spelling, taught_slot});
+    bind_state(name, taught_slot);
   }
   std::vector<std::string> state_names() const {
     std::vector<std::string> names = names_of(*states_);
-    for (const auto& [key, spelling] : taught_) names.push_back(spelling);
+    for (const auto& [key, taught] : taught_) names.push_back(taught.spelling);
     return names;
   }
   void check(const MoveStatement& n) {
@@ -805,6 +872,7 @@ class Checker {
   bool known_task(const std::string& key) const { return tasks_.count(key) || known_tasks_.count(key); }
   void check(const PerformStatement& n) {
     for (const Expression& a : n.arguments) expression(a, Want::number);
+    n.task.binding = Binding{Binding::Kind::task, task_slots_->slot(n.task.key), 0};
     if (!known_task(n.task.key)) leave_place(n.task, true);
     performs_.push_back(&n);
   }
@@ -1027,8 +1095,13 @@ class Checker {
   const SourceMap* sources_;
   std::vector<const Name*>* unknown_states_;
   std::set<std::string> warned_pairs_;
-  std::map<std::string, std::string> taught_;  // states the program's TEACH or DEFINE creates: key, name
-  std::set<std::string> warned_taught_;        // of those, the ones warned about
+  // The states the program's TEACH or DEFINE creates, by key: the name as spelled, the slot.
+  struct Taught {
+    std::string spelling;
+    std::size_t slot;
+  };
+  std::map<std::string, Taught> taught_;
+  std::set<std::string> warned_taught_;  // of those, the ones warned about
   std::vector<Pending> pending_;
   std::map<std::string, UnknownUses> unknown_uses_;  // "state/start" and so on
   mutable SuggestionBudget budget_;                  // for every did-you-mean of the walk
@@ -1036,9 +1109,21 @@ class Checker {
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
   std::map<const Sensor*, std::map<std::string, std::optional<std::size_t>, std::less<>>> attribute_indices_;
   std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
+  NameSlots own_variable_slots_, own_task_slots_;
+  NameSlots* variable_slots_;
+  NameSlots* task_slots_;
+  std::vector<std::string>* reserved_states_;
+  std::vector<std::string> new_reserved_;  // see CheckContext::reserved_states
 };
 
 }  // namespace
+
+std::uint32_t NameSlots::slot(const std::string& key) {
+  ++lookups_;
+  const auto [it, added] = slots_.try_emplace(key, static_cast<std::uint32_t>(keys_.size()));
+  if (added) keys_.push_back(key);
+  return it->second;
+}
 
 void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics,
                  const CheckContext& context) {

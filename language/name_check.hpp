@@ -4,7 +4,9 @@
 // suggestions; variables assigned somewhere; tasks defined once; vectors of six; constant speeds
 // and loop counts in range; numbers where numbers are wanted and tests where tests are.
 
+#include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "grammar/ast.hpp"
@@ -13,6 +15,29 @@
 #include "language/cell_builder.hpp"
 
 namespace slp {
+
+// Names given slots in the order first met: the variables of a run or of a REPL session, and its
+// tasks. The checks bind each variable's and each task's name to its slot (grammar/ast.hpp
+// Binding), so that the run keeps their values and definitions by slot. Lower-case keys.
+class NameSlots {
+ public:
+  // The key's slot, a new one (the next) when it has none.
+  std::uint32_t slot(const std::string& key);
+  const std::vector<std::string>& keys() const { return keys_; }
+  std::size_t size() const { return keys_.size(); }
+  // How many times slot() has searched for a key (the evaluator's test that a checked program runs
+  // without looking its variables and tasks up, tests/language/interpreter_test.cpp).
+  std::size_t lookups() const { return lookups_; }
+  void clear() {
+    keys_.clear();
+    slots_.clear();
+  }
+
+ private:
+  std::vector<std::string> keys_;
+  std::unordered_map<std::string, std::uint32_t> slots_;
+  std::size_t lookups_ = 0;
+};
 
 // Appends the errors and warnings of `program` to `diagnostics`. Names of the cell are checked
 // only against the parts of `cell` that are present (no task file: actuators and sensors are not
@@ -25,6 +50,14 @@ struct CheckContext {
   // When set: every use of a state the state file lacks (and the program does not teach), in the
   // order of the walk, repeats included (`slp define states`).
   std::vector<const Name*>* unknown_states = nullptr;
+  // The slots the checks bind variables and tasks to, grown by the names the program adds; null:
+  // slots of the check's own (a program checked and not run).
+  NameSlots* variable_slots = nullptr;
+  NameSlots* task_slots = nullptr;
+  // When set: the states the program's TEACH and DEFINE create that the state table has no slot
+  // for yet, in the order of the slots the checks bound them to (from the table's slot_count()
+  // on). The caller reserves them (StateTable::reserve, in this order) before the program runs.
+  std::vector<std::string>* reserved_states = nullptr;
 };
 
 void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics,

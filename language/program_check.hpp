@@ -11,6 +11,7 @@
 #include "grammar/source.hpp"
 #include "language/cell_builder.hpp"
 #include "language/definition_files.hpp"
+#include "language/name_check.hpp"
 
 namespace slp {
 
@@ -22,6 +23,10 @@ struct CheckedProgram {
   bool unreadable_definition_file = false;  // a definition file could not be read (exit status 2)
   bool definitions_checked = false;         // names were resolved against definitions
   std::size_t statement_count = 0;          // every statement, nested ones included
+  // What the checks bound the program's variables and tasks to (language/name_check.hpp); the
+  // states it teaches have their slots in `cell.states` already.
+  NameSlots variable_slots;
+  NameSlots task_slots;
 };
 
 CheckedProgram check_program_file(const SourceFile& source, const std::filesystem::path& folder,

@@ -32,11 +32,18 @@ const IoChannel& IoChannels::add(IoChannel channel) {
 }
 
 const IoChannel* IoChannels::find(std::string_view device, std::string_view channel) const {
+  const auto index = index_of(device, channel);
+  return index ? &channels_[*index] : nullptr;
+}
+
+std::optional<std::size_t> IoChannels::index_of(std::string_view device, std::string_view channel) const {
+  ++lookups_;
   const std::string device_key = name_key(device), channel_key = name_key(channel);
-  for (const IoChannel& c : channels_) {
-    if (name_key(c.device) == device_key && name_key(c.name) == channel_key) return &c;
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    const IoChannel& c = channels_[i];
+    if (name_key(c.device) == device_key && name_key(c.name) == channel_key) return i;
   }
-  return nullptr;
+  return std::nullopt;
 }
 
 bool IoChannels::has_device(std::string_view device) const {

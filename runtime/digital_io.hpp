@@ -4,6 +4,7 @@
 // a slave at a bus address. The installed task holds the channels; these functions are the one way
 // the language sets an output or reads a level, through Devices, with the checks of the replies.
 
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -36,6 +37,11 @@ class IoChannels {
   // Throws DefinitionError for a channel defined twice on one device or a bit used twice.
   const IoChannel& add(IoChannel channel);
   const IoChannel* find(std::string_view device, std::string_view channel) const;
+  // The channel's position in all(), none when `device` has no such channel.
+  std::optional<std::size_t> index_of(std::string_view device, std::string_view channel) const;
+  // How many times find() or index_of() has searched by name (the evaluator's test that a checked
+  // program is run without looking its channels up, tests/language/interpreter_test.cpp).
+  std::size_t lookups() const { return lookups_; }
   // Whether some channel belongs to `device`.
   bool has_device(std::string_view device) const;
   // The channels of `device`, in the order of definition.
@@ -47,6 +53,7 @@ class IoChannels {
 
  private:
   std::vector<IoChannel> channels_;
+  mutable std::size_t lookups_ = 0;
 };
 
 // What `WAIT FOR ... WITHIN` throws when the input has not reached its level in time: a fault of

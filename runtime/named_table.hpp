@@ -60,6 +60,7 @@ class NamedTable {
   }
   // The item at a position index_of gave; `index` < size().
   const T& at(std::size_t index) const { return items_[index]; }
+  T& at_mutable(std::size_t index) { return items_[index]; }
 
   // How many times find() (or index_of) has looked a name up: the evaluator's test that a checked
   // program is run without looking its names up (tests/language/interpreter_test.cpp).

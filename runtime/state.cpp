@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
+
 #include "runtime/definition_error.hpp"
 
 namespace slp {
@@ -45,6 +47,44 @@ Pose& State::working_copy() {
 void State::advance_working_copy(const Correction& index) { working_copy() = working_copy() + index; }
 
 Correction as_offset(const Pose& X_offset) { return Correction(X_offset.vector()); }
+
+StateTable::StateTable() {
+  static std::atomic<std::uint64_t> tables_built{0};
+  stamp_ = ++tables_built;
+}
+
+State& StateTable::add(State state) {
+  std::size_t slot = slots_.size();
+  if (!reserved_.empty()) {
+    if (const auto found = reserved_.find(name_key(state.name())); found != reserved_.end())
+      slot = found->second;
+  }
+  State& added = states_.add(std::move(state));  // throws on a duplicate, before a slot is taken
+  slot_of_position_.push_back(slot);
+  if (slot == slots_.size()) {
+    slots_.push_back(states_.size() - 1);
+  } else {
+    slots_[slot] = states_.size() - 1;
+    reserved_.erase(name_key(added.name()));
+  }
+  return added;
+}
+
+std::optional<std::size_t> StateTable::slot_of(std::string_view name) const {
+  ++slot_lookups_;
+  const std::string key = name_key(name);
+  if (const auto found = reserved_.find(key); found != reserved_.end()) return found->second;
+  const auto index = states_.index_of(key);
+  if (!index) return std::nullopt;
+  return slot_of_position_[*index];
+}
+
+std::size_t StateTable::reserve(std::string_view name) {
+  if (const auto slot = slot_of(name)) return *slot;
+  slots_.push_back(empty_slot);
+  reserved_.emplace(name_key(name), slots_.size() - 1);
+  return slots_.size() - 1;
+}
 
 State& StateTable::teach(std::string_view name, const Pose& X_taught) {
   State* state = states_.find(name);

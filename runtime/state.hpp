@@ -2,9 +2,13 @@
 // States: the key locations of the cell (concepts.md, files.md "State parameter file" and
 // "Taught positions"), with their current estimates and indexing working copies (model.md §12).
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <vector>
 
 #include "runtime/correction.hpp"
 #include "runtime/named_table.hpp"
@@ -72,11 +76,17 @@ class State {
 // An offset state's coordinates taken as a correction (model.md §12, `INDEX state BY index`).
 Correction as_offset(const Pose& X_offset);
 
-// The states of the cell, by name ignoring case.
+// The states of the cell, by name ignoring case, and their slots: what the checks bind a state's
+// name to (grammar/ast.hpp Binding), so that a run takes its states by slot, not by name. A state
+// of the file has the slot of its place in the file; a state a program's TEACH or DEFINE will
+// create has a slot reserved for its name before the run (language/name_check.hpp), empty until
+// the first TEACH or DEFINE of it that runs adds the state.
 class StateTable {
  public:
-  // Throws DefinitionError on a duplicate name.
-  State& add(State state) { return states_.add(std::move(state)); }
+  StateTable();
+
+  // Throws DefinitionError on a duplicate name. A reserved name's state takes its slot.
+  State& add(State state);
   // A taught position (positions file, TEACH): throws DefinitionError (kind position) when no
   // state of that name is defined.
   State& teach(std::string_view name, const Pose& X_taught);
@@ -89,8 +99,35 @@ class StateTable {
   auto begin() const { return states_.begin(); }
   auto end() const { return states_.end(); }
 
+  // The slot of a state, or of a name reserved for one; none when it is neither. By name.
+  std::optional<std::size_t> slot_of(std::string_view name) const;
+  // The slot for a state the program will create, `name` not a state yet (the same slot when it
+  // is reserved already).
+  std::size_t reserve(std::string_view name);
+  std::size_t slot_count() const { return slots_.size(); }
+  // The state in `slot` (< slot_count()); null when the slot is reserved and no state has it yet.
+  State* at_slot(std::size_t slot) {
+    return slots_[slot] == empty_slot ? nullptr : &states_.at_mutable(slots_[slot]);
+  }
+  const State* at_slot(std::size_t slot) const {
+    return slots_[slot] == empty_slot ? nullptr : &states_.at(slots_[slot]);
+  }
+
+  // Different for every table built (a copy keeps it): the checks' bindings of state names carry
+  // the stamp of the table whose slots they are.
+  std::uint64_t stamp() const { return stamp_; }
+  // How many times a name was searched for (find, teach, slot_of, reserve): the evaluator's test
+  // that a checked program runs without looking its states up (tests/language/interpreter_test.cpp).
+  std::size_t lookups() const { return states_.lookups() + slot_lookups_; }
+
  private:
+  static constexpr std::size_t empty_slot = static_cast<std::size_t>(-1);
   NamedTable<State> states_{DefinitionKind::state};
+  std::vector<std::size_t> slots_;                         // slot → position in states_, or empty_slot
+  std::vector<std::size_t> slot_of_position_;              // position in states_ → slot
+  std::unordered_map<std::string, std::size_t> reserved_;  // name key → slot, no state yet
+  std::uint64_t stamp_;
+  mutable std::size_t slot_lookups_ = 0;
 };
 
 }  // namespace slp

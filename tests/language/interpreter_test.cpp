@@ -142,15 +142,15 @@ TEST_CASE("a state without a taught position stops the run at its first motion, 
 namespace slp {
 namespace {
 
-// How many times the installed task's tables of sensors and actuators were searched by name.
-std::size_t name_lookups(const Interpreter& interpreter) {
-  const InstalledTask& task = *interpreter.cell().task;
-  return task.sensors().lookups() + task.actuators().lookups();
-}
+// How many times a name was searched for: the installed task's actuators, sensors and I/O
+// channels, the states, the variables and the tasks.
+std::size_t name_lookups(const Interpreter& interpreter) { return interpreter.name_lookups(); }
 
-// Runs `program` on the lay-up cell for `cycles` program cycles; the searches by name it made.
-std::size_t lookups_running(const Scratch& scratch, const std::string& program, int cycles) {
-  const std::string file = layup_program(scratch, program);
+// Runs `program` (a whole program, `text`; else after the lay-up cell's USE lines) for `cycles`
+// program cycles; the searches by name it made.
+std::size_t lookups_running(const Scratch& scratch, const std::string& program, int cycles,
+                            bool text = false) {
+  const std::string file = text ? scratch.write("p.slp", program) : layup_program(scratch, program);
   RunOptions options;
   options.report = false;
   options.cycles = cycles;
@@ -185,6 +185,48 @@ TEST_CASE("a checked program runs without looking a sensor or an actuator up by 
   CHECK(lookups_running(scratch, program, 4) == once);
   CHECK(lookups_running(scratch, "REPEAT 20 TIMES\n" + program + "END REPEAT\n", 1) ==
         lookups_running(scratch, "REPEAT 2 TIMES\n" + program + "END REPEAT\n", 1));
+}
+
+TEST_CASE("a checked program runs without looking a state, an I/O channel, a variable or a task up by name",
+          "[interpreter][names]") {
+  const Scratch scratch("bound_slots");
+  const std::string pegs = std::string(SLP_SOURCE_DIR) + "/definitions/pegs/";
+  const std::string cell = "USE TASK \"" + pegs + "pegs.itask\"\nUSE STATES \"" + pegs +
+                           "pegs.states\"\nUSE POSITIONS \"" + pegs + "pegs.pos\"\n";
+  // States moved to, indexed, taught and defined by the program, read (`x OF`), searched around and
+  // fed forward to; outputs set, inputs simulated, waited for and read; variables of LET and FOR,
+  // a task's parameter, a PERFORM; an actuator's pose.
+  const std::string body =
+      "SIMULATE CONTACT OF zerror OF ircc AT hole\n"
+      "TEACH above AS (0, 0, 60, 0, 0, 0)\n"
+      "LET total = 0\n"
+      "FOR peg FROM 1 TO 2\n"
+      "  MOVE puma TO above\n"
+      "  DEFINE here AS POSITION OF puma\n"
+      "  MOVE puma TO peg INDEXED BY peg_index\n"
+      "  SET valve OF gripper TO ON\n"
+      "  SIMULATE INPUT present OF partswitch AS ON AFTER 0.1 SECONDS\n"
+      "  WAIT FOR present OF partswitch WITHIN 1 SECONDS\n"
+      "  PERFORM place(peg)\n"
+      "  LET total = total + x OF hole + z OF puma + x OF above + z OF here + present OF partswitch\n"
+      "  SET valve OF gripper TO OFF\n"
+      "END FOR\n"
+      "END INDEXING peg\n"
+      "PRINT total\n"
+      "TASK place(n)\n"
+      "  MOVE puma TO hole\n"
+      "  SEARCH puma AROUND hole IN SPIRAL WITHIN 4 MM STEP 4 MM FOR xerror OF ircc, yerror OF ircc\n"
+      "  FEED-FORWARD ERROR BETWEEN xerror OF ircc AND 0 TO hole\n"
+      "  INDEX hole BY hole_index\n"
+      "  LET total = total + n\n"
+      "END TASK\n";
+  const std::size_t once = lookups_running(scratch, cell + body, 1, true);
+  CHECK(once > 0);  // the checks did look the names up (the counter counts)
+  CHECK(lookups_running(scratch, cell + body, 4, true) == once);
+  // The loop's body 2 or 20 times.
+  std::string twenty = body;
+  twenty.replace(twenty.find("TO 2\n"), 5, "TO 20\n");
+  CHECK(lookups_running(scratch, cell + twenty, 1, true) == once);
 }
 
 }  // namespace slp
