@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../language/scratch.hpp"
 #include "interpreter/repl_line_editor.hpp"
 #include "language/signal_stop.hpp"
 
@@ -529,6 +530,52 @@ TEST_CASE("a task checked against one cell and performed after a USE TASK of ano
   CHECK(s.take_out().empty());
   // Looked up in the area-camera task: no sensor `camera` there, so `OF` takes it for a state.
   CHECK(contains(s.take_err(), "2:17: error: unknown state `camera`"));
+}
+
+}  // namespace slp
+
+namespace slp {
+
+TEST_CASE("the states a REPL task teaches keep the slots they were given when its line was checked",
+          "[repl][names]") {
+  // One line reserves a slot for `b` and then one for `a` (the order of the walk); `a` is taught
+  // first. Each use finds its own state, whichever was made first.
+  Session s;
+  s.lines({"TASK teach_b", "  TEACH b AS (450, 0, 250, 0, 0, 0)", "END TASK", "TASK teach_a",
+           "  TEACH a AS (450, 0, 300, 0, 0, 0)", "END TASK"});
+  CHECK(s.take_err().empty());
+  s.lines({"PRINT z OF b"});  // reserved, not taught yet: still not a state
+  CHECK(contains(s.take_err(), "error: unknown state `b`"));
+  s.lines({"PERFORM teach_a", "PRINT z OF a", "PERFORM teach_b", "PRINT z OF b, \" \", z OF a"});
+  CHECK(s.take_err().empty());
+  CHECK(s.take_out() == "300\n250 300\n");
+  s.lines({"MOVE puma TO b", "PRINT z OF puma"});
+  CHECK(s.take_err().empty());
+  CHECK(s.take_out() == "250\n");
+}
+
+TEST_CASE("a task checked against one state file and performed after a USE STATES of another uses that one's",
+          "[repl][names]") {
+  // The checks bound `start` to the lay-up states' third slot; in `reversed.states` the third is
+  // `safe`. Bound by slot alone, the task would read that one.
+  const Scratch scratch("repl_use_states");
+  const std::string states =
+      scratch.write("reversed.states",
+                    "END ( -5.0 , 0.0 , 10.0 , 0.0 , 0.0 , 0.0 )\n( 1.0 , 1.0 , 1.0 , 0.0 , 0.0 , 0.0 )\n"
+                    "( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n\n"
+                    "START ( 0.0 , 0.0 , 20.0 , 0.0 , 0.0 , 0.0 )\n( 1.0 , 1.0 , 1.0 , 0.0 , 0.0 , 0.0 )\n"
+                    "( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n\n"
+                    "SAFE ( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n"
+                    "( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n\n"
+                    "STACK ( 0.0 , 0.0 , 50.0 , 0.0 , 0.0 , 0.0 )\n( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n"
+                    "( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n");
+  Session s;
+  s.lines({"TASK show", "  PRINT x OF start", "END TASK", "PERFORM show"});
+  CHECK(s.take_err().empty());
+  CHECK(s.take_out() == "450\n");
+  s.lines({"USE STATES \"" + states + "\"", "PERFORM show"});
+  CHECK(s.take_err().empty());
+  CHECK(s.take_out() == "450\n");  // `start` of the positions file, not `safe` (400)
 }
 
 }  // namespace slp
