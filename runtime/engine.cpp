@@ -104,10 +104,20 @@ int Engine::Impl::actuator_slot(const Actuator& actuator) const {
   return found->second;
 }
 
+int Engine::Impl::known_state_slot(const State& state) const {
+  const std::size_t table_slot = state.slot();
+  if (table_slot >= state_index.size()) return -1;
+  const int index = state_index[table_slot];
+  // Another table's state may have the same slot: only this table's is known.
+  return index >= 0 && state_slots[static_cast<std::size_t>(index)].state == &state ? index : -1;
+}
+
 int Engine::Impl::state_slot(const State& state) {
-  if (const auto found = state_index.find(&state); found != state_index.end()) return found->second;
-  // A state added to the table after the engine was made gets its slot on first use.
-  State* mutable_state = states.find(state.name());
+  if (const int known = known_state_slot(state); known >= 0) return known;
+  // A state added to the table after the engine was made (TEACH, DEFINE) gets its slot on first
+  // use, found by its slot in the table (no search by name).
+  const std::size_t table_slot = state.slot();
+  State* mutable_state = table_slot < states.slot_count() ? states.at_slot(table_slot) : nullptr;
   if (mutable_state != &state) {
     throw ServoError(ServoError::Kind::invalid_request,
                      fmt::format("state `{}` is not a state of the engine's state table", state.name()));
@@ -119,7 +129,8 @@ int Engine::Impl::state_slot(const State& state) {
   slot.feedback = LongTermFeedback(options.feedback);
   const int index = static_cast<int>(state_slots.size());
   state_slots.push_back(std::move(slot));
-  state_index.emplace(&state, index);
+  if (state_index.size() <= table_slot) state_index.resize(states.slot_count(), -1);
+  state_index[table_slot] = index;
   return index;
 }
 
@@ -633,9 +644,9 @@ std::vector<const ServoPair*> Engine::pairs() const {
 }
 
 const ServoPair* Engine::find_pair(const State& state, const Sensor& sensor) const {
-  const auto s = impl_->state_index.find(&state);
-  if (s == impl_->state_index.end()) return nullptr;
-  const int pair = impl_->find_pair(s->second, -1, impl_->sensor_slot(sensor));
+  const int s = impl_->known_state_slot(state);
+  if (s < 0) return nullptr;
+  const int pair = impl_->find_pair(s, -1, impl_->sensor_slot(sensor));
   return pair < 0 ? nullptr : &impl_->pairs[static_cast<std::size_t>(pair)];
 }
 

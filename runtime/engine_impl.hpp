@@ -93,6 +93,8 @@ struct Engine::Impl {
   int sensor_slot(const Sensor& sensor) const;
   int actuator_slot(const Actuator& actuator) const;
   int state_slot(const State& state);
+  // The state's slot, -1 when it has none yet.
+  int known_state_slot(const State& state) const;
   int find_pair(int state, int actuator, int sensor) const;
   int make_pair(int state, int actuator, int sensor, const Eigen::Isometry3d& X_world_sensor);
   Estimator estimator() const {
@@ -239,7 +241,9 @@ struct Engine::Impl {
   std::vector<Alarm> alarms;
   std::unordered_map<const Sensor*, int> sensor_index;
   std::unordered_map<const Actuator*, int> actuator_index;
-  std::unordered_map<const State*, int> state_index;
+  // A state's slot in state_slots by its slot in the state table (State::slot()), -1 when it has
+  // none yet.
+  std::vector<int> state_index;
   std::unordered_map<std::uint64_t, int> pair_index;  // pair_key(state, actuator, sensor)
 
   std::unique_ptr<Servo> servo;  // made by the constructor (engine.cpp)

@@ -59,6 +59,7 @@ State& StateTable::add(State state) {
     if (const auto found = reserved_.find(name_key(state.name())); found != reserved_.end())
       slot = found->second;
   }
+  state.slot_ = slot;
   State& added = states_.add(std::move(state));  // throws on a duplicate, before a slot is taken
   slot_of_position_.push_back(slot);
   if (slot == slots_.size()) {

@@ -26,6 +26,8 @@ class State {
   State(std::string name, const Correction& departure, const Vector6& system_noise, const Vector6& tolerance);
 
   const std::string& name() const { return name_; }
+  // Its slot in the StateTable that holds it (StateTable::slot_of), none before it is added.
+  std::size_t slot() const { return slot_; }
   const Correction& departure() const { return departure_; }
   const Vector6& system_noise() const { return system_noise_; }
   const Vector6& tolerance() const { return tolerance_; }
@@ -71,6 +73,8 @@ class State {
   Pose estimate_;
   bool has_position_ = false;
   std::optional<Pose> working_copy_;
+  std::size_t slot_ = static_cast<std::size_t>(-1);
+  friend class StateTable;
 };
 
 // An offset state's coordinates taken as a correction (model.md §12, `INDEX state BY index`).
