@@ -2,6 +2,7 @@
 // the simulated cell, and the faults of an I/O device.
 #include "runtime/digital_io.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +40,17 @@ TEST_CASE("IoChannels finds channels by device and name ignoring case, devices o
   CHECK(io.devices() == std::vector<std::string>{"table", "partswitch"});
   CHECK(io.of_device("partswitch").size() == 2);
   CHECK(io.find("table", "valve")->description() == "output `valve` of `table`");
+}
+
+TEST_CASE("IoChannels gives a channel's place among all, and counts its searches by name", "[names]") {
+  const InstalledTask task = cell_with_io();
+  const IoChannels& io = task.io_channels();
+  const std::size_t before = io.lookups();
+  CHECK(io.index_of("PARTSWITCH", "closed") == std::optional<std::size_t>(2));
+  CHECK(io.all()[2].name == "closed");
+  CHECK_FALSE(io.index_of("partswitch", "valve"));
+  CHECK(io.find("table", "valve") == &io.all()[0]);
+  CHECK(io.lookups() == before + 3);
 }
 
 TEST_CASE("add_io_channel refuses a sensor as device, a pose name on an actuator, twice a channel or a bit") {

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <optional>
+
 #include "layup_cell.hpp"
 #include "runtime/definition_error.hpp"
 
@@ -59,6 +61,52 @@ TEST_CASE("duplicate states and positions of unknown states are rejected", "[sta
     CHECK(std::string(e.what()) == "position of `HOLE`: no state `HOLE` is defined");
     CHECK(e.kind() == DefinitionKind::position);
   }
+}
+
+TEST_CASE("a state's slot is its place in the file; a name reserved for a state to come keeps its slot",
+          "[state][names]") {
+  StateTable states = test::layup_states();  // STACK, SAFE, START, END
+  REQUIRE(states.slot_count() == 4);
+  CHECK(states.slot_of("start") == std::optional<std::size_t>(2));
+  CHECK(states.at_slot(2) == states.find("START"));
+  CHECK(states.find("START")->slot() == 2);
+  CHECK_FALSE(states.slot_of("above"));
+  // Two states a program will teach, reserved in this order, created in the other.
+  CHECK(states.reserve("Above") == 4);
+  CHECK(states.reserve("here") == 5);
+  CHECK(states.reserve("ABOVE") == 4);  // reserved already
+  CHECK(states.slot_count() == 6);
+  CHECK(states.at_slot(4) == nullptr);
+  CHECK(states.find("above") == nullptr);  // not a state until it is added
+  CHECK(states.size() == 4);
+  State& here = states.add(State("HERE", Correction(), Vector6::Zero(), Vector6::Zero()));
+  State& above = states.add(State("above", Correction(), Vector6::Zero(), Vector6::Zero()));
+  CHECK(states.at_slot(5) == &here);
+  CHECK(states.at_slot(4) == &above);
+  CHECK(above.slot() == 4);
+  CHECK(states.slot_of("above") == std::optional<std::size_t>(4));
+  CHECK(states.reserve("here") == 5);  // a state already: its slot
+  CHECK(states.slot_count() == 6);
+  // A state no name was reserved for takes the next slot.
+  CHECK(states.add(State("PARK", Correction(), Vector6::Zero(), Vector6::Zero())).slot() == 6);
+}
+
+TEST_CASE("a state table's stamp is its own, and a copy's is the same", "[state][names]") {
+  const StateTable one = test::layup_states();
+  const StateTable other = test::layup_states();
+  const StateTable copy = one;
+  CHECK(one.stamp() != other.stamp());
+  CHECK(copy.stamp() == one.stamp());
+}
+
+TEST_CASE("a state table counts its searches by name, never a search by slot", "[state][names]") {
+  StateTable states = test::layup_states();
+  const std::size_t before = states.lookups();
+  CHECK(states.at_slot(1) != nullptr);
+  CHECK(states.lookups() == before);
+  CHECK(states.find("safe") != nullptr);
+  CHECK(states.slot_of("safe"));
+  CHECK(states.lookups() > before + 1);
 }
 
 }  // namespace slp

@@ -1,0 +1,106 @@
+// The checks' bindings (name_check.hpp, grammar/ast.hpp Binding): what each name of a checked
+// program is bound to, for the evaluator to take it by index.
+#include "language/name_check.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "../runtime/layup_cell.hpp"
+#include "grammar/parse.hpp"
+
+namespace slp {
+namespace {
+
+// `text` parsed and checked against the lay-up cell; no errors.
+struct Checked {
+  Program program;
+  CellDefinitions cell;
+  NameSlots variables, tasks;
+  std::vector<std::string> reserved;
+
+  explicit Checked(const std::string& text) {
+    ParseResult parsed = parse(text, "p.slp");
+    REQUIRE(parsed.diagnostics.empty());
+    program = std::move(parsed.program);
+    cell.task = test::layup_task();
+    cell.states = test::layup_states();
+    CheckContext context;
+    context.variable_slots = &variables;
+    context.task_slots = &tasks;
+    context.reserved_states = &reserved;
+    std::vector<Diagnostic> diagnostics;
+    check_names(program, cell, diagnostics, context);
+    REQUIRE(diagnostics.empty());
+  }
+  template <class Node>
+  const Node& statement(std::size_t i) const {
+    return std::get<Node>(program.statements.at(i).node);
+  }
+};
+
+bool is(const Binding& binding, Binding::Kind kind, std::uint32_t index) {
+  return binding.kind == kind && binding.index == index;
+}
+
+}  // namespace
+
+TEST_CASE("NameSlots gives each key one slot, the next for a new one", "[names]") {
+  NameSlots slots;
+  CHECK(slots.slot("a") == 0);
+  CHECK(slots.slot("b") == 1);
+  CHECK(slots.slot("a") == 0);
+  CHECK(slots.keys() == std::vector<std::string>{"a", "b"});
+  CHECK(slots.lookups() == 3);
+  slots.clear();
+  CHECK(slots.size() == 0);
+}
+
+TEST_CASE("the checks bind states, variables, tasks and components, and reserve the taught states' slots",
+          "[names]") {
+  const Checked c(
+      "TEACH above AS (450, 0, 300, 0, 0, 0)\n"  // 0: a state the program makes
+      "LET n = 1\n"                              // 1
+      "MOVE puma TO above\n"                     // 2
+      "PERFORM show(n)\n"                        // 3
+      "INDEX start BY stack\n"                   // 4
+      "TASK show(k)\n"                           // 5
+      "  PRINT x OF end + z OF puma + k + cycle\n"
+      "END TASK\n");
+  // The file's four states have the slots 0 to 3; `above` gets the next, reserved before the run.
+  CHECK(c.reserved == std::vector<std::string>{"above"});
+  const Name& taught = c.statement<TeachStatement>(0).state;
+  CHECK(is(taught.binding, Binding::Kind::state, 4));
+  CHECK(taught.binding.table == c.cell.states->stamp());
+  CHECK(is(c.statement<MoveStatement>(2).target->binding, Binding::Kind::state, 4));
+  CHECK(is(c.statement<IndexStatement>(4).state.binding, Binding::Kind::state, 2));  // START
+  CHECK(is(c.statement<IndexStatement>(4).index.binding, Binding::Kind::state, 0));  // STACK
+  // Variables in the order met: n, then the task's parameter k.
+  CHECK(is(c.statement<LetStatement>(1).variable.binding, Binding::Kind::variable, 0));
+  const TaskStatement& task = c.statement<TaskStatement>(5);
+  CHECK(is(task.parameters.at(0).binding, Binding::Kind::variable, 1));
+  CHECK(c.variables.keys() == std::vector<std::string>{"n", "k"});
+  CHECK(is(c.statement<PerformStatement>(3).task.binding, Binding::Kind::task, 0));
+  CHECK(is(task.name.binding, Binding::Kind::task, 0));
+  // `x OF end + z OF puma + k + cycle`: a state's component, an actuator's, a parameter, a builtin.
+  const auto& print = std::get<PrintStatement>(task.body.at(0).node);
+  const auto* sum = std::get_if<BinaryExpression>(&std::get<Expression>(print.items.at(0)).node);
+  REQUIRE(sum);
+  const auto& cycle = std::get<VariableExpression>(sum->right->node);
+  CHECK(is(cycle.name.binding, Binding::Kind::builtin, 0));
+  const auto* left = std::get_if<BinaryExpression>(&sum->left->node);
+  REQUIRE(left);
+  CHECK(is(std::get<VariableExpression>(left->right->node).name.binding, Binding::Kind::variable, 1));
+  const auto* reads = std::get_if<BinaryExpression>(&left->left->node);
+  REQUIRE(reads);
+  const auto& of_state = std::get<OfExpression>(reads->left->node);
+  CHECK(is(of_state.object.binding, Binding::Kind::state, 3));  // END
+  CHECK(is(of_state.attribute.binding, Binding::Kind::component, 0));
+  const auto& of_actuator = std::get<OfExpression>(reads->right->node);
+  CHECK(is(of_actuator.object.binding, Binding::Kind::actuator, 0));  // puma
+  CHECK(is(of_actuator.attribute.binding, Binding::Kind::component, 2));
+}
+
+}  // namespace slp
