@@ -18,8 +18,9 @@ namespace slp {
 // What the checks resolved a name to (language/name_check.hpp), plain integers so that the grammar
 // knows nothing of the runtime:
 // - actuator, sensor: its index in the installed task's tables; attribute: its index among its
-//   sensor's; io_channel: the channel's index among the task's I/O lines. `table` is the stamp of
-//   the task (runtime InstalledTask::stamp()).
+//   sensor's; io_channel: the channel's index among the task's I/O lines; io_device: an I/O
+//   device (SIMULATE FAILURE), index 0. `table` is the stamp of the task (runtime
+//   InstalledTask::stamp()).
 // - state: its slot in the state table whose stamp `table` is (runtime StateTable::slot_of; a
 //   state the program teaches has a slot before it exists).
 // - component: x, y, z, o, a, t (0 to 5) of `x OF state` or `x OF actuator`.
@@ -34,6 +35,7 @@ struct Binding {
     sensor,
     attribute,
     io_channel,
+    io_device,
     state,
     component,
     variable,

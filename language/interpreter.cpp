@@ -836,6 +836,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   // A sensor, or an I/O device whose slave fails as a whole (language.md, *Digital I/O*).
   std::string failing_device(const Name& name) {
     if (const Sensor* s = bound_sensor(name)) return s->name();
+    if (bound(name, Binding::Kind::io_device)) return name.spelling;
     if (!task().find_sensor(name.key) && task().io_channels().has_device(name.key)) return name.spelling;
     return sensor(name).name();
   }

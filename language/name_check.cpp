@@ -388,7 +388,10 @@ class Checker {
   }
   // SIMULATE FAILURE and RECOVERY take a sensor or an I/O device (its slave fails as a whole).
   void failing_device(const Name& name) {
-    if (task_ && !task_->find_sensor(name.key) && task_->io_channels().has_device(name.key)) return;
+    if (task_ && !task_->find_sensor(name.key) && task_->io_channels().has_device(name.key)) {
+      bind(name, Binding::Kind::io_device, 0);
+      return;
+    }
     sensor(name);
   }
 

@@ -47,6 +47,7 @@ std::optional<std::size_t> IoChannels::index_of(std::string_view device, std::st
 }
 
 bool IoChannels::has_device(std::string_view device) const {
+  ++lookups_;
   const std::string key = name_key(device);
   return std::any_of(channels_.begin(), channels_.end(),
                      [&](const IoChannel& c) { return name_key(c.device) == key; });

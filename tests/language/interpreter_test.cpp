@@ -194,8 +194,8 @@ TEST_CASE("a checked program runs without looking a state, an I/O channel, a var
   const std::string cell = "USE TASK \"" + pegs + "pegs.itask\"\nUSE STATES \"" + pegs +
                            "pegs.states\"\nUSE POSITIONS \"" + pegs + "pegs.pos\"\n";
   // States moved to, indexed, taught and defined by the program, read (`x OF`), searched around and
-  // fed forward to; outputs set, inputs simulated, waited for and read; variables of LET and FOR,
-  // a task's parameter, a PERFORM; an actuator's pose.
+  // fed forward to; outputs set, inputs simulated, waited for and read, an I/O device failed and
+  // recovered; variables of LET and FOR, a task's parameter, a PERFORM; an actuator's pose.
   const std::string body =
       "SIMULATE CONTACT OF zerror OF ircc AT hole\n"
       "TEACH above AS (0, 0, 60, 0, 0, 0)\n"
@@ -210,6 +210,8 @@ TEST_CASE("a checked program runs without looking a state, an I/O channel, a var
       "  PERFORM place(peg)\n"
       "  LET total = total + x OF hole + z OF puma + x OF above + z OF here + present OF partswitch\n"
       "  SET valve OF gripper TO OFF\n"
+      "  SIMULATE FAILURE OF partswitch\n"
+      "  SIMULATE RECOVERY OF partswitch\n"
       "END FOR\n"
       "END INDEXING peg\n"
       "PRINT total\n"
