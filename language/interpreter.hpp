@@ -11,7 +11,7 @@
 #include <optional>
 #include <set>
 #include <string>
-#include <unordered_map>
+#include <vector>
 
 #include "bus/bus_options.hpp"
 #include "grammar/ast.hpp"

@@ -63,7 +63,7 @@ TEST_CASE("duplicate states and positions of unknown states are rejected", "[sta
   }
 }
 
-TEST_CASE("a state's slot is its place in the file; a name reserved for a state to come keeps its slot",
+TEST_CASE("a state's slot is its place in the file, and a name reserved for a state keeps its slot",
           "[state][names]") {
   StateTable states = test::layup_states();  // STACK, SAFE, START, END
   REQUIRE(states.slot_count() == 4);
