@@ -1,6 +1,7 @@
 #pragma once
 // An actuator of the cell (concepts.md, files.md "Actuator file").
 
+#include <cstddef>
 #include <string>
 
 #include "runtime/vector6.hpp"
@@ -30,9 +31,15 @@ class Actuator {
   // a uniform repeatability error of that half-width plus a uniform rounding to the resolution.
   Vector6 initial_noise() const;
 
+  // Its place in the installed task's actuators (NamedTable::add sets it): what the engine keeps
+  // its own state of the actuator by, so that no map is searched per command.
+  std::size_t slot() const { return slot_; }
+  void set_slot(std::size_t slot) { slot_ = slot; }
+
  private:
   std::string name_;
   int address_;
+  std::size_t slot_ = static_cast<std::size_t>(-1);
   TranslationRotation resolution_;
   TranslationRotation repeatability_;
 };

@@ -62,7 +62,6 @@ Engine::Impl::Impl(const InstalledTask& task_, StateTable& states_, Devices& dev
     slot.resolution = actuator.resolution().six();
     slot.noise = actuator.initial_noise();  // model.md §8
     slot.watch = NoiseWatch(slot.noise);
-    actuator_index.emplace(&actuator, static_cast<int>(actuators.size()));
     actuators.push_back(slot);
   }
   for (const Sensor& sensor : task.sensors()) {
@@ -80,28 +79,29 @@ Engine::Impl::Impl(const InstalledTask& task_, StateTable& states_, Devices& dev
         slot.X_actuator_sensor.push_back(task.X_actuator_sensor(actuator.definition->name(), sensor.name()));
       }
     }
-    sensor_index.emplace(&sensor, static_cast<int>(sensors.size()));
     sensors.push_back(std::move(slot));
   }
   for (State& state : states) state_slot(state);
 }
 
+// The engine's slots are the task's places (the constructor adds them in its order): a sensor or
+// an actuator is found by its slot, checked to be the one this engine was made for.
 int Engine::Impl::sensor_slot(const Sensor& sensor) const {
-  const auto found = sensor_index.find(&sensor);
-  if (found == sensor_index.end()) {
+  const std::size_t slot = sensor.slot();
+  if (slot >= sensors.size() || sensors[slot].definition != &sensor) {
     throw ServoError(ServoError::Kind::invalid_request,
                      fmt::format("sensor `{}` is not a sensor of the installed task", sensor.name()));
   }
-  return found->second;
+  return static_cast<int>(slot);
 }
 
 int Engine::Impl::actuator_slot(const Actuator& actuator) const {
-  const auto found = actuator_index.find(&actuator);
-  if (found == actuator_index.end()) {
+  const std::size_t slot = actuator.slot();
+  if (slot >= actuators.size() || actuators[slot].definition != &actuator) {
     throw ServoError(ServoError::Kind::invalid_request,
                      fmt::format("actuator `{}` is not an actuator of the installed task", actuator.name()));
   }
-  return found->second;
+  return static_cast<int>(slot);
 }
 
 int Engine::Impl::known_state_slot(const State& state) const {

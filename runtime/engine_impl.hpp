@@ -239,8 +239,6 @@ struct Engine::Impl {
   std::deque<ServoPair> pairs;
   std::deque<PairWork> work;
   std::vector<Alarm> alarms;
-  std::unordered_map<const Sensor*, int> sensor_index;
-  std::unordered_map<const Actuator*, int> actuator_index;
   // A state's slot in state_slots by its slot in the state table (State::slot()), -1 when it has
   // none yet.
   std::vector<int> state_index;

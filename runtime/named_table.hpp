@@ -38,6 +38,8 @@ class NamedTable {
     }
     index_.emplace(std::move(key), items_.size());
     items_.push_back(std::move(item));
+    // An item that keeps its place (Actuator, Sensor) is told it: the engine's slot of it.
+    if constexpr (requires(T & t) { t.set_slot(std::size_t{}); }) items_.back().set_slot(items_.size() - 1);
     return items_.back();
   }
 

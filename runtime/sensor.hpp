@@ -77,10 +77,16 @@ class Sensor {
   // model.md §2.2: m = size(e), the attribute's function, else the sensor's, else the identity.
   double size(std::size_t attribute, double error) const;
 
+  // Its place in the installed task's sensors (NamedTable::add sets it): what the engine keeps its
+  // own state of the sensor by, so that no map is searched per reading.
+  std::size_t slot() const { return slot_; }
+  void set_slot(std::size_t slot) { slot_ = slot; }
+
  private:
   Attribute& find_attribute(std::string_view attribute);
 
   std::string name_;
+  std::size_t slot_ = static_cast<std::size_t>(-1);
   SensorMounting mounting_;
   int address_;
   int activation_;

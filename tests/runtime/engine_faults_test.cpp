@@ -485,5 +485,17 @@ TEST_CASE("the same servo without a guard is not asked and goes on to the part",
   CHECK(cell.devices.pose.x() == Approx(104).margin(0.5));
 }
 
+TEST_CASE("the engine takes an actuator by its slot and refuses one of another task", "[engine][fault]") {
+  // The engine's slots are the task's places (no map from pointers): an actuator of another task,
+  // at the same place and with the same name, is not this engine's.
+  FaultCell cell;
+  const InstalledTask other = test::line_task();
+  const Actuator& stranger = *other.find_actuator("arm");
+  REQUIRE(stranger.slot() == cell.task.find_actuator("arm")->slot());
+  CHECK_THROWS_WITH(cell.engine->halt(stranger),
+                    Catch::Contains("actuator `arm` is not an actuator of the installed task"));
+  CHECK_NOTHROW(cell.engine->halt(*cell.task.find_actuator("arm")));
+}
+
 }  // namespace
 }  // namespace slp

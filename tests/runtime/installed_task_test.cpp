@@ -143,4 +143,15 @@ TEST_CASE("each task built has its own stamp and a copy the original one, and na
   CHECK(first.sensors().lookups() == before + 1);  // every search by name counts
 }
 
+TEST_CASE("each sensor and actuator knows its place in the task, which a copy keeps", "[installed_task]") {
+  const InstalledTask task = test::layup_task();
+  std::size_t place = 0;
+  for (const Actuator& a : task.actuators()) CHECK(a.slot() == place++);
+  place = 0;
+  for (const Sensor& s : task.sensors()) CHECK(s.slot() == place++);
+  const InstalledTask copy = task;
+  CHECK(copy.find_actuator("table")->slot() == task.find_actuator("table")->slot());
+  CHECK(copy.find_sensor("force")->slot() == 1);
+}
+
 }  // namespace slp
