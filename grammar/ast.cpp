@@ -234,7 +234,7 @@ void dump_to(const Statement& statement, std::string& out) {
             w.name(s.actuator);
           },
           [&](const LetStatement& s) {
-            w.open("let");
+            w.open(s.local ? "local" : "let");
             w.name(s.variable);
             w.expression(s.value);
           },

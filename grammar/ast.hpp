@@ -273,10 +273,12 @@ struct EmergencyStopStatement {
   Name actuator;
 };
 
-// `LET variable = value`.
+// `LET variable = value`, or `LOCAL variable = value` (local: the variable is the running task's
+// own from here to the end of its PERFORM, language.md *TASK*).
 struct LetStatement {
   Name variable;
   Expression value;
+  bool local = false;
 };
 
 // `FAULT MESSAGE` and `FAULT KIND` in a PRINT inside an `ON` handler: the fault being handled.

@@ -527,6 +527,13 @@ struct build_let {
     s.value = p.expression();
   }
 };
+struct build_local {
+  using Node = LetStatement;
+  static void build(Pieces& p, Node& s) {
+    build_let::build(p, s);
+    s.local = true;
+  }
+};
 
 struct build_print {
   using Node = PrintStatement;
@@ -639,6 +646,7 @@ template <> struct action<r::initialize_statement> : statement_action<build_one_
 template <> struct action<r::halt_statement> : statement_action<build_one_name<HaltStatement, &HaltStatement::actuator>> {};
 template <> struct action<r::emergency_statement> : statement_action<build_one_name<EmergencyStopStatement, &EmergencyStopStatement::actuator>> {};
 template <> struct action<r::let_statement> : statement_action<build_let> {};
+template <> struct action<r::local_statement> : statement_action<build_local> {};
 template <> struct action<r::print_statement> : statement_action<build_print> {};
 template <> struct action<r::perform_statement> : statement_action<build_perform> {};
 template <> struct action<r::abort_statement> : statement_action<build_abort> {};

@@ -73,6 +73,7 @@ struct kw_indexed : keyword<TAO_PEGTL_ISTRING("indexed")> {};
 struct kw_indexing : keyword<TAO_PEGTL_ISTRING("indexing")> {};
 struct kw_initialize : keyword<TAO_PEGTL_ISTRING("initialize")> {};
 struct kw_let : keyword<TAO_PEGTL_ISTRING("let")> {};
+struct kw_local : keyword<TAO_PEGTL_ISTRING("local")> {};
 struct kw_mean : keyword<TAO_PEGTL_ISTRING("mean")> {};
 struct kw_measurement : keyword<TAO_PEGTL_ISTRING("measurement")> {};
 struct kw_move : keyword<TAO_PEGTL_ISTRING("move")> {};
@@ -148,7 +149,7 @@ struct kw_input : keyword<TAO_PEGTL_ISTRING("input")> {};
 using reserved_keywords =
     type_list<kw_abort, kw_achieving, kw_and, kw_as, kw_between, kw_by, kw_define, kw_else, kw_emergency,
               kw_end, kw_feed_forward, kw_for, kw_from, kw_halt, kw_if, kw_in, kw_index, kw_indexed,
-              kw_initialize, kw_let, kw_move, kw_not, kw_of, kw_or, kw_perform, kw_print, kw_repeat,
+              kw_initialize, kw_let, kw_local, kw_move, kw_not, kw_of, kw_or, kw_perform, kw_print, kw_repeat,
               kw_seconds, kw_set, kw_shift, kw_simulate, kw_step, kw_steps, kw_straight, kw_task, kw_teach,
               kw_then, kw_times, kw_to, kw_use, kw_wait, kw_while, kw_with, kw_until, kw_try, kw_retry,
               kw_raise, kw_safety, kw_when, kw_search, kw_within>;
@@ -444,6 +445,9 @@ struct let_equals : seq<one<'='>, blanks> {};  // for the message
 struct let_variable : seq<variable_name> {};   // its action remembers the variable (ast.hpp, Program)
 struct let_statement
     : seq<kw_let, must<let_variable>, must<let_equals>, must<expression>, must<end_of_statement>> {};
+// `LOCAL variable = value`: a LET whose variable is the task's own (language.md, *TASK*).
+struct local_statement
+    : seq<kw_local, must<let_variable>, must<let_equals>, must<expression>, must<end_of_statement>> {};
 
 struct print_string : seq<string_token> {};
 struct print_decimals_count : seq<expression> {};  // for the message
@@ -680,13 +684,13 @@ struct sor_by_first_letter {
 };
 
 struct statement
-    : sor_by_first_letter<move_statement, let_statement, print_statement, if_statement, for_statement,
-                          repeat_statement, while_statement, feed_forward_statement, wait_statement,
-                          perform_statement, task_statement, teach_statement, define_statement,
-                          shift_statement, index_statement, set_statement, initialize_statement,
-                          halt_statement, emergency_statement, abort_statement, simulate_statement,
-                          use_statement, end_statement, stray_else, try_statement, safety_statement,
-                          retry_statement, raise_statement, stray_on, search_statement> {};
+    : sor_by_first_letter<move_statement, let_statement, local_statement, print_statement, if_statement,
+                          for_statement, repeat_statement, while_statement, feed_forward_statement,
+                          wait_statement, perform_statement, task_statement, teach_statement,
+                          define_statement, shift_statement, index_statement, set_statement,
+                          initialize_statement, halt_statement, emergency_statement, abort_statement,
+                          simulate_statement, use_statement, end_statement, stray_else, try_statement,
+                          safety_statement, retry_statement, raise_statement, stray_on, search_statement> {};
 
 struct program_item : sor<blank_line, seq<blanks, not_at<opt<comment>, eof>, top_statement>> {};
 struct program : seq<star<program_item>, end_of_file> {};

@@ -148,7 +148,7 @@ const std::vector<std::string_view>& language_keywords() {
       "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",      "RETRY",
       "RAISE",    "SAFETY",       "WHEN",      "FAULT",      "MESSAGE",   "KIND",    "DECIMALS",
       "WIDTH",    "SEARCH",       "AROUND",    "SPIRAL",     "RASTER",    "WITHIN",  "MM",
-      "OFF",      "IS",           "AFTER",     "INPUT",      "TIMEOUT"};
+      "LOCAL",    "OFF",          "IS",        "AFTER",      "INPUT",     "TIMEOUT"};
   return keywords;
 }
 
@@ -234,7 +234,7 @@ const std::vector<std::string>& statement_keywords() {
       "ABORT", "DEFINE", "ELSE",       "EMERGENCY", "END",    "FEED-FORWARD", "FOR",   "HALT",
       "IF",    "INDEX",  "INITIALIZE", "LET",       "MOVE",   "PERFORM",      "PRINT", "REPEAT",
       "SET",   "SHIFT",  "SIMULATE",   "TASK",      "TEACH",  "USE",          "WAIT",  "WHILE",
-      "TRY",   "ON",     "RETRY",      "RAISE",     "SAFETY", "SEARCH"};
+      "TRY",   "ON",     "RETRY",      "RAISE",     "SAFETY", "SEARCH",       "LOCAL"};
   return words;
 }
 

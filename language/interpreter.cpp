@@ -501,7 +501,18 @@ class Interpreter::Evaluator final : public ExpressionContext {
     in_.variable_values_[variable.binding.index] = value;
     in_.variable_assigned_[variable.binding.index] = 1;
   }
-  void run(const LetStatement& n, const Statement&) { assign(n.variable, number(n.value)); }
+  void run(const LetStatement& n, const Statement&) {
+    const double value = number(n.value);  // `LOCAL x = x + 1` reads the x it is about to hide
+    // language.md, *TASK*: a LOCAL's variable is the running PERFORM's own; what it held before
+    // comes back when the PERFORM ends (saved once per PERFORM, however often the LOCAL runs).
+    if (n.local && frame_ != nullptr && n.variable.binding.kind == Binding::Kind::variable) {
+      const std::uint32_t slot = n.variable.binding.index;
+      const bool saved =
+          std::any_of(frame_->begin(), frame_->end(), [&](const SavedVariable& v) { return v.slot == slot; });
+      if (!saved) frame_->push_back({slot, in_.variable_values_[slot], in_.variable_assigned_[slot]});
+    }
+    assign(n.variable, value);
+  }
   void run(const PrintStatement& n, const Statement&) {
     std::string line;
     for (const PrintItem& item : n.items) {
@@ -608,13 +619,9 @@ class Interpreter::Evaluator final : public ExpressionContext {
     std::vector<double> values;
     values.reserve(n.arguments.size());
     for (const Expression& a : n.arguments) values.push_back(number(a));
-    // The frame of this PERFORM: what the parameters' slots held before (language.md, *TASK*).
-    struct Saved {
-      std::uint32_t slot;
-      double value;
-      char assigned;
-    };
-    std::vector<Saved> saved;
+    // The frame of this PERFORM: what the parameters' slots, and those of the LOCALs it runs,
+    // held before (language.md, *TASK*).
+    std::vector<SavedVariable> saved;
     saved.reserve(values.size());
     for (std::size_t i = 0; i < values.size(); ++i) {
       const std::uint32_t slot = task.parameters[i].binding.index;
@@ -623,14 +630,18 @@ class Interpreter::Evaluator final : public ExpressionContext {
     }
     struct Restore {
       Interpreter& in;
-      std::vector<Saved>& saved;
+      std::vector<SavedVariable>& saved;
+      std::vector<SavedVariable>*& frame;
+      std::vector<SavedVariable>* outer;
       ~Restore() {
         for (auto s = saved.rbegin(); s != saved.rend(); ++s) {
           in.variable_values_[s->slot] = s->value;
           in.variable_assigned_[s->slot] = s->assigned;
         }
+        frame = outer;
       }
-    } restore{in_, saved};
+    } restore{in_, saved, frame_, frame_};
+    frame_ = &saved;
     ++perform_depth_;
     block(task.body);
     --perform_depth_;
@@ -884,7 +895,14 @@ class Interpreter::Evaluator final : public ExpressionContext {
   std::uint64_t work_ = 0;                        // RunOptions::work_limit
   ReadingScope readings_;                         // the readings of the statement (or check) running
   bool safety_test_ = false;                      // a SAFETY WHEN test is being evaluated
-  std::vector<ServoCondition> feed_forward_;      // a FEED-FORWARD's components (capacity kept)
+  // What a variable's slot held before the running PERFORM made it its own (a parameter, a LOCAL).
+  struct SavedVariable {
+    std::uint32_t slot;
+    double value;
+    char assigned;
+  };
+  std::vector<SavedVariable>* frame_ = nullptr;  // the innermost running PERFORM's, none outside
+  std::vector<ServoCondition> feed_forward_;     // a FEED-FORWARD's components (capacity kept)
 };
 
 // ---------------------------------------------------------------------------------------------

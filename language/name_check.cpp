@@ -791,6 +791,12 @@ class Checker {
   void check(const EmergencyStopStatement& n) { actuator(n.actuator); }
   void check(const LetStatement& n) {
     builtin_not_assigned(n.variable);
+    if (n.local && task_bodies_ == 0) {
+      error(n.variable.range,
+            fmt::format("`LOCAL {}` makes `{}` a task's own variable, and stands in the body "
+                        "of a `TASK`; outside one, write `LET {} = ...`",
+                        n.variable.spelling, n.variable.spelling, n.variable.spelling));
+    }
     expression(n.value, Want::number);
   }
   void builtin_not_assigned(const Name& variable) {
@@ -870,7 +876,9 @@ class Checker {
         diagnostics_.push_back(std::move(d));
       }
     }
+    ++task_bodies_;
     block(n.body);
+    --task_bodies_;
   }
   bool known_task(const std::string& key) const { return tasks_.count(key) || known_tasks_.count(key); }
   void check(const PerformStatement& n) {
@@ -1089,6 +1097,7 @@ class Checker {
   const StateTable* states_;
   const Statement* current_ = nullptr;                                // the statement being checked
   std::unordered_map<std::string, const TaskStatement*> task_nodes_;  // the first of each name
+  int task_bodies_ = 0;  // inside a TASK's body (a LOCAL may stand there only)
   std::vector<const PerformStatement*> performs_;
   int handlers_ = 0;  // ON handlers around it, in the text
   std::vector<Diagnostic>& diagnostics_;

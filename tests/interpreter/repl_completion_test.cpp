@@ -90,11 +90,11 @@ TEST_CASE("the keyword list holds every reserved keyword of the grammar", "[repl
     INFO(word);
     CHECK(is_keyword(word));
   }
-  for (const char* word : {"search", "within"}) {
+  for (const char* word : {"search", "within", "local"}) {
     INFO(word);
     CHECK(is_keyword(word));
   }
-  CHECK(reserved == 57);  // grammar/program_rules.hpp reserved_keywords (51) and the 6 functions
+  CHECK(reserved == 58);  // grammar/program_rules.hpp reserved_keywords (52) and the 6 functions
 }
 
 TEST_CASE("the word typed becomes what all candidates share, ignoring case", "[repl_completion]") {
