@@ -40,8 +40,11 @@ class Writer {
     const int n = static_cast<int>(rng_() % 4);
     if (n == 0) return std::to_string(rng_() % 100);
     if (n == 1) return std::to_string(rng_() % 1000) + ".5";
-    if (n == 2) return "-" + std::to_string(rng_() % 50) + ".25";
-    return "." + std::to_string(rng_() % 10);
+    // Appended rather than `"-" + ...`: GCC 12 warns (-Werror=restrict) on a literal + string.
+    std::string text(n == 2 ? "-" : ".");
+    text += std::to_string(n == 2 ? rng_() % 50 : rng_() % 10);
+    if (n == 2) text += ".25";
+    return text;
   }
 
   std::string vector() {
