@@ -17,11 +17,11 @@
 #include <thread>
 #include <vector>
 
+#include "interpreter/run_report.hpp"
 #include "language/file_io.hpp"
 #include "language/interpreter.hpp"
 #include "language/json.hpp"
 #include "language/program_check.hpp"
-#include "interpreter/run_report.hpp"
 
 namespace slp {
 
