@@ -376,16 +376,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
       spend(1);           // an increment
       readings_.clear();  // each check reads anew: one reading for its UNTIL and SAFETY tests
       for (const SafetyStatement* safety : safeties_) {
-        safety_test_ = true;
-        bool held = false;
-        try {
-          held = evaluate_test(safety->test, *this);
-        } catch (...) {
-          safety_test_ = false;
-          throw;
-        }
-        safety_test_ = false;
-        if (held) {
+        if (safety_holds(safety->test)) {
           throw ServoError(ServoError::Kind::safety_level,
                            fmt::format("safety level: `{}` held during the motion, which was halted there",
                                        source_text(safety->test)));
@@ -394,6 +385,17 @@ class Interpreter::Evaluator final : public ExpressionContext {
       return until != nullptr && evaluate_test(*until, *this);
     };
     return guard;
+  }
+
+  // A SAFETY WHEN test, its attributes compared as the sensor reported them (language.md, *SAFETY
+  // WHEN*): read_attribute skips the range check while it runs.
+  bool safety_holds(const Expression& test) {
+    safety_test_ = true;
+    const struct Reset {
+      bool& flag;
+      ~Reset() { flag = false; }
+    } reset{safety_test_};
+    return evaluate_test(test, *this);
   }
 
   // SEARCH (language.md, *SEARCH*): the bounds and the attributes, the safety levels around it

@@ -4,6 +4,7 @@
 
 #include "language/interpreter.hpp"
 #include "scratch.hpp"
+#include "verbose_run.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -17,10 +18,7 @@ namespace {
 
 const std::string layup = std::string(SLP_SOURCE_DIR) + "/definitions/layup/";
 
-struct RunResult {
-  int status = 0;
-  std::string out, err;
-};
+using RunResult = test::VerboseRun;
 
 // Runs `program` (after the lay-up cell's USE lines, unless `positions` names another file) with
 // --verbose, so that every command sent is in `out`.
@@ -35,18 +33,7 @@ std::string layup_program(const Scratch& scratch, const std::string& program,
 }
 
 RunResult run(const Scratch& scratch, const std::string& program, const std::string& positions = "") {
-  const std::string file = layup_program(scratch, program, positions);
-  RunOptions options;
-  options.verbose = true;
-  options.report = false;
-  std::ostringstream out, err;
-  std::istringstream in;
-  Interpreter interpreter(options, out, err, in);
-  RunResult result;
-  result.status = interpreter.run_file(file);
-  result.out = out.str();
-  result.err = err.str();
-  return result;
+  return test::run_verbose(layup_program(scratch, program, positions));
 }
 
 }  // namespace

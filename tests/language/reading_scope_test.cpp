@@ -14,6 +14,7 @@
 
 #include "language/interpreter.hpp"
 #include "scratch.hpp"
+#include "verbose_run.hpp"
 
 namespace slp {
 namespace {
@@ -121,16 +122,11 @@ Counted count_requests(const std::string& program) {
                            "pegs.states\"\nUSE POSITIONS \"" + pegs + "pegs.pos\"\n" +
                            "SIMULATE CONTACT OF zerror OF ircc AT hole\nMOVE puma TO hole\nPRINT \"--\"\n" +
                            program;
-  RunOptions options;
-  options.verbose = true;
-  options.report = false;
-  std::ostringstream out, err;
-  std::istringstream in;
-  Interpreter interpreter(options, out, err, in);
+  const test::VerboseRun run = test::run_verbose(scratch.write("p.slp", text));
   Counted counted;
-  counted.status = interpreter.run_file(scratch.write("p.slp", text));
-  counted.out = out.str();
-  counted.err = err.str();
+  counted.status = run.status;
+  counted.out = run.out;
+  counted.err = run.err;
   const auto marker = counted.out.find("--\n");
   std::istringstream lines(marker == std::string::npos ? std::string() : counted.out.substr(marker));
   for (std::string line; std::getline(lines, line);) {
