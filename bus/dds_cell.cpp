@@ -111,10 +111,9 @@ struct DdsCell::Impl {
   const TimeLimits& limits() const { return participant.options().limits; }
   // A lost slave (the last request went unanswered) gets the short limit until it answers again;
   // a pair's first contact (no reply taken on it yet) at least the start limit, for discovery.
-  template <class Channel>
-  double limit(const Channel& channel, double normal) const {
-    if (lost) return std::min(normal, limits().lost_s);
-    return channel.ever_answered() ? normal : std::max(normal, limits().start_s);
+  double limit(bool slave_lost, bool ever_answered, double normal) const {
+    if (slave_lost) return std::min(normal, limits().lost_s);
+    return ever_answered ? normal : std::max(normal, limits().start_s);
   }
 
   // One round trip on `channel`: device_success, or the bus fault that ended it. A slave whose
@@ -126,7 +125,7 @@ struct DdsCell::Impl {
   int round_trip(Channel<Request, Reply>& channel, Request& request, int address, double limit_s,
                  Reply& reply) {
     if (channel.ever_connected() && !channel.alive()) return fail(channel, device_code::slave_lost);
-    const auto deadline = deadline_after(limit(channel, limit_s));
+    const auto deadline = deadline_after(limit(lost, channel.ever_answered(), limit_s));
     const std::uint32_t seq = matcher.send(address);
     const std::uint64_t out_of_step = matcher.out_of_step();
     request.seq = seq;
@@ -208,9 +207,7 @@ struct DdsCell::Impl {
       copy_name(request.names[i], sizeof request.names[i], call.names[i]);
     for (std::size_t i = 0; i < simulation_call_values; ++i) request.values[i] = call.values[i];
     SimulationReplySample reply{};
-    const double limit_s = simulation_lost              ? std::min(limits().command_s, limits().lost_s)
-                           : simulation.ever_answered() ? limits().command_s
-                                                        : std::max(limits().command_s, limits().start_s);
+    const double limit_s = limit(simulation_lost, simulation.ever_answered(), limits().command_s);
     const auto deadline = deadline_after(limit_s);
     const std::uint32_t seq = ++simulation_seq;
     request.seq = seq;
