@@ -29,11 +29,13 @@ struct TimeLimits {
   // mm and the rotation in degrees. 0: no floor, every motion's limit is motion_s.
   double speed_floor = 0.0;
   // A streamed sensor's own maximum age (a devices file's `MAXIMUM AGE OF sensor S`), by its name
-  // and where it was set ("file:line:col"); found in the installed task when a run starts.
+  // and where it was set ("file:line:col", and the file's line with a caret under the name, for
+  // the error); found in the installed task when a run starts.
   struct SensorAge {
     std::string sensor;
     double seconds = 0.0;
     std::string where;
+    std::string source_line_and_caret;  // "MAXIMUM AGE OF forse 60\n               ^~~~~\n"
   };
   std::vector<SensorAge> sensor_max_ages;
 };

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "grammar/devices_file.hpp"
+#include "grammar/diagnostic.hpp"
 #include "language/diagnostic_output.hpp"
 #include "language/file_io.hpp"
 #include "language/suggest.hpp"
@@ -84,9 +85,13 @@ BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& b
     if (r.speed_floor) bus.limits.speed_floor = *r.speed_floor;
     if (r.max_age_s) bus.limits.max_age_s = *r.max_age_s;
     for (const DevicesFileRecord::SensorAge& age : r.sensor_max_ages) {
+      // The installed task is known only when the run starts (interpreter/bus_cell.cpp): the line
+      // and caret an unknown sensor's error shows are rendered now, while the file is at hand.
+      const std::string rendered = render(make_error(age.where, "-"), sources);
       bus.limits.sensor_max_ages.push_back(
           {age.sensor, age.seconds,
-           fmt::format("{}:{}:{}", age.where.file_name(), age.where.begin.line, age.where.begin.column)});
+           fmt::format("{}:{}:{}", age.where.file_name(), age.where.begin.line, age.where.begin.column),
+           rendered.substr(rendered.find('\n') + 1)});
     }
     bound_lost(bus.limits);
   }

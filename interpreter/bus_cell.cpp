@@ -13,21 +13,33 @@
 
 namespace slp {
 
+namespace {
+
+std::string where_on_the_bus(const BusOptions& bus) {
+  return fmt::format("domain {}, partition `{}`", bus.domain, bus.partition);
+}
+
+}  // namespace
+
 bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& task, std::uint64_t seed) {
+  std::string unknown;  // every MAXIMUM AGE OF a sensor the task has not, at once
   for (const TimeLimits::SensorAge& age : bus.limits.sensor_max_ages) {
     const Sensor* sensor = task.find_sensor(age.sensor);
     if (sensor == nullptr) {
       std::vector<std::string> names;
       for (const Sensor& s : task.sensors()) names.push_back(s.name());
       const std::optional<std::string> near = nearest_name(age.sensor, names);
-      throw std::runtime_error(
-          fmt::format("{}: error: MAXIMUM AGE OF `{}`: the installed task has no sensor `{}`{}", age.where,
-                      age.sensor, age.sensor, near ? fmt::format(" (did you mean `{}`?)", *near) : ""));
+      unknown +=
+          fmt::format("{}: error: MAXIMUM AGE OF `{}`: the installed task has no sensor `{}`{}\n{}",
+                      age.where, age.sensor, age.sensor,
+                      near ? fmt::format(" (did you mean `{}`?)", *near) : "", age.source_line_and_caret);
+      continue;
     }
     cell.set_max_age(sensor->address(), sensor->activation(), age.seconds);
   }
+  if (!unknown.empty()) throw RemoteCellFileError(unknown);
   const CellCheck check = check_cell(cell, bus, task, seed);
-  const std::string where = fmt::format("domain {}, partition `{}`", bus.domain, bus.partition);
+  const std::string where = where_on_the_bus(bus);
   if (check.nothing_answers) {
     throw std::runtime_error(
         fmt::format("nothing answers on {} within {} s: is `slp slave` (or the cell's own "
@@ -62,7 +74,7 @@ class BusConnection final : public CellConnection {
 
 RemoteCell bus_remote_cell(const BusOptions& bus) {
   RemoteCell remote;
-  remote.where = fmt::format("domain {}, partition `{}`", bus.domain, bus.partition);
+  remote.where = where_on_the_bus(bus);
   remote.connect = [bus](const InstalledTask& task, std::uint64_t seed) -> std::unique_ptr<CellConnection> {
     return std::make_unique<BusConnection>(bus, task, seed);
   };

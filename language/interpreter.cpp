@@ -1050,6 +1050,9 @@ int Interpreter::run_file(const std::string& path, const FileText* read) {
     // A size function the simulated cell cannot invert: reported where it is defined.
     print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
     return 1;
+  } catch (const RemoteCellFileError& e) {
+    err_ << e.what();  // rendered diagnostics of the devices file
+    return 1;
   } catch (const std::exception& e) {
     err_ << fmt::format("slp run: {}\n", e.what());
     return 1;
@@ -1222,6 +1225,9 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
       engine_->begin_program_cycle(cycles_completed_ + 1);
     } catch (const EvaluationError& e) {
       print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
+      return false;
+    } catch (const RemoteCellFileError& e) {
+      err_ << e.what();
       return false;
     } catch (const std::exception& e) {
       err_ << fmt::format("slp repl: {}\n", e.what());

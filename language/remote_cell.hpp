@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "runtime/device.hpp"
@@ -22,6 +23,14 @@ class CellConnection {
   virtual Devices& devices() = 0;
   // Null for a real cell: its devices serve the device protocol only, there is nothing to SIMULATE.
   virtual SimulationControl* simulation() = 0;
+};
+
+// A mistake in a file of the remote cell's own (a devices file) that only the installed task
+// shows, found when the run starts: `what()` is the diagnostics as rendered (file:line:col: error:
+// ..., the line and a caret, each one), printed as they are.
+class RemoteCellFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct RemoteCell {

@@ -410,7 +410,7 @@ case $mode in
     start_slave slave --stream force 500 --stream-lag 10
     printf 'MAXIMUM AGE 0.5\nMAXIMUM AGE OF force 60 SECONDS\n' >"$work/old.devices"
     printf 'MAXIMUM AGE 600\nMAXIMUM AGE OF force 1\n' >"$work/young.devices"
-    printf '# a typo\nMAXIMUM AGE OF forse 60\n' >"$work/typo.devices"
+    printf '# two typos\nMAXIMUM AGE OF forse 60\nMAXIMUM AGE OF camra 1\n' >"$work/typo.devices"
     "$slp" run layup.slp --cycles 2 --devices dds --domain "$domain" --devices-file "$work/old.devices" \
       >"$work/out" 2>&1 || fail "an age of 60 s: $(cat "$work/out")"
     grep -q "^ply 2 laid$" "$work/out" || fail "an age of 60 s: $(cat "$work/out")"
@@ -421,8 +421,12 @@ case $mode in
       || fail "an age of 1 s: $(cat "$work/out")"
     "$slp" run layup.slp --devices dds --domain "$domain" --devices-file "$work/typo.devices" >"$work/out" 2>&1
     [ $? -eq 1 ] || fail "a typo: $(cat "$work/out")"
-    [ "$(cat "$work/out")" = "slp run: $work/typo.devices:2:16: error: MAXIMUM AGE OF \`forse\`: the installed task has no sensor \`forse\` (did you mean \`force\`?)" ] \
-      || fail "a typo: $(cat "$work/out")"
+    # Both at once, each at the name, with the file's line and a caret (as any definition file's).
+    printf '%s\n' "$work/typo.devices:2:16: error: MAXIMUM AGE OF \`forse\`: the installed task has no sensor \`forse\` (did you mean \`force\`?)" \
+      "MAXIMUM AGE OF forse 60" "               ^~~~~" \
+      "$work/typo.devices:3:16: error: MAXIMUM AGE OF \`camra\`: the installed task has no sensor \`camra\` (did you mean \`camera\`?)" \
+      "MAXIMUM AGE OF camra 1" "               ^~~~~" >"$work/typo.expected"
+    cmp -s "$work/out" "$work/typo.expected" || { diff "$work/typo.expected" "$work/out"; fail "a typo"; }
     ;;
   *)
     fail "unknown mode $mode"
