@@ -53,6 +53,8 @@ add_test(NAME docs_stand_alone COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_S
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake)
 
 # Test names CTest discovery can carry.
+add_test(NAME format COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
 add_test(NAME test_names COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
 

@@ -1,0 +1,20 @@
+# Fails when a C++ file of the project is not as clang-format (.clang-format) writes it: the
+# project's code is formatted (STYLE.md), and a file left unformatted is told by name.
+find_program(CLANG_FORMAT NAMES clang-format-14 clang-format REQUIRED)
+set(files "")
+foreach(folder grammar runtime language interpreter bus tests bench fuzz)
+  file(GLOB_RECURSE found ${SOURCE_DIR}/${folder}/*.cpp ${SOURCE_DIR}/${folder}/*.hpp)
+  list(APPEND files ${found})
+endforeach()
+set(failures "")
+foreach(f ${files})
+  execute_process(COMMAND ${CLANG_FORMAT} --dry-run -Werror --style=file ${f}
+                  WORKING_DIRECTORY ${SOURCE_DIR} RESULT_VARIABLE status OUTPUT_QUIET ERROR_QUIET)
+  if(NOT status EQUAL 0)
+    list(APPEND failures "${f}")
+  endif()
+endforeach()
+if(failures)
+  string(REPLACE ";" "\n" text "${failures}")
+  message(FATAL_ERROR "not clang-formatted (clang-format -i FILE):\n${text}")
+endif()
