@@ -1,6 +1,7 @@
 #include "runtime/noise_likelihood.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -13,20 +14,16 @@ constexpr double variance_floor = 1e-12;  // keeps a noise-free channel's varian
 constexpr int prior_held_cycles =
     3;  // the prior counts until this many cycles are held (10: +17 % start-up variance in study 1)
 
-// A drift is taken up only when the fitted one is well away from 0, and the level's offset from the
-// taught value likewise: b̂² / Var b̂ (or m̂² / Var m̂) above a threshold. The test is asked again
-// after every cycle, and a fixed threshold asked a hundred times finds a drift or an offset in pure
-// noise far more often than once in a hundred runs (at 3σ each time the constant-noise study's
-// default feedback was 1.28 times as bad as `--feedback off`). The threshold is therefore a
-// time-uniform boundary, the normal-mixture one of Robbins (1970): with a mixing variance of the
-// order of the data's, the boundary on z² grows as 2·ln(1/α) + ln(Var₁ / Var_n), and the variance of
-// a fitted level falls as 1/n, that of a fitted drift as 1/n³. So z² > 9 + ln n for the level and
-// z² > 9 + 3·ln n for the drift (9: the 0.3 % level of a single test, kept for the first cycle).
-// Without any test the one-sample estimate max(b̂² − Var b̂, 0) is positive a third of the time
-// under no drift (docs/model.md, "The state filter").
+// The level's offset from the taught value is taken up only when the fitted one is well away from 0:
+// m̂² / Var m̂ above a threshold. The test is asked again after every cycle, and a fixed threshold
+// asked a hundred times finds an offset in pure noise far more often than once in a hundred runs.
+// The threshold is therefore a time-uniform boundary, the normal-mixture one of Robbins (1970):
+// with a mixing variance of the order of the data's, the boundary on z² grows as
+// 2·ln(1/α) + ln(Var₁ / Var_n), and the variance of a fitted level falls as 1/n. So z² > 9 + ln n
+// (9: the 0.3 % level of a single test, kept for the first cycle). The drift is not tested but
+// averaged over (predict_over_drifts; docs/model.md, "The state filter").
 constexpr double single_test = 9.0;
 constexpr double level_test_growth = 1.0;
-constexpr double drift_test_growth = 3.0;
 
 double sequential_threshold(double growth, int held) {
   return single_test + growth * std::log(static_cast<double>(std::max(held, 1)));
@@ -340,6 +337,7 @@ NoiseLikelihood::Prediction NoiseLikelihood::solve(double S0, double S1, double 
     const double information = S0 + level_information;
     p.level = Y0 / information;
     p.variance = 1.0 / information;
+    p.log_evidence = 0.5 * (p.level * Y0 - std::log(information) + std::log(level_information));
     return p;
   };
   if (!(drift_prior > 0.0)) return constant_level();
@@ -355,18 +353,50 @@ NoiseLikelihood::Prediction NoiseLikelihood::solve(double S0, double S1, double 
   p.covariance = -A01 / det;
   p.level = p.variance * Y0 + p.covariance * Y1;
   p.drift = p.covariance * Y0 + p.drift_variance * Y1;
+  // ½ Yᵀ A⁻¹ Y − ½ log det A + ½ log det Λ, Λ the priors' information (det Λ = L / σ_b²).
+  p.log_evidence = std::isinf(drift_prior) ? -std::numeric_limits<double>::infinity()
+                                           : 0.5 * (p.level * Y0 + p.drift * Y1 - std::log(det) +
+                                                    std::log(level_information) - std::log(drift_prior));
   return p;
 }
 
-double NoiseLikelihood::drift_prior_variance(const ChannelNoise& noise, double level_prior) const {
-  if (held_ < 3) return 0.0;
-  const Prediction diffuse =
-      predict(held(held_ - 1).cycle + 1.0, noise, level_prior, std::numeric_limits<double>::infinity());
-  const double squared = diffuse.drift * diffuse.drift;
-  const double t_squared = diffuse.drift_variance > 0.0 ? squared / diffuse.drift_variance : 0.0;
-  if (normal_equivalent(t_squared, noise_freedom(noise, 2)) <= sequential_threshold(drift_test_growth, held_))
-    return 0.0;
-  return std::max(squared - diffuse.drift_variance, 0.0);
+NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, const ChannelNoise& noise,
+                                                               std::optional<double> level_prior) const {
+  const double scale = std::max(noise.part_scatter + noise.reading, variance_floor);
+  std::array<Prediction, drift_models + 1> models;
+  std::array<double, drift_models + 1> reported{};
+  std::array<double, drift_models + 1> weight{};
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= drift_models; ++i) {
+    const double drift_prior = i == 0 ? 0.0 : scale * std::pow(10.0, -8.0 + 0.5 * (i - 1));
+    const double level = level_prior ? *level_prior : level_prior_variance(noise, drift_prior);
+    Prediction& model = models[static_cast<std::size_t>(i)];
+    model = predict(next, noise, level, drift_prior);
+    reported[static_cast<std::size_t>(i)] =
+        !level_prior && !(level > 0.0) ? predict(next, noise, diffuse_level_variance, drift_prior).variance
+                                       : model.variance;
+    const double prior = i == 0 ? 1.0 - drift_model_weight : drift_model_weight / drift_models;
+    weight[static_cast<std::size_t>(i)] = model.log_evidence + std::log(prior);
+    best = std::max(best, weight[static_cast<std::size_t>(i)]);
+  }
+  double total = 0.0;
+  for (double& w : weight) w = std::exp(w - best), total += w;
+  Averaged a;
+  Prediction& p = a.prediction;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    weight[i] /= total;
+    p.level += weight[i] * models[i].level, p.drift += weight[i] * models[i].drift;
+  }
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const double level = models[i].level - p.level, drift = models[i].drift - p.drift;
+    p.variance += weight[i] * (models[i].variance + level * level);
+    p.drift_variance += weight[i] * (models[i].drift_variance + drift * drift);
+    p.covariance += weight[i] * (models[i].covariance + level * drift);
+    a.reported_variance += weight[i] * (reported[i] + level * level);
+  }
+  p.log_evidence = best + std::log(total);
+  a.no_drift_weight = weight[0];
+  return a;
 }
 
 double NoiseLikelihood::level_prior_variance(const ChannelNoise& noise, double drift_prior) const {

@@ -13,6 +13,7 @@
 // the moves (model.md §9) are biased by it. Two readings a cycle separate U from v; the servo
 // takes a confirming reading at the stopped pose for that (state_filter.hpp).
 
+#include <optional>
 #include <vector>
 
 namespace slp {
@@ -31,6 +32,10 @@ struct CycleSummary {
   double cycle = 0.0;           // k, the cycle's number (for the drift)
   double reading_noise = -1.0;  // v in force in this cycle when it is known (oracle); else < 0
 };
+
+// A level's variance that says nothing is known of where the part is beyond the taught value: the
+// first cycle's finding is taken whole, and the level is then the mean of the findings.
+inline constexpr double diffuse_level_variance = 1e6;
 
 class NoiseLikelihood {
  public:
@@ -61,12 +66,30 @@ class NoiseLikelihood {
     double drift = 0.0;     // b̂
     double drift_variance = 0.0;
     double covariance = 0.0;  // of the level and the drift
+    // log p(readings | the priors) up to a constant that is the same for every prior on the same
+    // cycles and noises: what the drift's model average weights the priors by.
+    double log_evidence = 0.0;
   };
   Prediction predict(double next, const ChannelNoise& noise, double level_prior, double drift_prior) const;
-  // The drift's prior variance by maximum likelihood (type II) from the held cycles: the diffuse
-  // fit's b̂ is N(0, σ_b² + Var b̂) under the prior, so σ_b² = max(b̂² − Var b̂, 0). Zero below three
-  // cycles.
-  double drift_prior_variance(const ChannelNoise& noise, double level_prior) const;
+  // The next cycle's level when the drift's prior variance is not given (adaptive): the average of
+  // the predictions under a grid of it, no drift and σ_b² = (U + v) · 10^−8, 10^−7.5 … 10^−1, each
+  // weighted by its prior (no drift 1 − drift_model_weight, the rest sharing drift_model_weight)
+  // times its evidence (Prediction::log_evidence): Bayesian model averaging (docs/model.md, "The
+  // state filter"). In each model the level's prior is `level_prior` when given, else
+  // level_prior_variance under that drift prior. The variance is the mixture's (the models' spread
+  // included). Allocation-free.
+  struct Averaged {
+    Prediction prediction;
+    // For the records: the same average with a diffuse level in every model whose test kept the
+    // taught value (StateFilter::reported_level_variance).
+    double reported_variance = 0.0;
+    double no_drift_weight = 1.0;  // the no-drift model's posterior weight
+  };
+  Averaged predict_over_drifts(double next, const ChannelNoise& noise,
+                               std::optional<double> level_prior) const;
+  static constexpr double drift_model_weight = 0.01;
+  static constexpr int drift_models = 15;  // the drifting ones
+
   // The level's prior variance about the taught value (its offset's scale) the same way, from the
   // fit with a diffuse level and the given drift prior: (m̂₁² − Var m̂₁) when m̂₁, the level at
   // cycle 1, is more than three of its standard deviations from 0, else 0 (the taught value holds).

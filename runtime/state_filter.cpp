@@ -104,23 +104,27 @@ double StateFilter::end_cycle(int channel) {
   if (settings_.estimate_noise) s.noise = c.likelihood.update();
   if (!settings_.learn_level) return 0.0;  // the estimate stays (the taught value)
 
-  // The drift's and then the level's prior, each estimated unless given (the oracle's truth).
-  const double drift_prior = s.drift_prior ? *s.drift_prior
-                                           : c.likelihood.drift_prior_variance(
-                                                 s.noise, s.level_prior.value_or(diffuse_level_variance));
-  const double level_prior =
-      s.level_prior ? *s.level_prior : c.likelihood.level_prior_variance(s.noise, drift_prior);
-  const NoiseLikelihood::Prediction next =
-      c.likelihood.predict(static_cast<double>(s.cycles + 1), s.noise, level_prior, drift_prior);
+  const double next_cycle = static_cast<double>(s.cycles + 1);
+  NoiseLikelihood::Prediction next;
+  if (s.drift_prior) {
+    // The oracle's drift prior (the truth), and its level prior or the level's test.
+    const double level_prior =
+        s.level_prior ? *s.level_prior : c.likelihood.level_prior_variance(s.noise, *s.drift_prior);
+    next = c.likelihood.predict(next_cycle, s.noise, level_prior, *s.drift_prior);
+    // For the records only: where the estimated prior pins the level to the taught value, what the
+    // cycles alone say of it.
+    c.reported_variance =
+        !s.level_prior && !(level_prior > 0.0)
+            ? c.likelihood.predict(next_cycle, s.noise, diffuse_level_variance, *s.drift_prior).variance
+            : next.variance;
+  } else {
+    // The drift's prior not known: the average over drift models.
+    const NoiseLikelihood::Averaged averaged =
+        c.likelihood.predict_over_drifts(next_cycle, s.noise, s.level_prior);
+    next = averaged.prediction;
+    c.reported_variance = averaged.reported_variance;
+  }
   s.covariance << next.variance, next.covariance, next.covariance, next.drift_variance;
-  // For the records only: where the estimated prior pins the level to the taught value, what the
-  // cycles alone say of it.
-  c.reported_variance =
-      !s.level_prior && !(level_prior > 0.0)
-          ? c.likelihood
-                .predict(static_cast<double>(s.cycles + 1), s.noise, diffuse_level_variance, drift_prior)
-                .variance
-          : next.variance;
   s.drift = next.drift;
   const double moved = next.level - s.origin;  // to the next cycle's prediction m⁺ + b⁺
   s.origin = next.level;

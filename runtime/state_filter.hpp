@@ -31,10 +31,6 @@
 
 namespace slp {
 
-// A level's variance that says nothing is known of where the part is beyond the taught value: the
-// first cycle's finding is taken whole, and the level is then the mean of the findings.
-inline constexpr double diffuse_level_variance = 1e6;
-
 struct StateFilterSettings {
   bool learn_level = true;     // the default feedback; false: `--feedback off` (the estimate stays)
   bool estimate_noise = true;  // adaptive; false: oracle (the truth is given at each cycle)

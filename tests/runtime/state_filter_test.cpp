@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
 #include "runtime/random.hpp"
@@ -212,32 +213,99 @@ TEST_CASE("noise estimates: v within 15 % everywhere on the grid, U where the re
 
 namespace slp {
 
-TEST_CASE("no drift is taken up from pure noise, a drift of three standard deviations is", "[state_filter]") {
-  // The drift's prior variance by maximum likelihood with a 3-sigma test (noise_likelihood.cpp):
-  // on 100 seeds of 50 noisy cycles of a fixed level, at most a few take up a drift, where the
-  // untested estimate max(b̂² − Var b̂, 0) is positive about a third of the time.
-  int drifting = 0;
-  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
-    NoiseLikelihood likelihood({0.0, 2.0});
-    Random random(seed);
-    for (int k = 1; k <= 50; ++k) {
-      const double a = random.normal(0.0, 2.0), b = random.normal(0.0, 2.0);
-      const double mean = (a + b) / 2.0;
-      likelihood.add({2, 3.0 + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
-    }
-    if (likelihood.drift_prior_variance({0.0, 2.0}, diffuse_level_variance) > 0.0) ++drifting;
-  }
-  CHECK(drifting <= 3);
-  // 0.1 a cycle under the same noise: found, and the prior variance is about 0.1².
-  NoiseLikelihood likelihood({0.0, 2.0});
-  Random random(1);
-  for (int k = 1; k <= 50; ++k) {
-    const double a = random.normal(0.0, 2.0), b = random.normal(0.0, 2.0);
+namespace {
+
+// A channel's cycles of two readings each about `location(k)`, the readings' noise of variance v
+// and the part's of U, added to `likelihood` one by one; `each(k)` after every cycle.
+template <typename Location, typename Each>
+void two_reading_cycles(NoiseLikelihood& likelihood, Random& random, int cycles, double U, double v,
+                        Location location, Each each) {
+  for (int k = 1; k <= cycles; ++k) {
+    const double part = location(k) + (U > 0.0 ? random.normal(0.0, U) : 0.0);
+    const double a = random.normal(0.0, v), b = random.normal(0.0, v);
     const double mean = (a + b) / 2.0;
-    likelihood.add({2, 0.1 * k + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
+    likelihood.add({2, part + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
+    each(k);
   }
-  CHECK(std::sqrt(likelihood.drift_prior_variance({0.0, 2.0}, diffuse_level_variance)) ==
-        Approx(0.1).margin(0.03));
+}
+
+}  // namespace
+
+TEST_CASE("the drift's model average keeps to no drift in pure noise and follows a drift", "[state_filter]") {
+  const ChannelNoise noise{0.0, 2.0};
+  SECTION("pure noise: the no-drift model keeps its weight, the prediction stays the level's") {
+    // 100 seeds of 50 noisy cycles of a fixed level: the average's prediction of cycle 51 is
+    // hardly worse than the no-drift fit's (the tested line it replaced took up a drift in at most
+    // a few seeds; the untested estimate max(b̂² − Var b̂, 0) is positive in about a third).
+    double averaged_squares = 0.0, level_squares = 0.0, weight = 0.0;
+    for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+      NoiseLikelihood likelihood(noise);
+      Random random(seed);
+      two_reading_cycles(
+          likelihood, random, 50, 0.0, 2.0, [](int) { return 3.0; }, [](int) {});
+      const NoiseLikelihood::Averaged a = likelihood.predict_over_drifts(51.0, noise, diffuse_level_variance);
+      const NoiseLikelihood::Prediction flat = likelihood.predict(51.0, noise, diffuse_level_variance, 0.0);
+      averaged_squares += (a.prediction.level - 3.0) * (a.prediction.level - 3.0);
+      level_squares += (flat.level - 3.0) * (flat.level - 3.0);
+      weight += a.no_drift_weight / 100.0;
+    }
+    // Measured: 2.303 against 2.300, the no-drift model's mean weight 0.993.
+    CHECK(weight > 0.98);
+    CHECK(averaged_squares < 1.02 * level_squares);
+  }
+  SECTION("0.1 a cycle under the same noise: found, the no-drift model ruled out") {
+    NoiseLikelihood likelihood(noise);
+    Random random(1);
+    two_reading_cycles(
+        likelihood, random, 50, 0.0, 2.0, [](int k) { return 0.1 * k; }, [](int) {});
+    const NoiseLikelihood::Averaged a = likelihood.predict_over_drifts(51.0, noise, diffuse_level_variance);
+    CHECK(a.prediction.drift == Approx(0.1).margin(0.03));
+    CHECK(a.prediction.level == Approx(5.1).margin(0.8));
+    CHECK(a.no_drift_weight < 1e-3);
+  }
+  SECTION("the combined study's drift, 0.02 a cycle under U = 0.1, v = 1: taken up by cycle 50") {
+    // The tested line took this drift up only after some 75 cycles (a z² above 9 + 3 ln n).
+    const ChannelNoise truth{0.1, 1.0};
+    double at_30 = 0.0, at_50 = 0.0;
+    for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+      NoiseLikelihood likelihood(truth);
+      Random random(seed);
+      two_reading_cycles(
+          likelihood, random, 50, 0.1, 1.0, [](int k) { return 0.02 * k; },
+          [&](int k) {
+            if (k != 30 && k != 50) return;
+            const double found = likelihood.predict_over_drifts(k + 1.0, truth, 1e-12).prediction.drift;
+            (k == 30 ? at_30 : at_50) += found / 100.0;
+          });
+    }
+    // Measured: the mean drift found 0.0025 after 30 cycles, 0.0175 after 50.
+    CHECK(at_30 > 0.001);
+    CHECK(at_50 > 0.012);
+  }
+}
+
+TEST_CASE("a prediction's evidence is the readings' marginal likelihood under its priors", "[state_filter]") {
+  // Four cycles of one reading each, U + v = 1.5: the cycle means are N(0, Σ) with
+  // Σ = 1.5 I + X Λ⁻¹ Xᵀ, X = [1, k − 1] (the level at cycle 1 and the drift). The evidence of two
+  // priors must differ as log N(y; 0, Σ) does.
+  NoiseLikelihood likelihood({0.5, 1.0});
+  const double y[] = {0.3, -0.2, 0.9, 1.4};
+  for (int k = 0; k < 4; ++k) likelihood.add({1, y[k], 0.0, double(k + 1)});
+  const auto direct = [&](double level_prior, double drift_prior) {
+    Eigen::Matrix4d sigma = 1.5 * Eigen::Matrix4d::Identity();
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) sigma(i, j) += level_prior + drift_prior * i * j;
+    const Eigen::Vector4d readings(y[0], y[1], y[2], y[3]);
+    return -0.5 * (readings.dot(sigma.ldlt().solve(readings)) + std::log(sigma.determinant()));
+  };
+  const auto evidence = [&](double level_prior, double drift_prior) {
+    return likelihood.predict(5.0, {0.5, 1.0}, level_prior, drift_prior).log_evidence;
+  };
+  CHECK(evidence(2.0, 0.3) - evidence(2.0, 0.01) ==
+        Approx(direct(2.0, 0.3) - direct(2.0, 0.01)).epsilon(1e-9));
+  CHECK(evidence(0.5, 0.3) - evidence(2.0, 0.3) == Approx(direct(0.5, 0.3) - direct(2.0, 0.3)).epsilon(1e-9));
+  // No drift is the limit of a vanishing drift prior.
+  CHECK(evidence(2.0, 0.0) - evidence(2.0, 0.3) == Approx(direct(2.0, 0.0) - direct(2.0, 0.3)).epsilon(1e-9));
 }
 
 TEST_CASE("the tests' statistic is Student's t: no offset is taken from the first cycles' low noise estimate",
