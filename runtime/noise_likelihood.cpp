@@ -381,13 +381,20 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
   }
   double total = 0.0;
   for (double& w : weight) w = std::exp(w - best), total += w;
+  if (!std::isfinite(best) || !(total > 0.0) || !std::isfinite(total)) {
+    // No evidence to weight by (a degenerate fit): the no-drift model alone.
+    weight.fill(0.0);
+    weight[0] = total = 1.0;
+    best = models[0].log_evidence;
+  }
   Averaged a;
   Prediction& p = a.prediction;
   for (std::size_t i = 0; i < models.size(); ++i) {
     weight[i] /= total;
-    p.level += weight[i] * models[i].level, p.drift += weight[i] * models[i].drift;
+    if (weight[i] > 0.0) p.level += weight[i] * models[i].level, p.drift += weight[i] * models[i].drift;
   }
   for (std::size_t i = 0; i < models.size(); ++i) {
+    if (!(weight[i] > 0.0)) continue;  // a model of no weight adds nothing, not even 0 · ∞
     const double level = models[i].level - p.level, drift = models[i].drift - p.drift;
     p.variance += weight[i] * (models[i].variance + level * level);
     p.drift_variance += weight[i] * (models[i].drift_variance + drift * drift);

@@ -96,8 +96,8 @@ class NoiseLikelihood {
   double level_prior_variance(const ChannelNoise& noise, double drift_prior) const;
 
   // The degrees of freedom of the noises' estimate of a cycle mean's variance U + v/N, with
-  // `fitted` parameters of the line (1: a level, 2: a level and a drift): for the tests of
-  // drift_prior_variance and level_prior_variance, whose statistic is Student's t² with them.
+  // `fitted` parameters of the line (1: a level, 2: a level and a drift): for the test of
+  // level_prior_variance, whose statistic is Student's t² with them.
   double noise_freedom(const ChannelNoise& noise, int fitted) const;
 
   // The EM and the fit run on the held cycles' moments grouped by their number of readings (and

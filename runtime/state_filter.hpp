@@ -17,8 +17,8 @@
 //  - end_cycle: the noises U and v are re-estimated by maximum likelihood (noise_likelihood.hpp),
 //    then the level and drift from every held cycle's mean reading, each weighted by
 //    1 / (U + v/N) (the posterior of the two-state Kalman filter with q = 0, recomputed so that new
-//    noise estimates re-weight the whole history), with the drift's prior variance itself
-//    estimated by maximum likelihood; the state's estimate moves to the next cycle's prediction.
+//    noise estimates re-weight the whole history), averaged over the drift's prior variance by
+//    each one's evidence; the state's estimate moves to the next cycle's prediction.
 // A channel a cycle does not read is left as it is: its uncertainty stays bounded.
 // Allocation-free after construction.
 
@@ -62,8 +62,8 @@ class StateFilter {
 
   // The first use of a channel: its noises (the definitions' values, turned into the channel) and
   // the level's initial variance (P_m before any cycle).
-  // `drift_variance`, the drift's prior variance: none, estimated from the cycles by maximum
-  // likelihood (NoiseLikelihood::drift_prior_variance); the oracle passes the square of the
+  // `drift_variance`, the drift's prior variance: none, averaged over by its evidence from the
+  // cycles (NoiseLikelihood::predict_over_drifts); the oracle passes the square of the
   // simulator's true drift along the channel; 0 is a level that does not drift.
   // `initial_level_variance`, the level's prior variance about the taught value: none, estimated
   // from the cycles by maximum likelihood (0, the taught value, until an offset is significant:

@@ -284,6 +284,19 @@ TEST_CASE("the drift's model average keeps to no drift in pure noise and follows
   }
 }
 
+TEST_CASE("the drift's model average falls back to the no-drift model when the evidence overflows",
+          "[state_filter]") {
+  // Locations so far out that the evidence's squares overflow to infinity: no NaN weights, the
+  // no-drift model's prediction.
+  NoiseLikelihood likelihood({0.5, 1.0});
+  for (int k = 1; k <= 5; ++k) likelihood.add({2, 1e200 * k, 0.5, double(k)});
+  const NoiseLikelihood::Averaged a = likelihood.predict_over_drifts(6.0, {0.5, 1.0}, diffuse_level_variance);
+  const NoiseLikelihood::Prediction flat = likelihood.predict(6.0, {0.5, 1.0}, diffuse_level_variance, 0.0);
+  CHECK(a.no_drift_weight == 1.0);
+  CHECK(a.prediction.level == flat.level);
+  CHECK(std::isfinite(a.prediction.variance));
+}
+
 TEST_CASE("a prediction's evidence is the readings' marginal likelihood under its priors", "[state_filter]") {
   // Four cycles of one reading each, U + v = 1.5: the cycle means are N(0, Σ) with
   // Σ = 1.5 I + X Λ⁻¹ Xᵀ, X = [1, k − 1] (the level at cycle 1 and the drift). The evidence of two
