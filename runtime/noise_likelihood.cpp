@@ -307,12 +307,16 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
 
 NoiseLikelihood::Prediction NoiseLikelihood::predict(double next, const ChannelNoise& noise,
                                                      double level_prior, double drift_prior) const {
+  return solve(fit_sums(next, noise), next, level_prior, drift_prior);
+}
+
+NoiseLikelihood::FitSums NoiseLikelihood::fit_sums(double next, const ChannelNoise& noise) const {
   // Times τ = k − next (= t' − d from the moments' origin), so that the level at τ = 0 is the
   // prediction.
   gather();
   const double U = std::max(noise.part_scatter, 0.0);
   const double d = next - t_origin_;
-  double S0 = 0.0, S1 = 0.0, S2 = 0.0, Y0 = 0.0, Y1 = 0.0;
+  FitSums f;
   for (const Unit& u : units_) {
     const Moments& m = u.m;
     const double v = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? earlier_ : std::max(noise.reading, 0.0);
@@ -321,14 +325,14 @@ NoiseLikelihood::Prediction NoiseLikelihood::predict(double next, const ChannelN
     const double tau_tau = m.tt - 2.0 * d * m.t + d * d * m.n;
     const double y = m.y + y_origin_ * m.n;
     const double tau_y = (m.ty - d * m.y) + y_origin_ * tau;
-    S0 += w * m.n, S1 += w * tau, S2 += w * tau_tau, Y0 += w * y, Y1 += w * tau_y;
+    f.S0 += w * m.n, f.S1 += w * tau, f.S2 += w * tau_tau, f.Y0 += w * y, f.Y1 += w * tau_y;
   }
-  return solve(S0, S1, S2, Y0, Y1, next, level_prior, drift_prior);
+  return f;
 }
 
-NoiseLikelihood::Prediction NoiseLikelihood::solve(double S0, double S1, double S2, double Y0, double Y1,
-                                                   double next, double level_prior,
+NoiseLikelihood::Prediction NoiseLikelihood::solve(const FitSums& sums, double next, double level_prior,
                                                    double drift_prior) const {
+  const auto [S0, S1, S2, Y0, Y1] = sums;
   const double level_information = level_prior > 0.0 ? 1.0 / level_prior : 1.0 / variance_floor;
   const double tau_prior = 1.0 - next;  // the level prior is at cycle 1
   Prediction p;
@@ -367,13 +371,23 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
   std::array<double, drift_models + 1> reported{};
   std::array<double, drift_models + 1> weight{};
   double best = -std::numeric_limits<double>::infinity();
+  // The fit's sums are the same under every prior: computed once (and once more for the level's
+  // test when it is asked of another cycle than `next`).
+  const FitSums sums = fit_sums(next, noise);
+  const double test_next = held_ > 0 ? held(held_ - 1).cycle + 1.0 : next;
+  const FitSums test_sums = test_next == next ? sums : fit_sums(test_next, noise);
+  const double level_freedom = held_ > 0 ? noise_freedom(noise, 1) : 0.0;
+  const double line_freedom = held_ > 0 ? noise_freedom(noise, 2) : 0.0;
   for (int i = 0; i <= drift_models; ++i) {
     const double drift_prior = i == 0 ? 0.0 : scale * std::pow(10.0, -8.0 + 0.5 * (i - 1));
-    const double level = level_prior ? *level_prior : level_prior_variance(noise, drift_prior);
+    const double level =
+        level_prior ? *level_prior
+        : held_ < 1 ? 0.0
+                    : level_test(test_sums, test_next, i == 0 ? level_freedom : line_freedom, drift_prior);
     Prediction& model = models[static_cast<std::size_t>(i)];
-    model = predict(next, noise, level, drift_prior);
+    model = solve(sums, next, level, drift_prior);
     reported[static_cast<std::size_t>(i)] =
-        !level_prior && !(level > 0.0) ? predict(next, noise, diffuse_level_variance, drift_prior).variance
+        !level_prior && !(level > 0.0) ? solve(sums, next, diffuse_level_variance, drift_prior).variance
                                        : model.variance;
     const double prior = i == 0 ? 1.0 - drift_model_weight : drift_model_weight / drift_models;
     weight[static_cast<std::size_t>(i)] = model.log_evidence + std::log(prior);
@@ -409,16 +423,20 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
 double NoiseLikelihood::level_prior_variance(const ChannelNoise& noise, double drift_prior) const {
   if (held_ < 1) return 0.0;
   const double next = held(held_ - 1).cycle + 1.0;
-  const Prediction fit = predict(next, noise, 1.0 / variance_floor, drift_prior);
+  return level_test(fit_sums(next, noise), next, noise_freedom(noise, drift_prior > 0.0 ? 2 : 1),
+                    drift_prior);
+}
+
+double NoiseLikelihood::level_test(const FitSums& sums, double next, double freedom,
+                                   double drift_prior) const {
+  const Prediction fit = solve(sums, next, 1.0 / variance_floor, drift_prior);
   // The level at cycle 1, where the taught value stands.
   const double tau = 1.0 - next;
   const double level = fit.level + fit.drift * tau;
   const double variance = fit.variance + 2.0 * tau * fit.covariance + tau * tau * fit.drift_variance;
   const double squared = level * level;
   const double t_squared = variance > 0.0 ? squared / variance : 0.0;
-  if (normal_equivalent(t_squared, noise_freedom(noise, drift_prior > 0.0 ? 2 : 1)) <=
-      sequential_threshold(level_test_growth, held_))
-    return 0.0;
+  if (normal_equivalent(t_squared, freedom) <= sequential_threshold(level_test_growth, held_)) return 0.0;
   return std::max(squared - variance, 0.0);
 }
 

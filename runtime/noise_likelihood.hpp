@@ -178,8 +178,15 @@ class NoiseLikelihood {
     Moments m;
   };
   void gather() const;
-  Prediction solve(double S0, double S1, double S2, double Y0, double Y1, double next, double level_prior,
-                   double drift_prior) const;
+  // The weighted sums of the line's fit for a prediction of cycle `next` under the noises (the same
+  // for every prior), and the fit under the priors from them.
+  struct FitSums {
+    double S0 = 0.0, S1 = 0.0, S2 = 0.0, Y0 = 0.0, Y1 = 0.0;
+  };
+  FitSums fit_sums(double next, const ChannelNoise& noise) const;
+  Prediction solve(const FitSums& sums, double next, double level_prior, double drift_prior) const;
+  // level_prior_variance from the sums and the noises' degrees of freedom.
+  double level_test(const FitSums& sums, double next, double freedom, double drift_prior) const;
   mutable std::vector<Unit> units_;  // reserved once: gather() allocates nothing
   std::vector<Group> groups_;        // group_slots, allocated once
   mutable bool gathered_ = false;    // units_ holds the current cycles
