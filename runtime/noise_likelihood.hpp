@@ -92,7 +92,8 @@ class NoiseLikelihood {
 
   // The level's prior variance about the taught value (its offset's scale) the same way, from the
   // fit with a diffuse level and the given drift prior: (m̂₁² − Var m̂₁) when m̂₁, the level at
-  // cycle 1, is more than three of its standard deviations from 0, else 0 (the taught value holds).
+  // cycle 1, is far enough from 0 (its t², turned into the z² of the same tail probability, above
+  // the time-uniform boundary 9 + ln n: noise_likelihood.cpp), else 0 (the taught value holds).
   double level_prior_variance(const ChannelNoise& noise, double drift_prior) const;
 
   // The degrees of freedom of the noises' estimate of a cycle mean's variance U + v/N, with
