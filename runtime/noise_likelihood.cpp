@@ -229,9 +229,14 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
   // offset is found) stays there, taking the offset for part scatter.
   const Prediction line = predict(t_bar + t_origin_, {U, v}, 1.0 / variance_floor,
                                   held_ >= 3 ? std::numeric_limits<double>::infinity() : 0.0);
-  double level = line.level - y_origin_;  // at t̄, from the origin
-  double drift = line.drift;
-  for (int iteration = 0; iteration < iterations; ++iteration) {
+  // One EM step maps (U, v, v before the change, the line's level and drift) to the next.
+  struct Point {
+    double U, v, v_earlier, level, drift;
+  };
+  const auto step = [&](const Point& from) {
+    const double U = from.U, v = from.v, v_earlier = from.v_earlier;
+    double level = from.level, drift = from.drift;
+
     // E-step: the posterior of each cycle's deviation w_k given its mean reading (its mean
     // c·r_k, c = U N / (v + N U), r_k the reading's residual from the line), then the line (m, b)
     // by least squares on the readings less that deviation, weighted by N_k (the M-step for the
@@ -291,13 +296,108 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
     const double v_next = readings > 0.0 ? std::max(v_sum / readings, variance_floor) : v;
     const double v_earlier_next =
         earlier_readings > 0.0 ? std::max(v_earlier_sum / earlier_readings, variance_floor) : v_earlier;
-    const bool settled = std::abs(U_next - U) <= 1e-10 * U && std::abs(v_next - v) <= 1e-10 * v &&
-                         std::abs(v_earlier_next - v_earlier) <= 1e-10 * v_earlier;
-    U = U_next;
-    v = v_next;
-    v_earlier = v_earlier_next;
-    if (settled) break;
+    return Point{U_next, v_next, v_earlier_next, level, drift};
+  };
+  const auto settled = [](const Point& a, const Point& b) {
+    return std::abs(b.U - a.U) <= 1e-10 * a.U && std::abs(b.v - a.v) <= 1e-10 * a.v &&
+           std::abs(b.v_earlier - a.v_earlier) <= 1e-10 * a.v_earlier;
+  };
+  // EM converges slowly where U is small against v/N (the likelihood's ridge U + v/N = const): the
+  // rate is about 1 − (U / (U + v/N))², 0.97 a step for U = 1, v = 10, N = 2, and five warm-started
+  // steps a cycle left U from 38 % to 100 % of the likelihood's maximum after 1000 cycles (40
+  // seeds; 96 % on average). Each iteration is therefore one cycle of SQUAREM (Varadhan and Roland
+  // 2008, "Simple and globally convergent methods for accelerating the convergence of any EM
+  // algorithm", scheme S3): two EM steps, the squared extrapolation along their differences, and an
+  // EM step from there; where the extrapolation leaves the parameter space, from the two steps'
+  // point instead.
+  const auto run = [&](Point point) {
+    for (int iteration = 0; iteration < iterations; ++iteration) {
+      const Point one = step(point);
+      if (settled(point, one)) return one;
+      const Point two = step(one);
+      // The steps' differences in the variances, relative to their size.
+      const double r[3] = {(one.U - point.U) / point.U, (one.v - point.v) / point.v,
+                           (one.v_earlier - point.v_earlier) / point.v_earlier};
+      const double w[3] = {(two.U - 2.0 * one.U + point.U) / point.U,
+                           (two.v - 2.0 * one.v + point.v) / point.v,
+                           (two.v_earlier - 2.0 * one.v_earlier + point.v_earlier) / point.v_earlier};
+      const double r_norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+      const double w_norm = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      const double alpha = w_norm > 0.0 ? std::min(-r_norm / w_norm, -1.0) : -1.0;
+      const auto extrapolate = [&](double p0, double p1, double p2) {
+        return p0 - 2.0 * alpha * (p1 - p0) + alpha * alpha * (p2 - 2.0 * p1 + p0);
+      };
+      const Point jump{extrapolate(point.U, one.U, two.U), extrapolate(point.v, one.v, two.v),
+                       extrapolate(point.v_earlier, one.v_earlier, two.v_earlier),
+                       extrapolate(point.level, one.level, two.level),
+                       extrapolate(point.drift, one.drift, two.drift)};
+      const bool inside = std::isfinite(jump.U) && std::isfinite(jump.v) && std::isfinite(jump.v_earlier) &&
+                          std::isfinite(jump.level) && std::isfinite(jump.drift) &&
+                          jump.U >= variance_floor && jump.v >= variance_floor &&
+                          jump.v_earlier >= variance_floor;
+      point = step(inside ? jump : two);
+    }
+    return point;
+  };
+  // The log-likelihood of a point, up to a constant: each cycle's mean about the line, N(0, U + v/N),
+  // and its squares within, v·χ²(N − 1).
+  const auto log_likelihood = [&](const Point& p) {
+    double sum = 0.0;
+    for (const Unit& u : units_) {
+      const Moments& m = u.m;
+      const double N = u.readings;
+      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? p.v_earlier : p.v;
+      const double tau = m.t - m.n * t_bar;
+      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
+      const double tau_y = m.ty - t_bar * m.y;
+      const double rr =
+          std::max(m.yy - 2.0 * p.level * m.y - 2.0 * p.drift * tau_y + p.level * p.level * m.n +
+                       2.0 * p.level * p.drift * tau + p.drift * p.drift * tau_tau,
+                   0.0);
+      const double mean_variance = p.U + vk / N;
+      sum -= 0.5 * (m.n * std::log(mean_variance) + rr / mean_variance);
+      if (N > 1.0) sum -= 0.5 * (m.n * (N - 1.0) * std::log(vk) + m.within / vk);
+    }
+    return sum;
+  };
+  // EM cannot leave U = 0 once it is there: near it each step multiplies U by about 1 + O(U), so a
+  // run whose early cycles said "no part scatter" kept U at the floor for hundreds of cycles after
+  // the cycles had said otherwise (5 % of 400 seeds of U = 1, v = 10 at 1000 cycles, the maximum
+  // of the likelihood at 0.27 to 1.2). Where the warm start's U is far below the method of moments'
+  // (the cycles' means' squares about the line less v/N, v from the squares within), EM is run from
+  // that too, and the point of the higher likelihood is kept.
+  const auto moments_start = [&](const Point& from) {
+    double squares = 0.0, freedom = 0.0, scatter = 0.0, cycles_held = 0.0;
+    for (const Unit& u : units_) {
+      if (u.v_known < 0.0 && u.side == 1) squares += u.m.within, freedom += u.m.n * (u.readings - 1.0);
+    }
+    Point p = from;
+    if (freedom > 0.0) p.v = std::max(squares / freedom, variance_floor);
+    for (const Unit& u : units_) {
+      const Moments& m = u.m;
+      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? p.v_earlier : p.v;
+      const double tau = m.t - m.n * t_bar;
+      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
+      const double tau_y = m.ty - t_bar * m.y;
+      const double rr =
+          std::max(m.yy - 2.0 * p.level * m.y - 2.0 * p.drift * tau_y + p.level * p.level * m.n +
+                       2.0 * p.level * p.drift * tau + p.drift * p.drift * tau_tau,
+                   0.0);
+      scatter += rr - m.n * vk / u.readings, cycles_held += m.n;
+    }
+    p.U = std::max(scatter / std::max(cycles_held - 2.0, 1.0), variance_floor);
+    return p;
+  };
+  Point point = run(Point{U, v, v_earlier, line.level - y_origin_, line.drift});  // the level at t̄
+  if (held_ >= prior_held_cycles) {
+    const Point moments = moments_start(point);
+    if (point.U < 0.1 * moments.U) {
+      const Point other = run(moments);
+      if (log_likelihood(other) > log_likelihood(point)) point = other;
+    }
   }
+  const double level = point.level, drift = point.drift;
+  U = point.U, v = point.v, v_earlier = point.v_earlier;
   level_ = level + y_origin_;
   drift_ = drift;
   estimate_ = {U, v};

@@ -50,9 +50,11 @@ class NoiseLikelihood {
   // estimated from then on from those cycles only (the earlier ones keep their own v), so that the
   // gain falls within a cycle or two instead of as the window's mean catches up.
   void add(const CycleSummary& cycle, bool detect = true);
-  // Runs `iterations` EM steps from the current estimates and returns them (warm-started each
-  // cycle, five are enough: docs/model.md).
-  const ChannelNoise& update(int iterations = 5);
+  // Runs `iterations` accelerated EM iterations (SQUAREM, three EM steps each) from the current
+  // estimates and returns them (warm-started each cycle, two are enough: docs/model.md), and as
+  // many again from the method of moments' where the warm start's U is at the floor EM cannot
+  // leave.
+  const ChannelNoise& update(int iterations = 2);
 
   // The level of the next cycle from the held cycles, by generalised least squares on the line
   // m + b·k with each cycle's mean weighted by 1 / (U + v/N) (the noises given), and the priors: the

@@ -219,12 +219,12 @@ namespace {
 // and the part's of U, added to `likelihood` one by one; `each(k)` after every cycle.
 template <typename Location, typename Each>
 void two_reading_cycles(NoiseLikelihood& likelihood, Random& random, int cycles, double U, double v,
-                        Location location, Each each) {
+                        Location location, Each each, bool detect = true) {
   for (int k = 1; k <= cycles; ++k) {
     const double part = location(k) + (U > 0.0 ? random.normal(0.0, U) : 0.0);
     const double a = random.normal(0.0, v), b = random.normal(0.0, v);
     const double mean = (a + b) / 2.0;
-    likelihood.add({2, part + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)});
+    likelihood.add({2, part + mean, (a - mean) * (a - mean) + (b - mean) * (b - mean), double(k)}, detect);
     each(k);
   }
 }
@@ -295,6 +295,85 @@ TEST_CASE("the drift's model average falls back to the no-drift model when the e
   CHECK(a.no_drift_weight == 1.0);
   CHECK(a.prediction.level == flat.level);
   CHECK(std::isfinite(a.prediction.variance));
+}
+
+namespace {
+
+// 1000 cycles of two readings, U and v given, a fixed level; the estimates after them and the
+// maximum of the likelihood, in closed form for cycles of equal size about a fitted line:
+// v̂ = Σ squares within / n, Û = Σ (mean − line)² / n − v̂ / 2.
+struct Estimates {
+  ChannelNoise found, maximum;
+};
+Estimates two_reading_estimates(std::uint64_t seed, double U, double v) {
+  NoiseLikelihood likelihood({1.0, 1.0});
+  Random random(seed);
+  std::vector<double> means;
+  double within = 0.0;
+  two_reading_cycles(
+      likelihood, random, 1000, U, v, [](int) { return 1.5; },
+      [&](int) {
+        likelihood.update();
+        const CycleSummary c = likelihood.snapshot().cycles.back();  // a copy: the snapshot is a temporary
+        means.push_back(c.location), within += c.within;
+      },
+      false);  // one v: the closed form's model
+  const double n = static_cast<double>(means.size()), t_bar = (n + 1.0) / 2.0;
+  double mean = 0.0, tt = 0.0, ty = 0.0, squares = 0.0;
+  for (const double y : means) mean += y / n;
+  for (std::size_t k = 0; k < means.size(); ++k) {
+    const double t = static_cast<double>(k + 1) - t_bar;
+    tt += t * t, ty += t * (means[k] - mean);
+  }
+  for (std::size_t k = 0; k < means.size(); ++k) {
+    const double r = means[k] - mean - ty / tt * (static_cast<double>(k + 1) - t_bar);
+    squares += r * r;
+  }
+  return {likelihood.estimate(), {squares / n - within / n / 2.0, within / n}};
+}
+
+}  // namespace
+
+TEST_CASE("the noises' estimates follow the likelihood's maximum where U is small against v",
+          "[state_filter]") {
+  // U = 1, v = 10, two readings a cycle: EM's rate is about 0.97 a step there. Five warm-started EM
+  // steps a cycle left U at 96 % of the maximum on average, 38 % in one seed; two cycles of SQUAREM
+  // a cycle within 1.4 % in each (and none at U's floor: the next test).
+  double ratios = 0.0, lowest = 1.0;
+  int seeds = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Estimates e = two_reading_estimates(seed * 7919 + 5, 1.0, 10.0);
+    if (e.maximum.part_scatter <= 0.0) continue;  // the maximum on the boundary: not this test's
+    const double ratio = e.found.part_scatter / e.maximum.part_scatter;
+    ratios += ratio, lowest = std::min(lowest, ratio), ++seeds;
+    CHECK(e.found.reading == Approx(e.maximum.reading).epsilon(2e-3));
+    CHECK(ratio == Approx(1.0).margin(0.03));
+  }
+  CHECK(ratios / seeds == Approx(1.0).margin(0.005));
+  CHECK(lowest > 0.97);
+}
+
+TEST_CASE("EM leaves U = 0 when the cycles say otherwise", "[state_filter]") {
+  // Seed 4 of the search that found it: the first cycles say there is no part scatter, EM takes U
+  // to its floor, and from there each step multiplied U by about 1 + O(U): after 1000 cycles U was
+  // 6.5e-9 where the likelihood's maximum is 0.575. Restarted from the method of moments, it is
+  // the maximum.
+  const Estimates e = two_reading_estimates(4 * 7919 + 5, 1.0, 10.0);
+  CHECK(e.maximum.part_scatter == Approx(0.575).margin(0.001));
+  CHECK(e.found.part_scatter == Approx(e.maximum.part_scatter).epsilon(1e-3));
+}
+
+TEST_CASE("where the likelihood's maximum is U = 0, the estimate stays there", "[state_filter]") {
+  // No part scatter: in about half the seeds the maximum is on the boundary (the means scatter less
+  // than v/N says). The restart from the moments is not taken there, or loses on likelihood.
+  int boundary = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Estimates e = two_reading_estimates(seed, 0.0, 2.0);
+    if (e.maximum.part_scatter > 0.0) continue;
+    ++boundary;
+    CHECK(e.found.part_scatter < 1e-3);
+  }
+  CHECK(boundary >= 5);
 }
 
 TEST_CASE("a prediction's evidence is the readings' marginal likelihood under its priors", "[state_filter]") {
