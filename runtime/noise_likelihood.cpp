@@ -46,6 +46,17 @@ double normal_equivalent(double t_squared, double freedom) {
 constexpr double change_threshold = 25.0;
 constexpr int change_window = 8;
 
+// Σ r² over a group's cycles, r = y − m − b·τ their means' residuals from the line (m at t̄, τ = t − t̄),
+// from the group's moments.
+double residual_squares(const NoiseLikelihood::Moments& m, double t_bar, double level, double drift) {
+  const double tau = m.t - m.n * t_bar;
+  const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
+  const double tau_y = m.ty - t_bar * m.y;
+  return std::max(m.yy - 2.0 * level * m.y - 2.0 * drift * tau_y + level * level * m.n +
+                      2.0 * level * drift * tau + drift * drift * tau_tau,
+                  0.0);
+}
+
 }  // namespace
 
 NoiseLikelihood::NoiseLikelihood(const ChannelNoise& prior, int window, double prior_cycles)
@@ -277,13 +288,7 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
       const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? v_earlier : v;
       const double c = U * N / (vk + N * U);
       const double w_variance = U * vk / (vk + N * U);
-      const double tau = m.t - m.n * t_bar;
-      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
-      const double tau_y = m.ty - t_bar * m.y;
-      // Σ r², r = y − m − b τ, from the moments.
-      const double rr = std::max(m.yy - 2.0 * level * m.y - 2.0 * drift * tau_y + level * level * m.n +
-                                     2.0 * level * drift * tau + drift * drift * tau_tau,
-                                 0.0);
+      const double rr = residual_squares(m, t_bar, level, drift);
       U_sum += c * c * rr + m.n * w_variance;
       const double squares = m.within + N * ((1.0 - c) * (1.0 - c) * rr + m.n * w_variance);
       if (u.side == 0) {
@@ -347,13 +352,7 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
       const Moments& m = u.m;
       const double N = u.readings;
       const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? p.v_earlier : p.v;
-      const double tau = m.t - m.n * t_bar;
-      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
-      const double tau_y = m.ty - t_bar * m.y;
-      const double rr =
-          std::max(m.yy - 2.0 * p.level * m.y - 2.0 * p.drift * tau_y + p.level * p.level * m.n +
-                       2.0 * p.level * p.drift * tau + p.drift * p.drift * tau_tau,
-                   0.0);
+      const double rr = residual_squares(m, t_bar, p.level, p.drift);
       const double mean_variance = p.U + vk / N;
       sum -= 0.5 * (m.n * std::log(mean_variance) + rr / mean_variance);
       if (N > 1.0) sum -= 0.5 * (m.n * (N - 1.0) * std::log(vk) + m.within / vk);
@@ -376,13 +375,7 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
     for (const Unit& u : units_) {
       const Moments& m = u.m;
       const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? p.v_earlier : p.v;
-      const double tau = m.t - m.n * t_bar;
-      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
-      const double tau_y = m.ty - t_bar * m.y;
-      const double rr =
-          std::max(m.yy - 2.0 * p.level * m.y - 2.0 * p.drift * tau_y + p.level * p.level * m.n +
-                       2.0 * p.level * p.drift * tau + p.drift * p.drift * tau_tau,
-                   0.0);
+      const double rr = residual_squares(m, t_bar, p.level, p.drift);
       scatter += rr - m.n * vk / u.readings, cycles_held += m.n;
     }
     p.U = std::max(scatter / std::max(cycles_held - 2.0, 1.0), variance_floor);
