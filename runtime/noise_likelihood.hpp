@@ -52,8 +52,8 @@ class NoiseLikelihood {
   void add(const CycleSummary& cycle, bool detect = true);
   // Runs `iterations` accelerated EM iterations (SQUAREM, three EM steps each) from the current
   // estimates and returns them (warm-started each cycle, two are enough: docs/model.md), and as
-  // many again from the method of moments' where the warm start's U is at the floor EM cannot
-  // leave.
+  // many again from the method of moments' estimates where EM's U is below a tenth of theirs (EM
+  // cannot leave U = 0), keeping the point of the higher likelihood.
   const ChannelNoise& update(int iterations = 2);
 
   // The level of the next cycle from the held cycles, by generalised least squares on the line

@@ -304,16 +304,18 @@ namespace {
 // v̂ = Σ squares within / n, Û = Σ (mean − line)² / n − v̂ / 2.
 struct Estimates {
   ChannelNoise found, maximum;
+  double lowest_U = 1e300;  // the least U estimated after cycle 10
 };
 Estimates two_reading_estimates(std::uint64_t seed, double U, double v) {
   NoiseLikelihood likelihood({1.0, 1.0});
   Random random(seed);
   std::vector<double> means;
-  double within = 0.0;
+  double within = 0.0, lowest = 1e300;
   two_reading_cycles(
       likelihood, random, 1000, U, v, [](int) { return 1.5; },
-      [&](int) {
+      [&](int k) {
         likelihood.update();
+        if (k > 10) lowest = std::min(lowest, likelihood.estimate().part_scatter);
         const CycleSummary c = likelihood.snapshot().cycles.back();  // a copy: the snapshot is a temporary
         means.push_back(c.location), within += c.within;
       },
@@ -329,7 +331,7 @@ Estimates two_reading_estimates(std::uint64_t seed, double U, double v) {
     const double r = means[k] - mean - ty / tt * (static_cast<double>(k + 1) - t_bar);
     squares += r * r;
   }
-  return {likelihood.estimate(), {squares / n - within / n / 2.0, within / n}};
+  return {likelihood.estimate(), {squares / n - within / n / 2.0, within / n}, lowest};
 }
 
 }  // namespace
@@ -347,7 +349,7 @@ TEST_CASE("the noises' estimates follow the likelihood's maximum where U is smal
     const double ratio = e.found.part_scatter / e.maximum.part_scatter;
     ratios += ratio, lowest = std::min(lowest, ratio), ++seeds;
     CHECK(e.found.reading == Approx(e.maximum.reading).epsilon(2e-3));
-    CHECK(ratio == Approx(1.0).margin(0.03));
+    CHECK(ratio == Approx(1.0).margin(0.02));  // measured: within 1.4 %
   }
   CHECK(ratios / seeds == Approx(1.0).margin(0.005));
   CHECK(lowest > 0.97);
@@ -356,16 +358,17 @@ TEST_CASE("the noises' estimates follow the likelihood's maximum where U is smal
 TEST_CASE("EM leaves U = 0 when the cycles say otherwise", "[state_filter]") {
   // Seed 4 of the search that found it: the first cycles say there is no part scatter, EM takes U
   // to its floor, and from there each step multiplied U by about 1 + O(U): after 1000 cycles U was
-  // 6.5e-9 where the likelihood's maximum is 0.575. Restarted from the method of moments, it is
-  // the maximum.
+  // 6.5e-9 where the likelihood's maximum is 0.575. Restarted from the method of moments, it
+  // leaves the floor once the cycles say so, and ends at the maximum.
   const Estimates e = two_reading_estimates(4 * 7919 + 5, 1.0, 10.0);
+  CHECK(e.lowest_U < 1e-6);  // it was there (2e-8 after some cycles: the data said so then)
   CHECK(e.maximum.part_scatter == Approx(0.575).margin(0.001));
   CHECK(e.found.part_scatter == Approx(e.maximum.part_scatter).epsilon(1e-3));
 }
 
 TEST_CASE("where the likelihood's maximum is U = 0, the estimate stays there", "[state_filter]") {
   // No part scatter: in about half the seeds the maximum is on the boundary (the means scatter less
-  // than v/N says). The restart from the moments is not taken there, or loses on likelihood.
+  // than v/N says), and so are the moments' estimates: the restart must not move U off it.
   int boundary = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const Estimates e = two_reading_estimates(seed, 0.0, 2.0);
