@@ -264,12 +264,8 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
       const double tau_y = m.ty - t_bar * m.y;
       const double r = m.y - level * m.n - drift * tau;
       const double tau_r = tau_y - level * tau - drift * tau_tau;
-      // Each reading weighs 1 / v_k in the complete data's squares: N_k / v_k a cycle, here scaled
-      // by the current v, so that with one v it is N_k exactly; where the cycles before a change
-      // have another v, or the oracle's v is known per cycle, the weights differ.
-      const double weight = vk == v ? N : N * (v / std::max(vk, variance_floor));
-      Sw += weight * m.n, St += weight * tau, Sz += weight * (m.y - c * r), Stt += weight * tau_tau,
-          Stz += weight * (tau_y - c * tau_r);
+      Sw += N * m.n, St += N * tau, Sz += N * (m.y - c * r), Stt += N * tau_tau,
+          Stz += N * (tau_y - c * tau_r);
     }
     const double spread = Stt - St * St / Sw;
     if (held_ >= 3 && spread > 1e-9 * Sw) {
@@ -318,33 +314,9 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
   // 2008, "Simple and globally convergent methods for accelerating the convergence of any EM
   // algorithm", scheme S3): two EM steps, the squared extrapolation along their differences, and an
   // EM step from there; where the extrapolation leaves the parameter space, from the two steps'
-  // point instead.
-  // What EM increases, up to a constant: the log-likelihood (each cycle's mean about the line,
-  // N(0, U + v/N), and its squares within, v·χ²(N − 1)) and, while the definitions' noises count
-  // as `prior` cycles, their log-density −½·prior·(ln U + U₀/U + ln v + v₀/v) (the M-step's
-  // pseudo-observations).
-  const double prior_weight = held_ < prior_held_cycles ? prior_cycles_ : 0.0;
-  const auto log_likelihood = [&](const Point& p) {
-    double sum = 0.0;
-    if (prior_weight > 0.0) {
-      sum -= 0.5 * prior_weight *
-             (std::log(p.U) + prior_.part_scatter / p.U + std::log(p.v) + prior_.reading / p.v);
-    }
-    for (const Unit& u : units_) {
-      const Moments& m = u.m;
-      const double N = u.readings;
-      const double vk = std::max(u.v_known >= 0.0 ? u.v_known
-                                 : u.side == 0    ? p.v_earlier
-                                                  : p.v,
-                                 variance_floor);
-      const double rr = residual_squares(m, t_bar, p.level, p.drift);
-      const double mean_variance = p.U + vk / N;
-      sum -= 0.5 * (m.n * std::log(mean_variance) + rr / mean_variance);
-      if (N > 1.0) sum -= 0.5 * (m.n * (N - 1.0) * std::log(vk) + m.within / vk);
-    }
-    return sum;
-  };
-  const bool prior_counts = held_ < prior_held_cycles;
+  // point instead. Without the scheme's safeguard (a jump that lowers the likelihood is not
+  // taken): measured, it cost a third of the engine's speed and the pure-noise claim
+  // (docs/model.md, "EM that reaches the maximum").
   const auto run = [&](Point point) {
     for (int iteration = 0; iteration < iterations; ++iteration) {
       const Point one = step(point);
@@ -370,40 +342,57 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
                           std::isfinite(jump.level) && std::isfinite(jump.drift) &&
                           jump.U >= variance_floor && jump.v >= variance_floor &&
                           jump.v_earlier >= variance_floor;
-      // The safeguard of the scheme's global convergence: a jump that lowers the likelihood
-      // below the two steps' is not taken.
-      const Point landed = inside ? step(jump) : two;
-      point = inside && log_likelihood(landed) >= log_likelihood(two) ? landed : two;
+      point = step(inside ? jump : two);
     }
     return point;
+  };
+  // The log-likelihood of a point, up to a constant: each cycle's mean about the line, N(0, U + v/N),
+  // and its squares within, v·χ²(N − 1).
+  const auto log_likelihood = [&](const Point& p) {
+    double sum = 0.0;
+    for (const Unit& u : units_) {
+      const Moments& m = u.m;
+      const double N = u.readings;
+      const double vk = std::max(u.v_known >= 0.0 ? u.v_known
+                                 : u.side == 0    ? p.v_earlier
+                                                  : p.v,
+                                 variance_floor);
+      const double rr = residual_squares(m, t_bar, p.level, p.drift);
+      const double mean_variance = p.U + vk / N;
+      sum -= 0.5 * (m.n * std::log(mean_variance) + rr / mean_variance);
+      if (N > 1.0) sum -= 0.5 * (m.n * (N - 1.0) * std::log(vk) + m.within / vk);
+    }
+    return sum;
   };
   // EM cannot leave U = 0 once it is there: near it each step multiplies U by about 1 + O(U), so a
   // run whose early cycles said "no part scatter" kept U at the floor for hundreds of cycles after
   // the cycles had said otherwise (5 % of 400 seeds of U = 1, v = 10 at 1000 cycles, the maximum
-  // of the likelihood at 0.27 to 1.2). So where EM's U (from the warm start) is below a tenth of
-  // the method of moments' (v from the squares within, U the cycles' means' squares about the line
-  // over n − 2 less the mean v/N), EM is run from that too, and the point of the higher likelihood
-  // is kept. Not without squares within (one reading a cycle): U and v are not told apart there.
-  const auto moments_start = [&](const Point& from, double squares, double freedom) {
-    Point p = from;
-    p.v = std::max(squares / freedom, variance_floor);
-    double residuals = 0.0, reading = 0.0, cycles_held = 0.0;
-    for (const Unit& u : units_) {
-      const Moments& m = u.m;
-      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? p.v_earlier : p.v;
-      residuals += residual_squares(m, t_bar, p.level, p.drift);
-      reading += m.n * vk / u.readings, cycles_held += m.n;
-    }
-    p.U = std::max(residuals / std::max(cycles_held - 2.0, 1.0) - reading / cycles_held, variance_floor);
-    return p;
-  };
-  Point point = run(Point{U, v, v_earlier, line.level - y_origin_, line.drift});  // the level at t̄
-  if (!prior_counts) {
-    double squares = 0.0, freedom = 0.0;
+  // of the likelihood at 0.27 to 1.2). Where the warm start's U is far below the method of moments'
+  // (the cycles' means' squares about the line less v/N, v from the squares within), EM is run from
+  // that too, and the point of the higher likelihood is kept.
+  const auto moments_start = [&](const Point& from) {
+    double squares = 0.0, freedom = 0.0, scatter = 0.0, cycles_held = 0.0;
     for (const Unit& u : units_) {
       if (u.v_known < 0.0 && u.side == 1) squares += u.m.within, freedom += u.m.n * (u.readings - 1.0);
     }
-    const Point moments = freedom > 0.0 ? moments_start(point, squares, freedom) : point;
+    Point p = from;
+    if (!(freedom > 0.0)) return p;  // no squares within: nothing new (and no restart)
+    p.v = std::max(squares / freedom, variance_floor);
+    for (const Unit& u : units_) {
+      const Moments& m = u.m;
+      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? p.v_earlier : p.v;
+      const double rr = residual_squares(m, t_bar, p.level, p.drift);
+      scatter += rr - m.n * vk / u.readings, cycles_held += m.n;
+    }
+    p.U = std::max(scatter / std::max(cycles_held - 2.0, 1.0), variance_floor);
+    return p;
+  };
+  Point point = run(Point{U, v, v_earlier, line.level - y_origin_, line.drift});  // the level at t̄
+  if (held_ >= prior_held_cycles) {
+    // Not without squares within (one reading a cycle: moments_start returns the point itself): U
+    // and v are not told apart there, and the choice between two points on the likelihood's flat
+    // ridge would be rounding's.
+    const Point moments = moments_start(point);
     if (point.U < 0.1 * moments.U) {
       const Point other = run(moments);
       if (log_likelihood(other) > log_likelihood(point)) point = other;
@@ -481,7 +470,7 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
                                                                std::optional<double> level_prior) const {
   const double scale = std::max(noise.part_scatter + noise.reading, variance_floor);
   std::array<Prediction, drift_models + 1> models;
-  std::array<Prediction, drift_models + 1> reported;  // the records' fits (Averaged::reported_variance)
+  std::array<double, drift_models + 1> reported{};
   std::array<double, drift_models + 1> weight{};
   double best = -std::numeric_limits<double>::infinity();
   // The fit's sums are the same under every prior: computed once (and once more for the level's
@@ -500,7 +489,8 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
     Prediction& model = models[static_cast<std::size_t>(i)];
     model = solve(sums, next, level, drift_prior);
     reported[static_cast<std::size_t>(i)] =
-        !level_prior && !(level > 0.0) ? solve(sums, next, diffuse_level_variance, drift_prior) : model;
+        !level_prior && !(level > 0.0) ? solve(sums, next, diffuse_level_variance, drift_prior).variance
+                                       : model.variance;
     const double prior = i == 0 ? 1.0 - drift_model_weight : drift_model_weight / drift_models;
     weight[static_cast<std::size_t>(i)] = model.log_evidence + std::log(prior);
     best = std::max(best, weight[static_cast<std::size_t>(i)]);
@@ -525,10 +515,7 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
     p.variance += weight[i] * (models[i].variance + level * level);
     p.drift_variance += weight[i] * (models[i].drift_variance + drift * drift);
     p.covariance += weight[i] * (models[i].covariance + level * drift);
-    // The records: each model's variance from its fit with the level diffuse where its test pinned
-    // it, and the spread of the models' own predictions (the estimate is their mixture), so that
-    // the records never claim less uncertainty than the filter uses.
-    a.reported_variance += weight[i] * (reported[i].variance + level * level);
+    a.reported_variance += weight[i] * (reported[i] + level * level);
   }
   p.log_evidence = best + std::log(total);
   a.no_drift_weight = weight[0];
