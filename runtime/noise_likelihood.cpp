@@ -434,7 +434,7 @@ NoiseLikelihood::FitSums NoiseLikelihood::fit_sums(double next, const ChannelNoi
 
 NoiseLikelihood::Prediction NoiseLikelihood::solve(const FitSums& sums, double next, double level_prior,
                                                    double drift_prior) const {
-  const auto [S0, S1, S2, Y0, Y1] = sums;
+  const double S0 = sums.S0, S1 = sums.S1, S2 = sums.S2, Y0 = sums.Y0, Y1 = sums.Y1;
   const double level_information = level_prior > 0.0 ? 1.0 / level_prior : 1.0 / variance_floor;
   const double tau_prior = 1.0 - next;  // the level prior is at cycle 1
   Prediction p;
