@@ -20,6 +20,18 @@ trap cleanup EXIT
 
 screen() { tmux_ capture-pane -p -t "$session" 2>/dev/null; }
 
+# Starts the session $session in a COLUMNSxROWS terminal ($1, $2) running the shell command $3. A
+# server that is still going away, or one that exits as it starts on a loaded machine ("server
+# exited unexpectedly", seen once in CI), can refuse the new session: a few tries.
+new_session() {
+  for try in 1 2 3 4 5; do
+    tmux_ -f /dev/null new-session -d -x "$1" -y "$2" -s "$session" "$3" && return 0
+    tmux_ kill-server >/dev/null 2>&1
+    sleep 0.5
+  done
+  fail "tmux could not start a session"
+}
+
 fail() {
   echo "FAILED: $1"
   echo "--- the screen:"

@@ -18,13 +18,7 @@ session=define what="the command"
 start() {
   rm -f "$scratch/status"
   tmux_ kill-server >/dev/null 2>&1
-  # A server that is still going away can refuse the new session: a few tries.
-  for try in 1 2 3 4 5; do
-    tmux_ -f /dev/null new-session -d -x 140 -y 40 -s define \
-      "cd '$scratch' && env HOME='$scratch' TERM=screen $1; echo \$? > '$scratch/status'; sleep 600" && return 0
-    sleep 0.5
-  done
-  fail "tmux could not start a session"
+  new_session 140 40 "cd '$scratch' && env HOME='$scratch' TERM=screen $1; echo \$? > '$scratch/status'; sleep 600"
 }
 
 answer() {

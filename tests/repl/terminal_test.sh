@@ -20,11 +20,10 @@ history="$scratch/history"
 # Starts a session in a 120x40 terminal, with its own HOME and history file.
 start_session() {
   rm -f "$scratch/status"
-  tmux_ -f /dev/null new-session -d -x 120 -y 40 -s repl \
+  new_session 120 40 \
     "cd '$scratch' && env HOME='$scratch' SLP_HISTORY='$history' TERM=screen '$slp' repl \
        --task '$definitions/layup.itask' --states '$definitions/layup.states' \
-       --positions '$definitions/layup.pos'; echo \$? > '$scratch/status'; sleep 600" ||
-    fail "tmux could not start a session"
+       --positions '$definitions/layup.pos'; echo \$? > '$scratch/status'; sleep 600"
   wait_for "slp>"
 }
 
@@ -157,9 +156,9 @@ while tmux_ has-session -t repl 2>/dev/null && [ "$tries" -lt 100 ]; do
   sleep 0.1
 done
 rm -f "$scratch/status"
-tmux_ -f /dev/null new-session -d -x 120 -y 40 -s repl \
+new_session 120 40 \
   "cd '$scratch' && env HOME='$scratch' SLP_HISTORY='$scratch/no/such/history' TERM=screen '$slp' repl; \
-     echo \$? > '$scratch/status'; sleep 600" || fail "tmux could not start a session"
+     echo \$? > '$scratch/status'; sleep 600"
 wait_for "the folder of the history file"
 wait_for "does not exist; history is kept for t"
 tmux_ send-keys -t repl 'PRINT "without ", "history"' Enter
