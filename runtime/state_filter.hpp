@@ -42,7 +42,7 @@ struct ChannelState {
   ChannelNoise noise;                                    // U and v in use
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // of (level, drift), for the next cycle
   std::optional<double> level_prior;  // the level's variance about the taught value; none: estimated
-  std::optional<double> drift_prior;  // the drift's prior variance; none: estimated
+  std::optional<double> drift_prior;  // the drift's prior variance; none: averaged over (adaptive)
   double drift = 0.0;                 // b̂ per cycle
   double origin = 0.0;                // how far the filter has moved the estimate along the channel in all
   int cycles = 0;                     // cycles ended
