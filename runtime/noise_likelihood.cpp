@@ -467,7 +467,8 @@ NoiseLikelihood::Prediction NoiseLikelihood::solve(const FitSums& sums, double n
 }
 
 NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, const ChannelNoise& noise,
-                                                               std::optional<double> level_prior) const {
+                                                               std::optional<double> level_prior,
+                                                               std::optional<double> drift_prior) const {
   const double scale = std::max(noise.part_scatter + noise.reading, variance_floor);
   std::array<Prediction, drift_models + 1> models;
   std::array<double, drift_models + 1> reported{};
@@ -480,23 +481,30 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
   const FitSums test_sums = test_next == next ? sums : fit_sums(test_next, noise);
   const double level_freedom = held_ > 0 ? noise_freedom(noise, 1) : 0.0;
   const double line_freedom = held_ > 0 ? noise_freedom(noise, 2) : 0.0;
-  for (int i = 0; i <= drift_models; ++i) {
-    const double drift_prior = i == 0 ? 0.0 : scale * std::pow(10.0, -8.0 + 0.5 * (i - 1));
+  // A given drift prior (the oracle's) is the one model, of weight 1.
+  const int count = drift_prior ? 1 : drift_models + 1;
+  for (int i = 0; i < count; ++i) {
+    const double drift = drift_prior ? *drift_prior
+                         : i == 0    ? 0.0
+                                     : scale * std::pow(10.0, -8.0 + 0.5 * (i - 1));
     const double level =
         level_prior ? *level_prior
         : held_ < 1 ? 0.0
-                    : level_test(test_sums, test_next, i == 0 ? level_freedom : line_freedom, drift_prior);
+                    : level_test(test_sums, test_next, drift > 0.0 ? line_freedom : level_freedom, drift);
     Prediction& model = models[static_cast<std::size_t>(i)];
-    model = solve(sums, next, level, drift_prior);
-    reported[static_cast<std::size_t>(i)] =
-        !level_prior && !(level > 0.0) ? solve(sums, next, diffuse_level_variance, drift_prior).variance
-                                       : model.variance;
-    const double prior = i == 0 ? 1.0 - drift_model_weight : drift_model_weight / drift_models;
+    model = solve(sums, next, level, drift);
+    reported[static_cast<std::size_t>(i)] = !level_prior && !(level > 0.0)
+                                                ? solve(sums, next, diffuse_level_variance, drift).variance
+                                                : model.variance;
+    const double prior = drift_prior ? 1.0
+                         : i == 0    ? 1.0 - drift_model_weight
+                                     : drift_model_weight / drift_models;
     weight[static_cast<std::size_t>(i)] = model.log_evidence + std::log(prior);
     best = std::max(best, weight[static_cast<std::size_t>(i)]);
   }
   double total = 0.0;
-  for (double& w : weight) w = std::exp(w - best), total += w;
+  const auto used = static_cast<std::size_t>(count);
+  for (std::size_t i = 0; i < used; ++i) weight[i] = std::exp(weight[i] - best), total += weight[i];
   if (!std::isfinite(best) || !(total > 0.0) || !std::isfinite(total)) {
     // No evidence to weight by (a degenerate fit): the no-drift model alone.
     weight.fill(0.0);
@@ -505,11 +513,11 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
   }
   Averaged a;
   Prediction& p = a.prediction;
-  for (std::size_t i = 0; i < models.size(); ++i) {
+  for (std::size_t i = 0; i < used; ++i) {
     weight[i] /= total;
     if (weight[i] > 0.0) p.level += weight[i] * models[i].level, p.drift += weight[i] * models[i].drift;
   }
-  for (std::size_t i = 0; i < models.size(); ++i) {
+  for (std::size_t i = 0; i < used; ++i) {
     if (!(weight[i] > 0.0)) continue;  // a model of no weight adds nothing, not even 0 · ∞
     const double level = models[i].level - p.level, drift = models[i].drift - p.drift;
     p.variance += weight[i] * (models[i].variance + level * level);
@@ -518,7 +526,7 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
     a.reported_variance += weight[i] * (reported[i] + level * level);
   }
   p.log_evidence = best + std::log(total);
-  a.no_drift_weight = weight[0];
+  a.no_drift_weight = drift_prior ? (*drift_prior > 0.0 ? 0.0 : 1.0) : weight[0];
   return a;
 }
 

@@ -87,8 +87,9 @@ class NoiseLikelihood {
     double reported_variance = 0.0;
     double no_drift_weight = 1.0;  // the no-drift model's posterior weight
   };
-  Averaged predict_over_drifts(double next, const ChannelNoise& noise,
-                               std::optional<double> level_prior) const;
+  // A given `drift_prior` (the oracle's truth) is that model alone, the same fit and records.
+  Averaged predict_over_drifts(double next, const ChannelNoise& noise, std::optional<double> level_prior,
+                               std::optional<double> drift_prior = std::nullopt) const;
   static constexpr double drift_model_weight = 0.01;
   static constexpr int drift_models = 15;  // the drifting ones
 

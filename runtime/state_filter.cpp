@@ -105,25 +105,11 @@ double StateFilter::end_cycle(int channel) {
   if (!settings_.learn_level) return 0.0;  // the estimate stays (the taught value)
 
   const double next_cycle = static_cast<double>(s.cycles + 1);
-  NoiseLikelihood::Prediction next;
-  if (s.drift_prior) {
-    // The oracle's drift prior (the truth), and its level prior or the level's test.
-    const double level_prior =
-        s.level_prior ? *s.level_prior : c.likelihood.level_prior_variance(s.noise, *s.drift_prior);
-    next = c.likelihood.predict(next_cycle, s.noise, level_prior, *s.drift_prior);
-    // For the records only: where the estimated prior pins the level to the taught value, what the
-    // cycles alone say of it.
-    c.reported_variance =
-        !s.level_prior && !(level_prior > 0.0)
-            ? c.likelihood.predict(next_cycle, s.noise, diffuse_level_variance, *s.drift_prior).variance
-            : next.variance;
-  } else {
-    // The drift's prior not known: the average over drift models.
-    const NoiseLikelihood::Averaged averaged =
-        c.likelihood.predict_over_drifts(next_cycle, s.noise, s.level_prior);
-    next = averaged.prediction;
-    c.reported_variance = averaged.reported_variance;
-  }
+  // The drift's prior given (the oracle's truth): that model; else the average over drift models.
+  const NoiseLikelihood::Averaged averaged =
+      c.likelihood.predict_over_drifts(next_cycle, s.noise, s.level_prior, s.drift_prior);
+  const NoiseLikelihood::Prediction& next = averaged.prediction;
+  c.reported_variance = averaged.reported_variance;
   s.covariance << next.variance, next.covariance, next.covariance, next.drift_variance;
   s.drift = next.drift;
   const double moved = next.level - s.origin;  // to the next cycle's prediction m⁺ + b⁺
