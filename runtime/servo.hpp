@@ -24,6 +24,12 @@
 
 namespace slp {
 
+// c of model.md §2 for one reading: the world correction of a move of `size` along the attribute
+// (servo.cpp). A translating attribute (q = 0) moves by R_world_sensor · (m p) wherever the point is;
+// the general case goes through the change of frame about `p_world_point`.
+Vector6 servo_world_correction(const Attribute& attribute, bool translating, double size,
+                               const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world_point);
+
 class Engine::Impl::Servo {
  public:
   explicit Servo(Impl& engine) : engine_(engine) {}
