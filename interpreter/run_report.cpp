@@ -46,7 +46,7 @@ std::string alarm_report(const std::vector<std::pair<std::uint64_t, Alarm>>& ala
     }
     ++found->times;
   }
-  std::string out = fmt::format("  {} noise alarm{}:\n", alarms.size(), alarms.size() == 1 ? "" : "s");
+  std::string out = fmt::format("  {} alarm{}:\n", alarms.size(), alarms.size() == 1 ? "" : "s");
   for (const Count& c : counts) {
     out +=
         fmt::format("    {}: {} time{}, first in cycle {}{}\n", c.subject, c.times, c.times == 1 ? "" : "s",
@@ -59,6 +59,54 @@ void write_six(JsonWriter& w, const Vector6& v) {
   w.begin_array();
   for (int i = 0; i < 6; ++i) w.value(v[i]);
   w.end_array();
+}
+
+std::string promise_line(const PairStatistics& s) {
+  if (s.readings_total == 0 && s.within_samples == 0 && s.confidence_samples == 0) return {};
+  std::string line = fmt::format("    readings {:.3g} mean", s.readings_mean());
+  if (s.within_samples > 0) {
+    line += fmt::format("; within tolerance {:.1f} % of {} end{}", 100.0 * s.within_share(), s.within_samples,
+                        s.within_samples == 1 ? "" : "s");
+  }
+  if (s.confidence_samples > 0) {
+    line += fmt::format("; confidence {:.3g} mean", s.confidence_mean());
+    if (s.unconfirmed > 0) line += fmt::format(", {} short", s.unconfirmed);
+  }
+  return line + '\n';
+}
+
+void write_promise(JsonWriter& w, const PairStatistics& s) {
+  w.key("readings")
+      .begin_object()
+      .key("mean")
+      .value(s.readings_mean())
+      .key("total")
+      .value(static_cast<double>(s.readings_total));
+  w.end_object();
+  w.key("within_tolerance");
+  if (s.within_samples > 0) {
+    w.begin_object().key("share").value(s.within_share()).key("ends").value(s.within_samples);
+    w.end_object();
+  } else {
+    w.null();
+  }
+  w.key("confidence");
+  if (s.confidence_samples > 0) {
+    w.begin_object().key("mean").value(s.confidence_mean()).key("short").value(s.unconfirmed);
+    w.end_object();
+  } else {
+    w.null();
+  }
+}
+
+void add_promise(PairStatistics& into, const PairStatistics& from) {
+  into.cycles += from.cycles;
+  into.readings_total += from.readings_total;
+  into.within_samples += from.within_samples;
+  into.within_tolerance += from.within_tolerance;
+  into.confidence_samples += from.confidence_samples;
+  into.confidence_total += from.confidence_total;
+  into.unconfirmed += from.unconfirmed;
 }
 
 void write_pair(JsonWriter& w, const PairSummary& p) {
@@ -97,6 +145,7 @@ void write_pair(JsonWriter& w, const PairSummary& p) {
   } else {
     w.null();
   }
+  write_promise(w, p.promise);
   w.end_object();
 }
 
@@ -144,6 +193,7 @@ std::string summary_json(const RunDescription& run, const Engine& engine) {
     p.has_error = run.simulated && s.error_samples > 0;
     p.error_rms = s.error_rms();
     p.error_max_abs = s.error_max_abs;
+    p.promise = s;
     write_pair(w, p);
   }
   w.end_array();
@@ -181,6 +231,7 @@ std::string human_report(const RunDescription& run, const Engine& engine) {
       }
       out += line + '\n';
     }
+    out += promise_line(s);
   }
   std::vector<std::pair<std::uint64_t, Alarm>> alarms;
   for (const Alarm& a : engine.alarms()) alarms.emplace_back(run.first_seed, a);

@@ -35,7 +35,17 @@ struct PairSummary {
   Vector6 error_rms = Vector6::Zero();
   Vector6 error_max_abs = Vector6::Zero();
   std::optional<Vector6> rms_spread_over_seeds;  // a study's only
+  PairStatistics promise;                        // its readings, ends within tolerance, confidence
 };
+// What a pair's servos promised and kept (docs/model.md, "Stopping by confidence"): the readings a
+// servo took, the share of ends within tolerance by the simulator's truth, the mean confidence the
+// state filter reached and how many servos stopped short of the confidence asked. The human line
+// ("    readings 37.9 mean; within tolerance 95.1 % of 600 ends; confidence 0.962 mean, 2 short"),
+// empty when none was taken; and the summary's keys.
+std::string promise_line(const PairStatistics& s);
+void write_promise(JsonWriter& w, const PairStatistics& s);
+// Adds the promise's counts of `from` to `into` (over seeds).
+void add_promise(PairStatistics& into, const PairStatistics& from);
 void write_pair(JsonWriter& w, const PairSummary& pair);
 // One entry of the summary's `alarms`; a study's carries its seed.
 void write_alarm(JsonWriter& w, const Alarm& alarm, std::optional<std::uint64_t> seed = std::nullopt);

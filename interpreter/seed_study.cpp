@@ -110,9 +110,11 @@ struct PairAggregate {
   int seeds = 0;
   Vector6 K = Vector6::Zero(), P = Vector6::Zero(), v = Vector6::Zero(), u = Vector6::Zero();  // sums
   Vector6 H = Vector6::Zero();  // the components the sensor measures
+  PairStatistics promise;       // readings, ends within tolerance, confidence (run_report.hpp)
 
   void add(const SeedPair& pair) {
     const PairStatistics& s = pair.statistics;
+    add_promise(promise, s);
     cycles += s.cycles;
     iterations_total += s.iterations_total;
     iterations_max = std::max(iterations_max, s.iterations_max);
@@ -162,6 +164,7 @@ struct PairAggregate {
     p.error_rms = rms();
     p.error_max_abs = error_max_abs;
     p.rms_spread_over_seeds = spread();
+    p.promise = promise;
     return p;
   }
 };
@@ -373,6 +376,7 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
       }
       out << line << '\n';
     }
+    out << promise_line(p.promise);
   }
   out << alarm_report(alarms, true);
   if (!failures.empty()) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <ostream>
 
 #include "language/json.hpp"
@@ -17,6 +18,9 @@ std::string TraceWriter::header() {
   for (const std::string_view c : component_names) {
     h += fmt::format(",K_{0},P_{0},v_{0},u_{0},r_{0},error_{0}", c);
   }
+  h += ",readings";
+  for (const std::string_view c : component_names) h += fmt::format(",sd_{}", c);
+  h += ",confidence";
   return h;
 }
 
@@ -31,6 +35,12 @@ void TraceWriter::servo_cycle(const ServoRecord& r) {
                        json_number(r.measurement_noise[i]), json_number(r.system_noise[i]),
                        json_number(r.mean_system_error[i]), r.error ? json_number((*r.error)[i]) : "");
   }
+  row += fmt::format(",{}", r.readings);
+  for (int i = 0; i < 6; ++i) {
+    const bool known = r.sd && !std::isnan((*r.sd)[i]);
+    row += fmt::format(",{}", known ? json_number((*r.sd)[i]) : "");
+  }
+  row += fmt::format(",{}", r.confidence ? json_number(*r.confidence) : "");
   *trace_ << row << '\n';
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Noise alarms (model.md §11): the estimated noise of a sensor, an actuator or a state above a
-// factor (5 by default) times its initial value, reported once per crossing.
+// factor (5 by default) times its initial value, reported once per crossing; and the state filter's
+// confidence alarm: a servo that reached its iteration limit short of the confidence asked
+// (docs/model.md, "Stopping by confidence").
 
 #include <array>
 #include <string>
@@ -11,19 +13,22 @@ namespace slp {
 
 // One alarm raised.
 struct Alarm {
-  enum class Kind { sensor, actuator, state };
+  enum class Kind { sensor, actuator, state, confidence };
   int program_cycle = 0;
   Kind kind = Kind::sensor;
-  std::string name;    // as defined
-  int component = 0;   // 0..5: x y z o a t
-  double value = 0.0;  // the estimate that crossed (mm², deg²)
-  double initial = 0.0;
+  std::string name;      // as defined; a confidence alarm: "START with camera"
+  int component = 0;     // 0..5: x y z o a t
+  double value = 0.0;    // the estimate that crossed (mm², deg²); the confidence reached
+  double initial = 0.0;  // the confidence asked for a confidence alarm
   double factor = 5.0;
-  // "estimated noise of sensor `camera` in x is 0.62, more than 5 times its initial value 0.1"
+  int limit = 0;  // a confidence alarm: the iteration limit
+  // "estimated noise of sensor `camera` in x is 0.62, more than 5 times its initial value 0.1";
+  // "servo of START with camera reached its iteration limit 100 with 81.2 % confidence in x that it
+  // is within tolerance (95 % asked)"
   std::string message() const;
 };
 
-std::string_view to_string(Alarm::Kind kind);  // "sensor", "actuator", "state"
+std::string_view to_string(Alarm::Kind kind);  // "sensor", "actuator", "state", "confidence"
 
 // Watches one item's noise estimate against its initial value. A component whose initial value is
 // zero has no scale to exceed and is not watched (the estimators of model.md §9 never make such a

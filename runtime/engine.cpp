@@ -244,8 +244,8 @@ double Engine::Impl::now_s() const {
 }
 
 void Engine::Impl::raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value,
-                               double initial) {
-  Alarm alarm{program_cycle, kind, name, component, value, initial, options.alarm_factor};
+                               double initial, int limit) {
+  Alarm alarm{program_cycle, kind, name, component, value, initial, options.alarm_factor, limit};
   alarms.push_back(alarm);
   if (observer) observer->alarm(alarms.back());
 }

@@ -63,7 +63,11 @@ struct EngineOptions {
   // default) or the published equations' estimators (kalman_pair.hpp); `thesis` weighting is the
   // published equations and always uses Estimator::published.
   Estimator estimator = Estimator::filter;
-  int iteration_limit = 100;  // moves per servo (model.md §5), >= 0
+  int iteration_limit =
+      100;  // moves per servo (model.md §5), >= 0; the state filter: readings after the first
+  // The state filter's stop rule (docs/model.md, "Stopping by confidence"): a condition is met when
+  // the remaining error is within the state's tolerance with at least this probability (0 < C < 1).
+  double confidence = 0.95;
   double alarm_factor = 5.0;  // model.md §11: alarm above factor × initial
   // model.md §13: when set, the learned model is written here at the end of every program cycle
   // (write a new file, fsync, rename over the old).
@@ -181,6 +185,21 @@ struct ServoRecord {
   Vector6 system_noise;          // u after the cycle
   Vector6 mean_system_error;     // r̂ after the cycle
   std::optional<Vector6> error;  // simulation only: true pose − true location (correction)
+  int readings = 0;              // sensor readings the servo (or feed-forward) took
+  // The state filter only: the posterior standard deviation of the remaining error at the servo's
+  // end (the arm's pose against where the part is; after a feed-forward the estimate's) per
+  // component, NaN where no channel measures it; and the lowest confidence of its channels that the
+  // error is within tolerance (docs/model.md, "Stopping by confidence").
+  std::optional<Vector6> sd;
+  std::optional<double> confidence;
+  std::optional<bool> within_tolerance;  // simulation: |error| ≤ tolerance wherever K ≠ 0
+};
+
+// What a servo's end says beyond its moves, for the record (the state filter's).
+struct ServoEnd {
+  int readings = 0;
+  std::optional<Vector6> sd;
+  std::optional<double> confidence;
 };
 
 // Per-pair aggregates for `--summary json` and the human report (cli.md).
@@ -193,6 +212,16 @@ struct PairStatistics {
   int error_samples = 0;                        // cycles with a true error (simulation)
   Vector6 error_sum_squares = Vector6::Zero();  // Σ error², per component
   Vector6 error_max_abs = Vector6::Zero();      // max |error|, per component
+  long long readings_total = 0;                 // sensor readings over every cycle
+  int within_samples = 0;                       // cycles with a true error and a tolerance to test
+  int within_tolerance = 0;                     // of them, ends within tolerance (simulation)
+  int confidence_samples = 0;                   // cycles with a confidence (the state filter)
+  double confidence_total = 0.0;
+  int unconfirmed = 0;  // servos that reached the iteration limit short of the confidence asked
+
+  double readings_mean() const { return cycles ? double(readings_total) / cycles : 0.0; }
+  double within_share() const { return within_samples ? double(within_tolerance) / within_samples : 0.0; }
+  double confidence_mean() const { return confidence_samples ? confidence_total / confidence_samples : 0.0; }
 
   double iterations_mean() const { return cycles ? double(iterations_total) / cycles : 0.0; }
   double servo_time_mean_s() const { return cycles ? servo_time_total_s / cycles : 0.0; }

@@ -183,16 +183,19 @@ struct Engine::Impl {
   // and drift, or the published rules).
   void long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found);
   // The record of a feed-forward: its error is the corrected estimate's (the actuator did not move).
-  void record_feed_forward(int pair, int actuator, int moves, double servo_time_s, StateSlot& state);
+  void record_feed_forward(int pair, int actuator, int moves, double servo_time_s, StateSlot& state,
+                           const ServoEnd& end = {});
   // §8 at the start of a pair's cycle: its gain, in oracle weighting from the simulator's truth.
   const Vector6& begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
                                   const ActuatorSlot& actuator, const Eigen::Isometry3d& X_world_sensor,
                                   const Vector6& H);
   // §9.5 and §11 after a pair's cycle.
   void split_noise(int pair, const CycleEstimate& estimate, const Eigen::Isometry3d& X_world_sensor);
-  void raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value, double initial);
+  void raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value, double initial,
+                   int limit = 0);
   // Statistics, the record and the observer after a pair's cycle.
-  void record_cycle(int pair, int actuator, int iterations, double servo_time_s, double speed_in);
+  void record_cycle(int pair, int actuator, int iterations, double servo_time_s, double speed_in,
+                    const ServoEnd& end = {});
   Eigen::Isometry3d X_world_sensor(const SensorSlot& sensor, const ActuatorSlot& actuator) const;
   double now_s() const;
 

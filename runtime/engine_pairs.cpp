@@ -3,6 +3,7 @@
 // the long-term feedback of §10 after a servo at a state.
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -90,7 +91,8 @@ void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen
   }
 }
 
-void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_s, double speed_in) {
+void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_s, double speed_in,
+                                const ServoEnd& end) {
   ServoPair& pair = pairs[static_cast<std::size_t>(p)];
   PairWork& w = work[static_cast<std::size_t>(p)];
   w.cycles += 1;
@@ -116,7 +118,16 @@ void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_
                              : std::nullopt) {
     record.error = truth->six();
     if (error_reference) *record.error -= error_reference->vector();
+    const Vector6& tolerance = pair.state->tolerance();
+    bool within = true;
+    for (int i = 0; i < 6; ++i) {
+      if (record.gain[i] != 0.0 && !(std::abs((*record.error)[i]) <= tolerance[i])) within = false;
+    }
+    record.within_tolerance = within;
   }
+  record.readings = end.readings;
+  record.sd = end.sd;
+  record.confidence = end.confidence;
 
   PairStatistics& stats = pair.statistics;
   stats.cycles += 1;
@@ -128,6 +139,16 @@ void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_
     stats.error_samples += 1;
     stats.error_sum_squares += record.error->cwiseProduct(*record.error);
     stats.error_max_abs = stats.error_max_abs.cwiseMax(record.error->cwiseAbs());
+  }
+  stats.readings_total += end.readings;
+  if (record.within_tolerance) {
+    stats.within_samples += 1;
+    stats.within_tolerance += *record.within_tolerance ? 1 : 0;
+  }
+  if (end.confidence) {
+    stats.confidence_samples += 1;
+    stats.confidence_total += *end.confidence;
+    if (*end.confidence < options.confidence) stats.unconfirmed += 1;
   }
   if (observer) observer->servo_cycle(record);
 }
@@ -147,7 +168,8 @@ void Engine::Impl::long_term_feedback(StateSlot& state, const Pose& X_start, con
       *state.state, state.feedback.next_estimate(X_start, X_found, r_hat), "long-term feedback");
 }
 
-void Engine::Impl::record_feed_forward(int p, int a, int moves, double servo_time_s, StateSlot& state) {
+void Engine::Impl::record_feed_forward(int p, int a, int moves, double servo_time_s, StateSlot& state,
+                                       const ServoEnd& end) {
   // The record's error is the corrected estimate's (the actuator did not move).
   const ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
   error_reference = difference(Pose::from_transform(actuator.X_world_actuator), state.state->current());
@@ -155,7 +177,7 @@ void Engine::Impl::record_feed_forward(int p, int a, int moves, double servo_tim
     std::optional<Correction>& reference;
     ~Reset() { reference.reset(); }
   } reset{error_reference};
-  record_cycle(p, a, moves, servo_time_s, fine_speed(state, state.state->departure()));
+  record_cycle(p, a, moves, servo_time_s, fine_speed(state, state.state->departure()), end);
 }
 
 }  // namespace slp

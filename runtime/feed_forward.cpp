@@ -1,12 +1,14 @@
 // Feed-forward (model.md §7): one reading of a state's attributes corrects its estimate, one cycle of
 // the pair; nothing moves. With the state filter (the default and oracle) or as published.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "runtime/conditions.hpp"
+#include "runtime/confidence.hpp"
 #include "runtime/servo.hpp"
 #include "runtime/world_correction.hpp"
 
@@ -158,23 +160,49 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
   }
   begin_filter_cycle(in_use, actuator, state.state, true);
   const double started_s = engine_.now_s();
-  for (int reading = 0; reading < 2; ++reading) {
+  // Readings in place until the estimate the state moves to (each channel's posterior mean) is
+  // within the state's tolerance with the confidence asked, at least two (docs/model.md, "Stopping
+  // by confidence"); at most the iteration limit after the first.
+  const Vector6& tolerance = state_definition.tolerance();
+  readings_ = 0;
+  bool at_limit = false;
+  for (int reading = 0;; ++reading) {
     engine_.check_stop();
     engine_.read_checked(sensor, in_use.reply);
-    for (const Condition& c : conditions_) {
+    ++readings_;
+    for (Condition& c : conditions_) {
       const std::size_t attribute = c.condition->attribute;
       const double error = c.condition->set_point - condition_reading(c);
       const double size =
           std::abs(error) <= c.attribute->met_band ? 0.0 : sensor.definition->size(attribute, error);
       w.channels->read(c.channel(), size, w.moved_along[attribute]);
+      // The state moves by the remaining error (to the posterior mean, or to the readings' where
+      // they contradict the prior): what remains is its spread.
+      const StateFilter::Remaining r =
+          w.channels->remaining(c.channel(), w.moved_along[attribute], prior_gate);
+      c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);
+      c.remaining = r.mean;
+      c.sd = r.sd;
+      c.confidence = within_probability(0.0, c.sd, c.tolerance_along);
+    }
+    if (reading == 0) continue;
+    bool confident = true;
+    for (const Condition& c : conditions_) {
+      if (c.tolerance_along > 0.0 && c.confidence < engine_.options.confidence) confident = false;
+    }
+    if (confident) break;
+    if (reading >= engine_.options.iteration_limit) {
+      at_limit = true;
+      break;
     }
   }
-  // The posterior mean of this cycle's location in each channel, from the level: the state goes
-  // there.
+  const ServoEnd end = servo_end(&state_definition, actuator, at_limit);
+  // This cycle's location in each channel, from the level (the posterior mean, or the readings'
+  // where they contradict the prior): the state goes there.
   Vector6 correction = Vector6::Zero();
   bool moved = false;
   for (const Condition& c : conditions_) {
-    const double step = w.channels->posterior_mean(c.channel()) - w.moved_along[c.condition->attribute];
+    const double step = c.remaining;
     if (step == 0.0) continue;
     correction += step * c.unit;
     moved = true;
@@ -186,7 +214,7 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
   for (Condition& c : conditions_) {
     const int channel = c.channel();
     const std::size_t attribute = c.condition->attribute;
-    const double posterior = w.channels->posterior_mean(channel);
+    const double posterior = w.moved_along[attribute] + c.remaining;
     c.moved_along = w.moved_along[attribute];
     const double level_moved = w.channels->end_cycle(channel);
     if (engine_.options.weighting != Weighting::oracle)
@@ -196,7 +224,7 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
   show_filter_cycle(in_use);
   state.last_pair = p;
   engine_.record_feed_forward(p, engine_.actuator_slot(*actuator.definition), moved ? 1 : 0,
-                              engine_.now_s() - started_s, state);
+                              engine_.now_s() - started_s, state, end);
 }
 
 void Engine::Impl::Servo::feed_forward_published(int p, ActuatorSlot& actuator, StateSlot& state,

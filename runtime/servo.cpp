@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "runtime/conditions.hpp"
+#include "runtime/confidence.hpp"
 #include "runtime/noise.hpp"
 #include "runtime/servo.hpp"
 #include "runtime/speed.hpp"
@@ -59,6 +61,8 @@ void rescale_along(Vector6& values, const Vector6& weights, double target) {
 
 }  // namespace
 
+const double prior_gate = 1.0;
+
 // c of model.md §2 for the current reading. A translating attribute (q = 0) moves by
 // R_world_sensor · (m p) wherever the point is; the general case goes through the change of frame.
 Vector6 servo_world_correction(const Attribute& attribute, bool translating, double size,
@@ -81,10 +85,10 @@ Correction Engine::Impl::Servo::run(ActuatorSlot& actuator, StateSlot* state,
   engine_.ensure_pose(actuator);
   set_up(actuator, state, conditions, span);
   const double started_s = engine_.now_s();
-  const int moves = iterate(actuator, state, conditions, watch);
-  // The state filter's confirming reading at the stopped pose (estimation.md point 5): part of
-  // the servo's time.
-  if (engine_.uses_state_filter() && span.ends) confirming_reading();
+  // The state filter stops by confidence, and its last reading is at the stopped pose; the
+  // published weightings stop as §5 says.
+  const int moves = engine_.uses_state_filter() ? iterate_confident(actuator, state, conditions, watch)
+                                                : iterate(actuator, state, conditions, watch);
   return finish(actuator, state, moves, engine_.now_s() - started_s, speed_in, span);
 }
 
@@ -143,6 +147,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
 
   const State* state_definition = state ? state->state : nullptr;
   measured_.setZero();
+  end_ = ServoEnd{};
   for (SensorInUse& in_use : sensors_in_use_) {
     ServoPair& pair = engine_.pairs[static_cast<std::size_t>(in_use.pair)];
     pair.actuator = actuator.definition;
@@ -276,6 +281,215 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
   return moves;
 }
 
+Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const State* state) const {
+  if (engine_.options.weighting == Weighting::oracle && state && !conditions_.empty()) {
+    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(conditions_.front().sensor_slot)];
+    if (const auto t = engine_.true_noise(state, *sensor.definition, actuator)) return t->actuator;
+  }
+  return actuator.noise;
+}
+
+double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorSlot& actuator,
+                                             const State* state) const {
+  const Vector6 actuator_noise = landing_noise(actuator, state);
+  Vector6 h_squared = Vector6::Zero();
+  if (c.translating) {
+    h_squared.head<3>() = c.unit.head<3>().cwiseProduct(c.unit.head<3>());
+  } else {
+    h_squared.tail<3>() = c.unit.tail<3>().cwiseProduct(c.unit.tail<3>());
+  }
+  return h_squared.dot(actuator_noise);
+}
+
+void Engine::Impl::Servo::assess(const Vector6& tolerance) {
+  for (Condition& c : conditions_) {
+    const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+    const StateFilter& channels = *engine_.work[static_cast<std::size_t>(in_use.pair)].channels;
+    const int channel = c.channel();
+    c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);
+    const StateFilter::Remaining r = channels.remaining(channel, c.moved_along, prior_gate);
+    c.remaining = r.mean;
+    c.sd = r.sd;
+    c.confidence = within_probability(c.remaining, c.sd, c.tolerance_along);
+  }
+}
+
+int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* state,
+                                           std::span<const ServoCondition> conditions,
+                                           const MotionGuard* watch) {
+  // docs/model.md, "Stopping by confidence". Each reading updates each channel's posterior of the
+  // remaining error. A condition with a tolerance is done when it is within it with the confidence
+  // asked (after at least two readings in the filter's cycle: they tell the part's scatter from the
+  // reading noise); one without (a zero tolerance) when it is met or its move is below resolution,
+  // as §5. A condition not done moves to its posterior mean when that raises its confidence (the
+  // landing adds the actuator's noise) and the move is not below half the resolution (it would round
+  // to nothing); otherwise the servo reads again in place. Returns the number of moves.
+  const Vector6 tolerance = state ? state->state->tolerance() : Vector6::Zero();
+  const Vector6& resolution = actuator.resolution;
+  const Vector6 half_resolution = 0.5 * resolution;
+  const State* state_definition = state ? state->state : nullptr;
+  const double asked = engine_.options.confidence;
+  for (Condition& c : conditions_) c.landing_variance = landing_variance(c, actuator, state_definition);
+  int moves = 0;
+  readings_ = 0;
+  for (int iteration = 0;; ++iteration) {
+    engine_.check_stop();
+    for (SensorInUse& in_use : sensors_in_use_) {
+      engine_.read_checked(engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)], in_use.reply);
+      if (in_use.X_actuator_sensor)
+        in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
+    }
+    ++readings_;
+    for (Condition& c : conditions_) {
+      const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+      const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
+      const double error = c.condition->set_point - condition_reading(c);  // §2.1
+      c.met = std::abs(error) <= c.attribute->met_band;
+      const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
+      c.correction = servo_world_correction(*c.attribute, c.translating, size, in_use.X_world_sensor,
+                                            actuator.X_world_actuator.translation());
+      PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+      c.gain = w.channels->read(c.channel(), size, c.moved_along);
+    }
+    assess(tolerance);
+    bool all_done = true;
+    for (Condition& c : conditions_) {
+      const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+      const StateFilter& channels = *engine_.work[static_cast<std::size_t>(in_use.pair)].channels;
+      c.move = c.remaining * c.unit;  // to the posterior mean
+      if (c.tolerance_along > 0.0) {
+        c.done = channels.cycle_readings(c.channel()) >= 2 && c.confidence >= asked;
+      } else {
+        c.done = c.met || all_below(c.move, resolution, c.touched);
+      }
+      all_done = all_done && c.done;
+    }
+    if (all_done) break;
+
+    Vector6 D = Vector6::Zero();
+    if (orthogonal_) {
+      for (const Condition& c : conditions_) {
+        if (c.done || all_below(c.move, half_resolution, c.touched)) continue;
+        if (c.tolerance_along > 0.0) {
+          const double landed =
+              within_probability(0.0, std::hypot(c.sd, std::sqrt(c.landing_variance)), c.tolerance_along);
+          if (!(landed > c.confidence)) continue;  // better read again where it stands
+        }
+        D += c.move;
+      }
+    } else {
+      // §6, dependent conditions: to the centre of the intersection of their tolerance boxes.
+      scratch_moves_.clear();
+      scratch_touched_.clear();
+      for (const Condition& c : conditions_) {
+        scratch_moves_.push_back(c.move);
+        scratch_touched_.push_back(c.touched);
+      }
+      const BoxIntersection box = intersect_tolerance_boxes(scratch_moves_, scratch_touched_, tolerance);
+      if (!box.meets) {
+        const int i = box.component;
+        throw ServoError(
+            ServoError::Kind::conflicting_conditions,
+            fmt::format("the conditions {} and {} cannot be met together within tolerance at {}: in {} they "
+                        "ask for places {:.4g} apart, more than twice the tolerance {:g}",
+                        describe(*conditions_[box.lowest].condition),
+                        describe(*conditions_[box.highest].condition),
+                        pair_name(state_definition, *actuator.definition),
+                        component_names[static_cast<std::size_t>(i)], box.spread, tolerance[i]));
+      }
+      if (!all_below(box.centre, half_resolution, measured_)) D = box.centre;
+    }
+
+    if (iteration >= engine_.options.iteration_limit) {
+      // Out of iterations. A condition without a tolerance that is not met is §5's fault; one short
+      // of its confidence is told by the confidence alarm (servo_end).
+      for (const Condition& c : conditions_) {
+        if (c.done || c.tolerance_along > 0.0) continue;
+        throw ServoError(
+            ServoError::Kind::not_converged,
+            fmt::format("servo did not converge: `{}` at {} on {} still needed a move of {} after {} "
+                        "iterations (the iteration limit)",
+                        actuator.identity.name, pair_name(state_definition, *actuator.definition),
+                        describe_all(conditions), format_vector(c.move), engine_.options.iteration_limit));
+      }
+      end_ = servo_end(state_definition, actuator, true, unseen_landing(actuator, state_definition));
+      return moves;
+    }
+    if (D.isZero(0.0)) continue;  // read again in place
+    ++moves;
+    engine_.command(actuator, ActuatorRequest::move_by(actuator.identity.address, Correction(D)));
+    actuator.X_world_actuator =
+        motion_at(Correction(D), actuator.X_world_actuator.translation()) * actuator.X_world_actuator;
+    for (SensorInUse& in_use : sensors_in_use_) {
+      const Vector6 move = in_use.H.cwiseProduct(D);
+      engine_.work[static_cast<std::size_t>(in_use.pair)].moves.push_back(move);  // record D_j
+      in_use.moved += move;
+    }
+    for (Condition& c : conditions_) {
+      const double unit_squared = c.unit.squaredNorm();
+      if (unit_squared > 0.0) c.moved_along += c.unit.dot(D) / unit_squared;
+      // Where the arm landed is known only to its repeatability and resolution.
+      const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+      engine_.work[static_cast<std::size_t>(in_use.pair)].channels->widen(c.channel(), c.landing_variance);
+    }
+    if (watch) watch->stop();  // the safety levels, after every correction move (language.md *SAFETY*)
+  }
+  end_ = servo_end(state_definition, actuator, false, unseen_landing(actuator, state_definition));
+  return moves;
+}
+
+Vector6 Engine::Impl::Servo::unseen_landing(const ActuatorSlot& actuator, const State* state) const {
+  // The share of the landing's noise in each component that the channels do not measure: a
+  // channel measures the direction of its unit correction within the half (translation or turn) it
+  // reads; the other half of a touched component, and what lies across that direction, no reading
+  // sees.
+  const Vector6 noise = landing_noise(actuator, state);
+  Vector6 seen = Vector6::Zero();
+  for (const Condition& c : conditions_) {
+    const Eigen::Vector3d h = c.translating ? c.unit.head<3>() : c.unit.tail<3>();
+    const double length_squared = h.squaredNorm();
+    if (!(length_squared > 0.0)) continue;
+    const int first = c.translating ? 0 : 3;
+    for (int i = 0; i < 3; ++i) seen[first + i] = std::max(seen[first + i], h[i] * h[i] / length_squared);
+  }
+  Vector6 unseen = Vector6::Zero();
+  for (int i = 0; i < 6; ++i) unseen[i] = noise[i] * (1.0 - std::min(seen[i], 1.0));
+  return unseen;
+}
+
+ServoEnd Engine::Impl::Servo::servo_end(const State* state, const ActuatorSlot& actuator, bool at_limit,
+                                        const Vector6& unseen) {
+  ServoEnd end;
+  end.readings = readings_;
+  Vector6 sd = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Condition* worst = nullptr;
+  for (const Condition& c : conditions_) {
+    for (int i = 0; i < 6; ++i) {
+      if (c.touched[i] == 0.0) continue;
+      const double along = std::hypot(c.sd * c.unit[i], std::sqrt(unseen[i]));
+      sd[i] = std::isnan(sd[i]) ? along : std::max(sd[i], along);
+    }
+    if (!(c.tolerance_along > 0.0)) continue;
+    if (!worst || c.confidence < worst->confidence) worst = &c;
+  }
+  end.sd = sd;
+  if (worst) end.confidence = worst->confidence;
+  if (at_limit && worst && worst->confidence < engine_.options.confidence) {
+    int component = 0;
+    for (int i = 0; i < 6; ++i) {
+      if (worst->touched[i] != 0.0) {
+        component = i;
+        break;
+      }
+    }
+    const std::string name = fmt::format("{} with {}", state ? state->name() : actuator.identity.name,
+                                         worst->condition->sensor->name());
+    engine_.raise_alarm(Alarm::Kind::confidence, name, component, worst->confidence,
+                        engine_.options.confidence, engine_.options.iteration_limit);
+  }
+  return end;
+}
+
 Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state, int moves,
                                        double servo_time_s, double speed_in, Span span) {
   // The end of the cycle: the filter's level, drift and noises, or as published §8 P⁺, §9 the
@@ -292,7 +506,7 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
         keep_filter_cycle(in_use);  // a line's node: the cycle goes on at the next
       }
       if (state) state->last_pair = in_use.pair;
-      engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in);
+      engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in, end_);
     }
     return Correction(found);
   }
@@ -479,22 +693,6 @@ double Engine::Impl::Servo::condition_reading(const Condition& c) const {
                         c.attribute->range->high);
   }
   return reading;
-}
-
-void Engine::Impl::Servo::confirming_reading() {
-  // One more reading at the stopped pose (estimation.md point 5): it costs one reading and no move,
-  // and with it every cycle has two readings, which tell the part's scatter from the reading noise.
-  for (SensorInUse& in_use : sensors_in_use_) {
-    engine_.read_checked(engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)], in_use.reply);
-  }
-  for (Condition& c : conditions_) {
-    const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
-    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
-    const double reading = condition_reading(c);
-    const double size = sensor.definition->size(c.condition->attribute, c.condition->set_point - reading);
-    PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
-    c.gain = w.channels->read(c.channel(), size, c.moved_along);
-  }
 }
 
 void Engine::Impl::Servo::keep_filter_cycle(const SensorInUse& in_use) {

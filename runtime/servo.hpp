@@ -10,8 +10,10 @@
 //  - iterate: read every sensor, turn each condition's error into its world correction, weight it
 //             (the channel's gain for the whole six-vector, or K ⊙ c as published) and move by the
 //             sum, until every condition is met or the move falls within tolerance or resolution;
-//  - finish:  after the filter's confirming reading at the stopped pose, the end of each pair's
-//             cycle (the filter's level, drift and noises, or §8–§9.5), the records.
+//             The state filter instead stops by confidence (iterate_confident): it moves to the
+//             posterior mean where that helps and reads again in place where it does not;
+//  - finish:  the end of each pair's cycle (the filter's level, drift and noises, or §8–§9.5),
+//             the records.
 // A straight line's nodes are one cycle of the filter (Span): the first node begins it, the last
 // ends it. Allocation-free once the first servos have sized its buffers.
 
@@ -29,6 +31,10 @@ namespace slp {
 // the general case goes through the change of frame about `p_world_point`.
 Vector6 servo_world_correction(const Attribute& attribute, bool translating, double size,
                                const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world_point);
+
+// A prior the cycle's readings contradict by more than its own spread (z² > 1) is not used for the
+// stop (StateFilter::remaining; docs/model.md, "A wrong prior is found out").
+extern const double prior_gate;
 
 class Engine::Impl::Servo {
  public:
@@ -70,6 +76,16 @@ class Engine::Impl::Servo {
     // `unit`, in the attribute's move units.
     double gain = 1.0;
     double moved_along = 0.0;
+    // The stop by confidence (docs/model.md, "Stopping by confidence"), along `unit`: the state's
+    // tolerance there, the variance a move adds (the actuator's landing), and after each reading the
+    // posterior of the remaining error (mean, standard deviation) and the probability that it is
+    // within the tolerance.
+    double tolerance_along = 0.0;
+    double landing_variance = 0.0;
+    double remaining = 0.0;
+    double sd = 0.0;
+    double confidence = 0.0;
+    bool done = false;
     int channel() const { return static_cast<int>(condition->attribute); }
   };
 
@@ -90,6 +106,25 @@ class Engine::Impl::Servo {
               Span span);
   int iterate(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
               const MotionGuard* watch);
+  // The state filter's loop: read, and move to the posterior mean where that raises the confidence,
+  // else read again in place, until every condition is confident (or the iteration limit: an alarm).
+  int iterate_confident(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
+                        const MotionGuard* watch);
+  // After a reading: each condition's posterior of the remaining error and its confidence.
+  void assess(const Vector6& tolerance);
+  // The variance a motion of the actuator adds along the condition's channel (its repeatability and
+  // resolution: the oracle's true one).
+  double landing_variance(const Condition& c, const ActuatorSlot& actuator, const State* state) const;
+  // The record's view of the conditions at the servo's end; raises the confidence alarm when the
+  // servo ran out of iterations short of the confidence.
+  // `unseen`: per component, the variance of the arm's landing that no channel of the servo sees
+  // (in a component a channel touches but does not measure directly: the swing of a turn about a
+  // pivot is the arm's translation, which a force angle does not read); zero for a feed-forward.
+  ServoEnd servo_end(const State* state, const ActuatorSlot& actuator, bool at_limit,
+                     const Vector6& unseen = Vector6::Zero());
+  Vector6 unseen_landing(const ActuatorSlot& actuator, const State* state) const;
+  // The actuator's noise the servo's landings add, per component (oracle: the true one).
+  Vector6 landing_noise(const ActuatorSlot& actuator, const State* state) const;
   Correction finish(ActuatorSlot& actuator, StateSlot* state, int moves, double servo_time_s, double speed_in,
                     Span span);
 
@@ -100,7 +135,6 @@ class Engine::Impl::Servo {
                              bool truth);
   void begin_filter_cycle(const SensorInUse& in_use, const ActuatorSlot& actuator, const State* state,
                           bool begins);
-  void confirming_reading();
   Vector6 end_filter_cycle(const SensorInUse& in_use);
   void keep_filter_cycle(const SensorInUse& in_use);  // a line's node: the moves so far, for the next
   void show_filter_cycle(const SensorInUse& in_use);  // the channels as K, P, u, v for the records
@@ -131,6 +165,8 @@ class Engine::Impl::Servo {
   std::vector<SensorInUse> sensors_in_use_;
   std::vector<Vector6> scratch_unit_, scratch_moves_, scratch_touched_;
   Vector6 measured_ = Vector6::Zero();  // the components any sensor of the servo measures
+  ServoEnd end_;                        // of the servo being run, for its records
+  int readings_ = 0;                    // readings of the servo being run
   bool orthogonal_ = true;              // its conditions' corrections are independent (§6)
 };
 

@@ -1,6 +1,7 @@
 #include "runtime/state_filter.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -64,13 +65,30 @@ double StateFilter::begin_cycle(int channel, const ChannelNoise* truth) {
   c.readings = 0;
   c.posterior_mean = 0.0;
   c.posterior_variance = start_variance(channel);  // P_m + U
+  c.prior_variance = c.posterior_variance;
   c.mean = c.squares = 0.0;
+  c.here = 0;
+  c.here_mean = 0.0;
   c.first_gain = scalar_gain(c.posterior_variance, c.state.noise.reading);
   return c.first_gain;
 }
 
 void StateFilter::widen(int channel, double variance) {
-  channels_[index(channel)].posterior_variance += std::max(variance, 0.0);
+  Channel& c = channels_[index(channel)];
+  c.posterior_variance += std::max(variance, 0.0);
+  c.here = 0;
+  c.here_mean = 0.0;
+}
+
+StateFilter::Remaining StateFilter::remaining(int channel, double moved, double gate) const {
+  const Channel& c = channels_[index(channel)];
+  Remaining r{c.posterior_mean - moved, std::sqrt(std::max(c.posterior_variance, 0.0)), false};
+  if (c.readings == 0) return r;
+  const double v = c.state.noise.reading;
+  const double spread = c.prior_variance + v / c.readings;
+  const double z_squared = spread > 0.0 ? c.mean * c.mean / spread : 0.0;
+  if (!(z_squared > gate) || c.here == 0) return r;
+  return {c.here_mean - moved, std::sqrt(std::max(v, 0.0) / c.here), true};
 }
 
 double StateFilter::next_gain(int channel) const {
@@ -85,6 +103,8 @@ double StateFilter::read(int channel, double correction, double moved) {
   c.posterior_mean += K * (y - c.posterior_mean);
   c.posterior_variance *= 1.0 - K;
   c.readings += 1;
+  c.here += 1;
+  c.here_mean += (y - c.here_mean) / c.here;
   const double delta = y - c.mean;
   c.mean += delta / c.readings;
   c.squares += delta * (y - c.mean);

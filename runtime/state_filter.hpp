@@ -79,8 +79,9 @@ class StateFilter {
   // channel, `moved` (so y = correction + moved is the start error it saw). Returns the gain of
   // this reading: the move that takes the arm to the posterior mean is gain · correction.
   double read(int channel, double correction, double moved);
-  // Within a cycle, a motion the servo did not choose (a straight line's step to its next node)
-  // adds the actuator's noise along the channel: the estimate's variance grows by `variance`.
+  // Within a cycle, a motion (the servo's move, or a straight line's step to its next node) adds the
+  // actuator's noise along the channel: the estimate's variance grows by `variance`, and the
+  // readings from here on see the arm's new pose.
   void widen(int channel, double variance);
   // The gain the next reading would get (after the readings so far).
   double next_gain(int channel) const;
@@ -97,6 +98,22 @@ class StateFilter {
   const ChannelState& state(int channel) const { return channels_[index(channel)].state; }
   double first_gain(int channel) const { return channels_[index(channel)].first_gain; }
   double posterior_mean(int channel) const { return channels_[index(channel)].posterior_mean; }  // δ̂
+  // Its variance after this cycle's readings so far (and the motions the servo did not know exactly).
+  double posterior_variance(int channel) const { return channels_[index(channel)].posterior_variance; }
+  int cycle_readings(int channel) const { return channels_[index(channel)].readings; }  // this cycle's
+
+  // The remaining error for the stop rule (docs/model.md, "Stopping by confidence"), after the
+  // moves `moved` along the channel: the posterior (mean − moved, its standard deviation) unless
+  // the cycle's readings contradict the prior, their mean ȳ against it,
+  // z² = ȳ² / (P_m + U + v/N) > `gate` (a wrong prior: after a search, a moved fixture, an estimate
+  // of U that is too small); then the readings since the arm last moved alone (a flat prior), which
+  // see where the arm stands against the part: mean − moved and sqrt(v / n).
+  struct Remaining {
+    double mean = 0.0;
+    double sd = 0.0;
+    bool prior_contradicted = false;
+  };
+  Remaining remaining(int channel, double moved, double gate) const;
   const NoiseLikelihood& likelihood(int channel) const { return channels_[index(channel)].likelihood; }
   double start_variance(int channel) const;  // P_m + U of the next cycle
   // The variance of the state's estimate along the channel as the held cycles determine it, for the
@@ -117,6 +134,9 @@ class StateFilter {
     double posterior_mean = 0.0;       // δ̂ of the start error
     double posterior_variance = 0.0;   // its variance
     double mean = 0.0, squares = 0.0;  // Welford's running mean and squares of the y
+    double prior_variance = 0.0;       // P_m + U at the cycle's start
+    int here = 0;                      // readings since the arm last moved
+    double here_mean = 0.0;            // their mean y
     double first_gain = 1.0;
     double reported_variance = 0.0;  // reported_level_variance, from the last end_cycle
   };

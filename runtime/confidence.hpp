@@ -1,0 +1,30 @@
+#pragma once
+// The stop rule of the default weighting (docs/model.md, "Stopping by confidence"): a condition is
+// met in a component when the filter's posterior of the remaining error there, normal with mean m
+// and standard deviation s, puts it within the state's tolerance A with probability at least C:
+//   P(|e| ≤ A) = Φ((A − m)/s) − Φ((−A − m)/s) ≥ C.
+// Pure functions of numbers; the servo (servo.cpp) and the check's lints use them.
+
+#include "runtime/vector6.hpp"
+
+namespace slp {
+
+inline constexpr double default_confidence = 0.95;
+
+// P(|e| ≤ tolerance) for e ~ N(mean, sd²); for sd = 0 whether |mean| ≤ tolerance (1 or 0).
+double within_probability(double mean, double sd, double tolerance);
+
+// z with P(|N(0, 1)| ≤ z) = confidence (1.959964 for 0.95), for 0 < confidence < 1.
+double two_sided_quantile(double confidence);
+
+// The tolerance along a channel whose unit world correction is `unit`: the largest |e| for which
+// e · unit stays within `tolerance` in every component `touched` selects (min A_i / |unit_i|);
+// 0 when a touched component has no tolerance, infinite when nothing is touched.
+double channel_tolerance(const Vector6& unit, const Vector6& touched, const Vector6& tolerance);
+
+// The yardstick of a sequential rule: the readings a fixed sample needs so that its mean is within
+// `tolerance` with probability `confidence`, n = (z σ / A)², σ² = `reading_variance` (0 when no
+// reading is noisy; infinite when the tolerance is 0 and the readings are noisy).
+double fixed_sample_readings(double reading_variance, double tolerance, double confidence);
+
+}  // namespace slp
