@@ -59,6 +59,7 @@ struct RunArguments {
   std::string feedback;
   std::string estimator;
   std::string iteration_limit;
+  std::string confidence;
   std::string summary;
   std::string devices = "simulated";
   BusArguments bus;
@@ -86,6 +87,9 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
                  "filter: docs/model.md) or published (model.md §9)");
   run.add_option("--iteration-limit", arguments.iteration_limit,
                  "Moves per servo, and rounds per WHILE (default 100)");
+  run.add_option("--confidence", arguments.confidence,
+                 "Percent: a servo stops when the remaining error is within tolerance with this confidence "
+                 "(default 95; the state filter's weightings)");
   run.add_option("--trace", options.trace, "Write one CSV row per servo cycle to FILE.csv");
   run.add_option(
       "--summary", arguments.summary,
@@ -133,6 +137,20 @@ bool read_number(const std::string& text, std::string_view option, Number minimu
       std::is_same_v<Number, int> && maximum == std::numeric_limits<Number>::max()
           ? fmt::format("{} takes a whole number of at least {}, not `{}`", option, minimum, text)
           : fmt::format("{} takes a whole number from {} to {}, not `{}`", option, minimum, maximum, text);
+  return false;
+}
+
+// A confidence in percent, more than 0 and less than 100, as a probability; or the usage error.
+bool read_confidence(const std::string& text, std::string_view option, double& value, std::string& error) {
+  if (text.empty()) return true;  // not given: the default
+  char* end = nullptr;
+  const double percent = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() && *end == '\0' && percent > 0.0 && percent < 100.0) {
+    value = percent / 100.0;
+    return true;
+  }
+  error =
+      fmt::format("{} takes a percentage more than 0 and less than 100 (95: 95 %), not `{}`", option, text);
   return false;
 }
 
@@ -248,7 +266,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
 
   RunOptions repl;
   std::string repl_weighting = "adaptive";
-  std::string repl_seed, repl_iteration_limit;  // read as text and checked as `slp run` checks them
+  std::string repl_seed, repl_iteration_limit, repl_confidence;  // read as text, checked as `slp run` does
   CLI::App* repl_command = app.add_subcommand(
       "repl", "An interactive session on the simulated cell (reads a pipe to its end without prompts)");
   add_definition_options(*repl_command, repl.definitions);
@@ -256,6 +274,9 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   repl_command->add_option("--seed", repl_seed, "Simulation seed, 0 to 18446744073709551615 (default 1)");
   repl_command->add_option("--iteration-limit", repl_iteration_limit,
                            "Moves per servo, and rounds per WHILE (default 100)");
+  repl_command->add_option("--confidence", repl_confidence,
+                           "Percent: a servo stops when the remaining error is within tolerance with this "
+                           "confidence (default 95)");
   repl_command->add_option("--weighting", repl_weighting, "adaptive (default), thesis, unity or oracle");
   repl_command->add_flag("--verbose", repl.verbose, "Print every command and reply as it happens");
   std::string repl_devices = "simulated";
@@ -336,6 +357,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
         !read_number<std::uint64_t>(a.seed, "--seed", 0, UINT64_MAX, run.seed, error) ||
         !read_number<int>(a.jobs, "--jobs", 1, 256, jobs, error) ||
         !read_number<int>(a.iteration_limit, "--iteration-limit", 0, INT_MAX, run.iteration_limit, error) ||
+        !read_confidence(a.confidence, "--confidence", run.confidence, error) ||
         !read_choice(a.weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
         (!a.feedback.empty() &&
          !read_choice(a.feedback, "--feedback", {"default", "thesis", "off"}, error)) ||
@@ -420,6 +442,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     if (!read_number<std::uint64_t>(repl_seed, "--seed", 0, UINT64_MAX, repl.seed, error) ||
         !read_number<int>(repl_iteration_limit, "--iteration-limit", 0, INT_MAX, repl.iteration_limit,
                           error) ||
+        !read_confidence(repl_confidence, "--confidence", repl.confidence, error) ||
         !read_choice(repl_weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
         !read_choice(repl_devices, "--devices", {"simulated", "dds"}, error)) {
       return usage_error("slp repl", error);

@@ -75,6 +75,7 @@ RunOptions session_options(const RunOptions& given) {
   options.definitions = given.definitions;
   options.seed = given.seed;
   options.iteration_limit = given.iteration_limit;
+  options.confidence = given.confidence;
   options.weighting = given.weighting;
   options.verbose = given.verbose;
   options.remote = given.remote;  // --devices dds (docs/devices.md)

@@ -949,6 +949,7 @@ void Interpreter::start_cell() {
   engine_options.feedback = options_.effective_feedback();
   engine_options.estimator = options_.effective_estimator();
   engine_options.iteration_limit = options_.iteration_limit;
+  engine_options.confidence = options_.confidence;
   if (options_.learned) engine_options.learned_model = *options_.learned;
   engine_options.resume = options_.resume;
   engine_options.stop = options_.stop;

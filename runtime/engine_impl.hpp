@@ -82,6 +82,8 @@ struct Engine::Impl {
     // (thesis, `--estimator published`).
     std::optional<StateFilter> channels;
     std::vector<double> moved_along;  // per channel: the cycle's moves so far, kept between a line's nodes
+    // The oracle: the truth it was last told of (a change restarts its levels: restart_levels).
+    std::optional<TrueNoise> told;
   };
 
   class Servo;  // servo.hpp: the servo and feed-forward
@@ -189,6 +191,12 @@ struct Engine::Impl {
   const Vector6& begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
                                   const ActuatorSlot& actuator, const Eigen::Isometry3d& X_world_sensor,
                                   const Vector6& H);
+  // The state filter's levels of a state start again where its estimate is now (StateFilter::
+  // restart_level): after a SEARCH moved the estimate to where it found the part, the translating
+  // channels with the variance of that find (`found_variance`, mm²); for the oracle told of a
+  // change of the truth (`found_variance` none), every channel with the truth's remaining offset.
+  // The oracle's level prior is the truth's in both. `actuator` carries or faces the sensors.
+  void restart_levels(StateSlot& state, const ActuatorSlot& actuator, std::optional<double> found_variance);
   // §9.5 and §11 after a pair's cycle.
   void split_noise(int pair, const CycleEstimate& estimate, const Eigen::Isometry3d& X_world_sensor);
   void raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value, double initial,

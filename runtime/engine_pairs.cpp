@@ -91,6 +91,47 @@ void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen
   }
 }
 
+void Engine::Impl::restart_levels(StateSlot& state, const ActuatorSlot& actuator,
+                                  std::optional<double> found_variance) {
+  if (!uses_state_filter() || options.feedback != FeedbackMode::default_mode) return;
+  const int slot = known_state_slot(*state.state);
+  const bool oracle = options.weighting == Weighting::oracle;
+  for (std::size_t p = 0; p < work.size(); ++p) {
+    PairWork& w = work[p];
+    if (w.state != slot || !w.channels) continue;
+    const SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
+    if (!sensor.relates(static_cast<std::size_t>(&actuator - actuators.data()))) continue;
+    const std::optional<TrueNoise> truth =
+        oracle ? true_noise(state.state, *sensor.definition, actuator) : std::nullopt;
+    const Eigen::Isometry3d X_ws = X_world_sensor(sensor, actuator);
+    const Vector6 estimate_offset = difference(state.state->current(), state.state->taught()).vector();
+    for (int channel = 0; channel < w.channels->channels(); ++channel) {
+      if (!w.channels->started(channel)) continue;
+      const Attribute& attribute = sensor.definition->attribute(static_cast<std::size_t>(channel));
+      const bool translating = attribute.correction.q.isZero(0.0);
+      if (found_variance && !translating) continue;  // a search moves the estimate in x and y only
+      const Vector6 unit =
+          servo_world_correction(attribute, translating, 1.0, X_ws, state.state->current().translation());
+      Vector6 along = Vector6::Zero();
+      if (translating) {
+        along.head<3>() = unit.head<3>();
+      } else {
+        along.tail<3>() = unit.tail<3>();
+      }
+      double level_variance = found_variance.value_or(0.0);
+      std::optional<double> drift_variance;
+      if (truth) {
+        const double remaining = along.dot(truth->offset - estimate_offset);
+        const double drift = along.dot(truth->system_mean);
+        level_variance = remaining * remaining;
+        drift_variance = drift * drift;
+      }
+      w.channels->restart_level(channel, level_variance, drift_variance);
+    }
+    if (truth) w.told = truth;
+  }
+}
+
 void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_s, double speed_in,
                                 const ServoEnd& end) {
   ServoPair& pair = pairs[static_cast<std::size_t>(p)];
@@ -160,6 +201,12 @@ void Engine::Impl::long_term_feedback(StateSlot& state, const Pose& X_start, con
   const Vector6 r_hat = servo->mean_system_error(*state.state);
   if (uses_state_filter()) {
     // The state filter has already worked out the next cycle's prediction (end_filter_cycle).
+    // While indexing, what it learns is the offset the indexed places share: the estimate the next
+    // round of places starts from takes it too (docs/model.md, "Indexed places learn").
+    if (state.state->is_indexing()) {
+      state.state->set_estimate(
+          finite_estimate(*state.state, state.state->estimate() + found, "the state filter"));
+    }
     state.state->current() = finite_estimate(*state.state, X_start + found, "the state filter");
     return;
   }

@@ -267,7 +267,8 @@ void Engine::Impl::Servo::feed_forward_published(int p, ActuatorSlot& actuator, 
     X_state = finite_estimate(state_definition, X_state + Correction(D), "the feed-forward correction");
     w.moves.push_back(D);
   }
-  const CycleEstimate estimate = pair.filter.end_cycle(w.moves);
+  // §7.5: a feed-forward leaves the noise estimates as they are (its one move is no sample of them).
+  const CycleEstimate estimate = pair.filter.end_cycle(w.moves, false);
   engine_.split_noise(p, estimate, X_world_sensor);
   state.last_pair = p;
   engine_.record_feed_forward(p, engine_.actuator_slot(*actuator.definition),

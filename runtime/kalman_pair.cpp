@@ -92,7 +92,7 @@ const Vector6& KalmanPair::begin_cycle(const Vector6& H, const Vector6& true_sys
   return gain_;
 }
 
-CycleEstimate KalmanPair::end_cycle(std::span<const Vector6> moves) {
+CycleEstimate KalmanPair::end_cycle(std::span<const Vector6> moves, bool estimate_noise) {
   if (!in_cycle_) throw std::logic_error("KalmanPair::end_cycle without begin_cycle");
   in_cycle_ = false;
   // §8: P⁺ = (1 − KH) P⁻.
@@ -103,7 +103,7 @@ CycleEstimate KalmanPair::end_cycle(std::span<const Vector6> moves) {
   estimate.system_error.setZero();
   estimate.measurement_noise_sample.setZero();
   estimate.estimated.setZero();
-  estimate_published(moves, estimate);
+  if (estimate_noise) estimate_published(moves, estimate);
   return estimate;
 }
 

@@ -77,7 +77,9 @@ class KalmanPair {
   // feedback phase (empty: no moves), as model.md §9 publishes them: M̂ = D₁, v from the residuals
   // of the moves. Re-estimates u and v in adaptive and thesis modes; r̂ and Y' are kept in every
   // mode (long-term feedback uses r̂).
-  CycleEstimate end_cycle(std::span<const Vector6> moves);
+  // `estimate_noise` false: §8's P⁺ alone, the noises and r̂ kept (a feed-forward's one reading and
+  // one move are no evidence of the noises: the published experiment keeps them, §7.5).
+  CycleEstimate end_cycle(std::span<const Vector6> moves, bool estimate_noise = true);
 
   // A pair whose servo is weighted by the state filter (state_filter.hpp) holds the world view of
   // its channels here instead, for the records, the summary, the speed of §3 and the learned model.

@@ -3,6 +3,7 @@
 // reading, so a search works on any cell the engine drives, the simulated one or the bus.
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <fmt/format.h>
@@ -28,8 +29,9 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       if (std::find(sensors.begin(), sensors.end(), s) == sensors.end()) sensors.push_back(s);
     }
 
-    // The transfer to the state, as MOVE TO does; watched by the safety levels when there are some.
-    const Pose X_state = state.estimate();
+    // The transfer to the state (its working copy while indexing), as MOVE TO does; watched by the
+    // safety levels when there are some.
+    const Pose X_state = state.current();
     if (request.safety) {
       impl.tell(SimulationCall::working_at(actuator.name(), state.name()));
       GuardOutcome transfer;
@@ -68,17 +70,32 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       }
     };
 
+    // Where a find leaves the part: within the reach of the attributes' ranges (half the range's
+    // move), uniformly, so a variance of reach² / 3; without ranges, within half a step.
+    double reach = 0.0;
+    for (const SearchReading& a : request.attributes) {
+      const Attribute& attribute = a.sensor->attribute(a.attribute);
+      if (!attribute.range) continue;
+      const double half = 0.5 * (attribute.range->high - attribute.range->low);
+      reach = std::max(reach, std::abs(a.sensor->size(a.attribute, half)));
+    }
+    if (!(reach > 0.0)) reach = 0.5 * request.step_mm;
+    const double found_variance = reach * reach / 3.0;
+
     int visited = 0;
     // Looks at the point the actuator stands at; found, the state is there (SHIFT by its offset).
     const auto look = [&](const Correction& offset) {
       if (request.safety) request.safety->stop();
       ++visited;
       if (!found_here()) return false;
-      state.set_estimate(finite_estimate(state, X_state + offset,
-                                         fmt::format("the search's find at ({:.6g}, {:.6g}) mm from it",
-                                                     offset.translation.x(), offset.translation.y())));
+      state.current() = finite_estimate(state, X_state + offset,
+                                        fmt::format("the search's find at ({:.6g}, {:.6g}) mm from it",
+                                                    offset.translation.x(), offset.translation.y()));
       slot.last_state = &state;
       slot.at_state = true;
+      // The part is somewhere within the sensors' reach of this point: the state's levels start
+      // again here, as uncertain as that (docs/model.md, "A wrong prior is found out").
+      if (!offset.translation.isZero(0.0)) impl.restart_levels(state_slot, slot, found_variance);
       return true;
     };
     // The state itself is the first point of every search (the spiral's first, the raster's middle).

@@ -301,6 +301,23 @@ double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorS
   return h_squared.dot(actuator_noise);
 }
 
+double Engine::Impl::Servo::readings_to_confidence(const Condition& c, double asked) const {
+  // More readings in place shrink the spread as v / n (a flat prior: what the readings alone say);
+  // the mean stays. To be within the band with confidence C the spread must fall to
+  // (A − |m|) / z, z the one-sided quantile of C.
+  const double margin = c.tolerance_along - std::abs(c.remaining);
+  if (!(margin > 0.0)) return std::numeric_limits<double>::infinity();
+  const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+  const StateFilter& channels = *engine_.work[static_cast<std::size_t>(in_use.pair)].channels;
+  const double v = channels.state(c.channel()).noise.reading;
+  const double variance = c.sd * c.sd;
+  if (!(variance > 0.0) || !(v > 0.0)) return 0.0;
+  const double z = two_sided_quantile(2.0 * asked - 1.0);
+  const double needed = v * z * z / (margin * margin);
+  const double taken = v / variance;  // the readings' worth of what is known now
+  return std::max(needed - taken, 0.0);
+}
+
 void Engine::Impl::Servo::assess(const Vector6& tolerance) {
   for (Condition& c : conditions_) {
     const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
@@ -371,9 +388,13 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
       for (const Condition& c : conditions_) {
         if (c.done || all_below(c.move, half_resolution, c.touched)) continue;
         if (c.tolerance_along > 0.0) {
+          // Inside the inner half of the band, not yet known to lie outside it (the mean within one
+          // standard deviation of the stopped pose), or where a landing would leave it less sure
+          // than it is: better read again where it stands.
+          if (std::abs(c.remaining) <= std::max(0.5 * c.tolerance_along, c.sd)) continue;
           const double landed =
               within_probability(0.0, std::hypot(c.sd, std::sqrt(c.landing_variance)), c.tolerance_along);
-          if (!(landed > c.confidence)) continue;  // better read again where it stands
+          if (!(landed > c.confidence)) continue;
         }
         D += c.move;
       }
@@ -400,17 +421,40 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
       if (!all_below(box.centre, half_resolution, measured_)) D = box.centre;
     }
 
-    if (iteration >= engine_.options.iteration_limit) {
+    // Reading on in place cannot reach the confidence within the iterations left (the mean is too
+    // near the band's edge, or outside it where no move helps): stop now, as at the limit.
+    bool futile = false;
+    if (D.isZero(0.0)) {
+      const int left = engine_.options.iteration_limit - iteration;
+      for (const Condition& c : conditions_) {
+        // Only once the mean is known to within half the band: before that more readings move it.
+        if (c.done || !(c.tolerance_along > 0.0) || c.sd > 0.5 * c.tolerance_along) continue;
+        if (readings_to_confidence(c, asked) > left) futile = true;
+      }
+    }
+    if (futile || iteration >= engine_.options.iteration_limit) {
       // Out of iterations. A condition without a tolerance that is not met is §5's fault; one short
-      // of its confidence is told by the confidence alarm (servo_end).
+      // of its confidence stops here and says so by the confidence alarm (servo_end), with the
+      // confidence it reached: a noise the iteration limit cannot average away is a property of the
+      // cell that `slp check` tells before the run, not a one-off fault (docs/model.md).
       for (const Condition& c : conditions_) {
         if (c.done || c.tolerance_along > 0.0) continue;
+        std::string outside;
+        for (int i = 0; i < 6; ++i) {
+          if (c.touched[i] != 0.0 && !(std::abs(c.move[i]) < tolerance[i])) {
+            outside += fmt::format("{}{}", outside.empty() ? "" : ", ",
+                                   component_names[static_cast<std::size_t>(i)]);
+          }
+        }
         throw ServoError(
             ServoError::Kind::not_converged,
-            fmt::format("servo did not converge: `{}` at {} on {} still needed a move of {} after {} "
-                        "iterations (the iteration limit)",
+            fmt::format("servo did not converge: `{}` at {} on {} still needed a move of {} (outside "
+                        "tolerance in {}) after {} iterations ({})",
                         actuator.identity.name, pair_name(state_definition, *actuator.definition),
-                        describe_all(conditions), format_vector(c.move), engine_.options.iteration_limit));
+                        describe_all(conditions), format_vector(c.move), outside, iteration,
+                        futile ? "no move the actuator can make brings it nearer, and reading on cannot "
+                                 "change that"
+                               : "the iteration limit"));
       }
       end_ = servo_end(state_definition, actuator, true, unseen_landing(actuator, state_definition));
       return moves;
@@ -675,6 +719,15 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
         }
       }
       w.channels->start_channel(channel, prior, level_variance, drift_variance);
+      if (known) w.told = known;
+    } else if (oracle && state && learn_level && w.told) {
+      // The oracle is told of every change the program made to the truth since (SIMULATE OFFSET,
+      // a drift): its levels start again with the truth's remaining offset.
+      const auto known = engine_.true_noise(state, *sensor.definition, actuator);
+      if (known && (known->offset != w.told->offset || known->system_mean != w.told->system_mean)) {
+        StateSlot& slot = engine_.state_slots[static_cast<std::size_t>(w.state)];
+        engine_.restart_levels(slot, actuator, std::nullopt);
+      }
     }
     ChannelNoise truth;
     if (oracle) truth = channel_noise(c, actuator, state, true);

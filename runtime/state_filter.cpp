@@ -33,6 +33,21 @@ void StateFilter::start_channel(int channel, const ChannelNoise& prior,
   c.reported_variance = c.state.covariance(0, 0);
 }
 
+void StateFilter::restart_level(int channel, double level_variance, std::optional<double> drift_variance,
+                                double noise_cycles) {
+  Channel& c = channels_[index(channel)];
+  if (!c.state.started) return;
+  const ChannelNoise noise = c.state.noise;
+  c.state.level_prior = std::max(level_variance, 0.0);
+  c.state.drift_prior = drift_variance;
+  c.state.covariance << *c.state.level_prior, 0.0, 0.0, drift_variance.value_or(0.0);
+  c.state.drift = 0.0;
+  c.state.origin = 0.0;
+  c.state.cycles = 0;
+  c.likelihood = NoiseLikelihood(noise, 1024, noise_cycles);
+  c.reported_variance = c.state.covariance(0, 0);
+}
+
 std::vector<ChannelSnapshot> StateFilter::snapshot() const {
   std::vector<ChannelSnapshot> snapshots;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
@@ -67,8 +82,9 @@ double StateFilter::begin_cycle(int channel, const ChannelNoise* truth) {
   c.posterior_variance = start_variance(channel);  // P_m + U
   c.prior_variance = c.posterior_variance;
   c.mean = c.squares = 0.0;
-  c.here = 0;
-  c.here_mean = 0.0;
+  c.last_widen = 0.0;
+  c.readings_at_widen = 0;
+  c.mean_at_widen = 0.0;
   c.first_gain = scalar_gain(c.posterior_variance, c.state.noise.reading);
   return c.first_gain;
 }
@@ -76,8 +92,9 @@ double StateFilter::begin_cycle(int channel, const ChannelNoise* truth) {
 void StateFilter::widen(int channel, double variance) {
   Channel& c = channels_[index(channel)];
   c.posterior_variance += std::max(variance, 0.0);
-  c.here = 0;
-  c.here_mean = 0.0;
+  c.last_widen = std::max(variance, 0.0);
+  c.readings_at_widen = c.readings;
+  c.mean_at_widen = c.mean;
 }
 
 StateFilter::Remaining StateFilter::remaining(int channel, double moved, double gate) const {
@@ -87,8 +104,22 @@ StateFilter::Remaining StateFilter::remaining(int channel, double moved, double 
   const double v = c.state.noise.reading;
   const double spread = c.prior_variance + v / c.readings;
   const double z_squared = spread > 0.0 ? c.mean * c.mean / spread : 0.0;
-  if (!(z_squared > gate) || c.here == 0) return r;
-  return {c.here_mean - moved, std::sqrt(std::max(v, 0.0) / c.here), true};
+  if (!(z_squared > gate)) return r;
+  // The readings since the latest motion see where the arm landed; those before it did not see its
+  // landing, so they count with its variance added: two precision-weighted means.
+  const double reading = std::max(v, 0.0);
+  const int before = c.readings_at_widen;
+  const int here = c.readings - before;
+  if (before == 0) return {c.mean - moved, std::sqrt(reading / c.readings), true};
+  const double mean_here = here > 0 ? (c.readings * c.mean - before * c.mean_at_widen) / here : 0.0;
+  const double weight_before = 1.0 / (reading / before + c.last_widen);
+  const double weight_here = here > 0 && reading > 0.0 ? here / reading : 0.0;
+  if (!(weight_before + weight_here > 0.0) || !std::isfinite(weight_before + weight_here)) {
+    return {(here > 0 ? mean_here : c.mean_at_widen) - moved, 0.0, true};
+  }
+  const double mean =
+      (weight_before * c.mean_at_widen + weight_here * mean_here) / (weight_before + weight_here);
+  return {mean - moved, std::sqrt(1.0 / (weight_before + weight_here)), true};
 }
 
 double StateFilter::next_gain(int channel) const {
@@ -103,8 +134,6 @@ double StateFilter::read(int channel, double correction, double moved) {
   c.posterior_mean += K * (y - c.posterior_mean);
   c.posterior_variance *= 1.0 - K;
   c.readings += 1;
-  c.here += 1;
-  c.here_mean += (y - c.here_mean) / c.here;
   const double delta = y - c.mean;
   c.mean += delta / c.readings;
   c.squares += delta * (y - c.mean);

@@ -71,6 +71,14 @@ class StateFilter {
   void start_channel(int channel, const ChannelNoise& prior, std::optional<double> initial_level_variance,
                      std::optional<double> drift_variance = std::nullopt);
   bool started(int channel) const { return channels_[index(channel)].state.started; }
+  // The level is not where the cycles put it (a SEARCH found the part elsewhere and moved the
+  // estimate there; the oracle told of a moved fixture): the level's history is dropped and the
+  // level starts again at the estimate as it is now, with prior variance `level_variance` (given:
+  // not tested against the taught value); the drift's prior becomes `drift_variance` (none:
+  // averaged). The noises go on from their estimates, which count as `noise_cycles` cycles of
+  // evidence until ten cycles are held again.
+  void restart_level(int channel, double level_variance, std::optional<double> drift_variance,
+                     double noise_cycles = 10.0);
 
   // The start of a cycle: the prior of the start error is 0 with variance P_m + U. `truth` replaces U and v
   // (oracle). Returns the gain the first reading will get.
@@ -106,8 +114,9 @@ class StateFilter {
   // moves `moved` along the channel: the posterior (mean − moved, its standard deviation) unless
   // the cycle's readings contradict the prior, their mean ȳ against it,
   // z² = ȳ² / (P_m + U + v/N) > `gate` (a wrong prior: after a search, a moved fixture, an estimate
-  // of U that is too small); then the readings since the arm last moved alone (a flat prior), which
-  // see where the arm stands against the part: mean − moved and sqrt(v / n).
+  // of U that is too small); then the cycle's readings alone (a flat prior): those since the latest
+  // motion (variance v / n) and those before it (v / n' plus the motion's landing) weighted by
+  // their precisions, less `moved`.
   struct Remaining {
     double mean = 0.0;
     double sd = 0.0;
@@ -135,8 +144,9 @@ class StateFilter {
     double posterior_variance = 0.0;   // its variance
     double mean = 0.0, squares = 0.0;  // Welford's running mean and squares of the y
     double prior_variance = 0.0;       // P_m + U at the cycle's start
-    int here = 0;                      // readings since the arm last moved
-    double here_mean = 0.0;            // their mean y
+    double last_widen = 0.0;           // the variance the latest motion added
+    int readings_at_widen = 0;         // the readings before it
+    double mean_at_widen = 0.0;        // and their mean y
     double first_gain = 1.0;
     double reported_variance = 0.0;  // reported_level_variance, from the last end_cycle
   };

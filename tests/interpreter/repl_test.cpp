@@ -135,7 +135,10 @@ TEST_CASE("the commands show the cell and its pairs", "[repl]") {
   CHECK(contains(pair, "\n  v   ("));
   CHECK(contains(pair, "\n  r\u0302   ("));
   s.lines({":actuators"});
-  CHECK(contains(s.take_out(), "  puma   (450, 0, 150, 0, 0, 0), at START\n"));
+  // The servo turned the arm about the pivot until the force angle was within START's tolerance.
+  const std::string actuators = s.take_out();
+  CHECK(contains(actuators, "  puma   ("));
+  CHECK(contains(actuators, "), at START\n"));
   CHECK(s.take_err().empty());
 }
 
@@ -439,7 +442,8 @@ TEST_CASE("the session takes the run options it is given: --seed, --iteration-li
   REQUIRE(session.start() == 0);
   session.take_line("SIMULATE OFFSET OF start AS (3, 0, 0, 0, 0, 0)");
   session.take_line("MOVE puma TO start ACHIEVING 128 IN btow OF camera");
-  CHECK(contains(err.str(), "(the iteration limit)"));
+  // One reading, then the limit: the servo stops short of its confidence and says so.
+  CHECK(contains(err.str(), "servo of START with camera reached its iteration limit 0 with "));
 }
 
 TEST_CASE("a history folder that $SLP_HISTORY names is never made", "[repl]") {

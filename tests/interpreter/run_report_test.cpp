@@ -54,7 +54,7 @@ TEST_CASE(
   CHECK(told.find("cycle 5: estimated noise of sensor `camera` in x") != std::string::npos);
 
   CHECK(alarm_report(alarms, false) ==
-        "  4 noise alarms:\n"
+        "  4 alarms:\n"
         "    sensor `force` in o: 3 times, first in cycle 2\n"
         "    sensor `camera` in x: 1 time, first in cycle 5\n");
   alarms[0].first = alarms[1].first = 4;  // a study names the seed of the first crossing

@@ -175,12 +175,13 @@ TEST_CASE("within one statement every attribute of a sensor comes from one reque
        "900 "
        "OR xerror OF ircc > 900\n  END SAFETY\nON GUARD\n  PRINT FAULT KIND\nEND TRY\n",
        4},
-      // The set-points of one FEED-FORWARD are evaluated in one scope; its own two readings (the
-      // state filter's) are the cycle's.
-      {"FEED-FORWARD ERROR BETWEEN xerror OF ircc AND 0, yerror OF ircc AND 0 TO hole\n", 2},
+      // The set-points of one FEED-FORWARD are evaluated in one scope (one request more); its own
+      // readings (the state filter's, until the estimate is within HOLE's 0.1 mm with 95 %
+      // confidence: 42 on the default seed) are the cycle's.
+      {"FEED-FORWARD ERROR BETWEEN xerror OF ircc AND 0, yerror OF ircc AND 0 TO hole\n", 42},
       {"FEED-FORWARD ERROR BETWEEN xerror OF ircc AND 0 * yerror OF ircc, yerror OF ircc AND 0 * xerror OF "
        "ircc TO hole\n",
-       3},
+       43},
   };
   check_request_counts(cases);
 }

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include "runtime/engine.hpp"
@@ -34,8 +35,10 @@ struct FaultCell {
   std::filesystem::path model_path;
   std::optional<Engine> engine;
   std::string model_after_cycle_1;
+  test::Recorder recorder;
 
-  explicit FaultCell(int iteration_limit = 100, const StopRequest* stop = nullptr) {
+  explicit FaultCell(int iteration_limit = 100, const StopRequest* stop = nullptr,
+                     Weighting weighting = Weighting::adaptive) {
     model_path = std::filesystem::temp_directory_path() /
                  ("slp_engine_faults_" + std::to_string(::getpid()) + ".model");
     FakeDevices::Attribute edge;
@@ -45,7 +48,9 @@ struct FaultCell {
     options.learned_model = model_path;
     options.iteration_limit = iteration_limit;
     options.stop = stop;
+    options.weighting = weighting;
     engine.emplace(task, states, devices, nullptr, options);
+    engine->set_observer(&recorder);
     engine->begin_program_cycle(1);
     run_cycle();
     engine->end_program_cycle();
@@ -171,10 +176,33 @@ TEST_CASE("a reading outside the attribute's range is not chased", "[engine][fau
   cell.check_model_intact();
 }
 
-TEST_CASE("a servo that does not converge stops at the iteration limit with a servo error",
+TEST_CASE("a servo that does not converge stops at the iteration limit with a confidence alarm",
           "[engine][fault]") {
   FaultCell cell(10);
   // The part runs away as fast as the arm follows: the error never shrinks.
+  cell.devices.fault = [](SensorReply& reply, int) { reply.values[0] = 128 - 50; };
+  const int reads_before = cell.devices.reads;
+  cell.run_cycle();
+  // The first reading and one per iteration; the servo stopped at the limit and said so.
+  CHECK(cell.devices.reads - reads_before == 11);
+  std::vector<Alarm> told;
+  for (const Alarm& a : cell.recorder.alarms) {
+    if (a.kind == Alarm::Kind::confidence && a.program_cycle == 2) told.push_back(a);
+  }
+  REQUIRE(told.size() == 1);
+  const Alarm& alarm = told.front();
+  CHECK(alarm.value < 0.01);
+  CHECK(alarm.message() ==
+        fmt::format("servo of P with cam reached its iteration limit 10 with {:.1f} % confidence in x that "
+                    "it is within tolerance (95 % asked)",
+                    100 * alarm.value));
+  REQUIRE(cell.recorder.records.back().confidence);
+  CHECK(*cell.recorder.records.back().confidence == alarm.value);
+}
+
+TEST_CASE("a servo on a condition without a tolerance that is not met stops at the limit with a fault",
+          "[engine][fault]") {
+  FaultCell cell(10, nullptr, Weighting::unity);
   cell.devices.fault = [](SensorReply& reply, int) { reply.values[0] = 128 - 50; };
   const int moves_before = cell.devices.count(ActuatorCommand::move_by);
   try {
@@ -441,10 +469,10 @@ TEST_CASE("a safety level passed mid-servo halts it after that move with command
     CHECK(error.kind() == ServoError::Kind::safety_level);
   }
   cell.check_halted(ActuatorCommand::halt);  // 12: the program stopped it, nothing failed
-  // Halted after the first correction (most of the 4 mm): the servo would have gone on to 104.
+  // Halted after the first correction (to the posterior mean, about the 4 mm): the servo would have
+  // gone on reading there.
   CHECK(cell.devices.count(ActuatorCommand::move_by) - moves_before == 1);
   CHECK(cell.devices.pose.x() > 101);
-  CHECK(cell.devices.pose.x() < 104 - 0.1);
   cell.check_model_intact();  // no cycle was completed
 }
 

@@ -247,14 +247,16 @@ TEST_CASE("a servo before any state belongs to the (actuator, sensor) pair", "[e
   CHECK(cell.engine.find_pair(cell.state("P"), cell.cam()) == nullptr);
   // Its system noise started at the actuator's noise u = 0.1²/3 + 0.2²/12 (model.md §5), so the
   // first gain is 2u / (2u + v) with v = the camera's 0.1 plus u plus the rounding to its whole
-  // pixels (0.1² / 12, the state filter's): the pair barely trusts the camera yet, and stops once
-  // K c is below the arm's resolution.
+  // pixels (0.1² / 12, the state filter's): the pair barely trusts the camera yet. The readings
+  // contradict that prior (3 mm against its 0.12 mm), so the servo goes by the readings, moves to
+  // the edge and stops when it is there with the confidence asked (docs/model.md, "Stopping by
+  // confidence").
   const double u = 0.01 / 3 + 0.04 / 12;
   CHECK(cell.recorder.records.back().state == nullptr);
   CHECK(cell.recorder.records.back().gain[0] == Approx(2 * u / (2 * u + 0.1 + u + 0.01 / 12)));
   const double x = cell.engine.pose(cell.arm())->vector()[0];
-  CHECK(x > 0.3);
-  CHECK(x < 3);
+  CHECK(x == Approx(3).margin(0.1));
+  CHECK(!cell.recorder.records.back().confidence);  // no state: no tolerance to be confident of
 }
 
 TEST_CASE("a servo without a target state belongs to the state last reached", "[engine]") {
@@ -282,7 +284,11 @@ TEST_CASE("feed-forward with the state filter: two readings, the state to the po
   const int reads = cell.devices.reads;
   cell.engine.feed_forward(cell.cam(), 0, 128, cell.state("Q"));
   CHECK(cell.devices.commands.size() == commands);  // nothing moved
-  CHECK(cell.devices.reads == reads + 2);           // the reading and the confirming one
+  // Readings in place until the estimate is within Q's tolerance with 95 % confidence (at least two).
+  const ServoRecord& record = cell.recorder.records.back();
+  CHECK(cell.devices.reads - reads == record.readings);
+  CHECK(record.readings >= 2);
+  CHECK(*record.confidence >= 0.95);
   // This part: the posterior between the taught value (with Q's part scatter) and the two readings.
   const double first = cell.state("Q").estimate().vector()[0];
   CHECK(first > 300.4);
@@ -323,7 +329,10 @@ TEST_CASE("feed-forward as published corrects the state's estimate by K c withou
   const ServoPair* pair = cell.engine.find_pair(cell.state("Q"), cell.cam());
   REQUIRE(pair != nullptr);
   CHECK(pair->statistics.cycles == 1);
-  CHECK(pair->filter.mean_system_error()[0] == Approx(2 / (2 + v) * 0.5 / (forgetting_factor + 1)));
+  // §7.5: a feed-forward leaves the noises and r̂ as they were (one move is no sample of them).
+  CHECK(pair->filter.mean_system_error()[0] == 0.0);
+  CHECK(pair->filter.measurement_noise()[0] == Approx(v));
+  CHECK(pair->filter.system_noise()[0] == Approx(1.0));
 }
 
 TEST_CASE("an indexed move goes to the working copy and steps it on after the move", "[engine][indexing]") {
@@ -352,7 +361,11 @@ TEST_CASE("feedback at an indexed state acts on the working copy", "[engine][ind
   State& P = cell.state("P");
   const ServoCondition edge{&cell.cam(), 0, 128};
   for (int n = 0; n < 3; ++n) cell.engine.move_to(cell.arm(), P, std::span(&edge, 1), &cell.state("PITCH"));
-  CHECK(P.estimate().vector()[0] == 100);                        // untouched
+  // The offset the indexed places share is learned into the estimate the next round starts from
+  // (docs/model.md, "Indexed places learn"); the taught value stays.
+  CHECK(P.estimate().vector()[0] == Approx(104.0).margin(0.05));
+  CHECK(P.estimate().vector()[1] == 0);
+  CHECK(P.taught().vector()[0] == 100);
   CHECK(P.current().vector()[0] == Approx(104.0).margin(0.05));  // the mean of three rounded findings
   CHECK(P.current().vector()[1] == 75);                          // and stepped on each time
 }
@@ -459,7 +472,9 @@ TEST_CASE("a feed-forward of several attributes is one reading and one cycle cor
   const std::array<ServoCondition, 2> components = probe_components(cell);
   cell.engine.feed_forward(components, cell.state("Q"));
   CHECK(cell.devices.commands.size() == commands);  // nothing moved
-  CHECK(cell.devices.reads == reads + 2);  // as for one attribute: the reading and the confirming one
+  // As for one attribute: readings until both are within tolerance with the confidence asked.
+  CHECK(cell.devices.reads - reads == cell.recorder.records.back().readings);
+  CHECK(*cell.recorder.records.back().confidence >= 0.95);
   const Vector6 joint = cell.state("Q").estimate().vector();
   CHECK(joint[0] > 300.0);
   CHECK(joint[0] < 300.5);
@@ -490,7 +505,8 @@ TEST_CASE("two feed-forwards of one pair are two cycles, the second of its attri
   const int reads = cell.devices.reads;
   cell.engine.feed_forward(cell.probe(), 0, 0, cell.state("Q"));
   cell.engine.feed_forward(cell.probe(), 1, 0, cell.state("Q"));
-  CHECK(cell.devices.reads == reads + 4);
+  CHECK(cell.devices.reads - reads == cell.recorder.records[0].readings + cell.recorder.records[1].readings);
+  CHECK(cell.recorder.records[1].readings >= 2);
   const ServoPair* pair = cell.engine.find_pair(cell.state("Q"), cell.probe());
   REQUIRE(pair != nullptr);
   CHECK(pair->statistics.cycles == 2);

@@ -4,6 +4,7 @@
 #include "runtime/engine.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <catch2/catch.hpp>
@@ -76,10 +77,14 @@ TEST_CASE("with system noise only, one iteration per cycle leaves the actuator's
   // After the move: the arm's rounding to its 0.2 mm resolution (variance 0.2²/12), the camera's
   // whole pixels (0.1²/12) and the repeatability (0.00667 mm²) twice: the correction measured the
   // error of the approach, which the relative move does not carry (simulation.md: errors of
-  // successive moves do not add up), and the move adds its own. RMS ≈ 0.132 mm.
-  CHECK(
-      rms(corrected) ==
-      Approx(std::sqrt(2 * (0.1 * 0.1 / 3 + 0.2 * 0.2 / 12) + 0.2 * 0.2 / 12 + 0.1 * 0.1 / 12)).margin(0.02));
+  // successive moves do not add up), and the move adds its own. RMS ≈ 0.132 mm. The stop by
+  // confidence then reads at the landed pose, but weights that reading against the one before the
+  // move as if the landing's error were reading noise (docs/model.md, "What the stop rule does not
+  // yet model"), and a remaining error within the inner half of the tolerance is not moved again:
+  // measured 0.154 mm (seed 1), about a third draw's worth more.
+  CHECK(rms(corrected) >
+        std::sqrt(2 * (0.1 * 0.1 / 3 + 0.2 * 0.2 / 12) + 0.2 * 0.2 / 12 + 0.1 * 0.1 / 12) - 0.02);
+  CHECK(rms(corrected) < 0.17);
   for (const double e : corrected) CHECK(std::abs(e) < 0.5);  // 3.5 RMS: 0.46 once with the state filter
   for (const double e : uncorrected) CHECK(std::abs(e) < 0.6);
 }
@@ -306,7 +311,9 @@ TEST_CASE("an alarm factor option raises the threshold", "[engine][alarm]") {
   run.cell.simulate_system_noise("P", Vector6{1, 0, 0, 0, 0, 0}, Vector6::Zero());
   run.cell.simulate_measurement_noise("cam", Vector6{4, 0, 0, 0, 0, 0});
   for (int n = 1; n <= 60; ++n) run.cycle(n);
-  CHECK(run.recorder.alarms.empty());
+  // No noise alarm (the camera's 4 mm² may keep a servo short of its confidence: that alarm is not
+  // the factor's).
+  for (const Alarm& alarm : run.recorder.alarms) CHECK(alarm.kind == Alarm::Kind::confidence);
 }
 
 TEST_CASE("the records carry what the trace and summary need", "[engine]") {
@@ -319,9 +326,28 @@ TEST_CASE("the records carry what the trace and summary need", "[engine]") {
   CHECK(r.state == &run.P());
   CHECK(r.sensor == &run.cam());
   CHECK(r.actuator == &run.arm());
-  // One iteration costs a reading and a move (0.1 + 0.3 s), plus the reading that stops and the
-  // state filter's confirming reading at the stopped pose (0.1 s each).
-  CHECK(r.servo_time_s == Approx(0.1 + 0.4 * r.iterations + 0.1));
+  // Each reading costs 0.1 s and each move 0.3 s; the servo stops on a reading at its last pose.
+  CHECK(r.servo_time_s == Approx(0.1 * r.readings + 0.3 * r.iterations));
+  CHECK(r.readings >= r.iterations + 1);
+  REQUIRE(r.sd);
+  CHECK((*r.sd)[0] > 0.0);
+  CHECK(std::isnan((*r.sd)[1]));  // nothing measures y
+  REQUIRE(r.confidence);
+  CHECK(*r.confidence > 0.0);
+  CHECK(*r.confidence <= 1.0);
+  REQUIRE(r.within_tolerance);
+  // A servo that stopped short of the confidence asked says so by an alarm.
+  int short_of_it = 0, told = 0;
+  for (const ServoRecord& each : run.recorder.records) short_of_it += *each.confidence < 0.95 ? 1 : 0;
+  for (const Alarm& alarm : run.recorder.alarms) {
+    if (alarm.kind != Alarm::Kind::confidence) continue;
+    ++told;
+    CHECK(alarm.value < alarm.initial);
+    CHECK(alarm.initial == 0.95);
+    CHECK_THAT(alarm.message(),
+               Catch::Contains("% confidence in x that it is within tolerance (95 % asked)"));
+  }
+  CHECK(told == short_of_it);
   // s(P) = 100 · |N ⊙ d| / |d| with d = (0, 0, 20): N_z = (1 − 1/2) · 1/(1 + P_z).
   CHECK(r.speed_out == Approx(100 * 0.5 / (1 + r.covariance[2])));
   const ServoPair* pair = run.engine.find_pair(run.P(), run.cam());
