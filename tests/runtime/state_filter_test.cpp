@@ -604,3 +604,57 @@ TEST_CASE("a snapshot that cannot be a channel's is refused with its reason", "[
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE("remaining: the posterior less the moves, or the readings alone where they contradict the prior",
+          "[state_filter][confidence]") {
+  StateFilterSettings settings;
+  settings.estimate_noise = false;
+  StateFilter filter(1, settings);
+  filter.start_channel(0, {0.01, 0.1}, 0.0);  // prior P_m + U = 0.01, v = 0.1
+  filter.begin_cycle(0);
+  // A reading in line with the prior (0.05 against a spread of 0.1 + 0.1): the posterior.
+  filter.read(0, 0.05, 0.0);
+  StateFilter::Remaining r = filter.remaining(0, 0.0, 1.0);
+  CHECK(!r.prior_contradicted);
+  CHECK(r.mean == Approx(filter.posterior_mean(0)));
+  CHECK(r.sd == Approx(std::sqrt(1.0 / (1.0 / 0.01 + 1.0 / 0.1))));
+  // Readings of 2 mm: z² = 2² / (0.01 + 0.1 / 3) far above 1: the readings alone, their mean and
+  // sqrt(v / n).
+  filter.begin_cycle(0);
+  for (int n = 0; n < 3; ++n) filter.read(0, 2.0, 0.0);
+  r = filter.remaining(0, 0.0, 1.0);
+  CHECK(r.prior_contradicted);
+  CHECK(r.mean == Approx(2.0));
+  CHECK(r.sd == Approx(std::sqrt(0.1 / 3)));
+  // After a move of 2 the arm lands with variance 0.0067: the readings before it count with that
+  // added, the readings after it alone (mean 0.1 from the landed pose) with v / n.
+  filter.widen(0, 0.0067);
+  for (int n = 0; n < 2; ++n) filter.read(0, 0.1, 2.0);
+  r = filter.remaining(0, 2.0, 1.0);
+  const double before = 1.0 / (0.1 / 3 + 0.0067), here = 2 / 0.1;
+  CHECK(r.mean == Approx((before * 0.0 + here * 0.1) / (before + here)));
+  CHECK(r.sd == Approx(std::sqrt(1.0 / (before + here))));
+}
+
+TEST_CASE("restart_level: the level's history dropped, the level at the estimate with the variance given",
+          "[state_filter]") {
+  StateFilter filter(1, StateFilterSettings{});
+  filter.start_channel(0, {0.01, 0.1}, std::nullopt);
+  Random random(3);
+  for (int n = 0; n < 20; ++n) servo_cycle(filter, 0, random.normal(0.0, 0.1), 0.3, random, 0.05);
+  CHECK(filter.state(0).cycles == 20);
+  const ChannelNoise noise = filter.state(0).noise;
+  CHECK(filter.begin_cycle(0) < 0.9);  // the level is known: the first reading is weighed against it
+  // A search found the part 10 mm away, within a reach of 12.8 mm: variance 12.8² / 3.
+  filter.restart_level(0, 12.8 * 12.8 / 3.0, std::nullopt);
+  CHECK(filter.state(0).cycles == 0);
+  CHECK(filter.state(0).origin == 0.0);
+  CHECK(filter.start_variance(0) == Approx(12.8 * 12.8 / 3.0 + noise.part_scatter));
+  CHECK(filter.state(0).noise.reading == noise.reading);  // the noises go on
+  // So the first reading after it is believed nearly whole.
+  CHECK(filter.begin_cycle(0) > 0.99);
+}
+
+}  // namespace slp
