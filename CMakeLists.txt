@@ -47,6 +47,7 @@ if(SLP_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+add_subdirectory(names)
 add_subdirectory(grammar)
 add_subdirectory(runtime)
 add_subdirectory(bus)

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "names/names.hpp"
+
 namespace slp {
 
 namespace {
@@ -45,11 +47,7 @@ std::size_t after_last_item(std::string_view text) {
 }  // namespace
 
 DefinitionName Collector::make_name(std::string_view spelling, const char* begin) const {
-  std::string key(spelling);
-  for (char& ch : key) {
-    if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
-  }
-  return {std::string(spelling), std::move(key), range(begin, begin + spelling.size())};
+  return {std::string(spelling), fold_case(spelling), range(begin, begin + spelling.size())};
 }
 
 void Collector::syntax_error(const char* at, std::string message) {

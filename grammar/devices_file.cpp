@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "names/names.hpp"
+
 namespace slp {
 
 namespace {
@@ -18,12 +20,6 @@ struct Word {
   std::string_view text;
   std::size_t offset = 0;
 };
-
-bool same_word(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::toupper(static_cast<unsigned char>(x)) == std::toupper(static_cast<unsigned char>(y));
-         });
-}
 
 // The words of the line from `begin` to `end` (its line break not included), up to a `#`.
 std::vector<Word> words_of(std::string_view text, std::size_t begin, std::size_t end) {
@@ -37,25 +33,6 @@ std::vector<Word> words_of(std::string_view text, std::size_t begin, std::size_t
     words.push_back({text.substr(start, at - start), start});
   }
   return words;
-}
-
-// The edit distance, ignoring case, of a word and a keyword; words longer than any keyword by more
-// than two count as far (so a hostile megabyte word costs nothing).
-std::size_t distance(std::string_view word, std::string_view keyword) {
-  if (word.size() > keyword.size() + 2) return keyword.size() + 3;
-  std::vector<std::size_t> row(keyword.size() + 1);
-  for (std::size_t j = 0; j <= keyword.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= word.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= keyword.size(); ++j) {
-      const std::size_t above = row[j];
-      const bool same = std::toupper(static_cast<unsigned char>(word[i - 1])) == keyword[j - 1];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[keyword.size()];
 }
 
 class Parser {
@@ -115,7 +92,7 @@ class Parser {
   // `needs` at the line's end when there is none, else at the word that is not it.
   bool second_word(const std::vector<Word>& words, std::string_view first, std::string_view second,
                    std::string_view needs, std::size_t line_end) {
-    if (words.size() >= 2 && same_word(words[1].text, second)) return true;
+    if (words.size() >= 2 && same_name(words[1].text, second)) return true;
     if (words.size() < 2) {
       error(source_.range(line_end, line_end), std::string(needs));
     } else {
@@ -127,23 +104,22 @@ class Parser {
   void line(const std::vector<Word>& words, std::size_t line_end) {
     if (words.empty()) return;
     const Word& keyword = words[0];
-    if (same_word(keyword.text, "DOMAIN")) return domain(words, line_end);
-    if (same_word(keyword.text, "PARTITION")) return partition(words, line_end);
-    if (same_word(keyword.text, "NETWORK")) return network(words, line_end);
-    if (same_word(keyword.text, "TIME")) return time_limit(words, line_end);
-    if (same_word(keyword.text, "SPEED")) return speed_floor(words, line_end);
-    if (same_word(keyword.text, "MAXIMUM")) return maximum_age(words, line_end);
-    std::string hint;
-    std::size_t best = keyword.text.size() <= 4 ? 2 : 3;  // at most 1 edit for short words, 2 otherwise
-    for (const std::string_view known : {"DOMAIN", "PARTITION", "NETWORK", "TIME", "SPEED", "MAXIMUM"}) {
-      if (const std::size_t d = distance(keyword.text, known); d < best) {
-        best = d;
-        hint = fmt::format(" (did you mean `{}`?)", known == "TIME"      ? std::string_view("TIME LIMIT")
-                                                    : known == "SPEED"   ? std::string_view("SPEED FLOOR")
-                                                    : known == "MAXIMUM" ? std::string_view("MAXIMUM AGE")
-                                                                         : known);
-      }
-    }
+    if (same_name(keyword.text, "DOMAIN")) return domain(words, line_end);
+    if (same_name(keyword.text, "PARTITION")) return partition(words, line_end);
+    if (same_name(keyword.text, "NETWORK")) return network(words, line_end);
+    if (same_name(keyword.text, "TIME")) return time_limit(words, line_end);
+    if (same_name(keyword.text, "SPEED")) return speed_floor(words, line_end);
+    if (same_name(keyword.text, "MAXIMUM")) return maximum_age(words, line_end);
+    static constexpr std::string_view settings[] = {"DOMAIN", "PARTITION", "NETWORK",
+                                                    "TIME",   "SPEED",     "MAXIMUM"};
+    const std::string_view known = nearest_keyword(keyword.text, settings);
+    const std::string hint =
+        known.empty()
+            ? std::string()
+            : fmt::format(" (did you mean `{}`?)", known == "TIME"      ? std::string_view("TIME LIMIT")
+                                                   : known == "SPEED"   ? std::string_view("SPEED FLOOR")
+                                                   : known == "MAXIMUM" ? std::string_view("MAXIMUM AGE")
+                                                                        : known);
     error(range(keyword), fmt::format("unknown setting `{}`{}; a devices file sets DOMAIN, PARTITION, "
                                       "NETWORK, TIME LIMIT, SPEED FLOOR and MAXIMUM AGE",
                                       keyword.text, hint));
@@ -181,10 +157,10 @@ class Parser {
     const std::optional<double> floor = positive(*v, "SPEED FLOOR", max_speed_floor, "mm per second");
     if (!floor) return;
     std::size_t next = 3;
-    if (next + 2 < words.size() && same_word(words[next].text, "MM") &&
-        same_word(words[next + 1].text, "PER") && same_word(words[next + 2].text, "SECOND")) {
+    if (next + 2 < words.size() && same_name(words[next].text, "MM") &&
+        same_name(words[next + 1].text, "PER") && same_name(words[next + 2].text, "SECOND")) {
       next += 3;
-    } else if (next < words.size() && same_word(words[next].text, "MM/S")) {
+    } else if (next < words.size() && same_name(words[next].text, "MM/S")) {
       ++next;
     }
     if (!ends(words, next, "SPEED FLOOR")) return;
@@ -200,7 +176,7 @@ class Parser {
       return;
     std::size_t at = 2;
     const Word* sensor = nullptr;
-    if (at < words.size() && same_word(words[at].text, "OF")) {
+    if (at < words.size() && same_name(words[at].text, "OF")) {
       sensor = value(words, at + 1, "MAXIMUM AGE OF", "a sensor's name and seconds", line_end);
       if (!sensor) return;
       at += 2;
@@ -213,7 +189,7 @@ class Parser {
     if (!seconds) return;
     std::size_t next = at + 1;
     if (next < words.size() &&
-        (same_word(words[next].text, "SECONDS") || same_word(words[next].text, "SECOND")))
+        (same_name(words[next].text, "SECONDS") || same_name(words[next].text, "SECOND")))
       ++next;
     if (!ends(words, next, setting)) return;
     if (!sensor) {
@@ -271,9 +247,9 @@ class Parser {
     const Word* v = value(words, 1, "NETWORK", "LOOPBACK or CONFIGURED", line_end);
     if (!v) return;
     bool loopback = true;
-    if (same_word(v->text, "LOOPBACK")) {
+    if (same_name(v->text, "LOOPBACK")) {
       loopback = true;
-    } else if (same_word(v->text, "CONFIGURED")) {
+    } else if (same_name(v->text, "CONFIGURED")) {
       loopback = false;
     } else {
       error(range(*v), fmt::format("NETWORK takes LOOPBACK (127.0.0.1 only) or CONFIGURED (Cyclone DDS's own "
@@ -295,13 +271,13 @@ class Parser {
     std::optional<double>* field = nullptr;
     std::optional<SourceRange>* first = nullptr;
     std::string setting;
-    if (same_word(kind->text, "READING")) {
+    if (same_name(kind->text, "READING")) {
       field = &record_.reading_s, first = &reading_at_, setting = "TIME LIMIT READING";
-    } else if (same_word(kind->text, "COMMAND")) {
+    } else if (same_name(kind->text, "COMMAND")) {
       field = &record_.command_s, first = &command_at_, setting = "TIME LIMIT COMMAND";
-    } else if (same_word(kind->text, "MOTION")) {
+    } else if (same_name(kind->text, "MOTION")) {
       field = &record_.motion_s, first = &motion_at_, setting = "TIME LIMIT MOTION";
-    } else if (same_word(kind->text, "START")) {
+    } else if (same_name(kind->text, "START")) {
       field = &record_.start_s, first = &start_at_, setting = "TIME LIMIT START";
     } else {
       error(range(*kind),
@@ -320,7 +296,7 @@ class Parser {
     }
     std::size_t next = 4;
     if (next < words.size() &&
-        (same_word(words[next].text, "SECONDS") || same_word(words[next].text, "SECOND")))
+        (same_name(words[next].text, "SECONDS") || same_name(words[next].text, "SECOND")))
       ++next;
     if (!ends(words, next, setting)) return;
     Word keyword = words[0];

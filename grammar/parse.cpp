@@ -13,6 +13,7 @@
 #include "grammar/program_builder.hpp"
 #include "grammar/program_messages.hpp"
 #include "grammar/program_rules.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 
@@ -1075,21 +1076,13 @@ constexpr auto sorted_keywords = []<typename... Keywords>(pegtl::type_list<Keywo
   return words;
 }(r::reserved_keywords{});
 
-std::string lower_case(std::string_view text) {
-  std::string lower(text);
-  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return lower;
-}
-
 }  // namespace
 
 bool is_keyword(std::string_view key) {
-  // Keys are lower case, the spellings upper case: compare as upper case.
+  // Keys are lower case, the spellings upper case: compare folded.
   const auto less = [](std::string_view a, std::string_view b) {
-    return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), [](char x, char y) {
-      const auto up = [](char c) { return c >= 'a' && c <= 'z' ? static_cast<char>(c - 'a' + 'A') : c; };
-      return up(x) < up(y);
-    });
+    return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(),
+                                        [](char x, char y) { return fold_letter(x) < fold_letter(y); });
   };
   return std::binary_search(sorted_keywords.begin(), sorted_keywords.end(), key, less);
 }
@@ -1119,7 +1112,7 @@ ParseResult parse(const SourceFile& source) {
   }
   const std::string_view text = source.text();
   const std::string_view last = program_messages::previous_token(text, text.size());
-  const bool continued = last == "," || last == "(" || lower_case(last) == "and";
+  const bool continued = last == "," || last == "(" || same_name(last, "and");
   const SourcePosition end = builder.position(text.size());
   result.unfinished =
       !result.diagnostics.empty() && (builder.blocks_open_at_end > 0 || continued) &&

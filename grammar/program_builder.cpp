@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "grammar/program_messages.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 
@@ -60,9 +61,7 @@ void ProgramBuilder::push_name(std::size_t begin, std::size_t end) {
   const std::string_view spelling = text_.substr(begin, end - begin);
   name.spelling.append(spelling);  // both empty: append is the short way to fill them
   name.key.append(spelling);
-  for (char& c : name.key) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
+  for (char& c : name.key) c = fold_letter(c);
   name.range = range(begin, end);
 }
 
@@ -83,9 +82,7 @@ void ProgramBuilder::report_at(SourceRange range, std::string message) {
 void ProgramBuilder::report_expected(std::string_view message, std::string_view keyword, std::size_t offset,
                                      std::string_view word) {
   const std::string_view previous = program_messages::previous_token(text_, offset);
-  if (!word.empty() && previous.size() == word.size() &&
-      std::equal(previous.begin(), previous.end(), word.begin(),
-                 [](char a, char b) { return std::toupper(static_cast<unsigned char>(a)) == b; })) {
+  if (!word.empty() && same_name(previous, word)) {
     // `TEACH AS (...)`: the name was left out and the keyword after it was read as the name.
     const auto begin = static_cast<std::size_t>(previous.data() - text_.data());
     report(begin, begin + previous.size(), fmt::format("expected a name before `{}`", word));
@@ -97,6 +94,13 @@ void ProgramBuilder::report_expected(std::string_view message, std::string_view 
     return;
   }
   report(span.begin, span.end, program_messages::fill(message, keyword, text_, offset));
+  const std::string_view found = text_.substr(span.begin, span.end - span.begin);
+  if (found.empty() || !std::isalpha(static_cast<unsigned char>(found.front()))) return;
+  if (const std::string_view nearest = program_messages::nearest_expected_keyword(message, found);
+      !nearest.empty()) {
+    diagnostics_.back().notes.push_back(
+        make_note(diagnostics_.back().range, fmt::format("did you mean `{}`?", nearest)));
+  }
 }
 
 bool ProgramBuilder::report_not_ascii(std::size_t at) {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "grammar/source.hpp"
+#include "names/names.hpp"
 
 namespace slp::program_messages {
 
@@ -16,8 +17,6 @@ bool is_blank(char c) { return c == ' ' || c == '\t'; }
 bool is_name_char(char c) { return program_rules::detail::is_name_char(c); }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
-
-char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 
 // Where a comment starts on the line [line_begin, line_end), or line_end; `#` inside a string is text.
 std::size_t comment_start(std::string_view text, std::size_t line_begin, std::size_t line_end) {
@@ -44,22 +43,6 @@ void replace_all(std::string& text, std::string_view placeholder, std::string_vi
        at = text.find(placeholder, at + value.size())) {
     text.replace(at, placeholder.size(), value);
   }
-}
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] =
-          std::min({row[j] + 1, row[j - 1] + 1, diagonal + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
 }
 
 }  // namespace
@@ -276,32 +259,31 @@ NotAscii describe_not_ascii(std::string_view text, std::size_t at) {
 }
 
 std::string_view nearest_statement_keyword(std::string_view word) {
-  static constexpr std::array<std::string_view, 24> statement_keywords = {
-      "MOVE",       "LET",     "PRINT",     "IF",    "FOR",      "REPEAT", "WHILE", "FEED-FORWARD",
-      "WAIT",       "PERFORM", "TASK",      "TEACH", "DEFINE",   "SHIFT",  "INDEX", "SET",
-      "INITIALIZE", "HALT",    "EMERGENCY", "ABORT", "SIMULATE", "USE",    "END",   "SEARCH"};
-  // Closers as other languages write them, without the space: `ENDIF` is `END IF`, not `END`.
-  static constexpr std::array<std::string_view, 7> two_words = {
-      "END IF", "END REPEAT", "END FOR", "END WHILE", "END TASK", "END INDEXING", "ELSE IF"};
-  std::string_view best;
-  std::size_t best_distance = word.size() <= 4 ? 2 : 3;  // at most 1 edit for short words, 2 otherwise
-  for (const std::string_view keyword : two_words) {
-    std::string joined(keyword);
-    joined.erase(joined.find(' '), 1);
-    const std::size_t distance = edit_distance(word, joined);
-    if (distance < best_distance) {
-      best = keyword;
-      best_distance = distance;
-    }
+  // Closers as other languages write them, without the space (`ENDIF` is `END IF`, not `END`), first.
+  static constexpr std::array<std::string_view, 31> keywords = {
+      "END IF",       "END REPEAT", "END FOR",    "END WHILE", "END TASK",  "END INDEXING", "ELSE IF",
+      "MOVE",         "LET",        "PRINT",      "IF",        "FOR",       "REPEAT",       "WHILE",
+      "FEED-FORWARD", "WAIT",       "PERFORM",    "TASK",      "TEACH",     "DEFINE",       "SHIFT",
+      "INDEX",        "SET",        "INITIALIZE", "HALT",      "EMERGENCY", "ABORT",        "SIMULATE",
+      "USE",          "END",        "SEARCH"};
+  return nearest_keyword(word, keywords);
+}
+
+std::string_view nearest_expected_keyword(std::string_view message, std::string_view word) {
+  message = message.substr(0, message.find(" after "));
+  std::vector<std::string_view> keywords;
+  for (std::size_t open = message.find('`'); open != std::string_view::npos;) {
+    const std::size_t close = message.find('`', open + 1);
+    if (close == std::string_view::npos) break;
+    const std::string_view quoted = message.substr(open + 1, close - open - 1);
+    const bool is_keyword = quoted.size() >= 2 && std::all_of(quoted.begin(), quoted.end(), [](char c) {
+                              return (c >= 'A' && c <= 'Z') || c == ' ' || c == '-';
+                            });
+    if (is_keyword) keywords.push_back(quoted);
+    open = message.find('`', close + 1);
   }
-  for (const std::string_view keyword : statement_keywords) {
-    const std::size_t distance = edit_distance(word, keyword);
-    if (distance < best_distance) {
-      best = keyword;
-      best_distance = distance;
-    }
-  }
-  return best;
+  const std::string_view nearest = nearest_keyword(word, keywords);
+  return nearest.empty() || same_name(nearest, word) ? std::string_view() : nearest;
 }
 
 }  // namespace slp::program_messages

@@ -178,5 +178,11 @@ NotAscii describe_not_ascii(std::string_view text, std::size_t at);
 
 // The statement keyword nearest to `word` (e.g. `MOVE` for `MOVEE`), or empty when none is close.
 std::string_view nearest_statement_keyword(std::string_view word);
+// The keyword an `expected<Rule>` message names in front of its context that is nearest to `word`
+// (`ACHIEVING` for `ACHEIVING` in "expected `ACHIEVING`, `UNTIL` ... after the state ..."), or empty
+// when none is close, when `word` is one of them, or when the message names none. A keyword is a
+// quoted upper-case word or two (`INDEXED BY`); what stands after " after " is the context, not
+// what was expected.
+std::string_view nearest_expected_keyword(std::string_view message, std::string_view word);
 
 }  // namespace slp::program_messages

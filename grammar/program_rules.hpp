@@ -12,6 +12,8 @@
 #include <tao/pegtl.hpp>
 #include <tao/pegtl/contrib/analyze_traits.hpp>
 
+#include "names/names.hpp"
+
 namespace slp::program_rules {
 
 using namespace tao::pegtl;
@@ -711,7 +713,7 @@ inline bool word_is(const char* p, const char* end, std::string_view lower) {
   if (static_cast<std::size_t>(end - p) < lower.size()) return false;
   for (std::size_t i = 0; i < lower.size(); ++i) {
     const char c = p[i];
-    if ((c >= 'A' && c <= 'Z' ? static_cast<char>(c + 32) : c) != lower[i]) return false;
+    if (fold_letter(c) != lower[i]) return false;
   }
   const char* after = p + lower.size();
   return after == end || !(is_name_char(*after) || *after == '-' || *after == '.');

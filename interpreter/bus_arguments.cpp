@@ -15,7 +15,7 @@
 #include "grammar/diagnostic.hpp"
 #include "language/diagnostic_output.hpp"
 #include "language/file_io.hpp"
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 

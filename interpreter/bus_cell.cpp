@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bus/cell_check.hpp"
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 

@@ -34,7 +34,7 @@
 #include "language/file_io.hpp"
 #include "language/interpreter.hpp"
 #include "language/signal_stop.hpp"
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 

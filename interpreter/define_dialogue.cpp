@@ -10,6 +10,7 @@
 #include "grammar/diagnostic.hpp"
 #include "grammar/source.hpp"
 #include "language/file_io.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 
@@ -20,12 +21,6 @@ std::string prompt_for(const Question& question) {
   const std::string& shown =
       question.default_label.empty() ? *question.default_answer : question.default_label;
   return fmt::format("{} [{}]: ", question.text, shown);
-}
-
-std::string lower(std::string_view text) {
-  std::string result(text);
-  for (char& c : result) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return result;
 }
 
 }  // namespace
@@ -128,8 +123,8 @@ std::string Dialogue::ask(const Question& question, const AnswerCheck& check) {
 }
 
 bool Dialogue::confirm(const Question& question) {
-  const std::string answer = lower(ask(question, [](const std::string& a) -> std::optional<std::string> {
-    const std::string word = lower(a);
+  const std::string answer = fold_case(ask(question, [](const std::string& a) -> std::optional<std::string> {
+    const std::string word = fold_case(a);
     if (word == "y" || word == "yes" || word == "n" || word == "no") return std::nullopt;
     return fmt::format("answer `y` (yes) or `n` (no), not `{}`", a);
   }));
@@ -142,14 +137,14 @@ std::string Dialogue::choose(const Question& question, const std::vector<std::st
     list += fmt::format("{}`{}`", i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ", choices[i]);
   }
   const std::string answer = ask(question, [&](const std::string& a) -> std::optional<std::string> {
-    const std::string word = lower(a);
+    const std::string word = fold_case(a);
     for (const std::string& choice : choices) {
-      if (lower(choice) == word) return std::nullopt;
+      if (fold_case(choice) == word) return std::nullopt;
     }
     return fmt::format("answer {}, not `{}`", list, a);
   });
   for (const std::string& choice : choices) {
-    if (lower(choice) == lower(answer)) return choice;
+    if (fold_case(choice) == fold_case(answer)) return choice;
   }
   return answer;
 }

@@ -21,7 +21,7 @@
 #include "interpreter/version.hpp"
 #include "language/file_io.hpp"
 #include "language/signal_stop.hpp"
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 #include "runtime/pose.hpp"
 
 namespace slp {

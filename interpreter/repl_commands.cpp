@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "names/names.hpp"
+
 namespace slp {
 
 namespace {
@@ -27,19 +29,6 @@ constexpr std::array<ReplCommand, 13> commands = {{
     {ReplCommandKind::quit, ":quit", "", "end the session (also Ctrl-D)"},
 }};
 
-bool equal_ignoring_case(char a, char b) {
-  const auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
-  return lower(a) == lower(b);
-}
-
-bool begins_with(std::string_view name, std::string_view word) {
-  if (word.size() > name.size()) return false;
-  for (std::size_t i = 0; i < word.size(); ++i) {
-    if (!equal_ignoring_case(name[i], word[i])) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 std::span<const ReplCommand> repl_commands() { return commands; }
@@ -47,7 +36,7 @@ std::span<const ReplCommand> repl_commands() { return commands; }
 CommandMatch find_command(std::string_view word) {
   CommandMatch match;
   for (const ReplCommand& c : commands) {
-    if (!begins_with(c.name, word)) continue;
+    if (!begins_with_name(c.name, word)) continue;
     if (c.name.size() == word.size()) return {&c, {c.name}};
     match.candidates.push_back(c.name);
   }

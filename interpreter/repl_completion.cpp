@@ -7,42 +7,23 @@
 
 #include "interpreter/repl_commands.hpp"
 #include "language/interpreter.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 
 namespace {
 
-char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
 bool is_lower(char c) { return c >= 'a' && c <= 'z'; }
 
-std::string lower_case(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = lower(c);
-  return out;
-}
-
-bool begins_with_ignoring_case(std::string_view word, std::string_view prefix) {
-  if (prefix.size() > word.size()) return false;
-  for (std::size_t i = 0; i < prefix.size(); ++i) {
-    if (lower(word[i]) != lower(prefix[i])) return false;
-  }
-  return true;
-}
-
-// Case-insensitive order, then the exact spelling so that the order is total.
-bool before_ignoring_case(const std::string& a, const std::string& b) {
-  const std::string la = lower_case(a);
-  const std::string lb = lower_case(b);
-  return la != lb ? la < lb : a < b;
-}
+bool before(const std::string& a, const std::string& b) { return before_ignoring_case(a, b); }
 
 std::vector<std::string> matching(std::string_view prefix, const std::vector<std::string>& words) {
   std::vector<std::string> out;
   for (const std::string& w : words) {
-    if (begins_with_ignoring_case(w, prefix)) out.push_back(w);
+    if (begins_with_name(w, prefix)) out.push_back(w);
   }
-  std::sort(out.begin(), out.end(), before_ignoring_case);
+  std::sort(out.begin(), out.end(), before);
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
@@ -107,7 +88,7 @@ SessionNames session_names(const Interpreter& interpreter) {
       names.sensor_attributes.emplace_back();
       for (const Attribute& a : s.attributes()) {
         names.sensor_attributes.back().push_back(a.name);
-        if (seen.insert(lower_case(a.name)).second) names.attributes.push_back(a.name);
+        if (seen.insert(fold_case(a.name)).second) names.attributes.push_back(a.name);
       }
     }
   }
@@ -129,7 +110,7 @@ SessionNames session_names(const Interpreter& interpreter) {
   names.variables.push_back("cycle");  // language.md: the built-in variable
   std::sort(names.variables.begin(), names.variables.end());
   names.tasks = interpreter.task_names();
-  std::sort(names.tasks.begin(), names.tasks.end(), before_ignoring_case);
+  std::sort(names.tasks.begin(), names.tasks.end(), before);
   return names;
 }
 
@@ -160,15 +141,15 @@ std::vector<std::string> completion_candidates(std::string_view prefix,
   std::vector<std::string> out;
   std::set<std::string> taken;  // lower-case keys
   for (const std::string& name : names) {
-    if (begins_with_ignoring_case(name, prefix) && taken.insert(lower_case(name)).second) out.push_back(name);
+    if (begins_with_name(name, prefix) && taken.insert(fold_case(name)).second) out.push_back(name);
   }
   for (const std::string_view keyword : language_keywords()) {
-    if (!begins_with_ignoring_case(keyword, prefix)) continue;
+    if (!begins_with_name(keyword, prefix)) continue;
     std::string word(keyword);
-    if (lower_keywords) word = lower_case(word);
-    if (taken.insert(lower_case(word)).second) out.push_back(std::move(word));
+    if (lower_keywords) word = fold_case(word);
+    if (taken.insert(fold_case(word)).second) out.push_back(std::move(word));
   }
-  std::sort(out.begin(), out.end(), before_ignoring_case);
+  std::sort(out.begin(), out.end(), before);
   return out;
 }
 
@@ -178,7 +159,7 @@ std::string common_completion(std::string_view typed, const std::vector<std::str
   std::size_t shared = first.size();
   for (const std::string& c : candidates) {
     std::size_t i = 0;
-    while (i < shared && i < c.size() && lower(c[i]) == lower(first[i])) ++i;
+    while (i < shared && i < c.size() && fold_letter(c[i]) == fold_letter(first[i])) ++i;
     shared = i;
   }
   if (shared <= typed.size()) return std::string(typed);
@@ -201,7 +182,7 @@ std::vector<std::string> statement_words(std::string_view text) {
     const char c = text[i];
     if (is_word_char(c)) {
       std::string w;
-      while (i < text.size() && is_word_char(text[i])) w += lower(text[i++]);
+      while (i < text.size() && is_word_char(text[i])) w += fold_letter(text[i++]);
       words.push_back(std::move(w));
     } else if (c == ' ' || c == '\t') {
       ++i;
@@ -245,7 +226,7 @@ std::vector<std::string> keywords_as_typed(std::string_view prefix,
                               std::none_of(prefix.begin(), prefix.end(), is_upper);
   std::vector<std::string> out = matching(prefix, keywords);
   if (lower_keywords) {
-    for (std::string& w : out) w = lower_case(w);
+    for (std::string& w : out) w = fold_case(w);
   }
   return out;
 }
@@ -255,7 +236,7 @@ std::vector<std::string> channels(const SessionNames& names, bool outputs, std::
   std::vector<std::string> out;
   const auto& lists = outputs ? names.device_outputs : names.device_inputs;
   for (std::size_t i = 0; i < names.io_devices.size() && i < lists.size(); ++i) {
-    if (!device.empty() && lower_case(names.io_devices[i]) != device) continue;
+    if (!device.empty() && fold_case(names.io_devices[i]) != device) continue;
     out.insert(out.end(), lists[i].begin(), lists[i].end());
   }
   return out;
@@ -268,7 +249,7 @@ std::vector<std::string> devices_with(const SessionNames& names, std::string_vie
     for (const auto* lists : {&names.device_inputs, &names.device_outputs}) {
       if (i >= lists->size()) continue;
       for (const std::string& c : (*lists)[i]) {
-        if (lower_case(c) == channel) out.push_back(names.io_devices[i]);
+        if (fold_case(c) == channel) out.push_back(names.io_devices[i]);
       }
     }
   }
@@ -329,10 +310,10 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
   if (auto io = wanted_io(words, word, ahead, names)) return io;
   if (ahead.size() >= 2 && ahead[0] == "of") {
     for (std::size_t i = 0; i < names.sensors.size() && i < names.sensor_attributes.size(); ++i) {
-      if (lower_case(names.sensors[i]) == ahead[1]) return matching(word, names.sensor_attributes[i]);
+      if (fold_case(names.sensors[i]) == ahead[1]) return matching(word, names.sensor_attributes[i]);
     }
     for (const std::string& state : names.states) {
-      if (lower_case(state) == ahead[1]) return matching(word, {"x", "y", "z", "o", "a", "t"});
+      if (fold_case(state) == ahead[1]) return matching(word, {"x", "y", "z", "o", "a", "t"});
     }
   }
   if (words.empty()) return std::nullopt;
@@ -375,7 +356,7 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
     for (std::size_t i = 0; words.size() > 5 && words[4] == "of" && i < names.sensors.size() &&
                             i < names.sensor_attributes.size();
          ++i) {
-      if (lower_case(names.sensors[i]) == words[5]) return matching(word, names.sensor_attributes[i]);
+      if (fold_case(names.sensors[i]) == words[5]) return matching(word, names.sensor_attributes[i]);
     }
     return matching(word, names.attributes);
   }
@@ -402,7 +383,7 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
     std::vector<std::string> sensors;  // the sensors with that attribute, if any has it
     for (std::size_t i = 0; i < names.sensors.size() && i < names.sensor_attributes.size(); ++i) {
       for (const std::string& a : names.sensor_attributes[i]) {
-        if (lower_case(a) == before_previous) sensors.push_back(names.sensors[i]);
+        if (fold_case(a) == before_previous) sensors.push_back(names.sensors[i]);
       }
     }
     return matching(word, sensors.empty() ? names.sensors : sensors);
@@ -437,7 +418,7 @@ LineCompletion complete_line(std::string_view before, std::string_view word, con
   const std::string_view line = trim_left(before);
   if (line.empty() && !word.empty() && word.front() == ':') {
     for (const ReplCommand& c : repl_commands()) {
-      if (begins_with_ignoring_case(c.name, word)) result.candidates.emplace_back(c.name);
+      if (begins_with_name(c.name, word)) result.candidates.emplace_back(c.name);
     }
     return result;
   }

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "names/names.hpp"
+
 namespace slp {
 
 namespace {
@@ -20,7 +22,6 @@ struct Token {
 bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_name_char(char c) { return is_letter(c) || is_digit(c) || c == '_'; }
-char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 
 bool is_block_word(std::string_view w) {
   return w == "if" || w == "repeat" || w == "for" || w == "while" || w == "task" || w == "try" ||
@@ -87,7 +88,7 @@ Tokens tokenize(std::string_view text) {
       std::string word;
       while (i < n) {
         if (is_name_char(text[i])) {
-          word += lower(text[i++]);
+          word += fold_letter(text[i++]);
           continue;
         }
         std::size_t j = i;

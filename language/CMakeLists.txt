@@ -5,4 +5,4 @@ add_library(slp_language STATIC ${slp_language_sources})
 target_include_directories(slp_language PUBLIC ${PROJECT_SOURCE_DIR})
 # No slp_bus: a cell on the bus reaches the evaluator as a RemoteCell (remote_cell.hpp) from the
 # front end (interpreter/bus_cell.hpp).
-target_link_libraries(slp_language PUBLIC slp_grammar slp_runtime fmt::fmt Threads::Threads)
+target_link_libraries(slp_language PUBLIC slp_names slp_grammar slp_runtime fmt::fmt Threads::Threads)

@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "language/expression_eval.hpp"
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 #include "runtime/kalman_pair.hpp"
 #include "runtime/named_table.hpp"
 #include "runtime/noise.hpp"

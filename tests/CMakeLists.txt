@@ -2,12 +2,13 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 # One Catch2 executable per library; the test files mirror the library's headers.
+set(slp_test_libraries_names slp_names)
 set(slp_test_libraries_grammar slp_grammar taocpp::pegtl)  # the grammar test runs PEGTL's analyze()
 set(slp_test_libraries_runtime slp_runtime)
 set(slp_test_libraries_language slp_language)
 set(slp_test_libraries_interpreter slp_interp)
 set(slp_test_libraries_bus slp_bus slp_msgs slp_devices CycloneDDS::ddsc)  # the wire tests read the generated types
-foreach(folder grammar runtime language interpreter bus)
+foreach(folder names grammar runtime language interpreter bus)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(test_sources)
     add_executable(test_${folder} ${test_sources})

@@ -10,6 +10,9 @@ function(forbid folder pattern what)
   endforeach()
   set(failures "${failures}" PARENT_SCOPE)
 endfunction()
+# names/ is below every other library: case folding and did-you-mean for grammar and runtime alike.
+forbid(names "#include [<\"](grammar|runtime|language|interpreter|bus|tao|fmt|Eigen|CLI|dds)/"
+       "names includes another library")
 forbid(grammar "#include [<\"](runtime|interpreter)/" "grammar includes runtime or interpreter")
 forbid(runtime "#include [<\"](grammar|interpreter)/" "runtime includes grammar or interpreter")
 forbid(runtime "#include [<\"]tao/pegtl" "PEGTL outside grammar/")

@@ -102,6 +102,12 @@ TEST_CASE("every error of a devices file is told at once, at its word", "[device
       "13:11-11: TIME LIMIT needs a command class: READING, COMMAND or MOTION (or START)\n");
 }
 
+TEST_CASE("a setting with two letters swapped gets a did-you-mean, however short", "[devices]") {
+  CHECK(report(parse("TMIE LIMIT MOTION 5\n")) ==
+        "1:1-5: unknown setting `TMIE` (did you mean `TIME LIMIT`?); a devices file sets DOMAIN, PARTITION, "
+        "NETWORK, TIME LIMIT, SPEED FLOOR and MAXIMUM AGE\n");
+}
+
 TEST_CASE("a time limit given twice names the whole setting, and the first is noted", "[devices]") {
   const auto result = parse("TIME LIMIT READING 1\nTIME LIMIT COMMAND 1\ntime limit reading 2\n");
   CHECK(report(result) == "3:1-19: TIME LIMIT READING is set twice\n  note 1:1: first set here\n");

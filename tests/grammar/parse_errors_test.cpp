@@ -266,6 +266,9 @@ TEST_CASE("a diagnostic points at the whole offending token", "[parse][errors]")
       "token.slp:1:11: error: expected `TO`, `ACHIEVING`, `BY` or `STRAIGHT` after the actuator name `puma`, "
       "found `TOO`\n"
       "MOVE puma TOO start\n"
+      "          ^~~\n"
+      "token.slp:1:11: note: did you mean `TO`?\n"
+      "MOVE puma TOO start\n"
       "          ^~~\n");
 }
 
@@ -278,6 +281,20 @@ TEST_CASE("a misspelt statement keyword gets a suggestion", "[parse][errors]") {
   REQUIRE(result.diagnostics[1].notes.size() == 1);
   CHECK(result.diagnostics[1].notes[0].message == "did you mean `PRINT`?");
   CHECK(result.diagnostics[2].notes.empty());
+}
+
+TEST_CASE("a statement keyword or a keyword the parser expects, two letters swapped, gets a suggestion",
+          "[parse][errors]") {
+  const ParseResult result =
+      parse("mvoe puma TO start\nMOVE puma TO start ACHEIVING 3 IN angle OF force\n", "swap.slp");
+  REQUIRE(result.diagnostics.size() == 2);
+  REQUIRE(result.diagnostics[0].notes.size() == 1);
+  CHECK(result.diagnostics[0].notes[0].message == "did you mean `MOVE`?");
+  CHECK(result.diagnostics[1].message ==
+        "expected `ACHIEVING`, `UNTIL`, `INDEXED BY` or the end of the statement after the state `start`, "
+        "found `ACHEIVING`");
+  REQUIRE(result.diagnostics[1].notes.size() == 1);
+  CHECK(result.diagnostics[1].notes[0].message == "did you mean `ACHIEVING`?");
 }
 
 TEST_CASE("an assignment without LET is told how to write it", "[parse][errors]") {

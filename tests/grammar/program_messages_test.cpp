@@ -45,6 +45,8 @@ TEST_CASE("placeholders are filled from the text around the error", "[program_me
 
 TEST_CASE("a misspelt statement keyword has a nearest keyword", "[program_messages]") {
   CHECK(nearest_statement_keyword("MOVEE") == "MOVE");
+  CHECK(nearest_statement_keyword("mvoe") == "MOVE");  // swapped letters: one edit (issue 24)
+  CHECK(nearest_statement_keyword("PIRNT") == "PRINT");
   CHECK(nearest_statement_keyword("prnt") == "PRINT");
   CHECK(nearest_statement_keyword("Feed-Foward") == "FEED-FORWARD");
   CHECK(nearest_statement_keyword("frobnicate").empty());

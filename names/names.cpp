@@ -1,13 +1,10 @@
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 
 #include <algorithm>
-#include <cctype>
 
 namespace slp {
 
 namespace {
-
-char lower(char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); }
 
 std::size_t length_difference(std::string_view a, std::string_view b) {
   return a.size() > b.size() ? a.size() - b.size() : b.size() - a.size();
@@ -26,9 +23,10 @@ int distance_within(std::string_view a, std::string_view b, int bound) {
     current[0] = static_cast<int>(i);
     int row_minimum = current[0];
     for (std::size_t j = 1; j <= n; ++j) {
-      const int cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
+      const int cost = fold_letter(a[i - 1]) == fold_letter(b[j - 1]) ? 0 : 1;
       current[j] = std::min({previous[j] + 1, current[j - 1] + 1, previous[j - 1] + cost});
-      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1])) {
+      if (i > 1 && j > 1 && fold_letter(a[i - 1]) == fold_letter(b[j - 2]) &&
+          fold_letter(a[i - 2]) == fold_letter(b[j - 1])) {
         current[j] = std::min(current[j], before[j - 2] + 1);
       }
       row_minimum = std::min(row_minimum, current[j]);
@@ -43,6 +41,28 @@ int distance_within(std::string_view a, std::string_view b, int bound) {
 }
 
 }  // namespace
+
+std::string fold_case(std::string_view name) {
+  std::string folded(name);
+  for (char& c : folded) c = fold_letter(c);
+  return folded;
+}
+
+bool same_name(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(),
+                                            [](char x, char y) { return fold_letter(x) == fold_letter(y); });
+}
+
+bool begins_with_name(std::string_view name, std::string_view prefix) {
+  return prefix.size() <= name.size() && same_name(name.substr(0, prefix.size()), prefix);
+}
+
+bool before_ignoring_case(std::string_view a, std::string_view b) {
+  const auto folded_less = [](char x, char y) { return fold_letter(x) < fold_letter(y); };
+  if (std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), folded_less)) return true;
+  if (std::lexicographical_compare(b.begin(), b.end(), a.begin(), a.end(), folded_less)) return false;
+  return a < b;
+}
 
 int edit_distance(std::string_view a, std::string_view b) {
   return distance_within(a, b, static_cast<int>(std::max(a.size(), b.size())));
@@ -77,6 +97,27 @@ std::optional<std::string> nearest_name(std::string_view name, const std::vector
     if (d <= bound) {
       best_distance = d;
       best = candidate;
+      if (d == 0) break;
+    }
+  }
+  return best;
+}
+
+std::string_view nearest_keyword(std::string_view word, std::span<const std::string_view> keywords) {
+  std::string_view best;
+  if (word.empty() || word.size() > longest_suggested_name) return best;
+  int best_distance = word.size() <= 4 ? 2 : 3;  // at most 1 edit for short words, 2 otherwise
+  for (const std::string_view keyword : keywords) {
+    const int bound = best_distance - 1;
+    int d = distance_within(word, keyword, bound);
+    if (const std::size_t blank = keyword.find(' '); blank != std::string_view::npos) {
+      std::string joined(keyword);
+      joined.erase(blank, 1);
+      d = std::min(d, distance_within(word, joined, bound));
+    }
+    if (d < best_distance) {
+      best = keyword;
+      best_distance = d;
       if (d == 0) break;
     }
   }

@@ -1,4 +1,4 @@
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -7,7 +7,7 @@
 
 namespace slp {
 
-TEST_CASE("edit distance counts insertions, deletions, substitutions and swaps", "[suggest]") {
+TEST_CASE("edit distance counts insertions, deletions, substitutions and swaps", "[names]") {
   CHECK(edit_distance("puma", "puma") == 0);
   CHECK(edit_distance("PUMA", "puma") == 0);
   CHECK(edit_distance("pumo", "puma") == 1);
@@ -17,7 +17,7 @@ TEST_CASE("edit distance counts insertions, deletions, substitutions and swaps",
   CHECK(edit_distance("camera", "force") == 6);
 }
 
-TEST_CASE("the nearest defined name is suggested only when it is close", "[suggest]") {
+TEST_CASE("the nearest defined name is suggested only when it is close", "[names]") {
   const std::vector<std::string> actuators = {"puma", "table"};
   CHECK(nearest_name("pumo", actuators) == "puma");
   CHECK(nearest_name("tabel", actuators) == "table");
@@ -27,7 +27,7 @@ TEST_CASE("the nearest defined name is suggested only when it is close", "[sugge
   CHECK(nearest_name("pum", actuators) == "puma");
 }
 
-TEST_CASE("a name longer than the longest suggested gets no suggestion, however near", "[suggest]") {
+TEST_CASE("a name longer than the longest suggested gets no suggestion, however near", "[names]") {
   const std::string name(longest_suggested_name + 1, 'a');
   std::string misspelt = name;
   misspelt.back() = 'b';
@@ -38,7 +38,7 @@ TEST_CASE("a name longer than the longest suggested gets no suggestion, however 
   CHECK(nearest_name(near, {longest}) == longest);
 }
 
-TEST_CASE("two names of 100,000 letters are compared in bounded work", "[suggest]") {
+TEST_CASE("two names of 100,000 letters are compared in bounded work", "[names]") {
   // Was a full 100,000 x 100,000 table (64 s in `slp check`); now no comparison at all.
   const std::string defined(100'000, 'a');
   std::string used = defined;
@@ -47,7 +47,7 @@ TEST_CASE("two names of 100,000 letters are compared in bounded work", "[suggest
   CHECK_FALSE(nearest_name("pumo", {defined, used}).has_value());
 }
 
-TEST_CASE("suggestions stop when their budget is spent, never halfway through a search", "[suggest]") {
+TEST_CASE("suggestions stop when their budget is spent, never halfway through a search", "[names]") {
   const std::vector<std::string> actuators = {"puma", "table"};
   // Exactly one search of `pumo`: `puma` (4 x 4 letters, distance 1), then `table`, too long for
   // a distance under 1 (1).
@@ -60,7 +60,7 @@ TEST_CASE("suggestions stop when their budget is spent, never halfway through a 
   CHECK(short_budget.letter_pairs == 0);
 }
 
-TEST_CASE("the bounded search suggests what a full comparison with every candidate would", "[suggest]") {
+TEST_CASE("the bounded search suggests what a full comparison with every candidate would", "[names]") {
   std::mt19937 random(13);  // seeded: the same names every run
   const auto random_name = [&](std::size_t length) {
     std::string name;
@@ -84,6 +84,32 @@ TEST_CASE("the bounded search suggests what a full comparison with every candida
     INFO(name);
     CHECK(nearest_name(name, candidates) == expected);
   }
+}
+
+TEST_CASE("names are folded to ASCII lower case, other bytes as they are", "[names]") {
+  CHECK(fold_case("Puma_2.A-b") == "puma_2.a-b");
+  CHECK(fold_case("GR\xc3\x96SSE") == "gr\xc3\x96sse");  // `Ö` is not a name's letter: kept
+  CHECK(same_name("START", "start"));
+  CHECK_FALSE(same_name("start", "starts"));
+  CHECK(begins_with_name("FEED-FORWARD", "fee"));
+  CHECK_FALSE(begins_with_name("fe", "fee"));
+  CHECK(before_ignoring_case("apple", "Banana"));
+  CHECK(before_ignoring_case("Apple", "apple"));  // one name folded: the spelling decides
+  CHECK_FALSE(before_ignoring_case("apple", "apple"));
+}
+
+TEST_CASE("a keyword is suggested for a misspelling of one or two edits, swaps among them", "[names]") {
+  static constexpr std::string_view keywords[] = {"END IF", "MOVE", "PRINT", "ACHIEVING", "END"};
+  CHECK(nearest_keyword("mvoe", keywords) == "MOVE");  // a swap is one edit
+  CHECK(nearest_keyword("MOVEE", keywords) == "MOVE");
+  CHECK(nearest_keyword("PRNT", keywords) == "PRINT");
+  CHECK(nearest_keyword("ACHEIVING", keywords) == "ACHIEVING");
+  CHECK(nearest_keyword("achievign", keywords) == "ACHIEVING");
+  CHECK(nearest_keyword("ENDIF", keywords) == "END IF");  // two words written as one
+  CHECK(nearest_keyword("emvo", keywords).empty());       // two edits in four letters: too far
+  CHECK(nearest_keyword("frobnicate", keywords).empty());
+  CHECK(nearest_keyword("", keywords).empty());
+  CHECK(nearest_keyword(std::string(longest_suggested_name + 1, 'm'), keywords).empty());
 }
 
 }  // namespace slp
