@@ -2,9 +2,13 @@
 
 #include <editline/readline.h>
 
+#include <clocale>
 #include <cstdlib>
 #include <cstring>
+#include <string_view>
 #include <system_error>
+
+#include <langinfo.h>
 
 namespace slp {
 
@@ -93,8 +97,29 @@ std::optional<std::string> prepare_history_folder(const std::filesystem::path& f
          (create_folder ? " and cannot be made" : "") + "; history is kept for this session only";
 }
 
+namespace {
+
+// Sets LC_CTYPE for the terminal's characters; returns the LC_CTYPE it replaced.
+std::string read_characters_as_typed() {
+  const char* before = std::setlocale(LC_CTYPE, nullptr);
+  std::string previous = before ? before : "C";
+  // libedit reads a line as characters of LC_CTYPE's encoding (mbrtowc), and in the "C" locale
+  // every process starts in, a byte above 0x7f is no character: it was dropped without a word
+  // (`PRINT "größe"` ran as `PRINT "gre"`). The terminal's characters are the environment's
+  // LC_CTYPE; where that is plain ASCII (C, POSIX, unset), UTF-8, as strings are (language.md).
+  // Only LC_CTYPE: numbers are still read and printed with `.`.
+  if (std::setlocale(LC_CTYPE, "") == nullptr || std::string_view(nl_langinfo(CODESET)) == "ANSI_X3.4-1968") {
+    if (std::setlocale(LC_CTYPE, "C.UTF-8") == nullptr) std::setlocale(LC_CTYPE, previous.c_str());
+  }
+  return previous;
+}
+
+}  // namespace
+
 LineEditor::LineEditor(std::optional<std::filesystem::path> history, Completer completer)
-    : history_(std::move(history)), completer_(std::move(completer)) {
+    : history_(std::move(history)),
+      completer_(std::move(completer)),
+      previous_ctype_(read_characters_as_typed()) {
   rl_readline_name = "slp";  // `slp:` lines of ~/.editrc apply
   rl_initialize();
   using_history();
@@ -108,6 +133,7 @@ LineEditor::LineEditor(std::optional<std::filesystem::path> history, Completer c
 LineEditor::~LineEditor() {
   rl_attempted_completion_function = nullptr;
   active_editor = nullptr;
+  std::setlocale(LC_CTYPE, previous_ctype_.c_str());
 }
 
 std::optional<std::string> LineEditor::read_line(const std::string& prompt) {

@@ -35,7 +35,9 @@ class LineEditor {
   using Completer =
       std::function<LineCompletion(std::string_view before, std::string_view word, std::string_view after)>;
 
-  // Reads the history file, if any, and installs the completion. One editor at a time: libedit's
+  // Reads the history file, if any, and installs the completion. Sets LC_CTYPE so that the line
+  // is read in the terminal's encoding, UTF-8 where the environment names none (and restores it
+  // when it ends): libedit drops what the locale does not call a character. One editor at a time: libedit's
   // completion callback is a plain C function, and finds this editor through a static pointer
   // that is set here and cleared by the destructor (the only global of the REPL).
   LineEditor(std::optional<std::filesystem::path> history, Completer completer);
@@ -60,6 +62,7 @@ class LineEditor {
   std::vector<std::string> matches_;  // of the completion in progress
   std::size_t next_match_ = 0;
   bool warned_ = false;
+  std::string previous_ctype_;  // LC_CTYPE before this editor, restored by the destructor
 };
 
 }  // namespace slp

@@ -17,11 +17,11 @@ session=repl what="slp repl"
 . "$(dirname "$0")/../tmux_support.sh"
 history="$scratch/history"
 
-# Starts a session in a 120x40 terminal, with its own HOME and history file.
+# Starts a session in a 120x40 terminal, with its own HOME and history file, in a UTF-8 locale.
 start_session() {
   rm -f "$scratch/status"
   new_session 120 40 \
-    "cd '$scratch' && env HOME='$scratch' SLP_HISTORY='$history' TERM=screen '$slp' repl \
+    "cd '$scratch' && env HOME='$scratch' SLP_HISTORY='$history' LC_ALL=C.UTF-8 TERM=screen '$slp' repl \
        --task '$definitions/layup.itask' --states '$definitions/layup.states' \
        --positions '$definitions/layup.pos'; echo \$? > '$scratch/status'; sleep 600"
   wait_for "slp>"
@@ -60,6 +60,13 @@ tmux_ send-keys -t repl 'MOVE pumaa TO start' Enter
 wait_for "error: unknown actuator \`pumaa\`; did you mean \`puma\`?"
 tmux_ send-keys -t repl 'PRINT "still ", "here"' Enter
 wait_for "still here"
+
+# Characters outside ASCII are kept as typed (issue 24: libedit in the "C" locale dropped them, so
+# `PRINT "größe ä"` printed `gre `), in a string and in the error about a name.
+tmux_ send-keys -t repl 'PRINT "größe ä"' Enter
+wait_for "größe ä" 2
+tmux_ send-keys -t repl 'LET länge = 5' Enter
+wait_for "\`ä\` in \`länge\` is not allowed"
 
 # A command and its arguments completed: `:pa` to `:pair`, a state, a sensor.
 tmux_ send-keys -t repl ":pa" Tab
@@ -147,7 +154,8 @@ tmux_ send-keys -t repl C-d  # Ctrl-D on an empty line ends the session
 wait_for_exit
 [ "$(cat "$scratch/status")" = 0 ] || fail "slp repl exited with status $(cat "$scratch/status") after Ctrl-D"
 
-# --- $SLP_HISTORY in a folder that does not exist: a warning, and no folder is made ------------
+# --- $SLP_HISTORY in a folder that does not exist: a warning, and no folder is made; and a locale
+# that names no encoding (LC_ALL=C) still reads the characters of a UTF-8 terminal ---------------
 
 tmux_ kill-server >/dev/null 2>&1
 tries=0  # the server ends asynchronously: wait until the old session is gone
@@ -157,12 +165,15 @@ while tmux_ has-session -t repl 2>/dev/null && [ "$tries" -lt 100 ]; do
 done
 rm -f "$scratch/status"
 new_session 120 40 \
-  "cd '$scratch' && env HOME='$scratch' SLP_HISTORY='$scratch/no/such/history' TERM=screen '$slp' repl; \
+  "cd '$scratch' && env HOME='$scratch' SLP_HISTORY='$scratch/no/such/history' LC_ALL=C TERM=screen \
+     '$slp' repl; \
      echo \$? > '$scratch/status'; sleep 600"
 wait_for "the folder of the history file"
 wait_for "does not exist; history is kept for t"
 tmux_ send-keys -t repl 'PRINT "without ", "history"' Enter
 wait_for "without history"
+tmux_ send-keys -t repl 'PRINT "Grüße"' Enter
+wait_for "Grüße" 2
 tmux_ send-keys -t repl C-d
 wait_for_exit
 [ -e "$scratch/no" ] && fail "slp made the folder of \$SLP_HISTORY"
