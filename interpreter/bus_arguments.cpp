@@ -48,6 +48,22 @@ void add_bus_options(CLI::App& command, BusArguments& arguments) {
                      "With the bus: seconds a streamed sensor's latest sample may be old (default 0.1)");
 }
 
+std::string bus_options_without_bus(const BusArguments& arguments, std::string_view who) {
+  const std::string_view given = !arguments.devices_file.empty() ? "--devices-file"
+                                 : !arguments.domain.empty()     ? "--domain"
+                                 : !arguments.partition.empty()  ? "--partition"
+                                 : !arguments.time_limit.empty() ? "--time-limit"
+                                 : arguments.network             ? "--network"
+                                 : !arguments.security.empty()   ? "--security"
+                                 : !arguments.max_age.empty()    ? "--max-age"
+                                                                 : "";
+  if (given.empty()) return {};
+  return fmt::format(
+      "{} is an option of the bus: add `--devices dds` for {} on the cell's slave (without it {} is in "
+      "process, on the simulated cell)",
+      given, who, who);
+}
+
 namespace {
 
 // Seconds above 0 and at most the limit, or false.

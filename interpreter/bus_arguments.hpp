@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <string_view>
 
 #include "bus/bus_options.hpp"
 
@@ -28,6 +29,11 @@ struct BusArguments {
 // Adds --devices-file, --domain, --partition, --time-limit, --network, --security and --max-age to
 // `command`.
 void add_bus_options(CLI::App& command, BusArguments& arguments);
+
+// For `slp run` and `slp repl` without `--devices dds`: the error when a bus option is given
+// anyway ("--domain is an option of the bus: ..."), which would otherwise be ignored while the run
+// stays in process; empty when none is given. `who` is "the run" or "the session".
+std::string bus_options_without_bus(const BusArguments& arguments, std::string_view who);
 
 // What reading the options gave.
 enum class BusArgumentsRead {

@@ -344,6 +344,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
         !read_choice(a.devices, "--devices", {"simulated", "dds"}, error)) {
       return usage_error(command, error);
     }
+    if (a.devices != "dds") error = bus_options_without_bus(a.bus, "the run");
+    if (!error.empty()) return usage_error(command, error);
     BusOptions bus;
     if (const BusArgumentsRead read = read_bus_arguments(a.bus, bus, error, std::cerr);
         read != BusArgumentsRead::ok) {
@@ -424,6 +426,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
         !read_choice(repl_devices, "--devices", {"simulated", "dds"}, error)) {
       return usage_error("slp repl", error);
     }
+    if (repl_devices != "dds") error = bus_options_without_bus(repl_bus, "the session");
+    if (!error.empty()) return usage_error("slp repl", error);
     BusOptions bus;
     if (const BusArgumentsRead read = read_bus_arguments(repl_bus, bus, error, std::cerr);
         read != BusArgumentsRead::ok) {
