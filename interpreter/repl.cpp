@@ -129,6 +129,7 @@ void ReplSession::take_line(std::string_view line) {
   ++line_number_;
   if (is_command(line)) {
     status_ = run_command(trim(line)) ? 0 : 1;
+    end_if_cell_unreachable();
     return;
   }
   if (pending_.empty()) pending_first_line_ = line_number_;
@@ -142,12 +143,22 @@ void ReplSession::take_line(std::string_view line) {
     return;
   }
   if (scan.complete()) run_chunk();
+  end_if_cell_unreachable();
+}
+
+void ReplSession::end_if_cell_unreachable() {
+  // docs/devices.md: without its slave a session on the bus ends at the first statement that
+  // needs the cell, with the run's message (status 1).
+  if (!interpreter_.cell_unreachable()) return;
+  status_ = 1;
+  quit_ = true;
 }
 
 void ReplSession::end_of_input() {
   if (pending_.empty()) return;
   pending_.pop_back();  // the missing END is reported after the last line, not on an empty one
   run_chunk();
+  end_if_cell_unreachable();
 }
 
 int ReplSession::drop_unfinished() {
@@ -585,6 +596,8 @@ int read_terminal(ReplSession& session, const SignalStop& stop, const std::strin
     }
     session.take_line(*line);
   }
+  // A session on the bus whose cell could not be reached ends with status 1 (docs/devices.md).
+  if (session.cell_unreachable()) return 1;
   return session.signal_status();
 }
 

@@ -62,6 +62,8 @@ class ReplSession {
   }
 
   bool quit_requested() const { return quit_; }
+  // The session on the bus ended because its cell could not be reached (status 1).
+  bool cell_unreachable() const { return interpreter_.cell_unreachable(); }
   // 128 + the signal that ended the session (143 SIGTERM, 129 SIGHUP), 0 when none did.
   int signal_status() const { return signal_status_; }
   // 0 when the last chunk or command succeeded, 1 when it reported an error (docs/repl.md).
@@ -70,6 +72,8 @@ class ReplSession {
 
  private:
   void run_chunk();
+  // Ends the session (status 1) once its cell on the bus could not be reached (reported).
+  void end_if_cell_unreachable();
   // After statements ran: what a stop signal that came meanwhile means for the session.
   void settle_stop();
   // Each returns whether it succeeded.

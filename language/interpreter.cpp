@@ -40,6 +40,9 @@ constexpr int max_running_blocks = 1000;
 
 // What RETRY throws to the TRY whose handler runs it (not an exception of the program: a TRY lets
 // it pass its own body on to the handler around).
+// A cell on the bus that could not be reached at its first use (reported): the chunk ends.
+struct CellUnreachable {};
+
 struct RetrySignal {
   long long limit = 0;
 };
@@ -163,7 +166,10 @@ class Interpreter::Evaluator final : public ExpressionContext {
  private:
   const InstalledTask& task() const { return in_.cell_.task ? *in_.cell_.task : in_.empty_task_; }
   StateTable& states() { return in_.cell_.states ? *in_.cell_.states : in_.empty_states_; }
-  Engine& engine() { return *in_.engine_; }
+  Engine& engine() {
+    if (!in_.ensure_cell()) throw CellUnreachable{};
+    return *in_.engine_;
+  }
 
   // `component OF act`: where the actuator is (language.md, *Guarded motion*).
   double actuator_component(const Actuator& a, const Name& component, const SourceRange& range) {
@@ -717,6 +723,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   template <class Call>
   auto io_call(Call&& call) {
     try {
+      engine();  // reaches a cell on the bus at its first use
       return call(*in_.tap_);
     } catch (const DeviceError&) {
       engine().halt_all(false);
@@ -864,9 +871,14 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
 
   // The simulation statements set up the truth of the simulated cell; a dry run walks a perfect one.
-  SimulationControl* simulation() { return in_.options_.dry_run ? nullptr : in_.control_; }
+  SimulationControl* simulation() {
+    if (in_.options_.dry_run) return nullptr;
+    engine();  // reaches a cell on the bus at its first use
+    return in_.control_;
+  }
   // The same for a SIMULATE statement: on a real cell on the bus, a runtime error at the statement.
   SimulationControl* simulation(const Statement& statement, std::string_view what) {
+    engine();  // a cell on the bus is reached first: whether it is a real one
     if (!in_.options_.dry_run && in_.real_bus_cell()) {
       throw EvaluationError(
           statement.range,
@@ -988,6 +1000,8 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
   try {
     evaluator.block(block);
     return true;
+  } catch (const CellUnreachable&) {
+    // Reported by ensure_cell.
   } catch (const StopError& e) {
     // A signal, or `q` at the --step prompt: every actuator is halted already (by the engine, or
     // by check_stop between statements). Reported at the statement it stopped.
@@ -1219,30 +1233,17 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
   if (cell_.states) {
     for (const std::string& state_name : reserved_states) cell_.states->reserve(state_name);
   }
-  if (!engine_) {
-    try {
-      start_cell();
-      engine_->begin_program_cycle(cycles_completed_ + 1);
-    } catch (const EvaluationError& e) {
-      print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
-      return false;
-    } catch (const RemoteCellFileError& e) {
-      err_ << e.what();
-      return false;
-    } catch (const std::exception& e) {
-      err_ << fmt::format("slp repl: {}\n", e.what());
-      return false;
-    }
-  }
+  // A cell on the bus is reached at the first statement that needs it (Evaluator::engine).
+  if (!options_.remote && !ensure_cell()) return false;
   define_tasks(*program);
   const int this_cycle = cycle ? *cycle : cycles_completed_ + 1;
-  if (cycle) engine_->begin_program_cycle(this_cycle);
+  if (cycle && engine_) engine_->begin_program_cycle(this_cycle);
   bool ok = execute_block(program->statements, this_cycle);
   if (ok && cycle) {
     try {
-      engine_->end_program_cycle();
+      if (engine_) engine_->end_program_cycle();
       cycles_completed_ = this_cycle;
-      engine_->begin_program_cycle(this_cycle + 1);  // the cycle the next chunk runs in
+      if (engine_) engine_->begin_program_cycle(this_cycle + 1);  // the cycle the next chunk runs in
     } catch (const std::exception& e) {
       engine_->halt_all(false);
       err_ << fmt::format("slp repl: {}\n", e.what());
@@ -1251,6 +1252,24 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
   }
   kept_programs_.push_back(std::move(program));
   return ok;
+}
+
+bool Interpreter::ensure_cell() {
+  if (engine_) return true;
+  try {
+    start_cell();
+    engine_->begin_program_cycle(cycles_completed_ + 1);
+    return true;
+  } catch (const EvaluationError& e) {
+    print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
+  } catch (const RemoteCellFileError& e) {
+    err_ << e.what();
+  } catch (const std::exception& e) {
+    err_ << fmt::format("slp repl: {}\n", e.what());
+  }
+  engine_.reset();
+  cell_unreachable_ = options_.remote.has_value();
+  return false;
 }
 
 void Interpreter::reset() {

@@ -125,6 +125,9 @@ class Interpreter {
   // After run_file or execute: the exit status of a run that a stop ended (128 + the signal; 1 a
   // stop at the `--step` prompt), 0 when none did.
   int stop_status() const { return stop_status_; }
+  // The REPL on the bus: the cell outside the process is reached at the first statement that needs
+  // it (docs/devices.md); true once it could not be, which ends the session (reported already).
+  bool cell_unreachable() const { return cell_unreachable_; }
 
   // `:reset`: forget variables, tasks and what the cell has learned; keep the definition files.
   void reset();
@@ -147,6 +150,9 @@ class Interpreter {
 
   // Builds the simulated cell, the device tap and the engine for the current definitions.
   void start_cell();
+  // start_cell and the program cycle, when there is no engine yet; false after reporting why not.
+  bool ensure_cell();
+  bool cell_unreachable_ = false;
   // Where the program's PRINTs and the device tap's lines go: standard output, or standard error
   // with --summary json, which leaves standard output one JSON document (docs/commands.md).
   std::ostream& program_out() { return options_.summary_json ? err_ : out_; }

@@ -119,6 +119,17 @@ END
     status=$?
     [ $status -ne 0 ] || fail "status 0 without a slave: $(cat "$work/out")"
     expect_line "$work/out" "nothing answers on domain $domain, partition \`cell\` within 0.5 s: is \`slp slave\` \(or the cell's own slaves\) running there\?"
+    # What needs no cell runs before it (issue 24): the session ends at the first statement that
+    # does, status 1, and nothing after it runs.
+    printf 'PRINT "before"\nLET x = 2\nMOVE puma TO start\nPRINT "after"\n' >"$work/lines.slp"
+    "$slp" repl --task "$source/definitions/layup/layup.itask" --states "$source/definitions/layup/layup.states" \
+      --positions "$source/definitions/layup/layup.pos" --devices dds --domain "$domain" \
+      --devices-file "$work/start.devices" <"$work/lines.slp" >"$work/out" 2>"$work/err"
+    status=$?
+    [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out" "$work/err")"
+    [ "$(cat "$work/out")" = "before" ] || fail "standard output: $(cat "$work/out")"
+    [ "$(cat "$work/err")" = "slp repl: nothing answers on domain $domain, partition \`cell\` within 0.5 s: is \`slp slave\` (or the cell's own slaves) running there?" ] \
+      || fail "standard error: $(cat "$work/err")"
     ;;
   *)
     fail "unknown mode $mode"

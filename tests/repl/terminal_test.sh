@@ -178,5 +178,31 @@ tmux_ send-keys -t repl C-d
 wait_for_exit
 [ -e "$scratch/no" ] && fail "slp made the folder of \$SLP_HISTORY"
 
+# --- On the bus with no slave: the banner and the prompt at once, a statement that needs no cell
+# runs, the first that needs one ends the session with the run's message, status 1 (issue 24) ------
+
+tmux_ kill-server >/dev/null 2>&1
+tries=0
+while tmux_ has-session -t repl 2>/dev/null && [ "$tries" -lt 100 ]; do
+  tries=$((tries + 1))
+  sleep 0.1
+done
+rm -f "$scratch/status"
+printf 'TIME LIMIT START 0.5\n' >"$scratch/start.devices"
+new_session 120 40 \
+  "cd '$scratch' && env HOME='$scratch' SLP_HISTORY= TERM=screen '$slp' repl \
+     --task '$definitions/layup.itask' --states '$definitions/layup.states' \
+     --positions '$definitions/layup.pos' --devices dds --domain 160 --devices-file start.devices; \
+     echo \$? > '$scratch/status'; sleep 600"
+wait_for "SLP "
+screen | grep -q "on the bus (domain 160, partition \`cell\`)" || fail "the banner does not name the bus"
+wait_for "slp>"
+tmux_ send-keys -t repl 'PRINT "no cell ", "needed"' Enter
+wait_for "no cell needed"
+tmux_ send-keys -t repl 'MOVE puma TO start' Enter
+wait_for "nothing answers on domain 160"
+wait_for_exit
+[ "$(cat "$scratch/status")" = 1 ] || fail "slp repl on the bus without a slave: status $(cat "$scratch/status"), not 1"
+
 echo "slp repl in a terminal: passed"
 exit 0
