@@ -814,6 +814,13 @@ MissingStates missing_states(const std::string& program, const DefinitionPaths& 
   context.unknown_states = &uses;
   std::vector<Diagnostic> ignored;
   check_names(parsed.program, cell, ignored, context);
+  // A state named like a device of the cell is not missing but a second thing of one name
+  // (`` `feeder` is an I/O device, not a state ``): said, not skipped (issue 24).
+  std::erase_if(ignored, [](const Diagnostic& d) { return !d.message.ends_with(", not a state"); });
+  if (!ignored.empty()) {
+    print_diagnostics(ignored, sources, err);
+    throw DefineError("one name is one thing in a cell: a state cannot be named like a device; rename it", 1);
+  }
   std::set<std::string> seen;
   for (const Name* use : uses) {
     if (seen.insert(use->key).second) missing.states.push_back(use->spelling);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <span>
@@ -207,6 +208,38 @@ StateTable build_states(const StateFileRecord& record, std::vector<Diagnostic>& 
   return states;
 }
 
+// One name is one thing in a cell (language.md, *Names*): a state named like a sensor, an actuator
+// or an I/O device of the installed task would mean two things in `x OF name` and to `slp define
+// states`. Reported at the state, with the device's place as a note.
+void check_state_names(const InstalledTaskRecord& task, const StateFileRecord& states,
+                       std::vector<Diagnostic>& diagnostics) {
+  for (const StateRecord& state : states.states) {
+    const auto report = [&](std::string_view what, const DefinitionName& device, std::string note) {
+      Diagnostic d = make_error(
+          state.name.range, fmt::format("state `{}` has the name of {} `{}`: one name is one thing in a cell",
+                                        state.name.spelling, what, device.spelling));
+      d.notes.push_back(make_note(device.range, std::move(note)));
+      diagnostics.push_back(std::move(d));
+    };
+    const auto named = [&](const DefinitionName& n) { return n.key == state.name.key; };
+    if (const auto s = std::find_if(task.sensors.begin(), task.sensors.end(),
+                                    [&](const SensorRecord& r) { return named(r.name); });
+        s != task.sensors.end()) {
+      report("the sensor", s->name, "the sensor is described here");
+    } else if (const auto a = std::find_if(task.actuators.begin(), task.actuators.end(),
+                                           [&](const ActuatorRecord& r) { return named(r.name); });
+               a != task.actuators.end()) {
+      report("the actuator", a->name, "the actuator is described here");
+    } else if (const auto io = std::find_if(task.io_channels.begin(), task.io_channels.end(),
+                                            [&](const IoRecord& r) { return named(r.device); });
+               io != task.io_channels.end()) {
+      report("the I/O device", io->device,
+             fmt::format("the I/O device is named here, for its {} `{}`", io->output ? "output" : "input",
+                         io->channel.spelling));
+    }
+  }
+}
+
 }  // namespace
 
 SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector<Diagnostic>& diagnostics) {
@@ -261,6 +294,7 @@ CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnos
   CellDefinitions cell;
   if (records.task) cell.task = build_task(*records.task, diagnostics);
   if (records.states) cell.states = build_states(*records.states, diagnostics);
+  if (records.task && records.states) check_state_names(*records.task, *records.states, diagnostics);
   cell.positions_file = records.positions_file;
   cell.positions_unusable = records.positions_unusable;
   if (records.positions && !records.states_unusable) {  // else the states are not known
