@@ -382,6 +382,7 @@ std::string define_actuator(Dialogue& dialogue, const DefineOptions& options) {
                    field(&ActuatorDraft::repeatability_rotational, "a single number"));
   if (auto e = draft.error()) throw DefineError(fmt::format("the actuator is not valid: {}", *e), 1);
   const fs::path path = target_of(options, draft.name, "act");
+  dialogue.finish();
   write_definition(path, draft.file());
   return path.string();
 }
@@ -408,6 +409,20 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
       return check([slot, text = v.text()](SensorDraft& d, const std::string&) { slot(d) = text; })(answer);
     };
   };
+  // A direction or an axis: `0 0 0` has none (the file would read it as no correction at all).
+  const auto unit = [&vector](const std::function<std::string&(SensorDraft&)>& slot) {
+    return [checked = vector(slot)](const std::string& answer) -> std::optional<std::string> {
+      if (auto e = checked(answer)) return e;
+      const VectorAnswer v = vector_answer(answer);
+      if (std::any_of(v.items.begin(), v.items.end(),
+                      [](const std::string& i) { return number_of(i) != 0.0; }))
+        return std::nullopt;
+      return fmt::format(
+          "`{}` has no direction: a unit vector has length 1 (for no correction answer `n` "
+          "to the correction)",
+          answer);
+    };
+  };
 
   draft.name = dialogue.ask({"the sensor's name", {}, {}},
                             [&](const std::string& answer) -> std::optional<std::string> {
@@ -432,6 +447,7 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
           if (auto e = sensor_file_error(trial.file())) return e;
           return fmt::format("expected a whole number, found `{}`", answer);
         }
+        if (value == 0) return std::string("a sensor reads at least 1 attribute, not 0");
         if (value > most_attributes) {
           return fmt::format("a sensor defined here has at most {} attributes, not {}", most_attributes,
                              answer);
@@ -474,7 +490,7 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
                                         a),
                             {},
                             {}},
-                           vector(translation)))
+                           unit(translation)))
               .text();
     } else if (kind == "r" || kind == "s") {
       draft.attributes[i].rotation_axis =
@@ -483,7 +499,7 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
                   {fmt::format("the axis of `{}`'s rotation (x y z, a unit vector, sensor frame)", a),
                    {},
                    {}},
-                  vector(axis)))
+                  unit(axis)))
               .text();
       if (kind == "s") {
         draft.attributes[i].translation =
@@ -539,6 +555,7 @@ std::string define_sensor(Dialogue& dialogue, const DefineOptions& options) {
   }
   if (auto e = draft.error()) throw DefineError(fmt::format("the sensor is not valid: {}", *e), 1);
   const fs::path path = target_of(options, draft.name, "sen");
+  dialogue.finish();
   write_definition(path, draft.file());
   return path.string();
 }
@@ -684,7 +701,7 @@ std::optional<std::string> ask_relationship(Dialogue& dialogue, const TaskDraft&
     if (first == "world") trial.world_blocks.insert(name_key(sensor));
     const auto error = installed_task_error(trial.text(true));
     if (!error) return block;
-    dialogue.reject(fmt::format("{}; the relationship is asked again", *error));
+    dialogue.reject(*error, "the relationship is asked again");
   }
 }
 
@@ -741,6 +758,7 @@ std::string define_task(Dialogue& dialogue, const DefineOptions& options) {
   const std::string text = draft.text(false);
   if (auto e = installed_task_error(text))
     throw DefineError(fmt::format("the installed task is not valid: {}", *e), 1);
+  dialogue.finish();
   write_definition(path, text);
   return path.string();
 }
@@ -892,6 +910,7 @@ StatesDefined ask_states(Dialogue& dialogue, const MissingStates& missing) {
   const std::string text = states_text(existing, drafts);
   if (auto e = state_file_error(text))
     throw DefineError(fmt::format("the state file is not valid: {}", *e), 1);
+  dialogue.finish();
   write_definition(path, text);
   result.file = path.string();
   result.states = missing.states;
@@ -974,7 +993,7 @@ int run_define(const DefineOptions& options, std::istream& in, std::ostream& out
       err << fmt::format("{}: error: cannot read the answers `{}`\n", command, *options.answers);
       return 2;
     }
-    answers = std::make_unique<StreamAnswers>(file, out, *options.answers, false);
+    answers = std::make_unique<StreamAnswers>(file, out, *options.answers, false, true);
   } else if (!options.answers && isatty(0) == 1) {
     // A person: libedit's line editing, file names completed with Tab (the task's files); no history.
     editor = terminal_editor();
@@ -983,7 +1002,7 @@ int run_define(const DefineOptions& options, std::istream& in, std::ostream& out
       return editor->read_line(prompt);
     });
   } else {
-    answers = std::make_unique<StreamAnswers>(in, out, "<stdin>", false);
+    answers = std::make_unique<StreamAnswers>(in, out, "<stdin>", false, true);
   }
   Dialogue dialogue(*answers, out);
   try {

@@ -32,8 +32,28 @@ std::string_view trim_answer(std::string_view answer) {
   return answer;
 }
 
-StreamAnswers::StreamAnswers(std::istream& in, std::ostream& out, std::string name, bool interactive)
-    : in_(in), out_(out), name_(std::move(name)), interactive_(interactive) {}
+StreamAnswers::StreamAnswers(std::istream& in, std::ostream& out, std::string name, bool interactive,
+                             bool whole_input)
+    : in_(in), out_(out), name_(std::move(name)), interactive_(interactive), whole_input_(whole_input) {}
+
+std::optional<std::string> StreamAnswers::left_over() {
+  if (!whole_input_ || interactive_) return std::nullopt;
+  // Blank lines answer nothing; a script of endless ones (`yes ''`) is not read to its end.
+  constexpr int most_blank_lines = 10'000;
+  std::string line;
+  for (int blank = 0; blank < most_blank_lines && read_line(in_, line, longest_answer); ++blank) {
+    ++line_;
+    last_ = line.substr(0, std::min(line.size(), longest_answer));
+    text_ += last_;
+    text_ += '\n';
+    const std::string_view answer = trim_answer(last_);
+    if (answer.empty()) continue;
+    return describe_error(fmt::format(
+        "the definition was complete before this answer (`{}`): an answer is left over; nothing was written",
+        printable(answer)));
+  }
+  return std::nullopt;
+}
 
 std::optional<std::string> StreamAnswers::read(const std::string& prompt) {
   // A person sees the prompt before answering; a script's transcript shows each question with its
@@ -69,6 +89,8 @@ std::optional<std::string> StreamAnswers::read(const std::string& prompt) {
 
 std::string StreamAnswers::describe_error(const std::string& reason) const {
   if (interactive_) return fmt::format("error: {}", message_text(reason));
+  // An empty answer (a default taken) has nothing to point at: the line number says where.
+  if (trim_answer(last_).empty()) return fmt::format("{}:{}: error: {}", name_, line_, message_text(reason));
   SourceMap sources;
   const SourceFile& file = sources.add(name_, text_);
   const int columns = static_cast<int>(last_.size());
@@ -149,9 +171,13 @@ std::string Dialogue::choose(const Question& question, const std::vector<std::st
   return answer;
 }
 
-void Dialogue::reject(const std::string& reason) {
+void Dialogue::reject(const std::string& reason, std::string_view again) {
   if (!answers_.interactive()) throw DialogueEnded(answers_.describe_error(reason));
-  out_ << answers_.describe_error(reason) << '\n';
+  out_ << answers_.describe_error(again.empty() ? reason : fmt::format("{}; {}", reason, again)) << '\n';
+}
+
+void Dialogue::finish() {
+  if (auto error = answers_.left_over()) throw DialogueEnded(*error);
 }
 
 }  // namespace slp

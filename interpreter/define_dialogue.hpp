@@ -37,6 +37,10 @@ class AnswerSource {
   virtual std::string describe_error(const std::string& reason) const = 0;
   // Said when the input ends before the dialogue does.
   virtual std::string describe_end(const std::string& question) const = 0;
+  // When the answers are the whole input (a script given to `slp define`): the error to show when
+  // an answer follows the last one asked for (blank lines are none), read before anything is
+  // written; none otherwise, and for a person or a session's lines (the REPL's `:define`).
+  virtual std::optional<std::string> left_over() { return std::nullopt; }
 };
 
 // Answers read line by line from a stream: a file or a pipe (a script: `interactive` false, the
@@ -44,11 +48,14 @@ class AnswerSource {
 // terminal without line editing, and the scripted person of the tests (`interactive` true).
 class StreamAnswers final : public AnswerSource {
  public:
-  StreamAnswers(std::istream& in, std::ostream& out, std::string name, bool interactive);
+  // `whole_input`: the stream holds the answers and nothing else (left_over looks for more).
+  StreamAnswers(std::istream& in, std::ostream& out, std::string name, bool interactive,
+                bool whole_input = false);
   std::optional<std::string> read(const std::string& prompt) override;
   bool interactive() const override { return interactive_; }
   std::string describe_error(const std::string& reason) const override;
   std::string describe_end(const std::string& question) const override;
+  std::optional<std::string> left_over() override;
   int line() const { return line_; }  // of the last answer, 1-based
 
  private:
@@ -56,6 +63,7 @@ class StreamAnswers final : public AnswerSource {
   std::ostream& out_;
   std::string name_;
   bool interactive_;
+  bool whole_input_;
   std::string text_;  // the answers read so far, for the quoted line of an error
   std::string last_;
   int line_ = 0;
@@ -99,8 +107,13 @@ class Dialogue {
   // One of `choices` (single words, compared ignoring case); returns the one given, as listed.
   std::string choose(const Question& question, const std::vector<std::string>& choices);
   // A check of several answers together (the rows of a matrix) failed: a person is told the reason
-  // (the caller asks them again); a script's last answer is the error.
-  void reject(const std::string& reason);
+  // and `again` (what the caller asks again); a script's last answer is the error, and the
+  // dialogue ends there.
+  void reject(const std::string& reason, std::string_view again = {});
+  // The definition is complete and about to be written: a script's answer left over after it
+  // ends the dialogue (AnswerSource::left_over), so that nothing is written from answers that were
+  // meant for other questions.
+  void finish();
   // Says something to whoever answers (a heading, what was written).
   void say(const std::string& text) { out_ << text << '\n'; }
 

@@ -493,7 +493,10 @@ TEST_CASE("bad answers end a script with the definition files' own messages", "[
     }
     const Outcome outcome = run_dialogue(c.kind, c.answers, options);
     const int line = static_cast<int>(std::count(c.answers.begin(), c.answers.end(), '\n'));
-    const std::string prefix = fmt::format("answers:{}:1: error: ", line);
+    // An empty last answer (a default taken) has no column to point at (issue 24).
+    const bool empty_last = c.answers.ends_with("\n\n");
+    const std::string prefix =
+        empty_last ? fmt::format("answers:{}: error: ", line) : fmt::format("answers:{}:1: error: ", line);
     REQUIRE(outcome.error.starts_with(prefix));
     const std::string message = outcome.error.substr(prefix.size(), outcome.error.find('\n') - prefix.size());
     CHECK_THAT(message, Catch::Contains(c.message));
