@@ -345,7 +345,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void statement(const Statement& s) {
     current_ = &s.range;
     readings_.clear();  // a statement's own readings (language.md, *Expressions*)
-    in_.check_stop();
+    if (!std::holds_alternative<UseStatement>(s.node)) in_.check_stop();  // a USE line does not run
     spend(1);
     std::visit([&](const auto& node) { run(node, s); }, s.node);
     if (in_.after_statement_) in_.after_statement_(s);
@@ -989,6 +989,34 @@ void Interpreter::check_stop() {
   throw StopError(stop->reason(), stop->requested(), stop->emergency());
 }
 
+namespace {
+
+// A stop's error at `where`; an emergency one says what it did.
+Diagnostic stop_diagnostic(const SourceRange& where, const StopError& e) {
+  Diagnostic d = make_error(where, e.what());
+  if (e.emergency()) {
+    // A second signal (docs/repl.md): say what it did and what undoes it.
+    d.notes.push_back(make_note(where,
+                                "a second signal: an emergency stop (command 13) was sent to every "
+                                "actuator; each moves again only after `INITIALIZE` (language.md)"));
+  }
+  return d;
+}
+
+// A motion refused with code 6 (stopped by an emergency stop) gets the way out as a note.
+void add_emergency_stop_hint(const std::exception& e, Diagnostic& d) {
+  const auto* device = dynamic_cast<const DeviceError*>(&e);
+  if (!device || device->fault().kind != DeviceFault::Kind::actuator_code ||
+      device->fault().code != device_code::stopped) {
+    return;
+  }
+  d.notes.push_back(
+      make_note(d.range, fmt::format("an emergency stop holds `{0}`: `INITIALIZE {0}` lets it move again",
+                                     device->fault().device)));
+}
+
+}  // namespace
+
 void Interpreter::report_runtime_error(const SourceRange& where, const std::string& message) {
   if (engine_) engine_->halt_all(false);
   print_diagnostics({make_error(where, message)}, sources_, err_);
@@ -1007,7 +1035,7 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
     // by check_stop between statements). Reported at the statement it stopped.
     stop_status_ = e.request() != 0 ? 128 + e.request() : 1;
     stop_emergency_ = e.emergency();
-    print_diagnostics({make_error(where(), e.what())}, sources_, err_);
+    print_diagnostics({stop_diagnostic(where(), e)}, sources_, err_);
   } catch (const EvaluationError& e) {
     // An error of the program itself: the range is the expression's; halt, then report. One that
     // points into a definition file (a size function) also names the statement being executed.
@@ -1024,10 +1052,13 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
     // A fault of the cell (DeviceError, ServoError, LearnedModelError): the engine has halted every
     // actuator already; point at the reading that failed in an expression (`PRINT angle OF force`),
     // else at the statement being executed.
-    report_runtime_error(evaluator.fault_site()       ? *evaluator.fault_site()
-                         : evaluator.failed_reading() ? *evaluator.failed_reading()
-                                                      : where(),
-                         e.what());
+    Diagnostic d = make_error(evaluator.fault_site()       ? *evaluator.fault_site()
+                              : evaluator.failed_reading() ? *evaluator.failed_reading()
+                                                           : where(),
+                              e.what());
+    add_emergency_stop_hint(e, d);
+    if (engine_) engine_->halt_all(false);
+    print_diagnostics({d}, sources_, err_);
   }
   return false;
 }
@@ -1074,6 +1105,18 @@ int Interpreter::run_file(const std::string& path, const FileText* read) {
   bool ok = true;
   int cycles_run = 0;
   for (int cycle = 1; cycle <= options_.cycles && ok; ++cycle) {
+    if (cycle > 1 && options_.stop && options_.stop->requested() != 0) {
+      // A signal between two cycles (while the learned model was written, say): no statement ran,
+      // so no line is the place; said of the file.
+      const StopRequest& stop = *options_.stop;
+      engine_->halt_all(stop.emergency());
+      stop_status_ = 128 + stop.requested();
+      stop_emergency_ = stop.emergency();
+      err_ << fmt::format("{}: error: {} between cycles {} and {}: no statement was running\n", name,
+                          stop.reason(), cycle - 1, cycle);
+      ok = false;
+      break;
+    }
     engine_->begin_program_cycle(cycle);
     ok = execute_block(program->statements, cycle);
     if (ok) {

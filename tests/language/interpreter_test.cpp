@@ -219,3 +219,45 @@ TEST_CASE("a checked program runs without looking a state, an I/O channel, a var
 }
 
 }  // namespace slp
+
+namespace slp {
+namespace {
+
+// A stop asked for by the test: SIGINT (2) once `asked` is set.
+struct TestStop final : StopRequest {
+  bool asked = false;
+  int requested() const noexcept override { return asked ? 2 : 0; }
+  bool emergency() const noexcept override { return false; }
+  std::string reason() const override { return "interrupted by SIGINT"; }
+};
+
+}  // namespace
+
+TEST_CASE("a stop between two cycles is reported as that, not at the program's first line",
+          "[interpreter][stop]") {
+  // Issue 24: a SIGINT while the learned model was written after a cycle was reported at line 1,
+  // the `USE TASK` line, which never runs. The stop is asked for after the last statement of the
+  // first cycle has run, so it is first seen between the cycles.
+  const Scratch scratch("stop-between");
+  const std::string file = layup_program(scratch, "MOVE puma TO start\nPRINT \"cycle \", cycle\n");
+  TestStop stop;
+  RunOptions options;
+  options.report = false;
+  options.cycles = 3;
+  options.stop = &stop;
+  std::ostringstream out, err;
+  std::istringstream in;
+  Interpreter interpreter(options, out, err, in);
+  interpreter.after_each_statement([&](const Statement& s) {
+    if (std::holds_alternative<PrintStatement>(s.node)) stop.asked = true;
+  });
+  CHECK(interpreter.run_file(file) == 130);
+  CHECK(out.str() == "cycle 1\n");
+  CHECK(interpreter.cycles_completed() == 1);
+  INFO(err.str());
+  CHECK(err.str() ==
+        file + ": error: interrupted by SIGINT between cycles 1 and 2: no statement was running\n");
+  CHECK(err.str().find("p.slp:1:") == std::string::npos);
+}
+
+}  // namespace slp
