@@ -167,6 +167,11 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err,
           });
       checked.diagnostics.insert(later, std::move(*warning));
     }
+    if (checked.statement_count == 0 && !has_errors(checked.diagnostics)) {
+      // As `slp run` warns (issue 24): a program of comments and blank lines runs nothing.
+      checked.diagnostics.push_back(
+          make_warning(source->range(0, 0), "the program has no statements: nothing runs"));
+    }
     unreadable = unreadable || checked.unreadable_definition_file;
     const bool file_errors = has_errors(checked.diagnostics);
     errors = errors || file_errors;

@@ -169,8 +169,13 @@ std::string usage_message(const CLI::ParseError& e, const CLI::App& command) {
         for (const std::string& name : o->get_lnames()) names.push_back("--" + name);
       }
       const auto nearest = nearest_name(given, names);
-      return fmt::format("unknown option `{}`{}; {}", given,
-                         nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : "", help);
+      // `slp run`'s cycles are a command of the session (docs/repl.md).
+      const std::string_view instead =
+          command.get_name() == "repl" && given == "--cycles"
+              ? "; in a session `:run N` runs the program `:load` loaded N cycles more"
+              : "";
+      return fmt::format("unknown option `{}`{}{}; {}", given,
+                         nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : "", instead, help);
     }
     std::string list;
     for (const std::string& word : extras) list += (list.empty() ? "" : " ") + word;

@@ -273,8 +273,8 @@ bool ReplSession::run_command(std::string_view line) {
 }
 
 bool ReplSession::show_help() {
-  out_ << "Statements run as soon as they are complete; IF, REPEAT, FOR, WHILE and TASK collect\n"
-          "lines up to their END. Commands:\n";
+  out_ << "Statements run as soon as they are complete; IF, REPEAT, FOR, WHILE, TASK, TRY and SAFETY\n"
+          "collect lines up to their END. Commands:\n";
   for (const ReplCommand& c : repl_commands()) {
     const std::string usage =
         c.arguments.empty() ? std::string(c.name) : fmt::format("{} {}", c.name, c.arguments);
