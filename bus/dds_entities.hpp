@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "bus/bus_options.hpp"
 
@@ -52,7 +53,9 @@ dds_entity_t checked(dds_entity_t result, const char* what, const BusOptions& op
 std::string domain_configuration(const BusOptions& options);
 
 // A participant of `options.domain` (its domain made with the loopback configuration when asked),
-// with one publisher and one subscriber in `options.partition`.
+// with one publisher and one subscriber in `options.partition`. Every Participant of a domain in a
+// process shares one DDS participant (participant.cpp says why); each deletes its own topics,
+// readers and writers when it goes.
 class Participant {
  public:
   explicit Participant(const BusOptions& options);
@@ -61,7 +64,7 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   const BusOptions& options() const { return options_; }
-  dds_entity_t participant() const { return participant_.get(); }
+  dds_entity_t participant() const { return participant_; }
   // A topic of the slave protocol: reliable, keep-last per key, automatic liveliness.
   dds_entity_t topic(const dds_topic_descriptor_t* type, std::string_view name);
   // A writer offers automatic liveliness with the lease of `options.lease_s`; a reader accepts
@@ -70,13 +73,13 @@ class Participant {
   dds_entity_t reader(dds_entity_t topic, bool stream = false);
 
  private:
-  void release_domain();
+  void release();
 
   BusOptions options_;
-  bool owns_domain_ = false;
-  Entity participant_;
+  dds_entity_t participant_ = 0;  // shared: deleted by the last Participant of the domain
   Entity publisher_;
   Entity subscriber_;
+  std::vector<Entity> topics_;
 };
 
 using Clock = std::chrono::steady_clock;

@@ -12,11 +12,20 @@
 namespace slp::bus_detail {
 namespace {
 
-// Cyclone makes a domain once per process: the participants of one id share it, and the last
-// one to go deletes it (deleting a domain deletes every participant in it).
+// One DDS participant per domain and process, shared by every Participant of that domain (the run's
+// cell and its listing of the announcements, the slave and its announcer): Cyclone DDS 0.10.2 marks
+// the builtin discovery readers of a second participant of a process "in sync" with a remote
+// writer of discovery data as soon as the first participant's are catching up on it
+// (`proxy_writer_add_connection`, eclipse-cyclonedds/cyclonedds issue 1874). When the first
+// participant goes before it has caught up, the second never receives what it missed: the remote
+// slave's readers and writers are never discovered, and the run's first request waits its start
+// limit for nothing (docs/devices.md, "Discovery"). One participant has no second to miss it.
+// Cyclone makes a domain once per process too: the last Participant to go deletes both (deleting
+// a domain deletes every participant in it).
 struct DomainUse {
-  dds_entity_t handle = 0;
-  int participants = 0;
+  dds_entity_t domain = 0;  // 0: Cyclone's own domain, made with the participant
+  dds_entity_t participant = 0;
+  int users = 0;
 };
 std::mutex domains_mutex;
 std::map<std::uint32_t, DomainUse> domains;
@@ -67,50 +76,56 @@ dds_entity_t checked(dds_entity_t result, const char* what, const BusOptions& op
 }
 
 Participant::Participant(const BusOptions& options) : options_(options) {
-  if (options_.loopback || !options_.security.empty()) {
+  {
     const std::lock_guard lock(domains_mutex);
     DomainUse& use = domains[options_.domain];
-    if (use.participants == 0) {
-      use.handle = checked(dds_create_domain(options_.domain, domain_configuration(options_).c_str()),
-                           options_.security.empty() ? "make the loopback domain" : "make the secured domain",
-                           options_);
+    if (use.users == 0) {
+      try {
+        if (options_.loopback || !options_.security.empty()) {
+          use.domain = checked(
+              dds_create_domain(options_.domain, domain_configuration(options_).c_str()),
+              options_.security.empty() ? "make the loopback domain" : "make the secured domain", options_);
+        }
+        use.participant =
+            checked(dds_create_participant(options_.domain, nullptr, nullptr), "join the domain", options_);
+      } catch (...) {
+        if (use.domain > 0) dds_delete(use.domain);
+        domains.erase(options_.domain);
+        throw;
+      }
     }
-    ++use.participants;
-    owns_domain_ = true;
+    ++use.users;
+    participant_ = use.participant;
   }
   try {
-    participant_ = Entity(
-        checked(dds_create_participant(options_.domain, nullptr, nullptr), "join the domain", options_));
     dds_qos_t* qos = dds_create_qos();
     const char* partition = options_.partition.c_str();
     dds_qset_partition(qos, 1, &partition);
-    publisher_ = Entity(dds_create_publisher(participant_.get(), qos, nullptr));
-    subscriber_ = Entity(dds_create_subscriber(participant_.get(), qos, nullptr));
+    publisher_ = Entity(dds_create_publisher(participant_, qos, nullptr));
+    subscriber_ = Entity(dds_create_subscriber(participant_, qos, nullptr));
     dds_delete_qos(qos);
     checked(publisher_.get(), "make a publisher", options_);
     checked(subscriber_.get(), "make a subscriber", options_);
   } catch (...) {
-    release_domain();
+    release();
     throw;
   }
 }
 
-Participant::~Participant() {
+Participant::~Participant() { release(); }
+
+void Participant::release() {
+  // This Participant's own entities first (its readers and writers with their subscriber and
+  // publisher, then its topics), then the shared participant and domain when it is the last.
   subscriber_.reset();
   publisher_.reset();
-  participant_.reset();
-  release_domain();
-}
-
-void Participant::release_domain() {
-  if (owns_domain_) {
-    owns_domain_ = false;
-    const std::lock_guard lock(domains_mutex);
-    DomainUse& use = domains[options_.domain];
-    if (--use.participants == 0) {
-      dds_delete(use.handle);
-      domains.erase(options_.domain);
-    }
+  topics_.clear();
+  const std::lock_guard lock(domains_mutex);
+  DomainUse& use = domains[options_.domain];
+  if (--use.users == 0) {
+    dds_delete(use.participant);
+    if (use.domain > 0) dds_delete(use.domain);
+    domains.erase(options_.domain);
   }
 }
 
@@ -150,9 +165,10 @@ dds_duration_t lease_of(const BusOptions& options) {
 dds_entity_t Participant::topic(const dds_topic_descriptor_t* type, std::string_view name) {
   dds_qos_t* qos = protocol_qos(DDS_INFINITY);
   const std::string topic_name(name);
-  const dds_entity_t topic = dds_create_topic(participant_.get(), type, topic_name.c_str(), qos, nullptr);
+  const dds_entity_t topic = dds_create_topic(participant_, type, topic_name.c_str(), qos, nullptr);
   dds_delete_qos(qos);
-  return checked(topic, "make a topic", options_);
+  topics_.emplace_back(checked(topic, "make a topic", options_));
+  return topic;
 }
 
 dds_entity_t Participant::writer(dds_entity_t topic, bool stream) {

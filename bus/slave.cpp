@@ -80,8 +80,9 @@ struct Slave::Impl {
           participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
     }
     waitset = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options));
-    wake = checked(dds_create_guardcondition(participant.participant()), "make a guard condition", options);
-    checked(dds_waitset_attach(waitset.get(), wake, 0), "attach a guard condition", options);
+    wake = Entity(
+        checked(dds_create_guardcondition(participant.participant()), "make a guard condition", options));
+    checked(dds_waitset_attach(waitset.get(), wake.get(), 0), "attach a guard condition", options);
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &Impl::arrived);
     try {
@@ -121,7 +122,7 @@ struct Slave::Impl {
     }
     // A reply to write later, or a failure: the serving thread's wait is cut short.
     if (failure || delayed_readings.size() + delayed_acks.size() != delayed)
-      dds_set_guardcondition(wake, true);
+      dds_set_guardcondition(wake.get(), true);
   }
 
   void answer_sensors() {
@@ -347,7 +348,7 @@ struct Slave::Impl {
     const auto left = std::max(Clock::duration::zero(), next - Clock::now());
     dds_waitset_wait(waitset.get(), nullptr, 0,
                      std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
-    dds_set_guardcondition(wake, false);
+    dds_set_guardcondition(wake.get(), false);
     const std::lock_guard lock(mutex);
     rethrow_failure();
     write_due(Clock::now());
@@ -382,7 +383,7 @@ struct Slave::Impl {
   dds_entity_t sensor_requests = 0, sensor_replies = 0, commands = 0, acks = 0;
   dds_entity_t simulation_requests = 0, simulation_replies = 0;
   Entity waitset;
-  dds_entity_t wake = 0;       // set by the listener: a delayed reply to write, or a failure
+  Entity wake;                 // set by the listener: a delayed reply to write, or a failure
   std::mutex mutex;            // the cell, the faults and the delayed replies: the listener's and serve's
   bool serving = false;        // under `mutex`: whether `serve` runs
   std::exception_ptr failure;  // what the listener's answer threw
