@@ -24,6 +24,9 @@ struct TimeLimits {
   double lost_s = 0.2;
   // A streamed sensor's latest sample older than this is refused (devices.md, "Streamed sensors").
   double max_age_s = 0.1;
+  // A streamed sample stamped further than this ahead of the run's clock is refused on arrival,
+  // and counted (devices.md, "Streamed sensors"): the slave's clock may lead by this much.
+  double clock_tolerance_s = 0.05;
   // A motion's limit grows with its distance (devices.md, "Time limits"): motion_s + distance /
   // (speed_floor × the actuator's set speed / 100), the distance the larger of the translation in
   // mm and the rotation in degrees. 0: no floor, every motion's limit is motion_s.

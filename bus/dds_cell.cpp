@@ -103,7 +103,8 @@ struct DdsCell::Impl {
         simulation(participant, &slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic,
                    &slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic),
         matcher(random_start()),
-        client(random_start()) {
+        client(random_start()),
+        run_start_s(static_cast<double>(dds_time()) * 1e-9) {
     stream_reader = participant.reader(
         participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
   }
@@ -157,13 +158,18 @@ struct DdsCell::Impl {
     return code;
   }
 
-  // The latest streamed sample of the sensor at `address` and `activation`, if its slave streams
-  // it: every sample that arrived is taken into `streams`, the newest per sensor kept.
+  // What the run has of a streamed sensor (devices.md, "Streamed sensors"): the sample received
+  // last of those it accepted, and the samples it refused on arrival.
   struct Streamed {
     int address = -1;
     int activation = 0;
+    bool accepted = false;  // whether `sample` holds one
     StreamSample sample{};
+    std::uint64_t refused_future = 0;  // stamped beyond the clock tolerance ahead of the run's clock
+    std::uint64_t refused_early = 0;   // stamped before the run began by more than the maximum age
   };
+  // The sensor at `address` and `activation`, if its slave streams it: every sample that arrived is
+  // taken first, and kept or refused.
   const Streamed* latest_stream(int address, int activation) {
     // Bounded: a slave streaming faster than this takes cannot keep a reading here.
     for (int round = 0; round < 16; ++round) {
@@ -181,15 +187,42 @@ struct DdsCell::Impl {
     }
     return nullptr;
   }
+  // The newest sample received wins, not the one with the largest stamp: a stamp is whatever its
+  // sender wrote, and one from the far future would otherwise hold the sensor for good. A sample
+  // stamped ahead of the run's clock by more than the tolerance, or so long before the run began
+  // that it was too old already then, is refused and counted, and displaces nothing.
   void keep(const StreamSample& sample) {
-    for (std::size_t i = 0; i < stream_count; ++i) {
-      if (streams[i].address == sample.address && streams[i].activation == sample.activation) {
-        if (sample.stamp >= streams[i].sample.stamp) streams[i].sample = sample;
-        return;
-      }
+    Streamed* entry = nullptr;
+    for (std::size_t i = 0; i < stream_count && entry == nullptr; ++i) {
+      if (streams[i].address == sample.address && streams[i].activation == sample.activation)
+        entry = &streams[i];
     }
-    if (stream_count < streams.size())
-      streams[stream_count++] = Streamed{sample.address, sample.activation, sample};
+    if (entry == nullptr) {
+      if (stream_count == streams.size()) return;
+      entry = &streams[stream_count++];
+      *entry = Streamed{sample.address, sample.activation};
+    }
+    // In doubles: a stamp is any 64-bit number, and a difference of two may overflow.
+    const double stamp_s = static_cast<double>(sample.stamp) * 1e-9;
+    const double now_s = static_cast<double>(dds_time()) * 1e-9;
+    if (!(stamp_s - now_s <= limits().clock_tolerance_s)) {
+      if (entry->refused_future++ == 0) alarm(*entry, stamp_s - now_s, true);
+      return;
+    }
+    if (stamp_s < run_start_s - max_age(sample.address, sample.activation)) {
+      if (entry->refused_early++ == 0) alarm(*entry, now_s - stamp_s, false);
+      return;
+    }
+    entry->sample = sample;
+    entry->accepted = true;
+  }
+  void alarm(const Streamed& entry, double seconds, bool future) {
+    if (!on_refused) return;
+    on_refused(entry.address, entry.activation,
+               future
+                   ? fmt::format("stamped {:.3g} s ahead of the run's clock (more than the {} s it allows)",
+                                 seconds, limits().clock_tolerance_s)
+                   : fmt::format("stamped {:.3g} s ago, before the run began", seconds));
   }
 
   // One call of the side channel; throws when the slave refuses it or does not answer.
@@ -322,6 +355,8 @@ struct DdsCell::Impl {
   bool gone = false;
   bool simulation_lost = false;  // the side channel's last call went unanswered
   double last_time_s = 0.0;      // the simulated time the slave last told
+  double run_start_s;            // when this client joined, seconds since 1970 on its clock
+  RefusedSamples on_refused;
 };
 
 DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(options)) {}
@@ -331,15 +366,14 @@ DdsCell::~DdsCell() = default;
 SensorReply DdsCell::read(const SensorRequest& request) {
   // A streamed sensor: its latest sample, when young enough (devices.md, "Streamed sensors").
   if (const Impl::Streamed* streamed = impl_->latest_stream(request.address, request.activation)) {
-    // In doubles: a stamp from a slave is any 64-bit number, and a difference of two may overflow.
     const double age_s =
         (static_cast<double>(dds_time()) - static_cast<double>(streamed->sample.stamp)) * 1e-9;
-    if (!(age_s <= impl_->max_age(request.address, request.activation))) {
-      SensorReply reply;
-      reply.terminator = device_code::stale_sample;
-      return reply;
-    }
-    return reply_from(streamed->sample);
+    if (streamed->accepted && age_s <= impl_->max_age(request.address, request.activation))
+      return reply_from(streamed->sample);
+    SensorReply reply;
+    reply.terminator = !streamed->accepted && streamed->refused_future > 0 ? device_code::future_sample
+                                                                           : device_code::stale_sample;
+    return reply;
   }
   SensorRequestSample sample{};
   sample.address = request.address;
@@ -433,6 +467,15 @@ void DdsCell::start(std::uint64_t seed) {
   call.operation = SimulationOperation::start;
   call.names[0] = text;
   impl_->call(call);
+}
+
+void DdsCell::on_refused_samples(RefusedSamples alarm) { impl_->on_refused = std::move(alarm); }
+
+std::uint64_t DdsCell::refused_samples() const {
+  std::uint64_t refused = 0;
+  for (std::size_t i = 0; i < impl_->stream_count; ++i)
+    refused += impl_->streams[i].refused_future + impl_->streams[i].refused_early;
+  return refused;
 }
 
 std::uint64_t DdsCell::dropped_replies() const {

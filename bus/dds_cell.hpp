@@ -6,7 +6,9 @@
 // as a device fault (runtime/device.hpp). No call waits longer than its limit.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <string>
 
 #include "bus/bus_options.hpp"
 #include "runtime/device.hpp"
@@ -37,6 +39,14 @@ class DdsCell final : public Devices, public SimulationControl {
 
   // A streamed sensor's own maximum age, instead of the limits' max_age_s (at most 32 sensors).
   void set_max_age(int address, int activation, double seconds);
+
+  // Streamed samples refused on arrival so far (devices.md, "Streamed sensors"): stamped in the
+  // future beyond the clock tolerance, or before the run began by more than the maximum age.
+  std::uint64_t refused_samples() const;
+  // Called at the first refused sample of each sensor and kind, with the sensor's address and
+  // activation and how the sample was stamped ("stamped 9.22e+09 s ahead of the run's clock ...").
+  using RefusedSamples = std::function<void(int address, int activation, const std::string& how)>;
+  void on_refused_samples(RefusedSamples alarm);
 
   // Replies dropped so far: late, duplicate, or not this client's (devices.md, `seq` matching).
   std::uint64_t dropped_replies() const;

@@ -68,7 +68,8 @@ class Participant {
   // A topic of the slave protocol: reliable, keep-last per key, automatic liveliness.
   dds_entity_t topic(const dds_topic_descriptor_t* type, std::string_view name);
   // A writer offers automatic liveliness with the lease of `options.lease_s`; a reader accepts
-  // any lease. A stream's writer and reader are best-effort and keep the last sample per key.
+  // any lease. A stream's writer and reader are best-effort; its writer keeps the last sample per key, its
+  // reader the last 16.
   dds_entity_t writer(dds_entity_t topic, bool stream = false);
   dds_entity_t reader(dds_entity_t topic, bool stream = false);
 

@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bus/cell_check.hpp"
@@ -60,6 +63,22 @@ namespace {
 class BusConnection final : public CellConnection {
  public:
   BusConnection(const BusOptions& bus, const InstalledTask& task, std::uint64_t seed) : cell_(bus) {
+    // The alarm when a streamed sensor's samples are refused (docs/devices.md, "Streamed sensors"):
+    // told at once, on the standard error, once per sensor and kind of stamp.
+    std::map<std::pair<int, int>, std::string> names;
+    for (const Sensor& s : task.sensors()) names[{s.address(), s.activation()}] = s.name();
+    cell_.on_refused_samples([names](int address, int activation, const std::string& how) {
+      const auto name = names.find({address, activation});
+      const std::string who =
+          name != names.end()
+              ? fmt::format("sensor `{}` (address {}, activation {})", name->second, address, activation)
+              : fmt::format("the sensor at address {}, activation {}", address, activation);
+      std::cerr << fmt::format(
+                       "slp: alarm: {}: a streamed sample refused, {}: the slave's clock is off, or another "
+                       "participant forges samples (each one refused is counted, none is read)\n",
+                       who, how)
+                << std::flush;
+    });
     simulated_ = start_bus_cell(cell_, bus, task, seed);
   }
   Devices& devices() override { return cell_; }

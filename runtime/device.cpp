@@ -47,6 +47,11 @@ std::string bus_message(const std::string& who, const std::string& what, int cod
           "{}: {} found its latest streamed sample older than its maximum age: the stream is "
           "late or stopped",
           who, what);
+    case device_code::future_sample:
+      return fmt::format(
+          "{}: {} found only streamed samples stamped in the future, which it refuses: the slave's clock "
+          "is ahead of the run's, or another participant forges samples",
+          who, what);
     default:
       return fmt::format("{} did not answer {}: bus fault {}", who, what, code);
   }
@@ -86,6 +91,8 @@ std::string_view describe_device_code(int code) {
       return "replies with a wrong sequence number";
     case device_code::stale_sample:
       return "streamed sample older than its maximum age";
+    case device_code::future_sample:
+      return "streamed samples stamped in the future";
     default:
       return "unknown code";
   }

@@ -39,7 +39,8 @@ inline constexpr int too_many_values = -3;    // a malformed sample: an attribut
 inline constexpr int code_out_of_range = -4;  // a malformed sample: a terminator or code outside 1–255
 inline constexpr int value_not_finite = -5;   // a malformed sample: a value or pose that is not finite
 inline constexpr int wrong_seq = -6;          // only replies carrying a sequence number never sent came back
-inline constexpr int stale_sample = -7;  // a streamed sensor's latest sample is older than its maximum age
+inline constexpr int stale_sample = -7;   // a streamed sensor's latest sample is older than its maximum age
+inline constexpr int future_sample = -8;  // a streamed sensor's samples all stamped in the future
 // Whether `code` is one of the bus driver's (negative), not a slave's.
 inline constexpr bool is_bus_fault(int code) { return code < 0; }
 }  // namespace device_code

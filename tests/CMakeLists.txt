@@ -84,7 +84,7 @@ set(SLP_BUS_TEST_DOMAIN 180 CACHE STRING "The first DDS domain id of the bus tes
 set(bus_domain ${SLP_BUS_TEST_DOMAIN})
 foreach(mode same-output slave-killed no-slave slave-late error-code wrong-count malformed-nan
         malformed-code malformed-seq liveliness-lost restart-resume two-partitions stream stream-stale
-        secured digital-io missing-device real-cell motion-limit sensor-max-age)
+        secured digital-io missing-device real-cell motion-limit sensor-max-age stream-forged)
   add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain} $<TARGET_FILE:bus_intruder>)
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)

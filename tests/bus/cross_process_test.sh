@@ -262,6 +262,27 @@ case $mode in
       || fail "not the expected error: $(cat "$work/out")"
     halted_all
     ;;
+  stream-forged)
+    # A forger on the stream's topic (tests/bus/intruder --forge-stream) beside a slave streaming
+    # force at 500 Hz: samples of force stamped a minute ahead, then with the largest stamp there is
+    # (they used to hold the sensor at the forged value for the rest of the run). They are refused
+    # and the slave's samples read: the run completes, and the alarm names the sensor.
+    start_slave slave --stream force 500
+    for ahead in 60 max; do
+      "$intruder" --forge-stream "$ahead" "$domain" cell >/dev/null 2>&1 &
+      forger=$!
+      pids="$pids $forger"
+      "$slp" run layup.slp --cycles 2 --devices dds --domain "$domain" --max-age 5 >"$work/out" 2>&1
+      status=$?
+      kill "$forger"
+      wait "$forger" 2>/dev/null
+      [ $status -eq 0 ] || fail "forged $ahead: status $status: $(cat "$work/out")"
+      grep -q "^ply 2 laid$" "$work/out" || fail "forged $ahead: $(cat "$work/out")"
+      [ "$(grep -c "^slp: alarm: " "$work/out")" -eq 1 ] || fail "forged $ahead: not one alarm: $(cat "$work/out")"
+      grep -q "^slp: alarm: $force: a streamed sample refused, stamped [0-9.e+]* s ahead of the run's clock (more than the 0.05 s it allows): the slave's clock is off, or another participant forges samples (each one refused is counted, none is read)$" \
+        "$work/out" || fail "forged $ahead: no alarm: $(cat "$work/out")"
+    done
+    ;;
   secured)
     # A secured cell: the slave and the run with certificates of the cell's authority give the
     # in-process output; a monitor may read a sensor but not command an actuator. A participant without a certificate, and one with a certificate of another

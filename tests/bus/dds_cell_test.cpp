@@ -2,7 +2,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <limits>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -201,8 +204,68 @@ TEST_CASE("a streamed sensor is read from its latest sample, refused when older 
     if (!stale) CHECK(reply.count == 1);
     // The sensor's own maximum age wins over the limits' (a devices file's MAXIMUM AGE OF).
     bus.set_max_age(83, 20, stale ? 120.0 : 1e-9);
+    // A sample is judged when it is taken: those that came before the stale one's new age were
+    // too old when the run began, and are refused for good; those that come after are young enough.
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
     CHECK(bus.read(SensorRequest{83, 20}).terminator == (stale ? device_success : device_code::stale_sample));
   }
+}
+
+TEST_CASE(
+    "a streamed sample stamped in the future or before the run is refused and counted, the newest kept wins",
+    "[bus]") {
+  // A forger on the stream's topic (what tests/bus/intruder does across processes): samples of the
+  // force sensor (83, 20) with a value of its own and a stamp of its choosing.
+  BusOptions options = bus_on(208);
+  options.limits.max_age_s = 5.0;
+  DdsCell bus(options);
+  std::vector<std::string> alarms;
+  bus.on_refused_samples([&](int address, int activation, const std::string& how) {
+    alarms.push_back(std::to_string(address) + "/" + std::to_string(activation) + " " + how);
+  });
+  bus_detail::Participant forger(options);
+  const dds_entity_t writer =
+      forger.writer(forger.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
+  const auto publish = [&](dds_time_t stamp, double value) {
+    slp_msgs_msg_dds__SensorSample_ sample{};
+    sample.address = 83;
+    sample.activation = 20;
+    sample.stamp = stamp;
+    sample.count = 1;
+    sample.values[0] = value;
+    sample.terminator = device_success;
+    dds_write(writer, &sample);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // received by now (one process)
+  };
+  // Only samples from the far future: refused, and the reading says so (it used to take them).
+  publish(std::numeric_limits<dds_time_t>::max(), 666.0);
+  CHECK(bus.read(SensorRequest{83, 20}).terminator == device_code::future_sample);
+  publish(dds_time() + DDS_SECS(60), 666.0);  // a clock step of a minute
+  CHECK(bus.read(SensorRequest{83, 20}).terminator == device_code::future_sample);
+  // A good one, then one from the future again: the good one stays the reading.
+  publish(dds_time(), 1.5);
+  publish(std::numeric_limits<dds_time_t>::max(), 666.0);
+  SensorReply reply = bus.read(SensorRequest{83, 20});
+  REQUIRE(reply.terminator == device_success);
+  CHECK(reply.values[0] == 1.5);
+  // The newest received wins, though its stamp is older than the one before.
+  publish(dds_time() - DDS_MSECS(500), 2.5);
+  reply = bus.read(SensorRequest{83, 20});
+  REQUIRE(reply.terminator == device_success);
+  CHECK(reply.values[0] == 2.5);
+  // Stamped long before the run began (older than the maximum age then): refused, displaces nothing.
+  publish(0, 666.0);
+  publish(dds_time() - DDS_SECS(3600), 666.0);
+  reply = bus.read(SensorRequest{83, 20});
+  REQUIRE(reply.terminator == device_success);
+  CHECK(reply.values[0] == 2.5);
+  CHECK(bus.refused_samples() == 5);
+  // One alarm per kind of stamp, at its first refused sample.
+  REQUIRE(alarms.size() == 2);
+  CHECK(alarms[0].rfind("83/20 stamped ", 0) == 0);
+  CHECK(alarms[0].find(" s ahead of the run's clock (more than the 0.05 s it allows)") != std::string::npos);
+  CHECK(alarms[1].rfind("83/20 stamped 1.8", 0) == 0);
+  CHECK(alarms[1].find("s ago, before the run began") != std::string::npos);
 }
 
 TEST_CASE("a slave flooding replies that match nothing cannot make a reading hang", "[bus]") {

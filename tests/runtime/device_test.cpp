@@ -230,6 +230,10 @@ TEST_CASE("the bus driver's faults name the device, the command and the cause", 
         who +
             ": a reading found its latest streamed sample older than its maximum age: the stream is late or "
             "stopped");
+  CHECK(sensor_message(device_code::future_sample) ==
+        who +
+            ": a reading found only streamed samples stamped in the future, which it refuses: the slave's "
+            "clock is ahead of the run's, or another participant forges samples");
   ActuatorReply reply;
   reply.code = device_code::value_not_finite;
   CHECK_THROWS_WITH(
@@ -242,6 +246,7 @@ TEST_CASE("the bus driver's faults name the device, the command and the cause", 
       "actuator `puma` (address 80) did not answer command 12 (halt): its slave lost liveliness (no "
       "sign of life within its lease)");
   CHECK(describe_device_code(device_code::stale_sample) == "streamed sample older than its maximum age");
+  CHECK(describe_device_code(device_code::future_sample) == "streamed samples stamped in the future");
 }
 
 }  // namespace slp

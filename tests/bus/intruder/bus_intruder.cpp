@@ -4,9 +4,13 @@
 // exits 0 when both were answered, 3 when neither was, 4 when only the reading was (a monitor,
 // whose permissions refuse it a writer of commands), 1 otherwise.
 //   bus_intruder DOMAIN PARTITION [SECURITY_FOLDER]
+// Or a forger of the force sensor's stream (83, 20): a sample of value 0 every 2 ms, stamped AHEAD
+// seconds ahead of the clock (`max`: the largest stamp there is), until it is ended.
+//   bus_intruder --forge-stream AHEAD DOMAIN PARTITION
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <limits>
 #include <string>
 
 #include "bus/dds_entities.hpp"
@@ -37,7 +41,29 @@ int round_trip(Participant& participant, const dds_topic_descriptor_t* request_t
 
 }  // namespace
 
+int forge_stream(const char* ahead, const char* domain, const char* partition) {
+  BusOptions options;
+  options.domain = static_cast<std::uint32_t>(std::atoi(domain));
+  options.partition = partition;
+  Participant participant(options);
+  const dds_entity_t writer = participant.writer(
+      participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
+  const bool largest = std::string(ahead) == "max";
+  const auto ahead_ns = static_cast<dds_time_t>(std::atof(ahead) * 1e9);
+  StreamSample sample{};
+  sample.address = 83;
+  sample.activation = 20;
+  sample.count = 1;
+  sample.terminator = device_success;
+  for (;;) {
+    sample.stamp = largest ? std::numeric_limits<dds_time_t>::max() : dds_time() + ahead_ns;
+    dds_write(writer, &sample);
+    dds_sleepfor(DDS_MSECS(2));
+  }
+}
+
 int main(int argc, char** argv) {
+  if (argc == 5 && std::string(argv[1]) == "--forge-stream") return forge_stream(argv[2], argv[3], argv[4]);
   if (argc < 3) {
     std::fprintf(stderr, "usage: bus_intruder DOMAIN PARTITION [SECURITY_FOLDER]\n");
     return 2;
