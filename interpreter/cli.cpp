@@ -34,7 +34,7 @@
 #include "language/file_io.hpp"
 #include "language/interpreter.hpp"
 #include "language/signal_stop.hpp"
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 
@@ -187,8 +187,13 @@ std::string usage_message(const CLI::ParseError& e, const CLI::App& command) {
         for (const std::string& name : o->get_lnames()) names.push_back("--" + name);
       }
       const auto nearest = nearest_name(given, names);
-      return fmt::format("unknown option `{}`{}; {}", given,
-                         nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : "", help);
+      // `slp run`'s cycles are a command of the session (docs/repl.md).
+      const std::string_view instead =
+          command.get_name() == "repl" && given == "--cycles"
+              ? "; in a session `:run N` runs the program `:load` loaded N cycles more"
+              : "";
+      return fmt::format("unknown option `{}`{}{}; {}", given,
+                         nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : "", instead, help);
     }
     std::string list;
     for (const std::string& word : extras) list += (list.empty() ? "" : " ") + word;
@@ -366,6 +371,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
         !read_choice(a.devices, "--devices", {"simulated", "dds"}, error)) {
       return usage_error(command, error);
     }
+    if (a.devices != "dds") error = bus_options_without_bus(a.bus, "the run");
+    if (!error.empty()) return usage_error(command, error);
     BusOptions bus;
     if (const BusArgumentsRead read = read_bus_arguments(a.bus, bus, error, std::cerr);
         read != BusArgumentsRead::ok) {
@@ -447,6 +454,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
         !read_choice(repl_devices, "--devices", {"simulated", "dds"}, error)) {
       return usage_error("slp repl", error);
     }
+    if (repl_devices != "dds") error = bus_options_without_bus(repl_bus, "the session");
+    if (!error.empty()) return usage_error("slp repl", error);
     BusOptions bus;
     if (const BusArgumentsRead read = read_bus_arguments(repl_bus, bus, error, std::cerr);
         read != BusArgumentsRead::ok) {

@@ -21,7 +21,7 @@
 #include "interpreter/version.hpp"
 #include "language/file_io.hpp"
 #include "language/signal_stop.hpp"
-#include "language/suggest.hpp"
+#include "names/names.hpp"
 #include "runtime/pose.hpp"
 
 namespace slp {
@@ -130,6 +130,7 @@ void ReplSession::take_line(std::string_view line) {
   ++line_number_;
   if (is_command(line)) {
     status_ = run_command(trim(line)) ? 0 : 1;
+    end_if_cell_unreachable();
     return;
   }
   if (pending_.empty()) pending_first_line_ = line_number_;
@@ -143,12 +144,22 @@ void ReplSession::take_line(std::string_view line) {
     return;
   }
   if (scan.complete()) run_chunk();
+  end_if_cell_unreachable();
+}
+
+void ReplSession::end_if_cell_unreachable() {
+  // docs/devices.md: without its slave a session on the bus ends at the first statement that
+  // needs the cell, with the run's message (status 1).
+  if (!interpreter_.cell_unreachable()) return;
+  status_ = 1;
+  quit_ = true;
 }
 
 void ReplSession::end_of_input() {
   if (pending_.empty()) return;
   pending_.pop_back();  // the missing END is reported after the last line, not on an empty one
   run_chunk();
+  end_if_cell_unreachable();
 }
 
 int ReplSession::drop_unfinished() {
@@ -263,8 +274,8 @@ bool ReplSession::run_command(std::string_view line) {
 }
 
 bool ReplSession::show_help() {
-  out_ << "Statements run as soon as they are complete; IF, REPEAT, FOR, WHILE and TASK collect\n"
-          "lines up to their END. Commands:\n";
+  out_ << "Statements run as soon as they are complete; IF, REPEAT, FOR, WHILE, TASK, TRY and SAFETY\n"
+          "collect lines up to their END. Commands:\n";
   for (const ReplCommand& c : repl_commands()) {
     const std::string usage =
         c.arguments.empty() ? std::string(c.name) : fmt::format("{} {}", c.name, c.arguments);
@@ -586,6 +597,8 @@ int read_terminal(ReplSession& session, const SignalStop& stop, const std::strin
     }
     session.take_line(*line);
   }
+  // A session on the bus whose cell could not be reached ends with status 1 (docs/devices.md).
+  if (session.cell_unreachable()) return 1;
   return session.signal_status();
 }
 

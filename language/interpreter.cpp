@@ -40,6 +40,9 @@ constexpr int max_running_blocks = 1000;
 
 // What RETRY throws to the TRY whose handler runs it (not an exception of the program: a TRY lets
 // it pass its own body on to the handler around).
+// A cell on the bus that could not be reached at its first use (reported): the chunk ends.
+struct CellUnreachable {};
+
 struct RetrySignal {
   long long limit = 0;
 };
@@ -163,7 +166,10 @@ class Interpreter::Evaluator final : public ExpressionContext {
  private:
   const InstalledTask& task() const { return in_.cell_.task ? *in_.cell_.task : in_.empty_task_; }
   StateTable& states() { return in_.cell_.states ? *in_.cell_.states : in_.empty_states_; }
-  Engine& engine() { return *in_.engine_; }
+  Engine& engine() {
+    if (!in_.ensure_cell()) throw CellUnreachable{};
+    return *in_.engine_;
+  }
 
   // `component OF act`: where the actuator is (language.md, *Guarded motion*).
   double actuator_component(const Actuator& a, const Name& component, const SourceRange& range) {
@@ -339,7 +345,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   void statement(const Statement& s) {
     current_ = &s.range;
     readings_.clear();  // a statement's own readings (language.md, *Expressions*)
-    in_.check_stop();
+    if (!std::holds_alternative<UseStatement>(s.node)) in_.check_stop();  // a USE line does not run
     spend(1);
     std::visit([&](const auto& node) { run(node, s); }, s.node);
     if (in_.after_statement_) in_.after_statement_(s);
@@ -717,6 +723,7 @@ class Interpreter::Evaluator final : public ExpressionContext {
   template <class Call>
   auto io_call(Call&& call) {
     try {
+      engine();  // reaches a cell on the bus at its first use
       return call(*in_.tap_);
     } catch (const DeviceError&) {
       engine().halt_all(false);
@@ -864,9 +871,14 @@ class Interpreter::Evaluator final : public ExpressionContext {
   }
 
   // The simulation statements set up the truth of the simulated cell; a dry run walks a perfect one.
-  SimulationControl* simulation() { return in_.options_.dry_run ? nullptr : in_.control_; }
+  SimulationControl* simulation() {
+    if (in_.options_.dry_run) return nullptr;
+    engine();  // reaches a cell on the bus at its first use
+    return in_.control_;
+  }
   // The same for a SIMULATE statement: on a real cell on the bus, a runtime error at the statement.
   SimulationControl* simulation(const Statement& statement, std::string_view what) {
+    engine();  // a cell on the bus is reached first: whether it is a real one
     if (!in_.options_.dry_run && in_.real_bus_cell()) {
       throw EvaluationError(
           statement.range,
@@ -978,6 +990,34 @@ void Interpreter::check_stop() {
   throw StopError(stop->reason(), stop->requested(), stop->emergency());
 }
 
+namespace {
+
+// A stop's error at `where`; an emergency one says what it did.
+Diagnostic stop_diagnostic(const SourceRange& where, const StopError& e) {
+  Diagnostic d = make_error(where, e.what());
+  if (e.emergency()) {
+    // A second signal (docs/repl.md): say what it did and what undoes it.
+    d.notes.push_back(make_note(where,
+                                "a second signal: an emergency stop (command 13) was sent to every "
+                                "actuator; each moves again only after `INITIALIZE` (language.md)"));
+  }
+  return d;
+}
+
+// A motion refused with code 6 (stopped by an emergency stop) gets the way out as a note.
+void add_emergency_stop_hint(const std::exception& e, Diagnostic& d) {
+  const auto* device = dynamic_cast<const DeviceError*>(&e);
+  if (!device || device->fault().kind != DeviceFault::Kind::actuator_code ||
+      device->fault().code != device_code::stopped) {
+    return;
+  }
+  d.notes.push_back(
+      make_note(d.range, fmt::format("an emergency stop holds `{0}`: `INITIALIZE {0}` lets it move again",
+                                     device->fault().device)));
+}
+
+}  // namespace
+
 void Interpreter::report_runtime_error(const SourceRange& where, const std::string& message) {
   if (engine_) engine_->halt_all(false);
   print_diagnostics({make_error(where, message)}, sources_, err_);
@@ -989,12 +1029,14 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
   try {
     evaluator.block(block);
     return true;
+  } catch (const CellUnreachable&) {
+    // Reported by ensure_cell.
   } catch (const StopError& e) {
     // A signal, or `q` at the --step prompt: every actuator is halted already (by the engine, or
     // by check_stop between statements). Reported at the statement it stopped.
     stop_status_ = e.request() != 0 ? 128 + e.request() : 1;
     stop_emergency_ = e.emergency();
-    print_diagnostics({make_error(where(), e.what())}, sources_, err_);
+    print_diagnostics({stop_diagnostic(where(), e)}, sources_, err_);
   } catch (const EvaluationError& e) {
     // An error of the program itself: the range is the expression's; halt, then report. One that
     // points into a definition file (a size function) also names the statement being executed.
@@ -1011,10 +1053,13 @@ bool Interpreter::execute_block(const Block& block, int cycle) {
     // A fault of the cell (DeviceError, ServoError, LearnedModelError): the engine has halted every
     // actuator already; point at the reading that failed in an expression (`PRINT angle OF force`),
     // else at the statement being executed.
-    report_runtime_error(evaluator.fault_site()       ? *evaluator.fault_site()
-                         : evaluator.failed_reading() ? *evaluator.failed_reading()
-                                                      : where(),
-                         e.what());
+    Diagnostic d = make_error(evaluator.fault_site()       ? *evaluator.fault_site()
+                              : evaluator.failed_reading() ? *evaluator.failed_reading()
+                                                           : where(),
+                              e.what());
+    add_emergency_stop_hint(e, d);
+    if (engine_) engine_->halt_all(false);
+    print_diagnostics({d}, sources_, err_);
   }
   return false;
 }
@@ -1061,6 +1106,18 @@ int Interpreter::run_file(const std::string& path, const FileText* read) {
   bool ok = true;
   int cycles_run = 0;
   for (int cycle = 1; cycle <= options_.cycles && ok; ++cycle) {
+    if (cycle > 1 && options_.stop && options_.stop->requested() != 0) {
+      // A signal between two cycles (while the learned model was written, say): no statement ran,
+      // so no line is the place; said of the file.
+      const StopRequest& stop = *options_.stop;
+      engine_->halt_all(stop.emergency());
+      stop_status_ = 128 + stop.requested();
+      stop_emergency_ = stop.emergency();
+      err_ << fmt::format("{}: error: {} between cycles {} and {}: no statement was running\n", name,
+                          stop.reason(), cycle - 1, cycle);
+      ok = false;
+      break;
+    }
     engine_->begin_program_cycle(cycle);
     ok = execute_block(program->statements, cycle);
     if (ok) {
@@ -1220,30 +1277,17 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
   if (cell_.states) {
     for (const std::string& state_name : reserved_states) cell_.states->reserve(state_name);
   }
-  if (!engine_) {
-    try {
-      start_cell();
-      engine_->begin_program_cycle(cycles_completed_ + 1);
-    } catch (const EvaluationError& e) {
-      print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
-      return false;
-    } catch (const RemoteCellFileError& e) {
-      err_ << e.what();
-      return false;
-    } catch (const std::exception& e) {
-      err_ << fmt::format("slp repl: {}\n", e.what());
-      return false;
-    }
-  }
+  // A cell on the bus is reached at the first statement that needs it (Evaluator::engine).
+  if (!options_.remote && !ensure_cell()) return false;
   define_tasks(*program);
   const int this_cycle = cycle ? *cycle : cycles_completed_ + 1;
-  if (cycle) engine_->begin_program_cycle(this_cycle);
+  if (cycle && engine_) engine_->begin_program_cycle(this_cycle);
   bool ok = execute_block(program->statements, this_cycle);
   if (ok && cycle) {
     try {
-      engine_->end_program_cycle();
+      if (engine_) engine_->end_program_cycle();
       cycles_completed_ = this_cycle;
-      engine_->begin_program_cycle(this_cycle + 1);  // the cycle the next chunk runs in
+      if (engine_) engine_->begin_program_cycle(this_cycle + 1);  // the cycle the next chunk runs in
     } catch (const std::exception& e) {
       engine_->halt_all(false);
       err_ << fmt::format("slp repl: {}\n", e.what());
@@ -1252,6 +1296,24 @@ bool Interpreter::execute(const std::string& text, const std::string& name,
   }
   kept_programs_.push_back(std::move(program));
   return ok;
+}
+
+bool Interpreter::ensure_cell() {
+  if (engine_) return true;
+  try {
+    start_cell();
+    engine_->begin_program_cycle(cycles_completed_ + 1);
+    return true;
+  } catch (const EvaluationError& e) {
+    print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
+  } catch (const RemoteCellFileError& e) {
+    err_ << e.what();
+  } catch (const std::exception& e) {
+    err_ << fmt::format("slp repl: {}\n", e.what());
+  }
+  engine_.reset();
+  cell_unreachable_ = options_.remote.has_value();
+  return false;
 }
 
 void Interpreter::reset() {

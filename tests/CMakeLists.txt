@@ -2,12 +2,13 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 # One Catch2 executable per library; the test files mirror the library's headers.
+set(slp_test_libraries_names slp_names)
 set(slp_test_libraries_grammar slp_grammar taocpp::pegtl)  # the grammar test runs PEGTL's analyze()
 set(slp_test_libraries_runtime slp_runtime)
 set(slp_test_libraries_language slp_language)
 set(slp_test_libraries_interpreter slp_interp)
 set(slp_test_libraries_bus slp_bus slp_msgs slp_devices CycloneDDS::ddsc)  # the wire tests read the generated types
-foreach(folder grammar runtime language interpreter bus)
+foreach(folder names grammar runtime language interpreter bus)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(test_sources)
     add_executable(test_${folder} ${test_sources})
@@ -83,7 +84,7 @@ set(SLP_BUS_TEST_DOMAIN 180 CACHE STRING "The first DDS domain id of the bus tes
 set(bus_domain ${SLP_BUS_TEST_DOMAIN})
 foreach(mode same-output slave-killed no-slave slave-late error-code wrong-count malformed-nan
         malformed-code malformed-seq liveliness-lost restart-resume two-partitions stream stream-stale
-        secured digital-io missing-device real-cell motion-limit sensor-max-age)
+        secured digital-io missing-device real-cell motion-limit sensor-max-age stream-forged)
   add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain} $<TARGET_FILE:bus_intruder>)
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)
