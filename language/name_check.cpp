@@ -14,6 +14,7 @@
 
 #include "language/expression_eval.hpp"
 #include "names/names.hpp"
+#include "runtime/confidence.hpp"
 #include "runtime/kalman_pair.hpp"
 #include "runtime/named_table.hpp"
 #include "runtime/noise.hpp"
@@ -596,6 +597,7 @@ class Checker {
         if (a && can_servo(*a, *s)) {
           if (const auto index = attribute_index(*s, c->attribute.key); index && target) {
             pair_gain(*a, *target, *s, *index, c->sensor.range);
+            promise(*a, *target, *s, *index, c->sensor.range, true);
           }
         } else if (a) {
           servo_pair(*a, *s, c->sensor);
@@ -735,8 +737,10 @@ class Checker {
     if (!s || !st || !carrier(*s)) return;
     for (const FeedForwardComponent& c : n.components) {
       if (c.sensor.key != first.sensor.key) continue;
-      if (const auto index = attribute_index(*s, c.attribute.key))
+      if (const auto index = attribute_index(*s, c.attribute.key)) {
         pair_gain(*carrier(*s), *st, *s, *index, c.sensor.range);
+        promise(*carrier(*s), *st, *s, *index, c.sensor.range, false);
+      }
     }
   }
   // Two translating attributes (no turn) of one FEED-FORWARD correct along their directions `p`
@@ -1090,6 +1094,45 @@ class Checker {
     }
   }
 
+  // docs/model.md, "Stopping by confidence": a condition whose tolerance the sensor's noise cannot
+  // confirm within the iteration limit at the confidence asked (the fixed-sample rule's readings,
+  // (z σ / A)²), or, for a servo that moves the actuator, that the actuator's own landing leaves
+  // short of it. Once per pair and attribute.
+  void promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
+               const SourceRange& where, bool moves) {
+    if (!promise_checked_.emplace(&a, &st, &s, attribute * 2 + (moves ? 1 : 0)).second) return;
+    const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
+    if (!X_world_sensor) return;
+    const ConditionPromise p =
+        condition_promise(s, attribute, a, *X_world_sensor, st.taught().translation(), st.tolerance());
+    if (!(p.tolerance > 0.0) || std::isinf(p.tolerance)) return;
+    const double confidence = default_confidence;
+    const double readings = fixed_sample_readings(p.reading_variance, p.tolerance, confidence);
+    const int limit = iteration_limit_;
+    const std::string pair = fmt::format("({}, {})", st.name(), s.name());
+    const std::string attribute_name = s.attribute(attribute).name;
+    if (readings > limit + 1) {
+      diagnostics_.push_back(make_warning(
+          where, fmt::format("the pair {} cannot confirm `{}` within {}'s tolerance {:.3g} with {:g} % "
+                             "confidence in the {} readings the iteration limit allows: one reading's "
+                             "noise is {:.3g} (standard deviation), so it would take about {:.0f} "
+                             "(the servo will stop at the limit with a confidence alarm)",
+                             pair, attribute_name, st.name(), p.tolerance, 100 * confidence, limit + 1,
+                             std::sqrt(p.reading_variance), std::ceil(readings))));
+    }
+    const double landed = within_probability(0.0, std::sqrt(p.landing_variance), p.tolerance);
+    if (moves && landed < confidence) {
+      diagnostics_.push_back(make_warning(
+          where, fmt::format("the pair {} cannot hold `{}` within {}'s tolerance {:.3g} with {:g} % "
+                             "confidence: actuator `{}` lands with a standard deviation of {:.3g} along it "
+                             "(its repeatability and resolution), so at best {:.0f} % of its moves end "
+                             "within; the servo confirms by reading and moves again where it must, and "
+                             "may stop at the limit with a confidence alarm",
+                             pair, attribute_name, st.name(), p.tolerance, 100 * confidence, a.name(),
+                             std::sqrt(p.landing_variance), std::floor(100 * landed))));
+    }
+  }
+
   static constexpr std::string_view correction_component_words[] = {
       "along x", "along y", "along z", "the turn about x", "the turn about y", "the turn about z"};
 
@@ -1121,6 +1164,8 @@ class Checker {
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
   std::map<const Sensor*, std::map<std::string, std::optional<std::size_t>, std::less<>>> attribute_indices_;
   std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
+  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> promise_checked_;
+  int iteration_limit_ = 100;  // slp check knows only the default
   NameSlots own_variable_slots_, own_task_slots_;
   NameSlots* variable_slots_;
   NameSlots* task_slots_;

@@ -2,7 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+
+#include "runtime/actuator.hpp"
+#include "runtime/conditions.hpp"
+#include "runtime/sensor.hpp"
+#include "runtime/world_correction.hpp"
 
 namespace slp {
 namespace {
@@ -47,6 +53,38 @@ double fixed_sample_readings(double reading_variance, double tolerance, double c
   if (!(tolerance > 0.0)) return std::numeric_limits<double>::infinity();
   const double z = two_sided_quantile(confidence);
   return z * z * reading_variance / (tolerance * tolerance);
+}
+
+ConditionPromise condition_promise(const Sensor& sensor, std::size_t attribute, const Actuator& actuator,
+                                   const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world,
+                                   const Vector6& state_tolerance) {
+  const Attribute& a = sensor.attribute(attribute);
+  const bool translating = a.correction.q.isZero(0.0);
+  const Vector6 unit = world_correction(a.correction, 1.0, X_world_sensor, p_world).vector();
+  Vector6 h = Vector6::Zero();
+  if (translating) {
+    h.head<3>() = unit.head<3>();
+  } else {
+    h.tail<3>() = unit.tail<3>();
+  }
+  const Vector6 actuator_noise = actuator.initial_noise();
+  const Eigen::Vector3d axis = translating ? a.correction.p : a.correction.q;
+  const Eigen::Vector3d sensor_half = translating ? sensor.noise().head<3>() : sensor.noise().tail<3>();
+  ConditionPromise promise;
+  promise.tolerance = channel_tolerance(unit, touched_components(unit), state_tolerance);
+  promise.reading_variance = axis.cwiseProduct(axis).dot(sensor_half);
+  if (!sensor.is_static()) promise.reading_variance += h.cwiseProduct(h).dot(actuator_noise);
+  if (a.range) {
+    // A size function may fail where the servo will never ask it (`10 / error` at 0): the lint then
+    // goes without the rounding; the run reports such a failure where it happens.
+    try {
+      const double unit_move = sensor.size(attribute, 1.0) - sensor.size(attribute, 0.0);
+      if (std::isfinite(unit_move)) promise.reading_variance += unit_move * unit_move / 12.0;
+    } catch (const std::exception&) {
+    }
+  }
+  promise.landing_variance = h.cwiseProduct(h).dot(actuator_noise);
+  return promise;
 }
 
 }  // namespace slp

@@ -5,6 +5,10 @@
 //   P(|e| ≤ A) = Φ((A − m)/s) − Φ((−A − m)/s) ≥ C.
 // Pure functions of numbers; the servo (servo.cpp) and the check's lints use them.
 
+#include <cstddef>
+
+#include <Eigen/Geometry>
+
 #include "runtime/vector6.hpp"
 
 namespace slp {
@@ -26,5 +30,23 @@ double channel_tolerance(const Vector6& unit, const Vector6& touched, const Vect
 // `tolerance` with probability `confidence`, n = (z σ / A)², σ² = `reading_variance` (0 when no
 // reading is noisy; infinite when the tolerance is 0 and the readings are noisy).
 double fixed_sample_readings(double reading_variance, double tolerance, double confidence);
+
+class Actuator;
+class Sensor;
+
+// What the stop by confidence asks of one condition before any cycle, from the definitions (slp
+// check's lint): along the channel of `attribute` of `sensor` used with `actuator` at a state of
+// tolerance `state_tolerance` (the frames taken at the state's pose: X_world_sensor, and the point
+// p_world a turning correction's swing is measured from), its tolerance, the variance of one
+// reading (the sensor's noise along the attribute, the actuator's for a sensor it carries, the
+// rounding of a ranged reading to whole units) and the variance a landing of the actuator adds.
+struct ConditionPromise {
+  double tolerance = 0.0;         // channel_tolerance
+  double reading_variance = 0.0;  // v (move units squared)
+  double landing_variance = 0.0;  // the actuator's repeatability and resolution along the channel
+};
+ConditionPromise condition_promise(const Sensor& sensor, std::size_t attribute, const Actuator& actuator,
+                                   const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world,
+                                   const Vector6& state_tolerance);
 
 }  // namespace slp

@@ -271,8 +271,10 @@ void Engine::Impl::Servo::feed_forward_published(int p, ActuatorSlot& actuator, 
   const CycleEstimate estimate = pair.filter.end_cycle(w.moves, false);
   engine_.split_noise(p, estimate, X_world_sensor);
   state.last_pair = p;
+  ServoEnd end;
+  end.readings = 1;
   engine_.record_feed_forward(p, engine_.actuator_slot(*actuator.definition),
-                              static_cast<int>(w.moves.size()), engine_.now_s() - started_s, state);
+                              static_cast<int>(w.moves.size()), engine_.now_s() - started_s, state, end);
 }
 
 }  // namespace slp

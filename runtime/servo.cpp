@@ -184,6 +184,7 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
   const Vector6& resolution = actuator.resolution;
   const State* state_definition = state ? state->state : nullptr;
   int moves = 0;
+  readings_ = 0;
   for (;;) {
     engine_.check_stop();  // every iteration (its readings and its move check again)
     for (SensorInUse& in_use : sensors_in_use_) {
@@ -191,6 +192,8 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
       if (in_use.X_actuator_sensor)
         in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
     }
+    ++readings_;
+    end_.readings = readings_;
     bool all_met = true;
     for (Condition& c : conditions_) {
       const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
@@ -574,7 +577,7 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
         engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.end_cycle(w.moves);
     engine_.split_noise(in_use.pair, estimate, in_use.X_world_sensor);
     if (state) state->last_pair = in_use.pair;
-    engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in);
+    engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in, end_);
   }
   return Correction(found);
 }
