@@ -24,7 +24,7 @@ double normal_between(double x, double y) {
 }  // namespace
 
 double within_probability(double mean, double sd, double tolerance) {
-  if (!(tolerance >= 0.0)) return 0.0;
+  if (!(tolerance > 0.0)) return tolerance == 0.0 && sd == 0.0 && mean == 0.0 ? 1.0 : 0.0;
   if (!(sd > 0.0)) return std::abs(mean) <= tolerance ? 1.0 : 0.0;
   return normal_between((tolerance - mean) / sd, (-tolerance - mean) / sd);
 }

@@ -315,7 +315,7 @@ double Engine::Impl::Servo::readings_to_confidence(const Condition& c, double as
   const double v = channels.state(c.channel()).noise.reading;
   const double variance = c.sd * c.sd;
   if (!(variance > 0.0) || !(v > 0.0)) return 0.0;
-  const double z = two_sided_quantile(2.0 * asked - 1.0);
+  const double z = one_sided_z_;
   const double needed = v * z * z / (margin * margin);
   const double taken = v / variance;  // the readings' worth of what is known now
   return std::max(needed - taken, 0.0);
@@ -349,6 +349,10 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
   const Vector6 half_resolution = 0.5 * resolution;
   const State* state_definition = state ? state->state : nullptr;
   const double asked = engine_.options.confidence;
+  if (asked != quantile_of_) {  // the quantile once per confidence, not per reading
+    quantile_of_ = asked;
+    one_sided_z_ = two_sided_quantile(2.0 * asked - 1.0);
+  }
   for (Condition& c : conditions_) c.landing_variance = landing_variance(c, actuator, state_definition);
   int moves = 0;
   readings_ = 0;
@@ -396,7 +400,7 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
           // than it is: better read again where it stands.
           if (std::abs(c.remaining) <= std::max(0.5 * c.tolerance_along, c.sd)) continue;
           const double landed =
-              within_probability(0.0, std::hypot(c.sd, std::sqrt(c.landing_variance)), c.tolerance_along);
+              within_probability(0.0, std::sqrt(c.sd * c.sd + c.landing_variance), c.tolerance_along);
           if (!(landed > c.confidence)) continue;
         }
         D += c.move;

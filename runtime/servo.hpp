@@ -114,7 +114,7 @@ class Engine::Impl::Servo {
   void assess(const Vector6& tolerance);
   // How many more readings in place the condition needs to reach confidence `asked` (infinite when
   // its mean lies outside its band).
-  double readings_to_confidence(const Condition& c, double asked) const;
+  double readings_to_confidence(const Condition& c, double asked) const;  // (asked: one_sided_z_'s)
   // The variance a motion of the actuator adds along the condition's channel (its repeatability and
   // resolution: the oracle's true one).
   double landing_variance(const Condition& c, const ActuatorSlot& actuator, const State* state) const;
@@ -170,6 +170,8 @@ class Engine::Impl::Servo {
   Vector6 measured_ = Vector6::Zero();  // the components any sensor of the servo measures
   ServoEnd end_;                        // of the servo being run, for its records
   int readings_ = 0;                    // readings of the servo being run
+  double quantile_of_ = -1.0;           // the confidence one_sided_z_ is the quantile of
+  double one_sided_z_ = 0.0;            // Φ⁻¹(C), for readings_to_confidence
   bool orthogonal_ = true;              // its conditions' corrections are independent (§6)
 };
 
