@@ -304,7 +304,7 @@ double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorS
   return h_squared.dot(actuator_noise);
 }
 
-double Engine::Impl::Servo::readings_to_confidence(const Condition& c, double asked) const {
+double Engine::Impl::Servo::readings_to_confidence(const Condition& c) const {
   // More readings in place shrink the spread as v / n (a flat prior: what the readings alone say);
   // the mean stays. To be within the band with confidence C the spread must fall to
   // (A − |m|) / z, z the one-sided quantile of C.
@@ -436,7 +436,7 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
       for (const Condition& c : conditions_) {
         // Only once the mean is known to within half the band: before that more readings move it.
         if (c.done || !(c.tolerance_along > 0.0) || c.sd > 0.5 * c.tolerance_along) continue;
-        if (readings_to_confidence(c, asked) > left) futile = true;
+        if (readings_to_confidence(c) > left) futile = true;
       }
     }
     if (futile || iteration >= engine_.options.iteration_limit) {

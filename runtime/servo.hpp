@@ -112,9 +112,9 @@ class Engine::Impl::Servo {
                         const MotionGuard* watch);
   // After a reading: each condition's posterior of the remaining error and its confidence.
   void assess(const Vector6& tolerance);
-  // How many more readings in place the condition needs to reach confidence `asked` (infinite when
-  // its mean lies outside its band).
-  double readings_to_confidence(const Condition& c, double asked) const;  // (asked: one_sided_z_'s)
+  // How many more readings in place the condition needs to reach the confidence asked (whose
+  // quantile is one_sided_z_; infinite when its mean lies outside its band).
+  double readings_to_confidence(const Condition& c) const;
   // The variance a motion of the actuator adds along the condition's channel (its repeatability and
   // resolution: the oracle's true one).
   double landing_variance(const Condition& c, const ActuatorSlot& actuator, const State* state) const;
