@@ -230,25 +230,7 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
       if (all_done) break;
     } else {
       // §6, dependent conditions: to the centre of the intersection of their tolerance boxes.
-      scratch_moves_.clear();
-      scratch_touched_.clear();
-      for (const Condition& c : conditions_) {
-        scratch_moves_.push_back(c.move);
-        scratch_touched_.push_back(c.touched);
-      }
-      const BoxIntersection box = intersect_tolerance_boxes(scratch_moves_, scratch_touched_, tolerance);
-      if (!box.meets) {
-        const int i = box.component;
-        throw ServoError(
-            ServoError::Kind::conflicting_conditions,
-            fmt::format("the conditions {} and {} cannot be met together within tolerance at {}: in {} they "
-                        "ask for places {:.4g} apart, more than twice the tolerance {:g}",
-                        describe(*conditions_[box.lowest].condition),
-                        describe(*conditions_[box.highest].condition),
-                        pair_name(state_definition, *actuator.definition),
-                        component_names[static_cast<std::size_t>(i)], box.spread, tolerance[i]));
-      }
-      D = box.centre;
+      D = intersection_centre(actuator, state_definition, tolerance);
       if (all_below(D, tolerance, measured_) || all_below(D, resolution, measured_)) break;
     }
 
@@ -290,6 +272,28 @@ Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const S
     if (const auto t = engine_.true_noise(state, *sensor.definition, actuator)) return t->actuator;
   }
   return actuator.noise;
+}
+
+Vector6 Engine::Impl::Servo::intersection_centre(const ActuatorSlot& actuator, const State* state,
+                                                 const Vector6& tolerance) {
+  scratch_moves_.clear();
+  scratch_touched_.clear();
+  for (const Condition& c : conditions_) {
+    scratch_moves_.push_back(c.move);
+    scratch_touched_.push_back(c.touched);
+  }
+  const BoxIntersection box = intersect_tolerance_boxes(scratch_moves_, scratch_touched_, tolerance);
+  if (!box.meets) {
+    const int i = box.component;
+    throw ServoError(
+        ServoError::Kind::conflicting_conditions,
+        fmt::format("the conditions {} and {} cannot be met together within tolerance at {}: in {} they "
+                    "ask for places {:.4g} apart, more than twice the tolerance {:g}",
+                    describe(*conditions_[box.lowest].condition),
+                    describe(*conditions_[box.highest].condition), pair_name(state, *actuator.definition),
+                    component_names[static_cast<std::size_t>(i)], box.spread, tolerance[i]));
+  }
+  return box.centre;
 }
 
 double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorSlot& actuator,
@@ -407,25 +411,8 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
       }
     } else {
       // §6, dependent conditions: to the centre of the intersection of their tolerance boxes.
-      scratch_moves_.clear();
-      scratch_touched_.clear();
-      for (const Condition& c : conditions_) {
-        scratch_moves_.push_back(c.move);
-        scratch_touched_.push_back(c.touched);
-      }
-      const BoxIntersection box = intersect_tolerance_boxes(scratch_moves_, scratch_touched_, tolerance);
-      if (!box.meets) {
-        const int i = box.component;
-        throw ServoError(
-            ServoError::Kind::conflicting_conditions,
-            fmt::format("the conditions {} and {} cannot be met together within tolerance at {}: in {} they "
-                        "ask for places {:.4g} apart, more than twice the tolerance {:g}",
-                        describe(*conditions_[box.lowest].condition),
-                        describe(*conditions_[box.highest].condition),
-                        pair_name(state_definition, *actuator.definition),
-                        component_names[static_cast<std::size_t>(i)], box.spread, tolerance[i]));
-      }
-      if (!all_below(box.centre, half_resolution, measured_)) D = box.centre;
+      const Vector6 centre = intersection_centre(actuator, state_definition, tolerance);
+      if (!all_below(centre, half_resolution, measured_)) D = centre;
     }
 
     // Reading on in place cannot reach the confidence within the iterations left (the mean is too

@@ -110,6 +110,10 @@ class Engine::Impl::Servo {
   // else read again in place, until every condition is confident (or the iteration limit: an alarm).
   int iterate_confident(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
                         const MotionGuard* watch);
+  // §6, dependent conditions: the centre of the intersection of the conditions' tolerance boxes
+  // about their moves; ServoError (conflicting_conditions) naming the two that cannot be met
+  // together.
+  Vector6 intersection_centre(const ActuatorSlot& actuator, const State* state, const Vector6& tolerance);
   // After a reading: each condition's posterior of the remaining error and its confidence.
   void assess(const Vector6& tolerance);
   // How many more readings in place the condition needs to reach the confidence asked (whose
