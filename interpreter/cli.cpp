@@ -32,7 +32,7 @@
 #include "interpreter/slave_command.hpp"
 #include "interpreter/version.hpp"
 #include "language/file_io.hpp"
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 #include "language/signal_stop.hpp"
 #include "names/names.hpp"
 
@@ -441,8 +441,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
     }
     // docs/commands.md, `slp define`: a person is offered to define the states the program lacks.
     if (isatty(0) == 1 && a.file != "-") offer_missing_states_on_terminal(a.file, run.definitions);
-    Interpreter interpreter(run, std::cout, std::cerr, std::cin);
-    return interpreter.run_file(a.file);
+    Session session(run, std::cout, std::cerr, std::cin);
+    return session.run_file(a.file);
   }
   if (repl_command->parsed()) {
     std::string error;

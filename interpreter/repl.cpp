@@ -107,7 +107,7 @@ ReplSession::ReplSession(const RunOptions& options, std::string input_name, std:
       input_name_(std::move(input_name)),
       out_(out),
       err_(err),
-      interpreter_(options_, out, err, in),
+      session_(options_, out, err, in),
       in_(in) {}
 
 int ReplSession::start() {
@@ -123,7 +123,7 @@ int ReplSession::start() {
   }
   // An empty chunk reads the definitions and starts the cell, so that completion and the `:`
   // commands know the names before the first statement.
-  return interpreter_.execute("", "<definitions>") ? 0 : 1;
+  return session_.execute("", "<definitions>") ? 0 : 1;
 }
 
 void ReplSession::take_line(std::string_view line) {
@@ -150,7 +150,7 @@ void ReplSession::take_line(std::string_view line) {
 void ReplSession::end_if_cell_unreachable() {
   // docs/devices.md: without its slave a session on the bus ends at the first statement that
   // needs the cell, with the run's message (status 1).
-  if (!interpreter_.cell_unreachable()) return;
+  if (!session_.cell_unreachable()) return;
   status_ = 1;
   quit_ = true;
 }
@@ -175,7 +175,7 @@ void ReplSession::run_chunk() {
   const std::string name = fmt::format("<{}:{}>", input_name_, pending_first_line_);
   bool ok = false;
   try {
-    ok = interpreter_.execute(text, name);
+    ok = session_.execute(text, name);
   } catch (const std::exception& e) {  // the session goes on whatever happened
     err_ << fmt::format("{}: error: {}\n", name, e.what());
   }
@@ -185,7 +185,7 @@ void ReplSession::run_chunk() {
 
 void ReplSession::use_stop(SignalStop* stop) {
   stop_ = stop;
-  interpreter_.use_stop(stop);
+  session_.use_stop(stop);
 }
 
 void ReplSession::settle_stop() {
@@ -297,7 +297,7 @@ bool ReplSession::load(std::string_view file) {
   if (answer_reader_) {
     FunctionAnswers answers(answer_reader_);
     if (offer_missing_states(path, definitions_, answers, out_, err_, true)) {
-      interpreter_.reset();
+      session_.reset();
       out_
           << "The definition files are read again: variables, tasks and what the cell learned are forgotten, "
              "as by `:reset`.\n";
@@ -309,8 +309,8 @@ bool ReplSession::load(std::string_view file) {
   try {
     // The program's own USE paths are relative to its folder, as in `slp run`, and it runs as the
     // session's next program cycle (docs/repl.md).
-    ok = interpreter_.execute(*text.text, path, std::filesystem::path(path).parent_path(),
-                              interpreter_.cycles_completed() + 1);
+    ok = session_.execute(*text.text, path, std::filesystem::path(path).parent_path(),
+                          session_.cycles_completed() + 1);
   } catch (const std::exception& e) {
     err_ << fmt::format("{}: error: {}\n", path, e.what());
   }
@@ -335,7 +335,7 @@ bool ReplSession::run_loaded(std::string_view count) {
   for (int i = 0; i < cycles; ++i) {
     bool ok = false;
     try {
-      ok = interpreter_.execute(loaded_text_, *loaded_path_, folder, interpreter_.cycles_completed() + 1);
+      ok = session_.execute(loaded_text_, *loaded_path_, folder, session_.cycles_completed() + 1);
     } catch (const std::exception& e) {
       err_ << fmt::format("{}: error: {}\n", *loaded_path_, e.what());
     }
@@ -343,20 +343,20 @@ bool ReplSession::run_loaded(std::string_view count) {
     if (!ok) return false;  // reported; the cycles before it stay completed
   }
   out_ << fmt::format("Ran {} cycle{} of {}; {} cycle{} completed in this session.\n", cycles,
-                      cycles == 1 ? "" : "s", *loaded_path_, interpreter_.cycles_completed(),
-                      interpreter_.cycles_completed() == 1 ? "" : "s");
+                      cycles == 1 ? "" : "s", *loaded_path_, session_.cycles_completed(),
+                      session_.cycles_completed() == 1 ? "" : "s");
   return true;
 }
 
 bool ReplSession::show_report() {
-  const Engine* engine = interpreter_.engine();
+  const Engine* engine = session_.engine();
   if (!engine) {
     out_ << "Nothing has run on the cell yet.\n";
     return true;
   }
   RunDescription run;
   run.program = loaded_path_ ? *loaded_path_ : std::string("the session");
-  run.cycles = interpreter_.cycles_completed();
+  run.cycles = session_.cycles_completed();
   run.first_seed = run.last_seed = options_.seed;
   run.weighting = std::string(to_string(options_.weighting));
   run.weighting_description = options_.describe_weighting();
@@ -368,9 +368,9 @@ bool ReplSession::show_report() {
 
 bool ReplSession::set_verbose(std::string_view on_or_off) {
   if (on_or_off == "on") {
-    interpreter_.after_each_statement([this](const Statement& s) { say_motion_done(s); });
+    session_.after_each_statement([this](const Statement& s) { say_motion_done(s); });
   } else if (on_or_off == "off") {
-    interpreter_.after_each_statement(nullptr);
+    session_.after_each_statement(nullptr);
   } else {
     err_ << fmt::format("error: `:verbose` takes `on` or `off`, not `{}`\n", on_or_off);
     return false;
@@ -381,8 +381,8 @@ bool ReplSession::set_verbose(std::string_view on_or_off) {
 
 void ReplSession::say_motion_done(const Statement& statement) {
   const auto* move = std::get_if<MoveStatement>(&statement.node);
-  const Engine* engine = interpreter_.engine();
-  const CellDefinitions& cell = interpreter_.cell();
+  const Engine* engine = session_.engine();
+  const CellDefinitions& cell = session_.cell();
   if (!move || !engine || !cell.task) return;
   const Actuator* actuator = cell.task->find_actuator(move->actuator.key);
   if (!actuator) return;
@@ -397,7 +397,7 @@ void ReplSession::say_motion_done(const Statement& statement) {
 }
 
 bool ReplSession::show_states() {
-  const CellDefinitions& cell = interpreter_.cell();
+  const CellDefinitions& cell = session_.cell();
   if (!cell.states || cell.states->size() == 0) {
     out_ << "No states are defined (give --states, or USE STATES \"file\").\n";
     return true;
@@ -414,7 +414,7 @@ bool ReplSession::show_states() {
 }
 
 bool ReplSession::show_sensors() {
-  const CellDefinitions& cell = interpreter_.cell();
+  const CellDefinitions& cell = session_.cell();
   if (!cell.task || cell.task->sensors().empty()) {
     out_ << "No sensors are defined (give --task, or USE TASK \"file\").\n";
     return true;
@@ -432,13 +432,13 @@ bool ReplSession::show_sensors() {
 }
 
 bool ReplSession::show_actuators() {
-  const CellDefinitions& cell = interpreter_.cell();
+  const CellDefinitions& cell = session_.cell();
   if (!cell.task || cell.task->actuators().empty()) {
     out_ << "No actuators are defined (give --task, or USE TASK \"file\").\n";
     return true;
   }
   out_ << "Actuators: where the cell believes they are\n" << pose_legend;
-  const Engine* engine = interpreter_.engine();
+  const Engine* engine = session_.engine();
   std::size_t width = 0;
   for (const Actuator& a : cell.task->actuators()) width = std::max(width, a.name().size());
   for (const Actuator& a : cell.task->actuators()) {
@@ -455,7 +455,7 @@ bool ReplSession::show_actuators() {
 // The I/O lines of the installed task (docs/definitions.md, *Digital I/O*); nothing is read: a
 // level is read by a statement (`PRINT present OF partswitch`).
 bool ReplSession::show_io() {
-  const CellDefinitions& cell = interpreter_.cell();
+  const CellDefinitions& cell = session_.cell();
   if (!cell.task || cell.task->io_channels().empty()) {
     out_ << "No inputs or outputs are defined (the installed task's I/O lines give them).\n";
     return true;
@@ -473,8 +473,8 @@ bool ReplSession::show_io() {
 }
 
 bool ReplSession::show_pair(std::string_view state_name, std::string_view sensor_name) {
-  const CellDefinitions& cell = interpreter_.cell();
-  const SessionNames names = session_names(interpreter_);
+  const CellDefinitions& cell = session_.cell();
+  const SessionNames names = session_names(session_);
   const auto unknown = [&](std::string_view what, std::string_view name,
                            const std::vector<std::string>& known) {
     const auto nearest = nearest_name(name, known);
@@ -486,7 +486,7 @@ bool ReplSession::show_pair(std::string_view state_name, std::string_view sensor
   if (!state) return unknown("state", state_name, names.states);
   const Sensor* sensor = cell.task ? cell.task->find_sensor(sensor_name) : nullptr;
   if (!sensor) return unknown("sensor", sensor_name, names.sensors);
-  const Engine* engine = interpreter_.engine();
+  const Engine* engine = session_.engine();
   const ServoPair* pair = engine ? engine->find_pair(*state, *sensor) : nullptr;
   if (!pair) {
     out_ << fmt::format("No servo or feed-forward has used state `{}` with sensor `{}` yet.\n", state->name(),
@@ -507,7 +507,7 @@ bool ReplSession::show_pair(std::string_view state_name, std::string_view sensor
 
 bool ReplSession::reset() {
   drop_unfinished();
-  interpreter_.reset();
+  session_.reset();
   out_ << "Session reset: variables, tasks and what the cell learned are forgotten; the definitions stay.\n";
   return true;
 }

@@ -14,7 +14,7 @@
 
 #include "interpreter/repl_completion.hpp"
 #include "language/definition_files.hpp"
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 
 namespace slp {
 
@@ -63,12 +63,12 @@ class ReplSession {
 
   bool quit_requested() const { return quit_; }
   // The session on the bus ended because its cell could not be reached (status 1).
-  bool cell_unreachable() const { return interpreter_.cell_unreachable(); }
+  bool cell_unreachable() const { return session_.cell_unreachable(); }
   // 128 + the signal that ended the session (143 SIGTERM, 129 SIGHUP), 0 when none did.
   int signal_status() const { return signal_status_; }
   // 0 when the last chunk or command succeeded, 1 when it reported an error (docs/repl.md).
   int status() const { return status_; }
-  SessionNames names() const { return session_names(interpreter_); }
+  SessionNames names() const { return session_names(session_); }
 
  private:
   void run_chunk();
@@ -98,7 +98,7 @@ class ReplSession {
   std::string input_name_;
   std::ostream& out_;
   std::ostream& err_;
-  Interpreter interpreter_;
+  Session session_;
   std::string pending_;  // the lines of the unfinished chunk, each with its line break
   int pending_lines_ = 0;
   int pending_first_line_ = 0;

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "interpreter/repl_commands.hpp"
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 #include "names/names.hpp"
 
 namespace slp {
@@ -77,9 +77,9 @@ std::vector<std::string> SessionNames::all() const {
   return out;
 }
 
-SessionNames session_names(const Interpreter& interpreter) {
+SessionNames session_names(const Session& session) {
   SessionNames names;
-  const CellDefinitions& cell = interpreter.cell();
+  const CellDefinitions& cell = session.cell();
   if (cell.task) {
     for (const Actuator& a : cell.task->actuators()) names.actuators.push_back(a.name());
     std::set<std::string> seen;
@@ -106,10 +106,10 @@ SessionNames session_names(const Interpreter& interpreter) {
   if (cell.states) {
     for (const State& s : *cell.states) names.states.push_back(s.name());
   }
-  names.variables = interpreter.variable_names();
+  names.variables = session.variable_names();
   names.variables.push_back("cycle");  // language.md: the built-in variable
   std::sort(names.variables.begin(), names.variables.end());
-  names.tasks = interpreter.task_names();
+  names.tasks = session.task_names();
   std::sort(names.tasks.begin(), names.tasks.end(), before);
   return names;
 }

@@ -8,7 +8,7 @@
 
 namespace slp {
 
-class Interpreter;
+class Session;
 
 // The names a session knows, spelled as first defined.
 struct SessionNames {
@@ -30,7 +30,7 @@ struct SessionNames {
   std::vector<std::string> all() const;
 };
 
-SessionNames session_names(const Interpreter& interpreter);
+SessionNames session_names(const Session& session);
 
 // Every keyword of the language (language.md), upper case, with the functions `ABS` ... `ROUND`.
 const std::vector<std::string_view>& language_keywords();

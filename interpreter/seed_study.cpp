@@ -19,9 +19,9 @@
 
 #include "interpreter/run_report.hpp"
 #include "language/file_io.hpp"
-#include "language/interpreter.hpp"
 #include "language/json.hpp"
 #include "language/program_check.hpp"
+#include "language/session.hpp"
 
 namespace slp {
 
@@ -34,7 +34,7 @@ std::optional<std::uint64_t> parse_seed(std::string_view text) {
   return value;
 }
 
-// What one seed's run left of a pair: the engine dies with its interpreter, so names are copied.
+// What one seed's run left of a pair: the engine dies with its session, so names are copied.
 struct SeedPair {
   std::string state;
   std::string sensor;
@@ -70,14 +70,14 @@ SeedRun run_one_seed(const std::string& path, const FileText* read, const RunOpt
     return result;
   }
   {
-    Interpreter interpreter(run, out, err, no_input);
-    if (tracing) interpreter.use_trace(&trace);
-    result.status = interpreter.run_file(path, read);
-    result.failed_cycle = result.status == 0 ? 0 : interpreter.cycles_completed() + 1;
-    result.stop_status = interpreter.stop_status();
+    Session session(run, out, err, no_input);
+    if (tracing) session.use_trace(&trace);
+    result.status = session.run_file(path, read);
+    result.failed_cycle = result.status == 0 ? 0 : session.cycles_completed() + 1;
+    result.stop_status = session.stop_status();
     // A failed run's pairs count with --keep-going: the cycles before the failure are real data.
-    if ((result.status == 0 || options.keep_going) && interpreter.engine()) {
-      const Engine& engine = *interpreter.engine();
+    if ((result.status == 0 || options.keep_going) && session.engine()) {
+      const Engine& engine = *session.engine();
       for (const ServoPair* pair : engine.pairs()) {
         result.pairs.push_back({pair->state      ? pair->state->name()
                                 : pair->actuator ? pair->actuator->name()

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <utility>
 
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 
 namespace slp {
 
@@ -29,7 +29,7 @@ std::optional<SeedRange> parse_seed_range(std::string_view text);
 // iterations (mean and max over every cycle of every seed), the servo time, the final-error RMS
 // and max per component over all cycles and seeds, the spread over seeds (the standard deviation
 // of each seed's final-error RMS), and the mean over seeds of the final K, P, v, u. Seeds run on
-// options.jobs threads at once, each on an interpreter and a simulated cell of its own; the output is
+// options.jobs threads at once, each on a session and a simulated cell of its own; the output is
 // the same for any number of jobs. Returns the exit status; the lowest seed whose run fails ends the
 // study (its errors are reported; only the first seed's PRINTs and warnings are shown).
 int run_seed_study(const std::string& path, const RunOptions& options, SeedRange seeds, std::ostream& out,

@@ -26,7 +26,7 @@ class NameSlots {
   const std::vector<std::string>& keys() const { return keys_; }
   std::size_t size() const { return keys_.size(); }
   // How many times slot() has searched for a key (the evaluator's test that a checked program runs
-  // without looking its variables and tasks up, tests/language/interpreter_test.cpp).
+  // without looking its variables and tasks up, tests/language/session_test.cpp).
   std::size_t lookups() const { return lookups_; }
   void clear() {
     keys_.clear();

@@ -1,6 +1,6 @@
 #pragma once
 // A cell outside the process (docs/devices.md): the front end that reads `--devices dds` gives the
-// interpreter a way to reach it (interpreter/bus_cell.hpp), so that the language itself links no
+// session a way to reach it (interpreter/bus_cell.hpp), so that the language itself links no
 // bus and an editor service can use parse, checks and evaluator without DDS.
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 // SIGINT, SIGTERM and SIGHUP turned into a StopRequest (runtime/stop_request.hpp) for `slp run`
 // and `slp repl` (docs/commands.md, *Signals*). The handler only records the signal; the engine
-// asks at every device command and servo iteration and the interpreter at every statement, and
+// asks at every device command and servo iteration and the evaluator at every statement, and
 // the run unwinds like a runtime fault: every actuator halted (command 12), the report of the
 // cycles completed, the status 128 + the signal (130, 143, 129). A second signal before the first
 // is dealt with makes the stop an emergency (command 13, no report).

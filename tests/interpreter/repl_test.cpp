@@ -22,13 +22,13 @@ DefinitionPaths layup() {
 }
 
 // A session on the lay-up cell, with what it printed.
-struct Session {
+struct LayupRepl {
   std::ostringstream out;
   std::ostringstream err;
   std::istringstream in;
   ReplSession session{layup(), "stdin", out, err, in};
 
-  Session() { REQUIRE(session.start() == 0); }
+  LayupRepl() { REQUIRE(session.start() == 0); }
 
   void lines(std::initializer_list<std::string_view> lines) {
     for (const std::string_view line : lines) session.take_line(line);
@@ -50,7 +50,7 @@ bool contains(const std::string& text, std::string_view part) { return text.find
 }  // namespace
 
 TEST_CASE("a statement runs as soon as its line is complete", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({"PRINT \"ply \", 1 + 2"});
   CHECK(s.take_out() == "ply 3\n");
   CHECK(s.session.status() == 0);
@@ -60,7 +60,7 @@ TEST_CASE("a statement runs as soon as its line is complete", "[repl]") {
 }
 
 TEST_CASE("a block collects its lines up to its END", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({"REPEAT 2 TIMES"});
   CHECK(s.session.collecting());
   s.lines({"  PRINT \"again\"", ""});
@@ -74,7 +74,7 @@ TEST_CASE("a block collects its lines up to its END", "[repl]") {
 }
 
 TEST_CASE("blank and comment lines run nothing", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({"", "   ", "# a comment"});
   CHECK_FALSE(s.session.collecting());
   CHECK(s.take_out().empty());
@@ -82,7 +82,7 @@ TEST_CASE("blank and comment lines run nothing", "[repl]") {
 }
 
 TEST_CASE("an error is reported and the session goes on", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({"PRINT 1", "MOVE pumaa TO start"});
   CHECK(s.take_out() == "1\n");
   const std::string err = s.take_err();
@@ -97,14 +97,14 @@ TEST_CASE("an error is reported and the session goes on", "[repl]") {
 }
 
 TEST_CASE("a task defined in one chunk is performed in another", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({"TASK greet", "  PRINT \"hello\"", "END TASK", "PERFORM greet", "PERFORM greet"});
   CHECK(s.take_out() == "hello\nhello\n");
   CHECK(s.take_err().empty());
 }
 
 TEST_CASE("the commands show the cell and its pairs", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({":states"});
   CHECK(s.take_out() ==
         "States: current estimate\n"
@@ -143,7 +143,7 @@ TEST_CASE("the commands show the cell and its pairs", "[repl]") {
 }
 
 TEST_CASE("a command with a mistake says what would be right", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({":frobnicate"});
   CHECK(s.take_err() == "error: unknown command `:frobnicate`; `:help` lists the commands\n");
   CHECK(s.session.status() == 1);
@@ -172,7 +172,7 @@ TEST_CASE("a command with a mistake says what would be right", "[repl]") {
 }
 
 TEST_CASE("a command in the middle of a block leaves the block alone", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({"REPEAT 2 TIMES", ":sensors"});
   CHECK(contains(s.take_out(), "Sensors"));
   CHECK(s.session.collecting());
@@ -188,7 +188,7 @@ TEST_CASE(":load runs a file in the session and :reset forgets it", "[repl]") {
     std::ofstream f(file);
     f << "LET loaded = 7\nTASK twice\n  PRINT loaded * 2\nEND TASK\n";
   }
-  Session s;
+  LayupRepl s;
   s.lines({":load " + file.string()});
   std::filesystem::remove(file);
   CHECK(s.take_err().empty());
@@ -251,7 +251,7 @@ TEST_CASE("a session does not start on definitions it cannot read", "[repl]") {
 }
 
 TEST_CASE("the session's names are what completion offers", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({"LET count = 1", "TASK Pick", "END TASK"});
   const SessionNames names = s.session.names();
   CHECK(names.actuators == std::vector<std::string>{"puma", "table"});
@@ -375,7 +375,7 @@ TEST_CASE(":run N runs the loaded program N cycles on, and :report shows the rep
 }
 
 TEST_CASE("the poses the commands print are readable, with roll-pitch-yaw when they turn", "[repl]") {
-  Session s;
+  LayupRepl s;
   // A turn of 1 degree about x: Z-Y-Z angles (-90, 1, 90), roll-pitch-yaw (1, 0, 0).
   s.lines({"TEACH tilted AS (450, 0, 170, -90, 1, 90)", ":states"});
   const std::string states = s.take_out();
@@ -399,7 +399,7 @@ TEST_CASE("the poses the commands print are readable, with roll-pitch-yaw when t
 }
 
 TEST_CASE(":verbose on says where a motion that succeeded left its actuator", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({":verbose on"});
   CHECK(s.take_out() == "Motions that succeed now say so.\n");
   s.lines({"MOVE puma TO safe", "PRINT 1"});
@@ -413,7 +413,7 @@ TEST_CASE(":verbose on says where a motion that succeeded left its actuator", "[
 }
 
 TEST_CASE("PRINT in a session shows six significant digits", "[repl]") {
-  Session s;
+  LayupRepl s;
   s.lines({"PRINT 1 / 3, \" \", 0.1 + 0.2, \" \", 449.4958860759494, \" \", 1000000, \" \", -0"});
   CHECK(s.take_out() == "0.333333 0.3 449.496 1e+06 0\n");
 }
@@ -526,7 +526,7 @@ TEST_CASE("a task checked against one cell and performed after a USE TASK of ano
   // The checks bound `camera` and `btow` to the lay-up task's first sensor and attribute; the
   // area-camera task's first sensor is `areacam` (first attribute `xcofg`). Bound by index alone,
   // the task would read that one: the binding holds the stamp of the task it was made in.
-  Session s;
+  LayupRepl s;
   s.lines({"TASK show", "  PRINT btow OF camera", "END TASK", "PERFORM show"});
   CHECK_FALSE(s.take_out().empty());
   CHECK(s.take_err().empty());
@@ -544,7 +544,7 @@ TEST_CASE("the states a REPL task teaches keep the slots they were given when it
           "[repl][names]") {
   // One line reserves a slot for `b` and then one for `a` (the order of the walk); `a` is taught
   // first. Each use finds its own state, whichever was made first.
-  Session s;
+  LayupRepl s;
   s.lines({"TASK teach_b", "  TEACH b AS (450, 0, 250, 0, 0, 0)", "END TASK", "TASK teach_a",
            "  TEACH a AS (450, 0, 300, 0, 0, 0)", "END TASK"});
   CHECK(s.take_err().empty());
@@ -573,7 +573,7 @@ TEST_CASE("a task checked against one state file and performed after a USE STATE
                     "( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n\n"
                     "STACK ( 0.0 , 0.0 , 50.0 , 0.0 , 0.0 , 0.0 )\n( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n"
                     "( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n");
-  Session s;
+  LayupRepl s;
   s.lines({"TASK show", "  PRINT x OF start", "END TASK", "PERFORM show"});
   CHECK(s.take_err().empty());
   CHECK(s.take_out() == "450\n");

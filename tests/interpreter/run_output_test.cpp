@@ -17,7 +17,7 @@
 #include "interpreter/config_command.hpp"
 #include "interpreter/run_report.hpp"
 #include "interpreter/seed_study.hpp"
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 #include "runtime/learned_model.hpp"
 
 namespace slp {
@@ -47,9 +47,9 @@ RunResult run(const std::string& file, RunOptions options) {
   options.reporter = print_run_report;  // as `slp run` prints it (cli.cpp)
   std::ostringstream out, err;
   std::istringstream in;
-  Interpreter interpreter(std::move(options), out, err, in);
+  Session session(std::move(options), out, err, in);
   RunResult result;
-  result.status = interpreter.run_file(file);
+  result.status = session.run_file(file);
   result.out = out.str();
   result.err = err.str();
   return result;

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "interpreter/seed_study.hpp"
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 
 namespace slp {
 namespace {

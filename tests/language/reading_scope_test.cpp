@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 #include "scratch.hpp"
 #include "verbose_run.hpp"
 

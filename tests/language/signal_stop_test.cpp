@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 #include "language/signal_stop.hpp"
 #include "runtime/learned_model.hpp"
 #include "scratch.hpp"
@@ -54,9 +54,9 @@ struct Run {
 Run run(const std::string& program, RunOptions options) {
   std::ostringstream out, err;
   std::istringstream in;
-  Interpreter interpreter(std::move(options), out, err, in);
+  Session session(std::move(options), out, err, in);
   Run result;
-  result.status = interpreter.run_file(program);
+  result.status = session.run_file(program);
   result.out = out.str();
   result.err = err.str();
   return result;
@@ -176,9 +176,9 @@ TEST_CASE("a stop at the step prompt, by end of input or `q`, sends nothing more
     RunOptions options;
     options.step = true;
     options.verbose = true;
-    Interpreter interpreter(options, out, err, in);
-    CHECK(interpreter.run_file(program) == 1);
-    CHECK(interpreter.stop_status() == 1);
+    Session session(options, out, err, in);
+    CHECK(session.run_file(program) == 1);
+    CHECK(session.stop_status() == 1);
     // One motion was confirmed and sent, the next one was not: the halts follow.
     CHECK_THAT(out.str(), Catch::Contains("3 (move to a state) (450, 0, 170, 0, 0, 0) -> 99\n"
                                           "puma (address 80): 1 (set speed) 50 -> 99\n"

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string>
 
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 
 namespace slp::test {
 
@@ -20,9 +20,9 @@ inline VerboseRun run_verbose(const std::string& file) {
   options.report = false;
   std::ostringstream out, err;
   std::istringstream in;
-  Interpreter interpreter(options, out, err, in);
+  Session session(options, out, err, in);
   VerboseRun run;
-  run.status = interpreter.run_file(file);
+  run.status = session.run_file(file);
   run.out = out.str();
   run.err = err.str();
   return run;

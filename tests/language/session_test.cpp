@@ -1,8 +1,8 @@
-// Running programs (interpreter.hpp): counts beyond their limits, estimates that would not be
+// Running programs (language/session.hpp): counts beyond their limits, estimates that would not be
 // finite and states without a taught position stop the run where the program caused them, after
 // every actuator is halted, and nothing that is not finite reaches a device.
 
-#include "language/interpreter.hpp"
+#include "language/session.hpp"
 #include "scratch.hpp"
 #include "verbose_run.hpp"
 
@@ -131,7 +131,7 @@ namespace {
 
 // How many times a name was searched for: the installed task's actuators, sensors and I/O
 // channels, the states, the variables and the tasks.
-std::size_t name_lookups(const Interpreter& interpreter) { return interpreter.name_lookups(); }
+std::size_t name_lookups(const Session& session) { return session.name_lookups(); }
 
 // Runs `program` (a whole program, `text`; else after the lay-up cell's USE lines) for `cycles`
 // program cycles; the searches by name it made.
@@ -143,10 +143,10 @@ std::size_t lookups_running(const Scratch& scratch, const std::string& program, 
   options.cycles = cycles;
   std::ostringstream out, err;
   std::istringstream in;
-  Interpreter interpreter(options, out, err, in);
-  REQUIRE(interpreter.run_file(file) == 0);
+  Session session(options, out, err, in);
+  REQUIRE(session.run_file(file) == 0);
   INFO(err.str());
-  return name_lookups(interpreter);
+  return name_lookups(session);
 }
 
 }  // namespace
@@ -247,13 +247,13 @@ TEST_CASE("a stop between two cycles is reported as that, not at the program's f
   options.stop = &stop;
   std::ostringstream out, err;
   std::istringstream in;
-  Interpreter interpreter(options, out, err, in);
-  interpreter.after_each_statement([&](const Statement& s) {
+  Session session(options, out, err, in);
+  session.after_each_statement([&](const Statement& s) {
     if (std::holds_alternative<PrintStatement>(s.node)) stop.asked = true;
   });
-  CHECK(interpreter.run_file(file) == 130);
+  CHECK(session.run_file(file) == 130);
   CHECK(out.str() == "cycle 1\n");
-  CHECK(interpreter.cycles_completed() == 1);
+  CHECK(session.cycles_completed() == 1);
   INFO(err.str());
   CHECK(err.str() ==
         file + ": error: interrupted by SIGINT between cycles 1 and 2: no statement was running\n");

@@ -1,0 +1,96 @@
+#include "language/run_outputs.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <ostream>
+#include <stdexcept>
+
+#include "language/file_io.hpp"
+#include "language/run_trace.hpp"
+#include "runtime/learned_model.hpp"
+
+namespace slp {
+
+std::optional<std::string> run_output_clash(const std::string& program,
+                                            const std::vector<std::string>& definition_files,
+                                            const RunOptions& options) {
+  std::vector<RunFile> inputs{{"the program", program}};
+  for (const std::string& file : definition_files) inputs.push_back({"a definition file", file});
+  if (options.learned && options.resume) inputs.push_back({"the learned model", *options.learned});
+  std::vector<RunFile> outputs;
+  if (options.learned) outputs.push_back({"--learned", *options.learned});
+  if (options.trace) outputs.push_back({"--trace", *options.trace});
+  // Standard output redirected to a file (`> p.slp` has emptied it already; `>> p.slp` has not).
+  struct stat out {};
+  if (::fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode)) {
+    outputs.push_back({"the standard output", "/dev/stdout"});
+  }
+  return output_clash(inputs, outputs, {{"--learned", "the learned model"}});
+}
+
+RunOutputs::RunOutputs() = default;
+RunOutputs::~RunOutputs() = default;
+
+int RunOutputs::prepare(const std::string& program, const std::vector<std::string>& definition_files,
+                        const RunOptions& options, std::ostream& err) {
+  if (const auto clash = run_output_clash(program, definition_files, options)) {
+    err << *clash << '\n';
+    return 2;
+  }
+  if (options.learned) {
+    try {
+      learned_lock_ = std::make_unique<LearnedModelLock>(*options.learned);
+    } catch (const LearnedModelError& e) {
+      err << fmt::format("{}: error: --learned: {}\n", *options.learned, e.what());
+      return 2;
+    }
+  }
+  if (options.learned && options.resume) {
+    // The model to start from is read before anything moves (once the lock has refused what is no
+    // regular file): one that cannot be read is a file like the program, exit status 2.
+    if (const FileText model = read_file_text(*options.learned); !model.text) {
+      err << fmt::format("{}: error: --resume: cannot read the learned model: {}\n", *options.learned,
+                         model.error);
+      return 2;
+    }
+  }
+  if (options.trace && !external_trace_) {
+    trace_file_ = std::make_unique<OutputFile>();
+    if (const std::string error = trace_file_->open(*options.trace); !error.empty()) {
+      err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+      return 2;
+    }
+    trace_file_->stream() << TraceWriter::header() << '\n';
+  }
+  return 0;
+}
+
+TraceWriter& RunOutputs::trace_writer(const RunOptions& options, std::ostream& err) {
+  if (trace_writer_) return *trace_writer_;
+  if (external_trace_) {
+    trace_writer_ = std::make_unique<TraceWriter>(external_trace_, options.seed, err);
+  } else if (options.trace && !trace_file_) {
+    trace_file_ = std::make_unique<OutputFile>();
+    if (const std::string error = trace_file_->open(*options.trace); !error.empty())
+      throw std::runtime_error(fmt::format("cannot write the trace file `{}`: {}", *options.trace, error));
+    trace_file_->stream() << TraceWriter::header() << '\n';
+  }
+  if (!trace_writer_) {
+    trace_writer_ =
+        std::make_unique<TraceWriter>(trace_file_ ? &trace_file_->stream() : nullptr, options.seed, err);
+  }
+  return *trace_writer_;
+}
+
+int RunOutputs::finish(const RunOptions& options, std::ostream& err) {
+  if (!trace_file_) return 0;
+  const std::string error = trace_file_->close();
+  if (error.empty()) return 0;
+  err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+  return 2;
+}
+
+}  // namespace slp

@@ -1,0 +1,57 @@
+#pragma once
+// What a run writes besides standard output (docs/commands.md, *Files*): the trace, the learned
+// model's lock held for the run, and the refusal of an output that is one of the run's inputs or
+// another output. The session opens them before anything moves and closes them after the run.
+
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "language/run_options.hpp"
+
+namespace slp {
+
+class TraceWriter;
+class OutputFile;
+class LearnedModelLock;
+
+// The first output of a run (--learned, --trace, a standard output redirected to a file) that is
+// one of its inputs (the program, `definition_files`, the model of --resume, which --learned may
+// rewrite) or another output, as a message `file: error: ...`; none when each output is a file of
+// its own (docs/commands.md, *Files*).
+std::optional<std::string> run_output_clash(const std::string& program,
+                                            const std::vector<std::string>& definition_files,
+                                            const RunOptions& options);
+
+class RunOutputs {
+ public:
+  RunOutputs();
+  ~RunOutputs();
+  RunOutputs(const RunOutputs&) = delete;
+  RunOutputs& operator=(const RunOutputs&) = delete;
+
+  // Trace rows go to `trace` (already headed) instead of options.trace (`--seeds`: one session per
+  // seed into one file).
+  void use_trace(std::ostream* trace) { external_trace_ = trace; }
+
+  // Before anything moves: refuses an output that is an input or another output, takes the
+  // model's lock, opens the trace. 0, or the exit status after reporting why not on `err` (2).
+  int prepare(const std::string& program, const std::vector<std::string>& definition_files,
+              const RunOptions& options, std::ostream& err);
+  // What observes the engine of every cell of the run: the trace's writer, made for the first cell
+  // (opening options.trace when `prepare` has not: the REPL's). Throws std::runtime_error when the
+  // trace file cannot be written.
+  TraceWriter& trace_writer(const RunOptions& options, std::ostream& err);
+  // After the run: closes the trace; 0, or 2 after reporting a failed write on `err`.
+  int finish(const RunOptions& options, std::ostream& err);
+
+ private:
+  std::unique_ptr<TraceWriter> trace_writer_;
+  std::unique_ptr<OutputFile> trace_file_;          // --trace, open from before the first motion
+  std::unique_ptr<LearnedModelLock> learned_lock_;  // --learned, held for the run
+  std::ostream* external_trace_ = nullptr;
+};
+
+}  // namespace slp

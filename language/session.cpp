@@ -1,0 +1,271 @@
+#include "language/session.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <exception>
+#include <istream>
+#include <ostream>
+
+#include "grammar/parse.hpp"
+#include "language/diagnostic_output.hpp"
+#include "language/evaluation_error.hpp"
+#include "language/evaluator.hpp"
+#include "language/name_check.hpp"
+#include "language/program_check.hpp"
+#include "language/run_trace.hpp"
+
+namespace slp {
+
+Session::Session(RunOptions options, std::ostream& out, std::ostream& err, std::istream& in)
+    : options_(std::move(options)), out_(out), err_(err), in_(in), definition_paths_(options_.definitions) {}
+
+Session::~Session() = default;
+
+// ---------------------------------------------------------------------------------------------
+// The front ends' ways in: a file, a REPL chunk
+
+int Session::run_file(const std::string& path, const FileText* read) {
+  const auto started = std::chrono::steady_clock::now();
+  // `slp run -` reads standard input, named `<stdin>` in messages as `slp check -` names it.
+  const std::string name = path == "-" ? "<stdin>" : path;
+  const FileText file = read ? *read : read_file_text(path);
+  if (!file.text) {
+    err_ << fmt::format("{}: error: cannot read: {}\n", name, file.error);
+    return 2;
+  }
+  const SourceFile& source = sources_.add(name, *file.text);
+  const std::filesystem::path folder =
+      path == "-" ? std::filesystem::current_path() : std::filesystem::path(path).parent_path();
+  return interpret({source, folder, true, path, name, std::nullopt, started});
+}
+
+bool Session::execute(const std::string& text, const std::string& name, const std::filesystem::path& folder,
+                      std::optional<int> cycle) {
+  const SourceFile& source = sources_.add(name, text);
+  return interpret({source, folder, false, {}, name, cycle, {}}) == 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Check, then run
+
+int Session::interpret(const Chunk& chunk) {
+  stop_status_ = 0;
+  stop_emergency_ = false;
+  CheckedProgram checked = chunk.whole_program ? check_program(chunk) : check_chunk(chunk);
+  print_diagnostics(checked.diagnostics, sources_, err_);
+  if (checked.unreadable_definition_file) return 2;
+  if (has_errors(checked.diagnostics)) return 1;
+  auto program = std::make_unique<Program>(std::move(checked.program));
+  if (chunk.whole_program) {
+    if (checked.statement_count == 0) {
+      err_ << fmt::format("{}: warning: the program has no statements: nothing runs\n", chunk.name);
+    }
+    if (const int status = outputs_.prepare(chunk.path, checked.records.files, options_, err_); status != 0)
+      return status;
+    definitions_ = std::move(checked.cell);
+    variables_.slots = std::move(checked.variable_slots);
+    tasks_.slots = std::move(checked.task_slots);
+    variables_.size_to_slots();
+    tasks_.size_to_slots();
+  }
+  tasks_.define(*program);
+  // A REPL's cell on the bus is reached at the first statement that needs it (the evaluator's).
+  if (!live_ && (chunk.whole_program || !options_.remote)) {
+    if (const int status = start_cell(chunk.whole_program); status != 0) return status;
+  }
+  const int status = chunk.whole_program ? run_cycles(*program, chunk) : run_chunk(*program, chunk);
+  kept_programs_.push_back(std::move(program));
+  return status;
+}
+
+CheckedProgram Session::check_program(const Chunk& chunk) {
+  return check_program_file(chunk.source, chunk.folder, definition_paths_, sources_);
+}
+
+CheckedProgram Session::check_chunk(const Chunk& chunk) {
+  CheckedProgram checked;
+  ParseResult parsed = parse(chunk.source);
+  checked.diagnostics = std::move(parsed.diagnostics);
+  checked.program = std::move(parsed.program);
+
+  // USE in a session replaces that kind of definition file and starts a new cell; a USE of the
+  // file in force already changes nothing, so that `:run N` keeps what the cell learned.
+  bool uses = false;
+  for (const UseStatement* use : use_statements(checked.program, checked.diagnostics)) {
+    std::optional<std::string>& slot = use->kind == UseKind::task     ? definition_paths_.task
+                                       : use->kind == UseKind::states ? definition_paths_.states
+                                                                      : definition_paths_.positions;
+    const std::filesystem::path path(use->path.value);
+    std::string file = chunk.folder.empty() || path.is_absolute()
+                           ? use->path.value
+                           : (chunk.folder / path).lexically_normal().string();
+    if (slot == file) continue;
+    slot = std::move(file);
+    uses = true;
+  }
+  if (uses ||
+      (!live_ && (definition_paths_.task || definition_paths_.states || definition_paths_.positions))) {
+    end_cell();             // before the definitions it refers to are replaced
+    cycles_completed_ = 0;  // a new cell
+    DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);
+    for (Diagnostic& d : load.diagnostics) checked.diagnostics.push_back(std::move(d));
+    if (!has_errors(checked.diagnostics)) definitions_ = build_cell(load.records, checked.diagnostics);
+  }
+  CheckContext context;
+  context.variables = variables_.assigned_keys();
+  context.tasks = tasks_.defined_keys();
+  context.sources = &sources_;
+  context.variable_slots = &variables_.slots;
+  context.task_slots = &tasks_.slots;
+  std::vector<std::string> reserved_states;
+  context.reserved_states = &reserved_states;
+  check_names(checked.program, definitions_, checked.diagnostics, context);
+  variables_.size_to_slots();  // the names the chunk adds have slots, with no value
+  tasks_.size_to_slots();
+  // The slots the checks bound the states the chunk teaches to (CheckContext::reserved_states).
+  if (!has_errors(checked.diagnostics) && definitions_.states) {
+    for (const std::string& state_name : reserved_states) definitions_.states->reserve(state_name);
+  }
+  return checked;
+}
+
+int Session::start_cell(bool whole_program) {
+  try {
+    live_.emplace(task(), states(), options_, program_out(), err_, in_);
+    live_->engine().set_observer(&outputs_.trace_writer(options_, err_));
+    // A REPL chunk runs in the cycle the session is in.
+    if (!whole_program) live_->engine().begin_program_cycle(cycles_completed_ + 1);
+    return 0;
+  } catch (const EvaluationError& e) {
+    // A size function the simulated cell cannot invert: reported where it is defined.
+    print_diagnostics({make_error(e.range(), e.what())}, sources_, err_);
+  } catch (const RemoteCellFileError& e) {
+    err_ << e.what();  // rendered diagnostics of the devices file
+  } catch (const std::exception& e) {
+    err_ << fmt::format("{}: {}\n", whole_program ? "slp run" : "slp repl", e.what());
+  }
+  if (!whole_program) {
+    end_cell();
+    cell_unreachable_ = options_.remote.has_value();
+  }
+  return 1;
+}
+
+bool Session::execute_block(const Block& block, int cycle) {
+  const std::function<bool()> start = [this] { return start_cell(false) == 0; };
+  EvaluatorContext context{definitions_, task(),   states(), live_,         start, variables_,
+                           tasks_,       options_, sources_, program_out(), err_,  after_statement_};
+  const ExecutionOutcome outcome = slp::execute_block(block, cycle, context);
+  if (outcome.stop_status != 0) {
+    stop_status_ = outcome.stop_status;
+    stop_emergency_ = outcome.stop_emergency;
+  }
+  return outcome.ok;
+}
+
+int Session::run_cycles(const Program& program, const Chunk& chunk) {
+  Engine& engine = live_->engine();
+  bool ok = true;
+  int cycles_run = 0;
+  for (int cycle = 1; cycle <= options_.cycles && ok; ++cycle) {
+    if (cycle > 1 && options_.stop && options_.stop->requested() != 0) {
+      // A signal between two cycles (while the learned model was written, say): no statement ran,
+      // so no line is the place; said of the file.
+      const StopRequest& stop = *options_.stop;
+      engine.halt_all(stop.emergency());
+      stop_status_ = 128 + stop.requested();
+      stop_emergency_ = stop.emergency();
+      err_ << fmt::format("{}: error: {} between cycles {} and {}: no statement was running\n", chunk.name,
+                          stop.reason(), cycle - 1, cycle);
+      ok = false;
+      break;
+    }
+    engine.begin_program_cycle(cycle);
+    ok = execute_block(program.statements, cycle);
+    if (ok) {
+      try {
+        engine.end_program_cycle();
+      } catch (const std::exception& e) {
+        engine.halt_all(false);
+        err_ << fmt::format("slp run: {}\n", e.what());
+        ok = false;
+      }
+    }
+    ++cycles_run;
+    if (ok) cycles_completed_ = cycles_run;
+    if (!ok && stop_status_ == 0) {
+      // A runtime error: where in the run it happened, so that it can be run again up to there.
+      const std::string covered = cycles_completed_ == 0
+                                      ? "no cycle was completed before it"
+                                      : fmt::format("the report covers the {} cycle{} before it",
+                                                    cycles_completed_, cycles_completed_ == 1 ? "" : "s");
+      err_ << fmt::format("{}: the run stopped in cycle {} of {} (seed {}); {}\n", chunk.name, cycle,
+                          options_.cycles, options_.seed, covered);
+    }
+  }
+  const int output_status = outputs_.finish(options_, err_);
+
+  RunDescription run;
+  run.program = chunk.name;
+  run.cycles = ok ? cycles_run : cycles_completed_;  // stopped: the cycles completed
+  run.first_seed = run.last_seed = options_.seed;
+  run.weighting = std::string(to_string(options_.weighting));
+  run.weighting_description = options_.describe_weighting();
+  run.estimator = std::string(to_string(options_.effective_estimator()));
+  run.feedback = std::string(to_string(options_.effective_feedback()));
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk.started).count();
+  // A stop or a runtime error prints the report so far; an emergency stop prints nothing more
+  // (docs/commands.md).
+  const bool reported = !stop_emergency_;
+  if (reported && options_.reporter && (options_.summary_json || options_.report)) {
+    options_.reporter(out_, run, engine, options_.summary_json);
+  }
+  if (stop_status_ != 0) return stop_status_;
+  return !ok ? 1 : output_status;
+}
+
+int Session::run_chunk(const Program& program, const Chunk& chunk) {
+  // A cell on the bus may not be reached yet (none of the chunks so far needed it).
+  const auto engine = [this]() -> Engine* { return live_ ? &live_->engine() : nullptr; };
+  const int this_cycle = chunk.cycle ? *chunk.cycle : cycles_completed_ + 1;
+  if (chunk.cycle && engine()) engine()->begin_program_cycle(this_cycle);
+  bool ok = execute_block(program.statements, this_cycle);
+  if (ok && chunk.cycle) {
+    try {
+      if (engine()) engine()->end_program_cycle();
+      cycles_completed_ = this_cycle;
+      if (engine()) engine()->begin_program_cycle(this_cycle + 1);  // the cycle the next chunk runs in
+    } catch (const std::exception& e) {
+      engine()->halt_all(false);
+      err_ << fmt::format("slp repl: {}\n", e.what());
+      ok = false;
+    }
+  }
+  return ok ? 0 : 1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The session between chunks
+
+void Session::reset() {
+  cycles_completed_ = 0;
+  variables_.clear();
+  tasks_.clear();
+  kept_programs_.clear();
+  end_cell();
+  DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);
+  std::vector<Diagnostic> diagnostics = std::move(load.diagnostics);
+  definitions_ = {};
+  if (!has_errors(diagnostics)) definitions_ = build_cell(load.records, diagnostics);
+  print_diagnostics(diagnostics, sources_, err_);
+}
+
+std::size_t Session::name_lookups() const {
+  const InstalledTask& installed = task();
+  const StateTable& table = definitions_.states ? *definitions_.states : empty_states_;
+  return installed.actuators().lookups() + installed.sensors().lookups() + installed.io_channels().lookups() +
+         table.lookups() + variables_.slots.lookups() + tasks_.slots.lookups();
+}
+
+}  // namespace slp
