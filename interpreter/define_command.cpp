@@ -826,12 +826,11 @@ MissingStates missing_states(const std::string& program, const DefinitionPaths& 
     throw DefineError("the definition files have errors; states are defined once they load",
                       load.unreadable_file ? 2 : 1);
   }
-  std::vector<const Name*> uses;
   CheckContext context;
   context.sources = &sources;
-  context.unknown_states = &uses;
+  context.list_unknown_states = true;
   std::vector<Diagnostic> ignored;
-  check_names(parsed.program, cell, ignored, context);
+  const CheckResult checked = check_names(parsed.program, cell, ignored, std::move(context));
   // A state named like a device of the cell is not missing but a second thing of one name
   // (`` `feeder` is an I/O device, not a state ``): said, not skipped (issue 24).
   std::erase_if(ignored, [](const Diagnostic& d) { return !d.message.ends_with(", not a state"); });
@@ -840,7 +839,7 @@ MissingStates missing_states(const std::string& program, const DefinitionPaths& 
     throw DefineError("one name is one thing in a cell: a state cannot be named like a device; rename it", 1);
   }
   std::set<std::string> seen;
-  for (const Name* use : uses) {
+  for (const Name* use : checked.unknown_states) {
     if (seen.insert(use->key).second) missing.states.push_back(use->spelling);
   }
   return missing;

@@ -39,28 +39,38 @@ class NameSlots {
   std::size_t lookups_ = 0;
 };
 
-// Appends the errors and warnings of `program` to `diagnostics`. Names of the cell are checked
-// only against the parts of `cell` that are present (no task file: actuators and sensors are not
-// checked; no state file: states are not).
-// What an earlier part of a session has defined (the REPL): lower-case keys.
+// What an earlier part of a session has defined (the REPL), and what the check is asked for.
 struct CheckContext {
+  // The variables with a value and the tasks defined: lower-case keys.
   std::vector<std::string> variables;
   std::vector<std::string> tasks;
   const SourceMap* sources = nullptr;  // the program's text, for a constant quoted as written
-  // When set: every use of a state the state file lacks (and the program does not teach), in the
-  // order of the walk, repeats included (`slp define states`).
-  std::vector<const Name*>* unknown_states = nullptr;
-  // The slots the checks bind variables and tasks to, grown by the names the program adds; null:
-  // slots of the check's own (a program checked and not run).
-  NameSlots* variable_slots = nullptr;
-  NameSlots* task_slots = nullptr;
-  // When set: the states the program's TEACH and DEFINE create that the state table has no slot
-  // for yet, in the order of the slots the checks bound them to (from the table's slot_count()
-  // on). The caller reserves them (StateTable::reserve, in this order) before the program runs.
-  std::vector<std::string>* reserved_states = nullptr;
+  // The slots the checks bind variables and tasks to so far (a session's); the program's names
+  // are added to them (CheckResult).
+  NameSlots variable_slots;
+  NameSlots task_slots;
+  // List every use of a state the state file lacks (CheckResult::unknown_states).
+  bool list_unknown_states = false;
 };
 
-void check_names(const Program& program, const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics,
-                 const CheckContext& context = {});
+// What a check found besides its diagnostics.
+struct CheckResult {
+  // CheckContext's slots, grown by the names the program adds.
+  NameSlots variable_slots;
+  NameSlots task_slots;
+  // The states the program's TEACH and DEFINE create that the state table has no slot for yet, in
+  // the order of the slots the checks bound them to (from the table's slot_count() on). The
+  // caller reserves them (StateTable::reserve, in this order) before the program runs.
+  std::vector<std::string> reserved_states;
+  // With CheckContext::list_unknown_states: every use of a state the state file lacks (and the
+  // program does not teach), in the order of the walk, repeats included (`slp define states`).
+  std::vector<const Name*> unknown_states;
+};
+
+// Appends the errors and warnings of `program` to `diagnostics`. Names of the cell are checked
+// only against the parts of `cell` that are present (no task file: actuators and sensors are not
+// checked; no state file: states are not).
+CheckResult check_names(const Program& program, const CellDefinitions& cell,
+                        std::vector<Diagnostic>& diagnostics, CheckContext context = {});
 
 }  // namespace slp

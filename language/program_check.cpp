@@ -102,15 +102,13 @@ CheckedProgram check_program_file(const SourceFile& source, const std::filesyste
   }
   CheckContext context;
   context.sources = &sources;
-  context.variable_slots = &checked.variable_slots;
-  context.task_slots = &checked.task_slots;
-  std::vector<std::string> reserved_states;
-  context.reserved_states = &reserved_states;
-  check_names(checked.program, checked.cell, checked.diagnostics, context);
+  CheckResult names = check_names(checked.program, checked.cell, checked.diagnostics, std::move(context));
+  checked.variable_slots = std::move(names.variable_slots);
+  checked.task_slots = std::move(names.task_slots);
   warn_untaught_states(checked.program, checked.cell, checked.diagnostics);
-  // The slots the checks bound the states the program teaches to (CheckContext::reserved_states).
+  // The slots the checks bound the states the program teaches to (CheckResult::reserved_states).
   if (checked.cell.states) {
-    for (const std::string& name : reserved_states) checked.cell.states->reserve(name);
+    for (const std::string& name : names.reserved_states) checked.cell.states->reserve(name);
   }
   // The program's own diagnostics in source order; those in other files (command-line definition
   // files) first, as they were found.

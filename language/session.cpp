@@ -116,16 +116,16 @@ CheckedProgram Session::check_chunk(const Chunk& chunk) {
   context.variables = variables_.assigned_keys();
   context.tasks = tasks_.defined_keys();
   context.sources = &sources_;
-  context.variable_slots = &variables_.slots;
-  context.task_slots = &tasks_.slots;
-  std::vector<std::string> reserved_states;
-  context.reserved_states = &reserved_states;
-  check_names(checked.program, definitions_, checked.diagnostics, context);
+  context.variable_slots = std::move(variables_.slots);
+  context.task_slots = std::move(tasks_.slots);
+  CheckResult names = check_names(checked.program, definitions_, checked.diagnostics, std::move(context));
+  variables_.slots = std::move(names.variable_slots);
+  tasks_.slots = std::move(names.task_slots);
   variables_.size_to_slots();  // the names the chunk adds have slots, with no value
   tasks_.size_to_slots();
-  // The slots the checks bound the states the chunk teaches to (CheckContext::reserved_states).
+  // The slots the checks bound the states the chunk teaches to (CheckResult::reserved_states).
   if (!has_errors(checked.diagnostics) && definitions_.states) {
-    for (const std::string& state_name : reserved_states) definitions_.states->reserve(state_name);
+    for (const std::string& state_name : names.reserved_states) definitions_.states->reserve(state_name);
   }
   return checked;
 }

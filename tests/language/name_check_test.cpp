@@ -27,12 +27,11 @@ struct Checked {
     program = std::move(parsed.program);
     cell.task = test::layup_task();
     cell.states = test::layup_states();
-    CheckContext context;
-    context.variable_slots = &variables;
-    context.task_slots = &tasks;
-    context.reserved_states = &reserved;
     std::vector<Diagnostic> diagnostics;
-    check_names(program, cell, diagnostics, context);
+    CheckResult result = check_names(program, cell, diagnostics);
+    variables = std::move(result.variable_slots);
+    tasks = std::move(result.task_slots);
+    reserved = std::move(result.reserved_states);
     REQUIRE(diagnostics.empty());
   }
   template <class Node>

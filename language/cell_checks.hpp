@@ -1,0 +1,76 @@
+#pragma once
+// What the cell's physics says of a checked program (model.md): which sensor can servo which
+// actuator, the actuator a sensor is placed in the world through, the first gain of each new
+// (state, sensor) pair (a servo that would ignore the sensor), whether a condition's tolerance can
+// be confirmed (the stop by confidence), and whether the attributes of one FEED-FORWARD can be
+// told apart. The checks' walk (language/name_check.cpp) asks it where the
+// program names a pair; its answers are cached for the check (the cell does not change during one).
+
+#include <cstddef>
+#include <map>
+#include <set>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "grammar/ast.hpp"
+#include "grammar/diagnostic.hpp"
+#include "language/name_resolver.hpp"
+#include "runtime/installed_task.hpp"
+#include "runtime/state.hpp"
+
+namespace slp {
+
+class CellChecks {
+ public:
+  // `task` is the task in force (the checks ask only when there is one); diagnostics are appended
+  // to `diagnostics`; attribute indices are the resolver's.
+  CellChecks(const InstalledTask* task, std::vector<Diagnostic>& diagnostics, NameResolver& names)
+      : task_(task), diagnostics_(diagnostics), names_(names) {}
+
+  // InstalledTask::can_servo, asked once per pair.
+  bool can_servo(const Actuator& a, const Sensor& s);
+  // A sensor servoing an actuator needs their relationship (files.md, *Installed task file*): the
+  // error at `sensor_name` when the task has none.
+  void servo_pair(const Actuator& a, const Sensor& s, const Name& sensor_name);
+  // The actuator a sensor is placed in the world through: the first it can servo; null if none.
+  const Actuator* carrier(const Sensor& s);
+  // model.md §8, the check: a new (state, sensor) pair whose first gain is below 0.01 in a
+  // component the sensor measures would ignore the sensor there; a warning at `where`, once per
+  // pair and component.
+  void pair_gain(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
+                 const SourceRange& where);
+  // Two translating attributes of one FEED-FORWARD along directions that are not orthogonal: an
+  // error at the later one (language.md, *FEED-FORWARD*).
+  void independent_attributes(const Sensor& s, const std::vector<FeedForwardComponent>& components);
+  // docs/model.md, "Stopping by confidence": a condition whose tolerance the sensor's noise cannot
+  // confirm within the iteration limit at the confidence asked, or, for a servo that moves the
+  // actuator (`moves`), that the actuator's own landing leaves short of it: a warning at `where`,
+  // once per pair and attribute.
+  void promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
+               const SourceRange& where, bool moves);
+
+ private:
+  void error(const SourceRange& range, std::string message) {
+    diagnostics_.push_back(make_error(range, std::move(message)));
+  }
+  std::optional<std::size_t> attribute_index(const Sensor& s, const std::string& key) {
+    return names_.attribute_index(s, key);
+  }
+
+  static constexpr std::string_view correction_component_words[] = {
+      "along x", "along y", "along z", "the turn about x", "the turn about y", "the turn about z"};
+
+  const InstalledTask* task_;
+  std::vector<Diagnostic>& diagnostics_;
+  NameResolver& names_;
+  std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
+  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
+  std::set<std::string> warned_pairs_;
+  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> promise_checked_;
+  int iteration_limit_ = 100;  // slp check knows only the default
+};
+
+}  // namespace slp
