@@ -243,6 +243,266 @@ int run_cli(int argc, char** argv) {
 
 namespace {
 
+// --- The commands: each its options as written, the function that adds it to the command line
+// and the one that runs it once the command line is read (as interpreter/define_command.hpp's).
+
+struct CheckCommand {
+  CheckOptions options;
+  std::string format = "text";
+};
+
+CLI::App* add_check_command(CLI::App& app, CheckCommand& check) {
+  CLI::App* command =
+      app.add_subcommand("check", "Parse programs and check them against their definitions; nothing moves");
+  command->add_option("files", check.options.files, "Programs to check (`-` reads standard input)")
+      ->required();
+  add_definition_options(*command, check.options.definitions);
+  command->add_option("--format", check.format, "Diagnostics as text (default) or a JSON array");
+  command->add_flag("--verbose", check.options.verbose, "Print a one-line summary per file");
+  return command;
+}
+
+int run_check_command(CheckCommand& check, StandardOutput& standard_output) {
+  std::string error;
+  if (!read_choice(check.format, "--format", {"text", "json"}, error)) return usage_error("slp check", error);
+  check.options.format = check.format == "json" ? DiagnosticFormat::json : DiagnosticFormat::text;
+  // A compiler's trick: the trees of a large program are left to the operating system to
+  // reclaim; freeing them node by node costs more than parsing (docs/performance.md).
+  auto* results = new CheckResults;
+  const int status = run_check(check.options, std::cout, std::cerr, *results);
+  const bool written = standard_output.finish(std::cerr, "slp check");
+  std::cerr.flush();
+  std::_Exit(written || status != 0 ? status : 2);
+}
+
+struct RunCommand {
+  RunOptions options;
+  RunArguments arguments;
+};
+
+CLI::App* add_run_command(CLI::App& app, RunCommand& run) {
+  run.options.reporter = print_run_report;
+  CLI::App* command = app.add_subcommand("run", "Run a program on the simulated cell");
+  add_run_options(*command, run.options, run.arguments);
+  return command;
+}
+
+// The options of `slp run` read into `run` (numbers, choices, the bus), and those that cannot
+// go together refused: 0, or the exit status after the usage error is told.
+int read_run_arguments(const RunArguments& a, RunOptions& run) {
+  const std::string_view command = "slp run";
+  std::string error;
+  int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  if (!read_number<int>(a.cycles, "--cycles", 1, INT_MAX, run.cycles, error) ||
+      !read_number<std::uint64_t>(a.seed, "--seed", 0, UINT64_MAX, run.seed, error) ||
+      !read_number<int>(a.jobs, "--jobs", 1, 256, jobs, error) ||
+      !read_number<int>(a.iteration_limit, "--iteration-limit", 0, INT_MAX, run.iteration_limit, error) ||
+      !read_confidence(a.confidence, "--confidence", run.confidence, error) ||
+      !read_choice(a.weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
+      (!a.feedback.empty() && !read_choice(a.feedback, "--feedback", {"default", "thesis", "off"}, error)) ||
+      (!a.estimator.empty() && !read_choice(a.estimator, "--estimator", {"filter", "published"}, error)) ||
+      (!a.summary.empty() && !read_choice(a.summary, "--summary", {"json"}, error)) ||
+      !read_choice(a.devices, "--devices", {"simulated", "dds"}, error)) {
+    return usage_error(command, error);
+  }
+  if (a.devices != "dds") error = bus_options_without_bus(a.bus, "the run");
+  if (!error.empty()) return usage_error(command, error);
+  BusOptions bus;
+  if (const BusArgumentsRead read = read_bus_arguments(a.bus, bus, error, std::cerr);
+      read != BusArgumentsRead::ok) {
+    return read == BusArgumentsRead::usage_error ? usage_error(command, error) : bus_arguments_status(read);
+  }
+  if (a.devices == "dds") {
+    if (!a.seeds.empty()) {
+      return usage_error(command,
+                         "--seeds cannot be combined with --devices dds (the seeds would share one slave)");
+    }
+    run.remote = bus_remote_cell(bus);
+  }
+  run.jobs = jobs;
+  run.weighting = *parse_weighting(a.weighting);
+  if (!a.feedback.empty()) run.feedback = parse_feedback_mode(a.feedback);
+  if (!a.estimator.empty()) {
+    if (run.weighting != Weighting::adaptive) {
+      return usage_error(command,
+                         "--estimator applies to --weighting adaptive only (thesis is the published "
+                         "estimator; unity and oracle estimate nothing)");
+    }
+    run.estimator = *parse_estimator(a.estimator);
+  }
+  run.summary_json = a.summary == "json";
+  if (run.step && a.file == "-") {
+    return usage_error(command,
+                       "--step cannot be combined with `-`: standard input is the program, so it cannot "
+                       "also answer the --step prompt (give the program as a file)");
+  }
+  if (run.resume && !run.learned)
+    return usage_error(command, "--resume needs --learned FILE (the model to start from)");
+  if (a.seeds.empty()) {
+    if (a.jobs_option->count() > 0) {
+      return usage_error(command, "--jobs applies to --seeds only (a single run is one seed on one thread)");
+    }
+    if (a.keep_going_option->count() > 0) {
+      return usage_error(
+          command,
+          "--keep-going applies to --seeds only (a single run that fails has nothing to go on with)");
+    }
+  }
+  return 0;
+}
+
+// `--seeds A-B`: the study's own refusals, then the study.
+int run_seeds(const RunArguments& a, const RunOptions& run) {
+  const std::string_view command = "slp run";
+  const auto seeds = parse_seed_range(a.seeds);
+  if (!seeds) {
+    return usage_error(command, fmt::format("--seeds takes A-B with A <= B (e.g. 1-200), not `{}`", a.seeds));
+  }
+  if (!a.seed.empty()) {
+    return usage_error(command, "--seeds cannot be combined with --seed (each run of the study has its own)");
+  }
+  if (run.learned) {
+    return usage_error(command,
+                       "--seeds cannot be combined with --learned (every seed would write the model)");
+  }
+  if (run.step) {
+    return usage_error(command,
+                       "--seeds cannot be combined with --step (the seeds run at once, with no one to "
+                       "confirm their motions)");
+  }
+  return run_seed_study(a.file, run, *seeds, std::cout, std::cerr);
+}
+
+int run_run_command(RunCommand& command) {
+  RunOptions& run = command.options;
+  const RunArguments& a = command.arguments;
+  if (const int status = read_run_arguments(a, run); status != 0) return status;
+  // From here a signal stops the run in order (docs/commands.md, *Signals*).
+  const SignalStop signals;
+  run.stop = &signals;
+  if (!a.seeds.empty()) return run_seeds(a, run);
+  // docs/commands.md, `slp define`: a person is offered to define the states the program lacks.
+  if (isatty(0) == 1 && a.file != "-") offer_missing_states_on_terminal(a.file, run.definitions);
+  Session session(run, std::cout, std::cerr, std::cin);
+  return session.run_file(a.file);
+}
+
+struct ReplCommand {
+  RunOptions options;
+  std::string weighting = "adaptive";
+  std::string seed, iteration_limit, confidence;  // read as text, checked as `slp run` does
+  std::string devices = "simulated";
+  BusArguments bus;
+};
+
+CLI::App* add_repl_command(CLI::App& app, ReplCommand& repl) {
+  CLI::App* command = app.add_subcommand(
+      "repl", "An interactive session on the simulated cell (reads a pipe to its end without prompts)");
+  add_definition_options(*command, repl.options.definitions);
+  // The options of `slp run` that make sense in a session (docs/repl.md).
+  command->add_option("--seed", repl.seed, "Simulation seed, 0 to 18446744073709551615 (default 1)");
+  command->add_option("--iteration-limit", repl.iteration_limit,
+                      "Moves per servo, and rounds per WHILE (default 100)");
+  command->add_option("--confidence", repl.confidence,
+                      "Percent: a servo stops when the remaining error is within tolerance with this "
+                      "confidence (default 95)");
+  command->add_option("--weighting", repl.weighting, "adaptive (default), thesis, unity or oracle");
+  command->add_flag("--verbose", repl.options.verbose, "Print every command and reply as it happens");
+  command->add_option("--devices", repl.devices,
+                      "simulated (default: the cell in this process) or dds (the slaves on the bus)");
+  add_bus_options(*command, repl.bus);
+  return command;
+}
+
+int run_repl_command(ReplCommand& command) {
+  RunOptions& repl = command.options;
+  std::string error;
+  if (!read_number<std::uint64_t>(command.seed, "--seed", 0, UINT64_MAX, repl.seed, error) ||
+      !read_number<int>(command.iteration_limit, "--iteration-limit", 0, INT_MAX, repl.iteration_limit,
+                        error) ||
+      !read_confidence(command.confidence, "--confidence", repl.confidence, error) ||
+      !read_choice(command.weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
+      !read_choice(command.devices, "--devices", {"simulated", "dds"}, error)) {
+    return usage_error("slp repl", error);
+  }
+  if (command.devices != "dds") error = bus_options_without_bus(command.bus, "the session");
+  if (!error.empty()) return usage_error("slp repl", error);
+  BusOptions bus;
+  if (const BusArgumentsRead read = read_bus_arguments(command.bus, bus, error, std::cerr);
+      read != BusArgumentsRead::ok) {
+    return read == BusArgumentsRead::usage_error ? usage_error("slp repl", error)
+                                                 : bus_arguments_status(read);
+  }
+  if (command.devices == "dds") repl.remote = bus_remote_cell(bus);
+  repl.weighting = *parse_weighting(command.weighting);
+  return run_repl(repl);
+}
+
+struct SlaveCommand {
+  SlaveOptions options;
+  BusArguments bus;
+  SlaveArguments arguments;
+};
+
+CLI::App* add_slave_command(CLI::App& app, SlaveCommand& slave) {
+  CLI::App* command = app.add_subcommand(
+      "slave", "Serve the simulated cell of the definitions over the bus (DDS) until stopped");
+  add_definition_options(*command, slave.options.definitions);
+  add_bus_options(*command, slave.bus);
+  add_slave_options(*command, slave.arguments);
+  return command;
+}
+
+int run_slave_command(SlaveCommand& command) {
+  SlaveOptions& slave = command.options;
+  std::string error;
+  if (!read_slave_arguments(command.arguments, slave, error)) return usage_error("slp slave", error);
+  if (const BusArgumentsRead read = read_bus_arguments(command.bus, slave.bus, error, std::cerr);
+      read != BusArgumentsRead::ok) {
+    return read == BusArgumentsRead::usage_error ? usage_error("slp slave", error)
+                                                 : bus_arguments_status(read);
+  }
+  return run_slave(slave, std::cerr);
+}
+
+CLI::App* add_devices_command(CLI::App& app, BusArguments& bus) {
+  CLI::App* command = app.add_subcommand(
+      "devices", "List what answers on the bus (DDS): actuators, sensors, simulated cells");
+  add_bus_options(*command, bus);
+  return command;
+}
+
+int run_devices_command(const BusArguments& arguments) {
+  std::string error;
+  BusOptions bus;
+  if (const BusArgumentsRead read = read_bus_arguments(arguments, bus, error, std::cerr);
+      read != BusArgumentsRead::ok) {
+    return read == BusArgumentsRead::usage_error ? usage_error("slp devices", error)
+                                                 : bus_arguments_status(read);
+  }
+  return run_devices(bus, std::cout, std::cerr);
+}
+
+CLI::App* add_config_command(CLI::App& app, DefinitionPaths& config) {
+  CLI::App* command = app.add_subcommand("config", "Print the system configuration");
+  add_definition_options(*command, config);
+  return command;
+}
+
+// `slp chek --help` would print slp's own help and succeed: a first word that is no command
+// and no option is a usage error of its own. 0, or the usage error's status.
+int refuse_unknown_command(int argc, char** argv, const std::vector<CLI::App*>& commands) {
+  if (argc <= 1 || argv[1][0] == '-') return 0;
+  const std::string word = argv[1];
+  std::vector<std::string> names;
+  for (const CLI::App* command : commands) names.push_back(command->get_name());
+  if (std::find(names.begin(), names.end(), word) != names.end()) return 0;
+  const auto nearest = nearest_name(word, names);
+  return usage_error("slp", fmt::format("unknown command `{}`{}; the commands are check, run, repl, config, "
+                                        "define, devices and slave (`slp --help`)",
+                                        word, nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : ""));
+}
+
 int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   CLI::App app{
       "SLP: sensor-level robot programming. A program says where an actuator goes and\n"
@@ -254,79 +514,24 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   // (the subcommands copy this default when they are added).
   app.option_defaults()->disable_flag_override();
 
-  CheckOptions check;
-  std::string check_format = "text";
-  CLI::App* check_command =
-      app.add_subcommand("check", "Parse programs and check them against their definitions; nothing moves");
-  check_command->add_option("files", check.files, "Programs to check (`-` reads standard input)")->required();
-  add_definition_options(*check_command, check.definitions);
-  check_command->add_option("--format", check_format, "Diagnostics as text (default) or a JSON array");
-  check_command->add_flag("--verbose", check.verbose, "Print a one-line summary per file");
-
-  RunOptions run;
-  run.reporter = print_run_report;
-  RunArguments run_arguments;
-  CLI::App* run_command = app.add_subcommand("run", "Run a program on the simulated cell");
-  add_run_options(*run_command, run, run_arguments);
-
-  RunOptions repl;
-  std::string repl_weighting = "adaptive";
-  std::string repl_seed, repl_iteration_limit, repl_confidence;  // read as text, checked as `slp run` does
-  CLI::App* repl_command = app.add_subcommand(
-      "repl", "An interactive session on the simulated cell (reads a pipe to its end without prompts)");
-  add_definition_options(*repl_command, repl.definitions);
-  // The options of `slp run` that make sense in a session (docs/repl.md).
-  repl_command->add_option("--seed", repl_seed, "Simulation seed, 0 to 18446744073709551615 (default 1)");
-  repl_command->add_option("--iteration-limit", repl_iteration_limit,
-                           "Moves per servo, and rounds per WHILE (default 100)");
-  repl_command->add_option("--confidence", repl_confidence,
-                           "Percent: a servo stops when the remaining error is within tolerance with this "
-                           "confidence (default 95)");
-  repl_command->add_option("--weighting", repl_weighting, "adaptive (default), thesis, unity or oracle");
-  repl_command->add_flag("--verbose", repl.verbose, "Print every command and reply as it happens");
-  std::string repl_devices = "simulated";
-  BusArguments repl_bus;
-  repl_command->add_option("--devices", repl_devices,
-                           "simulated (default: the cell in this process) or dds (the slaves on the bus)");
-  add_bus_options(*repl_command, repl_bus);
-
-  SlaveOptions slave;
-  BusArguments slave_bus;
-  CLI::App* slave_command = app.add_subcommand(
-      "slave", "Serve the simulated cell of the definitions over the bus (DDS) until stopped");
-  add_definition_options(*slave_command, slave.definitions);
-  add_bus_options(*slave_command, slave_bus);
-  SlaveArguments slave_arguments;
-  add_slave_options(*slave_command, slave_arguments);
-
+  CheckCommand check;
+  CLI::App* check_command = add_check_command(app, check);
+  RunCommand run;
+  CLI::App* run_command = add_run_command(app, run);
+  ReplCommand repl;
+  CLI::App* repl_command = add_repl_command(app, repl);
+  SlaveCommand slave;
+  CLI::App* slave_command = add_slave_command(app, slave);
   DefineArguments define;
   CLI::App* define_command = add_define_command(app, define);
-  BusArguments devices_bus;
-  CLI::App* devices_command = app.add_subcommand(
-      "devices", "List what answers on the bus (DDS): actuators, sensors, simulated cells");
-  add_bus_options(*devices_command, devices_bus);
-
+  BusArguments devices;
+  CLI::App* devices_command = add_devices_command(app, devices);
   DefinitionPaths config;
-  CLI::App* config_command = app.add_subcommand("config", "Print the system configuration");
-  add_definition_options(*config_command, config);
+  CLI::App* config_command = add_config_command(app, config);
+  const std::vector<CLI::App*> commands{check_command, run_command,    repl_command,   config_command,
+                                        slave_command, define_command, devices_command};
 
-  // `slp chek --help` would print slp's own help and succeed: a first word that is no command
-  // and no option is a usage error of its own.
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::string word = argv[1];
-    std::vector<std::string> commands;
-    for (const CLI::App* command : {check_command, run_command, repl_command, config_command, slave_command,
-                                    define_command, devices_command}) {
-      commands.push_back(command->get_name());
-    }
-    if (std::find(commands.begin(), commands.end(), word) == commands.end()) {
-      const auto nearest = nearest_name(word, commands);
-      return usage_error("slp",
-                         fmt::format("unknown command `{}`{}; the commands are check, run, repl, config, "
-                                     "define, devices and slave (`slp --help`)",
-                                     word, nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : ""));
-    }
-  }
+  if (const int status = refuse_unknown_command(argc, argv, commands); status != 0) return status;
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -334,160 +539,18 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   } catch (const CLI::ParseError& e) {
     // CLI11's own words and status (105+) would be foreign: slp's message, status 2 (commands.md).
     const CLI::App* command = &app;
-    for (const CLI::App* sub : {check_command, run_command, repl_command, config_command, slave_command,
-                                define_command, devices_command}) {
+    for (const CLI::App* sub : commands) {
       if (argc > 1 && sub->get_name() == argv[1]) command = sub;
     }
     return usage_error(command == &app ? "slp" : "slp " + command->get_name(), usage_message(e, *command));
   }
-  if (check_command->parsed()) {
-    std::string error;
-    if (!read_choice(check_format, "--format", {"text", "json"}, error))
-      return usage_error("slp check", error);
-    check.format = check_format == "json" ? DiagnosticFormat::json : DiagnosticFormat::text;
-    // A compiler's trick: the trees of a large program are left to the operating system to
-    // reclaim; freeing them node by node costs more than parsing (docs/performance.md).
-    auto* results = new CheckResults;
-    const int status = run_check(check, std::cout, std::cerr, *results);
-    const bool written = standard_output.finish(std::cerr, "slp check");
-    std::cerr.flush();
-    std::_Exit(written || status != 0 ? status : 2);
-  }
-  if (run_command->parsed()) {
-    const std::string_view command = "slp run";
-    RunArguments& a = run_arguments;
-    std::string error;
-    int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-    if (!read_number<int>(a.cycles, "--cycles", 1, INT_MAX, run.cycles, error) ||
-        !read_number<std::uint64_t>(a.seed, "--seed", 0, UINT64_MAX, run.seed, error) ||
-        !read_number<int>(a.jobs, "--jobs", 1, 256, jobs, error) ||
-        !read_number<int>(a.iteration_limit, "--iteration-limit", 0, INT_MAX, run.iteration_limit, error) ||
-        !read_confidence(a.confidence, "--confidence", run.confidence, error) ||
-        !read_choice(a.weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
-        (!a.feedback.empty() &&
-         !read_choice(a.feedback, "--feedback", {"default", "thesis", "off"}, error)) ||
-        (!a.estimator.empty() && !read_choice(a.estimator, "--estimator", {"filter", "published"}, error)) ||
-        (!a.summary.empty() && !read_choice(a.summary, "--summary", {"json"}, error)) ||
-        !read_choice(a.devices, "--devices", {"simulated", "dds"}, error)) {
-      return usage_error(command, error);
-    }
-    if (a.devices != "dds") error = bus_options_without_bus(a.bus, "the run");
-    if (!error.empty()) return usage_error(command, error);
-    BusOptions bus;
-    if (const BusArgumentsRead read = read_bus_arguments(a.bus, bus, error, std::cerr);
-        read != BusArgumentsRead::ok) {
-      return read == BusArgumentsRead::usage_error ? usage_error(command, error) : bus_arguments_status(read);
-    }
-    if (a.devices == "dds") {
-      if (!a.seeds.empty()) {
-        return usage_error(command,
-                           "--seeds cannot be combined with --devices dds (the seeds would share one slave)");
-      }
-      run.remote = bus_remote_cell(bus);
-    }
-    run.jobs = jobs;
-    run.weighting = *parse_weighting(a.weighting);
-    if (!a.feedback.empty()) run.feedback = parse_feedback_mode(a.feedback);
-    if (!a.estimator.empty()) {
-      if (run.weighting != Weighting::adaptive) {
-        return usage_error(command,
-                           "--estimator applies to --weighting adaptive only (thesis is the published "
-                           "estimator; unity and oracle estimate nothing)");
-      }
-      run.estimator = *parse_estimator(a.estimator);
-    }
-    run.summary_json = a.summary == "json";
-    if (run.step && a.file == "-") {
-      return usage_error(command,
-                         "--step cannot be combined with `-`: standard input is the program, so it cannot "
-                         "also answer the --step prompt (give the program as a file)");
-    }
-    if (run.resume && !run.learned)
-      return usage_error(command, "--resume needs --learned FILE (the model to start from)");
-    if (a.seeds.empty()) {
-      if (a.jobs_option->count() > 0) {
-        return usage_error(command,
-                           "--jobs applies to --seeds only (a single run is one seed on one thread)");
-      }
-      if (a.keep_going_option->count() > 0) {
-        return usage_error(
-            command,
-            "--keep-going applies to --seeds only (a single run that fails has nothing to go on with)");
-      }
-    }
-    // From here a signal stops the run in order (docs/commands.md, *Signals*).
-    const SignalStop signals;
-    run.stop = &signals;
-    if (!a.seeds.empty()) {
-      const auto seeds = parse_seed_range(a.seeds);
-      if (!seeds) {
-        return usage_error(command,
-                           fmt::format("--seeds takes A-B with A <= B (e.g. 1-200), not `{}`", a.seeds));
-      }
-      if (!a.seed.empty()) {
-        return usage_error(command,
-                           "--seeds cannot be combined with --seed (each run of the study has its own)");
-      }
-      if (run.learned) {
-        return usage_error(command,
-                           "--seeds cannot be combined with --learned (every seed would write the model)");
-      }
-      if (run.step) {
-        return usage_error(command,
-                           "--seeds cannot be combined with --step (the seeds run at once, with no one to "
-                           "confirm their motions)");
-      }
-      return run_seed_study(a.file, run, *seeds, std::cout, std::cerr);
-    }
-    // docs/commands.md, `slp define`: a person is offered to define the states the program lacks.
-    if (isatty(0) == 1 && a.file != "-") offer_missing_states_on_terminal(a.file, run.definitions);
-    Session session(run, std::cout, std::cerr, std::cin);
-    return session.run_file(a.file);
-  }
-  if (repl_command->parsed()) {
-    std::string error;
-    if (!read_number<std::uint64_t>(repl_seed, "--seed", 0, UINT64_MAX, repl.seed, error) ||
-        !read_number<int>(repl_iteration_limit, "--iteration-limit", 0, INT_MAX, repl.iteration_limit,
-                          error) ||
-        !read_confidence(repl_confidence, "--confidence", repl.confidence, error) ||
-        !read_choice(repl_weighting, "--weighting", {"adaptive", "thesis", "unity", "oracle"}, error) ||
-        !read_choice(repl_devices, "--devices", {"simulated", "dds"}, error)) {
-      return usage_error("slp repl", error);
-    }
-    if (repl_devices != "dds") error = bus_options_without_bus(repl_bus, "the session");
-    if (!error.empty()) return usage_error("slp repl", error);
-    BusOptions bus;
-    if (const BusArgumentsRead read = read_bus_arguments(repl_bus, bus, error, std::cerr);
-        read != BusArgumentsRead::ok) {
-      return read == BusArgumentsRead::usage_error ? usage_error("slp repl", error)
-                                                   : bus_arguments_status(read);
-    }
-    if (repl_devices == "dds") repl.remote = bus_remote_cell(bus);
-    repl.weighting = *parse_weighting(repl_weighting);
-    return run_repl(repl);
-  }
+  if (check_command->parsed()) return run_check_command(check, standard_output);
+  if (run_command->parsed()) return run_run_command(run);
+  if (repl_command->parsed()) return run_repl_command(repl);
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
   if (define_command->parsed()) return run_define_command(define);
-  if (slave_command->parsed()) {
-    std::string error;
-    if (!read_slave_arguments(slave_arguments, slave, error)) return usage_error("slp slave", error);
-    if (const BusArgumentsRead read = read_bus_arguments(slave_bus, slave.bus, error, std::cerr);
-        read != BusArgumentsRead::ok) {
-      return read == BusArgumentsRead::usage_error ? usage_error("slp slave", error)
-                                                   : bus_arguments_status(read);
-    }
-    return run_slave(slave, std::cerr);
-  }
-  if (devices_command->parsed()) {
-    std::string error;
-    BusOptions bus;
-    if (const BusArgumentsRead read = read_bus_arguments(devices_bus, bus, error, std::cerr);
-        read != BusArgumentsRead::ok) {
-      return read == BusArgumentsRead::usage_error ? usage_error("slp devices", error)
-                                                   : bus_arguments_status(read);
-    }
-    return run_devices(bus, std::cout, std::cerr);
-  }
+  if (slave_command->parsed()) return run_slave_command(slave);
+  if (devices_command->parsed()) return run_devices_command(devices);
   std::cout << app.help();
   return 0;
 }
