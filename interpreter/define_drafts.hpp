@@ -1,0 +1,67 @@
+#pragma once
+// What the `slp define` dialogues share (interpreter/define_command.hpp): each answer read as the
+// file being written would read it (the parsers and the cell's checks, with valid stand-ins for
+// what is not asked yet), the forms of the answers (one item, a name, a vector of numbers), and
+// the file written at the end. One dialogue a file: define_actuator.cpp, define_sensor.cpp,
+// define_task.cpp, define_states.cpp.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "grammar/diagnostic.hpp"
+#include "interpreter/define_command.hpp"
+
+namespace slp::drafts {
+
+// The name the answers' stand-in files go by; never shown (a reason is the message only).
+inline constexpr const char* draft_name = "<definition>";
+
+std::optional<std::string> first_error(const std::vector<Diagnostic>& diagnostics);
+
+// The errors of the definition `text` would be, as the parser and the cell's checks report them.
+std::optional<std::string> installed_task_error(const std::string& text);
+std::optional<std::string> actuator_file_error(const std::string& text);
+std::optional<std::string> sensor_file_error(const std::string& text);
+std::optional<std::string> state_file_error(const std::string& text);
+
+// An answer that is one item of a file (a name, a number): no blanks, commas, parentheses or `#`,
+// which would make it several items or a comment.
+std::optional<std::string> one_item(const std::string& answer, std::string_view what);
+// A name answer must be a name as a whole: the parsers would read `länge` as the name `l` and
+// something after it.
+std::optional<std::string> name_error(const std::string& answer, std::string_view what);
+
+// The numbers of a vector answer: `1 0 0`, `1, 0, 0` or `(1, 0, 0)`; separated as in the files (blanks
+// and at most one comma). The numbers themselves are checked where they are placed.
+struct VectorAnswer {
+  std::vector<std::string> items;
+  std::optional<std::string> error;
+  std::string text() const { return fmt::format("({})", fmt::join(items, ", ")); }
+};
+VectorAnswer vector_answer(std::string_view answer);
+// A vector of `count` numbers, each checked by the definition files' number rules (a positions
+// file's coordinates read them).
+std::optional<std::string> numbers_error(const VectorAnswer& vector, std::size_t count);
+double number_of(const std::string& item);
+// A number computed here (a matrix from angles) as the files write it: the shortest text that
+// reads back as the same double, and no `-0`.
+std::string format_number(double value);
+
+// Writes the definition atomically; DefineError (2) when it cannot.
+void write_definition(const std::filesystem::path& path, const std::string& text);
+// The file a definition of `name` is written to: --output, else NAME.EXTENSION here.
+std::filesystem::path target_of(const DefineOptions& options, const std::string& name,
+                                std::string_view extension);
+// Why `path` may not be written (it exists, and no --replace); none when it may.
+std::optional<std::string> taken_file(const DefineOptions& options, const std::filesystem::path& path);
+
+// `text` ending with a line break.
+std::string ending_line(std::string text);
+
+}  // namespace slp::drafts

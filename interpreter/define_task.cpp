@@ -1,0 +1,260 @@
+// `slp define task` (docs/commands.md): the dialogue that writes an installed task file from
+// sensor and actuator files, with the relationships between them.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <array>
+#include <cmath>
+#include <set>
+
+#include "grammar/definition_parse.hpp"
+#include "interpreter/define_command.hpp"
+#include "interpreter/define_drafts.hpp"
+#include "language/file_io.hpp"
+#include "runtime/named_table.hpp"
+#include "runtime/pose.hpp"
+
+namespace slp {
+
+namespace fs = std::filesystem;
+using namespace drafts;
+
+namespace {
+
+// --- Relationships --------------------------------------------------------------------------------------
+
+using Matrix = std::array<std::array<std::string, 4>, 4>;
+
+std::string block_text(const std::string& header, const Matrix& m) {
+  std::size_t width = 0;
+  for (const auto& row : m) {
+    for (const std::string& entry : row) width = std::max(width, entry.size());
+  }
+  std::string text = header + "\n";
+  for (const auto& row : m) {
+    for (const std::string& entry : row) text += fmt::format(" {:>{}}", entry, width + 1);
+    text += "\n";
+  }
+  return text;
+}
+
+Matrix identity_matrix() {
+  return {{{"1", "0", "0", "0"}, {"0", "1", "0", "0"}, {"0", "0", "1", "0"}, {"0", "0", "0", "1"}}};
+}
+
+// Trans(x, y, z) · Rz(o) · Ry(a) · Rz(t): the pose convention of the taught positions. Entries
+// within 1e-12 of a whole number are that number, so that quarter turns give exact 0 and ±1
+// (cos 90° is 6e-17); the cell makes the rotation exactly orthonormal when it is built.
+Matrix matrix_from(const VectorAnswer& translation, const VectorAnswer& angles) {
+  const Eigen::Matrix3d R =
+      zyz_rotation(number_of(angles.items[0]), number_of(angles.items[1]), number_of(angles.items[2]));
+  Matrix m;
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      double value = R(static_cast<int>(i), static_cast<int>(j));
+      if (std::abs(value - std::round(value)) < 1e-12) value = std::round(value);
+      m[i][j] = format_number(value);
+    }
+    m[i][3] = translation.items[i];
+  }
+  m[3] = {"0", "0", "0", "1"};
+  return m;
+}
+
+// A definition file named by an answer, parsed: its text in the installed task's form, or the reason
+// it will not do.
+struct DeviceFile {
+  std::string name;       // the device's name as spelled
+  std::string installed;  // its description in an installed task (the sensor's kind: {kind})
+  std::optional<std::string> error;
+};
+
+std::size_t offset_of(const SourceFile& file, SourcePosition position) {
+  const std::string_view line = file.line(position.line);
+  return static_cast<std::size_t>(line.data() - file.text().data()) +
+         static_cast<std::size_t>(position.column - 1);
+}
+
+template <class Record>
+std::optional<std::string> file_errors(const std::string& path, const DefinitionResult<Record>& result) {
+  std::size_t errors = 0;
+  const Diagnostic* first = nullptr;
+  for (const Diagnostic& d : result.diagnostics) {
+    if (d.severity != Severity::error) continue;
+    if (!first) first = &d;
+    ++errors;
+  }
+  if (!first) return std::nullopt;
+  return fmt::format("`{}` has errors: {}:{}:{}: {}{}", path, path, first->range.begin.line,
+                     first->range.begin.column, first->message,
+                     errors > 1 ? fmt::format(" (and {} more)", errors - 1) : std::string());
+}
+
+DeviceFile read_device_file(const std::string& path, bool sensor) {
+  DeviceFile device;
+  const FileText text = read_file_text(path);
+  if (!text.text) {
+    device.error = fmt::format("cannot read `{}`: {}", path, text.error);
+    return device;
+  }
+  const SourceFile file(path, *text.text);
+  if (sensor) {
+    const DefinitionResult<SensorRecord> result = parse_sensor_file(file);
+    device.error = file_errors(path, result);
+    if (device.error) return device;
+    device.name = result.record->name.spelling;
+    // The file's own text, with the kind after the name: its numbers stay as written.
+    const std::string_view all = file.text();
+    const std::size_t name_end = offset_of(file, result.record->name.range.end);
+    const std::size_t address = offset_of(file, result.record->address_range.begin);
+    device.installed = fmt::format("{}\n{{kind}}\n{}", all.substr(0, name_end),
+                                   ending_line(std::string(all.substr(address))));
+  } else {
+    const DefinitionResult<ActuatorRecord> result = parse_actuator_file(file);
+    device.error = file_errors(path, result);
+    if (device.error) return device;
+    device.name = result.record->name.spelling;
+    device.installed = ending_line(std::string(file.text()));
+  }
+  return device;
+}
+
+struct TaskSensor {
+  DeviceFile file;
+  bool is_static = false;
+  std::string text() const {
+    std::string t = file.installed;
+    const std::size_t at = t.find("{kind}");
+    return t.replace(at, 6, is_static ? "static" : "dynamic");
+  }
+};
+
+struct TaskDraft {
+  std::vector<TaskSensor> sensors;
+  std::vector<DeviceFile> actuators;
+  std::vector<std::string> blocks;
+  std::set<std::string> world_blocks;  // keys of the static sensors that have theirs
+
+  // With a stand-in `world` block for each static sensor that has none yet.
+  std::string text(bool stand_ins) const {
+    std::string t = fmt::format("{}\n", sensors.size());
+    for (const TaskSensor& s : sensors) t += s.text();
+    t += fmt::format("{}\n", actuators.size());
+    for (const DeviceFile& a : actuators) t += a.installed;
+    for (const std::string& b : blocks) t += b;
+    if (stand_ins) {
+      for (const TaskSensor& s : sensors) {
+        if (s.is_static && !world_blocks.count(name_key(s.file.name))) {
+          t += block_text("world " + s.file.name, identity_matrix());
+        }
+      }
+    }
+    return t;
+  }
+};
+
+// One relationship block, as a matrix or a translation and Z-Y-Z angles; none when the pair has none.
+std::optional<std::string> ask_relationship(Dialogue& dialogue, const TaskDraft& draft,
+                                            const std::string& first, const std::string& sensor,
+                                            bool optional) {
+  const std::string header = fmt::format("{} {}", first, sensor);
+  const std::string form = dialogue.choose(
+      {optional
+           ? fmt::format(
+                 "the relationship `{}`: a matrix (m), a translation and Z-Y-Z angles (t) or none (n)",
+                 header)
+           : fmt::format("the relationship `{}`: a matrix (m) or a translation and Z-Y-Z angles (t)", header),
+       optional ? "n" : "t",
+       {}},
+      optional ? std::vector<std::string>{"m", "t", "n"} : std::vector<std::string>{"m", "t"});
+  if (form == "n") return std::nullopt;
+  for (;;) {
+    Matrix m = identity_matrix();
+    if (form == "m") {
+      for (std::size_t row = 0; row < 4; ++row) {
+        const std::string answer =
+            dialogue.ask({fmt::format("row {} of the matrix of `{}` (4 numbers)", row + 1, header),
+                          row == 3 ? std::optional<std::string>("0 0 0 1") : std::nullopt,
+                          {}},
+                         [](const std::string& a) { return numbers_error(vector_answer(a), 4); });
+        const VectorAnswer v = vector_answer(answer);
+        std::copy(v.items.begin(), v.items.end(), m[row].begin());
+      }
+    } else {
+      const auto three = [](const std::string& a) { return numbers_error(vector_answer(a), 3); };
+      const VectorAnswer translation = vector_answer(dialogue.ask(
+          {fmt::format("the translation of `{}` (x y z, mm, {}'s frame)", header, first), "0 0 0", {}},
+          three));
+      const VectorAnswer angles = vector_answer(dialogue.ask(
+          {fmt::format("the Z-Y-Z angles of `{}` (o a t, degrees)", header), "0 0 0", {}}, three));
+      m = matrix_from(translation, angles);
+    }
+    const std::string block = block_text(header, m);
+    TaskDraft trial = draft;
+    trial.blocks.push_back(block);
+    if (first == "world") trial.world_blocks.insert(name_key(sensor));
+    const auto error = installed_task_error(trial.text(true));
+    if (!error) return block;
+    dialogue.reject(*error, "the relationship is asked again");
+  }
+}
+
+}  // namespace
+
+std::string define_task(Dialogue& dialogue, const DefineOptions& options) {
+  TaskDraft draft;
+  const fs::path path = options.output ? fs::path(*options.output) : fs::path("itask");
+  if (auto taken = taken_file(options, path)) throw DefineError(*taken, 2);  // before any question
+  for (std::size_t i = 0;; ++i) {
+    DeviceFile device;
+    const std::string answer = dialogue.ask({fmt::format("sensor file {}", i + 1), "", "no more sensors"},
+                                            [&](const std::string& a) -> std::optional<std::string> {
+                                              if (a.empty()) return std::nullopt;
+                                              device = read_device_file(a, true);
+                                              if (device.error) return device.error;
+                                              TaskDraft trial = draft;
+                                              trial.sensors.push_back({device, false});
+                                              return installed_task_error(trial.text(true));
+                                            });
+    if (answer.empty()) break;
+    const bool is_static =
+        dialogue.choose({fmt::format("is `{}` static or dynamic", device.name), "dynamic", {}},
+                        {"static", "dynamic"}) == "static";
+    draft.sensors.push_back({device, is_static});
+  }
+  for (std::size_t i = 0;; ++i) {
+    DeviceFile device;
+    const std::string answer = dialogue.ask({fmt::format("actuator file {}", i + 1), "", "no more actuators"},
+                                            [&](const std::string& a) -> std::optional<std::string> {
+                                              if (a.empty()) return std::nullopt;
+                                              device = read_device_file(a, false);
+                                              if (device.error) return device.error;
+                                              TaskDraft trial = draft;
+                                              trial.actuators.push_back(device);
+                                              return installed_task_error(trial.text(true));
+                                            });
+    if (answer.empty()) break;
+    draft.actuators.push_back(device);
+  }
+  for (const TaskSensor& s : draft.sensors) {
+    if (s.is_static) {
+      if (auto block = ask_relationship(dialogue, draft, "world", s.file.name, false)) {
+        draft.blocks.push_back(*block);
+        draft.world_blocks.insert(name_key(s.file.name));
+      }
+      continue;
+    }
+    for (const DeviceFile& a : draft.actuators) {
+      if (auto block = ask_relationship(dialogue, draft, a.name, s.file.name, true))
+        draft.blocks.push_back(*block);
+    }
+  }
+  const std::string text = draft.text(false);
+  if (auto e = installed_task_error(text))
+    throw DefineError(fmt::format("the installed task is not valid: {}", *e), 1);
+  dialogue.finish();
+  write_definition(path, text);
+  return path.string();
+}
+
+}  // namespace slp
