@@ -133,292 +133,293 @@ struct Writer {
   void close() { out += ')'; }
 };
 
+// One statement as `(head ...)`: a step for each kind of statement.
+struct StatementWriter : Writer {
+  void operator()(const UseStatement& s) {
+    open("use");
+    word(s.kind == UseKind::task ? "task" : s.kind == UseKind::states ? "states" : "positions");
+    out += ' ';
+    dump_quoted(s.path.value, out);
+  }
+  void operator()(const TeachStatement& s) {
+    open("teach");
+    name(s.state);
+    expression(s.coordinates);
+  }
+  void operator()(const DefineStatement& s) {
+    open("define");
+    name(s.state);
+    name(s.actuator);
+  }
+  void operator()(const MoveStatement& s) {
+    open("move");
+    name(s.actuator);
+    if (s.straight) word(":straight");
+    if (s.target) {
+      word(":to");
+      name(*s.target);
+    }
+    if (s.steps) {
+      word(":steps");
+      expression(*s.steps);
+    }
+    if (s.indexed_by) {
+      word(":indexed-by");
+      name(*s.indexed_by);
+    }
+    if (s.by) {
+      word(":by");
+      expression(*s.by);
+    }
+    if (s.until) {
+      word(":until");
+      expression(*s.until);
+    }
+    if (!s.conditions.empty()) {
+      word(":achieving");
+      for (const Condition& c : s.conditions) {
+        out += " (in";
+        expression(c.value);
+        name(c.attribute);
+        name(c.sensor);
+        out += ')';
+      }
+    }
+  }
+  void operator()(const EndIndexingStatement& s) {
+    open("end-indexing");
+    name(s.state);
+  }
+  void operator()(const FeedForwardStatement& s) {
+    open("feed-forward");
+    for (const FeedForwardComponent& c : s.components) {
+      name(c.attribute);
+      name(c.sensor);
+      expression(c.setpoint);
+    }
+    name(s.state);
+  }
+  void operator()(const ShiftStatement& s) {
+    open("shift");
+    name(s.state);
+    expression(s.by);
+  }
+  void operator()(const IndexStatement& s) {
+    open("index");
+    name(s.state);
+    name(s.index);
+  }
+  void operator()(const SetSpeedStatement& s) {
+    open("set-speed");
+    name(s.actuator);
+    expression(s.value);
+  }
+  void operator()(const SetAccelerationStatement& s) {
+    open("set-acceleration");
+    name(s.actuator);
+    expression(s.value);
+  }
+  void operator()(const InitializeStatement& s) {
+    open("initialize");
+    name(s.actuator);
+  }
+  void operator()(const HaltStatement& s) {
+    open("halt");
+    name(s.actuator);
+  }
+  void operator()(const EmergencyStopStatement& s) {
+    open("emergency-stop");
+    name(s.actuator);
+  }
+  void operator()(const LetStatement& s) {
+    open(s.local ? "local" : "let");
+    name(s.variable);
+    expression(s.value);
+  }
+  void operator()(const PrintStatement& s) {
+    open("print");
+    for (const PrintItem& item : s.items) {
+      if (const auto* text = std::get_if<StringLiteral>(&item)) {
+        out += ' ';
+        dump_quoted(text->value, out);
+      } else if (const auto* fault = std::get_if<FaultPrintItem>(&item)) {
+        word(fault->item == FaultItem::message ? "fault-message" : "fault-kind");
+      } else if (const auto* number = std::get_if<FormattedNumber>(&item)) {
+        word("(format");
+        expression(*number->value);
+        if (number->decimals) {
+          word(":decimals");
+          expression(*number->decimals);
+        }
+        if (number->width) {
+          word(":width");
+          expression(*number->width);
+        }
+        out += ')';
+      } else {
+        expression(std::get<Expression>(item));
+      }
+    }
+  }
+  void operator()(const IfStatement& s) {
+    open("if");
+    for (std::size_t i = 0; i < s.branches.size(); ++i) {
+      if (i > 0) word(":elseif");
+      expression(s.branches[i].test);
+      block(s.branches[i].body);
+    }
+    if (s.else_body) {
+      word(":else");
+      block(*s.else_body);
+    }
+  }
+  void operator()(const RepeatStatement& s) {
+    open("repeat");
+    expression(s.count);
+    block(s.body);
+  }
+  void operator()(const ForStatement& s) {
+    open("for");
+    name(s.variable);
+    expression(s.from);
+    expression(s.to);
+    if (s.step) {
+      word(":step");
+      expression(*s.step);
+    }
+    block(s.body);
+  }
+  void operator()(const WhileStatement& s) {
+    open("while");
+    expression(s.test);
+    block(s.body);
+  }
+  void operator()(const TaskStatement& s) {
+    open("task");
+    name(s.name);
+    if (!s.parameters.empty()) {
+      word(":parameters");
+      for (const Name& p : s.parameters) name(p);
+    }
+    block(s.body);
+  }
+  void operator()(const PerformStatement& s) {
+    open("perform");
+    name(s.task);
+    for (const Expression& a : s.arguments) expression(a);
+  }
+  void operator()(const AbortStatement& s) {
+    open("abort");
+    out += ' ';
+    dump_quoted(s.message.value, out);
+  }
+  void operator()(const WaitStatement& s) {
+    open("wait");
+    expression(s.seconds);
+  }
+  void operator()(const SimulateMeasurementNoiseStatement& s) {
+    open("simulate-measurement-noise");
+    name(s.sensor);
+    expression(s.variance);
+  }
+  void operator()(const SimulateSystemNoiseStatement& s) {
+    open("simulate-system-noise");
+    name(s.state);
+    expression(s.variance);
+    if (s.mean) {
+      word(":mean");
+      expression(*s.mean);
+    }
+  }
+  void operator()(const SimulateActuatorNoiseStatement& s) {
+    open("simulate-actuator-noise");
+    name(s.actuator);
+    expression(s.variance);
+  }
+  void operator()(const SimulateOffsetStatement& s) {
+    open("simulate-offset");
+    name(s.state);
+    expression(s.offset);
+  }
+  void operator()(const SimulateFailureStatement& s) {
+    open("simulate-failure");
+    name(s.sensor);
+  }
+  void operator()(const SimulateRecoveryStatement& s) {
+    open("simulate-recovery");
+    name(s.sensor);
+  }
+  void operator()(const SimulateContactStatement& s) {
+    open("simulate-contact");
+    name(s.attribute);
+    name(s.sensor);
+    name(s.state);
+  }
+  void operator()(const SetOutputStatement& s) {
+    open("set-output");
+    name(s.channel);
+    name(s.device);
+    word(s.on ? "on" : "off");
+  }
+  void operator()(const WaitForInputStatement& s) {
+    open("wait-for");
+    name(s.channel);
+    name(s.device);
+    word(s.on ? "on" : "off");
+    expression(s.limit);
+  }
+  void operator()(const SimulateInputStatement& s) {
+    open("simulate-input");
+    name(s.channel);
+    name(s.device);
+    word(s.on ? "on" : "off");
+    if (s.after) {
+      word(":after");
+      expression(*s.after);
+    }
+  }
+  void operator()(const TryStatement& s) {
+    open("try");
+    block(s.body);
+    for (const FaultHandler& h : s.handlers) {
+      word(":on");
+      for (const FaultKind kind : h.kinds) word(fault_kind_key(kind));
+      block(h.body);
+    }
+  }
+  void operator()(const RetryStatement& s) {
+    open("retry");
+    expression(s.limit);
+  }
+  void operator()(const RaiseStatement&) { open("raise"); }
+  void operator()(const SafetyStatement& s) {
+    open("safety");
+    expression(s.test);
+    block(s.body);
+  }
+  void operator()(const SearchStatement& s) {
+    open("search");
+    name(s.actuator);
+    word(":around");
+    name(s.state);
+    word(s.pattern == SearchPatternName::raster ? ":raster" : ":spiral");
+    expression(s.bound);
+    expression(s.step);
+    word(":for");
+    for (const SearchedAttribute& a : s.attributes) {
+      name(a.attribute);
+      name(a.sensor);
+    }
+    if (s.until) {
+      word(":until");
+      expression(*s.until);
+    }
+  }
+};
+
 void dump_to(const Statement& statement, std::string& out) {
-  Writer w{out};
-  std::visit(
-      overloaded{
-          [&](const UseStatement& s) {
-            w.open("use");
-            w.word(s.kind == UseKind::task ? "task" : s.kind == UseKind::states ? "states" : "positions");
-            out += ' ';
-            dump_quoted(s.path.value, out);
-          },
-          [&](const TeachStatement& s) {
-            w.open("teach");
-            w.name(s.state);
-            w.expression(s.coordinates);
-          },
-          [&](const DefineStatement& s) {
-            w.open("define");
-            w.name(s.state);
-            w.name(s.actuator);
-          },
-          [&](const MoveStatement& s) {
-            w.open("move");
-            w.name(s.actuator);
-            if (s.straight) w.word(":straight");
-            if (s.target) {
-              w.word(":to");
-              w.name(*s.target);
-            }
-            if (s.steps) {
-              w.word(":steps");
-              w.expression(*s.steps);
-            }
-            if (s.indexed_by) {
-              w.word(":indexed-by");
-              w.name(*s.indexed_by);
-            }
-            if (s.by) {
-              w.word(":by");
-              w.expression(*s.by);
-            }
-            if (s.until) {
-              w.word(":until");
-              w.expression(*s.until);
-            }
-            if (!s.conditions.empty()) {
-              w.word(":achieving");
-              for (const Condition& c : s.conditions) {
-                out += " (in";
-                w.expression(c.value);
-                w.name(c.attribute);
-                w.name(c.sensor);
-                out += ')';
-              }
-            }
-          },
-          [&](const EndIndexingStatement& s) {
-            w.open("end-indexing");
-            w.name(s.state);
-          },
-          [&](const FeedForwardStatement& s) {
-            w.open("feed-forward");
-            for (const FeedForwardComponent& c : s.components) {
-              w.name(c.attribute);
-              w.name(c.sensor);
-              w.expression(c.setpoint);
-            }
-            w.name(s.state);
-          },
-          [&](const ShiftStatement& s) {
-            w.open("shift");
-            w.name(s.state);
-            w.expression(s.by);
-          },
-          [&](const IndexStatement& s) {
-            w.open("index");
-            w.name(s.state);
-            w.name(s.index);
-          },
-          [&](const SetSpeedStatement& s) {
-            w.open("set-speed");
-            w.name(s.actuator);
-            w.expression(s.value);
-          },
-          [&](const SetAccelerationStatement& s) {
-            w.open("set-acceleration");
-            w.name(s.actuator);
-            w.expression(s.value);
-          },
-          [&](const InitializeStatement& s) {
-            w.open("initialize");
-            w.name(s.actuator);
-          },
-          [&](const HaltStatement& s) {
-            w.open("halt");
-            w.name(s.actuator);
-          },
-          [&](const EmergencyStopStatement& s) {
-            w.open("emergency-stop");
-            w.name(s.actuator);
-          },
-          [&](const LetStatement& s) {
-            w.open(s.local ? "local" : "let");
-            w.name(s.variable);
-            w.expression(s.value);
-          },
-          [&](const PrintStatement& s) {
-            w.open("print");
-            for (const PrintItem& item : s.items) {
-              if (const auto* text = std::get_if<StringLiteral>(&item)) {
-                out += ' ';
-                dump_quoted(text->value, out);
-              } else if (const auto* fault = std::get_if<FaultPrintItem>(&item)) {
-                w.word(fault->item == FaultItem::message ? "fault-message" : "fault-kind");
-              } else if (const auto* number = std::get_if<FormattedNumber>(&item)) {
-                w.word("(format");
-                w.expression(*number->value);
-                if (number->decimals) {
-                  w.word(":decimals");
-                  w.expression(*number->decimals);
-                }
-                if (number->width) {
-                  w.word(":width");
-                  w.expression(*number->width);
-                }
-                out += ')';
-              } else {
-                w.expression(std::get<Expression>(item));
-              }
-            }
-          },
-          [&](const IfStatement& s) {
-            w.open("if");
-            for (std::size_t i = 0; i < s.branches.size(); ++i) {
-              if (i > 0) w.word(":elseif");
-              w.expression(s.branches[i].test);
-              w.block(s.branches[i].body);
-            }
-            if (s.else_body) {
-              w.word(":else");
-              w.block(*s.else_body);
-            }
-          },
-          [&](const RepeatStatement& s) {
-            w.open("repeat");
-            w.expression(s.count);
-            w.block(s.body);
-          },
-          [&](const ForStatement& s) {
-            w.open("for");
-            w.name(s.variable);
-            w.expression(s.from);
-            w.expression(s.to);
-            if (s.step) {
-              w.word(":step");
-              w.expression(*s.step);
-            }
-            w.block(s.body);
-          },
-          [&](const WhileStatement& s) {
-            w.open("while");
-            w.expression(s.test);
-            w.block(s.body);
-          },
-          [&](const TaskStatement& s) {
-            w.open("task");
-            w.name(s.name);
-            if (!s.parameters.empty()) {
-              w.word(":parameters");
-              for (const Name& p : s.parameters) w.name(p);
-            }
-            w.block(s.body);
-          },
-          [&](const PerformStatement& s) {
-            w.open("perform");
-            w.name(s.task);
-            for (const Expression& a : s.arguments) w.expression(a);
-          },
-          [&](const AbortStatement& s) {
-            w.open("abort");
-            out += ' ';
-            dump_quoted(s.message.value, out);
-          },
-          [&](const WaitStatement& s) {
-            w.open("wait");
-            w.expression(s.seconds);
-          },
-          [&](const SimulateMeasurementNoiseStatement& s) {
-            w.open("simulate-measurement-noise");
-            w.name(s.sensor);
-            w.expression(s.variance);
-          },
-          [&](const SimulateSystemNoiseStatement& s) {
-            w.open("simulate-system-noise");
-            w.name(s.state);
-            w.expression(s.variance);
-            if (s.mean) {
-              w.word(":mean");
-              w.expression(*s.mean);
-            }
-          },
-          [&](const SimulateActuatorNoiseStatement& s) {
-            w.open("simulate-actuator-noise");
-            w.name(s.actuator);
-            w.expression(s.variance);
-          },
-          [&](const SimulateOffsetStatement& s) {
-            w.open("simulate-offset");
-            w.name(s.state);
-            w.expression(s.offset);
-          },
-          [&](const SimulateFailureStatement& s) {
-            w.open("simulate-failure");
-            w.name(s.sensor);
-          },
-          [&](const SimulateRecoveryStatement& s) {
-            w.open("simulate-recovery");
-            w.name(s.sensor);
-          },
-          [&](const SimulateContactStatement& s) {
-            w.open("simulate-contact");
-            w.name(s.attribute);
-            w.name(s.sensor);
-            w.name(s.state);
-          },
-          [&](const SetOutputStatement& s) {
-            w.open("set-output");
-            w.name(s.channel);
-            w.name(s.device);
-            w.word(s.on ? "on" : "off");
-          },
-          [&](const WaitForInputStatement& s) {
-            w.open("wait-for");
-            w.name(s.channel);
-            w.name(s.device);
-            w.word(s.on ? "on" : "off");
-            w.expression(s.limit);
-          },
-          [&](const SimulateInputStatement& s) {
-            w.open("simulate-input");
-            w.name(s.channel);
-            w.name(s.device);
-            w.word(s.on ? "on" : "off");
-            if (s.after) {
-              w.word(":after");
-              w.expression(*s.after);
-            }
-          },
-          [&](const TryStatement& s) {
-            w.open("try");
-            w.block(s.body);
-            for (const FaultHandler& h : s.handlers) {
-              w.word(":on");
-              for (const FaultKind kind : h.kinds) w.word(fault_kind_key(kind));
-              w.block(h.body);
-            }
-          },
-          [&](const RetryStatement& s) {
-            w.open("retry");
-            w.expression(s.limit);
-          },
-          [&](const RaiseStatement&) { w.open("raise"); },
-          [&](const SafetyStatement& s) {
-            w.open("safety");
-            w.expression(s.test);
-            w.block(s.body);
-          },
-          [&](const SearchStatement& s) {
-            w.open("search");
-            w.name(s.actuator);
-            w.word(":around");
-            w.name(s.state);
-            w.word(s.pattern == SearchPatternName::raster ? ":raster" : ":spiral");
-            w.expression(s.bound);
-            w.expression(s.step);
-            w.word(":for");
-            for (const SearchedAttribute& a : s.attributes) {
-              w.name(a.attribute);
-              w.name(a.sensor);
-            }
-            if (s.until) {
-              w.word(":until");
-              w.expression(*s.until);
-            }
-          },
-      },
-      statement.node);
+  StatementWriter w{{out}};
+  std::visit(w, statement.node);
   w.close();
 }
 

@@ -169,6 +169,205 @@ struct PairAggregate {
   }
 };
 
+// The trace of a study, one file for every seed's rows: checked before it is emptied (it must not
+// be the program or a definition file), opened and headed. 0, or 2 after reporting why not.
+int open_study_trace(const std::string& path, const FileText* read, const RunOptions& options,
+                     OutputFile& trace_file, std::ostream& err) {
+  std::vector<std::string> definition_files;
+  if (const FileText file = read ? *read : read_file_text(path); file.text) {
+    SourceMap sources;
+    const SourceFile& source = sources.add(path, *file.text);
+    definition_files =
+        check_program_file(source, std::filesystem::path(path).parent_path(), options.definitions, sources)
+            .records.files;
+  }
+  if (const auto clash = run_output_clash(path, definition_files, options)) {
+    err << *clash << '\n';
+    return 2;
+  }
+  if (const std::string error = trace_file.open(*options.trace); !error.empty()) {
+    err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+    return 2;
+  }
+  trace_file.stream() << TraceWriter::header() << '\n';
+  return 0;
+}
+
+// The seeds are independent runs: `jobs` workers take the next seed until none is left or one
+// fails, and the study takes each seed's run as soon as those before it are taken, so the output
+// does not depend on `jobs` and at most about `jobs` runs wait in memory.
+class SeedPool {
+ public:
+  SeedPool(const std::string& path, const FileText* read, const RunOptions& options, SeedRange seeds,
+           bool tracing)
+      : path_(path),
+        read_(read),
+        options_(options),
+        seeds_(seeds),
+        tracing_(tracing),
+        count_(seeds.last - seeds.first + 1),
+        first_failure_(count_) {
+    const std::uint64_t jobs = std::clamp<std::uint64_t>(options.jobs, 1, count_);
+    for (std::uint64_t j = 0; j < jobs; ++j) workers_.emplace_back([this] { work(); });
+  }
+
+  std::uint64_t count() const { return count_; }
+  // Seed i's run (seeds.first + i), once it has finished.
+  SeedRun take(std::uint64_t i) {
+    std::unique_lock lock(mutex_);
+    ready_.wait(lock, [&] { return finished_.count(i) > 0; });
+    SeedRun run = std::move(finished_.at(i));
+    finished_.erase(i);
+    return run;
+  }
+
+ private:
+  void work() {
+    for (;;) {
+      const std::uint64_t i = next_.fetch_add(1);
+      if (i >= count_ || i > first_failure_.load()) return;
+      SeedRun run = run_one_seed(path_, read_, options_, seeds_.first + i, tracing_);
+      // A signal ends the study even with --keep-going: no seed after this one starts.
+      if (run.stop_status != 0 || (run.status != 0 && !options_.keep_going)) {
+        std::uint64_t seen = first_failure_.load();
+        while (i < seen && !first_failure_.compare_exchange_weak(seen, i)) {
+        }
+      }
+      {
+        const std::lock_guard lock(mutex_);
+        finished_.emplace(i, std::move(run));
+      }
+      ready_.notify_all();
+    }
+  }
+
+  const std::string& path_;
+  const FileText* read_;
+  const RunOptions& options_;
+  SeedRange seeds_;
+  bool tracing_;
+  std::uint64_t count_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::map<std::uint64_t, SeedRun> finished_;  // done, not yet taken
+  std::atomic<std::uint64_t> next_{0};
+  std::atomic<std::uint64_t> first_failure_;
+  std::vector<std::jthread> workers_;  // joined before `finished_` and the rest go
+};
+
+// What the study's report sums over the seeds taken.
+struct StudyTotals {
+  struct Failure {
+    std::uint64_t seed;
+    int cycle;
+    std::string error;  // the first line of the report
+  };
+  std::vector<PairAggregate> pairs;
+  double simulated_time_s = 0.0;
+  std::vector<std::pair<std::uint64_t, Alarm>> alarms;  // with their seeds
+  std::vector<Failure> failures;
+  std::uint64_t reported = 0;  // the seeds in the report: those before a seed a signal stopped
+  int stop_status = 0;
+
+  // A failed seed's run (--keep-going): the first error line of its report.
+  void add_failure(std::uint64_t seed, const SeedRun& run) {
+    const auto first_error = run.err.find(": error: ");
+    const auto line_start = first_error == std::string::npos ? 0 : run.err.rfind('\n', first_error) + 1;
+    const auto line_end = run.err.find('\n', first_error == std::string::npos ? 0 : first_error);
+    failures.push_back({seed, run.failed_cycle, run.err.substr(line_start, line_end - line_start)});
+  }
+  // A seed's pairs, alarms and simulated time.
+  void add(std::uint64_t seed, const SeedRun& run) {
+    for (const SeedPair& pair : run.pairs) {
+      auto found = std::find_if(pairs.begin(), pairs.end(), [&](const PairAggregate& a) {
+        return a.state == pair.state && a.sensor == pair.sensor;
+      });
+      if (found == pairs.end()) {
+        pairs.push_back({});
+        found = pairs.end() - 1;
+        found->state = pair.state;
+        found->sensor = pair.sensor;
+      }
+      found->add(pair);
+    }
+    for (const Alarm& a : run.alarms) alarms.emplace_back(seed, a);
+    simulated_time_s += run.simulated_time_s;
+  }
+  int status() const { return stop_status != 0 ? stop_status : failures.empty() ? 0 : 1; }
+};
+
+// The study's summary as one JSON object (--summary json).
+void write_study_json(std::ostream& out, const std::string& path, const RunOptions& options, SeedRange seeds,
+                      std::uint64_t last_reported, const StudyTotals& totals, double wall_time_s) {
+  JsonWriter w;
+  w.begin_object();
+  w.key("program").value(path == "-" ? "<stdin>" : path);
+  w.key("cycles").value(options.cycles);
+  w.key("seeds")
+      .begin_array()
+      .value(static_cast<double>(seeds.first))
+      .value(static_cast<double>(last_reported));
+  w.end_array();
+  w.key("weighting").value(std::string(to_string(options.weighting)));
+  w.key("feedback").value(std::string(to_string(options.effective_feedback())));
+  w.key("estimator").value(to_string(options.effective_estimator()));
+  w.key("pairs").begin_array();
+  for (const PairAggregate& p : totals.pairs) write_pair(w, p.summary());
+  w.end_array();
+  w.key("failures").begin_array();
+  for (const StudyTotals::Failure& f : totals.failures) {
+    w.begin_object();
+    w.key("seed").value(static_cast<double>(f.seed));
+    w.key("cycle").value(f.cycle);
+    w.key("error").value(f.error);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("alarms").begin_array();
+  for (const auto& [seed, alarm] : totals.alarms) write_alarm(w, alarm, seed);
+  w.end_array();
+  w.key("simulated_time_s").value(totals.simulated_time_s);
+  w.key("wall_time_s").value(wall_time_s);
+  w.end_object();
+  out << w.text() << '\n';
+}
+
+// The study's report for people.
+void write_study_text(std::ostream& out, const std::string& path, const RunOptions& options, SeedRange seeds,
+                      std::uint64_t last_reported, const StudyTotals& totals) {
+  const int cycles = options.cycles;
+  const std::string feedback(to_string(options.effective_feedback()));
+  out << fmt::format("{}: seeds {}-{}, {} cycle{} each, weighting {}, feedback {}\n",
+                     path == "-" ? "<stdin>" : path, seeds.first, last_reported, cycles,
+                     cycles == 1 ? "" : "s", options.describe_weighting(), feedback);
+  for (const PairAggregate& p : totals.pairs) {
+    out << fmt::format("  ({}, {}): {} cycles, iterations {:.2f} mean / {} max, servo time {:.2f} s mean\n",
+                       p.state, p.sensor, p.cycles, p.cycles ? double(p.iterations_total) / p.cycles : 0.0,
+                       p.iterations_max, p.cycles ? p.servo_time_total_s / p.cycles : 0.0);
+    const double n = p.seeds ? p.seeds : 1;
+    for (int i = 0; i < 6; ++i) {
+      if (p.H[i] == 0.0) continue;
+      std::string line = fmt::format("    {}: K {:.3g}, P {:.3g} (means over seeds)",
+                                     component_names[static_cast<std::size_t>(i)], p.K[i] / n, p.P[i] / n);
+      if (p.error_samples) {
+        line += fmt::format(", final error {:.3g} RMS / {:.3g} max, spread over seeds {:.3g}", p.rms()[i],
+                            p.error_max_abs[i], p.spread()[i]);
+      }
+      out << line << '\n';
+    }
+    out << promise_line(p.promise);
+  }
+  out << alarm_report(totals.alarms, true);
+  if (!totals.failures.empty()) {
+    int first = totals.failures.front().cycle, last = first;
+    for (const StudyTotals::Failure& f : totals.failures) {
+      first = std::min(first, f.cycle), last = std::max(last, f.cycle);
+    }
+    out << fmt::format("  {} of {} seeds failed, in cycles {} to {}\n", totals.failures.size(),
+                       totals.reported, first, last);
+  }
+}
+
 }  // namespace
 
 std::optional<SeedRange> parse_seed_range(std::string_view text) {
@@ -195,25 +394,8 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
   OutputFile trace_file;
   std::ostream* trace = nullptr;
   if (options.trace) {
-    // Checked before the trace is emptied: it must not be the program or a definition file.
-    std::vector<std::string> definition_files;
-    if (const FileText file = read ? *read : read_file_text(path); file.text) {
-      SourceMap sources;
-      const SourceFile& source = sources.add(path, *file.text);
-      definition_files =
-          check_program_file(source, std::filesystem::path(path).parent_path(), options.definitions, sources)
-              .records.files;
-    }
-    if (const auto clash = run_output_clash(path, definition_files, options)) {
-      err << *clash << '\n';
-      return 2;
-    }
-    if (const std::string error = trace_file.open(*options.trace); !error.empty()) {
-      err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
-      return 2;
-    }
+    if (const int status = open_study_trace(path, read, options, trace_file, err); status != 0) return status;
     trace = &trace_file.stream();
-    *trace << TraceWriter::header() << '\n';
   }
   // After the report: a trace that could not be written makes the study's status 2.
   const auto finish_trace = [&](int status) {
@@ -223,69 +405,22 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
     err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
     return status == 0 ? 2 : status;
   };
-  // The seeds are independent runs: `jobs` workers take the next seed until none is left or one
-  // fails, and this thread reports each seed's run as soon as those before it are reported, so
-  // the output does not depend on `jobs` and at most about `jobs` runs wait in memory.
-  const std::uint64_t count = seeds.last - seeds.first + 1;
-  std::mutex mutex;
-  std::condition_variable ready;
-  std::map<std::uint64_t, SeedRun> finished;  // done, not yet reported
-  std::atomic<std::uint64_t> next{0};
-  std::atomic<std::uint64_t> first_failure{count};
-  auto worker = [&] {
-    for (;;) {
-      const std::uint64_t i = next.fetch_add(1);
-      if (i >= count || i > first_failure.load()) return;
-      SeedRun run = run_one_seed(path, read, options, seeds.first + i, trace != nullptr);
-      // A signal ends the study even with --keep-going: no seed after this one starts.
-      if (run.stop_status != 0 || (run.status != 0 && !options.keep_going)) {
-        std::uint64_t seen = first_failure.load();
-        while (i < seen && !first_failure.compare_exchange_weak(seen, i)) {
-        }
-      }
-      {
-        const std::lock_guard lock(mutex);
-        finished.emplace(i, std::move(run));
-      }
-      ready.notify_all();
-    }
-  };
-  std::vector<std::jthread> workers;  // joined before `finished` and the rest go
-  const std::uint64_t jobs = std::clamp<std::uint64_t>(options.jobs, 1, count);
-  for (std::uint64_t j = 0; j < jobs; ++j) workers.emplace_back(worker);
-  const auto take = [&](std::uint64_t i) {
-    std::unique_lock lock(mutex);
-    ready.wait(lock, [&] { return finished.count(i) > 0; });
-    SeedRun run = std::move(finished.at(i));
-    finished.erase(i);
-    return run;
-  };
-
-  std::vector<PairAggregate> pairs;
-  double simulated_time_s = 0.0;
-  const int cycles = options.cycles;
-  std::vector<std::pair<std::uint64_t, Alarm>> alarms;  // with their seeds
-  struct Failure {
-    std::uint64_t seed;
-    int cycle;
-    std::string error;  // the first line of the report
-  };
-  std::vector<Failure> failures;
-  std::uint64_t reported = count;  // the seeds in the report: those before a seed a signal stopped
-  int stop_status = 0;
-  for (std::uint64_t i = 0; i < count; ++i) {
-    const SeedRun run = take(i);
+  SeedPool pool(path, read, options, seeds, trace != nullptr);
+  StudyTotals totals;
+  totals.reported = pool.count();
+  for (std::uint64_t i = 0; i < pool.count(); ++i) {
+    const SeedRun run = pool.take(i);
     // The program's own PRINTs and warnings are the first seed's only; an error is the first
     // failing seed's (with --keep-going the others are counted in the summary).
     // With --summary json standard output is the summary alone (docs/commands.md).
     if (i == 0) (options.summary_json ? err : out) << run.out;
-    if (i == 0 || (run.status != 0 && failures.empty())) err << run.err;
+    if (i == 0 || (run.status != 0 && totals.failures.empty())) err << run.err;
     if (run.stop_status != 0) {
       err << fmt::format(
           "slp run: the study stopped at seed {} ({}); the report covers the {} seed{} before it\n",
           seeds.first + i, options.stop ? options.stop->reason() : "interrupted", i, i == 1 ? "" : "s");
-      reported = i;
-      stop_status = run.stop_status;
+      totals.reported = i;
+      totals.stop_status = run.stop_status;
       break;
     }
     if (run.status != 0) {
@@ -293,99 +428,24 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
         err << fmt::format("slp run: the study stopped at seed {}\n", seeds.first + i);
         return finish_trace(run.status);
       }
-      const auto first_error = run.err.find(": error: ");
-      const auto line_start = first_error == std::string::npos ? 0 : run.err.rfind('\n', first_error) + 1;
-      const auto line_end = run.err.find('\n', first_error == std::string::npos ? 0 : first_error);
-      failures.push_back(
-          {seeds.first + i, run.failed_cycle, run.err.substr(line_start, line_end - line_start)});
+      totals.add_failure(seeds.first + i, run);
     }
     if (trace) *trace << run.trace;
-    for (const SeedPair& pair : run.pairs) {
-      auto found = std::find_if(pairs.begin(), pairs.end(), [&](const PairAggregate& a) {
-        return a.state == pair.state && a.sensor == pair.sensor;
-      });
-      if (found == pairs.end()) {
-        pairs.push_back({});
-        found = pairs.end() - 1;
-        found->state = pair.state;
-        found->sensor = pair.sensor;
-      }
-      found->add(pair);
-    }
-    for (const Alarm& a : run.alarms) alarms.emplace_back(seeds.first + i, a);
-    simulated_time_s += run.simulated_time_s;
+    totals.add(seeds.first + i, run);
   }
   // docs/commands.md, *Signals*: the report so far, none after an emergency stop.
-  if (stop_status != 0 && (reported == 0 || (options.stop && options.stop->emergency()))) {
-    return finish_trace(stop_status);
+  if (totals.stop_status != 0 && (totals.reported == 0 || (options.stop && options.stop->emergency()))) {
+    return finish_trace(totals.stop_status);
   }
-  const std::uint64_t last_reported = seeds.first + reported - 1;
+  const std::uint64_t last_reported = seeds.first + totals.reported - 1;
   const double wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  const std::string weighting(to_string(options.weighting));
-  const std::string feedback(to_string(options.effective_feedback()));
   if (options.summary_json) {
-    JsonWriter w;
-    w.begin_object();
-    w.key("program").value(path == "-" ? "<stdin>" : path);
-    w.key("cycles").value(cycles);
-    w.key("seeds")
-        .begin_array()
-        .value(static_cast<double>(seeds.first))
-        .value(static_cast<double>(last_reported));
-    w.end_array();
-    w.key("weighting").value(weighting);
-    w.key("feedback").value(feedback);
-    w.key("estimator").value(to_string(options.effective_estimator()));
-    w.key("pairs").begin_array();
-    for (const PairAggregate& p : pairs) write_pair(w, p.summary());
-    w.end_array();
-    w.key("failures").begin_array();
-    for (const Failure& f : failures) {
-      w.begin_object();
-      w.key("seed").value(static_cast<double>(f.seed));
-      w.key("cycle").value(f.cycle);
-      w.key("error").value(f.error);
-      w.end_object();
-    }
-    w.end_array();
-    w.key("alarms").begin_array();
-    for (const auto& [seed, alarm] : alarms) write_alarm(w, alarm, seed);
-    w.end_array();
-    w.key("simulated_time_s").value(simulated_time_s);
-    w.key("wall_time_s").value(wall_time_s);
-    w.end_object();
-    out << w.text() << '\n';
-    return finish_trace(stop_status != 0 ? stop_status : failures.empty() ? 0 : 1);
+    write_study_json(out, path, options, seeds, last_reported, totals, wall_time_s);
+  } else {
+    write_study_text(out, path, options, seeds, last_reported, totals);
   }
-  out << fmt::format("{}: seeds {}-{}, {} cycle{} each, weighting {}, feedback {}\n",
-                     path == "-" ? "<stdin>" : path, seeds.first, last_reported, cycles,
-                     cycles == 1 ? "" : "s", options.describe_weighting(), feedback);
-  for (const PairAggregate& p : pairs) {
-    out << fmt::format("  ({}, {}): {} cycles, iterations {:.2f} mean / {} max, servo time {:.2f} s mean\n",
-                       p.state, p.sensor, p.cycles, p.cycles ? double(p.iterations_total) / p.cycles : 0.0,
-                       p.iterations_max, p.cycles ? p.servo_time_total_s / p.cycles : 0.0);
-    const double n = p.seeds ? p.seeds : 1;
-    for (int i = 0; i < 6; ++i) {
-      if (p.H[i] == 0.0) continue;
-      std::string line = fmt::format("    {}: K {:.3g}, P {:.3g} (means over seeds)",
-                                     component_names[static_cast<std::size_t>(i)], p.K[i] / n, p.P[i] / n);
-      if (p.error_samples) {
-        line += fmt::format(", final error {:.3g} RMS / {:.3g} max, spread over seeds {:.3g}", p.rms()[i],
-                            p.error_max_abs[i], p.spread()[i]);
-      }
-      out << line << '\n';
-    }
-    out << promise_line(p.promise);
-  }
-  out << alarm_report(alarms, true);
-  if (!failures.empty()) {
-    int first = failures.front().cycle, last = first;
-    for (const Failure& f : failures) first = std::min(first, f.cycle), last = std::max(last, f.cycle);
-    out << fmt::format("  {} of {} seeds failed, in cycles {} to {}\n", failures.size(), reported, first,
-                       last);
-  }
-  return finish_trace(stop_status != 0 ? stop_status : failures.empty() ? 0 : 1);
+  return finish_trace(totals.status());
 }
 
 }  // namespace slp
