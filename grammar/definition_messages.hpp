@@ -1,6 +1,6 @@
 #pragma once
 // What a user reads when a `must<>` point of the definition grammar fails, apart from the rules
-// (STYLE.md). `{name}` is the item being read (a sensor, actuator, state, or the two names of a
+// (docs/style.md). `{name}` is the item being read (a sensor, actuator, state, or the two names of a
 // relationship header); `{row}` and `{column}` are the matrix entry that is missing. A message
 // that starts with "expected" gets ", found ..." appended where it is reported.
 

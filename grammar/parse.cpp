@@ -95,7 +95,7 @@ std::vector<T> take_since(std::vector<T>& stack, std::size_t mark) {
   return items;
 }
 
-// --- Actions: build the AST bottom-up (STYLE.md: built first, evaluated afterwards) --------------
+// --- Actions: build the AST bottom-up (docs/style.md: built first, evaluated afterwards) --------------
 
 template <typename Rule>
 struct action : pegtl::nothing<Rule> {};

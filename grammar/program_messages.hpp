@@ -1,5 +1,5 @@
 #pragma once
-// The words of the syntax errors of programs, apart from the grammar (STYLE.md). A message is
+// The words of the syntax errors of programs, apart from the grammar (docs/style.md). A message is
 // keyed by the rule that failed inside `must<>` (program_rules.hpp). In a message, `{prev}` stands
 // for the token before the error as written and `{found}` for what stands there instead
 // ("`TOO`", "the end of the line"). A keyword rule without a message of its own gets

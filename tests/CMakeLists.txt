@@ -29,7 +29,7 @@ foreach(script ${slp_scripts})
   set_tests_properties(script/${name} PROPERTIES TIMEOUT 600)
 endforeach()
 
-# The layering of STYLE.md: grammar and runtime never include each other, PEGTL stays in grammar,
+# The layering of docs/style.md: grammar and runtime never include each other, PEGTL stays in grammar,
 # the language (language/) has no front end: no interpreter/, CLI11 or line editing, included or linked.
 # What slp_language links, and what those targets link in turn.
 get_target_property(slp_language_links slp_language LINK_LIBRARIES)

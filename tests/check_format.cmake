@@ -1,5 +1,5 @@
 # Fails when a C++ file of the project is not as clang-format (.clang-format) writes it: the
-# project's code is formatted (STYLE.md), and a file left unformatted is told by name.
+# project's code is formatted (docs/style.md), and a file left unformatted is told by name.
 find_program(CLANG_FORMAT NAMES clang-format-14 clang-format REQUIRED)
 set(files "")
 foreach(folder grammar runtime language interpreter bus tests bench fuzz)

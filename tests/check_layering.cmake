@@ -1,4 +1,5 @@
-# Fails when a library includes a header it must not see (STYLE.md, "Shape of this project").
+# Fails when a library, or a room of language/, includes a header it must not see (docs/style.md,
+# *Layers* and *The rooms of language/*).
 set(failures "")
 function(forbid folder pattern what)
   file(GLOB_RECURSE files ${SOURCE_DIR}/${folder}/*.hpp ${SOURCE_DIR}/${folder}/*.cpp)
@@ -41,6 +42,34 @@ foreach(folder grammar runtime language interpreter)
   forbid(${folder} "#include [<\"](dds/|slp_msgs)" "Cyclone DDS outside bus/")
 endforeach()
 forbid(runtime "#include [<\"]bus/" "runtime includes bus")
+# The rooms of language/ (docs/style.md): the phases meet through values, each sees only those
+# below it. The checks run nothing; the evaluator, the live cell and the run's outputs know no
+# session.
+function(forbid_files files pattern what)
+  foreach(name ${files})
+    set(f ${SOURCE_DIR}/language/${name})
+    if(NOT EXISTS ${f})
+      list(APPEND failures "${f}: a room of language/ the layering test knows is missing")
+      continue()
+    endif()
+    file(STRINGS ${f} hits REGEX "${pattern}")
+    if(hits)
+      list(APPEND failures "${f}: ${what}: ${hits}")
+    endif()
+  endforeach()
+  set(failures "${failures}" PARENT_SCOPE)
+endfunction()
+set(checks name_check.hpp name_check.cpp name_resolver.hpp name_resolver.cpp cell_checks.hpp
+    cell_checks.cpp program_check.hpp program_check.cpp)
+forbid_files("${checks}" "#include [<\"]language/(session|evaluator|live_cell|run_outputs|cell_names)\\.hpp"
+             "the checks include what runs a program")
+forbid_files("name_resolver.hpp;name_resolver.cpp" "#include [<\"]language/(name_check\\.cpp|cell_checks)"
+             "the resolver includes the walk or the cell's checks")
+set(runners evaluator.hpp evaluator.cpp cell_names.hpp cell_names.cpp live_cell.hpp live_cell.cpp
+    run_outputs.hpp run_outputs.cpp run_options.hpp variables.hpp variables.cpp)
+forbid_files("${runners}" "#include [<\"]language/session\\.hpp" "a room below the session includes it")
+forbid_files("${runners}" "#include [<\"]language/(program_check|name_resolver|cell_checks)\\.hpp"
+             "what runs a program includes the checks")
 # A cell on the bus reaches the language as a RemoteCell (language/remote_cell.hpp) from the front end.
 forbid(language "#include [<\"]bus/" "language includes bus (a front end's: interpreter/bus_cell.hpp)")
 if(failures)
