@@ -48,13 +48,6 @@ struct Handling {
   SourceRange site;  // where it happened
 };
 
-// language.md, PRINT: the shortest form that reads back exactly (`42`, `0.5`, `-1e-06`), positional
-// for the magnitudes people write (`100000`, not `1e+05`); minus zero prints as `0`.
-std::string print_number(double value, int digits) {
-  if (value == 0.0) value = 0.0;  // no `-0`
-  return digits > 0 ? fmt::format("{:.{}g}", value, digits) : fmt::format("{}", value);
-}
-
 // ---------------------------------------------------------------------------------------------
 // Executing statements
 
@@ -418,21 +411,13 @@ class Evaluator final : public ExpressionContext {
       if (const auto* text = std::get_if<StringLiteral>(&item)) {
         line += text->value;
       } else if (const auto* formatted = std::get_if<FormattedNumber>(&item)) {
-        double value = number(formatted->value);
+        const double value = number(formatted->value);
         const long long width =
             formatted->width ? whole(*formatted->width, "a width", 0, max_print_width) : 0;
-        std::string text;
-        if (formatted->decimals) {
-          const long long decimals =
-              whole(*formatted->decimals, "the number of decimals", 0, max_print_decimals);
-          text = fmt::format("{:.{}f}", value, decimals);
-          if (text.find_first_not_of("-0.") == std::string::npos && text.front() == '-') text.erase(0, 1);
-        } else {
-          text = print_number(value, in_.options.print_digits);
-        }
-        if (static_cast<long long>(text.size()) < width)
-          text.insert(0, static_cast<std::size_t>(width) - text.size(), ' ');
-        line += text;
+        std::optional<long long> decimals;
+        if (formatted->decimals)
+          decimals = whole(*formatted->decimals, "the number of decimals", 0, max_print_decimals);
+        line += print_formatted(value, decimals, width, in_.options.print_digits);
       } else if (const auto* fault = std::get_if<FaultPrintItem>(&item)) {
         if (handling_.empty()) throw EvaluationError(fault->range, "no fault is being handled here");
         line += fault->item == FaultItem::message ? handling_.back().message

@@ -188,4 +188,22 @@ std::optional<double> constant_number(const Expression& expression) {
   }
 }
 
+std::string print_number(double value, int digits) {
+  if (value == 0.0) value = 0.0;  // no `-0`
+  return digits > 0 ? fmt::format("{:.{}g}", value, digits) : fmt::format("{}", value);
+}
+
+std::string print_formatted(double value, std::optional<long long> decimals, long long width, int digits) {
+  std::string text;
+  if (decimals) {
+    text = fmt::format("{:.{}f}", value, *decimals);
+    if (text.find_first_not_of("-0.") == std::string::npos && text.front() == '-') text.erase(0, 1);
+  } else {
+    text = print_number(value, digits);
+  }
+  if (static_cast<long long>(text.size()) < width)
+    text.insert(0, static_cast<std::size_t>(width) - text.size(), ' ');
+  return text;
+}
+
 }  // namespace slp

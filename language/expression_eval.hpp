@@ -42,6 +42,14 @@ inline constexpr double max_straight_steps = 1'000'000;
 inline constexpr double max_print_decimals = 17;
 inline constexpr double max_print_width = 100;
 
+// language.md, *PRINT*: a number as PRINT writes it. `digits` 0: the shortest form that reads back
+// exactly (`42`, `0.5`, `-1e-06`), positional for the magnitudes people write (`100000`, not
+// `1e+05`); else that many significant digits (the REPL's 6). Minus zero prints as `0`.
+std::string print_number(double value, int digits);
+// `value WITH decimals DECIMALS WIDTH width`: fixed-point with `decimals` (none: print_number's
+// form), padded with blanks on the left to `width` characters; no `-0.00`.
+std::string print_formatted(double value, std::optional<long long> decimals, long long width, int digits);
+
 // language.md, *FOR*: the number of rounds, max(0, floor((to − from) / step + 1e-9) + 1), as a
 // double: beyond max_loop_count (or infinite) when the loop would go round too often to count.
 double for_rounds(double from, double to, double step);
