@@ -40,7 +40,7 @@ class IoChannels {
   // The channel's position in all(), none when `device` has no such channel.
   std::optional<std::size_t> index_of(std::string_view device, std::string_view channel) const;
   // How many times find(), index_of() or has_device() has searched by name (the evaluator's test that a
-  // checked program is run without looking its channels up, tests/language/interpreter_test.cpp).
+  // checked program is run without looking its channels up, tests/language/session_test.cpp).
   std::size_t lookups() const { return lookups_; }
   // Whether some channel belongs to `device`.
   bool has_device(std::string_view device) const;

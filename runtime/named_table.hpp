@@ -65,7 +65,7 @@ class NamedTable {
   T& at_mutable(std::size_t index) { return items_[index]; }
 
   // How many times find() (or index_of) has looked a name up: the evaluator's test that a checked
-  // program is run without looking its names up (tests/language/interpreter_test.cpp).
+  // program is run without looking its names up (tests/language/session_test.cpp).
   std::size_t lookups() const { return lookups_; }
 
   std::size_t size() const { return items_.size(); }

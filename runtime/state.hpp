@@ -121,7 +121,7 @@ class StateTable {
   // the stamp of the table whose slots they are.
   std::uint64_t stamp() const { return stamp_; }
   // How many times a name was searched for (find, teach, slot_of, reserve): the evaluator's test
-  // that a checked program runs without looking its states up (tests/language/interpreter_test.cpp).
+  // that a checked program runs without looking its states up (tests/language/session_test.cpp).
   std::size_t lookups() const { return states_.lookups() + slot_lookups_; }
 
  private:
