@@ -227,12 +227,7 @@ class Parser {
   void partition(const std::vector<Word>& words, std::size_t line_end) {
     const Word* v = value(words, 1, "PARTITION", "a name", line_end);
     if (!v) return;
-    const bool fits =
-        !v->text.empty() && v->text.size() <= max_partition_length &&
-        std::all_of(v->text.begin(), v->text.end(), [](char c) {
-          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-        });
-    if (!fits) {
+    if (!valid_partition_name(v->text)) {
       error(range(*v), fmt::format("PARTITION takes a name of at most {} letters, digits, `_`, `-` and `.`, "
                                    "not `{}`",
                                    max_partition_length, v->text));

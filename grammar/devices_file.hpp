@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "grammar/definition_parse.hpp"
@@ -49,6 +50,17 @@ struct DevicesFileRecord {
 inline constexpr std::uint32_t max_domain = 232;
 inline constexpr double max_time_limit_s = 3600.0;
 inline constexpr std::size_t max_partition_length = 64;
+// A partition name as the devices file takes it, and `--partition` and the slave too: at most 64
+// letters, digits, `_`, `-` and `.`; no DDS wildcards (`*`, `?`, `[`), which would make a slave
+// serve every cell whose partition matches (docs/devices.md).
+inline bool valid_partition_name(std::string_view name) {
+  if (name.empty() || name.size() > max_partition_length) return false;
+  for (const char c : name) {
+    const bool letter_or_digit = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (!letter_or_digit && c != '_' && c != '-' && c != '.') return false;
+  }
+  return true;
+}
 inline constexpr double max_speed_floor = 100000.0;  // mm per second
 
 DefinitionResult<DevicesFileRecord> parse_devices_file(const SourceFile& source);

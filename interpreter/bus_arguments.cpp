@@ -122,7 +122,15 @@ BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& b
     }
     bus.domain = domain;
   }
-  if (!arguments.partition.empty()) bus.partition = arguments.partition;
+  if (!arguments.partition.empty()) {
+    if (!valid_partition_name(arguments.partition)) {
+      error =
+          fmt::format("--partition takes a name of at most {} letters, digits, `_`, `-` and `.`, not `{}`",
+                      max_partition_length, arguments.partition);
+      return BusArgumentsRead::usage_error;
+    }
+    bus.partition = arguments.partition;
+  }
   if (arguments.network) bus.loopback = false;
   if (!arguments.security.empty()) bus.security = arguments.security;
   if (!arguments.max_age.empty()) {
