@@ -187,11 +187,7 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
   readings_ = 0;
   for (;;) {
     engine_.check_stop();  // every iteration (its readings and its move check again)
-    for (SensorInUse& in_use : sensors_in_use_) {
-      engine_.read_checked(engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)], in_use.reply);
-      if (in_use.X_actuator_sensor)
-        in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
-    }
+    read_sensors(actuator);
     ++readings_;
     end_.readings = readings_;
     bool all_met = true;
@@ -249,18 +245,7 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
                       actuator.identity.name, pair_name(state_definition, *actuator.definition),
                       describe_all(conditions), format_vector(D), outside, engine_.options.iteration_limit));
     }
-    engine_.command(actuator, ActuatorRequest::move_by(actuator.identity.address, Correction(D)));
-    actuator.X_world_actuator =
-        motion_at(Correction(D), actuator.X_world_actuator.translation()) * actuator.X_world_actuator;
-    for (SensorInUse& in_use : sensors_in_use_) {
-      const Vector6 move = in_use.H.cwiseProduct(D);
-      engine_.work[static_cast<std::size_t>(in_use.pair)].moves.push_back(move);  // record D_j
-      in_use.moved += move;
-    }
-    for (Condition& c : conditions_) {
-      const double unit_squared = c.unit.squaredNorm();
-      if (unit_squared > 0.0) c.moved_along += c.unit.dot(D) / unit_squared;
-    }
+    correct_by(actuator, D);
     if (watch) watch->stop();  // the safety levels, after every correction move (language.md *SAFETY*)
   }
   return moves;
@@ -272,6 +257,29 @@ Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const S
     if (const auto t = engine_.true_noise(state, *sensor.definition, actuator)) return t->actuator;
   }
   return actuator.noise;
+}
+
+void Engine::Impl::Servo::read_sensors(const ActuatorSlot& actuator) {
+  for (SensorInUse& in_use : sensors_in_use_) {
+    engine_.read_checked(engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)], in_use.reply);
+    if (in_use.X_actuator_sensor)
+      in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
+  }
+}
+
+void Engine::Impl::Servo::correct_by(ActuatorSlot& actuator, const Vector6& D) {
+  engine_.command(actuator, ActuatorRequest::move_by(actuator.identity.address, Correction(D)));
+  actuator.X_world_actuator =
+      motion_at(Correction(D), actuator.X_world_actuator.translation()) * actuator.X_world_actuator;
+  for (SensorInUse& in_use : sensors_in_use_) {
+    const Vector6 move = in_use.H.cwiseProduct(D);
+    engine_.work[static_cast<std::size_t>(in_use.pair)].moves.push_back(move);  // record D_j
+    in_use.moved += move;
+  }
+  for (Condition& c : conditions_) {
+    const double unit_squared = c.unit.squaredNorm();
+    if (unit_squared > 0.0) c.moved_along += c.unit.dot(D) / unit_squared;
+  }
 }
 
 Vector6 Engine::Impl::Servo::intersection_centre(const ActuatorSlot& actuator, const State* state,
@@ -362,11 +370,7 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
   readings_ = 0;
   for (int iteration = 0;; ++iteration) {
     engine_.check_stop();
-    for (SensorInUse& in_use : sensors_in_use_) {
-      engine_.read_checked(engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)], in_use.reply);
-      if (in_use.X_actuator_sensor)
-        in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
-    }
+    read_sensors(actuator);
     ++readings_;
     for (Condition& c : conditions_) {
       const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
@@ -455,17 +459,8 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
     }
     if (D.isZero(0.0)) continue;  // read again in place
     ++moves;
-    engine_.command(actuator, ActuatorRequest::move_by(actuator.identity.address, Correction(D)));
-    actuator.X_world_actuator =
-        motion_at(Correction(D), actuator.X_world_actuator.translation()) * actuator.X_world_actuator;
-    for (SensorInUse& in_use : sensors_in_use_) {
-      const Vector6 move = in_use.H.cwiseProduct(D);
-      engine_.work[static_cast<std::size_t>(in_use.pair)].moves.push_back(move);  // record D_j
-      in_use.moved += move;
-    }
-    for (Condition& c : conditions_) {
-      const double unit_squared = c.unit.squaredNorm();
-      if (unit_squared > 0.0) c.moved_along += c.unit.dot(D) / unit_squared;
+    correct_by(actuator, D);
+    for (const Condition& c : conditions_) {
       // Where the arm landed is known only to its repeatability and resolution.
       const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
       engine_.work[static_cast<std::size_t>(in_use.pair)].channels->widen(c.channel(), c.landing_variance);

@@ -110,6 +110,11 @@ class Engine::Impl::Servo {
   // else read again in place, until every condition is confident (or the iteration limit: an alarm).
   int iterate_confident(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
                         const MotionGuard* watch);
+  // Every sensor of the servo read once (a dynamic one's frame from the actuator's pose now).
+  void read_sensors(const ActuatorSlot& actuator);
+  // The correction move D: sent, the believed pose moved, D_j recorded per pair, the moves along
+  // each condition's unit correction advanced.
+  void correct_by(ActuatorSlot& actuator, const Vector6& D);
   // §6, dependent conditions: the centre of the intersection of the conditions' tolerance boxes
   // about their moves; ServoError (conflicting_conditions) naming the two that cannot be met
   // together.
