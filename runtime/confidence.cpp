@@ -61,12 +61,7 @@ ConditionPromise condition_promise(const Sensor& sensor, std::size_t attribute, 
   const Attribute& a = sensor.attribute(attribute);
   const bool translating = a.correction.q.isZero(0.0);
   const Vector6 unit = world_correction(a.correction, 1.0, X_world_sensor, p_world).vector();
-  Vector6 h = Vector6::Zero();
-  if (translating) {
-    h.head<3>() = unit.head<3>();
-  } else {
-    h.tail<3>() = unit.tail<3>();
-  }
+  const Vector6 h = channel_direction(unit, translating);
   const Vector6 actuator_noise = actuator.initial_noise();
   const Eigen::Vector3d axis = translating ? a.correction.p : a.correction.q;
   const Eigen::Vector3d sensor_half = translating ? sensor.noise().head<3>() : sensor.noise().tail<3>();

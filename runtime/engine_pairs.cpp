@@ -10,6 +10,7 @@
 #include "runtime/engine_impl.hpp"
 #include "runtime/noise.hpp"
 #include "runtime/servo.hpp"
+#include "runtime/world_correction.hpp"
 
 namespace slp {
 
@@ -112,12 +113,7 @@ void Engine::Impl::restart_levels(StateSlot& state, const ActuatorSlot& actuator
       if (found_variance && !translating) continue;  // a search moves the estimate in x and y only
       const Vector6 unit =
           servo_world_correction(attribute, translating, 1.0, X_ws, state.state->current().translation());
-      Vector6 along = Vector6::Zero();
-      if (translating) {
-        along.head<3>() = unit.head<3>();
-      } else {
-        along.tail<3>() = unit.tail<3>();
-      }
+      const Vector6 along = channel_direction(unit, translating);
       double level_variance = found_variance.value_or(0.0);
       std::optional<double> drift_variance;
       if (truth) {

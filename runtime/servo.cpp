@@ -307,12 +307,8 @@ Vector6 Engine::Impl::Servo::intersection_centre(const ActuatorSlot& actuator, c
 double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorSlot& actuator,
                                              const State* state) const {
   const Vector6 actuator_noise = landing_noise(actuator, state);
-  Vector6 h_squared = Vector6::Zero();
-  if (c.translating) {
-    h_squared.head<3>() = c.unit.head<3>().cwiseProduct(c.unit.head<3>());
-  } else {
-    h_squared.tail<3>() = c.unit.tail<3>().cwiseProduct(c.unit.tail<3>());
-  }
+  const Vector6 h = channel_direction(c.unit, c.translating);
+  const Vector6 h_squared = h.cwiseProduct(h);
   return h_squared.dot(actuator_noise);
 }
 
@@ -606,12 +602,7 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
   // What the channel measures of a world correction: the turn about the attribute's axis (a
   // turning attribute) or the translation along its direction (a translating one), so that
   // h · unit = 1 (docs/model.md, "The state filter").
-  Vector6 h = Vector6::Zero();
-  if (c.translating) {
-    h.head<3>() = c.unit.head<3>();
-  } else {
-    h.tail<3>() = c.unit.tail<3>();
-  }
+  const Vector6 h = channel_direction(c.unit, c.translating);
   const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
   Vector6 part = state ? engine_.state_slots[static_cast<std::size_t>(engine_.state_slot(*state))].noise
                        : actuator.noise;
@@ -662,12 +653,8 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
         if (const auto t = engine_.true_noise(state, *sensor.definition, actuator))
           actuator_noise = t->actuator;
       }
-      Vector6 h_squared = Vector6::Zero();
-      if (c.translating) {
-        h_squared.head<3>() = c.unit.head<3>().cwiseProduct(c.unit.head<3>());
-      } else {
-        h_squared.tail<3>() = c.unit.tail<3>().cwiseProduct(c.unit.tail<3>());
-      }
+      const Vector6 h = channel_direction(c.unit, c.translating);
+      const Vector6 h_squared = h.cwiseProduct(h);
       w.channels->widen(channel, h_squared.dot(actuator_noise));
       c.gain = w.channels->next_gain(channel);
     }
@@ -694,12 +681,7 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
           oracle && state ? engine_.true_noise(state, *sensor.definition, actuator) : std::nullopt;
       if (known) {
         const TrueNoise& t = *known;
-        Vector6 along = Vector6::Zero();
-        if (c.translating) {
-          along.head<3>() = c.unit.head<3>();
-        } else {
-          along.tail<3>() = c.unit.tail<3>();
-        }
+        const Vector6 along = channel_direction(c.unit, c.translating);
         const double drift = along.dot(t.system_mean);
         drift_variance = drift * drift;
         if (learn_level) {
@@ -772,12 +754,8 @@ void Engine::Impl::Servo::keep_channel_noise(const Condition& c, const ChannelNo
                         sensor.watch.initial()[i]);
   });
   if (!state) return;
-  Vector6 h_squared = Vector6::Zero();
-  if (c.translating) {
-    h_squared.head<3>() = c.unit.head<3>().cwiseProduct(c.unit.head<3>());
-  } else {
-    h_squared.tail<3>() = c.unit.tail<3>().cwiseProduct(c.unit.tail<3>());
-  }
+  const Vector6 h = channel_direction(c.unit, c.translating);
+  const Vector6 h_squared = h.cwiseProduct(h);
   rescale_along(state->noise, h_squared, estimate.part_scatter);
   state->watch.check(state->noise, factor, [&](int i) {
     engine_.raise_alarm(Alarm::Kind::state, state->state->name(), i, state->noise[i],

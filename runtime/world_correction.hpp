@@ -29,6 +29,19 @@ Correction attribute_world_correction(const Sensor& sensor, std::size_t attribut
                                       double reading, const Eigen::Isometry3d& X_world_sensor,
                                       const Eigen::Vector3d& p_world_point);
 
+// What a sensing channel measures of its unit world correction `unit` (docs/model.md, "The state
+// filter"): the translation along its direction for a translating attribute (q = 0), the turn about
+// its axis for a turning one; the other half zero, so that h · unit = 1.
+inline Vector6 channel_direction(const Vector6& unit, bool translating) {
+  Vector6 h = Vector6::Zero();
+  if (translating) {
+    h.head<3>() = unit.head<3>();
+  } else {
+    h.tail<3>() = unit.tail<3>();
+  }
+  return h;
+}
+
 // model.md §2, H: 1 in every component where the unit world correction (size 1) of any of the used
 // attributes is non-zero (beyond 1e-9), else 0.
 Vector6 measurement_matrix(const Sensor& sensor, std::span<const std::size_t> attributes,
