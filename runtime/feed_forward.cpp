@@ -164,6 +164,7 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
   // within the state's tolerance with the confidence asked, at least two (docs/model.md, "Stopping
   // by confidence"); at most the iteration limit after the first.
   const Vector6& tolerance = state_definition.tolerance();
+  for (Condition& c : conditions_) c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);
   readings_ = 0;
   bool at_limit = false;
   for (int reading = 0;; ++reading) {
@@ -180,7 +181,6 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
       // they contradict the prior): what remains is its spread.
       const StateFilter::Remaining r =
           w.channels->remaining(c.channel(), w.moved_along[attribute], prior_gate);
-      c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);
       c.remaining = r.mean;
       c.sd = r.sd;
       c.confidence = within_probability(0.0, c.sd, c.tolerance_along);

@@ -329,12 +329,11 @@ double Engine::Impl::Servo::readings_to_confidence(const Condition& c) const {
   return std::max(needed - taken, 0.0);
 }
 
-void Engine::Impl::Servo::assess(const Vector6& tolerance) {
+void Engine::Impl::Servo::assess() {
   for (Condition& c : conditions_) {
     const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
     const StateFilter& channels = *engine_.work[static_cast<std::size_t>(in_use.pair)].channels;
     const int channel = c.channel();
-    c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);
     const StateFilter::Remaining r = channels.remaining(channel, c.moved_along, prior_gate);
     c.remaining = r.mean;
     c.sd = r.sd;
@@ -361,7 +360,10 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
     quantile_of_ = asked;
     one_sided_z_ = two_sided_quantile(2.0 * asked - 1.0);
   }
-  for (Condition& c : conditions_) c.landing_variance = landing_variance(c, actuator, state_definition);
+  for (Condition& c : conditions_) {
+    c.landing_variance = landing_variance(c, actuator, state_definition);
+    c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);  // once a servo
+  }
   int moves = 0;
   readings_ = 0;
   for (int iteration = 0;; ++iteration) {
@@ -379,7 +381,7 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
       PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
       c.gain = w.channels->read(c.channel(), size, c.moved_along);
     }
-    assess(tolerance);
+    assess();
     bool all_done = true;
     for (Condition& c : conditions_) {
       const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];

@@ -119,8 +119,9 @@ class Engine::Impl::Servo {
   // about their moves; ServoError (conflicting_conditions) naming the two that cannot be met
   // together.
   Vector6 intersection_centre(const ActuatorSlot& actuator, const State* state, const Vector6& tolerance);
-  // After a reading: each condition's posterior of the remaining error and its confidence.
-  void assess(const Vector6& tolerance);
+  // After a reading: each condition's posterior of the remaining error and its confidence (its
+  // tolerance_along set before the servo's first reading).
+  void assess();
   // How many more readings in place the condition needs to reach the confidence asked (whose
   // quantile is one_sided_z_; infinite when its mean lies outside its band).
   double readings_to_confidence(const Condition& c) const;
