@@ -404,7 +404,52 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
   drift_ = drift;
   estimate_ = {U, v};
   earlier_ = v_earlier;
+  scatter_variance_ = scatter_sampling_variance(held_ >= 3 ? 2 : 1);
   return estimate_;
+}
+
+double NoiseLikelihood::scatter_sampling_variance(int fitted) const {
+  // The observed cycles' Fisher information of (U, v) in the one-way model: a cycle mean of
+  // variance τ = U + v/N gives ½/τ² of U, ½/(N τ²) of U and v, ½/(N² τ²) of v, and its N − 1
+  // squares within ½ (N − 1)/v² of v. The line's parameters take `fitted` cycles' worth (REML's
+  // count), and a v known or before a change of v is taken as given.
+  const double U = std::max(estimate_.part_scatter, variance_floor);
+  const double v = std::max(estimate_.reading, variance_floor);
+  double cycles = 0.0, UU = 0.0, Uv = 0.0, vv = 0.0;
+  for (const Unit& u : units_) {
+    const double N = u.readings;
+    const bool estimated = u.v_known < 0.0 && u.side == 1;
+    const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? std::max(earlier_, variance_floor) : v;
+    const double tau = U + vk / N;
+    const double weight = 0.5 * u.m.n / (tau * tau);
+    cycles += u.m.n;
+    UU += weight;
+    if (!estimated) continue;
+    Uv += weight / N;
+    vv += weight / (N * N) + 0.5 * u.m.n * (N - 1.0) / (v * v);
+  }
+  if (!(cycles > 0.0) || !(UU > 0.0)) return std::numeric_limits<double>::infinity();
+  const double share = std::max(cycles - fitted, 1.0) / cycles;
+  UU *= share, Uv *= share;
+  const double det = UU * vv - Uv * Uv;
+  // Without squares within (one reading a cycle) U and v are not told apart: U's information alone.
+  if (!(det > 1e-9 * UU * vv)) return 1.0 / UU;
+  return vv / det;
+}
+
+double NoiseLikelihood::scatter_posterior_mean() const {
+  // The posterior mean of U under a flat prior on U ≥ 0 and the normal approximation of the
+  // likelihood about Û: a normal truncated at 0, mean Û + s·φ(a)/Φ(a), a = Û/s (docs/model.md, "An
+  // uncertainty that is true").
+  const double U = estimate_.part_scatter;
+  const double s = std::sqrt(scatter_variance_);
+  if (!std::isfinite(s) || !(s > 0.0)) return U;
+  const double a = U / s;
+  if (a > 8.0) return U;  // φ(a)/Φ(a) below 1e-14
+  constexpr double inverse_sqrt_2pi = 0.3989422804014327;
+  const double density = inverse_sqrt_2pi * std::exp(-0.5 * a * a);
+  const double below = 0.5 * std::erfc(-a / std::sqrt(2.0));
+  return U + s * density / below;
 }
 
 NoiseLikelihood::Prediction NoiseLikelihood::predict(double next, const ChannelNoise& noise,

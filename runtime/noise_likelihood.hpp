@@ -138,6 +138,15 @@ class NoiseLikelihood {
   static constexpr int max_window = 1 << 16;
   static constexpr int group_slots = 128;
 
+  // U's uncertainty at the last update: its sampling variance Var Û (the inverse of the cycles'
+  // Fisher information of U and v, the line's parameters discounted), and the posterior mean of U
+  // under a flat prior on U ≥ 0, which the state filter uses in the cycle's prior: where the
+  // cycles cannot yet tell U from 0 (few cycles, v/N large against U) the maximum-likelihood Û is
+  // often exactly 0 and the prior of the next start error would claim a certainty the cycles do
+  // not hold.
+  double scatter_variance() const { return scatter_variance_; }
+  double scatter_posterior_mean() const;
+
   const ChannelNoise& estimate() const { return estimate_; }
   int cycles() const { return held_; }
   double level() const { return level_; }              // m of the fitted line, at the window's mean cycle
@@ -158,6 +167,7 @@ class NoiseLikelihood {
   double drift_ = 0.0;
   double change_ = 0.0;  // cycles before this one have the reading noise earlier_
   double earlier_ = 0.0;
+  double scatter_variance_ = 0.0;  // Var Û at the last update (0 before any)
   // The held cycles' moments by (side of the change, N ≤ grouped_readings), in times and
   // locations from an origin (the oldest held cycle when they were last rebuilt). Rebuilt from the
   // ring when a change of v moves the sides, and each time the ring turns over (so that adding and
@@ -191,6 +201,7 @@ class NoiseLikelihood {
   Prediction solve(const FitSums& sums, double next, double level_prior, double drift_prior) const;
   // level_prior_variance from the sums and the noises' degrees of freedom.
   double level_test(const FitSums& sums, double next, double freedom, double drift_prior) const;
+  double scatter_sampling_variance(int fitted) const;
   mutable std::vector<Unit> units_;  // reserved once: gather() allocates nothing
   std::vector<Group> groups_;        // group_slots, allocated once
   mutable bool gathered_ = false;    // units_ holds the current cycles

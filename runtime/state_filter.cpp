@@ -150,7 +150,10 @@ double StateFilter::end_cycle(int channel) {
   const double known = settings_.estimate_noise ? -1.0 : s.noise.reading;
   c.likelihood.add({c.readings, s.origin + c.mean, c.squares, static_cast<double>(s.cycles), known},
                    settings_.estimate_noise);
-  if (settings_.estimate_noise) s.noise = c.likelihood.update();
+  if (settings_.estimate_noise) {
+    s.noise = c.likelihood.update();
+    s.noise.part_scatter = c.likelihood.scatter_posterior_mean();  // U's uncertainty in the prior
+  }
   if (!settings_.learn_level) return 0.0;  // the estimate stays (the taught value)
 
   const double next_cycle = static_cast<double>(s.cycles + 1);

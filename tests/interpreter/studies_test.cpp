@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,6 +28,7 @@ struct Row {
   std::string state;
   int iterations = 0;
   std::array<double, 6> K{}, v{}, error{};
+  std::array<std::optional<double>, 6> sd{};  // none where nothing measures the component
 };
 
 std::vector<Row> read_trace(const std::filesystem::path& path) {
@@ -48,6 +50,7 @@ std::vector<Row> read_trace(const std::filesystem::path& path) {
       row.K[c] = std::stod(cells[8 + 6 * c]);
       row.v[c] = std::stod(cells[8 + 6 * c + 2]);
       row.error[c] = std::stod(cells[8 + 6 * c + 5]);
+      if (const std::string& sd = cells[8 + 36 + 1 + c]; !sd.empty()) row.sd[c] = std::stod(sd);
     }
     rows.push_back(row);
   }
@@ -168,12 +171,12 @@ TEST_CASE("a noise-free pair: zero or one iteration per cycle, and K tends to 1"
   // Study 2 before the noise starts: the camera is exact, the mould varies by 0.25 mm².
   const std::vector<Row> rows = run_study("changing_noise", 25, adaptive);
   CHECK(max_iterations(rows, "START", 1, 25) <= 1);
-  // From cycle 2: the state filter's first cycle takes the finding whole (K = 1: its level's
-  // prior is diffuse), so the gain rises towards 1 from the second cycle on (0.97 to 0.996).
-  const double K2 = mean_at(rows, "START", 2, [](const Row& r) { return r.K[x]; });
-  const double K25 = mean_at(rows, "START", 25, [](const Row& r) { return r.K[x]; });
-  CHECK(K25 > 0.98);
-  CHECK(K25 >= K2);
+  // The state filter's first cycle takes the finding whole (K = 1: its level's prior is diffuse);
+  // from the second the prior holds U's posterior mean (where few cycles cannot tell U from 0, it
+  // is not 0), and v is 0: the gain stays near 1 (0.976 to 0.997 on these seeds).
+  const auto K = [](const Row& r) { return r.K[x]; };
+  for (int cycle = 2; cycle <= 25; ++cycle) CHECK(mean_at(rows, "START", cycle, K) > 0.97);
+  CHECK(mean_at(rows, "START", 25, K) > 0.99);
 }
 
 TEST_CASE("measurement noise without system noise: v climbs, K falls but not to 0, the error beats K = 1",
@@ -193,14 +196,46 @@ TEST_CASE("measurement noise without system noise: v climbs, K falls but not to 
   CHECK(rms_error(rows, "START", x, 1, 50) < 0.9 * rms_error(with_unity, "START", x, 1, 50));
 }
 
-TEST_CASE("noise that starts at cycle 26: K rises before, falls after, the error stays below K = 1",
+TEST_CASE("noise that starts at cycle 26: K near 1 before, falls after, the error stays below K = 1",
           "[studies]") {
   const std::vector<Row> with_unity = run_study("changing_noise", 50, unity);
   const std::vector<Row> rows = run_study("changing_noise", 50, adaptive);
   const auto K = [](const Row& r) { return r.K[x]; };
-  CHECK(mean_at(rows, "START", 25, K) > mean_at(rows, "START", 2, K));  // from 2: see above
+  CHECK(mean_at(rows, "START", 25, K) > 0.98);  // the noise-free pair above
   CHECK(mean_at(rows, "START", 50, K) < 0.6);
   CHECK(rms_error(rows, "START", x, 26, 50) < 0.9 * rms_error(with_unity, "START", x, 26, 50));
+}
+
+// The share of servo ends with |error| ≤ 1.96 sd in one component (docs/model.md, "An uncertainty
+// that is true").
+double calibrated(const std::vector<Row>& rows, const std::string& state, int component) {
+  int inside = 0, n = 0;
+  for (const Row& r : rows) {
+    if (r.state != state || !r.sd[component]) continue;
+    ++n;
+    inside += std::abs(r.error[component]) <= 1.96 * *r.sd[component];
+  }
+  REQUIRE(n > 0);
+  return static_cast<double>(inside) / n;
+}
+
+TEST_CASE("the force servos' uncertainty is true: |error| within 1.96 sd in about 95 % of ends",
+          "[studies]") {
+  // Issue 22's promise on the turning channel: y, z and o of the wrist force sensor, 30 cycles. With
+  // U's maximum-likelihood estimate in the prior (0 in over half the ends: few cycles cannot tell
+  // U = 0.1 from 0 under v/N = 0.5) o was calibrated in 0.46 of ends; with U's posterior mean
+  // 0.94 (the oracle, told the truth, 0.95). Measured on these seeds: y 0.92-0.93, z 0.96, o
+  // 0.94-0.95 at START and END.
+  for (const std::string name : {"noisy_force"}) {
+    const std::vector<Row> rows = run_study(name, 30, adaptive);
+    for (const std::string state : {"START", "END"}) {
+      for (const int c : {y, z, o}) {
+        INFO(name << " " << state << " component " << c);
+        CHECK(calibrated(rows, state, c) > 0.88);
+        CHECK(calibrated(rows, state, c) < 0.99);
+      }
+    }
+  }
 }
 
 TEST_CASE("a noisy wrist force sensor: fewer iterations at worst and a smaller spread than K = 1",

@@ -658,3 +658,72 @@ TEST_CASE("restart_level: the level's history dropped, the level at the estimate
 }
 
 }  // namespace slp
+
+namespace slp {
+namespace {
+
+// `cycles` cycles of `N` readings each of the one-way model, U and v the truth, fed to a likelihood.
+NoiseLikelihood one_way(int cycles, int N, double U, double v, std::uint64_t seed) {
+  NoiseLikelihood likelihood({1.0, 1.0});
+  Random random(seed);
+  for (int k = 1; k <= cycles; ++k) {
+    const double part = random.normal(0.0, U);
+    double sum = 0.0, squares = 0.0;
+    std::vector<double> y;
+    for (int j = 0; j < N; ++j) y.push_back(part + random.normal(0.0, v)), sum += y.back();
+    const double mean = sum / N;
+    for (const double r : y) squares += (r - mean) * (r - mean);
+    likelihood.add({N, mean, squares, static_cast<double>(k)});
+    likelihood.update();
+  }
+  return likelihood;
+}
+
+}  // namespace
+
+TEST_CASE("U's sampling variance is the one-way model's 2/n (τ² + v²/(N²(N − 1)))", "[state_filter]") {
+  // The balanced one-way model's estimator of U from the cycle means' and the readings' squares has
+  // this variance (Searle, Casella and McCulloch 1992, §3.6), the inverse of the Fisher information
+  // at the estimates; the line's two parameters take 2 of the 1000 cycles (0.2 %).
+  const NoiseLikelihood likelihood = one_way(1000, 4, 1.0, 2.0, 31);
+  const double U = likelihood.estimate().part_scatter, v = likelihood.estimate().reading;
+  const double tau = U + v / 4.0;
+  const double expected = 2.0 / 1000.0 * (tau * tau + v * v / (16.0 * 3.0));
+  CHECK(likelihood.scatter_variance() == Approx(expected).epsilon(0.003));
+  CHECK(likelihood.scatter_variance() > expected);  // the discount for the line: never less
+}
+
+TEST_CASE("U's posterior mean: Û where the cycles pin it, about 0.8 s where Û is 0, never below Û",
+          "[state_filter]") {
+  // Many cycles: the truncation is far away (Û / s ≈ 9 here), the mean is Û.
+  const NoiseLikelihood many = one_way(1000, 4, 1.0, 2.0, 31);
+  CHECK(many.scatter_posterior_mean() == Approx(many.estimate().part_scatter).epsilon(1e-6));
+  // No part scatter, ten cycles: in about half the seeds the maximum is on the boundary, U = 0; the
+  // posterior mean of a normal truncated at 0 about 0 is s·φ(0)/Φ(0) = s·√(2/π).
+  int boundary = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const NoiseLikelihood few = one_way(10, 2, 0.0, 1.0, seed);
+    const double U = few.estimate().part_scatter;
+    const double s = std::sqrt(few.scatter_variance());
+    CHECK(few.scatter_posterior_mean() >= U);
+    if (U > 0.01 * s) continue;  // at the boundary (EM nears it: 1e-4 to 1e-3 after ten cycles)
+    ++boundary;
+    CHECK(few.scatter_posterior_mean() == Approx(s * std::sqrt(2.0 / M_PI)).epsilon(0.01));
+    CHECK(few.scatter_posterior_mean() > 0.05);  // s ≈ 2/√10·(v/N): far from nothing
+  }
+  CHECK(boundary >= 3);
+}
+
+TEST_CASE("the cycle's prior holds U's posterior mean, not its maximum-likelihood estimate",
+          "[state_filter]") {
+  StateFilter filter(1, StateFilterSettings{});
+  filter.start_channel(0, {1.0, 1.0}, diffuse_level_variance);
+  Random random(5);
+  for (int k = 0; k < 6; ++k) servo_cycle(filter, 0, random.normal(0.0, 0.1), 2.0, random, 0.1);
+  const NoiseLikelihood& likelihood = filter.likelihood(0);
+  CHECK(filter.state(0).noise.part_scatter == likelihood.scatter_posterior_mean());
+  CHECK(filter.state(0).noise.part_scatter > likelihood.estimate().part_scatter);
+  CHECK(filter.state(0).noise.reading == likelihood.estimate().reading);
+}
+
+}  // namespace slp
