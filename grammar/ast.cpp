@@ -185,6 +185,10 @@ struct StatementWriter : Writer {
         out += ')';
       }
     }
+    if (s.confidence) {
+      word(":confidence");
+      expression(*s.confidence);
+    }
   }
   void operator()(const EndIndexingStatement& s) {
     open("end-indexing");
@@ -198,6 +202,10 @@ struct StatementWriter : Writer {
       expression(c.setpoint);
     }
     name(s.state);
+    if (s.confidence) {
+      word(":confidence");
+      expression(*s.confidence);
+    }
   }
   void operator()(const ShiftStatement& s) {
     open("shift");

@@ -214,7 +214,8 @@ struct MoveStatement {
   std::optional<Name> indexed_by;     // INDEXED BY index
   std::unique_ptr<Expression> by;     // BY vector (a VectorExpression), mm and degrees, world frame; or null
   std::vector<Condition> conditions;
-  std::unique_ptr<Expression> until;  // UNTIL test (a guarded motion), or null
+  std::unique_ptr<Expression> until;       // UNTIL test (a guarded motion), or null
+  std::unique_ptr<Expression> confidence;  // WITH c % CONFIDENCE after the conditions (percent), or null
 };
 
 // `END INDEXING state`.
@@ -235,6 +236,7 @@ struct FeedForwardComponent {
 struct FeedForwardStatement {
   std::vector<FeedForwardComponent> components;  // at least one
   Name state;
+  std::unique_ptr<Expression> confidence;  // WITH c % CONFIDENCE (percent), or null
 };
 
 // `SHIFT state BY vector`.

@@ -393,6 +393,7 @@ template <> struct action<r::use_states_kind> : flag_action<ProgramBuilder::use_
 template <> struct action<r::use_positions_kind> : flag_action<ProgramBuilder::use_positions> {};
 template <> struct action<r::skip_header> : flag_action<ProgramBuilder::broken> {};
 template <> struct action<r::search_raster> : flag_action<ProgramBuilder::raster> {};
+template <> struct action<r::confidence_clause> : flag_action<ProgramBuilder::confident> {};
 // clang-format on
 
 // The names, expressions, ... a statement has pushed, in order; each is moved once, into its node.
@@ -464,6 +465,7 @@ struct build_move {
     if (p.has(ProgramBuilder::steps)) move.steps = p.boxed_expression();
     if (p.has(ProgramBuilder::moved_by)) move.by = p.boxed_expression();
     if (p.has(ProgramBuilder::until)) move.until = p.boxed_expression();
+    if (p.has(ProgramBuilder::confident)) move.confidence = p.boxed_expression();  // after the steps
     move.conditions = take_since(p.b.conditions, p.frame.conditions);
   }
 };
@@ -478,7 +480,7 @@ struct build_feed_forward {
   static void build(Pieces& p, Node& s) {
     // The names come in order (attribute, sensor for each component, then the state), and so do
     // the set-points.
-    const std::size_t count = p.expression_count();
+    const std::size_t count = p.expression_count() - (p.has(ProgramBuilder::confident) ? 1 : 0);
     s.components.resize(count);
     for (FeedForwardComponent& c : s.components) {
       c.attribute = p.name();
@@ -487,6 +489,7 @@ struct build_feed_forward {
       c.range = span(c.attribute.range, c.setpoint.range);
     }
     s.state = p.name();
+    if (p.has(ProgramBuilder::confident)) s.confidence = p.boxed_expression();
   }
 };
 

@@ -123,6 +123,8 @@ struct kw_message : keyword<TAO_PEGTL_ISTRING("message")> {};
 struct kw_kind : keyword<TAO_PEGTL_ISTRING("kind")> {};
 struct kw_contact : keyword<TAO_PEGTL_ISTRING("contact")> {};
 struct kw_decimals : keyword<TAO_PEGTL_ISTRING("decimals")> {};
+// Not reserved: a word only after `WITH n %` (a variable may be named `confidence`).
+struct kw_confidence : keyword<TAO_PEGTL_ISTRING("confidence")> {};
 struct kw_search : keyword<TAO_PEGTL_ISTRING("search")> {};
 struct kw_around : keyword<TAO_PEGTL_ISTRING("around")> {};
 struct kw_spiral : keyword<TAO_PEGTL_ISTRING("spiral")> {};
@@ -349,8 +351,15 @@ struct condition
     : seq<condition_value, must<condition_in>, must<attribute_name>, must<kw_of>, must<sensor_name>> {};
 struct first_condition : seq<condition> {};
 struct next_condition : seq<condition> {};
-struct achieving
-    : seq<kw_achieving, must<first_condition>, star<kw_and, continuation, must<next_condition>>> {};
+// `WITH c % CONFIDENCE` after the conditions of a servo or a feed-forward (docs/language.md): the
+// confidence its stop asks for, in percent.
+struct confidence_value : seq<expression> {};          // for the message
+struct confidence_percent : seq<one<'%'>, blanks> {};  // for the message
+struct confidence_word : seq<kw_confidence> {};        // for the message
+struct confidence_clause
+    : seq<kw_with, must<confidence_value>, must<confidence_percent>, must<confidence_word>> {};
+struct achieving : seq<kw_achieving, must<first_condition>, star<kw_and, continuation, must<next_condition>>,
+                       opt<confidence_clause>> {};
 
 struct end_after_conditions : seq<statement_end> {};  // for the message
 struct end_after_target : seq<statement_end> {};      // for the message
@@ -413,7 +422,7 @@ struct feed_forward_component
 struct feed_forward_statement
     : seq<kw_feed_forward, must<kw_error>, must<kw_between>, must<attribute_name>, feed_forward_component,
           star<comma, must<feed_forward_next>, feed_forward_component>, must<feed_forward_to>,
-          must<state_name>, must<end_of_statement>> {};
+          must<state_name>, opt<confidence_clause>, must<end_of_statement>> {};
 
 // --- Low-level motion and state arithmetic ------------------------------------------------------
 

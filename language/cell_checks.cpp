@@ -106,14 +106,13 @@ void CellChecks::pair_gain(const Actuator& a, const State& st, const Sensor& s, 
 }
 
 void CellChecks::promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
-                         const SourceRange& where, bool moves) {
-  if (!promise_checked_.emplace(&a, &st, &s, attribute * 2 + (moves ? 1 : 0)).second) return;
+                         const SourceRange& where, bool moves, double confidence) {
+  if (!promise_checked_.emplace(&a, &st, &s, attribute * 2 + (moves ? 1 : 0), confidence).second) return;
   const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
   if (!X_world_sensor) return;
   const ConditionPromise p =
       condition_promise(s, attribute, a, *X_world_sensor, st.taught().translation(), st.tolerance());
   if (!(p.tolerance > 0.0) || std::isinf(p.tolerance)) return;
-  const double confidence = default_confidence;
   const double readings = fixed_sample_readings(p.reading_variance, p.tolerance, confidence);
   const int limit = iteration_limit_;
   const std::string pair = fmt::format("({}, {})", st.name(), s.name());

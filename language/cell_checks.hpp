@@ -49,8 +49,9 @@ class CellChecks {
   // confirm within the iteration limit at the confidence asked, or, for a servo that moves the
   // actuator (`moves`), that the actuator's own landing leaves short of it: a warning at `where`,
   // once per pair and attribute.
+  // `confidence` is the statement's (`WITH c % CONFIDENCE`), or the default.
   void promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
-               const SourceRange& where, bool moves);
+               const SourceRange& where, bool moves, double confidence);
 
  private:
   void error(const SourceRange& range, std::string message) {
@@ -69,7 +70,7 @@ class CellChecks {
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
   std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
   std::set<std::string> warned_pairs_;
-  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> promise_checked_;
+  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t, double>> promise_checked_;
   int iteration_limit_ = 100;  // slp check knows only the default
 };
 

@@ -214,14 +214,28 @@ class Evaluator final : public ExpressionContext {
     return static_cast<long long>(value);
   }
 
-  std::vector<ServoCondition> conditions(const std::vector<Condition>& conditions) {
+  std::vector<ServoCondition> conditions(const std::vector<Condition>& conditions,
+                                         const Expression* confidence) {
     std::vector<ServoCondition> result;
     result.reserve(conditions.size());
+    const std::optional<double> asked =
+        confidence ? std::optional(asked_confidence(*confidence)) : std::nullopt;
     for (const Condition& c : conditions) {
       const Sensor& s = names_.sensor(c.sensor);
-      result.push_back({&s, names_.attribute_of(s, c.attribute), number(c.value)});
+      result.push_back({&s, names_.attribute_of(s, c.attribute), number(c.value), asked});
     }
     return result;
+  }
+
+  // `WITH c % CONFIDENCE`: more than 0 and less than 100 percent, as `--confidence` (no servo can
+  // be certain); the engine's fraction.
+  double asked_confidence(const Expression& e) {
+    const double value = number(e);
+    if (!(value > 0.0 && value < 100.0)) {
+      throw EvaluationError(
+          e.range, fmt::format("a confidence is a percentage more than 0 and less than 100, not {}", value));
+    }
+    return value / 100.0;
   }
 
   void statement(const Statement& s) {
@@ -343,7 +357,7 @@ class Evaluator final : public ExpressionContext {
       engine().move_by(a, by, guard ? &*guard : nullptr);
       return;
     }
-    const std::vector<ServoCondition> conds = conditions(n.conditions);
+    const std::vector<ServoCondition> conds = conditions(n.conditions, n.confidence.get());
     if (!n.target) {
       const std::optional<MotionGuard> guard = guard_for(n, 0);
       engine().servo(a, conds, guard ? &*guard : nullptr);
@@ -364,9 +378,11 @@ class Evaluator final : public ExpressionContext {
   void run(const FeedForwardStatement& n, const Statement&) {
     // The checks have made every component's sensor the first one's, each attribute once.
     feed_forward_.clear();
+    const std::optional<double> asked =
+        n.confidence ? std::optional(asked_confidence(*n.confidence)) : std::nullopt;
     for (const FeedForwardComponent& c : n.components) {
       const Sensor& s = names_.sensor(c.sensor);
-      feed_forward_.push_back({&s, names_.attribute_of(s, c.attribute), number(c.setpoint)});
+      feed_forward_.push_back({&s, names_.attribute_of(s, c.attribute), number(c.setpoint), asked});
     }
     engine().feed_forward(feed_forward_, names_.state(n.state));
   }

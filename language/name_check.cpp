@@ -15,6 +15,7 @@
 #include "language/cell_checks.hpp"
 #include "language/expression_eval.hpp"
 #include "language/name_resolver.hpp"
+#include "runtime/confidence.hpp"
 #include "runtime/search_pattern.hpp"
 #include "runtime/vector6.hpp"
 
@@ -207,7 +208,23 @@ class Checker {
     }
   }
 
-  void conditions(const Actuator* a, const State* target, const std::vector<Condition>& conditions) {
+  // `WITH c % CONFIDENCE`: a number more than 0 and less than 100 (an error where it is a constant
+  // outside); the fraction the promise lint asks for (the default where it is not a constant).
+  double statement_confidence(const Expression* e) {
+    if (!e) return default_confidence;
+    expression(*e, Want::number);
+    const auto value = constant_number(*e);
+    if (!value) return default_confidence;
+    if (!(*value > 0.0 && *value < 100.0)) {
+      error(e->range, fmt::format("a confidence is a percentage more than 0 and less than 100, not {}",
+                                  as_written(*e, *value)));
+      return default_confidence;
+    }
+    return *value / 100.0;
+  }
+
+  void conditions(const Actuator* a, const State* target, const std::vector<Condition>& conditions,
+                  double confidence) {
     prefetch(conditions.data(), conditions.size());
     for (auto c = conditions.begin(); c != conditions.end(); ++c) {
       expression(c->value, Want::number);
@@ -217,7 +234,7 @@ class Checker {
         if (a && cell_.can_servo(*a, *s)) {
           if (const auto index = names_.attribute_index(*s, c->attribute.key); index && target) {
             cell_.pair_gain(*a, *target, *s, *index, c->sensor.range);
-            cell_.promise(*a, *target, *s, *index, c->sensor.range, true);
+            cell_.promise(*a, *target, *s, *index, c->sensor.range, true, confidence);
           }
         } else if (a) {
           cell_.servo_pair(*a, *s, c->sensor);
@@ -261,7 +278,7 @@ class Checker {
     if (n.steps) whole_count(*n.steps, "the number of steps", true, max_straight_steps);
     if (n.by) expression(*n.by, Want::vector);
     if (n.until) expression(*n.until, Want::test);
-    conditions(a, target, n.conditions);
+    conditions(a, target, n.conditions, statement_confidence(n.confidence.get()));
     if (n.target && !target && names_.taught(n.target->key) && !n.conditions.empty() &&
         warned_taught_.insert(n.target->key).second) {
       diagnostics_.push_back(make_warning(
@@ -309,13 +326,14 @@ class Checker {
       }
     }
     if (s) cell_.independent_attributes(*s, n.components);
+    const double confidence = statement_confidence(n.confidence.get());
     const State* st = names_.state(n.state);
     if (!s || !st || !cell_.carrier(*s)) return;
     for (const FeedForwardComponent& c : n.components) {
       if (c.sensor.key != first.sensor.key) continue;
       if (const auto index = names_.attribute_index(*s, c.attribute.key)) {
         cell_.pair_gain(*cell_.carrier(*s), *st, *s, *index, c.sensor.range);
-        cell_.promise(*cell_.carrier(*s), *st, *s, *index, c.sensor.range, false);
+        cell_.promise(*cell_.carrier(*s), *st, *s, *index, c.sensor.range, false, confidence);
       }
     }
   }

@@ -185,7 +185,7 @@ void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_
   if (end.confidence) {
     stats.confidence_samples += 1;
     stats.confidence_total += *end.confidence;
-    if (*end.confidence < options.confidence) stats.unconfirmed += 1;
+    if (*end.confidence < end.asked) stats.unconfirmed += 1;
   }
   if (observer) observer->servo_cycle(record);
 }

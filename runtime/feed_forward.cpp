@@ -52,6 +52,7 @@ void Engine::Impl::Servo::feed_forward(std::span<const ServoCondition> component
     throw ServoError(ServoError::Kind::invalid_request, "a feed-forward names no sensor");
   }
   const Sensor& sensor_definition = *components.front().sensor;
+  asked_ = asked_confidence(components);
   for (std::size_t n = 0; n < components.size(); ++n) {
     const ServoCondition& component = components[n];
     if (component.sensor != &sensor_definition) {
@@ -188,7 +189,7 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
     if (reading == 0) continue;
     bool confident = true;
     for (const Condition& c : conditions_) {
-      if (c.tolerance_along > 0.0 && c.confidence < engine_.options.confidence) confident = false;
+      if (c.tolerance_along > 0.0 && c.confidence < asked_) confident = false;
     }
     if (confident) break;
     if (reading >= engine_.options.iteration_limit) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -92,6 +93,14 @@ Correction Engine::Impl::Servo::run(ActuatorSlot& actuator, StateSlot* state,
   return finish(actuator, state, moves, engine_.now_s() - started_s, speed_in, span);
 }
 
+double Engine::Impl::Servo::asked_confidence(std::span<const ServoCondition> conditions) const {
+  std::optional<double> asked;
+  for (const ServoCondition& c : conditions) {
+    if (c.confidence) asked = std::max(asked.value_or(0.0), *c.confidence);
+  }
+  return asked.value_or(engine_.options.confidence);
+}
+
 void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
                                  std::span<const ServoCondition> conditions, Span span) {
   // The conditions, their sensors and the sensors' pairs; then the start of each pair's cycle.
@@ -99,6 +108,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
   const int state_index = state ? engine_.state_slot(*state->state) : -1;
   conditions_.clear();
   sensors_in_use_.clear();
+  asked_ = asked_confidence(conditions);
   for (const ServoCondition& condition : conditions) {
     if (!condition.sensor) {
       throw ServoError(ServoError::Kind::invalid_request, "a servo condition names no sensor");
@@ -355,7 +365,7 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
   const Vector6& resolution = actuator.resolution;
   const Vector6 half_resolution = 0.5 * resolution;
   const State* state_definition = state ? state->state : nullptr;
-  const double asked = engine_.options.confidence;
+  const double asked = asked_;
   if (asked != quantile_of_) {  // the quantile once per confidence, not per reading
     quantile_of_ = asked;
     one_sided_z_ = two_sided_quantile(2.0 * asked - 1.0);
@@ -505,7 +515,8 @@ ServoEnd Engine::Impl::Servo::servo_end(const State* state, const ActuatorSlot& 
   }
   end.sd = sd;
   if (worst) end.confidence = worst->confidence;
-  if (at_limit && worst && worst->confidence < engine_.options.confidence) {
+  end.asked = asked_;
+  if (at_limit && worst && worst->confidence < asked_) {
     int component = 0;
     for (int i = 0; i < 6; ++i) {
       if (worst->touched[i] != 0.0) {
@@ -515,8 +526,8 @@ ServoEnd Engine::Impl::Servo::servo_end(const State* state, const ActuatorSlot& 
     }
     const std::string name = fmt::format("{} with {}", state ? state->name() : actuator.identity.name,
                                          worst->condition->sensor->name());
-    engine_.raise_alarm(Alarm::Kind::confidence, name, component, worst->confidence,
-                        engine_.options.confidence, engine_.options.iteration_limit);
+    engine_.raise_alarm(Alarm::Kind::confidence, name, component, worst->confidence, asked_,
+                        engine_.options.iteration_limit);
   }
   return end;
 }

@@ -172,6 +172,10 @@ class Engine::Impl::Servo {
   void check_feed_forward(std::span<const ServoCondition> components, const Eigen::Isometry3d& X_world_sensor,
                           const State& state);
 
+  // The highest confidence the conditions' statements ask (ServoCondition::confidence), else the
+  // options'.
+  double asked_confidence(std::span<const ServoCondition> conditions) const;
+
   Impl& engine_;
   // Buffers of the servo being run, kept between servos so that a servo allocates nothing.
   std::vector<Condition> conditions_;
@@ -180,6 +184,7 @@ class Engine::Impl::Servo {
   Vector6 measured_ = Vector6::Zero();  // the components any sensor of the servo measures
   ServoEnd end_;                        // of the servo being run, for its records
   int readings_ = 0;                    // readings of the servo being run
+  double asked_ = 0.95;                 // the confidence the servo being run asks (asked_confidence)
   double quantile_of_ = -1.0;           // the confidence one_sided_z_ is the quantile of
   double one_sided_z_ = 0.0;            // Φ⁻¹(C), for readings_to_confidence
   bool orthogonal_ = true;              // its conditions' corrections are independent (§6)

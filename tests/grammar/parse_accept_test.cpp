@@ -31,6 +31,17 @@ const std::vector<Accepted> accepted = {
      "(feed-forward xerror ircc 0 yerror ircc (* 2 3) hole)"},
     {"FEED-FORWARD ERROR BETWEEN xerror OF ircc AND min(1, 2),\n  yerror OF ircc AND x OF hole TO hole",
      "(feed-forward xerror ircc (min 1 2) yerror ircc (of x hole) hole)"},
+    // A statement's confidence (docs/language.md): after the conditions, after STEPS' conditions,
+    // after the feed-forward's state; `confidence` stays a name elsewhere.
+    {"MOVE puma TO start ACHIEVING 30 IN angle OF force WITH 99 % CONFIDENCE",
+     "(move puma :to start :achieving (in 30 angle force) :confidence 99)"},
+    {"MOVE puma STRAIGHT TO end IN 10 STEPS ACHIEVING 30 IN angle OF force AND 128 IN btow OF camera with c % confidence",
+     "(move puma :straight :to end :steps 10 :achieving (in 30 angle force) (in 128 btow camera) :confidence c)"},
+    {"MOVE puma ACHIEVING 30 IN angle OF force WITH 2 * 45 %CONFIDENCE",
+     "(move puma :achieving (in 30 angle force) :confidence (* 2 45))"},
+    {"FEED-FORWARD ERROR BETWEEN btow OF camera AND 128 TO start WITH 80 % CONFIDENCE",
+     "(feed-forward btow camera 128 start :confidence 80)"},
+    {"LET confidence = 99", "(let confidence 99)"},
     // Definitions in force
     {"USE TASK \"cells/layup.task\"", "(use task \"cells/layup.task\")"},
     {"USE STATES \"layup.states\"", "(use states \"layup.states\")"},
