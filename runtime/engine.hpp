@@ -49,18 +49,13 @@ namespace slp {
 // One condition of an ACHIEVING clause: `set_point IN attribute OF sensor`. (Named ServoCondition,
 // not Condition: grammar/ast.hpp has the syntax node `Condition` in the same namespace.)
 struct ServoCondition {
-  // `{sensor, attribute, set_point}` asks the options' confidence.
-  ServoCondition(const Sensor* sensor_ = nullptr, std::size_t attribute_ = 0, double set_point_ = 0.0,
-                 std::optional<double> confidence_ = std::nullopt)
-      : sensor(sensor_), attribute(attribute_), set_point(set_point_), confidence(confidence_) {}
-
   const Sensor* sensor = nullptr;  // a sensor of the engine's InstalledTask
   std::size_t attribute = 0;       // index into sensor->attributes()
   double set_point = 0.0;          // sensor units
   // The statement's `WITH c % CONFIDENCE` (0 < c < 1, a fraction): the state filter's stop asks
   // for it in place of EngineOptions::confidence. None: the options'. A servo of several
   // conditions asks the highest of theirs.
-  std::optional<double> confidence;
+  std::optional<double> confidence = std::nullopt;
 };
 
 struct EngineOptions {

@@ -271,7 +271,7 @@ void format_channels(const LearnedModel::PairEntry::Channels& channels, std::str
     }
     for (const CycleSummary& h : l.cycles) {
       text += fmt::format("held {} {} {} {} {} {}\n", c.channel, h.cycle, h.readings, h.location, h.within,
-                          h.reading_noise);
+                          h.reading_noise.value_or(-1.0));  // the file's −1: not known
     }
   }
 }
@@ -420,7 +420,8 @@ void parse_channel_line(std::string_view keyword, LineParser& p, LearnedModel& m
     c.readings = p.integer("the readings");
     c.location = p.number("the location");
     c.within = p.number("the squares within", false);
-    c.reading_noise = p.number("the cycle's reading noise");
+    // A negative reading noise is the file's "not known" (the estimates' cycles).
+    if (const double known = p.number("the cycle's reading noise"); known >= 0.0) c.reading_noise = known;
     l.cycles.push_back(c);
   }
 }

@@ -84,8 +84,7 @@ NoiseLikelihood::Group* NoiseLikelihood::group_of(int side, int readings) {
 
 void NoiseLikelihood::account(const CycleSummary& c, double sign) {
   gathered_ = false;
-  Group* g =
-      c.readings >= 1 && c.reading_noise < 0.0 ? group_of(c.cycle < change_ ? 0 : 1, c.readings) : nullptr;
+  Group* g = c.readings >= 1 && !c.reading_noise ? group_of(c.cycle < change_ ? 0 : 1, c.readings) : nullptr;
   if (!g) {
     ungrouped_ += sign > 0.0 ? 1 : -1;
     return;
@@ -210,7 +209,7 @@ void NoiseLikelihood::gather() const {
   units_.clear();
   if (grouped()) {
     for (const Group& g : groups_) {
-      if (g.side >= 0 && g.m.n > 0.0) units_.push_back({g.side, g.readings, -1.0, g.m});
+      if (g.side >= 0 && g.m.n > 0.0) units_.push_back({g.side, g.readings, std::nullopt, g.m});
     }
     return;
   }
@@ -223,12 +222,184 @@ void NoiseLikelihood::gather() const {
   }
 }
 
+// The EM of update, a step a method (docs/model.md, "Estimating the noises"): the held cycles' units,
+// their mean cycle t̄ and the prior's weight are fixed for one update. A point is (U, v, v before the
+// change, the line's level at t̄ and its drift), one EM step maps it to the next.
+class NoiseLikelihood::Em {
+ public:
+  struct Point {
+    double U, v, v_earlier, level, drift;
+  };
+
+  Em(const NoiseLikelihood& likelihood, double t_bar)
+      : l_(likelihood),
+        t_bar_(t_bar),
+        // The prior steadies the first cycles only: along the ridge U + v/N = const the likelihood
+        // is flat where U is small, and a prior kept for ever would pull the estimates along it.
+        prior_(likelihood.held_ < prior_held_cycles ? likelihood.prior_cycles_ : 0.0) {}
+
+  Point step(const Point& from) const { return noises(from, line(from)); }
+
+  // EM converges slowly where U is small against v/N (the likelihood's ridge U + v/N = const): the
+  // rate is about 1 − (U / (U + v/N))², 0.97 a step for U = 1, v = 10, N = 2, and five warm-started
+  // steps a cycle left U from 38 % to 100 % of the likelihood's maximum after 1000 cycles (40
+  // seeds; 96 % on average). Each iteration is therefore one cycle of SQUAREM (Varadhan and Roland
+  // 2008, "Simple and globally convergent methods for accelerating the convergence of any EM
+  // algorithm", scheme S3): two EM steps, the squared extrapolation along their differences, and an
+  // EM step from there; where the extrapolation leaves the parameter space, from the two steps'
+  // point instead. Without the scheme's safeguard (a jump that lowers the likelihood is not
+  // taken): measured, it cost a third of the engine's speed and the pure-noise claim
+  // (docs/model.md, "EM that reaches the maximum").
+  Point accelerated(Point point, int iterations) const {
+    for (int iteration = 0; iteration < iterations; ++iteration) {
+      const Point one = step(point);
+      if (settled(point, one)) return one;
+      const Point two = step(one);
+      point = step(extrapolated(point, one, two));
+    }
+    return point;
+  }
+
+  // The log-likelihood of a point, up to a constant: each cycle's mean about the line, N(0, U + v/N),
+  // and its squares within, v·χ²(N − 1).
+  double log_likelihood(const Point& p) const {
+    double sum = 0.0;
+    for (const Unit& u : l_.units_) {
+      const Moments& m = u.m;
+      const double N = u.readings;
+      const double vk = std::max(reading_variance(u, p.v, p.v_earlier), variance_floor);
+      const double rr = residual_squares(m, t_bar_, p.level, p.drift);
+      const double mean_variance = p.U + vk / N;
+      sum -= 0.5 * (m.n * std::log(mean_variance) + rr / mean_variance);
+      if (N > 1.0) sum -= 0.5 * (m.n * (N - 1.0) * std::log(vk) + m.within / vk);
+    }
+    return sum;
+  }
+
+  // EM cannot leave U = 0 once it is there: near it each step multiplies U by about 1 + O(U), so a
+  // run whose early cycles said "no part scatter" kept U at the floor for hundreds of cycles after
+  // the cycles had said otherwise (5 % of 400 seeds of U = 1, v = 10 at 1000 cycles, the maximum
+  // of the likelihood at 0.27 to 1.2). Where the warm start's U is far below the method of moments'
+  // (the cycles' means' squares about the line less v/N, v from the squares within), update runs
+  // EM from that too, and keeps the point of the higher likelihood.
+  Point moments_start(const Point& from) const {
+    double squares = 0.0, freedom = 0.0, scatter = 0.0, cycles_held = 0.0;
+    for (const Unit& u : l_.units_) {
+      if (!u.known_reading && u.side == 1) squares += u.m.within, freedom += u.m.n * (u.readings - 1.0);
+    }
+    Point p = from;
+    if (!(freedom > 0.0)) return p;  // no squares within: nothing new (and no restart)
+    p.v = std::max(squares / freedom, variance_floor);
+    for (const Unit& u : l_.units_) {
+      const Moments& m = u.m;
+      const double vk = reading_variance(u, p.v, p.v_earlier);
+      const double rr = residual_squares(m, t_bar_, p.level, p.drift);
+      scatter += rr - m.n * vk / u.readings, cycles_held += m.n;
+    }
+    p.U = std::max(scatter / std::max(cycles_held - 2.0, 1.0), variance_floor);
+    return p;
+  }
+
+ private:
+  struct Line {
+    double level, drift;
+  };
+
+  // E-step: the posterior of each cycle's deviation w_k given its mean reading (its mean
+  // c·r_k, c = U N / (v + N U), r_k the reading's residual from the line), then the line (m, b)
+  // by least squares on the readings less that deviation, weighted by N_k (the M-step for the
+  // fixed effect). Sums over a group's cycles come from its moments.
+  Line line(const Point& from) const {
+    const double U = from.U;
+    double Sw = 0.0, St = 0.0, Sz = 0.0, Stt = 0.0, Stz = 0.0;
+    for (const Unit& u : l_.units_) {
+      const Moments& m = u.m;
+      const double N = u.readings;
+      const double vk = reading_variance(u, from.v, from.v_earlier);
+      const double c = U * N / (vk + N * U);
+      const double tau = m.t - m.n * t_bar_;
+      const double tau_tau = m.tt - 2.0 * t_bar_ * m.t + m.n * t_bar_ * t_bar_;
+      const double tau_y = m.ty - t_bar_ * m.y;
+      const double r = m.y - from.level * m.n - from.drift * tau;
+      const double tau_r = tau_y - from.level * tau - from.drift * tau_tau;
+      Sw += N * m.n, St += N * tau, Sz += N * (m.y - c * r), Stt += N * tau_tau,
+          Stz += N * (tau_y - c * tau_r);
+    }
+    const double spread = Stt - St * St / Sw;
+    const double drift = l_.held_ >= 3 && spread > 1e-9 * Sw ? (Stz - St * Sz / Sw) / spread : 0.0;
+    return {(Sz - drift * St) / Sw, drift};
+  }
+
+  // M-step for the noises: U and v (each side of a change of v its own) from the expected
+  // complete-data squares about the new line.
+  Point noises(const Point& from, Line line) const {
+    const double U = from.U;
+    double U_sum = prior_ * l_.prior_.part_scatter;
+    double v_sum = prior_ * l_.prior_.reading;
+    double readings = prior_;
+    double v_earlier_sum = 0.0, earlier_readings = 0.0;
+    for (const Unit& u : l_.units_) {
+      const Moments& m = u.m;
+      const double N = u.readings;
+      const double vk = reading_variance(u, from.v, from.v_earlier);
+      const double c = U * N / (vk + N * U);
+      const double w_variance = U * vk / (vk + N * U);
+      const double rr = residual_squares(m, t_bar_, line.level, line.drift);
+      U_sum += c * c * rr + m.n * w_variance;
+      const double squares = m.within + N * ((1.0 - c) * (1.0 - c) * rr + m.n * w_variance);
+      if (u.side == 0) {
+        v_earlier_sum += squares, earlier_readings += N * m.n;
+      } else {
+        v_sum += squares, readings += N * m.n;
+      }
+    }
+    const double U_next = std::max(U_sum / (l_.held_ + prior_), variance_floor);
+    const double v_next = readings > 0.0 ? std::max(v_sum / readings, variance_floor) : from.v;
+    const double v_earlier_next =
+        earlier_readings > 0.0 ? std::max(v_earlier_sum / earlier_readings, variance_floor) : from.v_earlier;
+    return Point{U_next, v_next, v_earlier_next, line.level, line.drift};
+  }
+
+  static bool settled(const Point& a, const Point& b) {
+    return std::abs(b.U - a.U) <= 1e-10 * a.U && std::abs(b.v - a.v) <= 1e-10 * a.v &&
+           std::abs(b.v_earlier - a.v_earlier) <= 1e-10 * a.v_earlier;
+  }
+
+  // SQUAREM's jump from `point` along its two steps `one` and `two`, or `two` where the jump leaves
+  // the parameter space.
+  static Point extrapolated(const Point& point, const Point& one, const Point& two) {
+    // The steps' differences in the variances, relative to their size.
+    const double r[3] = {(one.U - point.U) / point.U, (one.v - point.v) / point.v,
+                         (one.v_earlier - point.v_earlier) / point.v_earlier};
+    const double w[3] = {(two.U - 2.0 * one.U + point.U) / point.U, (two.v - 2.0 * one.v + point.v) / point.v,
+                         (two.v_earlier - 2.0 * one.v_earlier + point.v_earlier) / point.v_earlier};
+    const double r_norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    const double w_norm = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    const double alpha = w_norm > 0.0 ? std::min(-r_norm / w_norm, -1.0) : -1.0;
+    const auto extrapolate = [&](double p0, double p1, double p2) {
+      return p0 - 2.0 * alpha * (p1 - p0) + alpha * alpha * (p2 - 2.0 * p1 + p0);
+    };
+    const Point jump{extrapolate(point.U, one.U, two.U), extrapolate(point.v, one.v, two.v),
+                     extrapolate(point.v_earlier, one.v_earlier, two.v_earlier),
+                     extrapolate(point.level, one.level, two.level),
+                     extrapolate(point.drift, one.drift, two.drift)};
+    const bool inside = std::isfinite(jump.U) && std::isfinite(jump.v) && std::isfinite(jump.v_earlier) &&
+                        std::isfinite(jump.level) && std::isfinite(jump.drift) && jump.U >= variance_floor &&
+                        jump.v >= variance_floor && jump.v_earlier >= variance_floor;
+    return inside ? jump : two;
+  }
+
+  const NoiseLikelihood& l_;
+  double t_bar_;
+  double prior_;
+};
+
 const ChannelNoise& NoiseLikelihood::update(int iterations) {
   if (held_ == 0) return estimate_;
   gather();
-  double U = std::max(estimate_.part_scatter, variance_floor);
-  double v = std::max(estimate_.reading, variance_floor);
-  double v_earlier = std::max(earlier_, variance_floor);
+  const double U = std::max(estimate_.part_scatter, variance_floor);
+  const double v = std::max(estimate_.reading, variance_floor);
+  const double v_earlier = std::max(earlier_, variance_floor);
   // The cycle numbers centred (τ = t − t̄), so that the line's two parameters are nearly
   // uncorrelated; times and locations from the moments' origin.
   double cycles = 0.0, t_sum = 0.0;
@@ -240,170 +411,22 @@ const ChannelNoise& NoiseLikelihood::update(int iterations) {
   // offset is found) stays there, taking the offset for part scatter.
   const Prediction line = predict(t_bar + t_origin_, {U, v}, 1.0 / variance_floor,
                                   held_ >= 3 ? std::numeric_limits<double>::infinity() : 0.0);
-  // One EM step maps (U, v, v before the change, the line's level and drift) to the next.
-  struct Point {
-    double U, v, v_earlier, level, drift;
-  };
-  const auto step = [&](const Point& from) {
-    const double U = from.U, v = from.v, v_earlier = from.v_earlier;
-    double level = from.level, drift = from.drift;
-
-    // E-step: the posterior of each cycle's deviation w_k given its mean reading (its mean
-    // c·r_k, c = U N / (v + N U), r_k the reading's residual from the line), then the line (m, b)
-    // by least squares on the readings less that deviation, weighted by N_k (the M-step for the
-    // fixed effect); then U and v from the expected complete-data squares. Sums over a group's
-    // cycles come from its moments.
-    double Sw = 0.0, St = 0.0, Sz = 0.0, Stt = 0.0, Stz = 0.0;
-    for (const Unit& u : units_) {
-      const Moments& m = u.m;
-      const double N = u.readings;
-      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? v_earlier : v;
-      const double c = U * N / (vk + N * U);
-      const double tau = m.t - m.n * t_bar;
-      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
-      const double tau_y = m.ty - t_bar * m.y;
-      const double r = m.y - level * m.n - drift * tau;
-      const double tau_r = tau_y - level * tau - drift * tau_tau;
-      Sw += N * m.n, St += N * tau, Sz += N * (m.y - c * r), Stt += N * tau_tau,
-          Stz += N * (tau_y - c * tau_r);
-    }
-    const double spread = Stt - St * St / Sw;
-    if (held_ >= 3 && spread > 1e-9 * Sw) {
-      drift = (Stz - St * Sz / Sw) / spread;
-    } else {
-      drift = 0.0;
-    }
-    level = (Sz - drift * St) / Sw;
-
-    // The prior steadies the first cycles only: along the ridge U + v/N = const the likelihood is
-    // flat where U is small, and a prior kept for ever would pull the estimates along it.
-    const double prior = held_ < prior_held_cycles ? prior_cycles_ : 0.0;
-    double U_sum = prior * prior_.part_scatter;
-    double v_sum = prior * prior_.reading;
-    double readings = prior;
-    double v_earlier_sum = 0.0, earlier_readings = 0.0;
-    for (const Unit& u : units_) {
-      const Moments& m = u.m;
-      const double N = u.readings;
-      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? v_earlier : v;
-      const double c = U * N / (vk + N * U);
-      const double w_variance = U * vk / (vk + N * U);
-      const double rr = residual_squares(m, t_bar, level, drift);
-      U_sum += c * c * rr + m.n * w_variance;
-      const double squares = m.within + N * ((1.0 - c) * (1.0 - c) * rr + m.n * w_variance);
-      if (u.side == 0) {
-        v_earlier_sum += squares, earlier_readings += N * m.n;
-      } else {
-        v_sum += squares, readings += N * m.n;
-      }
-    }
-    const double U_next = std::max(U_sum / (held_ + prior), variance_floor);
-    const double v_next = readings > 0.0 ? std::max(v_sum / readings, variance_floor) : v;
-    const double v_earlier_next =
-        earlier_readings > 0.0 ? std::max(v_earlier_sum / earlier_readings, variance_floor) : v_earlier;
-    return Point{U_next, v_next, v_earlier_next, level, drift};
-  };
-  const auto settled = [](const Point& a, const Point& b) {
-    return std::abs(b.U - a.U) <= 1e-10 * a.U && std::abs(b.v - a.v) <= 1e-10 * a.v &&
-           std::abs(b.v_earlier - a.v_earlier) <= 1e-10 * a.v_earlier;
-  };
-  // EM converges slowly where U is small against v/N (the likelihood's ridge U + v/N = const): the
-  // rate is about 1 − (U / (U + v/N))², 0.97 a step for U = 1, v = 10, N = 2, and five warm-started
-  // steps a cycle left U from 38 % to 100 % of the likelihood's maximum after 1000 cycles (40
-  // seeds; 96 % on average). Each iteration is therefore one cycle of SQUAREM (Varadhan and Roland
-  // 2008, "Simple and globally convergent methods for accelerating the convergence of any EM
-  // algorithm", scheme S3): two EM steps, the squared extrapolation along their differences, and an
-  // EM step from there; where the extrapolation leaves the parameter space, from the two steps'
-  // point instead. Without the scheme's safeguard (a jump that lowers the likelihood is not
-  // taken): measured, it cost a third of the engine's speed and the pure-noise claim
-  // (docs/model.md, "EM that reaches the maximum").
-  const auto run = [&](Point point) {
-    for (int iteration = 0; iteration < iterations; ++iteration) {
-      const Point one = step(point);
-      if (settled(point, one)) return one;
-      const Point two = step(one);
-      // The steps' differences in the variances, relative to their size.
-      const double r[3] = {(one.U - point.U) / point.U, (one.v - point.v) / point.v,
-                           (one.v_earlier - point.v_earlier) / point.v_earlier};
-      const double w[3] = {(two.U - 2.0 * one.U + point.U) / point.U,
-                           (two.v - 2.0 * one.v + point.v) / point.v,
-                           (two.v_earlier - 2.0 * one.v_earlier + point.v_earlier) / point.v_earlier};
-      const double r_norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-      const double w_norm = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-      const double alpha = w_norm > 0.0 ? std::min(-r_norm / w_norm, -1.0) : -1.0;
-      const auto extrapolate = [&](double p0, double p1, double p2) {
-        return p0 - 2.0 * alpha * (p1 - p0) + alpha * alpha * (p2 - 2.0 * p1 + p0);
-      };
-      const Point jump{extrapolate(point.U, one.U, two.U), extrapolate(point.v, one.v, two.v),
-                       extrapolate(point.v_earlier, one.v_earlier, two.v_earlier),
-                       extrapolate(point.level, one.level, two.level),
-                       extrapolate(point.drift, one.drift, two.drift)};
-      const bool inside = std::isfinite(jump.U) && std::isfinite(jump.v) && std::isfinite(jump.v_earlier) &&
-                          std::isfinite(jump.level) && std::isfinite(jump.drift) &&
-                          jump.U >= variance_floor && jump.v >= variance_floor &&
-                          jump.v_earlier >= variance_floor;
-      point = step(inside ? jump : two);
-    }
-    return point;
-  };
-  // The log-likelihood of a point, up to a constant: each cycle's mean about the line, N(0, U + v/N),
-  // and its squares within, v·χ²(N − 1).
-  const auto log_likelihood = [&](const Point& p) {
-    double sum = 0.0;
-    for (const Unit& u : units_) {
-      const Moments& m = u.m;
-      const double N = u.readings;
-      const double vk = std::max(u.v_known >= 0.0 ? u.v_known
-                                 : u.side == 0    ? p.v_earlier
-                                                  : p.v,
-                                 variance_floor);
-      const double rr = residual_squares(m, t_bar, p.level, p.drift);
-      const double mean_variance = p.U + vk / N;
-      sum -= 0.5 * (m.n * std::log(mean_variance) + rr / mean_variance);
-      if (N > 1.0) sum -= 0.5 * (m.n * (N - 1.0) * std::log(vk) + m.within / vk);
-    }
-    return sum;
-  };
-  // EM cannot leave U = 0 once it is there: near it each step multiplies U by about 1 + O(U), so a
-  // run whose early cycles said "no part scatter" kept U at the floor for hundreds of cycles after
-  // the cycles had said otherwise (5 % of 400 seeds of U = 1, v = 10 at 1000 cycles, the maximum
-  // of the likelihood at 0.27 to 1.2). Where the warm start's U is far below the method of moments'
-  // (the cycles' means' squares about the line less v/N, v from the squares within), EM is run from
-  // that too, and the point of the higher likelihood is kept.
-  const auto moments_start = [&](const Point& from) {
-    double squares = 0.0, freedom = 0.0, scatter = 0.0, cycles_held = 0.0;
-    for (const Unit& u : units_) {
-      if (u.v_known < 0.0 && u.side == 1) squares += u.m.within, freedom += u.m.n * (u.readings - 1.0);
-    }
-    Point p = from;
-    if (!(freedom > 0.0)) return p;  // no squares within: nothing new (and no restart)
-    p.v = std::max(squares / freedom, variance_floor);
-    for (const Unit& u : units_) {
-      const Moments& m = u.m;
-      const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? p.v_earlier : p.v;
-      const double rr = residual_squares(m, t_bar, p.level, p.drift);
-      scatter += rr - m.n * vk / u.readings, cycles_held += m.n;
-    }
-    p.U = std::max(scatter / std::max(cycles_held - 2.0, 1.0), variance_floor);
-    return p;
-  };
-  Point point = run(Point{U, v, v_earlier, line.level - y_origin_, line.drift});  // the level at t̄
+  const Em em(*this, t_bar);
+  Em::Point point = em.accelerated({U, v, v_earlier, line.level - y_origin_, line.drift}, iterations);
   if (held_ >= prior_held_cycles) {
     // Not without squares within (one reading a cycle: moments_start returns the point itself): U
     // and v are not told apart there, and the choice between two points on the likelihood's flat
     // ridge would be rounding's.
-    const Point moments = moments_start(point);
+    const Em::Point moments = em.moments_start(point);
     if (point.U < 0.1 * moments.U) {
-      const Point other = run(moments);
-      if (log_likelihood(other) > log_likelihood(point)) point = other;
+      const Em::Point other = em.accelerated(moments, iterations);
+      if (em.log_likelihood(other) > em.log_likelihood(point)) point = other;
     }
   }
-  const double level = point.level, drift = point.drift;
-  U = point.U, v = point.v, v_earlier = point.v_earlier;
-  level_ = level + y_origin_;
-  drift_ = drift;
-  estimate_ = {U, v};
-  earlier_ = v_earlier;
+  level_ = point.level + y_origin_;  // the level at t̄
+  drift_ = point.drift;
+  estimate_ = {point.U, point.v};
+  earlier_ = point.v_earlier;
   scatter_variance_ = scatter_sampling_variance(held_ >= 3 ? 2 : 1);
   return estimate_;
 }
@@ -418,8 +441,8 @@ double NoiseLikelihood::scatter_sampling_variance(int fitted) const {
   double cycles = 0.0, UU = 0.0, Uv = 0.0, vv = 0.0;
   for (const Unit& u : units_) {
     const double N = u.readings;
-    const bool estimated = u.v_known < 0.0 && u.side == 1;
-    const double vk = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? std::max(earlier_, variance_floor) : v;
+    const bool estimated = !u.known_reading && u.side == 1;
+    const double vk = reading_variance(u, v, std::max(earlier_, variance_floor));
     const double tau = U + vk / N;
     const double weight = 0.5 * u.m.n / (tau * tau);
     cycles += u.m.n;
@@ -466,7 +489,7 @@ NoiseLikelihood::FitSums NoiseLikelihood::fit_sums(double next, const ChannelNoi
   FitSums f;
   for (const Unit& u : units_) {
     const Moments& m = u.m;
-    const double v = u.v_known >= 0.0 ? u.v_known : u.side == 0 ? earlier_ : std::max(noise.reading, 0.0);
+    const double v = reading_variance(u, std::max(noise.reading, 0.0), earlier_);
     const double w = 1.0 / std::max(U + v / u.readings, variance_floor);
     const double tau = m.t - d * m.n;
     const double tau_tau = m.tt - 2.0 * d * m.t + d * d * m.n;

@@ -26,11 +26,12 @@ struct ChannelNoise {
 
 // What a cycle's readings say, as sufficient statistics.
 struct CycleSummary {
-  int readings = 0;             // N_k ≥ 1
-  double location = 0.0;        // the mean reading referred to the fixed origin (mm, deg)
-  double within = 0.0;          // Σⱼ (yⱼ − ȳ)², the squares about the cycle's mean
-  double cycle = 0.0;           // k, the cycle's number (for the drift)
-  double reading_noise = -1.0;  // v in force in this cycle when it is known (oracle); else < 0
+  int readings = 0;       // N_k ≥ 1
+  double location = 0.0;  // the mean reading referred to the fixed origin (mm, deg)
+  double within = 0.0;    // Σⱼ (yⱼ − ȳ)², the squares about the cycle's mean
+  double cycle = 0.0;     // k, the cycle's number (for the drift)
+  std::optional<double> reading_noise =
+      std::nullopt;  // v in force in this cycle when it is known (the oracle's)
 };
 
 // A level's variance that says nothing is known of where the part is beyond the taught value: the
@@ -188,9 +189,15 @@ class NoiseLikelihood {
   struct Unit {
     int side = 1;  // 0: before the change of v
     int readings = 1;
-    double v_known = -1.0;
+    std::optional<double> known_reading;  // v of its cycle when known (the oracle's): ungrouped
     Moments m;
   };
+  // The reading noise of a unit, the named choice: its own when known, else that of its side of the
+  // change of v (`v` after, `v_earlier` before).
+  static double reading_variance(const Unit& u, double v, double v_earlier) {
+    return u.known_reading ? *u.known_reading : u.side == 0 ? v_earlier : v;
+  }
+  class Em;  // update's EM, its steps named (noise_likelihood.cpp)
   void gather() const;
   // The weighted sums of the line's fit for a prediction of cycle `next` under the noises (the same
   // for every prior), and the fit under the priors from them.
@@ -209,11 +216,6 @@ class NoiseLikelihood {
   int ungrouped_ = 0;
   int since_rebuild_ = 0;
   bool use_moments_ = true;
-
-  // The reading noise of a held cycle: its own when known, else that of its side of the change.
-  double reading_noise(const CycleSummary& c, double current) const {
-    return c.reading_noise >= 0.0 ? c.reading_noise : c.cycle < change_ ? earlier_ : current;
-  }
 };
 
 }  // namespace slp

@@ -147,7 +147,8 @@ double StateFilter::end_cycle(int channel) {
   s.cycles += 1;
   // The cycle, in the fixed coordinates of the channel, for the noises and the level.
   // The oracle's v is the truth of this cycle; the estimates look for a rise of v instead.
-  const double known = settings_.estimate_noise ? -1.0 : s.noise.reading;
+  const std::optional<double> known =
+      settings_.estimate_noise ? std::nullopt : std::optional<double>(s.noise.reading);
   c.likelihood.add({c.readings, s.origin + c.mean, c.squares, static_cast<double>(s.cycles), known},
                    settings_.estimate_noise);
   if (settings_.estimate_noise) {
