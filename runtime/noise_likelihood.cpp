@@ -209,7 +209,7 @@ void NoiseLikelihood::gather() const {
   units_.clear();
   if (grouped()) {
     for (const Group& g : groups_) {
-      if (g.side >= 0 && g.m.n > 0.0) units_.push_back({g.side, g.readings, std::nullopt, g.m});
+      if (g.side >= 0 && g.m.n > 0.0) units_.push_back({g.side, g.readings, false, 0.0, g.m});
     }
     return;
   }
@@ -217,8 +217,8 @@ void NoiseLikelihood::gather() const {
     const CycleSummary& c = held(i);
     const double t = c.cycle - t_origin_;
     const double y = c.location - y_origin_;
-    units_.push_back({c.cycle < change_ ? 0 : 1, c.readings, c.reading_noise,
-                      Moments{1.0, t, t * t, y, t * y, y * y, c.within}});
+    units_.push_back({c.cycle < change_ ? 0 : 1, c.readings, c.reading_noise.has_value(),
+                      c.reading_noise.value_or(0.0), Moments{1.0, t, t * t, y, t * y, y * y, c.within}});
   }
 }
 
@@ -285,7 +285,7 @@ class NoiseLikelihood::Em {
   Point moments_start(const Point& from) const {
     double squares = 0.0, freedom = 0.0, scatter = 0.0, cycles_held = 0.0;
     for (const Unit& u : l_.units_) {
-      if (!u.known_reading && u.side == 1) squares += u.m.within, freedom += u.m.n * (u.readings - 1.0);
+      if (!u.known && u.side == 1) squares += u.m.within, freedom += u.m.n * (u.readings - 1.0);
     }
     Point p = from;
     if (!(freedom > 0.0)) return p;  // no squares within: nothing new (and no restart)
@@ -310,30 +310,33 @@ class NoiseLikelihood::Em {
   // by least squares on the readings less that deviation, weighted by N_k (the M-step for the
   // fixed effect). Sums over a group's cycles come from its moments.
   Line line(const Point& from) const {
-    const double U = from.U;
+    // Locals, not members read through `from` and `this`: the loops are the engine's hot path.
+    const double U = from.U, v = from.v, v_earlier = from.v_earlier, level = from.level, drift = from.drift;
+    const double t_bar = t_bar_;
     double Sw = 0.0, St = 0.0, Sz = 0.0, Stt = 0.0, Stz = 0.0;
     for (const Unit& u : l_.units_) {
       const Moments& m = u.m;
       const double N = u.readings;
-      const double vk = reading_variance(u, from.v, from.v_earlier);
+      const double vk = reading_variance(u, v, v_earlier);
       const double c = U * N / (vk + N * U);
-      const double tau = m.t - m.n * t_bar_;
-      const double tau_tau = m.tt - 2.0 * t_bar_ * m.t + m.n * t_bar_ * t_bar_;
-      const double tau_y = m.ty - t_bar_ * m.y;
-      const double r = m.y - from.level * m.n - from.drift * tau;
-      const double tau_r = tau_y - from.level * tau - from.drift * tau_tau;
+      const double tau = m.t - m.n * t_bar;
+      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
+      const double tau_y = m.ty - t_bar * m.y;
+      const double r = m.y - level * m.n - drift * tau;
+      const double tau_r = tau_y - level * tau - drift * tau_tau;
       Sw += N * m.n, St += N * tau, Sz += N * (m.y - c * r), Stt += N * tau_tau,
           Stz += N * (tau_y - c * tau_r);
     }
     const double spread = Stt - St * St / Sw;
-    const double drift = l_.held_ >= 3 && spread > 1e-9 * Sw ? (Stz - St * Sz / Sw) / spread : 0.0;
-    return {(Sz - drift * St) / Sw, drift};
+    const double next = l_.held_ >= 3 && spread > 1e-9 * Sw ? (Stz - St * Sz / Sw) / spread : 0.0;
+    return {(Sz - next * St) / Sw, next};
   }
 
   // M-step for the noises: U and v (each side of a change of v its own) from the expected
   // complete-data squares about the new line.
   Point noises(const Point& from, Line line) const {
-    const double U = from.U;
+    const double U = from.U, v = from.v, v_earlier = from.v_earlier, level = line.level, drift = line.drift;
+    const double t_bar = t_bar_;
     double U_sum = prior_ * l_.prior_.part_scatter;
     double v_sum = prior_ * l_.prior_.reading;
     double readings = prior_;
@@ -341,10 +344,10 @@ class NoiseLikelihood::Em {
     for (const Unit& u : l_.units_) {
       const Moments& m = u.m;
       const double N = u.readings;
-      const double vk = reading_variance(u, from.v, from.v_earlier);
+      const double vk = reading_variance(u, v, v_earlier);
       const double c = U * N / (vk + N * U);
       const double w_variance = U * vk / (vk + N * U);
-      const double rr = residual_squares(m, t_bar_, line.level, line.drift);
+      const double rr = residual_squares(m, t_bar, level, drift);
       U_sum += c * c * rr + m.n * w_variance;
       const double squares = m.within + N * ((1.0 - c) * (1.0 - c) * rr + m.n * w_variance);
       if (u.side == 0) {
@@ -354,10 +357,10 @@ class NoiseLikelihood::Em {
       }
     }
     const double U_next = std::max(U_sum / (l_.held_ + prior_), variance_floor);
-    const double v_next = readings > 0.0 ? std::max(v_sum / readings, variance_floor) : from.v;
+    const double v_next = readings > 0.0 ? std::max(v_sum / readings, variance_floor) : v;
     const double v_earlier_next =
-        earlier_readings > 0.0 ? std::max(v_earlier_sum / earlier_readings, variance_floor) : from.v_earlier;
-    return Point{U_next, v_next, v_earlier_next, line.level, line.drift};
+        earlier_readings > 0.0 ? std::max(v_earlier_sum / earlier_readings, variance_floor) : v_earlier;
+    return Point{U_next, v_next, v_earlier_next, level, drift};
   }
 
   static bool settled(const Point& a, const Point& b) {
@@ -441,7 +444,7 @@ double NoiseLikelihood::scatter_sampling_variance(int fitted) const {
   double cycles = 0.0, UU = 0.0, Uv = 0.0, vv = 0.0;
   for (const Unit& u : units_) {
     const double N = u.readings;
-    const bool estimated = !u.known_reading && u.side == 1;
+    const bool estimated = !u.known && u.side == 1;
     const double vk = reading_variance(u, v, std::max(earlier_, variance_floor));
     const double tau = U + vk / N;
     const double weight = 0.5 * u.m.n / (tau * tau);

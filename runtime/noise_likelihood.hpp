@@ -189,13 +189,14 @@ class NoiseLikelihood {
   struct Unit {
     int side = 1;  // 0: before the change of v
     int readings = 1;
-    std::optional<double> known_reading;  // v of its cycle when known (the oracle's): ungrouped
+    bool known = false;          // its cycle's v is known (the oracle's): a cycle on its own
+    double known_reading = 0.0;  // that v, where known
     Moments m;
   };
   // The reading noise of a unit, the named choice: its own when known, else that of its side of the
   // change of v (`v` after, `v_earlier` before).
   static double reading_variance(const Unit& u, double v, double v_earlier) {
-    return u.known_reading ? *u.known_reading : u.side == 0 ? v_earlier : v;
+    return u.known ? u.known_reading : u.side == 0 ? v_earlier : v;
   }
   class Em;  // update's EM, its steps named (noise_likelihood.cpp)
   void gather() const;
