@@ -196,7 +196,8 @@ struct ServoRecord {
   // error is within tolerance (docs/model.md, "Stopping by confidence").
   std::optional<Vector6> sd;
   std::optional<double> confidence;
-  std::optional<bool> within_tolerance;  // simulation: |error| ≤ tolerance wherever K ≠ 0
+  std::optional<bool>
+      within_tolerance;  // simulation: |error| ≤ tolerance where a sensor measures (sd, else K ≠ 0)
 };
 
 // What a servo's end says beyond its moves, for the record (the state filter's).

@@ -155,10 +155,15 @@ void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_
                              : std::nullopt) {
     record.error = truth->six();
     if (error_reference) *record.error -= error_reference->vector();
+    // In every component a sensor measures: where the state filter's channels give an sd (the
+    // pair's gain vector is only its end-of-cycle summary: within a straight line's nodes of a first
+    // cycle it is still the definitions', 1 in x for a force servo that measures no x), else where
+    // the gain is not 0.
     const Vector6& tolerance = pair.state->tolerance();
     bool within = true;
     for (int i = 0; i < 6; ++i) {
-      if (record.gain[i] != 0.0 && !(std::abs((*record.error)[i]) <= tolerance[i])) within = false;
+      const bool measured = end.sd ? !std::isnan((*end.sd)[i]) : record.gain[i] != 0.0;
+      if (measured && !(std::abs((*record.error)[i]) <= tolerance[i])) within = false;
     }
     record.within_tolerance = within;
   }
