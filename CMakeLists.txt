@@ -25,6 +25,7 @@ find_package(CLI11 REQUIRED)
 find_package(LibEdit REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)  # bus/ only: the device bus
+find_package(nlohmann_json 3 REQUIRED)  # lsp/ only: the language server's JSON-RPC
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SLP_WERROR)
@@ -52,6 +53,7 @@ add_subdirectory(grammar)
 add_subdirectory(runtime)
 add_subdirectory(bus)
 add_subdirectory(language)
+add_subdirectory(lsp)
 add_subdirectory(interpreter)
 
 if(SLP_BUILD_TESTS)

@@ -5,7 +5,7 @@ file(GLOB slp_interp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 list(REMOVE_ITEM slp_interp_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(slp_interp STATIC ${slp_interp_sources})
 target_include_directories(slp_interp PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(slp_interp PUBLIC slp_language slp_names slp_grammar slp_runtime slp_bus CLI11::CLI11 LibEdit::LibEdit fmt::fmt
+target_link_libraries(slp_interp PUBLIC slp_language slp_lsp slp_names slp_grammar slp_runtime slp_bus CLI11::CLI11 LibEdit::LibEdit fmt::fmt
                       Threads::Threads)
 
 add_executable(slp main.cpp)

@@ -30,14 +30,6 @@ struct CheckResults {
   std::deque<CheckedProgram> programs;  // a deque: programs are moved in, never relocated
 };
 
-// The first name of the cell (an actuator, a sensor or a state) that `block` uses, in the order of
-// its statements; null when it names none.
-const Name* first_cell_name(const Block& block);
-
-// A program that names devices or states but loads no definition files is checked for its syntax
-// only: said as a warning at the first such name (docs/commands.md, `slp check`).
-std::optional<Diagnostic> no_definitions_warning(const CheckedProgram& checked);
-
 // Returns the exit status: 0 clean (warnings allowed), 1 errors reported, 2 a file could not be read.
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err, CheckResults& results);
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err);

@@ -34,6 +34,7 @@
 #include "language/file_io.hpp"
 #include "language/session.hpp"
 #include "language/signal_stop.hpp"
+#include "lsp/server.hpp"
 #include "names/names.hpp"
 
 namespace slp {
@@ -489,6 +490,10 @@ CLI::App* add_config_command(CLI::App& app, DefinitionPaths& config) {
   return command;
 }
 
+CLI::App* add_lsp_command(CLI::App& app) {
+  return app.add_subcommand("lsp", "Serve editors: a language server (LSP) on standard input and output");
+}
+
 // `slp chek --help` would print slp's own help and succeed: a first word that is no command
 // and no option is a usage error of its own. 0, or the usage error's status.
 int refuse_unknown_command(int argc, char** argv, const std::vector<CLI::App*>& commands) {
@@ -499,7 +504,7 @@ int refuse_unknown_command(int argc, char** argv, const std::vector<CLI::App*>& 
   if (std::find(names.begin(), names.end(), word) != names.end()) return 0;
   const auto nearest = nearest_name(word, names);
   return usage_error("slp", fmt::format("unknown command `{}`{}; the commands are check, run, repl, config, "
-                                        "define, devices and slave (`slp --help`)",
+                                        "define, devices, slave and lsp (`slp --help`)",
                                         word, nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : ""));
 }
 
@@ -528,8 +533,9 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   CLI::App* devices_command = add_devices_command(app, devices);
   DefinitionPaths config;
   CLI::App* config_command = add_config_command(app, config);
-  const std::vector<CLI::App*> commands{check_command, run_command,    repl_command,   config_command,
-                                        slave_command, define_command, devices_command};
+  CLI::App* lsp_command = add_lsp_command(app);
+  const std::vector<CLI::App*> commands{check_command, run_command,    repl_command,    config_command,
+                                        slave_command, define_command, devices_command, lsp_command};
 
   if (const int status = refuse_unknown_command(argc, argv, commands); status != 0) return status;
   try {
@@ -551,6 +557,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (define_command->parsed()) return run_define_command(define);
   if (slave_command->parsed()) return run_slave_command(slave);
   if (devices_command->parsed()) return run_devices_command(devices);
+  if (lsp_command->parsed()) return lsp::serve(std::cin, std::cout, std::cerr, version);
   std::cout << app.help();
   return 0;
 }

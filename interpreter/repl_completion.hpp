@@ -1,52 +1,20 @@
 #pragma once
 // Tab completion in `slp repl`: plain functions from what has been typed to the sorted candidates,
-// so that they are tested without a terminal. repl_line_editor.cpp hands them to libedit.
+// so that they are tested without a terminal. repl_line_editor.cpp hands them to libedit. The rules
+// of a statement are the language's (language/completion.hpp), shared with the language server.
 
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "language/completion.hpp"
+
 namespace slp {
 
 class Session;
 
-// The names a session knows, spelled as first defined.
-struct SessionNames {
-  std::vector<std::string> actuators;
-  std::vector<std::string> sensors;
-  std::vector<std::string> attributes;  // of every sensor, each once
-  std::vector<std::string> states;
-  std::vector<std::string> variables;  // with the built-in `cycle`
-  std::vector<std::string> tasks;
-  // Each sensor's attributes, in the order of `sensors`.
-  std::vector<std::vector<std::string>> sensor_attributes;
-  // Digital I/O (language.md, *Digital I/O*): the devices, and each device's inputs and outputs in
-  // the order of `io_devices`.
-  std::vector<std::string> io_devices;
-  std::vector<std::vector<std::string>> device_inputs;
-  std::vector<std::vector<std::string>> device_outputs;
-
-  // All of them, in the order above.
-  std::vector<std::string> all() const;
-};
-
+// The names of the session's cell, its variables (with `cycle`) and its tasks.
 SessionNames session_names(const Session& session);
-
-// Every keyword of the language (language.md), upper case, with the functions `ABS` ... `ROUND`.
-const std::vector<std::string_view>& language_keywords();
-
-// The words that complete `prefix`, ignoring case: every keyword (upper case, or lower case when
-// the prefix is typed in lower case) and every name as given. Sorted ignoring case, each word once
-// (a name wins over the keyword it spells, as a state may be called `end`). An empty prefix
-// matches everything.
-std::vector<std::string> completion_candidates(std::string_view prefix,
-                                               const std::vector<std::string>& names);
-
-// What replaces the typed word when `candidates` (from the functions here) are offered for it: the
-// longest beginning they share, ignoring case, spelled as the first candidate spells it; the typed
-// word itself when they share no more than it. (libedit's own choice is case-sensitive, so `st`
-// with `STACK` and `states` would get nothing.)
-std::string common_completion(std::string_view typed, const std::vector<std::string>& candidates);
 
 struct LineCompletion {
   std::vector<std::string> candidates;

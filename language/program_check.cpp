@@ -1,6 +1,7 @@
 #include "language/program_check.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -122,6 +123,139 @@ CheckedProgram check_program_file(const SourceFile& source, const std::filesyste
                      return std::pair(a.range.begin.line, a.range.begin.column) <
                             std::pair(b.range.begin.line, b.range.begin.column);
                    });
+  return checked;
+}
+namespace {
+
+// The first `attribute OF object` of `e` (a sensor reading or a state's component), or null.
+const Name* of_object(const Expression& e) {
+  return std::visit(
+      [](const auto& node) -> const Name* {
+        using Node = std::decay_t<decltype(node)>;
+        if constexpr (std::is_same_v<Node, OfExpression>) {
+          return &node.object;
+        } else if constexpr (std::is_same_v<Node, UnaryExpression>) {
+          return of_object(*node.operand);
+        } else if constexpr (std::is_same_v<Node, BinaryExpression>) {
+          const Name* left = of_object(*node.left);
+          return left ? left : of_object(*node.right);
+        } else if constexpr (std::is_same_v<Node, CallExpression> || std::is_same_v<Node, VectorExpression>) {
+          const auto& parts = [&node]() -> const std::vector<Expression>& {
+            if constexpr (std::is_same_v<Node, CallExpression>) {
+              return node.arguments;
+            } else {
+              return node.components;
+            }
+          }();
+          for (const Expression& part : parts) {
+            if (const Name* name = of_object(part)) return name;
+          }
+          return nullptr;
+        } else {
+          return nullptr;
+        }
+      },
+      e.node);
+}
+
+}  // namespace
+
+const Name* first_cell_name(const Block& block) {
+  for (const Statement& s : block) {
+    const Name* found = std::visit(
+        [](const auto& node) -> const Name* {
+          using Node = std::decay_t<decltype(node)>;
+          if constexpr (requires { node.actuator; }) {
+            return &node.actuator;  // MOVE, SET, INITIALIZE, HALT, EMERGENCY STOP, DEFINE's is second
+          } else if constexpr (std::is_same_v<Node, FeedForwardStatement>) {
+            return &node.components.front().sensor;
+          } else if constexpr (requires { node.state; }) {
+            return &node.state;  // TEACH, END INDEXING, SHIFT, INDEX, SIMULATE ... AT/OF state
+          } else if constexpr (requires { node.sensor; }) {
+            return &node.sensor;  // SIMULATE MEASUREMENT NOISE, FAILURE, RECOVERY
+          } else if constexpr (requires { node.device; }) {
+            return &node.device;  // SET ... OF device, WAIT FOR, SIMULATE INPUT
+          } else if constexpr (std::is_same_v<Node, LetStatement>) {
+            return of_object(node.value);
+          } else if constexpr (std::is_same_v<Node, PrintStatement>) {
+            for (const PrintItem& item : node.items) {
+              if (const auto* e = std::get_if<Expression>(&item)) {
+                if (const Name* name = of_object(*e)) return name;
+              }
+            }
+            return nullptr;
+          } else if constexpr (std::is_same_v<Node, IfStatement>) {
+            for (const IfBranch& b : node.branches) {
+              if (const Name* name = of_object(b.test)) return name;
+              if (const Name* name = first_cell_name(b.body)) return name;
+            }
+            return node.else_body ? first_cell_name(*node.else_body) : nullptr;
+          } else if constexpr (std::is_same_v<Node, RepeatStatement>) {
+            const Name* name = of_object(node.count);
+            return name ? name : first_cell_name(node.body);
+          } else if constexpr (std::is_same_v<Node, WhileStatement>) {
+            const Name* name = of_object(node.test);
+            return name ? name : first_cell_name(node.body);
+          } else if constexpr (std::is_same_v<Node, ForStatement>) {
+            for (const Expression* e :
+                 {&*node.from, &*node.to, static_cast<const Expression*>(node.step.get())}) {
+              if (e) {
+                if (const Name* name = of_object(*e)) return name;
+              }
+            }
+            return first_cell_name(node.body);
+          } else if constexpr (std::is_same_v<Node, TaskStatement>) {
+            return first_cell_name(node.body);
+          } else if constexpr (std::is_same_v<Node, SafetyStatement>) {
+            const Name* name = of_object(node.test);
+            return name ? name : first_cell_name(node.body);
+          } else if constexpr (std::is_same_v<Node, TryStatement>) {
+            if (const Name* name = first_cell_name(node.body)) return name;
+            for (const FaultHandler& h : node.handlers) {
+              if (const Name* name = first_cell_name(h.body)) return name;
+            }
+            return nullptr;
+          } else if constexpr (std::is_same_v<Node, WaitStatement>) {
+            return of_object(node.seconds);
+          } else {
+            return nullptr;  // USE, PERFORM, ABORT
+          }
+        },
+        s.node);
+    if (found) return found;
+  }
+  return nullptr;
+}
+
+std::optional<Diagnostic> no_definitions_warning(const CheckedProgram& checked) {
+  if (checked.definitions_checked) return std::nullopt;
+  const Name* name = first_cell_name(checked.program.statements);
+  if (!name) return std::nullopt;
+  return make_warning(
+      name->range, fmt::format("`{}` and the program's other actuators, sensors and states are not checked: "
+                               "it loads no definition files (no USE TASK, USE STATES or USE POSITIONS; "
+                               "or give --task, --states, --positions)",
+                               name->spelling));
+}
+
+CheckedProgram check_program(const SourceFile& source, const std::filesystem::path& folder,
+                             const DefinitionPaths& command_line, SourceMap& sources) {
+  CheckedProgram checked = check_program_file(source, folder, command_line, sources);
+  if (auto warning = no_definitions_warning(checked)) {
+    // In source order among the program's own diagnostics (those of other files come first).
+    const auto later =
+        std::find_if(checked.diagnostics.begin(), checked.diagnostics.end(), [&](const Diagnostic& d) {
+          return d.range.file && *d.range.file == *source.name() &&
+                 std::pair(d.range.begin.line, d.range.begin.column) >
+                     std::pair(warning->range.begin.line, warning->range.begin.column);
+        });
+    checked.diagnostics.insert(later, std::move(*warning));
+  }
+  if (checked.statement_count == 0 && !has_errors(checked.diagnostics)) {
+    // As `slp run` warns (issue 24): a program of comments and blank lines runs nothing.
+    checked.diagnostics.push_back(
+        make_warning(source.range(0, 0), "the program has no statements: nothing runs"));
+  }
   return checked;
 }
 

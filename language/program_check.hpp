@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "grammar/ast.hpp"
@@ -31,6 +32,20 @@ struct CheckedProgram {
 
 CheckedProgram check_program_file(const SourceFile& source, const std::filesystem::path& folder,
                                   const DefinitionPaths& command_line, SourceMap& sources);
+
+// What `slp check` reports of one program (docs/commands.md, `slp check`), and the language
+// server (lsp/) of a document: check_program_file's diagnostics with no_definitions_warning() in
+// source order among the program's own, and a warning on a program that has no statements.
+CheckedProgram check_program(const SourceFile& source, const std::filesystem::path& folder,
+                             const DefinitionPaths& command_line, SourceMap& sources);
+
+// The first name of the cell (an actuator, a sensor or a state) that `block` uses, in the order of
+// its statements; null when it names none.
+const Name* first_cell_name(const Block& block);
+
+// A program that names devices or states but loads no definition files is checked for its syntax
+// only: said as a warning at the first such name (docs/commands.md, `slp check`).
+std::optional<Diagnostic> no_definitions_warning(const CheckedProgram& checked);
 
 // Every statement of `block`, nested ones included.
 std::size_t count_statements(const Block& block);

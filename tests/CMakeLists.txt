@@ -7,8 +7,9 @@ set(slp_test_libraries_grammar slp_grammar taocpp::pegtl)  # the grammar test ru
 set(slp_test_libraries_runtime slp_runtime)
 set(slp_test_libraries_language slp_language)
 set(slp_test_libraries_interpreter slp_interp)
+set(slp_test_libraries_lsp slp_lsp)
 set(slp_test_libraries_bus slp_bus slp_msgs slp_devices CycloneDDS::ddsc)  # the wire tests read the generated types
-foreach(folder names grammar runtime language interpreter bus)
+foreach(folder names grammar runtime language lsp interpreter bus)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(test_sources)
     add_executable(test_${folder} ${test_sources})

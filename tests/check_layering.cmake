@@ -42,6 +42,18 @@ foreach(folder grammar runtime language interpreter)
   forbid(${folder} "#include [<\"](dds/|slp_msgs)" "Cyclone DDS outside bus/")
 endforeach()
 forbid(runtime "#include [<\"]bus/" "runtime includes bus")
+# The language server (lsp/) is a front end above the language, below the `slp` program: no
+# CLI11, no line editing, no bus; and nothing below it includes it. Its JSON library stays in it.
+forbid(lsp "#include [<\"](interpreter|bus)/" "lsp includes the command line or the bus")
+forbid(lsp "#include [<\"]CLI/" "CLI11 outside the front ends")
+forbid(lsp "#include [<\"](histedit|editline/|readline/)" "line editing in the language server")
+forbid(lsp "#include [<\"](tao/pegtl|dds/|slp_msgs)" "PEGTL or Cyclone DDS in the language server")
+foreach(folder names grammar runtime language bus)
+  forbid(${folder} "#include [<\"]lsp/" "a library below the language server includes it")
+endforeach()
+foreach(folder names grammar runtime language bus interpreter)
+  forbid(${folder} "#include [<\"]nlohmann/" "nlohmann/json outside lsp/")
+endforeach()
 # The rooms of language/ (docs/style.md): the phases meet through values, each sees only those
 # below it. The checks run nothing; the evaluator, the live cell and the run's outputs know no
 # session.
