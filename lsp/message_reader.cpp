@@ -53,11 +53,23 @@ void MessageReader::skip_to_next_header() {
   while (true) {
     const Line read = read_line(line);
     if (read == Line::end) return;
-    if (read == Line::ok && starts_with_ignoring_case(line, length_field)) {
-      pending_line_ = std::move(line);
-      has_pending_line_ = true;
-      return;
+    if (read != Line::ok) continue;
+    // A body has no line break after it: the next header may begin in the middle of a line.
+    for (std::size_t at = 0; at + length_field.size() <= line.size(); ++at) {
+      if (starts_with_ignoring_case(std::string_view(line).substr(at), length_field)) {
+        pending_line_ = line.substr(at);
+        has_pending_line_ = true;
+        return;
+      }
     }
+  }
+}
+
+void MessageReader::drop(std::size_t bytes) {
+  std::array<char, 65536> chunk;
+  while (bytes > 0 && in_) {
+    in_.read(chunk.data(), static_cast<std::streamsize>(std::min(bytes, chunk.size())));
+    bytes -= static_cast<std::size_t>(in_.gcount());
   }
 }
 
@@ -118,17 +130,16 @@ ReadMessage MessageReader::next() {
   if (!error.empty()) {
     result.kind = ReadMessage::Kind::malformed;
     result.error = error;
-    // Without a length the body cannot be told from the next header: skip to a line that begins one.
-    skip_to_next_header();
+    if (have_length && !bad_length) {
+      drop(length);  // the length is known: the body is stepped over
+    } else {
+      // Without a length the body cannot be told from the next header: skip to where one begins.
+      skip_to_next_header();
+    }
     return result;
   }
   if (length > max_body_bytes_) {
-    std::array<char, 65536> chunk;
-    std::size_t left = length;
-    while (left > 0 && in_) {
-      in_.read(chunk.data(), static_cast<std::streamsize>(std::min(left, chunk.size())));
-      left -= static_cast<std::size_t>(in_.gcount());
-    }
+    drop(length);
     result.kind = ReadMessage::Kind::too_large;
     result.body_length = length;
     result.error =

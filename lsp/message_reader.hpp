@@ -3,7 +3,8 @@
 // header of `Name: value` lines, each ended by CRLF, an empty line, and a body of exactly
 // `Content-Length` bytes. The reader takes one message at a time from a stream and never trusts the
 // header: a missing or unreadable length, an over-long header line or a body over the limit is
-// reported as what it is, and the reader finds the next message after it.
+// reported as what it is, and the reader finds the next message after it (stepping over the body
+// when the length is known, else at the next `Content-Length:`, which may follow a body directly).
 
 #include <cstddef>
 #include <istream>
@@ -43,6 +44,8 @@ class MessageReader {
   // After a malformed header: drops lines until one that begins a header (`Content-Length:`), kept
   // for the next call.
   void skip_to_next_header();
+  // Reads and drops `bytes` bytes (a body over the limit, or after a header with another error).
+  void drop(std::size_t bytes);
 
   std::istream& in_;
   std::size_t max_body_bytes_;
