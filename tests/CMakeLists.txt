@@ -30,6 +30,24 @@ foreach(script ${slp_scripts})
   set_tests_properties(script/${name} PROPERTIES TIMEOUT 600)
 endforeach()
 
+# The language server against `slp check` (tests/lsp_client.cpp): every check script whose
+# command line is the check of its file alone, and every program, opened by a scripted client; the
+# diagnostics it publishes must be the check's.
+add_executable(lsp_client lsp_client.cpp)
+target_link_libraries(lsp_client PRIVATE nlohmann_json::nlohmann_json)
+set(lsp_programs)
+file(GLOB_RECURSE check_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check/*.slp)
+foreach(script ${check_scripts})
+  file(STRINGS ${script} args REGEX "^# args: ")
+  if(args MATCHES "^# args: check (--format json |--verbose )?{file}$")
+    list(APPEND lsp_programs ${script})
+  endif()
+endforeach()
+file(GLOB programs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/programs/*.slp)
+list(APPEND lsp_programs ${programs})
+add_test(NAME lsp/equals-check COMMAND lsp_client $<TARGET_FILE:slp> ${lsp_programs})
+set_tests_properties(lsp/equals-check PROPERTIES TIMEOUT 300)
+
 # The layering of docs/style.md: grammar and runtime never include each other, PEGTL stays in grammar,
 # the language (language/) has no front end: no interpreter/, CLI11 or line editing, included or linked.
 # What slp_language links, and what those targets link in turn.
