@@ -48,6 +48,12 @@ list(APPEND lsp_programs ${programs})
 add_test(NAME lsp/equals-check COMMAND lsp_client $<TARGET_FILE:slp> ${lsp_programs})
 set_tests_properties(lsp/equals-check PROPERTIES TIMEOUT 300)
 
+# `slp lsp` with a real client: headless Neovim 0.7 (tests/lsp/neovim_test.sh); skipped only where
+# nvim is missing.
+add_test(NAME lsp/neovim COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/lsp/neovim_test.sh $<TARGET_FILE:slp>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(lsp/neovim PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The layering of docs/style.md: grammar and runtime never include each other, PEGTL stays in grammar,
 # the language (language/) has no front end: no interpreter/, CLI11 or line editing, included or linked.
 # What slp_language links, and what those targets link in turn.
