@@ -266,8 +266,22 @@ Json hover(const Analysis& analysis, const TextDocument& document, const Positio
   }
   if (model &&
       (found.kind == NameKind::state || found.kind == NameKind::sensor || found.kind == NameKind::actuator)) {
-    const std::string learned = learned_text(*model, found.kind, place.word->key);
-    if (!learned.empty()) text += "\nlearned:\n" + learned;
+    // A model learned with another cell would show another cell's numbers: said instead.
+    std::string misfit;
+    if (analysis.checked.cell.task && analysis.checked.cell.states) {
+      try {
+        check_learned_model_fits(*model, fingerprint(*analysis.checked.cell.task),
+                                 fingerprint(*analysis.checked.cell.states), "the learned model");
+      } catch (const LearnedModelError& e) {
+        misfit = e.what();
+      }
+    }
+    if (!misfit.empty()) {
+      text += "\nlearned: not shown: " + misfit + "\n";
+    } else {
+      const std::string learned = learned_text(*model, found.kind, place.word->key);
+      if (!learned.empty()) text += "\nlearned:\n" + learned;
+    }
   }
   return Json{{"contents", {{"kind", "markdown"}, {"value", text}}},
               {"range", word_range(document, position.line, place.word->begin, place.word->end, encoding)}};

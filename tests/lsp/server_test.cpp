@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "../language/scratch.hpp"
+#include "lsp/analysis.hpp"
 #include "lsp/message_reader.hpp"
 #include "lsp/uri.hpp"
 
@@ -236,6 +238,50 @@ TEST_CASE("hover shows a definition as its file writes it", "[lsp-server]") {
   const Json actuator = c.request("textDocument/hover", position_params(program_uri, 2, 6))["result"];
   CHECK(std::string(actuator["contents"]["value"]).rfind("**actuator** `puma`", 0) == 0);
   CHECK(c.request("textDocument/hover", position_params(program_uri, 2, 1))["result"].is_null());  // MOVE
+}
+
+TEST_CASE("hover with a learned model shows a state's pairs' K, v and u", "[lsp-server]") {
+  const std::string text = "USE TASK \"layup.itask\"\nUSE STATES \"layup.states\"\nMOVE puma TO START\n";
+  // A model of the lay-up cell with one pair: P = 1, u = 1, v = 2 in x: K = (1 + 1) / (1 + 1 + 2).
+  const auto cell = analyze(layup + "/lsp_test.slp", text);
+  REQUIRE(cell->checked.cell.task);
+  LearnedModel model;
+  model.task_fingerprint = fingerprint(*cell->checked.cell.task);
+  model.states_fingerprint = fingerprint(*cell->checked.cell.states);
+  LearnedModel::PairEntry pair;
+  pair.state = "START";
+  pair.actuator = "puma";
+  pair.sensor = "camera";
+  pair.cycles = 3;
+  pair.filter.covariance = Vector6::Ones();
+  pair.filter.system_noise = Vector6::Ones();
+  pair.filter.measurement_noise = Vector6::Constant(2.0);
+  pair.filter.mean_system_error = Vector6::Zero();
+  model.pairs.push_back(pair);
+  Scratch scratch("lsp-learned");
+  const std::string file = (scratch.folder / "cell.model").string();
+  write_learned_model_file(file, model);
+
+  Client c;
+  c.request("initialize",
+            {{"capabilities", Json::object()}, {"initializationOptions", {{"learnedModel", file}}}});
+  c.open(program_uri, text);
+  const std::string shown =
+      c.request("textDocument/hover", position_params(program_uri, 2, 15))["result"]["contents"]["value"];
+  CHECK(
+      shown.find(
+          "- pair (START, camera), 3 cycles: K = (0.5, 0.5, 0.5, 0.5, 0.5, 0.5), v = (2, 2, 2, 2, 2, 2), u = "
+          "(1, 1, 1, 1, 1, 1)") != std::string::npos);
+  // The same model for another cell: not shown.
+  c.notify("textDocument/didChange", {{"textDocument", {{"uri", program_uri}, {"version", 2}}},
+                                      {"contentChanges",
+                                       {{{"text",
+                                          "USE TASK \"layup_exact.itask\"\nUSE STATES "
+                                          "\"layup_exact.states\"\nMOVE puma TO START\n"}}}}});
+  const std::string other =
+      c.request("textDocument/hover", position_params(program_uri, 2, 15))["result"]["contents"]["value"];
+  CHECK(other.find("learned: not shown: ") != std::string::npos);
+  CHECK(other.find("K = ") == std::string::npos);
 }
 
 TEST_CASE("definition goes to the state's, the task's and the variable's lines", "[lsp-server]") {
