@@ -70,8 +70,10 @@ foreach(library ${slp_language_links})
   endif()
 endforeach()
 string(REPLACE ";" "," slp_language_links "${slp_language_links}")
+get_target_property(slp_lsp_links slp_lsp LINK_LIBRARIES)  # the language server's, directly
+string(REPLACE ";" "," slp_lsp_links "${slp_lsp_links}")
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-  "-DLANGUAGE_LINKS=${slp_language_links}"
+  "-DLANGUAGE_LINKS=${slp_language_links}" "-DLSP_LINKS=${slp_lsp_links}"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 
 # The docs stand alone (issue 16): links and `.md` names only of files in the repository.

@@ -54,6 +54,15 @@ endforeach()
 foreach(folder names grammar runtime language bus interpreter)
   forbid(${folder} "#include [<\"]nlohmann/" "nlohmann/json outside lsp/")
 endforeach()
+string(REPLACE "," ";" lsp_links "${LSP_LINKS}")
+if(NOT lsp_links)
+  list(APPEND failures "LSP_LINKS not given: the test cannot see what slp_lsp links")
+endif()
+foreach(library ${lsp_links})
+  if(library MATCHES "CLI11|LibEdit|edit|slp_interp|slp_bus|CycloneDDS|ddsc")
+    list(APPEND failures "slp_lsp links ${library}: the command line's, line editing's or the bus's")
+  endif()
+endforeach()
 # The rooms of language/ (docs/style.md): the phases meet through values, each sees only those
 # below it. The checks run nothing; the evaluator, the live cell and the run's outputs know no
 # session.
