@@ -9,3 +9,7 @@ target_link_libraries(engine_bench PRIVATE slp_runtime benchmark::benchmark)
 # A servo iteration's round trip across processes over the bus (bench/bus_round_trip.cpp).
 add_executable(bus_round_trip bus_round_trip.cpp)
 target_link_libraries(bus_round_trip PRIVATE slp_bus)
+
+# The language server's diagnostics after a change (bench/lsp_bench.cpp, bench/lsp_bench.sh).
+add_executable(lsp_bench lsp_bench.cpp)
+target_link_libraries(lsp_bench PRIVATE slp_lsp)
