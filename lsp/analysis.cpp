@@ -4,6 +4,8 @@
 #include <type_traits>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "grammar/diagnostic.hpp"
 #include "lsp/uri.hpp"
 #include "names/names.hpp"
@@ -66,6 +68,26 @@ std::unique_ptr<Analysis> analyze(const std::filesystem::path& path, std::string
   analysis->checked =
       check_program(*analysis->source, path.parent_path(), DefinitionPaths{}, analysis->sources);
   return analysis;
+}
+
+std::optional<std::string_view> definition_file_kind(const std::filesystem::path& path) {
+  const std::string extension = path.extension().string();
+  const std::string name = path.filename().string();
+  if (extension == ".itask" || name == "itask") return "TASK";
+  if (extension == ".states" || name == "taskrt" || name == "states") return "STATES";
+  if (extension == ".pos") return "POSITIONS";
+  return std::nullopt;
+}
+
+std::unique_ptr<Analysis> analyze_definition_file(const std::filesystem::path& path, std::string_view kind) {
+  std::string quoted;
+  for (const char c : path.string()) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  std::filesystem::path program = path;
+  program += ".use.slp";  // a name only: nothing is read from it or written to it
+  return analyze(program, fmt::format("USE {} \"{}\"\n", kind, quoted));
 }
 
 Json lsp_range(const SourceRange& range, const SourceMap& sources, PositionEncoding encoding) {

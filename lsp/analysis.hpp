@@ -30,6 +30,14 @@ struct Analysis {
 // Checks `text` as the program at `path` (absolute). Definition files are read from the disk.
 std::unique_ptr<Analysis> analyze(const std::filesystem::path& path, std::string text);
 
+// What a definition file open in the editor is by its name (`.itask`, `.states`, `.pos`, and
+// the original names `itask`, `taskrt`, `states`): the word of its USE statement, or none.
+std::optional<std::string_view> definition_file_kind(const std::filesystem::path& path);
+
+// Checks the definition file at `path` (read from the disk) as a program holding only `USE kind
+// "path"` would: its own errors are the notes of that USE, at their places in the file.
+std::unique_ptr<Analysis> analyze_definition_file(const std::filesystem::path& path, std::string_view kind);
+
 // An LSP Range of a language range, its columns counted in `encoding` on the lines of `sources`
 // (byte columns when the file is not there); an end before the beginning is the beginning.
 Json lsp_range(const SourceRange& range, const SourceMap& sources, PositionEncoding encoding);

@@ -209,9 +209,8 @@ void Server::notify(const std::string& method, const Json& params, std::vector<s
     const std::string uri = item.at("uri").get<std::string>();
     path_for(uri);
     auto [it, added] = documents_.insert_or_assign(
-        uri,
-        OpenDocument{
-            TextDocument(uri, item.at("text").get<std::string>(), item.value("version", 0LL)), nullptr, {}});
+        uri, OpenDocument{TextDocument(uri, item.at("text").get<std::string>(), item.value("version", 0LL)),
+                          nullptr});
     check(it->second, out);
   } else if (method == "textDocument/didChange") {
     const auto it = documents_.find(uri_in(params));
@@ -225,18 +224,16 @@ void Server::notify(const std::string& method, const Json& params, std::vector<s
         d.text.replace_all(text);
       }
     }
-    if (const auto v = params["textDocument"].find("version");
-        v != params["textDocument"].end() && v->is_number()) {
+    const Json& document = params.at("textDocument");
+    if (const auto v = document.find("version"); v != document.end() && v->is_number()) {
       d.text.set_version(v->get<long long>());
     }
     check(d, out);
   } else if (method == "textDocument/didClose") {
     const auto it = documents_.find(uri_in(params));
     if (it == documents_.end()) return;
-    for (const std::string& uri : it->second.published) {
-      out.push_back(
-          notification("textDocument/publishDiagnostics", {{"uri", uri}, {"diagnostics", Json::array()}}));
-    }
+    out.push_back(notification("textDocument/publishDiagnostics",
+                               {{"uri", it->first}, {"diagnostics", Json::array()}}));
     documents_.erase(it);
   } else if (method == "textDocument/didSave") {
     // A definition file saved changes what every open program is checked against.
@@ -246,28 +243,18 @@ void Server::notify(const std::string& method, const Json& params, std::vector<s
 }
 
 void Server::check(OpenDocument& document, std::vector<std::string>& out) {
-  document.analysis = analyze(path_for(document.text.uri()), document.text.text());
+  const std::filesystem::path path = path_for(document.text.uri());
+  const std::optional<std::string_view> kind = definition_file_kind(path);
+  document.analysis = kind ? analyze_definition_file(path, *kind) : analyze(path, document.text.text());
   std::map<std::string, Json> by_uri = lsp_diagnostics(*document.analysis, encoding_);
-  // A diagnostic in another file (a USE file's error at its place) is shown only when that file is
-  // open; the program's own are published under the document's URI as the client gave it.
-  const std::string own = uri_of_file(*document.analysis->source->name());
-  std::set<std::string> published;
-  for (auto& [uri, diagnostics] : by_uri) {
-    const bool is_own = uri == own;
-    const std::string target = is_own ? document.text.uri() : uri;
-    if (!is_own && !documents_.count(target)) continue;
-    Json params{{"uri", target}, {"diagnostics", std::move(diagnostics)}};
-    if (is_own) params["version"] = document.text.version();
-    out.push_back(notification("textDocument/publishDiagnostics", params));
-    published.insert(target);
-  }
-  for (const std::string& uri : document.published) {
-    if (!published.count(uri)) {
-      out.push_back(
-          notification("textDocument/publishDiagnostics", {{"uri", uri}, {"diagnostics", Json::array()}}));
-    }
-  }
-  document.published = std::move(published);
+  // A program publishes its own diagnostics, a definition file the notes at their places in it
+  // (its own errors); under the document's URI as the client gave it. A USE file's error is shown
+  // in that file when it is open, by that file's own check (docs/editors.md).
+  const std::string own = kind ? uri_of_file(path.string()) : uri_of_file(*document.analysis->source->name());
+  Json diagnostics = by_uri.count(own) ? std::move(by_uri[own]) : Json::array();
+  out.push_back(notification("textDocument/publishDiagnostics", {{"uri", document.text.uri()},
+                                                                 {"version", document.text.version()},
+                                                                 {"diagnostics", std::move(diagnostics)}}));
 }
 
 int serve(std::istream& in, std::ostream& out, std::ostream& log, std::string version) {

@@ -37,14 +37,13 @@ class Server {
  private:
   struct OpenDocument {
     TextDocument text;
-    std::unique_ptr<Analysis> analysis;
-    std::set<std::string> published;  // the URIs its last diagnostics went to
+    std::unique_ptr<Analysis> analysis;  // a program's check, or a definition file's (analysis.hpp)
   };
 
   Json initialize(const Json& params);
   Json request(const std::string& method, const Json& params);
   void notify(const std::string& method, const Json& params, std::vector<std::string>& out);
-  // Checks the document again and publishes its diagnostics (and clears those it no longer has).
+  // Checks the document again and publishes its diagnostics.
   void check(OpenDocument& document, std::vector<std::string>& out);
   OpenDocument& document_of(const Json& params);
 

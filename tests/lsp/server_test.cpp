@@ -145,6 +145,20 @@ TEST_CASE("didOpen publishes slp check's diagnostics at their places", "[lsp-ser
   CHECK(d[1]["range"]["start"] == Json{{"line", 3}, {"character", 44}});
 }
 
+TEST_CASE("an open definition file shows its own errors, not a program's", "[lsp-server]") {
+  Client c;
+  c.initialize();
+  const std::string broken =
+      uri_of_path(std::string(SLP_SOURCE_DIR) + "/tests/scripts/check/cascade/broken.states");
+  const Json d = Client::diagnostics_for(c.open(broken, "(the text on the disk is checked)"), broken);
+  REQUIRE(d.size() == 1);
+  CHECK(d[0]["message"] == "the departure vector of state `START` needs 6 components, this one has 5");
+  CHECK(d[0]["severity"] == 1);
+  CHECK(d[0]["range"]["start"] == Json{{"line", 5}, {"character", 6}});
+  const std::string clean = uri_of_path(layup + "/layup.states");
+  CHECK(Client::diagnostics_for(c.open(clean, "STACK"), clean).empty());
+}
+
 TEST_CASE("every change, incremental or whole, publishes the diagnostics again", "[lsp-server]") {
   Client c;
   c.initialize();
