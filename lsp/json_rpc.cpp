@@ -1,5 +1,7 @@
 #include "lsp/json_rpc.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace slp::lsp {
@@ -21,9 +23,38 @@ std::string parse_error_words(const std::string& what) {
   return bracket == std::string::npos ? what : what.substr(bracket + 2);
 }
 
+// How deep the body's arrays and objects nest (outside strings); JSON's own syntax is the parser's.
+std::size_t nesting_depth(std::string_view body) {
+  std::size_t depth = 0;
+  std::size_t deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    const char c = body[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
 }  // namespace
 
 Incoming read_incoming(std::string_view body) {
+  // The tree is copied and freed recursively: a body nested a million deep would overflow the stack.
+  if (nesting_depth(body) > max_nesting_depth) {
+    return invalid(error_code::invalid_request,
+                   fmt::format("the message nests arrays and objects more than {} deep", max_nesting_depth));
+  }
   Json message;
   try {
     message = Json::parse(body.begin(), body.end());

@@ -4,6 +4,7 @@
 // that is no JSON, or JSON of none of these shapes, is answered with the error the specification
 // gives it and an `id` of null.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -35,6 +36,10 @@ struct Incoming {
   int error_code = 0;
   std::string error;
 };
+
+// LSP's messages nest a few levels deep (a didChange's range: five); a body nested deeper than this
+// is refused before it is parsed.
+inline constexpr std::size_t max_nesting_depth = 64;
 
 // Reads one message body.
 Incoming read_incoming(std::string_view body);

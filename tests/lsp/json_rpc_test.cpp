@@ -47,6 +47,20 @@ TEST_CASE("JSON of the wrong shape is an invalid request, with its id when it ha
         "the message's `params` is neither an object nor an array");
 }
 
+TEST_CASE("a body nested too deep is refused before it is parsed", "[lsp-json-rpc]") {
+  const std::size_t depth = 1000000;  // parsed and copied, it would overflow the stack
+  const std::string deep = R"({"jsonrpc":"2.0","id":1,"method":"x","params":)" + std::string(depth, '[') +
+                           std::string(depth, ']') + "}";
+  Incoming in = read_incoming(deep);
+  CHECK(in.kind == Kind::invalid);
+  CHECK(in.error_code == error_code::invalid_request);
+  CHECK(in.error == "the message nests arrays and objects more than 64 deep");
+  // Brackets in strings are text, not nesting.
+  const std::string text =
+      R"({"jsonrpc":"2.0","method":"x","params":{"t":")" + std::string(1000, '[') + R"("}})";
+  CHECK(read_incoming(text).kind == Kind::notification);
+}
+
 TEST_CASE("answers are JSON-RPC 2.0 bodies", "[lsp-json-rpc]") {
   CHECK(Json::parse(response(3, {{"a", 1}})) == Json{{"jsonrpc", "2.0"}, {"id", 3}, {"result", {{"a", 1}}}});
   CHECK(Json::parse(error_response(nullptr, -32700, "bad")) ==
