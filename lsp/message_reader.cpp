@@ -36,7 +36,10 @@ MessageReader::Line MessageReader::read_line(std::string& line) {
   bool too_long = false;
   while (true) {
     const int c = in_.get();
-    if (c == std::char_traits<char>::eof()) return line.empty() && !too_long ? Line::end : Line::ok;
+    if (c == std::char_traits<char>::eof()) {
+      if (too_long) return Line::too_long;
+      return line.empty() ? Line::end : Line::ok;
+    }
     if (c == '\n') break;
     if (line.size() < max_header_line_bytes + 1) {
       line.push_back(static_cast<char>(c));
@@ -93,7 +96,7 @@ ReadMessage MessageReader::next() {
     if (read == Line::end) {
       if (!any_line) return result;  // a clean end between messages
       result.kind = ReadMessage::Kind::malformed;
-      result.error = "the stream ended inside a message header";
+      result.error = error.empty() ? "the stream ended inside a message header" : error;
       return result;
     }
     if (read == Line::too_long) {

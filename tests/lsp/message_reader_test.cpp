@@ -70,6 +70,13 @@ TEST_CASE("an over-long header line is malformed without holding it", "[lsp-read
   CHECK(reader.next().kind == Kind::message);
 }
 
+TEST_CASE("an over-long header line at the end of the stream is said as such", "[lsp-reader]") {
+  std::istringstream in("X-Junk: " + std::string(5000, 'j'));
+  MessageReader reader(in);
+  CHECK(reader.next().error == "a header line is longer than 1024 bytes");
+  CHECK(reader.next().kind == Kind::end);
+}
+
 TEST_CASE("a body over the limit is dropped and the reader stays in step", "[lsp-reader]") {
   std::istringstream in(frame(std::string(5000, 'x')) + frame("{}"));
   MessageReader reader(in, 4096);
