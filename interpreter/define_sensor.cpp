@@ -8,7 +8,7 @@
 
 #include "interpreter/define_command.hpp"
 #include "interpreter/define_drafts.hpp"
-#include "runtime/named_table.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 
@@ -82,9 +82,8 @@ struct SensorDraft {
 std::string stand_in_name(const SensorDraft& draft, std::size_t index) {
   std::string name = fmt::format("attribute-{}", index + 1);
   for (;;) {
-    const bool taken =
-        std::any_of(draft.attributes.begin(), draft.attributes.end(),
-                    [&](const AttributeDraft& a) { return name_key(a.name) == name_key(name); });
+    const bool taken = std::any_of(draft.attributes.begin(), draft.attributes.end(),
+                                   [&](const AttributeDraft& a) { return same_name(a.name, name); });
     if (!taken) return name;
     name += "x";
   }

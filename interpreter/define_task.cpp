@@ -11,7 +11,7 @@
 #include "interpreter/define_command.hpp"
 #include "interpreter/define_drafts.hpp"
 #include "language/file_io.hpp"
-#include "runtime/named_table.hpp"
+#include "names/names.hpp"
 #include "runtime/pose.hpp"
 
 namespace slp {
@@ -144,7 +144,7 @@ struct TaskDraft {
     for (const std::string& b : blocks) t += b;
     if (stand_ins) {
       for (const TaskSensor& s : sensors) {
-        if (s.is_static && !world_blocks.count(name_key(s.file.name))) {
+        if (s.is_static && !world_blocks.count(fold_case(s.file.name))) {
           t += block_text("world " + s.file.name, identity_matrix());
         }
       }
@@ -192,7 +192,7 @@ std::optional<std::string> ask_relationship(Dialogue& dialogue, const TaskDraft&
     const std::string block = block_text(header, m);
     TaskDraft trial = draft;
     trial.blocks.push_back(block);
-    if (first == "world") trial.world_blocks.insert(name_key(sensor));
+    if (first == "world") trial.world_blocks.insert(fold_case(sensor));
     const auto error = installed_task_error(trial.text(true));
     if (!error) return block;
     dialogue.reject(*error, "the relationship is asked again");
@@ -240,7 +240,7 @@ std::string define_task(Dialogue& dialogue, const DefineOptions& options) {
     if (s.is_static) {
       if (auto block = ask_relationship(dialogue, draft, "world", s.file.name, false)) {
         draft.blocks.push_back(*block);
-        draft.world_blocks.insert(name_key(s.file.name));
+        draft.world_blocks.insert(fold_case(s.file.name));
       }
       continue;
     }

@@ -12,6 +12,7 @@
 #include "language/diagnostic_output.hpp"
 #include "language/evaluation_error.hpp"
 #include "language/expression_eval.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 
@@ -305,7 +306,7 @@ CellDefinitions build_cell(const DefinitionRecords& records, std::vector<Diagnos
         cell.states->teach(p.name.spelling, Pose(vector6(p.pose)));
       } catch (const DefinitionError& e) {
         diagnostics.push_back(make_error(p.name.range, e.what()));
-        cell.positions_without_state.insert(name_key(p.name.spelling));
+        cell.positions_without_state.insert(fold_case(p.name.spelling));
       }
     }
   }

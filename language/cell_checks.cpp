@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "names/names.hpp"
 #include "runtime/confidence.hpp"
 #include "runtime/kalman_pair.hpp"
-#include "runtime/named_table.hpp"
 #include "runtime/noise.hpp"
 #include "runtime/vector6.hpp"
 #include "runtime/world_correction.hpp"
@@ -91,7 +91,7 @@ void CellChecks::pair_gain(const Actuator& a, const State& st, const Sensor& s, 
   const Vector6 v = initial_measurement_noise(X_world_sensor->rotation(), s.noise(),
                                               s.is_static() ? Vector6::Zero() : a.initial_noise());
   for (const int i : ignored_components(st.system_noise(), v, H)) {
-    const std::string key = fmt::format("{}/{}/{}", name_key(st.name()), name_key(s.name()), i);
+    const std::string key = fmt::format("{}/{}/{}", fold_case(st.name()), fold_case(s.name()), i);
     if (!warned_pairs_.insert(key).second) continue;
     const Vector6 K = initial_gain(st.system_noise(), v, H);
     diagnostics_.push_back(make_warning(

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "names/names.hpp"
 #include "runtime/definition_error.hpp"
 #include "runtime/named_table.hpp"
 
@@ -38,26 +39,23 @@ const IoChannel* IoChannels::find(std::string_view device, std::string_view chan
 
 std::optional<std::size_t> IoChannels::index_of(std::string_view device, std::string_view channel) const {
   ++lookups_;
-  const std::string device_key = name_key(device), channel_key = name_key(channel);
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     const IoChannel& c = channels_[i];
-    if (name_key(c.device) == device_key && name_key(c.name) == channel_key) return i;
+    if (same_name(c.device, device) && same_name(c.name, channel)) return i;
   }
   return std::nullopt;
 }
 
 bool IoChannels::has_device(std::string_view device) const {
   ++lookups_;
-  const std::string key = name_key(device);
   return std::any_of(channels_.begin(), channels_.end(),
-                     [&](const IoChannel& c) { return name_key(c.device) == key; });
+                     [&](const IoChannel& c) { return same_name(c.device, device); });
 }
 
 std::vector<const IoChannel*> IoChannels::of_device(std::string_view device) const {
-  const std::string key = name_key(device);
   std::vector<const IoChannel*> result;
   for (const IoChannel& c : channels_) {
-    if (name_key(c.device) == key) result.push_back(&c);
+    if (same_name(c.device, device)) result.push_back(&c);
   }
   return result;
 }
@@ -66,7 +64,7 @@ std::vector<std::string> IoChannels::devices() const {
   std::vector<std::string> result;
   for (const IoChannel& c : channels_) {
     const bool seen = std::any_of(result.begin(), result.end(),
-                                  [&](const std::string& d) { return name_key(d) == name_key(c.device); });
+                                  [&](const std::string& d) { return same_name(d, c.device); });
     if (!seen) result.push_back(c.device);
   }
   return result;

@@ -5,6 +5,7 @@
 
 #include <atomic>
 
+#include "names/names.hpp"
 #include "runtime/definition_error.hpp"
 
 namespace slp {
@@ -61,7 +62,7 @@ Actuator& InstalledTask::add_actuator(Actuator actuator) { return actuators_.add
 void InstalledTask::add_relationship(std::string_view first, std::string_view sensor_name,
                                      const Eigen::Matrix4d& M) {
   const std::string header = fmt::format("{} {}", first, sensor_name);
-  const bool to_world = name_key(first) == "world";
+  const bool to_world = same_name(first, "world");
   const Sensor* sensor = sensors_.find(sensor_name);
   if (sensor == nullptr) fail_block(header, fmt::format("no sensor `{}` is defined", sensor_name));
   const Actuator* actuator = nullptr;
@@ -78,7 +79,8 @@ void InstalledTask::add_relationship(std::string_view first, std::string_view se
                            "`world`",
                            sensor->name()));
   }
-  auto key = std::make_pair(to_world ? std::string() : name_key(actuator->name()), name_key(sensor->name()));
+  auto key =
+      std::make_pair(to_world ? std::string() : fold_case(actuator->name()), fold_case(sensor->name()));
   if (relationships_.contains(key)) fail_block(header, "the block is given twice");
   relationships_.emplace(std::move(key), Relationship{header, to_world ? std::string() : actuator->name(),
                                                       sensor->name(), checked_rigid_transform(header, M)});
@@ -92,7 +94,7 @@ const IoChannel& InstalledTask::add_io_channel(IoChannel channel) {
                                       channel.description(), sensor->name()));
   }
   if (const Actuator* actuator = actuators_.find(channel.device)) {
-    const std::string key = name_key(channel.name);
+    const std::string key = fold_case(channel.name);
     if (key.size() == 1 && std::string_view("xyzoat").find(key[0]) != std::string_view::npos) {
       throw DefinitionError(DefinitionKind::io_channel, channel.name,
                             fmt::format("a channel of actuator `{}` may not be called `{}`: `{} OF {}` is "
@@ -129,13 +131,13 @@ void InstalledTask::check_complete() const {
 
 std::optional<Eigen::Isometry3d> InstalledTask::X_actuator_sensor(std::string_view actuator,
                                                                   std::string_view sensor) const {
-  const auto found = relationships_.find(std::make_pair(name_key(actuator), name_key(sensor)));
+  const auto found = relationships_.find(std::make_pair(fold_case(actuator), fold_case(sensor)));
   if (found == relationships_.end()) return std::nullopt;
   return found->second.X_frame_sensor;
 }
 
 std::optional<Eigen::Isometry3d> InstalledTask::X_world_sensor(std::string_view sensor) const {
-  const auto found = relationships_.find(std::make_pair(std::string(), name_key(sensor)));
+  const auto found = relationships_.find(std::make_pair(std::string(), fold_case(sensor)));
   if (found == relationships_.end()) return std::nullopt;
   return found->second.X_frame_sensor;
 }

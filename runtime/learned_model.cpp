@@ -17,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include "names/names.hpp"
 #include "runtime/file_system.hpp"
 
 namespace slp {
@@ -53,7 +54,7 @@ std::vector<const T*> sorted_by_key(const NamedTable<T>& table) {
   std::vector<const T*> items;
   for (const T& item : table) items.push_back(&item);
   std::sort(items.begin(), items.end(),
-            [](const T* a, const T* b) { return name_key(a->name()) < name_key(b->name()); });
+            [](const T* a, const T* b) { return fold_case(a->name()) < fold_case(b->name()); });
   return items;
 }
 
@@ -187,12 +188,12 @@ std::uint64_t fingerprint(const InstalledTask& task) {
   hash.add("installed task");
   for (const Sensor* sensor : sorted_by_key(task.sensors())) {
     hash.add("sensor");
-    hash.add(name_key(sensor->name()));
+    hash.add(fold_case(sensor->name()));
     hash.add(to_string(sensor->mounting()));
     hash.add(static_cast<double>(sensor->address()));
     hash.add(static_cast<double>(sensor->activation()));
     for (const Attribute& attribute : sensor->attributes()) {
-      hash.add(name_key(attribute.name));
+      hash.add(fold_case(attribute.name));
       hash.add(attribute.correction.p);
       hash.add(attribute.correction.q);
       if (attribute.range) {
@@ -207,7 +208,7 @@ std::uint64_t fingerprint(const InstalledTask& task) {
   }
   for (const Actuator* actuator : sorted_by_key(task.actuators())) {
     hash.add("actuator");
-    hash.add(name_key(actuator->name()));
+    hash.add(fold_case(actuator->name()));
     hash.add(static_cast<double>(actuator->address()));
     hash.add(actuator->resolution().six());
     hash.add(actuator->repeatability().six());
@@ -228,11 +229,11 @@ std::uint64_t fingerprint(const StateTable& states) {
   std::vector<const State*> sorted;
   for (const State& state : states) sorted.push_back(&state);
   std::sort(sorted.begin(), sorted.end(),
-            [](const State* a, const State* b) { return name_key(a->name()) < name_key(b->name()); });
+            [](const State* a, const State* b) { return fold_case(a->name()) < fold_case(b->name()); });
   Fnv1a hash;
   hash.add("state set");
   for (const State* state : sorted) {
-    hash.add(name_key(state->name()));
+    hash.add(fold_case(state->name()));
     hash.add(state->departure().vector());
     hash.add(state->system_noise());
     hash.add(state->tolerance());

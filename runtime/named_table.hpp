@@ -14,12 +14,10 @@
 
 #include <fmt/format.h>
 
+#include "names/names.hpp"
 #include "runtime/definition_error.hpp"
 
 namespace slp {
-
-// The lookup key of a name: ASCII lower case.
-std::string name_key(std::string_view name);
 
 // T has `const std::string& name() const`. References to items stay valid as items are added.
 template <class T>
@@ -29,7 +27,7 @@ class NamedTable {
 
   // Throws DefinitionError when the name (ignoring case) is already defined.
   T& add(T item) {
-    std::string key = name_key(item.name());
+    std::string key = fold_case(item.name());
     if (const auto found = index_.find(key); found != index_.end()) {
       const std::string& first = items_[found->second].name();
       throw DefinitionError(
@@ -49,8 +47,8 @@ class NamedTable {
     ++lookups_;
     // Most names looked up are keys already (a program's names are lowered once, when parsed):
     // those are looked up as they are, without a lower-case copy.
-    const bool lower = std::none_of(name.begin(), name.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
-    const auto found = lower ? index_.find(name) : index_.find(name_key(name));
+    const bool lower = std::all_of(name.begin(), name.end(), [](char c) { return fold_letter(c) == c; });
+    const auto found = lower ? index_.find(name) : index_.find(fold_case(name));
     return found == index_.end() ? nullptr : &items_[found->second];
   }
 
@@ -58,7 +56,7 @@ class NamedTable {
   std::optional<std::size_t> index_of(std::string_view name) const {
     const T* item = find(name);
     if (item == nullptr) return std::nullopt;
-    return index_.find(name_key(item->name()))->second;
+    return index_.find(fold_case(item->name()))->second;
   }
   // The item at a position index_of gave; `index` < size().
   const T& at(std::size_t index) const { return items_[index]; }

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "names/names.hpp"
 #include "runtime/definition_error.hpp"
 #include "runtime/named_table.hpp"
 
@@ -77,7 +78,7 @@ Sensor::Sensor(std::string name, SensorMounting mounting, int address, int activ
   }
   for (std::size_t i = 0; i < attribute_count; ++i) {
     for (std::size_t j = 0; j < i; ++j) {
-      if (name_key(attribute_names[j]) == name_key(attribute_names[i])) {
+      if (same_name(attribute_names[j], attribute_names[i])) {
         throw DefinitionError(DefinitionKind::attribute, attribute_names[i],
                               fmt::format("sensor `{}`: attribute `{}` is defined twice (first as `{}`)",
                                           name_, attribute_names[i], attribute_names[j]),
@@ -90,9 +91,8 @@ Sensor::Sensor(std::string name, SensorMounting mounting, int address, int activ
 }
 
 std::optional<std::size_t> Sensor::attribute_index(std::string_view attribute) const {
-  const std::string key = name_key(attribute);
   for (std::size_t i = 0; i < attributes_.size(); ++i) {
-    if (name_key(attributes_[i].name) == key) return i;
+    if (same_name(attributes_[i].name, attribute)) return i;
   }
   return std::nullopt;
 }

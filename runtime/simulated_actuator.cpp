@@ -2,17 +2,10 @@
 
 #include <cmath>
 
+#include "names/names.hpp"
+
 namespace slp {
 namespace {
-
-bool same_name(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
-    if (lower(a[i]) != lower(b[i])) return false;
-  }
-  return true;
-}
 
 // The rotation of a rotation vector in degrees (as rotation_of), by Rodrigues' formula with the
 // series of sin θ / θ and (1 − cos θ) / θ² below 0.01 rad, where they are exact to double

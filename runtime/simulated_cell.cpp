@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "names/names.hpp"
 #include "runtime/definition_error.hpp"
 #include "runtime/named_table.hpp"
 
@@ -25,7 +26,7 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
   for (const Actuator& actuator : task.actuators()) {
     const int index = static_cast<int>(actuators_.size());
     actuators_.emplace_back(actuator);
-    actuator_index_.emplace(name_key(actuator.name()), index);
+    actuator_index_.emplace(fold_case(actuator.name()), index);
     // Two actuators on one address: the first answers, as on a bus.
     if (actuator_by_address_[actuator.address()] < 0) actuator_by_address_[actuator.address()] = index;
   }
@@ -64,7 +65,7 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
     sensor.noise = definition.noise();
     sensor.noise_sd = sensor.noise.cwiseSqrt();
     sensor.contact_state.fill(-1);
-    sensor_index_.emplace(name_key(sensor.name), static_cast<int>(sensors_.size()));
+    sensor_index_.emplace(fold_case(sensor.name), static_cast<int>(sensors_.size()));
     sensors_.push_back(std::move(sensor));
   }
   for (const State& definition : states) {
@@ -73,7 +74,7 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
     state.taught = definition.taught();
     state.variance = definition.system_noise();
     update_truth(state);
-    state_index_.emplace(name_key(state.name), static_cast<int>(states_.size()));
+    state_index_.emplace(fold_case(state.name), static_cast<int>(states_.size()));
     states_.push_back(std::move(state));
   }
 }
@@ -206,7 +207,7 @@ ActuatorReply SimulatedCell::io_command(const ActuatorRequest& request) {
       io_.begin(), io_.end(), [&](const SimIo& io) { return io.definition.address == request.address; });
   if (!any_at_address) return {device_code::no_such_device, {}};
   if (channel == io_.end()) return {device_code::bad_argument, {}};
-  const std::string device_key = name_key(channel->definition.device);
+  const std::string device_key = fold_case(channel->definition.device);
   if (std::find(failed_io_devices_.begin(), failed_io_devices_.end(), device_key) !=
       failed_io_devices_.end()) {
     return {device_code::sensor_failure, {}};
@@ -228,10 +229,8 @@ ActuatorReply SimulatedCell::io_command(const ActuatorRequest& request) {
 }
 
 SimulatedCell::SimIo& SimulatedCell::io_named(std::string_view device, std::string_view channel) {
-  const std::string device_key = name_key(device), channel_key = name_key(channel);
   for (SimIo& io : io_) {
-    if (name_key(io.definition.device) == device_key && name_key(io.definition.name) == channel_key)
-      return io;
+    if (same_name(io.definition.device, device) && same_name(io.definition.name, channel)) return io;
   }
   throw std::invalid_argument(
       fmt::format("simulated cell: no channel `{}` of I/O device `{}` is defined", channel, device));
@@ -353,7 +352,7 @@ void SimulatedCell::arrived(std::string_view actuator, std::string_view state) {
 }
 
 void SimulatedCell::teach(std::string_view state, const Pose& X_taught) {
-  if (const auto found = state_index_.find(name_key(state)); found != state_index_.end()) {
+  if (const auto found = state_index_.find(fold_case(state)); found != state_index_.end()) {
     SimState& s = states_[static_cast<std::size_t>(found->second)];
     s.taught = X_taught;
     update_truth(s);
@@ -363,7 +362,7 @@ void SimulatedCell::teach(std::string_view state, const Pose& X_taught) {
   s.name = std::string(state);
   s.taught = X_taught;
   update_truth(s);
-  state_index_.emplace(name_key(state), static_cast<int>(states_.size()));
+  state_index_.emplace(fold_case(state), static_cast<int>(states_.size()));
   states_.push_back(std::move(s));
 }
 
@@ -432,9 +431,9 @@ void SimulatedCell::simulate_offset(std::string_view state, const Vector6& offse
 }
 
 void SimulatedCell::simulate_failure(std::string_view sensor, bool failed) {
-  const std::string key = name_key(sensor);
+  const std::string key = fold_case(sensor);
   const bool io_device = std::any_of(io_.begin(), io_.end(),
-                                     [&](const SimIo& io) { return name_key(io.definition.device) == key; });
+                                     [&](const SimIo& io) { return same_name(io.definition.device, key); });
   if (io_device && !sensor_index_.contains(key)) {
     // An I/O device's slave fails as a whole: every channel answers code 2.
     std::erase(failed_io_devices_, key);
@@ -488,7 +487,7 @@ TrueNoise SimulatedCell::true_noise(std::string_view state, std::string_view sen
 
 int SimulatedCell::index_of(const std::unordered_map<std::string, int>& table, std::string_view name,
                             const char* kind) const {
-  const auto found = table.find(name_key(name));
+  const auto found = table.find(fold_case(name));
   if (found == table.end())
     throw std::invalid_argument(fmt::format("simulated cell: no {} `{}`", kind, name));
   return found->second;

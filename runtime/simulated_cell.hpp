@@ -160,7 +160,7 @@ class SimulatedCell final : public Devices, public SimulationControl {
   std::vector<SimSensor> sensors_;
   std::vector<SimulatedActuator> actuators_;
   std::vector<SimState> states_;
-  std::unordered_map<std::string, int> sensor_index_, actuator_index_, state_index_;  // by name_key
+  std::unordered_map<std::string, int> sensor_index_, actuator_index_, state_index_;  // by fold_case
   std::array<int, 256> actuator_by_address_{};                                        // −1: none
   int context_actuator_ = -1;
   int context_state_ = -1;

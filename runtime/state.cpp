@@ -4,6 +4,7 @@
 
 #include <atomic>
 
+#include "names/names.hpp"
 #include "runtime/definition_error.hpp"
 
 namespace slp {
@@ -56,7 +57,7 @@ StateTable::StateTable() {
 State& StateTable::add(State state) {
   std::size_t slot = slots_.size();
   if (!reserved_.empty()) {
-    if (const auto found = reserved_.find(name_key(state.name())); found != reserved_.end())
+    if (const auto found = reserved_.find(fold_case(state.name())); found != reserved_.end())
       slot = found->second;
   }
   state.slot_ = slot;
@@ -66,14 +67,14 @@ State& StateTable::add(State state) {
     slots_.push_back(states_.size() - 1);
   } else {
     slots_[slot] = states_.size() - 1;
-    reserved_.erase(name_key(added.name()));
+    reserved_.erase(fold_case(added.name()));
   }
   return added;
 }
 
 std::optional<std::size_t> StateTable::slot_of(std::string_view name) const {
   ++slot_lookups_;
-  const std::string key = name_key(name);
+  const std::string key = fold_case(name);
   if (const auto found = reserved_.find(key); found != reserved_.end()) return found->second;
   const auto index = states_.index_of(key);
   if (!index) return std::nullopt;
@@ -83,7 +84,7 @@ std::optional<std::size_t> StateTable::slot_of(std::string_view name) const {
 std::size_t StateTable::reserve(std::string_view name) {
   if (const auto slot = slot_of(name)) return *slot;
   slots_.push_back(empty_slot);
-  reserved_.emplace(name_key(name), slots_.size() - 1);
+  reserved_.emplace(fold_case(name), slots_.size() - 1);
   return slots_.size() - 1;
 }
 

@@ -12,7 +12,7 @@
 #include "grammar/definition_parse.hpp"
 #include "interpreter/check_command.hpp"
 #include "language/file_io.hpp"
-#include "runtime/named_table.hpp"
+#include "names/names.hpp"
 
 namespace slp {
 
@@ -159,7 +159,7 @@ class StateFileAnswers final : public AnswerSource {
     const std::size_t open = prompt.find('`');
     const std::string name = prompt.substr(open + 1, prompt.find('`', open + 1) - open - 1);
     for (const StateRecord& s : states_.states) {
-      if (s.name.key != name_key(name)) continue;
+      if (s.name.key != fold_case(name)) continue;
       const Vector6Record& v = prompt.starts_with("the departure")      ? s.departure
                                : prompt.starts_with("the system noise") ? s.system_noise
                                                                         : s.tolerance;
