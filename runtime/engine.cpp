@@ -13,14 +13,6 @@
 namespace slp {
 namespace {
 
-std::uint64_t pair_key(int state, int actuator, int sensor) {
-  // A state pair ignores the actuator (model.md §8: one filter per (state, sensor)); an actuator
-  // pair is keyed by the actuator with the top bit set.
-  const std::uint64_t owner = state >= 0 ? static_cast<std::uint64_t>(state)
-                                         : (std::uint64_t{1} << 31) | static_cast<std::uint64_t>(actuator);
-  return (owner << 32) | static_cast<std::uint32_t>(sensor);
-}
-
 std::string six_text(const Vector6& v) {
   return fmt::format("({}, {}, {}, {}, {}, {})", v[0], v[1], v[2], v[3], v[4], v[5]);
 }
@@ -57,6 +49,7 @@ Engine::Impl::Impl(const InstalledTask& task_, StateTable& states_, Devices& dev
   states_fingerprint = fingerprint(states);
   for (const Actuator& actuator : task.actuators()) {
     ActuatorSlot slot;
+    slot.index = actuators.size();
     slot.definition = &actuator;
     slot.identity = ActuatorIdentity{actuator.name(), actuator.address()};
     slot.resolution = actuator.resolution().six();
@@ -66,6 +59,7 @@ Engine::Impl::Impl(const InstalledTask& task_, StateTable& states_, Devices& dev
   }
   for (const Sensor& sensor : task.sensors()) {
     SensorSlot slot;
+    slot.index = sensors.size();
     slot.definition = &sensor;
     slot.identity = SensorIdentity{sensor.name(), sensor.address(), sensor.activation()};
     slot.request = SensorRequest{sensor.address(), sensor.activation()};
@@ -86,34 +80,46 @@ Engine::Impl::Impl(const InstalledTask& task_, StateTable& states_, Devices& dev
 
 // The engine's slots are the task's places (the constructor adds them in its order): a sensor or
 // an actuator is found by its slot, checked to be the one this engine was made for.
-int Engine::Impl::sensor_slot(const Sensor& sensor) const {
+const Engine::Impl::SensorSlot& Engine::Impl::sensor_slot(const Sensor& sensor) const {
   const std::size_t slot = sensor.slot();
   if (slot >= sensors.size() || sensors[slot].definition != &sensor) {
     throw ServoError(ServoError::Kind::invalid_request,
                      fmt::format("sensor `{}` is not a sensor of the installed task", sensor.name()));
   }
-  return static_cast<int>(slot);
+  return sensors[slot];
 }
 
-int Engine::Impl::actuator_slot(const Actuator& actuator) const {
+Engine::Impl::SensorSlot& Engine::Impl::sensor_slot(const Sensor& sensor) {
+  return const_cast<SensorSlot&>(std::as_const(*this).sensor_slot(sensor));
+}
+
+const Engine::Impl::ActuatorSlot& Engine::Impl::actuator_slot(const Actuator& actuator) const {
   const std::size_t slot = actuator.slot();
   if (slot >= actuators.size() || actuators[slot].definition != &actuator) {
     throw ServoError(ServoError::Kind::invalid_request,
                      fmt::format("actuator `{}` is not an actuator of the installed task", actuator.name()));
   }
-  return static_cast<int>(slot);
+  return actuators[slot];
 }
 
-int Engine::Impl::known_state_slot(const State& state) const {
+Engine::Impl::ActuatorSlot& Engine::Impl::actuator_slot(const Actuator& actuator) {
+  return const_cast<ActuatorSlot&>(std::as_const(*this).actuator_slot(actuator));
+}
+
+const Engine::Impl::StateSlot* Engine::Impl::known_state_slot(const State& state) const {
   const std::size_t table_slot = state.slot();
-  if (table_slot >= state_index.size()) return -1;
-  const int index = state_index[table_slot];
+  if (table_slot >= state_index.size()) return nullptr;
+  const StateSlot* slot = state_index[table_slot];
   // Another table's state may have the same slot: only this table's is known.
-  return index >= 0 && state_slots[static_cast<std::size_t>(index)].state == &state ? index : -1;
+  return slot && slot->state == &state ? slot : nullptr;
 }
 
-int Engine::Impl::state_slot(const State& state) {
-  if (const int known = known_state_slot(state); known >= 0) return known;
+Engine::Impl::StateSlot* Engine::Impl::known_state_slot(const State& state) {
+  return const_cast<StateSlot*>(std::as_const(*this).known_state_slot(state));
+}
+
+Engine::Impl::StateSlot& Engine::Impl::state_slot(const State& state) {
+  if (StateSlot* known = known_state_slot(state)) return *known;
   // A state added to the table after the engine was made (TEACH, DEFINE) gets its slot on first
   // use, found by its slot in the table (no search by name).
   const std::size_t table_slot = state.slot();
@@ -122,45 +128,56 @@ int Engine::Impl::state_slot(const State& state) {
     throw ServoError(ServoError::Kind::invalid_request,
                      fmt::format("state `{}` is not a state of the engine's state table", state.name()));
   }
-  StateSlot slot;
+  StateSlot& slot = state_slots.emplace_back();
+  slot.index = state_slots.size() - 1;
   slot.state = mutable_state;
   slot.noise = state.system_noise();
   slot.watch = NoiseWatch(slot.noise);
   slot.feedback = LongTermFeedback(options.feedback);
-  const int index = static_cast<int>(state_slots.size());
-  state_slots.push_back(std::move(slot));
-  if (state_index.size() <= table_slot) state_index.resize(states.slot_count(), -1);
-  state_index[table_slot] = index;
-  return index;
+  if (state_index.size() <= table_slot) state_index.resize(states.slot_count(), nullptr);
+  state_index[table_slot] = &slot;
+  return slot;
 }
 
-int Engine::Impl::find_pair(int state, int actuator, int sensor) const {
+std::uint64_t Engine::Impl::pair_key(const StateSlot* state, const ActuatorSlot* actuator,
+                                     const SensorSlot& sensor) {
+  // A state pair ignores the actuator (model.md §8: one filter per (state, sensor)); an actuator
+  // pair is keyed by the actuator with the top bit set.
+  const std::uint64_t owner =
+      state ? std::uint64_t{state->index} : (std::uint64_t{1} << 31) | actuator->index;
+  return (owner << 32) | static_cast<std::uint32_t>(sensor.index);
+}
+
+const Engine::Impl::PairSlot* Engine::Impl::find_pair(const StateSlot* state, const ActuatorSlot* actuator,
+                                                      const SensorSlot& sensor) const {
   const auto found = pair_index.find(pair_key(state, actuator, sensor));
-  return found == pair_index.end() ? -1 : found->second;
+  return found == pair_index.end() ? nullptr : found->second;
 }
 
-int Engine::Impl::make_pair(int state, int actuator, int sensor, const Eigen::Isometry3d& X_ws) {
-  if (const int existing = find_pair(state, actuator, sensor); existing >= 0) return existing;
-  const SensorSlot& s = sensors[static_cast<std::size_t>(sensor)];
-  const ActuatorSlot& a = actuators[static_cast<std::size_t>(actuator)];
+Engine::Impl::PairSlot* Engine::Impl::find_pair(const StateSlot* state, const ActuatorSlot* actuator,
+                                                const SensorSlot& sensor) {
+  return const_cast<PairSlot*>(std::as_const(*this).find_pair(state, actuator, sensor));
+}
+
+Engine::Impl::PairSlot& Engine::Impl::make_pair(StateSlot* state, const ActuatorSlot& actuator,
+                                                SensorSlot& sensor, const Eigen::Isometry3d& X_ws) {
+  if (PairSlot* existing = find_pair(state, &actuator, sensor)) return *existing;
   // model.md §8: u from the state (its current estimate), or the actuator's noise for an
   // (actuator, sensor) pair (§5); v = the sensor noise in the world frame plus, for a dynamic
   // sensor, the actuator noise. Both use the current estimates (§9.5: they seed later pairs).
-  const Vector6 u = state >= 0 ? state_slots[static_cast<std::size_t>(state)].noise : a.noise;
-  const Vector6 v =
-      initial_measurement_noise(X_ws.linear(), s.noise, s.is_static ? Vector6::Zero() : a.noise);
-  const State* owner = state >= 0 ? state_slots[static_cast<std::size_t>(state)].state : nullptr;
-  pairs.push_back(
-      ServoPair{owner, a.definition, s.definition, KalmanPair(u, v, options.weighting, estimator()), {}});
-  PairWork w;
-  w.sensor = sensor;
-  w.state = state;
-  w.actuator = state >= 0 ? -1 : actuator;
-  w.moves.reserve(static_cast<std::size_t>(std::min(options.iteration_limit, 1024)) + 1);
-  work.push_back(std::move(w));
-  const int index = static_cast<int>(pairs.size()) - 1;
-  pair_index.emplace(pair_key(state, actuator, sensor), index);
-  return index;
+  const Vector6 u = state ? state->noise : actuator.noise;
+  const Vector6 v = initial_measurement_noise(X_ws.linear(), sensor.noise,
+                                              sensor.is_static ? Vector6::Zero() : actuator.noise);
+  const State* owner = state ? state->state : nullptr;
+  PairSlot& pair = pairs.emplace_back(ServoPair{owner,
+                                                actuator.definition,
+                                                sensor.definition,
+                                                KalmanPair(u, v, options.weighting, estimator()),
+                                                {}},
+                                      sensor, state);
+  pair.moves.reserve(static_cast<std::size_t>(std::min(options.iteration_limit, 1024)) + 1);
+  pair_index.emplace(pair_key(state, &actuator, sensor), &pair);
+  return pair;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -204,7 +221,7 @@ const SensorReply& Engine::Impl::read_checked(const SensorSlot& sensor, SensorRe
 
 void Engine::Impl::simple_command(const Actuator& definition, ActuatorCommand what) {
   guarded(false, [&] {
-    ActuatorSlot& slot = actuators[static_cast<std::size_t>(actuator_slot(definition))];
+    ActuatorSlot& slot = actuator_slot(definition);
     command(slot, ActuatorRequest::simple(slot.identity.address, what));
     if (what == ActuatorCommand::initialise) {
       // Calibration may move the arm and reset the controller: where it stands is asked anew.
@@ -234,8 +251,7 @@ void Engine::Impl::halt_all(bool emergency) noexcept {
 
 Eigen::Isometry3d Engine::Impl::X_world_sensor(const SensorSlot& sensor, const ActuatorSlot& actuator) const {
   if (sensor.is_static) return *sensor.X_world_sensor;
-  const auto index = static_cast<std::size_t>(&actuator - actuators.data());
-  return actuator.X_world_actuator * *sensor.X_actuator_sensor[index];
+  return actuator.X_world_actuator * *sensor.X_actuator_sensor[actuator.index];
 }
 
 double Engine::Impl::now_s() const {
@@ -261,11 +277,10 @@ LearnedModel Engine::Impl::learned_model() const {
   for (const StateSlot& slot : state_slots) {
     model.states.push_back({slot.state->name(), slot.state->estimate(), slot.noise, slot.feedback.learned()});
   }
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const ServoPair& pair = pairs[i];
+  for (const PairSlot& pair : pairs) {
     model.pairs.push_back({pair.state ? pair.state->name() : std::string(), pair.actuator->name(),
-                           pair.sensor->name(), pair.filter.learned(), work[i].cycles, std::nullopt});
-    if (const auto& channels = work[i].channels; channels) {
+                           pair.sensor->name(), pair.filter.learned(), pair.cycles, std::nullopt});
+    if (const auto& channels = pair.channels; channels) {
       model.pairs.back().channels =
           LearnedModel::PairEntry::Channels{channels->settings(), channels->snapshot()};
     }
@@ -288,7 +303,7 @@ void Engine::Impl::restore(const LearnedModel& model, std::string_view source) {
     // the fingerprint covers only the file's states): it is made again as the program made it, so
     // that what was learned about it applies; the program's TEACH will set where it is.
     if (!state) state = &states.add(State(entry.name, Correction(), Vector6::Zero(), Vector6::Zero()));
-    StateSlot& slot = state_slots[static_cast<std::size_t>(state_slot(*state))];
+    StateSlot& slot = state_slot(*state);
     state->restore_estimate(entry.estimate);
     slot.noise = entry.noise;
     slot.feedback = LongTermFeedback(options.feedback, entry.feedback);
@@ -296,38 +311,33 @@ void Engine::Impl::restore(const LearnedModel& model, std::string_view source) {
   for (const auto& entry : model.sensors) {
     const Sensor* sensor = task.find_sensor(entry.name);
     if (!sensor) throw unknown("sensor", entry.name);
-    sensors[static_cast<std::size_t>(sensor_slot(*sensor))].noise = entry.noise;
+    sensor_slot(*sensor).noise = entry.noise;
   }
   for (const auto& entry : model.actuators) {
     const Actuator* actuator = task.find_actuator(entry.name);
     if (!actuator) throw unknown("actuator", entry.name);
-    actuators[static_cast<std::size_t>(actuator_slot(*actuator))].noise = entry.noise;
+    actuator_slot(*actuator).noise = entry.noise;
   }
   for (const auto& entry : model.pairs) {
     const Sensor* sensor = task.find_sensor(entry.sensor);
     if (!sensor) throw unknown("sensor", entry.sensor);
     const Actuator* actuator = task.find_actuator(entry.actuator);
     if (!actuator) throw unknown("actuator", entry.actuator);
-    int state = -1;
+    StateSlot* state = nullptr;  // none: an (actuator, sensor) pair
     if (!entry.state.empty()) {
       State* s = states.find(entry.state);
       if (!s) throw unknown("state", entry.state);
-      state = state_slot(*s);
+      state = &state_slot(*s);
     }
-    const int sensor_i = sensor_slot(*sensor);
-    const int actuator_i = actuator_slot(*actuator);
-    int pair = find_pair(state, actuator_i, sensor_i);
-    if (pair < 0) {
-      pair = make_pair(state, actuator_i, sensor_i, Eigen::Isometry3d::Identity());
-    }
-    pairs[static_cast<std::size_t>(pair)].filter = KalmanPair(entry.filter, options.weighting, estimator());
-    pairs[static_cast<std::size_t>(pair)].actuator = actuator;
-    PairWork& w = work[static_cast<std::size_t>(pair)];
+    PairSlot& w =
+        make_pair(state, actuator_slot(*actuator), sensor_slot(*sensor), Eigen::Isometry3d::Identity());
+    w.filter = KalmanPair(entry.filter, options.weighting, estimator());
+    w.actuator = actuator;
     w.cycles = entry.cycles;
-    if (state >= 0) state_slots[static_cast<std::size_t>(state)].last_pair = pair;
+    if (state) state->last_pair = &w;
     // The state filter's channels go on where they were, when this run filters as that one did
     // (otherwise they start afresh from the saved noises, as with a format-3 model).
-    const StateFilterSettings settings = filter_settings(state >= 0);
+    const StateFilterSettings settings = filter_settings(state != nullptr);
     if (entry.channels && uses_state_filter() &&
         entry.channels->settings.learn_level == settings.learn_level &&
         entry.channels->settings.estimate_noise == settings.estimate_noise) {
@@ -367,10 +377,8 @@ GuardOutcome Engine::move_to(const Actuator& actuator, State& state,
   return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
     GuardOutcome outcome;
-    const int a = impl.actuator_slot(actuator);
-    const int s = impl.state_slot(state);
-    auto& slot = impl.actuators[static_cast<std::size_t>(a)];
-    auto& state_slot = impl.state_slots[static_cast<std::size_t>(s)];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
+    Impl::StateSlot& state_slot = impl.state_slot(state);
     // model.md §12: an indexed move goes to the working copy (made from the estimate on first use).
     const Pose X_start = index_state ? state.working_copy() : state.estimate();
     double speed_in = 0.0;
@@ -407,8 +415,7 @@ void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> con
                    const MotionGuard* guard) {
   impl_->guarded(true, [&] {
     Impl& impl = *impl_;
-    const int a = impl.actuator_slot(actuator);
-    auto& slot = impl.actuators[static_cast<std::size_t>(a)];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
     State* state = slot.last_state;
     impl.tell(SimulationCall::working_at(actuator.name(), state ? std::string_view(state->name()) : ""));
     // The safety levels, once before the servo: read where the servo works (the simulator told
@@ -421,8 +428,7 @@ void Engine::servo(const Actuator& actuator, std::span<const ServoCondition> con
       impl.servo->run(slot, nullptr, conditions, 100.0, {true, true}, guard);
       return;
     }
-    const int s = impl.state_slot(*state);
-    auto& state_slot = impl.state_slots[static_cast<std::size_t>(s)];
+    Impl::StateSlot& state_slot = impl.state_slot(*state);
     const Pose X_start = state->current();
     const double speed_in = impl.fine_speed(state_slot, state->departure());
     const Correction found = impl.servo->run(slot, &state_slot, conditions, speed_in, {true, true}, guard);
@@ -435,7 +441,7 @@ GuardOutcome Engine::move_by(const Actuator& actuator, const Correction& correct
   return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
     GuardOutcome outcome;
-    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
     const auto move = [&](const Correction& c) {
       impl.command(slot, ActuatorRequest::move_by(slot.identity.address, c));
       if (slot.pose_known)
@@ -472,8 +478,8 @@ GuardOutcome Engine::move_straight(const Actuator& actuator, State& state, int s
                                    std::span<const ServoCondition> conditions, const MotionGuard* guard) {
   return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
-    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
-    auto& state_slot = impl.state_slots[static_cast<std::size_t>(impl.state_slot(state))];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
+    Impl::StateSlot& state_slot = impl.state_slot(state);
     GuardOutcome outcome;
     if (guard && conditions.empty()) {
       // A guarded line: the nodes are its increments; it reaches the state only at its end.
@@ -507,7 +513,7 @@ GuardOutcome Engine::move_straight(const Actuator& actuator, State& state, int s
 Pose Engine::current_pose(const Actuator& actuator) {
   return impl_->guarded(false, [&] {
     Impl& impl = *impl_;
-    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
     impl.ensure_pose(slot);
     return Pose::from_transform(slot.X_world_actuator);
   });
@@ -536,14 +542,14 @@ double Engine::read(const Sensor& sensor, std::size_t attribute) {
 void Engine::read(const Sensor& sensor, SensorReply& reply) {
   impl_->guarded(false, [&] {
     Impl& impl = *impl_;
-    impl.read_checked(impl.sensors[static_cast<std::size_t>(impl.sensor_slot(sensor))], reply);
+    impl.read_checked(impl.sensor_slot(sensor), reply);
   });
 }
 
 double Engine::attribute_value(const Sensor& sensor, const SensorReply& reply, std::size_t attribute) {
   return impl_->guarded(false, [&] {
     Impl& impl = *impl_;
-    const auto& slot = impl.sensors[static_cast<std::size_t>(impl.sensor_slot(sensor))];
+    const Impl::SensorSlot& slot = impl.sensor_slot(sensor);
     impl.check_attribute(sensor, attribute);
     const double value = reply.values[attribute];
     const Attribute& a = sensor.attribute(attribute);
@@ -562,7 +568,7 @@ double Engine::reported_value(const Sensor& sensor, const SensorReply& reply, st
 void Engine::set_speed(const Actuator& actuator, double percent) {
   impl_->guarded(false, [&] {
     Impl& impl = *impl_;
-    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
     slot.preset_speed = percent;
     slot.sent_speed.reset();  // a SET SPEED statement is always sent
     impl.send_speed(slot, percent);
@@ -572,7 +578,7 @@ void Engine::set_speed(const Actuator& actuator, double percent) {
 void Engine::set_acceleration(const Actuator& actuator, double percent) {
   impl_->guarded(false, [&] {
     Impl& impl = *impl_;
-    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
     impl.command(slot, ActuatorRequest::set_acceleration(slot.identity.address, percent));
   });
 }
@@ -590,7 +596,7 @@ void Engine::halt_all(bool emergency) noexcept { impl_->halt_all(emergency); }
 void Engine::define_state(State& state, const Actuator& actuator) {
   impl_->guarded(false, [&] {
     Impl& impl = *impl_;
-    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
     const ActuatorReply reply =
         impl.command(slot, ActuatorRequest::define_state(slot.identity.address, state.name()));
     slot.X_world_actuator = reply.pose.transform();
@@ -651,43 +657,37 @@ std::vector<const ServoPair*> Engine::pairs() const {
 }
 
 const ServoPair* Engine::find_pair(const State& state, const Sensor& sensor) const {
-  const int s = impl_->known_state_slot(state);
-  if (s < 0) return nullptr;
-  const int pair = impl_->find_pair(s, -1, impl_->sensor_slot(sensor));
-  return pair < 0 ? nullptr : &impl_->pairs[static_cast<std::size_t>(pair)];
+  const Impl::StateSlot* slot = impl_->known_state_slot(state);
+  if (!slot) return nullptr;
+  return impl_->find_pair(slot, nullptr, impl_->sensor_slot(sensor));
 }
 
 const ServoPair* Engine::find_pair(const Actuator& actuator, const Sensor& sensor) const {
-  const int pair = impl_->find_pair(-1, impl_->actuator_slot(actuator), impl_->sensor_slot(sensor));
-  return pair < 0 ? nullptr : &impl_->pairs[static_cast<std::size_t>(pair)];
+  return impl_->find_pair(nullptr, &impl_->actuator_slot(actuator), impl_->sensor_slot(sensor));
 }
 
 const std::vector<Alarm>& Engine::alarms() const { return impl_->alarms; }
 
-const Vector6& Engine::sensor_noise(const Sensor& sensor) const {
-  return impl_->sensors[static_cast<std::size_t>(impl_->sensor_slot(sensor))].noise;
-}
+const Vector6& Engine::sensor_noise(const Sensor& sensor) const { return impl_->sensor_slot(sensor).noise; }
 
 const Vector6& Engine::actuator_noise(const Actuator& actuator) const {
-  return impl_->actuators[static_cast<std::size_t>(impl_->actuator_slot(actuator))].noise;
+  return impl_->actuator_slot(actuator).noise;
 }
 
-const Vector6& Engine::state_noise(const State& state) const {
-  return impl_->state_slots[static_cast<std::size_t>(impl_->state_slot(state))].noise;
-}
+const Vector6& Engine::state_noise(const State& state) const { return impl_->state_slot(state).noise; }
 
 const LongTermFeedback& Engine::feedback(const State& state) const {
-  return impl_->state_slots[static_cast<std::size_t>(impl_->state_slot(state))].feedback;
+  return impl_->state_slot(state).feedback;
 }
 
 std::optional<Pose> Engine::pose(const Actuator& actuator) const {
-  const auto& slot = impl_->actuators[static_cast<std::size_t>(impl_->actuator_slot(actuator))];
+  const Impl::ActuatorSlot& slot = impl_->actuator_slot(actuator);
   if (!slot.pose_known) return std::nullopt;
   return Pose::from_transform(slot.X_world_actuator);
 }
 
 const State* Engine::last_state(const Actuator& actuator) const {
-  return impl_->actuators[static_cast<std::size_t>(impl_->actuator_slot(actuator))].last_state;
+  return impl_->actuator_slot(actuator).last_state;
 }
 
 std::optional<double> Engine::simulated_time_s() const {

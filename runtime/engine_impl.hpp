@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -28,25 +29,15 @@ namespace slp {
 // working copy goes through it, so that no later motion is computed from a pose that is not finite.
 const Pose& finite_estimate(const State& state, const Pose& X, std::string_view cause);
 
+// The engine's records of the task's actuators and sensors, the states it has used and the pairs it
+// has made (docs/style.md, *Slots*): each is found from its definition by the definition's slot, a
+// pair by its state (or actuator) and sensor; they refer to each other by reference or pointer, and
+// a record's `index` is its place in its table (the pairs' key, a sensor's frames by actuator).
 struct Engine::Impl {
-  struct SensorSlot {
-    const Sensor* definition = nullptr;
-    SensorIdentity identity;  // views into the definition
-    SensorRequest request;
-    bool is_static = false;
-    std::optional<Eigen::Isometry3d> X_world_sensor;                  // static
-    std::vector<std::optional<Eigen::Isometry3d>> X_actuator_sensor;  // dynamic, by actuator slot
-    Vector6 noise = Vector6::Zero();                                  // estimate, sensor frame
-    NoiseWatch watch;
-
-    // Whether the installed task relates the sensor to the actuator in `slot` (files.md): its world
-    // block for a static sensor, an `ACTUATOR SENSOR` block for a dynamic one.
-    bool relates(std::size_t slot) const {
-      return is_static ? X_world_sensor.has_value() : X_actuator_sensor[slot].has_value();
-    }
-  };
+  struct PairSlot;
 
   struct ActuatorSlot {
+    std::size_t index = 0;  // in `actuators`: the task's order (Actuator::slot())
     const Actuator* definition = nullptr;
     ActuatorIdentity identity;
     Vector6 resolution = Vector6::Zero();
@@ -60,19 +51,39 @@ struct Engine::Impl {
     std::optional<double> sent_speed;
   };
 
+  struct SensorSlot {
+    std::size_t index = 0;  // in `sensors`: the task's order (Sensor::slot())
+    const Sensor* definition = nullptr;
+    SensorIdentity identity;  // views into the definition
+    SensorRequest request;
+    bool is_static = false;
+    std::optional<Eigen::Isometry3d> X_world_sensor;                  // static
+    std::vector<std::optional<Eigen::Isometry3d>> X_actuator_sensor;  // dynamic, by ActuatorSlot::index
+    Vector6 noise = Vector6::Zero();                                  // estimate, sensor frame
+    NoiseWatch watch;
+
+    // Whether the installed task relates the sensor to the actuator (files.md): its world block for
+    // a static sensor, an `ACTUATOR SENSOR` block for a dynamic one.
+    bool relates(const ActuatorSlot& actuator) const {
+      return is_static ? X_world_sensor.has_value() : X_actuator_sensor[actuator.index].has_value();
+    }
+  };
+
   struct StateSlot {
+    std::size_t index = 0;  // in `state_slots`: the order of first use
     State* state = nullptr;
     Vector6 noise = Vector6::Zero();  // the state's system-noise estimate (§9.5), seeds new pairs' u
     NoiseWatch watch;
     LongTermFeedback feedback;
-    int last_pair = -1;  // its most recently used pair: the confidence of §3
+    const PairSlot* last_pair = nullptr;  // its most recently used pair (none yet): the confidence of §3
   };
 
-  // What a pair needs beyond ServoPair (which is public).
-  struct PairWork {
-    int sensor = -1;
-    int state = -1;                 // state slot, or -1 for an (actuator, sensor) pair
-    int actuator = -1;              // the actuator of an (actuator, sensor) pair
+  // A pair: what the engine shows of it (ServoPair, public) and what it needs beyond, one record.
+  struct PairSlot : ServoPair {
+    PairSlot(ServoPair shown, SensorSlot& sensor, StateSlot* state)
+        : ServoPair(std::move(shown)), sensor_slot(sensor), state_slot(state) {}
+    SensorSlot& sensor_slot;
+    StateSlot* state_slot;          // null for an (actuator, sensor) pair
     int cycles = 0;                 // all cycles, including those of resumed runs
     std::vector<Vector6> moves;     // D₁ … D_W of the current cycle (capacity kept)
     std::vector<Vector6> readings;  // y₁ … y_N: each reading's correction plus the moves before it
@@ -92,13 +103,26 @@ struct Engine::Impl {
        EngineOptions options);
 
   // ---- Lookups (never on the feedback hot path)
-  int sensor_slot(const Sensor& sensor) const;
-  int actuator_slot(const Actuator& actuator) const;
-  int state_slot(const State& state);
-  // The state's slot, -1 when it has none yet.
-  int known_state_slot(const State& state) const;
-  int find_pair(int state, int actuator, int sensor) const;
-  int make_pair(int state, int actuator, int sensor, const Eigen::Isometry3d& X_world_sensor);
+  // The slot of a sensor or an actuator of the task; ServoError (invalid_request) for another task's.
+  SensorSlot& sensor_slot(const Sensor& sensor);
+  const SensorSlot& sensor_slot(const Sensor& sensor) const;
+  ActuatorSlot& actuator_slot(const Actuator& actuator);
+  const ActuatorSlot& actuator_slot(const Actuator& actuator) const;
+  // The state's slot, made at its first use; ServoError (invalid_request) for another table's state.
+  StateSlot& state_slot(const State& state);
+  // The state's slot, null when it has none yet.
+  StateSlot* known_state_slot(const State& state);
+  const StateSlot* known_state_slot(const State& state) const;
+  // The pair of (state, sensor), or without a state of (actuator, sensor); null when not made yet.
+  PairSlot* find_pair(const StateSlot* state, const ActuatorSlot* actuator, const SensorSlot& sensor);
+  const PairSlot* find_pair(const StateSlot* state, const ActuatorSlot* actuator,
+                            const SensorSlot& sensor) const;
+  PairSlot& make_pair(StateSlot* state, const ActuatorSlot& actuator, SensorSlot& sensor,
+                      const Eigen::Isometry3d& X_world_sensor);
+  // The key of a pair in pair_index: its state's index, or without a state its actuator's with the
+  // top bit set, and its sensor's.
+  static std::uint64_t pair_key(const StateSlot* state, const ActuatorSlot* actuator,
+                                const SensorSlot& sensor);
   Estimator estimator() const {
     return options.weighting == Weighting::thesis ? Estimator::published : options.estimator;
   }
@@ -185,8 +209,8 @@ struct Engine::Impl {
   // and drift, or the published rules).
   void long_term_feedback(StateSlot& state, const Pose& X_start, const Correction& found);
   // The record of a feed-forward: its error is the corrected estimate's (the actuator did not move).
-  void record_feed_forward(int pair, int actuator, int moves, double servo_time_s, StateSlot& state,
-                           const ServoEnd& end = {});
+  void record_feed_forward(PairSlot& pair, const ActuatorSlot& actuator, int moves, double servo_time_s,
+                           StateSlot& state, const ServoEnd& end = {});
   // §8 at the start of a pair's cycle: its gain, in oracle weighting from the simulator's truth.
   const Vector6& begin_pair_cycle(ServoPair& pair, const State* state, const SensorSlot& sensor,
                                   const ActuatorSlot& actuator, const Eigen::Isometry3d& X_world_sensor,
@@ -198,12 +222,13 @@ struct Engine::Impl {
   // The oracle's level prior is the truth's in both. `actuator` carries or faces the sensors.
   void restart_levels(StateSlot& state, const ActuatorSlot& actuator, std::optional<double> found_variance);
   // §9.5 and §11 after a pair's cycle.
-  void split_noise(int pair, const CycleEstimate& estimate, const Eigen::Isometry3d& X_world_sensor);
+  void split_noise(const PairSlot& pair, const CycleEstimate& estimate,
+                   const Eigen::Isometry3d& X_world_sensor);
   void raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value, double initial,
                    int limit = 0);
   // Statistics, the record and the observer after a pair's cycle.
-  void record_cycle(int pair, int actuator, int iterations, double servo_time_s, double speed_in,
-                    const ServoEnd& end = {});
+  void record_cycle(PairSlot& pair, const ActuatorSlot& actuator, int iterations, double servo_time_s,
+                    double speed_in, const ServoEnd& end = {});
   Eigen::Isometry3d X_world_sensor(const SensorSlot& sensor, const ActuatorSlot& actuator) const;
   double now_s() const;
 
@@ -246,14 +271,12 @@ struct Engine::Impl {
 
   std::vector<SensorSlot> sensors;
   std::vector<ActuatorSlot> actuators;
-  std::deque<StateSlot> state_slots;
-  std::deque<ServoPair> pairs;
-  std::deque<PairWork> work;
+  std::deque<StateSlot> state_slots;  // a deque: a slot stays where it is as others are added
+  std::deque<PairSlot> pairs;         // likewise
   std::vector<Alarm> alarms;
-  // A state's slot in state_slots by its slot in the state table (State::slot()), -1 when it has
-  // none yet.
-  std::vector<int> state_index;
-  std::unordered_map<std::uint64_t, int> pair_index;  // pair_key(state, actuator, sensor)
+  // A state's slot by its slot in the state table (State::slot()), null when it has none yet.
+  std::vector<StateSlot*> state_index;
+  std::unordered_map<std::uint64_t, PairSlot*> pair_index;  // pair_key(state, actuator, sensor)
 
   std::unique_ptr<Servo> servo;  // made by the constructor (engine.cpp)
 };

@@ -41,12 +41,11 @@ const Vector6& Engine::Impl::begin_pair_cycle(ServoPair& pair, const State* stat
   return pair.filter.begin_cycle(H, u, v);
 }
 
-void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen::Isometry3d& X_ws) {
-  const PairWork& w = work[static_cast<std::size_t>(p)];
-  const ServoPair& pair = pairs[static_cast<std::size_t>(p)];
-  SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
-  ActuatorSlot& actuator = actuators[static_cast<std::size_t>(actuator_slot(*pair.actuator))];
-  StateSlot* state = w.state >= 0 ? &state_slots[static_cast<std::size_t>(w.state)] : nullptr;
+void Engine::Impl::split_noise(const PairSlot& pair, const CycleEstimate& estimate,
+                               const Eigen::Isometry3d& X_ws) {
+  SensorSlot& sensor = pair.sensor_slot;
+  ActuatorSlot& actuator = actuator_slot(*pair.actuator);
+  StateSlot* state = pair.state_slot;
   if (estimate.estimated.isZero(0.0)) return;  // nothing was re-estimated (no moves, unity, oracle)
 
   const Vector6& v_hat = pair.filter.measurement_noise();
@@ -95,13 +94,11 @@ void Engine::Impl::split_noise(int p, const CycleEstimate& estimate, const Eigen
 void Engine::Impl::restart_levels(StateSlot& state, const ActuatorSlot& actuator,
                                   std::optional<double> found_variance) {
   if (!uses_state_filter() || options.feedback != FeedbackMode::default_mode) return;
-  const int slot = known_state_slot(*state.state);
   const bool oracle = options.weighting == Weighting::oracle;
-  for (std::size_t p = 0; p < work.size(); ++p) {
-    PairWork& w = work[p];
-    if (w.state != slot || !w.channels) continue;
-    const SensorSlot& sensor = sensors[static_cast<std::size_t>(w.sensor)];
-    if (!sensor.relates(static_cast<std::size_t>(&actuator - actuators.data()))) continue;
+  for (PairSlot& w : pairs) {
+    if (w.state_slot != &state || !w.channels) continue;
+    const SensorSlot& sensor = w.sensor_slot;
+    if (!sensor.relates(actuator)) continue;
     const std::optional<TrueNoise> truth =
         oracle ? true_noise(state.state, *sensor.definition, actuator) : std::nullopt;
     const Eigen::Isometry3d X_ws = X_world_sensor(sensor, actuator);
@@ -128,23 +125,19 @@ void Engine::Impl::restart_levels(StateSlot& state, const ActuatorSlot& actuator
   }
 }
 
-void Engine::Impl::record_cycle(int p, int a, int iterations, double servo_time_s, double speed_in,
-                                const ServoEnd& end) {
-  ServoPair& pair = pairs[static_cast<std::size_t>(p)];
-  PairWork& w = work[static_cast<std::size_t>(p)];
-  w.cycles += 1;
+void Engine::Impl::record_cycle(PairSlot& pair, const ActuatorSlot& actuator, int iterations,
+                                double servo_time_s, double speed_in, const ServoEnd& end) {
+  pair.cycles += 1;
   ServoRecord record;
   record.program_cycle = program_cycle;
-  record.pair_cycle = w.cycles;
+  record.pair_cycle = pair.cycles;
   record.state = pair.state;
-  record.actuator = actuators[static_cast<std::size_t>(a)].definition;
+  record.actuator = actuator.definition;
   record.sensor = pair.sensor;
   record.iterations = iterations;
   record.servo_time_s = servo_time_s;
   record.speed_in = speed_in;
-  record.speed_out = w.state >= 0
-                         ? fine_speed(state_slots[static_cast<std::size_t>(w.state)], pair.state->departure())
-                         : 100.0;
+  record.speed_out = pair.state_slot ? fine_speed(*pair.state_slot, pair.state->departure()) : 100.0;
   record.gain = pair.filter.gain();
   record.covariance = pair.filter.reported_covariance();
   record.measurement_noise = pair.filter.measurement_noise();
@@ -216,16 +209,15 @@ void Engine::Impl::long_term_feedback(StateSlot& state, const Pose& X_start, con
       *state.state, state.feedback.next_estimate(X_start, X_found, r_hat), "long-term feedback");
 }
 
-void Engine::Impl::record_feed_forward(int p, int a, int moves, double servo_time_s, StateSlot& state,
-                                       const ServoEnd& end) {
+void Engine::Impl::record_feed_forward(PairSlot& pair, const ActuatorSlot& actuator, int moves,
+                                       double servo_time_s, StateSlot& state, const ServoEnd& end) {
   // The record's error is the corrected estimate's (the actuator did not move).
-  const ActuatorSlot& actuator = actuators[static_cast<std::size_t>(a)];
   error_reference = difference(Pose::from_transform(actuator.X_world_actuator), state.state->current());
   struct Reset {
     std::optional<Correction>& reference;
     ~Reset() { reference.reset(); }
   } reset{error_reference};
-  record_cycle(p, a, moves, servo_time_s, fine_speed(state, state.state->departure()), end);
+  record_cycle(pair, actuator, moves, servo_time_s, fine_speed(state, state.state->departure()), end);
 }
 
 }  // namespace slp

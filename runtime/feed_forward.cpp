@@ -75,17 +75,16 @@ void Engine::Impl::Servo::feed_forward(std::span<const ServoCondition> component
       }
     }
   }
-  const int sensor_index = engine_.sensor_slot(sensor_definition);
-  SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(sensor_index)];
+  SensorSlot& sensor = engine_.sensor_slot(sensor_definition);
   // The actuator carrying (dynamic) or facing (static) the sensor.
-  int actuator_index = -1;
+  ActuatorSlot* carrier = nullptr;
   if (actuator_definition) {
-    actuator_index = engine_.actuator_slot(*actuator_definition);
+    carrier = &engine_.actuator_slot(*actuator_definition);
   } else {
     int candidates = 0;
-    for (std::size_t i = 0; i < engine_.actuators.size(); ++i) {
-      const bool related = sensor.is_static ? true : sensor.X_actuator_sensor[i].has_value();
-      if (related) actuator_index = static_cast<int>(i), ++candidates;
+    for (ActuatorSlot& candidate : engine_.actuators) {
+      const bool related = sensor.is_static ? true : sensor.X_actuator_sensor[candidate.index].has_value();
+      if (related) carrier = &candidate, ++candidates;
     }
     if (candidates != 1) {
       throw ServoError(ServoError::Kind::invalid_request,
@@ -93,8 +92,8 @@ void Engine::Impl::Servo::feed_forward(std::span<const ServoCondition> component
                                    sensor_definition.name(), candidates == 0 ? "no" : "several"));
     }
   }
-  ActuatorSlot& actuator = engine_.actuators[static_cast<std::size_t>(actuator_index)];
-  if (!sensor.relates(static_cast<std::size_t>(actuator_index))) {
+  ActuatorSlot& actuator = *carrier;
+  if (!sensor.relates(actuator)) {
     throw ServoError(
         ServoError::Kind::not_applicable,
         fmt::format("sensor `{}` cannot feed forward with actuator `{}`: the installed task relates "
@@ -102,8 +101,7 @@ void Engine::Impl::Servo::feed_forward(std::span<const ServoCondition> component
                     sensor_definition.name(), actuator.identity.name));
   }
   if (!sensor.is_static) engine_.ensure_pose(actuator);
-  const int state_index = engine_.state_slot(state_definition);
-  StateSlot& state = engine_.state_slots[static_cast<std::size_t>(state_index)];
+  StateSlot& state = engine_.state_slot(state_definition);
   const Eigen::Isometry3d X_world_sensor = engine_.X_world_sensor(sensor, actuator);
   check_feed_forward(components, X_world_sensor, state_definition);
 
@@ -113,8 +111,8 @@ void Engine::Impl::Servo::feed_forward(std::span<const ServoCondition> component
                                            sensor_definition.attribute(component.attribute).name,
                                            component.set_point));
   }
-  const int pair = engine_.make_pair(state_index, actuator_index, sensor_index, X_world_sensor);
-  engine_.pairs[static_cast<std::size_t>(pair)].actuator = actuator.definition;
+  PairSlot& pair = engine_.make_pair(&state, actuator, sensor, X_world_sensor);
+  pair.actuator = actuator.definition;
   if (engine_.uses_state_filter()) {
     feed_forward_filtered(pair, actuator, state, components, X_world_sensor);
   } else {
@@ -125,7 +123,7 @@ void Engine::Impl::Servo::feed_forward(std::span<const ServoCondition> component
       actuator.identity.name, actuator.last_state ? std::string_view(actuator.last_state->name()) : ""));
 }
 
-void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, StateSlot& state,
+void Engine::Impl::Servo::feed_forward_filtered(PairSlot& w, ActuatorSlot& actuator, StateSlot& state,
                                                 std::span<const ServoCondition> components,
                                                 const Eigen::Isometry3d& X_world_sensor) {
   // The state filter (docs/model.md, "Feed-forward"): one cycle of each attribute's channel with
@@ -135,13 +133,12 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
   // the state's estimate stands `offset` from it along the channel (the last feed-forward's
   // finding of that part), so a reading y asks for y + offset from the level.
   State& state_definition = *state.state;
-  PairWork& w = engine_.work[static_cast<std::size_t>(p)];
-  const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(w.sensor)];
+  SensorSlot& sensor = w.sensor_slot;
   conditions_.clear();
   sensors_in_use_.clear();
   SensorInUse reading_sensor;
-  reading_sensor.pair = p;
-  reading_sensor.sensor_slot = w.sensor;
+  reading_sensor.pair = &w;
+  reading_sensor.sensor_slot = &sensor;
   reading_sensor.X_world_sensor = X_world_sensor;
   sensors_in_use_.push_back(reading_sensor);
   // The corrections are applied to the state, so they are referred to the state's origin.
@@ -150,7 +147,7 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
   for (const ServoCondition& component : components) {
     Condition c;
     c.condition = &component;
-    c.sensor_slot = w.sensor;
+    c.sensor_slot = &sensor;
     c.in_use = 0;
     c.attribute = &sensor.definition->attribute(component.attribute);
     c.translating = c.attribute->correction.q.isZero(0.0);
@@ -223,18 +220,15 @@ void Engine::Impl::Servo::feed_forward_filtered(int p, ActuatorSlot& actuator, S
     w.moved_along[attribute] = posterior - level_moved;  // where the estimate stands from the next prediction
   }
   show_filter_cycle(in_use);
-  state.last_pair = p;
-  engine_.record_feed_forward(p, engine_.actuator_slot(*actuator.definition), moved ? 1 : 0,
-                              engine_.now_s() - started_s, state, end);
+  state.last_pair = &w;
+  engine_.record_feed_forward(w, actuator, moved ? 1 : 0, engine_.now_s() - started_s, state, end);
 }
 
-void Engine::Impl::Servo::feed_forward_published(int p, ActuatorSlot& actuator, StateSlot& state,
+void Engine::Impl::Servo::feed_forward_published(PairSlot& pair, ActuatorSlot& actuator, StateSlot& state,
                                                  std::span<const ServoCondition> components,
                                                  const Eigen::Isometry3d& X_world_sensor) {
   State& state_definition = *state.state;
-  ServoPair& pair = engine_.pairs[static_cast<std::size_t>(p)];
-  PairWork& w = engine_.work[static_cast<std::size_t>(p)];
-  const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(w.sensor)];
+  const SensorSlot& sensor = pair.sensor_slot;
   const Sensor& sensor_definition = *sensor.definition;
   // Each attribute at most once (feed_forward checked): no more than the sensor has.
   std::array<std::size_t, max_sensor_attributes> used{};
@@ -262,20 +256,20 @@ void Engine::Impl::Servo::feed_forward_published(int p, ActuatorSlot& actuator, 
     correction += world_correction(attr.correction, size, X_world_sensor, p_point).vector();
     corrected = true;
   }
-  w.moves.clear();
+  pair.moves.clear();
   if (corrected) {
     const Vector6 D = K.cwiseProduct(correction);
     X_state = finite_estimate(state_definition, X_state + Correction(D), "the feed-forward correction");
-    w.moves.push_back(D);
+    pair.moves.push_back(D);
   }
   // §7.5: a feed-forward leaves the noise estimates as they are (its one move is no sample of them).
-  const CycleEstimate estimate = pair.filter.end_cycle(w.moves, false);
-  engine_.split_noise(p, estimate, X_world_sensor);
-  state.last_pair = p;
+  const CycleEstimate estimate = pair.filter.end_cycle(pair.moves, false);
+  engine_.split_noise(pair, estimate, X_world_sensor);
+  state.last_pair = &pair;
   ServoEnd end;
   end.readings = 1;
-  engine_.record_feed_forward(p, engine_.actuator_slot(*actuator.definition),
-                              static_cast<int>(w.moves.size()), engine_.now_s() - started_s, state, end);
+  engine_.record_feed_forward(pair, actuator, static_cast<int>(pair.moves.size()),
+                              engine_.now_s() - started_s, state, end);
 }
 
 }  // namespace slp

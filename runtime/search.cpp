@@ -20,12 +20,12 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
     }
     const std::vector<Eigen::Vector2d> points =
         search_points(request.pattern, request.radius_mm, request.step_mm);
-    auto& slot = impl.actuators[static_cast<std::size_t>(impl.actuator_slot(actuator))];
-    auto& state_slot = impl.state_slots[static_cast<std::size_t>(impl.state_slot(state))];
+    Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
+    Impl::StateSlot& state_slot = impl.state_slot(state);
     // The sensors to read at each point, each once (its attributes come from one reply).
     std::vector<const Impl::SensorSlot*> sensors;
     for (const SearchReading& a : request.attributes) {
-      const Impl::SensorSlot* s = &impl.sensors[static_cast<std::size_t>(impl.sensor_slot(*a.sensor))];
+      const Impl::SensorSlot* s = &impl.sensor_slot(*a.sensor);
       if (std::find(sensors.begin(), sensors.end(), s) == sensors.end()) sensors.push_back(s);
     }
 

@@ -104,8 +104,6 @@ double Engine::Impl::Servo::asked_confidence(std::span<const ServoCondition> con
 void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
                                  std::span<const ServoCondition> conditions, Span span) {
   // The conditions, their sensors and the sensors' pairs; then the start of each pair's cycle.
-  const auto actuator_index = static_cast<std::size_t>(engine_.actuator_slot(*actuator.definition));
-  const int state_index = state ? engine_.state_slot(*state->state) : -1;
   conditions_.clear();
   sensors_in_use_.clear();
   asked_ = asked_confidence(conditions);
@@ -113,42 +111,39 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
     if (!condition.sensor) {
       throw ServoError(ServoError::Kind::invalid_request, "a servo condition names no sensor");
     }
-    const int sensor_index = engine_.sensor_slot(*condition.sensor);
-    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(sensor_index)];
+    SensorSlot& sensor = engine_.sensor_slot(*condition.sensor);
     if (condition.attribute >= condition.sensor->attributes().size()) {
       throw ServoError(ServoError::Kind::invalid_request,
                        fmt::format("sensor `{}` has no attribute number {}", condition.sensor->name(),
                                    condition.attribute + 1));
     }
-    if (!sensor.relates(actuator_index)) {
+    if (!sensor.relates(actuator)) {
       throw ServoError(
           ServoError::Kind::not_applicable,
           fmt::format("sensor `{}` cannot servo actuator `{}`: the installed task relates them by no "
                       "block (condition {})",
                       condition.sensor->name(), actuator.identity.name, describe(condition)));
     }
-    int in_use = -1;
+    std::optional<std::size_t> in_use;
     for (std::size_t n = 0; n < sensors_in_use_.size(); ++n) {
-      if (sensors_in_use_[n].sensor_slot == sensor_index) in_use = static_cast<int>(n);
+      if (sensors_in_use_[n].sensor_slot == &sensor) in_use = n;
     }
-    if (in_use < 0) {
+    if (!in_use) {
       SensorInUse reading;
-      reading.sensor_slot = sensor_index;
-      reading.X_actuator_sensor = sensor.is_static ? nullptr : &*sensor.X_actuator_sensor[actuator_index];
+      reading.sensor_slot = &sensor;
+      reading.X_actuator_sensor = sensor.is_static ? nullptr : &*sensor.X_actuator_sensor[actuator.index];
       reading.X_world_sensor = engine_.X_world_sensor(sensor, actuator);
-      reading.pair = engine_.make_pair(state_index, static_cast<int>(actuator_index), sensor_index,
-                                       reading.X_world_sensor);
-      in_use = static_cast<int>(sensors_in_use_.size());
+      reading.pair = &engine_.make_pair(state, actuator, sensor, reading.X_world_sensor);
+      in_use = sensors_in_use_.size();
       sensors_in_use_.push_back(reading);
     }
     Condition c;
     c.condition = &condition;
-    c.sensor_slot = sensor_index;
-    c.in_use = in_use;
+    c.sensor_slot = &sensor;
+    c.in_use = *in_use;
     c.attribute = &condition.sensor->attribute(condition.attribute);
     c.translating = c.attribute->correction.q.isZero(0.0);
-    c.unit = servo_world_correction(*c.attribute, c.translating, 1.0,
-                                    sensors_in_use_[static_cast<std::size_t>(in_use)].X_world_sensor,
+    c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, sensors_in_use_[*in_use].X_world_sensor,
                                     actuator.X_world_actuator.translation());
     c.touched = touched_components(c.unit);
     conditions_.push_back(c);
@@ -159,9 +154,9 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
   measured_.setZero();
   end_ = ServoEnd{};
   for (SensorInUse& in_use : sensors_in_use_) {
-    ServoPair& pair = engine_.pairs[static_cast<std::size_t>(in_use.pair)];
+    PairSlot& pair = *in_use.pair;
     pair.actuator = actuator.definition;
-    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)];
+    const SensorSlot& sensor = *in_use.sensor_slot;
     // H: every attribute this servo uses of the sensor (model.md §2).
     for (const Condition& c : conditions_) {
       if (c.in_use == index_of(in_use)) in_use.H = in_use.H.cwiseMax(c.touched);
@@ -172,9 +167,8 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
       in_use.gain =
           engine_.begin_pair_cycle(pair, state_definition, sensor, actuator, in_use.X_world_sensor, in_use.H);
     }
-    PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
-    w.moves.clear();
-    w.readings.clear();
+    pair.moves.clear();
+    pair.readings.clear();
     in_use.moved.setZero();
     measured_ = measured_.cwiseMax(in_use.H);
   }
@@ -202,8 +196,8 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
     end_.readings = readings_;
     bool all_met = true;
     for (Condition& c : conditions_) {
-      const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
-      const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
+      const SensorInUse& in_use = sensors_in_use_[c.in_use];
+      const SensorSlot& sensor = *c.sensor_slot;
       const double reading = condition_reading(c);
       const double error = c.condition->set_point - reading;  // §2.1
       c.met = std::abs(error) <= c.attribute->met_band;       // §5: the met-band (0: exactly)
@@ -211,7 +205,7 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
       const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
       c.correction = servo_world_correction(*c.attribute, c.translating, size, in_use.X_world_sensor,
                                             actuator.X_world_actuator.translation());
-      if (PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)]; w.channels) {
+      if (PairSlot& w = *in_use.pair; w.channels) {
         // The state filter: this reading is news; one gain for the whole correction (rigid).
         c.gain = w.channels->read(c.channel(), size, c.moved_along);
         c.move = c.gain * c.correction;
@@ -263,7 +257,7 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
 
 Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const State* state) const {
   if (engine_.options.weighting == Weighting::oracle && state && !conditions_.empty()) {
-    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(conditions_.front().sensor_slot)];
+    const SensorSlot& sensor = *conditions_.front().sensor_slot;
     if (const auto t = engine_.true_noise(state, *sensor.definition, actuator)) return t->actuator;
   }
   return actuator.noise;
@@ -271,7 +265,7 @@ Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const S
 
 void Engine::Impl::Servo::read_sensors(const ActuatorSlot& actuator) {
   for (SensorInUse& in_use : sensors_in_use_) {
-    engine_.read_checked(engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)], in_use.reply);
+    engine_.read_checked(*in_use.sensor_slot, in_use.reply);
     if (in_use.X_actuator_sensor)
       in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
   }
@@ -283,7 +277,7 @@ void Engine::Impl::Servo::correct_by(ActuatorSlot& actuator, const Vector6& D) {
       motion_at(Correction(D), actuator.X_world_actuator.translation()) * actuator.X_world_actuator;
   for (SensorInUse& in_use : sensors_in_use_) {
     const Vector6 move = in_use.H.cwiseProduct(D);
-    engine_.work[static_cast<std::size_t>(in_use.pair)].moves.push_back(move);  // record D_j
+    in_use.pair->moves.push_back(move);  // record D_j
     in_use.moved += move;
   }
   for (Condition& c : conditions_) {
@@ -328,8 +322,8 @@ double Engine::Impl::Servo::readings_to_confidence(const Condition& c) const {
   // (A − |m|) / z, z the one-sided quantile of C.
   const double margin = c.tolerance_along - std::abs(c.remaining);
   if (!(margin > 0.0)) return std::numeric_limits<double>::infinity();
-  const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
-  const StateFilter& channels = *engine_.work[static_cast<std::size_t>(in_use.pair)].channels;
+  const SensorInUse& in_use = sensors_in_use_[c.in_use];
+  const StateFilter& channels = *in_use.pair->channels;
   const double v = channels.state(c.channel()).noise.reading;
   const double variance = c.sd * c.sd;
   if (!(variance > 0.0) || !(v > 0.0)) return 0.0;
@@ -341,8 +335,8 @@ double Engine::Impl::Servo::readings_to_confidence(const Condition& c) const {
 
 void Engine::Impl::Servo::assess() {
   for (Condition& c : conditions_) {
-    const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
-    const StateFilter& channels = *engine_.work[static_cast<std::size_t>(in_use.pair)].channels;
+    const SensorInUse& in_use = sensors_in_use_[c.in_use];
+    const StateFilter& channels = *in_use.pair->channels;
     const int channel = c.channel();
     const StateFilter::Remaining r = channels.remaining(channel, c.moved_along, prior_gate);
     c.remaining = r.mean;
@@ -381,21 +375,21 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
     read_sensors(actuator);
     ++readings_;
     for (Condition& c : conditions_) {
-      const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
-      const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
+      const SensorInUse& in_use = sensors_in_use_[c.in_use];
+      const SensorSlot& sensor = *c.sensor_slot;
       const double error = c.condition->set_point - condition_reading(c);  // §2.1
       c.met = std::abs(error) <= c.attribute->met_band;
       const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
       c.correction = servo_world_correction(*c.attribute, c.translating, size, in_use.X_world_sensor,
                                             actuator.X_world_actuator.translation());
-      PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+      PairSlot& w = *in_use.pair;
       c.gain = w.channels->read(c.channel(), size, c.moved_along);
     }
     assess();
     bool all_done = true;
     for (Condition& c : conditions_) {
-      const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
-      const StateFilter& channels = *engine_.work[static_cast<std::size_t>(in_use.pair)].channels;
+      const SensorInUse& in_use = sensors_in_use_[c.in_use];
+      const StateFilter& channels = *in_use.pair->channels;
       c.move = c.remaining * c.unit;  // to the posterior mean
       if (c.tolerance_along > 0.0) {
         c.done = channels.cycle_readings(c.channel()) >= 2 && c.confidence >= asked;
@@ -470,8 +464,8 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
     correct_by(actuator, D);
     for (const Condition& c : conditions_) {
       // Where the arm landed is known only to its repeatability and resolution.
-      const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
-      engine_.work[static_cast<std::size_t>(in_use.pair)].channels->widen(c.channel(), c.landing_variance);
+      const SensorInUse& in_use = sensors_in_use_[c.in_use];
+      in_use.pair->channels->widen(c.channel(), c.landing_variance);
     }
     if (watch) watch->stop();  // the safety levels, after every correction move (language.md *SAFETY*)
   }
@@ -536,7 +530,6 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
                                        double servo_time_s, double speed_in, Span span) {
   // The end of the cycle: the filter's level, drift and noises, or as published §8 P⁺, §9 the
   // noises, §9.5 the split, §11 the alarms; then the records.
-  const int actuator_index = engine_.actuator_slot(*actuator.definition);
   Vector6 found = Vector6::Zero();
   if (engine_.uses_state_filter()) {
     // The estimate's move is the filter's (its level and drift), and the noises are its own; the
@@ -548,7 +541,7 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
         keep_filter_cycle(in_use);  // a line's node: the cycle goes on at the next
       }
       if (state) state->last_pair = in_use.pair;
-      engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in, end_);
+      engine_.record_cycle(*in_use.pair, actuator, moves, servo_time_s, speed_in, end_);
     }
     return Correction(found);
   }
@@ -558,7 +551,7 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
   // component (K is 0 there), so nothing was found there.
   Vector6 covered = Vector6::Zero();
   for (const SensorInUse& in_use : sensors_in_use_) {
-    PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+    PairSlot& w = *in_use.pair;
     Vector6 start_error = Vector6::Zero();
     for (const Vector6& y : w.readings) start_error += y;
     if (!w.readings.empty()) start_error /= static_cast<double>(w.readings.size());
@@ -568,11 +561,10 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
         covered[i] = 1.0;
       }
     }
-    const CycleEstimate estimate =
-        engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.end_cycle(w.moves);
-    engine_.split_noise(in_use.pair, estimate, in_use.X_world_sensor);
+    const CycleEstimate estimate = in_use.pair->filter.end_cycle(w.moves);
+    engine_.split_noise(*in_use.pair, estimate, in_use.X_world_sensor);
     if (state) state->last_pair = in_use.pair;
-    engine_.record_cycle(in_use.pair, actuator_index, moves, servo_time_s, speed_in, end_);
+    engine_.record_cycle(*in_use.pair, actuator, moves, servo_time_s, speed_in, end_);
   }
   return Correction(found);
 }
@@ -581,7 +573,7 @@ Vector6 Engine::Impl::Servo::mean_system_error(const State& state) const {
   Vector6 r_hat = Vector6::Zero();
   Vector6 covered = Vector6::Zero();
   for (const SensorInUse& in_use : sensors_in_use_) {
-    const ServoPair& pair = engine_.pairs[static_cast<std::size_t>(in_use.pair)];
+    const ServoPair& pair = *in_use.pair;
     if (pair.state != &state) continue;
     for (int i = 0; i < 6; ++i) {
       if (in_use.H[i] != 0.0 && covered[i] == 0.0) {
@@ -606,7 +598,7 @@ void Engine::Impl::Servo::record_readings() {
     }
     const Vector6 y =
         in_use.H.cwiseProduct(sum.cwiseQuotient(count.cwiseMax(Vector6::Ones())) + in_use.moved);
-    engine_.work[static_cast<std::size_t>(in_use.pair)].readings.push_back(y);
+    in_use.pair->readings.push_back(y);
   }
 }
 
@@ -616,9 +608,8 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
   // turning attribute) or the translation along its direction (a translating one), so that
   // h · unit = 1 (docs/model.md, "The state filter").
   const Vector6 h = channel_direction(c.unit, c.translating);
-  const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
-  Vector6 part = state ? engine_.state_slots[static_cast<std::size_t>(engine_.state_slot(*state))].noise
-                       : actuator.noise;
+  const SensorSlot& sensor = *c.sensor_slot;
+  Vector6 part = state ? engine_.state_slot(*state).noise : actuator.noise;
   Vector6 sensor_noise = sensor.noise;
   Vector6 actuator_noise = actuator.noise;
   if (const auto t = truth ? engine_.true_noise(state, *sensor.definition, actuator) : std::nullopt) {
@@ -643,8 +634,8 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
 
 void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const ActuatorSlot& actuator,
                                              const State* state, bool begins) {
-  PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
-  const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(in_use.sensor_slot)];
+  PairSlot& w = *in_use.pair;
+  const SensorSlot& sensor = *in_use.sensor_slot;
   if (!w.channels) {
     w.channels.emplace(static_cast<int>(sensor.definition->attributes().size()),
                        engine_.filter_settings(state != nullptr));
@@ -709,8 +700,7 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
       // a drift): its levels start again with the truth's remaining offset.
       const auto known = engine_.true_noise(state, *sensor.definition, actuator);
       if (known && (known->offset != w.told->offset || known->system_mean != w.told->system_mean)) {
-        StateSlot& slot = engine_.state_slots[static_cast<std::size_t>(w.state)];
-        engine_.restart_levels(slot, actuator, std::nullopt);
+        engine_.restart_levels(*w.state_slot, actuator, std::nullopt);
       }
     }
     ChannelNoise truth;
@@ -721,11 +711,11 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
 }
 
 double Engine::Impl::Servo::condition_reading(const Condition& c) const {
-  const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
+  const SensorInUse& in_use = sensors_in_use_[c.in_use];
   const double reading = in_use.reply.values[c.condition->attribute];
   // §11, range: a reading at the edge of the field of view must not be chased.
   if (c.attribute->range) {
-    const SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
+    const SensorSlot& sensor = *c.sensor_slot;
     check_reading_range(sensor.identity, c.attribute->name, reading, c.attribute->range->low,
                         c.attribute->range->high);
   }
@@ -733,7 +723,7 @@ double Engine::Impl::Servo::condition_reading(const Condition& c) const {
 }
 
 void Engine::Impl::Servo::keep_filter_cycle(const SensorInUse& in_use) {
-  PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+  PairSlot& w = *in_use.pair;
   for (const Condition& c : conditions_) {
     if (c.in_use != index_of(in_use)) continue;
     w.moved_along[c.condition->attribute] = c.moved_along;
@@ -745,12 +735,11 @@ void Engine::Impl::Servo::keep_channel_noise(const Condition& c, const ChannelNo
   // attribute (in the sensor's frame); its U is the state's along the correction (world frame).
   // Kept in the sensor's and the state's estimates, the alarms of §11 watch them, the learned
   // model keeps them, and a new pair of the sensor or the state starts from them.
-  const SensorInUse& in_use = sensors_in_use_[static_cast<std::size_t>(c.in_use)];
-  const PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
-  SensorSlot& sensor = engine_.sensors[static_cast<std::size_t>(c.sensor_slot)];
-  const ActuatorSlot& actuator = engine_.actuators[static_cast<std::size_t>(
-      engine_.actuator_slot(*engine_.pairs[static_cast<std::size_t>(in_use.pair)].actuator))];
-  StateSlot* state = w.state >= 0 ? &engine_.state_slots[static_cast<std::size_t>(w.state)] : nullptr;
+  const SensorInUse& in_use = sensors_in_use_[c.in_use];
+  const PairSlot& w = *in_use.pair;
+  SensorSlot& sensor = *c.sensor_slot;
+  const ActuatorSlot& actuator = engine_.actuator_slot(*w.actuator);
+  StateSlot* state = w.state_slot;
   const ChannelNoise now = channel_noise(c, actuator, state ? state->state : nullptr, false);
   const Eigen::Vector3d& axis = c.translating ? c.attribute->correction.p : c.attribute->correction.q;
   Vector6 axis_squared = Vector6::Zero();
@@ -778,7 +767,7 @@ void Engine::Impl::Servo::keep_channel_noise(const Condition& c, const ChannelNo
 
 Vector6 Engine::Impl::Servo::end_filter_cycle(const SensorInUse& in_use) {
   // Each channel's move of the estimate along its unit correction.
-  PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+  PairSlot& w = *in_use.pair;
   Vector6 moved = Vector6::Zero();
   for (const Condition& c : conditions_) {
     if (c.in_use != index_of(in_use)) continue;
@@ -796,7 +785,7 @@ void Engine::Impl::Servo::show_filter_cycle(const SensorInUse& in_use) {
   // P (the level's variance) there too; nothing is claimed in the components no channel moves
   // (confidence 1). The speed uses P_m; the records show the variance the cycles leave on the level
   // (StateFilter::reported_level_variance).
-  const PairWork& w = engine_.work[static_cast<std::size_t>(in_use.pair)];
+  const PairSlot& w = *in_use.pair;
   Vector6 H = Vector6::Zero(), K = Vector6::Zero(), P = Vector6::Zero(), u = Vector6::Zero(),
           v = Vector6::Zero(), reported_P = Vector6::Zero();
   for (const Condition& c : conditions_) {
@@ -814,7 +803,7 @@ void Engine::Impl::Servo::show_filter_cycle(const SensorInUse& in_use) {
       v[i] = unit_squared[i] * channel_state.noise.reading;
     }
   }
-  engine_.pairs[static_cast<std::size_t>(in_use.pair)].filter.show(H, K, P, u, v, reported_P);
+  in_use.pair->filter.show(H, K, P, u, v, reported_P);
 }
 
 }  // namespace slp

@@ -63,8 +63,8 @@ class Engine::Impl::Servo {
   // One condition of the servo being run.
   struct Condition {
     const ServoCondition* condition = nullptr;
-    int sensor_slot = -1;
-    int in_use = -1;  // its sensor's entry in sensors_in_use_
+    SensorSlot* sensor_slot = nullptr;
+    std::size_t in_use = 0;  // its sensor's entry in sensors_in_use_
     const Attribute* attribute = nullptr;
     bool translating = false;              // q = 0: the world correction is R_world_sensor · (m p)
     Vector6 unit = Vector6::Zero();        // the world correction of one unit of move at the start (§6)
@@ -91,8 +91,8 @@ class Engine::Impl::Servo {
 
   // A sensor the servo reads, with its pair.
   struct SensorInUse {
-    int pair = -1;
-    int sensor_slot = -1;
+    PairSlot* pair = nullptr;
+    SensorSlot* sensor_slot = nullptr;
     const Eigen::Isometry3d* X_actuator_sensor = nullptr;  // null: a static sensor
     Eigen::Isometry3d X_world_sensor = Eigen::Isometry3d::Identity();
     SensorReply reply;
@@ -157,14 +157,16 @@ class Engine::Impl::Servo {
   // The condition's attribute in its sensor's latest reply; §11: refused at the edge of the range.
   double condition_reading(const Condition& c) const;
   void record_readings();  // published: y of this iteration for every pair (PairWork::readings)
-  int index_of(const SensorInUse& in_use) const { return static_cast<int>(&in_use - sensors_in_use_.data()); }
+  std::size_t index_of(const SensorInUse& in_use) const {
+    return static_cast<std::size_t>(&in_use - sensors_in_use_.data());
+  }
 
   // ---- Feed-forward, with the state filter and as published.
   // The components must be valid (feed_forward checks them: one sensor, each attribute once).
-  void feed_forward_filtered(int pair, ActuatorSlot& actuator, StateSlot& state,
+  void feed_forward_filtered(PairSlot& pair, ActuatorSlot& actuator, StateSlot& state,
                              std::span<const ServoCondition> components,
                              const Eigen::Isometry3d& X_world_sensor);
-  void feed_forward_published(int pair, ActuatorSlot& actuator, StateSlot& state,
+  void feed_forward_published(PairSlot& pair, ActuatorSlot& actuator, StateSlot& state,
                               std::span<const ServoCondition> components,
                               const Eigen::Isometry3d& X_world_sensor);
   // ServoError unless the components are a feed-forward's: at least one, one sensor, each

@@ -31,9 +31,7 @@ Eigen::Isometry3d interpolate(const Eigen::Isometry3d& X_from, const Eigen::Isom
 
 double Engine::Impl::fine_speed(const StateSlot& state, const Correction& departure) const {
   // model.md §3: confidence from the P of the state's most recently used pair (1 if never servoed).
-  const Vector6 P = state.last_pair >= 0
-                        ? pairs[static_cast<std::size_t>(state.last_pair)].filter.covariance()
-                        : Vector6::Zero();
+  const Vector6 P = state.last_pair ? state.last_pair->filter.covariance() : Vector6::Zero();
   return fine_motion_speed(normalised_velocity(sensitivity(state.state->tolerance()), confidence(P)),
                            departure);
 }
@@ -48,7 +46,7 @@ double Engine::Impl::transfer(ActuatorSlot& actuator, StateSlot& state, const Po
   if (actuator.at_state && actuator.last_state && actuator.pose_known) {
     const State& X1 = *actuator.last_state;
     if (!is_zero(X1.departure())) {
-      StateSlot& from = state_slots[static_cast<std::size_t>(state_slot(X1))];
+      StateSlot& from = state_slot(X1);
       send_speed(actuator, fine_speed(from, X1.departure()));
       const Pose leave = Pose::from_transform(actuator.X_world_actuator) + X1.departure();
       command(actuator, ActuatorRequest::move_to(address, {}, leave, ActuatorCommand::move_to_state_line));
@@ -128,7 +126,7 @@ std::optional<double> Engine::Impl::guarded_transfer(ActuatorSlot& actuator, Sta
   if (actuator.at_state && actuator.last_state) {
     const State& X1 = *actuator.last_state;
     if (!is_zero(X1.departure())) {
-      StateSlot& from = state_slots[static_cast<std::size_t>(state_slot(X1))];
+      StateSlot& from = state_slot(X1);
       send_speed(actuator, fine_speed(from, X1.departure()));
       actuator.at_state = false;
       if (line(Pose::from_transform(actuator.X_world_actuator) + X1.departure(), {})) return std::nullopt;
