@@ -1,19 +1,15 @@
-// The servo loop (model.md §5), several conditions (§6), the noise split (§9.5) with its alarms
-// (§11), and long-term feedback (§10) after a servo at a state; feed-forward (§7) is feed_forward.cpp.
+// The servo (model.md §5): its set-up, §5's loop with several conditions (§6), its end (the state
+// filter's cycle, or §8–§9.5 with the alarms of §11) and the state filter's side of it. The stop by
+// confidence is servo_confident.cpp, feed-forward (§7) feed_forward.cpp.
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <limits>
 #include <optional>
 
 #include <fmt/format.h>
 
 #include "runtime/conditions.hpp"
-#include "runtime/confidence.hpp"
-#include "runtime/noise.hpp"
 #include "runtime/servo.hpp"
-#include "runtime/speed.hpp"
 #include "runtime/world_correction.hpp"
 
 namespace slp {
@@ -41,13 +37,6 @@ std::string format_vector(const Vector6& v) {
   return fmt::format("({:.4g}, {:.4g}, {:.4g}, {:.4g}, {:.4g}, {:.4g})", v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
-bool all_below(const Vector6& move, const Vector6& limit, const Vector6& measured) {
-  for (int i = 0; i < 6; ++i) {
-    if (measured[i] != 0.0 && !(std::abs(move[i]) < limit[i])) return false;
-  }
-  return true;
-}
-
 // Rescales the components of `values` that `weights` selects so that weights · values = target
 // (evenly when they are all zero): a channel's variance put back into a six-vector of variances.
 void rescale_along(Vector6& values, const Vector6& weights, double target) {
@@ -61,8 +50,6 @@ void rescale_along(Vector6& values, const Vector6& weights, double target) {
 }
 
 }  // namespace
-
-const double prior_gate = 1.0;
 
 // c of model.md §2 for the current reading. A translating attribute (q = 0) moves by
 // R_world_sensor · (m p) wherever the point is; the general case goes through the change of frame.
@@ -235,19 +222,8 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
     }
 
     if (++moves > engine_.options.iteration_limit) {
-      std::string outside;
-      for (int i = 0; i < 6; ++i) {
-        if (measured_[i] != 0.0 && !(std::abs(D[i]) < tolerance[i])) {
-          outside +=
-              fmt::format("{}{}", outside.empty() ? "" : ", ", component_names[static_cast<std::size_t>(i)]);
-        }
-      }
-      throw ServoError(
-          ServoError::Kind::not_converged,
-          fmt::format("servo did not converge: `{}` at {} on {} still needed a move of {} (outside "
-                      "tolerance in {}) after {} iterations (the iteration limit)",
-                      actuator.identity.name, pair_name(state_definition, *actuator.definition),
-                      describe_all(conditions), format_vector(D), outside, engine_.options.iteration_limit));
+      not_converged(actuator, state_definition, conditions, D, measured_, tolerance,
+                    engine_.options.iteration_limit, "the iteration limit");
     }
     correct_by(actuator, D);
     if (watch) watch->stop();  // the safety levels, after every correction move (language.md *SAFETY*)
@@ -255,12 +231,22 @@ int Engine::Impl::Servo::iterate(ActuatorSlot& actuator, StateSlot* state,
   return moves;
 }
 
-Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const State* state) const {
-  if (engine_.options.weighting == Weighting::oracle && state && !conditions_.empty()) {
-    const SensorSlot& sensor = *conditions_.front().sensor_slot;
-    if (const auto t = engine_.true_noise(state, *sensor.definition, actuator)) return t->actuator;
+void Engine::Impl::Servo::not_converged(const ActuatorSlot& actuator, const State* state,
+                                        std::span<const ServoCondition> conditions, const Vector6& move,
+                                        const Vector6& measured, const Vector6& tolerance, int iterations,
+                                        std::string_view why) const {
+  std::string outside;
+  for (int i = 0; i < 6; ++i) {
+    if (measured[i] != 0.0 && !(std::abs(move[i]) < tolerance[i])) {
+      outside +=
+          fmt::format("{}{}", outside.empty() ? "" : ", ", component_names[static_cast<std::size_t>(i)]);
+    }
   }
-  return actuator.noise;
+  throw ServoError(ServoError::Kind::not_converged,
+                   fmt::format("servo did not converge: `{}` at {} on {} still needed a move of {} (outside "
+                               "tolerance in {}) after {} iterations ({})",
+                               actuator.identity.name, pair_name(state, *actuator.definition),
+                               describe_all(conditions), format_vector(move), outside, iterations, why));
 }
 
 void Engine::Impl::Servo::read_sensors(const ActuatorSlot& actuator) {
@@ -306,224 +292,6 @@ Vector6 Engine::Impl::Servo::intersection_centre(const ActuatorSlot& actuator, c
                     component_names[static_cast<std::size_t>(i)], box.spread, tolerance[i]));
   }
   return box.centre;
-}
-
-double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorSlot& actuator,
-                                             const State* state) const {
-  const Vector6 actuator_noise = landing_noise(actuator, state);
-  const Vector6 h = channel_direction(c.unit, c.translating);
-  const Vector6 h_squared = h.cwiseProduct(h);
-  return h_squared.dot(actuator_noise);
-}
-
-double Engine::Impl::Servo::readings_to_confidence(const Condition& c) const {
-  // More readings in place shrink the spread as v / n (a flat prior: what the readings alone say);
-  // the mean stays. To be within the band with confidence C the spread must fall to
-  // (A − |m|) / z, z the one-sided quantile of C.
-  const double margin = c.tolerance_along - std::abs(c.remaining);
-  if (!(margin > 0.0)) return std::numeric_limits<double>::infinity();
-  const SensorInUse& in_use = sensors_in_use_[c.in_use];
-  const StateFilter& channels = *in_use.pair->channels;
-  const double v = channels.state(c.channel()).noise.reading;
-  const double variance = c.sd * c.sd;
-  if (!(variance > 0.0) || !(v > 0.0)) return 0.0;
-  const double z = one_sided_z_;
-  const double needed = v * z * z / (margin * margin);
-  const double taken = v / variance;  // the readings' worth of what is known now
-  return std::max(needed - taken, 0.0);
-}
-
-void Engine::Impl::Servo::assess() {
-  for (Condition& c : conditions_) {
-    const SensorInUse& in_use = sensors_in_use_[c.in_use];
-    const StateFilter& channels = *in_use.pair->channels;
-    const int channel = c.channel();
-    const StateFilter::Remaining r = channels.remaining(channel, c.moved_along, prior_gate);
-    c.remaining = r.mean;
-    c.sd = r.sd;
-    c.confidence = within_probability(c.remaining, c.sd, c.tolerance_along);
-  }
-}
-
-int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* state,
-                                           std::span<const ServoCondition> conditions,
-                                           const MotionGuard* watch) {
-  // docs/model.md, "Stopping by confidence". Each reading updates each channel's posterior of the
-  // remaining error. A condition with a tolerance is done when it is within it with the confidence
-  // asked (after at least two readings in the filter's cycle: they tell the part's scatter from the
-  // reading noise); one without (a zero tolerance) when it is met or its move is below resolution,
-  // as §5. A condition not done moves to its posterior mean when that raises its confidence (the
-  // landing adds the actuator's noise) and the move is not below half the resolution (it would round
-  // to nothing); otherwise the servo reads again in place. Returns the number of moves.
-  const Vector6 tolerance = state ? state->state->tolerance() : Vector6::Zero();
-  const Vector6& resolution = actuator.resolution;
-  const Vector6 half_resolution = 0.5 * resolution;
-  const State* state_definition = state ? state->state : nullptr;
-  const double asked = asked_;
-  if (asked != quantile_of_) {  // the quantile once per confidence, not per reading
-    quantile_of_ = asked;
-    one_sided_z_ = two_sided_quantile(2.0 * asked - 1.0);
-  }
-  for (Condition& c : conditions_) {
-    c.landing_variance = landing_variance(c, actuator, state_definition);
-    c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);  // once a servo
-  }
-  int moves = 0;
-  readings_ = 0;
-  for (int iteration = 0;; ++iteration) {
-    engine_.check_stop();
-    read_sensors(actuator);
-    ++readings_;
-    for (Condition& c : conditions_) {
-      const SensorInUse& in_use = sensors_in_use_[c.in_use];
-      const SensorSlot& sensor = *c.sensor_slot;
-      const double error = c.condition->set_point - condition_reading(c);  // §2.1
-      c.met = std::abs(error) <= c.attribute->met_band;
-      const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
-      c.correction = servo_world_correction(*c.attribute, c.translating, size, in_use.X_world_sensor,
-                                            actuator.X_world_actuator.translation());
-      PairSlot& w = *in_use.pair;
-      c.gain = w.channels->read(c.channel(), size, c.moved_along);
-    }
-    assess();
-    bool all_done = true;
-    for (Condition& c : conditions_) {
-      const SensorInUse& in_use = sensors_in_use_[c.in_use];
-      const StateFilter& channels = *in_use.pair->channels;
-      c.move = c.remaining * c.unit;  // to the posterior mean
-      if (c.tolerance_along > 0.0) {
-        c.done = channels.cycle_readings(c.channel()) >= 2 && c.confidence >= asked;
-      } else {
-        c.done = c.met || all_below(c.move, resolution, c.touched);
-      }
-      all_done = all_done && c.done;
-    }
-    if (all_done) break;
-
-    Vector6 D = Vector6::Zero();
-    if (orthogonal_) {
-      for (const Condition& c : conditions_) {
-        if (c.done || all_below(c.move, half_resolution, c.touched)) continue;
-        if (c.tolerance_along > 0.0) {
-          // Inside the inner half of the band, not yet known to lie outside it (the mean within one
-          // standard deviation of the stopped pose), or where a landing would leave it less sure
-          // than it is: better read again where it stands.
-          if (std::abs(c.remaining) <= std::max(0.5 * c.tolerance_along, c.sd)) continue;
-          const double landed =
-              within_probability(0.0, std::sqrt(c.sd * c.sd + c.landing_variance), c.tolerance_along);
-          if (!(landed > c.confidence)) continue;
-        }
-        D += c.move;
-      }
-    } else {
-      // §6, dependent conditions: to the centre of the intersection of their tolerance boxes.
-      const Vector6 centre = intersection_centre(actuator, state_definition, tolerance);
-      if (!all_below(centre, half_resolution, measured_)) D = centre;
-    }
-
-    // Reading on in place cannot reach the confidence within the iterations left (the mean is too
-    // near the band's edge, or outside it where no move helps): stop now, as at the limit.
-    bool futile = false;
-    if (D.isZero(0.0)) {
-      const int left = engine_.options.iteration_limit - iteration;
-      for (const Condition& c : conditions_) {
-        // Only once the mean is known to within half the band: before that more readings move it.
-        if (c.done || !(c.tolerance_along > 0.0) || c.sd > 0.5 * c.tolerance_along) continue;
-        if (readings_to_confidence(c) > left) futile = true;
-      }
-    }
-    if (futile || iteration >= engine_.options.iteration_limit) {
-      // Out of iterations. A condition without a tolerance that is not met is §5's fault; one short
-      // of its confidence stops here and says so by the confidence alarm (servo_end), with the
-      // confidence it reached: a noise the iteration limit cannot average away is a property of the
-      // cell that `slp check` tells before the run, not a one-off fault (docs/model.md).
-      for (const Condition& c : conditions_) {
-        if (c.done || c.tolerance_along > 0.0) continue;
-        std::string outside;
-        for (int i = 0; i < 6; ++i) {
-          if (c.touched[i] != 0.0 && !(std::abs(c.move[i]) < tolerance[i])) {
-            outside += fmt::format("{}{}", outside.empty() ? "" : ", ",
-                                   component_names[static_cast<std::size_t>(i)]);
-          }
-        }
-        throw ServoError(
-            ServoError::Kind::not_converged,
-            fmt::format("servo did not converge: `{}` at {} on {} still needed a move of {} (outside "
-                        "tolerance in {}) after {} iterations ({})",
-                        actuator.identity.name, pair_name(state_definition, *actuator.definition),
-                        describe_all(conditions), format_vector(c.move), outside, iteration,
-                        futile ? "no move the actuator can make brings it nearer, and reading on cannot "
-                                 "change that"
-                               : "the iteration limit"));
-      }
-      end_ = servo_end(state_definition, actuator, true, unseen_landing(actuator, state_definition));
-      return moves;
-    }
-    if (D.isZero(0.0)) continue;  // read again in place
-    ++moves;
-    correct_by(actuator, D);
-    for (const Condition& c : conditions_) {
-      // Where the arm landed is known only to its repeatability and resolution.
-      const SensorInUse& in_use = sensors_in_use_[c.in_use];
-      in_use.pair->channels->widen(c.channel(), c.landing_variance);
-    }
-    if (watch) watch->stop();  // the safety levels, after every correction move (language.md *SAFETY*)
-  }
-  end_ = servo_end(state_definition, actuator, false, unseen_landing(actuator, state_definition));
-  return moves;
-}
-
-Vector6 Engine::Impl::Servo::unseen_landing(const ActuatorSlot& actuator, const State* state) const {
-  // The share of the landing's noise in each component that the channels do not measure: a
-  // channel measures the direction of its unit correction within the half (translation or turn) it
-  // reads; the other half of a touched component, and what lies across that direction, no reading
-  // sees.
-  const Vector6 noise = landing_noise(actuator, state);
-  Vector6 seen = Vector6::Zero();
-  for (const Condition& c : conditions_) {
-    const Eigen::Vector3d h = c.translating ? c.unit.head<3>() : c.unit.tail<3>();
-    const double length_squared = h.squaredNorm();
-    if (!(length_squared > 0.0)) continue;
-    const int first = c.translating ? 0 : 3;
-    for (int i = 0; i < 3; ++i) seen[first + i] = std::max(seen[first + i], h[i] * h[i] / length_squared);
-  }
-  Vector6 unseen = Vector6::Zero();
-  for (int i = 0; i < 6; ++i) unseen[i] = noise[i] * (1.0 - std::min(seen[i], 1.0));
-  return unseen;
-}
-
-ServoEnd Engine::Impl::Servo::servo_end(const State* state, const ActuatorSlot& actuator, bool at_limit,
-                                        const Vector6& unseen) {
-  ServoEnd end;
-  end.readings = readings_;
-  Vector6 sd = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
-  const Condition* worst = nullptr;
-  for (const Condition& c : conditions_) {
-    for (int i = 0; i < 6; ++i) {
-      if (c.touched[i] == 0.0) continue;
-      const double along = std::hypot(c.sd * c.unit[i], std::sqrt(unseen[i]));
-      sd[i] = std::isnan(sd[i]) ? along : std::max(sd[i], along);
-    }
-    if (!(c.tolerance_along > 0.0)) continue;
-    if (!worst || c.confidence < worst->confidence) worst = &c;
-  }
-  end.sd = sd;
-  if (worst) end.confidence = worst->confidence;
-  end.asked = asked_;
-  if (at_limit && worst && worst->confidence < asked_) {
-    int component = 0;
-    for (int i = 0; i < 6; ++i) {
-      if (worst->touched[i] != 0.0) {
-        component = i;
-        break;
-      }
-    }
-    const std::string name = fmt::format("{} with {}", state ? state->name() : actuator.identity.name,
-                                         worst->condition->sensor->name());
-    engine_.raise_alarm(Alarm::Kind::confidence, name, component, worst->confidence, asked_,
-                        engine_.options.iteration_limit);
-  }
-  return end;
 }
 
 Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state, int moves,

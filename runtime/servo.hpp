@@ -17,7 +17,9 @@
 // A straight line's nodes are one cycle of the filter (Span): the first node begins it, the last
 // ends it. Allocation-free once the first servos have sized its buffers.
 
+#include <cmath>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -101,7 +103,7 @@ class Engine::Impl::Servo {
     Vector6 moved = Vector6::Zero();  // H ⊙ (D₁ + … + Dⱼ): the moves of this cycle so far
   };
 
-  // ---- The three parts of run().
+  // ---- The three parts of run(); the stop by confidence is servo_confident.cpp.
   void set_up(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
               Span span);
   int iterate(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
@@ -140,6 +142,20 @@ class Engine::Impl::Servo {
   Vector6 landing_noise(const ActuatorSlot& actuator, const State* state) const;
   Correction finish(ActuatorSlot& actuator, StateSlot* state, int moves, double servo_time_s, double speed_in,
                     Span span);
+  // ServoError (not_converged): the servo still needed `move`, outside `tolerance` in the
+  // components of `measured` it names, after `iterations` (`why`: the iteration limit, or that no
+  // move helps).
+  [[noreturn]] void not_converged(const ActuatorSlot& actuator, const State* state,
+                                  std::span<const ServoCondition> conditions, const Vector6& move,
+                                  const Vector6& measured, const Vector6& tolerance, int iterations,
+                                  std::string_view why) const;
+  // §5's stop: whether the move is below `limit` in every component of `measured`.
+  static bool all_below(const Vector6& move, const Vector6& limit, const Vector6& measured) {
+    for (int i = 0; i < 6; ++i) {
+      if (measured[i] != 0.0 && !(std::abs(move[i]) < limit[i])) return false;
+    }
+    return true;
+  }
 
   // ---- The state filter's side.
   // A channel's noises: from the estimates (the definitions' values, then what was learned) or, in
