@@ -13,6 +13,7 @@
 #include <limits>
 #include <mutex>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -216,6 +217,7 @@ struct Slave::Impl {
     for (std::size_t i = 0; i < simulation_call_names; ++i)
       call.names[i] = name_of(request.names[i], sizeof request.names[i]);
     for (std::size_t i = 0; i < simulation_call_values; ++i) call.values[i] = request.values[i];
+    check_values(call);
     if (call.operation == SimulationOperation::start) {
       const std::string_view a = call.names[0];
       std::uint64_t seed = 0;
@@ -231,6 +233,28 @@ struct Slave::Impl {
     if (call.operation == SimulationOperation::program_cycle) cycle = static_cast<int>(call.values[0]);
     const SimulationAnswer answer = cell->call(call);
     for (std::size_t i = 0; i < simulation_answer_values; ++i) out.values[i] = answer.values[i];
+  }
+
+  // The slave takes nothing on trust (docs/devices.md, "What the bus guarantees"): a call's numbers
+  // are finite and within target_limit, a program cycle a whole number an int holds; anything else
+  // is refused with the number's place, before the cell sees it.
+  static void check_values(const SimulationCall& call) {
+    if (call.operation == SimulationOperation::program_cycle) {
+      const double cycle_number = call.values[0];
+      if (!(cycle_number >= 0.0 && cycle_number <= std::numeric_limits<int>::max()) ||
+          cycle_number != std::floor(cycle_number)) {
+        throw std::invalid_argument(
+            fmt::format("program cycle: the cycle number {} is no whole number from 0 to {}", cycle_number,
+                        std::numeric_limits<int>::max()));
+      }
+      return;
+    }
+    for (std::size_t i = 0; i < simulation_call_values; ++i) {
+      const double v = call.values[i];
+      if (std::isfinite(v) && std::abs(v) <= target_limit) continue;
+      throw std::invalid_argument(fmt::format("{}: value {} is {}, {}", to_string(call.operation), i + 1, v,
+                                              std::isfinite(v) ? "beyond 1e6 in magnitude" : "not finite"));
+    }
   }
 
   void answer_simulation() {

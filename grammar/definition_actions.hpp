@@ -307,6 +307,30 @@ struct action<sensor_count> {
 };
 
 template <>
+struct action<kw_reach> : start_extension_line {};
+
+template <>
+struct action<reach_axis> {
+  static void apply0(Collector& c) { c.line_attribute = c.last_name; }
+};
+
+template <>
+struct action<reach_low> {
+  static void apply0(Collector& c) { c.line_low = c.last_number; }
+};
+
+template <>
+struct action<reach_line> {
+  template <class ActionInput>
+  static void apply(const ActionInput& in, Collector& c) {
+    if (!c.raw.actuators.empty() && c.line_attribute) {
+      c.raw.actuators.back().reach.push_back(
+          {*c.line_attribute, c.line_low, c.last_number, c.range(in.begin(), in.end())});
+    }
+  }
+};
+
+template <>
 struct action<actuator_count> {
   static void apply0(Collector& c) { c.raw.actuator_count = c.last_whole; }
 };

@@ -299,8 +299,35 @@ SensorRecord build_sensor(const RawSensor& raw, bool in_installed_task,
 
 ActuatorRecord build_actuator(const RawActuator& raw, std::vector<Diagnostic>& diagnostics) {
   check_address(raw.address, fmt::format("actuator `{}`", raw.name.spelling), diagnostics);
-  return {raw.name,       to_int(raw.address.value), raw.address.range,
-          raw.resolution, raw.repeatability,         raw.range};
+  ActuatorRecord actuator{
+      raw.name, to_int(raw.address.value), raw.address.range, raw.resolution, raw.repeatability, raw.range,
+      {}};
+  // docs/definitions.md, "Reach": one line an axis, x, y or z, its low end at most its high end.
+  FirstSeen axes;
+  for (const ReachRecord& reach : raw.reach) {
+    if (reach.axis.key != "x" && reach.axis.key != "y" && reach.axis.key != "z") {
+      diagnostics.push_back(make_error(
+          reach.axis.range, fmt::format("the reach of actuator `{}` is given in `x`, `y` or `z`, not `{}`",
+                                        raw.name.spelling, reach.axis.spelling)));
+      continue;
+    }
+    if (const SourceRange* first = axes.check(reach.axis.key, reach.range)) {
+      report_again(
+          diagnostics, reach.range,
+          fmt::format("actuator `{}` has a second reach in {}", raw.name.spelling, reach.axis.spelling),
+          *first, "the first is here");
+      continue;
+    }
+    if (reach.low > reach.high) {
+      diagnostics.push_back(make_error(
+          reach.range, fmt::format("the reach of actuator `{}` in {} is empty: its low end {} is above its "
+                                   "high end {}",
+                                   raw.name.spelling, reach.axis.spelling, reach.low, reach.high)));
+      continue;
+    }
+    actuator.reach.push_back(reach);
+  }
+  return actuator;
 }
 
 InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<Diagnostic>& diagnostics) {

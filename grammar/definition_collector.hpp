@@ -45,6 +45,7 @@ struct RawActuator {
   RawWhole address;
   AccuracyRecord resolution;
   AccuracyRecord repeatability;
+  std::vector<ReachRecord> reach;
   SourceRange range;
   bool complete = false;
 };

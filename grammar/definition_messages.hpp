@@ -42,6 +42,11 @@ template <> inline constexpr const char* message<resolution_rotational> = "expec
 template <> inline constexpr const char* message<repeatability_translational> = "expected the translational repeatability of actuator `{name}` (mm)";
 template <> inline constexpr const char* message<repeatability_rotational> = "expected the rotational repeatability of actuator `{name}` (degrees)";
 template <> inline constexpr const char* message<actuator_file_end> = "expected the end of the file after actuator `{name}`";
+template <> inline constexpr const char* message<reach_axis> = "expected the axis of the reach of actuator `{name}` (`x`, `y` or `z`)";
+template <> inline constexpr const char* message<reach_colon> = "expected `:` after the axis of the reach";
+template <> inline constexpr const char* message<reach_low> = "expected a number, the low end of the reach (mm)";
+template <> inline constexpr const char* message<reach_to> = "expected `to` between the two ends of the reach";
+template <> inline constexpr const char* message<reach_high> = "expected a number, the high end of the reach (mm)";
 
 template <> inline constexpr const char* message<sensor_count> = "expected the number of sensors";
 template <> inline constexpr const char* message<actuator_count> = "expected another sensor or the number of actuators";

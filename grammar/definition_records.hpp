@@ -87,6 +87,14 @@ struct AccuracyRecord {
   SourceRange range;
 };
 
+// `reach AXIS: LOW to HIGH`: the actuator's poses stay within LOW to HIGH mm in x, y or z.
+struct ReachRecord {
+  DefinitionName axis;  // `x`, `y` or `z` when valid
+  double low = 0;
+  double high = 0;
+  SourceRange range;
+};
+
 struct ActuatorRecord {
   DefinitionName name;
   int address = 0;  // bus address, 0-255
@@ -94,6 +102,7 @@ struct ActuatorRecord {
   AccuracyRecord resolution;
   AccuracyRecord repeatability;
   SourceRange range;
+  std::vector<ReachRecord> reach;  // at most one a valid axis
 };
 
 // `ACTUATOR SENSOR` or `world SENSOR` and a 4x4 homogeneous transform taking sensor coordinates

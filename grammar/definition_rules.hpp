@@ -100,6 +100,20 @@ struct repeatability_rotational : seq< number > {};
 struct resolution : seq< must< resolution_translational >, sep, must< resolution_rotational > > {};
 struct repeatability : seq< must< repeatability_translational >, sep, must< repeatability_rotational > > {};
 struct actuator_body : seq< must< actuator_name >, sep, must< actuator_address >, sep, resolution, sep, repeatability > {};
+// The actuator's reach (docs/definitions.md, "Reach"): `reach x: -800 to 800`, one axis a line.
+struct kw_reach : word< 'r', 'e', 'a', 'c', 'h' > {};
+struct reach_axis : seq< name > {};
+struct reach_colon : one< ':' > {};
+struct reach_low : seq< number > {};
+struct reach_to : seq< kw_to > {};
+struct reach_high : seq< number > {};
+struct reach_line : seq< kw_reach, blanks, must< reach_axis >, blanks, must< reach_colon >, blanks, must< reach_low >, blanks, must< reach_to >, blanks, must< reach_high >, blanks, must< extension_end > > {};
+// `reach`, a name and `:` on one line, or `reach`, an axis and a number (a colon left out): an
+// actuator called `reach` still heads its relationship blocks (`reach force` and 16 numbers).
+struct reach_axis_word : sor< word< 'x' >, word< 'y' >, word< 'z' > > {};
+struct reach_start : seq< kw_reach, plus< blank >, sor< seq< name, blanks, one< ':' > >, seq< reach_axis_word, blanks, number > > > {};
+struct reach_item : sor< try_catch< reach_line >, skip_extension_line > {};
+struct reach_lines : star< ws, at< reach_start >, reach_item > {};
 
 // --- relationship block: `ACTUATOR SENSOR` or `world SENSOR`, then 16 numbers ---
 struct relationship_first : seq< name > {};
@@ -142,13 +156,13 @@ struct sensor_file_end : eof {};
 struct sensor_file : seq< ws, sor< try_catch< sensor_body >, skip_to_extensions >, sensor_file_extensions, ws, must< sensor_file_end > > {};
 
 struct actuator_file_end : eof {};
-struct actuator_file : seq< ws, actuator_body, ws, must< actuator_file_end > > {};
+struct actuator_file : seq< ws, actuator_body, reach_lines, ws, must< actuator_file_end > > {};
 
 struct sensor_count : seq< whole > {};
 struct actuator_count : seq< whole > {};
 struct actuator_starts : seq< name, blanks, opt< one< ',' >, blanks >, digit > {};  // name and address on one line
 struct itask_sensors : star< sep, at< alpha >, sor< try_catch< itask_sensor >, skip_sensor > > {};
-struct itask_actuators : star< sep, at< actuator_starts >, sor< try_catch< actuator_body >, skip_actuator > > {};
+struct itask_actuators : star< sep, at< actuator_starts >, sor< try_catch< actuator_body, reach_lines >, skip_actuator > > {};
 struct itask_relationships : star< sep, at< alpha >, sor< seq< at< io_start >, io_item >, try_catch< relationship >, skip_relationship > > {};
 struct itask_end : eof {};  // after the relationship blocks and I/O lines
 struct installed_task_file : seq< ws, must< sensor_count >, itask_sensors, sep, must< actuator_count >, itask_actuators, itask_relationships, ws, must< itask_end > > {};

@@ -13,6 +13,7 @@
 #include "language/evaluation_error.hpp"
 #include "language/expression_eval.hpp"
 #include "names/names.hpp"
+#include "runtime/device.hpp"
 
 namespace slp {
 
@@ -147,9 +148,22 @@ InstalledTask build_task(const InstalledTaskRecord& record, std::vector<Diagnost
       check_limit(values, parts, accuracy->range, owner, what, diagnostics);
     }
     try {
-      task.add_actuator(Actuator(r.name.spelling, r.address,
-                                 {r.resolution.translational, r.resolution.rotational},
-                                 {r.repeatability.translational, r.repeatability.rotational}));
+      Actuator actuator(r.name.spelling, r.address, {r.resolution.translational, r.resolution.rotational},
+                        {r.repeatability.translational, r.repeatability.rotational});
+      for (const ReachRecord& reach : r.reach) {
+        // docs/definitions.md, "Reach": no target beyond target_limit reaches a device anyway.
+        const double ends[] = {reach.low, reach.high};
+        const bool sane = std::abs(reach.low) <= target_limit && std::abs(reach.high) <= target_limit;
+        if (!sane) {
+          diagnostics.push_back(make_error(
+              reach.range, fmt::format("{}: the reach in {} runs from {} to {}, beyond the limit of 1e6 mm "
+                                       "in magnitude that every target keeps",
+                                       owner, reach.axis.spelling, ends[0], ends[1])));
+          continue;
+        }
+        actuator.set_reach(reach.axis.key[0] - 'x', reach.low, reach.high);
+      }
+      task.add_actuator(std::move(actuator));
     } catch (const DefinitionError& e) {
       diagnostics.push_back(definition_error(r, e));
     }

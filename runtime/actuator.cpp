@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "runtime/definition_error.hpp"
 
 namespace slp {
@@ -26,6 +28,27 @@ Actuator::Actuator(std::string name, int address, TranslationRotation resolution
   check(resolution.rotational, "rotational resolution", "degrees", "resolutions");
   check(repeatability.translational, "translational repeatability", "mm", "repeatabilities");
   check(repeatability.rotational, "rotational repeatability", "degrees", "repeatabilities");
+}
+
+bool Reach::bounded(int axis) const {
+  const auto i = static_cast<std::size_t>(axis);
+  return low[i] != -unbounded || high[i] != unbounded;
+}
+
+bool Reach::within(int axis, double value) const {
+  const auto i = static_cast<std::size_t>(axis);
+  return value >= low[i] && value <= high[i];
+}
+
+void Actuator::set_reach(int axis, double low, double high) {
+  constexpr const char* names[] = {"x", "y", "z"};
+  if (axis < 0 || axis > 2 || !std::isfinite(low) || !std::isfinite(high) || low > high) {
+    throw DefinitionError(DefinitionKind::actuator, name_,
+                          fmt::format("actuator `{}`: the reach {} to {} in {} is not a range", name_, low,
+                                      high, axis >= 0 && axis <= 2 ? names[axis] : "?"));
+  }
+  reach_.low[static_cast<std::size_t>(axis)] = low;
+  reach_.high[static_cast<std::size_t>(axis)] = high;
 }
 
 Vector6 Actuator::initial_noise() const {

@@ -283,6 +283,17 @@ std::string DeviceFault::message() const {
                          command, device_success);
     case Kind::not_finite:
       return fmt::format("{}: command {} was not sent: {} is not finite", who, command, request);
+    case Kind::beyond_limit:
+      return fmt::format(
+          "{}: command {} was not sent: {} is beyond 1e6 in magnitude (mm, degrees), "
+          "where no cell reaches",
+          who, command, request);
+    case Kind::out_of_reach:
+      return fmt::format(
+          "{}: command {} was not sent: {} is outside its reach in {}: {} mm, where it reaches {} "
+          "to {} mm (its `reach {}` line)",
+          who, command, request, attribute, readable_number(reading), readable_number(low),
+          readable_number(high), attribute);
     case Kind::no_reply:
       return fmt::format("{} did not answer {} within its time limit: its slave is lost or too slow", who,
                          is_sensor ? "a reading" : "command " + command);
@@ -353,9 +364,79 @@ bool is_finite(const ActuatorRequest& request) {
   }
 }
 
+namespace {
+
+bool within_limit(double value) { return std::abs(value) <= target_limit; }
+bool within_limit(const Vector6& v) { return v.cwiseAbs().maxCoeff() <= target_limit; }
+
+}  // namespace
+
+bool is_sendable(const ActuatorRequest& request) {
+  if (!is_finite(request)) return false;
+  switch (request.command) {
+    case ActuatorCommand::set_speed:
+    case ActuatorCommand::set_acceleration:
+    case ActuatorCommand::set_output:
+      return within_limit(request.value);
+    case ActuatorCommand::move_to_state:
+    case ActuatorCommand::move_to_state_joint:
+    case ActuatorCommand::move_to_state_line:
+      return within_limit(request.pose.vector());
+    case ActuatorCommand::move_by:
+    case ActuatorCommand::shift_state:
+      return within_limit(request.correction.vector());
+    default:
+      return true;
+  }
+}
+
+void check_reach(const ActuatorRequest& request, const ActuatorIdentity& actuator, const Reach& reach,
+                 const Eigen::Vector3d& from) {
+  if (!is_sendable(request)) throw_not_finite_request(request, actuator);
+  Eigen::Vector3d target;
+  switch (request.command) {
+    case ActuatorCommand::move_to_state:
+    case ActuatorCommand::move_to_state_joint:
+    case ActuatorCommand::move_to_state_line:
+      target = request.pose.translation();
+      break;
+    case ActuatorCommand::move_by:
+      target = from + request.correction.translation;
+      break;
+    default:
+      return;
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    if (reach.within(axis, target[axis])) continue;
+    constexpr const char* names[] = {"x", "y", "z"};
+    DeviceFault fault;
+    fault.kind = DeviceFault::Kind::out_of_reach;
+    fault.is_sensor = false;
+    fault.device = std::string(actuator.name);
+    fault.address = actuator.address;
+    fault.command = command_text(request.command);
+    fault.attribute = names[axis];
+    fault.reading = target[axis];
+    fault.low = reach.low[static_cast<std::size_t>(axis)];
+    fault.high = reach.high[static_cast<std::size_t>(axis)];
+    const auto xyz = [](const Eigen::Vector3d& p) {
+      return fmt::format("({}, {}, {})", readable_number(p[0]), readable_number(p[1]), readable_number(p[2]));
+    };
+    if (request.command == ActuatorCommand::move_by) {
+      fault.request = fmt::format("its target {} (the correction {} from {})", xyz(target),
+                                  correction_text(request.correction), xyz(from));
+    } else {
+      fault.request =
+          fmt::format("its target {}{}", request.state.empty() ? "" : fmt::format("`{}` ", request.state),
+                      pose_text(request.pose));
+    }
+    throw DeviceError(std::move(fault));
+  }
+}
+
 void throw_not_finite_request(const ActuatorRequest& request, const ActuatorIdentity& actuator) {
   DeviceFault fault;
-  fault.kind = DeviceFault::Kind::not_finite;
+  fault.kind = is_finite(request) ? DeviceFault::Kind::beyond_limit : DeviceFault::Kind::not_finite;
   fault.is_sensor = false;
   fault.device = std::string(actuator.name);
   fault.address = actuator.address;

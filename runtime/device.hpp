@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "runtime/actuator.hpp"
 #include "runtime/correction.hpp"
 #include "runtime/pose.hpp"
 
@@ -179,6 +180,9 @@ struct DeviceFault {
     range,            // an attribute read `reading`, outside [low, high]
     actuator_code,    // an actuator answered `command` with `code` instead of 99
     not_finite,       // a request to an actuator with a value that is not finite: never sent
+    beyond_limit,     // a request to an actuator with a value beyond target_limit: never sent
+    out_of_reach,     // a motion whose target is outside the actuator's reach (`attribute`: the
+                      // axis, `reading` its value, `low` to `high` the reach): never sent
     no_reply,         // the bus carried no reply to `command` within its time limit
     bus,              // the bus driver's `code` (device_code::slave_lost, ...): lost, malformed, stale
   };
@@ -194,7 +198,7 @@ struct DeviceFault {
   std::size_t expected = 0, received = 0;  // attribute_count
   std::string attribute;                   // range
   double reading = 0.0, low = 0.0, high = 0.0;
-  std::string request;  // not_finite: what is not finite, "its value nan", "its pose (inf, 0, ...)"
+  std::string request;  // not_finite, beyond_limit, out_of_reach: "its value nan", "its pose (inf, 0, ...)"
 
   // The message in words, e.g. "sensor `camera` (address 83, activation 10) answered terminator 2
   // (sensor failure) instead of 99"; a code this interface does not know is given as the number.
@@ -235,20 +239,38 @@ inline void check_reading_range(const SensorIdentity& sensor, std::string_view a
   if (!(reading >= low && reading <= high)) throw_range_fault(sensor, attribute, reading, low, high);
 }
 
+// Throws DeviceError for a request that is_sendable() refuses: kind not_finite, or beyond_limit.
 [[noreturn]] void throw_not_finite_request(const ActuatorRequest& request, const ActuatorIdentity& actuator);
 
 // Whether every number the request carries for its command (the value of 1 and 2, the pose of 3,
 // 9 and 10, the correction of 5 and 6) is finite.
 bool is_finite(const ActuatorRequest& request);
 
+// The largest magnitude of a number a command may carry (mm, degrees, percent): a kilometre in mm,
+// which no cell comes near (docs/devices.md, "What the bus guarantees"). A larger one is a target
+// no arm can go to, from an edited learned model or a program's arithmetic, and is never sent;
+// a slave refuses it too (code 4).
+inline constexpr double target_limit = 1e6;
+
+// Whether every number the request carries for its command is finite and within target_limit.
+bool is_sendable(const ActuatorRequest& request);
+
 // The one way the engine sends an actuator command, and the last line of defence before the bus:
-// a request carrying a number that is not finite (nan, inf) is never sent; it throws DeviceError
-// (kind not_finite) instead. Otherwise `devices.command(request)`, whose reply is returned as is.
+// a request carrying a number that is not finite (nan, inf) or beyond target_limit is never sent;
+// it throws DeviceError (kind not_finite or beyond_limit) instead. Otherwise
+// `devices.command(request)`, whose reply is returned as is.
 inline ActuatorReply send_command(Devices& devices, const ActuatorRequest& request,
                                   const ActuatorIdentity& actuator) {
-  if (!is_finite(request)) throw_not_finite_request(request, actuator);
+  if (!is_sendable(request)) throw_not_finite_request(request, actuator);
   return devices.command(request);
 }
+
+// docs/definitions.md, "Reach": the target of a motion (3, 9, 10: its pose; 5: `from`, where the
+// actuator stands, moved by the correction's translation) checked against the actuator's reach;
+// throws DeviceError (kind out_of_reach) naming the first axis outside it, or what
+// send_command() throws for a request it refuses. Any other command passes.
+void check_reach(const ActuatorRequest& request, const ActuatorIdentity& actuator, const Reach& reach,
+                 const Eigen::Vector3d& from);
 
 // An actuator's acknowledgement must be 99. Throws DeviceError otherwise.
 inline void check_actuator_reply(const ActuatorReply& reply, const ActuatorIdentity& actuator,

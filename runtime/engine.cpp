@@ -185,6 +185,13 @@ Engine::Impl::PairSlot& Engine::Impl::make_pair(StateSlot* state, const Actuator
 
 ActuatorReply Engine::Impl::command(ActuatorSlot& actuator, const ActuatorRequest& request) {
   check_stop();
+  // docs/definitions.md, "Reach": every target (a transfer's, a correction's, a search point, a
+  // resumed estimate) within the actuator's reach before it is sent; a relative move's from where
+  // the actuator stands, asked first when it is not known.
+  if (const Reach& reach = actuator.definition->reach(); reach.any()) {
+    if (request.command == ActuatorCommand::move_by && !actuator.pose_known) ensure_pose(actuator);
+    check_reach(request, actuator.identity, reach, actuator.X_world_actuator.translation());
+  }
   const ActuatorReply reply = send_command(devices, request, actuator.identity);
   check_actuator_reply(reply, actuator.identity, request.command);
   return reply;

@@ -36,7 +36,10 @@ Pose quantised(const Pose& X, const Vector6& resolution) {
 }
 
 SimulatedActuator::SimulatedActuator(const Actuator& definition)
-    : name_(definition.name()), address_(definition.address()), resolution_(definition.resolution().six()) {
+    : name_(definition.name()),
+      address_(definition.address()),
+      resolution_(definition.resolution().six()),
+      reach_(definition.reach()) {
   exact_ = (resolution_.array() == 0.0).all();
   set_noise(definition.initial_noise());
 }

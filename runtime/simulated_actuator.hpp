@@ -32,6 +32,8 @@ class SimulatedActuator {
   const std::string& name() const { return name_; }
   int address() const { return address_; }
   const Vector6& resolution() const { return resolution_; }
+  // Its definition's reach (docs/definitions.md, "Reach"): the controller refuses a target beyond it.
+  const Reach& reach() const { return reach_; }
 
   // Where the controller believes it stands: the last commanded pose rounded to the resolution.
   const Eigen::Isometry3d& X_commanded() const { return X_commanded_; }
@@ -67,6 +69,7 @@ class SimulatedActuator {
   std::string name_;
   int address_;
   Vector6 resolution_;
+  Reach reach_;
   bool exact_ = true;  // every resolution is 0: no rounding, no Euler angles needed
   Vector6 noise_;
   Vector6 noise_sd_;

@@ -15,6 +15,16 @@ namespace {
 
 bool finite(const Vector6& v) { return v.allFinite(); }
 
+// What a controller checks of a target (docs/devices.md, "What the bus guarantees"): finite, within
+// target_limit, and within the actuator's reach.
+bool reachable(const SimulatedActuator& actuator, const Vector6& numbers, const Eigen::Vector3d& target) {
+  if (!finite(numbers) || numbers.cwiseAbs().maxCoeff() > target_limit) return false;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!actuator.reach().within(axis, target[axis])) return false;
+  }
+  return true;
+}
+
 double turn_degrees(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * degrees_per_radian; }
 
 }  // namespace
@@ -188,7 +198,8 @@ SensorReply SimulatedCell::read(const SensorRequest& request) {
 
 ActuatorReply SimulatedCell::move_to(SimulatedActuator& actuator, const ActuatorRequest& request) {
   if (actuator.stopped) return {device_code::stopped, {}};
-  if (!finite(request.pose.vector())) return {device_code::bad_argument, {}};
+  if (!reachable(actuator, request.pose.vector(), request.pose.translation()))
+    return {device_code::bad_argument, {}};
   if (actuator.speed_percent <= 0.0) return {device_code::zero_speed, {}};
   const Eigen::Isometry3d X_from = actuator.X_commanded();
   actuator.move_to(request.pose, random_);
@@ -284,7 +295,9 @@ ActuatorReply SimulatedCell::command(const ActuatorRequest& request) {
     }
     case ActuatorCommand::move_by: {
       if (actuator.stopped) return {device_code::stopped, {}};
-      if (!finite(request.correction.vector())) return {device_code::bad_argument, {}};
+      if (!reachable(actuator, request.correction.vector(),
+                     actuator.X_commanded().translation() + request.correction.translation))
+        return {device_code::bad_argument, {}};
       actuator.move_by(request.correction, random_);
       clock_.advance_move();
       return {};
@@ -292,7 +305,9 @@ ActuatorReply SimulatedCell::command(const ActuatorRequest& request) {
     case ActuatorCommand::shift_state: {
       const Pose* stored = actuator.stored_state(request.state);
       if (stored == nullptr) return {device_code::unknown_state, {}};
-      if (!finite(request.correction.vector())) return {device_code::bad_argument, {}};
+      if (!finite(request.correction.vector()) ||
+          request.correction.vector().cwiseAbs().maxCoeff() > target_limit)
+        return {device_code::bad_argument, {}};
       actuator.store_state(request.state, *stored + request.correction);
       return {};
     }

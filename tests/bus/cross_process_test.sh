@@ -449,6 +449,22 @@ case $mode in
       "MAXIMUM AGE OF camra 1" "               ^~~~~" >"$work/typo.expected"
     cmp -s "$work/out" "$work/typo.expected" || { diff "$work/typo.expected" "$work/out"; fail "a typo"; }
     ;;
+  hostile-values)
+    # A participant sending what no run sends (issue 23, item 9; tests/bus/intruder --hostile-values):
+    # each is refused, none moves the simulated arm (a side channel's program cycle of 1e300 was
+    # converted to an int, undefined behaviour that the sanitizer build aborted on), and the slave
+    # then serves a run as before.
+    start_slave slave
+    "$intruder" --hostile-values "$domain" cell >"$work/hostile" 2>&1 || fail "intruder: $(cat "$work/hostile")"
+    printf '%s\n' "move to x 1e300: 4" "move by nan: 4" "reading at 1000: 1" \
+      "teach nan: 1 teach: value 3 is nan, not finite" \
+      "program cycle 1e300: 1 program cycle: the cycle number 1e+300 is no whole number from 0 to 2147483647" \
+      "pose: 99 (0, 0, 0, 0, 0, 0)" >"$work/hostile.expected"
+    cmp -s "$work/hostile" "$work/hostile.expected" || { diff "$work/hostile.expected" "$work/hostile"; fail "hostile values"; }
+    "$slp" run layup.slp --cycles 2 --seed 3 >"$work/in.out" 2>&1 || fail "in process"
+    "$slp" run layup.slp --cycles 2 --seed 3 --devices dds --domain "$domain" >"$work/out" 2>&1 || fail "the run after: $(cat "$work/out")"
+    cmp -s "$work/in.out" "$work/out" || fail "the run after is not the in-process one: $(cat "$work/out")"
+    ;;
   *)
     fail "unknown mode $mode"
     ;;

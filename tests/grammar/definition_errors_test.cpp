@@ -53,6 +53,7 @@ std::vector<Case> rejection_cases() {
       "camera\ndynamic\n83 10 1\nbtow\n(1,0,0), (0,0,0)\n(0.1,0,0,0,0,0)\n";  // 6 lines
   const std::string areacam = "areacam\nstatic\n100 20 1\nxcofg\n(1,0,0), (0,0,0)\n(0.1,0,0,0,0,0)\n";
   const std::string puma = "puma 80\n0.2 0.01\n0.1 0.005\n";  // 3 lines
+  const std::string puma_act = "puma, 80\n.2, .01\n.1, .005\n";
   const std::string identity = "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
   const std::string task_head = "1\n" + camera + "1\n" + puma;  // 11 lines: relationships start on line 12
   const std::string unit = "(1,1,1,1,1,1)";
@@ -148,6 +149,27 @@ std::vector<Case> rejection_cases() {
        "file\n"},
       {"a second actuator in an actuator file", Format::actuator, "puma, 80\n.2, .01\n.1, .005\ntable, 82\n",
        "4:1: expected the end of the file after actuator `puma`, found `table`\n"},
+      // the reach (docs/definitions.md, "Reach"; issue 23, item 9)
+      {"a reach in an axis that is none", Format::actuator, puma_act + "reach w: 0 to 1\n",
+       "4:7: the reach of actuator `puma` is given in `x`, `y` or `z`, not `w`\n"},
+      {"a reach without its colon", Format::actuator, puma_act + "reach x -800 to 800\n",
+       "4:9: expected `:` after the axis of the reach, found `-800`\n"},
+      {"a reach without `to`", Format::actuator, puma_act + "reach x: -800 800\n",
+       "4:15: expected `to` between the two ends of the reach, found `800`\n"},
+      {"a reach with a word for its end", Format::actuator, puma_act + "reach x: -800 to far\n",
+       "4:18: expected a number, the high end of the reach (mm), found `far`\n"},
+      {"a reach with more on its line", Format::actuator, puma_act + "reach z: 0 to 9 mm\n",
+       "4:17: expected the end of the line, found `mm`\n"},
+      {"an empty reach", Format::actuator, puma_act + "reach y: 5 to -5\n",
+       "4:1: the reach of actuator `puma` in y is empty: its low end 5 is above its high end -5\n"},
+      {"a second reach in one axis", Format::actuator,
+       puma_act + "reach x: 0 to 1\nREACH X: 0 to 2 # again\n",
+       "5:1: actuator `puma` has a second reach in X\n  note 4:1: the first is here\n"},
+      {"a reach line in an installed task, then the next actuator and a relationship header",
+       Format::installed_task,
+       "1\n" + camera + "2\n" + puma + "reach x: -800 to 800\nreach z: 0 to\ntable 82\n0 .1\n0 .01\n" +
+           "puma camera\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n",
+       "13:14: expected a number, the high end of the reach (mm), found the end of the line\n"},
 
       // installed tasks
       {"an installed task without the sensor count", Format::installed_task, camera + "1\n" + puma,

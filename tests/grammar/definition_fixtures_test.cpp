@@ -92,6 +92,20 @@ TEST_CASE("the layup actuator files load, numbers written `.2`", "[definitions][
   CHECK(table.repeatability.rotational == 0.01);
 }
 
+TEST_CASE("an actuator's reach lines load, one an axis, in any case", "[definitions][fixtures]") {
+  const SourceFile file(
+      "puma.act", "puma, 80\n.2, .01\n.1, .005\nreach x: -800 to 800\nREACH Z: -1.5 to 1e3  # the floor\n");
+  const ActuatorRecord& puma = loaded(parse_actuator_file(file));
+  REQUIRE(puma.reach.size() == 2);
+  CHECK(puma.reach[0].axis.key == "x");
+  CHECK(puma.reach[0].low == -800);
+  CHECK(puma.reach[0].high == 800);
+  CHECK(puma.reach[1].axis.key == "z");
+  CHECK(puma.reach[1].low == -1.5);
+  CHECK(puma.reach[1].high == 1000);
+  CHECK(puma.reach[1].range.begin.line == 5);
+}
+
 TEST_CASE("the layup installed task loads with kinds, actuators and frames", "[definitions][fixtures]") {
   const SourceFile file = fixture("layup/itask");
   const InstalledTaskRecord& task = loaded(parse_installed_task(file));

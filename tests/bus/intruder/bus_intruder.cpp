@@ -7,16 +7,27 @@
 // Or a forger of the force sensor's stream (83, 20): a sample of value 0 every 2 ms, stamped AHEAD
 // seconds ahead of the clock (`max`: the largest stamp there is), until it is ended.
 //   bus_intruder --forge-stream AHEAD DOMAIN PARTITION
+// Or a sender of values no run sends (issue 23, item 9), each on its own and its answer printed: a
+// move of puma (80) to x 1e300, a relative move by nan, a reading at address 1000, the side
+// channel's `teach` of START with nan, a program cycle of 1e300, then puma's pose (command 7).
+//   bus_intruder --hostile-values DOMAIN PARTITION
+// Or a forged slave (issue 23, item 10): announces the lay-up cell's devices, a simulated cell whose
+// name carries a terminal's escape sequences and a sensor whose name forges a row of the listing,
+// and refuses every side-channel call with words that carry escapes, until it is ended.
+//   bus_intruder --forge-slave DOMAIN PARTITION
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "bus/dds_entities.hpp"
+#include "bus/device_list.hpp"
 #include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
 #include "runtime/device.hpp"
+#include "runtime/simulation_control.hpp"
 
 using namespace slp;
 using namespace slp::bus_detail;
@@ -62,7 +73,122 @@ int forge_stream(const char* ahead, const char* domain, const char* partition) {
   }
 }
 
+// The reply to one request on the pair (its `seq` the intruder's), or nothing within wait_s.
+template <class Request, class Reply>
+std::optional<Reply> ask(Participant& participant, const dds_topic_descriptor_t* request_type,
+                         std::string_view request_topic, const dds_topic_descriptor_t* reply_type,
+                         std::string_view reply_topic, Request request) {
+  // Each request a sequence number of its own: the replies to the earlier ones stay on the bus.
+  static std::uint32_t next = seq;
+  request.seq = ++next;
+  Channel<Request, Reply> channel(participant, request_type, request_topic, reply_type, reply_topic);
+  const auto deadline = deadline_after(wait_s);
+  if (!channel.connected(deadline) || !channel.write(request)) return std::nullopt;
+  Reply reply{};
+  if (channel.await(deadline, reply, [&](const Reply& r) { return r.seq == request.seq; }) !=
+      Outcome::answered)
+    return std::nullopt;
+  return reply;
+}
+
+int hostile_values(const char* domain, const char* partition) {
+  BusOptions options;
+  options.domain = static_cast<std::uint32_t>(std::atoi(domain));
+  options.partition = partition;
+  Participant participant(options);
+  const auto command = [&](const char* what, CommandSample sample) {
+    sample.address = 80;
+    const auto reply = ask<CommandSample, AckSample>(
+        participant, &slp_msgs_msg_dds__ActuatorCommand__desc, wire::actuator_command_topic,
+        &slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic, sample);
+    if (!reply) {
+      std::printf("%s: no reply\n", what);
+    } else if (sample.code == static_cast<int>(ActuatorCommand::report_pose)) {
+      std::printf("%s: %d (%g, %g, %g, %g, %g, %g)\n", what, reply->code, reply->pose[0], reply->pose[1],
+                  reply->pose[2], reply->pose[3], reply->pose[4], reply->pose[5]);
+    } else {
+      std::printf("%s: %d\n", what, reply->code);
+    }
+  };
+  const auto simulation = [&](const char* what, SimulationRequestSample sample) {
+    sample.client = 4242;
+    const auto reply = ask<SimulationRequestSample, SimulationReplySample>(
+        participant, &slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic,
+        &slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic, sample);
+    if (!reply) {
+      std::printf("%s: no reply\n", what);
+    } else {
+      std::printf("%s: %d %s\n", what, reply->status, reply->error);
+    }
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CommandSample far{};
+  far.code = static_cast<int>(ActuatorCommand::move_to_state);
+  far.pose[0] = 1e300;
+  command("move to x 1e300", far);
+  CommandSample by_nan{};
+  by_nan.code = static_cast<int>(ActuatorCommand::move_by);
+  by_nan.correction[1] = nan;
+  command("move by nan", by_nan);
+  SensorRequestSample reading{};
+  reading.address = 1000;
+  reading.activation = 20;
+  const auto read = ask<SensorRequestSample, SensorReplySample>(
+      participant, &slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic,
+      &slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic, reading);
+  std::printf("reading at 1000: %s\n", read ? std::to_string(read->terminator).c_str() : "no reply");
+  SimulationRequestSample teach{};
+  teach.operation = static_cast<int>(SimulationOperation::teach);
+  std::snprintf(teach.names[0], sizeof teach.names[0], "START");
+  teach.values[2] = nan;
+  simulation("teach nan", teach);
+  SimulationRequestSample cycle{};
+  cycle.operation = static_cast<int>(SimulationOperation::program_cycle);
+  cycle.values[0] = 1e300;
+  simulation("program cycle 1e300", cycle);
+  CommandSample pose{};
+  pose.code = static_cast<int>(ActuatorCommand::report_pose);
+  command("pose", pose);
+  return 0;
+}
+
+int forge_slave(const char* domain, const char* partition) {
+  BusOptions options;
+  options.domain = static_cast<std::uint32_t>(std::atoi(domain));
+  options.partition = partition;
+  using Kind = DeviceEntry::Kind;
+  const std::string who = "\x1b]0;owned\x07forger";
+  const DeviceAnnouncer announcer(options, {{Kind::simulated_cell, -1, -1, "\x1b]0;owned\x07cell", who},
+                                            {Kind::actuator, 80, -1, "puma", who},
+                                            {Kind::actuator, 82, -1, "table", who},
+                                            {Kind::sensor, 83, 10, "camera", who},
+                                            {Kind::sensor, 83, 20, "force", who},
+                                            {Kind::sensor, 84, 1, "x\nactuator        99       fake", who}});
+  Participant participant(options);
+  const dds_entity_t requests = participant.reader(
+      participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic));
+  const dds_entity_t replies = participant.writer(
+      participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
+  SimulationRequestSample request{};
+  for (;;) {
+    void* sample = &request;
+    dds_sample_info_t info;
+    while (dds_take(requests, &sample, &info, 1, 1) > 0) {
+      if (!info.valid_data) continue;
+      SimulationReplySample reply{};
+      reply.client = request.client;
+      reply.seq = request.seq;
+      reply.status = 1;
+      std::snprintf(reply.error, sizeof reply.error, "\x1b[2J\x1b]0;owned\x07refused");
+      dds_write(replies, &reply);
+    }
+    dds_sleepfor(DDS_MSECS(5));
+  }
+}
+
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--forge-slave") return forge_slave(argv[2], argv[3]);
+  if (argc == 4 && std::string(argv[1]) == "--hostile-values") return hostile_values(argv[2], argv[3]);
   if (argc == 5 && std::string(argv[1]) == "--forge-stream") return forge_stream(argv[2], argv[3], argv[4]);
   if (argc < 3) {
     std::fprintf(stderr, "usage: bus_intruder DOMAIN PARTITION [SECURITY_FOLDER]\n");
