@@ -270,7 +270,9 @@ struct DdsCell::Impl {
           to_string(call.operation), limit_s, participant.options().domain, participant.options().partition));
     }
     simulation_lost = false;
-    if (reply.status != 0) throw std::invalid_argument(reply.error);
+    // The sender may not have ended the text: at most its capacity is read.
+    if (reply.status != 0)
+      throw std::invalid_argument(std::string(reply.error, strnlen(reply.error, sizeof reply.error)));
     return reply;
   }
 

@@ -10,6 +10,7 @@
 
 #include "bus/dds_cell.hpp"
 #include "bus/device_list.hpp"
+#include "grammar/diagnostic.hpp"
 
 namespace slp {
 
@@ -67,7 +68,7 @@ int run_devices(const BusOptions& bus, std::ostream& out, std::ostream& err) {
   try {
     devices = announced_devices(bus, listen_s);
   } catch (const std::exception& e) {
-    err << fmt::format("slp devices: {}\n", e.what());
+    err << fmt::format("slp devices: {}\n", printable(e.what()));
     return 1;
   }
   const std::string where = fmt::format("domain {}, partition `{}`{}", bus.domain, bus.partition,
@@ -77,6 +78,12 @@ int run_devices(const BusOptions& bus, std::ostream& out, std::ostream& err) {
     return 1;
   }
   out << fmt::format("devices on {}, heard within {} s:\n", where, listen_s);
+  // What a slave announced is its sender's text (docs/devices.md, "What the bus guarantees"): each
+  // control character escaped, so that a name cannot forge a row or retitle the terminal.
+  for (DeviceEntry& device : devices) {
+    device.name = printable(device.name);
+    device.slave = printable(device.slave);
+  }
   std::size_t name_width = 4;
   for (const DeviceEntry& device : devices) name_width = std::max(name_width, device.name.size());
   out << fmt::format("{:<15} {:<8} {:<{}} {:<10} {}\n", "kind", "address", "name", name_width, "reply",
@@ -88,7 +95,7 @@ int run_devices(const BusOptions& bus, std::ostream& out, std::ostream& err) {
                          device.name, name_width, ask(cell, device), device.slave);
     }
   } catch (const std::exception& e) {
-    err << fmt::format("slp devices: {}\n", e.what());
+    err << fmt::format("slp devices: {}\n", printable(e.what()));
     return 1;
   }
   return 0;

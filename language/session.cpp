@@ -7,6 +7,7 @@
 #include <istream>
 #include <ostream>
 
+#include "grammar/diagnostic.hpp"
 #include "grammar/parse.hpp"
 #include "language/diagnostic_output.hpp"
 #include "language/evaluation_error.hpp"
@@ -143,7 +144,8 @@ int Session::start_cell(bool whole_program) {
   } catch (const RemoteCellFileError& e) {
     err_ << e.what();  // rendered diagnostics of the devices file
   } catch (const std::exception& e) {
-    err_ << fmt::format("{}: {}\n", whole_program ? "slp run" : "slp repl", e.what());
+    // A slave's words may be in it (the side channel's refusals): control characters escaped.
+    err_ << fmt::format("{}: {}\n", whole_program ? "slp run" : "slp repl", printable(e.what()));
   }
   if (!whole_program) {
     end_cell();
@@ -188,7 +190,7 @@ int Session::run_cycles(const Program& program, const Chunk& chunk) {
         engine.end_program_cycle();
       } catch (const std::exception& e) {
         engine.halt_all(false);
-        err_ << fmt::format("slp run: {}\n", e.what());
+        err_ << fmt::format("slp run: {}\n", printable(e.what()));
         ok = false;
       }
     }
@@ -238,7 +240,7 @@ int Session::run_chunk(const Program& program, const Chunk& chunk) {
       if (engine()) engine()->begin_program_cycle(this_cycle + 1);  // the cycle the next chunk runs in
     } catch (const std::exception& e) {
       engine()->halt_all(false);
-      err_ << fmt::format("slp repl: {}\n", e.what());
+      err_ << fmt::format("slp repl: {}\n", printable(e.what()));
       ok = false;
     }
   }

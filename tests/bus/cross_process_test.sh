@@ -465,6 +465,24 @@ case $mode in
     "$slp" run layup.slp --cycles 2 --seed 3 --devices dds --domain "$domain" >"$work/out" 2>&1 || fail "the run after: $(cat "$work/out")"
     cmp -s "$work/in.out" "$work/out" || fail "the run after is not the in-process one: $(cat "$work/out")"
     ;;
+  forged-names)
+    # A forged slave (tests/bus/intruder --forge-slave) announces names with a terminal's escape
+    # sequences, one with a line break that forges a row of the listing, and refuses the run's
+    # `start` with words that clear the screen (issue 23, item 10): each control character is
+    # printed escaped, as \xHH.
+    "$intruder" --forge-slave "$domain" cell >/dev/null 2>&1 &
+    pids="$pids $!"
+    esc=$(printf '\033')
+    "$slp" devices --domain "$domain" >"$work/list" 2>&1
+    grep -q "$esc" "$work/list" && fail "an escape printed raw: $(od -c "$work/list" | head -20)"
+    grep -q '^simulated cell  -        \\x1b\]0;owned\\x07cell ' "$work/list" || fail "the cell's name: $(cat "$work/list")"
+    grep -q '^sensor          84/1     x\\x0aactuator        99       fake ' "$work/list" || fail "the forged row: $(cat "$work/list")"
+    grep -q '^actuator        99' "$work/list" && fail "a forged row: $(cat "$work/list")"
+    "$slp" run layup.slp --devices dds --domain "$domain" >"$work/out" 2>&1
+    [ $? -eq 1 ] || fail "the run: $(cat "$work/out")"
+    grep -q "$esc" "$work/out" && fail "an escape printed raw by the run: $(od -c "$work/out" | head)"
+    grep -qxF 'slp run: \x1b[2J\x1b]0;owned\x07refused' "$work/out" || fail "the run: $(cat "$work/out")"
+    ;;
   *)
     fail "unknown mode $mode"
     ;;

@@ -157,8 +157,8 @@ int forge_slave(const char* domain, const char* partition) {
   options.domain = static_cast<std::uint32_t>(std::atoi(domain));
   options.partition = partition;
   using Kind = DeviceEntry::Kind;
-  const std::string who = "\x1b]0;owned\x07forger";
-  const DeviceAnnouncer announcer(options, {{Kind::simulated_cell, -1, -1, "\x1b]0;owned\x07cell", who},
+  const std::string who = "\x1b]0;owned\x07" "forger";
+  const DeviceAnnouncer announcer(options, {{Kind::simulated_cell, -1, -1, "\x1b]0;owned\x07" "cell", who},
                                             {Kind::actuator, 80, -1, "puma", who},
                                             {Kind::actuator, 82, -1, "table", who},
                                             {Kind::sensor, 83, 10, "camera", who},
