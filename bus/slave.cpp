@@ -126,7 +126,7 @@ struct Slave::Impl {
       dds_set_guardcondition(wake.get(), true);
   }
 
-  void answer_sensors() {
+  dds_return_t answer_sensors_batch() {
     void* samples[batch];
     dds_sample_info_t infos[batch];
     for (int i = 0; i < batch; ++i) samples[i] = &sensor_buffer[i];
@@ -136,6 +136,13 @@ struct Slave::Impl {
       const SensorRequestSample& request = sensor_buffer[i];
       const InjectedFault* fault = due_fault(true, request.address, request.activation, 0);
       const SensorReply reply = cell->read(SensorRequest{request.address, request.activation});
+      // Only what this slave serves is answered (docs/devices.md, "What the bus guarantees"):
+      // another slave on the partition may serve the address, and a reply keyed by an address the
+      // sender chose would stay in the reply topic's history.
+      if (reply.terminator == device_code::no_such_device && fault == nullptr) {
+        ++ignored;
+        continue;
+      }
       SensorReplySample out{};
       out.address = request.address;
       out.activation = request.activation;
@@ -158,9 +165,15 @@ struct Slave::Impl {
       dds_write(sensor_replies, &out);
       ++total;
     }
+    return n;
+  }
+  // Everything waiting, not one batch: a flood must not leave a run's request behind it.
+  void answer_sensors() {
+    while (answer_sensors_batch() == batch) {
+    }
   }
 
-  void answer_commands() {
+  dds_return_t answer_commands_batch() {
     void* samples[batch];
     dds_sample_info_t infos[batch];
     for (int i = 0; i < batch; ++i) samples[i] = &command_buffer[i];
@@ -173,6 +186,10 @@ struct Slave::Impl {
       out.address = command.address;
       out.seq = command.seq;
       if (command.code < 1 || command.code > static_cast<int>(ActuatorCommand::read_level)) {
+        if (!serves_address(command.address)) {
+          ++ignored;
+          continue;
+        }
         out.code = device_code::unknown_command;
       } else {
         ActuatorRequest request;
@@ -184,6 +201,10 @@ struct Slave::Impl {
         request.state = name_of(command.state, sizeof command.state);
         request.channel = command.channel;
         const ActuatorReply reply = cell->command(request);
+        if (reply.code == device_code::no_such_device && fault == nullptr) {
+          ++ignored;  // not this slave's (as a reading above)
+          continue;
+        }
         out.code = reply.code;
         copy_six(out.pose, reply.pose.vector());
         out.level = reply.level;
@@ -206,6 +227,12 @@ struct Slave::Impl {
       }
       dds_write(acks, &out);
       ++total;
+    }
+    return n;
+  }
+  // Everything waiting, not one batch: a flood must not leave a run's request behind it.
+  void answer_commands() {
+    while (answer_commands_batch() == batch) {
     }
   }
 
@@ -257,8 +284,8 @@ struct Slave::Impl {
     }
   }
 
-  void answer_simulation() {
-    if (simulation_requests == 0) return;
+  dds_return_t answer_simulation_batch() {
+    if (simulation_requests == 0) return 0;
     void* samples[batch];
     dds_sample_info_t infos[batch];
     for (int i = 0; i < batch; ++i) samples[i] = &simulation_buffer[i];
@@ -269,6 +296,7 @@ struct Slave::Impl {
       SimulationReplySample out{};
       out.client = request.client;
       out.seq = request.seq;
+      keep_client(request.client);
       try {
         carry_out(request, out);
       } catch (const std::exception& e) {
@@ -280,6 +308,61 @@ struct Slave::Impl {
       dds_write(simulation_replies, &out);
       ++total;
     }
+    return n;
+  }
+  // Everything waiting, not one batch: a flood must not leave a run's request behind it.
+  void answer_simulation() {
+    while (answer_simulation_batch() == batch) {
+    }
+  }
+
+  // Whether an actuator or I/O device of the cell answers at `address` (a report of the pose, which
+  // changes nothing, or of a level, asked of the cell itself).
+  bool serves_address(int address) const {
+    if (cell->command(ActuatorRequest::report_pose(address)).code != device_code::no_such_device) return true;
+    for (int bit = 0; bit < 256; ++bit) {
+      if (cell->command(ActuatorRequest::read_level(address, bit)).code != device_code::no_such_device)
+        return true;
+    }
+    return false;
+  }
+
+  // The side channel's clients (docs/devices.md, "What the bus guarantees"): each is a key of the
+  // reply topic, whose history the writer keeps for a late reader. At most max_clients are kept,
+  // and none longer than client_age_s after its last call: the one called least recently is
+  // unregistered, its replies dropped, so that new client keys cannot grow the slave.
+  void keep_client(std::uint32_t client) {
+    const auto now = Clock::now();
+    const auto found =
+        std::find_if(clients.begin(), clients.end(), [&](const auto& c) { return c.first == client; });
+    if (found != clients.end()) {
+      found->second = now;
+      return;
+    }
+    if (clients.size() >= max_clients) {
+      const auto oldest = std::min_element(clients.begin(), clients.end(),
+                                           [](const auto& a, const auto& b) { return a.second < b.second; });
+      forget_client(oldest->first);
+      clients.erase(oldest);
+    }
+    clients.emplace_back(client, now);
+  }
+  void age_clients() {
+    const auto now = Clock::now();
+    const auto age = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(client_age_s));
+    for (std::size_t i = 0; i < clients.size();) {
+      if (now - clients[i].second > age) {
+        forget_client(clients[i].first);
+        clients.erase(clients.begin() + static_cast<std::ptrdiff_t>(i));
+      } else {
+        ++i;
+      }
+    }
+  }
+  void forget_client(std::uint32_t client) const {
+    SimulationReplySample key{};
+    key.client = client;
+    dds_unregister_instance(simulation_replies, &key);
   }
 
   // The fault to make on the reply to this request (a reading of the sensor at `address` and
@@ -368,6 +451,7 @@ struct Slave::Impl {
       answer_commands();
       answer_simulation();
       next = write_due(deadline_after(seconds));
+      if (simulation_replies != 0) age_clients();
     }
     const auto left = std::max(Clock::duration::zero(), next - Clock::now());
     dds_waitset_wait(waitset.get(), nullptr, 0,
@@ -415,6 +499,10 @@ struct Slave::Impl {
   CommandSample command_buffer[batch]{};
   SimulationRequestSample simulation_buffer[batch]{};
   std::atomic<std::uint64_t> total{0};
+  std::atomic<std::uint64_t> ignored{0};  // requests for what the slave does not serve: no reply
+  static constexpr std::size_t max_clients = 32;
+  static constexpr double client_age_s = 60.0;
+  std::vector<std::pair<std::uint32_t, Clock::time_point>> clients;  // under `mutex`: the last call's time
 };
 
 Slave::Slave(const BusOptions& options, CellFactory factory, SlaveBehaviour behaviour)
@@ -439,5 +527,7 @@ void Slave::serve(const std::function<bool()>& stop) {
 std::uint64_t Slave::requests_answered() const { return impl_->total; }
 
 std::uint64_t Slave::samples_streamed() const { return impl_->streamed; }
+
+std::uint64_t Slave::requests_ignored() const { return impl_->ignored; }
 
 }  // namespace slp

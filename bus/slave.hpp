@@ -82,6 +82,8 @@ class Slave {
 
   std::uint64_t requests_answered() const;
   std::uint64_t samples_streamed() const;
+  // Requests for a device the slave does not serve, left unanswered (another slave's, or a flood's).
+  std::uint64_t requests_ignored() const;
 
  private:
   struct Impl;

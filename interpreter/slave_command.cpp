@@ -284,6 +284,9 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
     slave.serve([&] { return signals.requested() != 0; });
     err << fmt::format("slp slave: answered {} requests", slave.requests_answered());
     if (!behaviour.streams.empty()) err << fmt::format(", streamed {} samples", slave.samples_streamed());
+    if (slave.requests_ignored() > 0)
+      err << fmt::format(", left {} requests for devices it does not serve unanswered",
+                         slave.requests_ignored());
     err << '\n';
   } catch (const std::exception& e) {
     err << fmt::format("slp slave: {}\n", e.what());

@@ -82,7 +82,8 @@ case $mode in
   digital-io)
     # Digital I/O across processes (docs/devices.md, "Digital I/O"): commands 14 and 15 and the
     # side channel's SIMULATE INPUT give the in-process output, faults and halts included; a slave
-    # whose cell has no I/O lines answers code 1 (no such device), which the run reports at the SET.
+    # whose cell has no I/O lines does not answer at their address (a slave answers only what it
+    # serves: another slave may serve it), which the run reports at the SET.
     pegs=$source/definitions/pegs
     scripts=$source/tests/scripts/run
     "$slp" slave --task "$pegs/pegs.itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
@@ -108,7 +109,7 @@ case $mode in
     printf 'USE TASK "%s"\nUSE STATES "%s"\nUSE POSITIONS "%s"\nSET valve OF gripper TO ON\nPRINT "not reached"\n' \
       "$pegs/pegs.itask" "$pegs/pegs.states" "$pegs/pegs.pos" >"$work/set.slp"
     "$slp" run "$work/set.slp" --devices dds --domain "$domain" >"$work/out" 2>&1 && fail "the SET ran: $(cat "$work/out")"
-    grep -q "set.slp:4:1: error: I/O device \`gripper\` (address 85) answered code 1 (no such device) to command 14 (set an output) instead of 99" \
+    grep -q "set.slp:4:1: error: I/O device \`gripper\` (address 85) did not answer command 14 (set an output) within its time limit: its slave is lost or too slow" \
       "$work/out" || fail "no device fault at the SET: $(cat "$work/out")"
     grep -q "not reached" "$work/out" && fail "the run went on after the fault"
     ;;
@@ -347,7 +348,7 @@ case $mode in
       --verbose >"$work/out" 2>&1
     status=$?
     [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
-    expected="slp run: not every device of the installed task answers on domain $domain, partition \`cell\` within 5 s, so nothing has moved: actuator \`table\` (address 82) answers 1 (no such device); $force is not announced"
+    expected="slp run: not every device of the installed task answers on domain $domain, partition \`cell\` within 5 s, so nothing has moved: actuator \`table\` (address 82) does not answer; $force is not announced"
     [ "$(cat "$work/out")" = "$expected" ] || fail "message: $(cat "$work/out")"
     ;;
   real-cell)
@@ -456,7 +457,7 @@ case $mode in
     # then serves a run as before.
     start_slave slave
     "$intruder" --hostile-values "$domain" cell >"$work/hostile" 2>&1 || fail "intruder: $(cat "$work/hostile")"
-    printf '%s\n' "move to x 1e300: 4" "move by nan: 4" "reading at 1000: 1" \
+    printf '%s\n' "move to x 1e300: 4" "move by nan: 4" "reading at 1000: no reply" \
       "teach nan: 1 teach: value 3 is nan, not finite" \
       "program cycle 1e300: 1 program cycle: the cycle number 1e+300 is no whole number from 0 to 2147483647" \
       "pose: 99 (0, 0, 0, 0, 0, 0)" >"$work/hostile.expected"
@@ -482,6 +483,22 @@ case $mode in
     [ $? -eq 1 ] || fail "the run: $(cat "$work/out")"
     grep -q "$esc" "$work/out" && fail "an escape printed raw by the run: $(od -c "$work/out" | head)"
     grep -qxF 'slp run: \x1b[2J\x1b]0;owned\x07refused' "$work/out" || fail "the run: $(cat "$work/out")"
+    ;;
+  flood)
+    # A flood (issue 23, item 1; tests/bus/intruder --flood): 5,000 readings at random addresses
+    # and 5,000 side-channel calls from new client keys. The slave answers only what it serves
+    # (the readings are left unanswered, and counted), takes every request waiting rather than 8 at
+    # a time (a run's requests waited behind a flood's, and runs failed until the slave was
+    # restarted), and a run after the flood gets the in-process output.
+    start_slave slave
+    "$intruder" --flood readings 5000 0 "$domain" cell >/dev/null 2>&1 || fail "the readings' flood"
+    "$intruder" --flood teach 5000 0 "$domain" cell >/dev/null 2>&1 || fail "the calls' flood"
+    "$slp" run layup.slp --cycles 2 --seed 5 >"$work/in.out" 2>&1 || fail "in process"
+    "$slp" run layup.slp --cycles 2 --seed 5 --devices dds --domain "$domain" >"$work/out" 2>&1 || fail "the run after: $(cat "$work/out")"
+    cmp -s "$work/in.out" "$work/out" || fail "the run after is not the in-process one: $(cat "$work/out")"
+    stop_slave "$slave_pid"
+    grep -q "^slp slave: answered [0-9]* requests, left 5000 requests for devices it does not serve unanswered$" "$work/slave.err" \
+      || fail "the slave's count: $(cat "$work/slave.err")"
     ;;
   *)
     fail "unknown mode $mode"

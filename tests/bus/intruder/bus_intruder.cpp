@@ -15,12 +15,15 @@
 // name carries a terminal's escape sequences and a sensor whose name forges a row of the listing,
 // and refuses every side-channel call with words that carry escapes, until it is ended.
 //   bus_intruder --forge-slave DOMAIN PARTITION
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <limits>
 #include <optional>
+#include <random>
 #include <string>
+#include <thread>
 
 #include "bus/dds_entities.hpp"
 #include "bus/device_list.hpp"
@@ -157,8 +160,13 @@ int forge_slave(const char* domain, const char* partition) {
   options.domain = static_cast<std::uint32_t>(std::atoi(domain));
   options.partition = partition;
   using Kind = DeviceEntry::Kind;
-  const std::string who = "\x1b]0;owned\x07" "forger";
-  const DeviceAnnouncer announcer(options, {{Kind::simulated_cell, -1, -1, "\x1b]0;owned\x07" "cell", who},
+  const std::string who =
+      "\x1b]0;owned\x07"
+      "forger";
+  const DeviceAnnouncer announcer(options, {{Kind::simulated_cell, -1, -1,
+                                             "\x1b]0;owned\x07"
+                                             "cell",
+                                             who},
                                             {Kind::actuator, 80, -1, "puma", who},
                                             {Kind::actuator, 82, -1, "table", who},
                                             {Kind::sensor, 83, 10, "camera", who},
@@ -186,7 +194,61 @@ int forge_slave(const char* domain, const char* partition) {
   }
 }
 
+// A flood (issue 23, item 1): COUNT requests, RATE a second (0: as fast as the bus takes them), of
+// one kind: `readings` at random addresses and activations (seeded), `teach` calls of the side
+// channel each from a new client key. Prints how many it sent and in how many seconds.
+//   bus_intruder --flood readings|teach COUNT RATE DOMAIN PARTITION
+int flood(const std::string& kind, long count, double rate, const char* domain, const char* partition) {
+  BusOptions options;
+  options.domain = static_cast<std::uint32_t>(std::atoi(domain));
+  options.partition = partition;
+  Participant participant(options);
+  const bool readings = kind == "readings";
+  const dds_entity_t writer =
+      readings ? participant.writer(
+                     participant.topic(&slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic))
+               : participant.writer(participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc,
+                                                      wire::simulation_request_topic));
+  // Waits for the slave's reader, as any client does.
+  for (int i = 0; i < 300; ++i) {
+    dds_publication_matched_status_t matched;
+    dds_get_publication_matched_status(writer, &matched);
+    if (matched.current_count > 0) break;
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  std::mt19937 random(23);
+  const auto start = Clock::now();
+  for (long i = 0; i < count; ++i) {
+    if (readings) {
+      SensorRequestSample request{};
+      request.address = static_cast<std::int32_t>(random() % 100000);
+      request.activation = static_cast<std::int32_t>(random() % 100);
+      request.seq = static_cast<std::uint32_t>(i);
+      dds_write(writer, &request);
+    } else {
+      SimulationRequestSample request{};
+      request.client = static_cast<std::uint32_t>(random());
+      request.seq = static_cast<std::uint32_t>(i);
+      request.operation = static_cast<int>(SimulationOperation::teach);
+      std::snprintf(request.names[0], sizeof request.names[0], "START");
+      request.values[0] = 450;
+      dds_write(writer, &request);
+    }
+    if (rate > 0) {
+      const auto due =
+          start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>((i + 1) / rate));
+      std::this_thread::sleep_until(due);
+    }
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  std::printf("sent %ld %s requests in %.2f s\n", count, kind.c_str(), seconds);
+  dds_sleepfor(DDS_MSECS(500));  // what is sent reaches the slave before the participant goes
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 7 && std::string(argv[1]) == "--flood")
+    return flood(argv[2], std::atol(argv[3]), std::atof(argv[4]), argv[5], argv[6]);
   if (argc == 4 && std::string(argv[1]) == "--forge-slave") return forge_slave(argv[2], argv[3]);
   if (argc == 4 && std::string(argv[1]) == "--hostile-values") return hostile_values(argv[2], argv[3]);
   if (argc == 5 && std::string(argv[1]) == "--forge-stream") return forge_stream(argv[2], argv[3], argv[4]);
