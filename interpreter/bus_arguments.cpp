@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
@@ -167,6 +168,18 @@ int bus_arguments_status(BusArgumentsRead read) {
       return 2;
   }
   return 2;
+}
+
+std::vector<std::pair<std::string, std::string>> bus_input_files(const BusArguments& arguments) {
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!arguments.devices_file.empty()) files.emplace_back("the devices file", arguments.devices_file);
+  if (!arguments.security.empty()) {
+    for (const char* name : {"ca.pem", "cert.pem", "key.pem", "governance.p7s", "permissions.p7s"}) {
+      files.emplace_back(fmt::format("a security file of --security (`{}`)", name),
+                         (std::filesystem::path(arguments.security) / name).string());
+    }
+  }
+  return files;
 }
 
 }  // namespace slp

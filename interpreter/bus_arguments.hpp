@@ -7,6 +7,8 @@
 #include <iosfwd>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "bus/bus_options.hpp"
 
@@ -48,6 +50,10 @@ enum class BusArgumentsRead {
 // motion 5 S.
 BusArgumentsRead read_bus_arguments(const BusArguments& arguments, BusOptions& bus, std::string& error,
                                     std::ostream& err);
+
+// The files the bus options make a command read, as (what it is, path): the devices file, and the
+// five files of the --security folder (which no output may overwrite: issue 23, item 8).
+std::vector<std::pair<std::string, std::string>> bus_input_files(const BusArguments& arguments);
 
 // The status a command returns for what read_bus_arguments gave (ok: 0).
 int bus_arguments_status(BusArgumentsRead read);

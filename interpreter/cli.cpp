@@ -319,6 +319,7 @@ int read_run_arguments(const RunArguments& a, RunOptions& run) {
                          "--seeds cannot be combined with --devices dds (the seeds would share one slave)");
     }
     run.remote = bus_remote_cell(bus);
+    run.remote->files = bus_input_files(a.bus);
   }
   run.jobs = jobs;
   run.weighting = *parse_weighting(a.weighting);

@@ -8,6 +8,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "runtime/device.hpp"
 #include "runtime/installed_task.hpp"
@@ -36,6 +38,9 @@ class RemoteCellFileError : public std::runtime_error {
 struct RemoteCell {
   // Where the cell is, for messages: "domain 7, partition `cell`".
   std::string where;
+  // The files reaching the cell reads, as (what it is, path): the devices file, each security file.
+  // No output of the run may be one of them (docs/commands.md, *Files*).
+  std::vector<std::pair<std::string, std::string>> files;
   // Reaches the cell for a run of `task` with `seed` (a simulated cell is started with it) before
   // the first motion; throws std::runtime_error with the message when the cell is not all there.
   std::function<std::unique_ptr<CellConnection>(const InstalledTask& task, std::uint64_t seed)> connect;

@@ -20,6 +20,9 @@ std::optional<std::string> run_output_clash(const std::string& program,
   std::vector<RunFile> inputs{{"the program", program}};
   for (const std::string& file : definition_files) inputs.push_back({"a definition file", file});
   if (options.learned && options.resume) inputs.push_back({"the learned model", *options.learned});
+  if (options.remote) {
+    for (const auto& [role, path] : options.remote->files) inputs.push_back({role, path});
+  }
   std::vector<RunFile> outputs;
   if (options.learned) outputs.push_back({"--learned", *options.learned});
   if (options.trace) outputs.push_back({"--trace", *options.trace});
