@@ -205,7 +205,7 @@ std::string usage_message(const CLI::ParseError& e, const CLI::App& command) {
       return "no program to check: `slp check FILE...` (`-` reads standard input)";
     if (what.rfind("file ", 0) == 0) return "no program to run: `slp run FILE` (`-` reads standard input)";
     if (what.rfind("kind ", 0) == 0)
-      return "nothing to define: `slp define actuator|sensor|task|states PROGRAM`";
+      return "nothing to define: `slp define actuator|sensor|task|states PROGRAM|positions PROGRAM`";
   }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) &&
       what.find("disallowed flag override") != std::string::npos) {

@@ -35,6 +35,26 @@ namespace {
 std::unique_ptr<LineEditor> terminal_editor();
 }  // namespace
 
+namespace {
+
+std::string wrote(const StatesDefined& defined) {
+  return defined.positions_file ? fmt::format("wrote `{}` and `{}`", *defined.file, *defined.positions_file)
+                                : fmt::format("wrote `{}`", *defined.file);
+}
+
+// What is still missing after `define states` or `define positions`, if anything, in `slp check`'s
+// words: its exit status.
+int check_after(const DefineOptions& options, std::ostream& out, std::ostream& err, Dialogue& dialogue) {
+  CheckOptions check;
+  check.files = {options.program};
+  check.definitions = options.definitions;
+  const int status = run_check(check, out, err);
+  if (status == 0) dialogue.say(fmt::format("`slp check {}`: no errors", options.program));
+  return status;
+}
+
+}  // namespace
+
 int run_define(const DefineOptions& options, std::istream& in, std::ostream& out, std::ostream& err) {
   const std::string command = "slp define";
   if (options.output && !options.replace) {
@@ -79,14 +99,13 @@ int run_define(const DefineOptions& options, std::istream& in, std::ostream& out
         return 0;
       case DefineKind::states: {
         const StatesDefined defined = define_states(dialogue, options, err);
+        if (defined.file) dialogue.say(wrote(defined));
+        return check_after(options, out, err, dialogue);
+      }
+      case DefineKind::positions: {
+        const PositionsDefined defined = define_positions(dialogue, options, err);
         if (defined.file) dialogue.say(fmt::format("wrote `{}`", *defined.file));
-        // What is still missing, if anything, in `slp check`'s words.
-        CheckOptions check;
-        check.files = {options.program};
-        check.definitions = options.definitions;
-        const int status = run_check(check, out, err);
-        if (status == 0) dialogue.say(fmt::format("`slp check {}`: no errors", options.program));
-        return status;
+        return check_after(options, out, err, dialogue);
       }
     }
   } catch (const DialogueEnded& e) {
@@ -118,7 +137,8 @@ bool define_in_session(std::string_view arguments, const DefinitionPaths& defini
   std::istringstream words{std::string(arguments)};
   std::vector<std::string> given;
   for (std::string word; words >> word;) given.push_back(word);
-  const std::string usage = "`:define` takes actuator [FILE], sensor [FILE], task [FILE] or states PROGRAM";
+  const std::string usage =
+      "`:define` takes actuator [FILE], sensor [FILE], task [FILE], states PROGRAM or positions PROGRAM";
   if (given.empty() || given.size() > 2) {
     err << "error: " << usage << '\n';
     return false;
@@ -135,11 +155,15 @@ bool define_in_session(std::string_view arguments, const DefinitionPaths& defini
   } else if (kind == "states" && given.size() == 2) {
     options.kind = DefineKind::states;
     options.program = given[1];
+  } else if (kind == "positions" && given.size() == 2) {
+    options.kind = DefineKind::positions;
+    options.program = given[1];
   } else {
     err << "error: " << usage << '\n';
     return false;
   }
-  if (options.kind != DefineKind::states && given.size() == 2) {
+  const bool of_program = options.kind == DefineKind::states || options.kind == DefineKind::positions;
+  if (!of_program && given.size() == 2) {
     options.output = given[1];
     std::error_code error;
     if (fs::symlink_status(given[1], error).type() != fs::file_type::not_found) {
@@ -163,9 +187,17 @@ bool define_in_session(std::string_view arguments, const DefinitionPaths& defini
         const StatesDefined defined = define_states(dialogue, options, err);
         if (!defined.file) return true;
         dialogue.say(
-            fmt::format("wrote `{}`; the session's states are those it started with (a new `slp repl` "
-                        "reads the file)",
-                        *defined.file));
+            fmt::format("{}; the session's states are those it started with (a new `slp repl` or `:reset` "
+                        "reads the files)",
+                        wrote(defined)));
+        return true;
+      }
+      case DefineKind::positions: {
+        const PositionsDefined defined = define_positions(dialogue, options, err);
+        if (!defined.file) return true;
+        dialogue.say(fmt::format(
+            "wrote `{}`; the session's positions are those it started with (`:reset` reads the file)",
+            *defined.file));
         return true;
       }
     }
@@ -187,11 +219,12 @@ bool offer_missing_states_on_terminal(const std::string& program, const Definiti
 }
 
 CLI::App* add_define_command(CLI::App& app, DefineArguments& arguments) {
-  CLI::App* define = app.add_subcommand(
-      "define", "Write a definition file by answering questions: actuator, sensor, task, or states PROGRAM");
-  define->add_option("kind", arguments.kind, "actuator, sensor, task or states")->required();
+  CLI::App* define = app.add_subcommand("define",
+                                        "Write a definition file by answering questions: actuator, sensor, "
+                                        "task, states PROGRAM or positions PROGRAM");
+  define->add_option("kind", arguments.kind, "actuator, sensor, task, states or positions")->required();
   define->add_option("program", arguments.program,
-                     "With states: the program whose missing states are asked for");
+                     "With states, positions: the program whose missing states or positions are asked for");
   define->add_option(
       "--output", arguments.output,
       "The file to write (default NAME.act, NAME.sen, itask; states: the program's state file)");
@@ -199,11 +232,11 @@ CLI::App* add_define_command(CLI::App& app, DefineArguments& arguments) {
                      "Read the answers from FILE, one per line (`-`: standard input)");
   define->add_flag("--replace", arguments.replace, "Write over an existing file");
   define->add_option("--task", arguments.definitions.task,
-                     "With states: installed task file (overrides USE TASK)");
+                     "With states, positions: installed task file (overrides USE TASK)");
   define->add_option("--states", arguments.definitions.states,
-                     "With states: state file (overrides USE STATES)");
+                     "With states, positions: state file (overrides USE STATES)");
   define->add_option("--positions", arguments.definitions.positions,
-                     "With states: taught positions file (overrides USE POSITIONS)");
+                     "With states, positions: taught positions file (overrides USE POSITIONS)");
   return define;
 }
 
@@ -222,26 +255,33 @@ int run_define_command(const DefineArguments& arguments) {
     options.kind = DefineKind::task;
   } else if (kind == "states") {
     options.kind = DefineKind::states;
+  } else if (kind == "positions") {
+    options.kind = DefineKind::positions;
   } else {
-    return usage(fmt::format("`slp define` takes actuator, sensor, task or states PROGRAM, not `{}`", kind));
+    return usage(fmt::format(
+        "`slp define` takes actuator, sensor, task, states PROGRAM or positions PROGRAM, not `{}`", kind));
   }
-  if (options.kind == DefineKind::states) {
+  if (options.kind == DefineKind::states || options.kind == DefineKind::positions) {
+    const std::string what = kind == "states" ? "states" : "positions";
+    const std::string file = kind == "states" ? "state file" : "positions file";
     if (arguments.program.empty())
-      return usage("`slp define states` needs the program: `slp define states PROGRAM`");
+      return usage(fmt::format("`slp define {0}` needs the program: `slp define {0} PROGRAM`", what));
     if (arguments.program == "-") {
-      return usage("`slp define states` reads the program from a file (standard input may hold the answers)");
+      return usage(fmt::format(
+          "`slp define {}` reads the program from a file (standard input may hold the answers)", what));
     }
     if (arguments.output)
-      return usage("--output does not apply to states: they go to the program's state file");
+      return usage(fmt::format("--output does not apply to {}: they go to the program's {}", what, file));
     if (arguments.replace)
-      return usage("--replace does not apply to states: they are added to the state file");
+      return usage(fmt::format("--replace does not apply to {}: they are added to the {}", what, file));
   } else {
     if (!arguments.program.empty()) {
-      return usage(fmt::format("unexpected argument `{}`: only `slp define states` takes a program",
-                               arguments.program));
+      return usage(fmt::format(
+          "unexpected argument `{}`: only `slp define states` and `slp define positions` take a program",
+          arguments.program));
     }
     if (arguments.definitions.task || arguments.definitions.states || arguments.definitions.positions) {
-      return usage("--task, --states and --positions apply to `slp define states` only");
+      return usage("--task, --states and --positions apply to `slp define states` and `positions` only");
     }
   }
   options.program = arguments.program;

@@ -14,18 +14,19 @@
 
 #include "interpreter/define_dialogue.hpp"
 #include "language/definition_files.hpp"
+#include "runtime/vector6.hpp"
 
 namespace slp {
 
-enum class DefineKind { actuator, sensor, task, states };
+enum class DefineKind { actuator, sensor, task, states, positions };
 
 struct DefineOptions {
   DefineKind kind = DefineKind::actuator;
-  std::string program;                 // states: the program whose states are defined
+  std::string program;                 // states, positions: the program whose states are defined
   std::optional<std::string> output;   // the file to write; default `NAME.act`, `NAME.sen`, `itask`
   std::optional<std::string> answers;  // a file of answers, one per line (`-`: standard input)
   bool replace = false;                // an existing file may be written over
-  DefinitionPaths definitions;         // states: --task, --states, --positions (override USE)
+  DefinitionPaths definitions;         // states, positions: --task, --states, --positions (override USE)
 };
 
 // The definitions, each asked on `dialogue` and written; returns the file written. Throw
@@ -37,10 +38,28 @@ std::string define_task(Dialogue& dialogue, const DefineOptions& options);
 
 // What `define_states` found and did.
 struct StatesDefined {
-  std::optional<std::string> file;  // the state file written; none when no state was missing
-  std::vector<std::string> states;  // the states added, as the program spells them
+  std::optional<std::string> file;            // the state file written; none when no state was missing
+  std::vector<std::string> states;            // the states added, as the program spells them
+  std::optional<std::string> positions_file;  // the positions file written, when positions were given
 };
 StatesDefined define_states(Dialogue& dialogue, const DefineOptions& options, std::ostream& err);
+
+// What `define_positions` found and did.
+struct PositionsDefined {
+  std::optional<std::string> file;  // the positions file written; none when no position was missing
+  std::vector<std::string> states;  // the states given a position, as the state file spells them
+};
+// `slp define positions PROGRAM`: the taught position of each state the program moves to that has
+// none and that the program never teaches (what `slp check` warns about), asked and written to the
+// positions file in force (--positions or USE POSITIONS; created when it does not exist).
+PositionsDefined define_positions(Dialogue& dialogue, const DefineOptions& options, std::ostream& err);
+
+// The REPL's `:teach`: `pose` (x, y, z, o, a, t) as the taught position of `state`, a state of the
+// state file in force, in the positions file in force (`paths`), written atomically: the state's
+// line replaced where the file has one, else added (the file is created when it does not exist).
+// Returns the file written; DefineError when there is none, the state is not the file's, or the
+// file cannot be read or written or has errors.
+std::string teach_position(const DefinitionPaths& paths, const std::string& state, const Vector6& pose);
 
 class DefineError : public std::runtime_error {
  public:

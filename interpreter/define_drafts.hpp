@@ -14,8 +14,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
 #include "interpreter/define_command.hpp"
+#include "language/definition_files.hpp"
 
 namespace slp::drafts {
 
@@ -60,6 +62,27 @@ std::filesystem::path target_of(const DefineOptions& options, const std::string&
                                 std::string_view extension);
 // Why `path` may not be written (it exists, and no --replace); none when it may.
 std::optional<std::string> taken_file(const DefineOptions& options, const std::filesystem::path& path);
+
+// The file of `kind` a program runs against: the command line's, else its USE (relative to the
+// program's folder); none when it names none.
+std::optional<std::filesystem::path> definition_file_of(const Program& program,
+                                                        const std::filesystem::path& folder,
+                                                        const DefinitionPaths& paths, UseKind kind);
+
+// A state's taught position as the positions file writes it: its name, six numbers as answered.
+struct TaughtPosition {
+  std::string state;
+  std::vector<std::string> numbers;  // x y z o a t
+};
+// The text of the positions file `path` (none yet: empty) with `positions` in it, each state's line
+// replaced where the file has one, else added at the end; DefineError when the file cannot be read
+// or has errors, or the result would not be valid.
+std::string positions_file_with(const std::filesystem::path& path,
+                                const std::vector<TaughtPosition>& positions);
+// Asks the taught position of `state` (six numbers); `optional`: Enter answers none (`numbers`
+// empty). Returns the answer.
+std::string ask_position(Dialogue& dialogue, const std::string& state, bool optional,
+                         std::vector<std::string>& numbers);
 
 // `text` ending with a line break.
 std::string ending_line(std::string text);

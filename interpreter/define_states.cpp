@@ -12,6 +12,7 @@
 #include "language/diagnostic_output.hpp"
 #include "language/file_io.hpp"
 #include "language/name_check.hpp"
+#include "runtime/named_table.hpp"
 
 namespace slp {
 
@@ -20,24 +21,11 @@ using namespace drafts;
 
 namespace {
 
-// The state file a program runs against: --states, else its USE STATES (relative to the program's
-// folder); none when it names none.
-std::optional<fs::path> state_file_of(const Program& program, const fs::path& folder,
-                                      const DefinitionPaths& paths) {
-  if (paths.states) return fs::path(*paths.states);
-  std::vector<Diagnostic> ignored;
-  for (const UseStatement* use : use_statements(program, ignored)) {
-    if (use->kind != UseKind::states) continue;
-    fs::path path = use->path.value;
-    if (path.is_relative()) path = folder / path;
-    return path;
-  }
-  return std::nullopt;
-}
-
 struct MissingStates {
-  std::optional<fs::path> file;     // the state file in force
-  std::vector<std::string> states;  // as the program first spells them
+  std::optional<fs::path> file;            // the state file in force
+  std::vector<std::string> states;         // as the program first spells them
+  std::optional<fs::path> positions_file;  // the positions file in force, if any
+  std::set<std::string> positioned;        // keys of the states it gives a position
 };
 
 // The states `program` names that its state file lacks, found by the checks of `slp check`. Throws
@@ -67,13 +55,17 @@ MissingStates missing_states(const std::string& program, const DefinitionPaths& 
     }
   }
   MissingStates missing;
-  missing.file = state_file_of(parsed.program, folder, definitions);
+  missing.file = definition_file_of(parsed.program, folder, definitions, UseKind::states);
   if (!missing.file) return missing;
+  missing.positions_file = definition_file_of(parsed.program, folder, definitions, UseKind::positions);
   DefinitionPaths paths = definitions;
-  paths.missing_states_empty = true;
+  paths.missing_files_empty = true;
   DefinitionLoad load = load_definition_files(parsed.program, folder, paths, sources);
   std::vector<Diagnostic> diagnostics = std::move(load.diagnostics);
   // The taught positions name the states the file is about to get: not an error here.
+  if (load.records.positions) {
+    for (const PositionRecord& p : load.records.positions->positions) missing.positioned.insert(p.name.key);
+  }
   load.records.positions.reset();
   const CellDefinitions cell = build_cell(load.records, diagnostics);
   if (has_errors(diagnostics)) {
@@ -131,6 +123,7 @@ StatesDefined ask_states(Dialogue& dialogue, const MissingStates& missing) {
     existing = *text.text;
   }
   std::vector<StateDraft> drafts;
+  std::vector<TaughtPosition> positions;
   for (const std::string& name : missing.states) {
     drafts.push_back({name});
     StateDraft& draft = drafts.back();
@@ -160,13 +153,26 @@ StatesDefined ask_states(Dialogue& dialogue, const MissingStates& missing) {
             dialogue.ask({fmt::format("the tolerance of `{}` (x y z o a t, mm and degrees)", name), {}, {}},
                          vector(&StateDraft::tolerance)))
             .text();
+    // Where it stands, when the positions file in force gives it none (Enter: none, as TEACH or
+    // `:teach` may give it later).
+    if (missing.positions_file && !missing.positioned.count(name_key(name))) {
+      TaughtPosition p{name, {}};
+      ask_position(dialogue, name, true, p.numbers);
+      if (!p.numbers.empty()) positions.push_back(std::move(p));
+    }
   }
   const std::string text = states_text(existing, drafts);
   if (auto e = state_file_error(text))
     throw DefineError(fmt::format("the state file is not valid: {}", *e), 1);
+  const std::string positions_text =
+      positions.empty() ? std::string() : positions_file_with(*missing.positions_file, positions);
   dialogue.finish();
   write_definition(path, text);
   result.file = path.string();
+  if (!positions.empty()) {
+    write_definition(*missing.positions_file, positions_text);
+    result.positions_file = missing.positions_file->string();
+  }
   result.states = missing.states;
   return result;
 }
@@ -214,7 +220,9 @@ bool offer_missing_states(const std::string& program, const DefinitionPaths& def
       return false;
     }
     const StatesDefined defined = ask_states(dialogue, missing);
-    dialogue.say(fmt::format("wrote `{}`", *defined.file));
+    dialogue.say(defined.positions_file
+                     ? fmt::format("wrote `{}` and `{}`", *defined.file, *defined.positions_file)
+                     : fmt::format("wrote `{}`", *defined.file));
     return true;
   } catch (const DialogueEnded& e) {
     err << e.what() << '\n';

@@ -133,6 +133,7 @@ struct TaskDraft {
   std::vector<TaskSensor> sensors;
   std::vector<DeviceFile> actuators;
   std::vector<std::string> blocks;
+  std::vector<std::string> io_lines;   // `output valve of gripper at 85 bit 0`, one a line
   std::set<std::string> world_blocks;  // keys of the static sensors that have theirs
 
   // With a stand-in `world` block for each static sensor that has none yet.
@@ -142,6 +143,7 @@ struct TaskDraft {
     t += fmt::format("{}\n", actuators.size());
     for (const DeviceFile& a : actuators) t += a.installed;
     for (const std::string& b : blocks) t += b;
+    for (const std::string& line : io_lines) t += line + "\n";
     if (stand_ins) {
       for (const TaskSensor& s : sensors) {
         if (s.is_static && !world_blocks.count(fold_case(s.file.name))) {
@@ -199,6 +201,27 @@ std::optional<std::string> ask_relationship(Dialogue& dialogue, const TaskDraft&
   }
 }
 
+// An I/O line answer (docs/definitions.md, *Digital I/O*): one line of the installed task that the
+// parser reads as one more I/O line, and the cell's checks accept with the lines before it.
+std::optional<std::string> io_line_error(const TaskDraft& draft, const std::string& answer) {
+  const std::size_t first = answer.find_first_not_of(" \t");
+  const std::string word =
+      first == std::string::npos ? "" : answer.substr(first, answer.find_first_of(" \t", first) - first);
+  if (name_key(word) != "output" && name_key(word) != "input") {
+    return fmt::format("expected `output` or `input` to start an I/O line, found `{}`", word);
+  }
+  TaskDraft trial = draft;
+  trial.io_lines.push_back(answer);
+  const std::string text = trial.text(true);
+  const SourceFile file(draft_name, text);
+  const DefinitionResult<InstalledTaskRecord> parsed = parse_installed_task(file);
+  if (auto error = first_error(parsed.diagnostics)) return error;
+  if (!parsed.record || parsed.record->io_channels.size() != trial.io_lines.size()) {
+    return fmt::format("expected one I/O line, found `{}`", answer);
+  }
+  return installed_task_error(text);
+}
+
 }  // namespace
 
 std::string define_task(Dialogue& dialogue, const DefineOptions& options) {
@@ -248,6 +271,17 @@ std::string define_task(Dialogue& dialogue, const DefineOptions& options) {
       if (auto block = ask_relationship(dialogue, draft, a.name, s.file.name, true))
         draft.blocks.push_back(*block);
     }
+  }
+  for (std::size_t i = 0;; ++i) {
+    const std::string answer =
+        dialogue.ask({fmt::format("I/O line {} (output|input CHANNEL of DEVICE at ADDRESS bit BIT)", i + 1),
+                      "", "no more I/O lines"},
+                     [&](const std::string& a) -> std::optional<std::string> {
+                       if (a.empty()) return std::nullopt;
+                       return io_line_error(draft, a);
+                     });
+    if (answer.empty()) break;
+    draft.io_lines.push_back(answer);
   }
   const std::string text = draft.text(false);
   if (auto e = installed_task_error(text))

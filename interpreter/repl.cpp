@@ -1,6 +1,7 @@
 #include "interpreter/repl.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <signal.h>
 #include <unistd.h>
@@ -265,6 +266,13 @@ bool ReplSession::run_command(std::string_view line) {
       return no_arguments() && reset();
     case ReplCommandKind::define:
       return define(arguments);
+    case ReplCommandKind::teach:
+      if (first.empty() || !more.empty()) {
+        err_ << "error: `:teach` needs a state, and the actuator when the cell has several: `:teach STATE "
+                "[ACTUATOR]`\n";
+        return false;
+      }
+      return teach(first, second);
     case ReplCommandKind::quit:
       if (!no_arguments()) return false;
       quit_ = true;
@@ -522,6 +530,67 @@ bool ReplSession::define(std::string_view arguments) {
   const bool defined = define_in_session(arguments, definitions_, answers, out_, err_);
   line_number_ += answers.line();
   return defined;
+}
+
+// docs/repl.md, *Teaching positions*: where the actuator stands, written to the positions file as
+// the state's taught position, and taught in the session as `TEACH` would.
+bool ReplSession::teach(std::string_view state_name, std::string_view actuator_name) {
+  const CellDefinitions& cell = session_.cell();
+  const SessionNames names = session_names(session_);
+  if (!cell.task || cell.task->actuators().size() == 0) {
+    err_ << "error: no actuators are defined (give --task, or USE TASK \"file\")\n";
+    return false;
+  }
+  const Actuator* actuator = nullptr;
+  if (actuator_name.empty()) {
+    if (cell.task->actuators().size() > 1) {
+      err_ << fmt::format(
+          "error: `:teach` needs the actuator when the cell has several: `:teach {} ACTUATOR` ({})\n",
+          state_name, fmt::join(names.actuators, ", "));
+      return false;
+    }
+    actuator = &*cell.task->actuators().begin();
+  } else {
+    actuator = cell.task->find_actuator(actuator_name);
+    if (!actuator) {
+      const auto nearest = nearest_name(actuator_name, names.actuators);
+      err_ << fmt::format("error: unknown actuator `{}`{}\n", actuator_name,
+                          nearest ? fmt::format("; did you mean `{}`?", *nearest) : "");
+      return false;
+    }
+  }
+  const State* state = cell.states ? cell.states->find(state_name) : nullptr;
+  if (!state) {
+    const auto nearest = nearest_name(state_name, names.states);
+    err_ << fmt::format(
+        "error: unknown state `{}`{}; `:define states PROGRAM` adds the states a program names\n", state_name,
+        nearest ? fmt::format(" (did you mean `{}`?)", *nearest) : "");
+    return false;
+  }
+  const Engine* engine = session_.engine();
+  const std::optional<Pose> pose = engine ? engine->pose(*actuator) : std::nullopt;
+  if (!pose) {
+    err_ << fmt::format("error: where `{}` stands is not known yet: move it first (MOVE)\n",
+                        actuator->name());
+    return false;
+  }
+  std::string file;
+  try {
+    file = teach_position(session_.definition_paths(), state->name(), pose->vector());
+  } catch (const DefineError& e) {
+    err_ << "error: " << e.what() << '\n';
+    return false;
+  }
+  // The session's state too, as `TEACH` teaches it (the numbers read back as the same doubles).
+  std::vector<std::string> numbers;
+  for (int i = 0; i < 6; ++i) numbers.push_back(fmt::format("{}", pose->vector()[i]));
+  const std::string name = state->name();
+  if (!session_.execute(fmt::format("TEACH {} AS ({})\n", name, fmt::join(numbers, ", ")), "<:teach>")) {
+    return false;
+  }
+  out_ << fmt::format("Taught `{}` where {} stands, {}; wrote `{}`.\n", name, actuator->name(),
+                      readable_pose(*pose), file);
+  return true;
 }
 
 int read_to_end(ReplSession& session, std::istream& in) {

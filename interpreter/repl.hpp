@@ -92,6 +92,7 @@ class ReplSession {
   bool show_pair(std::string_view state, std::string_view sensor);
   bool reset();
   bool define(std::string_view arguments);
+  bool teach(std::string_view state, std::string_view actuator);
 
   RunOptions options_;
   DefinitionPaths definitions_;

@@ -8,7 +8,7 @@ namespace slp {
 
 namespace {
 
-constexpr std::array<ReplCommand, 13> commands = {{
+constexpr std::array<ReplCommand, 14> commands = {{
     {ReplCommandKind::help, ":help", "", "this list"},
     {ReplCommandKind::load, ":load", "FILE", "run a program file in this session"},
     {ReplCommandKind::run, ":run", "N",
@@ -25,7 +25,9 @@ constexpr std::array<ReplCommand, 13> commands = {{
     {ReplCommandKind::reset, ":reset", "",
      "forget variables, tasks and what the cell learned; keep the definitions"},
     {ReplCommandKind::define, ":define", "KIND [FILE]",
-     "write a definition file by answering questions: actuator, sensor, task, states PROGRAM"},
+     "write a definition file by answering questions: actuator, sensor, task, states or positions PROGRAM"},
+    {ReplCommandKind::teach, ":teach", "STATE [ACTUATOR]",
+     "save where the actuator stands as the state's taught position (the positions file)"},
     {ReplCommandKind::quit, ":quit", "", "end the session (also Ctrl-D)"},
 }};
 

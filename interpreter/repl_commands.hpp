@@ -21,6 +21,7 @@ enum class ReplCommandKind {
   pair,
   reset,
   define,
+  teach,
   quit
 };
 

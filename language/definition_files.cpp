@@ -78,11 +78,22 @@ void collect_uses(const Block& block, std::array<const UseStatement*, 3>& seen,
   }
 }
 
-// Whether `path` is a state file that does not exist and is to be read as an empty one.
-bool missing_states_file(const std::filesystem::path& path, const DefinitionPaths& command_line) {
+// Whether `path` is a state or positions file that does not exist and is to be read as an empty
+// one; if so, the empty one is in `records`.
+bool missing_file(UseKind kind, const std::filesystem::path& path, const DefinitionPaths& command_line,
+                  DefinitionRecords& records) {
   std::error_code error;
-  return command_line.missing_states_empty &&
-         std::filesystem::symlink_status(path, error).type() == std::filesystem::file_type::not_found;
+  if (kind == UseKind::task || !command_line.missing_files_empty ||
+      std::filesystem::symlink_status(path, error).type() != std::filesystem::file_type::not_found) {
+    return false;
+  }
+  if (kind == UseKind::states) {
+    records.states.emplace();
+  } else {
+    records.positions.emplace();
+    records.positions_file = path.string();
+  }
+  return true;
 }
 
 // Parses `source` as a file of `kind` into `records`; returns its diagnostics.
@@ -132,10 +143,7 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
     if (*given[static_cast<std::size_t>(use->kind)]) continue;
     std::filesystem::path path = use->path.value;
     if (path.is_relative()) path = program_folder / path;
-    if (use->kind == UseKind::states && missing_states_file(path, command_line)) {
-      load.records.states.emplace();
-      continue;
-    }
+    if (missing_file(use->kind, path, command_line, load.records)) continue;
     const FileText file = read_file_text(path.string());
     if (!file.text) {
       load.diagnostics.push_back(
@@ -160,10 +168,7 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
     if (!*given[slot]) continue;
     const std::string& path = **given[slot];
     const auto kind = static_cast<UseKind>(slot);
-    if (kind == UseKind::states && missing_states_file(path, command_line)) {
-      load.records.states.emplace();
-      continue;
-    }
+    if (missing_file(kind, path, command_line, load.records)) continue;
     const FileText file = read_file_text(path);
     if (!file.text) {
       load.diagnostics.push_back(

@@ -18,9 +18,9 @@ struct DefinitionPaths {
   std::optional<std::string> task;       // installed task file
   std::optional<std::string> states;     // state parameter file
   std::optional<std::string> positions;  // taught positions
-  // A state file in force that does not exist is read as an empty one (`slp define states`, which
-  // is about to create it), not as an error.
-  bool missing_states_empty = false;
+  // A state or positions file in force that does not exist is read as an empty one (`slp define
+  // states` and `slp define positions`, which are about to create it), not as an error.
+  bool missing_files_empty = false;
 };
 
 struct DefinitionRecords {

@@ -39,47 +39,85 @@ namespace {
 // What the warning on untaught states needs from a program: the states it moves to, each with the
 // motion statement, and the states it teaches (TEACH, DEFINE) anywhere.
 struct Motions {
-  std::vector<std::pair<const Name*, const SourceRange*>> targets;  // in source order
-  std::set<std::string> taught;                                     // keys
+  struct Target {
+    const Name* state;
+    const SourceRange* motion;
+    bool top_level;  // a statement of the program itself: every cycle reaches it unless it stops first
+  };
+  std::vector<Target> targets;   // in source order
+  std::set<std::string> taught;  // keys
 };
 
-void collect_motions(const Block& block, Motions& motions) {
+void collect_motions(const Block& block, Motions& motions, bool top_level) {
   for (const Statement& s : block) {
     std::visit(
         [&](const auto& node) {
           using Node = std::decay_t<decltype(node)>;
           if constexpr (std::is_same_v<Node, MoveStatement>) {
-            if (node.target) motions.targets.emplace_back(&*node.target, &s.range);
+            if (node.target) motions.targets.push_back({&*node.target, &s.range, top_level});
           } else if constexpr (std::is_same_v<Node, TeachStatement> ||
                                std::is_same_v<Node, DefineStatement>) {
             motions.taught.insert(node.state.key);
           } else if constexpr (std::is_same_v<Node, IfStatement>) {
-            for (const IfBranch& b : node.branches) collect_motions(b.body, motions);
-            if (node.else_body) collect_motions(*node.else_body, motions);
+            for (const IfBranch& b : node.branches) collect_motions(b.body, motions, false);
+            if (node.else_body) collect_motions(*node.else_body, motions, false);
           } else if constexpr (requires { node.body; }) {
-            collect_motions(node.body, motions);
+            collect_motions(node.body, motions, false);
           }
         },
         s.node);
   }
 }
 
+}  // namespace
+
 // language.md, MOVE: a state moved to that has no taught position and that the program never
 // teaches would stop the run at its first motion; warned about once, at that motion.
-void warn_untaught_states(const Program& program, const CellDefinitions& cell,
-                          std::vector<Diagnostic>& diagnostics) {
-  if (!cell.states || cell.positions_unusable) return;  // a positions file with errors: reported there
+std::vector<UntaughtMotion> untaught_motions(const Program& program, const CellDefinitions& cell) {
+  std::vector<UntaughtMotion> untaught;
+  if (!cell.states || cell.positions_unusable)
+    return untaught;  // a positions file with errors: reported there
   Motions motions;
-  collect_motions(program.statements, motions);
-  std::set<std::string> warned;
-  for (const auto& [target, motion] : motions.targets) {
-    const State* state = cell.states->find(target->key);
-    if (!state || state->has_position() || motions.taught.count(target->key)) continue;
-    if (!warned.insert(target->key).second) continue;
+  collect_motions(program.statements, motions, true);
+  std::set<std::string> seen;
+  for (const Motions::Target& target : motions.targets) {
+    const State* state = cell.states->find(target.state->key);
+    if (!state || state->has_position() || motions.taught.count(target.state->key)) continue;
+    if (!seen.insert(target.state->key).second) continue;
+    // A motion of the program itself to it, before or after the first (every run reaches that one).
+    UntaughtMotion u{state, target.state, target.motion};
+    for (const Motions::Target& any : motions.targets) {
+      if (any.top_level && any.state->key == target.state->key) {
+        u.every_run_motion = any.motion;
+        break;
+      }
+    }
+    untaught.push_back(u);
+  }
+  return untaught;
+}
+
+namespace {
+
+// A motion of the program itself (not in a block that may not run) is reached by every run unless
+// an error stops it first: `slp run` stops before anything moves (CheckedProgram::certain_stops).
+void warn_untaught_states(const Program& program, const CellDefinitions& cell,
+                          std::vector<Diagnostic>& diagnostics, std::vector<CertainStop>& certain_stops) {
+  for (const UntaughtMotion& u : untaught_motions(program, cell)) {
     diagnostics.push_back(make_warning(
-        *motion, fmt::format("state `{}` has no taught position: {}, and the program never teaches it (TEACH "
-                             "or DEFINE), so this motion would stop the run",
-                             state->name(), missing_position_reason(cell))));
+        *u.first_motion,
+        fmt::format("state `{}` has no taught position: {}, and the program never teaches it (TEACH "
+                    "or DEFINE), so this motion would stop the run",
+                    u.state->name(), missing_position_reason(cell))));
+    if (u.every_run_motion) {
+      certain_stops.push_back(
+          {u.first_use->key, diagnostics.back(),
+           make_error(*u.every_run_motion,
+                      fmt::format("state `{}` has no taught position: {}, and the program never teaches it "
+                                  "(TEACH or DEFINE); every run reaches this motion and would stop there, so "
+                                  "the run does not start (nothing has moved)",
+                                  u.state->name(), missing_position_reason(cell)))});
+    }
   }
 }
 
@@ -106,7 +144,7 @@ CheckedProgram check_program_file(const SourceFile& source, const std::filesyste
   CheckResult names = check_names(checked.program, checked.cell, checked.diagnostics, std::move(context));
   checked.variable_slots = std::move(names.variable_slots);
   checked.task_slots = std::move(names.task_slots);
-  warn_untaught_states(checked.program, checked.cell, checked.diagnostics);
+  warn_untaught_states(checked.program, checked.cell, checked.diagnostics, checked.certain_stops);
   // The slots the checks bound the states the program teaches to (CheckResult::reserved_states).
   if (checked.cell.states) {
     for (const std::string& name : names.reserved_states) checked.cell.states->reserve(name);

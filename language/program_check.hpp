@@ -16,6 +16,26 @@
 
 namespace slp {
 
+// A state the program moves to (MOVE ... TO) that has no taught position and that the program never
+// teaches (TEACH, DEFINE): its first motion stops the run (language.md, MOVE).
+struct UntaughtMotion {
+  const State* state;
+  const Name* first_use;                          // as the first motion spells it
+  const SourceRange* first_motion;                // where `slp check` warns
+  const SourceRange* every_run_motion = nullptr;  // a motion of the program itself to it, if any
+};
+// In source order, each state once. None when the positions file has errors (reported there).
+std::vector<UntaughtMotion> untaught_motions(const Program& program, const CellDefinitions& cell);
+
+// A motion every run reaches (a statement of the program itself) to a state with no taught position
+// that the program never teaches: the check's warning, and the error `slp run` gives instead of
+// starting when the state still has none once the cell has started (`--resume` may restore one).
+struct CertainStop {
+  std::string state;   // its key
+  Diagnostic warning;  // as it is among the diagnostics
+  Diagnostic error;
+};
+
 struct CheckedProgram {
   Program program;
   DefinitionRecords records;
@@ -28,6 +48,7 @@ struct CheckedProgram {
   // states it teaches have their slots in `cell.states` already.
   NameSlots variable_slots;
   NameSlots task_slots;
+  std::vector<CertainStop> certain_stops;  // in source order
 };
 
 CheckedProgram check_program_file(const SourceFile& source, const std::filesystem::path& folder,

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <istream>
@@ -54,6 +55,19 @@ int Session::interpret(const Chunk& chunk) {
   stop_status_ = 0;
   stop_emergency_ = false;
   CheckedProgram checked = chunk.whole_program ? check_program(chunk) : check_chunk(chunk);
+  // A run known to stop does not start (language.md, MOVE): the check's warnings on motions every
+  // run reaches become errors once the cell has started, unless it gave the state a position.
+  if (!has_errors(checked.diagnostics)) {
+    std::erase_if(checked.diagnostics, [&checked](const Diagnostic& d) {
+      return std::any_of(
+          checked.certain_stops.begin(), checked.certain_stops.end(), [&d](const CertainStop& c) {
+            return c.warning.message == d.message && c.warning.range.begin.line == d.range.begin.line &&
+                   c.warning.range.begin.column == d.range.begin.column;
+          });
+    });
+  } else {
+    checked.certain_stops.clear();
+  }
   print_diagnostics(checked.diagnostics, sources_, err_);
   if (checked.unreadable_definition_file) return 2;
   if (has_errors(checked.diagnostics)) return 1;
@@ -75,9 +89,23 @@ int Session::interpret(const Chunk& chunk) {
   if (!live_ && (chunk.whole_program || !options_.remote)) {
     if (const int status = start_cell(chunk.whole_program); status != 0) return status;
   }
+  if (chunk.whole_program && refuse_certain_stops(checked.certain_stops)) {
+    outputs_.finish(options_, err_);
+    return 1;
+  }
   const int status = chunk.whole_program ? run_cycles(*program, chunk) : run_chunk(*program, chunk);
   kept_programs_.push_back(std::move(program));
   return status;
+}
+
+bool Session::refuse_certain_stops(const std::vector<CertainStop>& stops) {
+  std::vector<Diagnostic> errors;
+  for (const CertainStop& stop : stops) {
+    const State* state = states().find(stop.state);
+    if (!state || !state->has_position()) errors.push_back(stop.error);
+  }
+  print_diagnostics(errors, sources_, err_);
+  return !errors.empty();
 }
 
 CheckedProgram Session::check_program(const Chunk& chunk) {

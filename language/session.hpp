@@ -30,6 +30,7 @@
 namespace slp {
 
 struct CheckedProgram;
+struct CertainStop;
 
 class Session {
  public:
@@ -73,6 +74,8 @@ class Session {
 
   // What the REPL's `:` commands and completion show.
   const CellDefinitions& cell() const { return definitions_; }
+  // The definition files in force: the command line's, as the chunks' USE statements replaced them.
+  const DefinitionPaths& definition_paths() const { return definition_paths_; }
   const Engine* engine() const { return live_ ? &live_->engine() : nullptr; }
   // Program cycles `run_file` completed (the cycle it failed in is this plus one).
   int cycles_completed() const { return cycles_completed_; }
@@ -103,6 +106,9 @@ class Session {
   // chunk against the cell as it is (its USE statements replace definition files first, and the
   // names it adds get slots).
   CheckedProgram check_program(const Chunk& chunk);
+  // Prints the errors of the motions every run reaches to a state that still has no position once
+  // the cell has started; returns whether there were any (the run then does not start).
+  bool refuse_certain_stops(const std::vector<CertainStop>& stops);
   CheckedProgram check_chunk(const Chunk& chunk);
   // Starts the live cell for the definitions in force (a REPL chunk's in the cycle the session is
   // in); 0, or 1 after reporting why it could not (a REPL's cell is then none, and one on the bus

@@ -1,6 +1,7 @@
 #!/bin/sh
 # `slp define` with its answers piped in, one per line: defines the lay-up cell from nothing (two
-# actuators, two sensors, the installed task, the states of programs/layup.slp) in a scratch folder,
+# actuators, two sensors, the installed task, the states of programs/layup.slp and their taught
+# positions) in a scratch folder,
 # checks that every file written is byte for byte the one in tests/define/expected, that
 # `slp check` of the program against them is clean, and that the transcript is the one
 # docs/definitions.md shows. Then a few hostile inputs: the answers ending mid-dialogue, a huge
@@ -15,7 +16,6 @@ scratch=$(mktemp -d "${TMPDIR:-/tmp}/slp-define-pipe-XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
 cd "$scratch" || exit 1
 cp "$source_dir/programs/layup.slp" layup.slp
-cp "$source_dir/definitions/layup/layup.pos" layup.pos
 
 fail() {
   echo "FAILED: $1"
@@ -35,15 +35,17 @@ define 'puma\n80\n.2\n.01\n.1\n.005\n' actuator
 define 'table\n82\n0\n.1\n0\n.01\n' actuator
 define 'camera\n83\n10\n2\nbtow\nwtob\nt\n1 0 0\nt\n-1 0 0\n0.1 0 0 0 0 0\ny\nerror / 10\n\n1 to 255\n\n\n1 to 255\n\n' sensor
 define 'force\n83\n20\n\nangle\nr\n1 0 0\n0 0 0 1 0 0\ny\nerror * 0.5\n\n0 to 60\n\n' sensor
-define 'camera.sen\n\nforce.sen\n\n\npuma.act\ntable.act\n\nt\n0 0 0\n0 180 180\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n' task
-define '0 0 20 0 0 0\n1 1 1 1 0 0\n0.1 1 1 1 1 1\n-5 0 10 0 0 0\n1 1 1 1 0 0\n0.1 1 1 1 1 1\n0 0 50 0 0 0\n0 0 0 0 0 0\n1 1 1 1 1 1\n\n0 0 0 0 0 0\n1 1 1 1 1 1\n' \
+define 'camera.sen\n\nforce.sen\n\n\npuma.act\ntable.act\n\nt\n0 0 0\n0 180 180\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n\n' task
+define '0 0 20 0 0 0\n1 1 1 1 0 0\n0.1 1 1 1 1 1\n450 0 150 0 0 0\n-5 0 10 0 0 0\n1 1 1 1 0 0\n0.1 1 1 1 1 1\n950 0 150 0 0 0\n0 0 50 0 0 0\n0 0 0 0 0 0\n1 1 1 1 1 1\n500 -300 100 0 0 0\n\n0 0 0 0 0 0\n1 1 1 1 1 1\n\n' \
   states layup.slp --task itask --states layup.states --positions layup.pos
+# `safe` was left without a position: `slp define positions` asks for it.
+define '400 0 400 0 0 0\n' positions layup.slp --task itask --states layup.states --positions layup.pos
 if [ "${3:-}" = "--print" ]; then
   cat transcript
   exit 0
 fi
 
-for file in puma.act table.act camera.sen force.sen itask layup.states; do
+for file in puma.act table.act camera.sen force.sen itask layup.states layup.pos; do
   cmp -s "$file" "$source_dir/tests/define/expected/$file" || fail "$file differs from tests/define/expected/$file:
 $(diff "$file" "$source_dir/tests/define/expected/$file")"
 done
@@ -56,6 +58,15 @@ done
 "$slp" config --task "$source_dir/definitions/layup/layup.itask" | sed 1d > config.shipped
 cmp -s config.defined config.shipped || fail "itask is not layup.itask value for value:
 $(diff config.defined config.shipped)"
+
+# The positions are the shipped ones, value for value: a run of the program prints the same (the
+# states spelled as the program spells them, `start` for the shipped `START`).
+"$slp" run layup.slp --task itask --states layup.states --positions layup.pos --cycles 2 2>&1 |
+  tr '[:upper:]' '[:lower:]' > run.defined
+(cd "$source_dir/programs" && "$slp" run layup.slp --cycles 2) 2>&1 | tr '[:upper:]' '[:lower:]' > run.shipped
+[ -s run.defined ] || fail "slp run of layup.slp against the defined cell printed nothing"
+cmp -s run.defined run.shipped || fail "the defined cell runs layup.slp differently:
+$(diff run.defined run.shipped)"
 
 # The transcript in docs/definitions.md, between its markers, is this one.
 sed -n '/^<!-- transcript begins -->$/,/^<!-- transcript ends -->$/p' "$source_dir/docs/definitions.md" |

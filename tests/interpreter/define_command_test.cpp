@@ -57,6 +57,11 @@ Outcome run_dialogue(DefineKind kind, const std::string& answers, DefineOptions 
         outcome.written = defined.file.value_or("");
         break;
       }
+      case DefineKind::positions: {
+        const PositionsDefined defined = define_positions(dialogue, options, err);
+        outcome.written = defined.file.value_or("");
+        break;
+      }
     }
   } catch (const DialogueEnded& e) {
     outcome.error = e.what();
@@ -149,6 +154,14 @@ void same_task(const std::string& written, const std::string& shipped) {
       for (std::size_t j = 0; j < 4; ++j) CHECK(found->matrix[i][j] == r.matrix[i][j]);
     }
   }
+  REQUIRE(a.io_channels.size() == b.io_channels.size());
+  for (std::size_t i = 0; i < a.io_channels.size(); ++i) {
+    CHECK(a.io_channels[i].output == b.io_channels[i].output);
+    CHECK(a.io_channels[i].channel.key == b.io_channels[i].channel.key);
+    CHECK(a.io_channels[i].device.key == b.io_channels[i].device.key);
+    CHECK(a.io_channels[i].address == b.io_channels[i].address);
+    CHECK(a.io_channels[i].bit == b.io_channels[i].bit);
+  }
 }
 
 // A person who answers the state questions from a state file: `the departure of `START` ...`.
@@ -240,7 +253,8 @@ TEST_CASE("the lay-up cell's files come out of scripted dialogues, value for val
       "t\n0 0 0\n0 180 180\n"                  // puma camera: a half turn about x
       "n\n"                                    // table camera
       "m\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n"  // puma force
-      "\n",                                    // table force: none
+      "\n"                                     // table force: none
+      "\n",                                    // no I/O lines
       f);
   const Outcome task = run_dialogue(DefineKind::task, task_answers, to(f + "itask"));
   REQUIRE(task.error == "");
@@ -263,7 +277,7 @@ TEST_CASE("the lay-up cell with its extension lines comes out as layup.itask", "
               .error == "");
   const std::string task_answers = fmt::format(
       "{0}camera.sen\n\n{0}force.sen\n\n\n{0}puma.act\n{0}table.act\n\n"
-      "m\n1 0 0 0\n0 -1 0 0\n0 0 -1 0\n0 0 0 1\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n",
+      "m\n1 0 0 0\n0 -1 0 0\n0 0 -1 0\n0 0 0 1\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n\n",
       f);
   REQUIRE(run_dialogue(DefineKind::task, task_answers, to(f + "itask")).error == "");
   same_task(f + "itask", fixtures + "/layup/layup.itask");
@@ -293,10 +307,12 @@ TEST_CASE("the peg cell's files come out of scripted dialogues, value for value"
   }
   const std::string task_answers = fmt::format(
       "{0}ircc.sen\n\n{0}tactile.sen\n\n\n{0}puma.act\n{0}gripper.act\n\n"
-      "t\n\n\n"                            // puma ircc: the identity
-      "\n"                                 // gripper ircc: none
-      "n\n"                                // puma tactile: none
-      "m\n1 0 0 0\n0 1 0 0\n0 0 1 0\n\n",  // gripper tactile
+      "t\n\n\n"                                // puma ircc: the identity
+      "\n"                                     // gripper ircc: none
+      "n\n"                                    // puma tactile: none
+      "m\n1 0 0 0\n0 1 0 0\n0 0 1 0\n\n"       // gripper tactile
+      "output valve of gripper at 85 bit 0\n"  // the I/O lines, as pegs.itask has them
+      "input present of partswitch at 86 bit 0\n\n",
       f);
   REQUIRE(run_dialogue(DefineKind::task, task_answers, to(f + "itask")).error == "");
   same_task(f + "itask", pegs + "pegs.itask");
@@ -320,8 +336,9 @@ TEST_CASE("the area-camera cell's files come out of scripted dialogues, value fo
               .error == "");
   const std::string task_answers = fmt::format(
       "{0}areacam.sen\nstatic\n{0}force.sen\ndynamic\n\n{0}puma.act\n\n"
-      "\n\n\n"                             // world areacam: a translation and angles, all zero
-      "m\n0 1 0 0\n0 0 1 0\n1 0 0 0\n\n",  // puma force
+      "\n\n\n"                            // world areacam: a translation and angles, all zero
+      "m\n0 1 0 0\n0 0 1 0\n1 0 0 0\n\n"  // puma force
+      "\n",                               // no I/O lines
       f);
   REQUIRE(run_dialogue(DefineKind::task, task_answers, to(f + "itask")).error == "");
   same_task(f + "itask", areacam + "areacam.itask");
@@ -336,7 +353,8 @@ TEST_CASE("a relationship from a translation and Z-Y-Z angles is written as its 
   const Scratch scratch("define-angles");
   const std::string f = scratch.folder.string() + "/";
   const std::string layup = fixtures + "/layup/";
-  const std::string answers = fmt::format("{0}camera.sen\n\n\n{0}puma.act\n\nt\n10 -2.5 3\n90 90 0\n", layup);
+  const std::string answers =
+      fmt::format("{0}camera.sen\n\n\n{0}puma.act\n\nt\n10 -2.5 3\n90 90 0\n\n", layup);
   REQUIRE(run_dialogue(DefineKind::task, answers, to(f + "itask")).error == "");
   const std::string text = read(f + "itask");
   // Rz(90) Ry(90): x to z, y to -x... exactly, without residues of cos 90.
@@ -473,6 +491,19 @@ TEST_CASE("bad answers end a script with the definition files' own messages", "[
        "row 1, column 4 of the matrix is 1e+308, beyond the limit of 1e9 in magnitude"},
       {DefineKind::task, task + "t\n0 0 0\n0 90\n", "expected 3 numbers, found 2"},
       {DefineKind::task, task + "x\n", "answer `m`, `t` or `n`, not `x`"},
+      // its I/O lines
+      {DefineKind::task, task + "n\nvalve of puma at 85 bit 0\n",
+       "expected `output` or `input` to start an I/O line, found `valve`"},
+      {DefineKind::task, task + "n\noutput valve of puma at 300 bit 0\n",
+       "the bus address of output `valve` of `puma` is 300, outside 0 to 255"},
+      {DefineKind::task, task + "n\noutput valve of puma at 80\n", "expected `bit`"},
+      {DefineKind::task, task + "n\noutput x of puma at 80 bit 0\n", "may not be called `x`"},
+      {DefineKind::task, task + "n\noutput valve of camera at 80 bit 0\n", "`camera` is a sensor"},
+      {DefineKind::task, task + "n\ninput present of partswitch at 86 bit 0 extra\n",
+       "expected the end of the line, found `extra`"},
+      {DefineKind::task, task + "n\noutput valve of puma at 80 bit 0\ninput p of puma at 80 bit 0\n",
+       "bit 0 at address 80 is used twice"},
+      {DefineKind::task, task + "n\npuma camera\n", "expected `output` or `input` to start an I/O line"},
       // states
       {DefineKind::states, "1 2 3\n",
        "the departure vector of state `start` needs 6 components, this one has 3"},

@@ -494,7 +494,8 @@ TEST_CASE(":define asks its questions from the lines that follow and writes the 
   CHECK(contains(err.str(), "error: `" + file.string() + "` exists already"));
   session.take_line(":define robot");
   CHECK(contains(err.str(),
-                 "error: `:define` takes actuator [FILE], sensor [FILE], task [FILE] or states PROGRAM"));
+                 "error: `:define` takes actuator [FILE], sensor [FILE], task [FILE], states PROGRAM or "
+                 "positions PROGRAM"));
   std::filesystem::remove(file);
 }
 
@@ -580,6 +581,88 @@ TEST_CASE("a task checked against one state file and performed after a USE STATE
   s.lines({"USE STATES \"" + states + "\"", "PERFORM show"});
   CHECK(s.take_err().empty());
   CHECK(s.take_out() == "450\n");  // `start` of the positions file, not `safe` (400)
+}
+
+TEST_CASE(
+    ":teach writes where the actuator stands as a state's taught position, and teaches it in the session",
+    "[repl][teach]") {
+  const Scratch scratch("repl_teach");
+  const std::string folder = std::string(SLP_FIXTURES_DIR) + "/layup/";
+  // `END` is not in this positions file; `START` is, spelled as the shipped file spells it.
+  const std::string positions = scratch.write("cell.pos",
+                                              "# taught by hand\n"
+                                              "START ( 450.0 , 0.0 , 150.0 , 0.0 , 0.0 , 0.0 )\n"
+                                              "SAFE  ( 400.0 , 0.0 , 400.0 , 0.0 , 0.0 , 0.0 )\n");
+  std::ostringstream out, err;
+  std::istringstream in;
+  ReplSession session(DefinitionPaths{folder + "layup.itask", folder + "layup.states", positions}, "stdin",
+                      out, err, in);
+  REQUIRE(session.start() == 0);
+  const auto file = [&] {
+    std::ifstream f(positions);
+    std::stringstream text;
+    text << f.rdbuf();
+    return text.str();
+  };
+  // Before a motion where the arm stands is not known; the cell has two actuators.
+  session.take_line(":teach end puma");
+  CHECK(contains(err.str(), "error: where `puma` stands is not known yet: move it first (MOVE)"));
+  session.take_line(":teach end");
+  CHECK(contains(err.str(),
+                 "error: `:teach` needs the actuator when the cell has several: `:teach end "
+                 "ACTUATOR` (puma, table)"));
+  session.take_line(":teach nowhere puma");
+  CHECK(contains(err.str(), "error: unknown state `nowhere`"));
+  session.take_line(":teach end pumaa");
+  CHECK(contains(err.str(), "error: unknown actuator `pumaa`; did you mean `puma`?"));
+  CHECK(session.status() == 1);
+  session.take_line("MOVE puma TO start");
+  session.take_line("MOVE puma BY (500, 0, 0.125, 0, 0, 0)");
+  err.str("");
+  session.take_line(":teach end puma");
+  CHECK(err.str().empty());
+  CHECK(session.status() == 0);
+  CHECK(
+      contains(out.str(), "Taught `END` where puma stands, (950, 0, 150.125, 0, 0, 0); wrote `" + positions));
+  // Added at the end; the other lines and the comment as they were.
+  CHECK(file() ==
+        "# taught by hand\n"
+        "START ( 450.0 , 0.0 , 150.0 , 0.0 , 0.0 , 0.0 )\n"
+        "SAFE  ( 400.0 , 0.0 , 400.0 , 0.0 , 0.0 , 0.0 )\n"
+        "END (950, 0, 150.125, 0, 0, 0)\n");
+  // The session's state is taught too.
+  out.str("");
+  session.take_line("PRINT z OF end");
+  CHECK(out.str() == "150.125\n");
+  // Taught again: its line is replaced, the file's spelling kept.
+  session.take_line("MOVE puma TO safe");
+  session.take_line(":teach start puma");
+  CHECK(file() ==
+        "# taught by hand\n"
+        "START (400, 0, 400, 0, 0, 0)\n"
+        "SAFE  ( 400.0 , 0.0 , 400.0 , 0.0 , 0.0 , 0.0 )\n"
+        "END (950, 0, 150.125, 0, 0, 0)\n");
+  // A state the state file lacks (taught by the session only) has no place in the positions file.
+  session.take_line("TEACH above AS (450, 0, 300, 0, 0, 0)");
+  err.str("");
+  session.take_line(":teach above puma");
+  CHECK(contains(err.str(), "error: `above` is not a state of the state file `"));
+  CHECK(file().find("above") == std::string::npos);
+}
+
+TEST_CASE(":teach with no positions file in force says how to give one, and writes nothing",
+          "[repl][teach]") {
+  const std::string folder = std::string(SLP_FIXTURES_DIR) + "/layup/";
+  std::ostringstream out, err;
+  std::istringstream in;
+  ReplSession session(DefinitionPaths{folder + "layup.itask", folder + "layup.states", std::nullopt}, "stdin",
+                      out, err, in);
+  REQUIRE(session.start() == 0);
+  session.take_line("TEACH start AS (450, 0, 150, 0, 0, 0)");
+  session.take_line("MOVE puma TO start");
+  session.take_line(":teach start puma");
+  CHECK(contains(err.str(), "error: no positions file is in force: start the session with --positions FILE"));
+  CHECK(session.status() == 1);
 }
 
 }  // namespace slp

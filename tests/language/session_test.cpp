@@ -104,20 +104,29 @@ TEST_CASE("a state without a taught position stops the run at its first motion, 
                                               "STACK ( 500.0 , -300.0 , 100.0 , 0.0 , 0.0 , 0.0 )\n"
                                               "SAFE  ( 400.0 , 0.0 , 400.0 , 0.0 , 0.0 , 0.0 )\n"
                                               "START ( 450.0 , 0.0 , 150.0 , 0.0 , 0.0 , 0.0 )\n");
-  RunResult r = run(scratch, "MOVE puma TO start\nMOVE puma TO end\n", positions);
+  // In an IF the motion may not run: the run starts, and stops at it.
+  RunResult r = run(scratch, "MOVE puma TO start\nIF cycle = 1 THEN\nMOVE puma TO end\nEND IF\n", positions);
   CHECK(r.status == 1);
   // (The file's name is the path given, which a message may cut.)
   CHECK_THAT(r.err,
-             Catch::Contains("p.slp:5:1: error: state `END` has no taught position: the positions file `"));
+             Catch::Contains("p.slp:6:1: error: state `END` has no taught position: the positions file `"));
   CHECK_THAT(r.err,
              Catch::Contains("` gives none, and nothing has taught it (TEACH or DEFINE) before this motion"));
-  CHECK_THAT(r.err, Catch::Contains("p.slp:5:1: warning: state `END` has no taught position"));
+  CHECK_THAT(r.err, Catch::Contains("p.slp:6:1: warning: state `END` has no taught position"));
   CHECK_THAT(r.out, Catch::Contains("START"));
   CHECK(r.out.find("END") == std::string::npos);  // nothing was sent towards it
   CHECK_THAT(r.out, Catch::Contains("12 (halt)"));
 
-  r = run(scratch, "MOVE puma STRAIGHT TO end IN 2 STEPS\n", positions);
-  CHECK_THAT(r.err, Catch::Contains("p.slp:4:1: error: state `END` has no taught position"));
+  // Every run reaches it: the run does not start, nothing is sent (issue 24).
+  r = run(scratch, "MOVE puma TO start\nMOVE puma TO end\n", positions);
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("p.slp:5:1: error: state `END` has no taught position"));
+  CHECK_THAT(r.err, Catch::Contains("so the run does not start (nothing has moved)"));
+  CHECK(r.err.find("warning") == std::string::npos);  // the warning became the error
+  CHECK(r.out.find("START") == std::string::npos);
+
+  r = run(scratch, "IF cycle = 1 THEN\nMOVE puma STRAIGHT TO end IN 2 STEPS\nEND IF\n", positions);
+  CHECK_THAT(r.err, Catch::Contains("p.slp:5:1: error: state `END` has no taught position"));
 
   r = run(scratch, "TEACH end AS (950, 0, 150, 0, 0, 0)\nMOVE puma TO end\nPRINT \"there\"\n", positions);
   CHECK(r.status == 0);
