@@ -186,6 +186,8 @@ template <>
 struct action<kw_range> : start_extension_line {};
 template <>
 struct action<kw_met> : start_extension_line {};
+template <>
+struct action<kw_free> : start_extension_line {};
 
 template <>
 struct action<extension_attribute> {
@@ -236,6 +238,16 @@ struct action<met_line> {
   static void apply(const ActionInput& in, Collector& c) {
     if (RawSensor* sensor = detail::current_sensor(c); sensor && c.line_attribute) {
       sensor->met_bands.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
+    }
+  }
+};
+
+template <>
+struct action<free_line> {
+  template <class ActionInput>
+  static void apply(const ActionInput& in, Collector& c) {
+    if (RawSensor* sensor = detail::current_sensor(c); sensor && c.line_attribute) {
+      sensor->free_readings.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
     }
   }
 };

@@ -141,6 +141,18 @@ void check_extension_lines(const RawSensor& raw, SensorRecord& sensor, std::vect
     }
     sensor.met_bands.push_back(met);
   }
+
+  FirstSeen free_readings;
+  for (const FreeReadingRecord& free : raw.free_readings) {
+    if (!known(free.attribute)) continue;
+    if (const SourceRange* first = free_readings.check(free.attribute.key, free.range)) {
+      report_again(diagnostics, free.range,
+                   fmt::format("sensor `{}` has a second free-space reading for attribute `{}`", sensor_name,
+                               free.attribute.spelling),
+                   *first, "the first is here");
+    }
+    sensor.free_readings.push_back(free);
+  }
 }
 
 // docs/definitions.md, "Digital I/O": each channel once on its device, each bit once on its slave,

@@ -36,6 +36,7 @@ struct RawSensor {
   std::vector<SizeFunctionRecord> size_functions;
   std::vector<RangeRecord> ranges;
   std::vector<MetRecord> met_bands;
+  std::vector<FreeReadingRecord> free_readings;
   SourceRange range;
   bool complete = false;  // false when a syntax error cut the description short
 };

@@ -64,6 +64,13 @@ struct MetRecord {
   SourceRange range;
 };
 
+// `free ATTR: VALUE`: what the attribute reads in free space, away from its part (simulation.md).
+struct FreeReadingRecord {
+  DefinitionName attribute;
+  double value = 0;
+  SourceRange range;
+};
+
 struct SensorRecord {
   DefinitionName name;
   SensorKind kind = SensorKind::unspecified;
@@ -77,6 +84,7 @@ struct SensorRecord {
   std::vector<SizeFunctionRecord> size_functions;
   std::vector<RangeRecord> ranges;
   std::vector<MetRecord> met_bands;
+  std::vector<FreeReadingRecord> free_readings;
   SourceRange range;  // the whole description
 };
 

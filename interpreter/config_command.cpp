@@ -42,6 +42,7 @@ void print_sensors(const InstalledTask& task, std::ostream& out) {
           fmt::format("    {:<14} correction {}, {}", a.name, three(a.correction.p), three(a.correction.q));
       if (a.range) line += fmt::format("; range {} to {}", given(a.range->low), given(a.range->high));
       if (a.met_band > 0) line += fmt::format("; met within {}", given(a.met_band));
+      if (a.free_reading) line += fmt::format("; reads {} in free space", given(*a.free_reading));
       out << line << '\n';
     }
   }

@@ -101,6 +101,10 @@ void build_sensor(const SensorRecord& r, InstalledTask& task, std::vector<Diagno
     check_limit(met.band, met.range, owner, fmt::format("the met band of `{}`", met.attribute.spelling),
                 diagnostics);
   }
+  for (const FreeReadingRecord& free : r.free_readings) {
+    check_limit(free.value, free.range, owner,
+                fmt::format("the free-space reading of `{}`", free.attribute.spelling), diagnostics);
+  }
   // files.md: a `.sen` file does not say; the installed task always does.
   const SensorMounting mounting =
       r.kind == SensorKind::static_sensor ? SensorMounting::static_sensor : SensorMounting::dynamic_sensor;
@@ -128,6 +132,13 @@ void build_sensor(const SensorRecord& r, InstalledTask& task, std::vector<Diagno
         sensor.set_met_band(met.attribute.spelling, met.band);
       } catch (const DefinitionError& e) {
         diagnostics.push_back(make_error(met.range, e.what()));
+      }
+    }
+    for (const FreeReadingRecord& free : r.free_readings) {  // after the ranges it must lie in
+      try {
+        sensor.set_free_reading(free.attribute.spelling, free.value);
+      } catch (const DefinitionError& e) {
+        diagnostics.push_back(make_error(free.range, e.what()));
       }
     }
     task.add_sensor(std::move(sensor));

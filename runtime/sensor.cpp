@@ -86,7 +86,7 @@ Sensor::Sensor(std::string name, SensorMounting mounting, int address, int activ
       }
     }
     check_correction(name_, attribute_names[i], corrections[i]);
-    attributes_.push_back(Attribute{attribute_names[i], corrections[i], {}, std::nullopt, 0.0});
+    attributes_.push_back(Attribute{attribute_names[i], corrections[i], {}, std::nullopt, 0.0, std::nullopt});
   }
 }
 
@@ -129,6 +129,19 @@ void Sensor::set_met_band(std::string_view attribute, double band) {
         fmt::format("attribute `{}` of sensor `{}`: met band {} is negative", a.name, name_, band), name_);
   }
   a.met_band = band;
+}
+
+void Sensor::set_free_reading(std::string_view attribute, double value) {
+  Attribute& a = find_attribute(attribute);
+  if (a.range && !(value >= a.range->low && value <= a.range->high)) {
+    throw DefinitionError(
+        DefinitionKind::attribute, a.name,
+        fmt::format("attribute `{}` of sensor `{}`: the free-space reading {} is outside its "
+                    "range {} to {}",
+                    a.name, name_, value, a.range->low, a.range->high),
+        name_);
+  }
+  a.free_reading = value;
 }
 
 double Sensor::size(std::size_t attribute, double error) const {

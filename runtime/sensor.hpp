@@ -37,6 +37,9 @@ struct Attribute {
   SizeFunction size;                  // empty: the sensor's size function
   std::optional<ReadingRange> range;  // none: any reading is permitted
   double met_band = 0.0;              // sensor units: |error| <= met_band counts as achieved (model.md §5)
+  // What it reads in free space, away from its part (the simulated cell's, simulation.md); none:
+  // the middle of its range, centred on the part.
+  std::optional<double> free_reading;
 };
 
 enum class SensorMounting {
@@ -62,6 +65,8 @@ class Sensor {
   // The `range ...` and `met ...` extension lines.
   void set_range(std::string_view attribute, double low, double high);
   void set_met_band(std::string_view attribute, double band);
+  // The `free ...` extension line; within the attribute's range when it has one (set the range first).
+  void set_free_reading(std::string_view attribute, double value);
 
   const std::string& name() const { return name_; }
   SensorMounting mounting() const { return mounting_; }

@@ -188,7 +188,12 @@ SensorReply SimulatedCell::read(const SensorRequest& request) {
       pressed.translation += noise.translation;
       pressed.rotation += noise.rotation;
       const double depth = std::max(0.0, attribute.move_size(pressed));
-      reply.values[i] = attribute.reading(-depth, 0.0);
+      reply.values[i] = attribute.reading(-depth, attribute.free_reading().value_or(0.0));
+      continue;
+    }
+    if (attribute.free_reading() && !sensor->set_point_given[i]) {
+      // Free space, away from its part: its free-space reading and the noise, wherever it is.
+      reply.values[i] = attribute.free_space_reading(attribute.move_size(noise));
       continue;
     }
     reply.values[i] = attribute.reading(attribute.move_size(seen), sensor->set_points[i]);
@@ -349,6 +354,7 @@ void SimulatedCell::set_point(std::string_view sensor, std::string_view attribut
         fmt::format("simulated cell: sensor `{}` has no attribute `{}`", s.name, attribute));
   }
   s.set_points[*index] = value;
+  s.set_point_given[*index] = true;
 }
 
 void SimulatedCell::new_cycle(std::string_view state) {

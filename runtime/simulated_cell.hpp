@@ -89,6 +89,7 @@ class SimulatedCell final : public Devices, public SimulationControl {
     std::vector<SimulatedAttribute> attributes;
     // Each attribute's last set-point; before any, its nominal reading (SimulatedAttribute).
     std::array<double, max_sensor_attributes> set_points{};
+    std::array<bool, max_sensor_attributes> set_point_given{};  // a condition has set one
     // Static: the world block. Dynamic: the block with each actuator, by actuator index (none:
     // not applicable).
     std::optional<Frames> world;

@@ -1,5 +1,6 @@
 #include "runtime/simulated_reading.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -98,12 +99,18 @@ double SizeInverse::solve(double move) const {
 }
 
 SimulatedAttribute::SimulatedAttribute(const Attribute& attribute, const SizeFunction& size)
-    : inverse_(size), range_(attribute.range) {
+    : inverse_(size), range_(attribute.range), free_(attribute.free_reading) {
   const AttributeCorrection& c = attribute.correction;
   turns_ = c.q != Eigen::Vector3d::Zero();
   const Eigen::Vector3d& direction = turns_ ? c.q : c.p;
   // The definitions give unit vectors to 3 decimals; normalise so that a projection is a length.
   if (direction != Eigen::Vector3d::Zero()) axis_ = direction.normalized();
+}
+
+double SimulatedAttribute::free_space_reading(double move) const {
+  double z = free_.value_or(0.0) - inverse_(move);
+  if (range_) z = std::clamp(std::round(z), range_->low, range_->high);
+  return z;
 }
 
 double SimulatedAttribute::reading(double move, double set_point) const {

@@ -60,12 +60,20 @@ class SimulatedAttribute {
   // increases the attribute). Rounded to a whole unit when the attribute has a range; outside the
   // range it reads `low − 1` (simulation.md).
   double reading(double move, double set_point) const;
+  // In free space (the `free` line, no set-point, no contact): the free-space reading moved by the
+  // noise `move` (move units), rounded as above but kept within the range — a sensor touching
+  // nothing saturates at its end rather than reads as out of view (simulation.md).
+  double free_space_reading(double move) const;
 
   // What the attribute reads at zero error before any condition has set a set-point: the middle
   // of its range when it has one (a camera of 1 to 255 reads 128, a force of 0 to 60 reads 30),
   // else 0. So reading an attribute no condition has used is meaningful, and its noise does not
   // push it out of its range (simulation.md, "Readings").
   double nominal_reading() const { return range_ ? (range_->low + range_->high) / 2.0 : 0.0; }
+  // The `free` extension line: what the attribute reads in free space, away from its part (a force
+  // sensor touching nothing). Given, it is what the attribute reads, plus its noise, wherever the
+  // actuator is, until a condition sets a set-point; and what a contact's depth adds to.
+  const std::optional<double>& free_reading() const { return free_; }
 
   const std::optional<ReadingRange>& range() const { return range_; }
   const SizeInverse& inverse() const { return inverse_; }
@@ -75,6 +83,7 @@ class SimulatedAttribute {
   bool turns_ = false;
   SizeInverse inverse_;
   std::optional<ReadingRange> range_;
+  std::optional<double> free_;
 };
 
 }  // namespace slp

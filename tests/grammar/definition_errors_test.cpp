@@ -135,7 +135,16 @@ std::vector<Case> rejection_cases() {
       {"a range keyword alone on its line", Format::sensor, camera_sen + "range\n",
        "5:6: expected the name of an attribute of sensor `camera`, found the end of the line\n"},
       {"an unknown extension keyword", Format::sensor, camera_sen + "speed btow: 3\n",
-       "5:1: expected an extension line (`size`, `range` or `met`) or the end of the file, found `speed`\n"},
+       "5:1: expected an extension line (`size`, `range`, `met` or `free`) or the end of the file, found "
+       "`speed`\n"},
+      {"a free-space reading that is no number", Format::sensor, camera_sen + "free btow: none\n",
+       "5:12: expected a number, what the attribute reads in free space, found `none`\n"},
+      {"a free-space reading of an unknown attribute", Format::sensor, camera_sen + "free wtob: 0\n",
+       "5:6: sensor `camera` has no attribute `wtob` (its attributes: btow)\n"},
+      {"two free-space readings of one attribute", Format::sensor,
+       camera_sen + "free btow: 0\nfree BTOW: 1\n",
+       "6:1: sensor `camera` has a second free-space reading for attribute `BTOW`\n  note 5:1: the first is "
+       "here\n"},
 
       // actuator files
       {"an actuator without its address", Format::actuator, "puma\n.2, .01\n.1, .005\n",

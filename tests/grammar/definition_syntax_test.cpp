@@ -31,7 +31,8 @@ const char* const camera_with_extensions =
     "range btow: 1 to 255\n"
     "range wtob: 1 to 255\n"
     "met btow: 0.5\n"
-    "size wtob: error / 20\n";
+    "size wtob: error / 20\n"
+    "free wtob: 1\n";
 
 }  // namespace
 
@@ -44,7 +45,8 @@ TEST_CASE("the grammar of every definition format is free of loops without progr
   CHECK(tao::pegtl::analyze<positions_file>() == 0);
 }
 
-TEST_CASE("a sensor file's extension lines give size functions, ranges and met bands", "[definitions]") {
+TEST_CASE("a sensor file's extension lines give size functions, ranges, met bands and free-space readings",
+          "[definitions]") {
   const SourceFile file("camera.sen", camera_with_extensions);
   const SensorRecord camera = accepted(parse_sensor_file(file));
 
@@ -73,6 +75,11 @@ TEST_CASE("a sensor file's extension lines give size functions, ranges and met b
   REQUIRE(camera.met_bands.size() == 1);
   CHECK(camera.met_bands[0].attribute.key == "btow");
   CHECK(camera.met_bands[0].band == 0.5);
+
+  REQUIRE(camera.free_readings.size() == 1);
+  CHECK(camera.free_readings[0].attribute.key == "wtob");
+  CHECK(camera.free_readings[0].value == 1);
+  CHECK(camera.free_readings[0].range.begin.line == 11);
 }
 
 TEST_CASE("an installed task carries extension lines after each sensor's noise", "[definitions]") {
