@@ -90,6 +90,10 @@ add_test(NAME test_names COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_
 add_test(NAME repl/terminal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl/terminal_test.sh
   $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR}/definitions/layup)
 set_tests_properties(repl/terminal PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# docs/repl.md's transcript, typed into a pseudo-terminal and piped in (tests/repl/transcript_test.sh).
+add_test(NAME repl/transcript COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl/transcript_test.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(repl/transcript PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # `slp define` (tests/define): answers piped in, the files written compared byte for byte with
 # tests/define/expected and the transcript with docs/definitions.md; and in a pseudo-terminal (tmux).
