@@ -396,12 +396,18 @@ void ReplSession::say_motion_done(const Statement& statement) {
   if (!actuator) return;
   const std::optional<Pose> pose = engine->pose(*actuator);
   const State* at = engine->last_state(*actuator);
-  std::string where = pose ? readable_pose(*pose) : std::string("where it is not known");
-  if (at && !move->by) where = fmt::format("at {} {}", at->name(), where);
   const std::size_t conditions = move->conditions.size();
-  out_ << fmt::format(
-      "ok: {} is {}{}\n", actuator->name(), where,
-      conditions == 0 ? "" : fmt::format(", {} condition{} met", conditions, conditions == 1 ? "" : "s"));
+  const std::string met =
+      conditions == 0 ? "" : fmt::format(", {} condition{} met", conditions, conditions == 1 ? "" : "s");
+  if (!pose) {
+    // A relative move (BY) before any motion to a state: the cell knows it moved, not where from.
+    out_ << fmt::format("ok: {} moved{}; where it stands is not known yet (it has not been to a state)\n",
+                        actuator->name(), met);
+    return;
+  }
+  std::string where = readable_pose(*pose);
+  if (at && !move->by) where = fmt::format("at {} {}", at->name(), where);
+  out_ << fmt::format("ok: {} is {}{}\n", actuator->name(), where, met);
 }
 
 bool ReplSession::show_states() {

@@ -214,7 +214,12 @@ std::string summary_json(const RunDescription& run, const Engine& engine) {
 std::string human_report(const RunDescription& run, const Engine& engine) {
   std::string out = fmt::format("{}: {} cycle{}, weighting {}, feedback {}", run.program, run.cycles,
                                 run.cycles == 1 ? "" : "s", run.weighting_description, run.feedback);
-  if (const auto t = engine.simulated_time_s()) out += fmt::format(", simulated time {:.1f} s", *t);
+  // Tenths of a second; from a million seconds on (11 days), six significant digits: `WAIT 1e308
+  // SECONDS` reads 1e+308 s, not 309 digits (issue 24).
+  if (const auto t = engine.simulated_time_s()) {
+    out += *t < 1e6 ? fmt::format(", simulated time {:.1f} s", *t)
+                    : fmt::format(", simulated time {:.6g} s", *t);
+  }
   out += '\n';
   for (const ServoPair* pair : engine.pairs()) {
     const PairStatistics& s = pair->statistics;

@@ -408,6 +408,13 @@ TEST_CASE(":verbose on says where a motion that succeeded left its actuator", "[
   CHECK(contains(s.take_out(), ", 1 condition met\n"));
   s.lines({":verbose off", "MOVE puma TO safe"});
   CHECK(s.take_out() == "Motions that succeed no longer say so.\n");
+  // A relative move before any motion to a state: it moved, from a place the cell does not know
+  // (issue 24: it said `table is where it is not known`).
+  s.lines({":verbose on", "MOVE table BY (0, 0, 0, 15, 0, 0)"});
+  CHECK(
+      s.take_out() ==
+      "Motions that succeed now say so.\nok: table moved; where it stands is not known yet (it has not been "
+      "to a state)\n");
   s.lines({":verbose loud"});
   CHECK(s.take_err() == "error: `:verbose` takes `on` or `off`, not `loud`\n");
 }
