@@ -37,11 +37,14 @@ void print_sensors(const InstalledTask& task, std::ostream& out) {
                        s.address(), s.activation());
     out << fmt::format("    attributes     {}\n", fmt::join(names, ", "));
     out << fmt::format("    noise          {}   (variance, sensor frame)\n", six(s.noise(), given));
+    if (!s.size_text().empty())
+      out << fmt::format("    size           {}   (every attribute without its own)\n", s.size_text());
     for (const Attribute& a : s.attributes()) {
       std::string line =
           fmt::format("    {:<14} correction {}, {}", a.name, three(a.correction.p), three(a.correction.q));
       if (a.range) line += fmt::format("; range {} to {}", given(a.range->low), given(a.range->high));
       if (a.met_band > 0) line += fmt::format("; met within {}", given(a.met_band));
+      if (!a.size_text.empty()) line += fmt::format("; size {}", a.size_text);
       if (a.free_reading) line += fmt::format("; reads {} in free space", given(*a.free_reading));
       out << line << '\n';
     }

@@ -115,9 +115,9 @@ void build_sensor(const SensorRecord& r, InstalledTask& task, std::vector<Diagno
       SizeFunction size = compile_size_function(s, diagnostics);
       if (!size) continue;
       if (s.attribute) {
-        sensor.set_size_function(s.attribute->spelling, std::move(size));
+        sensor.set_size_function(s.attribute->spelling, std::move(size), s.expression_text);
       } else {
-        sensor.set_size_function(std::move(size));
+        sensor.set_size_function(std::move(size), s.expression_text);
       }
     }
     for (const RangeRecord& range : r.ranges) {

@@ -125,10 +125,12 @@ std::string OutputFile::open(const std::string& path) {
   close();
   int flags = O_WRONLY | O_CLOEXEC | O_NOCTTY;
   struct stat st {};
+  bool fifo = false;
   if (::stat(path.c_str(), &st) == 0) {
     if (S_ISREG(st.st_mode)) {
       flags |= O_TRUNC;
     } else if (S_ISFIFO(st.st_mode)) {
+      fifo = true;
       flags |= O_NONBLOCK;  // fails (ENXIO) at once when nobody reads the pipe, instead of waiting
     } else if (!S_ISCHR(st.st_mode)) {
       return fmt::format("it is {}; slp writes a regular file, a character device or a pipe",
@@ -140,7 +142,13 @@ std::string OutputFile::open(const std::string& path) {
     return std::strerror(errno);
   }
   const int fd = ::open(path.c_str(), flags, 0666);
-  if (fd < 0) return errno == ENXIO ? "it is a pipe that no process reads" : std::strerror(errno);
+  if (fd < 0) {
+    // ENXIO: a pipe nobody reads, or a device that is not there (`/dev/tty` with no controlling
+    // terminal; issue 24: that was called a pipe too).
+    if (errno == ENXIO && fifo) return "it is a pipe that no process reads";
+    if (errno == ENXIO) return "the device is not there (for /dev/tty: slp has no controlling terminal)";
+    return std::strerror(errno);
+  }
   if (::fstat(fd, &st) == 0 && S_ISFIFO(st.st_mode)) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   buffer_ = std::make_unique<Buffer>(fd, true);
   stream_ = std::make_unique<std::ostream>(buffer_.get());

@@ -228,8 +228,10 @@ int Session::run_cycles(const Program& program, const Chunk& chunk) {
       // A runtime error: where in the run it happened, so that it can be run again up to there.
       const std::string covered = cycles_completed_ == 0
                                       ? "no cycle was completed before it"
-                                      : fmt::format("the report covers the {} cycle{} before it",
-                                                    cycles_completed_, cycles_completed_ == 1 ? "" : "s");
+                                      : fmt::format(
+                                            "the report counts the {} program cycle{} completed "
+                                            "before it (its pairs, their servos up to the stop)",
+                                            cycles_completed_, cycles_completed_ == 1 ? "" : "s");
       err_ << fmt::format("{}: the run stopped in cycle {} of {} (seed {}); {}\n", chunk.name, cycle,
                           options_.cycles, options_.seed, covered);
     }

@@ -86,7 +86,8 @@ Sensor::Sensor(std::string name, SensorMounting mounting, int address, int activ
       }
     }
     check_correction(name_, attribute_names[i], corrections[i]);
-    attributes_.push_back(Attribute{attribute_names[i], corrections[i], {}, std::nullopt, 0.0, std::nullopt});
+    attributes_.push_back(
+        Attribute{attribute_names[i], corrections[i], {}, std::nullopt, 0.0, std::nullopt, {}});
   }
 }
 
@@ -103,10 +104,15 @@ Attribute& Sensor::find_attribute(std::string_view attribute) {
                         fmt::format("sensor `{}` has no attribute `{}`", name_, attribute), name_);
 }
 
-void Sensor::set_size_function(SizeFunction size) { size_ = std::move(size); }
+void Sensor::set_size_function(SizeFunction size, std::string text) {
+  size_ = std::move(size);
+  size_text_ = std::move(text);
+}
 
-void Sensor::set_size_function(std::string_view attribute, SizeFunction size) {
-  find_attribute(attribute).size = std::move(size);
+void Sensor::set_size_function(std::string_view attribute, SizeFunction size, std::string text) {
+  Attribute& a = find_attribute(attribute);
+  a.size = std::move(size);
+  a.size_text = std::move(text);
 }
 
 void Sensor::set_range(std::string_view attribute, double low, double high) {

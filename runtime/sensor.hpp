@@ -40,6 +40,7 @@ struct Attribute {
   // What it reads in free space, away from its part (the simulated cell's, simulation.md); none:
   // the middle of its range, centred on the part.
   std::optional<double> free_reading;
+  std::string size_text;  // its `size` line's expression as written, for people (`slp config`); empty: none
 };
 
 enum class SensorMounting {
@@ -60,8 +61,9 @@ class Sensor {
          const Vector6& noise);
 
   // The `size ...` extension lines: for every attribute, or for one (which overrides the former).
-  void set_size_function(SizeFunction size);
-  void set_size_function(std::string_view attribute, SizeFunction size);
+  // `text`: the expression as written, for people (`slp config`).
+  void set_size_function(SizeFunction size, std::string text = {});
+  void set_size_function(std::string_view attribute, SizeFunction size, std::string text = {});
   // The `range ...` and `met ...` extension lines.
   void set_range(std::string_view attribute, double low, double high);
   void set_met_band(std::string_view attribute, double band);
@@ -78,6 +80,8 @@ class Sensor {
   // The index of an attribute by name (ignoring case), if it exists.
   std::optional<std::size_t> attribute_index(std::string_view attribute) const;
   const Vector6& noise() const { return noise_; }
+  // The sensor-wide `size` line's expression as written; empty: none.
+  const std::string& size_text() const { return size_text_; }
 
   // model.md §2.2: m = size(e), the attribute's function, else the sensor's, else the identity.
   double size(std::size_t attribute, double error) const;
@@ -98,6 +102,7 @@ class Sensor {
   std::vector<Attribute> attributes_;
   Vector6 noise_;
   SizeFunction size_;
+  std::string size_text_;
 };
 
 }  // namespace slp

@@ -399,9 +399,9 @@ TEST_CASE("a runtime error says its cycle and seed, and the report of the cycles
   const RunResult result = run(program, options);
   CHECK(result.status == 1);
   CHECK(result.err.find(program + ":10:3: error: ABORT: the ply is torn") != std::string::npos);
-  CHECK(result.err.find(program +
-                        ": the run stopped in cycle 3 of 5 (seed 7); the report covers the 2 cycles "
-                        "before it\n") != std::string::npos);
+  CHECK(result.err.find(
+            program + ": the run stopped in cycle 3 of 5 (seed 7); the report counts the 2 program cycles "
+                      "completed before it (its pairs, their servos up to the stop)\n") != std::string::npos);
   CHECK(result.out.rfind(program + ": 2 cycles, weighting adaptive", 0) == 0);
   CHECK(result.out.find("(START, force): ") != std::string::npos);
 
