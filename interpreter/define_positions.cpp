@@ -13,6 +13,7 @@
 #include "language/diagnostic_output.hpp"
 #include "language/file_io.hpp"
 #include "language/program_check.hpp"
+#include "names/names.hpp"
 #include "runtime/named_table.hpp"
 
 namespace slp {
@@ -43,7 +44,7 @@ std::string positions_with(const std::string& existing, const std::string& path,
   }
   if (parsed.record) {
     for (const PositionRecord& p : parsed.record->positions) {
-      if (p.name.key != name_key(name)) continue;
+      if (p.name.key != fold_case(name)) continue;
       // The file's spelling of the name stays; its line is replaced.
       const std::size_t begin = offset_of(file, p.range.begin);
       const std::size_t end = offset_of(file, p.range.end);
@@ -147,7 +148,7 @@ std::string teach_position(const DefinitionPaths& paths, const std::string& stat
   const DefinitionLoad load = load_definition_files(Program{}, {}, states_only, sources);
   bool known = false;
   if (load.records.states) {
-    for (const StateRecord& r : load.records.states->states) known = known || r.name.key == name_key(state);
+    for (const StateRecord& r : load.records.states->states) known = known || r.name.key == fold_case(state);
   }
   if (!known) {
     throw DefineError(fmt::format("`{}` is not a state of the state file `{}`: a taught position is one of "

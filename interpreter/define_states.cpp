@@ -12,6 +12,7 @@
 #include "language/diagnostic_output.hpp"
 #include "language/file_io.hpp"
 #include "language/name_check.hpp"
+#include "names/names.hpp"
 #include "runtime/named_table.hpp"
 
 namespace slp {
@@ -155,7 +156,7 @@ StatesDefined ask_states(Dialogue& dialogue, const MissingStates& missing) {
             .text();
     // Where it stands, when the positions file in force gives it none (Enter: none, as TEACH or
     // `:teach` may give it later).
-    if (missing.positions_file && !missing.positioned.count(name_key(name))) {
+    if (missing.positions_file && !missing.positioned.count(fold_case(name))) {
       TaughtPosition p{name, {}};
       ask_position(dialogue, name, true, p.numbers);
       if (!p.numbers.empty()) positions.push_back(std::move(p));

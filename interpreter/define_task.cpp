@@ -207,7 +207,7 @@ std::optional<std::string> io_line_error(const TaskDraft& draft, const std::stri
   const std::size_t first = answer.find_first_not_of(" \t");
   const std::string word =
       first == std::string::npos ? "" : answer.substr(first, answer.find_first_of(" \t", first) - first);
-  if (name_key(word) != "output" && name_key(word) != "input") {
+  if (fold_case(word) != "output" && fold_case(word) != "input") {
     return fmt::format("expected `output` or `input` to start an I/O line, found `{}`", word);
   }
   TaskDraft trial = draft;
