@@ -85,6 +85,10 @@ add_test(NAME format COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
 add_test(NAME test_names COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
+# The fuzz targets' dictionary is what the sources give (fuzz/run checks it too, in CI's last
+# step: a keyword added without it failed there only).
+add_test(NAME fuzz_dictionary COMMAND ${PROJECT_SOURCE_DIR}/fuzz/make_dict --check
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # `slp repl` in a pseudo-terminal, driven by tmux (tests/repl); skipped only where tmux is missing.
 add_test(NAME repl/terminal COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl/terminal_test.sh
