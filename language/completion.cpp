@@ -286,6 +286,9 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
     return matching(word, names.attributes);
   }
   if (previous == "in" && contains(words, "achieving")) return matching(word, names.attributes);
+  // `... WITH c % CONFIDENCE`, a servo's or a feed-forward's own (docs/language.md).
+  if (previous == "%" && (contains(words, "achieving") || first == "feed-forward"))
+    return keywords_as_typed(word, {"CONFIDENCE"});
   if (previous == "of") {
     if (before_previous == "speed" || before_previous == "acceleration" || before_previous == "position" ||
         (before_previous == "noise" && contains(words, "actuator"))) {

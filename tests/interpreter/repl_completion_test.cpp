@@ -154,6 +154,10 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
   CHECK(offered("SEARCH ", "") == Words{"puma", "table"});
   CHECK(offered("SEARCH puma AROUND ", "st") == Words{"STACK", "START"});
   CHECK(offered("SEARCH puma AROUND start IN ", "") == Words{"RASTER", "SPIRAL"});
+  // A statement's confidence: `%` wants CONFIDENCE after a servo's conditions or a feed-forward.
+  CHECK(offered("MOVE puma TO start ACHIEVING 30 IN angle OF force WITH 99 % ", "") == Words{"CONFIDENCE"});
+  CHECK(offered("FEED-FORWARD ERROR BETWEEN btow OF camera AND 128 TO start WITH 80 % ", "co") ==
+        Words{"confidence"});
   CHECK(offered("search puma around start in ", "s") == Words{"spiral"});
   CHECK(offered("SEARCH puma AROUND start IN SPIRAL WITHIN 10 STEP 2 FOR ", "") ==
         Words{"angle", "btow", "wtob"});
