@@ -19,16 +19,23 @@ std::optional<std::string> first_error(const std::vector<Diagnostic>& diagnostic
   return std::nullopt;
 }
 
-// The errors of the definition `text` would be, as the parser and the cell's checks report them.
-std::optional<std::string> installed_task_error(const std::string& text) {
+// The errors of the definition `text` would be, as the parser and then the cell's checks on what it
+// gives (`into`, the records' field it fills) report them.
+template <typename Parse, typename Field>
+std::optional<std::string> built_draft_error(const std::string& text, Parse parse,
+                                             Field DefinitionRecords::*into) {
   const SourceFile file(draft_name, text);
-  DefinitionResult<InstalledTaskRecord> result = parse_installed_task(file);
+  auto result = parse(file);
   if (auto error = first_error(result.diagnostics)) return error;
   DefinitionRecords records;
-  records.task = std::move(result.record);
+  records.*into = std::move(result.record);
   std::vector<Diagnostic> diagnostics;
   build_cell(records, diagnostics);
   return first_error(diagnostics);
+}
+
+std::optional<std::string> installed_task_error(const std::string& text) {
+  return built_draft_error(text, parse_installed_task, &DefinitionRecords::task);
 }
 
 std::optional<std::string> actuator_file_error(const std::string& text) {
@@ -42,14 +49,7 @@ std::optional<std::string> sensor_file_error(const std::string& text) {
 }
 
 std::optional<std::string> state_file_error(const std::string& text) {
-  const SourceFile file(draft_name, text);
-  DefinitionResult<StateFileRecord> result = parse_state_file(file);
-  if (auto error = first_error(result.diagnostics)) return error;
-  DefinitionRecords records;
-  records.states = std::move(result.record);
-  std::vector<Diagnostic> diagnostics;
-  build_cell(records, diagnostics);
-  return first_error(diagnostics);
+  return built_draft_error(text, parse_state_file, &DefinitionRecords::states);
 }
 
 // An answer that is one item of a file (a name, a number): no blanks, commas, parentheses or `#`,
