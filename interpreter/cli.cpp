@@ -36,6 +36,7 @@
 #include "language/signal_stop.hpp"
 #include "lsp/server.hpp"
 #include "names/names.hpp"
+#include "runtime/confidence.hpp"
 
 namespace slp {
 
@@ -146,7 +147,7 @@ bool read_confidence(const std::string& text, std::string_view option, double& v
   if (text.empty()) return true;  // not given: the default
   char* end = nullptr;
   const double percent = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() && *end == '\0' && percent > 0.0 && percent < 100.0) {
+  if (end != text.c_str() && *end == '\0' && askable_confidence_percent(percent)) {
     value = percent / 100.0;
     return true;
   }

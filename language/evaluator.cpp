@@ -17,6 +17,7 @@
 #include "language/faults.hpp"
 #include "language/reading_scope.hpp"
 #include "language/scope_exit.hpp"
+#include "runtime/confidence.hpp"
 #include "runtime/digital_io.hpp"
 #include "runtime/simulated_cell.hpp"
 
@@ -231,7 +232,7 @@ class Evaluator final : public ExpressionContext {
   // be certain); the engine's fraction.
   double asked_confidence(const Expression& e) {
     const double value = number(e);
-    if (!(value > 0.0 && value < 100.0)) {
+    if (!askable_confidence_percent(value)) {
       throw EvaluationError(
           e.range, fmt::format("a confidence is a percentage more than 0 and less than 100, not {}", value));
     }

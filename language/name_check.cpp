@@ -215,7 +215,7 @@ class Checker {
     expression(*e, Want::number);
     const auto value = constant_number(*e);
     if (!value) return default_confidence;
-    if (!(*value > 0.0 && *value < 100.0)) {
+    if (!askable_confidence_percent(*value)) {
       error(e->range, fmt::format("a confidence is a percentage more than 0 and less than 100, not {}",
                                   as_written(*e, *value)));
       return default_confidence;

@@ -23,7 +23,7 @@ struct RunOptions {
   std::optional<FeedbackMode> feedback;     // none: `thesis` with --weighting thesis, else `default`
   Estimator estimator = Estimator::filter;  // --estimator (adaptive weighting only)
   int iteration_limit = 100;                // per servo, and per WHILE loop
-  double confidence = 0.95;                 // the stop by confidence (docs/model.md), 0 < C < 1
+  double confidence = default_confidence;   // the stop by confidence (docs/model.md), 0 < C < 1
   std::optional<std::string> trace;         // --trace FILE.csv
   bool summary_json = false;                // --summary json
   std::optional<std::string> learned;       // --learned FILE

@@ -14,6 +14,9 @@
 namespace slp {
 
 inline constexpr double default_confidence = 0.95;
+// A confidence in percent that a servo can be asked (`--confidence`, `WITH c % CONFIDENCE`): more
+// than 0 and less than 100, since no servo can be certain; NaN is not one.
+constexpr bool askable_confidence_percent(double percent) { return percent > 0.0 && percent < 100.0; }
 
 // P(|e| ≤ tolerance) for e ~ N(mean, sd²); for sd = 0 whether |mean| ≤ tolerance (1 or 0).
 double within_probability(double mean, double sd, double tolerance);

@@ -30,6 +30,7 @@
 
 #include "runtime/actuator.hpp"
 #include "runtime/alarm.hpp"
+#include "runtime/confidence.hpp"
 #include "runtime/correction.hpp"
 #include "runtime/device.hpp"
 #include "runtime/installed_task.hpp"
@@ -71,7 +72,7 @@ struct EngineOptions {
       100;  // moves per servo (model.md §5), >= 0; the state filter: readings after the first
   // The state filter's stop rule (docs/model.md, "Stopping by confidence"): a condition is met when
   // the remaining error is within the state's tolerance with at least this probability (0 < C < 1).
-  double confidence = 0.95;
+  double confidence = default_confidence;
   double alarm_factor = 5.0;  // model.md §11: alarm above factor × initial
   // model.md §13: when set, the learned model is written here at the end of every program cycle
   // (write a new file, fsync, rename over the old).
@@ -205,7 +206,7 @@ struct ServoEnd {
   int readings = 0;
   std::optional<Vector6> sd;
   std::optional<double> confidence;
-  double asked = 0.95;  // the confidence the servo asked (its statement's, or the options')
+  double asked = default_confidence;  // the confidence the servo asked (its statement's, or the options')
 };
 
 // Per-pair aggregates for `--summary json` and the human report (cli.md).

@@ -202,7 +202,7 @@ class Engine::Impl::Servo {
   Vector6 measured_ = Vector6::Zero();  // the components any sensor of the servo measures
   ServoEnd end_;                        // of the servo being run, for its records
   int readings_ = 0;                    // readings of the servo being run
-  double asked_ = 0.95;                 // the confidence the servo being run asks (asked_confidence)
+  double asked_ = default_confidence;   // the confidence the servo being run asks (asked_confidence)
   double quantile_of_ = -1.0;           // the confidence one_sided_z_ is the quantile of
   double one_sided_z_ = 0.0;            // Φ⁻¹(C), for readings_to_confidence
   bool orthogonal_ = true;              // its conditions' corrections are independent (§6)
