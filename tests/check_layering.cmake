@@ -86,11 +86,25 @@ forbid_files("${checks}" "#include [<\"]language/(session|evaluator|live_cell|ru
              "the checks include what runs a program")
 forbid_files("name_resolver.hpp;name_resolver.cpp" "#include [<\"]language/(name_check\\.cpp|cell_checks)"
              "the resolver includes the walk or the cell's checks")
-set(runners evaluator.hpp evaluator.cpp cell_names.hpp cell_names.cpp live_cell.hpp live_cell.cpp
+set(runners evaluator.hpp evaluator_impl.hpp evaluator.cpp evaluator_motion.cpp evaluator_control.cpp
+    evaluator_io.cpp cell_names.hpp cell_names.cpp live_cell.hpp live_cell.cpp
     run_outputs.hpp run_outputs.cpp run_options.hpp variables.hpp variables.cpp)
 forbid_files("${runners}" "#include [<\"]language/session\\.hpp" "a room below the session includes it")
 forbid_files("${runners}" "#include [<\"]language/(program_check|name_resolver|cell_checks)\\.hpp"
              "what runs a program includes the checks")
+# The evaluator's class (evaluator_impl.hpp) is its rooms' own: everyone else sees evaluator.hpp.
+foreach(folder names grammar runtime language lsp bus interpreter)
+  file(GLOB_RECURSE files ${SOURCE_DIR}/${folder}/*.hpp ${SOURCE_DIR}/${folder}/*.cpp)
+  foreach(f ${files})
+    get_filename_component(name ${f} NAME)
+    if(NOT name MATCHES "^evaluator(_[a-z]+)?\\.cpp$")
+      file(STRINGS ${f} hits REGEX "#include [<\"]language/evaluator_impl\\.hpp")
+      if(hits)
+        list(APPEND failures "${f}: outside the evaluator's rooms, includes its class: ${hits}")
+      endif()
+    endif()
+  endforeach()
+endforeach()
 # A cell on the bus reaches the language as a RemoteCell (language/remote_cell.hpp) from the front end.
 forbid(language "#include [<\"]bus/" "language includes bus (a front end's: interpreter/bus_cell.hpp)")
 if(failures)
