@@ -1,4 +1,4 @@
-// The evaluator (language/evaluator.hpp): a statement, the values of its expressions (variables and
+// The evaluator (language/evaluator.hpp): the values of a statement's expressions (variables and
 // `attribute OF` readings), the checks of the values statements take, LET and PRINT, and one
 // execution with its runtime error reported. The statements of the other families are in
 // evaluator_motion.cpp, evaluator_control.cpp and evaluator_io.cpp (language/evaluator_impl.hpp).
@@ -144,15 +144,6 @@ double Evaluator::asked_confidence(const Expression& e) {
         e.range, fmt::format("a confidence is a percentage more than 0 and less than 100, not {}", value));
   }
   return value / 100.0;
-}
-
-void Evaluator::statement(const Statement& s) {
-  current_ = &s.range;
-  readings_.clear();  // a statement's own readings (language.md, *Expressions*)
-  if (!std::holds_alternative<UseStatement>(s.node)) check_stop();  // a USE line does not run
-  spend(1);
-  std::visit([&](const auto& node) { run(node, s); }, s.node);
-  if (in_.after_statement) in_.after_statement(s);
 }
 
 void Evaluator::run(const UseStatement&, const Statement&) {}  // read before anything runs

@@ -1,10 +1,12 @@
 #pragma once
-// The evaluator's inside, shared by its rooms: evaluator.cpp (a statement, the values of its
-// expressions and their readings, the checks of the values statements take, LET and PRINT, one
-// execution), evaluator_motion.cpp (the statements of motion and the states, guarded by UNTIL and
-// SAFETY WHEN), evaluator_control.cpp (IF, the loops, PERFORM, and TRY's handlers with RETRY,
-// RAISE and SAFETY) and evaluator_io.cpp (time, digital I/O and the SIMULATE statements). Not
-// part of the API: the session sees language/evaluator.hpp only.
+// The evaluator's inside, shared by its rooms: the walk of the tree here (a block, a statement,
+// inline so that each room's loops dispatch a statement as one file did: bench/variables.slp ran
+// 9% slower with the walk out of line), evaluator.cpp (the values of a statement's expressions and
+// their readings, the checks of the values statements take, LET and PRINT, one execution),
+// evaluator_motion.cpp (the statements of motion and the states, guarded by UNTIL and SAFETY WHEN),
+// evaluator_control.cpp (IF, the loops, PERFORM, and TRY's handlers with RETRY, RAISE and SAFETY)
+// and evaluator_io.cpp (time, digital I/O and the SIMULATE statements). Not part of the API: the
+// session sees language/evaluator.hpp only.
 
 #include <fmt/format.h>
 
@@ -62,7 +64,7 @@ class Evaluator final : public ExpressionContext {
     --running_blocks_;
   }
 
-  // --- evaluator.cpp: a statement, its names and readings, the checks of its values, LET, PRINT
+  // --- evaluator.cpp: a statement's names and readings, the checks of its values, LET, PRINT
   double variable(const Name& name) override;
   double of(const OfExpression& of, const SourceRange& range) override;
 
@@ -98,6 +100,14 @@ class Evaluator final : public ExpressionContext {
     if (in_.cell) in_.cell->engine().halt_all(stop->emergency());
     throw StopError(stop->reason(), stop->requested(), stop->emergency());
   }
+  void statement(const Statement& s) {
+    current_ = &s.range;
+    readings_.clear();  // a statement's own readings (language.md, *Expressions*)
+    if (!std::holds_alternative<UseStatement>(s.node)) check_stop();  // a USE line does not run
+    spend(1);
+    std::visit([&](const auto& node) { run(node, s); }, s.node);
+    if (in_.after_statement) in_.after_statement(s);
+  }
   void assign(const Name& variable, double value) {
     in_.variables.values[variable.binding.index] = value;
     in_.variables.assigned[variable.binding.index] = 1;
@@ -109,7 +119,6 @@ class Evaluator final : public ExpressionContext {
   double percent(const Expression& e, std::string_view what);
   long long whole(const Expression& e, std::string_view what, int minimum, double maximum);
   double asked_confidence(const Expression& e);
-  void statement(const Statement& s);
   void run(const UseStatement&, const Statement&);
   std::string source_text(const Expression& e) const;
   void run(const LetStatement& n, const Statement&);
