@@ -18,6 +18,7 @@
 #include "grammar/definition_parse.hpp"
 #include "grammar/parse.hpp"
 #include "interpreter/check_command.hpp"
+#include "interpreter/define_drafts.hpp"
 #include "interpreter/repl_line_editor.hpp"
 #include "language/cell_builder.hpp"
 #include "language/diagnostic_output.hpp"
@@ -172,7 +173,7 @@ bool define_in_session(std::string_view arguments, const DefinitionPaths& defini
     }
   }
   Dialogue dialogue(answers, out);
-  try {
+  return drafts::reported_in_session(err, [&] {
     switch (options.kind) {
       case DefineKind::actuator:
         dialogue.say(fmt::format("wrote `{}`", define_actuator(dialogue, options)));
@@ -201,12 +202,8 @@ bool define_in_session(std::string_view arguments, const DefinitionPaths& defini
         return true;
       }
     }
-  } catch (const DialogueEnded& e) {
-    err << e.what() << '\n';
-  } catch (const DefineError& e) {
-    err << "error: " << e.what() << '\n';
-  }
-  return false;
+    return false;
+  });
 }
 
 bool offer_missing_states_on_terminal(const std::string& program, const DefinitionPaths& definitions) {

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -86,5 +87,20 @@ std::string ask_position(Dialogue& dialogue, const std::string& state, bool opti
 
 // `text` ending with a line break.
 std::string ending_line(std::string text);
+
+// Runs a dialogue of the REPL's (`:define`, the offer of a program's missing states): what
+// `dialogue` returns, or false after reporting on `err` a dialogue that ended first (DialogueEnded)
+// or a definition refused (DefineError, `error: ` and the reason).
+template <class Function>
+bool reported_in_session(std::ostream& err, Function&& dialogue) {
+  try {
+    return dialogue();
+  } catch (const DialogueEnded& e) {
+    err << e.what() << '\n';
+  } catch (const DefineError& e) {
+    err << "error: " << e.what() << '\n';
+  }
+  return false;
+}
 
 }  // namespace slp::drafts

@@ -108,14 +108,9 @@ class SensorDialogue {
     ask_sensor();
     ask_attribute_names();
     for (std::size_t i = 0; i < draft_.attributes.size(); ++i) ask_correction(i);
-    draft_.noise =
-        vector_answer(dialogue_.ask({fmt::format("the measurement noise variance of `{}` (x y z o a t, "
-                                                 "sensor frame)",
-                                                 draft_.name),
-                                     {},
-                                     {}},
-                                    vector([](SensorDraft& d) -> std::string& { return d.noise; })))
-            .text();
+    draft_.noise = ask_vector(
+        fmt::format("the measurement noise variance of `{}` (x y z o a t, sensor frame)", draft_.name),
+        vector([](SensorDraft& d) -> std::string& { return d.noise; }));
     if (dialogue_.confirm(
             {fmt::format("extension lines for `{}` (size functions, reading ranges, met bands)?",
                          draft_.name),
@@ -170,6 +165,10 @@ class SensorDialogue {
           "to the correction)",
           answer);
     };
+  }
+  // A vector asked for (no default), as the file writes it: `(x, y, z)`.
+  std::string ask_vector(const std::string& question, const AnswerCheck& checked) {
+    return vector_answer(dialogue_.ask({question, {}, {}}, checked)).text();
   }
   // An extension line's value, at `slot` of the draft.
   AnswerCheck line(const Slot& slot) const {
@@ -250,34 +249,16 @@ class SensorDialogue {
     const auto translation = [i](SensorDraft& d) -> std::string& { return d.attributes[i].translation; };
     const auto axis = [i](SensorDraft& d) -> std::string& { return d.attributes[i].rotation_axis; };
     if (kind == "t") {
-      draft_.attributes[i].translation =
-          vector_answer(
-              dialogue_.ask({fmt::format("the direction of `{}`'s translation (x y z, a unit vector, "
-                                         "sensor frame)",
-                                         a),
-                             {},
-                             {}},
-                            unit(translation)))
-              .text();
+      draft_.attributes[i].translation = ask_vector(
+          fmt::format("the direction of `{}`'s translation (x y z, a unit vector, sensor frame)", a),
+          unit(translation));
     } else if (kind == "r" || kind == "s") {
-      draft_.attributes[i].rotation_axis =
-          vector_answer(
-              dialogue_.ask(
-                  {fmt::format("the axis of `{}`'s rotation (x y z, a unit vector, sensor frame)", a),
-                   {},
-                   {}},
-                  unit(axis)))
-              .text();
+      draft_.attributes[i].rotation_axis = ask_vector(
+          fmt::format("the axis of `{}`'s rotation (x y z, a unit vector, sensor frame)", a), unit(axis));
       if (kind == "s") {
         draft_.attributes[i].translation =
-            vector_answer(
-                dialogue_.ask({fmt::format("a point on the axis of `{}`'s rotation (x y z, mm, sensor "
-                                           "frame)",
-                                           a),
-                               {},
-                               {}},
-                              vector(translation)))
-                .text();
+            ask_vector(fmt::format("a point on the axis of `{}`'s rotation (x y z, mm, sensor frame)", a),
+                       vector(translation));
       }
     }
   }

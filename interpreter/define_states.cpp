@@ -211,7 +211,7 @@ bool offer_missing_states(const std::string& program, const DefinitionPaths& def
   }
   if (!missing.file || missing.states.empty()) return false;
   Dialogue dialogue(answers, out);
-  try {
+  return reported_in_session(err, [&] {
     if (!dialogue.confirm(
             {fmt::format("`{}` lacks state{} {} that `{}` names; define {} now?", missing.file->string(),
                          missing.states.size() == 1 ? "" : "s", fmt::join(missing.states, ", "), program,
@@ -225,12 +225,7 @@ bool offer_missing_states(const std::string& program, const DefinitionPaths& def
                      ? fmt::format("wrote `{}` and `{}`", *defined.file, *defined.positions_file)
                      : fmt::format("wrote `{}`", *defined.file));
     return true;
-  } catch (const DialogueEnded& e) {
-    err << e.what() << '\n';
-  } catch (const DefineError& e) {
-    err << "error: " << e.what() << '\n';
-  }
-  return false;
+  });
 }
 
 }  // namespace slp
