@@ -28,6 +28,7 @@ struct AttributeDraft {
   std::string size;   // empty: the sensor's
   std::string range;  // `LOW to HIGH`; empty: any reading
   std::string met;    // empty: 0
+  std::string free;   // what it reads in free space; empty: as centred on its part
 };
 
 struct SensorDraft {
@@ -51,6 +52,9 @@ struct SensorDraft {
     }
     for (const AttributeDraft& a : attributes) {
       if (!a.met.empty()) text += fmt::format("met {}: {}\n", a.name, a.met);
+    }
+    for (const AttributeDraft& a : attributes) {
+      if (!a.free.empty()) text += fmt::format("free {}: {}\n", a.name, a.free);
     }
     return text;
   }
@@ -112,7 +116,8 @@ class SensorDialogue {
         fmt::format("the measurement noise variance of `{}` (x y z o a t, sensor frame)", draft_.name),
         vector([](SensorDraft& d) -> std::string& { return d.noise; }));
     if (dialogue_.confirm(
-            {fmt::format("extension lines for `{}` (size functions, reading ranges, met bands)?",
+            {fmt::format("extension lines for `{}` (size functions, reading ranges, met bands, free-space "
+                         "readings)?",
                          draft_.name),
              "n",
              {}})) {
@@ -215,7 +220,7 @@ class SensorDialogue {
     draft_.count = count;
     for (std::size_t i = 0; i < attributes; ++i)
       draft_.attributes.push_back(
-          AttributeDraft{stand_in_name(draft_, i), "(0, 0, 0)", "(0, 0, 0)", "", "", ""});
+          AttributeDraft{stand_in_name(draft_, i), "(0, 0, 0)", "(0, 0, 0)", "", "", "", ""});
   }
 
   // The attributes' names, each in place of its stand-in.
@@ -263,7 +268,7 @@ class SensorDialogue {
     }
   }
 
-  // The size functions, reading ranges and met bands.
+  // The size functions, reading ranges, met bands and free-space readings.
   void ask_extension_lines() {
     draft_.size = dialogue_.ask(
         {fmt::format("the size function of every attribute of `{}` (an expression in `error`)", draft_.name),
@@ -282,6 +287,17 @@ class SensorDialogue {
           [&, i](const std::string& answer) -> std::optional<std::string> {
             if (auto e = one_item(answer, "a single number")) return e;
             return check([i](SensorDraft& d, const std::string& v) { d.attributes[i].met = v; })(answer);
+          });
+      // docs/simulation.md, *Readings*: a force sensor touching nothing reads 0, not the middle
+      // of its range as a sensor centred on its part does.
+      draft_.attributes[i].free = dialogue_.ask(
+          {fmt::format("what `{}` reads in free space, away from its part (a force sensor touching "
+                       "nothing)",
+                       a),
+           "", draft_.attributes[i].range.empty() ? "0, as on its part" : "the middle of its range"},
+          [&, i](const std::string& answer) -> std::optional<std::string> {
+            if (auto e = one_item(answer, "a single number")) return e;
+            return check([i](SensorDraft& d, const std::string& v) { d.attributes[i].free = v; })(answer);
           });
     }
   }

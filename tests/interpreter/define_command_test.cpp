@@ -269,10 +269,10 @@ TEST_CASE("the lay-up cell with its extension lines comes out as layup.itask", "
   const std::string f = scratch.folder.string() + "/";
   REQUIRE(run_dialogue(DefineKind::actuator, puma_answers, to(f + "puma.act")).error == "");
   REQUIRE(run_dialogue(DefineKind::actuator, table_answers, to(f + "table.act")).error == "");
-  REQUIRE(run_dialogue(DefineKind::sensor, camera_answers + "y\nerror / 10\n\n1 to 255\n\n\n1 to 255\n\n",
+  REQUIRE(run_dialogue(DefineKind::sensor, camera_answers + "y\nerror / 10\n\n1 to 255\n\n\n\n1 to 255\n\n\n",
                        to(f + "camera.sen"))
               .error == "");
-  REQUIRE(run_dialogue(DefineKind::sensor, layup_force_answers + "y\nerror * 0.5\n\n0 to 60\n\n",
+  REQUIRE(run_dialogue(DefineKind::sensor, layup_force_answers + "y\nerror * 0.5\n\n0 to 60\n\n\n",
                        to(f + "force.sen"))
               .error == "");
   const std::string task_answers = fmt::format(
@@ -294,12 +294,12 @@ TEST_CASE("the peg cell's files come out of scripted dialogues, value for value"
   REQUIRE(run_dialogue(
               DefineKind::sensor,
               "ircc\n90\n20\n3\nxerror\nyerror\nzerror\nt\n1 0 0\nt\n0 1 0\nt\n0 0 1\n0.1 0.1 0.1 0 0 0\n"
-              "y\nerror / 10\n\n-128 to 127\n\n\n-128 to 127\n\n\n-128 to 127\n\n",
+              "y\nerror / 10\n\n-128 to 127\n\n\n\n-128 to 127\n\n\n\n-128 to 127\n\n\n",
               to(f + "ircc.sen"))
               .error == "");
   REQUIRE(run_dialogue(DefineKind::sensor,
                        "tactile\n95\n10\n2\npressure\nangle\nt\n1 0 0\nr\n1 0 0\n0.5 0 0 1 0 0\n"
-                       "y\n\nerror / 10\n0 to 255\n\nerror * 0.5\n-60 to 60\n\n",
+                       "y\n\nerror / 10\n0 to 255\n\n\nerror * 0.5\n-60 to 60\n\n\n",
                        to(f + "tactile.sen"))
               .error == "");
   for (const char* device : {"puma.act", "gripper.act"}) {
@@ -327,11 +327,11 @@ TEST_CASE("the area-camera cell's files come out of scripted dialogues, value fo
   REQUIRE(run_dialogue(DefineKind::actuator, puma_answers, to(f + "puma.act")).error == "");
   REQUIRE(run_dialogue(DefineKind::sensor,
                        "areacam\n100\n20\n2\nxcofg\nycofg\nt\n1 0 0\nt\n0 1 0\n0.1 0.1 0 0 0 0\n"
-                       "y\nerror / 2\n\n1 to 511\n\n\n1 to 511\n\n",
+                       "y\nerror / 2\n\n1 to 511\n\n\n\n1 to 511\n\n\n",
                        to(f + "areacam.sen"))
               .error == "");
   REQUIRE(run_dialogue(DefineKind::sensor,
-                       "force\n84\n10\n1\nangle\nr\n1 0 0\n0 0 0 1 0 0\ny\nerror * 0.5\n\n0 to 60\n\n",
+                       "force\n84\n10\n1\nangle\nr\n1 0 0\n0 0 0 1 0 0\ny\nerror * 0.5\n\n0 to 60\n\n\n",
                        to(f + "force.sen"))
               .error == "");
   const std::string task_answers = fmt::format(
@@ -576,7 +576,7 @@ TEST_CASE("a rotation about a shifted origin and no correction are written as th
   const Outcome outcome =
       run_dialogue(DefineKind::sensor,
                    "wrist\n12\n3\n3\ntilt\nreach\nheat\ns\n0 0 1\n10 0 -2.5\nt\n(0, 1, 0)\nn\n"
-                   "1e-3 0 0 0.5 0 0\ny\nerror * 2\n\n-90 to 90\n0.5\n\n\n\n\n\n\n",
+                   "1e-3 0 0 0.5 0 0\ny\nerror * 2\n\n-90 to 90\n0.5\n\n\n\n\n\n\n\n\n\n",
                    to(f + "wrist.sen"));
   REQUIRE(outcome.error == "");
   CHECK(read(f + "wrist.sen") ==
@@ -591,6 +591,40 @@ TEST_CASE("a rotation about a shifted origin and no correction are written as th
         "met tilt: 0.5\n");
   // `s` asks for the axis, then for a point on it.
   CHECK(outcome.transcript.find("a point on the axis of `tilt`'s rotation") != std::string::npos);
+}
+
+TEST_CASE("a free-space reading is asked for each attribute and written as its `free` line", "[define]") {
+  const Scratch scratch("define-free");
+  const std::string f = scratch.folder.string() + "/";
+  // issue 24: a force sensor touching nothing reads 0, not the middle of its range.
+  const Outcome outcome = run_dialogue(DefineKind::sensor,
+                                       "torque\n84\n10\n2\npush\ntwist\nt\n0 0 1\nr\n0 0 1\n"
+                                       "1 0 0 1 0 0\ny\nerror * 0.5\n\n0 to 255\n\n0\n\n\n\n\n",
+                                       to(f + "torque.sen"));
+  REQUIRE(outcome.error == "");
+  CHECK(read(f + "torque.sen") ==
+        "torque, 84, 10, 2\n"
+        "push, twist\n"
+        "(0, 0, 1), (0, 0, 0)\n"
+        "(0, 0, 0), (0, 0, 1)\n"
+        "(1, 0, 0, 1, 0, 0)\n"
+        "size error * 0.5\n"
+        "range push: 0 to 255\n"
+        "free push: 0\n");
+  // The default is named for what the attribute reads without the line.
+  CHECK(outcome.transcript.find("what `push` reads in free space, away from its part (a force sensor "
+                                "touching nothing) [the middle of its range]:") != std::string::npos);
+  CHECK(outcome.transcript.find("what `twist` reads in free space, away from its part (a force sensor "
+                                "touching nothing) [0, as on its part]:") != std::string::npos);
+  // The reading is checked as the file's line is: in the range, one number.
+  const auto refused = [&](const std::string& free) {
+    return run_dialogue(DefineKind::sensor,
+                        "torque\n84\n10\n1\npush\nt\n0 0 1\n1 0 0 0 0 0\ny\n\n\n0 to 255\n\n" + free + "\n",
+                        to(f + "refused.sen"))
+        .error;
+  };
+  CHECK_THAT(refused("300"), Catch::Contains("the free-space reading 300 is outside its range 0 to 255"));
+  CHECK_THAT(refused("0 1"), Catch::Contains("expected a single number, found `0 1`"));
 }
 
 }  // namespace slp
