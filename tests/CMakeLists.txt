@@ -166,7 +166,7 @@ endforeach()
 add_test(NAME docs/language_examples COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.sh
   $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR})
 # The example outputs of docs/commands.md and docs/devices.md, each after its `<!-- output checked:
-# ID -->` line, are what slp prints (tests/docs_outputs.sh); the bus's on DDS domain 160, its own.
+# ID -->` line, are what slp prints (tests/docs_outputs.sh); the bus's on DDS domain 157, its own.
 add_test(NAME docs/outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs_outputs.sh
-  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} 160)
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} 157)
 set_tests_properties(docs/outputs PROPERTIES TIMEOUT 300)
