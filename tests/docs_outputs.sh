@@ -106,6 +106,19 @@ run_case() {
       (cd "$work" && "$slp" run sim.slp --devices dds --domain "$domain" 2>&1 | sed -n 1p)
       stop_slaves
       ;;
+    beyond-reach)
+      # A learned model edited to put START 5 m away (its `reach x` line refuses the move), and a
+      # SEARCH whose far points no cell reaches.
+      sed -e 's/^0\.1 0\.005$/0.1 0.005\nreach x: -800 to 800/' "$cells/layup.itask" >"$work/reach.itask"
+      printf 'USE TASK "reach.itask"\nUSE STATES "%s"\nUSE POSITIONS "%s"\nMOVE puma TO start ACHIEVING 30 IN angle OF force\n' \
+        "$source/$cells/layup.states" "$source/$cells/layup.pos" >"$work/layup.slp"
+      (cd "$work" && "$slp" run layup.slp --learned m.model >/dev/null 2>&1 &&
+        sed -i 's/^\(state START estimate\) [^ ]*/\1 5451.09/' m.model &&
+        "$slp" run layup.slp --learned m.model --resume 2>&1 | grep -m 1 ": error: ")
+      sed -e "s#\"\.\./definitions#\"$source/definitions#" -e 's/WITHIN 25 MM STEP 4 MM/WITHIN 1e300 MM STEP 1e299 MM/' \
+        programs/peg_search.slp >"$work/p.slp"
+      (cd "$work" && "$slp" run p.slp 2>&1 | grep -m 1 ": error: ")
+      ;;
     *)
       return 1
       ;;
@@ -113,7 +126,7 @@ run_case() {
 }
 
 cases="commands.md:usage-errors commands.md:define-from-a-pipe devices.md:nothing-on-the-bus \
-devices.md:no-slave devices.md:devices-listing devices.md:missing-device devices.md:simulate-on-a-real-cell"
+devices.md:no-slave devices.md:devices-listing devices.md:missing-device devices.md:simulate-on-a-real-cell devices.md:beyond-reach"
 checked=0
 for entry in $cases; do
   doc=${entry%%:*} id=${entry#*:}
