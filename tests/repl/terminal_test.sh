@@ -2,9 +2,9 @@
 # `slp repl` in a real pseudo-terminal: drives it in a private tmux server and reads the screen.
 # Checks the prompts, tab completion of names, keywords and commands, a block with the
 # continuation prompt, an error that does not end the session, Ctrl-D in a block, Ctrl-C in a
-# running statement and at the prompt, completion by context and into subfolders, the history file
-# across two sessions, and a history folder that does not exist. Each wait polls
-# the screen a bounded number of times, not a fixed sleep.
+# running statement and at the prompt, two signals in one stop, completion by context and into
+# subfolders, the history file across two sessions, and a history folder that does not exist. Each
+# wait polls the screen a bounded number of times, not a fixed sleep.
 #
 # Usage: terminal_test.sh SLP_EXECUTABLE DEFINITIONS_DIR (the lay-up cell's folder)
 # Exit status: 0 passed, 1 failed, 77 skipped (no tmux: CTest SKIP_RETURN_CODE).
@@ -123,6 +123,37 @@ tmux_ send-keys -t repl 'IF n > 0 THEN' Enter
 tmux_ send-keys -t repl 'PRINT "n kept", " its value"' Enter
 tmux_ send-keys -t repl 'END IF' Enter
 wait_for "n kept its value"
+
+# Two signals in one stop (issue 24, item 8): Ctrl-C typed and a SIGTERM, both pending while the
+# session is stopped (SIGSTOP), so that the second arrives while the first stops the statement. The
+# note says an emergency stop was sent; the next motion is refused with the hint to INITIALIZE.
+tmux_ send-keys -t repl 'LET k = 0' Enter
+tmux_ send-keys -t repl 'REPEAT 1000000000 TIMES' Enter
+tmux_ send-keys -t repl 'LET k = k + 1' Enter
+tmux_ send-keys -t repl 'IF k = 1 THEN' Enter
+tmux_ send-keys -t repl 'PRINT "loop", "ing"' Enter
+tmux_ send-keys -t repl 'END IF' Enter
+tmux_ send-keys -t repl 'END REPEAT' Enter
+wait_for "looping"
+repl_pid=$(ps -o pid= --ppid "$(tmux_ display-message -p -t repl '#{pane_pid}')" | tr -d ' ')
+[ -n "$repl_pid" ] || fail "no slp process under the pane"
+kill -STOP "$repl_pid"
+tmux_ send-keys -t repl C-c
+tries=0  # until the terminal's SIGINT is pending (bit 2 of the process's pending set)
+until [ $(( 0x$(sed -n 's/^ShdPnd:[[:space:]]*//p' "/proc/$repl_pid/status") & 2 )) -ne 0 ]; do
+  tries=$((tries + 1))
+  [ "$tries" -lt 300 ] || fail "Ctrl-C sent no SIGINT to the stopped session"
+  sleep 0.1
+done
+kill -TERM "$repl_pid"
+kill -CONT "$repl_pid"
+wait_for "a second signal: an emergency stop (command 13) was sent to every actuator"
+tmux_ send-keys -t repl 'MOVE puma TO start' Enter
+wait_for "an emergency stop holds \`puma\`: \`INITIALIZE puma\` lets it move again"
+tmux_ send-keys -t repl 'INITIALIZE puma' Enter
+tmux_ send-keys -t repl 'MOVE puma TO start' Enter
+tmux_ send-keys -t repl 'PRINT "moves ", "again"' Enter
+wait_for "moves again"
 
 # Ctrl-C at the prompt clears the line, as shells do: the line never runs, and slp goes on.
 tmux_ send-keys -t repl 'PRINT "not ", "run"'
