@@ -12,6 +12,47 @@
 
 namespace slp {
 
+namespace {
+
+// Whether every attribute the search reads of `sensor` is in its range in `reply`.
+bool in_range(const SearchRequest& request, const Sensor& sensor, const SensorReply& reply) {
+  for (const SearchReading& a : request.attributes) {
+    if (a.sensor != &sensor) continue;
+    const Attribute& attribute = a.sensor->attribute(a.attribute);
+    const double value = reply.values[a.attribute];
+    if (attribute.range && !(value >= attribute.range->low && value <= attribute.range->high)) return false;
+  }
+  return true;
+}
+
+// Where a find leaves the part: within the reach of the attributes' ranges (half the range's
+// move), uniformly, so a variance of reach² / 3 (mm²); without ranges, within half a step.
+double found_variance(const SearchRequest& request) {
+  double reach = 0.0;
+  for (const SearchReading& a : request.attributes) {
+    const Attribute& attribute = a.sensor->attribute(a.attribute);
+    if (!attribute.range) continue;
+    const double half = 0.5 * (attribute.range->high - attribute.range->low);
+    reach = std::max(reach, std::abs(a.sensor->size(a.attribute, half)));
+  }
+  if (!(reach > 0.0)) reach = 0.5 * request.step_mm;
+  return reach * reach / 3.0;
+}
+
+// The fault of a search that visited every point without a find; `at` where the actuator stopped.
+ServoError not_found(const Actuator& actuator, const State& state, const SearchRequest& request, int visited,
+                     const Vector6& at) {
+  return ServoError(
+      ServoError::Kind::search_not_found,
+      fmt::format("search of `{}` around `{}` in a {} within {:.6g} mm in steps of {:.6g} mm did "
+                  "not find {} at any of its {} points; it stopped at ({:.6g}, {:.6g}, {:.6g}, "
+                  "{:.6g}, {:.6g}, {:.6g})",
+                  actuator.name(), state.name(), search_pattern_name(request.pattern), request.radius_mm,
+                  request.step_mm, request.looked_for, visited, at[0], at[1], at[2], at[3], at[4], at[5]));
+}
+
+}  // namespace
+
 SearchOutcome Engine::search(const Actuator& actuator, State& state, const SearchRequest& request) {
   return impl_->guarded(true, [&] {
     Impl& impl = *impl_;
@@ -53,13 +94,7 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
         const Impl::SensorSlot* s = sensors[i];
         SensorReply& reply = replies[i];
         impl.read_checked(*s, reply);
-        for (const SearchReading& a : request.attributes) {
-          if (a.sensor != s->definition) continue;
-          const Attribute& attribute = a.sensor->attribute(a.attribute);
-          const double value = reply.values[a.attribute];
-          if (attribute.range && !(value >= attribute.range->low && value <= attribute.range->high))
-            return false;
-        }
+        if (!in_range(request, *s->definition, reply)) return false;
       }
       if (!request.until) return true;
       try {
@@ -70,17 +105,7 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       }
     };
 
-    // Where a find leaves the part: within the reach of the attributes' ranges (half the range's
-    // move), uniformly, so a variance of reach² / 3; without ranges, within half a step.
-    double reach = 0.0;
-    for (const SearchReading& a : request.attributes) {
-      const Attribute& attribute = a.sensor->attribute(a.attribute);
-      if (!attribute.range) continue;
-      const double half = 0.5 * (attribute.range->high - attribute.range->low);
-      reach = std::max(reach, std::abs(a.sensor->size(a.attribute, half)));
-    }
-    if (!(reach > 0.0)) reach = 0.5 * request.step_mm;
-    const double found_variance = reach * reach / 3.0;
+    const double variance = found_variance(request);
 
     int visited = 0;
     // Looks at the point the actuator stands at; found, the state is there (SHIFT by its offset).
@@ -95,7 +120,7 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       slot.at_state = true;
       // The part is somewhere within the sensors' reach of this point: the state's levels start
       // again here, as uncertain as that (docs/model.md, "A wrong prior is found out").
-      if (!offset.translation.isZero(0.0)) impl.restart_levels(state_slot, slot, found_variance);
+      if (!offset.translation.isZero(0.0)) impl.restart_levels(state_slot, slot, variance);
       return true;
     };
     // The state itself is the first point of every search (the spiral's first, the raster's middle).
@@ -110,14 +135,7 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       slot.at_state = false;
       if (look(offset)) return SearchOutcome{visited, offset};
     }
-    const Vector6 at = Pose::from_transform(slot.X_world_actuator).vector();
-    throw ServoError(
-        ServoError::Kind::search_not_found,
-        fmt::format("search of `{}` around `{}` in a {} within {:.6g} mm in steps of {:.6g} mm did "
-                    "not find {} at any of its {} points; it stopped at ({:.6g}, {:.6g}, {:.6g}, "
-                    "{:.6g}, {:.6g}, {:.6g})",
-                    actuator.name(), state.name(), search_pattern_name(request.pattern), request.radius_mm,
-                    request.step_mm, request.looked_for, visited, at[0], at[1], at[2], at[3], at[4], at[5]));
+    throw not_found(actuator, state, request, visited, Pose::from_transform(slot.X_world_actuator).vector());
   });
 }
 
