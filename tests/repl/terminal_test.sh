@@ -107,16 +107,22 @@ wait_for "(dropped the unfinished block of 1 line)"
 tmux_ send-keys -t repl 'PRINT "after the ", "drop"' Enter
 wait_for "after the drop"
 
-# Ctrl-C while a statement runs (a loop of 10^9 rounds) stops it with "interrupted", and the
-# session goes on with its variables.
-tmux_ send-keys -t repl 'LET n = 0' Enter
-tmux_ send-keys -t repl 'REPEAT 1000000000 TIMES' Enter
-tmux_ send-keys -t repl 'LET n = n + 1' Enter
-tmux_ send-keys -t repl 'IF n = 1 THEN' Enter
-tmux_ send-keys -t repl 'PRINT "count", "ing"' Enter
-tmux_ send-keys -t repl 'END IF' Enter
-tmux_ send-keys -t repl 'END REPEAT' Enter
-wait_for "counting"
+# Types a loop of 10^9 rounds counting in the variable $1, which prints $2$3 in its first round
+# (the two halves apart, so that the typed line does not show the word), and waits for the word.
+start_long_loop() {
+  tmux_ send-keys -t repl "LET $1 = 0" Enter
+  tmux_ send-keys -t repl 'REPEAT 1000000000 TIMES' Enter
+  tmux_ send-keys -t repl "LET $1 = $1 + 1" Enter
+  tmux_ send-keys -t repl "IF $1 = 1 THEN" Enter
+  tmux_ send-keys -t repl "PRINT \"$2\", \"$3\"" Enter
+  tmux_ send-keys -t repl 'END IF' Enter
+  tmux_ send-keys -t repl 'END REPEAT' Enter
+  wait_for "$2$3"
+}
+
+# Ctrl-C while a statement runs (the loop) stops it with "interrupted", and the session goes on
+# with its variables.
+start_long_loop n count ing
 tmux_ send-keys -t repl C-c
 wait_for "error: interrupted by SIGINT"
 tmux_ send-keys -t repl 'IF n > 0 THEN' Enter
@@ -127,14 +133,7 @@ wait_for "n kept its value"
 # Two signals in one stop (issue 24, item 8): Ctrl-C typed and a SIGTERM, both pending while the
 # session is stopped (SIGSTOP), so that the second arrives while the first stops the statement. The
 # note says an emergency stop was sent; the next motion is refused with the hint to INITIALIZE.
-tmux_ send-keys -t repl 'LET k = 0' Enter
-tmux_ send-keys -t repl 'REPEAT 1000000000 TIMES' Enter
-tmux_ send-keys -t repl 'LET k = k + 1' Enter
-tmux_ send-keys -t repl 'IF k = 1 THEN' Enter
-tmux_ send-keys -t repl 'PRINT "loop", "ing"' Enter
-tmux_ send-keys -t repl 'END IF' Enter
-tmux_ send-keys -t repl 'END REPEAT' Enter
-wait_for "looping"
+start_long_loop k loop ing
 repl_pid=$(ps -o pid= --ppid "$(tmux_ display-message -p -t repl '#{pane_pid}')" | tr -d ' ')
 [ -n "$repl_pid" ] || fail "no slp process under the pane"
 kill -STOP "$repl_pid"
