@@ -15,46 +15,16 @@
 
 namespace slp {
 
-// What the checks resolved a name to (language/name_check.hpp), plain integers so that the grammar
-// knows nothing of the runtime:
-// - actuator, sensor: its index in the installed task's tables; attribute: its index among its
-//   sensor's; io_channel: the channel's index among the task's I/O lines; io_device: an I/O
-//   device (SIMULATE FAILURE), index 0. `table` is the stamp of the task (runtime
-//   InstalledTask::stamp()).
-// - state: its slot in the state table whose stamp `table` is (runtime StateTable::slot_of; a
-//   state the program teaches has a slot before it exists).
-// - component: x, y, z, o, a, t (0 to 5) of `x OF state` or `x OF actuator`.
-// - variable: its slot among the variables of the run or session; builtin: `cycle` (0), `ON` (1),
-//   `OFF` (2); task: its slot among the tasks. `table` 0.
-// `none`: not resolved (no task or state file, or not a name of the cell); the evaluator then looks
-// the name up, and says so when it is unknown.
-struct Binding {
-  enum class Kind : std::uint8_t {
-    none,
-    actuator,
-    sensor,
-    attribute,
-    io_channel,
-    io_device,
-    state,
-    component,
-    variable,
-    builtin,
-    task
-  };
-  Kind kind = Kind::none;
-  std::uint32_t index = 0;
-  std::uint64_t table = 0;
-};
-
 // A name as written and its lower-case key (language.md, *Case*: names are case-insensitive).
 struct Name {
   std::string spelling;  // as written, for messages
   std::string key;       // lower case, for lookup
   SourceRange range;
-  // Written by the checks, which read the tree as it stands (so `mutable`): what they found the
-  // name to be, for the evaluator to use without looking it up again.
-  mutable Binding binding;
+  // Given by the parser, one more for each name it reads from the first id it is given (parse.hpp): the
+  // key of what the checks found the name to be in their table of bindings (language/resolution.hpp),
+  // which the evaluator and the language server read. The tree itself is never written after the
+  // parse.
+  std::uint32_t id = 0;
 };
 
 struct Expression;
@@ -500,6 +470,9 @@ struct Statement {
 
 struct Program {
   Block statements;
+  // The ids of the program's names (Name::id) are first_name_id up to, not including, end_name_id.
+  std::uint32_t first_name_id = 0;
+  std::uint32_t end_name_id = 0;
   // When the parser reported a syntax error: the variables (lower-case keys) of every LET and FOR
   // it read, those of the statements it had to leave out of `statements` among them. The checks
   // count them as assigned, so that a LET with a mistake is not reported again at every use of its

@@ -1090,8 +1090,8 @@ bool is_keyword(std::string_view key) {
   return std::binary_search(sorted_keywords.begin(), sorted_keywords.end(), key, less);
 }
 
-ParseResult parse(const SourceFile& source) {
-  ProgramBuilder builder(source);
+ParseResult parse(const SourceFile& source, std::uint32_t first_name_id) {
+  ProgramBuilder builder(source, first_name_id);
   input in(source.text().data(), source.text().size(), *source.name());
   try {
     if (!pegtl::parse<r::program, action, control>(in, builder)) {
@@ -1106,7 +1106,8 @@ ParseResult parse(const SourceFile& source) {
                      around == 1 ? std::string("the block around it has no `END` either")
                                  : fmt::format("the {} blocks around it have no `END` either", around));
   }
-  ParseResult result{Program{builder.take_program(), {}}, builder.take_diagnostics(), false};
+  ParseResult result{Program{builder.take_program(), first_name_id, builder.next_name_id(), {}},
+                     builder.take_diagnostics(), false};
   if (!result.diagnostics.empty()) {
     std::sort(builder.assigned_names.begin(), builder.assigned_names.end());
     builder.assigned_names.erase(std::unique(builder.assigned_names.begin(), builder.assigned_names.end()),

@@ -2,6 +2,7 @@
 // The front end of the language: `.slp` text to a Program and every syntax error in it
 // (language.md). No state survives a call, so a REPL may call parse() again and again.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -31,8 +32,11 @@ struct ParseResult {
 };
 
 // Parses a whole program. After a syntax error the parser resumes at the next statement, so
-// `diagnostics` lists every error of the file.
-ParseResult parse(const SourceFile& source);
+// `diagnostics` lists every error of the file. The program's names get the ids first_name_id,
+// first_name_id + 1, ... in the order read (Name::id; Program::end_name_id is the next free one):
+// a REPL session parses each chunk from where the last one ended, so that one table of bindings
+// holds every chunk's.
+ParseResult parse(const SourceFile& source, std::uint32_t first_name_id = 0);
 // The same for text that is not kept in a SourceMap (tests, one-off checks).
 ParseResult parse(std::string_view text, std::string filename);
 

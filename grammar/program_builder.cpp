@@ -21,7 +21,8 @@ void truncate(std::vector<T>& items, std::size_t size) {
 
 }  // namespace
 
-ProgramBuilder::ProgramBuilder(const SourceFile& source) : source_(source), text_(source.text()) {}
+ProgramBuilder::ProgramBuilder(const SourceFile& source, std::uint32_t first_name_id)
+    : source_(source), text_(source.text()), next_name_id_(first_name_id) {}
 
 std::size_t ProgramBuilder::trim_back(std::size_t offset) const {
   while (offset > 0 && (text_[offset - 1] == ' ' || text_[offset - 1] == '\t')) --offset;
@@ -63,6 +64,7 @@ void ProgramBuilder::push_name(std::size_t begin, std::size_t end) {
   name.key.append(spelling);
   for (char& c : name.key) c = fold_letter(c);
   name.range = range(begin, end);
+  name.id = next_name_id_++;
 }
 
 Expression& ProgramBuilder::push_expression(SourceRange range) {

@@ -4,6 +4,7 @@
 // nothing survives the parse (a REPL parses again and again). No PEGTL here.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -46,7 +47,8 @@ class ProgramBuilder {
     unsigned flags = 0;
   };
 
-  explicit ProgramBuilder(const SourceFile& source);
+  // The names read get the ids first_name_id, first_name_id + 1, ... (Name::id).
+  explicit ProgramBuilder(const SourceFile& source, std::uint32_t first_name_id = 0);
 
   std::string_view text() const { return text_; }
   std::size_t offset(const char* p) const { return static_cast<std::size_t>(p - text_.data()); }
@@ -65,8 +67,10 @@ class ProgramBuilder {
   std::size_t offset_at(SourcePosition p) const {
     return line_starts_[static_cast<std::size_t>(p.line - 1)] + static_cast<std::size_t>(p.column - 1);
   }
-  // Pushes the name spelled by text_[begin, end) onto `names`.
+  // Pushes the name spelled by text_[begin, end) onto `names`, with the next id.
   void push_name(std::size_t begin, std::size_t end);
+  // The id the next name will get.
+  std::uint32_t next_name_id() const { return next_name_id_; }
   // Pushes an expression of `range` onto `expressions`, its node still to be set.
   Expression& push_expression(SourceRange range);
 
@@ -138,6 +142,7 @@ class ProgramBuilder {
  private:
   const SourceFile& source_;
   std::string_view text_;
+  std::uint32_t next_name_id_;
   std::vector<Frame> frames_;
   std::vector<Diagnostic> diagnostics_;
   SourcePosition position_elsewhere(std::size_t offset);

@@ -7,7 +7,7 @@
 namespace slp {
 
 const Actuator& CellNames::actuator(const Name& name) const {
-  if (bound(name, Binding::Kind::actuator)) return task_.actuators().at(name.binding.index);
+  if (bound(name, Binding::Kind::actuator)) return task_.actuators().at(bindings_[name].index);
   if (const Actuator* a = task_.find_actuator(name.key)) return *a;
   throw EvaluationError(name.range, fmt::format("unknown actuator `{}`", name.spelling));
 }
@@ -21,7 +21,7 @@ const Sensor& CellNames::sensor(const Name& name) const {
 State& CellNames::state(const Name& name) const {
   if (bound_state(name)) {
     // Empty: a state the program teaches, not taught yet when this runs.
-    if (State* s = states_.at_slot(name.binding.index)) return *s;
+    if (State* s = states_.at_slot(bindings_[name].index)) return *s;
   } else if (State* s = states_.find(name.key)) {
     return *s;
   }
@@ -40,7 +40,7 @@ State& CellNames::positioned(State& target, const SourceRange& motion) const {
 
 State& CellNames::state_to_teach(const Name& name) const {
   if (bound_state(name)) {
-    if (State* s = states_.at_slot(name.binding.index)) return *s;
+    if (State* s = states_.at_slot(bindings_[name].index)) return *s;
   } else if (State* s = states_.find(name.key)) {
     return *s;
   }
@@ -49,16 +49,17 @@ State& CellNames::state_to_teach(const Name& name) const {
 }
 
 std::size_t CellNames::attribute_of(const Sensor& s, const Name& name) const {
-  if (bound(name, Binding::Kind::attribute) && name.binding.index < s.attributes().size()) {
-    return name.binding.index;
+  if (bound(name, Binding::Kind::attribute) && bindings_[name].index < s.attributes().size()) {
+    return bindings_[name].index;
   }
   if (const auto i = s.attribute_index(name.key)) return *i;
   throw EvaluationError(name.range,
                         fmt::format("sensor `{}` has no attribute `{}`", s.name(), name.spelling));
 }
 
-int CellNames::component_of(const Name& component) {
-  if (component.binding.kind == Binding::Kind::component) return static_cast<int>(component.binding.index);
+int CellNames::component_of(const Name& component) const {
+  if (const Binding& b = bindings_[component]; b.kind == Binding::Kind::component)
+    return static_cast<int>(b.index);
   return component_index(component.key);
 }
 

@@ -96,6 +96,18 @@ bool missing_file(UseKind kind, const std::filesystem::path& path, const Definit
   return true;
 }
 
+// The file at `path`: an editor's text when it is open there (DefinitionPaths::open_files), else
+// the disk's.
+FileText read_definition_file(const std::filesystem::path& path, const DefinitionPaths& command_line) {
+  if (command_line.open_files) {
+    std::error_code error;
+    const std::filesystem::path absolute = std::filesystem::absolute(path, error);
+    const auto open = command_line.open_files->find((error ? path : absolute).lexically_normal().string());
+    if (open != command_line.open_files->end()) return FileText{open->second, {}};
+  }
+  return read_file_text(path.string());
+}
+
 // Parses `source` as a file of `kind` into `records`; returns its diagnostics.
 std::vector<Diagnostic> parse_into(UseKind kind, const SourceFile& source, DefinitionRecords& records) {
   switch (kind) {
@@ -144,7 +156,7 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
     std::filesystem::path path = use->path.value;
     if (path.is_relative()) path = program_folder / path;
     if (missing_file(use->kind, path, command_line, load.records)) continue;
-    const FileText file = read_file_text(path.string());
+    const FileText file = read_definition_file(path, command_line);
     if (!file.text) {
       load.diagnostics.push_back(
           make_error(use->path.range, fmt::format("cannot read the {} `{}`: {}", file_description(use->kind),
@@ -169,7 +181,7 @@ DefinitionLoad load_definition_files(const Program& program, const std::filesyst
     const std::string& path = **given[slot];
     const auto kind = static_cast<UseKind>(slot);
     if (missing_file(kind, path, command_line, load.records)) continue;
-    const FileText file = read_file_text(path);
+    const FileText file = read_definition_file(path, command_line);
     if (!file.text) {
       load.diagnostics.push_back(
           make_error(SourceRange{std::make_shared<const std::string>(path), {}, {}},

@@ -3,6 +3,7 @@
 // command line's --task/--states/--positions (which win), parsed into records.
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,9 @@ struct DefinitionPaths {
   // A state or positions file in force that does not exist is read as an empty one (`slp define
   // states` and `slp define positions`, which are about to create it), not as an error.
   bool missing_files_empty = false;
+  // Definition files open in an editor, by their absolute, normal path (the language server): their
+  // text as it stands there, unsaved edits included, is read instead of the disk's.
+  const std::map<std::string, std::string>* open_files = nullptr;
 };
 
 struct DefinitionRecords {

@@ -21,7 +21,7 @@ namespace slp {
 namespace evaluation {
 
 double Evaluator::variable(const Name& name) {
-  const Binding& binding = name.binding;
+  const Binding& binding = names_.binding(name);
   if (binding.kind == Binding::Kind::builtin) {
     // `cycle`, and the levels of an input or output (language.md, *Digital I/O*)
     return binding.index == 0 ? static_cast<double>(cycle_) : binding.index == 1 ? 1.0 : 0.0;
@@ -31,7 +31,7 @@ double Evaluator::variable(const Name& name) {
 }
 
 double Evaluator::of(const OfExpression& of, const SourceRange& range) {
-  switch (of.object.binding.kind) {
+  switch (names_.binding(of.object).kind) {
     case Binding::Kind::sensor:
       if (const Sensor* s = names_.bound_sensor(of.object)) return read_attribute(*s, of.attribute, range);
       break;
@@ -164,8 +164,8 @@ void Evaluator::run(const LetStatement& n, const Statement&) {
   const double value = number(n.value);  // `LOCAL x = x + 1` reads the x it is about to hide
   // language.md, *TASK*: a LOCAL's variable is the running PERFORM's own; what it held before
   // comes back when the PERFORM ends (saved once per PERFORM, however often the LOCAL runs).
-  if (n.local && frame_ != nullptr && n.variable.binding.kind == Binding::Kind::variable) {
-    const std::uint32_t slot = n.variable.binding.index;
+  if (n.local && frame_ != nullptr && names_.binding(n.variable).kind == Binding::Kind::variable) {
+    const std::uint32_t slot = names_.binding(n.variable).index;
     const bool saved =
         std::any_of(frame_->begin(), frame_->end(), [&](const SavedVariable& v) { return v.slot == slot; });
     if (!saved) frame_->push_back({slot, in_.variables.values[slot], in_.variables.assigned[slot]});

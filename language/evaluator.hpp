@@ -16,6 +16,7 @@
 #include "grammar/source.hpp"
 #include "language/cell_builder.hpp"
 #include "language/live_cell.hpp"
+#include "language/resolution.hpp"
 #include "language/run_options.hpp"
 #include "language/variables.hpp"
 
@@ -33,6 +34,7 @@ struct EvaluatorContext {
   const std::function<bool()>& start_cell;
   Variables& variables;
   const Tasks& tasks;
+  const Bindings& bindings;  // what the checks bound the names of the statements to
   const RunOptions& options;
   const SourceMap& sources;  // for messages that quote the program
   std::ostream& out;         // PRINT's lines

@@ -75,7 +75,7 @@ void Evaluator::run(const WhileStatement& n, const Statement& s) {
 void Evaluator::run(const TaskStatement&, const Statement&) {}  // defined before anything runs
 
 void Evaluator::run(const PerformStatement& n, const Statement& s) {
-  const TaskStatement* const performed = in_.tasks.nodes[n.task.binding.index];
+  const TaskStatement* const performed = in_.tasks.nodes[names_.binding(n.task).index];
   if (!performed) throw EvaluationError(n.task.range, fmt::format("unknown task `{}`", n.task.spelling));
   if (perform_depth_ >= max_perform_depth) {
     throw EvaluationError(s.range, fmt::format("`PERFORM {}` nested more than {} deep (does the task perform "
@@ -104,7 +104,7 @@ void Evaluator::run(const PerformStatement& n, const Statement& s) {
   std::vector<SavedVariable> saved;
   saved.reserve(values.size());
   for (std::size_t i = 0; i < values.size(); ++i) {
-    const std::uint32_t slot = task.parameters[i].binding.index;
+    const std::uint32_t slot = names_.binding(task.parameters[i]).index;
     saved.push_back({slot, in_.variables.values[slot], in_.variables.assigned[slot]});
     assign(task.parameters[i], values[i]);
   }

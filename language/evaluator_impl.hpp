@@ -53,7 +53,7 @@ class Evaluator final : public ExpressionContext {
  public:
   Evaluator(EvaluatorContext& context, int cycle)
       : in_(context),
-        names_(context.definitions, context.task, context.states),
+        names_(context.definitions, context.task, context.states, context.bindings),
         cycle_(cycle),
         readings_(context.task.sensors().size()) {}
 
@@ -109,8 +109,8 @@ class Evaluator final : public ExpressionContext {
     if (in_.after_statement) in_.after_statement(s);
   }
   void assign(const Name& variable, double value) {
-    in_.variables.values[variable.binding.index] = value;
-    in_.variables.assigned[variable.binding.index] = 1;
+    in_.variables.values[names_.binding(variable).index] = value;
+    in_.variables.assigned[names_.binding(variable).index] = 1;
   }
   double actuator_component(const Actuator& a, const Name& component, const SourceRange& range);
   double state_component(const State& st, const Name& component, const SourceRange& range);

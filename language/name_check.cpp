@@ -48,11 +48,14 @@ class Checker {
   // order of a walk that had collected the definitions first.
   CheckResult run(const Program& program) {
     const std::size_t first = diagnostics_.size();
+    names_.start(program);
     names_.assume_assigned(program.unparsed_assignments);
     block(program.statements);
     names_.finish(first);
     check_arguments();
     CheckResult result;
+    result.bindings = names_.take_bindings();
+    result.bound_names = names_.take_bound_names();
     result.variable_slots = names_.take_variable_slots();
     result.task_slots = names_.take_task_slots();
     result.reserved_states = names_.take_reserved_states();
@@ -625,13 +628,6 @@ class Checker {
 };
 
 }  // namespace
-
-std::uint32_t NameSlots::slot(const std::string& key) {
-  ++lookups_;
-  const auto [it, added] = slots_.try_emplace(key, static_cast<std::uint32_t>(keys_.size()));
-  if (added) keys_.push_back(key);
-  return it->second;
-}
 
 CheckResult check_names(const Program& program, const CellDefinitions& cell,
                         std::vector<Diagnostic>& diagnostics, CheckContext context) {

@@ -37,14 +37,15 @@ NameResolver::NameResolver(const CellDefinitions& cell, std::vector<Diagnostic>&
       known_tasks_(context.tasks.begin(), context.tasks.end()),
       list_unknown_states_(context.list_unknown_states),
       variable_slots_(std::move(context.variable_slots)),
-      task_slots_(std::move(context.task_slots)) {
+      task_slots_(std::move(context.task_slots)),
+      list_names_(context.list_names) {
   for (const std::string& key : cell.positions_without_state) {
     unknown_uses_.emplace("state/" + key, UnknownUses{static_cast<std::size_t>(-1), 0, {}});
   }
 }
 
 void NameResolver::perform(const Name& task) {
-  task.binding = Binding{Binding::Kind::task, task_slots_.slot(task.key), 0};
+  bind_task(task);
   if (!known_task(task.key)) leave_place(task, true);
 }
 
@@ -72,7 +73,7 @@ void NameResolver::define(const Statement& s) {
       variables_.insert(p.key);  // each PERFORM gives them values
       bind_variable(p);
     }
-    task->name.binding = Binding{Binding::Kind::task, task_slots_.slot(task->name.key), 0};
+    bind_task(task->name);
     task_nodes_.emplace(task->name.key, task);
     const auto [it, inserted] = tasks_.emplace(task->name.key, &task->name);
     if (!inserted) {
@@ -203,18 +204,18 @@ const State* NameResolver::state(const Name& name) {
 // `x`, ..., `t` of a state's or an actuator's pose.
 void NameResolver::bind_component(const Name& name) {
   if (const int i = component_index(name.key); i >= 0)
-    name.binding = Binding{Binding::Kind::component, static_cast<std::uint32_t>(i), 0};
+    record(name, Binding{Binding::Kind::component, static_cast<std::uint32_t>(i), 0});
 }
 
 void NameResolver::bind_variable(const Name& name) {
   if (name.key == "cycle") {
-    name.binding = Binding{Binding::Kind::builtin, 0, 0};
+    record(name, Binding{Binding::Kind::builtin, 0, 0});
   } else if (name.key == "on") {
-    name.binding = Binding{Binding::Kind::builtin, 1, 0};
+    record(name, Binding{Binding::Kind::builtin, 1, 0});
   } else if (name.key == "off") {
-    name.binding = Binding{Binding::Kind::builtin, 2, 0};
+    record(name, Binding{Binding::Kind::builtin, 2, 0});
   } else {
-    name.binding = Binding{Binding::Kind::variable, variable_slots_.slot(name.key), 0};
+    record(name, Binding{Binding::Kind::variable, variable_slots_.slot(name.key), 0});
   }
 }
 

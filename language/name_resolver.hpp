@@ -1,10 +1,10 @@
 #pragma once
 // The resolver of the checks (language/name_check.hpp; jlox's Resolver): every name of a program
 // found for what it is, in the cell in force (actuators, sensors and their attributes, states,
-// I/O devices and channels) or in the program (variables, tasks), bound for the evaluator
-// (grammar/ast.hpp Binding), and reported with a did-you-mean when it is none of them. It answers
-// the walk of the checks, which meets each name where it stands; what the names are worth (a
-// number, a test, a constant in range) is the walk's, what the cell's physics says of them
+// I/O devices and channels) or in the program (variables, tasks), bound in a table of its own for
+// the evaluator and the language server (language/resolution.hpp, Bindings), and reported with a did-you-mean
+// when it is none of them. It answers the walk of the checks, which meets each name where it stands; what the
+// names are worth (a number, a test, a constant in range) is the walk's, what the cell's physics says of them
 // language/cell_checks.hpp's.
 
 #include <cstddef>
@@ -20,7 +20,7 @@
 #include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
 #include "language/cell_builder.hpp"
-#include "language/name_check.hpp"
+#include "language/resolution.hpp"
 #include "names/names.hpp"
 #include "runtime/digital_io.hpp"
 
@@ -32,6 +32,9 @@ class NameResolver {
   // variables with a value, the tasks, the slots so far). Diagnostics are appended to
   // `diagnostics` in the order of the walk.
   NameResolver(const CellDefinitions& cell, std::vector<Diagnostic>& diagnostics, CheckContext& context);
+
+  // The program about to be walked: its names' table of bindings, none bound yet.
+  void start(const Program& program) { bindings_ = Bindings(program); }
 
   const InstalledTask* task() const { return task_; }
   const StateTable* states() const { return states_; }
@@ -79,6 +82,8 @@ class NameResolver {
   NameSlots take_variable_slots() { return std::move(variable_slots_); }
   NameSlots take_task_slots() { return std::move(task_slots_); }
   std::vector<const Name*> take_unknown_states() { return std::move(unknown_states_); }
+  Bindings take_bindings() { return std::move(bindings_); }
+  std::vector<const Name*> take_bound_names() { return std::move(bound_names_); }
 
  private:
   // A use of a variable or task not defined (yet) where the walk met it.
@@ -111,15 +116,23 @@ class NameResolver {
   void note_unknown_uses();
   // What else a name is, for "`camera` is a sensor, not an actuator".
   std::string other_kind(const Name& name) const;
-  // What the evaluator uses instead of looking the name up again (grammar/ast.hpp Binding).
-  void bind(const Name& name, Binding::Kind kind, std::size_t index) const {
-    name.binding = Binding{kind, static_cast<std::uint32_t>(index), task_->stamp()};
+  // What the evaluator uses instead of looking the name up again (Bindings).
+  void bind(const Name& name, Binding::Kind kind, std::size_t index) {
+    record(name, Binding{kind, static_cast<std::uint32_t>(index), task_->stamp()});
   }
-  void bind_state(const Name& name, std::size_t slot) const {
-    name.binding = Binding{Binding::Kind::state, static_cast<std::uint32_t>(slot), states_->stamp()};
+  void bind_state(const Name& name, std::size_t slot) {
+    record(name, Binding{Binding::Kind::state, static_cast<std::uint32_t>(slot), states_->stamp()});
+  }
+  void bind_task(const Name& name) {
+    record(name, Binding{Binding::Kind::task, task_slots_.slot(name.key), 0});
+  }
+  // Every binding is made here: into the table, and the name listed when asked for.
+  void record(const Name& name, Binding binding) {
+    bindings_.bind(name, binding);
+    if (list_names_) bound_names_.push_back(&name);
   }
   // `x`, ..., `t` of a state's or an actuator's pose.
-  static void bind_component(const Name& name);
+  void bind_component(const Name& name);
   void bind_variable(const Name& name);
   // `channel OF device` in an expression, when `device` has channels: true when it is one of them
   // (or was reported as a wrong one); false to read it as a sensor's, a state's or an actuator's.
@@ -153,6 +166,9 @@ class NameResolver {
   std::map<const Sensor*, std::map<std::string, std::optional<std::size_t>, std::less<>>> attribute_indices_;
   NameSlots variable_slots_;
   NameSlots task_slots_;
+  Bindings bindings_;
+  bool list_names_;
+  std::vector<const Name*> bound_names_;  // with CheckContext::list_names
 };
 
 }  // namespace slp

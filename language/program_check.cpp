@@ -124,7 +124,7 @@ void warn_untaught_states(const Program& program, const CellDefinitions& cell,
 }  // namespace
 
 CheckedProgram check_program_file(const SourceFile& source, const std::filesystem::path& folder,
-                                  const DefinitionPaths& command_line, SourceMap& sources) {
+                                  const DefinitionPaths& command_line, SourceMap& sources, bool list_names) {
   CheckedProgram checked;
   ParseResult parsed = parse(source);
   checked.program = std::move(parsed.program);
@@ -141,7 +141,10 @@ CheckedProgram check_program_file(const SourceFile& source, const std::filesyste
   }
   CheckContext context;
   context.sources = &sources;
+  context.list_names = list_names;
   CheckResult names = check_names(checked.program, checked.cell, checked.diagnostics, std::move(context));
+  checked.bindings = std::move(names.bindings);
+  checked.bound_names = std::move(names.bound_names);
   checked.variable_slots = std::move(names.variable_slots);
   checked.task_slots = std::move(names.task_slots);
   warn_untaught_states(checked.program, checked.cell, checked.diagnostics, checked.certain_stops);
@@ -277,8 +280,8 @@ std::optional<Diagnostic> no_definitions_warning(const CheckedProgram& checked) 
 }
 
 CheckedProgram check_program(const SourceFile& source, const std::filesystem::path& folder,
-                             const DefinitionPaths& command_line, SourceMap& sources) {
-  CheckedProgram checked = check_program_file(source, folder, command_line, sources);
+                             const DefinitionPaths& command_line, SourceMap& sources, bool list_names) {
+  CheckedProgram checked = check_program_file(source, folder, command_line, sources, list_names);
   if (auto warning = no_definitions_warning(checked)) {
     // In source order among the program's own diagnostics (those of other files come first).
     const auto later =

@@ -44,6 +44,9 @@ struct CheckedProgram {
   bool unreadable_definition_file = false;  // a definition file could not be read (exit status 2)
   bool definitions_checked = false;         // names were resolved against definitions
   std::size_t statement_count = 0;          // every statement, nested ones included
+  // What the checks bound each name of the program to, by its id (language/resolution.hpp).
+  Bindings bindings;
+  std::vector<const Name*> bound_names;  // with `list_names`: every name bound (CheckResult)
   // What the checks bound the program's variables and tasks to (language/name_check.hpp); the
   // states it teaches have their slots in `cell.states` already.
   NameSlots variable_slots;
@@ -52,13 +55,15 @@ struct CheckedProgram {
 };
 
 CheckedProgram check_program_file(const SourceFile& source, const std::filesystem::path& folder,
-                                  const DefinitionPaths& command_line, SourceMap& sources);
+                                  const DefinitionPaths& command_line, SourceMap& sources,
+                                  bool list_names = false);
 
 // What `slp check` reports of one program (docs/commands.md, `slp check`), and the language
 // server (lsp/) of a document: check_program_file's diagnostics with no_definitions_warning() in
 // source order among the program's own, and a warning on a program that has no statements.
 CheckedProgram check_program(const SourceFile& source, const std::filesystem::path& folder,
-                             const DefinitionPaths& command_line, SourceMap& sources);
+                             const DefinitionPaths& command_line, SourceMap& sources,
+                             bool list_names = false);
 
 // The first name of the cell (an actuator, a sensor or a state) that `block` uses, in the order of
 // its statements; null when it names none.

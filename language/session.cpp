@@ -83,8 +83,11 @@ int Session::interpret(const Chunk& chunk) {
     tasks_.slots = std::move(checked.task_slots);
     variables_.size_to_slots();
     tasks_.size_to_slots();
+    bindings_ = std::move(checked.bindings);
+  } else {
+    bindings_.add(checked.bindings);  // the earlier chunks' tasks keep theirs
   }
-  tasks_.define(*program);
+  tasks_.define(*program, bindings_);
   // A REPL's cell on the bus is reached at the first statement that needs it (the evaluator's).
   if (!live_ && (chunk.whole_program || !options_.remote)) {
     if (const int status = start_cell(chunk.whole_program); status != 0) return status;
@@ -114,7 +117,8 @@ CheckedProgram Session::check_program(const Chunk& chunk) {
 
 CheckedProgram Session::check_chunk(const Chunk& chunk) {
   CheckedProgram checked;
-  ParseResult parsed = parse(chunk.source);
+  ParseResult parsed = parse(chunk.source, next_name_id_);
+  next_name_id_ = parsed.program.end_name_id;  // the next chunk's names follow this one's
   checked.diagnostics = std::move(parsed.diagnostics);
   checked.program = std::move(parsed.program);
 
@@ -148,6 +152,7 @@ CheckedProgram Session::check_chunk(const Chunk& chunk) {
   context.variable_slots = std::move(variables_.slots);
   context.task_slots = std::move(tasks_.slots);
   CheckResult names = check_names(checked.program, definitions_, checked.diagnostics, std::move(context));
+  checked.bindings = std::move(names.bindings);
   variables_.slots = std::move(names.variable_slots);
   tasks_.slots = std::move(names.task_slots);
   variables_.size_to_slots();  // the names the chunk adds have slots, with no value
@@ -184,8 +189,8 @@ int Session::start_cell(bool whole_program) {
 
 bool Session::execute_block(const Block& block, int cycle) {
   const std::function<bool()> start = [this] { return start_cell(false) == 0; };
-  EvaluatorContext context{definitions_, task(),   states(), live_,         start, variables_,
-                           tasks_,       options_, sources_, program_out(), err_,  after_statement_};
+  EvaluatorContext context{definitions_, task(),   states(), live_,         start, variables_,      tasks_,
+                           bindings_,    options_, sources_, program_out(), err_,  after_statement_};
   const ExecutionOutcome outcome = slp::execute_block(block, cycle, context);
   if (outcome.stop_status != 0) {
     stop_status_ = outcome.stop_status;
@@ -284,6 +289,7 @@ void Session::reset() {
   cycles_completed_ = 0;
   variables_.clear();
   tasks_.clear();
+  bindings_.clear();
   kept_programs_.clear();
   end_cell();
   DefinitionLoad load = load_definition_files(Program{}, {}, definition_paths_, sources_);

@@ -22,6 +22,7 @@
 #include "language/definition_files.hpp"
 #include "language/file_io.hpp"
 #include "language/live_cell.hpp"
+#include "language/resolution.hpp"
 #include "language/run_options.hpp"
 #include "language/run_outputs.hpp"
 #include "language/variables.hpp"
@@ -145,6 +146,9 @@ class Session {
   bool cell_unreachable_ = false;  // see cell_unreachable()
   Variables variables_;
   Tasks tasks_;
+  // What the checks bound the names of the program, or of every chunk kept, to (by Name::id).
+  Bindings bindings_;
+  std::uint32_t next_name_id_ = 0;                       // the first id of the next chunk's names
   std::vector<std::unique_ptr<Program>> kept_programs_;  // chunks whose tasks stay callable
   std::function<void(const Statement&)> after_statement_;
 };

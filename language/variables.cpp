@@ -25,9 +25,9 @@ void Variables::clear() {
 
 void Tasks::size_to_slots() { nodes.resize(slots.size(), nullptr); }
 
-void Tasks::define(const Program& program) {
+void Tasks::define(const Program& program, const Bindings& bindings) {
   for (const Statement& s : program.statements) {
-    if (const auto* t = std::get_if<TaskStatement>(&s.node)) nodes[t->name.binding.index] = t;
+    if (const auto* t = std::get_if<TaskStatement>(&s.node)) nodes[bindings[t->name].index] = t;
   }
 }
 

@@ -1,12 +1,12 @@
 #pragma once
 // What a run or a REPL session keeps of its program between statements: the variables' values and
-// the tasks defined, each by the slot the checks bound its name to (language/name_check.hpp).
+// the tasks defined, each by the slot the checks bound its name to (language/resolution.hpp).
 
 #include <string>
 #include <vector>
 
 #include "grammar/ast.hpp"
-#include "language/name_check.hpp"
+#include "language/resolution.hpp"
 
 namespace slp {
 
@@ -31,9 +31,9 @@ struct Tasks {
   std::vector<const TaskStatement*> nodes;
 
   void size_to_slots();
-  // Takes the tasks `program` defines (the checks have bound their names to slots); `program`
-  // outlives them.
-  void define(const Program& program);
+  // Takes the tasks `program` defines (the checks have bound their names to slots in
+  // `bindings`); `program` outlives them.
+  void define(const Program& program, const Bindings& bindings);
   // The keys of the defined tasks, by slot.
   std::vector<std::string> defined_keys() const;
   // The defined tasks' names as spelled at their TASK, by slot.

@@ -1,5 +1,5 @@
-// The checks' bindings (name_check.hpp, grammar/ast.hpp Binding): what each name of a checked
-// program is bound to, for the evaluator to take it by index.
+// The checks' bindings (name_check.hpp, language/resolution.hpp Bindings): what each name of a
+// checked program is bound to, in a table of its own, for the evaluator to take it by index.
 #include "language/name_check.hpp"
 
 #include <catch2/catch.hpp>
@@ -20,6 +20,7 @@ struct Checked {
   CellDefinitions cell;
   NameSlots variables, tasks;
   std::vector<std::string> reserved;
+  Bindings bindings;
 
   explicit Checked(const std::string& text) {
     ParseResult parsed = parse(text, "p.slp");
@@ -32,6 +33,7 @@ struct Checked {
     variables = std::move(result.variable_slots);
     tasks = std::move(result.task_slots);
     reserved = std::move(result.reserved_states);
+    bindings = std::move(result.bindings);
     REQUIRE(diagnostics.empty());
   }
   template <class Node>
@@ -71,35 +73,35 @@ TEST_CASE("the checks bind states, variables, tasks and components, and reserve 
   // The file's four states have the slots 0 to 3; `above` gets the next, reserved before the run.
   CHECK(c.reserved == std::vector<std::string>{"above"});
   const Name& taught = c.statement<TeachStatement>(0).state;
-  CHECK(is(taught.binding, Binding::Kind::state, 4));
-  CHECK(taught.binding.table == c.cell.states->stamp());
-  CHECK(is(c.statement<MoveStatement>(2).target->binding, Binding::Kind::state, 4));
-  CHECK(is(c.statement<IndexStatement>(4).state.binding, Binding::Kind::state, 2));  // START
-  CHECK(is(c.statement<IndexStatement>(4).index.binding, Binding::Kind::state, 0));  // STACK
+  CHECK(is(c.bindings[taught], Binding::Kind::state, 4));
+  CHECK(c.bindings[taught].table == c.cell.states->stamp());
+  CHECK(is(c.bindings[*c.statement<MoveStatement>(2).target], Binding::Kind::state, 4));
+  CHECK(is(c.bindings[c.statement<IndexStatement>(4).state], Binding::Kind::state, 2));  // START
+  CHECK(is(c.bindings[c.statement<IndexStatement>(4).index], Binding::Kind::state, 0));  // STACK
   // Variables in the order met: n, then the task's parameter k.
-  CHECK(is(c.statement<LetStatement>(1).variable.binding, Binding::Kind::variable, 0));
+  CHECK(is(c.bindings[c.statement<LetStatement>(1).variable], Binding::Kind::variable, 0));
   const TaskStatement& task = c.statement<TaskStatement>(5);
-  CHECK(is(task.parameters.at(0).binding, Binding::Kind::variable, 1));
+  CHECK(is(c.bindings[task.parameters.at(0)], Binding::Kind::variable, 1));
   CHECK(c.variables.keys() == std::vector<std::string>{"n", "k"});
-  CHECK(is(c.statement<PerformStatement>(3).task.binding, Binding::Kind::task, 0));
-  CHECK(is(task.name.binding, Binding::Kind::task, 0));
+  CHECK(is(c.bindings[c.statement<PerformStatement>(3).task], Binding::Kind::task, 0));
+  CHECK(is(c.bindings[task.name], Binding::Kind::task, 0));
   // `x OF end + z OF puma + k + cycle`: a state's component, an actuator's, a parameter, a builtin.
   const auto& print = std::get<PrintStatement>(task.body.at(0).node);
   const auto* sum = std::get_if<BinaryExpression>(&std::get<Expression>(print.items.at(0)).node);
   REQUIRE(sum);
   const auto& cycle = std::get<VariableExpression>(sum->right->node);
-  CHECK(is(cycle.name.binding, Binding::Kind::builtin, 0));
+  CHECK(is(c.bindings[cycle.name], Binding::Kind::builtin, 0));
   const auto* left = std::get_if<BinaryExpression>(&sum->left->node);
   REQUIRE(left);
-  CHECK(is(std::get<VariableExpression>(left->right->node).name.binding, Binding::Kind::variable, 1));
+  CHECK(is(c.bindings[std::get<VariableExpression>(left->right->node).name], Binding::Kind::variable, 1));
   const auto* reads = std::get_if<BinaryExpression>(&left->left->node);
   REQUIRE(reads);
   const auto& of_state = std::get<OfExpression>(reads->left->node);
-  CHECK(is(of_state.object.binding, Binding::Kind::state, 3));  // END
-  CHECK(is(of_state.attribute.binding, Binding::Kind::component, 0));
+  CHECK(is(c.bindings[of_state.object], Binding::Kind::state, 3));  // END
+  CHECK(is(c.bindings[of_state.attribute], Binding::Kind::component, 0));
   const auto& of_actuator = std::get<OfExpression>(reads->right->node);
-  CHECK(is(of_actuator.object.binding, Binding::Kind::actuator, 0));  // puma
-  CHECK(is(of_actuator.attribute.binding, Binding::Kind::component, 2));
+  CHECK(is(c.bindings[of_actuator.object], Binding::Kind::actuator, 0));  // puma
+  CHECK(is(c.bindings[of_actuator.attribute], Binding::Kind::component, 2));
 }
 
 }  // namespace slp
