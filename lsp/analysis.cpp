@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "grammar/definition_parse.hpp"
 #include "grammar/diagnostic.hpp"
 #include "lsp/uri.hpp"
 #include "names/names.hpp"
@@ -13,12 +14,6 @@
 namespace slp::lsp {
 
 namespace {
-
-bool is_name_char(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-}
-bool is_joiner(char c) { return c == '-' || c == '.'; }
-bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 
 Json lsp_position(int line, int byte_column, const SourceFile* file, PositionEncoding encoding) {
   const std::size_t line0 = line >= 1 ? static_cast<std::size_t>(line - 1) : 0;
@@ -61,12 +56,14 @@ void for_each_statement(const Block& block, const std::function<void(const State
   }
 }
 
-std::unique_ptr<Analysis> analyze(const std::filesystem::path& path, std::string text) {
+std::unique_ptr<Analysis> analyze(const std::filesystem::path& path, std::string text,
+                                  const OpenFiles* open) {
   auto analysis = std::make_unique<Analysis>();
   analysis->path = path;
   analysis->source = &analysis->sources.add(path.string(), std::move(text));
-  analysis->checked =
-      check_program(*analysis->source, path.parent_path(), DefinitionPaths{}, analysis->sources);
+  DefinitionPaths files;
+  files.open_files = open;
+  analysis->checked = check_program(*analysis->source, path.parent_path(), files, analysis->sources, true);
   return analysis;
 }
 
@@ -79,7 +76,8 @@ std::optional<std::string_view> definition_file_kind(const std::filesystem::path
   return std::nullopt;
 }
 
-std::unique_ptr<Analysis> analyze_definition_file(const std::filesystem::path& path, std::string_view kind) {
+std::unique_ptr<Analysis> analyze_definition_file(const std::filesystem::path& path, std::string_view kind,
+                                                  const OpenFiles* open) {
   std::string quoted;
   for (const char c : path.string()) {
     if (c == '"' || c == '\\') quoted += '\\';
@@ -87,7 +85,25 @@ std::unique_ptr<Analysis> analyze_definition_file(const std::filesystem::path& p
   }
   std::filesystem::path program = path;
   program += ".use.slp";  // a name only: nothing is read from it or written to it
-  return analyze(program, fmt::format("USE {} \"{}\"\n", kind, quoted));
+  return analyze(program, fmt::format("USE {} \"{}\"\n", kind, quoted), open);
+}
+
+std::optional<PartFile> part_file_kind(const std::filesystem::path& path) {
+  const std::string extension = path.extension().string();
+  if (extension == ".sen") return PartFile::sensor;
+  if (extension == ".act") return PartFile::actuator;
+  return std::nullopt;
+}
+
+std::unique_ptr<Analysis> analyze_part_file(const std::filesystem::path& path, PartFile kind,
+                                            std::string text) {
+  auto analysis = std::make_unique<Analysis>();
+  analysis->path = path;
+  analysis->source = &analysis->sources.add(path.string(), std::move(text));
+  analysis->checked.diagnostics = kind == PartFile::sensor
+                                      ? parse_sensor_file(*analysis->source).diagnostics
+                                      : parse_actuator_file(*analysis->source).diagnostics;
+  return analysis;
 }
 
 Json lsp_range(const SourceRange& range, const SourceMap& sources, PositionEncoding encoding) {
@@ -142,131 +158,161 @@ std::map<std::string, Json> lsp_diagnostics(const Analysis& analysis, PositionEn
   return by_uri;
 }
 
-std::optional<Word> word_at(std::string_view line, std::size_t byte) {
-  if (byte > line.size()) return std::nullopt;
-  // The characters a name may hold, around the place (a place just after a name is in it).
-  std::size_t begin = byte;
-  while (begin > 0 && (is_name_char(line[begin - 1]) || is_joiner(line[begin - 1]))) --begin;
-  std::size_t end = byte;
-  while (end < line.size() && (is_name_char(line[end]) || is_joiner(line[end]))) ++end;
-  while (begin < end && !is_letter(line[begin])) ++begin;  // a name begins with a letter
-  while (end > begin && is_joiner(line[end - 1])) --end;   // and ends in no joiner
-  if (begin >= end || byte < begin || byte > end) return std::nullopt;
-  Word w;
-  w.text = std::string(line.substr(begin, end - begin));
-  w.key = fold_case(w.text);
-  w.begin = begin;
-  w.end = end;
-  return w;
+const Name* bound_name_at(const Analysis& analysis, std::size_t line, std::size_t byte) {
+  const int line1 = static_cast<int>(line) + 1;
+  const int column1 = static_cast<int>(byte) + 1;
+  const std::string& own = *analysis.source->name();
+  for (const Name* name : analysis.checked.bound_names) {
+    const SourceRange& r = name->range;
+    if (r.begin.line == line1 && r.end.line == line1 && r.begin.column <= column1 &&
+        column1 <= r.end.column && r.file && *r.file == own) {
+      return name;
+    }
+  }
+  return nullptr;
 }
 
-NameDefinition find_definition(const Analysis& analysis, std::string_view key) {
-  NameDefinition found;
-  const DefinitionRecords& records = analysis.checked.records;
-  const auto named = [&key](const DefinitionName& name) { return name.key == key; };
-  if (records.states) {
-    for (const StateRecord& s : records.states->states) {
-      if (named(s.name)) found.places.push_back(s.name.range);
+namespace {
+
+bool same_binding(const Binding& a, const Binding& b) {
+  return a.kind == b.kind && a.index == b.index && a.table == b.table;
+}
+
+// Whether `inner` lies within `outer`.
+bool within(const SourceRange& inner, const SourceRange& outer) {
+  return std::pair(outer.begin.line, outer.begin.column) <= std::pair(inner.begin.line, inner.begin.column) &&
+         std::pair(inner.end.line, inner.end.column) <= std::pair(outer.end.line, outer.end.column);
+}
+
+// Where a variable bound to `slot` is given its value for a use at `use`: a parameter or a LOCAL
+// of the task around the use, else the first LET or FOR of the program.
+std::optional<SourceRange> variable_definition(const Analysis& analysis, const Binding& slot,
+                                               const Name& use) {
+  const Bindings& bindings = analysis.checked.bindings;
+  const auto bound_here = [&](const Name& n) { return same_binding(bindings[n], slot); };
+  const Statement* around = nullptr;  // the innermost TASK around the use (met after the outer ones)
+  std::optional<SourceRange> first;
+  for_each_statement(analysis.checked.program.statements, [&](const Statement& s) {
+    if (std::holds_alternative<TaskStatement>(s.node) && within(use.range, s.range)) around = &s;
+    const Name* assigned = nullptr;
+    if (const auto* let = std::get_if<LetStatement>(&s.node)) assigned = &let->variable;
+    if (const auto* loop = std::get_if<ForStatement>(&s.node)) assigned = &loop->variable;
+    if (assigned && !first && bound_here(*assigned)) first = assigned->range;
+  });
+  if (around) {
+    const auto& task = std::get<TaskStatement>(around->node);
+    for (const Name& p : task.parameters) {
+      if (bound_here(p)) return p.range;
     }
-  }
-  if (records.positions) {
-    for (const PositionRecord& p : records.positions->positions) {
-      if (named(p.name)) found.places.push_back(p.name.range);
-    }
-  }
-  if (found.places.empty()) {
-    for_each_statement(analysis.checked.program.statements, [&](const Statement& s) {
-      if (const auto* teach = std::get_if<TeachStatement>(&s.node); teach && teach->state.key == key) {
-        found.places.push_back(teach->state.range);
-      } else if (const auto* define = std::get_if<DefineStatement>(&s.node);
-                 define && define->state.key == key) {
-        found.places.push_back(define->state.range);
-      }
+    std::optional<SourceRange> local;
+    for_each_statement(task.body, [&](const Statement& s) {
+      const auto* let = std::get_if<LetStatement>(&s.node);
+      if (!local && let && let->local && bound_here(let->variable)) local = let->variable.range;
     });
-    if (found.places.size() > 1) found.places.resize(1);
+    if (local) return local;
   }
-  if (!found.places.empty()) {
-    found.kind = NameKind::state;
-    return found;
-  }
-  if (records.task) {
-    for (const SensorRecord& s : records.task->sensors) {
-      if (named(s.name)) {
-        found.kind = NameKind::sensor;
-        found.places.push_back(s.name.range);
-        return found;
+  return first;
+}
+
+}  // namespace
+
+NameDefinition definition_of(const Analysis& analysis, const Name& name) {
+  NameDefinition found;
+  const CheckedProgram& checked = analysis.checked;
+  const DefinitionRecords& records = checked.records;
+  const Binding& binding = checked.bindings[name];
+  const std::string& key = name.key;
+  switch (binding.kind) {
+    case Binding::Kind::state: {
+      found.kind = NameKind::state;
+      if (records.states) {
+        for (const StateRecord& s : records.states->states) {
+          if (s.name.key == key) found.places.push_back(s.name.range);
+        }
       }
-    }
-    for (const ActuatorRecord& a : records.task->actuators) {
-      if (named(a.name)) {
-        found.kind = NameKind::actuator;
-        found.places.push_back(a.name.range);
-        return found;
+      if (records.positions) {
+        for (const PositionRecord& p : records.positions->positions) {
+          if (p.name.key == key) found.places.push_back(p.name.range);
+        }
       }
+      if (found.places.empty()) {  // a state the program teaches: its first TEACH or DEFINE
+        for_each_statement(checked.program.statements, [&](const Statement& s) {
+          const Name* made = nullptr;
+          if (const auto* teach = std::get_if<TeachStatement>(&s.node)) made = &teach->state;
+          if (const auto* define = std::get_if<DefineStatement>(&s.node)) made = &define->state;
+          if (made && found.places.empty() && same_binding(checked.bindings[*made], binding)) {
+            found.places.push_back(made->range);
+          }
+        });
+      }
+      break;
     }
-  }
-  for_each_statement(analysis.checked.program.statements, [&](const Statement& s) {
-    if (found.kind != NameKind::none) return;
-    if (const auto* task = std::get_if<TaskStatement>(&s.node); task && task->name.key == key) {
+    case Binding::Kind::sensor:
+    case Binding::Kind::io_device:
+      if (!records.task) break;
+      for (const SensorRecord& s : records.task->sensors) {
+        if (s.name.key == key) {
+          found.kind = NameKind::sensor;
+          found.places.push_back(s.name.range);
+        }
+      }
+      break;
+    case Binding::Kind::actuator:
+      if (!records.task) break;
+      found.kind = NameKind::actuator;
+      for (const ActuatorRecord& a : records.task->actuators) {
+        if (a.name.key == key) found.places.push_back(a.name.range);
+      }
+      break;
+    case Binding::Kind::attribute:
+      if (!records.task) break;
+      found.kind = NameKind::attribute;
+      for (const SensorRecord& s : records.task->sensors) {
+        if (binding.index < s.attributes.size() && s.attributes[binding.index].name.key == key) {
+          found.places.push_back(s.attributes[binding.index].name.range);
+        }
+      }
+      break;
+    case Binding::Kind::io_channel:
+      if (!records.task || binding.index >= records.task->io_channels.size()) break;
+      found.kind = NameKind::io_channel;
+      found.places.push_back(records.task->io_channels[binding.index].range);
+      break;
+    case Binding::Kind::task:
       found.kind = NameKind::task;
-      found.places.push_back(task->name.range);
-    }
-  });
-  if (found.kind != NameKind::none) return found;
-  for_each_statement(analysis.checked.program.statements, [&](const Statement& s) {
-    if (found.kind != NameKind::none) return;
-    if (const auto* let = std::get_if<LetStatement>(&s.node); let && let->variable.key == key) {
+      for_each_statement(checked.program.statements, [&](const Statement& s) {
+        const auto* task = std::get_if<TaskStatement>(&s.node);
+        if (task && found.places.empty() && same_binding(checked.bindings[task->name], binding)) {
+          found.places.push_back(task->name.range);
+        }
+      });
+      break;
+    case Binding::Kind::variable:
       found.kind = NameKind::variable;
-      found.places.push_back(let->variable.range);
-    }
-  });
+      if (auto place = variable_definition(analysis, binding, name)) found.places.push_back(*place);
+      break;
+    case Binding::Kind::component:
+    case Binding::Kind::builtin:
+    case Binding::Kind::none:
+      break;
+  }
   return found;
 }
 
-std::vector<WordPlace> word_places(std::string_view text, std::string_view key) {
-  std::vector<WordPlace> places;
-  std::size_t line = 0;
-  std::size_t line_start = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size();) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-      line_start = ++i;
-      in_string = false;  // a string ends at its line (the grammar's strings hold no line break)
-      continue;
-    }
-    if (in_string) {
-      if (c == '\\') ++i;
-      if (c == '"') in_string = false;
-      ++i;
-      continue;
-    }
-    if (c == '"') {
-      in_string = true;
-      ++i;
-      continue;
-    }
-    if (c == '#') {  // a comment, to the end of the line
-      while (i < text.size() && text[i] != '\n') ++i;
-      continue;
-    }
-    if (is_letter(c) && (i == line_start || !is_name_char(text[i - 1]))) {
-      std::size_t end = i;
-      while (end < text.size() &&
-             (is_name_char(text[end]) ||
-              (is_joiner(text[end]) && end + 1 < text.size() && is_name_char(text[end + 1])))) {
-        ++end;
-      }
-      if (end - i == key.size() && fold_case(text.substr(i, end - i)) == key) {
-        places.push_back(WordPlace{line, i - line_start, end - line_start});
-      }
-      i = end;
-      continue;
-    }
-    ++i;
+std::vector<const Name*> uses_of(const Analysis& analysis, const Name& name) {
+  const Bindings& bindings = analysis.checked.bindings;
+  const Binding& binding = bindings[name];
+  std::vector<const Name*> uses;
+  if (binding.kind == Binding::Kind::none) return uses;
+  for (const Name* n : analysis.checked.bound_names) {
+    if (same_binding(bindings[*n], binding) && n->key == name.key) uses.push_back(n);
   }
-  return places;
+  std::sort(uses.begin(), uses.end(), [](const Name* a, const Name* b) {
+    return std::pair(a->range.begin.line, a->range.begin.column) <
+           std::pair(b->range.begin.line, b->range.begin.column);
+  });
+  uses.erase(std::unique(uses.begin(), uses.end()), uses.end());  // `puma` of `x OF puma` is bound twice
+  return uses;
 }
 
 }  // namespace slp::lsp

@@ -1,7 +1,7 @@
 #pragma once
 // One open program checked as `slp check` checks it (language/program_check.hpp, check_program)
 // and what the editor features need of the result: its diagnostics in the client's positions, the
-// word under a position and what it names in the program and its cell.
+// name under a position and what the checks bound it to in the program and its cell.
 
 #include <cstddef>
 #include <filesystem>
@@ -27,16 +27,32 @@ struct Analysis {
   CheckedProgram checked;
 };
 
-// Checks `text` as the program at `path` (absolute). Definition files are read from the disk.
-std::unique_ptr<Analysis> analyze(const std::filesystem::path& path, std::string text);
+// The definition files open in the editor, by absolute, normal path: their text, unsaved edits
+// included, is what the programs that USE them are checked against (DefinitionPaths::open_files).
+using OpenFiles = std::map<std::string, std::string>;
+
+// Checks `text` as the program at `path` (absolute). Definition files are read from `open` when
+// there, else from the disk. The names the checks bind are listed (CheckedProgram::bound_names).
+std::unique_ptr<Analysis> analyze(const std::filesystem::path& path, std::string text,
+                                  const OpenFiles* open = nullptr);
 
 // What a definition file open in the editor is by its name (`.itask`, `.states`, `.pos`, and
 // the original names `itask`, `taskrt`, `states`): the word of its USE statement, or none.
 std::optional<std::string_view> definition_file_kind(const std::filesystem::path& path);
 
-// Checks the definition file at `path` (read from the disk) as a program holding only `USE kind
-// "path"` would: its own errors are the notes of that USE, at their places in the file.
-std::unique_ptr<Analysis> analyze_definition_file(const std::filesystem::path& path, std::string_view kind);
+// Checks the definition file at `path` (from `open` when there, else from the disk) as a program
+// holding only `USE kind "path"` would: its own errors are the notes of that USE, at their places
+// in the file.
+std::unique_ptr<Analysis> analyze_definition_file(const std::filesystem::path& path, std::string_view kind,
+                                                  const OpenFiles* open = nullptr);
+
+// A sensor's or an actuator's own file (`.sen`, `.act`; docs/definitions.md), which no program
+// USEs: the file's kind, or none.
+enum class PartFile { sensor, actuator };
+std::optional<PartFile> part_file_kind(const std::filesystem::path& path);
+// Checks `text` as the part file at `path`: its diagnostics are the file's own, at their places.
+std::unique_ptr<Analysis> analyze_part_file(const std::filesystem::path& path, PartFile kind,
+                                            std::string text);
 
 // An LSP Range of a language range, its columns counted in `encoding` on the lines of `sources`
 // (byte columns when the file is not there); an end before the beginning is the beginning.
@@ -51,36 +67,28 @@ std::string uri_of_file(std::string_view file_name);
 // (an error of a USE file, in that file) is also a diagnostic of that file.
 std::map<std::string, Json> lsp_diagnostics(const Analysis& analysis, PositionEncoding encoding);
 
-// A name under a place of a line: the bytes [begin, end) of the line (grammar/program_rules.hpp's
-// name_token: a letter, then letters, digits, `_` and `-` or `.` joiners).
-struct Word {
-  std::string text;
-  std::string key;  // lower case
-  std::size_t begin = 0;
-  std::size_t end = 0;
-};
-std::optional<Word> word_at(std::string_view line, std::size_t byte);
-
 // Calls `f` with each statement of `block`, nested ones included, before those nested in it.
 void for_each_statement(const Block& block, const std::function<void(const Statement&)>& f);
 
-// Where a name is defined: a state in the state file and in the positions file (or at the TEACH or
-// DEFINE that defines it), a sensor or an actuator in the installed task, a task at its TASK line,
-// a variable at its first LET. The first kind the name is, in that order; empty when none.
-enum class NameKind { none, state, sensor, actuator, task, variable };
+// A name of the document as the checks bound it (CheckedProgram::bindings): the one whose range
+// holds the 0-based `line` and byte `byte` of it (a place just after a name is in it); null when
+// none there was bound.
+const Name* bound_name_at(const Analysis& analysis, std::size_t line, std::size_t byte);
+
+// Where a bound name is defined, by what the checks bound it to (not by its word: a variable
+// named like a state goes to its LET, a name in another case to the same definition): a state in
+// the state file and in the positions file (or at the first TEACH or DEFINE that makes it), a
+// sensor, an actuator, a sensor's attribute or an I/O channel in the installed task, a task at its
+// TASK line, a variable at the parameter or LOCAL of the task it is used in, else at its first LET
+// or FOR. `none` for a component (`x OF ...`), `cycle`, ON and OFF.
+enum class NameKind { none, state, sensor, actuator, attribute, io_channel, task, variable };
 struct NameDefinition {
   NameKind kind = NameKind::none;
   std::vector<SourceRange> places;  // each a name as written there
 };
-NameDefinition find_definition(const Analysis& analysis, std::string_view key);
+NameDefinition definition_of(const Analysis& analysis, const Name& name);
 
-// Every place of the document's text where `key` stands as a name, in order (not in comments or
-// strings): 0-based lines and byte ranges of them.
-struct WordPlace {
-  std::size_t line = 0;
-  std::size_t begin = 0;
-  std::size_t end = 0;
-};
-std::vector<WordPlace> word_places(std::string_view text, std::string_view key);
+// Every name of the document bound to what `name` is bound to, in source order.
+std::vector<const Name*> uses_of(const Analysis& analysis, const Name& name);
 
 }  // namespace slp::lsp

@@ -38,19 +38,11 @@ std::optional<std::string> suggestion(std::string_view text) {
   return std::string(text.substr(begin, end - begin));
 }
 
-// The document's line at `position`, the byte of the position in it, and the word there.
-struct Place {
-  std::string_view line;
-  std::size_t byte = 0;
-  std::optional<Word> word;
-};
-
-Place place_of(const TextDocument& document, const Position& position, PositionEncoding encoding) {
-  Place p;
-  p.line = document.line(position.line);
-  p.byte = byte_offset(p.line, position.character, encoding);
-  p.word = word_at(p.line, p.byte);
-  return p;
+// The name under `position` as the checks bound it, null when none.
+const Name* name_under(const Analysis& analysis, const TextDocument& document, const Position& position,
+                       PositionEncoding encoding) {
+  const std::string_view line = document.line(position.line);
+  return bound_name_at(analysis, position.line, byte_offset(line, position.character, encoding));
 }
 
 Json word_range(const TextDocument& document, std::size_t line, std::size_t begin, std::size_t end,
@@ -129,6 +121,10 @@ std::string_view kind_word(NameKind kind) {
       return "sensor";
     case NameKind::actuator:
       return "actuator";
+    case NameKind::attribute:
+      return "attribute";
+    case NameKind::io_channel:
+      return "I/O channel";
     case NameKind::task:
       return "task";
     case NameKind::variable:
@@ -235,11 +231,11 @@ Json completion(const Analysis& analysis, const TextDocument& document, const Po
 
 Json hover(const Analysis& analysis, const TextDocument& document, const Position& position,
            PositionEncoding encoding, const LearnedModel* model) {
-  const Place place = place_of(document, position, encoding);
-  if (!place.word) return nullptr;
-  const NameDefinition found = find_definition(analysis, place.word->key);
+  const Name* name = name_under(analysis, document, position, encoding);
+  if (!name) return nullptr;
+  const NameDefinition found = definition_of(analysis, *name);
   if (found.kind == NameKind::none) return nullptr;
-  std::string text = fmt::format("**{}** `{}`\n", kind_word(found.kind), place.word->text);
+  std::string text = fmt::format("**{}** `{}`\n", kind_word(found.kind), name->spelling);
   const DefinitionRecords& records = analysis.checked.records;
   for (const SourceRange& name_range : found.places) {
     // The whole record the name begins: a sensor's or an actuator's description, a state's line.
@@ -279,19 +275,19 @@ Json hover(const Analysis& analysis, const TextDocument& document, const Positio
     if (!misfit.empty()) {
       text += "\nlearned: not shown: " + misfit + "\n";
     } else {
-      const std::string learned = learned_text(*model, found.kind, place.word->key);
+      const std::string learned = learned_text(*model, found.kind, name->key);
       if (!learned.empty()) text += "\nlearned:\n" + learned;
     }
   }
   return Json{{"contents", {{"kind", "markdown"}, {"value", text}}},
-              {"range", word_range(document, position.line, place.word->begin, place.word->end, encoding)}};
+              {"range", lsp_range(name->range, analysis.sources, encoding)}};
 }
 
 Json definition(const Analysis& analysis, const TextDocument& document, const Position& position,
                 PositionEncoding encoding) {
-  const Place place = place_of(document, position, encoding);
-  if (!place.word) return nullptr;
-  const NameDefinition found = find_definition(analysis, place.word->key);
+  const Name* name = name_under(analysis, document, position, encoding);
+  if (!name) return nullptr;
+  const NameDefinition found = definition_of(analysis, *name);
   if (found.places.empty()) return nullptr;
   Json locations = Json::array();
   for (const SourceRange& range : found.places) locations.push_back(location(range, analysis, encoding));
@@ -300,19 +296,18 @@ Json definition(const Analysis& analysis, const TextDocument& document, const Po
 
 Json references(const Analysis& analysis, const TextDocument& document, const Position& position,
                 PositionEncoding encoding, bool include_declaration) {
-  const Place place = place_of(document, position, encoding);
   Json locations = Json::array();
-  if (!place.word) return locations;
-  const NameDefinition found = find_definition(analysis, place.word->key);
+  const Name* name = name_under(analysis, document, position, encoding);
+  if (!name) return locations;
   const std::string own = *analysis.source->name();
   if (include_declaration) {
-    for (const SourceRange& range : found.places) {
+    for (const SourceRange& range : definition_of(analysis, *name).places) {
       if (!range.file || *range.file != own) locations.push_back(location(range, analysis, encoding));
     }
   }
-  for (const WordPlace& p : word_places(document.text(), place.word->key)) {
+  for (const Name* use : uses_of(analysis, *name)) {
     locations.push_back(
-        Json{{"uri", document.uri()}, {"range", word_range(document, p.line, p.begin, p.end, encoding)}});
+        Json{{"uri", document.uri()}, {"range", lsp_range(use->range, analysis.sources, encoding)}});
   }
   return locations;
 }

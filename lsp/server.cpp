@@ -158,6 +158,9 @@ Server::OpenDocument& Server::document_of(const Json& params) {
     throw RequestError(error_code::invalid_params,
                        fmt::format("`{}` is not open (send textDocument/didOpen first)", uri));
   }
+  if (!it->second.analysis) {  // its last check failed (out of memory)
+    throw RequestError(error_code::request_failed, fmt::format("`{}` could not be checked", uri));
+  }
   return it->second;
 }
 
@@ -211,7 +214,9 @@ void Server::notify(const std::string& method, const Json& params, std::vector<s
     auto [it, added] = documents_.insert_or_assign(
         uri, OpenDocument{TextDocument(uri, item.at("text").get<std::string>(), item.value("version", 0LL)),
                           nullptr});
+    const bool definition = track_definition(it->second, true);
     check(it->second, out);
+    if (definition) check_others(&it->second, out);
   } else if (method == "textDocument/didChange") {
     const auto it = documents_.find(uri_in(params));
     if (it == documents_.end()) return;
@@ -228,29 +233,62 @@ void Server::notify(const std::string& method, const Json& params, std::vector<s
     if (const auto v = document.find("version"); v != document.end() && v->is_number()) {
       d.text.set_version(v->get<long long>());
     }
+    const bool definition = track_definition(d, true);
     check(d, out);
+    if (definition) check_others(&d, out);
   } else if (method == "textDocument/didClose") {
     const auto it = documents_.find(uri_in(params));
     if (it == documents_.end()) return;
     out.push_back(notification("textDocument/publishDiagnostics",
                                {{"uri", it->first}, {"diagnostics", Json::array()}}));
+    const bool definition = track_definition(it->second, false);
     documents_.erase(it);
+    if (definition) check_others(nullptr, out);  // against the file on the disk again
   } else if (method == "textDocument/didSave") {
-    // A definition file saved changes what every open program is checked against.
-    for (auto& [uri, d] : documents_) check(d, out);
+    // A definition file saved changes what every open program is checked against (a file not open
+    // here, written by another program, among them).
+    check_others(nullptr, out);
   }
   // Other notifications (initialized, $/cancelRequest, $/setTrace, workspace/...) need nothing.
+}
+
+bool Server::track_definition(const OpenDocument& document, bool open) {
+  const std::filesystem::path path = path_for(document.text.uri());
+  if (!definition_file_kind(path)) return false;
+  const std::string key = path.lexically_normal().string();
+  if (open) {
+    open_definitions_[key] = document.text.text();
+  } else {
+    open_definitions_.erase(key);
+  }
+  return true;
+}
+
+void Server::check_others(const OpenDocument* except, std::vector<std::string>& out) {
+  for (auto& [uri, d] : documents_) {
+    if (&d != except) check(d, out);
+  }
 }
 
 void Server::check(OpenDocument& document, std::vector<std::string>& out) {
   const std::filesystem::path path = path_for(document.text.uri());
   const std::optional<std::string_view> kind = definition_file_kind(path);
-  document.analysis = kind ? analyze_definition_file(path, *kind) : analyze(path, document.text.text());
+  const std::optional<PartFile> part = part_file_kind(path);
+  // The old check is dropped first: the new one reuses its memory (docs/performance.md).
+  document.analysis.reset();
+  if (kind) {
+    document.analysis = analyze_definition_file(path, *kind, &open_definitions_);
+  } else if (part) {
+    document.analysis = analyze_part_file(path, *part, std::string(document.text.text()));
+  } else {
+    document.analysis = analyze(path, std::string(document.text.text()), &open_definitions_);
+  }
   std::map<std::string, Json> by_uri = lsp_diagnostics(*document.analysis, encoding_);
   // A program publishes its own diagnostics, a definition file the notes at their places in it
   // (its own errors); under the document's URI as the client gave it. A USE file's error is shown
   // in that file when it is open, by that file's own check (docs/editors.md).
-  const std::string own = kind ? uri_of_file(path.string()) : uri_of_file(*document.analysis->source->name());
+  const std::string own =
+      kind || part ? uri_of_file(path.string()) : uri_of_file(*document.analysis->source->name());
   Json diagnostics = by_uri.count(own) ? std::move(by_uri[own]) : Json::array();
   out.push_back(notification("textDocument/publishDiagnostics", {{"uri", document.text.uri()},
                                                                  {"version", document.text.version()},

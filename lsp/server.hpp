@@ -55,6 +55,14 @@ class Server {
   std::optional<LearnedModel> learned_model_;
   std::string learned_model_error_;
   std::map<std::string, OpenDocument> documents_;  // by URI
+  // The definition files among them (an installed task, states, positions) by absolute, normal path:
+  // the programs are checked against their text as it stands in the editor.
+  OpenFiles open_definitions_;
+  // Keeps open_definitions_ as `document` stands (`open`: false when it closes); true when it is a
+  // definition file, whose change changes what the open programs are checked against.
+  bool track_definition(const OpenDocument& document, bool open);
+  // Checks every open document but `except` again.
+  void check_others(const OpenDocument* except, std::vector<std::string>& out);
 };
 
 // Serves `in` until `exit` or its end; the frames go to `out`, a line per refused frame to `log`.

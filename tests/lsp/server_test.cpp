@@ -145,18 +145,90 @@ TEST_CASE("didOpen publishes slp check's diagnostics at their places", "[lsp-ser
   CHECK(d[1]["range"]["start"] == Json{{"line", 3}, {"character", 44}});
 }
 
-TEST_CASE("an open definition file shows its own errors, not a program's", "[lsp-server]") {
+// The cascade's state file as the disk holds it: START's departure has five components.
+const std::string broken_states =
+    "STACK ( 0.0 , 0.0 , 50.0 , 0.0 , 0.0 , 0.0 )\n( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n"
+    "( 1.0 , 1.0 , 1.0 , 1.0 , 1.0 , 1.0 )\n\nSTART ( 0.0 , 0.0 , 20.0 , 0.0 , 0.0 )\n"
+    "( 1.0 , 1.0 , 1.0 , 0.0 , 0.0 , 0.0 )\n( 0.1 , 1.0 , 1.0 , 1.0 , 1.0 , 1.0 )\n";
+
+TEST_CASE("an open definition file shows its own errors, as the editor holds it", "[lsp-server]") {
   Client c;
   c.initialize();
   const std::string broken =
       uri_of_path(std::string(SLP_SOURCE_DIR) + "/tests/scripts/check/cascade/broken.states");
-  const Json d = Client::diagnostics_for(c.open(broken, "(the text on the disk is checked)"), broken);
+  const Json d = Client::diagnostics_for(c.open(broken, broken_states), broken);
   REQUIRE(d.size() == 1);
   CHECK(d[0]["message"] == "the departure vector of state `START` needs 6 components, this one has 5");
   CHECK(d[0]["severity"] == 1);
-  CHECK(d[0]["range"]["start"] == Json{{"line", 5}, {"character", 6}});
+  CHECK(d[0]["range"]["start"] == Json{{"line", 4}, {"character", 6}});
+  // Mended in the editor, not saved: no error (the disk's file still has it).
+  const Json mended = Client::diagnostics_for(
+      c.notify("textDocument/didChange",
+               {{"textDocument", {{"uri", broken}, {"version", 2}}},
+                {"contentChanges",
+                 {{{"range",
+                    {{"start", {{"line", 4}, {"character", 36}}}, {"end", {{"line", 4}, {"character", 36}}}}},
+                   {"text", " , 0.0"}}}}}),
+      broken);
+  CHECK(mended.empty());
   const std::string clean = uri_of_path(layup + "/layup.states");
-  CHECK(Client::diagnostics_for(c.open(clean, "STACK"), clean).empty());
+  CHECK_FALSE(Client::diagnostics_for(c.open(clean, "STACK"), clean).empty());  // the editor's text
+}
+
+TEST_CASE("a program is checked against the unsaved text of the definition files open", "[lsp-server]") {
+  Client c;
+  c.initialize();
+  const std::string program = "USE STATES \"layup.states\"\nMOVE puma TO DRAFT\n";
+  const Json before = Client::diagnostics_for(c.open(program_uri, program), program_uri);
+  REQUIRE(before.size() == 1);
+  CHECK(before[0]["message"] == "unknown state `DRAFT`");
+  // The state file opened with a new state, not saved: the program is checked again against it.
+  const std::string states_uri = uri_of_path(layup + "/layup.states");
+  const std::string drafted =
+      "DRAFT ( 0.0 , 0.0 , 10.0 , 0.0 , 0.0 , 0.0 )\n( 0.0 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0 )\n"
+      "( 1.0 , 1.0 , 1.0 , 1.0 , 1.0 , 1.0 )\n";
+  const std::vector<Json> opened = c.open(states_uri, drafted);
+  CHECK(Client::diagnostics_for(opened, states_uri).empty());
+  const Json after = Client::diagnostics_for(opened, program_uri);
+  REQUIRE(after.size() == 1);  // known now: only the warning that it has no taught position
+  CHECK(after[0]["severity"] == 2);
+  CHECK(std::string(after[0]["message"]).rfind("state `DRAFT` has no taught position", 0) == 0);
+
+  // Its hover quotes the editor's text.
+  const std::string shown =
+      c.request("textDocument/hover", position_params(program_uri, 1, 15))["result"]["contents"]["value"];
+  CHECK(shown.find("DRAFT ( 0.0 , 0.0 , 10.0") != std::string::npos);
+  // Closed without saving: the disk's file again, which has no DRAFT.
+  const std::vector<Json> closed =
+      c.notify("textDocument/didClose", {{"textDocument", {{"uri", states_uri}}}});
+  const Json again = Client::diagnostics_for(closed, program_uri);
+  REQUIRE(again.size() == 1);
+  CHECK(again[0]["message"] == "unknown state `DRAFT`");
+}
+
+TEST_CASE("a sensor's or an actuator's own file shows its errors when open", "[lsp-server]") {
+  Client c;
+  c.initialize();
+  const std::string sensor = uri_of_path(layup + "/draft.sen");  // need not exist on the disk
+  const Json clean = Client::diagnostics_for(
+      c.open(sensor,
+             "camera, 83 , 10 , 2\nbtow, wtob\n(1,0,0) , (0,0,0)\n(-1,0,0) , (0,0,0)\n"
+             "(0.1 , 0.0 , 0.0 , 0.0 , 0.0 , 0.0)\n"),
+      sensor);
+  CHECK(clean.empty());
+  const Json broken = Client::diagnostics_for(
+      c.open(sensor,
+             "camera, 83 , 10 , 2\nbtow, wtob\n(1,0,0) , (0,0,0)\n(-1,0,0) , (0,0,0)\n"
+             "(0.1 , 0.0 , 0.0 , 0.0 , 0.0)\n"),
+      sensor);
+  REQUIRE(broken.size() == 1);
+  CHECK(broken[0]["severity"] == 1);
+  CHECK(broken[0]["range"]["start"]["line"] == 4);
+  const std::string actuator = uri_of_path(layup + "/draft.act");
+  const Json act = Client::diagnostics_for(c.open(actuator, "puma, 80\n.2, .01\n.1\n"), actuator);
+  REQUIRE_FALSE(act.empty());
+  CHECK(act[0]["severity"] == 1);
+  CHECK(Client::diagnostics_for(c.open(actuator, "puma, 80\n.2, .01\n.1, .005\n"), actuator).empty());
 }
 
 TEST_CASE("every change, incremental or whole, publishes the diagnostics again", "[lsp-server]") {
@@ -316,6 +388,43 @@ TEST_CASE("definition goes to the state's, the task's and the variable's lines",
   const Json variable = c.request("textDocument/definition", position_params(program_uri, 6, 6))["result"];
   REQUIRE(variable.size() == 1);
   CHECK(variable[0]["range"]["start"] == Json{{"line", 3}, {"character", 6}});
+}
+
+TEST_CASE("hover and definition follow what the checks bound, not the word", "[lsp-server]") {
+  Client c;
+  c.initialize();
+  // `start` the variable beside START the state; `Puma` in another case; a task's parameter `start`
+  // shadowing the program's variable inside the task.
+  c.open(program_uri,
+         "USE TASK \"layup.itask\"\nUSE STATES \"layup.states\"\nLET start = 2\nMOVE Puma TO START\n"
+         "PRINT start\nTASK show(start)\n  PRINT start\nEND TASK\nPERFORM show(1)\n");
+  const Json variable = c.request("textDocument/definition", position_params(program_uri, 4, 7))["result"];
+  REQUIRE(variable.size() == 1);
+  CHECK(variable[0]["uri"] == program_uri);
+  CHECK(variable[0]["range"]["start"] == Json{{"line", 2}, {"character", 4}});  // the LET, not the state
+  const Json parameter = c.request("textDocument/definition", position_params(program_uri, 6, 9))["result"];
+  REQUIRE(parameter.size() == 1);
+  CHECK(parameter[0]["range"]["start"] == Json{{"line", 5}, {"character", 10}});  // show's parameter
+  const Json state = c.request("textDocument/definition", position_params(program_uri, 3, 15))["result"];
+  REQUIRE(state.size() == 1);
+  CHECK(state[0]["uri"] == uri_of_path(layup + "/layup.states"));
+  const std::string variable_hover =
+      c.request("textDocument/hover", position_params(program_uri, 4, 7))["result"]["contents"]["value"];
+  CHECK(variable_hover.rfind("**variable** `start`", 0) == 0);
+  const std::string actuator =
+      c.request("textDocument/hover", position_params(program_uri, 3, 6))["result"]["contents"]["value"];
+  CHECK(actuator.rfind("**actuator** `Puma`", 0) == 0);
+  CHECK(actuator.find("puma 80") != std::string::npos);
+  const Json to_puma = c.request("textDocument/definition", position_params(program_uri, 3, 6))["result"];
+  REQUIRE(to_puma.size() == 1);
+  CHECK(to_puma[0]["uri"] == uri_of_path(layup + "/layup.itask"));
+  // The state's references leave the variable of the same word out.
+  const Json refs =
+      c.request("textDocument/references", {{"textDocument", {{"uri", program_uri}}},
+                                            {"position", {{"line", 3}, {"character", 15}}},
+                                            {"context", {{"includeDeclaration", false}}}})["result"];
+  REQUIRE(refs.size() == 1);
+  CHECK(refs[0]["range"]["start"] == Json{{"line", 3}, {"character", 13}});
 }
 
 TEST_CASE("references of a state are its uses, not in comments or strings", "[lsp-server]") {
