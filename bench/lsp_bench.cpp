@@ -3,7 +3,8 @@
 // changes, each a character typed at the end of one line and taken back at the next change,
 // walking through the program; each timed from the didChange handed to the server to the
 // publishDiagnostics it answers with (the check of the whole program, its diagnostics in UTF-16
-// positions, the JSON). Reports the median, the 90th percentile and the largest, in ms.
+// positions, the JSON). Reports the median, the 90th percentile, the largest and the first, in ms of
+// wall time and of the process's CPU time (which other work on a loaded machine disturbs less).
 //
 // Usage: lsp_bench PROGRAM.slp [CHANGES]   (default 50)
 
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -19,6 +21,16 @@
 
 #include "lsp/server.hpp"
 #include "lsp/uri.hpp"
+
+namespace {
+
+double cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) / 1e6;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace slp::lsp;
@@ -54,6 +66,7 @@ int main(int argc, char** argv) {
   }
 
   std::vector<double> ms;
+  std::vector<double> cpu;
   for (int i = 0; i < changes; ++i) {
     // Line i * 97 (mod the lines) gets a blank at its end, and the previous change's blank goes.
     const std::size_t line = (static_cast<std::size_t>(i) * 97) % lines;
@@ -81,7 +94,9 @@ int main(int argc, char** argv) {
                                     {"contentChanges", Json::array({change})}}}}
                                  .dump();
     const auto start_time = std::chrono::steady_clock::now();
+    const double start_cpu = cpu_ms();
     const auto out = server.handle(body);
+    cpu.push_back(cpu_ms() - start_cpu);
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_time).count());
     if (out.empty()) {
@@ -89,13 +104,19 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  if (ms.empty()) return 0;
+  const double first = ms.front();
+  const double first_cpu = cpu.front();
   std::sort(ms.begin(), ms.end());
-  const auto at = [&ms](double q) {
-    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * ms.size()))];
+  std::sort(cpu.begin(), cpu.end());
+  const auto at = [](const std::vector<double>& v, double q) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
   };
   std::printf(
       "lsp_bench: %zu lines, %zu bytes, %zu diagnostics; didOpen %.1f ms; %d changes: median %.1f ms, "
-      "90th percentile %.1f ms, largest %.1f ms\n",
-      lines, program.size(), diagnostics, open_ms, changes, at(0.5), at(0.9), ms.back());
+      "90th percentile %.1f ms, largest %.1f ms, first %.1f ms; CPU median %.1f ms, 90th percentile %.1f "
+      "ms, largest %.1f ms, first %.1f ms\n",
+      lines, program.size(), diagnostics, open_ms, changes, at(ms, 0.5), at(ms, 0.9), ms.back(), first,
+      at(cpu, 0.5), at(cpu, 0.9), cpu.back(), first_cpu);
   return 0;
 }
