@@ -86,6 +86,11 @@ forbid_files("${checks}" "#include [<\"]language/(session|evaluator|live_cell|ru
              "the checks include what runs a program")
 forbid_files("name_resolver.hpp;name_resolver.cpp" "#include [<\"]language/(name_check\\.cpp|cell_checks)"
              "the resolver includes the walk or the cell's checks")
+# The bindings' table and the slots, which the checks fill and what runs a program reads, include
+# neither.
+forbid_files("resolution.hpp;resolution.cpp"
+             "#include [<\"]language/(name_check|name_resolver|cell_checks|program_check|session|evaluator|cell_names)"
+             "the bindings' table includes the checks or what runs a program")
 set(runners evaluator.hpp evaluator_impl.hpp evaluator.cpp evaluator_motion.cpp evaluator_control.cpp
     evaluator_io.cpp cell_names.hpp cell_names.cpp live_cell.hpp live_cell.cpp
     run_outputs.hpp run_outputs.cpp run_options.hpp variables.hpp variables.cpp)

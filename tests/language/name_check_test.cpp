@@ -105,3 +105,45 @@ TEST_CASE("the checks bind states, variables, tasks and components, and reserve 
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE("a REPL's chunks number their names on from the last one's, and one table holds both", "[names]") {
+  ParseResult first = parse(SourceFile("<1>", "LET a = 1\nTASK show\n  PRINT a\nEND TASK\n"), 0);
+  REQUIRE(first.diagnostics.empty());
+  CHECK(first.program.first_name_id == 0);
+  CHECK(first.program.end_name_id == 3);  // a, show, a
+  ParseResult second = parse(SourceFile("<2>", "LET b = 2\nPERFORM show\n"), first.program.end_name_id);
+  REQUIRE(second.diagnostics.empty());
+  CHECK(second.program.first_name_id == 3);
+  CHECK(std::get<LetStatement>(second.program.statements.at(0).node).variable.id == 3);
+
+  std::vector<Diagnostic> diagnostics;
+  CheckResult checked_first = check_names(first.program, CellDefinitions{}, diagnostics);
+  CheckContext context;
+  context.variables = {"a"};
+  context.tasks = {"show"};
+  context.variable_slots = std::move(checked_first.variable_slots);
+  context.task_slots = std::move(checked_first.task_slots);
+  CheckResult checked_second =
+      check_names(second.program, CellDefinitions{}, diagnostics, std::move(context));
+  REQUIRE(diagnostics.empty());
+  Bindings session;
+  session.add(checked_first.bindings);
+  session.add(checked_second.bindings);
+  const auto& task = std::get<TaskStatement>(first.program.statements.at(1).node);
+  const auto& print = std::get<PrintStatement>(task.body.at(0).node);
+  const auto& read = std::get<VariableExpression>(std::get<Expression>(print.items.at(0)).node);
+  CHECK(is(session[read.name], Binding::Kind::variable, 0));  // the first chunk's `a`
+  CHECK(is(session[std::get<LetStatement>(second.program.statements.at(0).node).variable],
+           Binding::Kind::variable,
+           1));  // the second's `b`
+  CHECK(is(session[std::get<PerformStatement>(second.program.statements.at(1).node).task],
+           Binding::Kind::task, 0));
+  // A name of neither table reads as none.
+  Name stranger;
+  stranger.id = 99;
+  CHECK(session[stranger].kind == Binding::Kind::none);
+}
+
+}  // namespace slp
