@@ -31,6 +31,7 @@
 #include "interpreter/seed_study.hpp"
 #include "interpreter/slave_command.hpp"
 #include "interpreter/version.hpp"
+#include "language/cell_record.hpp"
 #include "language/file_io.hpp"
 #include "language/session.hpp"
 #include "language/signal_stop.hpp"
@@ -64,6 +65,8 @@ struct RunArguments {
   std::string confidence;
   std::string summary;
   std::string devices = "simulated";
+  std::string replay;
+  std::string replay_match;
   BusArguments bus;
   CLI::Option* jobs_option = nullptr;
   CLI::Option* keep_going_option = nullptr;
@@ -93,6 +96,12 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
                  "Percent: a servo stops when the remaining error is within tolerance with this confidence "
                  "(default 95; the state filter's weightings)");
   run.add_option("--trace", options.trace, "Write one CSV row per servo cycle to FILE.csv");
+  run.add_option("--record", options.record,
+                 "Write every request the run sends its cell and every reply to FILE (for --replay)");
+  run.add_option("--replay", arguments.replay,
+                 "Answer the run from the record FILE of --record instead of a cell");
+  run.add_option("--replay-match", arguments.replay_match,
+                 "With --replay: exact (default: every request as recorded) or readings (the readings only)");
   run.add_option(
       "--summary", arguments.summary,
       "Print the run summary as one JSON object (`json`); the program's PRINTs go to standard error");
@@ -289,6 +298,33 @@ CLI::App* add_run_command(CLI::App& app, RunCommand& run) {
   return command;
 }
 
+// --record, --replay and --replay-match (docs/commands.md, *Record and replay*): 0, or the status
+// after the usage error is told. The record itself is read later, once the usage is known good.
+int read_record_arguments(const RunArguments& a, RunOptions& run) {
+  const std::string_view command = "slp run";
+  std::string error;
+  if (!a.replay_match.empty() && !read_choice(a.replay_match, "--replay-match", {"exact", "readings"}, error))
+    return usage_error(command, error);
+  if (!a.replay_match.empty() && a.replay.empty())
+    return usage_error(command, "--replay-match applies to --replay only (how the record's requests are matched)");
+  run.replay_match = a.replay_match == "readings" ? ReplayMatch::readings : ReplayMatch::exact;
+  if (!a.replay.empty()) {
+    if (a.devices == "dds")
+      return usage_error(command, "--replay cannot be combined with --devices dds (the record answers as the cell)");
+    if (!a.seeds.empty())
+      return usage_error(command, "--replay cannot be combined with --seeds (a record holds one seed's run)");
+    if (run.dry_run)
+      return usage_error(command,
+                         "--replay cannot be combined with --dry-run (a dry run walks a simulated cell of its own)");
+  }
+  if (run.record && !a.seeds.empty()) {
+    return usage_error(command,
+                       "--record cannot be combined with --seeds (a record holds one run's exchanges: record a "
+                       "seed with --seed N)");
+  }
+  return 0;
+}
+
 // The options of `slp run` read into `run` (numbers, choices, the bus), and those that cannot
 // go together refused: 0, or the exit status after the usage error is told.
 int read_run_arguments(const RunArguments& a, RunOptions& run) {
@@ -334,6 +370,7 @@ int read_run_arguments(const RunArguments& a, RunOptions& run) {
     run.estimator = *parse_estimator(a.estimator);
   }
   run.summary_json = a.summary == "json";
+  if (const int status = read_record_arguments(a, run); status != 0) return status;
   if (run.step && a.file == "-") {
     return usage_error(command,
                        "--step cannot be combined with `-`: standard input is the program, so it cannot "
@@ -384,6 +421,14 @@ int run_run_command(RunCommand& command) {
   const SignalStop signals;
   run.stop = &signals;
   if (!a.seeds.empty()) return run_seeds(a, run);
+  run.slp_version = version;
+  if (!a.replay.empty()) {
+    // Read before anything moves; a replay without --seed replays the record's seed.
+    run.replay = read_cell_record_file(a.replay, std::cerr);
+    if (!run.replay) return 2;
+    run.replay_path = a.replay;
+    if (a.seed.empty()) run.seed = run.replay->header.seed;
+  }
   // docs/commands.md, `slp define`: a person is offered to define the states the program lacks.
   if (isatty(0) == 1 && a.file != "-") offer_missing_states_on_terminal(a.file, run.definitions);
   Session session(run, std::cout, std::cerr, std::cin);

@@ -3,9 +3,11 @@
 // evaluator and the run's outputs read; none of them writes it.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "language/cell_record.hpp"
 #include "language/definition_files.hpp"
 #include "language/remote_cell.hpp"
 #include "language/run_trace.hpp"
@@ -25,6 +27,13 @@ struct RunOptions {
   int iteration_limit = 100;                // per servo, and per WHILE loop
   double confidence = default_confidence;   // the stop by confidence (docs/model.md), 0 < C < 1
   std::optional<std::string> trace;         // --trace FILE.csv
+  std::optional<std::string> record;        // --record FILE: every exchange with the cell
+  // --replay FILE: the record as the front end read it (before anything moves), its path as given,
+  // and how it is matched (--replay-match). Null: no replay.
+  std::shared_ptr<const CellRecord> replay;
+  std::string replay_path;
+  ReplayMatch replay_match = ReplayMatch::exact;
+  std::string slp_version;  // the front end's, for the record's header
   bool summary_json = false;                // --summary json
   std::optional<std::string> learned;       // --learned FILE
   bool resume = false;                      // --resume

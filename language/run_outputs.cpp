@@ -8,6 +8,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "language/cell_record.hpp"
 #include "language/file_io.hpp"
 #include "language/run_trace.hpp"
 #include "runtime/learned_model.hpp"
@@ -20,12 +21,14 @@ std::optional<std::string> run_output_clash(const std::string& program,
   std::vector<RunFile> inputs{{"the program", program}};
   for (const std::string& file : definition_files) inputs.push_back({"a definition file", file});
   if (options.learned && options.resume) inputs.push_back({"the learned model", *options.learned});
+  if (options.replay) inputs.push_back({"the record of --replay", options.replay_path});
   if (options.remote) {
     for (const auto& [role, path] : options.remote->files) inputs.push_back({role, path});
   }
   std::vector<RunFile> outputs;
   if (options.learned) outputs.push_back({"--learned", *options.learned});
   if (options.trace) outputs.push_back({"--trace", *options.trace});
+  if (options.record) outputs.push_back({"--record", *options.record});
   // Standard output redirected to a file (`> p.slp` has emptied it already; `>> p.slp` has not).
   struct stat out {};
   if (::fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode)) {
@@ -35,7 +38,13 @@ std::optional<std::string> run_output_clash(const std::string& program,
 }
 
 RunOutputs::RunOutputs() = default;
-RunOutputs::~RunOutputs() = default;
+RunOutputs::~RunOutputs() {
+  // A run that did not reach its end (its cell could not start) still ends its record.
+  if (record_file_) {
+    record_writer_->end();
+    (void)record_file_->close();
+  }
+}
 
 int RunOutputs::prepare(const std::string& program, const std::vector<std::string>& definition_files,
                         const RunOptions& options, std::ostream& err) {
@@ -68,6 +77,20 @@ int RunOutputs::prepare(const std::string& program, const std::vector<std::strin
     }
     trace_file_->stream() << TraceWriter::header() << '\n';
   }
+  if (options.record) {
+    record_file_ = std::make_unique<OutputFile>();
+    if (const std::string error = record_file_->open(*options.record); !error.empty()) {
+      err << fmt::format("{}: error: --record: cannot write: {}\n", *options.record, error);
+      return 2;
+    }
+    CellRecordHeader header;
+    header.slp_version = options.slp_version;
+    header.program = program;
+    header.seed = options.seed;
+    header.cycles = options.cycles;
+    header.weighting = options.describe_weighting();
+    record_writer_ = std::make_unique<CellRecordWriter>(record_file_->stream(), std::move(header));
+  }
   return 0;
 }
 
@@ -89,10 +112,23 @@ TraceWriter& RunOutputs::trace_writer(const RunOptions& options, std::ostream& e
 }
 
 int RunOutputs::finish(const RunOptions& options, std::ostream& err) {
-  if (!trace_file_) return 0;
-  const std::string error = trace_file_->close();
+  int status = 0;
+  if (trace_file_) {
+    if (const std::string error = trace_file_->close(); !error.empty()) {
+      err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+      status = 2;
+    }
+  }
+  return status;
+}
+
+int RunOutputs::finish_record(const RunOptions& options, std::ostream& err) {
+  if (!record_file_) return 0;
+  record_writer_->end();
+  const std::string error = record_file_->close();
+  record_file_.reset();
   if (error.empty()) return 0;
-  err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+  err << fmt::format("{}: error: --record: cannot write: {}\n", *options.record, error);
   return 2;
 }
 

@@ -15,6 +15,7 @@ namespace slp {
 
 class TraceWriter;
 class OutputFile;
+class CellRecordWriter;
 class LearnedModelLock;
 
 // The first output of a run (--learned, --trace, a standard output redirected to a file) that is
@@ -44,13 +45,20 @@ class RunOutputs {
   // (opening options.trace when `prepare` has not: the REPL's). Throws std::runtime_error when the
   // trace file cannot be written.
   TraceWriter& trace_writer(const RunOptions& options, std::ostream& err);
+  // The writer of --record (open from `prepare`), or null.
+  CellRecordWriter* record_writer() const { return record_writer_.get(); }
   // After the run: closes the trace; 0, or 2 after reporting a failed write on `err`.
   int finish(const RunOptions& options, std::ostream& err);
+  // After the report (whose simulated time is an exchange with the cell too): ends and closes the
+  // record; 0, or 2 after reporting a failed write on `err`.
+  int finish_record(const RunOptions& options, std::ostream& err);
 
  private:
   std::unique_ptr<TraceWriter> trace_writer_;
   std::unique_ptr<OutputFile> trace_file_;          // --trace, open from before the first motion
   std::unique_ptr<LearnedModelLock> learned_lock_;  // --learned, held for the run
+  std::unique_ptr<OutputFile> record_file_;         // --record, open from before the first motion
+  std::unique_ptr<CellRecordWriter> record_writer_;
   std::ostream* external_trace_ = nullptr;
 };
 

@@ -15,6 +15,7 @@
 #include "language/evaluator.hpp"
 #include "language/name_check.hpp"
 #include "language/program_check.hpp"
+#include "language/recorded_cell.hpp"
 #include "language/run_trace.hpp"
 
 namespace slp {
@@ -94,6 +95,7 @@ int Session::interpret(const Chunk& chunk) {
   }
   if (chunk.whole_program && refuse_certain_stops(checked.certain_stops)) {
     outputs_.finish(options_, err_);
+    outputs_.finish_record(options_, err_);
     return 1;
   }
   const int status = chunk.whole_program ? run_cycles(*program, chunk) : run_chunk(*program, chunk);
@@ -166,7 +168,7 @@ CheckedProgram Session::check_chunk(const Chunk& chunk) {
 
 int Session::start_cell(bool whole_program) {
   try {
-    live_.emplace(task(), states(), options_, program_out(), err_, in_);
+    live_.emplace(task(), states(), options_, program_out(), err_, in_, outputs_.record_writer());
     live_->engine().set_observer(&outputs_.trace_writer(options_, err_));
     // A REPL chunk runs in the cycle the session is in.
     if (!whole_program) live_->engine().begin_program_cycle(cycles_completed_ + 1);
@@ -216,8 +218,16 @@ int Session::run_cycles(const Program& program, const Chunk& chunk) {
       ok = false;
       break;
     }
-    engine.begin_program_cycle(cycle);
-    ok = execute_block(program.statements, cycle);
+    try {
+      engine.begin_program_cycle(cycle);
+    } catch (const std::exception& e) {
+      // The side channel did not take the new cycle (a replay whose record ends before it, a
+      // slave gone): no statement runs, so the cycle is the place.
+      engine.halt_all(false);
+      err_ << fmt::format("{}: error: cycle {} cannot begin: {}\n", chunk.name, cycle, printable(e.what()));
+      ok = false;
+    }
+    if (ok) ok = execute_block(program.statements, cycle);
     if (ok) {
       try {
         engine.end_program_cycle();
@@ -241,7 +251,7 @@ int Session::run_cycles(const Program& program, const Chunk& chunk) {
                           options_.cycles, options_.seed, covered);
     }
   }
-  const int output_status = outputs_.finish(options_, err_);
+  int output_status = outputs_.finish(options_, err_);
 
   RunDescription run;
   run.program = chunk.name;
@@ -257,6 +267,15 @@ int Session::run_cycles(const Program& program, const Chunk& chunk) {
   const bool reported = !stop_emergency_;
   if (reported && options_.reporter && (options_.summary_json || options_.report)) {
     options_.reporter(out_, run, engine, options_.summary_json);
+  }
+  // The record ends after the report, whose simulated time is an exchange of the run too.
+  output_status = std::max(output_status, outputs_.finish_record(options_, err_));
+  if (const ReplayCell* replay = live_->replay();
+      ok && replay && replay->match() == ReplayMatch::exact && replay->served() < replay->held()) {
+    err_ << fmt::format(
+        "slp run: warning: the replay answered {} of the {} exchanges of its record ({}): the run that wrote "
+        "it went on further\n",
+        replay->served(), replay->held(), options_.replay_path);
   }
   if (stop_status_ != 0) return stop_status_;
   return !ok ? 1 : output_status;
