@@ -306,21 +306,25 @@ int read_record_arguments(const RunArguments& a, RunOptions& run) {
   if (!a.replay_match.empty() && !read_choice(a.replay_match, "--replay-match", {"exact", "readings"}, error))
     return usage_error(command, error);
   if (!a.replay_match.empty() && a.replay.empty())
-    return usage_error(command, "--replay-match applies to --replay only (how the record's requests are matched)");
+    return usage_error(command,
+                       "--replay-match applies to --replay only (how the record's requests are matched)");
   run.replay_match = a.replay_match == "readings" ? ReplayMatch::readings : ReplayMatch::exact;
   if (!a.replay.empty()) {
     if (a.devices == "dds")
-      return usage_error(command, "--replay cannot be combined with --devices dds (the record answers as the cell)");
+      return usage_error(command,
+                         "--replay cannot be combined with --devices dds (the record answers as the cell)");
     if (!a.seeds.empty())
       return usage_error(command, "--replay cannot be combined with --seeds (a record holds one seed's run)");
     if (run.dry_run)
-      return usage_error(command,
-                         "--replay cannot be combined with --dry-run (a dry run walks a simulated cell of its own)");
+      return usage_error(
+          command,
+          "--replay cannot be combined with --dry-run (a dry run walks a simulated cell of its own)");
   }
   if (run.record && !a.seeds.empty()) {
-    return usage_error(command,
-                       "--record cannot be combined with --seeds (a record holds one run's exchanges: record a "
-                       "seed with --seed N)");
+    return usage_error(
+        command,
+        "--record cannot be combined with --seeds (a record holds one run's exchanges: record a "
+        "seed with --seed N)");
   }
   return 0;
 }

@@ -99,7 +99,8 @@ std::size_t trimmed(std::span<const double> numbers) {
 }
 
 bool same_number(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b) || (std::isnan(a) && std::isnan(b));
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b) ||
+         (std::isnan(a) && std::isnan(b));
 }
 
 void append_number(std::string& line, double value) {
@@ -165,8 +166,9 @@ void format_command(std::string& line, const ActuatorRequest& request, const Act
   line.push_back(' ');
   line.push_back(':');
   const std::array<double, command_reply_numbers> answer{
-      static_cast<double>(reply.code), static_cast<double>(reply.level), reply.pose.vector()[0],
-      reply.pose.vector()[1],          reply.pose.vector()[2],           reply.pose.vector()[3],
+      static_cast<double>(reply.code), static_cast<double>(reply.level),
+      reply.pose.vector()[0],          reply.pose.vector()[1],
+      reply.pose.vector()[2],          reply.pose.vector()[3],
       reply.pose.vector()[4],          reply.pose.vector()[5]};
   append_numbers(line, answer);
 }
@@ -186,8 +188,9 @@ void format_call(std::string& line, const SimulationCall& call, const Simulation
 
 void format_header(std::string& text, const CellRecordHeader& h) {
   text += fmt::format("slp-record {}\n", cell_record_version);
-  text += "# Every request a run sent its cell and the cell's reply, in order (docs/commands.md, *Record "
-          "and replay*).\n";
+  text +=
+      "# Every request a run sent its cell and the cell's reply, in order (docs/commands.md, *Record "
+      "and replay*).\n";
   std::string line = "slp";
   append_name(line, h.slp_version);
   text += line + '\n';
@@ -317,7 +320,8 @@ ActuatorReply CellRecord::actuator_reply(const RecordedExchange& e) const {
 SimulationCall CellRecord::call(const RecordedExchange& e) const {
   SimulationCall call;
   call.operation = static_cast<SimulationOperation>(e.code);
-  for (std::size_t i = 0; i < e.names && i < simulation_call_names; ++i) call.names[i] = names_[e.first_name + i];
+  for (std::size_t i = 0; i < e.names && i < simulation_call_names; ++i)
+    call.names[i] = names_[e.first_name + i];
   std::copy_n(numbers_.data() + e.first_number, simulation_call_values, call.values.begin());
   return call;
 }
@@ -450,9 +454,10 @@ class CellRecordParser {
       offset = whole ? newline + 1 : text_.size();
       if (!whole && !ended) {
         // A run killed as it wrote leaves a last line cut anywhere, a number too: not read.
-        read.diagnostics.push_back(make_warning(
-            range(0, line_.size()), "the record's last line is cut short (the run that wrote it was stopped "
-                                    "as it wrote): it is not replayed"));
+        read.diagnostics.push_back(
+            make_warning(range(0, line_.size()),
+                         "the record's last line is cut short (the run that wrote it was stopped "
+                         "as it wrote): it is not replayed"));
         break;
       }
       try {
@@ -476,6 +481,7 @@ class CellRecordParser {
           if (word == "c") command(record, line_number);
           if (word == "s") call(record, line_number);
         } else if (word == "end") {
+          skip_blanks();
           const std::size_t count_begin = at_;
           const std::uint64_t count = whole_number(0, std::numeric_limits<std::uint32_t>::max(), "count");
           if (count != record.exchanges_.size()) {
@@ -491,12 +497,13 @@ class CellRecordParser {
           if (word == "cell") have_cell = true;
         } else {
           fail(word_begin, at_,
-               in_header ? fmt::format("unknown header line `{}` (slp, program, seed, cycles, weighting, "
-                                       "cell; or an exchange: r, c, s)",
-                                       word)
-                         : fmt::format("unknown line `{}`: an exchange is `r` (a reading), `c` (a command) or "
-                                       "`s` (a call of the simulator); the record ends with `end N`",
-                                       word));
+               in_header
+                   ? fmt::format("unknown header line `{}` (slp, program, seed, cycles, weighting, "
+                                 "cell; or an exchange: r, c, s)",
+                                 word)
+                   : fmt::format("unknown line `{}`: an exchange is `r` (a reading), `c` (a command) or "
+                                 "`s` (a call of the simulator); the record ends with `end N`",
+                                 word));
         }
       } catch (const Failure&) {
         read.diagnostics.push_back(std::move(error_));
@@ -504,7 +511,8 @@ class CellRecordParser {
       }
     }
     if (line_number == 0) {
-      read.diagnostics.push_back(make_error(source_.range(0, 0), "the record is empty: no `slp-record 1` line"));
+      read.diagnostics.push_back(
+          make_error(source_.range(0, 0), "the record is empty: no `slp-record 1` line"));
       return read;
     }
     if (!have_cell) {
@@ -525,7 +533,9 @@ class CellRecordParser {
  private:
   struct Failure {};
 
-  SourceRange range(std::size_t from, std::size_t to) const { return source_.range(begin_ + from, begin_ + to); }
+  SourceRange range(std::size_t from, std::size_t to) const {
+    return source_.range(begin_ + from, begin_ + to);
+  }
 
   [[noreturn]] void fail(std::size_t from, std::size_t to, std::string message) {
     error_ = make_error(range(from, std::max(to, from + 1)), std::move(message));
@@ -549,13 +559,15 @@ class CellRecordParser {
   }
 
   void end_of_line() {
-    if (!at_end()) fail(at_, line_.size(), fmt::format("unexpected `{}` at the end of the line", line_.substr(at_)));
+    if (!at_end())
+      fail(at_, line_.size(), fmt::format("unexpected `{}` at the end of the line", line_.substr(at_)));
   }
 
   std::uint64_t whole_number(std::uint64_t low, std::uint64_t high, std::string_view what) {
     const std::size_t from = at_;
     const std::string_view word = next_word();
-    if (word.empty()) fail(from, from, fmt::format("expected the {} (a whole number), found the end of the line", what));
+    if (word.empty())
+      fail(from, from, fmt::format("expected the {} (a whole number), found the end of the line", what));
     std::uint64_t value = 0;
     const auto [stop, error] = std::from_chars(word.data(), word.data() + word.size(), value);
     if (error != std::errc() || stop != word.data() + word.size() || value < low || value > high) {
@@ -610,7 +622,8 @@ class CellRecordParser {
       ++at_;
     }
     if (text.size() > 4096) fail(from, at_, "a name of more than 4096 bytes");
-    if (at_ < line_.size() && line_[at_] != ' ' && line_[at_] != '\t') fail(at_, at_, "expected a blank after the name");
+    if (at_ < line_.size() && line_[at_] != ' ' && line_[at_] != '\t')
+      fail(at_, at_, "expected a blank after the name");
     return text;
   }
 
@@ -633,7 +646,8 @@ class CellRecordParser {
       const std::size_t from = at_;
       const double value = number();
       if (n == out.size()) {
-        fail(from, at_, fmt::format("{} carries at most {} number{}", what, out.size(), out.size() == 1 ? "" : "s"));
+        fail(from, at_,
+             fmt::format("{} carries at most {} number{}", what, out.size(), out.size() == 1 ? "" : "s"));
       }
       out[n++] = value;
     }
@@ -645,8 +659,10 @@ class CellRecordParser {
       fail(0, line_.size(),
            "not an slp record: its first line is not `slp-record 1` (`slp run --record FILE` writes one)");
     }
+    skip_blanks();
     const std::size_t from = at_;
-    const std::uint64_t version = whole_number(1, std::numeric_limits<std::uint32_t>::max(), "format version");
+    const std::uint64_t version =
+        whole_number(1, std::numeric_limits<std::uint32_t>::max(), "format version");
     if (version > static_cast<std::uint64_t>(cell_record_version)) {
       fail(from, at_,
            fmt::format("the record's format version is {}; this slp reads version {} (a newer slp wrote it)",
@@ -667,6 +683,7 @@ class CellRecordParser {
     } else if (word == "weighting") {
       h.weighting = std::string(next_word());
     } else if (word == "cell") {
+      skip_blanks();
       const std::size_t from = at_;
       const std::string_view kind = next_word();
       if (kind != "simulated" && kind != "real" && kind != "none") {
@@ -686,14 +703,16 @@ class CellRecordParser {
     request.address = static_cast<int>(whole_number(0, 255, "sensor's address"));
     request.activation = static_cast<int>(whole_number(0, std::numeric_limits<int>::max(), "activation"));
     skip_blanks();
-    if (at_ == line_.size() || line_[at_] != ':') fail(at_, at_, "expected ` : ` and the reply after the activation");
+    if (at_ == line_.size() || line_[at_] != ':')
+      fail(at_, at_, "expected ` : ` and the reply after the activation");
     ++at_;
     std::array<double, reading_reply_numbers> reply_numbers{};
     numbers(reply_numbers, false, "a sensor's reply (terminator, count, values)");
     SensorReply reply;
     reply.terminator = checked_int(reply_numbers[0], "terminator");
     const double count = reply_numbers[1];
-    if (!(count >= 0 && count <= 1e9 && count == std::floor(count))) fail(0, line_.size(), "the reply's count is no count");
+    if (!(count >= 0 && count <= 1e9 && count == std::floor(count)))
+      fail(0, line_.size(), "the reply's count is no count");
     reply.count = static_cast<std::size_t>(count);
     std::copy(reply_numbers.begin() + 2, reply_numbers.end(), reply.values.begin());
     record.add(request, reply, line);
@@ -749,8 +768,8 @@ class CellRecordParser {
     ActuatorReply reply;
     reply.code = checked_int(reply_numbers[0], "reply code");
     reply.level = checked_int(reply_numbers[1], "level");
-    reply.pose = Pose(reply_numbers[2], reply_numbers[3], reply_numbers[4], reply_numbers[5], reply_numbers[6],
-                      reply_numbers[7]);
+    reply.pose = Pose(reply_numbers[2], reply_numbers[3], reply_numbers[4], reply_numbers[5],
+                      reply_numbers[6], reply_numbers[7]);
     record.add(request, reply, line);
   }
 

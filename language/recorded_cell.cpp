@@ -8,13 +8,15 @@ namespace slp {
 
 namespace {
 
-long long sensor_key(int address, int activation) { return static_cast<long long>(address) * 1000 + activation; }
+long long sensor_key(int address, int activation) {
+  return static_cast<long long>(address) * 1000 + activation;
+}
 
 // A readings replay's key of a command answered from the record (4, 7, 8, 15): apart from the
 // sensors' (which are below 256,000).
 long long command_key(const ActuatorRequest& r) {
-  return 1'000'000'000LL + static_cast<long long>(r.address) * 1'000'000 + static_cast<int>(r.command) * 1000 +
-         (r.command == ActuatorCommand::read_level ? r.channel : 0);
+  return 1'000'000'000LL + static_cast<long long>(r.address) * 1'000'000 +
+         static_cast<int>(r.command) * 1000 + (r.command == ActuatorCommand::read_level ? r.channel : 0);
 }
 
 bool is_move_to_state(ActuatorCommand c) {
@@ -64,7 +66,8 @@ ReplayCell::ReplayCell(std::shared_ptr<const CellRecord> record, std::string pat
     : record_(std::move(record)), path_(std::move(path)), match_(match) {
   for (const Actuator& a : task.actuators()) actuator_names_.emplace(a.address(), a.name());
   for (const IoChannel& c : task.io_channels().all()) actuator_names_.emplace(c.address, c.device);
-  for (const Sensor& s : task.sensors()) sensor_names_.emplace(sensor_key(s.address(), s.activation()), s.name());
+  for (const Sensor& s : task.sensors())
+    sensor_names_.emplace(sensor_key(s.address(), s.activation()), s.name());
   if (match_ == ReplayMatch::readings) enter_stretch(0);
 }
 
@@ -114,19 +117,21 @@ template <class Request>
 const RecordedExchange& ReplayCell::next_exact(const Request& request, const std::string& asked) {
   const auto& exchanges = record_->exchanges();
   if (next_ == exchanges.size()) {
-    depart(fmt::format("the replay has nothing more to answer: the run asks {}, and the record ({}) ends "
-                       "with its {} exchanges{}",
-                       asked, path_, exchanges.size(),
-                       record_->complete ? "" : " (it has no `end` line: the run that wrote it did not finish)"));
+    depart(fmt::format(
+        "the replay has nothing more to answer: the run asks {}, and the record ({}) ends "
+        "with its {} exchanges{}",
+        asked, path_, exchanges.size(),
+        record_->complete ? "" : " (it has no `end` line: the run that wrote it did not finish)"));
   }
   const RecordedExchange& e = exchanges[next_];
   if (!record_->same_request(e, request)) {
     const std::string held = describe_exchange(e);
-    depart(fmt::format("the replay departs from the record: the run asks {}, where the record ({}) holds "
-                       "{}{}; the record answers only the requests of the run that wrote it, in its order "
-                       "(`--replay-match readings` serves the readings alone)",
-                       asked, where(e), held,
-                       held == asked ? " (the same in six digits: a number differs in its last digits)" : ""));
+    depart(
+        fmt::format("the replay departs from the record: the run asks {}, where the record ({}) holds "
+                    "{}{}; the record answers only the requests of the run that wrote it, in its order "
+                    "(`--replay-match readings` serves the readings alone)",
+                    asked, where(e), held,
+                    held == asked ? " (the same in six digits: a number differs in its last digits)" : ""));
   }
   ++next_;
   return e;
@@ -137,16 +142,16 @@ SensorReply ReplayCell::read(const SensorRequest& request) {
   if (match_ == ReplayMatch::exact) {
     return record_->sensor_reply(next_exact(request, describe_sensor(request)));
   }
-  const RecordedExchange& e =
-      next_in_stretch(sensor_key(request.address, request.activation),
-                      [&](const RecordedExchange& x) { return record_->same_request(x, request); },
-                      describe_sensor(request));
+  const RecordedExchange& e = next_in_stretch(
+      sensor_key(request.address, request.activation),
+      [&](const RecordedExchange& x) { return record_->same_request(x, request); }, describe_sensor(request));
   ++next_;
   return record_->sensor_reply(e);
 }
 
 ActuatorReply ReplayCell::command(const ActuatorRequest& request) {
-  const bool stop = request.command == ActuatorCommand::halt || request.command == ActuatorCommand::emergency_stop;
+  const bool stop =
+      request.command == ActuatorCommand::halt || request.command == ActuatorCommand::emergency_stop;
   if (departed_) {
     if (stop) return ActuatorReply{};  // the run halts at the fault: acknowledged
     throw ReplayError(departure_);
@@ -166,11 +171,12 @@ ActuatorReply ReplayCell::command(const ActuatorRequest& request) {
         return ActuatorReply{record_->actuator_reply(e).code, Pose(), 0};
       }
     }
-    depart(fmt::format("the replay has nothing more to answer: the run sends {}, and the record ({}) holds no "
-                       "further move of `{}` to {} after line {}",
-                       describe_command(request), path_,
-                       actuator_names_.count(request.address) ? actuator_names_.at(request.address) : "?",
-                       request.state, stretch_end_ < exchanges.size() ? exchanges[stretch_end_].line : 0));
+    depart(
+        fmt::format("the replay has nothing more to answer: the run sends {}, and the record ({}) holds no "
+                    "further move of `{}` to {} after line {}",
+                    describe_command(request), path_,
+                    actuator_names_.count(request.address) ? actuator_names_.at(request.address) : "?",
+                    request.state, stretch_end_ < exchanges.size() ? exchanges[stretch_end_].line : 0));
   }
   switch (request.command) {
     case ActuatorCommand::define_state:
@@ -191,7 +197,8 @@ ActuatorReply ReplayCell::command(const ActuatorRequest& request) {
       return record_->actuator_reply(e);
     }
     default:
-      return ActuatorReply{};  // acknowledged: what the cell would have said to a motion it never made is unknown
+      return ActuatorReply{};  // acknowledged: what the cell would have said to a motion it never made is
+                               // unknown
   }
 }
 
@@ -232,9 +239,10 @@ const RecordedExchange& ReplayCell::next_in_stretch(long long key, Holds holds, 
       stretch_end_ < exchanges.size()
           ? fmt::format("before its next move to a state ({})", where(exchanges[stretch_end_]))
           : std::string("before the record ends");
-  depart(fmt::format("the replay has nothing more to answer: the run asks {}, and the record ({}) holds no "
-                     "further one {}: the run reads more here than the run that wrote it",
-                     asked, path_, stretch));
+  depart(
+      fmt::format("the replay has nothing more to answer: the run asks {}, and the record ({}) holds no "
+                  "further one {}: the run reads more here than the run that wrote it",
+                  asked, path_, stretch));
 }
 
 }  // namespace slp

@@ -84,7 +84,7 @@ class ReplayCell final : public Devices, public SimulationControl {
   std::size_t next_ = 0;   // exact: the next exchange to serve; readings: those served
   bool departed_ = false;  // a ReplayError was thrown: halts are acknowledged, nothing else served
   std::string departure_;
-  SimulationAnswer last_time_;  // the record's last answer to `time`
+  SimulationAnswer last_time_;                               // the record's last answer to `time`
   std::unordered_map<int, std::string> actuator_names_;      // by address
   std::unordered_map<long long, std::string> sensor_names_;  // by address * 1000 + activation
   // Readings: the stretch [stretch_begin_, stretch_end_) and each key's cursor in it.

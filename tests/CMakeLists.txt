@@ -170,3 +170,14 @@ add_test(NAME docs/language_examples COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs
 add_test(NAME docs/outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs_outputs.sh
   $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} 157)
 set_tests_properties(docs/outputs PROPERTIES TIMEOUT 300)
+
+# Record and replay (tests/replay): every program recorded and replayed bit for bit, and the edges
+# one mode a test (the bus mode on DDS domain 170, a slave of its own).
+add_test(NAME replay/every-program COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/replay/every_program_test.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(replay/every-program PROPERTIES TIMEOUT 600)
+foreach(mode changed cycles damaged readings outputs bus)
+  add_test(NAME replay/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_test.sh ${mode}
+    $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} 170)
+  set_tests_properties(replay/${mode} PROPERTIES TIMEOUT 300)
+endforeach()
