@@ -7,6 +7,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <ostream>
 #include <span>
@@ -23,6 +24,7 @@ namespace {
 
 constexpr std::size_t reading_reply_numbers = 2 + max_sensor_attributes;  // terminator, count, values
 constexpr std::size_t command_reply_numbers = 8;                          // code, level, pose
+constexpr std::size_t max_name_bytes = 4096;
 
 // How many numbers a command's request carries: the value of 1 and 2, the pose of 3, 9 and 10, the
 // correction of 5 and 6, the channel (and level) of 14 and 15.
@@ -63,7 +65,6 @@ bool command_names_state(int command) {
 
 // The request's numbers in record order.
 std::size_t command_numbers(const ActuatorRequest& r, std::array<double, 6>& out) {
-  const auto command = static_cast<int>(r.command);
   switch (r.command) {
     case ActuatorCommand::set_speed:
     case ActuatorCommand::set_acceleration:
@@ -88,7 +89,7 @@ std::size_t command_numbers(const ActuatorRequest& r, std::array<double, 6>& out
     default:
       break;
   }
-  return command_request_numbers(command);
+  return command_request_numbers(static_cast<int>(r.command));
 }
 
 // Trailing numbers that are exactly +0 are not written; a reader pads with +0.
@@ -103,31 +104,130 @@ bool same_number(double a, double b) {
          (std::isnan(a) && std::isnan(b));
 }
 
-void append_number(std::string& line, double value) {
-  line += ' ';
-  if (std::isnan(value)) {
-    line += "nan";
-    return;
+// ---------------------------------------------------------------------------------------------
+// The exchanges' encoding (docs/commands.md, *Record and replay*): after the text header, one
+// frame an exchange. Whole numbers are variable-length (LEB128); a number is such a whole number
+// `h`: even, the integer zigzag(h / 2) (a code, a count, a camera's pixel: one or two bytes); 1,
+// the eight bytes of an IEEE double follow, little-endian (every other value, bit for bit).
+
+// The largest magnitude written as an integer: every integer up to it is a double exactly.
+constexpr double largest_exact_integer = 9007199254740992.0;  // 2^53
+
+// Encodes a frame into `out` through a pointer, in room made once a frame (the most a frame of its
+// kind can take): a feedback iteration's exchanges allocate nothing, clear no bytes, and check no
+// capacity number by number.
+class FrameWriter {
+ public:
+  FrameWriter(FrameBuffer& out, std::size_t most) : out_(out), at_(out.room(most)) {}
+  ~FrameWriter() { out_.commit(at_); }
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
+
+  void byte(unsigned char b) { *at_++ = static_cast<char>(b); }
+  void varint(std::uint64_t v) {
+    while (v >= 0x80) {
+      *at_++ = static_cast<char>((v & 0x7f) | 0x80);
+      v >>= 7;
+    }
+    *at_++ = static_cast<char>(v);
   }
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  line.append(buffer, result.ptr);
+  void number(double value) {
+    // A whole number within 2^53, not -0 (the cast is taken only where it is defined).
+    if (std::abs(value) <= largest_exact_integer) {
+      const auto i = static_cast<std::int64_t>(value);
+      if (static_cast<double>(i) == value && !(i == 0 && std::signbit(value))) {
+        const std::uint64_t zigzag =
+            (static_cast<std::uint64_t>(i) << 1) ^ static_cast<std::uint64_t>(i >> 63);
+        varint(zigzag << 1);
+        return;
+      }
+    }
+    *at_++ = 1;
+    const auto bits = std::bit_cast<std::uint64_t>(value);
+    for (int i = 0; i < 8; ++i) *at_++ = static_cast<char>((bits >> (8 * i)) & 0xff);
+  }
+  void numbers(std::span<const double> values) {
+    const std::size_t n = trimmed(values);
+    varint(n);
+    for (std::size_t i = 0; i < n; ++i) number(values[i]);
+  }
+  void name(std::string_view text) {
+    varint(text.size());
+    std::memcpy(at_, text.data(), text.size());
+    at_ += text.size();
+  }
+
+  // The most bytes a frame of `numbers` numbers and names of `name_bytes` bytes together takes.
+  static constexpr std::size_t most(std::size_t numbers, std::size_t names, std::size_t name_bytes) {
+    return 1 + 3 * 10 + numbers * 9 + names * 10 + name_bytes;
+  }
+
+ private:
+  FrameBuffer& out_;
+  char* at_;
+};
+
+void frame_reading(FrameBuffer& out, const SensorRequest& request, const SensorReply& reply) {
+  FrameWriter w(out, FrameWriter::most(reading_reply_numbers, 0, 0));
+  w.byte('r');
+  w.varint(static_cast<std::uint32_t>(request.address));
+  w.varint(static_cast<std::uint32_t>(request.activation));
+  // The numbers terminator, count, values, trimmed (as FrameWriter::numbers does), without a copy.
+  const double terminator = reply.terminator;
+  const double count = static_cast<double>(reply.count);
+  const std::size_t values = trimmed(reply.values);
+  const std::size_t n = values > 0 ? 2 + values : count != 0.0 ? 2 : terminator != 0.0 ? 1 : 0;
+  w.varint(n);
+  if (n >= 1) w.number(terminator);
+  if (n >= 2) w.number(count);
+  for (std::size_t i = 0; i < values; ++i) w.number(reply.values[i]);
 }
 
-void append_numbers(std::string& line, std::span<const double> numbers) {
-  const std::size_t n = trimmed(numbers);
-  for (std::size_t i = 0; i < n; ++i) append_number(line, numbers[i]);
+void frame_command(FrameBuffer& out, const ActuatorRequest& request, const ActuatorReply& reply) {
+  const std::string_view state = request.state.substr(0, max_name_bytes);
+  FrameWriter w(out, FrameWriter::most(6 + command_reply_numbers, 1, state.size()));
+  w.byte('c');
+  w.varint(static_cast<std::uint32_t>(request.address));
+  w.varint(static_cast<std::uint32_t>(request.command));
+  if (command_names_state(static_cast<int>(request.command))) w.name(state);
+  std::array<double, 6> numbers{};
+  const std::size_t n = command_numbers(request, numbers);
+  w.numbers(std::span<const double>(numbers.data(), n));
+  const Vector6& pose = reply.pose.vector();
+  const std::array<double, command_reply_numbers> answer{static_cast<double>(reply.code),
+                                                         static_cast<double>(reply.level),
+                                                         pose[0],
+                                                         pose[1],
+                                                         pose[2],
+                                                         pose[3],
+                                                         pose[4],
+                                                         pose[5]};
+  w.numbers(answer);
 }
 
-void append_int(std::string& line, long long value) {
-  char buffer[24];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  line += ' ';
-  line.append(buffer, result.ptr);
+void frame_call(FrameBuffer& out, const SimulationCall& call, const SimulationAnswer& answer) {
+  std::size_t name_bytes = 0;
+  for (const std::string_view name : call.names) name_bytes += std::min(name.size(), max_name_bytes);
+  FrameWriter w(out, FrameWriter::most(simulation_call_values + simulation_answer_values,
+                                       simulation_call_names, name_bytes));
+  w.byte('s');
+  w.varint(static_cast<std::uint32_t>(call.operation));
+  std::size_t names = call.names.size();
+  while (names > 0 && call.names[names - 1].empty()) --names;
+  w.varint(names);
+  for (std::size_t i = 0; i < names; ++i) w.name(call.names[i].substr(0, max_name_bytes));
+  w.numbers(call.values);
+  w.numbers(answer.values);
+}
+
+void frame_end(FrameBuffer& out, std::size_t exchanges) {
+  FrameWriter w(out, FrameWriter::most(0, 0, 0));
+  w.byte('E');
+  w.varint(exchanges);
 }
 
 // `"name"`: a quote or a backslash, a control byte or DEL as `\xHH`; other bytes as they are.
-void append_name(std::string& line, std::string_view name) {
+void append_quoted(std::string& line, std::string_view name) {
   line += " \"";
   for (const char c : name) {
     const auto byte = static_cast<unsigned char>(c);
@@ -140,64 +240,19 @@ void append_name(std::string& line, std::string_view name) {
   line += '"';
 }
 
-void format_reading(std::string& line, const SensorRequest& request, const SensorReply& reply) {
-  line.clear();
-  line.push_back('r');
-  append_int(line, request.address);
-  append_int(line, request.activation);
-  line.push_back(' ');
-  line.push_back(':');
-  std::array<double, reading_reply_numbers> numbers{};
-  numbers[0] = reply.terminator;
-  numbers[1] = static_cast<double>(reply.count);
-  std::copy(reply.values.begin(), reply.values.end(), numbers.begin() + 2);
-  append_numbers(line, numbers);
-}
-
-void format_command(std::string& line, const ActuatorRequest& request, const ActuatorReply& reply) {
-  line.clear();
-  line.push_back('c');
-  append_int(line, request.address);
-  append_int(line, static_cast<int>(request.command));
-  if (command_names_state(static_cast<int>(request.command))) append_name(line, request.state);
-  std::array<double, 6> numbers{};
-  const std::size_t n = command_numbers(request, numbers);
-  append_numbers(line, std::span<const double>(numbers.data(), n));
-  line.push_back(' ');
-  line.push_back(':');
-  const std::array<double, command_reply_numbers> answer{
-      static_cast<double>(reply.code), static_cast<double>(reply.level),
-      reply.pose.vector()[0],          reply.pose.vector()[1],
-      reply.pose.vector()[2],          reply.pose.vector()[3],
-      reply.pose.vector()[4],          reply.pose.vector()[5]};
-  append_numbers(line, answer);
-}
-
-void format_call(std::string& line, const SimulationCall& call, const SimulationAnswer& answer) {
-  line.clear();
-  line.push_back('s');
-  append_int(line, static_cast<int>(call.operation));
-  std::size_t names = call.names.size();
-  while (names > 0 && call.names[names - 1].empty()) --names;
-  for (std::size_t i = 0; i < names; ++i) append_name(line, call.names[i]);
-  append_numbers(line, call.values);
-  line.push_back(' ');
-  line.push_back(':');
-  append_numbers(line, answer.values);
-}
-
 void format_header(std::string& text, const CellRecordHeader& h) {
   text += fmt::format("slp-record {}\n", cell_record_version);
   text +=
       "# Every request a run sent its cell and the cell's reply, in order (docs/commands.md, *Record "
       "and replay*).\n";
   std::string line = "slp";
-  append_name(line, h.slp_version);
+  append_quoted(line, h.slp_version);
   text += line + '\n';
   line = "program";
-  append_name(line, h.program);
+  append_quoted(line, h.program);
   text += line + '\n';
-  text += fmt::format("seed {}\ncycles {}\nweighting {}\ncell {}\n", h.seed, h.cycles, h.weighting, h.cell);
+  text += fmt::format("seed {}\ncycles {}\nweighting {}\ncell {}\nexchanges\n", h.seed, h.cycles, h.weighting,
+                      h.cell);
 }
 
 }  // namespace
@@ -205,12 +260,12 @@ void format_header(std::string& text, const CellRecordHeader& h) {
 // ---------------------------------------------------------------------------------------------
 // The record as a value
 
-void CellRecord::add(const SensorRequest& request, const SensorReply& reply, int line) {
+void CellRecord::add(const SensorRequest& request, const SensorReply& reply, std::uint64_t offset) {
   RecordedExchange e;
   e.kind = ExchangeKind::reading;
   e.address = request.address;
   e.code = request.activation;
-  e.line = line;
+  e.offset = offset;
   e.first_number = static_cast<std::uint32_t>(numbers_.size());
   numbers_.push_back(reply.terminator);
   numbers_.push_back(static_cast<double>(reply.count));
@@ -219,12 +274,12 @@ void CellRecord::add(const SensorRequest& request, const SensorReply& reply, int
   exchanges_.push_back(e);
 }
 
-void CellRecord::add(const ActuatorRequest& request, const ActuatorReply& reply, int line) {
+void CellRecord::add(const ActuatorRequest& request, const ActuatorReply& reply, std::uint64_t offset) {
   RecordedExchange e;
   e.kind = ExchangeKind::command;
   e.address = request.address;
   e.code = static_cast<int>(request.command);
-  e.line = line;
+  e.offset = offset;
   e.first_number = static_cast<std::uint32_t>(numbers_.size());
   std::array<double, 6> numbers{};
   const std::size_t n = command_numbers(request, numbers);
@@ -242,11 +297,11 @@ void CellRecord::add(const ActuatorRequest& request, const ActuatorReply& reply,
   exchanges_.push_back(e);
 }
 
-void CellRecord::add(const SimulationCall& call, const SimulationAnswer& answer, int line) {
+void CellRecord::add(const SimulationCall& call, const SimulationAnswer& answer, std::uint64_t offset) {
   RecordedExchange e;
   e.kind = ExchangeKind::call;
   e.code = static_cast<int>(call.operation);
-  e.line = line;
+  e.offset = offset;
   e.first_number = static_cast<std::uint32_t>(numbers_.size());
   numbers_.insert(numbers_.end(), call.values.begin(), call.values.end());
   e.request_numbers = simulation_call_values;
@@ -365,28 +420,38 @@ bool CellRecord::same_request(const RecordedExchange& e, const SimulationCall& c
 std::string format_cell_record(const CellRecord& record) {
   std::string text;
   format_header(text, record.header);
-  std::string line;
+  FrameBuffer frames;
   for (const RecordedExchange& e : record.exchanges()) {
     switch (e.kind) {
       case ExchangeKind::reading:
-        format_reading(line, record.sensor_request(e), record.sensor_reply(e));
+        frame_reading(frames, record.sensor_request(e), record.sensor_reply(e));
         break;
       case ExchangeKind::command:
-        format_command(line, record.actuator_request(e), record.actuator_reply(e));
+        frame_command(frames, record.actuator_request(e), record.actuator_reply(e));
         break;
       case ExchangeKind::call:
-        format_call(line, record.call(e), record.answer(e));
+        frame_call(frames, record.call(e), record.answer(e));
         break;
     }
-    text += line;
-    text += '\n';
   }
-  if (record.complete) text += fmt::format("end {}\n", record.exchanges().size());
+  if (record.complete) frame_end(frames, record.exchanges().size());
+  text.append(frames.view());
   return text;
 }
 
 // ---------------------------------------------------------------------------------------------
 // The writer
+
+char* FrameBuffer::room(std::size_t most) {
+  if (capacity_ - size_ < most) {
+    const std::size_t capacity = std::max(2 * capacity_, size_ + most);
+    auto data = std::make_unique_for_overwrite<char[]>(capacity);
+    if (size_ > 0) std::memcpy(data.get(), data_.get(), size_);
+    data_ = std::move(data);
+    capacity_ = capacity;
+  }
+  return data_.get() + size_;
+}
 
 void CellRecordWriter::begin(std::string_view cell) {
   if (begun_) return;
@@ -397,141 +462,79 @@ void CellRecordWriter::begin(std::string_view cell) {
   begun_ = true;
 }
 
-void CellRecordWriter::put(std::string_view line) {
-  if (ended_) return;
-  out_.write(line.data(), static_cast<std::streamsize>(line.size()));
-  out_.put('\n');
+void CellRecordWriter::flush() {
+  const std::string_view frames = pending_.view();
+  out_.write(frames.data(), static_cast<std::streamsize>(frames.size()));
+  pending_.clear();
+}
+
+void CellRecordWriter::wrote() {
   ++exchanges_;
+  if (pending_.size() >= pending_limit) flush();
 }
 
 void CellRecordWriter::write(const SensorRequest& request, const SensorReply& reply) {
-  format_reading(line_, request, reply);
-  put(line_);
+  if (ended_) return;
+  frame_reading(pending_, request, reply);
+  wrote();
 }
 
 void CellRecordWriter::write(const ActuatorRequest& request, const ActuatorReply& reply) {
-  format_command(line_, request, reply);
-  put(line_);
+  if (ended_) return;
+  frame_command(pending_, request, reply);
+  wrote();
 }
 
 void CellRecordWriter::write(const SimulationCall& call, const SimulationAnswer& answer) {
-  format_call(line_, call, answer);
-  put(line_);
+  if (ended_) return;
+  frame_call(pending_, call, answer);
+  wrote();
 }
 
 void CellRecordWriter::end() {
   if (ended_) return;
   begin("none");
-  out_ << fmt::format("end {}\n", exchanges_);
+  frame_end(pending_, exchanges_);
+  flush();
   ended_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------
-// The reader
+// The reader: the header as lines (errors at line and column), the exchanges as frames (errors at
+// their byte)
 
 class CellRecordParser {
  public:
-  explicit CellRecordParser(const SourceFile& source) : source_(source), text_(source.text()) {}
+  CellRecordParser(const SourceFile& source, std::string_view name)
+      : source_(source), name_(name), text_(source.text()) {}
 
   CellRecordRead parse() {
     CellRecordRead read;
     CellRecord record;
     record.complete = false;
-    bool have_cell = false;
-    bool in_header = true;
-    bool ended = false;
-    int line_number = 0;
-    std::size_t offset = 0;
-    while (offset < text_.size()) {
-      const std::size_t newline = text_.find('\n', offset);
-      const bool whole = newline != std::string_view::npos;
-      const std::size_t end = whole ? newline : text_.size();
-      ++line_number;
-      begin_ = offset;
-      line_ = text_.substr(offset, end - offset);
-      if (!line_.empty() && line_.back() == '\r') line_.remove_suffix(1);
-      at_ = 0;
-      offset = whole ? newline + 1 : text_.size();
-      if (!whole && !ended) {
-        // A run killed as it wrote leaves a last line cut anywhere, a number too: not read.
-        read.diagnostics.push_back(
-            make_warning(range(0, line_.size()),
-                         "the record's last line is cut short (the run that wrote it was stopped "
-                         "as it wrote): it is not replayed"));
-        break;
-      }
-      try {
-        if (line_number == 1) {
-          first_line();
-          continue;
-        }
-        skip_blanks();
-        if (at_ == line_.size() || line_[at_] == '#') continue;
-        if (ended) fail(at_, line_.size(), "nothing may follow the record's `end` line");
-        const std::size_t word_begin = at_;
-        const std::string_view word = next_word();
-        if (word == "r" || word == "c" || word == "s") {
-          if (!have_cell) {
-            fail(word_begin, at_,
-                 "an exchange before the header's `cell` line (the header says `cell simulated`, `cell "
-                 "real` or `cell none` before the first exchange)");
-          }
-          in_header = false;
-          if (word == "r") reading(record, line_number);
-          if (word == "c") command(record, line_number);
-          if (word == "s") call(record, line_number);
-        } else if (word == "end") {
-          skip_blanks();
-          const std::size_t count_begin = at_;
-          const std::uint64_t count = whole_number(0, std::numeric_limits<std::uint32_t>::max(), "count");
-          if (count != record.exchanges_.size()) {
-            fail(count_begin, at_,
-                 fmt::format("the `end` line says the record holds {} exchanges, but {} come before it: "
-                             "lines are missing or were added",
-                             count, record.exchanges_.size()));
-          }
-          end_of_line();
-          ended = true;
-          record.complete = true;
-        } else if (in_header && header_line(word, word_begin, record.header)) {
-          if (word == "cell") have_cell = true;
-        } else {
-          fail(word_begin, at_,
-               in_header
-                   ? fmt::format("unknown header line `{}` (slp, program, seed, cycles, weighting, "
-                                 "cell; or an exchange: r, c, s)",
-                                 word)
-                   : fmt::format("unknown line `{}`: an exchange is `r` (a reading), `c` (a command) or "
-                                 "`s` (a call of the simulator); the record ends with `end N`",
-                                 word));
-        }
-      } catch (const Failure&) {
-        read.diagnostics.push_back(std::move(error_));
-        return read;
-      }
-    }
-    if (line_number == 0) {
-      read.diagnostics.push_back(
-          make_error(source_.range(0, 0), "the record is empty: no `slp-record 1` line"));
+    try {
+      const std::size_t frames = header(record.header);
+      exchanges(record, frames, read);
+    } catch (const HeaderFailure&) {
+      read.diagnostics.push_back(std::move(error_));
       return read;
-    }
-    if (!have_cell) {
-      read.diagnostics.push_back(make_error(source_.range(0, 0), "the record has no `cell` line"));
+    } catch (const FrameFailure& f) {
+      read.errors.push_back(fmt::format("{}: error: byte {} (exchange {}): {}", name_, f.offset,
+                                        record.exchanges_.size() + 1, f.message));
       return read;
-    }
-    if (!ended) {
-      read.diagnostics.push_back(make_warning(
-          source_.range(text_.size(), text_.size()),
-          fmt::format("the record has no `end` line (the run that wrote it did not finish): its {} "
-                      "exchanges are replayed, and the replay stops where they end",
-                      record.exchanges_.size())));
     }
     read.record = std::move(record);
     return read;
   }
 
  private:
-  struct Failure {};
+  struct HeaderFailure {};
+  struct FrameFailure {
+    std::size_t offset;
+    std::string message;
+  };
+
+  // ---- The header
 
   SourceRange range(std::size_t from, std::size_t to) const {
     return source_.range(begin_ + from, begin_ + to);
@@ -539,7 +542,7 @@ class CellRecordParser {
 
   [[noreturn]] void fail(std::size_t from, std::size_t to, std::string message) {
     error_ = make_error(range(from, std::max(to, from + 1)), std::move(message));
-    throw Failure{};
+    throw HeaderFailure{};
   }
 
   void skip_blanks() {
@@ -553,17 +556,14 @@ class CellRecordParser {
     return line_.substr(from, at_ - from);
   }
 
-  bool at_end() {
-    skip_blanks();
-    return at_ == line_.size();
-  }
-
   void end_of_line() {
-    if (!at_end())
+    skip_blanks();
+    if (at_ != line_.size())
       fail(at_, line_.size(), fmt::format("unexpected `{}` at the end of the line", line_.substr(at_)));
   }
 
   std::uint64_t whole_number(std::uint64_t low, std::uint64_t high, std::string_view what) {
+    skip_blanks();
     const std::size_t from = at_;
     const std::string_view word = next_word();
     if (word.empty())
@@ -571,30 +571,13 @@ class CellRecordParser {
     std::uint64_t value = 0;
     const auto [stop, error] = std::from_chars(word.data(), word.data() + word.size(), value);
     if (error != std::errc() || stop != word.data() + word.size() || value < low || value > high) {
-      fail(from + (at_ - from - word.size()), at_,
+      fail(from, at_,
            fmt::format("expected the {}, a whole number from {} to {}, found `{}`", what, low, high, word));
     }
     return value;
   }
 
-  // A number as the writer writes it (std::to_chars' shortest form; `nan`, `inf`, `-inf`).
-  double number() {
-    const std::size_t from = at_;
-    const std::string_view word = next_word();
-    double value = 0.0;
-    const auto [stop, error] = std::from_chars(word.data(), word.data() + word.size(), value);
-    if (word.empty() || error != std::errc() || stop != word.data() + word.size()) {
-      fail(from + (at_ - from - word.size()), at_, fmt::format("expected a number, found `{}`", word));
-    }
-    return value;
-  }
-
-  bool at_name() {
-    skip_blanks();
-    return at_ < line_.size() && line_[at_] == '"';
-  }
-
-  std::string name() {
+  std::string quoted() {
     skip_blanks();
     const std::size_t from = at_;
     if (at_ == line_.size() || line_[at_] != '"') fail(at_, at_, "expected a name in quotes");
@@ -621,42 +604,79 @@ class CellRecordParser {
       text += c;
       ++at_;
     }
-    if (text.size() > 4096) fail(from, at_, "a name of more than 4096 bytes");
-    if (at_ < line_.size() && line_[at_] != ' ' && line_[at_] != '\t')
-      fail(at_, at_, "expected a blank after the name");
     return text;
   }
 
-  // Numbers up to the colon (`stop_at_colon`) or the end of the line, at most `most`; read into
-  // `out`, the rest +0.
-  void numbers(std::span<double> out, bool stop_at_colon, std::string_view what) {
-    std::fill(out.begin(), out.end(), 0.0);
-    std::size_t n = 0;
-    for (;;) {
+  // Reads the header's lines up to `exchanges`; returns the offset of the first frame.
+  std::size_t header(CellRecordHeader& h) {
+    bool have_cell = false;
+    std::size_t offset = 0;
+    for (int line_number = 1;; ++line_number) {
+      begin_ = offset;
+      if (offset == text_.size()) {
+        line_ = {};
+        at_ = 0;
+        if (line_number == 1) fail(0, 0, "the record is empty: no `slp-record 1` line");
+        fail(0, 0,
+             "the record ends in its header: no `exchanges` line (the run that wrote it stopped before it "
+             "began)");
+      }
+      const std::size_t newline = text_.find('\n', offset);
+      if (newline == std::string_view::npos) {
+        line_ = text_.substr(offset, std::min<std::size_t>(text_.size() - offset, 200));
+        at_ = 0;
+        if (line_number == 1) first_line();
+        fail(0, line_.size(),
+             "the record ends in its header: no `exchanges` line (the run that wrote it stopped before it "
+             "began)");
+      }
+      line_ = text_.substr(offset, newline - offset);
+      at_ = 0;
+      offset = newline + 1;
+      if (line_number == 1) {
+        first_line();
+        continue;
+      }
       skip_blanks();
-      if (at_ == line_.size()) {
-        if (stop_at_colon) fail(at_, at_, "expected ` : ` and the reply, found the end of the line");
-        return;
+      if (at_ == line_.size() || line_[at_] == '#') continue;
+      const std::size_t word_begin = at_;
+      const std::string_view word = next_word();
+      if (word == "slp") {
+        h.slp_version = quoted();
+      } else if (word == "program") {
+        h.program = quoted();
+      } else if (word == "seed") {
+        h.seed = whole_number(0, std::numeric_limits<std::uint64_t>::max(), "seed");
+      } else if (word == "cycles") {
+        h.cycles = static_cast<int>(whole_number(1, std::numeric_limits<int>::max(), "number of cycles"));
+      } else if (word == "weighting") {
+        h.weighting = std::string(next_word());
+      } else if (word == "cell") {
+        skip_blanks();
+        const std::size_t from = at_;
+        const std::string_view kind = next_word();
+        if (kind != "simulated" && kind != "real" && kind != "none") {
+          fail(from, at_, fmt::format("the cell is `simulated`, `real` or `none`, not `{}`", kind));
+        }
+        h.cell = std::string(kind);
+        have_cell = true;
+      } else if (word == "exchanges") {
+        end_of_line();
+        if (!have_cell) fail(word_begin, at_, "the header has no `cell` line before its `exchanges` line");
+        return offset;
+      } else {
+        fail(word_begin, at_,
+             fmt::format("unknown header line `{}` (slp, program, seed, cycles, weighting, cell, exchanges)",
+                         word));
       }
-      if (line_[at_] == ':' && (at_ + 1 == line_.size() || line_[at_ + 1] == ' ')) {
-        if (!stop_at_colon) fail(at_, at_ + 1, "a second `:` on the line");
-        ++at_;
-        return;
-      }
-      const std::size_t from = at_;
-      const double value = number();
-      if (n == out.size()) {
-        fail(from, at_,
-             fmt::format("{} carries at most {} number{}", what, out.size(), out.size() == 1 ? "" : "s"));
-      }
-      out[n++] = value;
+      end_of_line();
     }
   }
 
   void first_line() {
     const std::string_view word = next_word();
     if (word != "slp-record") {
-      fail(0, line_.size(),
+      fail(0, std::min<std::size_t>(line_.size(), 80),
            "not an slp record: its first line is not `slp-record 1` (`slp run --record FILE` writes one)");
     }
     skip_blanks();
@@ -671,133 +691,192 @@ class CellRecordParser {
     end_of_line();
   }
 
-  bool header_line(std::string_view word, std::size_t word_begin, CellRecordHeader& h) {
-    if (word == "slp") {
-      h.slp_version = name();
-    } else if (word == "program") {
-      h.program = name();
-    } else if (word == "seed") {
-      h.seed = whole_number(0, std::numeric_limits<std::uint64_t>::max(), "seed");
-    } else if (word == "cycles") {
-      h.cycles = static_cast<int>(whole_number(1, std::numeric_limits<int>::max(), "number of cycles"));
-    } else if (word == "weighting") {
-      h.weighting = std::string(next_word());
-    } else if (word == "cell") {
-      skip_blanks();
-      const std::size_t from = at_;
-      const std::string_view kind = next_word();
-      if (kind != "simulated" && kind != "real" && kind != "none") {
-        fail(from, at_, fmt::format("the cell is `simulated`, `real` or `none`, not `{}`", kind));
-      }
-      h.cell = std::string(kind);
-    } else {
-      (void)word_begin;
-      return false;
+  // ---- The frames
+
+  // A frame cut off by the end of the file: the run that wrote it was stopped as it wrote.
+  struct Cut {};
+
+  [[noreturn]] void bad(std::size_t offset, std::string message) {
+    throw FrameFailure{offset, std::move(message)};
+  }
+
+  unsigned char byte() {
+    if (at_ == text_.size()) throw Cut{};
+    return static_cast<unsigned char>(text_[at_++]);
+  }
+
+  std::uint64_t varint(std::uint64_t most, std::string_view what) {
+    const std::size_t from = at_;
+    std::uint64_t value = 0;
+    for (int shift = 0;; shift += 7) {
+      const unsigned char b = byte();
+      if (shift == 63 && b > 1) bad(from, fmt::format("the {} is longer than 64 bits", what));
+      value |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+      if ((b & 0x80) == 0) break;
     }
-    end_of_line();
-    return true;
+    if (value > most) bad(from, fmt::format("the {} is {}, more than {}", what, value, most));
+    return value;
   }
 
-  void reading(CellRecord& record, int line) {
-    SensorRequest request;
-    request.address = static_cast<int>(whole_number(0, 255, "sensor's address"));
-    request.activation = static_cast<int>(whole_number(0, std::numeric_limits<int>::max(), "activation"));
-    skip_blanks();
-    if (at_ == line_.size() || line_[at_] != ':')
-      fail(at_, at_, "expected ` : ` and the reply after the activation");
-    ++at_;
-    std::array<double, reading_reply_numbers> reply_numbers{};
-    numbers(reply_numbers, false, "a sensor's reply (terminator, count, values)");
-    SensorReply reply;
-    reply.terminator = checked_int(reply_numbers[0], "terminator");
-    const double count = reply_numbers[1];
-    if (!(count >= 0 && count <= 1e9 && count == std::floor(count)))
-      fail(0, line_.size(), "the reply's count is no count");
-    reply.count = static_cast<std::size_t>(count);
-    std::copy(reply_numbers.begin() + 2, reply_numbers.end(), reply.values.begin());
-    record.add(request, reply, line);
+  double number() {
+    const std::size_t from = at_;
+    const std::uint64_t h = varint(std::numeric_limits<std::uint64_t>::max(), "number");
+    if (h == 1) {
+      std::uint64_t bits = 0;
+      for (int i = 0; i < 8; ++i) bits |= static_cast<std::uint64_t>(byte()) << (8 * i);
+      return std::bit_cast<double>(bits);
+    }
+    if (h & 1)
+      bad(from, fmt::format("a number begins with {}: neither a whole number (even) nor a double (1)", h));
+    const std::uint64_t zigzag = h >> 1;
+    const auto i = static_cast<std::int64_t>((zigzag >> 1) ^ (~(zigzag & 1) + 1));
+    if (static_cast<double>(std::llabs(i)) > largest_exact_integer) bad(from, "a whole number beyond 2^53");
+    return static_cast<double>(i);
   }
 
-  int checked_int(double value, std::string_view what) {
+  void numbers(std::span<double> out, std::string_view what) {
+    const std::size_t n = varint(out.size(), fmt::format("count of the numbers of {}", what));
+    std::fill(out.begin(), out.end(), 0.0);
+    for (std::size_t i = 0; i < n; ++i) out[i] = number();
+  }
+
+  std::string name() {
+    const std::size_t n = varint(max_name_bytes, "length of a name");
+    if (text_.size() - at_ < n) throw Cut{};
+    std::string text(text_.substr(at_, n));
+    at_ += n;
+    return text;
+  }
+
+  int small(std::uint64_t most, std::string_view what) { return static_cast<int>(varint(most, what)); }
+
+  void exchanges(CellRecord& record, std::size_t first, CellRecordRead& read) {
+    at_ = first;
+    for (;;) {
+      const std::size_t frame = at_;
+      if (at_ == text_.size()) {
+        read.warnings.push_back(fmt::format(
+            "{}: warning: the record has no end (the run that wrote it did not finish): its {} exchanges are "
+            "replayed, and the replay stops where they end",
+            name_, record.exchanges_.size()));
+        return;
+      }
+      try {
+        const unsigned char kind = byte();
+        if (kind == 'E') {
+          const std::size_t count = varint(std::numeric_limits<std::uint64_t>::max(), "count of the end");
+          if (count != record.exchanges_.size()) {
+            bad(frame,
+                fmt::format("the end says the record holds {} exchanges, but {} come before it: the record "
+                            "is damaged",
+                            count, record.exchanges_.size()));
+          }
+          if (at_ != text_.size())
+            bad(at_, fmt::format("{} bytes follow the record's end", text_.size() - at_));
+          record.complete = true;
+          return;
+        }
+        if (kind == 'r') {
+          SensorRequest request;
+          request.address = small(255, "sensor's address");
+          request.activation = small(std::numeric_limits<int>::max(), "activation");
+          std::array<double, reading_reply_numbers> n{};
+          numbers(n, "a sensor's reply");
+          SensorReply reply;
+          reply.terminator = whole(frame, n[0], "terminator");
+          if (!(n[1] >= 0 && n[1] <= 1e9)) bad(frame, "the reply's count is no count");
+          reply.count = static_cast<std::size_t>(whole(frame, n[1], "count"));
+          std::copy(n.begin() + 2, n.end(), reply.values.begin());
+          record.add(request, reply, frame);
+        } else if (kind == 'c') {
+          ActuatorRequest request;
+          request.address = small(255, "actuator's address");
+          const int code = small(255, "command");
+          request.command = static_cast<ActuatorCommand>(code);
+          std::string state;
+          if (command_names_state(code)) state = name();
+          request.state = state;
+          std::array<double, 6> n{};
+          numbers(std::span<double>(n.data(), command_request_numbers(code)), "a command");
+          const Vector6 six{n[0], n[1], n[2], n[3], n[4], n[5]};
+          switch (request.command) {
+            case ActuatorCommand::set_speed:
+            case ActuatorCommand::set_acceleration:
+              request.value = n[0];
+              break;
+            case ActuatorCommand::move_to_state:
+            case ActuatorCommand::move_to_state_joint:
+            case ActuatorCommand::move_to_state_line:
+              request.pose = Pose(six);
+              break;
+            case ActuatorCommand::move_by:
+            case ActuatorCommand::shift_state:
+              request.correction = Correction(six);
+              break;
+            case ActuatorCommand::set_output:
+              request.channel = whole(frame, n[0], "channel");
+              request.value = n[1];
+              break;
+            case ActuatorCommand::read_level:
+              request.channel = whole(frame, n[0], "channel");
+              break;
+            default:
+              break;
+          }
+          std::array<double, command_reply_numbers> r{};
+          numbers(r, "an actuator's reply");
+          ActuatorReply reply;
+          reply.code = whole(frame, r[0], "reply code");
+          reply.level = whole(frame, r[1], "level");
+          reply.pose = Pose(r[2], r[3], r[4], r[5], r[6], r[7]);
+          record.add(request, reply, frame);
+        } else if (kind == 's') {
+          SimulationCall call;
+          call.operation = static_cast<SimulationOperation>(small(255, "operation"));
+          std::array<std::string, simulation_call_names> names;
+          const std::size_t count = varint(simulation_call_names, "count of a call's names");
+          for (std::size_t i = 0; i < count; ++i) names[i] = name();
+          for (std::size_t i = 0; i < names.size(); ++i) call.names[i] = names[i];
+          numbers(call.values, "a call of the simulator");
+          SimulationAnswer answer;
+          numbers(answer.values, "the simulator's answer");
+          record.add(call, answer, frame);
+        } else {
+          bad(frame,
+              fmt::format("an exchange begins with byte 0x{:02x}, not `r` (a reading), `c` (a command), "
+                          "`s` (a call of the simulator) or `E` (the end)",
+                          kind));
+        }
+      } catch (const Cut&) {
+        read.warnings.push_back(fmt::format(
+            "{}: warning: the record is cut short in its exchange {} at byte {} (the run that wrote it was "
+            "stopped as it wrote): its {} whole exchanges are replayed, and the replay stops where they end",
+            name_, record.exchanges_.size() + 1, frame, record.exchanges_.size()));
+        return;
+      }
+    }
+  }
+
+  int whole(std::size_t frame, double value, std::string_view what) {
     if (!(value >= std::numeric_limits<int>::min() && value <= std::numeric_limits<int>::max() &&
           value == std::floor(value))) {
-      fail(0, line_.size(), fmt::format("the {} is no whole number", what));
+      bad(frame, fmt::format("the {} is no whole number", what));
     }
     return static_cast<int>(value);
   }
 
-  void command(CellRecord& record, int line) {
-    ActuatorRequest request;
-    request.address = static_cast<int>(whole_number(0, 255, "actuator's address"));
-    const int code = static_cast<int>(whole_number(1, 255, "command"));
-    request.command = static_cast<ActuatorCommand>(code);
-    std::string state;
-    if (command_names_state(code)) state = name();
-    request.state = state;
-    std::array<double, 6> numbers_in{};
-    numbers(std::span<double>(numbers_in.data(), command_request_numbers(code)), true,
-            fmt::format("command {} ({})", code, to_string(request.command)));
-    Vector6 six;
-    for (int i = 0; i < 6; ++i) six[i] = numbers_in[i];
-    switch (request.command) {
-      case ActuatorCommand::set_speed:
-      case ActuatorCommand::set_acceleration:
-        request.value = numbers_in[0];
-        break;
-      case ActuatorCommand::move_to_state:
-      case ActuatorCommand::move_to_state_joint:
-      case ActuatorCommand::move_to_state_line:
-        request.pose = Pose(six);
-        break;
-      case ActuatorCommand::move_by:
-      case ActuatorCommand::shift_state:
-        request.correction = Correction(six);
-        break;
-      case ActuatorCommand::set_output:
-        request.channel = checked_int(numbers_in[0], "channel");
-        request.value = numbers_in[1];
-        break;
-      case ActuatorCommand::read_level:
-        request.channel = checked_int(numbers_in[0], "channel");
-        break;
-      default:
-        break;
-    }
-    std::array<double, command_reply_numbers> reply_numbers{};
-    numbers(reply_numbers, false, "an actuator's reply (code, level, pose)");
-    ActuatorReply reply;
-    reply.code = checked_int(reply_numbers[0], "reply code");
-    reply.level = checked_int(reply_numbers[1], "level");
-    reply.pose = Pose(reply_numbers[2], reply_numbers[3], reply_numbers[4], reply_numbers[5],
-                      reply_numbers[6], reply_numbers[7]);
-    record.add(request, reply, line);
-  }
-
-  void call(CellRecord& record, int line) {
-    SimulationCall call;
-    call.operation = static_cast<SimulationOperation>(whole_number(1, 255, "operation"));
-    std::array<std::string, simulation_call_names> names;
-    std::size_t n = 0;
-    while (at_name()) {
-      if (n == names.size()) fail(at_, at_ + 1, fmt::format("a call carries at most {} names", names.size()));
-      names[n++] = name();
-    }
-    for (std::size_t i = 0; i < names.size(); ++i) call.names[i] = names[i];
-    numbers(call.values, true, "a call of the simulator");
-    SimulationAnswer answer;
-    numbers(answer.values, false, "the simulator's answer");
-    record.add(call, answer, line);
-  }
-
   const SourceFile& source_;
+  std::string name_;
   std::string_view text_;
   std::string_view line_;
   std::size_t begin_ = 0;  // of the line in the text
-  std::size_t at_ = 0;     // in the line
+  std::size_t at_ = 0;     // in the line (the header), in the text (the frames)
   Diagnostic error_;
 };
 
-CellRecordRead parse_cell_record(const SourceFile& source) { return CellRecordParser(source).parse(); }
+CellRecordRead parse_cell_record(const SourceFile& source) {
+  return CellRecordParser(source, *source.name()).parse();
+}
 
 std::shared_ptr<const CellRecord> read_cell_record_file(const std::string& path, std::ostream& err) {
   const FileText file = read_input_file(path, max_record_bytes);
@@ -809,6 +888,8 @@ std::shared_ptr<const CellRecord> read_cell_record_file(const std::string& path,
   const SourceFile& source = sources.add(path, *file.text);
   CellRecordRead read = parse_cell_record(source);
   print_diagnostics(read.diagnostics, sources, err);
+  for (const std::string& message : read.errors) err << message << '\n';
+  for (const std::string& message : read.warnings) err << message << '\n';
   if (!read.record) return nullptr;
   return std::make_shared<const CellRecord>(std::move(*read.record));
 }

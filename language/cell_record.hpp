@@ -1,9 +1,10 @@
 #pragma once
 // The record of a run (`slp run --record FILE`, docs/commands.md, *Record and replay*): every
 // request the run sent its cell and the cell's reply, in order: sensor readings, actuator commands
-// and the simulator's side channel. One line per exchange, text, numbers in the shortest form that
-// reads back exactly, so that `--replay FILE` serves the same bits back. This file is the format:
-// the writer a run's outputs feed as it goes, the reader, and the record as a value.
+// and the simulator's side channel. A header of text lines (version, program, seed, the cell),
+// then one binary frame an exchange whose numbers keep every bit, so that `--replay FILE` serves
+// the same bits back (binary: text cost half a run's time, docs/performance.md). This file is the
+// format: the writer a run's outputs feed as it goes, the reader, and the record as a value.
 
 #include <cstddef>
 #include <cstdint>
@@ -46,9 +47,9 @@ enum class ExchangeKind : std::uint8_t {
 // One exchange, compactly: its numbers and names live in the record's pools.
 struct RecordedExchange {
   ExchangeKind kind = ExchangeKind::reading;
-  int address = 0;  // reading, command
-  int code = 0;     // reading: the activation; command: the command's number; call: the operation's
-  int line = 0;     // in the record file (0: made in memory)
+  int address = 0;           // reading, command
+  int code = 0;              // reading: the activation; command: the command's number; call: the operation's
+  std::uint64_t offset = 0;  // the byte its frame begins at in the record file (0: made in memory)
   std::uint32_t first_number = 0;  // the request's numbers, then the reply's, in CellRecord::numbers
   std::uint16_t request_numbers = 0;
   std::uint16_t reply_numbers = 0;
@@ -61,11 +62,11 @@ struct RecordedExchange {
 class CellRecord {
  public:
   CellRecordHeader header;
-  bool complete = true;  // it ends with its `end` line (a run killed leaves none)
+  bool complete = true;  // it ends with its end frame (a run killed leaves none)
 
-  void add(const SensorRequest& request, const SensorReply& reply, int line = 0);
-  void add(const ActuatorRequest& request, const ActuatorReply& reply, int line = 0);
-  void add(const SimulationCall& call, const SimulationAnswer& answer, int line = 0);
+  void add(const SensorRequest& request, const SensorReply& reply, std::uint64_t offset = 0);
+  void add(const ActuatorRequest& request, const ActuatorReply& reply, std::uint64_t offset = 0);
+  void add(const SimulationCall& call, const SimulationAnswer& answer, std::uint64_t offset = 0);
 
   const std::vector<RecordedExchange>& exchanges() const { return exchanges_; }
   SensorRequest sensor_request(const RecordedExchange& e) const;
@@ -88,11 +89,29 @@ class CellRecord {
   std::vector<std::string> names_;
 };
 
-// The record as text: the header, every exchange, the `end` line (what the writer writes).
+// The record as written: the header, every exchange, the end (what the writer writes).
 std::string format_cell_record(const CellRecord& record);
 
-// Writes a record as the run goes: the header once the cell is known, then one line per exchange,
-// then `end N`. Each line goes to `out` whole; failed writes are the stream's (OutputFile's) to report.
+// Bytes appended to without being cleared first (the writer's frames).
+class FrameBuffer {
+ public:
+  // Room for `most` bytes at the end, valid until the next call.
+  char* room(std::size_t most);
+  // The bytes up to `end` (in the room) are the buffer's.
+  void commit(const char* end) { size_ = static_cast<std::size_t>(end - data_.get()); }
+  std::string_view view() const { return {data_.get(), size_}; }
+  std::size_t size() const { return size_; }
+  void clear() { size_ = 0; }
+
+ private:
+  std::unique_ptr<char[]> data_;
+  std::size_t capacity_ = 0;
+  std::size_t size_ = 0;
+};
+
+// Writes a record as the run goes: the header once the cell is known, then one frame an exchange,
+// then the end. Failed writes are the stream's (OutputFile's) to report. A run killed leaves the
+// frames written so far (all but the last 64 KiB at most), which `--replay` reads as a record cut short.
 class CellRecordWriter {
  public:
   CellRecordWriter(std::ostream& out, CellRecordHeader header) : out_(out), header_(std::move(header)) {}
@@ -102,16 +121,21 @@ class CellRecordWriter {
   void write(const SensorRequest& request, const SensorReply& reply);
   void write(const ActuatorRequest& request, const ActuatorReply& reply);
   void write(const SimulationCall& call, const SimulationAnswer& answer);
-  // The `end` line (after the header, `cell none`, when no cell was begun); nothing is written after.
+  // The end (after the header, `cell none`, when no cell was begun); nothing is written after it.
   void end();
   std::size_t exchanges() const { return exchanges_; }
 
  private:
-  void put(std::string_view line);
+  void wrote();
+  void flush();
+
+  // Frames are gathered and handed to the stream 64 KiB at a time: a stream call an exchange cost
+  // as much as encoding it.
+  static constexpr std::size_t pending_limit = std::size_t(64) << 10;
 
   std::ostream& out_;
   CellRecordHeader header_;
-  std::string line_;  // reused: a feedback iteration allocates nothing once it has grown
+  FrameBuffer pending_;  // the frames not yet handed to `out_` (its room kept: no allocation)
   std::size_t exchanges_ = 0;
   bool begun_ = false;
   bool ended_ = false;
@@ -130,15 +154,18 @@ enum class ReplayMatch {
   readings,
 };
 
-// What reading a record gives: the record, or the errors (`file:line:col`, into `source`).
+// What reading a record gives: the record, or why not: a header's error (`file:line:col`, into
+// `source`) or an exchange's (`file: error: byte N (exchange K): ...`); and the warnings of a record
+// without its end (a run killed as it wrote).
 struct CellRecordRead {
   std::optional<CellRecord> record;
-  std::vector<Diagnostic> diagnostics;  // errors, and a warning for a record without its end
+  std::vector<Diagnostic> diagnostics;  // the header's error
+  std::vector<std::string> errors;      // an exchange's error, as printed
+  std::vector<std::string> warnings;    // as printed
 };
 
-// Reads the text of `source` as a record. A damaged record is refused at its first wrong line; a
-// record without its `end` line (a run killed as it wrote) is read as far as its last whole line,
-// with a warning.
+// Reads the text of `source` as a record. A damaged record is refused at its first wrong line or
+// byte; one without its end (a run killed as it wrote) is read up to its last whole exchange.
 CellRecordRead parse_cell_record(const SourceFile& source);
 
 // The largest record `--replay` reads: a record is a run's every exchange, some 60 bytes each, so

@@ -75,7 +75,9 @@ SimulationControl* ReplayCell::simulation() {
   return match_ == ReplayMatch::exact && record_->header.cell == "simulated" ? this : nullptr;
 }
 
-std::string ReplayCell::where(const RecordedExchange& e) const { return fmt::format("{}:{}", path_, e.line); }
+std::string ReplayCell::where(const RecordedExchange& e) const {
+  return fmt::format("{}, exchange {} at byte {}", path_, &e - record_->exchanges().data() + 1, e.offset);
+}
 
 std::string ReplayCell::describe_sensor(const SensorRequest& request) const {
   const auto name = sensor_names_.find(sensor_key(request.address, request.activation));
@@ -117,11 +119,11 @@ template <class Request>
 const RecordedExchange& ReplayCell::next_exact(const Request& request, const std::string& asked) {
   const auto& exchanges = record_->exchanges();
   if (next_ == exchanges.size()) {
-    depart(fmt::format(
-        "the replay has nothing more to answer: the run asks {}, and the record ({}) ends "
-        "with its {} exchanges{}",
-        asked, path_, exchanges.size(),
-        record_->complete ? "" : " (it has no `end` line: the run that wrote it did not finish)"));
+    depart(
+        fmt::format("the replay has nothing more to answer: the run asks {}, and the record ({}) ends "
+                    "with its {} exchanges{}",
+                    asked, path_, exchanges.size(),
+                    record_->complete ? "" : " (it has no end: the run that wrote it did not finish)"));
   }
   const RecordedExchange& e = exchanges[next_];
   if (!record_->same_request(e, request)) {
@@ -171,12 +173,11 @@ ActuatorReply ReplayCell::command(const ActuatorRequest& request) {
         return ActuatorReply{record_->actuator_reply(e).code, Pose(), 0};
       }
     }
-    depart(
-        fmt::format("the replay has nothing more to answer: the run sends {}, and the record ({}) holds no "
-                    "further move of `{}` to {} after line {}",
-                    describe_command(request), path_,
-                    actuator_names_.count(request.address) ? actuator_names_.at(request.address) : "?",
-                    request.state, stretch_end_ < exchanges.size() ? exchanges[stretch_end_].line : 0));
+    depart(fmt::format(
+        "the replay has nothing more to answer: the run sends {}, and the record ({}) holds no "
+        "further move of `{}` to {}",
+        describe_command(request), path_,
+        actuator_names_.count(request.address) ? actuator_names_.at(request.address) : "?", request.state));
   }
   switch (request.command) {
     case ActuatorCommand::define_state:

@@ -1,5 +1,6 @@
 #include "language/cell_record.hpp"
 
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -71,6 +72,8 @@ TEST_CASE("a record reads back bit for bit what was written", "[cell_record]") {
   CHECK(text == written(record));
   const CellRecordRead read = read_text(text);
   REQUIRE(read.diagnostics.empty());
+  REQUIRE(read.errors.empty());
+  REQUIRE(read.warnings.empty());
   REQUIRE(read.record);
   const CellRecord& back = *read.record;
   CHECK(back.header.seed == 18446744073709551615ULL);
@@ -107,58 +110,93 @@ TEST_CASE("a record reads back bit for bit what was written", "[cell_record]") {
   CHECK_FALSE(back.same_request(e[7], SimulationCall::working_at("puma", "START")));
 }
 
-TEST_CASE("trailing zeros are not written", "[cell_record]") {
+TEST_CASE("a record's exchanges are frames: whole numbers short, the rest every bit", "[cell_record]") {
   CellRecord record;
   record.add(ActuatorRequest::set_speed(80, 50), ActuatorReply{});
-  record.add(SimulationCall::new_cycle("START"), SimulationAnswer{});
+  SimulationAnswer time;
+  time.values[0] = 0.5;
+  record.add(SimulationCall::time(), time);
   const std::string text = format_cell_record(record);
-  CHECK(text.find("\nc 80 1 50 : 99\n") != std::string::npos);
-  CHECK(text.find("\ns 4 \"START\" :\n") != std::string::npos);
+  const std::string frames = text.substr(text.find("exchanges\n") + 10);
+  // `c`, address 80, command 1, one number 50 (zigzag 100, even: 200 = 0xc8 0x01), the reply's
+  // one number 99 (zigzag 198, even: 396 = 0x8c 0x03); `s`, operation 18, no names, no numbers, the
+  // answer's one number 0.5 as a double (1, then its eight bytes); the end, 2 exchanges.
+  CHECK(frames == std::string("c\x50\x01\x01\xc8\x01\x01\x8c\x03"
+                              "s\x12\x00\x00\x01\x01\x00\x00\x00\x00\x00\x00\xe0\x3f"
+                              "E\x02",
+                              25));
 }
 
-TEST_CASE("a damaged record is refused at its line and column", "[cell_record]") {
+TEST_CASE("a damaged record is refused at its line and column, or its byte", "[cell_record]") {
   const auto error = [](const std::string& text) {
     const CellRecordRead read = read_text(text);
     REQUIRE_FALSE(read.record);
+    if (!read.errors.empty()) return read.errors.front();
     REQUIRE(!read.diagnostics.empty());
     const Diagnostic& d = read.diagnostics.back();
     return std::to_string(d.range.begin.line) + ":" + std::to_string(d.range.begin.column) + ": " + d.message;
   };
-  CHECK(error("slp-record 1\ncell simulated\nr 83 10 : 99 1 x\nend 1\n") ==
-        "3:16: expected a number, found `x`");
-  CHECK(error("slp-record 1\ncell simulated\nr 300 10 : 99\nend 1\n") ==
-        "3:3: expected the sensor's address, a whole number from 0 to 255, found `300`");
-  CHECK(error("slp-record 1\ncell simulated\nc 80 1 50 60 : 99\nend 1\n") ==
-        "3:11: command 1 (set speed) carries at most 1 number");
-  CHECK(error("slp-record 1\ncell simulated\nc 80 3 START 1 : 99\nend 1\n") ==
-        "3:8: expected a name in quotes");
-  CHECK(error("slp-record 1\ncell simulated\nc 80 1 50\nend 1\n") ==
-        "3:10: expected ` : ` and the reply, found the end of the line");
-  CHECK(error("slp-record 1\ncell simulated\nr 83 10 : 99\nend 2\n") ==
-        "4:5: the `end` line says the record holds 2 exchanges, but 1 come before it: lines are missing or "
-        "were "
-        "added");
-  CHECK(error("slp-record 1\ncell simulated\nend 0\nr 83 10 : 99\n") ==
-        "4:1: nothing may follow the record's `end` line");
-  CHECK(error("slp-record 1\nr 83 10 : 99\n").find("2:1: an exchange before the header's `cell` line") == 0);
   CHECK(error("slp-record 1\ncell maybe\n") == "2:6: the cell is `simulated`, `real` or `none`, not `maybe`");
   CHECK(error("SLP-RECORD 1\n").find("1:1: not an slp record") == 0);
   CHECK(error("slp-record 3\n") ==
         "1:12: the record's format version is 3; this slp reads version 1 (a newer slp wrote it)");
-  CHECK(error("slp-record 1\ncell simulated\ns 4 \"START :\n") == "3:5: the name has no closing quote");
-  CHECK(error("slp-record 1\ncell simulated\ns 4 \"a\\q\" :\n") ==
-        "3:7: a backslash in a name begins `\\xHH`, two hexadecimal digits");
+  CHECK(error("slp-record 1\nseed -1\n") ==
+        "2:6: expected the seed, a whole number from 0 to 18446744073709551615, found `-1`");
+  CHECK(error("slp-record 1\nprogram \"p.slp\ncell simulated\n") == "2:9: the name has no closing quote");
+  CHECK(error("slp-record 1\nsomething\n").find("2:1: unknown header line `something`") == 0);
+  CHECK(error("slp-record 1\nexchanges\n") ==
+        "2:1: the header has no `cell` line before its `exchanges` line");
+  CHECK(error("slp-record 1\ncell simulated\n").find("3:1: the record ends in its header") == 0);
+  CHECK(error("") == "1:1: the record is empty: no `slp-record 1` line");
+  const std::string head = header() + "exchanges\n";
+  const std::size_t at = head.size();
+  CHECK(error(head + "x") ==
+        fmt::format("r.rec: error: byte {} (exchange 1): an exchange begins with byte 0x78, not "
+                    "`r` (a reading), `c` (a command), `s` (a call of the simulator) or `E` "
+                    "(the end)",
+                    at));
+  CHECK(
+      error(head + std::string("r\x90\x02", 3)) ==
+      fmt::format("r.rec: error: byte {} (exchange 1): the sensor's address is 272, more than 255", at + 1));
+  CHECK(error(head + std::string("r\x53\x0a\x13", 4)) ==
+        fmt::format(
+            "r.rec: error: byte {} (exchange 1): the count of the numbers of a sensor's reply is 19, more "
+            "than 18",
+            at + 3));
+  CHECK(error(head + std::string("r\x53\x0a\x01\x03", 5)) ==
+        fmt::format(
+            "r.rec: error: byte {} (exchange 1): a number begins with 3: neither a whole number (even) nor a "
+            "double (1)",
+            at + 4));
+  CHECK(
+      error(head + std::string("r\x53\x0a\x00"
+                               "E\x02",
+                               6)) ==
+      fmt::format("r.rec: error: byte {} (exchange 2): the end says the record holds 2 exchanges, but 1 come "
+                  "before it: the record is damaged",
+                  at + 4));
+  CHECK(error(head + std::string("E\x00!", 3)) ==
+        fmt::format("r.rec: error: byte {} (exchange 1): 1 bytes follow the record's end", at + 2));
 }
 
-TEST_CASE("a record cut short is read up to its last whole line, with warnings", "[cell_record]") {
-  const CellRecordRead read = read_text(header() + "r 83 10 : 99 1 0.5\nr 83 10 : 99 1 0.");
+TEST_CASE("a record cut short is read up to its last whole exchange, with a warning", "[cell_record]") {
+  const std::string head = header() + "exchanges\n";
+  const CellRecordRead read = read_text(head + std::string("r\x53\x0a\x00r\x53\x0a\x03\xc6", 9));
   REQUIRE(read.record);
   CHECK_FALSE(read.record->complete);
   CHECK(read.record->exchanges().size() == 1);
-  REQUIRE(read.diagnostics.size() == 2);
-  CHECK(read.diagnostics[0].severity == Severity::warning);
-  CHECK(read.diagnostics[0].range.begin.line == 9);
-  CHECK(read.diagnostics[1].message.find("the record has no `end` line") == 0);
+  REQUIRE(read.warnings.size() == 1);
+  CHECK(read.warnings[0] ==
+        fmt::format(
+            "r.rec: warning: the record is cut short in its exchange 2 at byte {} (the run that wrote it "
+            "was stopped as it wrote): its 1 whole exchanges are replayed, and the replay stops where they "
+            "end",
+            head.size() + 4));
+  const CellRecordRead no_end = read_text(head + std::string("r\x53\x0a\x00", 4));
+  REQUIRE(no_end.record);
+  REQUIRE(no_end.warnings.size() == 1);
+  CHECK(no_end.warnings[0].find(
+            "r.rec: warning: the record has no end (the run that wrote it did not finish)") == 0);
 }
 
 TEST_CASE("an exact replay serves the record in order and departs at the first other request",
@@ -179,7 +217,8 @@ TEST_CASE("an exact replay serves the record in order and departs at the first o
     CHECK(
         std::string(e.what()) ==
         "the replay departs from the record: the run asks ? (address 80): 1 (set speed) 60, where the record "
-        "(r.rec:10) holds ? (address 80): 1 (set speed) 50; the record answers only the requests of the run "
+        "(r.rec, exchange 2 at byte 10) holds ? (address 80): 1 (set speed) 50; the record answers only the "
+        "requests of the run "
         "that wrote it, in its order (`--replay-match readings` serves the readings alone)");
   }
   // Departed: the halts are acknowledged, nothing else is served.
@@ -209,8 +248,9 @@ TEST_CASE("a readings replay serves each sensor in order within a stretch", "[ce
   CHECK(replay.read(SensorRequest{83, 10}).values[0] == 2);  // past the other sensor's
   CHECK(replay.command(ActuatorRequest::move_by(80, Correction(Vector6{9, 9, 9, 0, 0, 0}))).code ==
         device_success);
-  CHECK_THROWS_WITH(replay.read(SensorRequest{83, 10}),
-                    Catch::Contains("holds no further one before its next move to a state (r.rec:5)"));
+  CHECK_THROWS_WITH(
+      replay.read(SensorRequest{83, 10}),
+      Catch::Contains("holds no further one before its next move to a state (r.rec, exchange 5 at byte 5)"));
 }
 
 TEST_CASE("a readings replay goes on to the record's next move to the state", "[cell_record]") {

@@ -2,7 +2,7 @@
 # Record and replay (docs/commands.md, *Record and replay*): every program of programs/ and
 # programs/studies/ run with --record for a few cycles and seeds, then replayed from its record
 # with --replay: the output, the report, the summary and the trace must be byte-identical, and the
-# record written again by the replay (--record) the same record.
+# record written again by the replay (--record) the same record, byte for byte.
 #   every_program_test.sh SLP SOURCE_DIR
 set -u
 slp=$(realpath "$1") source=$(realpath "$2")
@@ -27,8 +27,7 @@ for program in "$source"/programs/*.slp "$source"/programs/studies/*.slp; do
     [ $run_status -eq $replay_status ] || fail "$name, seed $seed: status $run_status run, $replay_status replayed: $(cat "$work/replay.out")"
     cmp -s "$work/run.out" "$work/replay.out" || { diff "$work/run.out" "$work/replay.out"; fail "$name, seed $seed: output differs"; }
     cmp -s "$work/run.csv" "$work/replay.csv" || fail "$name, seed $seed: trace differs"
-    cmp -s "$work/run.rec" "$work/replay.rec" || { diff "$work/run.rec" "$work/replay.rec" | head; fail "$name, seed $seed: the replay's record differs"; }
-    grep -q '^end [0-9]*$' "$work/run.rec" || fail "$name, seed $seed: the record has no end line"
+    cmp -s "$work/run.rec" "$work/replay.rec" || fail "$name, seed $seed: the replay's record differs"
     # The summary too (its wall time aside).
     "$slp" run "$name" --cycles 3 --seed "$seed" --summary json --record "$work/json.rec" 2>/dev/null |
       sed 's/"wall_time_s": [^,}]*//' >"$work/run.json"

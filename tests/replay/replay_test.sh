@@ -16,6 +16,7 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
+[ -n "${KEEP:-}" ] && trap - EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 # expect STATUS FILE TEXT: the last command's status was STATUS and FILE holds the line TEXT.
 expect() {
@@ -26,8 +27,10 @@ cd "$source/programs" || fail "no programs/"
 # The lay-up, 3 cycles: the record every mode replays.
 "$slp" run layup.slp --cycles 3 --trace "$work/run.csv" --record "$work/run.rec" >"$work/run.out" 2>&1 ||
   fail "the recorded run failed: $(cat "$work/run.out")"
-exchanges=$(sed -n 's/^end \([0-9]*\)$/\1/p' "$work/run.rec")
-[ -n "$exchanges" ] && [ "$exchanges" -gt 100 ] || fail "the record holds $exchanges exchanges"
+# How many exchanges it holds: the replay's warning when it answers none of them says.
+"$slp" run "$source/programs/layup.slp" --replay "$work/run.rec" --cycles 1 >"$work/count" 2>&1
+exchanges=$(sed -n 's/^slp run: warning: the replay answered [0-9]* of the \([0-9]*\) exchanges.*/\1/p' "$work/count")
+[ -n "$exchanges" ] && [ "$exchanges" -gt 100 ] || fail "the record holds $exchanges exchanges: $(cat "$work/count")"
 
 case $mode in
 changed)
@@ -39,7 +42,8 @@ changed)
   "$slp" run changed.slp --cycles 3 --replay run.rec --verbose >out 2>&1
   status=$?
   line=$(grep -n 'MOVE table BY' changed.slp | cut -d: -f1)
-  expect 1 out "changed.slp:$line:1: error: the replay departs from the record: the run asks \`table\` (address 82): 5 (move relative by a correction) (0, 0, 0, 14, 0, 0), where the record (run.rec:$(grep -n '^c 82 5 0 0 0 15 ' run.rec | head -n 1 | cut -d: -f1)) holds \`table\` (address 82): 5 (move relative by a correction) (0, 0, 0, 15, 0, 0); the record answers only the requests of the run that wrote it, in its order (\`--replay-match readings\` serves the readings alone)"
+  grep -q "^changed.slp:$line:1: error: the replay departs from the record: the run asks \`table\` (address 82): 5 (move relative by a correction) (0, 0, 0, 14, 0, 0), where the record (run.rec, exchange [0-9]* at byte [0-9]*) holds \`table\` (address 82): 5 (move relative by a correction) (0, 0, 0, 15, 0, 0); the record answers only the requests of the run that wrote it, in its order (\`--replay-match readings\` serves the readings alone)$" out ||
+    fail "changed: $(cat out)"
   expect 1 out "changed.slp: the run stopped in cycle 1 of 3 (seed 1); no cycle was completed before it"
   # Halted as at any fault: command 12 to every actuator, acknowledged.
   grep -q '^`puma` (address 80): 12 (halt) -> 99$' out || grep -q 'puma (address 80): 12' out || fail "no halt: $(cat out)"
@@ -56,7 +60,8 @@ changed)
 cycles)
   "$slp" run layup.slp --cycles 4 --replay "$work/run.rec" >"$work/out" 2>&1
   status=$?
-  expect 1 "$work/out" "layup.slp: error: cycle 4 cannot begin: the replay departs from the record: the run asks the simulator: program cycle, where the record ($work/run.rec:$(($(wc -l <"$work/run.rec") - 1))) holds the simulator: time; the record answers only the requests of the run that wrote it, in its order (\`--replay-match readings\` serves the readings alone)"
+  grep -q "^layup.slp: error: cycle 4 cannot begin: the replay departs from the record: the run asks the simulator: program cycle, where the record ($work/run.rec, exchange $exchanges at byte [0-9]*) holds the simulator: time; the record answers only the requests of the run that wrote it, in its order (\`--replay-match readings\` serves the readings alone)$" "$work/out" ||
+    fail "cycles: $(cat "$work/out")"
   expect 1 "$work/out" "layup.slp: the run stopped in cycle 4 of 4 (seed 1); the report counts the 3 program cycles completed before it (its pairs, their servos up to the stop)"
   "$slp" run layup.slp --cycles 2 --replay "$work/run.rec" >"$work/out" 2>&1
   status=$?
@@ -70,43 +75,48 @@ cycles)
   ;;
 damaged)
   cd "$work" || exit 1
-  # A number spoilt on line 20.
-  sed '20s/ [0-9.-]* *$/ 1x5/' run.rec >bad.rec
-  "$slp" run "$source/programs/layup.slp" --cycles 3 --replay bad.rec >out 2>&1
-  status=$?
-  column=$(($(sed -n 20p bad.rec | grep -bo '1x5' | cut -d: -f1) + 1))
-  expect 2 out "bad.rec:20:$column: error: expected a number, found \`1x5\`"
-  # A newer format, an unknown line, a line lost (the end's count), a name without its quote.
+  export LC_ALL=C
+  # The header is text: an error at its line and column.
   sed '1s/1/2/' run.rec >newer.rec
   "$slp" run "$source/programs/layup.slp" --replay newer.rec >out 2>&1
   status=$?
   expect 2 out "newer.rec:1:12: error: the record's format version is 2; this slp reads version 1 (a newer slp wrote it)"
-  sed '30s/^./x/' run.rec >unknown.rec
-  "$slp" run "$source/programs/layup.slp" --replay unknown.rec >out 2>&1
+  sed '5s/^seed 1$/seed one/' run.rec >seed.rec
+  "$slp" run "$source/programs/layup.slp" --replay seed.rec >out 2>&1
   status=$?
-  grep -q '^unknown.rec:30:1: error: unknown line' out || fail "unknown line: $(cat out)"
-  sed '40d' run.rec >lost.rec
-  "$slp" run "$source/programs/layup.slp" --replay lost.rec >out 2>&1
+  expect 2 out "seed.rec:5:6: error: expected the seed, a whole number from 0 to 18446744073709551615, found \`one\`"
+  # The exchanges are frames: an error at its byte. The first frame's kind spoilt:
+  first=$(($(grep -abo '^exchanges$' run.rec | cut -d: -f1) + 10))
+  cp run.rec bad.rec
+  printf 'x' | dd of=bad.rec bs=1 seek="$first" conv=notrunc 2>/dev/null
+  "$slp" run "$source/programs/layup.slp" --cycles 3 --replay bad.rec >out 2>&1
   status=$?
-  last=$(wc -l <lost.rec)
-  expect 2 out "lost.rec:$last:5: error: the \`end\` line says the record holds $exchanges exchanges, but $((exchanges - 1)) come before it: lines are missing or were added"
-  grep -n '"' run.rec | sed -n 3p | cut -d: -f1 >quote.line
-  sed "$(cat quote.line)s/\"\([^\"]*\)\"/\"\1/" run.rec >quote.rec
-  "$slp" run "$source/programs/layup.slp" --replay quote.rec >out 2>&1
+  expect 2 out "bad.rec: error: byte $first (exchange 1): an exchange begins with byte 0x78, not \`r\` (a reading), \`c\` (a command), \`s\` (a call of the simulator) or \`E\` (the end)"
+  # Bytes after the end.
+  cp run.rec long.rec
+  printf 'more' >>long.rec
+  "$slp" run "$source/programs/layup.slp" --cycles 3 --replay long.rec >out 2>&1
   status=$?
-  grep -q "^quote.rec:$(cat quote.line):[0-9]*: error: the name has no closing quote" out || fail "quote: $(cat out)"
-  # Cut in the middle of a line (a run killed as it wrote): read up to the last whole line, told;
-  # the replay runs until the record ends, and stops there as at a fault.
+  grep -q "^long.rec: error: byte [0-9]* (exchange $((exchanges + 1))): 4 bytes follow the record's end$" out || fail "long: $(cat out)"
+  [ "$status" -eq 2 ] || fail "long: status $status"
+  # Cut in the middle (a run killed as it wrote): read up to its last whole exchange, told; the
+  # replay runs until the record ends, and stops there as at a fault.
   head -c $(($(wc -c <run.rec) / 2)) run.rec >cut.rec
   "$slp" run "$source/programs/layup.slp" --cycles 3 --replay cut.rec >out 2>&1
   status=$?
-  grep -q "^cut.rec:$(wc -l <cut.rec | tr -d ' ' | awk '{print $1 + 1}'):1: warning: the record's last line is cut short" out ||
+  grep -q "^cut.rec: warning: the record is cut short in its exchange [0-9]* at byte [0-9]* (the run that wrote it was stopped as it wrote): its [0-9]* whole exchanges are replayed, and the replay stops where they end$" out ||
     fail "cut: $(cat out)"
-  grep -q "warning: the record has no \`end\` line (the run that wrote it did not finish)" out || fail "cut, no end: $(cat out)"
-  grep -q "error: the replay has nothing more to answer: .* (it has no \`end\` line: the run that wrote it did not finish)" out ||
+  grep -q "error: the replay has nothing more to answer: .* (it has no end: the run that wrote it did not finish)" out ||
     fail "cut, the replay's end: $(cat out)"
   [ "$status" -eq 1 ] || fail "cut: status $status"
-  # Not a record at all, and an empty file.
+  # Cut in its header, not a record at all, and an empty file.
+  head -n 3 run.rec >header.rec
+  "$slp" run "$source/programs/layup.slp" --replay header.rec >out 2>&1
+  status=$?
+  expect 2 out "header.rec:4:1: error: the record ends in its header: no \`exchanges\` line (the run that wrote it stopped before it began)"
+  "$slp" run "$source/programs/layup.slp" --replay "$source/programs/layup.slp" >out 2>&1
+  status=$?
+  grep -q "layup.slp:1:1: error: not an slp record" out || fail "a program: $(cat out)"
   : >empty.rec
   "$slp" run "$source/programs/layup.slp" --replay empty.rec >out 2>&1
   status=$?
@@ -136,7 +146,7 @@ readings)
   "$slp" run "$work/more.slp" --replay "$work/run.rec" --replay-match readings --iteration-limit 1000000 >"$work/out" 2>&1
   status=$?
   [ "$status" -eq 1 ] || fail "more readings: status $status"
-  grep -q "more.slp:7:9: error: the replay has nothing more to answer: the run asks sensor \`camera\` (address 83, activation 10): reading, and the record ($work/run.rec) holds no further one before its next move to a state ($work/run.rec:[0-9]*): the run reads more here than the run that wrote it" "$work/out" ||
+  grep -q "more.slp:7:9: error: the replay has nothing more to answer: the run asks sensor \`camera\` (address 83, activation 10): reading, and the record ($work/run.rec) holds no further one before its next move to a state ($work/run.rec, exchange [0-9]* at byte [0-9]*): the run reads more here than the run that wrote it" "$work/out" ||
     fail "more readings: $(tail -5 "$work/out")"
   ;;
 outputs)
@@ -152,10 +162,11 @@ outputs)
   "$slp" run layup.slp --replay "$work/run.rec" --trace "$work/run.rec" >"$work/out" 2>&1
   status=$?
   expect 2 "$work/out" "$work/run.rec: error: --trace is the record of --replay, which this run reads: writing it would destroy it (give --trace a file of its own)"
-  cmp -s "$work/run.rec" "$work/run.rec" || fail "the record was touched"
-  grep -q '^end ' "$work/run.rec" || fail "the record was overwritten"
+  cp "$work/run.rec" "$work/kept.rec"
+  "$slp" run layup.slp --replay "$work/run.rec" --record "$work/run.rec" >/dev/null 2>&1
+  cmp -s "$work/run.rec" "$work/kept.rec" || fail "the record was touched"
   # To standard output, as the trace may be.
-  "$slp" run layup.slp --record /dev/stdout --summary json 2>/dev/null | grep -q '^slp-record 1$' || fail "--record /dev/stdout"
+  "$slp" run layup.slp --record /dev/stdout --summary json 2>/dev/null | grep -aq '^slp-record 1$' || fail "--record /dev/stdout"
   for usage in "--seeds 1-2 --record $work/x.rec" "--replay-match readings" "--replay $work/run.rec --seeds 1-2" \
                "--replay $work/run.rec --dry-run" "--replay $work/run.rec --devices dds" \
                "--replay $work/run.rec --replay-match sometimes"; do
