@@ -67,6 +67,7 @@ struct RunArguments {
   std::string devices = "simulated";
   std::string replay;
   std::string replay_match;
+  std::string trace_format;
   BusArguments bus;
   CLI::Option* jobs_option = nullptr;
   CLI::Option* keep_going_option = nullptr;
@@ -96,6 +97,10 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
                  "Percent: a servo stops when the remaining error is within tolerance with this confidence "
                  "(default 95; the state filter's weightings)");
   run.add_option("--trace", options.trace, "Write one CSV row per servo cycle to FILE.csv");
+  run.add_option(
+      "--trace-format", arguments.trace_format,
+      "With --trace: long (default: a row per servo cycle) or wide (a row per moment, a column per pair "
+      "and quantity, for plotting tools)");
   run.add_option("--record", options.record,
                  "Write every request the run sends its cell and every reply to FILE (for --replay)");
   run.add_option("--replay", arguments.replay,
@@ -309,6 +314,19 @@ int read_record_arguments(const RunArguments& a, RunOptions& run) {
     return usage_error(command,
                        "--replay-match applies to --replay only (how the record's requests are matched)");
   run.replay_match = a.replay_match == "readings" ? ReplayMatch::readings : ReplayMatch::exact;
+  if (!a.trace_format.empty()) {
+    if (!read_choice(a.trace_format, "--trace-format", {"long", "wide"}, error))
+      return usage_error(command, error);
+    if (!run.trace)
+      return usage_error(command, "--trace-format applies to --trace only (the trace's layout)");
+    if (a.trace_format == "wide" && !a.seeds.empty()) {
+      return usage_error(
+          command,
+          "--trace-format wide cannot be combined with --seeds (its time axis is one run's: give "
+          "each seed's run --seed N)");
+    }
+    run.trace_format = a.trace_format == "wide" ? TraceFormat::wide : TraceFormat::long_rows;
+  }
   if (!a.replay.empty()) {
     if (a.devices == "dds")
       return usage_error(command,

@@ -125,6 +125,14 @@ const RecordedExchange& ReplayCell::next_exact(const Request& request, const std
                     asked, path_, exchanges.size(),
                     record_->complete ? "" : " (it has no end: the run that wrote it did not finish)"));
   }
+  // The clock is only read: a time the record was asked (by a wide trace, say) that this run does
+  // not ask is passed over.
+  while (next_ + 1 < exchanges.size() && exchanges[next_].kind == ExchangeKind::call &&
+         exchanges[next_].code == static_cast<int>(SimulationOperation::time) &&
+         !record_->same_request(exchanges[next_], request)) {
+    last_time_ = record_->answer(exchanges[next_]);
+    ++next_;
+  }
   const RecordedExchange& e = exchanges[next_];
   if (!record_->same_request(e, request)) {
     const std::string held = describe_exchange(e);

@@ -27,7 +27,8 @@ struct RunOptions {
   int iteration_limit = 100;                // per servo, and per WHILE loop
   double confidence = default_confidence;   // the stop by confidence (docs/model.md), 0 < C < 1
   std::optional<std::string> trace;         // --trace FILE.csv
-  std::optional<std::string> record;        // --record FILE: every exchange with the cell
+  TraceFormat trace_format = TraceFormat::long_rows;  // --trace-format
+  std::optional<std::string> record;                  // --record FILE: every exchange with the cell
   // --replay FILE: the record as the front end read it (before anything moves), its path as given,
   // and how it is matched (--replay-match). Null: no replay.
   std::shared_ptr<const CellRecord> replay;

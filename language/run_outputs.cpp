@@ -75,7 +75,8 @@ int RunOutputs::prepare(const std::string& program, const std::vector<std::strin
       err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
       return 2;
     }
-    trace_file_->stream() << TraceWriter::header() << '\n';
+    if (options.trace_format == TraceFormat::long_rows)
+      trace_file_->stream() << TraceWriter::header() << '\n';
   }
   if (options.record) {
     record_file_ = std::make_unique<OutputFile>();
@@ -102,17 +103,19 @@ TraceWriter& RunOutputs::trace_writer(const RunOptions& options, std::ostream& e
     trace_file_ = std::make_unique<OutputFile>();
     if (const std::string error = trace_file_->open(*options.trace); !error.empty())
       throw std::runtime_error(fmt::format("cannot write the trace file `{}`: {}", *options.trace, error));
-    trace_file_->stream() << TraceWriter::header() << '\n';
+    if (options.trace_format == TraceFormat::long_rows)
+      trace_file_->stream() << TraceWriter::header() << '\n';
   }
   if (!trace_writer_) {
-    trace_writer_ =
-        std::make_unique<TraceWriter>(trace_file_ ? &trace_file_->stream() : nullptr, options.seed, err);
+    trace_writer_ = std::make_unique<TraceWriter>(trace_file_ ? &trace_file_->stream() : nullptr,
+                                                  options.seed, err, options.trace_format);
   }
   return *trace_writer_;
 }
 
 int RunOutputs::finish(const RunOptions& options, std::ostream& err) {
   int status = 0;
+  if (trace_writer_) trace_writer_->finish();  // a wide trace is written now
   if (trace_file_) {
     if (const std::string error = trace_file_->close(); !error.empty()) {
       err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);

@@ -181,3 +181,8 @@ foreach(mode changed cycles damaged readings outputs bus)
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} 170)
   set_tests_properties(replay/${mode} PROPERTIES TIMEOUT 300)
 endforeach()
+# Files other tools open (tests/outputs): the wide trace of every program read back against its
+# long trace.
+add_test(NAME outputs/wide-trace COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/outputs/wide_trace_test.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(outputs/wide-trace PROPERTIES TIMEOUT 300)
