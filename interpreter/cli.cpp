@@ -101,6 +101,8 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
       "--trace-format", arguments.trace_format,
       "With --trace: long (default: a row per servo cycle) or wide (a row per moment, a column per pair "
       "and quantity, for plotting tools)");
+  run.add_option("--mcap", options.mcap,
+                 "Write the servo cycles to FILE.mcap, a topic per pair (Foxglove, PlotJuggler)");
   run.add_option("--record", options.record,
                  "Write every request the run sends its cell and every reply to FILE (for --replay)");
   run.add_option("--replay", arguments.replay,
@@ -337,6 +339,12 @@ int read_record_arguments(const RunArguments& a, RunOptions& run) {
       return usage_error(
           command,
           "--replay cannot be combined with --dry-run (a dry run walks a simulated cell of its own)");
+  }
+  if (run.mcap && !a.seeds.empty()) {
+    return usage_error(
+        command,
+        "--mcap cannot be combined with --seeds (its time axis is one run's: give each seed's run "
+        "--seed N)");
   }
   if (run.record && !a.seeds.empty()) {
     return usage_error(

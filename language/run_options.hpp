@@ -29,6 +29,7 @@ struct RunOptions {
   std::optional<std::string> trace;         // --trace FILE.csv
   TraceFormat trace_format = TraceFormat::long_rows;  // --trace-format
   std::optional<std::string> record;                  // --record FILE: every exchange with the cell
+  std::optional<std::string> mcap;  // --mcap FILE: the servo cycles, for Foxglove, PlotJuggler
   // --replay FILE: the record as the front end read it (before anything moves), its path as given,
   // and how it is matched (--replay-match). Null: no replay.
   std::shared_ptr<const CellRecord> replay;

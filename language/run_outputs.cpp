@@ -10,6 +10,7 @@
 
 #include "language/cell_record.hpp"
 #include "language/file_io.hpp"
+#include "language/run_mcap.hpp"
 #include "language/run_trace.hpp"
 #include "runtime/learned_model.hpp"
 
@@ -29,6 +30,7 @@ std::optional<std::string> run_output_clash(const std::string& program,
   if (options.learned) outputs.push_back({"--learned", *options.learned});
   if (options.trace) outputs.push_back({"--trace", *options.trace});
   if (options.record) outputs.push_back({"--record", *options.record});
+  if (options.mcap) outputs.push_back({"--mcap", *options.mcap});
   // Standard output redirected to a file (`> p.slp` has emptied it already; `>> p.slp` has not).
   struct stat out {};
   if (::fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode)) {
@@ -78,6 +80,14 @@ int RunOutputs::prepare(const std::string& program, const std::vector<std::strin
     if (options.trace_format == TraceFormat::long_rows)
       trace_file_->stream() << TraceWriter::header() << '\n';
   }
+  if (options.mcap) {
+    mcap_file_ = std::make_unique<OutputFile>();
+    if (const std::string error = mcap_file_->open(*options.mcap); !error.empty()) {
+      err << fmt::format("{}: error: --mcap: cannot write: {}\n", *options.mcap, error);
+      return 2;
+    }
+    mcap_ = std::make_unique<McapTrace>(mcap_file_->stream());
+  }
   if (options.record) {
     record_file_ = std::make_unique<OutputFile>();
     if (const std::string error = record_file_->open(*options.record); !error.empty()) {
@@ -113,8 +123,33 @@ TraceWriter& RunOutputs::trace_writer(const RunOptions& options, std::ostream& e
   return *trace_writer_;
 }
 
+EngineObserver& RunOutputs::observer(const RunOptions& options, std::ostream& err) {
+  TraceWriter& trace = trace_writer(options, err);
+  observers_.observers = {&trace};
+  if (mcap_) observers_.observers.push_back(mcap_.get());
+  return observers_;
+}
+
+bool RunOutputs::wants_clock(const RunOptions& options) const {
+  return mcap_ || (options.trace && options.trace_format == TraceFormat::wide);
+}
+
+void RunOutputs::set_clock(const std::function<std::optional<double>()>& clock) {
+  if (trace_writer_) trace_writer_->set_clock(clock);
+  if (mcap_) mcap_->set_clock(clock);
+}
+
 int RunOutputs::finish(const RunOptions& options, std::ostream& err) {
   int status = 0;
+  if (mcap_) {
+    mcap_->finish();
+    if (const std::string error = mcap_file_->close(); !error.empty()) {
+      err << fmt::format("{}: error: --mcap: cannot write: {}\n", *options.mcap, error);
+      status = 2;
+    }
+    mcap_.reset();
+    mcap_file_.reset();
+  }
   if (trace_writer_) trace_writer_->finish();  // a wide trace is written now
   if (trace_file_) {
     if (const std::string error = trace_file_->close(); !error.empty()) {

@@ -3,6 +3,7 @@
 // model's lock held for the run, and the refusal of an output that is one of the run's inputs or
 // another output. The session opens them before anything moves and closes them after the run.
 
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <optional>
@@ -10,12 +11,26 @@
 #include <vector>
 
 #include "language/run_options.hpp"
+#include "runtime/engine.hpp"
 
 namespace slp {
 
 class TraceWriter;
 class OutputFile;
 class CellRecordWriter;
+class McapTrace;
+
+// What observes the engine for a run's outputs: each of them in turn (the trace, the MCAP file).
+class RunObservers final : public EngineObserver {
+ public:
+  void servo_cycle(const ServoRecord& record) override {
+    for (EngineObserver* o : observers) o->servo_cycle(record);
+  }
+  void alarm(const Alarm& alarm) override {
+    for (EngineObserver* o : observers) o->alarm(alarm);
+  }
+  std::vector<EngineObserver*> observers;
+};
 class LearnedModelLock;
 
 // The first output of a run (--learned, --trace, a standard output redirected to a file) that is
@@ -45,6 +60,11 @@ class RunOutputs {
   // (opening options.trace when `prepare` has not: the REPL's). Throws std::runtime_error when the
   // trace file cannot be written.
   TraceWriter& trace_writer(const RunOptions& options, std::ostream& err);
+  // What observes the engine of every cell of the run: the trace's writer and the MCAP file's.
+  EngineObserver& observer(const RunOptions& options, std::ostream& err);
+  // The clock of the outputs whose rows are moments (the wide trace, the MCAP file), if any asks.
+  bool wants_clock(const RunOptions& options) const;
+  void set_clock(const std::function<std::optional<double>()>& clock);
   // The writer of --record (open from `prepare`), or null.
   CellRecordWriter* record_writer() const { return record_writer_.get(); }
   // After the run: closes the trace; 0, or 2 after reporting a failed write on `err`.
@@ -59,6 +79,9 @@ class RunOutputs {
   std::unique_ptr<LearnedModelLock> learned_lock_;  // --learned, held for the run
   std::unique_ptr<OutputFile> record_file_;         // --record, open from before the first motion
   std::unique_ptr<CellRecordWriter> record_writer_;
+  std::unique_ptr<OutputFile> mcap_file_;  // --mcap, open from before the first motion
+  std::unique_ptr<McapTrace> mcap_;
+  RunObservers observers_;
   std::ostream* external_trace_ = nullptr;
 };
 

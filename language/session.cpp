@@ -169,11 +169,11 @@ CheckedProgram Session::check_chunk(const Chunk& chunk) {
 int Session::start_cell(bool whole_program) {
   try {
     live_.emplace(task(), states(), options_, program_out(), err_, in_, outputs_.record_writer());
-    TraceWriter& trace = outputs_.trace_writer(options_, err_);
-    live_->engine().set_observer(&trace);
-    // A wide trace's rows are moments of simulated time (each an exchange with the cell too).
-    if (options_.trace && options_.trace_format == TraceFormat::wide) {
-      trace.set_clock([this] { return live_ ? live_->engine().simulated_time_s() : std::nullopt; });
+    live_->engine().set_observer(&outputs_.observer(options_, err_));
+    // A wide trace's rows and MCAP's messages are moments of simulated time (the clock is read
+    // from the cell: an exchange too).
+    if (outputs_.wants_clock(options_)) {
+      outputs_.set_clock([this] { return live_ ? live_->engine().simulated_time_s() : std::nullopt; });
     }
     // A REPL chunk runs in the cycle the session is in.
     if (!whole_program) live_->engine().begin_program_cycle(cycles_completed_ + 1);

@@ -186,3 +186,9 @@ endforeach()
 add_test(NAME outputs/wide-trace COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/outputs/wide_trace_test.sh
   $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR})
 set_tests_properties(outputs/wide-trace PROPERTIES TIMEOUT 300)
+# `--mcap`: read back by a reader of the test's own (tests/outputs/mcap_dump.cpp), against the trace.
+add_executable(mcap_dump outputs/mcap_dump.cpp)
+target_link_libraries(mcap_dump PRIVATE nlohmann_json::nlohmann_json)
+add_test(NAME outputs/mcap COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/outputs/mcap_test.sh
+  $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mcap_dump>)
+set_tests_properties(outputs/mcap PROPERTIES TIMEOUT 300)
