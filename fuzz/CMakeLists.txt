@@ -4,7 +4,7 @@ add_library(slp_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(slp_fuzz_support PUBLIC slp_interp)
 target_compile_definitions(slp_fuzz_support PUBLIC SLP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-set(slp_fuzz_targets fuzz_check fuzz_definitions fuzz_learned_model fuzz_repl fuzz_lsp)
+set(slp_fuzz_targets fuzz_check fuzz_definitions fuzz_learned_model fuzz_repl fuzz_lsp fuzz_record)
 foreach(target ${slp_fuzz_targets})
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE slp_fuzz_support slp_lsp)
