@@ -72,6 +72,12 @@ std::string promise_line(const PairStatistics& s) {
     line += fmt::format("; confidence {:.3g} mean", s.confidence_mean());
     if (s.unconfirmed > 0) line += fmt::format(", {} short", s.unconfirmed);
   }
+  for (int i = 0; i < 6; ++i) {  // a fused servo's: this sensor's share of the readings' weight
+    if (s.share_samples[i] > 0.0) {
+      line += fmt::format("; share in {} {:.3g} mean", component_names[static_cast<std::size_t>(i)],
+                          s.share_total[i] / s.share_samples[i]);
+    }
+  }
   return line + '\n';
 }
 
@@ -97,6 +103,16 @@ void write_promise(JsonWriter& w, const PairStatistics& s) {
   } else {
     w.null();
   }
+  if (s.share_samples.isZero(0.0)) return;
+  w.key("share").begin_array();  // fused servos: the mean share per component, null where none
+  for (int i = 0; i < 6; ++i) {
+    if (s.share_samples[i] > 0.0) {
+      w.value(s.share_total[i] / s.share_samples[i]);
+    } else {
+      w.null();
+    }
+  }
+  w.end_array();
 }
 
 void add_promise(PairStatistics& into, const PairStatistics& from) {
@@ -107,6 +123,8 @@ void add_promise(PairStatistics& into, const PairStatistics& from) {
   into.confidence_samples += from.confidence_samples;
   into.confidence_total += from.confidence_total;
   into.unconfirmed += from.unconfirmed;
+  into.share_samples += from.share_samples;
+  into.share_total += from.share_total;
 }
 
 void write_pair(JsonWriter& w, const PairSummary& p) {

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "names/names.hpp"
 #include "runtime/confidence.hpp"
+#include "runtime/fusion.hpp"
 #include "runtime/kalman_pair.hpp"
 #include "runtime/noise.hpp"
 #include "runtime/vector6.hpp"
@@ -106,25 +108,54 @@ void CellChecks::pair_gain(const Actuator& a, const State& st, const Sensor& s, 
 }
 
 void CellChecks::promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
-                         const SourceRange& where, bool moves, double confidence) {
-  if (!promise_checked_.emplace(&a, &st, &s, attribute * 2 + (moves ? 1 : 0), confidence).second) return;
+                         const SourceRange& where, bool moves, double confidence,
+                         std::span<const StatementCondition> statement) {
   const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
   if (!X_world_sensor) return;
   const ConditionPromise p =
       condition_promise(s, attribute, a, *X_world_sensor, st.taught().translation(), st.tolerance());
+  // The statement's other conditions on the same direction fuse with this one.
+  std::vector<ConditionPromise> group{p};
+  std::vector<int> sources{0};
+  std::vector<const Sensor*> sensors{&s};
+  std::string fused_with;
+  for (const StatementCondition& other : statement) {
+    if (!other.sensor || (other.sensor == &s && other.attribute == attribute)) continue;
+    if (!can_servo(a, *other.sensor)) continue;
+    const auto X_other = task_->sensor_to_world(a.name(), other.sensor->name(), st.taught().transform());
+    if (!X_other) continue;
+    const ConditionPromise q = condition_promise(*other.sensor, other.attribute, a, *X_other,
+                                                 st.taught().translation(), st.tolerance());
+    if (q.translating != p.translating || !parallel_corrections(q.unit, p.unit)) continue;
+    const auto known = std::find(sensors.begin(), sensors.end(), other.sensor);
+    sources.push_back(static_cast<int>(known - sensors.begin()));
+    if (known == sensors.end()) sensors.push_back(other.sensor);
+    group.push_back(q);
+    fused_with +=
+        fmt::format("{}`{}`", fused_with.empty() ? "" : ", ", other.sensor->attribute(other.attribute).name);
+  }
+  const double reading_variance = fused_reading_variance(group, sources, 0);
+  if (!promise_checked_.emplace(&a, &st, &s, attribute * 2 + (moves ? 1 : 0), confidence, reading_variance)
+           .second)
+    return;
   if (!(p.tolerance > 0.0) || std::isinf(p.tolerance)) return;
-  const double readings = fixed_sample_readings(p.reading_variance, p.tolerance, confidence);
+  const double readings = fixed_sample_readings(reading_variance, p.tolerance, confidence);
   const int limit = iteration_limit_;
   const std::string pair = fmt::format("({}, {})", st.name(), s.name());
   const std::string attribute_name = s.attribute(attribute).name;
   if (readings > limit + 1) {
+    const std::string noise =
+        fused_with.empty()
+            ? fmt::format("one reading's noise is {:.3g} (standard deviation)", std::sqrt(reading_variance))
+            : fmt::format(
+                  "one iteration's readings, fused with {}, have a noise of {:.3g} (standard deviation)",
+                  fused_with, std::sqrt(reading_variance));
     diagnostics_.push_back(make_warning(
         where, fmt::format("the pair {} cannot confirm `{}` within {}'s tolerance {:.3g} with {:g} % "
-                           "confidence in the {} readings the iteration limit allows: one reading's "
-                           "noise is {:.3g} (standard deviation), so it would take about {:.0f} "
-                           "(the servo will stop at the limit with a confidence alarm)",
-                           pair, attribute_name, st.name(), p.tolerance, 100 * confidence, limit + 1,
-                           std::sqrt(p.reading_variance), std::ceil(readings))));
+                           "confidence in the {} readings the iteration limit allows: {}, so it would "
+                           "take about {:.0f} (the servo will stop at the limit with a confidence alarm)",
+                           pair, attribute_name, st.name(), p.tolerance, 100 * confidence, limit + 1, noise,
+                           std::ceil(readings))));
   }
   const double landed = within_probability(0.0, std::sqrt(p.landing_variance), p.tolerance);
   if (moves && landed < confidence) {

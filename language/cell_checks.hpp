@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <map>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -49,9 +50,17 @@ class CellChecks {
   // confirm within the iteration limit at the confidence asked, or, for a servo that moves the
   // actuator (`moves`), that the actuator's own landing leaves short of it: a warning at `where`,
   // once per pair and attribute.
-  // `confidence` is the statement's (`WITH c % CONFIDENCE`), or the default.
+  // `confidence` is the statement's (`WITH c % CONFIDENCE`), or the default. `statement`: the
+  // statement's conditions (its own among them); those of other sensors or attributes that measure
+  // the same direction are fused with it (docs/model.md, "Several sensors on one state"), so the
+  // readings it needs are the group's.
+  struct StatementCondition {
+    const Sensor* sensor = nullptr;
+    std::size_t attribute = 0;
+  };
   void promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
-               const SourceRange& where, bool moves, double confidence);
+               const SourceRange& where, bool moves, double confidence,
+               std::span<const StatementCondition> statement = {});
 
  private:
   void error(const SourceRange& range, std::string message) {
@@ -70,7 +79,8 @@ class CellChecks {
   std::map<std::pair<const Actuator*, const Sensor*>, bool> can_servo_;
   std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>> gain_checked_;
   std::set<std::string> warned_pairs_;
-  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t, double>> promise_checked_;
+  std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t, double, double>>
+      promise_checked_;        // and the reading variance (fused: the group's)
   int iteration_limit_ = 100;  // slp check knows only the default
 };
 

@@ -229,6 +229,16 @@ class Checker {
   void conditions(const Actuator* a, const State* target, const std::vector<Condition>& conditions,
                   double confidence) {
     prefetch(conditions.data(), conditions.size());
+    // Several conditions may fuse (docs/model.md, "Several sensors on one state"): the promise
+    // lint sees the statement's others.
+    statement_conditions_.clear();
+    if (conditions.size() > 1) {
+      for (const Condition& c : conditions) {
+        const Sensor* s = names_.sensor(c.sensor);
+        const auto index = s ? names_.attribute_index(*s, c.attribute.key) : std::nullopt;
+        if (index) statement_conditions_.push_back({s, *index});
+      }
+    }
     for (auto c = conditions.begin(); c != conditions.end(); ++c) {
       expression(c->value, Want::number);
       const Sensor* s = names_.sensor(c->sensor);
@@ -237,7 +247,7 @@ class Checker {
         if (a && cell_.can_servo(*a, *s)) {
           if (const auto index = names_.attribute_index(*s, c->attribute.key); index && target) {
             cell_.pair_gain(*a, *target, *s, *index, c->sensor.range);
-            cell_.promise(*a, *target, *s, *index, c->sensor.range, true, confidence);
+            cell_.promise(*a, *target, *s, *index, c->sensor.range, true, confidence, statement_conditions_);
           }
         } else if (a) {
           cell_.servo_pair(*a, *s, c->sensor);
@@ -623,8 +633,9 @@ class Checker {
   const Statement* current_ = nullptr;  // the statement being checked
   int task_bodies_ = 0;                 // inside a TASK's body (a LOCAL may stand there only)
   std::vector<const PerformStatement*> performs_;
-  int handlers_ = 0;                     // ON handlers around it, in the text
-  std::set<std::string> warned_taught_;  // the taught states warned about
+  int handlers_ = 0;                                                  // ON handlers around it, in the text
+  std::set<std::string> warned_taught_;                               // the taught states warned about
+  std::vector<CellChecks::StatementCondition> statement_conditions_;  // of the ACHIEVING being checked
 };
 
 }  // namespace

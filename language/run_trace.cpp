@@ -25,6 +25,7 @@ std::vector<std::string> TraceWriter::quantities() {
   q.push_back("readings");
   for (const std::string_view c : component_names) q.push_back(fmt::format("sd_{}", c));
   q.push_back("confidence");
+  for (const std::string_view c : component_names) q.push_back(fmt::format("share_{}", c));
   return q;
 }
 
@@ -36,7 +37,7 @@ std::string TraceWriter::header() {
 
 std::vector<std::string> TraceWriter::values(const ServoRecord& r) {
   std::vector<std::string> v;
-  v.reserve(42);
+  v.reserve(48);
   v.push_back(fmt::format("{}", r.iterations));
   v.push_back(json_number(r.servo_time_s));
   v.push_back(json_number(r.speed_in));
@@ -55,6 +56,10 @@ std::vector<std::string> TraceWriter::values(const ServoRecord& r) {
     v.push_back(known ? json_number((*r.sd)[i]) : "");
   }
   v.push_back(r.confidence ? json_number(*r.confidence) : "");
+  for (int i = 0; i < 6; ++i) {  // a fused servo's: the pair's share of the reading information
+    const bool known = r.share && !std::isnan((*r.share)[i]);
+    v.push_back(known ? json_number((*r.share)[i]) : "");
+  }
   return v;
 }
 

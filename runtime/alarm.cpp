@@ -14,6 +14,8 @@ std::string_view to_string(Alarm::Kind kind) {
       return "state";
     case Alarm::Kind::confidence:
       return "confidence";
+    case Alarm::Kind::dropped:
+      return "dropped";
   }
   return "sensor";
 }
@@ -25,6 +27,8 @@ std::string Alarm::message() const {
         "tolerance ({:g} % asked)",
         name, limit, 100.0 * value, component_names[static_cast<std::size_t>(component)], 100.0 * initial);
   }
+  if (kind == Kind::dropped)
+    return fmt::format("sensor `{}` dropped out of a fused servo at {}", name, reason);
   return fmt::format(
       "estimated noise of {} `{}` in {} is {:.6g}, more than {:g} times its initial value {:.6g}",
       to_string(kind), name, component_names[static_cast<std::size_t>(component)], value, factor, initial);

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <vector>
 
 #include "runtime/actuator.hpp"
 #include "runtime/conditions.hpp"
+#include "runtime/fusion.hpp"
 #include "runtime/sensor.hpp"
 #include "runtime/world_correction.hpp"
 
@@ -79,7 +81,23 @@ ConditionPromise condition_promise(const Sensor& sensor, std::size_t attribute, 
     }
   }
   promise.landing_variance = h.cwiseProduct(h).dot(actuator_noise);
+  promise.unit = unit;
+  promise.translating = translating;
+  promise.jitter = sensor.is_static() ? 0.0 : h.cwiseProduct(h).dot(actuator_noise);
   return promise;
+}
+
+double fused_reading_variance(std::span<const ConditionPromise> promises, std::span<const int> sources,
+                              std::size_t self) {
+  const ConditionPromise& me = promises[self];
+  std::vector<FusedEstimate::Reading> readings;
+  for (std::size_t n = 0; n < promises.size(); ++n) {
+    const ConditionPromise& o = promises[n];
+    if (n != self && !(o.translating == me.translating && parallel_corrections(o.unit, me.unit))) continue;
+    const double a = o.unit.dot(me.unit) / me.unit.squaredNorm();  // o's units into me's
+    readings.push_back({sources[n], 0.0, a * a * o.reading_variance, a * a * o.jitter, 0.0});
+  }
+  return FusedEstimate::combined_variance(readings);
 }
 
 }  // namespace slp

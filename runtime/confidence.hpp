@@ -6,6 +6,7 @@
 // Pure functions of numbers; the servo (servo.cpp) and the check's lints use them.
 
 #include <cstddef>
+#include <span>
 
 #include <Eigen/Geometry>
 
@@ -47,7 +48,19 @@ struct ConditionPromise {
   double tolerance = 0.0;         // channel_tolerance
   double reading_variance = 0.0;  // v (move units squared)
   double landing_variance = 0.0;  // the actuator's repeatability and resolution along the channel
+  // For fusion (fusion.hpp): the channel's unit world correction, whether it translates, and the
+  // share of reading_variance that is the carrying actuator's jitter (0: a static sensor).
+  Vector6 unit = Vector6::Zero();
+  bool translating = true;
+  double jitter = 0.0;
 };
+
+// The reading variance one iteration of the conditions `promises` fused along the channel of
+// `self` has (FusedEstimate::combined_variance), counting those parallel to it; `sources` names
+// each one's sensor (one sensor's attributes: covariance intersection). Its own reading_variance
+// when no other is parallel.
+double fused_reading_variance(std::span<const ConditionPromise> promises, std::span<const int> sources,
+                              std::size_t self);
 ConditionPromise condition_promise(const Sensor& sensor, std::size_t attribute, const Actuator& actuator,
                                    const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world,
                                    const Vector6& state_tolerance);

@@ -267,8 +267,9 @@ double Engine::Impl::now_s() const {
 }
 
 void Engine::Impl::raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value,
-                               double initial, int limit) {
-  Alarm alarm{program_cycle, kind, name, component, value, initial, options.alarm_factor, limit};
+                               double initial, int limit, std::string reason) {
+  Alarm alarm{program_cycle,    kind, name, component, value, initial, options.alarm_factor, limit,
+              std::move(reason)};
   alarms.push_back(alarm);
   if (observer) observer->alarm(alarms.back());
 }

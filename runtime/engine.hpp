@@ -199,6 +199,7 @@ struct ServoRecord {
   std::optional<double> confidence;
   std::optional<bool>
       within_tolerance;  // simulation: |error| ≤ tolerance where a sensor measures (sd, else K ≠ 0)
+  std::optional<Vector6> share;  // a fused servo: the pair's share per component (ServoEnd::share)
 };
 
 // What a servo's end says beyond its moves, for the record (the state filter's).
@@ -207,6 +208,9 @@ struct ServoEnd {
   std::optional<Vector6> sd;
   std::optional<double> confidence;
   double asked = default_confidence;  // the confidence the servo asked (its statement's, or the options')
+  // A fused servo (docs/model.md, "Several sensors on one state"): the pair's share of the reading
+  // information in each component its group measures, NaN elsewhere; none: nothing fused.
+  std::optional<Vector6> share;
 };
 
 // Per-pair aggregates for `--summary json` and the human report (cli.md).
@@ -225,6 +229,9 @@ struct PairStatistics {
   int confidence_samples = 0;                   // cycles with a confidence (the state filter)
   double confidence_total = 0.0;
   int unconfirmed = 0;  // servos that reached the iteration limit short of the confidence asked
+  // Fused servos: per component, the ends where the pair shared a fused estimate and its shares' sum.
+  Vector6 share_samples = Vector6::Zero();
+  Vector6 share_total = Vector6::Zero();
 
   double readings_mean() const { return cycles ? double(readings_total) / cycles : 0.0; }
   double within_share() const { return within_samples ? double(within_tolerance) / within_samples : 0.0; }

@@ -225,7 +225,7 @@ struct Engine::Impl {
   void split_noise(const PairSlot& pair, const CycleEstimate& estimate,
                    const Eigen::Isometry3d& X_world_sensor);
   void raise_alarm(Alarm::Kind kind, const std::string& name, int component, double value, double initial,
-                   int limit = 0);
+                   int limit = 0, std::string reason = {});
   // Statistics, the record and the observer after a pair's cycle.
   void record_cycle(PairSlot& pair, const ActuatorSlot& actuator, int iterations, double servo_time_s,
                     double speed_in, const ServoEnd& end = {});

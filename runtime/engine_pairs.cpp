@@ -163,6 +163,7 @@ void Engine::Impl::record_cycle(PairSlot& pair, const ActuatorSlot& actuator, in
   record.readings = end.readings;
   record.sd = end.sd;
   record.confidence = end.confidence;
+  record.share = end.share;
 
   PairStatistics& stats = pair.statistics;
   stats.cycles += 1;
@@ -184,6 +185,13 @@ void Engine::Impl::record_cycle(PairSlot& pair, const ActuatorSlot& actuator, in
     stats.confidence_samples += 1;
     stats.confidence_total += *end.confidence;
     if (*end.confidence < end.asked) stats.unconfirmed += 1;
+  }
+  if (end.share) {
+    for (int i = 0; i < 6; ++i) {
+      if (std::isnan((*end.share)[i])) continue;
+      stats.share_samples[i] += 1.0;
+      stats.share_total[i] += (*end.share)[i];
+    }
   }
   if (observer) observer->servo_cycle(record);
 }

@@ -258,6 +258,12 @@ void format_channels(const LearnedModel::PairEntry::Channels& channels, std::str
         c.channel, s.cycles, s.noise.part_scatter, s.noise.reading, s.covariance(0, 0), s.covariance(0, 1),
         s.covariance(1, 0), s.covariance(1, 1), optional_number(s.level_prior),
         optional_number(s.drift_prior), s.drift, s.origin);
+    // A fused servo's channel whose own level is not the estimate's (fusion.hpp): `belief`, else
+    // nothing (files of unfused channels stay as they were).
+    if (s.belief != 0.0) {
+      text.pop_back();
+      text += fmt::format(" belief {}\n", s.belief);
+    }
     const NoiseLikelihood::Snapshot& l = c.likelihood;
     text += fmt::format(
         "likelihood {} prior {} {} prior-cycles {} window {} estimate {} {} level {} drift {} change {} "
@@ -369,6 +375,7 @@ void parse_channel_line(std::string_view keyword, LineParser& p, LearnedModel& m
     s.drift_prior = optional_number(p, "drift-prior", "the drift's prior variance");
     s.drift = p.number_after("drift", "the drift");
     s.origin = p.number_after("origin", "the origin");
+    if (!p.done()) s.belief = p.number_after("belief", "the channel's belief");
     channels.push_back(std::move(c));
     return;
   }

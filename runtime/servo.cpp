@@ -138,6 +138,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
   }
 
   const State* state_definition = state ? state->state : nullptr;
+  group_fused(actuator, state_definition);
   measured_.setZero();
   end_ = ServoEnd{};
   for (SensorInUse& in_use : sensors_in_use_) {
@@ -160,10 +161,15 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
     measured_ = measured_.cwiseMax(in_use.H);
   }
 
+  if (groups_ > 0) begin_fused(span.begins, actuator, state_definition);
+
+  // §6 over the conditions that move the arm: a fused group moves by its lead alone.
   orthogonal_ = true;
   if (conditions_.size() > 1) {
     scratch_unit_.clear();
-    for (const Condition& c : conditions_) scratch_unit_.push_back(c.unit);
+    for (std::size_t n = 0; n < conditions_.size(); ++n) {
+      if (conditions_[n].leads(n)) scratch_unit_.push_back(conditions_[n].unit);
+    }
     orthogonal_ = pairwise_orthogonal(scratch_unit_);
   }
 }
@@ -251,6 +257,22 @@ void Engine::Impl::Servo::not_converged(const ActuatorSlot& actuator, const Stat
 
 void Engine::Impl::Servo::read_sensors(const ActuatorSlot& actuator) {
   for (SensorInUse& in_use : sensors_in_use_) {
+    if (groups_ > 0) {
+      // A fused servo goes on without a sensor that fails, while another reads its components.
+      const std::size_t n = index_of(in_use);
+      bool dropped = false;
+      for (const Condition& c : conditions_) dropped = dropped || (c.in_use == n && c.dropped);
+      if (dropped) continue;
+      try {
+        engine_.read_checked(*in_use.sensor_slot, in_use.reply);
+      } catch (const DeviceError& e) {
+        if (!drop_out(n, e)) throw;
+        continue;
+      }
+      if (in_use.X_actuator_sensor)
+        in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
+      continue;
+    }
     engine_.read_checked(*in_use.sensor_slot, in_use.reply);
     if (in_use.X_actuator_sensor)
       in_use.X_world_sensor = actuator.X_world_actuator * *in_use.X_actuator_sensor;
@@ -276,7 +298,9 @@ Vector6 Engine::Impl::Servo::intersection_centre(const ActuatorSlot& actuator, c
                                                  const Vector6& tolerance) {
   scratch_moves_.clear();
   scratch_touched_.clear();
-  for (const Condition& c : conditions_) {
+  for (std::size_t n = 0; n < conditions_.size(); ++n) {
+    const Condition& c = conditions_[n];
+    if (!c.leads(n)) continue;  // a fused group moves by its lead
     scratch_moves_.push_back(c.move);
     scratch_touched_.push_back(c.touched);
   }
@@ -308,8 +332,13 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
       } else {
         keep_filter_cycle(in_use);  // a line's node: the cycle goes on at the next
       }
+    }
+    if (span.ends && groups_ > 0) found += end_fused();
+    for (const SensorInUse& in_use : sensors_in_use_) {
       if (state) state->last_pair = in_use.pair;
-      engine_.record_cycle(*in_use.pair, actuator, moves, servo_time_s, speed_in, end_);
+      ServoEnd end = end_;
+      if (groups_ > 0) end.share = fused_share(in_use);
+      engine_.record_cycle(*in_use.pair, actuator, moves, servo_time_s, speed_in, end);
     }
     return Correction(found);
   }
@@ -537,10 +566,11 @@ Vector6 Engine::Impl::Servo::end_filter_cycle(const SensorInUse& in_use) {
   // Each channel's move of the estimate along its unit correction.
   PairSlot& w = *in_use.pair;
   Vector6 moved = Vector6::Zero();
-  for (const Condition& c : conditions_) {
+  for (Condition& c : conditions_) {
     if (c.in_use != index_of(in_use)) continue;
     const int channel = c.channel();
-    moved += w.channels->end_cycle(channel) * c.unit;
+    c.level_move = w.channels->end_cycle(channel);
+    if (!c.fused()) moved += c.level_move * c.unit;  // a fused group's: end_fused
     if (engine_.options.weighting != Weighting::oracle)
       keep_channel_noise(c, w.channels->state(channel).noise);
   }

@@ -25,6 +25,7 @@
 #include <Eigen/Geometry>
 
 #include "runtime/engine_impl.hpp"
+#include "runtime/fusion.hpp"
 
 namespace slp {
 
@@ -88,7 +89,22 @@ class Engine::Impl::Servo {
     double sd = 0.0;
     double confidence = 0.0;
     bool done = false;
+    // Fusion (fusion.hpp): the group of conditions whose channels are parallel, measured by more
+    // than one sensor or attribute: `group` indexes fused_ (-1: not fused), `lead` the condition
+    // whose channel the group's estimate is kept along (its own index when it leads), `scale` α
+    // (a move of 1 along this channel is α along the lead's), `jitter` the carrying actuator's
+    // share of its reading variance (0: a static sensor), `gate` its sensor's χ² gate (0: none).
+    int group = -1;
+    std::size_t lead = 0;
+    double scale = 1.0;
+    double jitter = 0.0;
+    double gate = 0.0;
+    bool dropped = false;     // its sensor dropped out of the fused servo (out of range, failed)
+    double level_move = 0.0;  // the channel's own move of the estimate at the cycle's end
+    double seen = 0.0;        // this reading's start error along the channel (size + moved_along)
     int channel() const { return static_cast<int>(condition->attribute); }
+    bool fused() const { return group >= 0; }
+    bool leads(std::size_t self) const { return group < 0 || lead == self; }
   };
 
   // A sensor the servo reads, with its pair.
@@ -126,7 +142,9 @@ class Engine::Impl::Servo {
   void assess();
   // How many more readings in place the condition needs to reach the confidence asked (whose
   // quantile is one_sided_z_; infinite when its mean lies outside its band).
-  double readings_to_confidence(const Condition& c) const;
+  double readings_to_confidence(const Condition& c);
+  // The variance one more iteration's readings of the condition have (its group's, fused).
+  double iteration_variance(const Condition& c);
   // The variance a motion of the actuator adds along the condition's channel (its repeatability and
   // resolution: the oracle's true one).
   double landing_variance(const Condition& c, const ActuatorSlot& actuator, const State* state) const;
@@ -157,6 +175,24 @@ class Engine::Impl::Servo {
     return true;
   }
 
+  // ---- Fusion (fusion.hpp; docs/model.md, "Several sensors on one state").
+  // Groups the conditions whose channels are parallel (the state filter only).
+  void group_fused(const ActuatorSlot& actuator, const State* state);
+  // Each group's prior: its channels' beliefs and level variances combined by precision, the part's
+  // scatter once.
+  // A line's later node goes on with the estimate its first node began, widened by the step.
+  void begin_fused(bool begins, const ActuatorSlot& actuator, const State* state);
+  // This iteration's readings of each group into its estimate (after the channels have read).
+  void read_fused();
+  // A sensor of the servo that cannot be used (a reading out of range, a failed read): it drops out
+  // with an alarm when every condition of it is fused with a sensor still in use; returns whether
+  // it dropped (else the fault is the caller's to throw).
+  bool drop_out(std::size_t in_use, const std::exception& why);
+  // The cycle's end: each group's level moves, combined by precision, move the estimate.
+  Vector6 end_fused();
+  // The pair's share of each fused component for the records (NaN where it is not fused).
+  Vector6 fused_share(const SensorInUse& in_use) const;
+
   // ---- The state filter's side.
   // A channel's noises: from the estimates (the definitions' values, then what was learned) or, in
   // oracle weighting, the simulator's truth.
@@ -164,9 +200,9 @@ class Engine::Impl::Servo {
                              bool truth);
   void begin_filter_cycle(const SensorInUse& in_use, const ActuatorSlot& actuator, const State* state,
                           bool begins);
-  Vector6 end_filter_cycle(const SensorInUse& in_use);
-  void keep_filter_cycle(const SensorInUse& in_use);  // a line's node: the moves so far, for the next
-  void show_filter_cycle(const SensorInUse& in_use);  // the channels as K, P, u, v for the records
+  Vector6 end_filter_cycle(const SensorInUse& in_use);  // a fused group's conditions: level_move only
+  void keep_filter_cycle(const SensorInUse& in_use);    // a line's node: the moves so far, for the next
+  void show_filter_cycle(const SensorInUse& in_use);    // the channels as K, P, u, v for the records
   void keep_channel_noise(const Condition& c, const ChannelNoise& estimate);  // into the estimates (§11)
 
   // ---- Readings.
@@ -199,6 +235,9 @@ class Engine::Impl::Servo {
   std::vector<Condition> conditions_;
   std::vector<SensorInUse> sensors_in_use_;
   std::vector<Vector6> scratch_unit_, scratch_moves_, scratch_touched_;
+  std::vector<FusedEstimate> fused_;  // one per group (its first `groups_` used)
+  std::vector<FusedEstimate::Reading> fused_readings_;
+  int groups_ = 0;
   Vector6 measured_ = Vector6::Zero();  // the components any sensor of the servo measures
   ServoEnd end_;                        // of the servo being run, for its records
   int readings_ = 0;                    // readings of the servo being run

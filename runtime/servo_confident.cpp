@@ -33,15 +33,13 @@ double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorS
   return h_squared.dot(actuator_noise);
 }
 
-double Engine::Impl::Servo::readings_to_confidence(const Condition& c) const {
+double Engine::Impl::Servo::readings_to_confidence(const Condition& c) {
   // More readings in place shrink the spread as v / n (a flat prior: what the readings alone say);
   // the mean stays. To be within the band with confidence C the spread must fall to
   // (A − |m|) / z, z the one-sided quantile of C.
   const double margin = c.tolerance_along - std::abs(c.remaining);
   if (!(margin > 0.0)) return std::numeric_limits<double>::infinity();
-  const SensorInUse& in_use = sensors_in_use_[c.in_use];
-  const StateFilter& channels = *in_use.pair->channels;
-  const double v = channels.state(c.channel()).noise.reading;
+  const double v = iteration_variance(c);
   const double variance = c.sd * c.sd;
   if (!(variance > 0.0) || !(v > 0.0)) return 0.0;
   const double z = one_sided_z_;
@@ -50,14 +48,38 @@ double Engine::Impl::Servo::readings_to_confidence(const Condition& c) const {
   return std::max(needed - taken, 0.0);
 }
 
+double Engine::Impl::Servo::iteration_variance(const Condition& c) {
+  const auto reading_variance = [&](const Condition& o) {
+    return sensors_in_use_[o.in_use].pair->channels->state(o.channel()).noise.reading;
+  };
+  if (!c.fused()) return reading_variance(c);
+  // One iteration of the group, in this channel's units.
+  fused_readings_.clear();
+  for (const Condition& o : conditions_) {
+    if (o.group != c.group || o.dropped) continue;
+    const double a = o.scale / c.scale;  // o's units into c's
+    fused_readings_.push_back(
+        {static_cast<int>(o.in_use), 0.0, a * a * reading_variance(o), a * a * o.jitter, 0.0});
+  }
+  return FusedEstimate::combined_variance(fused_readings_);
+}
+
 void Engine::Impl::Servo::assess() {
   for (Condition& c : conditions_) {
-    const SensorInUse& in_use = sensors_in_use_[c.in_use];
-    const StateFilter& channels = *in_use.pair->channels;
-    const int channel = c.channel();
-    const StateFilter::Remaining r = channels.remaining(channel, c.moved_along, prior_gate);
-    c.remaining = r.mean;
-    c.sd = r.sd;
+    if (c.fused()) {
+      // The group's estimate along the lead's channel, in this channel's units.
+      const Condition& lead = conditions_[c.lead];
+      const FusedEstimate::Remaining r =
+          fused_[static_cast<std::size_t>(c.group)].remaining(lead.moved_along, prior_gate);
+      c.remaining = r.mean / c.scale;
+      c.sd = r.sd / std::abs(c.scale);
+    } else {
+      const SensorInUse& in_use = sensors_in_use_[c.in_use];
+      const StateFilter& channels = *in_use.pair->channels;
+      const StateFilter::Remaining r = channels.remaining(c.channel(), c.moved_along, prior_gate);
+      c.remaining = r.mean;
+      c.sd = r.sd;
+    }
     c.confidence = within_probability(c.remaining, c.sd, c.tolerance_along);
   }
 }
@@ -92,24 +114,46 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
     read_sensors(actuator);
     ++readings_;
     for (Condition& c : conditions_) {
+      if (c.dropped) continue;
       const SensorInUse& in_use = sensors_in_use_[c.in_use];
       const SensorSlot& sensor = *c.sensor_slot;
-      const double error = c.condition->set_point - condition_reading(c);  // §2.1
+      double reading = 0.0;
+      if (c.fused()) {
+        try {
+          reading = condition_reading(c);
+        } catch (const DeviceError& e) {  // out of range: the others go on, if there are others
+          if (!drop_out(c.in_use, e)) throw;
+          continue;
+        }
+      } else {
+        reading = condition_reading(c);
+      }
+      const double error = c.condition->set_point - reading;  // §2.1
       c.met = std::abs(error) <= c.attribute->met_band;
       const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
       c.correction = servo_world_correction(*c.attribute, c.translating, size, in_use.X_world_sensor,
                                             actuator.X_world_actuator.translation());
+      c.seen = size + c.moved_along;
       PairSlot& w = *in_use.pair;
       c.gain = w.channels->read(c.channel(), size, c.moved_along);
     }
+    if (groups_ > 0) read_fused();
     assess();
     bool all_done = true;
-    for (Condition& c : conditions_) {
+    for (std::size_t n = 0; n < conditions_.size(); ++n) {
+      Condition& c = conditions_[n];
+      if (!c.leads(n)) {  // a fused group moves and stops by its lead
+        c.move.setZero();
+        c.done = conditions_[c.lead].done;
+        continue;
+      }
       const SensorInUse& in_use = sensors_in_use_[c.in_use];
       const StateFilter& channels = *in_use.pair->channels;
       c.move = c.remaining * c.unit;  // to the posterior mean
+      const int read = c.fused() ? fused_[static_cast<std::size_t>(c.group)].total_readings()
+                                 : channels.cycle_readings(c.channel());
       if (c.tolerance_along > 0.0) {
-        c.done = channels.cycle_readings(c.channel()) >= 2 && c.confidence >= asked;
+        c.done = read >= 2 && c.confidence >= asked;
       } else {
         c.done = c.met || all_below(c.move, resolution, c.touched);
       }
@@ -167,10 +211,12 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
     if (D.isZero(0.0)) continue;  // read again in place
     ++moves;
     correct_by(actuator, D);
-    for (const Condition& c : conditions_) {
+    for (std::size_t n = 0; n < conditions_.size(); ++n) {
       // Where the arm landed is known only to its repeatability and resolution.
+      const Condition& c = conditions_[n];
       const SensorInUse& in_use = sensors_in_use_[c.in_use];
       in_use.pair->channels->widen(c.channel(), c.landing_variance);
+      if (c.fused() && c.leads(n)) fused_[static_cast<std::size_t>(c.group)].widen(c.landing_variance);
     }
     if (watch) watch->stop();  // the safety levels, after every correction move (language.md *SAFETY*)
   }

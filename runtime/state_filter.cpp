@@ -43,6 +43,7 @@ void StateFilter::restart_level(int channel, double level_variance, std::optiona
   c.state.covariance << *c.state.level_prior, 0.0, 0.0, drift_variance.value_or(0.0);
   c.state.drift = 0.0;
   c.state.origin = 0.0;
+  c.state.belief = 0.0;
   c.state.cycles = 0;
   c.likelihood = NoiseLikelihood(noise, 1024, noise_cycles);
   c.reported_variance = c.state.covariance(0, 0);
@@ -78,7 +79,7 @@ double StateFilter::begin_cycle(int channel, const ChannelNoise* truth) {
   Channel& c = channels_[index(channel)];
   if (truth) c.state.noise = *truth;
   c.readings = 0;
-  c.posterior_mean = 0.0;
+  c.posterior_mean = c.state.belief;
   c.posterior_variance = start_variance(channel);  // P_m + U
   c.prior_variance = c.posterior_variance;
   c.mean = c.squares = 0.0;
@@ -103,7 +104,8 @@ StateFilter::Remaining StateFilter::remaining(int channel, double moved, double 
   if (c.readings == 0) return r;
   const double v = c.state.noise.reading;
   const double spread = c.prior_variance + v / c.readings;
-  const double z_squared = spread > 0.0 ? c.mean * c.mean / spread : 0.0;
+  const double off = c.mean - c.state.belief;
+  const double z_squared = spread > 0.0 ? off * off / spread : 0.0;
   if (!(z_squared > gate)) return r;
   // The readings since the latest motion see where the arm landed; those before it did not see its
   // landing, so they count with its variance added: two precision-weighted means.
@@ -167,7 +169,14 @@ double StateFilter::end_cycle(int channel) {
   s.drift = next.drift;
   const double moved = next.level - s.origin;  // to the next cycle's prediction m⁺ + b⁺
   s.origin = next.level;
+  s.belief = 0.0;
   return moved;
+}
+
+void StateFilter::follow(int channel, double own, double estimate_moved) {
+  ChannelState& s = channels_[index(channel)].state;
+  s.origin += estimate_moved - own;
+  s.belief = own - estimate_moved;
 }
 
 }  // namespace slp

@@ -45,7 +45,11 @@ struct ChannelState {
   std::optional<double> drift_prior;  // the drift's prior variance; none: averaged over (adaptive)
   double drift = 0.0;                 // b̂ per cycle
   double origin = 0.0;                // how far the filter has moved the estimate along the channel in all
-  int cycles = 0;                     // cycles ended
+  // Where the channel's own prediction of the level lies from the state's estimate: 0, unless a
+  // fused servo (fusion.hpp) moved the estimate to its sensors' combined level rather than this
+  // channel's; the prior mean of the next cycle's start error.
+  double belief = 0.0;
+  int cycles = 0;  // cycles ended
 };
 
 // A started channel as the learned model keeps it: a resumed run goes on from it exactly as the
@@ -96,6 +100,10 @@ class StateFilter {
   // The end of the cycle. Returns how far the state's estimate moves along the channel for the
   // next cycle (0 when the level is not learned or nothing was read).
   double end_cycle(int channel);
+  // After end_cycle returned `own`, the state's estimate moved by `estimate_moved` instead (a fused
+  // servo's combined level): the channel's origin follows the estimate and its belief keeps the
+  // difference.
+  void follow(int channel, double own, double estimate_moved);
 
   // The started channels, for the learned model, and back. restore throws std::invalid_argument
   // when the snapshot cannot be one of this filter's channels (NoiseLikelihood::restore).
