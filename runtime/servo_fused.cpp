@@ -4,6 +4,7 @@
 // at the cycle's end the channels' own levels, each learned from its own readings, are combined by
 // their precisions into one move of the state's estimate, and each channel follows it.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,6 +14,41 @@
 #include "runtime/world_correction.hpp"
 
 namespace slp {
+namespace {
+
+// Estimates of one level combined: weights 1 / w (w the variance that says how far each is to be
+// trusted; those of w ≤ 0 outweigh every other, equally), and the variance of the weighted mean
+// of independent estimates of variances P: Σ wᵢ² Pᵢ / (Σ wᵢ)².
+class Weighted {
+ public:
+  void add(double value, double weight_variance, double variance) {
+    if (weight_variance > 0.0) {
+      const double w = 1.0 / weight_variance;
+      sum_ += w;
+      weighted_ += w * value;
+      squares_ += w * w * std::max(variance, 0.0);
+    } else {
+      ++pins_;
+      pinned_ += value;
+      pinned_squares_ += std::max(variance, 0.0);
+    }
+  }
+  double mean() const {
+    if (pins_ > 0) return pinned_ / pins_;
+    return sum_ > 0.0 ? weighted_ / sum_ : 0.0;
+  }
+  double variance() const {
+    if (pins_ > 0) return pinned_squares_ / (double(pins_) * pins_);
+    return sum_ > 0.0 ? squares_ / (sum_ * sum_) : 0.0;
+  }
+
+ private:
+  double sum_ = 0.0, weighted_ = 0.0, squares_ = 0.0;
+  int pins_ = 0;
+  double pinned_ = 0.0, pinned_squares_ = 0.0;
+};
+
+}  // namespace
 
 void Engine::Impl::Servo::group_fused(const ActuatorSlot& actuator, const State* state) {
   groups_ = 0;
@@ -64,29 +100,30 @@ void Engine::Impl::Servo::begin_fused(bool begins, const ActuatorSlot& actuator,
     return;
   }
   for (int g = 0; g < groups_; ++g) {
-    // The level: the channels' beliefs by their precisions (one that the prior pins, P = 0, wins);
-    // the part's scatter, which every channel estimates of the same part, once: their mean.
-    double information = 0.0, weighted = 0.0, pinned = 0.0, scatter = 0.0;
-    int pins = 0, members = 0;
+    // The level: the channels' beliefs, weighted by the variance the held cycles leave on each
+    // (StateFilter::reported_level_variance; one the cycles pin exactly, 0, outweighs the rest),
+    // its variance that of the weighted mean of the channels' P_m; a channel that has ended no
+    // cycle yet has no say while another has. The part's scatter, which every channel estimates
+    // of the same part, once: their mean.
+    bool any_cycles = false;
+    for (const Condition& c : conditions_) {
+      if (c.group == g && sensors_in_use_[c.in_use].pair->channels->state(c.channel()).cycles > 0)
+        any_cycles = true;
+    }
+    Weighted level;
+    double scatter = 0.0;
+    int members = 0;
     for (const Condition& c : conditions_) {
       if (c.group != g) continue;
-      const ChannelState& s = sensors_in_use_[c.in_use].pair->channels->state(c.channel());
+      const StateFilter& channels = *sensors_in_use_[c.in_use].pair->channels;
+      const ChannelState& s = channels.state(c.channel());
       const double a = c.scale;
-      const double mean = a * s.belief;
-      const double variance = a * a * s.covariance(0, 0);
-      if (variance > 0.0) {
-        information += 1.0 / variance;
-        weighted += mean / variance;
-      } else {
-        pinned += mean;
-        ++pins;
-      }
       scatter += a * a * s.noise.part_scatter;
       ++members;
+      if (any_cycles && s.cycles == 0) continue;
+      level.add(a * s.belief, a * a * channels.reported_level_variance(c.channel()), a * a * s.covariance(0, 0));
     }
-    const double level = pins > 0 ? pinned / pins : weighted / information;
-    const double level_variance = pins > 0 ? 0.0 : 1.0 / information;
-    fused_[static_cast<std::size_t>(g)].begin(level, level_variance + scatter / members,
+    fused_[static_cast<std::size_t>(g)].begin(level.mean(), level.variance() + scatter / members,
                                               static_cast<int>(sensors_in_use_.size()));
   }
 }
@@ -143,10 +180,9 @@ bool Engine::Impl::Servo::drop_out(std::size_t in_use, const std::exception& why
 Vector6 Engine::Impl::Servo::end_fused() {
   Vector6 moved = Vector6::Zero();
   for (int g = 0; g < groups_; ++g) {
-    // Each channel's own move of the level, by the precision of its next level; a channel the
-    // prior pins (P = 0) outweighs the rest; a channel that read nothing has no say.
-    double information = 0.0, weighted = 0.0, pinned = 0.0;
-    int pins = 0;
+    // Each channel's own move of the level, weighted as begin_fused weights their beliefs; a
+    // channel that read nothing this cycle has no say.
+    Weighted level;
     const Condition* lead = nullptr;
     for (const Condition& c : conditions_) {
       if (c.group != g) continue;
@@ -154,16 +190,10 @@ Vector6 Engine::Impl::Servo::end_fused() {
       const StateFilter& channels = *sensors_in_use_[c.in_use].pair->channels;
       if (channels.cycle_readings(c.channel()) == 0) continue;
       const double a = c.scale;
-      const double variance = a * a * channels.state(c.channel()).covariance(0, 0);
-      if (variance > 0.0) {
-        information += 1.0 / variance;
-        weighted += a * c.level_move / variance;
-      } else {
-        pinned += a * c.level_move;
-        ++pins;
-      }
+      level.add(a * c.level_move, a * a * channels.reported_level_variance(c.channel()),
+                a * a * channels.state(c.channel()).covariance(0, 0));
     }
-    const double f = pins > 0 ? pinned / pins : information > 0.0 ? weighted / information : 0.0;
+    const double f = level.mean();
     for (const Condition& c : conditions_) {
       if (c.group != g) continue;
       sensors_in_use_[c.in_use].pair->channels->follow(c.channel(), c.level_move, f / c.scale);
