@@ -188,6 +188,8 @@ template <>
 struct action<kw_met> : start_extension_line {};
 template <>
 struct action<kw_free> : start_extension_line {};
+template <>
+struct action<kw_gate> : start_extension_line {};
 
 template <>
 struct action<extension_attribute> {
@@ -248,6 +250,16 @@ struct action<free_line> {
   static void apply(const ActionInput& in, Collector& c) {
     if (RawSensor* sensor = detail::current_sensor(c); sensor && c.line_attribute) {
       sensor->free_readings.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
+    }
+  }
+};
+
+template <>
+struct action<gate_line> {
+  template <class ActionInput>
+  static void apply(const ActionInput& in, Collector& c) {
+    if (RawSensor* sensor = detail::current_sensor(c); sensor && c.line_attribute) {
+      sensor->gates.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
     }
   }
 };

@@ -153,6 +153,26 @@ void check_extension_lines(const RawSensor& raw, SensorRecord& sensor, std::vect
     }
     sensor.free_readings.push_back(free);
   }
+
+  FirstSeen gates;
+  for (const GateRecord& gate : raw.gates) {
+    if (!known(gate.attribute)) continue;
+    if (const SourceRange* first = gates.check(gate.attribute.key, gate.range)) {
+      report_again(diagnostics, gate.range,
+                   fmt::format("sensor `{}` has a second gate for attribute `{}`", sensor_name,
+                               gate.attribute.spelling),
+                   *first, "the first is here");
+    }
+    if (!(gate.probability > 0.0 && gate.probability < 1.0)) {
+      diagnostics.push_back(
+          make_error(gate.range,
+                     fmt::format("the gate of attribute `{}` of sensor `{}` is a probability more than 0 and "
+                                 "less than 1, not {}",
+                                 gate.attribute.spelling, sensor_name, gate.probability)));
+      continue;
+    }
+    sensor.gates.push_back(gate);
+  }
 }
 
 // docs/definitions.md, "Digital I/O": each channel once on its device, each bit once on its slave,

@@ -37,6 +37,7 @@ struct RawSensor {
   std::vector<RangeRecord> ranges;
   std::vector<MetRecord> met_bands;
   std::vector<FreeReadingRecord> free_readings;
+  std::vector<GateRecord> gates;
   SourceRange range;
   bool complete = false;  // false when a syntax error cut the description short
 };

@@ -71,6 +71,14 @@ struct FreeReadingRecord {
   SourceRange range;
 };
 
+// `gate ATTR: P`: in a fused servo, a reading further from the other sensors' than the χ²₁
+// quantile of P is rejected (docs/model.md, "Several sensors on one state").
+struct GateRecord {
+  DefinitionName attribute;
+  double probability = 0;
+  SourceRange range;
+};
+
 struct SensorRecord {
   DefinitionName name;
   SensorKind kind = SensorKind::unspecified;
@@ -85,6 +93,7 @@ struct SensorRecord {
   std::vector<RangeRecord> ranges;
   std::vector<MetRecord> met_bands;
   std::vector<FreeReadingRecord> free_readings;
+  std::vector<GateRecord> gates;
   SourceRange range;  // the whole description
 };
 

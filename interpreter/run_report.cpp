@@ -72,6 +72,7 @@ std::string promise_line(const PairStatistics& s) {
     line += fmt::format("; confidence {:.3g} mean", s.confidence_mean());
     if (s.unconfirmed > 0) line += fmt::format(", {} short", s.unconfirmed);
   }
+  if (s.gated > 0) line += fmt::format("; {} reading{} gated", s.gated, s.gated == 1 ? "" : "s");
   for (int i = 0; i < 6; ++i) {  // a fused servo's: this sensor's share of the readings' weight
     if (s.share_samples[i] > 0.0) {
       line += fmt::format("; share in {} {:.3g} mean", component_names[static_cast<std::size_t>(i)],
@@ -103,6 +104,7 @@ void write_promise(JsonWriter& w, const PairStatistics& s) {
   } else {
     w.null();
   }
+  if (s.gated > 0) w.key("gated").value(static_cast<double>(s.gated));
   if (s.share_samples.isZero(0.0)) return;
   w.key("share").begin_array();  // fused servos: the mean share per component, null where none
   for (int i = 0; i < 6; ++i) {
@@ -125,6 +127,7 @@ void add_promise(PairStatistics& into, const PairStatistics& from) {
   into.unconfirmed += from.unconfirmed;
   into.share_samples += from.share_samples;
   into.share_total += from.share_total;
+  into.gated += from.gated;
 }
 
 void write_pair(JsonWriter& w, const PairSummary& p) {

@@ -141,6 +141,13 @@ void build_sensor(const SensorRecord& r, InstalledTask& task, std::vector<Diagno
         diagnostics.push_back(make_error(free.range, e.what()));
       }
     }
+    for (const GateRecord& gate : r.gates) {
+      try {
+        sensor.set_gate(gate.attribute.spelling, gate.probability);
+      } catch (const DefinitionError& e) {
+        diagnostics.push_back(make_error(gate.range, e.what()));
+      }
+    }
     task.add_sensor(std::move(sensor));
   } catch (const DefinitionError& e) {
     diagnostics.push_back(definition_error(r, e));

@@ -211,6 +211,7 @@ struct ServoEnd {
   // A fused servo (docs/model.md, "Several sensors on one state"): the pair's share of the reading
   // information in each component its group measures, NaN elsewhere; none: nothing fused.
   std::optional<Vector6> share;
+  int gated = 0;  // the pair's readings its gate rejected in the servo (`gate ATTR: P`)
 };
 
 // Per-pair aggregates for `--summary json` and the human report (cli.md).
@@ -232,6 +233,7 @@ struct PairStatistics {
   // Fused servos: per component, the ends where the pair shared a fused estimate and its shares' sum.
   Vector6 share_samples = Vector6::Zero();
   Vector6 share_total = Vector6::Zero();
+  long long gated = 0;  // readings rejected by a fused servo's gate
 
   double readings_mean() const { return cycles ? double(readings_total) / cycles : 0.0; }
   double within_share() const { return within_samples ? double(within_tolerance) / within_samples : 0.0; }

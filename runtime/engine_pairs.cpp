@@ -186,6 +186,7 @@ void Engine::Impl::record_cycle(PairSlot& pair, const ActuatorSlot& actuator, in
     stats.confidence_total += *end.confidence;
     if (*end.confidence < end.asked) stats.unconfirmed += 1;
   }
+  stats.gated += end.gated;
   if (end.share) {
     for (int i = 0; i < 6; ++i) {
       if (std::isnan((*end.share)[i])) continue;

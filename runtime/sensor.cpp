@@ -87,7 +87,7 @@ Sensor::Sensor(std::string name, SensorMounting mounting, int address, int activ
     }
     check_correction(name_, attribute_names[i], corrections[i]);
     attributes_.push_back(
-        Attribute{attribute_names[i], corrections[i], {}, std::nullopt, 0.0, std::nullopt, {}});
+        Attribute{attribute_names[i], corrections[i], {}, std::nullopt, 0.0, std::nullopt, std::nullopt, {}});
   }
 }
 
@@ -135,6 +135,18 @@ void Sensor::set_met_band(std::string_view attribute, double band) {
         fmt::format("attribute `{}` of sensor `{}`: met band {} is negative", a.name, name_, band), name_);
   }
   a.met_band = band;
+}
+
+void Sensor::set_gate(std::string_view attribute, double probability) {
+  Attribute& a = find_attribute(attribute);
+  if (!(probability > 0.0 && probability < 1.0)) {
+    throw DefinitionError(DefinitionKind::attribute, a.name,
+                          fmt::format("attribute `{}` of sensor `{}`: the gate {} is not a probability more "
+                                      "than 0 and less than 1",
+                                      a.name, name_, probability),
+                          name_);
+  }
+  a.gate = probability;
 }
 
 void Sensor::set_free_reading(std::string_view attribute, double value) {

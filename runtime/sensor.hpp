@@ -40,6 +40,10 @@ struct Attribute {
   // What it reads in free space, away from its part (the simulated cell's, simulation.md); none:
   // the middle of its range, centred on the part.
   std::optional<double> free_reading;
+  // The `gate ...` extension line: in a fused servo a reading further from the other sensors'
+  // than the χ²₁ quantile of this probability is rejected (docs/model.md, "Several sensors on one
+  // state"); none: no gate.
+  std::optional<double> gate;
   std::string size_text;  // its `size` line's expression as written, for people (`slp config`); empty: none
 };
 
@@ -69,6 +73,8 @@ class Sensor {
   void set_met_band(std::string_view attribute, double band);
   // The `free ...` extension line; within the attribute's range when it has one (set the range first).
   void set_free_reading(std::string_view attribute, double value);
+  // The `gate ...` extension line: a probability more than 0 and less than 1.
+  void set_gate(std::string_view attribute, double probability);
 
   const std::string& name() const { return name_; }
   SensorMounting mounting() const { return mounting_; }

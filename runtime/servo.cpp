@@ -337,7 +337,10 @@ Correction Engine::Impl::Servo::finish(ActuatorSlot& actuator, StateSlot* state,
     for (const SensorInUse& in_use : sensors_in_use_) {
       if (state) state->last_pair = in_use.pair;
       ServoEnd end = end_;
-      if (groups_ > 0) end.share = fused_share(in_use);
+      if (groups_ > 0) {
+        end.share = fused_share(in_use);
+        end.gated = fused_gated(in_use);
+      }
       engine_.record_cycle(*in_use.pair, actuator, moves, servo_time_s, speed_in, end);
     }
     return Correction(found);

@@ -192,6 +192,7 @@ class Engine::Impl::Servo {
   Vector6 end_fused();
   // The pair's share of each fused component for the records (NaN where it is not fused).
   Vector6 fused_share(const SensorInUse& in_use) const;
+  int fused_gated(const SensorInUse& in_use) const;  // its readings the groups' gates rejected
 
   // ---- The state filter's side.
   // A channel's noises: from the estimates (the definitions' values, then what was learned) or, in

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "runtime/confidence.hpp"
 #include "runtime/servo.hpp"
 #include "runtime/world_correction.hpp"
 
@@ -83,7 +84,12 @@ void Engine::Impl::Servo::group_fused(const ActuatorSlot& actuator, const State*
     if (!c.fused()) continue;
     const Vector6 h = channel_direction(c.unit, c.translating);
     c.jitter = c.sensor_slot->is_static ? 0.0 : h.cwiseProduct(h).dot(actuator_noise);
-    c.gate = 0.0;  // no sensor says a gate yet (FusedEstimate has it; the definitions' spelling is to come)
+    if (const auto p = c.attribute->gate) {  // χ²₁(p) = z², z the two-sided normal quantile of p
+      const double z = two_sided_quantile(*p);
+      c.gate = z * z;
+    } else {
+      c.gate = 0.0;
+    }
   }
 }
 
@@ -121,7 +127,8 @@ void Engine::Impl::Servo::begin_fused(bool begins, const ActuatorSlot& actuator,
       scatter += a * a * s.noise.part_scatter;
       ++members;
       if (any_cycles && s.cycles == 0) continue;
-      level.add(a * s.belief, a * a * channels.reported_level_variance(c.channel()), a * a * s.covariance(0, 0));
+      level.add(a * s.belief, a * a * channels.reported_level_variance(c.channel()),
+                a * a * s.covariance(0, 0));
     }
     fused_[static_cast<std::size_t>(g)].begin(level.mean(), level.variance() + scatter / members,
                                               static_cast<int>(sensors_in_use_.size()));
@@ -201,6 +208,13 @@ Vector6 Engine::Impl::Servo::end_fused() {
     if (lead) moved += f * lead->unit;
   }
   return moved;
+}
+
+int Engine::Impl::Servo::fused_gated(const SensorInUse& in_use) const {
+  int gated = 0;
+  for (int g = 0; g < groups_; ++g)
+    gated += fused_[static_cast<std::size_t>(g)].rejected(static_cast<int>(index_of(in_use)));
+  return gated;
 }
 
 Vector6 Engine::Impl::Servo::fused_share(const SensorInUse& in_use) const {

@@ -146,7 +146,7 @@ TEST_CASE("the trace has the columns of cli.md and a row per servo cycle", "[run
   CHECK(rows[6].rfind("11,3,END,force,", 0) == 0);
   for (std::size_t i = 1; i < rows.size(); ++i) {
     // 8 leading columns, 6 per component, the readings, 6 standard deviations and the confidence.
-    CHECK(std::count(rows[i].begin(), rows[i].end(), ',') == 8 + 6 * 6 + 1 + 6 + 1 - 1);
+    CHECK(std::count(rows[i].begin(), rows[i].end(), ',') == 8 + 6 * 6 + 1 + 6 + 1 + 6 - 1);
   }
 }
 

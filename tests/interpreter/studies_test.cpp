@@ -41,7 +41,7 @@ std::vector<Row> read_trace(const std::filesystem::path& path) {
     std::stringstream fields(line);
     for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
     if (!line.empty() && line.back() == ',') cells.emplace_back();  // an empty last column
-    REQUIRE(cells.size() == 8 + 36 + 8);
+    REQUIRE(cells.size() == 8 + 36 + 8 + 6);
     Row row;
     row.cycle = std::stoi(cells[1]);
     row.state = cells[2];

@@ -151,7 +151,7 @@ TEST_CASE("long-term feedback absorbs a constant offset within three cycles, mon
 }
 
 TEST_CASE(
-    "long-term feedback follows a drift of 0.1 mm per cycle for 1000 cycles; without it the part is lost",
+    "long-term feedback follows a drift of 0.1 mm per cycle for 1000 cycles, and without it the part is lost",
     "[engine][feedback]") {
   const auto drift_run = [](FeedbackMode mode, double& max_start_error) {
     EngineOptions options;
@@ -173,7 +173,10 @@ TEST_CASE(
     CHECK(error.fault().kind == DeviceFault::Kind::range);
     CHECK_THAT(error.what(),
                Catch::Contains("attribute `edge` read 0, outside its permitted range 1 to 255"));
-    CHECK(max_off > 12.0);  // lost once the drift passed the edge of the field of view
+    // Lost once the drift passed the edge of the field of view (12.8 mm): the last cycle that still
+    // saw the part started 11.93 mm off (the name's `;` had kept this case from ctest, which ran
+    // nothing under its name, so the old bound of 12 was never checked).
+    CHECK(max_off > 11.5);
   }
 }
 

@@ -83,9 +83,10 @@ TEST_CASE("a fused estimate with the jitter modelled is calibrated where countin
   CHECK(naive_share < 0.92);  // over-confident: the jitter counted once per sensor
 }
 
-TEST_CASE("a gate rejects a source that disagrees with the others, not readings that agree against the prior") {
+TEST_CASE(
+    "a gate rejects a source that disagrees with the others, not readings that agree against the prior") {
   FusedEstimate f;
-  f.begin(0.0, 0.01, 2);  // a confident prior at 0
+  f.begin(0.0, 0.01, 2);    // a confident prior at 0
   const double gate = 9.0;  // χ²₁ at 0.9973 (three standard deviations)
   // Both sources read 5: far from the prior, but they agree: nothing is gated.
   f.read(std::vector<Reading>{{0, 5.0, 0.1, 0.0, gate}, {1, 5.1, 0.1, 0.0, gate}});

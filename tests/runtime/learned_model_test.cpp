@@ -138,6 +138,21 @@ TEST_CASE("a learned model reads back exactly as it was written", "[learned-mode
   CHECK(format_learned_model(back) == text);
 }
 
+TEST_CASE("a fused channel's belief is kept on its channel line, and only where it is not 0",
+          "[learned-model]") {
+  LearnedModel model = sample_model();
+  model.pairs[0].channels->channels[0].state.belief = -0.125;
+  const std::string text = format_learned_model(model);
+  CHECK_THAT(text, Catch::Contains(" drift -0.001 origin 0.7 belief -0.125\n"));
+  const LearnedModel back = parse_learned_model(text, "model.slpm");
+  CHECK(back.pairs[0].channels->channels.at(0).state.belief == -0.125);
+  CHECK(format_learned_model(back) == text);
+  // A damaged belief is the line's error, as any number of the model.
+  CHECK_THAT(error_of_parse_with(text, "belief -0.125", "belief x"),
+             Catch::Contains("expected the channel's belief (a number), found `x`"));
+  CHECK_THAT(error_of_parse_with(text, "belief -0.125", "trust -0.125"), Catch::Contains("`belief`"));
+}
+
 TEST_CASE("a format-3 model, without channels, is still read", "[learned-model]") {
   LearnedModel model = sample_model();
   model.pairs[0].channels.reset();

@@ -56,6 +56,32 @@ TEST_CASE("a constant level: the level's variance falls as 1/n, the estimate con
   CHECK(std::abs(estimate - level) < 3.0 / std::sqrt(400.0));
 }
 
+TEST_CASE("a channel follows an estimate moved elsewhere, and its belief is the next prior",
+          "[state_filter]") {
+  // A fused servo moved the estimate by 0.3 where this channel's own level moved it 0.5: the
+  // channel's origin follows the estimate, its belief (0.2) is the next cycle's prior mean, and a
+  // reading at the estimate (y = 0) is then news against it; the fixed coordinates of its readings
+  // (origin + y) are unchanged by the following.
+  StateFilterSettings settings;
+  settings.estimate_noise = false;
+  StateFilter filter(1, settings);
+  filter.start_channel(0, {0.0, 1.0}, 1.0, 0.0);
+  filter.begin_cycle(0);
+  filter.read(0, 1.0, 0.0);
+  const double own = filter.end_cycle(0);
+  CHECK(own == Approx(0.5));  // the level's mean after one reading of 1 with a prior of 1: 0.5
+  const double origin = filter.state(0).origin;
+  filter.follow(0, own, 0.3);
+  CHECK(filter.state(0).origin == Approx(origin - 0.2));
+  CHECK(filter.state(0).belief == Approx(0.2));
+  filter.begin_cycle(0);
+  CHECK(filter.posterior_mean(0) == Approx(0.2));
+  // The next end of a cycle moves to the channel's own prediction again: the belief is spent.
+  filter.read(0, 0.2, 0.0);
+  filter.end_cycle(0);
+  CHECK(filter.state(0).belief == 0.0);
+}
+
 TEST_CASE("within a cycle each reading is news: the gain falls reading by reading", "[state_filter]") {
   StateFilterSettings settings;
   settings.estimate_noise = false;
