@@ -516,6 +516,13 @@ bool ReplSession::show_pair(std::string_view state_name, std::string_view sensor
   out_ << fmt::format("  u   {}   system noise\n", six(f.system_noise()));
   out_ << fmt::format("  v   {}   measurement noise\n", six(f.measurement_noise()));
   out_ << fmt::format("  r\u0302   {}   mean system error\n", six(f.mean_system_error()));
+  if (const PairStatistics& s = pair->statistics; !s.share_samples.isZero(0.0)) {
+    // Fused with another sensor (docs/language.md, "Several sensors on one state").
+    const Vector6 share = s.share_total.cwiseQuotient(s.share_samples.cwiseMax(Vector6::Ones()));
+    out_ << fmt::format("  share {} its share of the fused servos' readings, mean over {} servo{}\n",
+                        six(share), static_cast<int>(s.share_samples.maxCoeff()),
+                        s.share_samples.maxCoeff() == 1.0 ? "" : "s");
+  }
   return true;
 }
 

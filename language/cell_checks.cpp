@@ -107,6 +107,30 @@ void CellChecks::pair_gain(const Actuator& a, const State& st, const Sensor& s, 
   }
 }
 
+void CellChecks::shared_direction(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
+                                  const SourceRange& where, const void* statement) {
+  const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
+  if (!X_world_sensor) return;
+  const ConditionPromise p =
+      condition_promise(s, attribute, a, *X_world_sensor, st.taught().translation(), st.tolerance());
+  for (const Servoed& before : servoed_) {
+    if (before.state != &st || before.sensor == &s || before.translating != p.translating) continue;
+    if (before.statement == statement) continue;  // one statement: fused
+    if (!parallel_corrections(before.unit, p.unit)) continue;
+    Diagnostic d = make_warning(
+        where,
+        fmt::format("`{}` of sensor `{}` measures the same direction of {} as `{}` of sensor `{}` in an "
+                    "earlier statement: two statements learn the state's one estimate twice; put "
+                    "both conditions in one ACHIEVING to fuse them",
+                    s.attribute(attribute).name, s.name(), st.name(),
+                    before.sensor->attribute(before.attribute).name, before.sensor->name()));
+    d.notes.push_back(make_note(before.where, "the earlier condition is here"));
+    diagnostics_.push_back(std::move(d));
+    return;
+  }
+  servoed_.push_back({&st, &s, attribute, p.unit, p.translating, where, statement});
+}
+
 void CellChecks::promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
                          const SourceRange& where, bool moves, double confidence,
                          std::span<const StatementCondition> statement) {

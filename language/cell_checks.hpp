@@ -61,6 +61,13 @@ class CellChecks {
   void promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
                const SourceRange& where, bool moves, double confidence,
                std::span<const StatementCondition> statement = {});
+  // docs/language.md, "Several sensors on one state": a servo condition at `st` along the same
+  // direction as an earlier statement's condition of another sensor at that state learns the one
+  // estimate a second time (fusing is within one statement): a warning at `where`, with a note at
+  // the first. Once per pair of places.
+  // `statement` tells the statements apart (the conditions of one are fused, not warned).
+  void shared_direction(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
+                        const SourceRange& where, const void* statement);
 
  private:
   void error(const SourceRange& range, std::string message) {
@@ -82,6 +89,16 @@ class CellChecks {
   std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t, double, double>>
       promise_checked_;        // and the reading variance (fused: the group's)
   int iteration_limit_ = 100;  // slp check knows only the default
+  struct Servoed {             // a condition of a statement before, for shared_direction
+    const State* state;
+    const Sensor* sensor;
+    std::size_t attribute;
+    Vector6 unit;
+    bool translating;
+    SourceRange where;
+    const void* statement;
+  };
+  std::vector<Servoed> servoed_;
 };
 
 }  // namespace slp

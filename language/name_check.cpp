@@ -248,6 +248,7 @@ class Checker {
           if (const auto index = names_.attribute_index(*s, c->attribute.key); index && target) {
             cell_.pair_gain(*a, *target, *s, *index, c->sensor.range);
             cell_.promise(*a, *target, *s, *index, c->sensor.range, true, confidence, statement_conditions_);
+            cell_.shared_direction(*a, *target, *s, *index, c->sensor.range, &conditions);
           }
         } else if (a) {
           cell_.servo_pair(*a, *s, c->sensor);

@@ -140,7 +140,8 @@ TEST_CASE("the trace has the columns of cli.md and a row per servo cycle", "[run
             "seed,cycle,state,sensor,iterations,servo_time_s,speed_in,speed_out,K_x,P_x,v_x,u_x,r_x,error_x,"
             "K_y",
             0) == 0);
-  CHECK(rows[0].find("error_t,readings,sd_x,sd_y,sd_z,sd_o,sd_a,sd_t,confidence,share_x") != std::string::npos);
+  CHECK(rows[0].find("error_t,readings,sd_x,sd_y,sd_z,sd_o,sd_a,sd_t,confidence,share_x") !=
+        std::string::npos);
   CHECK(rows[1].rfind("11,1,START,force,", 0) == 0);
   CHECK(rows[2].rfind("11,1,END,force,", 0) == 0);
   CHECK(rows[6].rfind("11,3,END,force,", 0) == 0);
