@@ -48,13 +48,19 @@ constexpr int change_window = 8;
 
 // Σ r² over a group's cycles, r = y − m − b·τ their means' residuals from the line (m at t̄, τ = t − t̄),
 // from the group's moments.
+// The same from the group's sums in times centred on t̄ (Στ, Στ², Στy), which the EM computes once an
+// update: one expression, so that both give the same numbers to the last bit.
+double centred_residual_squares(const NoiseLikelihood::Moments& m, double tau, double tau_tau, double tau_y,
+                                double level, double drift) {
+  return std::max(m.yy - 2.0 * level * m.y - 2.0 * drift * tau_y + level * level * m.n +
+                      2.0 * level * drift * tau + drift * drift * tau_tau,
+                  0.0);
+}
 double residual_squares(const NoiseLikelihood::Moments& m, double t_bar, double level, double drift) {
   const double tau = m.t - m.n * t_bar;
   const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
   const double tau_y = m.ty - t_bar * m.y;
-  return std::max(m.yy - 2.0 * level * m.y - 2.0 * drift * tau_y + level * level * m.n +
-                      2.0 * level * drift * tau + drift * drift * tau_tau,
-                  0.0);
+  return centred_residual_squares(m, tau, tau_tau, tau_y, level, drift);
 }
 
 }  // namespace
@@ -65,6 +71,7 @@ NoiseLikelihood::NoiseLikelihood(const ChannelNoise& prior, int window, double p
       prior_cycles_(prior_cycles),
       ring_(static_cast<std::size_t>(std::max(window, 1))) {
   units_.reserve(std::max(ring_.size(), static_cast<std::size_t>(group_slots)));  // gather() never allocates
+  em_terms_.resize(units_.capacity());
   groups_.resize(group_slots);
 }
 
@@ -236,7 +243,23 @@ class NoiseLikelihood::Em {
         t_bar_(t_bar),
         // The prior steadies the first cycles only: along the ridge U + v/N = const the likelihood
         // is flat where U is small, and a prior kept for ever would pull the estimates along it.
-        prior_(likelihood.held_ < prior_held_cycles ? likelihood.prior_cycles_ : 0.0) {}
+        prior_(likelihood.held_ < prior_held_cycles ? likelihood.prior_cycles_ : 0.0),
+        terms_(likelihood.em_terms_.data()),
+        count_(likelihood.units_.size()) {
+    // What does not depend on the point, once an update rather than twice a step (the same
+    // expressions, so the same numbers): the units' sums in centred times, and the line's
+    // normal equations' sums that are weighted by N alone.
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Unit& u = l_.units_[i];
+      const Moments& m = u.m;
+      Term& k = terms_[i];
+      k.N = u.readings;
+      k.tau = m.t - m.n * t_bar;
+      k.tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
+      k.tau_y = m.ty - t_bar * m.y;
+      Sw_ += k.N * m.n, St_ += k.N * k.tau, Stt_ += k.N * k.tau_tau;
+    }
+  }
 
   Point step(const Point& from) const { return noises(from, line(from)); }
 
@@ -312,20 +335,22 @@ class NoiseLikelihood::Em {
   Line line(const Point& from) const {
     // Locals, not members read through `from` and `this`: the loops are the engine's hot path.
     const double U = from.U, v = from.v, v_earlier = from.v_earlier, level = from.level, drift = from.drift;
-    const double t_bar = t_bar_;
-    double Sw = 0.0, St = 0.0, Sz = 0.0, Stt = 0.0, Stz = 0.0;
-    for (const Unit& u : l_.units_) {
+    const double Sw = Sw_, St = St_, Stt = Stt_;
+    double Sz = 0.0, Stz = 0.0;
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Unit& u = l_.units_[i];
       const Moments& m = u.m;
-      const double N = u.readings;
+      Term& k = terms_[i];
+      const double N = k.N;
       const double vk = reading_variance(u, v, v_earlier);
-      const double c = U * N / (vk + N * U);
-      const double tau = m.t - m.n * t_bar;
-      const double tau_tau = m.tt - 2.0 * t_bar * m.t + m.n * t_bar * t_bar;
-      const double tau_y = m.ty - t_bar * m.y;
+      // The deviation's posterior factor and variance, kept for noises() from the same point.
+      const double spread_of_mean = vk + N * U;
+      const double c = U * N / spread_of_mean;
+      k.c = c, k.w_variance = U * vk / spread_of_mean;
+      const double tau = k.tau, tau_tau = k.tau_tau, tau_y = k.tau_y;
       const double r = m.y - level * m.n - drift * tau;
       const double tau_r = tau_y - level * tau - drift * tau_tau;
-      Sw += N * m.n, St += N * tau, Sz += N * (m.y - c * r), Stt += N * tau_tau,
-          Stz += N * (tau_y - c * tau_r);
+      Sz += N * (m.y - c * r), Stz += N * (tau_y - c * tau_r);
     }
     const double spread = Stt - St * St / Sw;
     const double next = l_.held_ >= 3 && spread > 1e-9 * Sw ? (Stz - St * Sz / Sw) / spread : 0.0;
@@ -334,20 +359,20 @@ class NoiseLikelihood::Em {
 
   // M-step for the noises: U and v (each side of a change of v its own) from the expected
   // complete-data squares about the new line.
+  // `from` is the point line() was last run from: its factors are in the terms.
   Point noises(const Point& from, Line line) const {
-    const double U = from.U, v = from.v, v_earlier = from.v_earlier, level = line.level, drift = line.drift;
-    const double t_bar = t_bar_;
+    const double v = from.v, v_earlier = from.v_earlier, level = line.level, drift = line.drift;
     double U_sum = prior_ * l_.prior_.part_scatter;
     double v_sum = prior_ * l_.prior_.reading;
     double readings = prior_;
     double v_earlier_sum = 0.0, earlier_readings = 0.0;
-    for (const Unit& u : l_.units_) {
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Unit& u = l_.units_[i];
       const Moments& m = u.m;
-      const double N = u.readings;
-      const double vk = reading_variance(u, v, v_earlier);
-      const double c = U * N / (vk + N * U);
-      const double w_variance = U * vk / (vk + N * U);
-      const double rr = residual_squares(m, t_bar, level, drift);
+      const Term& k = terms_[i];
+      const double N = k.N;
+      const double c = k.c, w_variance = k.w_variance;
+      const double rr = centred_residual_squares(m, k.tau, k.tau_tau, k.tau_y, level, drift);
       U_sum += c * c * rr + m.n * w_variance;
       const double squares = m.within + N * ((1.0 - c) * (1.0 - c) * rr + m.n * w_variance);
       if (u.side == 0) {
@@ -395,6 +420,9 @@ class NoiseLikelihood::Em {
   const NoiseLikelihood& l_;
   double t_bar_;
   double prior_;
+  Term* terms_;  // the likelihood's em_terms_, a term a unit
+  std::size_t count_;
+  double Sw_ = 0.0, St_ = 0.0, Stt_ = 0.0;  // Σ N·n, Σ N·τ, Σ N·τ²
 };
 
 const ChannelNoise& NoiseLikelihood::update(int iterations) {

@@ -199,6 +199,13 @@ class NoiseLikelihood {
     return u.known ? u.known_reading : u.side == 0 ? v_earlier : v;
   }
   class Em;  // update's EM, its steps named (noise_likelihood.cpp)
+  // The EM's terms of a unit: those fixed for an update (N and the sums in times centred on the
+  // held cycles' mean), and the E-step's factors at the point of the current step.
+  struct Term {
+    double N = 0.0, tau = 0.0, tau_tau = 0.0, tau_y = 0.0;
+    double c = 0.0, w_variance = 0.0;
+  };
+  mutable std::vector<Term> em_terms_;  // as many as units_ can hold, sized once: the EM allocates nothing
   void gather() const;
   // The weighted sums of the line's fit for a prediction of cycle `next` under the noises (the same
   // for every prior), and the fit under the priors from them.
