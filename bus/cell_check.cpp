@@ -43,6 +43,36 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
     check.nothing_answers = true;
     return check;
   }
+  // Two slaves serving one device (issue 23, item 4): a run would use whichever answered first, and
+  // its commands would move two cells. A fault before anything is asked of either.
+  std::vector<std::string> twice;
+  const auto served_by = [&](DeviceEntry::Kind kind, int address, int activation, const std::string& what) {
+    std::vector<std::string> slaves;
+    for (const DeviceEntry& d : heard) {
+      if (d.kind == kind &&
+          (kind == DeviceEntry::Kind::simulated_cell ||
+           (d.address == address && (kind != DeviceEntry::Kind::sensor || d.activation == activation))))
+        slaves.push_back(d.slave);
+    }
+    std::sort(slaves.begin(), slaves.end());
+    slaves.erase(std::unique(slaves.begin(), slaves.end()), slaves.end());
+    if (slaves.size() < 2) return;
+    std::string who;
+    for (std::size_t i = 0; i < slaves.size(); ++i)
+      who += (i == 0 ? "" : i + 1 == slaves.size() ? " and " : ", ") + slaves[i];
+    twice.push_back(fmt::format("{} by {}", what, who));
+  };
+  served_by(DeviceEntry::Kind::simulated_cell, -1, -1, "the simulated cell");
+  for (const Actuator& a : task.actuators())
+    served_by(DeviceEntry::Kind::actuator, a.address(), -1,
+              fmt::format("actuator `{}` (address {})", a.name(), a.address()));
+  for (const Sensor& s : task.sensors())
+    served_by(DeviceEntry::Kind::sensor, s.address(), s.activation(),
+              fmt::format("sensor `{}` (address {}, activation {})", s.name(), s.address(), s.activation()));
+  if (!twice.empty()) {
+    for (std::size_t i = 0; i < twice.size(); ++i) check.duplicates += (i == 0 ? "" : "; ") + twice[i];
+    return check;
+  }
   check.simulated = std::any_of(heard.begin(), heard.end(), [](const DeviceEntry& d) {
     return d.kind == DeviceEntry::Kind::simulated_cell;
   });

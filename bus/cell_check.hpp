@@ -19,10 +19,15 @@ struct CellCheck {
   // 82) answers 1 (no such device); sensor `force` (address 83, activation 20) is not announced".
   std::string missing;
   bool nothing_answers = false;  // nothing announced within the start limit
+  // Empty when each device of the task (and the simulated cell) is announced by one slave; else
+  // each served twice, in words: "actuator `puma` (address 80) by host pid 1 and host pid 2".
+  std::string duplicates;
 };
 
 // Listens for the announcements of `rt/slp/devices` until every sensor and actuator of `task` is
-// heard, at most the start limit (TimeLimits::start_s); nothing heard is `nothing_answers`; starts a
+// heard, at most the start limit (TimeLimits::start_s); nothing heard is `nothing_answers`; a device
+// of the task (or a simulated cell) announced by two slaves is `duplicates`, and then nothing is
+// asked of the cell; else starts a
 // simulated cell, when one is announced, with `seed` (DdsCell::start); then asks each actuator for its pose
 // (command 7, which moves nothing), so that the pose a motion's limit measures from is the started cell's. A
 // sensor answers when its slave announces it (a reading would be a measurement, and on a simulated cell would

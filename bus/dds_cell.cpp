@@ -4,13 +4,17 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "bus/dds_entities.hpp"
+#include "bus/device_list.hpp"
 #include "bus/reply_matcher.hpp"
 #include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
@@ -91,6 +95,54 @@ double distance_of(const Vector6& d) {
   return std::max(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), rotation);
 }
 
+// Whether this process itself stood still (docs/devices.md, "Liveliness"): a thread that ticks every
+// 20 ms on the monotonic clock. A process stopped (SIGSTOP, a debugger, a VM paused) stops every
+// thread, DDS's too; when it goes on, the slave's writers may seem to have lost their lease, and
+// a reply's limit to have run out, only because this process heard nothing meanwhile. A gap in
+// the ticks longer than `stall_s` is such a stall; it is told apart from a lost slave by that.
+class StallWatch {
+ public:
+  StallWatch() : last_tick_(now_ns()), thread_([this] { tick(); }) {}
+  ~StallWatch() {
+    stop_ = true;
+    thread_.join();
+  }
+  StallWatch(const StallWatch&) = delete;
+  StallWatch& operator=(const StallWatch&) = delete;
+
+  // Whether the process stood still at some moment since `since` (a Clock time), or stands still
+  // now (the ticking thread has not run since it went on).
+  bool stalled_since(Clock::time_point since) const {
+    const std::int64_t now = now_ns();
+    if (now - last_tick_.load() > stall_ns) return true;
+    return last_stall_end_.load() >= since.time_since_epoch().count() && last_stall_end_.load() != 0;
+  }
+  // How long the last stall lasted, seconds.
+  double last_stall_s() const { return static_cast<double>(last_stall_length_.load()) * 1e-9; }
+
+ private:
+  static constexpr std::int64_t stall_ns =
+      250'000'000;  // 0.25 s: no sleep of 20 ms overshoots so far unloaded
+  static std::int64_t now_ns() { return Clock::now().time_since_epoch().count(); }
+  void tick() {
+    while (!stop_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const std::int64_t now = now_ns();
+      const std::int64_t gap = now - last_tick_.load();
+      if (gap > stall_ns) {
+        last_stall_length_ = gap;
+        last_stall_end_ = now;
+      }
+      last_tick_ = now;
+    }
+  }
+  std::atomic<std::int64_t> last_tick_;
+  std::atomic<std::int64_t> last_stall_end_{0};
+  std::atomic<std::int64_t> last_stall_length_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 }  // namespace
 
 struct DdsCell::Impl {
@@ -125,28 +177,56 @@ struct DdsCell::Impl {
   template <class Request, class Reply>
   int round_trip(Channel<Request, Reply>& channel, Request& request, int address, double limit_s,
                  Reply& reply) {
-    if (channel.ever_connected() && !channel.alive()) return fail(channel, device_code::slave_lost);
-    const auto deadline = deadline_after(limit(lost, channel.ever_answered(), limit_s));
+    const auto sent = Clock::now();
+    if (channel.ever_connected() && !alive_or_own_stall(channel, address, sent))
+      return fail(channel, device_code::slave_lost);
+    const double limit_of_pair = limit(lost, channel.ever_answered(), limit_s);
+    auto deadline = deadline_after(limit_of_pair);
     const std::uint32_t seq = matcher.send(address);
     const std::uint64_t out_of_step = matcher.out_of_step();
     request.seq = seq;
     if (!channel.connected(deadline) || !channel.write(request)) {
-      return fail(channel, gone || (channel.ever_connected() && !channel.alive()) ? device_code::slave_lost
-                                                                                  : device_code::no_reply);
+      return fail(channel, gone || (channel.ever_connected() && !channel.alive(address))
+                               ? device_code::slave_lost
+                               : device_code::no_reply);
     }
-    switch (
-        channel.await(deadline, reply, [&](const Reply& r) { return matcher.accept(r.address, r.seq); })) {
-      case Outcome::answered:
-        lost = false;
-        gone = false;
-        return device_success;
-      case Outcome::lost:
-        return fail(channel, device_code::slave_lost);
-      case Outcome::timed_out:
-        break;
+    for (bool extended = false;;) {
+      switch (channel.await(
+          deadline, reply, [&](const Reply& r) { return matcher.accept(r.address, r.seq); }, address,
+          !stalled_lately(sent))) {
+        case Outcome::answered:
+          lost = false;
+          gone = false;
+          return device_success;
+        case Outcome::lost:
+          if (stalled_lately(sent)) continue;  // waits on, by the limit alone
+          return fail(channel, device_code::slave_lost);
+        case Outcome::timed_out:
+          break;
+      }
+      // The limit ran out while this process stood still: the slave had no fair chance, and
+      // gets its whole limit again, once.
+      if (extended || !stall.stalled_since(sent)) break;
+      extended = true;
+      deadline = deadline_after(limit_of_pair);
     }
     return fail(channel,
                 matcher.out_of_step() > out_of_step ? device_code::wrong_seq : device_code::no_reply);
+  }
+
+  // Whether the slave of `device` may be taken as alive (docs/devices.md, "Liveliness"): its writer
+  // is, or this process itself stood still lately (since a grace before `since`: DDS declares a
+  // lease lost when its own threads go on, a moment later), when a lost lease means only that
+  // nothing was heard meanwhile. A slave's writer regains its liveliness only when it next writes,
+  // so the request is sent and its time limit, not the lease, judges the slave.
+  template <class Channel>
+  bool alive_or_own_stall(Channel& channel, int device, Clock::time_point since) {
+    return channel.alive(device) || stalled_lately(since);
+  }
+  bool stalled_lately(Clock::time_point since) const {
+    const double grace_s = std::max(1.0, 2.0 * participant.options().lease_s);
+    return stall.stalled_since(
+        since - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s)));
   }
 
   template <class Channel>
@@ -163,6 +243,7 @@ struct DdsCell::Impl {
   struct Streamed {
     int address = -1;
     int activation = 0;
+    bool heard = false;     // whether a sample of it ever came: the sensor is streamed
     bool accepted = false;  // whether `sample` holds one
     StreamSample sample{};
     std::uint64_t refused_future = 0;  // stamped beyond the clock tolerance ahead of the run's clock
@@ -182,8 +263,8 @@ struct DdsCell::Impl {
       }
       if (n < stream_batch) break;
     }
-    for (std::size_t i = 0; i < stream_count; ++i) {
-      if (streams[i].address == address && streams[i].activation == activation) return &streams[i];
+    for (const Streamed& entry : streams) {
+      if (entry.address == address && entry.activation == activation && entry.heard) return &entry;
     }
     return nullptr;
   }
@@ -193,15 +274,25 @@ struct DdsCell::Impl {
   // that it was too old already then, is refused and counted, and displaces nothing.
   void keep(const StreamSample& sample) {
     Streamed* entry = nullptr;
-    for (std::size_t i = 0; i < stream_count && entry == nullptr; ++i) {
+    for (std::size_t i = 0; i < streams.size() && entry == nullptr; ++i) {
       if (streams[i].address == sample.address && streams[i].activation == sample.activation)
         entry = &streams[i];
     }
-    if (entry == nullptr) {
-      if (stream_count == streams.size()) return;
-      entry = &streams[stream_count++];
-      *entry = Streamed{sample.address, sample.activation};
+    if (entry == nullptr && sensors_expected) {
+      // Not a sensor of the installed task: no reading asks for it. Counted, and told once, not
+      // kept (a forger's random addresses cannot grow the run).
+      if (foreign_samples++ == 0 && on_refused) {
+        on_refused(sample.address, sample.activation,
+                   "a sample of a sensor the installed task has not: another slave's or a forger's (each one "
+                   "is counted, none is read)");
+      }
+      return;
     }
+    if (entry == nullptr) {
+      streams.push_back(Streamed{sample.address, sample.activation});
+      entry = &streams.back();
+    }
+    entry->heard = true;
     // In doubles: a stamp is any 64-bit number, and a difference of two may overflow.
     const double stamp_s = static_cast<double>(sample.stamp) * 1e-9;
     const double now_s = static_cast<double>(dds_time()) * 1e-9;
@@ -218,11 +309,15 @@ struct DdsCell::Impl {
   }
   void alarm(const Streamed& entry, double seconds, bool future) {
     if (!on_refused) return;
+    constexpr const char* why =
+        ": the slave's clock is off, or another participant forges samples (each one refused is counted, "
+        "none "
+        "is read)";
     on_refused(entry.address, entry.activation,
                future
-                   ? fmt::format("stamped {:.3g} s ahead of the run's clock (more than the {} s it allows)",
-                                 seconds, limits().clock_tolerance_s)
-                   : fmt::format("stamped {:.3g} s ago, before the run began", seconds));
+                   ? fmt::format("stamped {:.3g} s ahead of the run's clock (more than the {} s it allows){}",
+                                 seconds, limits().clock_tolerance_s, why)
+                   : fmt::format("stamped {:.3g} s ago, before the run began{}", seconds, why));
   }
 
   // One call of the side channel; throws when the slave refuses it or does not answer.
@@ -241,18 +336,33 @@ struct DdsCell::Impl {
     for (std::size_t i = 0; i < simulation_call_values; ++i) request.values[i] = call.values[i];
     SimulationReplySample reply{};
     const double limit_s = limit(simulation_lost, simulation.ever_answered(), limits().command_s);
-    const auto deadline = deadline_after(limit_s);
+    auto deadline = deadline_after(limit_s);
+    const auto sent = Clock::now();
     const std::uint32_t seq = ++simulation_seq;
     request.seq = seq;
-    const bool gone = simulation.ever_connected() && !simulation.alive();
-    const Outcome outcome = gone ? Outcome::lost
-                            : !simulation.connected(deadline) || !simulation.write(request)
-                                ? Outcome::timed_out
-                                : simulation.await(deadline, reply, [&](const SimulationReplySample& r) {
-                                    if (r.client == client && r.seq == seq) return true;
-                                    ++dropped_simulation;
-                                    return false;
-                                  });
+    const bool gone = simulation.ever_connected() && !alive_or_own_stall(simulation, -1, sent);
+    Outcome outcome = Outcome::lost;
+    if (!gone && (!simulation.connected(deadline) || !simulation.write(request))) {
+      outcome = Outcome::timed_out;
+    } else if (!gone) {
+      for (bool extended = false;;) {
+        outcome = simulation.await(
+            deadline, reply,
+            [&](const SimulationReplySample& r) {
+              if (r.client == client && r.seq == seq) return true;
+              ++dropped_simulation;
+              return false;
+            },
+            -1, !stalled_lately(sent));
+        if (outcome == Outcome::lost && stalled_lately(sent)) continue;  // by the limit alone
+        if (outcome == Outcome::timed_out && !extended && stall.stalled_since(sent)) {
+          extended = true;  // the limit ran out while this process stood still: once more
+          deadline = deadline_after(limit_s);
+          continue;
+        }
+        break;
+      }
+    }
     if (outcome == Outcome::lost) {
       simulation.disconnect();
       simulation_lost = true;
@@ -324,8 +434,8 @@ struct DdsCell::Impl {
 
   // A streamed sensor's maximum age: its own (set_max_age), or the limits'.
   double max_age(int address, int activation) const {
-    for (std::size_t i = 0; i < age_count; ++i) {
-      if (ages[i].address == address && ages[i].activation == activation) return ages[i].seconds;
+    for (const Age& age : ages) {
+      if (age.address == address && age.activation == activation) return age.seconds;
     }
     return limits().max_age_s;
   }
@@ -336,8 +446,9 @@ struct DdsCell::Impl {
   };
 
   std::array<Motion, 256> motions{};
-  std::array<Age, 32> ages{};
-  std::size_t age_count = 0;
+  std::vector<Age> ages;  // set before the run (set_max_age), as many as the devices file has
+
+  StallWatch stall;
 
   Participant participant;
   Channel<SensorRequestSample, SensorReplySample> sensors;
@@ -346,8 +457,12 @@ struct DdsCell::Impl {
   dds_entity_t stream_reader = 0;
   static constexpr int stream_batch = 8;
   StreamSample stream_buffer[stream_batch]{};
-  std::array<Streamed, 32> streams{};  // the streamed sensors seen so far, at most 32
-  std::size_t stream_count = 0;
+  // The streamed sensors: the installed task's (expect_sensors), made before the run; without them,
+  // each sensor as its first sample comes.
+  std::vector<Streamed> streams;
+  bool sensors_expected = false;
+  std::uint64_t foreign_samples = 0;  // samples of a sensor not expected
+  bool started = false;               // `start` answered: the cell is this run's (released at the end)
   ReplyMatcher matcher;
   std::uint32_t client;
   std::uint32_t simulation_seq = 0;
@@ -363,7 +478,17 @@ struct DdsCell::Impl {
 
 DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 
-DdsCell::~DdsCell() = default;
+DdsCell::~DdsCell() {
+  // The explicit release at the run's end (docs/devices.md, "One run at a time"): the next run
+  // need not wait for this one's participant to be seen gone. Not when the slave is lost.
+  if (!impl_->started || impl_->simulation_lost) return;
+  try {
+    SimulationCall call;
+    call.operation = SimulationOperation::release;
+    impl_->call(call);
+  } catch (const std::exception&) {
+  }
+}
 
 SensorReply DdsCell::read(const SensorRequest& request) {
   // A streamed sensor: its latest sample, when young enough (devices.md, "Streamed sensors").
@@ -428,14 +553,20 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
 }
 
 void DdsCell::set_max_age(int address, int activation, double seconds) {
-  for (std::size_t i = 0; i < impl_->age_count; ++i) {
-    if (impl_->ages[i].address == address && impl_->ages[i].activation == activation) {
-      impl_->ages[i].seconds = seconds;
+  for (Impl::Age& age : impl_->ages) {
+    if (age.address == address && age.activation == activation) {
+      age.seconds = seconds;
       return;
     }
   }
-  if (impl_->age_count < impl_->ages.size())
-    impl_->ages[impl_->age_count++] = Impl::Age{address, activation, seconds};
+  impl_->ages.push_back(Impl::Age{address, activation, seconds});
+}
+
+void DdsCell::expect_sensors(const std::vector<std::pair<int, int>>& sensors) {
+  impl_->sensors_expected = true;
+  impl_->streams.clear();
+  for (const auto& [address, activation] : sensors)
+    impl_->streams.push_back(Impl::Streamed{address, activation});
 }
 
 SimulationAnswer DdsCell::call(const SimulationCall& call) {
@@ -465,18 +596,45 @@ SimulationAnswer DdsCell::call(const SimulationCall& call) {
 
 void DdsCell::start(std::uint64_t seed) {
   const std::string text = std::to_string(seed);
+  const std::string who = this_slave();  // "host pid 1234": the holder's name in the slave's words
   SimulationCall call;
   call.operation = SimulationOperation::start;
   call.names[0] = text;
+  call.names[1] = std::string_view(who).substr(0, wire::max_state_name - 1);
   impl_->call(call);
+  impl_->started = true;
+}
+
+namespace {
+
+DdsCell::Hold hold_of(const SimulationReplySample& reply) {
+  DdsCell::Hold hold;
+  hold.held = reply.values[0] != 0.0;
+  hold.alive = reply.values[1] != 0.0;
+  hold.seconds = reply.values[2];
+  hold.holder = std::string(reply.error, strnlen(reply.error, sizeof reply.error));
+  return hold;
+}
+
+}  // namespace
+
+DdsCell::Hold DdsCell::hold() {
+  SimulationCall call;
+  call.operation = SimulationOperation::holder;
+  return hold_of(impl_->call(call));
+}
+
+DdsCell::Hold DdsCell::break_hold() {
+  SimulationCall call;
+  call.operation = SimulationOperation::break_hold;
+  return hold_of(impl_->call(call));
 }
 
 void DdsCell::on_refused_samples(RefusedSamples alarm) { impl_->on_refused = std::move(alarm); }
 
 std::uint64_t DdsCell::refused_samples() const {
-  std::uint64_t refused = 0;
-  for (std::size_t i = 0; i < impl_->stream_count; ++i)
-    refused += impl_->streams[i].refused_future + impl_->streams[i].refused_early;
+  std::uint64_t refused = impl_->foreign_samples;
+  for (const Impl::Streamed& entry : impl_->streams) refused += entry.refused_future + entry.refused_early;
   return refused;
 }
 

@@ -9,6 +9,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bus/bus_options.hpp"
 #include "runtime/device.hpp"
@@ -34,11 +36,29 @@ class DdsCell final : public Devices, public SimulationControl {
   // limit and the bus, except `time`, which then answers the time the slave last told (asked for
   // reports after a fault too).
   SimulationAnswer call(const SimulationCall& call) override;
-  // The slave builds its simulated cell afresh with this seed (call before anything else).
+  // The slave builds its simulated cell afresh with this seed (call before anything else), and
+  // holds it for this run (docs/devices.md, "One run at a time") until the run releases it (this
+  // cell's end) or loses liveliness. A cell another run holds refuses: std::invalid_argument with
+  // the slave's words, which name the holder.
   void start(std::uint64_t seed);
 
-  // A streamed sensor's own maximum age, instead of the limits' max_age_s (at most 32 sensors).
+  // Who holds the simulated cell, as its slave says (nothing held: `held` false).
+  struct Hold {
+    bool held = false;
+    bool alive = false;  // the holder's writers alive: false for a hold gone stale
+    double seconds = 0;  // how long it has been held
+    std::string holder;  // the holder's own words: its host and process id (its sender's text)
+  };
+  Hold hold();
+  // Breaks the hold, whoever holds it (an operator's `slp devices --break-hold`): what was held.
+  Hold break_hold();
+
+  // A streamed sensor's own maximum age, instead of the limits' max_age_s (any number of sensors).
   void set_max_age(int address, int activation, double seconds);
+  // The installed task's sensors (address, activation): only their streamed samples are kept; a
+  // sample of another sensor is counted and told once (on_refused_samples), never read. Without
+  // this, every sensor streamed is kept.
+  void expect_sensors(const std::vector<std::pair<int, int>>& sensors);
 
   // Streamed samples refused on arrival so far (devices.md, "Streamed sensors"): stamped in the
   // future beyond the clock tolerance, or before the run began by more than the maximum age.

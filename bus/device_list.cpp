@@ -6,6 +6,7 @@
 #include <climits>
 #include <cstring>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -91,8 +92,19 @@ std::vector<DeviceEntry> announced_devices(
   constexpr int batch = 16;
   AnnouncementSample buffer[batch]{};
   // Announcements arrive as slaves are discovered, which gives no sign of being complete: listen
-  // for the whole time, or until the devices heard so far (read, not taken) are enough.
+  // for the whole time, or until the devices heard so far (read, not taken) are enough and every
+  // announcer discovered has been heard (so that a second slave serving the same devices, already
+  // discovered, is heard too: check_cell's duplicates).
   std::vector<DeviceEntry> so_far;
+  std::set<dds_instance_handle_t> announcers;  // the writers heard from
+  const auto every_announcer_heard = [&] {
+    dds_instance_handle_t matched[64];
+    const dds_return_t n = dds_get_matched_publications(reader, matched, 64);
+    for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
+      if (announcers.count(matched[i]) == 0) return false;
+    }
+    return true;
+  };
   while (Clock::now() < deadline) {
     dds_sleepfor(DDS_MSECS(20));
     for (;;) {
@@ -103,11 +115,13 @@ std::vector<DeviceEntry> announced_devices(
       if (n <= 0) break;
       for (dds_return_t i = 0; i < n; ++i) {
         if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE && buffer[i].kind >= 1 &&
-            buffer[i].kind <= 3)
+            buffer[i].kind <= 3) {
           so_far.push_back(entry_of(buffer[i]));
+          if (announcers.size() < 1024) announcers.insert(infos[i].publication_handle);
+        }
       }
     }
-    if (enough(so_far)) break;
+    if (enough(so_far) && every_announcer_heard()) break;
   }
   // Every instance, as it stands at the end: alive ones only.
   for (;;) {

@@ -178,13 +178,17 @@ dds_entity_t Participant::writer(dds_entity_t topic, bool stream) {
   return checked(writer, "make a writer", options_);
 }
 
-dds_entity_t Participant::reader(dds_entity_t topic, bool stream) {
+dds_entity_t Participant::reader(dds_entity_t topic, bool stream, const dds_listener_t* listener) {
   dds_qos_t* qos = stream ? stream_qos(DDS_INFINITY) : protocol_qos(DDS_INFINITY);
   // A stream's reader keeps the last 16 samples of each sensor, not 1: every sample received since
   // the run last took is judged on its own (dds_cell.cpp, `keep`), so that one refused sample that
   // came last does not hide the good one before it.
   if (stream) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 16);
-  const dds_entity_t reader = dds_create_reader(subscriber_.get(), topic, qos, nullptr);
+  // A request or reply reader keeps the last 256 of each key, not 16: a flood on one key (a monitor
+  // reading the run's own sensor thousands of times a second) must not push a run's request or
+  // reply out of the history before it is taken (issue 23, item 6). Only what waits is stored.
+  if (!stream) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 256);
+  const dds_entity_t reader = dds_create_reader(subscriber_.get(), topic, qos, listener);
   dds_delete_qos(qos);
   return checked(reader, "make a reader", options_);
 }

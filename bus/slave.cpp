@@ -11,7 +11,9 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -66,29 +68,35 @@ struct Slave::Impl {
           participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
     }
     cell = factory(Random::default_seed);
-    sensor_requests = participant.reader(
-        participant.topic(&slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic));
-    sensor_replies =
-        participant.writer(participant.topic(&slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic));
-    commands = participant.reader(
-        participant.topic(&slp_msgs_msg_dds__ActuatorCommand__desc, wire::actuator_command_topic));
-    acks =
-        participant.writer(participant.topic(&slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic));
-    if (behaviour.simulation) {
-      simulation_requests = participant.reader(
-          participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic));
-      simulation_replies = participant.writer(
-          participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
-    }
     waitset = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options));
     wake = Entity(
         checked(dds_create_guardcondition(participant.participant()), "make a guard condition", options));
     checked(dds_waitset_attach(waitset.get(), wake.get(), 0), "attach a guard condition", options);
+    // Requests are answered as they arrive; each writer's liveliness is followed as it changes (the
+    // hold's holder, docs/devices.md "One run at a time"). Set as each reader is made: nothing missed.
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &Impl::arrived);
+    dds_lset_liveliness_changed(listener,
+                                [](dds_entity_t, const dds_liveliness_changed_status_t status, void* self) {
+                                  static_cast<Impl*>(self)->writers.changed(status);
+                                });
     try {
-      for (const dds_entity_t reader : {sensor_requests, commands, simulation_requests}) {
-        if (reader != 0) checked(dds_set_listener(reader, listener), "listen for requests", options);
+      sensor_requests = participant.reader(
+          participant.topic(&slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic), false,
+          listener);
+      sensor_replies = participant.writer(
+          participant.topic(&slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic));
+      commands = participant.reader(
+          participant.topic(&slp_msgs_msg_dds__ActuatorCommand__desc, wire::actuator_command_topic), false,
+          listener);
+      acks = participant.writer(
+          participant.topic(&slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic));
+      if (behaviour.simulation) {
+        simulation_requests = participant.reader(
+            participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic),
+            false, listener);
+        simulation_replies = participant.writer(
+            participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
       }
     } catch (...) {
       dds_delete_listener(listener);
@@ -134,6 +142,17 @@ struct Slave::Impl {
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const SensorRequestSample& request = sensor_buffer[i];
+      if (behaviour.serve_only && !serves_sensor(request.address, request.activation)) {
+        ++ignored;  // another slave's (`--serve`)
+        continue;
+      }
+      if (refused_by_hold(sensor_requests, infos[i].publication_handle)) {
+        // Another run's cell: a reading would draw from the holder's random numbers, and a flood of
+        // them (a monitor reading thousands a second) would load the holder's replies. Not
+        // answered, only counted: the holder's requests come first (issue 23, item 6).
+        ++refused_held;
+        continue;
+      }
       const InjectedFault* fault = due_fault(true, request.address, request.activation, 0);
       const SensorReply reply = cell->read(SensorRequest{request.address, request.activation});
       // Only what this slave serves is answered (docs/devices.md, "What the bus guarantees"):
@@ -181,10 +200,29 @@ struct Slave::Impl {
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const CommandSample& command = command_buffer[i];
-      const InjectedFault* fault = due_fault(false, command.address, 0, command.code);
+      if (behaviour.serve_only && std::find(behaviour.actuators.begin(), behaviour.actuators.end(),
+                                            command.address) == behaviour.actuators.end()) {
+        ++ignored;  // another slave's (`--serve`)
+        continue;
+      }
       AckSample out{};
       out.address = command.address;
       out.seq = command.seq;
+      // Another run's cell: only what changes nothing, and the emergency stop, which anyone may send.
+      const bool harmless = command.code == static_cast<int>(ActuatorCommand::report_pose) ||
+                            command.code == static_cast<int>(ActuatorCommand::read_level) ||
+                            command.code == static_cast<int>(ActuatorCommand::emergency_stop);
+      if (!harmless && refused_by_hold(commands, infos[i].publication_handle)) {
+        if (!serves_address(command.address)) {
+          ++ignored;
+          continue;
+        }
+        out.code = device_code::held;
+        dds_write(acks, &out);
+        ++refused_held;
+        continue;
+      }
+      const InjectedFault* fault = due_fault(false, command.address, 0, command.code);
       if (command.code < 1 || command.code > static_cast<int>(ActuatorCommand::read_level)) {
         if (!serves_address(command.address)) {
           ++ignored;
@@ -238,13 +276,15 @@ struct Slave::Impl {
 
   // One call of the side channel, carried out on the cell by the same `call` as in process
   // (SimulatedCell::call); what it returns in `out`. `start` is the slave's own: a fresh cell.
-  void carry_out(const SimulationRequestSample& request, SimulationReplySample& out) {
+  void carry_out(const SimulationRequestSample& request, dds_instance_handle_t writer,
+                 SimulationReplySample& out) {
     SimulationCall call;
     call.operation = static_cast<SimulationOperation>(request.operation);
     for (std::size_t i = 0; i < simulation_call_names; ++i)
       call.names[i] = name_of(request.names[i], sizeof request.names[i]);
     for (std::size_t i = 0; i < simulation_call_values; ++i) call.values[i] = request.values[i];
     check_values(call);
+    if (answer_hold(call, writer, out)) return;
     if (call.operation == SimulationOperation::start) {
       const std::string_view a = call.names[0];
       std::uint64_t seed = 0;
@@ -252,6 +292,7 @@ struct Slave::Impl {
       if (error != std::errc() || end != a.data() + a.size())
         throw std::invalid_argument(fmt::format("the seed `{}` is no whole number", a));
       cell = factory(seed);  // the old cell stays when the new one cannot be built
+      take_hold(writer, call.names[1]);
       // A new run: the faults' moments are counted afresh.
       std::fill(fault_seen.begin(), fault_seen.end(), 0);
       cycle = 0;
@@ -260,6 +301,66 @@ struct Slave::Impl {
     if (call.operation == SimulationOperation::program_cycle) cycle = static_cast<int>(call.values[0]);
     const SimulationAnswer answer = cell->call(call);
     for (std::size_t i = 0; i < simulation_answer_values; ++i) out.values[i] = answer.values[i];
+  }
+
+  // The hold's own calls, and the hold's refusals (throws with the words); false for a call the
+  // cell carries out.
+  bool answer_hold(const SimulationCall& call, dds_instance_handle_t writer, SimulationReplySample& out) {
+    const auto tell_hold = [&] {
+      out.values[0] = hold.held ? 1.0 : 0.0;
+      out.values[1] = hold.held && holder_alive() ? 1.0 : 0.0;
+      out.values[2] = hold.held ? held_for_s() : 0.0;
+      const std::size_t n = std::min(hold.who.size(), sizeof out.error - 1);
+      if (hold.held) std::memcpy(out.error, hold.who.data(), n);
+    };
+    switch (call.operation) {
+      case SimulationOperation::holder:
+        tell_hold();
+        return true;
+      case SimulationOperation::break_hold:
+        tell_hold();
+        if (hold.held) {
+          tell(fmt::format("slp slave: the hold of {} broken by an operator\n", hold.who));
+          broken = hold.participant;
+          hold = Hold{};
+        }
+        return true;
+      case SimulationOperation::release: {
+        const std::optional<dds_guid_t> from = sender(simulation_requests, writer);
+        if (!hold.held || !from || !same_guid(*from, hold.participant))
+          throw std::invalid_argument("release: this run does not hold the simulated cell");
+        tell(fmt::format("slp slave: released by {}\n", hold.who));
+        hold = Hold{};
+        return true;
+      }
+      case SimulationOperation::start: {
+        const std::optional<dds_guid_t> from = sender(simulation_requests, writer);
+        if (hold.held && (!from || !same_guid(*from, hold.participant)) && holder_alive())
+          throw std::invalid_argument(hold_words());
+        return false;
+      }
+      default:
+        if (refused_by_hold(simulation_requests, writer)) {
+          if (!hold.held) {
+            throw std::invalid_argument(
+                "the simulated cell's hold of this run was broken by an operator: start it again");
+          }
+          throw std::invalid_argument(hold_words());
+        }
+        return false;
+    }
+  }
+  void take_hold(dds_instance_handle_t writer, std::string_view who) {
+    const std::optional<dds_guid_t> from = sender(simulation_requests, writer);
+    if (!from) return;
+    const bool same = hold.held && same_guid(*from, hold.participant);
+    if (hold.held && !same)
+      tell(fmt::format("slp slave: the stale hold of {} (its liveliness lost) taken over\n", hold.who));
+    if (broken && same_guid(*from, *broken)) broken.reset();
+    const std::string name =
+        who.empty() ? std::string("a participant that did not say who it is") : std::string(who);
+    if (!same) tell(fmt::format("slp slave: held by {}\n", name));
+    hold = Hold{true, *from, writer, name, Clock::now()};
   }
 
   // The slave takes nothing on trust (docs/devices.md, "What the bus guarantees"): a call's numbers
@@ -298,7 +399,7 @@ struct Slave::Impl {
       out.seq = request.seq;
       keep_client(request.client);
       try {
-        carry_out(request, out);
+        carry_out(request, infos[i].publication_handle, out);
       } catch (const std::exception& e) {
         out.status = 1;
         const std::string_view what = e.what();
@@ -314,6 +415,48 @@ struct Slave::Impl {
   void answer_simulation() {
     while (answer_simulation_batch() == batch) {
     }
+  }
+
+  // ---- The hold (docs/devices.md, "One run at a time"): the participant whose `start` built the
+  // cell holds it; while it holds, another participant's side-channel calls, readings and commands
+  // are refused (except a pose report, a level report and the emergency stop), and its own `start`
+  // too unless the holder's liveliness is lost (a stale hold: the newcomer takes it). The holder
+  // releases it at its run's end; an operator may break it (`slp devices --break-hold`), after which
+  // the old holder is refused until it starts again.
+
+  // The participant that wrote a request (its GUID), from the writer's matched publication; cached
+  // per writer, and bounded.
+  std::optional<dds_guid_t> sender(dds_entity_t reader, dds_instance_handle_t writer) {
+    const auto found = senders.find(writer);
+    if (found != senders.end()) return found->second;
+    const std::optional<dds_guid_t> guid = participant_of(reader, writer);
+    if (!guid) return std::nullopt;
+    if (senders.size() >= 1024) senders.clear();
+    senders.emplace(writer, *guid);
+    return guid;
+  }
+  bool holder_alive() const { return writers.alive(simulation_requests, hold.writer); }
+  double held_for_s() const { return std::chrono::duration<double>(Clock::now() - hold.since).count(); }
+  // Whether a request from the writer `writer` of `reader` is refused by the hold: held by another
+  // participant, or this one's hold was broken.
+  bool refused_by_hold(dds_entity_t reader, dds_instance_handle_t writer) {
+    if (!hold.held && !broken) return false;
+    const std::optional<dds_guid_t> from = sender(reader, writer);
+    if (!from) return true;  // a writer no longer matched: not the holder's to judge
+    if (broken && same_guid(*from, *broken)) return true;
+    return hold.held && !same_guid(*from, hold.participant);
+  }
+  std::string hold_words() const {
+    return fmt::format(
+        "the simulated cell is held by another run ({}, for {:.1f} s{}): a cell serves one run at a time; "
+        "wait for that run to end, or break a stale hold with `slp devices --break-hold`",
+        hold.who, held_for_s(), holder_alive() ? "" : ", its liveliness lost");
+  }
+
+  // Whether the slave serves the sensor (asked of its list, not read: a reading draws numbers).
+  bool serves_sensor(int address, int activation) const {
+    return std::find(behaviour.sensors.begin(), behaviour.sensors.end(), std::pair{address, activation}) !=
+           behaviour.sensors.end();
   }
 
   // Whether an actuator or I/O device of the cell answers at `address` (a report of the pose, which
@@ -499,7 +642,19 @@ struct Slave::Impl {
   CommandSample command_buffer[batch]{};
   SimulationRequestSample simulation_buffer[batch]{};
   std::atomic<std::uint64_t> total{0};
-  std::atomic<std::uint64_t> ignored{0};  // requests for what the slave does not serve: no reply
+  std::atomic<std::uint64_t> ignored{0};       // requests for what the slave does not serve: no reply
+  std::atomic<std::uint64_t> refused_held{0};  // requests refused because another run holds the cell
+  struct Hold {
+    bool held = false;
+    dds_guid_t participant{};
+    dds_instance_handle_t writer = 0;  // the holder's writer of side-channel requests: its liveliness
+    std::string who;
+    Clock::time_point since;
+  };
+  Hold hold;                                            // under `mutex`
+  std::optional<dds_guid_t> broken;                     // under `mutex`: whose hold an operator broke
+  std::map<dds_instance_handle_t, dds_guid_t> senders;  // under `mutex`
+  WriterLiveliness writers;                             // of every request reader's writers
   static constexpr std::size_t max_clients = 32;
   static constexpr double client_age_s = 60.0;
   std::vector<std::pair<std::uint32_t, Clock::time_point>> clients;  // under `mutex`: the last call's time
@@ -529,5 +684,7 @@ std::uint64_t Slave::requests_answered() const { return impl_->total; }
 std::uint64_t Slave::samples_streamed() const { return impl_->streamed; }
 
 std::uint64_t Slave::requests_ignored() const { return impl_->ignored; }
+
+std::uint64_t Slave::requests_refused_held() const { return impl_->refused_held; }
 
 }  // namespace slp

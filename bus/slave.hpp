@@ -8,6 +8,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bus/bus_options.hpp"
@@ -63,6 +64,12 @@ struct SlaveBehaviour {
   // False: the device topics only, no simulator's side channel, as a real cell's slaves (for tests
   // of a run against a real cell: `slp slave --no-simulation`).
   bool simulation = true;
+  // The cell's sensors (address, activation), for `serve_only`.
+  std::vector<std::pair<int, int>> sensors;
+  // True: only `sensors` and the actuators (and I/O devices) at `actuators` are answered, the rest
+  // of the cell's devices left to another slave (`slp slave --serve`).
+  bool serve_only = false;
+  std::vector<int> actuators;
 };
 
 class Slave {
@@ -84,6 +91,8 @@ class Slave {
   std::uint64_t samples_streamed() const;
   // Requests for a device the slave does not serve, left unanswered (another slave's, or a flood's).
   std::uint64_t requests_ignored() const;
+  // Requests refused because another run held the cell (docs/devices.md, "One run at a time").
+  std::uint64_t requests_refused_held() const;
 
  private:
   struct Impl;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bus/cell_check.hpp"
+#include "grammar/diagnostic.hpp"
 #include "names/names.hpp"
 
 namespace slp {
@@ -41,6 +42,9 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
     cell.set_max_age(sensor->address(), sensor->activation(), age.seconds);
   }
   if (!unknown.empty()) throw RemoteCellFileError(unknown);
+  std::vector<std::pair<int, int>> sensors;
+  for (const Sensor& s : task.sensors()) sensors.emplace_back(s.address(), s.activation());
+  cell.expect_sensors(sensors);
   const CellCheck check = check_cell(cell, bus, task, seed);
   const std::string where = where_on_the_bus(bus);
   if (check.nothing_answers) {
@@ -48,6 +52,12 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
         fmt::format("nothing answers on {} within {} s: is `slp slave` (or the cell's own "
                     "slaves) running there?",
                     where, bus.limits.start_s));
+  }
+  if (!check.duplicates.empty()) {
+    throw std::runtime_error(
+        fmt::format("two slaves on {} serve the same devices, so nothing has moved (each would answer, and "
+                    "a command would move both cells): {}",
+                    where, printable(check.duplicates)));
   }
   if (!check.missing.empty()) {
     throw std::runtime_error(
@@ -73,11 +83,7 @@ class BusConnection final : public CellConnection {
           name != names.end()
               ? fmt::format("sensor `{}` (address {}, activation {})", name->second, address, activation)
               : fmt::format("the sensor at address {}, activation {}", address, activation);
-      std::cerr << fmt::format(
-                       "slp: alarm: {}: a streamed sample refused, {}: the slave's clock is off, or another "
-                       "participant forges samples (each one refused is counted, none is read)\n",
-                       who, how)
-                << std::flush;
+      std::cerr << fmt::format("slp: alarm: {}: a streamed sample refused, {}\n", who, how) << std::flush;
     });
     simulated_ = start_bus_cell(cell_, bus, task, seed);
   }

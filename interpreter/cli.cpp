@@ -543,14 +543,17 @@ int run_slave_command(SlaveCommand& command) {
   return run_slave(slave, std::cerr);
 }
 
-CLI::App* add_devices_command(CLI::App& app, BusArguments& bus) {
+CLI::App* add_devices_command(CLI::App& app, BusArguments& bus, bool& break_hold) {
   CLI::App* command = app.add_subcommand(
-      "devices", "List what answers on the bus (DDS): actuators, sensors, simulated cells");
+      "devices",
+      "List what answers on the bus (DDS): actuators, sensors, simulated cells, who holds each cell");
   add_bus_options(*command, bus);
+  command->add_flag("--break-hold", break_hold,
+                    "Break the hold of the run that holds each simulated cell (a run hung, or gone unseen)");
   return command;
 }
 
-int run_devices_command(const BusArguments& arguments) {
+int run_devices_command(const BusArguments& arguments, bool break_hold) {
   std::string error;
   BusOptions bus;
   if (const BusArgumentsRead read = read_bus_arguments(arguments, bus, error, std::cerr);
@@ -558,7 +561,7 @@ int run_devices_command(const BusArguments& arguments) {
     return read == BusArgumentsRead::usage_error ? usage_error("slp devices", error)
                                                  : bus_arguments_status(read);
   }
-  return run_devices(bus, std::cout, std::cerr);
+  return run_devices(bus, std::cout, std::cerr, break_hold);
 }
 
 CLI::App* add_config_command(CLI::App& app, DefinitionPaths& config) {
@@ -607,7 +610,8 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   DefineArguments define;
   CLI::App* define_command = add_define_command(app, define);
   BusArguments devices;
-  CLI::App* devices_command = add_devices_command(app, devices);
+  bool break_hold = false;
+  CLI::App* devices_command = add_devices_command(app, devices, break_hold);
   DefinitionPaths config;
   CLI::App* config_command = add_config_command(app, config);
   CLI::App* lsp_command = add_lsp_command(app);
@@ -633,7 +637,7 @@ int run_subcommand(int argc, char** argv, StandardOutput& standard_output) {
   if (config_command->parsed()) return run_config(config, std::cout, std::cerr);
   if (define_command->parsed()) return run_define_command(define);
   if (slave_command->parsed()) return run_slave_command(slave);
-  if (devices_command->parsed()) return run_devices_command(devices);
+  if (devices_command->parsed()) return run_devices_command(devices, break_hold);
   if (lsp_command->parsed()) return lsp::serve(std::cin, std::cout, std::cerr, version);
   std::cout << app.help();
   return 0;

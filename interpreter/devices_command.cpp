@@ -36,7 +36,7 @@ std::string address_of(const DeviceEntry& device) {
 }
 
 // Asks the device once, in a way that changes nothing a run could see: an actuator reports its
-// pose (7), a simulated cell waits 0 s. A sensor is not read (a reading is a measurement, and on a
+// pose (7), a simulated cell who holds it. A sensor is not read (a reading is a measurement, and on a
 // simulated cell it draws from the run's random numbers).
 std::string ask(DdsCell& bus, const DeviceEntry& device) {
   switch (device.kind) {
@@ -49,7 +49,7 @@ std::string ask(DdsCell& bus, const DeviceEntry& device) {
     }
     case DeviceEntry::Kind::simulated_cell:
       try {
-        bus.call(SimulationCall::wait(0.0));
+        bus.hold();
         return "answers";
       } catch (const std::exception&) {
         return "no reply";
@@ -62,7 +62,42 @@ std::string ask(DdsCell& bus, const DeviceEntry& device) {
 
 }  // namespace
 
-int run_devices(const BusOptions& bus, std::ostream& out, std::ostream& err) {
+namespace {
+
+std::string hold_line(const DdsCell::Hold& hold) {
+  return fmt::format(
+      "{}, for {:.1f} s{}", printable(hold.holder), hold.seconds,
+      hold.alive ? "" : " (stale: its liveliness is lost; the next run's start takes it over)");
+}
+
+// The simulated cell's hold, under the listing; broken when asked. False when the slave did not
+// answer.
+bool tell_hold(DdsCell& cell, const DeviceEntry& device, bool break_hold, std::ostream& out) {
+  try {
+    const std::string served = printable(device.slave);
+    if (!break_hold) {
+      const DdsCell::Hold hold = cell.hold();
+      if (hold.held)
+        out << fmt::format("simulated cell of {}: held by {}\n", served, hold_line(hold));
+      else
+        out << fmt::format("simulated cell of {}: not held\n", served);
+      return true;
+    }
+    const DdsCell::Hold broken = cell.break_hold();
+    if (broken.held)
+      out << fmt::format("simulated cell of {}: broke the hold of {}\n", served, hold_line(broken));
+    else
+      out << fmt::format("simulated cell of {}: not held, nothing to break\n", served);
+    return true;
+  } catch (const std::exception& e) {
+    out << fmt::format("simulated cell of {}: {}\n", printable(device.slave), printable(e.what()));
+    return false;
+  }
+}
+
+}  // namespace
+
+int run_devices(const BusOptions& bus, std::ostream& out, std::ostream& err, bool break_hold) {
   const double listen_s = bus.limits.command_s;
   std::vector<DeviceEntry> devices;
   try {
@@ -94,6 +129,12 @@ int run_devices(const BusOptions& bus, std::ostream& out, std::ostream& err) {
       out << fmt::format("{:<15} {:<8} {:<{}} {:<10} {}\n", kind_name(device.kind), address_of(device),
                          device.name, name_width, ask(cell, device), device.slave);
     }
+    bool held_told = true;
+    for (const DeviceEntry& device : devices) {
+      if (device.kind == DeviceEntry::Kind::simulated_cell)
+        held_told &= tell_hold(cell, device, break_hold, out);
+    }
+    if (break_hold && !held_told) return 1;
   } catch (const std::exception& e) {
     err << fmt::format("slp devices: {}\n", printable(e.what()));
     return 1;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <limits>
 #include <optional>
@@ -197,6 +198,10 @@ void add_slave_options(CLI::App& command, SlaveArguments& a) {
       "--no-simulation", a.no_simulation,
       "For tests: serve the devices only, no simulator's side channel, as a real cell's slaves do");
   command.add_option("--stream-lag", a.stream_lag, "For tests: stamp streamed samples S seconds late");
+  command
+      .add_option("--serve", a.serve,
+                  "NAME,...: serve only these devices of the task (a cell split across slaves); default all")
+      ->delimiter(',');
 }
 
 bool read_slave_arguments(const SlaveArguments& a, SlaveOptions& options, std::string& error) {
@@ -225,6 +230,7 @@ bool read_slave_arguments(const SlaveArguments& a, SlaveOptions& options, std::s
     options.streams.emplace_back(a.stream[i], *hz);
   }
   options.no_simulation = a.no_simulation;
+  options.serve = a.serve;
   using Kind = InjectedFault::Kind;
   return read_fault(a.exit_at, "--exit-at", "", Kind::exit, options.faults, error) &&
          read_fault(a.freeze_at, "--freeze-at", "", Kind::freeze, options.faults, error) &&
@@ -252,6 +258,24 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
   if (!resolve_faults(options.faults, task, behaviour.faults, err)) return 2;
   behaviour.log = &err;
   behaviour.simulation = !options.no_simulation;
+  // --serve: the devices named, each one the task has; the rest are not this slave's.
+  for (const std::string& name : options.serve) {
+    if (task.find_sensor(name) == nullptr && task.find_actuator(name) == nullptr) {
+      err << fmt::format("slp slave: --serve: the installed task has no device `{}`\n", name);
+      return 2;
+    }
+  }
+  const auto served = [&](const std::string& name) {
+    return options.serve.empty() ||
+           std::find(options.serve.begin(), options.serve.end(), name) != options.serve.end();
+  };
+  behaviour.serve_only = !options.serve.empty();
+  for (const Sensor& sensor : task.sensors()) {
+    if (served(sensor.name())) behaviour.sensors.emplace_back(sensor.address(), sensor.activation());
+  }
+  for (const Actuator& a : task.actuators()) {
+    if (served(a.name())) behaviour.actuators.push_back(a.address());
+  }
   for (const auto& [name, hz] : options.streams) {
     const Sensor* sensor = task.find_sensor(name);
     if (sensor == nullptr) {
@@ -270,11 +294,14 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
     std::vector<DeviceEntry> devices;
     const std::string me = this_slave();
     if (behaviour.simulation) devices.push_back({DeviceEntry::Kind::simulated_cell, -1, -1, *paths.task, me});
-    for (const Actuator& a : task.actuators())
-      devices.push_back({DeviceEntry::Kind::actuator, a.address(), -1, a.name(), me});
-    for (const Sensor& sensor : task.sensors())
-      devices.push_back(
-          {DeviceEntry::Kind::sensor, sensor.address(), sensor.activation(), sensor.name(), me});
+    for (const Actuator& a : task.actuators()) {
+      if (served(a.name())) devices.push_back({DeviceEntry::Kind::actuator, a.address(), -1, a.name(), me});
+    }
+    for (const Sensor& sensor : task.sensors()) {
+      if (served(sensor.name()))
+        devices.push_back(
+            {DeviceEntry::Kind::sensor, sensor.address(), sensor.activation(), sensor.name(), me});
+    }
     const DeviceAnnouncer announcer(options.bus, devices);
     err << fmt::format("slp slave: serving the {} of {} on domain {}, partition `{}`{}{}\n",
                        behaviour.simulation ? "simulated cell" : "devices (no simulation)", *paths.task,
@@ -284,6 +311,9 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
     slave.serve([&] { return signals.requested() != 0; });
     err << fmt::format("slp slave: answered {} requests", slave.requests_answered());
     if (!behaviour.streams.empty()) err << fmt::format(", streamed {} samples", slave.samples_streamed());
+    if (slave.requests_refused_held() > 0)
+      err << fmt::format(", refused {} requests of other runs while the cell was held",
+                         slave.requests_refused_held());
     if (slave.requests_ignored() > 0)
       err << fmt::format(", left {} requests for devices it does not serve unanswered",
                          slave.requests_ignored());

@@ -35,6 +35,9 @@ struct SlaveOptions {
   double stream_lag_s = 0.0;
   // --no-simulation (for tests): the device topics only, as a real cell's slaves serve.
   bool no_simulation = false;
+  // --serve NAME,...: only these devices of the task are announced and answered (a cell split
+  // across slaves); empty: every device.
+  std::vector<std::string> serve;
 };
 
 // The options of `slp slave` beyond the definitions and the bus, as written (checked by
@@ -42,6 +45,7 @@ struct SlaveOptions {
 struct SlaveArguments {
   std::string lease, stream_lag;
   bool no_simulation = false;
+  std::vector<std::string> serve;
   std::vector<std::string> exit_at, freeze_at, delay_at, reply_error_code, wrong_count, malformed, stream;
 };
 

@@ -77,6 +77,8 @@ std::string_view describe_device_code(int code) {
       return "stopped by an emergency stop";
     case device_code::zero_speed:
       return "speed is zero";
+    case device_code::held:
+      return "the cell is not this run's: held by another, or its hold broken";
     case device_code::no_reply:
       return "no reply within the time limit";
     case device_code::slave_lost:

@@ -32,6 +32,8 @@ inline constexpr int bad_argument = 4;   // a speed or acceleration outside 0–
 inline constexpr int unknown_state = 5;  // command 6 or 8 for a state the controller does not hold
 inline constexpr int stopped = 6;        // a motion after an emergency stop, before initialise (11)
 inline constexpr int zero_speed = 7;     // a motion to a state with the speed set to 0
+inline constexpr int held =
+    8;  // another run holds the cell (a slave's hold, docs/devices.md "One run at a time")
 // No slave sends these: a bus driver (bus/dds_cell.hpp) answers them for what went wrong on the bus
 // (docs/devices.md, "Faults"). Codes on the wire are 1–255; a negative code is always the driver's.
 inline constexpr int no_reply = -1;           // no reply within the command's time limit

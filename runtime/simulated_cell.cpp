@@ -626,7 +626,10 @@ SimulationAnswer SimulatedCell::call(const SimulationCall& call) {
     case SimulationOperation::program_cycle:
       return answer;  // nothing changes: the truth does not know program cycles
     case SimulationOperation::start:
-      break;
+    case SimulationOperation::release:
+    case SimulationOperation::holder:
+    case SimulationOperation::break_hold:
+      break;  // a slave's own (bus/slave.cpp)
   }
   throw std::invalid_argument(fmt::format("simulated cell: operation {} ({}) is not one it carries out",
                                           static_cast<int>(call.operation), to_string(call.operation)));

@@ -66,6 +66,12 @@ std::string_view to_string(SimulationOperation operation) {
       return "SIMULATE INPUT";
     case SimulationOperation::program_cycle:
       return "program cycle";
+    case SimulationOperation::release:
+      return "release";
+    case SimulationOperation::holder:
+      return "holder";
+    case SimulationOperation::break_hold:
+      return "break the hold";
   }
   return "call";
 }

@@ -61,6 +61,12 @@ enum class SimulationOperation : int {
   // simulated seconds the input takes it (0: at once)
   simulate_input = 24,
   program_cycle = 30,  // values[0]: the program cycle that begins (a slave counts its test faults by it)
+  // A slave's hold of its cell (bus only, docs/devices.md "One run at a time"): the holder lets go;
+  // who holds it (the answer's values[0] held, [1] the holder alive, [2] seconds, its words in the
+  // reply's text); an operator breaks it.
+  release = 31,
+  holder = 32,
+  break_hold = 33,
 };
 
 // "working at", "SIMULATE OFFSET", ...: an operation in words, for messages.

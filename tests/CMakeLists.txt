@@ -127,7 +127,7 @@ foreach(mode same-output slave-killed no-slave slave-late error-code wrong-count
 endforeach()
 # The hostile participant's modes (issue 23) on domains 211 up, above the unit tests' (docs/devices.md).
 set(bus_domain 211)
-foreach(mode hostile-values forged-names flood)
+foreach(mode hostile-values forged-names flood one-run lost-writer duplicates own-stall)
   add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain} $<TARGET_FILE:bus_intruder>)
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)

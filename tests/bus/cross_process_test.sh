@@ -297,9 +297,16 @@ case $mode in
     start_slave rogue --stream force 500 --stream-lag 100
     rogue=$slave_pid
     "$slp" run layup.slp --cycles 2 --seed 4 >"$work/in.out" 2>&1 || fail "in process"
+    # Beside each secured run, the cell's monitor reads the force sensor 5,000 times a second
+    # (issue 23, item 6: it used to make the run fail, blaming the slave).
     secured_run() {
+      "$intruder" --flood monitor 10000 5000 "$domain" cell "$work/cell/watcher" >"$work/monitor" 2>&1 &
+      flooder=$!
       "$slp" run layup.slp --cycles 2 --seed 4 --devices dds --domain "$domain" --security "$work/cell/run" \
         >"$work/bus.out" 2>&1
+      run_status=$?
+      wait "$flooder"
+      return $run_status
     }
     # Cyclone DDS 0.10.2's security handshake can time out on a loaded machine (seen once in CI, the
     # run's first contact with the secured slave never completing within the 10 s start limit):
@@ -496,9 +503,160 @@ case $mode in
     "$slp" run layup.slp --cycles 2 --seed 5 >"$work/in.out" 2>&1 || fail "in process"
     "$slp" run layup.slp --cycles 2 --seed 5 --devices dds --domain "$domain" >"$work/out" 2>&1 || fail "the run after: $(cat "$work/out")"
     cmp -s "$work/in.out" "$work/out" || fail "the run after is not the in-process one: $(cat "$work/out")"
+    # A monitor reading the force sensor 5,000 times a second beside a run (issue 23, item 6): the
+    # run holds the cell, so the monitor's readings are not answered while it runs (they drew from
+    # the run's random numbers, and made its replies late): the run's output is the in-process one.
+    "$intruder" --flood monitor 10000 5000 "$domain" cell >"$work/monitor" 2>&1 &
+    flooder=$!
+    "$slp" run layup.slp --cycles 2 --seed 5 --devices dds --domain "$domain" >"$work/out" 2>&1 || fail "the run beside a monitor: $(cat "$work/out")"
+    wait "$flooder" || fail "the monitor's flood: $(cat "$work/monitor")"
+    cmp -s "$work/in.out" "$work/out" || { diff "$work/in.out" "$work/out"; fail "the run beside a monitor is not the in-process one"; }
     stop_slave "$slave_pid"
-    grep -q "^slp slave: answered [0-9]* requests, left 5000 requests for devices it does not serve unanswered$" "$work/slave.err" \
+    grep -q "^slp slave: answered [0-9]* requests, \(refused [1-9][0-9]* requests of other runs while the cell was held, \)\?left 5000 requests for devices it does not serve unanswered$" "$work/slave.err" \
       || fail "the slave's count: $(cat "$work/slave.err")"
+    ;;
+  one-run)
+    # A cell belongs to one run at a time (issue 23, item 3; docs/devices.md, "One run at a time").
+    # Session A (the REPL, fed line by line through a FIFO) holds the cell from its first motion
+    # on; a second run is refused before anything moves, naming A; a side-channel call and a
+    # command from another participant are refused too; A's output is the in-process one. Then a
+    # killed session's hold goes stale with its liveliness and the next run takes the cell, and an
+    # operator breaks a live hold with `slp devices --break-hold`.
+    start_slave slave
+    "$slp" repl --seed 4 <layup.slp >"$work/in.out" 2>&1 || fail "in process: $(cat "$work/in.out")"
+    # held_by PATTERN: polls `slp devices` until its hold line matches (at most 40 listings).
+    held_by() {
+      for _ in $(seq 40); do
+        "$slp" devices --domain "$domain" --time-limit 0.2 >"$work/list" 2>&1
+        grep -q "^simulated cell of .*: $1" "$work/list" && return 0
+      done
+      fail "the hold never showed \`$1\`: $(cat "$work/list")"
+    }
+    mkfifo "$work/a.in"
+    "$slp" repl --seed 4 --devices dds --domain "$domain" <"$work/a.in" >"$work/a.out" 2>&1 &
+    session=$!
+    pids="$pids $session"
+    exec 3>"$work/a.in"
+    sed -n 1,21p layup.slp >&3  # up to the first motion: the session's `start` holds the cell
+    held_by "held by .* pid $session, for "
+    "$slp" run layup.slp --devices dds --domain "$domain" >"$work/b.out" 2>&1
+    [ $? -eq 1 ] || fail "the second run was not refused: $(cat "$work/b.out")"
+    grep -qx "slp run: the simulated cell is held by another run (.* pid $session, for [0-9.]* s): a cell serves one run at a time; wait for that run to end, or break a stale hold with \`slp devices --break-hold\`" \
+      "$work/b.out" || fail "the refusal: $(cat "$work/b.out")"
+    "$intruder" --hostile-values "$domain" cell >"$work/hostile" 2>&1 || fail "intruder: $(cat "$work/hostile")"
+    grep -qx "teach nan: 1 teach: value 3 is nan, not finite" "$work/hostile" || fail "teach: $(cat "$work/hostile")"
+    grep -qx "move by nan: 8" "$work/hostile" || fail "a command of another participant: $(cat "$work/hostile")"
+    grep -q "^program cycle 1e300: 1 program cycle" "$work/hostile" || fail "cycle: $(cat "$work/hostile")"
+    tail -n +22 layup.slp >&3
+    exec 3>&-
+    wait "$session" || fail "session A: $(cat "$work/a.out")"
+    cmp -s "$work/in.out" "$work/a.out" || { diff "$work/in.out" "$work/a.out"; fail "session A's output changed"; }
+    held_by "not held"
+    # A session killed while it holds: its hold goes stale when its liveliness is lost, and the next
+    # run takes the cell.
+    mkfifo "$work/c.in"
+    "$slp" repl --devices dds --domain "$domain" <"$work/c.in" >"$work/c.out" 2>&1 &
+    session=$!
+    exec 3>"$work/c.in"
+    sed -n 1,21p layup.slp >&3
+    held_by "held by .* pid $session, for "
+    kill -9 "$session"
+    wait "$session" 2>/dev/null
+    exec 3>&-
+    held_by "held by .* pid $session, for [0-9.]* s (stale: "
+    "$slp" run layup.slp --cycles 2 --seed 5 >"$work/in2.out" 2>&1 || fail "in process"
+    "$slp" run layup.slp --cycles 2 --seed 5 --devices dds --domain "$domain" >"$work/d.out" 2>&1 \
+      || fail "after a killed session: $(cat "$work/d.out")"
+    cmp -s "$work/in2.out" "$work/d.out" || fail "after a killed session: $(cat "$work/d.out")"
+    grep -q "^slp slave: the stale hold of .* pid $session (its liveliness lost) taken over$" "$work/slave.err" \
+      || fail "no takeover: $(cat "$work/slave.err")"
+    # An operator breaks a live hold (a session that went on holding, as a hung run would): the
+    # old holder's next motion is refused.
+    mkfifo "$work/e.in"
+    "$slp" repl --devices dds --domain "$domain" <"$work/e.in" >"$work/e.out" 2>&1 &
+    session=$!
+    pids="$pids $session"
+    exec 3>"$work/e.in"
+    sed -n 1,21p layup.slp >&3
+    held_by "held by .* pid $session, for "
+    "$slp" devices --domain "$domain" --time-limit 0.3 --break-hold >"$work/break" 2>&1 || fail "break: $(cat "$work/break")"
+    grep -q "^simulated cell of .*: broke the hold of .* pid $session, for " "$work/break" || fail "break: $(cat "$work/break")"
+    echo "MOVE puma TO start" >&3
+    exec 3>&-
+    wait "$session"
+    grep -q "answered code 8 (the cell is not this run's: held by another, or its hold broken)" "$work/e.out" \
+      || fail "the broken holder went on: $(cat "$work/e.out")"
+    ;;
+  lost-writer)
+    # Liveliness per slave, not per topic (issue 23, item 5): another participant's writers of
+    # replies live (tests/bus/intruder --live-writers) while the slave, with a lease of 0.3 s, ends
+    # abruptly before a force reading; the run's limit is 5 s. The run finds the slave lost by its
+    # own writer's lease and says so (it used to wait out the limit and call the slave too slow).
+    "$intruder" --live-writers "$domain" cell >"$work/live.out" 2>&1 &
+    pids="$pids $!"
+    start_slave slave --lease 0.3 --exit-at $cycle1_force
+    "$slp" run layup.slp --cycles 3 --devices dds --domain "$domain" --time-limit 5 >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "status $status, not 1: $(cat "$work/out")"
+    grep -q "^live$" "$work/live.out" || fail "the live writers: $(cat "$work/live.out")"
+    grep -qxF "layup.slp:25:1: error: $force did not answer a reading: its slave lost liveliness (no sign of life within its lease)" "$work/out" \
+      || fail "not the lost slave: $(cat "$work/out")"
+    ;;
+  duplicates)
+    # Two slaves serving the same devices on one partition (issue 23, item 4): a fault before the
+    # first motion naming both, nothing asked of either; the same cell split across two slaves
+    # (`--serve`, each device announced once) runs as in process.
+    start_slave one
+    one=$slave_pid
+    start_slave two
+    two=$slave_pid
+    "$slp" run layup.slp --devices dds --domain "$domain" >"$work/out" 2>&1
+    [ $? -eq 1 ] || fail "two slaves of one cell: $(cat "$work/out")"
+    grep -q "^slp run: two slaves on domain $domain, partition \`cell\` serve the same devices, so nothing has moved (each would answer, and a command would move both cells): the simulated cell by .* pid [0-9]* and .* pid [0-9]*; actuator \`puma\` (address 80) by " "$work/out" \
+      || fail "the duplicates: $(cat "$work/out")"
+    grep -q "pid $one" "$work/out" && grep -q "pid $two" "$work/out" || fail "not both named: $(cat "$work/out")"
+    stop_slave "$one"
+    stop_slave "$two"
+    for name in one two; do
+      grep -q "^slp slave: answered 0 requests" "$work/$name.err" || fail "slave $name was asked: $(cat "$work/$name.err")"
+    done
+    start_slave arm --serve puma,camera,force
+    arm=$slave_pid
+    start_slave table --serve table --no-simulation
+    table=$slave_pid
+    # (Not the in-process output: the table's slave is not the simulated cell, whose table then
+    # never turns.)
+    "$slp" run layup.slp --cycles 2 --seed 5 --devices dds --domain "$domain" >"$work/out" 2>&1 \
+      || fail "the split cell: $(cat "$work/out")"
+    grep -q "^ply 2 laid$" "$work/out" || fail "the split cell: $(cat "$work/out")"
+    stop_slave "$arm"
+    stop_slave "$table"
+    grep -q "^slp slave: answered [1-9][0-9]* requests" "$work/table.err" || fail "the table's slave: $(cat "$work/table.err")"
+    ;;
+  own-stall)
+    # A run stopped for 3 s (SIGSTOP) in the middle of its cycles, with a time limit of 1 s (issue
+    # 23, item 11): when it goes on, the slave's lease seems to have run out and a reply's limit too,
+    # only because the run itself heard nothing; it tells its own stall from a lost slave and
+    # completes with the in-process output.
+    start_slave slave
+    "$slp" run layup.slp --cycles 60 --seed 6 >"$work/in.out" 2>&1 || fail "in process"
+    "$slp" run layup.slp --cycles 60 --seed 6 --devices dds --domain "$domain" --time-limit 1 >"$work/out" 2>&1 &
+    run=$!
+    pids="$pids $run"
+    for _ in $(seq 500); do
+      grep -q "^slp slave: held by .* pid $run$" "$work/slave.err" && break
+      sleep 0.01
+    done
+    kill -STOP "$run" || fail "the run ended before it was stopped: $(cat "$work/out")"
+    for _ in $(seq 50); do
+      grep -q "^State:.*T" "/proc/$run/status" && break
+      sleep 0.02
+    done
+    grep -q "^State:.*T" "/proc/$run/status" || fail "the run is not stopped: $(cat "/proc/$run/status")"
+    sleep 3
+    kill -CONT "$run"
+    wait "$run" || fail "the run after its stall: $(cat "$work/out")"
+    cmp -s "$work/in.out" "$work/out" || { diff "$work/in.out" "$work/out"; fail "output after the stall"; }
     ;;
   *)
     fail "unknown mode $mode"

@@ -322,3 +322,45 @@ TEST_CASE("a slave answers only while it serves", "[bus]") {
   CHECK(terminator == device_success);
   CHECK(slave.requests_answered() >= 1);
 }
+
+TEST_CASE("more than 32 streamed sensors and maximum ages are kept, a sensor not expected is told", "[bus]") {
+  // The run kept at most 32 stream entries and 32 maximum ages and dropped the rest without a word
+  // (issue 23, item 11): the 33rd sensor's samples were never read, its own age never applied.
+  BusOptions options = bus_on(201);
+  options.limits.max_age_s = 1e-9;  // every sensor's own age below decides
+  DdsCell bus(options);
+  std::vector<std::pair<int, int>> sensors;
+  for (int i = 0; i < 40; ++i) {
+    sensors.emplace_back(i, 1);
+    bus.set_max_age(i, 1, 60.0);
+  }
+  bus.expect_sensors(sensors);
+  std::vector<std::string> alarms;
+  bus.on_refused_samples([&](int address, int activation, const std::string& how) {
+    alarms.push_back(std::to_string(address) + "/" + std::to_string(activation) + " " + how);
+  });
+  bus_detail::Participant forger(options);
+  const dds_entity_t writer =
+      forger.writer(forger.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
+  for (int i = 0; i < 41; ++i) {
+    slp_msgs_msg_dds__SensorSample_ sample{};
+    sample.address = i;
+    sample.activation = 1;
+    sample.stamp = dds_time();
+    sample.count = 1;
+    sample.values[0] = i;
+    sample.terminator = device_success;
+    dds_write(writer, &sample);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // received by now (one process)
+  for (int i = 0; i < 40; ++i) {
+    const SensorReply reply = bus.read(SensorRequest{i, 1});
+    INFO("sensor " << i);
+    REQUIRE(reply.terminator == device_success);
+    CHECK(reply.values[0] == i);
+  }
+  // The 41st is no sensor of the task: counted and told once, not kept.
+  CHECK(bus.refused_samples() == 1);
+  REQUIRE(alarms.size() == 1);
+  CHECK(alarms[0].rfind("40/1 a sample of a sensor the installed task has not", 0) == 0);
+}

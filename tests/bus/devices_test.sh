@@ -42,7 +42,9 @@ case $mode in
     expect_line "$work/out" "^actuator +82 +table +answers "
     expect_line "$work/out" "^sensor +83/10 +camera +announced "
     expect_line "$work/out" "^sensor +83/20 +force +announced "
-    [ "$(wc -l <"$work/out")" -eq 7 ] || fail "not 7 lines: $(cat "$work/out")"
+    # Under the table, the simulated cell's hold (docs/devices.md, "One run at a time").
+    expect_line "$work/out" "^simulated cell of .* pid [0-9]+: not held$"
+    [ "$(wc -l <"$work/out")" -eq 8 ] || fail "not 8 lines: $(cat "$work/out")"
     [ ! -s "$work/err" ] || fail "messages: $(cat "$work/err")"
     # Once the slave is gone, its devices are no longer listed.
     for pid in $slave_pids; do kill "$pid" && wait "$pid"; done
@@ -92,7 +94,7 @@ END
     for cell in a b; do
       "$slp" devices --domain "$domain" --partition "cell-$cell" --time-limit 1 >"$work/$cell.out" 2>&1 \
         || fail "cell $cell: $(cat "$work/$cell.out")"
-      [ "$(grep -c "^simulated cell " "$work/$cell.out")" -eq 1 ] || fail "cell $cell: $(cat "$work/$cell.out")"
+      [ "$(grep -cE "^simulated cell +- " "$work/$cell.out")" -eq 1 ] || fail "cell $cell: $(cat "$work/$cell.out")"
       [ "$(grep -cE "^actuator +80 " "$work/$cell.out")" -eq 1 ] || fail "cell $cell: $(cat "$work/$cell.out")"
     done
     pid_a=$(sed -n 's/^simulated cell .* pid \([0-9]*\)$/\1/p' "$work/a.out")

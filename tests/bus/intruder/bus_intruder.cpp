@@ -194,16 +194,36 @@ int forge_slave(const char* domain, const char* partition) {
   }
 }
 
-// A flood (issue 23, item 1): COUNT requests, RATE a second (0: as fast as the bus takes them), of
-// one kind: `readings` at random addresses and activations (seeded), `teach` calls of the side
-// channel each from a new client key. Prints how many it sent and in how many seconds.
-//   bus_intruder --flood readings|teach COUNT RATE DOMAIN PARTITION
-int flood(const std::string& kind, long count, double rate, const char* domain, const char* partition) {
+// A flood (issue 23, items 1 and 6): COUNT requests, RATE a second (0: as fast as the bus takes
+// them), of one kind: `readings` at random addresses and activations (seeded), `monitor` readings of
+// the force sensor (83, 20) as a monitor would make them, `teach` calls of the side channel each
+// from a new client key; with a security folder, as that participant. Prints how many it sent and
+// in how many seconds, and for `monitor` how many were answered.
+//   bus_intruder --flood readings|monitor|teach COUNT RATE DOMAIN PARTITION [SECURITY_FOLDER]
+int flood(const std::string& kind, long count, double rate, const char* domain, const char* partition,
+          const char* security) {
   BusOptions options;
   options.domain = static_cast<std::uint32_t>(std::atoi(domain));
   options.partition = partition;
+  if (security != nullptr) options.security = security;
   Participant participant(options);
-  const bool readings = kind == "readings";
+  const bool monitor = kind == "monitor";
+  const bool readings = kind == "readings" || monitor;
+  const dds_entity_t replies = monitor ? participant.reader(participant.topic(
+                                             &slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic))
+                                       : 0;
+  long answered = 0;
+  const auto count_replies = [&] {
+    SensorReplySample buffer[16];
+    void* samples[16];
+    dds_sample_info_t infos[16];
+    for (int i = 0; i < 16; ++i) samples[i] = &buffer[i];
+    for (dds_return_t n; (n = dds_take(replies, samples, infos, 16, 16)) > 0;) {
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data && buffer[i].seq >= 0x70000000u) ++answered;
+      }
+    }
+  };
   const dds_entity_t writer =
       readings ? participant.writer(
                      participant.topic(&slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic))
@@ -219,7 +239,14 @@ int flood(const std::string& kind, long count, double rate, const char* domain, 
   std::mt19937 random(23);
   const auto start = Clock::now();
   for (long i = 0; i < count; ++i) {
-    if (readings) {
+    if (monitor) {
+      SensorRequestSample request{};
+      request.address = 83;
+      request.activation = 20;
+      request.seq = 0x70000000u + static_cast<std::uint32_t>(i);
+      dds_write(writer, &request);
+      if (i % 64 == 0) count_replies();
+    } else if (readings) {
       SensorRequestSample request{};
       request.address = static_cast<std::int32_t>(random() % 100000);
       request.activation = static_cast<std::int32_t>(random() % 100);
@@ -241,14 +268,38 @@ int flood(const std::string& kind, long count, double rate, const char* domain, 
     }
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  std::printf("sent %ld %s requests in %.2f s\n", count, kind.c_str(), seconds);
   dds_sleepfor(DDS_MSECS(500));  // what is sent reaches the slave before the participant goes
+  std::printf("sent %ld %s requests in %.2f s\n", count, kind.c_str(), seconds);
+  if (monitor) {
+    count_replies();
+    std::printf("answered %ld\n", answered);
+  }
   return 0;
 }
 
+// Or a participant whose writers of replies (sensor replies, acknowledgements, the side channel's
+// replies) live and write nothing (issue 23, item 5: it used to hide a killed slave, whose lost
+// liveliness the run judged by the topic's count of live writers), until it is ended.
+//   bus_intruder --live-writers DOMAIN PARTITION
+int live_writers(const char* domain, const char* partition) {
+  BusOptions options;
+  options.domain = static_cast<std::uint32_t>(std::atoi(domain));
+  options.partition = partition;
+  Participant participant(options);
+  participant.writer(participant.topic(&slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic));
+  participant.writer(participant.topic(&slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic));
+  participant.writer(
+      participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
+  std::printf("live\n");
+  std::fflush(stdout);
+  for (;;) dds_sleepfor(DDS_SECS(1));
+}
+
 int main(int argc, char** argv) {
-  if (argc == 7 && std::string(argv[1]) == "--flood")
-    return flood(argv[2], std::atol(argv[3]), std::atof(argv[4]), argv[5], argv[6]);
+  if (argc == 4 && std::string(argv[1]) == "--live-writers") return live_writers(argv[2], argv[3]);
+  if ((argc == 7 || argc == 8) && std::string(argv[1]) == "--flood")
+    return flood(argv[2], std::atol(argv[3]), std::atof(argv[4]), argv[5], argv[6],
+                 argc == 8 ? argv[7] : nullptr);
   if (argc == 4 && std::string(argv[1]) == "--forge-slave") return forge_slave(argv[2], argv[3]);
   if (argc == 4 && std::string(argv[1]) == "--hostile-values") return hostile_values(argv[2], argv[3]);
   if (argc == 5 && std::string(argv[1]) == "--forge-stream") return forge_stream(argv[2], argv[3], argv[4]);
