@@ -185,7 +185,7 @@ struct DdsCell::Impl {
     const std::uint32_t seq = matcher.send(address);
     const std::uint64_t out_of_step = matcher.out_of_step();
     request.seq = seq;
-    if (!channel.connected(deadline) || !channel.write(request)) {
+    if (!channel.connected(deadline, !stalled_lately(sent)) || !channel.write(request)) {
       return fail(channel, gone || (channel.ever_connected() && !channel.alive(address))
                                ? device_code::slave_lost
                                : device_code::no_reply);
@@ -204,9 +204,9 @@ struct DdsCell::Impl {
         case Outcome::timed_out:
           break;
       }
-      // The limit ran out while this process stood still: the slave had no fair chance, and
-      // gets its whole limit again, once.
-      if (extended || !stall.stalled_since(sent)) break;
+      // The limit ran out while this process stood still, or just after (DDS catching up): the
+      // slave had no fair chance, and gets its whole limit again, once.
+      if (extended || !stalled_lately(sent)) break;
       extended = true;
       deadline = deadline_after(limit_of_pair);
     }
@@ -342,7 +342,7 @@ struct DdsCell::Impl {
     request.seq = seq;
     const bool gone = simulation.ever_connected() && !alive_or_own_stall(simulation, -1, sent);
     Outcome outcome = Outcome::lost;
-    if (!gone && (!simulation.connected(deadline) || !simulation.write(request))) {
+    if (!gone && (!simulation.connected(deadline, !stalled_lately(sent)) || !simulation.write(request))) {
       outcome = Outcome::timed_out;
     } else if (!gone) {
       for (bool extended = false;;) {
@@ -355,7 +355,7 @@ struct DdsCell::Impl {
             },
             -1, !stalled_lately(sent));
         if (outcome == Outcome::lost && stalled_lately(sent)) continue;  // by the limit alone
-        if (outcome == Outcome::timed_out && !extended && stall.stalled_since(sent)) {
+        if (outcome == Outcome::timed_out && !extended && stalled_lately(sent)) {
           extended = true;  // the limit ran out while this process stood still: once more
           deadline = deadline_after(limit_s);
           continue;

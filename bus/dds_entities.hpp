@@ -183,15 +183,16 @@ class Channel {
   Channel& operator=(const Channel&) = delete;
 
   // Whether a slave's reader and writer on this pair have been discovered and its writer is
-  // alive, waiting until `deadline` for them.
-  bool connected(Clock::time_point deadline) {
+  // alive (unless `need_alive` is false: after this process stood still, when a writer that has
+  // not written since seems not alive), waiting until `deadline` for them.
+  bool connected(Clock::time_point deadline, bool need_alive = true) {
     if (connected_) return true;
     for (;;) {
       dds_publication_matched_status_t published{};
       dds_subscription_matched_status_t subscribed{};
       dds_get_publication_matched_status(writer_, &published);
       dds_get_subscription_matched_status(reader_, &subscribed);
-      if (published.current_count > 0 && subscribed.current_count > 0 && alive()) {
+      if (published.current_count > 0 && subscribed.current_count > 0 && (!need_alive || alive())) {
         connected_ = true;
         ever_connected_ = true;
         return true;

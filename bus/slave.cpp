@@ -283,8 +283,9 @@ struct Slave::Impl {
     for (std::size_t i = 0; i < simulation_call_names; ++i)
       call.names[i] = name_of(request.names[i], sizeof request.names[i]);
     for (std::size_t i = 0; i < simulation_call_values; ++i) call.values[i] = request.values[i];
-    check_values(call);
+    // The hold first: a call of another participant is refused for whose cell it is, whatever it carries.
     if (answer_hold(call, writer, out)) return;
+    check_values(call);
     if (call.operation == SimulationOperation::start) {
       const std::string_view a = call.names[0];
       std::uint64_t seed = 0;

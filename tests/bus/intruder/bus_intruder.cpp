@@ -9,7 +9,8 @@
 //   bus_intruder --forge-stream AHEAD DOMAIN PARTITION
 // Or a sender of values no run sends (issue 23, item 9), each on its own and its answer printed: a
 // move of puma (80) to x 1e300, a relative move by nan, a reading at address 1000, the side
-// channel's `teach` of START with nan, a program cycle of 1e300, then puma's pose (command 7).
+// channel's `teach` of START with nan, a well-formed `teach`, a program cycle of 1e300, then puma's
+// pose (command 7).
 //   bus_intruder --hostile-values DOMAIN PARTITION
 // Or a forged slave (issue 23, item 10): announces the lay-up cell's devices, a simulated cell whose
 // name carries a terminal's escape sequences and a sensor whose name forges a row of the listing,
@@ -145,6 +146,12 @@ int hostile_values(const char* domain, const char* partition) {
   std::snprintf(teach.names[0], sizeof teach.names[0], "START");
   teach.values[2] = nan;
   simulation("teach nan", teach);
+  // A well-formed `teach`, which a held cell refuses to anyone but its holder (issue 23, item 3).
+  SimulationRequestSample fine{};
+  fine.operation = static_cast<int>(SimulationOperation::teach);
+  std::snprintf(fine.names[0], sizeof fine.names[0], "START");
+  fine.values[0] = 450;
+  simulation("teach", fine);
   SimulationRequestSample cycle{};
   cycle.operation = static_cast<int>(SimulationOperation::program_cycle);
   cycle.values[0] = 1e300;
