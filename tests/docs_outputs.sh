@@ -38,9 +38,11 @@ block() {
 as_documented() {
   sed -e "s/domain $domain\\b/domain 7/g" -e 's/within 0\.5 s/within 10 s/'
 }
-# Who serves a device (host and pid) differs from run to run, in the docs as in the output.
+# Who serves a device (host and pid) differs from run to run, in the docs as in the output (at a
+# line's end, and before the colon of a simulated cell's hold line).
 any_slave() {
-  sed -e 's/ [^ ][^ ]* pid [0-9][0-9]*$/ HOST pid PID/' "$1" >"$1.any" && mv "$1.any" "$1"
+  sed -e 's/ [^ ][^ ]* pid [0-9][0-9]*$/ HOST pid PID/' -e 's/ [^ ][^ ]* pid [0-9][0-9]*: / HOST pid PID: /' \
+    "$1" >"$1.any" && mv "$1.any" "$1"
 }
 
 # A slave of the lay-up cell on DOMAIN (its errors in $work/NAME.err), until the script ends.
