@@ -25,6 +25,7 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
   const auto everything_heard = [&](const std::vector<DeviceEntry>& heard) {
     if (heard.empty()) return false;  // a task of no devices still needs its cell: a slave heard
     for (const Sensor& s : task.sensors()) {
+      if (s.is_compound()) continue;  // no slave: read from its parts'
       if (!announced(heard, DeviceEntry::Kind::sensor, s.address(), s.activation())) return false;
     }
     for (const Actuator& a : task.actuators()) {
@@ -89,6 +90,7 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
     }
   }
   for (const Sensor& s : task.sensors()) {
+    if (s.is_compound()) continue;
     if (!announced(heard, DeviceEntry::Kind::sensor, s.address(), s.activation()))
       missing.push_back(fmt::format("sensor `{}` (address {}, activation {}) is not announced", s.name(),
                                     s.address(), s.activation()));

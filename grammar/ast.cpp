@@ -411,6 +411,7 @@ struct StatementWriter : Writer {
     word(":around");
     name(s.state);
     word(s.pattern == SearchPatternName::raster ? ":raster" : ":spiral");
+    if (s.remembering) word(":remembering");
     expression(s.bound);
     expression(s.step);
     word(":for");

@@ -421,6 +421,7 @@ struct SearchStatement {
   Name actuator;
   Name state;
   SearchPatternName pattern = SearchPatternName::spiral;
+  bool remembering = false;                   // REMEMBERING: where the part was found before, first
   OutOfLine bound;                            // WITHIN, mm: the half-width of the square searched
   OutOfLine step;                             // STEP, mm: between neighbouring points
   std::vector<SearchedAttribute> attributes;  // at least one

@@ -50,7 +50,12 @@ inline bool at_end(const char* end, const Collector& c) {
 }
 
 inline RawSensor* current_sensor(Collector& c) {
-  return c.raw.sensors.empty() ? nullptr : &c.raw.sensors.back();
+  return c.raw.sensors.empty() || c.extensions_to_compound ? nullptr : &c.raw.sensors.back();
+}
+
+// The compound line extension lines now follow, if any.
+inline RawCompound* current_compound(Collector& c) {
+  return c.raw.compounds.empty() || !c.extensions_to_compound ? nullptr : &c.raw.compounds.back();
 }
 
 // A skip after a syntax error that ran to the end of the file: what is missing there is no news.
@@ -131,6 +136,7 @@ struct action<sensor_name> {
     c.raw.sensors.emplace_back();
     c.raw.sensors.back().name = c.last_name;
     c.subject = c.last_name.spelling;
+    c.extensions_to_compound = false;
   }
 };
 
@@ -217,10 +223,11 @@ template <>
 struct action<size_line> {
   template <class ActionInput>
   static void apply(const ActionInput& in, Collector& c) {
-    if (RawSensor* sensor = detail::current_sensor(c)) {
-      sensor->size_functions.push_back(
-          {c.line_attribute, c.line_expression, c.line_expression_range, c.range(in.begin(), in.end())});
-    }
+    SizeFunctionRecord line{c.line_attribute, c.line_expression, c.line_expression_range,
+                            c.range(in.begin(), in.end())};
+    if (RawSensor* sensor = detail::current_sensor(c)) sensor->size_functions.push_back(std::move(line));
+    if (RawCompound* compound = detail::current_compound(c))
+      compound->size_functions.push_back(std::move(line));
   }
 };
 
@@ -228,9 +235,12 @@ template <>
 struct action<range_line> {
   template <class ActionInput>
   static void apply(const ActionInput& in, Collector& c) {
-    if (RawSensor* sensor = detail::current_sensor(c); sensor && c.line_attribute) {
+    if (!c.line_attribute) return;
+    if (RawSensor* sensor = detail::current_sensor(c))
       sensor->ranges.push_back({*c.line_attribute, c.line_low, c.last_number, c.range(in.begin(), in.end())});
-    }
+    if (RawCompound* compound = detail::current_compound(c))
+      compound->ranges.push_back(
+          {*c.line_attribute, c.line_low, c.last_number, c.range(in.begin(), in.end())});
   }
 };
 
@@ -238,9 +248,11 @@ template <>
 struct action<met_line> {
   template <class ActionInput>
   static void apply(const ActionInput& in, Collector& c) {
-    if (RawSensor* sensor = detail::current_sensor(c); sensor && c.line_attribute) {
+    if (!c.line_attribute) return;
+    if (RawSensor* sensor = detail::current_sensor(c))
       sensor->met_bands.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
-    }
+    if (RawCompound* compound = detail::current_compound(c))
+      compound->met_bands.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
   }
 };
 
@@ -248,9 +260,11 @@ template <>
 struct action<free_line> {
   template <class ActionInput>
   static void apply(const ActionInput& in, Collector& c) {
-    if (RawSensor* sensor = detail::current_sensor(c); sensor && c.line_attribute) {
+    if (!c.line_attribute) return;
+    if (RawSensor* sensor = detail::current_sensor(c))
       sensor->free_readings.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
-    }
+    if (RawCompound* compound = detail::current_compound(c))
+      compound->free_readings.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
   }
 };
 
@@ -446,6 +460,54 @@ struct action<io_line> {
     while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r'))
       text.remove_suffix(1);
     io.range = c.range(in.begin(), in.begin() + text.size());
+  }
+};
+
+// --- compound sensors ---
+template <>
+struct action<compound_sensor_name> {
+  static void apply0(Collector& c) {
+    c.raw.compounds.emplace_back();
+    c.raw.compounds.back().sensor = c.last_name;
+    c.subject = c.last_name.spelling;
+    c.extensions_to_compound = true;
+  }
+};
+
+template <>
+struct action<compound_attribute_name> {
+  static void apply0(Collector& c) {
+    RawCompound& compound = c.raw.compounds.back();
+    compound.attribute = c.last_name;
+    c.subject = fmt::format("`{} OF {}`", compound.attribute.spelling, compound.sensor.spelling);
+  }
+};
+
+template <>
+struct action<compound_expression> {
+  template <class ActionInput>
+  static void apply(const ActionInput& in, Collector& c) {
+    std::string_view text = in.string_view();
+    while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r'))
+      text.remove_suffix(1);
+    RawCompound& compound = c.raw.compounds.back();
+    compound.expression = std::string(text);
+    compound.expression_range = c.range(in.begin(), in.begin() + text.size());
+  }
+};
+
+template <>
+struct action<compound_vector> {
+  static void apply0(Collector& c) { c.raw.compounds.back().vectors.push_back(c.last_vector); }
+};
+
+template <>
+struct action<compound_line> {
+  template <class ActionInput>
+  static void apply(const ActionInput& in, Collector& c) {
+    RawCompound& compound = c.raw.compounds.back();
+    compound.complete = true;
+    compound.range = c.range(in.begin(), in.end());
   }
 };
 

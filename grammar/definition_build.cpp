@@ -224,6 +224,70 @@ void build_io_channels(const RawDefinitions& raw, const std::vector<DefinitionNa
   }
 }
 
+// docs/definitions.md, "Compound sensors": the lines of one compound sensor gathered in order, its
+// name not a sensor's or an actuator's, each attribute once, its correction a pair of 3-vectors, and
+// its extension lines checked as a sensor's (no `free`: a compound reads its parts).
+void build_compounds(const RawDefinitions& raw, const std::vector<DefinitionName>& sensor_names,
+                     const std::vector<DefinitionName>& actuator_names, InstalledTaskRecord& task,
+                     std::vector<Diagnostic>& diagnostics) {
+  std::map<std::string, std::size_t> by_key;  // into task.compounds
+  std::vector<RawSensor> extension_holders;   // per compound: its attribute names and extension lines
+  for (const RawCompound& r : raw.compounds) {
+    if (!r.complete) continue;
+    auto [found, inserted] = by_key.emplace(r.sensor.key, task.compounds.size());
+    if (inserted) {
+      if (const DefinitionName* sensor = find(sensor_names, r.sensor.key)) {
+        report_again(diagnostics, r.sensor.range,
+                     fmt::format("compound sensor `{}` has the name of a sensor", r.sensor.spelling),
+                     sensor->range, "the sensor is described here");
+      } else if (const DefinitionName* actuator = find(actuator_names, r.sensor.key)) {
+        report_again(diagnostics, r.sensor.range,
+                     fmt::format("compound sensor `{}` has the name of an actuator", r.sensor.spelling),
+                     actuator->range, "the actuator is described here");
+      }
+      task.compounds.push_back(CompoundRecord{r.sensor, {}, {}, {}, {}});
+      extension_holders.emplace_back();
+      extension_holders.back().name = r.sensor;
+    }
+    CompoundRecord& compound = task.compounds[found->second];
+    RawSensor& holder = extension_holders[found->second];
+    if (const DefinitionName* first = find(holder.attribute_names, r.attribute.key)) {
+      report_again(diagnostics, r.attribute.range,
+                   fmt::format("compound sensor `{}` defines attribute `{}` twice", compound.name.spelling,
+                               r.attribute.spelling),
+                   first->range, "the first is here");
+      continue;
+    }
+    holder.attribute_names.push_back(r.attribute);
+    const std::string what =
+        fmt::format("the correction of `{} OF {}`", r.attribute.spelling, r.sensor.spelling);
+    CompoundAttributeRecord attribute;
+    attribute.name = r.attribute;
+    attribute.expression_text = r.expression;
+    attribute.expression_range = r.expression_range;
+    attribute.translation = vector3(r.vectors.at(0), "the translation of " + what, diagnostics);
+    attribute.rotation_axis = vector3(r.vectors.at(1), "the rotation axis of " + what, diagnostics);
+    attribute.range = r.range;
+    compound.attributes.push_back(std::move(attribute));
+    for (const SizeFunctionRecord& line : r.size_functions) holder.size_functions.push_back(line);
+    for (const RangeRecord& line : r.ranges) holder.ranges.push_back(line);
+    for (const MetRecord& line : r.met_bands) holder.met_bands.push_back(line);
+    for (const FreeReadingRecord& line : r.free_readings) {
+      diagnostics.push_back(make_error(
+          line.range, fmt::format("compound sensor `{}` reads its parts: give the free-space reading to the "
+                                  "part's attribute, not to `{}`",
+                                  r.sensor.spelling, line.attribute.spelling)));
+    }
+  }
+  for (std::size_t i = 0; i < task.compounds.size(); ++i) {
+    SensorRecord checked;
+    check_extension_lines(extension_holders[i], checked, diagnostics);
+    task.compounds[i].size_functions = std::move(checked.size_functions);
+    task.compounds[i].ranges = std::move(checked.ranges);
+    task.compounds[i].met_bands = std::move(checked.met_bands);
+  }
+}
+
 }  // namespace
 
 SensorRecord build_sensor(const RawSensor& raw, bool in_installed_task,
@@ -464,6 +528,7 @@ InstalledTaskRecord build_installed_task(const RawDefinitions& raw, std::vector<
   }
 
   build_io_channels(raw, sensor_names, actuator_names, task, diagnostics);
+  build_compounds(raw, sensor_names, actuator_names, task, diagnostics);
 
   // A static sensor without its `world` block could never be used.
   if (!raw.relationships_skipped) {

@@ -71,6 +71,20 @@ struct RawIo {
   bool complete = false;
 };
 
+struct RawCompound {
+  DefinitionName sensor;
+  DefinitionName attribute;
+  std::string expression;
+  SourceRange expression_range;
+  std::vector<RawVector> vectors;                  // the correction pair
+  std::vector<SizeFunctionRecord> size_functions;  // the extension lines after it
+  std::vector<RangeRecord> ranges;
+  std::vector<MetRecord> met_bands;
+  std::vector<FreeReadingRecord> free_readings;
+  SourceRange range;
+  bool complete = false;
+};
+
 struct RawState {
   DefinitionName name;
   RawVector departure;
@@ -94,6 +108,7 @@ struct RawDefinitions {
   std::vector<RawActuator> actuators;
   std::vector<RawRelationship> relationships;
   std::vector<RawIo> io;
+  std::vector<RawCompound> compounds;
   std::vector<RawState> states;
   std::vector<RawPosition> positions;
   // A syntax error made parsing skip part of a section, so its counts are not to be trusted.
@@ -124,7 +139,8 @@ struct Collector {
   std::optional<DefinitionName> line_attribute;  // of the extension line being read
   std::string line_expression;                   // of the `size` line being read
   SourceRange line_expression_range;
-  double line_low = 0;  // of the `range` line being read
+  double line_low = 0;                  // of the `range` line being read
+  bool extensions_to_compound = false;  // extension lines follow a compound line, not a sensor
 
   std::size_t offset(const char* at) const { return static_cast<std::size_t>(at - file.text().data()); }
   SourceRange range(const char* begin, const char* end) const {

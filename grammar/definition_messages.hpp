@@ -58,7 +58,7 @@ template <> inline constexpr const char* message<relationship_first> = "expected
 template <> inline constexpr const char* message<relationship_sensor> = "expected the name of a sensor after `{name}` in a relationship header";
 template <> inline constexpr const char* message<matrix_entry> = "expected a number for row {row}, column {column} of the matrix of `{name}`";
 template <> inline constexpr const char* message<matrix_end> = "the matrix of `{name}` has more than 16 numbers";
-template <> inline constexpr const char* message<itask_end> = "expected a relationship block (`ACTUATOR SENSOR` or `world SENSOR`, then 16 numbers), an I/O line or the end of the file";
+template <> inline constexpr const char* message<itask_end> = "expected a relationship block (`ACTUATOR SENSOR` or `world SENSOR`, then 16 numbers), an I/O line, a compound sensor or the end of the file";
 
 template <> inline constexpr const char* message<io_channel_name> = "expected the name of the {name} channel";
 template <> inline constexpr const char* message<io_of> = "expected `of` and the device after {name}";
@@ -67,6 +67,14 @@ template <> inline constexpr const char* message<io_at> = "expected `at` and the
 template <> inline constexpr const char* message<io_address> = "expected the bus address of {name} (a whole number)";
 template <> inline constexpr const char* message<io_bit_word> = "expected `bit` and the bit of {name} on its slave";
 template <> inline constexpr const char* message<io_bit> = "expected the bit of {name} on its slave (a whole number)";
+
+template <> inline constexpr const char* message<compound_sensor_name> = "expected the name of the compound sensor after `compound`";
+template <> inline constexpr const char* message<compound_colon> = "expected `:` after the name of compound sensor `{name}`";
+template <> inline constexpr const char* message<compound_attribute_name> = "expected the name of an attribute of compound sensor `{name}`";
+template <> inline constexpr const char* message<compound_equals> = "expected `=` and what {name} reads";
+template <> inline constexpr const char* message<compound_expression> = "expected what {name} reads: attributes of sensors with constant factors, as `btow OF camera - wtob OF camera`";
+template <> inline constexpr const char* message<compound_first_vector> = "expected `(` to start the correction of {name}: `(translation), (rotation axis)`";
+template <> inline constexpr const char* message<compound_second_vector> = "expected `(` to start the rotation axis of the correction of {name}";
 
 template <> inline constexpr const char* message<state_name> = "expected the name of a state";
 template <> inline constexpr const char* message<departure> = "expected `(` to start the departure vector of state `{name}`";

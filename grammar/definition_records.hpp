@@ -145,11 +145,33 @@ struct IoRecord {
   SourceRange range;  // the whole line
 };
 
+// One line `compound SENSOR: ATTR = EXPRESSION` and its correction pair (docs/definitions.md,
+// "Compound sensors"): the expression is kept as text, read with the program grammar's expression
+// parser when the cell is built (as a size function is).
+struct CompoundAttributeRecord {
+  DefinitionName name;
+  std::string expression_text;  // without the trailing comment and blanks
+  SourceRange expression_range;
+  Vector3Record translation;    // p of the correction pair, as a sensor's
+  Vector3Record rotation_axis;  // q
+  SourceRange range;            // the whole line and its correction
+};
+
+// A compound sensor: its lines in order, and the extension lines that follow them.
+struct CompoundRecord {
+  DefinitionName name;  // as its first line spells it
+  std::vector<CompoundAttributeRecord> attributes;
+  std::vector<SizeFunctionRecord> size_functions;
+  std::vector<RangeRecord> ranges;
+  std::vector<MetRecord> met_bands;
+};
+
 struct InstalledTaskRecord {
   std::vector<SensorRecord> sensors;
   std::vector<ActuatorRecord> actuators;
   std::vector<RelationshipRecord> relationships;
   std::vector<IoRecord> io_channels;
+  std::vector<CompoundRecord> compounds;
 };
 
 struct StateRecord {

@@ -149,6 +149,24 @@ struct io_start : seq< io_direction, plus< blank >, name, plus< blank >, alpha >
 struct io_line : seq< io_direction, blanks, must< io_channel_name >, blanks, must< io_of >, blanks, must< io_device_name >, blanks, must< io_at >, blanks, must< io_address >, blanks, must< io_bit_word >, blanks, must< io_bit >, blanks, must< extension_end > > {};
 struct io_item : sor< try_catch< io_line >, skip_extension_line > {};
 
+// --- compound sensors (docs/definitions.md, "Compound sensors"): `compound edges: width = btow of camera - wtob of camera`,
+// then the attribute's correction pair, then extension lines ---
+struct kw_compound : word< 'c', 'o', 'm', 'p', 'o', 'u', 'n', 'd' > {};
+// `compound NAME:`: an actuator called `compound` still heads its relationship blocks (no colon).
+struct compound_start : seq< kw_compound, plus< blank >, name, blanks, one< ':' > > {};
+struct compound_sensor_name : seq< name > {};
+struct compound_colon : one< ':' > {};
+struct compound_attribute_name : seq< name > {};
+struct compound_equals : one< '=' > {};
+struct compound_expression : plus< not_one< '#', '\r', '\n' > > {};
+struct compound_vector : seq< vector > {};
+struct compound_first_vector : seq< compound_vector > {};
+struct compound_second_vector : seq< compound_vector > {};
+struct compound_line : seq< kw_compound, blanks, must< compound_sensor_name >, blanks, must< compound_colon >, blanks, must< compound_attribute_name >, blanks, must< compound_equals >, blanks, must< compound_expression >, ws, must< compound_first_vector >, sep, must< compound_second_vector > > {};
+// After an error: the line and the lines of vectors after it (its correction).
+struct skip_compound : seq< skip_extension_line, star< ws, at< one< '(' > >, skip_extension_line > > {};
+struct compound_item : seq< sor< try_catch< compound_line >, skip_compound >, extension_lines > {};
+
 // --- recovery: where parsing resumes after a syntax error ---
 // The next line that starts with a name: a state, a position, an actuator or a relationship header.
 struct skip_to_named_line : seq< line_rest, star< not_at< blanks, alpha >, not_at< eof >, line_rest > > {};
@@ -171,7 +189,7 @@ struct actuator_count : seq< whole > {};
 struct actuator_starts : seq< name, blanks, opt< one< ',' >, blanks >, digit > {};  // name and address on one line
 struct itask_sensors : star< sep, at< alpha >, sor< try_catch< itask_sensor >, skip_sensor > > {};
 struct itask_actuators : star< sep, at< actuator_starts >, sor< try_catch< actuator_body, reach_lines >, skip_actuator > > {};
-struct itask_relationships : star< sep, at< alpha >, sor< seq< at< io_start >, io_item >, try_catch< relationship >, skip_relationship > > {};
+struct itask_relationships : star< sep, at< alpha >, sor< seq< at< io_start >, io_item >, seq< at< compound_start >, compound_item >, try_catch< relationship >, skip_relationship > > {};
 struct itask_end : eof {};  // after the relationship blocks and I/O lines
 struct installed_task_file : seq< ws, must< sensor_count >, itask_sensors, sep, must< actuator_count >, itask_actuators, itask_relationships, ws, must< itask_end > > {};
 

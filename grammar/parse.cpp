@@ -393,6 +393,7 @@ template <> struct action<r::use_states_kind> : flag_action<ProgramBuilder::use_
 template <> struct action<r::use_positions_kind> : flag_action<ProgramBuilder::use_positions> {};
 template <> struct action<r::skip_header> : flag_action<ProgramBuilder::broken> {};
 template <> struct action<r::search_raster> : flag_action<ProgramBuilder::raster> {};
+template <> struct action<r::search_remembering> : flag_action<ProgramBuilder::remembering> {};
 template <> struct action<r::confidence_clause> : flag_action<ProgramBuilder::confident> {};
 // clang-format on
 
@@ -598,6 +599,7 @@ struct build_search {
     s.actuator = p.name();
     s.state = p.name();
     s.pattern = p.has(ProgramBuilder::raster) ? SearchPatternName::raster : SearchPatternName::spiral;
+    s.remembering = p.has(ProgramBuilder::remembering);
     s.bound = p.expression();
     s.step = p.expression();
     while (p.next_name + 1 < p.b.names.size()) {

@@ -33,6 +33,7 @@ class ProgramBuilder {
     unclosed = 1u << 10,      // the block's closer is missing (already reported)
     raster = 1u << 11,        // SEARCH ... IN RASTER
     confident = 1u << 12,     // ... WITH c % CONFIDENCE
+    remembering = 1u << 13,   // SEARCH ... REMEMBERING
     level_off = 1u << 20,     // SET ... TO OFF, WAIT FOR ... IS OFF, SIMULATE INPUT ... AS OFF
     after = 1u << 21,         // SIMULATE INPUT ... AFTER t SECONDS
   };

@@ -129,6 +129,8 @@ struct kw_search : keyword<TAO_PEGTL_ISTRING("search")> {};
 struct kw_around : keyword<TAO_PEGTL_ISTRING("around")> {};
 struct kw_spiral : keyword<TAO_PEGTL_ISTRING("spiral")> {};
 struct kw_raster : keyword<TAO_PEGTL_ISTRING("raster")> {};
+// Not reserved: a word only after a search's pattern.
+struct kw_remembering : keyword<TAO_PEGTL_ISTRING("remembering")> {};
 struct kw_within : keyword<TAO_PEGTL_ISTRING("within")> {};
 struct kw_mm : keyword<TAO_PEGTL_ISTRING("mm")> {};
 struct kw_width : keyword<TAO_PEGTL_ISTRING("width")> {};
@@ -388,26 +390,27 @@ struct move_by : seq<kw_by, must<vector>, sor<until_part, must<end_after_by>>> {
 struct move_form : sor<move_to, achieving_part, move_by, move_straight> {};
 struct move_statement : seq<kw_move, must<actuator_name>, must<move_form>> {};
 
-// `SEARCH act AROUND state IN SPIRAL|RASTER WITHIN r [MM] STEP s [MM] FOR attribute OF sensor
+// `SEARCH act AROUND state IN SPIRAL|RASTER [REMEMBERING] WITHIN r [MM] STEP s [MM] FOR attribute OF sensor
 // {, attribute OF sensor} [UNTIL test]` (language.md, *SEARCH*).
 struct search_around : seq<kw_around> {};  // for the message
 struct search_in : seq<kw_in> {};          // for the message
 struct search_spiral : seq<kw_spiral> {};
 struct search_raster : seq<kw_raster> {};
 struct search_pattern : sor<search_spiral, search_raster> {};
-struct search_within : seq<kw_within> {};   // for the message
-struct search_bound : seq<expression> {};   // for the message
-struct search_step_word : seq<kw_step> {};  // for the message
-struct search_step : seq<expression> {};    // for the message
-struct search_for : seq<kw_for> {};         // for the message
+struct search_remembering : seq<kw_remembering> {};  // docs/language.md, *SEARCH*: where it was found first
+struct search_within : seq<kw_within> {};            // for the message
+struct search_bound : seq<expression> {};            // for the message
+struct search_step_word : seq<kw_step> {};           // for the message
+struct search_step : seq<expression> {};             // for the message
+struct search_for : seq<kw_for> {};                  // for the message
 struct searched_attribute : seq<attribute_name, must<kw_of>, must<sensor_name>> {};
 struct searched_first : seq<searched_attribute> {};  // for the message
 struct searched_next : seq<searched_attribute> {};   // for the message
 struct end_after_search : seq<statement_end> {};     // for the message
 struct search_statement
     : seq<kw_search, must<actuator_name>, must<search_around>, must<state_name>, must<search_in>,
-          must<search_pattern>, must<search_within>, must<search_bound>, opt<kw_mm>, must<search_step_word>,
-          must<search_step>, opt<kw_mm>, must<search_for>, must<searched_first>,
+          must<search_pattern>, opt<search_remembering>, must<search_within>, must<search_bound>, opt<kw_mm>,
+          must<search_step_word>, must<search_step>, opt<kw_mm>, must<search_for>, must<searched_first>,
           star<comma, must<searched_next>>, sor<until_part, must<end_after_search>>> {};
 
 struct end_indexing_statement : seq<kw_indexing, must<state_name>, must<end_of_statement>> {};

@@ -29,6 +29,13 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
   std::string unknown;  // every MAXIMUM AGE OF a sensor the task has not, at once
   for (const TimeLimits::SensorAge& age : bus.limits.sensor_max_ages) {
     const Sensor* sensor = task.find_sensor(age.sensor);
+    if (sensor != nullptr && sensor->is_compound()) {
+      unknown += fmt::format(
+          "{}: error: MAXIMUM AGE OF `{}`: `{}` is a compound sensor, read from its parts: give "
+          "the age of its parts\n{}",
+          age.where, age.sensor, sensor->name(), age.source_line_and_caret);
+      continue;
+    }
     if (sensor == nullptr) {
       std::vector<std::string> names;
       for (const Sensor& s : task.sensors()) names.push_back(s.name());
@@ -76,7 +83,8 @@ class BusConnection final : public CellConnection {
     // The alarm when a streamed sensor's samples are refused (docs/devices.md, "Streamed sensors"):
     // told at once, on the standard error, once per sensor and kind of stamp.
     std::map<std::pair<int, int>, std::string> names;
-    for (const Sensor& s : task.sensors()) names[{s.address(), s.activation()}] = s.name();
+    for (const Sensor& s : task.sensors())
+      if (!s.is_compound()) names[{s.address(), s.activation()}] = s.name();
     cell_.on_refused_samples([names](int address, int activation, const std::string& how) {
       const auto name = names.find({address, activation});
       const std::string who =

@@ -298,7 +298,8 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
       if (served(a.name())) devices.push_back({DeviceEntry::Kind::actuator, a.address(), -1, a.name(), me});
     }
     for (const Sensor& sensor : task.sensors()) {
-      if (served(sensor.name()))
+      // A compound is read from its parts' slaves, on the run's side.
+      if (served(sensor.name()) && !sensor.is_compound())
         devices.push_back(
             {DeviceEntry::Kind::sensor, sensor.address(), sensor.activation(), sensor.name(), me});
     }

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "grammar/parse.hpp"
+#include "language/compound_builder.hpp"
 #include "language/diagnostic_output.hpp"
 #include "language/evaluation_error.hpp"
 #include "language/expression_eval.hpp"
@@ -111,36 +112,7 @@ void build_sensor(const SensorRecord& r, InstalledTask& task, std::vector<Diagno
   try {
     Sensor sensor(r.name.spelling, mounting, r.address, r.activation,
                   static_cast<std::size_t>(r.attribute_count), names, corrections, vector6(r.noise));
-    for (const SizeFunctionRecord& s : r.size_functions) {
-      SizeFunction size = compile_size_function(s, diagnostics);
-      if (!size) continue;
-      if (s.attribute) {
-        sensor.set_size_function(s.attribute->spelling, std::move(size), s.expression_text);
-      } else {
-        sensor.set_size_function(std::move(size), s.expression_text);
-      }
-    }
-    for (const RangeRecord& range : r.ranges) {
-      try {
-        sensor.set_range(range.attribute.spelling, range.low, range.high);
-      } catch (const DefinitionError& e) {
-        diagnostics.push_back(make_error(range.range, e.what()));
-      }
-    }
-    for (const MetRecord& met : r.met_bands) {
-      try {
-        sensor.set_met_band(met.attribute.spelling, met.band);
-      } catch (const DefinitionError& e) {
-        diagnostics.push_back(make_error(met.range, e.what()));
-      }
-    }
-    for (const FreeReadingRecord& free : r.free_readings) {  // after the ranges it must lie in
-      try {
-        sensor.set_free_reading(free.attribute.spelling, free.value);
-      } catch (const DefinitionError& e) {
-        diagnostics.push_back(make_error(free.range, e.what()));
-      }
-    }
+    apply_extension_lines(sensor, r.size_functions, r.ranges, r.met_bands, r.free_readings, diagnostics);
     for (const GateRecord& gate : r.gates) {
       try {
         sensor.set_gate(gate.attribute.spelling, gate.probability);
@@ -205,6 +177,7 @@ InstalledTask build_task(const InstalledTaskRecord& record, std::vector<Diagnost
       diagnostics.push_back(make_error(r.header_range, e.what()));
     }
   }
+  build_compounds(record.compounds, task, diagnostics);  // after the blocks they take their frames from
   for (const IoRecord& r : record.io_channels) {
     try {
       task.add_io_channel(IoChannel{r.channel.spelling, r.device.spelling,
@@ -275,10 +248,8 @@ void check_state_names(const InstalledTaskRecord& task, const StateFileRecord& s
 
 }  // namespace
 
-SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector<Diagnostic>& diagnostics) {
-  // The expression is parsed on its own; its diagnostics are moved to where it stands in the file
-  // (it is one line, so only the first line's columns shift).
-  const SourcePosition at = record.expression_range.begin;
+Diagnostic placed_in_line(Diagnostic d, SourcePosition at) {
+  // It is one line, so only the first line's columns shift.
   const auto place = [&at](SourceRange range) {
     for (SourcePosition* p : {&range.begin, &range.end}) {
       if (p->line == 1) p->column += at.column - 1;
@@ -286,11 +257,51 @@ SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector
     }
     return range;
   };
-  const auto report = [&](Diagnostic d) {
-    d.range = place(d.range);
-    for (Diagnostic& note : d.notes) note.range = place(note.range);
-    diagnostics.push_back(std::move(d));
-  };
+  d.range = place(d.range);
+  for (Diagnostic& note : d.notes) note.range = place(note.range);
+  return d;
+}
+
+void apply_extension_lines(Sensor& sensor, const std::vector<SizeFunctionRecord>& size_functions,
+                           const std::vector<RangeRecord>& ranges, const std::vector<MetRecord>& met_bands,
+                           const std::vector<FreeReadingRecord>& free_readings,
+                           std::vector<Diagnostic>& diagnostics) {
+  for (const SizeFunctionRecord& s : size_functions) {
+    SizeFunction size = compile_size_function(s, diagnostics);
+    if (!size) continue;
+    if (s.attribute) {
+      sensor.set_size_function(s.attribute->spelling, std::move(size), s.expression_text);
+    } else {
+      sensor.set_size_function(std::move(size), s.expression_text);
+    }
+  }
+  for (const RangeRecord& range : ranges) {
+    try {
+      sensor.set_range(range.attribute.spelling, range.low, range.high);
+    } catch (const DefinitionError& e) {
+      diagnostics.push_back(make_error(range.range, e.what()));
+    }
+  }
+  for (const MetRecord& met : met_bands) {
+    try {
+      sensor.set_met_band(met.attribute.spelling, met.band);
+    } catch (const DefinitionError& e) {
+      diagnostics.push_back(make_error(met.range, e.what()));
+    }
+  }
+  for (const FreeReadingRecord& free : free_readings) {  // after the ranges it must lie in
+    try {
+      sensor.set_free_reading(free.attribute.spelling, free.value);
+    } catch (const DefinitionError& e) {
+      diagnostics.push_back(make_error(free.range, e.what()));
+    }
+  }
+}
+
+SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector<Diagnostic>& diagnostics) {
+  // The expression is parsed on its own; its diagnostics are moved to where it stands in the file.
+  const SourcePosition at = record.expression_range.begin;
+  const auto report = [&](Diagnostic d) { diagnostics.push_back(placed_in_line(std::move(d), at)); };
   const SourceFile text(std::string(record.expression_range.file_name()), record.expression_text);
   ExpressionResult parsed = parse_expression(text);
   if (!parsed.expression) {

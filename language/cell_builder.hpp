@@ -46,6 +46,17 @@ int load_command_line_cell(const DefinitionPaths& paths, SourceMap& sources, Def
 // positions file is in force (USE POSITIONS or --positions)".
 std::string missing_position_reason(const CellDefinitions& cell);
 
+// A diagnostic of an expression parsed on its own (one line of a definition file), moved to where
+// the expression stands: `at` is its first character.
+Diagnostic placed_in_line(Diagnostic d, SourcePosition at);
+
+// A sensor's `size`, `range`, `met` and `free` lines (simple or compound), each error reported at its
+// line; the free-space readings after the ranges they must lie in.
+void apply_extension_lines(Sensor& sensor, const std::vector<SizeFunctionRecord>& size_functions,
+                           const std::vector<RangeRecord>& ranges, const std::vector<MetRecord>& met_bands,
+                           const std::vector<FreeReadingRecord>& free_readings,
+                           std::vector<Diagnostic>& diagnostics);
+
 // Compiles a size function's text (an expression in `error`, files.md). Reports errors at the
 // expression's place in its file and returns an empty function.
 SizeFunction compile_size_function(const SizeFunctionRecord& record, std::vector<Diagnostic>& diagnostics);

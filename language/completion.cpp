@@ -42,19 +42,19 @@ std::vector<std::string> SessionNames::all() const {
 const std::vector<std::string_view>& language_keywords() {
   // The keywords of grammar/program_rules.hpp (`kw_...`) and the functions of language.md.
   static const std::vector<std::string_view> keywords = {
-      "ABORT",    "ACCELERATION", "ACHIEVING", "ACTUATOR",   "AND",       "AS",      "AT",
-      "BETWEEN",  "BY",           "DEFINE",    "ELSE",       "EMERGENCY", "END",     "ERROR",
-      "FAILURE",  "FEED-FORWARD", "FOR",       "FROM",       "HALT",      "IF",      "IN",
-      "INDEX",    "INDEXED",      "INDEXING",  "INITIALIZE", "LET",       "MEAN",    "MEASUREMENT",
-      "MOVE",     "NOISE",        "NOT",       "OF",         "OFFSET",    "OR",      "PERFORM",
-      "POSITION", "POSITIONS",    "PRINT",     "RECOVERY",   "REPEAT",    "SECONDS", "SET",
-      "SHIFT",    "SIMULATE",     "SPEED",     "STATES",     "STEP",      "STEPS",   "STOP",
-      "STRAIGHT", "SYSTEM",       "TASK",      "TEACH",      "THEN",      "TIMES",   "TO",
-      "USE",      "WAIT",         "WHILE",     "WITH",       "ABS",       "SQRT",    "MIN",
-      "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",      "RETRY",
-      "RAISE",    "SAFETY",       "WHEN",      "FAULT",      "MESSAGE",   "KIND",    "DECIMALS",
-      "WIDTH",    "SEARCH",       "AROUND",    "SPIRAL",     "RASTER",    "WITHIN",  "MM",
-      "LOCAL",    "OFF",          "IS",        "AFTER",      "INPUT",     "TIMEOUT"};
+      "ABORT",    "ACCELERATION", "ACHIEVING", "ACTUATOR",   "AND",       "AS",          "AT",
+      "BETWEEN",  "BY",           "DEFINE",    "ELSE",       "EMERGENCY", "END",         "ERROR",
+      "FAILURE",  "FEED-FORWARD", "FOR",       "FROM",       "HALT",      "IF",          "IN",
+      "INDEX",    "INDEXED",      "INDEXING",  "INITIALIZE", "LET",       "MEAN",        "MEASUREMENT",
+      "MOVE",     "NOISE",        "NOT",       "OF",         "OFFSET",    "OR",          "PERFORM",
+      "POSITION", "POSITIONS",    "PRINT",     "RECOVERY",   "REPEAT",    "SECONDS",     "SET",
+      "SHIFT",    "SIMULATE",     "SPEED",     "STATES",     "STEP",      "STEPS",       "STOP",
+      "STRAIGHT", "SYSTEM",       "TASK",      "TEACH",      "THEN",      "TIMES",       "TO",
+      "USE",      "WAIT",         "WHILE",     "WITH",       "ABS",       "SQRT",        "MIN",
+      "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",          "RETRY",
+      "RAISE",    "SAFETY",       "WHEN",      "FAULT",      "MESSAGE",   "KIND",        "DECIMALS",
+      "WIDTH",    "SEARCH",       "AROUND",    "SPIRAL",     "RASTER",    "REMEMBERING", "WITHIN",
+      "MM",       "LOCAL",        "OFF",       "IS",         "AFTER",     "INPUT",       "TIMEOUT"};
   return keywords;
 }
 
@@ -253,6 +253,9 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
     if (previous == "search") return matching(word, names.actuators);
     if (previous == "around") return matching(word, names.states);
     if (previous == "in") return keywords_as_typed(word, {"SPIRAL", "RASTER"});
+    if (previous == "spiral" || previous == "raster")
+      return keywords_as_typed(word, {"REMEMBERING", "WITHIN"});
+    if (previous == "remembering") return keywords_as_typed(word, {"WITHIN"});
     if (previous == "for" || previous == ",") return matching(word, names.attributes);
   }
   if (previous == "of" && before_previous == "contact") return matching(word, names.attributes);

@@ -28,7 +28,7 @@ DeviceTap::DeviceTap(Devices& inner, const InstalledTask& task, TapOptions optio
   for (const Actuator& a : task.actuators()) actuator_names_.emplace(a.address(), a.name());
   for (const IoChannel& c : task.io_channels().all()) actuator_names_.emplace(c.address, c.device);
   for (const Sensor& s : task.sensors())
-    sensor_names_.emplace(sensor_key(s.address(), s.activation()), s.name());
+    if (!s.is_compound()) sensor_names_.emplace(sensor_key(s.address(), s.activation()), s.name());
 }
 
 SensorReply DeviceTap::read(const SensorRequest& request) {

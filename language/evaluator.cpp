@@ -14,6 +14,7 @@
 #include "language/device_tap.hpp"
 #include "language/diagnostic_output.hpp"
 #include "language/evaluator_impl.hpp"
+#include "runtime/compound_sensor.hpp"
 #include "runtime/confidence.hpp"
 
 namespace slp {
@@ -97,12 +98,25 @@ double Evaluator::channel_level(const IoChannel& channel, const SourceRange& ran
   }
 }
 
+// The statement's reading of `s`: a compound's from the scope's readings of its parts, so that a
+// part read by the statement feeds the compound too (docs/model.md, "Compound sensors").
+const SensorReply& Evaluator::scoped_reading(const Sensor& s) {
+  if (!s.is_compound()) return readings_.reading(s, [&](SensorReply& fresh) { engine().read(s, fresh); });
+  for (const std::size_t part : s.parts()) scoped_reading(task().sensors().at(part));
+  return readings_.reading(s, [&](SensorReply& fresh) {
+    combine_reading(
+        s, task().sensors(),
+        [&](std::size_t part) -> const SensorReply& { return scoped_reading(task().sensors().at(part)); },
+        fresh);
+  });
+}
+
 // `attribute OF s`: the statement's reading of the sensor (language.md, *Expressions*).
 double Evaluator::read_attribute(const Sensor& s, const Name& attribute_name, const SourceRange& range) {
   const std::size_t attribute = names_.attribute_of(s, attribute_name);
   try {
     // language.md, *Expressions*: one reading of the sensor for the whole statement.
-    const SensorReply& reply = readings_.reading(s, [&](SensorReply& fresh) { engine().read(s, fresh); });
+    const SensorReply& reply = scoped_reading(s);
     // A safety level compares the value as reported, in range or not (language.md, *SAFETY WHEN*).
     return safety_test_ ? engine().reported_value(s, reply, attribute)
                         : engine().attribute_value(s, reply, attribute);

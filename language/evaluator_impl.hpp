@@ -116,6 +116,7 @@ class Evaluator final : public ExpressionContext {
   double state_component(const State& st, const Name& component, const SourceRange& range);
   double channel_level(const IoChannel& channel, const SourceRange& range);
   double read_attribute(const Sensor& s, const Name& attribute_name, const SourceRange& range);
+  const SensorReply& scoped_reading(const Sensor& s);
   double percent(const Expression& e, std::string_view what);
   long long whole(const Expression& e, std::string_view what, int minimum, double maximum);
   double asked_confidence(const Expression& e);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "runtime/compound_sensor.hpp"
 #include "runtime/engine_impl.hpp"
 #include "runtime/noise.hpp"
 #include "runtime/servo.hpp"
@@ -220,6 +221,15 @@ void Engine::Impl::check_attribute(const Sensor& sensor, std::size_t attribute) 
 
 const SensorReply& Engine::Impl::read_checked(const SensorSlot& sensor, SensorReply& reply) {
   check_stop();
+  if (const Sensor& definition = *sensor.definition; definition.is_compound()) {
+    // docs/model.md, "Compound sensors": one reading of each part, each checked as its own, then the
+    // formulas; the compound has no slave.
+    for (const std::size_t part : definition.parts()) read_checked(sensors[part], sensors[part].as_part);
+    combine_reading(
+        definition, task.sensors(),
+        [&](std::size_t part) -> const SensorReply& { return sensors[part].as_part; }, reply);
+    return reply;
+  }
   reply = devices.read(sensor.request);
   // model.md §11, synchronisation: terminator and attribute count.
   check_sensor_reply(reply, sensor.identity, sensor.definition->attributes().size());

@@ -126,6 +126,9 @@ struct SearchPointReading {
 
 struct SearchRequest {
   SearchPattern pattern = SearchPattern::spiral;
+  // REMEMBERING (docs/model.md, "The search that remembers"): the points nearest the places the
+  // part was found at in past searches of the state first, the pattern's order for the rest.
+  bool remembering = false;
   double radius_mm = 0.0;  // the half-width of the square searched (WITHIN)
   double step_mm = 0.0;    // between neighbouring points (STEP)
   std::span<const SearchReading> attributes;

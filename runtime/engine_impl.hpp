@@ -61,6 +61,8 @@ struct Engine::Impl {
     std::vector<std::optional<Eigen::Isometry3d>> X_actuator_sensor;  // dynamic, by ActuatorSlot::index
     Vector6 noise = Vector6::Zero();                                  // estimate, sensor frame
     NoiseWatch watch;
+    // Its reading as a part of a compound sensor (read_checked), kept until the compound is combined.
+    SensorReply as_part;
 
     // Whether the installed task relates the sensor to the actuator (files.md): its world block for
     // a static sensor, an `ACTUATOR SENSOR` block for a dynamic one.
@@ -76,6 +78,9 @@ struct Engine::Impl {
     NoiseWatch watch;
     LongTermFeedback feedback;
     const PairSlot* last_pair = nullptr;  // its most recently used pair (none yet): the confidence of §3
+    // Where its searches found the part (absolute x y, mm; oldest first, at most
+    // search_memory_finds): what SEARCH ... REMEMBERING looks at first (docs/model.md).
+    std::deque<Eigen::Vector2d> search_finds;
   };
 
   // A pair: what the engine shows of it (ServoPair, public) and what it needs beyond, one record.

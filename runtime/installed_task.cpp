@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 
 #include <atomic>
+#include <vector>
 
 #include "names/names.hpp"
 #include "runtime/definition_error.hpp"
@@ -56,6 +57,27 @@ Eigen::Isometry3d checked_rigid_transform(const std::string& header, const Eigen
 }
 
 Sensor& InstalledTask::add_sensor(Sensor sensor) { return sensors_.add(std::move(sensor)); }
+
+Sensor& InstalledTask::add_compound(Sensor compound) {
+  const Sensor& frame = sensors_.at(compound.parts().at(0));
+  if (frame.mounting() != compound.mounting()) {
+    throw DefinitionError(DefinitionKind::sensor, compound.name(),
+                          fmt::format("compound sensor `{}` is mounted as its first part `{}` is ({})",
+                                      compound.name(), frame.name(), to_string(frame.mounting())));
+  }
+  const std::string frame_key = fold_case(frame.name());
+  Sensor& added = sensors_.add(std::move(compound));
+  const std::string key = fold_case(added.name());
+  std::vector<std::pair<std::pair<std::string, std::string>, Relationship>> copies;
+  for (const auto& [pair, relationship] : relationships_) {
+    if (pair.second != frame_key) continue;
+    Relationship copy = relationship;
+    copy.sensor = added.name();
+    copies.emplace_back(std::make_pair(pair.first, key), std::move(copy));
+  }
+  for (auto& [pair, relationship] : copies) relationships_.emplace(std::move(pair), std::move(relationship));
+  return added;
+}
 
 Actuator& InstalledTask::add_actuator(Actuator actuator) { return actuators_.add(std::move(actuator)); }
 

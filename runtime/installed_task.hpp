@@ -45,6 +45,11 @@ class InstalledTask {
   // Throw DefinitionError on a duplicate name (ignoring case).
   Sensor& add_sensor(Sensor sensor);
   Actuator& add_actuator(Actuator actuator);
+  // A compound sensor (Sensor::compound) whose parts are sensors of this task: it is mounted where
+  // its first part is and takes that part's relationship blocks (docs/definitions.md, "Compound
+  // sensors"), so it can servo what its first part can. Throws DefinitionError as add_sensor, and
+  // for a mounting other than its first part's.
+  Sensor& add_compound(Sensor compound);
 
   // A relationship block `FIRST SENSOR` with its 4×4 matrix: FIRST is `world` (any case) for a
   // static sensor, else the name of an actuator carrying a dynamic sensor. Throws

@@ -59,8 +59,7 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
     if (const auto problem = search_bounds_problem(request.radius_mm, request.step_mm)) {
       throw ServoError(ServoError::Kind::invalid_request, *problem);
     }
-    const std::vector<Eigen::Vector2d> points =
-        search_points(request.pattern, request.radius_mm, request.step_mm);
+    std::vector<Eigen::Vector2d> points = search_points(request.pattern, request.radius_mm, request.step_mm);
     Impl::ActuatorSlot& slot = impl.actuator_slot(actuator);
     Impl::StateSlot& state_slot = impl.state_slot(state);
     // The sensors to read at each point, each once (its attributes come from one reply).
@@ -73,6 +72,12 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
     // The transfer to the state (its working copy while indexing), as MOVE TO does; watched by the
     // safety levels when there are some.
     const Pose X_state = state.current();
+    const Eigen::Vector2d centre = X_state.translation().head<2>();
+    if (request.remembering) {
+      const std::vector<Eigen::Vector2d> finds(state_slot.search_finds.begin(),
+                                               state_slot.search_finds.end());
+      points = remembered_order(std::move(points), centre, finds, request.step_mm);
+    }
     if (request.safety) {
       impl.tell(SimulationCall::working_at(actuator.name(), state.name()));
       GuardOutcome transfer;
@@ -113,6 +118,9 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       if (request.safety) request.safety->stop();
       ++visited;
       if (!found_here()) return false;
+      // Every search of the state remembers where it found the part, REMEMBERING or not.
+      state_slot.search_finds.push_back(centre + offset.translation.head<2>());
+      if (state_slot.search_finds.size() > search_memory_finds) state_slot.search_finds.pop_front();
       state.current() = finite_estimate(state, X_state + offset,
                                         fmt::format("the search's find at ({:.6g}, {:.6g}) mm from it",
                                                     offset.translation.x(), offset.translation.y()));

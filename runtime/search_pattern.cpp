@@ -1,5 +1,6 @@
 #include "runtime/search_pattern.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -70,6 +71,33 @@ std::vector<Eigen::Vector2d> search_points(SearchPattern pattern, double radius,
     }
   }
   return points;
+}
+
+std::vector<Eigen::Vector2d> remembered_order(std::vector<Eigen::Vector2d> points,
+                                              const Eigen::Vector2d& centre,
+                                              std::span<const Eigen::Vector2d> finds, double step) {
+  if (finds.empty() || points.size() < 2) return points;
+  // Stone (1975), optimal search: with one look per point and a sensor that sees the part where it
+  // is, the fewest looks on average come from looking in the order of the part's probability; the
+  // past finds estimate it (a kernel density), the pattern's order ranks the points they say
+  // nothing of.
+  std::vector<double> density(points.size(), 0.0);
+  const double two_h2 = 2.0 * step * step;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    double weight = 1.0;
+    for (std::size_t k = finds.size(); k-- > 0; weight *= search_memory_forgetting) {
+      density[i] += weight * std::exp(-(centre + points[i] - finds[k]).squaredNorm() / two_h2);
+    }
+    if (density[i] < 1e-3) density[i] = 0.0;
+  }
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin() + 1, order.end(),
+                   [&](std::size_t a, std::size_t b) { return density[a] > density[b]; });
+  std::vector<Eigen::Vector2d> sorted;
+  sorted.reserve(points.size());
+  for (const std::size_t i : order) sorted.push_back(points[i]);
+  return sorted;
 }
 
 const char* search_pattern_name(SearchPattern pattern) {

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,21 @@ std::optional<std::string> search_bounds_problem(double radius, double step);
 // The points, offsets (x, y) in mm in the plane of the search, in visiting order; the spiral's
 // first is (0, 0). Throws std::invalid_argument when search_bounds_problem has something to say.
 std::vector<Eigen::Vector2d> search_points(SearchPattern pattern, double radius, double step);
+
+// docs/model.md, "The search that remembers": how much a past find counts against the one after it
+// (exponential forgetting: a find ten searches old counts a third), and how many are kept.
+inline constexpr double search_memory_forgetting = 0.9;
+inline constexpr std::size_t search_memory_finds = 256;
+
+// `points` (a pattern's, offsets from `centre`, in its visiting order) in the order of the search
+// that remembers: by the density of the past finds (`finds`, absolute x y in mm, oldest first) at
+// each point, a Gaussian kernel of width `step` weighted by search_memory_forgetting^age, highest
+// first; points where the density is below 1e-3 of a fresh find's peak keep the pattern's order,
+// after them. The pattern's first point stays first (it is read on arrival). Without finds the
+// pattern's order.
+std::vector<Eigen::Vector2d> remembered_order(std::vector<Eigen::Vector2d> points,
+                                              const Eigen::Vector2d& centre,
+                                              std::span<const Eigen::Vector2d> finds, double step);
 
 // `spiral`, `raster`, for messages.
 const char* search_pattern_name(SearchPattern pattern);

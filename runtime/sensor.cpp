@@ -1,5 +1,6 @@
 #include "runtime/sensor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -91,6 +92,34 @@ Sensor::Sensor(std::string name, SensorMounting mounting, int address, int activ
   }
 }
 
+Sensor Sensor::compound(std::string name, SensorMounting mounting,
+                        const std::vector<std::string>& attribute_names,
+                        const std::vector<AttributeCorrection>& corrections,
+                        std::vector<CompoundFormula> formulas, const Vector6& noise) {
+  Sensor sensor(std::move(name), mounting, 0, 0, attribute_names.size(), attribute_names, corrections, noise);
+  if (formulas.size() != attribute_names.size()) {
+    throw DefinitionError(DefinitionKind::sensor, sensor.name_,
+                          fmt::format("compound sensor `{}`: {} attributes but {} formulas", sensor.name_,
+                                      attribute_names.size(), formulas.size()));
+  }
+  for (std::size_t i = 0; i < formulas.size(); ++i) {
+    if (formulas[i].terms.empty()) {
+      throw DefinitionError(DefinitionKind::attribute, attribute_names[i],
+                            fmt::format("compound attribute `{}` of `{}` reads no sensor: it is a constant",
+                                        attribute_names[i], sensor.name_),
+                            sensor.name_);
+    }
+    for (const CompoundTerm& term : formulas[i].terms) {
+      if (std::find(sensor.parts_.begin(), sensor.parts_.end(), term.part) == sensor.parts_.end())
+        sensor.parts_.push_back(term.part);
+    }
+  }
+  sensor.address_ = -1;
+  sensor.activation_ = -1;
+  sensor.formulas_ = std::move(formulas);
+  return sensor;
+}
+
 std::optional<std::size_t> Sensor::attribute_index(std::string_view attribute) const {
   for (std::size_t i = 0; i < attributes_.size(); ++i) {
     if (same_name(attributes_[i].name, attribute)) return i;
@@ -160,6 +189,18 @@ void Sensor::set_free_reading(std::string_view attribute, double value) {
         name_);
   }
   a.free_reading = value;
+}
+
+void Sensor::set_noise(const Vector6& noise) {
+  for (std::size_t i = 0; i < 6; ++i) {
+    if (!(noise[i] >= 0.0)) {
+      throw DefinitionError(DefinitionKind::sensor, name_,
+                            fmt::format("sensor `{}`: noise variance of component {} is {}; a variance "
+                                        "cannot be negative",
+                                        name_, component_names[i], noise[i]));
+    }
+  }
+  noise_ = noise;
 }
 
 double Sensor::size(std::size_t attribute, double error) const {

@@ -47,6 +47,21 @@ struct Attribute {
   std::string size_text;  // its `size` line's expression as written, for people (`slp config`); empty: none
 };
 
+// One term of a compound attribute (docs/definitions.md, "Compound sensors"): `factor` times
+// attribute `attribute` of the simple sensor at `part` (its slot in the installed task's sensors).
+struct CompoundTerm {
+  std::size_t part = 0;
+  std::size_t attribute = 0;
+  double factor = 1.0;
+};
+
+// A compound attribute's reading: Σ factor · part reading + constant, over simple sensors' attributes
+// only (a compound of compounds is expanded when it is built), one term per part attribute.
+struct CompoundFormula {
+  std::vector<CompoundTerm> terms;
+  double constant = 0.0;
+};
+
 enum class SensorMounting {
   static_sensor,   // fixed in the world: related by a `world SENSOR` block
   dynamic_sensor,  // rides on an actuator: related by `ACTUATOR SENSOR` blocks
@@ -64,6 +79,15 @@ class Sensor {
          const std::vector<std::string>& attribute_names, const std::vector<AttributeCorrection>& corrections,
          const Vector6& noise);
 
+  // A compound sensor (thesis §8.2.2; docs/definitions.md, "Compound sensors"): no slave of its own
+  // (address and activation -1), one formula per attribute, mounted as and in the frame of its
+  // first part (`mounting`). `noise` is its derived measurement noise (compound_sensor.hpp).
+  // Throws DefinitionError as the constructor above, and for a formula without terms.
+  static Sensor compound(std::string name, SensorMounting mounting,
+                         const std::vector<std::string>& attribute_names,
+                         const std::vector<AttributeCorrection>& corrections,
+                         std::vector<CompoundFormula> formulas, const Vector6& noise);
+
   // The `size ...` extension lines: for every attribute, or for one (which overrides the former).
   // `text`: the expression as written, for people (`slp config`).
   void set_size_function(SizeFunction size, std::string text = {});
@@ -75,6 +99,8 @@ class Sensor {
   void set_free_reading(std::string_view attribute, double value);
   // The `gate ...` extension line: a probability more than 0 and less than 1.
   void set_gate(std::string_view attribute, double probability);
+  // A compound sensor's derived noise (compound_noise), set once its size lines are: not negative.
+  void set_noise(const Vector6& noise);
 
   const std::string& name() const { return name_; }
   SensorMounting mounting() const { return mounting_; }
@@ -86,6 +112,11 @@ class Sensor {
   // The index of an attribute by name (ignoring case), if it exists.
   std::optional<std::size_t> attribute_index(std::string_view attribute) const;
   const Vector6& noise() const { return noise_; }
+  // Whether it is a compound sensor; its formulas by attribute (empty for a simple sensor) and its
+  // parts' slots, each once, in the order its formulas first name them.
+  bool is_compound() const { return !formulas_.empty(); }
+  const std::vector<CompoundFormula>& formulas() const { return formulas_; }
+  const std::vector<std::size_t>& parts() const { return parts_; }
   // The sensor-wide `size` line's expression as written; empty: none.
   const std::string& size_text() const { return size_text_; }
 
@@ -107,6 +138,8 @@ class Sensor {
   int activation_;
   std::vector<Attribute> attributes_;
   Vector6 noise_;
+  std::vector<CompoundFormula> formulas_;
+  std::vector<std::size_t> parts_;
   SizeFunction size_;
   std::string size_text_;
 };

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "names/names.hpp"
+#include "runtime/compound_sensor.hpp"
 #include "runtime/definition_error.hpp"
 #include "runtime/named_table.hpp"
 
@@ -42,6 +43,7 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
   }
   for (const IoChannel& channel : task.io_channels().all()) io_.push_back(SimIo{channel});
   for (const Sensor& definition : task.sensors()) {
+    if (definition.is_compound()) continue;  // no slave: after the simple sensors, below
     if (definition.attributes().size() > max_sensor_attributes) {
       throw DefinitionError(
           DefinitionKind::sensor, definition.name(),
@@ -77,6 +79,15 @@ SimulatedCell::SimulatedCell(const InstalledTask& task, const StateTable& states
     sensor.contact_state.fill(-1);
     sensor_index_.emplace(fold_case(sensor.name), static_cast<int>(sensors_.size()));
     sensors_.push_back(std::move(sensor));
+  }
+  task_ = std::make_shared<const InstalledTask>(task);
+  for (const Sensor& definition : task.sensors()) {
+    if (!definition.is_compound()) continue;
+    SimCompound compound{std::make_shared<const Sensor>(definition),
+                         std::vector<int>(task.sensors().size(), -1)};
+    for (const std::size_t part : definition.parts())
+      compound.part_of_slot[part] = index_of(sensor_index_, task.sensors().at(part).name(), "sensor");
+    compounds_.push_back(std::move(compound));
   }
   for (const State& definition : states) {
     SimState state;
@@ -347,6 +358,30 @@ void SimulatedCell::working_at(std::string_view actuator, std::string_view state
 }
 
 void SimulatedCell::set_point(std::string_view sensor, std::string_view attribute, double value) {
+  if (const SimCompound* compound = compound_named(sensor)) {
+    // Readings are centred on the set-point (zero error reads it): the parts' set-points move by the
+    // least change that makes the formula read `value` at zero error, along its factors.
+    const auto index = compound->definition->attribute_index(attribute);
+    if (!index) {
+      throw std::invalid_argument(fmt::format("simulated cell: compound sensor `{}` has no attribute `{}`",
+                                              compound->definition->name(), attribute));
+    }
+    const CompoundFormula& formula = compound->definition->formulas()[*index];
+    double now = formula.constant;
+    double factors = 0.0;
+    for (const CompoundTerm& t : formula.terms) {
+      now += t.factor *
+             sensors_[static_cast<std::size_t>(compound->part_of_slot[t.part])].set_points[t.attribute];
+      factors += t.factor * t.factor;
+    }
+    const double step = (value - now) / factors;
+    for (const CompoundTerm& t : formula.terms) {
+      SimSensor& part = sensors_[static_cast<std::size_t>(compound->part_of_slot[t.part])];
+      part.set_points[t.attribute] += t.factor * step;
+      part.set_point_given[t.attribute] = true;
+    }
+    return;
+  }
   SimSensor& s = sensor_named(sensor);
   const auto index = s.definition->attribute_index(attribute);
   if (!index) {
@@ -499,6 +534,13 @@ Vector6 SimulatedCell::true_error(std::string_view actuator, std::string_view st
 TrueNoise SimulatedCell::true_noise(std::string_view state, std::string_view sensor,
                                     std::string_view actuator) const {
   const SimState& s = state_named(state);
+  if (const SimCompound* compound = compound_named(sensor)) {
+    const Vector6 measurement =
+        compound_noise(*compound->definition, task_->sensors(), [&](std::size_t part) {
+          return sensors_[static_cast<std::size_t>(compound->part_of_slot[part])].noise;
+        });
+    return TrueNoise{s.variance, s.mean, measurement, actuator_named(actuator).noise(), s.offset};
+  }
   return TrueNoise{s.variance, s.mean, sensor_named(sensor).noise, actuator_named(actuator).noise(),
                    s.offset};
 }
@@ -514,7 +556,20 @@ int SimulatedCell::index_of(const std::unordered_map<std::string, int>& table, s
   return found->second;
 }
 
+const SimulatedCell::SimCompound* SimulatedCell::compound_named(std::string_view name) const {
+  for (const SimCompound& compound : compounds_) {
+    if (same_name(compound.definition->name(), name)) return &compound;
+  }
+  return nullptr;
+}
+
 SimulatedCell::SimSensor& SimulatedCell::sensor_named(std::string_view name) {
+  if (const SimCompound* compound = compound_named(name)) {
+    throw std::invalid_argument(
+        fmt::format("simulated cell: `{}` is a compound sensor, read from its parts: "
+                    "simulate its parts",
+                    compound->definition->name()));
+  }
   return sensors_[static_cast<std::size_t>(index_of(sensor_index_, name, "sensor"))];
 }
 const SimulatedCell::SimSensor& SimulatedCell::sensor_named(std::string_view name) const {

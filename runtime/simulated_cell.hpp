@@ -104,6 +104,13 @@ class SimulatedCell final : public Devices, public SimulationControl {
     bool any_contact = false;
   };
 
+  // A compound sensor (docs/simulation.md, "Compound sensors"): no slave; its set-points are its
+  // parts', its true noise derived from theirs.
+  struct SimCompound {
+    std::shared_ptr<const Sensor> definition;
+    std::vector<int> part_of_slot;  // by task slot: the part's index in sensors_ (−1: no part)
+  };
+
   struct SimState {
     std::string name;
     Pose taught;
@@ -130,6 +137,8 @@ class SimulatedCell final : public Devices, public SimulationControl {
   // The true value of an offset state taken as a correction (model.md §12).
   Vector6 true_offset(const SimState& index_state) const;
 
+  // The compound sensor of that name; null for another name.
+  const SimCompound* compound_named(std::string_view name) const;
   SimSensor& sensor_named(std::string_view name);
   const SimSensor& sensor_named(std::string_view name) const;
   SimulatedActuator& actuator_named(std::string_view name);
@@ -159,6 +168,8 @@ class SimulatedCell final : public Devices, public SimulationControl {
   Random random_;
   SimulatedClock clock_;
   std::vector<SimSensor> sensors_;
+  std::vector<SimCompound> compounds_;
+  std::shared_ptr<const InstalledTask> task_;  // the compounds' parts, by slot
   std::vector<SimulatedActuator> actuators_;
   std::vector<SimState> states_;
   std::unordered_map<std::string, int> sensor_index_, actuator_index_, state_index_;  // by fold_case
