@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <ostream>
 
 #include "language/cell_builder.hpp"
@@ -33,10 +34,36 @@ void print_sensors(const InstalledTask& task, std::ostream& out) {
   for (const Sensor& s : task.sensors()) {
     std::vector<std::string> names;
     for (const Attribute& a : s.attributes()) names.push_back(a.name);
-    out << fmt::format("  {}: {}, address {}, activation {}\n", s.name(), to_string(s.mounting()),
-                       s.address(), s.activation());
-    out << fmt::format("    attributes     {}\n", fmt::join(names, ", "));
-    out << fmt::format("    noise          {}   (variance, sensor frame)\n", six(s.noise(), given));
+    if (s.is_compound()) {
+      // docs/definitions.md, "Compound sensors": no slave; its frame and blocks its first part's.
+      const Sensor& frame = task.sensors().at(s.parts().front());
+      out << fmt::format("  {}: compound, {}, in the frame of `{}`\n", s.name(), to_string(s.mounting()),
+                         frame.name());
+      out << fmt::format("    attributes     {}\n", fmt::join(names, ", "));
+      out << fmt::format("    noise          {}   (derived from its parts', sensor frame)\n",
+                         six(s.noise(), derived));
+      for (std::size_t i = 0; i < s.attributes().size(); ++i) {
+        const CompoundFormula& formula = s.formulas()[i];
+        std::string sum;
+        for (const CompoundTerm& t : formula.terms) {
+          const Sensor& part = task.sensors().at(t.part);
+          const double f = t.factor;
+          const std::string term = fmt::format("{} OF {}", part.attribute(t.attribute).name, part.name());
+          const std::string factor =
+              std::abs(f) == 1.0 ? std::string() : fmt::format("{} * ", given(std::abs(f)));
+          sum += sum.empty() ? fmt::format("{}{}{}", f < 0 ? "-" : "", factor, term)
+                             : fmt::format(" {} {}{}", f < 0 ? "-" : "+", factor, term);
+        }
+        if (formula.constant != 0.0)
+          sum += fmt::format(" {} {}", formula.constant < 0 ? "-" : "+", given(std::abs(formula.constant)));
+        out << fmt::format("    {:<14} reads {}\n", s.attribute(i).name, sum);
+      }
+    } else {
+      out << fmt::format("  {}: {}, address {}, activation {}\n", s.name(), to_string(s.mounting()),
+                         s.address(), s.activation());
+      out << fmt::format("    attributes     {}\n", fmt::join(names, ", "));
+      out << fmt::format("    noise          {}   (variance, sensor frame)\n", six(s.noise(), given));
+    }
     if (!s.size_text().empty())
       out << fmt::format("    size           {}   (every attribute without its own)\n", s.size_text());
     for (const Attribute& a : s.attributes()) {
@@ -65,6 +92,7 @@ void print_actuators(const InstalledTask& task, std::ostream& out) {
 void print_relationships(const InstalledTask& task, std::ostream& out) {
   out << "Relationships\n";
   for (const auto& [key, r] : task.relationships()) {
+    if (const Sensor* s = task.find_sensor(r.sensor); s && s->is_compound()) continue;  // its first part's
     out << fmt::format("  {} {}: {}\n", r.actuator.empty() ? "world" : r.actuator, r.sensor,
                        r.actuator.empty() ? "static, sensor to world" : "dynamic, sensor to actuator");
     const Eigen::Matrix4d M = r.X_frame_sensor.matrix();
@@ -74,7 +102,7 @@ void print_relationships(const InstalledTask& task, std::ostream& out) {
     }
   }
   for (const Sensor& s : task.sensors()) {
-    if (s.is_static()) continue;
+    if (s.is_static() || s.is_compound()) continue;
     for (const Actuator& a : task.actuators()) {
       if (!task.can_servo(a.name(), s.name()))
         out << fmt::format("  {} {}: not applicable\n", a.name(), s.name());

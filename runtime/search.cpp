@@ -98,7 +98,13 @@ SearchOutcome Engine::search(const Actuator& actuator, State& state, const Searc
       for (std::size_t i = 0; i < sensors.size(); ++i) {
         const Impl::SensorSlot* s = sensors[i];
         SensorReply& reply = replies[i];
-        impl.read_checked(*s, reply);
+        try {
+          impl.read_checked(*s, reply);
+        } catch (const DeviceError& e) {
+          // A compound's part out of its range: the part is not in view here either.
+          if (s->definition->is_compound() && e.fault().kind == DeviceFault::Kind::range) return false;
+          throw;
+        }
         if (!in_range(request, *s->definition, reply)) return false;
       }
       if (!request.until) return true;
