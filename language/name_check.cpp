@@ -494,8 +494,15 @@ class Checker {
       error(n.seconds.range, fmt::format("cannot wait a negative time ({} seconds)", *seconds));
     }
   }
+  // docs/definitions.md, "Compound sensors": the simulated cell simulates a compound's parts.
+  void not_compound(const Sensor* s, const Name& name) {
+    if (s && s->is_compound()) {
+      error(name.range,
+            fmt::format("`{}` is a compound sensor, read from its parts: simulate its parts", name.spelling));
+    }
+  }
   void check(const SimulateMeasurementNoiseStatement& n) {
-    names_.sensor(n.sensor);
+    not_compound(names_.sensor(n.sensor), n.sensor);
     variance(n.variance);
   }
   void check(const SimulateSystemNoiseStatement& n) {
@@ -511,9 +518,14 @@ class Checker {
     names_.state(n.state);
     expression(n.offset, Want::vector);
   }
-  void check(const SimulateFailureStatement& n) { names_.failing_device(n.sensor); }
+  void check(const SimulateFailureStatement& n) {
+    names_.failing_device(n.sensor);
+    if (task_) not_compound(task_->find_sensor(n.sensor.key), n.sensor);
+  }
   void check(const SimulateContactStatement& n) {
-    if (const Sensor* s = names_.sensor(n.sensor)) names_.attribute(*s, n.attribute);
+    const Sensor* s = names_.sensor(n.sensor);
+    not_compound(s, n.sensor);
+    if (s) names_.attribute(*s, n.attribute);
     names_.state(n.state);
   }
 
@@ -558,7 +570,10 @@ class Checker {
     expression(n.test, Want::test);
     block(n.body);
   }
-  void check(const SimulateRecoveryStatement& n) { names_.failing_device(n.sensor); }
+  void check(const SimulateRecoveryStatement& n) {
+    names_.failing_device(n.sensor);
+    if (task_) not_compound(task_->find_sensor(n.sensor.key), n.sensor);
+  }
   void check(const SearchStatement& n) { search(n); }
 
   // language.md, *SEARCH*: the names; constant bounds that search_bounds_problem accepts; each

@@ -1,5 +1,6 @@
 #include "runtime/search_pattern.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -81,6 +82,36 @@ TEST_CASE("a search's bounds: positive, the step within the bound, at most 10000
   CHECK(search_bounds_problem(1e300, 1e-300).has_value());
   CHECK(search_bounds_problem(std::nan(""), 1).has_value());
   CHECK_THROWS_AS(search_points(SearchPattern::spiral, 50, 1), std::invalid_argument);
+}
+
+TEST_CASE("without finds the remembering order is the pattern's", "[search]") {
+  const auto points = search_points(SearchPattern::spiral, 10.0, 5.0);
+  CHECK(remembered_order(points, Eigen::Vector2d(300, 200), {}, 5.0) == points);
+}
+
+TEST_CASE("the remembering order looks first where the part was found, the centre still first", "[search]") {
+  const auto points = search_points(SearchPattern::spiral, 10.0, 5.0);
+  const std::vector<Eigen::Vector2d> finds{{310, 195}};  // the point (10, -5) of a search around (300, 200)
+  const auto cells = grid(remembered_order(points, Eigen::Vector2d(300, 200), finds, 5.0), 5.0);
+  REQUIRE(cells.size() == points.size());
+  CHECK(cells[0] == std::pair{0, 0});
+  CHECK(cells[1] == std::pair{2, -1});
+  // Then its neighbours one step away (a kernel of the step's width), nearest first.
+  CHECK((cells[2] == std::pair{1, -1} || cells[2] == std::pair{2, 0} || cells[2] == std::pair{2, -2}));
+  // The points no find is near keep the spiral's order: (−2, 2) before (−2, 1) before (−2, 0).
+  const auto at = [&](std::pair<int, int> c) {
+    return std::find(cells.begin(), cells.end(), c) - cells.begin();
+  };
+  CHECK(at({-2, 2}) < at({-2, 1}));
+  CHECK(at({-2, 1}) < at({-2, 0}));
+}
+
+TEST_CASE("a newer find counts more than an older one", "[search]") {
+  const auto points = search_points(SearchPattern::spiral, 10.0, 5.0);
+  const std::vector<Eigen::Vector2d> finds{{290, 200}, {310, 200}};  // oldest first
+  const auto cells = grid(remembered_order(points, Eigen::Vector2d(300, 200), finds, 5.0), 5.0);
+  CHECK(cells[1] == std::pair{2, 0});
+  CHECK(cells[2] == std::pair{-2, 0});
 }
 
 }  // namespace slp
