@@ -232,6 +232,10 @@ void check_state_names(const InstalledTaskRecord& task, const StateFileRecord& s
                                     [&](const SensorRecord& r) { return named(r.name); });
         s != task.sensors.end()) {
       report("the sensor", s->name, "the sensor is described here");
+    } else if (const auto c = std::find_if(task.compounds.begin(), task.compounds.end(),
+                                           [&](const CompoundRecord& r) { return named(r.name); });
+               c != task.compounds.end()) {
+      report("the compound sensor", c->name, "the compound sensor is described here");
     } else if (const auto a = std::find_if(task.actuators.begin(), task.actuators.end(),
                                            [&](const ActuatorRecord& r) { return named(r.name); });
                a != task.actuators.end()) {

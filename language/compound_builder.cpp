@@ -316,8 +316,11 @@ void build_compounds(const std::vector<CompoundRecord>& records, InstalledTask& 
     if (!ok) continue;
     try {
       for (std::size_t a = 0; a < count; ++a) {
-        if (formulas[a].terms.empty() || std::all_of(formulas[a].terms.begin(), formulas[a].terms.end(),
-                                                     [](const CompoundTerm& t) { return t.factor == 0.0; })) {
+        std::vector<CompoundTerm>& terms = formulas[a].terms;  // a part that cancels is no part
+        terms.erase(
+            std::remove_if(terms.begin(), terms.end(), [](const CompoundTerm& t) { return t.factor == 0.0; }),
+            terms.end());
+        if (terms.empty()) {
           throw DefinitionError(DefinitionKind::attribute, names[a],
                                 fmt::format("compound attribute `{} OF {}` reads no sensor: its parts cancel "
                                             "and it is a constant",

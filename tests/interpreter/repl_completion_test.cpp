@@ -163,7 +163,9 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
         Words{"angle", "btow", "wtob"});
   CHECK(offered("SEARCH puma AROUND start IN SPIRAL WITHIN 10 STEP 2 FOR btow OF camera, ", "w") ==
         Words{"wtob"});
-  CHECK(offered("SEARCH puma AROUND start IN SPIRAL ", "WI") == Words{"WIDTH", "WITH", "WITHIN"});
+  CHECK(offered("SEARCH puma AROUND start IN SPIRAL ", "WI") == Words{"WITHIN"});
+  CHECK(offered("SEARCH puma AROUND start IN RASTER ", "") == Words{"REMEMBERING", "WITHIN"});
+  CHECK(offered("SEARCH puma AROUND start IN SPIRAL REMEMBERING ", "") == Words{"WITHIN"});
   CHECK(offered("RETRY AT ", "") == Words{"MOST"});
   CHECK(offered("PRINT z OF ", "p") == Words{"puma"});
   CHECK(offered("SIMULATE CONTACT OF ", "a") == Words{"angle"});
