@@ -84,6 +84,7 @@ void Evaluator::run(const SearchStatement& n, const Statement& s) {
   }
   SearchRequest request;
   request.pattern = n.pattern == SearchPatternName::raster ? SearchPattern::raster : SearchPattern::spiral;
+  request.remembering = n.remembering;
   request.radius_mm = bound;
   request.step_mm = step;
   request.attributes = searched;
