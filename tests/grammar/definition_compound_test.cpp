@@ -38,7 +38,7 @@ TEST_CASE("compound lines give a compound sensor's attributes, corrections and e
   REQUIRE(edges.attributes.size() == 2);
   CHECK(edges.attributes[0].name.spelling == "width");
   CHECK(edges.attributes[0].expression_text == "btow OF camera - wtob OF camera");
-  CHECK(edges.attributes[0].expression_range.begin.line == 16);
+  CHECK(edges.attributes[0].expression_range.begin.line == 15);
   CHECK(edges.attributes[0].expression_range.begin.column == 25);
   CHECK(edges.attributes[0].translation.values == std::array<double, 3>{1, 0, 0});
   CHECK(edges.attributes[1].expression_text == "(btow OF camera + wtob OF camera) / 2");
@@ -64,29 +64,27 @@ TEST_CASE("bad compound lines are errors at their places, every one at once") {
   const auto result = parse(cell_head +
                             "compound edges: width = btow OF camera\n"  // line 16
                             "(1, 0, 0)\n"
-                            "compound camera: v = btow OF camera\n"  // 18
+                            "compound camera: v = btow OF camera\n"  // 17
                             "(1, 0, 0), (0, 0, 0)\n"
-                            "compound puma: v = btow OF camera\n"  // 20
+                            "compound puma: v = btow OF camera\n"  // 19
                             "(1, 0, 0), (0, 0, 0)\n"
-                            "compound edges: g = btow OF camera\n"  // 22
+                            "compound edges: g = btow OF camera\n"  // 21
                             "(1, 0, 0), (0, 0, 0)\n"
-                            "free g: 3\n"  // 24
+                            "free g: 3\n"  // 23
                             "range q: 1 to 2\n"
                             "compound edges: g = wtob OF camera\n"
                             "(1, 0, 0), (0, 0, 0)\n");
   CHECK_FALSE(result.record);
   const std::string listing = test::listing_with_notes(result.diagnostics);
-  CHECK_THAT(listing, Catch::Contains("itask:17:10: error: expected `(` to start the rotation axis of the "
-                                      "correction of `width OF edges`"));
   CHECK_THAT(listing,
-             Catch::Contains("itask:18:10: error: compound sensor `camera` has the name of a sensor"));
-  CHECK_THAT(listing,
-             Catch::Contains("itask:20:10: error: compound sensor `puma` has the name of an actuator"));
-  CHECK_THAT(listing, Catch::Contains("itask:24:1: error: compound sensor `edges` reads its parts: give the "
+             Catch::Contains("17:1: expected `(` to start the rotation axis of the correction of `width OF "
+                             "edges`, found `compound`"));
+  CHECK_THAT(listing, Catch::Contains("17:10: compound sensor `camera` has the name of a sensor"));
+  CHECK_THAT(listing, Catch::Contains("19:10: compound sensor `puma` has the name of an actuator"));
+  CHECK_THAT(listing, Catch::Contains("23:1: compound sensor `edges` reads its parts: give the "
                                       "free-space reading to the part's attribute, not to `g`"));
-  CHECK_THAT(listing,
-             Catch::Contains("itask:26:17: error: compound sensor `edges` defines attribute `g` twice"));
-  CHECK_THAT(listing, Catch::Contains("itask:25:7: error: sensor `edges` has no attribute `q`"));
+  CHECK_THAT(listing, Catch::Contains("25:17: compound sensor `edges` defines attribute `g` twice"));
+  CHECK_THAT(listing, Catch::Contains("24:7: sensor `edges` has no attribute `q`"));
 }
 
 }  // namespace slp

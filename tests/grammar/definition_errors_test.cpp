@@ -245,7 +245,7 @@ std::vector<Case> rejection_cases() {
        "8:7: sensor `camera` has no attribute `btw` (its attributes: btow)\n"},
       {"trailing garbage after the relationships", Format::installed_task, task_head + "(1 0 0 0)\n",
        "12:1: expected a relationship block (`ACTUATOR SENSOR` or `world SENSOR`, then 16 numbers), an I/O "
-       "line or the end of the file, found `(`\n"},
+       "line, a compound sensor or the end of the file, found `(`\n"},
 
       // state files
       {"a departure without parentheses", Format::states, "START 0 0 20 0 0 0\n" + unit + "\n" + unit + "\n",
