@@ -271,7 +271,8 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
   };
   behaviour.serve_only = !options.serve.empty();
   for (const Sensor& sensor : task.sensors()) {
-    if (served(sensor.name())) behaviour.sensors.emplace_back(sensor.address(), sensor.activation());
+    if (served(sensor.name()) && !sensor.is_compound())
+      behaviour.sensors.emplace_back(sensor.address(), sensor.activation());
   }
   for (const Actuator& a : task.actuators()) {
     if (served(a.name())) behaviour.actuators.push_back(a.address());
