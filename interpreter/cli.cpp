@@ -27,6 +27,7 @@
 #include "interpreter/define_command.hpp"
 #include "interpreter/devices_command.hpp"
 #include "interpreter/repl.hpp"
+#include "interpreter/report_page.hpp"
 #include "interpreter/run_report.hpp"
 #include "interpreter/seed_study.hpp"
 #include "interpreter/slave_command.hpp"
@@ -97,6 +98,9 @@ void add_run_options(CLI::App& run, RunOptions& options, RunArguments& arguments
                  "Percent: a servo stops when the remaining error is within tolerance with this confidence "
                  "(default 95; the state filter's weightings)");
   run.add_option("--trace", options.trace, "Write one CSV row per servo cycle to FILE.csv");
+  run.add_option("--events", options.events, "Write one JSON line per event of the run to FILE.jsonl");
+  run.add_option("--report", options.report_page,
+                 "Write the run's report page to FILE.html at its end (plots; one file, nothing fetched)");
   run.add_option(
       "--trace-format", arguments.trace_format,
       "With --trace: long (default: a row per servo cycle) or wide (a row per moment, a column per pair "
@@ -462,7 +466,13 @@ int run_run_command(RunCommand& command) {
   // docs/commands.md, `slp define`: a person is offered to define the states the program lacks.
   if (isatty(0) == 1 && a.file != "-") offer_missing_states_on_terminal(a.file, run.definitions);
   Session session(run, std::cout, std::cerr, std::cin);
-  return session.run_file(a.file);
+  const int status = session.run_file(a.file);
+  if (!run.report_page) return status;
+  const std::unique_ptr<RunHistory> history = session.take_history();
+  if (!history) return status;  // refused before the run started
+  const int page_status =
+      write_run_page(a.file, run, session.cycles_completed(), status, *history, std::cerr);
+  return status == 0 ? page_status : status;
 }
 
 struct ReplCommand {

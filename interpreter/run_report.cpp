@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "language/json.hpp"
+#include "language/run_events.hpp"
 #include "runtime/vector6.hpp"
 
 namespace slp {
@@ -183,6 +184,15 @@ void write_alarm(JsonWriter& w, const Alarm& a, std::optional<std::uint64_t> see
   w.end_object();
 }
 
+void write_event_counts(JsonWriter& w, const std::vector<long long>& counts) {
+  w.key("events").begin_object();
+  for (int k = 0; k < event_kind_count; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    w.key(to_string(static_cast<EventKind>(k))).value(static_cast<double>(i < counts.size() ? counts[i] : 0));
+  }
+  w.end_object();
+}
+
 std::string summary_json(const RunDescription& run, const Engine& engine) {
   JsonWriter w;
   w.begin_object();
@@ -221,6 +231,7 @@ std::string summary_json(const RunDescription& run, const Engine& engine) {
   w.key("alarms").begin_array();
   for (const Alarm& a : engine.alarms()) write_alarm(w, a);
   w.end_array();
+  write_event_counts(w, run.event_counts);
   w.key("simulated_time_s");
   if (const auto t = engine.simulated_time_s()) {
     w.value(*t);

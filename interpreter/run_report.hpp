@@ -52,6 +52,9 @@ void write_alarm(JsonWriter& w, const Alarm& alarm, std::optional<std::uint64_t>
 // Six numbers as a JSON array.
 void write_six(JsonWriter& w, const Vector6& v);
 
+// The summary's `events`: how many of each kind (language/run_events.hpp), every kind present.
+void write_event_counts(JsonWriter& w, const std::vector<long long>& counts);
+
 // cli.md, *Summary (JSON)*.
 std::string summary_json(const RunDescription& run, const Engine& engine);
 

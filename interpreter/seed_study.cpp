@@ -15,8 +15,10 @@
 #include <ostream>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <vector>
 
+#include "interpreter/report_page.hpp"
 #include "interpreter/run_report.hpp"
 #include "language/file_io.hpp"
 #include "language/json.hpp"
@@ -51,18 +53,21 @@ struct SeedRun {
   std::string out;       // the program's PRINTs
   std::string err;       // warnings and errors
   std::string trace;
+  std::string events;                   // the events' lines (--events)
+  std::unique_ptr<RunHistory> history;  // for the report page (--report)
+  std::vector<long long> event_counts;  // by EventKind
   std::vector<SeedPair> pairs;
   std::vector<Alarm> alarms;
   double simulated_time_s = 0.0;
 };
 
 SeedRun run_one_seed(const std::string& path, const FileText* read, const RunOptions& options,
-                     std::uint64_t seed, bool tracing) {
+                     std::uint64_t seed, bool tracing, bool eventing) {
   RunOptions run = options;
   run.seed = seed;
   run.summary_json = false;
   run.report = false;
-  std::ostringstream out, err, trace;
+  std::ostringstream out, err, trace, events;
   std::istringstream no_input;
   SeedRun result;
   if (options.stop && options.stop->requested() != 0) {  // the study is being stopped
@@ -72,7 +77,10 @@ SeedRun run_one_seed(const std::string& path, const FileText* read, const RunOpt
   {
     Session session(run, out, err, no_input);
     if (tracing) session.use_trace(&trace);
+    if (eventing) session.use_events(&events);
     result.status = session.run_file(path, read);
+    result.history = session.take_history();
+    result.event_counts = session.event_counts();
     result.failed_cycle = result.status == 0 ? 0 : session.cycles_completed() + 1;
     result.stop_status = session.stop_status();
     // A failed run's pairs count with --keep-going: the cycles before the failure are real data.
@@ -91,6 +99,7 @@ SeedRun run_one_seed(const std::string& path, const FileText* read, const RunOpt
   result.out = std::move(out).str();
   result.err = std::move(err).str();
   result.trace = std::move(trace).str();
+  result.events = std::move(events).str();
   return result;
 }
 
@@ -169,10 +178,12 @@ struct PairAggregate {
   }
 };
 
-// The trace of a study, one file for every seed's rows: checked before it is emptied (it must not
-// be the program or a definition file), opened and headed. 0, or 2 after reporting why not.
-int open_study_trace(const std::string& path, const FileText* read, const RunOptions& options,
-                     OutputFile& trace_file, std::ostream& err) {
+// The trace and the events of a study, one file each for every seed's lines, and its report page:
+// checked before anything is emptied (none may be the program or a definition file; the page must be
+// writable by rename), the trace and the events opened, the trace headed. 0, or 2 after reporting
+// why not.
+int open_study_outputs(const std::string& path, const FileText* read, const RunOptions& options,
+                       OutputFile& trace_file, OutputFile& events_file, std::ostream& err) {
   std::vector<std::string> definition_files;
   if (const FileText file = read ? *read : read_file_text(path); file.text) {
     SourceMap sources;
@@ -185,11 +196,25 @@ int open_study_trace(const std::string& path, const FileText* read, const RunOpt
     err << *clash << '\n';
     return 2;
   }
-  if (const std::string error = trace_file.open(*options.trace); !error.empty()) {
-    err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
-    return 2;
+  if (options.report_page) {
+    if (const std::string error = report_page_error(*options.report_page); !error.empty()) {
+      err << fmt::format("{}: error: --report: cannot write: {}\n", *options.report_page, error);
+      return 2;
+    }
   }
-  trace_file.stream() << TraceWriter::header() << '\n';
+  if (options.trace) {
+    if (const std::string error = trace_file.open(*options.trace); !error.empty()) {
+      err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+      return 2;
+    }
+    trace_file.stream() << TraceWriter::header() << '\n';
+  }
+  if (options.events) {
+    if (const std::string error = events_file.open(*options.events); !error.empty()) {
+      err << fmt::format("{}: error: --events: cannot write: {}\n", *options.events, error);
+      return 2;
+    }
+  }
   return 0;
 }
 
@@ -199,12 +224,13 @@ int open_study_trace(const std::string& path, const FileText* read, const RunOpt
 class SeedPool {
  public:
   SeedPool(const std::string& path, const FileText* read, const RunOptions& options, SeedRange seeds,
-           bool tracing)
+           bool tracing, bool eventing)
       : path_(path),
         read_(read),
         options_(options),
         seeds_(seeds),
         tracing_(tracing),
+        eventing_(eventing),
         count_(seeds.last - seeds.first + 1),
         first_failure_(count_) {
     const std::uint64_t jobs = std::clamp<std::uint64_t>(options.jobs, 1, count_);
@@ -226,7 +252,7 @@ class SeedPool {
     for (;;) {
       const std::uint64_t i = next_.fetch_add(1);
       if (i >= count_ || i > first_failure_.load()) return;
-      SeedRun run = run_one_seed(path_, read_, options_, seeds_.first + i, tracing_);
+      SeedRun run = run_one_seed(path_, read_, options_, seeds_.first + i, tracing_, eventing_);
       // A signal ends the study even with --keep-going: no seed after this one starts.
       if (run.stop_status != 0 || (run.status != 0 && !options_.keep_going)) {
         std::uint64_t seen = first_failure_.load();
@@ -246,6 +272,7 @@ class SeedPool {
   const RunOptions& options_;
   SeedRange seeds_;
   bool tracing_;
+  bool eventing_;
   std::uint64_t count_;
   std::mutex mutex_;
   std::condition_variable ready_;
@@ -267,6 +294,7 @@ struct StudyTotals {
   std::vector<std::pair<std::uint64_t, Alarm>> alarms;  // with their seeds
   std::vector<Failure> failures;
   std::uint64_t reported = 0;  // the seeds in the report: those before a seed a signal stopped
+  std::vector<long long> event_counts = std::vector<long long>(event_kind_count, 0);
   int stop_status = 0;
 
   // A failed seed's run (--keep-going): the first error line of its report.
@@ -292,6 +320,9 @@ struct StudyTotals {
     }
     for (const Alarm& a : run.alarms) alarms.emplace_back(seed, a);
     simulated_time_s += run.simulated_time_s;
+    for (std::size_t k = 0; k < run.event_counts.size() && k < event_counts.size(); ++k) {
+      event_counts[k] += run.event_counts[k];
+    }
   }
   int status() const { return stop_status != 0 ? stop_status : failures.empty() ? 0 : 1; }
 };
@@ -326,6 +357,7 @@ void write_study_json(std::ostream& out, const std::string& path, const RunOptio
   w.key("alarms").begin_array();
   for (const auto& [seed, alarm] : totals.alarms) write_alarm(w, alarm, seed);
   w.end_array();
+  write_event_counts(w, totals.event_counts);
   w.key("simulated_time_s").value(totals.simulated_time_s);
   w.key("wall_time_s").value(wall_time_s);
   w.end_object();
@@ -391,25 +423,47 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
   std::optional<FileText> standard_input;
   if (path == "-") standard_input = read_file_text(path);
   const FileText* read = standard_input ? &*standard_input : nullptr;
-  OutputFile trace_file;
+  OutputFile trace_file, events_file;
   std::ostream* trace = nullptr;
-  if (options.trace) {
-    if (const int status = open_study_trace(path, read, options, trace_file, err); status != 0) return status;
-    trace = &trace_file.stream();
+  std::ostream* events = nullptr;
+  if (options.trace || options.events || options.report_page) {
+    if (const int status = open_study_outputs(path, read, options, trace_file, events_file, err); status != 0)
+      return status;
+    if (options.trace) trace = &trace_file.stream();
+    if (options.events) events = &events_file.stream();
   }
-  // After the report: a trace that could not be written makes the study's status 2.
+  // The seeds' histories, in seed order, for the report page.
+  std::vector<std::unique_ptr<RunHistory>> histories;
+  // After the report: the page, then a trace or events that could not be written make the study's
+  // status 2.
   const auto finish_trace = [&](int status) {
-    if (!trace) return status;
-    const std::string error = trace_file.close();
-    if (error.empty()) return status;
-    err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
-    return status == 0 ? 2 : status;
+    if (options.report_page && !histories.empty()) {
+      ReportTitle title = report_title(path, options);
+      title.first_seed = histories.front()->seed();
+      title.last_seed = histories.back()->seed();
+      title.outcome =
+          fmt::format("{} seed{} in the page{}.", histories.size(), histories.size() == 1 ? "" : "s",
+                      status == 0 ? "" : fmt::format("; the study ended with exit status {}", status));
+      std::vector<const RunHistory*> runs;
+      for (const auto& h : histories) runs.push_back(h.get());
+      const int page_status = write_report_page(*options.report_page, report_page(title, runs), err);
+      if (status == 0) status = page_status;
+    }
+    for (const auto& [file, name, option] : {std::tuple{&trace_file, "--trace", &options.trace},
+                                             std::tuple{&events_file, "--events", &options.events}}) {
+      if (!*option) continue;
+      const std::string error = file->close();
+      if (error.empty()) continue;
+      err << fmt::format("{}: error: {}: cannot write: {}\n", **option, name, error);
+      if (status == 0) status = 2;
+    }
+    return status;
   };
-  SeedPool pool(path, read, options, seeds, trace != nullptr);
+  SeedPool pool(path, read, options, seeds, trace != nullptr, events != nullptr);
   StudyTotals totals;
   totals.reported = pool.count();
   for (std::uint64_t i = 0; i < pool.count(); ++i) {
-    const SeedRun run = pool.take(i);
+    SeedRun run = pool.take(i);
     // The program's own PRINTs and warnings are the first seed's only; an error is the first
     // failing seed's (with --keep-going the others are counted in the summary).
     // With --summary json standard output is the summary alone (docs/commands.md).
@@ -431,6 +485,8 @@ int run_seed_study(const std::string& path, const RunOptions& options, SeedRange
       totals.add_failure(seeds.first + i, run);
     }
     if (trace) *trace << run.trace;
+    if (events) *events << run.events;
+    if (run.history) histories.push_back(std::move(run.history));
     totals.add(seeds.first + i, run);
   }
   // docs/commands.md, *Signals*: the report so far, none after an emergency stop.

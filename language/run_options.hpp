@@ -35,10 +35,12 @@ struct RunOptions {
   std::shared_ptr<const CellRecord> replay;
   std::string replay_path;
   ReplayMatch replay_match = ReplayMatch::exact;
-  std::string slp_version;             // the front end's, for the record's header
-  bool summary_json = false;           // --summary json
-  std::optional<std::string> learned;  // --learned FILE
-  bool resume = false;                 // --resume
+  std::string slp_version;                 // the front end's, for the record's header
+  std::optional<std::string> events;       // --events FILE.jsonl: one JSON line per event
+  std::optional<std::string> report_page;  // --report FILE.html: the run's page, written at its end
+  bool summary_json = false;               // --summary json
+  std::optional<std::string> learned;      // --learned FILE
+  bool resume = false;                     // --resume
   bool dry_run = false;
   bool step = false;
   bool verbose = false;

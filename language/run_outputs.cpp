@@ -10,9 +10,13 @@
 
 #include "language/cell_record.hpp"
 #include "language/file_io.hpp"
+#include "language/json.hpp"
+#include "language/run_events.hpp"
+#include "language/run_history.hpp"
 #include "language/run_mcap.hpp"
 #include "language/run_trace.hpp"
 #include "runtime/learned_model.hpp"
+#include "runtime/vector6.hpp"
 
 namespace slp {
 
@@ -31,6 +35,8 @@ std::optional<std::string> run_output_clash(const std::string& program,
   if (options.trace) outputs.push_back({"--trace", *options.trace});
   if (options.record) outputs.push_back({"--record", *options.record});
   if (options.mcap) outputs.push_back({"--mcap", *options.mcap});
+  if (options.events) outputs.push_back({"--events", *options.events});
+  if (options.report_page) outputs.push_back({"--report", *options.report_page});
   // Standard output redirected to a file (`> p.slp` has emptied it already; `>> p.slp` has not).
   struct stat out {};
   if (::fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode)) {
@@ -39,7 +45,72 @@ std::optional<std::string> run_output_clash(const std::string& program,
   return output_clash(inputs, outputs, {{"--learned", "the learned model"}});
 }
 
-RunOutputs::RunOutputs() = default;
+// Writes each event as a JSON line with the run's seed first (docs/commands.md, *Events*), and
+// counts them by kind.
+class RunOutputs::EventsWriter final : public EventSink {
+ public:
+  EventsWriter(std::ostream* out, std::uint64_t seed, std::vector<long long>& counts)
+      : out_(out), seed_(fmt::format("{{\"seed\":{},", seed)), counts_(counts) {}
+  void event(const RunEvent& event) override {
+    ++counts_[static_cast<std::size_t>(event.kind)];
+    if (!out_) return;
+    const std::string line = event_json(event);
+    *out_ << seed_ << std::string_view(line).substr(1) << '\n';
+  }
+
+ private:
+  std::ostream* out_;
+  std::string seed_;
+  std::vector<long long>& counts_;
+};
+
+// An observer of the engine (one of RunObservers, after the trace's and the MCAP file's writers)
+// and the evaluator's one sink, told to each that listens: the events' writer (an alarm is an
+// event), the report's history.
+class RunOutputs::Fan final : public EngineObserver, public EventSink {
+ public:
+  Fan(EventsWriter& events, RunHistory* history) : events_(events), history_(history) {}
+  void servo_cycle(const ServoRecord& record) override {
+    if (history_) history_->servo_cycle(record);
+  }
+  void alarm(const Alarm& alarm) override {
+    if (history_) history_->alarm(alarm);
+    event({EventKind::alarm,
+           alarm.program_cycle,
+           std::nullopt,
+           {},
+           alarm.message(),
+           fmt::format("\"alarm\":{{\"kind\":{},\"name\":{},\"component\":{},\"value\":{},\"initial\":{}}}",
+                       json_string(to_string(alarm.kind)), json_string(alarm.name),
+                       json_string(component_names[static_cast<std::size_t>(alarm.component)]),
+                       json_number(alarm.value), json_number(alarm.initial))});
+  }
+  void event(const RunEvent& event) override {
+    events_.event(event);
+    if (history_) history_->event(event);
+  }
+
+ private:
+  EventsWriter& events_;
+  RunHistory* history_;
+};
+
+std::string report_page_error(const std::string& path) {
+  const std::filesystem::path target = resolve_symlinks(path);
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(target, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    return fmt::format("it is {}, not a regular file (the page is written whole at the end, by rename)",
+                       describe_file_type(status));
+  }
+  const std::filesystem::path folder = target.parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder, error)) {
+    return fmt::format("the folder `{}` does not exist", folder.string());
+  }
+  return {};
+}
+
+RunOutputs::RunOutputs() : event_counts_(event_kind_count, 0) {}
 RunOutputs::~RunOutputs() {
   // A run that did not reach its end (its cell could not start) still ends its record.
   if (record_file_) {
@@ -102,6 +173,19 @@ int RunOutputs::prepare(const std::string& program, const std::vector<std::strin
     header.weighting = options.describe_weighting();
     record_writer_ = std::make_unique<CellRecordWriter>(record_file_->stream(), std::move(header));
   }
+  if (options.events && !external_events_) {
+    events_file_ = std::make_unique<OutputFile>();
+    if (const std::string error = events_file_->open(*options.events); !error.empty()) {
+      err << fmt::format("{}: error: --events: cannot write: {}\n", *options.events, error);
+      return 2;
+    }
+  }
+  if (options.report_page) {
+    if (const std::string error = report_page_error(*options.report_page); !error.empty()) {
+      err << fmt::format("{}: error: --report: cannot write: {}\n", *options.report_page, error);
+      return 2;
+    }
+  }
   return 0;
 }
 
@@ -125,10 +209,23 @@ TraceWriter& RunOutputs::trace_writer(const RunOptions& options, std::ostream& e
 
 EngineObserver& RunOutputs::observer(const RunOptions& options, std::ostream& err) {
   TraceWriter& trace = trace_writer(options, err);
+  if (!fan_) {
+    std::ostream* events = external_events_ ? external_events_
+                           : events_file_   ? &events_file_->stream()
+                                            : nullptr;
+    events_writer_ = std::make_unique<EventsWriter>(events, options.seed, event_counts_);
+    if (options.report_page) history_ = std::make_unique<RunHistory>(options.seed);
+    fan_ = std::make_unique<Fan>(*events_writer_, history_.get());
+  }
   observers_.observers = {&trace};
   if (mcap_) observers_.observers.push_back(mcap_.get());
+  observers_.observers.push_back(fan_.get());
   return observers_;
 }
+
+EventSink* RunOutputs::events() const { return fan_.get(); }
+
+std::unique_ptr<RunHistory> RunOutputs::take_history() { return std::move(history_); }
 
 bool RunOutputs::wants_clock(const RunOptions& options) const {
   return mcap_ || (options.trace && options.trace_format == TraceFormat::wide);
@@ -154,6 +251,12 @@ int RunOutputs::finish(const RunOptions& options, std::ostream& err) {
   if (trace_file_) {
     if (const std::string error = trace_file_->close(); !error.empty()) {
       err << fmt::format("{}: error: --trace: cannot write: {}\n", *options.trace, error);
+      status = 2;
+    }
+  }
+  if (events_file_) {
+    if (const std::string error = events_file_->close(); !error.empty()) {
+      err << fmt::format("{}: error: --events: cannot write: {}\n", *options.events, error);
       status = 2;
     }
   }

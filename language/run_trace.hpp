@@ -77,6 +77,7 @@ struct RunDescription {
   std::string estimator;
   double wall_time_s = 0.0;
   bool simulated = true;
+  std::vector<long long> event_counts;  // by EventKind (run_events.hpp): the summary's `events`
 };
 
 // Prints the report at the end of a run (the human one, or the summary as JSON when `json`): the

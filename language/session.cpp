@@ -267,6 +267,7 @@ int Session::run_cycles(const Program& program, const Chunk& chunk) {
   run.estimator = std::string(to_string(options_.effective_estimator()));
   run.feedback = std::string(to_string(options_.effective_feedback()));
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk.started).count();
+  run.event_counts = outputs_.event_counts();
   // A stop or a runtime error prints the report so far; an emergency stop prints nothing more
   // (docs/commands.md).
   const bool reported = !stop_emergency_;

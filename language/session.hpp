@@ -23,6 +23,7 @@
 #include "language/file_io.hpp"
 #include "language/live_cell.hpp"
 #include "language/resolution.hpp"
+#include "language/run_history.hpp"
 #include "language/run_options.hpp"
 #include "language/run_outputs.hpp"
 #include "language/variables.hpp"
@@ -61,6 +62,13 @@ class Session {
   // Trace rows go to `trace` (already headed) instead of options.trace: `--seeds` runs one
   // session per seed into one file. Call before run_file.
   void use_trace(std::ostream* trace) { outputs_.use_trace(trace); }
+  // The events' lines go to `events` instead of options.events (`--seeds`, as use_trace).
+  void use_events(std::ostream* events) { outputs_.use_events(events); }
+  // After run_file: what the run did, for the report page (options.report_page); null without one,
+  // or when the run never started.
+  std::unique_ptr<RunHistory> take_history() { return outputs_.take_history(); }
+  // After run_file: the run's events by kind (EventKind), as the summary counts them.
+  const std::vector<long long>& event_counts() const { return outputs_.event_counts(); }
   // What stops the statements from outside from here on (RunOptions::stop): the REPL's signals.
   void use_stop(const StopRequest* stop) { options_.stop = stop; }
   // After run_file or execute: the exit status of a run that a stop ended (128 + the signal; 1 a

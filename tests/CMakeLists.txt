@@ -54,6 +54,16 @@ add_test(NAME lsp/neovim COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/lsp/neovim_test.
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(lsp/neovim PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# The report page in a real browser: headless Chromium (tests/report/browser_test.sh) loads the
+# page of a run and of a study; the screenshots are compared by png_diff (libpng). Skipped only
+# where chromium is missing or cannot start (and not then with SLP_REQUIRE_BROWSER=1, as in CI).
+find_package(PNG REQUIRED)
+add_executable(png_diff report/png_diff.cpp)
+target_link_libraries(png_diff PRIVATE PNG::PNG)
+add_test(NAME report/browser COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh $<TARGET_FILE:slp>
+  ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_diff>)
+set_tests_properties(report/browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The layering of docs/style.md: grammar and runtime never include each other, PEGTL stays in grammar,
 # the language (language/) has no front end: no interpreter/, CLI11 or line editing, included or linked.
 # What slp_language links, and what those targets link in turn.
