@@ -169,8 +169,11 @@ std::string run_pair_section(const RunHistory& run, const PairRows& p) {
   noise.title = fmt::format("{}: measurement noise v (solid) and system noise u (dashed)",
                             pair_title(p.state, p.sensor));
   noise.x_label = "program cycle";
-  noise.y_label =
-      components.empty() || components.front() < 3 ? "variance (mm², deg² for o a t)" : "variance (deg²)";
+  noise.y_label = std::all_of(components.begin(), components.end(), [](int c) { return c < 3; })
+                      ? "variance (mm²)"
+                  : std::all_of(components.begin(), components.end(), [](int c) { return c >= 3; })
+                      ? "variance (deg²)"
+                      : "variance (mm²; deg² for o a t)";
   for (const int c : components) {
     PlotSeries k{fmt::format("K {}", component(c)), p.x, {}, component_colors[c], false, false};
     PlotSeries v{
