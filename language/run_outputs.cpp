@@ -65,34 +65,56 @@ class RunOutputs::EventsWriter final : public EventSink {
 };
 
 // An observer of the engine (one of RunObservers, after the trace's and the MCAP file's writers)
-// and the evaluator's one sink, told to each that listens: the events' writer (an alarm is an
-// event), the report's history.
+// and the evaluator's one sink, told to each that listens: the events' writer, the report's
+// history. Each servo record is an event too, the end of a servo (docs/commands.md, *Events*),
+// told at the statement of the last event that named one (its servo_begin), and so is each alarm.
 class RunOutputs::Fan final : public EngineObserver, public EventSink {
  public:
   Fan(EventsWriter& events, RunHistory* history) : events_(events), history_(history) {}
-  void servo_cycle(const ServoRecord& record) override {
-    if (history_) history_->servo_cycle(record);
+  void set_clock(std::function<std::optional<double>()> clock) { clock_ = std::move(clock); }
+  void servo_cycle(const ServoRecord& r) override {
+    if (history_) history_->servo_cycle(r);
+    const std::string state = r.state ? r.state->name() : (r.actuator ? r.actuator->name() : "");
+    const std::string sensor = r.sensor ? r.sensor->name() : "";
+    std::string fields = fmt::format("\"pair\":{{\"state\":{},\"sensor\":{}}},\"readings\":{},\"moves\":{},",
+                                     json_string(state), json_string(sensor), r.readings, r.iterations);
+    fields += fmt::format("\"servo_time_s\":{},\"confidence\":{},\"within_tolerance\":{}",
+                          json_number(r.servo_time_s), r.confidence ? json_number(*r.confidence) : "null",
+                          r.within_tolerance ? (*r.within_tolerance ? "true" : "false") : "null");
+    std::string what =
+        fmt::format("servo of ({}, {}) ended: {} reading{}, {} move{}", state, sensor, r.readings,
+                    r.readings == 1 ? "" : "s", r.iterations, r.iterations == 1 ? "" : "s");
+    if (r.confidence) what += fmt::format(", confidence {:.3g}", *r.confidence);
+    tell({EventKind::servo_end, r.program_cycle, time(), site_, std::move(what), std::move(fields)});
   }
   void alarm(const Alarm& alarm) override {
     if (history_) history_->alarm(alarm);
-    event({EventKind::alarm,
-           alarm.program_cycle,
-           std::nullopt,
-           {},
-           alarm.message(),
-           fmt::format("\"alarm\":{{\"kind\":{},\"name\":{},\"component\":{},\"value\":{},\"initial\":{}}}",
-                       json_string(to_string(alarm.kind)), json_string(alarm.name),
-                       json_string(component_names[static_cast<std::size_t>(alarm.component)]),
-                       json_number(alarm.value), json_number(alarm.initial))});
+    tell({EventKind::alarm,
+          alarm.program_cycle,
+          time(),
+          {},
+          alarm.message(),
+          fmt::format("\"alarm\":{{\"kind\":{},\"name\":{},\"component\":{},\"value\":{},\"initial\":{}}}",
+                      json_string(to_string(alarm.kind)), json_string(alarm.name),
+                      json_string(component_names[static_cast<std::size_t>(alarm.component)]),
+                      json_number(alarm.value), json_number(alarm.initial))});
   }
   void event(const RunEvent& event) override {
-    events_.event(event);
-    if (history_) history_->event(event);
+    if (event.kind == EventKind::servo_begin) site_ = event.site;
+    tell(event);
   }
 
  private:
+  void tell(const RunEvent& event) {
+    events_.event(event);
+    if (history_) history_->event(event);
+  }
+  std::optional<double> time() const { return clock_ ? clock_() : std::nullopt; }
+
   EventsWriter& events_;
   RunHistory* history_;
+  std::function<std::optional<double>()> clock_;  // the engine's simulated time
+  std::string site_;                              // the statement of the servo under way
 };
 
 std::string report_page_error(const std::string& path) {
@@ -228,12 +250,14 @@ EventSink* RunOutputs::events() const { return fan_.get(); }
 std::unique_ptr<RunHistory> RunOutputs::take_history() { return std::move(history_); }
 
 bool RunOutputs::wants_clock(const RunOptions& options) const {
-  return mcap_ || (options.trace && options.trace_format == TraceFormat::wide);
+  return mcap_ || (options.trace && options.trace_format == TraceFormat::wide) || options.events ||
+         options.report_page;
 }
 
 void RunOutputs::set_clock(const std::function<std::optional<double>()>& clock) {
   if (trace_writer_) trace_writer_->set_clock(clock);
   if (mcap_) mcap_->set_clock(clock);
+  if (fan_) fan_->set_clock(clock);
 }
 
 int RunOutputs::finish(const RunOptions& options, std::ostream& err) {

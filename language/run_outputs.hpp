@@ -71,12 +71,14 @@ class RunOutputs {
   // REPL's). Throws std::runtime_error when the trace file cannot be written.
   TraceWriter& trace_writer(const RunOptions& options, std::ostream& err);
   // What observes the engine of every cell of the run: the trace's writer, the MCAP file's, and the
-  // report's history and the events' writer (an alarm is an event). Throws as trace_writer.
+  // report's history and the events' writer (a servo's end and an alarm are events, told at the
+  // engine's simulated time: set_clock). Throws as trace_writer.
   EngineObserver& observer(const RunOptions& options, std::ostream& err);
-  // What the evaluator tells the run's events (the events file, the report's history). Valid after
-  // `observer`.
+  // What the evaluator tells the run's events (the events file, the report's history). Valid
+  // after `observer`.
   EventSink* events() const;
-  // The clock of the outputs whose rows are moments (the wide trace, the MCAP file), if any asks.
+  // The clock of the outputs whose rows are moments (the wide trace, the MCAP file, the events and
+  // the report's history), if any asks.
   bool wants_clock(const RunOptions& options) const;
   void set_clock(const std::function<std::optional<double>()>& clock);
   // The writer of --record (open from `prepare`), or null.

@@ -170,8 +170,8 @@ int Session::start_cell(bool whole_program) {
   try {
     live_.emplace(task(), states(), options_, program_out(), err_, in_, outputs_.record_writer());
     live_->engine().set_observer(&outputs_.observer(options_, err_));
-    // A wide trace's rows and MCAP's messages are moments of simulated time (the clock is read
-    // from the cell: an exchange too).
+    // A wide trace's rows, MCAP's messages and the events are moments of simulated time (the clock
+    // is read from the cell: an exchange too).
     if (outputs_.wants_clock(options_)) {
       outputs_.set_clock([this] { return live_ ? live_->engine().simulated_time_s() : std::nullopt; });
     }
