@@ -29,6 +29,7 @@ std::string component(int c) { return std::string(component_names[static_cast<st
 // spread over [cycle, cycle + 1) in their order (a STRAIGHT motion's ten servos, say).
 struct PairRows {
   std::string state, sensor;
+  std::optional<Vector6> tolerance;
   std::vector<const ServoRow*> rows;
   std::vector<double> x;
   std::vector<int> slot;  // the row's index within its cycle
@@ -37,11 +38,12 @@ struct PairRows {
 std::vector<PairRows> pairs_of(const RunHistory& run) {
   std::vector<PairRows> pairs;
   for (const ServoRow& row : run.rows()) {
+    const HistoryPair& pair = run.pair(row);
     auto found = std::find_if(pairs.begin(), pairs.end(), [&](const PairRows& p) {
-      return p.state == row.state && p.sensor == row.sensor;
+      return p.state == pair.state && p.sensor == pair.sensor;
     });
     if (found == pairs.end()) {
-      pairs.push_back({row.state, row.sensor, {}, {}, {}});
+      pairs.push_back({pair.state, pair.sensor, pair.tolerance, {}, {}, {}});
       found = pairs.end() - 1;
     }
     found->rows.push_back(&row);
@@ -138,10 +140,10 @@ std::string run_pair_section(const RunHistory& run, const PairRows& p) {
     for (std::size_t i = 0; i < p.rows.size(); ++i) {
       const ServoRow& r = *p.rows[i];
       const double x = p.x[i];
-      if (r.tolerance) {
+      if (p.tolerance) {
         tolerance.x.push_back(x);
-        tolerance.low.push_back(-(*r.tolerance)[c]);
-        tolerance.high.push_back((*r.tolerance)[c]);
+        tolerance.low.push_back(-(*p.tolerance)[c]);
+        tolerance.high.push_back((*p.tolerance)[c]);
       }
       error.x.push_back(x);
       error.y.push_back(r.error ? (*r.error)[c] : nan);
@@ -209,61 +211,101 @@ std::string run_pair_section(const RunHistory& run, const PairRows& p) {
   return html + "</section>\n";
 }
 
+// One entry of the timeline: an event of the history, or a servo's end from its row.
+struct TimelineItem {
+  double time_s = 0.0;
+  EventKind kind = EventKind::servo_end;
+  const RunEvent* event = nullptr;  // else `row`
+  const ServoRow* row = nullptr;
+};
+
+// The run's events and its servos' ends in the order of simulated time (an event without a time,
+// an alarm told at a cycle's end, at the last time before it).
+std::vector<TimelineItem> timeline_items(const RunHistory& run) {
+  std::vector<TimelineItem> items;
+  double last = 0.0;
+  for (const RunEvent& e : run.events()) {
+    if (e.time_s) last = *e.time_s;
+    items.push_back({last, e.kind, &e, nullptr});
+  }
+  for (const ServoRow& r : run.rows())
+    items.push_back({r.time_s.value_or(0.0), EventKind::servo_end, nullptr, &r});
+  std::stable_sort(items.begin(), items.end(),
+                   [](const TimelineItem& a, const TimelineItem& b) { return a.time_s < b.time_s; });
+  return items;
+}
+
+int item_cycle(const TimelineItem& item) { return item.event ? item.event->cycle : item.row->cycle; }
+std::string item_site(const RunHistory& run, const TimelineItem& item) {
+  return item.event ? item.event->site : run.sites()[item.row->site];
+}
+std::string item_what(const RunHistory& run, const TimelineItem& item) {
+  if (item.event) return item.event->what;
+  const ServoRow& r = *item.row;
+  const HistoryPair& pair = run.pair(r);
+  std::string what =
+      fmt::format("servo of ({}, {}) ended: {} reading{}, {} move{}", pair.state, pair.sensor, r.readings,
+                  r.readings == 1 ? "" : "s", r.iterations, r.iterations == 1 ? "" : "s");
+  if (r.confidence) what += fmt::format(", confidence {:.3g}", *r.confidence);
+  return what;
+}
+
 // The events against simulated time, one row per kind, each event a dot that names itself on
-// hovering; then the first of them as a table.
+// hovering (one dot per kind and pixel column, which counts the rest); then the first of them as a
+// table.
 std::string events_section(const RunHistory& run, const std::string& heading) {
-  const std::vector<RunEvent>& events = run.events();
+  const std::vector<TimelineItem> items = timeline_items(run);
   std::string html = fmt::format("<section class=\"events\">\n<h2>{}</h2>\n", html_escape(heading));
-  if (events.empty()) return html + "<p>No events were recorded.</p>\n</section>\n";
+  if (items.empty()) return html + "<p>No events were recorded.</p>\n</section>\n";
   std::vector<int> rows(event_kind_count, -1);
   std::vector<EventKind> kinds;
-  for (const RunEvent& e : events) {
-    if (rows[static_cast<std::size_t>(e.kind)] < 0) rows[static_cast<std::size_t>(e.kind)] = 0;
-  }
+  for (const TimelineItem& e : items) rows[static_cast<std::size_t>(e.kind)] = 0;
   for (int k = 0; k < event_kind_count; ++k) {
     if (rows[static_cast<std::size_t>(k)] == 0) {
       rows[static_cast<std::size_t>(k)] = static_cast<int>(kinds.size());
       kinds.push_back(static_cast<EventKind>(k));
     }
   }
-  // Events without a time (an alarm is told at a cycle's end) stand at the last time before them.
-  std::vector<double> times;
-  double last = 0.0;
-  for (const RunEvent& e : events) {
-    if (e.time_s) last = *e.time_s;
-    times.push_back(last);
-  }
-  const double t_end = std::max(times.back(), 1e-9);
+  const double t_end = std::max(items.back().time_s, 1e-9);
   const double left = 110, right = 14, top = 20, row_h = 18, width = 1140;
   const double height = top + row_h * static_cast<double>(kinds.size()) + 40;
   const auto px = [&](double t) { return left + t / t_end * (width - left - right); };
   html += fmt::format(
-      "<svg class=\"timeline\" xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 "
-      "0 "
-      "{0} {1}\" role=\"img\" aria-label=\"timeline of the events\">\n",
+      "<svg class=\"timeline\" xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
+      "viewBox=\"0 0 {0} {1}\" role=\"img\" aria-label=\"timeline of the events\">\n",
       width, height);
   html += fmt::format(
       "<text x=\"{}\" y=\"13\" font-size=\"13\" font-weight=\"bold\">Timeline of the events ({} in "
       "all)</text>\n",
-      left, events.size());
+      left, items.size());
   for (std::size_t k = 0; k < kinds.size(); ++k) {
     const double y = top + row_h * (static_cast<double>(k) + 0.5);
     html += fmt::format(
         "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" text-anchor=\"end\">{}</text><line x1=\"{}\" "
-        "y1=\"{:.1f}\" "
-        "x2=\"{}\" y2=\"{:.1f}\" stroke=\"#eee\"/>\n",
+        "y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#eee\"/>\n",
         left - 6, y + 4, to_string(kinds[k]), left, y, width - right, y);
   }
-  for (std::size_t i = 0; i < events.size(); ++i) {
-    const RunEvent& e = events[i];
+  std::map<std::pair<int, long>, std::pair<std::size_t, std::size_t>> dots;  // -> (first item, count)
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const auto key =
+        std::pair{rows[static_cast<std::size_t>(items[i].kind)], std::lround(px(items[i].time_s))};
+    ++dots.try_emplace(key, i, 0).first->second.second;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> ordered;
+  for (const auto& [key, dot] : dots) ordered.push_back(dot);
+  std::sort(ordered.begin(), ordered.end());
+  for (const auto& [i, n] : ordered) {
+    const TimelineItem& e = items[i];
     const int k = rows[static_cast<std::size_t>(e.kind)];
     const bool bad = e.kind == EventKind::fault || e.kind == EventKind::alarm || e.kind == EventKind::raise;
+    const std::string site = item_site(run, e);
     html += fmt::format(
         "<circle class=\"event {}\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"><title>cycle {}, {:.2f} "
         "s{}: "
-        "{}</title></circle>\n",
-        to_string(e.kind), px(times[i]), top + row_h * (k + 0.5), bad ? "#d62728" : "#1f77b4", e.cycle,
-        times[i], e.site.empty() ? "" : ", " + html_escape(e.site), html_escape(e.what));
+        "{}{}</title></circle>\n",
+        to_string(e.kind), px(e.time_s), top + row_h * (k + 0.5), bad ? "#d62728" : "#1f77b4", item_cycle(e),
+        e.time_s, site.empty() ? "" : ", " + html_escape(site), html_escape(item_what(run, e)),
+        n > 1 ? fmt::format(" (and {} more here)", n - 1) : "");
   }
   const double axis_y = top + row_h * static_cast<double>(kinds.size());
   html += fmt::format("<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"#444\"/>\n", left,
@@ -281,17 +323,17 @@ std::string events_section(const RunHistory& run, const std::string& heading) {
   html +=
       "<table class=\"events\">\n<tr><th>#</th><th>cycle</th><th>time "
       "(s)</th><th>kind</th><th>statement</th><th>what</th></tr>\n";
-  for (std::size_t i = 0; i < events.size() && i < max_event_rows; ++i) {
-    const RunEvent& e = events[i];
-    html += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                        i + 1, e.cycle, e.time_s ? fmt::format("{:.2f}", *e.time_s) : "", to_string(e.kind),
-                        html_escape(e.site), html_escape(e.what));
+  for (std::size_t i = 0; i < items.size() && i < max_event_rows; ++i) {
+    const TimelineItem& e = items[i];
+    html += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.2f}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                        i + 1, item_cycle(e), e.time_s, to_string(e.kind), html_escape(item_site(run, e)),
+                        html_escape(item_what(run, e)));
   }
   html += "</table>\n";
-  if (events.size() > max_event_rows) {
+  if (items.size() > max_event_rows) {
     html += fmt::format(
         "<p>The table shows the first {} of {} events; `--events FILE.jsonl` writes every one.</p>\n",
-        max_event_rows, events.size());
+        max_event_rows, items.size());
   }
   return html + "</section>\n";
 }
@@ -301,6 +343,7 @@ std::string events_section(const RunHistory& run, const std::string& heading) {
 // One pair over the seeds: per place on the cycle axis (cycle, servo within it), every seed's value.
 struct StudyPair {
   std::string state, sensor;
+  std::optional<Vector6> tolerance;
   std::map<std::pair<int, int>, std::vector<const ServoRow*>> at;  // (cycle, slot) -> the seeds' rows
   std::vector<std::pair<std::uint64_t, Vector6>> seed_rms;         // each seed's RMS true error
   std::vector<const ServoRow*> all;
@@ -343,7 +386,7 @@ std::string study_pair_section(const StudyPair& p, std::uint64_t seeds) {
       for (const ServoRow* r : rows) {
         const double v = value(*r);
         if (std::isfinite(v)) values.push_back(v);
-        if (r->tolerance) tol = (*r->tolerance)[c];
+        if (p.tolerance) tol = (*p.tolerance)[c];
       }
       range.low.push_back(quantile(values, 0.0)), range.high.push_back(quantile(values, 1.0));
       middle.low.push_back(quantile(values, 0.1)), middle.high.push_back(quantile(values, 0.9));
@@ -394,7 +437,7 @@ std::vector<StudyPair> study_pairs(const std::vector<const RunHistory*>& runs) {
         return p.state == rows.state && p.sensor == rows.sensor;
       });
       if (found == pairs.end()) {
-        pairs.push_back({rows.state, rows.sensor, {}, {}, {}});
+        pairs.push_back({rows.state, rows.sensor, rows.tolerance, {}, {}, {}});
         found = pairs.end() - 1;
       }
       Vector6 sum = Vector6::Zero();
@@ -403,7 +446,7 @@ std::vector<StudyPair> study_pairs(const std::vector<const RunHistory*>& runs) {
         const ServoRow* r = rows.rows[i];
         found->at[{r->cycle, rows.slot[i]}].push_back(r);
         found->all.push_back(r);
-        if (r->error) sum += r->error->cwiseAbs2(), ++n;
+        if (r->error) sum += r->error->cast<double>().cwiseAbs2(), ++n;
       }
       if (n > 0) found->seed_rms.emplace_back(run->seed(), (sum / n).cwiseSqrt());
     }
@@ -450,9 +493,10 @@ std::string report_page(const ReportTitle& title, const std::vector<const RunHis
     const RunHistory& run = *runs.front();
     std::size_t faults = 0;
     for (const RunEvent& e : run.events()) faults += e.kind == EventKind::fault;
+    const std::size_t events = run.events().size() + run.rows().size();
     html += fmt::format("<p class=\"counts\">{} servo cycles, {} alarm{}, {} fault{}, {} event{}.</p>\n",
                         run.rows().size(), run.alarms().size(), run.alarms().size() == 1 ? "" : "s", faults,
-                        faults == 1 ? "" : "s", run.events().size(), run.events().size() == 1 ? "" : "s");
+                        faults == 1 ? "" : "s", events, events == 1 ? "" : "s");
     for (const PairRows& p : pairs_of(run)) html += run_pair_section(run, p);
     html += events_section(run, "Events");
   } else {

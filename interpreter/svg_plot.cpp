@@ -44,6 +44,61 @@ std::string tick_label(double value, double step) {
 
 std::string number(double v) { return fmt::format("{:.1f}", v); }
 
+// A series of more points than the plot has room for, thinned to what draws the same: per column of
+// `bucket` x units the points with the lowest and the highest y, in their order (a NaN in the
+// column kept as one, a gap). Thousands of servos draw as a few hundred points, the same picture.
+void thin(std::vector<double>& x, std::vector<double>& y, double low, double bucket) {
+  const std::size_t n = std::min(x.size(), y.size());
+  std::vector<double> tx, ty;
+  std::size_t i = 0;
+  while (i < n) {
+    const double column = std::floor((x[i] - low) / bucket);
+    std::size_t lowest = n, highest = n;
+    bool gap = false;
+    std::size_t j = i;
+    for (; j < n && std::floor((x[j] - low) / bucket) == column; ++j) {
+      if (!std::isfinite(y[j])) {
+        gap = true;
+        continue;
+      }
+      if (lowest == n || y[j] < y[lowest]) lowest = j;
+      if (highest == n || y[j] > y[highest]) highest = j;
+    }
+    if (lowest != n) {
+      const std::size_t first = std::min(lowest, highest), second = std::max(lowest, highest);
+      tx.push_back(x[first]), ty.push_back(y[first]);
+      if (second != first) tx.push_back(x[second]), ty.push_back(y[second]);
+    }
+    if (gap) tx.push_back(x[j - 1]), ty.push_back(std::numeric_limits<double>::quiet_NaN());
+    i = j;
+  }
+  x = std::move(tx);
+  y = std::move(ty);
+}
+
+// The same for a band: per column its lowest low and highest high.
+void thin(PlotBand& b, double low, double bucket) {
+  const std::size_t n = std::min({b.x.size(), b.low.size(), b.high.size()});
+  PlotBand t;
+  std::size_t i = 0;
+  while (i < n) {
+    const double column = std::floor((b.x[i] - low) / bucket);
+    double lo = b.low[i], hi = b.high[i];
+    std::size_t j = i;
+    for (; j < n && std::floor((b.x[j] - low) / bucket) == column; ++j) {
+      lo = std::isfinite(lo) && std::isfinite(b.low[j]) ? std::min(lo, b.low[j])
+                                                        : std::numeric_limits<double>::quiet_NaN();
+      hi = std::isfinite(hi) && std::isfinite(b.high[j]) ? std::max(hi, b.high[j])
+                                                         : std::numeric_limits<double>::quiet_NaN();
+    }
+    t.x.push_back(b.x[i]), t.low.push_back(lo), t.high.push_back(hi);
+    i = j;
+  }
+  b.x = std::move(t.x);
+  b.low = std::move(t.low);
+  b.high = std::move(t.high);
+}
+
 }  // namespace
 
 std::string html_escape(std::string_view text) {
@@ -90,7 +145,8 @@ std::vector<double> nice_ticks(double low, double high, int count) {
   return ticks;
 }
 
-std::string svg_plot(const Plot& plot) {
+std::string svg_plot(const Plot& given) {
+  Plot plot = given;
   Range xr, yr;
   for (const PlotSeries& s : plot.series) {
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
@@ -110,6 +166,14 @@ std::string svg_plot(const Plot& plot) {
   const double w = plot.width, h = plot.height;
   const double plot_w = w - left_px - right_px, plot_h = h - top_px - bottom_px;
   const auto px = [&](double x) { return left_px + (x - xr.low) / (xr.high - xr.low) * plot_w; };
+  // At most two points a pixel column (its lowest and its highest).
+  const double bucket = (xr.high - xr.low) / plot_w;
+  for (PlotSeries& s : plot.series) {
+    if (s.x.size() > 2 * plot_w) thin(s.x, s.y, xr.low, bucket);
+  }
+  for (PlotBand& b : plot.bands) {
+    if (b.x.size() > 2 * plot_w) thin(b, xr.low, bucket);
+  }
   const auto py = [&](double y) { return top_px + (yr.high - y) / (yr.high - yr.low) * plot_h; };
 
   std::string svg = fmt::format(

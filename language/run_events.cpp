@@ -36,12 +36,26 @@ std::string_view to_string(EventKind kind) {
   return "event";
 }
 
+void append_event_members(std::string& out, const RunEvent& e) {
+  out += "\"kind\":\"";
+  out += to_string(e.kind);
+  out += "\",\"cycle\":";
+  out += std::to_string(e.cycle);
+  out += ",\"time_s\":";
+  out += e.time_s ? json_number(*e.time_s) : "null";
+  out += ",\"site\":";
+  out += e.site.empty() ? "null" : json_string(e.site);
+  out += ",\"what\":";
+  out += json_string(e.what);
+  if (!e.fields.empty()) {
+    out += ',';
+    out += e.fields;
+  }
+}
+
 std::string event_json(const RunEvent& e) {
-  std::string line = "{\"kind\":" + json_string(to_string(e.kind)) + ",\"cycle\":" + std::to_string(e.cycle) +
-                     ",\"time_s\":" + (e.time_s ? json_number(*e.time_s) : "null") +
-                     ",\"site\":" + (e.site.empty() ? "null" : json_string(e.site)) +
-                     ",\"what\":" + json_string(e.what);
-  if (!e.fields.empty()) line += "," + e.fields;
+  std::string line = "{";
+  append_event_members(line, e);
   return line + "}";
 }
 

@@ -49,5 +49,7 @@ class EventSink {
 // The event as one JSON object on one line, no newline: {"kind", "cycle", "time_s", "site",
 // "what", then its fields}.
 std::string event_json(const RunEvent& event);
+// The same members without the braces, appended to `out` (the events' writer reuses one buffer).
+void append_event_members(std::string& out, const RunEvent& event);
 
 }  // namespace slp

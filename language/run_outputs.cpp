@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <iterator>
 #include <ostream>
 #include <stdexcept>
 
@@ -52,14 +53,20 @@ class RunOutputs::EventsWriter final : public EventSink {
   EventsWriter(std::ostream* out, std::uint64_t seed, std::vector<long long>& counts)
       : out_(out), seed_(fmt::format("{{\"seed\":{},", seed)), counts_(counts) {}
   void event(const RunEvent& event) override {
-    ++counts_[static_cast<std::size_t>(event.kind)];
+    count(event.kind);
     if (!out_) return;
-    const std::string line = event_json(event);
-    *out_ << seed_ << std::string_view(line).substr(1) << '\n';
+    line_.assign(seed_);
+    append_event_members(line_, event);
+    line_ += "}\n";
+    out_->write(line_.data(), static_cast<std::streamsize>(line_.size()));
   }
+  void count(EventKind kind) { ++counts_[static_cast<std::size_t>(kind)]; }
+  // Whether the events are written (not only counted).
+  bool writing() const { return out_ != nullptr; }
 
  private:
   std::ostream* out_;
+  std::string line_;  // the line being written, its capacity kept
   std::string seed_;
   std::vector<long long>& counts_;
 };
@@ -73,19 +80,40 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
   Fan(EventsWriter& events, RunHistory* history) : events_(events), history_(history) {}
   void set_clock(std::function<std::optional<double>()> clock) { clock_ = std::move(clock); }
   void servo_cycle(const ServoRecord& r) override {
-    if (history_) history_->servo_cycle(r);
-    const std::string state = r.state ? r.state->name() : (r.actuator ? r.actuator->name() : "");
-    const std::string sensor = r.sensor ? r.sensor->name() : "";
-    std::string fields = fmt::format("\"pair\":{{\"state\":{},\"sensor\":{}}},\"readings\":{},\"moves\":{},",
-                                     json_string(state), json_string(sensor), r.readings, r.iterations);
-    fields += fmt::format("\"servo_time_s\":{},\"confidence\":{},\"within_tolerance\":{}",
-                          json_number(r.servo_time_s), r.confidence ? json_number(*r.confidence) : "null",
-                          r.within_tolerance ? (*r.within_tolerance ? "true" : "false") : "null");
-    std::string what =
-        fmt::format("servo of ({}, {}) ended: {} reading{}, {} move{}", state, sensor, r.readings,
-                    r.readings == 1 ? "" : "s", r.iterations, r.iterations == 1 ? "" : "s");
-    if (r.confidence) what += fmt::format(", confidence {:.3g}", *r.confidence);
-    tell({EventKind::servo_end, r.program_cycle, time(), site_, std::move(what), std::move(fields)});
+    if (history_) history_->servo_cycle(r, time(), site_);
+    // The report's history has the servo's end in its row: only the events' file needs the event.
+    if (!events_.writing()) {
+      events_.count(EventKind::servo_end);
+      return;
+    }
+    // One event whose text keeps its capacity from servo to servo, the pair's names quoted once.
+    const void* pair_key = r.state ? static_cast<const void*>(r.state) : static_cast<const void*>(r.actuator);
+    if (pair_key != last_pair_ || r.sensor != last_sensor_) {
+      last_pair_ = pair_key;
+      last_sensor_ = r.sensor;
+      state_ = r.state ? r.state->name() : (r.actuator ? r.actuator->name() : "");
+      sensor_ = r.sensor ? r.sensor->name() : "";
+      pair_json_ =
+          fmt::format("\"pair\":{{\"state\":{},\"sensor\":{}}}", json_string(state_), json_string(sensor_));
+    }
+    RunEvent& e = servo_end_;
+    e.kind = EventKind::servo_end;
+    e.cycle = r.program_cycle;
+    e.time_s = time();
+    e.site = site_;
+    e.what.clear();
+    fmt::format_to(std::back_inserter(e.what), "servo of ({}, {}) ended: {} reading{}, {} move{}", state_,
+                   sensor_, r.readings, r.readings == 1 ? "" : "s", r.iterations,
+                   r.iterations == 1 ? "" : "s");
+    if (r.confidence) fmt::format_to(std::back_inserter(e.what), ", confidence {:.3g}", *r.confidence);
+    e.fields.assign(pair_json_);
+    fmt::format_to(
+        std::back_inserter(e.fields),
+        ",\"readings\":{},\"moves\":{},\"servo_time_s\":{},\"confidence\":{},\"within_tolerance\":{}",
+        r.readings, r.iterations, json_number(r.servo_time_s),
+        r.confidence ? json_number(*r.confidence) : "null",
+        r.within_tolerance ? (*r.within_tolerance ? "true" : "false") : "null");
+    events_.event(e);
   }
   void alarm(const Alarm& alarm) override {
     if (history_) history_->alarm(alarm);
@@ -115,6 +143,10 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
   RunHistory* history_;
   std::function<std::optional<double>()> clock_;  // the engine's simulated time
   std::string site_;                              // the statement of the servo under way
+  RunEvent servo_end_;
+  const void* last_pair_ = nullptr;  // the state (or actuator) and sensor of the last servo's end
+  const Sensor* last_sensor_ = nullptr;
+  std::string state_, sensor_, pair_json_;  // their names, and as the event's `pair`
 };
 
 std::string report_page_error(const std::string& path) {

@@ -4,8 +4,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "interpreter/report_page.hpp"
@@ -13,13 +15,14 @@
 
 namespace slp {
 
-namespace {
-
+// Occurrences of `what` in `text`.
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
   return n;
 }
+
+namespace {
 
 // A history of `cycles` servos of (START, camera) measuring x, with an error that shrinks, and
 // an alarm of the camera in cycle 2 and a fault in cycle 3.
@@ -124,7 +127,9 @@ TEST_CASE("the page of a run: a title with program, seed and weighting, plots pe
   CHECK(count(page, "class=\"mark\"") == 8);
   CHECK(page.find(">alarm / fault<") != std::string::npos);
   CHECK(page.find("<svg class=\"timeline\"") != std::string::npos);
-  CHECK(count(page, "<circle class=\"event") == 2);
+  // The begin and the fault, and the four servos' ends (from their rows) at one time: one dot.
+  CHECK(count(page, "<circle class=\"event") == 3);
+  CHECK(page.find("servo of (START, camera) ended: 31 readings, 1 move (and 3 more here)") != std::string::npos);
   CHECK(page.find("sensor `camera` does not answer") != std::string::npos);
   CHECK(page.find("<script") == std::string::npos);
 }
@@ -144,6 +149,39 @@ TEST_CASE("the page of a study shows the spread over the seeds", "[report]") {
   CHECK(page.find(">min to max<") != std::string::npos);
   CHECK(page.find("RMS of the true error per seed") != std::string::npos);
   CHECK(page.find("Events of seed 1") != std::string::npos);
+}
+
+}  // namespace slp
+
+namespace slp {
+
+TEST_CASE("a plot of many thousand points draws a few hundred, its extremes kept", "[report]") {
+  Plot plot;
+  PlotSeries s{"many", {}, {}, "#1f77b4", false, false};
+  for (int i = 0; i < 30000; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(i == 12345 ? 7.0 : i == 23456 ? -3.0 : std::sin(i * 0.01));
+  }
+  plot.series.push_back(s);
+  const std::string svg = svg_plot(plot);
+  const auto path = svg.find("<path class=\"series\"");
+  REQUIRE(path != std::string::npos);
+  const std::string d = svg.substr(path, svg.find("/>", path) - path);
+  const std::size_t points = count(d, "L") + count(d, "M");
+  CHECK(points > 400);
+  CHECK(points < 2000);
+  // The extremes 7 and -3 are still drawn: the line spans the data's height, the plot's less its
+  // margins of 5 % above and below (174 px / 1.1).
+  double top = 1e9, bottom = -1e9;
+  std::istringstream in(d.substr(d.find("d=\"") + 3));
+  for (std::string word; in >> word;) {
+    if (word[0] != 'M' && word[0] != 'L') continue;
+    double y = 0;
+    in >> y;
+    top = std::min(top, y);
+    bottom = std::max(bottom, y);
+  }
+  CHECK(bottom - top == Approx(174.0 / 1.1).margin(0.2));
 }
 
 }  // namespace slp
