@@ -225,6 +225,12 @@ ExecutionOutcome execute_block(const Block& block, int cycle, EvaluatorContext& 
   const auto halt = [&context] {
     if (context.cell) context.cell->engine().halt_all(false);
   };
+  // The fault that ends the execution, as an event (no handler caught it).
+  const auto told_fault = [&](const SourceRange& site, std::string_view kind, std::string_view message) {
+    EventTeller tell(context.events, cycle);
+    if (context.cell) tell.use_engine(&context.cell->engine());
+    tell.fault(site, kind, message, false);
+  };
   try {
     evaluator.block(block);
     return outcome;
@@ -235,6 +241,7 @@ ExecutionOutcome execute_block(const Block& block, int cycle, EvaluatorContext& 
     // by check_stop between statements). Reported at the statement it stopped.
     outcome.stop_status = e.request() != 0 ? 128 + e.request() : 1;
     outcome.stop_emergency = e.emergency();
+    told_fault(where(), "stop", e.what());
     print_diagnostics({stop_diagnostic(where(), e)}, context.sources, context.err);
   } catch (const EvaluationError& e) {
     // An error of the program itself: the range is the expression's; halt, then report. One that
@@ -242,6 +249,7 @@ ExecutionOutcome execute_block(const Block& block, int cycle, EvaluatorContext& 
     const SourceRange statement = where();
     halt();
     Diagnostic d = make_error(e.range(), e.what());
+    told_fault(statement, "error", e.what());
     if (statement.file && e.range().file && *statement.file != *e.range().file) {
       d.notes.push_back(make_note(statement, "while executing this statement"));
     }
@@ -255,6 +263,8 @@ ExecutionOutcome execute_block(const Block& block, int cycle, EvaluatorContext& 
                                                            : where(),
                               e.what());
     add_emergency_stop_hint(e, d);
+    const std::optional<FaultKind> kind = catchable_kind(std::current_exception());
+    told_fault(d.range, kind ? fault_kind_spelling(*kind) : "error", e.what());
     halt();
     print_diagnostics({d}, context.sources, context.err);
   }

@@ -17,6 +17,7 @@
 #include "language/cell_builder.hpp"
 #include "language/live_cell.hpp"
 #include "language/resolution.hpp"
+#include "language/run_events.hpp"
 #include "language/run_options.hpp"
 #include "language/variables.hpp"
 
@@ -41,6 +42,8 @@ struct EvaluatorContext {
   std::ostream& err;         // the runtime error's diagnostic
   // Called after each statement that ran to its end without an error (the REPL's `:verbose on`).
   const std::function<void(const Statement&)>& after_statement;
+  // Told what happens (a servo's start, a guard's stop, a fault, ...: run_events.hpp); null: none.
+  EventSink* events = nullptr;
 };
 
 // How an execution ended.

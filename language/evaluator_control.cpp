@@ -165,12 +165,15 @@ void Evaluator::run(const TryStatement& n, const Statement&) {
     fault_site_.reset();
     failed_reading_.reset();
     handling_.push_back(Handling{fault, *kind, message_of(fault), site});
+    tell_.fault(site, fault_kind_spelling(*kind), handling_.back().message, true);
+    tell_.handler(handler->range, fault_kind_spelling(*kind));
     const ScopeExit pop([this] { handling_.pop_back(); });
     try {
       block(handler->body);
     } catch (const RetrySignal& retry) {
       perform_depth_ = perform_depth;
       running_blocks_ = running_blocks;
+      tell_.retry(current_ ? *current_ : handler->range, retries + 1, retry.limit);
       if (retries < retry.limit) {
         ++retries;
         continue;
@@ -195,6 +198,7 @@ void Evaluator::run(const RetryStatement& n, const Statement& s) {
 
 void Evaluator::run(const RaiseStatement&, const Statement& s) {
   if (handling_.empty()) throw EvaluationError(s.range, "`RAISE` runs only in an `ON` handler");
+  tell_.raise(s.range, fault_kind_spelling(handling_.back().kind), handling_.back().message);
   raise_again(handling_.back());
 }
 

@@ -21,6 +21,7 @@
 #include "language/cell_names.hpp"
 #include "language/evaluation_error.hpp"
 #include "language/evaluator.hpp"
+#include "language/event_teller.hpp"
 #include "language/expression_eval.hpp"
 #include "language/faults.hpp"
 #include "language/reading_scope.hpp"
@@ -55,7 +56,10 @@ class Evaluator final : public ExpressionContext {
       : in_(context),
         names_(context.definitions, context.task, context.states, context.bindings),
         cycle_(cycle),
-        readings_(context.task.sensors().size()) {}
+        readings_(context.task.sensors().size()),
+        tell_(context.events, cycle) {
+    if (context.cell) tell_.use_engine(&context.cell->engine());
+  }
 
   void block(const Block& statements) {
     spend(1);  // a loop round or a branch, an empty one too
@@ -72,7 +76,10 @@ class Evaluator final : public ExpressionContext {
   const InstalledTask& task() const { return in_.task; }
   StateTable& states() { return in_.states; }
   Engine& engine() {
-    if (!in_.cell && !in_.start_cell()) throw CellUnreachable{};
+    if (!in_.cell) {
+      if (!in_.start_cell()) throw CellUnreachable{};
+      tell_.use_engine(&in_.cell->engine());
+    }
     return in_.cell->engine();
   }
   // A real cell on the bus: its slaves serve the device topics only, no simulator's side channel.
@@ -136,7 +143,10 @@ class Evaluator final : public ExpressionContext {
   std::optional<MotionGuard> safety_guard();
   void run(const MoveStatement& n, const Statement& s);
   void run(const EndIndexingStatement& n, const Statement&);
-  void run(const FeedForwardStatement& n, const Statement&);
+  void run(const FeedForwardStatement& n, const Statement& statement);
+  // A guarded motion's end: a guard_stop event when its UNTIL test stopped it.
+  void told_guard(const Statement& s, const Actuator& a, const std::optional<MotionGuard>& guard,
+                  const GuardOutcome& outcome);
   void run(const ShiftStatement& n, const Statement&);
   void run(const IndexStatement& n, const Statement&);
   void run(const SetSpeedStatement& n, const Statement&);
@@ -161,7 +171,7 @@ class Evaluator final : public ExpressionContext {
   void run(const SafetyStatement& n, const Statement&);
 
   // --- evaluator_io.cpp: time, digital I/O (language.md, *Digital I/O*) and the simulation
-  void run(const WaitStatement& n, const Statement&);
+  void run(const WaitStatement& n, const Statement& s);
   void pause(double seconds);
   void run(const SimulateMeasurementNoiseStatement& n, const Statement& s);
   void run(const SimulateSystemNoiseStatement& n, const Statement& s);
@@ -171,8 +181,8 @@ class Evaluator final : public ExpressionContext {
   template <class Call>
   auto io_call(Call&& call);
   bool io_level(const IoChannel& channel);
-  void run(const SetOutputStatement& n, const Statement&);
-  void run(const WaitForInputStatement& n, const Statement&);
+  void run(const SetOutputStatement& n, const Statement& s);
+  void run(const WaitForInputStatement& n, const Statement& s);
   void run(const SimulateInputStatement& n, const Statement& s);
   void run(const SimulateFailureStatement& n, const Statement& s);
   void run(const SimulateRecoveryStatement& n, const Statement& s);
@@ -208,6 +218,7 @@ class Evaluator final : public ExpressionContext {
   };
   std::vector<SavedVariable>* frame_ = nullptr;  // the innermost running PERFORM's, none outside
   std::vector<ServoCondition> feed_forward_;     // a FEED-FORWARD's components (capacity kept)
+  EventTeller tell_;                             // the run's events (--events, --report)
 };
 
 }  // namespace slp::evaluation

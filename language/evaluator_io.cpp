@@ -12,10 +12,11 @@
 
 namespace slp::evaluation {
 
-void Evaluator::run(const WaitStatement& n, const Statement&) {
+void Evaluator::run(const WaitStatement& n, const Statement& s) {
   const double seconds = number(n.seconds);
   if (seconds < 0) throw EvaluationError(n.seconds.range, fmt::format("cannot wait {} seconds", seconds));
   pause(seconds);
+  tell_.wait(s.range, seconds);
 }
 
 // Time passes: the simulated clock advances, a real cell waits in real time (a stop request heard
@@ -82,12 +83,13 @@ bool Evaluator::io_level(const IoChannel& channel) {
   return io_call([&](Devices& devices) { return read_level(devices, channel); });
 }
 
-void Evaluator::run(const SetOutputStatement& n, const Statement&) {
+void Evaluator::run(const SetOutputStatement& n, const Statement& s) {
   const IoChannel& channel = names_.io_channel(n.channel, n.device);
   io_call([&](Devices& devices) { set_output(devices, channel, n.on); });
+  tell_.io_set(s.range, channel.description(), n.on);
 }
 
-void Evaluator::run(const WaitForInputStatement& n, const Statement&) {
+void Evaluator::run(const WaitForInputStatement& n, const Statement& s) {
   const IoChannel& channel = names_.io_channel(n.channel, n.device);
   const double limit = number(n.limit);
   if (limit < 0 || limit > io_wait_limit_seconds) {
@@ -99,7 +101,10 @@ void Evaluator::run(const WaitForInputStatement& n, const Statement&) {
   // the limit. A dry run walks a perfect cell: the input is there when it is waited for.
   double waited = 0.0;
   for (;;) {
-    if (io_level(channel) == n.on || in_.options.dry_run) return;
+    if (io_level(channel) == n.on || in_.options.dry_run) {
+      tell_.io_wait(s.range, channel.description(), n.on, waited, limit, true);
+      return;
+    }
     if (waited >= limit) break;
     const double step = std::min(io_poll_seconds, limit - waited);
     pause(step);  // simulated time, or real time on a real cell
@@ -107,6 +112,7 @@ void Evaluator::run(const WaitForInputStatement& n, const Statement&) {
     spend(1);
     check_stop();
   }
+  tell_.io_wait(s.range, channel.description(), n.on, waited, limit, false);
   engine().halt_all(false);
   throw IoTimeoutError(fmt::format("`WAIT FOR` timed out: {} did not read {} within {} second{}",
                                    channel.description(), level_word(n.on), limit, limit == 1.0 ? "" : "s"));

@@ -108,7 +108,15 @@ void Evaluator::run(const SearchStatement& n, const Statement& s) {
   }
   const std::optional<MotionGuard> safety = safety_guard();
   request.safety = safety ? &*safety : nullptr;
-  engine().search(a, around, request);
+  try {
+    const SearchOutcome found = engine().search(a, around, request);
+    tell_.search(s.range, around.name(), found.points, found.offset);
+  } catch (const ServoError& e) {
+    if (e.kind() == ServoError::Kind::search_not_found) {
+      tell_.search(s.range, around.name(), static_cast<int>(search_point_count(bound, step)), std::nullopt);
+    }
+    throw;
+  }
 }
 
 // The SAFETY WHEN levels around a statement as a guard with no UNTIL test, or none.
@@ -123,32 +131,46 @@ void Evaluator::run(const MoveStatement& n, const Statement& s) {
   if (n.by) {
     const Correction by(vector(*n.by));
     const std::optional<MotionGuard> guard = guard_for(n, 0);
-    engine().move_by(a, by, guard ? &*guard : nullptr);
+    told_guard(s, a, guard, engine().move_by(a, by, guard ? &*guard : nullptr));
     return;
   }
   const std::vector<ServoCondition> conds = conditions(n.conditions, n.confidence.get());
   if (!n.target) {
     const std::optional<MotionGuard> guard = guard_for(n, 0);
+    if (!conds.empty()) tell_.servo_begin(s.range, a.name(), {}, conds.size());
     engine().servo(a, conds, guard ? &*guard : nullptr);
-  } else if (n.straight) {
+    return;
+  }
+  State& target = names_.positioned(names_.state(*n.target), s.range);
+  const Pose before = target.current();  // what long-term feedback may move (the events)
+  if (!conds.empty()) tell_.servo_begin(s.range, a.name(), target.name(), conds.size());
+  if (n.straight) {
     const int steps =
         n.steps ? static_cast<int>(whole(*n.steps, "the number of steps", 1, max_straight_steps)) : 1;
     spend(static_cast<std::uint64_t>(steps));
     const std::optional<MotionGuard> guard = guard_for(n, n.steps ? steps : 0);
-    engine().move_straight(a, names_.positioned(names_.state(*n.target), s.range), steps, conds,
-                           guard ? &*guard : nullptr);
+    told_guard(s, a, guard, engine().move_straight(a, target, steps, conds, guard ? &*guard : nullptr));
   } else {
     const std::optional<MotionGuard> guard = guard_for(n, 0);
-    engine().move_to(a, names_.positioned(names_.state(*n.target), s.range), conds,
-                     n.indexed_by ? &names_.state(*n.indexed_by) : nullptr, guard ? &*guard : nullptr);
+    told_guard(s, a, guard,
+               engine().move_to(a, target, conds, n.indexed_by ? &names_.state(*n.indexed_by) : nullptr,
+                                guard ? &*guard : nullptr));
   }
+  if (!conds.empty() && !(target.current() == before)) {
+    tell_.feedback(s.range, target.name(), before, target.current());
+  }
+}
+
+void Evaluator::told_guard(const Statement& s, const Actuator& a, const std::optional<MotionGuard>& guard,
+                           const GuardOutcome& outcome) {
+  if (guard && outcome.met) tell_.guard_stop(s.range, a.name(), guard->until, outcome.increments);
 }
 
 void Evaluator::run(const EndIndexingStatement& n, const Statement&) {
   engine().end_indexing(names_.state(n.state));
 }
 
-void Evaluator::run(const FeedForwardStatement& n, const Statement&) {
+void Evaluator::run(const FeedForwardStatement& n, const Statement& statement) {
   // The checks have made every component's sensor the first one's, each attribute once.
   feed_forward_.clear();
   const std::optional<double> asked =
@@ -157,7 +179,11 @@ void Evaluator::run(const FeedForwardStatement& n, const Statement&) {
     const Sensor& s = names_.sensor(c.sensor);
     feed_forward_.push_back({&s, names_.attribute_of(s, c.attribute), number(c.setpoint), asked});
   }
-  engine().feed_forward(feed_forward_, names_.state(n.state));
+  State& state = names_.state(n.state);
+  const Pose before = state.current();
+  tell_.servo_begin(statement.range, {}, state.name(), feed_forward_.size());
+  engine().feed_forward(feed_forward_, state);
+  tell_.feed_forward(statement.range, state.name(), before, state.current());
 }
 
 void Evaluator::run(const ShiftStatement& n, const Statement&) {

@@ -196,8 +196,9 @@ int Session::start_cell(bool whole_program) {
 
 bool Session::execute_block(const Block& block, int cycle) {
   const std::function<bool()> start = [this] { return start_cell(false) == 0; };
-  EvaluatorContext context{definitions_, task(),   states(), live_,         start, variables_,      tasks_,
-                           bindings_,    options_, sources_, program_out(), err_,  after_statement_};
+  EvaluatorContext context{definitions_,     task(),           states(), live_,    start,         variables_,
+                           tasks_,           bindings_,        options_, sources_, program_out(), err_,
+                           after_statement_, outputs_.events()};
   const ExecutionOutcome outcome = slp::execute_block(block, cycle, context);
   if (outcome.stop_status != 0) {
     stop_status_ = outcome.stop_status;

@@ -63,6 +63,11 @@ target_link_libraries(png_diff PRIVATE PNG::PNG)
 add_test(NAME report/browser COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh $<TARGET_FILE:slp>
   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:png_diff>)
 set_tests_properties(report/browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# Every program's events (--events) against its summary, trace, output commands and lines
+# (tests/report/events_test.sh, events_check.pl).
+add_test(NAME report/events COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report/events_test.sh $<TARGET_FILE:slp>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(report/events PROPERTIES TIMEOUT 300)
 
 # The layering of docs/style.md: grammar and runtime never include each other, PEGTL stays in grammar,
 # the language (language/) has no front end: no interpreter/, CLI11 or line editing, included or linked.
