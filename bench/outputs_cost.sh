@@ -1,18 +1,20 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # What writing the events and the report page costs a run on the simulated cell (issue 26, docs/
 # performance.md): `slp run programs/layup.slp --cycles CYCLES` without outputs (A) and with
 # `--events FILE.jsonl --report FILE.html` (B), then a `--seeds` study the same way, alternating
 # A B A B, RUNS times each; prints the median wall and CPU (user + system) seconds of each and the
 # median of the pairs' ratios B / A. A benchmark, never a test: the machine is shared and noisy.
 #   bench/outputs_cost.sh SLP SOURCE_DIR [CYCLES [RUNS [SEEDS]]]
+# Times are bash's (getrusage of the child: milliseconds).
 set -eu
 slp=$1 source=$2 cycles=${3:-300} runs=${4:-11} seeds=${5:-1-20}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-# One timed run: "wall cpu" in seconds (GNU time's %e, %U + %S).
+# One timed run: "wall cpu" in seconds (bash's time: real, user + sys).
 timed() {
-  /usr/bin/time -f '%e %U %S' -o "$work/time" "$@" >/dev/null 2>&1
+  local TIMEFORMAT='%3R %3U %3S'
+  { time "$@" >/dev/null 2>&1; } 2>"$work/time"
   awk '{ printf "%s %.3f\n", $1, $2 + $3 }' "$work/time"
 }
 compare() {  # compare NAME ARGS...: A is `slp run ARGS`, B adds the outputs

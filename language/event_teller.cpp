@@ -34,7 +34,7 @@ void EventTeller::tell(EventKind kind, const SourceRange& site, std::string what
 
 void EventTeller::servo_begin(const SourceRange& site, std::string_view actuator, std::string_view state,
                               std::size_t conditions) {
-  if (!sink_) return;
+  if (!wanted(EventKind::servo_begin)) return;
   tell(EventKind::servo_begin, site,
        state.empty()
            ? fmt::format("servo of {} ({} condition{})", actuator, conditions, conditions == 1 ? "" : "s")
@@ -46,7 +46,7 @@ void EventTeller::servo_begin(const SourceRange& site, std::string_view actuator
 
 void EventTeller::guard_stop(const SourceRange& site, std::string_view actuator, std::string_view test,
                              int increments) {
-  if (!sink_) return;
+  if (!wanted(EventKind::guard_stop)) return;
   tell(EventKind::guard_stop, site,
        fmt::format("{} stopped: `{}` held after {} increment{}", actuator, test, increments,
                    increments == 1 ? "" : "s"),
@@ -56,20 +56,20 @@ void EventTeller::guard_stop(const SourceRange& site, std::string_view actuator,
 
 void EventTeller::fault(const SourceRange& site, std::string_view kind, std::string_view message,
                         bool handled) {
-  if (!sink_) return;
+  if (!wanted(EventKind::fault)) return;
   tell(EventKind::fault, site, fmt::format("{} fault: {}", kind, message),
        fmt::format("\"fault\":{},\"message\":{},\"handled\":{}", json_string(kind), json_string(message),
                    handled ? "true" : "false"));
 }
 
 void EventTeller::handler(const SourceRange& handler, std::string_view kind) {
-  if (!sink_) return;
+  if (!wanted(EventKind::handler)) return;
   tell(EventKind::handler, handler, fmt::format("the ON handler here runs for the {} fault", kind),
        fmt::format("\"fault\":{}", json_string(kind)));
 }
 
 void EventTeller::retry(const SourceRange& site, long long attempt, long long limit) {
-  if (!sink_) return;
+  if (!wanted(EventKind::retry)) return;
   tell(EventKind::retry, site,
        attempt <= limit
            ? fmt::format("retry {} of at most {}", attempt, limit)
@@ -79,14 +79,14 @@ void EventTeller::retry(const SourceRange& site, long long attempt, long long li
 }
 
 void EventTeller::raise(const SourceRange& site, std::string_view kind, std::string_view message) {
-  if (!sink_) return;
+  if (!wanted(EventKind::raise)) return;
   tell(EventKind::raise, site, fmt::format("RAISE: the {} fault goes on: {}", kind, message),
        fmt::format("\"fault\":{},\"message\":{}", json_string(kind), json_string(message)));
 }
 
 void EventTeller::search(const SourceRange& site, std::string_view state, int points,
                          const std::optional<Correction>& offset) {
-  if (!sink_) return;
+  if (!wanted(EventKind::search)) return;
   if (offset) {
     const Eigen::Vector3d& t = offset->translation;
     tell(
@@ -105,14 +105,14 @@ void EventTeller::search(const SourceRange& site, std::string_view state, int po
 }
 
 void EventTeller::io_set(const SourceRange& site, std::string_view channel, bool on) {
-  if (!sink_) return;
+  if (!wanted(EventKind::io_set)) return;
   tell(EventKind::io_set, site, fmt::format("{} set {}", channel, on ? "ON" : "OFF"),
        fmt::format("\"channel\":{},\"level\":{}", json_string(channel), on ? "\"ON\"" : "\"OFF\""));
 }
 
 void EventTeller::io_wait(const SourceRange& site, std::string_view channel, bool on, double waited_s,
                           double limit_s, bool met) {
-  if (!sink_) return;
+  if (!wanted(EventKind::io_wait)) return;
   tell(EventKind::io_wait, site,
        met ? fmt::format("{} read {} after {:.6g} s", channel, on ? "ON" : "OFF", waited_s)
            : fmt::format("{} did not read {} within {:.6g} s", channel, on ? "ON" : "OFF", limit_s),
@@ -122,14 +122,14 @@ void EventTeller::io_wait(const SourceRange& site, std::string_view channel, boo
 }
 
 void EventTeller::wait(const SourceRange& site, double seconds) {
-  if (!sink_) return;
+  if (!wanted(EventKind::io_wait)) return;
   tell(EventKind::io_wait, site, fmt::format("waited {:.6g} s", seconds),
        fmt::format("\"for\":\"time\",\"waited_s\":{}", json_number(seconds)));
 }
 
 void EventTeller::feed_forward(const SourceRange& site, std::string_view state, const Pose& before,
                                const Pose& after) {
-  if (!sink_) return;
+  if (!wanted(EventKind::feed_forward)) return;
   tell(EventKind::feed_forward, site,
        fmt::format("{} estimated at {}, was {}", state, pose_text(after), pose_text(before)),
        fmt::format("\"state\":{},\"before\":{},\"after\":{}", json_string(state), six(before.vector()),
@@ -138,7 +138,7 @@ void EventTeller::feed_forward(const SourceRange& site, std::string_view state, 
 
 void EventTeller::feedback(const SourceRange& site, std::string_view state, const Pose& before,
                            const Pose& after) {
-  if (!sink_) return;
+  if (!wanted(EventKind::feedback)) return;
   tell(EventKind::feedback, site,
        fmt::format("long-term feedback moved {} to {}, was {}", state, pose_text(after), pose_text(before)),
        fmt::format("\"state\":{},\"before\":{},\"after\":{}", json_string(state), six(before.vector()),

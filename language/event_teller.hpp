@@ -57,6 +57,13 @@ class EventTeller {
 
  private:
   void tell(EventKind kind, const SourceRange& site, std::string what, std::string fields);
+  // Whether an event of `kind` is to be formatted; a sink that only counts has it counted here.
+  bool wanted(EventKind kind) {
+    if (!sink_) return false;
+    if (sink_->keeps_events()) return true;
+    sink_->count(kind);
+    return false;
+  }
 
   EventSink* sink_;
   int cycle_;

@@ -44,6 +44,10 @@ class EventSink {
  public:
   virtual ~EventSink() = default;
   virtual void event(const RunEvent& event) = 0;
+  // A sink that only counts (no --events, no --report: the summary's counts) is told the kind
+  // alone, and no event's words are formatted for it: false.
+  virtual bool keeps_events() const { return true; }
+  virtual void count(EventKind /*kind*/) {}
 };
 
 // The event as one JSON object on one line, no newline: {"kind", "cycle", "time_s", "site",

@@ -131,6 +131,8 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
     if (event.kind == EventKind::servo_begin) site_ = event.site;
     tell(event);
   }
+  bool keeps_events() const override { return events_.writing() || history_; }
+  void count(EventKind kind) override { events_.count(kind); }
 
  private:
   void tell(const RunEvent& event) {
