@@ -249,7 +249,7 @@ ExecutionOutcome execute_block(const Block& block, int cycle, EvaluatorContext& 
     const SourceRange statement = where();
     halt();
     Diagnostic d = make_error(e.range(), e.what());
-    told_fault(statement, "error", e.what());
+    told_fault(e.range(), "error", e.what());
     if (statement.file && e.range().file && *statement.file != *e.range().file) {
       d.notes.push_back(make_note(statement, "while executing this statement"));
     }

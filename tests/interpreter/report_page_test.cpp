@@ -129,7 +129,8 @@ TEST_CASE("the page of a run: a title with program, seed and weighting, plots pe
   CHECK(page.find("<svg class=\"timeline\"") != std::string::npos);
   // The begin and the fault, and the four servos' ends (from their rows) at one time: one dot.
   CHECK(count(page, "<circle class=\"event") == 3);
-  CHECK(page.find("servo of (START, camera) ended: 31 readings, 1 move (and 3 more here)") != std::string::npos);
+  CHECK(page.find("servo of (START, camera) ended: 31 readings, 1 move (and 3 more here)") !=
+        std::string::npos);
   CHECK(page.find("sensor `camera` does not answer") != std::string::npos);
   CHECK(page.find("<script") == std::string::npos);
 }
