@@ -2,7 +2,7 @@
 // `slp run --mcap FILE` (docs/commands.md, *Files other tools open*): the run's servo cycles as an
 // MCAP file (language/mcap_writer.hpp) that Foxglove and PlotJuggler open: one topic per pair,
 // `/pair/STATE/sensor`, a JSON message per cycle at its simulated time with the trace's numbers.
-// Another topic (the run's events) is one add_topic() call.
+// The run's events are the topic `/events`, added by language/run_outputs.cpp with add_topic().
 
 #include <chrono>
 #include <cstdint>

@@ -77,12 +77,16 @@ class RunOutputs::EventsWriter final : public EventSink {
 // told at the statement of the last event that named one (its servo_begin), and so is each alarm.
 class RunOutputs::Fan final : public EngineObserver, public EventSink {
  public:
-  Fan(EventsWriter& events, RunHistory* history) : events_(events), history_(history) {}
+  Fan(EventsWriter& events, RunHistory* history, std::uint64_t seed)
+      : events_(events), history_(history), seed_(fmt::format("{{\"seed\":{},", seed)) {}
+  // The MCAP file whose topic `/events` has each event as the events' file has its line, or null.
+  void use_mcap(McapTrace* mcap) { mcap_ = mcap; }
   void set_clock(std::function<std::optional<double>()> clock) { clock_ = std::move(clock); }
   void servo_cycle(const ServoRecord& r) override {
     if (history_) history_->servo_cycle(r, time(), site_);
-    // The report's history has the servo's end in its row: only the events' file needs the event.
-    if (!events_.writing()) {
+    // The report's history has the servo's end in its row: only the events' file (and the MCAP
+    // file's topic) needs the event.
+    if (!events_.writing() && !mcap_) {
       events_.count(EventKind::servo_end);
       return;
     }
@@ -114,6 +118,7 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
         r.confidence ? json_number(*r.confidence) : "null",
         r.within_tolerance ? (*r.within_tolerance ? "true" : "false") : "null");
     events_.event(e);
+    publish(e);
   }
   void alarm(const Alarm& alarm) override {
     if (history_) history_->alarm(alarm);
@@ -131,13 +136,31 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
     if (event.kind == EventKind::servo_begin) site_ = event.site;
     tell(event);
   }
-  bool keeps_events() const override { return events_.writing() || history_; }
+  bool keeps_events() const override { return events_.writing() || history_ || mcap_; }
   void count(EventKind kind) override { events_.count(kind); }
 
  private:
   void tell(const RunEvent& event) {
     events_.event(event);
     if (history_) history_->event(event);
+    publish(event);
+  }
+  void publish(const RunEvent& event) {
+    if (!mcap_) return;
+    if (!mcap_topic_) mcap_topic_ = mcap_->add_topic("/events", "slp.Event", event_schema());
+    line_.assign(seed_);
+    append_event_members(line_, event);
+    line_ += '}';
+    mcap_->publish(*mcap_topic_, event.time_s ? *event.time_s : mcap_->now_s(), line_);
+  }
+  // The JSON Schema of an event's message: its line's members (docs/commands.md, *Events*), the
+  // kind's own after these.
+  static std::string event_schema() {
+    return R"({"$schema": "https://json-schema.org/draft/2020-12/schema", "title": "slp event", )"
+           R"("description": "One event of the run, as a line of --events in docs/commands.md, Events", )"
+           R"("type": "object", "properties": {"seed": {"type": "integer"}, "kind": {"type": "string"}, )"
+           R"("cycle": {"type": "integer"}, "time_s": {"type": ["number", "null"]}, )"
+           R"("site": {"type": ["string", "null"]}, "what": {"type": "string"}}})";
   }
   std::optional<double> time() const { return clock_ ? clock_() : std::nullopt; }
 
@@ -149,6 +172,10 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
   const void* last_pair_ = nullptr;  // the state (or actuator) and sensor of the last servo's end
   const Sensor* last_sensor_ = nullptr;
   std::string state_, sensor_, pair_json_;  // their names, and as the event's `pair`
+  std::string seed_;                        // `{"seed":N,`, the start of an event's message
+  McapTrace* mcap_ = nullptr;
+  std::optional<std::uint16_t> mcap_topic_;
+  std::string line_;  // the message being written, its capacity kept
 };
 
 std::string report_page_error(const std::string& path) {
@@ -271,10 +298,11 @@ EngineObserver& RunOutputs::observer(const RunOptions& options, std::ostream& er
                                             : nullptr;
     events_writer_ = std::make_unique<EventsWriter>(events, options.seed, event_counts_);
     if (options.report_page) history_ = std::make_unique<RunHistory>(options.seed);
-    fan_ = std::make_unique<Fan>(*events_writer_, history_.get());
+    fan_ = std::make_unique<Fan>(*events_writer_, history_.get(), options.seed);
   }
   observers_.observers = {&trace};
   if (mcap_) observers_.observers.push_back(mcap_.get());
+  fan_->use_mcap(mcap_.get());
   observers_.observers.push_back(fan_.get());
   return observers_;
 }
@@ -297,6 +325,7 @@ void RunOutputs::set_clock(const std::function<std::optional<double>()>& clock) 
 int RunOutputs::finish(const RunOptions& options, std::ostream& err) {
   int status = 0;
   if (mcap_) {
+    if (fan_) fan_->use_mcap(nullptr);
     mcap_->finish();
     if (const std::string error = mcap_file_->close(); !error.empty()) {
       err << fmt::format("{}: error: --mcap: cannot write: {}\n", *options.mcap, error);

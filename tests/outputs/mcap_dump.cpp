@@ -4,7 +4,8 @@
 // offsets, every CRC, each chunk index against its chunk, each message index entry against the
 // message it points at, the statistics' counts) and prints each message as a CSV line:
 // `topic,log_time_ns,` then the message's fields in the order of its schema's properties (empty
-// where a message leaves one out). Exit status 1 with the reason on standard error.
+// where a message leaves one out; a string as JSON quotes it). Exit status 1 with the reason on standard
+// error.
 //   mcap_dump FILE.mcap
 
 #include <nlohmann/json.hpp>
@@ -225,6 +226,8 @@ int main(int argc, char** argv) {
         const nlohmann::json& v = data.at(name);
         if (v.is_number_integer()) {
           line << v.get<long long>();
+        } else if (!v.is_number()) {
+          line << v.dump();  // a string quoted (an event's), null as null
         } else {
           char buffer[32];
           std::snprintf(buffer, sizeof buffer, "%.17g", v.get<double>());

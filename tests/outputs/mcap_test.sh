@@ -3,7 +3,8 @@
 # trace and an MCAP file; the file read back by a reader of the test's own (mcap_dump, which checks
 # its structure and CRCs): a topic per pair, one message per trace row in the same order, with the
 # row's cycle and every quantity equal as numbers (empty where the trace's is), and log times that
-# never go back.
+# never go back; and the topic `/events`, a message per line of --events with its seed, kind and
+# cycle.
 #   mcap_test.sh SLP SOURCE_DIR MCAP_DUMP
 set -u
 slp=$(realpath "$1") source=$(realpath "$2") dump=$(realpath "$3")
@@ -14,8 +15,15 @@ programs=0 total=0
 cd "$source/programs" || fail "no programs/"
 for program in *.slp; do
   "$slp" check "$program" >/dev/null 2>&1 || continue
-  "$slp" run "$program" --cycles 3 --trace "$work/trace.csv" --mcap "$work/run.mcap" >"$work/out" 2>&1
-  "$dump" "$work/run.mcap" >"$work/messages" 2>"$work/problem" || fail "$program: $(cat "$work/problem")"
+  "$slp" run "$program" --cycles 3 --trace "$work/trace.csv" --mcap "$work/run.mcap" \
+    --events "$work/events.jsonl" >"$work/out" 2>&1
+  "$dump" "$work/run.mcap" >"$work/all" 2>"$work/problem" || fail "$program: $(cat "$work/problem")"
+  cut -d, -f2 "$work/all" | sort -n -c 2>/dev/null || fail "$program: a log time goes back"
+  grep '^/events,' "$work/all" | cut -d, -f3-5 >"$work/events"
+  sed 's/^{"seed":\([0-9]*\),"kind":\("[a-z_]*"\),"cycle":\([0-9]*\),.*/\1,\2,\3/' "$work/events.jsonl" |
+    cmp -s - "$work/events" || fail "$program: the topic /events differs from --events"
+  [ -s "$work/events" ] || fail "$program: no events"
+  grep '^/pair/' "$work/all" >"$work/messages"
   [ "$(wc -l <"$work/messages")" -eq $(($(wc -l <"$work/trace.csv") - 1)) ] ||
     fail "$program: $(wc -l <"$work/messages") messages, $(($(wc -l <"$work/trace.csv") - 1)) trace rows"
   tail -n +2 "$work/trace.csv" | paste -d, - "$work/messages" | awk -F, -v program="$program" '
@@ -36,7 +44,7 @@ for program in *.slp; do
     }' >"$work/problem" || fail "$program: $(cat "$work/problem")"
   total=$((total + $(wc -l <"$work/messages")))
   programs=$((programs + 1))
-  echo "ok: $program ($(wc -l <"$work/messages") messages on $(cut -d, -f1 "$work/messages" | sort -u | wc -l) topics)"
+  echo "ok: $program ($(wc -l <"$work/messages") messages on $(cut -d, -f1 "$work/messages" | sort -u | wc -l) topics, $(wc -l <"$work/events") events)"
 done
 [ $programs -ge 8 ] && [ $total -ge 100 ] || fail "only $programs programs, $total messages"
 # A run with no servo is a valid, empty file; the outputs' rules hold.
