@@ -35,8 +35,11 @@ void EventTeller::tell(EventKind kind, const SourceRange& site, std::string what
 void EventTeller::servo_begin(const SourceRange& site, std::string_view actuator, std::string_view state,
                               std::size_t conditions) {
   if (!wanted(EventKind::servo_begin)) return;
+  // A feed-forward names no actuator: it reads `conditions` components and moves nothing.
   tell(EventKind::servo_begin, site,
-       state.empty()
+       actuator.empty()
+           ? fmt::format("feed-forward at {} ({} component{})", state, conditions, conditions == 1 ? "" : "s")
+       : state.empty()
            ? fmt::format("servo of {} ({} condition{})", actuator, conditions, conditions == 1 ? "" : "s")
            : fmt::format("servo of {} at {} ({} condition{})", actuator, state, conditions,
                          conditions == 1 ? "" : "s"),

@@ -84,6 +84,12 @@ for my $e (@events) {
     fail("$kind at line $line, which reads `$text`") unless $text =~ $pattern;
 }
 
+# A servo names its actuator, a feed-forward says it is one (once `servo of  at START`).
+for my $e (grep { $_->{kind} eq 'servo_begin' } @events) {
+    my $what = $e->{what} // '';
+    fail("servo_begin says `$what`") unless $what =~ /^(servo of \S|feed-forward at \S)/ && $what !~ /  /;
+}
+
 # Faults: a handled one is followed by its handler; an unhandled one ends the run.
 my $unhandled = 0;
 for my $i (0 .. $#events) {
