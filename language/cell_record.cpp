@@ -153,6 +153,7 @@ class FrameWriter {
   }
   void name(std::string_view text) {
     varint(text.size());
+    if (text.empty()) return;  // an empty view's data() may be null, which memcpy must not get
     std::memcpy(at_, text.data(), text.size());
     at_ += text.size();
   }
