@@ -60,7 +60,7 @@ class RunOutputs::EventsWriter final : public EventSink {
     line_ += "}\n";
     out_->write(line_.data(), static_cast<std::streamsize>(line_.size()));
   }
-  void count(EventKind kind) { ++counts_[static_cast<std::size_t>(kind)]; }
+  void count(EventKind kind) override { ++counts_[static_cast<std::size_t>(kind)]; }
   // Whether the events are written (not only counted).
   bool writing() const { return out_ != nullptr; }
 
