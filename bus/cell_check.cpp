@@ -11,29 +11,45 @@ namespace slp {
 
 namespace {
 
-bool announced(const std::vector<DeviceEntry>& heard, DeviceEntry::Kind kind, int address, int activation) {
-  return std::any_of(heard.begin(), heard.end(), [&](const DeviceEntry& d) {
-    return d.kind == kind && d.address == address &&
-           (kind != DeviceEntry::Kind::sensor || d.activation == activation);
-  });
+bool announced(const std::vector<DeviceEntry>& heard, const DeviceEntry& device) {
+  return std::any_of(heard.begin(), heard.end(),
+                     [&](const DeviceEntry& d) { return same_device(d, device); });
+}
+
+// The slaves that announce `device`, each once, in words ("host pid 1 and host pid 2"); empty when
+// fewer than two do.
+std::string served_twice(const std::vector<DeviceEntry>& heard, const DeviceEntry& device) {
+  std::vector<std::string> slaves;
+  for (const DeviceEntry& d : heard) {
+    if (same_device(d, device)) slaves.push_back(d.slave);
+  }
+  std::sort(slaves.begin(), slaves.end());
+  slaves.erase(std::unique(slaves.begin(), slaves.end()), slaves.end());
+  if (slaves.size() < 2) return {};
+  std::string who;
+  for (std::size_t i = 0; i < slaves.size(); ++i)
+    who += (i == 0 ? "" : i + 1 == slaves.size() ? " and " : ", ") + slaves[i];
+  return who;
+}
+
+std::string joined(const std::vector<std::string>& parts) {
+  std::string all;
+  for (std::size_t i = 0; i < parts.size(); ++i) all += (i == 0 ? "" : "; ") + parts[i];
+  return all;
 }
 
 }  // namespace
 
 CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTask& task,
                      std::uint64_t seed) {
+  // What the task's slaves announce (bus/device_list.hpp): its actuators, sensors and I/O lines.
+  const std::vector<TaskDevice> devices = task_devices(task);
   const auto everything_heard = [&](const std::vector<DeviceEntry>& heard) {
     if (heard.empty()) return false;  // a task of no devices still needs its cell: a slave heard
-    for (const Sensor& s : task.sensors()) {
-      if (s.is_compound()) continue;  // no slave: read from its parts'
-      if (!announced(heard, DeviceEntry::Kind::sensor, s.address(), s.activation())) return false;
-    }
-    for (const Actuator& a : task.actuators()) {
-      if (!announced(heard, DeviceEntry::Kind::actuator, a.address(), -1)) return false;
-    }
     // `slp slave` announces its simulated cell before its devices, with one writer: a simulated
     // cell's announcement has come when its devices' have.
-    return true;
+    return std::all_of(devices.begin(), devices.end(),
+                       [&](const TaskDevice& d) { return announced(heard, d.entry); });
   };
   const std::vector<DeviceEntry> heard = announced_devices(options, options.limits.start_s, everything_heard);
   CellCheck check;
@@ -45,57 +61,40 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
     return check;
   }
   // Two slaves serving one device (issue 23, item 4): a run would use whichever answered first, and
-  // its commands would move two cells. A fault before anything is asked of either.
+  // its commands would move two cells (an output: set by both). A fault before anything is asked of
+  // either.
   std::vector<std::string> twice;
-  const auto served_by = [&](DeviceEntry::Kind kind, int address, int activation, const std::string& what) {
-    std::vector<std::string> slaves;
-    for (const DeviceEntry& d : heard) {
-      if (d.kind == kind &&
-          (kind == DeviceEntry::Kind::simulated_cell ||
-           (d.address == address && (kind != DeviceEntry::Kind::sensor || d.activation == activation))))
-        slaves.push_back(d.slave);
-    }
-    std::sort(slaves.begin(), slaves.end());
-    slaves.erase(std::unique(slaves.begin(), slaves.end()), slaves.end());
-    if (slaves.size() < 2) return;
-    std::string who;
-    for (std::size_t i = 0; i < slaves.size(); ++i)
-      who += (i == 0 ? "" : i + 1 == slaves.size() ? " and " : ", ") + slaves[i];
-    twice.push_back(fmt::format("{} by {}", what, who));
-  };
-  served_by(DeviceEntry::Kind::simulated_cell, -1, -1, "the simulated cell");
-  for (const Actuator& a : task.actuators())
-    served_by(DeviceEntry::Kind::actuator, a.address(), -1,
-              fmt::format("actuator `{}` (address {})", a.name(), a.address()));
-  for (const Sensor& s : task.sensors())
-    served_by(DeviceEntry::Kind::sensor, s.address(), s.activation(),
-              fmt::format("sensor `{}` (address {}, activation {})", s.name(), s.address(), s.activation()));
+  const DeviceEntry simulated_cell{DeviceEntry::Kind::simulated_cell, -1, -1, "", ""};
+  if (const std::string who = served_twice(heard, simulated_cell); !who.empty())
+    twice.push_back(fmt::format("the simulated cell by {}", who));
+  for (const TaskDevice& d : devices) {
+    if (const std::string who = served_twice(heard, d.entry); !who.empty())
+      twice.push_back(fmt::format("{} by {}", d.words, who));
+  }
   if (!twice.empty()) {
-    for (std::size_t i = 0; i < twice.size(); ++i) check.duplicates += (i == 0 ? "" : "; ") + twice[i];
+    check.duplicates = joined(twice);
     return check;
   }
-  check.simulated = std::any_of(heard.begin(), heard.end(), [](const DeviceEntry& d) {
-    return d.kind == DeviceEntry::Kind::simulated_cell;
-  });
+  check.simulated = announced(heard, simulated_cell);
   if (check.simulated) cell.start(seed);
+  // An actuator is asked for its pose; a sensor or an I/O line answers when its slave announces it.
   std::vector<std::string> missing;
-  for (const Actuator& a : task.actuators()) {
-    const ActuatorReply reply = cell.command(ActuatorRequest::report_pose(a.address()));
+  for (const TaskDevice& d : devices) {
+    if (d.entry.kind != DeviceEntry::Kind::actuator) continue;
+    const ActuatorReply reply = cell.command(ActuatorRequest::report_pose(d.entry.address));
     if (reply.code == device_success) continue;
     if (!device_code::is_bus_fault(reply.code)) {
-      missing.push_back(fmt::format("actuator `{}` (address {}) answers {} ({})", a.name(), a.address(),
-                                    reply.code, describe_device_code(reply.code)));
+      missing.push_back(
+          fmt::format("{} answers {} ({})", d.words, reply.code, describe_device_code(reply.code)));
     } else {
-      missing.push_back(fmt::format("actuator `{}` (address {}) does not answer", a.name(), a.address()));
+      missing.push_back(fmt::format("{} does not answer", d.words));
     }
   }
-  for (const Sensor& s : task.sensors()) {
-    if (s.is_compound()) continue;
-    if (!announced(heard, DeviceEntry::Kind::sensor, s.address(), s.activation()))
-      missing.push_back(fmt::format("sensor `{}` (address {}, activation {}) is not announced", s.name(),
-                                    s.address(), s.activation()));
+  for (const TaskDevice& d : devices) {
+    if (d.entry.kind != DeviceEntry::Kind::actuator && !announced(heard, d.entry))
+      missing.push_back(fmt::format("{} is not announced", d.words));
   }
-  for (std::size_t i = 0; i < missing.size(); ++i) check.missing += (i == 0 ? "" : "; ") + missing[i];
+  check.missing = joined(missing);
   return check;
 }
 

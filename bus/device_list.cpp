@@ -57,6 +57,50 @@ DeviceAnnouncer::DeviceAnnouncer(const BusOptions& options, const std::vector<De
 
 DeviceAnnouncer::~DeviceAnnouncer() = default;
 
+bool known_device_kind(int kind) {
+  return kind >= static_cast<int>(DeviceEntry::Kind::sensor) &&
+         kind <= static_cast<int>(DeviceEntry::Kind::output);
+}
+
+bool same_device(const DeviceEntry& a, const DeviceEntry& b) {
+  if (a.kind != b.kind) return false;
+  switch (a.kind) {
+    case DeviceEntry::Kind::simulated_cell:
+      return true;
+    case DeviceEntry::Kind::actuator:
+      return a.address == b.address;
+    case DeviceEntry::Kind::sensor:
+    case DeviceEntry::Kind::input:
+    case DeviceEntry::Kind::output:
+      break;
+  }
+  return a.address == b.address && a.activation == b.activation;
+}
+
+std::vector<TaskDevice> task_devices(const InstalledTask& task, const std::string& slave,
+                                     const std::function<bool(const std::string& name)>& served) {
+  const auto serves = [&](const std::string& name) { return !served || served(name); };
+  std::vector<TaskDevice> devices;
+  for (const Actuator& a : task.actuators()) {
+    if (!serves(a.name())) continue;
+    devices.push_back({{DeviceEntry::Kind::actuator, a.address(), -1, a.name(), slave},
+                       fmt::format("actuator `{}` (address {})", a.name(), a.address())});
+  }
+  for (const Sensor& s : task.sensors()) {
+    if (s.is_compound() || !serves(s.name())) continue;  // a compound is read from its parts'
+    devices.push_back(
+        {{DeviceEntry::Kind::sensor, s.address(), s.activation(), s.name(), slave},
+         fmt::format("sensor `{}` (address {}, activation {})", s.name(), s.address(), s.activation())});
+  }
+  for (const IoChannel& c : task.io_channels().all()) {
+    if (!serves(c.device)) continue;
+    devices.push_back({{c.is_output() ? DeviceEntry::Kind::output : DeviceEntry::Kind::input, c.address,
+                        c.bit, fmt::format("{} of {}", c.name, c.device), slave},
+                       fmt::format("{} (address {}, bit {})", c.description(), c.address, c.bit)});
+  }
+  return devices;
+}
+
 std::string this_slave() {
   char host[HOST_NAME_MAX + 1] = {};
   if (gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "?");
@@ -75,6 +119,21 @@ DeviceEntry entry_of(const AnnouncementSample& s) {
   return entry;
 }
 
+// Where a kind is listed: the simulated cells first, then the sensors and actuators, then the I/O lines.
+int listing_group(DeviceEntry::Kind kind) {
+  switch (kind) {
+    case DeviceEntry::Kind::simulated_cell:
+      return 0;
+    case DeviceEntry::Kind::sensor:
+    case DeviceEntry::Kind::actuator:
+      return 1;
+    case DeviceEntry::Kind::input:
+    case DeviceEntry::Kind::output:
+      break;
+  }
+  return 2;
+}
+
 }  // namespace
 
 std::vector<DeviceEntry> announced_devices(const BusOptions& options, double seconds) {
@@ -87,7 +146,7 @@ std::vector<DeviceEntry> announced_devices(
   Participant p(options);
   const dds_entity_t reader =
       p.reader(p.topic(&slp_msgs_msg_dds__DeviceAnnouncement__desc, wire::devices_topic));
-  std::map<std::tuple<int, int, int, std::string>, DeviceEntry> heard;
+  std::map<std::tuple<int, int, int, int, std::string>, DeviceEntry> heard;
   const auto deadline = deadline_after(seconds);
   constexpr int batch = 16;
   AnnouncementSample buffer[batch]{};
@@ -114,8 +173,8 @@ std::vector<DeviceEntry> announced_devices(
       const dds_return_t n = dds_read_mask(reader, samples, infos, batch, batch, DDS_NOT_READ_SAMPLE_STATE);
       if (n <= 0) break;
       for (dds_return_t i = 0; i < n; ++i) {
-        if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE && buffer[i].kind >= 1 &&
-            buffer[i].kind <= 3) {
+        if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE &&
+            known_device_kind(buffer[i].kind)) {
           so_far.push_back(entry_of(buffer[i]));
           if (announcers.size() < 1024) announcers.insert(infos[i].publication_handle);
         }
@@ -133,9 +192,9 @@ std::vector<DeviceEntry> announced_devices(
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
       const AnnouncementSample& s = buffer[i];
-      if (s.kind < 1 || s.kind > 3) continue;  // not one this version knows
+      if (!known_device_kind(s.kind)) continue;  // not one this version knows
       DeviceEntry entry = entry_of(s);
-      heard[{s.kind == 3 ? 0 : 1, s.address, s.activation, entry.slave}] = std::move(entry);
+      heard[{listing_group(entry.kind), s.address, s.activation, s.kind, entry.slave}] = std::move(entry);
     }
   }
   std::vector<DeviceEntry> devices;

@@ -24,29 +24,37 @@ std::string kind_name(DeviceEntry::Kind kind) {
       return "actuator";
     case DeviceEntry::Kind::simulated_cell:
       return "simulated cell";
+    case DeviceEntry::Kind::input:
+      return "input";
+    case DeviceEntry::Kind::output:
+      return "output";
   }
   return "device";
 }
 
 std::string address_of(const DeviceEntry& device) {
   if (device.kind == DeviceEntry::Kind::simulated_cell) return "-";
-  if (device.kind == DeviceEntry::Kind::sensor)
-    return fmt::format("{}/{}", device.address, device.activation);
-  return std::to_string(device.address);
+  if (device.kind == DeviceEntry::Kind::actuator) return std::to_string(device.address);
+  return fmt::format("{}/{}", device.address, device.activation);  // a sensor's activation, an I/O line's bit
+}
+
+std::string reply_words(const ActuatorReply& reply) {
+  if (reply.code == device_code::no_reply) return "no reply";
+  if (reply.code != device_success)
+    return fmt::format("answers {} ({})", reply.code, describe_device_code(reply.code));
+  return "answers";
 }
 
 // Asks the device once, in a way that changes nothing a run could see: an actuator reports its
-// pose (7), a simulated cell who holds it. A sensor is not read (a reading is a measurement, and on a
-// simulated cell it draws from the run's random numbers).
+// pose (7), an input or output its level (15), a simulated cell who holds it. A sensor is not read
+// (a reading is a measurement, and on a simulated cell it draws from the run's random numbers).
 std::string ask(DdsCell& bus, const DeviceEntry& device) {
   switch (device.kind) {
-    case DeviceEntry::Kind::actuator: {
-      const ActuatorReply reply = bus.command(ActuatorRequest::report_pose(device.address));
-      if (reply.code == device_code::no_reply) return "no reply";
-      if (reply.code != device_success)
-        return fmt::format("answers {} ({})", reply.code, describe_device_code(reply.code));
-      return "answers";
-    }
+    case DeviceEntry::Kind::actuator:
+      return reply_words(bus.command(ActuatorRequest::report_pose(device.address)));
+    case DeviceEntry::Kind::input:
+    case DeviceEntry::Kind::output:
+      return reply_words(bus.command(ActuatorRequest::read_level(device.address, device.activation)));
     case DeviceEntry::Kind::simulated_cell:
       try {
         bus.hold();

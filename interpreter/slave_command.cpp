@@ -258,9 +258,11 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
   if (!resolve_faults(options.faults, task, behaviour.faults, err)) return 2;
   behaviour.log = &err;
   behaviour.simulation = !options.no_simulation;
-  // --serve: the devices named, each one the task has; the rest are not this slave's.
+  // --serve: the devices named, each one the task has (an I/O device serves its lines); the rest
+  // are not this slave's.
   for (const std::string& name : options.serve) {
-    if (task.find_sensor(name) == nullptr && task.find_actuator(name) == nullptr) {
+    if (task.find_sensor(name) == nullptr && task.find_actuator(name) == nullptr &&
+        !task.io_channels().has_device(name)) {
       err << fmt::format("slp slave: --serve: the installed task has no device `{}`\n", name);
       return 2;
     }
@@ -269,13 +271,15 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
     return options.serve.empty() ||
            std::find(options.serve.begin(), options.serve.end(), name) != options.serve.end();
   };
+  // What it serves is what it announces, for `slp devices` and the check before a run's first motion
+  // (docs/devices.md, "What answers on the bus"); a compound is read from its parts' slaves.
+  const std::vector<TaskDevice> devices = task_devices(task, this_slave(), served);
   behaviour.serve_only = !options.serve.empty();
-  for (const Sensor& sensor : task.sensors()) {
-    if (served(sensor.name()) && !sensor.is_compound())
-      behaviour.sensors.emplace_back(sensor.address(), sensor.activation());
-  }
-  for (const Actuator& a : task.actuators()) {
-    if (served(a.name())) behaviour.actuators.push_back(a.address());
+  for (const TaskDevice& d : devices) {
+    if (d.entry.kind == DeviceEntry::Kind::sensor)
+      behaviour.sensors.emplace_back(d.entry.address, d.entry.activation);
+    else
+      behaviour.actuators.push_back(d.entry.address);  // an actuator's, or an I/O module's
   }
   for (const auto& [name, hz] : options.streams) {
     const Sensor* sensor = task.find_sensor(name);
@@ -291,20 +295,12 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
     Slave slave(
         options.bus, [&](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task, states, seed); },
         behaviour);
-    // What it serves, for `slp devices` (docs/devices.md, "What answers on the bus").
-    std::vector<DeviceEntry> devices;
-    const std::string me = this_slave();
-    if (behaviour.simulation) devices.push_back({DeviceEntry::Kind::simulated_cell, -1, -1, *paths.task, me});
-    for (const Actuator& a : task.actuators()) {
-      if (served(a.name())) devices.push_back({DeviceEntry::Kind::actuator, a.address(), -1, a.name(), me});
-    }
-    for (const Sensor& sensor : task.sensors()) {
-      // A compound is read from its parts' slaves, on the run's side.
-      if (served(sensor.name()) && !sensor.is_compound())
-        devices.push_back(
-            {DeviceEntry::Kind::sensor, sensor.address(), sensor.activation(), sensor.name(), me});
-    }
-    const DeviceAnnouncer announcer(options.bus, devices);
+    // The simulated cell before its devices, with one writer (the check's order, cell_check.hpp).
+    std::vector<DeviceEntry> announced;
+    if (behaviour.simulation)
+      announced.push_back({DeviceEntry::Kind::simulated_cell, -1, -1, *paths.task, this_slave()});
+    for (const TaskDevice& d : devices) announced.push_back(d.entry);
+    const DeviceAnnouncer announcer(options.bus, announced);
     err << fmt::format("slp slave: serving the {} of {} on domain {}, partition `{}`{}{}\n",
                        behaviour.simulation ? "simulated cell" : "devices (no simulation)", *paths.task,
                        options.bus.domain, options.bus.partition, options.bus.loopback ? " (loopback)" : "",

@@ -156,7 +156,7 @@ set_tests_properties(bus/every-program PROPERTIES TIMEOUT 900)
 # What answers on the bus, the devices file, the REPL across processes (tests/bus/devices_test.sh):
 # domains 150-159, each test its own, its own slaves started and ended.
 set(bus_domain 150)
-foreach(mode listing nothing devices-file partitions repl)
+foreach(mode listing nothing devices-file partitions repl io)
   add_test(NAME bus/devices-${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/devices_test.sh ${mode}
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain})
   set_tests_properties(bus/devices-${mode} PROPERTIES TIMEOUT 300)

@@ -86,6 +86,29 @@ run_case() {
       "$slp" devices --domain "$domain" 2>&1
       stop_slaves
       ;;
+    io-listing)
+      # The peg-transfer cell, its I/O module (86) served by a slave of its own.
+      pegs=definitions/pegs
+      "$slp" slave --task "$pegs/pegs.itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
+        --domain "$domain" --serve puma,gripper,ircc,tactile 2>"$work/arm.err" &
+      slave_pids="$slave_pids $!"
+      "$slp" slave --task "$pegs/pegs.itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
+        --domain "$domain" --serve partswitch --no-simulation 2>"$work/module.err" &
+      slave_pids="$slave_pids $!"
+      echo "\$ slp devices --domain 7"
+      "$slp" devices --domain "$domain" 2>&1
+      stop_slaves
+      ;;
+    missing-io-line)
+      pegs=definitions/pegs
+      "$slp" slave --task "$pegs/pegs.itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
+        --domain "$domain" --serve puma,gripper,ircc,tactile 2>"$work/arm.err" &
+      slave_pids="$slave_pids $!"
+      printf 'USE TASK "%s"\nUSE STATES "%s"\nUSE POSITIONS "%s"\nMOVE puma TO hole\n' \
+        "$source/$pegs/pegs.itask" "$source/$pegs/pegs.states" "$source/$pegs/pegs.pos" >"$work/io.slp"
+      "$slp" run "$work/io.slp" --devices dds --domain "$domain" --devices-file "$work/short.devices" 2>&1
+      stop_slaves
+      ;;
     missing-device)
       # A slave whose table answers at another address and whose force sensor has another activation.
       sed -e 's/^table 82$/table 90/' -e 's/^83 20 1$/83 21 1/' "$cells/layup.itask" >"$work/lacking.itask"
@@ -128,7 +151,8 @@ run_case() {
 }
 
 cases="commands.md:usage-errors commands.md:define-from-a-pipe devices.md:nothing-on-the-bus \
-devices.md:no-slave devices.md:devices-listing devices.md:missing-device devices.md:simulate-on-a-real-cell devices.md:beyond-reach"
+devices.md:no-slave devices.md:devices-listing devices.md:io-listing devices.md:missing-device \
+devices.md:missing-io-line devices.md:simulate-on-a-real-cell devices.md:beyond-reach"
 checked=0
 for entry in $cases; do
   doc=${entry%%:*} id=${entry#*:}

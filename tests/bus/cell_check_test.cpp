@@ -69,6 +69,20 @@ std::vector<DeviceEntry> layup_devices(bool simulated_cell, bool with_force) {
   return devices;
 }
 
+// The lay-up cell with I/O lines (docs/definitions.md, "Digital I/O"): a part-present switch of an
+// I/O module at 86, and a valve on the arm's tool, a line of the arm's own slave at 80.
+InstalledTask layup_with_io() {
+  InstalledTask task = test::layup_task();
+  task.add_io_channel({"present", "partswitch", IoDirection::input, 86, 0});
+  task.add_io_channel({"valve", "puma", IoDirection::output, 80, 1});
+  return task;
+}
+
+std::vector<DeviceEntry> io_lines(const std::string& slave) {
+  return {{DeviceEntry::Kind::input, 86, 0, "present of partswitch", slave},
+          {DeviceEntry::Kind::output, 80, 1, "valve of puma", slave}};
+}
+
 }  // namespace
 
 TEST_CASE("a simulated cell whose every device answers passes the check", "[bus]") {
@@ -123,4 +137,45 @@ TEST_CASE("a pair's first contact waits the start limit, not the command limit",
   late.join();
   CHECK(reply.code == device_success);
   // Once a pair has connected, a request that goes unanswered waits the command limit only.
+}
+
+TEST_CASE("the I/O lines of the task are checked before the first motion", "[bus]") {
+  BusOptions options = bus_on(218);
+  options.limits.start_s = 1.0;  // what is missing is listened for this long
+  SECTION("announced, they pass") {
+    std::vector<DeviceEntry> devices = layup_devices(true, true);
+    for (const DeviceEntry& line : io_lines("test")) devices.push_back(line);
+    AnnouncedSlave slave(options, true, devices);
+    DdsCell cell(options);
+    const CellCheck check = check_cell(cell, options, layup_with_io(), 3);
+    CHECK(check.simulated);
+    CHECK(check.missing.empty());
+    CHECK(check.duplicates.empty());
+  }
+  SECTION("not announced, each is named with its module's address and bit") {
+    AnnouncedSlave slave(options, true, layup_devices(true, true));
+    DdsCell cell(options);
+    const CellCheck check = check_cell(cell, options, layup_with_io(), 3);
+    CHECK(check.missing ==
+          "input `present` of `partswitch` (address 86, bit 0) is not announced; "
+          "output `valve` of `puma` (address 80, bit 1) is not announced");
+    CHECK_FALSE(check.nothing_answers);
+  }
+}
+
+TEST_CASE("an I/O line announced by two slaves is a fault before anything is asked", "[bus]") {
+  BusOptions options = bus_on(219);
+  AnnouncedSlave slave(options, true, layup_devices(true, true));
+  const DeviceAnnouncer first(options, io_lines("first"));
+  const DeviceAnnouncer second(options, {io_lines("second")[0]});
+  // A check whose participant has not yet discovered the second announcer goes on with the first
+  // (docs/devices.md, "Before the first motion"): tried up to three times, as bus/duplicates is.
+  CellCheck check;
+  for (int attempt = 0; attempt < 3 && check.duplicates.empty(); ++attempt) {
+    DdsCell cell(options);
+    check = check_cell(cell, options, layup_with_io(), 3);
+  }
+  CHECK(check.duplicates == "input `present` of `partswitch` (address 86, bit 0) by first and second");
+  CHECK(check.missing.empty());
+  CHECK_FALSE(check.simulated);  // nothing is asked of either: the cell is not started
 }

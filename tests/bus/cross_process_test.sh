@@ -82,8 +82,7 @@ case $mode in
   digital-io)
     # Digital I/O across processes (docs/devices.md, "Digital I/O"): commands 14 and 15 and the
     # side channel's SIMULATE INPUT give the in-process output, faults and halts included; a slave
-    # whose cell has no I/O lines does not answer at their address (a slave answers only what it
-    # serves: another slave may serve it), which the run reports at the SET.
+    # whose cell has no I/O lines announces none, which the run reports before its first motion.
     pegs=$source/definitions/pegs
     scripts=$source/tests/scripts/run
     "$slp" slave --task "$pegs/pegs.itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
@@ -101,16 +100,20 @@ case $mode in
       grep -q "15 (report a channel's level)" "$work/bus.out" || fail "$script: no command 15 shown"
     done
     stop_slave "$slave_pid"
-    # The fixture's installed task has no I/O lines: nothing answers commands 14 and 15.
+    # The fixture's installed task has no I/O lines: its slave announces none, and a run whose
+    # installed task has them stops before the first motion, each line named (issue 24, item 10; it
+    # used to start, and fail at the SET, where nothing answered command 14).
     "$slp" slave --task "$pegs/itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
       --domain "$domain" 2>"$work/plain.err" &
     slave_pid=$!
     pids="$pids $slave_pid"
     printf 'USE TASK "%s"\nUSE STATES "%s"\nUSE POSITIONS "%s"\nSET valve OF gripper TO ON\nPRINT "not reached"\n' \
       "$pegs/pegs.itask" "$pegs/pegs.states" "$pegs/pegs.pos" >"$work/set.slp"
-    "$slp" run "$work/set.slp" --devices dds --domain "$domain" >"$work/out" 2>&1 && fail "the SET ran: $(cat "$work/out")"
-    grep -q "set.slp:4:1: error: I/O device \`gripper\` (address 85) did not answer command 14 (set an output) within its time limit: its slave is lost or too slow" \
-      "$work/out" || fail "no device fault at the SET: $(cat "$work/out")"
+    printf 'TIME LIMIT START 0.5\n' >"$work/start.devices"
+    "$slp" run "$work/set.slp" --devices dds --domain "$domain" --devices-file "$work/start.devices" >"$work/out" 2>&1 \
+      && fail "the SET ran: $(cat "$work/out")"
+    grep -qxF "slp run: not every device of the installed task answers on domain $domain, partition \`cell\` within 0.5 s, so nothing has moved: output \`valve\` of \`gripper\` (address 85, bit 0) is not announced; input \`present\` of \`partswitch\` (address 86, bit 0) is not announced" \
+      "$work/out" || fail "no fault before the first motion: $(cat "$work/out")"
     grep -q "not reached" "$work/out" && fail "the run went on after the fault"
     ;;
   same-output)
@@ -486,6 +489,7 @@ case $mode in
     grep -q '^simulated cell  -        \\x1b\]0;owned\\x07cell ' "$work/list" || fail "the cell's name: $(cat "$work/list")"
     grep -q '^sensor          84/1     x\\x0aactuator        99       fake ' "$work/list" || fail "the forged row: $(cat "$work/list")"
     grep -q '^actuator        99' "$work/list" && fail "a forged row: $(cat "$work/list")"
+    grep -q '^output          86/0     valve of \\x1b\]0;owned\\x07module ' "$work/list" || fail "the I/O line's name: $(cat "$work/list")"
     "$slp" run layup.slp --devices dds --domain "$domain" >"$work/out" 2>&1
     [ $? -eq 1 ] || fail "the run: $(cat "$work/out")"
     grep -q "$esc" "$work/out" && fail "an escape printed raw by the run: $(od -c "$work/out" | head)"

@@ -1,7 +1,7 @@
 #!/bin/sh
 # What answers on the bus, the devices file and the REPL across processes (docs/devices.md): each
 # mode starts its own `slp slave` processes on loopback and a domain of its own, and ends them.
-#   devices_test.sh listing|nothing|devices-file|partitions|repl SLP SOURCE_DIR DOMAIN
+#   devices_test.sh listing|nothing|devices-file|partitions|repl|io SLP SOURCE_DIR DOMAIN
 set -u
 mode=$1 slp=$2 source=$3 domain=$4
 cells=$source/definitions/layup
@@ -132,6 +132,42 @@ END
     [ "$(cat "$work/out")" = "before" ] || fail "standard output: $(cat "$work/out")"
     [ "$(cat "$work/err")" = "slp repl: nothing answers on domain $domain, partition \`cell\` within 0.5 s: is \`slp slave\` (or the cell's own slaves) running there?" ] \
       || fail "standard error: $(cat "$work/err")"
+    ;;
+  io)
+    # The peg-transfer cell's I/O lines (docs/devices.md, "What answers on the bus"): split across
+    # two slaves, the arm's with the valve on the gripper's tool (85 bit 0), the I/O module's with
+    # the part-present switch (86 bit 0); each line is listed with its slave, and a run whose
+    # installed task has a line no slave announces stops before anything moves, the line named.
+    pegs=$source/definitions/pegs
+    start_pegs() {
+      name=$1
+      shift
+      "$slp" slave --task "$pegs/pegs.itask" --states "$pegs/pegs.states" --positions "$pegs/pegs.pos" \
+        --domain "$domain" "$@" 2>"$work/$name.err" &
+      slave_pids="$slave_pids $!"
+    }
+    start_pegs arm --serve puma,gripper,ircc,tactile
+    printf 'TIME LIMIT START 0.5\n' >"$work/start.devices"
+    printf 'USE TASK "%s"\nUSE STATES "%s"\nUSE POSITIONS "%s"\nMOVE puma TO hole\nSET valve OF gripper TO ON\nPRINT "set"\n' \
+      "$pegs/pegs.itask" "$pegs/pegs.states" "$pegs/pegs.pos" >"$work/set.slp"
+    "$slp" run "$work/set.slp" --devices dds --domain "$domain" --devices-file "$work/start.devices" \
+      >"$work/out" 2>&1 && fail "ran without the I/O module's slave: $(cat "$work/out")"
+    [ "$(cat "$work/out")" = "slp run: not every device of the installed task answers on domain $domain, partition \`cell\` within 0.5 s, so nothing has moved: input \`present\` of \`partswitch\` (address 86, bit 0) is not announced" ] \
+      || fail "not the check's fault: $(cat "$work/out")"
+    grep -q "halt" "$work/arm.err" && fail "the arm was commanded: $(cat "$work/arm.err")"
+    start_pegs module --serve partswitch --no-simulation
+    "$slp" devices --domain "$domain" --time-limit 1 >"$work/list" 2>"$work/err" \
+      || fail "status $?: $(cat "$work/list" "$work/err")"
+    arm=$(sed -n 's/^actuator  *80  *puma  *answers  *//p' "$work/list")
+    module=$(sed -n 's/^input  *86\/0  *present of partswitch  *answers  *//p' "$work/list")
+    [ -n "$arm" ] && [ -n "$module" ] && [ "$arm" != "$module" ] || fail "not the two slaves: $(cat "$work/list")"
+    expect_line "$work/list" "^output +85/0 +valve of gripper +answers +$arm\$"
+    [ "$(grep -c "^input\|^output" "$work/list")" -eq 2 ] || fail "not two I/O lines: $(cat "$work/list")"
+    # The I/O lines come after the sensors and actuators.
+    [ "$(sed -n 8p "$work/list" | cut -c1-6)" = "output" ] || fail "not in order: $(cat "$work/list")"
+    # Both lines served: the run passes the check and sets the valve.
+    "$slp" run "$work/set.slp" --devices dds --domain "$domain" >"$work/out" 2>&1 || fail "the run: $(cat "$work/out")"
+    [ "$(sed -n 1p "$work/out")" = "set" ] || fail "the run's output: $(cat "$work/out")"
     ;;
   *)
     fail "unknown mode $mode"

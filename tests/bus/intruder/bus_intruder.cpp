@@ -13,8 +13,9 @@
 // pose (command 7).
 //   bus_intruder --hostile-values DOMAIN PARTITION
 // Or a forged slave (issue 23, item 10): announces the lay-up cell's devices, a simulated cell whose
-// name carries a terminal's escape sequences and a sensor whose name forges a row of the listing,
-// and refuses every side-channel call with words that carry escapes, until it is ended.
+// name carries a terminal's escape sequences, a sensor whose name forges a row of the listing and
+// an output whose name carries escapes (issue 24, item 10), and refuses every side-channel call with words
+// that carry escapes, until it is ended.
 //   bus_intruder --forge-slave DOMAIN PARTITION
 #include <chrono>
 #include <cstdio>
@@ -178,7 +179,11 @@ int forge_slave(const char* domain, const char* partition) {
                                             {Kind::actuator, 82, -1, "table", who},
                                             {Kind::sensor, 83, 10, "camera", who},
                                             {Kind::sensor, 83, 20, "force", who},
-                                            {Kind::sensor, 84, 1, "x\nactuator        99       fake", who}});
+                                            {Kind::sensor, 84, 1, "x\nactuator        99       fake", who},
+                                            {Kind::output, 86, 0,
+                                             "valve of \x1b]0;owned\x07"
+                                             "module",
+                                             who}});
   Participant participant(options);
   const dds_entity_t requests = participant.reader(
       participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic));
