@@ -751,6 +751,8 @@ class CellRecordParser {
 
   int small(std::uint64_t most, std::string_view what) { return static_cast<int>(varint(most, what)); }
 
+  // The exchanges from `first` to the end frame; a record with no end, or cut short in a frame,
+  // keeps the whole exchanges before it, with a warning.
   void exchanges(CellRecord& record, std::size_t first, CellRecordRead& read) {
     at_ = first;
     for (;;) {
@@ -763,91 +765,7 @@ class CellRecordParser {
         return;
       }
       try {
-        const unsigned char kind = byte();
-        if (kind == 'E') {
-          const std::size_t count = varint(std::numeric_limits<std::uint64_t>::max(), "count of the end");
-          if (count != record.exchanges_.size()) {
-            bad(frame,
-                fmt::format("the end says the record holds {} exchanges, but {} come before it: the record "
-                            "is damaged",
-                            count, record.exchanges_.size()));
-          }
-          if (at_ != text_.size())
-            bad(at_, fmt::format("{} bytes follow the record's end", text_.size() - at_));
-          record.complete = true;
-          return;
-        }
-        if (kind == 'r') {
-          SensorRequest request;
-          request.address = small(255, "sensor's address");
-          request.activation = small(std::numeric_limits<int>::max(), "activation");
-          std::array<double, reading_reply_numbers> n{};
-          numbers(n, "a sensor's reply");
-          SensorReply reply;
-          reply.terminator = whole(frame, n[0], "terminator");
-          if (!(n[1] >= 0 && n[1] <= 1e9)) bad(frame, "the reply's count is no count");
-          reply.count = static_cast<std::size_t>(whole(frame, n[1], "count"));
-          std::copy(n.begin() + 2, n.end(), reply.values.begin());
-          record.add(request, reply, frame);
-        } else if (kind == 'c') {
-          ActuatorRequest request;
-          request.address = small(255, "actuator's address");
-          const int code = small(255, "command");
-          request.command = static_cast<ActuatorCommand>(code);
-          std::string state;
-          if (command_names_state(code)) state = name();
-          request.state = state;
-          std::array<double, 6> n{};
-          numbers(std::span<double>(n.data(), command_request_numbers(code)), "a command");
-          const Vector6 six{n[0], n[1], n[2], n[3], n[4], n[5]};
-          switch (request.command) {
-            case ActuatorCommand::set_speed:
-            case ActuatorCommand::set_acceleration:
-              request.value = n[0];
-              break;
-            case ActuatorCommand::move_to_state:
-            case ActuatorCommand::move_to_state_joint:
-            case ActuatorCommand::move_to_state_line:
-              request.pose = Pose(six);
-              break;
-            case ActuatorCommand::move_by:
-            case ActuatorCommand::shift_state:
-              request.correction = Correction(six);
-              break;
-            case ActuatorCommand::set_output:
-              request.channel = whole(frame, n[0], "channel");
-              request.value = n[1];
-              break;
-            case ActuatorCommand::read_level:
-              request.channel = whole(frame, n[0], "channel");
-              break;
-            default:
-              break;
-          }
-          std::array<double, command_reply_numbers> r{};
-          numbers(r, "an actuator's reply");
-          ActuatorReply reply;
-          reply.code = whole(frame, r[0], "reply code");
-          reply.level = whole(frame, r[1], "level");
-          reply.pose = Pose(r[2], r[3], r[4], r[5], r[6], r[7]);
-          record.add(request, reply, frame);
-        } else if (kind == 's') {
-          SimulationCall call;
-          call.operation = static_cast<SimulationOperation>(small(255, "operation"));
-          std::array<std::string, simulation_call_names> names;
-          const std::size_t count = varint(simulation_call_names, "count of a call's names");
-          for (std::size_t i = 0; i < count; ++i) names[i] = name();
-          for (std::size_t i = 0; i < names.size(); ++i) call.names[i] = names[i];
-          numbers(call.values, "a call of the simulator");
-          SimulationAnswer answer;
-          numbers(answer.values, "the simulator's answer");
-          record.add(call, answer, frame);
-        } else {
-          bad(frame,
-              fmt::format("an exchange begins with byte 0x{:02x}, not `r` (a reading), `c` (a command), "
-                          "`s` (a call of the simulator) or `E` (the end)",
-                          kind));
-        }
+        if (exchange(record, frame)) return;
       } catch (const Cut&) {
         read.warnings.push_back(fmt::format(
             "{}: warning: the record is cut short in its exchange {} at byte {} (the run that wrote it was "
@@ -856,6 +774,118 @@ class CellRecordParser {
         return;
       }
     }
+  }
+
+  // One frame, by its first byte: an exchange added to `record`, or the end (true).
+  bool exchange(CellRecord& record, std::size_t frame) {
+    const unsigned char kind = byte();
+    if (kind == 'E') {
+      end_of_record(record, frame);
+      return true;
+    }
+    if (kind == 'r') {
+      reading(record, frame);
+    } else if (kind == 'c') {
+      command(record, frame);
+    } else if (kind == 's') {
+      simulation_call(record, frame);
+    } else {
+      bad(frame, fmt::format("an exchange begins with byte 0x{:02x}, not `r` (a reading), `c` (a command), "
+                             "`s` (a call of the simulator) or `E` (the end)",
+                             kind));
+    }
+    return false;
+  }
+
+  // `E`: the count of the exchanges before it, and nothing after it.
+  void end_of_record(CellRecord& record, std::size_t frame) {
+    const std::size_t count = varint(std::numeric_limits<std::uint64_t>::max(), "count of the end");
+    if (count != record.exchanges_.size()) {
+      bad(frame, fmt::format("the end says the record holds {} exchanges, but {} come before it: the record "
+                             "is damaged",
+                             count, record.exchanges_.size()));
+    }
+    if (at_ != text_.size()) bad(at_, fmt::format("{} bytes follow the record's end", text_.size() - at_));
+    record.complete = true;
+  }
+
+  // `r`: a sensor's request and its reply.
+  void reading(CellRecord& record, std::size_t frame) {
+    SensorRequest request;
+    request.address = small(255, "sensor's address");
+    request.activation = small(std::numeric_limits<int>::max(), "activation");
+    std::array<double, reading_reply_numbers> n{};
+    numbers(n, "a sensor's reply");
+    SensorReply reply;
+    reply.terminator = whole(frame, n[0], "terminator");
+    if (!(n[1] >= 0 && n[1] <= 1e9)) bad(frame, "the reply's count is no count");
+    reply.count = static_cast<std::size_t>(whole(frame, n[1], "count"));
+    std::copy(n.begin() + 2, n.end(), reply.values.begin());
+    record.add(request, reply, frame);
+  }
+
+  // `c`: an actuator's command, its numbers as its code has them, and the reply.
+  void command(CellRecord& record, std::size_t frame) {
+    ActuatorRequest request;
+    request.address = small(255, "actuator's address");
+    const int code = small(255, "command");
+    request.command = static_cast<ActuatorCommand>(code);
+    std::string state;
+    if (command_names_state(code)) state = name();
+    request.state = state;
+    std::array<double, 6> n{};
+    numbers(std::span<double>(n.data(), command_request_numbers(code)), "a command");
+    command_numbers(request, n, frame);
+    std::array<double, command_reply_numbers> r{};
+    numbers(r, "an actuator's reply");
+    ActuatorReply reply;
+    reply.code = whole(frame, r[0], "reply code");
+    reply.level = whole(frame, r[1], "level");
+    reply.pose = Pose(r[2], r[3], r[4], r[5], r[6], r[7]);
+    record.add(request, reply, frame);
+  }
+
+  // Where a command's numbers go in its request, by its code (a table).
+  void command_numbers(ActuatorRequest& request, const std::array<double, 6>& n, std::size_t frame) {
+    const Vector6 six{n[0], n[1], n[2], n[3], n[4], n[5]};
+    switch (request.command) {
+      case ActuatorCommand::set_speed:
+      case ActuatorCommand::set_acceleration:
+        request.value = n[0];
+        break;
+      case ActuatorCommand::move_to_state:
+      case ActuatorCommand::move_to_state_joint:
+      case ActuatorCommand::move_to_state_line:
+        request.pose = Pose(six);
+        break;
+      case ActuatorCommand::move_by:
+      case ActuatorCommand::shift_state:
+        request.correction = Correction(six);
+        break;
+      case ActuatorCommand::set_output:
+        request.channel = whole(frame, n[0], "channel");
+        request.value = n[1];
+        break;
+      case ActuatorCommand::read_level:
+        request.channel = whole(frame, n[0], "channel");
+        break;
+      default:
+        break;
+    }
+  }
+
+  // `s`: a call of the simulator, its names and numbers, and the answer.
+  void simulation_call(CellRecord& record, std::size_t frame) {
+    SimulationCall call;
+    call.operation = static_cast<SimulationOperation>(small(255, "operation"));
+    std::array<std::string, simulation_call_names> names;
+    const std::size_t count = varint(simulation_call_names, "count of a call's names");
+    for (std::size_t i = 0; i < count; ++i) names[i] = name();
+    for (std::size_t i = 0; i < names.size(); ++i) call.names[i] = names[i];
+    numbers(call.values, "a call of the simulator");
+    SimulationAnswer answer;
+    numbers(answer.values, "the simulator's answer");
+    record.add(call, answer, frame);
   }
 
   int whole(std::size_t frame, double value, std::string_view what) {
