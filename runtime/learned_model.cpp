@@ -329,6 +329,106 @@ std::optional<double> optional_number(LineParser& p, std::string_view key, std::
   return p.number(what, false);
 }
 
+// `channels adaptive|oracle level|fixed`: the pair's filter settings.
+void parse_channels_line(LineParser& p, LearnedModel::PairEntry& pair) {
+  if (pair.channels) p.fail("a second `channels` line for one pair");
+  LearnedModel::PairEntry::Channels channels;
+  const std::string_view weighting = p.word("`adaptive` or `oracle`");
+  if (weighting != "adaptive" && weighting != "oracle") {
+    p.fail(fmt::format("expected `adaptive` or `oracle`, found `{}`", shown(weighting)));
+  }
+  const std::string_view level = p.word("`level` or `fixed`");
+  if (level != "level" && level != "fixed") {
+    p.fail(fmt::format("expected `level` or `fixed`, found `{}`", shown(level)));
+  }
+  channels.settings.estimate_noise = weighting == "adaptive";
+  channels.settings.learn_level = level == "level";
+  pair.channels = std::move(channels);
+}
+
+// `channel N cycles … belief …`: a channel's state, numbered once a pair.
+void parse_channel_state(LineParser& p, int number, std::vector<ChannelSnapshot>& channels) {
+  for (const ChannelSnapshot& c : channels) {
+    if (c.channel == number) p.fail(fmt::format("channel {} twice for one pair", number));
+  }
+  ChannelSnapshot c;
+  c.channel = number;
+  ChannelState& s = c.state;
+  s.started = true;
+  s.cycles = p.integer_after("cycles", "the channel's cycles");
+  p.keyword("noise");
+  s.noise.part_scatter = p.number("the part scatter", false);
+  s.noise.reading = p.number("the reading noise", false);
+  p.keyword("covariance");
+  s.covariance(0, 0) = p.number("the level's variance", false);
+  s.covariance(0, 1) = p.number("a covariance");
+  s.covariance(1, 0) = p.number("a covariance");
+  s.covariance(1, 1) = p.number("the drift's variance", false);
+  s.level_prior = optional_number(p, "level-prior", "the level's prior variance");
+  s.drift_prior = optional_number(p, "drift-prior", "the drift's prior variance");
+  s.drift = p.number_after("drift", "the drift");
+  s.origin = p.number_after("origin", "the origin");
+  if (!p.done()) s.belief = p.number_after("belief", "the channel's belief");
+  channels.push_back(std::move(c));
+}
+
+// `likelihood N prior … since-rebuild …`: the channel's noise likelihood apart from its groups and
+// held cycles.
+void parse_likelihood_line(LineParser& p, NoiseLikelihood::Snapshot& l) {
+  p.keyword("prior");
+  l.prior.part_scatter = p.number("the prior part scatter", false);
+  l.prior.reading = p.number("the prior reading noise", false);
+  l.prior_cycles = p.number_after("prior-cycles", "the prior's cycles", false);
+  p.keyword("window");
+  l.window = p.count<int>("the window", NoiseLikelihood::max_window);
+  if (l.window < 1) p.fail("the window is 0 cycles; it must hold at least one");
+  p.keyword("estimate");
+  l.estimate.part_scatter = p.number("the estimated part scatter", false);
+  l.estimate.reading = p.number("the estimated reading noise", false);
+  l.level = p.number_after("level", "the level");
+  l.drift = p.number_after("drift", "the drift");
+  l.change = p.number_after("change", "the change's cycle", false);
+  l.earlier = p.number_after("earlier", "the earlier reading noise", false);
+  p.keyword("origin");
+  l.t_origin = p.number("the origin's cycle");
+  l.y_origin = p.number("the origin's location");
+  l.ungrouped = p.integer_after("ungrouped", "the ungrouped cycles");
+  l.since_rebuild = p.integer_after("since-rebuild", "the cycles since the rebuild");
+}
+
+// `group N slot … moments …`: one group's moments.
+void parse_group_line(LineParser& p, NoiseLikelihood::Snapshot& l) {
+  NoiseLikelihood::Snapshot::GroupMoments g;
+  p.keyword("slot");
+  g.slot = p.count<int>("the slot", NoiseLikelihood::group_slots - 1);
+  p.keyword("side");
+  g.side = p.count<int>("the side", 1);
+  p.keyword("readings");
+  g.readings = p.integer("the readings");
+  p.keyword("moments");
+  g.m.n = p.number("the group's cycles", false);
+  g.m.t = p.number("a moment");
+  g.m.tt = p.number("a moment", false);
+  g.m.y = p.number("a moment");
+  g.m.ty = p.number("a moment");
+  g.m.yy = p.number("a moment", false);
+  g.m.within = p.number("a moment", false);
+  l.groups.push_back(g);
+}
+
+// `held N …`: one cycle the window holds, oldest first.
+void parse_held_line(LineParser& p, NoiseLikelihood::Snapshot& l) {
+  if (static_cast<int>(l.cycles.size()) >= l.window) p.fail("more held cycles than the window");
+  CycleSummary c;
+  c.cycle = p.number("the cycle", false);
+  c.readings = p.integer("the readings");
+  c.location = p.number("the location");
+  c.within = p.number("the squares within", false);
+  // A negative reading noise is the file's "not known" (the estimates' cycles).
+  if (const double known = p.number("the cycle's reading noise"); known >= 0.0) c.reading_noise = known;
+  l.cycles.push_back(c);
+}
+
 // The state filter's lines after a pair line (docs/model.md, "The learned-model file"): `channels`,
 // then for each channel its `channel` and `likelihood` lines, its `group` lines and its `held`
 // cycles, oldest first. Each names its channel, which must be the last `channel` line's.
@@ -336,47 +436,14 @@ void parse_channel_line(std::string_view keyword, LineParser& p, LearnedModel& m
   if (model.pairs.empty()) p.fail(fmt::format("a `{}` line before any `pair` line", keyword));
   LearnedModel::PairEntry& pair = model.pairs.back();
   if (keyword == "channels") {
-    if (pair.channels) p.fail("a second `channels` line for one pair");
-    LearnedModel::PairEntry::Channels channels;
-    const std::string_view weighting = p.word("`adaptive` or `oracle`");
-    if (weighting != "adaptive" && weighting != "oracle") {
-      p.fail(fmt::format("expected `adaptive` or `oracle`, found `{}`", shown(weighting)));
-    }
-    const std::string_view level = p.word("`level` or `fixed`");
-    if (level != "level" && level != "fixed") {
-      p.fail(fmt::format("expected `level` or `fixed`, found `{}`", shown(level)));
-    }
-    channels.settings.estimate_noise = weighting == "adaptive";
-    channels.settings.learn_level = level == "level";
-    pair.channels = std::move(channels);
+    parse_channels_line(p, pair);
     return;
   }
   if (!pair.channels) p.fail(fmt::format("a `{}` line before the pair's `channels` line", keyword));
   auto& channels = pair.channels->channels;
   const int number = p.count<int>("the channel", 1 << 20);
   if (keyword == "channel") {
-    for (const ChannelSnapshot& c : channels) {
-      if (c.channel == number) p.fail(fmt::format("channel {} twice for one pair", number));
-    }
-    ChannelSnapshot c;
-    c.channel = number;
-    ChannelState& s = c.state;
-    s.started = true;
-    s.cycles = p.integer_after("cycles", "the channel's cycles");
-    p.keyword("noise");
-    s.noise.part_scatter = p.number("the part scatter", false);
-    s.noise.reading = p.number("the reading noise", false);
-    p.keyword("covariance");
-    s.covariance(0, 0) = p.number("the level's variance", false);
-    s.covariance(0, 1) = p.number("a covariance");
-    s.covariance(1, 0) = p.number("a covariance");
-    s.covariance(1, 1) = p.number("the drift's variance", false);
-    s.level_prior = optional_number(p, "level-prior", "the level's prior variance");
-    s.drift_prior = optional_number(p, "drift-prior", "the drift's prior variance");
-    s.drift = p.number_after("drift", "the drift");
-    s.origin = p.number_after("origin", "the origin");
-    if (!p.done()) s.belief = p.number_after("belief", "the channel's belief");
-    channels.push_back(std::move(c));
+    parse_channel_state(p, number, channels);
     return;
   }
   if (channels.empty() || channels.back().channel != number) {
@@ -385,53 +452,65 @@ void parse_channel_line(std::string_view keyword, LineParser& p, LearnedModel& m
   }
   NoiseLikelihood::Snapshot& l = channels.back().likelihood;
   if (keyword == "likelihood") {
-    p.keyword("prior");
-    l.prior.part_scatter = p.number("the prior part scatter", false);
-    l.prior.reading = p.number("the prior reading noise", false);
-    l.prior_cycles = p.number_after("prior-cycles", "the prior's cycles", false);
-    p.keyword("window");
-    l.window = p.count<int>("the window", NoiseLikelihood::max_window);
-    if (l.window < 1) p.fail("the window is 0 cycles; it must hold at least one");
-    p.keyword("estimate");
-    l.estimate.part_scatter = p.number("the estimated part scatter", false);
-    l.estimate.reading = p.number("the estimated reading noise", false);
-    l.level = p.number_after("level", "the level");
-    l.drift = p.number_after("drift", "the drift");
-    l.change = p.number_after("change", "the change's cycle", false);
-    l.earlier = p.number_after("earlier", "the earlier reading noise", false);
-    p.keyword("origin");
-    l.t_origin = p.number("the origin's cycle");
-    l.y_origin = p.number("the origin's location");
-    l.ungrouped = p.integer_after("ungrouped", "the ungrouped cycles");
-    l.since_rebuild = p.integer_after("since-rebuild", "the cycles since the rebuild");
+    parse_likelihood_line(p, l);
   } else if (keyword == "group") {
-    NoiseLikelihood::Snapshot::GroupMoments g;
-    p.keyword("slot");
-    g.slot = p.count<int>("the slot", NoiseLikelihood::group_slots - 1);
-    p.keyword("side");
-    g.side = p.count<int>("the side", 1);
-    p.keyword("readings");
-    g.readings = p.integer("the readings");
-    p.keyword("moments");
-    g.m.n = p.number("the group's cycles", false);
-    g.m.t = p.number("a moment");
-    g.m.tt = p.number("a moment", false);
-    g.m.y = p.number("a moment");
-    g.m.ty = p.number("a moment");
-    g.m.yy = p.number("a moment", false);
-    g.m.within = p.number("a moment", false);
-    l.groups.push_back(g);
+    parse_group_line(p, l);
   } else {  // held
-    if (static_cast<int>(l.cycles.size()) >= l.window) p.fail("more held cycles than the window");
-    CycleSummary c;
-    c.cycle = p.number("the cycle", false);
-    c.readings = p.integer("the readings");
-    c.location = p.number("the location");
-    c.within = p.number("the squares within", false);
-    // A negative reading noise is the file's "not known" (the estimates' cycles).
-    if (const double known = p.number("the cycle's reading noise"); known >= 0.0) c.reading_noise = known;
-    l.cycles.push_back(c);
+    parse_held_line(p, l);
   }
+}
+
+// The first line, `SLP learned model, format N`: the format this file is written in, one this slp
+// reads (the current one, 3 or the previous one).
+int parse_format_line(std::string_view line, std::string_view source) {
+  const std::string expected = fmt::format("SLP learned model, format {}", learned_model_format);
+  std::string_view trimmed = line;
+  while (!trimmed.empty() && (trimmed.back() == '\r' || trimmed.back() == ' ')) trimmed.remove_suffix(1);
+  if (trimmed == "SLP learned model, format 3") return 3;
+  if (trimmed == fmt::format("SLP learned model, format {}", learned_model_previous_format))
+    return learned_model_previous_format;
+  if (trimmed != expected) {
+    if (trimmed.starts_with("SLP learned model, format ")) {
+      throw LearnedModelError(
+          fmt::format("{}:1: learned model: format `{}` is not format {}, 3 or {}, which this slp reads",
+                      source, trimmed.substr(26), learned_model_format, learned_model_previous_format));
+    }
+    throw LearnedModelError(
+        fmt::format("{}:1: not a learned-model file (the first line must be `{}`)", source, expected));
+  }
+  return learned_model_format;
+}
+
+// `state NAME estimate … trend …`.
+void parse_state_line(LineParser& p, LearnedModel& model) {
+  LearnedModel::StateEntry state;
+  state.name = std::string(p.word("a state name"));
+  state.estimate = Pose(p.six_after("estimate", "the estimate"));
+  state.noise = p.six_after("noise", "the state's noise", false);
+  state.feedback.cycles = p.integer_after("feedback-cycles", "the feedback cycles");
+  state.feedback.trend = p.six_after("trend", "the feedback trend");
+  model.states.push_back(std::move(state));
+}
+
+// `pair STATE|- ACTUATOR SENSOR cycles … Y' …` (and the previous format's `history`).
+void parse_pair_line(LineParser& p, int format, LearnedModel& model) {
+  LearnedModel::PairEntry pair;
+  const std::string_view state = p.word("a state name or `-`");
+  if (state != "-") pair.state = std::string(state);
+  pair.actuator = std::string(p.word("an actuator name"));
+  pair.sensor = std::string(p.word("a sensor name"));
+  pair.cycles = p.integer_after("cycles", "the pair's cycles");
+  pair.filter.covariance = p.six_after("P", "P", false);
+  pair.filter.system_noise = p.six_after("u", "u", false);
+  pair.filter.measurement_noise = p.six_after("v", "v", false);
+  pair.filter.mean_system_error = p.six_after("r", "r");
+  pair.filter.sample_weight = p.number_after("Y", "Y", false);
+  pair.filter.mean_weight = p.number_after("Y'", "Y'", false);
+  if (format == learned_model_previous_format) {
+    p.keyword("history");
+    for (int i = 0; i < format_2_history_vectors; ++i) p.six("the history's numbers", false);
+  }
+  model.pairs.push_back(std::move(pair));
 }
 
 }  // namespace
@@ -450,22 +529,7 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
     ++line_number;
 
     if (!have_header) {
-      const std::string expected = fmt::format("SLP learned model, format {}", learned_model_format);
-      std::string_view trimmed = line;
-      while (!trimmed.empty() && (trimmed.back() == '\r' || trimmed.back() == ' ')) trimmed.remove_suffix(1);
-      if (trimmed == "SLP learned model, format 3") {
-        format = 3;
-      } else if (trimmed == fmt::format("SLP learned model, format {}", learned_model_previous_format)) {
-        format = learned_model_previous_format;
-      } else if (trimmed != expected) {
-        if (trimmed.starts_with("SLP learned model, format ")) {
-          throw LearnedModelError(
-              fmt::format("{}:1: learned model: format `{}` is not format {}, 3 or {}, which this slp reads",
-                          source, trimmed.substr(26), learned_model_format, learned_model_previous_format));
-        }
-        throw LearnedModelError(
-            fmt::format("{}:1: not a learned-model file (the first line must be `{}`)", source, expected));
-      }
+      format = parse_format_line(line, source);
       have_header = true;
       continue;
     }
@@ -484,31 +548,9 @@ LearnedModel parse_learned_model(std::string_view text, std::string_view source)
       model.program_cycles =
           p.count<std::int64_t>("the number of program cycles", learned_model_max_program_cycles);
     } else if (keyword == "state") {
-      LearnedModel::StateEntry state;
-      state.name = std::string(p.word("a state name"));
-      state.estimate = Pose(p.six_after("estimate", "the estimate"));
-      state.noise = p.six_after("noise", "the state's noise", false);
-      state.feedback.cycles = p.integer_after("feedback-cycles", "the feedback cycles");
-      state.feedback.trend = p.six_after("trend", "the feedback trend");
-      model.states.push_back(std::move(state));
+      parse_state_line(p, model);
     } else if (keyword == "pair") {
-      LearnedModel::PairEntry pair;
-      const std::string_view state = p.word("a state name or `-`");
-      if (state != "-") pair.state = std::string(state);
-      pair.actuator = std::string(p.word("an actuator name"));
-      pair.sensor = std::string(p.word("a sensor name"));
-      pair.cycles = p.integer_after("cycles", "the pair's cycles");
-      pair.filter.covariance = p.six_after("P", "P", false);
-      pair.filter.system_noise = p.six_after("u", "u", false);
-      pair.filter.measurement_noise = p.six_after("v", "v", false);
-      pair.filter.mean_system_error = p.six_after("r", "r");
-      pair.filter.sample_weight = p.number_after("Y", "Y", false);
-      pair.filter.mean_weight = p.number_after("Y'", "Y'", false);
-      if (format == learned_model_previous_format) {
-        p.keyword("history");
-        for (int i = 0; i < format_2_history_vectors; ++i) p.six("the history's numbers", false);
-      }
-      model.pairs.push_back(std::move(pair));
+      parse_pair_line(p, format, model);
     } else if (format >= 4 && (keyword == "channels" || keyword == "channel" || keyword == "likelihood" ||
                                keyword == "group" || keyword == "held")) {
       parse_channel_line(keyword, p, model);
