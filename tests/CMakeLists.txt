@@ -95,6 +95,11 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DI
 add_test(NAME docs_stand_alone COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake)
 
+# No function of language/, interpreter/ or runtime/ over 100 lines that docs/style.md's table does
+# not name with why (tools/function_sizes; skipped where Universal Ctags is missing).
+add_test(NAME function_sizes COMMAND ${PROJECT_SOURCE_DIR}/tools/function_sizes --check)
+set_tests_properties(function_sizes PROPERTIES SKIP_RETURN_CODE 77)
+
 # Test names CTest discovery can carry.
 add_test(NAME format COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
