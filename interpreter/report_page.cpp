@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <ostream>
@@ -115,12 +116,13 @@ std::string pair_title(const std::string& state, const std::string& sensor) {
 
 // --- One run
 
-std::string run_pair_section(const RunHistory& run, const PairRows& p) {
+void append_run_pair_section(std::string& html, const RunHistory& run, const PairRows& p) {
   const std::vector<int> components = measured(p.rows);
   const std::vector<PlotMark> marks = marks_of(run, p.state, p.sensor);
   const std::string label = marks_label(marks);
-  std::string html =
-      fmt::format("<section class=\"pair\">\n<h2>{}</h2>\n", html_escape(pair_title(p.state, p.sensor)));
+  html += "<section class=\"pair\">\n<h2>";
+  append_html_escaped(html, pair_title(p.state, p.sensor));
+  html += "</h2>\n";
   html += fmt::format("<p>{} servo{}; measured component{}: {}.</p>\n", p.rows.size(),
                       p.rows.size() == 1 ? "" : "s", components.size() == 1 ? "" : "s", [&] {
                         std::string s;
@@ -151,17 +153,17 @@ std::string run_pair_section(const RunHistory& run, const PairRows& p) {
       sd_high.x.push_back(x), sd_high.y.push_back(sd);
       sd_low.x.push_back(x), sd_low.y.push_back(-sd);
     }
-    if (!tolerance.x.empty()) plot.bands.push_back(tolerance);
+    if (!tolerance.x.empty()) plot.bands.push_back(std::move(tolerance));
     if (std::any_of(error.y.begin(), error.y.end(), [](double v) { return std::isfinite(v); })) {
-      plot.series.push_back(error);
+      plot.series.push_back(std::move(error));
     }
     if (std::any_of(sd_high.y.begin(), sd_high.y.end(), [](double v) { return std::isfinite(v); })) {
-      plot.series.push_back(sd_high);
-      plot.series.push_back(sd_low);
+      plot.series.push_back(std::move(sd_high));
+      plot.series.push_back(std::move(sd_low));
     }
     plot.marks = marks;
     plot.marks_label = label;
-    html += svg_plot(plot);
+    append_svg_plot(html, plot);
   }
   Plot gain;
   gain.title = fmt::format("{}: gain K", pair_title(p.state, p.sensor));
@@ -192,8 +194,8 @@ std::string run_pair_section(const RunHistory& run, const PairRows& p) {
   }
   gain.marks = noise.marks = marks;
   gain.marks_label = noise.marks_label = label;
-  html += svg_plot(gain);
-  html += svg_plot(noise);
+  append_svg_plot(html, gain);
+  append_svg_plot(html, noise);
   Plot counts;
   counts.title = fmt::format("{}: readings and moves per servo", pair_title(p.state, p.sensor));
   counts.x_label = "program cycle";
@@ -204,11 +206,12 @@ std::string run_pair_section(const RunHistory& run, const PairRows& p) {
     readings.y.push_back(r->readings);
     moves.y.push_back(r->iterations);
   }
-  counts.series = {readings, moves};
+  counts.series.push_back(std::move(readings));
+  counts.series.push_back(std::move(moves));
   counts.marks = marks;
   counts.marks_label = label;
-  html += svg_plot(counts);
-  return html + "</section>\n";
+  append_svg_plot(html, counts);
+  html += "</section>\n";
 }
 
 // One entry of the timeline: an event of the history, or a servo's end from its row.
@@ -236,27 +239,34 @@ std::vector<TimelineItem> timeline_items(const RunHistory& run) {
 }
 
 int item_cycle(const TimelineItem& item) { return item.event ? item.event->cycle : item.row->cycle; }
-std::string item_site(const RunHistory& run, const TimelineItem& item) {
+const std::string& item_site(const RunHistory& run, const TimelineItem& item) {
   return item.event ? item.event->site : run.sites()[item.row->site];
 }
-std::string item_what(const RunHistory& run, const TimelineItem& item) {
+// What the item was, for people; `scratch` holds a servo's end, formatted from its row.
+std::string_view item_what(const RunHistory& run, const TimelineItem& item, std::string& scratch) {
   if (item.event) return item.event->what;
   const ServoRow& r = *item.row;
   const HistoryPair& pair = run.pair(r);
-  std::string what =
-      fmt::format("servo of ({}, {}) ended: {} reading{}, {} move{}", pair.state, pair.sensor, r.readings,
-                  r.readings == 1 ? "" : "s", r.iterations, r.iterations == 1 ? "" : "s");
-  if (r.confidence) what += fmt::format(", confidence {:.3g}", *r.confidence);
-  return what;
+  scratch.clear();
+  fmt::format_to(std::back_inserter(scratch), "servo of ({}, {}) ended: {} reading{}, {} move{}", pair.state,
+                 pair.sensor, r.readings, r.readings == 1 ? "" : "s", r.iterations,
+                 r.iterations == 1 ? "" : "s");
+  if (r.confidence) fmt::format_to(std::back_inserter(scratch), ", confidence {:.3g}", *r.confidence);
+  return scratch;
 }
 
 // The events against simulated time, one row per kind, each event a dot that names itself on
 // hovering (one dot per kind and pixel column, which counts the rest); then the first of them as a
 // table.
-std::string events_section(const RunHistory& run, const std::string& heading) {
+void append_events_section(std::string& html, const RunHistory& run, const std::string& heading) {
   const std::vector<TimelineItem> items = timeline_items(run);
-  std::string html = fmt::format("<section class=\"events\">\n<h2>{}</h2>\n", html_escape(heading));
-  if (items.empty()) return html + "<p>No events were recorded.</p>\n</section>\n";
+  html += "<section class=\"events\">\n<h2>";
+  append_html_escaped(html, heading);
+  html += "</h2>\n";
+  if (items.empty()) {
+    html += "<p>No events were recorded.</p>\n</section>\n";
+    return;
+  }
   std::vector<int> rows(event_kind_count, -1);
   std::vector<EventKind> kinds;
   for (const TimelineItem& e : items) rows[static_cast<std::size_t>(e.kind)] = 0;
@@ -292,20 +302,38 @@ std::string events_section(const RunHistory& run, const std::string& heading) {
     ++dots.try_emplace(key, i, 0).first->second.second;
   }
   std::vector<std::pair<std::size_t, std::size_t>> ordered;
+  ordered.reserve(dots.size());
   for (const auto& [key, dot] : dots) ordered.push_back(dot);
   std::sort(ordered.begin(), ordered.end());
+  std::string scratch;
   for (const auto& [i, n] : ordered) {
     const TimelineItem& e = items[i];
     const int k = rows[static_cast<std::size_t>(e.kind)];
     const bool bad = e.kind == EventKind::fault || e.kind == EventKind::alarm || e.kind == EventKind::raise;
-    const std::string site = item_site(run, e);
-    html += fmt::format(
-        "<circle class=\"event {}\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"><title>cycle {}, {:.2f} "
-        "s{}: "
-        "{}{}</title></circle>\n",
-        to_string(e.kind), px(e.time_s), top + row_h * (k + 0.5), bad ? "#d62728" : "#1f77b4", item_cycle(e),
-        e.time_s, site.empty() ? "" : ", " + html_escape(site), html_escape(item_what(run, e)),
-        n > 1 ? fmt::format(" (and {} more here)", n - 1) : "");
+    const std::string& site = item_site(run, e);
+    html += "<circle class=\"event ";
+    html += to_string(e.kind);
+    html += "\" cx=\"";
+    append_fixed(html, px(e.time_s), 1);
+    html += "\" cy=\"";
+    append_fixed(html, top + row_h * (k + 0.5), 1);
+    html += bad ? "\" r=\"3\" fill=\"#d62728\"><title>cycle " : "\" r=\"3\" fill=\"#1f77b4\"><title>cycle ";
+    append_integer(html, item_cycle(e));
+    html += ", ";
+    append_fixed(html, e.time_s, 2);
+    html += " s";
+    if (!site.empty()) {
+      html += ", ";
+      append_html_escaped(html, site);
+    }
+    html += ": ";
+    append_html_escaped(html, item_what(run, e, scratch));
+    if (n > 1) {
+      html += " (and ";
+      append_integer(html, static_cast<long long>(n - 1));
+      html += " more here)";
+    }
+    html += "</title></circle>\n";
   }
   const double axis_y = top + row_h * static_cast<double>(kinds.size());
   html += fmt::format("<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"#444\"/>\n", left,
@@ -325,9 +353,19 @@ std::string events_section(const RunHistory& run, const std::string& heading) {
       "(s)</th><th>kind</th><th>statement</th><th>what</th></tr>\n";
   for (std::size_t i = 0; i < items.size() && i < max_event_rows; ++i) {
     const TimelineItem& e = items[i];
-    html += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.2f}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                        i + 1, item_cycle(e), e.time_s, to_string(e.kind), html_escape(item_site(run, e)),
-                        html_escape(item_what(run, e)));
+    html += "<tr><td>";
+    append_integer(html, static_cast<long long>(i + 1));
+    html += "</td><td>";
+    append_integer(html, item_cycle(e));
+    html += "</td><td>";
+    append_fixed(html, e.time_s, 2);
+    html += "</td><td>";
+    html += to_string(e.kind);
+    html += "</td><td>";
+    append_html_escaped(html, item_site(run, e));
+    html += "</td><td>";
+    append_html_escaped(html, item_what(run, e, scratch));
+    html += "</td></tr>\n";
   }
   html += "</table>\n";
   if (items.size() > max_event_rows) {
@@ -335,7 +373,7 @@ std::string events_section(const RunHistory& run, const std::string& heading) {
         "<p>The table shows the first {} of {} events; `--events FILE.jsonl` writes every one.</p>\n",
         max_event_rows, items.size());
   }
-  return html + "</section>\n";
+  html += "</section>\n";
 }
 
 // --- A study: the spread over seeds
@@ -358,10 +396,10 @@ double quantile(std::vector<double> v, double q) {
   return v[i] + (v[j] - v[i]) * (at - static_cast<double>(i));
 }
 
-std::string study_pair_section(const StudyPair& p, std::uint64_t seeds) {
+void append_study_pair_section(std::string& html, const StudyPair& p, std::uint64_t seeds) {
   const std::vector<int> components = measured(p.all);
-  std::string html = fmt::format("<section class=\"pair\">\n<h2>{} over {} seeds</h2>\n",
-                                 html_escape(pair_title(p.state, p.sensor)), seeds);
+  html += fmt::format("<section class=\"pair\">\n<h2>{} over {} seeds</h2>\n",
+                      html_escape(pair_title(p.state, p.sensor)), seeds);
   // Each place's x: the cycle plus the servo's share of the most servos any seed had in that cycle.
   std::map<int, int> per_cycle;
   for (const auto& [key, rows] : p.at) per_cycle[key.first] = std::max(per_cycle[key.first], key.second + 1);
@@ -394,24 +432,24 @@ std::string study_pair_section(const StudyPair& p, std::uint64_t seeds) {
       tolerance.low.push_back(-tol), tolerance.high.push_back(tol);
       any_tolerance = any_tolerance || std::isfinite(tol);
     }
-    if (with_tolerance && any_tolerance) plot.bands.push_back(tolerance);
-    plot.bands.push_back(range);
-    plot.bands.push_back(middle);
-    plot.series.push_back(median);
-    return svg_plot(plot);
+    if (with_tolerance && any_tolerance) plot.bands.push_back(std::move(tolerance));
+    plot.bands.push_back(std::move(range));
+    plot.bands.push_back(std::move(middle));
+    plot.series.push_back(std::move(median));
+    append_svg_plot(html, plot);
   };
   for (const int c : components) {
     const bool errors =
         std::any_of(p.all.begin(), p.all.end(), [](const ServoRow* r) { return r->error.has_value(); });
     if (errors) {
-      html += spread_plot(
+      spread_plot(
           c, "true error", fmt::format("{} ({})", component(c), unit(c)),
           [c](const ServoRow& r) { return r.error ? (*r.error)[c] : nan; }, true);
     }
-    html += spread_plot(
+    spread_plot(
         c, "uncertainty (1 sd)", fmt::format("sd {} ({})", component(c), unit(c)),
         [c](const ServoRow& r) { return r.sd ? (*r.sd)[c] : nan; }, false);
-    html += spread_plot(
+    spread_plot(
         c, "gain K", "K (no unit)", [c](const ServoRow& r) { return r.gain[c]; }, false);
   }
   if (!p.seed_rms.empty()) {
@@ -424,9 +462,9 @@ std::string study_pair_section(const StudyPair& p, std::uint64_t seeds) {
       for (const auto& [seed, v] : p.seed_rms) s.x.push_back(static_cast<double>(seed)), s.y.push_back(v[c]);
       rms.series.push_back(std::move(s));
     }
-    html += svg_plot(rms);
+    append_svg_plot(html, rms);
   }
-  return html + "</section>\n";
+  html += "</section>\n";
 }
 
 std::vector<StudyPair> study_pairs(const std::vector<const RunHistory*>& runs) {
@@ -473,7 +511,9 @@ std::string report_page(const ReportTitle& title, const std::vector<const RunHis
   const std::string heading =
       fmt::format("{}: {}, weighting {}, feedback {}, {} cycle{}", title.program, seeds, title.weighting,
                   title.feedback, title.cycles, title.cycles == 1 ? "" : "s");
-  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  std::string html;
+  html.reserve(std::size_t{1} << 20);  // a page is a few hundred KB
+  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   // No favicon is fetched (an empty one inline): the page asks for nothing.
   html += "<link rel=\"icon\" href=\"data:,\">\n";
   html += fmt::format("<title>slp run {}</title>\n", html_escape(heading));
@@ -497,17 +537,18 @@ std::string report_page(const ReportTitle& title, const std::vector<const RunHis
     html += fmt::format("<p class=\"counts\">{} servo cycles, {} alarm{}, {} fault{}, {} event{}.</p>\n",
                         run.rows().size(), run.alarms().size(), run.alarms().size() == 1 ? "" : "s", faults,
                         faults == 1 ? "" : "s", events, events == 1 ? "" : "s");
-    for (const PairRows& p : pairs_of(run)) html += run_pair_section(run, p);
-    html += events_section(run, "Events");
+    for (const PairRows& p : pairs_of(run)) append_run_pair_section(html, run, p);
+    append_events_section(html, run, "Events");
   } else {
     html += fmt::format(
         "<p class=\"counts\">{} seeds; bands: the spread of the seeds at each servo (min to max, and "
         "10 % to 90 %), the line their median.</p>\n",
         runs.size());
-    for (const StudyPair& p : study_pairs(runs)) html += study_pair_section(p, runs.size());
-    html += events_section(*runs.front(), fmt::format("Events of seed {}", runs.front()->seed()));
+    for (const StudyPair& p : study_pairs(runs)) append_study_pair_section(html, p, runs.size());
+    append_events_section(html, *runs.front(), fmt::format("Events of seed {}", runs.front()->seed()));
   }
-  return html + "</body>\n</html>\n";
+  html += "</body>\n</html>\n";
+  return html;
 }
 
 ReportTitle report_title(const std::string& program, const RunOptions& options) {

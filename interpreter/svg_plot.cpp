@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace slp {
@@ -41,8 +43,6 @@ std::string tick_label(double value, double step) {
   if (std::abs(value) < step * 1e-6) return "0";
   return fmt::format("{:.6g}", std::round(value / step) * step);
 }
-
-std::string number(double v) { return fmt::format("{:.1f}", v); }
 
 // A series of more points than the plot has room for, thinned to what draws the same: per column of
 // `bucket` x units the points with the lowest and the highest y, in their order (a NaN in the
@@ -104,28 +104,75 @@ void thin(PlotBand& b, double low, double bucket) {
 std::string html_escape(std::string_view text) {
   std::string out;
   out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
+  append_html_escaped(out, text);
+  return out;
+}
+
+void append_html_escaped(std::string& out, std::string_view text) {
+  // Runs of plain characters are appended whole.
+  std::size_t plain = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char* entity = nullptr;
+    switch (text[i]) {
       case '&':
-        out += "&amp;";
+        entity = "&amp;";
         break;
       case '<':
-        out += "&lt;";
+        entity = "&lt;";
         break;
       case '>':
-        out += "&gt;";
+        entity = "&gt;";
         break;
       case '"':
-        out += "&quot;";
+        entity = "&quot;";
         break;
       case '\'':
-        out += "&#39;";
+        entity = "&#39;";
         break;
       default:
-        out += c;
+        continue;
+    }
+    out.append(text.substr(plain, i - plain));
+    out += entity;
+    plain = i + 1;
+  }
+  out.append(text.substr(plain));
+}
+
+void append_integer(std::string& out, long long value) {
+  char digits[24];
+  const auto end = std::to_chars(digits, digits + sizeof digits, value).ptr;
+  out.append(digits, end);
+}
+
+void append_fixed(std::string& out, double value, int decimals) {
+  static constexpr double scales[] = {1.0, 10.0, 100.0, 1000.0};
+  if (decimals >= 0 && decimals <= 3 && std::abs(value) < 1e9) {
+    // |value| · 10^N is within 10^-6 of the exact product below 10^12; a product more than 10^-4
+    // from a half rounds to the nearest whole number as the exact one does.
+    const double scaled = std::abs(value) * scales[decimals];
+    const double whole = std::nearbyint(scaled);
+    if (std::abs(scaled - whole) < 0.5 - 1e-4) {
+      char digits[32];
+      char* at = digits;
+      if (std::signbit(value)) *at++ = '-';
+      const auto n = static_cast<std::uint64_t>(whole);
+      const auto scale = static_cast<std::uint64_t>(scales[decimals]);
+      at = std::to_chars(at, digits + sizeof digits, n / scale).ptr;
+      if (decimals > 0) {
+        *at++ = '.';
+        std::uint64_t fraction = n % scale;
+        for (int d = decimals - 1; d >= 0; --d) {
+          at[d] = static_cast<char>('0' + fraction % 10);
+          fraction /= 10;
+        }
+        at += decimals;
+      }
+      out.append(digits, at);
+      return;
     }
   }
-  return out;
+  fmt::format_to(std::back_inserter(out), "{:.{}f}", value, decimals);
 }
 
 std::vector<double> nice_ticks(double low, double high, int count) {
@@ -145,8 +192,13 @@ std::vector<double> nice_ticks(double low, double high, int count) {
   return ticks;
 }
 
-std::string svg_plot(const Plot& given) {
-  Plot plot = given;
+std::string svg_plot(const Plot& plot) {
+  std::string svg;
+  append_svg_plot(svg, plot);
+  return svg;
+}
+
+void append_svg_plot(std::string& svg, const Plot& plot) {
   Range xr, yr;
   for (const PlotSeries& s : plot.series) {
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
@@ -166,139 +218,261 @@ std::string svg_plot(const Plot& given) {
   const double w = plot.width, h = plot.height;
   const double plot_w = w - left_px - right_px, plot_h = h - top_px - bottom_px;
   const auto px = [&](double x) { return left_px + (x - xr.low) / (xr.high - xr.low) * plot_w; };
-  // At most two points a pixel column (its lowest and its highest).
+  // At most two points a pixel column (its lowest and its highest): the series and bands of more
+  // are drawn from thinned copies, the others as given.
   const double bucket = (xr.high - xr.low) / plot_w;
-  for (PlotSeries& s : plot.series) {
-    if (s.x.size() > 2 * plot_w) thin(s.x, s.y, xr.low, bucket);
+  std::vector<PlotSeries> thinned_series;
+  std::vector<PlotBand> thinned_bands;
+  thinned_series.reserve(plot.series.size());
+  thinned_bands.reserve(plot.bands.size());
+  std::vector<const PlotSeries*> series;
+  std::vector<const PlotBand*> bands;
+  for (const PlotSeries& s : plot.series) {
+    if (s.x.size() > 2 * plot_w) {
+      thinned_series.push_back(s);
+      thin(thinned_series.back().x, thinned_series.back().y, xr.low, bucket);
+      series.push_back(&thinned_series.back());
+    } else {
+      series.push_back(&s);
+    }
   }
-  for (PlotBand& b : plot.bands) {
-    if (b.x.size() > 2 * plot_w) thin(b, xr.low, bucket);
+  for (const PlotBand& b : plot.bands) {
+    if (b.x.size() > 2 * plot_w) {
+      thinned_bands.push_back(b);
+      thin(thinned_bands.back(), xr.low, bucket);
+      bands.push_back(&thinned_bands.back());
+    } else {
+      bands.push_back(&b);
+    }
   }
   const auto py = [&](double y) { return top_px + (yr.high - y) / (yr.high - yr.low) * plot_h; };
+  // The text is appended piece by piece: `text` as it is, `number` a coordinate to 0.1 px,
+  // `escaped` for HTML.
+  const auto text = [&svg](std::string_view t) { svg.append(t); };
+  const auto number = [&svg](double v) { append_fixed(svg, v, 1); };
+  const auto escaped = [&svg](std::string_view t) { append_html_escaped(svg, t); };
 
-  std::string svg = fmt::format(
-      "<svg class=\"plot\" xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
-      "viewBox=\"0 0 {0} {1}\" role=\"img\" aria-label=\"{2}\">\n",
-      plot.width, plot.height, html_escape(plot.title));
-  svg +=
-      fmt::format("<text class=\"title\" x=\"{}\" y=\"16\" font-size=\"13\" font-weight=\"bold\">{}</text>\n",
-                  number(left_px), html_escape(plot.title));
-  // The legend: one row under the title, each entry its swatch and label.
+  text("<svg class=\"plot\" xmlns=\"http://www.w3.org/2000/svg\" width=\"");
+  append_integer(svg, plot.width);
+  text("\" height=\"");
+  append_integer(svg, plot.height);
+  text("\" viewBox=\"0 0 ");
+  append_integer(svg, plot.width);
+  text(" ");
+  append_integer(svg, plot.height);
+  text("\" role=\"img\" aria-label=\"");
+  escaped(plot.title);
+  text("\">\n<text class=\"title\" x=\"");
+  number(left_px);
+  text("\" y=\"16\" font-size=\"13\" font-weight=\"bold\">");
+  escaped(plot.title);
+  text("</text>\n");
+  // The legend: one row under the title, each entry its swatch (drawn at `lx`) and label.
   double lx = left_px;
-  const auto legend = [&](const std::string& label, const std::string& swatch) {
-    svg += fmt::format("<g class=\"legend\">{}<text x=\"{}\" y=\"35\" font-size=\"11\">{}</text></g>\n",
-                       swatch, number(lx + 16), html_escape(label));
+  const auto legend = [&](const std::string& label) {
+    text("<text x=\"");
+    number(lx + 16);
+    text("\" y=\"35\" font-size=\"11\">");
+    escaped(label);
+    text("</text></g>\n");
     lx += 24 + 6.2 * static_cast<double>(label.size());
   };
   for (const PlotBand& b : plot.bands) {
     if (b.label.empty()) continue;
-    legend(b.label, fmt::format("<rect x=\"{}\" y=\"27\" width=\"12\" height=\"10\" fill=\"{}\" "
-                                "fill-opacity=\"{}\"/>",
-                                number(lx), b.color, std::min(1.0, b.opacity * 2)));
+    text("<g class=\"legend\"><rect x=\"");
+    number(lx);
+    text("\" y=\"27\" width=\"12\" height=\"10\" fill=\"");
+    text(b.color);
+    fmt::format_to(std::back_inserter(svg), "\" fill-opacity=\"{}\"/>", std::min(1.0, b.opacity * 2));
+    legend(b.label);
   }
   for (const PlotSeries& s : plot.series) {
     if (s.label.empty()) continue;
-    legend(s.label, s.points ? fmt::format("<circle cx=\"{}\" cy=\"31\" r=\"3\" fill=\"{}\"/>",
-                                           number(lx + 6), s.color)
-                             : fmt::format("<line x1=\"{}\" y1=\"31\" x2=\"{}\" y2=\"31\" stroke=\"{}\" "
-                                           "stroke-width=\"2\"{}/>",
-                                           number(lx), number(lx + 12), s.color,
-                                           s.dashed ? " stroke-dasharray=\"4 2\"" : ""));
+    if (s.points) {
+      text("<g class=\"legend\"><circle cx=\"");
+      number(lx + 6);
+      text("\" cy=\"31\" r=\"3\" fill=\"");
+      text(s.color);
+      text("\"/>");
+    } else {
+      text("<g class=\"legend\"><line x1=\"");
+      number(lx);
+      text("\" y1=\"31\" x2=\"");
+      number(lx + 12);
+      text("\" y2=\"31\" stroke=\"");
+      text(s.color);
+      text("\" stroke-width=\"2\"");
+      if (s.dashed) text(" stroke-dasharray=\"4 2\"");
+      text("/>");
+    }
+    legend(s.label);
   }
   if (!plot.marks.empty() && !plot.marks_label.empty()) {
-    legend(plot.marks_label,
-           fmt::format("<line x1=\"{0}\" y1=\"26\" x2=\"{0}\" y2=\"37\" stroke=\"{1}\" stroke-width=\"2\"/>",
-                       number(lx + 6), plot.marks.front().color));
+    text("<g class=\"legend\"><line x1=\"");
+    number(lx + 6);
+    text("\" y1=\"26\" x2=\"");
+    number(lx + 6);
+    text("\" y2=\"37\" stroke=\"");
+    text(plot.marks.front().color);
+    text("\" stroke-width=\"2\"/>");
+    legend(plot.marks_label);
   }
 
   // The axes: a frame, grid lines at the ticks, their labels, the axis labels.
-  svg += fmt::format(
-      "<rect class=\"frame\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>\n",
-      number(left_px), number(top_px), number(plot_w), number(plot_h));
+  text("<rect class=\"frame\" x=\"");
+  number(left_px);
+  text("\" y=\"");
+  number(top_px);
+  text("\" width=\"");
+  number(plot_w);
+  text("\" height=\"");
+  number(plot_h);
+  text("\" fill=\"none\" stroke=\"#444\"/>\n");
   const std::vector<double> x_ticks = nice_ticks(xr.low, xr.high, 8);
   const std::vector<double> y_ticks = nice_ticks(yr.low, yr.high, 5);
   const double x_step = x_ticks.size() > 1 ? x_ticks[1] - x_ticks[0] : 1.0;
   const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
-  svg += "<g class=\"axis x\" font-size=\"10\" text-anchor=\"middle\">\n";
+  text("<g class=\"axis x\" font-size=\"10\" text-anchor=\"middle\">\n");
   for (const double t : x_ticks) {
-    svg += fmt::format(
-        "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" "
-        "y=\"{3}\">{4}</text>\n",
-        number(px(t)), number(top_px), number(top_px + plot_h), number(top_px + plot_h + 13),
-        tick_label(t, x_step));
+    text("<line x1=\"");
+    number(px(t));
+    text("\" y1=\"");
+    number(top_px);
+    text("\" x2=\"");
+    number(px(t));
+    text("\" y2=\"");
+    number(top_px + plot_h);
+    text("\" stroke=\"#ddd\"/><text x=\"");
+    number(px(t));
+    text("\" y=\"");
+    number(top_px + plot_h + 13);
+    text("\">");
+    text(tick_label(t, x_step));
+    text("</text>\n");
   }
-  svg += fmt::format("<text class=\"label\" x=\"{}\" y=\"{}\" font-size=\"11\">{}</text>\n</g>\n",
-                     number(left_px + plot_w / 2), number(h - 6), html_escape(plot.x_label));
-  svg += "<g class=\"axis y\" font-size=\"10\" text-anchor=\"end\">\n";
+  text("<text class=\"label\" x=\"");
+  number(left_px + plot_w / 2);
+  text("\" y=\"");
+  number(h - 6);
+  text("\" font-size=\"11\">");
+  escaped(plot.x_label);
+  text("</text>\n</g>\n<g class=\"axis y\" font-size=\"10\" text-anchor=\"end\">\n");
   for (const double t : y_ticks) {
-    svg += fmt::format(
-        "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"#ddd\"/><text x=\"{3}\" "
-        "y=\"{4}\">{5}</text>\n",
-        number(left_px), number(py(t)), number(left_px + plot_w), number(left_px - 4), number(py(t) + 3),
-        tick_label(t, y_step));
+    text("<line x1=\"");
+    number(left_px);
+    text("\" y1=\"");
+    number(py(t));
+    text("\" x2=\"");
+    number(left_px + plot_w);
+    text("\" y2=\"");
+    number(py(t));
+    text("\" stroke=\"#ddd\"/><text x=\"");
+    number(left_px - 4);
+    text("\" y=\"");
+    number(py(t) + 3);
+    text("\">");
+    text(tick_label(t, y_step));
+    text("</text>\n");
   }
-  svg += fmt::format(
-      "<text class=\"label\" x=\"14\" y=\"{0}\" font-size=\"11\" text-anchor=\"middle\" "
-      "transform=\"rotate(-90 14 {0})\">{1}</text>\n</g>\n",
-      number(top_px + plot_h / 2), html_escape(plot.y_label));
+  text("<text class=\"label\" x=\"14\" y=\"");
+  number(top_px + plot_h / 2);
+  text("\" font-size=\"11\" text-anchor=\"middle\" transform=\"rotate(-90 14 ");
+  number(top_px + plot_h / 2);
+  text(")\">");
+  escaped(plot.y_label);
+  text("</text>\n</g>\n");
 
   // Bands first, then marks, then the series over them. A NaN ends a piece of a band or a line.
-  for (const PlotBand& b : plot.bands) {
+  for (const PlotBand* b : bands) {
     std::size_t i = 0;
-    while (i < b.x.size()) {
-      std::vector<std::size_t> piece;
-      for (; i < b.x.size() && i < b.low.size() && i < b.high.size(); ++i) {
-        if (!std::isfinite(b.low[i]) || !std::isfinite(b.high[i])) break;
-        piece.push_back(i);
+    while (i < b->x.size()) {
+      const std::size_t first = i;
+      for (; i < b->x.size() && i < b->low.size() && i < b->high.size(); ++i) {
+        if (!std::isfinite(b->low[i]) || !std::isfinite(b->high[i])) break;
       }
+      const std::size_t end = i;
       ++i;
-      if (piece.empty()) continue;
-      std::string d;
-      for (const std::size_t k : piece)
-        d += fmt::format("{}{} {} ", d.empty() ? "M" : "L", number(px(b.x[k])), number(py(b.high[k])));
-      for (auto k = piece.rbegin(); k != piece.rend(); ++k)
-        d += fmt::format("L{} {} ", number(px(b.x[*k])), number(py(b.low[*k])));
-      svg += fmt::format("<path class=\"band\" d=\"{}Z\" fill=\"{}\" fill-opacity=\"{}\" stroke=\"none\"/>\n",
-                         d, b.color, b.opacity);
+      if (end == first) continue;
+      text("<path class=\"band\" d=\"");
+      for (std::size_t k = first; k < end; ++k) {
+        text(k == first ? "M" : "L");
+        number(px(b->x[k]));
+        text(" ");
+        number(py(b->high[k]));
+        text(" ");
+      }
+      for (std::size_t k = end; k-- > first;) {
+        text("L");
+        number(px(b->x[k]));
+        text(" ");
+        number(py(b->low[k]));
+        text(" ");
+      }
+      text("Z\" fill=\"");
+      text(b->color);
+      fmt::format_to(std::back_inserter(svg), "\" fill-opacity=\"{}\" stroke=\"none\"/>\n", b->opacity);
     }
   }
   for (const PlotMark& m : plot.marks) {
-    svg += fmt::format(
-        "<line class=\"mark\" x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"{3}\" "
-        "stroke-width=\"1.5\" "
-        "stroke-opacity=\"0.7\"><title>{4}</title></line>\n",
-        number(px(m.x)), number(top_px), number(top_px + plot_h), m.color, html_escape(m.label));
+    text("<line class=\"mark\" x1=\"");
+    number(px(m.x));
+    text("\" y1=\"");
+    number(top_px);
+    text("\" x2=\"");
+    number(px(m.x));
+    text("\" y2=\"");
+    number(top_px + plot_h);
+    text("\" stroke=\"");
+    text(m.color);
+    text("\" stroke-width=\"1.5\" stroke-opacity=\"0.7\"><title>");
+    escaped(m.label);
+    text("</title></line>\n");
   }
-  for (const PlotSeries& s : plot.series) {
-    const std::size_t n = std::min(s.x.size(), s.y.size());
-    if (s.points) {
-      svg += fmt::format("<g class=\"series\" fill=\"{}\">", s.color);
+  for (const PlotSeries* s : series) {
+    const std::size_t n = std::min(s->x.size(), s->y.size());
+    if (s->points) {
+      text("<g class=\"series\" fill=\"");
+      text(s->color);
+      text("\">");
       for (std::size_t i = 0; i < n; ++i) {
-        if (std::isfinite(s.y[i]))
-          svg +=
-              fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"2.5\"/>", number(px(s.x[i])), number(py(s.y[i])));
+        if (!std::isfinite(s->y[i])) continue;
+        text("<circle cx=\"");
+        number(px(s->x[i]));
+        text("\" cy=\"");
+        number(py(s->y[i]));
+        text("\" r=\"2.5\"/>");
       }
-      svg += "</g>\n";
+      text("</g>\n");
       continue;
     }
-    std::string d;
+    const std::size_t path = svg.size();
+    text("<path class=\"series\" d=\"");
+    const std::size_t points = svg.size();
     bool pen_down = false;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(s.y[i])) {
+      if (!std::isfinite(s->y[i])) {
         pen_down = false;
         continue;
       }
-      d += fmt::format("{}{} {} ", pen_down ? "L" : "M", number(px(s.x[i])), number(py(s.y[i])));
+      text(pen_down ? "L" : "M");
+      number(px(s->x[i]));
+      text(" ");
+      number(py(s->y[i]));
+      text(" ");
       pen_down = true;
     }
-    if (d.empty()) continue;
-    d.pop_back();
-    svg +=
-        fmt::format("<path class=\"series\" d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.6\"{}/>\n",
-                    d, s.color, s.dashed ? " stroke-dasharray=\"4 2\"" : "");
+    if (svg.size() == points) {  // nothing to draw
+      svg.resize(path);
+      continue;
+    }
+    svg.pop_back();
+    text("\" fill=\"none\" stroke=\"");
+    text(s->color);
+    text("\" stroke-width=\"1.6\"");
+    if (s->dashed) text(" stroke-dasharray=\"4 2\"");
+    text("/>\n");
   }
-  svg += "</svg>\n";
-  return svg;
+  text("</svg>\n");
 }
 
 }  // namespace slp
