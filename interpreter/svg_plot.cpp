@@ -139,42 +139,6 @@ void append_html_escaped(std::string& out, std::string_view text) {
   out.append(text.substr(plain));
 }
 
-void append_integer(std::string& out, long long value) {
-  char digits[24];
-  const auto end = std::to_chars(digits, digits + sizeof digits, value).ptr;
-  out.append(digits, end);
-}
-
-void append_fixed(std::string& out, double value, int decimals) {
-  static constexpr double scales[] = {1.0, 10.0, 100.0, 1000.0};
-  if (decimals >= 0 && decimals <= 3 && std::abs(value) < 1e9) {
-    // |value| · 10^N is within 10^-6 of the exact product below 10^12; a product more than 10^-4
-    // from a half rounds to the nearest whole number as the exact one does.
-    const double scaled = std::abs(value) * scales[decimals];
-    const double whole = std::nearbyint(scaled);
-    if (std::abs(scaled - whole) < 0.5 - 1e-4) {
-      char digits[32];
-      char* at = digits;
-      if (std::signbit(value)) *at++ = '-';
-      const auto n = static_cast<std::uint64_t>(whole);
-      const auto scale = static_cast<std::uint64_t>(scales[decimals]);
-      at = std::to_chars(at, digits + sizeof digits, n / scale).ptr;
-      if (decimals > 0) {
-        *at++ = '.';
-        std::uint64_t fraction = n % scale;
-        for (int d = decimals - 1; d >= 0; --d) {
-          at[d] = static_cast<char>('0' + fraction % 10);
-          fraction /= 10;
-        }
-        at += decimals;
-      }
-      out.append(digits, at);
-      return;
-    }
-  }
-  fmt::format_to(std::back_inserter(out), "{:.{}f}", value, decimals);
-}
-
 std::vector<double> nice_ticks(double low, double high, int count) {
   std::vector<double> ticks;
   if (!(high > low) || count < 1) return ticks;

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "language/number_text.hpp"
+
 namespace slp {
 
 struct PlotSeries {
@@ -53,13 +55,6 @@ void append_svg_plot(std::string& out, const Plot& plot);
 // `text` escaped for HTML and SVG text and attributes (& < > " ').
 std::string html_escape(std::string_view text);
 void append_html_escaped(std::string& out, std::string_view text);
-
-// `value` as fmt's "{:.Nf}" writes it, N = `decimals` (0 to 3; correctly rounded, ties to even,
-// "-0.0" for a small negative), appended to `out`: the page's coordinates, without fmt's parsing
-// of a format string per number (fmt itself only for a value near a tie or of 10^9 and more).
-void append_fixed(std::string& out, double value, int decimals);
-// A whole number, in decimal.
-void append_integer(std::string& out, long long value);
 
 // The ticks of an axis from `low` to `high`: about `count` of them, at 1, 2 or 5 times a power of
 // ten, inside the range.

@@ -2,33 +2,68 @@
 
 #include <fmt/format.h>
 
+#include <iterator>
+
 #include "language/json.hpp"
+#include "language/number_text.hpp"
 
 namespace slp {
 
 namespace {
 
-std::string six(const Vector6& v) {
-  return fmt::format("[{},{},{},{},{},{}]", json_number(v[0]), json_number(v[1]), json_number(v[2]),
-                     json_number(v[3]), json_number(v[4]), json_number(v[5]));
+// Appends to `out` piece by piece, each event's words and fields formatted straight into its
+// strings (no temporary string a number or a name).
+void put(std::string& out, std::string_view text) { out.append(text); }
+void put_count(std::string& out, long long n, std::string_view noun) {
+  append_integer(out, n);
+  out += ' ';
+  out.append(noun);
+  if (n != 1) out += 's';
+}
+
+// `[x,y,z,o,a,t]`, every digit.
+void put_six(std::string& out, const Vector6& v) {
+  out += '[';
+  for (int i = 0; i < 6; ++i) {
+    if (i > 0) out += ',';
+    append_json_number(out, v[i]);
+  }
+  out += ']';
 }
 
 // `(x, y, z, o, a, t)` for people: six significant digits.
-std::string pose_text(const Pose& p) {
+void put_pose(std::string& out, const Pose& p) {
   const Vector6& v = p.vector();
-  return fmt::format("({:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g}, {:.6g})", v[0], v[1], v[2], v[3], v[4], v[5]);
+  out += '(';
+  for (int i = 0; i < 6; ++i) {
+    if (i > 0) out += ", ";
+    append_general(out, v[i], 6);
+  }
+  out += ')';
+}
+
+// `"name":` then the JSON string.
+void put_member(std::string& out, std::string_view name, std::string_view text) {
+  out += '"';
+  out.append(name);
+  out += "\":";
+  append_json_string(out, text);
 }
 
 }  // namespace
 
-void EventTeller::tell(EventKind kind, const SourceRange& site, std::string what, std::string fields) {
-  RunEvent e;
-  e.kind = kind;
+void EventTeller::tell(const SourceRange& site) {
+  RunEvent& e = event_;
   e.cycle = cycle_;
-  if (engine_) e.time_s = engine_->simulated_time_s();
-  if (site.file) e.site = fmt::format("{}:{}:{}", site.file_name(), site.begin.line, site.begin.column);
-  e.what = std::move(what);
-  e.fields = std::move(fields);
+  e.time_s = engine_ ? std::optional<double>(engine_->simulated_time_s()) : std::nullopt;
+  e.site.clear();
+  if (site.file) {
+    e.site.append(site.file_name());
+    e.site += ':';
+    append_integer(e.site, site.begin.line);
+    e.site += ':';
+    append_integer(e.site, site.begin.column);
+  }
   sink_->event(e);
 }
 
@@ -36,116 +71,256 @@ void EventTeller::servo_begin(const SourceRange& site, std::string_view actuator
                               std::size_t conditions) {
   if (!wanted(EventKind::servo_begin)) return;
   // A feed-forward names no actuator: it reads `conditions` components and moves nothing.
-  tell(EventKind::servo_begin, site,
-       actuator.empty()
-           ? fmt::format("feed-forward at {} ({} component{})", state, conditions, conditions == 1 ? "" : "s")
-       : state.empty()
-           ? fmt::format("servo of {} ({} condition{})", actuator, conditions, conditions == 1 ? "" : "s")
-           : fmt::format("servo of {} at {} ({} condition{})", actuator, state, conditions,
-                         conditions == 1 ? "" : "s"),
-       fmt::format("\"actuator\":{},\"state\":{},\"conditions\":{}", json_string(actuator),
-                   state.empty() ? "null" : json_string(state), conditions));
+  std::string& what = event_.what;
+  const auto n = static_cast<long long>(conditions);
+  if (actuator.empty()) {
+    put(what, "feed-forward at ");
+    put(what, state);
+    put(what, " (");
+    put_count(what, n, "component");
+  } else {
+    put(what, "servo of ");
+    put(what, actuator);
+    if (!state.empty()) {
+      put(what, " at ");
+      put(what, state);
+    }
+    put(what, " (");
+    put_count(what, n, "condition");
+  }
+  what += ')';
+  if (fields()) {
+    std::string& f = event_.fields;
+    put_member(f, "actuator", actuator);
+    put(f, ",\"state\":");
+    if (state.empty()) {
+      put(f, "null");
+    } else {
+      append_json_string(f, state);
+    }
+    put(f, ",\"conditions\":");
+    append_integer(f, n);
+  }
+  tell(site);
 }
 
 void EventTeller::guard_stop(const SourceRange& site, std::string_view actuator, std::string_view test,
                              int increments) {
   if (!wanted(EventKind::guard_stop)) return;
-  tell(EventKind::guard_stop, site,
-       fmt::format("{} stopped: `{}` held after {} increment{}", actuator, test, increments,
-                   increments == 1 ? "" : "s"),
-       fmt::format("\"actuator\":{},\"test\":{},\"increments\":{}", json_string(actuator), json_string(test),
-                   increments));
+  std::string& what = event_.what;
+  put(what, actuator);
+  put(what, " stopped: `");
+  put(what, test);
+  put(what, "` held after ");
+  put_count(what, increments, "increment");
+  if (fields()) {
+    std::string& f = event_.fields;
+    put_member(f, "actuator", actuator);
+    f += ',';
+    put_member(f, "test", test);
+    put(f, ",\"increments\":");
+    append_integer(f, increments);
+  }
+  tell(site);
 }
 
 void EventTeller::fault(const SourceRange& site, std::string_view kind, std::string_view message,
                         bool handled) {
   if (!wanted(EventKind::fault)) return;
-  tell(EventKind::fault, site, fmt::format("{} fault: {}", kind, message),
-       fmt::format("\"fault\":{},\"message\":{},\"handled\":{}", json_string(kind), json_string(message),
-                   handled ? "true" : "false"));
+  std::string& what = event_.what;
+  put(what, kind);
+  put(what, " fault: ");
+  put(what, message);
+  if (fields()) {
+    std::string& f = event_.fields;
+    put_member(f, "fault", kind);
+    f += ',';
+    put_member(f, "message", message);
+    put(f, handled ? ",\"handled\":true" : ",\"handled\":false");
+  }
+  tell(site);
 }
 
 void EventTeller::handler(const SourceRange& handler, std::string_view kind) {
   if (!wanted(EventKind::handler)) return;
-  tell(EventKind::handler, handler, fmt::format("the ON handler here runs for the {} fault", kind),
-       fmt::format("\"fault\":{}", json_string(kind)));
+  std::string& what = event_.what;
+  put(what, "the ON handler here runs for the ");
+  put(what, kind);
+  put(what, " fault");
+  if (fields()) put_member(event_.fields, "fault", kind);
+  tell(handler);
 }
 
 void EventTeller::retry(const SourceRange& site, long long attempt, long long limit) {
   if (!wanted(EventKind::retry)) return;
-  tell(EventKind::retry, site,
-       attempt <= limit
-           ? fmt::format("retry {} of at most {}", attempt, limit)
-           : fmt::format("retried {} time{} already: the fault goes on", limit, limit == 1 ? "" : "s"),
-       fmt::format("\"count\":{},\"limit\":{},\"retried\":{}", attempt, limit,
-                   attempt <= limit ? "true" : "false"));
+  std::string& what = event_.what;
+  if (attempt <= limit) {
+    put(what, "retry ");
+    append_integer(what, attempt);
+    put(what, " of at most ");
+    append_integer(what, limit);
+  } else {
+    put(what, "retried ");
+    put_count(what, limit, "time");
+    put(what, " already: the fault goes on");
+  }
+  if (fields()) {
+    std::string& f = event_.fields;
+    put(f, "\"count\":");
+    append_integer(f, attempt);
+    put(f, ",\"limit\":");
+    append_integer(f, limit);
+    put(f, attempt <= limit ? ",\"retried\":true" : ",\"retried\":false");
+  }
+  tell(site);
 }
 
 void EventTeller::raise(const SourceRange& site, std::string_view kind, std::string_view message) {
   if (!wanted(EventKind::raise)) return;
-  tell(EventKind::raise, site, fmt::format("RAISE: the {} fault goes on: {}", kind, message),
-       fmt::format("\"fault\":{},\"message\":{}", json_string(kind), json_string(message)));
+  std::string& what = event_.what;
+  put(what, "RAISE: the ");
+  put(what, kind);
+  put(what, " fault goes on: ");
+  put(what, message);
+  if (fields()) {
+    std::string& f = event_.fields;
+    put_member(f, "fault", kind);
+    f += ',';
+    put_member(f, "message", message);
+  }
+  tell(site);
 }
 
 void EventTeller::search(const SourceRange& site, std::string_view state, int points,
                          const std::optional<Correction>& offset) {
   if (!wanted(EventKind::search)) return;
+  std::string& what = event_.what;
+  put(what, "search around ");
+  put(what, state);
   if (offset) {
     const Eigen::Vector3d& t = offset->translation;
-    tell(
-        EventKind::search, site,
-        fmt::format("search around {}: found after {} point{}, ({:.6g}, {:.6g}, {:.6g}) mm from its estimate",
-                    state, points, points == 1 ? "" : "s", t.x(), t.y(), t.z()),
-        fmt::format("\"state\":{},\"points\":{},\"found\":true,\"offset_mm\":[{},{},{}]", json_string(state),
-                    points, json_number(t.x()), json_number(t.y()), json_number(t.z())));
+    put(what, ": found after ");
+    put_count(what, points, "point");
+    put(what, ", (");
+    append_general(what, t.x(), 6);
+    put(what, ", ");
+    append_general(what, t.y(), 6);
+    put(what, ", ");
+    append_general(what, t.z(), 6);
+    put(what, ") mm from its estimate");
   } else {
-    tell(EventKind::search, site,
-         fmt::format("search around {}: not found at any of {} point{}", state, points,
-                     points == 1 ? "" : "s"),
-         fmt::format("\"state\":{},\"points\":{},\"found\":false,\"offset_mm\":null", json_string(state),
-                     points));
+    put(what, ": not found at any of ");
+    put_count(what, points, "point");
   }
+  if (fields()) {
+    std::string& f = event_.fields;
+    put_member(f, "state", state);
+    put(f, ",\"points\":");
+    append_integer(f, points);
+    if (offset) {
+      const Eigen::Vector3d& t = offset->translation;
+      put(f, ",\"found\":true,\"offset_mm\":[");
+      append_json_number(f, t.x());
+      f += ',';
+      append_json_number(f, t.y());
+      f += ',';
+      append_json_number(f, t.z());
+      f += ']';
+    } else {
+      put(f, ",\"found\":false,\"offset_mm\":null");
+    }
+  }
+  tell(site);
 }
 
 void EventTeller::io_set(const SourceRange& site, std::string_view channel, bool on) {
   if (!wanted(EventKind::io_set)) return;
-  tell(EventKind::io_set, site, fmt::format("{} set {}", channel, on ? "ON" : "OFF"),
-       fmt::format("\"channel\":{},\"level\":{}", json_string(channel), on ? "\"ON\"" : "\"OFF\""));
+  std::string& what = event_.what;
+  put(what, channel);
+  put(what, on ? " set ON" : " set OFF");
+  if (fields()) {
+    std::string& f = event_.fields;
+    put_member(f, "channel", channel);
+    put(f, on ? ",\"level\":\"ON\"" : ",\"level\":\"OFF\"");
+  }
+  tell(site);
 }
 
 void EventTeller::io_wait(const SourceRange& site, std::string_view channel, bool on, double waited_s,
                           double limit_s, bool met) {
   if (!wanted(EventKind::io_wait)) return;
-  tell(EventKind::io_wait, site,
-       met ? fmt::format("{} read {} after {:.6g} s", channel, on ? "ON" : "OFF", waited_s)
-           : fmt::format("{} did not read {} within {:.6g} s", channel, on ? "ON" : "OFF", limit_s),
-       fmt::format("\"for\":\"input\",\"channel\":{},\"level\":{},\"waited_s\":{},\"limit_s\":{},\"met\":{}",
-                   json_string(channel), on ? "\"ON\"" : "\"OFF\"", json_number(waited_s),
-                   json_number(limit_s), met ? "true" : "false"));
+  std::string& what = event_.what;
+  put(what, channel);
+  put(what, met ? " read " : " did not read ");
+  put(what, on ? "ON" : "OFF");
+  put(what, met ? " after " : " within ");
+  append_general(what, met ? waited_s : limit_s, 6);
+  put(what, " s");
+  if (fields()) {
+    std::string& f = event_.fields;
+    put(f, "\"for\":\"input\",");
+    put_member(f, "channel", channel);
+    put(f, on ? ",\"level\":\"ON\",\"waited_s\":" : ",\"level\":\"OFF\",\"waited_s\":");
+    append_json_number(f, waited_s);
+    put(f, ",\"limit_s\":");
+    append_json_number(f, limit_s);
+    put(f, met ? ",\"met\":true" : ",\"met\":false");
+  }
+  tell(site);
 }
 
 void EventTeller::wait(const SourceRange& site, double seconds) {
   if (!wanted(EventKind::io_wait)) return;
-  tell(EventKind::io_wait, site, fmt::format("waited {:.6g} s", seconds),
-       fmt::format("\"for\":\"time\",\"waited_s\":{}", json_number(seconds)));
+  std::string& what = event_.what;
+  put(what, "waited ");
+  append_general(what, seconds, 6);
+  put(what, " s");
+  if (fields()) {
+    put(event_.fields, "\"for\":\"time\",\"waited_s\":");
+    append_json_number(event_.fields, seconds);
+  }
+  tell(site);
 }
 
 void EventTeller::feed_forward(const SourceRange& site, std::string_view state, const Pose& before,
                                const Pose& after) {
   if (!wanted(EventKind::feed_forward)) return;
-  tell(EventKind::feed_forward, site,
-       fmt::format("{} estimated at {}, was {}", state, pose_text(after), pose_text(before)),
-       fmt::format("\"state\":{},\"before\":{},\"after\":{}", json_string(state), six(before.vector()),
-                   six(after.vector())));
+  std::string& what = event_.what;
+  put(what, state);
+  put(what, " estimated at ");
+  put_pose(what, after);
+  put(what, ", was ");
+  put_pose(what, before);
+  if (fields()) {
+    std::string& f = event_.fields;
+    put_member(f, "state", state);
+    put(f, ",\"before\":");
+    put_six(f, before.vector());
+    put(f, ",\"after\":");
+    put_six(f, after.vector());
+  }
+  tell(site);
 }
 
 void EventTeller::feedback(const SourceRange& site, std::string_view state, const Pose& before,
                            const Pose& after) {
   if (!wanted(EventKind::feedback)) return;
-  tell(EventKind::feedback, site,
-       fmt::format("long-term feedback moved {} to {}, was {}", state, pose_text(after), pose_text(before)),
-       fmt::format("\"state\":{},\"before\":{},\"after\":{}", json_string(state), six(before.vector()),
-                   six(after.vector())));
+  std::string& what = event_.what;
+  put(what, "long-term feedback moved ");
+  put(what, state);
+  put(what, " to ");
+  put_pose(what, after);
+  put(what, ", was ");
+  put_pose(what, before);
+  if (fields()) {
+    std::string& f = event_.fields;
+    put_member(f, "state", state);
+    put(f, ",\"before\":");
+    put_six(f, before.vector());
+    put(f, ",\"after\":");
+    put_six(f, after.vector());
+  }
+  tell(site);
 }
 
 }  // namespace slp

@@ -56,18 +56,28 @@ class EventTeller {
   void feedback(const SourceRange& site, std::string_view state, const Pose& before, const Pose& after);
 
  private:
-  void tell(EventKind kind, const SourceRange& site, std::string what, std::string fields);
-  // Whether an event of `kind` is to be formatted; a sink that only counts has it counted here.
+  // Starts an event of `kind` in `event_` (its words and fields empty, their capacity kept), if
+  // one is to be formatted; a sink that only counts has it counted here.
   bool wanted(EventKind kind) {
     if (!sink_) return false;
-    if (sink_->keeps_events()) return true;
-    sink_->count(kind);
-    return false;
+    if (!sink_->keeps_events()) {
+      sink_->count(kind);
+      return false;
+    }
+    event_.kind = kind;
+    event_.what.clear();
+    event_.fields.clear();
+    return true;
   }
+  // Whether the event's fields are to be formatted (not for a sink that keeps only the words).
+  bool fields() const { return sink_->keeps_fields(); }
+  // Tells the event in `event_`, at `site`.
+  void tell(const SourceRange& site);
 
   EventSink* sink_;
   int cycle_;
   const Engine* engine_ = nullptr;
+  RunEvent event_;  // the event being told, its strings' capacity kept from event to event
 };
 
 }  // namespace slp

@@ -10,18 +10,32 @@
 namespace slp {
 
 std::string json_string(std::string_view s) {
-  std::string out = "\"";
+  std::string out;
+  out.reserve(s.size() + 2);
+  append_json_string(out, s);
+  return out;
+}
+
+void append_json_string(std::string& out, std::string_view s) {
+  out += '"';
+  // Runs of characters that are written as they are (printable ASCII but " and \) are appended
+  // whole.
+  std::size_t plain = 0;
   for (std::size_t at = 0; at < s.size(); ++at) {
-    const char c = s[at];
-    if (static_cast<unsigned char>(c) >= 0x80) {
+    const auto c = static_cast<unsigned char>(s[at]);
+    if (c >= 0x20 && c < 0x80 && c != '"' && c != '\\') continue;
+    out.append(s.substr(plain, at - plain));
+    plain = at + 1;
+    if (c >= 0x80) {
       // JSON text is UTF-8: a byte of no well-formed sequence is written as the text `\xHH`,
       // as diagnostics show it.
       const Utf8Character character = utf8_character_at(s, at);
       if (character.length == 0) {
-        out += fmt::format("\\\\x{:02x}", static_cast<unsigned char>(c));
+        out += fmt::format("\\\\x{:02x}", c);
       } else {
         out.append(s.substr(at, character.length));
         at += character.length - 1;
+        plain = at + 1;
       }
       continue;
     }
@@ -42,22 +56,33 @@ std::string json_string(std::string_view s) {
         out += "\\t";
         break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-        } else {
-          out += c;
-        }
+        out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
     }
   }
+  out.append(s.substr(plain));
   out += '"';
-  return out;
 }
 
 std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
+  std::string out;
+  append_json_number(out, value);
+  return out;
+}
+
+void append_json_number(std::string& out, double value) {
+  if (!std::isfinite(value)) {
+    out += "null";
+    return;
+  }
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
+  out.append(buffer, result.ptr);
+}
+
+void append_json_integer(std::string& out, long long value) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
 }
 
 void JsonWriter::separate() {

@@ -14,6 +14,11 @@ std::string json_string(std::string_view s);
 // A number as JSON: the shortest form that reads back exactly; `null` for NaN and infinities.
 std::string json_number(double value);
 
+// The same appended to `out`, for writers that build a line in one buffer (the events).
+void append_json_string(std::string& out, std::string_view s);
+void append_json_number(std::string& out, double value);
+void append_json_integer(std::string& out, long long value);
+
 class JsonWriter {
  public:
   JsonWriter& begin_object();

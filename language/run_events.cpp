@@ -40,13 +40,21 @@ void append_event_members(std::string& out, const RunEvent& e) {
   out += "\"kind\":\"";
   out += to_string(e.kind);
   out += "\",\"cycle\":";
-  out += std::to_string(e.cycle);
+  append_json_integer(out, e.cycle);
   out += ",\"time_s\":";
-  out += e.time_s ? json_number(*e.time_s) : "null";
+  if (e.time_s) {
+    append_json_number(out, *e.time_s);
+  } else {
+    out += "null";
+  }
   out += ",\"site\":";
-  out += e.site.empty() ? "null" : json_string(e.site);
+  if (e.site.empty()) {
+    out += "null";
+  } else {
+    append_json_string(out, e.site);
+  }
   out += ",\"what\":";
-  out += json_string(e.what);
+  append_json_string(out, e.what);
   if (!e.fields.empty()) {
     out += ',';
     out += e.fields;

@@ -47,6 +47,9 @@ class EventSink {
   // A sink that only counts (no --events, no --report: the summary's counts) is told the kind
   // alone, and no event's words are formatted for it: false.
   virtual bool keeps_events() const { return true; }
+  // A sink that keeps no event's fields (the report page's history alone) is told events whose
+  // `fields` are empty: false.
+  virtual bool keeps_fields() const { return true; }
   virtual void count(EventKind /*kind*/) {}
 };
 

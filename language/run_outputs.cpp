@@ -12,6 +12,7 @@
 #include "language/cell_record.hpp"
 #include "language/file_io.hpp"
 #include "language/json.hpp"
+#include "language/number_text.hpp"
 #include "language/run_events.hpp"
 #include "language/run_history.hpp"
 #include "language/run_mcap.hpp"
@@ -105,38 +106,72 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
     e.cycle = r.program_cycle;
     e.time_s = time();
     e.site = site_;
-    e.what.clear();
-    fmt::format_to(std::back_inserter(e.what), "servo of ({}, {}) ended: {} reading{}, {} move{}", state_,
-                   sensor_, r.readings, r.readings == 1 ? "" : "s", r.iterations,
-                   r.iterations == 1 ? "" : "s");
-    if (r.confidence) fmt::format_to(std::back_inserter(e.what), ", confidence {:.3g}", *r.confidence);
-    e.fields.assign(pair_json_);
-    fmt::format_to(
-        std::back_inserter(e.fields),
-        ",\"readings\":{},\"moves\":{},\"servo_time_s\":{},\"confidence\":{},\"within_tolerance\":{}",
-        r.readings, r.iterations, json_number(r.servo_time_s),
-        r.confidence ? json_number(*r.confidence) : "null",
-        r.within_tolerance ? (*r.within_tolerance ? "true" : "false") : "null");
+    std::string& what = e.what;
+    what.assign("servo of (");
+    what += state_;
+    what += ", ";
+    what += sensor_;
+    what += ") ended: ";
+    append_json_integer(what, r.readings);
+    what += r.readings == 1 ? " reading, " : " readings, ";
+    append_json_integer(what, r.iterations);
+    what += r.iterations == 1 ? " move" : " moves";
+    if (r.confidence) {
+      what += ", confidence ";
+      append_general(what, *r.confidence, 3);
+    }
+    std::string& f = e.fields;
+    f.assign(pair_json_);
+    f += ",\"readings\":";
+    append_json_integer(f, r.readings);
+    f += ",\"moves\":";
+    append_json_integer(f, r.iterations);
+    f += ",\"servo_time_s\":";
+    append_json_number(f, r.servo_time_s);
+    f += ",\"confidence\":";
+    if (r.confidence) {
+      append_json_number(f, *r.confidence);
+    } else {
+      f += "null";
+    }
+    f += r.within_tolerance
+             ? (*r.within_tolerance ? ",\"within_tolerance\":true" : ",\"within_tolerance\":false")
+             : ",\"within_tolerance\":null";
     events_.event(e);
     publish(e);
   }
   void alarm(const Alarm& alarm) override {
     if (history_) history_->alarm(alarm);
-    tell({EventKind::alarm,
-          alarm.program_cycle,
-          time(),
-          {},
-          alarm.message(),
-          fmt::format("\"alarm\":{{\"kind\":{},\"name\":{},\"component\":{},\"value\":{},\"initial\":{}}}",
-                      json_string(to_string(alarm.kind)), json_string(alarm.name),
-                      json_string(component_names[static_cast<std::size_t>(alarm.component)]),
-                      json_number(alarm.value), json_number(alarm.initial))});
+    RunEvent& e = alarm_;
+    e.kind = EventKind::alarm;
+    e.cycle = alarm.program_cycle;
+    e.time_s = time();
+    e.what = alarm.message();
+    e.fields.clear();
+    if (keeps_fields()) {
+      std::string& f = e.fields;
+      f += "\"alarm\":{\"kind\":";
+      append_json_string(f, to_string(alarm.kind));
+      f += ",\"name\":";
+      append_json_string(f, alarm.name);
+      f += ",\"component\":";
+      append_json_string(f, component_names[static_cast<std::size_t>(alarm.component)]);
+      f += ",\"value\":";
+      append_json_number(f, alarm.value);
+      f += ",\"initial\":";
+      append_json_number(f, alarm.initial);
+      f += '}';
+    }
+    tell(e);
   }
   void event(const RunEvent& event) override {
     if (event.kind == EventKind::servo_begin) site_ = event.site;
     tell(event);
   }
   bool keeps_events() const override { return events_.writing() || history_ || mcap_; }
+  // The report's history draws an event from its words: its fields only for the events' file and
+  // the MCAP file.
+  bool keeps_fields() const override { return events_.writing() || mcap_; }
   void count(EventKind kind) override { events_.count(kind); }
 
  private:
@@ -169,6 +204,7 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
   std::function<std::optional<double>()> clock_;  // the engine's simulated time
   std::string site_;                              // the statement of the servo under way
   RunEvent servo_end_;
+  RunEvent alarm_;
   const void* last_pair_ = nullptr;  // the state (or actuator) and sensor of the last servo's end
   const Sensor* last_sensor_ = nullptr;
   std::string state_, sensor_, pair_json_;  // their names, and as the event's `pair`

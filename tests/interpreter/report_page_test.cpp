@@ -4,14 +4,11 @@
 
 #include <catch2/catch.hpp>
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <string>
-#include <vector>
 
 #include "interpreter/report_page.hpp"
 #include "interpreter/svg_plot.hpp"
@@ -192,46 +189,7 @@ TEST_CASE("a plot of many thousand points draws a few hundred, its extremes kept
 
 namespace slp {
 
-TEST_CASE("a page's numbers are written as fmt's {:.Nf} writes them: rounded, ties to even, -0.0",
-          "[report]") {
-  std::vector<double> values = {0.0,
-                                -0.0,
-                                0.25,
-                                0.75,
-                                1.25,
-                                2.5,
-                                -0.05,
-                                -0.04,
-                                0.05,
-                                0.15,
-                                123.45,
-                                1e9 - 0.05,
-                                1e9,
-                                1e12 + 0.25,
-                                1e300,
-                                -7.0,
-                                0.0005,
-                                0.0015,
-                                99.95,
-                                std::numeric_limits<double>::quiet_NaN(),
-                                std::numeric_limits<double>::infinity()};
-  for (int k = -400; k <= 400; ++k) values.push_back(k / 40.0);  // every tie of 1, 2 and 3 decimals
-  std::uint64_t bits = 0x9e3779b97f4a7c15;                       // a seeded scramble of magnitudes
-  for (int i = 0; i < 3000; ++i) {
-    bits = bits * 6364136223846793005 + 1442695040888963407;
-    const double unit = static_cast<double>(bits >> 11) / 9007199254740992.0;
-    values.push_back((unit - 0.5) * std::pow(10.0, i % 12 - 3));
-  }
-  for (const double v : values) {
-    for (int decimals = 0; decimals <= 3; ++decimals) {
-      std::string out = "x";
-      append_fixed(out, v, decimals);
-      INFO(fmt::format("{} to {} decimals", v, decimals));
-      std::string expected = "x";
-      expected += fmt::format("{:.{}f}", v, decimals);
-      CHECK(out == expected);
-    }
-  }
+TEST_CASE("text is escaped for HTML, appended to a page", "[report]") {
   std::string escaped = "a";
   append_html_escaped(escaped, "<b> & \"c\" 'd'");
   CHECK(escaped == "a&lt;b&gt; &amp; &quot;c&quot; &#39;d&#39;");
