@@ -247,11 +247,19 @@ std::string_view item_what(const RunHistory& run, const TimelineItem& item, std:
   if (item.event) return item.event->what;
   const ServoRow& r = *item.row;
   const HistoryPair& pair = run.pair(r);
-  scratch.clear();
-  fmt::format_to(std::back_inserter(scratch), "servo of ({}, {}) ended: {} reading{}, {} move{}", pair.state,
-                 pair.sensor, r.readings, r.readings == 1 ? "" : "s", r.iterations,
-                 r.iterations == 1 ? "" : "s");
-  if (r.confidence) fmt::format_to(std::back_inserter(scratch), ", confidence {:.3g}", *r.confidence);
+  scratch.assign("servo of (");
+  scratch += pair.state;
+  scratch += ", ";
+  scratch += pair.sensor;
+  scratch += ") ended: ";
+  append_integer(scratch, r.readings);
+  scratch += r.readings == 1 ? " reading, " : " readings, ";
+  append_integer(scratch, r.iterations);
+  scratch += r.iterations == 1 ? " move" : " moves";
+  if (r.confidence) {
+    scratch += ", confidence ";
+    append_general(scratch, *r.confidence, 3);
+  }
   return scratch;
 }
 

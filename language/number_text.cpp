@@ -31,32 +31,76 @@ char* put_digits(char* at, std::uint64_t n, int digits) {
   return at + digits;
 }
 
+// `n` in decimal, its last digit before `end`; returns where its first is.
+char* put_whole(char* end, std::uint64_t n) {
+  static constexpr char pairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  while (n >= 100) {
+    const std::uint64_t two = n % 100;
+    n /= 100;
+    *--end = pairs[2 * two + 1];
+    *--end = pairs[2 * two];
+  }
+  if (n >= 10) {
+    *--end = pairs[2 * n + 1];
+    *--end = pairs[2 * n];
+  } else {
+    *--end = static_cast<char>('0' + n);
+  }
+  return end;
+}
+
+// The last `decimals` digits of `n` and the point before them, before `end`.
+template <int decimals>
+char* put_decimals(char* end, std::uint64_t n) {
+  for (int d = 0; d < decimals; ++d) {
+    *--end = static_cast<char>('0' + n % 10);
+    n /= 10;
+  }
+  *--end = '.';
+  return end;
+}
+
 }  // namespace
 
 void append_fixed(std::string& out, double value, int decimals) {
-  static constexpr double scales[] = {1.0, 10.0, 100.0, 1000.0};
+  static constexpr std::uint64_t scales[] = {1, 10, 100, 1000};
   if (decimals >= 0 && decimals <= 3 && std::abs(value) < 1e9) {
     // |value| · 10^N is within 10^-6 of the exact product below 10^12; a product more than 10^-4
-    // from a half rounds to the nearest whole number as the exact one does.
-    const double scaled = std::abs(value) * scales[decimals];
-    const double whole = std::nearbyint(scaled);
-    if (std::abs(scaled - whole) < 0.5 - 1e-4) {
-      char digits[32];
-      char* at = digits;
-      if (std::signbit(value)) *at++ = '-';
-      const auto n = static_cast<std::uint64_t>(whole);
-      const auto scale = static_cast<std::uint64_t>(scales[decimals]);
-      at = std::to_chars(at, digits + sizeof digits, n / scale).ptr;
-      if (decimals > 0) {
-        *at++ = '.';
-        std::uint64_t fraction = n % scale;
-        for (int d = decimals - 1; d >= 0; --d) {
-          at[d] = static_cast<char>('0' + fraction % 10);
-          fraction /= 10;
-        }
-        at += decimals;
+    // from a half rounds to the nearest whole number as the exact one does. Its whole part and
+    // fraction are exact (no libm call, no rounding mode asked).
+    const double scaled = std::abs(value) * static_cast<double>(scales[decimals]);
+    auto n = static_cast<std::uint64_t>(scaled);
+    const double fraction = scaled - static_cast<double>(n);
+    if (fraction > 0.5 + 1e-4) ++n;
+    if (fraction > 0.5 + 1e-4 || fraction < 0.5 - 1e-4) {
+      // The decimals from the last, the point, the whole part two digits at a time, the sign.
+      char text[32];
+      char* const end = text + sizeof text;
+      char* at = end;
+      // The divisions by constants (multiplications), one case a number of decimals.
+      switch (decimals) {
+        case 1:
+          *--at = static_cast<char>('0' + n % 10);
+          *--at = '.';
+          n /= 10;
+          break;
+        case 2:
+          at = put_decimals<2>(at, n);
+          n /= 100;
+          break;
+        case 3:
+          at = put_decimals<3>(at, n);
+          n /= 1000;
+          break;
+        default:
+          break;
       }
-      out.append(digits, at);
+      at = put_whole(at, n);
+      if (std::signbit(value)) *--at = '-';
+      out.append(at, static_cast<std::size_t>(end - at));
       return;
     }
   }
@@ -65,6 +109,10 @@ void append_fixed(std::string& out, double value, int decimals) {
 
 void append_general(std::string& out, double value, int precision) {
   const double magnitude = std::abs(value);
+  if (magnitude == 0.0) {  // a pose's components are mostly 0
+    out += std::signbit(value) ? "-0" : "0";
+    return;
+  }
   if (precision >= 1 && precision <= 9 && magnitude >= 1e-4 && magnitude < 1e9) {
     // The decimal exponent of the value rounded to `precision` digits: the value's own, or one
     // more where it rounds up to a power of ten (999.9996 to 1000.00).
