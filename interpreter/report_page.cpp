@@ -395,9 +395,9 @@ struct StudyPair {
   std::vector<const ServoRow*> all;
 };
 
-double quantile(std::vector<double> v, double q) {
+// The `q` quantile of `v`, sorted.
+double quantile(const std::vector<double>& v, double q) {
   if (v.empty()) return nan;
-  std::sort(v.begin(), v.end());
   const double at = q * static_cast<double>(v.size() - 1);
   const auto i = static_cast<std::size_t>(std::floor(at));
   const std::size_t j = std::min(i + 1, v.size() - 1);
@@ -434,6 +434,7 @@ void append_study_pair_section(std::string& html, const StudyPair& p, std::uint6
         if (std::isfinite(v)) values.push_back(v);
         if (p.tolerance) tol = (*p.tolerance)[c];
       }
+      std::sort(values.begin(), values.end());
       range.low.push_back(quantile(values, 0.0)), range.high.push_back(quantile(values, 1.0));
       middle.low.push_back(quantile(values, 0.1)), middle.high.push_back(quantile(values, 0.9));
       median.y.push_back(quantile(values, 0.5));

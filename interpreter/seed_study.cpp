@@ -62,9 +62,10 @@ struct SeedRun {
 };
 
 SeedRun run_one_seed(const std::string& path, const FileText* read, const RunOptions& options,
-                     std::uint64_t seed, bool tracing, bool eventing) {
+                     std::uint64_t seed, bool first, bool tracing, bool eventing) {
   RunOptions run = options;
   run.seed = seed;
+  run.report_events = first;  // the page shows the first seed's events only
   run.summary_json = false;
   run.report = false;
   std::ostringstream out, err, trace, events;
@@ -252,7 +253,7 @@ class SeedPool {
     for (;;) {
       const std::uint64_t i = next_.fetch_add(1);
       if (i >= count_ || i > first_failure_.load()) return;
-      SeedRun run = run_one_seed(path_, read_, options_, seeds_.first + i, tracing_, eventing_);
+      SeedRun run = run_one_seed(path_, read_, options_, seeds_.first + i, i == 0, tracing_, eventing_);
       // A signal ends the study even with --keep-going: no seed after this one starts.
       if (run.stop_status != 0 || (run.status != 0 && !options_.keep_going)) {
         std::uint64_t seen = first_failure_.load();

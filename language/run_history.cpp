@@ -39,7 +39,7 @@ void RunHistory::servo_cycle(const ServoRecord& r, std::optional<double> time_s,
 void RunHistory::alarm(const Alarm& alarm) { alarms_.push_back(alarm); }
 
 void RunHistory::event(const RunEvent& event) {
-  if (event.kind != EventKind::servo_end) events_.push_back(event);
+  if (keeps_events_ && event.kind != EventKind::servo_end) events_.push_back(event);
 }
 
 }  // namespace slp

@@ -45,7 +45,9 @@ struct ServoRow {
 
 class RunHistory final : public EngineObserver, public EventSink {
  public:
-  explicit RunHistory(std::uint64_t seed) : seed_(seed) {}
+  // `events` false: the history keeps the rows and alarms but no event (a study's page draws the
+  // first seed's events only).
+  explicit RunHistory(std::uint64_t seed, bool events = true) : seed_(seed), keeps_events_(events) {}
 
   void servo_cycle(const ServoRecord& record) override { servo_cycle(record, std::nullopt, {}); }
   // The servo's row, ended at simulated time `time_s`, of the statement at `site` (`p.slp:4:1`).
@@ -53,6 +55,7 @@ class RunHistory final : public EngineObserver, public EventSink {
   void alarm(const Alarm& alarm) override;
   // Every event but a servo's end, which its row holds (the page draws it from there).
   void event(const RunEvent& event) override;
+  bool keeps_events() const override { return keeps_events_; }
 
   std::uint64_t seed() const { return seed_; }
   const std::vector<ServoRow>& rows() const { return rows_; }
@@ -65,6 +68,7 @@ class RunHistory final : public EngineObserver, public EventSink {
 
  private:
   std::uint64_t seed_;
+  bool keeps_events_;
   std::vector<ServoRow> rows_;
   std::vector<HistoryPair> pairs_;
   std::vector<Alarm> alarms_;

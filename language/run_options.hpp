@@ -38,9 +38,12 @@ struct RunOptions {
   std::string slp_version;                 // the front end's, for the record's header
   std::optional<std::string> events;       // --events FILE.jsonl: one JSON line per event
   std::optional<std::string> report_page;  // --report FILE.html: the run's page, written at its end
-  bool summary_json = false;               // --summary json
-  std::optional<std::string> learned;      // --learned FILE
-  bool resume = false;                     // --resume
+  // With report_page: whether the page shows this run's events (false for a study's seeds after the
+  // first: its page draws their rows, and the first seed's events alone).
+  bool report_events = true;
+  bool summary_json = false;           // --summary json
+  std::optional<std::string> learned;  // --learned FILE
+  bool resume = false;                 // --resume
   bool dry_run = false;
   bool step = false;
   bool verbose = false;

@@ -168,7 +168,9 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
     if (event.kind == EventKind::servo_begin) site_ = event.site;
     tell(event);
   }
-  bool keeps_events() const override { return events_.writing() || history_ || mcap_; }
+  bool keeps_events() const override {
+    return events_.writing() || mcap_ || (history_ && history_->keeps_events());
+  }
   // The report's history draws an event from its words: its fields only for the events' file and
   // the MCAP file.
   bool keeps_fields() const override { return events_.writing() || mcap_; }
@@ -177,7 +179,7 @@ class RunOutputs::Fan final : public EngineObserver, public EventSink {
  private:
   void tell(const RunEvent& event) {
     events_.event(event);
-    if (history_) history_->event(event);
+    if (history_ && history_->keeps_events()) history_->event(event);
     publish(event);
   }
   void publish(const RunEvent& event) {
@@ -333,7 +335,7 @@ EngineObserver& RunOutputs::observer(const RunOptions& options, std::ostream& er
                            : events_file_   ? &events_file_->stream()
                                             : nullptr;
     events_writer_ = std::make_unique<EventsWriter>(events, options.seed, event_counts_);
-    if (options.report_page) history_ = std::make_unique<RunHistory>(options.seed);
+    if (options.report_page) history_ = std::make_unique<RunHistory>(options.seed, options.report_events);
     fan_ = std::make_unique<Fan>(*events_writer_, history_.get(), options.seed);
   }
   observers_.observers = {&trace};
