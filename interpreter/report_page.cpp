@@ -196,6 +196,22 @@ void append_run_pair_section(std::string& html, const RunHistory& run, const Pai
   gain.marks_label = noise.marks_label = label;
   append_svg_plot(html, gain);
   append_svg_plot(html, noise);
+  // A fused pair: its sensor's share of the fused estimate in each component the group measures.
+  if (std::any_of(p.rows.begin(), p.rows.end(), [](const ServoRow* r) { return r->share.has_value(); })) {
+    Plot shares;
+    shares.title = fmt::format("{}: share of the fused estimate", pair_title(p.state, p.sensor));
+    shares.x_label = "program cycle";
+    shares.y_label = "share (0 to 1)";
+    for (int c = 0; c < 6; ++c) {
+      PlotSeries s{fmt::format("share {}", component(c)), p.x, {}, component_colors[c], false, false};
+      for (const ServoRow* r : p.rows) s.y.push_back(r->share ? (*r->share)[c] : nan);
+      if (std::any_of(s.y.begin(), s.y.end(), [](double v) { return std::isfinite(v); }))
+        shares.series.push_back(std::move(s));
+    }
+    shares.marks = marks;
+    shares.marks_label = label;
+    append_svg_plot(html, shares);
+  }
   Plot counts;
   counts.title = fmt::format("{}: readings and moves per servo", pair_title(p.state, p.sensor));
   counts.x_label = "program cycle";
@@ -460,6 +476,10 @@ void append_study_pair_section(std::string& html, const StudyPair& p, std::uint6
         [c](const ServoRow& r) { return r.sd ? (*r.sd)[c] : nan; }, false);
     spread_plot(
         c, "gain K", "K (no unit)", [c](const ServoRow& r) { return r.gain[c]; }, false);
+    // A fused pair: its sensor's share of the fused estimate, where the group measures c.
+    const auto share = [c](const ServoRow& r) { return r.share ? (*r.share)[c] : nan; };
+    if (std::any_of(p.all.begin(), p.all.end(), [&](const ServoRow* r) { return std::isfinite(share(*r)); }))
+      spread_plot(c, "share of the fused estimate", "share (0 to 1)", share, false);
   }
   if (!p.seed_rms.empty()) {
     Plot rms;

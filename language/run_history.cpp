@@ -29,6 +29,7 @@ void RunHistory::servo_cycle(const ServoRecord& r, std::optional<double> time_s,
   row.system_noise = r.system_noise.cast<float>();
   if (r.error) row.error = r.error->cast<float>();
   if (r.sd) row.sd = r.sd->cast<float>();
+  if (r.share) row.share = r.share->cast<float>();
   row.confidence = r.confidence;
   row.time_s = time_s;
   if (site != sites_.back()) sites_.push_back(site);

@@ -38,6 +38,9 @@ struct ServoRow {
   Figures system_noise = Figures::Zero();       // u (mm², deg²)
   std::optional<Figures> error;                 // simulation: the true remaining error (mm, deg)
   std::optional<Figures> sd;  // the state filter's: its uncertainty (mm, deg), NaN unmeasured
+  // A fused servo's: the pair's share of the fused estimate per component (0 to 1, the trace's
+  // share_c), NaN where its group measures nothing.
+  std::optional<Figures> share;
   std::optional<double> confidence;
   std::optional<double> time_s;  // simulated time at the servo's end; none on devices
   std::size_t site = 0;          // its statement: RunHistory::sites()[site] (empty when unknown)

@@ -135,6 +135,38 @@ TEST_CASE("the page of a run: a title with program, seed and weighting, plots pe
   CHECK(page.find("<script") == std::string::npos);
 }
 
+TEST_CASE("a fused pair's page draws its sensor's share of the estimate per component it shares",
+          "[report]") {
+  RunHistory run(1);
+  State start("START", Correction{}, Vector6::Constant(0.01), Vector6::Constant(0.1));
+  Sensor camera("camera", SensorMounting::static_sensor, 1, 1, 1, {"btow"}, {AttributeCorrection{}},
+                Vector6::Zero());
+  for (int c = 1; c <= 3; ++c) {
+    ServoRecord r;
+    r.program_cycle = r.pair_cycle = c;
+    r.state = &start;
+    r.sensor = &camera;
+    r.gain = Vector6::Zero();
+    r.gain[0] = r.gain[1] = 0.5;
+    r.share = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
+    (*r.share)[0] = 0.25 * c;  // x and y fused, the rest measured by no sensor of the group
+    (*r.share)[1] = 0.5;
+    run.servo_cycle(r);
+  }
+  const std::string page = report_page(ReportTitle{}, {&run});
+  const auto plot = page.find("aria-label=\"(START, camera): share of the fused estimate\"");
+  REQUIRE(plot != std::string::npos);
+  const std::string svg = page.substr(plot, page.find("</svg>", plot) - plot);
+  CHECK(svg.find(">share (0 to 1)<") != std::string::npos);
+  CHECK(svg.find(">share x<") != std::string::npos);
+  CHECK(svg.find(">share y<") != std::string::npos);
+  CHECK(svg.find(">share z<") == std::string::npos);
+  CHECK(count(svg, "<path class=\"series\"") == 2);
+  // An unfused pair has no such plot.
+  const RunHistory plain = history(1, 3);
+  CHECK(report_page(ReportTitle{}, {&plain}).find("share of the fused estimate") == std::string::npos);
+}
+
 TEST_CASE("the page of a study shows the spread over the seeds", "[report]") {
   const RunHistory one = history(1, 3), two = history(2, 3);
   ReportTitle title;

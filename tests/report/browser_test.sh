@@ -1,6 +1,7 @@
 #!/bin/sh
 # The report page in a real browser (issue 26): headless Chromium loads the page of
-# `programs/layup.slp --cycles 30` and of a `--seeds` study; each must log no console message, ask
+# `programs/layup.slp --cycles 30` and of a `--seeds` study (of programs/layup_fused.slp, whose fused
+# pairs' shares it draws); each must log no console message, ask
 # for nothing outside the file, draw its plots (a screenshot that differs from a blank page's in
 # enough pixels) and hold the drawn elements in its DOM. The detector of console messages is checked
 # on a page that logs one on purpose. Skipped (status 77) only where chromium is not installed or
@@ -50,7 +51,7 @@ load "$scratch/blank.html" blank
 cd "$source_dir"
 "$slp" run programs/layup.slp --cycles 30 --report "$scratch/layup.html" --events "$scratch/layup.jsonl" \
   >"$scratch/layup.out" 2>&1 || fail "slp run --report failed: $(tail -3 "$scratch/layup.out")"
-"$slp" run programs/layup.slp --seeds 1-4 --jobs 2 --cycles 4 --report "$scratch/study.html" \
+"$slp" run programs/layup_fused.slp --seeds 1-4 --jobs 2 --cycles 4 --report "$scratch/study.html" \
   >"$scratch/study.out" 2>&1 || fail "slp run --seeds --report failed: $(tail -3 "$scratch/study.out")"
 
 for page in layup study; do
@@ -82,5 +83,8 @@ grep -q '>tolerance ±<' "$dom" || fail "the lay-up page has no tolerance band i
 grep -q '(END, force): readings and moves per servo' "$dom" || fail "the lay-up page lacks the readings per servo"
 grep -q 'seeds 1 to 4' "$scratch/study.dom" || fail "the study's title lacks its seeds"
 grep -q '>min to max<' "$scratch/study.dom" || fail "the study's page shows no spread over the seeds"
+# The fused pairs' shares: a plot per pair and component, its median line drawn.
+[ "$(grep -o '<svg[^>]*aria-label="([A-Z]*, [a-z]*): share of the fused estimate in x over the seeds"' \
+  "$scratch/study.dom" | wc -l)" -eq 2 ] || fail "the fused study's page does not draw the shares of (START, camera) and (START, edge)"
 if [ -n "$screenshot_out" ]; then cp "$scratch/layup.png" "$screenshot_out"; fi
 echo "browser_test: passed"
