@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <iterator>
 #include <limits>
 
@@ -99,6 +101,19 @@ void thin(PlotBand& b, double low, double bucket) {
   b.high = std::move(t.high);
 }
 
+// Whether none of the eight bytes at `p` is one that HTML escapes (& < > " '): a word's bytes tested
+// at once (Anderson's bit hacks, exact).
+bool plain_html_bytes(const char* p) {
+  constexpr std::uint64_t ones = 0x0101010101010101, highs = 0x8080808080808080;
+  std::uint64_t w = 0;
+  std::memcpy(&w, p, 8);
+  const auto has = [w](char c) {
+    const std::uint64_t v = w ^ (static_cast<unsigned char>(c) * ones);
+    return (v - ones) & ~v & highs;
+  };
+  return (has('&') | has('<') | has('>') | has('"') | has('\'')) == 0;
+}
+
 }  // namespace
 
 std::string html_escape(std::string_view text) {
@@ -112,6 +127,8 @@ void append_html_escaped(std::string& out, std::string_view text) {
   // Runs of plain characters are appended whole.
   std::size_t plain = 0;
   for (std::size_t i = 0; i < text.size(); ++i) {
+    while (i + 8 <= text.size() && plain_html_bytes(text.data() + i)) i += 8;  // eight at a time
+    if (i == text.size()) break;
     const char* entity = nullptr;
     switch (text[i]) {
       case '&':

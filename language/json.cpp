@@ -2,12 +2,29 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <fmt/format.h>
 
 #include "grammar/source.hpp"
 
 namespace slp {
+
+namespace {
+
+// Whether none of the eight bytes at `p` needs more than copying into a JSON string: none is below
+// 0x20, of 0x80 or more, `"` or `\` (a word's bytes tested at once: Anderson's bit hacks, exact).
+bool plain_json_bytes(const char* p) {
+  constexpr std::uint64_t ones = 0x0101010101010101, highs = 0x8080808080808080;
+  std::uint64_t w = 0;
+  std::memcpy(&w, p, 8);
+  const auto has_zero = [](std::uint64_t v) { return (v - ones) & ~v & highs; };
+  const std::uint64_t below_space = (w - 0x20 * ones) & ~w & highs;
+  return ((w & highs) | below_space | has_zero(w ^ ('"' * ones)) | has_zero(w ^ ('\\' * ones))) == 0;
+}
+
+}  // namespace
 
 std::string json_string(std::string_view s) {
   std::string out;
@@ -22,6 +39,8 @@ void append_json_string(std::string& out, std::string_view s) {
   // whole.
   std::size_t plain = 0;
   for (std::size_t at = 0; at < s.size(); ++at) {
+    while (at + 8 <= s.size() && plain_json_bytes(s.data() + at)) at += 8;  // eight at a time
+    if (at == s.size()) break;
     const auto c = static_cast<unsigned char>(s[at]);
     if (c >= 0x20 && c < 0x80 && c != '"' && c != '\\') continue;
     out.append(s.substr(plain, at - plain));

@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "interpreter/report_page.hpp"
 #include "interpreter/svg_plot.hpp"
@@ -225,6 +226,18 @@ TEST_CASE("text is escaped for HTML, appended to a page", "[report]") {
   std::string escaped = "a";
   append_html_escaped(escaped, "<b> & \"c\" 'd'");
   CHECK(escaped == "a&lt;b&gt; &amp; &quot;c&quot; &#39;d&#39;");
+  // Long text is scanned eight bytes at a time: each special byte at each place of a word.
+  const std::pair<char, std::string> entities[] = {
+      {'&', "&amp;"}, {'<', "&lt;"}, {'>', "&gt;"}, {'"', "&quot;"}, {'\'', "&#39;"}};
+  for (const auto& [c, entity] : entities) {
+    for (std::size_t at = 0; at <= 20; ++at) {
+      const std::string text = std::string(at, 'x') + c + std::string(20 - at, '%');
+      INFO(at);
+      CHECK(html_escape(text) == std::string(at, 'x') + entity + std::string(20 - at, '%'));
+    }
+  }
+  CHECK(html_escape("no entity in this long text, \xC3\xA9 and ~ included") ==
+        "no entity in this long text, \xC3\xA9 and ~ included");
 }
 
 }  // namespace slp

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <limits>
+#include <string>
 
 namespace slp {
 
@@ -10,6 +11,31 @@ TEST_CASE("strings are escaped for JSON", "[json]") {
   CHECK(json_string("say \"hi\"\\") == "\"say \\\"hi\\\"\\\\\"");
   CHECK(json_string("a\nb\tc") == "\"a\\nb\\tc\"");
   CHECK(json_string(std::string("\x01", 1)) == "\"\\u0001\"");
+}
+
+TEST_CASE("a byte to escape is escaped wherever it falls in a long string", "[json]") {
+  // Long strings are scanned eight bytes at a time: each special byte at each place of a word.
+  for (const std::string special : {"\"", "\\", "\n", "\x01", "\x1f", "\xff", "\xC3\xA9"}) {
+    for (std::size_t at = 0; at <= 24; ++at) {
+      const std::string s = std::string(at, 'a') + special + std::string(24 - at, ' ');
+      const std::string escaped = special == "\""     ? "\\\""
+                                  : special == "\\"   ? "\\\\"
+                                  : special == "\n"   ? "\\n"
+                                  : special == "\x01" ? "\\u0001"
+                                  : special == "\x1f" ? "\\u001f"
+                                  : special == "\xff" ? "\\\\xff"
+                                                      : special;
+      INFO(at);
+      std::string expected(1, '"');
+      expected += std::string(at, 'a');
+      expected += escaped;
+      expected += std::string(24 - at, ' ');
+      expected += '"';
+      CHECK(json_string(s) == expected);
+    }
+  }
+  CHECK(json_string("a plain string of more than eight bytes, ~ and DEL \x7f too") ==
+        "\"a plain string of more than eight bytes, ~ and DEL \x7f too\"");
 }
 
 TEST_CASE("a JSON string is valid UTF-8 whatever the bytes", "[json]") {
