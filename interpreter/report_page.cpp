@@ -116,19 +116,10 @@ std::string pair_title(const std::string& state, const std::string& sensor) {
 
 // --- One run
 
-void append_run_pair_section(std::string& html, const RunHistory& run, const PairRows& p) {
-  const std::vector<int> components = measured(p.rows);
-  const std::vector<PlotMark> marks = marks_of(run, p.state, p.sensor);
-  const std::string label = marks_label(marks);
-  html += "<section class=\"pair\">\n<h2>";
-  append_html_escaped(html, pair_title(p.state, p.sensor));
-  html += "</h2>\n";
-  html += fmt::format("<p>{} servo{}; measured component{}: {}.</p>\n", p.rows.size(),
-                      p.rows.size() == 1 ? "" : "s", components.size() == 1 ? "" : "s", [&] {
-                        std::string s;
-                        for (const int c : components) s += (s.empty() ? "" : " ") + component(c);
-                        return s.empty() ? std::string("none") : s;
-                      }());
+// A pair's plots of the true error against the tolerance band, with the uncertainty, one a
+// measured component.
+void append_error_plots(std::string& html, const PairRows& p, const std::vector<int>& components,
+                        const std::vector<PlotMark>& marks, const std::string& label) {
   for (const int c : components) {
     Plot plot;
     plot.title =
@@ -165,6 +156,22 @@ void append_run_pair_section(std::string& html, const RunHistory& run, const Pai
     plot.marks_label = label;
     append_svg_plot(html, plot);
   }
+}
+
+void append_run_pair_section(std::string& html, const RunHistory& run, const PairRows& p) {
+  const std::vector<int> components = measured(p.rows);
+  const std::vector<PlotMark> marks = marks_of(run, p.state, p.sensor);
+  const std::string label = marks_label(marks);
+  html += "<section class=\"pair\">\n<h2>";
+  append_html_escaped(html, pair_title(p.state, p.sensor));
+  html += "</h2>\n";
+  html += fmt::format("<p>{} servo{}; measured component{}: {}.</p>\n", p.rows.size(),
+                      p.rows.size() == 1 ? "" : "s", components.size() == 1 ? "" : "s", [&] {
+                        std::string s;
+                        for (const int c : components) s += (s.empty() ? "" : " ") + component(c);
+                        return s.empty() ? std::string("none") : s;
+                      }());
+  append_error_plots(html, p, components, marks, label);
   Plot gain;
   gain.title = fmt::format("{}: gain K", pair_title(p.state, p.sensor));
   gain.x_label = "program cycle";
@@ -282,6 +289,36 @@ std::string_view item_what(const RunHistory& run, const TimelineItem& item, std:
 // The events against simulated time, one row per kind, each event a dot that names itself on
 // hovering (one dot per kind and pixel column, which counts the rest); then the first of them as a
 // table.
+// The first of the run's events as a table (the timeline draws every one).
+void append_events_table(std::string& html, const RunHistory& run, const std::vector<TimelineItem>& items) {
+  std::string scratch;
+  html +=
+      "<table class=\"events\">\n<tr><th>#</th><th>cycle</th><th>time "
+      "(s)</th><th>kind</th><th>statement</th><th>what</th></tr>\n";
+  for (std::size_t i = 0; i < items.size() && i < max_event_rows; ++i) {
+    const TimelineItem& e = items[i];
+    html += "<tr><td>";
+    append_integer(html, static_cast<long long>(i + 1));
+    html += "</td><td>";
+    append_integer(html, item_cycle(e));
+    html += "</td><td>";
+    append_fixed(html, e.time_s, 2);
+    html += "</td><td>";
+    html += to_string(e.kind);
+    html += "</td><td>";
+    append_html_escaped(html, item_site(run, e));
+    html += "</td><td>";
+    append_html_escaped(html, item_what(run, e, scratch));
+    html += "</td></tr>\n";
+  }
+  html += "</table>\n";
+  if (items.size() > max_event_rows) {
+    html += fmt::format(
+        "<p>The table shows the first {} of {} events; `--events FILE.jsonl` writes every one.</p>\n",
+        max_event_rows, items.size());
+  }
+}
+
 void append_events_section(std::string& html, const RunHistory& run, const std::string& heading) {
   const std::vector<TimelineItem> items = timeline_items(run);
   html += "<section class=\"events\">\n<h2>";
@@ -372,31 +409,7 @@ void append_events_section(std::string& html, const RunHistory& run, const std::
       "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" text-anchor=\"middle\">simulated time "
       "(s)</text>\n</svg>\n",
       left + (width - left - right) / 2, axis_y + 30);
-  html +=
-      "<table class=\"events\">\n<tr><th>#</th><th>cycle</th><th>time "
-      "(s)</th><th>kind</th><th>statement</th><th>what</th></tr>\n";
-  for (std::size_t i = 0; i < items.size() && i < max_event_rows; ++i) {
-    const TimelineItem& e = items[i];
-    html += "<tr><td>";
-    append_integer(html, static_cast<long long>(i + 1));
-    html += "</td><td>";
-    append_integer(html, item_cycle(e));
-    html += "</td><td>";
-    append_fixed(html, e.time_s, 2);
-    html += "</td><td>";
-    html += to_string(e.kind);
-    html += "</td><td>";
-    append_html_escaped(html, item_site(run, e));
-    html += "</td><td>";
-    append_html_escaped(html, item_what(run, e, scratch));
-    html += "</td></tr>\n";
-  }
-  html += "</table>\n";
-  if (items.size() > max_event_rows) {
-    html += fmt::format(
-        "<p>The table shows the first {} of {} events; `--events FILE.jsonl` writes every one.</p>\n",
-        max_event_rows, items.size());
-  }
+  append_events_table(html, run, items);
   html += "</section>\n";
 }
 

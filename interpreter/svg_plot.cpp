@@ -114,6 +114,263 @@ bool plain_html_bytes(const char* p) {
   return (has('&') | has('<') | has('>') | has('"') | has('\'')) == 0;
 }
 
+// One plot's SVG text, appended to `svg` in its order, each part on the coordinates the ranges
+// settled: the frame and title, the legend, the axes, the bands, the marks, the lines and points.
+class PlotWriter {
+ public:
+  PlotWriter(std::string& svg, const Plot& plot, const Range& xr, const Range& yr)
+      : svg(svg), plot(plot), xr(xr), yr(yr) {}
+
+  void frame_and_title() {
+    text("<svg class=\"plot\" xmlns=\"http://www.w3.org/2000/svg\" width=\"");
+    append_integer(svg, plot.width);
+    text("\" height=\"");
+    append_integer(svg, plot.height);
+    text("\" viewBox=\"0 0 ");
+    append_integer(svg, plot.width);
+    text(" ");
+    append_integer(svg, plot.height);
+    text("\" role=\"img\" aria-label=\"");
+    escaped(plot.title);
+    text("\">\n<text class=\"title\" x=\"");
+    number(left_px);
+    text("\" y=\"16\" font-size=\"13\" font-weight=\"bold\">");
+    escaped(plot.title);
+    text("</text>\n");
+  }
+
+  void legend() {
+    // The legend: one row under the title, each entry its swatch (drawn at `lx`) and label.
+    double lx = left_px;
+    const auto legend = [&](const std::string& label) {
+      text("<text x=\"");
+      number(lx + 16);
+      text("\" y=\"35\" font-size=\"11\">");
+      escaped(label);
+      text("</text></g>\n");
+      lx += 24 + 6.2 * static_cast<double>(label.size());
+    };
+    for (const PlotBand& b : plot.bands) {
+      if (b.label.empty()) continue;
+      text("<g class=\"legend\"><rect x=\"");
+      number(lx);
+      text("\" y=\"27\" width=\"12\" height=\"10\" fill=\"");
+      text(b.color);
+      fmt::format_to(std::back_inserter(svg), "\" fill-opacity=\"{}\"/>", std::min(1.0, b.opacity * 2));
+      legend(b.label);
+    }
+    for (const PlotSeries& s : plot.series) {
+      if (s.label.empty()) continue;
+      if (s.points) {
+        text("<g class=\"legend\"><circle cx=\"");
+        number(lx + 6);
+        text("\" cy=\"31\" r=\"3\" fill=\"");
+        text(s.color);
+        text("\"/>");
+      } else {
+        text("<g class=\"legend\"><line x1=\"");
+        number(lx);
+        text("\" y1=\"31\" x2=\"");
+        number(lx + 12);
+        text("\" y2=\"31\" stroke=\"");
+        text(s.color);
+        text("\" stroke-width=\"2\"");
+        if (s.dashed) text(" stroke-dasharray=\"4 2\"");
+        text("/>");
+      }
+      legend(s.label);
+    }
+    if (!plot.marks.empty() && !plot.marks_label.empty()) {
+      text("<g class=\"legend\"><line x1=\"");
+      number(lx + 6);
+      text("\" y1=\"26\" x2=\"");
+      number(lx + 6);
+      text("\" y2=\"37\" stroke=\"");
+      text(plot.marks.front().color);
+      text("\" stroke-width=\"2\"/>");
+      legend(plot.marks_label);
+    }
+  }
+
+  void axes() {
+    // The axes: a frame, grid lines at the ticks, their labels, the axis labels.
+    text("<rect class=\"frame\" x=\"");
+    number(left_px);
+    text("\" y=\"");
+    number(top_px);
+    text("\" width=\"");
+    number(plot_w);
+    text("\" height=\"");
+    number(plot_h);
+    text("\" fill=\"none\" stroke=\"#444\"/>\n");
+    const std::vector<double> x_ticks = nice_ticks(xr.low, xr.high, 8);
+    const std::vector<double> y_ticks = nice_ticks(yr.low, yr.high, 5);
+    const double x_step = x_ticks.size() > 1 ? x_ticks[1] - x_ticks[0] : 1.0;
+    const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
+    text("<g class=\"axis x\" font-size=\"10\" text-anchor=\"middle\">\n");
+    for (const double t : x_ticks) {
+      text("<line x1=\"");
+      number(px(t));
+      text("\" y1=\"");
+      number(top_px);
+      text("\" x2=\"");
+      number(px(t));
+      text("\" y2=\"");
+      number(top_px + plot_h);
+      text("\" stroke=\"#ddd\"/><text x=\"");
+      number(px(t));
+      text("\" y=\"");
+      number(top_px + plot_h + 13);
+      text("\">");
+      text(tick_label(t, x_step));
+      text("</text>\n");
+    }
+    text("<text class=\"label\" x=\"");
+    number(left_px + plot_w / 2);
+    text("\" y=\"");
+    number(h - 6);
+    text("\" font-size=\"11\">");
+    escaped(plot.x_label);
+    text("</text>\n</g>\n<g class=\"axis y\" font-size=\"10\" text-anchor=\"end\">\n");
+    for (const double t : y_ticks) {
+      text("<line x1=\"");
+      number(left_px);
+      text("\" y1=\"");
+      number(py(t));
+      text("\" x2=\"");
+      number(left_px + plot_w);
+      text("\" y2=\"");
+      number(py(t));
+      text("\" stroke=\"#ddd\"/><text x=\"");
+      number(left_px - 4);
+      text("\" y=\"");
+      number(py(t) + 3);
+      text("\">");
+      text(tick_label(t, y_step));
+      text("</text>\n");
+    }
+    text("<text class=\"label\" x=\"14\" y=\"");
+    number(top_px + plot_h / 2);
+    text("\" font-size=\"11\" text-anchor=\"middle\" transform=\"rotate(-90 14 ");
+    number(top_px + plot_h / 2);
+    text(")\">");
+    escaped(plot.y_label);
+    text("</text>\n</g>\n");
+  }
+
+  void bands(const std::vector<const PlotBand*>& bands) {
+    for (const PlotBand* b : bands) {
+      std::size_t i = 0;
+      while (i < b->x.size()) {
+        const std::size_t first = i;
+        for (; i < b->x.size() && i < b->low.size() && i < b->high.size(); ++i) {
+          if (!std::isfinite(b->low[i]) || !std::isfinite(b->high[i])) break;
+        }
+        const std::size_t end = i;
+        ++i;
+        if (end == first) continue;
+        text("<path class=\"band\" d=\"");
+        for (std::size_t k = first; k < end; ++k) {
+          text(k == first ? "M" : "L");
+          number(px(b->x[k]));
+          text(" ");
+          number(py(b->high[k]));
+          text(" ");
+        }
+        for (std::size_t k = end; k-- > first;) {
+          text("L");
+          number(px(b->x[k]));
+          text(" ");
+          number(py(b->low[k]));
+          text(" ");
+        }
+        text("Z\" fill=\"");
+        text(b->color);
+        fmt::format_to(std::back_inserter(svg), "\" fill-opacity=\"{}\" stroke=\"none\"/>\n", b->opacity);
+      }
+    }
+  }
+
+  void marks() {
+    for (const PlotMark& m : plot.marks) {
+      text("<line class=\"mark\" x1=\"");
+      number(px(m.x));
+      text("\" y1=\"");
+      number(top_px);
+      text("\" x2=\"");
+      number(px(m.x));
+      text("\" y2=\"");
+      number(top_px + plot_h);
+      text("\" stroke=\"");
+      text(m.color);
+      text("\" stroke-width=\"1.5\" stroke-opacity=\"0.7\"><title>");
+      escaped(m.label);
+      text("</title></line>\n");
+    }
+  }
+
+  void lines(const std::vector<const PlotSeries*>& series) {
+    for (const PlotSeries* s : series) {
+      const std::size_t n = std::min(s->x.size(), s->y.size());
+      if (s->points) {
+        text("<g class=\"series\" fill=\"");
+        text(s->color);
+        text("\">");
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!std::isfinite(s->y[i])) continue;
+          text("<circle cx=\"");
+          number(px(s->x[i]));
+          text("\" cy=\"");
+          number(py(s->y[i]));
+          text("\" r=\"2.5\"/>");
+        }
+        text("</g>\n");
+        continue;
+      }
+      const std::size_t path = svg.size();
+      text("<path class=\"series\" d=\"");
+      const std::size_t points = svg.size();
+      bool pen_down = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(s->y[i])) {
+          pen_down = false;
+          continue;
+        }
+        text(pen_down ? "L" : "M");
+        number(px(s->x[i]));
+        text(" ");
+        number(py(s->y[i]));
+        text(" ");
+        pen_down = true;
+      }
+      if (svg.size() == points) {  // nothing to draw
+        svg.resize(path);
+        continue;
+      }
+      svg.pop_back();
+      text("\" fill=\"none\" stroke=\"");
+      text(s->color);
+      text("\" stroke-width=\"1.6\"");
+      if (s->dashed) text(" stroke-dasharray=\"4 2\"");
+      text("/>\n");
+    }
+  }
+
+ private:
+  double px(double x) const { return left_px + (x - xr.low) / (xr.high - xr.low) * plot_w; }
+  double py(double y) const { return top_px + (yr.high - y) / (yr.high - yr.low) * plot_h; }
+  // The text appended piece by piece: as it is, a coordinate to 0.1 px, escaped for HTML.
+  void text(std::string_view t) { svg.append(t); }
+  void number(double v) { append_fixed(svg, v, 1); }
+  void escaped(std::string_view t) { append_html_escaped(svg, t); }
+
+  std::string& svg;
+  const Plot& plot;
+  const Range xr, yr;
+  const double w = plot.width, h = plot.height;
+  const double plot_w = w - left_px - right_px, plot_h = h - top_px - bottom_px;
+};
+
 }  // namespace
 
 std::string html_escape(std::string_view text) {
@@ -196,9 +453,7 @@ void append_svg_plot(std::string& svg, const Plot& plot) {
   for (const PlotMark& m : plot.marks) xr.add(m.x);
   xr.settle(false);
   yr.settle(true);
-  const double w = plot.width, h = plot.height;
-  const double plot_w = w - left_px - right_px, plot_h = h - top_px - bottom_px;
-  const auto px = [&](double x) { return left_px + (x - xr.low) / (xr.high - xr.low) * plot_w; };
+  const double plot_w = plot.width - left_px - right_px;
   // At most two points a pixel column (its lowest and its highest): the series and bands of more
   // are drawn from thinned copies, the others as given.
   const double bucket = (xr.high - xr.low) / plot_w;
@@ -226,234 +481,14 @@ void append_svg_plot(std::string& svg, const Plot& plot) {
       bands.push_back(&b);
     }
   }
-  const auto py = [&](double y) { return top_px + (yr.high - y) / (yr.high - yr.low) * plot_h; };
-  // The text is appended piece by piece: `text` as it is, `number` a coordinate to 0.1 px,
-  // `escaped` for HTML.
-  const auto text = [&svg](std::string_view t) { svg.append(t); };
-  const auto number = [&svg](double v) { append_fixed(svg, v, 1); };
-  const auto escaped = [&svg](std::string_view t) { append_html_escaped(svg, t); };
-
-  text("<svg class=\"plot\" xmlns=\"http://www.w3.org/2000/svg\" width=\"");
-  append_integer(svg, plot.width);
-  text("\" height=\"");
-  append_integer(svg, plot.height);
-  text("\" viewBox=\"0 0 ");
-  append_integer(svg, plot.width);
-  text(" ");
-  append_integer(svg, plot.height);
-  text("\" role=\"img\" aria-label=\"");
-  escaped(plot.title);
-  text("\">\n<text class=\"title\" x=\"");
-  number(left_px);
-  text("\" y=\"16\" font-size=\"13\" font-weight=\"bold\">");
-  escaped(plot.title);
-  text("</text>\n");
-  // The legend: one row under the title, each entry its swatch (drawn at `lx`) and label.
-  double lx = left_px;
-  const auto legend = [&](const std::string& label) {
-    text("<text x=\"");
-    number(lx + 16);
-    text("\" y=\"35\" font-size=\"11\">");
-    escaped(label);
-    text("</text></g>\n");
-    lx += 24 + 6.2 * static_cast<double>(label.size());
-  };
-  for (const PlotBand& b : plot.bands) {
-    if (b.label.empty()) continue;
-    text("<g class=\"legend\"><rect x=\"");
-    number(lx);
-    text("\" y=\"27\" width=\"12\" height=\"10\" fill=\"");
-    text(b.color);
-    fmt::format_to(std::back_inserter(svg), "\" fill-opacity=\"{}\"/>", std::min(1.0, b.opacity * 2));
-    legend(b.label);
-  }
-  for (const PlotSeries& s : plot.series) {
-    if (s.label.empty()) continue;
-    if (s.points) {
-      text("<g class=\"legend\"><circle cx=\"");
-      number(lx + 6);
-      text("\" cy=\"31\" r=\"3\" fill=\"");
-      text(s.color);
-      text("\"/>");
-    } else {
-      text("<g class=\"legend\"><line x1=\"");
-      number(lx);
-      text("\" y1=\"31\" x2=\"");
-      number(lx + 12);
-      text("\" y2=\"31\" stroke=\"");
-      text(s.color);
-      text("\" stroke-width=\"2\"");
-      if (s.dashed) text(" stroke-dasharray=\"4 2\"");
-      text("/>");
-    }
-    legend(s.label);
-  }
-  if (!plot.marks.empty() && !plot.marks_label.empty()) {
-    text("<g class=\"legend\"><line x1=\"");
-    number(lx + 6);
-    text("\" y1=\"26\" x2=\"");
-    number(lx + 6);
-    text("\" y2=\"37\" stroke=\"");
-    text(plot.marks.front().color);
-    text("\" stroke-width=\"2\"/>");
-    legend(plot.marks_label);
-  }
-
-  // The axes: a frame, grid lines at the ticks, their labels, the axis labels.
-  text("<rect class=\"frame\" x=\"");
-  number(left_px);
-  text("\" y=\"");
-  number(top_px);
-  text("\" width=\"");
-  number(plot_w);
-  text("\" height=\"");
-  number(plot_h);
-  text("\" fill=\"none\" stroke=\"#444\"/>\n");
-  const std::vector<double> x_ticks = nice_ticks(xr.low, xr.high, 8);
-  const std::vector<double> y_ticks = nice_ticks(yr.low, yr.high, 5);
-  const double x_step = x_ticks.size() > 1 ? x_ticks[1] - x_ticks[0] : 1.0;
-  const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
-  text("<g class=\"axis x\" font-size=\"10\" text-anchor=\"middle\">\n");
-  for (const double t : x_ticks) {
-    text("<line x1=\"");
-    number(px(t));
-    text("\" y1=\"");
-    number(top_px);
-    text("\" x2=\"");
-    number(px(t));
-    text("\" y2=\"");
-    number(top_px + plot_h);
-    text("\" stroke=\"#ddd\"/><text x=\"");
-    number(px(t));
-    text("\" y=\"");
-    number(top_px + plot_h + 13);
-    text("\">");
-    text(tick_label(t, x_step));
-    text("</text>\n");
-  }
-  text("<text class=\"label\" x=\"");
-  number(left_px + plot_w / 2);
-  text("\" y=\"");
-  number(h - 6);
-  text("\" font-size=\"11\">");
-  escaped(plot.x_label);
-  text("</text>\n</g>\n<g class=\"axis y\" font-size=\"10\" text-anchor=\"end\">\n");
-  for (const double t : y_ticks) {
-    text("<line x1=\"");
-    number(left_px);
-    text("\" y1=\"");
-    number(py(t));
-    text("\" x2=\"");
-    number(left_px + plot_w);
-    text("\" y2=\"");
-    number(py(t));
-    text("\" stroke=\"#ddd\"/><text x=\"");
-    number(left_px - 4);
-    text("\" y=\"");
-    number(py(t) + 3);
-    text("\">");
-    text(tick_label(t, y_step));
-    text("</text>\n");
-  }
-  text("<text class=\"label\" x=\"14\" y=\"");
-  number(top_px + plot_h / 2);
-  text("\" font-size=\"11\" text-anchor=\"middle\" transform=\"rotate(-90 14 ");
-  number(top_px + plot_h / 2);
-  text(")\">");
-  escaped(plot.y_label);
-  text("</text>\n</g>\n");
-
-  // Bands first, then marks, then the series over them. A NaN ends a piece of a band or a line.
-  for (const PlotBand* b : bands) {
-    std::size_t i = 0;
-    while (i < b->x.size()) {
-      const std::size_t first = i;
-      for (; i < b->x.size() && i < b->low.size() && i < b->high.size(); ++i) {
-        if (!std::isfinite(b->low[i]) || !std::isfinite(b->high[i])) break;
-      }
-      const std::size_t end = i;
-      ++i;
-      if (end == first) continue;
-      text("<path class=\"band\" d=\"");
-      for (std::size_t k = first; k < end; ++k) {
-        text(k == first ? "M" : "L");
-        number(px(b->x[k]));
-        text(" ");
-        number(py(b->high[k]));
-        text(" ");
-      }
-      for (std::size_t k = end; k-- > first;) {
-        text("L");
-        number(px(b->x[k]));
-        text(" ");
-        number(py(b->low[k]));
-        text(" ");
-      }
-      text("Z\" fill=\"");
-      text(b->color);
-      fmt::format_to(std::back_inserter(svg), "\" fill-opacity=\"{}\" stroke=\"none\"/>\n", b->opacity);
-    }
-  }
-  for (const PlotMark& m : plot.marks) {
-    text("<line class=\"mark\" x1=\"");
-    number(px(m.x));
-    text("\" y1=\"");
-    number(top_px);
-    text("\" x2=\"");
-    number(px(m.x));
-    text("\" y2=\"");
-    number(top_px + plot_h);
-    text("\" stroke=\"");
-    text(m.color);
-    text("\" stroke-width=\"1.5\" stroke-opacity=\"0.7\"><title>");
-    escaped(m.label);
-    text("</title></line>\n");
-  }
-  for (const PlotSeries* s : series) {
-    const std::size_t n = std::min(s->x.size(), s->y.size());
-    if (s->points) {
-      text("<g class=\"series\" fill=\"");
-      text(s->color);
-      text("\">");
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!std::isfinite(s->y[i])) continue;
-        text("<circle cx=\"");
-        number(px(s->x[i]));
-        text("\" cy=\"");
-        number(py(s->y[i]));
-        text("\" r=\"2.5\"/>");
-      }
-      text("</g>\n");
-      continue;
-    }
-    const std::size_t path = svg.size();
-    text("<path class=\"series\" d=\"");
-    const std::size_t points = svg.size();
-    bool pen_down = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(s->y[i])) {
-        pen_down = false;
-        continue;
-      }
-      text(pen_down ? "L" : "M");
-      number(px(s->x[i]));
-      text(" ");
-      number(py(s->y[i]));
-      text(" ");
-      pen_down = true;
-    }
-    if (svg.size() == points) {  // nothing to draw
-      svg.resize(path);
-      continue;
-    }
-    svg.pop_back();
-    text("\" fill=\"none\" stroke=\"");
-    text(s->color);
-    text("\" stroke-width=\"1.6\"");
-    if (s->dashed) text(" stroke-dasharray=\"4 2\"");
-    text("/>\n");
-  }
-  text("</svg>\n");
+  PlotWriter writer(svg, plot, xr, yr);
+  writer.frame_and_title();
+  writer.legend();
+  writer.axes();
+  writer.bands(bands);  // bands first, then marks, then the lines over them
+  writer.marks();
+  writer.lines(series);
+  svg += "</svg>\n";
 }
 
 }  // namespace slp
