@@ -107,14 +107,27 @@ void CellChecks::pair_gain(const Actuator& a, const State& st, const Sensor& s, 
   }
 }
 
+const ConditionPromise* CellChecks::pair_promise(const Actuator& a, const State& st, const Sensor& s,
+                                                 std::size_t attribute) {
+  const auto [it, inserted] = promises_.try_emplace({&a, &st, &s, attribute});
+  if (inserted) {
+    const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
+    if (X_world_sensor) {
+      it->second =
+          condition_promise(s, attribute, a, *X_world_sensor, st.taught().translation(), st.tolerance());
+    }
+  }
+  return it->second ? &*it->second : nullptr;
+}
+
 void CellChecks::shared_direction(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
                                   const SourceRange& where, const void* statement) {
-  const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
-  if (!X_world_sensor) return;
-  const ConditionPromise p =
-      condition_promise(s, attribute, a, *X_world_sensor, st.taught().translation(), st.tolerance());
-  for (const Servoed& before : servoed_) {
-    if (before.state != &st || before.sensor == &s || before.translating != p.translating) continue;
+  const ConditionPromise* promise = pair_promise(a, st, s, attribute);
+  if (!promise) return;
+  const ConditionPromise& p = *promise;
+  std::vector<Servoed>& servoed = servoed_[&st];
+  for (const Servoed& before : servoed) {
+    if (before.sensor == &s || before.translating != p.translating) continue;
     if (before.statement == statement) continue;  // one statement: fused
     if (!parallel_corrections(before.unit, p.unit)) continue;
     Diagnostic d = make_warning(
@@ -128,16 +141,23 @@ void CellChecks::shared_direction(const Actuator& a, const State& st, const Sens
     diagnostics_.push_back(std::move(d));
     return;
   }
-  servoed_.push_back({&st, &s, attribute, p.unit, p.translating, where, statement});
+  // Kept: the first condition on (a, s, attribute), and the first of another statement than its.
+  const Servoed* first = nullptr;
+  for (const Servoed& before : servoed) {
+    if (before.actuator != &a || before.sensor != &s || before.attribute != attribute) continue;
+    if (first && before.statement != first->statement) return;  // both kept already
+    if (!first) first = &before;
+  }
+  if (first && first->statement == statement) return;
+  servoed.push_back({&a, &s, attribute, p.unit, p.translating, where, statement});
 }
 
 void CellChecks::promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
                          const SourceRange& where, bool moves, double confidence,
                          std::span<const StatementCondition> statement) {
-  const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
-  if (!X_world_sensor) return;
-  const ConditionPromise p =
-      condition_promise(s, attribute, a, *X_world_sensor, st.taught().translation(), st.tolerance());
+  const ConditionPromise* promise = pair_promise(a, st, s, attribute);
+  if (!promise) return;
+  const ConditionPromise& p = *promise;
   // The statement's other conditions on the same direction fuse with this one.
   std::vector<ConditionPromise> group{p};
   std::vector<int> sources{0};
@@ -146,10 +166,9 @@ void CellChecks::promise(const Actuator& a, const State& st, const Sensor& s, st
   for (const StatementCondition& other : statement) {
     if (!other.sensor || (other.sensor == &s && other.attribute == attribute)) continue;
     if (!can_servo(a, *other.sensor)) continue;
-    const auto X_other = task_->sensor_to_world(a.name(), other.sensor->name(), st.taught().transform());
-    if (!X_other) continue;
-    const ConditionPromise q = condition_promise(*other.sensor, other.attribute, a, *X_other,
-                                                 st.taught().translation(), st.tolerance());
+    const ConditionPromise* other_promise = pair_promise(a, st, *other.sensor, other.attribute);
+    if (!other_promise) continue;
+    const ConditionPromise& q = *other_promise;
     if (q.translating != p.translating || !parallel_corrections(q.unit, p.unit)) continue;
     const auto known = std::find(sensors.begin(), sensors.end(), other.sensor);
     sources.push_back(static_cast<int>(known - sensors.begin()));

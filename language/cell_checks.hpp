@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -19,6 +20,7 @@
 #include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
 #include "language/name_resolver.hpp"
+#include "runtime/confidence.hpp"
 #include "runtime/installed_task.hpp"
 #include "runtime/state.hpp"
 
@@ -76,6 +78,11 @@ class CellChecks {
   std::optional<std::size_t> attribute_index(const Sensor& s, const std::string& key) {
     return names_.attribute_index(s, key);
   }
+  // condition_promise at the state's taught pose, once per (actuator, state, sensor, attribute): a
+  // large program names the same few pairs thousands of times. Null where the task cannot place
+  // the sensor in the world.
+  const ConditionPromise* pair_promise(const Actuator& a, const State& st, const Sensor& s,
+                                       std::size_t attribute);
 
   static constexpr std::string_view correction_component_words[] = {
       "along x", "along y", "along z", "the turn about x", "the turn about y", "the turn about z"};
@@ -89,8 +96,11 @@ class CellChecks {
   std::set<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t, double, double>>
       promise_checked_;        // and the reading variance (fused: the group's)
   int iteration_limit_ = 100;  // slp check knows only the default
-  struct Servoed {             // a condition of a statement before, for shared_direction
-    const State* state;
+  std::map<std::tuple<const Actuator*, const State*, const Sensor*, std::size_t>,
+           std::optional<ConditionPromise>>
+      promises_;
+  struct Servoed {  // a condition of a statement before, for shared_direction
+    const Actuator* actuator;
     const Sensor* sensor;
     std::size_t attribute;
     Vector6 unit;
@@ -98,7 +108,11 @@ class CellChecks {
     SourceRange where;
     const void* statement;
   };
-  std::vector<Servoed> servoed_;
+  // Per state, in the order the statements name them. Of the conditions on one (actuator, sensor,
+  // attribute), which all measure one direction, only the first and the first of another
+  // statement than its can be the earlier condition shared_direction names (it skips those of
+  // the statement it checks), so no more are kept: the list stays short however long the program.
+  std::map<const State*, std::vector<Servoed>> servoed_;
 };
 
 }  // namespace slp
