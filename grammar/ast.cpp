@@ -94,7 +94,7 @@ void dump_to(const Expression& expression, std::string& out) {
             }
             out += ')';
           },
-          [&](const OfExpression& o) { out += fmt::format("(of {} {})", o.attribute.key, o.object.key); },
+          [&](const OfExpression& o) { out += fmt::format("(of {} {})", o.attribute->key, o.object->key); },
           [&](const VectorExpression& v) {
             out += "(vector";
             for (const Expression& component : v.components) {

@@ -29,6 +29,27 @@ struct Name {
 
 struct Expression;
 
+// A value a node holds out of line, because held inline it would make every node of its kind as
+// large as the largest (FOR's bounds in a Statement, the element of every block; the names of an OF
+// and of a call in an Expression, the element of every vector and argument list). Reads as the
+// value it holds.
+template <typename T>
+class OutOfLineValue {
+ public:
+  OutOfLineValue() : value_(std::make_unique<T>()) {}
+  OutOfLineValue(T&& value) : value_(std::make_unique<T>(std::move(value))) {}  // implicit, as T
+  OutOfLineValue& operator=(T&& value) {
+    *value_ = std::move(value);
+    return *this;
+  }
+  operator const T&() const { return *value_; }  // implicit: a field that reads as its value
+  const T& operator*() const { return *value_; }
+  const T* operator->() const { return value_.get(); }
+
+ private:
+  std::unique_ptr<T> value_;  // never null but when moved from
+};
+
 // A number as written: `30`, `.2`, `1e-3`; a sign written right before it is folded in (`-5.0`).
 struct NumberLiteral {
   double value = 0.0;
@@ -77,16 +98,17 @@ enum class Function { abs, sqrt, min, max, floor, round };
 // arguments (one; two or more for min and max).
 struct CallExpression {
   Function function = Function::abs;
-  Name name;
+  OutOfLineValue<Name> name;  // out of line, as an OF's names
   std::vector<Expression> arguments;
   int depth = 1;  // see depth() below
 };
 
 // `attribute OF name`: a sensor variable or, with attribute one of x y z o a t, a component of a
 // state's estimate. Which of the two is decided by the checker from what `object` is defined as.
+// The names are held out of line, as a call's: inline they made every Expression 224 bytes, not 128.
 struct OfExpression {
-  Name attribute;
-  Name object;
+  OutOfLineValue<Name> attribute;
+  OutOfLineValue<Name> object;
 };
 
 // `(e1, ..., en)`. In an expression n >= 2 (`(e)` is grouping); where the grammar wants a vector
@@ -112,20 +134,7 @@ int depth(const Expression& e);
 // An expression a statement holds out of line, because the statement holds several (FOR's bounds,
 // PRINT's formatted numbers): held inline they would make every Statement, the
 // element of every block, as large as the largest. Reads as the expression it holds.
-class OutOfLine {
- public:
-  OutOfLine() : expression_(std::make_unique<Expression>()) {}
-  OutOfLine& operator=(Expression&& expression) {
-    *expression_ = std::move(expression);
-    return *this;
-  }
-  operator const Expression&() const { return *expression_; }  // implicit: a field that reads as its value
-  const Expression& operator*() const { return *expression_; }
-  const Expression* operator->() const { return expression_.get(); }
-
- private:
-  std::unique_ptr<Expression> expression_;  // never null but when moved from
-};
+using OutOfLine = OutOfLineValue<Expression>;
 
 // `"text"` with its escapes resolved.
 struct StringLiteral {

@@ -63,12 +63,12 @@ class Reducer {
     return fail(range, fmt::format("`{}` is no reading (write `ATTRIBUTE OF SENSOR`)", v.name.spelling));
   }
   std::optional<WrittenSum> reduce(const OfExpression& of, const SourceRange& range) {
-    return WrittenSum{{WrittenTerm{&of.attribute, &of.object, 1.0, placed(range), placed(of.attribute.range),
-                                   placed(of.object.range)}},
+    return WrittenSum{{WrittenTerm{&*of.attribute, &*of.object, 1.0, placed(range),
+                                   placed(of.attribute->range), placed(of.object->range)}},
                       0.0};
   }
   std::optional<WrittenSum> reduce(const CallExpression& call, const SourceRange& range) {
-    return fail(range, fmt::format("`{}` is not", call.name.spelling));
+    return fail(range, fmt::format("`{}` is not", call.name->spelling));
   }
   std::optional<WrittenSum> reduce(const VectorExpression&, const SourceRange& range) {
     return fail(range, "a vector is not");

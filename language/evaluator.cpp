@@ -51,12 +51,12 @@ double Evaluator::of(const OfExpression& of, const SourceRange& range) {
   }
   // Not bound (no task or state file when checked, or a REPL task checked against an earlier
   // cell): looked up by name.
-  if (const IoChannel* channel = task().io_channels().find(of.object.key, of.attribute.key)) {
+  if (const IoChannel* channel = task().io_channels().find(of.object->key, of.attribute->key)) {
     return channel_level(*channel, range);
   }
-  if (const Sensor* s = task().find_sensor(of.object.key)) return read_attribute(*s, of.attribute, range);
-  if (!states().find(of.object.key)) {
-    if (const Actuator* a = task().find_actuator(of.object.key))
+  if (const Sensor* s = task().find_sensor(of.object->key)) return read_attribute(*s, of.attribute, range);
+  if (!states().find(of.object->key)) {
+    if (const Actuator* a = task().find_actuator(of.object->key))
       return actuator_component(*a, of.attribute, range);
   }
   return state_component(names_.state(of.object), of.attribute, range);

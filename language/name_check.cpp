@@ -104,11 +104,11 @@ class Checker {
     const bool vector = std::holds_alternative<VectorExpression>(e.node);
     const auto* read = std::get_if<OfExpression>(&e.node);
     if (want == Want::test && !test && read && task_ &&
-        task_->io_channels().find(read->object.key, read->attribute.key)) {
+        task_->io_channels().find(read->object->key, read->attribute->key)) {
       error(e.range,
             fmt::format("expected a test: `{0} OF {1}` reads 1 (ON) or 0 (OFF), so compare it: `{0} OF {1} = "
                         "ON`",
-                        read->attribute.spelling, read->object.spelling));
+                        read->attribute->spelling, read->object->spelling));
     } else if (want == Want::test && !test) {
       error(e.range, "expected a test (a comparison such as `x > 0`, joined by `AND`, `OR`, `NOT`)");
     } else if (want == Want::number && test) {
@@ -144,8 +144,8 @@ class Checker {
           } else if constexpr (std::is_same_v<Node, CallExpression>) {
             const bool variadic = node.function == Function::min || node.function == Function::max;
             if (variadic ? node.arguments.size() < 2 : node.arguments.size() != 1) {
-              error(node.name.range,
-                    fmt::format("`{}` takes {} argument{}, not {}", node.name.spelling,
+              error(node.name->range,
+                    fmt::format("`{}` takes {} argument{}, not {}", node.name->spelling,
                                 variadic ? "at least 2" : "1", variadic ? "s" : "", node.arguments.size()));
             }
             for (const Expression& a : node.arguments) expression(a, Want::number);

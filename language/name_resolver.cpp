@@ -240,13 +240,13 @@ void NameResolver::attribute(const Sensor& s, const Name& name) {
 // `channel OF device` in an expression, when `device` has channels: true when it is one of them
 // (or was reported as a wrong one); false to read it as a sensor's, a state's or an actuator's.
 bool NameResolver::io_of(const OfExpression& of) {
-  if (!task_ || !task_->io_channels().has_device(of.object.key)) return false;
-  if (const auto index = task_->io_channels().index_of(of.object.key, of.attribute.key)) {
+  if (!task_ || !task_->io_channels().has_device(of.object->key)) return false;
+  if (const auto index = task_->io_channels().index_of(of.object->key, of.attribute->key)) {
     bind(of.attribute, Binding::Kind::io_channel, *index);
     return true;
   }
   // An actuator with tool I/O: `x OF gripper` is still where the arm is.
-  if (task_->find_actuator(of.object.key) && component_index(of.attribute.key) >= 0) return false;
+  if (task_->find_actuator(of.object->key) && component_index(of.attribute->key) >= 0) return false;
   unknown_channel(of.attribute, of.object);
   return true;
 }
@@ -339,23 +339,23 @@ std::optional<Diagnostic> NameResolver::unassigned_variable(const Name& name) co
 
 void NameResolver::of(const OfExpression& of) {
   if (io_of(of)) return;
-  const Sensor* s = task_ ? task_->find_sensor(of.object.key) : nullptr;
-  const State* st = states_ ? states_->find(of.object.key) : nullptr;
+  const Sensor* s = task_ ? task_->find_sensor(of.object->key) : nullptr;
+  const State* st = states_ ? states_->find(of.object->key) : nullptr;
   const Actuator* a =
-      task_ && !s && !st && !taught_.count(of.object.key) ? task_->find_actuator(of.object.key) : nullptr;
-  const bool component = component_index(of.attribute.key) >= 0;
+      task_ && !s && !st && !taught_.count(of.object->key) ? task_->find_actuator(of.object->key) : nullptr;
+  const bool component = component_index(of.attribute->key) >= 0;
   if (a) {
     // `x OF act`: where the actuator is (language.md, *Guarded motion*).
     actuator(of.object);  // found: binds it
     bind_component(of.attribute);
     if (!component) {
-      error(of.attribute.range,
+      error(of.attribute->range,
             fmt::format("an actuator's pose has the components x, y, z, o, a and t, not `{}`",
-                        of.attribute.spelling));
+                        of.attribute->spelling));
     }
   } else if (s && st) {
-    error(of.object.range, fmt::format("`{}` is both a sensor and a state, so `{} OF {}` is ambiguous",
-                                       of.object.spelling, of.attribute.spelling, of.object.spelling));
+    error(of.object->range, fmt::format("`{}` is both a sensor and a state, so `{} OF {}` is ambiguous",
+                                        of.object->spelling, of.attribute->spelling, of.object->spelling));
   } else if (s) {
     sensor(of.object);  // found: binds it
     attribute(*s, of.attribute);
@@ -363,8 +363,8 @@ void NameResolver::of(const OfExpression& of) {
     state(of.object);  // found: binds it
     bind_component(of.attribute);
     if (!component) {
-      error(of.attribute.range,
-            fmt::format("a state has the components x, y, z, o, a and t, not `{}`", of.attribute.spelling));
+      error(of.attribute->range,
+            fmt::format("a state has the components x, y, z, o, a and t, not `{}`", of.attribute->spelling));
     }
   } else if (component && states_) {
     state(of.object);  // reports the unknown state, or binds one the program teaches

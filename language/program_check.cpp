@@ -174,7 +174,7 @@ const Name* of_object(const Expression& e) {
       [](const auto& node) -> const Name* {
         using Node = std::decay_t<decltype(node)>;
         if constexpr (std::is_same_v<Node, OfExpression>) {
-          return &node.object;
+          return &*node.object;
         } else if constexpr (std::is_same_v<Node, UnaryExpression>) {
           return of_object(*node.operand);
         } else if constexpr (std::is_same_v<Node, BinaryExpression>) {
