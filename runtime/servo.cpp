@@ -412,10 +412,15 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
   Vector6 part = state ? engine_.state_slot(*state).noise : actuator.noise;
   Vector6 sensor_noise = sensor.noise;
   Vector6 actuator_noise = actuator.noise;
+  bool landing_in_part = false;
   if (const auto t = truth ? engine_.true_noise(state, *sensor.definition, actuator) : std::nullopt) {
-    part = state ? t->system_variance : t->actuator;
+    // The simulator's truth, in its own shape: the arm lands with its noise and the rounding to its
+    // resolution once per move and holds still while a sensor reads, so the landing of the transfer
+    // is part of the start error's scatter and no reading's own noise (a dynamic sensor's too).
+    const Vector6 landing = t->actuator + actuator.resolution.cwiseProduct(actuator.resolution) / 12.0;
+    part = state ? Vector6(t->system_variance + landing) : landing;
     sensor_noise = t->measurement;
-    actuator_noise = t->actuator;
+    landing_in_part = true;
   }
   // The sensor's noise along the attribute, in its own frame (as the simulator adds it), the
   // actuator's along h for a dynamic sensor (§8), and the rounding of a ranged reading to whole
@@ -423,7 +428,7 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
   const Eigen::Vector3d axis = c.translating ? c.attribute->correction.p : c.attribute->correction.q;
   const Eigen::Vector3d sensor_half = c.translating ? sensor_noise.head<3>() : sensor_noise.tail<3>();
   double reading = axis.cwiseProduct(axis).dot(sensor_half);
-  if (!sensor.is_static) reading += h.cwiseProduct(h).dot(actuator_noise);
+  if (!sensor.is_static && !landing_in_part) reading += h.cwiseProduct(h).dot(actuator_noise);
   if (c.attribute->range) {
     const double unit_move = sensor.definition->size(c.condition->attribute, 1.0) -
                              sensor.definition->size(c.condition->attribute, 0.0);

@@ -153,11 +153,16 @@ class Engine::Impl::Servo {
   // `unseen`: per component, the variance of the arm's landing that no channel of the servo sees
   // (in a component a channel touches but does not measure directly: the swing of a turn about a
   // pivot is the arm's translation, which a force angle does not read); zero for a feed-forward.
+  // `about_pose`: the sd is the spread of the remaining error about the pose the arm stopped at (its
+  // posterior mean may lie off it: a servo stops inside the band where a landing would do worse);
+  // false for a feed-forward, whose state moves to the mean.
   ServoEnd servo_end(const State* state, const ActuatorSlot& actuator, bool at_limit,
-                     const Vector6& unseen = Vector6::Zero());
+                     const Vector6& unseen = Vector6::Zero(), bool about_pose = false);
   Vector6 unseen_landing(const ActuatorSlot& actuator, const State* state) const;
   // The actuator's noise the servo's landings add, per component (oracle: the true one).
   Vector6 landing_noise(const ActuatorSlot& actuator, const State* state) const;
+  // The z² above which a prior is not used for the stop: prior_gate, or never for the oracle.
+  double gate() const;
   Correction finish(ActuatorSlot& actuator, StateSlot* state, int moves, double servo_time_s, double speed_in,
                     Span span);
   // ServoError (not_converged): the servo still needed `move`, outside `tolerance` in the

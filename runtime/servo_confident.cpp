@@ -20,9 +20,18 @@ const double prior_gate = 1.0;
 Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const State* state) const {
   if (engine_.options.weighting == Weighting::oracle && state && !conditions_.empty()) {
     const SensorSlot& sensor = *conditions_.front().sensor_slot;
-    if (const auto t = engine_.true_noise(state, *sensor.definition, actuator)) return t->actuator;
+    // The truth's noise, and the rounding to the actuator's resolution that every landing has (a
+    // uniform error of variance resolution² / 12, as in Actuator::initial_noise).
+    if (const auto t = engine_.true_noise(state, *sensor.definition, actuator)) {
+      return t->actuator + actuator.resolution.cwiseProduct(actuator.resolution) / 12.0;
+    }
   }
   return actuator.noise;
+}
+
+double Engine::Impl::Servo::gate() const {
+  // The oracle is told every change to the truth: its prior is never wrong, so it is always used.
+  return engine_.options.weighting == Weighting::oracle ? std::numeric_limits<double>::infinity() : prior_gate;
 }
 
 double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorSlot& actuator,
@@ -70,13 +79,13 @@ void Engine::Impl::Servo::assess() {
       // The group's estimate along the lead's channel, in this channel's units.
       const Condition& lead = conditions_[c.lead];
       const FusedEstimate::Remaining r =
-          fused_[static_cast<std::size_t>(c.group)].remaining(lead.moved_along, prior_gate);
+          fused_[static_cast<std::size_t>(c.group)].remaining(lead.moved_along, gate());
       c.remaining = r.mean / c.scale;
       c.sd = r.sd / std::abs(c.scale);
     } else {
       const SensorInUse& in_use = sensors_in_use_[c.in_use];
       const StateFilter& channels = *in_use.pair->channels;
-      const StateFilter::Remaining r = channels.remaining(c.channel(), c.moved_along, prior_gate);
+      const StateFilter::Remaining r = channels.remaining(c.channel(), c.moved_along, gate());
       c.remaining = r.mean;
       c.sd = r.sd;
     }
@@ -205,7 +214,7 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
                                "change that"
                              : "the iteration limit");
       }
-      end_ = servo_end(state_definition, actuator, true, unseen_landing(actuator, state_definition));
+      end_ = servo_end(state_definition, actuator, true, unseen_landing(actuator, state_definition), true);
       return moves;
     }
     if (D.isZero(0.0)) continue;  // read again in place
@@ -220,7 +229,7 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
     }
     if (watch) watch->stop();  // the safety levels, after every correction move (language.md *SAFETY*)
   }
-  end_ = servo_end(state_definition, actuator, false, unseen_landing(actuator, state_definition));
+  end_ = servo_end(state_definition, actuator, false, unseen_landing(actuator, state_definition), true);
   return moves;
 }
 
@@ -244,7 +253,7 @@ Vector6 Engine::Impl::Servo::unseen_landing(const ActuatorSlot& actuator, const 
 }
 
 ServoEnd Engine::Impl::Servo::servo_end(const State* state, const ActuatorSlot& actuator, bool at_limit,
-                                        const Vector6& unseen) {
+                                        const Vector6& unseen, bool about_pose) {
   ServoEnd end;
   end.readings = readings_;
   Vector6 sd = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -252,7 +261,8 @@ ServoEnd Engine::Impl::Servo::servo_end(const State* state, const ActuatorSlot& 
   for (const Condition& c : conditions_) {
     for (int i = 0; i < 6; ++i) {
       if (c.touched[i] == 0.0) continue;
-      const double along = std::hypot(c.sd * c.unit[i], std::sqrt(unseen[i]));
+      const double spread = about_pose ? std::hypot(c.remaining, c.sd) : c.sd;
+      const double along = std::hypot(spread * c.unit[i], std::sqrt(unseen[i]));
       sd[i] = std::isnan(sd[i]) ? along : std::max(sd[i], along);
     }
     if (!(c.tolerance_along > 0.0)) continue;
