@@ -177,8 +177,7 @@ void Engine::Impl::Servo::feed_forward_filtered(PairSlot& w, ActuatorSlot& actua
       w.channels->read(c.channel(), size, w.moved_along[attribute]);
       // The state moves by the remaining error (to the posterior mean, or to the readings' where
       // they contradict the prior): what remains is its spread.
-      const StateFilter::Remaining r =
-          w.channels->remaining(c.channel(), w.moved_along[attribute], gate());
+      const StateFilter::Remaining r = w.channels->remaining(c.channel(), w.moved_along[attribute], gate());
       c.remaining = r.mean;
       c.sd = r.sd;
       c.confidence = within_probability(0.0, c.sd, c.tolerance_along);

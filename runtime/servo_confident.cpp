@@ -31,7 +31,8 @@ Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const S
 
 double Engine::Impl::Servo::gate() const {
   // The oracle is told every change to the truth: its prior is never wrong, so it is always used.
-  return engine_.options.weighting == Weighting::oracle ? std::numeric_limits<double>::infinity() : prior_gate;
+  return engine_.options.weighting == Weighting::oracle ? std::numeric_limits<double>::infinity()
+                                                        : prior_gate;
 }
 
 double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorSlot& actuator,
