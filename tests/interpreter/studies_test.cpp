@@ -238,6 +238,32 @@ TEST_CASE("the force servos' uncertainty is true: |error| within 1.96 sd in abou
   }
 }
 
+TEST_CASE("a servo that moves the arm: its sd is about the pose it stopped at, calibrated", "[studies]") {
+  // A servo may stop with its posterior mean off the pose (inside the band, where a landing would
+  // leave it less sure): the sd the trace gives is the spread about the pose, sqrt(m² + s²). With s
+  // alone the camera servos to START's 0.1 mm (the puma lands with 0.08 mm of its own) were
+  // calibrated in 0.80-0.83 of ends. Measured on these seeds: 0.983 adaptive, 0.967 oracle.
+  for (const Mode* mode : {&adaptive, &oracle}) {
+    const std::vector<Row> rows = run_study("constant_offset", 20, *mode);
+    INFO((mode == &oracle ? "oracle" : "adaptive"));
+    CHECK(calibrated(rows, "START", x) > 0.90);
+    CHECK(calibrated(rows, "START", x) < 0.99);
+  }
+}
+
+TEST_CASE("the oracle is told the truth's shape: a prior it never sets aside, the landing in it",
+          "[studies]") {
+  // The simulated arm lands once per move and holds still while the camera reads: the oracle's
+  // prior holds the transfer's landing, its readings the sensor's noise alone, and since its prior is
+  // right it is never gated away. Before, on constant_noise (no scatter, the arm exact) it moved on
+  // the noise of two readings and ended a resolution step (0.2 mm) off in 14 % of ends, 0.075 mm
+  // RMS; on pallet_drift its sd covered 0.56 of ends (0.96 now on these seeds).
+  const std::vector<Row> still = run_study("constant_noise", 10, oracle);
+  CHECK(rms_error(still, "START", x, 1, 10) == 0.0);
+  const std::vector<Row> drifting = run_study("pallet_drift", 20, oracle);
+  CHECK(calibrated(drifting, "START", x) > 0.90);
+}
+
 TEST_CASE("a noisy wrist force sensor: fewer iterations at worst and a smaller spread than K = 1",
           "[studies]") {
   Mode exact_unity = unity;
