@@ -95,6 +95,11 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DI
 add_test(NAME docs_stand_alone COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.cmake)
 
+# No function of language/, interpreter/ or runtime/ over 100 lines that docs/style.md's table does
+# not name with why (tools/function_sizes; skipped where Universal Ctags is missing).
+add_test(NAME function_sizes COMMAND ${PROJECT_SOURCE_DIR}/tools/function_sizes --check)
+set_tests_properties(function_sizes PROPERTIES SKIP_RETURN_CODE 77)
+
 # Test names CTest discovery can carry.
 add_test(NAME format COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
@@ -156,7 +161,7 @@ set_tests_properties(bus/every-program PROPERTIES TIMEOUT 900)
 # What answers on the bus, the devices file, the REPL across processes (tests/bus/devices_test.sh):
 # domains 150-159, each test its own, its own slaves started and ended.
 set(bus_domain 150)
-foreach(mode listing nothing devices-file partitions repl)
+foreach(mode listing nothing devices-file partitions repl io)
   add_test(NAME bus/devices-${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/devices_test.sh ${mode}
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain})
   set_tests_properties(bus/devices-${mode} PROPERTIES TIMEOUT 300)
