@@ -128,6 +128,24 @@ class Engine::Impl::Servo {
   // else read again in place, until every condition is confident (or the iteration limit: an alarm).
   int iterate_confident(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
                         const MotionGuard* watch);
+  // Its steps. Before the first reading: the quantile of the confidence asked, each condition's
+  // landing variance and tolerance along its channel.
+  void prepare_confident(const ActuatorSlot& actuator, const State* state, const Vector6& tolerance);
+  // Each condition's reading of this iteration into its channel (a fused member out of range drops
+  // out if others remain).
+  void read_conditions(const ActuatorSlot& actuator);
+  // Each condition done or not (a fused group by its lead); true when all are.
+  bool decide_done(const Vector6& resolution);
+  // The move to make: the sum of the moves of the conditions for which moving raises the confidence
+  // (§6's intersection centre for dependent conditions); zero to read again in place.
+  Vector6 confident_move(const ActuatorSlot& actuator, const State* state, const Vector6& tolerance);
+  // Whether reading on in place cannot reach the confidence within the iterations left.
+  bool futile_to_read_on(int iteration);
+  // The stop at the limit (or a futile one): §5's fault for a condition without a tolerance that is
+  // not met, else the servo's end with the confidence alarm.
+  void stop_short(const ActuatorSlot& actuator, const State* state,
+                  std::span<const ServoCondition> conditions, const Vector6& tolerance, int iteration,
+                  bool futile);
   // Every sensor of the servo read once (a dynamic one's frame from the actuator's pose now).
   void read_sensors(const ActuatorSlot& actuator);
   // The correction move D: sent, the believed pose moved, D_j recorded per pair, the moves along

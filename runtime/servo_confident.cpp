@@ -105,117 +105,24 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
   // landing adds the actuator's noise) and the move is not below half the resolution (it would round
   // to nothing); otherwise the servo reads again in place. Returns the number of moves.
   const Vector6 tolerance = state ? state->state->tolerance() : Vector6::Zero();
-  const Vector6& resolution = actuator.resolution;
-  const Vector6 half_resolution = 0.5 * resolution;
   const State* state_definition = state ? state->state : nullptr;
-  const double asked = asked_;
-  if (asked != quantile_of_) {  // the quantile once per confidence, not per reading
-    quantile_of_ = asked;
-    one_sided_z_ = two_sided_quantile(2.0 * asked - 1.0);
-  }
-  for (Condition& c : conditions_) {
-    c.landing_variance = landing_variance(c, actuator, state_definition);
-    c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);  // once a servo
-  }
+  prepare_confident(actuator, state_definition, tolerance);
   int moves = 0;
   readings_ = 0;
   for (int iteration = 0;; ++iteration) {
     engine_.check_stop();
     read_sensors(actuator);
     ++readings_;
-    for (Condition& c : conditions_) {
-      if (c.dropped) continue;
-      const SensorInUse& in_use = sensors_in_use_[c.in_use];
-      const SensorSlot& sensor = *c.sensor_slot;
-      double reading = 0.0;
-      if (c.fused()) {
-        try {
-          reading = condition_reading(c);
-        } catch (const DeviceError& e) {  // out of range: the others go on, if there are others
-          if (!drop_out(c.in_use, e)) throw;
-          continue;
-        }
-      } else {
-        reading = condition_reading(c);
-      }
-      const double error = c.condition->set_point - reading;  // §2.1
-      c.met = std::abs(error) <= c.attribute->met_band;
-      const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
-      c.correction = servo_world_correction(*c.attribute, c.translating, size, in_use.X_world_sensor,
-                                            actuator.X_world_actuator.translation());
-      c.seen = size + c.moved_along;
-      PairSlot& w = *in_use.pair;
-      c.gain = w.channels->read(c.channel(), size, c.moved_along);
-    }
+    read_conditions(actuator);
     if (groups_ > 0) read_fused();
     assess();
-    bool all_done = true;
-    for (std::size_t n = 0; n < conditions_.size(); ++n) {
-      Condition& c = conditions_[n];
-      if (!c.leads(n)) {  // a fused group moves and stops by its lead
-        c.move.setZero();
-        c.done = conditions_[c.lead].done;
-        continue;
-      }
-      const SensorInUse& in_use = sensors_in_use_[c.in_use];
-      const StateFilter& channels = *in_use.pair->channels;
-      c.move = c.remaining * c.unit;  // to the posterior mean
-      const int read = c.fused() ? fused_[static_cast<std::size_t>(c.group)].total_readings()
-                                 : channels.cycle_readings(c.channel());
-      if (c.tolerance_along > 0.0) {
-        c.done = read >= 2 && c.confidence >= asked;
-      } else {
-        c.done = c.met || all_below(c.move, resolution, c.touched);
-      }
-      all_done = all_done && c.done;
-    }
-    if (all_done) break;
-
-    Vector6 D = Vector6::Zero();
-    if (orthogonal_) {
-      for (const Condition& c : conditions_) {
-        if (c.done || all_below(c.move, half_resolution, c.touched)) continue;
-        if (c.tolerance_along > 0.0) {
-          // Inside the inner half of the band, not yet known to lie outside it (the mean within one
-          // standard deviation of the stopped pose), or where a landing would leave it less sure
-          // than it is: better read again where it stands.
-          if (std::abs(c.remaining) <= std::max(0.5 * c.tolerance_along, c.sd)) continue;
-          const double landed =
-              within_probability(0.0, std::sqrt(c.sd * c.sd + c.landing_variance), c.tolerance_along);
-          if (!(landed > c.confidence)) continue;
-        }
-        D += c.move;
-      }
-    } else {
-      // §6, dependent conditions: to the centre of the intersection of their tolerance boxes.
-      const Vector6 centre = intersection_centre(actuator, state_definition, tolerance);
-      if (!all_below(centre, half_resolution, measured_)) D = centre;
-    }
-
+    if (decide_done(actuator.resolution)) break;
+    const Vector6 D = confident_move(actuator, state_definition, tolerance);
     // Reading on in place cannot reach the confidence within the iterations left (the mean is too
     // near the band's edge, or outside it where no move helps): stop now, as at the limit.
-    bool futile = false;
-    if (D.isZero(0.0)) {
-      const int left = engine_.options.iteration_limit - iteration;
-      for (const Condition& c : conditions_) {
-        // Only once the mean is known to within half the band: before that more readings move it.
-        if (c.done || !(c.tolerance_along > 0.0) || c.sd > 0.5 * c.tolerance_along) continue;
-        if (readings_to_confidence(c) > left) futile = true;
-      }
-    }
+    const bool futile = D.isZero(0.0) && futile_to_read_on(iteration);
     if (futile || iteration >= engine_.options.iteration_limit) {
-      // Out of iterations. A condition without a tolerance that is not met is §5's fault; one short
-      // of its confidence stops here and says so by the confidence alarm (servo_end), with the
-      // confidence it reached: a noise the iteration limit cannot average away is a property of the
-      // cell that `slp check` tells before the run, not a one-off fault (docs/model.md).
-      for (const Condition& c : conditions_) {
-        if (c.done || c.tolerance_along > 0.0) continue;
-        not_converged(actuator, state_definition, conditions, c.move, c.touched, tolerance, iteration,
-                      futile ? "no move the actuator can make brings it nearer, and reading on cannot "
-                               "change that"
-                             : "the iteration limit");
-      }
-      end_ = servo_end(state_definition, actuator, true, unseen_landing(actuator, state_definition), true);
+      stop_short(actuator, state_definition, conditions, tolerance, iteration, futile);
       return moves;
     }
     if (D.isZero(0.0)) continue;  // read again in place
@@ -232,6 +139,121 @@ int Engine::Impl::Servo::iterate_confident(ActuatorSlot& actuator, StateSlot* st
   }
   end_ = servo_end(state_definition, actuator, false, unseen_landing(actuator, state_definition), true);
   return moves;
+}
+
+void Engine::Impl::Servo::prepare_confident(const ActuatorSlot& actuator, const State* state,
+                                            const Vector6& tolerance) {
+  if (asked_ != quantile_of_) {  // the quantile once per confidence, not per reading
+    quantile_of_ = asked_;
+    one_sided_z_ = two_sided_quantile(2.0 * asked_ - 1.0);
+  }
+  for (Condition& c : conditions_) {
+    c.landing_variance = landing_variance(c, actuator, state);
+    c.tolerance_along = channel_tolerance(c.unit, c.touched, tolerance);  // once a servo
+  }
+}
+
+void Engine::Impl::Servo::read_conditions(const ActuatorSlot& actuator) {
+  for (Condition& c : conditions_) {
+    if (c.dropped) continue;
+    const SensorInUse& in_use = sensors_in_use_[c.in_use];
+    const SensorSlot& sensor = *c.sensor_slot;
+    double reading = 0.0;
+    if (c.fused()) {
+      try {
+        reading = condition_reading(c);
+      } catch (const DeviceError& e) {  // out of range: the others go on, if there are others
+        if (!drop_out(c.in_use, e)) throw;
+        continue;
+      }
+    } else {
+      reading = condition_reading(c);
+    }
+    const double error = c.condition->set_point - reading;  // §2.1
+    c.met = std::abs(error) <= c.attribute->met_band;
+    const double size = sensor.definition->size(c.condition->attribute, error);  // §2.2
+    c.correction = servo_world_correction(*c.attribute, c.translating, size, in_use.X_world_sensor,
+                                          actuator.X_world_actuator.translation());
+    c.seen = size + c.moved_along;
+    PairSlot& w = *in_use.pair;
+    c.gain = w.channels->read(c.channel(), size, c.moved_along);
+  }
+}
+
+bool Engine::Impl::Servo::decide_done(const Vector6& resolution) {
+  bool all_done = true;
+  for (std::size_t n = 0; n < conditions_.size(); ++n) {
+    Condition& c = conditions_[n];
+    if (!c.leads(n)) {  // a fused group moves and stops by its lead
+      c.move.setZero();
+      c.done = conditions_[c.lead].done;
+      continue;
+    }
+    const SensorInUse& in_use = sensors_in_use_[c.in_use];
+    const StateFilter& channels = *in_use.pair->channels;
+    c.move = c.remaining * c.unit;  // to the posterior mean
+    const int read = c.fused() ? fused_[static_cast<std::size_t>(c.group)].total_readings()
+                               : channels.cycle_readings(c.channel());
+    if (c.tolerance_along > 0.0) {
+      c.done = read >= 2 && c.confidence >= asked_;
+    } else {
+      c.done = c.met || all_below(c.move, resolution, c.touched);
+    }
+    all_done = all_done && c.done;
+  }
+  return all_done;
+}
+
+Vector6 Engine::Impl::Servo::confident_move(const ActuatorSlot& actuator, const State* state,
+                                            const Vector6& tolerance) {
+  const Vector6 half_resolution = 0.5 * actuator.resolution;
+  if (!orthogonal_) {
+    // §6, dependent conditions: to the centre of the intersection of their tolerance boxes.
+    const Vector6 centre = intersection_centre(actuator, state, tolerance);
+    return all_below(centre, half_resolution, measured_) ? Vector6::Zero() : centre;
+  }
+  Vector6 D = Vector6::Zero();
+  for (const Condition& c : conditions_) {
+    if (c.done || all_below(c.move, half_resolution, c.touched)) continue;
+    if (c.tolerance_along > 0.0) {
+      // Inside the inner half of the band, not yet known to lie outside it (the mean within one
+      // standard deviation of the stopped pose), or where a landing would leave it less sure than
+      // it is: better read again where it stands.
+      if (std::abs(c.remaining) <= std::max(0.5 * c.tolerance_along, c.sd)) continue;
+      const double landed =
+          within_probability(0.0, std::sqrt(c.sd * c.sd + c.landing_variance), c.tolerance_along);
+      if (!(landed > c.confidence)) continue;
+    }
+    D += c.move;
+  }
+  return D;
+}
+
+bool Engine::Impl::Servo::futile_to_read_on(int iteration) {
+  const int left = engine_.options.iteration_limit - iteration;
+  for (const Condition& c : conditions_) {
+    // Only once the mean is known to within half the band: before that more readings move it.
+    if (c.done || !(c.tolerance_along > 0.0) || c.sd > 0.5 * c.tolerance_along) continue;
+    if (readings_to_confidence(c) > left) return true;
+  }
+  return false;
+}
+
+void Engine::Impl::Servo::stop_short(const ActuatorSlot& actuator, const State* state,
+                                     std::span<const ServoCondition> conditions, const Vector6& tolerance,
+                                     int iteration, bool futile) {
+  // Out of iterations. A condition without a tolerance that is not met is §5's fault; one short of
+  // its confidence stops here and says so by the confidence alarm (servo_end), with the confidence
+  // it reached: a noise the iteration limit cannot average away is a property of the cell that
+  // `slp check` tells before the run, not a one-off fault (docs/model.md).
+  for (const Condition& c : conditions_) {
+    if (c.done || c.tolerance_along > 0.0) continue;
+    not_converged(actuator, state, conditions, c.move, c.touched, tolerance, iteration,
+                  futile ? "no move the actuator can make brings it nearer, and reading on cannot "
+                           "change that"
+                         : "the iteration limit");
+  }
+  end_ = servo_end(state, actuator, true, unseen_landing(actuator, state), true);
 }
 
 Vector6 Engine::Impl::Servo::unseen_landing(const ActuatorSlot& actuator, const State* state) const {
