@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "language/number_text.hpp"
+
 namespace slp {
 
 struct PlotSeries {
@@ -47,9 +49,12 @@ struct Plot {
 
 // The plot as one <svg> element (class "plot"), its text escaped for HTML.
 std::string svg_plot(const Plot& plot);
+// The same appended to `out` (the page is built in one string, its capacity kept).
+void append_svg_plot(std::string& out, const Plot& plot);
 
 // `text` escaped for HTML and SVG text and attributes (& < > " ').
 std::string html_escape(std::string_view text);
+void append_html_escaped(std::string& out, std::string_view text);
 
 // The ticks of an axis from `low` to `high`: about `count` of them, at 1, 2 or 5 times a power of
 // ten, inside the range.

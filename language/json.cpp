@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -9,19 +11,50 @@
 
 namespace slp {
 
+namespace {
+
+// Whether none of the eight bytes at `p` needs more than copying into a JSON string: none is below
+// 0x20, of 0x80 or more, `"` or `\` (a word's bytes tested at once: Anderson's bit hacks, exact).
+bool plain_json_bytes(const char* p) {
+  constexpr std::uint64_t ones = 0x0101010101010101, highs = 0x8080808080808080;
+  std::uint64_t w = 0;
+  std::memcpy(&w, p, 8);
+  const auto has_zero = [](std::uint64_t v) { return (v - ones) & ~v & highs; };
+  const std::uint64_t below_space = (w - 0x20 * ones) & ~w & highs;
+  return ((w & highs) | below_space | has_zero(w ^ ('"' * ones)) | has_zero(w ^ ('\\' * ones))) == 0;
+}
+
+}  // namespace
+
 std::string json_string(std::string_view s) {
-  std::string out = "\"";
+  std::string out;
+  out.reserve(s.size() + 2);
+  append_json_string(out, s);
+  return out;
+}
+
+void append_json_string(std::string& out, std::string_view s) {
+  out += '"';
+  // Runs of characters that are written as they are (printable ASCII but " and \) are appended
+  // whole.
+  std::size_t plain = 0;
   for (std::size_t at = 0; at < s.size(); ++at) {
-    const char c = s[at];
-    if (static_cast<unsigned char>(c) >= 0x80) {
+    while (at + 8 <= s.size() && plain_json_bytes(s.data() + at)) at += 8;  // eight at a time
+    if (at == s.size()) break;
+    const auto c = static_cast<unsigned char>(s[at]);
+    if (c >= 0x20 && c < 0x80 && c != '"' && c != '\\') continue;
+    out.append(s.substr(plain, at - plain));
+    plain = at + 1;
+    if (c >= 0x80) {
       // JSON text is UTF-8: a byte of no well-formed sequence is written as the text `\xHH`,
       // as diagnostics show it.
       const Utf8Character character = utf8_character_at(s, at);
       if (character.length == 0) {
-        out += fmt::format("\\\\x{:02x}", static_cast<unsigned char>(c));
+        out += fmt::format("\\\\x{:02x}", c);
       } else {
         out.append(s.substr(at, character.length));
         at += character.length - 1;
+        plain = at + 1;
       }
       continue;
     }
@@ -42,22 +75,33 @@ std::string json_string(std::string_view s) {
         out += "\\t";
         break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-        } else {
-          out += c;
-        }
+        out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
     }
   }
+  out.append(s.substr(plain));
   out += '"';
-  return out;
 }
 
 std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
+  std::string out;
+  append_json_number(out, value);
+  return out;
+}
+
+void append_json_number(std::string& out, double value) {
+  if (!std::isfinite(value)) {
+    out += "null";
+    return;
+  }
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
+  out.append(buffer, result.ptr);
+}
+
+void append_json_integer(std::string& out, long long value) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
 }
 
 void JsonWriter::separate() {

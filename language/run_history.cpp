@@ -29,6 +29,7 @@ void RunHistory::servo_cycle(const ServoRecord& r, std::optional<double> time_s,
   row.system_noise = r.system_noise.cast<float>();
   if (r.error) row.error = r.error->cast<float>();
   if (r.sd) row.sd = r.sd->cast<float>();
+  if (r.share) row.share = r.share->cast<float>();
   row.confidence = r.confidence;
   row.time_s = time_s;
   if (site != sites_.back()) sites_.push_back(site);
@@ -39,7 +40,7 @@ void RunHistory::servo_cycle(const ServoRecord& r, std::optional<double> time_s,
 void RunHistory::alarm(const Alarm& alarm) { alarms_.push_back(alarm); }
 
 void RunHistory::event(const RunEvent& event) {
-  if (event.kind != EventKind::servo_end) events_.push_back(event);
+  if (keeps_events_ && event.kind != EventKind::servo_end) events_.push_back(event);
 }
 
 }  // namespace slp

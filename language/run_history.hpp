@@ -38,6 +38,9 @@ struct ServoRow {
   Figures system_noise = Figures::Zero();       // u (mm², deg²)
   std::optional<Figures> error;                 // simulation: the true remaining error (mm, deg)
   std::optional<Figures> sd;  // the state filter's: its uncertainty (mm, deg), NaN unmeasured
+  // A fused servo's: the pair's share of the fused estimate per component (0 to 1, the trace's
+  // share_c), NaN where its group measures nothing.
+  std::optional<Figures> share;
   std::optional<double> confidence;
   std::optional<double> time_s;  // simulated time at the servo's end; none on devices
   std::size_t site = 0;          // its statement: RunHistory::sites()[site] (empty when unknown)
@@ -45,7 +48,9 @@ struct ServoRow {
 
 class RunHistory final : public EngineObserver, public EventSink {
  public:
-  explicit RunHistory(std::uint64_t seed) : seed_(seed) {}
+  // `events` false: the history keeps the rows and alarms but no event (a study's page draws the
+  // first seed's events only).
+  explicit RunHistory(std::uint64_t seed, bool events = true) : seed_(seed), keeps_events_(events) {}
 
   void servo_cycle(const ServoRecord& record) override { servo_cycle(record, std::nullopt, {}); }
   // The servo's row, ended at simulated time `time_s`, of the statement at `site` (`p.slp:4:1`).
@@ -53,6 +58,7 @@ class RunHistory final : public EngineObserver, public EventSink {
   void alarm(const Alarm& alarm) override;
   // Every event but a servo's end, which its row holds (the page draws it from there).
   void event(const RunEvent& event) override;
+  bool keeps_events() const override { return keeps_events_; }
 
   std::uint64_t seed() const { return seed_; }
   const std::vector<ServoRow>& rows() const { return rows_; }
@@ -65,6 +71,7 @@ class RunHistory final : public EngineObserver, public EventSink {
 
  private:
   std::uint64_t seed_;
+  bool keeps_events_;
   std::vector<ServoRow> rows_;
   std::vector<HistoryPair> pairs_;
   std::vector<Alarm> alarms_;

@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "interpreter/report_page.hpp"
 #include "interpreter/svg_plot.hpp"
@@ -135,6 +136,38 @@ TEST_CASE("the page of a run: a title with program, seed and weighting, plots pe
   CHECK(page.find("<script") == std::string::npos);
 }
 
+TEST_CASE("a fused pair's page draws its sensor's share of the estimate per component it shares",
+          "[report]") {
+  RunHistory run(1);
+  State start("START", Correction{}, Vector6::Constant(0.01), Vector6::Constant(0.1));
+  Sensor camera("camera", SensorMounting::static_sensor, 1, 1, 1, {"btow"}, {AttributeCorrection{}},
+                Vector6::Zero());
+  for (int c = 1; c <= 3; ++c) {
+    ServoRecord r;
+    r.program_cycle = r.pair_cycle = c;
+    r.state = &start;
+    r.sensor = &camera;
+    r.gain = Vector6::Zero();
+    r.gain[0] = r.gain[1] = 0.5;
+    r.share = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
+    (*r.share)[0] = 0.25 * c;  // x and y fused, the rest measured by no sensor of the group
+    (*r.share)[1] = 0.5;
+    run.servo_cycle(r);
+  }
+  const std::string page = report_page(ReportTitle{}, {&run});
+  const auto plot = page.find("aria-label=\"(START, camera): share of the fused estimate\"");
+  REQUIRE(plot != std::string::npos);
+  const std::string svg = page.substr(plot, page.find("</svg>", plot) - plot);
+  CHECK(svg.find(">share (0 to 1)<") != std::string::npos);
+  CHECK(svg.find(">share x<") != std::string::npos);
+  CHECK(svg.find(">share y<") != std::string::npos);
+  CHECK(svg.find(">share z<") == std::string::npos);
+  CHECK(count(svg, "<path class=\"series\"") == 2);
+  // An unfused pair has no such plot.
+  const RunHistory plain = history(1, 3);
+  CHECK(report_page(ReportTitle{}, {&plain}).find("share of the fused estimate") == std::string::npos);
+}
+
 TEST_CASE("the page of a study shows the spread over the seeds", "[report]") {
   const RunHistory one = history(1, 3), two = history(2, 3);
   ReportTitle title;
@@ -183,6 +216,28 @@ TEST_CASE("a plot of many thousand points draws a few hundred, its extremes kept
     bottom = std::max(bottom, y);
   }
   CHECK(bottom - top == Approx(174.0 / 1.1).margin(0.2));
+}
+
+}  // namespace slp
+
+namespace slp {
+
+TEST_CASE("text is escaped for HTML, appended to a page", "[report]") {
+  std::string escaped = "a";
+  append_html_escaped(escaped, "<b> & \"c\" 'd'");
+  CHECK(escaped == "a&lt;b&gt; &amp; &quot;c&quot; &#39;d&#39;");
+  // Long text is scanned eight bytes at a time: each special byte at each place of a word.
+  const std::pair<char, std::string> entities[] = {
+      {'&', "&amp;"}, {'<', "&lt;"}, {'>', "&gt;"}, {'"', "&quot;"}, {'\'', "&#39;"}};
+  for (const auto& [c, entity] : entities) {
+    for (std::size_t at = 0; at <= 20; ++at) {
+      const std::string text = std::string(at, 'x') + c + std::string(20 - at, '%');
+      INFO(at);
+      CHECK(html_escape(text) == std::string(at, 'x') + entity + std::string(20 - at, '%'));
+    }
+  }
+  CHECK(html_escape("no entity in this long text, \xC3\xA9 and ~ included") ==
+        "no entity in this long text, \xC3\xA9 and ~ included");
 }
 
 }  // namespace slp
