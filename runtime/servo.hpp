@@ -128,6 +128,24 @@ class Engine::Impl::Servo {
   // else read again in place, until every condition is confident (or the iteration limit: an alarm).
   int iterate_confident(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
                         const MotionGuard* watch);
+  // Its steps. Before the first reading: the quantile of the confidence asked, each condition's
+  // landing variance and tolerance along its channel.
+  void prepare_confident(const ActuatorSlot& actuator, const State* state, const Vector6& tolerance);
+  // Each condition's reading of this iteration into its channel (a fused member out of range drops
+  // out if others remain).
+  void read_conditions(const ActuatorSlot& actuator);
+  // Each condition done or not (a fused group by its lead); true when all are.
+  bool decide_done(const Vector6& resolution);
+  // The move to make: the sum of the moves of the conditions for which moving raises the confidence
+  // (§6's intersection centre for dependent conditions); zero to read again in place.
+  Vector6 confident_move(const ActuatorSlot& actuator, const State* state, const Vector6& tolerance);
+  // Whether reading on in place cannot reach the confidence within the iterations left.
+  bool futile_to_read_on(int iteration);
+  // The stop at the limit (or a futile one): §5's fault for a condition without a tolerance that is
+  // not met, else the servo's end with the confidence alarm.
+  void stop_short(const ActuatorSlot& actuator, const State* state,
+                  std::span<const ServoCondition> conditions, const Vector6& tolerance, int iteration,
+                  bool futile);
   // Every sensor of the servo read once (a dynamic one's frame from the actuator's pose now).
   void read_sensors(const ActuatorSlot& actuator);
   // The correction move D: sent, the believed pose moved, D_j recorded per pair, the moves along
@@ -153,11 +171,16 @@ class Engine::Impl::Servo {
   // `unseen`: per component, the variance of the arm's landing that no channel of the servo sees
   // (in a component a channel touches but does not measure directly: the swing of a turn about a
   // pivot is the arm's translation, which a force angle does not read); zero for a feed-forward.
+  // `about_pose`: the sd is the spread of the remaining error about the pose the arm stopped at (its
+  // posterior mean may lie off it: a servo stops inside the band where a landing would do worse);
+  // false for a feed-forward, whose state moves to the mean.
   ServoEnd servo_end(const State* state, const ActuatorSlot& actuator, bool at_limit,
-                     const Vector6& unseen = Vector6::Zero());
+                     const Vector6& unseen = Vector6::Zero(), bool about_pose = false);
   Vector6 unseen_landing(const ActuatorSlot& actuator, const State* state) const;
   // The actuator's noise the servo's landings add, per component (oracle: the true one).
   Vector6 landing_noise(const ActuatorSlot& actuator, const State* state) const;
+  // The z² above which a prior is not used for the stop: prior_gate, or never for the oracle.
+  double gate() const;
   Correction finish(ActuatorSlot& actuator, StateSlot* state, int moves, double servo_time_s, double speed_in,
                     Span span);
   // ServoError (not_converged): the servo still needed `move`, outside `tolerance` in the
