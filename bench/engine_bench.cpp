@@ -3,6 +3,12 @@
 //
 //   engine_bench --benchmark_counters_tabular=true
 //
+// With SLP_BENCH_SERVOS=N in the environment each benchmark runs exactly N servos (after its 20
+// warm ones), so that an instruction count is the same from run to run, whatever the load:
+//
+//   SLP_BENCH_SERVOS=3000 valgrind --tool=callgrind --toggle-collect='slp::Engine::Impl::Servo::run(*'
+//       engine_bench --benchmark_filter='engine_only/'
+//
 // BM_iteration_simulated runs on the simulated cell (its readings and truth are part of the cost);
 // BM_iteration_engine_only on a minimal perfect-world device, so that what remains is the engine's
 // own work. Both servo a line camera with measurement noise, zero tolerance and an exact arm, so a
@@ -17,6 +23,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <string>
 
 #include "runtime/engine.hpp"
 #include "runtime/simulated_cell.hpp"
@@ -133,7 +140,7 @@ void run(benchmark::State& state, Devices& devices, SimulationControl* simulatio
       static_cast<double>(allocations) / static_cast<double>(state.iterations());
 }
 
-void BM_iteration_simulated(benchmark::State& state) {
+void iteration_simulated(benchmark::State& state) {
   const InstalledTask task = bench_task();
   StateTable states = bench_states();
   SimulatedCell cell(task, states, 1);
@@ -141,25 +148,33 @@ void BM_iteration_simulated(benchmark::State& state) {
   cell.simulate_system_noise("P", Vector6::Zero(), Vector6::Zero());
   run(state, cell, &cell, task, states);
 }
-BENCHMARK(BM_iteration_simulated);
-
-void BM_iteration_engine_only(benchmark::State& state) {
+void iteration_engine_only(benchmark::State& state) {
   const InstalledTask task = bench_task();
   StateTable states = bench_states();
   MinimalCell cell;
   run(state, cell, nullptr, task, states);
 }
-BENCHMARK(BM_iteration_engine_only);
-
-void BM_iteration_engine_only_guarded(benchmark::State& state) {
+void iteration_engine_only_guarded(benchmark::State& state) {
   const InstalledTask task = bench_task();
   StateTable states = bench_states();
   MinimalCell cell;
   run(state, cell, nullptr, task, states, true);
 }
-BENCHMARK(BM_iteration_engine_only_guarded);
-
 }  // namespace
 }  // namespace slp
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  const char* servos = std::getenv("SLP_BENCH_SERVOS");
+  const auto add = [servos](const char* name, void (*function)(benchmark::State&)) {
+    benchmark::internal::Benchmark* b = benchmark::RegisterBenchmark(name, function);
+    if (servos) b->Iterations(std::stoll(servos));
+  };
+  add("BM_iteration_simulated", slp::iteration_simulated);
+  add("BM_iteration_engine_only", slp::iteration_engine_only);
+  add("BM_iteration_engine_only_guarded", slp::iteration_engine_only_guarded);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
