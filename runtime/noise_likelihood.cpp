@@ -89,18 +89,20 @@ NoiseLikelihood::Group* NoiseLikelihood::group_of(int side, int readings) {
   return nullptr;  // every slot taken by another group
 }
 
-void NoiseLikelihood::account(const CycleSummary& c, double sign) {
+bool NoiseLikelihood::account(const CycleSummary& c, double sign) {
   gathered_ = false;
-  Group* g = c.readings >= 1 && !c.reading_noise ? group_of(c.cycle < change_ ? 0 : 1, c.readings) : nullptr;
+  const bool groupable = c.readings >= 1 && !c.reading_noise;
+  Group* g = groupable ? group_of(c.cycle < change_ ? 0 : 1, c.readings) : nullptr;
   if (!g) {
     ungrouped_ += sign > 0.0 ? 1 : -1;
-    return;
+    return !groupable;
   }
   Moments& m = g->m;
   const double t = c.cycle - t_origin_;
   const double y = c.location - y_origin_;
   m.n += sign, m.t += sign * t, m.tt += sign * t * t;
   m.y += sign * y, m.ty += sign * t * y, m.yy += sign * y * y, m.within += sign * c.within;
+  return true;
 }
 
 void NoiseLikelihood::rebuild_moments() {
@@ -122,8 +124,14 @@ void NoiseLikelihood::add(const CycleSummary& cycle, bool detect) {
   held_ = std::min(held_ + 1, size);
   if (held_ == 1 || ++since_rebuild_ >= size) {
     rebuild_moments();
-  } else {
-    account(cycle, 1.0);
+  } else if (!account(cycle, 1.0) && std::any_of(groups_.begin(), groups_.end(), [](const Group& g) {
+               return g.side >= 0 && g.m.n == 0.0;
+             })) {
+    // No slot for the cycle's group, but some hold groups whose cycles have all left the window (a
+    // servo whose number of readings varies widely meets more than group_slots numbers in a
+    // window): rebuilt without them, rather than every cycle summed one by one (ten times the EM's
+    // work, engine_bench) until the next rebuild.
+    rebuild_moments();
   }
   if (!detect || held_ <= prior_held_cycles) return;  // while the prior counts, v is not yet the data's
   // The reading noise below which a rise does not matter to the gain: a thousandth of U.

@@ -182,7 +182,9 @@ class NoiseLikelihood {
     Moments m;
   };
   Group* group_of(int side, int readings);
-  void account(const CycleSummary& c, double sign);
+  // Adds (sign 1) or takes away (−1) a cycle's moments; false when it fits a group but no slot is
+  // left for one (the cycle is then counted ungrouped).
+  bool account(const CycleSummary& c, double sign);
   void rebuild_moments();
   bool grouped() const { return use_moments_ && ungrouped_ == 0 && held_ > 0; }
   // What update and predict sum over: the groups, or every held cycle as a group of one.

@@ -552,6 +552,28 @@ TEST_CASE("the likelihood on grouped moments gives the numbers of the cycle-by-c
 
 namespace slp {
 
+TEST_CASE("groups whose cycles have all left the window give their slots up", "[state_filter]") {
+  // A servo whose number of readings changes from cycle to cycle meets more than group_slots (128)
+  // numbers between two rebuilds of the moments: here N = 1 + k/2, a hundred numbers in a window of
+  // 200 cycles, three hundred in all. The groups no held cycle is in any more make room for new
+  // ones (the moments rebuilt), so the EM goes on summing groups, not every cycle one by one (ten
+  // times its work), and agrees with the cycle-by-cycle sums.
+  NoiseLikelihood grouped({1.0, 1.0}, 200), one_by_one({1.0, 1.0}, 200);
+  one_by_one.use_moments(false);
+  Random random(5);
+  for (int k = 1; k <= 600; ++k) {
+    const int N = 1 + k / 2;
+    const double squares = 0.1 * (N - 1) * std::exp(random.normal(0.0, 0.1));
+    const CycleSummary cycle{N, 5.0 + random.normal(0.0, 0.3), squares, double(k)};
+    grouped.add(cycle);
+    one_by_one.add(cycle);
+    REQUIRE(grouped.snapshot().ungrouped == 0);
+    const ChannelNoise a = grouped.update(), b = one_by_one.update();
+    REQUIRE(a.part_scatter == Approx(b.part_scatter).epsilon(1e-6));
+    REQUIRE(a.reading == Approx(b.reading).epsilon(1e-6));
+  }
+}
+
 TEST_CASE("a channel restored from its snapshot goes on bit for bit", "[state_filter]") {
   // The learned model keeps each channel's snapshot; a resumed run must go on exactly as the run
   // that wrote it. Snapshots before the window turns over, after a rise of v (the sides of the
