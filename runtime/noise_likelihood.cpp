@@ -63,6 +63,13 @@ double residual_squares(const NoiseLikelihood::Moments& m, double t_bar, double 
   return centred_residual_squares(m, tau, tau_tau, tau_y, level, drift);
 }
 
+// Two doubles side by side (GCC's and Clang's vector extension; SSE2's packed doubles), for the loops
+// over the units whose time is their divisions: two units' quotients in one instruction. A packed
+// division rounds lane by lane as the scalar one does, so the numbers are the scalar code's to the
+// last bit; the sums stay in the units' order.
+using Lanes = double __attribute__((vector_size(16)));
+Lanes floored(Lanes x, double floor) { return Lanes{std::max(x[0], floor), std::max(x[1], floor)}; }
+
 }  // namespace
 
 NoiseLikelihood::NoiseLikelihood(const ChannelNoise& prior, int window, double prior_cycles)
@@ -294,15 +301,22 @@ class NoiseLikelihood::Em {
   // The log-likelihood of a point, up to a constant: each cycle's mean about the line, N(0, U + v/N),
   // and its squares within, v·χ²(N − 1).
   double log_likelihood(const Point& p) const {
+    // A unit's v is one of the two sides' unless its own is known: their logarithms once, not a
+    // unit each (the same numbers).
+    const double v = std::max(p.v, variance_floor), v_earlier = std::max(p.v_earlier, variance_floor);
+    const double log_v = std::log(v), log_v_earlier = std::log(v_earlier);
     double sum = 0.0;
     for (const Unit& u : l_.units_) {
       const Moments& m = u.m;
       const double N = u.readings;
-      const double vk = std::max(reading_variance(u, p.v, p.v_earlier), variance_floor);
+      const double vk = u.known ? std::max(u.known_reading, variance_floor) : u.side == 0 ? v_earlier : v;
       const double rr = residual_squares(m, t_bar_, p.level, p.drift);
       const double mean_variance = p.U + vk / N;
       sum -= 0.5 * (m.n * std::log(mean_variance) + rr / mean_variance);
-      if (N > 1.0) sum -= 0.5 * (m.n * (N - 1.0) * std::log(vk) + m.within / vk);
+      if (N > 1.0) {
+        const double log_vk = u.known ? std::log(vk) : u.side == 0 ? log_v_earlier : log_v;
+        sum -= 0.5 * (m.n * (N - 1.0) * log_vk + m.within / vk);
+      }
     }
     return sum;
   }
@@ -477,18 +491,38 @@ double NoiseLikelihood::scatter_sampling_variance(int fitted) const {
   // count), and a v known or before a change of v is taken as given.
   const double U = std::max(estimate_.part_scatter, variance_floor);
   const double v = std::max(estimate_.reading, variance_floor);
+  const double v_earlier = std::max(earlier_, variance_floor);
   double cycles = 0.0, UU = 0.0, Uv = 0.0, vv = 0.0;
-  for (const Unit& u : units_) {
-    const double N = u.readings;
-    const bool estimated = !u.known && u.side == 1;
-    const double vk = reading_variance(u, v, std::max(earlier_, variance_floor));
-    const double tau = U + vk / N;
-    const double weight = 0.5 * u.m.n / (tau * tau);
+  // A unit's terms: weight = ½ n / τ², weight / N, weight / N² and ½ n (N − 1) / v², summed in the
+  // units' order; their divisions two units at a time.
+  const auto add = [&](const Unit& u, double weight, double by_N, double by_NN, double within) {
     cycles += u.m.n;
     UU += weight;
-    if (!estimated) continue;
-    Uv += weight / N;
-    vv += weight / (N * N) + 0.5 * u.m.n * (N - 1.0) / (v * v);
+    if (u.known || u.side != 1) return;  // v given: no information of it
+    Uv += by_N;
+    vv += by_NN + within;
+  };
+  const std::size_t count = units_.size();
+  std::size_t i = 0;
+  for (; i + 1 < count; i += 2) {
+    const Unit& a = units_[i];
+    const Unit& b = units_[i + 1];
+    const Lanes N{static_cast<double>(a.readings), static_cast<double>(b.readings)};
+    const Lanes n{a.m.n, b.m.n};
+    const Lanes vk{reading_variance(a, v, v_earlier), reading_variance(b, v, v_earlier)};
+    const Lanes tau = Lanes{U, U} + vk / N;
+    const Lanes weight = Lanes{0.5, 0.5} * n / (tau * tau);
+    const Lanes by_N = weight / N, by_NN = weight / (N * N);
+    const Lanes within = Lanes{0.5, 0.5} * n * (N - Lanes{1.0, 1.0}) / Lanes{v * v, v * v};
+    add(a, weight[0], by_N[0], by_NN[0], within[0]);
+    add(b, weight[1], by_N[1], by_NN[1], within[1]);
+  }
+  if (i < count) {
+    const Unit& u = units_[i];
+    const double N = u.readings;
+    const double tau = U + reading_variance(u, v, v_earlier) / N;
+    const double weight = 0.5 * u.m.n / (tau * tau);
+    add(u, weight, weight / N, weight / (N * N), 0.5 * u.m.n * (N - 1.0) / (v * v));
   }
   if (!(cycles > 0.0) || !(UU > 0.0)) return std::numeric_limits<double>::infinity();
   const double share = std::max(cycles - fitted, 1.0) / cycles;
@@ -524,23 +558,37 @@ NoiseLikelihood::FitSums NoiseLikelihood::fit_sums(double next, const ChannelNoi
   // prediction.
   gather();
   const double U = std::max(noise.part_scatter, 0.0);
+  const double v = std::max(noise.reading, 0.0);
   const double d = next - t_origin_;
   FitSums f;
-  for (const Unit& u : units_) {
-    const Moments& m = u.m;
-    const double v = reading_variance(u, std::max(noise.reading, 0.0), earlier_);
-    const double w = 1.0 / std::max(U + v / u.readings, variance_floor);
+  const auto add = [&](const Moments& m, double w) {
     const double tau = m.t - d * m.n;
     const double tau_tau = m.tt - 2.0 * d * m.t + d * d * m.n;
     const double y = m.y + y_origin_ * m.n;
     const double tau_y = (m.ty - d * m.y) + y_origin_ * tau;
     f.S0 += w * m.n, f.S1 += w * tau, f.S2 += w * tau_tau, f.Y0 += w * y, f.Y1 += w * tau_y;
+  };
+  // Each unit's weight 1 / max(U + v/N, floor), two units at a time.
+  const std::size_t count = units_.size();
+  std::size_t i = 0;
+  for (; i + 1 < count; i += 2) {
+    const Unit& a = units_[i];
+    const Unit& b = units_[i + 1];
+    const Lanes vk{reading_variance(a, v, earlier_), reading_variance(b, v, earlier_)};
+    const Lanes N{static_cast<double>(a.readings), static_cast<double>(b.readings)};
+    const Lanes w = Lanes{1.0, 1.0} / floored(Lanes{U, U} + vk / N, variance_floor);
+    add(a.m, w[0]);
+    add(b.m, w[1]);
+  }
+  if (i < count) {
+    const Unit& u = units_[i];
+    add(u.m, 1.0 / std::max(U + reading_variance(u, v, earlier_) / u.readings, variance_floor));
   }
   return f;
 }
 
 NoiseLikelihood::Prediction NoiseLikelihood::solve(const FitSums& sums, double next, double level_prior,
-                                                   double drift_prior) const {
+                                                   double drift_prior, bool evidence) const {
   const double S0 = sums.S0, S1 = sums.S1, S2 = sums.S2, Y0 = sums.Y0, Y1 = sums.Y1;
   const double level_information = level_prior > 0.0 ? 1.0 / level_prior : 1.0 / variance_floor;
   const double tau_prior = 1.0 - next;  // the level prior is at cycle 1
@@ -550,7 +598,7 @@ NoiseLikelihood::Prediction NoiseLikelihood::solve(const FitSums& sums, double n
     const double information = S0 + level_information;
     p.level = Y0 / information;
     p.variance = 1.0 / information;
-    p.log_evidence = 0.5 * (p.level * Y0 - std::log(information) + std::log(level_information));
+    if (evidence) p.log_evidence = 0.5 * (p.level * Y0 - std::log(information) + std::log(level_information));
     return p;
   };
   if (!(drift_prior > 0.0)) return constant_level();
@@ -566,6 +614,7 @@ NoiseLikelihood::Prediction NoiseLikelihood::solve(const FitSums& sums, double n
   p.covariance = -A01 / det;
   p.level = p.variance * Y0 + p.covariance * Y1;
   p.drift = p.covariance * Y0 + p.drift_variance * Y1;
+  if (!evidence) return p;
   // ½ Yᵀ A⁻¹ Y − ½ log det A + ½ log det Λ, Λ the priors' information (det Λ = L / σ_b²).
   p.log_evidence = std::isinf(drift_prior) ? -std::numeric_limits<double>::infinity()
                                            : 0.5 * (p.level * Y0 + p.drift * Y1 - std::log(det) +
@@ -577,6 +626,12 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
                                                                std::optional<double> level_prior,
                                                                std::optional<double> drift_prior) const {
   const double scale = std::max(noise.part_scatter + noise.reading, variance_floor);
+  // 10^−8, 10^−7.5 … 10^−1, computed once (by the same std::pow, so the same numbers).
+  static const std::array<double, drift_models> drift_grid = [] {
+    std::array<double, drift_models> grid{};
+    for (int i = 0; i < drift_models; ++i) grid[static_cast<std::size_t>(i)] = std::pow(10.0, -8.0 + 0.5 * i);
+    return grid;
+  }();
   std::array<Prediction, drift_models + 1> models;
   std::array<double, drift_models + 1> reported{};
   std::array<double, drift_models + 1> weight{};
@@ -593,16 +648,16 @@ NoiseLikelihood::Averaged NoiseLikelihood::predict_over_drifts(double next, cons
   for (int i = 0; i < count; ++i) {
     const double drift = drift_prior ? *drift_prior
                          : i == 0    ? 0.0
-                                     : scale * std::pow(10.0, -8.0 + 0.5 * (i - 1));
+                                     : scale * drift_grid[static_cast<std::size_t>(i - 1)];
     const double level =
         level_prior ? *level_prior
         : held_ < 1 ? 0.0
                     : level_test(test_sums, test_next, drift > 0.0 ? line_freedom : level_freedom, drift);
     Prediction& model = models[static_cast<std::size_t>(i)];
     model = solve(sums, next, level, drift);
-    reported[static_cast<std::size_t>(i)] = !level_prior && !(level > 0.0)
-                                                ? solve(sums, next, diffuse_level_variance, drift).variance
-                                                : model.variance;
+    reported[static_cast<std::size_t>(i)] =
+        !level_prior && !(level > 0.0) ? solve(sums, next, diffuse_level_variance, drift, false).variance
+                                       : model.variance;
     const double prior = drift_prior ? 1.0
                          : i == 0    ? 1.0 - drift_model_weight
                                      : drift_model_weight / drift_models;
@@ -646,7 +701,7 @@ double NoiseLikelihood::level_prior_variance(const ChannelNoise& noise, double d
 
 double NoiseLikelihood::level_test(const FitSums& sums, double next, double freedom,
                                    double drift_prior) const {
-  const Prediction fit = solve(sums, next, 1.0 / variance_floor, drift_prior);
+  const Prediction fit = solve(sums, next, 1.0 / variance_floor, drift_prior, false);
   // The level at cycle 1, where the taught value stands.
   const double tau = 1.0 - next;
   const double level = fit.level + fit.drift * tau;

@@ -215,7 +215,9 @@ class NoiseLikelihood {
     double S0 = 0.0, S1 = 0.0, S2 = 0.0, Y0 = 0.0, Y1 = 0.0;
   };
   FitSums fit_sums(double next, const ChannelNoise& noise) const;
-  Prediction solve(const FitSums& sums, double next, double level_prior, double drift_prior) const;
+  // Without `evidence` the prediction's log_evidence is left 0 (its logarithms are not computed).
+  Prediction solve(const FitSums& sums, double next, double level_prior, double drift_prior,
+                   bool evidence = true) const;
   // level_prior_variance from the sums and the noises' degrees of freedom.
   double level_test(const FitSums& sums, double next, double freedom, double drift_prior) const;
   double scatter_sampling_variance(int fitted) const;
