@@ -182,7 +182,9 @@ class NoiseLikelihood {
     Moments m;
   };
   Group* group_of(int side, int readings);
-  void account(const CycleSummary& c, double sign);
+  // Adds (sign 1) or takes away (−1) a cycle's moments; false when it fits a group but no slot is
+  // left for one (the cycle is then counted ungrouped).
+  bool account(const CycleSummary& c, double sign);
   void rebuild_moments();
   bool grouped() const { return use_moments_ && ungrouped_ == 0 && held_ > 0; }
   // What update and predict sum over: the groups, or every held cycle as a group of one.
@@ -213,7 +215,9 @@ class NoiseLikelihood {
     double S0 = 0.0, S1 = 0.0, S2 = 0.0, Y0 = 0.0, Y1 = 0.0;
   };
   FitSums fit_sums(double next, const ChannelNoise& noise) const;
-  Prediction solve(const FitSums& sums, double next, double level_prior, double drift_prior) const;
+  // Without `evidence` the prediction's log_evidence is left 0 (its logarithms are not computed).
+  Prediction solve(const FitSums& sums, double next, double level_prior, double drift_prior,
+                   bool evidence = true) const;
   // level_prior_variance from the sums and the noises' degrees of freedom.
   double level_test(const FitSums& sums, double next, double freedom, double drift_prior) const;
   double scatter_sampling_variance(int fitted) const;
