@@ -369,6 +369,11 @@ struct StatementWriter : Writer {
     name(s.device);
     word(s.on ? "on" : "off");
   }
+  void operator()(const SensorSwitchStatement& s) {
+    open("sensor-switch");
+    name(s.sensor);
+    word(s.on ? "on" : "off");
+  }
   void operator()(const WaitForInputStatement& s) {
     open("wait-for");
     name(s.channel);

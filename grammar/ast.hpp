@@ -454,6 +454,13 @@ struct SimulateInputStatement {
   std::unique_ptr<Expression> after;  // or null: at once
 };
 
+// `SENSOR sensor OFF|ON`: the sensor is not read until it is switched on again (language.md,
+// *Switching a sensor off and on*).
+struct SensorSwitchStatement {
+  Name sensor;
+  bool on = true;
+};
+
 struct Statement {
   SourceRange range;
   std::variant<UseStatement, TeachStatement, DefineStatement, MoveStatement, EndIndexingStatement,
@@ -465,7 +472,7 @@ struct Statement {
                SimulateActuatorNoiseStatement, SimulateOffsetStatement, SimulateFailureStatement,
                SimulateRecoveryStatement, TryStatement, RetryStatement, RaiseStatement, SafetyStatement,
                SimulateContactStatement, SearchStatement, SetOutputStatement, WaitForInputStatement,
-               SimulateInputStatement>
+               SimulateInputStatement, SensorSwitchStatement>
       node;
 };
 

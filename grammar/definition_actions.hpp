@@ -196,6 +196,13 @@ template <>
 struct action<kw_free> : start_extension_line {};
 template <>
 struct action<kw_gate> : start_extension_line {};
+template <>
+struct action<kw_mask> {
+  static void apply0(Collector& c) {
+    c.line_attribute.reset();
+    c.line_components.clear();
+  }
+};
 
 template <>
 struct action<extension_attribute> {
@@ -275,6 +282,22 @@ struct action<gate_line> {
     if (RawSensor* sensor = detail::current_sensor(c); sensor && c.line_attribute) {
       sensor->gates.push_back({*c.line_attribute, c.last_number, c.range(in.begin(), in.end())});
     }
+  }
+};
+
+template <>
+struct action<mask_component> {
+  static void apply0(Collector& c) { c.line_components.push_back(c.last_name); }
+};
+
+template <>
+struct action<mask_line> {
+  template <class ActionInput>
+  static void apply(const ActionInput& in, Collector& c) {
+    if (!c.line_attribute) return;
+    MaskRecord mask{*c.line_attribute, c.line_components, {}, c.range(in.begin(), in.end())};
+    if (RawSensor* sensor = detail::current_sensor(c)) sensor->masks.push_back(mask);
+    if (RawCompound* compound = detail::current_compound(c)) compound->masks.push_back(std::move(mask));
   }
 };
 

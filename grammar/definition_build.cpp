@@ -173,6 +173,51 @@ void check_extension_lines(const RawSensor& raw, SensorRecord& sensor, std::vect
     }
     sensor.gates.push_back(gate);
   }
+
+  // `mask ATTR: x y`: at least one component, each of x y z o a t, once (docs/definitions.md).
+  FirstSeen masks;
+  for (const MaskRecord& raw_mask : raw.masks) {
+    if (!known(raw_mask.attribute)) continue;
+    if (const SourceRange* first = masks.check(raw_mask.attribute.key, raw_mask.range)) {
+      report_again(diagnostics, raw_mask.range,
+                   fmt::format("sensor `{}` has a second mask for attribute `{}`", sensor_name,
+                               raw_mask.attribute.spelling),
+                   *first, "the first is here");
+    }
+    MaskRecord mask = raw_mask;
+    bool valid = true;
+    if (mask.components.empty()) {
+      diagnostics.push_back(make_error(
+          mask.range, fmt::format("the mask of attribute `{}` of sensor `{}` names no component: give the "
+                                  "components it may correct, of x y z o a t",
+                                  mask.attribute.spelling, sensor_name)));
+      valid = false;
+    }
+    constexpr std::string_view components = "xyzoat";
+    for (std::size_t n = 0; n < mask.components.size(); ++n) {
+      const DefinitionName& c = mask.components[n];
+      const std::size_t i = c.key.size() == 1 ? components.find(c.key[0]) : std::string_view::npos;
+      if (i == std::string_view::npos) {
+        diagnostics.push_back(make_error(
+            c.range, fmt::format("`{}` is not a component: the mask of attribute `{}` of sensor `{}` names "
+                                 "components of x y z o a t",
+                                 c.spelling, mask.attribute.spelling, sensor_name)));
+        valid = false;
+        continue;
+      }
+      if (mask.keeps[i]) {
+        const auto first = std::find_if(mask.components.begin(), mask.components.begin() + n,
+                                        [&](const DefinitionName& before) { return before.key == c.key; });
+        report_again(diagnostics, c.range,
+                     fmt::format("the mask of attribute `{}` of sensor `{}` names `{}` twice",
+                                 mask.attribute.spelling, sensor_name, c.spelling),
+                     first->range, "the first is here");
+        valid = false;
+      }
+      mask.keeps[i] = true;
+    }
+    if (valid) sensor.masks.push_back(std::move(mask));
+  }
 }
 
 // docs/definitions.md, "Digital I/O": each channel once on its device, each bit once on its slave,
@@ -245,7 +290,7 @@ void build_compounds(const RawDefinitions& raw, const std::vector<DefinitionName
                      fmt::format("compound sensor `{}` has the name of an actuator", r.sensor.spelling),
                      actuator->range, "the actuator is described here");
       }
-      task.compounds.push_back(CompoundRecord{r.sensor, {}, {}, {}, {}});
+      task.compounds.push_back(CompoundRecord{r.sensor, {}, {}, {}, {}, {}});
       extension_holders.emplace_back();
       extension_holders.back().name = r.sensor;
     }
@@ -272,6 +317,7 @@ void build_compounds(const RawDefinitions& raw, const std::vector<DefinitionName
     for (const SizeFunctionRecord& line : r.size_functions) holder.size_functions.push_back(line);
     for (const RangeRecord& line : r.ranges) holder.ranges.push_back(line);
     for (const MetRecord& line : r.met_bands) holder.met_bands.push_back(line);
+    for (const MaskRecord& line : r.masks) holder.masks.push_back(line);
     for (const FreeReadingRecord& line : r.free_readings) {
       diagnostics.push_back(make_error(
           line.range, fmt::format("compound sensor `{}` reads its parts: give the free-space reading to the "
@@ -285,6 +331,7 @@ void build_compounds(const RawDefinitions& raw, const std::vector<DefinitionName
     task.compounds[i].size_functions = std::move(checked.size_functions);
     task.compounds[i].ranges = std::move(checked.ranges);
     task.compounds[i].met_bands = std::move(checked.met_bands);
+    task.compounds[i].masks = std::move(checked.masks);
   }
 }
 

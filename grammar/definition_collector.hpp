@@ -38,6 +38,7 @@ struct RawSensor {
   std::vector<MetRecord> met_bands;
   std::vector<FreeReadingRecord> free_readings;
   std::vector<GateRecord> gates;
+  std::vector<MaskRecord> masks;
   SourceRange range;
   bool complete = false;  // false when a syntax error cut the description short
 };
@@ -81,6 +82,7 @@ struct RawCompound {
   std::vector<RangeRecord> ranges;
   std::vector<MetRecord> met_bands;
   std::vector<FreeReadingRecord> free_readings;
+  std::vector<MaskRecord> masks;
   SourceRange range;
   bool complete = false;
 };
@@ -137,6 +139,7 @@ struct Collector {
   std::vector<double> components;  // of the vector being read
   RawVector last_vector;
   std::optional<DefinitionName> line_attribute;  // of the extension line being read
+  std::vector<DefinitionName> line_components;   // of the `mask` line being read
   std::string line_expression;                   // of the `size` line being read
   SourceRange line_expression_range;
   double line_low = 0;                  // of the `range` line being read

@@ -23,13 +23,14 @@ template <> inline constexpr const char* message<sensor_address> = "expected the
 template <> inline constexpr const char* message<sensor_activation> = "expected the activation number of sensor `{name}` (a whole number)";
 template <> inline constexpr const char* message<attribute_count> = "expected the attribute count of sensor `{name}` (a whole number)";
 template <> inline constexpr const char* message<first_sensor_vector> = "expected an attribute name, or `(` to start the corrections of sensor `{name}`";
-template <> inline constexpr const char* message<sensor_file_end> = "expected an extension line (`size`, `range`, `met`, `free` or `gate`) or the end of the file";
+template <> inline constexpr const char* message<sensor_file_end> = "expected an extension line (`size`, `range`, `met`, `free`, `gate` or `mask`) or the end of the file";
 
 template <> inline constexpr const char* message<size_expression> = "expected a size function (an expression in `error`)";
 template <> inline constexpr const char* message<range_attribute> = "expected the name of an attribute of sensor `{name}`";
 template <> inline constexpr const char* message<met_attribute> = "expected the name of an attribute of sensor `{name}`";
 template <> inline constexpr const char* message<free_attribute> = "expected the name of an attribute of sensor `{name}`";
 template <> inline constexpr const char* message<gate_attribute> = "expected the name of an attribute of sensor `{name}`";
+template <> inline constexpr const char* message<mask_attribute> = "expected the name of an attribute of sensor `{name}`";
 template <> inline constexpr const char* message<attribute_colon> = "expected `:` after the attribute name";
 template <> inline constexpr const char* message<range_low> = "expected a number, the low end of the range";
 template <> inline constexpr const char* message<range_to> = "expected `to` between the two ends of the range";

@@ -79,6 +79,15 @@ struct GateRecord {
   SourceRange range;
 };
 
+// `mask ATTR: x y`: the world components the attribute may correct (docs/definitions.md,
+// "Extension lines"); `components` as written, `keeps` what the builder made of them.
+struct MaskRecord {
+  DefinitionName attribute;
+  std::vector<DefinitionName> components;
+  std::array<bool, 6> keeps{};
+  SourceRange range;
+};
+
 struct SensorRecord {
   DefinitionName name;
   SensorKind kind = SensorKind::unspecified;
@@ -94,6 +103,7 @@ struct SensorRecord {
   std::vector<MetRecord> met_bands;
   std::vector<FreeReadingRecord> free_readings;
   std::vector<GateRecord> gates;
+  std::vector<MaskRecord> masks;
   SourceRange range;  // the whole description
 };
 
@@ -164,6 +174,7 @@ struct CompoundRecord {
   std::vector<SizeFunctionRecord> size_functions;
   std::vector<RangeRecord> ranges;
   std::vector<MetRecord> met_bands;
+  std::vector<MaskRecord> masks;
 };
 
 struct InstalledTaskRecord {

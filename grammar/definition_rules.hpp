@@ -6,7 +6,7 @@
 // Choices where files.md is silent (docs/definitions.md):
 // - `#` starts a comment to the end of the line wherever whitespace may stand.
 // - Between items any whitespace and at most one comma; inside a vector likewise.
-// - Extension lines (`size`, `range`, `met`, `free`) are line-based: one per line, the keyword followed on
+// - Extension lines (`size`, `range`, `met`, `free`, `gate`, `mask`) are line-based: one per line, the keyword followed on
 //   the same line by its content; a size function runs to the end of the line or a `#`.
 // - Counts, addresses and activation numbers are whole numbers without a sign.
 
@@ -39,6 +39,7 @@ struct kw_range : word< 'r', 'a', 'n', 'g', 'e' > {};
 struct kw_met : word< 'm', 'e', 't' > {};
 struct kw_free : word< 'f', 'r', 'e', 'e' > {};
 struct kw_gate : word< 'g', 'a', 't', 'e' > {};
+struct kw_mask : word< 'm', 'a', 's', 'k' > {};
 struct kw_to : word< 't', 'o' > {};
 // The rest of a line, its line break included; always consumes something when not at the end.
 struct line_rest : sor< eol, seq< any, until< eolf > > > {};
@@ -54,8 +55,8 @@ struct vector_end : seq< vector_close > {};
 struct more_components : sor< seq< ws, one< ',' >, ws, must< component_after_comma > >, seq< gap, not_at< vector_close >, must< component_after_space > > > {};
 struct vector : seq< vector_open, ws, sor< vector_close, seq< must< first_component >, star< more_components >, ws, must< vector_end > > > > {};
 
-// --- sensor extension lines (files.md: size, range, met; free, gate) ---
-struct extension_start : seq< sor< kw_size, kw_range, kw_met, kw_free, kw_gate >, plus< blank >, not_at< sor< eolf, one< '#' > > > > {};
+// --- sensor extension lines (files.md: size, range, met; free, gate, mask) ---
+struct extension_start : seq< sor< kw_size, kw_range, kw_met, kw_free, kw_gate, kw_mask >, plus< blank >, not_at< sor< eolf, one< '#' > > > > {};
 struct attribute_colon : one< ':' > {};
 struct extension_attribute : seq< name > {};
 struct size_attribute : seq< extension_attribute, blanks, attribute_colon > {};
@@ -75,13 +76,18 @@ struct free_line : seq< kw_free, blanks, must< free_attribute >, blanks, must< a
 struct gate_attribute : seq< extension_attribute > {};
 struct gate_probability : seq< number > {};
 struct gate_line : seq< kw_gate, blanks, must< gate_attribute >, blanks, must< attribute_colon >, blanks, must< gate_probability > > {};
+// `mask ATTR: x y`: the components, names separated as items are; none is the builder's error.
+struct mask_attribute : seq< extension_attribute > {};
+struct mask_component : seq< name > {};
+struct mask_components : opt< mask_component, star< blanks, opt< one< ',' >, blanks >, mask_component > > {};
+struct mask_line : seq< kw_mask, blanks, must< mask_attribute >, blanks, must< attribute_colon >, blanks, mask_components > {};
 struct extension_end : seq< opt< comment >, at< eolf > > {};
-struct extension_line : seq< sor< size_line, range_line, met_line, free_line, gate_line >, blanks, must< extension_end > > {};
+struct extension_line : seq< sor< size_line, range_line, met_line, free_line, gate_line, mask_line >, blanks, must< extension_end > > {};
 struct skip_extension_line : plus< not_one< '\n' > > {};
 struct extension_item : sor< try_catch< extension_line >, skip_extension_line > {};
 struct extension_lines : star< ws, at< extension_start >, extension_item > {};
 // In a sensor file nothing but an extension line can follow the noise: a keyword alone is one cut short.
-struct sensor_file_extensions : star< ws, at< sor< kw_size, kw_range, kw_met, kw_free, kw_gate > >, extension_item > {};
+struct sensor_file_extensions : star< ws, at< sor< kw_size, kw_range, kw_met, kw_free, kw_gate, kw_mask > >, extension_item > {};
 
 // --- sensor description: the `.sen` content, and an itask sensor with its kind word ---
 struct sensor_name : seq< name > {};

@@ -628,6 +628,14 @@ struct build_channel {
   }
 };
 
+struct build_sensor_switch {
+  using Node = SensorSwitchStatement;
+  static void build(Pieces& p, Node& s) {
+    s.sensor = p.name();
+    s.on = !p.has(ProgramBuilder::level_off);
+  }
+};
+
 struct build_system_noise {
   using Node = SimulateSystemNoiseStatement;
   static void build(Pieces& p, Node& s) {
@@ -660,6 +668,7 @@ template <> struct action<r::wait_time> : statement_action<build_wait> {};
 template <> struct action<r::set_output> : statement_action<build_channel<SetOutputStatement>> {};
 template <> struct action<r::wait_for_input> : statement_action<build_channel<WaitForInputStatement>> {};
 template <> struct action<r::simulate_input> : statement_action<build_channel<SimulateInputStatement>> {};
+template <> struct action<r::sensor_switch_statement> : statement_action<build_sensor_switch> {};
 template <> struct action<r::level_off> : flag_action<ProgramBuilder::level_off> {};
 template <> struct action<r::simulate_after> : flag_action<ProgramBuilder::after> {};
 template <> struct action<r::simulate_measurement> : statement_action<build_name_and_vector<SimulateMeasurementNoiseStatement, &SimulateMeasurementNoiseStatement::sensor, &SimulateMeasurementNoiseStatement::variance>> {};

@@ -260,12 +260,12 @@ NotAscii describe_not_ascii(std::string_view text, std::size_t at) {
 
 std::string_view nearest_statement_keyword(std::string_view word) {
   // Closers as other languages write them, without the space (`ENDIF` is `END IF`, not `END`), first.
-  static constexpr std::array<std::string_view, 31> keywords = {
+  static constexpr std::array<std::string_view, 32> keywords = {
       "END IF",       "END REPEAT", "END FOR",    "END WHILE", "END TASK",  "END INDEXING", "ELSE IF",
       "MOVE",         "LET",        "PRINT",      "IF",        "FOR",       "REPEAT",       "WHILE",
       "FEED-FORWARD", "WAIT",       "PERFORM",    "TASK",      "TEACH",     "DEFINE",       "SHIFT",
       "INDEX",        "SET",        "INITIALIZE", "HALT",      "EMERGENCY", "ABORT",        "SIMULATE",
-      "USE",          "END",        "SEARCH"};
+      "USE",          "END",        "SEARCH",     "SENSOR"};
   return nearest_keyword(word, keywords);
 }
 

@@ -147,6 +147,8 @@ struct kw_off : keyword<TAO_PEGTL_ISTRING("off")> {};
 struct kw_is : keyword<TAO_PEGTL_ISTRING("is")> {};
 struct kw_after : keyword<TAO_PEGTL_ISTRING("after")> {};
 struct kw_input : keyword<TAO_PEGTL_ISTRING("input")> {};
+// Not reserved: only a statement's first word (`SENSOR edge OFF`); a variable may be `sensor`.
+struct kw_sensor : keyword<TAO_PEGTL_ISTRING("sensor")> {};
 
 // The keywords a LET or FOR variable or a task may not be named (is_keyword(), parse.hpp): those
 // that start a statement and those that stand next to an expression, where a variable of the same
@@ -449,6 +451,8 @@ struct set_output : seq<channel_name, kw_of, must<io_device_name>, must<output_t
                         must<end_of_statement>> {};
 struct set_what : sor<set_speed, set_acceleration, set_output> {};
 struct set_statement : seq<kw_set, must<set_what>> {};
+// `SENSOR edge OFF`, `SENSOR edge ON` (language.md, *Switching a sensor off and on*).
+struct sensor_switch_statement : seq<kw_sensor, must<sensor_name>, must<io_level>, must<end_of_statement>> {};
 struct initialize_statement : seq<kw_initialize, must<actuator_name>, must<end_of_statement>> {};
 struct halt_statement : seq<kw_halt, must<actuator_name>, must<end_of_statement>> {};
 struct emergency_statement : seq<kw_emergency, must<kw_stop>, must<actuator_name>, must<end_of_statement>> {};
@@ -704,7 +708,8 @@ struct statement
                           define_statement, shift_statement, index_statement, set_statement,
                           initialize_statement, halt_statement, emergency_statement, abort_statement,
                           simulate_statement, use_statement, end_statement, stray_else, try_statement,
-                          safety_statement, retry_statement, raise_statement, stray_on, search_statement> {};
+                          safety_statement, retry_statement, raise_statement, stray_on, search_statement,
+                          sensor_switch_statement> {};
 
 struct program_item : sor<blank_line, seq<blanks, not_at<opt<comment>, eof>, top_statement>> {};
 struct program : seq<star<program_item>, end_of_file> {};

@@ -73,6 +73,14 @@ void print_sensors(const InstalledTask& task, std::ostream& out) {
       if (a.met_band > 0) line += fmt::format("; met within {}", given(a.met_band));
       if (!a.size_text.empty()) line += fmt::format("; size {}", a.size_text);
       if (a.free_reading) line += fmt::format("; reads {} in free space", given(*a.free_reading));
+      if (a.mask) {  // docs/definitions.md, `mask`
+        std::string kept;
+        for (std::size_t i = 0; i < 6; ++i) {
+          if ((*a.mask)[static_cast<int>(i)] != 0.0)
+            kept += fmt::format("{}{}", kept.empty() ? "" : " ", component_names[i]);
+        }
+        line += fmt::format("; corrects {} only", kept);
+      }
       out << line << '\n';
     }
   }

@@ -120,6 +120,7 @@ void build_sensor(const SensorRecord& r, InstalledTask& task, std::vector<Diagno
         diagnostics.push_back(make_error(gate.range, e.what()));
       }
     }
+    apply_masks(sensor, r.masks, diagnostics);
     task.add_sensor(std::move(sensor));
   } catch (const DefinitionError& e) {
     diagnostics.push_back(definition_error(r, e));
@@ -264,6 +265,18 @@ Diagnostic placed_in_line(Diagnostic d, SourcePosition at) {
   d.range = place(d.range);
   for (Diagnostic& note : d.notes) note.range = place(note.range);
   return d;
+}
+
+void apply_masks(Sensor& sensor, const std::vector<MaskRecord>& masks, std::vector<Diagnostic>& diagnostics) {
+  for (const MaskRecord& mask : masks) {
+    Vector6 keeps = Vector6::Zero();
+    for (int i = 0; i < 6; ++i) keeps[i] = mask.keeps[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
+    try {
+      sensor.set_mask(mask.attribute.spelling, keeps);
+    } catch (const DefinitionError& e) {
+      diagnostics.push_back(make_error(mask.range, e.what()));
+    }
+  }
 }
 
 void apply_extension_lines(Sensor& sensor, const std::vector<SizeFunctionRecord>& size_functions,

@@ -56,6 +56,9 @@ void apply_extension_lines(Sensor& sensor, const std::vector<SizeFunctionRecord>
                            const std::vector<RangeRecord>& ranges, const std::vector<MetRecord>& met_bands,
                            const std::vector<FreeReadingRecord>& free_readings,
                            std::vector<Diagnostic>& diagnostics);
+// The `mask` lines (docs/definitions.md, "Extension lines"), checked by the record builder; an
+// error at its line for one the sensor refuses.
+void apply_masks(Sensor& sensor, const std::vector<MaskRecord>& masks, std::vector<Diagnostic>& diagnostics);
 
 // Compiles a size function's text (an expression in `error`, files.md). Reports errors at the
 // expression's place in its file and returns an empty function.

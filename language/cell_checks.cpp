@@ -107,6 +107,26 @@ void CellChecks::pair_gain(const Actuator& a, const State& st, const Sensor& s, 
   }
 }
 
+void CellChecks::masked_away(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
+                             const SourceRange& where) {
+  const Attribute& attr = s.attribute(attribute);
+  if (!attr.mask) return;
+  const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());
+  if (!X_world_sensor) return;
+  const Vector6 unit =
+      world_correction(attr.correction, 1.0, *X_world_sensor, st.taught().translation()).vector();
+  if (!slp::masked_away(attr, unit)) return;
+  std::string along, kept;
+  for (int i = 0; i < 6; ++i) {
+    const std::string_view name = component_names[static_cast<std::size_t>(i)];
+    if (std::abs(unit[i]) > 1e-9) along += fmt::format("{}{}", along.empty() ? "" : " ", name);
+    if ((*attr.mask)[i] != 0.0) kept += fmt::format("{}{}", kept.empty() ? "" : " ", name);
+  }
+  error(where, fmt::format("the mask of `{} OF {}` leaves it nothing to correct at {}: there it corrects "
+                           "in {}, and its mask keeps only {}",
+                           attr.name, s.name(), st.name(), along, kept));
+}
+
 void CellChecks::shared_direction(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
                                   const SourceRange& where, const void* statement) {
   const auto X_world_sensor = task_->sensor_to_world(a.name(), s.name(), st.taught().transform());

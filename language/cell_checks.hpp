@@ -61,6 +61,10 @@ class CellChecks {
   void promise(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
                const SourceRange& where, bool moves, double confidence,
                std::span<const StatementCondition> statement = {});
+  // docs/definitions.md, `mask`: a condition whose attribute's mask keeps nothing of what it
+  // corrects at the state's taught pose has nothing to correct: an error at `where`.
+  void masked_away(const Actuator& a, const State& st, const Sensor& s, std::size_t attribute,
+                   const SourceRange& where);
   // docs/language.md, "Several sensors on one state": a servo condition at `st` along the same
   // direction as an earlier statement's condition of another sensor at that state learns the one
   // estimate a second time (fusing is within one statement): a warning at `where`, with a note at

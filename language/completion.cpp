@@ -54,7 +54,8 @@ const std::vector<std::string_view>& language_keywords() {
       "MAX",      "FLOOR",        "ROUND",     "UNTIL",      "TRY",       "ON",          "RETRY",
       "RAISE",    "SAFETY",       "WHEN",      "FAULT",      "MESSAGE",   "KIND",        "DECIMALS",
       "WIDTH",    "SEARCH",       "AROUND",    "SPIRAL",     "RASTER",    "REMEMBERING", "WITHIN",
-      "MM",       "LOCAL",        "OFF",       "IS",         "AFTER",     "INPUT",       "TIMEOUT"};
+      "MM",       "LOCAL",        "OFF",       "IS",         "AFTER",     "INPUT",       "TIMEOUT",
+      "SENSOR"};
   return keywords;
 }
 
@@ -140,7 +141,7 @@ const std::vector<std::string>& statement_keywords() {
       "ABORT", "DEFINE", "ELSE",       "EMERGENCY", "END",    "FEED-FORWARD", "FOR",   "HALT",
       "IF",    "INDEX",  "INITIALIZE", "LET",       "MOVE",   "PERFORM",      "PRINT", "REPEAT",
       "SET",   "SHIFT",  "SIMULATE",   "TASK",      "TEACH",  "USE",          "WAIT",  "WHILE",
-      "TRY",   "ON",     "RETRY",      "RAISE",     "SAFETY", "SEARCH",       "LOCAL"};
+      "TRY",   "ON",     "RETRY",      "RAISE",     "SAFETY", "SEARCH",       "LOCAL", "SENSOR"};
   return words;
 }
 
@@ -248,6 +249,10 @@ std::optional<std::vector<std::string>> wanted_names(const std::vector<std::stri
   if (first == "on") {  // the fault kinds of a handler (language.md, *TRY*)
     return keywords_as_typed(
         word, {"SERVO", "READING", "CONFLICT", "DEVICE", "GUARD", "SAFETY", "SEARCH", "TIMEOUT", "ANY"});
+  }
+  if (first == "sensor") {  // language.md, *Switching a sensor off and on*
+    if (previous == "sensor" && words.size() == 1) return matching(word, names.sensors);
+    if (words.size() == 2) return keywords_as_typed(word, {"OFF", "ON"});
   }
   if (first == "search") {  // language.md, *SEARCH*
     if (previous == "search") return matching(word, names.actuators);

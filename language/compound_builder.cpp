@@ -332,6 +332,7 @@ void build_compounds(const std::vector<CompoundRecord>& records, InstalledTask& 
       Sensor compound =
           Sensor::compound(r.name.spelling, frame.mounting(), names, corrections, formulas, Vector6::Zero());
       apply_extension_lines(compound, r.size_functions, r.ranges, r.met_bands, {}, diagnostics);
+      apply_masks(compound, r.masks, diagnostics);
       compound.set_noise(compound_noise(compound, task.sensors(),
                                         [&](std::size_t part) { return task.sensors().at(part).noise(); }));
       task.add_compound(std::move(compound));

@@ -182,6 +182,7 @@ class Evaluator final : public ExpressionContext {
   auto io_call(Call&& call);
   bool io_level(const IoChannel& channel);
   void run(const SetOutputStatement& n, const Statement& s);
+  void run(const SensorSwitchStatement& n, const Statement& s);
   void run(const WaitForInputStatement& n, const Statement& s);
   void run(const SimulateInputStatement& n, const Statement& s);
   void run(const SimulateFailureStatement& n, const Statement& s);

@@ -89,6 +89,15 @@ void Evaluator::run(const SetOutputStatement& n, const Statement& s) {
   tell_.io_set(s.range, channel.description(), n.on);
 }
 
+void Evaluator::run(const SensorSwitchStatement& n, const Statement& s) {
+  // language.md, *Switching a sensor off and on*: the engine reads it no more (a fused servo goes on
+  // without it), until it is switched on.
+  const Sensor& sensor = names_.sensor(n.sensor);
+  engine().switch_sensor(
+      sensor, n.on,
+      fmt::format("`SENSOR {} OFF` at {}:{}", sensor.name(), s.range.file_name(), s.range.begin.line));
+}
+
 void Evaluator::run(const WaitForInputStatement& n, const Statement& s) {
   const IoChannel& channel = names_.io_channel(n.channel, n.device);
   const double limit = number(n.limit);

@@ -78,6 +78,15 @@ class Checker {
     }
   }
 
+  void check(const SensorSwitchStatement& n) {
+    const Sensor* s = names_.sensor(n.sensor);
+    if (!s) return;
+    if (n.on) {
+      off_.erase(n.sensor.key);
+    } else {
+      off_.insert_or_assign(n.sensor.key, current_->range);
+    }
+  }
   void check(const SetOutputStatement& n) {
     names_.io_channel(n.channel, n.device, IoDirection::output, "SET");
   }
@@ -242,10 +251,21 @@ class Checker {
     for (auto c = conditions.begin(); c != conditions.end(); ++c) {
       expression(c->value, Want::number);
       const Sensor* s = names_.sensor(c->sensor);
+      if (const auto off = off_.find(c->sensor.key); s && off != off_.end()) {
+        Diagnostic d = make_warning(
+            c->sensor.range,
+            fmt::format(
+                "sensor `{}` is switched off here: the servo goes on without it where another "
+                "sensor of the statement measures its direction, and is a DEVICE fault where none does",
+                s->name()));
+        d.notes.push_back(make_note(off->second, "it is switched off here"));
+        diagnostics_.push_back(std::move(d));
+      }
       if (s) {
         names_.attribute(*s, c->attribute);
         if (a && cell_.can_servo(*a, *s)) {
           if (const auto index = names_.attribute_index(*s, c->attribute.key); index && target) {
+            cell_.masked_away(*a, *target, *s, *index, c->range);
             cell_.pair_gain(*a, *target, *s, *index, c->sensor.range);
             cell_.promise(*a, *target, *s, *index, c->sensor.range, true, confidence, statement_conditions_);
             cell_.shared_direction(*a, *target, *s, *index, c->sensor.range, &conditions);
@@ -407,15 +427,33 @@ class Checker {
     }
   }
   void check(const IfStatement& n) {
+    const SwitchedOff before = off_;
+    std::optional<SwitchedOff> after;
+    const auto branch = [&](const Block& body) {
+      off_ = before;
+      block(body);
+      after = after ? both(*after, off_) : off_;
+    };
     for (const IfBranch& b : n.branches) {
       expression(b.test, Want::test);
-      block(b.body);
+      branch(b.body);
     }
-    if (n.else_body) block(*n.else_body);
+    if (n.else_body) {
+      branch(*n.else_body);
+    } else {
+      after = both(*after, before);
+    }
+    off_ = *after;
+  }
+  // A loop's body may run no time: what is surely off after it was off before and after its body.
+  void loop_body(const Block& body) {
+    const SwitchedOff before = off_;
+    block(body);
+    off_ = both(before, off_);
   }
   void check(const RepeatStatement& n) {
     whole_count(n.count, "a loop count", false, max_loop_count);
-    block(n.body);
+    loop_body(n.body);
   }
   void check(const ForStatement& n) {
     builtin_not_assigned(n.variable);
@@ -439,11 +477,11 @@ class Checker {
                           as_written(n.to, *to), n.step ? as_written(*n.step, *step) : std::string("1")));
       }
     }
-    block(n.body);
+    loop_body(n.body);
   }
   void check(const WhileStatement& n) {
     expression(n.test, Want::test);
-    block(n.body);
+    loop_body(n.body);
   }
   void check(const TaskStatement& n) {
     for (auto p = n.parameters.begin(); p != n.parameters.end(); ++p) {
@@ -458,10 +496,13 @@ class Checker {
       }
     }
     ++task_bodies_;
+    const SwitchedOff outside = std::exchange(off_, {});  // performed from anywhere
     block(n.body);
+    off_ = outside;
     --task_bodies_;
   }
   void check(const PerformStatement& n) {
+    off_.clear();  // the task may switch any sensor on
     for (const Expression& a : n.arguments) expression(a, Want::number);
     names_.perform(n.task);
     performs_.push_back(&n);
@@ -532,7 +573,11 @@ class Checker {
   // language.md, *TRY*: each kind handled once, nothing after `ON ANY`; RETRY, RAISE and the
   // fault's message only in a handler (in its text, not in a task it performs).
   void check(const TryStatement& n) {
+    const SwitchedOff before = off_;
     block(n.body);
+    // A handler starts wherever the body faulted; after the TRY, the body or a handler ended.
+    const SwitchedOff in_handler = both(before, off_);
+    SwitchedOff after = off_;
     std::map<FaultKind, const SourceRange*> handled;
     std::set<FaultKind> reported;
     const SourceRange* any = nullptr;
@@ -555,9 +600,12 @@ class Checker {
         if (h.kinds[i] == FaultKind::any && !any) any = &h.kind_ranges[i];
       }
       ++handlers_;
+      off_ = in_handler;
       block(h.body);
+      after = both(after, off_);
       --handlers_;
     }
+    off_ = after;
   }
   void check(const RetryStatement& n) {
     whole_count(n.limit, "a number of retries", false, max_loop_count);
@@ -652,6 +700,18 @@ class Checker {
   int handlers_ = 0;                                                  // ON handlers around it, in the text
   std::set<std::string> warned_taught_;                               // the taught states warned about
   std::vector<CellChecks::StatementCondition> statement_conditions_;  // of the ACHIEVING being checked
+  // language.md, *Switching a sensor off and on*: the sensors (keys) surely switched off where the
+  // walk stands, each with the statement that switched it off (branches and loops: those off on
+  // every way there; a PERFORM or a TASK's body: none known).
+  using SwitchedOff = std::map<std::string, SourceRange>;
+  SwitchedOff off_;
+  static SwitchedOff both(const SwitchedOff& a, const SwitchedOff& b) {
+    SwitchedOff out;
+    for (const auto& [key, where] : a) {
+      if (b.count(key)) out.emplace(key, where);
+    }
+    return out;
+  }
 };
 
 }  // namespace

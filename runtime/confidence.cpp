@@ -62,8 +62,9 @@ ConditionPromise condition_promise(const Sensor& sensor, std::size_t attribute, 
                                    const Vector6& state_tolerance) {
   const Attribute& a = sensor.attribute(attribute);
   const bool translating = a.correction.q.isZero(0.0);
-  const Vector6 unit = world_correction(a.correction, 1.0, X_world_sensor, p_world).vector();
-  const Vector6 h = channel_direction(unit, translating);
+  const Vector6 whole = world_correction(a.correction, 1.0, X_world_sensor, p_world).vector();
+  const Vector6 unit = masked(a, whole);
+  const Vector6 h = channel_direction(whole, translating);  // the reading sees every component
   const Vector6 actuator_noise = actuator.initial_noise();
   const Eigen::Vector3d axis = translating ? a.correction.p : a.correction.q;
   const Eigen::Vector3d sensor_half = translating ? sensor.noise().head<3>() : sensor.noise().tail<3>();

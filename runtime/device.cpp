@@ -301,6 +301,9 @@ std::string DeviceFault::message() const {
                          is_sensor ? "a reading" : "command " + command);
     case Kind::bus:
       return bus_message(who, is_sensor ? "a reading" : "command " + command, code);
+    case Kind::switched_off:
+      return fmt::format("sensor `{}` is switched off ({}): nothing reads it until `SENSOR {} ON`", device,
+                         request, device);
   }
   return who;
 }

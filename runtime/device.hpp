@@ -187,6 +187,7 @@ struct DeviceFault {
                       // axis, `reading` its value, `low` to `high` the reach): never sent
     no_reply,         // the bus carried no reply to `command` within its time limit
     bus,              // the bus driver's `code` (device_code::slave_lost, ...): lost, malformed, stale
+    switched_off,     // a sensor the program switched off (`SENSOR s OFF`, `request`: where): never asked
   };
 
   Kind kind = Kind::terminator;

@@ -221,6 +221,16 @@ void Engine::Impl::check_attribute(const Sensor& sensor, std::size_t attribute) 
 
 const SensorReply& Engine::Impl::read_checked(const SensorSlot& sensor, SensorReply& reply) {
   check_stop();
+  if (sensor.off) {  // docs/language.md, `SENSOR s OFF`: nothing is asked of it
+    DeviceFault fault;
+    fault.kind = DeviceFault::Kind::switched_off;
+    fault.device = std::string(sensor.identity.name);
+    fault.address = sensor.identity.address;
+    fault.activation = sensor.identity.activation;
+    fault.command = "reading";
+    fault.request = sensor.off_at;
+    throw DeviceError(std::move(fault));
+  }
   if (const Sensor& definition = *sensor.definition; definition.is_compound()) {
     // docs/model.md, "Compound sensors": one reading of each part, each checked as its own, then the
     // formulas; the compound has no slave.
@@ -563,6 +573,14 @@ void Engine::read(const Sensor& sensor, SensorReply& reply) {
     impl.read_checked(impl.sensor_slot(sensor), reply);
   });
 }
+
+void Engine::switch_sensor(const Sensor& sensor, bool on, std::string where) {
+  Impl::SensorSlot& slot = impl_->sensor_slot(sensor);
+  slot.off = !on;
+  slot.off_at = on ? std::string() : std::move(where);
+}
+
+bool Engine::sensor_on(const Sensor& sensor) const { return !impl_->sensor_slot(sensor).off; }
 
 double Engine::attribute_value(const Sensor& sensor, const SensorReply& reply, std::size_t attribute) {
   return impl_->guarded(false, [&] {

@@ -347,6 +347,13 @@ class Engine {
   // One reading of every attribute of `sensor` into `reply`, checked (count, terminator): what
   // the language's reading scope keeps for a statement (language.md, *Expressions*).
   void read(const Sensor& sensor, SensorReply& reply);
+  // SENSOR sensor OFF / ON (docs/language.md): a sensor switched off is never read; every read of it
+  // (a servo's, a feed-forward's, a search's, an expression's) is a DeviceError (switched_off)
+  // naming `where` (`SENSOR edge OFF` at line 12), and a fused servo goes on without it with the
+  // `dropped` alarm. Every sensor is on when the run starts; a switch lasts until the next, from
+  // one program cycle to the next (as an output's level does).
+  void switch_sensor(const Sensor& sensor, bool on, std::string where = {});
+  bool sensor_on(const Sensor& sensor) const;
   // The value of `attribute` in a reply read() took, checked against the attribute's range (a
   // DeviceError, after halting every actuator, when outside it).
   double attribute_value(const Sensor& sensor, const SensorReply& reply, std::size_t attribute);

@@ -63,6 +63,10 @@ struct Engine::Impl {
     NoiseWatch watch;
     // Its reading as a part of a compound sensor (read_checked), kept until the compound is combined.
     SensorReply as_part;
+    // Switched off by the program (`SENSOR s OFF`, docs/language.md): read_checked refuses it, with
+    // `off_at` (where it was switched off) in its fault.
+    bool off = false;
+    std::string off_at;
 
     // Whether the installed task relates the sensor to the actuator (files.md): its world block for
     // a static sensor, an `ACTUATOR SENSOR` block for a dynamic one.

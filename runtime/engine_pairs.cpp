@@ -110,7 +110,9 @@ void Engine::Impl::restart_levels(StateSlot& state, const ActuatorSlot& actuator
       if (found_variance && !translating) continue;  // a search moves the estimate in x and y only
       const Vector6 unit =
           servo_world_correction(attribute, translating, 1.0, X_ws, state.state->current().translation());
-      const Vector6 along = channel_direction(unit, translating);
+      const Vector6 along = attribute.mask ? servo_channel_direction(attribute, translating, X_ws,
+                                                                     state.state->current().translation())
+                                           : channel_direction(unit, translating);
       double level_variance = found_variance.value_or(0.0);
       std::optional<double> drift_variance;
       if (truth) {

@@ -152,6 +152,7 @@ void Engine::Impl::Servo::feed_forward_filtered(PairSlot& w, ActuatorSlot& actua
     c.attribute = &sensor.definition->attribute(component.attribute);
     c.translating = c.attribute->correction.q.isZero(0.0);
     c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, X_world_sensor, X_state.translation());
+    c.along = servo_channel_direction(*c.attribute, c.translating, X_world_sensor, X_state.translation());
     c.touched = touched_components(c.unit);
     in_use.H = in_use.H.cwiseMax(c.touched);
     conditions_.push_back(c);
@@ -253,7 +254,7 @@ void Engine::Impl::Servo::feed_forward_published(PairSlot& pair, ActuatorSlot& a
     const double error = component.set_point - reading;
     if (std::abs(error) <= attr.met_band) continue;
     const double size = sensor_definition.size(component.attribute, error);
-    correction += world_correction(attr.correction, size, X_world_sensor, p_point).vector();
+    correction += masked(attr, world_correction(attr.correction, size, X_world_sensor, p_point).vector());
     corrected = true;
   }
   pair.moves.clear();

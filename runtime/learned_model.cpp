@@ -203,6 +203,10 @@ std::uint64_t fingerprint(const InstalledTask& task) {
         hash.add("no range");
       }
       hash.add(attribute.met_band);
+      if (attribute.mask) {  // a masked correction is another channel (none: as before the masks)
+        hash.add("mask");
+        hash.add(*attribute.mask);
+      }
     }
     hash.add(sensor->noise());
   }

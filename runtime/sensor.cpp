@@ -87,8 +87,15 @@ Sensor::Sensor(std::string name, SensorMounting mounting, int address, int activ
       }
     }
     check_correction(name_, attribute_names[i], corrections[i]);
-    attributes_.push_back(
-        Attribute{attribute_names[i], corrections[i], {}, std::nullopt, 0.0, std::nullopt, std::nullopt, {}});
+    attributes_.push_back(Attribute{attribute_names[i],
+                                    corrections[i],
+                                    {},
+                                    std::nullopt,
+                                    0.0,
+                                    std::nullopt,
+                                    std::nullopt,
+                                    std::nullopt,
+                                    {}});
   }
 }
 
@@ -176,6 +183,28 @@ void Sensor::set_gate(std::string_view attribute, double probability) {
                           name_);
   }
   a.gate = probability;
+}
+
+void Sensor::set_mask(std::string_view attribute, const Vector6& mask) {
+  Attribute& a = find_attribute(attribute);
+  bool any = false;
+  for (int i = 0; i < 6; ++i) {
+    if (mask[i] != 0.0 && mask[i] != 1.0) {
+      throw DefinitionError(DefinitionKind::attribute, a.name,
+                            fmt::format("attribute `{}` of sensor `{}`: a mask is 1 or 0 in each component, "
+                                        "not {} in {}",
+                                        a.name, name_, mask[i], component_names[static_cast<std::size_t>(i)]),
+                            name_);
+    }
+    any = any || mask[i] == 1.0;
+  }
+  if (!any) {
+    throw DefinitionError(
+        DefinitionKind::attribute, a.name,
+        fmt::format("attribute `{}` of sensor `{}`: the mask lets it correct no component", a.name, name_),
+        name_);
+  }
+  a.mask = mask;
 }
 
 void Sensor::set_free_reading(std::string_view attribute, double value) {

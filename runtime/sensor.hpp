@@ -44,6 +44,10 @@ struct Attribute {
   // than the χ²₁ quantile of this probability is rejected (docs/model.md, "Several sensors on one
   // state"); none: no gate.
   std::optional<double> gate;
+  // The `mask ...` extension line: 1 in each world component (x y z o a t, the frame of the state's
+  // pose) the attribute may correct, 0 in the others (docs/definitions.md, "Extension lines"); none:
+  // every component. world_correction.hpp's masked() applies it.
+  std::optional<Vector6> mask;
   std::string size_text;  // its `size` line's expression as written, for people (`slp config`); empty: none
 };
 
@@ -99,6 +103,8 @@ class Sensor {
   void set_free_reading(std::string_view attribute, double value);
   // The `gate ...` extension line: a probability more than 0 and less than 1.
   void set_gate(std::string_view attribute, double probability);
+  // The `mask ...` extension line: 1 or 0 per world component, at least one 1.
+  void set_mask(std::string_view attribute, const Vector6& mask);
   // A compound sensor's derived noise (compound_noise), set once its size lines are: not negative.
   void set_noise(const Vector6& noise);
 

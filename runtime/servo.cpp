@@ -37,6 +37,17 @@ std::string format_vector(const Vector6& v) {
   return fmt::format("({:.4g}, {:.4g}, {:.4g}, {:.4g}, {:.4g}, {:.4g})", v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
+// `x y` for a mask (docs/definitions.md, `mask`).
+std::string mask_components(const Vector6& mask) {
+  std::string text;
+  for (int i = 0; i < 6; ++i) {
+    if (mask[i] == 0.0) continue;
+    if (!text.empty()) text += ' ';
+    text += component_names[static_cast<std::size_t>(i)];
+  }
+  return text;
+}
+
 // Rescales the components of `values` that `weights` selects so that weights · values = target
 // (evenly when they are all zero): a channel's variance put back into a six-vector of variances.
 void rescale_along(Vector6& values, const Vector6& weights, double target) {
@@ -60,11 +71,23 @@ Vector6 servo_world_correction(const Attribute& attribute, bool translating, dou
   if (translating) {
     c.head<3>() = X_world_sensor.linear() * (size * attribute.correction.p);
     c.tail<3>().setZero();
-    return c;
+  } else {
+    const Correction w = world_correction(attribute.correction, size, X_world_sensor, p_world_point);
+    c << w.translation, w.rotation;
   }
-  const Correction w = world_correction(attribute.correction, size, X_world_sensor, p_world_point);
-  c << w.translation, w.rotation;
-  return c;
+  return attribute.mask ? masked(attribute, c) : c;
+}
+
+Vector6 servo_channel_direction(const Attribute& attribute, bool translating,
+                                const Eigen::Isometry3d& X_world_sensor,
+                                const Eigen::Vector3d& p_world_point) {
+  if (!attribute.mask)
+    return channel_direction(
+        servo_world_correction(attribute, translating, 1.0, X_world_sensor, p_world_point), translating);
+  Attribute whole = attribute;
+  whole.mask.reset();
+  return channel_direction(servo_world_correction(whole, translating, 1.0, X_world_sensor, p_world_point),
+                           translating);
 }
 
 Correction Engine::Impl::Servo::run(ActuatorSlot& actuator, StateSlot* state,
@@ -132,6 +155,25 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
     c.translating = c.attribute->correction.q.isZero(0.0);
     c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, sensors_in_use_[*in_use].X_world_sensor,
                                     actuator.X_world_actuator.translation());
+    if (c.attribute->mask && c.unit.isZero(0.0)) {
+      // docs/definitions.md, `mask`: the mask keeps nothing of what the attribute measures here.
+      Attribute whole = *c.attribute;
+      whole.mask.reset();
+      const Vector6 along =
+          servo_world_correction(whole, c.translating, 1.0, sensors_in_use_[*in_use].X_world_sensor,
+                                 actuator.X_world_actuator.translation());
+      throw ServoError(
+          ServoError::Kind::invalid_request,
+          fmt::format("the mask of `{} OF {}` leaves it nothing to correct at {}: there it corrects "
+                      "along {}, and its mask keeps only {}",
+                      c.attribute->name, condition.sensor->name(),
+                      pair_name(state ? state->state : nullptr, *actuator.definition), format_vector(along),
+                      mask_components(*c.attribute->mask)));
+    }
+    c.along = c.attribute->mask ? servo_channel_direction(*c.attribute, c.translating,
+                                                          sensors_in_use_[*in_use].X_world_sensor,
+                                                          actuator.X_world_actuator.translation())
+                                : channel_direction(c.unit, c.translating);
     c.touched = touched_components(c.unit);
     conditions_.push_back(c);
     engine_.tell(SimulationCall::set_point(condition.sensor->name(), c.attribute->name, condition.set_point));
@@ -407,7 +449,7 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
   // What the channel measures of a world correction: the turn about the attribute's axis (a
   // turning attribute) or the translation along its direction (a translating one), so that
   // h · unit = 1 (docs/model.md, "The state filter").
-  const Vector6 h = channel_direction(c.unit, c.translating);
+  const Vector6 h = c.along;
   const SensorSlot& sensor = *c.sensor_slot;
   Vector6 part = state ? engine_.state_slot(*state).noise : actuator.noise;
   Vector6 sensor_noise = sensor.noise;
@@ -457,7 +499,7 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
         if (const auto t = engine_.true_noise(state, *sensor.definition, actuator))
           actuator_noise = t->actuator;
       }
-      const Vector6 h = channel_direction(c.unit, c.translating);
+      const Vector6 h = c.along;
       const Vector6 h_squared = h.cwiseProduct(h);
       w.channels->widen(channel, h_squared.dot(actuator_noise));
       c.gain = w.channels->next_gain(channel);
@@ -485,7 +527,7 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
           oracle && state ? engine_.true_noise(state, *sensor.definition, actuator) : std::nullopt;
       if (known) {
         const TrueNoise& t = *known;
-        const Vector6 along = channel_direction(c.unit, c.translating);
+        const Vector6& along = c.along;
         const double drift = along.dot(t.system_mean);
         drift_variance = drift * drift;
         if (learn_level) {
@@ -556,7 +598,7 @@ void Engine::Impl::Servo::keep_channel_noise(const Condition& c, const ChannelNo
                         sensor.watch.initial()[i]);
   });
   if (!state) return;
-  const Vector6 h = channel_direction(c.unit, c.translating);
+  const Vector6 h = c.along;
   const Vector6 h_squared = h.cwiseProduct(h);
   rescale_along(state->noise, h_squared, estimate.part_scatter);
   state->watch.check(state->noise, factor, [&](int i) {

@@ -35,6 +35,12 @@ namespace slp {
 Vector6 servo_world_correction(const Attribute& attribute, bool translating, double size,
                                const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world_point);
 
+// What a reading of the attribute measures of a world move at the start (channel_direction of its
+// unit world correction before its mask, which h · unit = 1 holds for once the mask rescaled it).
+Vector6 servo_channel_direction(const Attribute& attribute, bool translating,
+                                const Eigen::Isometry3d& X_world_sensor,
+                                const Eigen::Vector3d& p_world_point);
+
 // A prior the cycle's readings contradict by more than its own spread (z² > 1) is not used for the
 // stop (StateFilter::remaining; docs/model.md, "A wrong prior is found out").
 extern const double prior_gate;
@@ -69,8 +75,11 @@ class Engine::Impl::Servo {
     SensorSlot* sensor_slot = nullptr;
     std::size_t in_use = 0;  // its sensor's entry in sensors_in_use_
     const Attribute* attribute = nullptr;
-    bool translating = false;              // q = 0: the world correction is R_world_sensor · (m p)
-    Vector6 unit = Vector6::Zero();        // the world correction of one unit of move at the start (§6)
+    bool translating = false;        // q = 0: the world correction is R_world_sensor · (m p)
+    Vector6 unit = Vector6::Zero();  // the world correction of one unit of move at the start (§6)
+    // What the channel's reading measures of a world move (channel_direction of the unit before
+    // its mask: the reading sees every component, whichever the mask lets it correct; h · unit = 1).
+    Vector6 along = Vector6::Zero();
     Vector6 touched = Vector6::Zero();     // the components it constrains
     Vector6 correction = Vector6::Zero();  // c of this iteration
     Vector6 move = Vector6::Zero();        // the weighted correction

@@ -28,7 +28,7 @@ Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const S
 double Engine::Impl::Servo::landing_variance(const Condition& c, const ActuatorSlot& actuator,
                                              const State* state) const {
   const Vector6 actuator_noise = landing_noise(actuator, state);
-  const Vector6 h = channel_direction(c.unit, c.translating);
+  const Vector6 h = c.along;
   const Vector6 h_squared = h.cwiseProduct(h);
   return h_squared.dot(actuator_noise);
 }

@@ -82,7 +82,7 @@ void Engine::Impl::Servo::group_fused(const ActuatorSlot& actuator, const State*
   if (fused_.size() < static_cast<std::size_t>(groups_)) fused_.resize(static_cast<std::size_t>(groups_));
   for (Condition& c : conditions_) {
     if (!c.fused()) continue;
-    const Vector6 h = channel_direction(c.unit, c.translating);
+    const Vector6 h = c.along;
     c.jitter = c.sensor_slot->is_static ? 0.0 : h.cwiseProduct(h).dot(actuator_noise);
     if (const auto p = c.attribute->gate) {  // χ²₁(p) = z², z the two-sided normal quantile of p
       const double z = two_sided_quantile(*p);
@@ -100,7 +100,7 @@ void Engine::Impl::Servo::begin_fused(bool begins, const ActuatorSlot& actuator,
     for (std::size_t n = 0; n < conditions_.size(); ++n) {
       const Condition& c = conditions_[n];
       if (!c.fused() || !c.leads(n)) continue;
-      const Vector6 h = channel_direction(c.unit, c.translating);
+      const Vector6 h = c.along;
       fused_[static_cast<std::size_t>(c.group)].widen(h.cwiseProduct(h).dot(actuator_noise));
     }
     return;

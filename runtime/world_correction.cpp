@@ -8,7 +8,35 @@ namespace {
 // A component of a unit correction smaller than this is rounding, not a measured component.
 constexpr double measured_threshold = 1e-9;
 
+// What a correction measures of `c`: its translation or its turn, the other half 0.
+Vector6 measured_half(const Attribute& attribute, const Vector6& c) {
+  Vector6 h = Vector6::Zero();
+  if (attribute.correction.q.isZero(0.0)) {
+    h.head<3>() = c.head<3>();
+  } else {
+    h.tail<3>() = c.tail<3>();
+  }
+  return h;
+}
+
 }  // namespace
+
+Vector6 masked(const Attribute& attribute, const Vector6& c) {
+  if (!attribute.mask) return c;
+  const Vector6& M = *attribute.mask;
+  const Vector6 h = measured_half(attribute, c);
+  const double whole = h.squaredNorm();
+  const double kept = h.dot(h.cwiseProduct(M));
+  if (!(whole > 0.0)) return c.cwiseProduct(M);
+  if (!(kept > measured_threshold * whole)) return Vector6::Zero();
+  return (whole / kept) * c.cwiseProduct(M);
+}
+
+bool masked_away(const Attribute& attribute, const Vector6& unit) {
+  if (!attribute.mask) return false;
+  const Vector6 h = measured_half(attribute, unit);
+  return !(h.dot(h.cwiseProduct(*attribute.mask)) > measured_threshold * h.squaredNorm());
+}
 
 Eigen::Isometry3d sensor_motion(const AttributeCorrection& correction, double size) {
   Eigen::Isometry3d C_sensor = Eigen::Isometry3d::Identity();
@@ -34,15 +62,17 @@ Correction attribute_world_correction(const Sensor& sensor, std::size_t attribut
                                       const Eigen::Vector3d& p_world_point) {
   const double error = desired - reading;             // §2.1
   const double size = sensor.size(attribute, error);  // §2.2
-  return world_correction(sensor.attribute(attribute).correction, size, X_world_sensor, p_world_point);
+  const Attribute& a = sensor.attribute(attribute);
+  return Correction(masked(a, world_correction(a.correction, size, X_world_sensor, p_world_point).vector()));
 }
 
 Vector6 measurement_matrix(const Sensor& sensor, std::span<const std::size_t> attributes,
                            const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world_point) {
   Vector6 H = Vector6::Zero();
   for (const std::size_t attribute : attributes) {
+    const Attribute& a = sensor.attribute(attribute);
     const Vector6 unit =
-        world_correction(sensor.attribute(attribute).correction, 1.0, X_world_sensor, p_world_point).vector();
+        masked(a, world_correction(a.correction, 1.0, X_world_sensor, p_world_point).vector());
     for (int i = 0; i < 6; ++i) {
       if (std::abs(unit[i]) > measured_threshold) H[i] = 1.0;
     }

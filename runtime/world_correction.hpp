@@ -24,6 +24,17 @@ Eigen::Isometry3d sensor_motion(const AttributeCorrection& correction, double si
 Correction world_correction(const AttributeCorrection& correction, double size,
                             const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world_point);
 
+// docs/definitions.md, `mask ATTR: x y`: the world correction `c` of `attribute` with the
+// components its mask leaves out set to 0, the rest scaled so that the move still changes the
+// attribute's reading as much as `c` does (the kept part h_M of the half the attribute measures,
+// h, its translation when it translates, its turn when it turns: c_M |h|² / (h · h_M)). Without a
+// mask, `c` itself. Zero when the mask keeps nothing of h (masked_away).
+Vector6 masked(const Attribute& attribute, const Vector6& c);
+// Whether the mask of `attribute` keeps nothing of what its unit world correction `unit` measures
+// (h · h_M ≤ 10⁻⁹ |h|²): nothing is left for it to correct (a check error where the check sees it, a
+// servo's invalid request at run time). False without a mask.
+bool masked_away(const Attribute& attribute, const Vector6& unit);
+
 // model.md §2.1–2.5: e = desired − reading, m = the sensor's size of e, then as above.
 Correction attribute_world_correction(const Sensor& sensor, std::size_t attribute, double desired,
                                       double reading, const Eigen::Isometry3d& X_world_sensor,

@@ -143,7 +143,7 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
     return complete_line(before, word, names, after).candidates;
   };
   // A statement starts with a statement keyword, in the case typed.
-  CHECK(offered("", "s") == Words{"safety", "search", "set", "shift", "simulate"});
+  CHECK(offered("", "s") == Words{"safety", "search", "sensor", "set", "shift", "simulate"});
   CHECK(offered("", "R") == Words{"RAISE", "REPEAT", "RETRY"});
   // Guarded motion and error recovery (issue 14): the fault kinds after ON, MOST after RETRY AT,
   // an actuator's pose after a component, the attributes of SIMULATE CONTACT.
@@ -167,6 +167,9 @@ TEST_CASE("completion offers what the words before it want", "[repl_completion]"
   CHECK(offered("SEARCH puma AROUND start IN RASTER ", "") == Words{"REMEMBERING", "WITHIN"});
   CHECK(offered("SEARCH puma AROUND start IN SPIRAL REMEMBERING ", "") == Words{"WITHIN"});
   CHECK(offered("RETRY AT ", "") == Words{"MOST"});
+  CHECK(offered("", "sen") == Words{"sensor"});  // language.md, *Switching a sensor off and on*
+  CHECK(offered("SENSOR ", "c") == Words{"camera"});
+  CHECK(offered("SENSOR camera ", "") == Words{"OFF", "ON"});
   CHECK(offered("PRINT z OF ", "p") == Words{"puma"});
   CHECK(offered("SIMULATE CONTACT OF ", "a") == Words{"angle"});
   CHECK(offered("SIMULATE ", "co") == Words{"contact"});

@@ -9,7 +9,8 @@ namespace slp {
 namespace {
 
 Attribute attribute_along(const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
-  return Attribute{"a", AttributeCorrection{p, q}, {}, std::nullopt, 0.0, std::nullopt, std::nullopt, {}};
+  return Attribute{
+      "a", AttributeCorrection{p, q}, {}, std::nullopt, 0.0, std::nullopt, std::nullopt, std::nullopt, {}};
 }
 
 }  // namespace

@@ -123,3 +123,43 @@ TEST_CASE("H marks every component a used attribute's unit correction moves", "[
 }
 
 }  // namespace slp
+
+namespace slp {
+
+TEST_CASE("a mask zeroes the components it leaves out and scales the kept part back", "[world_correction]") {
+  // docs/definitions.md, `mask`: a translation along (0.6, -0.8, 0) that may correct x alone moves
+  // 1 / 0.6 in x, which changes the reading as the whole move did (0.6 of an x move is read).
+  Attribute tilted{"gap",
+                   {Eigen::Vector3d(0.6, 0.8, 0), Eigen::Vector3d::Zero()},
+                   {},
+                   std::nullopt,
+                   0.0,
+                   std::nullopt,
+                   std::nullopt,
+                   std::nullopt,
+                   {}};
+  const Vector6 whole{0.6, -0.8, 0, 0, 0, 0};
+  CHECK(masked(tilted, whole) == whole);  // no mask: as it is
+  tilted.mask = Vector6{1, 0, 0, 0, 0, 0};
+  const Vector6 kept = masked(tilted, whole);
+  CHECK(max_difference(kept, Vector6{0.6 / 0.36, 0, 0, 0, 0, 0}) < 1e-12);
+  CHECK(std::abs(whole.dot(kept) - whole.squaredNorm()) < 1e-12);
+  CHECK_FALSE(masked_away(tilted, whole));
+  // A turn about a pivot masked to its turn keeps the turn and loses the swing.
+  Attribute angle{"angle",
+                  {Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0)},
+                  {},
+                  std::nullopt,
+                  0.0,
+                  std::nullopt,
+                  std::nullopt,
+                  Vector6{0, 0, 0, 1, 0, 0},
+                  {}};
+  CHECK(max_difference(masked(angle, Vector6{0, 0.26, 0, 1, 0, 0}), Vector6{0, 0, 0, 1, 0, 0}) < 1e-12);
+  // A mask that keeps nothing of what the attribute measures leaves nothing to correct.
+  tilted.mask = Vector6{0, 0, 1, 1, 1, 1};
+  CHECK(masked_away(tilted, whole));
+  CHECK(masked(tilted, whole) == Vector6::Zero());
+}
+
+}  // namespace slp
