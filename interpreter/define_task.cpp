@@ -133,7 +133,10 @@ struct TaskDraft {
   std::vector<TaskSensor> sensors;
   std::vector<DeviceFile> actuators;
   std::vector<std::string> blocks;
-  std::vector<std::string> io_lines;   // `output valve of gripper at 85 bit 0`, one a line
+  std::vector<std::string> io_lines;  // `output valve of gripper at 85 bit 0`, one a line
+  // docs/definitions.md, *Compound sensors*: each a compound line, its correction and its
+  // extension lines, a line each.
+  std::vector<std::string> compounds;
   std::set<std::string> world_blocks;  // keys of the static sensors that have theirs
 
   // With a stand-in `world` block for each static sensor that has none yet.
@@ -144,6 +147,7 @@ struct TaskDraft {
     for (const DeviceFile& a : actuators) t += a.installed;
     for (const std::string& b : blocks) t += b;
     for (const std::string& line : io_lines) t += line + "\n";
+    for (const std::string& compound : compounds) t += compound;
     if (stand_ins) {
       for (const TaskSensor& s : sensors) {
         if (s.is_static && !world_blocks.count(fold_case(s.file.name))) {
@@ -222,6 +226,100 @@ std::optional<std::string> io_line_error(const TaskDraft& draft, const std::stri
   return installed_task_error(text);
 }
 
+// The first word of an answer, lower case.
+std::string first_word(const std::string& answer) {
+  const std::size_t first = answer.find_first_not_of(" \t");
+  if (first == std::string::npos) return {};
+  return fold_case(answer.substr(first, answer.find_first_of(" \t:", first) - first));
+}
+
+// A compound line (docs/definitions.md, *Compound sensors*) with its correction and extension lines:
+// the line, its correction kind and vectors as the sensor dialogue asks them, then its `size`,
+// `range`, `met` and `mask` lines one at a time. Each answer is read as the task would read it.
+// Returns false when the first answer is Enter (no more compound lines).
+bool ask_compound(Dialogue& dialogue, TaskDraft& draft, std::size_t n) {
+  std::string line;
+  const std::string none = "(0, 0, 0), (0, 0, 0)\n";  // a stand-in correction while it is asked
+  const auto with = [&](const std::string& text) {
+    TaskDraft trial = draft;
+    trial.compounds.push_back(text);
+    return trial;
+  };
+  line = dialogue.ask(
+      {fmt::format("compound line {} (compound SENSOR: ATTRIBUTE = what it reads, as `compound edges: "
+                   "width = btow OF camera - wtob OF camera`)",
+                   n),
+       "", "no more compound lines"},
+      [&](const std::string& a) -> std::optional<std::string> {
+        if (a.empty()) return std::nullopt;
+        if (first_word(a) != "compound")
+          return fmt::format("expected `compound` to start a compound line, found `{}`", a);
+        if (a.find('#') != std::string::npos) return fmt::format("an answer has no comment (`#`): `{}`", a);
+        const TaskDraft trial = with(a + "\n" + none);
+        const std::string text = trial.text(true);
+        const DefinitionResult<InstalledTaskRecord> parsed =
+            parse_installed_task(SourceFile(draft_name, text));
+        if (auto error = first_error(parsed.diagnostics)) return error;
+        std::size_t attributes = 0;
+        if (parsed.record)
+          for (const CompoundRecord& c : parsed.record->compounds) attributes += c.attributes.size();
+        const std::size_t before = draft.compounds.size();  // one compound line each
+        if (attributes != before + 1) return fmt::format("expected one compound line, found `{}`", a);
+        return installed_task_error(text);
+      });
+  if (line.empty()) return false;
+  const std::size_t colon = line.find(':'), equals = line.find('=');
+  const std::string attribute = fold_case(line.substr(colon + 1, equals - colon - 1));
+  const std::size_t a0 = attribute.find_first_not_of(" \t"), a1 = attribute.find_last_not_of(" \t");
+  const std::string name = line.substr(colon + 1 + a0, a1 - a0 + 1);
+  const std::string kind = dialogue.choose(
+      {fmt::format("the correction of `{}`: a translation (t), a rotation (r), a rotation about a shifted "
+                   "origin (s) or none (n), in its first part's frame",
+                   name),
+       "t",
+       {}},
+      {"t", "r", "s", "n"});
+  std::string translation = "(0, 0, 0)", axis = "(0, 0, 0)";
+  const auto vector_of = [&](const std::string& question, std::string& slot) {
+    slot = vector_answer(dialogue.ask({question, {}, {}},
+                                      [&](const std::string& a) -> std::optional<std::string> {
+                                        const VectorAnswer v = vector_answer(a);
+                                        if (auto e = numbers_error(v, 3)) return e;
+                                        std::string t = translation, q = axis;
+                                        (&slot == &translation ? t : q) = v.text();
+                                        return installed_task_error(
+                                            with(fmt::format("{}\n{}, {}\n", line, t, q)).text(true));
+                                      }))
+               .text();
+  };
+  if (kind == "t") {
+    vector_of(fmt::format("the direction of `{}`'s translation (x y z, a unit vector)", name), translation);
+  } else if (kind == "r" || kind == "s") {
+    vector_of(fmt::format("the axis of `{}`'s rotation (x y z, a unit vector)", name), axis);
+    if (kind == "s")
+      vector_of(fmt::format("a point on the axis of `{}`'s rotation (x y z, mm)", name), translation);
+  }
+  std::string text = fmt::format("{}\n{}, {}\n", line, translation, axis);
+  for (;;) {
+    const std::string extension = dialogue.ask(
+        {fmt::format("an extension line of `{}` (size, range, met or mask, as in a sensor)", name), "",
+         "no more"},
+        [&](const std::string& a) -> std::optional<std::string> {
+          if (a.empty()) return std::nullopt;
+          const std::string word = first_word(a);
+          if (word != "size" && word != "range" && word != "met" && word != "mask")
+            return fmt::format(
+                "expected `size`, `range`, `met` or `mask` to start an extension line, found `{}`", a);
+          if (a.find('#') != std::string::npos) return fmt::format("an answer has no comment (`#`): `{}`", a);
+          return installed_task_error(with(text + a + "\n").text(true));
+        });
+    if (extension.empty()) break;
+    text += extension + "\n";
+  }
+  draft.compounds.push_back(text);
+  return true;
+}
+
 }  // namespace
 
 std::string define_task(Dialogue& dialogue, const DefineOptions& options) {
@@ -282,6 +380,8 @@ std::string define_task(Dialogue& dialogue, const DefineOptions& options) {
                      });
     if (answer.empty()) break;
     draft.io_lines.push_back(answer);
+  }
+  for (std::size_t i = 1; ask_compound(dialogue, draft, i); ++i) {
   }
   const std::string text = draft.text(false);
   if (auto e = installed_task_error(text))

@@ -439,8 +439,14 @@ bool ReplSession::show_sensors() {
   for (const Sensor& s : cell.task->sensors()) {
     std::vector<std::string> attributes;
     for (const Attribute& a : s.attributes()) attributes.push_back(a.name);
-    out_ << fmt::format("  {:<{}}  {:<7}  {}\n", s.name(), width, to_string(s.mounting()),
-                        fmt::join(attributes, ", "));
+    std::string compound;  // docs/definitions.md, *Compound sensors*: it reads its parts
+    if (s.is_compound()) {
+      std::vector<std::string> parts;
+      for (const std::size_t part : s.parts()) parts.push_back(cell.task->sensors().at(part).name());
+      compound = fmt::format("  (compound of {})", fmt::join(parts, ", "));
+    }
+    out_ << fmt::format("  {:<{}}  {:<7}  {}{}\n", s.name(), width, to_string(s.mounting()),
+                        fmt::join(attributes, ", "), compound);
   }
   return true;
 }

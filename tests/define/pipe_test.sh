@@ -35,7 +35,7 @@ define 'puma\n80\n.2\n.01\n.1\n.005\n' actuator
 define 'table\n82\n0\n.1\n0\n.01\n' actuator
 define 'camera\n83\n10\n2\nbtow\nwtob\nt\n1 0 0\nt\n-1 0 0\n0.1 0 0 0 0 0\ny\nerror / 10\n\n1 to 255\n\n\n\n1 to 255\n\n\n' sensor
 define 'force\n83\n20\n\nangle\nr\n1 0 0\n0 0 0 1 0 0\ny\nerror * 0.5\n\n0 to 60\n\n\n' sensor
-define 'camera.sen\n\nforce.sen\n\n\npuma.act\ntable.act\n\nt\n0 0 0\n0 180 180\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n\n' task
+define 'camera.sen\n\nforce.sen\n\n\npuma.act\ntable.act\n\nt\n0 0 0\n0 180 180\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n\n\n' task
 define '0 0 20 0 0 0\n1 1 1 1 0 0\n0.1 1 1 1 1 1\n450 0 150 0 0 0\n-5 0 10 0 0 0\n1 1 1 1 0 0\n0.1 1 1 1 1 1\n950 0 150 0 0 0\n0 0 50 0 0 0\n0 0 0 0 0 0\n1 1 1 1 1 1\n500 -300 100 0 0 0\n\n0 0 0 0 0 0\n1 1 1 1 1 1\n\n' \
   states layup.slp --task itask --states layup.states --positions layup.pos
 # `safe` was left without a position: `slp define positions` asks for it.

@@ -1,8 +1,10 @@
 #include "interpreter/define_command.hpp"
 
 #include <fmt/format.h>
+
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -254,7 +256,8 @@ TEST_CASE("the lay-up cell's files come out of scripted dialogues, value for val
       "n\n"                                    // table camera
       "m\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n"  // puma force
       "\n"                                     // table force: none
-      "\n",                                    // no I/O lines
+      "\n"                                     // no I/O lines
+      "\n",                                    // no compound lines
       f);
   const Outcome task = run_dialogue(DefineKind::task, task_answers, to(f + "itask"));
   REQUIRE(task.error == "");
@@ -277,10 +280,44 @@ TEST_CASE("the lay-up cell with its extension lines comes out as layup.itask", "
               .error == "");
   const std::string task_answers = fmt::format(
       "{0}camera.sen\n\n{0}force.sen\n\n\n{0}puma.act\n{0}table.act\n\n"
-      "m\n1 0 0 0\n0 -1 0 0\n0 0 -1 0\n0 0 0 1\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n\n",
+      "m\n1 0 0 0\n0 -1 0 0\n0 0 -1 0\n0 0 0 1\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n\n\n",
       f);
   REQUIRE(run_dialogue(DefineKind::task, task_answers, to(f + "itask")).error == "");
   same_task(f + "itask", fixtures + "/layup/layup.itask");
+}
+
+TEST_CASE("a compound line is asked after the I/O lines and read as the task would read it", "[define]") {
+  // docs/definitions.md, *Compound sensors*: the end of layup_compound.itask, from a dialogue; an
+  // unknown part, and a line that is no compound's extension line, end a script's dialogue.
+  const Scratch scratch("define-compound");
+  const std::string f = scratch.folder.string() + "/";
+  const std::string layup = fixtures + "/layup/";
+  const auto answers = [&](const std::string& compound) {
+    return fmt::format(
+        "{0}camera.sen\n\n{0}force.sen\n\n\n{0}puma.act\n{0}table.act\n\n"
+        "m\n1 0 0 0\n0 -1 0 0\n0 0 -1 0\n0 0 0 1\n\nm\n-1 0 0 0\n0 0 -1 0\n0 -1 0 -15\n\n\n"
+        "\n{1}",  // no I/O lines, then the compound lines
+        layup, compound);
+  };
+  const Outcome unknown =
+      run_dialogue(DefineKind::task, answers("compound edges: width = btow OF camra - wtob OF camera\n"),
+                   to(f + "unknown.itask"));
+  CHECK(unknown.error.find("no sensor `camra`") != std::string::npos);
+  const std::string line = "compound edges: width = btow OF camera - wtob OF camera\nt\n1 0 0\n";
+  const Outcome free_line =
+      run_dialogue(DefineKind::task, answers(line + "free width: 0\n"), to(f + "free.itask"));
+  CHECK(free_line.error.find("expected `size`, `range`, `met` or `mask`") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(f + "unknown.itask"));
+  const Outcome task =
+      run_dialogue(DefineKind::task, answers(line + "size width: error / 20\nrange width: -254 to 254\n\n\n"),
+                   to(f + "itask"));
+  REQUIRE(task.error == "");
+  const std::string text = read(f + "itask");
+  const std::string lines =
+      "compound edges: width = btow OF camera - wtob OF camera\n(1, 0, 0), (0, 0, 0)\n"
+      "size width: error / 20\nrange width: -254 to 254\n";
+  REQUIRE(text.size() > lines.size());
+  CHECK(text.substr(text.size() - lines.size()) == lines);
 }
 
 TEST_CASE("the peg cell's files come out of scripted dialogues, value for value", "[define]") {
@@ -312,7 +349,8 @@ TEST_CASE("the peg cell's files come out of scripted dialogues, value for value"
       "n\n"                                    // puma tactile: none
       "m\n1 0 0 0\n0 1 0 0\n0 0 1 0\n\n"       // gripper tactile
       "output valve of gripper at 85 bit 0\n"  // the I/O lines, as pegs.itask has them
-      "input present of partswitch at 86 bit 0\n\n",
+      "input present of partswitch at 86 bit 0\n\n"
+      "\n",  // no compound lines
       f);
   REQUIRE(run_dialogue(DefineKind::task, task_answers, to(f + "itask")).error == "");
   same_task(f + "itask", pegs + "pegs.itask");
@@ -338,7 +376,8 @@ TEST_CASE("the area-camera cell's files come out of scripted dialogues, value fo
       "{0}areacam.sen\nstatic\n{0}force.sen\ndynamic\n\n{0}puma.act\n\n"
       "\n\n\n"                            // world areacam: a translation and angles, all zero
       "m\n0 1 0 0\n0 0 1 0\n1 0 0 0\n\n"  // puma force
-      "\n",                               // no I/O lines
+      "\n"                                // no I/O lines
+      "\n",                               // no compound lines
       f);
   REQUIRE(run_dialogue(DefineKind::task, task_answers, to(f + "itask")).error == "");
   same_task(f + "itask", areacam + "areacam.itask");
@@ -354,7 +393,7 @@ TEST_CASE("a relationship from a translation and Z-Y-Z angles is written as its 
   const std::string f = scratch.folder.string() + "/";
   const std::string layup = fixtures + "/layup/";
   const std::string answers =
-      fmt::format("{0}camera.sen\n\n\n{0}puma.act\n\nt\n10 -2.5 3\n90 90 0\n\n", layup);
+      fmt::format("{0}camera.sen\n\n\n{0}puma.act\n\nt\n10 -2.5 3\n90 90 0\n\n\n", layup);
   REQUIRE(run_dialogue(DefineKind::task, answers, to(f + "itask")).error == "");
   const std::string text = read(f + "itask");
   // Rz(90) Ry(90): x to z, y to -x... exactly, without residues of cos 90.
