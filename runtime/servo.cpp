@@ -134,6 +134,25 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
                       "block (condition {})",
                       condition.sensor->name(), actuator.identity.name, describe(condition)));
     }
+    if (const Attribute& attribute = condition.sensor->attribute(condition.attribute); attribute.mask) {
+      // docs/definitions.md, `mask`: a mask that keeps nothing of what the attribute measures here
+      // leaves the servo nothing to do; refused before any pair is begun.
+      const bool translating = attribute.correction.q.isZero(0.0);
+      const Eigen::Isometry3d X = engine_.X_world_sensor(sensor, actuator);
+      if (servo_world_correction(attribute, translating, 1.0, X, actuator.X_world_actuator.translation())
+              .isZero(0.0)) {
+        Attribute whole = attribute;
+        whole.mask.reset();
+        const Vector6 along =
+            servo_world_correction(whole, translating, 1.0, X, actuator.X_world_actuator.translation());
+        throw ServoError(ServoError::Kind::invalid_request,
+                         fmt::format("the mask of `{} OF {}` leaves it nothing to correct at {}: there it "
+                                     "corrects along {}, and its mask keeps only {}",
+                                     attribute.name, condition.sensor->name(),
+                                     pair_name(state ? state->state : nullptr, *actuator.definition),
+                                     format_vector(along), mask_components(*attribute.mask)));
+      }
+    }
     std::optional<std::size_t> in_use;
     for (std::size_t n = 0; n < sensors_in_use_.size(); ++n) {
       if (sensors_in_use_[n].sensor_slot == &sensor) in_use = n;
@@ -155,21 +174,6 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
     c.translating = c.attribute->correction.q.isZero(0.0);
     c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, sensors_in_use_[*in_use].X_world_sensor,
                                     actuator.X_world_actuator.translation());
-    if (c.attribute->mask && c.unit.isZero(0.0)) {
-      // docs/definitions.md, `mask`: the mask keeps nothing of what the attribute measures here.
-      Attribute whole = *c.attribute;
-      whole.mask.reset();
-      const Vector6 along =
-          servo_world_correction(whole, c.translating, 1.0, sensors_in_use_[*in_use].X_world_sensor,
-                                 actuator.X_world_actuator.translation());
-      throw ServoError(
-          ServoError::Kind::invalid_request,
-          fmt::format("the mask of `{} OF {}` leaves it nothing to correct at {}: there it corrects "
-                      "along {}, and its mask keeps only {}",
-                      c.attribute->name, condition.sensor->name(),
-                      pair_name(state ? state->state : nullptr, *actuator.definition), format_vector(along),
-                      mask_components(*c.attribute->mask)));
-    }
     c.along = c.attribute->mask ? servo_channel_direction(*c.attribute, c.translating,
                                                           sensors_in_use_[*in_use].X_world_sensor,
                                                           actuator.X_world_actuator.translation())
