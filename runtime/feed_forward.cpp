@@ -150,10 +150,7 @@ void Engine::Impl::Servo::feed_forward_filtered(PairSlot& w, ActuatorSlot& actua
     c.sensor_slot = &sensor;
     c.in_use = 0;
     c.attribute = &sensor.definition->attribute(component.attribute);
-    c.translating = c.attribute->correction.q.isZero(0.0);
-    c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, X_world_sensor, X_state.translation());
-    c.along = servo_channel_direction(*c.attribute, c.translating, X_world_sensor, X_state.translation());
-    c.touched = touched_components(c.unit);
+    aim(c, X_world_sensor, X_state.translation());
     in_use.H = in_use.H.cwiseMax(c.touched);
     conditions_.push_back(c);
   }

@@ -111,6 +111,39 @@ double Engine::Impl::Servo::asked_confidence(std::span<const ServoCondition> con
   return asked.value_or(engine_.options.confidence);
 }
 
+void Engine::Impl::Servo::aim(Condition& c, const Eigen::Isometry3d& X_world_sensor,
+                              const Eigen::Vector3d& p_world_point) const {
+  c.translating = c.attribute->correction.q.isZero(0.0);
+  c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, X_world_sensor, p_world_point);
+  c.along = c.attribute->mask
+                ? servo_channel_direction(*c.attribute, c.translating, X_world_sensor, p_world_point)
+                : channel_direction(c.unit, c.translating);
+  c.touched = touched_components(c.unit);
+}
+
+void Engine::Impl::Servo::refuse_masked_away(const ServoCondition& condition, const SensorSlot& sensor,
+                                             const ActuatorSlot& actuator, const StateSlot* state) const {
+  const Attribute& attribute = condition.sensor->attribute(condition.attribute);
+  if (!attribute.mask) return;
+  // docs/definitions.md, `mask`: a mask that keeps nothing of what the attribute measures here
+  // leaves the servo nothing to do; refused before any pair is begun.
+  const bool translating = attribute.correction.q.isZero(0.0);
+  const Eigen::Isometry3d X = engine_.X_world_sensor(sensor, actuator);
+  if (!servo_world_correction(attribute, translating, 1.0, X, actuator.X_world_actuator.translation())
+           .isZero(0.0))
+    return;
+  Attribute whole = attribute;
+  whole.mask.reset();
+  const Vector6 along =
+      servo_world_correction(whole, translating, 1.0, X, actuator.X_world_actuator.translation());
+  throw ServoError(ServoError::Kind::invalid_request,
+                   fmt::format("the mask of `{} OF {}` leaves it nothing to correct at {}: there it "
+                               "corrects along {}, and its mask keeps only {}",
+                               attribute.name, condition.sensor->name(),
+                               pair_name(state ? state->state : nullptr, *actuator.definition),
+                               format_vector(along), mask_components(*attribute.mask)));
+}
+
 void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
                                  std::span<const ServoCondition> conditions, Span span) {
   // The conditions, their sensors and the sensors' pairs; then the start of each pair's cycle.
@@ -134,25 +167,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
                       "block (condition {})",
                       condition.sensor->name(), actuator.identity.name, describe(condition)));
     }
-    if (const Attribute& attribute = condition.sensor->attribute(condition.attribute); attribute.mask) {
-      // docs/definitions.md, `mask`: a mask that keeps nothing of what the attribute measures here
-      // leaves the servo nothing to do; refused before any pair is begun.
-      const bool translating = attribute.correction.q.isZero(0.0);
-      const Eigen::Isometry3d X = engine_.X_world_sensor(sensor, actuator);
-      if (servo_world_correction(attribute, translating, 1.0, X, actuator.X_world_actuator.translation())
-              .isZero(0.0)) {
-        Attribute whole = attribute;
-        whole.mask.reset();
-        const Vector6 along =
-            servo_world_correction(whole, translating, 1.0, X, actuator.X_world_actuator.translation());
-        throw ServoError(ServoError::Kind::invalid_request,
-                         fmt::format("the mask of `{} OF {}` leaves it nothing to correct at {}: there it "
-                                     "corrects along {}, and its mask keeps only {}",
-                                     attribute.name, condition.sensor->name(),
-                                     pair_name(state ? state->state : nullptr, *actuator.definition),
-                                     format_vector(along), mask_components(*attribute.mask)));
-      }
-    }
+    refuse_masked_away(condition, sensor, actuator, state);
     std::optional<std::size_t> in_use;
     for (std::size_t n = 0; n < sensors_in_use_.size(); ++n) {
       if (sensors_in_use_[n].sensor_slot == &sensor) in_use = n;
@@ -171,14 +186,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
     c.sensor_slot = &sensor;
     c.in_use = *in_use;
     c.attribute = &condition.sensor->attribute(condition.attribute);
-    c.translating = c.attribute->correction.q.isZero(0.0);
-    c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, sensors_in_use_[*in_use].X_world_sensor,
-                                    actuator.X_world_actuator.translation());
-    c.along = c.attribute->mask ? servo_channel_direction(*c.attribute, c.translating,
-                                                          sensors_in_use_[*in_use].X_world_sensor,
-                                                          actuator.X_world_actuator.translation())
-                                : channel_direction(c.unit, c.translating);
-    c.touched = touched_components(c.unit);
+    aim(c, sensors_in_use_[*in_use].X_world_sensor, actuator.X_world_actuator.translation());
     conditions_.push_back(c);
     engine_.tell(SimulationCall::set_point(condition.sensor->name(), c.attribute->name, condition.set_point));
   }

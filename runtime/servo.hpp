@@ -128,6 +128,14 @@ class Engine::Impl::Servo {
     Vector6 moved = Vector6::Zero();  // H ⊙ (D₁ + … + Dⱼ): the moves of this cycle so far
   };
 
+  // A condition's unit world correction, what its channel measures and the components it
+  // touches, at X_world_sensor about p_world_point (its attribute set).
+  void aim(Condition& c, const Eigen::Isometry3d& X_world_sensor, const Eigen::Vector3d& p_world_point) const;
+  // ServoError (invalid_request) for a condition whose attribute's mask keeps nothing of what it
+  // corrects here (docs/definitions.md, `mask`), before any pair of the servo is begun.
+  void refuse_masked_away(const ServoCondition& condition, const SensorSlot& sensor,
+                          const ActuatorSlot& actuator, const StateSlot* state) const;
+
   // ---- The three parts of run(); the stop by confidence is servo_confident.cpp.
   void set_up(ActuatorSlot& actuator, StateSlot* state, std::span<const ServoCondition> conditions,
               Span span);
