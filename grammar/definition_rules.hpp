@@ -6,8 +6,9 @@
 // Choices where files.md is silent (docs/definitions.md):
 // - `#` starts a comment to the end of the line wherever whitespace may stand.
 // - Between items any whitespace and at most one comma; inside a vector likewise.
-// - Extension lines (`size`, `range`, `met`, `free`, `gate`, `mask`) are line-based: one per line, the keyword followed on
-//   the same line by its content; a size function runs to the end of the line or a `#`.
+// - Extension lines (`size`, `range`, `met`, `free`, `gate`, `mask`) are line-based: one per
+//   line, the keyword followed on the same line by its content; a size function runs to the end of
+//   the line or a `#`.
 // - Counts, addresses and activation numbers are whole numbers without a sign.
 
 #include <tao/pegtl.hpp>

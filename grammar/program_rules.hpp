@@ -702,14 +702,13 @@ struct sor_by_first_letter {
 };
 
 struct statement
-    : sor_by_first_letter<move_statement, let_statement, local_statement, print_statement, if_statement,
-                          for_statement, repeat_statement, while_statement, feed_forward_statement,
-                          wait_statement, perform_statement, task_statement, teach_statement,
-                          define_statement, shift_statement, index_statement, set_statement,
-                          initialize_statement, halt_statement, emergency_statement, abort_statement,
-                          simulate_statement, use_statement, end_statement, stray_else, try_statement,
-                          safety_statement, retry_statement, raise_statement, stray_on, search_statement,
-                          sensor_switch_statement> {};
+    : sor_by_first_letter<
+          move_statement, let_statement, local_statement, print_statement, if_statement, for_statement,
+          repeat_statement, while_statement, feed_forward_statement, wait_statement, perform_statement,
+          task_statement, teach_statement, define_statement, shift_statement, index_statement, set_statement,
+          initialize_statement, halt_statement, emergency_statement, abort_statement, simulate_statement,
+          use_statement, end_statement, stray_else, try_statement, safety_statement, retry_statement,
+          raise_statement, stray_on, search_statement, sensor_switch_statement> {};
 
 struct program_item : sor<blank_line, seq<blanks, not_at<opt<comment>, eof>, top_statement>> {};
 struct program : seq<star<program_item>, end_of_file> {};

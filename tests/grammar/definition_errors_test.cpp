@@ -135,7 +135,8 @@ std::vector<Case> rejection_cases() {
       {"a range keyword alone on its line", Format::sensor, camera_sen + "range\n",
        "5:6: expected the name of an attribute of sensor `camera`, found the end of the line\n"},
       {"an unknown extension keyword", Format::sensor, camera_sen + "speed btow: 3\n",
-       "5:1: expected an extension line (`size`, `range`, `met`, `free`, `gate` or `mask`) or the end of the file, "
+       "5:1: expected an extension line (`size`, `range`, `met`, `free`, `gate` or `mask`) or the end of the "
+       "file, "
        "found "
        "`speed`\n"},
       {"a free-space reading that is no number", Format::sensor, camera_sen + "free btow: none\n",
