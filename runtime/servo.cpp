@@ -37,6 +37,17 @@ std::string format_vector(const Vector6& v) {
   return fmt::format("({:.4g}, {:.4g}, {:.4g}, {:.4g}, {:.4g}, {:.4g})", v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
+// `x y` for a mask (docs/definitions.md, `mask`).
+std::string mask_components(const Vector6& mask) {
+  std::string text;
+  for (int i = 0; i < 6; ++i) {
+    if (mask[i] == 0.0) continue;
+    if (!text.empty()) text += ' ';
+    text += component_names[static_cast<std::size_t>(i)];
+  }
+  return text;
+}
+
 // Rescales the components of `values` that `weights` selects so that weights · values = target
 // (evenly when they are all zero): a channel's variance put back into a six-vector of variances.
 void rescale_along(Vector6& values, const Vector6& weights, double target) {
@@ -60,11 +71,23 @@ Vector6 servo_world_correction(const Attribute& attribute, bool translating, dou
   if (translating) {
     c.head<3>() = X_world_sensor.linear() * (size * attribute.correction.p);
     c.tail<3>().setZero();
-    return c;
+  } else {
+    const Correction w = world_correction(attribute.correction, size, X_world_sensor, p_world_point);
+    c << w.translation, w.rotation;
   }
-  const Correction w = world_correction(attribute.correction, size, X_world_sensor, p_world_point);
-  c << w.translation, w.rotation;
-  return c;
+  return attribute.mask ? masked(attribute, c) : c;
+}
+
+Vector6 servo_channel_direction(const Attribute& attribute, bool translating,
+                                const Eigen::Isometry3d& X_world_sensor,
+                                const Eigen::Vector3d& p_world_point) {
+  if (!attribute.mask)
+    return channel_direction(
+        servo_world_correction(attribute, translating, 1.0, X_world_sensor, p_world_point), translating);
+  Attribute whole = attribute;
+  whole.mask.reset();
+  return channel_direction(servo_world_correction(whole, translating, 1.0, X_world_sensor, p_world_point),
+                           translating);
 }
 
 Correction Engine::Impl::Servo::run(ActuatorSlot& actuator, StateSlot* state,
@@ -86,6 +109,39 @@ double Engine::Impl::Servo::asked_confidence(std::span<const ServoCondition> con
     if (c.confidence) asked = std::max(asked.value_or(0.0), *c.confidence);
   }
   return asked.value_or(engine_.options.confidence);
+}
+
+void Engine::Impl::Servo::aim(Condition& c, const Eigen::Isometry3d& X_world_sensor,
+                              const Eigen::Vector3d& p_world_point) const {
+  c.translating = c.attribute->correction.q.isZero(0.0);
+  c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, X_world_sensor, p_world_point);
+  c.along = c.attribute->mask
+                ? servo_channel_direction(*c.attribute, c.translating, X_world_sensor, p_world_point)
+                : channel_direction(c.unit, c.translating);
+  c.touched = touched_components(c.unit);
+}
+
+void Engine::Impl::Servo::refuse_masked_away(const ServoCondition& condition, const SensorSlot& sensor,
+                                             const ActuatorSlot& actuator, const StateSlot* state) const {
+  const Attribute& attribute = condition.sensor->attribute(condition.attribute);
+  if (!attribute.mask) return;
+  // docs/definitions.md, `mask`: a mask that keeps nothing of what the attribute measures here
+  // leaves the servo nothing to do; refused before any pair is begun.
+  const bool translating = attribute.correction.q.isZero(0.0);
+  const Eigen::Isometry3d X = engine_.X_world_sensor(sensor, actuator);
+  if (!servo_world_correction(attribute, translating, 1.0, X, actuator.X_world_actuator.translation())
+           .isZero(0.0))
+    return;
+  Attribute whole = attribute;
+  whole.mask.reset();
+  const Vector6 along =
+      servo_world_correction(whole, translating, 1.0, X, actuator.X_world_actuator.translation());
+  throw ServoError(ServoError::Kind::invalid_request,
+                   fmt::format("the mask of `{} OF {}` leaves it nothing to correct at {}: there it "
+                               "corrects along {}, and its mask keeps only {}",
+                               attribute.name, condition.sensor->name(),
+                               pair_name(state ? state->state : nullptr, *actuator.definition),
+                               format_vector(along), mask_components(*attribute.mask)));
 }
 
 void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
@@ -111,6 +167,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
                       "block (condition {})",
                       condition.sensor->name(), actuator.identity.name, describe(condition)));
     }
+    refuse_masked_away(condition, sensor, actuator, state);
     std::optional<std::size_t> in_use;
     for (std::size_t n = 0; n < sensors_in_use_.size(); ++n) {
       if (sensors_in_use_[n].sensor_slot == &sensor) in_use = n;
@@ -129,10 +186,7 @@ void Engine::Impl::Servo::set_up(ActuatorSlot& actuator, StateSlot* state,
     c.sensor_slot = &sensor;
     c.in_use = *in_use;
     c.attribute = &condition.sensor->attribute(condition.attribute);
-    c.translating = c.attribute->correction.q.isZero(0.0);
-    c.unit = servo_world_correction(*c.attribute, c.translating, 1.0, sensors_in_use_[*in_use].X_world_sensor,
-                                    actuator.X_world_actuator.translation());
-    c.touched = touched_components(c.unit);
+    aim(c, sensors_in_use_[*in_use].X_world_sensor, actuator.X_world_actuator.translation());
     conditions_.push_back(c);
     engine_.tell(SimulationCall::set_point(condition.sensor->name(), c.attribute->name, condition.set_point));
   }
@@ -407,7 +461,7 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
   // What the channel measures of a world correction: the turn about the attribute's axis (a
   // turning attribute) or the translation along its direction (a translating one), so that
   // h · unit = 1 (docs/model.md, "The state filter").
-  const Vector6 h = channel_direction(c.unit, c.translating);
+  const Vector6 h = c.along;
   const SensorSlot& sensor = *c.sensor_slot;
   Vector6 part = state ? engine_.state_slot(*state).noise : actuator.noise;
   Vector6 sensor_noise = sensor.noise;
@@ -462,7 +516,7 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
         if (const auto t = engine_.true_noise(state, *sensor.definition, actuator))
           actuator_noise = t->actuator;
       }
-      const Vector6 h = channel_direction(c.unit, c.translating);
+      const Vector6 h = c.along;
       const Vector6 h_squared = h.cwiseProduct(h);
       w.channels->widen(channel, h_squared.dot(actuator_noise));
       c.gain = w.channels->next_gain(channel);
@@ -490,7 +544,7 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
           oracle && state ? engine_.true_noise(state, *sensor.definition, actuator) : std::nullopt;
       if (known) {
         const TrueNoise& t = *known;
-        const Vector6 along = channel_direction(c.unit, c.translating);
+        const Vector6& along = c.along;
         const double drift = along.dot(t.system_mean);
         drift_variance = drift * drift;
         if (learn_level) {
@@ -561,7 +615,7 @@ void Engine::Impl::Servo::keep_channel_noise(const Condition& c, const ChannelNo
                         sensor.watch.initial()[i]);
   });
   if (!state) return;
-  const Vector6 h = channel_direction(c.unit, c.translating);
+  const Vector6 h = c.along;
   const Vector6 h_squared = h.cwiseProduct(h);
   rescale_along(state->noise, h_squared, estimate.part_scatter);
   state->watch.check(state->noise, factor, [&](int i) {
