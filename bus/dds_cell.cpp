@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "bus/dds_entities.hpp"
 #include "bus/device_list.hpp"
+#include "bus/permissions.hpp"
 #include "bus/reply_matcher.hpp"
 #include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
@@ -159,6 +161,14 @@ struct DdsCell::Impl {
         run_start_s(static_cast<double>(dds_time()) * 1e-9) {
     stream_reader = participant.reader(
         participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
+    if (!options.security.empty()) permissions = permissions_validity(options.security);
+  }
+
+  // What is wrong with this run's own permissions now (docs/devices.md, "A secured cell"), or
+  // nothing: they were valid when it joined, but may expire while it runs, when DDS Security takes
+  // it off the bus and every request goes unanswered.
+  std::string own_permissions_problem() const {
+    return permissions ? permissions_problem(*permissions, seconds_now()) : std::string();
   }
 
   const TimeLimits& limits() const { return participant.options().limits; }
@@ -231,6 +241,7 @@ struct DdsCell::Impl {
 
   template <class Channel>
   int fail(Channel& channel, int code) {
+    if (!own_permissions_problem().empty()) code = device_code::permissions_expired;
     matcher.give_up();
     channel.disconnect();
     lost = true;
@@ -371,6 +382,16 @@ struct DdsCell::Impl {
           "showed no sign of life within its lease",
           to_string(call.operation), participant.options().domain, participant.options().partition));
     }
+    if (outcome != Outcome::answered && !own_permissions_problem().empty()) {
+      simulation.disconnect();
+      simulation_lost = true;
+      throw std::runtime_error(fmt::format(
+          "the simulated cell did not answer `{}`: this run's own permissions expired while it ran ({}), so "
+          "DDS "
+          "Security took it off the bus and every participant of the cell refuses it; have the cell's "
+          "authority sign new permissions (tools/make-secure-cell)",
+          to_string(call.operation), own_permissions_problem()));
+    }
     if (outcome != Outcome::answered) {
       simulation.disconnect();
       simulation_lost = true;
@@ -474,6 +495,7 @@ struct DdsCell::Impl {
   double last_time_s = 0.0;      // the simulated time the slave last told
   double run_start_s;            // when this client joined, seconds since 1970 on its clock
   RefusedSamples on_refused;
+  std::optional<PermissionsValidity> permissions;  // this run's own, when secured (and readable)
 };
 
 DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(options)) {}

@@ -4,10 +4,12 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "bus/dds_entities.hpp"
+#include "bus/permissions.hpp"
 
 namespace slp::bus_detail {
 namespace {
@@ -75,7 +77,28 @@ dds_entity_t checked(dds_entity_t result, const char* what, const BusOptions& op
   return result;
 }
 
+namespace {
+
+// A secured participant's permissions outside their validity (docs/devices.md, "A secured cell"):
+// DDS Security would refuse to make the participant, in its own words on the standard error and
+// with slp's "cannot join the domain: Error"; every other participant of the cell would refuse it.
+void check_permissions(const BusOptions& options) {
+  if (options.security.empty()) return;
+  const std::optional<PermissionsValidity> validity = permissions_validity(options.security);
+  if (!validity) return;
+  const std::string problem = permissions_problem(*validity, seconds_now());
+  if (problem.empty()) return;
+  throw std::runtime_error(fmt::format(
+      "cannot join the secured cell on the bus (domain {}, partition `{}`): {}: DDS Security refuses a "
+      "participant whose permissions are not valid now, and so does every participant of the cell; have "
+      "the cell's authority sign new permissions (tools/make-secure-cell)",
+      options.domain, options.partition, problem));
+}
+
+}  // namespace
+
 Participant::Participant(const BusOptions& options) : options_(options) {
+  check_permissions(options_);
   {
     const std::lock_guard lock(domains_mutex);
     DomainUse& use = domains[options_.domain];

@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "bus/dds_entities.hpp"
+#include "bus/permissions.hpp"
 #include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
 #include "runtime/random.hpp"
@@ -68,6 +69,7 @@ struct Slave::Impl {
           participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
     }
     cell = factory(Random::default_seed);
+    if (!options.security.empty()) permissions = permissions_validity(options.security);
     waitset = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options));
     wake = Entity(
         checked(dds_create_guardcondition(participant.participant()), "make a guard condition", options));
@@ -587,6 +589,7 @@ struct Slave::Impl {
   // Answers what the listener left (requests that came before serving began), writes what is due,
   // and waits for the next thing due, at most `seconds`.
   void serve_once(double seconds) {
+    check_permissions();
     Clock::time_point next;
     {
       const std::lock_guard lock(mutex);
@@ -605,6 +608,19 @@ struct Slave::Impl {
     rethrow_failure();
     write_due(Clock::now());
   }
+  // A secured slave whose permissions expire stops (docs/devices.md, "A secured cell"): DDS Security
+  // deletes its participant then, and every other participant refuses it, so that it would go on
+  // as a process that nothing on the bus can reach while runs are told "nothing answers".
+  void check_permissions() const {
+    if (!permissions) return;
+    const std::string problem = permissions_problem(*permissions, seconds_now());
+    if (problem.empty()) return;
+    throw std::runtime_error(fmt::format(
+        "its permissions are no longer valid: {}: DDS Security has taken this slave off the bus (every "
+        "participant of the cell refuses it), so it stops serving; have the cell's authority sign new "
+        "permissions (tools/make-secure-cell) and start it again",
+        problem));
+  }
   void rethrow_failure() {
     if (failure) std::rethrow_exception(std::exchange(failure, nullptr));
   }
@@ -621,6 +637,7 @@ struct Slave::Impl {
   };
 
   Participant participant;
+  std::optional<PermissionsValidity> permissions;  // a secured slave's, when its document gives them
   CellFactory factory;
   SlaveBehaviour behaviour;
   std::vector<bool> fault_done;
@@ -678,6 +695,10 @@ void Slave::serve(const std::function<bool()>& stop) {
     }
   } serving(*impl_);
   while (!stop()) impl_->serve_once(0.05);
+}
+
+std::string Slave::permissions_valid_until() const {
+  return impl_->permissions ? impl_->permissions->not_after : std::string();
 }
 
 std::uint64_t Slave::requests_answered() const { return impl_->total; }

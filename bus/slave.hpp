@@ -84,8 +84,13 @@ class Slave {
   Slave& operator=(const Slave&) = delete;
 
   // Answers requests until `stop()` is true (asked every 50 ms at the latest); rethrows what
-  // answering one threw. Requests are answered on a DDS thread as they arrive while this runs.
+  // answering one threw, and throws when a secured slave's permissions expire (checked as often). Requests
+  // are answered on a DDS thread as they arrive while this runs.
   void serve(const std::function<bool()>& stop);
+
+  // A secured slave's permissions' not_after as their document writes it (empty: not secured, or
+  // no validity slp can read). `serve` ends with std::runtime_error when it passes.
+  std::string permissions_valid_until() const;
 
   std::uint64_t requests_answered() const;
   std::uint64_t samples_streamed() const;

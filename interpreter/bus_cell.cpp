@@ -55,10 +55,16 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
   const CellCheck check = check_cell(cell, bus, task, seed);
   const std::string where = where_on_the_bus(bus);
   if (check.nothing_answers) {
-    throw std::runtime_error(
-        fmt::format("nothing answers on {} within {} s: is `slp slave` (or the cell's own "
-                    "slaves) running there?",
-                    where, bus.limits.start_s));
+    // A secured cell hears nothing of a slave DDS Security refuses (docs/devices.md, "A secured
+    // cell"); this run's own permissions were valid when it joined (bus/participant.cpp).
+    throw std::runtime_error(fmt::format(
+        "nothing answers on {} within {} s: is `slp slave` (or the cell's own slaves) running there?{}",
+        where, bus.limits.start_s,
+        bus.security.empty()
+            ? ""
+            : " In a secured cell a slave whose permissions have expired (or whose certificate is of another "
+              "authority) is refused by every participant and cannot be heard: look at the not_after of the "
+              "slaves' permissions first (this run's own are valid)"));
   }
   if (!check.duplicates.empty()) {
     throw std::runtime_error(

@@ -301,10 +301,14 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
       announced.push_back({DeviceEntry::Kind::simulated_cell, -1, -1, *paths.task, this_slave()});
     for (const TaskDevice& d : devices) announced.push_back(d.entry);
     const DeviceAnnouncer announcer(options.bus, announced);
-    err << fmt::format("slp slave: serving the {} of {} on domain {}, partition `{}`{}{}\n",
-                       behaviour.simulation ? "simulated cell" : "devices (no simulation)", *paths.task,
-                       options.bus.domain, options.bus.partition, options.bus.loopback ? " (loopback)" : "",
-                       options.bus.security.empty() ? "" : " (secured)");
+    err << fmt::format(
+        "slp slave: serving the {} of {} on domain {}, partition `{}`{}{}\n",
+        behaviour.simulation ? "simulated cell" : "devices (no simulation)", *paths.task, options.bus.domain,
+        options.bus.partition, options.bus.loopback ? " (loopback)" : "",
+        options.bus.security.empty() ? ""
+        : slave.permissions_valid_until().empty()
+            ? " (secured)"
+            : fmt::format(" (secured, its permissions valid until {})", slave.permissions_valid_until()));
     err.flush();
     slave.serve([&] { return signals.requested() != 0; });
     err << fmt::format("slp slave: answered {} requests", slave.requests_answered());

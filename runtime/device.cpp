@@ -52,6 +52,13 @@ std::string bus_message(const std::string& who, const std::string& what, int cod
           "{}: {} found only streamed samples stamped in the future, which it refuses: the slave's clock "
           "is ahead of the run's, or another participant forges samples",
           who, what);
+    case device_code::permissions_expired:
+      return fmt::format(
+          "{} did not answer {}: this run's own permissions expired while it ran (their not_after passed), "
+          "so "
+          "DDS Security took it off the bus and every participant of the cell refuses it; have the cell's "
+          "authority sign new permissions (tools/make-secure-cell)",
+          who, what);
     default:
       return fmt::format("{} did not answer {}: bus fault {}", who, what, code);
   }
@@ -95,6 +102,8 @@ std::string_view describe_device_code(int code) {
       return "streamed sample older than its maximum age";
     case device_code::future_sample:
       return "streamed samples stamped in the future";
+    case device_code::permissions_expired:
+      return "this run's own permissions expired";
     default:
       return "unknown code";
   }

@@ -44,6 +44,7 @@ inline constexpr int value_not_finite = -5;   // a malformed sample: a value or 
 inline constexpr int wrong_seq = -6;          // only replies carrying a sequence number never sent came back
 inline constexpr int stale_sample = -7;   // a streamed sensor's latest sample is older than its maximum age
 inline constexpr int future_sample = -8;  // a streamed sensor's samples all stamped in the future
+inline constexpr int permissions_expired = -9;  // this run's own DDS Security permissions expired meanwhile
 // Whether `code` is one of the bus driver's (negative), not a slave's.
 inline constexpr bool is_bus_fault(int code) { return code < 0; }
 }  // namespace device_code

@@ -153,6 +153,14 @@ foreach(mode hostile-values forged-names flood one-run lost-writer duplicates ow
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)
   math(EXPR bus_domain "${bus_domain} + 1")
 endforeach()
+# Issue 23's later modes on domains 221 up (218-219 are the unit tests of I/O lines).
+set(bus_domain 221)
+foreach(mode secured-expiry)
+  add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
+    $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain} $<TARGET_FILE:bus_intruder>)
+  set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)
+  math(EXPR bus_domain "${bus_domain} + 1")
+endforeach()
 # Every program of programs/ and programs/studies/ across processes, against in process.
 add_test(NAME bus/every-program COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/every_program_test.sh
   $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} 179)

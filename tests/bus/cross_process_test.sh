@@ -342,6 +342,78 @@ case $mode in
     grep -q "^emergency stop: refused: " "$work/watcher.out" || fail "the monitor: $(cat "$work/watcher.out")"
     [ "$(grep -c ": 13 emergency stop$" "$work/slave.err")" -eq 1 ] || fail "not exactly one emergency stop"
     ;;
+  secured-expiry)
+    # Permissions that expired (issue 23, item 11; docs/devices.md, "A secured cell"). A slave or a
+    # run whose permissions document's validity has passed is refused before it joins, the file and
+    # its not_after named (Cyclone used to print its own line and slp `cannot join the domain ...:
+    # Error`); a slave whose permissions expire while it serves says so and ends, status 1 (it used
+    # to run on, off the bus); a run whose own expire while it runs is told so at its next request;
+    # a run that finds nothing on a secured cell is pointed at the slaves' permissions.
+    "$source/tools/make-secure-cell" "$work/cell" slave run >/dev/null || fail "make-secure-cell"
+    "$source/tools/make-secure-cell" --valid-from "3 days ago" --valid-until "2 days ago" "$work/cell" \
+      old-slave old-run >/dev/null || fail "make-secure-cell (expired)"
+    old_date=$(sed -n 's/.*<not_after>\([^<]*\)<.*/\1/p' "$work/cell/old-run/permissions.p7s")
+    [ -n "$old_date" ] || fail "no not_after in the expired permissions"
+    refused="cannot join the secured cell on the bus (domain $domain, partition \`cell\`): the permissions document"
+    "$slp" slave --task "$cells/layup.itask" --states "$cells/layup.states" --positions "$cells/layup.pos" \
+      --domain "$domain" --security "$work/cell/old-slave" >"$work/old-slave.out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "expired slave: status $status: $(cat "$work/old-slave.out")"
+    grep -qF "slp slave: $refused $work/cell/old-slave/permissions.p7s expired at $old_date (its not_after; now " \
+      "$work/old-slave.out" || fail "expired slave: $(cat "$work/old-slave.out")"
+    grep -q "cannot join the domain" "$work/old-slave.out" && fail "expired slave: DDS's words: $(cat "$work/old-slave.out")"
+    "$slp" run layup.slp --devices dds --domain "$domain" --security "$work/cell/old-run" >"$work/old-run.out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "expired run: status $status: $(cat "$work/old-run.out")"
+    grep -qF "slp run: $refused $work/cell/old-run/permissions.p7s expired at $old_date (its not_after; now " \
+      "$work/old-run.out" || fail "expired run: $(cat "$work/old-run.out")"
+    # Permissions that expire within seconds: a slave serving, and a run of many cycles against a
+    # slave whose permissions hold. Each ends when its permissions' validity passes (the dates have
+    # whole seconds: 2 to 3 s from now); a machine so loaded that either joins only after that is
+    # refused before it joins instead, which the test says and accepts.
+    "$source/tools/make-secure-cell" --valid-until "+3 seconds" "$work/cell" brief-slave brief-run >/dev/null \
+      || fail "make-secure-cell (brief)"
+    start_slave slave --security "$work/cell/slave"
+    start_slave brief --security "$work/cell/brief-slave" --partition brief
+    brief=$slave_pid
+    "$slp" run layup.slp --cycles 100000 --devices dds --domain "$domain" --time-limit 0.5 \
+      --security "$work/cell/brief-run" \
+      >"$work/brief-run.out" 2>&1
+    status=$?
+    # The slave ends by itself (it used to run on): at most 30 s are waited for it.
+    waited=0
+    while kill -0 "$brief" 2>/dev/null && [ $waited -lt 300 ]; do
+      sleep 0.1
+      waited=$((waited + 1))
+    done
+    kill -0 "$brief" 2>/dev/null && fail "brief slave: still running 30 s after the run ended, its permissions expired"
+    wait "$brief"
+    brief_status=$?
+    [ $brief_status -eq 1 ] || fail "brief slave: status $brief_status"
+    if grep -qF "slp slave: $refused" "$work/brief.err"; then
+      echo "note: the brief slave joined only after its permissions expired: $(cat "$work/brief.err")"
+    else
+      grep -q "^slp slave: its permissions are no longer valid: the permissions document .*/brief-slave/permissions.p7s expired at .*: DDS Security has taken this slave off the bus" \
+        "$work/brief.err" || fail "brief slave: $(cat "$work/brief.err")"
+    fi
+    [ $status -eq 1 ] || fail "brief run: status $status: $(tail -3 "$work/brief-run.out")"
+    if grep -qF "slp run: $refused" "$work/brief-run.out"; then
+      echo "note: the brief run joined only after its permissions expired: $(cat "$work/brief-run.out")"
+    else
+      # At a device's request, or at the side channel's (a servo's truth, say).
+      grep -q "did not answer .*: this run's own permissions expired while it ran" \
+        "$work/brief-run.out" || fail "brief run: $(tail -3 "$work/brief-run.out")"
+    fi
+    # Nothing else on the partition: a secured run is pointed at the slaves' permissions.
+    stop_slave "$slave_pid"
+    printf 'TIME LIMIT START 0.5\n' >"$work/start.devices"
+    "$slp" run layup.slp --devices dds --domain "$domain" --partition empty --devices-file "$work/start.devices" \
+      --security "$work/cell/run" >"$work/none.out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "nothing there: status $status: $(cat "$work/none.out")"
+    grep -qF "In a secured cell a slave whose permissions have expired (or whose certificate is of another authority) is refused by every participant and cannot be heard: look at the not_after of the slaves' permissions first (this run's own are valid)" \
+      "$work/none.out" || fail "nothing there: $(cat "$work/none.out")"
+    ;;
   missing-device)
     # The slave serves a cell whose table answers at another address and whose force sensor has
     # another activation: before the first motion the run names both, status 1, nothing sent to
