@@ -76,6 +76,24 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
     return check;
   }
   check.simulated = announced(heard, simulated_cell);
+  // The first contact of each pair the run begins with (docs/devices.md, "Discovery"): a discovery
+  // lost under load is not repeated, so a stalled one is given half the start limit and then the
+  // bus is joined afresh. A real cell's sensors are not waited for: a streamed sensor's slave need
+  // have no reader of requests.
+  const bool sensors = std::any_of(task.sensors().begin(), task.sensors().end(),
+                                   [](const Sensor& s) { return !s.is_compound(); });
+  const DdsCell::Discovery discovery = cell.discover(options.limits.start_s, !task.actuators().empty(),
+                                                     check.simulated && sensors, check.simulated);
+  check.rejoined = discovery.rejoined;
+  check.stalled_s = options.limits.start_s / 2;
+  if (!discovery.undiscovered.empty()) {
+    for (std::size_t i = 0; i < discovery.undiscovered.size(); ++i)
+      check.undiscovered += (i == 0                                   ? ""
+                             : i + 1 == discovery.undiscovered.size() ? " and "
+                                                                      : ", ") +
+                            discovery.undiscovered[i];
+    return check;
+  }
   if (check.simulated) cell.start(seed);
   // An actuator is asked for its pose; a sensor or an I/O line answers when its slave announces it.
   std::vector<std::string> missing;

@@ -24,6 +24,12 @@ struct CellCheck {
   // Empty when each device of the task (and the simulated cell) is announced by one slave; else
   // each served twice, in words: "actuator `puma` (address 80) by host pid 1 and host pid 2".
   std::string duplicates;
+  // The first contact stalled and the run joined the bus afresh (DdsCell::discover), after `stalled_s`.
+  bool rejoined = false;
+  double stalled_s = 0.0;
+  // Empty when the pairs the run begins with were discovered; else which were not, in words, after
+  // joining afresh: nothing was asked of the cell.
+  std::string undiscovered;
 };
 
 // Listens for the announcements of `rt/slp/devices` until every device `task_devices` gives of

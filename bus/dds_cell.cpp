@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <random>
@@ -145,23 +146,64 @@ class StallWatch {
   std::thread thread_;
 };
 
-}  // namespace
+// For tests of joining afresh (docs/devices.md, "Discovery"): the first N joins of this process's
+// cells (the environment's SLP_BUS_TEST_STALLED_JOINS, 0 without it) are made in a partition no
+// slave can serve (its name has a `/`, which no partition name may), so that their first contact
+// stalls as a lost discovery does: nothing of the slaves' is ever matched.
+bool stalled_join() {
+  static std::atomic<int> left = [] {
+    const char* n = std::getenv("SLP_BUS_TEST_STALLED_JOINS");
+    return n != nullptr ? std::atoi(n) : 0;
+  }();
+  return left.fetch_sub(1) > 0;
+}
 
-struct DdsCell::Impl {
-  explicit Impl(const BusOptions& options)
-      : participant(options),
+BusOptions joined_options(const BusOptions& options, bool stalled) {
+  BusOptions joined = options;
+  if (stalled) joined.partition += "/stalled";
+  return joined;
+}
+
+// What a run has on the bus: its participant, the request-reply pairs and the stream's reader.
+// Made afresh when a first contact stalls (DdsCell::discover).
+struct Joined {
+  explicit Joined(const BusOptions& options)
+      : participant(joined_options(options, stalled_join())),
         sensors(participant, &slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic,
                 &slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic),
         actuators(participant, &slp_msgs_msg_dds__ActuatorCommand__desc, wire::actuator_command_topic,
                   &slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic),
         simulation(participant, &slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic,
                    &slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic),
+        stream_reader(participant.reader(
+            participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true)) {}
+
+  Participant participant;
+  Channel<SensorRequestSample, SensorReplySample> sensors;
+  Channel<CommandSample, AckSample> actuators;
+  Channel<SimulationRequestSample, SimulationReplySample> simulation;
+  dds_entity_t stream_reader = 0;
+};
+
+}  // namespace
+
+struct DdsCell::Impl {
+  explicit Impl(const BusOptions& bus_options)
+      : options(bus_options),
+        bus(std::make_unique<Joined>(options)),
         matcher(random_start()),
         client(random_start()),
         run_start_s(static_cast<double>(dds_time()) * 1e-9) {
-    stream_reader = participant.reader(
-        participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
     if (!options.security.empty()) permissions = permissions_validity(options.security);
+  }
+
+  // Leaves the bus and joins it afresh: this participant's readers and writers go (and with them
+  // the process's DDS participant, when no other part of it is on the domain), new ones are made
+  // and discovered anew. Before the first request only: the hold a `start` takes is the
+  // participant's.
+  void rejoin() {
+    bus.reset();
+    bus = std::make_unique<Joined>(options);
   }
 
   // What is wrong with this run's own permissions now (docs/devices.md, "A secured cell"), or
@@ -171,7 +213,7 @@ struct DdsCell::Impl {
     return permissions ? permissions_problem(*permissions, seconds_now()) : std::string();
   }
 
-  const TimeLimits& limits() const { return participant.options().limits; }
+  const TimeLimits& limits() const { return options.limits; }
   // A lost slave (the last request went unanswered) gets the short limit until it answers again;
   // a pair's first contact (no reply taken on it yet) at least the start limit, for discovery.
   double limit(bool slave_lost, bool ever_answered, double normal) const {
@@ -234,7 +276,7 @@ struct DdsCell::Impl {
     return channel.alive(device) || stalled_lately(since);
   }
   bool stalled_lately(Clock::time_point since) const {
-    const double grace_s = std::max(1.0, 2.0 * participant.options().lease_s);
+    const double grace_s = std::max(1.0, 2.0 * options.lease_s);
     return stall.stalled_since(
         since - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s)));
   }
@@ -268,7 +310,7 @@ struct DdsCell::Impl {
       void* samples[stream_batch];
       dds_sample_info_t infos[stream_batch];
       for (int i = 0; i < stream_batch; ++i) samples[i] = &stream_buffer[i];
-      const dds_return_t n = dds_take(stream_reader, samples, infos, stream_batch, stream_batch);
+      const dds_return_t n = dds_take(bus->stream_reader, samples, infos, stream_batch, stream_batch);
       for (dds_return_t i = 0; i < n; ++i) {
         if (infos[i].valid_data) keep(stream_buffer[i]);
       }
@@ -346,18 +388,19 @@ struct DdsCell::Impl {
       copy_name(request.names[i], sizeof request.names[i], call.names[i]);
     for (std::size_t i = 0; i < simulation_call_values; ++i) request.values[i] = call.values[i];
     SimulationReplySample reply{};
-    const double limit_s = limit(simulation_lost, simulation.ever_answered(), limits().command_s);
+    const double limit_s = limit(simulation_lost, bus->simulation.ever_answered(), limits().command_s);
     auto deadline = deadline_after(limit_s);
     const auto sent = Clock::now();
     const std::uint32_t seq = ++simulation_seq;
     request.seq = seq;
-    const bool gone = simulation.ever_connected() && !alive_or_own_stall(simulation, -1, sent);
+    const bool gone = bus->simulation.ever_connected() && !alive_or_own_stall(bus->simulation, -1, sent);
     Outcome outcome = Outcome::lost;
-    if (!gone && (!simulation.connected(deadline, !stalled_lately(sent)) || !simulation.write(request))) {
+    if (!gone &&
+        (!bus->simulation.connected(deadline, !stalled_lately(sent)) || !bus->simulation.write(request))) {
       outcome = Outcome::timed_out;
     } else if (!gone) {
       for (bool extended = false;;) {
-        outcome = simulation.await(
+        outcome = bus->simulation.await(
             deadline, reply,
             [&](const SimulationReplySample& r) {
               if (r.client == client && r.seq == seq) return true;
@@ -375,15 +418,15 @@ struct DdsCell::Impl {
       }
     }
     if (outcome == Outcome::lost) {
-      simulation.disconnect();
+      bus->simulation.disconnect();
       simulation_lost = true;
       throw std::runtime_error(fmt::format(
           "the simulated cell lost liveliness before answering `{}`: its slave on domain {}, partition `{}` "
           "showed no sign of life within its lease",
-          to_string(call.operation), participant.options().domain, participant.options().partition));
+          to_string(call.operation), options.domain, options.partition));
     }
     if (outcome != Outcome::answered && !own_permissions_problem().empty()) {
-      simulation.disconnect();
+      bus->simulation.disconnect();
       simulation_lost = true;
       throw std::runtime_error(fmt::format(
           "the simulated cell did not answer `{}`: this run's own permissions expired while it ran ({}), so "
@@ -393,12 +436,12 @@ struct DdsCell::Impl {
           to_string(call.operation), own_permissions_problem()));
     }
     if (outcome != Outcome::answered) {
-      simulation.disconnect();
+      bus->simulation.disconnect();
       simulation_lost = true;
       throw std::runtime_error(fmt::format(
           "the simulated cell did not answer `{}` within {} s: is `slp slave` running on domain {}, "
           "partition `{}`?",
-          to_string(call.operation), limit_s, participant.options().domain, participant.options().partition));
+          to_string(call.operation), limit_s, options.domain, options.partition));
     }
     simulation_lost = false;
     // The sender may not have ended the text: at most its capacity is read.
@@ -471,11 +514,8 @@ struct DdsCell::Impl {
 
   StallWatch stall;
 
-  Participant participant;
-  Channel<SensorRequestSample, SensorReplySample> sensors;
-  Channel<CommandSample, AckSample> actuators;
-  Channel<SimulationRequestSample, SimulationReplySample> simulation;
-  dds_entity_t stream_reader = 0;
+  BusOptions options;
+  std::unique_ptr<Joined> bus;
   static constexpr int stream_batch = 8;
   StreamSample stream_buffer[stream_batch]{};
   // The streamed sensors: the installed task's (expect_sensors), made before the run; without them,
@@ -529,7 +569,7 @@ SensorReply DdsCell::read(const SensorRequest& request) {
   sample.activation = request.activation;
   SensorReplySample answer{};
   if (const int fault =
-          impl_->round_trip(impl_->sensors, sample, request.address, impl_->limits().reading_s, answer);
+          impl_->round_trip(impl_->bus->sensors, sample, request.address, impl_->limits().reading_s, answer);
       fault != device_success) {
     SensorReply reply;
     reply.terminator = fault;
@@ -555,7 +595,7 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   AckSample answer{};
   const TimeLimits& limits = impl_->limits();
   if (const int fault = impl_->round_trip(
-          impl_->actuators, sample, request.address,
+          impl_->bus->actuators, sample, request.address,
           is_motion(request.command) ? impl_->motion_limit(request) : limits.command_s, answer);
       fault != device_success) {
     reply.code = fault;
@@ -625,6 +665,24 @@ void DdsCell::start(std::uint64_t seed) {
   call.names[1] = std::string_view(who).substr(0, wire::max_state_name - 1);
   impl_->call(call);
   impl_->started = true;
+}
+
+DdsCell::Discovery DdsCell::discover(double seconds, bool actuators, bool sensors, bool simulated) {
+  const auto undiscovered = [&](Clock::time_point by) {
+    Joined& bus = *impl_->bus;
+    std::vector<std::string> missing;
+    if (actuators && !bus.actuators.connected(by)) missing.emplace_back("the actuators' commands");
+    if (sensors && !bus.sensors.connected(by)) missing.emplace_back("the sensors' readings");
+    if (simulated && !bus.simulation.connected(by)) missing.emplace_back("the simulated cell's side channel");
+    return missing;
+  };
+  const auto end = deadline_after(seconds);
+  Discovery discovery;
+  if (undiscovered(deadline_after(seconds / 2)).empty()) return discovery;
+  impl_->rejoin();
+  discovery.rejoined = true;
+  discovery.undiscovered = undiscovered(end);
+  return discovery;
 }
 
 namespace {

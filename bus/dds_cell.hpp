@@ -42,6 +42,18 @@ class DdsCell final : public Devices, public SimulationControl {
   // the slave's words, which name the holder.
   void start(std::uint64_t seed);
 
+  // The first contact (docs/devices.md, "Discovery"), before the first request: waits until the
+  // readers and writers of the cell's slaves are discovered on the pairs a run begins with (the
+  // actuators' when `actuators`, the sensors' when `sensors`, the side channel's when `simulated`),
+  // at most `seconds`. When they are not within half of it, this cell leaves the bus and joins it
+  // afresh (a new participant), once, and waits the rest: a discovery lost under load is not
+  // repeated by the participants that lost it.
+  struct Discovery {
+    bool rejoined = false;                  // joined afresh once
+    std::vector<std::string> undiscovered;  // the pairs still not discovered: "the actuators' commands"
+  };
+  Discovery discover(double seconds, bool actuators, bool sensors, bool simulated);
+
   // Who holds the simulated cell, as its slave says (nothing held: `held` false).
   struct Hold {
     bool held = false;

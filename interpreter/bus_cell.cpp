@@ -72,6 +72,21 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
                     "a command would move both cells): {}",
                     where, printable(check.duplicates)));
   }
+  if (check.rejoined) {
+    std::cerr
+        << fmt::format(
+               "slp: note: the first contact with the cell on {} stalled (its slaves' readers and writers "
+               "not discovered within {} s), so the run left the bus and joined it afresh\n",
+               where, check.stalled_s)
+        << std::flush;
+  }
+  if (!check.undiscovered.empty()) {
+    throw std::runtime_error(fmt::format(
+        "the first contact with the cell on {} did not complete within {} s, so nothing has moved: "
+        "its devices are announced, but the readers and writers of {} were not discovered, "
+        "even after joining the bus afresh",
+        where, bus.limits.start_s, check.undiscovered));
+  }
   if (!check.missing.empty()) {
     throw std::runtime_error(
         fmt::format("not every device of the installed task answers on {} within {} s, so "

@@ -414,6 +414,34 @@ case $mode in
     grep -qF "In a secured cell a slave whose permissions have expired (or whose certificate is of another authority) is refused by every participant and cannot be heard: look at the not_after of the slaves' permissions first (this run's own are valid)" \
       "$work/none.out" || fail "nothing there: $(cat "$work/none.out")"
     ;;
+  first-contact)
+    # A first contact that stalls is retried by joining afresh (issue 23, item 11; docs/devices.md,
+    # "Discovery"). SLP_BUS_TEST_STALLED_JOINS=N makes the run's first N joins in a partition no
+    # slave serves, as a lost discovery leaves them: the announcements are heard (they have a
+    # participant's listing of their own), the pairs are never matched. One stalled join: after
+    # half the start limit (0.5 s of 1) the run joins afresh, says so, and gives the in-process
+    # output; two: it ends before anything is asked of the cell, status 1, naming what was not
+    # discovered (it used to wait the start limit at `start`, and fail with "did not answer").
+    start_slave slave
+    printf 'TIME LIMIT START 1\n' >"$work/start.devices"
+    "$slp" run layup.slp --cycles 1 --seed 3 >"$work/in.out" 2>&1 || fail "in process"
+    note="slp: note: the first contact with the cell on domain $domain, partition \`cell\` stalled (its slaves' readers and writers not discovered within 0.5 s), so the run left the bus and joined it afresh"
+    { echo "$note"; cat "$work/in.out"; } >"$work/expected.out"
+    SLP_BUS_TEST_STALLED_JOINS=1 "$slp" run layup.slp --cycles 1 --seed 3 --devices dds --domain "$domain" \
+      --devices-file "$work/start.devices" >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 0 ] || fail "one stalled join: status $status: $(cat "$work/out")"
+    cmp -s "$work/expected.out" "$work/out" || { diff "$work/expected.out" "$work/out"; fail "one stalled join: output"; }
+    SLP_BUS_TEST_STALLED_JOINS=2 "$slp" run layup.slp --cycles 1 --seed 3 --devices dds --domain "$domain" \
+      --devices-file "$work/start.devices" >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "two stalled joins: status $status: $(cat "$work/out")"
+    expected="slp run: the first contact with the cell on domain $domain, partition \`cell\` did not complete within 1 s, so nothing has moved: its devices are announced, but the readers and writers of the actuators' commands, the sensors' readings and the simulated cell's side channel were not discovered, even after joining the bus afresh"
+    [ "$(cat "$work/out")" = "$note
+$expected" ] || fail "two stalled joins: $(cat "$work/out")"
+    stop_slave "$slave_pid"
+    [ "$(grep -c "^slp slave: held by " "$work/slave.err")" -eq 1 ] || fail "the cell was started by a stalled run"
+    ;;
   missing-device)
     # The slave serves a cell whose table answers at another address and whose force sensor has
     # another activation: before the first motion the run names both, status 1, nothing sent to
