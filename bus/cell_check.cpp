@@ -95,6 +95,15 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
     return check;
   }
   if (check.simulated) cell.start(seed);
+  // A real cell's slaves keep a hold as a simulated cell's does (docs/devices.md, "One run at a
+  // time"): each that announces one is held for this run, or refuses it, naming its holder.
+  std::vector<std::string> holding;
+  for (const DeviceEntry& d : heard) {
+    if (d.kind == DeviceEntry::Kind::hold &&
+        std::find(holding.begin(), holding.end(), d.slave) == holding.end())
+      holding.push_back(d.slave);
+  }
+  for (const std::string& slave : holding) cell.take_hold(slave);
   // An actuator is asked for its pose; a sensor or an I/O line answers when its slave announces it.
   std::vector<std::string> missing;
   for (const TaskDevice& d : devices) {

@@ -522,8 +522,9 @@ struct DdsCell::Impl {
   // each sensor as its first sample comes.
   std::vector<Streamed> streams;
   bool sensors_expected = false;
-  std::uint64_t foreign_samples = 0;  // samples of a sensor not expected
-  bool started = false;               // `start` answered: the cell is this run's (released at the end)
+  std::uint64_t foreign_samples = 0;     // samples of a sensor not expected
+  bool started = false;                  // `start` answered: the cell is this run's (released at the end)
+  std::vector<std::string> held_slaves;  // the real cell's slaves whose hold this run took (released too)
   ReplyMatcher matcher;
   std::uint32_t client;
   std::uint32_t simulation_seq = 0;
@@ -543,13 +544,18 @@ DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(optio
 DdsCell::~DdsCell() {
   // The explicit release at the run's end (docs/devices.md, "One run at a time"): the next run
   // need not wait for this one's participant to be seen gone. Not when the slave is lost.
-  if (!impl_->started || impl_->simulation_lost) return;
-  try {
-    SimulationCall call;
-    call.operation = SimulationOperation::release;
-    impl_->call(call);
-  } catch (const std::exception&) {
-  }
+  const auto release = [&](const std::string& slave) {
+    if (impl_->simulation_lost) return;
+    try {
+      SimulationCall call;
+      call.operation = SimulationOperation::release;
+      call.names[2] = slave;
+      impl_->call(call);
+    } catch (const std::exception&) {
+    }
+  };
+  if (impl_->started) release({});
+  for (const std::string& slave : impl_->held_slaves) release(slave);
 }
 
 SensorReply DdsCell::read(const SensorRequest& request) {
@@ -668,20 +674,36 @@ void DdsCell::start(std::uint64_t seed) {
 }
 
 DdsCell::Discovery DdsCell::discover(double seconds, bool actuators, bool sensors, bool simulated) {
-  const auto undiscovered = [&](Clock::time_point by) {
+  // A discovery lost is the whole of a remote participant's readers or writers (docs/devices.md,
+  // "Discovery"): one pair discovered shows that the slaves' were received, and a pair still
+  // missing then is one no slave serves (a forger's cell, a vendor's adapter), which its first
+  // request tells. So the wait ends at the first pair discovered.
+  const auto undiscovered = [&] {
     Joined& bus = *impl_->bus;
+    const auto now = Clock::now();  // each pair asked once, without waiting
     std::vector<std::string> missing;
-    if (actuators && !bus.actuators.connected(by)) missing.emplace_back("the actuators' commands");
-    if (sensors && !bus.sensors.connected(by)) missing.emplace_back("the sensors' readings");
-    if (simulated && !bus.simulation.connected(by)) missing.emplace_back("the simulated cell's side channel");
+    if (actuators && !bus.actuators.connected(now)) missing.emplace_back("the actuators' commands");
+    if (sensors && !bus.sensors.connected(now)) missing.emplace_back("the sensors' readings");
+    if (simulated && !bus.simulation.connected(now))
+      missing.emplace_back("the simulated cell's side channel");
     return missing;
   };
-  const auto end = deadline_after(seconds);
+  const std::size_t pairs = (actuators ? 1 : 0) + (sensors ? 1 : 0) + (simulated ? 1 : 0);
+  const auto wait = [&](Clock::time_point until) {
+    for (;;) {
+      std::vector<std::string> missing = undiscovered();
+      if (missing.size() < pairs || Clock::now() >= until) return missing;
+      dds_sleepfor(DDS_MSECS(2));
+    }
+  };
   Discovery discovery;
-  if (undiscovered(deadline_after(seconds / 2)).empty()) return discovery;
+  if (pairs == 0) return discovery;
+  const auto end = deadline_after(seconds);
+  if (wait(deadline_after(seconds / 2)).size() < pairs) return discovery;
   impl_->rejoin();
   discovery.rejoined = true;
-  discovery.undiscovered = undiscovered(end);
+  std::vector<std::string> missing = wait(end);
+  if (missing.size() == pairs) discovery.undiscovered = std::move(missing);
   return discovery;
 }
 
@@ -698,16 +720,37 @@ DdsCell::Hold hold_of(const SimulationReplySample& reply) {
 
 }  // namespace
 
-DdsCell::Hold DdsCell::hold() {
+namespace {
+
+// A real cell's slave as a call names it (names[2]): its words, cut to what a name carries.
+std::string_view addressed(const std::string& slave) {
+  return std::string_view(slave).substr(0, wire::max_state_name);
+}
+
+}  // namespace
+
+DdsCell::Hold DdsCell::hold(const std::string& slave) {
   SimulationCall call;
   call.operation = SimulationOperation::holder;
+  call.names[2] = addressed(slave);
   return hold_of(impl_->call(call));
 }
 
-DdsCell::Hold DdsCell::break_hold() {
+DdsCell::Hold DdsCell::break_hold(const std::string& slave) {
   SimulationCall call;
   call.operation = SimulationOperation::break_hold;
+  call.names[2] = addressed(slave);
   return hold_of(impl_->call(call));
+}
+
+void DdsCell::take_hold(const std::string& slave) {
+  const std::string who = this_slave();
+  SimulationCall call;
+  call.operation = SimulationOperation::hold;
+  call.names[1] = std::string_view(who).substr(0, wire::max_state_name - 1);
+  call.names[2] = addressed(slave);
+  impl_->call(call);
+  impl_->held_slaves.push_back(std::string(addressed(slave)));
 }
 
 void DdsCell::on_refused_samples(RefusedSamples alarm) { impl_->on_refused = std::move(alarm); }

@@ -43,14 +43,15 @@ class DdsCell final : public Devices, public SimulationControl {
   void start(std::uint64_t seed);
 
   // The first contact (docs/devices.md, "Discovery"), before the first request: waits until the
-  // readers and writers of the cell's slaves are discovered on the pairs a run begins with (the
-  // actuators' when `actuators`, the sensors' when `sensors`, the side channel's when `simulated`),
-  // at most `seconds`. When they are not within half of it, this cell leaves the bus and joins it
-  // afresh (a new participant), once, and waits the rest: a discovery lost under load is not
-  // repeated by the participants that lost it.
+  // readers and writers of the cell's slaves are discovered on one of the pairs a run begins with
+  // (the actuators' when `actuators`, the sensors' when `sensors`, the side channel's when
+  // `simulated`), at most `seconds`. When none is within half of it, this cell leaves the bus and
+  // joins it afresh (a new participant), once, and waits the rest: a discovery lost under load is
+  // not repeated by the participants that lost it.
   struct Discovery {
-    bool rejoined = false;                  // joined afresh once
-    std::vector<std::string> undiscovered;  // the pairs still not discovered: "the actuators' commands"
+    bool rejoined = false;  // joined afresh once
+    // Every pair, when none was discovered even afresh: "the actuators' commands", ...
+    std::vector<std::string> undiscovered;
   };
   Discovery discover(double seconds, bool actuators, bool sensors, bool simulated);
 
@@ -61,9 +62,15 @@ class DdsCell final : public Devices, public SimulationControl {
     double seconds = 0;  // how long it has been held
     std::string holder;  // the holder's own words: its host and process id (its sender's text)
   };
-  Hold hold();
+  // `slave`: a real cell's slave, by its words as it announces itself (DeviceEntry::slave, a hold
+  // entry); empty: the simulated cell.
+  Hold hold(const std::string& slave = {});
   // Breaks the hold, whoever holds it (an operator's `slp devices --break-hold`): what was held.
-  Hold break_hold();
+  Hold break_hold(const std::string& slave = {});
+  // Takes the hold of a real cell's slave (its words as it announces itself) for this run, until the
+  // run releases it (this cell's end) or loses liveliness, as `start` takes a simulated cell's. A
+  // slave another run holds refuses: std::invalid_argument with the slave's words, naming the holder.
+  void take_hold(const std::string& slave);
 
   // A streamed sensor's own maximum age, instead of the limits' max_age_s (any number of sensors).
   void set_max_age(int address, int activation, double seconds);

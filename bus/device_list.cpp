@@ -59,13 +59,14 @@ DeviceAnnouncer::~DeviceAnnouncer() = default;
 
 bool known_device_kind(int kind) {
   return kind >= static_cast<int>(DeviceEntry::Kind::sensor) &&
-         kind <= static_cast<int>(DeviceEntry::Kind::output);
+         kind <= static_cast<int>(DeviceEntry::Kind::hold);
 }
 
 bool same_device(const DeviceEntry& a, const DeviceEntry& b) {
   if (a.kind != b.kind) return false;
   switch (a.kind) {
     case DeviceEntry::Kind::simulated_cell:
+    case DeviceEntry::Kind::hold:
       return true;
     case DeviceEntry::Kind::actuator:
       return a.address == b.address;
@@ -119,10 +120,12 @@ DeviceEntry entry_of(const AnnouncementSample& s) {
   return entry;
 }
 
-// Where a kind is listed: the simulated cells first, then the sensors and actuators, then the I/O lines.
+// Where a kind is listed: the simulated cells and real cells' holds first, then the sensors and
+// actuators, then the I/O lines.
 int listing_group(DeviceEntry::Kind kind) {
   switch (kind) {
     case DeviceEntry::Kind::simulated_cell:
+    case DeviceEntry::Kind::hold:
       return 0;
     case DeviceEntry::Kind::sensor:
     case DeviceEntry::Kind::actuator:

@@ -16,9 +16,11 @@ namespace slp {
 struct DeviceEntry {
   // An input or output is one line (bit) of an I/O module, or of an actuator's slave for the I/O
   // on its tool (docs/devices.md, "Digital I/O").
-  enum class Kind { sensor = 1, actuator = 2, simulated_cell = 3, input = 4, output = 5 };
+  // hold: a real cell's slave that keeps a hold of its devices (`slp slave --no-simulation`), as a
+  // simulated cell's slave does of its cell (docs/devices.md, "One run at a time").
+  enum class Kind { sensor = 1, actuator = 2, simulated_cell = 3, input = 4, output = 5, hold = 6 };
   Kind kind = Kind::actuator;
-  int address = -1;     // 0–255; -1 for a simulated cell
+  int address = -1;     // 0–255; -1 for a simulated cell or a hold
   int activation = -1;  // a sensor's activation, an input's or output's bit; -1 otherwise
   std::string name;     // as defined, an I/O line as `valve of gripper` (at most 64 characters are carried)
   std::string slave;    // who serves it (host and process id; at most 128 characters)

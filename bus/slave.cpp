@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "bus/dds_entities.hpp"
+#include "bus/device_list.hpp"
 #include "bus/permissions.hpp"
 #include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
@@ -93,13 +94,13 @@ struct Slave::Impl {
           listener);
       acks = participant.writer(
           participant.topic(&slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic));
-      if (behaviour.simulation) {
-        simulation_requests = participant.reader(
-            participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic),
-            false, listener);
-        simulation_replies = participant.writer(
-            participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
-      }
+      // The side channel: a simulated cell's calls and its hold, or a real cell's hold only (its
+      // calls addressed to this slave alone: several real slaves may serve one cell).
+      simulation_requests = participant.reader(
+          participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic),
+          false, listener);
+      simulation_replies = participant.writer(
+          participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
     } catch (...) {
       dds_delete_listener(listener);
       stop_listening();
@@ -287,6 +288,12 @@ struct Slave::Impl {
     for (std::size_t i = 0; i < simulation_call_values; ++i) call.values[i] = request.values[i];
     // The hold first: a call of another participant is refused for whose cell it is, whatever it carries.
     if (answer_hold(call, writer, out)) return;
+    if (!behaviour.simulation) {
+      throw std::invalid_argument(
+          fmt::format("`{}`: this slave serves a real cell's devices, which have no simulated cell (only "
+                      "its hold is served)",
+                      to_string(call.operation)));
+    }
     check_values(call);
     if (call.operation == SimulationOperation::start) {
       const std::string_view a = call.names[0];
@@ -331,22 +338,25 @@ struct Slave::Impl {
       case SimulationOperation::release: {
         const std::optional<dds_guid_t> from = sender(simulation_requests, writer);
         if (!hold.held || !from || !same_guid(*from, hold.participant))
-          throw std::invalid_argument("release: this run does not hold the simulated cell");
+          throw std::invalid_argument(fmt::format("release: this run does not hold {}", held_thing()));
         tell(fmt::format("slp slave: released by {}\n", hold.who));
         hold = Hold{};
         return true;
       }
-      case SimulationOperation::start: {
+      case SimulationOperation::start:
+      case SimulationOperation::hold: {
         const std::optional<dds_guid_t> from = sender(simulation_requests, writer);
         if (hold.held && (!from || !same_guid(*from, hold.participant)) && holder_alive())
           throw std::invalid_argument(hold_words());
-        return false;
+        if (call.operation == SimulationOperation::start) return false;
+        take_hold(writer, call.names[1]);  // a real cell's: nothing to build
+        return true;
       }
       default:
         if (refused_by_hold(simulation_requests, writer)) {
           if (!hold.held) {
             throw std::invalid_argument(
-                "the simulated cell's hold of this run was broken by an operator: start it again");
+                fmt::format("{}'s hold of this run was broken by an operator: start it again", held_thing()));
           }
           throw std::invalid_argument(hold_words());
         }
@@ -397,6 +407,10 @@ struct Slave::Impl {
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const SimulationRequestSample& request = simulation_buffer[i];
+      if (!addressed_to_me(request)) {
+        ++ignored;  // another slave's (a real cell's slaves answer only what is addressed to them)
+        continue;
+      }
       SimulationReplySample out{};
       out.client = request.client;
       out.seq = request.seq;
@@ -451,9 +465,21 @@ struct Slave::Impl {
   }
   std::string hold_words() const {
     return fmt::format(
-        "the simulated cell is held by another run ({}, for {:.1f} s{}): a cell serves one run at a time; "
+        "{} is held by another run ({}, for {:.1f} s{}): a cell serves one run at a time; "
         "wait for that run to end, or break a stale hold with `slp devices --break-hold`",
-        hold.who, held_for_s(), holder_alive() ? "" : ", its liveliness lost");
+        held_thing(), hold.who, held_for_s(), holder_alive() ? "" : ", its liveliness lost");
+  }
+  std::string held_thing() const {
+    return behaviour.simulation ? std::string("the simulated cell")
+                                : fmt::format("the real cell of {}", me);
+  }
+  // Whether a side-channel call is this slave's to answer: one addressed to it (names[2], its words
+  // as it announces them, cut to what a name carries), or an unaddressed one on a simulated cell.
+  // A real cell's slaves answer only their own: several may serve one cell, beside a simulated one.
+  bool addressed_to_me(const SimulationRequestSample& request) const {
+    const std::string_view to = name_of(request.names[2], sizeof request.names[2]);
+    if (to.empty()) return behaviour.simulation;
+    return to == std::string_view(me).substr(0, sizeof request.names[2] - 1);
   }
 
   // Whether the slave serves the sensor (asked of its list, not read: a reading draws numbers).
@@ -637,6 +663,7 @@ struct Slave::Impl {
   };
 
   Participant participant;
+  std::string me = this_slave();  // as the slave announces itself: a real cell's calls are addressed so
   std::optional<PermissionsValidity> permissions;  // a secured slave's, when its document gives them
   CellFactory factory;
   SlaveBehaviour behaviour;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bus/cell_check.hpp"
+#include "bus/permissions.hpp"
 #include "grammar/diagnostic.hpp"
 #include "names/names.hpp"
 
@@ -54,6 +55,19 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
   cell.expect_sensors(sensors);
   const CellCheck check = check_cell(cell, bus, task, seed);
   const std::string where = where_on_the_bus(bus);
+  // This run's own permissions were valid when it joined (bus/participant.cpp), but may have
+  // expired while it waited: DDS Security then took it off the bus (docs/devices.md, "A secured cell").
+  const std::optional<PermissionsValidity> permissions =
+      bus.security.empty() ? std::nullopt : permissions_validity(bus.security);
+  const std::string expired = permissions ? permissions_problem(*permissions, seconds_now()) : std::string();
+  if (!expired.empty() && (check.nothing_answers || !check.undiscovered.empty())) {
+    throw std::runtime_error(fmt::format(
+        "nothing answers on {}: this run's own permissions expired while it ran ({}), so DDS Security took "
+        "it "
+        "off the bus and every participant of the cell refuses it; have the cell's authority sign new "
+        "permissions (tools/make-secure-cell)",
+        where, expired));
+  }
   if (check.nothing_answers) {
     // A secured cell hears nothing of a slave DDS Security refuses (docs/devices.md, "A secured
     // cell"); this run's own permissions were valid when it joined (bus/participant.cpp).

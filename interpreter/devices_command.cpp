@@ -28,12 +28,14 @@ std::string kind_name(DeviceEntry::Kind kind) {
       return "input";
     case DeviceEntry::Kind::output:
       return "output";
+    case DeviceEntry::Kind::hold:
+      return "hold";
   }
   return "device";
 }
 
 std::string address_of(const DeviceEntry& device) {
-  if (device.kind == DeviceEntry::Kind::simulated_cell) return "-";
+  if (device.kind == DeviceEntry::Kind::simulated_cell || device.kind == DeviceEntry::Kind::hold) return "-";
   if (device.kind == DeviceEntry::Kind::actuator) return std::to_string(device.address);
   return fmt::format("{}/{}", device.address, device.activation);  // a sensor's activation, an I/O line's bit
 }
@@ -56,8 +58,9 @@ std::string ask(DdsCell& bus, const DeviceEntry& device) {
     case DeviceEntry::Kind::output:
       return reply_words(bus.command(ActuatorRequest::read_level(device.address, device.activation)));
     case DeviceEntry::Kind::simulated_cell:
+    case DeviceEntry::Kind::hold:
       try {
-        bus.hold();
+        bus.hold(device.kind == DeviceEntry::Kind::hold ? device.slave : std::string());
         return "answers";
       } catch (const std::exception&) {
         return "no reply";
@@ -80,25 +83,29 @@ std::string hold_line(const DdsCell::Hold& hold) {
 
 // The simulated cell's hold, under the listing; broken when asked. False when the slave did not
 // answer.
+// A real cell's slave's hold (a hold entry) the same way: "devices of vm pid 4122: not held".
 bool tell_hold(DdsCell& cell, const DeviceEntry& device, bool break_hold, std::ostream& out) {
+  const bool real = device.kind == DeviceEntry::Kind::hold;
+  const std::string what =
+      fmt::format("{} of {}", real ? "devices" : "simulated cell", printable(device.slave));
+  const std::string slave = real ? device.slave : std::string();
   try {
-    const std::string served = printable(device.slave);
     if (!break_hold) {
-      const DdsCell::Hold hold = cell.hold();
+      const DdsCell::Hold hold = cell.hold(slave);
       if (hold.held)
-        out << fmt::format("simulated cell of {}: held by {}\n", served, hold_line(hold));
+        out << fmt::format("{}: held by {}\n", what, hold_line(hold));
       else
-        out << fmt::format("simulated cell of {}: not held\n", served);
+        out << fmt::format("{}: not held\n", what);
       return true;
     }
-    const DdsCell::Hold broken = cell.break_hold();
+    const DdsCell::Hold broken = cell.break_hold(slave);
     if (broken.held)
-      out << fmt::format("simulated cell of {}: broke the hold of {}\n", served, hold_line(broken));
+      out << fmt::format("{}: broke the hold of {}\n", what, hold_line(broken));
     else
-      out << fmt::format("simulated cell of {}: not held, nothing to break\n", served);
+      out << fmt::format("{}: not held, nothing to break\n", what);
     return true;
   } catch (const std::exception& e) {
-    out << fmt::format("simulated cell of {}: {}\n", printable(device.slave), printable(e.what()));
+    out << fmt::format("{}: {}\n", what, printable(e.what()));
     return false;
   }
 }
@@ -139,7 +146,7 @@ int run_devices(const BusOptions& bus, std::ostream& out, std::ostream& err, boo
     }
     bool held_told = true;
     for (const DeviceEntry& device : devices) {
-      if (device.kind == DeviceEntry::Kind::simulated_cell)
+      if (device.kind == DeviceEntry::Kind::simulated_cell || device.kind == DeviceEntry::Kind::hold)
         held_told &= tell_hold(cell, device, break_hold, out);
     }
     if (break_hold && !held_told) return 1;

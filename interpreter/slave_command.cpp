@@ -295,10 +295,11 @@ int run_slave(const SlaveOptions& options, std::ostream& err) {
     Slave slave(
         options.bus, [&](std::uint64_t seed) { return std::make_unique<SimulatedCell>(task, states, seed); },
         behaviour);
-    // The simulated cell before its devices, with one writer (the check's order, cell_check.hpp).
+    // Its simulated cell, or a real cell's hold (docs/devices.md, "One run at a time"), before its
+    // devices, with one writer (the check's order, cell_check.hpp).
     std::vector<DeviceEntry> announced;
-    if (behaviour.simulation)
-      announced.push_back({DeviceEntry::Kind::simulated_cell, -1, -1, *paths.task, this_slave()});
+    announced.push_back({behaviour.simulation ? DeviceEntry::Kind::simulated_cell : DeviceEntry::Kind::hold,
+                         -1, -1, *paths.task, this_slave()});
     for (const TaskDevice& d : devices) announced.push_back(d.entry);
     const DeviceAnnouncer announcer(options.bus, announced);
     err << fmt::format(

@@ -684,6 +684,7 @@ SimulationAnswer SimulatedCell::call(const SimulationCall& call) {
     case SimulationOperation::release:
     case SimulationOperation::holder:
     case SimulationOperation::break_hold:
+    case SimulationOperation::hold:
       break;  // a slave's own (bus/slave.cpp)
   }
   throw std::invalid_argument(fmt::format("simulated cell: operation {} ({}) is not one it carries out",

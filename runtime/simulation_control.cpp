@@ -72,6 +72,8 @@ std::string_view to_string(SimulationOperation operation) {
       return "holder";
     case SimulationOperation::break_hold:
       return "break the hold";
+    case SimulationOperation::hold:
+      return "hold";
   }
   return "call";
 }

@@ -67,6 +67,9 @@ enum class SimulationOperation : int {
   release = 31,
   holder = 32,
   break_hold = 33,
+  // A real cell's slave's hold (bus only): names[1] the holder's words, names[2] the slave's (the
+  // hold's calls with names[2] are addressed to that slave alone).
+  hold = 34,
 };
 
 // "working at", "SIMULATE OFFSET", ...: an operation in words, for messages.

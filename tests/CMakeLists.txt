@@ -155,7 +155,7 @@ foreach(mode hostile-values forged-names flood one-run lost-writer duplicates ow
 endforeach()
 # Issue 23's later modes on domains 221 up (218-219 are the unit tests of I/O lines).
 set(bus_domain 221)
-foreach(mode secured-expiry first-contact)
+foreach(mode secured-expiry first-contact real-hold)
   add_test(NAME bus/${mode} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bus/cross_process_test.sh ${mode}
     $<TARGET_FILE:slp> ${PROJECT_SOURCE_DIR} ${bus_domain} $<TARGET_FILE:bus_intruder>)
   set_tests_properties(bus/${mode} PROPERTIES TIMEOUT 300)

@@ -369,9 +369,10 @@ case $mode in
       "$work/old-run.out" || fail "expired run: $(cat "$work/old-run.out")"
     # Permissions that expire within seconds: a slave serving, and a run of many cycles against a
     # slave whose permissions hold. Each ends when its permissions' validity passes (the dates have
-    # whole seconds: 2 to 3 s from now); a machine so loaded that either joins only after that is
-    # refused before it joins instead, which the test says and accepts.
-    "$source/tools/make-secure-cell" --valid-until "+3 seconds" "$work/cell" brief-slave brief-run >/dev/null \
+    # whole seconds: 3 to 4 s from now; on a loaded machine the run may still be finding the cell
+    # then, and is told so too); a machine so loaded that either joins only after that is refused
+    # before it joins instead, which the test says and accepts.
+    "$source/tools/make-secure-cell" --valid-until "+4 seconds" "$work/cell" brief-slave brief-run >/dev/null \
       || fail "make-secure-cell (brief)"
     start_slave slave --security "$work/cell/slave"
     start_slave brief --security "$work/cell/brief-slave" --partition brief
@@ -401,7 +402,7 @@ case $mode in
       echo "note: the brief run joined only after its permissions expired: $(cat "$work/brief-run.out")"
     else
       # At a device's request, or at the side channel's (a servo's truth, say).
-      grep -q "did not answer .*: this run's own permissions expired while it ran" \
+      grep -qE "(did not answer .*|nothing answers on .*): this run's own permissions expired while it ran" \
         "$work/brief-run.out" || fail "brief run: $(tail -3 "$work/brief-run.out")"
     fi
     # Nothing else on the partition: a secured run is pointed at the slaves' permissions.
@@ -441,6 +442,54 @@ case $mode in
 $expected" ] || fail "two stalled joins: $(cat "$work/out")"
     stop_slave "$slave_pid"
     [ "$(grep -c "^slp slave: held by " "$work/slave.err")" -eq 1 ] || fail "the cell was started by a stalled run"
+    ;;
+  real-hold)
+    # A real cell's slave keeps a hold as a simulated cell's does (issue 23, item 3; docs/devices.md,
+    # "One run at a time"): `slp slave --no-simulation` announces a hold, which a session takes
+    # before its first motion; a second run is refused, naming the session; `slp devices` shows
+    # the hold and breaks it, and the old holder's next motion is refused (code 8); a run after it
+    # takes the cell and releases it at its end. (A real cell's slaves kept no hold: the second run
+    # went on and commanded the same arm.)
+    start_slave slave --no-simulation
+    {
+      echo "USE TASK \"$cells/layup.itask\""
+      echo "USE STATES \"$cells/layup.states\""
+      echo "USE POSITIONS \"$cells/layup.pos\""
+      echo "MOVE puma TO stack"
+    } >"$work/first.slp"
+    real_held() {
+      for _ in $(seq 40); do
+        "$slp" devices --domain "$domain" --time-limit 0.2 >"$work/list" 2>&1
+        grep -q "^devices of .*: $1" "$work/list" && return 0
+      done
+      fail "the hold never showed \`$1\`: $(cat "$work/list")"
+    }
+    mkfifo "$work/a.in"
+    "$slp" repl --devices dds --domain "$domain" <"$work/a.in" >"$work/a.out" 2>&1 &
+    session=$!
+    pids="$pids $session"
+    exec 3>"$work/a.in"
+    cat "$work/first.slp" >&3
+    real_held "held by .* pid $session, for "
+    grep -q "^hold  *- .* answers  *.* pid $slave_pid$" "$work/list" || fail "no hold row: $(cat "$work/list")"
+    "$slp" run "$work/first.slp" --devices dds --domain "$domain" >"$work/b.out" 2>&1
+    [ $? -eq 1 ] || fail "the second run was not refused: $(cat "$work/b.out")"
+    grep -qx "slp run: the real cell of .* pid $slave_pid is held by another run (.* pid $session, for [0-9.]* s): a cell serves one run at a time; wait for that run to end, or break a stale hold with \`slp devices --break-hold\`" \
+      "$work/b.out" || fail "the refusal: $(cat "$work/b.out")"
+    "$slp" devices --domain "$domain" --time-limit 0.3 --break-hold >"$work/break" 2>&1 || fail "break: $(cat "$work/break")"
+    grep -q "^devices of .* pid $slave_pid: broke the hold of .* pid $session, for " "$work/break" || fail "break: $(cat "$work/break")"
+    echo "MOVE puma TO start" >&3
+    exec 3>&-
+    wait "$session"
+    grep -q "answered code 8 (the cell is not this run's: held by another, or its hold broken)" "$work/a.out" \
+      || fail "the broken holder went on: $(cat "$work/a.out")"
+    # The old holder's fault stopped the arm (its halt after the fault is an emergency stop, which
+    # anyone may send): a real cell's arm moves again after INITIALIZE (no simulated cell is built afresh).
+    { sed -n 1,3p "$work/first.slp"; echo "INITIALIZE puma"; echo "MOVE puma TO stack"; } >"$work/after.slp"
+    "$slp" run "$work/after.slp" --devices dds --domain "$domain" >"$work/c.out" 2>&1 || fail "after the break: $(cat "$work/c.out")"
+    real_held "not held"
+    stop_slave "$slave_pid"
+    grep -q "^slp slave: released by .* pid " "$work/slave.err" || fail "not released: $(cat "$work/slave.err")"
     ;;
   missing-device)
     # The slave serves a cell whose table answers at another address and whose force sensor has
