@@ -288,12 +288,6 @@ struct Slave::Impl {
     for (std::size_t i = 0; i < simulation_call_values; ++i) call.values[i] = request.values[i];
     // The hold first: a call of another participant is refused for whose cell it is, whatever it carries.
     if (answer_hold(call, writer, out)) return;
-    if (!behaviour.simulation) {
-      throw std::invalid_argument(
-          fmt::format("`{}`: this slave serves a real cell's devices, which have no simulated cell (only "
-                      "its hold is served)",
-                      to_string(call.operation)));
-    }
     check_values(call);
     if (call.operation == SimulationOperation::start) {
       const std::string_view a = call.names[0];
@@ -470,14 +464,18 @@ struct Slave::Impl {
         held_thing(), hold.who, held_for_s(), holder_alive() ? "" : ", its liveliness lost");
   }
   std::string held_thing() const {
-    return behaviour.simulation ? std::string("the simulated cell")
-                                : fmt::format("the real cell of {}", me);
+    return behaviour.simulation ? std::string("the simulated cell") : fmt::format("the real cell of {}", me);
   }
-  // Whether a side-channel call is this slave's to answer: one addressed to it (names[2], its words
-  // as it announces them, cut to what a name carries), or an unaddressed one on a simulated cell.
-  // A real cell's slaves answer only their own: several may serve one cell, beside a simulated one.
+  // Whether a side-channel call is this slave's to answer. The hold's calls (hold, release, holder,
+  // break the hold) may be addressed to a real cell's slave by its words as it announces them
+  // (names[2], cut to what a name carries): a real cell's slaves answer only those (several may
+  // serve one cell, beside a simulated one), a simulated cell's slave every other call.
   bool addressed_to_me(const SimulationRequestSample& request) const {
-    const std::string_view to = name_of(request.names[2], sizeof request.names[2]);
+    const auto operation = static_cast<SimulationOperation>(request.operation);
+    const bool hold_call =
+        operation == SimulationOperation::hold || operation == SimulationOperation::release ||
+        operation == SimulationOperation::holder || operation == SimulationOperation::break_hold;
+    const std::string_view to = hold_call ? name_of(request.names[2], sizeof request.names[2]) : "";
     if (to.empty()) return behaviour.simulation;
     return to == std::string_view(me).substr(0, sizeof request.names[2] - 1);
   }
