@@ -164,7 +164,10 @@ END
     expect_line "$work/list" "^output +85/0 +valve of gripper +answers +$arm\$"
     [ "$(grep -c "^input\|^output" "$work/list")" -eq 2 ] || fail "not two I/O lines: $(cat "$work/list")"
     # The I/O lines come after the sensors and actuators.
-    [ "$(sed -n 8p "$work/list" | cut -c1-6)" = "output" ] || fail "not in order: $(cat "$work/list")"
+    # (The module's slave, a real cell's, is listed first by its hold row: no fixed line number.)
+    awk '/^(input|output) /{io=1} /^(actuator|sensor) /{if (io) late=1} END{exit late}' "$work/list" \
+      || fail "not in order: $(cat "$work/list")"
+    grep -q "^devices of .*: not held$" "$work/list" || fail "the module's hold not listed: $(cat "$work/list")"
     # Both lines served: the run passes the check and sets the valve.
     "$slp" run "$work/set.slp" --devices dds --domain "$domain" >"$work/out" 2>&1 || fail "the run: $(cat "$work/out")"
     [ "$(sed -n 1p "$work/out")" = "set" ] || fail "the run's output: $(cat "$work/out")"
