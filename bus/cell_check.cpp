@@ -76,7 +76,34 @@ CellCheck check_cell(DdsCell& cell, const BusOptions& options, const InstalledTa
     return check;
   }
   check.simulated = announced(heard, simulated_cell);
+  // The first contact of each pair the run begins with (docs/devices.md, "Discovery"): a discovery
+  // lost under load is not repeated, so a stalled one is given half the start limit and then the
+  // bus is joined afresh. A real cell's sensors are not waited for: a streamed sensor's slave need
+  // have no reader of requests.
+  const bool sensors = std::any_of(task.sensors().begin(), task.sensors().end(),
+                                   [](const Sensor& s) { return !s.is_compound(); });
+  const DdsCell::Discovery discovery = cell.discover(options.limits.start_s, !task.actuators().empty(),
+                                                     check.simulated && sensors, check.simulated);
+  check.rejoined = discovery.rejoined;
+  check.stalled_s = options.limits.start_s / 2;
+  if (!discovery.undiscovered.empty()) {
+    for (std::size_t i = 0; i < discovery.undiscovered.size(); ++i)
+      check.undiscovered += (i == 0                                   ? ""
+                             : i + 1 == discovery.undiscovered.size() ? " and "
+                                                                      : ", ") +
+                            discovery.undiscovered[i];
+    return check;
+  }
   if (check.simulated) cell.start(seed);
+  // A real cell's slaves keep a hold as a simulated cell's does (docs/devices.md, "One run at a
+  // time"): each that announces one is held for this run, or refuses it, naming its holder.
+  std::vector<std::string> holding;
+  for (const DeviceEntry& d : heard) {
+    if (d.kind == DeviceEntry::Kind::hold &&
+        std::find(holding.begin(), holding.end(), d.slave) == holding.end())
+      holding.push_back(d.slave);
+  }
+  for (const std::string& slave : holding) cell.take_hold(slave);
   // An actuator is asked for its pose; a sensor or an I/O line answers when its slave announces it.
   std::vector<std::string> missing;
   for (const TaskDevice& d : devices) {

@@ -6,7 +6,9 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -15,6 +17,7 @@
 
 #include "bus/dds_entities.hpp"
 #include "bus/device_list.hpp"
+#include "bus/permissions.hpp"
 #include "bus/reply_matcher.hpp"
 #include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
@@ -143,25 +146,74 @@ class StallWatch {
   std::thread thread_;
 };
 
-}  // namespace
+// For tests of joining afresh (docs/devices.md, "Discovery"): the first N joins of this process's
+// cells (the environment's SLP_BUS_TEST_STALLED_JOINS, 0 without it) are made in a partition no
+// slave can serve (its name has a `/`, which no partition name may), so that their first contact
+// stalls as a lost discovery does: nothing of the slaves' is ever matched.
+bool stalled_join() {
+  static std::atomic<int> left = [] {
+    const char* n = std::getenv("SLP_BUS_TEST_STALLED_JOINS");
+    return n != nullptr ? std::atoi(n) : 0;
+  }();
+  return left.fetch_sub(1) > 0;
+}
 
-struct DdsCell::Impl {
-  explicit Impl(const BusOptions& options)
-      : participant(options),
+BusOptions joined_options(const BusOptions& options, bool stalled) {
+  BusOptions joined = options;
+  if (stalled) joined.partition += "/stalled";
+  return joined;
+}
+
+// What a run has on the bus: its participant, the request-reply pairs and the stream's reader.
+// Made afresh when a first contact stalls (DdsCell::discover).
+struct Joined {
+  explicit Joined(const BusOptions& options)
+      : participant(joined_options(options, stalled_join())),
         sensors(participant, &slp_msgs_msg_dds__SensorRequest__desc, wire::sensor_request_topic,
                 &slp_msgs_msg_dds__SensorReply__desc, wire::sensor_reply_topic),
         actuators(participant, &slp_msgs_msg_dds__ActuatorCommand__desc, wire::actuator_command_topic,
                   &slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic),
         simulation(participant, &slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic,
                    &slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic),
+        stream_reader(participant.reader(
+            participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true)) {}
+
+  Participant participant;
+  Channel<SensorRequestSample, SensorReplySample> sensors;
+  Channel<CommandSample, AckSample> actuators;
+  Channel<SimulationRequestSample, SimulationReplySample> simulation;
+  dds_entity_t stream_reader = 0;
+};
+
+}  // namespace
+
+struct DdsCell::Impl {
+  explicit Impl(const BusOptions& bus_options)
+      : options(bus_options),
+        bus(std::make_unique<Joined>(options)),
         matcher(random_start()),
         client(random_start()),
         run_start_s(static_cast<double>(dds_time()) * 1e-9) {
-    stream_reader = participant.reader(
-        participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
+    if (!options.security.empty()) permissions = permissions_validity(options.security);
   }
 
-  const TimeLimits& limits() const { return participant.options().limits; }
+  // Leaves the bus and joins it afresh: this participant's readers and writers go (and with them
+  // the process's DDS participant, when no other part of it is on the domain), new ones are made
+  // and discovered anew. Before the first request only: the hold a `start` takes is the
+  // participant's.
+  void rejoin() {
+    bus.reset();
+    bus = std::make_unique<Joined>(options);
+  }
+
+  // What is wrong with this run's own permissions now (docs/devices.md, "A secured cell"), or
+  // nothing: they were valid when it joined, but may expire while it runs, when DDS Security takes
+  // it off the bus and every request goes unanswered.
+  std::string own_permissions_problem() const {
+    return permissions ? permissions_problem(*permissions, seconds_now()) : std::string();
+  }
+
+  const TimeLimits& limits() const { return options.limits; }
   // A lost slave (the last request went unanswered) gets the short limit until it answers again;
   // a pair's first contact (no reply taken on it yet) at least the start limit, for discovery.
   double limit(bool slave_lost, bool ever_answered, double normal) const {
@@ -224,13 +276,14 @@ struct DdsCell::Impl {
     return channel.alive(device) || stalled_lately(since);
   }
   bool stalled_lately(Clock::time_point since) const {
-    const double grace_s = std::max(1.0, 2.0 * participant.options().lease_s);
+    const double grace_s = std::max(1.0, 2.0 * options.lease_s);
     return stall.stalled_since(
         since - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s)));
   }
 
   template <class Channel>
   int fail(Channel& channel, int code) {
+    if (!own_permissions_problem().empty()) code = device_code::permissions_expired;
     matcher.give_up();
     channel.disconnect();
     lost = true;
@@ -257,7 +310,7 @@ struct DdsCell::Impl {
       void* samples[stream_batch];
       dds_sample_info_t infos[stream_batch];
       for (int i = 0; i < stream_batch; ++i) samples[i] = &stream_buffer[i];
-      const dds_return_t n = dds_take(stream_reader, samples, infos, stream_batch, stream_batch);
+      const dds_return_t n = dds_take(bus->stream_reader, samples, infos, stream_batch, stream_batch);
       for (dds_return_t i = 0; i < n; ++i) {
         if (infos[i].valid_data) keep(stream_buffer[i]);
       }
@@ -335,18 +388,19 @@ struct DdsCell::Impl {
       copy_name(request.names[i], sizeof request.names[i], call.names[i]);
     for (std::size_t i = 0; i < simulation_call_values; ++i) request.values[i] = call.values[i];
     SimulationReplySample reply{};
-    const double limit_s = limit(simulation_lost, simulation.ever_answered(), limits().command_s);
+    const double limit_s = limit(simulation_lost, bus->simulation.ever_answered(), limits().command_s);
     auto deadline = deadline_after(limit_s);
     const auto sent = Clock::now();
     const std::uint32_t seq = ++simulation_seq;
     request.seq = seq;
-    const bool gone = simulation.ever_connected() && !alive_or_own_stall(simulation, -1, sent);
+    const bool gone = bus->simulation.ever_connected() && !alive_or_own_stall(bus->simulation, -1, sent);
     Outcome outcome = Outcome::lost;
-    if (!gone && (!simulation.connected(deadline, !stalled_lately(sent)) || !simulation.write(request))) {
+    if (!gone &&
+        (!bus->simulation.connected(deadline, !stalled_lately(sent)) || !bus->simulation.write(request))) {
       outcome = Outcome::timed_out;
     } else if (!gone) {
       for (bool extended = false;;) {
-        outcome = simulation.await(
+        outcome = bus->simulation.await(
             deadline, reply,
             [&](const SimulationReplySample& r) {
               if (r.client == client && r.seq == seq) return true;
@@ -364,20 +418,30 @@ struct DdsCell::Impl {
       }
     }
     if (outcome == Outcome::lost) {
-      simulation.disconnect();
+      bus->simulation.disconnect();
       simulation_lost = true;
       throw std::runtime_error(fmt::format(
           "the simulated cell lost liveliness before answering `{}`: its slave on domain {}, partition `{}` "
           "showed no sign of life within its lease",
-          to_string(call.operation), participant.options().domain, participant.options().partition));
+          to_string(call.operation), options.domain, options.partition));
+    }
+    if (outcome != Outcome::answered && !own_permissions_problem().empty()) {
+      bus->simulation.disconnect();
+      simulation_lost = true;
+      throw std::runtime_error(fmt::format(
+          "the simulated cell did not answer `{}`: this run's own permissions expired while it ran ({}), so "
+          "DDS "
+          "Security took it off the bus and every participant of the cell refuses it; have the cell's "
+          "authority sign new permissions (tools/make-secure-cell)",
+          to_string(call.operation), own_permissions_problem()));
     }
     if (outcome != Outcome::answered) {
-      simulation.disconnect();
+      bus->simulation.disconnect();
       simulation_lost = true;
       throw std::runtime_error(fmt::format(
           "the simulated cell did not answer `{}` within {} s: is `slp slave` running on domain {}, "
           "partition `{}`?",
-          to_string(call.operation), limit_s, participant.options().domain, participant.options().partition));
+          to_string(call.operation), limit_s, options.domain, options.partition));
     }
     simulation_lost = false;
     // The sender may not have ended the text: at most its capacity is read.
@@ -450,19 +514,17 @@ struct DdsCell::Impl {
 
   StallWatch stall;
 
-  Participant participant;
-  Channel<SensorRequestSample, SensorReplySample> sensors;
-  Channel<CommandSample, AckSample> actuators;
-  Channel<SimulationRequestSample, SimulationReplySample> simulation;
-  dds_entity_t stream_reader = 0;
+  BusOptions options;
+  std::unique_ptr<Joined> bus;
   static constexpr int stream_batch = 8;
   StreamSample stream_buffer[stream_batch]{};
   // The streamed sensors: the installed task's (expect_sensors), made before the run; without them,
   // each sensor as its first sample comes.
   std::vector<Streamed> streams;
   bool sensors_expected = false;
-  std::uint64_t foreign_samples = 0;  // samples of a sensor not expected
-  bool started = false;               // `start` answered: the cell is this run's (released at the end)
+  std::uint64_t foreign_samples = 0;     // samples of a sensor not expected
+  bool started = false;                  // `start` answered: the cell is this run's (released at the end)
+  std::vector<std::string> held_slaves;  // the real cell's slaves whose hold this run took (released too)
   ReplyMatcher matcher;
   std::uint32_t client;
   std::uint32_t simulation_seq = 0;
@@ -474,6 +536,7 @@ struct DdsCell::Impl {
   double last_time_s = 0.0;      // the simulated time the slave last told
   double run_start_s;            // when this client joined, seconds since 1970 on its clock
   RefusedSamples on_refused;
+  std::optional<PermissionsValidity> permissions;  // this run's own, when secured (and readable)
 };
 
 DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(options)) {}
@@ -481,13 +544,18 @@ DdsCell::DdsCell(const BusOptions& options) : impl_(std::make_unique<Impl>(optio
 DdsCell::~DdsCell() {
   // The explicit release at the run's end (docs/devices.md, "One run at a time"): the next run
   // need not wait for this one's participant to be seen gone. Not when the slave is lost.
-  if (!impl_->started || impl_->simulation_lost) return;
-  try {
-    SimulationCall call;
-    call.operation = SimulationOperation::release;
-    impl_->call(call);
-  } catch (const std::exception&) {
-  }
+  const auto release = [&](const std::string& slave) {
+    if (impl_->simulation_lost) return;
+    try {
+      SimulationCall call;
+      call.operation = SimulationOperation::release;
+      call.names[2] = slave;
+      impl_->call(call);
+    } catch (const std::exception&) {
+    }
+  };
+  if (impl_->started) release({});
+  for (const std::string& slave : impl_->held_slaves) release(slave);
 }
 
 SensorReply DdsCell::read(const SensorRequest& request) {
@@ -507,7 +575,7 @@ SensorReply DdsCell::read(const SensorRequest& request) {
   sample.activation = request.activation;
   SensorReplySample answer{};
   if (const int fault =
-          impl_->round_trip(impl_->sensors, sample, request.address, impl_->limits().reading_s, answer);
+          impl_->round_trip(impl_->bus->sensors, sample, request.address, impl_->limits().reading_s, answer);
       fault != device_success) {
     SensorReply reply;
     reply.terminator = fault;
@@ -533,7 +601,7 @@ ActuatorReply DdsCell::command(const ActuatorRequest& request) {
   AckSample answer{};
   const TimeLimits& limits = impl_->limits();
   if (const int fault = impl_->round_trip(
-          impl_->actuators, sample, request.address,
+          impl_->bus->actuators, sample, request.address,
           is_motion(request.command) ? impl_->motion_limit(request) : limits.command_s, answer);
       fault != device_success) {
     reply.code = fault;
@@ -605,6 +673,40 @@ void DdsCell::start(std::uint64_t seed) {
   impl_->started = true;
 }
 
+DdsCell::Discovery DdsCell::discover(double seconds, bool actuators, bool sensors, bool simulated) {
+  // A discovery lost is the whole of a remote participant's readers or writers (docs/devices.md,
+  // "Discovery"): one pair discovered shows that the slaves' were received, and a pair still
+  // missing then is one no slave serves (a forger's cell, a vendor's adapter), which its first
+  // request tells. So the wait ends at the first pair discovered.
+  const auto undiscovered = [&] {
+    Joined& bus = *impl_->bus;
+    const auto now = Clock::now();  // each pair asked once, without waiting
+    std::vector<std::string> missing;
+    if (actuators && !bus.actuators.connected(now)) missing.emplace_back("the actuators' commands");
+    if (sensors && !bus.sensors.connected(now)) missing.emplace_back("the sensors' readings");
+    if (simulated && !bus.simulation.connected(now))
+      missing.emplace_back("the simulated cell's side channel");
+    return missing;
+  };
+  const std::size_t pairs = (actuators ? 1 : 0) + (sensors ? 1 : 0) + (simulated ? 1 : 0);
+  const auto wait = [&](Clock::time_point until) {
+    for (;;) {
+      std::vector<std::string> missing = undiscovered();
+      if (missing.size() < pairs || Clock::now() >= until) return missing;
+      dds_sleepfor(DDS_MSECS(2));
+    }
+  };
+  Discovery discovery;
+  if (pairs == 0) return discovery;
+  const auto end = deadline_after(seconds);
+  if (wait(deadline_after(seconds / 2)).size() < pairs) return discovery;
+  impl_->rejoin();
+  discovery.rejoined = true;
+  std::vector<std::string> missing = wait(end);
+  if (missing.size() == pairs) discovery.undiscovered = std::move(missing);
+  return discovery;
+}
+
 namespace {
 
 DdsCell::Hold hold_of(const SimulationReplySample& reply) {
@@ -618,16 +720,37 @@ DdsCell::Hold hold_of(const SimulationReplySample& reply) {
 
 }  // namespace
 
-DdsCell::Hold DdsCell::hold() {
+namespace {
+
+// A real cell's slave as a call names it (names[2]): its words, cut to what a name carries.
+std::string_view addressed(const std::string& slave) {
+  return std::string_view(slave).substr(0, wire::max_state_name);
+}
+
+}  // namespace
+
+DdsCell::Hold DdsCell::hold(const std::string& slave) {
   SimulationCall call;
   call.operation = SimulationOperation::holder;
+  call.names[2] = addressed(slave);
   return hold_of(impl_->call(call));
 }
 
-DdsCell::Hold DdsCell::break_hold() {
+DdsCell::Hold DdsCell::break_hold(const std::string& slave) {
   SimulationCall call;
   call.operation = SimulationOperation::break_hold;
+  call.names[2] = addressed(slave);
   return hold_of(impl_->call(call));
+}
+
+void DdsCell::take_hold(const std::string& slave) {
+  const std::string who = this_slave();
+  SimulationCall call;
+  call.operation = SimulationOperation::hold;
+  call.names[1] = std::string_view(who).substr(0, wire::max_state_name - 1);
+  call.names[2] = addressed(slave);
+  impl_->call(call);
+  impl_->held_slaves.push_back(std::string(addressed(slave)));
 }
 
 void DdsCell::on_refused_samples(RefusedSamples alarm) { impl_->on_refused = std::move(alarm); }

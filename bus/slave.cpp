@@ -21,6 +21,8 @@
 #include <utility>
 
 #include "bus/dds_entities.hpp"
+#include "bus/device_list.hpp"
+#include "bus/permissions.hpp"
 #include "bus/samples.hpp"
 #include "bus/wire_names.hpp"
 #include "runtime/random.hpp"
@@ -68,6 +70,7 @@ struct Slave::Impl {
           participant.topic(&slp_msgs_msg_dds__SensorSample__desc, wire::sensor_stream_topic), true);
     }
     cell = factory(Random::default_seed);
+    if (!options.security.empty()) permissions = permissions_validity(options.security);
     waitset = Entity(checked(dds_create_waitset(participant.participant()), "make a wait set", options));
     wake = Entity(
         checked(dds_create_guardcondition(participant.participant()), "make a guard condition", options));
@@ -91,13 +94,13 @@ struct Slave::Impl {
           listener);
       acks = participant.writer(
           participant.topic(&slp_msgs_msg_dds__ActuatorAck__desc, wire::actuator_ack_topic));
-      if (behaviour.simulation) {
-        simulation_requests = participant.reader(
-            participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic),
-            false, listener);
-        simulation_replies = participant.writer(
-            participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
-      }
+      // The side channel: a simulated cell's calls and its hold, or a real cell's hold only (its
+      // calls addressed to this slave alone: several real slaves may serve one cell).
+      simulation_requests = participant.reader(
+          participant.topic(&slp_msgs_msg_dds__SimulationRequest__desc, wire::simulation_request_topic),
+          false, listener);
+      simulation_replies = participant.writer(
+          participant.topic(&slp_msgs_msg_dds__SimulationReply__desc, wire::simulation_reply_topic));
     } catch (...) {
       dds_delete_listener(listener);
       stop_listening();
@@ -329,22 +332,25 @@ struct Slave::Impl {
       case SimulationOperation::release: {
         const std::optional<dds_guid_t> from = sender(simulation_requests, writer);
         if (!hold.held || !from || !same_guid(*from, hold.participant))
-          throw std::invalid_argument("release: this run does not hold the simulated cell");
+          throw std::invalid_argument(fmt::format("release: this run does not hold {}", held_thing()));
         tell(fmt::format("slp slave: released by {}\n", hold.who));
         hold = Hold{};
         return true;
       }
-      case SimulationOperation::start: {
+      case SimulationOperation::start:
+      case SimulationOperation::hold: {
         const std::optional<dds_guid_t> from = sender(simulation_requests, writer);
         if (hold.held && (!from || !same_guid(*from, hold.participant)) && holder_alive())
           throw std::invalid_argument(hold_words());
-        return false;
+        if (call.operation == SimulationOperation::start) return false;
+        take_hold(writer, call.names[1]);  // a real cell's: nothing to build
+        return true;
       }
       default:
         if (refused_by_hold(simulation_requests, writer)) {
           if (!hold.held) {
             throw std::invalid_argument(
-                "the simulated cell's hold of this run was broken by an operator: start it again");
+                fmt::format("{}'s hold of this run was broken by an operator: start it again", held_thing()));
           }
           throw std::invalid_argument(hold_words());
         }
@@ -395,6 +401,10 @@ struct Slave::Impl {
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const SimulationRequestSample& request = simulation_buffer[i];
+      if (!addressed_to_me(request)) {
+        ++ignored;  // another slave's (a real cell's slaves answer only what is addressed to them)
+        continue;
+      }
       SimulationReplySample out{};
       out.client = request.client;
       out.seq = request.seq;
@@ -449,9 +459,25 @@ struct Slave::Impl {
   }
   std::string hold_words() const {
     return fmt::format(
-        "the simulated cell is held by another run ({}, for {:.1f} s{}): a cell serves one run at a time; "
+        "{} is held by another run ({}, for {:.1f} s{}): a cell serves one run at a time; "
         "wait for that run to end, or break a stale hold with `slp devices --break-hold`",
-        hold.who, held_for_s(), holder_alive() ? "" : ", its liveliness lost");
+        held_thing(), hold.who, held_for_s(), holder_alive() ? "" : ", its liveliness lost");
+  }
+  std::string held_thing() const {
+    return behaviour.simulation ? std::string("the simulated cell") : fmt::format("the real cell of {}", me);
+  }
+  // Whether a side-channel call is this slave's to answer. The hold's calls (hold, release, holder,
+  // break the hold) may be addressed to a real cell's slave by its words as it announces them
+  // (names[2], cut to what a name carries): a real cell's slaves answer only those (several may
+  // serve one cell, beside a simulated one), a simulated cell's slave every other call.
+  bool addressed_to_me(const SimulationRequestSample& request) const {
+    const auto operation = static_cast<SimulationOperation>(request.operation);
+    const bool hold_call =
+        operation == SimulationOperation::hold || operation == SimulationOperation::release ||
+        operation == SimulationOperation::holder || operation == SimulationOperation::break_hold;
+    const std::string_view to = hold_call ? name_of(request.names[2], sizeof request.names[2]) : "";
+    if (to.empty()) return behaviour.simulation;
+    return to == std::string_view(me).substr(0, sizeof request.names[2] - 1);
   }
 
   // Whether the slave serves the sensor (asked of its list, not read: a reading draws numbers).
@@ -587,6 +613,7 @@ struct Slave::Impl {
   // Answers what the listener left (requests that came before serving began), writes what is due,
   // and waits for the next thing due, at most `seconds`.
   void serve_once(double seconds) {
+    check_permissions();
     Clock::time_point next;
     {
       const std::lock_guard lock(mutex);
@@ -605,6 +632,19 @@ struct Slave::Impl {
     rethrow_failure();
     write_due(Clock::now());
   }
+  // A secured slave whose permissions expire stops (docs/devices.md, "A secured cell"): DDS Security
+  // deletes its participant then, and every other participant refuses it, so that it would go on
+  // as a process that nothing on the bus can reach while runs are told "nothing answers".
+  void check_permissions() const {
+    if (!permissions) return;
+    const std::string problem = permissions_problem(*permissions, seconds_now());
+    if (problem.empty()) return;
+    throw std::runtime_error(fmt::format(
+        "its permissions are no longer valid: {}: DDS Security has taken this slave off the bus (every "
+        "participant of the cell refuses it), so it stops serving; have the cell's authority sign new "
+        "permissions (tools/make-secure-cell) and start it again",
+        problem));
+  }
   void rethrow_failure() {
     if (failure) std::rethrow_exception(std::exchange(failure, nullptr));
   }
@@ -621,6 +661,8 @@ struct Slave::Impl {
   };
 
   Participant participant;
+  std::string me = this_slave();  // as the slave announces itself: a real cell's calls are addressed so
+  std::optional<PermissionsValidity> permissions;  // a secured slave's, when its document gives them
   CellFactory factory;
   SlaveBehaviour behaviour;
   std::vector<bool> fault_done;
@@ -678,6 +720,10 @@ void Slave::serve(const std::function<bool()>& stop) {
     }
   } serving(*impl_);
   while (!stop()) impl_->serve_once(0.05);
+}
+
+std::string Slave::permissions_valid_until() const {
+  return impl_->permissions ? impl_->permissions->not_after : std::string();
 }
 
 std::uint64_t Slave::requests_answered() const { return impl_->total; }

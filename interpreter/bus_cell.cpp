@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bus/cell_check.hpp"
+#include "bus/permissions.hpp"
 #include "grammar/diagnostic.hpp"
 #include "names/names.hpp"
 
@@ -54,17 +55,51 @@ bool start_bus_cell(DdsCell& cell, const BusOptions& bus, const InstalledTask& t
   cell.expect_sensors(sensors);
   const CellCheck check = check_cell(cell, bus, task, seed);
   const std::string where = where_on_the_bus(bus);
+  // This run's own permissions were valid when it joined (bus/participant.cpp), but may have
+  // expired while it waited: DDS Security then took it off the bus (docs/devices.md, "A secured cell").
+  const std::optional<PermissionsValidity> permissions =
+      bus.security.empty() ? std::nullopt : permissions_validity(bus.security);
+  const std::string expired = permissions ? permissions_problem(*permissions, seconds_now()) : std::string();
+  if (!expired.empty() && (check.nothing_answers || !check.undiscovered.empty())) {
+    throw std::runtime_error(fmt::format(
+        "nothing answers on {}: this run's own permissions expired while it ran ({}), so DDS Security took "
+        "it "
+        "off the bus and every participant of the cell refuses it; have the cell's authority sign new "
+        "permissions (tools/make-secure-cell)",
+        where, expired));
+  }
   if (check.nothing_answers) {
-    throw std::runtime_error(
-        fmt::format("nothing answers on {} within {} s: is `slp slave` (or the cell's own "
-                    "slaves) running there?",
-                    where, bus.limits.start_s));
+    // A secured cell hears nothing of a slave DDS Security refuses (docs/devices.md, "A secured
+    // cell"); this run's own permissions were valid when it joined (bus/participant.cpp).
+    throw std::runtime_error(fmt::format(
+        "nothing answers on {} within {} s: is `slp slave` (or the cell's own slaves) running there?{}",
+        where, bus.limits.start_s,
+        bus.security.empty()
+            ? ""
+            : " In a secured cell a slave whose permissions have expired (or whose certificate is of another "
+              "authority) is refused by every participant and cannot be heard: look at the not_after of the "
+              "slaves' permissions first (this run's own are valid)"));
   }
   if (!check.duplicates.empty()) {
     throw std::runtime_error(
         fmt::format("two slaves on {} serve the same devices, so nothing has moved (each would answer, and "
                     "a command would move both cells): {}",
                     where, printable(check.duplicates)));
+  }
+  if (check.rejoined) {
+    std::cerr
+        << fmt::format(
+               "slp: note: the first contact with the cell on {} stalled (its slaves' readers and writers "
+               "not discovered within {} s), so the run left the bus and joined it afresh\n",
+               where, check.stalled_s)
+        << std::flush;
+  }
+  if (!check.undiscovered.empty()) {
+    throw std::runtime_error(fmt::format(
+        "the first contact with the cell on {} did not complete within {} s, so nothing has moved: "
+        "its devices are announced, but the readers and writers of {} were not discovered, "
+        "even after joining the bus afresh",
+        where, bus.limits.start_s, check.undiscovered));
   }
   if (!check.missing.empty()) {
     throw std::runtime_error(

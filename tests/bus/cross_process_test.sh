@@ -342,6 +342,155 @@ case $mode in
     grep -q "^emergency stop: refused: " "$work/watcher.out" || fail "the monitor: $(cat "$work/watcher.out")"
     [ "$(grep -c ": 13 emergency stop$" "$work/slave.err")" -eq 1 ] || fail "not exactly one emergency stop"
     ;;
+  secured-expiry)
+    # Permissions that expired (issue 23, item 11; docs/devices.md, "A secured cell"). A slave or a
+    # run whose permissions document's validity has passed is refused before it joins, the file and
+    # its not_after named (Cyclone used to print its own line and slp `cannot join the domain ...:
+    # Error`); a slave whose permissions expire while it serves says so and ends, status 1 (it used
+    # to run on, off the bus); a run whose own expire while it runs is told so at its next request;
+    # a run that finds nothing on a secured cell is pointed at the slaves' permissions.
+    "$source/tools/make-secure-cell" "$work/cell" slave run >/dev/null || fail "make-secure-cell"
+    "$source/tools/make-secure-cell" --valid-from "3 days ago" --valid-until "2 days ago" "$work/cell" \
+      old-slave old-run >/dev/null || fail "make-secure-cell (expired)"
+    old_date=$(sed -n 's/.*<not_after>\([^<]*\)<.*/\1/p' "$work/cell/old-run/permissions.p7s")
+    [ -n "$old_date" ] || fail "no not_after in the expired permissions"
+    refused="cannot join the secured cell on the bus (domain $domain, partition \`cell\`): the permissions document"
+    "$slp" slave --task "$cells/layup.itask" --states "$cells/layup.states" --positions "$cells/layup.pos" \
+      --domain "$domain" --security "$work/cell/old-slave" >"$work/old-slave.out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "expired slave: status $status: $(cat "$work/old-slave.out")"
+    grep -qF "slp slave: $refused $work/cell/old-slave/permissions.p7s expired at $old_date (its not_after; now " \
+      "$work/old-slave.out" || fail "expired slave: $(cat "$work/old-slave.out")"
+    grep -q "cannot join the domain" "$work/old-slave.out" && fail "expired slave: DDS's words: $(cat "$work/old-slave.out")"
+    "$slp" run layup.slp --devices dds --domain "$domain" --security "$work/cell/old-run" >"$work/old-run.out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "expired run: status $status: $(cat "$work/old-run.out")"
+    grep -qF "slp run: $refused $work/cell/old-run/permissions.p7s expired at $old_date (its not_after; now " \
+      "$work/old-run.out" || fail "expired run: $(cat "$work/old-run.out")"
+    # Permissions that expire within seconds: a slave serving, and a run of many cycles against a
+    # slave whose permissions hold. Each ends when its permissions' validity passes (the dates have
+    # whole seconds: 3 to 4 s from now; on a loaded machine the run may still be finding the cell
+    # then, and is told so too); a machine so loaded that either joins only after that is refused
+    # before it joins instead, which the test says and accepts.
+    "$source/tools/make-secure-cell" --valid-until "+4 seconds" "$work/cell" brief-slave brief-run >/dev/null \
+      || fail "make-secure-cell (brief)"
+    start_slave slave --security "$work/cell/slave"
+    start_slave brief --security "$work/cell/brief-slave" --partition brief
+    brief=$slave_pid
+    "$slp" run layup.slp --cycles 100000 --devices dds --domain "$domain" --time-limit 0.5 \
+      --security "$work/cell/brief-run" \
+      >"$work/brief-run.out" 2>&1
+    status=$?
+    # The slave ends by itself (it used to run on): at most 30 s are waited for it.
+    waited=0
+    while kill -0 "$brief" 2>/dev/null && [ $waited -lt 300 ]; do
+      sleep 0.1
+      waited=$((waited + 1))
+    done
+    kill -0 "$brief" 2>/dev/null && fail "brief slave: still running 30 s after the run ended, its permissions expired"
+    wait "$brief"
+    brief_status=$?
+    [ $brief_status -eq 1 ] || fail "brief slave: status $brief_status"
+    if grep -qF "slp slave: $refused" "$work/brief.err"; then
+      echo "note: the brief slave joined only after its permissions expired: $(cat "$work/brief.err")"
+    else
+      grep -q "^slp slave: its permissions are no longer valid: the permissions document .*/brief-slave/permissions.p7s expired at .*: DDS Security has taken this slave off the bus" \
+        "$work/brief.err" || fail "brief slave: $(cat "$work/brief.err")"
+    fi
+    [ $status -eq 1 ] || fail "brief run: status $status: $(tail -3 "$work/brief-run.out")"
+    if grep -qF "slp run: $refused" "$work/brief-run.out"; then
+      echo "note: the brief run joined only after its permissions expired: $(cat "$work/brief-run.out")"
+    else
+      # At a device's request, or at the side channel's (a servo's truth, say).
+      grep -qE "(did not answer .*|nothing answers on .*): this run's own permissions expired while it ran" \
+        "$work/brief-run.out" || fail "brief run: $(tail -3 "$work/brief-run.out")"
+    fi
+    # Nothing else on the partition: a secured run is pointed at the slaves' permissions.
+    stop_slave "$slave_pid"
+    printf 'TIME LIMIT START 0.5\n' >"$work/start.devices"
+    "$slp" run layup.slp --devices dds --domain "$domain" --partition empty --devices-file "$work/start.devices" \
+      --security "$work/cell/run" >"$work/none.out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "nothing there: status $status: $(cat "$work/none.out")"
+    grep -qF "In a secured cell a slave whose permissions have expired (or whose certificate is of another authority) is refused by every participant and cannot be heard: look at the not_after of the slaves' permissions first (this run's own are valid)" \
+      "$work/none.out" || fail "nothing there: $(cat "$work/none.out")"
+    ;;
+  first-contact)
+    # A first contact that stalls is retried by joining afresh (issue 23, item 11; docs/devices.md,
+    # "Discovery"). SLP_BUS_TEST_STALLED_JOINS=N makes the run's first N joins in a partition no
+    # slave serves, as a lost discovery leaves them: the announcements are heard (they have a
+    # participant's listing of their own), the pairs are never matched. One stalled join: after
+    # half the start limit (0.5 s of 1) the run joins afresh, says so, and gives the in-process
+    # output; two: it ends before anything is asked of the cell, status 1, naming what was not
+    # discovered (it used to wait the start limit at `start`, and fail with "did not answer").
+    start_slave slave
+    printf 'TIME LIMIT START 1\n' >"$work/start.devices"
+    "$slp" run layup.slp --cycles 1 --seed 3 >"$work/in.out" 2>&1 || fail "in process"
+    note="slp: note: the first contact with the cell on domain $domain, partition \`cell\` stalled (its slaves' readers and writers not discovered within 0.5 s), so the run left the bus and joined it afresh"
+    { echo "$note"; cat "$work/in.out"; } >"$work/expected.out"
+    SLP_BUS_TEST_STALLED_JOINS=1 "$slp" run layup.slp --cycles 1 --seed 3 --devices dds --domain "$domain" \
+      --devices-file "$work/start.devices" >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 0 ] || fail "one stalled join: status $status: $(cat "$work/out")"
+    cmp -s "$work/expected.out" "$work/out" || { diff "$work/expected.out" "$work/out"; fail "one stalled join: output"; }
+    SLP_BUS_TEST_STALLED_JOINS=2 "$slp" run layup.slp --cycles 1 --seed 3 --devices dds --domain "$domain" \
+      --devices-file "$work/start.devices" >"$work/out" 2>&1
+    status=$?
+    [ $status -eq 1 ] || fail "two stalled joins: status $status: $(cat "$work/out")"
+    expected="slp run: the first contact with the cell on domain $domain, partition \`cell\` did not complete within 1 s, so nothing has moved: its devices are announced, but the readers and writers of the actuators' commands, the sensors' readings and the simulated cell's side channel were not discovered, even after joining the bus afresh"
+    [ "$(cat "$work/out")" = "$note
+$expected" ] || fail "two stalled joins: $(cat "$work/out")"
+    stop_slave "$slave_pid"
+    [ "$(grep -c "^slp slave: held by " "$work/slave.err")" -eq 1 ] || fail "the cell was started by a stalled run"
+    ;;
+  real-hold)
+    # A real cell's slave keeps a hold as a simulated cell's does (issue 23, item 3; docs/devices.md,
+    # "One run at a time"): `slp slave --no-simulation` announces a hold, which a session takes
+    # before its first motion; a second run is refused, naming the session; `slp devices` shows
+    # the hold and breaks it, and the old holder's next motion is refused (code 8); a run after it
+    # takes the cell and releases it at its end. (A real cell's slaves kept no hold: the second run
+    # went on and commanded the same arm.)
+    start_slave slave --no-simulation
+    {
+      echo "USE TASK \"$cells/layup.itask\""
+      echo "USE STATES \"$cells/layup.states\""
+      echo "USE POSITIONS \"$cells/layup.pos\""
+      echo "MOVE puma TO stack"
+    } >"$work/first.slp"
+    real_held() {
+      for _ in $(seq 40); do
+        "$slp" devices --domain "$domain" --time-limit 0.2 >"$work/list" 2>&1
+        grep -q "^devices of .*: $1" "$work/list" && return 0
+      done
+      fail "the hold never showed \`$1\`: $(cat "$work/list")"
+    }
+    mkfifo "$work/a.in"
+    "$slp" repl --devices dds --domain "$domain" <"$work/a.in" >"$work/a.out" 2>&1 &
+    session=$!
+    pids="$pids $session"
+    exec 3>"$work/a.in"
+    cat "$work/first.slp" >&3
+    real_held "held by .* pid $session, for "
+    grep -q "^hold  *- .* answers  *.* pid $slave_pid$" "$work/list" || fail "no hold row: $(cat "$work/list")"
+    "$slp" run "$work/first.slp" --devices dds --domain "$domain" >"$work/b.out" 2>&1
+    [ $? -eq 1 ] || fail "the second run was not refused: $(cat "$work/b.out")"
+    grep -qx "slp run: the real cell of .* pid $slave_pid is held by another run (.* pid $session, for [0-9.]* s): a cell serves one run at a time; wait for that run to end, or break a stale hold with \`slp devices --break-hold\`" \
+      "$work/b.out" || fail "the refusal: $(cat "$work/b.out")"
+    "$slp" devices --domain "$domain" --time-limit 0.3 --break-hold >"$work/break" 2>&1 || fail "break: $(cat "$work/break")"
+    grep -q "^devices of .* pid $slave_pid: broke the hold of .* pid $session, for " "$work/break" || fail "break: $(cat "$work/break")"
+    echo "MOVE puma TO start" >&3
+    exec 3>&-
+    wait "$session"
+    grep -q "answered code 8 (the cell is not this run's: held by another, or its hold broken)" "$work/a.out" \
+      || fail "the broken holder went on: $(cat "$work/a.out")"
+    # The old holder's fault stopped the arm (its halt after the fault is an emergency stop, which
+    # anyone may send): a real cell's arm moves again after INITIALIZE (no simulated cell is built afresh).
+    { sed -n 1,3p "$work/first.slp"; echo "INITIALIZE puma"; echo "MOVE puma TO stack"; } >"$work/after.slp"
+    "$slp" run "$work/after.slp" --devices dds --domain "$domain" >"$work/c.out" 2>&1 || fail "after the break: $(cat "$work/c.out")"
+    real_held "not held"
+    stop_slave "$slave_pid"
+    grep -q "^slp slave: released by .* pid " "$work/slave.err" || fail "not released: $(cat "$work/slave.err")"
+    ;;
   missing-device)
     # The slave serves a cell whose table answers at another address and whose force sensor has
     # another activation: before the first motion the run names both, status 1, nothing sent to
