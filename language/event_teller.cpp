@@ -50,6 +50,15 @@ void put_member(std::string& out, std::string_view name, std::string_view text) 
   append_json_string(out, text);
 }
 
+// A state's estimate before and after (a feed-forward's, long-term feedback's) as JSON members.
+void put_state_move(std::string& out, std::string_view state, const Pose& before, const Pose& after) {
+  put_member(out, "state", state);
+  put(out, ",\"before\":");
+  put_six(out, before.vector());
+  put(out, ",\"after\":");
+  put_six(out, after.vector());
+}
+
 }  // namespace
 
 void EventTeller::tell(const SourceRange& site) {
@@ -291,14 +300,7 @@ void EventTeller::feed_forward(const SourceRange& site, std::string_view state, 
   put_pose(what, after);
   put(what, ", was ");
   put_pose(what, before);
-  if (fields()) {
-    std::string& f = event_.fields;
-    put_member(f, "state", state);
-    put(f, ",\"before\":");
-    put_six(f, before.vector());
-    put(f, ",\"after\":");
-    put_six(f, after.vector());
-  }
+  if (fields()) put_state_move(event_.fields, state, before, after);
   tell(site);
 }
 
@@ -312,14 +314,7 @@ void EventTeller::feedback(const SourceRange& site, std::string_view state, cons
   put_pose(what, after);
   put(what, ", was ");
   put_pose(what, before);
-  if (fields()) {
-    std::string& f = event_.fields;
-    put_member(f, "state", state);
-    put(f, ",\"before\":");
-    put_six(f, before.vector());
-    put(f, ",\"after\":");
-    put_six(f, after.vector());
-  }
+  if (fields()) put_state_move(event_.fields, state, before, after);
   tell(site);
 }
 
