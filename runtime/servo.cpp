@@ -471,7 +471,7 @@ ChannelNoise Engine::Impl::Servo::channel_noise(const Condition& c, const Actuat
     // The simulator's truth, in its own shape: the arm lands with its noise and the rounding to its
     // resolution once per move and holds still while a sensor reads, so the landing of the transfer
     // is part of the start error's scatter and no reading's own noise (a dynamic sensor's too).
-    const Vector6 landing = t->actuator + actuator.resolution.cwiseProduct(actuator.resolution) / 12.0;
+    const Vector6 landing = true_landing(*t, actuator);
     part = state ? Vector6(t->system_variance + landing) : landing;
     sensor_noise = t->measurement;
     landing_in_part = true;

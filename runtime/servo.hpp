@@ -196,6 +196,9 @@ class Engine::Impl::Servo {
   Vector6 unseen_landing(const ActuatorSlot& actuator, const State* state) const;
   // The actuator's noise the servo's landings add, per component (oracle: the true one).
   Vector6 landing_noise(const ActuatorSlot& actuator, const State* state) const;
+  // The simulator's landing of a move, per component: its true noise plus the rounding to the
+  // actuator's resolution grid (uniform: resolution² / 12), as simulation.md says a move is made.
+  static Vector6 true_landing(const TrueNoise& truth, const ActuatorSlot& actuator);
   // The z² above which a prior is not used for the stop: prior_gate, or never for the oracle.
   double gate() const;
   Correction finish(ActuatorSlot& actuator, StateSlot* state, int moves, double servo_time_s, double speed_in,

@@ -20,13 +20,15 @@ const double prior_gate = 1.0;
 Vector6 Engine::Impl::Servo::landing_noise(const ActuatorSlot& actuator, const State* state) const {
   if (engine_.options.weighting == Weighting::oracle && state && !conditions_.empty()) {
     const SensorSlot& sensor = *conditions_.front().sensor_slot;
-    // The truth's noise, and the rounding to the actuator's resolution that every landing has (a
-    // uniform error of variance resolution² / 12, as in Actuator::initial_noise).
     if (const auto t = engine_.true_noise(state, *sensor.definition, actuator)) {
-      return t->actuator + actuator.resolution.cwiseProduct(actuator.resolution) / 12.0;
+      return true_landing(*t, actuator);
     }
   }
   return actuator.noise;
+}
+
+Vector6 Engine::Impl::Servo::true_landing(const TrueNoise& truth, const ActuatorSlot& actuator) {
+  return truth.actuator + actuator.resolution.cwiseProduct(actuator.resolution) / 12.0;
 }
 
 double Engine::Impl::Servo::gate() const {
