@@ -510,12 +510,8 @@ void Engine::Impl::Servo::begin_filter_cycle(const SensorInUse& in_use, const Ac
                          "a straight line's node servos on an attribute its first node did not");
       }
       c.moved_along = w.moved_along[static_cast<std::size_t>(channel)];
-      // The step to this node moved the arm with its repeatability (the oracle: the true one).
-      Vector6 actuator_noise = actuator.noise;
-      if (engine_.options.weighting == Weighting::oracle && state) {
-        if (const auto t = engine_.true_noise(state, *sensor.definition, actuator))
-          actuator_noise = t->actuator;
-      }
+      // The step to this node landed as every move does (the oracle: the simulator's landing).
+      const Vector6 actuator_noise = landing_noise(actuator, state);
       const Vector6 h = c.along;
       const Vector6 h_squared = h.cwiseProduct(h);
       w.channels->widen(channel, h_squared.dot(actuator_noise));
